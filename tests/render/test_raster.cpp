@@ -57,12 +57,42 @@ TEST_CASE("raster: floor and ceil division") {
   CHECK(raster::ceil_div(7, 2) == 4);
   CHECK(raster::ceil_div(-7, 2) == -3);
   CHECK(raster::ceil_div(8, 2) == 4);
+}
+
+TEST_CASE("raster: the stepped quotient equals floor division at every step") {
   random_engine g(1);
-  for (int k = 0; k < 100000; ++k) {
-    const int shift = static_cast<int>(uniform_index(g, 61));
-    const auto a = static_cast<std::int64_t>(random_bits64(g) >> (3 + shift)) * (k % 2 ? 1 : -1);
-    const auto b = static_cast<std::int64_t>(1 + (random_bits64(g) >> (26 + uniform_index(g, 36))));
-    REQUIRE(raster::floor_div_fast(a, b) == raster::floor_div(a, b));
+  for (int k = 0; k < 2000; ++k) {
+    // Numerators up to 2^61 and increments up to 2^39, as in the guard band; divisors
+    // from 1 to 2^38.
+    const auto sign = [&] { return uniform01(g) < 0.5 ? -1 : 1; };
+    const auto n0 = static_cast<std::int64_t>(random_bits64(g) >> (3 + uniform_index(g, 60))) * sign();
+    const auto inc = static_cast<std::int64_t>(random_bits64(g) >> (25 + uniform_index(g, 39))) * sign();
+    const auto d = static_cast<std::int64_t>(1 + (random_bits64(g) >> (26 + uniform_index(g, 38))));
+    raster::detail::stepped_quotient q(n0, inc, d);
+    for (std::int64_t step = 0; step < 50; ++step) {
+      REQUIRE(q.q == raster::floor_div(n0 + step * inc, d));
+      q.advance();
+    }
+  }
+}
+
+TEST_CASE("raster: triangles reaching the guard band match the oracle inside the image") {
+  random_engine g(5);
+  const index_t w = 24, h = 20;
+  const double far = 0.999 * raster::guard_band;
+  for (int k = 0; k < 300; ++k) {
+    // One to three vertices far outside the image, the others inside or near it.
+    fixed_point v[3];
+    for (auto& p : v) {
+      const bool is_far = uniform01(g) < 0.6;
+      REQUIRE(raster::snap(is_far ? uniform(g, -far, far) : uniform(g, -3.0, 27.0),
+                           is_far ? uniform(g, -far, far) : uniform(g, -3.0, 23.0), p));
+    }
+    image<int> count = image<int>::Zero(h, w);
+    accumulate(count, v[0], v[1], v[2], rect{0, 0, w, h});
+    for (index_t y = 0; y < h; ++y)
+      for (index_t x = 0; x < w; ++x)
+        REQUIRE(count(y, x) == (inside_triangle(v[0], v[1], v[2], x, y) ? 1 : 0));
   }
 }
 

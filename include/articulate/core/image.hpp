@@ -89,11 +89,15 @@ class image_view {
   /// A zero-copy view of the region r, which must lie inside this view.
   [[nodiscard]] image_view sub(const rect& r) const {
     constexpr std::string_view where = "articulate::image_view::sub";
-    require(r.width >= 0 && r.height >= 0, where, "region", "must have a non-negative size",
-            describe(r));
-    require(r.x >= 0 && r.y >= 0 && r.right() <= width_ && r.bottom() <= height_, where, "region",
-            "must lie inside the " + std::to_string(width_) + "x" + std::to_string(height_) + " view",
-            describe(r));
+    // Checked on every call (hot paths take sub-views too): the messages are built only
+    // on failure.
+    const auto region = [&r] { return describe(r); };
+    require(r.width >= 0 && r.height >= 0, where, "region", "must have a non-negative size", region);
+    if (!(r.x >= 0 && r.y >= 0 && r.right() <= width_ && r.bottom() <= height_)) [[unlikely]]
+      throw_invalid_argument(where, "region",
+                             "must lie inside the " + std::to_string(width_) + "x" +
+                                 std::to_string(height_) + " view",
+                             describe(r));
     if (r.empty()) return image_view(data_, 0, 0, 0);
     return image_view(data_ + r.y * stride_ + r.x, r.width, r.height, stride_);
   }

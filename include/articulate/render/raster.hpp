@@ -51,17 +51,6 @@ struct fixed_point {
   return (a % b != 0 && a > 0) ? q + 1 : q;
 }
 
-/// floor(a / b) for b > 0 without a 64-bit integer division (slow on x86): a double
-/// estimate, then an exact integer correction. Within the guard band |a| < 2^62 and
-/// the estimate is off by a few units at most (relative error 2^-52), so the loops run
-/// a step or none, and q * b never overflows.
-[[nodiscard]] inline std::int64_t floor_div_fast(std::int64_t a, std::int64_t b) noexcept {
-  auto q = static_cast<std::int64_t>(std::floor(static_cast<double>(a) / static_cast<double>(b)));
-  while (q * b > a) --q;
-  while ((q + 1) * b <= a) ++q;
-  return q;
-}
-
 /// Snaps an image point to the fixed-point grid; false when it is not finite or lies
 /// outside the guard band.
 [[nodiscard]] inline bool snap(double x, double y, fixed_point& out) noexcept {
@@ -95,23 +84,66 @@ constexpr edge make_edge(const fixed_point& p, const fixed_point& q) noexcept {
   const bool wins_tie = dy > 0 || (dy == 0 && dx < 0);
   return edge{-dy * subpixel_scale, dx, p.y, dy * p.x, wins_tie ? 0 : 1};
 }
+
+// floor(n / d) (d > 0) of a numerator n that grows by a fixed amount each row, kept as
+// quotient and remainder and advanced without dividing: the quotient and remainder of
+// the increment are added and one carry is propagated (Bresenham's exact stepping).
+struct stepped_quotient {
+  std::int64_t q = 0, r = 0;    // n = q d + r, 0 <= r < d
+  std::int64_t dq = 0, dr = 0;  // increment = dq d + dr, 0 <= dr < d
+  std::int64_t d = 1;
+  stepped_quotient() = default;
+  stepped_quotient(std::int64_t n, std::int64_t increment, std::int64_t divisor) noexcept
+      : q(floor_div(n, divisor)), dq(floor_div(increment, divisor)), d(divisor) {
+    r = n - q * d;
+    dr = increment - dq * d;
+  }
+  void advance() noexcept {
+    q += dq;
+    r += dr;
+    if (r >= d) {
+      ++q;
+      r -= d;
+    }
+  }
+};
+
 // Rows of the intersection of the edges' covered half-planes, clipped to `box`.
+// Edge e covers x where step * x + base(y) >= threshold, base(y) = dx (256 y - ay) + c0:
+//  step > 0: x >= ceil((threshold - base) / step) = floor((threshold - base + step - 1) / step)
+//  step < 0: x <  floor((base - threshold) / -step) + 1
+// Both numerators are affine in y, so each bound is one stepped_quotient: one exact
+// division per edge per primitive, none per row.
 template <std::size_t N, class Span>
 void rasterize_edges(const edge (&edges)[N], const rect& box, Span&& span) {
+  if (box.empty()) return;
+  stepped_quotient lower[N], upper[N];
+  const edge* level[N];  // step 0 (horizontal edges): E is constant along each row
+  std::size_t n_lower = 0, n_upper = 0, n_level = 0;
+  const std::int64_t Y0 = static_cast<std::int64_t>(box.y) * subpixel_scale;
+  for (const edge& e : edges) {
+    const std::int64_t base = e.dx * (Y0 - e.ay) + e.c0, rise = e.dx * subpixel_scale;
+    if (e.step > 0)
+      lower[n_lower++] = stepped_quotient(e.threshold - base + e.step - 1, -rise, e.step);
+    else if (e.step < 0)
+      upper[n_upper++] = stepped_quotient(base - e.threshold, rise, -e.step);
+    else
+      level[n_level++] = &e;
+  }
   for (index_t y = box.y; y < box.bottom(); ++y) {
-    const std::int64_t Y = static_cast<std::int64_t>(y) * subpixel_scale;
     std::int64_t lo = box.x, hi = box.right();
-    for (const edge& e : edges) {
-      const std::int64_t base = e.dx * (Y - e.ay) + e.c0;  // E at x = 0
-      // Need step * x + base >= threshold.
-      if (e.step > 0) {  // ceil(n / s) = -floor(-n / s)
-        lo = std::max(lo, -floor_div_fast(base - e.threshold, e.step));
-      } else if (e.step < 0) {
-        hi = std::min(hi, floor_div_fast(base - e.threshold, -e.step) + 1);
-      } else if (base < e.threshold) {
-        hi = lo;
-      }
+    for (std::size_t i = 0; i < n_lower; ++i) {
+      lo = std::max(lo, lower[i].q);
+      lower[i].advance();
     }
+    for (std::size_t i = 0; i < n_upper; ++i) {
+      hi = std::min(hi, upper[i].q + 1);
+      upper[i].advance();
+    }
+    for (std::size_t i = 0; i < n_level; ++i)
+      if (level[i]->dx * (static_cast<std::int64_t>(y) * subpixel_scale - level[i]->ay) + level[i]->c0 <
+          level[i]->threshold)
+        hi = lo;
     if (lo < hi) span(y, static_cast<index_t>(lo), static_cast<index_t>(hi));
   }
 }
