@@ -237,6 +237,59 @@ TEST_CASE("cylinder_renderer: bounds hold every drawn pixel; clipped draws agree
   }
 }
 
+TEST_CASE("cylinder_renderer: coverage runs are exactly the drawn pixels; reuse equals projection") {
+  const pinhole_camera cam = pinhole_camera::from_horizontal_fov(176, 144, 47.5 * pi / 180);
+  const cylinder_renderer renderer;
+  random_engine g(81);
+  const auto random_body = [&] {
+    upper_body body;
+    body.pose = neutral_pose(body.shape, uniform(g, 0.5, 3.0));
+    upper_body_parameters v = to_parameters(body.pose);
+    for (Eigen::Index i = 0; i < v.size(); ++i) v[i] += normal(g, 0.0, 0.2);
+    body.pose = from_parameters(v);
+    body.pose.shoulder_separation = std::fabs(body.pose.shoulder_separation);
+    return body;
+  };
+  for (int k = 0; k < 40; ++k) {
+    const upper_body body = random_body();
+    const auto parts = renderer.project(body, cam);
+    for (const depth_part& part : parts) {
+      image<float> drawn = image<float>::Constant(cam.height, cam.width, no_model_depth);
+      cylinder_renderer::draw(part, view(drawn), rect{0, 0, cam.width, cam.height});
+      // Runs: in row order, disjoint, and together exactly the pixels draw() wrote;
+      // shading them gives the same depths bit for bit.
+      image<int> count = image<int>::Zero(cam.height, cam.width);
+      image<float> shaded = image<float>::Constant(cam.height, cam.width, no_model_depth);
+      cylinder_renderer::for_each_span(part, part.bounds, [&](index_t y, index_t x0, index_t x1) {
+        REQUIRE(x0 < x1);
+        for (index_t x = x0; x < x1; ++x) ++count(y, x);
+        cylinder_renderer::shade(part, &shaded(y, 0), y, x0, x1);
+      });
+      CHECK((count == drawn.unaryExpr([](float z) { return has_depth(z) ? 1 : 0; })).all());
+      CHECK((shaded == drawn).all());
+      // A row_spans clip draws exactly the clipped pixels.
+      row_spans clip;
+      clip.reset(rect{0, 0, cam.width, cam.height});
+      for (index_t y = 0; y < cam.height; y += 2) clip.add(y, y % 40, y % 40 + 50);
+      image<float> clipped = image<float>::Constant(cam.height, cam.width, no_model_depth);
+      cylinder_renderer::draw(part, view(clipped), clip);
+      index_t wrong = 0;
+      for (index_t y = 0; y < cam.height; ++y)
+        for (index_t x = 0; x < cam.width; ++x) {
+          const bool inside = y % 2 == 0 && x >= y % 40 && x < y % 40 + 50;
+          wrong += clipped(y, x) == (inside ? drawn(y, x) : no_model_depth) ? 0 : 1;
+        }
+      CHECK(wrong == 0);
+    }
+    // Reusing unchanged parts of another body's projection gives the fresh projection.
+    upper_body other = body;
+    if (k % 2 == 0) other.pose.hand_l += Eigen::Vector3d(0.02, 0.01, 0.0);
+    if (k % 3 == 0) other.pose.lower_neck.x() += 0.01;
+    if (k % 5 == 0) other = random_body();
+    CHECK(renderer.project(other, cam, parts) == renderer.project(other, cam));
+  }
+}
+
 TEST_CASE("cylinder_renderer: behind the camera and clipping at the near plane") {
   const pinhole_camera cam = pinhole_camera::from_horizontal_fov(176, 144, 47.5 * pi / 180);
   const cylinder_renderer renderer;

@@ -56,9 +56,25 @@ upper_body move(const upper_body& b, random_engine& g) {
   c.pose = from_parameters(v);
   return c;
 }
+
+// The cylinder renderer seen only through the plain depth_renderer interface (no
+// coverage runs, no part reuse): exercises the evaluator's bounding-rectangle path.
+struct rect_only_renderer {
+  using body_type = upper_body;
+  using parts_type = cylinder_renderer::parts_type;
+  cylinder_renderer inner;
+  [[nodiscard]] parts_type project(const upper_body& b, const pinhole_camera& c) const { return inner.project(b, c); }
+  static rect bounds(const depth_part& p) { return cylinder_renderer::bounds(p); }
+  static void draw(const depth_part& p, image_view<float> depth, const rect& clip) {
+    cylinder_renderer::draw(p, depth, clip);
+  }
+};
+static_assert(depth_renderer<rect_only_renderer> && !span_renderer<rect_only_renderer>);
+static_assert(span_renderer<cylinder_renderer>);
 }  // namespace
 
-TEST_CASE("incremental_evaluator: incremental score equals the full score over 10,000 moves") {
+TEST_CASE_TEMPLATE("incremental_evaluator: incremental score equals the full score over 10,000 moves", Renderer,
+                   cylinder_renderer, rect_only_renderer) {
   // Half the SR3000 resolution (88x72) keeps 10,000 full reference evaluations fast in
   // Debug; the body still spans ~30x45 pixels.
   const pinhole_camera cam = sr3000().scaled(0.5);
@@ -68,7 +84,7 @@ TEST_CASE("incremental_evaluator: incremental score equals the full score over 1
   range_likelihood l;
   const image<float> observed = observe(truth, cam, g);
   l.set_frame(view(observed), cam);
-  incremental_evaluator<> ev(cam, l);
+  incremental_evaluator<Renderer> ev(cam, l);
   upper_body state = truth;
   state.pose.hand_l += Eigen::Vector3d(0.05, -0.1, 0.05);
   ev.reset(state);
@@ -80,6 +96,11 @@ TEST_CASE("incremental_evaluator: incremental score equals the full score over 1
     const auto full = ev.evaluate(proposal);
     REQUIRE(inc.terms == full.terms);  // exact: integer terms
     REQUIRE(inc.energy == full.energy);
+    if (i % 100 == 0) {  // evaluate() against the independent path: render_depth + whole-frame sum
+      image<float> fresh(cam.height, cam.width);
+      render_depth(cylinder_renderer{}, proposal, cam, view(fresh));
+      REQUIRE(full.terms == l.empty_terms() + l.score_delta(view(fresh), rect{0, 0, cam.width, cam.height}));
+    }
     if (inc.changed_parts == 0) ++changed_nothing;
     if (uniform01(g) < 0.5) {
       ev.accept();

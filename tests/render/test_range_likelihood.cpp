@@ -3,6 +3,7 @@
 #include <articulate/render/depth_conversion.hpp>
 #include <articulate/render/depth_renderer.hpp>
 #include <articulate/render/range_likelihood.hpp>
+#include <articulate/render/row_spans.hpp>
 
 #include "test_support.hpp"
 
@@ -110,6 +111,20 @@ TEST_CASE("range_likelihood: terms match a direct per-pixel reference on random 
     const rect left{0, 0, w / 2, h}, right{w / 2, 0, w - w / 2, h};
     CHECK(l.score_delta(view(rendered), left) + l.score_delta(view(rendered), right) ==
           l.score_delta(view(rendered), rect{0, 0, w, h}));
+    // A row_spans region sums exactly its runs, each a one-row rectangle; the change
+    // between two renderings is the difference of their sums.
+    row_spans spans;
+    spans.reset(rect{0, 0, w, h});
+    range_terms by_runs{};
+    for (index_t y = 1; y < h; y += 3) {
+      const auto x0 = static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(w)));
+      const auto x1 = x0 + 1 + static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(w - x0)));
+      spans.add(y, x0, x1);
+      by_runs = by_runs + l.score_delta(view(rendered), rect{x0, y, x1 - x0, 1});
+    }
+    CHECK(l.score_delta(view(rendered), spans) == by_runs);
+    CHECK(l.score_change(view(observed), view(rendered), spans) ==
+          l.score_delta(view(rendered), spans) - l.score_delta(view(observed), spans));
   }
 }
 

@@ -59,23 +59,6 @@ TEST_CASE("raster: floor and ceil division") {
   CHECK(raster::ceil_div(8, 2) == 4);
 }
 
-TEST_CASE("raster: the stepped quotient equals floor division at every step") {
-  random_engine g(1);
-  for (int k = 0; k < 2000; ++k) {
-    // Numerators up to 2^61 and increments up to 2^39, as in the guard band; divisors
-    // from 1 to 2^38.
-    const auto sign = [&] { return uniform01(g) < 0.5 ? -1 : 1; };
-    const auto n0 = static_cast<std::int64_t>(random_bits64(g) >> (3 + uniform_index(g, 60))) * sign();
-    const auto inc = static_cast<std::int64_t>(random_bits64(g) >> (25 + uniform_index(g, 39))) * sign();
-    const auto d = static_cast<std::int64_t>(1 + (random_bits64(g) >> (26 + uniform_index(g, 38))));
-    raster::detail::stepped_quotient q(n0, inc, d);
-    for (std::int64_t step = 0; step < 50; ++step) {
-      REQUIRE(q.q == raster::floor_div(n0 + step * inc, d));
-      q.advance();
-    }
-  }
-}
-
 TEST_CASE("raster: triangles reaching the guard band match the oracle inside the image") {
   random_engine g(5);
   const index_t w = 24, h = 20;

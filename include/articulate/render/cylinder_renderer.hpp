@@ -29,6 +29,7 @@
 #include <articulate/core/rect.hpp>
 #include <articulate/render/depth_renderer.hpp>
 #include <articulate/render/raster.hpp>
+#include <articulate/render/row_spans.hpp>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -50,6 +51,10 @@ struct depth_part {
   float z_min = 0, z_max = 0;             ///< quad: clamp range; square: z_min is its depth
   rect pixels{};                          ///< square: covered pixels (unclipped)
   rect bounds{};                          ///< every pixel draw() can write, inside the image
+  /// What the part was projected from: the axis end points and radius of a cylinder
+  /// (hand and radius of a square), so an unchanged input is recognised without
+  /// projecting it again.
+  std::array<double, 7> source{};
   friend bool operator==(const depth_part&, const depth_part&) = default;
 };
 
@@ -80,6 +85,72 @@ class cylinder_renderer {
   /// The parts of `body` seen by `camera`. Throws naming the bad parameter for a
   /// non-finite joint, a width that is not > 0, or an invalid camera.
   [[nodiscard]] parts_type project(const upper_body& body, const pinhole_camera& camera) const {
+    return project(body, camera, nullptr);
+  }
+
+  /// The same, reusing each part of `previous` whose inputs (end points and radius) are
+  /// unchanged: what an MCMC move that changes one limb needs. `previous` must come from
+  /// project() with the same camera (the incremental evaluator's use).
+  [[nodiscard]] parts_type project(const upper_body& body, const pinhole_camera& camera,
+                                   const parts_type& previous) const {
+    return project(body, camera, &previous);
+  }
+
+  [[nodiscard]] static rect bounds(const depth_part& part) noexcept { return part.bounds; }
+
+  /// Calls f(y, x0, x1) for every run [x0, x1) of row y that `part` covers inside
+  /// `clip` (a rect or row_spans): the exact coverage of raster.hpp, clipped.
+  template <class Region, class F>
+  static void for_each_span(const depth_part& part, const Region& clip, F&& f) {
+    const rect r = intersect(part.bounds, region_bounds(clip));
+    if (r.empty()) return;
+    const auto clipped = [&](index_t y, index_t x0, index_t x1) {
+      const auto [c0, c1] = region_row(clip, y);
+      x0 = std::max(x0, c0);
+      x1 = std::min(x1, c1);
+      if (x0 < x1) f(y, x0, x1);
+    };
+    if (part.type == depth_part::kind::square) {
+      for (index_t y = r.y; y < r.bottom(); ++y) clipped(y, r.x, r.right());
+    } else if (part.type == depth_part::kind::quad) {
+      const auto& v = part.vertices;
+      // The pair of triangles (v0 v1 v2), (v0 v2 v3) of sec. 7.2, in one pass.
+      raster::rasterize_quad(v[0], v[1], v[2], v[3], r, clipped);
+    }
+  }
+
+  /// Min-depth shading of the run [x0, x1) of row y (pointer to the row's first pixel):
+  /// the square's constant depth, or the quad's plane 1/z = a x + b y + c clamped to
+  /// its vertex depths. A pixel's value depends only on the part and the pixel.
+  static void shade(const depth_part& part, float* row, index_t y, index_t x0, index_t x1) noexcept {
+    const auto begin = static_cast<int>(x0), end = static_cast<int>(x1);
+    if (part.type == depth_part::kind::square) {
+      const float z = part.z_min;
+      for (int x = begin; x < end; ++x) row[x] = row[x] < z ? row[x] : z;
+      return;
+    }
+    const float a = part.inv_a, base = part.inv_b * static_cast<float>(y) + part.inv_c;
+    const float lo = part.z_min, hi = part.z_max;
+    // int loop index and plain selects keep this loop vectorisable; the selects also
+    // turn a (never expected) NaN into a clamp bound.
+    for (int x = begin; x < end; ++x) {
+      float z = 1.0f / (a * static_cast<float>(x) + base);
+      z = z >= lo ? z : lo;
+      z = z <= hi ? z : hi;
+      row[x] = row[x] < z ? row[x] : z;
+    }
+  }
+
+  /// Min-depth draw of `part` into the pixels of `clip` (a rect or row_spans inside
+  /// `depth`). A pixel's value does not depend on the clip.
+  template <class Region>
+  static void draw(const depth_part& part, image_view<float> depth, const Region& clip) {
+    for_each_span(part, clip, [&](index_t y, index_t x0, index_t x1) { shade(part, depth.row(y), y, x0, x1); });
+  }
+
+ private:
+  [[nodiscard]] parts_type project(const upper_body& body, const pinhole_camera& camera,
+                                   const parts_type* previous) const {
     constexpr std::string_view where = "articulate::cylinder_renderer::project";
     body.validate(where);
     camera.validate(where);
@@ -88,53 +159,28 @@ class cylinder_renderer {
     const rect image{0, 0, camera.width, camera.height};
     const Eigen::Vector3d sl = p.shoulder_l(), sr = p.shoulder_r();
     parts_type parts;
-    parts[0] = cylinder(p.top_head(), p.lower_neck, 0.5 * s.head_width, camera, image);
-    parts[1] = cylinder(p.lower_neck, p.pelvis(), 0.5 * s.torso_width, camera, image);
-    parts[2] = cylinder(sl, p.elbow_l, 0.5 * s.upper_arm_width, camera, image);
-    parts[3] = cylinder(sr, p.elbow_r, 0.5 * s.upper_arm_width, camera, image);
-    parts[4] = cylinder(p.elbow_l, p.hand_l, 0.5 * s.forearm_width, camera, image);
-    parts[5] = cylinder(p.elbow_r, p.hand_r, 0.5 * s.forearm_width, camera, image);
-    parts[6] = square(p.hand_l, 0.5 * s.forearm_width, camera, image);
-    parts[7] = square(p.hand_r, 0.5 * s.forearm_width, camera, image);
+    const auto make = [&](std::size_t i, const Eigen::Vector3d& a, const Eigen::Vector3d* b, double radius) {
+      const std::array<double, 7> source = {a.x(), a.y(), a.z(), b ? b->x() : 0.0, b ? b->y() : 0.0,
+                                            b ? b->z() : 0.0, radius};
+      if (previous && (*previous)[i].source == source) {
+        parts[i] = (*previous)[i];
+        return;
+      }
+      parts[i] = b ? cylinder(a, *b, radius, camera, image) : square(a, radius, camera, image);
+      parts[i].source = source;
+    };
+    const Eigen::Vector3d top = p.top_head(), pelvis = p.pelvis();
+    make(0, top, &p.lower_neck, 0.5 * s.head_width);
+    make(1, p.lower_neck, &pelvis, 0.5 * s.torso_width);
+    make(2, sl, &p.elbow_l, 0.5 * s.upper_arm_width);
+    make(3, sr, &p.elbow_r, 0.5 * s.upper_arm_width);
+    make(4, p.elbow_l, &p.hand_l, 0.5 * s.forearm_width);
+    make(5, p.elbow_r, &p.hand_r, 0.5 * s.forearm_width);
+    make(6, p.hand_l, nullptr, 0.5 * s.forearm_width);
+    make(7, p.hand_r, nullptr, 0.5 * s.forearm_width);
     return parts;
   }
 
-  [[nodiscard]] static rect bounds(const depth_part& part) noexcept { return part.bounds; }
-
-  /// Min-depth draw of `part` into the pixels of `clip` (which must lie inside `depth`).
-  static void draw(const depth_part& part, image_view<float> depth, const rect& clip) {
-    const rect r = intersect(part.bounds, clip);
-    if (r.empty()) return;
-    if (part.type == depth_part::kind::square) {
-      const float z = part.z_min;
-      for (index_t y = r.y; y < r.bottom(); ++y) {
-        float* row = depth.row(y);
-        const auto end = static_cast<int>(r.right());
-        for (auto x = static_cast<int>(r.x); x < end; ++x) row[x] = row[x] < z ? row[x] : z;
-      }
-      return;
-    }
-    if (part.type != depth_part::kind::quad) return;
-    const auto span = [&](index_t y, index_t x0, index_t x1) {
-      float* row = depth.row(y);
-      const float a = part.inv_a, base = part.inv_b * static_cast<float>(y) + part.inv_c;
-      const float lo = part.z_min, hi = part.z_max;
-      // int loop index and plain selects keep this loop vectorisable; the selects also
-      // turn a (never expected) NaN into a clamp bound.
-      const auto end = static_cast<int>(x1);
-      for (auto x = static_cast<int>(x0); x < end; ++x) {
-        float z = 1.0f / (a * static_cast<float>(x) + base);
-        z = z >= lo ? z : lo;
-        z = z <= hi ? z : hi;
-        row[x] = row[x] < z ? row[x] : z;
-      }
-    };
-    const auto& v = part.vertices;
-    // The pair of triangles (v0 v1 v2), (v0 v2 v3) of sec. 7.2, in one pass.
-    raster::rasterize_quad(v[0], v[1], v[2], v[3], r, span);
-  }
-
- private:
   [[nodiscard]] depth_part cylinder(Eigen::Vector3d a, Eigen::Vector3d b, double radius,
                                     const pinhole_camera& cam, const rect& image) const {
     depth_part part;
@@ -213,5 +259,6 @@ class cylinder_renderer {
 };
 
 static_assert(depth_renderer<cylinder_renderer>);
+static_assert(span_renderer<cylinder_renderer>);
 
 }  // namespace articulate

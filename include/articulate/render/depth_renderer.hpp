@@ -9,6 +9,7 @@
 #include <articulate/core/camera.hpp>
 #include <articulate/core/image.hpp>
 #include <articulate/core/rect.hpp>
+#include <articulate/render/row_spans.hpp>
 
 #include <concepts>
 #include <cstddef>
@@ -36,6 +37,21 @@ concept depth_renderer = requires(const R& r, const typename R::body_type& body,
   { R::bounds(parts[0]) } -> std::same_as<rect>;
   R::draw(parts[0], depth, clip);
 };
+
+/// A depth_renderer whose draw() splits into coverage and shading, so the incremental
+/// evaluator can keep each part's coverage and re-render only the pixels a change can
+/// reach instead of their bounding rectangle:
+///  - R::for_each_span(part, clip, f) calls f(y, x0, x1) for each run [x0, x1) of row y
+///    inside `clip` (a rect) that draw() writes, and for no other pixel;
+///  - R::shade(part, row, y, x0, x1) lowers row[x] (row = pointer to the first pixel of
+///    row y) to the part's depth for x in [x0, x1), exactly as draw() does there.
+template <class R>
+concept span_renderer = depth_renderer<R> &&
+    requires(const typename R::parts_type& parts, const rect& clip, float* row, index_t y,
+             void (*f)(index_t, index_t, index_t)) {
+      R::for_each_span(parts[0], clip, f);
+      R::shade(parts[0], row, y, y, y);
+    };
 
 /// The value of a depth-buffer pixel no part covers (has_depth() is false for it).
 inline constexpr float no_model_depth = std::numeric_limits<float>::infinity();

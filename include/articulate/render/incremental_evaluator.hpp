@@ -4,17 +4,26 @@
 // likelihood evaluations per frame (the thesis ran 4200 per frame at 10 fps).
 //
 // The evaluator holds a committed state (body parts, rendered depth buffer, summed
-// likelihood terms). propose(b) compares b's parts with the committed ones; the dirty
-// rectangle is the union of the changed parts' old and new screen bounds. Only that
-// rectangle is cleared and redrawn (every part that reaches into it, so changed parts
-// are depth-tested against the unchanged ones) into a scratch buffer, and the terms
-// change by score_delta(new) - score_delta(old) over it. accept() copies the rectangle
-// into the committed buffer; reject() just forgets it.
+// likelihood terms). propose(b) compares b's parts with the committed ones; only the
+// pixels a changed part covers, before or after the change, can change depth. That
+// dirty region is cleared and redrawn (every part that reaches into it, so changed
+// parts are depth-tested against the unchanged ones) into a scratch buffer, and the
+// terms change by score_delta(new) - score_delta(old) over it. accept() copies the
+// region into the committed buffer; reject() just forgets it.
 //
-// Exactness: draw() is a pure function of (part, pixel) and min() is order-free, so
-// the committed buffer equals a fresh full render bit for bit; the likelihood terms are
-// exact integers (pixel_likelihood.hpp). Hence propose(b) == evaluate(b).energy
-// exactly, after any sequence of accepted and rejected proposals.
+// Two ways to find the region, chosen by the renderer's capabilities:
+//  - a span_renderer (depth_renderer.hpp) reports each part's coverage as runs of
+//    pixels. The evaluator keeps every committed part's runs, so a proposal rasterizes
+//    only its changed parts, once; the dirty region is the per-row hull of the old and
+//    new runs (row_spans.hpp), and unchanged parts are shaded from their stored runs.
+//    For a slanted forearm that is about half the pixels of its bounding rectangle.
+//  - any other depth_renderer: the union of the changed parts' screen bounds, with
+//    every part drawn clipped to it.
+//
+// Exactness: a pixel's depth is a pure function of (part, pixel) and min() is
+// order-free, so the committed buffer equals a fresh full render bit for bit; the
+// likelihood terms are exact integers (pixel_likelihood.hpp). Hence propose(b) ==
+// evaluate(b).energy exactly, after any sequence of accepted and rejected proposals.
 
 #include <articulate/core/camera.hpp>
 #include <articulate/core/error.hpp>
@@ -24,12 +33,15 @@
 #include <articulate/render/depth_renderer.hpp>
 #include <articulate/render/pixel_likelihood.hpp>
 #include <articulate/render/range_likelihood.hpp>
+#include <articulate/render/row_spans.hpp>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 namespace articulate {
 
@@ -86,12 +98,23 @@ class incremental_evaluator {
   /// Full render + score of `body` from scratch; touches no committed state.
   [[nodiscard]] result_type evaluate(const body_type& body) {
     const parts_type parts = renderer_.project(body, camera_);
+    size_buffers(parts.size());
     image_view<float> s = view(scratch_);
-    s.sub(scratch_region_).map().setConstant(no_model_depth);  // only what was drawn last
+    fill_region(s, scratch_region_, scratch_spans_, no_model_depth);  // only what was drawn last
     scratch_region_ = parts_bounds(parts);
-    for (std::size_t i = 0; i < parts.size(); ++i) Renderer::draw(parts[i], s, scratch_region_);
+    if constexpr (span_renderer<Renderer>) {
+      // Score the per-row hull of the body's coverage, not its bounding box.
+      scratch_spans_.reset(scratch_region_);
+      for (std::size_t i = 0; i < parts.size(); ++i) {
+        coverage(parts[i], scratch_runs_[i]);
+        add_runs(scratch_spans_, scratch_runs_[i]);
+      }
+      for (std::size_t i = 0; i < parts.size(); ++i) shade_runs(parts[i], scratch_runs_[i], s);
+    } else {
+      for (std::size_t i = 0; i < parts.size(); ++i) Renderer::draw(parts[i], s, scratch_region_);
+    }
     result_type r;
-    r.terms = likelihood_.empty_terms() + likelihood_.score_delta(view(scratch_), scratch_region_);
+    r.terms = likelihood_.empty_terms() + delta(view(scratch_), scratch_region_, scratch_spans_);
     r.energy = likelihood_.energy(r.terms);
     r.region = scratch_region_;
     r.changed_parts = parts.size();
@@ -101,9 +124,17 @@ class incremental_evaluator {
   /// Makes `body` the committed state (full render); returns its energy.
   double reset(const body_type& body) {
     parts_ = renderer_.project(body, camera_);
+    size_buffers(parts_.size());
     image_view<float> c = view(current_);
     c.map().setConstant(no_model_depth);
-    for (std::size_t i = 0; i < parts_.size(); ++i) Renderer::draw(parts_[i], c, c.bounds());
+    for (std::size_t i = 0; i < parts_.size(); ++i) {
+      if constexpr (span_renderer<Renderer>) {
+        coverage(parts_[i], committed_runs_[i]);
+        shade_runs(parts_[i], committed_runs_[i], c);
+      } else {
+        Renderer::draw(parts_[i], c, c.bounds());
+      }
+    }
     terms_ = likelihood_.empty_terms() + likelihood_.score_delta(view(current_), parts_bounds(parts_));
     has_state_ = true;
     pending_valid_ = false;
@@ -114,19 +145,35 @@ class incremental_evaluator {
   /// proposal stays pending until accept() or reject() (a new propose() replaces it).
   double propose(const body_type& body) { return propose_result(body).energy; }
 
-  /// As propose(), with the terms, the dirty rectangle and the number of changed parts.
+  /// As propose(), with the terms, the dirty rectangle (the bounds of the dirty
+  /// region) and the number of changed parts.
   result_type propose_result(const body_type& body) {
     require(has_state_, "articulate::incremental_evaluator::propose", "state",
             "must be initialised by reset() first", "none");
     pending_valid_ = false;  // a proposal that throws below leaves nothing to accept
-    pending_parts_ = renderer_.project(body, camera_);
+    if constexpr (requires { renderer_.project(body, camera_, parts_); })
+      pending_parts_ = renderer_.project(body, camera_, parts_);  // reuses unchanged parts
+    else
+      pending_parts_ = renderer_.project(body, camera_);
     rect dirty{};
     std::size_t changed = 0;
-    for (std::size_t i = 0; i < parts_.size(); ++i)
-      if (!(pending_parts_[i] == parts_[i])) {
+    for (std::size_t i = 0; i < parts_.size(); ++i) {
+      changed_[i] = !(pending_parts_[i] == parts_[i]);
+      if (changed_[i]) {
         dirty = unite(dirty, unite(Renderer::bounds(parts_[i]), Renderer::bounds(pending_parts_[i])));
         ++changed;
       }
+    }
+    if constexpr (span_renderer<Renderer>) {
+      pending_spans_.reset(dirty);
+      for (std::size_t i = 0; i < parts_.size(); ++i)
+        if (changed_[i]) {
+          coverage(pending_parts_[i], pending_runs_[i]);
+          add_runs(pending_spans_, committed_runs_[i]);
+          add_runs(pending_spans_, pending_runs_[i]);
+        }
+      dirty = region_bounds(pending_spans_);
+    }
     pending_region_ = dirty;
     result_type r;
     r.region = dirty;
@@ -135,14 +182,17 @@ class incremental_evaluator {
       pending_terms_ = terms_;
     } else {
       image_view<float> p = view(pending_);
-      p.sub(dirty).map().setConstant(no_model_depth);
-      for (std::size_t i = 0; i < pending_parts_.size(); ++i)
-        Renderer::draw(pending_parts_[i], p, dirty);
-      if constexpr (requires { likelihood_.score_change(view(current_), view(pending_), dirty); })
-        pending_terms_ = terms_ + likelihood_.score_change(view(current_), view(pending_), dirty);
-      else
-        pending_terms_ = terms_ + likelihood_.score_delta(view(pending_), dirty) -
-                         likelihood_.score_delta(view(current_), dirty);
+      fill_region(p, dirty, pending_spans_, no_model_depth);
+      for (std::size_t i = 0; i < pending_parts_.size(); ++i) {
+        if constexpr (span_renderer<Renderer>) {
+          if (!intersect(Renderer::bounds(pending_parts_[i]), dirty).empty())
+            shade_runs_clipped(pending_parts_[i], changed_[i] ? pending_runs_[i] : committed_runs_[i],
+                               pending_spans_, p);
+        } else {
+          Renderer::draw(pending_parts_[i], p, dirty);
+        }
+      }
+      pending_terms_ = terms_ + change(dirty, pending_spans_);
     }
     pending_valid_ = true;
     r.terms = pending_terms_;
@@ -150,12 +200,24 @@ class incremental_evaluator {
     return r;
   }
 
-  /// Commits the pending proposal (copies its dirty rectangle).
+  /// Commits the pending proposal (copies its dirty region).
   void accept() {
     require(pending_valid_, "articulate::incremental_evaluator::accept", "proposal",
             "must be pending (call propose() first)", "none");
-    if (!pending_region_.empty())
-      view(current_).sub(pending_region_).map() = view(pending_).sub(pending_region_).map();
+    if (!pending_region_.empty()) {
+      image_view<float> c = view(current_);
+      image_view<const float> p = view(pending_);
+      const auto copy = [&](index_t y, index_t x0, index_t x1) {
+        std::copy(p.row(y) + x0, p.row(y) + x1, c.row(y) + x0);
+      };
+      if constexpr (span_renderer<Renderer>)
+        for_each_run(pending_spans_, copy);
+      else
+        for_each_run(pending_region_, copy);
+    }
+    if constexpr (span_renderer<Renderer>)
+      for (std::size_t i = 0; i < parts_.size(); ++i)
+        if (changed_[i]) std::swap(committed_runs_[i], pending_runs_[i]);
     parts_ = pending_parts_;
     terms_ = pending_terms_;
     pending_valid_ = false;
@@ -171,10 +233,85 @@ class incremental_evaluator {
   [[nodiscard]] const parts_type& parts() const noexcept { return parts_; }
 
  private:
+  // One run of a part's coverage: row y, columns [x0, x1).
+  struct run {
+    index_t y, x0, x1;
+  };
+  using runs = std::vector<run>;
+
   [[nodiscard]] static rect parts_bounds(const parts_type& parts) {
     rect r{};
     for (std::size_t i = 0; i < parts.size(); ++i) r = unite(r, Renderer::bounds(parts[i]));
     return r;
+  }
+
+  void size_buffers(std::size_t parts) {
+    committed_runs_.resize(parts);
+    pending_runs_.resize(parts);
+    scratch_runs_.resize(parts);
+    changed_.resize(parts);
+  }
+  // The part's runs, sorted by row (a part may give several runs per row, in any order).
+  template <class Part>
+  static void coverage(const Part& part, runs& out) {
+    out.clear();
+    Renderer::for_each_span(part, Renderer::bounds(part),
+                            [&](index_t y, index_t x0, index_t x1) { out.push_back(run{y, x0, x1}); });
+    const auto by_row = [](const run& a, const run& b) { return a.y < b.y; };
+    if (!std::is_sorted(out.begin(), out.end(), by_row)) std::stable_sort(out.begin(), out.end(), by_row);
+  }
+  static void add_runs(row_spans& spans, const runs& rs) {
+    for (const run& r : rs) spans.add(r.y, r.x0, r.x1);
+  }
+  template <class Part>
+  static void shade_runs(const Part& part, const runs& rs, image_view<float> depth) {
+    for (const run& r : rs) Renderer::shade(part, depth.row(r.y), r.y, r.x0, r.x1);
+  }
+  // The runs (sorted by row) inside the region.
+  template <class Part>
+  static void shade_runs_clipped(const Part& part, const runs& rs, const row_spans& region,
+                                 image_view<float> depth) {
+    auto it = std::lower_bound(rs.begin(), rs.end(), region.first_row(),
+                               [](const run& r, index_t y) { return r.y < y; });
+    for (; it != rs.end() && it->y < region.last_row(); ++it) {
+      const auto [c0, c1] = region.row(it->y);
+      const index_t x0 = std::max(it->x0, c0), x1 = std::min(it->x1, c1);
+      if (x0 < x1) Renderer::shade(part, depth.row(it->y), it->y, x0, x1);
+    }
+  }
+  // The dirty region is `spans` with a span_renderer, else the rectangle `box`.
+  static void fill_region(image_view<float> depth, const rect& box, const row_spans& spans, float value) {
+    const auto fill = [&](index_t y, index_t x0, index_t x1) { std::fill(depth.row(y) + x0, depth.row(y) + x1, value); };
+    if constexpr (span_renderer<Renderer>)
+      for_each_run(spans, fill);
+    else
+      for_each_run(box, fill);
+  }
+  // The likelihood's sums over the dirty region: over the row_spans directly when the
+  // likelihood takes them, else run by run (each run a one-row rectangle).
+  [[nodiscard]] terms_type delta(image_view<const float> rendered, const rect& box,
+                                 const row_spans& spans) const {
+    if constexpr (!span_renderer<Renderer>) {
+      return likelihood_.score_delta(rendered, box);
+    } else if constexpr (requires { likelihood_.score_delta(rendered, spans); }) {
+      return likelihood_.score_delta(rendered, spans);
+    } else {
+      terms_type t{};
+      for_each_run(spans, [&](index_t y, index_t x0, index_t x1) {
+        t = t + likelihood_.score_delta(rendered, rect{x0, y, x1 - x0, 1});
+      });
+      return t;
+    }
+  }
+  // Committed -> pending change over the dirty region.
+  [[nodiscard]] terms_type change(const rect& box, const row_spans& spans) const {
+    const image_view<const float> before = view(current_), after = view(pending_);
+    if constexpr (span_renderer<Renderer> && requires { likelihood_.score_change(before, after, spans); })
+      return likelihood_.score_change(before, after, spans);
+    else if constexpr (!span_renderer<Renderer> && requires { likelihood_.score_change(before, after, box); })
+      return likelihood_.score_change(before, after, box);
+    else
+      return delta(after, box, spans) - delta(before, box, spans);
   }
 
   pinhole_camera camera_;
@@ -185,6 +322,11 @@ class incremental_evaluator {
   parts_type parts_{}, pending_parts_{};
   terms_type terms_{}, pending_terms_{};
   rect pending_region_{};
+  // span_renderer only: each part's coverage (committed, proposed, last evaluate()),
+  // and the dirty regions of the pending proposal and of the last evaluate().
+  std::vector<runs> committed_runs_, pending_runs_, scratch_runs_;
+  row_spans scratch_spans_, pending_spans_;
+  std::vector<unsigned char> changed_;  // parts that differ from the committed ones
   bool has_state_ = false;
   bool pending_valid_ = false;
 };

@@ -36,6 +36,7 @@
 #include <articulate/imgproc/sobel.hpp>
 #include <articulate/render/depth_conversion.hpp>
 #include <articulate/render/pixel_likelihood.hpp>
+#include <articulate/render/row_spans.hpp>
 
 #include <algorithm>
 #include <bit>
@@ -174,14 +175,17 @@ class range_likelihood {
   /// Sum over `region` (inside the frame) of the pixel terms of `rendered` minus those
   /// of an empty rendering. Pixels holding no_model_depth contribute nothing, so the
   /// region may be any rectangle holding all drawn pixels. Hot path: unchecked.
-  [[nodiscard]] range_terms score_delta(image_view<const float> rendered, const rect& region) const {
+  /// `region` is a rect or a row_spans (row_spans.hpp).
+  template <class Region>
+  [[nodiscard]] range_terms score_delta(image_view<const float> rendered, const Region& region) const {
     return accumulate<false>(rendered, rendered, region);
   }
 
   /// score_delta(after, region) - score_delta(before, region) in one pass (what the
   /// incremental evaluator needs for a dirty rectangle). Hot path: unchecked.
+  template <class Region>
   [[nodiscard]] range_terms score_change(image_view<const float> before, image_view<const float> after,
-                                         const rect& region) const {
+                                         const Region& region) const {
     return accumulate<true>(after, before, region);
   }
 
@@ -234,14 +238,14 @@ class range_likelihood {
 
   // Sum of pixel(a) (- pixel(b) when Change) over the region, in int32 chunks of 1024
   // pixels (<= 2^30 quanta, no overflow) added into 64-bit totals.
-  template <bool Change>
+  template <bool Change, class Region>
   [[nodiscard]] range_terms accumulate(image_view<const float> a, image_view<const float> b,
-                                       const rect& region) const {
+                                       const Region& region) const {
     const pixel_constants c{std::bit_cast<std::int32_t>(static_cast<float>(options_.max_depth)),
                             std::bit_cast<std::int32_t>(static_cast<float>(options_.depth_threshold))};
     constexpr index_t chunk = 1024;
     range_terms sum;
-    for (index_t y = region.y; y < region.bottom(); ++y) {
+    for_each_run(region, [&](index_t y, index_t x_begin, index_t x_end) {
       const float* ra = a.row(y);
       const float* rb = b.row(y);
       const float* o = &observed_(y, 0);
@@ -249,9 +253,9 @@ class range_likelihood {
       const std::int32_t* wq = &weight_q_(y, 0);
       const std::int32_t* eq = &empty_q_(y, 0);
       const std::int32_t* fg = &foreground32_(y, 0);
-      for (index_t c0 = region.x; c0 < region.right(); c0 += chunk) {
+      for (index_t c0 = x_begin; c0 < x_end; c0 += chunk) {
         const auto begin = static_cast<int>(c0);
-        const auto end = static_cast<int>(std::min(c0 + chunk, region.right()));
+        const auto end = static_cast<int>(std::min(c0 + chunk, x_end));
         std::int32_t s = 0, d = 0, m = 0;
         for (int x = begin; x < end; ++x) {
           std::int32_t s1 = 0, d1 = 0, m1 = 0;
@@ -271,7 +275,7 @@ class range_likelihood {
         sum.depth += d;
         sum.missed += m;
       }
-    }
+    });
     return sum;
   }
 

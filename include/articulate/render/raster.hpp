@@ -85,66 +85,60 @@ constexpr edge make_edge(const fixed_point& p, const fixed_point& q) noexcept {
   return edge{-dy * subpixel_scale, dx, p.y, dy * p.x, wins_tie ? 0 : 1};
 }
 
-// floor(n / d) (d > 0) of a numerator n that grows by a fixed amount each row, kept as
-// quotient and remainder and advanced without dividing: the quotient and remainder of
-// the increment are added and one carry is propagated (Bresenham's exact stepping).
-struct stepped_quotient {
-  std::int64_t q = 0, r = 0;    // n = q d + r, 0 <= r < d
-  std::int64_t dq = 0, dr = 0;  // increment = dq d + dr, 0 <= dr < d
-  std::int64_t d = 1;
-  stepped_quotient() = default;
-  stepped_quotient(std::int64_t n, std::int64_t increment, std::int64_t divisor) noexcept
-      : q(floor_div(n, divisor)), dq(floor_div(increment, divisor)), d(divisor) {
-    r = n - q * d;
-    dr = increment - dq * d;
-  }
-  void advance() noexcept {
-    q += dq;
-    r += dr;
-    if (r >= d) {
-      ++q;
-      r -= d;
-    }
-  }
-};
-
 // Rows of the intersection of the edges' covered half-planes, clipped to `box`.
 // Edge e covers x where step * x + base(y) >= threshold, base(y) = dx (256 y - ay) + c0:
-//  step > 0: x >= ceil((threshold - base) / step) = floor((threshold - base + step - 1) / step)
-//  step < 0: x <  floor((base - threshold) / -step) + 1
-// Both numerators are affine in y, so each bound is one stepped_quotient: one exact
-// division per edge per primitive, none per row.
+//  step > 0 (a left edge):  x >= ceil((threshold - base) / step)
+//  step < 0 (a right edge): x <  floor((base - threshold) / -step) + 1
+//  step = 0 (horizontal):   a condition on y alone, which narrows the rows.
+// Each bound is floor(n(y) / d) of a numerator affine in y. It is kept as quotient and
+// remainder and advanced row by row without dividing (Bresenham's exact stepping: add
+// the quotient and remainder of the increment, propagate one carry), so a primitive
+// costs one division per edge, none per row. The loops run over all N edges with
+// branch-free selects, which keeps the state in registers.
 template <std::size_t N, class Span>
-void rasterize_edges(const edge (&edges)[N], const rect& box, Span&& span) {
-  if (box.empty()) return;
-  stepped_quotient lower[N], upper[N];
-  const edge* level[N];  // step 0 (horizontal edges): E is constant along each row
-  std::size_t n_lower = 0, n_upper = 0, n_level = 0;
+void rasterize_edges(const edge (&edges)[N], rect box, Span&& span) {
+  std::int64_t q[N], r[N], dq[N], dr[N], d[N];
+  bool left[N], right[N];
+  std::int64_t y_begin = box.y, y_end = box.bottom();
   const std::int64_t Y0 = static_cast<std::int64_t>(box.y) * subpixel_scale;
-  for (const edge& e : edges) {
+  for (std::size_t i = 0; i < N; ++i) {
+    const edge& e = edges[i];
     const std::int64_t base = e.dx * (Y0 - e.ay) + e.c0, rise = e.dx * subpixel_scale;
-    if (e.step > 0)
-      lower[n_lower++] = stepped_quotient(e.threshold - base + e.step - 1, -rise, e.step);
-    else if (e.step < 0)
-      upper[n_upper++] = stepped_quotient(base - e.threshold, rise, -e.step);
-    else
-      level[n_level++] = &e;
+    std::int64_t n = 0, inc = 0;
+    left[i] = e.step > 0;
+    right[i] = e.step < 0;
+    if (left[i]) {
+      n = e.threshold - base + e.step - 1;
+      inc = -rise;
+      d[i] = e.step;
+    } else if (right[i]) {
+      n = base - e.threshold;
+      inc = rise;
+      d[i] = -e.step;
+    } else {  // covered rows: dx (256 y - ay) + c0 >= threshold, i.e. dx 256 y >= m
+      d[i] = 1;
+      const std::int64_t m = e.threshold - e.c0 + e.dx * e.ay, scale = e.dx * subpixel_scale;
+      if (scale > 0) y_begin = std::max(y_begin, -floor_div(-m, scale));  // ceil
+      else if (scale < 0) y_end = std::min(y_end, floor_div(-m, -scale) + 1);  // y <= m / scale
+      else if (m > 0) y_end = y_begin;  // degenerate edge that covers nothing
+    }
+    q[i] = floor_div(n, d[i]);
+    r[i] = n - q[i] * d[i];
+    dq[i] = floor_div(inc, d[i]);
+    dr[i] = inc - dq[i] * d[i];
   }
-  for (index_t y = box.y; y < box.bottom(); ++y) {
+  for (std::int64_t y = box.y; y < y_end; ++y) {
     std::int64_t lo = box.x, hi = box.right();
-    for (std::size_t i = 0; i < n_lower; ++i) {
-      lo = std::max(lo, lower[i].q);
-      lower[i].advance();
+    for (std::size_t i = 0; i < N; ++i) {
+      lo = left[i] && q[i] > lo ? q[i] : lo;
+      hi = right[i] && q[i] + 1 < hi ? q[i] + 1 : hi;
+      q[i] += dq[i];
+      r[i] += dr[i];
+      const std::int64_t carry = r[i] >= d[i] ? 1 : 0;
+      q[i] += carry;
+      r[i] -= d[i] & -carry;
     }
-    for (std::size_t i = 0; i < n_upper; ++i) {
-      hi = std::min(hi, upper[i].q + 1);
-      upper[i].advance();
-    }
-    for (std::size_t i = 0; i < n_level; ++i)
-      if (level[i]->dx * (static_cast<std::int64_t>(y) * subpixel_scale - level[i]->ay) + level[i]->c0 <
-          level[i]->threshold)
-        hi = lo;
-    if (lo < hi) span(y, static_cast<index_t>(lo), static_cast<index_t>(hi));
+    if (y >= y_begin && lo < hi) span(static_cast<index_t>(y), static_cast<index_t>(lo), static_cast<index_t>(hi));
   }
 }
 constexpr std::int64_t cross(const fixed_point& o, const fixed_point& a, const fixed_point& b) noexcept {

@@ -1,0 +1,111 @@
+#pragma once
+// Pixel regions given row by row, for dirty regions that follow the shape of what
+// changed (sec. 7.3.5's per-iteration re-render and re-score).
+//
+// When an MCMC move changes a forearm, the pixels whose rendered depth can change are
+// those the old or the new forearm covers. Their bounding rectangle is mostly empty
+// for a slanted limb; the per-row hull of the two coverages is not. row_spans holds,
+// for each row of a frame rectangle, one half-open run [lo, hi) (the hull of every run
+// added to that row; possibly empty).
+//
+// A rect is the special region whose every row is [x, right()). Code that walks a
+// region (the renderer's draw, the likelihood's sums) is written once against the two
+// free functions region_bounds() and region_row(), and takes either kind.
+
+#include <articulate/core/coordinates.hpp>
+#include <articulate/core/rect.hpp>
+
+#include <algorithm>
+#include <cstddef>
+#include <utility>
+#include <vector>
+
+namespace articulate {
+
+class row_spans {
+ public:
+  row_spans() = default;
+
+  /// Makes every row of `frame` empty; later runs are clipped to `frame`. Reuses the
+  /// storage (allocates only when `frame` has more rows than ever before).
+  void reset(const rect& frame) {
+    frame_ = frame.empty() ? rect{} : frame;
+    const auto rows = static_cast<std::size_t>(frame_.height);
+    if (lo_.size() < rows) {
+      lo_.resize(rows);
+      hi_.resize(rows);
+    }
+    std::fill_n(lo_.begin(), rows, frame_.right());
+    std::fill_n(hi_.begin(), rows, frame_.x);
+    first_ = frame_.bottom();
+    last_ = frame_.y;
+  }
+
+  /// Widens row y's run to hold [x0, x1) (clipped to the frame; nothing outside it).
+  void add(index_t y, index_t x0, index_t x1) noexcept {
+    if (y < frame_.y || y >= frame_.bottom()) return;
+    x0 = std::max(x0, frame_.x);
+    x1 = std::min(x1, frame_.right());
+    if (x0 >= x1) return;
+    const auto i = static_cast<std::size_t>(y - frame_.y);
+    lo_[i] = std::min(lo_[i], x0);
+    hi_[i] = std::max(hi_[i], x1);
+    first_ = std::min(first_, y);
+    last_ = std::max(last_, y + 1);
+  }
+
+  /// The frame rectangle given to reset().
+  [[nodiscard]] const rect& frame() const noexcept { return frame_; }
+  /// Rows [first_row(), last_row()) hold every non-empty run.
+  [[nodiscard]] index_t first_row() const noexcept { return first_; }
+  [[nodiscard]] index_t last_row() const noexcept { return last_; }
+  [[nodiscard]] bool empty() const noexcept { return first_ >= last_; }
+
+  /// Row y's run [first, second) (empty when first >= second); y must be in the frame.
+  [[nodiscard]] std::pair<index_t, index_t> row(index_t y) const noexcept {
+    const auto i = static_cast<std::size_t>(y - frame_.y);
+    return {lo_[i], hi_[i]};
+  }
+
+  /// Pixels in the region.
+  [[nodiscard]] index_t area() const noexcept {
+    index_t n = 0;
+    for (index_t y = first_; y < last_; ++y) {
+      const auto [lo, hi] = row(y);
+      n += std::max<index_t>(0, hi - lo);
+    }
+    return n;
+  }
+
+ private:
+  rect frame_{};
+  std::vector<index_t> lo_, hi_;
+  index_t first_ = 0, last_ = 0;
+};
+
+/// Rows [bounds.y, bounds.bottom()) and columns [bounds.x, bounds.right()) hold the region.
+[[nodiscard]] constexpr rect region_bounds(const rect& r) noexcept { return r; }
+[[nodiscard]] inline rect region_bounds(const row_spans& s) noexcept {
+  if (s.empty()) return rect{};
+  return rect{s.frame().x, s.first_row(), s.frame().width, s.last_row() - s.first_row()};
+}
+
+/// The run of row y (inside region_bounds) that belongs to the region.
+[[nodiscard]] constexpr std::pair<index_t, index_t> region_row(const rect& r, index_t) noexcept {
+  return {r.x, r.right()};
+}
+[[nodiscard]] inline std::pair<index_t, index_t> region_row(const row_spans& s, index_t y) noexcept {
+  return s.row(y);
+}
+
+/// Calls f(y, x0, x1) for every non-empty run of the region, top to bottom.
+template <class Region, class F>
+void for_each_run(const Region& region, F&& f) {
+  const rect b = region_bounds(region);
+  for (index_t y = b.y; y < b.bottom(); ++y) {
+    const auto [x0, x1] = region_row(region, y);
+    if (x0 < x1) f(y, x0, x1);
+  }
+}
+
+}  // namespace articulate

@@ -1,0 +1,78 @@
+#include <articulate/core/image.hpp>
+#include <articulate/core/random.hpp>
+#include <articulate/render/row_spans.hpp>
+
+#include "test_support.hpp"
+
+#include <vector>
+
+using namespace articulate;
+
+TEST_CASE("row_spans: each row is the hull of its runs, clipped to the frame") {
+  random_engine g(12);
+  for (int k = 0; k < 200; ++k) {
+    const rect frame{static_cast<index_t>(uniform_index(g, 10)), static_cast<index_t>(uniform_index(g, 10)),
+                     static_cast<index_t>(1 + uniform_index(g, 30)), static_cast<index_t>(1 + uniform_index(g, 20))};
+    row_spans s;
+    s.reset(rect{0, 0, 50, 50});  // reuse: a reset forgets everything
+    s.add(3, 0, 40);
+    s.reset(frame);
+    CHECK(s.empty());
+    CHECK(region_bounds(s).empty());
+    // Oracle: a membership image of the hulls, built pixel by pixel.
+    image<int> lo = image<int>::Constant(60, 1, 1000), hi = image<int>::Constant(60, 1, -1000);
+    const int n = static_cast<int>(uniform_index(g, 8));
+    for (int i = 0; i < n; ++i) {
+      const auto y = static_cast<index_t>(uniform_index(g, 40));
+      const auto x0 = static_cast<index_t>(uniform_index(g, 50)) - 5;
+      const index_t x1 = x0 + static_cast<index_t>(uniform_index(g, 12));
+      s.add(y, x0, x1);
+      const index_t c0 = std::max(x0, frame.x), c1 = std::min(x1, frame.right());
+      if (y >= frame.y && y < frame.bottom() && c0 < c1) {
+        lo(y, 0) = std::min(lo(y, 0), static_cast<int>(c0));
+        hi(y, 0) = std::max(hi(y, 0), static_cast<int>(c1));
+      }
+    }
+    index_t area = 0;
+    std::vector<index_t> rows;
+    for_each_run(s, [&](index_t y, index_t x0, index_t x1) {
+      REQUIRE(lo(y, 0) == x0);
+      REQUIRE(hi(y, 0) == x1);
+      area += x1 - x0;
+      rows.push_back(y);
+    });
+    index_t expected_area = 0;
+    std::vector<index_t> expected_rows;
+    for (index_t y = 0; y < 60; ++y)
+      if (lo(y, 0) < hi(y, 0)) {
+        expected_area += hi(y, 0) - lo(y, 0);
+        expected_rows.push_back(y);
+      }
+    CHECK(rows == expected_rows);
+    CHECK(area == expected_area);
+    CHECK(s.area() == expected_area);
+    CHECK(s.empty() == expected_rows.empty());
+    if (!expected_rows.empty()) {
+      const rect b = region_bounds(s);
+      CHECK(b.y == expected_rows.front());
+      CHECK(b.bottom() == expected_rows.back() + 1);
+      CHECK(b.x == frame.x);
+      CHECK(b.right() == frame.right());
+    }
+  }
+}
+
+TEST_CASE("row_spans: a rect is the region of full rows") {
+  const rect r{2, 3, 4, 2};
+  std::vector<std::array<index_t, 3>> runs;
+  for_each_run(r, [&](index_t y, index_t x0, index_t x1) { runs.push_back({y, x0, x1}); });
+  CHECK(runs == std::vector<std::array<index_t, 3>>{{3, 2, 6}, {4, 2, 6}});
+  CHECK(region_bounds(r) == r);
+  int calls = 0;
+  for_each_run(rect{}, [&](index_t, index_t, index_t) { ++calls; });
+  row_spans empty_frame;
+  empty_frame.reset(rect{5, 5, 0, 3});
+  empty_frame.add(6, 0, 10);  // outside an empty frame: ignored
+  for_each_run(empty_frame, [&](index_t, index_t, index_t) { ++calls; });
+  CHECK(calls == 0);
+}
