@@ -4,14 +4,19 @@
 // subject seen below the waist pulls the torso over the legs: every leg pixel is an
 // unexplained silhouette pixel, and a metre-long torso explains them best.
 //
-// The cut region is what lies past the torso's end (the model's torso length plus a
-// margin, along the image direction of the pose's neck -> pelvis axis) and within the
-// torso's width of that axis, so hands hanging beside the hips stay.
+// Distances are along the image direction of the pose's neck -> pelvis axis, from the
+// lower neck. The cut region is
+//  - past the torso's end (the model's torso length plus a margin) and within the
+//    torso's width of that axis: the hips and the legs under them, while hands hanging
+//    beside the hips stay;
+//  - past the arms' reach (shoulder drop + upper arm + forearm + the margin), at any
+//    distance from the axis: no hand can be there, and legs spread by walking are.
 
 #include <articulate/body/upper_body.hpp>
 #include <articulate/core/camera.hpp>
 #include <articulate/core/image.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace articulate {
@@ -25,18 +30,22 @@ namespace articulate {
   const point3d neck = pose.lower_neck;
   const point3d axis = pose.pelvis_offset.norm() > 0 ? point3d(pose.pelvis_offset.normalized()) : point3d::UnitY();
   const point3d end = neck + (shape.torso_length + margin) * axis;
-  if (!(neck.z() > 0 && end.z() > 0)) return {};
+  const double reach = std::max(0.0, pose.shoulder_drop) + shape.upper_arm_length + shape.forearm_length + margin;
+  const point3d reach_end = neck + std::max(reach, shape.torso_length + margin) * axis;
+  if (!(neck.z() > 0 && end.z() > 0 && reach_end.z() > 0)) return {};
   const point2d a = camera.project(neck), b = camera.project(end);
   const point2d dir = (b - a).norm() > 0 ? point2d((b - a).normalized()) : point2d(0, 1);
   const point2d across(-dir.y(), dir.x());
   const double limit = (b - a).norm();
+  const double reach_limit = (camera.project(reach_end) - a).dot(dir);
   const double half_width = camera.fx * 0.5 * shape.torso_width / end.z();
   image<float> out = to_image(depth);
   bool cut = false;
   for (index_t y = 0; y < depth.height(); ++y)
     for (index_t x = 0; x < depth.width(); ++x) {
       const point2d q = point2d(static_cast<double>(x), static_cast<double>(y)) - a;
-      if (q.dot(dir) > limit && std::abs(q.dot(across)) < half_width) {
+      const double along = q.dot(dir);
+      if ((along > limit && std::abs(q.dot(across)) < half_width) || along > reach_limit) {
         out(y, x) = 0.0f;
         cut = true;
       }

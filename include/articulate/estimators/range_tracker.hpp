@@ -64,9 +64,25 @@ struct range_move_probabilities {
   double snap_to_depth = 0.1;
 };
 
+/// The likelihood weights the tracker uses: range_likelihood_options' per-pixel weights
+/// (one silhouette pixel = one missed pixel = 1) times 1/10. The thesis gives no
+/// lambdas. Neighbouring pixels' errors are strongly correlated (a limb a few pixels off
+/// misses whole rows), so counting each pixel as an independent nat makes the
+/// likelihood overrule the prior of eq. 7.10: a chain would stretch a forearm by 20 cm
+/// to explain a few more hand pixels of a subject the cylinders do not fit exactly. At
+/// 1/10, ten pixels weigh one nat; on the bundled sequences this raised the success rate
+/// and lowered the image error (README, tracker section).
+[[nodiscard]] inline range_likelihood_options range_tracker_likelihood_defaults() {
+  range_likelihood_options o;
+  o.lambda_silhouette *= 0.1;
+  o.lambda_depth *= 0.1;
+  o.lambda_missed *= 0.1;
+  return o;
+}
+
 struct range_tracker_options {
   body_shape shape;  ///< the subject's model (model.txt, or an average adult)
-  range_likelihood_options likelihood;
+  range_likelihood_options likelihood = range_tracker_likelihood_defaults();
   pose_prior_options prior;
   head_detector_options heads;
   hand_detector_options hands;
@@ -76,6 +92,14 @@ struct range_tracker_options {
   range_move_probabilities move_probabilities;
   /// Scales every step of the sec. 7.3.5 schedule (1 = 600/600/600/200/200/... = 4200).
   double iteration_scale = 1.0;
+  /// Further scale for a frame without a previous pose (the first frame, or after "no
+  /// pose"): initialisation searches from a neutral pose under the head candidate, far
+  /// from the answer, where tracking starts near it. Costs time on that frame only.
+  double initial_iteration_scale = 3.0;
+  /// Independent chains for a frame without a previous pose (the best wins; at least
+  /// `chains`): a failed initialisation would otherwise be carried through the
+  /// sequence until the detectors pull it back.
+  std::size_t initial_chains = 4;
   /// Independent chains per frame (the best wins); run through the execution policy.
   std::size_t chains = 1;
   /// D_max per frame: this far (metres) behind the tracked body's farthest joint; with
@@ -99,7 +123,11 @@ struct range_tracker_options {
     prior.validate(where);
     require(std::isfinite(iteration_scale) && iteration_scale > 0 && iteration_scale <= 100, where,
             "iteration_scale", "must be in (0, 100]", iteration_scale);
+    require(std::isfinite(initial_iteration_scale) && initial_iteration_scale >= 1 && initial_iteration_scale <= 100,
+            where, "initial_iteration_scale", "must be in [1, 100]", initial_iteration_scale);
     require(chains >= 1 && chains <= 64, where, "chains", "must be in [1, 64]", chains);
+    require(initial_chains >= 1 && initial_chains <= 64, where, "initial_chains", "must be in [1, 64]",
+            initial_chains);
     require(std::isfinite(foreground_margin) && foreground_margin > 0, where, "foreground_margin",
             "must be finite and > 0", foreground_margin);
     require(min_foreground_fraction >= 0 && min_foreground_fraction < 1, where, "min_foreground_fraction",
@@ -158,9 +186,13 @@ class range_tracker {
     groups_ = {parameter_group{"head_torso", range_indices(0, 13)}, parameter_group{"left_arm", range_indices(13, 6)},
                parameter_group{"right_arm", range_indices(19, 6)}};
     schedule_ = range_tracker_schedule(groups_[0], groups_[1], groups_[2]);
-    for (auto& s : schedule_.steps)
-      s.iterations = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(static_cast<double>(s.iterations) *
-                                                                                   options_.iteration_scale)));
+    initial_schedule_ = schedule_;
+    const auto scale = [](mh_schedule& schedule, double factor) {
+      for (auto& s : schedule.steps)
+        s.iterations = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(static_cast<double>(s.iterations) * factor)));
+    };
+    scale(schedule_, options_.iteration_scale);
+    scale(initial_schedule_, options_.iteration_scale * options_.initial_iteration_scale);
   }
 
   [[nodiscard]] const pinhole_camera& camera() const noexcept { return camera_; }
@@ -228,13 +260,16 @@ class range_tracker {
       start = predicted_start();
       data->previous = to_vector(*previous_);
     } else if (!data->heads.empty()) {
+      // Initialisation: now that a body is placed, D_max follows it as in tracking (the
+      // frame-wide guess can lie behind a near wall and make the wall foreground), and
+      // the lower body is cut; the features and heads are measured again with both.
       start = pose_under_head(data->heads.front());
+      result.max_depth = std::min(result.max_depth, farthest_joint(start) + options_.foreground_margin);
+      fo.max_depth = result.max_depth;
       upper = cut_lower_body(depth, start);
-      if (upper.size()) {
-        features = compute_depth_features(upper, camera_, fo);
-        data->heads = detect_heads(features, ho);
-        result.head_candidates = data->heads.size();
-      }
+      features = compute_depth_features(upper.size() ? image_view<const float>(upper) : depth, camera_, fo);
+      data->heads = detect_heads(features, ho);
+      result.head_candidates = data->heads.size();
     } else {
       result.timing.detect_ms = ms(t0, t2);
       return result;
@@ -246,17 +281,19 @@ class range_tracker {
     likelihood.set_frame(upper.size() ? image_view<const float>(upper) : depth, camera_);
 
     // Step 3: head and torso before the forearm detectors (Fig. 7.3).
-    mh_schedule first = schedule_;
+    const mh_schedule& frame_schedule = previous_ ? schedule_ : initial_schedule_;
+    const std::size_t chains = previous_ ? options_.chains : std::max(options_.chains, options_.initial_chains);
+    mh_schedule first = frame_schedule;
     first.steps.resize(1);
-    mh_schedule rest = schedule_;
+    mh_schedule rest = frame_schedule;
     rest.steps.erase(rest.steps.begin());
     double mcmc_ms = 0, detect_ms = ms(t0, t1) + ms(t1, t2);
     std::size_t evaluations = 0, accepted = 0, iterations = 0;
 
     auto run = [&](const mh_schedule& schedule, const Eigen::VectorXd& from, std::uint64_t phase) {
-      std::vector<mh_result<Eigen::VectorXd>> results(options_.chains);
-      std::vector<std::optional<evaluator_type>> evaluators(options_.chains);
-      exec_.for_each_index(options_.chains, [&](std::size_t c) {
+      std::vector<mh_result<Eigen::VectorXd>> results(chains);
+      std::vector<std::optional<evaluator_type>> evaluators(chains);
+      exec_.for_each_index(chains, [&](std::size_t c) {
         evaluators[c].emplace(camera_, likelihood, renderer_);
         random_engine engine = make_stream(options_.seed, (frame * 4 + phase) * 64 + c);
         results[c] = run_chain(*evaluators[c], schedule, from, data, engine);
@@ -339,10 +376,15 @@ class range_tracker {
             std::to_string(w) + "x" + std::to_string(h));
   }
 
+  static double farthest_joint(const upper_body_pose& pose) {
+    double farthest = 0;
+    for (const auto& j : pose.joints()) farthest = std::max(farthest, j.z());
+    return farthest;
+  }
+
   double foreground_threshold(image_view<const float> depth) const {
     if (previous_) {
-      double farthest = 0;
-      for (const auto& j : previous_->joints()) farthest = std::max(farthest, j.z());
+      const double farthest = farthest_joint(*previous_);
       if (farthest > 0) return farthest + options_.foreground_margin;
     }
     std::vector<float> valid;
@@ -434,7 +476,7 @@ class range_tracker {
   Renderer renderer_;
   Prior prior_;
   std::vector<parameter_group> groups_;
-  mh_schedule schedule_;
+  mh_schedule schedule_, initial_schedule_;
   std::optional<upper_body_pose> previous_, before_previous_;
   std::uint64_t frame_ = 0;
 };
