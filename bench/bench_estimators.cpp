@@ -43,7 +43,10 @@ void BM_range_tracker_frame(benchmark::State& state) {
   o.chains = threads;
   o.iteration_scale = 1.0 / static_cast<double>(threads);
   range_tracker<cylinder_renderer, thread_execution> tracker(s.camera, o, thread_execution{threads});
-  std::size_t frame = 0;
+  // The initialisation frame (3x iterations, 4 chains) is not a tracked frame: run it
+  // before timing, so every timed frame is tracked from the previous pose.
+  (void)tracker.track(image_view<const float>(s.frames[0]));
+  std::size_t frame = 1;
   double detect = 0, mcmc = 0, other = 0, evaluations = 0;
   for (auto _ : state) {
     const range_frame_result r = tracker.track(image_view<const float>(s.frames[frame]));
