@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -75,7 +76,7 @@ TEST_CASE("the tracker follows each motion category from the first frame, withou
   for (const char* name : {"SAPr_slow_A", "SAPt_slow_A", "TAM_slow_A", "BAM_slow_A"}) {
     const sequence s = load(name);
     const double rate = success_rate(s, run(s, all_frames(s)));
-    INFO(name, " success ", rate);
+    INFO(std::string(name), " success ", rate);
     CHECK(rate >= 0.75);
   }
 }
@@ -229,4 +230,84 @@ TEST_CASE("the prior is a policy: a flat prior lets impossible poses through, th
   const range_frame_result q = strict.track(image_view<const float>(s.frames[0]));
   REQUIRE(q.status == range_status::tracking);
   CHECK(pose_prior(o.shape).classify(q.pose, s.camera) == impossible_pose::none);
+}
+
+namespace {
+// A likelihood policy that forwards to the default and counts its frames.
+struct counting_likelihood {
+  std::shared_ptr<int> frames = std::make_shared<int>(0);
+  range_likelihood_default inner;
+  range_likelihood operator()(image_view<const float> depth, const pinhole_camera& c, double max_depth) const {
+    ++*frames;
+    return inner(depth, c, max_depth);
+  }
+};
+
+// A likelihood of another type: the silhouette term alone (eq. 7.4-7.5), forwarding
+// only the rectangle sums, so the evaluator takes its run-by-run path.
+struct silhouette_only {
+  using terms_type = range_terms;
+  range_likelihood inner;
+  [[nodiscard]] range_terms empty_terms() const { return inner.empty_terms(); }
+  [[nodiscard]] range_terms score_delta(image_view<const float> r, const rect& region) const {
+    return inner.score_delta(r, region);
+  }
+  [[nodiscard]] double energy(const range_terms& t) const { return 0.5 * static_cast<double>(t.silhouette); }
+  [[nodiscard]] index_t width() const { return inner.width(); }
+  [[nodiscard]] index_t height() const { return inner.height(); }
+};
+struct silhouette_policy {
+  silhouette_only operator()(image_view<const float> depth, const pinhole_camera& c, double max_depth) const {
+    return silhouette_only{range_likelihood_default{}(depth, c, max_depth)};
+  }
+};
+
+// A move set of the random walk alone, counting how often it is asked for moves.
+struct random_walk_only {
+  std::shared_ptr<int> calls = std::make_shared<int>(0);
+  template <class Mixture>
+  void add_moves(Mixture& moves, const std::shared_ptr<const range_move_data>& data) const {
+    ++*calls;
+    moves.add("random_walk", 1.0, range_random_walk{data});
+  }
+};
+}  // namespace
+
+static_assert(range_likelihood_policy<range_likelihood_default>);
+static_assert(range_likelihood_policy<silhouette_policy>);
+static_assert(!range_likelihood_policy<int>);
+static_assert(!range_likelihood_policy<range_likelihood>);  // a likelihood, not a policy making one
+static_assert(range_move_policy<range_default_moves>);
+static_assert(range_move_policy<random_walk_only>);
+static_assert(!range_move_policy<int>);
+
+TEST_CASE("the likelihood and the move set are policies") {
+  const sequence s = load("SAPr_slow_A");
+  range_tracker_options o;
+  o.iteration_scale = 0.1;
+  o.initial_iteration_scale = 1;
+  o.initial_chains = 1;
+  // Forwarding to the default changes nothing: the same poses, bit for bit.
+  counting_likelihood counting;
+  range_tracker<> plain(s.camera, o);
+  range_tracker<cylinder_renderer, sequential_execution, pose_prior, counting_likelihood> counted(
+      s.camera, o, {}, {}, pose_prior(o.shape, o.prior), counting, range_default_moves{o.move_probabilities});
+  for (int f = 0; f < 2; ++f) {
+    const auto a = plain.track(image_view<const float>(s.frames[static_cast<std::size_t>(f)]));
+    const auto b = counted.track(image_view<const float>(s.frames[static_cast<std::size_t>(f)]));
+    REQUIRE(a.status == range_status::tracking);
+    CHECK(to_parameters(a.pose) == to_parameters(b.pose));
+  }
+  CHECK(*counting.frames == 2);
+  // Another likelihood type and a reduced move set: the tracker runs on them, and the
+  // energy it reports is theirs (half the silhouette count: a multiple of 0.5).
+  random_walk_only walk;
+  range_tracker<cylinder_renderer, sequential_execution, pose_prior, silhouette_policy, random_walk_only> custom(
+      s.camera, o, {}, {}, pose_prior(o.shape, o.prior), silhouette_policy{}, walk);
+  const auto r = custom.track(image_view<const float>(s.frames[0]));
+  REQUIRE(r.status == range_status::tracking);
+  CHECK(to_parameters(r.pose).allFinite());
+  CHECK(*walk.calls == 2);  // head/torso phase, then the rest of the schedule
+  CHECK(std::fabs(2.0 * r.energy - std::round(2.0 * r.energy)) < 1e-6);
+  CHECK(r.energy > 0);
 }

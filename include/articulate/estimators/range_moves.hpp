@@ -314,4 +314,35 @@ struct range_snap_to_depth {
   }
 };
 
+/// Relative probabilities of the moves of sec. 7.3.4 (the thesis gives none).
+struct range_move_probabilities {
+  double random_walk = 0.5;
+  double snap_to_previous = 0.1;
+  double snap_to_head = 0.1;
+  double snap_to_forearm = 0.2;
+  double snap_to_depth = 0.1;
+};
+
+/// The default move set of the range tracker: the five moves of sec. 7.3.4 with the
+/// given probabilities. A move whose data is missing this frame (no previous pose, no
+/// head or forearm candidate) is left out. Snap to head runs only in the head/torso
+/// group, snap to forearm only in the arm groups.
+struct range_default_moves {
+  range_move_probabilities probabilities;
+
+  template <class Mixture>
+  void add_moves(Mixture& moves, const std::shared_ptr<const range_move_data>& data) const {
+    const auto& pr = probabilities;
+    moves.add("random_walk", pr.random_walk, range_random_walk{data});
+    if (pr.snap_to_previous > 0 && data->previous.size() > 0)
+      moves.add("snap_to_previous", pr.snap_to_previous, range_snap_to_previous{data});
+    if (pr.snap_to_head > 0 && !data->heads.empty())
+      moves.add("snap_to_head", pr.snap_to_head, range_snap_to_head{data}, {"head_torso"});
+    if (pr.snap_to_forearm > 0 && !data->forearms.empty())
+      moves.add("snap_to_forearm", pr.snap_to_forearm, range_snap_to_forearm{data},
+                {"left_arm", "right_arm", "both_arms"});
+    if (pr.snap_to_depth > 0) moves.add("snap_to_depth", pr.snap_to_depth, range_snap_to_depth{data});
+  }
+};
+
 }  // namespace articulate

@@ -13,9 +13,9 @@
 // Recovery from failures needs no special case: the snap moves jump to the detected
 // parts wherever they are.
 //
-// Policies: the evaluator (renderer + likelihood, render/incremental_evaluator.hpp), the
-// prior (body/pose_prior.hpp) and the execution policy for parallel chains. Numbers are
-// in range_tracker_options; randomness comes from options.seed and the frame index, so a
+// Policies: the renderer, the likelihood (render/incremental_evaluator.hpp scores the
+// one with the other), the prior (body/pose_prior.hpp), the move set (range_moves.hpp)
+// and the execution policy for parallel chains. Numbers are in range_tracker_options; randomness comes from options.seed and the frame index, so a
 // run is reproducible and does not depend on the number of threads.
 
 #include <articulate/body/pose_prior.hpp>
@@ -34,6 +34,7 @@
 #include <articulate/render/cylinder_renderer.hpp>
 #include <articulate/render/depth_conversion.hpp>
 #include <articulate/render/incremental_evaluator.hpp>
+#include <articulate/render/pixel_likelihood.hpp>
 #include <articulate/render/range_likelihood.hpp>
 #include <articulate/stochastic/metropolis_hastings.hpp>
 #include <articulate/stochastic/schedule.hpp>
@@ -55,15 +56,6 @@
 
 namespace articulate {
 
-/// Relative probabilities of the moves of sec. 7.3.4 (the thesis gives none).
-struct range_move_probabilities {
-  double random_walk = 0.5;
-  double snap_to_previous = 0.1;
-  double snap_to_head = 0.1;
-  double snap_to_forearm = 0.2;
-  double snap_to_depth = 0.1;
-};
-
 /// The likelihood weights the tracker uses: range_likelihood_options' per-pixel weights
 /// (one silhouette pixel = one missed pixel = 1) times 1/10. The thesis gives no
 /// lambdas. Neighbouring pixels' errors are strongly correlated (a limb a few pixels off
@@ -82,6 +74,7 @@ struct range_move_probabilities {
 
 struct range_tracker_options {
   body_shape shape;  ///< the subject's model (model.txt, or an average adult)
+  /// The default likelihood policy's options (a custom policy brings its own).
   range_likelihood_options likelihood = range_tracker_likelihood_defaults();
   pose_prior_options prior;
   head_detector_options heads;
@@ -89,6 +82,7 @@ struct range_tracker_options {
   forearm_detector_options forearms;
   canny_options depth_edges = depth_features_options{}.canny;
   range_move_options moves;
+  /// The default move set's probabilities (a custom move policy brings its own).
   range_move_probabilities move_probabilities;
   /// Scales every step of the sec. 7.3.5 schedule (1 = 600/600/600/200/200/... = 4200).
   double iteration_scale = 1.0;
@@ -164,15 +158,53 @@ struct range_frame_result {
   [[nodiscard]] joint_positions joints() const { return pose.joints(); }
 };
 
-/// The chapter-7 tracker. Renderer: a depth_renderer policy for the body model (the
-/// cylinders of sec. 7.2 by default), scored incrementally by incremental_evaluator with
-/// range_likelihood; Exec: the execution policy that runs options.chains chains; Prior: a
-/// pose_prior_policy (eq. 7.10 by default, built from options.shape and options.prior).
+/// The likelihood policy of range_tracker: f(depth, camera, max_depth) returns the
+/// frame's pixel_likelihood (render/pixel_likelihood.hpp), ready to score renderings of
+/// `depth` (metres, 0/NaN = none) with D_max = max_depth, the tracker's per-frame
+/// foreground threshold.
+template <class F>
+concept range_likelihood_policy =
+    std::is_invocable_v<const F&, image_view<const float>, const pinhole_camera&, double> &&
+    pixel_likelihood<std::invoke_result_t<const F&, image_view<const float>, const pinhole_camera&, double>>;
+
+/// The default likelihood policy: eq. 7.3-7.9 (range_likelihood) with these options and
+/// the frame's D_max.
+struct range_likelihood_default {
+  range_likelihood_options options = range_tracker_likelihood_defaults();
+  [[nodiscard]] range_likelihood operator()(image_view<const float> depth, const pinhole_camera& camera,
+                                            double max_depth) const {
+    range_likelihood_options o = options;
+    o.max_depth = max_depth;
+    range_likelihood l(o);
+    l.set_frame(depth, camera);
+    return l;
+  }
+};
+
+/// The move-set policy of range_tracker: m.add_moves(mixture, data) adds the frame's
+/// moves (mh_move functors, stochastic/proposal.hpp) to a proposal_mixture over the
+/// 25-number body vector, reading the frame's detections from `data`.
+template <class M>
+concept range_move_policy =
+    requires(const M& m, proposal_mixture<Eigen::VectorXd, random_engine>& mixture,
+             const std::shared_ptr<const range_move_data>& data) { m.add_moves(mixture, data); };
+
+/// The chapter-7 tracker, composed from policies, each with the thesis's default:
+///  - Renderer: a depth_renderer for the body model (the cylinders of sec. 7.2), scored
+///    incrementally by incremental_evaluator;
+///  - Exec: the execution policy that runs the chains;
+///  - Prior: a pose_prior_policy (eq. 7.10, built from options.shape and options.prior);
+///  - Likelihood: a range_likelihood_policy (eq. 7.3-7.9, built from options.likelihood);
+///  - Moves: a range_move_policy (sec. 7.3.4, built from options.move_probabilities).
+/// The detectors (sec. 7.3.3) are configured through options; the schedule is sec.
+/// 7.3.5's, scaled by options.iteration_scale.
 template <depth_renderer Renderer = cylinder_renderer, execution_policy Exec = sequential_execution,
-          pose_prior_policy Prior = pose_prior>
+          pose_prior_policy Prior = pose_prior, range_likelihood_policy Likelihood = range_likelihood_default,
+          range_move_policy Moves = range_default_moves>
 class range_tracker {
  public:
-  using evaluator_type = incremental_evaluator<Renderer, range_likelihood>;
+  using likelihood_type = std::invoke_result_t<const Likelihood&, image_view<const float>, const pinhole_camera&, double>;
+  using evaluator_type = incremental_evaluator<Renderer, likelihood_type>;
 
   explicit range_tracker(const pinhole_camera& camera, const range_tracker_options& options = {}, Exec exec = {},
                          Renderer renderer = {})
@@ -180,7 +212,13 @@ class range_tracker {
 
   range_tracker(const pinhole_camera& camera, const range_tracker_options& options, Exec exec, Renderer renderer,
                 Prior prior)
-      : camera_(camera), options_(options), exec_(exec), renderer_(std::move(renderer)), prior_(std::move(prior)) {
+      : range_tracker(camera, options, std::move(exec), std::move(renderer), std::move(prior),
+                      default_likelihood(options), default_moves(options)) {}
+
+  range_tracker(const pinhole_camera& camera, const range_tracker_options& options, Exec exec, Renderer renderer,
+                Prior prior, Likelihood likelihood, Moves moves)
+      : camera_(camera), options_(options), exec_(exec), renderer_(std::move(renderer)), prior_(std::move(prior)),
+        likelihood_(std::move(likelihood)), moves_(std::move(moves)) {
     camera_.validate("articulate::range_tracker");
     options_.validate();
     groups_ = {parameter_group{"head_torso", range_indices(0, 13)}, parameter_group{"left_arm", range_indices(13, 6)},
@@ -275,10 +313,8 @@ class range_tracker {
       return result;
     }
 
-    range_likelihood_options lo = options_.likelihood;
-    lo.max_depth = result.max_depth;
-    range_likelihood likelihood(lo);
-    likelihood.set_frame(upper.size() ? image_view<const float>(upper) : depth, camera_);
+    const likelihood_type likelihood =
+        likelihood_(upper.size() ? image_view<const float>(upper) : depth, camera_, result.max_depth);
 
     // Step 3: head and torso before the forearm detectors (Fig. 7.3).
     const mh_schedule& frame_schedule = previous_ ? schedule_ : initial_schedule_;
@@ -362,6 +398,18 @@ class range_tracker {
     else
       return Prior{};
   }
+  static Likelihood default_likelihood(const range_tracker_options& o) {
+    if constexpr (std::is_same_v<Likelihood, range_likelihood_default>)
+      return Likelihood{o.likelihood};
+    else
+      return Likelihood{};
+  }
+  static Moves default_moves(const range_tracker_options& o) {
+    if constexpr (std::is_same_v<Moves, range_default_moves>)
+      return Moves{o.move_probabilities};
+    else
+      return Moves{};
+  }
   static double ms(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
     return std::chrono::duration<double, std::milli>(b - a).count();
   }
@@ -437,17 +485,8 @@ class range_tracker {
   mh_result<Eigen::VectorXd> run_chain(evaluator_type& evaluator, const mh_schedule& schedule,
                                        const Eigen::VectorXd& from, const std::shared_ptr<const range_move_data>& data,
                                        random_engine& engine) const {
-    const auto& pr = options_.move_probabilities;
     proposal_mixture<Eigen::VectorXd, random_engine> moves;
-    moves.add("random_walk", pr.random_walk, range_random_walk{data});
-    if (pr.snap_to_previous > 0 && data->previous.size() > 0)
-      moves.add("snap_to_previous", pr.snap_to_previous, range_snap_to_previous{data});
-    if (pr.snap_to_head > 0 && !data->heads.empty())
-      moves.add("snap_to_head", pr.snap_to_head, range_snap_to_head{data}, {"head_torso"});
-    if (pr.snap_to_forearm > 0 && !data->forearms.empty())
-      moves.add("snap_to_forearm", pr.snap_to_forearm, range_snap_to_forearm{data},
-                {"left_arm", "right_arm", "both_arms"});
-    if (pr.snap_to_depth > 0) moves.add("snap_to_depth", pr.snap_to_depth, range_snap_to_depth{data});
+    moves_.add_moves(moves, data);
 
     const body_shape& shape = options_.shape;
     bool pending_rendered = false;
@@ -475,6 +514,8 @@ class range_tracker {
   Exec exec_;
   Renderer renderer_;
   Prior prior_;
+  Likelihood likelihood_;
+  Moves moves_;
   std::vector<parameter_group> groups_;
   mh_schedule schedule_, initial_schedule_;
   std::optional<upper_body_pose> previous_, before_previous_;
