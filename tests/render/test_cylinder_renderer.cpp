@@ -210,17 +210,25 @@ TEST_CASE("cylinder_renderer: a forearm pointing at the camera renders, the hand
   }
 }
 
+namespace {
+// A neutral body at a random depth in [z0, z1] with every parameter perturbed by sigma.
+upper_body random_body(random_engine& g, double z0, double z1, double sigma) {
+  upper_body body;
+  body.pose = neutral_pose(body.shape, uniform(g, z0, z1));
+  upper_body_parameters v = to_parameters(body.pose);
+  for (Eigen::Index i = 0; i < v.size(); ++i) v[i] += normal(g, 0.0, sigma);
+  body.pose = from_parameters(v);
+  body.pose.shoulder_separation = std::fabs(body.pose.shoulder_separation);
+  return body;
+}
+}  // namespace
+
 TEST_CASE("cylinder_renderer: bounds hold every drawn pixel; clipped draws agree") {
   const pinhole_camera cam = pinhole_camera::from_horizontal_fov(176, 144, 47.5 * pi / 180);
   const cylinder_renderer renderer;
   random_engine g(8);
   for (int k = 0; k < 30; ++k) {
-    upper_body body;
-    body.pose = neutral_pose(body.shape, uniform(g, 1.0, 3.0));
-    upper_body_parameters v = to_parameters(body.pose);
-    for (Eigen::Index i = 0; i < v.size(); ++i) v[i] += normal(g, 0.0, 0.15);
-    body.pose = from_parameters(v);
-    body.pose.shoulder_separation = std::fabs(body.pose.shoulder_separation);
+    const upper_body body = random_body(g, 1.0, 3.0, 0.15);
     const auto parts = renderer.project(body, cam);
     for (const depth_part& part : parts) {
       image<float> a = image<float>::Constant(cam.height, cam.width, no_model_depth);
@@ -241,17 +249,8 @@ TEST_CASE("cylinder_renderer: coverage runs are exactly the drawn pixels; reuse 
   const pinhole_camera cam = pinhole_camera::from_horizontal_fov(176, 144, 47.5 * pi / 180);
   const cylinder_renderer renderer;
   random_engine g(81);
-  const auto random_body = [&] {
-    upper_body body;
-    body.pose = neutral_pose(body.shape, uniform(g, 0.5, 3.0));
-    upper_body_parameters v = to_parameters(body.pose);
-    for (Eigen::Index i = 0; i < v.size(); ++i) v[i] += normal(g, 0.0, 0.2);
-    body.pose = from_parameters(v);
-    body.pose.shoulder_separation = std::fabs(body.pose.shoulder_separation);
-    return body;
-  };
   for (int k = 0; k < 40; ++k) {
-    const upper_body body = random_body();
+    const upper_body body = random_body(g, 0.5, 3.0, 0.2);
     const auto parts = renderer.project(body, cam);
     for (const depth_part& part : parts) {
       image<float> drawn = image<float>::Constant(cam.height, cam.width, no_model_depth);
@@ -285,7 +284,7 @@ TEST_CASE("cylinder_renderer: coverage runs are exactly the drawn pixels; reuse 
     upper_body other = body;
     if (k % 2 == 0) other.pose.hand_l += Eigen::Vector3d(0.02, 0.01, 0.0);
     if (k % 3 == 0) other.pose.lower_neck.x() += 0.01;
-    if (k % 5 == 0) other = random_body();
+    if (k % 5 == 0) other = random_body(g, 0.5, 3.0, 0.2);
     CHECK(renderer.project(other, cam, parts) == renderer.project(other, cam));
   }
 }
