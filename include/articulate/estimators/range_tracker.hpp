@@ -15,8 +15,14 @@
 //
 // Policies: the renderer, the likelihood (render/incremental_evaluator.hpp scores the
 // one with the other), the prior (body/pose_prior.hpp), the move set (range_moves.hpp)
-// and the execution policy for parallel chains. Numbers are in range_tracker_options; randomness comes from options.seed and the frame index, so a
-// run is reproducible and does not depend on the number of threads.
+// and the execution policy for parallel chains. Numbers are in range_tracker_options;
+// randomness comes from options.seed and the frame index, so a run is reproducible and
+// does not depend on the number of threads.
+//
+// A frame without a previous pose (the first, or after "no pose") is an initialisation:
+// it runs options.initial_iteration_scale times the schedule on options.initial_chains
+// chains, and once a body is placed under the head candidate, D_max and the lower-body
+// cut follow that body.
 
 #include <articulate/body/pose_prior.hpp>
 #include <articulate/body/upper_body.hpp>
