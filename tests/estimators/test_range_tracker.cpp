@@ -311,3 +311,34 @@ TEST_CASE("the likelihood and the move set are policies") {
   CHECK(std::fabs(2.0 * r.energy - std::round(2.0 * r.energy)) < 1e-6);
   CHECK(r.energy > 0);
 }
+
+TEST_CASE("large frames are tracked at the working resolution: a 2x upsampled sequence gives the same poses") {
+  const sequence s = load("TAM_slow_A");
+  range_tracker_options o;
+  o.iteration_scale = 0.25;
+  // The same frames at twice the size (each pixel a 2x2 block) with the camera scaled to
+  // match; a working width of 176 brings them back to the original pixels exactly.
+  const pinhole_camera big = s.camera.scaled(2.0);
+  range_tracker_options ob = o;
+  ob.working_width = 176;
+  range_tracker<> small_tracker(s.camera, o), big_tracker(big, ob);
+  CHECK(big_tracker.camera() == big);
+  for (int f = 0; f < 3; ++f) {
+    const image<float>& frame = s.frames[static_cast<std::size_t>(f)];
+    image<float> up(2 * frame.rows(), 2 * frame.cols());
+    for (index_t y = 0; y < up.rows(); ++y)
+      for (index_t x = 0; x < up.cols(); ++x) up(y, x) = frame(y / 2, x / 2);
+    const auto a = small_tracker.track(image_view<const float>(frame));
+    const auto b = big_tracker.track(image_view<const float>(up));
+    REQUIRE(a.status == range_status::tracking);
+    REQUIRE(b.status == range_status::tracking);
+    CHECK(to_parameters(a.pose) == to_parameters(b.pose));
+  }
+  // At full size (working_width 0) the big frames are tracked too, just slower.
+  range_tracker_options full = o;
+  full.working_width = 0;
+  range_tracker<> full_tracker(big, full);
+  CHECK_THROWS_NAMING(full_tracker.track(image_view<const float>(s.frames[0])), "depth");  // wrong size
+  o.working_width = 16;
+  CHECK_THROWS_NAMING(range_tracker<>(s.camera, o), "working_width");
+}

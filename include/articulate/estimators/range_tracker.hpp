@@ -100,6 +100,12 @@ struct range_tracker_options {
   /// `chains`): a failed initialisation would otherwise be carried through the
   /// sequence until the detectors pull it back.
   std::size_t initial_chains = 4;
+  /// Frames wider than this are tracked at 1/k resolution, k the smallest integer with
+  /// width / k <= working_width: each k x k block becomes the median of its measured
+  /// depths (no measurement if it has none). The chapter-7 model needs no more: a
+  /// forearm at 2.5 m is still 5 pixels wide at 320x240, and a 640x480 Kinect frame
+  /// costs a quarter. The pose is 3-D, so nothing else changes. 0: always full size.
+  index_t working_width = 320;
   /// Independent chains per frame (the best wins); run through the execution policy.
   std::size_t chains = 1;
   /// D_max per frame: this far (metres) behind the tracked body's farthest joint; with
@@ -126,6 +132,8 @@ struct range_tracker_options {
     require(std::isfinite(initial_iteration_scale) && initial_iteration_scale >= 1 && initial_iteration_scale <= 100,
             where, "initial_iteration_scale", "must be in [1, 100]", initial_iteration_scale);
     require(chains >= 1 && chains <= 64, where, "chains", "must be in [1, 64]", chains);
+    require(working_width == 0 || working_width >= 32, where, "working_width", "must be 0 or >= 32",
+            working_width);
     require(initial_chains >= 1 && initial_chains <= 64, where, "initial_chains", "must be in [1, 64]",
             initial_chains);
     require(std::isfinite(foreground_margin) && foreground_margin > 0, where, "foreground_margin",
@@ -227,6 +235,18 @@ class range_tracker {
         likelihood_(std::move(likelihood)), moves_(std::move(moves)) {
     camera_.validate("articulate::range_tracker");
     options_.validate();
+    factor_ = options_.working_width > 0 ? (camera_.width + options_.working_width - 1) / options_.working_width : 1;
+    factor_ = std::max<index_t>(1, std::min(factor_, std::min(camera_.width, camera_.height)));
+    work_camera_ = camera_;
+    if (factor_ > 1) {
+      const auto k = static_cast<double>(factor_);
+      work_camera_.fx = camera_.fx / k;
+      work_camera_.fy = camera_.fy / k;
+      work_camera_.cx = (camera_.cx + 0.5) / k - 0.5;  // block (x, y) is centred on pixel x of the result
+      work_camera_.cy = (camera_.cy + 0.5) / k - 0.5;
+      work_camera_.width = camera_.width / factor_;
+      work_camera_.height = camera_.height / factor_;
+    }
     groups_ = {parameter_group{"head_torso", range_indices(0, 13)}, parameter_group{"left_arm", range_indices(13, 6)},
                parameter_group{"right_arm", range_indices(19, 6)}};
     schedule_ = range_tracker_schedule(groups_[0], groups_[1], groups_[2]);
@@ -268,6 +288,7 @@ class range_tracker {
     using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     require_camera_size(depth.width(), depth.height());
+    if (factor_ > 1) depth = downsample(depth);
     const std::uint64_t frame = frame_++;
     range_frame_result result;
 
@@ -279,9 +300,9 @@ class range_tracker {
     image<float> upper;  // the frame with the lower body cut away, once a start is known
     if (previous_) upper = cut_lower_body(depth, *previous_);
     depth_features features =
-        compute_depth_features(upper.size() ? image_view<const float>(upper) : depth, camera_, fo);
+        compute_depth_features(upper.size() ? image_view<const float>(upper) : depth, work_camera_, fo);
     const auto t1 = clock::now();
-    const double min_pixels = options_.min_foreground_fraction * static_cast<double>(camera_.width * camera_.height);
+    const double min_pixels = options_.min_foreground_fraction * static_cast<double>(work_camera_.width * work_camera_.height);
     if (static_cast<double>(features.foreground_pixels) < std::max(1.0, min_pixels)) {
       result.timing.detect_ms = ms(t0, t1);
       return result;  // no pose; the previous pose is kept for the next frame
@@ -311,7 +332,7 @@ class range_tracker {
       result.max_depth = std::min(result.max_depth, farthest_joint(start) + options_.foreground_margin);
       fo.max_depth = result.max_depth;
       upper = cut_lower_body(depth, start);
-      features = compute_depth_features(upper.size() ? image_view<const float>(upper) : depth, camera_, fo);
+      features = compute_depth_features(upper.size() ? image_view<const float>(upper) : depth, work_camera_, fo);
       data->heads = detect_heads(features, ho);
       result.head_candidates = data->heads.size();
     } else {
@@ -320,7 +341,7 @@ class range_tracker {
     }
 
     const likelihood_type likelihood =
-        likelihood_(upper.size() ? image_view<const float>(upper) : depth, camera_, result.max_depth);
+        likelihood_(upper.size() ? image_view<const float>(upper) : depth, work_camera_, result.max_depth);
 
     // Step 3: head and torso before the forearm detectors (Fig. 7.3).
     const mh_schedule& frame_schedule = previous_ ? schedule_ : initial_schedule_;
@@ -336,7 +357,7 @@ class range_tracker {
       std::vector<mh_result<Eigen::VectorXd>> results(chains);
       std::vector<std::optional<evaluator_type>> evaluators(chains);
       exec_.for_each_index(chains, [&](std::size_t c) {
-        evaluators[c].emplace(camera_, likelihood, renderer_);
+        evaluators[c].emplace(work_camera_, likelihood, renderer_);
         random_engine engine = make_stream(options_.seed, (frame * 4 + phase) * 64 + c);
         results[c] = run_chain(*evaluators[c], schedule, from, data, engine);
       });
@@ -356,7 +377,7 @@ class range_tracker {
 
     // Step 4: forearm candidates with the head and torso of the current estimate removed.
     const upper_body_pose ht = from_vector(head_torso.best_state);
-    image<std::uint8_t> torso = image<std::uint8_t>::Zero(camera_.height, camera_.width);
+    image<std::uint8_t> torso = image<std::uint8_t>::Zero(work_camera_.height, work_camera_.width);
     mark_cylinder_pixels(features, ht.lower_neck, ht.pelvis(), 0.5 * options_.shape.torso_width, 0.04, torso);
     mark_cylinder_pixels(features, ht.top_head(), ht.lower_neck, 0.5 * options_.shape.head_width, 0.04, torso);
     const auto hands = detect_hands(features, options_.hands, &torso);
@@ -378,7 +399,7 @@ class range_tracker {
 
     result.pose = from_vector(final_result.best_state);
     result.log_posterior = final_result.best_log_target;
-    result.energy = -(final_result.best_log_target - prior_.log_prior(result.pose, camera_));
+    result.energy = -(final_result.best_log_target - prior_.log_prior(result.pose, work_camera_));
     result.evaluations = evaluations;
     result.acceptance_rate = iterations ? static_cast<double>(accepted) / static_cast<double>(iterations) : 0.0;
     result.timing.detect_ms = detect_ms;
@@ -430,6 +451,31 @@ class range_tracker {
             std::to_string(w) + "x" + std::to_string(h));
   }
 
+  // The frame at the working resolution: each factor_ x factor_ block's median measured
+  // depth (the lower median; 0 = none), so holes and flying pixels at edges do not
+  // leak in and the block's position is its centre.
+  image_view<const float> downsample(image_view<const float> depth) {
+    const index_t k = factor_, w = work_camera_.width, h = work_camera_.height;
+    work_depth_.resize(h, w);
+    std::vector<float> block;
+    block.reserve(static_cast<std::size_t>(k * k));
+    for (index_t y = 0; y < h; ++y)
+      for (index_t x = 0; x < w; ++x) {
+        block.clear();
+        for (index_t v = y * k; v < (y + 1) * k; ++v)
+          for (index_t u = x * k; u < (x + 1) * k; ++u)
+            if (has_depth(depth(u, v))) block.push_back(depth(u, v));
+        float z = 0.0f;
+        if (!block.empty()) {
+          const auto mid = block.begin() + static_cast<std::ptrdiff_t>((block.size() - 1) / 2);
+          std::nth_element(block.begin(), mid, block.end());
+          z = *mid;
+        }
+        work_depth_(y, x) = z;
+      }
+    return view(work_depth_);
+  }
+
   static double farthest_joint(const upper_body_pose& pose) {
     double farthest = 0;
     for (const auto& j : pose.joints()) farthest = std::max(farthest, j.z());
@@ -453,7 +499,7 @@ class range_tracker {
   }
 
   image<float> cut_lower_body(image_view<const float> depth, const upper_body_pose& pose) const {
-    return articulate::cut_lower_body(depth, camera_, pose, options_.shape, options_.lower_body_margin);
+    return articulate::cut_lower_body(depth, work_camera_, pose, options_.shape, options_.lower_body_margin);
   }
 
   /// The previous pose moved by the body's last displacement (the lower neck's, applied
@@ -477,7 +523,7 @@ class range_tracker {
   /// manual pose.
   upper_body_pose pose_under_head(const head_candidate& head) const {
     const body_shape& s = options_.shape;
-    const point3d top = head.top_3d(camera_) + Eigen::Vector3d(0, 0, 0.5 * s.head_width);
+    const point3d top = head.top_3d(work_camera_) + Eigen::Vector3d(0, 0, 0.5 * s.head_width);
     upper_body_pose p = neutral_pose(s, top.z());
     const Eigen::Vector3d shift = top - p.top_head();
     p.lower_neck += shift;
@@ -500,7 +546,7 @@ class range_tracker {
     // rejected before rendering.
     auto target = [&](const Eigen::VectorXd& x) {
       const upper_body_pose pose = from_vector(x);
-      const double lp = prior_.log_prior(pose, camera_);
+      const double lp = prior_.log_prior(pose, work_camera_);
       pending_rendered = false;
       if (!std::isfinite(lp) || !x.allFinite()) return -std::numeric_limits<double>::infinity();
       pending_rendered = true;
@@ -515,7 +561,10 @@ class range_tracker {
     return metropolis_hastings(from, target, moves, schedule, engine, mh_options{}, observer);
   }
 
-  pinhole_camera camera_;
+  pinhole_camera camera_;       // the frames' camera
+  index_t factor_ = 1;          // the working resolution is 1 / factor_ of it
+  pinhole_camera work_camera_;  // the camera of the working resolution
+  image<float> work_depth_;     // the frame at the working resolution
   range_tracker_options options_;
   Exec exec_;
   Renderer renderer_;
