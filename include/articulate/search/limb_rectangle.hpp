@@ -126,7 +126,7 @@ class row_prefix_sums {
   row_prefix_sums() = default;
   template <class T>
   explicit row_prefix_sums(image_view<const T> in)
-      : rows_(in.height(), in.width() + 1), cols_(in.width(), in.height() + 1) {
+      : rows_(in.height(), in.width() + 1), cols_(in.height() + 1, in.width()) {
     for (index_t y = 0; y < in.height(); ++y) {
       double acc = 0.0;
       rows_(y, 0) = 0.0;
@@ -136,14 +136,11 @@ class row_prefix_sums {
         rows_(y, x + 1) = acc;
       }
     }
-    for (index_t x = 0; x < in.width(); ++x) {
-      double acc = 0.0;
-      cols_(x, 0) = 0.0;
-      for (index_t y = 0; y < in.height(); ++y) {
-        acc += static_cast<double>(in(x, y));
-        cols_(x, y + 1) = acc;
-      }
-    }
+    // Column sums stored row-major by y (cols_(y, x) = sum of column x above row y), so the
+    // same run at consecutive parent columns reads consecutive memory (see template_row).
+    cols_.row(0).setZero();
+    for (index_t y = 0; y < in.height(); ++y)
+      for (index_t x = 0; x < in.width(); ++x) cols_(y + 1, x) = cols_(y, x) + static_cast<double>(in(x, y));
   }
   [[nodiscard]] index_t width() const noexcept { return rows_.cols() - 1; }
   [[nodiscard]] index_t height() const noexcept { return rows_.rows(); }
@@ -183,11 +180,9 @@ class row_prefix_sums {
       return template_sum(t.runs, p).first;
     }
     if (inside) {
-      const double* base = cols_.data() + p.x() * cols_.cols() + p.y() + 1;
-      const index_t stride = cols_.cols();
-      for (const auto& r : t.runs) {
-        const double* col = base + r.dy * stride;  // r = (dx, dy0, dy1)
-        s += col[r.dx1] - col[r.dx0 - 1];
+      for (const auto& r : t.runs) {  // r = (dx, dy0, dy1)
+        const index_t x = p.x() + r.dy;
+        s += cols_(p.y() + r.dx1 + 1, x) - cols_(p.y() + r.dx0, x);
       }
       return s;
     }
@@ -195,9 +190,65 @@ class row_prefix_sums {
       const index_t x = p.x() + r.dy;
       if (x < 0 || x >= w) continue;
       const index_t y0 = std::max<index_t>(0, p.y() + r.dx0), y1 = std::min<index_t>(h - 1, p.y() + r.dx1);
-      if (y0 <= y1) s += cols_(x, y1 + 1) - cols_(x, y0);
+      if (y0 <= y1) s += cols_(y1 + 1, x) - cols_(y0, x);
     }
     return s;
+  }
+  /// A limb template compiled for this image's layout: per run the flat indices of the two
+  /// prefix sums it subtracts, relative to the parent pixel (same runs, same order).
+  struct compiled_template {
+    bool by_columns = false;
+    index_t lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;
+    std::vector<std::ptrdiff_t> taps;  // hi_0, lo_0, hi_1, lo_1, ...
+  };
+  [[nodiscard]] compiled_template compile(const limb_template& t) const {
+    compiled_template c{t.by_columns, t.lo_x, t.hi_x, t.lo_y, t.hi_y, {}};
+    c.taps.reserve(2 * t.runs.size());
+    const index_t rs = rows_.cols(), cs = cols_.cols();
+    for (const auto& r : t.runs) {
+      if (!t.by_columns) {
+        c.taps.push_back(r.dy * rs + r.dx1 + 1);
+        c.taps.push_back(r.dy * rs + r.dx0);
+      } else {
+        c.taps.push_back((r.dx1 + 1) * cs + r.dy);
+        c.taps.push_back(r.dx0 * cs + r.dy);
+      }
+    }
+    return c;
+  }
+  /// template_sum(t, p0 + (k, 0)) cast to float, for k < count, into out[k]; `c` is
+  /// compile(t). Bit for bit the same numbers: each pixel adds the same differences in the
+  /// same order, only many parent pixels are processed side by side (a loop the compiler
+  /// vectorises). Parents whose rectangle leaves the image take template_sum.
+  void template_row(const limb_template& t, const compiled_template& c, const point2i& p0, index_t count,
+                    float* out) const {
+    const index_t w = width(), h = height();
+    index_t k0 = count, k1 = count;  // [k0, k1): parents whose rectangle lies inside
+    if (p0.y() + c.lo_y >= 0 && p0.y() + c.hi_y < h) {
+      k0 = std::clamp<index_t>(-c.lo_x - p0.x(), 0, count);
+      k1 = std::clamp<index_t>(w - c.hi_x - p0.x(), k0, count);
+    }
+    for (index_t k = 0; k < k0; ++k) out[k] = static_cast<float>(template_sum(t, point2i(p0.x() + k, p0.y())));
+    const double* base = c.by_columns ? cols_.data() + p0.y() * cols_.cols() + p0.x()
+                                      : rows_.data() + p0.y() * rows_.cols() + p0.x();
+    const std::size_t ntaps = c.taps.size();
+    constexpr index_t lanes = 8;
+    index_t k = k0;
+    for (; k + lanes <= k1; k += lanes) {
+      double acc[lanes] = {};
+      for (std::size_t r = 0; r < ntaps; r += 2) {
+        const double* hi = base + c.taps[r] + k;
+        const double* lo = base + c.taps[r + 1] + k;
+        for (index_t i = 0; i < lanes; ++i) acc[i] += hi[i] - lo[i];
+      }
+      for (index_t i = 0; i < lanes; ++i) out[k + i] = static_cast<float>(acc[i]);
+    }
+    for (; k < k1; ++k) {
+      double s = 0.0;
+      for (std::size_t r = 0; r < ntaps; r += 2) s += base[c.taps[r] + k] - base[c.taps[r + 1] + k];
+      out[k] = static_cast<float>(s);
+    }
+    for (k = k1; k < count; ++k) out[k] = static_cast<float>(template_sum(t, point2i(p0.x() + k, p0.y())));
   }
   /// Sum over the limb rectangle and the number of pixels it covers inside the image.
   [[nodiscard]] std::pair<double, index_t> limb_sum(const point2d& a, const point2d& b, double w) const {
@@ -211,7 +262,7 @@ class row_prefix_sums {
   }
 
  private:
-  image<double> rows_, cols_;  // rows_(y, x) = sum of row y before x; cols_(x, y) likewise
+  image<double> rows_, cols_;  // rows_(y, x) = sum of row y before x; cols_(y, x) = of column x above y
 };
 
 }  // namespace articulate::search

@@ -36,20 +36,31 @@ class rectangle_colour_cost {
   }
 
   /// The fast path the search uses (see bindable_part_cost in part_cost.hpp): span
-  /// templates for one edge's offsets, built once; evaluating is O(rows) look-ups.
+  /// templates for one edge's offsets, rasterised and compiled to prefix-sum indices once;
+  /// evaluating is O(rows) look-ups. score_row scores one offset for a row of parents at
+  /// once (see row_scorer), with the same numbers as operator().
   class bound {
    public:
     bound(std::shared_ptr<const row_prefix_sums> sums, const std::vector<point2i>& offsets, float w) : sums_(std::move(sums)) {
       templates_.reserve(offsets.size());
-      for (const auto& o : offsets) templates_.push_back(make_limb_template(o, static_cast<double>(w)));
+      compiled_.reserve(offsets.size());
+      for (const auto& o : offsets) {
+        templates_.push_back(make_limb_template(o, static_cast<double>(w)));
+        compiled_.push_back(sums_->compile(templates_.back()));
+      }
     }
     [[nodiscard]] float operator()(const point2i& p, std::size_t l) const {
       return static_cast<float>(sums_->template_sum(templates_[l], p));
+    }
+    /// out[k] = (*this)(p0 + (k, 0), l) for k < count.
+    void score_row(std::size_t l, const point2i& p0, index_t count, float* out) const {
+      sums_->template_row(templates_[l], compiled_[l], p0, count, out);
     }
 
    private:
     std::shared_ptr<const row_prefix_sums> sums_;
     std::vector<limb_template> templates_;
+    std::vector<row_prefix_sums::compiled_template> compiled_;
   };
   [[nodiscard]] bound bind(const std::vector<point2i>& offsets, float w) const { return bound(sums_, offsets, w); }
 

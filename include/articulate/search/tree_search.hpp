@@ -28,6 +28,8 @@
 #include <articulate/search/wprune.hpp>
 
 #include <algorithm>
+#include <bit>
+#include <cmath>
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
@@ -103,11 +105,37 @@ struct fusion_candidate {
   std::uint32_t rank;     // rank in the child's list at that location
 };
 
+/// The smallest integer d2 with sqrt(double(d2)) >= sigma. diff(X, X') < sigma (sec. 4.4)
+/// holds exactly when the largest squared joint distance is below it: sqrt is correctly
+/// rounded, hence monotone, so wprune compares integers and takes the same decisions.
+[[nodiscard]] inline std::int64_t sigma_threshold(double sigma) {
+  if (!(sigma > 0.0)) return 0;
+  if (sigma > 3.0e9) return std::numeric_limits<std::int64_t>::max();
+  auto t = static_cast<std::int64_t>(std::ceil(sigma * sigma));
+  while (t > 0 && std::sqrt(static_cast<double>(t - 1)) >= sigma) --t;
+  while (std::sqrt(static_cast<double>(t)) < sigma) ++t;
+  return t;
+}
+
+/// An integer key ordered like (score, l) under float <: the usual sign-flip of the float's
+/// bits (-0 is first made +0, the two compare equal), the offset index in the low bits.
+[[nodiscard]] inline std::uint64_t order_key(float score, std::size_t l) noexcept {
+  const auto u = std::bit_cast<std::uint32_t>(score + 0.0f);
+  const std::uint32_t k = (u & 0x80000000u) != 0 ? ~u : (u | 0x80000000u);
+  return (static_cast<std::uint64_t>(k) << 32) | static_cast<std::uint64_t>(l);
+}
+
+/// Leaf children with at most this many offsets get a precomputed offset-pair conflict
+/// table (L^2 bits) for the fast first-fusion path.
+inline constexpr std::size_t max_conflict_offsets = 2048;
+
 }  // namespace detail
 
 /// Finds the top-M distinct configurations of `model` in a width x height image.
 /// Allocates the tables; does not modify its inputs. Throws naming the parameter for a bad
 /// model (see tree_model::validate), M = 0 or > 255, or a negative / non-finite sigma.
+/// The admission is called once per (joint, parent pixel, offset) and must be a pure
+/// function of its arguments (its answers are cached for the bottom-up pass).
 template <part_cost_set Costs, location_admission Admission = admit_all>
 [[nodiscard]] tree_search_result search_tree(const tree_model& model, const Costs& costs, index_t width,
                                              index_t height, const tree_search_options& options = {},
@@ -121,35 +149,51 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   model.validate(width, height);
   const auto root_set = root_pixels(model.root, width, height);
 
+  constexpr bool admits_all = std::same_as<Admission, admit_all>;
   const joint_tree& tree = model.tree;
   const index_t n = tree.size();
+  const auto nu = static_cast<std::size_t>(n);
   const auto M = static_cast<std::size_t>(options.m);
+  const std::int64_t too_close = detail::sigma_threshold(options.sigma);  // d2 < this: diff < sigma
   const rect image_rect{0, 0, width, height};
   tree_search_result result;
-  std::vector<detail::joint_table> tables(static_cast<std::size_t>(n));
+  std::vector<detail::joint_table> tables(nu);
+  // Per edge (child joint), when the admission is not admit_all: bit s * |R| + l says whether
+  // offset l from parent slot s was admitted in the top-down pass.
+  std::vector<std::vector<std::uint64_t>> admitted(admits_all ? 0 : nu);
+  auto is_admitted = [&](index_t c, std::size_t s, std::size_t l) {
+    if constexpr (admits_all) {
+      return true;
+    } else {
+      const std::size_t b = s * model.limbs[static_cast<std::size_t>(c)].offsets.size() + l;
+      return ((admitted[static_cast<std::size_t>(c)][b >> 6] >> (b & 63)) & 1u) != 0;
+    }
+  };
 
   auto inside = [&](const point2i& q) { return image_rect.contains(q.x(), q.y()); };
   auto make_slots = [&](detail::joint_table& t, const rect& dom) {
     t.domain = dom;
     t.slot.assign(static_cast<std::size_t>(dom.area()), -1);
   };
-  auto mark = [&](detail::joint_table& t, const point2i& q) {
-    auto& s = t.slot[static_cast<std::size_t>((q.y() - t.domain.y) * t.domain.width + (q.x() - t.domain.x))];
-    if (s < 0) {
-      s = static_cast<std::int32_t>(t.pixels.size());
-      t.pixels.push_back(q);
-    }
-  };
 
   // Top-down: the pixels each joint can reach from the root set (so tables cover only them).
+  // Slots are numbered in raster order, so a table row's slots are contiguous (a pixel's
+  // list does not depend on its slot number; at the root the order is root_pixels').
   {
     auto& t = tables[static_cast<std::size_t>(tree.root())];
     rect dom{};
     for (const auto& q : root_set) dom = unite(dom, rect{q.x(), q.y(), 1, 1});
     make_slots(t, dom);
     for (const auto& q : root_set)
-      if (model.allowed(tree.root(), q.x(), q.y()) && admit(tree.root(), q, q, root_offset)) mark(t, q);
+      if (model.allowed(tree.root(), q.x(), q.y()) && admit(tree.root(), q, q, root_offset)) {
+        auto& sl = t.slot[static_cast<std::size_t>((q.y() - dom.y) * dom.width + (q.x() - dom.x))];
+        if (sl < 0) {
+          sl = static_cast<std::int32_t>(t.pixels.size());
+          t.pixels.push_back(q);
+        }
+      }
   }
+  std::vector<std::uint8_t> par_map, reach;
   for (index_t j : tree.pre_order()) {
     if (j == tree.root()) continue;
     const auto& par = tables[static_cast<std::size_t>(tree.parent(j))];
@@ -157,22 +201,59 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
     const auto& offs = model.limbs[static_cast<std::size_t>(j)].offsets;
     rect ob{};
     for (const auto& o : offs) ob = unite(ob, rect{o.x(), o.y(), 1, 1});
-    rect dom = par.pixels.empty() ? rect{}
-                                  : intersect(rect{par.domain.x + ob.x, par.domain.y + ob.y,
-                                                   par.domain.width + ob.width - 1,
-                                                   par.domain.height + ob.height - 1},
-                                              image_rect);
+    // Not clipped to the image: every p + R[l] of a parent pixel p lies inside, so the
+    // bottom-up pass finds the child's slot by adding a per-offset constant.
+    const rect dom = par.pixels.empty() ? rect{}
+                                        : rect{par.domain.x + ob.x, par.domain.y + ob.y, par.domain.width + ob.width - 1,
+                                               par.domain.height + ob.height - 1};
     make_slots(t, dom);
-    for (const auto& p : par.pixels)
-      for (std::size_t l = 0; l < offs.size(); ++l) {
-        const point2i q = p + offs[l];
-        if (inside(q) && model.allowed(j, q.x(), q.y()) && admit(j, p, q, l)) mark(t, q);
+    if (par.pixels.empty()) continue;
+    reach.assign(t.slot.size(), 0);
+    const index_t pw = par.domain.width, cw = dom.width;
+    if constexpr (admits_all) {
+      // The reachable set is the parent's dilated by R: OR shifted copies of its map.
+      par_map.resize(par.slot.size());
+      for (std::size_t k = 0; k < par.slot.size(); ++k) par_map[k] = par.slot[k] >= 0 ? 1 : 0;
+      for (const auto& o : offs) {
+        const index_t dx = o.x() - ob.x, dy = o.y() - ob.y;
+        for (index_t y = 0; y < par.domain.height; ++y) {
+          const std::uint8_t* src = par_map.data() + y * pw;
+          std::uint8_t* dst = reach.data() + (y + dy) * cw + dx;
+          for (index_t x = 0; x < pw; ++x) dst[x] |= src[x];
+        }
+      }
+    } else {
+      auto& bits = admitted[static_cast<std::size_t>(j)];
+      bits.assign((par.pixels.size() * offs.size() + 63) / 64, 0);
+      for (std::size_t s = 0; s < par.pixels.size(); ++s) {
+        const point2i p = par.pixels[s];
+        for (std::size_t l = 0; l < offs.size(); ++l) {
+          const point2i q = p + offs[l];
+          if (inside(q) && model.allowed(j, q.x(), q.y()) && admit(j, p, q, l)) {
+            reach[static_cast<std::size_t>((q.y() - dom.y) * cw + (q.x() - dom.x))] = 1;
+            const std::size_t b = s * offs.size() + l;
+            bits[b >> 6] |= std::uint64_t{1} << (b & 63);
+          }
+        }
+      }
+      result.table_bytes += bits.size() * sizeof(std::uint64_t);
+    }
+    for (index_t y = 0; y < dom.height; ++y)
+      for (index_t x = 0; x < cw; ++x) {
+        const auto k = static_cast<std::size_t>(y * cw + x);
+        if (reach[k] == 0) continue;
+        const point2i q(dom.x + x, dom.y + y);
+        if (!inside(q) || !model.allowed(j, q.x(), q.y())) continue;
+        t.slot[k] = static_cast<std::int32_t>(t.pixels.size());
+        t.pixels.push_back(q);
       }
   }
   for (const auto& t : tables) result.table_bytes += t.slot.size() * sizeof(std::int32_t) + t.pixels.size() * sizeof(point2i);
+  std::vector<std::uint8_t>().swap(par_map);
+  std::vector<std::uint8_t>().swap(reach);
 
   // Rebuilds the positions of the sub-tree rooted at j (at q, rank r) into pos.
-  auto rebuild = [&](auto&& self, index_t j, const point2i& q, std::size_t r, std::vector<point2i>& pos) -> void {
+  auto rebuild = [&](auto&& self, index_t j, const point2i& q, std::size_t r, point2i* pos) -> void {
     pos[static_cast<std::size_t>(j)] = q;
     const auto& ch = tree.children(j);
     if (ch.empty()) return;
@@ -185,43 +266,38 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
       self(self, ch[k], q + o, b & ((1u << detail::rank_bits) - 1u), pos);
     }
   };
-  auto child_count = [&](index_t c, const point2i& q) -> std::size_t {
-    const auto& t = tables[static_cast<std::size_t>(c)];
-    const std::int32_t s = t.slot_of(q);
-    if (s < 0) return 0;
-    return tree.children(c).empty() ? 1 : t.count[static_cast<std::size_t>(s)];
-  };
-  auto child_score = [&](index_t c, const point2i& q, std::size_t r) -> float {
-    if (tree.children(c).empty()) return 0.0f;
-    const auto& t = tables[static_cast<std::size_t>(c)];
-    return t.score[static_cast<std::size_t>(t.slot_of(q)) * M + r];
-  };
 
-  // Scratch reused across pixels.
-  struct partial {
-    float score;
-    std::vector<std::uint32_t> back;
-    std::vector<point2i> pos;  // positions of every joint (only the fused sub-tree is valid)
-  };
-  std::vector<partial> current, next;
-  std::vector<detail::fusion_candidate> cand;
-  std::vector<float> part(0);
-  std::vector<point2i> probe(static_cast<std::size_t>(n));
-  std::vector<index_t> fused;  // joints of the partial so far
-  std::vector<std::vector<index_t>> subtree(static_cast<std::size_t>(n));
+  std::vector<std::vector<index_t>> subtree(nu);
+  std::size_t max_nc = 1;
   for (index_t j : tree.post_order()) {
     auto& s = subtree[static_cast<std::size_t>(j)];
     s.push_back(j);
     for (index_t c : tree.children(j))
       s.insert(s.end(), subtree[static_cast<std::size_t>(c)].begin(), subtree[static_cast<std::size_t>(c)].end());
+    max_nc = std::max(max_nc, tree.children(j).size());
   }
-  auto diff_over = [&](const std::vector<point2i>& a, const std::vector<point2i>& b) {
-    index_t d2 = 0;
-    for (index_t j : fused) {
-      const point2i e = a[static_cast<std::size_t>(j)] - b[static_cast<std::size_t>(j)];
-      d2 = std::max(d2, e.x() * e.x() + e.y() * e.y());
+  // Scratch reused across pixels: the current and next partial lists, flat (score; every
+  // joint's position, valid for the fused joints; one back-pointer per fused child).
+  std::vector<float> cur_score(M), nxt_score(M);
+  std::vector<point2i> cur_pos(M * nu), nxt_pos(M * nu), probe(nu);
+  std::vector<std::uint32_t> cur_back(M * max_nc), nxt_back(M * max_nc);
+  std::size_t cur_n = 0, nxt_n = 0;
+  std::vector<detail::fusion_candidate> cand;
+  std::vector<index_t> fused;  // joints of the partial so far
+  std::vector<std::uint64_t> keys, alive;
+  std::vector<float> leaf_score, row_costs;
+  // True when pos (a probe) is closer than sigma to a kept partial, over the fused joints.
+  auto close_to_kept = [&](const point2i* pos) {
+    for (std::size_t k = 0; k < nxt_n; ++k) {
+      const point2i* kp = nxt_pos.data() + k * nu;
+      std::int64_t d2 = 0;
+      for (index_t j : fused) {
+        const point2i e = pos[static_cast<std::size_t>(j)] - kp[static_cast<std::size_t>(j)];
+        d2 = std::max<std::int64_t>(d2, e.x() * e.x() + e.y() * e.y());
+      }
+      if (d2 < too_close) return true;
     }
-    return std::sqrt(static_cast<double>(d2));
+    return false;
   };
   // Strict order: score, then the generation order (offset, rank, partial) for ties, so
   // results do not depend on the selection algorithm.
@@ -235,16 +311,42 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   // Each edge's scorer, bound once (span templates etc.), indexed by child joint.
   using scorer_t = decltype(bind_edge(costs, index_t{0}, model.limbs[0].offsets, 1.0f));
   std::vector<scorer_t> bound;
-  std::vector<std::size_t> k_of(static_cast<std::size_t>(n), 0);
-  bound.reserve(static_cast<std::size_t>(n));
+  std::vector<std::size_t> k_of(nu, 0);
+  bound.reserve(nu);
   for (index_t j = 0; j < n; ++j) {
     if (j == tree.root()) continue;
     k_of[static_cast<std::size_t>(j)] = bound.size();
     bound.push_back(bind_edge(costs, j, model.limbs[static_cast<std::size_t>(j)].offsets,
                               model.limbs[static_cast<std::size_t>(j)].width));
   }
+  // Leaf edges: which offset pairs are closer than sigma. When a leaf child is fused into a
+  // single partial, two candidates differ only in the leaf's position, so this table is
+  // exactly wprune's diff test.
+  std::vector<std::vector<std::uint64_t>> conflicts(nu);
+  for (index_t j = 0; j < n; ++j) {
+    const auto& offs = model.limbs[static_cast<std::size_t>(j)].offsets;
+    if (j == tree.root() || !tree.children(j).empty() || offs.size() > detail::max_conflict_offsets) continue;
+    const std::size_t L = offs.size(), words = (L + 63) / 64;
+    auto& cf = conflicts[static_cast<std::size_t>(j)];
+    cf.assign(L * words, 0);
+    for (std::size_t a = 0; a < L; ++a)
+      for (std::size_t b = 0; b < L; ++b) {
+        const point2i e = offs[a] - offs[b];
+        if (a == b || static_cast<std::int64_t>(e.x() * e.x() + e.y() * e.y()) < too_close)
+          cf[a * words + (b >> 6)] |= std::uint64_t{1} << (b & 63);
+      }
+  }
 
   // Bottom-up (sec. 4.5): children before parents.
+  struct edge_state {
+    index_t c;
+    const detail::joint_table* ct;
+    bool leaf;
+    std::vector<std::ptrdiff_t> delta;  // child slot index = parent's base + delta[l]
+    std::size_t cost_base;              // into row_costs
+    bool batched;                       // this row's costs were scored in a batch
+  };
+  std::vector<edge_state> edges;
   for (index_t i : tree.post_order()) {
     const auto& ch = tree.children(i);
     if (ch.empty()) continue;
@@ -254,69 +356,160 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
     t.count.assign(slots, 0);
     t.score.assign(slots * M, std::numeric_limits<float>::infinity());
     t.back.assign(slots * M * nc, 0);
-    for (std::size_t s = 0; s < slots; ++s) {
-      const point2i p = t.pixels[s];
-      current.clear();
-      current.push_back(partial{0.0f, {}, std::vector<point2i>(static_cast<std::size_t>(n), p)});
-      fused.assign(1, i);
-      for (std::size_t k = 0; k < nc && !current.empty(); ++k) {
-        const index_t c = ch[k];
-        const auto& lb = model.limbs[static_cast<std::size_t>(c)];
-        const auto& scorer = bound[k_of[static_cast<std::size_t>(c)]];
-        cand.clear();
-        for (std::size_t l = 0; l < lb.offsets.size(); ++l) {
-          const point2i q = p + lb.offsets[l];
-          const std::size_t cnt = child_count(c, q);
-          if (cnt == 0 || !admit(c, p, q, l)) continue;
-          const float cost = scorer(p, l);
-          ++result.psi_evals;
-          if (!(cost < std::numeric_limits<float>::infinity())) continue;
-          for (std::size_t r = 0; r < cnt; ++r) {
-            const float cs = cost + child_score(c, q, r);
-            for (std::size_t a = 0; a < current.size(); ++a)
-              cand.push_back({current[a].score + cs, static_cast<std::uint32_t>(a),
-                              static_cast<std::uint32_t>(l), static_cast<std::uint32_t>(r)});
-          }
+    edges.clear();
+    for (index_t c : ch) {
+      edge_state e{c, &tables[static_cast<std::size_t>(c)], tree.children(c).empty(), {}, 0, false};
+      const rect& cd = e.ct->domain;
+      for (const auto& o : model.limbs[static_cast<std::size_t>(c)].offsets)
+        e.delta.push_back((o.y() + t.domain.y - cd.y) * cd.width + (o.x() + t.domain.x - cd.x));
+      edges.push_back(std::move(e));
+    }
+    for (std::size_t s0 = 0; s0 < slots;) {
+      // One table row at a time: slots s0..s1 share y and are sorted by x.
+      const index_t y = t.pixels[s0].y();
+      std::size_t s1 = s0;
+      while (s1 < slots && t.pixels[s1].y() == y) ++s1;
+      const index_t x0 = t.pixels[s0].x(), rw = t.pixels[s1 - 1].x() - x0 + 1;
+      if constexpr (admits_all && row_scorer<scorer_t>) {
+        // Dense rows: score every offset for the whole row in one pass per offset.
+        std::size_t need = 0;
+        for (auto& e : edges) {
+          e.batched = 2 * static_cast<index_t>(s1 - s0) >= rw;
+          e.cost_base = need;
+          if (e.batched) need += model.limbs[static_cast<std::size_t>(e.c)].offsets.size() * static_cast<std::size_t>(rw);
         }
-        result.wprune_inputs += cand.size();
-        const auto& sub = subtree[static_cast<std::size_t>(c)];
-        fused.insert(fused.end(), sub.begin(), sub.end());
-        // wprune (Fig. 4.2) by lazy selection: visit candidates in score order (a partial
-        // quickselect of a growing prefix, then a sort of it), rebuild positions only for
-        // visited ones, keep those >= sigma from every kept one.
-        next.clear();
-        std::size_t done = 0, chunk = 4 * M;
-        while (next.size() < M && done < cand.size()) {
-          const std::size_t upto = std::min(cand.size(), done + chunk);
-          if (upto < cand.size())
-            std::nth_element(cand.begin() + static_cast<std::ptrdiff_t>(done), cand.begin() + static_cast<std::ptrdiff_t>(upto),
-                             cand.end(), by_score);
-          std::sort(cand.begin() + static_cast<std::ptrdiff_t>(done), cand.begin() + static_cast<std::ptrdiff_t>(upto), by_score);
-          for (; done < upto && next.size() < M; ++done) {
-            const auto& fc = cand[done];
-            probe = current[fc.partial].pos;
-            rebuild(rebuild, c, p + lb.offsets[fc.offset], fc.rank, probe);
-            bool distinct = true;
-            for (const auto& kept : next)
-              if (diff_over(probe, kept.pos) < options.sigma) {
-                distinct = false;
-                break;
+        if (row_costs.size() < need) row_costs.resize(need);
+        for (auto& e : edges) {
+          if (!e.batched) continue;
+          const auto& sc = bound[k_of[static_cast<std::size_t>(e.c)]];
+          const std::size_t L = model.limbs[static_cast<std::size_t>(e.c)].offsets.size();
+          for (std::size_t l = 0; l < L; ++l)
+            sc.score_row(l, point2i(x0, y), rw, row_costs.data() + e.cost_base + l * static_cast<std::size_t>(rw));
+        }
+      }
+      for (std::size_t s = s0; s < s1; ++s) {
+        const point2i p = t.pixels[s];
+        const auto xi = static_cast<std::size_t>(p.x() - x0);
+        cur_n = 1;
+        cur_score[0] = 0.0f;
+        std::fill(cur_pos.begin(), cur_pos.begin() + n, p);
+        fused.assign(1, i);
+        for (std::size_t k = 0; k < nc && cur_n > 0; ++k) {
+          const edge_state& e = edges[k];
+          const index_t c = e.c;
+          const auto& ct = *e.ct;
+          const auto& offs = model.limbs[static_cast<std::size_t>(c)].offsets;
+          const std::size_t L = offs.size();
+          const auto& scorer = bound[k_of[static_cast<std::size_t>(c)]];
+          const std::ptrdiff_t cbase = (p.y() - t.domain.y) * ct.domain.width + (p.x() - t.domain.x);
+          auto cost_of = [&](std::size_t l) -> float {
+            if constexpr (admits_all && row_scorer<scorer_t>)
+              if (e.batched) return row_costs[e.cost_base + l * static_cast<std::size_t>(rw) + xi];
+            return scorer(p, l);
+          };
+          const auto& sub = subtree[static_cast<std::size_t>(c)];
+          nxt_n = 0;
+          const auto& cf = conflicts[static_cast<std::size_t>(c)];
+          if (e.leaf && cur_n == 1 && !cf.empty()) {
+            // Fast path: one partial and a leaf child, so a candidate is one offset and
+            // wprune's diff test is the precomputed conflict table. Greedy in (score, l)
+            // order, which is the order by_score gives these candidates.
+            const std::size_t words = (L + 63) / 64;
+            keys.resize(L);
+            leaf_score.resize(L);
+            alive.assign(words, 0);
+            std::size_t generated = 0;
+            for (std::size_t l = 0; l < L; ++l) {
+              if (ct.slot[static_cast<std::size_t>(cbase + e.delta[l])] < 0 || !is_admitted(c, s, l)) continue;
+              const float cost = cost_of(l);
+              ++result.psi_evals;
+              if (!(cost < std::numeric_limits<float>::infinity())) continue;
+              leaf_score[l] = cur_score[0] + (cost + 0.0f);
+              keys[l] = detail::order_key(leaf_score[l], l);
+              alive[l >> 6] |= std::uint64_t{1} << (l & 63);
+              ++generated;
+            }
+            result.wprune_inputs += generated;
+            fused.insert(fused.end(), sub.begin(), sub.end());
+            while (nxt_n < M) {
+              bool any = false;
+              std::uint64_t best = 0;
+              for (std::size_t w = 0; w < words; ++w)
+                for (std::uint64_t bits = alive[w]; bits != 0; bits &= bits - 1) {
+                  const std::uint64_t key = keys[w * 64 + static_cast<std::size_t>(std::countr_zero(bits))];
+                  if (!any || key < best) best = key;
+                  any = true;
+                }
+              if (!any) break;
+              const auto l = static_cast<std::size_t>(best & 0xffffffffu);
+              const std::uint64_t* kill = cf.data() + l * words;
+              for (std::size_t w = 0; w < words; ++w) alive[w] &= ~kill[w];
+              alive[l >> 6] &= ~(std::uint64_t{1} << (l & 63));
+              nxt_score[nxt_n] = leaf_score[l];
+              std::copy_n(cur_pos.begin(), n, nxt_pos.begin() + static_cast<std::ptrdiff_t>(nxt_n * nu));
+              nxt_pos[nxt_n * nu + static_cast<std::size_t>(c)] = p + offs[l];
+              std::copy_n(cur_back.begin(), k, nxt_back.begin() + static_cast<std::ptrdiff_t>(nxt_n * max_nc));
+              nxt_back[nxt_n * max_nc + k] = static_cast<std::uint32_t>(l << detail::rank_bits);
+              ++nxt_n;
+            }
+          } else {
+            cand.clear();
+            for (std::size_t l = 0; l < L; ++l) {
+              const std::int32_t qs = ct.slot[static_cast<std::size_t>(cbase + e.delta[l])];
+              if (qs < 0) continue;
+              const std::size_t cnt = e.leaf ? 1 : ct.count[static_cast<std::size_t>(qs)];
+              if (cnt == 0 || !is_admitted(c, s, l)) continue;
+              const float cost = cost_of(l);
+              ++result.psi_evals;
+              if (!(cost < std::numeric_limits<float>::infinity())) continue;
+              for (std::size_t r = 0; r < cnt; ++r) {
+                const float cs = cost + (e.leaf ? 0.0f : ct.score[static_cast<std::size_t>(qs) * M + r]);
+                for (std::size_t a = 0; a < cur_n; ++a)
+                  cand.push_back({cur_score[a] + cs, static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(l),
+                                  static_cast<std::uint32_t>(r)});
               }
-            if (!distinct) continue;
-            partial np{fc.score, current[fc.partial].back, probe};
-            np.back.push_back((fc.offset << detail::rank_bits) | fc.rank);
-            next.push_back(std::move(np));
+            }
+            result.wprune_inputs += cand.size();
+            fused.insert(fused.end(), sub.begin(), sub.end());
+            // wprune (Fig. 4.2) by lazy selection: visit candidates in score order (a partial
+            // quickselect of a growing prefix, then a sort of it), rebuild positions only for
+            // visited ones, keep those >= sigma from every kept one.
+            std::size_t done = 0, chunk = 4 * M;
+            while (nxt_n < M && done < cand.size()) {
+              const std::size_t upto = std::min(cand.size(), done + chunk);
+              if (upto < cand.size())
+                std::nth_element(cand.begin() + static_cast<std::ptrdiff_t>(done), cand.begin() + static_cast<std::ptrdiff_t>(upto),
+                                 cand.end(), by_score);
+              std::sort(cand.begin() + static_cast<std::ptrdiff_t>(done), cand.begin() + static_cast<std::ptrdiff_t>(upto), by_score);
+              for (; done < upto && nxt_n < M; ++done) {
+                const auto& fc = cand[done];
+                std::copy_n(cur_pos.begin() + static_cast<std::ptrdiff_t>(fc.partial * nu), n, probe.begin());
+                rebuild(rebuild, c, p + offs[fc.offset], fc.rank, probe.data());
+                if (close_to_kept(probe.data())) continue;
+                nxt_score[nxt_n] = fc.score;
+                std::copy_n(probe.begin(), n, nxt_pos.begin() + static_cast<std::ptrdiff_t>(nxt_n * nu));
+                std::copy_n(cur_back.begin() + static_cast<std::ptrdiff_t>(fc.partial * max_nc), k,
+                            nxt_back.begin() + static_cast<std::ptrdiff_t>(nxt_n * max_nc));
+                nxt_back[nxt_n * max_nc + k] = (fc.offset << detail::rank_bits) | fc.rank;
+                ++nxt_n;
+              }
+              chunk *= 4;
+            }
           }
-          chunk *= 4;
+          std::swap(cur_score, nxt_score);
+          std::swap(cur_pos, nxt_pos);
+          std::swap(cur_back, nxt_back);
+          cur_n = nxt_n;
         }
-        std::swap(current, next);
+        t.count[s] = static_cast<std::uint8_t>(cur_n);
+        for (std::size_t r = 0; r < cur_n; ++r) {
+          t.score[s * M + r] = cur_score[r];
+          std::copy_n(cur_back.begin() + static_cast<std::ptrdiff_t>(r * max_nc), nc,
+                      t.back.begin() + static_cast<std::ptrdiff_t>((s * M + r) * nc));
+        }
+        result.partials_stored += cur_n;
       }
-      t.count[s] = static_cast<std::uint8_t>(current.size());
-      for (std::size_t r = 0; r < current.size(); ++r) {
-        t.score[s * M + r] = current[r].score;
-        std::copy(current[r].back.begin(), current[r].back.end(), t.back.begin() + static_cast<std::ptrdiff_t>((s * M + r) * nc));
-      }
-      result.partials_stored += current.size();
+      s0 = s1;
     }
     result.table_bytes += t.count.size() + t.score.size() * sizeof(float) + t.back.size() * sizeof(std::uint32_t);
   }
@@ -340,14 +533,20 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   fused = subtree[static_cast<std::size_t>(root)];
   for (const auto& e : entries) {
     if (result.candidates.size() >= M) break;
-    std::vector<point2i> pos(static_cast<std::size_t>(n));
-    rebuild(rebuild, root, rt.pixels[e.slot], e.rank, pos);
+    std::vector<point2i> pos(nu);
+    rebuild(rebuild, root, rt.pixels[e.slot], e.rank, pos.data());
     bool distinct = true;
-    for (const auto& kept : result.candidates)
-      if (diff_over(pos, kept.joints) < options.sigma) {
+    for (const auto& kept : result.candidates) {
+      std::int64_t d2 = 0;
+      for (index_t j : fused) {
+        const point2i d = pos[static_cast<std::size_t>(j)] - kept.joints[static_cast<std::size_t>(j)];
+        d2 = std::max<std::int64_t>(d2, d.x() * d.x() + d.y() * d.y());
+      }
+      if (d2 < too_close) {
         distinct = false;
         break;
       }
+    }
     if (distinct) result.candidates.push_back(tree_candidate{std::move(pos), static_cast<double>(e.score)});
   }
   result.status = result.candidates.empty() ? tree_search_status::no_candidate : tree_search_status::ok;
