@@ -16,6 +16,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -119,6 +121,87 @@ struct limb_template {
   return t;
 }
 
+namespace detail {
+inline constexpr index_t row_lanes = 16;
+/// out[i] = float(sum over runs r, in order, of base[i + taps[2r]] - base[i + taps[2r + 1]])
+/// for 16 consecutive parents i: each lane adds the same differences in the same order as
+/// the one-parent loop (so the floats are identical), the lanes side by side.
+inline void row_chunk_portable(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, float* out) {
+#if defined(__GNUC__)
+  // GCC/Clang vector extensions: plain IEEE double lanes, lowered to SSE2 (or wider) ops.
+  using v2d = double __attribute__((vector_size(16)));
+  v2d a0 = {}, a1 = {}, a2 = {}, a3 = {}, a4 = {}, a5 = {}, a6 = {}, a7 = {};
+  auto ld = [](const double* p) {
+    v2d v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  };
+  for (std::size_t r = 0; r < ntaps; r += 2) {
+    const double* hi = base + taps[r];
+    const double* lo = base + taps[r + 1];
+    a0 += ld(hi) - ld(lo);
+    a1 += ld(hi + 2) - ld(lo + 2);
+    a2 += ld(hi + 4) - ld(lo + 4);
+    a3 += ld(hi + 6) - ld(lo + 6);
+    a4 += ld(hi + 8) - ld(lo + 8);
+    a5 += ld(hi + 10) - ld(lo + 10);
+    a6 += ld(hi + 12) - ld(lo + 12);
+    a7 += ld(hi + 14) - ld(lo + 14);
+  }
+  const v2d acc[8] = {a0, a1, a2, a3, a4, a5, a6, a7};
+  for (int v = 0; v < 8; ++v)
+    for (int i = 0; i < 2; ++i) out[2 * v + i] = static_cast<float>(acc[v][i]);
+#else
+  double acc[row_lanes] = {};
+  for (std::size_t r = 0; r < ntaps; r += 2)
+    for (index_t i = 0; i < row_lanes; ++i) acc[i] += base[taps[r] + i] - base[taps[r + 1] + i];
+  for (index_t i = 0; i < row_lanes; ++i) out[i] = static_cast<float>(acc[i]);
+#endif
+}
+
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__)
+#define ARTICULATE_SEARCH_ROW_CHUNK_AVX2 1
+/// row_chunk_portable with 4-wide lanes, for x86-64 CPUs that have AVX2 (the library is
+/// built for baseline x86-64, so this is picked at run time). Same adds in the same order.
+__attribute__((target("avx2"))) inline void row_chunk_avx2(const double* base, const std::ptrdiff_t* taps,
+                                                             std::size_t ntaps, float* out) {
+  using v4d = double __attribute__((vector_size(32)));
+  v4d a0 = {}, a1 = {}, a2 = {}, a3 = {}, h, l;
+  for (std::size_t r = 0; r < ntaps; r += 2) {
+    const double* hi = base + taps[r];
+    const double* lo = base + taps[r + 1];
+    std::memcpy(&h, hi, sizeof h);
+    std::memcpy(&l, lo, sizeof l);
+    a0 += h - l;
+    std::memcpy(&h, hi + 4, sizeof h);
+    std::memcpy(&l, lo + 4, sizeof l);
+    a1 += h - l;
+    std::memcpy(&h, hi + 8, sizeof h);
+    std::memcpy(&l, lo + 8, sizeof l);
+    a2 += h - l;
+    std::memcpy(&h, hi + 12, sizeof h);
+    std::memcpy(&l, lo + 12, sizeof l);
+    a3 += h - l;
+  }
+  for (int i = 0; i < 4; ++i) {
+    out[i] = static_cast<float>(a0[i]);
+    out[4 + i] = static_cast<float>(a1[i]);
+    out[8 + i] = static_cast<float>(a2[i]);
+    out[12 + i] = static_cast<float>(a3[i]);
+  }
+}
+#endif
+
+/// 16 parents' sums (see row_chunk_portable), with the widest lanes the CPU has.
+inline void row_chunk(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, float* out) {
+#if defined(ARTICULATE_SEARCH_ROW_CHUNK_AVX2)
+  static const bool avx2 = __builtin_cpu_supports("avx2") != 0;
+  if (avx2) return row_chunk_avx2(base, taps, ntaps, out);
+#endif
+  row_chunk_portable(base, taps, ntaps, out);
+}
+}  // namespace detail
+
 /// Per-row and per-column prefix sums of an image (1-D integral images along each axis):
 /// the sum of any row or column run in O(1).
 class row_prefix_sums {
@@ -216,39 +299,34 @@ class row_prefix_sums {
     }
     return c;
   }
-  /// template_sum(t, p0 + (k, 0)) cast to float, for k < count, into out[k]; `c` is
+  /// template_sum(t, p0 + (k, 0)) cast to float, for k < count, into out[k * stride]; `c` is
   /// compile(t). Bit for bit the same numbers: each pixel adds the same differences in the
   /// same order, only many parent pixels are processed side by side (a loop the compiler
   /// vectorises). Parents whose rectangle leaves the image take template_sum.
   void template_row(const limb_template& t, const compiled_template& c, const point2i& p0, index_t count,
-                    float* out) const {
+                    float* out, std::ptrdiff_t stride = 1) const {
     const index_t w = width(), h = height();
     index_t k0 = count, k1 = count;  // [k0, k1): parents whose rectangle lies inside
     if (p0.y() + c.lo_y >= 0 && p0.y() + c.hi_y < h) {
       k0 = std::clamp<index_t>(-c.lo_x - p0.x(), 0, count);
       k1 = std::clamp<index_t>(w - c.hi_x - p0.x(), k0, count);
     }
-    for (index_t k = 0; k < k0; ++k) out[k] = static_cast<float>(template_sum(t, point2i(p0.x() + k, p0.y())));
+    for (index_t k = 0; k < k0; ++k) out[k * stride] = static_cast<float>(template_sum(t, point2i(p0.x() + k, p0.y())));
     const double* base = c.by_columns ? cols_.data() + p0.y() * cols_.cols() + p0.x()
                                       : rows_.data() + p0.y() * rows_.cols() + p0.x();
     const std::size_t ntaps = c.taps.size();
-    constexpr index_t lanes = 8;
     index_t k = k0;
-    for (; k + lanes <= k1; k += lanes) {
-      double acc[lanes] = {};
-      for (std::size_t r = 0; r < ntaps; r += 2) {
-        const double* hi = base + c.taps[r] + k;
-        const double* lo = base + c.taps[r + 1] + k;
-        for (index_t i = 0; i < lanes; ++i) acc[i] += hi[i] - lo[i];
-      }
-      for (index_t i = 0; i < lanes; ++i) out[k + i] = static_cast<float>(acc[i]);
+    float chunk[detail::row_lanes];
+    for (; k + detail::row_lanes <= k1; k += detail::row_lanes) {
+      detail::row_chunk(base + k, c.taps.data(), ntaps, chunk);
+      for (index_t i = 0; i < detail::row_lanes; ++i) out[(k + i) * stride] = chunk[i];
     }
     for (; k < k1; ++k) {
       double s = 0.0;
       for (std::size_t r = 0; r < ntaps; r += 2) s += base[c.taps[r] + k] - base[c.taps[r + 1] + k];
-      out[k] = static_cast<float>(s);
+      out[k * stride] = static_cast<float>(s);
     }
-    for (k = k1; k < count; ++k) out[k] = static_cast<float>(template_sum(t, point2i(p0.x() + k, p0.y())));
+    for (k = k1; k < count; ++k) out[k * stride] = static_cast<float>(template_sum(t, point2i(p0.x() + k, p0.y())));
   }
   /// Sum over the limb rectangle and the number of pixels it covers inside the image.
   [[nodiscard]] std::pair<double, index_t> limb_sum(const point2d& a, const point2d& b, double w) const {

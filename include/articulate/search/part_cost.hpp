@@ -67,12 +67,13 @@ concept bindable_part_cost = part_cost<C> && requires(const C& c, const std::vec
   { c.bind(offs, w)(point2i(), std::size_t{0}) } -> std::convertible_to<float>;
 };
 
-/// Optional batch path of a bound scorer: score_row(l, p0, count, out) writes the cost of
-/// offset l for the parents p0 + (k, 0), k < count, into out[k] — the same floats as
-/// calling the scorer one parent at a time (the search relies on that; tests check it).
+/// Optional batch path of a bound scorer: score_row(l, p0, count, out, stride) writes the
+/// cost of offset l for the parents p0 + (k, 0), k < count, into out[k * stride] — the same
+/// floats as calling the scorer one parent at a time (the search relies on that; tests
+/// check it).
 template <class B>
-concept row_scorer = requires(const B& b, std::size_t l, const point2i& p, index_t count, float* out) {
-  b.score_row(l, p, count, out);
+concept row_scorer = requires(const B& b, std::size_t l, const point2i& p, index_t count, float* out, std::ptrdiff_t stride) {
+  b.score_row(l, p, count, out, stride);
 };
 
 /// Generic binding: calls the cost with (p, p + offsets[l], w).

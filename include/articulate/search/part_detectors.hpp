@@ -52,9 +52,9 @@ class rectangle_colour_cost {
     [[nodiscard]] float operator()(const point2i& p, std::size_t l) const {
       return static_cast<float>(sums_->template_sum(templates_[l], p));
     }
-    /// out[k] = (*this)(p0 + (k, 0), l) for k < count.
-    void score_row(std::size_t l, const point2i& p0, index_t count, float* out) const {
-      sums_->template_row(templates_[l], compiled_[l], p0, count, out);
+    /// out[k * stride] = (*this)(p0 + (k, 0), l) for k < count.
+    void score_row(std::size_t l, const point2i& p0, index_t count, float* out, std::ptrdiff_t stride = 1) const {
+      sums_->template_row(templates_[l], compiled_[l], p0, count, out, stride);
     }
 
    private:

@@ -117,13 +117,16 @@ struct fusion_candidate {
   return t;
 }
 
-/// An integer key ordered like (score, l) under float <: the usual sign-flip of the float's
-/// bits (-0 is first made +0, the two compare equal), the offset index in the low bits.
-[[nodiscard]] inline std::uint64_t order_key(float score, std::size_t l) noexcept {
-  const auto u = std::bit_cast<std::uint32_t>(score + 0.0f);
-  const std::uint32_t k = (u & 0x80000000u) != 0 ? ~u : (u | 0x80000000u);
-  return (static_cast<std::uint64_t>(k) << 32) | static_cast<std::uint64_t>(l);
+/// An integer ordered like the float under <: the sign-magnitude bits folded to two's
+/// complement (-0 is first made +0, the two compare equal). Every non-NaN float maps below
+/// dead_key, which marks removed candidates.
+[[nodiscard]] inline std::int32_t order_key(float score) noexcept {
+  const auto i = std::bit_cast<std::int32_t>(score + 0.0f);
+  return i ^ ((i >> 31) & 0x7fffffff);
 }
+inline constexpr std::int32_t dead_key = std::numeric_limits<std::int32_t>::max();
+/// Keys are scanned in blocks of this many, each with its minimum kept up to date.
+inline constexpr std::size_t key_block = 16;
 
 /// Leaf children with at most this many offsets get a precomputed offset-pair conflict
 /// table (L^2 bits) for the fast first-fusion path.
@@ -284,7 +287,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   std::size_t cur_n = 0, nxt_n = 0;
   std::vector<detail::fusion_candidate> cand;
   std::vector<index_t> fused;  // joints of the partial so far
-  std::vector<std::uint64_t> keys, alive;
+  std::vector<std::int32_t> keys, block_min;
   std::vector<float> leaf_score, row_costs;
   // True when pos (a probe) is closer than sigma to a kept partial, over the fused joints.
   auto close_to_kept = [&](const point2i* pos) {
@@ -322,19 +325,28 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   // Leaf edges: which offset pairs are closer than sigma. When a leaf child is fused into a
   // single partial, two candidates differ only in the leaf's position, so this table is
   // exactly wprune's diff test.
-  std::vector<std::vector<std::uint64_t>> conflicts(nu);
+  struct conflict_table {
+    std::vector<std::vector<std::uint32_t>> kill;    // per offset: the others closer than sigma
+    std::vector<std::vector<std::uint32_t>> blocks;  // per offset: key blocks it and its kill list touch
+  };
+  std::vector<conflict_table> conflicts(nu);
   for (index_t j = 0; j < n; ++j) {
     const auto& offs = model.limbs[static_cast<std::size_t>(j)].offsets;
     if (j == tree.root() || !tree.children(j).empty() || offs.size() > detail::max_conflict_offsets) continue;
-    const std::size_t L = offs.size(), words = (L + 63) / 64;
+    const std::size_t L = offs.size();
     auto& cf = conflicts[static_cast<std::size_t>(j)];
-    cf.assign(L * words, 0);
-    for (std::size_t a = 0; a < L; ++a)
+    cf.kill.assign(L, {});
+    cf.blocks.assign(L, {});
+    for (std::size_t a = 0; a < L; ++a) {
+      auto& bl = cf.blocks[a];
       for (std::size_t b = 0; b < L; ++b) {
         const point2i e = offs[a] - offs[b];
-        if (a == b || static_cast<std::int64_t>(e.x() * e.x() + e.y() * e.y()) < too_close)
-          cf[a * words + (b >> 6)] |= std::uint64_t{1} << (b & 63);
+        const bool close = a != b && static_cast<std::int64_t>(e.x() * e.x() + e.y() * e.y()) < too_close;
+        if (close) cf.kill[a].push_back(static_cast<std::uint32_t>(b));
+        const auto blk = static_cast<std::uint32_t>(b / detail::key_block);
+        if ((close || a == b) && (bl.empty() || bl.back() != blk)) bl.push_back(blk);
       }
+    }
   }
 
   // Bottom-up (sec. 4.5): children before parents.
@@ -371,20 +383,28 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
       while (s1 < slots && t.pixels[s1].y() == y) ++s1;
       const index_t x0 = t.pixels[s0].x(), rw = t.pixels[s1 - 1].x() - x0 + 1;
       if constexpr (admits_all && row_scorer<scorer_t>) {
-        // Dense rows: score every offset for the whole row in one pass per offset.
+        // Dense rows (>= 1/4 of the pixels in the row's span have a slot): score every
+        // offset for blocks of row_block parents at a time, block by block, so successive
+        // offsets (neighbours in R) reuse the prefix sums just read. The span is padded to
+        // whole blocks (a few extra parents scored and ignored).
+        constexpr index_t row_block = 16;
+        const index_t padded = (rw + row_block - 1) / row_block * row_block;
         std::size_t need = 0;
         for (auto& e : edges) {
-          e.batched = 2 * static_cast<index_t>(s1 - s0) >= rw;
+          e.batched = 4 * static_cast<index_t>(s1 - s0) >= rw;
           e.cost_base = need;
-          if (e.batched) need += model.limbs[static_cast<std::size_t>(e.c)].offsets.size() * static_cast<std::size_t>(rw);
+          if (e.batched) need += model.limbs[static_cast<std::size_t>(e.c)].offsets.size() * static_cast<std::size_t>(padded);
         }
         if (row_costs.size() < need) row_costs.resize(need);
         for (auto& e : edges) {
           if (!e.batched) continue;
           const auto& sc = bound[k_of[static_cast<std::size_t>(e.c)]];
           const std::size_t L = model.limbs[static_cast<std::size_t>(e.c)].offsets.size();
-          for (std::size_t l = 0; l < L; ++l)
-            sc.score_row(l, point2i(x0, y), rw, row_costs.data() + e.cost_base + l * static_cast<std::size_t>(rw));
+          for (index_t xb = 0; xb < padded; xb += row_block)
+            for (std::size_t l = 0; l < L; ++l)
+              sc.score_row(l, point2i(x0 + xb, y), row_block,
+                           row_costs.data() + e.cost_base + static_cast<std::size_t>(xb) * L + l,
+                           static_cast<std::ptrdiff_t>(L));
         }
       }
       for (std::size_t s = s0; s < s1; ++s) {
@@ -404,47 +424,56 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
           const std::ptrdiff_t cbase = (p.y() - t.domain.y) * ct.domain.width + (p.x() - t.domain.x);
           auto cost_of = [&](std::size_t l) -> float {
             if constexpr (admits_all && row_scorer<scorer_t>)
-              if (e.batched) return row_costs[e.cost_base + l * static_cast<std::size_t>(rw) + xi];
+              if (e.batched) return row_costs[e.cost_base + xi * L + l];
             return scorer(p, l);
           };
           const auto& sub = subtree[static_cast<std::size_t>(c)];
           nxt_n = 0;
           const auto& cf = conflicts[static_cast<std::size_t>(c)];
-          if (e.leaf && cur_n == 1 && !cf.empty()) {
+          if (e.leaf && cur_n == 1 && !cf.kill.empty()) {
             // Fast path: one partial and a leaf child, so a candidate is one offset and
             // wprune's diff test is the precomputed conflict table. Greedy in (score, l)
             // order, which is the order by_score gives these candidates.
-            const std::size_t words = (L + 63) / 64;
-            keys.resize(L);
+            constexpr std::size_t bw = detail::key_block;
+            const std::size_t nb = (L + bw - 1) / bw;
+            keys.assign(nb * bw, detail::dead_key);
             leaf_score.resize(L);
-            alive.assign(words, 0);
+            block_min.resize(nb);
             std::size_t generated = 0;
+            const float* row_cost = nullptr;
+            if constexpr (admits_all && row_scorer<scorer_t>)
+              if (e.batched) row_cost = row_costs.data() + e.cost_base + xi * L;
             for (std::size_t l = 0; l < L; ++l) {
               if (ct.slot[static_cast<std::size_t>(cbase + e.delta[l])] < 0 || !is_admitted(c, s, l)) continue;
-              const float cost = cost_of(l);
+              const float cost = row_cost != nullptr ? row_cost[l] : scorer(p, l);
               ++result.psi_evals;
               if (!(cost < std::numeric_limits<float>::infinity())) continue;
               leaf_score[l] = cur_score[0] + (cost + 0.0f);
-              keys[l] = detail::order_key(leaf_score[l], l);
-              alive[l >> 6] |= std::uint64_t{1} << (l & 63);
+              keys[l] = detail::order_key(leaf_score[l]);
+              if (keys[l] == detail::dead_key) keys[l] = detail::dead_key - 1;  // NaN: after everything
               ++generated;
             }
             result.wprune_inputs += generated;
             fused.insert(fused.end(), sub.begin(), sub.end());
+            auto refresh = [&](std::size_t b) {
+              std::int32_t m = detail::dead_key;
+              for (std::size_t u = b * bw; u < (b + 1) * bw; ++u) m = std::min(m, keys[u]);
+              block_min[b] = m;
+            };
+            for (std::size_t b = 0; b < nb; ++b) refresh(b);
             while (nxt_n < M) {
-              bool any = false;
-              std::uint64_t best = 0;
-              for (std::size_t w = 0; w < words; ++w)
-                for (std::uint64_t bits = alive[w]; bits != 0; bits &= bits - 1) {
-                  const std::uint64_t key = keys[w * 64 + static_cast<std::size_t>(std::countr_zero(bits))];
-                  if (!any || key < best) best = key;
-                  any = true;
-                }
-              if (!any) break;
-              const auto l = static_cast<std::size_t>(best & 0xffffffffu);
-              const std::uint64_t* kill = cf.data() + l * words;
-              for (std::size_t w = 0; w < words; ++w) alive[w] &= ~kill[w];
-              alive[l >> 6] &= ~(std::uint64_t{1} << (l & 63));
+              // The smallest key: the first block holding it, then its first offset there
+              // (ties go to the lower offset, as by_score orders them).
+              std::size_t bb = 0;
+              for (std::size_t b = 1; b < nb; ++b)
+                if (block_min[b] < block_min[bb]) bb = b;
+              const std::int32_t best = block_min[bb];
+              if (best == detail::dead_key) break;
+              std::size_t l = bb * bw;
+              while (keys[l] != best) ++l;
+              for (const std::uint32_t b : cf.kill[l]) keys[b] = detail::dead_key;
+              keys[l] = detail::dead_key;
+              for (const std::uint32_t b : cf.blocks[l]) refresh(b);
               nxt_score[nxt_n] = leaf_score[l];
               std::copy_n(cur_pos.begin(), n, nxt_pos.begin() + static_cast<std::ptrdiff_t>(nxt_n * nu));
               nxt_pos[nxt_n * nu + static_cast<std::size_t>(c)] = p + offs[l];
