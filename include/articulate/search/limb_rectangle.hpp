@@ -107,13 +107,12 @@ struct limb_template {
     return t;
   }
   // The pixel set is convex along both axes, so each column is one run.
+  // Rows come in increasing dy, so a column's first row is the last one written going
+  // up and its last row the last one written going down (min / max by plain fills).
   std::vector<index_t> c0(static_cast<std::size_t>(ncols), t.hi_y + 1), c1(static_cast<std::size_t>(ncols), t.lo_y - 1);
-  for (const auto& r : rows)
-    for (index_t x = r.dx0; x <= r.dx1; ++x) {
-      auto k = static_cast<std::size_t>(x - t.lo_x);
-      c0[k] = std::min(c0[k], r.dy);
-      c1[k] = std::max(c1[k], r.dy);
-    }
+  for (auto it = rows.rbegin(); it != rows.rend(); ++it)
+    std::fill(c0.begin() + (it->dx0 - t.lo_x), c0.begin() + (it->dx1 - t.lo_x + 1), it->dy);
+  for (const auto& r : rows) std::fill(c1.begin() + (r.dx0 - t.lo_x), c1.begin() + (r.dx1 - t.lo_x + 1), r.dy);
   t.by_columns = true;
   for (index_t k = 0; k < ncols; ++k)
     if (c0[static_cast<std::size_t>(k)] <= c1[static_cast<std::size_t>(k)])
@@ -123,10 +122,10 @@ struct limb_template {
 
 namespace detail {
 inline constexpr index_t row_lanes = 16;
-/// out[i] = float(sum over runs r, in order, of base[i + taps[2r]] - base[i + taps[2r + 1]])
+/// out[i] = sum over runs r, in order, of base[i + taps[2r]] - base[i + taps[2r + 1]]
 /// for 16 consecutive parents i: each lane adds the same differences in the same order as
 /// the one-parent loop (so the floats are identical), the lanes side by side.
-inline void row_chunk_portable(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, float* out) {
+inline void row_chunk_portable(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, double* out) {
 #if defined(__GNUC__)
   // GCC/Clang vector extensions: plain IEEE double lanes, lowered to SSE2 (or wider) ops.
   using v2d = double __attribute__((vector_size(16)));
@@ -150,12 +149,12 @@ inline void row_chunk_portable(const double* base, const std::ptrdiff_t* taps, s
   }
   const v2d acc[8] = {a0, a1, a2, a3, a4, a5, a6, a7};
   for (int v = 0; v < 8; ++v)
-    for (int i = 0; i < 2; ++i) out[2 * v + i] = static_cast<float>(acc[v][i]);
+    for (int i = 0; i < 2; ++i) out[2 * v + i] = acc[v][i];
 #else
   double acc[row_lanes] = {};
   for (std::size_t r = 0; r < ntaps; r += 2)
     for (index_t i = 0; i < row_lanes; ++i) acc[i] += base[taps[r] + i] - base[taps[r + 1] + i];
-  for (index_t i = 0; i < row_lanes; ++i) out[i] = static_cast<float>(acc[i]);
+  for (index_t i = 0; i < row_lanes; ++i) out[i] = acc[i];
 #endif
 }
 
@@ -164,7 +163,7 @@ inline void row_chunk_portable(const double* base, const std::ptrdiff_t* taps, s
 /// row_chunk_portable with 4-wide lanes, for x86-64 CPUs that have AVX2 (the library is
 /// built for baseline x86-64, so this is picked at run time). Same adds in the same order.
 __attribute__((target("avx2"))) inline void row_chunk_avx2(const double* base, const std::ptrdiff_t* taps,
-                                                             std::size_t ntaps, float* out) {
+                                                             std::size_t ntaps, double* out) {
   using v4d = double __attribute__((vector_size(32)));
   v4d a0 = {}, a1 = {}, a2 = {}, a3 = {}, h, l;
   for (std::size_t r = 0; r < ntaps; r += 2) {
@@ -184,16 +183,27 @@ __attribute__((target("avx2"))) inline void row_chunk_avx2(const double* base, c
     a3 += h - l;
   }
   for (int i = 0; i < 4; ++i) {
-    out[i] = static_cast<float>(a0[i]);
-    out[4 + i] = static_cast<float>(a1[i]);
-    out[8 + i] = static_cast<float>(a2[i]);
-    out[12 + i] = static_cast<float>(a3[i]);
+    out[i] = a0[i];
+    out[4 + i] = a1[i];
+    out[8 + i] = a2[i];
+    out[12 + i] = a3[i];
   }
 }
 #endif
 
+/// The same sums for the last count < 16 parents of a row.
+inline void row_tail(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, index_t count, double* out) {
+  double acc[row_lanes] = {};
+  for (std::size_t r = 0; r < ntaps; r += 2) {
+    const double* hi = base + taps[r];
+    const double* lo = base + taps[r + 1];
+    for (index_t i = 0; i < count; ++i) acc[i] += hi[i] - lo[i];
+  }
+  for (index_t i = 0; i < count; ++i) out[i] = acc[i];
+}
+
 /// 16 parents' sums (see row_chunk_portable), with the widest lanes the CPU has.
-inline void row_chunk(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, float* out) {
+inline void row_chunk(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, double* out) {
 #if defined(ARTICULATE_SEARCH_ROW_CHUNK_AVX2)
   static const bool avx2 = __builtin_cpu_supports("avx2") != 0;
   if (avx2) return row_chunk_avx2(base, taps, ntaps, out);
@@ -301,32 +311,16 @@ class row_prefix_sums {
   }
   /// template_sum(t, p0 + (k, 0)) cast to float, for k < count, into out[k * stride]; `c` is
   /// compile(t). Bit for bit the same numbers: each pixel adds the same differences in the
-  /// same order, only many parent pixels are processed side by side (a loop the compiler
-  /// vectorises). Parents whose rectangle leaves the image take template_sum.
+  /// same order, only many parent pixels are processed side by side (detail::row_chunk).
+  /// Parents whose rectangle leaves the image take template_sum.
   void template_row(const limb_template& t, const compiled_template& c, const point2i& p0, index_t count,
                     float* out, std::ptrdiff_t stride = 1) const {
-    const index_t w = width(), h = height();
-    index_t k0 = count, k1 = count;  // [k0, k1): parents whose rectangle lies inside
-    if (p0.y() + c.lo_y >= 0 && p0.y() + c.hi_y < h) {
-      k0 = std::clamp<index_t>(-c.lo_x - p0.x(), 0, count);
-      k1 = std::clamp<index_t>(w - c.hi_x - p0.x(), k0, count);
-    }
-    for (index_t k = 0; k < k0; ++k) out[k * stride] = static_cast<float>(template_sum(t, point2i(p0.x() + k, p0.y())));
-    const double* base = c.by_columns ? cols_.data() + p0.y() * cols_.cols() + p0.x()
-                                      : rows_.data() + p0.y() * rows_.cols() + p0.x();
-    const std::size_t ntaps = c.taps.size();
-    index_t k = k0;
-    float chunk[detail::row_lanes];
-    for (; k + detail::row_lanes <= k1; k += detail::row_lanes) {
-      detail::row_chunk(base + k, c.taps.data(), ntaps, chunk);
-      for (index_t i = 0; i < detail::row_lanes; ++i) out[(k + i) * stride] = chunk[i];
-    }
-    for (; k < k1; ++k) {
-      double s = 0.0;
-      for (std::size_t r = 0; r < ntaps; r += 2) s += base[c.taps[r] + k] - base[c.taps[r + 1] + k];
-      out[k * stride] = static_cast<float>(s);
-    }
-    for (k = k1; k < count; ++k) out[k * stride] = static_cast<float>(template_sum(t, point2i(p0.x() + k, p0.y())));
+    template_row_impl(t, c, p0, count, out, stride);
+  }
+  /// The same sums as doubles (out[k] = template_sum(t, p0 + (k, 0))).
+  void template_row_sums(const limb_template& t, const compiled_template& c, const point2i& p0, index_t count,
+                         double* out) const {
+    template_row_impl(t, c, p0, count, out, 1);
   }
   /// Sum over the limb rectangle and the number of pixels it covers inside the image.
   [[nodiscard]] std::pair<double, index_t> limb_sum(const point2d& a, const point2d& b, double w) const {
@@ -340,6 +334,32 @@ class row_prefix_sums {
   }
 
  private:
+  template <class Out>
+  void template_row_impl(const limb_template& t, const compiled_template& c, const point2i& p0, index_t count,
+                         Out* out, std::ptrdiff_t stride) const {
+    const index_t w = width(), h = height();
+    index_t k0 = count, k1 = count;  // [k0, k1): parents whose rectangle lies inside
+    if (p0.y() + c.lo_y >= 0 && p0.y() + c.hi_y < h) {
+      k0 = std::clamp<index_t>(-c.lo_x - p0.x(), 0, count);
+      k1 = std::clamp<index_t>(w - c.hi_x - p0.x(), k0, count);
+    }
+    for (index_t k = 0; k < k0; ++k) out[k * stride] = static_cast<Out>(template_sum(t, point2i(p0.x() + k, p0.y())));
+    const double* base = c.by_columns ? cols_.data() + p0.y() * cols_.cols() + p0.x()
+                                      : rows_.data() + p0.y() * rows_.cols() + p0.x();
+    const std::size_t ntaps = c.taps.size();
+    index_t k = k0;
+    double chunk[detail::row_lanes];
+    for (; k + detail::row_lanes <= k1; k += detail::row_lanes) {
+      detail::row_chunk(base + k, c.taps.data(), ntaps, chunk);
+      for (index_t i = 0; i < detail::row_lanes; ++i) out[(k + i) * stride] = static_cast<Out>(chunk[i]);
+    }
+    if (k < k1) {
+      detail::row_tail(base + k, c.taps.data(), ntaps, k1 - k, chunk);
+      for (index_t i = 0; i < k1 - k; ++i) out[(k + i) * stride] = static_cast<Out>(chunk[i]);
+    }
+    for (k = k1; k < count; ++k) out[k * stride] = static_cast<Out>(template_sum(t, point2i(p0.x() + k, p0.y())));
+  }
+
   image<double> rows_, cols_;  // rows_(y, x) = sum of row y before x; cols_(y, x) = of column x above y
 };
 

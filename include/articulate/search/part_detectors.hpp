@@ -15,6 +15,7 @@
 #include <articulate/core/image.hpp>
 #include <articulate/search/limb_rectangle.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -134,6 +135,23 @@ class limb_occupancy {
     for (index_t y = 0; y < motion_mask.height(); ++y)
       for (index_t x = 0; x < motion_mask.width(); ++x) ones(y, x) = motion_mask(x, y) != 0 ? 1 : 0;
     sums_ = row_prefix_sums(image_view<const std::uint8_t>(ones));
+    // A 2-D integral image of the same 0/1 mask, for the O(1) bound of may_exceed.
+    const index_t w = motion_mask.width(), h = motion_mask.height();
+    area_ = image<std::int32_t>::Zero(h + 1, w + 1);
+    for (index_t y = 0; y < h; ++y)
+      for (index_t x = 0; x < w; ++x)
+        area_(y + 1, x + 1) = area_(y, x + 1) + area_(y + 1, x) - area_(y, x) + static_cast<std::int32_t>(ones(y, x));
+  }
+  /// False only when occupancy(t, p) <= threshold is certain: the rectangle lies inside the
+  /// image and its bounding box holds at most threshold * n moving pixels (n = the
+  /// rectangle's pixel count). Exact: the sums are integers, so s <= box count gives
+  /// s / n <= box / n (division is monotone). Lets P_limb skip most rectangles far from motion.
+  [[nodiscard]] bool may_exceed(const limb_template& t, index_t n, const point2i& p, double threshold) const {
+    if (t.runs.empty()) return true;
+    const index_t x0 = p.x() + t.lo_x, y0 = p.y() + t.lo_y, x1 = p.x() + t.hi_x + 1, y1 = p.y() + t.hi_y + 1;
+    if (x0 < 0 || y0 < 0 || x1 > width() || y1 > height()) return true;
+    const std::int32_t box = area_(y1, x1) - area_(y0, x1) - area_(y1, x0) + area_(y0, x0);
+    return static_cast<double>(box) / static_cast<double>(n) > threshold;
   }
   [[nodiscard]] double operator()(const point2i& p, const point2i& q, float w) const {
     const auto [s, n] = sums_.template_sum(limb_span_template(q - p, static_cast<double>(w)), p);
@@ -161,11 +179,37 @@ class limb_occupancy {
       }
     return n > 0 ? s / static_cast<double>(n) : 0.0;
   }
+  /// occupancy(t, p0 + (k, 0)) for k < count into out[k], the same doubles; c is compile(t).
+  /// Parents whose rectangle lies inside the image are summed side by side.
+  void occupancy_row(const limb_template& t, const row_prefix_sums::compiled_template& c, const point2i& p0,
+                     index_t count, double* out) const {
+    if (t.runs.empty()) {
+      std::fill(out, out + count, 0.0);
+      return;
+    }
+    const index_t w = width(), h = height();
+    index_t k0 = count, k1 = count;  // [k0, k1): inside, as in occupancy()
+    if (p0.y() + t.lo_y >= 0 && p0.y() + t.hi_y < h) {
+      k0 = std::clamp<index_t>(-t.lo_x - p0.x(), 0, count);
+      k1 = std::clamp<index_t>(w - t.hi_x - p0.x(), k0, count);
+    }
+    for (index_t k = 0; k < k0; ++k) out[k] = occupancy(t, point2i(p0.x() + k, p0.y()));
+    if (k1 > k0) {
+      index_t n = 0;
+      for (const auto& r : t.runs) n += r.dx1 - r.dx0 + 1;
+      sums_.template_row_sums(t, c, point2i(p0.x() + k0, p0.y()), k1 - k0, out + k0);
+      for (index_t k = k0; k < k1; ++k) out[k] = out[k] / static_cast<double>(n);
+    }
+    for (index_t k = k1; k < count; ++k) out[k] = occupancy(t, point2i(p0.x() + k, p0.y()));
+  }
+  /// A template compiled for this mask's prefix sums (for occupancy_row).
+  [[nodiscard]] row_prefix_sums::compiled_template compile(const limb_template& t) const { return sums_.compile(t); }
   [[nodiscard]] index_t width() const noexcept { return sums_.width(); }
   [[nodiscard]] index_t height() const noexcept { return sums_.height(); }
 
  private:
   row_prefix_sums sums_;
+  image<std::int32_t> area_;
 };
 
 }  // namespace articulate::search

@@ -42,26 +42,119 @@ struct sequence_admission {
   std::vector<std::vector<limb_template>> templates;           ///< per joint and offset (with motion)
   double threshold = 0.5;
 
-  /// Rasterises every limb once, so P_limb costs O(rows) look-ups per candidate.
+  /// Rasterises every limb once (joints locked by then are skipped, identical edges share
+  /// the work), so P_limb costs O(rows) look-ups per candidate; and paints each joint's
+  /// windows into a map, so the window test is one look-up. Call after setting the fields.
   void bind(const tree_model& model) {
-    templates.assign(static_cast<std::size_t>(model.tree.size()), {});
+    const auto n = static_cast<std::size_t>(model.tree.size());
+    window_box_.assign(n, rect{});
+    window_map_.assign(n, {});
+    for (std::size_t j = 0; j < std::min(n, windows.size()); ++j) {
+      rect box{};
+      for (const auto& r : windows[j]) box = unite(box, r);
+      window_box_[j] = box;
+      window_map_[j].assign(static_cast<std::size_t>(box.area()), 0);
+      for (const auto& r : windows[j])
+        for (index_t y = r.y; y < r.bottom(); ++y)
+          std::fill_n(window_map_[j].begin() + (y - box.y) * box.width + (r.x - box.x), r.width, std::uint8_t{1});
+    }
+    templates.assign(n, {});
+    compiled_.assign(n, {});
     if (motion == nullptr) return;
     for (index_t j = 0; j < model.tree.size(); ++j) {
-      if (j == model.tree.root()) continue;
-      const auto& lb = model.limbs[static_cast<std::size_t>(j)];
-      for (const auto& o : lb.offsets)
-        templates[static_cast<std::size_t>(j)].push_back(make_limb_template(o, static_cast<double>(lb.width)));
+      const auto ju = static_cast<std::size_t>(j);
+      if (j == model.tree.root() || (!locked.empty() && !locked[ju].empty())) continue;
+      const auto& lb = model.limbs[ju];
+      bool shared = false;
+      for (index_t k = 0; k < j && !shared; ++k) {
+        const auto& lk = model.limbs[static_cast<std::size_t>(k)];
+        if (!templates[static_cast<std::size_t>(k)].empty() && lk.width == lb.width && lk.offsets == lb.offsets) {
+          templates[ju] = templates[static_cast<std::size_t>(k)];
+          compiled_[ju] = compiled_[static_cast<std::size_t>(k)];
+          shared = true;
+        }
+      }
+      if (shared) continue;
+      for (const auto& o : lb.offsets) {
+        templates[ju].push_back(make_limb_template(o, static_cast<double>(lb.width)));
+        compiled_[ju].push_back(motion->compile(templates[ju].back()));
+      }
     }
+    pixels_.assign(n, {});
+    for (std::size_t j = 0; j < n; ++j)
+      for (const auto& t : templates[j]) {
+        index_t c = 0;
+        for (const auto& r : t.runs) c += r.dx1 - r.dx0 + 1;
+        pixels_[j].push_back(c);
+      }
+  }
+  /// P_limb > threshold, with the O(1) bound first (see limb_occupancy::may_exceed).
+  [[nodiscard]] bool moving(std::size_t j, std::size_t l, const point2i& p) const {
+    const auto& t = templates[j][l];
+    if (j < pixels_.size() && !pixels_[j].empty() && !motion->may_exceed(t, pixels_[j][l], p, threshold)) return false;
+    return motion->occupancy(t, p) > threshold;
+  }
+  [[nodiscard]] bool in_window(std::size_t j, const point2i& q) const {
+    if (j >= window_box_.size()) {  // not bound: test the rectangles
+      for (const auto& r : windows[j])
+        if (r.contains(q.x(), q.y())) return true;
+      return false;
+    }
+    const rect& b = window_box_[j];
+    return b.contains(q.x(), q.y()) &&
+           window_map_[j][static_cast<std::size_t>((q.y() - b.y) * b.width + (q.x() - b.x))] != 0;
   }
   [[nodiscard]] bool operator()(index_t j, const point2i& p, const point2i& q, std::size_t l) const {
     const auto ju = static_cast<std::size_t>(j);
     if (!locked.empty() && !locked[ju].empty())
       return std::find(locked[ju].begin(), locked[ju].end(), q) != locked[ju].end();
-    for (const auto& r : windows[ju])
-      if (r.contains(q.x(), q.y())) return true;
+    if (in_window(ju, q)) return true;
     if (motion == nullptr || l == root_offset) return false;
-    return motion->occupancy(templates[ju][l], p) > threshold;
+    return moving(ju, l, p);
   }
+  /// out[k] = (*this)(j, p, p + offset, l) for the parents p = p0 + (k, 0), k < count (see
+  /// row_admission): P_limb is computed for the whole row at once when many need it.
+  void admit_row(index_t j, const point2i& p0, const point2i& offset, std::size_t l, index_t count,
+                 std::uint8_t* out) const {
+    const auto ju = static_cast<std::size_t>(j);
+    index_t need = 0;
+    for (index_t k = 0; k < count; ++k) {
+      const point2i p(p0.x() + k, p0.y());
+      if (!locked.empty() && !locked[ju].empty()) {
+        out[k] = (*this)(j, p, point2i(p + offset), l) ? 1 : 0;
+        continue;
+      }
+      out[k] = in_window(ju, point2i(p + offset)) ? 1 : 0;
+      need += out[k] == 0 ? 1 : 0;
+    }
+    if (need == 0 || motion == nullptr || l == root_offset || (!locked.empty() && !locked[ju].empty())) return;
+    // The O(1) bound clears most parents; the rest get P_limb, for the whole row at once
+    // when many need it.
+    index_t left = 0;
+    for (index_t k = 0; k < count; ++k) {
+      if (out[k] != 0) continue;
+      const bool maybe = motion->may_exceed(templates[ju][l], pixels_[ju][l], point2i(p0.x() + k, p0.y()), threshold);
+      out[k] = maybe ? 2 : 0;  // 2: still to decide
+      left += maybe ? 1 : 0;
+    }
+    if (left == 0) return;
+    if (4 * left < count) {
+      for (index_t k = 0; k < count; ++k)
+        if (out[k] == 2) out[k] = motion->occupancy(templates[ju][l], point2i(p0.x() + k, p0.y())) > threshold ? 1 : 0;
+      return;
+    }
+    occ_.resize(static_cast<std::size_t>(count));
+    motion->occupancy_row(templates[ju][l], compiled_[ju][l], p0, count, occ_.data());
+    for (index_t k = 0; k < count; ++k)
+      if (out[k] == 2) out[k] = occ_[static_cast<std::size_t>(k)] > threshold ? 1 : 0;
+  }
+
+ private:
+  std::vector<rect> window_box_;
+  std::vector<std::vector<std::uint8_t>> window_map_;
+  std::vector<std::vector<row_prefix_sums::compiled_template>> compiled_;
+  std::vector<std::vector<index_t>> pixels_;  // per joint and offset: the template's pixel count
+  mutable std::vector<double> occ_;  // scratch of admit_row (one search at a time per object)
 };
 static_assert(location_admission<sequence_admission>);
 
@@ -136,7 +229,6 @@ template <part_cost_set Costs>
   admit.windows = detail::windows_about(previous, n, o.window);
   admit.threshold = o.motion_threshold;
   admit.motion = motion ? &*motion : nullptr;
-  admit.bind(model);
 
   tree_model m = model;
   rect root_box{};
@@ -179,6 +271,7 @@ template <part_cost_set Costs>
     }
   }
   // Stage 2 (or the only stage): the whole tree.
+  admit.bind(model);
   tree_search_result r = search_tree(m, costs, width, height, o.search, admit);
   r.psi_evals += first.psi_evals;
   r.wprune_inputs += first.wprune_inputs;

@@ -49,6 +49,14 @@ concept location_admission = requires(const A& a, index_t j, const point2i& p, s
   { a(j, p, p, l) } -> std::convertible_to<bool>;
 };
 
+/// Optional batch form: admit_row(j, p0, offset, l, count, out) sets out[k] to the answer
+/// for the parent p0 + (k, 0) and its child at that parent + offset = R_j[l], k < count.
+template <class A>
+concept row_admission = location_admission<A> && requires(const A& a, index_t j, const point2i& p, std::size_t l,
+                                                          std::uint8_t* out) {
+  a.admit_row(j, p, p, l, index_t{1}, out);
+};
+
 /// Admits every location (single-image search, sec. 4.5).
 struct admit_all {
   [[nodiscard]] constexpr bool operator()(index_t, const point2i&, const point2i&, std::size_t) const noexcept {
@@ -196,7 +204,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
         }
       }
   }
-  std::vector<std::uint8_t> par_map, reach;
+  std::vector<std::uint8_t> par_map, reach, admit_buf;
   for (index_t j : tree.pre_order()) {
     if (j == tree.root()) continue;
     const auto& par = tables[static_cast<std::size_t>(tree.parent(j))];
@@ -228,16 +236,43 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
     } else {
       auto& bits = admitted[static_cast<std::size_t>(j)];
       bits.assign((par.pixels.size() * offs.size() + 63) / 64, 0);
-      for (std::size_t s = 0; s < par.pixels.size(); ++s) {
-        const point2i p = par.pixels[s];
-        for (std::size_t l = 0; l < offs.size(); ++l) {
-          const point2i q = p + offs[l];
-          if (inside(q) && model.allowed(j, q.x(), q.y()) && admit(j, p, q, l)) {
-            reach[static_cast<std::size_t>((q.y() - dom.y) * cw + (q.x() - dom.x))] = 1;
-            const std::size_t b = s * offs.size() + l;
-            bits[b >> 6] |= std::uint64_t{1} << (b & 63);
+      auto take = [&](std::size_t s, std::size_t l) {
+        const point2i q = par.pixels[s] + offs[l];
+        reach[static_cast<std::size_t>((q.y() - dom.y) * cw + (q.x() - dom.x))] = 1;
+        const std::size_t b = s * offs.size() + l;
+        bits[b >> 6] |= std::uint64_t{1} << (b & 63);
+      };
+      for (std::size_t s0 = 0; s0 < par.pixels.size();) {
+        // One parent row at a time (slots are in raster order).
+        const index_t y = par.pixels[s0].y();
+        std::size_t s1 = s0;
+        while (s1 < par.pixels.size() && par.pixels[s1].y() == y) ++s1;
+        const index_t x0 = par.pixels[s0].x(), rw = par.pixels[s1 - 1].x() - x0 + 1;
+        bool row_done = false;
+        if constexpr (row_admission<Admission>) {
+          if (4 * static_cast<index_t>(s1 - s0) >= rw) {
+            admit_buf.resize(static_cast<std::size_t>(rw));
+            for (std::size_t l = 0; l < offs.size(); ++l) {
+              admit.admit_row(j, point2i(x0, y), offs[l], l, rw, admit_buf.data());
+              for (std::size_t s = s0; s < s1; ++s) {
+                const point2i q = par.pixels[s] + offs[l];
+                if (admit_buf[static_cast<std::size_t>(par.pixels[s].x() - x0)] != 0 && inside(q) &&
+                    model.allowed(j, q.x(), q.y()))
+                  take(s, l);
+              }
+            }
+            row_done = true;
           }
         }
+        if (!row_done)
+          for (std::size_t s = s0; s < s1; ++s) {
+            const point2i p = par.pixels[s];
+            for (std::size_t l = 0; l < offs.size(); ++l) {
+              const point2i q = p + offs[l];
+              if (inside(q) && model.allowed(j, q.x(), q.y()) && admit(j, p, q, l)) take(s, l);
+            }
+          }
+        s0 = s1;
       }
       result.table_bytes += bits.size() * sizeof(std::uint64_t);
     }
@@ -356,7 +391,8 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
     bool leaf;
     std::vector<std::ptrdiff_t> delta;  // child slot index = parent's base + delta[l]
     std::size_t cost_base;              // into row_costs
-    bool batched;                       // this row's costs were scored in a batch
+    std::vector<std::uint8_t> batched;  // per offset: this row's costs were scored in a batch
+    bool any_batched;
   };
   std::vector<edge_state> edges;
   for (index_t i : tree.post_order()) {
@@ -370,7 +406,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
     t.back.assign(slots * M * nc, 0);
     edges.clear();
     for (index_t c : ch) {
-      edge_state e{c, &tables[static_cast<std::size_t>(c)], tree.children(c).empty(), {}, 0, false};
+      edge_state e{c, &tables[static_cast<std::size_t>(c)], tree.children(c).empty(), {}, 0, {}, false};
       const rect& cd = e.ct->domain;
       for (const auto& o : model.limbs[static_cast<std::size_t>(c)].offsets)
         e.delta.push_back((o.y() + t.domain.y - cd.y) * cd.width + (o.x() + t.domain.x - cd.x));
@@ -382,29 +418,47 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
       std::size_t s1 = s0;
       while (s1 < slots && t.pixels[s1].y() == y) ++s1;
       const index_t x0 = t.pixels[s0].x(), rw = t.pixels[s1 - 1].x() - x0 + 1;
-      if constexpr (admits_all && row_scorer<scorer_t>) {
-        // Dense rows (>= 1/4 of the pixels in the row's span have a slot): score every
-        // offset for blocks of row_block parents at a time, block by block, so successive
-        // offsets (neighbours in R) reuse the prefix sums just read. The span is padded to
-        // whole blocks (a few extra parents scored and ignored).
+      if constexpr (row_scorer<scorer_t>) {
+        // Offsets wanted by >= 1/4 of the row's span (every offset of a dense row when all
+        // are admitted) are scored for blocks of row_block parents at a time, block by
+        // block, so successive offsets (neighbours in R) reuse the prefix sums just read.
+        // The span is padded to whole blocks (a few extra parents scored and ignored).
         constexpr index_t row_block = 16;
         const index_t padded = (rw + row_block - 1) / row_block * row_block;
         std::size_t need = 0;
         for (auto& e : edges) {
-          e.batched = 4 * static_cast<index_t>(s1 - s0) >= rw;
+          const std::size_t L = model.limbs[static_cast<std::size_t>(e.c)].offsets.size();
+          e.batched.assign(L, 0);
+          e.any_batched = false;
+          if constexpr (admits_all) {
+            if (4 * static_cast<index_t>(s1 - s0) >= rw) {
+              std::fill(e.batched.begin(), e.batched.end(), std::uint8_t{1});
+              e.any_batched = true;
+            }
+          } else {
+            for (std::size_t l = 0; l < L; ++l) {
+              index_t wanted = 0;
+              for (std::size_t s = s0; s < s1; ++s) wanted += is_admitted(e.c, s, l) ? 1 : 0;
+              if (4 * wanted >= rw) {
+                e.batched[l] = 1;
+                e.any_batched = true;
+              }
+            }
+          }
           e.cost_base = need;
-          if (e.batched) need += model.limbs[static_cast<std::size_t>(e.c)].offsets.size() * static_cast<std::size_t>(padded);
+          if (e.any_batched) need += L * static_cast<std::size_t>(padded);
         }
         if (row_costs.size() < need) row_costs.resize(need);
         for (auto& e : edges) {
-          if (!e.batched) continue;
+          if (!e.any_batched) continue;
           const auto& sc = bound[k_of[static_cast<std::size_t>(e.c)]];
           const std::size_t L = model.limbs[static_cast<std::size_t>(e.c)].offsets.size();
           for (index_t xb = 0; xb < padded; xb += row_block)
             for (std::size_t l = 0; l < L; ++l)
-              sc.score_row(l, point2i(x0 + xb, y), row_block,
-                           row_costs.data() + e.cost_base + static_cast<std::size_t>(xb) * L + l,
-                           static_cast<std::ptrdiff_t>(L));
+              if (e.batched[l] != 0)
+                sc.score_row(l, point2i(x0 + xb, y), row_block,
+                             row_costs.data() + e.cost_base + static_cast<std::size_t>(xb) * L + l,
+                             static_cast<std::ptrdiff_t>(L));
         }
       }
       for (std::size_t s = s0; s < s1; ++s) {
@@ -422,9 +476,12 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
           const std::size_t L = offs.size();
           const auto& scorer = bound[k_of[static_cast<std::size_t>(c)]];
           const std::ptrdiff_t cbase = (p.y() - t.domain.y) * ct.domain.width + (p.x() - t.domain.x);
+          const float* row_cost = nullptr;  // this pixel's batched costs, by offset
+          if constexpr (row_scorer<scorer_t>)
+            if (e.any_batched) row_cost = row_costs.data() + e.cost_base + xi * L;
           auto cost_of = [&](std::size_t l) -> float {
-            if constexpr (admits_all && row_scorer<scorer_t>)
-              if (e.batched) return row_costs[e.cost_base + xi * L + l];
+            if constexpr (row_scorer<scorer_t>)
+              if (row_cost != nullptr && e.batched[l] != 0) return row_cost[l];
             return scorer(p, l);
           };
           const auto& sub = subtree[static_cast<std::size_t>(c)];
@@ -440,12 +497,9 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
             leaf_score.resize(L);
             block_min.resize(nb);
             std::size_t generated = 0;
-            const float* row_cost = nullptr;
-            if constexpr (admits_all && row_scorer<scorer_t>)
-              if (e.batched) row_cost = row_costs.data() + e.cost_base + xi * L;
             for (std::size_t l = 0; l < L; ++l) {
               if (ct.slot[static_cast<std::size_t>(cbase + e.delta[l])] < 0 || !is_admitted(c, s, l)) continue;
-              const float cost = row_cost != nullptr ? row_cost[l] : scorer(p, l);
+              const float cost = cost_of(l);
               ++result.psi_evals;
               if (!(cost < std::numeric_limits<float>::infinity())) continue;
               leaf_score[l] = cur_score[0] + (cost + 0.0f);
