@@ -321,6 +321,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   std::vector<std::uint32_t> cur_back(M * max_nc), nxt_back(M * max_nc);
   std::size_t cur_n = 0, nxt_n = 0;
   std::vector<detail::fusion_candidate> cand;
+  std::vector<std::uint64_t> cand_keys;
   std::vector<index_t> fused;  // joints of the partial so far
   std::vector<std::int32_t> keys, block_min;
   std::vector<float> leaf_score, row_costs;
@@ -557,26 +558,47 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
             // wprune (Fig. 4.2) by lazy selection: visit candidates in score order (a partial
             // quickselect of a growing prefix, then a sort of it), rebuild positions only for
             // visited ones, keep those >= sigma from every kept one.
+            // The order by_score defines is (score, generation index): candidates are made in
+            // (offset, rank, partial) order. So it is sorted as one integer key each.
+            auto visit = [&](const detail::fusion_candidate& fc) {
+              std::copy_n(cur_pos.begin() + static_cast<std::ptrdiff_t>(fc.partial * nu), n, probe.begin());
+              rebuild(rebuild, c, p + offs[fc.offset], fc.rank, probe.data());
+              if (close_to_kept(probe.data())) return;
+              nxt_score[nxt_n] = fc.score;
+              std::copy_n(probe.begin(), n, nxt_pos.begin() + static_cast<std::ptrdiff_t>(nxt_n * nu));
+              std::copy_n(cur_back.begin() + static_cast<std::ptrdiff_t>(fc.partial * max_nc), k,
+                          nxt_back.begin() + static_cast<std::ptrdiff_t>(nxt_n * max_nc));
+              nxt_back[nxt_n * max_nc + k] = (fc.offset << detail::rank_bits) | fc.rank;
+              ++nxt_n;
+            };
             std::size_t done = 0, chunk = 4 * M;
-            while (nxt_n < M && done < cand.size()) {
-              const std::size_t upto = std::min(cand.size(), done + chunk);
-              if (upto < cand.size())
-                std::nth_element(cand.begin() + static_cast<std::ptrdiff_t>(done), cand.begin() + static_cast<std::ptrdiff_t>(upto),
-                                 cand.end(), by_score);
-              std::sort(cand.begin() + static_cast<std::ptrdiff_t>(done), cand.begin() + static_cast<std::ptrdiff_t>(upto), by_score);
-              for (; done < upto && nxt_n < M; ++done) {
-                const auto& fc = cand[done];
-                std::copy_n(cur_pos.begin() + static_cast<std::ptrdiff_t>(fc.partial * nu), n, probe.begin());
-                rebuild(rebuild, c, p + offs[fc.offset], fc.rank, probe.data());
-                if (close_to_kept(probe.data())) continue;
-                nxt_score[nxt_n] = fc.score;
-                std::copy_n(probe.begin(), n, nxt_pos.begin() + static_cast<std::ptrdiff_t>(nxt_n * nu));
-                std::copy_n(cur_back.begin() + static_cast<std::ptrdiff_t>(fc.partial * max_nc), k,
-                            nxt_back.begin() + static_cast<std::ptrdiff_t>(nxt_n * max_nc));
-                nxt_back[nxt_n * max_nc + k] = (fc.offset << detail::rank_bits) | fc.rank;
-                ++nxt_n;
+            if (cand.size() <= std::numeric_limits<std::uint32_t>::max()) {
+              cand_keys.resize(cand.size());
+              for (std::size_t g = 0; g < cand.size(); ++g)
+                cand_keys[g] = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(detail::order_key(cand[g].score)) ^
+                                                           0x80000000u)
+                                << 32) |
+                               static_cast<std::uint64_t>(g);
+              while (nxt_n < M && done < cand_keys.size()) {
+                const std::size_t upto = std::min(cand_keys.size(), done + chunk);
+                auto first = cand_keys.begin() + static_cast<std::ptrdiff_t>(done);
+                if (upto < cand_keys.size())
+                  std::nth_element(first, cand_keys.begin() + static_cast<std::ptrdiff_t>(upto), cand_keys.end());
+                std::sort(first, cand_keys.begin() + static_cast<std::ptrdiff_t>(upto));
+                for (; done < upto && nxt_n < M; ++done) visit(cand[static_cast<std::size_t>(cand_keys[done] & 0xffffffffu)]);
+                chunk *= 4;
               }
-              chunk *= 4;
+            } else {
+              while (nxt_n < M && done < cand.size()) {
+                const std::size_t upto = std::min(cand.size(), done + chunk);
+                if (upto < cand.size())
+                  std::nth_element(cand.begin() + static_cast<std::ptrdiff_t>(done),
+                                   cand.begin() + static_cast<std::ptrdiff_t>(upto), cand.end(), by_score);
+                std::sort(cand.begin() + static_cast<std::ptrdiff_t>(done), cand.begin() + static_cast<std::ptrdiff_t>(upto),
+                          by_score);
+                for (; done < upto && nxt_n < M; ++done) visit(cand[done]);
+                chunk *= 4;
+              }
             }
           }
           std::swap(cur_score, nxt_score);

@@ -1,0 +1,276 @@
+// The search's batch paths give bit-identical numbers and results to the one-at-a-time
+// paths they replace: row-batched limb sums (score_row, occupancy_row), the exact P_limb
+// bound, batched admission (admit_row), and whole searches with and without them.
+#include <articulate/core/random.hpp>
+#include <articulate/search/part_detectors.hpp>
+#include <articulate/search/sequence_search.hpp>
+#include <articulate/search/tree_search.hpp>
+#include <articulate/search/upper_body_model.hpp>
+
+#include "test_support.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+using namespace articulate;
+using namespace articulate::search;
+
+namespace {
+
+image<float> random_image(random_engine& g, index_t w, index_t h) {
+  image<float> img(h, w);
+  for (index_t y = 0; y < h; ++y)
+    for (index_t x = 0; x < w; ++x) img(y, x) = static_cast<float>(uniform(g, -1.0, 1.0));
+  return img;
+}
+
+image<std::uint8_t> random_mask(random_engine& g, index_t w, index_t h, double p) {
+  image<std::uint8_t> m(h, w);
+  // Blobs (so some rectangles are mostly moving) plus sparse noise.
+  for (index_t y = 0; y < h; ++y)
+    for (index_t x = 0; x < w; ++x) m(y, x) = uniform01(g) < p * 0.2 ? 1 : 0;
+  for (int b = 0; b < 4; ++b) {
+    const auto cx = static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(w)));
+    const auto cy = static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(h)));
+    for (index_t y = std::max<index_t>(0, cy - 8); y < std::min(h, cy + 8); ++y)
+      for (index_t x = std::max<index_t>(0, cx - 8); x < std::min(w, cx + 8); ++x) m(y, x) = 1;
+  }
+  return m;
+}
+
+bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// A cost set whose per-edge scorers have no score_row: the search scores one parent at a
+// time with the very same bound detector (isolates the batch path).
+struct unbatched_costs {
+  const per_edge_part_costs<rectangle_colour_cost>* costs;
+  [[nodiscard]] float operator()(index_t j, const point2i& p, const point2i& q, float w) const {
+    return (*costs)(j, p, q, w);
+  }
+  struct scorer {
+    rectangle_colour_cost::bound b;
+    [[nodiscard]] float operator()(const point2i& p, std::size_t l) const { return b(p, l); }
+  };
+  [[nodiscard]] scorer bind(index_t j, const std::vector<point2i>& offs, float w) const {
+    return scorer{costs->bind(j, offs, w)};
+  }
+};
+static_assert(row_scorer<rectangle_colour_cost::bound>);
+static_assert(!row_scorer<unbatched_costs::scorer>);
+
+// An admission without admit_row, forwarding to a sequence_admission.
+struct unbatched_admission {
+  const sequence_admission* a;
+  [[nodiscard]] bool operator()(index_t j, const point2i& p, const point2i& q, std::size_t l) const {
+    return (*a)(j, p, q, l);
+  }
+};
+static_assert(row_admission<sequence_admission>);
+static_assert(location_admission<unbatched_admission> && !row_admission<unbatched_admission>);
+static_assert(!row_admission<admit_all>);
+
+void check_same(const tree_search_result& a, const tree_search_result& b) {
+  REQUIRE(a.status == b.status);
+  REQUIRE(a.candidates.size() == b.candidates.size());
+  for (std::size_t k = 0; k < a.candidates.size(); ++k) {
+    CHECK(a.candidates[k].joints == b.candidates[k].joints);
+    CHECK(same_bits(a.candidates[k].score, b.candidates[k].score));
+  }
+  CHECK(a.psi_evals == b.psi_evals);
+  CHECK(a.wprune_inputs == b.wprune_inputs);
+  CHECK(a.partials_stored == b.partials_stored);
+}
+
+}  // namespace
+
+TEST_CASE("score_row equals the one-parent scorer bit for bit (rows, columns, borders, strides)") {
+  random_engine g(11);
+  const index_t w = 53, h = 47;
+  const auto img = random_image(g, w, h);
+  const rectangle_colour_cost detector(img);
+  std::vector<point2i> offs;
+  for (int k = 0; k < 40; ++k)
+    offs.emplace_back(static_cast<index_t>(uniform_index(g, 61)) - 30, static_cast<index_t>(uniform_index(g, 61)) - 30);
+  offs.emplace_back(0, 0);  // a degenerate limb
+  for (const float width : {1.0f, 3.5f, 9.0f}) {
+    const auto b = detector.bind(offs, width);
+    for (int trial = 0; trial < 60; ++trial) {
+      // Rows that start left of the image and run past its right edge, and rows above/below it.
+      const point2i p0(static_cast<index_t>(uniform_index(g, 80)) - 20, static_cast<index_t>(uniform_index(g, 67)) - 10);
+      const auto count = static_cast<index_t>(1 + uniform_index(g, 45));
+      const auto stride = static_cast<std::ptrdiff_t>(1 + uniform_index(g, 3));
+      const std::size_t l = uniform_index(g, offs.size());
+      std::vector<float> out(static_cast<std::size_t>(count * stride), -7.0f);
+      b.score_row(l, p0, count, out.data(), stride);
+      for (index_t k = 0; k < count; ++k) {
+        const float ref = b(point2i(p0.x() + k, p0.y()), l);
+        CHECK(same_bits(out[static_cast<std::size_t>(k * stride)], ref));
+      }
+    }
+  }
+}
+
+TEST_CASE("the 16-lane prefix-sum kernels equal the scalar loop bit for bit") {
+  random_engine g(12);
+  std::vector<double> data(4096);
+  for (auto& v : data) v = uniform(g, -1e3, 1e3);
+  std::vector<std::ptrdiff_t> taps;
+  for (int r = 0; r < 37; ++r) {
+    taps.push_back(static_cast<std::ptrdiff_t>(uniform_index(g, 2000)));
+    taps.push_back(static_cast<std::ptrdiff_t>(uniform_index(g, 2000)));
+  }
+  double fast[16], portable[16], tail[16];
+  search::detail::row_chunk(data.data() + 5, taps.data(), taps.size(), fast);
+  search::detail::row_chunk_portable(data.data() + 5, taps.data(), taps.size(), portable);
+  search::detail::row_tail(data.data() + 5, taps.data(), taps.size(), 11, tail);
+  for (index_t i = 0; i < 16; ++i) {
+    double s = 0.0;
+    for (std::size_t r = 0; r < taps.size(); r += 2)
+      s += data[static_cast<std::size_t>(5 + i + taps[r])] - data[static_cast<std::size_t>(5 + i + taps[r + 1])];
+    CHECK(same_bits(fast[i], s));
+    CHECK(same_bits(portable[i], s));
+    if (i < 11) CHECK(same_bits(tail[i], s));
+  }
+}
+
+TEST_CASE("occupancy_row equals occupancy; may_exceed never rejects a rectangle above the threshold") {
+  random_engine g(13);
+  const index_t w = 61, h = 43;
+  const auto mask = random_mask(g, w, h, 0.3);
+  const limb_occupancy occ(mask);
+  std::size_t rejected = 0, tried = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const point2i o(static_cast<index_t>(uniform_index(g, 41)) - 20, static_cast<index_t>(uniform_index(g, 41)) - 20);
+    const double width = uniform(g, 1.0, 10.0);
+    const auto t = make_limb_template(o, width);
+    index_t n = 0;
+    for (const auto& r : t.runs) n += r.dx1 - r.dx0 + 1;
+    const auto c = occ.compile(t);
+    const point2i p0(static_cast<index_t>(uniform_index(g, 90)) - 15, static_cast<index_t>(uniform_index(g, 55)) - 6);
+    const auto count = static_cast<index_t>(1 + uniform_index(g, 40));
+    std::vector<double> out(static_cast<std::size_t>(count));
+    occ.occupancy_row(t, c, p0, count, out.data());
+    for (index_t k = 0; k < count; ++k) {
+      const point2i p(p0.x() + k, p0.y());
+      const double ref = occ.occupancy(t, p);
+      CHECK(same_bits(out[static_cast<std::size_t>(k)], ref));
+      for (const double thr : {0.0, 0.1, 0.5, 0.9}) {
+        ++tried;
+        if (!occ.may_exceed(t, n, p, thr)) {
+          ++rejected;
+          CHECK(ref <= thr);
+        }
+      }
+    }
+  }
+  CHECK(rejected * 20 > tried);  // the bound does reject (else this test would prove nothing)
+  CHECK(rejected < tried);
+}
+
+TEST_CASE("sequence_admission::admit_row equals its one-pair answers (windows, motion, locks)") {
+  random_engine g(14);
+  const index_t w = 90, h = 70;
+  auto model = make_upper_body_model(root_locations::at(point2i(45, 12)), upper_body_options{0.25});
+  const index_t n = model.tree.size();
+  const auto mask = random_mask(g, w, h, 0.4);
+  const limb_occupancy occ(mask);
+  std::vector<tree_candidate> previous(3);
+  for (auto& c : previous) {
+    c.joints.resize(static_cast<std::size_t>(n));
+    for (auto& p : c.joints)
+      p = point2i(static_cast<index_t>(uniform_index(g, 90)), static_cast<index_t>(uniform_index(g, 70)));
+  }
+  for (const bool with_locks : {false, true}) {
+    sequence_admission a;
+    a.windows = search::detail::windows_about(previous, n, 9);
+    a.motion = &occ;
+    a.threshold = 0.3;
+    if (with_locks) {
+      a.locked.assign(static_cast<std::size_t>(n), {});
+      a.locked[1] = {previous[0].joints[1], previous[2].joints[1]};
+    }
+    a.bind(model);
+    for (index_t j = 1; j < n; ++j) {
+      const auto& offs = model.limbs[static_cast<std::size_t>(j)].offsets;
+      for (int trial = 0; trial < 20; ++trial) {
+        const std::size_t l = uniform_index(g, offs.size());
+        const point2i p0(static_cast<index_t>(uniform_index(g, 100)) - 10, static_cast<index_t>(uniform_index(g, 70)));
+        const auto count = static_cast<index_t>(1 + uniform_index(g, 60));
+        std::vector<std::uint8_t> out(static_cast<std::size_t>(count), 9);
+        a.admit_row(j, p0, offs[l], l, count, out.data());
+        for (index_t k = 0; k < count; ++k) {
+          const point2i p(p0.x() + k, p0.y());
+          CHECK(out[static_cast<std::size_t>(k)] == (a(j, p, point2i(p + offs[l]), l) ? 1 : 0));
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("search_tree: batched part costs give the same result as one parent at a time") {
+  random_engine g(15);
+  const index_t w = 120, h = 96;
+  const auto skin = random_image(g, w, h), shirt = random_image(g, w, h);
+  const rectangle_colour_cost sd(skin), hd(shirt);
+  per_edge_part_costs<rectangle_colour_cost> costs;
+  costs.costs.assign(10, sd);
+  for (index_t j : {2, 3, 4, 5, 6, 7}) costs.costs[static_cast<std::size_t>(j)] = hd;
+  const unbatched_costs slow{&costs};
+  for (const double scale : {0.2, 0.3}) {
+    // Anchored root near the top (hands reach the borders), and a root rectangle.
+    for (const auto& root : {root_locations::at(point2i(60, 8)), root_locations::in_rectangle(rect{50, 10, 9, 7})}) {
+      const auto model = make_upper_body_model(root, upper_body_options{scale});
+      for (const auto& o : {tree_search_options{10, 40.0 * scale}, tree_search_options{3, 0.0}}) {
+        const auto fast = search_tree(model, costs, w, h, o);
+        const auto ref = search_tree(model, slow, w, h, o);
+        REQUIRE(fast.status == tree_search_status::ok);
+        check_same(fast, ref);
+      }
+    }
+  }
+}
+
+TEST_CASE("sequence frame: batched admission and costs give the same result as the pair-wise paths") {
+  random_engine g(16);
+  const index_t w = 120, h = 96;
+  const auto skin = random_image(g, w, h), shirt = random_image(g, w, h);
+  const rectangle_colour_cost sd(skin), hd(shirt);
+  per_edge_part_costs<rectangle_colour_cost> costs;
+  costs.costs.assign(10, sd);
+  for (index_t j : {2, 3, 4, 5, 6, 7}) costs.costs[static_cast<std::size_t>(j)] = hd;
+  const auto model = make_upper_body_model(root_locations::at(point2i(60, 10)), upper_body_options{0.3});
+  const auto previous = search_tree(model, costs, w, h, tree_search_options{10, 12.0});
+  REQUIRE(previous.status == tree_search_status::ok);
+  const auto mask = random_mask(g, w, h, 0.5);
+  const limb_occupancy occ(mask);
+  const index_t n = model.tree.size();
+  sequence_admission a;
+  a.windows = search::detail::windows_about(previous.candidates, n, 9);
+  a.motion = &occ;
+  a.threshold = 0.5;
+  a.bind(model);
+  const unbatched_admission slow_admit{&a};
+  const unbatched_costs slow{&costs};
+  tree_model m = model;
+  m.root = root_locations::in_rectangle(rect{55, 5, 11, 11});
+  const tree_search_options o{10, 12.0};
+  const auto fast = search_tree(m, costs, w, h, o, a);
+  const auto ref = search_tree(m, slow, w, h, o, slow_admit);
+  REQUIRE(fast.status == tree_search_status::ok);
+  check_same(fast, ref);
+}
+
+TEST_CASE("sigma_threshold: integer squared distances take wprune's decisions exactly") {
+  for (const double sigma : {0.0, 0.5, 1.0, 2.5, 3.0, 7.0710678118654755, 40.0, 40.000000001, 123.456}) {
+    const auto t = search::detail::sigma_threshold(sigma);
+    std::int64_t wrong = 0;
+    for (std::int64_t d2 = 0; d2 < 20000; ++d2)
+      wrong += (d2 < t) == (std::sqrt(static_cast<double>(d2)) < sigma) ? 0 : 1;
+    CHECK(wrong == 0);
+  }
+  CHECK(search::detail::sigma_threshold(1e12) == std::numeric_limits<std::int64_t>::max());
+}
