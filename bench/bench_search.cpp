@@ -179,6 +179,31 @@ void BM_search_sequence_frame(benchmark::State& state) {
 }
 BENCHMARK(BM_search_sequence_frame)->Name("BM_search_sequence_frame/640x480")->Unit(benchmark::kMillisecond);
 
+// The part-cost kernel alone (eq. 4.8 over the hand rectangles): every hand offset for a
+// row of 192 elbow pixels, one parent at a time (arg 0) or batched per offset (arg 1).
+void BM_search_part_cost_row(benchmark::State& state) {
+  const problem pb(draw(truth(), 7));
+  const auto model = reference_model();
+  const auto hand = static_cast<std::size_t>(upper_body_index(joint::hand_l));
+  const auto& offs = model.limbs[hand].offsets;
+  const auto b = pb.skin_d.bind(offs, model.limbs[hand].width);
+  std::vector<float> out(192 * offs.size());
+  const bool batched = state.range(0) != 0;
+  for (auto _ : state) {
+    for (std::size_t l = 0; l < offs.size(); ++l) {
+      if (batched) {
+        b.score_row(l, point2i(316, 232), 192, out.data() + l, static_cast<std::ptrdiff_t>(offs.size()));
+      } else {
+        for (index_t k = 0; k < 192; ++k)
+          out[static_cast<std::size_t>(k) * offs.size() + l] = b(point2i(316 + k, 232), l);
+      }
+    }
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(192 * offs.size()));
+}
+BENCHMARK(BM_search_part_cost_row)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 void BM_search_growth_m(benchmark::State& state) {
   const problem pb(draw(truth(), 7));
   const auto model = reference_model();
