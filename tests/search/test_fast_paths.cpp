@@ -114,7 +114,7 @@ TEST_CASE("score_row equals the one-parent scorer bit for bit (rows, columns, bo
   }
 }
 
-TEST_CASE("the 16-lane prefix-sum kernels equal the scalar loop bit for bit") {
+TEST_CASE("the wide prefix-sum kernels equal the scalar loop bit for bit") {
   random_engine g(12);
   std::vector<double> data(4096);
   for (auto& v : data) v = uniform(g, -1e3, 1e3);
@@ -123,11 +123,12 @@ TEST_CASE("the 16-lane prefix-sum kernels equal the scalar loop bit for bit") {
     taps.push_back(static_cast<std::ptrdiff_t>(uniform_index(g, 2000)));
     taps.push_back(static_cast<std::ptrdiff_t>(uniform_index(g, 2000)));
   }
-  double fast[16], portable[16], tail[16];
+  constexpr index_t lanes = search::detail::row_lanes;
+  double fast[lanes], portable[lanes], tail[lanes];
   search::detail::row_chunk(data.data() + 5, taps.data(), taps.size(), fast);
   search::detail::row_chunk_portable(data.data() + 5, taps.data(), taps.size(), portable);
   search::detail::row_tail(data.data() + 5, taps.data(), taps.size(), 11, tail);
-  for (index_t i = 0; i < 16; ++i) {
+  for (index_t i = 0; i < lanes; ++i) {
     double s = 0.0;
     for (std::size_t r = 0; r < taps.size(); r += 2)
       s += data[static_cast<std::size_t>(5 + i + taps[r])] - data[static_cast<std::size_t>(5 + i + taps[r + 1])];

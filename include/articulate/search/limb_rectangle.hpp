@@ -121,11 +121,12 @@ struct limb_template {
 }
 
 namespace detail {
-inline constexpr index_t row_lanes = 16;
-/// out[i] = sum over runs r, in order, of base[i + taps[2r]] - base[i + taps[2r + 1]]
-/// for 16 consecutive parents i: each lane adds the same differences in the same order as
-/// the one-parent loop (so the floats are identical), the lanes side by side.
-inline void row_chunk_portable(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, double* out) {
+inline constexpr index_t row_lanes = 32;
+/// The prefix-sum kernels: out[i] = sum over runs r, in order, of base[i + taps[2r]] -
+/// base[i + taps[2r + 1]] for consecutive parents i. Each lane adds the same differences in
+/// the same order as the one-parent loop (so the doubles are identical), lanes side by side.
+/// This one does 16 parents.
+inline void row_chunk16(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, double* out) {
 #if defined(__GNUC__)
   // GCC/Clang vector extensions: plain IEEE double lanes, lowered to SSE2 (or wider) ops.
   using v2d = double __attribute__((vector_size(16)));
@@ -151,11 +152,15 @@ inline void row_chunk_portable(const double* base, const std::ptrdiff_t* taps, s
   for (int v = 0; v < 8; ++v)
     for (int i = 0; i < 2; ++i) out[2 * v + i] = acc[v][i];
 #else
-  double acc[row_lanes] = {};
+  double acc[16] = {};
   for (std::size_t r = 0; r < ntaps; r += 2)
-    for (index_t i = 0; i < row_lanes; ++i) acc[i] += base[taps[r] + i] - base[taps[r + 1] + i];
-  for (index_t i = 0; i < row_lanes; ++i) out[i] = acc[i];
+    for (index_t i = 0; i < 16; ++i) acc[i] += base[taps[r] + i] - base[taps[r + 1] + i];
+  for (index_t i = 0; i < 16; ++i) out[i] = acc[i];
 #endif
+}
+/// row_lanes parents, 16 at a time (16 two-lane accumulators fill the SSE2 registers).
+inline void row_chunk_portable(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, double* out) {
+  for (index_t k = 0; k < row_lanes; k += 16) row_chunk16(base + k, taps, ntaps, out + k);
 }
 
 #if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__)
@@ -165,33 +170,24 @@ inline void row_chunk_portable(const double* base, const std::ptrdiff_t* taps, s
 __attribute__((target("avx2"))) inline void row_chunk_avx2(const double* base, const std::ptrdiff_t* taps,
                                                              std::size_t ntaps, double* out) {
   using v4d = double __attribute__((vector_size(32)));
-  v4d a0 = {}, a1 = {}, a2 = {}, a3 = {}, h, l;
+  constexpr int nv = static_cast<int>(row_lanes / 4);
+  v4d acc[nv] = {};
   for (std::size_t r = 0; r < ntaps; r += 2) {
     const double* hi = base + taps[r];
     const double* lo = base + taps[r + 1];
-    std::memcpy(&h, hi, sizeof h);
-    std::memcpy(&l, lo, sizeof l);
-    a0 += h - l;
-    std::memcpy(&h, hi + 4, sizeof h);
-    std::memcpy(&l, lo + 4, sizeof l);
-    a1 += h - l;
-    std::memcpy(&h, hi + 8, sizeof h);
-    std::memcpy(&l, lo + 8, sizeof l);
-    a2 += h - l;
-    std::memcpy(&h, hi + 12, sizeof h);
-    std::memcpy(&l, lo + 12, sizeof l);
-    a3 += h - l;
+    for (int v = 0; v < nv; ++v) {
+      v4d h, l;
+      std::memcpy(&h, hi + 4 * v, sizeof h);
+      std::memcpy(&l, lo + 4 * v, sizeof l);
+      acc[v] += h - l;
+    }
   }
-  for (int i = 0; i < 4; ++i) {
-    out[i] = a0[i];
-    out[4 + i] = a1[i];
-    out[8 + i] = a2[i];
-    out[12 + i] = a3[i];
-  }
+  for (int v = 0; v < nv; ++v)
+    for (int i = 0; i < 4; ++i) out[4 * v + i] = acc[v][i];
 }
 #endif
 
-/// The same sums for the last count < 16 parents of a row.
+/// The same sums for the last count < row_lanes parents of a row.
 inline void row_tail(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, index_t count, double* out) {
   double acc[row_lanes] = {};
   for (std::size_t r = 0; r < ntaps; r += 2) {
@@ -202,7 +198,7 @@ inline void row_tail(const double* base, const std::ptrdiff_t* taps, std::size_t
   for (index_t i = 0; i < count; ++i) out[i] = acc[i];
 }
 
-/// 16 parents' sums (see row_chunk_portable), with the widest lanes the CPU has.
+/// row_lanes parents' sums (see row_chunk16), with the widest lanes the CPU has.
 inline void row_chunk(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, double* out) {
 #if defined(ARTICULATE_SEARCH_ROW_CHUNK_AVX2)
   static const bool avx2 = __builtin_cpu_supports("avx2") != 0;

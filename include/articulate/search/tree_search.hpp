@@ -424,7 +424,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
         // are admitted) are scored for blocks of row_block parents at a time, block by
         // block, so successive offsets (neighbours in R) reuse the prefix sums just read.
         // The span is padded to whole blocks (a few extra parents scored and ignored).
-        constexpr index_t row_block = 16;
+        constexpr index_t row_block = 32;  // the prefix-sum kernels' lane count
         const index_t padded = (rw + row_block - 1) / row_block * row_block;
         std::size_t need = 0;
         for (auto& e : edges) {
