@@ -276,14 +276,16 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
       }
       result.table_bytes += bits.size() * sizeof(std::uint64_t);
     }
+    const bool leaf = tree.children(j).empty();
+    std::size_t numbered = 0;
     for (index_t y = 0; y < dom.height; ++y)
       for (index_t x = 0; x < cw; ++x) {
         const auto k = static_cast<std::size_t>(y * cw + x);
         if (reach[k] == 0) continue;
         const point2i q(dom.x + x, dom.y + y);
         if (!inside(q) || !model.allowed(j, q.x(), q.y())) continue;
-        t.slot[k] = static_cast<std::int32_t>(t.pixels.size());
-        t.pixels.push_back(q);
+        t.slot[k] = static_cast<std::int32_t>(numbered++);
+        if (!leaf) t.pixels.push_back(q);  // a leaf's table is only its slot map
       }
   }
   for (const auto& t : tables) result.table_bytes += t.slot.size() * sizeof(std::int32_t) + t.pixels.size() * sizeof(point2i);
@@ -394,6 +396,9 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
     std::size_t cost_base;              // into row_costs
     std::vector<std::uint8_t> batched;  // per offset: this row's costs were scored in a batch
     bool any_batched;
+    bool all_batched;  // every offset of this row batched
+    rect reach;        // bounding box of R (relative to the parent)
+    bool masked;       // the child has a mask M^i
   };
   std::vector<edge_state> edges;
   for (index_t i : tree.post_order()) {
@@ -407,7 +412,9 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
     t.back.assign(slots * M * nc, 0);
     edges.clear();
     for (index_t c : ch) {
-      edge_state e{c, &tables[static_cast<std::size_t>(c)], tree.children(c).empty(), {}, 0, {}, false};
+      edge_state e{c, &tables[static_cast<std::size_t>(c)], tree.children(c).empty(), {}, 0, {}, false, false, rect{},
+                   !model.masks.empty() && model.masks[static_cast<std::size_t>(c)].has_value()};
+      for (const auto& o : model.limbs[static_cast<std::size_t>(c)].offsets) e.reach = unite(e.reach, rect{o.x(), o.y(), 1, 1});
       const rect& cd = e.ct->domain;
       for (const auto& o : model.limbs[static_cast<std::size_t>(c)].offsets)
         e.delta.push_back((o.y() + t.domain.y - cd.y) * cd.width + (o.x() + t.domain.x - cd.x));
@@ -431,10 +438,11 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
           const std::size_t L = model.limbs[static_cast<std::size_t>(e.c)].offsets.size();
           e.batched.assign(L, 0);
           e.any_batched = false;
+          e.all_batched = false;
           if constexpr (admits_all) {
             if (4 * static_cast<index_t>(s1 - s0) >= rw) {
               std::fill(e.batched.begin(), e.batched.end(), std::uint8_t{1});
-              e.any_batched = true;
+              e.any_batched = e.all_batched = true;
             }
           } else {
             for (std::size_t l = 0; l < L; ++l) {
@@ -498,7 +506,23 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
             leaf_score.resize(L);
             block_min.resize(nb);
             std::size_t generated = 0;
-            for (std::size_t l = 0; l < L; ++l) {
+            // Every child position reachable: all admitted, no mask, R inside the image
+            // (the child's slots are the parent's dilated by R, so each p + R[l] has one).
+            const bool dense = admits_all && e.all_batched && !e.masked &&
+                               image_rect.contains(p.x() + e.reach.x, p.y() + e.reach.y) &&
+                               image_rect.contains(p.x() + e.reach.right() - 1, p.y() + e.reach.bottom() - 1);
+            if (dense) {
+              for (std::size_t l = 0; l < L; ++l) {
+                const float cost = row_cost[l];
+                if (!(cost < std::numeric_limits<float>::infinity())) continue;
+                leaf_score[l] = cur_score[0] + (cost + 0.0f);
+                const std::int32_t key = detail::order_key(leaf_score[l]);
+                keys[l] = key == detail::dead_key ? detail::dead_key - 1 : key;  // NaN: after everything
+                ++generated;
+              }
+              result.psi_evals += L;
+            }
+            for (std::size_t l = 0; l < L && !dense; ++l) {
               if (ct.slot[static_cast<std::size_t>(cbase + e.delta[l])] < 0 || !is_admitted(c, s, l)) continue;
               const float cost = cost_of(l);
               ++result.psi_evals;
