@@ -13,12 +13,25 @@
 // Memory: a partial is stored as its score plus, per child, one packed back-pointer
 // (offset index into R, rank in the child's list): 4 + 4 nc bytes. Joint positions are
 // rebuilt by following back-pointers, only for candidates wprune must compare and for the
-// returned ones. Leaves store nothing (their single partial has score 0). Tables exist
-// only for pixels reachable from the root set (a top-down pass), see
+// returned ones. Leaves store only a slot map (their single partial has score 0). Tables
+// exist only for pixels reachable from the root set (a top-down pass), see
 // tree_search_result::table_bytes.
 //
 // The admission policy restricts where a joint may go given its parent (sequence mode,
 // sec. 4.7: windows about previous candidates or P_limb above a threshold).
+//
+// Speed, with results identical to the plain per-candidate loop (same floats, same order):
+//  - slots are numbered in raster order, and a child's slot is the parent's index plus a
+//    per-offset constant (child domains are not clipped to the image);
+//  - part costs of one offset for a row of parents come in one call when the scorer has
+//    score_row (row_scorer, e.g. rectangle_colour_cost: a vectorised prefix-sum kernel
+//    that adds the same differences in the same order per parent);
+//  - fusing a leaf child into a single partial (the hands, the pelvis) is a greedy pick
+//    over per-offset keys with a precomputed table of offset pairs closer than sigma;
+//  - other fusions sort one integer key per candidate (score bits, generation index);
+//  - wprune's diff < sigma is an integer test on squared distances (sigma_threshold);
+//  - the admission is evaluated once per (parent, offset), row-batched when it has
+//    admit_row (row_admission), and cached for the bottom-up pass.
 
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/error.hpp>
@@ -83,7 +96,7 @@ enum class tree_search_status {
 struct tree_search_result {
   std::vector<tree_candidate> candidates;  ///< best first, pairwise diff >= sigma, <= M
   tree_search_status status = tree_search_status::no_candidate;
-  std::size_t psi_evals = 0;         ///< part-cost evaluations (the F(N) / beta terms)
+  std::size_t psi_evals = 0;         ///< part costs used (the F(N) / beta terms; batches also score unused pixels)
   std::size_t wprune_inputs = 0;     ///< candidates generated for wprune, summed over calls
   std::size_t partials_stored = 0;   ///< partial configurations kept in the tables
   std::size_t table_bytes = 0;       ///< peak bytes of the partial tables and index maps
