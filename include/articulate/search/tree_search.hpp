@@ -46,6 +46,7 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string_view>
 #include <vector>
@@ -146,6 +147,21 @@ struct fusion_candidate {
   return i ^ ((i >> 31) & 0x7fffffff);
 }
 inline constexpr std::int32_t dead_key = std::numeric_limits<std::int32_t>::max();
+/// (score, index) as one unsigned integer, ordered like score under float <, then index.
+[[nodiscard]] inline std::uint64_t candidate_key(float score, std::size_t index) noexcept {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(order_key(score)) ^ 0x80000000u) << 32) |
+         static_cast<std::uint64_t>(index);
+}
+
+/// One admissible offset of a fusion with a single partial: its cost, the child's slot and
+/// list length, and the next rank to visit.
+struct offer_entry {
+  std::size_t l, next;
+  float cost;
+  std::int32_t slot;
+  std::size_t cnt;
+};
+
 /// Keys are scanned in blocks of this many, each with its minimum kept up to date.
 inline constexpr std::size_t key_block = 16;
 
@@ -336,7 +352,8 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   std::vector<std::uint32_t> cur_back(M * max_nc), nxt_back(M * max_nc);
   std::size_t cur_n = 0, nxt_n = 0;
   std::vector<detail::fusion_candidate> cand;
-  std::vector<std::uint64_t> cand_keys;
+  std::vector<std::uint64_t> cand_keys, merge;
+  std::vector<detail::offer_entry> offer;
   std::vector<index_t> fused;  // joints of the partial so far
   std::vector<std::int32_t> keys, block_min;
   std::vector<float> leaf_score, row_costs;
@@ -571,6 +588,54 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
               nxt_pos[nxt_n * nu + static_cast<std::size_t>(c)] = p + offs[l];
               std::copy_n(cur_back.begin(), k, nxt_back.begin() + static_cast<std::ptrdiff_t>(nxt_n * max_nc));
               nxt_back[nxt_n * max_nc + k] = static_cast<std::uint32_t>(l << detail::rank_bits);
+              ++nxt_n;
+            }
+          } else if (cur_n == 1) {
+            // One partial: each offset's candidates (its child ranks) come sorted by
+            // (score, generation order) (the child's list is sorted, float addition
+            // monotone), so a k-way merge over offsets visits them in by_score order and
+            // stops once M are kept. Ties between offsets go to the lower offset, which is
+            // the lower offer index in the key.
+            offer.clear();
+            merge.clear();
+            std::size_t total = 0;
+            for (std::size_t l = 0; l < L; ++l) {
+              const std::int32_t qs = ct.slot[static_cast<std::size_t>(cbase + e.delta[l])];
+              if (qs < 0) continue;
+              const std::size_t cnt = e.leaf ? 1 : ct.count[static_cast<std::size_t>(qs)];
+              if (cnt == 0 || !is_admitted(c, s, l)) continue;
+              const float cost = cost_of(l);
+              ++result.psi_evals;
+              if (!(cost < std::numeric_limits<float>::infinity())) continue;
+              merge.push_back(detail::candidate_key(
+                  cur_score[0] + (cost + (e.leaf ? 0.0f : ct.score[static_cast<std::size_t>(qs) * M])), offer.size()));
+              offer.push_back({l, 0, cost, qs, cnt});
+              total += cnt;
+            }
+            result.wprune_inputs += total;
+            fused.insert(fused.end(), sub.begin(), sub.end());
+            std::make_heap(merge.begin(), merge.end(), std::greater<>{});
+            while (nxt_n < M && !merge.empty()) {
+              std::pop_heap(merge.begin(), merge.end(), std::greater<>{});
+              const auto idx = static_cast<std::size_t>(merge.back() & 0xffffffffu);
+              merge.pop_back();
+              auto& f = offer[idx];
+              const std::size_t r = f.next++;
+              const float cs = f.cost + (e.leaf ? 0.0f : ct.score[static_cast<std::size_t>(f.slot) * M + r]);
+              const float score = cur_score[0] + cs;
+              if (f.next < f.cnt) {
+                const float ns = cur_score[0] + (f.cost + ct.score[static_cast<std::size_t>(f.slot) * M + f.next]);
+                merge.push_back(detail::candidate_key(ns, idx));
+                std::push_heap(merge.begin(), merge.end(), std::greater<>{});
+              }
+              const point2i q = p + offs[f.l];
+              std::copy_n(cur_pos.begin(), n, probe.begin());
+              rebuild(rebuild, c, q, r, probe.data());
+              if (close_to_kept(probe.data())) continue;
+              nxt_score[nxt_n] = score;
+              std::copy_n(probe.begin(), n, nxt_pos.begin() + static_cast<std::ptrdiff_t>(nxt_n * nu));
+              std::copy_n(cur_back.begin(), k, nxt_back.begin() + static_cast<std::ptrdiff_t>(nxt_n * max_nc));
+              nxt_back[nxt_n * max_nc + k] = static_cast<std::uint32_t>((f.l << detail::rank_bits) | r);
               ++nxt_n;
             }
           } else {
