@@ -162,6 +162,10 @@ struct offer_entry {
   std::size_t cnt;
 };
 
+/// Child tables with at most this many entries (slots * M) get cached sub-tree positions
+/// and pairwise sigma answers (a square table of bytes).
+inline constexpr std::size_t max_cached_entries = 512;
+
 /// Keys are scanned in blocks of this many, each with its minimum kept up to date.
 inline constexpr std::size_t key_block = 16;
 
@@ -353,6 +357,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   std::size_t cur_n = 0, nxt_n = 0;
   std::vector<detail::fusion_candidate> cand;
   std::vector<std::uint64_t> cand_keys, merge;
+  std::vector<std::size_t> kept_entry(M);
   std::vector<detail::offer_entry> offer;
   std::vector<index_t> fused;  // joints of the partial so far
   std::vector<std::int32_t> keys, block_min;
@@ -429,6 +434,13 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
     bool all_batched;  // every offset of this row batched
     rect reach;        // bounding box of R (relative to the parent)
     bool masked;       // the child has a mask M^i
+    // Small non-leaf children (e.g. joints locked by the sequence mode): with a single
+    // partial two candidates differ only in the child's sub-tree, whose absolute positions
+    // depend only on the child entry (slot * M + rank). So those positions and the
+    // pairwise "closer than sigma" answers are cached across all parent pixels.
+    std::size_t entries = 0;             // child slots * M, or 0 when not cached
+    std::vector<point2i> entry_pos;      // entries * n
+    std::vector<std::uint8_t> entry_ready, close;  // close: 0 unknown, 1 closer than sigma, 2 not
   };
   std::vector<edge_state> edges;
   for (index_t i : tree.post_order()) {
@@ -443,8 +455,14 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
     edges.clear();
     for (index_t c : ch) {
       edge_state e{c, &tables[static_cast<std::size_t>(c)], tree.children(c).empty(), {}, 0, {}, false, false, rect{},
-                   !model.masks.empty() && model.masks[static_cast<std::size_t>(c)].has_value()};
+                   !model.masks.empty() && model.masks[static_cast<std::size_t>(c)].has_value(), 0, {}, {}, {}};
       for (const auto& o : model.limbs[static_cast<std::size_t>(c)].offsets) e.reach = unite(e.reach, rect{o.x(), o.y(), 1, 1});
+      if (!e.leaf && e.ct->pixels.size() * M <= detail::max_cached_entries) {
+        e.entries = e.ct->pixels.size() * M;
+        e.entry_pos.resize(e.entries * nu);
+        e.entry_ready.assign(e.entries, 0);
+        e.close.assign(e.entries * e.entries, 0);
+      }
       const rect& cd = e.ct->domain;
       for (const auto& o : model.limbs[static_cast<std::size_t>(c)].offsets)
         e.delta.push_back((o.y() + t.domain.y - cd.y) * cd.width + (o.x() + t.domain.x - cd.x));
@@ -630,8 +648,37 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
               }
               const point2i q = p + offs[f.l];
               std::copy_n(cur_pos.begin(), n, probe.begin());
-              rebuild(rebuild, c, q, r, probe.data());
-              if (close_to_kept(probe.data())) continue;
+              if (e.entries > 0) {
+                auto& ee = edges[k];
+                const std::size_t ent = static_cast<std::size_t>(f.slot) * M + r;
+                point2i* ep = ee.entry_pos.data() + ent * nu;
+                if (ee.entry_ready[ent] == 0) {
+                  rebuild(rebuild, c, q, r, ep);
+                  ee.entry_ready[ent] = 1;
+                }
+                bool near = false;
+                for (std::size_t kk = 0; kk < nxt_n && !near; ++kk) {
+                  const std::size_t other = kept_entry[kk];
+                  auto& m = ee.close[ent * ee.entries + other];
+                  if (m == 0) {
+                    const point2i* op = ee.entry_pos.data() + other * nu;
+                    std::int64_t d2 = 0;
+                    for (index_t j : sub) {
+                      const point2i d = ep[static_cast<std::size_t>(j)] - op[static_cast<std::size_t>(j)];
+                      d2 = std::max<std::int64_t>(d2, d.x() * d.x() + d.y() * d.y());
+                    }
+                    m = d2 < too_close ? 1 : 2;
+                    ee.close[other * ee.entries + ent] = m;
+                  }
+                  near = m == 1;
+                }
+                if (near) continue;
+                for (index_t j : sub) probe[static_cast<std::size_t>(j)] = ep[static_cast<std::size_t>(j)];
+                kept_entry[nxt_n] = ent;
+              } else {
+                rebuild(rebuild, c, q, r, probe.data());
+                if (close_to_kept(probe.data())) continue;
+              }
               nxt_score[nxt_n] = score;
               std::copy_n(probe.begin(), n, nxt_pos.begin() + static_cast<std::ptrdiff_t>(nxt_n * nu));
               std::copy_n(cur_back.begin(), k, nxt_back.begin() + static_cast<std::ptrdiff_t>(nxt_n * max_nc));
@@ -738,9 +785,9 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   std::stable_sort(entries.begin(), entries.end(),
                    [](const root_entry& a, const root_entry& b) { return a.score < b.score; });
   fused = subtree[static_cast<std::size_t>(root)];
+  std::vector<point2i> pos(nu);
   for (const auto& e : entries) {
     if (result.candidates.size() >= M) break;
-    std::vector<point2i> pos(nu);
     rebuild(rebuild, root, rt.pixels[e.slot], e.rank, pos.data());
     bool distinct = true;
     for (const auto& kept : result.candidates) {
@@ -754,7 +801,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
         break;
       }
     }
-    if (distinct) result.candidates.push_back(tree_candidate{std::move(pos), static_cast<double>(e.score)});
+    if (distinct) result.candidates.push_back(tree_candidate{pos, static_cast<double>(e.score)});
   }
   result.status = result.candidates.empty() ? tree_search_status::no_candidate : tree_search_status::ok;
   return result;
