@@ -16,6 +16,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -105,19 +107,106 @@ struct limb_template {
     return t;
   }
   // The pixel set is convex along both axes, so each column is one run.
+  // Rows come in increasing dy, so a column's first row is the last one written going
+  // up and its last row the last one written going down (min / max by plain fills).
   std::vector<index_t> c0(static_cast<std::size_t>(ncols), t.hi_y + 1), c1(static_cast<std::size_t>(ncols), t.lo_y - 1);
-  for (const auto& r : rows)
-    for (index_t x = r.dx0; x <= r.dx1; ++x) {
-      auto k = static_cast<std::size_t>(x - t.lo_x);
-      c0[k] = std::min(c0[k], r.dy);
-      c1[k] = std::max(c1[k], r.dy);
-    }
+  for (auto it = rows.rbegin(); it != rows.rend(); ++it)
+    std::fill(c0.begin() + (it->dx0 - t.lo_x), c0.begin() + (it->dx1 - t.lo_x + 1), it->dy);
+  for (const auto& r : rows) std::fill(c1.begin() + (r.dx0 - t.lo_x), c1.begin() + (r.dx1 - t.lo_x + 1), r.dy);
   t.by_columns = true;
   for (index_t k = 0; k < ncols; ++k)
     if (c0[static_cast<std::size_t>(k)] <= c1[static_cast<std::size_t>(k)])
       t.runs.push_back({t.lo_x + k, c0[static_cast<std::size_t>(k)], c1[static_cast<std::size_t>(k)]});
   return t;
 }
+
+namespace detail {
+inline constexpr index_t row_lanes = 32;
+/// The prefix-sum kernels: out[i] = sum over runs r, in order, of base[i + taps[2r]] -
+/// base[i + taps[2r + 1]] for consecutive parents i. Each lane adds the same differences in
+/// the same order as the one-parent loop (so the doubles are identical), lanes side by side.
+/// This one does 16 parents.
+inline void row_chunk16(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, double* out) {
+#if defined(__GNUC__)
+  // GCC/Clang vector extensions: plain IEEE double lanes, lowered to SSE2 (or wider) ops.
+  using v2d = double __attribute__((vector_size(16)));
+  v2d a0 = {}, a1 = {}, a2 = {}, a3 = {}, a4 = {}, a5 = {}, a6 = {}, a7 = {};
+  auto ld = [](const double* p) {
+    v2d v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  };
+  for (std::size_t r = 0; r < ntaps; r += 2) {
+    const double* hi = base + taps[r];
+    const double* lo = base + taps[r + 1];
+    a0 += ld(hi) - ld(lo);
+    a1 += ld(hi + 2) - ld(lo + 2);
+    a2 += ld(hi + 4) - ld(lo + 4);
+    a3 += ld(hi + 6) - ld(lo + 6);
+    a4 += ld(hi + 8) - ld(lo + 8);
+    a5 += ld(hi + 10) - ld(lo + 10);
+    a6 += ld(hi + 12) - ld(lo + 12);
+    a7 += ld(hi + 14) - ld(lo + 14);
+  }
+  const v2d acc[8] = {a0, a1, a2, a3, a4, a5, a6, a7};
+  for (int v = 0; v < 8; ++v)
+    for (int i = 0; i < 2; ++i) out[2 * v + i] = acc[v][i];
+#else
+  double acc[16] = {};
+  for (std::size_t r = 0; r < ntaps; r += 2)
+    for (index_t i = 0; i < 16; ++i) acc[i] += base[taps[r] + i] - base[taps[r + 1] + i];
+  for (index_t i = 0; i < 16; ++i) out[i] = acc[i];
+#endif
+}
+/// row_lanes parents, 16 at a time (16 two-lane accumulators fill the SSE2 registers).
+inline void row_chunk_portable(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, double* out) {
+  for (index_t k = 0; k < row_lanes; k += 16) row_chunk16(base + k, taps, ntaps, out + k);
+}
+
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__)
+#define ARTICULATE_SEARCH_ROW_CHUNK_AVX2 1
+/// row_chunk_portable with 4-wide lanes, for x86-64 CPUs that have AVX2 (the library is
+/// built for baseline x86-64, so this is picked at run time). Same adds in the same order.
+__attribute__((target("avx2"))) inline void row_chunk_avx2(const double* base, const std::ptrdiff_t* taps,
+                                                             std::size_t ntaps, double* out) {
+  using v4d = double __attribute__((vector_size(32)));
+  constexpr int nv = static_cast<int>(row_lanes / 4);
+  v4d acc[nv] = {};
+  for (std::size_t r = 0; r < ntaps; r += 2) {
+    const double* hi = base + taps[r];
+    const double* lo = base + taps[r + 1];
+    for (int v = 0; v < nv; ++v) {
+      v4d h, l;
+      std::memcpy(&h, hi + 4 * v, sizeof h);
+      std::memcpy(&l, lo + 4 * v, sizeof l);
+      acc[v] += h - l;
+    }
+  }
+  for (int v = 0; v < nv; ++v)
+    for (int i = 0; i < 4; ++i) out[4 * v + i] = acc[v][i];
+}
+#endif
+
+/// The same sums for the last count < row_lanes parents of a row.
+inline void row_tail(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, index_t count, double* out) {
+  double acc[row_lanes] = {};
+  for (std::size_t r = 0; r < ntaps; r += 2) {
+    const double* hi = base + taps[r];
+    const double* lo = base + taps[r + 1];
+    for (index_t i = 0; i < count; ++i) acc[i] += hi[i] - lo[i];
+  }
+  for (index_t i = 0; i < count; ++i) out[i] = acc[i];
+}
+
+/// row_lanes parents' sums (see row_chunk16), with the widest lanes the CPU has.
+inline void row_chunk(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, double* out) {
+#if defined(ARTICULATE_SEARCH_ROW_CHUNK_AVX2)
+  static const bool avx2 = __builtin_cpu_supports("avx2") != 0;
+  if (avx2) return row_chunk_avx2(base, taps, ntaps, out);
+#endif
+  row_chunk_portable(base, taps, ntaps, out);
+}
+}  // namespace detail
 
 /// Per-row and per-column prefix sums of an image (1-D integral images along each axis):
 /// the sum of any row or column run in O(1).
@@ -126,7 +215,7 @@ class row_prefix_sums {
   row_prefix_sums() = default;
   template <class T>
   explicit row_prefix_sums(image_view<const T> in)
-      : rows_(in.height(), in.width() + 1), cols_(in.width(), in.height() + 1) {
+      : rows_(in.height(), in.width() + 1), cols_(in.height() + 1, in.width()) {
     for (index_t y = 0; y < in.height(); ++y) {
       double acc = 0.0;
       rows_(y, 0) = 0.0;
@@ -136,14 +225,11 @@ class row_prefix_sums {
         rows_(y, x + 1) = acc;
       }
     }
-    for (index_t x = 0; x < in.width(); ++x) {
-      double acc = 0.0;
-      cols_(x, 0) = 0.0;
-      for (index_t y = 0; y < in.height(); ++y) {
-        acc += static_cast<double>(in(x, y));
-        cols_(x, y + 1) = acc;
-      }
-    }
+    // Column sums stored row-major by y (cols_(y, x) = sum of column x above row y), so the
+    // same run at consecutive parent columns reads consecutive memory (see template_row).
+    cols_.row(0).setZero();
+    for (index_t y = 0; y < in.height(); ++y)
+      for (index_t x = 0; x < in.width(); ++x) cols_(y + 1, x) = cols_(y, x) + static_cast<double>(in(x, y));
   }
   [[nodiscard]] index_t width() const noexcept { return rows_.cols() - 1; }
   [[nodiscard]] index_t height() const noexcept { return rows_.rows(); }
@@ -183,11 +269,9 @@ class row_prefix_sums {
       return template_sum(t.runs, p).first;
     }
     if (inside) {
-      const double* base = cols_.data() + p.x() * cols_.cols() + p.y() + 1;
-      const index_t stride = cols_.cols();
-      for (const auto& r : t.runs) {
-        const double* col = base + r.dy * stride;  // r = (dx, dy0, dy1)
-        s += col[r.dx1] - col[r.dx0 - 1];
+      for (const auto& r : t.runs) {  // r = (dx, dy0, dy1)
+        const index_t x = p.x() + r.dy;
+        s += cols_(p.y() + r.dx1 + 1, x) - cols_(p.y() + r.dx0, x);
       }
       return s;
     }
@@ -195,9 +279,44 @@ class row_prefix_sums {
       const index_t x = p.x() + r.dy;
       if (x < 0 || x >= w) continue;
       const index_t y0 = std::max<index_t>(0, p.y() + r.dx0), y1 = std::min<index_t>(h - 1, p.y() + r.dx1);
-      if (y0 <= y1) s += cols_(x, y1 + 1) - cols_(x, y0);
+      if (y0 <= y1) s += cols_(y1 + 1, x) - cols_(y0, x);
     }
     return s;
+  }
+  /// A limb template compiled for this image's layout: per run the flat indices of the two
+  /// prefix sums it subtracts, relative to the parent pixel (same runs, same order).
+  struct compiled_template {
+    bool by_columns = false;
+    index_t lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;
+    std::vector<std::ptrdiff_t> taps;  // hi_0, lo_0, hi_1, lo_1, ...
+  };
+  [[nodiscard]] compiled_template compile(const limb_template& t) const {
+    compiled_template c{t.by_columns, t.lo_x, t.hi_x, t.lo_y, t.hi_y, {}};
+    c.taps.reserve(2 * t.runs.size());
+    const index_t rs = rows_.cols(), cs = cols_.cols();
+    for (const auto& r : t.runs) {
+      if (!t.by_columns) {
+        c.taps.push_back(r.dy * rs + r.dx1 + 1);
+        c.taps.push_back(r.dy * rs + r.dx0);
+      } else {
+        c.taps.push_back((r.dx1 + 1) * cs + r.dy);
+        c.taps.push_back(r.dx0 * cs + r.dy);
+      }
+    }
+    return c;
+  }
+  /// template_sum(t, p0 + (k, 0)) cast to float, for k < count, into out[k * stride]; `c` is
+  /// compile(t). Bit for bit the same numbers: each pixel adds the same differences in the
+  /// same order, only many parent pixels are processed side by side (detail::row_chunk).
+  /// Parents whose rectangle leaves the image take template_sum.
+  void template_row(const limb_template& t, const compiled_template& c, const point2i& p0, index_t count,
+                    float* out, std::ptrdiff_t stride = 1) const {
+    template_row_impl(t, c, p0, count, out, stride);
+  }
+  /// The same sums as doubles (out[k] = template_sum(t, p0 + (k, 0))).
+  void template_row_sums(const limb_template& t, const compiled_template& c, const point2i& p0, index_t count,
+                         double* out) const {
+    template_row_impl(t, c, p0, count, out, 1);
   }
   /// Sum over the limb rectangle and the number of pixels it covers inside the image.
   [[nodiscard]] std::pair<double, index_t> limb_sum(const point2d& a, const point2d& b, double w) const {
@@ -211,7 +330,33 @@ class row_prefix_sums {
   }
 
  private:
-  image<double> rows_, cols_;  // rows_(y, x) = sum of row y before x; cols_(x, y) likewise
+  template <class Out>
+  void template_row_impl(const limb_template& t, const compiled_template& c, const point2i& p0, index_t count,
+                         Out* out, std::ptrdiff_t stride) const {
+    const index_t w = width(), h = height();
+    index_t k0 = count, k1 = count;  // [k0, k1): parents whose rectangle lies inside
+    if (p0.y() + c.lo_y >= 0 && p0.y() + c.hi_y < h) {
+      k0 = std::clamp<index_t>(-c.lo_x - p0.x(), 0, count);
+      k1 = std::clamp<index_t>(w - c.hi_x - p0.x(), k0, count);
+    }
+    for (index_t k = 0; k < k0; ++k) out[k * stride] = static_cast<Out>(template_sum(t, point2i(p0.x() + k, p0.y())));
+    const double* base = c.by_columns ? cols_.data() + p0.y() * cols_.cols() + p0.x()
+                                      : rows_.data() + p0.y() * rows_.cols() + p0.x();
+    const std::size_t ntaps = c.taps.size();
+    index_t k = k0;
+    double chunk[detail::row_lanes];
+    for (; k + detail::row_lanes <= k1; k += detail::row_lanes) {
+      detail::row_chunk(base + k, c.taps.data(), ntaps, chunk);
+      for (index_t i = 0; i < detail::row_lanes; ++i) out[(k + i) * stride] = static_cast<Out>(chunk[i]);
+    }
+    if (k < k1) {
+      detail::row_tail(base + k, c.taps.data(), ntaps, k1 - k, chunk);
+      for (index_t i = 0; i < k1 - k; ++i) out[(k + i) * stride] = static_cast<Out>(chunk[i]);
+    }
+    for (k = k1; k < count; ++k) out[k * stride] = static_cast<Out>(template_sum(t, point2i(p0.x() + k, p0.y())));
+  }
+
+  image<double> rows_, cols_;  // rows_(y, x) = sum of row y before x; cols_(y, x) = of column x above y
 };
 
 }  // namespace articulate::search

@@ -13,12 +13,25 @@
 // Memory: a partial is stored as its score plus, per child, one packed back-pointer
 // (offset index into R, rank in the child's list): 4 + 4 nc bytes. Joint positions are
 // rebuilt by following back-pointers, only for candidates wprune must compare and for the
-// returned ones. Leaves store nothing (their single partial has score 0). Tables exist
-// only for pixels reachable from the root set (a top-down pass), see
+// returned ones. Leaves store only a slot map (their single partial has score 0). Tables
+// exist only for pixels reachable from the root set (a top-down pass), see
 // tree_search_result::table_bytes.
 //
 // The admission policy restricts where a joint may go given its parent (sequence mode,
 // sec. 4.7: windows about previous candidates or P_limb above a threshold).
+//
+// Speed, with results identical to the plain per-candidate loop (same floats, same order):
+//  - slots are numbered in raster order, and a child's slot is the parent's index plus a
+//    per-offset constant (child domains are not clipped to the image);
+//  - part costs of one offset for a row of parents come in one call when the scorer has
+//    score_row (row_scorer, e.g. rectangle_colour_cost: a vectorised prefix-sum kernel
+//    that adds the same differences in the same order per parent);
+//  - fusing a leaf child into a single partial (the hands, the pelvis) is a greedy pick
+//    over per-offset keys with a precomputed table of offset pairs closer than sigma;
+//  - other fusions sort one integer key per candidate (score bits, generation index);
+//  - wprune's diff < sigma is an integer test on squared distances (sigma_threshold);
+//  - the admission is evaluated once per (parent, offset), row-batched when it has
+//    admit_row (row_admission), and cached for the bottom-up pass.
 
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/error.hpp>
@@ -28,9 +41,12 @@
 #include <articulate/search/wprune.hpp>
 
 #include <algorithm>
+#include <bit>
+#include <cmath>
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string_view>
 #include <vector>
@@ -45,6 +61,14 @@ inline constexpr std::size_t root_offset = static_cast<std::size_t>(-1);
 template <class A>
 concept location_admission = requires(const A& a, index_t j, const point2i& p, std::size_t l) {
   { a(j, p, p, l) } -> std::convertible_to<bool>;
+};
+
+/// Optional batch form: admit_row(j, p0, offset, l, count, out) sets out[k] to the answer
+/// for the parent p0 + (k, 0) and its child at that parent + offset = R_j[l], k < count.
+template <class A>
+concept row_admission = location_admission<A> && requires(const A& a, index_t j, const point2i& p, std::size_t l,
+                                                          std::uint8_t* out) {
+  a.admit_row(j, p, p, l, index_t{1}, out);
 };
 
 /// Admits every location (single-image search, sec. 4.5).
@@ -73,7 +97,7 @@ enum class tree_search_status {
 struct tree_search_result {
   std::vector<tree_candidate> candidates;  ///< best first, pairwise diff >= sigma, <= M
   tree_search_status status = tree_search_status::no_candidate;
-  std::size_t psi_evals = 0;         ///< part-cost evaluations (the F(N) / beta terms)
+  std::size_t psi_evals = 0;         ///< part costs used (the F(N) / beta terms; batches also score unused pixels)
   std::size_t wprune_inputs = 0;     ///< candidates generated for wprune, summed over calls
   std::size_t partials_stored = 0;   ///< partial configurations kept in the tables
   std::size_t table_bytes = 0;       ///< peak bytes of the partial tables and index maps
@@ -103,11 +127,59 @@ struct fusion_candidate {
   std::uint32_t rank;     // rank in the child's list at that location
 };
 
+/// The smallest integer d2 with sqrt(double(d2)) >= sigma. diff(X, X') < sigma (sec. 4.4)
+/// holds exactly when the largest squared joint distance is below it: sqrt is correctly
+/// rounded, hence monotone, so wprune compares integers and takes the same decisions.
+[[nodiscard]] inline std::int64_t sigma_threshold(double sigma) {
+  if (!(sigma > 0.0)) return 0;
+  if (sigma > 3.0e9) return std::numeric_limits<std::int64_t>::max();
+  auto t = static_cast<std::int64_t>(std::ceil(sigma * sigma));
+  while (t > 0 && std::sqrt(static_cast<double>(t - 1)) >= sigma) --t;
+  while (std::sqrt(static_cast<double>(t)) < sigma) ++t;
+  return t;
+}
+
+/// An integer ordered like the float under <: the sign-magnitude bits folded to two's
+/// complement (-0 is first made +0, the two compare equal). Every non-NaN float maps below
+/// dead_key, which marks removed candidates.
+[[nodiscard]] inline std::int32_t order_key(float score) noexcept {
+  const auto i = std::bit_cast<std::int32_t>(score + 0.0f);
+  return i ^ ((i >> 31) & 0x7fffffff);
+}
+inline constexpr std::int32_t dead_key = std::numeric_limits<std::int32_t>::max();
+/// (score, index) as one unsigned integer, ordered like score under float <, then index.
+[[nodiscard]] inline std::uint64_t candidate_key(float score, std::size_t index) noexcept {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(order_key(score)) ^ 0x80000000u) << 32) |
+         static_cast<std::uint64_t>(index);
+}
+
+/// One admissible offset of a fusion with a single partial: its cost, the child's slot and
+/// list length, and the next rank to visit.
+struct offer_entry {
+  std::size_t l, next;
+  float cost;
+  std::int32_t slot;
+  std::size_t cnt;
+};
+
+/// Child tables with at most this many entries (slots * M) get cached sub-tree positions
+/// and pairwise sigma answers (a square table of bytes).
+inline constexpr std::size_t max_cached_entries = 512;
+
+/// Keys are scanned in blocks of this many, each with its minimum kept up to date.
+inline constexpr std::size_t key_block = 16;
+
+/// Leaf children with at most this many offsets get a precomputed offset-pair conflict
+/// table (L^2 bits) for the fast first-fusion path.
+inline constexpr std::size_t max_conflict_offsets = 2048;
+
 }  // namespace detail
 
 /// Finds the top-M distinct configurations of `model` in a width x height image.
 /// Allocates the tables; does not modify its inputs. Throws naming the parameter for a bad
 /// model (see tree_model::validate), M = 0 or > 255, or a negative / non-finite sigma.
+/// The admission is called once per (joint, parent pixel, offset) and must be a pure
+/// function of its arguments (its answers are cached for the bottom-up pass).
 template <part_cost_set Costs, location_admission Admission = admit_all>
 [[nodiscard]] tree_search_result search_tree(const tree_model& model, const Costs& costs, index_t width,
                                              index_t height, const tree_search_options& options = {},
@@ -121,35 +193,51 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   model.validate(width, height);
   const auto root_set = root_pixels(model.root, width, height);
 
+  constexpr bool admits_all = std::same_as<Admission, admit_all>;
   const joint_tree& tree = model.tree;
   const index_t n = tree.size();
+  const auto nu = static_cast<std::size_t>(n);
   const auto M = static_cast<std::size_t>(options.m);
+  const std::int64_t too_close = detail::sigma_threshold(options.sigma);  // d2 < this: diff < sigma
   const rect image_rect{0, 0, width, height};
   tree_search_result result;
-  std::vector<detail::joint_table> tables(static_cast<std::size_t>(n));
+  std::vector<detail::joint_table> tables(nu);
+  // Per edge (child joint), when the admission is not admit_all: bit s * |R| + l says whether
+  // offset l from parent slot s was admitted in the top-down pass.
+  std::vector<std::vector<std::uint64_t>> admitted(admits_all ? 0 : nu);
+  auto is_admitted = [&](index_t c, std::size_t s, std::size_t l) {
+    if constexpr (admits_all) {
+      return true;
+    } else {
+      const std::size_t b = s * model.limbs[static_cast<std::size_t>(c)].offsets.size() + l;
+      return ((admitted[static_cast<std::size_t>(c)][b >> 6] >> (b & 63)) & 1u) != 0;
+    }
+  };
 
   auto inside = [&](const point2i& q) { return image_rect.contains(q.x(), q.y()); };
   auto make_slots = [&](detail::joint_table& t, const rect& dom) {
     t.domain = dom;
     t.slot.assign(static_cast<std::size_t>(dom.area()), -1);
   };
-  auto mark = [&](detail::joint_table& t, const point2i& q) {
-    auto& s = t.slot[static_cast<std::size_t>((q.y() - t.domain.y) * t.domain.width + (q.x() - t.domain.x))];
-    if (s < 0) {
-      s = static_cast<std::int32_t>(t.pixels.size());
-      t.pixels.push_back(q);
-    }
-  };
 
   // Top-down: the pixels each joint can reach from the root set (so tables cover only them).
+  // Slots are numbered in raster order, so a table row's slots are contiguous (a pixel's
+  // list does not depend on its slot number; at the root the order is root_pixels').
   {
     auto& t = tables[static_cast<std::size_t>(tree.root())];
     rect dom{};
     for (const auto& q : root_set) dom = unite(dom, rect{q.x(), q.y(), 1, 1});
     make_slots(t, dom);
     for (const auto& q : root_set)
-      if (model.allowed(tree.root(), q.x(), q.y()) && admit(tree.root(), q, q, root_offset)) mark(t, q);
+      if (model.allowed(tree.root(), q.x(), q.y()) && admit(tree.root(), q, q, root_offset)) {
+        auto& sl = t.slot[static_cast<std::size_t>((q.y() - dom.y) * dom.width + (q.x() - dom.x))];
+        if (sl < 0) {
+          sl = static_cast<std::int32_t>(t.pixels.size());
+          t.pixels.push_back(q);
+        }
+      }
   }
+  std::vector<std::uint8_t> par_map, reach, admit_buf;
   for (index_t j : tree.pre_order()) {
     if (j == tree.root()) continue;
     const auto& par = tables[static_cast<std::size_t>(tree.parent(j))];
@@ -157,22 +245,88 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
     const auto& offs = model.limbs[static_cast<std::size_t>(j)].offsets;
     rect ob{};
     for (const auto& o : offs) ob = unite(ob, rect{o.x(), o.y(), 1, 1});
-    rect dom = par.pixels.empty() ? rect{}
-                                  : intersect(rect{par.domain.x + ob.x, par.domain.y + ob.y,
-                                                   par.domain.width + ob.width - 1,
-                                                   par.domain.height + ob.height - 1},
-                                              image_rect);
+    // Not clipped to the image: every p + R[l] of a parent pixel p lies inside, so the
+    // bottom-up pass finds the child's slot by adding a per-offset constant.
+    const rect dom = par.pixels.empty() ? rect{}
+                                        : rect{par.domain.x + ob.x, par.domain.y + ob.y, par.domain.width + ob.width - 1,
+                                               par.domain.height + ob.height - 1};
     make_slots(t, dom);
-    for (const auto& p : par.pixels)
-      for (std::size_t l = 0; l < offs.size(); ++l) {
-        const point2i q = p + offs[l];
-        if (inside(q) && model.allowed(j, q.x(), q.y()) && admit(j, p, q, l)) mark(t, q);
+    if (par.pixels.empty()) continue;
+    reach.assign(t.slot.size(), 0);
+    const index_t pw = par.domain.width, cw = dom.width;
+    if constexpr (admits_all) {
+      // The reachable set is the parent's dilated by R: OR shifted copies of its map.
+      par_map.resize(par.slot.size());
+      for (std::size_t k = 0; k < par.slot.size(); ++k) par_map[k] = par.slot[k] >= 0 ? 1 : 0;
+      for (const auto& o : offs) {
+        const index_t dx = o.x() - ob.x, dy = o.y() - ob.y;
+        for (index_t y = 0; y < par.domain.height; ++y) {
+          const std::uint8_t* src = par_map.data() + y * pw;
+          std::uint8_t* dst = reach.data() + (y + dy) * cw + dx;
+          for (index_t x = 0; x < pw; ++x) dst[x] |= src[x];
+        }
+      }
+    } else {
+      auto& bits = admitted[static_cast<std::size_t>(j)];
+      bits.assign((par.pixels.size() * offs.size() + 63) / 64, 0);
+      auto take = [&](std::size_t s, std::size_t l) {
+        const point2i q = par.pixels[s] + offs[l];
+        reach[static_cast<std::size_t>((q.y() - dom.y) * cw + (q.x() - dom.x))] = 1;
+        const std::size_t b = s * offs.size() + l;
+        bits[b >> 6] |= std::uint64_t{1} << (b & 63);
+      };
+      for (std::size_t s0 = 0; s0 < par.pixels.size();) {
+        // One parent row at a time (slots are in raster order).
+        const index_t y = par.pixels[s0].y();
+        std::size_t s1 = s0;
+        while (s1 < par.pixels.size() && par.pixels[s1].y() == y) ++s1;
+        const index_t x0 = par.pixels[s0].x(), rw = par.pixels[s1 - 1].x() - x0 + 1;
+        bool row_done = false;
+        if constexpr (row_admission<Admission>) {
+          if (4 * static_cast<index_t>(s1 - s0) >= rw) {
+            admit_buf.resize(static_cast<std::size_t>(rw));
+            for (std::size_t l = 0; l < offs.size(); ++l) {
+              admit.admit_row(j, point2i(x0, y), offs[l], l, rw, admit_buf.data());
+              for (std::size_t s = s0; s < s1; ++s) {
+                const point2i q = par.pixels[s] + offs[l];
+                if (admit_buf[static_cast<std::size_t>(par.pixels[s].x() - x0)] != 0 && inside(q) &&
+                    model.allowed(j, q.x(), q.y()))
+                  take(s, l);
+              }
+            }
+            row_done = true;
+          }
+        }
+        if (!row_done)
+          for (std::size_t s = s0; s < s1; ++s) {
+            const point2i p = par.pixels[s];
+            for (std::size_t l = 0; l < offs.size(); ++l) {
+              const point2i q = p + offs[l];
+              if (inside(q) && model.allowed(j, q.x(), q.y()) && admit(j, p, q, l)) take(s, l);
+            }
+          }
+        s0 = s1;
+      }
+      result.table_bytes += bits.size() * sizeof(std::uint64_t);
+    }
+    const bool leaf = tree.children(j).empty();
+    std::size_t numbered = 0;
+    for (index_t y = 0; y < dom.height; ++y)
+      for (index_t x = 0; x < cw; ++x) {
+        const auto k = static_cast<std::size_t>(y * cw + x);
+        if (reach[k] == 0) continue;
+        const point2i q(dom.x + x, dom.y + y);
+        if (!inside(q) || !model.allowed(j, q.x(), q.y())) continue;
+        t.slot[k] = static_cast<std::int32_t>(numbered++);
+        if (!leaf) t.pixels.push_back(q);  // a leaf's table is only its slot map
       }
   }
   for (const auto& t : tables) result.table_bytes += t.slot.size() * sizeof(std::int32_t) + t.pixels.size() * sizeof(point2i);
+  std::vector<std::uint8_t>().swap(par_map);
+  std::vector<std::uint8_t>().swap(reach);
 
   // Rebuilds the positions of the sub-tree rooted at j (at q, rank r) into pos.
-  auto rebuild = [&](auto&& self, index_t j, const point2i& q, std::size_t r, std::vector<point2i>& pos) -> void {
+  auto rebuild = [&](auto&& self, index_t j, const point2i& q, std::size_t r, point2i* pos) -> void {
     pos[static_cast<std::size_t>(j)] = q;
     const auto& ch = tree.children(j);
     if (ch.empty()) return;
@@ -185,43 +339,41 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
       self(self, ch[k], q + o, b & ((1u << detail::rank_bits) - 1u), pos);
     }
   };
-  auto child_count = [&](index_t c, const point2i& q) -> std::size_t {
-    const auto& t = tables[static_cast<std::size_t>(c)];
-    const std::int32_t s = t.slot_of(q);
-    if (s < 0) return 0;
-    return tree.children(c).empty() ? 1 : t.count[static_cast<std::size_t>(s)];
-  };
-  auto child_score = [&](index_t c, const point2i& q, std::size_t r) -> float {
-    if (tree.children(c).empty()) return 0.0f;
-    const auto& t = tables[static_cast<std::size_t>(c)];
-    return t.score[static_cast<std::size_t>(t.slot_of(q)) * M + r];
-  };
 
-  // Scratch reused across pixels.
-  struct partial {
-    float score;
-    std::vector<std::uint32_t> back;
-    std::vector<point2i> pos;  // positions of every joint (only the fused sub-tree is valid)
-  };
-  std::vector<partial> current, next;
-  std::vector<detail::fusion_candidate> cand;
-  std::vector<float> part(0);
-  std::vector<point2i> probe(static_cast<std::size_t>(n));
-  std::vector<index_t> fused;  // joints of the partial so far
-  std::vector<std::vector<index_t>> subtree(static_cast<std::size_t>(n));
+  std::vector<std::vector<index_t>> subtree(nu);
+  std::size_t max_nc = 1;
   for (index_t j : tree.post_order()) {
     auto& s = subtree[static_cast<std::size_t>(j)];
     s.push_back(j);
     for (index_t c : tree.children(j))
       s.insert(s.end(), subtree[static_cast<std::size_t>(c)].begin(), subtree[static_cast<std::size_t>(c)].end());
+    max_nc = std::max(max_nc, tree.children(j).size());
   }
-  auto diff_over = [&](const std::vector<point2i>& a, const std::vector<point2i>& b) {
-    index_t d2 = 0;
-    for (index_t j : fused) {
-      const point2i e = a[static_cast<std::size_t>(j)] - b[static_cast<std::size_t>(j)];
-      d2 = std::max(d2, e.x() * e.x() + e.y() * e.y());
+  // Scratch reused across pixels: the current and next partial lists, flat (score; every
+  // joint's position, valid for the fused joints; one back-pointer per fused child).
+  std::vector<float> cur_score(M), nxt_score(M);
+  std::vector<point2i> cur_pos(M * nu), nxt_pos(M * nu), probe(nu);
+  std::vector<std::uint32_t> cur_back(M * max_nc), nxt_back(M * max_nc);
+  std::size_t cur_n = 0, nxt_n = 0;
+  std::vector<detail::fusion_candidate> cand;
+  std::vector<std::uint64_t> cand_keys, merge;
+  std::vector<std::size_t> kept_entry(M);
+  std::vector<detail::offer_entry> offer;
+  std::vector<index_t> fused;  // joints of the partial so far
+  std::vector<std::int32_t> keys, block_min;
+  std::vector<float> leaf_score, row_costs;
+  // True when pos (a probe) is closer than sigma to a kept partial, over the fused joints.
+  auto close_to_kept = [&](const point2i* pos) {
+    for (std::size_t k = 0; k < nxt_n; ++k) {
+      const point2i* kp = nxt_pos.data() + k * nu;
+      std::int64_t d2 = 0;
+      for (index_t j : fused) {
+        const point2i e = pos[static_cast<std::size_t>(j)] - kp[static_cast<std::size_t>(j)];
+        d2 = std::max<std::int64_t>(d2, e.x() * e.x() + e.y() * e.y());
+      }
+      if (d2 < too_close) return true;
     }
-    return std::sqrt(static_cast<double>(d2));
+    return false;
   };
   // Strict order: score, then the generation order (offset, rank, partial) for ties, so
   // results do not depend on the selection algorithm.
@@ -235,16 +387,62 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   // Each edge's scorer, bound once (span templates etc.), indexed by child joint.
   using scorer_t = decltype(bind_edge(costs, index_t{0}, model.limbs[0].offsets, 1.0f));
   std::vector<scorer_t> bound;
-  std::vector<std::size_t> k_of(static_cast<std::size_t>(n), 0);
-  bound.reserve(static_cast<std::size_t>(n));
+  std::vector<std::size_t> k_of(nu, 0);
+  bound.reserve(nu);
   for (index_t j = 0; j < n; ++j) {
     if (j == tree.root()) continue;
     k_of[static_cast<std::size_t>(j)] = bound.size();
     bound.push_back(bind_edge(costs, j, model.limbs[static_cast<std::size_t>(j)].offsets,
                               model.limbs[static_cast<std::size_t>(j)].width));
   }
+  // Leaf edges: which offset pairs are closer than sigma. When a leaf child is fused into a
+  // single partial, two candidates differ only in the leaf's position, so this table is
+  // exactly wprune's diff test.
+  struct conflict_table {
+    std::vector<std::vector<std::uint32_t>> kill;    // per offset: the others closer than sigma
+    std::vector<std::vector<std::uint32_t>> blocks;  // per offset: key blocks it and its kill list touch
+  };
+  std::vector<conflict_table> conflicts(nu);
+  for (index_t j = 0; j < n; ++j) {
+    const auto& offs = model.limbs[static_cast<std::size_t>(j)].offsets;
+    if (j == tree.root() || !tree.children(j).empty() || offs.size() > detail::max_conflict_offsets) continue;
+    const std::size_t L = offs.size();
+    auto& cf = conflicts[static_cast<std::size_t>(j)];
+    cf.kill.assign(L, {});
+    cf.blocks.assign(L, {});
+    for (std::size_t a = 0; a < L; ++a) {
+      auto& bl = cf.blocks[a];
+      for (std::size_t b = 0; b < L; ++b) {
+        const point2i e = offs[a] - offs[b];
+        const bool close = a != b && static_cast<std::int64_t>(e.x() * e.x() + e.y() * e.y()) < too_close;
+        if (close) cf.kill[a].push_back(static_cast<std::uint32_t>(b));
+        const auto blk = static_cast<std::uint32_t>(b / detail::key_block);
+        if ((close || a == b) && (bl.empty() || bl.back() != blk)) bl.push_back(blk);
+      }
+    }
+  }
 
   // Bottom-up (sec. 4.5): children before parents.
+  struct edge_state {
+    index_t c;
+    const detail::joint_table* ct;
+    bool leaf;
+    std::vector<std::ptrdiff_t> delta;  // child slot index = parent's base + delta[l]
+    std::size_t cost_base;              // into row_costs
+    std::vector<std::uint8_t> batched;  // per offset: this row's costs were scored in a batch
+    bool any_batched;
+    bool all_batched;  // every offset of this row batched
+    rect reach;        // bounding box of R (relative to the parent)
+    bool masked;       // the child has a mask M^i
+    // Small non-leaf children (e.g. joints locked by the sequence mode): with a single
+    // partial two candidates differ only in the child's sub-tree, whose absolute positions
+    // depend only on the child entry (slot * M + rank). So those positions and the
+    // pairwise "closer than sigma" answers are cached across all parent pixels.
+    std::size_t entries = 0;             // child slots * M, or 0 when not cached
+    std::vector<point2i> entry_pos;      // entries * n
+    std::vector<std::uint8_t> entry_ready, close;  // close: 0 unknown, 1 closer than sigma, 2 not
+  };
+  std::vector<edge_state> edges;
   for (index_t i : tree.post_order()) {
     const auto& ch = tree.children(i);
     if (ch.empty()) continue;
@@ -254,69 +452,318 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
     t.count.assign(slots, 0);
     t.score.assign(slots * M, std::numeric_limits<float>::infinity());
     t.back.assign(slots * M * nc, 0);
-    for (std::size_t s = 0; s < slots; ++s) {
-      const point2i p = t.pixels[s];
-      current.clear();
-      current.push_back(partial{0.0f, {}, std::vector<point2i>(static_cast<std::size_t>(n), p)});
-      fused.assign(1, i);
-      for (std::size_t k = 0; k < nc && !current.empty(); ++k) {
-        const index_t c = ch[k];
-        const auto& lb = model.limbs[static_cast<std::size_t>(c)];
-        const auto& scorer = bound[k_of[static_cast<std::size_t>(c)]];
-        cand.clear();
-        for (std::size_t l = 0; l < lb.offsets.size(); ++l) {
-          const point2i q = p + lb.offsets[l];
-          const std::size_t cnt = child_count(c, q);
-          if (cnt == 0 || !admit(c, p, q, l)) continue;
-          const float cost = scorer(p, l);
-          ++result.psi_evals;
-          if (!(cost < std::numeric_limits<float>::infinity())) continue;
-          for (std::size_t r = 0; r < cnt; ++r) {
-            const float cs = cost + child_score(c, q, r);
-            for (std::size_t a = 0; a < current.size(); ++a)
-              cand.push_back({current[a].score + cs, static_cast<std::uint32_t>(a),
-                              static_cast<std::uint32_t>(l), static_cast<std::uint32_t>(r)});
-          }
-        }
-        result.wprune_inputs += cand.size();
-        const auto& sub = subtree[static_cast<std::size_t>(c)];
-        fused.insert(fused.end(), sub.begin(), sub.end());
-        // wprune (Fig. 4.2) by lazy selection: visit candidates in score order (a partial
-        // quickselect of a growing prefix, then a sort of it), rebuild positions only for
-        // visited ones, keep those >= sigma from every kept one.
-        next.clear();
-        std::size_t done = 0, chunk = 4 * M;
-        while (next.size() < M && done < cand.size()) {
-          const std::size_t upto = std::min(cand.size(), done + chunk);
-          if (upto < cand.size())
-            std::nth_element(cand.begin() + static_cast<std::ptrdiff_t>(done), cand.begin() + static_cast<std::ptrdiff_t>(upto),
-                             cand.end(), by_score);
-          std::sort(cand.begin() + static_cast<std::ptrdiff_t>(done), cand.begin() + static_cast<std::ptrdiff_t>(upto), by_score);
-          for (; done < upto && next.size() < M; ++done) {
-            const auto& fc = cand[done];
-            probe = current[fc.partial].pos;
-            rebuild(rebuild, c, p + lb.offsets[fc.offset], fc.rank, probe);
-            bool distinct = true;
-            for (const auto& kept : next)
-              if (diff_over(probe, kept.pos) < options.sigma) {
-                distinct = false;
-                break;
+    edges.clear();
+    for (index_t c : ch) {
+      edge_state e{c, &tables[static_cast<std::size_t>(c)], tree.children(c).empty(), {}, 0, {}, false, false, rect{},
+                   !model.masks.empty() && model.masks[static_cast<std::size_t>(c)].has_value(), 0, {}, {}, {}};
+      for (const auto& o : model.limbs[static_cast<std::size_t>(c)].offsets) e.reach = unite(e.reach, rect{o.x(), o.y(), 1, 1});
+      if (!e.leaf && e.ct->pixels.size() * M <= detail::max_cached_entries) {
+        e.entries = e.ct->pixels.size() * M;
+        e.entry_pos.resize(e.entries * nu);
+        e.entry_ready.assign(e.entries, 0);
+        e.close.assign(e.entries * e.entries, 0);
+      }
+      const rect& cd = e.ct->domain;
+      for (const auto& o : model.limbs[static_cast<std::size_t>(c)].offsets)
+        e.delta.push_back((o.y() + t.domain.y - cd.y) * cd.width + (o.x() + t.domain.x - cd.x));
+      edges.push_back(std::move(e));
+    }
+    for (std::size_t s0 = 0; s0 < slots;) {
+      // One table row at a time: slots s0..s1 share y and are sorted by x.
+      const index_t y = t.pixels[s0].y();
+      std::size_t s1 = s0;
+      while (s1 < slots && t.pixels[s1].y() == y) ++s1;
+      const index_t x0 = t.pixels[s0].x(), rw = t.pixels[s1 - 1].x() - x0 + 1;
+      if constexpr (row_scorer<scorer_t>) {
+        // Offsets wanted by >= 1/4 of the row's span (every offset of a dense row when all
+        // are admitted) are scored for blocks of row_block parents at a time, block by
+        // block, so successive offsets (neighbours in R) reuse the prefix sums just read.
+        // The span is padded to whole blocks (a few extra parents scored and ignored).
+        constexpr index_t row_block = 32;  // the prefix-sum kernels' lane count
+        const index_t padded = (rw + row_block - 1) / row_block * row_block;
+        std::size_t need = 0;
+        for (auto& e : edges) {
+          const std::size_t L = model.limbs[static_cast<std::size_t>(e.c)].offsets.size();
+          e.batched.assign(L, 0);
+          e.any_batched = false;
+          e.all_batched = false;
+          if constexpr (admits_all) {
+            if (4 * static_cast<index_t>(s1 - s0) >= rw) {
+              std::fill(e.batched.begin(), e.batched.end(), std::uint8_t{1});
+              e.any_batched = e.all_batched = true;
+            }
+          } else {
+            for (std::size_t l = 0; l < L; ++l) {
+              index_t wanted = 0;
+              for (std::size_t s = s0; s < s1; ++s) wanted += is_admitted(e.c, s, l) ? 1 : 0;
+              if (4 * wanted >= rw) {
+                e.batched[l] = 1;
+                e.any_batched = true;
               }
-            if (!distinct) continue;
-            partial np{fc.score, current[fc.partial].back, probe};
-            np.back.push_back((fc.offset << detail::rank_bits) | fc.rank);
-            next.push_back(std::move(np));
+            }
           }
-          chunk *= 4;
+          e.cost_base = need;
+          if (e.any_batched) need += L * static_cast<std::size_t>(padded);
         }
-        std::swap(current, next);
+        if (row_costs.size() < need) row_costs.resize(need);
+        for (auto& e : edges) {
+          if (!e.any_batched) continue;
+          const auto& sc = bound[k_of[static_cast<std::size_t>(e.c)]];
+          const std::size_t L = model.limbs[static_cast<std::size_t>(e.c)].offsets.size();
+          for (index_t xb = 0; xb < padded; xb += row_block)
+            for (std::size_t l = 0; l < L; ++l)
+              if (e.batched[l] != 0)
+                sc.score_row(l, point2i(x0 + xb, y), row_block,
+                             row_costs.data() + e.cost_base + static_cast<std::size_t>(xb) * L + l,
+                             static_cast<std::ptrdiff_t>(L));
+        }
       }
-      t.count[s] = static_cast<std::uint8_t>(current.size());
-      for (std::size_t r = 0; r < current.size(); ++r) {
-        t.score[s * M + r] = current[r].score;
-        std::copy(current[r].back.begin(), current[r].back.end(), t.back.begin() + static_cast<std::ptrdiff_t>((s * M + r) * nc));
+      for (std::size_t s = s0; s < s1; ++s) {
+        const point2i p = t.pixels[s];
+        const auto xi = static_cast<std::size_t>(p.x() - x0);
+        cur_n = 1;
+        cur_score[0] = 0.0f;
+        std::fill(cur_pos.begin(), cur_pos.begin() + n, p);
+        fused.assign(1, i);
+        for (std::size_t k = 0; k < nc && cur_n > 0; ++k) {
+          const edge_state& e = edges[k];
+          const index_t c = e.c;
+          const auto& ct = *e.ct;
+          const auto& offs = model.limbs[static_cast<std::size_t>(c)].offsets;
+          const std::size_t L = offs.size();
+          const auto& scorer = bound[k_of[static_cast<std::size_t>(c)]];
+          const std::ptrdiff_t cbase = (p.y() - t.domain.y) * ct.domain.width + (p.x() - t.domain.x);
+          const float* row_cost = nullptr;  // this pixel's batched costs, by offset
+          if constexpr (row_scorer<scorer_t>)
+            if (e.any_batched) row_cost = row_costs.data() + e.cost_base + xi * L;
+          auto cost_of = [&](std::size_t l) -> float {
+            if constexpr (row_scorer<scorer_t>)
+              if (row_cost != nullptr && e.batched[l] != 0) return row_cost[l];
+            return scorer(p, l);
+          };
+          const auto& sub = subtree[static_cast<std::size_t>(c)];
+          nxt_n = 0;
+          const auto& cf = conflicts[static_cast<std::size_t>(c)];
+          if (e.leaf && cur_n == 1 && !cf.kill.empty()) {
+            // Fast path: one partial and a leaf child, so a candidate is one offset and
+            // wprune's diff test is the precomputed conflict table. Greedy in (score, l)
+            // order, which is the order by_score gives these candidates.
+            constexpr std::size_t bw = detail::key_block;
+            const std::size_t nb = (L + bw - 1) / bw;
+            keys.assign(nb * bw, detail::dead_key);
+            leaf_score.resize(L);
+            block_min.resize(nb);
+            std::size_t generated = 0;
+            // Every child position reachable: all admitted, no mask, R inside the image
+            // (the child's slots are the parent's dilated by R, so each p + R[l] has one).
+            const bool dense = admits_all && e.all_batched && !e.masked &&
+                               image_rect.contains(p.x() + e.reach.x, p.y() + e.reach.y) &&
+                               image_rect.contains(p.x() + e.reach.right() - 1, p.y() + e.reach.bottom() - 1);
+            if (dense) {
+              for (std::size_t l = 0; l < L; ++l) {
+                const float cost = row_cost[l];
+                if (!(cost < std::numeric_limits<float>::infinity())) continue;
+                leaf_score[l] = cur_score[0] + (cost + 0.0f);
+                const std::int32_t key = detail::order_key(leaf_score[l]);
+                keys[l] = key == detail::dead_key ? detail::dead_key - 1 : key;  // NaN: after everything
+                ++generated;
+              }
+              result.psi_evals += L;
+            }
+            for (std::size_t l = 0; l < L && !dense; ++l) {
+              if (ct.slot[static_cast<std::size_t>(cbase + e.delta[l])] < 0 || !is_admitted(c, s, l)) continue;
+              const float cost = cost_of(l);
+              ++result.psi_evals;
+              if (!(cost < std::numeric_limits<float>::infinity())) continue;
+              leaf_score[l] = cur_score[0] + (cost + 0.0f);
+              keys[l] = detail::order_key(leaf_score[l]);
+              if (keys[l] == detail::dead_key) keys[l] = detail::dead_key - 1;  // NaN: after everything
+              ++generated;
+            }
+            result.wprune_inputs += generated;
+            fused.insert(fused.end(), sub.begin(), sub.end());
+            auto refresh = [&](std::size_t b) {
+              std::int32_t m = detail::dead_key;
+              for (std::size_t u = b * bw; u < (b + 1) * bw; ++u) m = std::min(m, keys[u]);
+              block_min[b] = m;
+            };
+            for (std::size_t b = 0; b < nb; ++b) refresh(b);
+            while (nxt_n < M) {
+              // The smallest key: the first block holding it, then its first offset there
+              // (ties go to the lower offset, as by_score orders them).
+              std::size_t bb = 0;
+              for (std::size_t b = 1; b < nb; ++b)
+                if (block_min[b] < block_min[bb]) bb = b;
+              const std::int32_t best = block_min[bb];
+              if (best == detail::dead_key) break;
+              std::size_t l = bb * bw;
+              while (keys[l] != best) ++l;
+              for (const std::uint32_t b : cf.kill[l]) keys[b] = detail::dead_key;
+              keys[l] = detail::dead_key;
+              for (const std::uint32_t b : cf.blocks[l]) refresh(b);
+              nxt_score[nxt_n] = leaf_score[l];
+              std::copy_n(cur_pos.begin(), n, nxt_pos.begin() + static_cast<std::ptrdiff_t>(nxt_n * nu));
+              nxt_pos[nxt_n * nu + static_cast<std::size_t>(c)] = p + offs[l];
+              std::copy_n(cur_back.begin(), k, nxt_back.begin() + static_cast<std::ptrdiff_t>(nxt_n * max_nc));
+              nxt_back[nxt_n * max_nc + k] = static_cast<std::uint32_t>(l << detail::rank_bits);
+              ++nxt_n;
+            }
+          } else if (cur_n == 1) {
+            // One partial: each offset's candidates (its child ranks) come sorted by
+            // (score, generation order) (the child's list is sorted, float addition
+            // monotone), so a k-way merge over offsets visits them in by_score order and
+            // stops once M are kept. Ties between offsets go to the lower offset, which is
+            // the lower offer index in the key.
+            offer.clear();
+            merge.clear();
+            std::size_t total = 0;
+            for (std::size_t l = 0; l < L; ++l) {
+              const std::int32_t qs = ct.slot[static_cast<std::size_t>(cbase + e.delta[l])];
+              if (qs < 0) continue;
+              const std::size_t cnt = e.leaf ? 1 : ct.count[static_cast<std::size_t>(qs)];
+              if (cnt == 0 || !is_admitted(c, s, l)) continue;
+              const float cost = cost_of(l);
+              ++result.psi_evals;
+              if (!(cost < std::numeric_limits<float>::infinity())) continue;
+              merge.push_back(detail::candidate_key(
+                  cur_score[0] + (cost + (e.leaf ? 0.0f : ct.score[static_cast<std::size_t>(qs) * M])), offer.size()));
+              offer.push_back({l, 0, cost, qs, cnt});
+              total += cnt;
+            }
+            result.wprune_inputs += total;
+            fused.insert(fused.end(), sub.begin(), sub.end());
+            std::make_heap(merge.begin(), merge.end(), std::greater<>{});
+            while (nxt_n < M && !merge.empty()) {
+              std::pop_heap(merge.begin(), merge.end(), std::greater<>{});
+              const auto idx = static_cast<std::size_t>(merge.back() & 0xffffffffu);
+              merge.pop_back();
+              auto& f = offer[idx];
+              const std::size_t r = f.next++;
+              const float cs = f.cost + (e.leaf ? 0.0f : ct.score[static_cast<std::size_t>(f.slot) * M + r]);
+              const float score = cur_score[0] + cs;
+              if (f.next < f.cnt) {
+                const float ns = cur_score[0] + (f.cost + ct.score[static_cast<std::size_t>(f.slot) * M + f.next]);
+                merge.push_back(detail::candidate_key(ns, idx));
+                std::push_heap(merge.begin(), merge.end(), std::greater<>{});
+              }
+              const point2i q = p + offs[f.l];
+              std::copy_n(cur_pos.begin(), n, probe.begin());
+              if (e.entries > 0) {
+                auto& ee = edges[k];
+                const std::size_t ent = static_cast<std::size_t>(f.slot) * M + r;
+                point2i* ep = ee.entry_pos.data() + ent * nu;
+                if (ee.entry_ready[ent] == 0) {
+                  rebuild(rebuild, c, q, r, ep);
+                  ee.entry_ready[ent] = 1;
+                }
+                bool near = false;
+                for (std::size_t kk = 0; kk < nxt_n && !near; ++kk) {
+                  const std::size_t other = kept_entry[kk];
+                  auto& m = ee.close[ent * ee.entries + other];
+                  if (m == 0) {
+                    const point2i* op = ee.entry_pos.data() + other * nu;
+                    std::int64_t d2 = 0;
+                    for (index_t j : sub) {
+                      const point2i d = ep[static_cast<std::size_t>(j)] - op[static_cast<std::size_t>(j)];
+                      d2 = std::max<std::int64_t>(d2, d.x() * d.x() + d.y() * d.y());
+                    }
+                    m = d2 < too_close ? 1 : 2;
+                    ee.close[other * ee.entries + ent] = m;
+                  }
+                  near = m == 1;
+                }
+                if (near) continue;
+                for (index_t j : sub) probe[static_cast<std::size_t>(j)] = ep[static_cast<std::size_t>(j)];
+                kept_entry[nxt_n] = ent;
+              } else {
+                rebuild(rebuild, c, q, r, probe.data());
+                if (close_to_kept(probe.data())) continue;
+              }
+              nxt_score[nxt_n] = score;
+              std::copy_n(probe.begin(), n, nxt_pos.begin() + static_cast<std::ptrdiff_t>(nxt_n * nu));
+              std::copy_n(cur_back.begin(), k, nxt_back.begin() + static_cast<std::ptrdiff_t>(nxt_n * max_nc));
+              nxt_back[nxt_n * max_nc + k] = static_cast<std::uint32_t>((f.l << detail::rank_bits) | r);
+              ++nxt_n;
+            }
+          } else {
+            cand.clear();
+            for (std::size_t l = 0; l < L; ++l) {
+              const std::int32_t qs = ct.slot[static_cast<std::size_t>(cbase + e.delta[l])];
+              if (qs < 0) continue;
+              const std::size_t cnt = e.leaf ? 1 : ct.count[static_cast<std::size_t>(qs)];
+              if (cnt == 0 || !is_admitted(c, s, l)) continue;
+              const float cost = cost_of(l);
+              ++result.psi_evals;
+              if (!(cost < std::numeric_limits<float>::infinity())) continue;
+              for (std::size_t r = 0; r < cnt; ++r) {
+                const float cs = cost + (e.leaf ? 0.0f : ct.score[static_cast<std::size_t>(qs) * M + r]);
+                for (std::size_t a = 0; a < cur_n; ++a)
+                  cand.push_back({cur_score[a] + cs, static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(l),
+                                  static_cast<std::uint32_t>(r)});
+              }
+            }
+            result.wprune_inputs += cand.size();
+            fused.insert(fused.end(), sub.begin(), sub.end());
+            // wprune (Fig. 4.2) by lazy selection: visit candidates in score order (a partial
+            // quickselect of a growing prefix, then a sort of it), rebuild positions only for
+            // visited ones, keep those >= sigma from every kept one.
+            // The order by_score defines is (score, generation index): candidates are made in
+            // (offset, rank, partial) order. So it is sorted as one integer key each.
+            auto visit = [&](const detail::fusion_candidate& fc) {
+              std::copy_n(cur_pos.begin() + static_cast<std::ptrdiff_t>(fc.partial * nu), n, probe.begin());
+              rebuild(rebuild, c, p + offs[fc.offset], fc.rank, probe.data());
+              if (close_to_kept(probe.data())) return;
+              nxt_score[nxt_n] = fc.score;
+              std::copy_n(probe.begin(), n, nxt_pos.begin() + static_cast<std::ptrdiff_t>(nxt_n * nu));
+              std::copy_n(cur_back.begin() + static_cast<std::ptrdiff_t>(fc.partial * max_nc), k,
+                          nxt_back.begin() + static_cast<std::ptrdiff_t>(nxt_n * max_nc));
+              nxt_back[nxt_n * max_nc + k] = (fc.offset << detail::rank_bits) | fc.rank;
+              ++nxt_n;
+            };
+            std::size_t done = 0, chunk = 4 * M;
+            if (cand.size() <= std::numeric_limits<std::uint32_t>::max()) {
+              cand_keys.resize(cand.size());
+              for (std::size_t g = 0; g < cand.size(); ++g)
+                cand_keys[g] = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(detail::order_key(cand[g].score)) ^
+                                                           0x80000000u)
+                                << 32) |
+                               static_cast<std::uint64_t>(g);
+              while (nxt_n < M && done < cand_keys.size()) {
+                const std::size_t upto = std::min(cand_keys.size(), done + chunk);
+                auto first = cand_keys.begin() + static_cast<std::ptrdiff_t>(done);
+                if (upto < cand_keys.size())
+                  std::nth_element(first, cand_keys.begin() + static_cast<std::ptrdiff_t>(upto), cand_keys.end());
+                std::sort(first, cand_keys.begin() + static_cast<std::ptrdiff_t>(upto));
+                for (; done < upto && nxt_n < M; ++done) visit(cand[static_cast<std::size_t>(cand_keys[done] & 0xffffffffu)]);
+                chunk *= 4;
+              }
+            } else {
+              while (nxt_n < M && done < cand.size()) {
+                const std::size_t upto = std::min(cand.size(), done + chunk);
+                if (upto < cand.size())
+                  std::nth_element(cand.begin() + static_cast<std::ptrdiff_t>(done),
+                                   cand.begin() + static_cast<std::ptrdiff_t>(upto), cand.end(), by_score);
+                std::sort(cand.begin() + static_cast<std::ptrdiff_t>(done), cand.begin() + static_cast<std::ptrdiff_t>(upto),
+                          by_score);
+                for (; done < upto && nxt_n < M; ++done) visit(cand[done]);
+                chunk *= 4;
+              }
+            }
+          }
+          std::swap(cur_score, nxt_score);
+          std::swap(cur_pos, nxt_pos);
+          std::swap(cur_back, nxt_back);
+          cur_n = nxt_n;
+        }
+        t.count[s] = static_cast<std::uint8_t>(cur_n);
+        for (std::size_t r = 0; r < cur_n; ++r) {
+          t.score[s * M + r] = cur_score[r];
+          std::copy_n(cur_back.begin() + static_cast<std::ptrdiff_t>(r * max_nc), nc,
+                      t.back.begin() + static_cast<std::ptrdiff_t>((s * M + r) * nc));
+        }
+        result.partials_stored += cur_n;
       }
-      result.partials_stored += current.size();
+      s0 = s1;
     }
     result.table_bytes += t.count.size() + t.score.size() * sizeof(float) + t.back.size() * sizeof(std::uint32_t);
   }
@@ -338,17 +785,23 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   std::stable_sort(entries.begin(), entries.end(),
                    [](const root_entry& a, const root_entry& b) { return a.score < b.score; });
   fused = subtree[static_cast<std::size_t>(root)];
+  std::vector<point2i> pos(nu);
   for (const auto& e : entries) {
     if (result.candidates.size() >= M) break;
-    std::vector<point2i> pos(static_cast<std::size_t>(n));
-    rebuild(rebuild, root, rt.pixels[e.slot], e.rank, pos);
+    rebuild(rebuild, root, rt.pixels[e.slot], e.rank, pos.data());
     bool distinct = true;
-    for (const auto& kept : result.candidates)
-      if (diff_over(pos, kept.joints) < options.sigma) {
+    for (const auto& kept : result.candidates) {
+      std::int64_t d2 = 0;
+      for (index_t j : fused) {
+        const point2i d = pos[static_cast<std::size_t>(j)] - kept.joints[static_cast<std::size_t>(j)];
+        d2 = std::max<std::int64_t>(d2, d.x() * d.x() + d.y() * d.y());
+      }
+      if (d2 < too_close) {
         distinct = false;
         break;
       }
-    if (distinct) result.candidates.push_back(tree_candidate{std::move(pos), static_cast<double>(e.score)});
+    }
+    if (distinct) result.candidates.push_back(tree_candidate{pos, static_cast<double>(e.score)});
   }
   result.status = result.candidates.empty() ? tree_search_status::no_candidate : tree_search_status::ok;
   return result;
