@@ -1,0 +1,91 @@
+#pragma once
+// The internal tables and keys of the bottom-up top-M search (tree_search.hpp, thesis
+// sec. 4.5): a joint's table of partial configurations per reachable pixel, the
+// candidates of one fusion, and the integer keys that make wprune's comparisons and the
+// candidate order exact and cheap. Not part of the public API.
+
+#include <articulate/core/coordinates.hpp>
+#include <articulate/core/rect.hpp>
+
+#include <bit>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace articulate::search {
+
+namespace detail {
+
+inline constexpr std::uint32_t rank_bits = 8;
+
+struct joint_table {
+  rect domain{};                   // bounding box of reachable pixels
+  std::vector<std::int32_t> slot;  // per domain pixel: index of its list, -1 if unreachable
+  std::vector<point2i> pixels;     // reachable pixels, by slot
+  std::vector<std::uint8_t> count; // per slot: partials kept (<= M)
+  std::vector<float> score;        // per slot * M
+  std::vector<std::uint32_t> back; // per slot * M * nc: (offset index << 8) | rank
+  [[nodiscard]] std::int32_t slot_of(const point2i& q) const noexcept {
+    if (!domain.contains(q.x(), q.y())) return -1;
+    return slot[static_cast<std::size_t>((q.y() - domain.y) * domain.width + (q.x() - domain.x))];
+  }
+};
+
+struct fusion_candidate {
+  float score;
+  std::uint32_t partial;  // index into the current partial list
+  std::uint32_t offset;   // index into R of the child
+  std::uint32_t rank;     // rank in the child's list at that location
+};
+
+/// The smallest integer d2 with sqrt(double(d2)) >= sigma. diff(X, X') < sigma (sec. 4.4)
+/// holds exactly when the largest squared joint distance is below it: sqrt is correctly
+/// rounded, hence monotone, so wprune compares integers and takes the same decisions.
+[[nodiscard]] inline std::int64_t sigma_threshold(double sigma) {
+  if (!(sigma > 0.0)) return 0;
+  if (sigma > 3.0e9) return std::numeric_limits<std::int64_t>::max();
+  auto t = static_cast<std::int64_t>(std::ceil(sigma * sigma));
+  while (t > 0 && std::sqrt(static_cast<double>(t - 1)) >= sigma) --t;
+  while (std::sqrt(static_cast<double>(t)) < sigma) ++t;
+  return t;
+}
+
+/// An integer ordered like the float under <: the sign-magnitude bits folded to two's
+/// complement (-0 is first made +0, the two compare equal). Every non-NaN float maps below
+/// dead_key, which marks removed candidates.
+[[nodiscard]] inline std::int32_t order_key(float score) noexcept {
+  const auto i = std::bit_cast<std::int32_t>(score + 0.0f);
+  return i ^ ((i >> 31) & 0x7fffffff);
+}
+inline constexpr std::int32_t dead_key = std::numeric_limits<std::int32_t>::max();
+/// (score, index) as one unsigned integer, ordered like score under float <, then index.
+[[nodiscard]] inline std::uint64_t candidate_key(float score, std::size_t index) noexcept {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(order_key(score)) ^ 0x80000000u) << 32) |
+         static_cast<std::uint64_t>(index);
+}
+
+/// One admissible offset of a fusion with a single partial: its cost, the child's slot and
+/// list length, and the next rank to visit.
+struct offer_entry {
+  std::size_t l, next;
+  float cost;
+  std::int32_t slot;
+  std::size_t cnt;
+};
+
+/// Child tables with at most this many entries (slots * M) get cached sub-tree positions
+/// and pairwise sigma answers (a square table of bytes).
+inline constexpr std::size_t max_cached_entries = 512;
+
+/// Keys are scanned in blocks of this many, each with its minimum kept up to date.
+inline constexpr std::size_t key_block = 16;
+
+/// Leaf children with at most this many offsets get a precomputed offset-pair conflict
+/// table (L^2 bits) for the fast first-fusion path.
+inline constexpr std::size_t max_conflict_offsets = 2048;
+
+}  // namespace detail
+
+}  // namespace articulate::search
