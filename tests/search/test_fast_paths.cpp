@@ -212,14 +212,23 @@ TEST_CASE("sequence_admission::admit_row equals its one-pair answers (windows, m
   }
 }
 
-TEST_CASE("search_tree: batched part costs give the same result as one parent at a time") {
-  random_engine g(15);
-  const index_t w = 120, h = 96;
+namespace {
+// Colour-likelihood costs of the reference model on random cost images: skin (arms,
+// hands, head) and shirt (torso and upper arms, the children 2-7).
+per_edge_part_costs<rectangle_colour_cost> random_colour_costs(random_engine& g, index_t w, index_t h) {
   const auto skin = random_image(g, w, h), shirt = random_image(g, w, h);
-  const rectangle_colour_cost sd(skin), hd(shirt);
+  const rectangle_colour_cost sd(skin), hd(shirt);  // own their prefix sums
   per_edge_part_costs<rectangle_colour_cost> costs;
   costs.costs.assign(10, sd);
   for (index_t j : {2, 3, 4, 5, 6, 7}) costs.costs[static_cast<std::size_t>(j)] = hd;
+  return costs;
+}
+}  // namespace
+
+TEST_CASE("search_tree: batched part costs give the same result as one parent at a time") {
+  random_engine g(15);
+  const index_t w = 120, h = 96;
+  const per_edge_part_costs<rectangle_colour_cost> costs = random_colour_costs(g, w, h);
   const unbatched_costs slow{&costs};
   for (const double scale : {0.2, 0.3}) {
     // Anchored root near the top (hands reach the borders), and a root rectangle.
@@ -238,11 +247,7 @@ TEST_CASE("search_tree: batched part costs give the same result as one parent at
 TEST_CASE("sequence frame: batched admission and costs give the same result as the pair-wise paths") {
   random_engine g(16);
   const index_t w = 120, h = 96;
-  const auto skin = random_image(g, w, h), shirt = random_image(g, w, h);
-  const rectangle_colour_cost sd(skin), hd(shirt);
-  per_edge_part_costs<rectangle_colour_cost> costs;
-  costs.costs.assign(10, sd);
-  for (index_t j : {2, 3, 4, 5, 6, 7}) costs.costs[static_cast<std::size_t>(j)] = hd;
+  const per_edge_part_costs<rectangle_colour_cost> costs = random_colour_costs(g, w, h);
   const auto model = make_upper_body_model(root_locations::at(point2i(60, 10)), upper_body_options{0.3});
   const auto previous = search_tree(model, costs, w, h, tree_search_options{10, 12.0});
   REQUIRE(previous.status == tree_search_status::ok);

@@ -471,6 +471,21 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
               if (row_cost != nullptr && e.batched[l] != 0) return row_cost[l];
             return scorer(p, l);
           };
+          // Calls f(l, slot, count, cost) for every offset whose child location holds
+          // partials, is admitted and has a finite part cost (each cost looked up is a Psi
+          // evaluation).
+          const auto for_each_offer = [&](auto&& f) {
+            for (std::size_t l = 0; l < L; ++l) {
+              const std::int32_t qs = ct.slot[static_cast<std::size_t>(cbase + e.delta[l])];
+              if (qs < 0) continue;
+              const std::size_t cnt = e.leaf ? 1 : ct.count[static_cast<std::size_t>(qs)];
+              if (cnt == 0 || !is_admitted(c, s, l)) continue;
+              const float cost = cost_of(l);
+              ++result.psi_evals;
+              if (!(cost < std::numeric_limits<float>::infinity())) continue;
+              f(l, qs, cnt, cost);
+            }
+          };
           const auto& sub = subtree[static_cast<std::size_t>(c)];
           nxt_n = 0;
           const auto& cf = conflicts[static_cast<std::size_t>(c)];
@@ -547,19 +562,12 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
             offer.clear();
             merge.clear();
             std::size_t total = 0;
-            for (std::size_t l = 0; l < L; ++l) {
-              const std::int32_t qs = ct.slot[static_cast<std::size_t>(cbase + e.delta[l])];
-              if (qs < 0) continue;
-              const std::size_t cnt = e.leaf ? 1 : ct.count[static_cast<std::size_t>(qs)];
-              if (cnt == 0 || !is_admitted(c, s, l)) continue;
-              const float cost = cost_of(l);
-              ++result.psi_evals;
-              if (!(cost < std::numeric_limits<float>::infinity())) continue;
+            for_each_offer([&](std::size_t l, std::int32_t qs, std::size_t cnt, float cost) {
               merge.push_back(detail::candidate_key(
                   cur_score[0] + (cost + (e.leaf ? 0.0f : ct.score[static_cast<std::size_t>(qs) * M])), offer.size()));
               offer.push_back({l, 0, cost, qs, cnt});
               total += cnt;
-            }
+            });
             result.wprune_inputs += total;
             fused.insert(fused.end(), sub.begin(), sub.end());
             std::make_heap(merge.begin(), merge.end(), std::greater<>{});
@@ -617,21 +625,14 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
             }
           } else {
             cand.clear();
-            for (std::size_t l = 0; l < L; ++l) {
-              const std::int32_t qs = ct.slot[static_cast<std::size_t>(cbase + e.delta[l])];
-              if (qs < 0) continue;
-              const std::size_t cnt = e.leaf ? 1 : ct.count[static_cast<std::size_t>(qs)];
-              if (cnt == 0 || !is_admitted(c, s, l)) continue;
-              const float cost = cost_of(l);
-              ++result.psi_evals;
-              if (!(cost < std::numeric_limits<float>::infinity())) continue;
+            for_each_offer([&](std::size_t l, std::int32_t qs, std::size_t cnt, float cost) {
               for (std::size_t r = 0; r < cnt; ++r) {
                 const float cs = cost + (e.leaf ? 0.0f : ct.score[static_cast<std::size_t>(qs) * M + r]);
                 for (std::size_t a = 0; a < cur_n; ++a)
                   cand.push_back({cur_score[a] + cs, static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(l),
                                   static_cast<std::uint32_t>(r)});
               }
-            }
+            });
             result.wprune_inputs += cand.size();
             fused.insert(fused.end(), sub.begin(), sub.end());
             // wprune (Fig. 4.2) by lazy selection: visit candidates in score order (a partial
