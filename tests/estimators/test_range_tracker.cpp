@@ -168,6 +168,17 @@ TEST_CASE("bad input to the trackers throws naming the parameter") {
   o = {};
   o.chains = 0;
   CHECK_THROWS_NAMING(range_tracker<>(c, o), "chains");
+  {
+    range_tracker_options bad;
+    bad.initial_iteration_scale = 0.5;  // an initialisation never gets fewer iterations
+    CHECK_THROWS_NAMING(range_tracker<>(c, bad), "initial_iteration_scale");
+    bad = {};
+    bad.initial_chains = 0;
+    CHECK_THROWS_NAMING(range_tracker<>(c, bad), "initial_chains");
+    bad = {};
+    bad.likelihood.depth_threshold = -1;
+    CHECK_THROWS_NAMING(range_tracker<>(c, bad), "depth_threshold");
+  }
   o = {};
   o.move_probabilities.random_walk = 0;
   CHECK_THROWS_NAMING(range_tracker<>(c, o), "move_probabilities.random_walk");

@@ -511,6 +511,11 @@ class range_tracker {
     if (!before_previous_ || !(options_.translation_prediction > 0)) return p;
     const Eigen::Vector3d shift = options_.translation_prediction * (previous_->lower_neck - before_previous_->lower_neck);
     if (!(shift.norm() < 0.5)) return p;  // a jump that large is a failure, not motion
+    return translated(p, shift);
+  }
+
+  /// The pose moved rigidly by `shift` (the offsets and shoulder line are relative).
+  static upper_body_pose translated(upper_body_pose p, const Eigen::Vector3d& shift) {
     p.lower_neck += shift;
     p.elbow_l += shift;
     p.elbow_r += shift;
@@ -524,14 +529,8 @@ class range_tracker {
   upper_body_pose pose_under_head(const head_candidate& head) const {
     const body_shape& s = options_.shape;
     const point3d top = head.top_3d(work_camera_) + Eigen::Vector3d(0, 0, 0.5 * s.head_width);
-    upper_body_pose p = neutral_pose(s, top.z());
-    const Eigen::Vector3d shift = top - p.top_head();
-    p.lower_neck += shift;
-    p.elbow_l += shift;
-    p.elbow_r += shift;
-    p.hand_l += shift;
-    p.hand_r += shift;
-    return p;
+    const upper_body_pose p = neutral_pose(s, top.z());
+    return translated(p, top - p.top_head());
   }
 
   mh_result<Eigen::VectorXd> run_chain(evaluator_type& evaluator, const mh_schedule& schedule,
