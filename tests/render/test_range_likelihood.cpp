@@ -113,18 +113,31 @@ TEST_CASE("range_likelihood: terms match a direct per-pixel reference on random 
           l.score_delta(view(rendered), rect{0, 0, w, h}));
     // A row_spans region sums exactly its runs, each a one-row rectangle; the change
     // between two renderings is the difference of their sums.
-    row_spans spans;
+    const rect inner{1, 1, w - 2, h - 2};
+    row_spans spans, spans_inner;  // spans_inner: the same runs clipped to `inner`
     spans.reset(rect{0, 0, w, h});
+    spans_inner.reset(inner);
     range_terms by_runs{};
     for (index_t y = 1; y < h; y += 3) {
       const auto x0 = static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(w)));
       const auto x1 = x0 + 1 + static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(w - x0)));
       spans.add(y, x0, x1);
+      spans_inner.add(y, x0, x1);
       by_runs = by_runs + l.score_delta(view(rendered), rect{x0, y, x1 - x0, 1});
     }
     CHECK(l.score_delta(view(rendered), spans) == by_runs);
-    CHECK(l.score_change(view(observed), view(rendered), spans) ==
-          l.score_delta(view(rendered), spans) - l.score_delta(view(observed), spans));
+    // Stored per-pixel terms: each is its pixel's one-pixel sum; pixels outside the
+    // stored region stay untouched (0); a change is scored against the stored terms.
+    range_likelihood::pixel_terms stored = l.make_pixel_terms();
+    CHECK(l.store_terms(view(observed), inner, stored) == l.score_delta(view(observed), inner));
+    for (int probe = 0; probe < 20; ++probe) {
+      const auto x = static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(w)));
+      const auto y = static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(h)));
+      const range_terms one = inner.contains(x, y) ? l.score_delta(view(observed), rect{x, y, 1, 1}) : range_terms{};
+      CHECK(range_terms{stored.silhouette(y, x), stored.depth(y, x), stored.missed(y, x)} == one);
+    }
+    CHECK(l.score_change(stored, view(rendered), spans) ==
+          l.score_delta(view(rendered), spans) - l.score_delta(view(observed), spans_inner));
   }
 }
 

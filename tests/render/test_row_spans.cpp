@@ -56,8 +56,36 @@ TEST_CASE("row_spans: each row is the hull of its runs, clipped to the frame") {
       const rect b = region_bounds(s);
       CHECK(b.y == expected_rows.front());
       CHECK(b.bottom() == expected_rows.back() + 1);
-      CHECK(b.x == frame.x);
-      CHECK(b.right() == frame.right());
+      int left = 1000, right = -1000;
+      for (index_t y : expected_rows) {
+        left = std::min(left, lo(y, 0));
+        right = std::max(right, hi(y, 0));
+      }
+      CHECK(b.x == left);  // tight: the columns the runs reach, not the frame's
+      CHECK(b.right() == right);
+    }
+    // align_columns(m): each run grows to the m-blocks it touches, clipped to the
+    // frame, and to nothing more (oracle: the blocks of the runs' pixels, one by one).
+    const auto m = static_cast<index_t>(1 + uniform_index(g, 9));
+    s.align_columns(m);
+    const auto block = [&](index_t x) { return (x >= 0 ? x : x - m + 1) / m; };  // floor(x / m)
+    for (index_t y = 0; y < 60; ++y) {
+      if (!(lo(y, 0) < hi(y, 0))) {
+        if (y >= frame.y && y < frame.bottom()) CHECK(s.row(y).first >= s.row(y).second);
+        continue;
+      }
+      const index_t x0 = std::max(frame.x, block(lo(y, 0)) * m);
+      const index_t x1 = std::min(frame.right(), (block(hi(y, 0) - 1) + 1) * m);
+      CHECK(s.row(y) == std::pair<index_t, index_t>{x0, x1});
+    }
+    if (!expected_rows.empty()) {
+      index_t left = 1000, right = -1000;
+      for (index_t y : expected_rows) {
+        left = std::min(left, s.row(y).first);
+        right = std::max(right, s.row(y).second);
+      }
+      CHECK(region_bounds(s) == rect{left, expected_rows.front(), right - left,
+                                     expected_rows.back() + 1 - expected_rows.front()});
     }
   }
 }

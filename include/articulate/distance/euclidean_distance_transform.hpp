@@ -25,6 +25,7 @@
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/error.hpp>
 #include <articulate/core/image.hpp>
+#include <articulate/core/simd_dispatch.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -76,14 +77,6 @@ struct void_output_check {
 };
 }  // namespace detail
 static_assert(!distance_output<detail::void_output_check>);  // must return a distance
-
-#ifndef ARTICULATE_RESTRICT
-#if defined(__GNUC__) || defined(__clang__) || defined(_MSC_VER)
-#define ARTICULATE_RESTRICT __restrict
-#else
-#define ARTICULATE_RESTRICT
-#endif
-#endif
 
 namespace detail {
 

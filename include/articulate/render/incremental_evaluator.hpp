@@ -24,6 +24,11 @@
 // order-free, so the committed buffer equals a fresh full render bit for bit; the
 // likelihood terms are exact integers (pixel_likelihood.hpp). Hence propose(b) ==
 // evaluate(b).energy exactly, after any sequence of accepted and rejected proposals.
+//
+// With a cached_pixel_likelihood (pixel_likelihood.hpp) the evaluator also keeps the
+// committed rendering's per-pixel terms: a proposal then scores only its new pixels
+// (sum of new terms minus stored ones) and accept() stores the region's new terms, so
+// a rejected proposal, the common case, evaluates each dirty pixel once, not twice.
 
 #include <articulate/core/camera.hpp>
 #include <articulate/core/error.hpp>
@@ -55,6 +60,17 @@ struct evaluation_result {
   std::size_t changed_parts = 0;  ///< parts that differ from the committed state
 };
 
+namespace detail {
+template <class L, bool = cached_pixel_likelihood<L>>
+struct stored_pixel_terms {
+  struct type {};  // the likelihood keeps no per-pixel terms
+};
+template <class L>
+struct stored_pixel_terms<L, true> {
+  using type = typename L::pixel_terms;
+};
+}  // namespace detail
+
 template <depth_renderer Renderer = cylinder_renderer, pixel_likelihood Likelihood = range_likelihood>
 class incremental_evaluator {
  public:
@@ -76,6 +92,7 @@ class incremental_evaluator {
     current_ = make_image<float>(camera.width, camera.height, no_model_depth);
     pending_ = current_;
     scratch_ = current_;
+    if constexpr (cached_pixel_likelihood<Likelihood>) committed_pixels_ = likelihood_.make_pixel_terms();
   }
 
   [[nodiscard]] const pinhole_camera& camera() const noexcept { return camera_; }
@@ -90,7 +107,8 @@ class incremental_evaluator {
             "frame must have the camera's size", std::to_string(likelihood.width()) + "x" +
                                                      std::to_string(likelihood.height()));
     likelihood_ = std::move(likelihood);
-    terms_ = likelihood_.empty_terms() + likelihood_.score_delta(view(current_), parts_bounds(parts_));
+    // Per-pixel terms are non-zero only where something is drawn, i.e. inside the parts' bounds.
+    terms_ = likelihood_.empty_terms() + score_committed(parts_bounds(parts_));
     pending_valid_ = false;
     return energy();
   }
@@ -104,11 +122,13 @@ class incremental_evaluator {
     scratch_region_ = parts_bounds(parts);
     if constexpr (span_renderer<Renderer>) {
       // Score the per-row hull of the body's coverage, not its bounding box.
-      scratch_spans_.reset(scratch_region_);
+      scratch_spans_.reset(full_rows(scratch_region_));
       for (std::size_t i = 0; i < parts.size(); ++i) {
         coverage(parts[i], scratch_runs_[i]);
         add_runs(scratch_spans_, scratch_runs_[i]);
       }
+      scratch_spans_.align_columns(column_block);
+      scratch_region_ = region_bounds(scratch_spans_);
       for (std::size_t i = 0; i < parts.size(); ++i) shade_runs(parts[i], scratch_runs_[i], s);
     } else {
       for (std::size_t i = 0; i < parts.size(); ++i) Renderer::draw(parts[i], s, scratch_region_);
@@ -123,6 +143,7 @@ class incremental_evaluator {
 
   /// Makes `body` the committed state (full render); returns its energy.
   double reset(const body_type& body) {
+    const rect previous = has_state_ ? parts_bounds(parts_) : rect{};
     parts_ = renderer_.project(body, camera_);
     size_buffers(parts_.size());
     image_view<float> c = view(current_);
@@ -135,7 +156,8 @@ class incremental_evaluator {
         Renderer::draw(parts_[i], c, c.bounds());
       }
     }
-    terms_ = likelihood_.empty_terms() + likelihood_.score_delta(view(current_), parts_bounds(parts_));
+    // Over the old body's bounds too, so its stored pixel terms are overwritten (by 0).
+    terms_ = likelihood_.empty_terms() + score_committed(unite(previous, parts_bounds(parts_)));
     has_state_ = true;
     pending_valid_ = false;
     return energy();
@@ -165,13 +187,14 @@ class incremental_evaluator {
       }
     }
     if constexpr (span_renderer<Renderer>) {
-      pending_spans_.reset(dirty);
+      pending_spans_.reset(full_rows(dirty));
       for (std::size_t i = 0; i < parts_.size(); ++i)
         if (changed_[i]) {
           coverage(pending_parts_[i], pending_runs_[i]);
           add_runs(pending_spans_, committed_runs_[i]);
           add_runs(pending_spans_, pending_runs_[i]);
         }
+      pending_spans_.align_columns(column_block);
       dirty = region_bounds(pending_spans_);
     }
     pending_region_ = dirty;
@@ -214,6 +237,12 @@ class incremental_evaluator {
         for_each_run(pending_spans_, copy);
       else
         for_each_run(pending_region_, copy);
+      if constexpr (cached_pixel_likelihood<Likelihood>) {
+        if constexpr (span_renderer<Renderer>)
+          (void)likelihood_.store_terms(view(current_), pending_spans_, committed_pixels_);
+        else
+          (void)likelihood_.store_terms(view(current_), pending_region_, committed_pixels_);
+      }
     }
     if constexpr (span_renderer<Renderer>)
       for (std::size_t i = 0; i < parts_.size(); ++i)
@@ -238,6 +267,16 @@ class incremental_evaluator {
     index_t y, x0, x1;
   };
   using runs = std::vector<run>;
+
+  // Dirty regions are widened to whole blocks of 8 columns (any superset of the changed
+  // pixels is exact, every part reaching into it being redrawn): the likelihood's
+  // vector loops then run without scalar remainders, which on runs of 10-20 pixels
+  // (a limb's row) cost more than the extra pixels.
+  static constexpr index_t column_block = 8;
+  // The image's full rows that `r` spans: the frame for a region that align_columns may widen.
+  [[nodiscard]] rect full_rows(const rect& r) const noexcept {
+    return r.empty() ? rect{} : rect{0, r.y, camera_.width, r.height};
+  }
 
   [[nodiscard]] static rect parts_bounds(const parts_type& parts) {
     rect r{};
@@ -303,15 +342,23 @@ class incremental_evaluator {
       return t;
     }
   }
-  // Committed -> pending change over the dirty region.
+  // Committed -> pending change over the dirty region: from the stored committed pixel
+  // terms when the likelihood keeps them, else by scoring both renderings.
   [[nodiscard]] terms_type change(const rect& box, const row_spans& spans) const {
-    const image_view<const float> before = view(current_), after = view(pending_);
-    if constexpr (span_renderer<Renderer> && requires { likelihood_.score_change(before, after, spans); })
-      return likelihood_.score_change(before, after, spans);
-    else if constexpr (!span_renderer<Renderer> && requires { likelihood_.score_change(before, after, box); })
-      return likelihood_.score_change(before, after, box);
+    if constexpr (cached_pixel_likelihood<Likelihood> && span_renderer<Renderer>)
+      return likelihood_.score_change(committed_pixels_, view(pending_), spans);
+    else if constexpr (cached_pixel_likelihood<Likelihood>)
+      return likelihood_.score_change(committed_pixels_, view(pending_), box);
     else
-      return delta(after, box, spans) - delta(before, box, spans);
+      return delta(view(pending_), box, spans) - delta(view(current_), box, spans);
+  }
+  // The committed rendering's terms over `box` (holding all its drawn pixels), stored
+  // per pixel when the likelihood keeps them.
+  [[nodiscard]] terms_type score_committed(const rect& box) {
+    if constexpr (cached_pixel_likelihood<Likelihood>)
+      return likelihood_.store_terms(view(current_), box, committed_pixels_);
+    else
+      return likelihood_.score_delta(view(current_), box);
   }
 
   pinhole_camera camera_;
@@ -327,6 +374,8 @@ class incremental_evaluator {
   std::vector<runs> committed_runs_, pending_runs_, scratch_runs_;
   row_spans scratch_spans_, pending_spans_;
   std::vector<unsigned char> changed_;  // parts that differ from the committed ones
+  // cached_pixel_likelihood only: the committed rendering's per-pixel terms.
+  typename detail::stored_pixel_terms<Likelihood>::type committed_pixels_{};
   bool has_state_ = false;
   bool pending_valid_ = false;
 };

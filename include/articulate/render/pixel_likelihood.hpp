@@ -9,6 +9,7 @@
 
 #include <articulate/core/image.hpp>
 #include <articulate/core/rect.hpp>
+#include <articulate/render/row_spans.hpp>
 
 #include <concepts>
 
@@ -33,5 +34,25 @@ concept pixel_likelihood = requires(const L& l, const typename L::terms_type& t,
   { l.width() } -> std::convertible_to<index_t>;
   { l.height() } -> std::convertible_to<index_t>;
 };
+
+/// Optional refinement: L can keep the per-pixel terms of a rendering (for the
+/// evaluator's committed one), so a change is scored from the new pixels alone:
+///  - l.make_pixel_terms(): frame-sized per-pixel terms of an empty rendering;
+///  - l.store_terms(rendered, region, terms): score_delta(rendered, region), writing
+///    each pixel's terms over the region into `terms`;
+///  - l.score_change(terms, after, region): score_delta(after, region) minus the sum
+///    of the stored `terms` over the region.
+/// region is a rect or a row_spans.
+template <class L>
+concept cached_pixel_likelihood =
+    pixel_likelihood<L> && requires(const L& l, typename L::pixel_terms& terms,
+                                    const typename L::pixel_terms& stored, image_view<const float> rendered,
+                                    const rect& box, const row_spans& spans) {
+      { l.make_pixel_terms() } -> std::same_as<typename L::pixel_terms>;
+      { l.store_terms(rendered, box, terms) } -> std::same_as<typename L::terms_type>;
+      { l.store_terms(rendered, spans, terms) } -> std::same_as<typename L::terms_type>;
+      { l.score_change(stored, rendered, box) } -> std::same_as<typename L::terms_type>;
+      { l.score_change(stored, rendered, spans) } -> std::same_as<typename L::terms_type>;
+    };
 
 }  // namespace articulate

@@ -33,6 +33,7 @@
 #include <articulate/core/error.hpp>
 #include <articulate/core/image.hpp>
 #include <articulate/core/rect.hpp>
+#include <articulate/core/simd_dispatch.hpp>  // ARTICULATE_RESTRICT
 #include <articulate/imgproc/sobel.hpp>
 #include <articulate/render/depth_conversion.hpp>
 #include <articulate/render/pixel_likelihood.hpp>
@@ -178,15 +179,37 @@ class range_likelihood {
   /// `region` is a rect or a row_spans (row_spans.hpp).
   template <class Region>
   [[nodiscard]] range_terms score_delta(image_view<const float> rendered, const Region& region) const {
-    return accumulate<false>(rendered, rendered, region);
+    return accumulate<pass::sum>(rendered, region);
   }
 
-  /// score_delta(after, region) - score_delta(before, region) in one pass (what the
-  /// incremental evaluator needs for a dirty rectangle). Hot path: unchecked.
+  /// Per-pixel terms of one rendering (the summands of score_delta), in three
+  /// frame-sized planes. The incremental evaluator keeps those of its committed
+  /// rendering, so scoring a change evaluates only the new rendering's pixels.
+  struct pixel_terms {
+    image<std::int32_t> silhouette, depth, missed;
+  };
+
+  /// Frame-sized per-pixel terms of an empty rendering (all zero).
+  [[nodiscard]] pixel_terms make_pixel_terms() const {
+    pixel_terms t;
+    for (image<std::int32_t>* plane : {&t.silhouette, &t.depth, &t.missed}) plane->setZero(height(), width());
+    return t;
+  }
+
+  /// score_delta(rendered, region), also writing each pixel's terms into `out` (made by
+  /// make_pixel_terms() for this frame size). Hot path: unchecked.
   template <class Region>
-  [[nodiscard]] range_terms score_change(image_view<const float> before, image_view<const float> after,
+  range_terms store_terms(image_view<const float> rendered, const Region& region, pixel_terms& out) const {
+    return accumulate<pass::store>(rendered, region, nullptr, &out);
+  }
+
+  /// score_delta(after, region) minus the stored terms `before` over the region: the
+  /// change of the sum when the pixels of the region take the rendering `after`.
+  /// Hot path: unchecked.
+  template <class Region>
+  [[nodiscard]] range_terms score_change(const pixel_terms& before, image_view<const float> after,
                                          const Region& region) const {
-    return accumulate<true>(after, before, region);
+    return accumulate<pass::change>(after, region, &before, nullptr);
   }
 
   /// The terms as the thesis's quantities.
@@ -219,64 +242,98 @@ class range_likelihood {
   static constexpr std::int32_t inf_bits = std::bit_cast<std::int32_t>(std::numeric_limits<float>::infinity());
   static void pixel(float ri, float oi, float ki, std::int32_t wqi, std::int32_t eqi, std::int32_t fgi,
                     const pixel_constants& c, std::int32_t& s, std::int32_t& d, std::int32_t& m) noexcept {
+    // Conditions as all-ones / all-zero masks: selects are ANDs (integer multiplies by
+    // 0/1 would vectorise to slow vpmulld).
     const std::int32_t rb = std::bit_cast<std::int32_t>(ri);
-    const std::int32_t drawn = rb < inf_bits ? 1 : 0;
+    const std::int32_t drawn = -static_cast<std::int32_t>(rb < inf_bits);
     const std::int32_t rendered_fg = rb < c.dmax_bits ? 1 : 0;
     const float diff = std::fabs(ri - oi);  // inf, or NaN when neither has depth
     const std::int32_t diff_bits = std::bit_cast<std::int32_t>(diff);
-    const std::int32_t hit = diff_bits < c.t_bits ? 1 : 0;
+    const std::int32_t hit = -static_cast<std::int32_t>(diff_bits < c.t_bits);
     // diff where it hits, else 0 (an integer select: inf/NaN never reach the
     // arithmetic, so the conversion below is always in range).
-    const float dh = std::bit_cast<float>(diff_bits & -hit);
+    const float dh = std::bit_cast<float>(diff_bits & hit);
     const auto qd = static_cast<std::int32_t>(dh * dh * ki + 0.5f);
-    const std::int32_t mq = (1 - hit) * wqi;
-    const std::int32_t dq = hit * qd + mq;
-    s = drawn * ((rendered_fg ^ fgi) - fgi);
-    d = drawn * (dq - eqi);
-    m = drawn * (mq - eqi);
+    const std::int32_t mq = wqi & ~hit;
+    const std::int32_t dq = (qd & hit) + mq;
+    s = drawn & ((rendered_fg ^ fgi) - fgi);
+    d = drawn & (dq - eqi);
+    m = drawn & (mq - eqi);
   }
 
-  // Sum of pixel(a) (- pixel(b) when Change) over the region, in int32 chunks of 1024
-  // pixels (<= 2^30 quanta, no overflow) added into 64-bit totals.
-  template <bool Change, class Region>
-  [[nodiscard]] range_terms accumulate(image_view<const float> a, image_view<const float> b,
-                                       const Region& region) const {
+  // What accumulate() does with each pixel's terms besides summing them.
+  enum class pass : unsigned char { sum, store, change };
+
+  // Sum over the region of pixel(r) - for pass::change - the stored terms, writing
+  // pixel(r) into `out` for pass::store; in int32 chunks of 1024 pixels (each term
+  // and each difference of terms is <= 2^20 + 1 in size, so no overflow) added into
+  // 64-bit totals. (An AVX2 instance of this loop, simd_dispatch.hpp, measured no
+  // faster in the tracker: its runs are 10-30 pixels, so per-row costs dominate.)
+  template <pass P, class Region>
+  [[nodiscard]] range_terms accumulate(image_view<const float> r, const Region& region,
+                                       const pixel_terms* before = nullptr, pixel_terms* out = nullptr) const {
     const pixel_constants c{std::bit_cast<std::int32_t>(static_cast<float>(options_.max_depth)),
                             std::bit_cast<std::int32_t>(static_cast<float>(options_.depth_threshold))};
     constexpr index_t chunk = 1024;
     range_terms sum;
-    for_each_run(region, [&](index_t y, index_t x_begin, index_t x_end) {
-      const float* ra = a.row(y);
-      const float* rb = b.row(y);
-      const float* o = &observed_(y, 0);
-      const float* k = &depth_scale_(y, 0);
-      const std::int32_t* wq = &weight_q_(y, 0);
-      const std::int32_t* eq = &empty_q_(y, 0);
-      const std::int32_t* fg = &foreground32_(y, 0);
+    const rect bounds = region_bounds(region);
+    // Every per-pixel plane is frame-sized and contiguous: one linear offset per row.
+    const index_t w = width();
+    const float* o = observed_.data();
+    const float* k = depth_scale_.data();
+    const std::int32_t* wq = weight_q_.data();
+    const std::int32_t* eq = empty_q_.data();
+    const std::int32_t* fg = foreground32_.data();
+    for (index_t y = bounds.y; y < bounds.bottom(); ++y) {
+      const auto [x_begin, x_end] = region_row(region, y);
+      const index_t row = y * w;
+      const float* ry = r.row(y);
       for (index_t c0 = x_begin; c0 < x_end; c0 += chunk) {
-        const auto begin = static_cast<int>(c0);
-        const auto end = static_cast<int>(std::min(c0 + chunk, x_end));
+        const index_t c1 = std::min(c0 + chunk, x_end);
         std::int32_t s = 0, d = 0, m = 0;
-        for (int x = begin; x < end; ++x) {
-          std::int32_t s1 = 0, d1 = 0, m1 = 0;
-          pixel(ra[x], o[x], k[x], wq[x], eq[x], fg[x], c, s1, d1, m1);
-          if constexpr (Change) {
-            std::int32_t s0 = 0, d0 = 0, m0 = 0;
-            pixel(rb[x], o[x], k[x], wq[x], eq[x], fg[x], c, s0, d0, m0);
-            s1 -= s0;
-            d1 -= d0;
-            m1 -= m0;
-          }
-          s += s1;
-          d += d1;
-          m += m1;
-        }
+        if constexpr (P == pass::store)
+          run<P>(c0, c1, ry, o + row, k + row, wq + row, eq + row, fg + row, out->silhouette.data() + row,
+                 out->depth.data() + row, out->missed.data() + row, c, s, d, m);
+        else if constexpr (P == pass::change)
+          run<P>(c0, c1, ry, o + row, k + row, wq + row, eq + row, fg + row, before->silhouette.data() + row,
+                 before->depth.data() + row, before->missed.data() + row, c, s, d, m);
+        else
+          run<P>(c0, c1, ry, o + row, k + row, wq + row, eq + row, fg + row, wq, wq, wq, c, s, d, m);
         sum.silhouette += s;
         sum.depth += d;
         sum.missed += m;
       }
-    });
+    }
     return sum;
+  }
+  // Columns [begin, end) of one row (pointers to the row's pixel 0; pass::sum ignores
+  // the terms planes). The restrict-qualified parameters tell the vectoriser that the
+  // planes do not overlap.
+  template <pass P, class Terms>
+  ARTICULATE_ALWAYS_INLINE static void run(index_t begin, index_t end, const float* ARTICULATE_RESTRICT r,
+                                           const float* ARTICULATE_RESTRICT o, const float* ARTICULATE_RESTRICT k,
+                                           const std::int32_t* ARTICULATE_RESTRICT wq,
+                                           const std::int32_t* ARTICULATE_RESTRICT eq,
+                                           const std::int32_t* ARTICULATE_RESTRICT fg, Terms* ARTICULATE_RESTRICT ts,
+                                           Terms* ARTICULATE_RESTRICT td, Terms* ARTICULATE_RESTRICT tm,
+                                           const pixel_constants& c, std::int32_t& s, std::int32_t& d,
+                                           std::int32_t& m) noexcept {
+    for (index_t x = begin; x < end; ++x) {
+      std::int32_t s1 = 0, d1 = 0, m1 = 0;
+      pixel(r[x], o[x], k[x], wq[x], eq[x], fg[x], c, s1, d1, m1);
+      if constexpr (P == pass::store) {
+        ts[x] = s1;
+        td[x] = d1;
+        tm[x] = m1;
+      } else if constexpr (P == pass::change) {
+        s1 -= ts[x];
+        d1 -= td[x];
+        m1 -= tm[x];
+      }
+      s += s1;
+      d += d1;
+      m += m1;
+    }
   }
 
   static constexpr float no_depth = std::numeric_limits<float>::infinity();
@@ -290,6 +347,6 @@ class range_likelihood {
   range_terms empty_{};
 };
 
-static_assert(pixel_likelihood<range_likelihood>);
+static_assert(cached_pixel_likelihood<range_likelihood>);
 
 }  // namespace articulate

@@ -39,6 +39,8 @@ class row_spans {
     std::fill_n(hi_.begin(), rows, frame_.x);
     first_ = frame_.bottom();
     last_ = frame_.y;
+    left_ = frame_.right();
+    right_ = frame_.x;
   }
 
   /// Widens row y's run to hold [x0, x1) (clipped to the frame; nothing outside it).
@@ -52,13 +54,34 @@ class row_spans {
     hi_[i] = std::max(hi_[i], x1);
     first_ = std::min(first_, y);
     last_ = std::max(last_, y + 1);
+    left_ = std::min(left_, x0);
+    right_ = std::max(right_, x1);
+  }
+
+  /// Widens every non-empty run to whole blocks of `multiple` columns (block edges at
+  /// the multiples of `multiple`, clipped to the frame): vector loops over the region
+  /// then run whole vectors, with no scalar remainder. Only for uses where any superset
+  /// of the region is as good (a dirty region may always grow). multiple >= 1.
+  void align_columns(index_t multiple) noexcept {
+    for (index_t y = first_; y < last_; ++y) {
+      const auto i = static_cast<std::size_t>(y - frame_.y);
+      if (lo_[i] >= hi_[i]) continue;
+      lo_[i] = std::max(frame_.x, lo_[i] - floor_mod(lo_[i], multiple));
+      const index_t r = floor_mod(hi_[i], multiple);
+      hi_[i] = std::min(frame_.right(), r == 0 ? hi_[i] : hi_[i] + multiple - r);
+      left_ = std::min(left_, lo_[i]);
+      right_ = std::max(right_, hi_[i]);
+    }
   }
 
   /// The frame rectangle given to reset().
   [[nodiscard]] const rect& frame() const noexcept { return frame_; }
-  /// Rows [first_row(), last_row()) hold every non-empty run.
+  /// Rows [first_row(), last_row()) and columns [first_column(), last_column()) hold
+  /// every non-empty run.
   [[nodiscard]] index_t first_row() const noexcept { return first_; }
   [[nodiscard]] index_t last_row() const noexcept { return last_; }
+  [[nodiscard]] index_t first_column() const noexcept { return left_; }
+  [[nodiscard]] index_t last_column() const noexcept { return right_; }
   [[nodiscard]] bool empty() const noexcept { return first_ >= last_; }
 
   /// Row y's run [first, second) (empty when first >= second); y must be in the frame.
@@ -78,16 +101,22 @@ class row_spans {
   }
 
  private:
+  [[nodiscard]] static index_t floor_mod(index_t a, index_t m) noexcept {
+    const index_t r = a % m;
+    return r < 0 ? r + m : r;
+  }
+
   rect frame_{};
   std::vector<index_t> lo_, hi_;
-  index_t first_ = 0, last_ = 0;
+  index_t first_ = 0, last_ = 0;   // rows holding runs
+  index_t left_ = 0, right_ = 0;   // columns holding runs
 };
 
-/// Rows [bounds.y, bounds.bottom()) and columns [bounds.x, bounds.right()) hold the region.
+/// The bounding rectangle of the region.
 [[nodiscard]] constexpr rect region_bounds(const rect& r) noexcept { return r; }
 [[nodiscard]] inline rect region_bounds(const row_spans& s) noexcept {
   if (s.empty()) return rect{};
-  return rect{s.frame().x, s.first_row(), s.frame().width, s.last_row() - s.first_row()};
+  return rect{s.first_column(), s.first_row(), s.last_column() - s.first_column(), s.last_row() - s.first_row()};
 }
 
 /// The run of row y (inside region_bounds) that belongs to the region.

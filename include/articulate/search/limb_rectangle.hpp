@@ -13,6 +13,7 @@
 
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/image.hpp>
+#include <articulate/core/simd_dispatch.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -163,11 +164,11 @@ inline void row_chunk_portable(const double* base, const std::ptrdiff_t* taps, s
   for (index_t k = 0; k < row_lanes; k += 16) row_chunk16(base + k, taps, ntaps, out + k);
 }
 
-#if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__)
-#define ARTICULATE_SEARCH_ROW_CHUNK_AVX2 1
+#if ARTICULATE_AVX2_DISPATCH
 /// row_chunk_portable with 4-wide lanes, for x86-64 CPUs that have AVX2 (the library is
-/// built for baseline x86-64, so this is picked at run time). Same adds in the same order.
-__attribute__((target("avx2"))) inline void row_chunk_avx2(const double* base, const std::ptrdiff_t* taps,
+/// built for baseline x86-64, so this is picked at run time, simd_dispatch.hpp). Same
+/// adds in the same order.
+ARTICULATE_TARGET_AVX2 inline void row_chunk_avx2(const double* base, const std::ptrdiff_t* taps,
                                                              std::size_t ntaps, double* out) {
   using v4d = double __attribute__((vector_size(32)));
   constexpr int nv = static_cast<int>(row_lanes / 4);
@@ -200,9 +201,8 @@ inline void row_tail(const double* base, const std::ptrdiff_t* taps, std::size_t
 
 /// row_lanes parents' sums (see row_chunk16), with the widest lanes the CPU has.
 inline void row_chunk(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, double* out) {
-#if defined(ARTICULATE_SEARCH_ROW_CHUNK_AVX2)
-  static const bool avx2 = __builtin_cpu_supports("avx2") != 0;
-  if (avx2) return row_chunk_avx2(base, taps, ntaps, out);
+#if ARTICULATE_AVX2_DISPATCH
+  if (use_avx2()) return row_chunk_avx2(base, taps, ntaps, out);
 #endif
   row_chunk_portable(base, taps, ntaps, out);
 }

@@ -1,0 +1,70 @@
+#pragma once
+// Run-time choice of the widest vector unit for hot loops that profit from it (the
+// limb-rectangle sums of the joint-tree search), and portable spellings of the
+// compiler hints those loops need.
+//
+// The library is header-only and users build it for baseline x86-64 (SSE2), so a hot
+// loop is written once as an always-inline body and instantiated twice: as is, and
+// inside a function compiled for AVX2 (ARTICULATE_TARGET_AVX2), picked at run time by
+// use_avx2(). Only "avx2" is enabled, not "fma": without fused multiply-adds both
+// versions perform the same IEEE operations in the same order, so they give bit-identical
+// results (what reproducibility across machines and the incremental evaluator's
+// exactness need). A build that already targets AVX2 (-mavx2, -march=native), or a
+// compiler without these GNU extensions, uses the one plain version.
+//
+//   ARTICULATE_ALWAYS_INLINE auto body(...) { ...loop... }
+//   #if ARTICULATE_AVX2_DISPATCH
+//   ARTICULATE_TARGET_AVX2 auto body_avx2(...) { return body(...); }
+//   #endif
+//   auto kernel(...) {
+//   #if ARTICULATE_AVX2_DISPATCH
+//     if (use_avx2()) return body_avx2(...);
+//   #endif
+//     return body(...);
+//   }
+
+// No-alias pointers, so loops that read some planes and write others vectorise.
+#if defined(__GNUC__) || defined(__clang__) || defined(_MSC_VER)
+#define ARTICULATE_RESTRICT __restrict
+#else
+#define ARTICULATE_RESTRICT
+#endif
+
+#if defined(__GNUC__)
+#define ARTICULATE_ALWAYS_INLINE [[gnu::always_inline]] inline
+#else
+#define ARTICULATE_ALWAYS_INLINE inline
+#endif
+
+#include <atomic>
+
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__)
+#define ARTICULATE_AVX2_DISPATCH 1
+#define ARTICULATE_TARGET_AVX2 __attribute__((target("avx2")))
+#else
+#define ARTICULATE_AVX2_DISPATCH 0
+#define ARTICULATE_TARGET_AVX2
+#endif
+
+namespace articulate {
+
+namespace detail {
+inline std::atomic<bool> avx2_allowed{true};
+}  // namespace detail
+
+/// Turns the AVX2 kernels off (false) or back on: both kinds give bit-identical
+/// results, so this only changes speed; tests use it to check that identity.
+inline void allow_avx2(bool allowed) noexcept { detail::avx2_allowed.store(allowed, std::memory_order_relaxed); }
+
+/// True when the dispatched kernels use AVX2: the running CPU has it, the build did
+/// not already target it, and allow_avx2(false) is not in effect.
+[[nodiscard]] inline bool use_avx2() noexcept {
+#if ARTICULATE_AVX2_DISPATCH
+  static const bool cpu = __builtin_cpu_supports("avx2") != 0;
+  return cpu && detail::avx2_allowed.load(std::memory_order_relaxed);
+#else
+  return false;
+#endif
+}
+
+}  // namespace articulate
