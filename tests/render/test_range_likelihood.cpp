@@ -1,4 +1,5 @@
 #include <articulate/core/random.hpp>
+#include <articulate/core/simd_dispatch.hpp>
 #include <articulate/imgproc/sobel.hpp>
 #include <articulate/render/depth_conversion.hpp>
 #include <articulate/render/depth_renderer.hpp>
@@ -136,6 +137,19 @@ TEST_CASE("range_likelihood: terms match a direct per-pixel reference on random 
       const range_terms one = inner.contains(x, y) ? l.score_delta(view(observed), rect{x, y, 1, 1}) : range_terms{};
       CHECK(range_terms{stored.silhouette(y, x), stored.depth(y, x), stored.missed(y, x)} == one);
     }
+    // The SSE2 and AVX2 instances of the kernel (simd_dispatch.hpp) agree bit for bit.
+    allow_avx2(false);
+    range_likelihood::pixel_terms stored_sse2 = l.make_pixel_terms();
+    const range_terms full_sse2 = l.score_delta(view(rendered), rect{0, 0, w, h});
+    const range_terms inner_sse2 = l.store_terms(view(observed), inner, stored_sse2);
+    const range_terms change_sse2 = l.score_change(stored_sse2, view(rendered), spans);
+    allow_avx2(true);
+    CHECK(full_sse2 == l.score_delta(view(rendered), rect{0, 0, w, h}));
+    CHECK(inner_sse2 == l.score_delta(view(observed), inner));
+    CHECK((stored_sse2.silhouette == stored.silhouette).all());
+    CHECK((stored_sse2.depth == stored.depth).all());
+    CHECK((stored_sse2.missed == stored.missed).all());
+    CHECK(change_sse2 == l.score_change(stored, view(rendered), spans));
     CHECK(l.score_change(stored, view(rendered), spans) ==
           l.score_delta(view(rendered), spans) - l.score_delta(view(observed), spans_inner));
   }

@@ -1,7 +1,7 @@
 #pragma once
-// Run-time choice of the widest vector unit for hot loops that profit from it (the
-// limb-rectangle sums of the joint-tree search), and portable spellings of the
-// compiler hints those loops need.
+// Run-time choice of the widest vector unit for the hot loops that profit from it (the
+// range likelihood's per-pixel sums, the limb-rectangle sums of the joint-tree search),
+// and portable spellings of the compiler hints those loops need.
 //
 // The library is header-only and users build it for baseline x86-64 (SSE2), so a hot
 // loop is written once as an always-inline body and instantiated twice: as is, and
