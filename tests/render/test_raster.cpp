@@ -218,6 +218,15 @@ TEST_CASE("raster: snap refuses non-finite points and the guard band; squares") 
   CHECK_FALSE(raster::snap(3e6, 0, p));
   CHECK(raster::snap(-1.5, 2.25, p));
   CHECK(p == fixed_point{-384, 576});
+  // The inline rounding agrees with std::llround on halves and on random values in the
+  // guard band (the two may differ only within 2^-53 of a half).
+  for (const double v : {0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.0, -0.0, 3.0, -7.25})
+    CHECK(raster::round_half_away(v) == std::llround(v));
+  random_engine g(3);
+  for (int i = 0; i < 10000; ++i) {
+    const double v = uniform(g, -raster::guard_band * 256, raster::guard_band * 256);
+    REQUIRE(raster::round_half_away(v) == std::llround(v));
+  }
   // Square [1.5, 4.5) x [2, 3): centres x = 2, 3, 4 and y = 2.
   CHECK(raster::square_pixels(3.0, 2.5, 1.5, 0.5) == rect{2, 2, 3, 1});
   CHECK(raster::square_pixels(0, 0, std::numeric_limits<double>::quiet_NaN(), 1).empty());

@@ -34,6 +34,7 @@
 #include <articulate/core/error.hpp>
 #include <articulate/core/image.hpp>
 #include <articulate/core/rect.hpp>
+#include <articulate/core/simd_dispatch.hpp>
 #include <articulate/render/cylinder_renderer.hpp>
 #include <articulate/render/depth_renderer.hpp>
 #include <articulate/render/pixel_likelihood.hpp>
@@ -205,15 +206,11 @@ class incremental_evaluator {
       pending_terms_ = terms_;
     } else {
       image_view<float> p = view(pending_);
-      fill_region(p, dirty, pending_spans_, no_model_depth);
-      for (std::size_t i = 0; i < pending_parts_.size(); ++i) {
-        if constexpr (span_renderer<Renderer>) {
-          if (!intersect(Renderer::bounds(pending_parts_[i]), dirty).empty())
-            shade_runs_clipped(pending_parts_[i], changed_[i] ? pending_runs_[i] : committed_runs_[i],
-                               pending_spans_, p);
-        } else {
-          Renderer::draw(pending_parts_[i], p, dirty);
-        }
+      if constexpr (span_renderer<Renderer>) {
+        redraw_pending();
+      } else {
+        fill_region(p, dirty, pending_spans_, no_model_depth);
+        for (std::size_t i = 0; i < pending_parts_.size(); ++i) Renderer::draw(pending_parts_[i], p, dirty);
       }
       pending_terms_ = terms_ + change(dirty, pending_spans_);
     }
@@ -306,16 +303,37 @@ class incremental_evaluator {
   static void shade_runs(const Part& part, const runs& rs, image_view<float> depth) {
     for (const run& r : rs) Renderer::shade(part, depth.row(r.y), r.y, r.x0, r.x1);
   }
-  // The runs (sorted by row) inside the region.
-  template <class Part>
-  static void shade_runs_clipped(const Part& part, const runs& rs, const row_spans& region,
-                                 image_view<float> depth) {
-    auto it = std::lower_bound(rs.begin(), rs.end(), region.first_row(),
-                               [](const run& r, index_t y) { return r.y < y; });
-    for (; it != rs.end() && it->y < region.last_row(); ++it) {
-      const auto [c0, c1] = region.row(it->y);
-      const index_t x0 = std::max(it->x0, c0), x1 = std::min(it->x1, c1);
-      if (x0 < x1) Renderer::shade(part, depth.row(it->y), it->y, x0, x1);
+  // span_renderer: clears the pending dirty region and shades into it every part's runs
+  // (the changed parts' new ones, the others' committed ones) clipped to it. The body is
+  // instantiated for SSE2 and AVX2 (simd_dispatch.hpp): the renderer's shade() inlines
+  // into it, and its per-pixel 1/z then runs 8 wide.
+  void redraw_pending() {
+#if ARTICULATE_AVX2_DISPATCH
+    if (use_avx2()) return redraw_pending_avx2();
+#endif
+    redraw_pending_body();
+  }
+#if ARTICULATE_AVX2_DISPATCH
+  ARTICULATE_TARGET_AVX2 void redraw_pending_avx2() { redraw_pending_body(); }
+#endif
+  ARTICULATE_ALWAYS_INLINE void redraw_pending_body() {
+    const row_spans& region = pending_spans_;
+    image_view<float> depth = view(pending_);
+    for (index_t y = region.first_row(); y < region.last_row(); ++y) {  // no for_each_run: see accumulate
+      const auto [x0, x1] = region.row(y);
+      for (index_t x = x0; x < x1; ++x) depth.row(y)[x] = no_model_depth;
+    }
+    const rect box = region_bounds(region);
+    for (std::size_t i = 0; i < pending_parts_.size(); ++i) {
+      if (intersect(Renderer::bounds(pending_parts_[i]), box).empty()) continue;
+      const runs& rs = changed_[i] ? pending_runs_[i] : committed_runs_[i];  // sorted by row
+      auto it = std::lower_bound(rs.begin(), rs.end(), region.first_row(),
+                                 [](const run& r, index_t y) { return r.y < y; });
+      for (; it != rs.end() && it->y < region.last_row(); ++it) {
+        const auto [c0, c1] = region.row(it->y);
+        const index_t x0 = std::max(it->x0, c0), x1 = std::min(it->x1, c1);
+        if (x0 < x1) Renderer::shade(pending_parts_[i], depth.row(it->y), it->y, x0, x1);
+      }
     }
   }
   // The dirty region is `spans` with a span_renderer, else the rectangle `box`.
