@@ -1,5 +1,6 @@
 // Limb-rectangle sums (eq. 4.8, 4.11, P_limb) against direct summation over pixel centres.
 #include <articulate/core/random.hpp>
+#include <articulate/core/simd_dispatch.hpp>
 #include <articulate/search/part_detectors.hpp>
 #include <articulate/search/part_cost.hpp>
 
@@ -7,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 using namespace articulate;
@@ -55,6 +57,65 @@ TEST_CASE("limb rectangle sums equal direct summation (rows, columns, borders, t
     const auto bound = detector.bind({o}, w);
     CHECK(static_cast<double>(bound(p, 0)) == doctest::Approx(ref).epsilon(1e-4).scale(1.0));
   }
+}
+
+TEST_CASE("fixed_row_prefix_sums: exact sums of the rounded pixels; the quantum; SSE2 = AVX2") {
+  random_engine g(9);
+  // |values| <= 10 at 640x480: quantum 2^-9 (the largest k with w h 10 2^k < 2^31).
+  image<float> big = image<float>::Zero(480, 640);
+  big(7, 3) = -10.0f;
+  CHECK(fixed_row_prefix_sums(image_view<const float>(big)).quantum() == std::ldexp(1.0, -9));
+  image<float> img(37, 41);
+  for (index_t y = 0; y < img.rows(); ++y)
+    for (index_t x = 0; x < img.cols(); ++x) img(y, x) = static_cast<float>(uniform(g, -300.0, 300.0));
+  const fixed_row_prefix_sums fixed{image_view<const float>(img)};
+  const double q = fixed.quantum();
+  CHECK(300.0 * static_cast<double>(img.size()) / q < std::ldexp(1.0, 31));  // the bound that makes sums exact
+  CHECK(600.0 * static_cast<double>(img.size()) / q >= std::ldexp(1.0, 31) / 2);  // and the finest quantum that keeps it
+  // Oracle: each pixel rounded to the quantum (half away from zero), summed in 64 bits.
+  const auto rounded = [&](const point2d& a, const point2d& b, double w) {
+    const point2d d = b - a;
+    const double len = d.norm();
+    const point2d e = len > 1e-12 ? point2d(d / len) : point2d(1.0, 0.0);
+    const point2d n(-e.y(), e.x());
+    std::int64_t s = 0;
+    for (index_t y = 0; y < img.rows(); ++y)
+      for (index_t x = 0; x < img.cols(); ++x) {
+        const point2d c = point2d(static_cast<double>(x), static_cast<double>(y)) - a;
+        if (c.dot(e) >= -1e-9 && c.dot(e) <= len + 1e-9 && std::abs(c.dot(n)) <= w / 2 + 1e-9)
+          s += std::llround(static_cast<double>(img(y, x)) / q);
+      }
+    return static_cast<double>(s) * q;
+  };
+  const row_prefix_sums exact{image_view<const float>(img)};
+  for (int trial = 0; trial < 200; ++trial) {
+    const point2i p(static_cast<index_t>(uniform_index(g, 41)), static_cast<index_t>(uniform_index(g, 37)));
+    const point2i o(static_cast<index_t>(uniform_index(g, 41)) - 20, static_cast<index_t>(uniform_index(g, 41)) - 20);
+    const double w = uniform(g, 1.0, 12.0);
+    const auto t = make_limb_template(o, w);
+    const double s = fixed.template_sum(t, p);
+    CHECK(s == rounded(p.cast<double>(), (p + o).cast<double>(), w));
+    const auto [sd, n] = exact.template_sum(t.by_columns ? limb_span_template(o, w) : t.runs, p);
+    CHECK(std::fabs(s - sd) <= static_cast<double>(n) * q / 2 + 1e-9);
+    CHECK(fixed.limb_sum(p.cast<double>(), (p + o).cast<double>(), w).first == s);
+  }
+  // The AVX2 and SSE2 kernels give the same rows, for both storages.
+  const auto t = make_limb_template(point2i(9, 14), 5.0);
+  const auto cf = fixed.compile(t);
+  const auto ce = exact.compile(t);
+  std::vector<double> f_avx(41), f_sse(41), e_avx(41), e_sse(41);
+  fixed.template_row_sums(t, cf, point2i(0, 3), 41, f_avx.data());
+  exact.template_row_sums(t, ce, point2i(0, 3), 41, e_avx.data());
+  allow_avx2(false);
+  fixed.template_row_sums(t, cf, point2i(0, 3), 41, f_sse.data());
+  exact.template_row_sums(t, ce, point2i(0, 3), 41, e_sse.data());
+  allow_avx2(true);
+  CHECK(f_avx == f_sse);
+  CHECK(e_avx == e_sse);
+  for (index_t k = 0; k < 41; ++k) CHECK(f_avx[static_cast<std::size_t>(k)] == fixed.template_sum(t, point2i(k, 3)));
+  img(5, 5) = std::numeric_limits<float>::quiet_NaN();
+  CHECK_THROWS_NAMING(fixed_row_prefix_sums(image_view<const float>(img)), "in");
+  CHECK_THROWS_NAMING(rectangle_colour_cost(img), "in");
 }
 
 TEST_CASE("region_cost (eq. 4.11) is the sum of its regions, limb_occupancy is a fraction") {

@@ -12,12 +12,14 @@
 // nothing.
 
 #include <articulate/core/coordinates.hpp>
+#include <articulate/core/error.hpp>
 #include <articulate/core/image.hpp>
 #include <articulate/core/simd_dispatch.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <type_traits>
 #include <utility>
@@ -124,83 +126,71 @@ struct limb_template {
 namespace detail {
 inline constexpr index_t row_lanes = 32;
 /// The prefix-sum kernels: out[i] = sum over runs r, in order, of base[i + taps[2r]] -
-/// base[i + taps[2r + 1]] for consecutive parents i. Each lane adds the same differences in
-/// the same order as the one-parent loop (so the doubles are identical), lanes side by side.
-/// This one does 16 parents.
-inline void row_chunk16(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, double* out) {
+/// base[i + taps[2r + 1]] for row_lanes consecutive parents i. Each lane adds the same
+/// differences in the same order as the one-parent loop (so doubles are identical; the
+/// 32-bit fixed-point sums are exact anyway), lanes side by side. T is double or
+/// std::uint32_t (fixed point, wrapping: see fixed_row_prefix_sums).
+template <class T, int VectorBytes>
+ARTICULATE_ALWAYS_INLINE void row_chunk_body(const T* base, const std::ptrdiff_t* taps, std::size_t ntaps, T* out) {
 #if defined(__GNUC__)
-  // GCC/Clang vector extensions: plain IEEE double lanes, lowered to SSE2 (or wider) ops.
-  using v2d = double __attribute__((vector_size(16)));
-  v2d a0 = {}, a1 = {}, a2 = {}, a3 = {}, a4 = {}, a5 = {}, a6 = {}, a7 = {};
-  auto ld = [](const double* p) {
-    v2d v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-  };
-  for (std::size_t r = 0; r < ntaps; r += 2) {
-    const double* hi = base + taps[r];
-    const double* lo = base + taps[r + 1];
-    a0 += ld(hi) - ld(lo);
-    a1 += ld(hi + 2) - ld(lo + 2);
-    a2 += ld(hi + 4) - ld(lo + 4);
-    a3 += ld(hi + 6) - ld(lo + 6);
-    a4 += ld(hi + 8) - ld(lo + 8);
-    a5 += ld(hi + 10) - ld(lo + 10);
-    a6 += ld(hi + 12) - ld(lo + 12);
-    a7 += ld(hi + 14) - ld(lo + 14);
+  // GCC/Clang vector extensions: plain IEEE double or wrapping unsigned lanes.
+  typedef T vec __attribute__((vector_size(VectorBytes)));
+  constexpr int lanes = VectorBytes / static_cast<int>(sizeof(T));
+  // At most 8 accumulators per pass over the taps: with the loads they fill the 16
+  // vector registers of SSE2 / AVX2 without spilling.
+  constexpr int nv = std::min(8, static_cast<int>(row_lanes) / lanes);
+  for (int pass = 0; pass < static_cast<int>(row_lanes); pass += nv * lanes) {
+    vec acc[nv] = {};
+    for (std::size_t r = 0; r < ntaps; r += 2) {
+      const T* hi = base + taps[r] + pass;
+      const T* lo = base + taps[r + 1] + pass;
+      for (int v = 0; v < nv; ++v) {
+        vec h, l;
+        std::memcpy(&h, hi + lanes * v, sizeof h);
+        std::memcpy(&l, lo + lanes * v, sizeof l);
+        acc[v] += h - l;
+      }
+    }
+    for (int v = 0; v < nv; ++v)
+      for (int i = 0; i < lanes; ++i) out[pass + lanes * v + i] = acc[v][i];
   }
-  const v2d acc[8] = {a0, a1, a2, a3, a4, a5, a6, a7};
-  for (int v = 0; v < 8; ++v)
-    for (int i = 0; i < 2; ++i) out[2 * v + i] = acc[v][i];
 #else
-  double acc[16] = {};
+  T acc[row_lanes] = {};
   for (std::size_t r = 0; r < ntaps; r += 2)
-    for (index_t i = 0; i < 16; ++i) acc[i] += base[taps[r] + i] - base[taps[r + 1] + i];
-  for (index_t i = 0; i < 16; ++i) out[i] = acc[i];
+    for (index_t i = 0; i < row_lanes; ++i) acc[i] += base[taps[r] + i] - base[taps[r + 1] + i];
+  for (index_t i = 0; i < row_lanes; ++i) out[i] = acc[i];
 #endif
 }
-/// row_lanes parents, 16 at a time (16 two-lane accumulators fill the SSE2 registers).
-inline void row_chunk_portable(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, double* out) {
-  for (index_t k = 0; k < row_lanes; k += 16) row_chunk16(base + k, taps, ntaps, out + k);
+/// The SSE2 instance: 16-byte lanes.
+template <class T>
+inline void row_chunk_portable(const T* base, const std::ptrdiff_t* taps, std::size_t ntaps, T* out) {
+  row_chunk_body<T, 16>(base, taps, ntaps, out);
 }
-
 #if ARTICULATE_AVX2_DISPATCH
-/// row_chunk_portable with 4-wide lanes, for x86-64 CPUs that have AVX2 (the library is
-/// built for baseline x86-64, so this is picked at run time, simd_dispatch.hpp). Same
-/// adds in the same order.
-ARTICULATE_TARGET_AVX2 inline void row_chunk_avx2(const double* base, const std::ptrdiff_t* taps,
-                                                             std::size_t ntaps, double* out) {
-  using v4d = double __attribute__((vector_size(32)));
-  constexpr int nv = static_cast<int>(row_lanes / 4);
-  v4d acc[nv] = {};
-  for (std::size_t r = 0; r < ntaps; r += 2) {
-    const double* hi = base + taps[r];
-    const double* lo = base + taps[r + 1];
-    for (int v = 0; v < nv; ++v) {
-      v4d h, l;
-      std::memcpy(&h, hi + 4 * v, sizeof h);
-      std::memcpy(&l, lo + 4 * v, sizeof l);
-      acc[v] += h - l;
-    }
-  }
-  for (int v = 0; v < nv; ++v)
-    for (int i = 0; i < 4; ++i) out[4 * v + i] = acc[v][i];
+/// The AVX2 instance: 32-byte lanes, for x86-64 CPUs that have AVX2 (the library is built
+/// for baseline x86-64, so this is picked at run time, simd_dispatch.hpp). Same adds in the
+/// same order.
+template <class T>
+ARTICULATE_TARGET_AVX2 inline void row_chunk_avx2(const T* base, const std::ptrdiff_t* taps, std::size_t ntaps, T* out) {
+  row_chunk_body<T, 32>(base, taps, ntaps, out);
 }
 #endif
 
 /// The same sums for the last count < row_lanes parents of a row.
-inline void row_tail(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, index_t count, double* out) {
-  double acc[row_lanes] = {};
+template <class T>
+inline void row_tail(const T* base, const std::ptrdiff_t* taps, std::size_t ntaps, index_t count, T* out) {
+  T acc[row_lanes] = {};
   for (std::size_t r = 0; r < ntaps; r += 2) {
-    const double* hi = base + taps[r];
-    const double* lo = base + taps[r + 1];
+    const T* hi = base + taps[r];
+    const T* lo = base + taps[r + 1];
     for (index_t i = 0; i < count; ++i) acc[i] += hi[i] - lo[i];
   }
   for (index_t i = 0; i < count; ++i) out[i] = acc[i];
 }
 
-/// row_lanes parents' sums (see row_chunk16), with the widest lanes the CPU has.
-inline void row_chunk(const double* base, const std::ptrdiff_t* taps, std::size_t ntaps, double* out) {
+/// row_lanes parents' sums (see row_chunk_body), with the widest lanes the CPU has.
+template <class T>
+inline void row_chunk(const T* base, const std::ptrdiff_t* taps, std::size_t ntaps, T* out) {
 #if ARTICULATE_AVX2_DISPATCH
   if (use_avx2()) return row_chunk_avx2(base, taps, ntaps, out);
 #endif
@@ -209,19 +199,49 @@ inline void row_chunk(const double* base, const std::ptrdiff_t* taps, std::size_
 }  // namespace detail
 
 /// Per-row and per-column prefix sums of an image (1-D integral images along each axis):
-/// the sum of any row or column run in O(1).
-class row_prefix_sums {
+/// the sum of any row or column run in O(1). Storage is one of:
+///  - double: sums of the input as doubles (row_prefix_sums);
+///  - std::uint32_t: 32-bit fixed point (fixed_row_prefix_sums). Each pixel is rounded
+///    to a multiple of quantum() = 2^-k, with k the largest (<= 24) for which the whole
+///    image's sum of |value| / quantum stays below 2^31; e.g. k = 9 (quantum ~0.002) for
+///    |values| <= 10 at 640x480. Every prefix, run and template sum then fits in 32 bits
+///    and is exact: the sum of the rounded values, in any order (the unsigned lanes only
+///    keep the vector arithmetic free of signed overflow). A sum over n pixels is within
+///    n quantum / 2 of the input's; a non-finite pixel throws. Half the memory
+///    of doubles, so the search's template kernels, which stream prefix sums from the L2
+///    cache, run twice as fast (sec. 4.5's part costs are most of the search time).
+template <class Storage>
+class basic_row_prefix_sums {
+  static_assert(std::is_same_v<Storage, double> || std::is_same_v<Storage, std::uint32_t>);
+  static constexpr bool fixed = std::is_same_v<Storage, std::uint32_t>;
+
  public:
-  row_prefix_sums() = default;
+  basic_row_prefix_sums() = default;
   template <class T>
-  explicit row_prefix_sums(image_view<const T> in)
+  explicit basic_row_prefix_sums(image_view<const T> in)
       : rows_(in.height(), in.width() + 1), cols_(in.height() + 1, in.width()) {
+    if constexpr (fixed) {
+      double largest = 0.0;
+      for (index_t y = 0; y < in.height(); ++y)
+        for (index_t x = 0; x < in.width(); ++x) {
+          const double v = static_cast<double>(in(x, y));
+          require(std::isfinite(v), "articulate::search::fixed_row_prefix_sums", "in",
+                  "must hold finite values only", v);
+          largest = std::max(largest, std::fabs(v));
+        }
+      // sum |q| <= w h (largest 2^k + 1/2) < 2^31.
+      const double pixels = static_cast<double>(in.width()) * static_cast<double>(in.height());
+      const double room = std::ldexp(1.0, 31) / pixels - 0.5;
+      int k = 24;
+      while (k > -1000 && largest * std::ldexp(1.0, k) >= room) --k;
+      scale_ = std::ldexp(1.0, k);
+      quantum_ = std::ldexp(1.0, -k);
+    }
     for (index_t y = 0; y < in.height(); ++y) {
-      double acc = 0.0;
-      rows_(y, 0) = 0.0;
-      const T* row = in.row(y);
+      Storage acc = 0;
+      rows_(y, 0) = 0;
       for (index_t x = 0; x < in.width(); ++x) {
-        acc += static_cast<double>(row[x]);
+        acc += stored(in(x, y));
         rows_(y, x + 1) = acc;
       }
     }
@@ -229,16 +249,18 @@ class row_prefix_sums {
     // same run at consecutive parent columns reads consecutive memory (see template_row).
     cols_.row(0).setZero();
     for (index_t y = 0; y < in.height(); ++y)
-      for (index_t x = 0; x < in.width(); ++x) cols_(y + 1, x) = cols_(y, x) + static_cast<double>(in(x, y));
+      for (index_t x = 0; x < in.width(); ++x) cols_(y + 1, x) = cols_(y, x) + stored(in(x, y));
   }
   [[nodiscard]] index_t width() const noexcept { return rows_.cols() - 1; }
   [[nodiscard]] index_t height() const noexcept { return rows_.rows(); }
+  /// The value of one unit of Storage: 1 for doubles, 2^-k in fixed point.
+  [[nodiscard]] double quantum() const noexcept { return quantum_; }
   [[nodiscard]] double span(index_t y, index_t x0, index_t x1) const noexcept {
-    return rows_(y, x1 + 1) - rows_(y, x0);
+    return value(rows_(y, x1 + 1) - rows_(y, x0));
   }
   /// Sum over a row-span template placed at pixel p, and the number of in-image pixels.
   [[nodiscard]] std::pair<double, index_t> template_sum(const std::vector<limb_span>& t, const point2i& p) const {
-    double s = 0.0;
+    Storage s = 0;
     index_t count = 0;
     const index_t w = width(), h = height();
     for (const auto& r : t) {
@@ -246,25 +268,25 @@ class row_prefix_sums {
       if (y < 0 || y >= h) continue;
       const index_t x0 = std::max<index_t>(0, p.x() + r.dx0), x1 = std::min<index_t>(w - 1, p.x() + r.dx1);
       if (x0 > x1) continue;
-      s += span(y, x0, x1);
+      s += rows_(y, x1 + 1) - rows_(y, x0);
       count += x1 - x0 + 1;
     }
-    return {s, count};
+    return {value(s), count};
   }
   /// Sum over a limb template placed at pixel p (pixels outside the image add nothing).
   [[nodiscard]] double template_sum(const limb_template& t, const point2i& p) const {
     const index_t w = width(), h = height();
     const bool inside = p.x() + t.lo_x >= 0 && p.y() + t.lo_y >= 0 && p.x() + t.hi_x < w && p.y() + t.hi_y < h;
-    double s = 0.0;
+    Storage s = 0;
     if (!t.by_columns) {
       if (inside) {
-        const double* base = rows_.data() + p.y() * rows_.cols() + p.x() + 1;
+        const Storage* base = rows_.data() + p.y() * rows_.cols() + p.x() + 1;
         const index_t stride = rows_.cols();
         for (const auto& r : t.runs) {
-          const double* row = base + r.dy * stride;
+          const Storage* row = base + r.dy * stride;
           s += row[r.dx1] - row[r.dx0 - 1];
         }
-        return s;
+        return value(s);
       }
       return template_sum(t.runs, p).first;
     }
@@ -273,7 +295,7 @@ class row_prefix_sums {
         const index_t x = p.x() + r.dy;
         s += cols_(p.y() + r.dx1 + 1, x) - cols_(p.y() + r.dx0, x);
       }
-      return s;
+      return value(s);
     }
     for (const auto& r : t.runs) {
       const index_t x = p.x() + r.dy;
@@ -281,7 +303,7 @@ class row_prefix_sums {
       const index_t y0 = std::max<index_t>(0, p.y() + r.dx0), y1 = std::min<index_t>(h - 1, p.y() + r.dx1);
       if (y0 <= y1) s += cols_(y1 + 1, x) - cols_(y0, x);
     }
-    return s;
+    return value(s);
   }
   /// A limb template compiled for this image's layout: per run the flat indices of the two
   /// prefix sums it subtracts, relative to the parent pixel (same runs, same order).
@@ -320,16 +342,33 @@ class row_prefix_sums {
   }
   /// Sum over the limb rectangle and the number of pixels it covers inside the image.
   [[nodiscard]] std::pair<double, index_t> limb_sum(const point2d& a, const point2d& b, double w) const {
-    double s = 0.0;
+    Storage s = 0;
     index_t count = 0;
     for_each_limb_span(a, b, w, width(), height(), [&](index_t y, index_t x0, index_t x1) {
-      s += span(y, x0, x1);
+      s += rows_(y, x1 + 1) - rows_(y, x0);
       count += x1 - x0 + 1;
     });
-    return {s, count};
+    return {value(s), count};
   }
 
  private:
+  // A pixel value in Storage units, and a sum of them back to a number.
+  template <class T>
+  [[nodiscard]] Storage stored(T v) const noexcept {
+    if constexpr (fixed) {
+      const double q = static_cast<double>(v) * scale_;
+      return static_cast<Storage>(static_cast<std::int32_t>(q >= 0 ? q + 0.5 : q - 0.5));  // wraps mod 2^32
+    } else {
+      return static_cast<double>(v);
+    }
+  }
+  [[nodiscard]] double value(Storage s) const noexcept {
+    if constexpr (fixed)
+      return static_cast<double>(static_cast<std::int32_t>(s)) * quantum_;  // the exact sum fits in int32
+    else
+      return s;
+  }
+
   template <class Out>
   void template_row_impl(const limb_template& t, const compiled_template& c, const point2i& p0, index_t count,
                          Out* out, std::ptrdiff_t stride) const {
@@ -340,23 +379,30 @@ class row_prefix_sums {
       k1 = std::clamp<index_t>(w - c.hi_x - p0.x(), k0, count);
     }
     for (index_t k = 0; k < k0; ++k) out[k * stride] = static_cast<Out>(template_sum(t, point2i(p0.x() + k, p0.y())));
-    const double* base = c.by_columns ? cols_.data() + p0.y() * cols_.cols() + p0.x()
-                                      : rows_.data() + p0.y() * rows_.cols() + p0.x();
+    const Storage* base = c.by_columns ? cols_.data() + p0.y() * cols_.cols() + p0.x()
+                                       : rows_.data() + p0.y() * rows_.cols() + p0.x();
     const std::size_t ntaps = c.taps.size();
     index_t k = k0;
-    double chunk[detail::row_lanes];
+    Storage chunk[detail::row_lanes];
     for (; k + detail::row_lanes <= k1; k += detail::row_lanes) {
       detail::row_chunk(base + k, c.taps.data(), ntaps, chunk);
-      for (index_t i = 0; i < detail::row_lanes; ++i) out[(k + i) * stride] = static_cast<Out>(chunk[i]);
+      for (index_t i = 0; i < detail::row_lanes; ++i) out[(k + i) * stride] = static_cast<Out>(value(chunk[i]));
     }
     if (k < k1) {
       detail::row_tail(base + k, c.taps.data(), ntaps, k1 - k, chunk);
-      for (index_t i = 0; i < k1 - k; ++i) out[(k + i) * stride] = static_cast<Out>(chunk[i]);
+      for (index_t i = 0; i < k1 - k; ++i) out[(k + i) * stride] = static_cast<Out>(value(chunk[i]));
     }
     for (k = k1; k < count; ++k) out[k * stride] = static_cast<Out>(template_sum(t, point2i(p0.x() + k, p0.y())));
   }
 
-  image<double> rows_, cols_;  // rows_(y, x) = sum of row y before x; cols_(y, x) = of column x above y
+  // rows_(y, x) = sum of row y before x; cols_(y, x) = of column x above y
+  Eigen::Array<Storage, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows_, cols_;
+  double scale_ = 1.0, quantum_ = 1.0;  // fixed point: 2^k and 2^-k
 };
+
+/// Prefix sums in doubles (see basic_row_prefix_sums).
+using row_prefix_sums = basic_row_prefix_sums<double>;
+/// Prefix sums in 32-bit fixed point, for the search's part costs (see basic_row_prefix_sums).
+using fixed_row_prefix_sums = basic_row_prefix_sums<std::uint32_t>;
 
 }  // namespace articulate::search

@@ -27,10 +27,13 @@ namespace articulate::search {
 /// Eq. 4.8: the sum of a per-pixel cost image over Rect(x^i, x^j, w^ij).
 class rectangle_colour_cost {
  public:
-  /// `pixel_cost` = -log P_ij(cp) per pixel (any finite float; copied into prefix sums,
-  /// shared between copies of the detector).
+  /// `pixel_cost` = -log P_ij(cp) per pixel (finite floats; copied into 32-bit fixed-point
+  /// prefix sums, shared between copies of the detector). A rectangle's cost is the exact
+  /// sum of the pixels rounded to fixed_row_prefix_sums::quantum() (2^-9 for |costs| <= 10
+  /// at 640x480), so within n quantum / 2 of the float sum over its n pixels; throws naming
+  /// `in` for a non-finite pixel.
   explicit rectangle_colour_cost(image_view<const float> pixel_cost)
-      : sums_(std::make_shared<const row_prefix_sums>(
+      : sums_(std::make_shared<const fixed_row_prefix_sums>(
             (require_non_empty(pixel_cost, "articulate::search::rectangle_colour_cost", "pixel_cost"), pixel_cost))) {}
   [[nodiscard]] float operator()(const point2i& p, const point2i& q, float w) const {
     return static_cast<float>(sums_->template_sum(limb_span_template(q - p, static_cast<double>(w)), p).first);
@@ -42,7 +45,8 @@ class rectangle_colour_cost {
   /// once (see row_scorer), with the same numbers as operator().
   class bound {
    public:
-    bound(std::shared_ptr<const row_prefix_sums> sums, const std::vector<point2i>& offsets, float w) : sums_(std::move(sums)) {
+    bound(std::shared_ptr<const fixed_row_prefix_sums> sums, const std::vector<point2i>& offsets, float w)
+        : sums_(std::move(sums)) {
       templates_.reserve(offsets.size());
       compiled_.reserve(offsets.size());
       for (const auto& o : offsets) {
@@ -59,14 +63,14 @@ class rectangle_colour_cost {
     }
 
    private:
-    std::shared_ptr<const row_prefix_sums> sums_;
+    std::shared_ptr<const fixed_row_prefix_sums> sums_;
     std::vector<limb_template> templates_;
-    std::vector<row_prefix_sums::compiled_template> compiled_;
+    std::vector<fixed_row_prefix_sums::compiled_template> compiled_;
   };
   [[nodiscard]] bound bind(const std::vector<point2i>& offsets, float w) const { return bound(sums_, offsets, w); }
 
  private:
-  std::shared_ptr<const row_prefix_sums> sums_;
+  std::shared_ptr<const fixed_row_prefix_sums> sums_;
 };
 
 /// One sub-rectangle of a region detector, in the limb frame: u along the limb from the
