@@ -138,7 +138,7 @@ class limb_occupancy {
     image<std::uint8_t> ones(motion_mask.height(), motion_mask.width());
     for (index_t y = 0; y < motion_mask.height(); ++y)
       for (index_t x = 0; x < motion_mask.width(); ++x) ones(y, x) = motion_mask(x, y) != 0 ? 1 : 0;
-    sums_ = row_prefix_sums(image_view<const std::uint8_t>(ones));
+    sums_ = fixed_row_prefix_sums(image_view<const std::uint8_t>(ones));  // exact: 0/1 in 2^-k units
     // A 2-D integral image of the same 0/1 mask, for the O(1) bound of may_exceed.
     const index_t w = motion_mask.width(), h = motion_mask.height();
     area_ = image<std::int32_t>::Zero(h + 1, w + 1);
@@ -185,7 +185,7 @@ class limb_occupancy {
   }
   /// occupancy(t, p0 + (k, 0)) for k < count into out[k], the same doubles; c is compile(t).
   /// Parents whose rectangle lies inside the image are summed side by side.
-  void occupancy_row(const limb_template& t, const row_prefix_sums::compiled_template& c, const point2i& p0,
+  void occupancy_row(const limb_template& t, const fixed_row_prefix_sums::compiled_template& c, const point2i& p0,
                      index_t count, double* out) const {
     if (t.runs.empty()) {
       std::fill(out, out + count, 0.0);
@@ -207,12 +207,12 @@ class limb_occupancy {
     for (index_t k = k1; k < count; ++k) out[k] = occupancy(t, point2i(p0.x() + k, p0.y()));
   }
   /// A template compiled for this mask's prefix sums (for occupancy_row).
-  [[nodiscard]] row_prefix_sums::compiled_template compile(const limb_template& t) const { return sums_.compile(t); }
+  [[nodiscard]] fixed_row_prefix_sums::compiled_template compile(const limb_template& t) const { return sums_.compile(t); }
   [[nodiscard]] index_t width() const noexcept { return sums_.width(); }
   [[nodiscard]] index_t height() const noexcept { return sums_.height(); }
 
  private:
-  row_prefix_sums sums_;
+  fixed_row_prefix_sums sums_;
   image<std::int32_t> area_;
 };
 

@@ -152,7 +152,7 @@ struct sequence_admission {
  private:
   std::vector<rect> window_box_;
   std::vector<std::vector<std::uint8_t>> window_map_;
-  std::vector<std::vector<row_prefix_sums::compiled_template>> compiled_;
+  std::vector<std::vector<fixed_row_prefix_sums::compiled_template>> compiled_;
   std::vector<std::vector<index_t>> pixels_;  // per joint and offset: the template's pixel count
   mutable std::vector<double> occ_;  // scratch of admit_row (one search at a time per object)
 };
