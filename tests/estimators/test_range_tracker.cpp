@@ -183,6 +183,11 @@ TEST_CASE("bad input to the trackers throws naming the parameter") {
   o.move_probabilities.random_walk = 0;
   CHECK_THROWS_NAMING(range_tracker<>(c, o), "move_probabilities.random_walk");
   o = {};
+  o.move_probabilities.swing_limb = -0.1;
+  CHECK_THROWS_NAMING(range_tracker<>(c, o), "move_probabilities");
+  o.move_probabilities.swing_limb = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_NAMING(range_tracker<>(c, o), "move_probabilities");
+  o = {};
   o.shape.forearm_width = -1;
   CHECK_THROWS_NAMING(range_tracker<>(c, o), "forearm_width");
   upper_body_pose bad;

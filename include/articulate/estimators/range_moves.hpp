@@ -30,11 +30,13 @@
 #include <articulate/stochastic/proposal.hpp>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <span>
 #include <vector>
 
@@ -314,13 +316,53 @@ struct range_snap_to_depth {
   }
 };
 
-/// Relative probabilities of the moves of sec. 7.3.4 (the thesis gives none).
+/// Swing a limb (not in the thesis; our addition): rotate one forearm about its elbow, or
+/// one whole arm (elbow and hand) about its shoulder, by an angle uniform in [-pi, pi]
+/// about a uniformly random axis. Lengths are kept. It lets the chain leave the local
+/// optimum of a forearm folded back onto its upper arm, which the 1.5 cm random walk
+/// cannot unfold and the snaps miss when no hand is detected (a hand hanging against the
+/// hip, or next to furniture). The limb is chosen with state-independent probabilities
+/// and a rotation is as likely as its inverse, so the move is symmetric: log q-ratio 0.
+struct range_swing_limb {
+  std::shared_ptr<const range_move_data> data;
+  template <bit_engine G>
+  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx, G& engine) const {
+    using namespace body_blocks;
+    proposal<Eigen::VectorXd> p{x, 0.0, change_set::nothing()};
+    static constexpr std::array<index_t, 4> limbs = {elbow_l, hand_l, elbow_r, hand_r};
+    const index_t b = detail::pick_block(ctx, engine, limbs);
+    if (b < 0) return p;
+    const bool left = b == elbow_l || b == hand_l, whole_arm = b == elbow_l || b == elbow_r;
+    const index_t elbow = left ? elbow_l : elbow_r, hand = left ? hand_l : hand_r;
+    if (whole_arm && !detail::in_group(ctx, hand)) return p;  // the hand must move with the elbow
+    Eigen::Vector3d axis(normal(engine), normal(engine), normal(engine));
+    const double angle = uniform(engine, -std::numbers::pi, std::numbers::pi);
+    if (!(axis.norm() > 1e-12)) return p;
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+    Eigen::Vector3d pivot;
+    if (whole_arm) {
+      const upper_body_pose pose = from_parameters(upper_body_parameters(x));
+      pivot = left ? pose.shoulder_l() : pose.shoulder_r();
+      p.state.segment<3>(elbow) = pivot + r * (x.segment<3>(elbow) - pivot);
+      for (index_t i = 0; i < 3; ++i) p.changed.add(elbow + i);
+    } else {
+      pivot = x.segment<3>(elbow);
+    }
+    p.state.segment<3>(hand) = pivot + r * (x.segment<3>(hand) - pivot);
+    for (index_t i = 0; i < 3; ++i) p.changed.add(hand + i);
+    return p;
+  }
+};
+
+/// Relative probabilities of the moves of sec. 7.3.4 (the thesis gives none), plus the
+/// limb swing (ours).
 struct range_move_probabilities {
   double random_walk = 0.5;
   double snap_to_previous = 0.1;
   double snap_to_head = 0.1;
   double snap_to_forearm = 0.2;
   double snap_to_depth = 0.1;
+  double swing_limb = 0.1;
 };
 
 /// The default move set of the range tracker: the five moves of sec. 7.3.4 with the
@@ -342,6 +384,8 @@ struct range_default_moves {
       moves.add("snap_to_forearm", pr.snap_to_forearm, range_snap_to_forearm{data},
                 {"left_arm", "right_arm", "both_arms"});
     if (pr.snap_to_depth > 0) moves.add("snap_to_depth", pr.snap_to_depth, range_snap_to_depth{data});
+    if (pr.swing_limb > 0)
+      moves.add("swing_limb", pr.swing_limb, range_swing_limb{data}, {"left_arm", "right_arm", "both_arms"});
   }
 };
 

@@ -141,7 +141,8 @@ struct range_tracker_options {
     require(min_foreground_fraction >= 0 && min_foreground_fraction < 1, where, "min_foreground_fraction",
             "must be in [0, 1)", min_foreground_fraction);
     const auto& p = move_probabilities;
-    for (const double v : {p.random_walk, p.snap_to_previous, p.snap_to_head, p.snap_to_forearm, p.snap_to_depth})
+    for (const double v :
+         {p.random_walk, p.snap_to_previous, p.snap_to_head, p.snap_to_forearm, p.snap_to_depth, p.swing_limb})
       require(std::isfinite(v) && v >= 0, where, "move_probabilities", "must be finite and >= 0", v);
     require(p.random_walk > 0, where, "move_probabilities.random_walk", "must be > 0 (it runs in every group)",
             p.random_walk);

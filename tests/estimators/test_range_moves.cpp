@@ -1,0 +1,87 @@
+// The limb swing move of range_moves.hpp: invariants, group, symmetry and reach.
+#include <articulate/body/upper_body.hpp>
+#include <articulate/core/random.hpp>
+#include <articulate/estimators/range_moves.hpp>
+
+#include "test_support.hpp"
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <vector>
+
+using namespace articulate;
+
+namespace {
+std::vector<index_t> range_of(index_t first, index_t n) {
+  std::vector<index_t> v;
+  for (index_t i = first; i < first + n; ++i) v.push_back(i);
+  return v;
+}
+}  // namespace
+
+TEST_CASE("swing_limb rotates a forearm about its elbow or an arm about its shoulder, lengths kept") {
+  using namespace body_blocks;
+  const body_shape shape;
+  upper_body_pose pose = neutral_pose(shape, 2.0);
+  pose.hand_l = pose.elbow_l + Eigen::Vector3d(0.05, 0.2, -0.15);
+  const Eigen::VectorXd x = Eigen::VectorXd(to_parameters(pose));
+  const range_swing_limb move{std::make_shared<const range_move_data>()};
+  const parameter_group left{"left_arm", range_of(elbow_l, 6)}, torso{"head_torso", range_of(0, 13)};
+  random_engine g(21);
+  int flipped = 0, forearm_only = 0, whole_arm = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const auto p = move(x, move_context{&left, 0, 0}, g);
+    CHECK(p.log_hastings == 0.0);
+    const upper_body_pose q = from_parameters(upper_body_parameters(p.state));
+    // Only the left arm moves; the shoulder (its pivot) and both lengths stay.
+    CHECK((p.state.head(elbow_l) - x.head(elbow_l)).norm() == 0.0);
+    CHECK((p.state.tail(6) - x.tail(6)).norm() == 0.0);
+    CHECK((q.hand_l - q.elbow_l).norm() == doctest::Approx((pose.hand_l - pose.elbow_l).norm()).epsilon(1e-12));
+    CHECK((q.elbow_l - q.shoulder_l()).norm() ==
+          doctest::Approx((pose.elbow_l - pose.shoulder_l()).norm()).epsilon(1e-12));
+    // The reported changes: the hand always, the elbow exactly when it moved (whole arm).
+    const bool arm = (q.elbow_l - pose.elbow_l).norm() > 0;
+    CHECK(p.changed == (arm ? change_set::of(range_of(elbow_l, 6)) : change_set::of(range_of(hand_l, 3))));
+    if (arm) ++whole_arm;
+    else ++forearm_only;
+    // How far the forearm direction turned: the move reaches an unfolded (reversed) forearm.
+    const double c = (q.hand_l - q.elbow_l).normalized().dot((pose.hand_l - pose.elbow_l).normalized());
+    if (c < std::cos(150.0 * std::numbers::pi / 180.0)) ++flipped;
+  }
+  // Forearm and whole arm each picked about half the time (binomial, 4000 draws: sd 32).
+  CHECK(std::abs(forearm_only - 2000) < 200);
+  CHECK(std::abs(whole_arm - 2000) < 200);
+  // Uniform axis and angle: the forearm turns by more than 150 degrees in a known share
+  // of the draws (> 2% by a wide margin; it would be ~0 for a local random walk).
+  CHECK(flipped > 80);
+  // Outside the arm groups it proposes nothing.
+  const auto none = move(x, move_context{&torso, 0, 0}, g);
+  CHECK(none.state == x);
+  CHECK(none.changed == change_set::nothing());
+}
+
+TEST_CASE("swing_limb turns the forearm by a rotation law that does not depend on the start") {
+  // A uniform axis and an angle a uniform in [-pi, pi] (a law equal to its inverse's, so
+  // the move is symmetric) turn a direction v into R v with E[v . R v] = (1 + 2 E[cos a]) / 3
+  // = 1/3, from any start.
+  using namespace body_blocks;
+  const body_shape shape;
+  upper_body_pose pose = neutral_pose(shape, 2.0);
+  const range_swing_limb move{std::make_shared<const range_move_data>()};
+  const parameter_group hand_only{"hand", range_of(hand_r, 3)};
+  random_engine g(4);
+  for (const Eigen::Vector3d& d : {Eigen::Vector3d(0, 0.27, 0), Eigen::Vector3d(0.1, -0.1, -0.23)}) {
+    pose.hand_r = pose.elbow_r + d;
+    const Eigen::VectorXd x = Eigen::VectorXd(to_parameters(pose));
+    double sum = 0;
+    const int n = 20000;
+    for (int k = 0; k < n; ++k) {
+      const auto p = move(x, move_context{&hand_only, 0, 0}, g);
+      CHECK((p.state.segment<3>(elbow_r) - x.segment<3>(elbow_r)).norm() == 0.0);  // hand only: the elbow is out of the group
+      sum += (p.state.segment<3>(hand_r) - p.state.segment<3>(elbow_r)).normalized().dot(d.normalized());
+    }
+    // sd of the mean < 0.6 / sqrt(n) ~ 0.004.
+    CHECK(std::abs(sum / n - 1.0 / 3.0) < 0.02);  // 5 sd
+  }
+}
