@@ -1,8 +1,11 @@
 // Tracks the upper body through a depth sequence (chapter 7) and writes joints.csv.
 //
 //   track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt]
-//               [--seed N] [--threads N] [--chains N] [--iterations-scale S] [--quiet]
+//               [--seed N] [--threads N] [--chains N] [--iterations-scale S]
+//               [--frame-by-frame] [--quiet]
 //
+// --frame-by-frame finds the pose of every frame on its own (the tracker forgets the
+// previous pose before each frame, as for single images); ddmcmc only.
 // SEQ_DIR holds camera.txt and depth/NNNNNN.pgm (16-bit millimetres), optionally
 // model.txt (the subject's shape; else an average adult) and joints.csv (ground truth,
 // needed by icp-gt, which resets to it when a joint is more than 15 px off at 176 px
@@ -75,7 +78,7 @@ int main(int argc, char** argv) try {
   const io::command_line cli(argc, argv);
   if (cli.has("help")) {
     std::cout << "usage: track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt] "
-                 "[--seed N] [--threads N] [--chains N] [--iterations-scale S] [--quiet]\n";
+                 "[--seed N] [--threads N] [--chains N] [--iterations-scale S] [--frame-by-frame] [--quiet]\n";
     return 0;
   }
   const std::string input = cli.require("input"), output = cli.require("output");
@@ -85,7 +88,9 @@ int main(int argc, char** argv) try {
   const long long threads = cli.get_int("threads", 1), chains = cli.get_int("chains", 1);
   if (threads < 1 || threads > 64) throw std::runtime_error("--threads must be between 1 and 64");
   if (chains < 1 || chains > 64) throw std::runtime_error("--chains must be between 1 and 64");
-  const bool quiet = cli.has("quiet");
+  const bool quiet = cli.has("quiet"), frame_by_frame = cli.has("frame-by-frame");
+  if (frame_by_frame && method != "ddmcmc")
+    throw std::runtime_error("--frame-by-frame needs --method ddmcmc (ICP cannot start from nothing)");
 
   const pinhole_camera camera = io::read_camera(input + "/camera.txt");
   const int frames = io::count_frames(input, "depth", ".pgm");
@@ -130,6 +135,7 @@ int main(int argc, char** argv) try {
     std::optional<joint_positions> joints;
     std::string detail;
     if (method == "ddmcmc") {
+      if (frame_by_frame) ddmcmc.reset();  // no previous pose: every frame is an initialisation
       const range_frame_result r = ddmcmc.track(image_view<const float>(depth));
       if (r.status == range_status::tracking) joints = r.joints();
       detail = "detect " + std::to_string(r.timing.detect_ms) + " ms, mcmc " + std::to_string(r.timing.mcmc_ms) + " ms";

@@ -50,6 +50,11 @@ expect(badcamera 1 "camera.txt")
 file(MAKE_DIRECTORY ${SCRATCH}/empty/depth)
 file(WRITE ${SCRATCH}/empty/camera.txt "16 12 20 20 7.5 5.5\n")
 expect(empty 1 "no frames")
+execute_process(COMMAND ${TRACK} --input ${SCRATCH}/tiny --output ${SCRATCH}/x.csv --method icp-lp --frame-by-frame
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "--frame-by-frame needs --method ddmcmc")
+  message(FATAL_ERROR "--frame-by-frame with ICP was not rejected: ${err}")
+endif()
 execute_process(COMMAND ${TRACK} --input ${SCRATCH}/tiny --output ${SCRATCH}/x.csv --method fast
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(rc EQUAL 0 OR NOT err MATCHES "--method must be")
