@@ -270,6 +270,36 @@ TEST_CASE("sequence frame: batched admission and costs give the same result as t
   check_same(fast, ref);
 }
 
+TEST_CASE("the model's shared limb templates: same results as making them per search; edits are safe") {
+  random_engine g(17);
+  const index_t w = 120, h = 96;
+  const per_edge_part_costs<rectangle_colour_cost> costs = random_colour_costs(g, w, h);
+  const auto model = make_upper_body_model(root_locations::at(point2i(60, 10)), upper_body_options{0.3});
+  for (index_t j = 1; j < model.tree.size(); ++j) {
+    const limb& lb = model.limbs[static_cast<std::size_t>(j)];
+    REQUIRE(lb.cached_templates() != nullptr);  // made by make_tree_model
+    REQUIRE(lb.cached_templates()->templates.size() == lb.offsets.size());
+  }
+  tree_model bare = model;  // no shared templates: every search makes its own
+  for (auto& lb : bare.limbs) lb.templates.reset();
+  const tree_search_options o{10, 12.0};
+  const auto shared = search_tree(model, costs, w, h, o), own = search_tree(bare, costs, w, h, o);
+  REQUIRE(shared.status == tree_search_status::ok);
+  check_same(shared, own);
+  const auto mask = random_mask(g, w, h, 0.5);
+  const auto next = search_sequence_frame(model, costs, w, h, shared.candidates, mask);
+  check_same(next, search_sequence_frame(bare, costs, w, h, shared.candidates, mask));
+  // Editing a limb after make_tree_model leaves stale templates that must not be used.
+  tree_model edited = model;
+  const auto hand = static_cast<std::size_t>(upper_body_index(joint::hand_l));
+  for (auto& o2 : edited.limbs[hand].offsets) o2 = point2i(o2.x() / 2, o2.y() / 2);
+  edited.limbs[hand].width *= 1.5f;
+  CHECK(edited.limbs[hand].cached_templates() == nullptr);
+  tree_model rebuilt = edited;
+  rebuilt.limbs[hand].templates.reset();
+  check_same(search_tree(edited, costs, w, h, o), search_tree(rebuilt, costs, w, h, o));
+}
+
 TEST_CASE("sigma_threshold: integer squared distances take wprune's decisions exactly") {
   for (const double sigma : {0.0, 0.5, 1.0, 2.5, 3.0, 7.0710678118654755, 40.0, 40.000000001, 123.456}) {
     const auto t = search::detail::sigma_threshold(sigma);

@@ -123,6 +123,24 @@ struct limb_template {
   return t;
 }
 
+/// The templates of every offset of one edge (make_limb_template(offsets[l], width)),
+/// with the geometry they were made from: a model builds them once (make_tree_model) and
+/// every search and detector bound to it reuses them, instead of rasterising each limb
+/// again per frame and per stage.
+struct limb_template_set {
+  std::vector<point2i> offsets;
+  double width = 0.0;
+  std::vector<limb_template> templates;
+
+  limb_template_set() = default;
+  limb_template_set(std::vector<point2i> offs, double w) : offsets(std::move(offs)), width(w) {
+    templates.reserve(offsets.size());
+    for (const auto& o : offsets) templates.push_back(make_limb_template(o, width));
+  }
+  /// True when these are the templates of (offs, w).
+  [[nodiscard]] bool matches(const std::vector<point2i>& offs, double w) const { return w == width && offs == offsets; }
+};
+
 namespace detail {
 inline constexpr index_t row_lanes = 32;
 /// The prefix-sum kernels: out[i] = sum over runs r, in order, of base[i + taps[2r]] -

@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <type_traits>
 #include <limits>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -88,9 +89,15 @@ struct bound_part_cost {
 };
 
 /// Binds one part cost to an edge: its fast path when it has one, else the generic call.
+/// `templates`, when not null, are the edge's rasterised limb rectangles (the model's,
+/// see limb::cached_templates), for a fast path that takes them: bind(offsets, w, templates)
+/// (rectangle_colour_cost; it uses them only if they match offsets and w).
 template <part_cost C>
-[[nodiscard]] auto bind_part_cost(const C& c, const std::vector<point2i>& offsets, float w) {
-  if constexpr (bindable_part_cost<C>)
+[[nodiscard]] auto bind_part_cost(const C& c, const std::vector<point2i>& offsets, float w,
+                                  const std::shared_ptr<const limb_template_set>& templates = {}) {
+  if constexpr (requires { c.bind(offsets, w, templates)(point2i(), std::size_t{0}); })
+    return c.bind(offsets, w, templates);
+  else if constexpr (bindable_part_cost<C>)
     return c.bind(offsets, w);
   else
     return bound_part_cost<C>{&c, &offsets, w};
@@ -103,8 +110,9 @@ struct same_part_cost {
   [[nodiscard]] float operator()(index_t /*child*/, const point2i& p, const point2i& q, float w) const {
     return call_part_cost(cost, p, q, w);
   }
-  [[nodiscard]] auto bind(index_t /*child*/, const std::vector<point2i>& offsets, float w) const {
-    return bind_part_cost(cost, offsets, w);
+  [[nodiscard]] auto bind(index_t /*child*/, const std::vector<point2i>& offsets, float w,
+                          const std::shared_ptr<const limb_template_set>& templates = {}) const {
+    return bind_part_cost(cost, offsets, w, templates);
   }
 };
 template <class C>
@@ -117,8 +125,9 @@ struct per_edge_part_costs {
   [[nodiscard]] float operator()(index_t child, const point2i& p, const point2i& q, float w) const {
     return call_part_cost(costs[static_cast<std::size_t>(child)], p, q, w);
   }
-  [[nodiscard]] auto bind(index_t child, const std::vector<point2i>& offsets, float w) const {
-    return bind_part_cost(costs[static_cast<std::size_t>(child)], offsets, w);
+  [[nodiscard]] auto bind(index_t child, const std::vector<point2i>& offsets, float w,
+                          const std::shared_ptr<const limb_template_set>& templates = {}) const {
+    return bind_part_cost(costs[static_cast<std::size_t>(child)], offsets, w, templates);
   }
 };
 template <class C>
@@ -132,8 +141,11 @@ struct zero_part_cost {
 /// A cost set's per-edge scorer (parent pixel, offset index) -> cost: the set's own bind()
 /// when it has one (same_part_cost, per_edge_part_costs), else calls through the set.
 template <part_cost_set S>
-[[nodiscard]] auto bind_edge(const S& s, index_t child, const std::vector<point2i>& offsets, float w) {
-  if constexpr (requires { s.bind(child, offsets, w)(point2i(), std::size_t{0}); }) {
+[[nodiscard]] auto bind_edge(const S& s, index_t child, const std::vector<point2i>& offsets, float w,
+                             const std::shared_ptr<const limb_template_set>& templates = {}) {
+  if constexpr (requires { s.bind(child, offsets, w, templates)(point2i(), std::size_t{0}); }) {
+    return s.bind(child, offsets, w, templates);
+  } else if constexpr (requires { s.bind(child, offsets, w)(point2i(), std::size_t{0}); }) {
     return s.bind(child, offsets, w);
   } else {
     return [&s, child, &offsets, w](const point2i& p, std::size_t l) -> float {

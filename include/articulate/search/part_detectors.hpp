@@ -45,29 +45,35 @@ class rectangle_colour_cost {
   /// once (see row_scorer), with the same numbers as operator().
   class bound {
    public:
-    bound(std::shared_ptr<const fixed_row_prefix_sums> sums, const std::vector<point2i>& offsets, float w)
+    /// `shared`: the edge's templates made once elsewhere (a model's), used when they
+    /// match (offsets, w); else the templates are made here.
+    bound(std::shared_ptr<const fixed_row_prefix_sums> sums, const std::vector<point2i>& offsets, float w,
+          const std::shared_ptr<const limb_template_set>& shared = {})
         : sums_(std::move(sums)) {
-      templates_.reserve(offsets.size());
+      if (shared && shared->matches(offsets, static_cast<double>(w)))
+        templates_ = shared;
+      else
+        templates_ = std::make_shared<const limb_template_set>(offsets, static_cast<double>(w));
       compiled_.reserve(offsets.size());
-      for (const auto& o : offsets) {
-        templates_.push_back(make_limb_template(o, static_cast<double>(w)));
-        compiled_.push_back(sums_->compile(templates_.back()));
-      }
+      for (const auto& t : templates_->templates) compiled_.push_back(sums_->compile(t));
     }
     [[nodiscard]] float operator()(const point2i& p, std::size_t l) const {
-      return static_cast<float>(sums_->template_sum(templates_[l], p));
+      return static_cast<float>(sums_->template_sum(templates_->templates[l], p));
     }
     /// out[k * stride] = (*this)(p0 + (k, 0), l) for k < count.
     void score_row(std::size_t l, const point2i& p0, index_t count, float* out, std::ptrdiff_t stride = 1) const {
-      sums_->template_row(templates_[l], compiled_[l], p0, count, out, stride);
+      sums_->template_row(templates_->templates[l], compiled_[l], p0, count, out, stride);
     }
 
    private:
     std::shared_ptr<const fixed_row_prefix_sums> sums_;
-    std::vector<limb_template> templates_;
+    std::shared_ptr<const limb_template_set> templates_;
     std::vector<fixed_row_prefix_sums::compiled_template> compiled_;
   };
-  [[nodiscard]] bound bind(const std::vector<point2i>& offsets, float w) const { return bound(sums_, offsets, w); }
+  [[nodiscard]] bound bind(const std::vector<point2i>& offsets, float w,
+                           const std::shared_ptr<const limb_template_set>& templates = {}) const {
+    return bound(sums_, offsets, w, templates);
+  }
 
  private:
   std::shared_ptr<const fixed_row_prefix_sums> sums_;

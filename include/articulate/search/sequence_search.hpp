@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -39,12 +40,12 @@ struct sequence_admission {
   std::vector<std::vector<rect>> windows;                      ///< per joint
   std::vector<std::vector<point2i>> locked;                    ///< per joint; empty = not locked
   const limb_occupancy* motion = nullptr;                      ///< F_n, or none
-  std::vector<std::vector<limb_template>> templates;           ///< per joint and offset (with motion)
   double threshold = 0.5;
 
-  /// Rasterises every limb once (joints locked by then are skipped, identical edges share
-  /// the work), so P_limb costs O(rows) look-ups per candidate; and paints each joint's
-  /// windows into a map, so the window test is one look-up. Call after setting the fields.
+  /// Takes every limb's rasterised rectangles (the model's when it has them, else made
+  /// here once; joints locked by then are skipped, identical edges share them), so P_limb
+  /// costs O(rows) look-ups per candidate; and paints each joint's windows into a map, so
+  /// the window test is one look-up. Call after setting the fields.
   void bind(const tree_model& model) {
     const auto n = static_cast<std::size_t>(model.tree.size());
     window_box_.assign(n, rect{});
@@ -58,7 +59,7 @@ struct sequence_admission {
         for (index_t y = r.y; y < r.bottom(); ++y)
           std::fill_n(window_map_[j].begin() + (y - box.y) * box.width + (r.x - box.x), r.width, std::uint8_t{1});
     }
-    templates.assign(n, {});
+    sets_.assign(n, {});
     compiled_.assign(n, {});
     if (motion == nullptr) return;
     for (index_t j = 0; j < model.tree.size(); ++j) {
@@ -68,21 +69,20 @@ struct sequence_admission {
       bool shared = false;
       for (index_t k = 0; k < j && !shared; ++k) {
         const auto& lk = model.limbs[static_cast<std::size_t>(k)];
-        if (!templates[static_cast<std::size_t>(k)].empty() && lk.width == lb.width && lk.offsets == lb.offsets) {
-          templates[ju] = templates[static_cast<std::size_t>(k)];
+        if (sets_[static_cast<std::size_t>(k)] && lk.width == lb.width && lk.offsets == lb.offsets) {
+          sets_[ju] = sets_[static_cast<std::size_t>(k)];
           compiled_[ju] = compiled_[static_cast<std::size_t>(k)];
           shared = true;
         }
       }
       if (shared) continue;
-      for (const auto& o : lb.offsets) {
-        templates[ju].push_back(make_limb_template(o, static_cast<double>(lb.width)));
-        compiled_[ju].push_back(motion->compile(templates[ju].back()));
-      }
+      sets_[ju] = lb.cached_templates();  // the model's, made once
+      if (!sets_[ju]) sets_[ju] = std::make_shared<const limb_template_set>(lb.offsets, static_cast<double>(lb.width));
+      for (const auto& t : sets_[ju]->templates) compiled_[ju].push_back(motion->compile(t));
     }
     pixels_.assign(n, {});
     for (std::size_t j = 0; j < n; ++j)
-      for (const auto& t : templates[j]) {
+      for (const auto& t : limb_templates(j)) {
         index_t c = 0;
         for (const auto& r : t.runs) c += r.dx1 - r.dx0 + 1;
         pixels_[j].push_back(c);
@@ -90,7 +90,7 @@ struct sequence_admission {
   }
   /// P_limb > threshold, with the O(1) bound first (see limb_occupancy::may_exceed).
   [[nodiscard]] bool moving(std::size_t j, std::size_t l, const point2i& p) const {
-    const auto& t = templates[j][l];
+    const auto& t = limb_templates(j)[l];
     if (j < pixels_.size() && !pixels_[j].empty() && !motion->may_exceed(t, pixels_[j][l], p, threshold)) return false;
     return motion->occupancy(t, p) > threshold;
   }
@@ -133,18 +133,18 @@ struct sequence_admission {
     index_t left = 0;
     for (index_t k = 0; k < count; ++k) {
       if (out[k] != 0) continue;
-      const bool maybe = motion->may_exceed(templates[ju][l], pixels_[ju][l], point2i(p0.x() + k, p0.y()), threshold);
+      const bool maybe = motion->may_exceed(limb_templates(ju)[l], pixels_[ju][l], point2i(p0.x() + k, p0.y()), threshold);
       out[k] = maybe ? 2 : 0;  // 2: still to decide
       left += maybe ? 1 : 0;
     }
     if (left == 0) return;
     if (4 * left < count) {
       for (index_t k = 0; k < count; ++k)
-        if (out[k] == 2) out[k] = motion->occupancy(templates[ju][l], point2i(p0.x() + k, p0.y())) > threshold ? 1 : 0;
+        if (out[k] == 2) out[k] = motion->occupancy(limb_templates(ju)[l], point2i(p0.x() + k, p0.y())) > threshold ? 1 : 0;
       return;
     }
     occ_.resize(static_cast<std::size_t>(count));
-    motion->occupancy_row(templates[ju][l], compiled_[ju][l], p0, count, occ_.data());
+    motion->occupancy_row(limb_templates(ju)[l], compiled_[ju][l], p0, count, occ_.data());
     for (index_t k = 0; k < count; ++k)
       if (out[k] == 2) out[k] = occ_[static_cast<std::size_t>(k)] > threshold ? 1 : 0;
   }
@@ -152,6 +152,12 @@ struct sequence_admission {
  private:
   std::vector<rect> window_box_;
   std::vector<std::vector<std::uint8_t>> window_map_;
+  // Joint j's rasterised limbs, one per offset (empty for joints without P_limb).
+  [[nodiscard]] const std::vector<limb_template>& limb_templates(std::size_t j) const {
+    static const std::vector<limb_template> none;
+    return sets_[j] ? sets_[j]->templates : none;
+  }
+  std::vector<std::shared_ptr<const limb_template_set>> sets_;  // per joint (with motion)
   std::vector<std::vector<fixed_row_prefix_sums::compiled_template>> compiled_;
   std::vector<std::vector<index_t>> pixels_;  // per joint and offset: the template's pixel count
   mutable std::vector<double> occ_;  // scratch of admit_row (one search at a time per object)
@@ -180,8 +186,9 @@ struct remapped_costs {
   [[nodiscard]] float operator()(index_t j, const point2i& p, const point2i& q, float w) const {
     return static_cast<float>((*costs)((*old_of)[static_cast<std::size_t>(j)], p, q, w));
   }
-  [[nodiscard]] auto bind(index_t j, const std::vector<point2i>& offsets, float w) const {
-    return bind_edge(*costs, (*old_of)[static_cast<std::size_t>(j)], offsets, w);
+  [[nodiscard]] auto bind(index_t j, const std::vector<point2i>& offsets, float w,
+                          const std::shared_ptr<const limb_template_set>& templates = {}) const {
+    return bind_edge(*costs, (*old_of)[static_cast<std::size_t>(j)], offsets, w, templates);
   }
 };
 

@@ -7,10 +7,12 @@
 #include <articulate/core/error.hpp>
 #include <articulate/core/image.hpp>
 #include <articulate/search/joint_tree.hpp>
+#include <articulate/search/limb_rectangle.hpp>
 #include <articulate/search/location_sets.hpp>
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -22,6 +24,15 @@ namespace articulate::search {
 struct limb {
   std::vector<point2i> offsets;  ///< R^i_j (pixels, child - parent)
   float width = 10.0f;           ///< w^ij (pixels), the fixed rectangle width (Fig. 4.1c)
+  /// The limb rectangles of every offset, rasterised once (make_tree_model fills it; copies
+  /// of the model share it). Used only while it matches offsets and width, so editing
+  /// those afterwards is safe: the rectangles are then made again where needed.
+  std::shared_ptr<const limb_template_set> templates{};
+
+  /// The shared templates when they match this limb's offsets and width, else null.
+  [[nodiscard]] std::shared_ptr<const limb_template_set> cached_templates() const {
+    return templates && templates->matches(offsets, static_cast<double>(width)) ? templates : nullptr;
+  }
 };
 
 struct tree_model {
@@ -73,6 +84,12 @@ struct tree_model {
   m.tree = std::move(tree);
   m.limbs = std::move(limbs);
   m.root = std::move(root);
+  for (index_t j = 0; j < m.tree.size() && static_cast<std::size_t>(j) < m.limbs.size(); ++j) {
+    limb& l = m.limbs[static_cast<std::size_t>(j)];
+    if (j != m.tree.root() && !l.offsets.empty() && l.width > 0.0f && std::isfinite(l.width) &&
+        l.offsets.size() < (std::size_t{1} << 24) && l.cached_templates() == nullptr)
+      l.templates = std::make_shared<const limb_template_set>(l.offsets, static_cast<double>(l.width));
+  }
   return m;
 }
 

@@ -314,16 +314,17 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
     return a.partial < b.partial;
   };
 
-  // Each edge's scorer, bound once (span templates etc.), indexed by child joint.
-  using scorer_t = decltype(bind_edge(costs, index_t{0}, model.limbs[0].offsets, 1.0f));
+  // Each edge's scorer, bound once (span templates etc., the model's when it has them),
+  // indexed by child joint.
+  using scorer_t = decltype(bind_edge(costs, index_t{0}, model.limbs[0].offsets, 1.0f, model.limbs[0].cached_templates()));
   std::vector<scorer_t> bound;
   std::vector<std::size_t> k_of(nu, 0);
   bound.reserve(nu);
   for (index_t j = 0; j < n; ++j) {
     if (j == tree.root()) continue;
+    const limb& lb = model.limbs[static_cast<std::size_t>(j)];
     k_of[static_cast<std::size_t>(j)] = bound.size();
-    bound.push_back(bind_edge(costs, j, model.limbs[static_cast<std::size_t>(j)].offsets,
-                              model.limbs[static_cast<std::size_t>(j)].width));
+    bound.push_back(bind_edge(costs, j, lb.offsets, lb.width, lb.cached_templates()));
   }
   // Leaf edges: which offset pairs are closer than sigma. When a leaf child is fused into a
   // single partial, two candidates differ only in the leaf's position, so this table is
