@@ -138,7 +138,7 @@ TEST_CASE("the wide prefix-sum kernels equal the scalar loop bit for bit") {
   }
 }
 
-TEST_CASE("occupancy_row equals occupancy; may_exceed never rejects a rectangle above the threshold") {
+TEST_CASE("occupancy_row equals occupancy; may_exceed_row equals may_exceed; may_exceed never rejects a rectangle above the threshold") {
   random_engine g(13);
   const index_t w = 61, h = 43;
   const auto mask = random_mask(g, w, h, 0.3);
@@ -155,6 +155,21 @@ TEST_CASE("occupancy_row equals occupancy; may_exceed never rejects a rectangle 
     const auto count = static_cast<index_t>(1 + uniform_index(g, 40));
     std::vector<double> out(static_cast<std::size_t>(count));
     occ.occupancy_row(t, c, p0, count, out.data());
+    // may_exceed_row: the same answers as may_exceed, only where out is 0 (1s stay).
+    for (const double thr : {0.0, 0.1, 0.5, 0.9}) {
+      std::vector<std::uint8_t> marks(static_cast<std::size_t>(count));
+      for (auto& m : marks) m = uniform01(g) < 0.3 ? 1 : 0;
+      const std::vector<std::uint8_t> before = marks;
+      const index_t set = occ.may_exceed_row(t, n, p0, count, thr, marks.data());
+      index_t expected_set = 0;
+      for (index_t k = 0; k < count; ++k) {
+        const auto ku = static_cast<std::size_t>(k);
+        const std::uint8_t want = before[ku] != 0 ? before[ku] : (occ.may_exceed(t, n, point2i(p0.x() + k, p0.y()), thr) ? 2 : 0);
+        CHECK(marks[ku] == want);
+        expected_set += before[ku] == 0 && want == 2 ? 1 : 0;
+      }
+      CHECK(set == expected_set);
+    }
     for (index_t k = 0; k < count; ++k) {
       const point2i p(p0.x() + k, p0.y());
       const double ref = occ.occupancy(t, p);

@@ -163,6 +163,38 @@ class limb_occupancy {
     const std::int32_t box = area_(y1, x1) - area_(y0, x1) - area_(y1, x0) + area_(y0, x0);
     return static_cast<double>(box) / static_cast<double>(n) > threshold;
   }
+  /// may_exceed for the parents p0 + (k, 0), k < count, whose out[k] is 0: sets out[k] to 2
+  /// where it may exceed (to be decided by occupancy), leaves 0 elsewhere and other values
+  /// alone; returns how many it set. The same answers, row by row through the integral image.
+  index_t may_exceed_row(const limb_template& t, index_t n, const point2i& p0, index_t count, double threshold,
+                         std::uint8_t* out) const {
+    const index_t y0 = p0.y() + t.lo_y, y1 = p0.y() + t.hi_y + 1;
+    // [k0, k1): parents whose bounding box lies inside (the others may exceed).
+    index_t k0 = count, k1 = count;
+    if (!t.runs.empty() && y0 >= 0 && y1 <= height()) {
+      k0 = std::clamp<index_t>(-(p0.x() + t.lo_x), 0, count);
+      k1 = std::clamp<index_t>(width() - (p0.x() + t.hi_x + 1) + 1, k0, count);
+    }
+    index_t set = 0;
+    const auto mark = [&](index_t k, bool maybe) {
+      if (out[k] != 0) return;
+      out[k] = maybe ? 2 : 0;
+      set += maybe ? 1 : 0;
+    };
+    for (index_t k = 0; k < k0; ++k) mark(k, true);
+    if (k1 > k0) {
+      const std::int32_t* top = &area_(y0, 0);
+      const std::int32_t* bottom = &area_(y1, 0);
+      const index_t lo = p0.x() + t.lo_x, hi = p0.x() + t.hi_x + 1;
+      const double nd = static_cast<double>(n);
+      for (index_t k = k0; k < k1; ++k) {
+        const std::int32_t box = bottom[hi + k] - top[hi + k] - bottom[lo + k] + top[lo + k];
+        mark(k, static_cast<double>(box) / nd > threshold);
+      }
+    }
+    for (index_t k = k1; k < count; ++k) mark(k, true);
+    return set;
+  }
   [[nodiscard]] double operator()(const point2i& p, const point2i& q, float w) const {
     const auto [s, n] = sums_.template_sum(limb_span_template(q - p, static_cast<double>(w)), p);
     return n > 0 ? s / static_cast<double>(n) : 0.0;

@@ -117,26 +117,35 @@ struct sequence_admission {
   void admit_row(index_t j, const point2i& p0, const point2i& offset, std::size_t l, index_t count,
                  std::uint8_t* out) const {
     const auto ju = static_cast<std::size_t>(j);
-    index_t need = 0;
-    for (index_t k = 0; k < count; ++k) {
-      const point2i p(p0.x() + k, p0.y());
-      if (!locked.empty() && !locked[ju].empty()) {
+    if (!locked.empty() && !locked[ju].empty()) {
+      for (index_t k = 0; k < count; ++k) {
+        const point2i p(p0.x() + k, p0.y());
         out[k] = (*this)(j, p, point2i(p + offset), l) ? 1 : 0;
-        continue;
       }
-      out[k] = in_window(ju, point2i(p + offset)) ? 1 : 0;
-      need += out[k] == 0 ? 1 : 0;
+      return;
     }
-    if (need == 0 || motion == nullptr || l == root_offset || (!locked.empty() && !locked[ju].empty())) return;
+    index_t need = 0;
+    const point2i q0 = p0 + offset;  // the children q0 + (k, 0) lie on one row
+    if (ju < window_box_.size()) {
+      // One row of the window map: in_window for every child at once.
+      const rect& b = window_box_[ju];
+      std::fill(out, out + count, std::uint8_t{0});
+      if (q0.y() >= b.y && q0.y() < b.bottom()) {
+        const index_t k0 = std::clamp<index_t>(b.x - q0.x(), 0, count), k1 = std::clamp<index_t>(b.right() - q0.x(), k0, count);
+        const std::uint8_t* row = window_map_[ju].data() + (q0.y() - b.y) * b.width + (q0.x() - b.x);
+        for (index_t k = k0; k < k1; ++k) out[k] = row[k];
+      }
+      for (index_t k = 0; k < count; ++k) need += out[k] == 0 ? 1 : 0;
+    } else {
+      for (index_t k = 0; k < count; ++k) {
+        out[k] = in_window(ju, point2i(q0.x() + k, q0.y())) ? 1 : 0;
+        need += out[k] == 0 ? 1 : 0;
+      }
+    }
+    if (need == 0 || motion == nullptr || l == root_offset) return;
     // The O(1) bound clears most parents; the rest get P_limb, for the whole row at once
     // when many need it.
-    index_t left = 0;
-    for (index_t k = 0; k < count; ++k) {
-      if (out[k] != 0) continue;
-      const bool maybe = motion->may_exceed(limb_templates(ju)[l], pixels_[ju][l], point2i(p0.x() + k, p0.y()), threshold);
-      out[k] = maybe ? 2 : 0;  // 2: still to decide
-      left += maybe ? 1 : 0;
-    }
+    const index_t left = motion->may_exceed_row(limb_templates(ju)[l], pixels_[ju][l], p0, count, threshold, out);
     if (left == 0) return;
     if (4 * left < count) {
       for (index_t k = 0; k < count; ++k)
