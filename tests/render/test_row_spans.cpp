@@ -103,4 +103,8 @@ TEST_CASE("row_spans: a rect is the region of full rows") {
   empty_frame.add(6, 0, 10);  // outside an empty frame: ignored
   for_each_run(empty_frame, [&](index_t, index_t, index_t) { ++calls; });
   CHECK(calls == 0);
+  row_spans s;
+  s.reset(rect{0, 0, 8, 8});
+  CHECK_THROWS_NAMING(s.align_columns(0), "multiple");
+  CHECK_THROWS_NAMING(s.align_columns(-8), "multiple");
 }

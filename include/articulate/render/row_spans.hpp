@@ -13,6 +13,7 @@
 // free functions region_bounds() and region_row(), and takes either kind.
 
 #include <articulate/core/coordinates.hpp>
+#include <articulate/core/error.hpp>
 #include <articulate/core/rect.hpp>
 
 #include <algorithm>
@@ -61,8 +62,10 @@ class row_spans {
   /// Widens every non-empty run to whole blocks of `multiple` columns (block edges at
   /// the multiples of `multiple`, clipped to the frame): vector loops over the region
   /// then run whole vectors, with no scalar remainder. Only for uses where any superset
-  /// of the region is as good (a dirty region may always grow). multiple >= 1.
-  void align_columns(index_t multiple) noexcept {
+  /// of the region is as good (a dirty region may always grow). Throws naming `multiple`
+  /// unless it is >= 1.
+  void align_columns(index_t multiple) {
+    require(multiple >= 1, "articulate::row_spans::align_columns", "multiple", "must be >= 1", multiple);
     for (index_t y = first_; y < last_; ++y) {
       const auto i = static_cast<std::size_t>(y - frame_.y);
       if (lo_[i] >= hi_[i]) continue;
