@@ -6,7 +6,9 @@
 // (57 deg, Kinect-like). The body stands at ~2 m; the observed frame is a slightly
 // different pose rendered with 1 cm depth noise, 2% holes and a wall at 3.5 m.
 // Counters: evals_per_s (rate), and for the incremental case ratio_vs_full, the
-// incremental rate over the full rate measured in the same run on the same moves.
+// incremental rate over the full rate measured in the same run on the same moves;
+// pixels, the mean number of pixels an evaluation renders and scores (the body's hull for
+// a full one, the dirty region of a single-limb proposal), measured outside the timing.
 #include <articulate/body/upper_body.hpp>
 #include <articulate/core/random.hpp>
 #include <articulate/render/cylinder_renderer.hpp>
@@ -73,6 +75,9 @@ void full(benchmark::State& state, index_t w, index_t h) {
   }
   state.counters["evals_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
                                                      benchmark::Counter::kIsRate);
+  double pixels = 0;
+  for (const auto& m : s.moves) pixels += static_cast<double>(ev.evaluate(m).pixels);
+  state.counters["pixels"] = pixels / static_cast<double>(s.moves.size());
 }
 
 // One MH-like step: propose a single-limb move, usually reject; every 4th is accepted
@@ -94,6 +99,12 @@ void incremental(benchmark::State& state, index_t w, index_t h) {
   scene s = make_scene(w, h);
   incremental_evaluator<> ev(s.camera, s.likelihood);
   ev.reset(s.base);
+  double pixels = 0;
+  for (const auto& m : s.moves) {
+    pixels += static_cast<double>(ev.propose_result(m).pixels);
+    ev.reject();
+  }
+  state.counters["pixels"] = pixels / static_cast<double>(s.moves.size());
   // Full-rate reference on the same moves, in the same run.
   using clock = std::chrono::steady_clock;
   const std::size_t n_full = 2000;

@@ -6,7 +6,6 @@
 #include "test_support.hpp"
 
 #include <cmath>
-#include <memory>
 #include <numbers>
 #include <vector>
 
@@ -26,7 +25,7 @@ TEST_CASE("swing_limb rotates a forearm about its elbow or an arm about its shou
   upper_body_pose pose = neutral_pose(shape, 2.0);
   pose.hand_l = pose.elbow_l + Eigen::Vector3d(0.05, 0.2, -0.15);
   const Eigen::VectorXd x = Eigen::VectorXd(to_parameters(pose));
-  const range_swing_limb move{std::make_shared<const range_move_data>()};
+  const range_swing_limb move;
   const parameter_group left{"left_arm", range_of(elbow_l, 6)}, torso{"head_torso", range_of(0, 13)};
   random_engine g(21);
   int flipped = 0, forearm_only = 0, whole_arm = 0;
@@ -68,7 +67,7 @@ TEST_CASE("swing_limb turns the forearm by a rotation law that does not depend o
   using namespace body_blocks;
   const body_shape shape;
   upper_body_pose pose = neutral_pose(shape, 2.0);
-  const range_swing_limb move{std::make_shared<const range_move_data>()};
+  const range_swing_limb move;
   const parameter_group hand_only{"hand", range_of(hand_r, 3)};
   random_engine g(4);
   for (const Eigen::Vector3d& d : {Eigen::Vector3d(0, 0.27, 0), Eigen::Vector3d(0.1, -0.1, -0.23)}) {

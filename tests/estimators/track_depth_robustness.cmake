@@ -50,6 +50,14 @@ expect(badcamera 1 "camera.txt")
 file(MAKE_DIRECTORY ${SCRATCH}/empty/depth)
 file(WRITE ${SCRATCH}/empty/camera.txt "16 12 20 20 7.5 5.5\n")
 expect(empty 1 "no frames")
+# --frame-by-frame runs (every frame an initialisation) and writes a row for every joint.
+execute_process(COMMAND ${TRACK} --input ${SCRATCH}/noise --output ${SCRATCH}/fbf.csv --frame-by-frame --quiet
+                        --iterations-scale 0.05
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+file(READ ${SCRATCH}/fbf.csv fbf)
+if(NOT rc EQUAL 0 OR NOT fbf MATCHES "0,hand_r,")
+  message(FATAL_ERROR "--frame-by-frame failed: exit ${rc}\n${err}")
+endif()
 execute_process(COMMAND ${TRACK} --input ${SCRATCH}/tiny --output ${SCRATCH}/x.csv --method icp-lp --frame-by-frame
                 RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(rc EQUAL 0 OR NOT err MATCHES "--frame-by-frame needs --method ddmcmc")

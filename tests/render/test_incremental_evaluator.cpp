@@ -100,10 +100,24 @@ TEST_CASE_TEMPLATE("incremental_evaluator: incremental score equals the full sco
       image<float> fresh(cam.height, cam.width);
       render_depth(cylinder_renderer{}, proposal, cam, view(fresh));
       REQUIRE(full.terms == l.empty_terms() + l.score_delta(view(fresh), rect{0, 0, cam.width, cam.height}));
+      index_t drawn = 0;  // a full evaluation's pixels hold every drawn pixel
+      for (index_t k = 0; k < fresh.size(); ++k) drawn += fresh(k) != no_model_depth ? 1 : 0;
+      REQUIRE(drawn <= full.pixels);
+      REQUIRE(full.pixels <= full.region.area());
     }
     if (inc.changed_parts == 0) ++changed_nothing;
+    // pixels: the dirty region's area, inside its bounds (all of them on the rectangle
+    // path), 0 when nothing changed; every pixel whose depth changes is counted in it.
+    REQUIRE(inc.pixels <= inc.region.area());
+    if (!span_renderer<Renderer>) REQUIRE(inc.pixels == inc.region.area());
+    if (inc.changed_parts == 0) REQUIRE(inc.pixels == 0);
+    const image<float> before = to_image(ev.rendered());
     if (uniform01(g) < 0.5) {
       ev.accept();
+      const image<float> after = to_image(ev.rendered());
+      index_t differ = 0;
+      for (index_t k = 0; k < after.size(); ++k) differ += before(k) != after(k) ? 1 : 0;
+      REQUIRE(differ <= inc.pixels);
       state = proposal;
       ++accepted;
     } else {

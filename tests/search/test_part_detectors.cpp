@@ -115,7 +115,7 @@ TEST_CASE("fixed_row_prefix_sums: exact sums of the rounded pixels; the quantum;
   for (index_t k = 0; k < 41; ++k) CHECK(f_avx[static_cast<std::size_t>(k)] == fixed.template_sum(t, point2i(k, 3)));
   img(5, 5) = std::numeric_limits<float>::quiet_NaN();
   CHECK_THROWS_NAMING(fixed_row_prefix_sums(image_view<const float>(img)), "in");
-  CHECK_THROWS_NAMING(rectangle_colour_cost(img), "in");
+  CHECK_THROWS_NAMING(rectangle_colour_cost(img), "pixel_cost");
 }
 
 TEST_CASE("region_cost (eq. 4.11) is the sum of its regions, limb_occupancy is a fraction") {

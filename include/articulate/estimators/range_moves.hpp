@@ -324,7 +324,6 @@ struct range_snap_to_depth {
 /// hip, or next to furniture). The limb is chosen with state-independent probabilities
 /// and a rotation is as likely as its inverse, so the move is symmetric: log q-ratio 0.
 struct range_swing_limb {
-  std::shared_ptr<const range_move_data> data;
   template <bit_engine G>
   proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx, G& engine) const {
     using namespace body_blocks;
@@ -385,7 +384,7 @@ struct range_default_moves {
                 {"left_arm", "right_arm", "both_arms"});
     if (pr.snap_to_depth > 0) moves.add("snap_to_depth", pr.snap_to_depth, range_snap_to_depth{data});
     if (pr.swing_limb > 0)
-      moves.add("swing_limb", pr.swing_limb, range_swing_limb{data}, {"left_arm", "right_arm", "both_arms"});
+      moves.add("swing_limb", pr.swing_limb, range_swing_limb{}, {"left_arm", "right_arm", "both_arms"});
   }
 };
 

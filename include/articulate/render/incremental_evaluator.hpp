@@ -58,6 +58,7 @@ struct evaluation_result {
   double energy = 0;
   Terms terms{};
   rect region{};
+  index_t pixels = 0;             ///< pixels re-rendered and scored (the dirty region's area)
   std::size_t changed_parts = 0;  ///< parts that differ from the committed state
 };
 
@@ -138,6 +139,7 @@ class incremental_evaluator {
     r.terms = likelihood_.empty_terms() + delta(view(scratch_), scratch_region_, scratch_spans_);
     r.energy = likelihood_.energy(r.terms);
     r.region = scratch_region_;
+    r.pixels = region_area(scratch_region_, scratch_spans_);
     r.changed_parts = parts.size();
     return r;
   }
@@ -201,6 +203,7 @@ class incremental_evaluator {
     pending_region_ = dirty;
     result_type r;
     r.region = dirty;
+    r.pixels = region_area(dirty, pending_spans_);
     r.changed_parts = changed;
     if (dirty.empty()) {
       pending_terms_ = terms_;
@@ -337,6 +340,12 @@ class incremental_evaluator {
     }
   }
   // The dirty region is `spans` with a span_renderer, else the rectangle `box`.
+  [[nodiscard]] static index_t region_area(const rect& box, const row_spans& spans) noexcept {
+    if constexpr (span_renderer<Renderer>)
+      return box.empty() ? 0 : spans.area();
+    else
+      return box.area();
+  }
   static void fill_region(image_view<float> depth, const rect& box, const row_spans& spans, float value) {
     const auto fill = [&](index_t y, index_t x0, index_t x1) { std::fill(depth.row(y) + x0, depth.row(y) + x1, value); };
     if constexpr (span_renderer<Renderer>)

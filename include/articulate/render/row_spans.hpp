@@ -15,6 +15,7 @@
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/error.hpp>
 #include <articulate/core/rect.hpp>
+#include <articulate/render/raster.hpp>
 
 #include <algorithm>
 #include <cstddef>
@@ -69,9 +70,8 @@ class row_spans {
     for (index_t y = first_; y < last_; ++y) {
       const auto i = static_cast<std::size_t>(y - frame_.y);
       if (lo_[i] >= hi_[i]) continue;
-      lo_[i] = std::max(frame_.x, lo_[i] - floor_mod(lo_[i], multiple));
-      const index_t r = floor_mod(hi_[i], multiple);
-      hi_[i] = std::min(frame_.right(), r == 0 ? hi_[i] : hi_[i] + multiple - r);
+      lo_[i] = std::max(frame_.x, static_cast<index_t>(raster::floor_div(lo_[i], multiple) * multiple));
+      hi_[i] = std::min(frame_.right(), static_cast<index_t>(raster::ceil_div(hi_[i], multiple) * multiple));
       left_ = std::min(left_, lo_[i]);
       right_ = std::max(right_, hi_[i]);
     }
@@ -104,11 +104,6 @@ class row_spans {
   }
 
  private:
-  [[nodiscard]] static index_t floor_mod(index_t a, index_t m) noexcept {
-    const index_t r = a % m;
-    return r < 0 ? r + m : r;
-  }
-
   rect frame_{};
   std::vector<index_t> lo_, hi_;
   index_t first_ = 0, last_ = 0;   // rows holding runs

@@ -21,6 +21,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <memory>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -141,6 +143,13 @@ struct limb_template_set {
   [[nodiscard]] bool matches(const std::vector<point2i>& offs, double w) const { return w == width && offs == offsets; }
 };
 
+/// The templates of (offsets, w): `shared` when it holds exactly those, else made now.
+[[nodiscard]] inline std::shared_ptr<const limb_template_set> limb_templates_for(
+    const std::shared_ptr<const limb_template_set>& shared, const std::vector<point2i>& offsets, double w) {
+  if (shared && shared->matches(offsets, w)) return shared;
+  return std::make_shared<const limb_template_set>(offsets, w);
+}
+
 namespace detail {
 inline constexpr index_t row_lanes = 32;
 /// The prefix-sum kernels: out[i] = sum over runs r, in order, of base[i + taps[2r]] -
@@ -235,16 +244,19 @@ class basic_row_prefix_sums {
 
  public:
   basic_row_prefix_sums() = default;
+  /// In fixed point, a non-finite pixel throws naming `parameter` of `where` (a caller
+  /// that builds the sums from its own argument passes its names).
   template <class T>
-  explicit basic_row_prefix_sums(image_view<const T> in)
+  explicit basic_row_prefix_sums(image_view<const T> in,
+                                 std::string_view where = "articulate::search::fixed_row_prefix_sums",
+                                 std::string_view parameter = "in")
       : rows_(in.height(), in.width() + 1), cols_(in.height() + 1, in.width()) {
     if constexpr (fixed) {
       double largest = 0.0;
       for (index_t y = 0; y < in.height(); ++y)
         for (index_t x = 0; x < in.width(); ++x) {
           const double v = static_cast<double>(in(x, y));
-          require(std::isfinite(v), "articulate::search::fixed_row_prefix_sums", "in",
-                  "must hold finite values only", v);
+          require(std::isfinite(v), where, parameter, "must hold finite values only", v);
           largest = std::max(largest, std::fabs(v));
         }
       // sum |q| <= w h (largest 2^k + 1/2) < 2^31.
@@ -375,7 +387,7 @@ class basic_row_prefix_sums {
   [[nodiscard]] Storage stored(T v) const noexcept {
     if constexpr (fixed) {
       const double q = static_cast<double>(v) * scale_;
-      return static_cast<Storage>(static_cast<std::int32_t>(q >= 0 ? q + 0.5 : q - 0.5));  // wraps mod 2^32
+      return static_cast<Storage>(static_cast<std::int32_t>(q >= 0 ? q + 0.5 : q - 0.5));  // two's complement
     } else {
       return static_cast<double>(v);
     }

@@ -26,15 +26,17 @@ namespace articulate::search {
 
 /// Eq. 4.8: the sum of a per-pixel cost image over Rect(x^i, x^j, w^ij).
 class rectangle_colour_cost {
+  static constexpr std::string_view where = "articulate::search::rectangle_colour_cost";
+
  public:
   /// `pixel_cost` = -log P_ij(cp) per pixel (finite floats; copied into 32-bit fixed-point
   /// prefix sums, shared between copies of the detector). A rectangle's cost is the exact
   /// sum of the pixels rounded to fixed_row_prefix_sums::quantum() (2^-9 for |costs| <= 10
-  /// at 640x480), so within n quantum / 2 of the float sum over its n pixels; throws naming
-  /// `in` for a non-finite pixel.
+  /// at 640x480), so within n quantum / 2 of the float sum over its n pixels. Throws naming
+  /// `pixel_cost` when it is empty or holds a non-finite pixel.
   explicit rectangle_colour_cost(image_view<const float> pixel_cost)
       : sums_(std::make_shared<const fixed_row_prefix_sums>(
-            (require_non_empty(pixel_cost, "articulate::search::rectangle_colour_cost", "pixel_cost"), pixel_cost))) {}
+            (require_non_empty(pixel_cost, where, "pixel_cost"), pixel_cost), where, "pixel_cost")) {}
   [[nodiscard]] float operator()(const point2i& p, const point2i& q, float w) const {
     return static_cast<float>(sums_->template_sum(limb_span_template(q - p, static_cast<double>(w)), p).first);
   }
@@ -49,11 +51,7 @@ class rectangle_colour_cost {
     /// match (offsets, w); else the templates are made here.
     bound(std::shared_ptr<const fixed_row_prefix_sums> sums, const std::vector<point2i>& offsets, float w,
           const std::shared_ptr<const limb_template_set>& shared = {})
-        : sums_(std::move(sums)) {
-      if (shared && shared->matches(offsets, static_cast<double>(w)))
-        templates_ = shared;
-      else
-        templates_ = std::make_shared<const limb_template_set>(offsets, static_cast<double>(w));
+        : sums_(std::move(sums)), templates_(limb_templates_for(shared, offsets, static_cast<double>(w))) {
       compiled_.reserve(offsets.size());
       for (const auto& t : templates_->templates) compiled_.push_back(sums_->compile(t));
     }

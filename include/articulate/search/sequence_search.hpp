@@ -76,8 +76,7 @@ struct sequence_admission {
         }
       }
       if (shared) continue;
-      sets_[ju] = lb.cached_templates();  // the model's, made once
-      if (!sets_[ju]) sets_[ju] = std::make_shared<const limb_template_set>(lb.offsets, static_cast<double>(lb.width));
+      sets_[ju] = limb_templates_for(lb.templates, lb.offsets, static_cast<double>(lb.width));  // the model's, made once
       for (const auto& t : sets_[ju]->templates) compiled_[ju].push_back(motion->compile(t));
     }
     pixels_.assign(n, {});

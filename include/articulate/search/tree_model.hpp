@@ -84,11 +84,11 @@ struct tree_model {
   m.tree = std::move(tree);
   m.limbs = std::move(limbs);
   m.root = std::move(root);
+  // Rasterise every limb once (a bad width is left for validate() to report).
   for (index_t j = 0; j < m.tree.size() && static_cast<std::size_t>(j) < m.limbs.size(); ++j) {
     limb& l = m.limbs[static_cast<std::size_t>(j)];
-    if (j != m.tree.root() && !l.offsets.empty() && l.width > 0.0f && std::isfinite(l.width) &&
-        l.offsets.size() < (std::size_t{1} << 24) && l.cached_templates() == nullptr)
-      l.templates = std::make_shared<const limb_template_set>(l.offsets, static_cast<double>(l.width));
+    if (j != m.tree.root() && std::isfinite(l.width) && l.width > 0.0f)
+      l.templates = limb_templates_for(l.templates, l.offsets, static_cast<double>(l.width));
   }
   return m;
 }
