@@ -290,7 +290,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   std::vector<std::size_t> kept_entry(M);
   std::vector<detail::offer_entry> offer;
   std::vector<index_t> fused;  // joints of the partial so far
-  std::vector<std::int32_t> keys, block_min;
+  std::vector<std::uint32_t> keys, picked;
   std::vector<float> leaf_score, row_costs;
   // True when pos (a probe) is closer than sigma to a kept partial, over the fused joints.
   auto close_to_kept = [&](const point2i* pos) {
@@ -328,29 +328,12 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   }
   // Leaf edges: which offset pairs are closer than sigma. When a leaf child is fused into a
   // single partial, two candidates differ only in the leaf's position, so this table is
-  // exactly wprune's diff test.
-  struct conflict_table {
-    std::vector<std::vector<std::uint32_t>> kill;    // per offset: the others closer than sigma
-    std::vector<std::vector<std::uint32_t>> blocks;  // per offset: key blocks it and its kill list touch
-  };
-  std::vector<conflict_table> conflicts(nu);
+  // exactly wprune's diff test (offset_wprune.hpp).
+  std::vector<detail::offset_wprune> leaf_wprune(nu);
   for (index_t j = 0; j < n; ++j) {
     const auto& offs = model.limbs[static_cast<std::size_t>(j)].offsets;
     if (j == tree.root() || !tree.children(j).empty() || offs.size() > detail::max_conflict_offsets) continue;
-    const std::size_t L = offs.size();
-    auto& cf = conflicts[static_cast<std::size_t>(j)];
-    cf.kill.assign(L, {});
-    cf.blocks.assign(L, {});
-    for (std::size_t a = 0; a < L; ++a) {
-      auto& bl = cf.blocks[a];
-      for (std::size_t b = 0; b < L; ++b) {
-        const point2i e = offs[a] - offs[b];
-        const bool close = a != b && static_cast<std::int64_t>(e.x() * e.x() + e.y() * e.y()) < too_close;
-        if (close) cf.kill[a].push_back(static_cast<std::uint32_t>(b));
-        const auto blk = static_cast<std::uint32_t>(b / detail::key_block);
-        if ((close || a == b) && (bl.empty() || bl.back() != blk)) bl.push_back(blk);
-      }
-    }
+    leaf_wprune[static_cast<std::size_t>(j)] = detail::offset_wprune(offs, too_close);
   }
 
   // Bottom-up (sec. 4.5): children before parents.
@@ -489,16 +472,13 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
           };
           const auto& sub = subtree[static_cast<std::size_t>(c)];
           nxt_n = 0;
-          const auto& cf = conflicts[static_cast<std::size_t>(c)];
-          if (e.leaf && cur_n == 1 && !cf.kill.empty()) {
+          const auto& lw = leaf_wprune[static_cast<std::size_t>(c)];
+          if (e.leaf && cur_n == 1 && !lw.empty()) {
             // Fast path: one partial and a leaf child, so a candidate is one offset and
-            // wprune's diff test is the precomputed conflict table. Greedy in (score, l)
-            // order, which is the order by_score gives these candidates.
-            constexpr std::size_t bw = detail::key_block;
-            const std::size_t nb = (L + bw - 1) / bw;
-            keys.assign(nb * bw, detail::dead_key);
+            // wprune's diff test is the precomputed table (offset_wprune). Greedy in
+            // (score, l) order, which is the order by_score gives these candidates.
+            keys.resize(lw.padded());
             leaf_score.resize(L);
-            block_min.resize(nb);
             std::size_t generated = 0;
             // Every child position reachable: all admitted, no mask, R inside the image
             // (the child's slots are the parent's dilated by R, so each p + R[l] has one).
@@ -506,47 +486,26 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
                                image_rect.contains(p.x() + e.reach.x, p.y() + e.reach.y) &&
                                image_rect.contains(p.x() + e.reach.right() - 1, p.y() + e.reach.bottom() - 1);
             if (dense) {
+              generated = lw.keys_from_costs(row_cost, cur_score[0], leaf_score.data(), keys.data());
+              result.psi_evals += L;
+            } else {
+              std::fill(keys.begin(), keys.end(), detail::dead_ukey);
               for (std::size_t l = 0; l < L; ++l) {
-                const float cost = row_cost[l];
+                if (ct.slot[static_cast<std::size_t>(cbase + e.delta[l])] < 0 || !is_admitted(c, s, l)) continue;
+                const float cost = cost_of(l);
+                ++result.psi_evals;
                 if (!(cost < std::numeric_limits<float>::infinity())) continue;
                 leaf_score[l] = cur_score[0] + (cost + 0.0f);
-                const std::int32_t key = detail::order_key(leaf_score[l]);
-                keys[l] = key == detail::dead_key ? detail::dead_key - 1 : key;  // NaN: after everything
+                keys[l] = detail::ordered_key(leaf_score[l]);
                 ++generated;
               }
-              result.psi_evals += L;
-            }
-            for (std::size_t l = 0; l < L && !dense; ++l) {
-              if (ct.slot[static_cast<std::size_t>(cbase + e.delta[l])] < 0 || !is_admitted(c, s, l)) continue;
-              const float cost = cost_of(l);
-              ++result.psi_evals;
-              if (!(cost < std::numeric_limits<float>::infinity())) continue;
-              leaf_score[l] = cur_score[0] + (cost + 0.0f);
-              keys[l] = detail::order_key(leaf_score[l]);
-              if (keys[l] == detail::dead_key) keys[l] = detail::dead_key - 1;  // NaN: after everything
-              ++generated;
             }
             result.wprune_inputs += generated;
             fused.insert(fused.end(), sub.begin(), sub.end());
-            auto refresh = [&](std::size_t b) {
-              std::int32_t m = detail::dead_key;
-              for (std::size_t u = b * bw; u < (b + 1) * bw; ++u) m = std::min(m, keys[u]);
-              block_min[b] = m;
-            };
-            for (std::size_t b = 0; b < nb; ++b) refresh(b);
-            while (nxt_n < M) {
-              // The smallest key: the first block holding it, then its first offset there
-              // (ties go to the lower offset, as by_score orders them).
-              std::size_t bb = 0;
-              for (std::size_t b = 1; b < nb; ++b)
-                if (block_min[b] < block_min[bb]) bb = b;
-              const std::int32_t best = block_min[bb];
-              if (best == detail::dead_key) break;
-              std::size_t l = bb * bw;
-              while (keys[l] != best) ++l;
-              for (const std::uint32_t b : cf.kill[l]) keys[b] = detail::dead_key;
-              keys[l] = detail::dead_key;
-              for (const std::uint32_t b : cf.blocks[l]) refresh(b);
+            picked.resize(M);
+            const std::size_t kept = lw.pick(keys.data(), M, picked.data());
+            for (std::size_t u = 0; u < kept; ++u) {
+              const std::size_t l = picked[u];
               nxt_score[nxt_n] = leaf_score[l];
               std::copy_n(cur_pos.begin(), n, nxt_pos.begin() + static_cast<std::ptrdiff_t>(nxt_n * nu));
               nxt_pos[nxt_n * nu + static_cast<std::size_t>(c)] = p + offs[l];
@@ -656,10 +615,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
             if (cand.size() <= std::numeric_limits<std::uint32_t>::max()) {
               cand_keys.resize(cand.size());
               for (std::size_t g = 0; g < cand.size(); ++g)
-                cand_keys[g] = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(detail::order_key(cand[g].score)) ^
-                                                           0x80000000u)
-                                << 32) |
-                               static_cast<std::uint64_t>(g);
+                cand_keys[g] = detail::candidate_key(cand[g].score, g);
               while (nxt_n < M && done < cand_keys.size()) {
                 const std::size_t upto = std::min(cand_keys.size(), done + chunk);
                 auto first = cand_keys.begin() + static_cast<std::ptrdiff_t>(done);

@@ -6,8 +6,8 @@
 
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/rect.hpp>
+#include <articulate/search/offset_wprune.hpp>
 
-#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -52,17 +52,9 @@ struct fusion_candidate {
   return t;
 }
 
-/// An integer ordered like the float under <: the sign-magnitude bits folded to two's
-/// complement (-0 is first made +0, the two compare equal). Every non-NaN float maps below
-/// dead_key, which marks removed candidates.
-[[nodiscard]] inline std::int32_t order_key(float score) noexcept {
-  const auto i = std::bit_cast<std::int32_t>(score + 0.0f);
-  return i ^ ((i >> 31) & 0x7fffffff);
-}
-inline constexpr std::int32_t dead_key = std::numeric_limits<std::int32_t>::max();
 /// (score, index) as one unsigned integer, ordered like score under float <, then index.
 [[nodiscard]] inline std::uint64_t candidate_key(float score, std::size_t index) noexcept {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(order_key(score)) ^ 0x80000000u) << 32) |
+  return (static_cast<std::uint64_t>(ordered_key(score)) << 32) |
          static_cast<std::uint64_t>(index);
 }
 
@@ -79,12 +71,9 @@ struct offer_entry {
 /// and pairwise sigma answers (a square table of bytes).
 inline constexpr std::size_t max_cached_entries = 512;
 
-/// Keys are scanned in blocks of this many, each with its minimum kept up to date.
-inline constexpr std::size_t key_block = 16;
-
-/// Leaf children with at most this many offsets get a precomputed offset-pair conflict
-/// table (L^2 bits) for the fast first-fusion path.
-inline constexpr std::size_t max_conflict_offsets = 2048;
+/// Leaf children with at most this many offsets get a precomputed offset-pair table
+/// (offset_wprune: L^2 bytes, 1 MB at most) for the fast first-fusion path.
+inline constexpr std::size_t max_conflict_offsets = 1024;
 
 }  // namespace detail
 
