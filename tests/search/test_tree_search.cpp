@@ -1,13 +1,17 @@
 // Bottom-up top-M search (sec. 4.5) against exhaustive enumeration on tiny trees.
 #include <articulate/core/random.hpp>
 #include <articulate/search/tree_search.hpp>
+#include <articulate/search/tree_search_tables.hpp>
 
 #include "test_support.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <map>
 #include <vector>
 
 using namespace articulate;
@@ -18,13 +22,14 @@ namespace {
 // A deterministic pseudo-random part cost: a hash of (child, parent, child position).
 struct hashed_cost {
   std::uint64_t seed = 1;
+  std::uint64_t levels = 1000;  // distinct values, 0 to 9.99
   float operator()(index_t j, const point2i& p, const point2i& q, float w) const {
     std::uint64_t h = seed ^ (static_cast<std::uint64_t>(j) * 0x9E3779B97F4A7C15ull);
     for (index_t v : {p.x(), p.y(), q.x(), q.y()}) {
       h ^= static_cast<std::uint64_t>(v + 1000) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
       h *= 0xBF58476D1CE4E5B9ull;
     }
-    return static_cast<float>((h >> 40) % 1000) / 100.0f + 0.0f * w;
+    return static_cast<float>((h >> 40) % levels) * (10.0f / static_cast<float>(levels)) + 0.0f * w;
   }
 };
 
@@ -239,3 +244,130 @@ static_assert(part_cost<zero_part_cost>);
 static_assert(!part_cost<hashed_cost>);
 static_assert(location_admission<admit_all>);
 static_assert(!location_admission<int>);
+
+namespace {
+
+// Sec. 4.5 written out plainly, as the oracle of the fast search: for every joint and
+// pixel, the partial list starts as {the pixel, score 0}; each child in turn is fused by
+// forming every (partial, child offset, child rank) candidate with score partial + (part
+// cost + child score), ordering them by (score, offset, rank, partial) and keeping, best
+// first, those >= sigma (over the joints fused so far) from every kept one, M at most. The
+// root's lists are then pruned together in (score, pixel, rank) order. The same float
+// additions in the same order as search_tree, so results must agree bit for bit.
+struct partial {
+  float score;
+  std::vector<point2i> pos;
+};
+
+std::vector<tree_candidate> plain_search(const tiny_problem& t, const hashed_cost& cost, std::size_t m,
+                                         double sigma) {
+  const auto& tree = t.model.tree;
+  const auto n = static_cast<std::size_t>(tree.size());
+  const std::int64_t too_close = search::detail::sigma_threshold(sigma);
+  const rect img{0, 0, t.width, t.height};
+  std::map<std::pair<index_t, std::pair<index_t, index_t>>, std::vector<partial>> memo;
+  auto diff_small = [&](const partial& a, const partial& b, const std::vector<index_t>& joints) {
+    std::int64_t d2 = 0;
+    for (index_t j : joints) {
+      const point2i d = a.pos[static_cast<std::size_t>(j)] - b.pos[static_cast<std::size_t>(j)];
+      d2 = std::max<std::int64_t>(d2, d.x() * d.x() + d.y() * d.y());
+    }
+    return d2 < too_close;
+  };
+  std::function<const std::vector<partial>&(index_t, const point2i&)> list = [&](index_t j, const point2i& q) -> const std::vector<partial>& {
+    const auto key = std::make_pair(j, std::make_pair(q.x(), q.y()));
+    if (auto it = memo.find(key); it != memo.end()) return it->second;
+    std::vector<partial> cur{partial{0.0f, std::vector<point2i>(n, q)}};
+    std::vector<index_t> fused{j};
+    for (index_t c : tree.children(j)) {
+      struct cand {
+        float score;
+        std::size_t l, r, a;
+        std::vector<point2i> pos;
+      };
+      std::vector<cand> all;
+      const auto& offs = t.model.limbs[static_cast<std::size_t>(c)].offsets;
+      const float w = t.model.limbs[static_cast<std::size_t>(c)].width;
+      for (std::size_t l = 0; l < offs.size(); ++l) {
+        const point2i qc = q + offs[l];
+        if (!img.contains(qc.x(), qc.y())) continue;
+        const float pc = cost(c, q, qc, w);
+        if (!(pc < std::numeric_limits<float>::infinity())) continue;
+        const auto& child = list(c, qc);
+        for (std::size_t r = 0; r < child.size(); ++r)
+          for (std::size_t a = 0; a < cur.size(); ++a) all.push_back({cur[a].score + (pc + child[r].score), l, r, a, {}});
+      }
+      // Positions: the partial's, with the child's sub-tree from the child's entry.
+      std::vector<index_t> sub;
+      std::function<void(index_t)> collect = [&](index_t u) {
+        sub.push_back(u);
+        for (index_t v : tree.children(u)) collect(v);
+      };
+      collect(c);
+      for (auto& x : all) {
+        const auto& child = list(c, q + offs[x.l]);
+        x.pos = cur[x.a].pos;
+        for (index_t u : sub) x.pos[static_cast<std::size_t>(u)] = child[x.r].pos[static_cast<std::size_t>(u)];
+      }
+      fused.insert(fused.end(), sub.begin(), sub.end());
+      std::sort(all.begin(), all.end(), [](const cand& a, const cand& b) {
+        if (a.score != b.score) return a.score < b.score;
+        if (a.l != b.l) return a.l < b.l;
+        if (a.r != b.r) return a.r < b.r;
+        return a.a < b.a;
+      });
+      std::vector<partial> next;
+      for (const auto& x : all) {
+        if (next.size() >= m) break;
+        const partial px{x.score, x.pos};
+        bool near = false;
+        for (const auto& k : next) near = near || diff_small(px, k, fused);
+        if (!near) next.push_back(px);
+      }
+      cur = std::move(next);
+      if (cur.empty()) break;
+    }
+    return memo.emplace(key, std::move(cur)).first->second;
+  };
+  std::vector<partial> roots;
+  for (const auto& q : root_pixels(t.model.root, t.width, t.height))
+    for (const auto& x : list(tree.root(), q)) roots.push_back(x);
+  std::stable_sort(roots.begin(), roots.end(), [](const partial& a, const partial& b) { return a.score < b.score; });
+  std::vector<index_t> every(n);
+  for (std::size_t u = 0; u < n; ++u) every[u] = static_cast<index_t>(u);
+  std::vector<tree_candidate> out;
+  std::vector<partial> kept;
+  for (const auto& x : roots) {
+    if (out.size() >= m) break;
+    bool near = false;
+    for (const auto& k : kept) near = near || diff_small(x, k, every);
+    if (near) continue;
+    kept.push_back(x);
+    out.push_back(tree_candidate{x.pos, static_cast<double>(x.score)});
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("search_tree equals a plain transcription of sec. 4.5 bit for bit (every fusion path, ties)") {
+  // Trees of 3-7 joints (leaf and non-leaf children, one or several partials per fusion),
+  // costs with 1000 or (every other seed) 4 distinct values (many ties), several M and sigma.
+  int compared = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const auto t = make_tiny(100 + seed, 3 + static_cast<index_t>(seed % 5));
+    const hashed_cost cost{seed, seed % 2 == 0 ? 4u : 1000u};
+    const std::size_t m = 1 + seed % 6;
+    const double sigma = std::array{0.0, 1.0, 2.0, 2.5, 4.0}[seed % 5];
+    const auto expect = plain_search(t, cost, m, sigma);
+    const auto got = search_tree(t.model, cost, t.width, t.height,
+                                 tree_search_options{static_cast<index_t>(m), sigma});
+    REQUIRE(got.candidates.size() == expect.size());
+    for (std::size_t k = 0; k < expect.size(); ++k) {
+      CHECK(got.candidates[k].score == expect[k].score);
+      CHECK(got.candidates[k].joints == expect[k].joints);
+    }
+    compared += static_cast<int>(expect.size());
+  }
+  CHECK(compared > 100);
+}

@@ -291,6 +291,10 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   std::vector<detail::offer_entry> offer;
   std::vector<index_t> fused;  // joints of the partial so far
   std::vector<std::uint32_t> keys, picked;
+  std::vector<float> visited, fin_score(M);
+  std::vector<point2i> fin_pos(M * nu);
+  std::vector<std::uint32_t> fin_back(M * max_nc);
+  std::vector<std::size_t> head(M);
   std::vector<float> leaf_score, row_costs;
   // True when pos (a probe) is closer than sigma to a kept partial, over the fused joints.
   auto close_to_kept = [&](const point2i* pos) {
@@ -472,6 +476,60 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
           };
           const auto& sub = subtree[static_cast<std::size_t>(c)];
           nxt_n = 0;
+          // Every partial x every child entry of the offers, pruned directly (the fallback of
+          // the shared-sequence fusion below).
+          const auto prune_all = [&]() {
+            cand.clear();
+            for (const auto& f : offer)
+              for (std::size_t r = 0; r < f.cnt; ++r) {
+                const float cs = f.cost + (e.leaf ? 0.0f : ct.score[static_cast<std::size_t>(f.slot) * M + r]);
+                for (std::size_t a = 0; a < cur_n; ++a)
+                  cand.push_back({cur_score[a] + cs, static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(f.l),
+                                  static_cast<std::uint32_t>(r)});
+              }
+            // wprune (Fig. 4.2) by lazy selection: visit candidates in score order (a partial
+            // quickselect of a growing prefix, then a sort of it), rebuild positions only for
+            // visited ones, keep those >= sigma from every kept one.
+            // The order by_score defines is (score, generation index): candidates are made in
+            // (offset, rank, partial) order. So it is sorted as one integer key each.
+            auto visit = [&](const detail::fusion_candidate& fc) {
+              std::copy_n(cur_pos.begin() + static_cast<std::ptrdiff_t>(fc.partial * nu), n, probe.begin());
+              rebuild(rebuild, c, p + offs[fc.offset], fc.rank, probe.data());
+              if (close_to_kept(probe.data())) return;
+              nxt_score[nxt_n] = fc.score;
+              std::copy_n(probe.begin(), n, nxt_pos.begin() + static_cast<std::ptrdiff_t>(nxt_n * nu));
+              std::copy_n(cur_back.begin() + static_cast<std::ptrdiff_t>(fc.partial * max_nc), k,
+                          nxt_back.begin() + static_cast<std::ptrdiff_t>(nxt_n * max_nc));
+              nxt_back[nxt_n * max_nc + k] = (fc.offset << detail::rank_bits) | fc.rank;
+              ++nxt_n;
+            };
+            std::size_t done = 0, chunk = 4 * M;
+            if (cand.size() <= std::numeric_limits<std::uint32_t>::max()) {
+              cand_keys.resize(cand.size());
+              for (std::size_t g = 0; g < cand.size(); ++g)
+                cand_keys[g] = detail::candidate_key(cand[g].score, g);
+              while (nxt_n < M && done < cand_keys.size()) {
+                const std::size_t upto = std::min(cand_keys.size(), done + chunk);
+                auto first = cand_keys.begin() + static_cast<std::ptrdiff_t>(done);
+                if (upto < cand_keys.size())
+                  std::nth_element(first, cand_keys.begin() + static_cast<std::ptrdiff_t>(upto), cand_keys.end());
+                std::sort(first, cand_keys.begin() + static_cast<std::ptrdiff_t>(upto));
+                for (; done < upto && nxt_n < M; ++done) visit(cand[static_cast<std::size_t>(cand_keys[done] & 0xffffffffu)]);
+                chunk *= 4;
+              }
+            } else {
+              while (nxt_n < M && done < cand.size()) {
+                const std::size_t upto = std::min(cand.size(), done + chunk);
+                if (upto < cand.size())
+                  std::nth_element(cand.begin() + static_cast<std::ptrdiff_t>(done),
+                                   cand.begin() + static_cast<std::ptrdiff_t>(upto), cand.end(), by_score);
+                std::sort(cand.begin() + static_cast<std::ptrdiff_t>(done), cand.begin() + static_cast<std::ptrdiff_t>(upto),
+                          by_score);
+                for (; done < upto && nxt_n < M; ++done) visit(cand[done]);
+                chunk *= 4;
+              }
+            }
+          };
           const auto& lw = leaf_wprune[static_cast<std::size_t>(c)];
           if (e.leaf && cur_n == 1 && !lw.empty()) {
             // Fast path: one partial and a leaf child, so a candidate is one offset and
@@ -513,22 +571,36 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
               nxt_back[nxt_n * max_nc + k] = static_cast<std::uint32_t>(l << detail::rank_bits);
               ++nxt_n;
             }
-          } else if (cur_n == 1) {
+          } else {
             // One partial: each offset's candidates (its child ranks) come sorted by
             // (score, generation order) (the child's list is sorted, float addition
             // monotone), so a k-way merge over offsets visits them in by_score order and
             // stops once M are kept. Ties between offsets go to the lower offset, which is
             // the lower offer index in the key.
+            //
+            // Several partials: they are pairwise >= sigma apart over the joints fused so
+            // far (the previous fusion pruned them), so two candidates of different partials
+            // are never closer than sigma, and each partial keeps exactly the child entries
+            // that wprune keeps among the child's entries alone, visited in the order of
+            // partial score + child score. That order is the child-score order unless float
+            // rounding makes two different child scores equal after the addition, which
+            // is checked. So the child's greedy sequence G is computed once, with the merge
+            // below on base score 0 (into nxt), and the partials' sequences are merged by
+            // (score, offset, rank, partial), by_score's order; when the check fails, all
+            // cur_n x |child entries| candidates are pruned directly.
+            const bool several = cur_n > 1;
+            const float base = several ? 0.0f : cur_score[0];
+            visited.clear();
             offer.clear();
             merge.clear();
             std::size_t total = 0;
             for_each_offer([&](std::size_t l, std::int32_t qs, std::size_t cnt, float cost) {
               merge.push_back(detail::candidate_key(
-                  cur_score[0] + (cost + (e.leaf ? 0.0f : ct.score[static_cast<std::size_t>(qs) * M])), offer.size()));
+                  base + (cost + (e.leaf ? 0.0f : ct.score[static_cast<std::size_t>(qs) * M])), offer.size()));
               offer.push_back({l, 0, cost, qs, cnt});
               total += cnt;
             });
-            result.wprune_inputs += total;
+            result.wprune_inputs += total * cur_n;
             fused.insert(fused.end(), sub.begin(), sub.end());
             std::make_heap(merge.begin(), merge.end(), std::greater<>{});
             while (nxt_n < M && !merge.empty()) {
@@ -538,9 +610,10 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
               auto& f = offer[idx];
               const std::size_t r = f.next++;
               const float cs = f.cost + (e.leaf ? 0.0f : ct.score[static_cast<std::size_t>(f.slot) * M + r]);
-              const float score = cur_score[0] + cs;
+              const float score = base + cs;
+              if (several) visited.push_back(cs);
               if (f.next < f.cnt) {
-                const float ns = cur_score[0] + (f.cost + ct.score[static_cast<std::size_t>(f.slot) * M + f.next]);
+                const float ns = base + (f.cost + ct.score[static_cast<std::size_t>(f.slot) * M + f.next]);
                 merge.push_back(detail::candidate_key(ns, idx));
                 std::push_heap(merge.begin(), merge.end(), std::greater<>{});
               }
@@ -577,64 +650,62 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
                 rebuild(rebuild, c, q, r, probe.data());
                 if (close_to_kept(probe.data())) continue;
               }
-              nxt_score[nxt_n] = score;
+              nxt_score[nxt_n] = several ? cs : score;
               std::copy_n(probe.begin(), n, nxt_pos.begin() + static_cast<std::ptrdiff_t>(nxt_n * nu));
               std::copy_n(cur_back.begin(), k, nxt_back.begin() + static_cast<std::ptrdiff_t>(nxt_n * max_nc));
               nxt_back[nxt_n * max_nc + k] = static_cast<std::uint32_t>((f.l << detail::rank_bits) | r);
               ++nxt_n;
             }
-          } else {
-            cand.clear();
-            for_each_offer([&](std::size_t l, std::int32_t qs, std::size_t cnt, float cost) {
-              for (std::size_t r = 0; r < cnt; ++r) {
-                const float cs = cost + (e.leaf ? 0.0f : ct.score[static_cast<std::size_t>(qs) * M + r]);
-                for (std::size_t a = 0; a < cur_n; ++a)
-                  cand.push_back({cur_score[a] + cs, static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(l),
-                                  static_cast<std::uint32_t>(r)});
+            if (several) {
+              // The next child entry after the visited ones bounds where unvisited entries
+              // fall in each partial's order.
+              if (!merge.empty()) {
+                const auto& f = offer[static_cast<std::size_t>(merge.front() & 0xffffffffu)];
+                visited.push_back(f.cost + (e.leaf ? 0.0f : ct.score[static_cast<std::size_t>(f.slot) * M + f.next]));
               }
-            });
-            result.wprune_inputs += cand.size();
-            fused.insert(fused.end(), sub.begin(), sub.end());
-            // wprune (Fig. 4.2) by lazy selection: visit candidates in score order (a partial
-            // quickselect of a growing prefix, then a sort of it), rebuild positions only for
-            // visited ones, keep those >= sigma from every kept one.
-            // The order by_score defines is (score, generation index): candidates are made in
-            // (offset, rank, partial) order. So it is sorted as one integer key each.
-            auto visit = [&](const detail::fusion_candidate& fc) {
-              std::copy_n(cur_pos.begin() + static_cast<std::ptrdiff_t>(fc.partial * nu), n, probe.begin());
-              rebuild(rebuild, c, p + offs[fc.offset], fc.rank, probe.data());
-              if (close_to_kept(probe.data())) return;
-              nxt_score[nxt_n] = fc.score;
-              std::copy_n(probe.begin(), n, nxt_pos.begin() + static_cast<std::ptrdiff_t>(nxt_n * nu));
-              std::copy_n(cur_back.begin() + static_cast<std::ptrdiff_t>(fc.partial * max_nc), k,
-                          nxt_back.begin() + static_cast<std::ptrdiff_t>(nxt_n * max_nc));
-              nxt_back[nxt_n * max_nc + k] = (fc.offset << detail::rank_bits) | fc.rank;
-              ++nxt_n;
-            };
-            std::size_t done = 0, chunk = 4 * M;
-            if (cand.size() <= std::numeric_limits<std::uint32_t>::max()) {
-              cand_keys.resize(cand.size());
-              for (std::size_t g = 0; g < cand.size(); ++g)
-                cand_keys[g] = detail::candidate_key(cand[g].score, g);
-              while (nxt_n < M && done < cand_keys.size()) {
-                const std::size_t upto = std::min(cand_keys.size(), done + chunk);
-                auto first = cand_keys.begin() + static_cast<std::ptrdiff_t>(done);
-                if (upto < cand_keys.size())
-                  std::nth_element(first, cand_keys.begin() + static_cast<std::ptrdiff_t>(upto), cand_keys.end());
-                std::sort(first, cand_keys.begin() + static_cast<std::ptrdiff_t>(upto));
-                for (; done < upto && nxt_n < M; ++done) visit(cand[static_cast<std::size_t>(cand_keys[done] & 0xffffffffu)]);
-                chunk *= 4;
-              }
-            } else {
-              while (nxt_n < M && done < cand.size()) {
-                const std::size_t upto = std::min(cand.size(), done + chunk);
-                if (upto < cand.size())
-                  std::nth_element(cand.begin() + static_cast<std::ptrdiff_t>(done),
-                                   cand.begin() + static_cast<std::ptrdiff_t>(upto), cand.end(), by_score);
-                std::sort(cand.begin() + static_cast<std::ptrdiff_t>(done), cand.begin() + static_cast<std::ptrdiff_t>(upto),
-                          by_score);
-                for (; done < upto && nxt_n < M; ++done) visit(cand[done]);
-                chunk *= 4;
+              bool same_order = L < (std::size_t{1} << 16);  // offsets fit the merge key
+              for (std::size_t a = 0; a < cur_n && same_order; ++a)
+                for (std::size_t v = 0; v + 1 < visited.size() && same_order; ++v)
+                  same_order = !(visited[v] < visited[v + 1] && cur_score[a] + visited[v] == cur_score[a] + visited[v + 1]);
+              if (same_order) {
+                // nxt holds G (child scores cs, positions over partial 0); merge the partials'
+                // sequences into fin, then make fin the next list.
+                const std::size_t g_n = nxt_n;
+                std::fill(head.begin(), head.begin() + static_cast<std::ptrdiff_t>(cur_n), std::size_t{0});
+                std::size_t fin_n = 0;
+                while (fin_n < M) {
+                  std::size_t best_a = cur_n;
+                  std::uint64_t best_key = 0;
+                  for (std::size_t a = 0; a < cur_n; ++a) {
+                    if (head[a] >= g_n) continue;
+                    const std::uint32_t gb = nxt_back[head[a] * max_nc + k];
+                    const std::uint64_t key =
+                        (static_cast<std::uint64_t>(detail::ordered_key(cur_score[a] + nxt_score[head[a]])) << 32) |
+                        (static_cast<std::uint64_t>(gb >> detail::rank_bits) << 16) |
+                        (static_cast<std::uint64_t>(gb & ((1u << detail::rank_bits) - 1u)) << 8) | a;
+                    if (best_a == cur_n || key < best_key) {
+                      best_a = a;
+                      best_key = key;
+                    }
+                  }
+                  if (best_a == cur_n) break;
+                  const std::size_t g = head[best_a]++;
+                  fin_score[fin_n] = cur_score[best_a] + nxt_score[g];
+                  point2i* fp = fin_pos.data() + fin_n * nu;
+                  std::copy_n(cur_pos.begin() + static_cast<std::ptrdiff_t>(best_a * nu), n, fp);
+                  for (index_t j : sub) fp[static_cast<std::size_t>(j)] = nxt_pos[g * nu + static_cast<std::size_t>(j)];
+                  std::copy_n(cur_back.begin() + static_cast<std::ptrdiff_t>(best_a * max_nc), k,
+                              fin_back.begin() + static_cast<std::ptrdiff_t>(fin_n * max_nc));
+                  fin_back[fin_n * max_nc + k] = nxt_back[g * max_nc + k];
+                  ++fin_n;
+                }
+                std::swap(nxt_score, fin_score);
+                std::swap(nxt_pos, fin_pos);
+                std::swap(nxt_back, fin_back);
+                nxt_n = fin_n;
+              } else {
+                nxt_n = 0;
+                prune_all();
               }
             }
           }
