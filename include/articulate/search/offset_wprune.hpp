@@ -16,6 +16,7 @@
 // both are integer-exact, so their picks are identical.
 
 #include <articulate/core/coordinates.hpp>
+#include <articulate/core/error.hpp>
 #include <articulate/core/simd_dispatch.hpp>
 
 #include <algorithm>
@@ -24,6 +25,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace articulate::search::detail {
@@ -38,9 +40,13 @@ namespace articulate::search::detail {
 }
 inline constexpr std::uint32_t dead_ukey = 0xffffffffu;
 
-/// Key arrays are padded to a multiple of this: two vectors of AVX2 lanes, processed as a
-/// pair (two accumulators, for instruction-level parallelism).
-inline constexpr std::size_t wprune_lanes = 16;
+/// Keys are kept in blocks of this many (one cache line), each with its minimum, so a pick
+/// touches only the blocks its conflicts fall in (R sets list neighbours together, e.g. a
+/// polar grid by angle, so a conflict disc covers few blocks). Key arrays are padded to it.
+inline constexpr std::size_t wprune_block = 16;
+/// Offsets an offset_wprune table serves at most (L^2 4-byte masks: 4 MB).
+inline constexpr std::size_t wprune_max_offsets = 1024;
+
 
 #if defined(__GNUC__)
 /// A GCC/Clang vector of Bytes bytes of T (a template, so the attribute sees a dependent
@@ -51,71 +57,67 @@ struct vector_of {
 };
 #endif
 
+
 template <int VectorBytes>
 ARTICULATE_ALWAYS_INLINE std::size_t offset_wprune_body(std::uint32_t* keys, std::size_t padded,
-                                                         const std::uint32_t* table, std::size_t m,
-                                                         std::uint32_t* picked) {
+                                                         const std::uint32_t* table, const std::uint32_t* touched,
+                                                         std::size_t m, std::uint32_t* picked) {
   std::size_t count = 0;
+  const std::size_t nb = padded / wprune_block;
+  std::uint32_t block_min[wprune_max_offsets / wprune_block];
 #if defined(__GNUC__)
   constexpr int lanes = VectorBytes / 4;
+  constexpr int per_block = static_cast<int>(wprune_block) / lanes;
   using vu = typename vector_of<std::uint32_t, VectorBytes>::type;
-  const std::size_t nv = padded / lanes;
-  const std::uint32_t* kill = nullptr;  // the last pick's row of the table
-  while (count < m) {
-    // Mark the last pick's conflicts dead and take the minimum in one pass.
-    vu lo0 = ~vu{}, lo1 = ~vu{};
-    for (std::size_t v = 0; v < nv; v += 2) {
-      vu k0, k1;
-      std::memcpy(&k0, keys + v * lanes, sizeof k0);
-      std::memcpy(&k1, keys + (v + 1) * lanes, sizeof k1);
-      if (kill != nullptr) {
-        vu b0, b1;
-        std::memcpy(&b0, kill + v * lanes, sizeof b0);
-        std::memcpy(&b1, kill + (v + 1) * lanes, sizeof b1);
-        k0 |= b0;  // all ones: dead
-        k1 |= b1;
-        std::memcpy(keys + v * lanes, &k0, sizeof k0);
-        std::memcpy(keys + (v + 1) * lanes, &k1, sizeof k1);
-      }
-      lo0 = k0 < lo0 ? k0 : lo0;
-      lo1 = k1 < lo1 ? k1 : lo1;
-    }
-    lo0 = lo1 < lo0 ? lo1 : lo0;
-    std::uint32_t best = lo0[0];
-    for (int i = 1; i < lanes; ++i) best = lo0[i] < best ? lo0[i] : best;
-    if (best == dead_ukey) break;
-    // Its first occurrence: the first vector holding it, then the lane.
-    const vu target = vu{} + best;
-    std::size_t v = 0;
-    for (;; ++v) {
+  // The minimum of block b after OR-ing `kill` (a table row, or null) into it.
+  const auto refresh = [&](std::size_t b, const std::uint32_t* kill) {
+    std::uint32_t* kb = keys + b * wprune_block;
+    vu lo = ~vu{};
+    for (int v = 0; v < per_block; ++v) {
       vu k;
-      std::memcpy(&k, keys + v * lanes, sizeof k);
-      const vu eq = reinterpret_cast<vu>(k == target);
-      std::uint64_t any[VectorBytes / 8];
-      std::memcpy(any, &eq, sizeof any);
-      std::uint64_t u = 0;
-      for (const std::uint64_t a : any) u |= a;
-      if (u != 0) break;
+      std::memcpy(&k, kb + v * lanes, sizeof k);
+      if (kill != nullptr) {
+        vu d;
+        std::memcpy(&d, kill + b * wprune_block + static_cast<std::size_t>(v * lanes), sizeof d);
+        k |= d;  // all ones: dead
+        std::memcpy(kb + v * lanes, &k, sizeof k);
+      }
+      lo = k < lo ? k : lo;
     }
-    std::size_t l = v * lanes;
+    std::uint32_t best = lo[0];
+    for (int i = 1; i < lanes; ++i) best = lo[i] < best ? lo[i] : best;
+    block_min[b] = best;
+  };
+#else
+  const auto refresh = [&](std::size_t b, const std::uint32_t* kill) {
+    std::uint32_t best = dead_ukey;
+    for (std::size_t u = b * wprune_block; u < (b + 1) * wprune_block; ++u) {
+      if (kill != nullptr) keys[u] |= kill[u];
+      best = keys[u] < best ? keys[u] : best;
+    }
+    block_min[b] = best;
+  };
+#endif
+  for (std::size_t b = 0; b < nb; ++b) refresh(b, nullptr);
+  while (count < m) {
+    // The smallest key: the first block holding it, then its first offset there (ties go
+    // to the lower offset).
+    std::size_t bb = 0;
+    for (std::size_t b = 1; b < nb; ++b)
+      if (block_min[b] < block_min[bb]) bb = b;
+    const std::uint32_t best = block_min[bb];
+    if (best == dead_ukey) break;
+    std::size_t l = bb * wprune_block;
     while (keys[l] != best) ++l;
     picked[count++] = static_cast<std::uint32_t>(l);
-    kill = table + l * padded;
-  }
-#else
-  while (count < m) {
-    std::size_t l = padded;
-    for (std::size_t u = 0; u < padded; ++u)
-      if (keys[u] != dead_ukey && (l == padded || keys[u] < keys[l])) l = u;
-    if (l == padded) break;
-    picked[count++] = static_cast<std::uint32_t>(l);
+    // Mark it and its conflicts dead, block by block (touched: count, then the blocks).
     const std::uint32_t* kill = table + l * padded;
-    for (std::size_t u = 0; u < padded; ++u)
-      keys[u] |= kill[u];
+    const std::uint32_t* tb = touched + l * (nb + 1);
+    for (std::uint32_t u = 1; u <= tb[0]; ++u) refresh(tb[u], kill);
   }
-#endif
   return count;
 }
+
 
 /// score[l] = base + (cost[l] + 0) and keys[l] = ordered_key(score[l]), or dead_ukey where
 /// cost[l] is not below +inf, for l < n; returns how many are alive. The same float
@@ -159,8 +161,8 @@ inline std::size_t offset_keys_portable(const float* cost, float base, std::size
   return offset_keys_body<16>(cost, base, n, score, keys);
 }
 inline std::size_t offset_wprune_portable(std::uint32_t* keys, std::size_t padded, const std::uint32_t* table,
-                                          std::size_t m, std::uint32_t* picked) {
-  return offset_wprune_body<16>(keys, padded, table, m, picked);
+                                          const std::uint32_t* touched, std::size_t m, std::uint32_t* picked) {
+  return offset_wprune_body<16>(keys, padded, table, touched, m, picked);
 }
 #if ARTICULATE_AVX2_DISPATCH
 ARTICULATE_TARGET_AVX2 inline std::size_t offset_keys_avx2(const float* cost, float base, std::size_t n, float* score,
@@ -168,9 +170,9 @@ ARTICULATE_TARGET_AVX2 inline std::size_t offset_keys_avx2(const float* cost, fl
   return offset_keys_body<32>(cost, base, n, score, keys);
 }
 ARTICULATE_TARGET_AVX2 inline std::size_t offset_wprune_avx2(std::uint32_t* keys, std::size_t padded,
-                                                             const std::uint32_t* table, std::size_t m,
-                                                             std::uint32_t* picked) {
-  return offset_wprune_body<32>(keys, padded, table, m, picked);
+                                                             const std::uint32_t* table, const std::uint32_t* touched,
+                                                             std::size_t m, std::uint32_t* picked) {
+  return offset_wprune_body<32>(keys, padded, table, touched, m, picked);
 }
 #endif
 
@@ -180,22 +182,27 @@ class offset_wprune {
   offset_wprune() = default;
   /// too_close: squared distances below it are closer than sigma (sigma_threshold).
   offset_wprune(const std::vector<point2i>& offsets, std::int64_t too_close)
-      : size_(offsets.size()), padded_((offsets.size() + wprune_lanes - 1) / wprune_lanes * wprune_lanes) {
+      : size_(offsets.size()), padded_((offsets.size() + wprune_block - 1) / wprune_block * wprune_block) {
+    require(size_ <= wprune_max_offsets, "articulate::search::detail::offset_wprune", "offsets",
+            "must hold at most " + std::to_string(wprune_max_offsets) + " offsets", size_);
+    const std::size_t nb = padded_ / wprune_block;
     table_.assign(size_ * padded_, 0);
-    for (std::size_t a = 0; a < size_; ++a)
+    touched_.assign(size_ * (nb + 1), 0);
+    for (std::size_t a = 0; a < size_; ++a) {
+      std::uint32_t* tb = touched_.data() + a * (nb + 1);
       for (std::size_t b = 0; b < size_; ++b) {
         const point2i e = offsets[a] - offsets[b];
-        if (a == b || static_cast<std::int64_t>(e.x() * e.x() + e.y() * e.y()) < too_close)
-          table_[a * padded_ + b] = dead_ukey;
+        if (a != b && static_cast<std::int64_t>(e.x() * e.x() + e.y() * e.y()) >= too_close) continue;
+        table_[a * padded_ + b] = dead_ukey;
+        const auto blk = static_cast<std::uint32_t>(b / wprune_block);
+        if (tb[0] == 0 || tb[tb[0]] != blk) tb[++tb[0]] = blk;
       }
+    }
   }
   [[nodiscard]] bool empty() const noexcept { return size_ == 0; }
-  /// Offsets in the set, and the key array length pick() wants (a multiple of wprune_lanes).
+  /// Offsets in the set, and the key array length pick() wants (a multiple of wprune_block).
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
   [[nodiscard]] std::size_t padded() const noexcept { return padded_; }
-  /// keys[l]: ordered_key of offset l's score, dead_ukey for offsets that are no candidate
-  /// (and for the padding, l >= size()). Writes the kept offsets, best first, to picked
-  /// (room for m) and returns how many. Clobbers keys.
   /// Fills score (size() entries) and keys (padded() entries) from every offset's part cost:
   /// score[l] = base + (cost[l] + 0), dead where cost[l] is not below +inf. Returns how many
   /// offsets are alive.
@@ -206,16 +213,20 @@ class offset_wprune {
 #endif
     return offset_keys_portable(cost, base, size_, score, keys);
   }
+  /// keys[l]: ordered_key of offset l's score, dead_ukey for offsets that are no candidate
+  /// (and for the padding, l >= size()). Writes the kept offsets, best first, to picked
+  /// (room for m) and returns how many. Clobbers keys.
   std::size_t pick(std::uint32_t* keys, std::size_t m, std::uint32_t* picked) const {
 #if ARTICULATE_AVX2_DISPATCH
-    if (use_avx2()) return offset_wprune_avx2(keys, padded_, table_.data(), m, picked);
+    if (use_avx2()) return offset_wprune_avx2(keys, padded_, table_.data(), touched_.data(), m, picked);
 #endif
-    return offset_wprune_portable(keys, padded_, table_.data(), m, picked);
+    return offset_wprune_portable(keys, padded_, table_.data(), touched_.data(), m, picked);
   }
 
  private:
   std::size_t size_ = 0, padded_ = 0;
-  std::vector<std::uint32_t> table_;  // size_ x padded_: all ones where closer than sigma (and a == b)
+  std::vector<std::uint32_t> table_;    // size_ x padded_: all ones where closer than sigma (and a == b)
+  std::vector<std::uint32_t> touched_;  // per offset: the number of blocks its row marks, then those blocks
 };
 
 }  // namespace articulate::search::detail

@@ -336,7 +336,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   std::vector<detail::offset_wprune> leaf_wprune(nu);
   for (index_t j = 0; j < n; ++j) {
     const auto& offs = model.limbs[static_cast<std::size_t>(j)].offsets;
-    if (j == tree.root() || !tree.children(j).empty() || offs.size() > detail::max_conflict_offsets) continue;
+    if (j == tree.root() || !tree.children(j).empty() || offs.size() > detail::wprune_max_offsets) continue;
     leaf_wprune[static_cast<std::size_t>(j)] = detail::offset_wprune(offs, too_close);
   }
 

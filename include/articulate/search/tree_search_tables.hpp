@@ -71,10 +71,6 @@ struct offer_entry {
 /// and pairwise sigma answers (a square table of bytes).
 inline constexpr std::size_t max_cached_entries = 512;
 
-/// Leaf children with at most this many offsets get a precomputed offset-pair table
-/// (offset_wprune: L^2 bytes, 1 MB at most) for the fast first-fusion path.
-inline constexpr std::size_t max_conflict_offsets = 1024;
-
 }  // namespace detail
 
 }  // namespace articulate::search
