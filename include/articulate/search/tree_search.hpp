@@ -562,11 +562,14 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
             fused.insert(fused.end(), sub.begin(), sub.end());
             picked.resize(M);
             const std::size_t kept = lw.pick(keys.data(), M, picked.data());
+            const bool last = k + 1 == nc;  // the pixel's lists are final: positions no longer needed
             for (std::size_t u = 0; u < kept; ++u) {
               const std::size_t l = picked[u];
               nxt_score[nxt_n] = leaf_score[l];
-              std::copy_n(cur_pos.begin(), n, nxt_pos.begin() + static_cast<std::ptrdiff_t>(nxt_n * nu));
-              nxt_pos[nxt_n * nu + static_cast<std::size_t>(c)] = p + offs[l];
+              if (!last) {
+                std::copy_n(cur_pos.begin(), n, nxt_pos.begin() + static_cast<std::ptrdiff_t>(nxt_n * nu));
+                nxt_pos[nxt_n * nu + static_cast<std::size_t>(c)] = p + offs[l];
+              }
               std::copy_n(cur_back.begin(), k, nxt_back.begin() + static_cast<std::ptrdiff_t>(nxt_n * max_nc));
               nxt_back[nxt_n * max_nc + k] = static_cast<std::uint32_t>(l << detail::rank_bits);
               ++nxt_n;
