@@ -118,6 +118,36 @@ TEST_CASE("fixed_row_prefix_sums: exact sums of the rounded pixels; the quantum;
   CHECK_THROWS_NAMING(rectangle_colour_cost(img), "pixel_cost");
 }
 
+TEST_CASE("fixed_row_prefix_sums of integer pixels (the integer-scale path) equal those of the same values as floats") {
+  random_engine g(11);
+  image<std::uint8_t> mask(29, 33);
+  image<std::int16_t> signed_img(29, 33);
+  image<float> mask_f(29, 33), signed_f(29, 33);
+  for (index_t y = 0; y < mask.rows(); ++y)
+    for (index_t x = 0; x < mask.cols(); ++x) {
+      mask(y, x) = static_cast<std::uint8_t>(uniform_index(g, 256));
+      signed_img(y, x) = static_cast<std::int16_t>(static_cast<int>(uniform_index(g, 2001)) - 1000);
+      mask_f(y, x) = mask(y, x);
+      signed_f(y, x) = signed_img(y, x);
+    }
+  const fixed_row_prefix_sums a{image_view<const std::uint8_t>(mask)}, af{image_view<const float>(mask_f)};
+  const fixed_row_prefix_sums b{image_view<const std::int16_t>(signed_img)}, bf{image_view<const float>(signed_f)};
+  CHECK(a.quantum() == af.quantum());
+  CHECK(a.quantum() < 1.0);  // an integer scale: the integer path is the one taken
+  CHECK(b.quantum() == bf.quantum());
+  for (int trial = 0; trial < 200; ++trial) {
+    const point2i p(static_cast<index_t>(uniform_index(g, 33)), static_cast<index_t>(uniform_index(g, 29)));
+    const point2i o(static_cast<index_t>(uniform_index(g, 31)) - 15, static_cast<index_t>(uniform_index(g, 31)) - 15);
+    const auto t = make_limb_template(o, uniform(g, 1.0, 9.0));
+    CHECK(a.template_sum(t, p) == af.template_sum(t, p));
+    CHECK(b.template_sum(t, p) == bf.template_sum(t, p));
+    const index_t y = static_cast<index_t>(uniform_index(g, 29)), x0 = static_cast<index_t>(uniform_index(g, 33));
+    const index_t x1 = x0 + static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(33 - x0)));
+    CHECK(a.span(y, x0, x1) == af.span(y, x0, x1));
+    CHECK(b.span(y, x0, x1) == bf.span(y, x0, x1));
+  }
+}
+
 TEST_CASE("region_cost (eq. 4.11) is the sum of its regions, limb_occupancy is a fraction") {
   image<float> fg = image<float>::Constant(40, 40, 1.0f), bkg = image<float>::Constant(40, 40, 10.0f),
                skin = image<float>::Constant(40, 40, 100.0f);

@@ -253,12 +253,18 @@ class basic_row_prefix_sums {
       : rows_(in.height(), in.width() + 1), cols_(in.height() + 1, in.width()) {
     if constexpr (fixed) {
       double largest = 0.0;
-      for (index_t y = 0; y < in.height(); ++y)
-        for (index_t x = 0; x < in.width(); ++x) {
-          const double v = static_cast<double>(in(x, y));
-          require(std::isfinite(v), where, parameter, "must hold finite values only", v);
-          largest = std::max(largest, std::fabs(v));
-        }
+      if constexpr (std::is_integral_v<T>) {  // always finite
+        for (index_t y = 0; y < in.height(); ++y)
+          for (index_t x = 0; x < in.width(); ++x)
+            largest = std::max(largest, std::fabs(static_cast<double>(in(x, y))));
+      } else {
+        for (index_t y = 0; y < in.height(); ++y)
+          for (index_t x = 0; x < in.width(); ++x) {
+            const double v = static_cast<double>(in(x, y));
+            require(std::isfinite(v), where, parameter, "must hold finite values only", v);
+            largest = std::max(largest, std::fabs(v));
+          }
+      }
       // sum |q| <= w h (largest 2^k + 1/2) < 2^31.
       const double pixels = static_cast<double>(in.width()) * static_cast<double>(in.height());
       const double room = std::ldexp(1.0, 31) / pixels - 0.5;
@@ -267,19 +273,16 @@ class basic_row_prefix_sums {
       scale_ = std::ldexp(1.0, k);
       quantum_ = std::ldexp(1.0, -k);
     }
-    for (index_t y = 0; y < in.height(); ++y) {
-      Storage acc = 0;
-      rows_(y, 0) = 0;
-      for (index_t x = 0; x < in.width(); ++x) {
-        acc += stored(in(x, y));
-        rows_(y, x + 1) = acc;
+    // Integer pixels with an integer scale (e.g. a 0/1 motion mask) are stored exactly as
+    // v * 2^k, an integer product instead of a rounded double one (the same value).
+    if constexpr (fixed && std::is_integral_v<T>) {
+      if (scale_ >= 1.0) {
+        const auto mul = static_cast<std::int64_t>(scale_);
+        fill([&](T v) { return static_cast<Storage>(static_cast<std::int64_t>(v) * mul); }, in);
+        return;
       }
     }
-    // Column sums stored row-major by y (cols_(y, x) = sum of column x above row y), so the
-    // same run at consecutive parent columns reads consecutive memory (see template_row).
-    cols_.row(0).setZero();
-    for (index_t y = 0; y < in.height(); ++y)
-      for (index_t x = 0; x < in.width(); ++x) cols_(y + 1, x) = cols_(y, x) + stored(in(x, y));
+    fill([&](T v) { return stored(v); }, in);
   }
   [[nodiscard]] index_t width() const noexcept { return rows_.cols() - 1; }
   [[nodiscard]] index_t height() const noexcept { return rows_.rows(); }
@@ -382,6 +385,23 @@ class basic_row_prefix_sums {
   }
 
  private:
+  // The row and column prefix sums of `in`, each pixel converted by to_storage.
+  template <class T, class ToStorage>
+  void fill(const ToStorage& to_storage, image_view<const T> in) {
+    for (index_t y = 0; y < in.height(); ++y) {
+      Storage acc = 0;
+      rows_(y, 0) = 0;
+      for (index_t x = 0; x < in.width(); ++x) {
+        acc += to_storage(in(x, y));
+        rows_(y, x + 1) = acc;
+      }
+    }
+    // Column sums stored row-major by y (cols_(y, x) = sum of column x above row y), so the
+    // same run at consecutive parent columns reads consecutive memory (see template_row).
+    cols_.row(0).setZero();
+    for (index_t y = 0; y < in.height(); ++y)
+      for (index_t x = 0; x < in.width(); ++x) cols_(y + 1, x) = cols_(y, x) + to_storage(in(x, y));
+  }
   // A pixel value in Storage units, and a sum of them back to a number.
   template <class T>
   [[nodiscard]] Storage stored(T v) const noexcept {
