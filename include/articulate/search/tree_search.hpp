@@ -296,10 +296,11 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   std::vector<std::uint32_t> fin_back(M * max_nc);
   std::vector<std::size_t> head(M);
   std::vector<float> leaf_score, row_costs;
-  // True when pos (a probe) is closer than sigma to a kept partial, over the fused joints.
-  auto close_to_kept = [&](const point2i* pos) {
-    for (std::size_t k = 0; k < nxt_n; ++k) {
-      const point2i* kp = nxt_pos.data() + k * nu;
+  // True when pos (a probe) is closer than sigma to one of the n kept partials, over the
+  // fused joints.
+  auto close_to = [&](const point2i* pos, const point2i* kept, std::size_t kept_n) {
+    for (std::size_t k = 0; k < kept_n; ++k) {
+      const point2i* kp = kept + k * nu;
       std::int64_t d2 = 0;
       for (index_t j : fused) {
         const point2i e = pos[static_cast<std::size_t>(j)] - kp[static_cast<std::size_t>(j)];
@@ -361,6 +362,86 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
     std::vector<std::uint8_t> entry_ready, close;  // close: 0 unknown, 1 closer than sigma, 2 not
   };
   std::vector<edge_state> edges;
+  // One single-partial merge (the fusion below): the offers of one parent pixel p and child
+  // edge, a min-heap of (score, offer) keys over them, and the entries kept so far. Resumable,
+  // so the root's lists can be produced lazily (see the root below).
+  struct merge_job {
+    edge_state* edge = nullptr;
+    std::size_t k = 0;  // the child's index among the parent's children
+    point2i p{0, 0};
+    float base = 0.0f;     // the partial's score (0 for a shared sequence)
+    bool several = false;  // record visited child scores
+    detail::offer_entry* offers = nullptr;
+    std::uint64_t* heap = nullptr;
+    std::size_t heap_n = 0;
+    const point2i* partial_pos = nullptr;        // nu positions
+    const std::uint32_t* partial_back = nullptr;  // k back-pointers
+    float* score = nullptr;                       // kept entries (room for M)
+    point2i* pos = nullptr;
+    std::uint32_t* back = nullptr;
+    std::size_t* entry = nullptr;  // their cached-entry indices (when the edge caches)
+    std::size_t kept = 0;
+  };
+  // Visits the job's candidates in by_score order until `limit` are kept or none is left.
+  auto run_merge = [&](merge_job& jb, std::size_t limit) {
+    edge_state& ee = *jb.edge;
+    const index_t c = ee.c;
+    const auto& ct = *ee.ct;
+    const auto& offs = model.limbs[static_cast<std::size_t>(c)].offsets;
+    const auto& sub = subtree[static_cast<std::size_t>(c)];
+    while (jb.kept < limit && jb.heap_n > 0) {
+      std::pop_heap(jb.heap, jb.heap + jb.heap_n, std::greater<>{});
+      --jb.heap_n;
+      const auto idx = static_cast<std::size_t>(jb.heap[jb.heap_n] & 0xffffffffu);
+      auto& f = jb.offers[idx];
+      const std::size_t r = f.next++;
+      const float cs = f.cost + (ee.leaf ? 0.0f : ct.score[static_cast<std::size_t>(f.slot) * M + r]);
+      const float score = jb.base + cs;
+      if (jb.several) visited.push_back(cs);
+      if (f.next < f.cnt) {
+        const float ns = jb.base + (f.cost + ct.score[static_cast<std::size_t>(f.slot) * M + f.next]);
+        jb.heap[jb.heap_n++] = detail::candidate_key(ns, idx);
+        std::push_heap(jb.heap, jb.heap + jb.heap_n, std::greater<>{});
+      }
+      const point2i q = jb.p + offs[f.l];
+      std::copy_n(jb.partial_pos, n, probe.begin());
+      if (ee.entries > 0) {
+        const std::size_t ent = static_cast<std::size_t>(f.slot) * M + r;
+        point2i* ep = ee.entry_pos.data() + ent * nu;
+        if (ee.entry_ready[ent] == 0) {
+          rebuild(rebuild, c, q, r, ep);
+          ee.entry_ready[ent] = 1;
+        }
+        bool near = false;
+        for (std::size_t kk = 0; kk < jb.kept && !near; ++kk) {
+          const std::size_t other = jb.entry[kk];
+          auto& m = ee.close[ent * ee.entries + other];
+          if (m == 0) {
+            const point2i* op = ee.entry_pos.data() + other * nu;
+            std::int64_t d2 = 0;
+            for (index_t j : sub) {
+              const point2i d = ep[static_cast<std::size_t>(j)] - op[static_cast<std::size_t>(j)];
+              d2 = std::max<std::int64_t>(d2, d.x() * d.x() + d.y() * d.y());
+            }
+            m = d2 < too_close ? 1 : 2;
+            ee.close[other * ee.entries + ent] = m;
+          }
+          near = m == 1;
+        }
+        if (near) continue;
+        for (index_t j : sub) probe[static_cast<std::size_t>(j)] = ep[static_cast<std::size_t>(j)];
+        jb.entry[jb.kept] = ent;
+      } else {
+        rebuild(rebuild, c, q, r, probe.data());
+        if (close_to(probe.data(), jb.pos, jb.kept)) continue;
+      }
+      jb.score[jb.kept] = jb.several ? cs : score;
+      std::copy_n(probe.begin(), n, jb.pos + jb.kept * nu);
+      std::copy_n(jb.partial_back, jb.k, jb.back + jb.kept * max_nc);
+      jb.back[jb.kept * max_nc + jb.k] = static_cast<std::uint32_t>((f.l << detail::rank_bits) | r);
+      ++jb.kept;
+    }
+  };
   for (index_t i : tree.post_order()) {
     const auto& ch = tree.children(i);
     if (ch.empty()) continue;
@@ -495,7 +576,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
             auto visit = [&](const detail::fusion_candidate& fc) {
               std::copy_n(cur_pos.begin() + static_cast<std::ptrdiff_t>(fc.partial * nu), n, probe.begin());
               rebuild(rebuild, c, p + offs[fc.offset], fc.rank, probe.data());
-              if (close_to_kept(probe.data())) return;
+              if (close_to(probe.data(), nxt_pos.data(), nxt_n)) return;
               nxt_score[nxt_n] = fc.score;
               std::copy_n(probe.begin(), n, nxt_pos.begin() + static_cast<std::ptrdiff_t>(nxt_n * nu));
               std::copy_n(cur_back.begin() + static_cast<std::ptrdiff_t>(fc.partial * max_nc), k,
@@ -606,63 +687,27 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
             result.wprune_inputs += total * cur_n;
             fused.insert(fused.end(), sub.begin(), sub.end());
             std::make_heap(merge.begin(), merge.end(), std::greater<>{});
-            while (nxt_n < M && !merge.empty()) {
-              std::pop_heap(merge.begin(), merge.end(), std::greater<>{});
-              const auto idx = static_cast<std::size_t>(merge.back() & 0xffffffffu);
-              merge.pop_back();
-              auto& f = offer[idx];
-              const std::size_t r = f.next++;
-              const float cs = f.cost + (e.leaf ? 0.0f : ct.score[static_cast<std::size_t>(f.slot) * M + r]);
-              const float score = base + cs;
-              if (several) visited.push_back(cs);
-              if (f.next < f.cnt) {
-                const float ns = base + (f.cost + ct.score[static_cast<std::size_t>(f.slot) * M + f.next]);
-                merge.push_back(detail::candidate_key(ns, idx));
-                std::push_heap(merge.begin(), merge.end(), std::greater<>{});
-              }
-              const point2i q = p + offs[f.l];
-              std::copy_n(cur_pos.begin(), n, probe.begin());
-              if (e.entries > 0) {
-                auto& ee = edges[k];
-                const std::size_t ent = static_cast<std::size_t>(f.slot) * M + r;
-                point2i* ep = ee.entry_pos.data() + ent * nu;
-                if (ee.entry_ready[ent] == 0) {
-                  rebuild(rebuild, c, q, r, ep);
-                  ee.entry_ready[ent] = 1;
-                }
-                bool near = false;
-                for (std::size_t kk = 0; kk < nxt_n && !near; ++kk) {
-                  const std::size_t other = kept_entry[kk];
-                  auto& m = ee.close[ent * ee.entries + other];
-                  if (m == 0) {
-                    const point2i* op = ee.entry_pos.data() + other * nu;
-                    std::int64_t d2 = 0;
-                    for (index_t j : sub) {
-                      const point2i d = ep[static_cast<std::size_t>(j)] - op[static_cast<std::size_t>(j)];
-                      d2 = std::max<std::int64_t>(d2, d.x() * d.x() + d.y() * d.y());
-                    }
-                    m = d2 < too_close ? 1 : 2;
-                    ee.close[other * ee.entries + ent] = m;
-                  }
-                  near = m == 1;
-                }
-                if (near) continue;
-                for (index_t j : sub) probe[static_cast<std::size_t>(j)] = ep[static_cast<std::size_t>(j)];
-                kept_entry[nxt_n] = ent;
-              } else {
-                rebuild(rebuild, c, q, r, probe.data());
-                if (close_to_kept(probe.data())) continue;
-              }
-              nxt_score[nxt_n] = several ? cs : score;
-              std::copy_n(probe.begin(), n, nxt_pos.begin() + static_cast<std::ptrdiff_t>(nxt_n * nu));
-              std::copy_n(cur_back.begin(), k, nxt_back.begin() + static_cast<std::ptrdiff_t>(nxt_n * max_nc));
-              nxt_back[nxt_n * max_nc + k] = static_cast<std::uint32_t>((f.l << detail::rank_bits) | r);
-              ++nxt_n;
-            }
+            merge_job jb;
+            jb.edge = &edges[k];
+            jb.k = k;
+            jb.p = p;
+            jb.base = base;
+            jb.several = several;
+            jb.offers = offer.data();
+            jb.heap = merge.data();
+            jb.heap_n = merge.size();
+            jb.partial_pos = cur_pos.data();
+            jb.partial_back = cur_back.data();
+            jb.score = nxt_score.data();
+            jb.pos = nxt_pos.data();
+            jb.back = nxt_back.data();
+            jb.entry = kept_entry.data();
+            run_merge(jb, M);
+            nxt_n = jb.kept;
             if (several) {
               // The next child entry after the visited ones bounds where unvisited entries
               // fall in each partial's order.
-              if (!merge.empty()) {
+              if (jb.heap_n > 0) {
                 const auto& f = offer[static_cast<std::size_t>(merge.front() & 0xffffffffu)];
                 visited.push_back(f.cost + (e.leaf ? 0.0f : ct.score[static_cast<std::size_t>(f.slot) * M + f.next]));
               }
