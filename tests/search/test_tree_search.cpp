@@ -38,7 +38,11 @@ struct tiny_problem {
   index_t width = 10, height = 9;
 };
 
-tiny_problem make_tiny(std::uint64_t seed, index_t joints) {
+// A random tree of `joints` joints with |R| in 4..9 offsets within +-reach, in a width x
+// height image, the root anywhere in `roots`.
+// chain: joint j's parent is j - 1 (deep trees: large tables under single partials).
+tiny_problem make_tree(std::uint64_t seed, index_t joints, index_t width, index_t height, rect roots, index_t reach,
+                       bool chain = false) {
   random_engine g(seed);
   std::vector<std::string> names;
   std::vector<index_t> parents;
@@ -46,22 +50,29 @@ tiny_problem make_tiny(std::uint64_t seed, index_t joints) {
     std::string name = "j";  // not "j" + to_string(j): GCC 12 -Wrestrict false positive (PR 105329)
     name += std::to_string(j);
     names.push_back(name);
-    parents.push_back(j == 0 ? no_parent : static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(j))));
+    parents.push_back(j == 0 ? no_parent
+                             : chain ? j - 1
+                                     : static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(j))));
   }
   std::vector<limb> limbs(static_cast<std::size_t>(joints));
   for (index_t j = 1; j < joints; ++j) {
     const auto r = 4 + static_cast<index_t>(uniform_index(g, 6));  // |R| in 4..9
     std::vector<point2i> offs;
     while (static_cast<index_t>(offs.size()) < r) {
-      point2i o(static_cast<index_t>(uniform_index(g, 9)) - 4, static_cast<index_t>(uniform_index(g, 9)) - 4);
+      const auto side = static_cast<std::uint64_t>(2 * reach + 1);
+      point2i o(static_cast<index_t>(uniform_index(g, side)) - reach, static_cast<index_t>(uniform_index(g, side)) - reach);
       if (std::find(offs.begin(), offs.end(), o) == offs.end()) offs.push_back(o);
     }
     limbs[static_cast<std::size_t>(j)] = limb{offs, 3.0f};
   }
   tiny_problem t;
-  t.model = make_tree_model(joint_tree(names, parents), limbs, root_locations::in_rectangle(rect{2, 2, 3, 3}));
+  t.model = make_tree_model(joint_tree(names, parents), limbs, root_locations::in_rectangle(roots));
+  t.width = width;
+  t.height = height;
   return t;
 }
+
+tiny_problem make_tiny(std::uint64_t seed, index_t joints) { return make_tree(seed, joints, 10, 9, rect{2, 2, 3, 3}, 4); }
 
 // Every configuration reachable from the root set, with its Psi.
 void enumerate(const tiny_problem& t, const std::function<void(const std::vector<point2i>&)>& f) {
@@ -283,7 +294,6 @@ std::vector<tree_candidate> plain_search(const tiny_problem& t, const hashed_cos
       struct cand {
         float score;
         std::size_t l, r, a;
-        std::vector<point2i> pos;
       };
       std::vector<cand> all;
       const auto& offs = t.model.limbs[static_cast<std::size_t>(c)].offsets;
@@ -295,20 +305,14 @@ std::vector<tree_candidate> plain_search(const tiny_problem& t, const hashed_cos
         if (!(pc < std::numeric_limits<float>::infinity())) continue;
         const auto& child = list(c, qc);
         for (std::size_t r = 0; r < child.size(); ++r)
-          for (std::size_t a = 0; a < cur.size(); ++a) all.push_back({cur[a].score + (pc + child[r].score), l, r, a, {}});
+          for (std::size_t a = 0; a < cur.size(); ++a) all.push_back({cur[a].score + (pc + child[r].score), l, r, a});
       }
-      // Positions: the partial's, with the child's sub-tree from the child's entry.
       std::vector<index_t> sub;
       std::function<void(index_t)> collect = [&](index_t u) {
         sub.push_back(u);
         for (index_t v : tree.children(u)) collect(v);
       };
       collect(c);
-      for (auto& x : all) {
-        const auto& child = list(c, q + offs[x.l]);
-        x.pos = cur[x.a].pos;
-        for (index_t u : sub) x.pos[static_cast<std::size_t>(u)] = child[x.r].pos[static_cast<std::size_t>(u)];
-      }
       fused.insert(fused.end(), sub.begin(), sub.end());
       std::sort(all.begin(), all.end(), [](const cand& a, const cand& b) {
         if (a.score != b.score) return a.score < b.score;
@@ -319,7 +323,10 @@ std::vector<tree_candidate> plain_search(const tiny_problem& t, const hashed_cos
       std::vector<partial> next;
       for (const auto& x : all) {
         if (next.size() >= m) break;
-        const partial px{x.score, x.pos};
+        // Positions: the partial's, with the child's sub-tree from the child's entry.
+        partial px{x.score, cur[x.a].pos};
+        const auto& child = list(c, q + offs[x.l]);
+        for (index_t u : sub) px.pos[static_cast<std::size_t>(u)] = child[x.r].pos[static_cast<std::size_t>(u)];
         bool near = false;
         for (const auto& k : next) near = near || diff_small(px, k, fused);
         if (!near) next.push_back(px);
@@ -370,4 +377,20 @@ TEST_CASE("search_tree equals a plain transcription of sec. 4.5 bit for bit (eve
     compared += static_cast<int>(expect.size());
   }
   CHECK(compared > 100);
+  // Larger tables (child lists of thousands of entries: the cached-position path) with M = 10,
+  // among them chains from one root pixel (where every list reaches the result).
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const bool chain = seed > 6;
+    const auto t = chain ? make_tree(200 + seed, 6, 44, 40, rect{22, 20, 1, 1}, 6, true)
+                         : make_tree(200 + seed, 4 + static_cast<index_t>(seed % 3), 44, 40, rect{14, 12, 14, 14}, 6);
+    const hashed_cost cost{seed, seed % 2 == 0 ? 6u : 1000u};
+    const double sigma = chain ? std::array{6.0, 12.0}[seed % 2] : std::array{2.0, 5.0, 9.0}[seed % 3];
+    const auto expect = plain_search(t, cost, 10, sigma);
+    const auto got = search_tree(t.model, cost, t.width, t.height, tree_search_options{10, sigma});
+    REQUIRE(got.candidates.size() == expect.size());
+    for (std::size_t k = 0; k < expect.size(); ++k) {
+      CHECK(got.candidates[k].score == expect[k].score);
+      CHECK(got.candidates[k].joints == expect[k].joints);
+    }
+  }
 }

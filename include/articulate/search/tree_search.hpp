@@ -355,8 +355,9 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
     bool masked;       // the child has a mask M^i
     // Small non-leaf children (e.g. joints locked by the sequence mode): with a single
     // partial two candidates differ only in the child's sub-tree, whose absolute positions
-    // depend only on the child entry (slot * M + rank). So those positions and the
-    // pairwise "closer than sigma" answers are cached across all parent pixels.
+    // depend only on the child entry (slot * M + rank). So those positions are cached
+    // across all parent pixels (up to max_cached_position_bytes), and for very small
+    // tables also the pairwise "closer than sigma" answers.
     std::size_t entries = 0;             // child slots * M, or 0 when not cached
     std::vector<point2i> entry_pos;      // entries * n
     std::vector<std::uint8_t> entry_ready, close;  // close: 0 unknown, 1 closer than sigma, 2 not
@@ -413,23 +414,26 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
           ee.entry_ready[ent] = 1;
         }
         bool near = false;
-        for (std::size_t kk = 0; kk < jb.kept && !near; ++kk) {
-          const std::size_t other = jb.entry[kk];
-          auto& m = ee.close[ent * ee.entries + other];
-          if (m == 0) {
-            const point2i* op = ee.entry_pos.data() + other * nu;
-            std::int64_t d2 = 0;
-            for (index_t j : sub) {
-              const point2i d = ep[static_cast<std::size_t>(j)] - op[static_cast<std::size_t>(j)];
-              d2 = std::max<std::int64_t>(d2, d.x() * d.x() + d.y() * d.y());
+        if (!ee.close.empty()) {
+          for (std::size_t kk = 0; kk < jb.kept && !near; ++kk) {
+            const std::size_t other = jb.entry[kk];
+            auto& m = ee.close[ent * ee.entries + other];
+            if (m == 0) {
+              const point2i* op = ee.entry_pos.data() + other * nu;
+              std::int64_t d2 = 0;
+              for (index_t j : sub) {
+                const point2i d = ep[static_cast<std::size_t>(j)] - op[static_cast<std::size_t>(j)];
+                d2 = std::max<std::int64_t>(d2, d.x() * d.x() + d.y() * d.y());
+              }
+              m = d2 < too_close ? 1 : 2;
+              ee.close[other * ee.entries + ent] = m;
             }
-            m = d2 < too_close ? 1 : 2;
-            ee.close[other * ee.entries + ent] = m;
+            near = m == 1;
           }
-          near = m == 1;
         }
-        if (near) continue;
         for (index_t j : sub) probe[static_cast<std::size_t>(j)] = ep[static_cast<std::size_t>(j)];
+        if (ee.close.empty()) near = close_to(probe.data(), jb.pos, jb.kept);  // positions cached, answers not
+        if (near) continue;
         jb.entry[jb.kept] = ent;
       } else {
         rebuild(rebuild, c, q, r, probe.data());
@@ -456,11 +460,11 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
       edge_state e{c, &tables[static_cast<std::size_t>(c)], tree.children(c).empty(), {}, 0, {}, false, false, rect{},
                    !model.masks.empty() && model.masks[static_cast<std::size_t>(c)].has_value(), 0, {}, {}, {}};
       for (const auto& o : model.limbs[static_cast<std::size_t>(c)].offsets) e.reach = unite(e.reach, rect{o.x(), o.y(), 1, 1});
-      if (!e.leaf && e.ct->pixels.size() * M <= detail::max_cached_entries) {
+      if (!e.leaf && e.ct->pixels.size() * M * nu * sizeof(point2i) <= detail::max_cached_position_bytes) {
         e.entries = e.ct->pixels.size() * M;
         e.entry_pos.resize(e.entries * nu);
         e.entry_ready.assign(e.entries, 0);
-        e.close.assign(e.entries * e.entries, 0);
+        if (e.entries <= detail::max_cached_entries) e.close.assign(e.entries * e.entries, 0);
       }
       const rect& cd = e.ct->domain;
       for (const auto& o : model.limbs[static_cast<std::size_t>(c)].offsets)

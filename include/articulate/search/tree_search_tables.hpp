@@ -67,8 +67,10 @@ struct offer_entry {
   std::size_t cnt;
 };
 
-/// Child tables with at most this many entries (slots * M) get cached sub-tree positions
-/// and pairwise sigma answers (a square table of bytes).
+/// Child tables whose entries' (slots * M) sub-tree positions take at most this many bytes
+/// get them cached; those with at most max_cached_entries entries also get the pairwise
+/// sigma answers (a square table of bytes).
+inline constexpr std::size_t max_cached_position_bytes = std::size_t{4} << 20;
 inline constexpr std::size_t max_cached_entries = 512;
 
 }  // namespace detail
