@@ -478,9 +478,10 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
       while (s1 < slots && t.pixels[s1].y() == y) ++s1;
       const index_t x0 = t.pixels[s0].x(), rw = t.pixels[s1 - 1].x() - x0 + 1;
       if constexpr (row_scorer<scorer_t>) {
-        // Offsets wanted by >= 1/4 of the row's span (every offset of a dense row when all
+        // Offsets wanted by >= 1/8 of the row's span (every offset of a dense row when all
         // are admitted) are scored for blocks of row_block parents at a time, block by
         // block, so successive offsets (neighbours in R) reuse the prefix sums just read.
+        // (A batched parent costs about 1/8 of one scored alone: BM_search_part_cost_row.)
         // The span is padded to whole blocks (a few extra parents scored and ignored).
         constexpr index_t row_block = 32;  // the prefix-sum kernels' lane count
         const index_t padded = (rw + row_block - 1) / row_block * row_block;
@@ -491,7 +492,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
           e.any_batched = false;
           e.all_batched = false;
           if constexpr (admits_all) {
-            if (4 * static_cast<index_t>(s1 - s0) >= rw) {
+            if (8 * static_cast<index_t>(s1 - s0) >= rw) {
               std::fill(e.batched.begin(), e.batched.end(), std::uint8_t{1});
               e.any_batched = e.all_batched = true;
             }
@@ -499,7 +500,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
             for (std::size_t l = 0; l < L; ++l) {
               index_t wanted = 0;
               for (std::size_t s = s0; s < s1; ++s) wanted += is_admitted(e.c, s, l) ? 1 : 0;
-              if (4 * wanted >= rw) {
+              if (8 * wanted >= rw) {
                 e.batched[l] = 1;
                 e.any_batched = true;
               }
