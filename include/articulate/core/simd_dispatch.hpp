@@ -50,6 +50,15 @@ namespace articulate {
 
 namespace detail {
 inline std::atomic<bool> avx2_allowed{true};
+
+#if defined(__GNUC__)
+/// A GCC/Clang vector of Bytes bytes of T, for the loop bodies. A template, so the
+/// attribute sees a dependent element type, which GCC needs to honour a dependent size.
+template <class T, int Bytes>
+struct vector_of {
+  typedef T type __attribute__((vector_size(Bytes)));
+};
+#endif
 }  // namespace detail
 
 /// Turns the AVX2 kernels off (false) or back on: both kinds give bit-identical

@@ -47,17 +47,6 @@ inline constexpr std::size_t wprune_block = 16;
 /// Offsets an offset_wprune table serves at most (L^2 4-byte masks: 4 MB).
 inline constexpr std::size_t wprune_max_offsets = 1024;
 
-
-#if defined(__GNUC__)
-/// A GCC/Clang vector of Bytes bytes of T (a template, so the attribute sees a dependent
-/// element type, which GCC requires for a dependent size).
-template <class T, int Bytes>
-struct vector_of {
-  typedef T type __attribute__((vector_size(Bytes)));
-};
-#endif
-
-
 template <int VectorBytes>
 ARTICULATE_ALWAYS_INLINE std::size_t offset_wprune_body(std::uint32_t* keys, std::size_t padded,
                                                          const std::uint32_t* table, const std::uint32_t* touched,
@@ -68,7 +57,7 @@ ARTICULATE_ALWAYS_INLINE std::size_t offset_wprune_body(std::uint32_t* keys, std
 #if defined(__GNUC__)
   constexpr int lanes = VectorBytes / 4;
   constexpr int per_block = static_cast<int>(wprune_block) / lanes;
-  using vu = typename vector_of<std::uint32_t, VectorBytes>::type;
+  using vu = typename articulate::detail::vector_of<std::uint32_t, VectorBytes>::type;
   // The minimum of block b after OR-ing `kill` (a table row, or null) into it.
   const auto refresh = [&](std::size_t b, const std::uint32_t* kill) {
     std::uint32_t* kb = keys + b * wprune_block;
@@ -128,8 +117,8 @@ ARTICULATE_ALWAYS_INLINE std::size_t offset_keys_body(const float* cost, float b
   std::size_t l = 0, alive = 0;
 #if defined(__GNUC__)
   constexpr int lanes = VectorBytes / 4;
-  using vf = typename vector_of<float, VectorBytes>::type;
-  using vi = typename vector_of<std::int32_t, VectorBytes>::type;
+  using vf = typename articulate::detail::vector_of<float, VectorBytes>::type;
+  using vi = typename articulate::detail::vector_of<std::int32_t, VectorBytes>::type;
   const vf inf = vf{} + std::numeric_limits<float>::infinity();
   vi count{};
   for (; l + lanes <= n; l += lanes) {
