@@ -37,6 +37,7 @@
 #include <articulate/imgproc/sobel.hpp>
 #include <articulate/render/depth_conversion.hpp>
 #include <articulate/render/pixel_likelihood.hpp>
+#include <articulate/render/raster.hpp>
 #include <articulate/render/row_spans.hpp>
 
 #include <algorithm>
@@ -144,7 +145,7 @@ class range_likelihood {
                                            static_cast<double>(edges(y, x)));
         observed_(y, x) = valid ? d : no_depth;
         depth_scale_(y, x) = static_cast<float>(wi / (t * t * range_terms::quantum));
-        weight_q_(y, x) = static_cast<std::int32_t>(std::lround(wi / range_terms::quantum));
+        weight_q_(y, x) = static_cast<std::int32_t>(raster::round_half_away(wi / range_terms::quantum));  // = lround, inline
         empty_q_(y, x) = valid ? weight_q_(y, x) : 0;
         foreground_(y, x) = (valid && d < dmax) ? 1 : 0;
         foreground32_(y, x) = foreground_(y, x);
