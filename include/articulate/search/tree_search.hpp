@@ -26,9 +26,15 @@
 //  - part costs of one offset for a row of parents come in one call when the scorer has
 //    score_row (row_scorer, e.g. rectangle_colour_cost: a vectorised prefix-sum kernel
 //    that adds the same differences in the same order per parent);
-//  - fusing a leaf child into a single partial (the hands, the pelvis) is a greedy pick
-//    over per-offset keys with a precomputed table of offset pairs closer than sigma;
-//  - other fusions sort one integer key per candidate (score bits, generation index);
+//  - fusing a leaf child into a single partial (the hands, the pelvis) is a vector greedy
+//    over per-offset keys with a precomputed table of offset pairs closer than sigma
+//    (offset_wprune.hpp);
+//  - other fusions into a single partial merge the offsets' rank lists with a heap;
+//  - a fusion into several partials (already sigma apart) computes the child's greedy
+//    sequence once and merges the partials' copies of it, with a check that float
+//    rounding keeps each partial's order, else sorts one integer key per candidate;
+//  - sub-tree positions of child entries are cached across parent pixels (tables up to
+//    4 MB);
 //  - wprune's diff < sigma is an integer test on squared distances (sigma_threshold);
 //  - the admission is evaluated once per (parent, offset), row-batched when it has
 //    admit_row (row_admission), and cached for the bottom-up pass.
@@ -364,8 +370,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   };
   std::vector<edge_state> edges;
   // One single-partial merge (the fusion below): the offers of one parent pixel p and child
-  // edge, a min-heap of (score, offer) keys over them, and the entries kept so far. Resumable,
-  // so the root's lists can be produced lazily (see the root below).
+  // edge, a min-heap of (score, offer) keys over them, and where the kept entries go.
   struct merge_job {
     edge_state* edge = nullptr;
     std::size_t k = 0;  // the child's index among the parent's children
