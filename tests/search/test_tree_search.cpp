@@ -394,3 +394,28 @@ TEST_CASE("search_tree equals a plain transcription of sec. 4.5 bit for bit (eve
     }
   }
 }
+
+TEST_CASE("search_tree: a leaf with more offsets than offset_wprune serves takes the merge path, same result") {
+  // Root -> a -> leaf b, b on a 35 x 35 grid (1225 offsets > wprune_max_offsets).
+  std::vector<point2i> big;
+  for (index_t y = -17; y <= 17; ++y)
+    for (index_t x = -17; x <= 17; ++x) big.emplace_back(x, y);
+  REQUIRE(big.size() > search::detail::wprune_max_offsets);
+  std::vector<limb> limbs(3);
+  limbs[1] = limb{{point2i(-2, 0), point2i(2, 0), point2i(0, 2), point2i(0, -2)}, 3.0f};
+  limbs[2] = limb{big, 3.0f};
+  tiny_problem t;
+  t.model = make_tree_model(joint_tree({"r", "a", "b"}, {no_parent, 0, 1}), limbs, root_locations::in_rectangle(rect{18, 18, 4, 4}));
+  t.width = 40;
+  t.height = 40;
+  for (const double sigma : {3.0, 9.0}) {
+    const hashed_cost cost{5, 8};
+    const auto expect = plain_search(t, cost, 6, sigma);
+    const auto got = search_tree(t.model, cost, t.width, t.height, tree_search_options{6, sigma});
+    REQUIRE(got.candidates.size() == expect.size());
+    for (std::size_t k = 0; k < expect.size(); ++k) {
+      CHECK(got.candidates[k].score == expect[k].score);
+      CHECK(got.candidates[k].joints == expect[k].joints);
+    }
+  }
+}
