@@ -253,10 +253,16 @@ class basic_row_prefix_sums {
       : rows_(in.height(), in.width() + 1), cols_(in.height() + 1, in.width()) {
     if constexpr (fixed) {
       double largest = 0.0;
-      if constexpr (std::is_integral_v<T>) {  // always finite
-        for (index_t y = 0; y < in.height(); ++y)
-          for (index_t x = 0; x < in.width(); ++x)
-            largest = std::max(largest, std::fabs(static_cast<double>(in(x, y))));
+      if constexpr (std::is_integral_v<T>) {  // always finite; the extremes in T (vectorises)
+        if (in.width() > 0 && in.height() > 0) {
+          T lo = in(0, 0), hi = lo;
+          for (index_t y = 0; y < in.height(); ++y)
+            for (index_t x = 0; x < in.width(); ++x) {
+              lo = std::min(lo, in(x, y));
+              hi = std::max(hi, in(x, y));
+            }
+          largest = std::max(std::fabs(static_cast<double>(lo)), std::fabs(static_cast<double>(hi)));
+        }
       } else {
         for (index_t y = 0; y < in.height(); ++y)
           for (index_t x = 0; x < in.width(); ++x) {

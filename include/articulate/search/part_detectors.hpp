@@ -146,9 +146,15 @@ class limb_occupancy {
     // A 2-D integral image of the same 0/1 mask, for the O(1) bound of may_exceed.
     const index_t w = motion_mask.width(), h = motion_mask.height();
     area_ = image<std::int32_t>::Zero(h + 1, w + 1);
-    for (index_t y = 0; y < h; ++y)
-      for (index_t x = 0; x < w; ++x)
-        area_(y + 1, x + 1) = area_(y, x + 1) + area_(y + 1, x) - area_(y, x) + static_cast<std::int32_t>(ones(y, x));
+    for (index_t y = 0; y < h; ++y) {
+      // The row's running sum plus the row above: one serial add per pixel (the textbook
+      // recurrence reads the pixel just written, a store-to-load stall each).
+      std::int32_t run = 0;
+      for (index_t x = 0; x < w; ++x) {
+        run += static_cast<std::int32_t>(ones(y, x));
+        area_(y + 1, x + 1) = area_(y, x + 1) + run;
+      }
+    }
   }
   /// False only when occupancy(t, p) <= threshold is certain: the rectangle lies inside the
   /// image and its bounding box holds at most threshold * n moving pixels (n = the
