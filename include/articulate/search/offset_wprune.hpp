@@ -10,10 +10,11 @@
 // candidates), keep it, and mark it and every offset closer than sigma dead, until M are
 // kept or none is alive. Scores are carried as unsigned integer keys ordered like the
 // floats (ordered_key), dead = 0xffffffff, and the table holds one 32-bit mask per offset
-// pair, so marking is an OR per key and the next minimum comes in the
-// same pass: a few vector instructions per key, no per-candidate branches. The body is
-// written once and instantiated for SSE2 and, picked at run time, AVX2 (simd_dispatch.hpp);
-// both are integer-exact, so their picks are identical.
+// pair, so marking is an OR per key. Keys sit in blocks of 16 with cached minima; a pick
+// ORs its row into only the blocks it marks and takes their new minima in the same pass, a
+// few vector instructions per key and no per-candidate branches. The bodies are written
+// once and instantiated for SSE2 and, picked at run time, AVX2 (simd_dispatch.hpp); both
+// are integer-exact, so their picks are identical.
 
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/error.hpp>
@@ -106,7 +107,6 @@ ARTICULATE_ALWAYS_INLINE std::size_t offset_wprune_body(std::uint32_t* keys, std
   }
   return count;
 }
-
 
 /// score[l] = base + (cost[l] + 0) and keys[l] = ordered_key(score[l]), or dead_ukey where
 /// cost[l] is not below +inf, for l < n; returns how many are alive. The same float
