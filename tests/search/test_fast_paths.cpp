@@ -187,6 +187,21 @@ TEST_CASE("occupancy_row equals occupancy; may_exceed_row equals may_exceed; may
   CHECK(rejected < tried);
 }
 
+TEST_CASE("limb_occupancy::least_exceeding: a count exceeds the threshold exactly from it on") {
+  // Brute force over counts 0..3n: c / n > threshold (as doubles) iff c >= least_exceeding.
+  for (const index_t n : {1, 2, 3, 7, 10, 97, 1421}) {
+    std::vector<double> thresholds{-0.5, 0.0, 0.1, 0.5, 0.9, 1.0, 1.7};
+    for (index_t c = 0; c <= n; c += std::max<index_t>(1, n / 13))
+      thresholds.push_back(static_cast<double>(c) / static_cast<double>(n));  // exact boundaries
+    for (const double thr : thresholds) {
+      const std::int64_t least = limb_occupancy::least_exceeding(n, thr);
+      for (std::int64_t c = 0; c <= 3 * n; ++c)
+        CHECK((static_cast<double>(c) / static_cast<double>(n) > thr) == (c >= least));
+    }
+  }
+  CHECK(limb_occupancy::least_exceeding(5, 1e300) == std::numeric_limits<std::int64_t>::max());
+}
+
 TEST_CASE("sequence_admission::admit_row equals its one-pair answers (windows, motion, locks)") {
   random_engine g(14);
   const index_t w = 90, h = 70;

@@ -17,7 +17,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string_view>
 #include <vector>
@@ -167,6 +169,17 @@ class limb_occupancy {
     const std::int32_t box = area_(y1, x1) - area_(y0, x1) - area_(y1, x0) + area_(y0, x0);
     return static_cast<double>(box) / static_cast<double>(n) > threshold;
   }
+  /// The least integer c >= 0 with double(c) / double(n) > threshold (n >= 1): a count
+  /// exceeds the threshold exactly when it is >= c, since division by n is monotone.
+  [[nodiscard]] static std::int64_t least_exceeding(index_t n, double threshold) {
+    const double nd = static_cast<double>(n);
+    const double guess = std::floor(threshold * nd);
+    if (!(guess < 9.0e15)) return std::numeric_limits<std::int64_t>::max();  // nothing exceeds
+    auto c = static_cast<std::int64_t>(std::max(0.0, guess));
+    while (c > 0 && static_cast<double>(c - 1) / nd > threshold) --c;
+    while (!(static_cast<double>(c) / nd > threshold)) ++c;
+    return c;
+  }
   /// may_exceed for the parents p0 + (k, 0), k < count, whose out[k] is 0: sets out[k] to 2
   /// where it may exceed (to be decided by occupancy), leaves 0 elsewhere and other values
   /// alone; returns how many it set. The same answers, row by row through the integral image.
@@ -180,20 +193,20 @@ class limb_occupancy {
       k1 = std::clamp<index_t>(width() - (p0.x() + t.hi_x + 1) + 1, k0, count);
     }
     index_t set = 0;
-    const auto mark = [&](index_t k, bool maybe) {
-      if (out[k] != 0) return;
-      out[k] = maybe ? 2 : 0;
-      set += maybe ? 1 : 0;
+    const auto mark = [&](index_t k, bool maybe) {  // branch-free, so the box loop vectorises
+      const bool now = out[k] == 0 && maybe;
+      out[k] = now ? std::uint8_t{2} : out[k];
+      set += now ? 1 : 0;
     };
     for (index_t k = 0; k < k0; ++k) mark(k, true);
     if (k1 > k0) {
       const std::int32_t* top = &area_(y0, 0);
       const std::int32_t* bottom = &area_(y1, 0);
       const index_t lo = p0.x() + t.lo_x, hi = p0.x() + t.hi_x + 1;
-      const double nd = static_cast<double>(n);
+      const std::int64_t enough = least_exceeding(n, threshold);  // box / n > threshold iff box >= enough
       for (index_t k = k0; k < k1; ++k) {
         const std::int32_t box = bottom[hi + k] - top[hi + k] - bottom[lo + k] + top[lo + k];
-        mark(k, static_cast<double>(box) / nd > threshold);
+        mark(k, box >= enough);
       }
     }
     for (index_t k = k1; k < count; ++k) mark(k, true);

@@ -247,12 +247,15 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
     }
     const bool leaf = tree.children(j).empty();
     std::size_t numbered = 0;
-    for (index_t y = 0; y < dom.height; ++y)
-      for (index_t x = 0; x < cw; ++x) {
+    // Only the part of the domain inside the image can hold slots.
+    const index_t ya = std::max<index_t>(0, -dom.y), yb = std::min<index_t>(dom.height, height - dom.y);
+    const index_t xa = std::max<index_t>(0, -dom.x), xb = std::min<index_t>(cw, width - dom.x);
+    for (index_t y = ya; y < yb; ++y)
+      for (index_t x = xa; x < xb; ++x) {
         const auto k = static_cast<std::size_t>(y * cw + x);
         if (reach[k] == 0) continue;
         const point2i q(dom.x + x, dom.y + y);
-        if (!inside(q) || !model.allowed(j, q.x(), q.y())) continue;
+        if (!model.allowed(j, q.x(), q.y())) continue;
         t.slot[k] = static_cast<std::int32_t>(numbered++);
         if (!leaf) t.pixels.push_back(q);  // a leaf's table is only its slot map
       }
