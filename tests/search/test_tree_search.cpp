@@ -357,6 +357,19 @@ std::vector<tree_candidate> plain_search(const tiny_problem& t, const hashed_cos
 
 }  // namespace
 
+// search_tree against plain_search on one problem: the same candidates, bit for bit.
+// Returns how many candidates were compared.
+static std::size_t check_against_plain(const tiny_problem& t, const hashed_cost& cost, std::size_t m, double sigma) {
+  const auto expect = plain_search(t, cost, m, sigma);
+  const auto got = search_tree(t.model, cost, t.width, t.height, tree_search_options{static_cast<index_t>(m), sigma});
+  REQUIRE(got.candidates.size() == expect.size());
+  for (std::size_t k = 0; k < expect.size(); ++k) {
+    CHECK(got.candidates[k].score == expect[k].score);
+    CHECK(got.candidates[k].joints == expect[k].joints);
+  }
+  return expect.size();
+}
+
 TEST_CASE("search_tree equals a plain transcription of sec. 4.5 bit for bit (every fusion path, ties)") {
   // Trees of 3-7 joints (leaf and non-leaf children, one or several partials per fusion),
   // costs with 1000 or (every other seed) 4 distinct values (many ties), several M and sigma.
@@ -366,15 +379,7 @@ TEST_CASE("search_tree equals a plain transcription of sec. 4.5 bit for bit (eve
     const hashed_cost cost{seed, seed % 2 == 0 ? 4u : 1000u};
     const std::size_t m = 1 + seed % 6;
     const double sigma = std::array{0.0, 1.0, 2.0, 2.5, 4.0}[seed % 5];
-    const auto expect = plain_search(t, cost, m, sigma);
-    const auto got = search_tree(t.model, cost, t.width, t.height,
-                                 tree_search_options{static_cast<index_t>(m), sigma});
-    REQUIRE(got.candidates.size() == expect.size());
-    for (std::size_t k = 0; k < expect.size(); ++k) {
-      CHECK(got.candidates[k].score == expect[k].score);
-      CHECK(got.candidates[k].joints == expect[k].joints);
-    }
-    compared += static_cast<int>(expect.size());
+    compared += static_cast<int>(check_against_plain(t, cost, m, sigma));
   }
   CHECK(compared > 100);
   // Larger tables (child lists of thousands of entries: the cached-position path) with M = 10,
@@ -385,13 +390,7 @@ TEST_CASE("search_tree equals a plain transcription of sec. 4.5 bit for bit (eve
                          : make_tree(200 + seed, 4 + static_cast<index_t>(seed % 3), 44, 40, rect{14, 12, 14, 14}, 6);
     const hashed_cost cost{seed, seed % 2 == 0 ? 6u : 1000u};
     const double sigma = chain ? std::array{6.0, 12.0}[seed % 2] : std::array{2.0, 5.0, 9.0}[seed % 3];
-    const auto expect = plain_search(t, cost, 10, sigma);
-    const auto got = search_tree(t.model, cost, t.width, t.height, tree_search_options{10, sigma});
-    REQUIRE(got.candidates.size() == expect.size());
-    for (std::size_t k = 0; k < expect.size(); ++k) {
-      CHECK(got.candidates[k].score == expect[k].score);
-      CHECK(got.candidates[k].joints == expect[k].joints);
-    }
+    check_against_plain(t, cost, 10, sigma);
   }
 }
 
@@ -409,13 +408,6 @@ TEST_CASE("search_tree: a leaf with more offsets than offset_wprune serves takes
   t.width = 40;
   t.height = 40;
   for (const double sigma : {3.0, 9.0}) {
-    const hashed_cost cost{5, 8};
-    const auto expect = plain_search(t, cost, 6, sigma);
-    const auto got = search_tree(t.model, cost, t.width, t.height, tree_search_options{6, sigma});
-    REQUIRE(got.candidates.size() == expect.size());
-    for (std::size_t k = 0; k < expect.size(); ++k) {
-      CHECK(got.candidates[k].score == expect[k].score);
-      CHECK(got.candidates[k].joints == expect[k].joints);
-    }
+    CHECK(check_against_plain(t, hashed_cost{5, 8}, 6, sigma) > 0);
   }
 }
