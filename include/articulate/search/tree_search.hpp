@@ -44,6 +44,7 @@
 #include <articulate/core/rect.hpp>
 #include <articulate/search/part_cost.hpp>
 #include <articulate/search/tree_model.hpp>
+#include <articulate/search/tree_search_reach.hpp>
 #include <articulate/search/tree_search_tables.hpp>
 #include <articulate/search/wprune.hpp>
 
@@ -59,31 +60,6 @@
 #include <vector>
 
 namespace articulate::search {
-
-/// Index passed as the offset of the root (which has no relative-location set).
-inline constexpr std::size_t root_offset = static_cast<std::size_t>(-1);
-
-/// Decides whether joint j may sit at q when its parent sits at p and q = p + R_j[l]
-/// (for the root p == q and l == root_offset).
-template <class A>
-concept location_admission = requires(const A& a, index_t j, const point2i& p, std::size_t l) {
-  { a(j, p, p, l) } -> std::convertible_to<bool>;
-};
-
-/// Optional batch form: admit_row(j, p0, offset, l, count, out) sets out[k] to the answer
-/// for the parent p0 + (k, 0) and its child at that parent + offset = R_j[l], k < count.
-template <class A>
-concept row_admission = location_admission<A> && requires(const A& a, index_t j, const point2i& p, std::size_t l,
-                                                          std::uint8_t* out) {
-  a.admit_row(j, p, p, l, index_t{1}, out);
-};
-
-/// Admits every location (single-image search, sec. 4.5).
-struct admit_all {
-  [[nodiscard]] constexpr bool operator()(index_t, const point2i&, const point2i&, std::size_t) const noexcept {
-    return true;
-  }
-};
 
 struct tree_search_options {
   index_t m = 10;       ///< M, candidates kept per sub-tree and pixel and returned (sec. 4.6)
@@ -150,119 +126,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
     }
   };
 
-  auto inside = [&](const point2i& q) { return image_rect.contains(q.x(), q.y()); };
-  auto make_slots = [&](detail::joint_table& t, const rect& dom) {
-    t.domain = dom;
-    t.slot.assign(static_cast<std::size_t>(dom.area()), -1);
-  };
-
-  // Top-down: the pixels each joint can reach from the root set (so tables cover only them).
-  // Slots are numbered in raster order, so a table row's slots are contiguous (a pixel's
-  // list does not depend on its slot number; at the root the order is root_pixels').
-  {
-    auto& t = tables[static_cast<std::size_t>(tree.root())];
-    rect dom{};
-    for (const auto& q : root_set) dom = unite(dom, rect{q.x(), q.y(), 1, 1});
-    make_slots(t, dom);
-    for (const auto& q : root_set)
-      if (model.allowed(tree.root(), q.x(), q.y()) && admit(tree.root(), q, q, root_offset)) {
-        auto& sl = t.slot[static_cast<std::size_t>((q.y() - dom.y) * dom.width + (q.x() - dom.x))];
-        if (sl < 0) {
-          sl = static_cast<std::int32_t>(t.pixels.size());
-          t.pixels.push_back(q);
-        }
-      }
-  }
-  std::vector<std::uint8_t> par_map, reach, admit_buf;
-  for (index_t j : tree.pre_order()) {
-    if (j == tree.root()) continue;
-    const auto& par = tables[static_cast<std::size_t>(tree.parent(j))];
-    auto& t = tables[static_cast<std::size_t>(j)];
-    const auto& offs = model.limbs[static_cast<std::size_t>(j)].offsets;
-    rect ob{};
-    for (const auto& o : offs) ob = unite(ob, rect{o.x(), o.y(), 1, 1});
-    // Not clipped to the image: every p + R[l] of a parent pixel p lies inside, so the
-    // bottom-up pass finds the child's slot by adding a per-offset constant.
-    const rect dom = par.pixels.empty() ? rect{}
-                                        : rect{par.domain.x + ob.x, par.domain.y + ob.y, par.domain.width + ob.width - 1,
-                                               par.domain.height + ob.height - 1};
-    make_slots(t, dom);
-    if (par.pixels.empty()) continue;
-    reach.assign(t.slot.size(), 0);
-    const index_t pw = par.domain.width, cw = dom.width;
-    if constexpr (admits_all) {
-      // The reachable set is the parent's dilated by R: OR shifted copies of its map.
-      par_map.resize(par.slot.size());
-      for (std::size_t k = 0; k < par.slot.size(); ++k) par_map[k] = par.slot[k] >= 0 ? 1 : 0;
-      for (const auto& o : offs) {
-        const index_t dx = o.x() - ob.x, dy = o.y() - ob.y;
-        for (index_t y = 0; y < par.domain.height; ++y) {
-          const std::uint8_t* src = par_map.data() + y * pw;
-          std::uint8_t* dst = reach.data() + (y + dy) * cw + dx;
-          for (index_t x = 0; x < pw; ++x) dst[x] |= src[x];
-        }
-      }
-    } else {
-      auto& bits = admitted[static_cast<std::size_t>(j)];
-      bits.assign((par.pixels.size() * offs.size() + 63) / 64, 0);
-      auto take = [&](std::size_t s, std::size_t l) {
-        const point2i q = par.pixels[s] + offs[l];
-        reach[static_cast<std::size_t>((q.y() - dom.y) * cw + (q.x() - dom.x))] = 1;
-        const std::size_t b = s * offs.size() + l;
-        bits[b >> 6] |= std::uint64_t{1} << (b & 63);
-      };
-      for (std::size_t s0 = 0; s0 < par.pixels.size();) {
-        // One parent row at a time (slots are in raster order).
-        const index_t y = par.pixels[s0].y();
-        std::size_t s1 = s0;
-        while (s1 < par.pixels.size() && par.pixels[s1].y() == y) ++s1;
-        const index_t x0 = par.pixels[s0].x(), rw = par.pixels[s1 - 1].x() - x0 + 1;
-        bool row_done = false;
-        if constexpr (row_admission<Admission>) {
-          if (4 * static_cast<index_t>(s1 - s0) >= rw) {
-            admit_buf.resize(static_cast<std::size_t>(rw));
-            for (std::size_t l = 0; l < offs.size(); ++l) {
-              admit.admit_row(j, point2i(x0, y), offs[l], l, rw, admit_buf.data());
-              for (std::size_t s = s0; s < s1; ++s) {
-                const point2i q = par.pixels[s] + offs[l];
-                if (admit_buf[static_cast<std::size_t>(par.pixels[s].x() - x0)] != 0 && inside(q) &&
-                    model.allowed(j, q.x(), q.y()))
-                  take(s, l);
-              }
-            }
-            row_done = true;
-          }
-        }
-        if (!row_done)
-          for (std::size_t s = s0; s < s1; ++s) {
-            const point2i p = par.pixels[s];
-            for (std::size_t l = 0; l < offs.size(); ++l) {
-              const point2i q = p + offs[l];
-              if (inside(q) && model.allowed(j, q.x(), q.y()) && admit(j, p, q, l)) take(s, l);
-            }
-          }
-        s0 = s1;
-      }
-      result.table_bytes += bits.size() * sizeof(std::uint64_t);
-    }
-    const bool leaf = tree.children(j).empty();
-    std::size_t numbered = 0;
-    // Only the part of the domain inside the image can hold slots.
-    const index_t ya = std::max<index_t>(0, -dom.y), yb = std::min<index_t>(dom.height, height - dom.y);
-    const index_t xa = std::max<index_t>(0, -dom.x), xb = std::min<index_t>(cw, width - dom.x);
-    for (index_t y = ya; y < yb; ++y)
-      for (index_t x = xa; x < xb; ++x) {
-        const auto k = static_cast<std::size_t>(y * cw + x);
-        if (reach[k] == 0) continue;
-        const point2i q(dom.x + x, dom.y + y);
-        if (!model.allowed(j, q.x(), q.y())) continue;
-        t.slot[k] = static_cast<std::int32_t>(numbered++);
-        if (!leaf) t.pixels.push_back(q);  // a leaf's table is only its slot map
-      }
-  }
-  for (const auto& t : tables) result.table_bytes += t.slot.size() * sizeof(std::int32_t) + t.pixels.size() * sizeof(point2i);
-  std::vector<std::uint8_t>().swap(par_map);
-  std::vector<std::uint8_t>().swap(reach);
+  result.table_bytes += detail::reach_tables(model, root_set, width, height, admit, tables, admitted);
 
   // Rebuilds the positions of the sub-tree rooted at j (at q, rank r) into pos.
   auto rebuild = [&](auto&& self, index_t j, const point2i& q, std::size_t r, point2i* pos) -> void {
