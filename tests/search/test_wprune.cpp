@@ -131,4 +131,8 @@ TEST_CASE("offset_wprune equals Fig. 4.2 on offset candidates, SSE2 and AVX2 ali
     }
     allow_avx2(true);
   }
+  // More offsets than a table serves: refused, naming them (the search then takes its
+  // merge path for such a leaf).
+  const std::vector<point2i> many(search::detail::wprune_max_offsets + 1, point2i(0, 0));
+  CHECK_THROWS_NAMING(search::detail::offset_wprune(many, 4), "offsets");
 }

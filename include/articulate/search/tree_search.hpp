@@ -49,7 +49,6 @@
 #include <articulate/search/wprune.hpp>
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <concepts>
 #include <cstddef>
