@@ -44,6 +44,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -132,9 +133,7 @@ class range_likelihood {
     observed_.resize(h, w);
     depth_scale_.resize(h, w);
     weight_q_.resize(h, w);
-    empty_q_.resize(h, w);
     foreground_.resize(h, w);
-    foreground32_.resize(h, w);
     const double t = options_.depth_threshold;
     empty_ = range_terms{};
     for (index_t y = 0; y < h; ++y)
@@ -146,12 +145,11 @@ class range_likelihood {
         observed_(y, x) = valid ? d : no_depth;
         depth_scale_(y, x) = static_cast<float>(wi / (t * t * range_terms::quantum));
         weight_q_(y, x) = static_cast<std::int32_t>(raster::round_half_away(wi / range_terms::quantum));  // = lround, inline
-        empty_q_(y, x) = valid ? weight_q_(y, x) : 0;
+        const std::int32_t empty_q = valid ? weight_q_(y, x) : 0;  // phi_d and phi_dt quanta, nothing drawn
         foreground_(y, x) = (valid && d < dmax) ? 1 : 0;
-        foreground32_(y, x) = foreground_(y, x);
         empty_.silhouette += foreground_(y, x);
-        empty_.depth += empty_q_(y, x);
-        empty_.missed += empty_q_(y, x);
+        empty_.depth += empty_q;
+        empty_.missed += empty_q;
       }
   }
 
@@ -241,13 +239,15 @@ class range_likelihood {
     std::int32_t dmax_bits, t_bits;
   };
   static constexpr std::int32_t inf_bits = std::bit_cast<std::int32_t>(std::numeric_limits<float>::infinity());
-  static void pixel(float ri, float oi, float ki, std::int32_t wqi, std::int32_t eqi, std::int32_t fgi,
-                    const pixel_constants& c, std::int32_t& s, std::int32_t& d, std::int32_t& m) noexcept {
+  static void pixel(float ri, float oi, float ki, std::int32_t wqi, const pixel_constants& c, std::int32_t& s,
+                    std::int32_t& d, std::int32_t& m) noexcept {
     // Conditions as all-ones / all-zero masks: selects are ANDs (integer multiplies by
     // 0/1 would vectorise to slow vpmulld).
-    const std::int32_t rb = std::bit_cast<std::int32_t>(ri);
+    const std::int32_t rb = std::bit_cast<std::int32_t>(ri), ob = std::bit_cast<std::int32_t>(oi);
     const std::int32_t drawn = -static_cast<std::int32_t>(rb < inf_bits);
     const std::int32_t rendered_fg = rb < c.dmax_bits ? 1 : 0;
+    const std::int32_t observed_fg = ob < c.dmax_bits ? 1 : 0;
+    const std::int32_t empty_q = ob < inf_bits ? wqi : 0;  // w_i where measured
     const float diff = std::fabs(ri - oi);  // inf, or NaN when neither has depth
     const std::int32_t diff_bits = std::bit_cast<std::int32_t>(diff);
     const std::int32_t hit = -static_cast<std::int32_t>(diff_bits < c.t_bits);
@@ -257,111 +257,216 @@ class range_likelihood {
     const auto qd = static_cast<std::int32_t>(dh * dh * ki + 0.5f);
     const std::int32_t mq = wqi & ~hit;
     const std::int32_t dq = (qd & hit) + mq;
-    s = drawn & ((rendered_fg ^ fgi) - fgi);
-    d = drawn & (dq - eqi);
-    m = drawn & (mq - eqi);
+    s = drawn & ((rendered_fg ^ observed_fg) - observed_fg);
+    d = drawn & (dq - empty_q);
+    m = drawn & (mq - empty_q);
   }
 
   // What accumulate() does with each pixel's terms besides summing them.
   enum class pass : unsigned char { sum, store, change };
 
+  // The planes one pass reads and writes, at a region row's pixel 0 (pass::sum uses no
+  // terms planes; pass::store writes `out`, pass::change reads `before`).
+  struct row_planes {
+    const float* r;
+    const float* o;
+    const float* k;
+    const std::int32_t* wq;
+    const std::int32_t *bs, *bd, *bm;
+    std::int32_t *os, *od, *om;
+  };
+
   // Sum over the region of pixel(r) - for pass::change - the stored terms, writing
-  // pixel(r) into `out` for pass::store; in int32 chunks of 1024 pixels (each term
-  // and each difference of terms is <= 2^20 + 1 in size, so no overflow) added into
-  // 64-bit totals. The body is instantiated for SSE2 and AVX2 (simd_dispatch.hpp;
-  // AVX2 is 1.3-1.6x faster on the 10-50 pixel runs of a limb).
+  // pixel(r) into `out` for pass::store. The body is instantiated for SSE2 and AVX2
+  // (simd_dispatch.hpp; AVX2 is 1.3-1.6x faster on the 10-50 pixel runs of a limb).
   template <pass P, class Region>
   [[nodiscard]] range_terms accumulate(image_view<const float> r, const Region& region,
                                        const pixel_terms* before = nullptr, pixel_terms* out = nullptr) const {
 #if ARTICULATE_AVX2_DISPATCH
     if (use_avx2()) return accumulate_avx2<P>(r, region, before, out);
 #endif
-    return accumulate_body<P>(r, region, before, out);
+    return accumulate_body<P, 16>(r, region, before, out);
   }
 #if ARTICULATE_AVX2_DISPATCH
   template <pass P, class Region>
   ARTICULATE_TARGET_AVX2 range_terms accumulate_avx2(image_view<const float> r, const Region& region,
                                                      const pixel_terms* before, pixel_terms* out) const {
-    return accumulate_body<P>(r, region, before, out);
+    return accumulate_body<P, 32>(r, region, before, out);
   }
 #endif
-  template <pass P, class Region>
+  template <pass P, int VectorBytes, class Region>
   ARTICULATE_ALWAYS_INLINE range_terms accumulate_body(image_view<const float> r, const Region& region,
                                                        const pixel_terms* before, pixel_terms* out) const {
     const pixel_constants c{std::bit_cast<std::int32_t>(static_cast<float>(options_.max_depth)),
                             std::bit_cast<std::int32_t>(static_cast<float>(options_.depth_threshold))};
-    constexpr index_t chunk = 1024;
-    range_terms sum;
     const rect bounds = region_bounds(region);
     // Every per-pixel plane is frame-sized and contiguous: one linear offset per row.
     const index_t w = width();
-    const float* o = observed_.data();
-    const float* k = depth_scale_.data();
-    const std::int32_t* wq = weight_q_.data();
-    const std::int32_t* eq = empty_q_.data();
-    const std::int32_t* fg = foreground32_.data();
+    const auto planes = [&](index_t y) {
+      const index_t row = y * w;
+      row_planes p{r.row(y), observed_.data() + row, depth_scale_.data() + row, weight_q_.data() + row,
+                   nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
+      if constexpr (P == pass::change) {
+        p.bs = before->silhouette.data() + row;
+        p.bd = before->depth.data() + row;
+        p.bm = before->missed.data() + row;
+      } else if constexpr (P == pass::store) {
+        p.os = out->silhouette.data() + row;
+        p.od = out->depth.data() + row;
+        p.om = out->missed.data() + row;
+      }
+      return p;
+    };
+    range_terms sum;
+#if defined(__GNUC__)
+    // Every pixel goes through the same vector code (a row's last partial vector through
+    // a padded copy), so a pixel's terms never depend on the region's shape. Each pixel's
+    // term, and each change of one, is below 2^21 + 2 in size, so an int32 lane takes 512
+    // of them before it is added into the 64-bit totals.
+    constexpr index_t lanes = VectorBytes / 4;
+    constexpr int flush_every = 512;
+    lane_sums<VectorBytes> acc{};
+    int pending = 0;
+    const auto flush = [&] {
+      for (index_t i = 0; i < lanes; ++i) {
+        sum.silhouette += acc.s[i];
+        sum.depth += acc.d[i];
+        sum.missed += acc.m[i];
+      }
+      acc = lane_sums<VectorBytes>{};
+      pending = 0;
+    };
     // A plain row loop, not for_each_run: its callback would be compiled outside the
     // AVX2 instance's target.
     for (index_t y = bounds.y; y < bounds.bottom(); ++y) {
       const auto [x_begin, x_end] = region_row(region, y);
-      const index_t row = y * w;
-      const float* ry = r.row(y);
-      for (index_t c0 = x_begin; c0 < x_end; c0 += chunk) {
-        const index_t c1 = std::min(c0 + chunk, x_end);
+      const row_planes p = planes(y);
+      index_t x = x_begin;
+      for (; x + lanes <= x_end; x += lanes) {
+        pixels<P, VectorBytes>(p, x, c, acc);
+        if (++pending == flush_every) flush();
+      }
+      if (x < x_end) {
+        tail<P, VectorBytes>(p, x, x_end - x, c, acc);
+        if (++pending == flush_every) flush();
+      }
+    }
+    flush();
+#else
+    for (index_t y = bounds.y; y < bounds.bottom(); ++y) {
+      const auto [x_begin, x_end] = region_row(region, y);
+      const row_planes p = planes(y);
+      for (index_t x = x_begin; x < x_end; ++x) {
         std::int32_t s = 0, d = 0, m = 0;
-        if constexpr (P == pass::store)
-          run<P>(c0, c1, ry, o + row, k + row, wq + row, eq + row, fg + row, out->silhouette.data() + row,
-                 out->depth.data() + row, out->missed.data() + row, c, s, d, m);
-        else if constexpr (P == pass::change)
-          run<P>(c0, c1, ry, o + row, k + row, wq + row, eq + row, fg + row, before->silhouette.data() + row,
-                 before->depth.data() + row, before->missed.data() + row, c, s, d, m);
-        else
-          run<P>(c0, c1, ry, o + row, k + row, wq + row, eq + row, fg + row, wq, wq, wq, c, s, d, m);
+        pixel(p.r[x], p.o[x], p.k[x], p.wq[x], c, s, d, m);
+        if constexpr (P == pass::store) {
+          p.os[x] = s;
+          p.od[x] = d;
+          p.om[x] = m;
+        } else if constexpr (P == pass::change) {
+          s -= p.bs[x];
+          d -= p.bd[x];
+          m -= p.bm[x];
+        }
         sum.silhouette += s;
         sum.depth += d;
         sum.missed += m;
       }
     }
+#endif
     return sum;
   }
-  // Columns [begin, end) of one row (pointers to the row's pixel 0; pass::sum ignores
-  // the terms planes). The restrict-qualified parameters tell the vectoriser that the
-  // planes do not overlap.
-  template <pass P, class Terms>
-  ARTICULATE_ALWAYS_INLINE static void run(index_t begin, index_t end, const float* ARTICULATE_RESTRICT r,
-                                           const float* ARTICULATE_RESTRICT o, const float* ARTICULATE_RESTRICT k,
-                                           const std::int32_t* ARTICULATE_RESTRICT wq,
-                                           const std::int32_t* ARTICULATE_RESTRICT eq,
-                                           const std::int32_t* ARTICULATE_RESTRICT fg, Terms* ARTICULATE_RESTRICT ts,
-                                           Terms* ARTICULATE_RESTRICT td, Terms* ARTICULATE_RESTRICT tm,
-                                           const pixel_constants& c, std::int32_t& s, std::int32_t& d,
-                                           std::int32_t& m) noexcept {
-    for (index_t x = begin; x < end; ++x) {
-      std::int32_t s1 = 0, d1 = 0, m1 = 0;
-      pixel(r[x], o[x], k[x], wq[x], eq[x], fg[x], c, s1, d1, m1);
-      if constexpr (P == pass::store) {
-        ts[x] = s1;
-        td[x] = d1;
-        tm[x] = m1;
-      } else if constexpr (P == pass::change) {
-        s1 -= ts[x];
-        d1 -= td[x];
-        m1 -= tm[x];
-      }
-      s += s1;
-      d += d1;
-      m += m1;
+
+#if defined(__GNUC__)
+  template <int VectorBytes>
+  struct lane_sums {
+    using vi = typename detail::vector_of<std::int32_t, VectorBytes>::type;
+    vi s, d, m;
+  };
+  // pixel() for the `lanes` pixels from column x of a row, added into `acc` (and stored
+  // for pass::store). The same IEEE float operations in the same order as pixel(), lane
+  // by lane; vectors never cross a function boundary by value (always inlined).
+  template <pass P, int VectorBytes>
+  ARTICULATE_ALWAYS_INLINE static void pixels(const row_planes& p, index_t x, const pixel_constants& c,
+                                              lane_sums<VectorBytes>& acc) noexcept {
+    using vf = typename detail::vector_of<float, VectorBytes>::type;
+    using vi = typename detail::vector_of<std::int32_t, VectorBytes>::type;
+    vf r, o, k;
+    vi wq;
+    std::memcpy(&r, p.r + x, sizeof r);
+    std::memcpy(&o, p.o + x, sizeof o);
+    std::memcpy(&k, p.k + x, sizeof k);
+    std::memcpy(&wq, p.wq + x, sizeof wq);
+    const vi rb = reinterpret_cast<vi>(r), ob = reinterpret_cast<vi>(o);
+    const vi drawn = rb < inf_bits;  // all ones / all zeros
+    const vi rendered_fg = (rb < c.dmax_bits) & 1;
+    const vi observed_fg = (ob < c.dmax_bits) & 1;
+    const vi empty_q = wq & (ob < inf_bits);  // w_i where measured
+    const vi diff_bits = reinterpret_cast<vi>(r - o) & 0x7fffffff;  // |R - I|: inf, or NaN
+    const vi hit = diff_bits < c.t_bits;
+    const vf dh = reinterpret_cast<vf>(diff_bits & hit);
+    const vi qd = __builtin_convertvector(dh * dh * k + 0.5f, vi);
+    const vi mq = wq & ~hit;
+    const vi dq = (qd & hit) + mq;
+    vi s = drawn & ((rendered_fg ^ observed_fg) - observed_fg);
+    vi d = drawn & (dq - empty_q);
+    vi m = drawn & (mq - empty_q);
+    if constexpr (P == pass::store) {
+      std::memcpy(p.os + x, &s, sizeof s);
+      std::memcpy(p.od + x, &d, sizeof d);
+      std::memcpy(p.om + x, &m, sizeof m);
+    } else if constexpr (P == pass::change) {
+      vi bs, bd, bm;
+      std::memcpy(&bs, p.bs + x, sizeof bs);
+      std::memcpy(&bd, p.bd + x, sizeof bd);
+      std::memcpy(&bm, p.bm + x, sizeof bm);
+      s -= bs;
+      d -= bd;
+      m -= bm;
     }
+    acc.s += s;
+    acc.d += d;
+    acc.m += m;
   }
+  // The last n < lanes pixels of a run, from column x: through pixels() on a copy
+  // padded with undrawn pixels (no_model_depth, zero stored terms), which add nothing.
+  template <pass P, int VectorBytes>
+  ARTICULATE_ALWAYS_INLINE static void tail(const row_planes& p, index_t x, index_t n, const pixel_constants& c,
+                                            lane_sums<VectorBytes>& acc) noexcept {
+    constexpr index_t lanes = VectorBytes / 4;
+    float r[lanes], o[lanes], k[lanes];
+    std::int32_t wq[lanes], bs[lanes] = {}, bd[lanes] = {}, bm[lanes] = {}, os[lanes], od[lanes], om[lanes];
+    for (index_t i = 0; i < lanes; ++i) {
+      const bool in = i < n;
+      r[i] = in ? p.r[x + i] : no_depth;
+      o[i] = in ? p.o[x + i] : no_depth;
+      k[i] = in ? p.k[x + i] : 0.0f;
+      wq[i] = in ? p.wq[x + i] : 0;
+      if constexpr (P == pass::change) {
+        bs[i] = in ? p.bs[x + i] : 0;
+        bd[i] = in ? p.bd[x + i] : 0;
+        bm[i] = in ? p.bm[x + i] : 0;
+      }
+    }
+    const row_planes q{r, o, k, wq, bs, bd, bm, os, od, om};
+    pixels<P, VectorBytes>(q, 0, c, acc);
+    if constexpr (P == pass::store)
+      for (index_t i = 0; i < n; ++i) {
+        p.os[x + i] = os[i];
+        p.od[x + i] = od[i];
+        p.om[x + i] = om[i];
+      }
+  }
+#endif
 
   static constexpr float no_depth = std::numeric_limits<float>::infinity();
   range_likelihood_options options_{};
+  // The per-pixel planes the sums read: whether a pixel is measured and foreground
+  // follows from observed_ (+inf where not measured, so integer order is float order).
   image<float> observed_;             // metres, +inf = no measurement
   image<float> depth_scale_;          // w_i / (d_thresh^2 quantum)
   image<std::int32_t> weight_q_;      // w_i in quanta
-  image<std::int32_t> empty_q_;       // phi_d and phi_dt quanta of an empty rendering
   image<std::uint8_t> foreground_;    // observed foreground
-  image<std::int32_t> foreground32_;  // the same as int32, for the vectorised loop
   range_terms empty_{};
 };
 
