@@ -4,6 +4,7 @@
 
 #include "test_support.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -287,6 +288,50 @@ TEST_CASE("cylinder_renderer: coverage runs are exactly the drawn pixels; reuse 
     if (k % 5 == 0) other = random_body(g, 0.5, 3.0, 0.2);
     CHECK(renderer.project(other, cam, parts) == renderer.project(other, cam));
   }
+}
+
+TEST_CASE("cylinder_renderer: shade_in_blocks shades exactly the run, as shade() does") {
+  // Random runs (any start and length, inside and across blocks) of random parts over a
+  // random background, in rows padded to whole blocks: the run's pixels get shade()'s
+  // values bit for bit, every other pixel of the padded row keeps its value.
+  const pinhole_camera cam = pinhole_camera::from_horizontal_fov(61, 48, 47.5 * pi / 180);
+  constexpr index_t block = cylinder_renderer::shade_block;
+  const index_t padded = (cam.width + block - 1) / block * block;
+  const cylinder_renderer renderer;
+  random_engine g(8);
+  int runs = 0;
+  for (int k = 0; k < 60; ++k) {
+    const auto parts = renderer.project(random_body(g, 0.5, 3.0, 0.2), cam);
+    for (const depth_part& part : parts) {
+      if (part.bounds.empty()) continue;
+      for (int r = 0; r < 20; ++r, ++runs) {
+        const index_t y = part.bounds.y + static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(part.bounds.height)));
+        const index_t x0 = static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(cam.width)));
+        const index_t x1 = x0 + 1 + static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(cam.width - x0)));
+        std::vector<float> row(static_cast<std::size_t>(padded));
+        for (float& d : row) d = uniform01(g) < 0.2 ? no_model_depth : static_cast<float>(0.5 + 3.0 * uniform01(g));
+        std::vector<float> expected = row, blocks = row;
+        cylinder_renderer::shade(part, expected.data(), y, x0, x1);
+        cylinder_renderer::shade_in_blocks(part, blocks.data(), y, x0, x1);
+        REQUIRE(blocks == expected);
+        // shade() itself: each pixel is the clamped plane depth, or the lower old value.
+        for (index_t x = 0; x < padded; ++x) {
+          const float old = row[static_cast<std::size_t>(x)], got = expected[static_cast<std::size_t>(x)];
+          if (x < x0 || x >= x1) {
+            REQUIRE(got == old);
+            continue;
+          }
+          float z = part.z_min;
+          if (part.type == depth_part::kind::quad) {
+            const float base = part.inv_b * static_cast<float>(y) + part.inv_c;
+            z = std::clamp(1.0f / (part.inv_a * static_cast<float>(x) + base), part.z_min, part.z_max);
+          }
+          REQUIRE(got == std::min(old, z));
+        }
+      }
+    }
+  }
+  CHECK(runs > 2000);
 }
 
 TEST_CASE("cylinder_renderer: behind the camera and clipping at the near plane") {

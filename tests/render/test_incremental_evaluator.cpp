@@ -136,6 +136,43 @@ TEST_CASE_TEMPLATE("incremental_evaluator: incremental score equals the full sco
   CHECK(ev.evaluate(truth).energy < ev.evaluate(move(move(truth, g), g)).energy + 1e-9);
 }
 
+TEST_CASE("incremental_evaluator: exact at the right image edge of a width that is not whole column blocks") {
+  // 93 columns: the last column block is partial, and the renderer's whole-vector shading
+  // touches the padding after it. The body stands at the right edge, half out of frame.
+  const pinhole_camera cam = pinhole_camera::from_horizontal_fov(93, 70, 47.5 * pi / 180);
+  random_engine g(93);
+  upper_body truth;
+  truth.pose = neutral_pose(truth.shape, 2.0);
+  const Eigen::Vector3d right(0.75, 0.0, 0.0);
+  for (Eigen::Vector3d* j : {&truth.pose.lower_neck, &truth.pose.elbow_l, &truth.pose.elbow_r, &truth.pose.hand_l,
+                             &truth.pose.hand_r})
+    *j += right;  // head, pelvis and shoulders are offsets from the lower neck
+  range_likelihood l;
+  const image<float> observed = observe(truth, cam, g);
+  l.set_frame(view(observed), cam);
+  incremental_evaluator<> ev(cam, l);
+  upper_body state = truth;
+  ev.reset(state);
+  index_t edge_moves = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const upper_body proposal = move(state, g);
+    const auto inc = ev.propose_result(proposal);
+    REQUIRE(inc.terms == ev.evaluate(proposal).terms);
+    if (inc.region.right() == cam.width) ++edge_moves;
+    if (uniform01(g) < 0.5) {
+      ev.accept();
+      state = proposal;
+    } else {
+      ev.reject();
+    }
+  }
+  image<float> fresh(cam.height, cam.width);
+  render_depth(cylinder_renderer{}, state, cam, view(fresh));
+  CHECK((fresh == to_image(ev.rendered())).all());
+  CHECK(ev.energy() == ev.evaluate(state).energy);
+  CHECK(edge_moves > 200);  // the partial block was exercised
+}
+
 TEST_CASE("incremental_evaluator: a body behind the camera renders nothing and scores all missed") {
   const pinhole_camera cam = sr3000();
   random_engine g(5);

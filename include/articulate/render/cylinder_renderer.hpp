@@ -27,6 +27,7 @@
 #include <articulate/core/error.hpp>
 #include <articulate/core/image.hpp>
 #include <articulate/core/rect.hpp>
+#include <articulate/core/simd_dispatch.hpp>
 #include <articulate/render/depth_renderer.hpp>
 #include <articulate/render/raster.hpp>
 #include <articulate/render/row_spans.hpp>
@@ -36,8 +37,11 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <string_view>
 
 namespace articulate {
@@ -124,21 +128,57 @@ class cylinder_renderer {
   /// its vertex depths. A pixel's value depends only on the part and the pixel.
   static void shade(const depth_part& part, float* row, index_t y, index_t x0, index_t x1) noexcept {
     const auto begin = static_cast<int>(x0), end = static_cast<int>(x1);
+    const std::int32_t lo = std::bit_cast<std::int32_t>(part.z_min), hi = std::bit_cast<std::int32_t>(part.z_max);
     if (part.type == depth_part::kind::square) {
-      const float z = part.z_min;
-      for (int x = begin; x < end; ++x) row[x] = row[x] < z ? row[x] : z;
+      for (int x = begin; x < end; ++x) row[x] = lower(row[x], lo);
       return;
     }
     const float a = part.inv_a, base = part.inv_b * static_cast<float>(y) + part.inv_c;
-    const float lo = part.z_min, hi = part.z_max;
-    // int loop index and plain selects keep this loop vectorisable; the selects also
-    // turn a (never expected) NaN into a clamp bound.
+    // int loop index and plain selects keep this loop vectorisable. Depths compare as
+    // their bit patterns (integer order is float order for non-negative floats and
+    // +inf; a negative or NaN 1/z, never expected, lands on a clamp bound).
     for (int x = begin; x < end; ++x) {
-      float z = 1.0f / (a * static_cast<float>(x) + base);
-      z = z >= lo ? z : lo;
-      z = z <= hi ? z : hi;
-      row[x] = row[x] < z ? row[x] : z;
+      std::int32_t z = std::bit_cast<std::int32_t>(1.0f / (a * static_cast<float>(x) + base));
+      z = z > lo ? z : lo;
+      z = z < hi ? z : hi;
+      row[x] = lower(row[x], z);
     }
+  }
+
+  /// Pixels per block of shade_in_blocks().
+  static constexpr index_t shade_block = 8;  // the lane count of the vectors below
+
+  /// shade() of the run [x0, x1) (0 <= x0), which may read and rewrite unchanged every
+  /// pixel of the blocks of shade_block pixels it touches, columns [x0 rounded down,
+  /// x1 rounded up to a multiple of shade_block): they must be addressable and not
+  /// written concurrently. Whole masked vectors, without the scalar remainders that cost
+  /// more than the pixels on a limb's short runs; the same values as shade().
+  ARTICULATE_ALWAYS_INLINE static void shade_in_blocks(const depth_part& part, float* row, index_t y, index_t x0,
+                                                       index_t x1) noexcept {
+#if defined(__GNUC__)
+    using vf = detail::vector_of<float, 4 * shade_block>::type;
+    using vi = detail::vector_of<std::int32_t, 4 * shade_block>::type;
+    const bool quad = part.type == depth_part::kind::quad;
+    const float a = part.inv_a, base = part.inv_b * static_cast<float>(y) + part.inv_c;
+    const std::int32_t lo = std::bit_cast<std::int32_t>(part.z_min), hi = std::bit_cast<std::int32_t>(part.z_max);
+    for (index_t b = x0 / shade_block * shade_block; b < x1; b += shade_block) {
+      const vi columns = vi{0, 1, 2, 3, 4, 5, 6, 7} + static_cast<std::int32_t>(b);
+      const vi out = (columns < static_cast<std::int32_t>(x0)) | (columns >= static_cast<std::int32_t>(x1));
+      vi z = vi{} + lo;
+      if (quad) {  // the operations of shade(), lane by lane
+        z = reinterpret_cast<vi>(1.0f / (a * __builtin_convertvector(columns, vf) + base));
+        z = z > lo ? z : lo;
+        z = z < hi ? z : hi;
+      }
+      z |= out & 0x7fffffff;  // above every depth: leaves the pixel
+      vi d;
+      std::memcpy(&d, row + b, sizeof d);
+      d = d < z ? d : z;
+      std::memcpy(row + b, &d, sizeof d);
+    }
+#else
+    shade(part, row, y, x0, x1);
+#endif
   }
 
   /// Min-depth draw of `part` into the pixels of `clip` (a rect or row_spans inside
@@ -149,6 +189,12 @@ class cylinder_renderer {
   }
 
  private:
+  // min(depth, the depth whose bit pattern is z), on the bit patterns.
+  static float lower(float depth, std::int32_t z) noexcept {
+    const auto d = std::bit_cast<std::int32_t>(depth);
+    return std::bit_cast<float>(d < z ? d : z);
+  }
+
   [[nodiscard]] parts_type project(const upper_body& body, const pinhole_camera& camera,
                                    const parts_type* previous) const {
     constexpr std::string_view where = "articulate::cylinder_renderer::project";

@@ -91,7 +91,10 @@ class incremental_evaluator {
             "likelihood", "frame must have the camera's size " + std::to_string(camera.width) + "x" +
                               std::to_string(camera.height),
             std::to_string(likelihood_.width()) + "x" + std::to_string(likelihood_.height()));
-    current_ = make_image<float>(camera.width, camera.height, no_model_depth);
+    // Rows padded to whole column blocks, so a renderer's shade_in_blocks may touch the
+    // whole last block of a run at the image's right edge.
+    current_ = make_image<float>(raster::ceil_div(camera.width, column_block) * column_block, camera.height,
+                                 no_model_depth);
     pending_ = current_;
     scratch_ = current_;
     if constexpr (cached_pixel_likelihood<Likelihood>) committed_pixels_ = likelihood_.make_pixel_terms();
@@ -119,7 +122,7 @@ class incremental_evaluator {
   [[nodiscard]] result_type evaluate(const body_type& body) {
     const parts_type parts = renderer_.project(body, camera_);
     size_buffers(parts.size());
-    image_view<float> s = view(scratch_);
+    image_view<float> s = camera_view(scratch_);
     fill_region(s, scratch_region_, scratch_spans_, no_model_depth);  // only what was drawn last
     scratch_region_ = parts_bounds(parts);
     if constexpr (span_renderer<Renderer>) {
@@ -131,12 +134,12 @@ class incremental_evaluator {
       }
       scratch_spans_.align_columns(column_block);
       scratch_region_ = region_bounds(scratch_spans_);
-      for (std::size_t i = 0; i < parts.size(); ++i) shade_runs(parts[i], scratch_runs_[i], s);
+      shade_parts(parts, scratch_runs_, s);
     } else {
       for (std::size_t i = 0; i < parts.size(); ++i) Renderer::draw(parts[i], s, scratch_region_);
     }
     result_type r;
-    r.terms = likelihood_.empty_terms() + delta(view(scratch_), scratch_region_, scratch_spans_);
+    r.terms = likelihood_.empty_terms() + delta(camera_view(scratch_), scratch_region_, scratch_spans_);
     r.energy = likelihood_.energy(r.terms);
     r.region = scratch_region_;
     r.pixels = region_area(scratch_region_, scratch_spans_);
@@ -149,15 +152,13 @@ class incremental_evaluator {
     const rect previous = has_state_ ? parts_bounds(parts_) : rect{};
     parts_ = renderer_.project(body, camera_);
     size_buffers(parts_.size());
-    image_view<float> c = view(current_);
-    c.map().setConstant(no_model_depth);
-    for (std::size_t i = 0; i < parts_.size(); ++i) {
-      if constexpr (span_renderer<Renderer>) {
-        coverage(parts_[i], committed_runs_[i]);
-        shade_runs(parts_[i], committed_runs_[i], c);
-      } else {
-        Renderer::draw(parts_[i], c, c.bounds());
-      }
+    current_.setConstant(no_model_depth);
+    image_view<float> c = camera_view(current_);
+    if constexpr (span_renderer<Renderer>) {
+      for (std::size_t i = 0; i < parts_.size(); ++i) coverage(parts_[i], committed_runs_[i]);
+      shade_parts(parts_, committed_runs_, c);
+    } else {
+      for (std::size_t i = 0; i < parts_.size(); ++i) Renderer::draw(parts_[i], c, c.bounds());
     }
     // Over the old body's bounds too, so its stored pixel terms are overwritten (by 0).
     terms_ = likelihood_.empty_terms() + score_committed(unite(previous, parts_bounds(parts_)));
@@ -208,7 +209,7 @@ class incremental_evaluator {
     if (dirty.empty()) {
       pending_terms_ = terms_;
     } else {
-      image_view<float> p = view(pending_);
+      image_view<float> p = camera_view(pending_);
       if constexpr (span_renderer<Renderer>) {
         redraw_pending();
       } else {
@@ -228,8 +229,8 @@ class incremental_evaluator {
     require(pending_valid_, "articulate::incremental_evaluator::accept", "proposal",
             "must be pending (call propose() first)", "none");
     if (!pending_region_.empty()) {
-      image_view<float> c = view(current_);
-      image_view<const float> p = view(pending_);
+      image_view<float> c = camera_view(current_);
+      image_view<const float> p = camera_view(pending_);
       const auto copy = [&](index_t y, index_t x0, index_t x1) {
         std::copy(p.row(y) + x0, p.row(y) + x1, c.row(y) + x0);
       };
@@ -239,9 +240,9 @@ class incremental_evaluator {
         for_each_run(pending_region_, copy);
       if constexpr (cached_pixel_likelihood<Likelihood>) {
         if constexpr (span_renderer<Renderer>)
-          (void)likelihood_.store_terms(view(current_), pending_spans_, committed_pixels_);
+          (void)likelihood_.store_terms(camera_view(current_), pending_spans_, committed_pixels_);
         else
-          (void)likelihood_.store_terms(view(current_), pending_region_, committed_pixels_);
+          (void)likelihood_.store_terms(camera_view(current_), pending_region_, committed_pixels_);
       }
     }
     if constexpr (span_renderer<Renderer>)
@@ -258,7 +259,7 @@ class incremental_evaluator {
   [[nodiscard]] double energy() const { return likelihood_.energy(terms_); }
   [[nodiscard]] const terms_type& terms() const noexcept { return terms_; }
   /// The committed rendered depth (no_model_depth where nothing is drawn).
-  [[nodiscard]] image_view<const float> rendered() const { return view(current_); }
+  [[nodiscard]] image_view<const float> rendered() const { return camera_view(current_); }
   [[nodiscard]] const parts_type& parts() const noexcept { return parts_; }
 
  private:
@@ -273,6 +274,13 @@ class incremental_evaluator {
   // vector loops then run without scalar remainders, which on runs of 10-20 pixels
   // (a limb's row) cost more than the extra pixels.
   static constexpr index_t column_block = 8;
+  // A rendering buffer as a camera-sized view (its rows are padded to whole column blocks).
+  [[nodiscard]] image_view<float> camera_view(image<float>& depth) const noexcept {
+    return image_view<float>(depth.data(), camera_.width, camera_.height, depth.cols());
+  }
+  [[nodiscard]] image_view<const float> camera_view(const image<float>& depth) const noexcept {
+    return image_view<const float>(depth.data(), camera_.width, camera_.height, depth.cols());
+  }
   // The image's full rows that `r` spans: the frame for a region that align_columns may widen.
   [[nodiscard]] rect full_rows(const rect& r) const noexcept {
     return r.empty() ? rect{} : rect{0, r.y, camera_.width, r.height};
@@ -302,9 +310,35 @@ class incremental_evaluator {
   static void add_runs(row_spans& spans, const runs& rs) {
     for (const run& r : rs) spans.add(r.y, r.x0, r.x1);
   }
+  // shade() of one run into a buffer with padded rows: with whole masked vectors when the
+  // renderer offers them (its shade_in_blocks).
   template <class Part>
-  static void shade_runs(const Part& part, const runs& rs, image_view<float> depth) {
-    for (const run& r : rs) Renderer::shade(part, depth.row(r.y), r.y, r.x0, r.x1);
+  ARTICULATE_ALWAYS_INLINE static void shade_span(const Part& part, float* row, index_t y, index_t x0, index_t x1) {
+    if constexpr (requires { Renderer::shade_in_blocks(part, row, y, x0, x1); }) {
+      static_assert(column_block % Renderer::shade_block == 0);
+      Renderer::shade_in_blocks(part, row, y, x0, x1);
+    } else {
+      Renderer::shade(part, row, y, x0, x1);
+    }
+  }
+  // Shades every run of every part into `depth`; instantiated for SSE2 and AVX2 like
+  // redraw_pending().
+  static void shade_parts(const parts_type& parts, const std::vector<runs>& part_runs, image_view<float> depth) {
+#if ARTICULATE_AVX2_DISPATCH
+    if (use_avx2()) return shade_parts_avx2(parts, part_runs, depth);
+#endif
+    shade_parts_body(parts, part_runs, depth);
+  }
+#if ARTICULATE_AVX2_DISPATCH
+  ARTICULATE_TARGET_AVX2 static void shade_parts_avx2(const parts_type& parts, const std::vector<runs>& part_runs,
+                                                      image_view<float> depth) {
+    shade_parts_body(parts, part_runs, depth);
+  }
+#endif
+  ARTICULATE_ALWAYS_INLINE static void shade_parts_body(const parts_type& parts, const std::vector<runs>& part_runs,
+                                                        image_view<float> depth) {
+    for (std::size_t i = 0; i < parts.size(); ++i)
+      for (const run& r : part_runs[i]) shade_span(parts[i], depth.row(r.y), r.y, r.x0, r.x1);
   }
   // span_renderer: clears the pending dirty region and shades into it every part's runs
   // (the changed parts' new ones, the others' committed ones) clipped to it. The body is
@@ -321,7 +355,7 @@ class incremental_evaluator {
 #endif
   ARTICULATE_ALWAYS_INLINE void redraw_pending_body() {
     const row_spans& region = pending_spans_;
-    image_view<float> depth = view(pending_);
+    image_view<float> depth = camera_view(pending_);
     for (index_t y = region.first_row(); y < region.last_row(); ++y) {  // no for_each_run: see accumulate
       const auto [x0, x1] = region.row(y);
       for (index_t x = x0; x < x1; ++x) depth.row(y)[x] = no_model_depth;
@@ -335,7 +369,7 @@ class incremental_evaluator {
       for (; it != rs.end() && it->y < region.last_row(); ++it) {
         const auto [c0, c1] = region.row(it->y);
         const index_t x0 = std::max(it->x0, c0), x1 = std::min(it->x1, c1);
-        if (x0 < x1) Renderer::shade(pending_parts_[i], depth.row(it->y), it->y, x0, x1);
+        if (x0 < x1) shade_span(pending_parts_[i], depth.row(it->y), it->y, x0, x1);
       }
     }
   }
@@ -373,19 +407,19 @@ class incremental_evaluator {
   // terms when the likelihood keeps them, else by scoring both renderings.
   [[nodiscard]] terms_type change(const rect& box, const row_spans& spans) const {
     if constexpr (cached_pixel_likelihood<Likelihood> && span_renderer<Renderer>)
-      return likelihood_.score_change(committed_pixels_, view(pending_), spans);
+      return likelihood_.score_change(committed_pixels_, camera_view(pending_), spans);
     else if constexpr (cached_pixel_likelihood<Likelihood>)
-      return likelihood_.score_change(committed_pixels_, view(pending_), box);
+      return likelihood_.score_change(committed_pixels_, camera_view(pending_), box);
     else
-      return delta(view(pending_), box, spans) - delta(view(current_), box, spans);
+      return delta(camera_view(pending_), box, spans) - delta(camera_view(current_), box, spans);
   }
   // The committed rendering's terms over `box` (holding all its drawn pixels), stored
   // per pixel when the likelihood keeps them.
   [[nodiscard]] terms_type score_committed(const rect& box) {
     if constexpr (cached_pixel_likelihood<Likelihood>)
-      return likelihood_.store_terms(view(current_), box, committed_pixels_);
+      return likelihood_.store_terms(camera_view(current_), box, committed_pixels_);
     else
-      return likelihood_.score_delta(view(current_), box);
+      return likelihood_.score_delta(camera_view(current_), box);
   }
 
   pinhole_camera camera_;
