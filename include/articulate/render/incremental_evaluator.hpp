@@ -44,6 +44,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -356,9 +357,19 @@ class incremental_evaluator {
   ARTICULATE_ALWAYS_INLINE void redraw_pending_body() {
     const row_spans& region = pending_spans_;
     image_view<float> depth = camera_view(pending_);
+    // Clear the region. Its runs are whole column blocks (the last one of a row at the
+    // image's right edge reaches into the padding, which holds no_model_depth too); whole
+    // vectors, which compilers do not emit for this loop at -O2.
     for (index_t y = region.first_row(); y < region.last_row(); ++y) {  // no for_each_run: see accumulate
       const auto [x0, x1] = region.row(y);
-      for (index_t x = x0; x < x1; ++x) depth.row(y)[x] = no_model_depth;
+      float* row = depth.row(y);
+#if defined(__GNUC__)
+      using block = detail::vector_of<float, 4 * column_block>::type;
+      const block empty = block{} + no_model_depth;
+      for (index_t x = x0; x < x1; x += column_block) std::memcpy(row + x, &empty, sizeof empty);
+#else
+      std::fill(row + x0, row + x1, no_model_depth);
+#endif
     }
     const rect box = region_bounds(region);
     for (std::size_t i = 0; i < pending_parts_.size(); ++i) {
