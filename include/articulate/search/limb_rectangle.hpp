@@ -171,6 +171,7 @@ ARTICULATE_ALWAYS_INLINE void row_chunk_body(const T* base, const std::ptrdiff_t
     for (std::size_t r = 0; r < ntaps; r += 2) {
       const T* hi = base + taps[r] + pass;
       const T* lo = base + taps[r + 1] + pass;
+#pragma GCC unroll 8
       for (int v = 0; v < nv; ++v) {
         vec h, l;
         std::memcpy(&h, hi + lanes * v, sizeof h);
