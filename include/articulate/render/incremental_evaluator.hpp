@@ -44,7 +44,6 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -124,7 +123,7 @@ class incremental_evaluator {
     const parts_type parts = renderer_.project(body, camera_);
     size_buffers(parts.size());
     image_view<float> s = camera_view(scratch_);
-    fill_region(s, scratch_region_, scratch_spans_, no_model_depth);  // only what was drawn last
+    clear_region(s, scratch_region_, scratch_spans_);  // only what was drawn last
     scratch_region_ = parts_bounds(parts);
     if constexpr (span_renderer<Renderer>) {
       // Score the per-row hull of the body's coverage, not its bounding box.
@@ -214,7 +213,7 @@ class incremental_evaluator {
       if constexpr (span_renderer<Renderer>) {
         redraw_pending();
       } else {
-        fill_region(p, dirty, pending_spans_, no_model_depth);
+        clear_region(p, dirty, pending_spans_);
         for (std::size_t i = 0; i < pending_parts_.size(); ++i) Renderer::draw(pending_parts_[i], p, dirty);
       }
       pending_terms_ = terms_ + change(dirty, pending_spans_);
@@ -357,20 +356,7 @@ class incremental_evaluator {
   ARTICULATE_ALWAYS_INLINE void redraw_pending_body() {
     const row_spans& region = pending_spans_;
     image_view<float> depth = camera_view(pending_);
-    // Clear the region. Its runs are whole column blocks (the last one of a row at the
-    // image's right edge reaches into the padding, which holds no_model_depth too); whole
-    // vectors, which compilers do not emit for this loop at -O2.
-    for (index_t y = region.first_row(); y < region.last_row(); ++y) {  // no for_each_run: see accumulate
-      const auto [x0, x1] = region.row(y);
-      float* row = depth.row(y);
-#if defined(__GNUC__)
-      using block = detail::vector_of<float, 4 * column_block>::type;
-      const block empty = block{} + no_model_depth;
-      for (index_t x = x0; x < x1; x += column_block) std::memcpy(row + x, &empty, sizeof empty);
-#else
-      std::fill(row + x0, row + x1, no_model_depth);
-#endif
-    }
+    clear_blocks(depth, region);
     const rect box = region_bounds(region);
     for (std::size_t i = 0; i < pending_parts_.size(); ++i) {
       if (intersect(Renderer::bounds(pending_parts_[i]), box).empty()) continue;
@@ -391,12 +377,25 @@ class incremental_evaluator {
     else
       return box.area();
   }
-  static void fill_region(image_view<float> depth, const rect& box, const row_spans& spans, float value) {
-    const auto fill = [&](index_t y, index_t x0, index_t x1) { std::fill(depth.row(y) + x0, depth.row(y) + x1, value); };
+  // Sets the dirty region (`spans` with a span_renderer, else `box`) to no_model_depth.
+  static void clear_region(image_view<float> depth, const rect& box, const row_spans& spans) {
     if constexpr (span_renderer<Renderer>)
-      for_each_run(spans, fill);
+      clear_blocks(depth, spans);
     else
-      for_each_run(box, fill);
+      for_each_run(box, [&](index_t y, index_t x0, index_t x1) {
+        std::fill(depth.row(y) + x0, depth.row(y) + x1, no_model_depth);
+      });
+  }
+  // Sets an aligned region (whole column blocks; the last one of a row at the image's
+  // right edge reaches into the padding, which holds no_model_depth too) to
+  // no_model_depth, block by block: a fill of a constant 8 floats becomes vector stores
+  // at -O2 too, a run of unknown length does not (13% of a full evaluation there).
+  ARTICULATE_ALWAYS_INLINE static void clear_blocks(image_view<float> depth, const row_spans& region) {
+    for (index_t y = region.first_row(); y < region.last_row(); ++y) {  // no for_each_run: see accumulate
+      const auto [x0, x1] = region.row(y);
+      float* row = depth.row(y);
+      for (index_t x = x0; x < x1; x += column_block) std::fill_n(row + x, column_block, no_model_depth);
+    }
   }
   // The likelihood's sums over the dirty region: over the row_spans directly when the
   // likelihood takes them, else run by run (each run a one-row rectangle).
