@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 using namespace articulate;
 
@@ -63,4 +64,20 @@ TEST_CASE("bad cameras throw naming the field") {
   CHECK_THROWS_NAMING(pinhole_camera::from_horizontal_fov(0, 10, 1.0), "width");
   CHECK_THROWS_NAMING(pinhole_camera::from_horizontal_fov(10, 0, 1.0), "height");
   CHECK_THROWS_NAMING((pinhole_camera{1, 1, 0, 0, 10, 10}.scaled(0)), "factor");
+}
+
+TEST_CASE("nearest_index is std::lround, inline") {
+  random_engine engine(11);
+  std::vector<double> values = {0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.49999999999999994, -0.49999999999999994,
+                                std::nextafter(0.5, 1.0), std::nextafter(-0.5, -1.0), 4503599627370495.5,
+                                -4503599627370495.5, 9007199254740993.0, 1e18, -1e18};
+  for (int i = 0; i < 20000; ++i) {
+    const double v = (uniform01(engine) - 0.5) * std::pow(2.0, static_cast<double>(uniform_index(engine, 60)));
+    values.push_back(v);
+    values.push_back(std::floor(v) + 0.5);  // exact halves
+  }
+  for (const double v : values) REQUIRE(nearest_index(v) == std::lround(v));
+  // Outside the range (and NaN): below every pixel index, so no image holds it.
+  for (const double v : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), -1e300, 1e300})
+    CHECK(nearest_index(v) == std::numeric_limits<index_t>::min());
 }

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include <cmath>
+#include <limits>
 
 namespace articulate {
 
@@ -29,6 +30,17 @@ using point3d = Eigen::Vector3d;  ///< camera coordinates in metres
 template <class Real>
 constexpr bool has_depth(Real depth) noexcept {
   return std::isfinite(depth) && depth > Real(0);
+}
+
+/// The pixel index nearest to the coordinate v (halves away from zero): std::lround(v),
+/// computed inline (lround is a library call, and the detectors round every sample of
+/// their templates). A NaN or |v| >= 2^62 gives the lowest index_t, which no image holds
+/// (what lround returns for them on x86-64).
+[[nodiscard]] constexpr index_t nearest_index(double v) noexcept {
+  if (!(v < 0x1p62 && v > -0x1p62)) return std::numeric_limits<index_t>::min();
+  const auto t = static_cast<index_t>(v);          // towards zero, exact
+  const double rest = v - static_cast<double>(t);  // exact, in (-1, 1)
+  return t + (rest >= 0.5 ? 1 : 0) - (rest <= -0.5 ? 1 : 0);
 }
 
 }  // namespace articulate

@@ -79,13 +79,13 @@ namespace detail {
 
 /// Depth at the rounded pixel, or 0 outside the image / without a measurement.
 inline double depth_at(const depth_features& f, const point2d& p) {
-  const index_t x = static_cast<index_t>(std::lround(p.x())), y = static_cast<index_t>(std::lround(p.y()));
+  const index_t x = nearest_index(p.x()), y = nearest_index(p.y());
   if (x < 0 || y < 0 || x >= f.depth.cols() || y >= f.depth.rows()) return 0.0;
   return f.depth(y, x);
 }
 
 inline bool foreground_at(const depth_features& f, const point2d& p, const image<std::uint8_t>* exclude) {
-  const index_t x = static_cast<index_t>(std::lround(p.x())), y = static_cast<index_t>(std::lround(p.y()));
+  const index_t x = nearest_index(p.x()), y = nearest_index(p.y());
   if (!f.is_foreground(x, y)) return false;
   return exclude == nullptr || (*exclude)(y, x) == 0;
 }
@@ -112,7 +112,7 @@ inline bool foreground_at(const depth_features& f, const point2d& p, const image
       on += detail::foreground_at(f, axis, nullptr);
       for (const double side : {-1.0, 1.0}) {
         const Eigen::Vector2d p = axis + side * half_width_px * normal;
-        const index_t x = static_cast<index_t>(std::lround(p.x())), y = static_cast<index_t>(std::lround(p.y()));
+        const index_t x = nearest_index(p.x()), y = nearest_index(p.y());
         sum += (x >= 0 && y >= 0 && x < f.depth.cols() && y < f.depth.rows())
                    ? std::min<double>(f.edge_distance(y, x), length_px)
                    : length_px;
@@ -192,14 +192,15 @@ inline void mark_cylinder_pixels(const depth_features& f, const point3d& a, cons
             std::to_string(exclude->cols()) + "x" + std::to_string(exclude->rows()));
   const double scale = static_cast<double>(w) / 176.0;
   const double step = std::max(1.0, options.position_step * scale);
+  std::vector<Eigen::Vector2d> directions;  // the orientations, computed once (not per position)
+  for (double a = 0; a < std::numbers::pi - 1e-9; a += options.angle_step) directions.emplace_back(std::cos(a), std::sin(a));
   std::vector<forearm_candidate> all;
   for (double yc = 0; yc < static_cast<double>(h); yc += step)
     for (double xc = 0; xc < static_cast<double>(w); xc += step) {
       const point2d centre(xc, yc);
       if (!detail::foreground_at(f, centre, exclude)) continue;
       const double zc = detail::depth_at(f, centre);
-      for (double a = 0; a < std::numbers::pi - 1e-9; a += options.angle_step) {
-        const Eigen::Vector2d dir(std::cos(a), std::sin(a));
+      for (const Eigen::Vector2d& dir : directions) {
         const double half_px = 0.5 * f.camera.fx * options.forearm_length / zc;
         const point2d e0 = centre - half_px * dir, e1 = centre + half_px * dir;
         if (!detail::foreground_at(f, e0, exclude) || !detail::foreground_at(f, e1, exclude)) continue;

@@ -101,6 +101,11 @@ struct head_candidate {
   }
   interior.emplace_back(0.0, 0.0);
   const double outside_penalty = 10.0 * scale;
+  std::vector<double> tilt_cos, tilt_sin;  // per tilt, computed once (not per position)
+  for (int t = -tilts; t <= tilts; ++t) {
+    tilt_cos.push_back(std::cos(t * options.tilt_step));
+    tilt_sin.push_back(std::sin(t * options.tilt_step));
+  }
   for (double yc = 0; yc < static_cast<double>(h); yc += step) {
     for (double xc = 0; xc < static_cast<double>(w); xc += step) {
       const auto xi = static_cast<index_t>(xc), yi = static_cast<index_t>(yc);
@@ -112,7 +117,7 @@ struct head_candidate {
       best.score = std::numeric_limits<double>::infinity();
       for (int t = -tilts; t <= tilts; ++t) {
         const double tilt = t * options.tilt_step;
-        const double c = std::cos(tilt), s = std::sin(tilt);
+        const double c = tilt_cos[static_cast<std::size_t>(t + tilts)], s = tilt_sin[static_cast<std::size_t>(t + tilts)];
         // Ellipse axes: "right" (c, s) scaled by a, "down" (-s, c) scaled by b.
         auto place = [&](const Eigen::Vector2d& u) {
           return Eigen::Vector2d(xc + a * u.x() * c - b * u.y() * s, yc + a * u.x() * s + b * u.y() * c);
@@ -120,13 +125,13 @@ struct head_candidate {
         int inside = 0;
         for (const auto& u : interior) {
           const Eigen::Vector2d p = place(u);
-          inside += f.is_foreground(static_cast<index_t>(std::lround(p.x())), static_cast<index_t>(std::lround(p.y())));
+          inside += f.is_foreground(nearest_index(p.x()), nearest_index(p.y()));
         }
         if (inside < options.min_foreground * static_cast<double>(interior.size())) continue;
         double sum = 0;
         for (const auto& u : outline) {
           const Eigen::Vector2d p = place(u);
-          const index_t px = static_cast<index_t>(std::lround(p.x())), py = static_cast<index_t>(std::lround(p.y()));
+          const index_t px = nearest_index(p.x()), py = nearest_index(p.y());
           const bool in_image = px >= 0 && py >= 0 && px < w && py < h;
           sum += in_image ? std::min<double>(f.edge_distance(py, px), outside_penalty) : outside_penalty;
         }
