@@ -14,8 +14,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace articulate {
@@ -82,12 +84,19 @@ struct hand_candidate {
     for (index_t x = 0; x < w; ++x)
       if (mask(y, x) != 0) depths.emplace_back(f.depth(y, x), y * w + x);
   if (depths.empty()) return out;
-  std::sort(depths.begin(), depths.end());
-  const double median = depths[depths.size() / 2].first;
+  // The median (the middle of the (depth, index) order), then in that order only the
+  // pixels at least min_advance closer than it: the points a full sort would visit.
+  const auto middle = depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2);
+  std::nth_element(depths.begin(), middle, depths.end());
+  const double median = middle->first;
+  const auto close_end = std::partition(depths.begin(), depths.end(), [&](const std::pair<float, index_t>& e) {
+    return !(e.first > median - options.min_advance);
+  });
+  std::sort(depths.begin(), close_end);
   std::size_t closest = 0;
-  for (const auto& [d, i] : depths) {
+  for (auto it = depths.begin(); it != close_end; ++it) {
+    const auto [d, i] = *it;
     if (closest >= options.max_closest || out.size() >= options.max_candidates) break;
-    if (d > median - options.min_advance) break;
     const point2d p(static_cast<double>(i % w), static_cast<double>(i / w));
     if (far_from_kept(p)) {
       out.push_back({p, d, hand_source::closest_point});
