@@ -2,6 +2,8 @@
 //   BM_render_score_full/WxH         full render + score of a pose from scratch
 //   BM_render_score_incremental/WxH  single-limb move proposals on the committed pose
 //                                    (dirty-region re-render + re-score)
+//   BM_render_propose/{hand,elbow,neck}  one rejected proposal moving that joint by ~3 cm
+//                                    (176x144 only)
 // at 176x144 (the SR3000 of ch. 7, 47.5 deg horizontal field of view) and 320x240
 // (57 deg, Kinect-like). The body stands at ~2 m; the observed frame is a slightly
 // different pose rendered with 1 cm depth noise, 2% holes and a wall at 3.5 m.
@@ -120,11 +122,43 @@ void incremental(benchmark::State& state, index_t w, index_t h) {
   state.counters["ratio_vs_full"] = inc_rate / full_rate;
 }
 
+// The cost of one rejected proposal by what it moves, at 176x144: a hand (its forearm and
+// hand square change), an elbow (upper arm, forearm) or the lower neck (head, torso, both
+// upper arms: the dirty region is most of the body). The `pixels` counter is the dirty
+// region's area, so time against pixels separates the per-proposal and per-pixel costs.
+void propose_moving(benchmark::State& state, int what) {
+  scene s = make_scene(176, 144);
+  incremental_evaluator<> ev(s.camera, s.likelihood);
+  ev.reset(s.base);
+  random_engine g(7);
+  std::vector<upper_body> moves;
+  for (int k = 0; k < 256; ++k) {
+    upper_body b = s.base;
+    Eigen::Vector3d& joint = what == 0 ? b.pose.hand_l : what == 1 ? b.pose.elbow_l : b.pose.lower_neck;
+    joint += Eigen::Vector3d(normal(g, 0.0, 0.03), normal(g, 0.0, 0.03), normal(g, 0.0, 0.03));
+    moves.push_back(b);
+  }
+  double pixels = 0;
+  for (const auto& m : moves) {
+    pixels += static_cast<double>(ev.propose_result(m).pixels);
+    ev.reject();
+  }
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(ev.propose(moves[i++ % moves.size()]));
+    ev.reject();
+  }
+  state.counters["pixels"] = pixels / static_cast<double>(moves.size());
+}
+
 const int registered = [] {
   benchmark::RegisterBenchmark("BM_render_score_full/176x144", full, 176, 144);
   benchmark::RegisterBenchmark("BM_render_score_full/320x240", full, 320, 240);
   benchmark::RegisterBenchmark("BM_render_score_incremental/176x144", incremental, 176, 144);
   benchmark::RegisterBenchmark("BM_render_score_incremental/320x240", incremental, 320, 240);
+  benchmark::RegisterBenchmark("BM_render_propose/hand", propose_moving, 0);
+  benchmark::RegisterBenchmark("BM_render_propose/elbow", propose_moving, 1);
+  benchmark::RegisterBenchmark("BM_render_propose/neck", propose_moving, 2);
   return 0;
 }();
 }  // namespace

@@ -45,6 +45,9 @@ concept depth_renderer = requires(const R& r, const typename R::body_type& body,
 ///    inside `clip` (a rect) that draw() writes, and for no other pixel;
 ///  - R::shade(part, row, y, x0, x1) lowers row[x] (row = pointer to the first pixel of
 ///    row y) to the part's depth for x in [x0, x1), exactly as draw() does there.
+/// Optionally, R::shade_in_blocks(part, row, y, x0, x1) with a constant R::shade_block does
+/// what shade() does but may read and rewrite unchanged every pixel of the shade_block-pixel
+/// blocks the run touches (the evaluator's rows are padded for it): whole masked vectors.
 template <class R>
 concept span_renderer = depth_renderer<R> &&
     requires(const typename R::parts_type& parts, const rect& clip, float* row, index_t y,
