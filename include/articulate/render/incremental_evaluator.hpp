@@ -82,7 +82,7 @@ class incremental_evaluator {
   using result_type = evaluation_result<terms_type>;
 
   /// `likelihood` must already hold a frame of the camera's size. Call reset() before
-  /// the first propose(). Allocates three camera-sized float buffers.
+  /// the first propose(). Allocates three camera-sized float buffers (rows padded to whole 8-pixel blocks).
   incremental_evaluator(const pinhole_camera& camera, Likelihood likelihood, Renderer renderer = {})
       : camera_(camera), likelihood_(std::move(likelihood)), renderer_(std::move(renderer)) {
     constexpr std::string_view where = "articulate::incremental_evaluator";
@@ -275,10 +275,10 @@ class incremental_evaluator {
   // (a limb's row) cost more than the extra pixels.
   static constexpr index_t column_block = 8;
   // A rendering buffer as a camera-sized view (its rows are padded to whole column blocks).
-  [[nodiscard]] image_view<float> camera_view(image<float>& depth) const noexcept {
+  [[nodiscard]] image_view<float> camera_view(image<float>& depth) const {
     return image_view<float>(depth.data(), camera_.width, camera_.height, depth.cols());
   }
-  [[nodiscard]] image_view<const float> camera_view(const image<float>& depth) const noexcept {
+  [[nodiscard]] image_view<const float> camera_view(const image<float>& depth) const {
     return image_view<const float>(depth.data(), camera_.width, camera_.height, depth.cols());
   }
   // The image's full rows that `r` spans: the frame for a region that align_columns may widen.
