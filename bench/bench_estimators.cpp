@@ -47,7 +47,7 @@ void BM_range_tracker_frame(benchmark::State& state) {
   // before timing, so every timed frame is tracked from the previous pose.
   (void)tracker.track(image_view<const float>(s.frames[0]));
   std::size_t frame = 1;
-  double detect = 0, mcmc = 0, other = 0, evaluations = 0;
+  double detect = 0, mcmc = 0, other = 0, evaluations = 0, pixels = 0;
   for (auto _ : state) {
     const range_frame_result r = tracker.track(image_view<const float>(s.frames[frame]));
     benchmark::DoNotOptimize(r.energy);
@@ -55,6 +55,7 @@ void BM_range_tracker_frame(benchmark::State& state) {
     mcmc += r.timing.mcmc_ms;
     other += r.timing.other_ms;
     evaluations += static_cast<double>(r.evaluations);
+    pixels += static_cast<double>(r.dirty_pixels);
     frame = (frame + 1) % s.frames.size();
   }
   const double n = static_cast<double>(state.iterations());
@@ -63,6 +64,7 @@ void BM_range_tracker_frame(benchmark::State& state) {
   state.counters["mcmc_ms"] = mcmc / n;
   state.counters["other_ms"] = other / n;
   state.counters["evaluations"] = evaluations / n;
+  state.counters["dirty_px_per_eval"] = evaluations > 0 ? pixels / evaluations : 0.0;
 }
 
 }  // namespace

@@ -118,6 +118,11 @@ TEST_CASE("same seed, same poses; 1 and 2 threads of chains give the same poses"
     REQUIRE(ra.status == range_status::tracking);
     CHECK(to_parameters(ra.pose) == to_parameters(rb.pose));
     CHECK(ra.energy == rb.energy);
+    // The dirty-pixel count is the chains' sum, the same with threads; every proposal
+    // re-renders at most the frame, and the body's proposals re-render something.
+    CHECK(ra.dirty_pixels == rb.dirty_pixels);
+    CHECK(ra.dirty_pixels > ra.evaluations);
+    CHECK(ra.dirty_pixels <= ra.evaluations * static_cast<std::size_t>(s.camera.width * s.camera.height));
   }
 }
 

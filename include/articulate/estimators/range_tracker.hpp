@@ -167,6 +167,9 @@ struct range_frame_result {
   double log_posterior = -std::numeric_limits<double>::infinity();
   std::size_t head_candidates = 0, hand_candidates = 0, forearm_candidates = 0;
   std::size_t evaluations = 0;
+  /// Pixels the frame's proposals re-rendered and re-scored (their dirty regions), summed:
+  /// dirty_pixels / evaluations is what one MCMC iteration costs in pixels.
+  std::size_t dirty_pixels = 0;
   double acceptance_rate = 0;
   double max_depth = 0;        ///< D_max used for the frame
   range_timing timing;
@@ -353,6 +356,7 @@ class range_tracker {
     rest.steps.erase(rest.steps.begin());
     double mcmc_ms = 0, detect_ms = ms(t0, t1) + ms(t1, t2);
     std::size_t evaluations = 0, accepted = 0, iterations = 0;
+    std::vector<std::size_t> chain_pixels(chains, 0);
 
     auto run = [&](const mh_schedule& schedule, const Eigen::VectorXd& from, std::uint64_t phase) {
       std::vector<mh_result<Eigen::VectorXd>> results(chains);
@@ -360,7 +364,7 @@ class range_tracker {
       exec_.for_each_index(chains, [&](std::size_t c) {
         evaluators[c].emplace(work_camera_, likelihood, renderer_);
         random_engine engine = make_stream(options_.seed, (frame * 4 + phase) * 64 + c);
-        results[c] = run_chain(*evaluators[c], schedule, from, data, engine);
+        results[c] = run_chain(*evaluators[c], schedule, from, data, engine, chain_pixels[c]);
       });
       std::size_t best = 0;
       for (std::size_t c = 0; c < results.size(); ++c) {
@@ -402,6 +406,7 @@ class range_tracker {
     result.log_posterior = final_result.best_log_target;
     result.energy = -(final_result.best_log_target - prior_.log_prior(result.pose, work_camera_));
     result.evaluations = evaluations;
+    for (const std::size_t px : chain_pixels) result.dirty_pixels += px;
     result.acceptance_rate = iterations ? static_cast<double>(accepted) / static_cast<double>(iterations) : 0.0;
     result.timing.detect_ms = detect_ms;
     result.timing.mcmc_ms = mcmc_ms;
@@ -536,7 +541,7 @@ class range_tracker {
 
   mh_result<Eigen::VectorXd> run_chain(evaluator_type& evaluator, const mh_schedule& schedule,
                                        const Eigen::VectorXd& from, const std::shared_ptr<const range_move_data>& data,
-                                       random_engine& engine) const {
+                                       random_engine& engine, std::size_t& dirty_pixels) const {
     proposal_mixture<Eigen::VectorXd, random_engine> moves;
     moves_.add_moves(moves, data);
 
@@ -550,7 +555,9 @@ class range_tracker {
       pending_rendered = false;
       if (!std::isfinite(lp) || !x.allFinite()) return -std::numeric_limits<double>::infinity();
       pending_rendered = true;
-      return -evaluator.propose(upper_body{pose, shape}) + lp;
+      const auto r = evaluator.propose_result(upper_body{pose, shape});
+      dirty_pixels += static_cast<std::size_t>(r.pixels);
+      return -r.energy + lp;
     };
     auto observer = [&](const mh_step_info<Eigen::VectorXd>& step) {
       if (step.accepted && pending_rendered) evaluator.accept();
