@@ -4,6 +4,8 @@
 //                                    (dirty-region re-render + re-score)
 //   BM_render_propose/{hand,elbow,neck}  one rejected proposal moving that joint by ~3 cm
 //                                    (176x144 only)
+//   BM_range_likelihood_change/blocks_per_row:N  the likelihood pass alone over ~4,000
+//                                    pixels in rows of N 8-pixel blocks
 // at 176x144 (the SR3000 of ch. 7, 47.5 deg horizontal field of view) and 320x240
 // (57 deg, Kinect-like). The body stands at ~2 m; the observed frame is a slightly
 // different pose rendered with 1 cm depth noise, 2% holes and a wall at 3.5 m.
@@ -16,10 +18,14 @@
 #include <articulate/render/cylinder_renderer.hpp>
 #include <articulate/render/incremental_evaluator.hpp>
 #include <articulate/render/range_likelihood.hpp>
+#include <articulate/render/row_spans.hpp>
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
+#include <string>
 #include <vector>
 
 using namespace articulate;
@@ -151,6 +157,25 @@ void propose_moving(benchmark::State& state, int what) {
   state.counters["pixels"] = pixels / static_cast<double>(moves.size());
 }
 
+// The likelihood pass alone (score_change against stored terms, as a proposal runs it)
+// over about 4,000 pixels in rows of 1, 3 or 20 whole 8-pixel blocks: the per-pixel floor
+// of the kernel (long rows) and what short rows add. items_per_second counts pixels.
+void likelihood_change_rows(benchmark::State& state, index_t blocks) {
+  scene s = make_scene(176, 144);
+  image<float> rendered(144, 176);
+  render_depth(cylinder_renderer{}, s.base, s.camera, view(rendered));
+  range_likelihood::pixel_terms stored = s.likelihood.make_pixel_terms();
+  (void)s.likelihood.store_terms(view(rendered), rect{0, 0, 176, 144}, stored);
+  image<float> moved(144, 176);
+  render_depth(cylinder_renderer{}, s.moves[0], s.camera, view(moved));
+  row_spans region;
+  region.reset(rect{0, 0, 176, 144});
+  const index_t rows = std::min<index_t>(144, 4000 / (8 * blocks));
+  for (index_t y = 0; y < rows; ++y) region.add(y, 8 * (y % 4), 8 * (y % 4 + blocks));
+  for (auto _ : state) benchmark::DoNotOptimize(s.likelihood.score_change(stored, view(moved), region));
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(region.area()));
+}
+
 const int registered = [] {
   benchmark::RegisterBenchmark("BM_render_score_full/176x144", full, 176, 144);
   benchmark::RegisterBenchmark("BM_render_score_full/320x240", full, 320, 240);
@@ -159,6 +184,9 @@ const int registered = [] {
   benchmark::RegisterBenchmark("BM_render_propose/hand", propose_moving, 0);
   benchmark::RegisterBenchmark("BM_render_propose/elbow", propose_moving, 1);
   benchmark::RegisterBenchmark("BM_render_propose/neck", propose_moving, 2);
+  for (const index_t blocks : {1, 3, 20})
+    benchmark::RegisterBenchmark(("BM_range_likelihood_change/blocks_per_row:" + std::to_string(blocks)).c_str(),
+                                 likelihood_change_rows, blocks);
   return 0;
 }();
 }  // namespace
