@@ -398,17 +398,18 @@ class range_likelihood {
     std::memcpy(&k, p.k + x, sizeof k);
     std::memcpy(&wq, p.wq + x, sizeof wq);
     const vi rb = reinterpret_cast<vi>(r), ob = reinterpret_cast<vi>(o);
-    const vi drawn = rb < inf_bits;  // all ones / all zeros
-    const vi rendered_fg = (rb < c.dmax_bits) & 1;
-    const vi observed_fg = (ob < c.dmax_bits) & 1;
+    const vi drawn = rb < inf_bits;  // all ones / all zeros, as every condition here
+    const vi rendered_fg = rb < c.dmax_bits;
+    const vi observed_fg = ob < c.dmax_bits;
     const vi empty_q = wq & (ob < inf_bits);  // w_i where measured
     const vi diff_bits = reinterpret_cast<vi>(r - o) & 0x7fffffff;  // |R - I|: inf, or NaN
     const vi hit = diff_bits < c.t_bits;
     const vf dh = reinterpret_cast<vf>(diff_bits & hit);
-    const vi qd = __builtin_convertvector(dh * dh * k + 0.5f, vi);
+    const vi qd = __builtin_convertvector(dh * dh * k + 0.5f, vi);  // 0 where it misses (dh = 0)
     const vi mq = wq & ~hit;
-    const vi dq = (qd & hit) + mq;
-    vi s = drawn & ((rendered_fg ^ observed_fg) - observed_fg);
+    const vi dq = qd + mq;
+    // pixel()'s (r ^ o) - o on 0/1 flags is o - (r ^ o) on 0/-1 masks.
+    vi s = drawn & (observed_fg - (rendered_fg ^ observed_fg));
     vi d = drawn & (dq - empty_q);
     vi m = drawn & (mq - empty_q);
     if constexpr (P == pass::store) {
