@@ -407,11 +407,12 @@ class range_likelihood {
     const vf dh = reinterpret_cast<vf>(diff_bits & hit);
     const vi qd = __builtin_convertvector(dh * dh * k + 0.5f, vi);  // 0 where it misses (dh = 0)
     const vi mq = wq & ~hit;
-    const vi dq = qd + mq;
     // pixel()'s (r ^ o) - o on 0/1 flags is o - (r ^ o) on 0/-1 masks.
     vi s = drawn & (observed_fg - (rendered_fg ^ observed_fg));
-    vi d = drawn & (dq - empty_q);
     vi m = drawn & (mq - empty_q);
+    // pixel()'s drawn & (qd + mq - empty_q): qd is 0 where the pixel misses, and a pixel
+    // that hits is drawn.
+    vi d = m + qd;
     if constexpr (P == pass::store) {
       std::memcpy(p.os + x, &s, sizeof s);
       std::memcpy(p.od + x, &d, sizeof d);
