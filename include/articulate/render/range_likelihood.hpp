@@ -407,8 +407,9 @@ class range_likelihood {
     const vf dh = reinterpret_cast<vf>(diff_bits & hit);
     const vi qd = __builtin_convertvector(dh * dh * k + 0.5f, vi);  // 0 where it misses (dh = 0)
     const vi mq = wq & ~hit;
-    // pixel()'s (r ^ o) - o on 0/1 flags is o - (r ^ o) on 0/-1 masks.
-    vi s = drawn & (observed_fg - (rendered_fg ^ observed_fg));
+    // pixel()'s drawn & ((r ^ o) - o) on 0/1 flags is o - (r ^ o) on 0/-1 masks (a pixel
+    // not drawn is not rendered foreground, so its change is 0 without the mask).
+    vi s = observed_fg - (rendered_fg ^ observed_fg);
     vi m = drawn & (mq - empty_q);
     // pixel()'s drawn & (qd + mq - empty_q): qd is 0 where the pixel misses, and a pixel
     // that hits is drawn.
