@@ -236,7 +236,9 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   };
   std::vector<edge_state> edges;
   // One single-partial merge (the fusion below): the offers of one parent pixel p and child
-  // edge, a min-heap of (score, offer) keys over them, and where the kept entries go.
+  // edge, a min-heap of (score, offer) keys over them, and where the kept entries go. It
+  // has one caller, but stays a lambda over a job: written inline in the pixel loop, the
+  // single-image search ran 8-13 % slower (84-85 against 92-96 ms, interleaved runs).
   struct merge_job {
     edge_state* edge = nullptr;
     std::size_t k = 0;  // the child's index among the parent's children
