@@ -332,6 +332,18 @@ TEST_CASE("cylinder_renderer: shade_in_blocks shades exactly the run, as shade()
     }
   }
   CHECK(runs > 2000);
+  // A run starting before the row's first pixel shades from pixel 0 and writes nothing
+  // before the row (a guard block in front of it stays untouched).
+  const auto parts = renderer.project(random_body(g, 1.0, 2.5, 0.1), cam);
+  for (const depth_part& part : parts) {
+    if (part.bounds.empty()) continue;
+    const index_t y = part.bounds.y;
+    std::vector<float> guarded(static_cast<std::size_t>(block + padded), 7.0f);
+    std::vector<float> expected = guarded;
+    cylinder_renderer::shade(part, expected.data() + block, y, 0, 20);
+    cylinder_renderer::shade_in_blocks(part, guarded.data() + block, y, -13, 20);
+    CHECK(guarded == expected);
+  }
 }
 
 TEST_CASE("cylinder_renderer: behind the camera and clipping at the near plane") {

@@ -200,6 +200,12 @@ TEST_CASE("limb_occupancy::least_exceeding: a count exceeds the threshold exactl
     }
   }
   CHECK(limb_occupancy::least_exceeding(5, 1e300) == std::numeric_limits<std::int64_t>::max());
+  CHECK(limb_occupancy::least_exceeding(5, std::numeric_limits<double>::quiet_NaN()) ==
+        std::numeric_limits<std::int64_t>::max());
+  CHECK(limb_occupancy::least_exceeding(5, -0.5) == 0);
+  // n < 1 has no answer (a negative n would make the search run forever): it throws.
+  CHECK_THROWS_NAMING(limb_occupancy::least_exceeding(0, 0.5), "n");
+  CHECK_THROWS_NAMING(limb_occupancy::least_exceeding(-4, 0.5), "n");
 }
 
 TEST_CASE("sequence_admission::admit_row equals its one-pair answers (windows, motion, locks)") {

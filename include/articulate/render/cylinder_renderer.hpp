@@ -148,13 +148,15 @@ class cylinder_renderer {
   /// Pixels per block of shade_in_blocks().
   static constexpr index_t shade_block = 8;  // the lane count of the vectors below
 
-  /// shade() of the run [x0, x1) (0 <= x0), which may read and rewrite unchanged every
-  /// pixel of the blocks of shade_block pixels it touches, columns [x0 rounded down,
-  /// x1 rounded up to a multiple of shade_block): they must be addressable and not
-  /// written concurrently. Whole masked vectors, without the scalar remainders that cost
-  /// more than the pixels on a limb's short runs; the same values as shade().
+  /// shade() of the run [x0, x1), which may read and rewrite unchanged every pixel of the
+  /// blocks of shade_block pixels it touches, columns [x0 rounded down, x1 rounded up to a
+  /// multiple of shade_block): they must be addressable and not written concurrently.
+  /// Columns before 0 are not in the row and are left out. Whole masked vectors, without the
+  /// scalar remainders that cost more than the pixels on a limb's short runs; the same
+  /// values as shade().
   ARTICULATE_ALWAYS_INLINE static void shade_in_blocks(const depth_part& part, float* row, index_t y, index_t x0,
                                                        index_t x1) noexcept {
+    x0 = std::max<index_t>(x0, 0);
 #if defined(__GNUC__)
     using vf = detail::vector_of<float, 4 * shade_block>::type;
     using vi = detail::vector_of<std::int32_t, 4 * shade_block>::type;

@@ -169,9 +169,11 @@ class limb_occupancy {
     const std::int32_t box = area_(y1, x1) - area_(y0, x1) - area_(y1, x0) + area_(y0, x0);
     return static_cast<double>(box) / static_cast<double>(n) > threshold;
   }
-  /// The least integer c >= 0 with double(c) / double(n) > threshold (n >= 1): a count
-  /// exceeds the threshold exactly when it is >= c, since division by n is monotone.
+  /// The least integer c >= 0 with double(c) / double(n) > threshold: a count exceeds the
+  /// threshold exactly when it is >= c, since division by n is monotone. The maximum
+  /// int64 when no count does (a NaN or huge threshold). Throws naming `n` unless n >= 1.
   [[nodiscard]] static std::int64_t least_exceeding(index_t n, double threshold) {
+    require(n >= 1, "articulate::search::limb_occupancy::least_exceeding", "n", "must be >= 1", n);
     const double nd = static_cast<double>(n);
     const double guess = std::floor(threshold * nd);
     if (!(guess < 9.0e15)) return std::numeric_limits<std::int64_t>::max();  // nothing exceeds
