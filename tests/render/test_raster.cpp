@@ -218,14 +218,18 @@ TEST_CASE("raster: snap refuses non-finite points and the guard band; squares") 
   CHECK_FALSE(raster::snap(3e6, 0, p));
   CHECK(raster::snap(-1.5, 2.25, p));
   CHECK(p == fixed_point{-384, 576});
-  // The inline rounding agrees with std::llround on halves and on random values in the
-  // guard band (the two may differ only within 2^-53 of a half).
-  for (const double v : {0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.0, -0.0, 3.0, -7.25})
-    CHECK(raster::round_half_away(v) == std::llround(v));
+  // Snapping rounds to the nearest 1/256 pixel as std::llround does, halves away from zero,
+  // on halves and on random points in the guard band.
+  for (const double v : {0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.0, -0.0, 3.0, -7.25, 0.49999999999999994}) {
+    REQUIRE(raster::snap(v / 256.0, 0.0, p));
+    CHECK(p.x == std::llround(v));
+  }
   random_engine g(3);
   for (int i = 0; i < 10000; ++i) {
-    const double v = uniform(g, -raster::guard_band * 256, raster::guard_band * 256);
-    REQUIRE(raster::round_half_away(v) == std::llround(v));
+    const double x = uniform(g, -raster::guard_band, raster::guard_band), y = uniform(g, -raster::guard_band, raster::guard_band);
+    REQUIRE(raster::snap(x, y, p));
+    REQUIRE(p.x == std::llround(x * 256.0));
+    REQUIRE(p.y == std::llround(y * 256.0));
   }
   // Square [1.5, 4.5) x [2, 3): centres x = 2, 3, 4 and y = 2.
   CHECK(raster::square_pixels(3.0, 2.5, 1.5, 0.5) == rect{2, 2, 3, 1});

@@ -144,7 +144,7 @@ class range_likelihood {
                                            static_cast<double>(edges(y, x)));
         observed_(y, x) = valid ? d : no_depth;
         depth_scale_(y, x) = static_cast<float>(wi / (t * t * range_terms::quantum));
-        weight_q_(y, x) = static_cast<std::int32_t>(raster::round_half_away(wi / range_terms::quantum));  // = lround, inline
+        weight_q_(y, x) = static_cast<std::int32_t>(nearest_index(wi / range_terms::quantum));
         const std::int32_t empty_q = valid ? weight_q_(y, x) : 0;  // phi_d and phi_dt quanta, nothing drawn
         foreground_(y, x) = (valid && d < dmax) ? 1 : 0;
         empty_.silhouette += foreground_(y, x);

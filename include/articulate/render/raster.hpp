@@ -51,18 +51,14 @@ struct fixed_point {
   return (a % b != 0 && a > 0) ? q + 1 : q;
 }
 
-/// v rounded to the nearest integer, halves away from zero, for |v| < 2^52 (inline
-/// truncations: std::llround is a library call, and snapping is on the per-proposal path).
-[[nodiscard]] constexpr std::int64_t round_half_away(double v) noexcept {
-  return v >= 0 ? static_cast<std::int64_t>(v + 0.5) : -static_cast<std::int64_t>(0.5 - v);
-}
-
 /// Snaps an image point to the fixed-point grid; false when it is not finite or lies
 /// outside the guard band.
 [[nodiscard]] inline bool snap(double x, double y, fixed_point& out) noexcept {
   if (!(std::fabs(x) < guard_band) || !(std::fabs(y) < guard_band)) return false;
-  out.x = round_half_away(x * static_cast<double>(subpixel_scale));
-  out.y = round_half_away(y * static_cast<double>(subpixel_scale));
+  // Rounded inline (coordinates.hpp: std::lround is a library call, and snapping is on the
+  // per-proposal path).
+  out.x = nearest_index(x * static_cast<double>(subpixel_scale));
+  out.y = nearest_index(y * static_cast<double>(subpixel_scale));
   return true;
 }
 
