@@ -180,7 +180,9 @@ void BM_search_sequence_frame(benchmark::State& state) {
 BENCHMARK(BM_search_sequence_frame)->Name("BM_search_sequence_frame/640x480")->Unit(benchmark::kMillisecond);
 
 // The part-cost kernel alone (eq. 4.8 over the hand rectangles): every hand offset for a
-// row of 192 elbow pixels, one parent at a time (arg 0) or batched per offset (arg 1).
+// row of 192 elbow pixels, one parent at a time (arg 0), batched per offset (arg 1), or all
+// offsets of the row at once as the search does (arg 2: score_block, summed by the
+// templates' plan).
 void BM_search_part_cost_row(benchmark::State& state) {
   const problem pb(draw(truth(), 7));
   const auto model = reference_model();
@@ -190,6 +192,11 @@ void BM_search_part_cost_row(benchmark::State& state) {
   std::vector<float> out(192 * offs.size());
   const bool batched = state.range(0) != 0;
   for (auto _ : state) {
+    if (state.range(0) == 2) {
+      b.score_block(point2i(316, 232), 192, out.data(), static_cast<std::ptrdiff_t>(offs.size()));
+      benchmark::DoNotOptimize(out.data());
+      continue;
+    }
     for (std::size_t l = 0; l < offs.size(); ++l) {
       if (batched) {
         b.score_row(l, point2i(316, 232), 192, out.data() + l, static_cast<std::ptrdiff_t>(offs.size()));
@@ -202,7 +209,7 @@ void BM_search_part_cost_row(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(192 * offs.size()));
 }
-BENCHMARK(BM_search_part_cost_row)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_search_part_cost_row)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 void BM_search_growth_m(benchmark::State& state) {
   const problem pb(draw(truth(), 7));

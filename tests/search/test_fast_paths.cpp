@@ -13,6 +13,8 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <map>
+#include <utility>
 #include <vector>
 
 using namespace articulate;
@@ -124,17 +126,22 @@ TEST_CASE("the wide prefix-sum kernels equal the scalar loop bit for bit") {
     taps.push_back(static_cast<std::ptrdiff_t>(uniform_index(g, 2000)));
   }
   constexpr index_t lanes = search::detail::row_lanes;
-  double fast[lanes], portable[lanes], tail[lanes];
-  search::detail::row_chunk(data.data() + 5, taps.data(), taps.size(), fast);
-  search::detail::row_chunk_portable(data.data() + 5, taps.data(), taps.size(), portable);
-  search::detail::row_tail(data.data() + 5, taps.data(), taps.size(), 11, tail);
-  for (index_t i = 0; i < lanes; ++i) {
-    double s = 0.0;
-    for (std::size_t r = 0; r < taps.size(); r += 2)
-      s += data[static_cast<std::size_t>(5 + i + taps[r])] - data[static_cast<std::size_t>(5 + i + taps[r + 1])];
-    CHECK(same_bits(fast[i], s));
-    CHECK(same_bits(portable[i], s));
-    if (i < 11) CHECK(same_bits(tail[i], s));
+  // Without and with initial sums (a template derived from its base's).
+  double init[lanes];
+  for (auto& v : init) v = uniform(g, -1e3, 1e3);
+  for (const double* from : {static_cast<const double*>(nullptr), static_cast<const double*>(init)}) {
+    double fast[lanes], portable[lanes], tail[lanes];
+    search::detail::row_chunk(data.data() + 5, taps.data(), taps.size(), from, fast);
+    search::detail::row_chunk_portable(data.data() + 5, taps.data(), taps.size(), from, portable);
+    search::detail::row_tail(data.data() + 5, taps.data(), taps.size(), 11, from, tail);
+    for (index_t i = 0; i < lanes; ++i) {
+      double s = from != nullptr ? from[i] : 0.0;
+      for (std::size_t r = 0; r < taps.size(); r += 2)
+        s += data[static_cast<std::size_t>(5 + i + taps[r])] - data[static_cast<std::size_t>(5 + i + taps[r + 1])];
+      CHECK(same_bits(fast[i], s));
+      CHECK(same_bits(portable[i], s));
+      if (i < 11) CHECK(same_bits(tail[i], s));
+    }
   }
 }
 
@@ -345,4 +352,128 @@ TEST_CASE("sigma_threshold: integer squared distances take wprune's decisions ex
     CHECK(wrong == 0);
   }
   CHECK(search::detail::sigma_threshold(1e12) == std::numeric_limits<std::int64_t>::max());
+}
+
+namespace {
+// The pixels of a template, or of runs along rows / columns, counted with a sign.
+void add_pixels(std::map<std::pair<index_t, index_t>, int>& count, bool by_columns, const std::vector<limb_span>& runs,
+                int sign) {
+  for (const auto& r : runs)
+    for (index_t v = r.dx0; v <= r.dx1; ++v) count[by_columns ? std::pair(r.dy, v) : std::pair(v, r.dy)] += sign;
+}
+std::vector<point2i> clustered_offsets(random_engine& g, int n) {
+  std::vector<point2i> offs;
+  for (int k = 0; k < n; ++k)
+    offs.emplace_back(static_cast<index_t>(uniform_index(g, 41)) - 20, static_cast<index_t>(uniform_index(g, 41)) - 20);
+  return offs;
+}
+}  // namespace
+
+TEST_CASE("plan_limb_sums: every template is its base plus its plus runs minus its minus runs") {
+  random_engine g(17);
+  const polar_grid hand{45.0, 95.0, 6, 0.0, 2.0 * 3.14159265358979, 32};
+  for (const auto& [offs, width] : {std::pair(offsets(hand), 20.0), std::pair(clustered_offsets(g, 60), 5.5),
+                                    std::pair(clustered_offsets(g, 30), 1.0)}) {
+    const limb_template_set set(offs, width);
+    const auto& plan = set.plan;
+    REQUIRE(plan.order.size() == offs.size());
+    std::vector<int> seen(offs.size(), 0);
+    std::size_t derived = 0, runs = 0, planned = 0;
+    for (const auto l : plan.order) {
+      REQUIRE(l < offs.size());
+      ++seen[l];
+      const std::int32_t b = plan.base[l];
+      runs += set.templates[l].runs.size();
+      if (b < 0) {
+        planned += set.templates[l].runs.size();
+        continue;
+      }
+      ++derived;
+      CHECK(seen[static_cast<std::size_t>(b)] == 1);  // the base is summed first
+      const auto& d = plan.diff[l];
+      planned += d.plus.size() + d.minus.size() + 1;
+      std::map<std::pair<index_t, index_t>, int> count;
+      add_pixels(count, set.templates[static_cast<std::size_t>(b)].by_columns, set.templates[static_cast<std::size_t>(b)].runs, 1);
+      add_pixels(count, d.by_columns, d.plus, 1);
+      add_pixels(count, d.by_columns, d.minus, -1);
+      std::map<std::pair<index_t, index_t>, int> want;
+      add_pixels(want, set.templates[l].by_columns, set.templates[l].runs, 1);
+      std::erase_if(count, [](const auto& kv) { return kv.second == 0; });
+      CHECK(count == want);
+      for (const auto& [p, c] : want) {  // the box covers both templates
+        CHECK(p.first >= d.lo_x);
+        CHECK(p.first <= d.hi_x);
+        CHECK(p.second >= d.lo_y);
+        CHECK(p.second <= d.hi_y);
+      }
+    }
+    for (const int s : seen) CHECK(s == 1);
+    CHECK(derived > 0);
+    CHECK(planned < runs);
+  }
+  // The hands of the Fig. 4.3 model: 44 runs per rectangle, about 27 with the plan (the
+  // figure the README's search section quotes).
+  const limb_template_set set(offsets(hand), 20.0);
+  std::size_t runs = 0, planned = 0;
+  for (std::size_t l = 0; l < set.templates.size(); ++l) {
+    runs += set.templates[l].runs.size();
+    planned += set.plan.base[l] < 0 ? set.templates[l].runs.size()
+                                    : set.plan.diff[l].plus.size() + set.plan.diff[l].minus.size() + 1;
+  }
+  CHECK(static_cast<double>(runs) / 192.0 == doctest::Approx(44.4).epsilon(0.01));
+  CHECK(static_cast<double>(planned) / 192.0 < 28.0);
+}
+
+TEST_CASE("score_block equals the one-parent scorer bit for bit (planned sums, borders, strides, value ranges)") {
+  random_engine g(19);
+  const index_t w = 71, h = 52;
+  const polar_grid hand{9.0, 19.0, 3, 0.0, 2.0 * 3.14159265358979, 12};
+  for (const double magnitude : {1.0, 1e-30, 1e35}) {  // quantum 2^-14, 2^-24 (k = 24) and above 2^96
+    auto img = random_image(g, w, h);
+    for (index_t y = 0; y < h; ++y)
+      for (index_t x = 0; x < w; ++x) img(y, x) = static_cast<float>(img(y, x) * magnitude);
+    const rectangle_colour_cost detector(img);
+    for (const auto& offs : {offsets(hand), clustered_offsets(g, 45)}) {
+      for (const float width : {1.0f, 4.0f}) {
+        const auto b = detector.bind(offs, width);
+        const std::size_t L = offs.size();
+        for (const bool avx2 : {false, true}) {
+          allow_avx2(avx2);
+          for (int trial = 0; trial < 12; ++trial) {
+            const point2i p0(static_cast<index_t>(uniform_index(g, 100)) - 30,
+                             static_cast<index_t>(uniform_index(g, 72)) - 10);
+            const auto count = static_cast<index_t>(1 + uniform_index(g, 90));
+            const auto stride = static_cast<std::ptrdiff_t>(L + uniform_index(g, 3));
+            std::vector<float> out(static_cast<std::size_t>(count * stride), -7.0f);
+            b.score_block(p0, count, out.data(), stride);
+            for (index_t k = 0; k < count; ++k)
+              for (std::size_t l = 0; l < static_cast<std::size_t>(stride); ++l) {
+                const float got = out[static_cast<std::size_t>(k * stride) + l];
+                if (l < L) CHECK(same_bits(got, b(point2i(p0.x() + k, p0.y()), l)));
+                else CHECK(got == -7.0f);  // the stride's padding is left alone
+              }
+          }
+        }
+        allow_avx2(true);
+      }
+    }
+  }
+}
+
+TEST_CASE("template_block names its bad arguments") {
+  image<float> img(10, 10);
+  img.setConstant(0.5f);
+  const fixed_row_prefix_sums sums{image_view<const float>(img)};
+  const limb_template_set set({point2i(3, 1), point2i(1, 3)}, 2.0);
+  const auto c = sums.compile(set);
+  std::vector<std::uint32_t> scratch(fixed_row_prefix_sums::block_scratch(set, 40));
+  std::vector<float> out(80);
+  CHECK_THROWS_NAMING(sums.template_block(set, c, point2i(0, 0), -1, out.data(), 2, scratch.data()), "count");
+  const limb_template_set other({point2i(3, 1)}, 2.0);
+  CHECK_THROWS_NAMING(sums.template_block(set, sums.compile(other), point2i(0, 0), 40, out.data(), 2, scratch.data()),
+                      "c");
+  sums.template_block(set, c, point2i(0, 0), 40, out.data(), 2, scratch.data());
+  CHECK(out[0] == static_cast<float>(sums.template_sum(set.templates[0], point2i(0, 0))));
+  CHECK(out[1] == static_cast<float>(sums.template_sum(set.templates[1], point2i(0, 0))));
+  CHECK(out[0] > 0.0f);
 }

@@ -1,20 +1,15 @@
 #pragma once
 // Sums of a per-pixel image over the fixed-width limb rectangle Rect(x^i, x^j, w^ij)
-// (thesis Fig. 4.1c, eq. 4.8, 4.11 and P_limb of sec. 4.7.2).
-//
-// Design: a limb rectangle is rotated, so an axis-aligned integral image cannot sum it
-// with four look-ups. We rasterise it into one horizontal span per image row (the pixels
-// whose centres lie inside the rectangle, found by intersecting the row with the four
-// half-planes) and sum each span with a per-row prefix sum (a 1-D integral image per row,
-// [88]'s idea along one axis). That is exact — it equals direct summation over the pixel
-// centres inside — needs no angle discretisation and no per-angle tables, and costs
-// O(rows crossed) = O(length + width) per rectangle. Pixels outside the image contribute
-// nothing.
+// (thesis Fig. 4.1c, eq. 4.8, 4.11 and P_limb of sec. 4.7.2): per-row and per-column
+// prefix sums, and the kernels that sum a template's runs (limb_template.hpp) for many
+// parents at once. Pixels outside the image contribute nothing.
 
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/error.hpp>
 #include <articulate/core/image.hpp>
 #include <articulate/core/simd_dispatch.hpp>
+#include <articulate/search/limb_sum_plan.hpp>
+#include <articulate/search/limb_template.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -28,128 +23,6 @@
 #include <vector>
 
 namespace articulate::search {
-
-/// Calls f(y, x0, x1) for every row y with pixel centres (x, y), x0 <= x <= x1, inside the
-/// rectangle of width w whose centre line runs from a to b, clipped to [0,width)x[0,height).
-template <class F>
-void for_each_limb_span(const point2d& a, const point2d& b, double w, index_t width, index_t height, F&& f) {
-  const point2d d = b - a;
-  const double len = d.norm();
-  const point2d e = len > 1e-12 ? point2d(d / len) : point2d(1.0, 0.0);
-  const point2d nrm(-e.y(), e.x());
-  const double hw = 0.5 * w;
-  // Corners, for the row range.
-  const point2d c0 = a + nrm * hw, c1 = a - nrm * hw, c2 = b + nrm * hw, c3 = b - nrm * hw;
-  const double ylo = std::min({c0.y(), c1.y(), c2.y(), c3.y()});
-  const double yhi = std::max({c0.y(), c1.y(), c2.y(), c3.y()});
-  const index_t y0 = std::max<index_t>(0, static_cast<index_t>(std::ceil(ylo - 1e-9)));
-  const index_t y1 = std::min<index_t>(height - 1, static_cast<index_t>(std::floor(yhi + 1e-9)));
-  constexpr double eps = 1e-9;
-  for (index_t y = y0; y <= y1; ++y) {
-    const double ry = static_cast<double>(y) - a.y();
-    double lo = -1e300, hi = 1e300;
-    // lo_c <= k * x' + m <= hi_c for x' = x - a.x: u = x' e.x + ry e.y, v = x' n.x + ry n.y.
-    auto clip = [&](double k, double m, double lo_c, double hi_c) {
-      if (std::abs(k) < 1e-12) {
-        if (m < lo_c - eps || m > hi_c + eps) hi = -1e300;
-        return;
-      }
-      double t0 = (lo_c - m) / k, t1 = (hi_c - m) / k;
-      if (t0 > t1) std::swap(t0, t1);
-      lo = std::max(lo, t0);
-      hi = std::min(hi, t1);
-    };
-    clip(e.x(), ry * e.y(), 0.0, len);
-    clip(nrm.x(), ry * nrm.y(), -hw, hw);
-    if (hi < lo) continue;
-    const index_t x0 = std::max<index_t>(0, static_cast<index_t>(std::ceil(lo + a.x() - eps)));
-    const index_t x1 = std::min<index_t>(width - 1, static_cast<index_t>(std::floor(hi + a.x() + eps)));
-    if (x0 <= x1) f(y, x0, x1);
-  }
-}
-
-/// One row of a rasterised limb rectangle, relative to the parent joint's pixel.
-struct limb_span {
-  index_t dy, dx0, dx1;
-};
-
-/// The spans of the limb from integer pixel p to p + offset, relative to p. Because p is a
-/// pixel, translating by it keeps pixel-centre membership exact: one template per offset
-/// serves every parent position (the search binds them once per edge).
-[[nodiscard]] inline std::vector<limb_span> limb_span_template(const point2i& offset, double w) {
-  std::vector<limb_span> out;
-  const index_t reach = std::abs(offset.x()) + std::abs(offset.y()) + static_cast<index_t>(std::ceil(w)) + 2;
-  // Rasterise in a virtual image whose origin is shifted so every span is in range.
-  const point2d a(static_cast<double>(reach), static_cast<double>(reach));
-  for_each_limb_span(a, a + offset.cast<double>(), w, 2 * reach + 1, 2 * reach + 1,
-                     [&](index_t y, index_t x0, index_t x1) { out.push_back({y - reach, x0 - reach, x1 - reach}); });
-  return out;
-}
-
-/// A rasterised limb as runs along rows, or along columns when that needs fewer runs (a
-/// steep limb crosses many rows but few columns): the same pixel set either way.
-struct limb_template {
-  bool by_columns = false;
-  std::vector<limb_span> runs;  // by rows: (dy, dx0, dx1); by columns: (dx, dy0, dy1)
-  index_t lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;  // bounding box relative to the parent
-};
-
-[[nodiscard]] inline limb_template make_limb_template(const point2i& offset, double w) {
-  limb_template t;
-  const auto rows = limb_span_template(offset, w);
-  if (rows.empty()) return t;
-  t.lo_y = rows.front().dy;
-  t.hi_y = rows.back().dy;
-  t.lo_x = rows.front().dx0;
-  t.hi_x = rows.front().dx1;
-  for (const auto& r : rows) {
-    t.lo_x = std::min(t.lo_x, r.dx0);
-    t.hi_x = std::max(t.hi_x, r.dx1);
-  }
-  const index_t ncols = t.hi_x - t.lo_x + 1;
-  if (ncols >= static_cast<index_t>(rows.size())) {
-    t.runs = rows;
-    return t;
-  }
-  // The pixel set is convex along both axes, so each column is one run.
-  // Rows come in increasing dy, so a column's first row is the last one written going
-  // up and its last row the last one written going down (min / max by plain fills).
-  std::vector<index_t> c0(static_cast<std::size_t>(ncols), t.hi_y + 1), c1(static_cast<std::size_t>(ncols), t.lo_y - 1);
-  for (auto it = rows.rbegin(); it != rows.rend(); ++it)
-    std::fill(c0.begin() + (it->dx0 - t.lo_x), c0.begin() + (it->dx1 - t.lo_x + 1), it->dy);
-  for (const auto& r : rows) std::fill(c1.begin() + (r.dx0 - t.lo_x), c1.begin() + (r.dx1 - t.lo_x + 1), r.dy);
-  t.by_columns = true;
-  for (index_t k = 0; k < ncols; ++k)
-    if (c0[static_cast<std::size_t>(k)] <= c1[static_cast<std::size_t>(k)])
-      t.runs.push_back({t.lo_x + k, c0[static_cast<std::size_t>(k)], c1[static_cast<std::size_t>(k)]});
-  return t;
-}
-
-/// The templates of every offset of one edge (make_limb_template(offsets[l], width)),
-/// with the geometry they were made from: a model builds them once (make_tree_model) and
-/// every search and detector bound to it reuses them, instead of rasterising each limb
-/// again per frame and per stage.
-struct limb_template_set {
-  std::vector<point2i> offsets;
-  double width = 0.0;
-  std::vector<limb_template> templates;
-
-  limb_template_set() = default;
-  limb_template_set(std::vector<point2i> offs, double w) : offsets(std::move(offs)), width(w) {
-    templates.reserve(offsets.size());
-    for (const auto& o : offsets) templates.push_back(make_limb_template(o, width));
-  }
-  /// True when these are the templates of (offs, w).
-  [[nodiscard]] bool matches(const std::vector<point2i>& offs, double w) const { return w == width && offs == offsets; }
-};
-
-/// The templates of (offsets, w): `shared` when it holds exactly those, else made now.
-[[nodiscard]] inline std::shared_ptr<const limb_template_set> limb_templates_for(
-    const std::shared_ptr<const limb_template_set>& shared, const std::vector<point2i>& offsets, double w) {
-  if (shared && shared->matches(offsets, w)) return shared;
-  return std::make_shared<const limb_template_set>(offsets, w);
-}
-
 namespace detail {
 inline constexpr index_t row_lanes = 32;
 /// The prefix-sum kernels: out[i] = sum over runs r, in order, of base[i + taps[2r]] -
@@ -158,7 +31,8 @@ inline constexpr index_t row_lanes = 32;
 /// 32-bit fixed-point sums are exact anyway), lanes side by side. T is double or
 /// std::uint32_t (fixed point, wrapping: see fixed_row_prefix_sums).
 template <class T, int VectorBytes>
-ARTICULATE_ALWAYS_INLINE void row_chunk_body(const T* base, const std::ptrdiff_t* taps, std::size_t ntaps, T* out) {
+ARTICULATE_ALWAYS_INLINE void row_chunk_body(const T* base, const std::ptrdiff_t* taps, std::size_t ntaps, const T* init,
+                                             T* out) {
 #if defined(__GNUC__)
   // GCC/Clang vector extensions: plain IEEE double or wrapping unsigned lanes.
   typedef T vec __attribute__((vector_size(VectorBytes)));
@@ -168,6 +42,8 @@ ARTICULATE_ALWAYS_INLINE void row_chunk_body(const T* base, const std::ptrdiff_t
   constexpr int nv = std::min(8, static_cast<int>(row_lanes) / lanes);
   for (int pass = 0; pass < static_cast<int>(row_lanes); pass += nv * lanes) {
     vec acc[nv] = {};
+    if (init != nullptr)
+      for (int v = 0; v < nv; ++v) std::memcpy(&acc[v], init + pass + lanes * v, sizeof acc[v]);
     for (std::size_t r = 0; r < ntaps; r += 2) {
       const T* hi = base + taps[r] + pass;
       const T* lo = base + taps[r + 1] + pass;
@@ -184,6 +60,7 @@ ARTICULATE_ALWAYS_INLINE void row_chunk_body(const T* base, const std::ptrdiff_t
   }
 #else
   T acc[row_lanes] = {};
+  if (init != nullptr) std::copy_n(init, row_lanes, acc);
   for (std::size_t r = 0; r < ntaps; r += 2)
     for (index_t i = 0; i < row_lanes; ++i) acc[i] += base[taps[r] + i] - base[taps[r + 1] + i];
   for (index_t i = 0; i < row_lanes; ++i) out[i] = acc[i];
@@ -191,23 +68,25 @@ ARTICULATE_ALWAYS_INLINE void row_chunk_body(const T* base, const std::ptrdiff_t
 }
 /// The SSE2 instance: 16-byte lanes.
 template <class T>
-inline void row_chunk_portable(const T* base, const std::ptrdiff_t* taps, std::size_t ntaps, T* out) {
-  row_chunk_body<T, 16>(base, taps, ntaps, out);
+inline void row_chunk_portable(const T* base, const std::ptrdiff_t* taps, std::size_t ntaps, const T* init, T* out) {
+  row_chunk_body<T, 16>(base, taps, ntaps, init, out);
 }
 #if ARTICULATE_AVX2_DISPATCH
 /// The AVX2 instance: 32-byte lanes, for x86-64 CPUs that have AVX2 (the library is built
 /// for baseline x86-64, so this is picked at run time, simd_dispatch.hpp). Same adds in the
 /// same order.
 template <class T>
-ARTICULATE_TARGET_AVX2 inline void row_chunk_avx2(const T* base, const std::ptrdiff_t* taps, std::size_t ntaps, T* out) {
-  row_chunk_body<T, 32>(base, taps, ntaps, out);
+ARTICULATE_TARGET_AVX2 inline void row_chunk_avx2(const T* base, const std::ptrdiff_t* taps, std::size_t ntaps,
+                                                  const T* init, T* out) {
+  row_chunk_body<T, 32>(base, taps, ntaps, init, out);
 }
 #endif
 
 /// The same sums for the last count < row_lanes parents of a row.
 template <class T>
-inline void row_tail(const T* base, const std::ptrdiff_t* taps, std::size_t ntaps, index_t count, T* out) {
+inline void row_tail(const T* base, const std::ptrdiff_t* taps, std::size_t ntaps, index_t count, const T* init, T* out) {
   T acc[row_lanes] = {};
+  if (init != nullptr) std::copy_n(init, count, acc);
   for (std::size_t r = 0; r < ntaps; r += 2) {
     const T* hi = base + taps[r];
     const T* lo = base + taps[r + 1];
@@ -216,13 +95,71 @@ inline void row_tail(const T* base, const std::ptrdiff_t* taps, std::size_t ntap
   for (index_t i = 0; i < count; ++i) out[i] = acc[i];
 }
 
+/// out[k * stride + j] = float(int32(in[j * in_stride + k])) * quantum for j < 8, k < row_lanes: eight
+/// offsets' fixed-point sums of row_lanes parents, converted and stored parent by parent
+/// (the layout the search reads), by 8 x 8 transposes in registers. Converting through
+/// float is the same number as through double (value()): both round i * 2^-k to 24 bits
+/// once, as long as 2^-k and the products are normal floats (the caller checks).
+template <int VectorBytes>
+ARTICULATE_ALWAYS_INLINE void store_transposed_body(const std::uint32_t* in, std::ptrdiff_t in_stride, float quantum,
+                                                    float* out, std::ptrdiff_t stride) {
+#if defined(__GNUC__) && ((defined(__clang__) && __has_builtin(__builtin_shufflevector)) || __GNUC__ >= 12)
+  (void)VectorBytes;
+  typedef float vf __attribute__((vector_size(32)));
+  typedef std::int32_t vi __attribute__((vector_size(32)));
+  for (index_t k = 0; k < row_lanes; k += 8) {
+    vf r[8];
+    for (int j = 0; j < 8; ++j) {
+      vi v;
+      std::memcpy(&v, in + j * in_stride + k, sizeof v);
+      r[j] = __builtin_convertvector(v, vf) * quantum;
+    }
+    // Pairs interleaved, then pairs of pairs, then halves: column i of r is row i of out.
+    vf t[8], u[8];
+    for (int j = 0; j < 8; j += 2) {
+      t[j] = __builtin_shufflevector(r[j], r[j + 1], 0, 8, 1, 9, 4, 12, 5, 13);
+      t[j + 1] = __builtin_shufflevector(r[j], r[j + 1], 2, 10, 3, 11, 6, 14, 7, 15);
+    }
+    for (int j = 0; j < 8; j += 4)
+      for (int h = 0; h < 2; ++h) {
+        u[j + 2 * h] = __builtin_shufflevector(t[j + h], t[j + h + 2], 0, 1, 8, 9, 4, 5, 12, 13);
+        u[j + 2 * h + 1] = __builtin_shufflevector(t[j + h], t[j + h + 2], 2, 3, 10, 11, 6, 7, 14, 15);
+      }
+    for (int i = 0; i < 4; ++i) {
+      const vf lo = __builtin_shufflevector(u[i], u[i + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+      const vf hi = __builtin_shufflevector(u[i], u[i + 4], 4, 5, 6, 7, 12, 13, 14, 15);
+      std::memcpy(out + (k + i) * stride, &lo, sizeof lo);
+      std::memcpy(out + (k + i + 4) * stride, &hi, sizeof hi);
+    }
+  }
+#else
+  (void)VectorBytes;
+  for (index_t k = 0; k < row_lanes; ++k)
+    for (int j = 0; j < 8; ++j)
+      out[k * stride + j] = static_cast<float>(static_cast<std::int32_t>(in[j * in_stride + k])) * quantum;
+#endif
+}
+#if ARTICULATE_AVX2_DISPATCH
+ARTICULATE_TARGET_AVX2 inline void store_transposed_avx2(const std::uint32_t* in, std::ptrdiff_t in_stride, float quantum,
+                                                         float* out, std::ptrdiff_t stride) {
+  store_transposed_body<32>(in, in_stride, quantum, out, stride);
+}
+#endif
+inline void store_transposed(const std::uint32_t* in, std::ptrdiff_t in_stride, float quantum, float* out,
+                             std::ptrdiff_t stride) {
+#if ARTICULATE_AVX2_DISPATCH
+  if (use_avx2()) return store_transposed_avx2(in, in_stride, quantum, out, stride);
+#endif
+  store_transposed_body<16>(in, in_stride, quantum, out, stride);
+}
+
 /// row_lanes parents' sums (see row_chunk_body), with the widest lanes the CPU has.
 template <class T>
-inline void row_chunk(const T* base, const std::ptrdiff_t* taps, std::size_t ntaps, T* out) {
+inline void row_chunk(const T* base, const std::ptrdiff_t* taps, std::size_t ntaps, const T* init, T* out) {
 #if ARTICULATE_AVX2_DISPATCH
-  if (use_avx2()) return row_chunk_avx2(base, taps, ntaps, out);
+  if (use_avx2()) return row_chunk_avx2(base, taps, ntaps, init, out);
 #endif
-  row_chunk_portable(base, taps, ntaps, out);
+  row_chunk_portable(base, taps, ntaps, init, out);
 }
 }  // namespace detail
 
@@ -300,50 +237,13 @@ class basic_row_prefix_sums {
   }
   /// Sum over a row-span template placed at pixel p, and the number of in-image pixels.
   [[nodiscard]] std::pair<double, index_t> template_sum(const std::vector<limb_span>& t, const point2i& p) const {
-    Storage s = 0;
     index_t count = 0;
-    const index_t w = width(), h = height();
-    for (const auto& r : t) {
-      const index_t y = p.y() + r.dy;
-      if (y < 0 || y >= h) continue;
-      const index_t x0 = std::max<index_t>(0, p.x() + r.dx0), x1 = std::min<index_t>(w - 1, p.x() + r.dx1);
-      if (x0 > x1) continue;
-      s += rows_(y, x1 + 1) - rows_(y, x0);
-      count += x1 - x0 + 1;
-    }
+    const Storage s = raw_span_sum(t, p, &count);
     return {value(s), count};
   }
   /// Sum over a limb template placed at pixel p (pixels outside the image add nothing).
   [[nodiscard]] double template_sum(const limb_template& t, const point2i& p) const {
-    const index_t w = width(), h = height();
-    const bool inside = p.x() + t.lo_x >= 0 && p.y() + t.lo_y >= 0 && p.x() + t.hi_x < w && p.y() + t.hi_y < h;
-    Storage s = 0;
-    if (!t.by_columns) {
-      if (inside) {
-        const Storage* base = rows_.data() + p.y() * rows_.cols() + p.x() + 1;
-        const index_t stride = rows_.cols();
-        for (const auto& r : t.runs) {
-          const Storage* row = base + r.dy * stride;
-          s += row[r.dx1] - row[r.dx0 - 1];
-        }
-        return value(s);
-      }
-      return template_sum(t.runs, p).first;
-    }
-    if (inside) {
-      for (const auto& r : t.runs) {  // r = (dx, dy0, dy1)
-        const index_t x = p.x() + r.dy;
-        s += cols_(p.y() + r.dx1 + 1, x) - cols_(p.y() + r.dx0, x);
-      }
-      return value(s);
-    }
-    for (const auto& r : t.runs) {
-      const index_t x = p.x() + r.dy;
-      if (x < 0 || x >= w) continue;
-      const index_t y0 = std::max<index_t>(0, p.y() + r.dx0), y1 = std::min<index_t>(h - 1, p.y() + r.dx1);
-      if (y0 <= y1) s += cols_(y1 + 1, x) - cols_(y0, x);
-    }
-    return value(s);
+    return value(raw_template_sum(t, p));
   }
   /// A limb template compiled for this image's layout: per run the flat indices of the two
   /// prefix sums it subtracts, relative to the parent pixel (same runs, same order).
@@ -355,16 +255,28 @@ class basic_row_prefix_sums {
   [[nodiscard]] compiled_template compile(const limb_template& t) const {
     compiled_template c{t.by_columns, t.lo_x, t.hi_x, t.lo_y, t.hi_y, {}};
     c.taps.reserve(2 * t.runs.size());
-    const index_t rs = rows_.cols(), cs = cols_.cols();
-    for (const auto& r : t.runs) {
-      if (!t.by_columns) {
-        c.taps.push_back(r.dy * rs + r.dx1 + 1);
-        c.taps.push_back(r.dy * rs + r.dx0);
-      } else {
-        c.taps.push_back((r.dx1 + 1) * cs + r.dy);
-        c.taps.push_back(r.dx0 * cs + r.dy);
-      }
-    }
+    append_taps(t.by_columns, t.runs, false, c.taps);
+    return c;
+  }
+  /// A difference compiled the same way: plus runs add, minus runs subtract (their two
+  /// indices swapped), and the box is both templates'.
+  [[nodiscard]] compiled_template compile(const limb_difference& d) const {
+    compiled_template c{d.by_columns, d.lo_x, d.hi_x, d.lo_y, d.hi_y, {}};
+    c.taps.reserve(2 * (d.plus.size() + d.minus.size()));
+    append_taps(d.by_columns, d.plus, false, c.taps);
+    append_taps(d.by_columns, d.minus, true, c.taps);
+    return c;
+  }
+  /// An edge's templates and its plan's differences compiled for this image.
+  struct compiled_set {
+    std::vector<compiled_template> templates, differences;  // differences[l]: empty taps if none
+  };
+  [[nodiscard]] compiled_set compile(const limb_template_set& set) const {
+    compiled_set c;
+    c.templates.reserve(set.templates.size());
+    for (const auto& t : set.templates) c.templates.push_back(compile(t));
+    c.differences.reserve(set.plan.diff.size());
+    for (const auto& d : set.plan.diff) c.differences.push_back(compile(d));
     return c;
   }
   /// template_sum(t, p0 + (k, 0)) cast to float, for k < count, into out[k * stride]; `c` is
@@ -379,6 +291,55 @@ class basic_row_prefix_sums {
   void template_row_sums(const limb_template& t, const compiled_template& c, const point2i& p0, index_t count,
                          double* out) const {
     template_row_impl(t, c, p0, count, out, 1);
+  }
+  /// Every template of an edge at once: out[k * stride + l] = template_row of
+  /// set.templates[l] at parent p0 + (k, 0), for every l and k < count; `c` is compile(set)
+  /// and `scratch` has room for block_scratch(set, count) sums. The same floats as
+  /// template_row, faster:
+  ///  - templates are summed in the set's plan order, each from its base's sums and its
+  ///    difference where the plan says so (exact in fixed point);
+  ///  - one template's runs go along the whole row of parents before the next template's,
+  ///    so neighbouring chunks of parents share the prefix-sum cache lines they read;
+  ///  - eight offsets at a time are converted and stored transposed in vector registers
+  ///    instead of by one strided scalar store per value.
+  void template_block(const limb_template_set& set, const compiled_set& c, const point2i& p0, index_t count,
+                      float* out, std::ptrdiff_t stride, Storage* scratch) const {
+    constexpr std::string_view where = "articulate::search::basic_row_prefix_sums::template_block";
+    const std::size_t L = set.templates.size();
+    require(c.templates.size() == L, where, "c", "must be compile(set)", static_cast<double>(c.templates.size()));
+    require(count >= 0, where, "count", "must be >= 0", static_cast<double>(count));
+    const index_t padded = block_padding(count);
+    const auto row = [&](std::size_t l) { return scratch + l * static_cast<std::size_t>(padded); };
+    const bool planned = set.plan.order.size() == L && set.plan.base.size() == L && c.differences.size() == L;
+    for (std::size_t i = 0; i < L; ++i) {
+      const std::size_t l = planned ? set.plan.order[i] : i;
+      const std::int32_t b = planned ? set.plan.base[l] : -1;
+      const bool derived = fixed && b >= 0;  // a difference is exact only in integers
+      const compiled_template& ct = derived ? c.differences[l] : c.templates[l];
+      const Storage* init = derived ? row(static_cast<std::size_t>(b)) : nullptr;
+      for (index_t k = 0; k < count; k += detail::row_lanes)
+        raw_row(set.templates[l], ct, point2i(p0.x() + k, p0.y()), std::min(detail::row_lanes, count - k),
+                row(l) + k, init != nullptr ? init + k : nullptr);
+    }
+    for (index_t k = 0; k < count; k += detail::row_lanes)
+      for (std::size_t l0 = 0; l0 < L; l0 += 8) {
+        const std::size_t nl = std::min<std::size_t>(8, L - l0);
+        if constexpr (fixed) {
+          // float(i) * 2^-k equals float(i * 2^-k) while 2^-k and |i| 2^-k < 2^31 2^-k are
+          // normal floats: -96 <= -k <= 24 (k <= 24 always).
+          if (nl == 8 && k + detail::row_lanes <= count && quantum_ <= 0x1p96) {
+            detail::store_transposed(row(l0) + k, padded, static_cast<float>(quantum_), out + k * stride + static_cast<std::ptrdiff_t>(l0), stride);
+            continue;
+          }
+        }
+        for (index_t i = k; i < std::min(count, k + detail::row_lanes); ++i)
+          for (std::size_t j = 0; j < nl; ++j)
+            out[i * stride + static_cast<std::ptrdiff_t>(l0 + j)] = static_cast<float>(value(row(l0 + j)[i]));
+      }
+  }
+  /// The scratch template_block needs: count rounded up to whole chunks, per template.
+  [[nodiscard]] static std::size_t block_scratch(const limb_template_set& set, index_t count) {
+    return set.templates.size() * static_cast<std::size_t>(block_padding(count));
   }
   /// Sum over the limb rectangle and the number of pixels it covers inside the image.
   [[nodiscard]] std::pair<double, index_t> limb_sum(const point2d& a, const point2d& b, double w) const {
@@ -409,6 +370,49 @@ class basic_row_prefix_sums {
     for (index_t y = 0; y < in.height(); ++y)
       for (index_t x = 0; x < in.width(); ++x) cols_(y + 1, x) = cols_(y, x) + to_storage(in(x, y));
   }
+  // template_sum in Storage units (row spans; count += in-image pixels when asked).
+  [[nodiscard]] Storage raw_span_sum(const std::vector<limb_span>& t, const point2i& p, index_t* count = nullptr) const {
+    Storage s = 0;
+    const index_t w = width(), h = height();
+    for (const auto& r : t) {
+      const index_t y = p.y() + r.dy;
+      if (y < 0 || y >= h) continue;
+      const index_t x0 = std::max<index_t>(0, p.x() + r.dx0), x1 = std::min<index_t>(w - 1, p.x() + r.dx1);
+      if (x0 > x1) continue;
+      s += rows_(y, x1 + 1) - rows_(y, x0);
+      if (count != nullptr) *count += x1 - x0 + 1;
+    }
+    return s;
+  }
+  [[nodiscard]] Storage raw_template_sum(const limb_template& t, const point2i& p) const {
+    const index_t w = width(), h = height();
+    const bool inside = p.x() + t.lo_x >= 0 && p.y() + t.lo_y >= 0 && p.x() + t.hi_x < w && p.y() + t.hi_y < h;
+    Storage s = 0;
+    if (!t.by_columns) {
+      if (!inside) return raw_span_sum(t.runs, p);
+      const Storage* base = rows_.data() + p.y() * rows_.cols() + p.x() + 1;
+      const index_t stride = rows_.cols();
+      for (const auto& r : t.runs) {
+        const Storage* row = base + r.dy * stride;
+        s += row[r.dx1] - row[r.dx0 - 1];
+      }
+      return s;
+    }
+    if (inside) {
+      for (const auto& r : t.runs) {  // r = (dx, dy0, dy1)
+        const index_t x = p.x() + r.dy;
+        s += cols_(p.y() + r.dx1 + 1, x) - cols_(p.y() + r.dx0, x);
+      }
+      return s;
+    }
+    for (const auto& r : t.runs) {
+      const index_t x = p.x() + r.dy;
+      if (x < 0 || x >= w) continue;
+      const index_t y0 = std::max<index_t>(0, p.y() + r.dx0), y1 = std::min<index_t>(h - 1, p.y() + r.dx1);
+      if (y0 <= y1) s += cols_(y1 + 1, x) - cols_(y0, x);
+    }
+    return s;
+  }
   // A pixel value in Storage units, and a sum of them back to a number.
   template <class T>
   [[nodiscard]] Storage stored(T v) const noexcept {
@@ -426,30 +430,53 @@ class basic_row_prefix_sums {
       return s;
   }
 
-  template <class Out>
-  void template_row_impl(const limb_template& t, const compiled_template& c, const point2i& p0, index_t count,
-                         Out* out, std::ptrdiff_t stride) const {
+  // Storage sums of template t at the parents p0 + (k, 0), k < count <= row_lanes, into
+  // out[k]. `c` is compile(t), or with `init` (the base's sums at the same parents) the
+  // compiled difference from that base. The kernel serves parents whose box (c's) lies
+  // inside the image, template_sum of t the others.
+  void raw_row(const limb_template& t, const compiled_template& c, const point2i& p0, index_t count, Storage* out,
+               const Storage* init = nullptr) const {
     const index_t w = width(), h = height();
     index_t k0 = count, k1 = count;  // [k0, k1): parents whose rectangle lies inside
     if (p0.y() + c.lo_y >= 0 && p0.y() + c.hi_y < h) {
       k0 = std::clamp<index_t>(-c.lo_x - p0.x(), 0, count);
       k1 = std::clamp<index_t>(w - c.hi_x - p0.x(), k0, count);
     }
-    for (index_t k = 0; k < k0; ++k) out[k * stride] = static_cast<Out>(template_sum(t, point2i(p0.x() + k, p0.y())));
+    for (index_t k = 0; k < k0; ++k) out[k] = raw_template_sum(t, point2i(p0.x() + k, p0.y()));
     const Storage* base = c.by_columns ? cols_.data() + p0.y() * cols_.cols() + p0.x()
                                        : rows_.data() + p0.y() * rows_.cols() + p0.x();
     const std::size_t ntaps = c.taps.size();
-    index_t k = k0;
+    const Storage* from = init != nullptr ? init + k0 : nullptr;
+    if (k1 - k0 == detail::row_lanes)
+      detail::row_chunk(base + k0, c.taps.data(), ntaps, from, out + k0);
+    else if (k1 > k0)
+      detail::row_tail(base + k0, c.taps.data(), ntaps, k1 - k0, from, out + k0);
+    for (index_t k = k1; k < count; ++k) out[k] = raw_template_sum(t, point2i(p0.x() + k, p0.y()));
+  }
+  [[nodiscard]] static index_t block_padding(index_t count) {
+    return (std::max<index_t>(count, 0) + detail::row_lanes - 1) / detail::row_lanes * detail::row_lanes;
+  }
+  // Taps of runs (hi, lo), or (lo, hi) to subtract them.
+  void append_taps(bool by_columns, const std::vector<limb_span>& runs, bool subtract,
+                   std::vector<std::ptrdiff_t>& taps) const {
+    const index_t rs = rows_.cols(), cs = cols_.cols();
+    for (const auto& r : runs) {
+      const std::ptrdiff_t hi = by_columns ? (r.dx1 + 1) * cs + r.dy : r.dy * rs + r.dx1 + 1;
+      const std::ptrdiff_t lo = by_columns ? r.dx0 * cs + r.dy : r.dy * rs + r.dx0;
+      taps.push_back(subtract ? lo : hi);
+      taps.push_back(subtract ? hi : lo);
+    }
+  }
+
+  template <class Out>
+  void template_row_impl(const limb_template& t, const compiled_template& c, const point2i& p0, index_t count,
+                         Out* out, std::ptrdiff_t stride) const {
     Storage chunk[detail::row_lanes];
-    for (; k + detail::row_lanes <= k1; k += detail::row_lanes) {
-      detail::row_chunk(base + k, c.taps.data(), ntaps, chunk);
-      for (index_t i = 0; i < detail::row_lanes; ++i) out[(k + i) * stride] = static_cast<Out>(value(chunk[i]));
+    for (index_t k = 0; k < count; k += detail::row_lanes) {
+      const index_t n = std::min(detail::row_lanes, count - k);
+      raw_row(t, c, point2i(p0.x() + k, p0.y()), n, chunk);
+      for (index_t i = 0; i < n; ++i) out[(k + i) * stride] = static_cast<Out>(value(chunk[i]));
     }
-    if (k < k1) {
-      detail::row_tail(base + k, c.taps.data(), ntaps, k1 - k, chunk);
-      for (index_t i = 0; i < k1 - k; ++i) out[(k + i) * stride] = static_cast<Out>(value(chunk[i]));
-    }
-    for (k = k1; k < count; ++k) out[k * stride] = static_cast<Out>(template_sum(t, point2i(p0.x() + k, p0.y())));
   }
 
   // rows_(y, x) = sum of row y before x; cols_(y, x) = of column x above y

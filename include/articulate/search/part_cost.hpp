@@ -77,6 +77,14 @@ concept row_scorer = requires(const B& b, std::size_t l, const point2i& p, index
   b.score_row(l, p, count, out, stride);
 };
 
+/// Optional batch path over every offset: score_block(p0, count, out, stride) writes the cost
+/// of each offset l for the parents p0 + (k, 0), k < count, into out[k * stride + l]
+/// (the same floats as score_row).
+template <class B>
+concept block_scorer = requires(const B& b, const point2i& p, index_t count, float* out, std::ptrdiff_t stride) {
+  b.score_block(p, count, out, stride);
+};
+
 /// Generic binding: calls the cost with (p, p + offsets[l], w).
 template <part_cost C>
 struct bound_part_cost {

@@ -53,22 +53,30 @@ class rectangle_colour_cost {
     /// match (offsets, w); else the templates are made here.
     bound(std::shared_ptr<const fixed_row_prefix_sums> sums, const std::vector<point2i>& offsets, float w,
           const std::shared_ptr<const limb_template_set>& shared = {})
-        : sums_(std::move(sums)), templates_(limb_templates_for(shared, offsets, static_cast<double>(w))) {
-      compiled_.reserve(offsets.size());
-      for (const auto& t : templates_->templates) compiled_.push_back(sums_->compile(t));
+        : sums_(std::move(sums)),
+          templates_(limb_templates_for(shared, offsets, static_cast<double>(w))),
+          compiled_(sums_->compile(*templates_)) {
     }
     [[nodiscard]] float operator()(const point2i& p, std::size_t l) const {
       return static_cast<float>(sums_->template_sum(templates_->templates[l], p));
     }
     /// out[k * stride] = (*this)(p0 + (k, 0), l) for k < count.
     void score_row(std::size_t l, const point2i& p0, index_t count, float* out, std::ptrdiff_t stride = 1) const {
-      sums_->template_row(templates_->templates[l], compiled_[l], p0, count, out, stride);
+      sums_->template_row(templates_->templates[l], compiled_.templates[l], p0, count, out, stride);
+    }
+    /// out[k * stride + l] = (*this)(p0 + (k, 0), l) for every offset l and k < count.
+    void score_block(const point2i& p0, index_t count, float* out, std::ptrdiff_t stride) const {
+      const std::size_t need = fixed_row_prefix_sums::block_scratch(*templates_, count);
+      if (scratch_.size() < need) scratch_.resize(need);
+      sums_->template_block(*templates_, compiled_, p0, count, out, stride, scratch_.data());
     }
 
    private:
     std::shared_ptr<const fixed_row_prefix_sums> sums_;
     std::shared_ptr<const limb_template_set> templates_;
-    std::vector<fixed_row_prefix_sums::compiled_template> compiled_;
+    fixed_row_prefix_sums::compiled_set compiled_;
+    // score_block's per-offset sums: a bound scorer serves one search at a time.
+    mutable std::vector<std::uint32_t> scratch_;
   };
   [[nodiscard]] bound bind(const std::vector<point2i>& offsets, float w,
                            const std::shared_ptr<const limb_template_set>& templates = {}) const {
