@@ -392,6 +392,32 @@ TEST_CASE("search_tree equals a plain transcription of sec. 4.5 bit for bit (eve
     const double sigma = chain ? std::array{6.0, 12.0}[seed % 2] : std::array{2.0, 5.0, 9.0}[seed % 3];
     check_against_plain(t, cost, 10, sigma);
   }
+  // Sigma about the tables' extent: a fusion stops as soon as a kept candidate is closer
+  // than sigma to every pixel its sub-tree's joints can take (the slot-box test), as with
+  // sequence windows smaller than sigma; the result must not change.
+  for (std::uint64_t seed = 1; seed <= 24; ++seed) {
+    const auto t = make_tree(300 + seed, 3 + static_cast<index_t>(seed % 4), 24, 24, rect{10, 10, 4, 4}, 3);
+    const hashed_cost cost{seed, seed % 2 == 0 ? 6u : 1000u};
+    check_against_plain(t, cost, 6 + seed % 5, std::array{3.0, 4.0, 5.0, 6.0, 8.0, 10.0}[seed % 6]);
+  }
+}
+
+TEST_CASE("search_tree: a fusion goes on while a candidate exactly sigma away can still come") {
+  // r -> a -> b, a fixed on r, b at 0 or at exactly sigma = 5 from it (along an axis or a
+  // 3-4-5 diagonal): the root's fusion of a keeps both, since diff = sigma is not closer
+  // than sigma, although b's pixels all lie within sigma of the first kept one's.
+  for (const point2i& far : {point2i(5, 0), point2i(3, 4), point2i(-4, -3)}) {
+    std::vector<limb> limbs(3);
+    limbs[1] = limb{{point2i(0, 0)}, 3.0f};
+    limbs[2] = limb{{point2i(0, 0), far}, 3.0f};
+    tiny_problem t;
+    t.model = make_tree_model(joint_tree({"r", "a", "b"}, {no_parent, 0, 1}), limbs,
+                              root_locations::in_rectangle(rect{10, 10, 1, 1}));
+    t.width = 24;
+    t.height = 24;
+    CHECK(check_against_plain(t, hashed_cost{3, 1000}, 4, 5.0) == 2);
+    CHECK(check_against_plain(t, hashed_cost{3, 1000}, 4, 5.01) == 1);
+  }
 }
 
 TEST_CASE("search_tree: a leaf with more offsets than offset_wprune serves takes the merge path, same result") {

@@ -142,6 +142,36 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
     }
   };
 
+  // Every joint's slot pixels lie in slot_box[j], so a kept candidate whose sub-tree joints
+  // are each closer than sigma to every point of their boxes is closer than sigma to every
+  // candidate still to come in its fusion (they differ from it only in those joints): the
+  // fusion can stop, with the same result. Windows smaller than sigma (sequence mode, sec.
+  // 4.7.1) make this common; wide tables (a single image) never trigger it.
+  std::vector<rect> slot_box(nu);
+  for (std::size_t j = 0; j < nu; ++j) {
+    const auto& t = tables[j];
+    rect box{};
+    for (index_t y = 0; y < t.domain.height; ++y) {
+      const std::int32_t* row = t.slot.data() + y * t.domain.width;
+      index_t x0 = 0, x1 = t.domain.width - 1;
+      while (x0 <= x1 && row[x0] < 0) ++x0;
+      while (x1 >= x0 && row[x1] < 0) --x1;
+      if (x0 <= x1) box = unite(box, rect{t.domain.x + x0, t.domain.y + y, x1 - x0 + 1, 1});
+    }
+    slot_box[j] = box;
+  }
+  auto covers_rest = [&](const point2i* kept, const std::vector<index_t>& joints) {
+    for (index_t j : joints) {
+      const rect& b = slot_box[static_cast<std::size_t>(j)];
+      if (b.area() == 0) continue;
+      const point2i& q = kept[static_cast<std::size_t>(j)];
+      const std::int64_t dx = std::max(std::abs(q.x() - b.x), std::abs(q.x() - (b.right() - 1)));
+      const std::int64_t dy = std::max(std::abs(q.y() - b.y), std::abs(q.y() - (b.bottom() - 1)));
+      if (dx * dx + dy * dy >= too_close) return false;
+    }
+    return true;
+  };
+
   std::vector<std::vector<index_t>> subtree(nu);
   std::size_t max_nc = 1;
   for (index_t j : tree.post_order()) {
@@ -317,6 +347,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
       std::copy_n(jb.partial_back, jb.k, jb.back + jb.kept * max_nc);
       jb.back[jb.kept * max_nc + jb.k] = static_cast<std::uint32_t>((f.l << detail::rank_bits) | r);
       ++jb.kept;
+      if (covers_rest(jb.pos + (jb.kept - 1) * nu, sub)) break;  // every later candidate is too close
     }
   };
   for (index_t i : tree.post_order()) {
