@@ -130,17 +130,25 @@ TEST_CASE("the wide prefix-sum kernels equal the scalar loop bit for bit") {
   double init[lanes];
   for (auto& v : init) v = uniform(g, -1e3, 1e3);
   for (const double* from : {static_cast<const double*>(nullptr), static_cast<const double*>(init)}) {
-    double fast[lanes], portable[lanes], tail[lanes];
+    double fast[lanes], portable[lanes], tail[3][lanes], tail_sse2[3][lanes];
     search::detail::row_chunk(data.data() + 5, taps.data(), taps.size(), from, fast);
     search::detail::row_chunk_portable(data.data() + 5, taps.data(), taps.size(), from, portable);
-    search::detail::row_tail(data.data() + 5, taps.data(), taps.size(), 11, from, tail);
+    constexpr index_t counts[3] = {1, 11, lanes - 1};  // a lane, whole vectors and a rest, the most
+    for (int c = 0; c < 3; ++c) {
+      search::detail::row_tail(data.data() + 5, taps.data(), taps.size(), counts[c], from, tail[c]);
+      search::detail::row_tail_body<double, 16>(data.data() + 5, taps.data(), taps.size(), counts[c], from, tail_sse2[c]);
+    }
     for (index_t i = 0; i < lanes; ++i) {
       double s = from != nullptr ? from[i] : 0.0;
       for (std::size_t r = 0; r < taps.size(); r += 2)
         s += data[static_cast<std::size_t>(5 + i + taps[r])] - data[static_cast<std::size_t>(5 + i + taps[r + 1])];
       CHECK(same_bits(fast[i], s));
       CHECK(same_bits(portable[i], s));
-      if (i < 11) CHECK(same_bits(tail[i], s));
+      for (int c = 0; c < 3; ++c)
+        if (i < counts[c]) {
+          CHECK(same_bits(tail[c][i], s));
+          CHECK(same_bits(tail_sse2[c][i], s));
+        }
     }
   }
 }

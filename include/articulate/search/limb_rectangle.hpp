@@ -82,17 +82,50 @@ ARTICULATE_TARGET_AVX2 inline void row_chunk_avx2(const T* base, const std::ptrd
 }
 #endif
 
-/// The same sums for the last count < row_lanes parents of a row.
-template <class T>
-inline void row_tail(const T* base, const std::ptrdiff_t* taps, std::size_t ntaps, index_t count, const T* init, T* out) {
+/// The same sums for count < row_lanes parents (a short row, or a row's last parents):
+/// whole vectors as far as they go, the rest one lane at a time; the same additions.
+template <class T, int VectorBytes>
+ARTICULATE_ALWAYS_INLINE void row_tail_body(const T* base, const std::ptrdiff_t* taps, std::size_t ntaps, index_t count,
+                                            const T* init, T* out) {
   T acc[row_lanes] = {};
   if (init != nullptr) std::copy_n(init, count, acc);
+  index_t whole = 0;
+#if defined(__GNUC__)
+  typedef T vec __attribute__((vector_size(VectorBytes)));
+  constexpr index_t lanes = VectorBytes / static_cast<index_t>(sizeof(T));
+  whole = count / lanes * lanes;
+  for (index_t v = 0; v < whole; v += lanes) {
+    vec a;
+    std::memcpy(&a, acc + v, sizeof a);
+    for (std::size_t r = 0; r < ntaps; r += 2) {
+      vec h, l;
+      std::memcpy(&h, base + taps[r] + v, sizeof h);
+      std::memcpy(&l, base + taps[r + 1] + v, sizeof l);
+      a += h - l;
+    }
+    std::memcpy(acc + v, &a, sizeof a);
+  }
+#endif
   for (std::size_t r = 0; r < ntaps; r += 2) {
     const T* hi = base + taps[r];
     const T* lo = base + taps[r + 1];
-    for (index_t i = 0; i < count; ++i) acc[i] += hi[i] - lo[i];
+    for (index_t i = whole; i < count; ++i) acc[i] += hi[i] - lo[i];
   }
   for (index_t i = 0; i < count; ++i) out[i] = acc[i];
+}
+#if ARTICULATE_AVX2_DISPATCH
+template <class T>
+ARTICULATE_TARGET_AVX2 inline void row_tail_avx2(const T* base, const std::ptrdiff_t* taps, std::size_t ntaps,
+                                                 index_t count, const T* init, T* out) {
+  row_tail_body<T, 32>(base, taps, ntaps, count, init, out);
+}
+#endif
+template <class T>
+inline void row_tail(const T* base, const std::ptrdiff_t* taps, std::size_t ntaps, index_t count, const T* init, T* out) {
+#if ARTICULATE_AVX2_DISPATCH
+  if (use_avx2()) return row_tail_avx2(base, taps, ntaps, count, init, out);
+#endif
+  row_tail_body<T, 16>(base, taps, ntaps, count, init, out);
 }
 
 /// out[k * stride + j] = float(int32(in[j * in_stride + k])) * quantum for j < 8, k < row_lanes: eight

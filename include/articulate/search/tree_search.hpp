@@ -723,7 +723,9 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
         break;
       }
     }
-    if (distinct) result.candidates.push_back(tree_candidate{pos, static_cast<double>(e.score)});
+    if (!distinct) continue;
+    result.candidates.push_back(tree_candidate{pos, static_cast<double>(e.score)});
+    if (covers_rest(pos.data(), fused)) break;  // every later entry is too close to this one
   }
   result.status = result.candidates.empty() ? tree_search_status::no_candidate : tree_search_status::ok;
   return result;
