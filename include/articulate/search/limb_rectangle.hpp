@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <string_view>
 #include <type_traits>
@@ -227,20 +228,31 @@ class basic_row_prefix_sums {
       if constexpr (std::is_integral_v<T>) {  // always finite; the extremes in T (vectorises)
         if (in.width() > 0 && in.height() > 0) {
           T lo = in(0, 0), hi = lo;
-          for (index_t y = 0; y < in.height(); ++y)
+          for (index_t y = 0; y < in.height(); ++y) {
+            const T* row = in.row(y);
             for (index_t x = 0; x < in.width(); ++x) {
-              lo = std::min(lo, in(x, y));
-              hi = std::max(hi, in(x, y));
+              lo = row[x] < lo ? row[x] : lo;
+              hi = row[x] > hi ? row[x] : hi;
             }
+          }
           largest = std::max(std::fabs(static_cast<double>(lo)), std::fabs(static_cast<double>(hi)));
         }
       } else {
-        for (index_t y = 0; y < in.height(); ++y)
+        // |v| < inf for every pixel first (branch-free, vectorises), the culprit only on failure.
+        bool finite = true;
+        for (index_t y = 0; y < in.height(); ++y) {
+          const T* row = in.row(y);
           for (index_t x = 0; x < in.width(); ++x) {
-            const double v = static_cast<double>(in(x, y));
-            require(std::isfinite(v), where, parameter, "must hold finite values only", v);
-            largest = std::max(largest, std::fabs(v));
+            const double a = std::fabs(static_cast<double>(row[x]));
+            finite = finite && a <= std::numeric_limits<double>::max();
+            largest = a > largest ? a : largest;
           }
+        }
+        if (!finite)
+          for (index_t y = 0; y < in.height(); ++y)
+            for (index_t x = 0; x < in.width(); ++x)
+              require(std::isfinite(static_cast<double>(in(x, y))), where, parameter, "must hold finite values only",
+                      static_cast<double>(in(x, y)));
       }
       // sum |q| <= w h (largest 2^k + 1/2) < 2^31.
       const double pixels = static_cast<double>(in.width()) * static_cast<double>(in.height());
@@ -389,19 +401,27 @@ class basic_row_prefix_sums {
   // The row and column prefix sums of `in`, each pixel converted by to_storage.
   template <class T, class ToStorage>
   void fill(const ToStorage& to_storage, image_view<const T> in) {
-    for (index_t y = 0; y < in.height(); ++y) {
-      Storage acc = 0;
-      rows_(y, 0) = 0;
-      for (index_t x = 0; x < in.width(); ++x) {
-        acc += to_storage(in(x, y));
-        rows_(y, x + 1) = acc;
-      }
-    }
-    // Column sums stored row-major by y (cols_(y, x) = sum of column x above row y), so the
-    // same run at consecutive parent columns reads consecutive memory (see template_row).
+    const index_t w = in.width(), h = in.height();
+    // One row at a time: converted once (vectorises), then its running sum (serial) and
+    // the column sums (cols_(y, x) = sum of column x above row y, stored row-major by y so
+    // the same run at consecutive parent columns reads consecutive memory, template_row).
+    std::vector<Storage> converted(static_cast<std::size_t>(w));
+    Storage* ARTICULATE_RESTRICT q = converted.data();
     cols_.row(0).setZero();
-    for (index_t y = 0; y < in.height(); ++y)
-      for (index_t x = 0; x < in.width(); ++x) cols_(y + 1, x) = cols_(y, x) + to_storage(in(x, y));
+    for (index_t y = 0; y < h; ++y) {
+      const T* ARTICULATE_RESTRICT src = in.row(y);
+      for (index_t x = 0; x < w; ++x) q[x] = to_storage(src[x]);
+      Storage* ARTICULATE_RESTRICT r = rows_.data() + y * rows_.cols();
+      Storage acc = 0;
+      r[0] = 0;
+      for (index_t x = 0; x < w; ++x) {
+        acc += q[x];
+        r[x + 1] = acc;
+      }
+      const Storage* ARTICULATE_RESTRICT above = cols_.data() + y * cols_.cols();
+      Storage* ARTICULATE_RESTRICT below = cols_.data() + (y + 1) * cols_.cols();
+      for (index_t x = 0; x < w; ++x) below[x] = above[x] + q[x];
+    }
   }
   // template_sum in Storage units (row spans; count += in-image pixels when asked).
   [[nodiscard]] Storage raw_span_sum(const std::vector<limb_span>& t, const point2i& p, index_t* count = nullptr) const {

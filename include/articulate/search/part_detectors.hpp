@@ -156,14 +156,16 @@ class limb_occupancy {
     // A 2-D integral image of the same 0/1 mask, for the O(1) bound of may_exceed.
     const index_t w = motion_mask.width(), h = motion_mask.height();
     area_ = image<std::int32_t>::Zero(h + 1, w + 1);
+    std::vector<std::int32_t> run(static_cast<std::size_t>(w + 1), 0);
     for (index_t y = 0; y < h; ++y) {
-      // The row's running sum plus the row above: one serial add per pixel (the textbook
-      // recurrence reads the pixel just written, a store-to-load stall each).
-      std::int32_t run = 0;
-      for (index_t x = 0; x < w; ++x) {
-        run += static_cast<std::int32_t>(ones(y, x));
-        area_(y + 1, x + 1) = area_(y, x + 1) + run;
-      }
+      // The row's running sum (serial), then plus the row above (vectorises): the textbook
+      // recurrence reads the pixel just written, a store-to-load stall each.
+      const std::uint8_t* src = ones.data() + y * w;
+      for (index_t x = 0; x < w; ++x) run[static_cast<std::size_t>(x + 1)] = run[static_cast<std::size_t>(x)] + src[x];
+      const std::int32_t* ARTICULATE_RESTRICT above = area_.data() + y * (w + 1);
+      std::int32_t* ARTICULATE_RESTRICT below = area_.data() + (y + 1) * (w + 1);
+      const std::int32_t* ARTICULATE_RESTRICT r = run.data();
+      for (index_t x = 0; x <= w; ++x) below[x] = above[x] + r[x];
     }
   }
   /// False only when occupancy(t, p) <= threshold is certain: the rectangle lies inside the
