@@ -131,7 +131,14 @@ std::size_t reach_tables(const tree_model& model, const std::vector<point2i>& ro
           if (4 * static_cast<index_t>(s1 - s0) >= rw) {
             admit_buf.resize(static_cast<std::size_t>(rw));
             for (std::size_t l = 0; l < offs.size(); ++l) {
+              const index_t qy = y + offs[l].y();
+              if (qy < 0 || qy >= height) continue;  // every child of the row is outside
               admit.admit_row(j, point2i(x0, y), offs[l], l, rw, admit_buf.data());
+              // Most offsets admit no parent of the row (windows, P_limb): skip them at
+              // the speed of a byte scan.
+              if (std::find_if(admit_buf.begin(), admit_buf.end(), [](std::uint8_t a) { return a != 0; }) ==
+                  admit_buf.end())
+                continue;
               for (std::size_t s = s0; s < s1; ++s) {
                 const point2i q = par.pixels[s] + offs[l];
                 if (admit_buf[static_cast<std::size_t>(par.pixels[s].x() - x0)] != 0 && inside(q) &&
@@ -161,8 +168,11 @@ std::size_t reach_tables(const tree_model& model, const std::vector<point2i>& ro
     const index_t xa = std::max<index_t>(0, -dom.x), xb = std::min<index_t>(cw, width - dom.x);
     for (index_t y = ya; y < yb; ++y)
       for (index_t x = xa; x < xb; ++x) {
+        // Jump over unreached pixels (most of a leaf's domain) by a byte scan.
+        const std::uint8_t* row = reach.data() + y * cw;
+        x = std::find(row + x, row + xb, std::uint8_t{1}) - row;
+        if (x >= xb) break;
         const auto k = static_cast<std::size_t>(y * cw + x);
-        if (reach[k] == 0) continue;
         const point2i q(dom.x + x, dom.y + y);
         if (!model.allowed(j, q.x(), q.y())) continue;
         t.slot[k] = static_cast<std::int32_t>(numbered++);
