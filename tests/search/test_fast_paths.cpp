@@ -453,12 +453,17 @@ TEST_CASE("score_block equals the one-parent scorer bit for bit (planned sums, b
             const auto count = static_cast<index_t>(1 + uniform_index(g, 90));
             const auto stride = static_cast<std::ptrdiff_t>(L + uniform_index(g, 3));
             std::vector<float> out(static_cast<std::size_t>(count * stride), -7.0f);
-            b.score_block(p0, count, out.data(), stride);
+            // Every offset, or a random half of them (bases left out on the way).
+            std::vector<std::uint8_t> wanted(L, 1);
+            const bool some = trial % 2 == 1;
+            if (some)
+              for (auto& f : wanted) f = uniform01(g) < 0.5 ? 1 : 0;
+            b.score_block(p0, count, out.data(), stride, some ? wanted.data() : nullptr);
             for (index_t k = 0; k < count; ++k)
               for (std::size_t l = 0; l < static_cast<std::size_t>(stride); ++l) {
                 const float got = out[static_cast<std::size_t>(k * stride) + l];
-                if (l < L) CHECK(same_bits(got, b(point2i(p0.x() + k, p0.y()), l)));
-                else CHECK(got == -7.0f);  // the stride's padding is left alone
+                if (l >= L) CHECK(got == -7.0f);  // the stride's padding is left alone
+                else if (wanted[l] != 0) CHECK(same_bits(got, b(point2i(p0.x() + k, p0.y()), l)));
               }
           }
         }

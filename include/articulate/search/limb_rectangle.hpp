@@ -347,8 +347,11 @@ class basic_row_prefix_sums {
   ///    so neighbouring chunks of parents share the prefix-sum cache lines they read;
   ///  - eight offsets at a time are converted and stored transposed in vector registers
   ///    instead of by one strided scalar store per value.
+  /// With `wanted` (one flag per template), only the flagged templates are summed, each
+  /// from its base only when that is flagged too; the other entries of out get
+  /// unspecified values.
   void template_block(const limb_template_set& set, const compiled_set& c, const point2i& p0, index_t count,
-                      float* out, std::ptrdiff_t stride, Storage* scratch) const {
+                      float* out, std::ptrdiff_t stride, Storage* scratch, const std::uint8_t* wanted = nullptr) const {
     constexpr std::string_view where = "articulate::search::basic_row_prefix_sums::template_block";
     const std::size_t L = set.templates.size();
     require(c.templates.size() == L, where, "c", "must be compile(set)", static_cast<double>(c.templates.size()));
@@ -358,8 +361,10 @@ class basic_row_prefix_sums {
     const bool planned = set.plan.order.size() == L && set.plan.base.size() == L && c.differences.size() == L;
     for (std::size_t i = 0; i < L; ++i) {
       const std::size_t l = planned ? set.plan.order[i] : i;
+      if (wanted != nullptr && wanted[l] == 0) continue;
       const std::int32_t b = planned ? set.plan.base[l] : -1;
-      const bool derived = fixed && b >= 0;  // a difference is exact only in integers
+      // A difference is exact only in integers, and needs its base's sums.
+      const bool derived = fixed && b >= 0 && (wanted == nullptr || wanted[b] != 0);
       const compiled_template& ct = derived ? c.differences[l] : c.templates[l];
       const Storage* init = derived ? row(static_cast<std::size_t>(b)) : nullptr;
       for (index_t k = 0; k < count; k += detail::row_lanes)

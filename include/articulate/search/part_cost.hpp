@@ -14,6 +14,7 @@
 #include <articulate/search/tree_model.hpp>
 
 #include <concepts>
+#include <cstdint>
 #include <cstddef>
 #include <type_traits>
 #include <limits>
@@ -77,12 +78,14 @@ concept row_scorer = requires(const B& b, std::size_t l, const point2i& p, index
   b.score_row(l, p, count, out, stride);
 };
 
-/// Optional batch path over every offset: score_block(p0, count, out, stride) writes the cost
-/// of each offset l for the parents p0 + (k, 0), k < count, into out[k * stride + l]
-/// (the same floats as score_row).
+/// Optional batch path over every offset: score_block(p0, count, out, stride, wanted) writes
+/// the cost of each offset l flagged in `wanted` (one byte per offset) for the parents
+/// p0 + (k, 0), k < count, into out[k * stride + l] (the same floats as score_row); the
+/// other offsets' entries get unspecified values.
 template <class B>
-concept block_scorer = requires(const B& b, const point2i& p, index_t count, float* out, std::ptrdiff_t stride) {
-  b.score_block(p, count, out, stride);
+concept block_scorer = requires(const B& b, const point2i& p, index_t count, float* out, std::ptrdiff_t stride,
+                                const std::uint8_t* wanted) {
+  b.score_block(p, count, out, stride, wanted);
 };
 
 /// Generic binding: calls the cost with (p, p + offsets[l], w).

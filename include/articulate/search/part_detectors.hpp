@@ -64,11 +64,13 @@ class rectangle_colour_cost {
     void score_row(std::size_t l, const point2i& p0, index_t count, float* out, std::ptrdiff_t stride = 1) const {
       sums_->template_row(templates_->templates[l], compiled_.templates[l], p0, count, out, stride);
     }
-    /// out[k * stride + l] = (*this)(p0 + (k, 0), l) for every offset l and k < count.
-    void score_block(const point2i& p0, index_t count, float* out, std::ptrdiff_t stride) const {
+    /// out[k * stride + l] = (*this)(p0 + (k, 0), l) for every offset l (with `wanted`, every
+    /// flagged one; the others get unspecified values) and k < count.
+    void score_block(const point2i& p0, index_t count, float* out, std::ptrdiff_t stride,
+                     const std::uint8_t* wanted = nullptr) const {
       const std::size_t need = fixed_row_prefix_sums::block_scratch(*templates_, count);
       if (scratch_.size() < need) scratch_.resize(need);
-      sums_->template_block(*templates_, compiled_, p0, count, out, stride, scratch_.data());
+      sums_->template_block(*templates_, compiled_, p0, count, out, stride, scratch_.data(), wanted);
     }
 
    private:

@@ -418,17 +418,16 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
           if (!e.any_batched) continue;
           const auto& sc = bound[k_of[static_cast<std::size_t>(e.c)]];
           const std::size_t L = model.limbs[static_cast<std::size_t>(e.c)].offsets.size();
-          if constexpr (block_scorer<scorer_t>)
-            if (e.all_batched) {
-              sc.score_block(point2i(x0, y), padded, row_costs.data() + e.cost_base, static_cast<std::ptrdiff_t>(L));
-              continue;
-            }
-          for (index_t xb = 0; xb < padded; xb += row_block) {
-            for (std::size_t l = 0; l < L; ++l)
-              if (e.batched[l] != 0)
-                sc.score_row(l, point2i(x0 + xb, y), row_block,
-                             row_costs.data() + e.cost_base + static_cast<std::size_t>(xb) * L + l,
-                             static_cast<std::ptrdiff_t>(L));
+          if constexpr (block_scorer<scorer_t>) {
+            sc.score_block(point2i(x0, y), padded, row_costs.data() + e.cost_base, static_cast<std::ptrdiff_t>(L),
+                           e.all_batched ? nullptr : e.batched.data());
+          } else {
+            for (index_t xb = 0; xb < padded; xb += row_block)
+              for (std::size_t l = 0; l < L; ++l)
+                if (e.batched[l] != 0)
+                  sc.score_row(l, point2i(x0 + xb, y), row_block,
+                               row_costs.data() + e.cost_base + static_cast<std::size_t>(xb) * L + l,
+                               static_cast<std::ptrdiff_t>(L));
           }
         }
       }
