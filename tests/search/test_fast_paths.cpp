@@ -490,3 +490,18 @@ TEST_CASE("template_block names its bad arguments") {
   CHECK(out[1] == static_cast<float>(sums.template_sum(set.templates[1], point2i(0, 0))));
   CHECK(out[0] > 0.0f);
 }
+
+TEST_CASE("for_each_set_bit visits exactly the set bits of a range, in order") {
+  random_engine g(23);
+  std::vector<std::uint64_t> words(7);
+  for (int trial = 0; trial < 300; ++trial) {
+    for (auto& w : words) w = (static_cast<std::uint64_t>(uniform_index(g, 1u << 31)) << 33) ^ uniform_index(g, 1u << 31);
+    const std::size_t a = uniform_index(g, 7 * 64 + 1), b = uniform_index(g, 7 * 64 + 1);
+    const std::size_t begin = std::min(a, b), end = std::max(a, b);
+    std::vector<std::size_t> got, want;
+    search::detail::for_each_set_bit(words.data(), begin, end, [&](std::size_t bit) { got.push_back(bit); });
+    for (std::size_t bit = begin; bit < end; ++bit)
+      if ((words[bit >> 6] >> (bit & 63)) & 1u) want.push_back(bit);
+    CHECK(got == want);
+  }
+}

@@ -198,6 +198,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   std::vector<std::uint32_t> fin_back(M * max_nc);
   std::vector<std::size_t> head(M);
   std::vector<float> leaf_score, row_costs;
+  std::vector<std::uint32_t> wanted_count;
   // True when pos (a probe) is closer than sigma to one of the n kept partials, over the
   // fused joints.
   auto close_to = [&](const point2i* pos, const point2i* kept, std::size_t kept_n) {
@@ -401,14 +402,17 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
               e.any_batched = e.all_batched = true;
             }
           } else {
-            for (std::size_t l = 0; l < L; ++l) {
-              index_t wanted = 0;
-              for (std::size_t s = s0; s < s1; ++s) wanted += is_admitted(e.c, s, l) ? 1 : 0;
-              if (8 * wanted >= rw) {
+            // How many of the row's parents admit each offset: the set bits of the row's
+            // admission ranges (bit s * L + l), word by word.
+            wanted_count.assign(L, 0);
+            const std::uint64_t* bits = admitted[static_cast<std::size_t>(e.c)].data();
+            for (std::size_t s = s0; s < s1; ++s)
+              detail::for_each_set_bit(bits, s * L, (s + 1) * L, [&](std::size_t b) { ++wanted_count[b - s * L]; });
+            for (std::size_t l = 0; l < L; ++l)
+              if (8 * static_cast<index_t>(wanted_count[l]) >= rw) {
                 e.batched[l] = 1;
                 e.any_batched = true;
               }
-            }
           }
           e.cost_base = need;
           if (e.any_batched) need += L * static_cast<std::size_t>(padded);

@@ -8,6 +8,7 @@
 #include <articulate/core/rect.hpp>
 #include <articulate/search/offset_wprune.hpp>
 
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -50,6 +51,24 @@ struct fusion_candidate {
   while (t > 0 && std::sqrt(static_cast<double>(t - 1)) >= sigma) --t;
   while (std::sqrt(static_cast<double>(t)) < sigma) ++t;
   return t;
+}
+
+/// Calls f(b) for every set bit b in [begin, end) of a bit array (bit b = word b / 64, bit
+/// b % 64), in increasing order, a word at a time.
+template <class F>
+void for_each_set_bit(const std::uint64_t* words, std::size_t begin, std::size_t end, F&& f) {
+  if (begin >= end) return;
+  std::size_t w = begin >> 6;
+  const std::size_t last = (end - 1) >> 6;
+  for (; w <= last; ++w) {
+    std::uint64_t bitsw = words[w];
+    if (w == begin >> 6) bitsw &= ~std::uint64_t{0} << (begin & 63);
+    if (w == last && (end & 63) != 0) bitsw &= ~(~std::uint64_t{0} << (end & 63));
+    while (bitsw != 0) {
+      f((w << 6) + static_cast<std::size_t>(std::countr_zero(bitsw)));
+      bitsw &= bitsw - 1;
+    }
+  }
 }
 
 /// (score, index) as one unsigned integer, ordered like score under float <, then index.
