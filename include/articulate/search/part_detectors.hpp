@@ -199,6 +199,13 @@ class limb_occupancy {
   /// alone; returns how many it set. The same answers, row by row through the integral image.
   index_t may_exceed_row(const limb_template& t, index_t n, const point2i& p0, index_t count, double threshold,
                          std::uint8_t* out) const {
+    const std::int64_t enough = t.runs.empty() ? 0 : least_exceeding(n, threshold);
+    return may_reach_row(t, enough, p0, count, out);
+  }
+  /// may_exceed_row with its count bound precomputed: enough = least_exceeding(n, threshold)
+  /// (a caller testing one template on many rows computes it once).
+  index_t may_reach_row(const limb_template& t, std::int64_t enough, const point2i& p0, index_t count,
+                        std::uint8_t* out) const {
     const index_t y0 = p0.y() + t.lo_y, y1 = p0.y() + t.hi_y + 1;
     // [k0, k1): parents whose bounding box lies inside (the others may exceed).
     index_t k0 = count, k1 = count;
@@ -217,7 +224,7 @@ class limb_occupancy {
       const std::int32_t* top = &area_(y0, 0);
       const std::int32_t* bottom = &area_(y1, 0);
       const index_t lo = p0.x() + t.lo_x, hi = p0.x() + t.hi_x + 1;
-      const std::int64_t enough = least_exceeding(n, threshold);  // box / n > threshold iff box >= enough
+      // box / n > threshold iff box >= enough
       for (index_t k = k0; k < k1; ++k) {
         const std::int32_t box = bottom[hi + k] - top[hi + k] - bottom[lo + k] + top[lo + k];
         mark(k, box >= enough);

@@ -80,11 +80,13 @@ struct sequence_admission {
       for (const auto& t : sets_[ju]->templates) compiled_[ju].push_back(motion->compile(t));
     }
     pixels_.assign(n, {});
+    enough_.assign(n, {});
     for (std::size_t j = 0; j < n; ++j)
       for (const auto& t : limb_templates(j)) {
         index_t c = 0;
         for (const auto& r : t.runs) c += r.dx1 - r.dx0 + 1;
         pixels_[j].push_back(c);
+        enough_[j].push_back(c > 0 ? limb_occupancy::least_exceeding(c, threshold) : 0);
       }
   }
   /// P_limb > threshold, with the O(1) bound first (see limb_occupancy::may_exceed).
@@ -132,7 +134,7 @@ struct sequence_admission {
       if (q0.y() >= b.y && q0.y() < b.bottom()) {
         const index_t k0 = std::clamp<index_t>(b.x - q0.x(), 0, count), k1 = std::clamp<index_t>(b.right() - q0.x(), k0, count);
         const std::uint8_t* row = window_map_[ju].data() + (q0.y() - b.y) * b.width + (q0.x() - b.x);
-        for (index_t k = k0; k < k1; ++k) out[k] = row[k];
+        std::copy(row + k0, row + k1, out + k0);
       }
       for (index_t k = 0; k < count; ++k) need += out[k] == 0 ? 1 : 0;
     } else {
@@ -144,7 +146,7 @@ struct sequence_admission {
     if (need == 0 || motion == nullptr || l == root_offset) return;
     // The O(1) bound clears most parents; the rest get P_limb, for the whole row at once
     // when many need it.
-    const index_t left = motion->may_exceed_row(limb_templates(ju)[l], pixels_[ju][l], p0, count, threshold, out);
+    const index_t left = motion->may_reach_row(limb_templates(ju)[l], enough_[ju][l], p0, count, out);
     if (left == 0) return;
     if (4 * left < count) {
       for (index_t k = 0; k < count; ++k)
@@ -168,6 +170,7 @@ struct sequence_admission {
   std::vector<std::shared_ptr<const limb_template_set>> sets_;  // per joint (with motion)
   std::vector<std::vector<fixed_row_prefix_sums::compiled_template>> compiled_;
   std::vector<std::vector<index_t>> pixels_;  // per joint and offset: the template's pixel count
+  std::vector<std::vector<std::int64_t>> enough_;  // and least_exceeding(pixels, threshold)
   mutable std::vector<double> occ_;  // scratch of admit_row (one search at a time per object)
 };
 static_assert(location_admission<sequence_admission>);
