@@ -201,11 +201,15 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   std::vector<std::uint32_t> wanted_count;
   // True when pos (a probe) is closer than sigma to one of the n kept partials, over the
   // fused joints.
-  auto close_to = [&](const point2i* pos, const point2i* kept, std::size_t kept_n) {
+  // over_joints: the joints compared (the fused ones; a merge's candidates share their
+  // partial's positions, so it compares only the child's sub-tree).
+  auto close_to = [&](const point2i* pos, const point2i* kept, std::size_t kept_n,
+                      const std::vector<index_t>* over_joints = nullptr) {
+    const std::vector<index_t>& joints = over_joints != nullptr ? *over_joints : fused;
     for (std::size_t k = 0; k < kept_n; ++k) {
       const point2i* kp = kept + k * nu;
       std::int64_t d2 = 0;
-      for (index_t j : fused) {
+      for (index_t j : joints) {
         const point2i e = pos[static_cast<std::size_t>(j)] - kp[static_cast<std::size_t>(j)];
         d2 = std::max<std::int64_t>(d2, e.x() * e.x() + e.y() * e.y());
       }
@@ -309,7 +313,9 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
         std::push_heap(jb.heap, jb.heap + jb.heap_n, std::greater<>{});
       }
       const point2i q = jb.p + offs[f.l];
-      std::copy_n(jb.partial_pos, n, probe.begin());
+      // probe: the child's sub-tree only (every candidate and kept entry of the merge has the
+      // partial's positions elsewhere, so those never tell them apart); the partial's are
+      // copied in when the candidate is kept.
       if (ee.entries > 0) {
         const std::size_t ent = static_cast<std::size_t>(f.slot) * M + r;
         point2i* ep = ee.entry_pos.data() + ent * nu;
@@ -336,15 +342,17 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
           }
         }
         for (index_t j : sub) probe[static_cast<std::size_t>(j)] = ep[static_cast<std::size_t>(j)];
-        if (ee.close.empty()) near = close_to(probe.data(), jb.pos, jb.kept);  // positions cached, answers not
+        if (ee.close.empty()) near = close_to(probe.data(), jb.pos, jb.kept, &sub);  // positions cached, answers not
         if (near) continue;
         jb.entry[jb.kept] = ent;
       } else {
         rebuild(rebuild, c, q, r, probe.data());
-        if (close_to(probe.data(), jb.pos, jb.kept)) continue;
+        if (close_to(probe.data(), jb.pos, jb.kept, &sub)) continue;
       }
       jb.score[jb.kept] = jb.several ? cs : score;
-      std::copy_n(probe.begin(), n, jb.pos + jb.kept * nu);
+      point2i* kept_pos = jb.pos + jb.kept * nu;
+      std::copy_n(jb.partial_pos, n, kept_pos);
+      for (index_t j : sub) kept_pos[static_cast<std::size_t>(j)] = probe[static_cast<std::size_t>(j)];
       std::copy_n(jb.partial_back, jb.k, jb.back + jb.kept * max_nc);
       jb.back[jb.kept * max_nc + jb.k] = static_cast<std::uint32_t>((f.l << detail::rank_bits) | r);
       ++jb.kept;
