@@ -470,6 +470,19 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
           // partials, is admitted and has a finite part cost (each cost looked up is a Psi
           // evaluation).
           const auto for_each_offer = [&](auto&& f) {
+#if defined(__GNUC__)
+            // The child's lists are read at scattered slots (one per offset) and miss the
+            // caches: ask for their counts, scores and back-pointers first, all at once.
+            if (!e.leaf)
+              for (std::size_t l = 0; l < L; ++l) {
+                const std::int32_t qs = ct.slot[static_cast<std::size_t>(cbase + e.delta[l])];
+                if (qs < 0) continue;
+                const auto q = static_cast<std::size_t>(qs);
+                __builtin_prefetch(ct.count.data() + q);
+                __builtin_prefetch(ct.score.data() + q * M);
+                __builtin_prefetch(ct.back.data() + q * M * tree.children(c).size());
+              }
+#endif
             for (std::size_t l = 0; l < L; ++l) {
               const std::int32_t qs = ct.slot[static_cast<std::size_t>(cbase + e.delta[l])];
               if (qs < 0) continue;
