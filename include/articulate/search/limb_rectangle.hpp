@@ -141,8 +141,10 @@ ARTICULATE_ALWAYS_INLINE void store_transposed_body(const std::uint32_t* in, std
   (void)VectorBytes;
   typedef float vf __attribute__((vector_size(32)));
   typedef std::int32_t vi __attribute__((vector_size(32)));
+  // Unrolled by pragmas: at -O2 GCC 12 would keep the vector arrays in memory.
   for (index_t k = 0; k < row_lanes; k += 8) {
     vf r[8];
+#pragma GCC unroll 8
     for (int j = 0; j < 8; ++j) {
       vi v;
       std::memcpy(&v, in + j * in_stride + k, sizeof v);
@@ -150,15 +152,19 @@ ARTICULATE_ALWAYS_INLINE void store_transposed_body(const std::uint32_t* in, std
     }
     // Pairs interleaved, then pairs of pairs, then halves: column i of r is row i of out.
     vf t[8], u[8];
+#pragma GCC unroll 4
     for (int j = 0; j < 8; j += 2) {
       t[j] = __builtin_shufflevector(r[j], r[j + 1], 0, 8, 1, 9, 4, 12, 5, 13);
       t[j + 1] = __builtin_shufflevector(r[j], r[j + 1], 2, 10, 3, 11, 6, 14, 7, 15);
     }
+#pragma GCC unroll 2
     for (int j = 0; j < 8; j += 4)
+#pragma GCC unroll 2
       for (int h = 0; h < 2; ++h) {
         u[j + 2 * h] = __builtin_shufflevector(t[j + h], t[j + h + 2], 0, 1, 8, 9, 4, 5, 12, 13);
         u[j + 2 * h + 1] = __builtin_shufflevector(t[j + h], t[j + h + 2], 2, 3, 10, 11, 6, 7, 14, 15);
       }
+#pragma GCC unroll 4
     for (int i = 0; i < 4; ++i) {
       const vf lo = __builtin_shufflevector(u[i], u[i + 4], 0, 1, 2, 3, 8, 9, 10, 11);
       const vf hi = __builtin_shufflevector(u[i], u[i + 4], 4, 5, 6, 7, 12, 13, 14, 15);

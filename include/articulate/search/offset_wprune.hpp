@@ -63,6 +63,7 @@ ARTICULATE_ALWAYS_INLINE std::size_t offset_wprune_body(std::uint32_t* keys, std
   const auto refresh = [&](std::size_t b, const std::uint32_t* kill) {
     std::uint32_t* kb = keys + b * wprune_block;
     vu lo = ~vu{};
+#pragma GCC unroll 4
     for (int v = 0; v < per_block; ++v) {
       vu k;
       std::memcpy(&k, kb + v * lanes, sizeof k);
@@ -75,7 +76,8 @@ ARTICULATE_ALWAYS_INLINE std::size_t offset_wprune_body(std::uint32_t* keys, std
       lo = k < lo ? k : lo;
     }
     std::uint32_t best = lo[0];
-    for (int i = 1; i < lanes; ++i) best = lo[i] < best ? lo[i] : best;
+#pragma GCC unroll 16
+    for (int i = 1; i < lanes; ++i) best = lo[i] < best ? lo[i] : best;  // at -O2 a loop over memory otherwise
     block_min[b] = best;
   };
 #else

@@ -7,6 +7,7 @@
 
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/rect.hpp>
+#include <articulate/core/simd_dispatch.hpp>
 #include <articulate/search/tree_model.hpp>
 #include <articulate/search/tree_search_tables.hpp>
 
@@ -14,6 +15,7 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace articulate::search {
@@ -44,6 +46,23 @@ struct admit_all {
 };
 
 namespace detail {
+
+/// dst[i] |= src[i] for i < n, 16 bytes at a time (explicitly: GCC 12 at -O2 does not
+/// vectorise a loop of unknown length).
+inline void or_bytes(std::uint8_t* ARTICULATE_RESTRICT dst, const std::uint8_t* ARTICULATE_RESTRICT src, index_t n) {
+  index_t i = 0;
+#if defined(__GNUC__)
+  typedef std::uint8_t v16 __attribute__((vector_size(16)));
+  for (; i + 16 <= n; i += 16) {
+    v16 a, b;
+    std::memcpy(&a, dst + i, sizeof a);
+    std::memcpy(&b, src + i, sizeof b);
+    a |= b;
+    std::memcpy(dst + i, &a, sizeof a);
+  }
+#endif
+  for (; i < n; ++i) dst[i] |= src[i];
+}
 
 /// The top-down pass: fills every joint's table domain, slot map and (for non-leaves) its
 /// pixels, in raster order, for the pixels reachable from `root_set`; when the admission is
@@ -105,11 +124,8 @@ std::size_t reach_tables(const tree_model& model, const std::vector<point2i>& ro
       for (std::size_t k = 0; k < par.slot.size(); ++k) par_map[k] = par.slot[k] >= 0 ? 1 : 0;
       for (const auto& o : offs) {
         const index_t dx = o.x() - ob.x, dy = o.y() - ob.y;
-        for (index_t y = 0; y < par.domain.height; ++y) {
-          const std::uint8_t* src = par_map.data() + y * pw;
-          std::uint8_t* dst = reach.data() + (y + dy) * cw + dx;
-          for (index_t x = 0; x < pw; ++x) dst[x] |= src[x];
-        }
+        for (index_t y = 0; y < par.domain.height; ++y)
+          or_bytes(reach.data() + (y + dy) * cw + dx, par_map.data() + y * pw, pw);
       }
     } else {
       auto& bits = admitted[static_cast<std::size_t>(j)];
