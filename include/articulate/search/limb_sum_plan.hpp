@@ -6,8 +6,8 @@
 // rectangles mostly overlap, so sum(t) = sum(b) + sum(t \ b) - sum(b \ t) for a base
 // template b summed before; the two differences are exact in the fixed-point prefix sums
 // (limb_rectangle.hpp) and take fewer runs than t. For the hands of the Fig. 4.3 model
-// (192 offsets, width 20) a rectangle is 44 runs on average, and its difference from the
-// best base 26.
+// (192 offsets, width 20) a rectangle is 44 runs on average, and with the plan 27.3
+// (a difference's runs plus one for loading its base's sums).
 //
 // The bases form a tree: a virtual root (summing a template from scratch costs its own
 // runs) and an edge between two templates costing their difference's runs, which is
