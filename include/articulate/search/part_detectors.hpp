@@ -224,6 +224,10 @@ class limb_occupancy {
       const std::int32_t* top = &area_(y0, 0);
       const std::int32_t* bottom = &area_(y1, 0);
       const index_t lo = p0.x() + t.lo_x, hi = p0.x() + t.hi_x + 1;
+      // Every inside parent's box lies in their union: too few moving pixels there rule
+      // them all out at once (the common case away from the motion).
+      const std::int32_t all = bottom[hi + k1 - 1] - top[hi + k1 - 1] - bottom[lo + k0] + top[lo + k0];
+      if (all < enough) k0 = k1;
       // box / n > threshold iff box >= enough
       for (index_t k = k0; k < k1; ++k) {
         const std::int32_t box = bottom[hi + k] - top[hi + k] - bottom[lo + k] + top[lo + k];
