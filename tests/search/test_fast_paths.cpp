@@ -505,3 +505,24 @@ TEST_CASE("for_each_set_bit visits exactly the set bits of a range, in order") {
     CHECK(got == want);
   }
 }
+
+TEST_CASE("plan_limb_sums and score_block on degenerate sets: none, empty rectangles, repeated offsets") {
+  CHECK(plan_limb_sums({}).order.empty());
+  random_engine g(29);
+  const auto img = random_image(g, 30, 20);
+  const rectangle_colour_cost detector(img);
+  // Width 0.05 leaves some rectangles without a pixel centre; repeated offsets have equal
+  // rectangles (a difference of no runs).
+  const std::vector<point2i> offs{point2i(0, 0), point2i(0, 0), point2i(4, 1), point2i(4, 1), point2i(0, 5),
+                                  point2i(-3, -3), point2i(1, 0), point2i(2, 7)};
+  for (const float width : {0.05f, 1.0f, 3.0f}) {
+    const limb_template_set set(offs, width);
+    REQUIRE(set.plan.order.size() == offs.size());
+    const auto b = detector.bind(offs, width);
+    std::vector<float> out(40 * offs.size());
+    b.score_block(point2i(-5, 7), 40, out.data(), static_cast<std::ptrdiff_t>(offs.size()));
+    for (index_t k = 0; k < 40; ++k)
+      for (std::size_t l = 0; l < offs.size(); ++l)
+        CHECK(same_bits(out[static_cast<std::size_t>(k) * offs.size() + l], b(point2i(k - 5, 7), l)));
+  }
+}
