@@ -190,7 +190,8 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   std::vector<detail::fusion_candidate> cand;
   std::vector<std::uint64_t> cand_keys, merge;
   std::vector<std::size_t> kept_entry(M);
-  std::vector<detail::offer_entry> offer;
+  std::vector<detail::offer_entry> offer;  // the first offer_n are this fusion's (sized once per edge, no push_back:
+  std::size_t offer_n = 0;                 // at -O2 GCC calls it out of line)
   std::vector<index_t> fused;  // joints of the partial so far
   std::vector<std::uint32_t> keys, picked;
   std::vector<float> visited, fin_score(M);
@@ -500,13 +501,15 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
           // the shared-sequence fusion below).
           const auto prune_all = [&]() {
             cand.clear();
-            for (const auto& f : offer)
+            for (std::size_t u = 0; u < offer_n; ++u) {
+              const auto& f = offer[u];
               for (std::size_t r = 0; r < f.cnt; ++r) {
                 const float cs = f.cost + (e.leaf ? 0.0f : ct.score[static_cast<std::size_t>(f.slot) * M + r]);
                 for (std::size_t a = 0; a < cur_n; ++a)
                   cand.push_back({cur_score[a] + cs, static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(f.l),
                                   static_cast<std::uint32_t>(r)});
               }
+            }
             // wprune (Fig. 4.2) by lazy selection: visit candidates in score order (a partial
             // quickselect of a growing prefix, then a sort of it), rebuild positions only for
             // visited ones, keep those >= sigma from every kept one.
@@ -614,18 +617,19 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
             const bool several = cur_n > 1;
             const float base = several ? 0.0f : cur_score[0];
             visited.clear();
-            offer.clear();
-            merge.clear();
+            if (offer.size() < L) offer.resize(L);
+            if (merge.size() < L) merge.resize(L);
+            offer_n = 0;
             std::size_t total = 0;
             for_each_offer([&](std::size_t l, std::int32_t qs, std::size_t cnt, float cost) {
-              merge.push_back(detail::candidate_key(
-                  base + (cost + (e.leaf ? 0.0f : ct.score[static_cast<std::size_t>(qs) * M])), offer.size()));
-              offer.push_back({l, 0, cost, qs, cnt});
+              merge[offer_n] = detail::candidate_key(
+                  base + (cost + (e.leaf ? 0.0f : ct.score[static_cast<std::size_t>(qs) * M])), offer_n);
+              offer[offer_n++] = {l, 0, cost, qs, cnt};
               total += cnt;
             });
             result.wprune_inputs += total * cur_n;
             fused.insert(fused.end(), sub.begin(), sub.end());
-            std::make_heap(merge.begin(), merge.end(), std::greater<>{});
+            std::make_heap(merge.begin(), merge.begin() + static_cast<std::ptrdiff_t>(offer_n), std::greater<>{});
             merge_job jb;
             jb.edge = &edges[k];
             jb.k = k;
@@ -634,7 +638,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
             jb.several = several;
             jb.offers = offer.data();
             jb.heap = merge.data();
-            jb.heap_n = merge.size();
+            jb.heap_n = offer_n;
             jb.partial_pos = cur_pos.data();
             jb.partial_back = cur_back.data();
             jb.score = nxt_score.data();
