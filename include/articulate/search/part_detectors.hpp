@@ -13,6 +13,7 @@
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/error.hpp>
 #include <articulate/core/image.hpp>
+#include <articulate/imgproc/integral_image.hpp>
 #include <articulate/search/limb_rectangle.hpp>
 
 #include <algorithm>
@@ -156,19 +157,7 @@ class limb_occupancy {
       for (index_t x = 0; x < motion_mask.width(); ++x) ones(y, x) = motion_mask(x, y) != 0 ? 1 : 0;
     sums_ = fixed_row_prefix_sums(image_view<const std::uint8_t>(ones));  // exact: 0/1 in 2^-k units
     // A 2-D integral image of the same 0/1 mask, for the O(1) bound of may_exceed.
-    const index_t w = motion_mask.width(), h = motion_mask.height();
-    area_ = image<std::int32_t>::Zero(h + 1, w + 1);
-    std::vector<std::int32_t> run(static_cast<std::size_t>(w + 1), 0);
-    for (index_t y = 0; y < h; ++y) {
-      // The row's running sum (serial), then plus the row above (vectorises): the textbook
-      // recurrence reads the pixel just written, a store-to-load stall each.
-      const std::uint8_t* src = ones.data() + y * w;
-      for (index_t x = 0; x < w; ++x) run[static_cast<std::size_t>(x + 1)] = run[static_cast<std::size_t>(x)] + src[x];
-      const std::int32_t* ARTICULATE_RESTRICT above = area_.data() + y * (w + 1);
-      std::int32_t* ARTICULATE_RESTRICT below = area_.data() + (y + 1) * (w + 1);
-      const std::int32_t* ARTICULATE_RESTRICT r = run.data();
-      for (index_t x = 0; x <= w; ++x) below[x] = above[x] + r[x];
-    }
+    area_.assign(ones);
   }
   /// False only when occupancy(t, p) <= threshold is certain: the rectangle lies inside the
   /// image and its bounding box holds at most threshold * n moving pixels (n = the
@@ -178,7 +167,8 @@ class limb_occupancy {
     if (t.runs.empty()) return true;
     const index_t x0 = p.x() + t.lo_x, y0 = p.y() + t.lo_y, x1 = p.x() + t.hi_x + 1, y1 = p.y() + t.hi_y + 1;
     if (x0 < 0 || y0 < 0 || x1 > width() || y1 > height()) return true;
-    const std::int32_t box = area_(y1, x1) - area_(y0, x1) - area_(y1, x0) + area_(y0, x0);
+    const auto& a = area_.table();
+    const std::int32_t box = a(y1, x1) - a(y0, x1) - a(y1, x0) + a(y0, x0);
     return static_cast<double>(box) / static_cast<double>(n) > threshold;
   }
   /// The least integer c >= 0 with double(c) / double(n) > threshold: a count exceeds the
@@ -221,8 +211,8 @@ class limb_occupancy {
     };
     for (index_t k = 0; k < k0; ++k) mark(k, true);
     if (k1 > k0) {
-      const std::int32_t* top = &area_(y0, 0);
-      const std::int32_t* bottom = &area_(y1, 0);
+      const std::int32_t* top = &area_.table()(y0, 0);
+      const std::int32_t* bottom = &area_.table()(y1, 0);
       const index_t lo = p0.x() + t.lo_x, hi = p0.x() + t.hi_x + 1;
       // Every inside parent's box lies in their union: too few moving pixels there rule
       // them all out at once (the common case away from the motion).
@@ -293,7 +283,7 @@ class limb_occupancy {
 
  private:
   fixed_row_prefix_sums sums_;
-  image<std::int32_t> area_;
+  integral_image<std::int32_t> area_;
 };
 
 }  // namespace articulate::search
