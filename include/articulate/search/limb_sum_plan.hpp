@@ -59,24 +59,16 @@ struct axis_intervals {
   [[nodiscard]] index_t hi() const { return lo + static_cast<index_t>(iv.size()) - 1; }
 };
 
-/// Both axes' intervals of a template (its pixels are convex along rows and columns, so a
-/// column's interval runs from the first to the last row whose run covers it, and the
-/// other way round: filled run by run, as make_limb_template does).
+/// Both axes' intervals of a template: its runs, and the other axis by cross_runs.
 inline std::pair<axis_intervals, axis_intervals> intervals_of(const limb_template& t) {
   axis_intervals along, across;  // along t's runs, and the other axis
   const index_t lo_a = t.by_columns ? t.lo_x : t.lo_y, hi_a = t.by_columns ? t.hi_x : t.hi_y;
   const index_t lo_c = t.by_columns ? t.lo_y : t.lo_x, hi_c = t.by_columns ? t.hi_y : t.hi_x;
   along.lo = lo_a;
   along.iv.assign(static_cast<std::size_t>(std::max<index_t>(0, hi_a - lo_a + 1)), {1, 0});
-  across.lo = lo_c;
-  const auto nc = static_cast<std::size_t>(std::max<index_t>(0, hi_c - lo_c + 1));
-  std::vector<index_t> first(nc, hi_a + 1), last(nc, lo_a - 1);
   for (const auto& r : t.runs) along.iv[static_cast<std::size_t>(r.dy - lo_a)] = {r.dx0, r.dx1};
-  for (auto it = t.runs.rbegin(); it != t.runs.rend(); ++it)
-    std::fill(first.begin() + (it->dx0 - lo_c), first.begin() + (it->dx1 - lo_c + 1), it->dy);
-  for (const auto& r : t.runs) std::fill(last.begin() + (r.dx0 - lo_c), last.begin() + (r.dx1 - lo_c + 1), r.dy);
-  across.iv.resize(nc);
-  for (std::size_t c = 0; c < nc; ++c) across.iv[c] = {first[c], last[c]};
+  across.lo = lo_c;
+  across.iv = cross_runs(t.runs, lo_c, hi_c, lo_a, hi_a);
   if (t.by_columns) return {std::move(across), std::move(along)};
   return {std::move(along), std::move(across)};
 }

@@ -86,6 +86,24 @@ struct limb_template {
   index_t lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;  // bounding box relative to the parent
 };
 
+/// The same pixels along the other axis: `runs` are one run per line (dy, dx0, dx1) in
+/// increasing line order within lines [line_lo, line_hi], of a set convex along both axes
+/// (as a rasterised rectangle is). Returns, for each cross coordinate lo..hi, the first
+/// and last line whose run covers it (first > last where none does). A coordinate's first
+/// line is the last one written going up and its last line the last one written going
+/// down, so both are plain fills.
+[[nodiscard]] inline std::vector<std::pair<index_t, index_t>> cross_runs(const std::vector<limb_span>& runs, index_t lo,
+                                                                       index_t hi, index_t line_lo, index_t line_hi) {
+  const auto n = static_cast<std::size_t>(std::max<index_t>(0, hi - lo + 1));
+  std::vector<index_t> first(n, line_hi + 1), last(n, line_lo - 1);
+  for (auto it = runs.rbegin(); it != runs.rend(); ++it)
+    std::fill(first.begin() + (it->dx0 - lo), first.begin() + (it->dx1 - lo + 1), it->dy);
+  for (const auto& r : runs) std::fill(last.begin() + (r.dx0 - lo), last.begin() + (r.dx1 - lo + 1), r.dy);
+  std::vector<std::pair<index_t, index_t>> out(n);
+  for (std::size_t c = 0; c < n; ++c) out[c] = {first[c], last[c]};
+  return out;
+}
+
 [[nodiscard]] inline limb_template make_limb_template(const point2i& offset, double w) {
   limb_template t;
   const auto rows = limb_span_template(offset, w);
@@ -103,17 +121,12 @@ struct limb_template {
     t.runs = rows;
     return t;
   }
-  // The pixel set is convex along both axes, so each column is one run.
-  // Rows come in increasing dy, so a column's first row is the last one written going
-  // up and its last row the last one written going down (min / max by plain fills).
-  std::vector<index_t> c0(static_cast<std::size_t>(ncols), t.hi_y + 1), c1(static_cast<std::size_t>(ncols), t.lo_y - 1);
-  for (auto it = rows.rbegin(); it != rows.rend(); ++it)
-    std::fill(c0.begin() + (it->dx0 - t.lo_x), c0.begin() + (it->dx1 - t.lo_x + 1), it->dy);
-  for (const auto& r : rows) std::fill(c1.begin() + (r.dx0 - t.lo_x), c1.begin() + (r.dx1 - t.lo_x + 1), r.dy);
+  const auto columns = cross_runs(rows, t.lo_x, t.hi_x, t.lo_y, t.hi_y);
   t.by_columns = true;
-  for (index_t k = 0; k < ncols; ++k)
-    if (c0[static_cast<std::size_t>(k)] <= c1[static_cast<std::size_t>(k)])
-      t.runs.push_back({t.lo_x + k, c0[static_cast<std::size_t>(k)], c1[static_cast<std::size_t>(k)]});
+  for (index_t k = 0; k < ncols; ++k) {
+    const auto [first, last] = columns[static_cast<std::size_t>(k)];
+    if (first <= last) t.runs.push_back({t.lo_x + k, first, last});
+  }
   return t;
 }
 
