@@ -23,9 +23,9 @@
 // Speed, with results identical to the plain per-candidate loop (same floats, same order):
 //  - slots are numbered in raster order, and a child's slot is the parent's index plus a
 //    per-offset constant (child domains are not clipped to the image);
-//  - part costs of one offset for a row of parents come in one call when the scorer has
-//    score_row (row_scorer, e.g. rectangle_colour_cost: a vectorised prefix-sum kernel
-//    that adds the same differences in the same order per parent);
+//  - part costs for a row of parents come in one call when the scorer has score_block
+//    (block_scorer: every offset, e.g. rectangle_colour_cost's sums by the model's sum
+//    plans) or score_row (row_scorer: one offset);
 //  - fusing a leaf child into a single partial (the hands, the pelvis) is a vector greedy
 //    over per-offset keys with a precomputed table of offset pairs closer than sigma
 //    (offset_wprune.hpp);
@@ -36,6 +36,8 @@
 //  - sub-tree positions of child entries are cached across parent pixels (tables up to
 //    4 MB);
 //  - wprune's diff < sigma is an integer test on squared distances (sigma_threshold);
+//  - a fusion ends once a kept candidate is closer than sigma to every pixel its
+//    sub-tree's joints can take (slot_boxes, tree_search_positions.hpp);
 //  - the admission is evaluated once per (parent, offset), row-batched when it has
 //    admit_row (row_admission), and cached for the bottom-up pass.
 
@@ -44,7 +46,9 @@
 #include <articulate/core/rect.hpp>
 #include <articulate/search/part_cost.hpp>
 #include <articulate/search/tree_model.hpp>
+#include <articulate/search/tree_search_positions.hpp>
 #include <articulate/search/tree_search_reach.hpp>
+#include <articulate/search/tree_search_result.hpp>
 #include <articulate/search/tree_search_tables.hpp>
 #include <articulate/search/wprune.hpp>
 
@@ -59,32 +63,6 @@
 #include <vector>
 
 namespace articulate::search {
-
-struct tree_search_options {
-  index_t m = 10;       ///< M, candidates kept per sub-tree and pixel and returned (sec. 4.6)
-  double sigma = 40.0;  ///< minimum diff between kept candidates, pixels (sec. 4.6)
-};
-
-/// One full configuration: a position per joint (indexed by joint) and its Psi.
-struct tree_candidate {
-  std::vector<point2i> joints;
-  double score = 0.0;
-};
-
-enum class tree_search_status {
-  ok,           ///< at least one candidate returned
-  no_candidate  ///< no admissible configuration (empty root set, everything masked or outside)
-};
-
-struct tree_search_result {
-  std::vector<tree_candidate> candidates;  ///< best first, pairwise diff >= sigma, <= M
-  tree_search_status status = tree_search_status::no_candidate;
-  std::size_t psi_evals = 0;         ///< part costs used (the F(N) / beta terms; batches also score unused pixels)
-  std::size_t wprune_inputs = 0;     ///< candidates generated for wprune, summed over calls
-  std::size_t partials_stored = 0;   ///< partial configurations kept in the tables
-  std::size_t table_bytes = 0;       ///< peak bytes of the partial tables and index maps
-};
-
 
 /// Finds the top-M distinct configurations of `model` in a width x height image.
 /// Allocates the tables; does not modify its inputs. Throws naming the parameter for a bad
@@ -127,60 +105,15 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
 
   result.table_bytes += detail::reach_tables(model, root_set, width, height, admit, tables, admitted);
 
-  // Rebuilds the positions of the sub-tree rooted at j (at q, rank r) into pos.
-  auto rebuild = [&](auto&& self, index_t j, const point2i& q, std::size_t r, point2i* pos) -> void {
-    pos[static_cast<std::size_t>(j)] = q;
-    const auto& ch = tree.children(j);
-    if (ch.empty()) return;
-    const auto& t = tables[static_cast<std::size_t>(j)];
-    const auto s = static_cast<std::size_t>(t.slot_of(q));
-    const std::size_t base = (s * M + r) * ch.size();
-    for (std::size_t k = 0; k < ch.size(); ++k) {
-      const std::uint32_t b = t.back[base + k];
-      const auto& o = model.limbs[static_cast<std::size_t>(ch[k])].offsets[b >> detail::rank_bits];
-      self(self, ch[k], q + o, b & ((1u << detail::rank_bits) - 1u), pos);
-    }
+  auto rebuild = [&](index_t j, const point2i& q, std::size_t r, point2i* pos) {
+    detail::rebuild_positions(model, tables, M, j, q, r, pos);
   };
 
-  // Every joint's slot pixels lie in slot_box[j], so a kept candidate whose sub-tree joints
-  // are each closer than sigma to every point of their boxes is closer than sigma to every
-  // candidate still to come in its fusion (they differ from it only in those joints): the
-  // fusion can stop, with the same result. Windows smaller than sigma (sequence mode, sec.
-  // 4.7.1) make this common; wide tables (a single image) never trigger it.
-  std::vector<rect> slot_box(nu);
-  for (std::size_t j = 0; j < nu; ++j) {
-    const auto& t = tables[j];
-    rect box{};
-    for (index_t y = 0; y < t.domain.height; ++y) {
-      const std::int32_t* row = t.slot.data() + y * t.domain.width;
-      index_t x0 = 0, x1 = t.domain.width - 1;
-      while (x0 <= x1 && row[x0] < 0) ++x0;
-      while (x1 >= x0 && row[x1] < 0) --x1;
-      if (x0 <= x1) box = unite(box, rect{t.domain.x + x0, t.domain.y + y, x1 - x0 + 1, 1});
-    }
-    slot_box[j] = box;
-  }
-  auto covers_rest = [&](const point2i* kept, const std::vector<index_t>& joints) {
-    for (index_t j : joints) {
-      const rect& b = slot_box[static_cast<std::size_t>(j)];
-      if (b.area() == 0) continue;
-      const point2i& q = kept[static_cast<std::size_t>(j)];
-      const std::int64_t dx = std::max(std::abs(q.x() - b.x), std::abs(q.x() - (b.right() - 1)));
-      const std::int64_t dy = std::max(std::abs(q.y() - b.y), std::abs(q.y() - (b.bottom() - 1)));
-      if (dx * dx + dy * dy >= too_close) return false;
-    }
-    return true;
-  };
+  const detail::slot_boxes boxes(tables, too_close);  // ends fusions early (see slot_boxes)
 
-  std::vector<std::vector<index_t>> subtree(nu);
+  const auto subtree = detail::subtree_joints(tree);
   std::size_t max_nc = 1;
-  for (index_t j : tree.post_order()) {
-    auto& s = subtree[static_cast<std::size_t>(j)];
-    s.push_back(j);
-    for (index_t c : tree.children(j))
-      s.insert(s.end(), subtree[static_cast<std::size_t>(c)].begin(), subtree[static_cast<std::size_t>(c)].end());
-    max_nc = std::max(max_nc, tree.children(j).size());
-  }
+  for (index_t j = 0; j < n; ++j) max_nc = std::max(max_nc, tree.children(j).size());
   // Scratch reused across pixels: the current and next partial lists, flat (score; every
   // joint's position, valid for the fused joints; one back-pointer per fused child).
   std::vector<float> cur_score(M), nxt_score(M);
@@ -200,22 +133,14 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   std::vector<std::size_t> head(M);
   std::vector<float> leaf_score, row_costs;
   std::vector<std::uint32_t> wanted_count;
-  // True when pos (a probe) is closer than sigma to one of the n kept partials, over the
-  // fused joints.
-  // over_joints: the joints compared (the fused ones; a merge's candidates share their
-  // partial's positions, so it compares only the child's sub-tree).
+  // True when pos (a probe) is closer than sigma to one of the kept_n kept partials, over
+  // the fused joints (a merge's candidates share their partial's positions, so it passes
+  // only the child's sub-tree).
   auto close_to = [&](const point2i* pos, const point2i* kept, std::size_t kept_n,
                       const std::vector<index_t>* over_joints = nullptr) {
     const std::vector<index_t>& joints = over_joints != nullptr ? *over_joints : fused;
-    for (std::size_t k = 0; k < kept_n; ++k) {
-      const point2i* kp = kept + k * nu;
-      std::int64_t d2 = 0;
-      for (index_t j : joints) {
-        const point2i e = pos[static_cast<std::size_t>(j)] - kp[static_cast<std::size_t>(j)];
-        d2 = std::max<std::int64_t>(d2, e.x() * e.x() + e.y() * e.y());
-      }
-      if (d2 < too_close) return true;
-    }
+    for (std::size_t k = 0; k < kept_n; ++k)
+      if (detail::closer_than(pos, kept + k * nu, joints, too_close)) return true;
     return false;
   };
   // Strict order: score, then the generation order (offset, rank, partial) for ties, so
@@ -250,51 +175,13 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   }
 
   // Bottom-up (sec. 4.5): children before parents.
-  struct edge_state {
-    index_t c;
-    const detail::joint_table* ct;
-    bool leaf;
-    std::vector<std::ptrdiff_t> delta;  // child slot index = parent's base + delta[l]
-    std::size_t cost_base;              // into row_costs
-    std::vector<std::uint8_t> batched;  // per offset: this row's costs were scored in a batch
-    bool any_batched;
-    bool all_batched;  // every offset of this row batched
-    rect reach;        // bounding box of R (relative to the parent)
-    bool masked;       // the child has a mask M^i
-    // Small non-leaf children (e.g. joints locked by the sequence mode): with a single
-    // partial two candidates differ only in the child's sub-tree, whose absolute positions
-    // depend only on the child entry (slot * M + rank). So those positions are cached
-    // across all parent pixels (up to max_cached_position_bytes), and for very small
-    // tables also the pairwise "closer than sigma" answers.
-    std::size_t entries = 0;             // child slots * M, or 0 when not cached
-    std::vector<point2i> entry_pos;      // entries * n
-    std::vector<std::uint8_t> entry_ready, close;  // close: 0 unknown, 1 closer than sigma, 2 not
-  };
-  std::vector<edge_state> edges;
-  // One single-partial merge (the fusion below): the offers of one parent pixel p and child
-  // edge, a min-heap of (score, offer) keys over them, and where the kept entries go. It
-  // has one caller, but stays a lambda over a job: written inline in the pixel loop, the
-  // single-image search ran 8-13 % slower (84-85 against 92-96 ms, interleaved runs).
-  struct merge_job {
-    edge_state* edge = nullptr;
-    std::size_t k = 0;  // the child's index among the parent's children
-    point2i p{0, 0};
-    float base = 0.0f;     // the partial's score (0 for a shared sequence)
-    bool several = false;  // record visited child scores
-    detail::offer_entry* offers = nullptr;
-    std::uint64_t* heap = nullptr;
-    std::size_t heap_n = 0;
-    const point2i* partial_pos = nullptr;        // nu positions
-    const std::uint32_t* partial_back = nullptr;  // k back-pointers
-    float* score = nullptr;                       // kept entries (room for M)
-    point2i* pos = nullptr;
-    std::uint32_t* back = nullptr;
-    std::size_t* entry = nullptr;  // their cached-entry indices (when the edge caches)
-    std::size_t kept = 0;
-  };
+  std::vector<detail::edge_state> edges;
+  // One single-partial merge (the fusion below, detail::merge_job). It has one caller, but
+  // stays a lambda over a job: written inline in the pixel loop, the single-image search
+  // ran 8-13 % slower (84-85 against 92-96 ms, interleaved runs).
   // Visits the job's candidates in by_score order until `limit` are kept or none is left.
-  auto run_merge = [&](merge_job& jb, std::size_t limit) {
-    edge_state& ee = *jb.edge;
+  auto run_merge = [&](detail::merge_job& jb, std::size_t limit) {
+    detail::edge_state& ee = *jb.edge;
     const index_t c = ee.c;
     const auto& ct = *ee.ct;
     const auto& offs = model.limbs[static_cast<std::size_t>(c)].offsets;
@@ -321,7 +208,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
         const std::size_t ent = static_cast<std::size_t>(f.slot) * M + r;
         point2i* ep = ee.entry_pos.data() + ent * nu;
         if (ee.entry_ready[ent] == 0) {
-          rebuild(rebuild, c, q, r, ep);
+          rebuild(c, q, r, ep);
           ee.entry_ready[ent] = 1;
         }
         bool near = false;
@@ -330,13 +217,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
             const std::size_t other = jb.entry[kk];
             auto& m = ee.close[ent * ee.entries + other];
             if (m == 0) {
-              const point2i* op = ee.entry_pos.data() + other * nu;
-              std::int64_t d2 = 0;
-              for (index_t j : sub) {
-                const point2i d = ep[static_cast<std::size_t>(j)] - op[static_cast<std::size_t>(j)];
-                d2 = std::max<std::int64_t>(d2, d.x() * d.x() + d.y() * d.y());
-              }
-              m = d2 < too_close ? 1 : 2;
+              m = detail::closer_than(ep, ee.entry_pos.data() + other * nu, sub, too_close) ? 1 : 2;
               ee.close[other * ee.entries + ent] = m;
             }
             near = m == 1;
@@ -347,7 +228,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
         if (near) continue;
         jb.entry[jb.kept] = ent;
       } else {
-        rebuild(rebuild, c, q, r, probe.data());
+        rebuild(c, q, r, probe.data());
         if (close_to(probe.data(), jb.pos, jb.kept, &sub)) continue;
       }
       jb.score[jb.kept] = jb.several ? cs : score;
@@ -357,7 +238,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
       std::copy_n(jb.partial_back, jb.k, jb.back + jb.kept * max_nc);
       jb.back[jb.kept * max_nc + jb.k] = static_cast<std::uint32_t>((f.l << detail::rank_bits) | r);
       ++jb.kept;
-      if (covers_rest(jb.pos + (jb.kept - 1) * nu, sub)) break;  // every later candidate is too close
+      if (boxes.covers_rest(jb.pos + (jb.kept - 1) * nu, sub)) break;  // every later candidate is too close
     }
   };
   for (index_t i : tree.post_order()) {
@@ -371,7 +252,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
     t.back.assign(slots * M * nc, 0);
     edges.clear();
     for (index_t c : ch) {
-      edge_state e{c, &tables[static_cast<std::size_t>(c)], tree.children(c).empty(), {}, 0, {}, false, false, rect{},
+      detail::edge_state e{c, &tables[static_cast<std::size_t>(c)], tree.children(c).empty(), {}, 0, {}, false, false, rect{},
                    !model.masks.empty() && model.masks[static_cast<std::size_t>(c)].has_value(), 0, {}, {}, {}};
       for (const auto& o : model.limbs[static_cast<std::size_t>(c)].offsets) e.reach = unite(e.reach, rect{o.x(), o.y(), 1, 1});
       if (!e.leaf && e.ct->pixels.size() * M * nu * sizeof(point2i) <= detail::max_cached_position_bytes) {
@@ -452,7 +333,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
         std::fill(cur_pos.begin(), cur_pos.begin() + n, p);
         fused.assign(1, i);
         for (std::size_t k = 0; k < nc && cur_n > 0; ++k) {
-          const edge_state& e = edges[k];
+          const detail::edge_state& e = edges[k];
           const index_t c = e.c;
           const auto& ct = *e.ct;
           const auto& offs = model.limbs[static_cast<std::size_t>(c)].offsets;
@@ -517,7 +398,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
             // (offset, rank, partial) order. So it is sorted as one integer key each.
             auto visit = [&](const detail::fusion_candidate& fc) {
               std::copy_n(cur_pos.begin() + static_cast<std::ptrdiff_t>(fc.partial * nu), n, probe.begin());
-              rebuild(rebuild, c, p + offs[fc.offset], fc.rank, probe.data());
+              rebuild(c, p + offs[fc.offset], fc.rank, probe.data());
               if (close_to(probe.data(), nxt_pos.data(), nxt_n)) return;
               nxt_score[nxt_n] = fc.score;
               std::copy_n(probe.begin(), n, nxt_pos.begin() + static_cast<std::ptrdiff_t>(nxt_n * nu));
@@ -630,7 +511,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
             result.wprune_inputs += total * cur_n;
             fused.insert(fused.end(), sub.begin(), sub.end());
             std::make_heap(merge.begin(), merge.begin() + static_cast<std::ptrdiff_t>(offer_n), std::greater<>{});
-            merge_job jb;
+            detail::merge_job jb;
             jb.edge = &edges[k];
             jb.k = k;
             jb.p = p;
@@ -718,43 +599,7 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
     result.table_bytes += t.count.size() + t.score.size() * sizeof(float) + t.back.size() * sizeof(std::uint32_t);
   }
 
-  // Root: wprune over every root pixel's list (eq. 4.4 applied at the root).
-  const index_t root = tree.root();
-  const auto& rt = tables[static_cast<std::size_t>(root)];
-  struct root_entry {
-    float score;
-    std::size_t slot, rank;
-  };
-  std::vector<root_entry> entries;
-  for (std::size_t s = 0; s < rt.pixels.size(); ++s) {
-    const std::size_t cnt = tree.children(root).empty() ? 1 : rt.count[s];
-    for (std::size_t r = 0; r < cnt; ++r)
-      entries.push_back({tree.children(root).empty() ? 0.0f : rt.score[s * M + r], s, r});
-  }
-  result.wprune_inputs += entries.size();
-  std::stable_sort(entries.begin(), entries.end(),
-                   [](const root_entry& a, const root_entry& b) { return a.score < b.score; });
-  fused = subtree[static_cast<std::size_t>(root)];
-  std::vector<point2i> pos(nu);
-  for (const auto& e : entries) {
-    if (result.candidates.size() >= M) break;
-    rebuild(rebuild, root, rt.pixels[e.slot], e.rank, pos.data());
-    bool distinct = true;
-    for (const auto& kept : result.candidates) {
-      std::int64_t d2 = 0;
-      for (index_t j : fused) {
-        const point2i d = pos[static_cast<std::size_t>(j)] - kept.joints[static_cast<std::size_t>(j)];
-        d2 = std::max<std::int64_t>(d2, d.x() * d.x() + d.y() * d.y());
-      }
-      if (d2 < too_close) {
-        distinct = false;
-        break;
-      }
-    }
-    if (!distinct) continue;
-    result.candidates.push_back(tree_candidate{pos, static_cast<double>(e.score)});
-    if (covers_rest(pos.data(), fused)) break;  // every later entry is too close to this one
-  }
+  detail::prune_at_root(model, tables, M, too_close, boxes, subtree[static_cast<std::size_t>(tree.root())], result);
   result.status = result.candidates.empty() ? tree_search_status::no_candidate : tree_search_status::ok;
   return result;
 }

@@ -1,8 +1,9 @@
 #pragma once
 // The internal tables and keys of the bottom-up top-M search (tree_search.hpp, thesis
 // sec. 4.5): a joint's table of partial configurations per reachable pixel, the
-// candidates of one fusion, and the integer keys that make wprune's comparisons and the
-// candidate order exact and cheap. Not part of the public API.
+// candidates of one fusion, the integer keys that make wprune's comparisons and the
+// candidate order exact and cheap, and the per-edge state and merge job of the pass that
+// fills a table. Not part of the public API.
 
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/rect.hpp>
@@ -91,6 +92,48 @@ struct offer_entry {
 /// sigma answers (a square table of bytes).
 inline constexpr std::size_t max_cached_position_bytes = std::size_t{4} << 20;
 inline constexpr std::size_t max_cached_entries = 512;
+
+/// One child edge of the parent being filled, for the bottom-up pass over its pixels.
+struct edge_state {
+  index_t c;
+  const joint_table* ct;
+  bool leaf;
+  std::vector<std::ptrdiff_t> delta;  // child slot index = parent's base + delta[l]
+  std::size_t cost_base;              // into row_costs
+  std::vector<std::uint8_t> batched;  // per offset: this row's costs were scored in a batch
+  bool any_batched;
+  bool all_batched;  // every offset of this row batched
+  rect reach;        // bounding box of R (relative to the parent)
+  bool masked;       // the child has a mask M^i
+  // Small non-leaf children (e.g. joints locked by the sequence mode): with a single
+  // partial two candidates differ only in the child's sub-tree, whose absolute positions
+  // depend only on the child entry (slot * M + rank). So those positions are cached
+  // across all parent pixels (up to max_cached_position_bytes), and for very small
+  // tables also the pairwise "closer than sigma" answers.
+  std::size_t entries = 0;             // child slots * M, or 0 when not cached
+  std::vector<point2i> entry_pos;      // entries * n
+  std::vector<std::uint8_t> entry_ready, close;  // close: 0 unknown, 1 closer than sigma, 2 not
+};
+
+/// One single-partial merge: the offers of one parent pixel p and child edge, a min-heap
+/// of (score, offer) keys over them, and where the kept entries go.
+struct merge_job {
+  edge_state* edge = nullptr;
+  std::size_t k = 0;  // the child's index among the parent's children
+  point2i p{0, 0};
+  float base = 0.0f;     // the partial's score (0 for a shared sequence)
+  bool several = false;  // record visited child scores
+  offer_entry* offers = nullptr;
+  std::uint64_t* heap = nullptr;
+  std::size_t heap_n = 0;
+  const point2i* partial_pos = nullptr;        // nu positions
+  const std::uint32_t* partial_back = nullptr;  // k back-pointers
+  float* score = nullptr;                       // kept entries (room for M)
+  point2i* pos = nullptr;
+  std::uint32_t* back = nullptr;
+  std::size_t* entry = nullptr;  // their cached-entry indices (when the edge caches)
+  std::size_t kept = 0;
+};
 
 }  // namespace detail
 

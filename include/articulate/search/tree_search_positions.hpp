@@ -1,0 +1,144 @@
+#pragma once
+// Positions of the bottom-up search's partial configurations (tree_search.hpp, thesis sec.
+// 4.4-4.5) and the tests on them: rebuilding a sub-tree's joint positions from the tables'
+// back-pointers, wprune's "closer than sigma" as an exact integer test, the bound that
+// ends a fusion early, and the final wprune over the root's lists. Not part of the public
+// API.
+
+#include <articulate/core/coordinates.hpp>
+#include <articulate/core/rect.hpp>
+#include <articulate/search/tree_model.hpp>
+#include <articulate/search/tree_search_result.hpp>
+#include <articulate/search/tree_search_tables.hpp>
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <vector>
+
+namespace articulate::search::detail {
+
+/// Each joint's sub-tree, the joint first then its children's sub-trees in child order.
+[[nodiscard]] inline std::vector<std::vector<index_t>> subtree_joints(const joint_tree& tree) {
+  std::vector<std::vector<index_t>> subtree(static_cast<std::size_t>(tree.size()));
+  for (index_t j : tree.post_order()) {
+    auto& s = subtree[static_cast<std::size_t>(j)];
+    s.push_back(j);
+    for (index_t c : tree.children(j))
+      s.insert(s.end(), subtree[static_cast<std::size_t>(c)].begin(), subtree[static_cast<std::size_t>(c)].end());
+  }
+  return subtree;
+}
+
+/// The positions of the sub-tree rooted at joint j, placed at q with rank r in j's list,
+/// into pos (indexed by joint), following the back-pointers of filled tables (M entries
+/// per slot).
+inline void rebuild_positions(const tree_model& model, const std::vector<joint_table>& tables, std::size_t M,
+                              index_t j, const point2i& q, std::size_t r, point2i* pos) {
+  pos[static_cast<std::size_t>(j)] = q;
+  const auto& ch = model.tree.children(j);
+  if (ch.empty()) return;
+  const auto& t = tables[static_cast<std::size_t>(j)];
+  const auto s = static_cast<std::size_t>(t.slot_of(q));
+  const std::size_t base = (s * M + r) * ch.size();
+  for (std::size_t k = 0; k < ch.size(); ++k) {
+    const std::uint32_t b = t.back[base + k];
+    const auto& o = model.limbs[static_cast<std::size_t>(ch[k])].offsets[b >> rank_bits];
+    rebuild_positions(model, tables, M, ch[k], q + o, b & ((1u << rank_bits) - 1u), pos);
+  }
+}
+
+/// diff(a, b) < sigma (sec. 4.4) over `joints`: the largest squared distance between
+/// corresponding positions is below too_close = sigma_threshold(sigma).
+[[nodiscard]] inline bool closer_than(const point2i* a, const point2i* b, const std::vector<index_t>& joints,
+                                      std::int64_t too_close) {
+  std::int64_t d2 = 0;
+  for (index_t j : joints) {
+    const point2i e = a[static_cast<std::size_t>(j)] - b[static_cast<std::size_t>(j)];
+    d2 = std::max<std::int64_t>(d2, e.x() * e.x() + e.y() * e.y());
+  }
+  return d2 < too_close;
+}
+
+/// Per joint, the bounding box of its table's slot pixels (empty when it has none).
+///
+/// Every position a candidate can give joint j lies in box j. So a kept candidate whose
+/// sub-tree joints are each closer than sigma to every point of their boxes is closer than
+/// sigma to every candidate still to come in its fusion, since they differ from it only in
+/// those joints: the fusion can stop, with the same result (covers_rest). Windows smaller
+/// than sigma (sequence mode, sec. 4.7.1) make this common; a single image's wide tables
+/// never trigger it.
+class slot_boxes {
+ public:
+  slot_boxes(const std::vector<joint_table>& tables, std::int64_t too_close) : too_close_(too_close) {
+    box_.reserve(tables.size());
+    for (const auto& t : tables) {
+      rect box{};
+      for (index_t y = 0; y < t.domain.height; ++y) {
+        const std::int32_t* row = t.slot.data() + y * t.domain.width;
+        index_t x0 = 0, x1 = t.domain.width - 1;
+        while (x0 <= x1 && row[x0] < 0) ++x0;
+        while (x1 >= x0 && row[x1] < 0) --x1;
+        if (x0 <= x1) box = unite(box, rect{t.domain.x + x0, t.domain.y + y, x1 - x0 + 1, 1});
+      }
+      box_.push_back(box);
+    }
+  }
+  /// True when kept[j] is closer than sigma to every pixel of box j, for every j in joints.
+  [[nodiscard]] bool covers_rest(const point2i* kept, const std::vector<index_t>& joints) const {
+    for (index_t j : joints) {
+      const rect& b = box_[static_cast<std::size_t>(j)];
+      if (b.area() == 0) continue;
+      const point2i& q = kept[static_cast<std::size_t>(j)];
+      const std::int64_t dx = std::max(std::abs(q.x() - b.x), std::abs(q.x() - (b.right() - 1)));
+      const std::int64_t dy = std::max(std::abs(q.y() - b.y), std::abs(q.y() - (b.bottom() - 1)));
+      if (dx * dx + dy * dy >= too_close_) return false;
+    }
+    return true;
+  }
+
+ private:
+  std::vector<rect> box_;
+  std::int64_t too_close_;
+};
+
+/// wprune over every root pixel's list (eq. 4.4 applied at the root): entries in (score,
+/// pixel, rank) order, kept when >= sigma from every kept one over all joints, M at most;
+/// appends them to result.candidates and counts the entries in result.wprune_inputs.
+inline void prune_at_root(const tree_model& model, const std::vector<joint_table>& tables, std::size_t M,
+                          std::int64_t too_close, const slot_boxes& boxes, const std::vector<index_t>& all_joints,
+                          tree_search_result& result) {
+  const joint_tree& tree = model.tree;
+  const index_t root = tree.root();
+  const auto& rt = tables[static_cast<std::size_t>(root)];
+  struct root_entry {
+    float score;
+    std::size_t slot, rank;
+  };
+  std::vector<root_entry> entries;
+  const bool leaf = tree.children(root).empty();
+  for (std::size_t s = 0; s < rt.pixels.size(); ++s) {
+    const std::size_t cnt = leaf ? 1 : rt.count[s];
+    for (std::size_t r = 0; r < cnt; ++r) entries.push_back({leaf ? 0.0f : rt.score[s * M + r], s, r});
+  }
+  result.wprune_inputs += entries.size();
+  std::stable_sort(entries.begin(), entries.end(),
+                   [](const root_entry& a, const root_entry& b) { return a.score < b.score; });
+  std::vector<point2i> pos(static_cast<std::size_t>(tree.size()));
+  for (const auto& e : entries) {
+    if (result.candidates.size() >= M) break;
+    rebuild_positions(model, tables, M, root, rt.pixels[e.slot], e.rank, pos.data());
+    bool distinct = true;
+    for (const auto& kept : result.candidates)
+      if (closer_than(pos.data(), kept.joints.data(), all_joints, too_close)) {
+        distinct = false;
+        break;
+      }
+    if (!distinct) continue;
+    result.candidates.push_back(tree_candidate{pos, static_cast<double>(e.score)});
+    if (boxes.covers_rest(pos.data(), all_joints)) break;  // every later entry is too close to this one
+  }
+}
+
+}  // namespace articulate::search::detail
