@@ -135,6 +135,16 @@ void BM_search_single_image(benchmark::State& state) {
 }
 BENCHMARK(BM_search_single_image)->Name("BM_search_single_image/640x480")->Unit(benchmark::kMillisecond);
 
+// Building the Fig. 4.3 model: rasterising every limb rectangle and planning its sums
+// (limb_sum_plan.hpp), done once per model.
+void BM_search_make_model(benchmark::State& state) {
+  for (auto _ : state) {
+    const auto model = reference_model();
+    benchmark::DoNotOptimize(model.limbs.data());
+  }
+}
+BENCHMARK(BM_search_make_model)->Unit(benchmark::kMillisecond);
+
 // Frame-difference mask (eq. 4.10, L = 2) from the per-pixel cost images of three frames.
 image<std::uint8_t> motion_mask(const scene& n, const scene& n1, const scene& n2) {
   image<std::uint8_t> m(480, 640);

@@ -482,6 +482,9 @@ TEST_CASE("template_block names its bad arguments") {
   std::vector<std::uint32_t> scratch(fixed_row_prefix_sums::block_scratch(set, 40));
   std::vector<float> out(80);
   CHECK_THROWS_NAMING(sums.template_block(set, c, point2i(0, 0), -1, out.data(), 2, scratch.data()), "count");
+  // The scorer's entry point passes it on (and allocates no scratch for it).
+  const rectangle_colour_cost detector{image_view<const float>(img)};
+  CHECK_THROWS_NAMING(detector.bind(set.offsets, 2.0f).score_block(point2i(0, 0), -3, out.data(), 2), "count");
   const limb_template_set other({point2i(3, 1)}, 2.0);
   CHECK_THROWS_NAMING(sums.template_block(set, sums.compile(other), point2i(0, 0), 40, out.data(), 2, scratch.data()),
                       "c");
