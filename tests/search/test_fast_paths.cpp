@@ -61,8 +61,27 @@ struct unbatched_costs {
     return scorer{costs->bind(j, offs, w)};
   }
 };
-static_assert(row_scorer<rectangle_colour_cost::bound>);
+// A cost set whose scorers batch one offset per call (score_row) but not every offset
+// (no score_block): the search's per-offset batch path.
+struct row_only_costs {
+  const per_edge_part_costs<rectangle_colour_cost>* costs;
+  [[nodiscard]] float operator()(index_t j, const point2i& p, const point2i& q, float w) const {
+    return (*costs)(j, p, q, w);
+  }
+  struct scorer {
+    rectangle_colour_cost::bound b;
+    [[nodiscard]] float operator()(const point2i& p, std::size_t l) const { return b(p, l); }
+    void score_row(std::size_t l, const point2i& p0, index_t count, float* out, std::ptrdiff_t stride) const {
+      b.score_row(l, p0, count, out, stride);
+    }
+  };
+  [[nodiscard]] scorer bind(index_t j, const std::vector<point2i>& offs, float w) const {
+    return scorer{costs->bind(j, offs, w)};
+  }
+};
+static_assert(row_scorer<rectangle_colour_cost::bound> && block_scorer<rectangle_colour_cost::bound>);
 static_assert(!row_scorer<unbatched_costs::scorer>);
+static_assert(row_scorer<row_only_costs::scorer> && !block_scorer<row_only_costs::scorer>);
 
 // An admission without admit_row, forwarding to a sequence_admission.
 struct unbatched_admission {
@@ -281,6 +300,7 @@ TEST_CASE("search_tree: batched part costs give the same result as one parent at
   const index_t w = 120, h = 96;
   const per_edge_part_costs<rectangle_colour_cost> costs = random_colour_costs(g, w, h);
   const unbatched_costs slow{&costs};
+  const row_only_costs by_offset{&costs};
   for (const double scale : {0.2, 0.3}) {
     // Anchored root near the top (hands reach the borders), and a root rectangle.
     for (const auto& root : {root_locations::at(point2i(60, 8)), root_locations::in_rectangle(rect{50, 10, 9, 7})}) {
@@ -290,6 +310,7 @@ TEST_CASE("search_tree: batched part costs give the same result as one parent at
         const auto ref = search_tree(model, slow, w, h, o);
         REQUIRE(fast.status == tree_search_status::ok);
         check_same(fast, ref);
+        check_same(search_tree(model, by_offset, w, h, o), ref);
       }
     }
   }
@@ -319,6 +340,7 @@ TEST_CASE("sequence frame: batched admission and costs give the same result as t
   const auto ref = search_tree(m, slow, w, h, o, slow_admit);
   REQUIRE(fast.status == tree_search_status::ok);
   check_same(fast, ref);
+  check_same(search_tree(m, row_only_costs{&costs}, w, h, o, a), ref);
 }
 
 TEST_CASE("the model's shared limb templates: same results as making them per search; edits are safe") {

@@ -79,9 +79,9 @@ concept row_scorer = requires(const B& b, std::size_t l, const point2i& p, index
 };
 
 /// Optional batch path over every offset: score_block(p0, count, out, stride, wanted) writes
-/// the cost of each offset l flagged in `wanted` (one byte per offset) for the parents
-/// p0 + (k, 0), k < count, into out[k * stride + l] (the same floats as score_row); the
-/// other offsets' entries get unspecified values.
+/// the cost of each offset l flagged in `wanted` (one byte per offset; null: every offset)
+/// for the parents p0 + (k, 0), k < count, into out[k * stride + l] (the same floats as
+/// score_row); the other offsets' entries get unspecified values.
 template <class B>
 concept block_scorer = requires(const B& b, const point2i& p, index_t count, float* out, std::ptrdiff_t stride,
                                 const std::uint8_t* wanted) {
