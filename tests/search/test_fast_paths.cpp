@@ -46,9 +46,11 @@ image<std::uint8_t> random_mask(random_engine& g, index_t w, index_t h, double p
 bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-// A cost set whose per-edge scorers have no score_row: the search scores one parent at a
-// time with the very same bound detector (isolates the batch path).
-struct unbatched_costs {
+// The colour costs seen through scorers with fewer batch paths: none (WithRow = false, the
+// search scores one parent at a time with the very same bound detector) or score_row
+// alone (WithRow = true, one offset per call, no score_block).
+template <bool WithRow>
+struct forwarding_costs {
   const per_edge_part_costs<rectangle_colour_cost>* costs;
   [[nodiscard]] float operator()(index_t j, const point2i& p, const point2i& q, float w) const {
     return (*costs)(j, p, q, w);
@@ -56,22 +58,9 @@ struct unbatched_costs {
   struct scorer {
     rectangle_colour_cost::bound b;
     [[nodiscard]] float operator()(const point2i& p, std::size_t l) const { return b(p, l); }
-  };
-  [[nodiscard]] scorer bind(index_t j, const std::vector<point2i>& offs, float w) const {
-    return scorer{costs->bind(j, offs, w)};
-  }
-};
-// A cost set whose scorers batch one offset per call (score_row) but not every offset
-// (no score_block): the search's per-offset batch path.
-struct row_only_costs {
-  const per_edge_part_costs<rectangle_colour_cost>* costs;
-  [[nodiscard]] float operator()(index_t j, const point2i& p, const point2i& q, float w) const {
-    return (*costs)(j, p, q, w);
-  }
-  struct scorer {
-    rectangle_colour_cost::bound b;
-    [[nodiscard]] float operator()(const point2i& p, std::size_t l) const { return b(p, l); }
-    void score_row(std::size_t l, const point2i& p0, index_t count, float* out, std::ptrdiff_t stride) const {
+    void score_row(std::size_t l, const point2i& p0, index_t count, float* out, std::ptrdiff_t stride) const
+      requires WithRow
+    {
       b.score_row(l, p0, count, out, stride);
     }
   };
@@ -79,6 +68,8 @@ struct row_only_costs {
     return scorer{costs->bind(j, offs, w)};
   }
 };
+using unbatched_costs = forwarding_costs<false>;
+using row_only_costs = forwarding_costs<true>;
 static_assert(row_scorer<rectangle_colour_cost::bound> && block_scorer<rectangle_colour_cost::bound>);
 static_assert(!row_scorer<unbatched_costs::scorer>);
 static_assert(row_scorer<row_only_costs::scorer> && !block_scorer<row_only_costs::scorer>);
