@@ -1,6 +1,7 @@
 // The search's batch paths give bit-identical numbers and results to the one-at-a-time
-// paths they replace: row-batched limb sums (score_row, occupancy_row), the exact P_limb
-// bound, batched admission (admit_row), and whole searches with and without them.
+// paths they replace: row-batched limb sums (score_row, score_block, exceeding_block), the
+// exact P_limb bound, batched admission (admit_block), and whole searches with and without
+// them.
 #include <articulate/core/random.hpp>
 #include <articulate/search/part_detectors.hpp>
 #include <articulate/search/sequence_search.hpp>
@@ -14,6 +15,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -74,16 +76,16 @@ static_assert(row_scorer<rectangle_colour_cost::bound> && block_scorer<rectangle
 static_assert(!row_scorer<unbatched_costs::scorer>);
 static_assert(row_scorer<row_only_costs::scorer> && !block_scorer<row_only_costs::scorer>);
 
-// An admission without admit_row, forwarding to a sequence_admission.
+// An admission without admit_block, forwarding to a sequence_admission.
 struct unbatched_admission {
   const sequence_admission* a;
   [[nodiscard]] bool operator()(index_t j, const point2i& p, const point2i& q, std::size_t l) const {
     return (*a)(j, p, q, l);
   }
 };
-static_assert(row_admission<sequence_admission>);
-static_assert(location_admission<unbatched_admission> && !row_admission<unbatched_admission>);
-static_assert(!row_admission<admit_all>);
+static_assert(block_admission<sequence_admission>);
+static_assert(location_admission<unbatched_admission> && !block_admission<unbatched_admission>);
+static_assert(!block_admission<admit_all>);
 
 void check_same(const tree_search_result& a, const tree_search_result& b) {
   REQUIRE(a.status == b.status);
@@ -163,7 +165,7 @@ TEST_CASE("the wide prefix-sum kernels equal the scalar loop bit for bit") {
   }
 }
 
-TEST_CASE("occupancy_row equals occupancy; may_exceed_row equals may_exceed; may_exceed never rejects a rectangle above the threshold") {
+TEST_CASE("may_exceed never rejects a rectangle above the threshold, and does reject") {
   random_engine g(13);
   const index_t w = 61, h = 43;
   const auto mask = random_mask(g, w, h, 0.3);
@@ -171,45 +173,65 @@ TEST_CASE("occupancy_row equals occupancy; may_exceed_row equals may_exceed; may
   std::size_t rejected = 0, tried = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const point2i o(static_cast<index_t>(uniform_index(g, 41)) - 20, static_cast<index_t>(uniform_index(g, 41)) - 20);
-    const double width = uniform(g, 1.0, 10.0);
-    const auto t = make_limb_template(o, width);
+    const auto t = make_limb_template(o, uniform(g, 1.0, 10.0));
     index_t n = 0;
     for (const auto& r : t.runs) n += r.dx1 - r.dx0 + 1;
-    const auto c = occ.compile(t);
-    const point2i p0(static_cast<index_t>(uniform_index(g, 90)) - 15, static_cast<index_t>(uniform_index(g, 55)) - 6);
-    const auto count = static_cast<index_t>(1 + uniform_index(g, 40));
-    std::vector<double> out(static_cast<std::size_t>(count));
-    occ.occupancy_row(t, c, p0, count, out.data());
-    // may_exceed_row: the same answers as may_exceed, only where out is 0 (1s stay).
+    const point2i p(static_cast<index_t>(uniform_index(g, 90)) - 15, static_cast<index_t>(uniform_index(g, 55)) - 6);
+    const double ref = occ.occupancy(t, p);
     for (const double thr : {0.0, 0.1, 0.5, 0.9}) {
-      std::vector<std::uint8_t> marks(static_cast<std::size_t>(count));
-      for (auto& m : marks) m = uniform01(g) < 0.3 ? 1 : 0;
-      const std::vector<std::uint8_t> before = marks;
-      const index_t set = occ.may_exceed_row(t, n, p0, count, thr, marks.data());
-      index_t expected_set = 0;
-      for (index_t k = 0; k < count; ++k) {
-        const auto ku = static_cast<std::size_t>(k);
-        const std::uint8_t want = before[ku] != 0 ? before[ku] : (occ.may_exceed(t, n, point2i(p0.x() + k, p0.y()), thr) ? 2 : 0);
-        CHECK(marks[ku] == want);
-        expected_set += before[ku] == 0 && want == 2 ? 1 : 0;
-      }
-      CHECK(set == expected_set);
-    }
-    for (index_t k = 0; k < count; ++k) {
-      const point2i p(p0.x() + k, p0.y());
-      const double ref = occ.occupancy(t, p);
-      CHECK(same_bits(out[static_cast<std::size_t>(k)], ref));
-      for (const double thr : {0.0, 0.1, 0.5, 0.9}) {
-        ++tried;
-        if (!occ.may_exceed(t, n, p, thr)) {
-          ++rejected;
-          CHECK(ref <= thr);
-        }
+      ++tried;
+      if (!occ.may_exceed(t, n, p, thr)) {
+        ++rejected;
+        CHECK(ref <= thr);
       }
     }
   }
   CHECK(rejected * 20 > tried);  // the bound does reject (else this test would prove nothing)
   CHECK(rejected < tried);
+}
+
+TEST_CASE("exceeding_block sets exactly the (parent, limb) pairs whose occupancy exceeds the threshold") {
+  random_engine g(18);
+  const index_t w = 61, h = 43;
+  const auto mask = random_mask(g, w, h, 0.3);
+  const limb_occupancy occ(mask);
+  std::vector<point2i> offs;
+  for (int k = 0; k < 37; ++k)  // neighbours share sums through the plan; a repeat and a zero offset
+    offs.emplace_back(static_cast<index_t>(uniform_index(g, 41)) - 20, static_cast<index_t>(uniform_index(g, 41)) - 20);
+  offs.push_back(offs[3]);
+  offs.emplace_back(0, 0);
+  const auto set = limb_templates_for({}, offs, 4.5);
+  const auto c = occ.compile(*set);
+  const auto L = static_cast<std::ptrdiff_t>(offs.size());
+  limb_occupancy::block_scratch scratch;
+  std::size_t exceeded = 0, tried = 0;
+  for (const double thr : {-0.5, 0.0, 0.1, 0.3, 0.5, 0.9, 1.0, std::numeric_limits<double>::quiet_NaN()}) {
+    std::vector<std::int64_t> enough;
+    for (const auto& t : set->templates) {
+      index_t n = 0;
+      for (const auto& r : t.runs) n += r.dx1 - r.dx0 + 1;
+      enough.push_back(n > 0 ? limb_occupancy::least_exceeding(n, thr) : 0);
+    }
+    for (int trial = 0; trial < 12; ++trial) {
+      // Rows inside, across the borders and outside the image.
+      const point2i p0(static_cast<index_t>(uniform_index(g, 90)) - 25, static_cast<index_t>(uniform_index(g, 65)) - 11);
+      const auto count = static_cast<index_t>(1 + uniform_index(g, 70));
+      std::vector<std::uint8_t> out(static_cast<std::size_t>(count * L));
+      for (auto& v : out) v = uniform01(g) < 0.1 ? 1 : 0;  // set entries stay set
+      const std::vector<std::uint8_t> before = out;
+      occ.exceeding_block(*set, c, enough.data(), thr, p0, count, out.data(), L, scratch);
+      for (index_t k = 0; k < count; ++k)
+        for (std::ptrdiff_t l = 0; l < L; ++l) {
+          const auto i = static_cast<std::size_t>(k * L + l);
+          const bool above = occ.occupancy(set->templates[static_cast<std::size_t>(l)], point2i(p0.x() + k, p0.y())) > thr;
+          CHECK(out[i] == ((before[i] != 0 || above) ? 1 : 0));
+          ++tried;
+          exceeded += above ? 1 : 0;
+        }
+    }
+  }
+  CHECK(exceeded * 20 > tried);  // both answers occur often
+  CHECK(exceeded * 20 < 19 * tried);
 }
 
 TEST_CASE("limb_occupancy::least_exceeding: a count exceeds the threshold exactly from it on") {
@@ -233,7 +255,7 @@ TEST_CASE("limb_occupancy::least_exceeding: a count exceeds the threshold exactl
   CHECK_THROWS_NAMING(limb_occupancy::least_exceeding(-4, 0.5), "n");
 }
 
-TEST_CASE("sequence_admission::admit_row equals its one-pair answers (windows, motion, locks)") {
+TEST_CASE("sequence_admission::admit_block equals its one-pair answers (windows, motion, locks, unbound)") {
   random_engine g(14);
   const index_t w = 90, h = 70;
   auto model = make_upper_body_model(root_locations::at(point2i(45, 12)), upper_body_options{0.25});
@@ -246,31 +268,78 @@ TEST_CASE("sequence_admission::admit_row equals its one-pair answers (windows, m
     for (auto& p : c.joints)
       p = point2i(static_cast<index_t>(uniform_index(g, 90)), static_cast<index_t>(uniform_index(g, 70)));
   }
-  for (const bool with_locks : {false, true}) {
+  enum { plain, with_locks, unbound };  // unbound: windows only, bind() not called
+  for (const int mode : {plain, with_locks, unbound}) {
     sequence_admission a;
-    a.windows = search::detail::windows_about(previous, n, 9);
-    a.motion = &occ;
+    a.windows = search::detail::windows_about(previous, n, mode == unbound ? 21 : 9);
+    a.motion = mode == unbound ? nullptr : &occ;
     a.threshold = 0.3;
-    if (with_locks) {
+    if (mode == with_locks) {
       a.locked.assign(static_cast<std::size_t>(n), {});
       a.locked[1] = {previous[0].joints[1], previous[2].joints[1]};
     }
-    a.bind(model);
+    if (mode != unbound) a.bind(model);
+    std::size_t admitted = 0, tried = 0;
     for (index_t j = 1; j < n; ++j) {
       const auto& offs = model.limbs[static_cast<std::size_t>(j)].offsets;
       for (int trial = 0; trial < 20; ++trial) {
-        const std::size_t l = uniform_index(g, offs.size());
         const point2i p0(static_cast<index_t>(uniform_index(g, 100)) - 10, static_cast<index_t>(uniform_index(g, 70)));
         const auto count = static_cast<index_t>(1 + uniform_index(g, 60));
-        std::vector<std::uint8_t> out(static_cast<std::size_t>(count), 9);
-        a.admit_row(j, p0, offs[l], l, count, out.data());
-        for (index_t k = 0; k < count; ++k) {
-          const point2i p(p0.x() + k, p0.y());
-          CHECK(out[static_cast<std::size_t>(k)] == (a(j, p, point2i(p + offs[l]), l) ? 1 : 0));
-        }
+        std::vector<std::uint8_t> out(static_cast<std::size_t>(count) * offs.size(), 9);
+        a.admit_block(j, p0, offs, count, out.data());
+        for (index_t k = 0; k < count; ++k)
+          for (std::size_t l = 0; l < offs.size(); ++l) {
+            const point2i p(p0.x() + k, p0.y());
+            const bool yes = a(j, p, point2i(p + offs[l]), l);
+            CHECK(out[static_cast<std::size_t>(k) * offs.size() + l] == (yes ? 1 : 0));
+            admitted += yes ? 1 : 0;
+            ++tried;
+          }
       }
     }
+    CHECK(admitted * 50 > tried);  // some pairs are admitted, most are not
+    CHECK(admitted * 2 < tried);
   }
+  // P_limb needs the rasterised limbs bind() makes: without them it throws, never reads them.
+  sequence_admission a;
+  a.windows = search::detail::windows_about(previous, n, 9);
+  a.motion = &occ;
+  const auto& offs = model.limbs[3].offsets;
+  std::vector<std::uint8_t> out(4 * offs.size());
+  CHECK_THROWS_NAMING(a.admit_block(3, point2i(200, 200), offs, 4, out.data()), "motion");
+  CHECK_THROWS_NAMING((void)a(3, point2i(200, 200), point2i(200, 200) + offs[0], 0), "motion");
+}
+
+TEST_CASE("the admission bit helpers against byte-by-byte loops") {
+  random_engine g(19);
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<std::uint8_t> bytes(static_cast<std::size_t>(1 + uniform_index(g, 40)) + 8);
+    for (auto& b : bytes) b = uniform01(g) < 0.3 ? static_cast<std::uint8_t>(1 + uniform_index(g, 255)) : 0;
+    const std::size_t n = bytes.size() - 8;
+    std::vector<std::size_t> seen, want;
+    search::detail::for_each_nonzero_byte(bytes.data(), n, [&](std::size_t i) { seen.push_back(i); });
+    for (std::size_t i = 0; i < n; ++i)
+      if (bytes[i] != 0) want.push_back(i);
+    CHECK(seen == want);
+    for (std::size_t k = 0; k <= 8; ++k) {
+      unsigned ref = 0;
+      for (std::size_t i = 0; i < k; ++i) ref |= (bytes[i] != 0 ? 1u : 0u) << i;
+      CHECK(search::detail::pack_bytes(bytes.data(), k) == ref);  // bytes past k ignored
+    }
+    // or_bits at every alignment, including across a word boundary and at the array's end.
+    const std::size_t b = uniform_index(g, 3 * 64 - 8);
+    const auto got = static_cast<unsigned>(uniform_index(g, 256));
+    std::vector<std::uint64_t> words(3), ref_words(3);
+    for (std::size_t w = 0; w < 3; ++w) words[w] = ref_words[w] = g();
+    search::detail::or_bits(words.data(), b, got);
+    for (std::size_t i = 0; i < 8; ++i)
+      if ((got >> i) & 1u) ref_words[(b + i) / 64] |= std::uint64_t{1} << ((b + i) % 64);
+    CHECK(words == ref_words);
+  }
+  // The last word's top bits: a set bit in it never touches the word after.
+  std::vector<std::uint64_t> one(1, 0);
+  search::detail::or_bits(one.data(), 60, 0x0fu);
+  CHECK(one[0] == std::uint64_t{0xf} << 60);
 }
 
 namespace {
@@ -311,27 +380,40 @@ TEST_CASE("sequence frame: batched admission and costs give the same result as t
   random_engine g(16);
   const index_t w = 120, h = 96;
   const per_edge_part_costs<rectangle_colour_cost> costs = random_colour_costs(g, w, h);
-  const auto model = make_upper_body_model(root_locations::at(point2i(60, 10)), upper_body_options{0.3});
+  auto model = make_upper_body_model(root_locations::at(point2i(60, 10)), upper_body_options{0.3});
   const auto previous = search_tree(model, costs, w, h, tree_search_options{10, 12.0});
   REQUIRE(previous.status == tree_search_status::ok);
   const auto mask = random_mask(g, w, h, 0.5);
   const limb_occupancy occ(mask);
   const index_t n = model.tree.size();
-  sequence_admission a;
-  a.windows = search::detail::windows_about(previous.candidates, n, 9);
-  a.motion = &occ;
-  a.threshold = 0.5;
-  a.bind(model);
-  const unbatched_admission slow_admit{&a};
-  const unbatched_costs slow{&costs};
-  tree_model m = model;
-  m.root = root_locations::in_rectangle(rect{55, 5, 11, 11});
-  const tree_search_options o{10, 12.0};
-  const auto fast = search_tree(m, costs, w, h, o, a);
-  const auto ref = search_tree(m, slow, w, h, o, slow_admit);
-  REQUIRE(fast.status == tree_search_status::ok);
-  check_same(fast, ref);
-  check_same(search_tree(m, row_only_costs{&costs}, w, h, o, a), ref);
+  // Without masks, and with masks M^i (eq. 4.2) that keep the hands and the left elbow out
+  // of parts of the image (the batched admission then checks every child).
+  for (const bool masked : {false, true}) {
+    if (masked) {
+      model.masks.assign(static_cast<std::size_t>(n), std::nullopt);
+      for (index_t j : {5, 8, 9}) {
+        image<std::uint8_t> m(h, w);
+        for (index_t y = 0; y < h; ++y)
+          for (index_t x = 0; x < w; ++x) m(y, x) = (x + 2 * y + 7 * j) % 23 < 17 ? 1 : 0;
+        model.masks[static_cast<std::size_t>(j)] = m;
+      }
+    }
+    sequence_admission a;
+    a.windows = search::detail::windows_about(previous.candidates, n, 9);
+    a.motion = &occ;
+    a.threshold = 0.5;
+    a.bind(model);
+    const unbatched_admission slow_admit{&a};
+    const unbatched_costs slow{&costs};
+    tree_model m = model;
+    m.root = root_locations::in_rectangle(rect{55, 5, 11, 11});
+    const tree_search_options o{10, 12.0};
+    const auto fast = search_tree(m, costs, w, h, o, a);
+    const auto ref = search_tree(m, slow, w, h, o, slow_admit);
+    REQUIRE(fast.status == tree_search_status::ok);
+    check_same(fast, ref);
+    check_same(search_tree(m, row_only_costs{&costs}, w, h, o, a), ref);
+  }
 }
 
 TEST_CASE("the model's shared limb templates: same results as making them per search; edits are safe") {

@@ -365,6 +365,32 @@ class basic_row_prefix_sums {
   /// unspecified values.
   void template_block(const limb_template_set& set, const compiled_set& c, const point2i& p0, index_t count,
                       float* out, std::ptrdiff_t stride, Storage* scratch, const std::uint8_t* wanted = nullptr) const {
+    template_block_sums(set, c, p0, count, scratch, wanted);
+    const std::size_t L = set.templates.size();
+    const index_t padded = block_padding(count);
+    const auto row = [&](std::size_t l) { return scratch + l * static_cast<std::size_t>(padded); };
+    for (index_t k = 0; k < count; k += detail::row_lanes)
+      for (std::size_t l0 = 0; l0 < L; l0 += 8) {
+        const std::size_t nl = std::min<std::size_t>(8, L - l0);
+        if constexpr (fixed) {
+          // float(i) * 2^-k equals float(i * 2^-k) while 2^-k and |i| 2^-k < 2^31 2^-k are
+          // normal floats: -96 <= -k <= 24 (k <= 24 always).
+          if (nl == 8 && k + detail::row_lanes <= count && quantum_ <= 0x1p96) {
+            detail::store_transposed(row(l0) + k, padded, static_cast<float>(quantum_), out + k * stride + static_cast<std::ptrdiff_t>(l0), stride);
+            continue;
+          }
+        }
+        for (index_t i = k; i < std::min(count, k + detail::row_lanes); ++i)
+          for (std::size_t j = 0; j < nl; ++j)
+            out[i * stride + static_cast<std::ptrdiff_t>(l0 + j)] = static_cast<float>(value(row(l0 + j)[i]));
+      }
+  }
+  /// template_block's first half, in Storage units: the sums of template l (every l, or
+  /// every flagged one) at the parents p0 + (k, 0), k < count, into scratch +
+  /// l * block_padding(count) + k. Exact integers in fixed point: value() of each is
+  /// template_sum's number (for users who compare counts, e.g. P_limb's).
+  void template_block_sums(const limb_template_set& set, const compiled_set& c, const point2i& p0, index_t count,
+                           Storage* scratch, const std::uint8_t* wanted = nullptr) const {
     constexpr std::string_view where = "articulate::search::basic_row_prefix_sums::template_block";
     const std::size_t L = set.templates.size();
     require(c.templates.size() == L, where, "c", "must be compile(set)", static_cast<double>(c.templates.size()));
@@ -384,21 +410,17 @@ class basic_row_prefix_sums {
         raw_row(set.templates[l], ct, point2i(p0.x() + k, p0.y()), std::min(detail::row_lanes, count - k),
                 row(l) + k, init != nullptr ? init + k : nullptr);
     }
-    for (index_t k = 0; k < count; k += detail::row_lanes)
-      for (std::size_t l0 = 0; l0 < L; l0 += 8) {
-        const std::size_t nl = std::min<std::size_t>(8, L - l0);
-        if constexpr (fixed) {
-          // float(i) * 2^-k equals float(i * 2^-k) while 2^-k and |i| 2^-k < 2^31 2^-k are
-          // normal floats: -96 <= -k <= 24 (k <= 24 always).
-          if (nl == 8 && k + detail::row_lanes <= count && quantum_ <= 0x1p96) {
-            detail::store_transposed(row(l0) + k, padded, static_cast<float>(quantum_), out + k * stride + static_cast<std::ptrdiff_t>(l0), stride);
-            continue;
-          }
-        }
-        for (index_t i = k; i < std::min(count, k + detail::row_lanes); ++i)
-          for (std::size_t j = 0; j < nl; ++j)
-            out[i * stride + static_cast<std::ptrdiff_t>(l0 + j)] = static_cast<float>(value(row(l0 + j)[i]));
-      }
+  }
+  /// A Storage sum back to its number (exact: an integer count for 0/1 pixels).
+  [[nodiscard]] double value(Storage s) const noexcept {
+    if constexpr (fixed)
+      return static_cast<double>(static_cast<std::int32_t>(s)) * quantum_;  // the exact sum fits in int32
+    else
+      return s;
+  }
+  /// The parents a row of template_block sums takes: count rounded up to whole chunks.
+  [[nodiscard]] static index_t block_padding(index_t count) {
+    return (std::max<index_t>(count, 0) + detail::row_lanes - 1) / detail::row_lanes * detail::row_lanes;
   }
   /// The scratch template_block needs: count rounded up to whole chunks, per template.
   [[nodiscard]] static std::size_t block_scratch(const limb_template_set& set, index_t count) {
@@ -484,7 +506,7 @@ class basic_row_prefix_sums {
     }
     return s;
   }
-  // A pixel value in Storage units, and a sum of them back to a number.
+  // A pixel value in Storage units (value() converts a sum of them back).
   template <class T>
   [[nodiscard]] Storage stored(T v) const noexcept {
     if constexpr (fixed) {
@@ -493,12 +515,6 @@ class basic_row_prefix_sums {
     } else {
       return static_cast<double>(v);
     }
-  }
-  [[nodiscard]] double value(Storage s) const noexcept {
-    if constexpr (fixed)
-      return static_cast<double>(static_cast<std::int32_t>(s)) * quantum_;  // the exact sum fits in int32
-    else
-      return s;
   }
 
   // Storage sums of template t at the parents p0 + (k, 0), k < count <= row_lanes, into
@@ -523,9 +539,6 @@ class basic_row_prefix_sums {
     else if (k1 > k0)
       detail::row_tail(base + k0, c.taps.data(), ntaps, k1 - k0, from, out + k0);
     for (index_t k = k1; k < count; ++k) out[k] = raw_template_sum(t, point2i(p0.x() + k, p0.y()));
-  }
-  [[nodiscard]] static index_t block_padding(index_t count) {
-    return (std::max<index_t>(count, 0) + detail::row_lanes - 1) / detail::row_lanes * detail::row_lanes;
   }
   // Taps of runs (hi, lo), or (lo, hi) to subtract them.
   void append_taps(bool by_columns, const std::vector<limb_span>& runs, bool subtract,

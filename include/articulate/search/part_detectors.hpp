@@ -184,49 +184,6 @@ class limb_occupancy {
     while (!(static_cast<double>(c) / nd > threshold)) ++c;
     return c;
   }
-  /// may_exceed for the parents p0 + (k, 0), k < count, whose out[k] is 0: sets out[k] to 2
-  /// where it may exceed (to be decided by occupancy), leaves 0 elsewhere and other values
-  /// alone; returns how many it set. The same answers, row by row through the integral image.
-  index_t may_exceed_row(const limb_template& t, index_t n, const point2i& p0, index_t count, double threshold,
-                         std::uint8_t* out) const {
-    const std::int64_t enough = t.runs.empty() ? 0 : least_exceeding(n, threshold);
-    return may_reach_row(t, enough, p0, count, out);
-  }
-  /// may_exceed_row with its count bound precomputed: enough = least_exceeding(n, threshold)
-  /// (a caller testing one template on many rows computes it once).
-  index_t may_reach_row(const limb_template& t, std::int64_t enough, const point2i& p0, index_t count,
-                        std::uint8_t* out) const {
-    const index_t y0 = p0.y() + t.lo_y, y1 = p0.y() + t.hi_y + 1;
-    // [k0, k1): parents whose bounding box lies inside (the others may exceed).
-    index_t k0 = count, k1 = count;
-    if (!t.runs.empty() && y0 >= 0 && y1 <= height()) {
-      k0 = std::clamp<index_t>(-(p0.x() + t.lo_x), 0, count);
-      k1 = std::clamp<index_t>(width() - (p0.x() + t.hi_x + 1) + 1, k0, count);
-    }
-    index_t set = 0;
-    const auto mark = [&](index_t k, bool maybe) {  // branch-free, so the box loop vectorises
-      const bool now = out[k] == 0 && maybe;
-      out[k] = now ? std::uint8_t{2} : out[k];
-      set += now ? 1 : 0;
-    };
-    for (index_t k = 0; k < k0; ++k) mark(k, true);
-    if (k1 > k0) {
-      const std::int32_t* top = &area_.table()(y0, 0);
-      const std::int32_t* bottom = &area_.table()(y1, 0);
-      const index_t lo = p0.x() + t.lo_x, hi = p0.x() + t.hi_x + 1;
-      // Every inside parent's box lies in their union: too few moving pixels there rule
-      // them all out at once (the common case away from the motion).
-      const std::int32_t all = bottom[hi + k1 - 1] - top[hi + k1 - 1] - bottom[lo + k0] + top[lo + k0];
-      if (all < enough) k0 = k1;
-      // box / n > threshold iff box >= enough
-      for (index_t k = k0; k < k1; ++k) {
-        const std::int32_t box = bottom[hi + k] - top[hi + k] - bottom[lo + k] + top[lo + k];
-        mark(k, box >= enough);
-      }
-    }
-    for (index_t k = k1; k < count; ++k) mark(k, true);
-    return set;
-  }
   [[nodiscard]] double operator()(const point2i& p, const point2i& q, float w) const {
     const auto [s, n] = sums_.template_sum(limb_span_template(q - p, static_cast<double>(w)), p);
     return n > 0 ? s / static_cast<double>(n) : 0.0;
@@ -253,35 +210,73 @@ class limb_occupancy {
       }
     return n > 0 ? s / static_cast<double>(n) : 0.0;
   }
-  /// occupancy(t, p0 + (k, 0)) for k < count into out[k], the same doubles; c is compile(t).
-  /// Parents whose rectangle lies inside the image are summed side by side.
-  void occupancy_row(const limb_template& t, const fixed_row_prefix_sums::compiled_template& c, const point2i& p0,
-                     index_t count, double* out) const {
-    if (t.runs.empty()) {
-      std::fill(out, out + count, 0.0);
-      return;
-    }
-    const index_t w = width(), h = height();
-    index_t k0 = count, k1 = count;  // [k0, k1): inside, as in occupancy()
-    if (p0.y() + t.lo_y >= 0 && p0.y() + t.hi_y < h) {
-      k0 = std::clamp<index_t>(-t.lo_x - p0.x(), 0, count);
-      k1 = std::clamp<index_t>(w - t.hi_x - p0.x(), k0, count);
-    }
-    for (index_t k = 0; k < k0; ++k) out[k] = occupancy(t, point2i(p0.x() + k, p0.y()));
-    if (k1 > k0) {
-      index_t n = 0;
-      for (const auto& r : t.runs) n += r.dx1 - r.dx0 + 1;
-      sums_.template_row_sums(t, c, point2i(p0.x() + k0, p0.y()), k1 - k0, out + k0);
-      for (index_t k = k0; k < k1; ++k) out[k] = out[k] / static_cast<double>(n);
-    }
-    for (index_t k = k1; k < count; ++k) out[k] = occupancy(t, point2i(p0.x() + k, p0.y()));
+  /// An edge's templates and sum plan compiled for this mask's prefix sums (for exceeding_block).
+  [[nodiscard]] fixed_row_prefix_sums::compiled_set compile(const limb_template_set& set) const {
+    return sums_.compile(set);
   }
-  /// A template compiled for this mask's prefix sums (for occupancy_row).
-  [[nodiscard]] fixed_row_prefix_sums::compiled_template compile(const limb_template& t) const { return sums_.compile(t); }
+  /// Scratch of exceeding_block: reuse one across calls (one call at a time per object).
+  struct block_scratch {
+    std::vector<std::uint32_t> sums;
+    std::vector<std::uint8_t> wanted;
+  };
+  /// Every limb of an edge for a row of parents at once: out[k * stride + l] becomes 1
+  /// where occupancy(set.templates[l], p0 + (k, 0)) > threshold, for k < count and every l
+  /// (entries are only ever set, never cleared); `c` is compile(set) and enough[l] =
+  /// least_exceeding(pixels of template l, threshold). The same answers as occupancy():
+  ///  - the union of the row's rectangles' bounding boxes, one integral-image look-up per
+  ///    template, rules out the templates too few moving pixels can reach (most, away from
+  ///    the motion);
+  ///  - the others are counted all together in integers (template_block_sums, by the set's
+  ///    plan), and a count exceeds the threshold exactly when it is >= enough[l];
+  ///  - parents whose rectangle leaves the image, where P_limb divides by the in-image
+  ///    pixels, take occupancy().
+  void exceeding_block(const limb_template_set& set, const fixed_row_prefix_sums::compiled_set& c,
+                       const std::int64_t* enough, double threshold, const point2i& p0, index_t count,
+                       std::uint8_t* out, std::ptrdiff_t stride, block_scratch& scratch) const {
+    const std::size_t L = set.templates.size();
+    scratch.wanted.assign(L, 0);
+    bool any = false;
+    for (std::size_t l = 0; l < L; ++l) {
+      const limb_template& t = set.templates[l];
+      const auto [k0, k1] = inside_parents(t, p0, count);
+      const auto at_border = [&](index_t k) {
+        if (occupancy(t, point2i(p0.x() + k, p0.y())) > threshold) out[k * stride + static_cast<std::ptrdiff_t>(l)] = 1;
+      };
+      for (index_t k = 0; k < k0; ++k) at_border(k);
+      for (index_t k = k1; k < count; ++k) at_border(k);
+      if (k1 <= k0) continue;
+      const auto& a = area_.table();
+      const index_t y0 = p0.y() + t.lo_y, y1 = p0.y() + t.hi_y + 1;
+      const index_t lo = p0.x() + t.lo_x + k0, hi = p0.x() + t.hi_x + k1;  // the union's columns [lo, hi)
+      const std::int32_t all = a(y1, hi) - a(y0, hi) - a(y1, lo) + a(y0, lo);
+      if (all >= enough[l]) scratch.wanted[l] = any = 1;
+    }
+    if (!any) return;
+    const index_t padded = fixed_row_prefix_sums::block_padding(count);
+    scratch.sums.resize(L * static_cast<std::size_t>(padded));
+    sums_.template_block_sums(set, c, p0, count, scratch.sums.data(), scratch.wanted.data());
+    for (std::size_t l = 0; l < L; ++l) {
+      if (scratch.wanted[l] == 0) continue;
+      const auto [k0, k1] = inside_parents(set.templates[l], p0, count);
+      const std::uint32_t* sum = scratch.sums.data() + l * static_cast<std::size_t>(padded);
+      const auto need = static_cast<double>(enough[l]);
+      for (index_t k = k0; k < k1; ++k)
+        if (sums_.value(sum[k]) >= need) out[k * stride + static_cast<std::ptrdiff_t>(l)] = 1;
+    }
+  }
   [[nodiscard]] index_t width() const noexcept { return sums_.width(); }
   [[nodiscard]] index_t height() const noexcept { return sums_.height(); }
 
  private:
+  // [k0, k1): the parents p0 + (k, 0), k < count, at which t's rectangle (a non-empty one)
+  // lies inside the image; empty for an empty template (occupancy() answers those).
+  [[nodiscard]] std::pair<index_t, index_t> inside_parents(const limb_template& t, const point2i& p0,
+                                                           index_t count) const noexcept {
+    if (t.runs.empty() || p0.y() + t.lo_y < 0 || p0.y() + t.hi_y >= height()) return {count, count};
+    const index_t k0 = std::clamp<index_t>(-t.lo_x - p0.x(), 0, count);
+    return {k0, std::clamp<index_t>(width() - t.hi_x - p0.x(), k0, count)};
+  }
+
   fixed_row_prefix_sums sums_;
   integral_image<std::int32_t> area_;
 };

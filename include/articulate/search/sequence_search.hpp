@@ -77,7 +77,7 @@ struct sequence_admission {
       }
       if (shared) continue;
       sets_[ju] = limb_templates_for(lb.templates, lb.offsets, static_cast<double>(lb.width));  // the model's, made once
-      for (const auto& t : sets_[ju]->templates) compiled_[ju].push_back(motion->compile(t));
+      compiled_[ju] = motion->compile(*sets_[ju]);
     }
     pixels_.assign(n, {});
     enough_.assign(n, {});
@@ -91,6 +91,8 @@ struct sequence_admission {
   }
   /// P_limb > threshold, with the O(1) bound first (see limb_occupancy::may_exceed).
   [[nodiscard]] bool moving(std::size_t j, std::size_t l, const point2i& p) const {
+    require(j < sets_.size(), "articulate::search::sequence_admission", "motion",
+            "needs bind(model) after it is set", "not bound");
     const auto& t = limb_templates(j)[l];
     if (j < pixels_.size() && !pixels_[j].empty() && !motion->may_exceed(t, pixels_[j][l], p, threshold)) return false;
     return motion->occupancy(t, p) > threshold;
@@ -113,50 +115,34 @@ struct sequence_admission {
     if (motion == nullptr || l == root_offset) return false;
     return moving(ju, l, p);
   }
-  /// out[k] = (*this)(j, p, p + offset, l) for the parents p = p0 + (k, 0), k < count (see
-  /// row_admission): P_limb is computed for the whole row at once when many need it.
-  void admit_row(index_t j, const point2i& p0, const point2i& offset, std::size_t l, index_t count,
-                 std::uint8_t* out) const {
+  /// out[k * |offsets| + l] = (*this)(j, p, p + offsets[l], l) for the parents p = p0 + (k, 0),
+  /// k < count, and every offset (see block_admission; `offsets` is joint j's R of the bound
+  /// model): the window maps' rows copied per offset, P_limb for all offsets at once
+  /// (limb_occupancy::exceeding_block).
+  void admit_block(index_t j, const point2i& p0, const std::vector<point2i>& offsets, index_t count,
+                   std::uint8_t* out) const {
     const auto ju = static_cast<std::size_t>(j);
-    if (!locked.empty() && !locked[ju].empty()) {
+    const std::size_t L = offsets.size();
+    const auto at = [&](index_t k, std::size_t l) -> std::uint8_t& { return out[static_cast<std::size_t>(k) * L + l]; };
+    if ((!locked.empty() && !locked[ju].empty()) || ju >= window_box_.size()) {
       for (index_t k = 0; k < count; ++k) {
         const point2i p(p0.x() + k, p0.y());
-        out[k] = (*this)(j, p, point2i(p + offset), l) ? 1 : 0;
+        for (std::size_t l = 0; l < L; ++l) at(k, l) = (*this)(j, p, point2i(p + offsets[l]), l) ? 1 : 0;
       }
       return;
     }
-    index_t need = 0;
-    const point2i q0 = p0 + offset;  // the children q0 + (k, 0) lie on one row
-    if (ju < window_box_.size()) {
-      // One row of the window map: in_window for every child at once.
-      const rect& b = window_box_[ju];
-      std::fill(out, out + count, std::uint8_t{0});
-      if (q0.y() >= b.y && q0.y() < b.bottom()) {
-        const index_t k0 = std::clamp<index_t>(b.x - q0.x(), 0, count), k1 = std::clamp<index_t>(b.right() - q0.x(), k0, count);
-        const std::uint8_t* row = window_map_[ju].data() + (q0.y() - b.y) * b.width + (q0.x() - b.x);
-        std::copy(row + k0, row + k1, out + k0);
-      }
-      for (index_t k = 0; k < count; ++k) need += out[k] == 0 ? 1 : 0;
-    } else {
-      for (index_t k = 0; k < count; ++k) {
-        out[k] = in_window(ju, point2i(q0.x() + k, q0.y())) ? 1 : 0;
-        need += out[k] == 0 ? 1 : 0;
-      }
+    std::fill(out, out + static_cast<std::size_t>(count) * L, std::uint8_t{0});
+    const rect& b = window_box_[ju];
+    for (std::size_t l = 0; l < L; ++l) {
+      const point2i q0 = p0 + offsets[l];  // the children q0 + (k, 0) lie on one row
+      if (q0.y() < b.y || q0.y() >= b.bottom()) continue;
+      const index_t k0 = std::clamp<index_t>(b.x - q0.x(), 0, count), k1 = std::clamp<index_t>(b.right() - q0.x(), k0, count);
+      const std::uint8_t* row = window_map_[ju].data() + (q0.y() - b.y) * b.width + (q0.x() - b.x);
+      for (index_t k = k0; k < k1; ++k) at(k, l) = row[k];
     }
-    if (need == 0 || motion == nullptr || l == root_offset) return;
-    // The O(1) bound clears most parents; the rest get P_limb, for the whole row at once
-    // when many need it.
-    const index_t left = motion->may_reach_row(limb_templates(ju)[l], enough_[ju][l], p0, count, out);
-    if (left == 0) return;
-    if (4 * left < count) {
-      for (index_t k = 0; k < count; ++k)
-        if (out[k] == 2) out[k] = motion->occupancy(limb_templates(ju)[l], point2i(p0.x() + k, p0.y())) > threshold ? 1 : 0;
-      return;
-    }
-    occ_.resize(static_cast<std::size_t>(count));
-    motion->occupancy_row(limb_templates(ju)[l], compiled_[ju][l], p0, count, occ_.data());
-    for (index_t k = 0; k < count; ++k)
-      if (out[k] == 2) out[k] = occ_[static_cast<std::size_t>(k)] > threshold ? 1 : 0;
+    if (motion == nullptr || !sets_[ju]) return;
+    motion->exceeding_block(*sets_[ju], compiled_[ju], enough_[ju].data(), threshold, p0, count, out,
+                            static_cast<std::ptrdiff_t>(L), block_scratch_);
   }
 
  private:
@@ -168,10 +154,10 @@ struct sequence_admission {
     return sets_[j] ? sets_[j]->templates : none;
   }
   std::vector<std::shared_ptr<const limb_template_set>> sets_;  // per joint (with motion)
-  std::vector<std::vector<fixed_row_prefix_sums::compiled_template>> compiled_;
+  std::vector<fixed_row_prefix_sums::compiled_set> compiled_;
   std::vector<std::vector<index_t>> pixels_;  // per joint and offset: the template's pixel count
   std::vector<std::vector<std::int64_t>> enough_;  // and least_exceeding(pixels, threshold)
-  mutable std::vector<double> occ_;  // scratch of admit_row (one search at a time per object)
+  mutable limb_occupancy::block_scratch block_scratch_;  // of admit_block (one search at a time per object)
 };
 static_assert(location_admission<sequence_admission>);
 

@@ -38,8 +38,9 @@
 //  - wprune's diff < sigma is an integer test on squared distances (sigma_threshold);
 //  - a fusion ends once a kept candidate is closer than sigma to every pixel its
 //    sub-tree's joints can take (slot_boxes, tree_search_positions.hpp);
-//  - the admission is evaluated once per (parent, offset), row-batched when it has
-//    admit_row (row_admission), and cached for the bottom-up pass.
+//  - the admission is evaluated once per (parent, offset), for a row of parents and every
+//    offset at once when it has admit_block (block_admission), and cached as bits for the
+//    bottom-up pass.
 
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/error.hpp>
@@ -92,7 +93,8 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   tree_search_result result;
   std::vector<detail::joint_table> tables(nu);
   // Per edge (child joint), when the admission is not admit_all: bit s * |R| + l says whether
-  // offset l from parent slot s was admitted in the top-down pass.
+  // offset l from parent slot s was admitted in the top-down pass (meaningful only where the
+  // child location has a slot: every reader looks the slot up first).
   std::vector<std::vector<std::uint64_t>> admitted(admits_all ? 0 : nu);
   auto is_admitted = [&](index_t c, std::size_t s, std::size_t l) {
     if constexpr (admits_all) {

@@ -12,6 +12,7 @@
 #include <articulate/search/tree_search_tables.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
@@ -30,12 +31,13 @@ concept location_admission = requires(const A& a, index_t j, const point2i& p, s
   { a(j, p, p, l) } -> std::convertible_to<bool>;
 };
 
-/// Optional batch form: admit_row(j, p0, offset, l, count, out) sets out[k] to the answer
-/// for the parent p0 + (k, 0) and its child at that parent + offset = R_j[l], k < count.
+/// Optional batch form over a whole edge: admit_block(j, p0, offsets, count, out) sets
+/// out[k * offsets.size() + l] to the answer for the parent p0 + (k, 0) and its child at that
+/// parent + offsets[l] (offsets = R_j), for every l and k < count.
 template <class A>
-concept row_admission = location_admission<A> && requires(const A& a, index_t j, const point2i& p, std::size_t l,
-                                                          std::uint8_t* out) {
-  a.admit_row(j, p, p, l, index_t{1}, out);
+concept block_admission = location_admission<A> && requires(const A& a, index_t j, const point2i& p,
+                                                            const std::vector<point2i>& offsets, std::uint8_t* out) {
+  a.admit_block(j, p, offsets, index_t{1}, out);
 };
 
 /// Admits every location (single-image search, sec. 4.5).
@@ -64,11 +66,58 @@ inline void or_bytes(std::uint8_t* ARTICULATE_RESTRICT dst, const std::uint8_t* 
   for (; i < n; ++i) dst[i] |= src[i];
 }
 
+/// Calls f(i) for every i < n with bytes[i] != 0, in increasing order, skipping zero bytes
+/// eight at a time.
+template <class F>
+ARTICULATE_ALWAYS_INLINE void for_each_nonzero_byte(const std::uint8_t* bytes, std::size_t n, F&& f) {
+  std::size_t i = 0;
+  if constexpr (std::endian::native == std::endian::little)  // else byte by byte
+    for (; i + 8 <= n; i += 8) {
+      std::uint64_t w;
+      std::memcpy(&w, bytes + i, sizeof w);
+      while (w != 0) {
+        const auto b = static_cast<std::size_t>(std::countr_zero(w)) / 8;
+        f(i + b);
+        w &= ~(std::uint64_t{0xff} << (8 * b));
+      }
+    }
+  for (; i < n; ++i)
+    if (bytes[i] != 0) f(i);
+}
+
+/// The first n <= 8 of the 8 bytes at `bytes` (all 8 readable) as bits: bit i = (bytes[i] != 0).
+ARTICULATE_ALWAYS_INLINE unsigned pack_bytes(const std::uint8_t* bytes, std::size_t n) {
+  const unsigned keep = (1u << n) - 1u;
+  if constexpr (std::endian::native == std::endian::little) {
+    std::uint64_t w;
+    std::memcpy(&w, bytes, sizeof w);
+    constexpr std::uint64_t low7 = 0x7f7f7f7f7f7f7f7fULL;
+    w = (((w & low7) + low7) | w) >> 7 & 0x0101010101010101ULL;  // each byte: 1 if it was non-zero
+    // Byte i (bit 8i) times 2^(56 - 7i) lands on bit 56 + i; no other product reaches the
+    // top byte or carries into it.
+    return static_cast<unsigned>((w * 0x0102040810204080ULL) >> 56) & keep;
+  } else {
+    unsigned r = 0;
+    for (std::size_t i = 0; i < 8; ++i) r |= static_cast<unsigned>(bytes[i] != 0) << i;
+    return r & keep;
+  }
+}
+
+/// bits[b..b+8) |= the 8 bits of `got` (a bit array of 64-bit words, bit b of word b / 64;
+/// the words of got's set bits must exist).
+ARTICULATE_ALWAYS_INLINE void or_bits(std::uint64_t* bits, std::size_t b, unsigned got) {
+  const std::size_t w = b >> 6, sh = b & 63;
+  bits[w] |= std::uint64_t{got} << sh;
+  if (sh > 56 && (got >> (64 - sh)) != 0) bits[w + 1] |= std::uint64_t{got} >> (64 - sh);  // only then may w + 1 exist
+}
+
 /// The top-down pass: fills every joint's table domain, slot map and (for non-leaves) its
 /// pixels, in raster order, for the pixels reachable from `root_set`; when the admission is
 /// not admit_all, also `admitted` (per child joint, bit s * |R| + l: offset l from parent
-/// slot s was admitted), so the bottom-up pass asks the admission nothing. The admission
-/// is called once per (joint, parent pixel, offset), row-batched when it has admit_row.
+/// slot s was admitted; unspecified where the child location gets no slot, outside the image
+/// or its mask), so the bottom-up pass asks the admission nothing. The admission
+/// is called once per (joint, parent pixel, offset), for a row of parents and all offsets at
+/// once when it has admit_block (block_admission).
 /// Returns the bytes the slot maps, pixel lists and admission bits take.
 template <location_admission Admission>
 std::size_t reach_tables(const tree_model& model, const std::vector<point2i>& root_set, index_t width, index_t height,
@@ -102,6 +151,7 @@ std::size_t reach_tables(const tree_model& model, const std::vector<point2i>& ro
       }
   }
   std::vector<std::uint8_t> par_map, reach, admit_buf;
+  std::vector<std::ptrdiff_t> reach_delta;
   for (index_t j : tree.pre_order()) {
     if (j == tree.root()) continue;
     const auto& par = tables[static_cast<std::size_t>(tree.parent(j))];
@@ -130,6 +180,8 @@ std::size_t reach_tables(const tree_model& model, const std::vector<point2i>& ro
     } else {
       auto& bits = admitted[static_cast<std::size_t>(j)];
       bits.assign((par.pixels.size() * offs.size() + 63) / 64, 0);
+      reach_delta.clear();  // a child's reach index minus its parent's (see take)
+      for (const auto& o : offs) reach_delta.push_back((o.y() - ob.y) * cw + (o.x() - ob.x));
       auto take = [&](std::size_t s, std::size_t l) {
         const point2i q = par.pixels[s] + offs[l];
         reach[static_cast<std::size_t>((q.y() - dom.y) * cw + (q.x() - dom.x))] = 1;
@@ -142,37 +194,37 @@ std::size_t reach_tables(const tree_model& model, const std::vector<point2i>& ro
         std::size_t s1 = s0;
         while (s1 < par.pixels.size() && par.pixels[s1].y() == y) ++s1;
         const index_t x0 = par.pixels[s0].x(), rw = par.pixels[s1 - 1].x() - x0 + 1;
-        bool row_done = false;
-        if constexpr (row_admission<Admission>) {
-          if (4 * static_cast<index_t>(s1 - s0) >= rw) {
-            admit_buf.resize(static_cast<std::size_t>(rw));
-            for (std::size_t l = 0; l < offs.size(); ++l) {
-              const index_t qy = y + offs[l].y();
-              if (qy < 0 || qy >= height) continue;  // every child of the row is outside
-              admit.admit_row(j, point2i(x0, y), offs[l], l, rw, admit_buf.data());
-              // Most offsets admit no parent of the row (windows, P_limb): skip them at
-              // the speed of a byte scan.
-              if (std::find_if(admit_buf.begin(), admit_buf.end(), [](std::uint8_t a) { return a != 0; }) ==
-                  admit_buf.end())
-                continue;
-              for (std::size_t s = s0; s < s1; ++s) {
-                const point2i q = par.pixels[s] + offs[l];
-                if (admit_buf[static_cast<std::size_t>(par.pixels[s].x() - x0)] != 0 && inside(q) &&
-                    model.allowed(j, q.x(), q.y()))
-                  take(s, l);
+        if constexpr (block_admission<Admission>) {
+          if (4 * static_cast<index_t>(s1 - s0) >= rw) {  // a dense row: every offset of every parent at once
+            const std::size_t L = offs.size();
+            admit_buf.resize(static_cast<std::size_t>(rw) * L + 8);  // + 8: whole words at the end
+            admit.admit_block(j, point2i(x0, y), offs, rw, admit_buf.data());
+            // The answers become the bits as they are, children outside the image or their
+            // mask included: those get no slot (below), so the bottom-up pass, which looks a
+            // child's slot up first, never reads their bits.
+            for (std::size_t s = s0; s < s1; ++s) {
+              const point2i p = par.pixels[s];
+              const std::uint8_t* answers = admit_buf.data() + static_cast<std::size_t>(p.x() - x0) * L;
+              std::uint8_t* reach_at = reach.data() + (p.y() - par.domain.y) * cw + (p.x() - par.domain.x);
+              for (std::size_t l0 = 0; l0 < L; l0 += 8) {
+                const unsigned got = pack_bytes(answers + l0, std::min<std::size_t>(8, L - l0));
+                if (got == 0) continue;
+                or_bits(bits.data(), s * L + l0, got);
+                for (unsigned m = got; m != 0; m &= m - 1)
+                  reach_at[reach_delta[l0 + static_cast<std::size_t>(std::countr_zero(m))]] = 1;
               }
             }
-            row_done = true;
+            s0 = s1;
+            continue;
           }
         }
-        if (!row_done)
-          for (std::size_t s = s0; s < s1; ++s) {
-            const point2i p = par.pixels[s];
-            for (std::size_t l = 0; l < offs.size(); ++l) {
-              const point2i q = p + offs[l];
-              if (inside(q) && model.allowed(j, q.x(), q.y()) && admit(j, p, q, l)) take(s, l);
-            }
+        for (std::size_t s = s0; s < s1; ++s) {
+          const point2i p = par.pixels[s];
+          for (std::size_t l = 0; l < offs.size(); ++l) {
+            const point2i q = p + offs[l];
+            if (inside(q) && model.allowed(j, q.x(), q.y()) && admit(j, p, q, l)) take(s, l);
           }
+        }
         s0 = s1;
       }
       bytes += bits.size() * sizeof(std::uint64_t);
