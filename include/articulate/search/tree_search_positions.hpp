@@ -73,17 +73,7 @@ class slot_boxes {
  public:
   slot_boxes(const std::vector<joint_table>& tables, std::int64_t too_close) : too_close_(too_close) {
     box_.reserve(tables.size());
-    for (const auto& t : tables) {
-      rect box{};
-      for (index_t y = 0; y < t.domain.height; ++y) {
-        const std::int32_t* row = t.slot.data() + y * t.domain.width;
-        index_t x0 = 0, x1 = t.domain.width - 1;
-        while (x0 <= x1 && row[x0] < 0) ++x0;
-        while (x1 >= x0 && row[x1] < 0) --x1;
-        if (x0 <= x1) box = unite(box, rect{t.domain.x + x0, t.domain.y + y, x1 - x0 + 1, 1});
-      }
-      box_.push_back(box);
-    }
+    for (const auto& t : tables) box_.push_back(t.slotted);
   }
   /// True when kept[j] is closer than sigma to every pixel of box j, for every j in joints.
   [[nodiscard]] bool covers_rest(const point2i* kept, const std::vector<index_t>& joints) const {

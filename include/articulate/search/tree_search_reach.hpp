@@ -147,6 +147,7 @@ std::size_t reach_tables(const tree_model& model, const std::vector<point2i>& ro
         if (sl < 0) {
           sl = static_cast<std::int32_t>(t.pixels.size());
           t.pixels.push_back(q);
+          t.slotted = unite(t.slotted, rect{q.x(), q.y(), 1, 1});
         }
       }
   }
@@ -234,7 +235,8 @@ std::size_t reach_tables(const tree_model& model, const std::vector<point2i>& ro
     // Only the part of the domain inside the image can hold slots.
     const index_t ya = std::max<index_t>(0, -dom.y), yb = std::min<index_t>(dom.height, height - dom.y);
     const index_t xa = std::max<index_t>(0, -dom.x), xb = std::min<index_t>(cw, width - dom.x);
-    for (index_t y = ya; y < yb; ++y)
+    for (index_t y = ya; y < yb; ++y) {
+      index_t first = xb, last = -1;  // the row's slotted pixels, for t.slotted
       for (index_t x = xa; x < xb; ++x) {
         // Jump over unreached pixels (most of a leaf's domain) by a byte scan.
         const std::uint8_t* row = reach.data() + y * cw;
@@ -245,7 +247,11 @@ std::size_t reach_tables(const tree_model& model, const std::vector<point2i>& ro
         if (!model.allowed(j, q.x(), q.y())) continue;
         t.slot[k] = static_cast<std::int32_t>(numbered++);
         if (!leaf) t.pixels.push_back(q);  // a leaf's table is only its slot map
+        first = std::min(first, x);
+        last = x;
       }
+      if (last >= 0) t.slotted = unite(t.slotted, rect{dom.x + first, dom.y + y, last - first + 1, 1});
+    }
   }
   for (const auto& t : tables) bytes += t.slot.size() * sizeof(std::int32_t) + t.pixels.size() * sizeof(point2i);
   return bytes;

@@ -26,6 +26,7 @@ struct joint_table {
   rect domain{};                   // bounding box of reachable pixels
   std::vector<std::int32_t> slot;  // per domain pixel: index of its list, -1 if unreachable
   std::vector<point2i> pixels;     // reachable pixels, by slot
+  rect slotted{};                  // bounding box of the pixels with a slot
   std::vector<std::uint8_t> count; // per slot: partials kept (<= M)
   std::vector<float> score;        // per slot * M
   std::vector<std::uint32_t> back; // per slot * M * nc: (offset index << 8) | rank
