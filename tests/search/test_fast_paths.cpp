@@ -568,6 +568,39 @@ TEST_CASE("score_block equals the one-parent scorer bit for bit (planned sums, b
   }
 }
 
+TEST_CASE("compiled(set): compile(set) made once per set and layout; a copy of a set starts afresh") {
+  image<float> a(12, 20), b(12, 31);
+  a.setConstant(0.25f);
+  b.setConstant(0.25f);
+  const fixed_row_prefix_sums sa{image_view<const float>(a)}, sb{image_view<const float>(b)};
+  const row_prefix_sums exact{image_view<const float>(a)};  // same layout, other storage
+  const limb_template_set set({point2i(3, 1), point2i(1, 3), point2i(-4, 2)}, 2.0);
+  const auto same_taps = [](const compiled_limb_set& x, const compiled_limb_set& y) {
+    const auto eq = [](const std::vector<compiled_limb>& u, const std::vector<compiled_limb>& v) {
+      if (u.size() != v.size()) return false;
+      for (std::size_t i = 0; i < u.size(); ++i)
+        if (u[i].taps != v[i].taps || u[i].by_columns != v[i].by_columns || u[i].lo_x != v[i].lo_x ||
+            u[i].hi_y != v[i].hi_y)
+          return false;
+      return true;
+    };
+    return eq(x.templates, y.templates) && eq(x.differences, y.differences);
+  };
+  const auto ca = sa.compiled(set);
+  CHECK(sa.compiled(set) == ca);     // the same compilation, not a new one
+  CHECK(exact.compiled(set) == ca);  // the layout decides, not the storage
+  CHECK(same_taps(*ca, sa.compile(set)));
+  const auto cb = sb.compiled(set);  // another width: other indices
+  CHECK(cb != ca);
+  CHECK(same_taps(*cb, sb.compile(set)));
+  CHECK(!same_taps(*cb, *ca));
+  limb_template_set copy = set;
+  CHECK(copy.compiled_for({21, 20}, [] { return compiled_limb_set{}; })->templates.empty());  // nothing remembered
+  CHECK(set.compiled_for({21, 20}, [] { return compiled_limb_set{}; }) == ca);               // the original still does
+  copy = limb_template_set({point2i(1, 1)}, 3.0);
+  CHECK(sa.compiled(copy)->templates.size() == 1);
+}
+
 TEST_CASE("template_block names its bad arguments") {
   image<float> img(10, 10);
   img.setConstant(0.5f);

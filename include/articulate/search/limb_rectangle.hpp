@@ -303,13 +303,8 @@ class basic_row_prefix_sums {
   [[nodiscard]] double template_sum(const limb_template& t, const point2i& p) const {
     return value(raw_template_sum(t, p));
   }
-  /// A limb template compiled for this image's layout: per run the flat indices of the two
-  /// prefix sums it subtracts, relative to the parent pixel (same runs, same order).
-  struct compiled_template {
-    bool by_columns = false;
-    index_t lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;
-    std::vector<std::ptrdiff_t> taps;  // hi_0, lo_0, hi_1, lo_1, ...
-  };
+  /// A limb template compiled for this image's layout (see compiled_limb).
+  using compiled_template = compiled_limb;
   [[nodiscard]] compiled_template compile(const limb_template& t) const {
     compiled_template c{t.by_columns, t.lo_x, t.hi_x, t.lo_y, t.hi_y, {}};
     c.taps.reserve(2 * t.runs.size());
@@ -326,9 +321,7 @@ class basic_row_prefix_sums {
     return c;
   }
   /// An edge's templates and its plan's differences compiled for this image.
-  struct compiled_set {
-    std::vector<compiled_template> templates, differences;  // differences[l]: empty taps if none
-  };
+  using compiled_set = compiled_limb_set;
   [[nodiscard]] compiled_set compile(const limb_template_set& set) const {
     compiled_set c;
     c.templates.reserve(set.templates.size());
@@ -336,6 +329,11 @@ class basic_row_prefix_sums {
     c.differences.reserve(set.plan.diff.size());
     for (const auto& d : set.plan.diff) c.differences.push_back(compile(d));
     return c;
+  }
+  /// compile(set), made once per set and layout (limb_template_set::compiled_for): what a
+  /// sequence's per-frame detectors use.
+  [[nodiscard]] std::shared_ptr<const compiled_set> compiled(const limb_template_set& set) const {
+    return set.compiled_for({rows_.cols(), cols_.cols()}, [&] { return compile(set); });
   }
   /// template_sum(t, p0 + (k, 0)) cast to float, for k < count, into out[k * stride]; `c` is
   /// compile(t). Bit for bit the same numbers: each pixel adds the same differences in the

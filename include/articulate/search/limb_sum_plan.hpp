@@ -25,6 +25,7 @@
 #include <cstdlib>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -196,10 +197,26 @@ inline constexpr std::size_t plan_neighbours = 24;
   return plan;
 }
 
+/// A limb template compiled for one prefix-sum layout (basic_row_prefix_sums::compile):
+/// per run the flat indices of the two prefix sums it subtracts, relative to the parent
+/// pixel (same runs, same order), and its bounding box.
+struct compiled_limb {
+  bool by_columns = false;
+  index_t lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;
+  std::vector<std::ptrdiff_t> taps;  // hi_0, lo_0, hi_1, lo_1, ...
+};
+/// An edge's templates and its plan's differences compiled for one layout.
+struct compiled_limb_set {
+  std::vector<compiled_limb> templates, differences;  // differences[l]: empty taps if none
+};
+
 /// The templates of every offset of one edge (make_limb_template(offsets[l], width)),
 /// with the geometry they were made from and their sum plan: a model builds them once
 /// (make_tree_model) and every search and detector bound to it reuses them, instead of
-/// rasterising each limb again per frame and per stage.
+/// rasterising each limb again per frame and per stage. A set also remembers what it was
+/// compiled to for each prefix-sum layout (compiled_for), so a sequence's frames, all of one
+/// size, compile it once: do not change the templates or the plan of a set once compiled
+/// (sets are shared as const; a copy starts with no compilations).
 struct limb_template_set {
   std::vector<point2i> offsets;
   double width = 0.0;
@@ -212,8 +229,40 @@ struct limb_template_set {
     for (const auto& o : offsets) templates.push_back(make_limb_template(o, width));
     plan = plan_limb_sums(templates);
   }
+  limb_template_set(const limb_template_set& o)
+      : offsets(o.offsets), width(o.width), templates(o.templates), plan(o.plan) {}
+  limb_template_set(limb_template_set&& o) noexcept
+      : offsets(std::move(o.offsets)), width(o.width), templates(std::move(o.templates)), plan(std::move(o.plan)) {}
+  limb_template_set& operator=(limb_template_set o) noexcept {
+    offsets = std::move(o.offsets);
+    width = o.width;
+    templates = std::move(o.templates);
+    plan = std::move(o.plan);
+    memo_ = std::make_shared<memo>();
+    return *this;
+  }
+  ~limb_template_set() = default;
   /// True when these are the templates of (offs, w).
   [[nodiscard]] bool matches(const std::vector<point2i>& offs, double w) const { return w == width && offs == offsets; }
+  /// compile() of this set for the prefix-sum layout `layout` (its row and column strides),
+  /// made on the first request and shared by the later ones; thread-safe.
+  template <class Compile>
+  [[nodiscard]] std::shared_ptr<const compiled_limb_set> compiled_for(std::pair<index_t, index_t> layout,
+                                                                      Compile&& compile) const {
+    const std::lock_guard<std::mutex> lock(memo_->mutex);
+    for (const auto& [key, c] : memo_->entries)
+      if (key == layout) return c;
+    auto c = std::make_shared<const compiled_limb_set>(compile());
+    memo_->entries.emplace_back(layout, c);
+    return c;
+  }
+
+ private:
+  struct memo {
+    std::mutex mutex;
+    std::vector<std::pair<std::pair<index_t, index_t>, std::shared_ptr<const compiled_limb_set>>> entries;
+  };
+  std::shared_ptr<memo> memo_ = std::make_shared<memo>();
 };
 
 /// The templates of (offsets, w): `shared` when it holds exactly those, else made now.

@@ -56,14 +56,14 @@ class rectangle_colour_cost {
           const std::shared_ptr<const limb_template_set>& shared = {})
         : sums_(std::move(sums)),
           templates_(limb_templates_for(shared, offsets, static_cast<double>(w))),
-          compiled_(sums_->compile(*templates_)) {
+          compiled_(sums_->compiled(*templates_)) {
     }
     [[nodiscard]] float operator()(const point2i& p, std::size_t l) const {
       return static_cast<float>(sums_->template_sum(templates_->templates[l], p));
     }
     /// out[k * stride] = (*this)(p0 + (k, 0), l) for k < count.
     void score_row(std::size_t l, const point2i& p0, index_t count, float* out, std::ptrdiff_t stride = 1) const {
-      sums_->template_row(templates_->templates[l], compiled_.templates[l], p0, count, out, stride);
+      sums_->template_row(templates_->templates[l], compiled_->templates[l], p0, count, out, stride);
     }
     /// out[k * stride + l] = (*this)(p0 + (k, 0), l) for every offset l (with `wanted`, every
     /// flagged one; the others get unspecified values) and k < count.
@@ -71,13 +71,13 @@ class rectangle_colour_cost {
                      const std::uint8_t* wanted = nullptr) const {
       const std::size_t need = fixed_row_prefix_sums::block_scratch(*templates_, count);
       if (scratch_.size() < need) scratch_.resize(need);
-      sums_->template_block(*templates_, compiled_, p0, count, out, stride, scratch_.data(), wanted);
+      sums_->template_block(*templates_, *compiled_, p0, count, out, stride, scratch_.data(), wanted);
     }
 
    private:
     std::shared_ptr<const fixed_row_prefix_sums> sums_;
     std::shared_ptr<const limb_template_set> templates_;
-    fixed_row_prefix_sums::compiled_set compiled_;
+    std::shared_ptr<const fixed_row_prefix_sums::compiled_set> compiled_;  // shared by the frames of a size
     // score_block's per-offset sums: a bound scorer serves one search at a time.
     mutable std::vector<std::uint32_t> scratch_;
   };
@@ -213,6 +213,10 @@ class limb_occupancy {
   /// An edge's templates and sum plan compiled for this mask's prefix sums (for exceeding_block).
   [[nodiscard]] fixed_row_prefix_sums::compiled_set compile(const limb_template_set& set) const {
     return sums_.compile(set);
+  }
+  /// compile(set), made once per set and mask size (see basic_row_prefix_sums::compiled).
+  [[nodiscard]] std::shared_ptr<const fixed_row_prefix_sums::compiled_set> compiled(const limb_template_set& set) const {
+    return sums_.compiled(set);
   }
   /// Scratch of exceeding_block: reuse one across calls (one call at a time per object).
   struct block_scratch {

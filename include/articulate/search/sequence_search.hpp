@@ -77,7 +77,7 @@ struct sequence_admission {
       }
       if (shared) continue;
       sets_[ju] = limb_templates_for(lb.templates, lb.offsets, static_cast<double>(lb.width));  // the model's, made once
-      compiled_[ju] = motion->compile(*sets_[ju]);
+      compiled_[ju] = motion->compiled(*sets_[ju]);
     }
     pixels_.assign(n, {});
     enough_.assign(n, {});
@@ -141,7 +141,7 @@ struct sequence_admission {
       for (index_t k = k0; k < k1; ++k) at(k, l) = row[k];
     }
     if (motion == nullptr || !sets_[ju]) return;
-    motion->exceeding_block(*sets_[ju], compiled_[ju], enough_[ju].data(), threshold, p0, count, out,
+    motion->exceeding_block(*sets_[ju], *compiled_[ju], enough_[ju].data(), threshold, p0, count, out,
                             static_cast<std::ptrdiff_t>(L), block_scratch_);
   }
 
@@ -154,7 +154,7 @@ struct sequence_admission {
     return sets_[j] ? sets_[j]->templates : none;
   }
   std::vector<std::shared_ptr<const limb_template_set>> sets_;  // per joint (with motion)
-  std::vector<fixed_row_prefix_sums::compiled_set> compiled_;
+  std::vector<std::shared_ptr<const fixed_row_prefix_sums::compiled_set>> compiled_;
   std::vector<std::vector<index_t>> pixels_;  // per joint and offset: the template's pixel count
   std::vector<std::vector<std::int64_t>> enough_;  // and least_exceeding(pixels, threshold)
   mutable limb_occupancy::block_scratch block_scratch_;  // of admit_block (one search at a time per object)
