@@ -569,6 +569,7 @@ TEST_CASE("score_block equals the one-parent scorer bit for bit (planned sums, b
 }
 
 TEST_CASE("compiled(set): compile(set) made once per set and layout; a copy of a set starts afresh") {
+  // (limb_template_set::derived, which also keeps the search's wprune tables per sigma)
   image<float> a(12, 20), b(12, 31);
   a.setConstant(0.25f);
   b.setConstant(0.25f);
@@ -595,8 +596,12 @@ TEST_CASE("compiled(set): compile(set) made once per set and layout; a copy of a
   CHECK(same_taps(*cb, sb.compile(set)));
   CHECK(!same_taps(*cb, *ca));
   limb_template_set copy = set;
-  CHECK(copy.compiled_for({21, 20}, [] { return compiled_limb_set{}; })->templates.empty());  // nothing remembered
-  CHECK(set.compiled_for({21, 20}, [] { return compiled_limb_set{}; }) == ca);               // the original still does
+  const auto nothing = [] { return compiled_limb_set{}; };
+  CHECK(copy.derived<compiled_limb_set>({21, 20}, nothing)->templates.empty());  // nothing remembered
+  CHECK(set.derived<compiled_limb_set>({21, 20}, nothing) == ca);               // the original still does
+  // Another type under the same key is another entry.
+  CHECK(*set.derived<int>({21, 20}, [] { return 7; }) == 7);
+  CHECK(*set.derived<int>({21, 20}, [] { return 8; }) == 7);
   copy = limb_template_set({point2i(1, 1)}, 3.0);
   CHECK(sa.compiled(copy)->templates.size() == 1);
 }

@@ -330,10 +330,10 @@ class basic_row_prefix_sums {
     for (const auto& d : set.plan.diff) c.differences.push_back(compile(d));
     return c;
   }
-  /// compile(set), made once per set and layout (limb_template_set::compiled_for): what a
+  /// compile(set), made once per set and layout (limb_template_set::derived): what a
   /// sequence's per-frame detectors use.
   [[nodiscard]] std::shared_ptr<const compiled_set> compiled(const limb_template_set& set) const {
-    return set.compiled_for({rows_.cols(), cols_.cols()}, [&] { return compile(set); });
+    return set.derived<compiled_set>({rows_.cols(), cols_.cols()}, [&] { return compile(set); });
   }
   /// template_sum(t, p0 + (k, 0)) cast to float, for k < count, into out[k * stride]; `c` is
   /// compile(t). Bit for bit the same numbers: each pixel adds the same differences in the

@@ -20,12 +20,15 @@
 #include <articulate/search/limb_template.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <typeindex>
+#include <typeinfo>
 #include <utility>
 #include <vector>
 
@@ -213,10 +216,10 @@ struct compiled_limb_set {
 /// The templates of every offset of one edge (make_limb_template(offsets[l], width)),
 /// with the geometry they were made from and their sum plan: a model builds them once
 /// (make_tree_model) and every search and detector bound to it reuses them, instead of
-/// rasterising each limb again per frame and per stage. A set also remembers what it was
-/// compiled to for each prefix-sum layout (compiled_for), so a sequence's frames, all of one
-/// size, compile it once: do not change the templates or the plan of a set once compiled
-/// (sets are shared as const; a copy starts with no compilations).
+/// rasterising each limb again per frame and per stage. A set also remembers what is
+/// derived from it (derived: its compilation per prefix-sum layout, its wprune table per
+/// sigma), so a sequence's frames make those once: do not change the offsets, templates or
+/// plan of a set once used (sets are shared as const; a copy starts with nothing derived).
 struct limb_template_set {
   std::vector<point2i> offsets;
   double width = 0.0;
@@ -244,23 +247,28 @@ struct limb_template_set {
   ~limb_template_set() = default;
   /// True when these are the templates of (offs, w).
   [[nodiscard]] bool matches(const std::vector<point2i>& offs, double w) const { return w == width && offs == offsets; }
-  /// compile() of this set for the prefix-sum layout `layout` (its row and column strides),
-  /// made on the first request and shared by the later ones; thread-safe.
-  template <class Compile>
-  [[nodiscard]] std::shared_ptr<const compiled_limb_set> compiled_for(std::pair<index_t, index_t> layout,
-                                                                      Compile&& compile) const {
+  /// Data derived from this set and `key` alone (e.g. its compilation for a prefix-sum
+  /// layout, keyed by the layout's strides): make() on the first request for (T, key), the
+  /// same object for the later ones; thread-safe.
+  template <class T, class Make>
+  [[nodiscard]] std::shared_ptr<const T> derived(std::array<std::int64_t, 2> key, Make&& make) const {
     const std::lock_guard<std::mutex> lock(memo_->mutex);
-    for (const auto& [key, c] : memo_->entries)
-      if (key == layout) return c;
-    auto c = std::make_shared<const compiled_limb_set>(compile());
-    memo_->entries.emplace_back(layout, c);
-    return c;
+    for (const auto& e : memo_->entries)
+      if (e.type == std::type_index(typeid(T)) && e.key == key) return std::static_pointer_cast<const T>(e.value);
+    auto value = std::make_shared<const T>(make());
+    memo_->entries.push_back({std::type_index(typeid(T)), key, value});
+    return value;
   }
 
  private:
   struct memo {
+    struct entry {
+      std::type_index type;
+      std::array<std::int64_t, 2> key;
+      std::shared_ptr<const void> value;
+    };
     std::mutex mutex;
-    std::vector<std::pair<std::pair<index_t, index_t>, std::shared_ptr<const compiled_limb_set>>> entries;
+    std::vector<entry> entries;
   };
   std::shared_ptr<memo> memo_ = std::make_shared<memo>();
 };

@@ -60,6 +60,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string_view>
 #include <vector>
 
@@ -169,11 +170,16 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   // Leaf edges: which offset pairs are closer than sigma. When a leaf child is fused into a
   // single partial, two candidates differ only in the leaf's position, so this table is
   // exactly wprune's diff test (offset_wprune.hpp).
-  std::vector<detail::offset_wprune> leaf_wprune(nu);
+  // Made once per model limb and sigma when the limb has its templates (a sequence's
+  // frames share them), else here.
+  std::vector<std::shared_ptr<const detail::offset_wprune>> leaf_wprune(nu);
   for (index_t j = 0; j < n; ++j) {
     const auto& offs = model.limbs[static_cast<std::size_t>(j)].offsets;
     if (j == tree.root() || !tree.children(j).empty() || offs.size() > detail::wprune_max_offsets) continue;
-    leaf_wprune[static_cast<std::size_t>(j)] = detail::offset_wprune(offs, too_close);
+    const auto make = [&] { return detail::offset_wprune(offs, too_close); };
+    const auto shared = model.limbs[static_cast<std::size_t>(j)].cached_templates();
+    leaf_wprune[static_cast<std::size_t>(j)] = shared ? shared->derived<detail::offset_wprune>({too_close, 0}, make)
+                                                      : std::make_shared<const detail::offset_wprune>(make());
   }
 
   // Bottom-up (sec. 4.5): children before parents.
@@ -436,8 +442,9 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
               }
             }
           };
-          const auto& lw = leaf_wprune[static_cast<std::size_t>(c)];
-          if (e.leaf && cur_n == 1 && !lw.empty()) {
+          const detail::offset_wprune* lwp = leaf_wprune[static_cast<std::size_t>(c)].get();
+          if (e.leaf && cur_n == 1 && lwp != nullptr && !lwp->empty()) {
+            const detail::offset_wprune& lw = *lwp;
             // Fast path: one partial and a leaf child, so a candidate is one offset and
             // wprune's diff test is the precomputed table (offset_wprune). Greedy in
             // (score, l) order, which is the order by_score gives these candidates.
