@@ -11,7 +11,8 @@ using namespace articulate;
 TEST_CASE("row_spans: each row is the hull of its runs, clipped to the frame") {
   random_engine g(12);
   for (int k = 0; k < 200; ++k) {
-    const rect frame{static_cast<index_t>(uniform_index(g, 10)), static_cast<index_t>(uniform_index(g, 10)),
+    // Frames also left of column 0 (alignment rounds negative columns down too).
+    const rect frame{static_cast<index_t>(uniform_index(g, 20)) - 10, static_cast<index_t>(uniform_index(g, 10)),
                      static_cast<index_t>(1 + uniform_index(g, 30)), static_cast<index_t>(1 + uniform_index(g, 20))};
     row_spans s;
     s.reset(rect{0, 0, 50, 50});  // reuse: a reset forgets everything
@@ -22,11 +23,24 @@ TEST_CASE("row_spans: each row is the hull of its runs, clipped to the frame") {
     // Oracle: a membership image of the hulls, built pixel by pixel.
     image<int> lo = image<int>::Constant(60, 1, 1000), hi = image<int>::Constant(60, 1, -1000);
     const int n = static_cast<int>(uniform_index(g, 8));
+    // Every other trial adds the runs in two batches through add_all (a part's coverage).
+    struct run {
+      index_t y, x0, x1;
+    };
+    std::vector<run> batch;
     for (int i = 0; i < n; ++i) {
       const auto y = static_cast<index_t>(uniform_index(g, 40));
-      const auto x0 = static_cast<index_t>(uniform_index(g, 50)) - 5;
+      const auto x0 = static_cast<index_t>(uniform_index(g, 60)) - 15;
       const index_t x1 = x0 + static_cast<index_t>(uniform_index(g, 12));
-      s.add(y, x0, x1);
+      if (k % 2 == 0) {
+        s.add(y, x0, x1);
+      } else {
+        batch.push_back({y, x0, x1});
+        if (i == n / 2 || i == n - 1) {
+          s.add_all(batch.begin(), batch.end());
+          batch.clear();
+        }
+      }
       const index_t c0 = std::max(x0, frame.x), c1 = std::min(x1, frame.right());
       if (y >= frame.y && y < frame.bottom() && c0 < c1) {
         lo(y, 0) = std::min(lo(y, 0), static_cast<int>(c0));

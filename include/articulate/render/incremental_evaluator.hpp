@@ -307,9 +307,7 @@ class incremental_evaluator {
     const auto by_row = [](const run& a, const run& b) { return a.y < b.y; };
     if (!std::is_sorted(out.begin(), out.end(), by_row)) std::stable_sort(out.begin(), out.end(), by_row);
   }
-  static void add_runs(row_spans& spans, const runs& rs) {
-    for (const run& r : rs) spans.add(r.y, r.x0, r.x1);
-  }
+  static void add_runs(row_spans& spans, const runs& rs) { spans.add_all(rs.begin(), rs.end()); }
   // shade() of one run into a buffer with padded rows: with whole masked vectors when the
   // renderer offers them (its shade_in_blocks).
   template <class Part>

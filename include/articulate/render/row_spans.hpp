@@ -60,6 +60,30 @@ class row_spans {
     right_ = std::max(right_, x1);
   }
 
+  /// add(r.y, r.x0, r.x1) for every r in [first, last) (a part's coverage), with the bounds
+  /// kept in registers across the runs.
+  template <class It>
+  void add_all(It first, It last) noexcept {
+    index_t top = first_, bottom = last_, left = left_, right = right_;
+    for (; first != last; ++first) {
+      const index_t y = first->y;
+      if (y < frame_.y || y >= frame_.bottom()) continue;
+      const index_t x0 = std::max(first->x0, frame_.x), x1 = std::min(first->x1, frame_.right());
+      if (x0 >= x1) continue;
+      const auto i = static_cast<std::size_t>(y - frame_.y);
+      lo_[i] = std::min(lo_[i], x0);
+      hi_[i] = std::max(hi_[i], x1);
+      top = std::min(top, y);
+      bottom = std::max(bottom, y + 1);
+      left = std::min(left, x0);
+      right = std::max(right, x1);
+    }
+    first_ = top;
+    last_ = bottom;
+    left_ = left;
+    right_ = right;
+  }
+
   /// Widens every non-empty run to whole blocks of `multiple` columns (block edges at
   /// the multiples of `multiple`, clipped to the frame): vector loops over the region
   /// then run whole vectors, with no scalar remainder. Only for uses where any superset
@@ -67,14 +91,22 @@ class row_spans {
   /// unless it is >= 1.
   void align_columns(index_t multiple) {
     require(multiple >= 1, "articulate::row_spans::align_columns", "multiple", "must be >= 1", multiple);
+    // A power of two rounds by masks (two's complement: x & -m is floor(x / m) m).
+    const bool masks = (multiple & (multiple - 1)) == 0;
+    index_t left = left_, right = right_;
     for (index_t y = first_; y < last_; ++y) {
       const auto i = static_cast<std::size_t>(y - frame_.y);
       if (lo_[i] >= hi_[i]) continue;
-      lo_[i] = std::max(frame_.x, static_cast<index_t>(raster::floor_div(lo_[i], multiple) * multiple));
-      hi_[i] = std::min(frame_.right(), static_cast<index_t>(raster::ceil_div(hi_[i], multiple) * multiple));
-      left_ = std::min(left_, lo_[i]);
-      right_ = std::max(right_, hi_[i]);
+      const index_t lo = masks ? lo_[i] & -multiple : static_cast<index_t>(raster::floor_div(lo_[i], multiple) * multiple);
+      const index_t hi = masks ? (hi_[i] + multiple - 1) & -multiple
+                               : static_cast<index_t>(raster::ceil_div(hi_[i], multiple) * multiple);
+      lo_[i] = std::max(frame_.x, lo);
+      hi_[i] = std::min(frame_.right(), hi);
+      left = std::min(left, lo_[i]);
+      right = std::max(right, hi_[i]);
     }
+    left_ = left;
+    right_ = right;
   }
 
   /// The frame rectangle given to reset().
