@@ -61,6 +61,18 @@ struct vector_of {
 #endif
 }  // namespace detail
 
+/// Calls f(i) for every i < n in increasing order: runs of Block with a constant trip count,
+/// then the rest. GCC 12 at -O2 vectorises only loops that need no remainder, so a simple
+/// loop written through this (an element-wise add, a min/max scan) vectorises at -O2 as it
+/// does at -O3.
+template <int Block, class Index, class F>
+ARTICULATE_ALWAYS_INLINE void for_each_index_in_blocks(Index n, F&& f) {
+  Index i = 0;
+  for (; i + Block <= n; i += Block)
+    for (int k = 0; k < Block; ++k) f(i + k);
+  for (; i < n; ++i) f(i);
+}
+
 /// Turns the AVX2 kernels off (false) or back on: both kinds give bit-identical
 /// results, so this only changes speed; tests use it to check that identity.
 inline void allow_avx2(bool allowed) noexcept { detail::avx2_allowed.store(allowed, std::memory_order_relaxed); }

@@ -19,6 +19,7 @@
 #include <articulate/core/error.hpp>
 #include <articulate/core/image.hpp>
 #include <articulate/core/rect.hpp>
+#include <articulate/core/simd_dispatch.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -131,10 +132,10 @@ class integral_image {
   template <class Prefix, class T>
   void build_integral(image_view<const T> in) {
     // Two passes per row: a serial integer prefix sum along the row (exact, a 1-cycle
-    // dependency), then table row = row above + prefix, which GCC vectorises.
+    // dependency), then table row = row above + prefix, which GCC vectorises (at -O2 too).
     const index_t w = in.width(), h = in.height();
     std::vector<Prefix> prefix(static_cast<std::size_t>(w));
-    Prefix* const p = prefix.data();
+    Prefix* const ARTICULATE_RESTRICT p = prefix.data();
     for (index_t y = 0; y < h; ++y) {
       const T* src = in.row(y);
       Prefix run(0);
@@ -146,11 +147,13 @@ class integral_image {
         }
         p[x] = run;
       }
-      const Accumulator* above = table_.data() + y * (w + 1) + 1;
-      Accumulator* out = table_.data() + (y + 1) * (w + 1);
-      out[0] = Accumulator(0);
-      ++out;
-      for (index_t x = 0; x < w; ++x) out[x] = static_cast<Accumulator>(above[x] + static_cast<Accumulator>(p[x]));
+      // Rows y and y + 1 of the table never overlap.
+      const Accumulator* ARTICULATE_RESTRICT above = table_.data() + y * (w + 1) + 1;
+      Accumulator* ARTICULATE_RESTRICT out = table_.data() + (y + 1) * (w + 1) + 1;
+      out[-1] = Accumulator(0);
+      for_each_index_in_blocks<16>(w, [&](index_t x) {
+        out[x] = static_cast<Accumulator>(above[x] + static_cast<Accumulator>(p[x]));
+      });
     }
   }
 

@@ -243,10 +243,10 @@ class basic_row_prefix_sums {
           T lo = in(0, 0), hi = lo;
           for (index_t y = 0; y < in.height(); ++y) {
             const T* row = in.row(y);
-            for (index_t x = 0; x < in.width(); ++x) {
+            for_each_index_in_blocks<16>(in.width(), [&](index_t x) {
               lo = row[x] < lo ? row[x] : lo;
               hi = row[x] > hi ? row[x] : hi;
-            }
+            });
           }
           largest = std::max(std::fabs(static_cast<double>(lo)), std::fabs(static_cast<double>(hi)));
         }
@@ -440,7 +440,7 @@ class basic_row_prefix_sums {
   template <class T, class ToStorage>
   void fill(const ToStorage& to_storage, image_view<const T> in) {
     const index_t w = in.width(), h = in.height();
-    // One row at a time: converted once (vectorises), then its running sum (serial) and
+    // One row at a time: converted once (vectorises, at -O2 too), then its running sum (serial) and
     // the column sums (cols_(y, x) = sum of column x above row y, stored row-major by y so
     // the same run at consecutive parent columns reads consecutive memory, template_row).
     std::vector<Storage> converted(static_cast<std::size_t>(w));
@@ -448,7 +448,7 @@ class basic_row_prefix_sums {
     cols_.row(0).setZero();
     for (index_t y = 0; y < h; ++y) {
       const T* ARTICULATE_RESTRICT src = in.row(y);
-      for (index_t x = 0; x < w; ++x) q[x] = to_storage(src[x]);
+      for_each_index_in_blocks<16>(w, [&](index_t x) { q[x] = to_storage(src[x]); });
       Storage* ARTICULATE_RESTRICT r = rows_.data() + y * rows_.cols();
       Storage acc = 0;
       r[0] = 0;
@@ -458,7 +458,7 @@ class basic_row_prefix_sums {
       }
       const Storage* ARTICULATE_RESTRICT above = cols_.data() + y * cols_.cols();
       Storage* ARTICULATE_RESTRICT below = cols_.data() + (y + 1) * cols_.cols();
-      for (index_t x = 0; x < w; ++x) below[x] = above[x] + q[x];
+      for_each_index_in_blocks<16>(w, [&](index_t x) { below[x] = above[x] + q[x]; });
     }
   }
   // template_sum in Storage units (row spans; count += in-image pixels when asked).
