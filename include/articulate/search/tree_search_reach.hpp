@@ -160,22 +160,27 @@ std::size_t reach_tables(const tree_model& model, const std::vector<point2i>& ro
     const auto& offs = model.limbs[static_cast<std::size_t>(j)].offsets;
     rect ob{};
     for (const auto& o : offs) ob = unite(ob, rect{o.x(), o.y(), 1, 1});
-    // Not clipped to the image: every p + R[l] of a parent pixel p lies inside, so the
-    // bottom-up pass finds the child's slot by adding a per-offset constant.
+    // The box of the parent's slotted pixels dilated by R, not clipped to the image: every
+    // p + R[l] of a parent pixel p lies inside, so the bottom-up pass finds the child's slot
+    // by adding a per-offset constant. (Windows keep a tracked frame's boxes far smaller
+    // than the parents' domains.)
+    const rect from = par.slotted;
     const rect dom = par.pixels.empty() ? rect{}
-                                        : rect{par.domain.x + ob.x, par.domain.y + ob.y, par.domain.width + ob.width - 1,
-                                               par.domain.height + ob.height - 1};
+                                        : rect{from.x + ob.x, from.y + ob.y, from.width + ob.width - 1,
+                                               from.height + ob.height - 1};
     make_slots(t, dom);
     if (par.pixels.empty()) continue;
     reach.assign(t.slot.size(), 0);
-    const index_t pw = par.domain.width, cw = dom.width;
+    const index_t pw = from.width, cw = dom.width;
     if constexpr (admits_all) {
       // The reachable set is the parent's dilated by R: OR shifted copies of its map.
-      par_map.resize(par.slot.size());
-      for (std::size_t k = 0; k < par.slot.size(); ++k) par_map[k] = par.slot[k] >= 0 ? 1 : 0;
+      par_map.resize(static_cast<std::size_t>(from.area()));
+      for (index_t y = 0; y < from.height; ++y)
+        for (index_t x = 0; x < pw; ++x)
+          par_map[static_cast<std::size_t>(y * pw + x)] = par.slot_of(point2i(from.x + x, from.y + y)) >= 0 ? 1 : 0;
       for (const auto& o : offs) {
         const index_t dx = o.x() - ob.x, dy = o.y() - ob.y;
-        for (index_t y = 0; y < par.domain.height; ++y)
+        for (index_t y = 0; y < from.height; ++y)
           or_bytes(reach.data() + (y + dy) * cw + dx, par_map.data() + y * pw, pw);
       }
     } else {
@@ -206,7 +211,7 @@ std::size_t reach_tables(const tree_model& model, const std::vector<point2i>& ro
             for (std::size_t s = s0; s < s1; ++s) {
               const point2i p = par.pixels[s];
               const std::uint8_t* answers = admit_buf.data() + static_cast<std::size_t>(p.x() - x0) * L;
-              std::uint8_t* reach_at = reach.data() + (p.y() - par.domain.y) * cw + (p.x() - par.domain.x);
+              std::uint8_t* reach_at = reach.data() + (p.y() - from.y) * cw + (p.x() - from.x);
               for (std::size_t l0 = 0; l0 < L; l0 += 8) {
                 const unsigned got = pack_bytes(answers + l0, std::min<std::size_t>(8, L - l0));
                 if (got == 0) continue;
