@@ -315,12 +315,6 @@ TEST_CASE("the admission bit helpers against byte-by-byte loops") {
   for (int trial = 0; trial < 300; ++trial) {
     std::vector<std::uint8_t> bytes(static_cast<std::size_t>(1 + uniform_index(g, 40)) + 8);
     for (auto& b : bytes) b = uniform01(g) < 0.3 ? static_cast<std::uint8_t>(1 + uniform_index(g, 255)) : 0;
-    const std::size_t n = bytes.size() - 8;
-    std::vector<std::size_t> seen, want;
-    search::detail::for_each_nonzero_byte(bytes.data(), n, [&](std::size_t i) { seen.push_back(i); });
-    for (std::size_t i = 0; i < n; ++i)
-      if (bytes[i] != 0) want.push_back(i);
-    CHECK(seen == want);
     for (std::size_t k = 0; k <= 8; ++k) {
       unsigned ref = 0;
       for (std::size_t i = 0; i < k; ++i) ref |= (bytes[i] != 0 ? 1u : 0u) << i;

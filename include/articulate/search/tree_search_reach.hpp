@@ -66,25 +66,6 @@ inline void or_bytes(std::uint8_t* ARTICULATE_RESTRICT dst, const std::uint8_t* 
   for (; i < n; ++i) dst[i] |= src[i];
 }
 
-/// Calls f(i) for every i < n with bytes[i] != 0, in increasing order, skipping zero bytes
-/// eight at a time.
-template <class F>
-ARTICULATE_ALWAYS_INLINE void for_each_nonzero_byte(const std::uint8_t* bytes, std::size_t n, F&& f) {
-  std::size_t i = 0;
-  if constexpr (std::endian::native == std::endian::little)  // else byte by byte
-    for (; i + 8 <= n; i += 8) {
-      std::uint64_t w;
-      std::memcpy(&w, bytes + i, sizeof w);
-      while (w != 0) {
-        const auto b = static_cast<std::size_t>(std::countr_zero(w)) / 8;
-        f(i + b);
-        w &= ~(std::uint64_t{0xff} << (8 * b));
-      }
-    }
-  for (; i < n; ++i)
-    if (bytes[i] != 0) f(i);
-}
-
 /// The first n <= 8 of the 8 bytes at `bytes` (all 8 readable) as bits: bit i = (bytes[i] != 0).
 ARTICULATE_ALWAYS_INLINE unsigned pack_bytes(const std::uint8_t* bytes, std::size_t n) {
   const unsigned keep = (1u << n) - 1u;
