@@ -47,17 +47,10 @@ class row_spans {
 
   /// Widens row y's run to hold [x0, x1) (clipped to the frame; nothing outside it).
   void add(index_t y, index_t x0, index_t x1) noexcept {
-    if (y < frame_.y || y >= frame_.bottom()) return;
-    x0 = std::max(x0, frame_.x);
-    x1 = std::min(x1, frame_.right());
-    if (x0 >= x1) return;
-    const auto i = static_cast<std::size_t>(y - frame_.y);
-    lo_[i] = std::min(lo_[i], x0);
-    hi_[i] = std::max(hi_[i], x1);
-    first_ = std::min(first_, y);
-    last_ = std::max(last_, y + 1);
-    left_ = std::min(left_, x0);
-    right_ = std::max(right_, x1);
+    const struct {
+      index_t y, x0, x1;
+    } run{y, x0, x1};
+    add_all(&run, &run + 1);
   }
 
   /// add(r.y, r.x0, r.x1) for every r in [first, last) (a part's coverage), with the bounds
