@@ -13,6 +13,7 @@
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/error.hpp>
 #include <articulate/core/image.hpp>
+#include <articulate/core/simd_dispatch.hpp>
 #include <articulate/imgproc/integral_image.hpp>
 #include <articulate/search/limb_rectangle.hpp>
 
@@ -253,7 +254,19 @@ class limb_occupancy {
       const index_t y0 = p0.y() + t.lo_y, y1 = p0.y() + t.hi_y + 1;
       const index_t lo = p0.x() + t.lo_x + k0, hi = p0.x() + t.hi_x + k1;  // the union's columns [lo, hi)
       const std::int32_t all = a(y1, hi) - a(y0, hi) - a(y1, lo) + a(y0, lo);
-      if (all >= enough[l]) scratch.wanted[l] = any = 1;
+      if (all < enough[l]) continue;
+      // Then each parent's own box (a row of look-ups that vectorises): a limb is summed
+      // only where one of them may exceed.
+      const std::int32_t* top = &a(y0, 0);
+      const std::int32_t* bottom = &a(y1, 0);
+      const index_t x0 = p0.x() + t.lo_x, x1 = p0.x() + t.hi_x + 1;
+      std::int32_t most = 0;
+      for_each_index_in_blocks<8>(k1 - k0, [&](index_t i) {
+        const index_t k = k0 + i;
+        const std::int32_t box = bottom[x1 + k] - top[x1 + k] - bottom[x0 + k] + top[x0 + k];
+        most = box > most ? box : most;
+      });
+      if (most >= enough[l]) scratch.wanted[l] = any = 1;
     }
     if (!any) return;
     const index_t padded = fixed_row_prefix_sums::block_padding(count);
