@@ -230,7 +230,7 @@ class limb_occupancy {
   /// least_exceeding(pixels of template l, threshold). The same answers as occupancy():
   ///  - the union of the row's rectangles' bounding boxes, one integral-image look-up per
   ///    template, rules out the templates too few moving pixels can reach (most, away from
-  ///    the motion);
+  ///    the motion), and then each parent's own bounding box;
   ///  - the others are counted all together in integers (template_block_sums, by the set's
   ///    plan), and a count exceeds the threshold exactly when it is >= enough[l];
   ///  - parents whose rectangle leaves the image, where P_limb divides by the in-image
