@@ -381,7 +381,8 @@ TEST_CASE("sequence frame: batched admission and costs give the same result as t
   const limb_occupancy occ(mask);
   const index_t n = model.tree.size();
   // Without masks, and with masks M^i (eq. 4.2) that keep the hands and the left elbow out
-  // of parts of the image (the batched admission then checks every child).
+  // of parts of the image (the block admission's bits then also hold children outside the
+  // masks, which must get no slot and so no evaluation).
   for (const bool masked : {false, true}) {
     if (masked) {
       model.masks.assign(static_cast<std::size_t>(n), std::nullopt);
