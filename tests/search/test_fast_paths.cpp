@@ -232,6 +232,15 @@ TEST_CASE("exceeding_block sets exactly the (parent, limb) pairs whose occupancy
   }
   CHECK(exceeded * 20 > tried);  // both answers occur often
   CHECK(exceeded * 20 < 19 * tried);
+  // Bad arguments name themselves.
+  std::vector<std::int64_t> enough(offs.size(), 1);
+  std::vector<std::uint8_t> out(static_cast<std::size_t>(10 * L));
+  const auto other = occ.compile(*limb_templates_for({}, {point2i(3, 1)}, 2.0));
+  CHECK_THROWS_NAMING(occ.exceeding_block(*set, other, enough.data(), 0.5, point2i(5, 5), 10, out.data(), L, scratch), "c");
+  CHECK_THROWS_NAMING(occ.exceeding_block(*set, c, enough.data(), 0.5, point2i(5, 5), -2, out.data(), L, scratch), "count");
+  CHECK_THROWS_NAMING(occ.exceeding_block(*set, c, enough.data(), 0.5, point2i(5, 5), 10, out.data(), L - 1, scratch),
+                      "stride");
+  CHECK_THROWS_NAMING(occ.exceeding_block(*set, c, nullptr, 0.5, point2i(5, 5), 10, out.data(), L, scratch), "enough");
 }
 
 TEST_CASE("limb_occupancy::least_exceeding: a count exceeds the threshold exactly from it on") {
@@ -308,6 +317,25 @@ TEST_CASE("sequence_admission::admit_block equals its one-pair answers (windows,
   std::vector<std::uint8_t> out(4 * offs.size());
   CHECK_THROWS_NAMING(a.admit_block(3, point2i(200, 200), offs, 4, out.data()), "motion");
   CHECK_THROWS_NAMING((void)a(3, point2i(200, 200), point2i(200, 200) + offs[0], 0), "motion");
+  // Bound first, the mask set afterwards: the limbs were never made, and it still throws.
+  sequence_admission late;
+  late.windows = search::detail::windows_about(previous, n, 9);
+  late.bind(model);
+  late.motion = &occ;
+  CHECK_THROWS_NAMING(late.admit_block(3, point2i(200, 200), offs, 4, out.data()), "motion");
+  CHECK_THROWS_NAMING((void)late(3, point2i(200, 200), point2i(200, 200) + offs[0], 0), "motion");
+  // Bad arguments name themselves, before anything is written.
+  sequence_admission bound;
+  bound.windows = search::detail::windows_about(previous, n, 9);
+  bound.motion = &occ;
+  bound.bind(model);
+  CHECK_THROWS_NAMING(bound.admit_block(3, point2i(20, 20), offs, -1, out.data()), "count");
+  CHECK_THROWS_NAMING(bound.admit_block(-1, point2i(20, 20), offs, 4, out.data()), "j");
+  CHECK_THROWS_NAMING(bound.admit_block(n, point2i(20, 20), offs, 4, out.data()), "j");
+  const std::vector<point2i> fewer(offs.begin(), offs.begin() + 2);
+  CHECK_THROWS_NAMING(bound.admit_block(3, point2i(20, 20), fewer, 4, out.data()), "offsets");
+  CHECK_THROWS_NAMING((void)bound(3, point2i(20, 20), point2i(20, 20), offs.size()), "l");
+  bound.admit_block(3, point2i(20, 20), offs, 4, out.data());  // and the good call works
 }
 
 TEST_CASE("the admission bit helpers against byte-by-byte loops") {

@@ -84,6 +84,13 @@ struct limb_template {
   bool by_columns = false;
   std::vector<limb_span> runs;  // by rows: (dy, dx0, dx1); by columns: (dx, dy0, dy1)
   index_t lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;  // bounding box relative to the parent
+
+  /// The pixels the limb covers (placed anywhere, borders aside).
+  [[nodiscard]] index_t pixel_count() const noexcept {
+    index_t n = 0;
+    for (const auto& r : runs) n += r.dx1 - r.dx0 + 1;
+    return n;
+  }
 };
 
 /// The same pixels along the other axis: `runs` are one run per line (dy, dx0, dx1) in

@@ -194,11 +194,7 @@ class limb_occupancy {
     if (t.runs.empty()) return 0.0;
     const index_t w = width(), h = height();
     const bool inside = p.x() + t.lo_x >= 0 && p.y() + t.lo_y >= 0 && p.x() + t.hi_x < w && p.y() + t.hi_y < h;
-    if (inside) {
-      index_t n = 0;
-      for (const auto& r : t.runs) n += r.dx1 - r.dx0 + 1;
-      return sums_.template_sum(t, p) / static_cast<double>(n);
-    }
+    if (inside) return sums_.template_sum(t, p) / static_cast<double>(t.pixel_count());
     // Near the border: count the in-image pixels and sum the mask over them.
     index_t n = 0;
     double s = 0.0;
@@ -238,7 +234,12 @@ class limb_occupancy {
   void exceeding_block(const limb_template_set& set, const fixed_row_prefix_sums::compiled_set& c,
                        const std::int64_t* enough, double threshold, const point2i& p0, index_t count,
                        std::uint8_t* out, std::ptrdiff_t stride, block_scratch& scratch) const {
+    constexpr std::string_view where = "articulate::search::limb_occupancy::exceeding_block";
     const std::size_t L = set.templates.size();
+    require(c.templates.size() == L, where, "c", "must be compile(set)", c.templates.size());
+    require(count >= 0, where, "count", "must be >= 0", count);
+    require(stride >= static_cast<std::ptrdiff_t>(L), where, "stride", "must be >= the set's size", stride);
+    require(enough != nullptr || L == 0, where, "enough", "must hold one count per template", "null");
     scratch.wanted.assign(L, 0);
     bool any = false;
     for (std::size_t l = 0; l < L; ++l) {

@@ -83,18 +83,20 @@ struct sequence_admission {
     enough_.assign(n, {});
     for (std::size_t j = 0; j < n; ++j)
       for (const auto& t : limb_templates(j)) {
-        index_t c = 0;
-        for (const auto& r : t.runs) c += r.dx1 - r.dx0 + 1;
+        const index_t c = t.pixel_count();
         pixels_[j].push_back(c);
         enough_[j].push_back(c > 0 ? limb_occupancy::least_exceeding(c, threshold) : 0);
       }
   }
   /// P_limb > threshold, with the O(1) bound first (see limb_occupancy::may_exceed).
   [[nodiscard]] bool moving(std::size_t j, std::size_t l, const point2i& p) const {
-    require(j < sets_.size(), "articulate::search::sequence_admission", "motion",
-            "needs bind(model) after it is set", "not bound");
-    const auto& t = limb_templates(j)[l];
-    if (j < pixels_.size() && !pixels_[j].empty() && !motion->may_exceed(t, pixels_[j][l], p, threshold)) return false;
+    // bind() with the motion mask set made joint j's limbs (also catches "bound, then set").
+    require(has_limbs(j), "articulate::search::sequence_admission", "motion", "needs bind(model) after it is set",
+            "not bound with it");
+    require(l < sets_[j]->templates.size(), "articulate::search::sequence_admission", "l",
+            "must index joint j's relative locations", l);
+    const auto& t = sets_[j]->templates[l];
+    if (!motion->may_exceed(t, pixels_[j][l], p, threshold)) return false;
     return motion->occupancy(t, p) > threshold;
   }
   [[nodiscard]] bool in_window(std::size_t j, const point2i& q) const {
@@ -121,10 +123,17 @@ struct sequence_admission {
   /// (limb_occupancy::exceeding_block).
   void admit_block(index_t j, const point2i& p0, const std::vector<point2i>& offsets, index_t count,
                    std::uint8_t* out) const {
+    constexpr std::string_view where = "articulate::search::sequence_admission::admit_block";
+    require(j >= 0 && static_cast<std::size_t>(j) < windows.size(), where, "j", "must be a joint with windows", j);
+    require(count >= 0, where, "count", "must be >= 0", count);
     const auto ju = static_cast<std::size_t>(j);
     const std::size_t L = offsets.size();
+    if (has_limbs(ju))
+      require(L == sets_[ju]->templates.size(), where, "offsets", "must be joint j's relative locations (bind's)", L);
     const auto at = [&](index_t k, std::size_t l) -> std::uint8_t& { return out[static_cast<std::size_t>(k) * L + l]; };
-    if ((!locked.empty() && !locked[ju].empty()) || ju >= window_box_.size()) {
+    // One pair at a time when locked, not bound, or with a motion mask but no limbs (the
+    // pair answer then says why).
+    if ((!locked.empty() && !locked[ju].empty()) || ju >= window_box_.size() || (motion != nullptr && !has_limbs(ju))) {
       for (index_t k = 0; k < count; ++k) {
         const point2i p(p0.x() + k, p0.y());
         for (std::size_t l = 0; l < L; ++l) at(k, l) = (*this)(j, p, point2i(p + offsets[l]), l) ? 1 : 0;
@@ -140,7 +149,7 @@ struct sequence_admission {
       const std::uint8_t* row = window_map_[ju].data() + (q0.y() - b.y) * b.width + (q0.x() - b.x);
       for (index_t k = k0; k < k1; ++k) at(k, l) = row[k];
     }
-    if (motion == nullptr || !sets_[ju]) return;
+    if (motion == nullptr) return;
     motion->exceeding_block(*sets_[ju], *compiled_[ju], enough_[ju].data(), threshold, p0, count, out,
                             static_cast<std::ptrdiff_t>(L), block_scratch_);
   }
@@ -153,6 +162,8 @@ struct sequence_admission {
     static const std::vector<limb_template> none;
     return sets_[j] ? sets_[j]->templates : none;
   }
+  // bind() made joint j's limbs for P_limb (a mask was set, j is not the root or locked).
+  [[nodiscard]] bool has_limbs(std::size_t j) const noexcept { return j < sets_.size() && sets_[j] != nullptr; }
   std::vector<std::shared_ptr<const limb_template_set>> sets_;  // per joint (with motion)
   std::vector<std::shared_ptr<const fixed_row_prefix_sums::compiled_set>> compiled_;
   std::vector<std::vector<index_t>> pixels_;  // per joint and offset: the template's pixel count
