@@ -26,8 +26,8 @@
 namespace articulate::search {
 namespace detail {
 inline constexpr index_t row_lanes = 32;
-/// The prefix-sum kernels: out[i] = sum over runs r, in order, of base[i + taps[2r]] -
-/// base[i + taps[2r + 1]] for row_lanes consecutive parents i. Each lane adds the same
+/// The prefix-sum kernels: out[i] = init[i] (0 without init) + the sum over runs r, in
+/// order, of base[i + taps[2r]] - base[i + taps[2r + 1]] for row_lanes consecutive parents i. Each lane adds the same
 /// differences in the same order as the one-parent loop (so doubles are identical; the
 /// 32-bit fixed-point sums are exact anyway), lanes side by side. T is double or
 /// std::uint32_t (fixed point, wrapping: see fixed_row_prefix_sums).
@@ -251,7 +251,7 @@ class basic_row_prefix_sums {
           largest = std::max(std::fabs(static_cast<double>(lo)), std::fabs(static_cast<double>(hi)));
         }
       } else {
-        // |v| < inf for every pixel first (branch-free, vectorises), the culprit only on failure.
+        // |v| < inf for every pixel first (branch-free), the culprit only on failure.
         bool finite = true;
         for (index_t y = 0; y < in.height(); ++y) {
           const T* row = in.row(y);

@@ -234,9 +234,9 @@ struct limb_template_set {
   }
   limb_template_set(const limb_template_set& o)
       : offsets(o.offsets), width(o.width), templates(o.templates), plan(o.plan) {}
-  limb_template_set(limb_template_set&& o) noexcept
+  limb_template_set(limb_template_set&& o)  // not noexcept: the new memo allocates
       : offsets(std::move(o.offsets)), width(o.width), templates(std::move(o.templates)), plan(std::move(o.plan)) {}
-  limb_template_set& operator=(limb_template_set o) noexcept {
+  limb_template_set& operator=(limb_template_set o) {
     offsets = std::move(o.offsets);
     width = o.width;
     templates = std::move(o.templates);

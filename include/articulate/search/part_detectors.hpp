@@ -8,7 +8,8 @@
 //    sub-rectangles in the limb's frame, each summing its own per-pixel cost image;
 //  - limb_occupancy, P_limb of sec. 4.7.2: the fraction of the limb rectangle covered by
 //    a frame-difference mask (eq. 4.10).
-// All use the exact span rasteriser of limb_rectangle.hpp with per-row prefix sums.
+// All use the exact span rasteriser of limb_template.hpp with the prefix sums of
+// limb_rectangle.hpp.
 
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/error.hpp>
@@ -157,7 +158,8 @@ class limb_occupancy {
     for (index_t y = 0; y < motion_mask.height(); ++y)
       for (index_t x = 0; x < motion_mask.width(); ++x) ones(y, x) = motion_mask(x, y) != 0 ? 1 : 0;
     sums_ = fixed_row_prefix_sums(image_view<const std::uint8_t>(ones));  // exact: 0/1 in 2^-k units
-    // A 2-D integral image of the same 0/1 mask, for the O(1) bound of may_exceed.
+    // A 2-D integral image of the same 0/1 mask, for the O(1) bounds of may_exceed and
+    // exceeding_block.
     area_.assign(ones);
   }
   /// False only when occupancy(t, p) <= threshold is certain: the rectangle lies inside the
@@ -168,7 +170,7 @@ class limb_occupancy {
     if (t.runs.empty()) return true;
     const index_t x0 = p.x() + t.lo_x, y0 = p.y() + t.lo_y, x1 = p.x() + t.hi_x + 1, y1 = p.y() + t.hi_y + 1;
     if (x0 < 0 || y0 < 0 || x1 > width() || y1 > height()) return true;
-    const auto& a = area_.table();
+    const auto& a = area_.table();  // inside the image: no clipping (area_.sum's) needed
     const std::int32_t box = a(y1, x1) - a(y0, x1) - a(y1, x0) + a(y0, x0);
     return static_cast<double>(box) / static_cast<double>(n) > threshold;
   }
@@ -254,8 +256,8 @@ class limb_occupancy {
       const auto& a = area_.table();
       const index_t y0 = p0.y() + t.lo_y, y1 = p0.y() + t.hi_y + 1;
       const index_t lo = p0.x() + t.lo_x + k0, hi = p0.x() + t.hi_x + k1;  // the union's columns [lo, hi)
-      const std::int32_t all = a(y1, hi) - a(y0, hi) - a(y1, lo) + a(y0, lo);
-      if (all < enough[l]) continue;
+      // (Four look-ups, not area_.sum(): that one clips, and this runs per row and limb.)
+      if (a(y1, hi) - a(y0, hi) - a(y1, lo) + a(y0, lo) < enough[l]) continue;
       // Then each parent's own box (a row of look-ups that vectorises): a limb is summed
       // only where one of them may exceed.
       const std::int32_t* top = &a(y0, 0);

@@ -23,9 +23,9 @@
 // Speed, with results identical to the plain per-candidate loop (same floats, same order):
 //  - slots are numbered in raster order, and a child's slot is the parent's index plus a
 //    per-offset constant (child domains are not clipped to the image);
-//  - part costs for a row of parents come in one call when the scorer has score_block
-//    (block_scorer: every offset, e.g. rectangle_colour_cost's sums by the model's sum
-//    plans) or score_row (row_scorer: one offset);
+//  - part costs for a row of parents come in one call per edge when the scorer has
+//    score_block (block_scorer: every offset, e.g. rectangle_colour_cost's sums by the
+//    model's sum plans), else per offset and 32 parents with score_row (row_scorer);
 //  - fusing a leaf child into a single partial (the hands, the pelvis) is a vector greedy
 //    over per-offset keys with a precomputed table of offset pairs closer than sigma
 //    (offset_wprune.hpp);
@@ -282,8 +282,9 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
       const index_t x0 = t.pixels[s0].x(), rw = t.pixels[s1 - 1].x() - x0 + 1;
       if constexpr (row_scorer<scorer_t>) {
         // Offsets wanted by >= 1/8 of the row's span (every offset of a dense row when all
-        // are admitted) are scored for blocks of row_block parents at a time, block by
-        // block, so successive offsets (neighbours in R) reuse the prefix sums just read.
+        // are admitted) are scored for the whole row at once (score_block), or with only
+        // score_row for blocks of row_block parents, block by block, so successive offsets
+        // (neighbours in R) reuse the prefix sums just read.
         // (A batched parent costs about 1/8 of one scored alone: BM_search_part_cost_row.)
         // The span is padded to whole blocks (a few extra parents scored and ignored).
         constexpr index_t row_block = 32;  // the prefix-sum kernels' lane count

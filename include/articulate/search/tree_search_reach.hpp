@@ -49,23 +49,6 @@ struct admit_all {
 
 namespace detail {
 
-/// dst[i] |= src[i] for i < n, 16 bytes at a time (explicitly: GCC 12 at -O2 does not
-/// vectorise a loop of unknown length).
-inline void or_bytes(std::uint8_t* ARTICULATE_RESTRICT dst, const std::uint8_t* ARTICULATE_RESTRICT src, index_t n) {
-  index_t i = 0;
-#if defined(__GNUC__)
-  typedef std::uint8_t v16 __attribute__((vector_size(16)));
-  for (; i + 16 <= n; i += 16) {
-    v16 a, b;
-    std::memcpy(&a, dst + i, sizeof a);
-    std::memcpy(&b, src + i, sizeof b);
-    a |= b;
-    std::memcpy(dst + i, &a, sizeof a);
-  }
-#endif
-  for (; i < n; ++i) dst[i] |= src[i];
-}
-
 /// The first n <= 8 of the 8 bytes at `bytes` (all 8 readable) as bits: bit i = (bytes[i] != 0).
 ARTICULATE_ALWAYS_INLINE unsigned pack_bytes(const std::uint8_t* bytes, std::size_t n) {
   const unsigned keep = (1u << n) - 1u;
@@ -161,13 +144,16 @@ std::size_t reach_tables(const tree_model& model, const std::vector<point2i>& ro
           par_map[static_cast<std::size_t>(y * pw + x)] = par.slot_of(point2i(from.x + x, from.y + y)) >= 0 ? 1 : 0;
       for (const auto& o : offs) {
         const index_t dx = o.x() - ob.x, dy = o.y() - ob.y;
-        for (index_t y = 0; y < from.height; ++y)
-          or_bytes(reach.data() + (y + dy) * cw + dx, par_map.data() + y * pw, pw);
+        for (index_t y = 0; y < from.height; ++y) {
+          std::uint8_t* ARTICULATE_RESTRICT dst = reach.data() + (y + dy) * cw + dx;
+          const std::uint8_t* ARTICULATE_RESTRICT src = par_map.data() + y * pw;
+          for_each_index_in_blocks<16>(pw, [&](index_t x) { dst[x] |= src[x]; });  // vectorised at -O2 too
+        }
       }
     } else {
       auto& bits = admitted[static_cast<std::size_t>(j)];
       bits.assign((par.pixels.size() * offs.size() + 63) / 64, 0);
-      reach_delta.clear();  // a child's reach index minus its parent's (see take)
+      reach_delta.clear();  // per offset: a child's reach index minus its parent's (from's) corner
       for (const auto& o : offs) reach_delta.push_back((o.y() - ob.y) * cw + (o.x() - ob.x));
       auto take = [&](std::size_t s, std::size_t l) {
         const point2i q = par.pixels[s] + offs[l];

@@ -23,7 +23,7 @@ namespace detail {
 inline constexpr std::uint32_t rank_bits = 8;
 
 struct joint_table {
-  rect domain{};                   // bounding box of reachable pixels
+  rect domain{};                   // the slot map's extent (a child's: its parent's slotted box grown by R, unclipped)
   std::vector<std::int32_t> slot;  // per domain pixel: index of its list, -1 if unreachable
   std::vector<point2i> pixels;     // reachable pixels, by slot
   rect slotted{};                  // bounding box of the pixels with a slot
