@@ -176,13 +176,18 @@ TEST_CASE("may_exceed never rejects a rectangle above the threshold, and does re
     const auto t = make_limb_template(o, uniform(g, 1.0, 10.0));
     index_t n = 0;
     for (const auto& r : t.runs) n += r.dx1 - r.dx0 + 1;
-    const point2i p(static_cast<index_t>(uniform_index(g, 90)) - 15, static_cast<index_t>(uniform_index(g, 55)) - 6);
-    const double ref = occ.occupancy(t, p);
-    for (const double thr : {0.0, 0.1, 0.5, 0.9}) {
-      ++tried;
-      if (!occ.may_exceed(t, n, p, thr)) {
-        ++rejected;
-        CHECK(ref <= thr);
+    // A row of parents, inside and across the borders.
+    const point2i p0(static_cast<index_t>(uniform_index(g, 90)) - 15, static_cast<index_t>(uniform_index(g, 55)) - 6);
+    const auto count = static_cast<index_t>(1 + uniform_index(g, 40));
+    for (index_t k = 0; k < count; ++k) {
+      const point2i p(p0.x() + k, p0.y());
+      const double ref = occ.occupancy(t, p);
+      for (const double thr : {0.0, 0.1, 0.5, 0.9}) {
+        ++tried;
+        if (!occ.may_exceed(t, n, p, thr)) {
+          ++rejected;
+          CHECK(ref <= thr);
+        }
       }
     }
   }
@@ -526,12 +531,15 @@ TEST_CASE("plan_limb_sums: every template is its base plus its plus runs minus i
       add_pixels(want, set.templates[l].by_columns, set.templates[l].runs, 1);
       std::erase_if(count, [](const auto& kv) { return kv.second == 0; });
       CHECK(count == want);
-      for (const auto& [p, c] : want) {  // the box covers both templates
-        CHECK(p.first >= d.lo_x);
-        CHECK(p.first <= d.hi_x);
-        CHECK(p.second >= d.lo_y);
-        CHECK(p.second <= d.hi_y);
-      }
+      std::map<std::pair<index_t, index_t>, int> base;
+      add_pixels(base, set.templates[static_cast<std::size_t>(b)].by_columns, set.templates[static_cast<std::size_t>(b)].runs, 1);
+      for (const auto* pixels : {&want, &base})  // the box covers both templates
+        for (const auto& [p, c] : *pixels) {
+          CHECK(p.first >= d.lo_x);
+          CHECK(p.first <= d.hi_x);
+          CHECK(p.second >= d.lo_y);
+          CHECK(p.second <= d.hi_y);
+        }
     }
     for (const int s : seen) CHECK(s == 1);
     CHECK(derived > 0);

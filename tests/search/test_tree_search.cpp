@@ -395,11 +395,16 @@ TEST_CASE("search_tree equals a plain transcription of sec. 4.5 bit for bit (eve
   // Sigma about the tables' extent: a fusion stops as soon as a kept candidate is closer
   // than sigma to every pixel its sub-tree's joints can take (the slot-box test), as with
   // sequence windows smaller than sigma; the result must not change.
+  std::size_t returned = 0, several = 0;  // so the comparison is not of empty or single lists only
   for (std::uint64_t seed = 1; seed <= 24; ++seed) {
     const auto t = make_tree(300 + seed, 3 + static_cast<index_t>(seed % 4), 24, 24, rect{10, 10, 4, 4}, 3);
     const hashed_cost cost{seed, seed % 2 == 0 ? 6u : 1000u};
-    check_against_plain(t, cost, 6 + seed % 5, std::array{3.0, 4.0, 5.0, 6.0, 8.0, 10.0}[seed % 6]);
+    const std::size_t k = check_against_plain(t, cost, 6 + seed % 5, std::array{3.0, 4.0, 5.0, 6.0, 8.0, 10.0}[seed % 6]);
+    returned += k;
+    several += k > 1 ? 1 : 0;
   }
+  CHECK(returned > 24);
+  CHECK(several > 4);
 }
 
 TEST_CASE("search_tree: a fusion goes on while a candidate exactly sigma away can still come") {
