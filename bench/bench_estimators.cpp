@@ -3,7 +3,10 @@
 //
 // threads:1 runs one chain of 4200 iterations; threads:2 runs two chains of 2100 on two
 // threads (the same number of evaluations per frame, split across cores). Results of a
-// given configuration never depend on the thread count (tests/estimators).
+// given configuration never depend on the thread count (tests/estimators). Both use the
+// default options, whose likelihood sums every 2nd row (likelihood_row_step);
+// BM_range_tracker_row_step/176x144/row_step:k runs one chain with every k-th row
+// (k = 1: every row, eq. 7.3 as the thesis sums it).
 #include <articulate/core/execution.hpp>
 #include <articulate/estimators/range_tracker.hpp>
 
@@ -36,10 +39,12 @@ const bundled_sequence& sequence() {
   return s;
 }
 
-void BM_range_tracker_frame(benchmark::State& state) {
-  const auto threads = static_cast<unsigned>(state.range(0));
+// A tracked frame of the full 4200-iteration schedule on `threads` chains, with the
+// likelihood over every row_step-th row (0: the default options).
+void track_frames(benchmark::State& state, unsigned threads, index_t row_step) {
   const bundled_sequence& s = sequence();
   range_tracker_options o;
+  if (row_step > 0) o.likelihood_row_step = row_step;
   o.chains = threads;
   o.iteration_scale = 1.0 / static_cast<double>(threads);
   range_tracker<cylinder_renderer, thread_execution> tracker(s.camera, o, thread_execution{threads});
@@ -67,9 +72,16 @@ void BM_range_tracker_frame(benchmark::State& state) {
   state.counters["dirty_px_per_eval"] = evaluations > 0 ? pixels / evaluations : 0.0;
 }
 
+void BM_range_tracker_frame(benchmark::State& state) { track_frames(state, static_cast<unsigned>(state.range(0)), 0); }
+
+// One core, the likelihood over every row (the thesis's eq. 7.3), every 2nd or 3rd row.
+void BM_range_tracker_row_step(benchmark::State& state) { track_frames(state, 1, state.range(0)); }
+
 }  // namespace
 
 BENCHMARK(BM_range_tracker_frame)->Name("BM_range_tracker_frame/176x144")->ArgName("threads")->Arg(1)->Arg(2)
     ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_range_tracker_row_step)->Name("BM_range_tracker_row_step/176x144")->ArgName("row_step")->Arg(1)->Arg(2)
+    ->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -51,6 +51,34 @@ TEST_CASE("field of view and scaling") {
   CHECK(half.cy == doctest::Approx(23.5));
 }
 
+TEST_CASE("a row-sampled camera sees the same rays: row (y - offset) / step") {
+  random_engine engine(5);
+  const pinhole_camera full{210.5, 198.0, 87.5, 71.25, 176, 144};
+  for (const index_t step : {1, 2, 3, 4, 7, 144}) {
+    const pinhole_camera c = full.sampled_rows(step);
+    const index_t first = sampled_row_offset(step);
+    // The kept rows are first, first + step, ... while inside the image.
+    CHECK(c.height == (143 - first) / step + 1);
+    CHECK(first + (c.height - 1) * step <= 143);
+    CHECK(first + c.height * step > 143);
+    CHECK(c.width == full.width);
+    CHECK(c.fx == full.fx);
+    CHECK(c.cx == full.cx);
+    for (int i = 0; i < 50; ++i) {
+      const point3d p(uniform01(engine) - 0.5, uniform01(engine) - 0.5, 1.0 + uniform01(engine) * 3.0);
+      const point2d a = full.project(p), b = c.project(p);
+      CHECK(b.x() == doctest::Approx(a.x()).epsilon(1e-12));
+      CHECK(b.y() == doctest::Approx((a.y() - static_cast<double>(first)) / static_cast<double>(step)).epsilon(1e-12));
+    }
+  }
+  CHECK(sampled_row_offset(1) == 0);
+  CHECK(sampled_row_offset(2) == 0);
+  CHECK(sampled_row_offset(3) == 1);
+  CHECK_THROWS_NAMING(full.sampled_rows(0), "step");
+  CHECK_THROWS_NAMING(full.sampled_rows(145), "step");
+  CHECK_THROWS_NAMING(full.sampled_rows(-2), "step");
+}
+
 TEST_CASE("bad cameras throw naming the field") {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_NAMING((pinhole_camera{0, 1, 0, 0, 10, 10}.validate()), "fx");

@@ -78,6 +78,28 @@ TEST_CASE("sub-views at the border and empty sub-views") {
   CHECK_FALSE(v.contains(-1, 0));
 }
 
+TEST_CASE("sampled_rows keeps every step-th row from sampled_row_offset, sharing the pixels") {
+  image<int> img = make_image<int>(4, 11, 0);
+  for (index_t y = 0; y < 11; ++y)
+    for (index_t x = 0; x < 4; ++x) img(y, x) = static_cast<int>(100 * y + x);
+  const image_view<const int> v = view(img).sub(1, 1, 3, 10);  // a strided view to start from
+  for (index_t step = 1; step <= 10; ++step) {
+    const auto s = v.sampled_rows(step);
+    const index_t first = sampled_row_offset(step);
+    CHECK(s.width() == 3);
+    CHECK(s.height() == (9 - first) / step + 1);
+    for (index_t j = 0; j < s.height(); ++j)
+      for (index_t x = 0; x < 3; ++x) CHECK(s(x, j) == v(x, first + j * step));
+  }
+  image_view<int> w = view(img);
+  w.sampled_rows(3)(2, 1) = -7;  // a view: writes reach the image
+  CHECK(img(4, 2) == -7);
+  CHECK_THROWS_NAMING(v.sampled_rows(0), "step");
+  CHECK_THROWS_NAMING(v.sampled_rows(11), "step");
+  CHECK(image_view<const int>().sampled_rows(1).height() == 0);
+  CHECK_THROWS_NAMING(image_view<const int>().sampled_rows(2), "step");
+}
+
 TEST_CASE("bad view arguments throw naming the parameter") {
   std::vector<int> buffer(16);
   CHECK_THROWS_NAMING(image_view<int>(buffer.data(), -1, 2), "width");

@@ -183,6 +183,14 @@ TEST_CASE("bad input to the trackers throws naming the parameter") {
     bad = {};
     bad.likelihood.depth_threshold = -1;
     CHECK_THROWS_NAMING(range_tracker<>(c, bad), "depth_threshold");
+    for (const index_t step : {0, -1, 9}) {
+      bad = {};
+      bad.likelihood_row_step = step;
+      CHECK_THROWS_NAMING(range_tracker<>(c, bad), "likelihood_row_step");
+      bad = {};
+      bad.initial_likelihood_row_step = step;
+      CHECK_THROWS_NAMING(range_tracker<>(c, bad), "initial_likelihood_row_step");
+    }
   }
   o = {};
   o.move_probabilities.random_walk = 0;
@@ -258,9 +266,10 @@ namespace {
 struct counting_likelihood {
   std::shared_ptr<int> frames = std::make_shared<int>(0);
   range_likelihood_default inner;
-  range_likelihood operator()(image_view<const float> depth, const pinhole_camera& c, double max_depth) const {
+  range_likelihood operator()(image_view<const float> depth, const pinhole_camera& c, double max_depth,
+                              index_t row_step) const {
     ++*frames;
-    return inner(depth, c, max_depth);
+    return inner(depth, c, max_depth, row_step);
   }
 };
 
@@ -278,8 +287,9 @@ struct silhouette_only {
   [[nodiscard]] index_t height() const { return inner.height(); }
 };
 struct silhouette_policy {
-  silhouette_only operator()(image_view<const float> depth, const pinhole_camera& c, double max_depth) const {
-    return silhouette_only{range_likelihood_default{}(depth, c, max_depth)};
+  silhouette_only operator()(image_view<const float> depth, const pinhole_camera& c, double max_depth,
+                             index_t row_step) const {
+    return silhouette_only{range_likelihood_default{}(depth, c, max_depth, row_step)};
   }
 };
 
@@ -331,6 +341,54 @@ TEST_CASE("the likelihood and the move set are policies") {
   CHECK(*walk.calls == 2);  // head/torso phase, then the rest of the schedule
   CHECK(std::fabs(2.0 * r.energy - std::round(2.0 * r.energy)) < 1e-6);
   CHECK(r.energy > 0);
+}
+
+TEST_CASE("the likelihood is summed over every k-th row, each scored pixel weighing k") {
+  const sequence s = load("SAPr_slow_B");
+  range_tracker_options o;
+  o.iteration_scale = 0.2;
+  o.initial_iteration_scale = 1;
+  o.initial_chains = 1;
+  o.lower_body_margin = -1;  // score the frame as it is, so the oracle below sees the same pixels
+  for (const index_t step : {1, 2, 3}) {
+    CAPTURE(step);
+    o.likelihood_row_step = step;
+    range_tracker<> tracker(s.camera, o);
+    for (int f = 0; f < 3; ++f) {
+      const image_view<const float> frame(s.frames[static_cast<std::size_t>(f)]);
+      const auto r = tracker.track(frame);
+      REQUIRE(r.status == range_status::tracking);
+      // The oracle: the documented likelihood of the frame's sampled rows, rendered from
+      // the sampled camera (the first frame, an initialisation, uses every row).
+      const index_t k = f == 0 ? o.initial_likelihood_row_step : step;
+      incremental_evaluator<> ev(s.camera.sampled_rows(k),
+                                 range_likelihood_default{o.likelihood}(frame, s.camera, r.max_depth, k));
+      const double sampled = ev.reset(upper_body{r.pose, o.shape});
+      CHECK(r.energy == doctest::Approx(static_cast<double>(k) * sampled).epsilon(1e-9));
+    }
+  }
+  // Sampled rows still hold the body: with the default options otherwise, every joint of
+  // a sequence's frames within the success threshold at every step.
+  for (const index_t step : {1, 2, 3}) {
+    CAPTURE(step);
+    range_tracker_options d;
+    d.likelihood_row_step = step;
+    const eval::pose_sequence estimate = run(s, all_frames(s), d);
+    CHECK(success_rate(s, estimate) == 1.0);
+  }
+  // A frame with fewer rows than the step scores every row it has (here, from a given
+  // pose, so that the frame reaches the MCMC).
+  range_tracker_options tiny;
+  tiny.likelihood_row_step = 8;
+  tiny.iteration_scale = 0.05;
+  const pinhole_camera c{20, 20, 1.5, 1.5, 4, 4};
+  range_tracker<> t(c, tiny);
+  t.set_pose(neutral_pose(tiny.shape, 2.0));
+  const image<float> flat = make_image<float>(4, 4, 2.0f);
+  const auto r = t.track(image_view<const float>(flat));
+  REQUIRE(r.status == range_status::tracking);
+  CHECK(to_parameters(r.pose).allFinite());
+  CHECK(std::isfinite(r.energy));
 }
 
 TEST_CASE("large frames are tracked at the working resolution: a 2x upsampled sequence gives the same poses") {

@@ -23,8 +23,10 @@ const float nan_f = std::numeric_limits<float>::quiet_NaN();
 struct reference_terms {
   double phi_s = 0, phi_d = 0, phi_dt = 0;
 };
+// With row_step k, over the rows sampled_row_offset(k) + j k only, the weights still
+// from the whole frame's Sobel.
 reference_terms reference(const image<float>& observed, const image<float>& rendered,
-                          const range_likelihood_options& o) {
+                          const range_likelihood_options& o, index_t row_step = 1) {
   image<float> filled = observed;
   for (index_t i = 0; i < filled.size(); ++i)
     if (!has_depth(filled(i))) filled(i) = static_cast<float>(o.max_depth);
@@ -35,7 +37,7 @@ reference_terms reference(const image<float>& observed, const image<float>& rend
     return static_cast<double>(filled(refl(y, h), refl(x, w)));
   };
   reference_terms t;
-  for (index_t y = 0; y < h; ++y)
+  for (index_t y = sampled_row_offset(row_step); y < h; y += row_step)
     for (index_t x = 0; x < w; ++x) {
       const double gx = at(x + 1, y - 1) + 2 * at(x + 1, y) + at(x + 1, y + 1) - at(x - 1, y - 1) -
                         2 * at(x - 1, y) - at(x - 1, y + 1);
@@ -153,6 +155,51 @@ TEST_CASE("range_likelihood: terms match a direct per-pixel reference on random 
     CHECK(l.score_change(stored, view(rendered), spans) ==
           l.score_delta(view(rendered), spans) - l.score_delta(view(observed), spans_inner));
   }
+}
+
+TEST_CASE("range_likelihood: a row-sampled frame scores the sampled rows with the whole frame's weights") {
+  random_engine g(23);
+  for (int k = 0; k < 24; ++k) {
+    const index_t w = 20 + static_cast<index_t>(uniform_index(g, 40)), h = 15 + static_cast<index_t>(uniform_index(g, 30));
+    const index_t step = 1 + static_cast<index_t>(uniform_index(g, 5));
+    image<float> observed, rendered;
+    random_scene(g, w, h, observed, rendered);
+    range_likelihood_options o;
+    o.alpha = k % 2 ? 1e-3 : 1e-4;  // weights that differ where the rows' Sobel would
+    range_likelihood l(o);
+    const pinhole_camera cam{100, 100, 10, 10, w, h};
+    l.set_frame(view(observed), cam, step);
+    CHECK(l.width() == w);
+    CHECK(l.height() == cam.sampled_rows(step).height);
+    // The rendering as the sampled camera sees it: the same rows of the full one.
+    const image_view<const float> sampled = view(rendered).sampled_rows(step);
+    const range_terms t = l.empty_terms() + l.score_delta(sampled, rect{0, 0, w, l.height()});
+    const reference_terms ref = reference(observed, rendered, o, step);
+    const auto n = static_cast<double>(w * l.height());
+    const double th2 = o.depth_threshold * o.depth_threshold;
+    CHECK(l.phi_s(t) == ref.phi_s);
+    CHECK(std::fabs(l.phi_d(t) - ref.phi_d) <= n * th2 * (std::ldexp(1.0, -21) + 1e-6));
+    CHECK(std::fabs(l.phi_dt(t) - ref.phi_dt) <= n * (std::ldexp(1.0, -21) + 1e-6));
+    // Nothing drawn: the empty terms are the sampled rows' alone.
+    CHECK(l.phi_s(l.empty_terms()) == reference(observed, make_image<float>(w, h, no_model_depth), o, step).phi_s);
+  }
+  // The weights are sampled, not recomputed from the sampled rows: a horizontal depth
+  // edge between rows 3 and 4 down-weights rows 3 and 4 (their Sobel sees it), and with
+  // step 3 rows 1, 4, 7 are kept, so the kept row 4 is down-weighted and row 1 is not.
+  image<float> edge = make_image<float>(12, 9, 1.0f);
+  for (index_t y = 4; y < 9; ++y)
+    for (index_t x = 0; x < 12; ++x) edge(y, x) = 2.0f;
+  range_likelihood full, rows;
+  const pinhole_camera cam{100, 100, 5.5, 4, 12, 9};
+  full.set_frame(view(edge), cam);
+  rows.set_frame(view(edge), cam, 3);
+  CHECK(rows.height() == 3);
+  for (index_t j = 0; j < 3; ++j)
+    for (index_t x = 0; x < 12; ++x) CHECK(rows.weight(x, j) == full.weight(x, 1 + 3 * j));
+  CHECK(rows.weight(5, 1) < 0.99f);
+  CHECK(rows.weight(5, 0) == 1.0f);
+  CHECK_THROWS_NAMING(rows.set_frame(view(edge), cam, 0), "row_step");
+  CHECK_THROWS_NAMING(rows.set_frame(view(edge), cam, 10), "row_step");
 }
 
 TEST_CASE("range_likelihood: missing depth, empty rendering, weights") {

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
 
 namespace articulate {
@@ -62,6 +63,23 @@ struct pinhole_camera {
     c.cy = (cy + 0.5) * factor - 0.5;
     c.width = static_cast<index_t>(std::lround(static_cast<double>(width) * factor));
     c.height = static_cast<index_t>(std::lround(static_cast<double>(height) * factor));
+    return c;
+  }
+
+  /// The camera of a row-sampled image of this one (image_view::sampled_rows: every
+  /// `step`-th row from row sampled_row_offset(step)): the same rays, so a point
+  /// projects to column x and to row (y - offset) / step. Throws naming `step` unless
+  /// 1 <= step <= height.
+  [[nodiscard]] pinhole_camera sampled_rows(index_t step) const {
+    require(step >= 1 && step <= std::max<index_t>(1, height), "articulate::pinhole_camera::sampled_rows", "step",
+            "must be in [1, height]", step);
+    pinhole_camera c = *this;
+    if (step == 1) return c;
+    const auto s = static_cast<double>(step);
+    const index_t first = sampled_row_offset(step);
+    c.fy = fy / s;
+    c.cy = (cy - static_cast<double>(first)) / s;
+    c.height = (height - 1 - first) / step + 1;
     return c;
   }
 

@@ -32,6 +32,11 @@ constexpr bool has_depth(Real depth) noexcept {
   return std::isfinite(depth) && depth > Real(0);
 }
 
+/// The first row a row sample of spacing `step` keeps: the middle of the first `step`
+/// rows, so each kept row stands for the rows around it (image_view::sampled_rows,
+/// pinhole_camera::sampled_rows).
+[[nodiscard]] constexpr index_t sampled_row_offset(index_t step) noexcept { return (step - 1) / 2; }
+
 /// The pixel index nearest to the coordinate v (halves away from zero): std::lround(v),
 /// computed inline (lround is a library call, and the detectors round every sample of
 /// their templates). A NaN or |v| >= 2^62 gives the lowest index_t, which no image holds

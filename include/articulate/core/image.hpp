@@ -14,6 +14,8 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
+#include <string>
 #include <type_traits>
 #include <utility>
 
@@ -103,6 +105,17 @@ class image_view {
   }
   [[nodiscard]] image_view sub(index_t x, index_t y, index_t width, index_t height) const {
     return sub(rect{x, y, width, height});
+  }
+
+  /// Every `step`-th row from row sampled_row_offset(step), sharing the pixels (a
+  /// larger stride, no copy): a row-sampled frame, as pinhole_camera::sampled_rows sees
+  /// it. Throws naming `step` unless 1 <= step <= height() (at least one row is kept).
+  [[nodiscard]] image_view sampled_rows(index_t step) const {
+    require(step >= 1 && step <= std::max<index_t>(1, height_), "articulate::image_view::sampled_rows", "step",
+            "must be in [1, height] (height " + std::to_string(height_) + ")", step);
+    if (step == 1 || height_ == 0) return *this;
+    const index_t first = sampled_row_offset(step);
+    return image_view(data_ + first * stride_, width_, (height_ - 1 - first) / step + 1, stride_ * step);
   }
 
   /// The view as an Eigen array expression (rows = height), sharing the pixels.

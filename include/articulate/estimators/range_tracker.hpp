@@ -106,6 +106,17 @@ struct range_tracker_options {
   /// forearm at 2.5 m is still 5 pixels wide at 320x240, and a 640x480 Kinect frame
   /// costs a quarter. The pose is 3-D, so nothing else changes. 0: always full size.
   index_t working_width = 320;
+  /// The likelihood (eq. 7.3) is summed over every k-th row of the working frame, k =
+  /// likelihood_row_step (the rows image_view::sampled_rows keeps, rendered through
+  /// pinhole_camera::sampled_rows), each sampled pixel weighing k pixels: the proposals
+  /// render and score 1/k of the pixels. Neighbouring rows' errors are strongly correlated
+  /// (the reason the default likelihood weighs a pixel at 1/10), so a sample loses little:
+  /// see the README's measurement. 1 = every pixel, as the thesis sums eq. 7.3. Frames
+  /// with fewer than k rows use every row.
+  index_t likelihood_row_step = 2;
+  /// The same for a frame without a previous pose: initialisation searches far from the
+  /// answer, where a sampled likelihood failed more often (README), and it is rare.
+  index_t initial_likelihood_row_step = 1;
   /// Independent chains per frame (the best wins); run through the execution policy.
   std::size_t chains = 1;
   /// D_max per frame: this far (metres) behind the tracked body's farthest joint; with
@@ -134,6 +145,10 @@ struct range_tracker_options {
     require(chains >= 1 && chains <= 64, where, "chains", "must be in [1, 64]", chains);
     require(working_width == 0 || working_width >= 32, where, "working_width", "must be 0 or >= 32",
             working_width);
+    require(likelihood_row_step >= 1 && likelihood_row_step <= 8, where, "likelihood_row_step", "must be in [1, 8]",
+            likelihood_row_step);
+    require(initial_likelihood_row_step >= 1 && initial_likelihood_row_step <= 8, where,
+            "initial_likelihood_row_step", "must be in [1, 8]", initial_likelihood_row_step);
     require(initial_chains >= 1 && initial_chains <= 64, where, "initial_chains", "must be in [1, 64]",
             initial_chains);
     require(std::isfinite(foreground_margin) && foreground_margin > 0, where, "foreground_margin",
@@ -163,7 +178,7 @@ struct range_timing {
 struct range_frame_result {
   range_status status = range_status::no_pose;
   upper_body_pose pose;        ///< valid when status == tracking
-  double energy = 0;           ///< eq. 7.3's exponent of the pose (lower is better)
+  double energy = 0;           ///< eq. 7.3's exponent of the pose (lower is better; over the sampled rows, times likelihood_row_step)
   double log_posterior = -std::numeric_limits<double>::infinity();
   std::size_t head_candidates = 0, hand_candidates = 0, forearm_candidates = 0;
   std::size_t evaluations = 0;
@@ -176,25 +191,26 @@ struct range_frame_result {
   [[nodiscard]] joint_positions joints() const { return pose.joints(); }
 };
 
-/// The likelihood policy of range_tracker: f(depth, camera, max_depth) returns the
-/// frame's pixel_likelihood (render/pixel_likelihood.hpp), ready to score renderings of
-/// `depth` (metres, 0/NaN = none) with D_max = max_depth, the tracker's per-frame
-/// foreground threshold.
+/// The likelihood policy of range_tracker: f(depth, camera, max_depth, row_step) returns
+/// the frame's pixel_likelihood (render/pixel_likelihood.hpp) for `depth` (metres, 0/NaN =
+/// none; `camera`'s size) with D_max = max_depth, the tracker's per-frame foreground
+/// threshold, over every row_step-th row: it scores renderings from
+/// camera.sampled_rows(row_step) (range_tracker_options::likelihood_row_step).
 template <class F>
 concept range_likelihood_policy =
-    std::is_invocable_v<const F&, image_view<const float>, const pinhole_camera&, double> &&
-    pixel_likelihood<std::invoke_result_t<const F&, image_view<const float>, const pinhole_camera&, double>>;
+    std::is_invocable_v<const F&, image_view<const float>, const pinhole_camera&, double, index_t> &&
+    pixel_likelihood<std::invoke_result_t<const F&, image_view<const float>, const pinhole_camera&, double, index_t>>;
 
 /// The default likelihood policy: eq. 7.3-7.9 (range_likelihood) with these options and
 /// the frame's D_max.
 struct range_likelihood_default {
   range_likelihood_options options = range_tracker_likelihood_defaults();
   [[nodiscard]] range_likelihood operator()(image_view<const float> depth, const pinhole_camera& camera,
-                                            double max_depth) const {
+                                            double max_depth, index_t row_step = 1) const {
     range_likelihood_options o = options;
     o.max_depth = max_depth;
     range_likelihood l(o);
-    l.set_frame(depth, camera);
+    l.set_frame(depth, camera, row_step);
     return l;
   }
 };
@@ -221,7 +237,8 @@ template <depth_renderer Renderer = cylinder_renderer, execution_policy Exec = s
           range_move_policy Moves = range_default_moves>
 class range_tracker {
  public:
-  using likelihood_type = std::invoke_result_t<const Likelihood&, image_view<const float>, const pinhole_camera&, double>;
+  using likelihood_type =
+      std::invoke_result_t<const Likelihood&, image_view<const float>, const pinhole_camera&, double, index_t>;
   using evaluator_type = incremental_evaluator<Renderer, likelihood_type>;
 
   explicit range_tracker(const pinhole_camera& camera, const range_tracker_options& options = {}, Exec exec = {},
@@ -344,8 +361,11 @@ class range_tracker {
       return result;
     }
 
+    const index_t row_step =
+        std::min(previous_ ? options_.likelihood_row_step : options_.initial_likelihood_row_step, work_camera_.height);
+    const pinhole_camera score_camera = work_camera_.sampled_rows(row_step);
     const likelihood_type likelihood =
-        likelihood_(upper.size() ? image_view<const float>(upper) : depth, work_camera_, result.max_depth);
+        likelihood_(upper.size() ? image_view<const float>(upper) : depth, work_camera_, result.max_depth, row_step);
 
     // Step 3: head and torso before the forearm detectors (Fig. 7.3).
     const mh_schedule& frame_schedule = previous_ ? schedule_ : initial_schedule_;
@@ -362,9 +382,10 @@ class range_tracker {
       std::vector<mh_result<Eigen::VectorXd>> results(chains);
       std::vector<std::optional<evaluator_type>> evaluators(chains);
       exec_.for_each_index(chains, [&](std::size_t c) {
-        evaluators[c].emplace(work_camera_, likelihood, renderer_);
+        evaluators[c].emplace(score_camera, likelihood, renderer_);
         random_engine engine = make_stream(options_.seed, (frame * 4 + phase) * 64 + c);
-        results[c] = run_chain(*evaluators[c], schedule, from, data, engine, chain_pixels[c]);
+        results[c] = run_chain(*evaluators[c], static_cast<double>(row_step), schedule, from, data, engine,
+                               chain_pixels[c]);
       });
       std::size_t best = 0;
       for (std::size_t c = 0; c < results.size(); ++c) {
@@ -539,7 +560,8 @@ class range_tracker {
     return translated(p, top - p.top_head());
   }
 
-  mh_result<Eigen::VectorXd> run_chain(evaluator_type& evaluator, const mh_schedule& schedule,
+  // row_weight: the pixels each scored pixel stands for (the likelihood's row step).
+  mh_result<Eigen::VectorXd> run_chain(evaluator_type& evaluator, double row_weight, const mh_schedule& schedule,
                                        const Eigen::VectorXd& from, const std::shared_ptr<const range_move_data>& data,
                                        random_engine& engine, std::size_t& dirty_pixels) const {
     proposal_mixture<Eigen::VectorXd, random_engine> moves;
@@ -547,8 +569,9 @@ class range_tracker {
 
     const body_shape& shape = options_.shape;
     bool pending_rendered = false;
-    // log p(X | I) = -energy + log p_prior (eq. 7.1, 7.3, 7.10); impossible poses are
-    // rejected before rendering.
+    // log p(X | I) = -energy + log p_prior (eq. 7.1, 7.3, 7.10), the energy summed over
+    // the sampled rows and weighed by the row step; impossible poses are rejected before
+    // rendering.
     auto target = [&](const Eigen::VectorXd& x) {
       const upper_body_pose pose = from_vector(x);
       const double lp = prior_.log_prior(pose, work_camera_);
@@ -557,7 +580,7 @@ class range_tracker {
       pending_rendered = true;
       const auto r = evaluator.propose_result(upper_body{pose, shape});
       dirty_pixels += static_cast<std::size_t>(r.pixels);
-      return -r.energy + lp;
+      return -row_weight * r.energy + lp;
     };
     auto observer = [&](const mh_step_info<Eigen::VectorXd>& step) {
       if (step.accepted && pending_rendered) evaluator.accept();

@@ -113,14 +113,19 @@ class range_likelihood {
 
   /// Precomputes the per-frame data (weights w_i, foreground mask, empty-model terms)
   /// from the observed depth (metres, 0/NaN = none), which must have the camera's size.
-  /// Allocates the per-pixel tables (reused when the size does not change).
-  void set_frame(image_view<const float> depth, const pinhole_camera& camera) {
+  /// With row_step k > 1 the likelihood keeps every k-th row (image_view::sampled_rows)
+  /// and scores renderings from camera.sampled_rows(k); the weights are still those of
+  /// the whole frame's Sobel, sampled (a Sobel of the sampled rows would see vertical
+  /// edges k times farther apart). Allocates the per-pixel tables (reused when the size
+  /// does not change). Throws naming `depth` or `row_step` (which must be in [1, height]).
+  void set_frame(image_view<const float> depth, const pinhole_camera& camera, index_t row_step = 1) {
     constexpr std::string_view where = "articulate::range_likelihood::set_frame";
     camera.validate(where);
     require(depth.width() == camera.width && depth.height() == camera.height, where, "depth",
             "must have the camera's size " + std::to_string(camera.width) + "x" +
                 std::to_string(camera.height),
             std::to_string(depth.width()) + "x" + std::to_string(depth.height()));
+    require(row_step >= 1 && row_step <= camera.height, where, "row_step", "must be in [1, height]", row_step);
     const index_t w = depth.width(), h = depth.height();
     const auto dmax = static_cast<float>(options_.max_depth);
     image<float> filled(h, w);
@@ -129,19 +134,22 @@ class range_likelihood {
         const float d = depth(x, y);
         filled(y, x) = has_depth(d) ? d : dmax;
       }
-    const image<float> edges = sobel_magnitude(filled);
-    observed_.resize(h, w);
-    depth_scale_.resize(h, w);
-    weight_q_.resize(h, w);
-    foreground_.resize(h, w);
+    const image<float> full_edges = sobel_magnitude(filled);
+    const image_view<const float> edges = view(full_edges).sampled_rows(row_step);
+    const image_view<const float> observed = depth.sampled_rows(row_step);
+    const index_t rows = observed.height();
+    observed_.resize(rows, w);
+    depth_scale_.resize(rows, w);
+    weight_q_.resize(rows, w);
+    foreground_.resize(rows, w);
     const double t = options_.depth_threshold;
     empty_ = range_terms{};
-    for (index_t y = 0; y < h; ++y)
+    for (index_t y = 0; y < rows; ++y)
       for (index_t x = 0; x < w; ++x) {
-        const float d = depth(x, y);
+        const float d = observed(x, y);
         const bool valid = has_depth(d);
         const double wi = 1.0 / (1.0 + options_.alpha * options_.sobel_units_per_metre *
-                                           static_cast<double>(edges(y, x)));
+                                           static_cast<double>(edges(x, y)));
         observed_(y, x) = valid ? d : no_depth;
         depth_scale_(y, x) = static_cast<float>(wi / (t * t * range_terms::quantum));
         weight_q_(y, x) = static_cast<std::int32_t>(nearest_index(wi / range_terms::quantum));
@@ -154,9 +162,9 @@ class range_likelihood {
   }
 
   /// The same from a 16-bit millimetre buffer (converted once, the input is not kept).
-  void set_frame(image_view<const std::uint16_t> depth_mm, const pinhole_camera& camera) {
+  void set_frame(image_view<const std::uint16_t> depth_mm, const pinhole_camera& camera, index_t row_step = 1) {
     const image<float> metres = depth_from_millimetres(depth_mm);
-    set_frame(view(metres), camera);
+    set_frame(view(metres), camera, row_step);
   }
 
   [[nodiscard]] const range_likelihood_options& options() const noexcept { return options_; }
