@@ -76,20 +76,17 @@ inline bool in_group(const move_context& ctx, index_t first) {
   return std::find(p.begin(), p.end(), first) != p.end();
 }
 
-/// The joint blocks (3-vectors) of the group, among those given.
-inline std::vector<index_t> blocks_in_group(const move_context& ctx, std::span<const index_t> candidates) {
-  std::vector<index_t> out;
-  for (const index_t b : candidates)
-    if (in_group(ctx, b)) out.push_back(b);
-  return out;
-}
-
 /// One of the candidate blocks that lie in the active group, uniformly; -1 when none do.
+/// (Counted twice rather than collected: this runs on every proposal.)
 template <class G>
 index_t pick_block(const move_context& ctx, G& engine, std::span<const index_t> candidates) {
-  const std::vector<index_t> v = blocks_in_group(ctx, candidates);
-  if (v.empty()) return -1;
-  return v[static_cast<std::size_t>(uniform_index(engine, v.size()))];
+  std::size_t n = 0;
+  for (const index_t b : candidates) n += in_group(ctx, b) ? 1 : 0;
+  if (n == 0) return -1;
+  auto k = static_cast<std::size_t>(uniform_index(engine, n));
+  for (const index_t b : candidates)
+    if (in_group(ctx, b) && k-- == 0) return b;
+  return -1;  // not reached
 }
 
 /// The blocks the position moves act on: every joint's 3-vector (the head and pelvis
