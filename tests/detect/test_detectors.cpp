@@ -2,6 +2,7 @@
 #include <articulate/detect/forearm_detector.hpp>
 #include <articulate/detect/hand_detector.hpp>
 #include <articulate/detect/head_detector.hpp>
+#include <articulate/imgproc/thinning.hpp>
 #include <articulate/render/cylinder_renderer.hpp>
 #include <articulate/render/depth_renderer.hpp>
 
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 using namespace articulate;
 
@@ -82,6 +84,61 @@ TEST_CASE("hand candidates: skeleton ends for profile arms, closest points for a
       found = true;
   CHECK(found);
 
+}
+
+namespace {
+// A frame of rectangles at their depths in front of a 3.5 m wall (beyond D_max).
+struct box {
+  index_t x, y, w, h;
+  float z;
+};
+depth_features boxes_frame(const std::vector<box>& boxes) {
+  image<float> depth = make_image<float>(176, 144, 3.5f);
+  for (const box& b : boxes)
+    for (index_t y = b.y; y < b.y + b.h; ++y)
+      for (index_t x = b.x; x < b.x + b.w; ++x) depth(y, x) = b.z;
+  return compute_depth_features(depth, sr3000);
+}
+bool has_candidate_near(const std::vector<hand_candidate>& hands, double x, double y, double tolerance) {
+  for (const auto& h : hands)
+    if ((h.pixel - point2d(x, y)).norm() <= tolerance) return true;
+  return false;
+}
+}  // namespace
+
+TEST_CASE("hand candidates: long branches before spurs, and slots kept for close points") {
+  // A body (a bar) with ten short spurs along its top and one long arm hanging from its
+  // bottom: every spur tip comes before the arm's tip in raster order, and only the arm's
+  // end is on a long branch.
+  std::vector<box> parts = {{20, 40, 120, 7, 2.0f}, {70, 47, 3, 45, 2.0f}};
+  for (index_t i = 0; i < 10; ++i) parts.push_back({30 + 10 * i, 35, 2, 5, 2.0f});
+  const depth_features f = boxes_frame(parts);
+  const hand_detector_options o{.min_separation = 5.0, .max_closest = 0, .max_candidates = 4};
+  const auto hands = detect_hands(f, o);
+  REQUIRE(hands.size() == 4);
+  CHECK(has_candidate_near(hands, 71, 91, 3.0));  // the arm's tip, whatever the spurs
+  // Branch lengths: the arm's is its length (to the junction where it leaves the bar),
+  // a spur's a few pixels.
+  const image<std::uint8_t> skeleton = thin(f.foreground);
+  const std::vector<point2i> ends = skeleton_end_points(skeleton);
+  const std::vector<index_t> lengths = detail::branch_lengths(skeleton, ends);
+  for (std::size_t i = 0; i < ends.size(); ++i) {
+    CAPTURE(ends[i].transpose());
+    if (ends[i].y() > 80) CHECK(lengths[i] > 35);
+    if (ends[i].y() < 40) CHECK(lengths[i] < 10);
+  }
+
+  // Two arms held out (long skeleton branches) and a hand in front of the chest, 40 cm
+  // nearer than the body and not a skeleton end: with two slots, one is kept for it.
+  const depth_features g = boxes_frame({{60, 30, 40, 80, 2.0f}, {10, 40, 50, 4, 2.0f}, {100, 40, 50, 4, 2.0f},
+                                        {76, 70, 8, 8, 1.6f}});
+  const auto two = detect_hands(g, hand_detector_options{.max_closest = 1, .max_candidates = 2});
+  REQUIRE(two.size() == 2);
+  CHECK(two[1].source == hand_source::closest_point);
+  CHECK(has_candidate_near({two[1]}, 80, 74, 6.0));
+  CHECK(two[1].depth == doctest::Approx(1.6));
+  CHECK(two[0].source == hand_source::skeleton_end);
+  CHECK((has_candidate_near({two[0]}, 10, 42, 4.0) || has_candidate_near({two[0]}, 149, 42, 4.0)));
 }
 
 TEST_CASE("forearm from a hand: orientation by edges, elbow by eq. 7.13") {

@@ -50,9 +50,58 @@ struct hand_candidate {
   }
 };
 
-/// Hand candidates: skeleton end points first, then close points, none closer than
-/// min_separation to an earlier one. `exclude` (optional, the frame's size, non-zero =
-/// removed) masks pixels out, e.g. the torso.
+namespace detail {
+
+/// For each end point of `skeleton`, the length (in 8-connected steps) of the branch it
+/// ends: the geodesic distance along the skeleton to the nearest junction (a pixel where
+/// three or more branches meet), or to the farthest pixel of its component when that
+/// has none. A
+/// hand at the end of an arm ends a long branch; the spurs a noisy silhouette grows,
+/// and the fragments left where the torso was removed, end short ones.
+[[nodiscard]] inline std::vector<index_t> branch_lengths(image_view<const std::uint8_t> skeleton,
+                                                         const std::vector<point2i>& ends) {
+  const index_t w = skeleton.width(), h = skeleton.height();
+  const index_t dx[8] = {0, 1, 1, 1, 0, -1, -1, -1}, dy[8] = {-1, -1, 0, 1, 1, 1, 0, -1};
+  const auto on = [&](index_t x, index_t y) { return x >= 0 && y >= 0 && x < w && y < h && skeleton(x, y) != 0; };
+  const auto junction = [&](index_t x, index_t y) {
+    int runs = 0;
+    for (int k = 0; k < 8; ++k)
+      runs += !on(x + dx[k], y + dy[k]) && on(x + dx[(k + 1) % 8], y + dy[(k + 1) % 8]);
+    return runs >= 3;
+  };
+  std::vector<index_t> lengths;
+  lengths.reserve(ends.size());
+  image<std::int32_t> seen = image<std::int32_t>::Constant(h, w, -1);  // the end that last visited a pixel
+  std::vector<std::pair<point2i, index_t>> queue;
+  for (std::size_t e = 0; e < ends.size(); ++e) {
+    const auto id = static_cast<std::int32_t>(e);
+    queue.assign(1, {ends[e], 0});
+    seen(ends[e].y(), ends[e].x()) = id;
+    index_t length = 0;
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const auto [p, d] = queue[head];
+      length = d;
+      if (d > 0 && junction(p.x(), p.y())) break;  // breadth first: the nearest junction
+      for (int k = 0; k < 8; ++k) {
+        const index_t x = p.x() + dx[k], y = p.y() + dy[k];
+        if (on(x, y) && seen(y, x) != id) {
+          seen(y, x) = id;
+          queue.push_back({point2i(x, y), d + 1});
+        }
+      }
+    }
+    lengths.push_back(length);
+  }
+  return lengths;
+}
+
+}  // namespace detail
+
+/// Hand candidates: skeleton end points, longest branch first, then close points; none
+/// closer than min_separation to an earlier one. Up to max_closest slots of the
+/// max_candidates are kept for close points when the frame has them, so a pointing hand
+/// is not crowded out by end points. `exclude` (optional, the frame's size, non-zero =
+/// removed) is applied before either search.
 [[nodiscard]] inline std::vector<hand_candidate> detect_hands(const depth_features& f,
                                                               const hand_detector_options& options = {},
                                                               const image<std::uint8_t>* exclude = nullptr) {
@@ -64,45 +113,54 @@ struct hand_candidate {
             std::to_string(exclude->cols()) + "x" + std::to_string(exclude->rows()));
   image<std::uint8_t> mask = f.foreground;
   if (exclude) mask = (exclude->cast<int>() != 0).select(std::uint8_t{0}, mask);
-  std::vector<hand_candidate> out;
   const double separation = options.min_separation * static_cast<double>(w) / 176.0;
-  auto far_from_kept = [&](const point2d& p) {
-    for (const auto& c : out)
+  const auto far_from = [&](const std::vector<hand_candidate>& kept, const point2d& p) {
+    for (const auto& c : kept)
       if ((c.pixel - p).norm() < separation) return false;
     return true;
   };
-  const image<std::uint8_t> skeleton = thin(mask);
-  for (const point2i& e : skeleton_end_points(skeleton)) {
-    if (out.size() >= options.max_candidates) break;
-    // The body is cut by the bottom of the image: an end point there is the torso.
-    if (e.y() >= h - 2) continue;
-    const point2d p(static_cast<double>(e.x()), static_cast<double>(e.y()));
-    if (far_from_kept(p)) out.push_back({p, f.depth(e.y(), e.x()), hand_source::skeleton_end});
-  }
+
+  // Close points: in (depth, index) order, those at least min_advance closer than the
+  // median foreground depth (the points a full sort would visit).
+  std::vector<hand_candidate> close;
   std::vector<std::pair<float, index_t>> depths;
   for (index_t y = 0; y < h; ++y)
     for (index_t x = 0; x < w; ++x)
       if (mask(y, x) != 0) depths.emplace_back(f.depth(y, x), y * w + x);
-  if (depths.empty()) return out;
-  // The median (the middle of the (depth, index) order), then in that order only the
-  // pixels at least min_advance closer than it: the points a full sort would visit.
-  const auto middle = depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2);
-  std::nth_element(depths.begin(), middle, depths.end());
-  const double median = middle->first;
-  const auto close_end = std::partition(depths.begin(), depths.end(), [&](const std::pair<float, index_t>& e) {
-    return !(e.first > median - options.min_advance);
-  });
-  std::sort(depths.begin(), close_end);
-  std::size_t closest = 0;
-  for (auto it = depths.begin(); it != close_end; ++it) {
-    const auto [d, i] = *it;
-    if (closest >= options.max_closest || out.size() >= options.max_candidates) break;
-    const point2d p(static_cast<double>(i % w), static_cast<double>(i / w));
-    if (far_from_kept(p)) {
-      out.push_back({p, d, hand_source::closest_point});
-      ++closest;
+  if (!depths.empty()) {
+    const auto middle = depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2);
+    std::nth_element(depths.begin(), middle, depths.end());
+    const double median = middle->first;
+    const auto close_end = std::partition(depths.begin(), depths.end(), [&](const std::pair<float, index_t>& e) {
+      return !(e.first > median - options.min_advance);
+    });
+    std::sort(depths.begin(), close_end);
+    const std::size_t max_close = std::min(options.max_closest, options.max_candidates);
+    for (auto it = depths.begin(); it != close_end && close.size() < max_close; ++it) {
+      const point2d p(static_cast<double>(it->second % w), static_cast<double>(it->second / w));
+      if (far_from(close, p)) close.push_back({p, it->first, hand_source::closest_point});
     }
   }
+
+  // Skeleton end points, longest branch first (raster order among equals), in the slots
+  // the close points leave.
+  std::vector<hand_candidate> out;
+  const image<std::uint8_t> skeleton = thin(mask);
+  std::vector<point2i> ends;
+  for (const point2i& e : skeleton_end_points(skeleton))
+    if (e.y() < h - 2) ends.push_back(e);  // the body is cut by the bottom of the image: that end is the torso
+  const std::vector<index_t> length = detail::branch_lengths(skeleton, ends);
+  std::vector<std::size_t> order(ends.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return length[a] > length[b]; });
+  const std::size_t end_slots = options.max_candidates - close.size();
+  for (const std::size_t i : order) {
+    if (out.size() >= end_slots) break;
+    const point2d p(static_cast<double>(ends[i].x()), static_cast<double>(ends[i].y()));
+    if (far_from(out, p)) out.push_back({p, f.depth(ends[i].y(), ends[i].x()), hand_source::skeleton_end});
+  }
+  for (const hand_candidate& c : close)
+    if (far_from(out, c.pixel)) out.push_back(c);
   return out;
 }
 
