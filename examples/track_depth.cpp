@@ -46,6 +46,7 @@ body_shape cylinder_shape(const sim::subject_shape& s) {
   b.upper_arm_length = s.upper_arm_length;
   b.forearm_width = s.elbow_radius + s.wrist_radius;
   b.forearm_length = s.forearm_length + 0.5 * s.hand_length;
+  b.shoulder_drop = s.shoulder_drop;
   return b;
 }
 

@@ -36,6 +36,22 @@ TEST_CASE("limb term is 0 at the model's lengths and Gaussian around them") {
   CHECK(prior.log_limb_term(stretched) == doctest::Approx(-2.0));
   const pose_prior loose(shape, pose_prior_options{.length_sigma = 0.06});
   CHECK(loose.log_limb_term(stretched) == doctest::Approx(-0.5));
+  // The shoulder line 6 cm lower, the arms moved down with it (their lengths unchanged):
+  // the drop's own term, 2 again; a subject whose shoulders sit that low pays nothing.
+  upper_body_pose dropped = neutral;
+  dropped.shoulder_drop += 0.06;
+  const Eigen::Vector3d down = 0.06 * neutral.pelvis_offset.normalized();
+  for (Eigen::Vector3d* j : {&dropped.elbow_l, &dropped.hand_l, &dropped.elbow_r, &dropped.hand_r}) *j += down;
+  CHECK(prior.log_limb_term(dropped) == doctest::Approx(-2.0));
+  body_shape low = shape;
+  low.shoulder_drop += 0.06;
+  CHECK(pose_prior(low).log_limb_term(dropped) == doctest::Approx(0.0).epsilon(1e-12));
+  CHECK(pose_prior(low).log_limb_term(neutral) == doctest::Approx(-2.0));
+  body_shape bad = shape;
+  bad.shoulder_drop = -0.01;
+  CHECK_THROWS_NAMING(bad.validate(), "shoulder_drop");
+  bad.shoulder_drop = shape.torso_length;
+  CHECK_THROWS_NAMING(bad.validate(), "shoulder_drop");
 }
 
 TEST_CASE("each impossible class of Fig. 7.6 is rejected, its possible neighbour is not") {

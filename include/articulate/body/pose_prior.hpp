@@ -4,6 +4,9 @@
 //   p_prior(X) = p_limb(X) (1 - p_impossible(X))
 //   p_limb(X) ~ exp(- sum_limbs (|x_i - x_j| - l_ij)^2 / (2 sigma^2))
 //
+// and one term of ours in the same sum, the shoulder line's drop d below the lower neck
+// against the subject's (body_shape::shoulder_drop), with the same sigma;
+//
 // with zero probability for the impossible classes of Fig. 7.6, judged on the pose's
 // projection as the thesis does (a) to (d):
 //   (a) the top of the head falls below the lower neck;
@@ -110,6 +113,11 @@ class pose_prior {
         length(joint::shoulder_r, joint::elbow_r) - shape_.upper_arm_length,
         length(joint::elbow_l, joint::hand_l) - shape_.forearm_length,
         length(joint::elbow_r, joint::hand_r) - shape_.forearm_length,
+        // The shoulder line's drop below the lower neck, held like a length: without it
+        // nothing keeps an initialisation from sliding both shoulders down an upper arm's
+        // length, each arm's chain shifted one limb towards the body (elbows where the
+        // shoulders are), a local optimum the arm moves cannot leave.
+        pose.shoulder_drop - shape_.shoulder_drop,
     };
     double sum = 0;
     for (const double t : terms) sum += t * t;

@@ -50,6 +50,9 @@ struct body_shape {
   double shoulder_width = 0.36;    ///< shoulder_l - shoulder_r (w)
   double upper_arm_length = 0.29;  ///< shoulder - elbow
   double forearm_length = 0.28;    ///< elbow - hand
+  /// d: the shoulder line's distance below the lower neck, along the torso. Not a length
+  /// of the thesis's eq. 7.11; the prior holds d to it like a limb length (pose_prior.hpp).
+  double shoulder_drop = 0.05;
 
   static constexpr std::size_t width_count = 4;
 
@@ -80,6 +83,8 @@ struct body_shape {
     }};
     for (const auto& [name, value] : fields)
       require(std::isfinite(value) && value > 0, where, name, "must be finite and > 0", value);
+    require(std::isfinite(shoulder_drop) && shoulder_drop >= 0 && shoulder_drop < torso_length, where,
+            "shoulder_drop", "must be in [0, torso_length)", shoulder_drop);
   }
   friend bool operator==(const body_shape&, const body_shape&) = default;
 };
@@ -264,7 +269,7 @@ struct parameter_range {
   p.shoulder_separation = s.shoulder_width;
   p.shoulder_theta = 0;
   p.shoulder_phi = 0;
-  p.shoulder_drop = 0.05;
+  p.shoulder_drop = s.shoulder_drop;
   const Eigen::Vector3d sl = p.shoulder_l(), sr = p.shoulder_r();
   const double a = 0.35;  // arm angle from the vertical, radians
   const Eigen::Vector3d down_l(std::sin(a), std::cos(a), 0), down_r(-std::sin(a), std::cos(a), 0);
