@@ -79,7 +79,8 @@ int main(int argc, char** argv) try {
   const io::command_line cli(argc, argv);
   if (cli.has("help")) {
     std::cout << "usage: track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt] "
-                 "[--seed N] [--threads N] [--chains N] [--iterations-scale S] [--frame-by-frame] [--quiet]\n";
+                 "[--seed N] [--threads N] [--chains N] [--iterations-scale S] [--row-step K] [--frame-by-frame] [--quiet]\n"
+                 "  --row-step K  the likelihood sums every K-th row of a tracked frame (default 2; 1 = every row)\n";
     return 0;
   }
   const std::string input = cli.require("input"), output = cli.require("output");
@@ -112,6 +113,9 @@ int main(int argc, char** argv) try {
   options.shape = shape;
   options.seed = static_cast<std::uint64_t>(cli.get_int("seed", 1));
   options.chains = static_cast<std::size_t>(chains);
+  const long long row_step = cli.get_int("row-step", static_cast<long long>(options.likelihood_row_step));
+  if (row_step < 1 || row_step > 8) throw std::runtime_error("--row-step must be between 1 and 8");
+  options.likelihood_row_step = static_cast<index_t>(row_step);
   const std::string scale = cli.get("iterations-scale", "1");
   char* end = nullptr;
   options.iteration_scale = std::strtod(scale.c_str(), &end);
