@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <array>
 #include <cmath>
 #include <concepts>
 #include <limits>
@@ -103,7 +104,26 @@ class pose_prior {
 
   /// log p_limb(X) of eq. 7.11 (up to its constant): <= 0, 0 at the model's lengths.
   [[nodiscard]] double log_limb_term(const upper_body_pose& pose) const {
-    const joint_positions j = pose.joints();
+    return log_limb_term(pose, pose.joints());
+  }
+
+  /// The first class of Fig. 7.6 the pose falls in, judged on its projection through
+  /// `camera`. A joint behind the camera cannot be judged in the image: such a pose is
+  /// classed with (a), since no real subject stands behind the sensor.
+  [[nodiscard]] impossible_pose classify(const upper_body_pose& pose, const pinhole_camera& camera) const {
+    return classify(pose.joints(), camera);
+  }
+
+  /// log p_prior(X) of eq. 7.10: the limb term, or -infinity for an impossible pose.
+  [[nodiscard]] double log_prior(const upper_body_pose& pose, const pinhole_camera& camera) const {
+    const joint_positions j = pose.joints();  // once for both: every MCMC proposal asks
+    if (classify(j, camera) != impossible_pose::none) return -std::numeric_limits<double>::infinity();
+    return log_limb_term(pose, j);
+  }
+
+ private:
+  // log_limb_term() of `pose`, whose joints are j.
+  [[nodiscard]] double log_limb_term(const upper_body_pose& pose, const joint_positions& j) const {
     auto length = [&](joint a, joint b) { return (j[index_of(a)] - j[index_of(b)]).norm(); };
     const double terms[] = {
         length(joint::top_head, joint::lower_neck) - shape_.head_length,
@@ -124,15 +144,13 @@ class pose_prior {
     return -sum / (2.0 * options_.length_sigma * options_.length_sigma);
   }
 
-  /// The first class of Fig. 7.6 the pose falls in, judged on its projection through
-  /// `camera`. A joint behind the camera cannot be judged in the image: such a pose is
-  /// classed with (a), since no real subject stands behind the sensor.
-  [[nodiscard]] impossible_pose classify(const upper_body_pose& pose,
-                                         const pinhole_camera& camera) const {
-    const joint_positions j = pose.joints();
+  // classify() of the pose whose joints are j; each joint projected once.
+  [[nodiscard]] impossible_pose classify(const joint_positions& j, const pinhole_camera& camera) const {
     for (const auto& p : j)
       if (!(p.z() > 0)) return impossible_pose::head_below_neck;
-    auto uv = [&](joint a) { return camera.project(j[index_of(a)]); };
+    std::array<point2d, joint_count> projected;
+    for (std::size_t i = 0; i < joint_count; ++i) projected[i] = camera.project(j[i]);
+    auto uv = [&](joint a) -> const point2d& { return projected[index_of(a)]; };
     auto at = [&](joint a) -> const Eigen::Vector3d& { return j[index_of(a)]; };
 
     // (a) image y grows downwards: "below" is a larger y.
@@ -163,14 +181,6 @@ class pose_prior {
     return impossible_pose::none;
   }
 
-  /// log p_prior(X) of eq. 7.10: the limb term, or -infinity for an impossible pose.
-  [[nodiscard]] double log_prior(const upper_body_pose& pose, const pinhole_camera& camera) const {
-    if (classify(pose, camera) != impossible_pose::none)
-      return -std::numeric_limits<double>::infinity();
-    return log_limb_term(pose);
-  }
-
- private:
   body_shape shape_;
   pose_prior_options options_;
 };

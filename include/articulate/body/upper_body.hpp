@@ -32,6 +32,7 @@
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <utility>
 
 namespace articulate {
@@ -119,11 +120,12 @@ struct upper_body_pose {
     if (!(n > 0)) return lower_neck;
     return lower_neck + (shoulder_drop / n) * pelvis_offset;
   }
-  [[nodiscard]] Eigen::Vector3d shoulder_l() const {
-    return shoulder_centre() + 0.5 * shoulder_separation * shoulder_direction();
-  }
-  [[nodiscard]] Eigen::Vector3d shoulder_r() const {
-    return shoulder_centre() - 0.5 * shoulder_separation * shoulder_direction();
+  [[nodiscard]] Eigen::Vector3d shoulder_l() const { return shoulders().first; }
+  [[nodiscard]] Eigen::Vector3d shoulder_r() const { return shoulders().second; }
+  /// (shoulder_l(), shoulder_r()), the line's trigonometry done once.
+  [[nodiscard]] std::pair<Eigen::Vector3d, Eigen::Vector3d> shoulders() const {
+    const Eigen::Vector3d centre = shoulder_centre(), half = 0.5 * shoulder_separation * shoulder_direction();
+    return {centre + half, centre - half};
   }
 
   /// The nine joints of core/joints.hpp.
@@ -132,8 +134,7 @@ struct upper_body_pose {
     j[index_of(joint::top_head)] = top_head();
     j[index_of(joint::lower_neck)] = lower_neck;
     j[index_of(joint::pelvis)] = pelvis();
-    j[index_of(joint::shoulder_l)] = shoulder_l();
-    j[index_of(joint::shoulder_r)] = shoulder_r();
+    std::tie(j[index_of(joint::shoulder_l)], j[index_of(joint::shoulder_r)]) = shoulders();
     j[index_of(joint::elbow_l)] = elbow_l;
     j[index_of(joint::elbow_r)] = elbow_r;
     j[index_of(joint::hand_l)] = hand_l;

@@ -205,7 +205,7 @@ class cylinder_renderer {
     const upper_body_pose& p = body.pose;
     const body_shape& s = body.shape;
     const rect image{0, 0, camera.width, camera.height};
-    const Eigen::Vector3d sl = p.shoulder_l(), sr = p.shoulder_r();
+    const auto [sl, sr] = p.shoulders();
     parts_type parts;
     const auto make = [&](std::size_t i, const Eigen::Vector3d& a, const Eigen::Vector3d* b, double radius) {
       const std::array<double, 7> source = {a.x(), a.y(), a.z(), b ? b->x() : 0.0, b ? b->y() : 0.0,
