@@ -128,13 +128,20 @@ struct head_candidate {
           inside += f.is_foreground(nearest_index(p.x()), nearest_index(p.y()));
         }
         if (inside < options.min_foreground * static_cast<double>(interior.size())) continue;
+        // Every term is >= 0, so once the running sum passes what the best tilt so far
+        // (or the acceptance threshold) allows, this tilt can be neither: stop. The margin
+        // keeps rounding from ever cutting a tilt that would have won.
+        const double enough = std::min(best.score, options.max_score * scale) *
+                              static_cast<double>(outline.size()) * (1.0 + 1e-9);
         double sum = 0;
         for (const auto& u : outline) {
           const Eigen::Vector2d p = place(u);
           const index_t px = nearest_index(p.x()), py = nearest_index(p.y());
           const bool in_image = px >= 0 && py >= 0 && px < w && py < h;
           sum += in_image ? std::min<double>(f.edge_distance(py, px), outside_penalty) : outside_penalty;
+          if (sum > enough) break;
         }
+        if (sum > enough) continue;
         const double score = sum / static_cast<double>(outline.size());
         if (score < best.score) {
           best.score = score;
