@@ -63,6 +63,16 @@ std::vector<int> all_frames(const sequence& s) {
   return v;
 }
 
+// Options for a short run: `scale` times the schedule, and an initialisation of one
+// schedule on one chain.
+range_tracker_options short_run(double scale) {
+  range_tracker_options o;
+  o.iteration_scale = scale;
+  o.initial_iteration_scale = 1;
+  o.initial_chains = 1;
+  return o;
+}
+
 double success_rate(const sequence& s, const eval::pose_sequence& estimate) {
   return *eval::evaluate_sequence(s.truth, estimate, s.camera).summary.success.rate();
 }
@@ -314,10 +324,7 @@ static_assert(!range_move_policy<int>);
 
 TEST_CASE("the likelihood and the move set are policies") {
   const sequence s = load("SAPr_slow_A");
-  range_tracker_options o;
-  o.iteration_scale = 0.1;
-  o.initial_iteration_scale = 1;
-  o.initial_chains = 1;
+  const range_tracker_options o = short_run(0.1);
   // Forwarding to the default changes nothing: the same poses, bit for bit.
   counting_likelihood counting;
   range_tracker<> plain(s.camera, o);
@@ -345,10 +352,7 @@ TEST_CASE("the likelihood and the move set are policies") {
 
 TEST_CASE("the likelihood is summed over every k-th row, each scored pixel weighing k") {
   const sequence s = load("SAPr_slow_B");
-  range_tracker_options o;
-  o.iteration_scale = 0.2;
-  o.initial_iteration_scale = 1;
-  o.initial_chains = 1;
+  range_tracker_options o = short_run(0.2);
   o.lower_body_margin = -1;  // score the frame as it is, so the oracle below sees the same pixels
   for (const index_t step : {1, 2, 3}) {
     CAPTURE(step);

@@ -1,7 +1,7 @@
 #pragma once
 // Hand candidates in a depth image (sec. 7.3.3.2):
 //  - the end points of the foreground's skeleton, which finds arms held out in profile
-//    (ref. [17] of the thesis);
+//    (ref. [17] of the thesis), taken longest branch first;
 //  - points close to the camera, at least `min_separation` pixels apart, which finds an
 //    arm pointing at the camera while the user faces it.
 // An optional exclusion mask (e.g. the torso pixels of torso_mask()) removes pixels
@@ -55,9 +55,8 @@ namespace detail {
 /// For each end point of `skeleton`, the length (in 8-connected steps) of the branch it
 /// ends: the geodesic distance along the skeleton to the nearest junction (a pixel where
 /// three or more branches meet), or to the farthest pixel of its component when that
-/// has none. A
-/// hand at the end of an arm ends a long branch; the spurs a noisy silhouette grows,
-/// and the fragments left where the torso was removed, end short ones.
+/// has none. A hand at the end of an arm ends a long branch; the spurs a noisy silhouette
+/// grows, and the fragments left where the torso was removed, end short ones.
 [[nodiscard]] inline std::vector<index_t> branch_lengths(image_view<const std::uint8_t> skeleton,
                                                          const std::vector<point2i>& ends) {
   const index_t w = skeleton.width(), h = skeleton.height();

@@ -178,7 +178,9 @@ struct range_timing {
 struct range_frame_result {
   range_status status = range_status::no_pose;
   upper_body_pose pose;        ///< valid when status == tracking
-  double energy = 0;           ///< eq. 7.3's exponent of the pose (lower is better; over the sampled rows, times likelihood_row_step)
+  /// eq. 7.3's exponent of the pose (lower is better): over the sampled rows, times the
+  /// row step (likelihood_row_step), an estimate of the sum over every pixel
+  double energy = 0;
   double log_posterior = -std::numeric_limits<double>::infinity();
   std::size_t head_candidates = 0, hand_candidates = 0, forearm_candidates = 0;
   std::size_t evaluations = 0;
