@@ -139,6 +139,23 @@ TEST_CASE("hand candidates: long branches before spurs, and slots kept for close
   CHECK(two[1].depth == doctest::Approx(1.6));
   CHECK(two[0].source == hand_source::skeleton_end);
   CHECK((has_candidate_near({two[0]}, 10, 42, 4.0) || has_candidate_near({two[0]}, 149, 42, 4.0)));
+
+  // A dropout (no measurement) one pixel from an arm's tip: the hole is filled before
+  // thinning, so the tip is still an end point, with a measured depth.
+  image<float> depth = make_image<float>(176, 144, 3.5f);
+  for (index_t y = 30; y < 110; ++y)
+    for (index_t x = 60; x < 100; ++x) depth(y, x) = 2.0f;
+  for (index_t y = 40; y < 45; ++y)
+    for (index_t x = 100; x < 150; ++x) depth(y, x) = 2.0f;
+  depth(42, 146) = 0.0f;
+  const depth_features holed = compute_depth_features(depth, sr3000);
+  const auto tips = detect_hands(holed, hand_detector_options{.max_closest = 0});
+  bool tip = false;
+  for (const auto& c : tips)
+    if ((c.pixel - point2d(149, 42)).norm() <= 4.0) tip = c.depth == doctest::Approx(2.0);
+  CHECK(tip);
+  CHECK_FALSE(has_candidate_near(detect_hands(holed, hand_detector_options{.max_closest = 0, .max_hole_area = 0}),
+                                 149, 42, 4.0));
 }
 
 TEST_CASE("forearm from a hand: orientation by edges, elbow by eq. 7.13") {
@@ -204,6 +221,7 @@ TEST_CASE("detectors reject bad input naming the parameter") {
   CHECK_THROWS_NAMING(detect_heads(f, head_detector_options{.head_width = 0}), "head_width");
   CHECK_THROWS_NAMING(detect_heads(f, head_detector_options{.max_candidates = 0}), "max_candidates");
   CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.min_separation = std::nan("")}), "min_separation");
+  CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.max_hole_area = -1.0}), "max_hole_area");
   image<std::uint8_t> wrong = image<std::uint8_t>::Zero(3, 3);
   CHECK_THROWS_NAMING(detect_hands(f, {}, &wrong), "exclude");
   CHECK_THROWS_NAMING(fit_forearm_cylinders(f, {}, &wrong), "exclude");

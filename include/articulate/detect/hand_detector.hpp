@@ -5,11 +5,13 @@
 //  - points close to the camera, at least `min_separation` pixels apart, which finds an
 //    arm pointing at the camera while the user faces it.
 // An optional exclusion mask (e.g. the torso pixels of torso_mask()) removes pixels
-// before either search.
+// before either search; the skeleton is taken after the mask's small holes (sensor
+// dropouts) are filled.
 
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/error.hpp>
 #include <articulate/detect/depth_features.hpp>
+#include <articulate/imgproc/fill_holes.hpp>
 #include <articulate/imgproc/thinning.hpp>
 
 #include <algorithm>
@@ -29,6 +31,11 @@ struct hand_detector_options {
   /// depth: the hand held out in front of the body.
   double min_advance = 0.12;
   std::size_t max_candidates = 8;
+  /// Holes of the foreground up to this many pixels (at 176 wide; scaled with the image's
+  /// area) are filled before thinning: a sensor's dropouts would otherwise ring the
+  /// skeleton, and an arm with a missing pixel at its hand would end in a loop, not an end
+  /// point (imgproc/fill_holes.hpp).
+  double max_hole_area = 9.0;
 
   void validate(std::string_view where = "articulate::detect_hands") const {
     require(std::isfinite(min_separation) && min_separation > 0, where, "min_separation",
@@ -36,6 +43,8 @@ struct hand_detector_options {
     require(std::isfinite(min_advance) && min_advance >= 0, where, "min_advance", "must be finite and >= 0",
             min_advance);
     require(max_candidates >= 1, where, "max_candidates", "must be >= 1", max_candidates);
+    require(std::isfinite(max_hole_area) && max_hole_area >= 0, where, "max_hole_area", "must be finite and >= 0",
+            max_hole_area);
   }
 };
 
@@ -144,11 +153,22 @@ namespace detail {
   // Skeleton end points, longest branch first (raster order among equals), in the slots
   // the close points leave.
   std::vector<hand_candidate> out;
+  const double area_scale = (static_cast<double>(w) / 176.0) * (static_cast<double>(w) / 176.0);
+  (void)fill_small_holes(view(mask), static_cast<index_t>(std::floor(options.max_hole_area * area_scale)));
   const image<std::uint8_t> skeleton = thin(mask);
   std::vector<point2i> ends;
   for (const point2i& e : skeleton_end_points(skeleton))
     if (e.y() < h - 2) ends.push_back(e);  // the body is cut by the bottom of the image: that end is the torso
   const std::vector<index_t> length = detail::branch_lengths(skeleton, ends);
+  // An end may lie on a filled hole: its depth is then the nearest measurement around it.
+  const auto measured_near = [&](const point2i& e) {
+    for (index_t r = 0; r <= 2; ++r)
+      for (index_t y = e.y() - r; y <= e.y() + r; ++y)
+        for (index_t x = e.x() - r; x <= e.x() + r; ++x)
+          if (x >= 0 && y >= 0 && x < w && y < h && f.foreground(y, x) != 0 && has_depth(f.depth(y, x)))
+            return static_cast<double>(f.depth(y, x));
+    return 0.0;  // none near: the forearm detectors skip a hand without depth
+  };
   std::vector<std::size_t> order(ends.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return length[a] > length[b]; });
@@ -156,7 +176,7 @@ namespace detail {
   for (const std::size_t i : order) {
     if (out.size() >= end_slots) break;
     const point2d p(static_cast<double>(ends[i].x()), static_cast<double>(ends[i].y()));
-    if (far_from(out, p)) out.push_back({p, f.depth(ends[i].y(), ends[i].x()), hand_source::skeleton_end});
+    if (far_from(out, p)) out.push_back({p, measured_near(ends[i]), hand_source::skeleton_end});
   }
   for (const hand_candidate& c : close)
     if (far_from(out, c.pixel)) out.push_back(c);
