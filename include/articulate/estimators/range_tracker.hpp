@@ -11,7 +11,9 @@
 //   5. the remaining 3600 iterations of the schedule, group by group;
 //   6. the best pose seen is the frame's pose and the next frame's start.
 // Recovery from failures needs no special case: the snap moves jump to the detected
-// parts wherever they are.
+// parts wherever they are. On a tracked frame the likelihood is summed over every second
+// row, each scored pixel weighing two (options.likelihood_row_step; 1 = every pixel, the
+// thesis's sum): half the pixels to render and score, at the same success (README).
 //
 // Policies: the renderer, the likelihood (render/incremental_evaluator.hpp scores the
 // one with the other), the prior (body/pose_prior.hpp), the move set (range_moves.hpp)
