@@ -10,6 +10,7 @@
 
 #include "test_support.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -303,8 +304,15 @@ TEST_CASE("sequence_admission::admit_block equals its one-pair answers (windows,
         a.admit_block(j, p0, offs, count, out.data());
         for (index_t k = 0; k < count; ++k)
           for (std::size_t l = 0; l < offs.size(); ++l) {
-            const point2i p(p0.x() + k, p0.y());
-            const bool yes = a(j, p, point2i(p + offs[l]), l);
+            const point2i p(p0.x() + k, p0.y()), q = p + offs[l];
+            // Where the block path falls back to pair answers (a locked joint, no bind()),
+            // the oracle is the rule itself: the lock list, or the windows alone.
+            const auto& locks = a.locked.empty() ? std::vector<point2i>{} : a.locked[static_cast<std::size_t>(j)];
+            bool in_window = false;
+            for (const rect& r : a.windows[static_cast<std::size_t>(j)]) in_window = in_window || r.contains(q.x(), q.y());
+            const bool yes = !locks.empty() ? std::find(locks.begin(), locks.end(), q) != locks.end()
+                             : mode == unbound ? in_window
+                                               : a(j, p, q, l);
             CHECK(out[static_cast<std::size_t>(k) * offs.size() + l] == (yes ? 1 : 0));
             admitted += yes ? 1 : 0;
             ++tried;
@@ -652,6 +660,9 @@ TEST_CASE("template_block names its bad arguments") {
   const limb_template_set other({point2i(3, 1)}, 2.0);
   CHECK_THROWS_NAMING(sums.template_block(set, sums.compile(other), point2i(0, 0), 40, out.data(), 2, scratch.data()),
                       "c");
+  // template_block_sums, its first half, checks the same arguments under its own name.
+  CHECK_THROWS_NAMING(sums.template_block_sums(set, c, point2i(0, 0), -1, scratch.data()), "count");
+  CHECK_THROWS_NAMING(sums.template_block_sums(set, sums.compile(other), point2i(0, 0), 40, scratch.data()), "c");
   sums.template_block(set, c, point2i(0, 0), 40, out.data(), 2, scratch.data());
   CHECK(out[0] == static_cast<float>(sums.template_sum(set.templates[0], point2i(0, 0))));
   CHECK(out[1] == static_cast<float>(sums.template_sum(set.templates[1], point2i(0, 0))));

@@ -389,7 +389,7 @@ class basic_row_prefix_sums {
   /// template_sum's number (for users who compare counts, e.g. P_limb's).
   void template_block_sums(const limb_template_set& set, const compiled_set& c, const point2i& p0, index_t count,
                            Storage* scratch, const std::uint8_t* wanted = nullptr) const {
-    constexpr std::string_view where = "articulate::search::basic_row_prefix_sums::template_block";
+    constexpr std::string_view where = "articulate::search::basic_row_prefix_sums::template_block_sums";
     const std::size_t L = set.templates.size();
     require(c.templates.size() == L, where, "c", "must be compile(set)", static_cast<double>(c.templates.size()));
     require(count >= 0, where, "count", "must be >= 0", static_cast<double>(count));

@@ -38,9 +38,9 @@
 //  - wprune's diff < sigma is an integer test on squared distances (sigma_threshold);
 //  - a fusion ends once a kept candidate is closer than sigma to every pixel its
 //    sub-tree's joints can take (slot_boxes, tree_search_positions.hpp);
-//  - the admission is evaluated once per (parent, offset), for a row of parents and every
-//    offset at once when it has admit_block (block_admission), and cached as bits for the
-//    bottom-up pass.
+//  - the admission is evaluated once per (parent, offset), for a dense row of parents and
+//    every offset at once when it has admit_block (block_admission), and cached as bits for
+//    the bottom-up pass.
 
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/error.hpp>
@@ -94,8 +94,10 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   tree_search_result result;
   std::vector<detail::joint_table> tables(nu);
   // Per edge (child joint), when the admission is not admit_all: bit s * |R| + l says whether
-  // offset l from parent slot s was admitted in the top-down pass (meaningful only where the
-  // child location has a slot: every reader looks the slot up first).
+  // offset l from parent slot s was admitted in the top-down pass. Where the child location
+  // has no slot (outside the image or its mask) a bit may be set by the block path: the
+  // fusions look the slot up first; the batching count below may count such offsets, which
+  // costs a kernel lane, never a result.
   std::vector<std::vector<std::uint64_t>> admitted(admits_all ? 0 : nu);
   auto is_admitted = [&](index_t c, std::size_t s, std::size_t l) {
     if constexpr (admits_all) {

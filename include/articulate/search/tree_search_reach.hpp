@@ -173,8 +173,8 @@ std::size_t reach_tables(const tree_model& model, const std::vector<point2i>& ro
             admit_buf.resize(static_cast<std::size_t>(rw) * L + 8);  // + 8: whole words at the end
             admit.admit_block(j, point2i(x0, y), offs, rw, admit_buf.data());
             // The answers become the bits as they are, children outside the image or their
-            // mask included: those get no slot (below), so the bottom-up pass, which looks a
-            // child's slot up first, never reads their bits.
+            // mask included: those get no slot (below), so the fusions, which look a child's
+            // slot up first, never use their bits (the batching count may count them).
             for (std::size_t s = s0; s < s1; ++s) {
               const point2i p = par.pixels[s];
               const std::uint8_t* answers = admit_buf.data() + static_cast<std::size_t>(p.x() - x0) * L;
