@@ -121,7 +121,7 @@ TEST_CASE("hand candidates: long branches before spurs, and slots kept for close
   // a spur's a few pixels.
   const image<std::uint8_t> skeleton = thin(f.foreground);
   const std::vector<point2i> ends = skeleton_end_points(skeleton);
-  const std::vector<index_t> lengths = detail::branch_lengths(skeleton, ends);
+  const std::vector<index_t> lengths = skeleton_branch_lengths(skeleton, ends);
   for (std::size_t i = 0; i < ends.size(); ++i) {
     CAPTURE(ends[i].transpose());
     if (ends[i].y() > 80) CHECK(lengths[i] > 35);
@@ -222,6 +222,7 @@ TEST_CASE("detectors reject bad input naming the parameter") {
   CHECK_THROWS_NAMING(detect_heads(f, head_detector_options{.max_candidates = 0}), "max_candidates");
   CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.min_separation = std::nan("")}), "min_separation");
   CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.max_hole_area = -1.0}), "max_hole_area");
+  CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.max_hole_area = std::nan("")}), "max_hole_area");
   image<std::uint8_t> wrong = image<std::uint8_t>::Zero(3, 3);
   CHECK_THROWS_NAMING(detect_hands(f, {}, &wrong), "exclude");
   CHECK_THROWS_NAMING(fit_forearm_cylinders(f, {}, &wrong), "exclude");

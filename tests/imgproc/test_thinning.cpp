@@ -212,3 +212,23 @@ TEST_CASE("thinning and end points reject bad input") {
   CHECK_THROWS_NAMING(thin(in, view(small)), "skeleton");
   CHECK_THROWS_NAMING(skeleton_end_points(image_view<const std::uint8_t>()), "skeleton");
 }
+
+TEST_CASE("skeleton_branch_lengths: a line, a T, and bad points") {
+  // A line of 9 pixels: no junction, so each end's branch is the whole line (8 steps).
+  image<std::uint8_t> line = make_image<std::uint8_t>(12, 5, 0);
+  for (index_t x = 1; x <= 9; ++x) line(2, x) = 255;
+  CHECK(skeleton_branch_lengths(view(line), {point2i(1, 2), point2i(9, 2)}) == std::vector<index_t>{8, 8});
+  // A T: a bar of 11 pixels (x = 0..10 on row 1) with a stem of 6 below x = 5. The ends
+  // reach the junction at (5, 1) in 5, 5 and 6 steps; the junction itself has length 0...
+  image<std::uint8_t> t = make_image<std::uint8_t>(11, 9, 0);
+  for (index_t x = 0; x <= 10; ++x) t(1, x) = 255;
+  for (index_t y = 2; y <= 7; ++y) t(y, 5) = 255;
+  const std::vector<point2i> ends = skeleton_end_points(view(t));
+  REQUIRE(ends.size() == 3);
+  CHECK(skeleton_branch_lengths(view(t), ends) == std::vector<index_t>{5, 5, 6});
+  // ... counted from any point of a branch, not only an end.
+  CHECK(skeleton_branch_lengths(view(t), {point2i(5, 4)}) == std::vector<index_t>{3});
+  CHECK(skeleton_branch_lengths(view(t), {}).empty());
+  CHECK_THROWS_NAMING(skeleton_branch_lengths(view(t), {point2i(0, 0)}), "points");   // background
+  CHECK_THROWS_NAMING(skeleton_branch_lengths(view(t), {point2i(20, 1)}), "points");  // outside
+}

@@ -59,52 +59,6 @@ struct hand_candidate {
   }
 };
 
-namespace detail {
-
-/// For each end point of `skeleton`, the length (in 8-connected steps) of the branch it
-/// ends: the geodesic distance along the skeleton to the nearest junction (a pixel where
-/// three or more branches meet), or to the farthest pixel of its component when that
-/// has none. A hand at the end of an arm ends a long branch; the spurs a noisy silhouette
-/// grows, and the fragments left where the torso was removed, end short ones.
-[[nodiscard]] inline std::vector<index_t> branch_lengths(image_view<const std::uint8_t> skeleton,
-                                                         const std::vector<point2i>& ends) {
-  const index_t w = skeleton.width(), h = skeleton.height();
-  const index_t dx[8] = {0, 1, 1, 1, 0, -1, -1, -1}, dy[8] = {-1, -1, 0, 1, 1, 1, 0, -1};
-  const auto on = [&](index_t x, index_t y) { return x >= 0 && y >= 0 && x < w && y < h && skeleton(x, y) != 0; };
-  const auto junction = [&](index_t x, index_t y) {
-    int runs = 0;
-    for (int k = 0; k < 8; ++k)
-      runs += !on(x + dx[k], y + dy[k]) && on(x + dx[(k + 1) % 8], y + dy[(k + 1) % 8]);
-    return runs >= 3;
-  };
-  std::vector<index_t> lengths;
-  lengths.reserve(ends.size());
-  image<std::int32_t> seen = image<std::int32_t>::Constant(h, w, -1);  // the end that last visited a pixel
-  std::vector<std::pair<point2i, index_t>> queue;
-  for (std::size_t e = 0; e < ends.size(); ++e) {
-    const auto id = static_cast<std::int32_t>(e);
-    queue.assign(1, {ends[e], 0});
-    seen(ends[e].y(), ends[e].x()) = id;
-    index_t length = 0;
-    for (std::size_t head = 0; head < queue.size(); ++head) {
-      const auto [p, d] = queue[head];
-      length = d;
-      if (d > 0 && junction(p.x(), p.y())) break;  // breadth first: the nearest junction
-      for (int k = 0; k < 8; ++k) {
-        const index_t x = p.x() + dx[k], y = p.y() + dy[k];
-        if (on(x, y) && seen(y, x) != id) {
-          seen(y, x) = id;
-          queue.push_back({point2i(x, y), d + 1});
-        }
-      }
-    }
-    lengths.push_back(length);
-  }
-  return lengths;
-}
-
-}  // namespace detail
-
 /// Hand candidates: skeleton end points, longest branch first, then close points; none
 /// closer than min_separation to an earlier one. Up to max_closest slots of the
 /// max_candidates are kept for close points when the frame has them, so a pointing hand
@@ -159,27 +113,32 @@ namespace detail {
   std::vector<point2i> ends;
   for (const point2i& e : skeleton_end_points(skeleton))
     if (e.y() < h - 2) ends.push_back(e);  // the body is cut by the bottom of the image: that end is the torso
-  const std::vector<index_t> length = detail::branch_lengths(skeleton, ends);
-  // An end may lie on a filled hole: its depth is then the nearest measurement around it.
+  const std::vector<index_t> length = skeleton_branch_lengths(skeleton, ends);
+  // An end may lie on a filled hole: its depth is then the first measurement around it
+  // (foreground pixels are measured ones).
   const auto measured_near = [&](const point2i& e) {
     for (index_t r = 0; r <= 2; ++r)
       for (index_t y = e.y() - r; y <= e.y() + r; ++y)
         for (index_t x = e.x() - r; x <= e.x() + r; ++x)
-          if (x >= 0 && y >= 0 && x < w && y < h && f.foreground(y, x) != 0 && has_depth(f.depth(y, x)))
-            return static_cast<double>(f.depth(y, x));
+          if (f.is_foreground(x, y)) return static_cast<double>(f.depth(y, x));
     return 0.0;  // none near: the forearm detectors skip a hand without depth
   };
   std::vector<std::size_t> order(ends.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return length[a] > length[b]; });
-  const std::size_t end_slots = options.max_candidates - close.size();
-  for (const std::size_t i : order) {
-    if (out.size() >= end_slots) break;
-    const point2d p(static_cast<double>(ends[i].x()), static_cast<double>(ends[i].y()));
-    if (far_from(out, p)) out.push_back({p, measured_near(ends[i]), hand_source::skeleton_end});
-  }
+  // A close point near a kept end is the same hand: its slot goes back to the ends.
+  std::size_t next = 0;
+  const auto add_ends = [&](std::size_t slots) {
+    for (; next < order.size() && out.size() < slots; ++next) {
+      const point2i& e = ends[order[next]];
+      const point2d p(static_cast<double>(e.x()), static_cast<double>(e.y()));
+      if (far_from(out, p)) out.push_back({p, measured_near(e), hand_source::skeleton_end});
+    }
+  };
+  add_ends(options.max_candidates - close.size());
   for (const hand_candidate& c : close)
     if (far_from(out, c.pixel)) out.push_back(c);
+  add_ends(options.max_candidates);
   return out;
 }
 

@@ -21,6 +21,8 @@
 #include <articulate/core/image.hpp>
 
 #include <cstdint>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace articulate {
@@ -150,6 +152,27 @@ inline thinning_result thin(image_view<const std::uint8_t> binary, image_view<st
   return skeleton;
 }
 
+namespace detail {
+// The 8 neighbours of a pixel, clockwise from north.
+inline constexpr index_t ring_dx[8] = {0, 1, 1, 1, 0, -1, -1, -1}, ring_dy[8] = {-1, -1, 0, 1, 1, 1, 0, -1};
+// Around skeleton pixel (x, y): how many neighbours are on the skeleton, and in how many
+// contiguous runs (the crossing number; pixels outside the image are background).
+struct ring_count {
+  int neighbours = 0, runs = 0;
+};
+inline ring_count skeleton_ring(image_view<const std::uint8_t> skeleton, index_t x, index_t y) {
+  bool n[8];
+  ring_count c;
+  for (int k = 0; k < 8; ++k) {
+    const index_t nx = x + ring_dx[k], ny = y + ring_dy[k];
+    n[k] = nx >= 0 && ny >= 0 && nx < skeleton.width() && ny < skeleton.height() && skeleton(nx, ny) != 0;
+    c.neighbours += n[k];
+  }
+  for (int k = 0; k < 8; ++k) c.runs += !n[k] && n[(k + 1) % 8];
+  return c;
+}
+}  // namespace detail
+
 /// End points of a skeleton (non-zero = skeleton), in raster order: pixels whose
 /// skeleton neighbours form one contiguous run of at most two pixels around them (the
 /// tip of a line, also where the last step is a diagonal-plus-orthogonal pair), and
@@ -157,24 +180,58 @@ inline thinning_result thin(image_view<const std::uint8_t> binary, image_view<st
 [[nodiscard]] inline std::vector<point2i> skeleton_end_points(image_view<const std::uint8_t> skeleton) {
   constexpr std::string_view where = "articulate::skeleton_end_points";
   require_non_empty(skeleton, where, "skeleton");
-  const index_t w = skeleton.width(), h = skeleton.height();
-  const index_t dx[8] = {0, 1, 1, 1, 0, -1, -1, -1}, dy[8] = {-1, -1, 0, 1, 1, 1, 0, -1};
   std::vector<point2i> ends;
-  for (index_t y = 0; y < h; ++y)
-    for (index_t x = 0; x < w; ++x) {
+  for (index_t y = 0; y < skeleton.height(); ++y)
+    for (index_t x = 0; x < skeleton.width(); ++x) {
       if (skeleton(x, y) == 0) continue;
-      bool n[8];
-      int count = 0;
-      for (int k = 0; k < 8; ++k) {
-        const index_t nx = x + dx[k], ny = y + dy[k];
-        n[k] = nx >= 0 && ny >= 0 && nx < w && ny < h && skeleton(nx, ny) != 0;
-        count += n[k];
-      }
-      int runs = 0;
-      for (int k = 0; k < 8; ++k) runs += !n[k] && n[(k + 1) % 8];
-      if (count == 0 || (runs == 1 && count <= 2)) ends.emplace_back(x, y);
+      const detail::ring_count c = detail::skeleton_ring(skeleton, x, y);
+      if (c.neighbours == 0 || (c.runs == 1 && c.neighbours <= 2)) ends.emplace_back(x, y);
     }
   return ends;
+}
+
+/// For each of `points` (pixels of `skeleton`, e.g. its end points), the length in
+/// 8-connected steps of the branch it lies on: the geodesic distance along the skeleton
+/// to the nearest junction (a pixel where three or more branches meet), or to the
+/// farthest pixel of its component when that has none. An arm ends a long branch; the
+/// spurs a noisy silhouette grows end short ones (sec. 7.3.3.2's hand candidates). Throws
+/// naming `points` for a point off the skeleton or outside it. O(component size) a point.
+[[nodiscard]] inline std::vector<index_t> skeleton_branch_lengths(image_view<const std::uint8_t> skeleton,
+                                                                  const std::vector<point2i>& points) {
+  constexpr std::string_view where = "articulate::skeleton_branch_lengths";
+  const index_t w = skeleton.width(), h = skeleton.height();
+  const auto on = [&](index_t x, index_t y) { return x >= 0 && y >= 0 && x < w && y < h && skeleton(x, y) != 0; };
+  for (const point2i& p : points)
+    if (!on(p.x(), p.y())) {
+      std::string at = "x=";  // appended, not concatenated: GCC 12's false -Wrestrict (README)
+      at.append(std::to_string(p.x())).append(" y=").append(std::to_string(p.y()));
+      throw_invalid_argument(where, "points", "must be pixels of the skeleton", at);
+    }
+  std::vector<index_t> lengths;
+  lengths.reserve(points.size());
+  if (points.empty()) return lengths;
+  image<std::int32_t> seen = image<std::int32_t>::Constant(h, w, -1);  // the point that last visited a pixel
+  std::vector<std::pair<point2i, index_t>> queue;
+  for (std::size_t e = 0; e < points.size(); ++e) {
+    const auto id = static_cast<std::int32_t>(e);
+    queue.assign(1, {points[e], 0});
+    seen(points[e].y(), points[e].x()) = id;
+    index_t length = 0;
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const auto [p, d] = queue[head];
+      length = d;
+      if (d > 0 && detail::skeleton_ring(skeleton, p.x(), p.y()).runs >= 3) break;  // breadth first: the nearest
+      for (int k = 0; k < 8; ++k) {
+        const index_t x = p.x() + detail::ring_dx[k], y = p.y() + detail::ring_dy[k];
+        if (on(x, y) && seen(y, x) != id) {
+          seen(y, x) = id;
+          queue.push_back({point2i(x, y), d + 1});
+        }
+      }
+    }
+    lengths.push_back(length);
+  }
+  return lengths;
 }
 
 /// Removes spurs (side branches of at most `max_length` pixels ending in an end point)
