@@ -1,7 +1,7 @@
 // Tracks the upper body through a depth sequence (chapter 7) and writes joints.csv.
 //
 //   track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt]
-//               [--seed N] [--threads N] [--chains N] [--iterations-scale S]
+//               [--seed N] [--threads N] [--chains N] [--iterations-scale S] [--row-step K]
 //               [--frame-by-frame] [--quiet]
 //
 // --frame-by-frame finds the pose of every frame on its own (the tracker forgets the

@@ -385,6 +385,7 @@ TEST_CASE("the likelihood is summed over every k-th row, each scored pixel weigh
   range_tracker_options tiny;
   tiny.likelihood_row_step = 8;
   tiny.iteration_scale = 0.05;
+  tiny.lower_body_margin = -1;  // the oracle below scores the frame as it is
   const pinhole_camera c{20, 20, 1.5, 1.5, 4, 4};
   range_tracker<> t(c, tiny);
   t.set_pose(neutral_pose(tiny.shape, 2.0));
@@ -392,7 +393,8 @@ TEST_CASE("the likelihood is summed over every k-th row, each scored pixel weigh
   const auto r = t.track(image_view<const float>(flat));
   REQUIRE(r.status == range_status::tracking);
   CHECK(to_parameters(r.pose).allFinite());
-  CHECK(std::isfinite(r.energy));
+  incremental_evaluator<> every_row(c, range_likelihood_default{tiny.likelihood}(view(flat), c, r.max_depth, 1));
+  CHECK(r.energy == doctest::Approx(every_row.reset(upper_body{r.pose, tiny.shape})).epsilon(1e-9));
 }
 
 TEST_CASE("large frames are tracked at the working resolution: a 2x upsampled sequence gives the same poses") {

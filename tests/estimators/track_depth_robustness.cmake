@@ -73,3 +73,8 @@ execute_process(COMMAND ${TRACK} --input ${SCRATCH}/tiny --output ${SCRATCH}/x.c
 if(rc EQUAL 0 OR NOT err MATCHES "--row-step must be")
   message(FATAL_ERROR "a bad --row-step was not rejected: ${err}")
 endif()
+execute_process(COMMAND ${TRACK} --input ${SCRATCH}/tiny --output ${SCRATCH}/x.csv --row-step 9
+                RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "--row-step must be")
+  message(FATAL_ERROR "--row-step 9 was not rejected: ${err}")
+endif()

@@ -256,6 +256,12 @@ TEST_CASE("depth_from_millimetres: wraps a 16-bit buffer without copying") {
   a.set_frame(mm, cam);
   b.set_frame(view(m), cam);
   CHECK(a.empty_terms() == b.empty_terms());
+  // ... also row-sampled: the 16-bit overload passes the row step on.
+  a.set_frame(mm, cam, 2);
+  b.set_frame(view(m), cam, 2);
+  CHECK(a.height() == 1);
+  CHECK(a.empty_terms() == b.empty_terms());
+  CHECK_THROWS_NAMING(a.set_frame(mm, cam, 3), "row_step");
   image<float> wrong(3, 3);
   CHECK_THROWS_NAMING(depth_from_millimetres(mm, view(wrong)), "out");
 }

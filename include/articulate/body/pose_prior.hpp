@@ -102,7 +102,8 @@ class pose_prior {
   [[nodiscard]] const body_shape& shape() const noexcept { return shape_; }
   [[nodiscard]] const pose_prior_options& options() const noexcept { return options_; }
 
-  /// log p_limb(X) of eq. 7.11 (up to its constant): <= 0, 0 at the model's lengths.
+  /// log p_limb(X) of eq. 7.11 (up to its constant) with the shoulder-drop term: <= 0, 0 at
+  /// the model's lengths and drop.
   [[nodiscard]] double log_limb_term(const upper_body_pose& pose) const {
     return log_limb_term(pose, pose.joints());
   }

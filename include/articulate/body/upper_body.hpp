@@ -69,7 +69,7 @@ struct body_shape {
   }
 
   /// Throws articulate::invalid_argument naming the first width or length that is not
-  /// finite and > 0.
+  /// finite and > 0, or shoulder_drop outside [0, torso_length).
   void validate(std::string_view where = "articulate::body_shape") const {
     const std::array<std::pair<std::string_view, double>, 9> fields = {{
         {"head_width", head_width},
@@ -271,7 +271,7 @@ struct parameter_range {
   p.shoulder_theta = 0;
   p.shoulder_phi = 0;
   p.shoulder_drop = s.shoulder_drop;
-  const Eigen::Vector3d sl = p.shoulder_l(), sr = p.shoulder_r();
+  const auto [sl, sr] = p.shoulders();
   const double a = 0.35;  // arm angle from the vertical, radians
   const Eigen::Vector3d down_l(std::sin(a), std::cos(a), 0), down_r(-std::sin(a), std::cos(a), 0);
   p.elbow_l = sl + s.upper_arm_length * down_l;

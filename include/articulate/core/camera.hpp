@@ -76,10 +76,9 @@ struct pinhole_camera {
     pinhole_camera c = *this;
     if (step == 1) return c;
     const auto s = static_cast<double>(step);
-    const index_t first = sampled_row_offset(step);
     c.fy = fy / s;
-    c.cy = (cy - static_cast<double>(first)) / s;
-    c.height = (height - 1 - first) / step + 1;
+    c.cy = (cy - static_cast<double>(sampled_row_offset(step))) / s;
+    c.height = sampled_row_count(height, step);
     return c;
   }
 

@@ -36,6 +36,10 @@ constexpr bool has_depth(Real depth) noexcept {
 /// rows, so each kept row stands for the rows around it (image_view::sampled_rows,
 /// pinhole_camera::sampled_rows).
 [[nodiscard]] constexpr index_t sampled_row_offset(index_t step) noexcept { return (step - 1) / 2; }
+/// How many of `height` rows that sample keeps (1 <= step <= height).
+[[nodiscard]] constexpr index_t sampled_row_count(index_t height, index_t step) noexcept {
+  return (height - 1 - sampled_row_offset(step)) / step + 1;
+}
 
 /// The pixel index nearest to the coordinate v (halves away from zero): std::lround(v),
 /// computed inline (lround is a library call, and the detectors round every sample of

@@ -114,8 +114,8 @@ class image_view {
     require(step >= 1 && step <= std::max<index_t>(1, height_), "articulate::image_view::sampled_rows", "step",
             "must be in [1, height] (height " + std::to_string(height_) + ")", step);
     if (step == 1 || height_ == 0) return *this;
-    const index_t first = sampled_row_offset(step);
-    return image_view(data_ + first * stride_, width_, (height_ - 1 - first) / step + 1, stride_ * step);
+    return image_view(data_ + sampled_row_offset(step) * stride_, width_, sampled_row_count(height_, step),
+                      stride_ * step);
   }
 
   /// The view as an Eigen array expression (rows = height), sharing the pixels.

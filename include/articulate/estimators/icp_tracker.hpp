@@ -171,10 +171,11 @@ class icp_tracker {
   [[nodiscard]] std::array<cylinder, 6> cylinders(const Eigen::VectorXd& x) const {
     const upper_body_pose p = from_parameters(upper_body_parameters(x));
     const body_shape& s = options_.shape;
+    const auto [sl, sr] = p.shoulders();
     return {cylinder{p.top_head(), p.lower_neck, 0.5 * s.head_width},
             cylinder{p.lower_neck, p.pelvis(), 0.5 * s.torso_width},
-            cylinder{p.shoulder_l(), p.elbow_l, 0.5 * s.upper_arm_width},
-            cylinder{p.shoulder_r(), p.elbow_r, 0.5 * s.upper_arm_width},
+            cylinder{sl, p.elbow_l, 0.5 * s.upper_arm_width},
+            cylinder{sr, p.elbow_r, 0.5 * s.upper_arm_width},
             cylinder{p.elbow_l, p.hand_l, 0.5 * s.forearm_width},
             cylinder{p.elbow_r, p.hand_r, 0.5 * s.forearm_width}};
   }
@@ -222,7 +223,7 @@ class icp_tracker {
         w * (len(joint::shoulder_l, joint::elbow_l) - s.upper_arm_length),
         w * (len(joint::shoulder_r, joint::elbow_r) - s.upper_arm_length),
         w * (len(joint::elbow_l, joint::hand_l) - s.forearm_length),
-        w * (len(joint::elbow_r, joint::hand_r) - s.forearm_length), w * (p.shoulder_drop - 0.05);
+        w * (len(joint::elbow_r, joint::hand_r) - s.forearm_length), w * (p.shoulder_drop - s.shoulder_drop);
     return r;
   }
   [[nodiscard]] double total_cost(const Eigen::VectorXd& x, const std::vector<Eigen::Vector3d>& points) const {

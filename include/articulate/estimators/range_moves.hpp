@@ -234,13 +234,14 @@ struct range_snap_to_forearm {
     // The subject's left arm is on the image's right (+x) for a subject facing us: pick
     // the allowed arm whose shoulder is nearer the candidate's hand.
     index_t hand = arms[0];
+    const auto [shoulder_left, shoulder_right] = pose.shoulders();
     if (arms.size() == 2) {
-      const double dl = (cam.project(pose.shoulder_l()) - c.hand_pixel).norm();
-      const double dr = (cam.project(pose.shoulder_r()) - c.hand_pixel).norm();
+      const double dl = (cam.project(shoulder_left) - c.hand_pixel).norm();
+      const double dr = (cam.project(shoulder_right) - c.hand_pixel).norm();
       hand = dl <= dr ? hand_l : hand_r;
     }
     const index_t elbow = hand == hand_l ? elbow_l : elbow_r;
-    const Eigen::Vector3d shoulder = hand == hand_l ? pose.shoulder_l() : pose.shoulder_r();
+    const Eigen::Vector3d shoulder = hand == hand_l ? shoulder_left : shoulder_right;
     const range_move_data& d = *data;
     // Hand depth: the candidate's (a nearby pixel), a window average, or the previous one.
     double z = c.hand.z();

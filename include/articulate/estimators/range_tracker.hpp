@@ -13,7 +13,7 @@
 // Recovery from failures needs no special case: the snap moves jump to the detected
 // parts wherever they are. On a tracked frame the likelihood is summed over every second
 // row, each scored pixel weighing two (options.likelihood_row_step; 1 = every pixel, the
-// thesis's sum): half the pixels to render and score, at the same success (README).
+// thesis's sum): half the pixels to render and score, at nearly the same accuracy (README).
 //
 // Policies: the renderer, the likelihood (render/incremental_evaluator.hpp scores the
 // one with the other), the prior (body/pose_prior.hpp), the move set (range_moves.hpp)
@@ -181,7 +181,8 @@ struct range_frame_result {
   range_status status = range_status::no_pose;
   upper_body_pose pose;        ///< valid when status == tracking
   /// eq. 7.3's exponent of the pose (lower is better): over the sampled rows, times the
-  /// row step (likelihood_row_step), an estimate of the sum over every pixel
+  /// frame's row step (likelihood_row_step, or initial_likelihood_row_step on an
+  /// initialisation), an estimate of the sum over every pixel
   double energy = 0;
   double log_posterior = -std::numeric_limits<double>::infinity();
   std::size_t head_candidates = 0, hand_candidates = 0, forearm_candidates = 0;
@@ -210,7 +211,7 @@ concept range_likelihood_policy =
 struct range_likelihood_default {
   range_likelihood_options options = range_tracker_likelihood_defaults();
   [[nodiscard]] range_likelihood operator()(image_view<const float> depth, const pinhole_camera& camera,
-                                            double max_depth, index_t row_step = 1) const {
+                                            double max_depth, index_t row_step) const {
     range_likelihood_options o = options;
     o.max_depth = max_depth;
     range_likelihood l(o);
@@ -365,8 +366,9 @@ class range_tracker {
       return result;
     }
 
-    const index_t row_step =
-        std::min(previous_ ? options_.likelihood_row_step : options_.initial_likelihood_row_step, work_camera_.height);
+    const index_t step =
+        previous_ ? options_.likelihood_row_step : options_.initial_likelihood_row_step;
+    const index_t row_step = step > work_camera_.height ? 1 : step;  // fewer rows than the step: every row
     const pinhole_camera score_camera = work_camera_.sampled_rows(row_step);
     const likelihood_type likelihood =
         likelihood_(upper.size() ? image_view<const float>(upper) : depth, work_camera_, result.max_depth, row_step);
