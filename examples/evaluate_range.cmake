@@ -1,8 +1,10 @@
 # The evaluation of sec. 7.4.1 on every bundled depth sequence: DDMCMC (ours), ICP-LP
 # and ICP-GT, each evaluated per motion category (the tables of Fig. 7.10-7.11).
-#   cmake -DBUILD=build/release [-DSEEDS="1;2;3"] -P examples/evaluate_range.cmake
+#   cmake -DBUILD=build/release [-DSEEDS="1;2;3"] [-DROW_STEP=K] [-DSKIP_ICP=1] -P examples/evaluate_range.cmake
 # Writes BUILD/evaluation/<method>.txt (the evaluate tables) and prints them. DDMCMC
-# runs once per seed of SEEDS (default 1); with several, its tables are ddmcmc-seedN.
+# runs once per seed of SEEDS (default 1); with several, its tables are ddmcmc-seedN,
+# and ddmcmc-all pools every seed's frames (its success rate is the seeds' mean).
+# ROW_STEP is track_depth's --row-step (default: the tracker's). SKIP_ICP=1 runs DDMCMC only.
 if(NOT BUILD)
   set(BUILD ${CMAKE_CURRENT_LIST_DIR}/../build/release)
 endif()
@@ -24,7 +26,15 @@ foreach(seed IN LISTS SEEDS)
     list(APPEND runs "ddmcmc:${seed}:ddmcmc-seed${seed}")
   endif()
 endforeach()
-list(APPEND runs "icp-lp:1:icp-lp" "icp-gt:1:icp-gt")
+if(NOT SKIP_ICP)
+  list(APPEND runs "icp-lp:1:icp-lp" "icp-gt:1:icp-gt")
+endif()
+set(row_step_args "")
+if(ROW_STEP)
+  set(row_step_args --row-step ${ROW_STEP})
+endif()
+set(pooled_list ${OUT}/ddmcmc-all-list.txt)
+file(WRITE ${pooled_list} "# ddmcmc, every seed of SEEDS\n")
 foreach(run IN LISTS runs)
   string(REPLACE ":" ";" fields ${run})
   list(GET fields 0 method)
@@ -39,11 +49,15 @@ foreach(run IN LISTS runs)
     get_filename_component(name ${seq} NAME)
     string(REGEX MATCH "^[A-Za-z]+" category ${name})  # SAPr_slow_A -> SAPr, walk_toward_A -> walk
     execute_process(COMMAND ${BUILD}/examples/track_depth --input ${seq} --output ${OUT}/${tag}-${name}.csv
-                            --method ${method} --seed ${seed} --quiet RESULT_VARIABLE rc ERROR_VARIABLE log)
+                            --method ${method} --seed ${seed} ${row_step_args} --quiet RESULT_VARIABLE rc
+                            ERROR_VARIABLE log)
     if(NOT rc EQUAL 0)
       message(FATAL_ERROR "track_depth ${method} ${name}: ${log}")
     endif()
     file(APPEND ${list_file} "truth=${seq}/joints.csv estimate=${tag}-${name}.csv camera=${seq}/camera.txt category=${category}\n")
+    if(method STREQUAL "ddmcmc")
+      file(APPEND ${pooled_list} "truth=${seq}/joints.csv estimate=${tag}-${name}.csv camera=${seq}/camera.txt category=${category}\n")
+    endif()
   endforeach()
   execute_process(COMMAND ${BUILD}/examples/evaluate --list ${list_file} --csv ${OUT}/${tag}.csv
                           --svg ${OUT}/${tag} OUTPUT_FILE ${OUT}/${tag}.txt RESULT_VARIABLE rc)
@@ -53,3 +67,12 @@ foreach(run IN LISTS runs)
   file(READ ${OUT}/${tag}.txt table)
   message("== ${tag}\n${table}")
 endforeach()
+if(seed_count GREATER 1)
+  execute_process(COMMAND ${BUILD}/examples/evaluate --list ${pooled_list} OUTPUT_FILE ${OUT}/ddmcmc-all.txt
+                  RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "evaluate ddmcmc-all failed")
+  endif()
+  file(READ ${OUT}/ddmcmc-all.txt table)
+  message("== ddmcmc-all (every seed's frames pooled)\n${table}")
+endif()
