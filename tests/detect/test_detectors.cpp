@@ -140,6 +140,23 @@ TEST_CASE("hand candidates: long branches before spurs, and slots kept for close
   CHECK(two[0].source == hand_source::skeleton_end);
   CHECK((has_candidate_near({two[0]}, 10, 42, 4.0) || has_candidate_near({two[0]}, 149, 42, 4.0)));
 
+  // A hand pointing at the camera, 40 cm in front of the chest and 19 px from the end of
+  // a spur of the body (as a foreshortened arm's stub ends beside its own hand): a hand of
+  // its own, not the spur's, unless depth is ignored in telling them apart.
+  const depth_features p = boxes_frame({{60, 30, 40, 80, 2.0f}, {10, 40, 50, 4, 2.0f}, {100, 72, 12, 3, 2.0f},
+                                        {90, 70, 6, 6, 1.6f}});
+  const auto own_hand = [&](const hand_detector_options& opts) {
+    for (const auto& h : detect_hands(p, opts))
+      if (h.source == hand_source::closest_point && (h.pixel - point2d(92.5, 72.5)).norm() < 4.0) return true;
+    return false;
+  };
+  bool spur_end = false;  // the premise: the spur's end is a candidate within min_separation
+  for (const auto& h : detect_hands(p, hand_detector_options{.max_closest = 0}))
+    spur_end = spur_end || (h.pixel - point2d(111, 73)).norm() < 3.0;
+  REQUIRE(spur_end);
+  CHECK(own_hand(hand_detector_options{}));
+  CHECK_FALSE(own_hand(hand_detector_options{.same_hand_depth = 1.0}));
+
   // A dropout (no measurement) one pixel from an arm's tip: the hole is filled before
   // thinning, so the tip is still an end point, with a measured depth.
   image<float> depth = make_image<float>(176, 144, 3.5f);
@@ -223,6 +240,8 @@ TEST_CASE("detectors reject bad input naming the parameter") {
   CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.min_separation = std::nan("")}), "min_separation");
   CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.max_hole_area = -1.0}), "max_hole_area");
   CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.max_hole_area = std::nan("")}), "max_hole_area");
+  CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.same_hand_depth = -0.1}), "same_hand_depth");
+  CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.same_hand_depth = std::nan("")}), "same_hand_depth");
   image<std::uint8_t> wrong = image<std::uint8_t>::Zero(3, 3);
   CHECK_THROWS_NAMING(detect_hands(f, {}, &wrong), "exclude");
   CHECK_THROWS_NAMING(fit_forearm_cylinders(f, {}, &wrong), "exclude");

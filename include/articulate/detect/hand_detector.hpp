@@ -36,6 +36,11 @@ struct hand_detector_options {
   /// skeleton, and an arm with a missing pixel at its hand would end in a loop, not an end
   /// point (imgproc/fill_holes.hpp).
   double max_hole_area = 9.0;
+  /// A close point and a skeleton end within min_separation of each other are one hand
+  /// only if their depths differ by less than this (metres). A hand pointing at the
+  /// camera lies a few pixels from its own arm's end in the image but half a metre
+  /// nearer: it is a hand of its own.
+  double same_hand_depth = 0.15;
 
   void validate(std::string_view where = "articulate::detect_hands") const {
     require(std::isfinite(min_separation) && min_separation > 0, where, "min_separation",
@@ -45,6 +50,8 @@ struct hand_detector_options {
     require(max_candidates >= 1, where, "max_candidates", "must be >= 1", max_candidates);
     require(std::isfinite(max_hole_area) && max_hole_area >= 0, where, "max_hole_area", "must be finite and >= 0",
             max_hole_area);
+    require(std::isfinite(same_hand_depth) && same_hand_depth >= 0, where, "same_hand_depth",
+            "must be finite and >= 0", same_hand_depth);
   }
 };
 
@@ -76,10 +83,14 @@ struct hand_candidate {
   image<std::uint8_t> mask = f.foreground;
   if (exclude) mask = (exclude->cast<int>() != 0).select(std::uint8_t{0}, mask);
   const double separation = options.min_separation * static_cast<double>(w) / 176.0;
-  const auto far_from = [&](const std::vector<hand_candidate>& kept, const point2d& p) {
-    for (const auto& c : kept)
-      if ((c.pixel - p).norm() < separation) return false;
-    return true;
+  // Candidates of one source are one hand within min_separation (sec. 7.3.3.2); a close
+  // point and an end also need depths within same_hand_depth.
+  const auto same_hand = [&](const hand_candidate& a, const hand_candidate& b) {
+    if (!((a.pixel - b.pixel).norm() < separation)) return false;
+    return a.source == b.source || std::abs(a.depth - b.depth) < options.same_hand_depth;
+  };
+  const auto distinct = [&](const std::vector<hand_candidate>& kept, const hand_candidate& c) {
+    return std::none_of(kept.begin(), kept.end(), [&](const hand_candidate& k) { return same_hand(k, c); });
   };
 
   // Close points: in (depth, index) order, those at least min_advance closer than the
@@ -99,8 +110,9 @@ struct hand_candidate {
     std::sort(depths.begin(), close_end);
     const std::size_t max_close = std::min(options.max_closest, options.max_candidates);
     for (auto it = depths.begin(); it != close_end && close.size() < max_close; ++it) {
-      const point2d p(static_cast<double>(it->second % w), static_cast<double>(it->second / w));
-      if (far_from(close, p)) close.push_back({p, it->first, hand_source::closest_point});
+      const hand_candidate c{point2d(static_cast<double>(it->second % w), static_cast<double>(it->second / w)),
+                             it->first, hand_source::closest_point};
+      if (distinct(close, c)) close.push_back(c);
     }
   }
 
@@ -126,18 +138,19 @@ struct hand_candidate {
   std::vector<std::size_t> order(ends.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return length[a] > length[b]; });
-  // A close point near a kept end is the same hand: its slot goes back to the ends.
+  // A close point that is a kept end's hand gives its slot back to the ends.
   std::size_t next = 0;
   const auto add_ends = [&](std::size_t slots) {
     for (; next < order.size() && out.size() < slots; ++next) {
       const point2i& e = ends[order[next]];
-      const point2d p(static_cast<double>(e.x()), static_cast<double>(e.y()));
-      if (far_from(out, p)) out.push_back({p, measured_near(e), hand_source::skeleton_end});
+      const hand_candidate c{point2d(static_cast<double>(e.x()), static_cast<double>(e.y())), measured_near(e),
+                             hand_source::skeleton_end};
+      if (distinct(out, c)) out.push_back(c);
     }
   };
   add_ends(options.max_candidates - close.size());
   for (const hand_candidate& c : close)
-    if (far_from(out, c.pixel)) out.push_back(c);
+    if (distinct(out, c)) out.push_back(c);
   add_ends(options.max_candidates);
   return out;
 }
