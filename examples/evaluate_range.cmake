@@ -1,5 +1,7 @@
 # The evaluation of sec. 7.4.1 on every bundled depth sequence: DDMCMC (ours), ICP-LP
-# and ICP-GT, each evaluated per motion category (the tables of Fig. 7.10-7.11).
+# and ICP-GT, each evaluated per motion category (the tables of Fig. 7.10-7.11). ICP-GT
+# runs twice: icp-gt resets to the current frame's truth, icp-gt-previous to the previous
+# frame's (track_depth --gt-reset).
 #   cmake -DBUILD=build/release [-DSEEDS="1;2;3"] [-DROW_STEP=K] [-DSKIP_ICP=1] -P examples/evaluate_range.cmake
 # Writes BUILD/evaluation/<method>.txt (the evaluate tables) and prints them. DDMCMC
 # runs once per seed of SEEDS (default 1); with several, its tables are ddmcmc-seedN,
@@ -21,13 +23,14 @@ list(LENGTH SEEDS seed_count)
 set(runs "")
 foreach(seed IN LISTS SEEDS)
   if(seed_count EQUAL 1)
-    list(APPEND runs "ddmcmc:${seed}:ddmcmc")
+    list(APPEND runs "ddmcmc:${seed}:ddmcmc:-")
   else()
-    list(APPEND runs "ddmcmc:${seed}:ddmcmc-seed${seed}")
+    list(APPEND runs "ddmcmc:${seed}:ddmcmc-seed${seed}:-")
   endif()
 endforeach()
 if(NOT SKIP_ICP)
-  list(APPEND runs "icp-lp:1:icp-lp" "icp-gt:1:icp-gt")
+  # method:seed:tag:--gt-reset value (-: the default)
+  list(APPEND runs "icp-lp:1:icp-lp:-" "icp-gt:1:icp-gt:-" "icp-gt:1:icp-gt-previous:previous")
 endif()
 set(row_step_args "")
 if(ROW_STEP)
@@ -40,6 +43,11 @@ foreach(run IN LISTS runs)
   list(GET fields 0 method)
   list(GET fields 1 seed)
   list(GET fields 2 tag)
+  list(GET fields 3 gt_reset)
+  set(gt_reset_args "")
+  if(NOT gt_reset STREQUAL "-")
+    set(gt_reset_args --gt-reset ${gt_reset})
+  endif()
   set(list_file ${OUT}/${tag}-list.txt)
   file(WRITE ${list_file} "# ${tag} on the bundled depth sequences\n")
   foreach(seq IN LISTS sequences)
@@ -49,7 +57,7 @@ foreach(run IN LISTS runs)
     get_filename_component(name ${seq} NAME)
     string(REGEX MATCH "^[A-Za-z]+" category ${name})  # SAPr_slow_A -> SAPr, walk_toward_A -> walk
     execute_process(COMMAND ${BUILD}/examples/track_depth --input ${seq} --output ${OUT}/${tag}-${name}.csv
-                            --method ${method} --seed ${seed} ${row_step_args} --quiet RESULT_VARIABLE rc
+                            --method ${method} ${gt_reset_args} --seed ${seed} ${row_step_args} --quiet RESULT_VARIABLE rc
                             ERROR_VARIABLE log)
     if(NOT rc EQUAL 0)
       message(FATAL_ERROR "track_depth ${method} ${name}: ${log}")

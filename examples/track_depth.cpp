@@ -1,7 +1,7 @@
 // Tracks the upper body through a depth sequence (chapter 7) and writes joints.csv.
 //
 //   track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt]
-//               [--seed N] [--threads N] [--chains N] [--iterations-scale S] [--row-step K]
+//               [--gt-reset current|previous] [--seed N] [--threads N] [--chains N] [--iterations-scale S] [--row-step K]
 //               [--frame-by-frame] [--quiet]
 //
 // --frame-by-frame finds the pose of every frame on its own (the tracker forgets the
@@ -9,7 +9,11 @@
 // SEQ_DIR holds camera.txt and depth/NNNNNN.pgm (16-bit millimetres), optionally
 // model.txt (the subject's shape; else an average adult) and joints.csv (ground truth,
 // needed by icp-gt, which resets to it when a joint is more than 15 px off at 176 px
-// width, an oracle for comparison only). A frame without a pose is written as NaN rows.
+// width, an oracle for comparison only). --gt-reset says which truth icp-gt compares and
+// resets to at the start of a frame: `current` (default) the frame's own, so ICP starts
+// from the answer; `previous` that of the frame the last estimate was made for, so ICP
+// still tracks into the frame (sec. 7.4.1 does not say which; see the README).
+// A frame without a pose is written as NaN rows.
 // Per-frame timing and a progress bar go to stderr.
 
 #include "common/cli.hpp"
@@ -79,14 +83,19 @@ int main(int argc, char** argv) try {
   const io::command_line cli(argc, argv);
   if (cli.has("help")) {
     std::cout << "usage: track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt] "
-                 "[--seed N] [--threads N] [--chains N] [--iterations-scale S] [--row-step K] [--frame-by-frame] [--quiet]\n"
-                 "  --row-step K  the likelihood sums every K-th row of a tracked frame (default 2; 1 = every row)\n";
+                 "[--gt-reset current|previous] [--seed N] [--threads N] [--chains N] [--iterations-scale S] [--row-step K] [--frame-by-frame] [--quiet]\n"
+                 "  --row-step K  the likelihood sums every K-th row of a tracked frame (default 2; 1 = every row)\n"
+                 "  --gt-reset    icp-gt resets to the current frame's truth (default) or to the previous frame's\n";
     return 0;
   }
   const std::string input = cli.require("input"), output = cli.require("output");
   const std::string method = cli.get("method", "ddmcmc");
   if (method != "ddmcmc" && method != "icp-lp" && method != "icp-gt")
     throw std::runtime_error("--method must be ddmcmc, icp-lp or icp-gt, got '" + method + "'");
+  const std::string gt_reset = cli.get("gt-reset", "current");
+  if (gt_reset != "current" && gt_reset != "previous")
+    throw std::runtime_error("--gt-reset must be current or previous, got '" + gt_reset + "'");
+  if (cli.has("gt-reset") && method != "icp-gt") throw std::runtime_error("--gt-reset needs --method icp-gt");
   const long long threads = cli.get_int("threads", 1), chains = cli.get_int("chains", 1);
   if (threads < 1 || threads > 64) throw std::runtime_error("--threads must be between 1 and 64");
   if (chains < 1 || chains > 64) throw std::runtime_error("--chains must be between 1 and 64");
@@ -147,14 +156,15 @@ int main(int argc, char** argv) try {
     } else {
       const auto t = truth.find(f);
       if (!icp.pose() && t != truth.end()) icp.set_pose(upper_body_pose::from_joints(t->second));
-      if (method == "icp-gt" && t != truth.end() && icp.pose()) {
+      const auto reference = gt_reset == "current" ? t : truth.find(f - 1);
+      if (method == "icp-gt" && reference != truth.end() && icp.pose()) {
         // Re-initialise at the start of the frame when the last estimate is too far off.
         const joint_positions last = icp.pose()->joints();
         double worst = 0;
         for (std::size_t j = 0; j < joint_count; ++j)
-          worst = std::max(worst, (camera.project(last[j]) - camera.project(t->second[j])).norm());
+          worst = std::max(worst, (camera.project(last[j]) - camera.project(reference->second[j])).norm());
         if (worst > success_px) {
-          icp.set_pose(upper_body_pose::from_joints(t->second));
+          icp.set_pose(upper_body_pose::from_joints(reference->second));
           ++resets;
         }
       }

@@ -58,23 +58,18 @@ file(READ ${SCRATCH}/fbf.csv fbf)
 if(NOT rc EQUAL 0 OR NOT fbf MATCHES "0,hand_r,")
   message(FATAL_ERROR "--frame-by-frame failed: exit ${rc}\n${err}")
 endif()
-execute_process(COMMAND ${TRACK} --input ${SCRATCH}/tiny --output ${SCRATCH}/x.csv --method icp-lp --frame-by-frame
-                RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(rc EQUAL 0 OR NOT err MATCHES "--frame-by-frame needs --method ddmcmc")
-  message(FATAL_ERROR "--frame-by-frame with ICP was not rejected: ${err}")
-endif()
-execute_process(COMMAND ${TRACK} --input ${SCRATCH}/tiny --output ${SCRATCH}/x.csv --method fast
-                RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(rc EQUAL 0 OR NOT err MATCHES "--method must be")
-  message(FATAL_ERROR "a bad --method was not rejected: ${err}")
-endif()
-execute_process(COMMAND ${TRACK} --input ${SCRATCH}/tiny --output ${SCRATCH}/x.csv --row-step 0
-                RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(rc EQUAL 0 OR NOT err MATCHES "--row-step must be")
-  message(FATAL_ERROR "a bad --row-step was not rejected: ${err}")
-endif()
-execute_process(COMMAND ${TRACK} --input ${SCRATCH}/tiny --output ${SCRATCH}/x.csv --row-step 9
-                RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(rc EQUAL 0 OR NOT err MATCHES "--row-step must be")
-  message(FATAL_ERROR "--row-step 9 was not rejected: ${err}")
-endif()
+# reject(text args...): track_depth with these options on SCRATCH/tiny exits non-zero,
+# saying text on stderr.
+function(reject text)
+  execute_process(COMMAND ${TRACK} --input ${SCRATCH}/tiny --output ${SCRATCH}/x.csv ${ARGN}
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(rc EQUAL 0 OR NOT err MATCHES "${text}")
+    message(FATAL_ERROR "'${ARGN}' was not rejected with '${text}': exit ${rc}\n${err}")
+  endif()
+endfunction()
+reject("--frame-by-frame needs --method ddmcmc" --method icp-lp --frame-by-frame)
+reject("--method must be" --method fast)
+reject("--row-step must be" --row-step 0)
+reject("--row-step must be" --row-step 9)
+reject("--gt-reset must be current or previous" --method icp-gt --gt-reset next)
+reject("--gt-reset needs --method icp-gt" --method icp-lp --gt-reset previous)
