@@ -115,6 +115,36 @@ TEST_CASE("the tracker recovers by itself after a blank frame and after swapped 
   CHECK(*result.summary.success.rate() >= 0.5);
 }
 
+TEST_CASE("a second person 0.7 m behind the subject stays background while the subject is tracked") {
+  // Each frame with a copy of the subject 60 px to the side and 0.7 m farther, drawn
+  // where the frame is background: the tracker's D_max (foreground_margin behind the
+  // body's farthest joint) must leave the copy out.
+  sequence s = load("SAPr_slow_A");
+  constexpr float behind = 0.7f;
+  constexpr index_t shift = 60;
+  float nearest_copy = std::numeric_limits<float>::infinity();
+  for (image<float>& frame : s.frames) {
+    const image<float> original = frame;
+    for (index_t y = 0; y < frame.rows(); ++y)
+      for (index_t x = shift; x < frame.cols(); ++x) {
+        const float subject = original(y, x - shift), here = original(y, x);
+        if (subject > 0 && subject < 2.8f && (!(here > 0) || here > subject + behind)) {
+          frame(y, x) = subject + behind;
+          nearest_copy = std::min(nearest_copy, subject + behind);
+        }
+      }
+  }
+  range_tracker<> tracker(s.camera);
+  eval::pose_sequence estimate;
+  for (std::size_t f = 0; f < s.frames.size(); ++f) {
+    const range_frame_result r = tracker.track(image_view<const float>(s.frames[f]));
+    REQUIRE(r.status == range_status::tracking);
+    if (f > 0) CHECK(r.max_depth < nearest_copy);  // tracked frames: the copy is background
+    estimate[static_cast<int>(f)] = to_frame(s.camera, r.joints());
+  }
+  CHECK(success_rate(s, estimate) >= 0.75);
+}
+
 TEST_CASE("same seed, same poses; 1 and 2 threads of chains give the same poses") {
   const sequence s = load("SAPr_fast_A");
   range_tracker_options o;
@@ -190,6 +220,14 @@ TEST_CASE("bad input to the trackers throws naming the parameter") {
     bad = {};
     bad.initial_chains = 0;
     CHECK_THROWS_NAMING(range_tracker<>(c, bad), "initial_chains");
+    for (const double margin : {0.0, std::nan("")}) {
+      bad = {};
+      bad.foreground_margin = margin;
+      CHECK_THROWS_NAMING(range_tracker<>(c, bad), "foreground_margin");
+      bad = {};
+      bad.initial_foreground_margin = margin;
+      CHECK_THROWS_NAMING(range_tracker<>(c, bad), "initial_foreground_margin");
+    }
     bad = {};
     bad.likelihood.depth_threshold = -1;
     CHECK_THROWS_NAMING(range_tracker<>(c, bad), "depth_threshold");

@@ -121,9 +121,16 @@ struct range_tracker_options {
   index_t initial_likelihood_row_step = 1;
   /// Independent chains per frame (the best wins); run through the execution policy.
   std::size_t chains = 1;
-  /// D_max per frame: this far (metres) behind the tracked body's farthest joint; with
-  /// no pose, behind the 10th percentile of the frame's depths (a subject in front).
-  double foreground_margin = 0.6;
+  /// D_max per frame: this far (metres) behind the tracked body's farthest joint. The
+  /// body's back is 0.1-0.2 m behind its joints; the rest is motion between frames. A
+  /// wider margin lets a second person 0.6 m behind the subject into the foreground, where
+  /// an arm reaches for them (README, the Kinect frames).
+  double foreground_margin = 0.4;
+  /// With no pose yet, D_max is first this far (plus half the torso's width) behind the
+  /// 10th percentile of the frame's depths (a subject in front, whose hands may be the
+  /// nearest tenth: a tighter guess can leave the head out), and then, once a body is
+  /// placed under the best head, foreground_margin behind that body's farthest joint.
+  double initial_foreground_margin = 0.6;
   /// Fewer foreground pixels than this fraction of the image: "no pose".
   double min_foreground_fraction = 0.01;
   /// The model has no legs: measurements beyond the torso's end (the model's torso
@@ -155,6 +162,8 @@ struct range_tracker_options {
             initial_chains);
     require(std::isfinite(foreground_margin) && foreground_margin > 0, where, "foreground_margin",
             "must be finite and > 0", foreground_margin);
+    require(std::isfinite(initial_foreground_margin) && initial_foreground_margin > 0, where,
+            "initial_foreground_margin", "must be finite and > 0", initial_foreground_margin);
     require(min_foreground_fraction >= 0 && min_foreground_fraction < 1, where, "min_foreground_fraction",
             "must be in [0, 1)", min_foreground_fraction);
     const auto& p = move_probabilities;
@@ -528,7 +537,7 @@ class range_tracker {
     if (valid.empty()) return options_.likelihood.max_depth;
     const auto k = valid.size() / 10;
     std::nth_element(valid.begin(), valid.begin() + static_cast<std::ptrdiff_t>(k), valid.end());
-    return static_cast<double>(valid[k]) + options_.foreground_margin + 0.5 * options_.shape.torso_width;
+    return static_cast<double>(valid[k]) + options_.initial_foreground_margin + 0.5 * options_.shape.torso_width;
   }
 
   image<float> cut_lower_body(image_view<const float> depth, const upper_body_pose& pose) const {
