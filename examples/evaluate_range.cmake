@@ -2,8 +2,12 @@
 # and ICP-GT, each evaluated per motion category (the tables of Fig. 7.10-7.11). ICP-GT
 # runs twice: icp-gt resets to the current frame's truth, icp-gt-previous to the previous
 # frame's (track_depth --gt-reset).
-#   cmake -DBUILD=build/release [-DSEEDS="1;2;3"] [-DROW_STEP=K] [-DSKIP_ICP=1] -P examples/evaluate_range.cmake
-# Writes BUILD/evaluation/<method>.txt (the evaluate tables) and prints them. DDMCMC
+#   cmake -DBUILD=build/release [-DSEEDS="1;2;3"] [-DROW_STEP=K] [-DSKIP_ICP=1] [-DDATA=dir]
+#         -P examples/evaluate_range.cmake
+# Writes BUILD/evaluation/<method>.txt (the evaluate tables) and prints them. DATA is a
+# folder of sequences (default: the bundled examples/data/depth; e.g. BUILD/real_motions
+# of make_real_motions.cmake, evaluated into BUILD/evaluation-real_motions); a sequence's
+# category is its name up to the first character that is not a letter. DDMCMC
 # runs once per seed of SEEDS (default 1); with several, its tables are ddmcmc-seedN,
 # and ddmcmc-all pools every seed's frames (its success rate is the seeds' mean).
 # ROW_STEP is track_depth's --row-step (default: the tracker's). SKIP_ICP=1 runs DDMCMC only.
@@ -11,8 +15,14 @@ if(NOT BUILD)
   set(BUILD ${CMAKE_CURRENT_LIST_DIR}/../build/release)
 endif()
 get_filename_component(BUILD ${BUILD} ABSOLUTE)
-set(DATA ${CMAKE_CURRENT_LIST_DIR}/data/depth)
-set(OUT ${BUILD}/evaluation)
+if(DATA)
+  get_filename_component(DATA ${DATA} ABSOLUTE)
+  get_filename_component(data_name ${DATA} NAME)
+  set(OUT ${BUILD}/evaluation-${data_name})
+else()
+  set(DATA ${CMAKE_CURRENT_LIST_DIR}/data/depth)
+  set(OUT ${BUILD}/evaluation)
+endif()
 file(MAKE_DIRECTORY ${OUT})
 file(GLOB sequences LIST_DIRECTORIES true ${DATA}/*)
 list(SORT sequences)
@@ -49,7 +59,7 @@ foreach(run IN LISTS runs)
     set(gt_reset_args --gt-reset ${gt_reset})
   endif()
   set(list_file ${OUT}/${tag}-list.txt)
-  file(WRITE ${list_file} "# ${tag} on the bundled depth sequences\n")
+  file(WRITE ${list_file} "# ${tag} on the sequences of ${DATA}\n")
   foreach(seq IN LISTS sequences)
     if(NOT IS_DIRECTORY ${seq})
       continue()

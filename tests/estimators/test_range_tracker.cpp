@@ -145,6 +145,42 @@ TEST_CASE("a second person 0.7 m behind the subject stays background while the s
   CHECK(success_rate(s, estimate) >= 0.75);
 }
 
+TEST_CASE("a subject covering under a tenth of the frame is initialised on, not on the wall behind") {
+  // Frame 0 of a bundled sequence in the middle of a view 1.5 times as wide and high
+  // (the same focal length), the rest a wall 1.2 m behind the subject: the subject covers
+  // about 5 % of the frame, so the frame's 10th depth percentile lies on the wall.
+  const sequence s = load("SAPr_slow_A");
+  const index_t left = s.camera.width / 4, top = s.camera.height / 4;
+  pinhole_camera wide = s.camera;
+  wide.width += 2 * left;
+  wide.height += 2 * top;
+  wide.cx += static_cast<double>(left);
+  wide.cy += static_cast<double>(top);
+  image<float> frame = make_image<float>(wide.width, wide.height, 3.7f);
+  index_t subject_pixels = 0;
+  for (index_t y = 0; y < s.camera.height; ++y)
+    for (index_t x = 0; x < s.camera.width; ++x) {
+      const float d = s.frames[0](y, x);
+      if (d > 0 && d < 2.8f) {
+        frame(y + top, x + left) = d;
+        ++subject_pixels;
+      }
+    }
+  INFO("subject fraction ", static_cast<double>(subject_pixels) / static_cast<double>(frame.size()));
+  REQUIRE(static_cast<double>(subject_pixels) < 0.1 * static_cast<double>(frame.size()));
+  REQUIRE(static_cast<double>(subject_pixels) > 0.03 * static_cast<double>(frame.size()));
+  range_tracker<> tracker(wide);
+  const range_frame_result r = tracker.track(image_view<const float>(frame));
+  REQUIRE(r.status == range_status::tracking);
+  const auto& truth = s.truth.at(0);
+  const point2d head = wide.project(r.pose.top_head());
+  const auto& t = truth[index_of(joint::top_head)];
+  const point2d expected(t.u + static_cast<double>(left), t.v + static_cast<double>(top));
+  INFO("head at ", head.transpose(), ", truth ", expected.transpose());
+  CHECK((head - expected).norm() < 8.0);
+  CHECK(r.pose.top_head().z() < 3.0);
+}
+
 TEST_CASE("same seed, same poses; 1 and 2 threads of chains give the same poses") {
   const sequence s = load("SAPr_fast_A");
   range_tracker_options o;
@@ -227,6 +263,11 @@ TEST_CASE("bad input to the trackers throws naming the parameter") {
       bad = {};
       bad.initial_foreground_margin = margin;
       CHECK_THROWS_NAMING(range_tracker<>(c, bad), "initial_foreground_margin");
+    }
+    for (const double q : {-0.1, 1.0, std::nan("")}) {
+      bad = {};
+      bad.initial_depth_quantile = q;
+      CHECK_THROWS_NAMING(range_tracker<>(c, bad), "initial_depth_quantile");
     }
     bad = {};
     bad.likelihood.depth_threshold = -1;

@@ -127,10 +127,15 @@ struct range_tracker_options {
   /// an arm reaches for them (README, the Kinect frames).
   double foreground_margin = 0.4;
   /// With no pose yet, D_max is first this far (plus half the torso's width) behind the
-  /// 10th percentile of the frame's depths (a subject in front, whose hands may be the
-  /// nearest tenth: a tighter guess can leave the head out), and then, once a body is
+  /// initial_depth_quantile of the frame's depths (a subject in front, whose hands may be
+  /// the nearest: a tighter guess can leave the head out), and then, once a body is
   /// placed under the best head, foreground_margin behind that body's farthest joint.
   double initial_foreground_margin = 0.6;
+  /// The quantile of the frame's measured depths taken as the subject's front when there
+  /// is no pose: the subject must cover at least this fraction of the frame. A slender
+  /// subject at 2.5 m covers under a tenth of a 176x144 frame; with the 10th percentile
+  /// the wall behind became foreground and the head was found on it (README, real motions).
+  double initial_depth_quantile = 0.03;
   /// Fewer foreground pixels than this fraction of the image: "no pose".
   double min_foreground_fraction = 0.01;
   /// The model has no legs: measurements beyond the torso's end (the model's torso
@@ -164,6 +169,8 @@ struct range_tracker_options {
             "must be finite and > 0", foreground_margin);
     require(std::isfinite(initial_foreground_margin) && initial_foreground_margin > 0, where,
             "initial_foreground_margin", "must be finite and > 0", initial_foreground_margin);
+    require(initial_depth_quantile >= 0 && initial_depth_quantile < 1, where, "initial_depth_quantile",
+            "must be in [0, 1)", initial_depth_quantile);
     require(min_foreground_fraction >= 0 && min_foreground_fraction < 1, where, "min_foreground_fraction",
             "must be in [0, 1)", min_foreground_fraction);
     const auto& p = move_probabilities;
@@ -535,7 +542,8 @@ class range_tracker {
       for (index_t x = 0; x < depth.width(); ++x)
         if (has_depth(depth(x, y))) valid.push_back(depth(x, y));
     if (valid.empty()) return options_.likelihood.max_depth;
-    const auto k = valid.size() / 10;
+    const auto k = std::min(valid.size() - 1, static_cast<std::size_t>(options_.initial_depth_quantile *
+                                                                        static_cast<double>(valid.size())));
     std::nth_element(valid.begin(), valid.begin() + static_cast<std::ptrdiff_t>(k), valid.end());
     return static_cast<double>(valid[k]) + options_.initial_foreground_margin + 0.5 * options_.shape.torso_width;
   }

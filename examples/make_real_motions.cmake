@@ -1,0 +1,66 @@
+# Synthetic time-of-flight sequences driven by real human motion: the arm and body
+# actions of the UTKinect-Action3D skeleton recordings (Xia, Chen and Aggarwal, CVPR
+# Workshops 2012), each retargeted onto one of the subjects A-E and rendered by
+# make_data --utkinect. Not bundled: the recordings are not ours to redistribute.
+#   cmake -DBUILD=build/release -DUTKINECT=../shared/data/utkinect-skeletons [-DFRAMES=40]
+#         [-DACTIONS="waveHands;clapHands;throw;push;pull;carry;walk"] -P examples/make_real_motions.cmake
+# Writes BUILD/real_motions/<action>_sNN_eNN/ (camera.txt, model.txt, depth/, joints.csv):
+# the first FRAMES recorded frames of each labelled action of every recording in the
+# folder, recording sNN on subject A-E in turn. Evaluate them with
+#   cmake -DBUILD=build/release -DDATA=build/release/real_motions -P examples/evaluate_range.cmake
+cmake_policy(VERSION 3.20)
+if(NOT BUILD)
+  set(BUILD ${CMAKE_CURRENT_LIST_DIR}/../build/release)
+endif()
+get_filename_component(BUILD ${BUILD} ABSOLUTE)
+if(NOT UTKINECT OR NOT EXISTS ${UTKINECT}/actionLabel.txt)
+  message(FATAL_ERROR "UTKINECT must be the UTKinect-Action3D skeleton folder (with actionLabel.txt), got '${UTKINECT}'")
+endif()
+if(NOT FRAMES)
+  set(FRAMES 40)
+endif()
+if(NOT ACTIONS)
+  set(ACTIONS waveHands clapHands throw push pull carry walk)
+endif()
+set(OUT ${BUILD}/real_motions)
+file(REMOVE_RECURSE ${OUT})
+file(MAKE_DIRECTORY ${OUT})
+set(subjects A B C D E)
+file(STRINGS ${UTKINECT}/actionLabel.txt labels)
+set(recording "")
+set(count 0)
+foreach(line IN LISTS labels)
+  string(STRIP "${line}" line)
+  if(line MATCHES "^(s([0-9][0-9])_e[0-9][0-9])$")
+    set(recording ${CMAKE_MATCH_1})
+    if(NOT EXISTS ${UTKINECT}/joints_${recording}.txt)
+      set(recording "")  # labelled, but its skeletons are not in the folder
+      continue()
+    endif()
+    math(EXPR subject_index "(${CMAKE_MATCH_2} - 1) % 5")
+    list(GET subjects ${subject_index} subject)
+  elseif(line MATCHES "^([A-Za-z]+): *([0-9]+) +([0-9]+)$" AND recording)
+    set(action ${CMAKE_MATCH_1})
+    set(first ${CMAKE_MATCH_2})
+    math(EXPR length "${CMAKE_MATCH_3} - ${CMAKE_MATCH_2} + 1")
+    if(NOT action IN_LIST ACTIONS)
+      continue()
+    endif()
+    set(frames ${FRAMES})
+    if(length LESS frames)
+      set(frames ${length})
+    endif()
+    set(scratch ${OUT}/.scratch)
+    file(REMOVE_RECURSE ${scratch})
+    execute_process(COMMAND ${BUILD}/examples/make_data --output ${scratch} --utkinect ${UTKINECT}/joints_${recording}.txt
+                            --start ${first} --subject ${subject} --frames ${frames}
+                    RESULT_VARIABLE rc ERROR_VARIABLE log)
+    if(NOT rc EQUAL 0)
+      message(FATAL_ERROR "make_data ${recording} ${action}: ${log}")
+    endif()
+    file(RENAME ${scratch}/real_utkinect ${OUT}/${action}_${recording})
+    file(REMOVE_RECURSE ${scratch})
+    math(EXPR count "${count} + 1")
+  endif()
+endforeach()
+message("wrote ${count} sequences of up to ${FRAMES} frames into ${OUT}")
