@@ -1,7 +1,7 @@
 # The evaluation of sec. 7.4.1 on every bundled depth sequence: DDMCMC (ours), ICP-LP
 # and ICP-GT, each evaluated per motion category (the tables of Fig. 7.10-7.11). ICP-GT
-# runs twice: icp-gt resets to the current frame's truth, icp-gt-previous to the previous
-# frame's (track_depth --gt-reset).
+# runs twice: icp-gt checks and resets to the previous frame's truth (track_depth's
+# default), icp-gt-current to the current frame's (--gt-reset current).
 #   cmake -DBUILD=build/release [-DSEEDS="1;2;3"] [-DROW_STEP=K] [-DSKIP_ICP=1] [-DDATA=dir]
 #         -P examples/evaluate_range.cmake
 # Writes BUILD/evaluation/<method>.txt (the evaluate tables) and prints them. DATA is a
@@ -40,7 +40,7 @@ foreach(seed IN LISTS SEEDS)
 endforeach()
 if(NOT SKIP_ICP)
   # method:seed:tag:--gt-reset value (-: the default)
-  list(APPEND runs "icp-lp:1:icp-lp:-" "icp-gt:1:icp-gt:-" "icp-gt:1:icp-gt-previous:previous")
+  list(APPEND runs "icp-lp:1:icp-lp:-" "icp-gt:1:icp-gt:-" "icp-gt:1:icp-gt-current:current")
 endif()
 set(row_step_args "")
 if(ROW_STEP)

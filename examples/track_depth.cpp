@@ -10,9 +10,10 @@
 // model.txt (the subject's shape; else an average adult) and joints.csv (ground truth,
 // needed by icp-gt, which resets to it when a joint is more than 15 px off at 176 px
 // width, an oracle for comparison only). --gt-reset says which truth icp-gt compares and
-// resets to at the start of a frame: `current` (default) the frame's own, so ICP starts
-// from the answer; `previous` that of the frame the last estimate was made for, so ICP
-// still tracks into the frame (sec. 7.4.1 does not say which; see the README).
+// resets to at the start of a frame: `previous` (default) that of the frame the last
+// estimate was made for (its joint error), so ICP still tracks into the frame; `current`
+// the frame's own, which hands ICP the answer whenever the subject moves 15 px between
+// frames (sec. 7.4.1 does not say which; see the README).
 // A frame without a pose is written as NaN rows.
 // Per-frame timing and a progress bar go to stderr.
 
@@ -85,14 +86,14 @@ int main(int argc, char** argv) try {
     std::cout << "usage: track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt] "
                  "[--gt-reset current|previous] [--seed N] [--threads N] [--chains N] [--iterations-scale S] [--row-step K] [--frame-by-frame] [--quiet]\n"
                  "  --row-step K  the likelihood sums every K-th row of a tracked frame (default 2; 1 = every row)\n"
-                 "  --gt-reset    icp-gt resets to the current frame's truth (default) or to the previous frame's\n";
+                 "  --gt-reset    icp-gt checks and resets to the previous frame's truth (default) or the current one's\n";
     return 0;
   }
   const std::string input = cli.require("input"), output = cli.require("output");
   const std::string method = cli.get("method", "ddmcmc");
   if (method != "ddmcmc" && method != "icp-lp" && method != "icp-gt")
     throw std::runtime_error("--method must be ddmcmc, icp-lp or icp-gt, got '" + method + "'");
-  const std::string gt_reset = cli.get("gt-reset", "current");
+  const std::string gt_reset = cli.get("gt-reset", "previous");
   if (gt_reset != "current" && gt_reset != "previous")
     throw std::runtime_error("--gt-reset must be current or previous, got '" + gt_reset + "'");
   if (cli.has("gt-reset") && method != "icp-gt") throw std::runtime_error("--gt-reset needs --method icp-gt");
