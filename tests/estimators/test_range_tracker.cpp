@@ -250,36 +250,29 @@ TEST_CASE("bad input to the trackers throws naming the parameter") {
   o.chains = 0;
   CHECK_THROWS_NAMING(range_tracker<>(c, o), "chains");
   {
-    range_tracker_options bad;
-    bad.initial_iteration_scale = 0.5;  // an initialisation never gets fewer iterations
-    CHECK_THROWS_NAMING(range_tracker<>(c, bad), "initial_iteration_scale");
-    bad = {};
-    bad.initial_chains = 0;
-    CHECK_THROWS_NAMING(range_tracker<>(c, bad), "initial_chains");
+    // Each bad value of an option is rejected naming the option.
+    const auto rejects = [&](auto member, auto value, const char* name) {
+      range_tracker_options bad;
+      bad.*member = value;
+      CAPTURE(name);
+      CHECK_THROWS_NAMING(range_tracker<>(c, bad), name);
+    };
+    // An initialisation never gets fewer iterations than a tracked frame.
+    rejects(&range_tracker_options::initial_iteration_scale, 0.5, "initial_iteration_scale");
+    rejects(&range_tracker_options::initial_chains, std::size_t{0}, "initial_chains");
     for (const double margin : {0.0, std::nan("")}) {
-      bad = {};
-      bad.foreground_margin = margin;
-      CHECK_THROWS_NAMING(range_tracker<>(c, bad), "foreground_margin");
-      bad = {};
-      bad.initial_foreground_margin = margin;
-      CHECK_THROWS_NAMING(range_tracker<>(c, bad), "initial_foreground_margin");
+      rejects(&range_tracker_options::foreground_margin, margin, "foreground_margin");
+      rejects(&range_tracker_options::initial_foreground_margin, margin, "initial_foreground_margin");
     }
-    for (const double q : {-0.1, 1.0, std::nan("")}) {
-      bad = {};
-      bad.initial_depth_quantile = q;
-      CHECK_THROWS_NAMING(range_tracker<>(c, bad), "initial_depth_quantile");
+    for (const double q : {-0.1, 1.0, std::nan("")})
+      rejects(&range_tracker_options::initial_depth_quantile, q, "initial_depth_quantile");
+    for (const index_t step : {0, -1, 9}) {
+      rejects(&range_tracker_options::likelihood_row_step, step, "likelihood_row_step");
+      rejects(&range_tracker_options::initial_likelihood_row_step, step, "initial_likelihood_row_step");
     }
-    bad = {};
+    range_tracker_options bad;
     bad.likelihood.depth_threshold = -1;
     CHECK_THROWS_NAMING(range_tracker<>(c, bad), "depth_threshold");
-    for (const index_t step : {0, -1, 9}) {
-      bad = {};
-      bad.likelihood_row_step = step;
-      CHECK_THROWS_NAMING(range_tracker<>(c, bad), "likelihood_row_step");
-      bad = {};
-      bad.initial_likelihood_row_step = step;
-      CHECK_THROWS_NAMING(range_tracker<>(c, bad), "initial_likelihood_row_step");
-    }
   }
   o = {};
   o.move_probabilities.random_walk = 0;
