@@ -56,6 +56,30 @@ TEST_CASE("cut_lower_body: removes the legs, keeps the torso and hands beside th
   for (index_t i = 0; i < cut.size(); ++i) REQUIRE((cut(i) == 0.0f || cut(i) == s.depth(i)));
 }
 
+TEST_CASE("cut_lower_body: a broad subject's hanging hand stays, where the torso's half width reaches it") {
+  // Subject E of the synthetic data (its model.txt through track_depth's conversion):
+  // torso half width 0.22 m, shoulders 0.42 m apart, forearm 0.095 m wide. A forearm
+  // hanging straight from its shoulder lies between 0.1625 and 0.2575 m from the axis,
+  // inside the torso's half width.
+  cut_scene s;
+  s.shape.torso_width = 0.44;
+  s.shape.shoulder_width = 0.42;
+  s.shape.forearm_width = 0.095;
+  s.shape.torso_length = 0.48;
+  s.shape.upper_arm_length = 0.28;
+  s.shape.forearm_length = 0.34;
+  const double margin = 0.04;
+  const image<float> cut = cut_lower_body(view(s.depth), s.camera, s.pose, s.shape, margin);
+  REQUIRE(cut.size() == s.depth.size());
+  const double below = s.shape.torso_length + margin + 0.1;  // beside the thighs, within the arm's reach
+  const double hand_inner_edge = 0.5 * (s.shape.shoulder_width - s.shape.forearm_width);
+  for (const double side : {-1.0, 1.0}) {
+    CHECK(s.kept(cut, s.at(below, side * (hand_inner_edge + 0.01))));   // the hand's inner half
+    CHECK(s.kept(cut, s.at(below, side * 0.21)));                       // inside the torso's half width
+    CHECK(!s.kept(cut, s.at(below, side * (hand_inner_edge - 0.03))));  // the legs
+  }
+}
+
 TEST_CASE("cut_lower_body: disabled, nothing to cut, body behind the camera") {
   cut_scene s;
   CHECK(cut_lower_body(view(s.depth), s.camera, s.pose, s.shape, -1.0).size() == 0);  // disabled

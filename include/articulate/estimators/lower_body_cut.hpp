@@ -7,8 +7,10 @@
 // Distances are along the image direction of the pose's neck -> pelvis axis, from the
 // lower neck. The cut region is
 //  - past the torso's end (the model's torso length plus a margin) and within the
-//    torso's width of that axis: the hips and the legs under them, while hands hanging
-//    beside the hips stay;
+//    torso's half width of that axis, or nearer the axis than a forearm hanging straight
+//    from its shoulder (half the shoulder width less half the forearm's width) if that is
+//    nearer: the hips and the legs under them, while hands hanging beside the hips stay
+//    (for a broad subject the torso's half width reaches the hanging hands);
 //  - past the arms' reach (shoulder drop + upper arm + forearm + the margin), at any
 //    distance from the axis: no hand can be there, and legs spread by walking are.
 
@@ -38,7 +40,8 @@ namespace articulate {
   const point2d across(-dir.y(), dir.x());
   const double limit = (b - a).norm();
   const double reach_limit = (camera.project(reach_end) - a).dot(dir);
-  const double half_width = camera.fx * 0.5 * shape.torso_width / end.z();
+  const double band = std::min(0.5 * shape.torso_width, 0.5 * (shape.shoulder_width - shape.forearm_width));
+  const double half_width = camera.fx * std::max(0.0, band) / end.z();
   image<float> out = to_image(depth);
   bool cut = false;
   for (index_t y = 0; y < depth.height(); ++y)
