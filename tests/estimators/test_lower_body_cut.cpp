@@ -78,6 +78,10 @@ TEST_CASE("cut_lower_body: a broad subject's hanging hand stays, where the torso
     CHECK(s.kept(cut, s.at(below, side * 0.21)));                       // inside the torso's half width
     CHECK(!s.kept(cut, s.at(below, side * (hand_inner_edge - 0.03))));  // the legs
   }
+  // The torso-wide band (the ICP baseline's) cuts the hand's inner half.
+  const image<float> wide = cut_lower_body(view(s.depth), s.camera, s.pose, s.shape, margin, lower_body_band::torso_width);
+  CHECK(!s.kept(wide, s.at(below, hand_inner_edge + 0.01)));
+  CHECK(s.kept(wide, s.at(below, 0.5 * s.shape.torso_width + 0.02)));
 }
 
 TEST_CASE("cut_lower_body: disabled, nothing to cut, body behind the camera") {

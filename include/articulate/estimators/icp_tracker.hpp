@@ -95,7 +95,10 @@ class icp_tracker {
     double farthest = 0;
     for (const auto& j : pose_->joints()) farthest = std::max(farthest, j.z());
     const double d_max = std::min(options_.max_depth, farthest + options_.foreground_margin);
-    const image<float> upper = cut_lower_body(depth_in, camera_, *pose_, options_.shape, options_.lower_body_margin);
+    // The torso-wide band: sparing the hanging hands leaves the outer thighs to the point
+    // matching, which cost the baseline success and accuracy (README, the lower-body cut).
+    const image<float> upper = cut_lower_body(depth_in, camera_, *pose_, options_.shape, options_.lower_body_margin,
+                                              lower_body_band::torso_width);
     const image_view<const float> depth = upper.size() ? image_view<const float>(upper) : depth_in;
     std::vector<Eigen::Vector3d> points;
     const double step = std::max(1.0, options_.grid_step * static_cast<double>(camera_.width) / 176.0);

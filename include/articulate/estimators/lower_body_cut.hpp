@@ -7,10 +7,11 @@
 // Distances are along the image direction of the pose's neck -> pelvis axis, from the
 // lower neck. The cut region is
 //  - past the torso's end (the model's torso length plus a margin) and within the
-//    torso's half width of that axis, or nearer the axis than a forearm hanging straight
-//    from its shoulder (half the shoulder width less half the forearm's width) if that is
-//    nearer: the hips and the legs under them, while hands hanging beside the hips stay
-//    (for a broad subject the torso's half width reaches the hanging hands);
+//    band's half width of that axis: the hips and the legs under them, while hands
+//    hanging beside the hips stay. The band (lower_body_band) is the torso's half width,
+//    or, sparing hanging hands, no wider than the distance from the axis at which a
+//    forearm hanging straight from its shoulder begins (half the shoulder width less half
+//    the forearm's width): for a broad subject the torso's half width reaches the hands;
 //  - past the arms' reach (shoulder drop + upper arm + forearm + the margin), at any
 //    distance from the axis: no hand can be there, and legs spread by walking are.
 
@@ -23,11 +24,18 @@
 
 namespace articulate {
 
+/// The half width of the cut under the torso (see the header comment).
+enum class lower_body_band : unsigned char {
+  torso_width,          ///< the torso's half width
+  spare_hanging_hands,  ///< the torso's, or nearer the axis than a hanging forearm if that is less
+};
+
 /// The frame with the region below `pose`'s torso set to "no measurement" (0); an empty
 /// image when nothing would be cut (or margin < 0: the cut is disabled).
 [[nodiscard]] inline image<float> cut_lower_body(image_view<const float> depth, const pinhole_camera& camera,
                                                  const upper_body_pose& pose, const body_shape& shape,
-                                                 double margin) {
+                                                 double margin,
+                                                 lower_body_band band_kind = lower_body_band::spare_hanging_hands) {
   if (margin < 0) return {};
   const point3d neck = pose.lower_neck;
   const point3d axis = pose.pelvis_offset.norm() > 0 ? point3d(pose.pelvis_offset.normalized()) : point3d::UnitY();
@@ -40,7 +48,9 @@ namespace articulate {
   const point2d across(-dir.y(), dir.x());
   const double limit = (b - a).norm();
   const double reach_limit = (camera.project(reach_end) - a).dot(dir);
-  const double band = std::min(0.5 * shape.torso_width, 0.5 * (shape.shoulder_width - shape.forearm_width));
+  const double band = band_kind == lower_body_band::torso_width
+                          ? 0.5 * shape.torso_width
+                          : std::min(0.5 * shape.torso_width, 0.5 * (shape.shoulder_width - shape.forearm_width));
   const double half_width = camera.fx * std::max(0.0, band) / end.z();
   image<float> out = to_image(depth);
   bool cut = false;
