@@ -51,7 +51,12 @@ void track_frames(benchmark::State& state, unsigned threads, index_t row_step) {
   // The initialisation frame (3x iterations, 4 chains) is not a tracked frame: run it
   // before timing, so every timed frame is tracked from the previous pose.
   (void)tracker.track(image_view<const float>(s.frames[0]));
+  // Then a second's worth of tracked frames untimed: a tracker runs for minutes, and the
+  // first benchmark of a run otherwise pays for the machine's warm-up (it read 3-6 % under
+  // the same configuration measured later in the run).
   std::size_t frame = 1;
+  for (int warm = 0; warm < 100; ++warm, frame = (frame + 1) % s.frames.size())
+    (void)tracker.track(image_view<const float>(s.frames[frame]));
   double detect = 0, mcmc = 0, other = 0, evaluations = 0, pixels = 0;
   for (auto _ : state) {
     const range_frame_result r = tracker.track(image_view<const float>(s.frames[frame]));
