@@ -47,3 +47,10 @@ add_test(NAME track_depth_robustness
                  -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/track-depth-robustness
                  -P ${PROJECT_SOURCE_DIR}/tests/estimators/track_depth_robustness.cmake)
 set_tests_properties(track_depth_robustness PROPERTIES LABELS "estimators;examples")
+
+# The evaluation scripts (evaluate_range.cmake, make_real_motions.cmake) on bad arguments.
+add_test(NAME evaluation_scripts
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/evaluation-scripts
+                 -P ${PROJECT_SOURCE_DIR}/tests/estimators/evaluation_scripts.cmake)
+set_tests_properties(evaluation_scripts PROPERTIES LABELS "estimators;examples")

@@ -1,7 +1,7 @@
 // Tracks the upper body through a depth sequence (chapter 7) and writes joints.csv.
 //
 //   track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt]
-//               [--gt-reset current|previous] [--seed N] [--threads N] [--chains N] [--iterations-scale S] [--row-step K]
+//               [--gt-reset previous|current] [--seed N] [--threads N] [--chains N] [--iterations-scale S] [--row-step K]
 //               [--frame-by-frame] [--quiet]
 //
 // --frame-by-frame finds the pose of every frame on its own (the tracker forgets the
@@ -84,7 +84,7 @@ int main(int argc, char** argv) try {
   const io::command_line cli(argc, argv);
   if (cli.has("help")) {
     std::cout << "usage: track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt] "
-                 "[--gt-reset current|previous] [--seed N] [--threads N] [--chains N] [--iterations-scale S] [--row-step K] [--frame-by-frame] [--quiet]\n"
+                 "[--gt-reset previous|current] [--seed N] [--threads N] [--chains N] [--iterations-scale S] [--row-step K] [--frame-by-frame] [--quiet]\n"
                  "  --row-step K  the likelihood sums every K-th row of a tracked frame (default 2; 1 = every row)\n"
                  "  --gt-reset    icp-gt checks and resets to the previous frame's truth (default) or the current one's\n";
     return 0;

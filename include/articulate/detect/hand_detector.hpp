@@ -67,7 +67,8 @@ struct hand_candidate {
 };
 
 /// Hand candidates: skeleton end points, longest branch first, then close points; none
-/// closer than min_separation to an earlier one. Up to max_closest slots of the
+/// closer than min_separation to an earlier one of its source, nor to an earlier one of
+/// the other source at a depth within same_hand_depth. Up to max_closest slots of the
 /// max_candidates are kept for close points when the frame has them, so a pointing hand
 /// is not crowded out by end points. `exclude` (optional, the frame's size, non-zero =
 /// removed) is applied before either search.
