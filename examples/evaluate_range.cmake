@@ -4,7 +4,8 @@
 # default), icp-gt-current to the current frame's (--gt-reset current).
 #   cmake -DBUILD=build/release [-DSEEDS="1;2;3"] [-DROW_STEP=K] [-DSKIP_ICP=1] [-DDATA=dir]
 #         -P examples/evaluate_range.cmake
-# Writes BUILD/evaluation/<method>.txt (the evaluate tables) and prints them. DATA is a
+# Writes BUILD/evaluation/<method>.txt (the evaluate tables) and prints them, and
+# <method>-frames.csv (every frame's errors and success: evaluate --frames-csv). DATA is a
 # folder of sequences (default: the bundled examples/data/depth; e.g. BUILD/real_motions
 # of make_real_motions.cmake, evaluated into BUILD/evaluation-real_motions); a sequence's
 # category is its name up to the first character that is not a letter. DDMCMC
@@ -88,7 +89,8 @@ foreach(run IN LISTS runs)
     endif()
   endforeach()
   execute_process(COMMAND ${BUILD}/examples/evaluate --list ${list_file} --csv ${OUT}/${tag}.csv
-                          --svg ${OUT}/${tag} OUTPUT_FILE ${OUT}/${tag}.txt RESULT_VARIABLE rc)
+                          --frames-csv ${OUT}/${tag}-frames.csv --svg ${OUT}/${tag} OUTPUT_FILE ${OUT}/${tag}.txt
+                          RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "evaluate ${tag} failed")
   endif()
@@ -96,8 +98,8 @@ foreach(run IN LISTS runs)
   message("== ${tag}\n${table}")
 endforeach()
 if(seed_count GREATER 1)
-  execute_process(COMMAND ${BUILD}/examples/evaluate --list ${pooled_list} OUTPUT_FILE ${OUT}/ddmcmc-all.txt
-                  RESULT_VARIABLE rc)
+  execute_process(COMMAND ${BUILD}/examples/evaluate --list ${pooled_list} --frames-csv ${OUT}/ddmcmc-all-frames.csv
+                  OUTPUT_FILE ${OUT}/ddmcmc-all.txt RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "evaluate ddmcmc-all failed")
   endif()
