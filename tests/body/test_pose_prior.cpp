@@ -114,3 +114,57 @@ TEST_CASE("segment crossing and interior angle helpers") {
   CHECK(detail::interior_angle(Eigen::Vector3d(1, 0, 0), Eigen::Vector3d::Zero(), Eigen::Vector3d(-1, 0, 0)) ==
         doctest::Approx(std::numbers::pi));
 }
+
+TEST_CASE("crossing classes are judged in the body's frontal view: a turned subject's arms pass") {
+  const body_shape s;
+  const pose_prior prior(s);  // crossing_view::body_front
+  const pose_prior thesis(s, pose_prior_options{.crossings = crossing_view::image});
+  const double pi = std::numbers::pi;
+  // Facing the camera, both views agree on every fixture of Fig. 7.6 and on the neutral pose.
+  const upper_body_pose base = neutral_pose(s, 2.0);
+  upper_body_pose crossed = base;
+  crossed.elbow_l = base.shoulder_r() + Eigen::Vector3d(-0.15, 0.1, -0.1);
+  crossed.hand_l = crossed.elbow_l + Eigen::Vector3d(0, 0.28, 0);
+  crossed.elbow_r = base.shoulder_r() + Eigen::Vector3d(0.05, 0.28, 0);
+  for (const upper_body_pose& p : {base, crossed, with_left_arm(base, s, pi - 0.5, pi / 2 - 0.2),
+                                   with_left_arm(base, s, pi - 0.5, pi - 0.45)})
+    CHECK(prior.classify(p, camera) == thesis.classify(p, camera));
+  CHECK(prior.classify(crossed, camera) == impossible_pose::upper_arms_cross);
+
+  // In profile right of the image centre, facing image-left (the shoulder line along the
+  // view ray: the left shoulder 0.18 m farther away, so nearer the image centre).
+  upper_body_pose side = base;
+  side.lower_neck = Eigen::Vector3d(0.4, -0.25, 2.0);
+  side.shoulder_phi = pi / 2;
+  const auto [sl, sr] = side.shoulders();
+  const Eigen::Vector3d down(0, 1, 0), forward(-1, 0, 0);
+  // Walking: the left arm swings back, the right one forward. In the image the upper arms
+  // cross (each starts on the other's side); seen from the body's front both hang down.
+  upper_body_pose walking = side;
+  walking.elbow_l = sl + s.upper_arm_length * (std::cos(0.4) * down - std::sin(0.4) * forward);
+  walking.hand_l = walking.elbow_l + s.forearm_length * (std::cos(0.6) * down - std::sin(0.6) * forward);
+  walking.elbow_r = sr + s.upper_arm_length * (std::cos(0.4) * down + std::sin(0.4) * forward);
+  walking.hand_r = walking.elbow_r + s.forearm_length * (std::cos(0.2) * down + std::sin(0.2) * forward);
+  CHECK(thesis.classify(walking, camera) == impossible_pose::upper_arms_cross);
+  CHECK(prior.classify(walking, camera) == impossible_pose::none);
+  // Carrying: the near (right) upper arm hangs slightly forward, the forearm level in front
+  // (elbow at 90 degrees). In the image the upper arm crosses the torso's axis with a bent
+  // elbow, class (d); from the body's front it hangs at its side.
+  upper_body_pose carrying = side;
+  carrying.elbow_l = sl + s.upper_arm_length * down;
+  carrying.hand_l = carrying.elbow_l + s.forearm_length * forward;
+  carrying.elbow_r = sr + s.upper_arm_length * (std::cos(0.15) * down + std::sin(0.15) * forward);
+  carrying.hand_r = carrying.elbow_r + s.forearm_length * (std::cos(1.72) * down + std::sin(1.72) * forward);
+  CHECK(thesis.classify(carrying, camera) == impossible_pose::arm_folds_over_torso);
+  CHECK(prior.classify(carrying, camera) == impossible_pose::none);
+  // An arm that truly folds across the chest of the turned body is still impossible: the
+  // left elbow crosses to the right side of the body's midline, the forearm folded back.
+  upper_body_pose folded = side;
+  const Eigen::Vector3d across = (sl - sr).normalized();
+  folded.elbow_l = sl + s.upper_arm_length * (std::cos(1.1) * down - std::sin(1.1) * across);
+  folded.hand_l = folded.elbow_l + s.forearm_length * (std::cos(0.3) * down + std::sin(0.3) * across);
+  CHECK(prior.classify(folded, camera) == impossible_pose::arm_folds_over_torso);
+
+  const auto bad = static_cast<crossing_view>(7);
+  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.crossings = bad}), "crossings");
+}

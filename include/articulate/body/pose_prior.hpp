@@ -7,13 +7,20 @@
 // and one term of ours in the same sum, the shoulder line's drop d below the lower neck
 // against the subject's (body_shape::shoulder_drop), with the same sigma;
 //
-// with zero probability for the impossible classes of Fig. 7.6, judged on the pose's
-// projection as the thesis does (a) to (d):
+// with zero probability for the impossible classes of Fig. 7.6:
 //   (a) the top of the head falls below the lower neck;
 //   (b) the upper arms cross;
 //   (c) an elbow points up: above both its shoulder and its hand;
 //   (d) an upper arm crosses the torso and forms an angle under 135 degrees with its
 //       forearm (the arm folds down across the body).
+// The thesis judges all four on the pose's projection. That is right for a subject
+// facing the camera, and wrong for one turned sideways: seen in profile, a hanging upper
+// arm lies across the torso's axis and the two upper arms swinging back and forth
+// cross, so (b) and (d) forbid a walking or carrying person's true pose (in 56 and 72
+// of 400 frames of the real walking and carrying motions). By default (b) and (d) are
+// therefore judged in the body's own frontal view: the orthographic projection onto
+// the plane of the torso axis and the shoulder line, which is the image for a subject
+// facing the camera (crossing_view::body_front; crossing_view::image is the thesis').
 // Everything is returned as a log value; an impossible pose gets -infinity, so an MH
 // chain never accepts it (exp(-inf) = 0 in eq. 7.2).
 
@@ -42,6 +49,12 @@ enum class impossible_pose : unsigned char {
   arm_folds_over_torso  ///< Fig. 7.6(d)
 };
 
+/// Where Fig. 7.6 (b) and (d), the crossing classes, are judged.
+enum class crossing_view : unsigned char {
+  body_front,  ///< the body's frontal plane (torso axis and shoulder line), seen from the front
+  image        ///< the camera image, as the thesis does
+};
+
 struct pose_prior_options {
   /// sigma of eq. 7.11 in metres. The thesis gives no value; 3 cm lets lengths follow
   /// a subject within a few centimetres of the model while keeping limbs from
@@ -53,6 +66,8 @@ struct pose_prior_options {
   /// image-down axis) above both shoulder and hand to count as "pointing up", so a
   /// level arm with measurement noise is not rejected.
   double elbow_up_margin = 0.04;
+  /// Where the crossing classes (b) and (d) are judged (see the header comment).
+  crossing_view crossings = crossing_view::body_front;
 
   void validate(std::string_view where = "articulate::pose_prior_options") const {
     require(std::isfinite(length_sigma) && length_sigma > 0, where, "length_sigma",
@@ -62,6 +77,9 @@ struct pose_prior_options {
             where, "min_crossing_elbow_angle", "must be in [0, pi]", min_crossing_elbow_angle);
     require(std::isfinite(elbow_up_margin) && elbow_up_margin >= 0, where, "elbow_up_margin",
             "must be finite and >= 0", elbow_up_margin);
+    require(crossings == crossing_view::body_front || crossings == crossing_view::image, where,
+            "crossings", "must be crossing_view::body_front or crossing_view::image",
+            static_cast<int>(crossings));
   }
 };
 
@@ -153,13 +171,15 @@ class pose_prior {
     for (std::size_t i = 0; i < joint_count; ++i) projected[i] = camera.project(j[i]);
     auto uv = [&](joint a) -> const point2d& { return projected[index_of(a)]; };
     auto at = [&](joint a) -> const Eigen::Vector3d& { return j[index_of(a)]; };
+    const std::array<point2d, joint_count> crossing_points = crossing_projection(j, projected);
+    auto seen = [&](joint a) -> const point2d& { return crossing_points[index_of(a)]; };
 
     // (a) image y grows downwards: "below" is a larger y.
     if (uv(joint::top_head).y() > uv(joint::lower_neck).y())
       return impossible_pose::head_below_neck;
     // (b)
-    if (detail::segments_cross(uv(joint::shoulder_l), uv(joint::elbow_l), uv(joint::shoulder_r),
-                               uv(joint::elbow_r)))
+    if (detail::segments_cross(seen(joint::shoulder_l), seen(joint::elbow_l), seen(joint::shoulder_r),
+                               seen(joint::elbow_r)))
       return impossible_pose::upper_arms_cross;
     const joint shoulders[2] = {joint::shoulder_l, joint::shoulder_r};
     const joint elbows[2] = {joint::elbow_l, joint::elbow_r};
@@ -173,13 +193,35 @@ class pose_prior {
         return impossible_pose::elbow_points_up;
       // (d) the upper arm's projection crosses the torso axis (neck - pelvis) and the
       // elbow bends under the limit.
-      if (detail::segments_cross(uv(shoulders[side]), uv(elbows[side]), uv(joint::lower_neck),
-                                 uv(joint::pelvis)) &&
+      if (detail::segments_cross(seen(shoulders[side]), seen(elbows[side]), seen(joint::lower_neck),
+                                 seen(joint::pelvis)) &&
           detail::interior_angle(at(shoulders[side]), at(elbows[side]), at(hands[side])) <
               options_.min_crossing_elbow_angle)
         return impossible_pose::arm_folds_over_torso;
     }
     return impossible_pose::none;
+  }
+
+  // The joints as the crossing classes see them: the image points, or the orthographic
+  // projection onto the body's frontal plane, in coordinates (along the shoulder line
+  // made perpendicular to the torso axis, along the torso axis). A pose without a
+  // torso direction or with the shoulder line along it has no frontal plane and is
+  // judged in the image.
+  [[nodiscard]] std::array<point2d, joint_count> crossing_projection(
+      const joint_positions& j, const std::array<point2d, joint_count>& image) const {
+    if (options_.crossings == crossing_view::image) return image;
+    const Eigen::Vector3d axis = j[index_of(joint::pelvis)] - j[index_of(joint::lower_neck)];
+    const double length = axis.norm();
+    if (!(length > 1e-9)) return image;
+    const Eigen::Vector3d down = axis / length;
+    Eigen::Vector3d across = j[index_of(joint::shoulder_l)] - j[index_of(joint::shoulder_r)];
+    across -= across.dot(down) * down;
+    const double width = across.norm();
+    if (!(width > 1e-9)) return image;
+    across /= width;
+    std::array<point2d, joint_count> front;
+    for (std::size_t i = 0; i < joint_count; ++i) front[i] = point2d(j[i].dot(across), j[i].dot(down));
+    return front;
   }
 
   body_shape shape_;
