@@ -45,6 +45,7 @@ body_shape cylinder_shape(const sim::subject_shape& s) {
   b.head_width = 2 * s.head_half_width;
   b.head_length = s.neck_length + s.head_height;
   b.torso_width = 2 * s.torso_half_width;
+  b.torso_depth = 2 * s.torso_half_depth;
   b.torso_length = s.torso_length;
   b.shoulder_width = s.shoulder_width;
   b.upper_arm_width = 2 * s.upper_arm_radius;

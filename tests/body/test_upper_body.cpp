@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 using namespace articulate;
 
@@ -103,4 +104,64 @@ TEST_CASE("upper_body: bad input throws naming the parameter") {
   body_shape s;
   s.set_widths(Eigen::Vector4d(0.2, 0.3, 0.11, 0.09));
   CHECK(s.widths_vector() == Eigen::Vector4d(0.2, 0.3, 0.11, 0.09));
+}
+
+TEST_CASE("torso_half_width_seen: the elliptic section's support, against sampling its rim") {
+  const body_shape shape;  // torso 0.32 wide, 0.20 deep
+  const double a = 0.5 * shape.torso_width, b = 0.5 * shape.torso_depth;
+  // Facing the camera: the full half width; turned sideways (the shoulder line along the
+  // view ray): half the depth; a round torso (the thesis') never changes.
+  upper_body_pose p = neutral_pose(shape, 2.0);
+  p.lower_neck.x() = 0;
+  CHECK(torso_half_width_seen(p, shape) == doctest::Approx(a));
+  p.shoulder_phi = std::numbers::pi / 2;
+  CHECK(torso_half_width_seen(p, shape) == doctest::Approx(b));
+  p.shoulder_phi = std::numbers::pi / 4;
+  CHECK(torso_half_width_seen(p, shape) == doctest::Approx(std::sqrt(0.5 * (a * a + b * b))));
+  body_shape round = shape;
+  round.torso_depth = round.torso_width;
+  CHECK(torso_half_width_seen(p, round) == a);
+
+  // Random torsos anywhere in view: the largest sideways offset of the rim's points
+  // (the orthographic silhouette half width along n = axis x view ray) by brute force.
+  random_engine g(31);
+  for (int k = 0; k < 200; ++k) {
+    upper_body_pose q = random_pose(g);
+    q.lower_neck += Eigen::Vector3d(uniform(g, -0.5, 0.5), uniform(g, -0.5, 0.5), 0);
+    q.shoulder_theta = uniform(g, -0.4, 0.4);
+    q.shoulder_phi = uniform(g, -1.6, 1.6);
+    const Eigen::Vector3d axis = q.pelvis_offset.normalized();
+    const auto [sl, sr] = q.shoulders();
+    Eigen::Vector3d across = sl - sr;
+    across = (across - across.dot(axis) * axis).normalized();
+    const Eigen::Vector3d front = axis.cross(across);
+    const Eigen::Vector3d n = axis.cross(q.lower_neck + 0.5 * q.pelvis_offset).normalized();
+    double widest = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const double t = 2 * std::numbers::pi * i / 20000.0;
+      widest = std::max(widest, (a * std::cos(t) * across + b * std::sin(t) * front).dot(n));
+    }
+    INFO("k=", k);
+    CHECK(torso_half_width_seen(q, shape) == doctest::Approx(widest).epsilon(1e-6));
+  }
+
+  // No torso axis: facing the camera by convention. Bad input throws naming it.
+  upper_body_pose none = p;
+  none.pelvis_offset.setZero();
+  CHECK(torso_half_width_seen(none, shape) == a);
+  body_shape bad = shape;
+  bad.torso_depth = 0;
+  CHECK_THROWS_NAMING(torso_half_width_seen(p, bad), "torso_depth");
+  bad = shape;
+  bad.torso_width = std::nan("");
+  CHECK_THROWS_NAMING(torso_half_width_seen(p, bad), "torso_width");
+  upper_body_pose broken = p;
+  broken.shoulder_phi = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_NAMING(torso_half_width_seen(broken, shape), "shoulder_phi");
+  broken = p;
+  broken.pelvis_offset.y() = std::nan("");
+  CHECK_THROWS_NAMING(torso_half_width_seen(broken, shape), "pelvis_offset");
+  body_shape flat = shape;
+  flat.torso_depth = -0.2;
+  CHECK_THROWS_NAMING(flat.validate(), "torso_depth");
 }

@@ -368,6 +368,41 @@ TEST_CASE("cylinder_renderer: behind the camera and clipping at the near plane")
   CHECK(drawn > 0);
 }
 
+TEST_CASE("cylinder_renderer: the torso is as wide as its elliptic section looks from the camera") {
+  // A torso at 2 m on the optical axis, its shoulder line turned out of the image plane
+  // by phi: its middle row spans 2 f r / z pixels for the seen half width r (exact for
+  // the orthographic silhouette; perspective adds under a pixel here), from 0.16 m
+  // facing the camera down to 0.10 m in profile. A round torso never changes.
+  const pinhole_camera cam = pinhole_camera::from_horizontal_fov(176, 144, 47.5 * pi / 180);
+  const cylinder_renderer renderer;
+  image<float> depth(cam.height, cam.width);
+  upper_body body;
+  body.pose = neutral_pose(body.shape, 2.0);
+  body.pose.lower_neck = Eigen::Vector3d(0, -0.275, 2.0);  // the torso's middle on the axis
+  const auto torso_row_width = [&](const upper_body& b) {
+    const auto parts = renderer.project(b, cam);
+    depth.setConstant(no_model_depth);
+    cylinder_renderer::draw(parts[static_cast<std::size_t>(body_part::torso)], view(depth),
+                            rect{0, 0, cam.width, cam.height});
+    const auto row = static_cast<index_t>(std::lround(cam.cy));
+    index_t n = 0;
+    for (index_t x = 0; x < cam.width; ++x) n += has_depth(depth(row, x)) ? 1 : 0;
+    return static_cast<double>(n);
+  };
+  upper_body round = body;
+  round.shape.torso_depth = round.shape.torso_width;
+  const double facing = torso_row_width(body);
+  CHECK(std::fabs(facing - 2 * cam.fx * 0.16 / 2.0) <= 1.5);
+  for (const double phi : {pi / 6, pi / 4, pi / 3, pi / 2}) {
+    body.pose.shoulder_phi = round.pose.shoulder_phi = phi;
+    const double r = torso_half_width_seen(body.pose, body.shape);
+    INFO("phi=", phi, " r=", r);
+    CHECK(std::fabs(torso_row_width(body) - 2 * cam.fx * r / 2.0) <= 1.5);
+    CHECK(torso_row_width(round) == facing);
+  }
+  CHECK(torso_row_width(body) <= 2 * cam.fx * 0.10 / 2.0 + 1.5);  // in profile: the chest's depth
+}
+
 TEST_CASE("cylinder_renderer: bad input throws naming the parameter") {
   const pinhole_camera cam = pinhole_camera::from_horizontal_fov(176, 144, 47.5 * pi / 180);
   const cylinder_renderer renderer;

@@ -17,6 +17,9 @@
 //  - cylinders for head (top_head-lower_neck), torso (lower_neck-pelvis), upper arms
 //    (shoulder-elbow) and forearms (elbow-hand) have fixed widths (body_shape) and
 //    lengths that follow the joints.
+//  - the torso, unlike the thesis' round one, is an elliptic cylinder: torso_width across
+//    the shoulder line, torso_depth front to back, so a subject turned sideways shows its
+//    narrow side (torso_half_width_seen). torso_depth = torso_width is the thesis' model.
 //
 // The flat parameter vector (25 numbers) is ordered by the parameter groups of the
 // MCMC schedule of sec. 7.3.5: head/torso/shoulders, left arm, right arm. Chapter 8
@@ -26,7 +29,9 @@
 #include <articulate/core/joints.hpp>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -43,6 +48,9 @@ namespace articulate {
 struct body_shape {
   double head_width = 0.18;
   double torso_width = 0.32;
+  /// Chest depth, front to back: the torso's width seen in profile. Not a cylinder
+  /// width of the thesis (its torso is round, torso_depth = torso_width).
+  double torso_depth = 0.20;
   double upper_arm_width = 0.10;
   double forearm_width = 0.08;
 
@@ -71,9 +79,10 @@ struct body_shape {
   /// Throws articulate::invalid_argument naming the first width or length that is not
   /// finite and > 0, or shoulder_drop outside [0, torso_length).
   void validate(std::string_view where = "articulate::body_shape") const {
-    const std::array<std::pair<std::string_view, double>, 9> fields = {{
+    const std::array<std::pair<std::string_view, double>, 10> fields = {{
         {"head_width", head_width},
         {"torso_width", torso_width},
+        {"torso_depth", torso_depth},
         {"upper_arm_width", upper_arm_width},
         {"forearm_width", forearm_width},
         {"head_length", head_length},
@@ -258,6 +267,38 @@ struct parameter_range {
   p.elbow_r = v.segment<3>(19);
   p.hand_r = v.segment<3>(22);
   return p;
+}
+
+/// Half the width of the torso's silhouette seen from the camera centre (the origin):
+/// the support of its elliptic cross-section (half axes torso_width / 2 along the
+/// shoulder line, torso_depth / 2 front to back) in the image's sideways direction
+/// n = axis x (view ray to the torso's middle),
+///   r = sqrt(a^2 cos^2 alpha + b^2 sin^2 alpha),  cos alpha = n . shoulder line,
+/// the shoulder line taken perpendicular to the torso axis. A pose without a torso axis,
+/// with the axis along the view ray or with the shoulder line along the axis has no
+/// such direction: its torso counts as facing the camera (r = a). Throws naming the
+/// parameter for a torso width or depth that is not finite and > 0, or a non-finite
+/// torso or shoulder parameter.
+[[nodiscard]] inline double torso_half_width_seen(const upper_body_pose& p, const body_shape& s) {
+  constexpr std::string_view where = "articulate::torso_half_width_seen";
+  const double a = 0.5 * s.torso_width, b = 0.5 * s.torso_depth;
+  require(std::isfinite(a) && a > 0, where, "torso_width", "must be finite and > 0", s.torso_width);
+  require(std::isfinite(b) && b > 0, where, "torso_depth", "must be finite and > 0", s.torso_depth);
+  if (!(p.lower_neck.allFinite() && p.pelvis_offset.allFinite() && std::isfinite(p.shoulder_separation) &&
+        std::isfinite(p.shoulder_theta) && std::isfinite(p.shoulder_phi) && std::isfinite(p.shoulder_drop)))
+    p.validate(where);  // names the first non-finite one
+  if (a == b) return a;
+  const double length = p.pelvis_offset.norm();
+  if (!(length > 1e-9)) return a;
+  const Eigen::Vector3d axis = p.pelvis_offset / length;
+  const Eigen::Vector3d sideways = axis.cross(p.lower_neck + 0.5 * p.pelvis_offset);
+  const auto [sl, sr] = p.shoulders();
+  Eigen::Vector3d across = sl - sr;
+  across -= across.dot(axis) * axis;
+  const double ns = sideways.norm(), na = across.norm();
+  if (!(ns > 1e-9) || !(na > 1e-9)) return a;
+  const double c = sideways.dot(across) / (ns * na);
+  return std::sqrt(a * a * c * c + b * b * std::max(0.0, 1.0 - c * c));
 }
 
 /// A pose at distance `z` metres, facing the camera, arms hanging slightly out, with the

@@ -2,9 +2,10 @@
 // The default renderer of sec. 7.2 / Fig. 7.1 for the chapter-7 upper body.
 //
 // Each cylinder (head, torso, upper arms, forearms; fixed width, length following the
-// joints) is drawn as the planar quad between its two occluding boundary segments,
-// split into two triangles (raster.hpp: exact fill rule, no cracks, no overlap). The
-// boundary segments are the exact tangent lines seen from the camera centre: for an
+// joints; the torso as wide as its elliptic section looks from the camera,
+// torso_half_width_seen in upper_body.hpp) is drawn as the planar quad between its two
+// occluding boundary segments, split into two triangles (raster.hpp: exact fill rule,
+// no cracks, no overlap). The boundary segments are the exact tangent lines seen from the camera centre: for an
 // axis at distance D from the centre, the tangent points are shifted r^2/D towards the
 // camera and r sqrt(1 - r^2/D^2) sideways. Both lines lie in the plane e1 . P = D - r^2/D
 // (e1 the unit vector from the centre to the axis, perpendicular to it), so depth is
@@ -219,7 +220,9 @@ class cylinder_renderer {
     };
     const Eigen::Vector3d top = p.top_head(), pelvis = p.pelvis();
     make(0, top, &p.lower_neck, 0.5 * s.head_width);
-    make(1, p.lower_neck, &pelvis, 0.5 * s.torso_width);
+    // The torso's width in whole millimetres: a small shoulder move that leaves it within
+    // a millimetre (a twentieth of a pixel at 2 m) reuses the torso instead of redrawing it.
+    make(1, p.lower_neck, &pelvis, std::max(0.001, 0.001 * std::round(1000.0 * torso_half_width_seen(p, s))));
     make(2, sl, &p.elbow_l, 0.5 * s.upper_arm_width);
     make(3, sr, &p.elbow_r, 0.5 * s.upper_arm_width);
     make(4, p.elbow_l, &p.hand_l, 0.5 * s.forearm_width);
