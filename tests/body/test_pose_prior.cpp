@@ -29,7 +29,9 @@ TEST_CASE("limb term is 0 at the model's lengths and Gaussian around them") {
   const upper_body_pose neutral = neutral_pose(shape, 2.0);
   CHECK(prior.log_limb_term(neutral) == doctest::Approx(0.0).epsilon(1e-12));
   CHECK(prior.classify(neutral, camera) == impossible_pose::none);
-  CHECK(prior.log_prior(neutral, camera) == doctest::Approx(0.0).epsilon(1e-12));
+  CHECK(prior.log_prior(neutral, camera) ==
+        doctest::Approx(prior.log_limb_term(neutral) + prior.log_hanging_term(neutral)));
+  CHECK(prior.log_hanging_term(neutral) < 0);  // its arms hang 0.35 rad out
   // Stretch the left forearm by 6 cm: one term of (0.06)^2 / (2 * 0.03^2) = 2.
   upper_body_pose stretched = neutral;
   stretched.hand_l = neutral.elbow_l + (neutral.hand_l - neutral.elbow_l) * ((shape.forearm_length + 0.06) / shape.forearm_length);
@@ -99,6 +101,9 @@ TEST_CASE("a joint behind the camera is impossible; bad options throw") {
   CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.length_sigma = std::nan("")}), "length_sigma");
   CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.min_crossing_elbow_angle = 4.0}), "min_crossing_elbow_angle");
   CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.elbow_up_margin = -1}), "elbow_up_margin");
+  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.hanging_upper_arm_weight = -1}), "hanging_upper_arm_weight");
+  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.hanging_forearm_weight = std::nan("")}),
+                      "hanging_forearm_weight");
   body_shape bad = s;
   bad.forearm_length = 0;
   CHECK_THROWS_NAMING(pose_prior(bad), "forearm_length");
@@ -167,4 +172,39 @@ TEST_CASE("crossing classes are judged in the body's frontal view: a turned subj
 
   const auto bad = static_cast<crossing_view>(7);
   CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.crossings = bad}), "crossings");
+}
+
+TEST_CASE("hanging-arm term: w (1 - cos) per segment from the torso's down direction") {
+  const body_shape s;
+  const pose_prior prior(s);  // weights 4 (upper arm) and 2 (forearm)
+  const double pi = std::numbers::pi;
+  upper_body_pose p = neutral_pose(s, 2.0);
+  // Every segment straight down the torso: nothing to pay.
+  p = with_left_arm(p, s, pi / 2, pi / 2);
+  const auto [sl, sr] = p.shoulders();
+  p.elbow_r = sr + s.upper_arm_length * Eigen::Vector3d(0, 1, 0);
+  p.hand_r = p.elbow_r + s.forearm_length * Eigen::Vector3d(0, 1, 0);
+  CHECK(prior.log_hanging_term(p) == doctest::Approx(0.0).scale(1));
+  // Left upper arm horizontal, forearm down: 4 (1 - 0). Both segments straight up: 4 * 2 + 2 * 2.
+  CHECK(prior.log_hanging_term(with_left_arm(p, s, 0.0, pi / 2)) == doctest::Approx(-4.0));
+  CHECK(prior.log_hanging_term(with_left_arm(p, s, -pi / 2, -pi / 2)) == doctest::Approx(-12.0));
+  // Forearm pointing at the camera (along +z): perpendicular to the torso, 2.
+  upper_body_pose pointing = p;
+  pointing.hand_l = pointing.elbow_l + s.forearm_length * Eigen::Vector3d(0, 0, -1);
+  CHECK(prior.log_hanging_term(pointing) == doctest::Approx(-2.0));
+  // Measured from the torso, not the image: a torso leaning 90 degrees makes the
+  // image-vertical arms horizontal to it.
+  upper_body_pose leaning = p;
+  leaning.pelvis_offset = Eigen::Vector3d(s.torso_length, 0, 0);
+  const auto [ll, lr] = leaning.shoulders();
+  leaning.elbow_l = ll + s.upper_arm_length * Eigen::Vector3d(0, 1, 0);
+  leaning.hand_l = leaning.elbow_l + s.forearm_length * Eigen::Vector3d(0, 1, 0);
+  leaning.elbow_r = lr + s.upper_arm_length * Eigen::Vector3d(0, 1, 0);
+  leaning.hand_r = leaning.elbow_r + s.forearm_length * Eigen::Vector3d(0, 1, 0);
+  CHECK(prior.log_hanging_term(leaning) == doctest::Approx(-12.0));
+  // Off (the thesis' prior) and the log_prior sum.
+  const pose_prior off(s, pose_prior_options{.hanging_upper_arm_weight = 0, .hanging_forearm_weight = 0});
+  CHECK(off.log_hanging_term(with_left_arm(p, s, -pi / 2, -pi / 2)) == 0.0);
+  const upper_body_pose raised = with_left_arm(p, s, -pi / 2, -pi / 2);
+  CHECK(prior.log_prior(raised, camera) - off.log_prior(raised, camera) == doctest::Approx(-12.0));
 }
