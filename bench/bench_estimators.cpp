@@ -4,7 +4,7 @@
 // threads:1 runs one chain of 4200 iterations; threads:2 runs two chains of 2100 on two
 // threads (the same number of evaluations per frame, split across cores). Results of a
 // given configuration never depend on the thread count (tests/estimators). Both use the
-// default options, whose likelihood sums every 2nd row (likelihood_row_step);
+// default options, whose likelihood sums every 3rd row (likelihood_row_step);
 // BM_range_tracker_row_step/176x144/row_step:k runs one chain with every k-th row
 // (k = 1: every row, eq. 7.3 as the thesis sums it).
 #include <articulate/core/execution.hpp>

@@ -86,7 +86,7 @@ int main(int argc, char** argv) try {
   if (cli.has("help")) {
     std::cout << "usage: track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt] "
                  "[--gt-reset previous|current] [--seed N] [--threads N] [--chains N] [--iterations-scale S] [--row-step K] [--frame-by-frame] [--quiet]\n"
-                 "  --row-step K  the likelihood sums every K-th row of a tracked frame (default 2; 1 = every row)\n"
+                 "  --row-step K  the likelihood sums every K-th row of a tracked frame (default 3; 1 = every row)\n"
                  "  --gt-reset    icp-gt checks and resets to the previous frame's truth (default) or the current one's\n";
     return 0;
   }

@@ -113,9 +113,10 @@ struct range_tracker_options {
   /// pinhole_camera::sampled_rows), each sampled pixel weighing k pixels: the proposals
   /// render and score 1/k of the pixels. Neighbouring rows' errors are strongly correlated
   /// (the reason the default likelihood weighs a pixel at 1/10), so a sample loses little:
-  /// see the README's measurement. 1 = every pixel, as the thesis sums eq. 7.3. Frames
+  /// 1, 2 and 3 score the same on the bundled and the real-motion evaluations (README),
+  /// and 3 is the fastest of them. 1 = every pixel, as the thesis sums eq. 7.3. Frames
   /// with fewer than k rows use every row.
-  index_t likelihood_row_step = 2;
+  index_t likelihood_row_step = 3;
   /// The same for a frame without a previous pose: initialisation searches far from the
   /// answer, where a sampled likelihood failed more often (README), and it is rare.
   index_t initial_likelihood_row_step = 1;
