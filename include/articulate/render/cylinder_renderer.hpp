@@ -5,13 +5,13 @@
 // joints; the torso as wide as its elliptic section looks from the camera,
 // torso_half_width_seen in upper_body.hpp) is drawn as the planar quad between its two
 // occluding boundary segments, split into two triangles (raster.hpp: exact fill rule,
-// no cracks, no overlap). The boundary segments are the exact tangent lines seen from the camera centre: for an
-// axis at distance D from the centre, the tangent points are shifted r^2/D towards the
-// camera and r sqrt(1 - r^2/D^2) sideways. Both lines lie in the plane e1 . P = D - r^2/D
-// (e1 the unit vector from the centre to the axis, perpendicular to it), so depth is
-// interpolated perspective-correctly: 1/z is affine in (x, y) on that plane, and is
-// clamped to the quad's vertex depths. The rendered depth is that plane's, at most r
-// behind the cylinder's front surface.
+// no cracks, no overlap). The boundary segments are the exact tangent lines seen from
+// the camera centre: for an axis at distance D from the centre, the tangent points are
+// shifted r^2/D towards the camera and r sqrt(1 - r^2/D^2) sideways. Both lines lie in
+// the plane e1 . P = D - r^2/D (e1 the unit vector from the centre to the axis,
+// perpendicular to it), so depth is interpolated perspective-correctly: 1/z is affine in
+// (x, y) on that plane, and is clamped to the quad's vertex depths. The rendered depth
+// is that plane's, at most r behind the cylinder's front surface.
 //
 // Hands are squares at the hand joint's single depth sized by the projected forearm
 // width: the exact image bounding box of the sphere of the forearm's radius at the hand
@@ -221,7 +221,8 @@ class cylinder_renderer {
     const Eigen::Vector3d top = p.top_head(), pelvis = p.pelvis();
     make(0, top, &p.lower_neck, 0.5 * s.head_width);
     // The torso's width in whole millimetres: a small shoulder move that leaves it within
-    // a millimetre (a twentieth of a pixel at 2 m) reuses the torso instead of redrawing it.
+    // a millimetre (a tenth of a pixel at 2 m and 176x144) reuses the torso instead of
+    // redrawing it.
     make(1, p.lower_neck, &pelvis, std::max(0.001, 0.001 * std::round(1000.0 * torso_half_width_seen(p, s))));
     make(2, sl, &p.elbow_l, 0.5 * s.upper_arm_width);
     make(3, sr, &p.elbow_r, 0.5 * s.upper_arm_width);
