@@ -4,13 +4,18 @@
 // (Fig. 8.4); optional CSV and SVG plots. Run with --help for the options.
 
 #include "common/cli.hpp"
+#include "common/pnm.hpp"
 #include "common/sequence_io.hpp"
 #include "common/svg.hpp"
 
 #include <articulate/eval/joint_rows.hpp>
 #include <articulate/eval/sequence_evaluation.hpp>
 #include <articulate/eval/tables.hpp>
+#include <articulate/eval/truth_visibility.hpp>
+#include <articulate/render/depth_conversion.hpp>
 
+#include <algorithm>
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -18,6 +23,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -49,6 +55,11 @@ Compares an estimate joints.csv with the ground truth joints.csv (DESIGN.md sec.
                      scaled with the image width: 15 * width / 176
   --csv FILE         per-joint statistics per category and ALL, as CSV
   --frames-csv FILE  per-frame errors and status, as CSV
+  --visibility       split the success by what the sensor saw of each true pose, from the
+                     depth frames next to the truth (SEQ/depth/NNNNNN.pgm, millimetres):
+                     visible, hidden (a joint over 12 cm behind the nearest depth within a
+                     pixel) or outside (a joint outside the image); tables per class and
+                     per category, and a visibility column in --frames-csv
   --svg PREFIX       plots: PREFIX-frames.svg (largest and mean joint error per frame,
                      failed frames marked), PREFIX-joints.svg (mean error per joint),
                      PREFIX-success.svg (success rate per category or sequence)
@@ -76,7 +87,11 @@ struct evaluated {
   entry what;
   evaluation_result result;
   index_t width = 0;
+  std::vector<truth_visibility> visibility;  ///< per result frame, with --visibility
 };
+
+/// Success per truth_visibility class (visible, hidden, outside).
+using visibility_counts = std::array<rate_counter, 3>;
 
 std::string fixed(std::optional<double> v, int decimals) {
   if (!v) return "-";
@@ -140,7 +155,7 @@ pose_sequence read_poses(const std::string& path) {
 }
 
 evaluated run(const entry& e, const io::command_line& cli, const evaluation_options& options) {
-  evaluated out{e, {}, 0};
+  evaluated out{e, {}, 0, {}};
   const pose_sequence truth = read_poses(e.truth);
   if (truth.empty()) throw std::runtime_error("'" + e.truth + "': the truth has no frames");
   const pose_sequence estimate = read_poses(e.estimate);
@@ -163,7 +178,39 @@ evaluated run(const entry& e, const io::command_line& cli, const evaluation_opti
   } catch (const std::invalid_argument& x) {
     throw std::runtime_error("'" + e.truth + "' vs '" + e.estimate + "': " + x.what());
   }
+  if (cli.has("visibility")) {
+    const std::string sequence = fs::path(e.truth).parent_path().string();
+    for (const frame_evaluation& f : out.result.frames) {
+      const std::string path = io::frame_path(sequence, "depth", f.frame, ".pgm");
+      if (!fs::exists(path)) throw std::runtime_error("'" + path + "': no such file (--visibility reads the depth frames)");
+      const image<std::uint16_t> millimetres = io::read_pgm(path);
+      const image<float> depth = depth_from_millimetres(view(millimetres));
+      out.visibility.push_back(classify_truth_visibility(truth.at(f.frame), view(depth)));
+    }
+  }
   return out;
+}
+
+visibility_counts count_by_visibility(const evaluated& ev) {
+  visibility_counts c{};
+  for (std::size_t i = 0; i < ev.visibility.size(); ++i)
+    c[static_cast<std::size_t>(ev.visibility[i])].add(ev.result.frames[i].success);
+  return c;
+}
+
+void print_visibility_table(std::ostream& out, const std::vector<std::pair<std::string, visibility_counts>>& rows) {
+  out << "\nper truth visibility (success, frames in brackets; in view = visible + hidden):\n" << std::left
+      << std::setw(14) << "category" << std::right;
+  for (const char* name : {"visible", "hidden", "outside", "in view"}) out << std::setw(16) << name;
+  out << '\n';
+  const auto cell = [](const rate_counter& r) { return fixed(r.rate(), 3) + " (" + std::to_string(r.trials) + ")"; };
+  for (const auto& [name, c] : rows) {
+    rate_counter in_view = c[0];
+    in_view += c[1];
+    out << std::left << std::setw(14) << name << std::right;
+    for (const rate_counter& r : {c[0], c[1], c[2], in_view}) out << std::setw(16) << cell(r);
+    out << '\n';
+  }
 }
 
 void print_counts(std::ostream& out, const evaluated& ev) {
@@ -263,16 +310,17 @@ void write_frames_csv(const std::string& path, const std::vector<evaluated>& run
   for (const auto name : joint_names) out << ',' << name << "_px";
   for (const auto name : joint_names) out << ',' << name << "_depth_m";
   for (const auto name : joint_names) out << ',' << name << "_world_m";
-  out << '\n' << std::setprecision(7);
+  out << ",visibility\n" << std::setprecision(7);
   const auto value = [](double v) { return std::isfinite(v) ? csv_value(v) : std::string(std::isinf(v) ? "inf" : "nan"); };
   for (const auto& ev : runs)
-    for (const auto& f : ev.result.frames) {
+    for (std::size_t i = 0; i < ev.result.frames.size(); ++i) {
+      const frame_evaluation& f = ev.result.frames[i];
       out << ev.what.label << ',' << f.frame << ',' << name_of(f.status) << ',' << (f.success ? 1 : 0) << ','
           << value(f.max_image_px) << ',' << value(f.mean_image_px);
       for (const double v : f.image_px) out << ',' << value(v);
       for (const double v : f.depth_m) out << ',' << value(v);
       for (const double v : f.world_m) out << ',' << value(v);
-      out << '\n';
+      out << ',' << (i < ev.visibility.size() ? name_of(ev.visibility[i]) : std::string_view("-")) << '\n';
     }
   if (!out) throw std::runtime_error("'" + path + "': write failed");
 }
@@ -412,6 +460,23 @@ int main(int argc, char** argv) {
     print_joint_table(std::cout, all);
     if (by_category) print_category_table(std::cout, table);
     if (by_subject) print_matrix(std::cout, matrix);
+    if (cli.has("visibility")) {
+      std::vector<std::pair<std::string, visibility_counts>> rows;
+      visibility_counts total{};
+      for (const auto& ev : runs) {
+        const visibility_counts c = count_by_visibility(ev);
+        const std::string name = ev.what.category.empty() ? std::string("(none)") : ev.what.category;
+        auto row = std::find_if(rows.begin(), rows.end(), [&](const auto& r) { return r.first == name; });
+        if (row == rows.end()) row = rows.insert(rows.end(), {name, visibility_counts{}});
+        for (std::size_t k = 0; k < 3; ++k) {
+          row->second[k] += c[k];
+          total[k] += c[k];
+        }
+      }
+      std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      if (rows.size() > 1) rows.emplace_back("ALL", total);
+      print_visibility_table(std::cout, rows);
+    }
 
     if (cli.has("csv")) write_summary_csv(cli.get("csv"), by_category ? &table : nullptr, all);
     if (cli.has("frames-csv")) write_frames_csv(cli.get("frames-csv"), runs);

@@ -4,7 +4,8 @@
 # default), icp-gt-current to the current frame's (--gt-reset current).
 #   cmake -DBUILD=build/release [-DSEEDS="1;2;3"] [-DROW_STEP=K] [-DSKIP_ICP=1] [-DDATA=dir]
 #         -P examples/evaluate_range.cmake
-# Writes BUILD/evaluation/<method>.txt (the evaluate tables) and prints them, and
+# Writes BUILD/evaluation/<method>.txt (the evaluate tables, with the success split by
+# what the sensor saw of each true pose: evaluate --visibility) and prints them, and
 # <method>-frames.csv (every frame's errors and success: evaluate --frames-csv). DATA is a
 # folder of sequences (default: the bundled examples/data/depth; e.g. BUILD/real_motions
 # of make_real_motions.cmake, evaluated into BUILD/evaluation-real_motions); a sequence's
@@ -88,7 +89,7 @@ foreach(run IN LISTS runs)
       file(APPEND ${pooled_list} "truth=${seq}/joints.csv estimate=${tag}-${name}.csv camera=${seq}/camera.txt category=${category}\n")
     endif()
   endforeach()
-  execute_process(COMMAND ${BUILD}/examples/evaluate --list ${list_file} --csv ${OUT}/${tag}.csv
+  execute_process(COMMAND ${BUILD}/examples/evaluate --list ${list_file} --csv ${OUT}/${tag}.csv --visibility
                           --frames-csv ${OUT}/${tag}-frames.csv --svg ${OUT}/${tag} OUTPUT_FILE ${OUT}/${tag}.txt
                           RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
@@ -98,7 +99,7 @@ foreach(run IN LISTS runs)
   message("== ${tag}\n${table}")
 endforeach()
 if(seed_count GREATER 1)
-  execute_process(COMMAND ${BUILD}/examples/evaluate --list ${pooled_list} --frames-csv ${OUT}/ddmcmc-all-frames.csv
+  execute_process(COMMAND ${BUILD}/examples/evaluate --list ${pooled_list} --visibility --frames-csv ${OUT}/ddmcmc-all-frames.csv
                   OUTPUT_FILE ${OUT}/ddmcmc-all.txt RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "evaluate ddmcmc-all failed")

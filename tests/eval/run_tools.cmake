@@ -28,6 +28,20 @@ expect(mixed 0 "2 complete, 0 partial, 1 no pose, 1 missing.*1 estimate frame\\(
        ${EVALUATE} --truth seq/joints.csv --estimate est_mixed.csv
        --csv ${SCRATCH}/mixed.csv --frames-csv ${SCRATCH}/frames.csv --svg ${SCRATCH}/mixed)
 expect(strict 1 "warning" ${EVALUATE} --truth seq/joints.csv --estimate est_mixed.csv --strict)
+# --visibility reads seq/depth: the four frames' truth is in plain sight (the table's row
+# and the frames CSV's last column say so); a truth without depth frames names the file.
+expect(visibility 0 "per truth visibility.*visible +hidden +outside +in view.*\\(none\\) +0.250 \\(4\\) +- \\(0\\) +- \\(0\\) +0.250 \\(4\\)"
+       ${EVALUATE} --truth seq/joints.csv --estimate est_mixed.csv --visibility --frames-csv ${SCRATCH}/visibility.csv)
+file(STRINGS ${SCRATCH}/visibility.csv visibility_rows)
+list(GET visibility_rows 0 visibility_header)
+list(GET visibility_rows 1 visibility_first)
+if(NOT visibility_header MATCHES ",visibility$" OR NOT visibility_first MATCHES "^est_mixed,0,complete,1,.*,visible$")
+  message(SEND_ERROR "visibility: frames CSV lacks the visibility column:\n${visibility_header}\n${visibility_first}")
+endif()
+file(MAKE_DIRECTORY ${SCRATCH}/no_depth)
+file(COPY ${DATA}/seq/joints.csv ${DATA}/seq/camera.txt DESTINATION ${SCRATCH}/no_depth)
+expect(visibility_no_depth 1 "no_depth/depth/000000.pgm': no such file \\(--visibility reads the depth frames\\)"
+       ${EVALUATE} --truth ${SCRATCH}/no_depth/joints.csv --estimate est_good.csv --visibility)
 expect(no_camera_width 0 "threshold 15.00 px at width 176; no camera"
        ${EVALUATE} --truth est_good.csv --estimate est_good.csv)
 expect(width_option 0 "threshold 30.00 px at width 352"
