@@ -106,24 +106,30 @@ TEST_CASE("upper_body: bad input throws naming the parameter") {
   CHECK(s.widths_vector() == Eigen::Vector4d(0.2, 0.3, 0.11, 0.09));
 }
 
-TEST_CASE("torso_half_width_seen: the elliptic section's support, against sampling its rim") {
+TEST_CASE("torso_section_seen: the elliptic section's supports, against sampling its rim") {
   const body_shape shape;  // torso 0.32 wide, 0.20 deep
   const double a = 0.5 * shape.torso_width, b = 0.5 * shape.torso_depth;
-  // Facing the camera: the full half width; turned sideways (the shoulder line along the
-  // view ray): half the depth; a round torso (the thesis') never changes.
+  // Facing the camera: the full half width, its front half the depth before the axis;
+  // turned sideways (the shoulder line along the view ray) the other way round; a round
+  // torso (the thesis') never changes.
   upper_body_pose p = neutral_pose(shape, 2.0);
   p.lower_neck.x() = 0;
-  CHECK(torso_half_width_seen(p, shape) == doctest::Approx(a));
+  CHECK(torso_section_seen(p, shape).half_width == doctest::Approx(a));
+  CHECK(torso_section_seen(p, shape).half_depth == doctest::Approx(b));
   p.shoulder_phi = std::numbers::pi / 2;
-  CHECK(torso_half_width_seen(p, shape) == doctest::Approx(b));
+  CHECK(torso_section_seen(p, shape).half_width == doctest::Approx(b));
+  CHECK(torso_section_seen(p, shape).half_depth == doctest::Approx(a));
   p.shoulder_phi = std::numbers::pi / 4;
-  CHECK(torso_half_width_seen(p, shape) == doctest::Approx(std::sqrt(0.5 * (a * a + b * b))));
+  CHECK(torso_section_seen(p, shape).half_width == doctest::Approx(std::sqrt(0.5 * (a * a + b * b))));
+  CHECK(torso_section_seen(p, shape).half_depth == doctest::Approx(std::sqrt(0.5 * (a * a + b * b))));
   body_shape round = shape;
   round.torso_depth = round.torso_width;
-  CHECK(torso_half_width_seen(p, round) == a);
+  CHECK(torso_section_seen(p, round).half_width == a);
+  CHECK(torso_section_seen(p, round).half_depth == a);
 
-  // Random torsos anywhere in view: the largest sideways offset of the rim's points
-  // (the orthographic silhouette half width along n = axis x view ray) by brute force.
+  // Random torsos anywhere in view: the largest offsets of the rim's points sideways
+  // (n = axis x view ray) and towards the camera (the view ray made perpendicular to the
+  // axis, reversed), by brute force.
   random_engine g(31);
   for (int k = 0; k < 200; ++k) {
     upper_body_pose q = random_pose(g);
@@ -135,32 +141,39 @@ TEST_CASE("torso_half_width_seen: the elliptic section's support, against sampli
     Eigen::Vector3d across = sl - sr;
     across = (across - across.dot(axis) * axis).normalized();
     const Eigen::Vector3d front = axis.cross(across);
-    const Eigen::Vector3d n = axis.cross(q.lower_neck + 0.5 * q.pelvis_offset).normalized();
-    double widest = 0;
+    const Eigen::Vector3d middle = q.lower_neck + 0.5 * q.pelvis_offset;
+    const Eigen::Vector3d n = axis.cross(middle).normalized();
+    const Eigen::Vector3d towards = -(middle - middle.dot(axis) * axis).normalized();
+    double widest = 0, nearest = 0;
     for (int i = 0; i < 20000; ++i) {
       const double t = 2 * std::numbers::pi * i / 20000.0;
-      widest = std::max(widest, (a * std::cos(t) * across + b * std::sin(t) * front).dot(n));
+      const Eigen::Vector3d rim = a * std::cos(t) * across + b * std::sin(t) * front;
+      widest = std::max(widest, rim.dot(n));
+      nearest = std::max(nearest, rim.dot(towards));
     }
     INFO("k=", k);
-    CHECK(torso_half_width_seen(q, shape) == doctest::Approx(widest).epsilon(1e-6));
+    const torso_section seen = torso_section_seen(q, shape);
+    CHECK(seen.half_width == doctest::Approx(widest).epsilon(1e-6));
+    CHECK(seen.half_depth == doctest::Approx(nearest).epsilon(1e-6));
   }
 
   // No torso axis: facing the camera by convention. Bad input throws naming it.
   upper_body_pose none = p;
   none.pelvis_offset.setZero();
-  CHECK(torso_half_width_seen(none, shape) == a);
+  CHECK(torso_section_seen(none, shape).half_width == a);
+  CHECK(torso_section_seen(none, shape).half_depth == b);
   body_shape bad = shape;
   bad.torso_depth = 0;
-  CHECK_THROWS_NAMING(torso_half_width_seen(p, bad), "torso_depth");
+  CHECK_THROWS_NAMING(torso_section_seen(p, bad), "torso_depth");
   bad = shape;
   bad.torso_width = std::nan("");
-  CHECK_THROWS_NAMING(torso_half_width_seen(p, bad), "torso_width");
+  CHECK_THROWS_NAMING(torso_section_seen(p, bad), "torso_width");
   upper_body_pose broken = p;
   broken.shoulder_phi = std::numeric_limits<double>::infinity();
-  CHECK_THROWS_NAMING(torso_half_width_seen(broken, shape), "shoulder_phi");
+  CHECK_THROWS_NAMING(torso_section_seen(broken, shape), "shoulder_phi");
   broken = p;
   broken.pelvis_offset.y() = std::nan("");
-  CHECK_THROWS_NAMING(torso_half_width_seen(broken, shape), "pelvis_offset");
+  CHECK_THROWS_NAMING(torso_section_seen(broken, shape), "pelvis_offset");
   body_shape flat = shape;
   flat.torso_depth = -0.2;
   CHECK_THROWS_NAMING(flat.validate(), "torso_depth");

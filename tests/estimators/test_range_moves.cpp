@@ -1,11 +1,14 @@
-// The limb swing move of range_moves.hpp: invariants, group, symmetry and reach.
+// Moves of range_moves.hpp: the limb swing (invariants, group, symmetry, reach) and snap to
+// depth (where it puts a joint behind the measured surface).
 #include <articulate/body/upper_body.hpp>
 #include <articulate/core/random.hpp>
 #include <articulate/estimators/range_moves.hpp>
+#include <articulate/detect/depth_features.hpp>
 
 #include "test_support.hpp"
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <vector>
 
@@ -83,4 +86,49 @@ TEST_CASE("swing_limb turns the forearm by a rotation law that does not depend o
     // sd of the mean < 0.6 / sqrt(n) ~ 0.004.
     CHECK(std::abs(sum / n - 1.0 / 3.0) < 0.02);  // 5 sd
   }
+}
+
+TEST_CASE("snap_to_depth puts a joint its section's depth behind the surface under it") {
+  // A wall at 2.0 m fills the frame. A joint snapped to it lands behind the wall by the
+  // part's front-to-axis distance: a forearm's radius for a hand, the torso section's
+  // half depth towards the camera (half the chest's depth when it faces the camera,
+  // half its width when turned sideways) for the lower neck and pelvis.
+  using namespace body_blocks;
+  const pinhole_camera camera = pinhole_camera::from_horizontal_fov(176, 144, 47.0 * std::numbers::pi / 180.0);
+  image<float> wall(camera.height, camera.width);
+  wall.setConstant(2.0f);
+  const depth_features features = compute_depth_features(wall, camera);
+  auto data = std::make_shared<range_move_data>();
+  data->features = &features;
+  const body_shape shape;  // torso 0.32 wide, 0.20 deep; forearm 0.08
+  data->shape = shape;
+  const range_snap_to_depth move{data};
+  const parameter_group torso{"head_torso", range_of(0, 13)}, left{"left_arm", range_of(elbow_l, 6)};
+  random_engine g(5);
+  for (const double phi : {0.0, std::numbers::pi / 2}) {
+    upper_body_pose pose = neutral_pose(shape, 2.4);
+    pose.lower_neck.x() = 0;
+    pose.shoulder_phi = phi;
+    const Eigen::VectorXd x = Eigen::VectorXd(to_parameters(pose));
+    const double half_depth = phi == 0 ? 0.5 * shape.torso_depth : 0.5 * shape.torso_width;
+    int neck = 0;
+    for (int k = 0; k < 300; ++k) {
+      const auto p = move(x, move_context{&torso, 0, 0}, g);
+      if (p.state[lower_neck + 2] != x[lower_neck + 2]) {
+        ++neck;
+        CHECK(p.state[lower_neck + 2] == doctest::Approx(2.0 + half_depth).epsilon(1e-6));
+      }
+    }
+    CHECK(neck > 20);  // the neck is one of the three torso-group joints
+  }
+  const Eigen::VectorXd x = Eigen::VectorXd(to_parameters(neutral_pose(shape, 2.4)));
+  int hands = 0;
+  for (int k = 0; k < 300; ++k) {
+    const auto p = move(x, move_context{&left, 0, 0}, g);
+    if (p.state[hand_l + 2] != x[hand_l + 2]) {
+      ++hands;
+      CHECK(p.state[hand_l + 2] == doctest::Approx(2.0 + 0.5 * shape.forearm_width).epsilon(1e-6));
+    }
+  }
+  CHECK(hands > 20);
 }

@@ -59,6 +59,7 @@ upper_body single_forearm(const Eigen::Vector3d& elbow, const Eigen::Vector3d& h
 struct comparison {
   index_t oracle = 0, rendered = 0, both = 0, disagree = 0, box = 0;
   double max_depth_error = 0;
+  double signed_depth_error = 0;  ///< sum of rendered - ray-cast depth over `both`
 };
 
 // Renders only the left forearm's quad and (optionally) the left hand square.
@@ -106,6 +107,7 @@ comparison compare(const pinhole_camera& cam, const image<float>& depth, const E
       if (o && ren) {
         ++c.both;
         c.max_depth_error = std::max(c.max_depth_error, std::fabs(depth(y, x) - *o));
+        c.signed_depth_error += depth(y, x) - *o;
       }
       if (o.has_value() != ren) ++c.disagree;
     }
@@ -177,6 +179,10 @@ TEST_CASE("cylinder_renderer: limbs parallel to the image plane match the ray-ca
     CHECK(static_cast<double>(c.disagree) <=
           1.25 * expected + 2.0 * r_px + 0.01 * static_cast<double>(c.box));
     CHECK(c.max_depth_error <= r);  // depths within the radius
+    // The plane lies at the visible surface's mean depth (pi/4 r before the axis): the
+    // signed error averages out, where the tangent points' plane (the thesis's) would be
+    // pi/4 r behind on average.
+    CHECK(std::fabs(c.signed_depth_error / static_cast<double>(c.both)) <= 0.1 * r);
     body_disagree += inner_disagree;
     body_pixels += inner;
     end_disagree += c.disagree - inner_disagree;
@@ -395,7 +401,7 @@ TEST_CASE("cylinder_renderer: the torso is as wide as its elliptic section looks
   CHECK(std::fabs(facing - 2 * cam.fx * 0.16 / 2.0) <= 1.5);
   for (const double phi : {pi / 6, pi / 4, pi / 3, pi / 2}) {
     body.pose.shoulder_phi = round.pose.shoulder_phi = phi;
-    const double r = torso_half_width_seen(body.pose, body.shape);
+    const double r = torso_section_seen(body.pose, body.shape).half_width;
     INFO("phi=", phi, " r=", r);
     CHECK(std::fabs(torso_row_width(body) - 2 * cam.fx * r / 2.0) <= 1.5);
     CHECK(torso_row_width(round) == facing);

@@ -19,7 +19,7 @@
 //    lengths that follow the joints.
 //  - the torso, unlike the thesis' round one, is an elliptic cylinder: torso_width across
 //    the shoulder line, torso_depth front to back, so a subject turned sideways shows its
-//    narrow side (torso_half_width_seen). torso_depth = torso_width is the thesis' model.
+//    narrow side (torso_section_seen). torso_depth = torso_width is the thesis' model.
 //
 // The flat parameter vector (25 numbers) is ordered by the parameter groups of the
 // MCMC schedule of sec. 7.3.5: head/torso/shoulders, left arm, right arm. Chapter 8
@@ -269,36 +269,43 @@ struct parameter_range {
   return p;
 }
 
-/// Half the width of the torso's silhouette seen from the camera centre (the origin):
-/// the support of its elliptic cross-section (half axes torso_width / 2 along the
-/// shoulder line, torso_depth / 2 front to back) in the image's sideways direction
-/// n = axis x (view ray to the torso's middle),
-///   r = sqrt(a^2 cos^2 alpha + b^2 sin^2 alpha),  cos alpha = n . shoulder line,
+/// The torso's elliptic section as the camera centre (the origin) sees it: half its
+/// silhouette's width and how far its front lies before the axis.
+struct torso_section {
+  double half_width = 0;  ///< support in the image's sideways direction
+  double half_depth = 0;  ///< support towards the camera
+};
+
+/// The supports of the torso's elliptic cross-section (half axes a = torso_width / 2
+/// along the shoulder line, b = torso_depth / 2 front to back) in the image's sideways
+/// direction n = axis x (view ray to the torso's middle) and towards the camera:
+///   half_width = sqrt(a^2 cos^2 alpha + b^2 sin^2 alpha),
+///   half_depth = sqrt(a^2 sin^2 alpha + b^2 cos^2 alpha),  cos alpha = n . shoulder line,
 /// the shoulder line taken perpendicular to the torso axis. A pose without a torso axis,
 /// with the axis along the view ray or with the shoulder line along the axis has no
-/// such direction: its torso counts as facing the camera (r = a). Throws naming the
+/// such direction: its torso counts as facing the camera (a, b). Throws naming the
 /// parameter for a torso width or depth that is not finite and > 0, or a non-finite
 /// torso or shoulder parameter.
-[[nodiscard]] inline double torso_half_width_seen(const upper_body_pose& p, const body_shape& s) {
-  constexpr std::string_view where = "articulate::torso_half_width_seen";
+[[nodiscard]] inline torso_section torso_section_seen(const upper_body_pose& p, const body_shape& s) {
+  constexpr std::string_view where = "articulate::torso_section_seen";
   const double a = 0.5 * s.torso_width, b = 0.5 * s.torso_depth;
   require(std::isfinite(a) && a > 0, where, "torso_width", "must be finite and > 0", s.torso_width);
   require(std::isfinite(b) && b > 0, where, "torso_depth", "must be finite and > 0", s.torso_depth);
   if (!(p.lower_neck.allFinite() && p.pelvis_offset.allFinite() && std::isfinite(p.shoulder_separation) &&
         std::isfinite(p.shoulder_theta) && std::isfinite(p.shoulder_phi) && std::isfinite(p.shoulder_drop)))
     p.validate(where);  // names the first non-finite one
-  if (a == b) return a;
+  if (a == b) return {a, b};
   const double length = p.pelvis_offset.norm();
-  if (!(length > 1e-9)) return a;
+  if (!(length > 1e-9)) return {a, b};
   const Eigen::Vector3d axis = p.pelvis_offset / length;
   const Eigen::Vector3d sideways = axis.cross(p.lower_neck + 0.5 * p.pelvis_offset);
   const auto [sl, sr] = p.shoulders();
   Eigen::Vector3d across = sl - sr;
   across -= across.dot(axis) * axis;
   const double ns = sideways.norm(), na = across.norm();
-  if (!(ns > 1e-9) || !(na > 1e-9)) return a;
-  const double c = sideways.dot(across) / (ns * na);
-  return std::sqrt(a * a * c * c + b * b * std::max(0.0, 1.0 - c * c));
+  if (!(ns > 1e-9) || !(na > 1e-9)) return {a, b};
+  const double c = sideways.dot(across) / (ns * na), c2 = c * c, s2 = std::max(0.0, 1.0 - c2);
+  return {std::sqrt(a * a * c2 + b * b * s2), std::sqrt(a * a * s2 + b * b * c2)};
 }
 
 /// A pose at distance `z` metres, facing the camera, arms hanging slightly out, with the

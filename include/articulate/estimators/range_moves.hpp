@@ -298,10 +298,12 @@ struct range_snap_to_depth {
       z = x[lower_neck + 2];  // the top of the head at the lower neck's depth
     }
     if (!(z > 0)) return p;
-    // A point on the surface is nearer than the joint on the limb's axis.
+    // A point on the surface is nearer than the joint on the limb's axis: by the radius,
+    // or for the torso by its section's half depth towards the camera.
     const double radius = b == head_offset ? 0.5 * data->shape.head_width
-                          : b == pelvis_offset || b == lower_neck ? 0.5 * data->shape.torso_width
-                                                                  : 0.5 * data->shape.forearm_width;
+                          : b == pelvis_offset || b == lower_neck
+                              ? torso_section_seen(from_parameters(upper_body_parameters(x)), data->shape).half_depth
+                              : 0.5 * data->shape.forearm_width;
     detail::set_joint_depth(p.state, b, choice == 2 ? z : z + radius);
     p.changed.add(b + 2);
     if (b == lower_neck) {  // the offsets ride along; keep the head and pelvis depths

@@ -427,7 +427,7 @@ class range_tracker {
     // Step 4: forearm candidates with the head and torso of the current estimate removed.
     const upper_body_pose ht = from_vector(head_torso.best_state);
     image<std::uint8_t> torso = image<std::uint8_t>::Zero(work_camera_.height, work_camera_.width);
-    mark_cylinder_pixels(features, ht.lower_neck, ht.pelvis(), torso_half_width_seen(ht, options_.shape), 0.04, torso);
+    mark_cylinder_pixels(features, ht.lower_neck, ht.pelvis(), torso_section_seen(ht, options_.shape).half_width, 0.04, torso);
     mark_cylinder_pixels(features, ht.top_head(), ht.lower_neck, 0.5 * options_.shape.head_width, 0.04, torso);
     const auto hands = detect_hands(features, options_.hands, &torso);
     forearm_detector_options fa = options_.forearms;

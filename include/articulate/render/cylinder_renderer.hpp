@@ -2,16 +2,21 @@
 // The default renderer of sec. 7.2 / Fig. 7.1 for the chapter-7 upper body.
 //
 // Each cylinder (head, torso, upper arms, forearms; fixed width, length following the
-// joints; the torso as wide as its elliptic section looks from the camera,
-// torso_half_width_seen in upper_body.hpp) is drawn as the planar quad between its two
-// occluding boundary segments, split into two triangles (raster.hpp: exact fill rule,
-// no cracks, no overlap). The boundary segments are the exact tangent lines seen from
-// the camera centre: for an axis at distance D from the centre, the tangent points are
-// shifted r^2/D towards the camera and r sqrt(1 - r^2/D^2) sideways. Both lines lie in
-// the plane e1 . P = D - r^2/D (e1 the unit vector from the centre to the axis,
-// perpendicular to it), so depth is interpolated perspective-correctly: 1/z is affine in
-// (x, y) on that plane, and is clamped to the quad's vertex depths. The rendered depth
-// is that plane's, at most r behind the cylinder's front surface.
+// joints; the torso's elliptic section as the camera sees it, torso_section_seen in
+// upper_body.hpp) is drawn as the planar quad between its two occluding boundary
+// segments, split into two triangles (raster.hpp: exact fill rule, no cracks, no
+// overlap). The boundary segments are the exact tangent lines seen from the camera
+// centre: for an axis at distance D from the centre, the tangent points are shifted
+// r^2/D towards the camera and r sqrt(1 - r^2/D^2) sideways. Both lines lie in the plane
+// e1 . P = D - r^2/D (e1 the unit vector from the centre to the axis, perpendicular to
+// it). The thesis draws that plane's depth, up to r behind the cylinder's front surface;
+// we draw the parallel plane pi/4 t nearer the camera (t = r for a round limb, the
+// section's half depth towards the camera for the torso): the mean depth of the visible
+// surface across the silhouette (a half-disc's mean height is pi/4 of its radius), so a
+// limb fitted to measured depths has its axis, where the joints are, at the right depth
+// (depth error halved on both evaluations, README). Depth is interpolated
+// perspective-correctly: 1/z is affine in (x, y) on that plane, and is clamped to the
+// quad's vertex depths moved onto it.
 //
 // Hands are squares at the hand joint's single depth sized by the projected forearm
 // width: the exact image bounding box of the sphere of the forearm's radius at the hand
@@ -43,6 +48,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <numbers>
 #include <string_view>
 
 namespace articulate {
@@ -56,10 +62,10 @@ struct depth_part {
   float z_min = 0, z_max = 0;             ///< quad: clamp range; square: z_min is its depth
   rect pixels{};                          ///< square: covered pixels (unclipped)
   rect bounds{};                          ///< every pixel draw() can write, inside the image
-  /// What the part was projected from: the axis end points and radius of a cylinder
-  /// (hand and radius of a square), so an unchanged input is recognised without
+  /// What the part was projected from: the axis end points, radius and depth offset of a
+  /// cylinder (hand and radius of a square), so an unchanged input is recognised without
   /// projecting it again.
-  std::array<double, 7> source{};
+  std::array<double, 8> source{};
   friend bool operator==(const depth_part&, const depth_part&) = default;
 };
 
@@ -208,32 +214,39 @@ class cylinder_renderer {
     const rect image{0, 0, camera.width, camera.height};
     const auto [sl, sr] = p.shoulders();
     parts_type parts;
-    const auto make = [&](std::size_t i, const Eigen::Vector3d& a, const Eigen::Vector3d* b, double radius) {
-      const std::array<double, 7> source = {a.x(), a.y(), a.z(), b ? b->x() : 0.0, b ? b->y() : 0.0,
-                                            b ? b->z() : 0.0, radius};
+    // half_depth: how far the section's front lies before the axis (the radius of a round one).
+    const auto make = [&](std::size_t i, const Eigen::Vector3d& a, const Eigen::Vector3d* b, double radius,
+                          double half_depth) {
+      const std::array<double, 8> source = {a.x(), a.y(), a.z(), b ? b->x() : 0.0, b ? b->y() : 0.0,
+                                            b ? b->z() : 0.0, radius, half_depth};
       if (previous && (*previous)[i].source == source) {
         parts[i] = (*previous)[i];
         return;
       }
-      parts[i] = b ? cylinder(a, *b, radius, camera, image) : square(a, radius, camera, image);
+      parts[i] = b ? cylinder(a, *b, radius, half_depth, camera, image) : square(a, radius, camera, image);
       parts[i].source = source;
     };
     const Eigen::Vector3d top = p.top_head(), pelvis = p.pelvis();
-    make(0, top, &p.lower_neck, 0.5 * s.head_width);
-    // The torso's width in whole millimetres: a small shoulder move that leaves it within
+    const auto round_part = [&](std::size_t i, const Eigen::Vector3d& a, const Eigen::Vector3d* b, double radius) {
+      make(i, a, b, radius, radius);
+    };
+    round_part(0, top, &p.lower_neck, 0.5 * s.head_width);
+    // The torso's section in whole millimetres: a small shoulder move that leaves it within
     // a millimetre (a tenth of a pixel at 2 m and 176x144) reuses the torso instead of
     // redrawing it.
-    make(1, p.lower_neck, &pelvis, std::max(0.001, 0.001 * std::round(1000.0 * torso_half_width_seen(p, s))));
-    make(2, sl, &p.elbow_l, 0.5 * s.upper_arm_width);
-    make(3, sr, &p.elbow_r, 0.5 * s.upper_arm_width);
-    make(4, p.elbow_l, &p.hand_l, 0.5 * s.forearm_width);
-    make(5, p.elbow_r, &p.hand_r, 0.5 * s.forearm_width);
-    make(6, p.hand_l, nullptr, 0.5 * s.forearm_width);
-    make(7, p.hand_r, nullptr, 0.5 * s.forearm_width);
+    const torso_section torso = torso_section_seen(p, s);
+    const auto millimetres = [](double v) { return std::max(0.001, 0.001 * std::round(1000.0 * v)); };
+    make(1, p.lower_neck, &pelvis, millimetres(torso.half_width), millimetres(torso.half_depth));
+    round_part(2, sl, &p.elbow_l, 0.5 * s.upper_arm_width);
+    round_part(3, sr, &p.elbow_r, 0.5 * s.upper_arm_width);
+    round_part(4, p.elbow_l, &p.hand_l, 0.5 * s.forearm_width);
+    round_part(5, p.elbow_r, &p.hand_r, 0.5 * s.forearm_width);
+    round_part(6, p.hand_l, nullptr, 0.5 * s.forearm_width);
+    round_part(7, p.hand_r, nullptr, 0.5 * s.forearm_width);
     return parts;
   }
 
-  [[nodiscard]] depth_part cylinder(Eigen::Vector3d a, Eigen::Vector3d b, double radius,
+  [[nodiscard]] depth_part cylinder(Eigen::Vector3d a, Eigen::Vector3d b, double radius, double half_depth,
                                     const pinhole_camera& cam, const rect& image) const {
     depth_part part;
     // Clip the axis to the near limit.
@@ -266,8 +279,14 @@ class cylinder_renderer {
     bounds = unite(raster::triangle_bounds(v[0], v[1], v[2]), raster::triangle_bounds(v[0], v[2], v[3]));
     part.bounds = intersect(bounds, image);
     if (part.bounds.empty()) return depth_part{};
-    // Plane e1 . P = h with h = d - r^2/d; P = z ((x - cx)/fx, (y - cy)/fy, 1).
-    const double h = d - radius * radius / d;
+    // Plane e1 . P = h: the tangent points' plane h0 = d - r^2/d, moved pi/4 of the half
+    // depth towards the camera (the header comment), at most halfway to the centre so a
+    // part hugging the near limit keeps a plane in front; P = z ((x - cx)/fx, (y - cy)/fy, 1).
+    // A ray meets the two planes at points whose depths scale by h / h0.
+    const double h0 = d - radius * radius / d;
+    const double h = std::max(0.5 * h0, h0 - 0.25 * std::numbers::pi * half_depth);
+    z_min *= h / h0;
+    z_max *= h / h0;
     part.inv_a = static_cast<float>(e1.x() / (cam.fx * h));
     part.inv_b = static_cast<float>(e1.y() / (cam.fy * h));
     part.inv_c = static_cast<float>((e1.z() - e1.x() * cam.cx / cam.fx - e1.y() * cam.cy / cam.fy) / h);
