@@ -62,7 +62,7 @@ struct depth_part {
   float z_min = 0, z_max = 0;             ///< quad: clamp range; square: z_min is its depth
   rect pixels{};                          ///< square: covered pixels (unclipped)
   rect bounds{};                          ///< every pixel draw() can write, inside the image
-  /// What the part was projected from: the axis end points, radius and depth offset of a
+  /// What the part was projected from: the axis end points, radius and half depth of a
   /// cylinder (hand and radius of a square), so an unchanged input is recognised without
   /// projecting it again.
   std::array<double, 8> source{};
