@@ -20,6 +20,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -191,26 +192,33 @@ evaluated run(const entry& e, const io::command_line& cli, const evaluation_opti
   return out;
 }
 
-visibility_counts count_by_visibility(const evaluated& ev) {
-  visibility_counts c{};
-  for (std::size_t i = 0; i < ev.visibility.size(); ++i)
-    c[static_cast<std::size_t>(ev.visibility[i])].add(ev.result.frames[i].success);
-  return c;
-}
-
-void print_visibility_table(std::ostream& out, const std::vector<std::pair<std::string, visibility_counts>>& rows) {
+/// The success per visibility class of every run's frames, one row per category ("(none)"
+/// without one), then ALL when there is more than one category.
+void print_visibility_table(std::ostream& out, const std::vector<evaluated>& runs) {
+  std::map<std::string, visibility_counts> rows;
+  visibility_counts total{};
+  for (const auto& ev : runs) {
+    visibility_counts& counts = rows[ev.what.category.empty() ? std::string("(none)") : ev.what.category];
+    for (std::size_t i = 0; i < ev.visibility.size(); ++i) {
+      const auto k = static_cast<std::size_t>(ev.visibility[i]);
+      counts[k].add(ev.result.frames[i].success);
+      total[k].add(ev.result.frames[i].success);
+    }
+  }
   out << "\nper truth visibility (success, frames in brackets; in view = visible + hidden):\n" << std::left
       << std::setw(14) << "category" << std::right;
   for (const char* name : {"visible", "hidden", "outside", "in view"}) out << std::setw(16) << name;
   out << '\n';
   const auto cell = [](const rate_counter& r) { return fixed(r.rate(), 3) + " (" + std::to_string(r.trials) + ")"; };
-  for (const auto& [name, c] : rows) {
+  const auto row = [&](const std::string& name, const visibility_counts& c) {
     rate_counter in_view = c[0];
     in_view += c[1];
     out << std::left << std::setw(14) << name << std::right;
     for (const rate_counter& r : {c[0], c[1], c[2], in_view}) out << std::setw(16) << cell(r);
     out << '\n';
-  }
+  };
+  for (const auto& [name, c] : rows) row(name, c);
+  if (rows.size() > 1) row("ALL", total);
 }
 
 void print_counts(std::ostream& out, const evaluated& ev) {
@@ -460,23 +468,7 @@ int main(int argc, char** argv) {
     print_joint_table(std::cout, all);
     if (by_category) print_category_table(std::cout, table);
     if (by_subject) print_matrix(std::cout, matrix);
-    if (cli.has("visibility")) {
-      std::vector<std::pair<std::string, visibility_counts>> rows;
-      visibility_counts total{};
-      for (const auto& ev : runs) {
-        const visibility_counts c = count_by_visibility(ev);
-        const std::string name = ev.what.category.empty() ? std::string("(none)") : ev.what.category;
-        auto row = std::find_if(rows.begin(), rows.end(), [&](const auto& r) { return r.first == name; });
-        if (row == rows.end()) row = rows.insert(rows.end(), {name, visibility_counts{}});
-        for (std::size_t k = 0; k < 3; ++k) {
-          row->second[k] += c[k];
-          total[k] += c[k];
-        }
-      }
-      std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-      if (rows.size() > 1) rows.emplace_back("ALL", total);
-      print_visibility_table(std::cout, rows);
-    }
+    if (cli.has("visibility")) print_visibility_table(std::cout, runs);
 
     if (cli.has("csv")) write_summary_csv(cli.get("csv"), by_category ? &table : nullptr, all);
     if (cli.has("frames-csv")) write_frames_csv(cli.get("frames-csv"), runs);

@@ -38,6 +38,9 @@ list(GET visibility_rows 1 visibility_first)
 if(NOT visibility_header MATCHES ",visibility$" OR NOT visibility_first MATCHES "^est_mixed,0,complete,1,.*,visible$")
   message(SEND_ERROR "visibility: frames CSV lacks the visibility column:\n${visibility_header}\n${visibility_first}")
 endif()
+# Per category, then ALL over both (est_good: 4 of 4, est_mixed: 1 of 4, all in plain sight).
+expect(visibility_list 0 "per truth visibility.*SAPr +1.000 \\(4\\) +- \\(0\\) +- \\(0\\) +1.000 \\(4\\).*TAM +0.250 \\(4\\).*ALL +0.625 \\(8\\) +- \\(0\\) +- \\(0\\) +0.625 \\(8\\)"
+       ${EVALUATE} --list list.txt --visibility)
 file(MAKE_DIRECTORY ${SCRATCH}/no_depth)
 file(COPY ${DATA}/seq/joints.csv ${DATA}/seq/camera.txt DESTINATION ${SCRATCH}/no_depth)
 expect(visibility_no_depth 1 "no_depth/depth/000000.pgm': no such file \\(--visibility reads the depth frames\\)"
