@@ -207,4 +207,10 @@ TEST_CASE("hanging-arm term: w (1 - cos) per segment from the torso's down direc
   CHECK(off.log_hanging_term(with_left_arm(p, s, -pi / 2, -pi / 2)) == 0.0);
   const upper_body_pose raised = with_left_arm(p, s, -pi / 2, -pi / 2);
   CHECK(prior.log_prior(raised, camera) - off.log_prior(raised, camera) == doctest::Approx(-12.0));
+  // A non-finite pose is named, never answered with NaN (both public terms).
+  upper_body_pose broken = p;
+  broken.elbow_l.y() = std::nan("");
+  CHECK_THROWS_NAMING(prior.log_hanging_term(broken), "elbow_l");
+  CHECK_THROWS_NAMING(prior.log_limb_term(broken), "elbow_l");
+  CHECK(prior.log_prior(broken, camera) == -std::numeric_limits<double>::infinity());
 }

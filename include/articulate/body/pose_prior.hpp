@@ -137,18 +137,24 @@ class pose_prior {
   [[nodiscard]] const pose_prior_options& options() const noexcept { return options_; }
 
   /// log p_limb(X) of eq. 7.11 (up to its constant) with the shoulder-drop term: <= 0, 0 at
-  /// the model's lengths and drop.
+  /// the model's lengths and drop. Throws naming the first non-finite pose parameter.
   [[nodiscard]] double log_limb_term(const upper_body_pose& pose) const {
+    pose.validate("articulate::pose_prior::log_limb_term");
     return log_limb_term(pose, pose.joints());
   }
 
   /// The hanging-arm term (see the header comment): <= 0, 0 with every arm segment
-  /// hanging along the torso's neck -> pelvis direction.
-  [[nodiscard]] double log_hanging_term(const upper_body_pose& pose) const { return -hanging_term(pose.joints()); }
+  /// hanging along the torso's neck -> pelvis direction. Throws naming the first
+  /// non-finite pose parameter.
+  [[nodiscard]] double log_hanging_term(const upper_body_pose& pose) const {
+    pose.validate("articulate::pose_prior::log_hanging_term");
+    return -hanging_term(pose.joints());
+  }
 
   /// The first class of Fig. 7.6 the pose falls in, judged on its projection through
   /// `camera`. A joint behind the camera cannot be judged in the image: such a pose is
-  /// classed with (a), since no real subject stands behind the sensor.
+  /// classed with (a), since no real subject stands behind the sensor; so is a pose with
+  /// a non-finite joint, which log_prior() thus rates -infinity, never NaN.
   [[nodiscard]] impossible_pose classify(const upper_body_pose& pose, const pinhole_camera& camera) const {
     return classify(pose.joints(), camera);
   }
@@ -205,7 +211,7 @@ class pose_prior {
   // classify() of the pose whose joints are j; each joint projected once.
   [[nodiscard]] impossible_pose classify(const joint_positions& j, const pinhole_camera& camera) const {
     for (const auto& p : j)
-      if (!(p.z() > 0)) return impossible_pose::head_below_neck;
+      if (!(p.allFinite() && p.z() > 0)) return impossible_pose::head_below_neck;
     std::array<point2d, joint_count> projected;
     for (std::size_t i = 0; i < joint_count; ++i) projected[i] = camera.project(j[i]);
     auto uv = [&](joint a) -> const point2d& { return projected[index_of(a)]; };
