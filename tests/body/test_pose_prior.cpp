@@ -214,3 +214,50 @@ TEST_CASE("hanging-arm term: w (1 - cos) per segment from the torso's down direc
   CHECK_THROWS_NAMING(prior.log_limb_term(broken), "elbow_l");
   CHECK(prior.log_prior(broken, camera) == -std::numeric_limits<double>::infinity());
 }
+
+TEST_CASE("shoulder-tilt term: tilt^2 / (2 sigma^2) from square to the torso axis, free to turn") {
+  const body_shape s;
+  const double pi = std::numbers::pi, sigma = 5.0 * pi / 180.0;
+  const pose_prior prior(s);  // sigma_t = 5 degrees
+  CHECK(prior.options().shoulder_tilt_sigma == doctest::Approx(sigma));
+  const upper_body_pose p = neutral_pose(s, 2.0);
+  CHECK(prior.log_shoulder_tilt_term(p) == doctest::Approx(0.0).scale(1));
+  // Tilted in the image by a (theta): -a^2 / (2 sigma^2), the same either way.
+  for (const double a : {0.05, 0.2, 0.6}) {
+    upper_body_pose tilted = p;
+    tilted.shoulder_theta = a;
+    CHECK(prior.log_shoulder_tilt_term(tilted) == doctest::Approx(-a * a / (2 * sigma * sigma)));
+    tilted.shoulder_theta = -a;
+    CHECK(prior.log_shoulder_tilt_term(tilted) == doctest::Approx(-a * a / (2 * sigma * sigma)));
+  }
+  // Turning about the torso axis (phi, a subject turning sideways) keeps the line square.
+  upper_body_pose turned = p;
+  turned.shoulder_phi = 1.2;
+  CHECK(prior.log_shoulder_tilt_term(turned) == doctest::Approx(0.0).scale(1));
+  // Measured from the torso, not the image: a torso leaning by b with the line tilted by
+  // the same b is square; the image-level line on it tilts by b.
+  upper_body_pose leaning = p;
+  const double b = 0.3;
+  leaning.pelvis_offset = s.torso_length * Eigen::Vector3d(-std::sin(b), std::cos(b), 0);
+  leaning.shoulder_theta = b;
+  CHECK(prior.log_shoulder_tilt_term(leaning) == doctest::Approx(0.0).scale(1));
+  leaning.shoulder_theta = 0;
+  CHECK(prior.log_shoulder_tilt_term(leaning) == doctest::Approx(-b * b / (2 * sigma * sigma)));
+  // In log_prior's sum, and off at sigma 0 (the thesis' prior).
+  upper_body_pose tilted = p;
+  tilted.shoulder_theta = 0.2;
+  const pose_prior off(s, pose_prior_options{.shoulder_tilt_sigma = 0});
+  CHECK(off.log_shoulder_tilt_term(tilted) == 0.0);
+  CHECK(prior.log_prior(tilted, camera) - off.log_prior(tilted, camera) ==
+        doctest::Approx(prior.log_shoulder_tilt_term(tilted)));
+  // A shoulder line along the torso axis is the largest tilt, pi/2, never NaN.
+  upper_body_pose along = p;
+  along.shoulder_theta = pi / 2;
+  CHECK(prior.log_shoulder_tilt_term(along) == doctest::Approx(-(pi / 2) * (pi / 2) / (2 * sigma * sigma)));
+  // Bad input is named.
+  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.shoulder_tilt_sigma = -0.1}), "shoulder_tilt_sigma");
+  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.shoulder_tilt_sigma = std::nan("")}), "shoulder_tilt_sigma");
+  upper_body_pose broken = p;
+  broken.hand_r.x() = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_NAMING(prior.log_shoulder_tilt_term(broken), "hand_r");
+}

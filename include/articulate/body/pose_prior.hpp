@@ -12,7 +12,13 @@
 // sensor sees, so it decides only where the depth image cannot. That is an arm hidden
 // behind the body (a subject in profile, walking or carrying), which the likelihood
 // leaves free to drift anywhere behind the torso; held near hanging, it lies where such
-// an arm mostly is (real motions: 0.747 -> 0.770 success over seeds 1-3);
+// an arm mostly is (real motions: 0.747 -> 0.770 success over seeds 1-3); and a
+// Gaussian on the shoulder line's tilt from square to the torso axis,
+//   - tilt^2 / (2 sigma_t^2),   tilt = asin |u . t|  (u the shoulder line, t the torso axis),
+// since theta and phi of sec. 7.2 turn the shoulder line freely: without it a real arm
+// raised high was fitted from a shoulder at the belly, the line tilted 50 degrees, the
+// upper arm hidden in the torso and one long forearm laid along the whole arm (README,
+// Kinect frames), a better fit to the depth than the cylinders of the true pose;
 //
 // with zero probability for the impossible classes of Fig. 7.6:
 //   (a) the top of the head falls below the lower neck;
@@ -38,6 +44,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <concepts>
@@ -80,6 +87,10 @@ struct pose_prior_options {
   /// prior). Chosen on the real motions from {1, 2, 4, 8} for the upper arm.
   double hanging_upper_arm_weight = 4.0;
   double hanging_forearm_weight = 2.0;  ///< the same for the forearm
+  /// sigma_t of the shoulder-tilt term (radians): how far the shoulder line may turn from
+  /// square to the torso axis (a shrug lifts one shoulder some 10 degrees). 0 turns the
+  /// term off (the thesis's prior, where theta and phi are free).
+  double shoulder_tilt_sigma = 5.0 * std::numbers::pi / 180.0;
 
   void validate(std::string_view where = "articulate::pose_prior_options") const {
     require(std::isfinite(length_sigma) && length_sigma > 0, where, "length_sigma",
@@ -93,6 +104,8 @@ struct pose_prior_options {
             "hanging_upper_arm_weight", "must be finite and >= 0", hanging_upper_arm_weight);
     require(std::isfinite(hanging_forearm_weight) && hanging_forearm_weight >= 0, where,
             "hanging_forearm_weight", "must be finite and >= 0", hanging_forearm_weight);
+    require(std::isfinite(shoulder_tilt_sigma) && shoulder_tilt_sigma >= 0, where, "shoulder_tilt_sigma",
+            "must be finite and >= 0", shoulder_tilt_sigma);
     require(crossings == crossing_view::body_front || crossings == crossing_view::image, where,
             "crossings", "must be crossing_view::body_front or crossing_view::image",
             static_cast<int>(crossings));
@@ -151,6 +164,14 @@ class pose_prior {
     return -hanging_term(pose.joints());
   }
 
+  /// The shoulder-tilt term (see the header comment): <= 0, 0 with the shoulder line
+  /// square to the torso axis or with shoulder_tilt_sigma = 0. Throws naming the first
+  /// non-finite pose parameter.
+  [[nodiscard]] double log_shoulder_tilt_term(const upper_body_pose& pose) const {
+    pose.validate("articulate::pose_prior::log_shoulder_tilt_term");
+    return -shoulder_tilt_term(pose.joints());
+  }
+
   /// The first class of Fig. 7.6 the pose falls in, judged on its projection through
   /// `camera`. A joint behind the camera cannot be judged in the image: such a pose is
   /// classed with (a), since no real subject stands behind the sensor; so is a pose with
@@ -159,12 +180,12 @@ class pose_prior {
     return classify(pose.joints(), camera);
   }
 
-  /// log p_prior(X) of eq. 7.10: the limb term plus the hanging-arm term, or -infinity
-  /// for an impossible pose.
+  /// log p_prior(X) of eq. 7.10: the limb term plus the hanging-arm and shoulder-tilt
+  /// terms, or -infinity for an impossible pose.
   [[nodiscard]] double log_prior(const upper_body_pose& pose, const pinhole_camera& camera) const {
     const joint_positions j = pose.joints();  // once for both: every MCMC proposal asks
     if (classify(j, camera) != impossible_pose::none) return -std::numeric_limits<double>::infinity();
-    return log_limb_term(pose, j) - hanging_term(j);
+    return log_limb_term(pose, j) - hanging_term(j) - shoulder_tilt_term(j);
   }
 
  private:
@@ -206,6 +227,19 @@ class pose_prior {
     };
     return wu * (off_hanging(joint::shoulder_l, joint::elbow_l) + off_hanging(joint::shoulder_r, joint::elbow_r)) +
            wf * (off_hanging(joint::elbow_l, joint::hand_l) + off_hanging(joint::elbow_r, joint::hand_r));
+  }
+
+  // tilt^2 / (2 sigma_t^2) of the joints j; a pose without a torso axis or shoulder line
+  // contributes nothing.
+  [[nodiscard]] double shoulder_tilt_term(const joint_positions& j) const {
+    const double sigma = options_.shoulder_tilt_sigma;
+    if (sigma == 0) return 0;
+    const Eigen::Vector3d axis = j[index_of(joint::pelvis)] - j[index_of(joint::lower_neck)];
+    const Eigen::Vector3d line = j[index_of(joint::shoulder_l)] - j[index_of(joint::shoulder_r)];
+    const double n = axis.norm() * line.norm();
+    if (!(n > 0)) return 0;
+    const double tilt = std::asin(std::min(1.0, std::abs(axis.dot(line)) / n));
+    return tilt * tilt / (2.0 * sigma * sigma);
   }
 
   // classify() of the pose whose joints are j; each joint projected once.
