@@ -45,6 +45,8 @@ Compares an estimate joints.csv with the ground truth joints.csv (DESIGN.md sec.
                      gives the image width for the success threshold and enables the
                      3-D error and the within-10cm fraction
   --width W          image width when there is no camera.txt (default 176)
+  --height H         image height when there is no camera.txt (default 144), for
+                     judging frames whose subject has left the view
   --category NAME    motion category of the sequence (e.g. SAPr, SAPt, TAM, BAM)
   --list FILE        several sequences, one per line as key=value fields:
                        truth=PATH estimate=PATH [camera=PATH] [category=NAME]
@@ -59,8 +61,9 @@ Compares an estimate joints.csv with the ground truth joints.csv (DESIGN.md sec.
   --visibility       split the success by what the sensor saw of each true pose, from the
                      depth frames next to the truth (SEQ/depth/NNNNNN.pgm, millimetres):
                      visible, hidden (a joint over 12 cm behind the nearest depth within a
-                     pixel) or outside (a joint outside the image); tables per class and
-                     per category, and a visibility column in --frames-csv
+                     pixel), outside (a joint outside the image) or absent (no joint inside
+                     it); tables per class and per category, and a visibility column in
+                     --frames-csv
   --svg PREFIX       plots: PREFIX-frames.svg (largest and mean joint error per frame,
                      failed frames marked), PREFIX-joints.svg (mean error per joint),
                      PREFIX-success.svg (success rate per category or sequence)
@@ -70,7 +73,9 @@ Compares an estimate joints.csv with the ground truth joints.csv (DESIGN.md sec.
 Protocol: every truth frame is a trial. A frame missing from the estimate, a frame
 whose estimate has no joints (no pose, NaN) and a frame with some joints NaN
 (partial) are all failures and counted in the report, never skipped. A frame
-succeeds when its largest image joint error is below the threshold. Errors are
+succeeds when its largest image joint error is below the threshold, except a truth
+frame with no joint inside the image (the subject has left the view): it succeeds
+exactly when the estimate has no pose there. Errors are
 averaged over the frames where the joint was estimated ("all") and over successful
 frames only ("succ.", the thesis's Fig. 7.10). Estimate frames absent from the truth
 are ignored and counted. A joint with no estimate is not within 10 cm.
@@ -91,8 +96,8 @@ struct evaluated {
   std::vector<truth_visibility> visibility;  ///< per result frame, with --visibility
 };
 
-/// Success per truth_visibility class (visible, hidden, outside).
-using visibility_counts = std::array<rate_counter, 3>;
+/// Success per truth_visibility class (visible, hidden, outside, absent).
+using visibility_counts = std::array<rate_counter, 4>;
 
 std::string fixed(std::optional<double> v, int decimals) {
   if (!v) return "-";
@@ -173,6 +178,7 @@ evaluated run(const entry& e, const io::command_line& cli, const evaluation_opti
     } else {
       evaluation_options o = options;
       o.image_width = static_cast<index_t>(cli.get_int("width", 176));
+      o.image_height = static_cast<index_t>(cli.get_int("height", 144));
       out.width = o.image_width;
       out.result = evaluate_sequence(truth, estimate, o);
     }
@@ -207,14 +213,14 @@ void print_visibility_table(std::ostream& out, const std::vector<evaluated>& run
   }
   out << "\nper truth visibility (success, frames in brackets; in view = visible + hidden):\n" << std::left
       << std::setw(14) << "category" << std::right;
-  for (const char* name : {"visible", "hidden", "outside", "in view"}) out << std::setw(16) << name;
+  for (const char* name : {"visible", "hidden", "outside", "absent", "in view"}) out << std::setw(16) << name;
   out << '\n';
   const auto cell = [](const rate_counter& r) { return fixed(r.rate(), 3) + " (" + std::to_string(r.trials) + ")"; };
   const auto row = [&](const std::string& name, const visibility_counts& c) {
     rate_counter in_view = c[0];
     in_view += c[1];
     out << std::left << std::setw(14) << name << std::right;
-    for (const rate_counter& r : {c[0], c[1], c[2], in_view}) out << std::setw(16) << cell(r);
+    for (const rate_counter& r : {c[0], c[1], c[2], c[3], in_view}) out << std::setw(16) << cell(r);
     out << '\n';
   };
   for (const auto& [name, c] : rows) row(name, c);
@@ -226,6 +232,8 @@ void print_counts(std::ostream& out, const evaluated& ev) {
   out << ev.what.label << ": " << s.frames() << " truth frames (" << s.complete_frames << " complete, "
       << s.partial_frames << " partial, " << s.no_pose_frames << " no pose, " << s.missing_frames
       << " missing from the estimate)";
+  if (s.out_of_view_frames)
+    out << "; " << s.out_of_view_frames << " with the subject out of view (success = no pose)";
   if (ev.result.unmatched_estimate_frames)
     out << "; " << ev.result.unmatched_estimate_frames << " estimate frame(s) not in the truth, ignored";
   out << "\n  success threshold " << fixed(ev.result.threshold_px, 2) << " px at width " << ev.width
@@ -405,7 +413,7 @@ int main(int argc, char** argv) {
       return argc == 1 ? 2 : 0;
     }
     for (const char* key : {"truth", "estimate", "list", "camera", "category", "csv", "frames-csv", "svg",
-                            "width", "threshold"})
+                            "width", "height", "threshold"})
       if (cli.has(key) && cli.get(key).empty()) throw std::runtime_error(std::string("--") + key + " needs a value");
     std::vector<entry> entries;
     if (cli.has("list")) {

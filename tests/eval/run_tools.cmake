@@ -30,7 +30,7 @@ expect(mixed 0 "2 complete, 0 partial, 1 no pose, 1 missing.*1 estimate frame\\(
 expect(strict 1 "warning" ${EVALUATE} --truth seq/joints.csv --estimate est_mixed.csv --strict)
 # --visibility reads seq/depth: the four frames' truth is in plain sight (the table's row
 # and the frames CSV's last column say so); a truth without depth frames names the file.
-expect(visibility 0 "per truth visibility.*visible +hidden +outside +in view.*\\(none\\) +0.250 \\(4\\) +- \\(0\\) +- \\(0\\) +0.250 \\(4\\)"
+expect(visibility 0 "per truth visibility.*visible +hidden +outside +absent +in view.*\\(none\\) +0.250 \\(4\\) +- \\(0\\) +- \\(0\\) +- \\(0\\) +0.250 \\(4\\)"
        ${EVALUATE} --truth seq/joints.csv --estimate est_mixed.csv --visibility --frames-csv ${SCRATCH}/visibility.csv)
 file(STRINGS ${SCRATCH}/visibility.csv visibility_rows)
 list(GET visibility_rows 0 visibility_header)
@@ -39,8 +39,26 @@ if(NOT visibility_header MATCHES ",visibility$" OR NOT visibility_first MATCHES 
   message(SEND_ERROR "visibility: frames CSV lacks the visibility column:\n${visibility_header}\n${visibility_first}")
 endif()
 # Per category, then ALL over both (est_good: 4 of 4, est_mixed: 1 of 4, all in plain sight).
-expect(visibility_list 0 "per truth visibility.*SAPr +1.000 \\(4\\) +- \\(0\\) +- \\(0\\) +1.000 \\(4\\).*TAM +0.250 \\(4\\).*ALL +0.625 \\(8\\) +- \\(0\\) +- \\(0\\) +0.625 \\(8\\)"
+expect(visibility_list 0 "per truth visibility.*SAPr +1.000 \\(4\\) +- \\(0\\) +- \\(0\\) +- \\(0\\) +1.000 \\(4\\).*TAM +0.250 \\(4\\).*ALL +0.625 \\(8\\) +- \\(0\\) +- \\(0\\) +- \\(0\\) +0.625 \\(8\\)"
        ${EVALUATE} --list list.txt --visibility)
+# The subject of frame 2 walked 200 px right (whole pixels), out of the 88-wide view: est_mixed's "no
+# pose" there is now right (2 of 4), est_good's pose there wrong (3 of 4).
+file(MAKE_DIRECTORY ${SCRATCH}/away)
+file(COPY ${DATA}/seq/camera.txt ${DATA}/seq/depth DESTINATION ${SCRATCH}/away)
+file(STRINGS ${DATA}/seq/joints.csv truth_rows)
+set(away_rows "")
+foreach(row IN LISTS truth_rows)
+  if(row MATCHES "^2,([a-z_]+),([0-9]+)[.0-9]*,(.*)$")
+    math(EXPR u "${CMAKE_MATCH_2} + 200")
+    set(row "2,${CMAKE_MATCH_1},${u},${CMAKE_MATCH_3}")
+  endif()
+  string(APPEND away_rows "${row}\n")
+endforeach()
+file(WRITE ${SCRATCH}/away/joints.csv "${away_rows}")
+expect(away_no_pose 0 "1 with the subject out of view \\(success = no pose\\).*success rate 0.500 \\(2 of 4 frames\\).*\\(none\\) +0.333 \\(3\\) +- \\(0\\) +- \\(0\\) +1.000 \\(1\\) +0.333 \\(3\\)"
+       ${EVALUATE} --truth ${SCRATCH}/away/joints.csv --estimate est_mixed.csv --visibility)
+expect(away_pose 0 "success rate 0.750 \\(3 of 4 frames\\)"
+       ${EVALUATE} --truth ${SCRATCH}/away/joints.csv --estimate est_good.csv)
 file(MAKE_DIRECTORY ${SCRATCH}/no_depth)
 file(COPY ${DATA}/seq/joints.csv ${DATA}/seq/camera.txt DESTINATION ${SCRATCH}/no_depth)
 expect(visibility_no_depth 1 "no_depth/depth/000000.pgm': no such file \\(--visibility reads the depth frames\\)"

@@ -142,6 +142,48 @@ TEST_CASE("evaluate_sequence: the threshold follows the camera width or image_wi
   CHECK(evaluate_sequence(truth, estimate, kinect).summary.success.hits == 1);
 }
 
+TEST_CASE("evaluate_sequence: a subject out of view is found by reporting no pose") {
+  // Truth 0-3 wholly right of a 176-wide image, 4 half out, 5 in view.
+  pose_sequence truth, estimate;
+  for (int f = 0; f < 4; ++f) truth[f] = moved(truth_pose(), 200, 0);
+  truth[4] = moved(truth_pose(), 120, 0);  // joints at u = 140..220: some inside
+  truth[5] = truth_pose();
+  estimate[0] = frame_joints{};             // no pose: right
+  estimate[1] = truth[1];                   // the true pose outside the image: wrong
+  estimate[3] = truth[3];                   // 2 missing: wrong; 3 partial: wrong
+  estimate[3][index_of(joint::hand_l)] = joint_observation{};
+  estimate[4] = frame_joints{};             // no pose of a subject half in view: wrong
+  estimate[5] = truth[5];
+  const evaluation_result r = evaluate_sequence(truth, estimate);
+  REQUIRE(r.frames.size() == 6);
+  for (int f = 0; f < 4; ++f) CHECK(r.frames[static_cast<std::size_t>(f)].out_of_view);
+  CHECK_FALSE(r.frames[4].out_of_view);
+  CHECK_FALSE(r.frames[5].out_of_view);
+  CHECK(r.summary.out_of_view_frames == 4);
+  CHECK(r.frames[0].success);
+  CHECK(r.frames[0].status == frame_status::no_pose);
+  CHECK(r.frames[1].max_image_px == 0.0);  // exact, and still a failure
+  CHECK_FALSE(r.frames[1].success);
+  CHECK_FALSE(r.frames[2].success);
+  CHECK_FALSE(r.frames[3].success);
+  CHECK_FALSE(r.frames[4].success);
+  CHECK(r.frames[5].success);
+  CHECK(r.summary.success.hits == 2);
+  // Below a 144-high image (v = 230..270) is out of view at the default height, in view
+  // at 480 high, and a camera's own height decides when one is given.
+  pose_sequence low;
+  low[0] = moved(truth_pose(), 0, 200);
+  const pose_sequence none{{0, frame_joints{}}};
+  CHECK(evaluate_sequence(low, none).summary.success.hits == 1);
+  evaluation_options tall;
+  tall.image_height = 480;
+  CHECK(evaluate_sequence(low, none, tall).summary.success.hits == 0);
+  CHECK(evaluate_sequence(low, none, pinhole_camera{100, 100, 88, 72, 176, 144}).summary.success.hits == 1);
+  CHECK(evaluate_sequence(low, none, pinhole_camera{100, 100, 88, 240, 176, 480}).summary.success.hits == 0);
+  tall.image_height = 0;
+  CHECK_THROWS_NAMING(evaluate_sequence(low, none, tall), "image_height");
+}
+
 TEST_CASE("evaluate_sequence: an empty estimate fails every frame") {
   const fixture fx;
   const auto r = evaluate_sequence(fx.truth, pose_sequence{});

@@ -20,7 +20,7 @@ frame_joints pose_at(double z) {
 }
 }  // namespace
 
-TEST_CASE("truth_visibility: visible, hidden behind a nearer surface, outside the frame") {
+TEST_CASE("truth_visibility: visible, hidden behind a nearer surface, outside the frame, absent") {
   image<float> depth(16, 20);  // rows, columns
   depth.setConstant(2.0f);
   const auto d = view(std::as_const(depth));
@@ -53,27 +53,40 @@ TEST_CASE("truth_visibility: visible, hidden behind a nearer surface, outside th
   CHECK(classify_truth_visibility(f, d) == truth_visibility::outside);
   f[4] = joint_observation{};
   CHECK(classify_truth_visibility(f, d) == truth_visibility::outside);
-  CHECK(classify_truth_visibility(pose_at(2.0), image_view<const float>()) == truth_visibility::outside);
+  // No joint inside the image: absent (the subject has left the view); one back in: outside.
+  CHECK(classify_truth_visibility(pose_at(2.0), image_view<const float>()) == truth_visibility::absent);
+  f = pose_at(2.0);
+  for (auto& j : f) j.u += 20.0;  // columns 22-38 of a 20-wide frame
+  CHECK(classify_truth_visibility(f, d) == truth_visibility::absent);
+  f[0].u = 19.4;
+  CHECK(classify_truth_visibility(f, d) == truth_visibility::outside);
+  f[0] = joint_observation{};  // a joint without an image point is not inside either
+  CHECK(classify_truth_visibility(f, d) == truth_visibility::absent);
   CHECK(name_of(truth_visibility::hidden) == "hidden");
+  CHECK(name_of(truth_visibility::absent) == "absent");
 }
 
 TEST_CASE("truth_visibility: random scenes against a brute-force oracle") {
   random_engine g(12);
   image<float> depth(24, 30);
-  int counts[3] = {0, 0, 0};
+  int counts[4] = {0, 0, 0, 0};
   for (int k = 0; k < 400; ++k) {
     // A surface at 2.0-2.2 m with holes; the joints on it or about 0.15 m behind it.
     for (index_t y = 0; y < 24; ++y)
       for (index_t x = 0; x < 30; ++x) depth(y, x) = uniform01(g) < 0.2 ? 0.0f : static_cast<float>(uniform(g, 2.0, 2.2));
     const double behind = uniform01(g) < 0.5 ? 0.0 : 0.25;
     frame_joints f;
-    for (auto& j : f) j = joint_observation{uniform(g, -1.0, 31.0), uniform(g, -1.0, 25.0), 2.0 + behind + uniform(g, 0.0, 0.1)};
-    // Oracle: every joint's rounded point in the frame, then any measured pixel within
-    // one pixel (Chebyshev) more than 12 cm nearer than the joint.
+    // One scene in ten has walked off to the right, partly or wholly.
+    const double shift = uniform01(g) < 0.1 ? uniform(g, 10.0, 40.0) : 0.0;
+    for (auto& j : f) j = joint_observation{shift + uniform(g, -1.0, 31.0), uniform(g, -1.0, 25.0), 2.0 + behind + uniform(g, 0.0, 0.1)};
+    // Oracle: no joint's rounded point in the frame (absent), some not (outside), then
+    // any measured pixel within one pixel (Chebyshev) more than 12 cm nearer than a joint.
     bool outside = false, hidden = false;
+    int inside = 0;
     for (const auto& j : f) {
       const long u = std::lround(j.u), v = std::lround(j.v);
       if (u < 0 || v < 0 || u >= 30 || v >= 24) outside = true;
+      else ++inside;
     }
     if (!outside)
       for (const auto& j : f)
@@ -82,8 +95,10 @@ TEST_CASE("truth_visibility: random scenes against a brute-force oracle") {
             if (std::labs(x - std::lround(j.u)) <= 1 && std::labs(y - std::lround(j.v)) <= 1 && depth(y, x) > 0 &&
                 depth(y, x) < j.z - 0.12)
               hidden = true;
-    const truth_visibility expected =
-        outside ? truth_visibility::outside : hidden ? truth_visibility::hidden : truth_visibility::visible;
+    const truth_visibility expected = inside == 0 ? truth_visibility::absent
+                                      : outside   ? truth_visibility::outside
+                                      : hidden    ? truth_visibility::hidden
+                                                  : truth_visibility::visible;
     INFO("k=", k);
     CHECK(classify_truth_visibility(f, view(std::as_const(depth))) == expected);
     ++counts[static_cast<int>(expected)];
@@ -92,6 +107,7 @@ TEST_CASE("truth_visibility: random scenes against a brute-force oracle") {
   CHECK(counts[0] > 10);
   CHECK(counts[1] > 10);
   CHECK(counts[2] > 10);
+  CHECK(counts[3] > 5);
 }
 
 TEST_CASE("truth_visibility: bad options throw naming them") {

@@ -42,6 +42,22 @@ using pose_sequence = std::map<int, frame_joints>;
   return true;
 }
 
+/// True when the joint has an image point that, rounded to the nearest pixel, lies in a
+/// width x height image.
+[[nodiscard]] inline bool in_image(const joint_observation& j, long long width, long long height) noexcept {
+  if (!j.has_image()) return false;
+  const double u = std::round(j.u), v = std::round(j.v);
+  return u >= 0 && v >= 0 && u < static_cast<double>(width) && v < static_cast<double>(height);
+}
+
+/// True when no joint of the frame lies in a width x height image: a true pose so
+/// judged is a subject who has left the view.
+[[nodiscard]] inline bool out_of_view(const frame_joints& f, long long width, long long height) noexcept {
+  for (const auto& j : f)
+    if (in_image(j, width, height)) return false;
+  return true;
+}
+
 /// Number of joints of the frame that have an image point.
 [[nodiscard]] inline std::size_t estimated_joints(const frame_joints& f) noexcept {
   std::size_t n = 0;

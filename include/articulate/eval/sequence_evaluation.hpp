@@ -8,6 +8,11 @@
 //  - a truth frame absent from the estimate is "missing", one whose estimate has no
 //    joint at all is "no pose", one with some joints is "partial": all three are
 //    failures of the success rate and are never skipped;
+//  - a truth frame with no joint inside the image (the subject has left the view,
+//    out_of_view) has one right answer, "no pose": it is a success exactly when the
+//    estimate has no joint, and a failure when the estimator reports a pose there (or
+//    the frame is missing). The thesis's sequences never lose their subject; a
+//    tracker that sees nobody and says so is right, one that reports a pose is not;
 //  - a joint without an estimate is "not within 10 cm";
 //  - error means are reported twice: over every frame where the joint was estimated,
 //    and over the successful frames only, as the thesis's Fig. 7.10 does ("the
@@ -56,6 +61,7 @@ struct frame_evaluation {
   std::array<double, joint_count> world_m{};
   double max_image_px = std::numeric_limits<double>::infinity();  ///< +inf unless complete
   double mean_image_px = std::numeric_limits<double>::quiet_NaN();  ///< over estimated joints
+  bool out_of_view = false;  ///< no truth joint inside the image: "no pose" is the success
   bool success = false;
 };
 
@@ -92,6 +98,7 @@ struct evaluation_summary {
   std::size_t partial_frames = 0;
   std::size_t no_pose_frames = 0;
   std::size_t missing_frames = 0;
+  std::size_t out_of_view_frames = 0;  ///< truth frames with no joint in the image
 
   [[nodiscard]] std::size_t frames() const noexcept { return success.trials; }
   [[nodiscard]] std::size_t failed_frames() const noexcept { return success.trials - success.hits; }
@@ -104,6 +111,7 @@ struct evaluation_summary {
     partial_frames += o.partial_frames;
     no_pose_frames += o.no_pose_frames;
     missing_frames += o.missing_frames;
+    out_of_view_frames += o.out_of_view_frames;
     return *this;
   }
 };
@@ -111,6 +119,7 @@ struct evaluation_summary {
 struct evaluation_options {
   success_options success{};  ///< 15 px at 176 wide, 10 cm (sec. 7.4.1)
   index_t image_width = 176;  ///< used for the threshold when no camera is given
+  index_t image_height = 144; ///< with image_width, the image out_of_view frames are judged in without a camera
 };
 
 struct evaluation_result {
@@ -134,7 +143,7 @@ inline void check_truth(const pose_sequence& truth, std::string_view where) {
 }
 
 inline evaluation_result evaluate(const pose_sequence& truth, const pose_sequence& estimate,
-                                  const pinhole_camera* camera, index_t width,
+                                  const pinhole_camera* camera, index_t width, index_t height,
                                   const evaluation_options& options, std::string_view where) {
   options.success.validate(where);
   check_truth(truth, where);
@@ -163,7 +172,9 @@ inline evaluation_result evaluate(const pose_sequence& truth, const pose_sequenc
     }
     if (n > 0) fe.mean_image_px = sum / static_cast<double>(n);
     fe.max_image_px = max_image_error(e, t);
-    fe.success = fe.max_image_px < result.threshold_px;
+    fe.out_of_view = out_of_view(t, width, height);
+    fe.success = fe.out_of_view ? fe.status == frame_status::no_pose : fe.max_image_px < result.threshold_px;
+    s.out_of_view_frames += fe.out_of_view ? 1 : 0;
 
     switch (fe.status) {
       case frame_status::complete: ++s.complete_frames; break;
@@ -196,27 +207,29 @@ inline evaluation_result evaluate(const pose_sequence& truth, const pose_sequenc
 }  // namespace detail
 
 /// Image and depth errors and the success rate, without 3-D errors. The success
-/// threshold is scaled to options.image_width. Throws invalid_argument naming "truth"
-/// for an empty truth or a truth joint without (u, v), and naming the option for a bad
-/// option. Allocates the per-frame records.
+/// threshold is scaled to options.image_width, and out-of-view frames are judged in an
+/// image_width x image_height image. Throws invalid_argument naming "truth" for an empty
+/// truth or a truth joint without (u, v), and naming the option for a bad option.
+/// Allocates the per-frame records.
 [[nodiscard]] inline evaluation_result evaluate_sequence(const pose_sequence& truth,
                                                          const pose_sequence& estimate,
                                                          const evaluation_options& options = {}) {
   constexpr std::string_view where = "articulate::eval::evaluate_sequence";
   require(options.image_width > 0, where, "image_width", "must be > 0", options.image_width);
-  return detail::evaluate(truth, estimate, nullptr, options.image_width, options, where);
+  require(options.image_height > 0, where, "image_height", "must be > 0", options.image_height);
+  return detail::evaluate(truth, estimate, nullptr, options.image_width, options.image_height, options, where);
 }
 
 /// As above, plus 3-D errors and the within-10cm fraction by back-projecting (u, v, z)
-/// through `camera`; the threshold is scaled to camera.width (options.image_width is
-/// not used). Throws invalid_argument naming the camera field for an invalid camera.
+/// through `camera`; the threshold is scaled to camera.width and out-of-view frames are
+/// judged in the camera's image (options.image_width and image_height are not used). Throws invalid_argument naming the camera field for an invalid camera.
 [[nodiscard]] inline evaluation_result evaluate_sequence(const pose_sequence& truth,
                                                          const pose_sequence& estimate,
                                                          const pinhole_camera& camera,
                                                          const evaluation_options& options = {}) {
   constexpr std::string_view where = "articulate::eval::evaluate_sequence";
   camera.validate(where);
-  return detail::evaluate(truth, estimate, &camera, camera.width, options, where);
+  return detail::evaluate(truth, estimate, &camera, camera.width, camera.height, options, where);
 }
 
 }  // namespace articulate::eval

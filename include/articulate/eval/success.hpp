@@ -4,7 +4,8 @@
 // SR3000's 176x144. Other sensors scale the threshold with the image width, so that
 // it is the same fraction of the field of view (30.7 px at 360 wide, 54.5 px at 640).
 // A frame whose estimate lacks any joint (no pose, NaN) has an infinite largest error:
-// it fails, it is never skipped.
+// it fails, it is never skipped; except where the subject has left the view, whose
+// success is "no pose" (sequence_evaluation.hpp).
 
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/error.hpp>

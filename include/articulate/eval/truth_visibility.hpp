@@ -1,6 +1,8 @@
 #pragma once
 // What a depth sensor saw of a true pose: every joint in front of the camera in plain
-// sight, some joint hidden behind another surface, or some joint outside the image.
+// sight, some joint hidden behind another surface, some joint outside the image, or
+// none inside it (the subject has left the view; the evaluation's right answer there
+// is "no pose", sequence_evaluation.hpp).
 // An evaluation split this way separates what a tracker gets wrong from what no
 // tracker can see (an arm behind the body of a subject in profile), which an oracle
 // such as ICP-GT is handed back at every reset (sec. 7.4.1).
@@ -27,7 +29,8 @@ namespace articulate::eval {
 enum class truth_visibility : unsigned char {
   visible,  ///< every joint inside the image and not behind another surface
   hidden,   ///< every joint inside the image, some behind another surface
-  outside,  ///< some joint outside the image
+  outside,  ///< some joint outside the image, some inside
+  absent,   ///< no joint inside the image: the subject has left the view
 };
 
 [[nodiscard]] constexpr std::string_view name_of(truth_visibility v) noexcept {
@@ -35,6 +38,7 @@ enum class truth_visibility : unsigned char {
     case truth_visibility::visible: return "visible";
     case truth_visibility::hidden: return "hidden";
     case truth_visibility::outside: return "outside";
+    case truth_visibility::absent: return "absent";
   }
   return "unknown";
 }
@@ -56,14 +60,13 @@ struct truth_visibility_options {
                                                                 image_view<const float> depth,
                                                                 const truth_visibility_options& options = {}) {
   options.validate("articulate::eval::classify_truth_visibility");
+  if (out_of_view(truth, depth.width(), depth.height())) return truth_visibility::absent;
   bool hidden = false;
   for (const joint_observation& j : truth) {
-    if (!j.has_image()) return truth_visibility::outside;
-    const double u = std::round(j.u), v = std::round(j.v);
-    if (!(u >= 0 && v >= 0 && u < static_cast<double>(depth.width()) && v < static_cast<double>(depth.height())))
-      return truth_visibility::outside;
+    if (!in_image(j, depth.width(), depth.height())) return truth_visibility::outside;
     if (hidden || !j.has_depth()) continue;
-    const auto x = static_cast<index_t>(u), y = static_cast<index_t>(v), w = options.window;
+    const auto x = static_cast<index_t>(std::round(j.u)), y = static_cast<index_t>(std::round(j.v));
+    const index_t w = options.window;
     for (index_t yy = std::max<index_t>(0, y - w); yy <= std::min(depth.height() - 1, y + w); ++yy)
       for (index_t xx = std::max<index_t>(0, x - w); xx <= std::min(depth.width() - 1, x + w); ++xx) {
         const float d = depth(xx, yy);
