@@ -178,3 +178,39 @@ TEST_CASE("torso_section_seen: the elliptic section's supports, against sampling
   flat.torso_depth = -0.2;
   CHECK_THROWS_NAMING(flat.validate(), "torso_depth");
 }
+
+TEST_CASE("with_arms_swung: straight arms of the model's lengths at the angle from hanging, in the body's frontal plane") {
+  const body_shape s;
+  random_engine g(21);
+  for (int k = 0; k < 50; ++k) {
+    upper_body_pose p = random_pose(g);
+    const double angle = uniform(g, 0.0, std::numbers::pi);
+    const upper_body_pose q = with_arms_swung(p, s, angle);
+    INFO("k=", k, " angle=", angle);
+    // Head, torso and shoulders untouched.
+    CHECK(q.lower_neck == p.lower_neck);
+    CHECK(q.pelvis_offset == p.pelvis_offset);
+    CHECK(q.shoulder_l() == p.shoulder_l());
+    const Eigen::Vector3d down = p.pelvis_offset.normalized();
+    Eigen::Vector3d front = down.cross(p.shoulder_direction()).normalized();  // the frontal plane's normal
+    for (const auto& [sh, e, h] : {std::tuple{q.shoulder_l(), q.elbow_l, q.hand_l}, std::tuple{q.shoulder_r(), q.elbow_r, q.hand_r}}) {
+      CHECK((e - sh).norm() == doctest::Approx(s.upper_arm_length));
+      CHECK((h - e).norm() == doctest::Approx(s.forearm_length));
+      CHECK(((h - e).normalized() - (e - sh).normalized()).norm() < 1e-9);  // straight
+      CHECK(std::acos(std::clamp((e - sh).normalized().dot(down), -1.0, 1.0)) == doctest::Approx(angle).epsilon(1e-6));
+      CHECK(std::abs((h - sh).dot(front)) < 1e-9);  // in the frontal plane
+    }
+    // Each arm on its own side: the left hand towards the left shoulder's side (across
+    // the torso axis, in the frontal plane).
+    if (angle > 0.1 && angle < std::numbers::pi - 0.1) {
+      Eigen::Vector3d across = q.shoulder_l() - q.shoulder_r();
+      across -= across.dot(down) * down;
+      CHECK((q.hand_l - q.shoulder_l()).dot(across) > 0);
+      CHECK((q.hand_r - q.shoulder_r()).dot(across) < 0);
+    }
+  }
+  // No torso axis: nothing to swing about.
+  upper_body_pose flat = neutral_pose(s, 2.0);
+  flat.pelvis_offset.setZero();
+  CHECK(with_arms_swung(flat, s, 1.0) == flat);
+}

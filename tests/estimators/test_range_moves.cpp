@@ -1,4 +1,5 @@
-// Moves of range_moves.hpp: the limb swing (invariants, group, symmetry, reach) and snap to
+// Moves of range_moves.hpp: the limb swing (invariants, group, symmetry, reach), the
+// elbow of snap to forearm's inverse-kinematics variant, and snap to
 // depth (where it puts a joint behind the measured surface).
 #include <articulate/body/upper_body.hpp>
 #include <articulate/core/random.hpp>
@@ -131,4 +132,41 @@ TEST_CASE("snap_to_depth puts a joint its section's depth behind the surface und
     }
   }
   CHECK(hands > 20);
+}
+
+TEST_CASE("elbow_between: the model's lengths from shoulder and hand, on the circle; straight out of reach") {
+  const body_shape s;  // upper arm 0.29, forearm 0.28
+  const Eigen::Vector3d shoulder(0.1, -0.2, 2.0);
+  random_engine g(5);
+  for (int k = 0; k < 200; ++k) {
+    // A hand within reach, anywhere around the shoulder.
+    const Eigen::Vector3d dir = Eigen::Vector3d(normal(g), normal(g), normal(g)).normalized();
+    const double reach = uniform(g, 0.05, 0.55);
+    const Eigen::Vector3d hand = shoulder + reach * dir;
+    const double angle = uniform(g, -std::numbers::pi, std::numbers::pi);
+    const Eigen::Vector3d e = detail::elbow_between(shoulder, hand, s, angle);
+    INFO("k=", k, " reach=", reach);
+    CHECK((e - shoulder).norm() == doctest::Approx(s.upper_arm_length).epsilon(1e-9));
+    CHECK((e - hand).norm() == doctest::Approx(s.forearm_length).epsilon(1e-9));
+    // Turning by pi mirrors the elbow through the shoulder-hand axis.
+    const Eigen::Vector3d m = detail::elbow_between(shoulder, hand, s, angle + std::numbers::pi);
+    const Eigen::Vector3d centre = 0.5 * (e + m);
+    CHECK(((centre - shoulder).cross(dir)).norm() < 1e-9);
+  }
+  // Angle 0 bends the elbow up in the image (-y) for a level arm along +x.
+  const Eigen::Vector3d level = shoulder + Eigen::Vector3d(0.4, 0, 0);
+  CHECK(detail::elbow_between(shoulder, level, s, 0.0).y() < shoulder.y() - 0.1);
+  // Out of reach: straight, the elbow at 0.29 / 0.57 of the way; too near: folded.
+  const Eigen::Vector3d far = shoulder + Eigen::Vector3d(0, 1.0, 0);
+  const Eigen::Vector3d straight = detail::elbow_between(shoulder, far, s, 1.0);
+  CHECK((straight - (shoulder + Eigen::Vector3d(0, 1.0 * 0.29 / 0.57, 0))).norm() < 1e-12);
+  const Eigen::Vector3d near = shoulder + Eigen::Vector3d(0.005, 0, 0);
+  CHECK((detail::elbow_between(shoulder, near, s, 1.0) - (shoulder + Eigen::Vector3d(0.29, 0, 0))).norm() < 1e-12);
+  // A hand on the shoulder has no axis: the elbow hangs an upper arm below, finite.
+  CHECK(detail::elbow_between(shoulder, shoulder, s, 0.3).allFinite());
+  // Straight up the image (the axis along the fallback's up): still on the circle.
+  const Eigen::Vector3d up = shoulder + Eigen::Vector3d(0, -0.4, 0);
+  const Eigen::Vector3d e_up = detail::elbow_between(shoulder, up, s, 0.7);
+  CHECK((e_up - shoulder).norm() == doctest::Approx(s.upper_arm_length));
+  CHECK((e_up - up).norm() == doctest::Approx(s.forearm_length));
 }

@@ -4,6 +4,9 @@
 #include <articulate/estimators/range_tracker.hpp>
 #include <articulate/eval/joint_rows.hpp>
 #include <articulate/eval/sequence_evaluation.hpp>
+#include <articulate/sim/body.hpp>
+#include <articulate/sim/scene.hpp>
+#include <articulate/sim/tof_sensor.hpp>
 
 #include "common/pnm.hpp"
 #include "common/sequence_io.hpp"
@@ -88,6 +91,47 @@ TEST_CASE("the tracker follows each motion category from the first frame, withou
     const double rate = success_rate(s, run(s, all_frames(s)));
     INFO(std::string(name), " success ", rate);
     CHECK(rate >= 0.75);
+  }
+}
+
+TEST_CASE("arms raised high are found from nothing, elbows on the arms") {
+  // Subject A in a room, both arms raised 40 degrees above the horizontal and straight,
+  // as in the Kinect frames' "hands up" (on the real frames, initialisation chains that
+  // all started from hanging arms laid the elbows in the torso; the simulated body is
+  // found either way, so this guards the capability, not that remedy).
+  sim::room_options ro;
+  ro.furniture = false;
+  random_engine e(7);
+  sim::scene scene;
+  scene.space = sim::make_room(ro, e);
+  const sim::subject_shape shape = sim::subject('A');
+  sim::body_pose pose;
+  pose.pelvis = Eigen::Vector3d(0, 0.25, 2.6);
+  for (sim::arm_angles* arm : {&pose.left, &pose.right}) {
+    arm->upper = sim::limb_direction{2.27, 0.15};
+    arm->fore = sim::limb_direction{2.3, 0.15};
+  }
+  const sim::body_skeleton skeleton = sim::pose_skeleton(shape, pose);
+  scene.body = sim::pose_solids(shape, skeleton);
+  sim::tof_options to;
+  to.subframes = 1;
+  const sim::scene scenes[1] = {scene};
+  const sim::tof_frame frame = sim::render_tof(to, std::span<const sim::scene>(scenes), e);
+  const pinhole_camera camera = to.camera();
+  for (const std::uint64_t seed : {1, 2, 3}) {
+    range_tracker_options o;
+    o.shape.upper_arm_length = shape.upper_arm_length;
+    o.shape.forearm_length = shape.forearm_length + 0.5 * shape.hand_length;
+    o.seed = seed;
+    range_tracker<> tracker(camera, o);
+    const range_frame_result r = tracker.track(image_view<const float>(frame.depth));
+    REQUIRE(r.status == range_status::tracking);
+    const joint_positions j = r.joints();
+    for (const joint k : {joint::elbow_l, joint::elbow_r, joint::hand_l, joint::hand_r}) {
+      const double error = (camera.project(j[index_of(k)]) - camera.project(skeleton.joints[index_of(k)])).norm();
+      INFO("seed ", seed, " ", name_of(k), " error ", error, " px");
+      CHECK(error < 15.0);
+    }
   }
 }
 
@@ -333,7 +377,8 @@ TEST_CASE("the prior is a policy: a flat prior lets impossible poses through, th
   CHECK(to_parameters(r.pose).allFinite());
   // Without a prior the log posterior is minus the energy exactly.
   CHECK(r.log_posterior == doctest::Approx(-r.energy));
-  // With the default prior, an impossible start (head below the neck) is never the answer.
+  // With the default prior, an impossible start (head below the neck) is never the answer:
+  // the tracker cannot climb from it and initialises the frame instead.
   range_tracker<> strict(s.camera, o);
   upper_body_pose upside_down = r.pose;
   upside_down.head_offset = -upside_down.head_offset;

@@ -329,4 +329,26 @@ struct torso_section {
   return p;
 }
 
+/// `pose` with both arms straight, the model's lengths long, swung `angle` radians up
+/// from hanging along the torso (0) through out to the side (pi/2) to overhead (pi), in
+/// the body's frontal plane (the torso axis and the shoulder line). A pose without a
+/// torso axis or shoulder line is returned as it is.
+[[nodiscard]] inline upper_body_pose with_arms_swung(upper_body_pose pose, const body_shape& s, double angle) {
+  const double n = pose.pelvis_offset.norm();
+  if (!(n > 0)) return pose;
+  const Eigen::Vector3d down = pose.pelvis_offset / n;
+  Eigen::Vector3d out = pose.shoulder_direction();  // towards the left shoulder
+  out -= out.dot(down) * down;
+  if (!(out.norm() > 1e-9)) return pose;
+  out.normalize();
+  const auto [sl, sr] = pose.shoulders();
+  const double c = std::cos(angle), si = std::sin(angle);
+  const Eigen::Vector3d left = c * down + si * out, right = c * down - si * out;
+  pose.elbow_l = sl + s.upper_arm_length * left;
+  pose.hand_l = pose.elbow_l + s.forearm_length * left;
+  pose.elbow_r = sr + s.upper_arm_length * right;
+  pose.hand_r = pose.elbow_r + s.forearm_length * right;
+  return pose;
+}
+
 }  // namespace articulate

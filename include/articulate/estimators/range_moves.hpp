@@ -135,6 +135,30 @@ inline void set_joint_depth(Eigen::VectorXd& x, index_t b, double z) {
     x[b + 2] = z;
 }
 
+/// An elbow that joins `shoulder` to `hand` with the model's upper-arm and forearm
+/// lengths (two-link inverse kinematics): on the circle of such points, at `angle` about
+/// the shoulder-hand axis (0: towards the camera's -y, up). Out of reach, the arm is
+/// straight, the elbow at its length fraction of the way.
+inline Eigen::Vector3d elbow_between(const Eigen::Vector3d& shoulder, const Eigen::Vector3d& hand,
+                                     const body_shape& shape, double angle) {
+  const double a = shape.upper_arm_length, b = shape.forearm_length;
+  const Eigen::Vector3d axis = hand - shoulder;
+  const double d = axis.norm();
+  if (!(d > 1e-9)) return shoulder + Eigen::Vector3d(0, a, 0);
+  const Eigen::Vector3d u = axis / d;
+  if (d >= a + b) return shoulder + (a / (a + b) * d) * u;
+  if (d <= std::abs(a - b)) return shoulder + a * u;  // folded as far as the lengths allow
+  const double along = (d * d + a * a - b * b) / (2 * d), radius = std::sqrt(std::max(0.0, a * a - along * along));
+  // Two directions perpendicular to the axis: the image's up made perpendicular, and
+  // the one across both.
+  const Eigen::Vector3d up(0, -1, 0);
+  Eigen::Vector3d v = up - up.dot(u) * u;
+  if (!(v.norm() > 1e-9)) v = Eigen::Vector3d(1, 0, 0) - u.x() * u;
+  v.normalize();
+  const Eigen::Vector3d w = u.cross(v);
+  return shoulder + along * u + radius * (std::cos(angle) * v + std::sin(angle) * w);
+}
+
 }  // namespace detail
 
 /// Random walk on one joint (or the shoulder line) of the active group. Choosing the
@@ -255,10 +279,11 @@ struct range_snap_to_forearm {
     }
     Eigen::Vector3d h = cam.back_project(c.hand_pixel.x(), c.hand_pixel.y(), z);
     Eigen::Vector3d e = uniform_index(engine, 2) == 0 ? Eigen::Vector3d(x.segment<3>(elbow)) : c.elbow + (z - c.hand.z()) * Eigen::Vector3d::UnitZ();
-    switch (uniform_index(engine, 5)) {  // variants, 2 in 5 none
+    switch (uniform_index(engine, 6)) {  // variants, 2 in 6 none
       case 0: std::swap(h, e); break;
       case 1: e = h + d.shape.forearm_length * Eigen::Vector3d::UnitZ(); break;  // straight behind
       case 2: e = 0.5 * (h + shoulder); break;
+      case 3: e = detail::elbow_between(shoulder, h, d.shape, uniform(engine, -std::numbers::pi, std::numbers::pi)); break;
       default: break;
     }
     p.state.segment<3>(hand) = h;

@@ -55,6 +55,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <numeric>
 #include <optional>
 #include <string>
@@ -333,6 +334,9 @@ class range_tracker {
     require_camera_size(depth.width(), depth.height());
     if (factor_ > 1) depth = downsample(depth);
     const std::uint64_t frame = frame_++;
+    // A start the prior rules out (set_pose of an impossible pose) has no posterior to
+    // climb from: the frame is initialised instead.
+    if (previous_ && !std::isfinite(prior_.log_prior(*previous_, work_camera_))) reset();
     range_frame_result result;
 
     // D_max follows the subject (sec. 7.3.1 uses a fixed threshold).
@@ -401,13 +405,14 @@ class range_tracker {
     std::size_t evaluations = 0, accepted = 0, iterations = 0;
     std::vector<std::size_t> chain_pixels(chains, 0);
 
-    auto run = [&](const mh_schedule& schedule, const Eigen::VectorXd& from, std::uint64_t phase) {
+    // Chain c runs `schedule` from from[c]; returns every chain's result and the best one's index.
+    auto run = [&](const mh_schedule& schedule, const std::vector<Eigen::VectorXd>& from, std::uint64_t phase) {
       std::vector<mh_result<Eigen::VectorXd>> results(chains);
       std::vector<std::optional<evaluator_type>> evaluators(chains);
       exec_.for_each_index(chains, [&](std::size_t c) {
         evaluators[c].emplace(score_camera, likelihood, renderer_);
         random_engine engine = make_stream(options_.seed, (frame * 4 + phase) * 64 + c);
-        results[c] = run_chain(*evaluators[c], static_cast<double>(row_step), schedule, from, data, engine,
+        results[c] = run_chain(*evaluators[c], static_cast<double>(row_step), schedule, from[c], data, engine,
                                chain_pixels[c]);
       });
       std::size_t best = 0;
@@ -417,15 +422,18 @@ class range_tracker {
         iterations += results[c].iterations;
         if (results[c].best_log_target > results[best].best_log_target) best = c;
       }
-      return results[best];
+      return std::pair{std::move(results), best};
     };
     const auto m0 = clock::now();
-    const auto head_torso = run(first, to_vector(start), 0);
+    std::vector<Eigen::VectorXd> starts(chains);
+    for (std::size_t c = 0; c < chains; ++c)
+      starts[c] = to_vector(previous_ ? start : initial_start(start, c, chains));
+    auto [head_torso, best_head_torso] = run(first, starts, 0);
     const auto m1 = clock::now();
     mcmc_ms += ms(m0, m1);
 
-    // Step 4: forearm candidates with the head and torso of the current estimate removed.
-    const upper_body_pose ht = from_vector(head_torso.best_state);
+    // Step 4: forearm candidates with the head and torso of the best estimate removed.
+    const upper_body_pose ht = from_vector(head_torso[best_head_torso].best_state);
     image<std::uint8_t> torso = image<std::uint8_t>::Zero(work_camera_.height, work_camera_.width);
     mark_cylinder_pixels(features, ht.lower_neck, ht.pelvis(), torso_section_seen(ht, options_.shape).half_width, 0.04, torso);
     mark_cylinder_pixels(features, ht.top_head(), ht.lower_neck, 0.5 * options_.shape.head_width, 0.04, torso);
@@ -441,8 +449,10 @@ class range_tracker {
     const auto m2 = clock::now();
     detect_ms += ms(m1, m2);
 
-    // Step 5: the rest of the schedule.
-    const auto final_result = run(rest, head_torso.best_state, 1);
+    // Step 5: the rest of the schedule, each chain going on from its own state.
+    for (std::size_t c = 0; c < chains; ++c) starts[c] = head_torso[c].best_state;
+    const auto [results, best] = run(rest, starts, 1);
+    const auto& final_result = results[best];
     const auto m3 = clock::now();
     mcmc_ms += ms(m2, m3);
 
@@ -573,6 +583,15 @@ class range_tracker {
     p.hand_l += shift;
     p.hand_r += shift;
     return p;
+  }
+
+  /// The start of initialisation chain k of n: `pose` (chain 0), or its arms swung
+  /// straight up k/n of the way from hanging to overhead. The chains thus start in
+  /// different arm modes: chains that all started from hanging arms fitted a real
+  /// subject's arms raised high with the elbows in the torso (README, Kinect frames).
+  upper_body_pose initial_start(const upper_body_pose& pose, std::size_t k, std::size_t n) const {
+    if (k == 0) return pose;
+    return with_arms_swung(pose, options_.shape, std::numbers::pi * static_cast<double>(k) / static_cast<double>(n));
   }
 
   /// A neutral pose hanging from the detected head: the initialisation without a
