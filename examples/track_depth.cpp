@@ -154,7 +154,8 @@ int main(int argc, char** argv) try {
       if (frame_by_frame) ddmcmc.reset();  // no previous pose: every frame is an initialisation
       const range_frame_result r = ddmcmc.track(image_view<const float>(depth));
       if (r.status == range_status::tracking) joints = r.joints();
-      detail = "detect " + std::to_string(r.timing.detect_ms) + " ms, mcmc " + std::to_string(r.timing.mcmc_ms) + " ms";
+      detail = "detect " + std::to_string(r.timing.detect_ms) + " ms, mcmc " + std::to_string(r.timing.mcmc_ms) + " ms" +
+               (r.reinitialised ? ", fit worsened: initialised afresh too" : "");
     } else {
       const auto t = truth.find(f);
       if (!icp.pose() && t != truth.end()) icp.set_pose(upper_body_pose::from_joints(t->second));

@@ -94,45 +94,99 @@ TEST_CASE("the tracker follows each motion category from the first frame, withou
   }
 }
 
-TEST_CASE("arms raised high are found from nothing, elbows on the arms") {
-  // Subject A in a room, both arms raised 40 degrees above the horizontal and straight,
-  // as in the Kinect frames' "hands up" (on the real frames, initialisation chains that
-  // all started from hanging arms laid the elbows in the torso; the simulated body is
-  // found either way, so this guards the capability, not that remedy).
+namespace {
+// Subject A in a room without furniture, pelvis at (x, 0.25, 2.6), both arms straight at
+// `elevation` from hanging (sim/body.hpp), seen by the simulated ToF camera.
+struct sim_shot {
+  image<float> depth;
+  joint_positions joints;
+};
+sim_shot render_subject_a(double x, double elevation, random_engine& noise) {
   sim::room_options ro;
   ro.furniture = false;
-  random_engine e(7);
+  random_engine room_engine(7);
   sim::scene scene;
-  scene.space = sim::make_room(ro, e);
+  scene.space = sim::make_room(ro, room_engine);
   const sim::subject_shape shape = sim::subject('A');
   sim::body_pose pose;
-  pose.pelvis = Eigen::Vector3d(0, 0.25, 2.6);
+  pose.pelvis = Eigen::Vector3d(x, 0.25, 2.6);
   for (sim::arm_angles* arm : {&pose.left, &pose.right}) {
-    arm->upper = sim::limb_direction{2.27, 0.15};
-    arm->fore = sim::limb_direction{2.3, 0.15};
+    arm->upper = sim::limb_direction{elevation, 0.15};
+    arm->fore = sim::limb_direction{elevation + 0.05, 0.15};
   }
   const sim::body_skeleton skeleton = sim::pose_skeleton(shape, pose);
   scene.body = sim::pose_solids(shape, skeleton);
   sim::tof_options to;
   to.subframes = 1;
   const sim::scene scenes[1] = {scene};
-  const sim::tof_frame frame = sim::render_tof(to, std::span<const sim::scene>(scenes), e);
-  const pinhole_camera camera = to.camera();
+  return {sim::render_tof(to, std::span<const sim::scene>(scenes), noise).depth, skeleton.joints};
+}
+const pinhole_camera sim_camera = sim::tof_options{}.camera();
+range_tracker_options subject_a_options(std::uint64_t seed) {
+  const sim::subject_shape shape = sim::subject('A');
+  range_tracker_options o;
+  o.shape.upper_arm_length = shape.upper_arm_length;
+  o.shape.forearm_length = shape.forearm_length + 0.5 * shape.hand_length;
+  o.seed = seed;
+  return o;
+}
+// The largest image error of the pose's joints (px).
+double max_joint_error(const joint_positions& estimate, const joint_positions& truth) {
+  double worst = 0;
+  for (std::size_t k = 0; k < joint_count; ++k)
+    worst = std::max(worst, (sim_camera.project(estimate[k]) - sim_camera.project(truth[k])).norm());
+  return worst;
+}
+}  // namespace
+
+TEST_CASE("arms raised high are found from nothing, elbows on the arms") {
+  // Both arms raised 40 degrees above the horizontal and straight, as in the Kinect
+  // frames' "hands up" (on the real frames, initialisation chains that all started from
+  // hanging arms laid the elbows in the torso; the simulated body is found either way, so
+  // this guards the capability, not that remedy).
+  random_engine e(7);
+  const sim_shot shot = render_subject_a(0.0, 2.27, e);
   for (const std::uint64_t seed : {1, 2, 3}) {
-    range_tracker_options o;
-    o.shape.upper_arm_length = shape.upper_arm_length;
-    o.shape.forearm_length = shape.forearm_length + 0.5 * shape.hand_length;
-    o.seed = seed;
-    range_tracker<> tracker(camera, o);
-    const range_frame_result r = tracker.track(image_view<const float>(frame.depth));
+    range_tracker<> tracker(sim_camera, subject_a_options(seed));
+    const range_frame_result r = tracker.track(image_view<const float>(shot.depth));
     REQUIRE(r.status == range_status::tracking);
-    const joint_positions j = r.joints();
-    for (const joint k : {joint::elbow_l, joint::elbow_r, joint::hand_l, joint::hand_r}) {
-      const double error = (camera.project(j[index_of(k)]) - camera.project(skeleton.joints[index_of(k)])).norm();
-      INFO("seed ", seed, " ", name_of(k), " error ", error, " px");
-      CHECK(error < 15.0);
+    INFO("seed ", seed);
+    CHECK(max_joint_error(r.joints(), shot.joints) < 15.0);
+  }
+}
+
+TEST_CASE("a fit that worsens past reinitialise_energy_ratio initialises the frame afresh and keeps the better pose") {
+  // Two frames of arms hanging at x = -0.3 m, then the subject 0.9 m to the side with the
+  // arms raised overhead: beyond the tracking moves' reach.
+  random_engine e(3);
+  const sim_shot shots[3] = {render_subject_a(-0.3, 0.3, e), render_subject_a(-0.3, 0.32, e),
+                             render_subject_a(0.6, 2.6, e)};
+  int lost_without = 0;
+  for (const std::uint64_t seed : {1, 2, 3}) {
+    INFO("seed ", seed);
+    for (const double ratio : {0.0, 1.0}) {  // never; on any worsening
+      range_tracker_options o = subject_a_options(seed);
+      o.reinitialise_energy_ratio = ratio;
+      range_tracker<> tracker(sim_camera, o);
+      range_frame_result r;
+      for (const sim_shot& shot : shots) r = tracker.track(image_view<const float>(shot.depth));
+      REQUIRE(r.status == range_status::tracking);
+      const double error = max_joint_error(r.joints(), shots[2].joints);
+      INFO("ratio ", ratio, " error ", error, " px");
+      if (ratio == 0) {
+        CHECK_FALSE(r.reinitialised);
+        lost_without += error >= 15.0 ? 1 : 0;
+      } else {
+        CHECK(r.reinitialised);
+        CHECK(error < 15.0);
+      }
     }
   }
+  CHECK(lost_without >= 2);  // the remedy is needed: tracking alone loses the subject
+  // On a steady video the default never fires.
+  const sequence s = load("SAPr_slow_A");
+  range_tracker<> steady(s.camera);
+  for (const image<float>& frame : s.frames) CHECK_FALSE(steady.track(image_view<const float>(frame)).reinitialised);
 }
 
 TEST_CASE("the tracker recovers by itself after a blank frame and after swapped frames") {
@@ -310,6 +364,8 @@ TEST_CASE("bad input to the trackers throws naming the parameter") {
     }
     for (const double q : {-0.1, 1.0, std::nan("")})
       rejects(&range_tracker_options::initial_depth_quantile, q, "initial_depth_quantile");
+    for (const double ratio : {0.5, -1.0, std::nan(""), std::numeric_limits<double>::infinity()})
+      rejects(&range_tracker_options::reinitialise_energy_ratio, ratio, "reinitialise_energy_ratio");
     for (const index_t step : {0, -1, 9}) {
       rejects(&range_tracker_options::likelihood_row_step, step, "likelihood_row_step");
       rejects(&range_tracker_options::initial_likelihood_row_step, step, "initial_likelihood_row_step");

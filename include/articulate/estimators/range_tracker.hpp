@@ -10,10 +10,12 @@
 //   4. detect hands and forearms with the head and torso pixels removed;
 //   5. the remaining 3600 iterations of the schedule, group by group;
 //   6. the best pose seen is the frame's pose and the next frame's start.
-// Recovery from failures needs no special case: the snap moves jump to the detected
-// parts wherever they are. On a tracked frame the likelihood is summed over every second
-// row, each scored pixel weighing two (options.likelihood_row_step; 1 = every pixel, the
-// thesis's sum): half the pixels to render and score, at nearly the same accuracy (README).
+// Recovery from failures comes first from the snap moves, which jump to the detected
+// parts wherever they are; when a frame's fit is still much worse than the last one's
+// (options.reinitialise_energy_ratio), the frame is also initialised afresh and the
+// better pose kept. On a tracked frame the likelihood is summed over every third row,
+// each scored pixel weighing three (options.likelihood_row_step; 1 = every pixel, the
+// thesis's sum): a third of the pixels to render and score, at the same accuracy (README).
 //
 // Policies: the renderer, the likelihood (render/incremental_evaluator.hpp scores the
 // one with the other), the prior (body/pose_prior.hpp), the move set (range_moves.hpp)
@@ -23,8 +25,8 @@
 //
 // A frame without a previous pose (the first, or after "no pose") is an initialisation:
 // it runs options.initial_iteration_scale times the schedule on options.initial_chains
-// chains, and once a body is placed under the head candidate, D_max and the lower-body
-// cut follow that body.
+// chains, whose arms start at different angles (with_arms_swung), and once a body is
+// placed under the head candidate, D_max and the lower-body cut follow that body.
 
 #include <articulate/body/pose_prior.hpp>
 #include <articulate/body/upper_body.hpp>
@@ -145,6 +147,17 @@ struct range_tracker_options {
   /// removed before scoring, so the torso is not stretched over the hips and legs of a
   /// subject seen below the waist. Negative: keep everything (the thesis's framing).
   double lower_body_margin = 0.04;
+  /// A tracked frame whose energy per foreground pixel exceeds this multiple of the last
+  /// frame's is also initialised afresh, as a frame without a previous pose, and the pose
+  /// the tracked frame's posterior prefers is kept (range_frame_result::reinitialised):
+  /// the tracker's own check for a lost subject. On the Kinect frames, seconds apart, the
+  /// frames whose arms were lost rose 1.3-1.5 times, the well-tracked ones at most 1.25.
+  /// Every measured pixel the model cannot cover (a wall, the floor) costs the same in
+  /// every pose and dilutes the ratio: on the simulated videos, with their wall, it fires
+  /// on 32 of 2758 frames (mostly as the subject leaves the view), where a difference
+  /// of energies, free of that constant, fired on 401 (motion and noise). 0: never (the
+  /// thesis's tracker, which relies on the snap moves alone).
+  double reinitialise_energy_ratio = 1.3;
   /// Fraction of the body's last displacement added to the start pose (0 = start from
   /// the previous pose as the thesis does; see predicted_start()).
   double translation_prediction = 1.0;
@@ -173,6 +186,8 @@ struct range_tracker_options {
             "initial_foreground_margin", "must be finite and > 0", initial_foreground_margin);
     require(initial_depth_quantile >= 0 && initial_depth_quantile < 1, where, "initial_depth_quantile",
             "must be in [0, 1)", initial_depth_quantile);
+    require(reinitialise_energy_ratio == 0 || (std::isfinite(reinitialise_energy_ratio) && reinitialise_energy_ratio >= 1),
+            where, "reinitialise_energy_ratio", "must be 0 (never) or finite and >= 1", reinitialise_energy_ratio);
     require(min_foreground_fraction >= 0 && min_foreground_fraction < 1, where, "min_foreground_fraction",
             "must be in [0, 1)", min_foreground_fraction);
     const auto& p = move_probabilities;
@@ -210,6 +225,10 @@ struct range_frame_result {
   std::size_t dirty_pixels = 0;
   double acceptance_rate = 0;
   double max_depth = 0;        ///< D_max used for the frame
+  /// The fit had worsened past options.reinitialise_energy_ratio, so the frame was also
+  /// initialised afresh (its cost is in timing and evaluations); `pose`, `energy` and
+  /// `log_posterior` are then those of the pose kept, under the tracked frame's likelihood.
+  bool reinitialised = false;
   range_timing timing;
   [[nodiscard]] joint_positions joints() const { return pose.joints(); }
 };
@@ -310,12 +329,14 @@ class range_tracker {
   void reset() {
     previous_.reset();
     before_previous_.reset();
+    last_energy_per_pixel_.reset();
   }
   /// Start the next frame from this pose (e.g. a known initial pose).
   void set_pose(const upper_body_pose& pose) {
     pose.validate("articulate::range_tracker::set_pose");
     previous_ = pose;
     before_previous_.reset();
+    last_energy_per_pixel_.reset();
   }
 
   /// Tracks one frame of 16-bit millimetres (0 = no return), as a Kinect, RealSense or
@@ -329,7 +350,6 @@ class range_tracker {
 
   /// Tracks one frame of depth in metres (0 or NaN = no measurement).
   range_frame_result track(image_view<const float> depth) {
-    using clock = std::chrono::steady_clock;
     const auto t0 = clock::now();
     require_camera_size(depth.width(), depth.height());
     if (factor_ > 1) depth = downsample(depth);
@@ -337,22 +357,86 @@ class range_tracker {
     // A start the prior rules out (set_pose of an impossible pose) has no posterior to
     // climb from: the frame is initialised instead.
     if (previous_ && !std::isfinite(prior_.log_prior(*previous_, work_camera_))) reset();
+    frame_attempt tracked = attempt(depth, previous_.has_value(), frame, 0, t0);
+    range_frame_result result = tracked.result;
+    bool fresh_kept = false;
+    const double energy_per_pixel = result.energy / static_cast<double>(std::max<index_t>(1, tracked.foreground_pixels));
+    if (previous_ && last_energy_per_pixel_ && result.status == range_status::tracking &&
+        options_.reinitialise_energy_ratio > 0 &&
+        energy_per_pixel > options_.reinitialise_energy_ratio * *last_energy_per_pixel_) {
+      // The fit got much worse than the last frame's: the subject may have moved beyond
+      // the moves' reach (frames far apart, a fast jump). Initialise as well, and keep the
+      // pose the tracked frame's own posterior prefers.
+      const frame_attempt fresh = attempt(depth, false, frame, 2, clock::now());
+      result.reinitialised = true;
+      result.evaluations += fresh.result.evaluations;
+      result.dirty_pixels += fresh.result.dirty_pixels;
+      result.timing.detect_ms += fresh.result.timing.detect_ms;
+      result.timing.mcmc_ms += fresh.result.timing.mcmc_ms;
+      result.timing.other_ms += fresh.result.timing.other_ms;
+      if (fresh.result.status == range_status::tracking) {
+        const double log_posterior = score(tracked, fresh.result.pose);
+        if (log_posterior > result.log_posterior) {
+          fresh_kept = true;
+          result.pose = fresh.result.pose;
+          result.log_posterior = log_posterior;
+          result.energy = -(log_posterior - prior_.log_prior(result.pose, work_camera_));
+        }
+      }
+    }
+    if (result.status == range_status::tracking) {
+      before_previous_ = fresh_kept ? std::nullopt : previous_;  // a new start has no velocity
+      previous_ = result.pose;
+      last_energy_per_pixel_ =
+          fresh_kept ? result.energy / static_cast<double>(std::max<index_t>(1, tracked.foreground_pixels)) : energy_per_pixel;
+    }
+    return result;
+  }
+
+ private:
+  using clock = std::chrono::steady_clock;
+
+  /// One attempt at a frame (Fig. 7.3) and what scoring a pose against it needs.
+  struct frame_attempt {
     range_frame_result result;
+    index_t foreground_pixels = 0;  ///< of the frame's measurement (D_max, lower body cut)
+    image<float> upper;             ///< the frame with the lower body cut away (empty: none)
+    std::optional<likelihood_type> likelihood;
+    pinhole_camera score_camera;    ///< the sampled rows the likelihood scores
+    index_t row_step = 1;
+  };
+
+  /// log p(X | I) of `pose` under the attempt's likelihood and the prior.
+  double score(const frame_attempt& a, const upper_body_pose& pose) const {
+    evaluator_type evaluator(a.score_camera, *a.likelihood, renderer_);
+    const double energy = evaluator.reset(upper_body{pose, options_.shape});
+    return -static_cast<double>(a.row_step) * energy + prior_.log_prior(pose, work_camera_);
+  }
+
+  /// The frame (at the working resolution) tracked from the previous pose when
+  /// `from_previous`, else initialised from its detections; random streams of phases
+  /// `phase` and `phase + 1` of the frame. The tracker's state is left as it is.
+  frame_attempt attempt(image_view<const float> depth, bool from_previous, std::uint64_t frame, std::uint64_t phase,
+                        clock::time_point t0) {
+    const std::optional<upper_body_pose> none;
+    const std::optional<upper_body_pose>& prev = from_previous ? previous_ : none;
+    frame_attempt out;
+    range_frame_result& result = out.result;
 
     // D_max follows the subject (sec. 7.3.1 uses a fixed threshold).
-    result.max_depth = foreground_threshold(depth);
+    result.max_depth = foreground_threshold(depth, prev);
     depth_features_options fo;
     fo.max_depth = result.max_depth;
     fo.canny = options_.depth_edges;
-    image<float> upper;  // the frame with the lower body cut away, once a start is known
-    if (previous_) upper = cut_lower_body(depth, *previous_);
+    image<float>& upper = out.upper;  // the frame with the lower body cut away, once a start is known
+    if (prev) upper = cut_lower_body(depth, *prev);
     depth_features features =
         compute_depth_features(upper.size() ? image_view<const float>(upper) : depth, work_camera_, fo);
     const auto t1 = clock::now();
     const double min_pixels = options_.min_foreground_fraction * static_cast<double>(work_camera_.width * work_camera_.height);
     if (static_cast<double>(features.foreground_pixels) < std::max(1.0, min_pixels)) {
       result.timing.detect_ms = ms(t0, t1);
-      return result;  // no pose; the previous pose is kept for the next frame
+      return out;  // no pose; the previous pose is kept for the next frame
     }
 
     auto data = std::make_shared<range_move_data>();
@@ -368,9 +452,9 @@ class range_tracker {
 
     // The start: the previous pose, or a neutral pose under the best head candidate.
     upper_body_pose start;
-    if (previous_) {
+    if (prev) {
       start = predicted_start();
-      data->previous = to_vector(*previous_);
+      data->previous = to_vector(*prev);
     } else if (!data->heads.empty()) {
       // Initialisation: now that a body is placed, D_max follows it as in tracking (the
       // frame-wide guess can lie behind a near wall and make the wall foreground), and
@@ -384,19 +468,19 @@ class range_tracker {
       result.head_candidates = data->heads.size();
     } else {
       result.timing.detect_ms = ms(t0, t2);
-      return result;
+      return out;
     }
 
     const index_t step =
-        previous_ ? options_.likelihood_row_step : options_.initial_likelihood_row_step;
+        prev ? options_.likelihood_row_step : options_.initial_likelihood_row_step;
     const index_t row_step = step > work_camera_.height ? 1 : step;  // fewer rows than the step: every row
     const pinhole_camera score_camera = work_camera_.sampled_rows(row_step);
     const likelihood_type likelihood =
         likelihood_(upper.size() ? image_view<const float>(upper) : depth, work_camera_, result.max_depth, row_step);
 
     // Step 3: head and torso before the forearm detectors (Fig. 7.3).
-    const mh_schedule& frame_schedule = previous_ ? schedule_ : initial_schedule_;
-    const std::size_t chains = previous_ ? options_.chains : std::max(options_.chains, options_.initial_chains);
+    const mh_schedule& frame_schedule = prev ? schedule_ : initial_schedule_;
+    const std::size_t chains = prev ? options_.chains : std::max(options_.chains, options_.initial_chains);
     mh_schedule first = frame_schedule;
     first.steps.resize(1);
     mh_schedule rest = frame_schedule;
@@ -406,12 +490,12 @@ class range_tracker {
     std::vector<std::size_t> chain_pixels(chains, 0);
 
     // Chain c runs `schedule` from from[c]; returns every chain's result and the best one's index.
-    auto run = [&](const mh_schedule& schedule, const std::vector<Eigen::VectorXd>& from, std::uint64_t phase) {
+    auto run = [&](const mh_schedule& schedule, const std::vector<Eigen::VectorXd>& from, std::uint64_t stage) {
       std::vector<mh_result<Eigen::VectorXd>> results(chains);
       std::vector<std::optional<evaluator_type>> evaluators(chains);
       exec_.for_each_index(chains, [&](std::size_t c) {
         evaluators[c].emplace(score_camera, likelihood, renderer_);
-        random_engine engine = make_stream(options_.seed, (frame * 4 + phase) * 64 + c);
+        random_engine engine = make_stream(options_.seed, (frame * 4 + stage) * 64 + c);
         results[c] = run_chain(*evaluators[c], static_cast<double>(row_step), schedule, from[c], data, engine,
                                chain_pixels[c]);
       });
@@ -427,8 +511,8 @@ class range_tracker {
     const auto m0 = clock::now();
     std::vector<Eigen::VectorXd> starts(chains);
     for (std::size_t c = 0; c < chains; ++c)
-      starts[c] = to_vector(previous_ ? start : initial_start(start, c, chains));
-    auto [head_torso, best_head_torso] = run(first, starts, 0);
+      starts[c] = to_vector(prev ? start : initial_start(start, c, chains));
+    auto [head_torso, best_head_torso] = run(first, starts, phase);
     const auto m1 = clock::now();
     mcmc_ms += ms(m0, m1);
 
@@ -451,7 +535,7 @@ class range_tracker {
 
     // Step 5: the rest of the schedule, each chain going on from its own state.
     for (std::size_t c = 0; c < chains; ++c) starts[c] = head_torso[c].best_state;
-    const auto [results, best] = run(rest, starts, 1);
+    const auto [results, best] = run(rest, starts, phase + 1);
     const auto& final_result = results[best];
     const auto m3 = clock::now();
     mcmc_ms += ms(m2, m3);
@@ -465,15 +549,14 @@ class range_tracker {
     result.timing.detect_ms = detect_ms;
     result.timing.mcmc_ms = mcmc_ms;
     result.timing.other_ms = ms(t0, m3) - detect_ms - mcmc_ms;
-    if (std::isfinite(result.log_posterior)) {
-      result.status = range_status::tracking;
-      before_previous_ = previous_;
-      previous_ = result.pose;
-    }
-    return result;
+    if (std::isfinite(result.log_posterior)) result.status = range_status::tracking;
+    out.foreground_pixels = features.foreground_pixels;
+    out.likelihood.emplace(likelihood);
+    out.score_camera = score_camera;
+    out.row_step = row_step;
+    return out;
   }
 
- private:
   static std::vector<index_t> range_indices(index_t first, index_t count) {
     std::vector<index_t> v(static_cast<std::size_t>(count));
     std::iota(v.begin(), v.end(), first);
@@ -542,9 +625,9 @@ class range_tracker {
     return farthest;
   }
 
-  double foreground_threshold(image_view<const float> depth) const {
-    if (previous_) {
-      const double farthest = farthest_joint(*previous_);
+  double foreground_threshold(image_view<const float> depth, const std::optional<upper_body_pose>& prev) const {
+    if (prev) {
+      const double farthest = farthest_joint(*prev);
       if (farthest > 0) return farthest + options_.foreground_margin;
     }
     std::vector<float> valid;
@@ -647,6 +730,7 @@ class range_tracker {
   std::vector<parameter_group> groups_;
   mh_schedule schedule_, initial_schedule_;
   std::optional<upper_body_pose> previous_, before_previous_;
+  std::optional<double> last_energy_per_pixel_;  // of the last pose (reinitialise_energy_ratio)
   std::uint64_t frame_ = 0;
 };
 
