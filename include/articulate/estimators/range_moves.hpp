@@ -11,7 +11,8 @@
 //   snap to forearm   a hand onto a forearm candidate (depth: the pixel's, a window
 //                     average, or the previous one), the elbow kept or from the candidate,
 //                     or one of the variants (hand/elbow swapped, elbow straight behind the
-//                     hand, elbow at the hand-shoulder midpoint), plus noise.
+//                     hand, elbow at the hand-shoulder midpoint, and ours: the elbow by
+//                     two-link inverse kinematics at the model's lengths), plus noise.
 //   snap to depth     one joint's depth set to the depth under it or a window average (the
 //                     top of the head also to the lower neck's depth).
 //

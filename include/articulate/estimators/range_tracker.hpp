@@ -357,13 +357,15 @@ class range_tracker {
     // A start the prior rules out (set_pose of an impossible pose) has no posterior to
     // climb from: the frame is initialised instead.
     if (previous_ && !std::isfinite(prior_.log_prior(*previous_, work_camera_))) reset();
-    frame_attempt tracked = attempt(depth, previous_.has_value(), frame, 0, t0);
+    const frame_attempt tracked = attempt(depth, previous_.has_value(), frame, 0, t0);
     range_frame_result result = tracked.result;
+    const auto per_pixel = [&](double energy) {
+      return energy / static_cast<double>(std::max<index_t>(1, tracked.foreground_pixels));
+    };
     bool fresh_kept = false;
-    const double energy_per_pixel = result.energy / static_cast<double>(std::max<index_t>(1, tracked.foreground_pixels));
     if (previous_ && last_energy_per_pixel_ && result.status == range_status::tracking &&
         options_.reinitialise_energy_ratio > 0 &&
-        energy_per_pixel > options_.reinitialise_energy_ratio * *last_energy_per_pixel_) {
+        per_pixel(result.energy) > options_.reinitialise_energy_ratio * *last_energy_per_pixel_) {
       // The fit got much worse than the last frame's: the subject may have moved beyond
       // the moves' reach (frames far apart, a fast jump). Initialise as well, and keep the
       // pose the tracked frame's own posterior prefers.
@@ -387,8 +389,7 @@ class range_tracker {
     if (result.status == range_status::tracking) {
       before_previous_ = fresh_kept ? std::nullopt : previous_;  // a new start has no velocity
       previous_ = result.pose;
-      last_energy_per_pixel_ =
-          fresh_kept ? result.energy / static_cast<double>(std::max<index_t>(1, tracked.foreground_pixels)) : energy_per_pixel;
+      last_energy_per_pixel_ = per_pixel(result.energy);
     }
     return result;
   }
@@ -400,7 +401,7 @@ class range_tracker {
   struct frame_attempt {
     range_frame_result result;
     index_t foreground_pixels = 0;  ///< of the frame's measurement (D_max, lower body cut)
-    image<float> upper;             ///< the frame with the lower body cut away (empty: none)
+    image<float> upper;             ///< the frame with the lower body cut away (empty: none), kept for a likelihood that views it
     std::optional<likelihood_type> likelihood;
     pinhole_camera score_camera;    ///< the sampled rows the likelihood scores
     index_t row_step = 1;
