@@ -214,3 +214,29 @@ TEST_CASE("with_arms_swung: straight arms of the model's lengths at the angle fr
   flat.pelvis_offset.setZero();
   CHECK(with_arms_swung(flat, s, 1.0) == flat);
 }
+
+TEST_CASE("with_arms_swung names bad input") {
+  const body_shape s;
+  const upper_body_pose p = neutral_pose(s, 2.0);
+  CHECK_THROWS_NAMING(with_arms_swung(p, s, std::nan("")), "angle");
+  upper_body_pose broken = p;
+  broken.elbow_r.z() = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_NAMING(with_arms_swung(broken, s, 1.0), "elbow_r");
+  body_shape bad = s;
+  bad.forearm_length = -0.1;
+  CHECK_THROWS_NAMING(with_arms_swung(p, bad, 1.0), "forearm_length");
+}
+
+TEST_CASE("frontal_axes_of: the torso axis and the shoulder line made square to it; none without a plane") {
+  const Eigen::Vector3d neck(0.1, -0.3, 2.0), pelvis = neck + Eigen::Vector3d(0, 0.5, 0);
+  // Shoulders tilted in the image and turned in depth: across keeps only the part square to the axis.
+  const Eigen::Vector3d l = neck + Eigen::Vector3d(0.15, 0.08, -0.1), r = neck + Eigen::Vector3d(-0.15, -0.02, 0.1);
+  const auto f = frontal_axes_of(neck, pelvis, l, r);
+  REQUIRE(f.has_value());
+  CHECK((f->down - Eigen::Vector3d(0, 1, 0)).norm() < 1e-12);
+  CHECK((f->across - Eigen::Vector3d(0.3, 0, -0.2).normalized()).norm() < 1e-12);
+  CHECK_FALSE(frontal_axes_of(neck, neck, l, r).has_value());                       // no torso
+  CHECK_FALSE(frontal_axes_of(neck, pelvis, neck, neck + Eigen::Vector3d(0, 0.2, 0)).has_value());  // line along it
+  const Eigen::Vector3d nan(std::nan(""), 0, 0);
+  CHECK_FALSE(frontal_axes_of(nan, pelvis, l, r).has_value());                      // never NaN axes
+}

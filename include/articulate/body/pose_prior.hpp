@@ -289,17 +289,11 @@ class pose_prior {
   [[nodiscard]] std::array<point2d, joint_count> crossing_projection(
       const joint_positions& j, const std::array<point2d, joint_count>& image) const {
     if (options_.crossings == crossing_view::image) return image;
-    const Eigen::Vector3d axis = j[index_of(joint::pelvis)] - j[index_of(joint::lower_neck)];
-    const double length = axis.norm();
-    if (!(length > 1e-9)) return image;
-    const Eigen::Vector3d down = axis / length;
-    Eigen::Vector3d across = j[index_of(joint::shoulder_l)] - j[index_of(joint::shoulder_r)];
-    across -= across.dot(down) * down;
-    const double width = across.norm();
-    if (!(width > 1e-9)) return image;
-    across /= width;
+    const auto frame = frontal_axes_of(j[index_of(joint::lower_neck)], j[index_of(joint::pelvis)],
+                                       j[index_of(joint::shoulder_l)], j[index_of(joint::shoulder_r)]);
+    if (!frame) return image;
     std::array<point2d, joint_count> front;
-    for (std::size_t i = 0; i < joint_count; ++i) front[i] = point2d(j[i].dot(across), j[i].dot(down));
+    for (std::size_t i = 0; i < joint_count; ++i) front[i] = point2d(j[i].dot(frame->across), j[i].dot(frame->down));
     return front;
   }
 

@@ -35,6 +35,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <tuple>
@@ -269,6 +270,30 @@ struct parameter_range {
   return p;
 }
 
+/// The body's frontal plane: the unit torso axis (lower neck -> pelvis) and the unit
+/// shoulder line (right -> left shoulder) made perpendicular to it.
+struct frontal_axes {
+  Eigen::Vector3d down;
+  Eigen::Vector3d across;
+};
+
+/// frontal_axes of a torso and shoulders; none when the torso has no length or the
+/// shoulder line runs along it (no frontal plane).
+[[nodiscard]] inline std::optional<frontal_axes> frontal_axes_of(const Eigen::Vector3d& lower_neck,
+                                                                 const Eigen::Vector3d& pelvis,
+                                                                 const Eigen::Vector3d& shoulder_l,
+                                                                 const Eigen::Vector3d& shoulder_r) {
+  const Eigen::Vector3d axis = pelvis - lower_neck;
+  const double length = axis.norm();
+  if (!(length > 1e-9)) return std::nullopt;
+  const Eigen::Vector3d down = axis / length;
+  Eigen::Vector3d across = shoulder_l - shoulder_r;
+  across -= across.dot(down) * down;
+  const double width = across.norm();
+  if (!(width > 1e-9)) return std::nullopt;
+  return frontal_axes{down, across / width};
+}
+
 /// The torso's elliptic section as the camera centre (the origin) sees it: half its
 /// silhouette's width and how far its front lies before the axis.
 struct torso_section {
@@ -295,16 +320,13 @@ struct torso_section {
         std::isfinite(p.shoulder_theta) && std::isfinite(p.shoulder_phi) && std::isfinite(p.shoulder_drop)))
     p.validate(where);  // names the first non-finite one
   if (a == b) return {a, b};
-  const double length = p.pelvis_offset.norm();
-  if (!(length > 1e-9)) return {a, b};
-  const Eigen::Vector3d axis = p.pelvis_offset / length;
-  const Eigen::Vector3d sideways = axis.cross(p.lower_neck + 0.5 * p.pelvis_offset);
   const auto [sl, sr] = p.shoulders();
-  Eigen::Vector3d across = sl - sr;
-  across -= across.dot(axis) * axis;
-  const double ns = sideways.norm(), na = across.norm();
-  if (!(ns > 1e-9) || !(na > 1e-9)) return {a, b};
-  const double c = sideways.dot(across) / (ns * na), c2 = c * c, s2 = std::max(0.0, 1.0 - c2);
+  const auto frame = frontal_axes_of(p.lower_neck, p.pelvis(), sl, sr);
+  if (!frame) return {a, b};
+  const Eigen::Vector3d sideways = frame->down.cross(p.lower_neck + 0.5 * p.pelvis_offset);
+  const double ns = sideways.norm();
+  if (!(ns > 1e-9)) return {a, b};
+  const double c = sideways.dot(frame->across) / ns, c2 = c * c, s2 = std::max(0.0, 1.0 - c2);
   return {std::sqrt(a * a * c2 + b * b * s2), std::sqrt(a * a * s2 + b * b * c2)};
 }
 
@@ -333,17 +355,17 @@ struct torso_section {
 /// from hanging along the torso (0) through out to the side (pi/2) to overhead (pi), in
 /// the body's frontal plane (the torso axis and the shoulder line). A pose without a
 /// torso axis or shoulder line is returned as it is.
+/// Throws naming the parameter for a non-finite pose, shape or angle.
 [[nodiscard]] inline upper_body_pose with_arms_swung(upper_body_pose pose, const body_shape& s, double angle) {
-  const double n = pose.pelvis_offset.norm();
-  if (!(n > 0)) return pose;
-  const Eigen::Vector3d down = pose.pelvis_offset / n;
-  Eigen::Vector3d out = pose.shoulder_direction();  // towards the left shoulder
-  out -= out.dot(down) * down;
-  if (!(out.norm() > 1e-9)) return pose;
-  out.normalize();
+  constexpr std::string_view where = "articulate::with_arms_swung";
+  pose.validate(where);
+  s.validate(where);
+  require_finite(angle, where, "angle");
   const auto [sl, sr] = pose.shoulders();
+  const auto frame = frontal_axes_of(pose.lower_neck, pose.pelvis(), sl, sr);
+  if (!frame) return pose;
   const double c = std::cos(angle), si = std::sin(angle);
-  const Eigen::Vector3d left = c * down + si * out, right = c * down - si * out;
+  const Eigen::Vector3d left = c * frame->down + si * frame->across, right = c * frame->down - si * frame->across;
   pose.elbow_l = sl + s.upper_arm_length * left;
   pose.hand_l = pose.elbow_l + s.forearm_length * left;
   pose.elbow_r = sr + s.upper_arm_length * right;
