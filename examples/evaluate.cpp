@@ -96,8 +96,8 @@ struct evaluated {
   std::vector<truth_visibility> visibility;  ///< per result frame, with --visibility
 };
 
-/// Success per truth_visibility class (visible, hidden, outside, absent).
-using visibility_counts = std::array<rate_counter, 4>;
+/// Success per truth_visibility class, indexed by the class.
+using visibility_counts = std::array<rate_counter, all_truth_visibilities.size()>;
 
 std::string fixed(std::optional<double> v, int decimals) {
   if (!v) return "-";
@@ -177,8 +177,8 @@ evaluated run(const entry& e, const io::command_line& cli, const evaluation_opti
       out.result = evaluate_sequence(truth, estimate, camera, options);
     } else {
       evaluation_options o = options;
-      o.image_width = static_cast<index_t>(cli.get_int("width", 176));
-      o.image_height = static_cast<index_t>(cli.get_int("height", 144));
+      o.image_width = static_cast<index_t>(cli.get_int("width", o.image_width));
+      o.image_height = static_cast<index_t>(cli.get_int("height", o.image_height));
       out.width = o.image_width;
       out.result = evaluate_sequence(truth, estimate, o);
     }
@@ -213,14 +213,16 @@ void print_visibility_table(std::ostream& out, const std::vector<evaluated>& run
   }
   out << "\nper truth visibility (success, frames in brackets; in view = visible + hidden):\n" << std::left
       << std::setw(14) << "category" << std::right;
-  for (const char* name : {"visible", "hidden", "outside", "absent", "in view"}) out << std::setw(16) << name;
+  for (const truth_visibility v : all_truth_visibilities) out << std::setw(16) << name_of(v);
+  out << std::setw(16) << "in view";
   out << '\n';
   const auto cell = [](const rate_counter& r) { return fixed(r.rate(), 3) + " (" + std::to_string(r.trials) + ")"; };
   const auto row = [&](const std::string& name, const visibility_counts& c) {
-    rate_counter in_view = c[0];
-    in_view += c[1];
+    rate_counter in_view = c[static_cast<std::size_t>(truth_visibility::visible)];
+    in_view += c[static_cast<std::size_t>(truth_visibility::hidden)];
     out << std::left << std::setw(14) << name << std::right;
-    for (const rate_counter& r : {c[0], c[1], c[2], c[3], in_view}) out << std::setw(16) << cell(r);
+    for (const rate_counter& r : c) out << std::setw(16) << cell(r);
+    out << std::setw(16) << cell(in_view);
     out << '\n';
   };
   for (const auto& [name, c] : rows) row(name, c);

@@ -175,3 +175,20 @@ TEST_CASE("to_pose_sequence: duplicate (frame, joint) and negative frames are er
   const std::vector<good_row> bad_joint = {{0, static_cast<joint>(200), 1, 2, 3}};
   CHECK_THROWS_NAMING(to_pose_sequence(std::span<const good_row>(bad_joint)), "rows");
 }
+
+TEST_CASE("in_image and out_of_view: the rounded point inside the image; no point is never inside") {
+  CHECK(in_image(joint_observation{0.0, 0.0, 2.0}, 176, 144));
+  CHECK(in_image(joint_observation{175.4, 143.4, 2.0}, 176, 144));
+  CHECK_FALSE(in_image(joint_observation{175.5, 10.0, 2.0}, 176, 144));  // rounds to column 176
+  CHECK_FALSE(in_image(joint_observation{10.0, -0.6, 2.0}, 176, 144));
+  CHECK(in_image(joint_observation{10.0, -0.4, 2.0}, 176, 144));
+  CHECK_FALSE(in_image(joint_observation{}, 176, 144));  // NaN: not estimated
+  CHECK_FALSE(in_image(joint_observation{std::numeric_limits<double>::infinity(), 5.0, 2.0}, 176, 144));
+  CHECK_FALSE(in_image(joint_observation{5.0, 5.0, 2.0}, 0, 0));  // an empty image holds nothing
+  frame_joints f;
+  CHECK(out_of_view(f, 176, 144));  // no pose at all
+  for (auto& j : f) j = joint_observation{200.0, 50.0, 2.0};
+  CHECK(out_of_view(f, 176, 144));
+  f[3].u = 170.0;
+  CHECK_FALSE(out_of_view(f, 176, 144));  // one joint back in view
+}

@@ -21,6 +21,7 @@
 #include <articulate/eval/pose_sequence.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string_view>
 
@@ -32,6 +33,10 @@ enum class truth_visibility : unsigned char {
   outside,  ///< some joint outside the image, some inside
   absent,   ///< no joint inside the image: the subject has left the view
 };
+
+/// Every class, in the enum's order (tables index by it).
+inline constexpr std::array<truth_visibility, 4> all_truth_visibilities = {
+    truth_visibility::visible, truth_visibility::hidden, truth_visibility::outside, truth_visibility::absent};
 
 [[nodiscard]] constexpr std::string_view name_of(truth_visibility v) noexcept {
   switch (v) {
