@@ -403,13 +403,12 @@ class range_tracker {
     index_t foreground_pixels = 0;  ///< of the frame's measurement (D_max, lower body cut)
     image<float> upper;             ///< the frame with the lower body cut away (empty: none), kept for a likelihood that views it
     std::optional<likelihood_type> likelihood;
-    pinhole_camera score_camera;    ///< the sampled rows the likelihood scores
-    index_t row_step = 1;
+    index_t row_step = 1;           ///< the rows the likelihood scores (work_camera_.sampled_rows)
   };
 
   /// log p(X | I) of `pose` under the attempt's likelihood and the prior.
   double score(const frame_attempt& a, const upper_body_pose& pose) const {
-    evaluator_type evaluator(a.score_camera, *a.likelihood, renderer_);
+    evaluator_type evaluator(work_camera_.sampled_rows(a.row_step), *a.likelihood, renderer_);
     const double energy = evaluator.reset(upper_body{pose, options_.shape});
     return -static_cast<double>(a.row_step) * energy + prior_.log_prior(pose, work_camera_);
   }
@@ -553,7 +552,6 @@ class range_tracker {
     if (std::isfinite(result.log_posterior)) result.status = range_status::tracking;
     out.foreground_pixels = features.foreground_pixels;
     out.likelihood.emplace(likelihood);
-    out.score_camera = score_camera;
     out.row_step = row_step;
     return out;
   }
