@@ -1,5 +1,7 @@
 #include <articulate/body/pose_prior.hpp>
 
+#include <articulate/core/random.hpp>
+
 #include "test_support.hpp"
 
 #include <cmath>
@@ -89,6 +91,44 @@ TEST_CASE("each impossible class of Fig. 7.6 is rejected, its possible neighbour
   CHECK(prior.classify(d, camera) == impossible_pose::arm_folds_over_torso);
   // Crossing the torso with a nearly straight arm is possible (reaching across).
   CHECK(prior.classify(with_left_arm(base, s, pi - 0.5, pi - 0.45), camera) == impossible_pose::none);
+}
+
+TEST_CASE("class (e): an elbow bent under min_elbow_angle is impossible, at any turn about the upper arm") {
+  const body_shape s;
+  const pose_prior prior(s);
+  const double limit = prior.options().min_elbow_angle;
+  REQUIRE(limit > 0.3);
+  const pose_prior off(s, pose_prior_options{.min_elbow_angle = 0});
+  const upper_body_pose base = neutral_pose(s, 2.0);
+  const double pi = std::numbers::pi;
+  random_engine g(11);
+  int overflexed = 0;
+  for (int k = 0; k < 300; ++k) {
+    // The left upper arm level and straight out (no other class can fire), the forearm
+    // at angle t from pointing back along it, turned by psi about the upper arm.
+    const double t = uniform(g, 1.0, 89.0) * pi / 180.0, psi = uniform(g, -pi, pi);
+    if (std::abs(t - limit) < 0.5 * pi / 180.0) continue;
+    upper_body_pose p = base;
+    p.elbow_l = p.shoulder_l() + s.upper_arm_length * Eigen::Vector3d(1, 0, 0);
+    p.hand_l = p.elbow_l + s.forearm_length * Eigen::Vector3d(-std::cos(t), std::sin(t) * std::cos(psi),
+                                                              std::sin(t) * std::sin(psi));
+    INFO("k=", k, " t=", t * 180 / pi, " psi=", psi);
+    const bool expected = t < limit;
+    overflexed += expected ? 1 : 0;
+    CHECK(prior.classify(p, camera) == (expected ? impossible_pose::elbow_overflexed : impossible_pose::none));
+    CHECK(std::isinf(prior.log_prior(p, camera)) == expected);
+    CHECK(off.classify(p, camera) == impossible_pose::none);
+  }
+  CHECK(overflexed > 50);  // both sides of the limit were tried
+  // The right arm too; and a forearm of zero length has no angle and is left to the limb term.
+  upper_body_pose r = base;
+  r.hand_r = r.elbow_r + 0.05 * (r.shoulder_r() - r.elbow_r).normalized() + Eigen::Vector3d(0, 0, 0.01);
+  CHECK(prior.classify(r, camera) == impossible_pose::elbow_overflexed);
+  r.hand_r = r.elbow_r;
+  CHECK(prior.classify(r, camera) == impossible_pose::none);
+  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.min_elbow_angle = -0.1}), "min_elbow_angle");
+  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.min_elbow_angle = pi / 2}), "min_elbow_angle");
+  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.min_elbow_angle = std::nan("")}), "min_elbow_angle");
 }
 
 TEST_CASE("a joint behind the camera is impossible; bad options throw") {

@@ -373,6 +373,31 @@ TEST_CASE("bad input to the trackers throws naming the parameter") {
     range_tracker_options bad;
     bad.likelihood.depth_threshold = -1;
     CHECK_THROWS_NAMING(range_tracker<>(c, bad), "depth_threshold");
+    // The moves' and detectors' options are checked when the tracker is made, not on
+    // the first frame; a detector's are named with the detector.
+    for (const double sigma : {0.0, -0.01, std::nan("")}) {
+      bad = {};
+      bad.moves.position_sigma = sigma;
+      CHECK_THROWS_NAMING(range_tracker<>(c, bad), "moves.position_sigma");
+      bad = {};
+      bad.moves.snap_sigma = sigma;
+      CHECK_THROWS_NAMING(range_tracker<>(c, bad), "moves.snap_sigma");
+    }
+    bad = {};
+    bad.moves.depth_window = -1;
+    CHECK_THROWS_NAMING(range_tracker<>(c, bad), "moves.depth_window");
+    bad = {};
+    bad.heads.max_score = 0;
+    CHECK_THROWS_WITH_AS(range_tracker<>(c, bad), doctest::Contains("(heads): parameter 'max_score'"),
+                         std::invalid_argument);
+    bad = {};
+    bad.hands.min_separation = std::nan("");
+    CHECK_THROWS_WITH_AS(range_tracker<>(c, bad), doctest::Contains("(hands): parameter 'min_separation'"),
+                         std::invalid_argument);
+    bad = {};
+    bad.forearms.max_candidates = 0;
+    CHECK_THROWS_WITH_AS(range_tracker<>(c, bad), doctest::Contains("(forearms): parameter 'max_candidates'"),
+                         std::invalid_argument);
   }
   o = {};
   o.move_probabilities.random_walk = 0;

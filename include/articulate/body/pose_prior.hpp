@@ -25,7 +25,17 @@
 //   (b) the upper arms cross;
 //   (c) an elbow points up: above both its shoulder and its hand;
 //   (d) an upper arm crosses the torso and forms an angle under 135 degrees with its
-//       forearm (the arm folds down across the body).
+//       forearm (the arm folds down across the body);
+// and a class of ours:
+//   (e) an elbow bent tighter than 40 degrees between upper arm and forearm (a
+//       flexion over 140 degrees, near the end of an elbow's range, where the flesh of
+//       the two segments meets). On the Kinect frames, a forearm pointing at the camera
+//       was found folded back into the torso on half the seeds, at 12-25 degrees: the
+//       fold explained the fist by the elbow and fitted the depth only some 10 nats
+//       worse than the true pose. Correct fits of those frames bend 64 degrees or more.
+//       With limits of 30 and 35 degrees the folds moved to the limit; at 40 they are
+//       rare (README, Kinect frames). Real arms do bend that far, if seldom: 7 % of the
+//       real pulling motions' arm frames are under 40 degrees (README, real motions).
 // The thesis judges all four on the pose's projection. That is right for a subject
 // facing the camera, and wrong for one turned sideways: seen in profile, a hanging upper
 // arm lies across the torso's axis and the two upper arms swinging back and forth
@@ -60,7 +70,8 @@ enum class impossible_pose : unsigned char {
   head_below_neck,      ///< Fig. 7.6(a)
   upper_arms_cross,     ///< Fig. 7.6(b)
   elbow_points_up,      ///< Fig. 7.6(c)
-  arm_folds_over_torso  ///< Fig. 7.6(d)
+  arm_folds_over_torso,  ///< Fig. 7.6(d)
+  elbow_overflexed       ///< (e) of the header comment: ours, not the thesis'
 };
 
 /// Where Fig. 7.6 (b) and (d), the crossing classes, are judged.
@@ -76,6 +87,9 @@ struct pose_prior_options {
   double length_sigma = 0.03;
   /// Fig. 7.6(d): an arm crossing the torso must not bend under this elbow angle.
   double min_crossing_elbow_angle = 135.0 * std::numbers::pi / 180.0;
+  /// Class (e): no elbow may bend under this angle between upper arm and forearm
+  /// (radians; 0 turns the class off, as in the thesis).
+  double min_elbow_angle = 40.0 * std::numbers::pi / 180.0;
   /// Fig. 7.6(c) tolerance: the elbow must be this far (metres, along the camera's
   /// image-down axis) above both shoulder and hand to count as "pointing up", so a
   /// level arm with measurement noise is not rejected.
@@ -98,6 +112,8 @@ struct pose_prior_options {
     require(std::isfinite(min_crossing_elbow_angle) && min_crossing_elbow_angle >= 0 &&
                 min_crossing_elbow_angle <= std::numbers::pi,
             where, "min_crossing_elbow_angle", "must be in [0, pi]", min_crossing_elbow_angle);
+    require(std::isfinite(min_elbow_angle) && min_elbow_angle >= 0 && min_elbow_angle < std::numbers::pi / 2, where,
+            "min_elbow_angle", "must be in [0, pi/2)", min_elbow_angle);
     require(std::isfinite(elbow_up_margin) && elbow_up_margin >= 0, where, "elbow_up_margin",
             "must be finite and >= 0", elbow_up_margin);
     require(std::isfinite(hanging_upper_arm_weight) && hanging_upper_arm_weight >= 0, where,
@@ -272,11 +288,15 @@ class pose_prior {
         return impossible_pose::elbow_points_up;
       // (d) the upper arm's projection crosses the torso axis (neck - pelvis) and the
       // elbow bends under the limit.
+      const double elbow_angle = detail::interior_angle(at(shoulders[side]), at(elbows[side]), at(hands[side]));
       if (detail::segments_cross(seen(shoulders[side]), seen(elbows[side]), seen(joint::lower_neck),
                                  seen(joint::pelvis)) &&
-          detail::interior_angle(at(shoulders[side]), at(elbows[side]), at(hands[side])) <
-              options_.min_crossing_elbow_angle)
+          elbow_angle < options_.min_crossing_elbow_angle)
         return impossible_pose::arm_folds_over_torso;
+      // (e) in 3-D; a segment without length has no angle (atan2(0, 0) = 0) and passes.
+      const bool has_segments = (at(elbows[side]) - at(shoulders[side])).squaredNorm() > 0 &&
+                                (at(hands[side]) - at(elbows[side])).squaredNorm() > 0;
+      if (has_segments && elbow_angle < options_.min_elbow_angle) return impossible_pose::elbow_overflexed;
     }
     return impossible_pose::none;
   }

@@ -24,6 +24,7 @@
 
 #include <articulate/body/upper_body.hpp>
 #include <articulate/core/camera.hpp>
+#include <articulate/core/error.hpp>
 #include <articulate/core/random.hpp>
 #include <articulate/detect/depth_features.hpp>
 #include <articulate/detect/forearm_detector.hpp>
@@ -39,6 +40,7 @@
 #include <memory>
 #include <numbers>
 #include <span>
+#include <string_view>
 #include <vector>
 
 namespace articulate {
@@ -56,6 +58,15 @@ struct range_move_options {
   double length_sigma = 0.01;     ///< metres, shoulder separation and drop
   double snap_sigma = 0.01;       ///< metres, noise added after a snap
   int depth_window = 2;           ///< half-size of the depth-average window, pixels (at 176 wide)
+
+  void validate(std::string_view where) const {
+    require_positive(position_sigma, where, "moves.position_sigma");
+    require_positive(depth_sigma, where, "moves.depth_sigma");
+    require_positive(angle_sigma, where, "moves.angle_sigma");
+    require_positive(length_sigma, where, "moves.length_sigma");
+    require_positive(snap_sigma, where, "moves.snap_sigma");
+    require(depth_window >= 0 && depth_window <= 32, where, "moves.depth_window", "must be in [0, 32]", depth_window);
+  }
 };
 
 /// What the data-driven moves read: the frame's measurements, candidates, the previous

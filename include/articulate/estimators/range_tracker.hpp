@@ -167,6 +167,11 @@ struct range_tracker_options {
     shape.validate(where);
     likelihood.validate(where);
     prior.validate(where);
+    // The detectors' options are named by their own members: say which detector.
+    heads.validate(std::string(where) + " (heads)");
+    hands.validate(std::string(where) + " (hands)");
+    forearms.validate(std::string(where) + " (forearms)");
+    moves.validate(where);
     require(std::isfinite(iteration_scale) && iteration_scale > 0 && iteration_scale <= 100, where,
             "iteration_scale", "must be in (0, 100]", iteration_scale);
     require(std::isfinite(initial_iteration_scale) && initial_iteration_scale >= 1 && initial_iteration_scale <= 100,
