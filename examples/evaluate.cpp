@@ -428,14 +428,7 @@ int main(int argc, char** argv) {
     }
     evaluation_options options;
     if (cli.has("threshold")) {
-      std::size_t used = 0;
-      const std::string text = cli.get("threshold");
-      try {
-        options.success.threshold_px = std::stod(text, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != text.size() || used == 0) throw std::runtime_error("--threshold needs a number, got '" + text + "'");
+      options.success.threshold_px = cli.get_double("threshold", options.success.threshold_px);
       options.success.validate("--threshold");
     }
 

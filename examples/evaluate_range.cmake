@@ -2,7 +2,7 @@
 # and ICP-GT, each evaluated per motion category (the tables of Fig. 7.10-7.11). ICP-GT
 # runs twice: icp-gt checks and resets to the previous frame's truth (track_depth's
 # default), icp-gt-current to the current frame's (--gt-reset current).
-#   cmake -DBUILD=build/release [-DSEEDS="1;2;3"] [-DROW_STEP=K] [-DSKIP_ICP=1] [-DDATA=dir]
+#   cmake -DBUILD=build/release [-DSEEDS="1;2;3"] [-DROW_STEP=K] [-DREINIT_RATIO=R] [-DSKIP_ICP=1] [-DDATA=dir]
 #         -P examples/evaluate_range.cmake
 # Writes BUILD/evaluation/<method>.txt (the evaluate tables, with the success split by
 # what the sensor saw of each true pose: evaluate --visibility) and prints them, and
@@ -12,7 +12,8 @@
 # category is its name up to the first character that is not a letter. DDMCMC
 # runs once per seed of SEEDS (default 1); with several, its tables are ddmcmc-seedN,
 # and ddmcmc-all pools every seed's frames (its success rate is the seeds' mean).
-# ROW_STEP is track_depth's --row-step (default: the tracker's). SKIP_ICP=1 runs DDMCMC only.
+# ROW_STEP and REINIT_RATIO are track_depth's --row-step and --reinitialise-ratio (default:
+# the tracker's). SKIP_ICP=1 runs DDMCMC only.
 if(NOT BUILD)
   set(BUILD ${CMAKE_CURRENT_LIST_DIR}/../build/release)
 endif()
@@ -57,9 +58,12 @@ if(NOT SKIP_ICP)
   # method:seed:tag:--gt-reset value (-: the default)
   list(APPEND runs "icp-lp:1:icp-lp:-" "icp-gt:1:icp-gt:-" "icp-gt:1:icp-gt-current:current")
 endif()
-set(row_step_args "")
+set(tracker_args "")
 if(ROW_STEP)
-  set(row_step_args --row-step ${ROW_STEP})
+  list(APPEND tracker_args --row-step ${ROW_STEP})
+endif()
+if(DEFINED REINIT_RATIO)
+  list(APPEND tracker_args --reinitialise-ratio ${REINIT_RATIO})
 endif()
 set(pooled_list ${OUT}/ddmcmc-all-list.txt)
 file(WRITE ${pooled_list} "# ddmcmc, every seed of SEEDS\n")
@@ -79,7 +83,7 @@ foreach(run IN LISTS runs)
     get_filename_component(name ${seq} NAME)
     string(REGEX MATCH "^[A-Za-z]+" category ${name})  # SAPr_slow_A -> SAPr, walk_toward_A -> walk
     execute_process(COMMAND ${BUILD}/examples/track_depth --input ${seq} --output ${OUT}/${tag}-${name}.csv
-                            --method ${method} ${gt_reset_args} --seed ${seed} ${row_step_args} --quiet RESULT_VARIABLE rc
+                            --method ${method} ${gt_reset_args} --seed ${seed} ${tracker_args} --quiet RESULT_VARIABLE rc
                             ERROR_VARIABLE log)
     if(NOT rc EQUAL 0)
       message(FATAL_ERROR "track_depth ${method} ${name}: ${log}")

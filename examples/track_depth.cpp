@@ -2,10 +2,12 @@
 //
 //   track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt]
 //               [--gt-reset previous|current] [--seed N] [--threads N] [--chains N] [--iterations-scale S] [--row-step K]
-//               [--frame-by-frame] [--quiet]
+//               [--reinitialise-ratio R] [--frame-by-frame] [--quiet]
 //
 // --frame-by-frame finds the pose of every frame on its own (the tracker forgets the
 // previous pose before each frame, as for single images); ddmcmc only.
+// --reinitialise-ratio sets range_tracker_options::reinitialise_energy_ratio: 1 suits
+// frames seconds apart, where the last pose is a poor start (README, Kinect frames).
 // SEQ_DIR holds camera.txt and depth/NNNNNN.pgm (16-bit millimetres), optionally
 // model.txt (the subject's shape; else an average adult) and joints.csv (ground truth,
 // needed by icp-gt, which resets to it when a joint is more than 15 px off at 176 px
@@ -85,8 +87,12 @@ int main(int argc, char** argv) try {
   const io::command_line cli(argc, argv);
   if (cli.has("help")) {
     std::cout << "usage: track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt] "
-                 "[--gt-reset previous|current] [--seed N] [--threads N] [--chains N] [--iterations-scale S] [--row-step K] [--frame-by-frame] [--quiet]\n"
+                 "[--gt-reset previous|current] [--seed N] [--threads N] [--chains N] [--iterations-scale S] [--row-step K] "
+                 "[--reinitialise-ratio R] [--frame-by-frame] [--quiet]\n"
                  "  --row-step K  the likelihood sums every K-th row of a tracked frame (default 3; 1 = every row)\n"
+                 "  --reinitialise-ratio R  also initialise a tracked frame afresh when its fit per pixel is over R\n"
+                 "                times the last frame's (default 1.3; 1 = whenever it worsened, for frames seconds\n"
+                 "                apart; 0 = never)\n"
                  "  --gt-reset    icp-gt checks and resets to the previous frame's truth (default) or the current one's\n";
     return 0;
   }
@@ -127,10 +133,8 @@ int main(int argc, char** argv) try {
   const long long row_step = cli.get_int("row-step", static_cast<long long>(options.likelihood_row_step));
   if (row_step < 1 || row_step > 8) throw std::runtime_error("--row-step must be between 1 and 8");
   options.likelihood_row_step = static_cast<index_t>(row_step);
-  const std::string scale = cli.get("iterations-scale", "1");
-  char* end = nullptr;
-  options.iteration_scale = std::strtod(scale.c_str(), &end);
-  if (scale.empty() || *end != '\0') throw std::runtime_error("--iterations-scale needs a number, got '" + scale + "'");
+  options.iteration_scale = cli.get_double("iterations-scale", options.iteration_scale);
+  options.reinitialise_energy_ratio = cli.get_double("reinitialise-ratio", options.reinitialise_energy_ratio);
   range_tracker<cylinder_renderer, thread_execution> ddmcmc(camera, options, thread_execution{static_cast<unsigned>(threads)});
   icp_tracker_options icp_options;
   icp_options.shape = shape;

@@ -41,6 +41,16 @@ class command_line {
       throw std::runtime_error("option --" + key + " needs a whole number, got '" + it->second + "'");
     return v;
   }
+  /// A real number (finite or not: the caller's options say which values are valid).
+  [[nodiscard]] double get_double(const std::string& key, double fallback) const {
+    const auto it = values_.find(key);
+    if (it == values_.end()) return fallback;
+    char* end = nullptr;
+    const double v = std::strtod(it->second.c_str(), &end);
+    if (it->second.empty() || *end != '\0')
+      throw std::runtime_error("option --" + key + " needs a number, got '" + it->second + "'");
+    return v;
+  }
 
  private:
   std::map<std::string, std::string> values_;

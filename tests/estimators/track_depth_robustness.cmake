@@ -71,5 +71,8 @@ reject("--frame-by-frame needs --method ddmcmc" --method icp-lp --frame-by-frame
 reject("--method must be" --method fast)
 reject("--row-step must be" --row-step 0)
 reject("--row-step must be" --row-step 9)
+reject("reinitialise_energy_ratio" --reinitialise-ratio 0.5)
+reject("--reinitialise-ratio needs a number" --reinitialise-ratio often)
+reject("--iterations-scale needs a number" --iterations-scale 1x)
 reject("--gt-reset must be current or previous" --method icp-gt --gt-reset next)
 reject("--gt-reset needs --method icp-gt" --method icp-lp --gt-reset previous)
