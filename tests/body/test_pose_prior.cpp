@@ -131,6 +131,39 @@ TEST_CASE("class (e): an elbow bent under min_elbow_angle is impossible, at any 
   CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.min_elbow_angle = std::nan("")}), "min_elbow_angle");
 }
 
+TEST_CASE("class (f): a shoulder line slid down the torso past max_shoulder_slide is impossible; raised is not") {
+  const body_shape s;
+  const pose_prior prior(s);
+  const double limit = prior.options().max_shoulder_slide;
+  const pose_prior off(s, pose_prior_options{.max_shoulder_slide = std::numeric_limits<double>::infinity()});
+  const upper_body_pose base = neutral_pose(s, 2.0);
+  int slid = 0;
+  for (double offset = -0.2; offset <= 0.3 + 1e-9; offset += 0.01) {
+    if (std::abs(offset - limit) < 0.002) continue;
+    // The shoulder line moved along the torso by `offset`, the arms carried with it, so
+    // no other class can fire.
+    upper_body_pose p = base;
+    p.shoulder_drop = s.shoulder_drop + offset;
+    const Eigen::Vector3d shift = offset * base.pelvis_offset.normalized();
+    for (Eigen::Vector3d* j : {&p.elbow_l, &p.hand_l, &p.elbow_r, &p.hand_r}) *j += shift;
+    INFO("offset=", offset);
+    const bool expected = offset > limit;
+    slid += expected ? 1 : 0;
+    CHECK(prior.classify(p, camera) == (expected ? impossible_pose::shoulders_slid_down : impossible_pose::none));
+    CHECK(off.classify(p, camera) == impossible_pose::none);
+  }
+  CHECK(slid > 10);
+  // Measured from the subject's own drop: a subject whose shoulders sit lower is not slid.
+  body_shape low = s;
+  low.shoulder_drop += 0.1;
+  upper_body_pose q = base;
+  q.shoulder_drop = low.shoulder_drop;
+  CHECK(prior.classify(q, camera) == impossible_pose::shoulders_slid_down);
+  CHECK(pose_prior(low).classify(q, camera) == impossible_pose::none);
+  for (const double bad : {0.0, -0.1, std::nan("")})
+    CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.max_shoulder_slide = bad}), "max_shoulder_slide");
+}
+
 TEST_CASE("a joint behind the camera is impossible; bad options throw") {
   const body_shape s;
   const pose_prior prior(s);

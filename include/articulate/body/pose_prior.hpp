@@ -26,7 +26,7 @@
 //   (c) an elbow points up: above both its shoulder and its hand;
 //   (d) an upper arm crosses the torso and forms an angle under 135 degrees with its
 //       forearm (the arm folds down across the body);
-// and a class of ours:
+// and two classes of ours:
 //   (e) an elbow bent tighter than 40 degrees between upper arm and forearm (a
 //       flexion over 140 degrees, near the end of an elbow's range, where the flesh of
 //       the two segments meets). On the Kinect frames, a forearm pointing at the camera
@@ -35,7 +35,15 @@
 //       worse than the true pose. Correct fits of those frames bend 64 degrees or more.
 //       With limits of 30 and 35 degrees the folds moved to the limit; at 40 they are
 //       rare (README, Kinect frames). Real arms do bend that far, if seldom: 7 % of the
-//       real pulling motions' arm frames are under 40 degrees (README, real motions).
+//       real pulling motions' arm frames are under 40 degrees (README, real motions);
+//   (f) the shoulder line slid more than 8 cm down the torso from the subject's
+//       (body_shape::shoulder_drop). The drop's Gaussian (in the limb term) holds it
+//       near the subject's, yet a tracked Kinect frame whose arms had moved far from the
+//       last frame's slid both shoulders 0.3 m down (47 nats of that term) and shifted each
+//       arm's chain one limb towards the body, the elbows where the shoulders belong,
+//       on every one of 12 seeds, with 3x the iterations or 4 chains as well; a fresh
+//       initialisation of the frame scores 100-400 nats higher. A shoulder girdle drops
+//       a few centimetres at most (it rises further, so raising is left to the Gaussian).
 // The thesis judges all four on the pose's projection. That is right for a subject
 // facing the camera, and wrong for one turned sideways: seen in profile, a hanging upper
 // arm lies across the torso's axis and the two upper arms swinging back and forth
@@ -71,7 +79,8 @@ enum class impossible_pose : unsigned char {
   upper_arms_cross,     ///< Fig. 7.6(b)
   elbow_points_up,      ///< Fig. 7.6(c)
   arm_folds_over_torso,  ///< Fig. 7.6(d)
-  elbow_overflexed       ///< (e) of the header comment: ours, not the thesis'
+  elbow_overflexed,      ///< (e) of the header comment: ours, not the thesis'
+  shoulders_slid_down    ///< (f) of the header comment: ours
 };
 
 /// Where Fig. 7.6 (b) and (d), the crossing classes, are judged.
@@ -90,6 +99,9 @@ struct pose_prior_options {
   /// Class (e): no elbow may bend under this angle between upper arm and forearm
   /// (radians; 0 turns the class off, as in the thesis).
   double min_elbow_angle = 40.0 * std::numbers::pi / 180.0;
+  /// Class (f): the shoulder line may not sit more than this (metres, along the torso
+  /// axis) below the subject's (body_shape::shoulder_drop). Infinity turns it off.
+  double max_shoulder_slide = 0.08;
   /// Fig. 7.6(c) tolerance: the elbow must be this far (metres, along the camera's
   /// image-down axis) above both shoulder and hand to count as "pointing up", so a
   /// level arm with measurement noise is not rejected.
@@ -114,6 +126,7 @@ struct pose_prior_options {
             where, "min_crossing_elbow_angle", "must be in [0, pi]", min_crossing_elbow_angle);
     require(std::isfinite(min_elbow_angle) && min_elbow_angle >= 0 && min_elbow_angle < std::numbers::pi / 2, where,
             "min_elbow_angle", "must be in [0, pi/2)", min_elbow_angle);
+    require(max_shoulder_slide > 0, where, "max_shoulder_slide", "must be > 0 (infinity: off)", max_shoulder_slide);
     require(std::isfinite(elbow_up_margin) && elbow_up_margin >= 0, where, "elbow_up_margin",
             "must be finite and >= 0", elbow_up_margin);
     require(std::isfinite(hanging_upper_arm_weight) && hanging_upper_arm_weight >= 0, where,
@@ -272,6 +285,12 @@ class pose_prior {
     // (a) image y grows downwards: "below" is a larger y.
     if (uv(joint::top_head).y() > uv(joint::lower_neck).y())
       return impossible_pose::head_below_neck;
+    // (f) the shoulder line's drop, measured as upper_body_pose::from_joints does.
+    const Eigen::Vector3d torso = at(joint::pelvis) - at(joint::lower_neck);
+    if (const double n = torso.norm(); n > 0) {
+      const double drop = (0.5 * (at(joint::shoulder_l) + at(joint::shoulder_r)) - at(joint::lower_neck)).dot(torso) / n;
+      if (drop - shape_.shoulder_drop > options_.max_shoulder_slide) return impossible_pose::shoulders_slid_down;
+    }
     // (b)
     if (detail::segments_cross(seen(joint::shoulder_l), seen(joint::elbow_l), seen(joint::shoulder_r),
                                seen(joint::elbow_r)))
