@@ -285,12 +285,9 @@ class pose_prior {
     // (a) image y grows downwards: "below" is a larger y.
     if (uv(joint::top_head).y() > uv(joint::lower_neck).y())
       return impossible_pose::head_below_neck;
-    // (f) the shoulder line's drop, measured as upper_body_pose::from_joints does.
-    const Eigen::Vector3d torso = at(joint::pelvis) - at(joint::lower_neck);
-    if (const double n = torso.norm(); n > 0) {
-      const double drop = (0.5 * (at(joint::shoulder_l) + at(joint::shoulder_r)) - at(joint::lower_neck)).dot(torso) / n;
-      if (drop - shape_.shoulder_drop > options_.max_shoulder_slide) return impossible_pose::shoulders_slid_down;
-    }
+    // (f)
+    if (upper_body_pose::shoulder_drop_of(j) - shape_.shoulder_drop > options_.max_shoulder_slide)
+      return impossible_pose::shoulders_slid_down;
     // (b)
     if (detail::segments_cross(seen(joint::shoulder_l), seen(joint::elbow_l), seen(joint::shoulder_r),
                                seen(joint::elbow_r)))

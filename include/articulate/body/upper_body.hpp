@@ -152,6 +152,15 @@ struct upper_body_pose {
     return j;
   }
 
+  /// d of the joints `j`: the projection of the shoulders' midpoint on the neck -> pelvis
+  /// line, measured from the lower neck (0 for a torso without length).
+  [[nodiscard]] static double shoulder_drop_of(const joint_positions& j) {
+    const Eigen::Vector3d neck = j[index_of(joint::lower_neck)], axis = j[index_of(joint::pelvis)] - neck;
+    const double n = axis.norm();
+    const Eigen::Vector3d mid = 0.5 * (j[index_of(joint::shoulder_l)] + j[index_of(joint::shoulder_r)]);
+    return n > 0 ? (mid - neck).dot(axis) / n : 0.0;
+  }
+
   /// The pose whose joints are `j` (shoulders fitted: w = |l - r|, theta/phi from the
   /// direction r -> l, d = projection of their midpoint on the neck -> pelvis line).
   /// Exact inverse of joints() when the shoulder midpoint lies on that line.
@@ -165,8 +174,7 @@ struct upper_body_pose {
     p.shoulder_separation = u.norm();
     p.shoulder_theta = std::atan2(u.y(), u.x());
     p.shoulder_phi = std::atan2(u.z(), std::hypot(u.x(), u.y()));
-    const double n = p.pelvis_offset.norm();
-    p.shoulder_drop = n > 0 ? (0.5 * (sl + sr) - p.lower_neck).dot(p.pelvis_offset) / n : 0.0;
+    p.shoulder_drop = shoulder_drop_of(j);
     p.elbow_l = j[index_of(joint::elbow_l)];
     p.elbow_r = j[index_of(joint::elbow_r)];
     p.hand_l = j[index_of(joint::hand_l)];
