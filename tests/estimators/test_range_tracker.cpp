@@ -189,6 +189,42 @@ TEST_CASE("a fit that worsens past reinitialise_energy_ratio initialises the fra
   for (const image<float>& frame : s.frames) CHECK_FALSE(steady.track(image_view<const float>(frame)).reinitialised);
 }
 
+namespace {
+/// A prior that rates every pose the same, `value` nats: the check on the tracked pose's
+/// log prior then fires on every tracked frame or on none.
+struct constant_prior {
+  double value = 0;
+  [[nodiscard]] double log_prior(const upper_body_pose&, const pinhole_camera&) const noexcept { return value; }
+};
+}  // namespace
+
+TEST_CASE("a tracked pose with a log prior under reinitialise_log_prior initialises the frame afresh") {
+  const sequence s = load("SAPr_slow_A");
+  range_tracker_options o;
+  o.iteration_scale = 0.1;
+  o.reinitialise_energy_ratio = 0;  // only the prior's check
+  for (const double value : {-100.0, -10.0}) {
+    for (const double floor : {-50.0, -std::numeric_limits<double>::infinity()}) {
+      o.reinitialise_log_prior = floor;
+      range_tracker<cylinder_renderer, sequential_execution, constant_prior> tracker(
+          s.camera, o, sequential_execution{}, cylinder_renderer{}, constant_prior{value});
+      INFO("prior ", value, " floor ", floor);
+      for (std::size_t f = 0; f < 3; ++f) {
+        const range_frame_result r = tracker.track(image_view<const float>(s.frames[f]));
+        REQUIRE(r.status == range_status::tracking);
+        // The first frame is an initialisation already; a tracked one fires iff strained.
+        CHECK(r.reinitialised == (f > 0 && value < floor));
+        CHECK(r.log_posterior == doctest::Approx(value - r.energy));
+      }
+    }
+  }
+  range_tracker_options bad;
+  for (const double v : {0.5, std::nan("")}) {
+    bad.reinitialise_log_prior = v;
+    CHECK_THROWS_NAMING(range_tracker<>(s.camera, bad), "reinitialise_log_prior");
+  }
+}
+
 TEST_CASE("the tracker recovers by itself after a blank frame and after swapped frames") {
   const sequence s = load("TAM_fast_A");
   range_tracker<> tracker(s.camera);

@@ -12,8 +12,9 @@
 //   6. the best pose seen is the frame's pose and the next frame's start.
 // Recovery from failures comes first from the snap moves, which jump to the detected
 // parts wherever they are; when a frame's fit is still much worse than the last one's
-// (options.reinitialise_energy_ratio), the frame is also initialised afresh and the
-// better pose kept. On a tracked frame the likelihood is summed over every third row,
+// (options.reinitialise_energy_ratio) or its pose one the prior finds absurd
+// (options.reinitialise_log_prior), the frame is also initialised afresh and the better
+// pose kept. On a tracked frame the likelihood is summed over every third row,
 // each scored pixel weighing three (options.likelihood_row_step; 1 = every pixel, the
 // thesis's sum): a third of the pixels to render and score, at the same accuracy (README).
 //
@@ -158,6 +159,14 @@ struct range_tracker_options {
   /// of energies, free of that constant, fired on 401 (motion and noise). 0: never (the
   /// thesis's tracker, which relies on the snap moves alone).
   double reinitialise_energy_ratio = 1.3;
+  /// A tracked frame whose pose has a log prior under this (nats) is also initialised
+  /// afresh in the same way: a fit the prior alone rates e^-50 unlikely (limbs stretched
+  /// 15 cm and more, the shoulder line slid or tilted) has been dragged there by a start
+  /// far from the answer. On the Kinect frames, seconds apart, tracked arms that landed in
+  /// the wrong mode strained the prior to -60 to -190 nats, where correct fits stay above
+  /// -45 but on arms raised high (about -85, where a fresh start costs time only); on the
+  /// simulated videos, whose subjects' shapes are known, it never fires. -infinity: never.
+  double reinitialise_log_prior = -50.0;
   /// Fraction of the body's last displacement added to the start pose (0 = start from
   /// the previous pose as the thesis does; see predicted_start()).
   double translation_prediction = 1.0;
@@ -193,6 +202,8 @@ struct range_tracker_options {
             "must be in [0, 1)", initial_depth_quantile);
     require(reinitialise_energy_ratio == 0 || (std::isfinite(reinitialise_energy_ratio) && reinitialise_energy_ratio >= 1),
             where, "reinitialise_energy_ratio", "must be 0 (never) or finite and >= 1", reinitialise_energy_ratio);
+    require(reinitialise_log_prior <= 0, where, "reinitialise_log_prior", "must be <= 0 (-infinity: never)",
+            reinitialise_log_prior);
     require(min_foreground_fraction >= 0 && min_foreground_fraction < 1, where, "min_foreground_fraction",
             "must be in [0, 1)", min_foreground_fraction);
     const auto& p = move_probabilities;
@@ -230,7 +241,8 @@ struct range_frame_result {
   std::size_t dirty_pixels = 0;
   double acceptance_rate = 0;
   double max_depth = 0;        ///< D_max used for the frame
-  /// The fit had worsened past options.reinitialise_energy_ratio, so the frame was also
+  /// The fit had worsened past options.reinitialise_energy_ratio, or its log prior fallen
+  /// under options.reinitialise_log_prior, so the frame was also
   /// initialised afresh (its cost is in timing and evaluations); `pose`, `energy` and
   /// `log_posterior` are then those of the pose kept, under the tracked frame's likelihood.
   bool reinitialised = false;
@@ -368,12 +380,14 @@ class range_tracker {
       return energy / static_cast<double>(std::max<index_t>(1, tracked.foreground_pixels));
     };
     bool fresh_kept = false;
-    if (previous_ && last_energy_per_pixel_ && result.status == range_status::tracking &&
-        options_.reinitialise_energy_ratio > 0 &&
-        per_pixel(result.energy) > options_.reinitialise_energy_ratio * *last_energy_per_pixel_) {
-      // The fit got much worse than the last frame's: the subject may have moved beyond
-      // the moves' reach (frames far apart, a fast jump). Initialise as well, and keep the
-      // pose the tracked frame's own posterior prefers.
+    const bool worsened = last_energy_per_pixel_ && options_.reinitialise_energy_ratio > 0 &&
+                          per_pixel(result.energy) > options_.reinitialise_energy_ratio * *last_energy_per_pixel_;
+    const bool strained = result.log_posterior + result.energy < options_.reinitialise_log_prior;  // log prior
+    if (previous_ && result.status == range_status::tracking && (worsened || strained)) {
+      // The fit got much worse than the last frame's, or the prior finds the pose absurd:
+      // the subject may have moved beyond the moves' reach (frames far apart, a fast
+      // jump). Initialise as well, and keep the pose the tracked frame's own posterior
+      // prefers.
       const frame_attempt fresh = attempt(depth, false, frame, 2, clock::now());
       result.reinitialised = true;
       result.evaluations += fresh.result.evaluations;
