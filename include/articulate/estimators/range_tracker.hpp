@@ -160,9 +160,9 @@ struct range_tracker_options {
   /// thesis's tracker, which relies on the snap moves alone).
   double reinitialise_energy_ratio = 1.3;
   /// A tracked frame whose pose has a log prior under this (nats) is also initialised
-  /// afresh in the same way: a fit the prior alone rates e^-50 unlikely (limbs stretched
-  /// 15 cm and more, the shoulder line slid or tilted) has been dragged there by a start
-  /// far from the answer. On the Kinect frames, seconds apart, tracked arms that landed in
+  /// afresh in the same way: a fit the prior alone rates e^-50 unlikely (a limb 30 cm off
+  /// the model's length, or several 15 cm off; the shoulder line slid or tilted) has been
+  /// dragged there by a start far from the answer. On the Kinect frames, seconds apart, tracked arms that landed in
   /// the wrong mode strained the prior to -60 to -190 nats, where correct fits stay above
   /// -45 but on arms raised high (about -85, where a fresh start costs time only); on the
   /// simulated videos, whose subjects' shapes are known, it never fires. -infinity: never.
