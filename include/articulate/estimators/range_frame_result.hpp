@@ -1,0 +1,48 @@
+#pragma once
+// What the chapter-7 range tracker (estimators/range_tracker.hpp) reports for a frame:
+// the pose or "no pose", its energy and posterior, the detections, the MCMC's cost and
+// the time split.
+
+#include <articulate/body/upper_body.hpp>
+
+#include <cstddef>
+#include <limits>
+
+namespace articulate {
+
+enum class range_status {
+  tracking,  ///< a pose was found
+  no_pose    ///< nothing to track in this frame (blank, no foreground, no head candidate)
+};
+
+struct range_timing {
+  double detect_ms = 0;  ///< features, head, hand and forearm detection
+  double mcmc_ms = 0;    ///< Metropolis-Hastings (render + score + prior)
+  double other_ms = 0;   ///< frame conversion, likelihood set-up
+};
+
+struct range_frame_result {
+  range_status status = range_status::no_pose;
+  upper_body_pose pose;        ///< valid when status == tracking
+  /// eq. 7.3's exponent of the pose (lower is better): over the sampled rows, times the
+  /// frame's row step (likelihood_row_step, or initial_likelihood_row_step on an
+  /// initialisation), an estimate of the sum over every pixel
+  double energy = 0;
+  double log_posterior = -std::numeric_limits<double>::infinity();
+  std::size_t head_candidates = 0, hand_candidates = 0, forearm_candidates = 0;
+  std::size_t evaluations = 0;
+  /// Pixels the frame's proposals re-rendered and re-scored (their dirty regions), summed:
+  /// dirty_pixels / evaluations is what one MCMC iteration costs in pixels.
+  std::size_t dirty_pixels = 0;
+  double acceptance_rate = 0;
+  double max_depth = 0;        ///< D_max used for the frame
+  /// The fit had worsened past options.reinitialise_energy_ratio, or its log prior fallen
+  /// under options.reinitialise_log_prior, so the frame was also
+  /// initialised afresh (its cost is in timing and evaluations); `pose`, `energy` and
+  /// `log_posterior` are then those of the pose kept, under the tracked frame's likelihood.
+  bool reinitialised = false;
+  range_timing timing;
+  [[nodiscard]] joint_positions joints() const { return pose.joints(); }
+};
+
+}  // namespace articulate
