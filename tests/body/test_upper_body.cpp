@@ -77,6 +77,23 @@ TEST_CASE("upper_body: from_joints inverts joints()") {
   }
 }
 
+TEST_CASE("upper_body: shoulder_drop_of measures d from joints, off-axis shoulders projected; no torso gives 0") {
+  random_engine g(12);
+  for (int k = 0; k < 50; ++k) {
+    const upper_body_pose p = random_pose(g);
+    CHECK(upper_body_pose::shoulder_drop_of(p.joints()) == doctest::Approx(p.shoulder_drop).epsilon(1e-12));
+  }
+  // Shoulders 0.1 below the neck and 0.05 to the side of the torso axis: d is still 0.1.
+  joint_positions j{};
+  j[index_of(joint::lower_neck)] = Eigen::Vector3d(0, 0, 2);
+  j[index_of(joint::pelvis)] = Eigen::Vector3d(0, 0.5, 2);
+  j[index_of(joint::shoulder_l)] = Eigen::Vector3d(0.25, 0.1, 2);
+  j[index_of(joint::shoulder_r)] = Eigen::Vector3d(-0.15, 0.1, 2);
+  CHECK(upper_body_pose::shoulder_drop_of(j) == doctest::Approx(0.1));
+  j[index_of(joint::pelvis)] = j[index_of(joint::lower_neck)];
+  CHECK(upper_body_pose::shoulder_drop_of(j) == 0.0);
+}
+
 TEST_CASE("upper_body: bad input throws naming the parameter") {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   upper_body b;
