@@ -74,6 +74,16 @@ void write_pose(std::vector<io::joint_row>& rows, int frame, const pinhole_camer
   }
 }
 
+const char* reason_text(reinitialise_reason reason) {
+  switch (reason) {
+    case reinitialise_reason::fit_worsened: return "fit worsened";
+    case reinitialise_reason::prior_strained: return "prior strained";
+    case reinitialise_reason::after_jump: return "frames jumping";
+    case reinitialise_reason::none: break;
+  }
+  return "none";
+}
+
 void progress_bar(int done, int total, double fps) {
   const int width = 30, filled = total > 0 ? done * width / total : width;
   std::cerr << "\r[" << std::string(static_cast<std::size_t>(filled), '#')
@@ -159,7 +169,9 @@ int main(int argc, char** argv) try {
       const range_frame_result r = ddmcmc.track(image_view<const float>(depth));
       if (r.status == range_status::tracking) joints = r.joints();
       detail = "detect " + std::to_string(r.timing.detect_ms) + " ms, mcmc " + std::to_string(r.timing.mcmc_ms) + " ms" +
-               (r.reinitialised ? ", fit worsened: initialised afresh too" : "");
+               (r.reinitialised ? std::string(", initialised afresh too (") + reason_text(r.reason) +
+                                      (r.fresh_pose_kept ? "; fresh pose kept)" : "; tracked pose kept)")
+                                : std::string());
     } else {
       const auto t = truth.find(f);
       if (!icp.pose() && t != truth.end()) icp.set_pose(upper_body_pose::from_joints(t->second));

@@ -189,6 +189,58 @@ TEST_CASE("a fit that worsens past reinitialise_energy_ratio initialises the fra
   for (const image<float>& frame : s.frames) CHECK_FALSE(steady.track(image_view<const float>(frame)).reinitialised);
 }
 
+TEST_CASE("a fresh start that wins by more than reinitialise_jump_margin initialises the next frames afresh too") {
+  // Two frames of arms hanging, a jump beyond the moves' reach (the subject 0.9 m to the
+  // side, arms overhead: the fit worsens, and the fresh start wins by far), then the
+  // same frame three times more, whose fresh starts find nothing better.
+  random_engine e(3);
+  std::vector<sim_shot> shots;
+  shots.push_back(render_subject_a(-0.3, 0.3, e));
+  shots.push_back(render_subject_a(-0.3, 0.32, e));
+  shots.push_back(render_subject_a(0.6, 2.6, e));
+  for (int f = 0; f < 3; ++f) shots.push_back(shots[2]);
+  for (const std::size_t after : {0, 2}) {
+    for (const double margin : {50.0, std::numeric_limits<double>::infinity()}) {
+      range_tracker_options o = subject_a_options(1);
+      o.reinitialise_energy_ratio = 1;  // any worsening: the jump's frame
+      o.reinitialise_after_jump = after;
+      o.reinitialise_jump_margin = margin;
+      range_tracker<> tracker(sim_camera, o);
+      std::vector<range_frame_result> r;
+      for (const sim_shot& shot : shots) r.push_back(tracker.track(image_view<const float>(shot.depth)));
+      INFO("after ", after, " margin ", margin);
+      REQUIRE(r[2].status == range_status::tracking);
+      CHECK(r[2].reason == reinitialise_reason::fit_worsened);
+      CHECK(r[2].fresh_pose_kept);
+      CHECK(max_joint_error(r[2].joints(), shots[2].joints) < 15.0);
+      const bool streak = after > 0 && std::isfinite(margin);
+      for (std::size_t f = 3; f < shots.size(); ++f) {
+        INFO("frame ", f);
+        const bool in_streak = streak && f < 3 + after;
+        // (Outside a streak the ratio of 1 may still initialise a frame afresh: its D_max
+        // and lower-body cut follow a different last pose.)
+        CHECK((r[f].reason == reinitialise_reason::after_jump) == in_streak);
+        if (in_streak) CHECK(r[f].reinitialised);
+        CHECK_FALSE((r[f].fresh_pose_kept && !r[f].reinitialised));
+        CHECK(max_joint_error(r[f].joints(), shots[f].joints) < 15.0);
+      }
+    }
+  }
+  // The frames before the jump are tracked without a fresh start.
+  range_tracker<> tracker(sim_camera, subject_a_options(1));
+  for (std::size_t f = 0; f < 2; ++f) {
+    const range_frame_result r = tracker.track(image_view<const float>(shots[f].depth));
+    CHECK_FALSE(r.reinitialised);
+    CHECK_FALSE(r.fresh_pose_kept);
+    CHECK(r.reason == reinitialise_reason::none);
+  }
+  range_tracker_options bad;
+  for (const double v : {-1.0, std::nan("")}) {
+    bad.reinitialise_jump_margin = v;
+    CHECK_THROWS_NAMING(range_tracker<>(sim_camera, bad), "reinitialise_jump_margin");
+  }
+}
+
 namespace {
 /// A prior that rates every pose the same, `value` nats: the check on the tracked pose's
 /// log prior then fires on every tracked frame or on none.

@@ -15,6 +15,15 @@ enum class range_status {
   no_pose    ///< nothing to track in this frame (blank, no foreground, no head candidate)
 };
 
+/// Why a tracked frame was also initialised afresh (range_frame_result::reinitialised);
+/// the first that applies, in this order.
+enum class reinitialise_reason {
+  none,
+  after_jump,      ///< within options.reinitialise_after_jump frames of a fresh start's win by a margin
+  fit_worsened,    ///< energy per pixel past options.reinitialise_energy_ratio times the last frame's
+  prior_strained   ///< log prior under options.reinitialise_log_prior
+};
+
 struct range_timing {
   double detect_ms = 0;  ///< features, head, hand and forearm detection
   double mcmc_ms = 0;    ///< Metropolis-Hastings (render + score + prior)
@@ -36,11 +45,16 @@ struct range_frame_result {
   std::size_t dirty_pixels = 0;
   double acceptance_rate = 0;
   double max_depth = 0;        ///< D_max used for the frame
-  /// The fit had worsened past options.reinitialise_energy_ratio, or its log prior fallen
-  /// under options.reinitialise_log_prior, so the frame was also
-  /// initialised afresh (its cost is in timing and evaluations); `pose`, `energy` and
-  /// `log_posterior` are then those of the pose kept, under the tracked frame's likelihood.
+  /// The frame was also initialised afresh (its cost is in timing and evaluations):
+  /// the fit had worsened past options.reinitialise_energy_ratio, its log prior fallen
+  /// under options.reinitialise_log_prior, or a recent frame's fresh start had won by
+  /// more than options.reinitialise_jump_margin (reinitialise_reason says which).
+  /// `pose`, `energy` and `log_posterior` are then those of the pose kept, under the
+  /// tracked frame's likelihood.
   bool reinitialised = false;
+  reinitialise_reason reason = reinitialise_reason::none;
+  /// The fresh start's pose was kept: its log posterior beat the tracked pose's.
+  bool fresh_pose_kept = false;
   range_timing timing;
   [[nodiscard]] joint_positions joints() const { return pose.joints(); }
 };

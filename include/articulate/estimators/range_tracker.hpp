@@ -14,7 +14,9 @@
 // parts wherever they are; when a frame's fit is still much worse than the last one's
 // (options.reinitialise_energy_ratio) or its pose one the prior finds absurd
 // (options.reinitialise_log_prior), the frame is also initialised afresh and the better
-// pose kept. On a tracked frame the likelihood is summed over every third row,
+// pose kept. A fresh start that wins by a wide margin shows frames that jump beyond
+// tracking's reach (frames seconds apart): the next frames are initialised afresh as
+// well (options.reinitialise_after_jump). On a tracked frame the likelihood is summed over every third row,
 // each scored pixel weighing three (options.likelihood_row_step; 1 = every pixel, the
 // thesis's sum): a third of the pixels to render and score, at the same accuracy (README).
 //
@@ -138,6 +140,7 @@ class range_tracker {
     previous_.reset();
     before_previous_.reset();
     last_energy_per_pixel_.reset();
+    jump_frames_left_ = 0;
   }
   /// Start the next frame from this pose (e.g. a known initial pose).
   void set_pose(const upper_body_pose& pose) {
@@ -145,6 +148,7 @@ class range_tracker {
     previous_ = pose;
     before_previous_.reset();
     last_energy_per_pixel_.reset();
+    jump_frames_left_ = 0;
   }
 
   /// Tracks one frame of 16-bit millimetres (0 = no return), as a Kinect, RealSense or
@@ -170,17 +174,21 @@ class range_tracker {
     const auto per_pixel = [&](double energy) {
       return energy / static_cast<double>(std::max<index_t>(1, tracked.foreground_pixels));
     };
-    bool fresh_kept = false;
     const bool worsened = last_energy_per_pixel_ && options_.reinitialise_energy_ratio > 0 &&
                           per_pixel(result.energy) > options_.reinitialise_energy_ratio * *last_energy_per_pixel_;
     const bool strained = result.log_posterior + result.energy < options_.reinitialise_log_prior;  // log prior
-    if (previous_ && result.status == range_status::tracking && (worsened || strained)) {
-      // The fit got much worse than the last frame's, or the prior finds the pose absurd:
-      // the subject may have moved beyond the moves' reach (frames far apart, a fast
+    const bool jumping = jump_frames_left_ > 0;
+    if (previous_) jump_frames_left_ -= jumping ? 1 : 0;
+    if (previous_ && result.status == range_status::tracking && (worsened || strained || jumping)) {
+      // The fit got much worse than the last frame's, the prior finds the pose absurd, or
+      // the frames have lately jumped beyond the moves' reach (frames far apart, a fast
       // jump). Initialise as well, and keep the pose the tracked frame's own posterior
       // prefers.
       const frame_attempt fresh = attempt(depth, false, frame, 2, clock::now());
       result.reinitialised = true;
+      result.reason = jumping    ? reinitialise_reason::after_jump
+                      : worsened ? reinitialise_reason::fit_worsened
+                                 : reinitialise_reason::prior_strained;
       result.evaluations += fresh.result.evaluations;
       result.dirty_pixels += fresh.result.dirty_pixels;
       result.timing.detect_ms += fresh.result.timing.detect_ms;
@@ -189,7 +197,9 @@ class range_tracker {
       if (fresh.result.status == range_status::tracking) {
         const double log_posterior = score(tracked, fresh.result.pose);
         if (log_posterior > result.log_posterior) {
-          fresh_kept = true;
+          if (log_posterior > result.log_posterior + options_.reinitialise_jump_margin)
+            jump_frames_left_ = options_.reinitialise_after_jump;
+          result.fresh_pose_kept = true;
           result.pose = fresh.result.pose;
           result.log_posterior = log_posterior;
           result.energy = -(log_posterior - prior_.log_prior(result.pose, work_camera_));
@@ -197,7 +207,7 @@ class range_tracker {
       }
     }
     if (result.status == range_status::tracking) {
-      before_previous_ = fresh_kept ? std::nullopt : previous_;  // a new start has no velocity
+      before_previous_ = result.fresh_pose_kept ? std::nullopt : previous_;  // a new start has no velocity
       previous_ = result.pose;
       last_energy_per_pixel_ = per_pixel(result.energy);
     }
@@ -540,6 +550,7 @@ class range_tracker {
   mh_schedule schedule_, initial_schedule_;
   std::optional<upper_body_pose> previous_, before_previous_;
   std::optional<double> last_energy_per_pixel_;  // of the last pose (reinitialise_energy_ratio)
+  std::size_t jump_frames_left_ = 0;               // frames still to initialise afresh (reinitialise_after_jump)
   std::uint64_t frame_ = 0;
 };
 

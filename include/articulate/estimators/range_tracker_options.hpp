@@ -121,6 +121,16 @@ struct range_tracker_options {
   /// -45 but on arms raised high (about -85, where a fresh start costs time only); on the
   /// simulated videos, whose subjects' shapes are known, it never fires. -infinity: never.
   double reinitialise_log_prior = -50.0;
+  /// A fresh start that beats the tracked pose by more than this (nats of the tracked
+  /// frame's log posterior) shows that the frames jump beyond the tracking moves' reach
+  /// (frames seconds apart, not a video): the next reinitialise_after_jump frames are then
+  /// initialised afresh as well, whatever their fit, the better pose kept each time, and
+  /// every such win renews the count. On the Kinect frames, 6-10 s apart, fresh starts
+  /// that won did so by 61-430 nats; on the simulated videos they won 2 of the 35 times
+  /// they were tried, by 4 and 14 nats (README).
+  double reinitialise_jump_margin = 50.0;
+  /// Frames initialised afresh after a jump (reinitialise_jump_margin); 0: never.
+  std::size_t reinitialise_after_jump = 10;
   /// Fraction of the body's last displacement added to the start pose (0 = start from
   /// the previous pose as the thesis does; see predicted_start()).
   double translation_prediction = 1.0;
@@ -156,6 +166,8 @@ struct range_tracker_options {
             "must be in [0, 1)", initial_depth_quantile);
     require(reinitialise_energy_ratio == 0 || (std::isfinite(reinitialise_energy_ratio) && reinitialise_energy_ratio >= 1),
             where, "reinitialise_energy_ratio", "must be 0 (never) or finite and >= 1", reinitialise_energy_ratio);
+    require(reinitialise_jump_margin >= 0, where, "reinitialise_jump_margin", "must be >= 0 (nats)",
+            reinitialise_jump_margin);
     require(reinitialise_log_prior <= 0, where, "reinitialise_log_prior", "must be <= 0 (-infinity: never)",
             reinitialise_log_prior);
     require(min_foreground_fraction >= 0 && min_foreground_fraction < 1, where, "min_foreground_fraction",
