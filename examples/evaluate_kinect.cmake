@@ -1,0 +1,80 @@
+# The tracker on the twelve real Kinect frames (640x480, not bundled: the data of
+# ../shared/data/kinect-depth-frames), frame by frame and as a sequence, over several
+# seeds, scored against reference poses (examples/data/kinect_frames_reference.csv).
+#   cmake -DBUILD=build/release [-DKINECT=../shared/data/kinect-depth-frames] [-DSEEDS="1;2;3"]
+#         [-DREINIT_RATIO=R] [-DTHREADS=N] -P examples/evaluate_kinect.cmake
+# The frames have no annotations. The references are, per joint, the median over seeds
+# 1-12 of the frame-by-frame fits of an earlier version, every one of which looked right
+# on the overlays, with one joint placed by hand: frame 8's left shoulder, under an arm
+# raised high, where the fits disagreed by 70 px, is set midway. A frame succeeds when
+# every joint lies within sec. 7.4.1's 15 px at 176 wide (54.5 px at 640), which at
+# 1.3 m is about 12 cm. SEEDS defaults to 1-12. Writes BUILD/evaluation-kinect/
+# (kinect.txt: the evaluate table, one category per way of running; kinect-frames.csv:
+# every frame's errors) and prints the table and the frames that failed.
+if(NOT BUILD)
+  set(BUILD ${CMAKE_CURRENT_LIST_DIR}/../build/release)
+endif()
+get_filename_component(BUILD ${BUILD} ABSOLUTE)
+if(NOT EXISTS ${BUILD}/examples/track_depth OR NOT EXISTS ${BUILD}/examples/evaluate)
+  message(FATAL_ERROR "BUILD must be a build folder holding examples/track_depth and examples/evaluate "
+                      "(cmake --build it first), got '${BUILD}'")
+endif()
+if(NOT KINECT)
+  set(KINECT ${CMAKE_CURRENT_LIST_DIR}/../../shared/data/kinect-depth-frames)
+endif()
+get_filename_component(KINECT ${KINECT} ABSOLUTE)
+if(NOT EXISTS ${KINECT}/camera.txt)
+  message(FATAL_ERROR "KINECT must be the folder of the Kinect frames (camera.txt, depth/), got '${KINECT}'")
+endif()
+if(NOT SEEDS)
+  set(SEEDS 1 2 3 4 5 6 7 8 9 10 11 12)
+endif()
+if(NOT THREADS)
+  set(THREADS 2)
+endif()
+set(tracker_args --threads ${THREADS})
+if(DEFINED REINIT_RATIO)
+  list(APPEND tracker_args --reinitialise-ratio ${REINIT_RATIO})
+endif()
+set(reference ${CMAKE_CURRENT_LIST_DIR}/data/kinect_frames_reference.csv)
+set(OUT ${BUILD}/evaluation-kinect)
+file(MAKE_DIRECTORY ${OUT})
+set(list_file ${OUT}/kinect-list.txt)
+file(WRITE ${list_file} "# the Kinect frames, seeds ${SEEDS}\n")
+foreach(mode frame-by-frame sequence)
+  set(mode_args "")
+  if(mode STREQUAL "frame-by-frame")
+    set(mode_args --frame-by-frame)
+  endif()
+  foreach(seed IN LISTS SEEDS)
+    set(estimate ${mode}-seed${seed}.csv)
+    execute_process(COMMAND ${BUILD}/examples/track_depth --input ${KINECT} --output ${OUT}/${estimate} --seed ${seed}
+                            ${mode_args} ${tracker_args} --quiet RESULT_VARIABLE rc ERROR_VARIABLE log)
+    if(NOT rc EQUAL 0)
+      message(FATAL_ERROR "track_depth ${mode} seed ${seed}: ${log}")
+    endif()
+    file(APPEND ${list_file} "truth=${reference} estimate=${estimate} camera=${KINECT}/camera.txt category=${mode}\n")
+  endforeach()
+endforeach()
+execute_process(COMMAND ${BUILD}/examples/evaluate --list ${list_file} --frames-csv ${OUT}/kinect-frames.csv
+                OUTPUT_FILE ${OUT}/kinect.txt RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "evaluate failed on ${list_file}")
+endif()
+file(READ ${OUT}/kinect.txt table)
+string(REGEX MATCH "per motion category[^\n]*\n[^\n]*\n[^\n]*\n[^\n]*\n[^\n]*\n" categories "${table}")
+# The failed frames: rows of kinect-frames.csv whose success column is 0.
+file(STRINGS ${OUT}/kinect-frames.csv rows)
+set(failed "")
+foreach(row IN LISTS rows)
+  string(REPLACE "," ";" fields "${row}")
+  list(GET fields 3 success)
+  if(success STREQUAL "0")
+    list(GET fields 0 run)
+    list(GET fields 1 frame)
+    list(GET fields 4 max_px)
+    list(APPEND failed "${run} frame ${frame} (${max_px} px)")
+  endif()
+endforeach()
+list(JOIN failed "\n  " failed_text)
+message("== Kinect frames against ${reference}\n${categories}frames failed:\n  ${failed_text}")
