@@ -226,6 +226,21 @@ TEST_CASE("a fresh start that wins by more than reinitialise_jump_margin initial
       }
     }
   }
+  // reset() and set_pose() end a streak: the next frames are an initialisation and then
+  // tracked frames of their own.
+  for (const bool use_reset : {true, false}) {
+    range_tracker_options o = subject_a_options(1);
+    o.reinitialise_energy_ratio = 1;
+    range_tracker<> tracker(sim_camera, o);
+    range_frame_result r;
+    for (std::size_t f = 0; f < 3; ++f) r = tracker.track(image_view<const float>(shots[f].depth));
+    REQUIRE(r.fresh_pose_kept);
+    if (use_reset) tracker.reset();
+    else tracker.set_pose(r.pose);
+    INFO("reset ", use_reset);
+    for (std::size_t f = 3; f < shots.size(); ++f)
+      CHECK(tracker.track(image_view<const float>(shots[f].depth)).reason != reinitialise_reason::after_jump);
+  }
   // The frames before the jump are tracked without a fresh start.
   range_tracker<> tracker(sim_camera, subject_a_options(1));
   for (std::size_t f = 0; f < 2; ++f) {
