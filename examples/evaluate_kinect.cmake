@@ -2,7 +2,7 @@
 # ../shared/data/kinect-depth-frames), frame by frame and as a sequence, over several
 # seeds, scored against reference poses (examples/data/kinect_frames_reference.csv).
 #   cmake -DBUILD=build/release [-DKINECT=../shared/data/kinect-depth-frames] [-DSEEDS="1;2;3"]
-#         [-DREINIT_RATIO=R] [-DTHREADS=N] -P examples/evaluate_kinect.cmake
+#         [-DREINIT_RATIO=R] [-DJUMP_FRAMES=N] [-DTHREADS=N] -P examples/evaluate_kinect.cmake
 # The frames have no annotations. The references are, per joint, the median over seeds
 # 1-12 of the frame-by-frame fits of an earlier version, every one of which looked right
 # on the overlays, with one joint placed by hand: frame 8's left shoulder, under an arm
@@ -35,6 +35,9 @@ endif()
 set(tracker_args --threads ${THREADS})
 if(DEFINED REINIT_RATIO)
   list(APPEND tracker_args --reinitialise-ratio ${REINIT_RATIO})
+endif()
+if(DEFINED JUMP_FRAMES)
+  list(APPEND tracker_args --jump-frames ${JUMP_FRAMES})
 endif()
 set(reference ${CMAKE_CURRENT_LIST_DIR}/data/kinect_frames_reference.csv)
 set(OUT ${BUILD}/evaluation-kinect)

@@ -2,7 +2,8 @@
 # and ICP-GT, each evaluated per motion category (the tables of Fig. 7.10-7.11). ICP-GT
 # runs twice: icp-gt checks and resets to the previous frame's truth (track_depth's
 # default), icp-gt-current to the current frame's (--gt-reset current).
-#   cmake -DBUILD=build/release [-DSEEDS="1;2;3"] [-DROW_STEP=K] [-DREINIT_RATIO=R] [-DSKIP_ICP=1] [-DDATA=dir]
+#   cmake -DBUILD=build/release [-DSEEDS="1;2;3"] [-DROW_STEP=K] [-DREINIT_RATIO=R] [-DJUMP_FRAMES=N]
+#         [-DSKIP_ICP=1] [-DDATA=dir]
 #         -P examples/evaluate_range.cmake
 # Writes BUILD/evaluation/<method>.txt (the evaluate tables, with the success split by
 # what the sensor saw of each true pose: evaluate --visibility) and prints them, and
@@ -12,8 +13,8 @@
 # category is its name up to the first character that is not a letter. DDMCMC
 # runs once per seed of SEEDS (default 1); with several, its tables are ddmcmc-seedN,
 # and ddmcmc-all pools every seed's frames (its success rate is the seeds' mean).
-# ROW_STEP and REINIT_RATIO are track_depth's --row-step and --reinitialise-ratio (default:
-# the tracker's). SKIP_ICP=1 runs DDMCMC only.
+# ROW_STEP, REINIT_RATIO and JUMP_FRAMES are track_depth's --row-step, --reinitialise-ratio
+# and --jump-frames (default: the tracker's). SKIP_ICP=1 runs DDMCMC only.
 if(NOT BUILD)
   set(BUILD ${CMAKE_CURRENT_LIST_DIR}/../build/release)
 endif()
@@ -64,6 +65,9 @@ if(ROW_STEP)
 endif()
 if(DEFINED REINIT_RATIO)
   list(APPEND tracker_args --reinitialise-ratio ${REINIT_RATIO})
+endif()
+if(DEFINED JUMP_FRAMES)
+  list(APPEND tracker_args --jump-frames ${JUMP_FRAMES})
 endif()
 set(pooled_list ${OUT}/ddmcmc-all-list.txt)
 file(WRITE ${pooled_list} "# ddmcmc, every seed of SEEDS\n")

@@ -2,12 +2,14 @@
 //
 //   track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt]
 //               [--gt-reset previous|current] [--seed N] [--threads N] [--chains N] [--iterations-scale S] [--row-step K]
-//               [--reinitialise-ratio R] [--frame-by-frame] [--quiet]
+//               [--reinitialise-ratio R] [--jump-frames N] [--frame-by-frame] [--quiet]
 //
 // --frame-by-frame finds the pose of every frame on its own (the tracker forgets the
 // previous pose before each frame, as for single images); ddmcmc only.
 // --reinitialise-ratio sets range_tracker_options::reinitialise_energy_ratio: 1 suits
 // frames seconds apart, where the last pose is a poor start (README, Kinect frames).
+// --jump-frames sets range_tracker_options::reinitialise_after_jump: after a fresh start
+// that won by a wide margin, this many frames are initialised afresh too (0 = never).
 // SEQ_DIR holds camera.txt and depth/NNNNNN.pgm (16-bit millimetres), optionally
 // model.txt (the subject's shape; else an average adult) and joints.csv (ground truth,
 // needed by icp-gt, which resets to it when a joint is more than 15 px off at 176 px
@@ -98,11 +100,13 @@ int main(int argc, char** argv) try {
   if (cli.has("help")) {
     std::cout << "usage: track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt] "
                  "[--gt-reset previous|current] [--seed N] [--threads N] [--chains N] [--iterations-scale S] [--row-step K] "
-                 "[--reinitialise-ratio R] [--frame-by-frame] [--quiet]\n"
+                 "[--reinitialise-ratio R] [--jump-frames N] [--frame-by-frame] [--quiet]\n"
                  "  --row-step K  the likelihood sums every K-th row of a tracked frame (default 3; 1 = every row)\n"
                  "  --reinitialise-ratio R  also initialise a tracked frame afresh when its fit per pixel is over R\n"
                  "                times the last frame's (default 1.3; 1 = whenever it worsened, for frames seconds\n"
                  "                apart; 0 = never)\n"
+                 "  --jump-frames N  after a fresh start that beat the tracked pose by a wide margin (frames\n"
+                 "                that jump), initialise the next N frames afresh too (default 10; 0 = never)\n"
                  "  --gt-reset    icp-gt checks and resets to the previous frame's truth (default) or the current one's\n";
     return 0;
   }
@@ -145,6 +149,9 @@ int main(int argc, char** argv) try {
   options.likelihood_row_step = static_cast<index_t>(row_step);
   options.iteration_scale = cli.get_double("iterations-scale", options.iteration_scale);
   options.reinitialise_energy_ratio = cli.get_double("reinitialise-ratio", options.reinitialise_energy_ratio);
+  const long long jump_frames = cli.get_int("jump-frames", static_cast<long long>(options.reinitialise_after_jump));
+  if (jump_frames < 0 || jump_frames > 1000000) throw std::runtime_error("--jump-frames must be between 0 and 1000000");
+  options.reinitialise_after_jump = static_cast<std::size_t>(jump_frames);
   range_tracker<cylinder_renderer, thread_execution> ddmcmc(camera, options, thread_execution{static_cast<unsigned>(threads)});
   icp_tracker_options icp_options;
   icp_options.shape = shape;
