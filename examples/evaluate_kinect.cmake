@@ -2,7 +2,7 @@
 # ../shared/data/kinect-depth-frames), frame by frame and as a sequence, over several
 # seeds, scored against reference poses (examples/data/kinect_frames_reference.csv).
 #   cmake -DBUILD=build/release [-DKINECT=../shared/data/kinect-depth-frames] [-DSEEDS="1;2;3"]
-#         [-DREINIT_RATIO=R] [-DJUMP_FRAMES=N] [-DTHREADS=N] -P examples/evaluate_kinect.cmake
+#         [-DROW_STEP=K] [-DREINIT_RATIO=R] [-DJUMP_FRAMES=N] [-DTHREADS=N] -P examples/evaluate_kinect.cmake
 # The frames have no annotations. The references are, per joint, the median over seeds
 # 1-12 of the frame-by-frame fits of an earlier version, every one of which looked right
 # on the overlays, with one joint placed by hand: frame 8's left shoulder, under an arm
@@ -11,14 +11,8 @@
 # 1.3 m is about 12 cm. SEEDS defaults to 1-12. Writes BUILD/evaluation-kinect/
 # (kinect.txt: the evaluate table, one category per way of running; kinect-frames.csv:
 # every frame's errors) and prints the table and the frames that failed.
-if(NOT BUILD)
-  set(BUILD ${CMAKE_CURRENT_LIST_DIR}/../build/release)
-endif()
-get_filename_component(BUILD ${BUILD} ABSOLUTE)
-if(NOT EXISTS ${BUILD}/examples/track_depth OR NOT EXISTS ${BUILD}/examples/evaluate)
-  message(FATAL_ERROR "BUILD must be a build folder holding examples/track_depth and examples/evaluate "
-                      "(cmake --build it first), got '${BUILD}'")
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/common/evaluation_args.cmake)
+articulate_require_build()
 if(NOT KINECT)
   set(KINECT ${CMAKE_CURRENT_LIST_DIR}/../../shared/data/kinect-depth-frames)
 endif()
@@ -32,13 +26,13 @@ endif()
 if(NOT THREADS)
   set(THREADS 2)
 endif()
-set(tracker_args --threads ${THREADS})
-if(DEFINED REINIT_RATIO)
-  list(APPEND tracker_args --reinitialise-ratio ${REINIT_RATIO})
-endif()
-if(DEFINED JUMP_FRAMES)
-  list(APPEND tracker_args --jump-frames ${JUMP_FRAMES})
-endif()
+foreach(value IN LISTS SEEDS THREADS)
+  if(NOT value MATCHES "^[0-9]+$")
+    message(FATAL_ERROR "SEEDS must be whole numbers and THREADS one, got SEEDS='${SEEDS}' THREADS='${THREADS}'")
+  endif()
+endforeach()
+articulate_tracker_args(tracker_args)
+list(APPEND tracker_args --threads ${THREADS})
 set(reference ${CMAKE_CURRENT_LIST_DIR}/data/kinect_frames_reference.csv)
 set(OUT ${BUILD}/evaluation-kinect)
 file(MAKE_DIRECTORY ${OUT})

@@ -4,6 +4,7 @@
 file(REMOVE_RECURSE ${SCRATCH})
 file(MAKE_DIRECTORY ${SCRATCH}/empty ${SCRATCH}/no_build ${SCRATCH}/labels_only)
 file(WRITE ${SCRATCH}/labels_only/actionLabel.txt "s01_e01\nwaveHands: 10 20\n")
+file(WRITE ${SCRATCH}/kinect/camera.txt "")  # passes the folder check, never read
 
 # fails(text script args...): cmake -P script with the args exits non-zero saying text.
 function(fails text script)
@@ -21,6 +22,9 @@ fails("DATA must hold sequence folders" evaluate_range.cmake -DBUILD=${BUILD} -D
 if(EXISTS ${BUILD}/evaluation-empty)
   message(FATAL_ERROR "evaluate_range.cmake with an empty DATA left ${BUILD}/evaluation-empty behind")
 endif()
+fails("BUILD must be a build folder" evaluate_kinect.cmake -DBUILD=${SCRATCH}/no_build)
+fails("KINECT must be the folder of the Kinect frames" evaluate_kinect.cmake -DBUILD=${BUILD} -DKINECT=${SCRATCH}/empty)
+fails("SEEDS must be whole numbers" evaluate_kinect.cmake -DBUILD=${BUILD} -DKINECT=${SCRATCH}/kinect -DSEEDS=one)
 fails("BUILD must be a build folder" make_real_motions.cmake -DBUILD=${SCRATCH}/no_build -DUTKINECT=${SCRATCH}/labels_only)
 fails("UTKINECT must be" make_real_motions.cmake -DBUILD=${BUILD} -DUTKINECT=${SCRATCH}/empty)
 fails("UTKINECT must be" make_real_motions.cmake -DBUILD=${BUILD})

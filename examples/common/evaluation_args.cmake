@@ -1,0 +1,31 @@
+# What the evaluation scripts (evaluate_range.cmake, evaluate_kinect.cmake) share.
+#
+# articulate_require_build(): BUILD (default: build/release of the source tree) made
+# absolute; stops naming BUILD unless it holds examples/track_depth and examples/evaluate.
+macro(articulate_require_build)
+  if(NOT BUILD)
+    set(BUILD ${CMAKE_CURRENT_LIST_DIR}/../build/release)
+  endif()
+  get_filename_component(BUILD ${BUILD} ABSOLUTE)
+  if(NOT EXISTS ${BUILD}/examples/track_depth OR NOT EXISTS ${BUILD}/examples/evaluate)
+    message(FATAL_ERROR "BUILD must be a build folder holding examples/track_depth and examples/evaluate "
+                        "(cmake --build it first), got '${BUILD}'")
+  endif()
+endmacro()
+
+# articulate_tracker_args(out): track_depth's tracker options from the script's
+# arguments: ROW_STEP (--row-step), REINIT_RATIO (--reinitialise-ratio) and JUMP_FRAMES
+# (--jump-frames); unset ones keep the tracker's defaults.
+function(articulate_tracker_args out)
+  set(args "")
+  if(ROW_STEP)
+    list(APPEND args --row-step ${ROW_STEP})
+  endif()
+  if(DEFINED REINIT_RATIO)
+    list(APPEND args --reinitialise-ratio ${REINIT_RATIO})
+  endif()
+  if(DEFINED JUMP_FRAMES)
+    list(APPEND args --jump-frames ${JUMP_FRAMES})
+  endif()
+  set(${out} ${args} PARENT_SCOPE)
+endfunction()
