@@ -16,9 +16,10 @@
 // (options.reinitialise_log_prior), the frame is also initialised afresh and the better
 // pose kept. A fresh start that wins by a wide margin shows frames that jump beyond
 // tracking's reach (frames seconds apart): the next frames are initialised afresh as
-// well (options.reinitialise_after_jump). On a tracked frame the likelihood is summed over every third row,
-// each scored pixel weighing three (options.likelihood_row_step; 1 = every pixel, the
-// thesis's sum): a third of the pixels to render and score, at the same accuracy (README).
+// well (options.reinitialise_after_jump). On a tracked frame the likelihood is summed
+// over every third row, each scored pixel weighing three (options.likelihood_row_step;
+// 1 = every pixel, the thesis's sum): a third of the pixels to render and score, at the
+// same accuracy (README).
 //
 // Policies: the renderer, the likelihood (render/incremental_evaluator.hpp scores the
 // one with the other), the prior (body/pose_prior.hpp), the move set (range_moves.hpp)

@@ -128,7 +128,7 @@ struct range_tracker_options {
   /// every such win renews the count. On the Kinect frames, 6-10 s apart, a fresh start
   /// tried on every frame won by more than 50 nats (52-459) on 3-7 of the 11 tracked
   /// frames of each of 12 seeds; on the simulated videos fresh starts won 2 of the 35
-  /// times they were tried, by 4 and 14 nats (README).
+  /// times they were tried, by 4 and 14 nats (README). +infinity: never.
   double reinitialise_jump_margin = 50.0;
   /// Frames initialised afresh after a jump (reinitialise_jump_margin); 0: never.
   std::size_t reinitialise_after_jump = 10;
