@@ -176,7 +176,7 @@ int main(int argc, char** argv) try {
       const range_frame_result r = ddmcmc.track(image_view<const float>(depth));
       if (r.status == range_status::tracking) joints = r.joints();
       detail = "detect " + std::to_string(r.timing.detect_ms) + " ms, mcmc " + std::to_string(r.timing.mcmc_ms) + " ms" +
-               (r.reinitialised ? std::string(", initialised afresh too (") + reason_text(r.reason) +
+               (r.reinitialised() ? std::string(", initialised afresh too (") + reason_text(r.reason) +
                                       (r.fresh_pose_kept ? "; fresh pose kept)" : "; tracked pose kept)")
                                 : std::string());
     } else {

@@ -174,10 +174,11 @@ TEST_CASE("a fit that worsens past reinitialise_energy_ratio initialises the fra
       const double error = max_joint_error(r.joints(), shots[2].joints);
       INFO("ratio ", ratio, " error ", error, " px");
       if (ratio == 0) {
-        CHECK_FALSE(r.reinitialised);
+        CHECK_FALSE(r.reinitialised());
         lost_without += error >= 15.0 ? 1 : 0;
       } else {
-        CHECK(r.reinitialised);
+        CHECK(r.reinitialised());
+        CHECK(r.reason == reinitialise_reason::fit_worsened);
         CHECK(error < 15.0);
       }
     }
@@ -186,7 +187,7 @@ TEST_CASE("a fit that worsens past reinitialise_energy_ratio initialises the fra
   // On a steady video the default never fires.
   const sequence s = load("SAPr_slow_A");
   range_tracker<> steady(s.camera);
-  for (const image<float>& frame : s.frames) CHECK_FALSE(steady.track(image_view<const float>(frame)).reinitialised);
+  for (const image<float>& frame : s.frames) CHECK_FALSE(steady.track(image_view<const float>(frame)).reinitialised());
 }
 
 TEST_CASE("a fresh start that wins by more than reinitialise_jump_margin initialises the next frames afresh too") {
@@ -220,8 +221,8 @@ TEST_CASE("a fresh start that wins by more than reinitialise_jump_margin initial
         // (Outside a streak the ratio of 1 may still initialise a frame afresh: its D_max
         // and lower-body cut follow a different last pose.)
         CHECK((r[f].reason == reinitialise_reason::after_jump) == in_streak);
-        if (in_streak) CHECK(r[f].reinitialised);
-        CHECK_FALSE((r[f].fresh_pose_kept && !r[f].reinitialised));
+        if (in_streak) CHECK(r[f].reinitialised());
+        CHECK_FALSE((r[f].fresh_pose_kept && !r[f].reinitialised()));
         CHECK(max_joint_error(r[f].joints(), shots[f].joints) < 15.0);
       }
     }
@@ -245,7 +246,7 @@ TEST_CASE("a fresh start that wins by more than reinitialise_jump_margin initial
   range_tracker<> tracker(sim_camera, subject_a_options(1));
   for (std::size_t f = 0; f < 2; ++f) {
     const range_frame_result r = tracker.track(image_view<const float>(shots[f].depth));
-    CHECK_FALSE(r.reinitialised);
+    CHECK_FALSE(r.reinitialised());
     CHECK_FALSE(r.fresh_pose_kept);
     CHECK(r.reason == reinitialise_reason::none);
   }
@@ -280,7 +281,8 @@ TEST_CASE("a tracked pose with a log prior under reinitialise_log_prior initiali
         const range_frame_result r = tracker.track(image_view<const float>(s.frames[f]));
         REQUIRE(r.status == range_status::tracking);
         // The first frame is an initialisation already; a tracked one fires iff strained.
-        CHECK(r.reinitialised == (f > 0 && value < floor));
+        CHECK(r.reinitialised() == (f > 0 && value < floor));
+        CHECK(r.reason == (f > 0 && value < floor ? reinitialise_reason::prior_strained : reinitialise_reason::none));
         CHECK(r.log_posterior == doctest::Approx(value - r.energy));
       }
     }

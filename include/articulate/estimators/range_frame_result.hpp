@@ -15,7 +15,7 @@ enum class range_status {
   no_pose    ///< nothing to track in this frame (blank, no foreground, no head candidate)
 };
 
-/// Why a tracked frame was also initialised afresh (range_frame_result::reinitialised);
+/// Why a tracked frame was also initialised afresh (range_frame_result::reinitialised());
 /// the first that applies, in this order.
 enum class reinitialise_reason {
   none,
@@ -45,18 +45,19 @@ struct range_frame_result {
   std::size_t dirty_pixels = 0;
   double acceptance_rate = 0;
   double max_depth = 0;        ///< D_max used for the frame
-  /// The frame was also initialised afresh (its cost is in timing and evaluations):
-  /// the fit had worsened past options.reinitialise_energy_ratio, its log prior fallen
-  /// under options.reinitialise_log_prior, or a recent frame's fresh start had won by
-  /// more than options.reinitialise_jump_margin (reinitialise_reason says which).
-  /// `pose`, `energy` and `log_posterior` are then those of the pose kept, under the
-  /// tracked frame's likelihood.
-  bool reinitialised = false;
+  /// Why the frame was also initialised afresh (none: it was not). Its cost is then in
+  /// timing and evaluations, and `pose`, `energy` and `log_posterior` are those of the
+  /// pose kept, under the tracked frame's likelihood.
   reinitialise_reason reason = reinitialise_reason::none;
   /// The fresh start's pose was kept: its log posterior beat the tracked pose's.
   bool fresh_pose_kept = false;
   range_timing timing;
   [[nodiscard]] joint_positions joints() const { return pose.joints(); }
+  /// The frame was also initialised afresh: the fit had worsened past
+  /// options.reinitialise_energy_ratio, its log prior fallen under
+  /// options.reinitialise_log_prior, or a recent frame's fresh start had won by more than
+  /// options.reinitialise_jump_margin (`reason` says which).
+  [[nodiscard]] bool reinitialised() const noexcept { return reason != reinitialise_reason::none; }
 };
 
 }  // namespace articulate

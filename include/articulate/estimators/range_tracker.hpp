@@ -179,14 +179,13 @@ class range_tracker {
                           per_pixel(result.energy) > options_.reinitialise_energy_ratio * *last_energy_per_pixel_;
     const bool strained = result.log_posterior + result.energy < options_.reinitialise_log_prior;  // log prior
     const bool jumping = jump_frames_left_ > 0;
-    if (previous_) jump_frames_left_ -= jumping ? 1 : 0;
+    if (previous_ && jumping) --jump_frames_left_;
     if (previous_ && result.status == range_status::tracking && (worsened || strained || jumping)) {
       // The fit got much worse than the last frame's, the prior finds the pose absurd, or
       // the frames have lately jumped beyond the moves' reach (frames far apart, a fast
       // jump). Initialise as well, and keep the pose the tracked frame's own posterior
       // prefers.
       const frame_attempt fresh = attempt(depth, false, frame, 2, clock::now());
-      result.reinitialised = true;
       result.reason = jumping    ? reinitialise_reason::after_jump
                       : worsened ? reinitialise_reason::fit_worsened
                                  : reinitialise_reason::prior_strained;

@@ -104,7 +104,7 @@ struct range_tracker_options {
   double lower_body_margin = 0.04;
   /// A tracked frame whose energy per foreground pixel exceeds this multiple of the last
   /// frame's is also initialised afresh, as a frame without a previous pose, and the pose
-  /// the tracked frame's posterior prefers is kept (range_frame_result::reinitialised):
+  /// the tracked frame's posterior prefers is kept (range_frame_result::reinitialised()):
   /// the tracker's own check for a lost subject. On the Kinect frames, seconds apart, the
   /// frames whose arms were lost rose 1.3-1.5 times, the well-tracked ones at most 1.25.
   /// Every measured pixel the model cannot cover (a wall, the floor) costs the same in
@@ -127,7 +127,7 @@ struct range_tracker_options {
   /// initialised afresh as well, whatever their fit, the better pose kept each time, and
   /// every such win renews the count. On the Kinect frames, 6-10 s apart, a fresh start
   /// tried on every frame won by more than 50 nats (52-459) on 3-7 of the 11 tracked
-  /// frames of each of 12 seeds; on the simulated videos fresh starts won 2 of the 35
+  /// frames of each of 12 seeds; on the simulated videos fresh starts won 2 of the 36
   /// times they were tried, by 4 and 14 nats (README). +infinity: never.
   double reinitialise_jump_margin = 50.0;
   /// Frames initialised afresh after a jump (reinitialise_jump_margin); 0: never.
