@@ -4,21 +4,21 @@
 //   p_prior(X) = p_limb(X) (1 - p_impossible(X))
 //   p_limb(X) ~ exp(- sum_limbs (|x_i - x_j| - l_ij)^2 / (2 sigma^2))
 //
-// and two terms of ours: in the same sum, the shoulder line's drop d below the lower
-// neck against the subject's (body_shape::shoulder_drop), with the same sigma; and a
-// weak pull of each arm segment towards hanging down along the torso,
-//   - sum_segments w_s (1 - cos angle(segment, neck -> pelvis)),
-// a few nats for a horizontal arm: far less than the likelihood's say about an arm the
-// sensor sees, so it decides only where the depth image cannot. That is an arm hidden
-// behind the body (a subject in profile, walking or carrying), which the likelihood
-// leaves free to drift anywhere behind the torso; held near hanging, it lies where such
-// an arm mostly is (real motions: 0.747 -> 0.770 success over seeds 1-3); and a
-// Gaussian on the shoulder line's tilt from square to the torso axis,
-//   - tilt^2 / (2 sigma_t^2),   tilt = asin |u . t|  (u the shoulder line, t the torso axis),
-// since theta and phi of sec. 7.2 turn the shoulder line freely: without it a real arm
-// raised high was fitted from a shoulder at the belly, the line tilted 50 degrees, the
-// upper arm hidden in the torso and one long forearm laid along the whole arm (README,
-// Kinect frames), a better fit to the depth than the cylinders of the true pose;
+// and three terms of ours:
+//   - in the same sum, the shoulder line's drop d below the lower neck against the
+//     subject's (body_shape::shoulder_drop), with the same sigma: it keeps both shoulders
+//     from sliding down the torso, which would shift each arm's chain one limb inwards;
+//   - a weak pull of each arm segment towards hanging down along the torso,
+//       - sum_segments w_s (1 - cos angle(segment, neck -> pelvis)),
+//     a few nats for a horizontal arm: far less than the likelihood's say about an arm
+//     the sensor sees, so it decides only where the depth image cannot, i.e. for an arm
+//     hidden behind the body, which the likelihood leaves free to drift anywhere behind
+//     the torso; hanging is where such an arm most often is;
+//   - a Gaussian on the shoulder line's tilt from square to the torso axis,
+//       - tilt^2 / (2 sigma_t^2),   tilt = asin |u . t|  (u the shoulder line, t the torso axis),
+//     since theta and phi of sec. 7.2 turn the shoulder line freely, and a strongly tilted
+//     line lets a raised arm be explained by a shoulder low on the torso and one long
+//     forearm laid along the whole arm.
 //
 // with zero probability for the impossible classes of Fig. 7.6:
 //   (a) the top of the head falls below the lower neck;
@@ -27,34 +27,25 @@
 //   (d) an upper arm crosses the torso and forms an angle under 135 degrees with its
 //       forearm (the arm folds down across the body);
 // and two classes of ours:
-//   (e) an elbow bent tighter than 40 degrees between upper arm and forearm (a
-//       flexion over 140 degrees, near the end of an elbow's range, where the flesh of
-//       the two segments meets). On the Kinect frames, a forearm pointing at the camera
-//       was found folded back into the torso on half the seeds, at 12-25 degrees: the
-//       fold explained the fist by the elbow and fitted the depth only some 10 nats
-//       worse than the true pose. Correct fits of those frames bend 64 degrees or more.
-//       With limits of 30 and 35 degrees the folds moved to the limit; at 40 they are
-//       rare (README, Kinect frames). Real arms do bend that far, if seldom: 7 % of the
-//       real pulling motions' arm frames are under 40 degrees (README, real motions);
-//   (f) the shoulder line slid more than 8 cm down the torso from the subject's
-//       (body_shape::shoulder_drop). The drop's Gaussian (in the limb term) holds it
-//       near the subject's, yet a tracked Kinect frame whose arms had moved far from the
-//       last frame's slid both shoulders 0.3 m down (47 nats of that term) and shifted each
-//       arm's chain one limb towards the body, the elbows where the shoulders belong,
-//       on every one of 12 seeds, with 3x the iterations or 4 chains as well; a fresh
-//       initialisation of the frame scores 100-400 nats higher. A shoulder girdle drops
-//       a few centimetres at most (it rises further, so raising is left to the Gaussian).
-// The thesis judges all four on the pose's projection. That is right for a subject
-// facing the camera, and wrong for one turned sideways: seen in profile, a hanging upper
-// arm lies across the torso's axis and the two upper arms swinging back and forth
-// cross, so (b) and (d) forbid a walking or carrying person's true pose (in 56 and 72
-// of 400 frames of the real walking and carrying motions). By default (b) and (d) are
+//   (e) an elbow bent tighter than min_elbow_angle between upper arm and forearm (a
+//       flexion near the end of an elbow's range, where the flesh of the two segments
+//       meets). It excludes a forearm folded back into the torso, which can explain a
+//       fist held in front of the elbow almost as well as the true, less bent arm;
+//   (f) the shoulder line slid more than max_shoulder_slide down the torso from the
+//       subject's (body_shape::shoulder_drop). The drop's Gaussian (in the limb term)
+//       holds it near the subject's, but a hard limit is needed when the arms have moved
+//       far since the last frame, where the shifted-chain optimum can outscore the
+//       Gaussian. A shoulder girdle drops a few centimetres at most (it rises further,
+//       so raising is left to the Gaussian).
+// The thesis judges (a)-(d) on the pose's projection. That is right for a subject facing
+// the camera, and wrong for one turned sideways: seen in profile, a hanging upper arm
+// lies across the torso's axis and the two upper arms swinging back and forth cross, so
+// (b) and (d) forbid a walking or carrying person's true pose. By default (b) and (d) are
 // therefore judged in the body's own frontal view: the orthographic projection onto
 // the plane of the torso axis and the shoulder line, which is the image for a subject
 // facing the camera (crossing_view::body_front; crossing_view::image is the thesis').
 // Everything is returned as a log value; an impossible pose gets -infinity, so an MH
 // chain never accepts it (exp(-inf) = 0 in eq. 7.2).
-
 #include <articulate/body/upper_body.hpp>
 #include <articulate/core/camera.hpp>
 #include <articulate/core/error.hpp>
@@ -90,32 +81,42 @@ enum class crossing_view : unsigned char {
 };
 
 struct pose_prior_options {
-  /// sigma of eq. 7.11 in metres. The thesis gives no value; 3 cm lets lengths follow
-  /// a subject within a few centimetres of the model while keeping limbs from
-  /// stretching to reach clutter.
+  /// sigma of eq. 7.11: metres, default 0.03, range (0, inf). The thesis gives no value;
+  /// 3 cm lets lengths follow a subject within a few centimetres of the model while
+  /// keeping limbs from stretching to reach clutter.
   double length_sigma = 0.03;
   /// Fig. 7.6(d): an arm crossing the torso must not bend under this elbow angle.
+  /// Radians, default 135 degrees (the thesis'), range [0, pi].
   double min_crossing_elbow_angle = 135.0 * std::numbers::pi / 180.0;
-  /// Class (e): no elbow may bend under this angle between upper arm and forearm
-  /// (radians; 0 turns the class off, as in the thesis).
+  /// Class (e): no elbow may bend under this angle between upper arm and forearm.
+  /// Radians, default 40 degrees, range [0, pi/2); 0 turns the class off, as in the
+  /// thesis. Tight enough to rule out a forearm folded back into the torso, loose enough
+  /// to allow all but the last part of a real elbow's flexion.
   double min_elbow_angle = 40.0 * std::numbers::pi / 180.0;
-  /// Class (f): the shoulder line may not sit more than this (metres, along the torso
-  /// axis) below the subject's (body_shape::shoulder_drop). Infinity turns it off.
+  /// Class (f): the shoulder line may not sit more than this below the subject's
+  /// (body_shape::shoulder_drop), measured along the torso axis. Metres, default 0.08,
+  /// range (0, inf]; infinity turns the class off. A shoulder girdle drops a few
+  /// centimetres at most.
   double max_shoulder_slide = 0.08;
-  /// Fig. 7.6(c) tolerance: the elbow must be this far (metres, along the camera's
-  /// image-down axis) above both shoulder and hand to count as "pointing up", so a
-  /// level arm with measurement noise is not rejected.
+  /// Fig. 7.6(c) tolerance: the elbow must be this far (along the camera's image-down
+  /// axis) above both shoulder and hand to count as "pointing up". Metres, default 0.04,
+  /// range [0, inf): a level arm with measurement noise is not rejected.
   double elbow_up_margin = 0.04;
-  /// Where the crossing classes (b) and (d) are judged (see the header comment).
+  /// Where the crossing classes (b) and (d) are judged (see the header comment). Default
+  /// body_front; crossing_view::image is the thesis'.
   crossing_view crossings = crossing_view::body_front;
-  /// w_s of the hanging-arm term, nats per unit of (1 - cos angle) from hanging down:
-  /// a horizontal upper arm pays 4, a raised one 8. 0 turns the term off (the thesis'
-  /// prior). Chosen on the real motions from {1, 2, 4, 8} for the upper arm.
+  /// w_s of the hanging-arm term for the upper arm: nats per unit of (1 - cos angle) from
+  /// hanging down, default 4, range [0, inf); 0 turns the term off (the thesis' prior).
+  /// A horizontal upper arm pays 4 and a raised one 8: weak against the likelihood of
+  /// an arm the sensor sees.
   double hanging_upper_arm_weight = 4.0;
-  double hanging_forearm_weight = 2.0;  ///< the same for the forearm
-  /// sigma_t of the shoulder-tilt term (radians): how far the shoulder line may turn from
-  /// square to the torso axis (a shrug lifts one shoulder some 10 degrees). 0 turns the
-  /// term off (the thesis's prior, where theta and phi are free).
+  /// The same for the forearm: nats, default 2, range [0, inf); half the upper
+  /// arm's weight.
+  double hanging_forearm_weight = 2.0;
+  /// sigma_t of the shoulder-tilt term: how far the shoulder line may turn from square to
+  /// the torso axis. Radians, default 5 degrees, range [0, inf); 0 turns the term off
+  /// (the thesis's prior, where theta and phi are free). A shrug lifts one shoulder some
+  /// 10 degrees, two sigma.
   double shoulder_tilt_sigma = 5.0 * std::numbers::pi / 180.0;
 
   void validate(std::string_view where = "articulate::pose_prior_options") const {

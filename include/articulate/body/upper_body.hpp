@@ -46,6 +46,8 @@ namespace articulate {
 /// Limb lengths and cylinder widths (diameters) of one subject, in metres (Fig. 8.1).
 /// Widths are what the renderer draws; lengths are what the limb-length prior
 /// (eq. 7.11) and chapter 8's shape estimation use. Defaults: an average adult.
+/// Every field is in metres with range (0, inf), except shoulder_drop, in
+/// [0, torso_length) (validate() checks both).
 struct body_shape {
   double head_width = 0.18;
   double torso_width = 0.32;
