@@ -14,7 +14,7 @@
 // section's half depth towards the camera for the torso): the mean depth of the visible
 // surface across the silhouette (a half-disc's mean height is pi/4 of its radius), so a
 // limb fitted to measured depths has its axis, where the joints are, at the right depth
-// (depth error halved on both evaluations, README). Depth is interpolated
+// rather than up to r too far. Depth is interpolated
 // perspective-correctly: 1/z is affine in (x, y) on that plane, and is clamped to the
 // quad's vertex depths moved onto it.
 //
@@ -76,7 +76,8 @@ enum class body_part : unsigned char {
 inline constexpr std::size_t body_part_count = 8;
 
 struct cylinder_renderer_options {
-  /// Nothing nearer than this is drawn (metres); depth sensors see nothing this close.
+  /// Nothing nearer than this is drawn. Metres, default 0.05, range (0, inf): depth
+  /// sensors see nothing this close, and it keeps 1/z finite.
   double near_plane = 0.05;
 };
 

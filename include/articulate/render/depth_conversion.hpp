@@ -1,6 +1,6 @@
 #pragma once
-// 16-bit millimetre depth buffers (as Kinect / RealSense / the sequence format of
-// DESIGN.md sec. 6 deliver them) into the float-metre frames the library uses.
+// 16-bit millimetre depth buffers (as Kinect / RealSense and the sequences' 16-bit depth
+// frames deliver them) into the float-metre frames the library uses.
 // 0 mm stays 0 (no measurement). The input is read through a view: wrap the sensor's
 // buffer with image_view<const std::uint16_t>(data, width, height, stride), no copy.
 

@@ -82,7 +82,8 @@ class incremental_evaluator {
   using result_type = evaluation_result<terms_type>;
 
   /// `likelihood` must already hold a frame of the camera's size. Call reset() before
-  /// the first propose(). Allocates three camera-sized float buffers (rows padded to whole 8-pixel blocks).
+  /// the first propose(). Allocates three camera-sized float buffers (rows padded to
+  /// whole 8-pixel blocks).
   incremental_evaluator(const pinhole_camera& camera, Likelihood likelihood, Renderer renderer = {})
       : camera_(camera), likelihood_(std::move(likelihood)), renderer_(std::move(renderer)) {
     constexpr std::string_view where = "articulate::incremental_evaluator";
@@ -387,7 +388,8 @@ class incremental_evaluator {
   // Sets an aligned region (whole column blocks; the last one of a row at the image's
   // right edge reaches into the padding, which holds no_model_depth too) to
   // no_model_depth, block by block: a fill of a constant 8 floats becomes vector stores
-  // at -O2 too, a run of unknown length does not (13% of a full evaluation there).
+  // at -O2 too, a run of unknown length does not (and costs a noticeable part of an
+  // evaluation).
   ARTICULATE_ALWAYS_INLINE static void clear_blocks(image_view<float> depth, const row_spans& region) {
     for (index_t y = region.first_row(); y < region.last_row(); ++y) {  // no for_each_run: see accumulate
       const auto [x0, x1] = region.row(y);

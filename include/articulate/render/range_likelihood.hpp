@@ -52,21 +52,27 @@
 namespace articulate {
 
 struct range_likelihood_options {
-  /// lambda_1, weight of the silhouette count phi_s. The thesis gives no lambdas; these
-  /// make each pixel cost at most 1 per term: one silhouette pixel = one missed pixel.
+  /// lambda_1 of eq. 7.3, weight of the silhouette count phi_s: nats per pixel, default 1,
+  /// range [0, inf). The thesis gives no lambdas; these make each pixel cost at most 1
+  /// per term: one silhouette pixel = one missed pixel.
   double lambda_silhouette = 1.0;
-  /// lambda_2, per m^2 of phi_d: 1 / d_thresh^2, so a saturated pixel costs 1.
+  /// lambda_2 of eq. 7.3, weight of phi_d: nats per m^2, default 100 = 1 / d_thresh^2,
+  /// range [0, inf): a saturated pixel costs 1.
   double lambda_depth = 100.0;
-  /// lambda_3, weight of the missed-depth count phi_dt.
+  /// lambda_3 of eq. 7.3, weight of the missed-depth count phi_dt: nats per (weighted)
+  /// pixel, default 1, range [0, inf).
   double lambda_missed = 1.0;
-  /// D_max (metres): foreground = closer than this (sec. 7.3.1; no value given; 3 m
-  /// suits a person at 1.5-2.5 m, the working range of ch. 7's SR3000).
+  /// D_max of eq. 7.5: foreground = closer than this. Metres, default 3, range (0, inf).
+  /// The thesis gives no value; 3 m suits a person at 1.5-2.5 m, the working range of
+  /// ch. 7's SR3000.
   double max_depth = 3.0;
-  /// d_thresh (metres), sec. 7.3.1: ".1".
+  /// d_thresh of eq. 7.7 and 7.9: metres, default 0.1 (sec. 7.3.1: ".1"), range (0, inf).
   double depth_threshold = 0.1;
-  /// alpha, sec. 7.3.1: ".0001".
+  /// alpha of the weights w_i: per Sobel unit (see sobel_units_per_metre), default 1e-4
+  /// (sec. 7.3.1: ".0001"), range [0, inf); 0 weighs every pixel 1.
   double alpha = 1e-4;
-  /// Depth unit alpha applies to, per metre (1000 = millimetres; see header comment).
+  /// Depth units per metre that alpha's Sobel magnitude is taken in: default 1000
+  /// (millimetres; see the header comment for why), range (0, inf).
   double sobel_units_per_metre = 1000.0;
 
   void validate(std::string_view where = "articulate::range_likelihood_options") const {
@@ -286,7 +292,7 @@ class range_likelihood {
 
   // Sum over the region of pixel(r) - for pass::change - the stored terms, writing
   // pixel(r) into `out` for pass::store. The body is instantiated for SSE2 and AVX2
-  // (simd_dispatch.hpp; AVX2 is 1.3-1.6x faster on the 10-50 pixel runs of a limb).
+  // (simd_dispatch.hpp: the two give the same sums, AVX2 with twice the lanes).
   template <pass P, class Region>
   [[nodiscard]] range_terms accumulate(image_view<const float> r, const Region& region,
                                        const pixel_terms* before = nullptr, pixel_terms* out = nullptr) const {
