@@ -29,6 +29,12 @@ foreach(layer IN LISTS layer_dirs)
   set_tests_properties(${layer} PROPERTIES LABELS ${layer} TIMEOUT 900)
 endforeach()
 
+# The documentation: README.md's and docs/*.md's relative links resolve inside the
+# repository, and no project file names a path outside it (tests/docs/check_docs.cmake).
+add_test(NAME docs COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
+                           -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.cmake)
+set_tests_properties(docs PROPERTIES LABELS docs)
+
 # Every public header compiles on its own: one generated translation unit each.
 if(ARTICULATE_HEADER_CHECK)
   file(GLOB_RECURSE public_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
