@@ -44,8 +44,9 @@
 namespace articulate {
 
 struct apf_options {
-  /// Layer budget M. Deutscher, Blake and Reid (2000) anneal over 10 layers; the thesis
-  /// (sec. 6.2) keeps their scheme.
+  /// Layer budget M: layers, default 10, range >= 1 (run() throws for 0); a stopping
+  /// rule may end the run earlier. Deutscher, Blake and Reid (2000) anneal over 10
+  /// layers; the thesis (sec. 6.2) keeps their scheme.
   std::size_t layers = 10;
 };
 

@@ -51,9 +51,9 @@ namespace articulate {
 /// schedule treats as "keep the previous beta". Throws unless 0 < rate < 1.
 ///
 /// Root finding: bracket by doubling/halving beta, then regula falsi with the Illinois
-/// modification on log beta, where the rate is smooth and close to linear; it converges
-/// in about ten evaluations (plain bisection to the same accuracy needs ~35, and each
-/// evaluation is N exponentials, so this is most of the APF's per-layer overhead).
+/// modification on log beta, where the rate is smooth and close to linear, so it needs
+/// far fewer evaluations than plain bisection to the same accuracy; each evaluation is N
+/// exponentials, most of the APF's per-layer overhead.
 [[nodiscard]] inline double beta_for_survival_rate(std::span<const double> log_objective,
                                                    double rate) {
   constexpr const char* where = "articulate::beta_for_survival_rate";
@@ -129,11 +129,12 @@ class fixed_beta_ladder {
 
 /// Deutscher et al.'s schedule: beta_m gives survival rate `rate` on layer m's weights.
 struct survival_rate_schedule {
-  /// Target survival rate alpha. Deutscher, Blake and Reid (2000) use 0.5; the thesis
-  /// (sec. 6.2) gives no value and follows them.
+  /// Target survival rate alpha: a fraction, default 0.5, range (0, 1) (checked by
+  /// beta_for_survival_rate on every call). Deutscher, Blake and Reid (2000) use 0.5; the
+  /// thesis (sec. 6.2) gives no value and follows them.
   double rate = 0.5;
   /// Keep beta non-decreasing across layers (Fig. 6.3: "sharpen objective function by
-  /// increasing beta"); when false, each layer's beta hits `rate` exactly.
+  /// increasing beta"); default true; when false, each layer's beta hits `rate` exactly.
   bool monotone = true;
 
   [[nodiscard]] double operator()(const annealing_context& ctx,

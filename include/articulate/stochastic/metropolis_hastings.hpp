@@ -52,7 +52,9 @@ concept log_target = std::is_invocable_r_v<double, T&, const State&, const chang
                      std::is_invocable_r_v<double, T&, const State&>;
 
 struct mh_options {
-  /// Divides log-target differences (tempering); 1 = eq. 7.2 as printed.
+  /// T of eq. 7.2: divides log-target differences (tempering). Dimensionless, default 1
+  /// (eq. 7.2 as printed), range (0, inf); above 1 the chain accepts worse states more
+  /// often.
   double temperature = 1.0;
 };
 
@@ -61,7 +63,7 @@ enum class mh_status {
   no_finite_target  ///< every evaluation was -inf or NaN; best_state is the initial state
 };
 
-/// Per-move counters (issue 5): how often each move was proposed, accepted, and gave a
+/// Per-move counters: how often each move was proposed, accepted, and gave a
 /// new best state.
 struct move_statistics {
   std::string name;

@@ -1,5 +1,5 @@
 #pragma once
-// Observers for the stochastic drivers (issue 5, item 4): an optional callable the
+// Observers for the stochastic drivers: an optional callable the
 // annealed particle filter calls once per layer and the Metropolis-Hastings driver once
 // per iteration, for visualisation, progress bars and sample collection. The default,
 // no_observer, does nothing and costs nothing (the call is inlined away).

@@ -23,13 +23,16 @@ struct perturbation_context {
 /// Independent Gaussian noise on each coordinate of an Eigen vector state:
 /// x_d += N(0, (sigma_d * decay^layer)^2).
 struct gaussian_perturbation {
-  Eigen::VectorXd sigma;  ///< per-dimension standard deviation at layer 0
-  /// Factor applied to sigma per layer. sqrt(0.5): the noise variance halves per layer,
+  /// Per-dimension standard deviation at layer 0, in each coordinate's own unit; no
+  /// default (must be set, with the state's dimension), each entry in [0, inf).
+  Eigen::VectorXd sigma;
+  /// Factor applied to sigma per layer: dimensionless, default sqrt(0.5), range (0, inf)
+  /// (below 1 to shrink). sqrt(0.5): the noise variance halves per layer,
   /// the same ratio as the default survival rate (Deutscher et al. 2000 shrink the
   /// diffusion as the particles concentrate; the thesis gives no value).
   double decay = 0.7071067811865476;
-  /// Probability that a coordinate is perturbed at all (1 = every coordinate, the plain
-  /// diffusion). Values below 1 move a few coordinates per particle, so a good value in
+  /// Probability that a coordinate is perturbed at all: default 1 (every coordinate, the
+  /// plain diffusion), range (0, 1]. Values below 1 move a few coordinates per particle, so a good value in
   /// one coordinate is not destroyed by noise in the others; this helps on separable or
   /// nearly separable objectives, and an arm model is close to that (each joint angle
   /// moves its own limb).

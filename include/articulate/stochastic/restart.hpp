@@ -17,7 +17,10 @@
 namespace articulate {
 
 struct apf_restart_options {
-  std::size_t period = 10;  ///< restart from the predefined postures every 10 frames (sec. 6.3.3)
+  /// Restart from the predefined postures every `period` frames: frames, default 10
+  /// (sec. 6.3.3), range >= 1 (initial_particles() throws for 0; is_restart_frame()
+  /// then restarts on frame 0 only). Bounds how long a tracking failure can last.
+  std::size_t period = 10;
 };
 
 /// True when frame `frame` (0-based) restarts from the predefined postures.

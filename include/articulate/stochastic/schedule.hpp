@@ -18,7 +18,7 @@ namespace articulate {
 
 struct mh_schedule_step {
   std::string group;           ///< a name in mh_schedule::groups; "" = all parameters
-  std::size_t iterations = 0;  ///< MH iterations of this step (must be >= 1)
+  std::size_t iterations = 0;  ///< MH iterations of this step: default 0, must be set >= 1
 };
 
 struct mh_schedule {

@@ -45,6 +45,8 @@ template <class State>
 
 /// Stops when particle_spread(particles) < threshold.
 struct spread_below {
+  /// Spread to stop below, in the state's coordinate units: default 0 (never stops),
+  /// range [0, inf).
   double threshold = 0.0;
   template <class State>
   [[nodiscard]] bool operator()(std::span<const State> particles) const {
