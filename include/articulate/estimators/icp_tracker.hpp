@@ -9,10 +9,11 @@
 //   sum_points (dist(p, axis) - radius)^2 + w_len^2 sum_limbs (|x_i - x_j| - l_ij)^2,
 //
 // the second sum holding the limb lengths fixed. The ICP error is the RMS point
-// residual. Re-detection is the caller's: with `icp_redetect::last_pose` (ICP-LP) a
-// frame whose error exceeds the threshold keeps the previous pose; ICP-GT (reset to
-// the ground truth when a joint is more than 15 px off) needs the truth and so lives in
-// the evaluation program, through set_pose().
+// residual. Re-detection is the caller's: track_keep_last_pose() is ICP-LP (a frame whose
+// error exceeds options.failure_error keeps the last frame's pose, status kept_last_pose);
+// track() alone never re-detects. ICP-GT (reset to the ground truth when a joint is more
+// than 15 px off) needs the truth and so lives in the evaluation program, through
+// set_pose().
 
 #include <articulate/body/upper_body.hpp>
 #include <articulate/core/camera.hpp>
@@ -35,16 +36,37 @@
 namespace articulate {
 
 struct icp_tracker_options {
+  /// The model's fixed lengths and widths (metres; see body_shape). Default: the average
+  /// adult of body_shape.
   body_shape shape;
-  double max_depth = 3.0;      ///< foreground: nearer than this (metres)
-  double foreground_margin = 0.6;  ///< D_max = farthest joint of the last pose + this
-  int iterations = 12;         ///< ICP iterations per frame
-  double grid_step = 2.0;      ///< sample every this many pixels (at 176 wide)
-  double length_weight = 10.0; ///< w_len: holds limb lengths fixed
-  double max_correspondence = 0.25;  ///< metres: farther points are outliers
-  /// ICP-LP: a frame whose RMS error (metres) exceeds this keeps the previous pose.
+  /// Foreground: points nearer than this. Metres, default 3 (D_max of the range
+  /// likelihood), range (0, inf).
+  double max_depth = 3.0;
+  /// The per-frame foreground limit is min(max_depth, farthest joint depth of the last
+  /// pose + this): metres, default 0.6, range (0, inf). Keeps the wall and objects
+  /// behind the subject out of the matching while leaving room for a step back.
+  double foreground_margin = 0.6;
+  /// Levenberg-Marquardt iterations per frame: default 12, range [1, 1000]. A frame
+  /// ends early when a step cannot lower the cost.
+  int iterations = 12;
+  /// Point grid spacing in pixels at 176 wide (scaled with the camera width, at least
+  /// 1 pixel): default 2, range (0, inf). Every fourth pixel: the fit needs far fewer
+  /// points than the image has, and the cost is linear in them.
+  double grid_step = 2.0;
+  /// Length term weight: w_len = length_weight * sqrt(number of points), so the term
+  /// keeps its say however many points match. Dimensionless, default 10, range (0, inf);
+  /// large, as the lengths are meant to stay fixed.
+  double length_weight = 10.0;
+  /// Points farther than this from every cylinder surface are outliers with a constant
+  /// residual (no gradient). Metres, default 0.25, range (0, inf): clutter and other
+  /// people must not pull the model.
+  double max_correspondence = 0.25;
+  /// ICP-LP (track_keep_last_pose): a frame whose RMS error exceeds this keeps the last
+  /// frame's pose. Metres, default 0.05, range (0, inf).
   double failure_error = 0.05;
-  /// The hips and legs are cut away as for the range tracker (lower_body_cut.hpp).
+  /// Margin of the hip and leg cut (cut_lower_body in lower_body_cut.hpp, with the
+  /// torso-wide band). Metres past the torso's end, default 0.04; < 0 disables the cut
+  /// (not validated).
   double lower_body_margin = 0.04;
 
   void validate(std::string_view where = "articulate::icp_tracker") const {
@@ -95,8 +117,8 @@ class icp_tracker {
     double farthest = 0;
     for (const auto& j : pose_->joints()) farthest = std::max(farthest, j.z());
     const double d_max = std::min(options_.max_depth, farthest + options_.foreground_margin);
-    // The torso-wide band: sparing the hanging hands leaves the outer thighs to the point
-    // matching, which cost the baseline success and accuracy (README, the lower-body cut).
+    // The torso-wide band: sparing the hanging hands would leave the outer thighs to the
+    // point matching, which assigns them to the nearest cylinder like body points.
     const image<float> upper = cut_lower_body(depth_in, camera_, *pose_, options_.shape, options_.lower_body_margin,
                                               lower_body_band::torso_width);
     const image_view<const float> depth = upper.size() ? image_view<const float>(upper) : depth_in;
@@ -154,7 +176,8 @@ class icp_tracker {
     return r;
   }
 
-  /// ICP-LP of sec. 7.4.1: track, and keep the previous pose when the error is too high.
+  /// ICP-LP of sec. 7.4.1: track, and keep the pose from before this frame when the RMS
+  /// error exceeds options.failure_error (status kept_last_pose).
   icp_frame_result track_keep_last_pose(image_view<const float> depth) {
     const std::optional<upper_body_pose> before = pose_;
     icp_frame_result r = track(depth);
