@@ -18,9 +18,13 @@
 namespace articulate {
 
 struct depth_features_options {
-  /// Foreground: a measured depth nearer than this (metres), D_max of eq. 7.5.
+  /// Foreground: a measured depth nearer than this, D_max of eq. 7.5. Metres, default
+  /// 2.6, range (0, inf). The thesis gives no value; it must lie behind the subject and
+  /// before the wall.
   double max_depth = 2.6;
-  /// Canny on depth in metres (imgproc/canny.hpp units): a 10 cm step gives a
+  /// Canny on depth in metres (imgproc/canny.hpp; thresholds in Sobel units of the
+  /// depth in metres, sigma in pixels). Default low 0.25, high 0.6, sigma 1 (ranges:
+  /// canny_options). A 10 cm step gives a
   /// gradient of about 0.3 after sigma = 1 smoothing; body outlines are steps of a
   /// metre or more, arms in front of the torso steps of 0.15-0.4 m.
   canny_options canny{.low_threshold = 0.25, .high_threshold = 0.6, .sigma = 1.0};

@@ -38,16 +38,31 @@
 namespace articulate {
 
 struct forearm_detector_options {
-  double forearm_length = 0.28;  ///< metres, hand tip to elbow
-  double forearm_width = 0.08;   ///< metres
-  double angle_step = 10.0 * std::numbers::pi / 180.0;  ///< orientations searched
-  double min_foreground = 0.7;   ///< fraction of the rectangle's axis samples on the foreground
+  /// Hand tip to elbow (l_forearm of eq. 7.13): metres, default 0.28 (body_shape's),
+  /// range (0, inf). Set it to the subject's.
+  double forearm_length = 0.28;
+  /// The forearm cylinder's diameter: metres, default 0.08 (body_shape's), range (0, inf).
+  double forearm_width = 0.08;
+  /// Spacing of the orientations searched (over 2 pi from a hand, pi for fitted axes):
+  /// radians, default 10 degrees, range (0, inf).
+  double angle_step = 10.0 * std::numbers::pi / 180.0;
+  /// Least fraction of the axis samples (from a hand) or of the outline (fitted) that
+  /// must be foreground: default 0.7, range [0, 1]. Rejects rectangles that leave the arm.
+  double min_foreground = 0.7;
   // Fitted cylinders:
-  double position_step = 3.0;    ///< pixels (at 176 wide)
-  double min_separation = 20.0;  ///< pixels (at 176 wide) ...
-  double min_angle_separation = 30.0 * std::numbers::pi / 180.0;  ///< ... or radians
+  /// Spacing of the axis positions tried: pixels at 176 wide (scaled with the image
+  /// width, at least 1), default 3, range (0, inf).
+  double position_step = 3.0;
+  /// Kept candidates differ by at least this distance: pixels at 176 wide (scaled),
+  /// default 20, range (0, inf) ...
+  double min_separation = 20.0;
+  /// ... or by at least this orientation: radians, default 30 degrees, range (0, inf).
+  double min_angle_separation = 30.0 * std::numbers::pi / 180.0;
+  /// Fitted candidates returned at most: count, default 6, range [1, inf).
   std::size_t max_candidates = 6;
-  double max_residual = 0.05;    ///< metres: worse fits are dropped
+  /// Fits whose mean depth residual exceeds this are left out: metres, default 0.05,
+  /// range (0, inf).
+  double max_residual = 0.05;
 
   void validate(std::string_view where = "articulate::forearm_detector") const {
     require_positive(forearm_length, where, "forearm_length");

@@ -25,21 +25,30 @@
 namespace articulate {
 
 struct hand_detector_options {
-  double min_separation = 20.0;       ///< pixels between candidates (at 176 wide)
-  std::size_t max_closest = 4;        ///< "close to the camera" candidates kept
-  /// A close candidate must be this much nearer (metres) than the median foreground
-  /// depth: the hand held out in front of the body.
+  /// Least distance between two candidates of one hand: pixels at 176 wide (scaled with
+  /// the image width), default 20 (sec. 7.3.3.2: "at least 20 pixels apart"), range
+  /// (0, inf).
+  double min_separation = 20.0;
+  /// Slots of max_candidates reserved for "close to the camera" candidates when the frame
+  /// has them: count, default 4, range [0, inf) (more than max_candidates acts as
+  /// max_candidates). Keeps a pointing hand from being crowded out by skeleton ends.
+  std::size_t max_closest = 4;
+  /// A close candidate must be this much nearer than the median foreground depth: the
+  /// hand held out in front of the body. Metres, default 0.12, range [0, inf).
   double min_advance = 0.12;
+  /// Candidates returned at most: count, default 8, range [1, inf); bounds the proposals
+  /// the tracker's hand moves choose from.
   std::size_t max_candidates = 8;
-  /// Holes of the foreground up to this many pixels (at 176 wide; scaled with the image's
-  /// area) are filled before thinning: a sensor's dropouts would otherwise ring the
+  /// Holes of the foreground up to this many pixels are filled before thinning: pixels
+  /// at 176 wide (scaled with the image's area), default 9, range [0, inf); 0 fills
+  /// nothing. A sensor's dropouts would otherwise ring the
   /// skeleton, and an arm with a missing pixel at its hand would end in a loop, not an end
   /// point (imgproc/fill_holes.hpp).
   double max_hole_area = 9.0;
   /// A close point and a skeleton end within min_separation of each other are one hand
   /// only if their depths differ by less than this (metres). A hand pointing at the
   /// camera lies a few pixels from its own arm's end in the image but half a metre
-  /// nearer: it is a hand of its own.
+  /// nearer: it is a hand of its own. Default 0.15, range [0, inf).
   double same_hand_depth = 0.15;
 
   void validate(std::string_view where = "articulate::detect_hands") const {

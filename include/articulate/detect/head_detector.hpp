@@ -34,16 +34,33 @@
 namespace articulate {
 
 struct head_detector_options {
-  double head_width = 0.18;   ///< metres (the body model's head cylinder width)
-  double head_height = 0.24;  ///< metres, chin to crown
-  double max_tilt = 30.0 * std::numbers::pi / 180.0;  ///< tilts searched: [-max, max]
+  /// The head outline's width: metres, default 0.18 (body_shape's head cylinder width),
+  /// range (0, inf).
+  double head_width = 0.18;
+  /// The head outline's height, chin to crown: metres, default 0.24, range (0, inf).
+  double head_height = 0.24;
+  /// Tilts searched: [-max_tilt, max_tilt] in steps of tilt_step. Radians, default 30
+  /// degrees, range [0, pi/2).
+  double max_tilt = 30.0 * std::numbers::pi / 180.0;
+  /// Spacing of the tilts searched: radians, default 10 degrees (the thesis' 10-degree
+  /// separation of candidates), range (0, inf).
   double tilt_step = 10.0 * std::numbers::pi / 180.0;
-  double position_step = 2.0;      ///< grid step in pixels (at 176 wide)
-  int outline_points = 32;         ///< samples of the whole ellipse; the neck arc is dropped
-  double min_foreground = 0.75;    ///< fraction of interior samples that must be foreground
-  double min_separation = 20.0;    ///< pixels between candidates (at 176 wide)
+  /// Grid step of the positions searched: pixels at 176 wide (scaled with the image
+  /// width, at least 1), default 2, range (0, inf).
+  double position_step = 2.0;
+  /// Samples of the whole ellipse (the neck arc's are then left out of BP): count,
+  /// default 32, range [8, inf).
+  int outline_points = 32;
+  /// Least fraction of interior samples that must be foreground: default 0.75, range
+  /// [0, 1]. Keeps outlines that merely ring an edge off the body.
+  double min_foreground = 0.75;
+  /// Least distance between kept candidates: pixels at 176 wide (scaled), default 20
+  /// (sec. 7.3.3.1: "at least 20 pixels"), range (0, inf).
+  double min_separation = 20.0;
+  /// Candidates returned at most: count, default 5, range [1, inf).
   std::size_t max_candidates = 5;
-  /// Candidates scoring worse (mean edge distance in pixels at 176 wide) are dropped.
+  /// Candidates scoring worse (eq. 7.12's mean edge distance) are dropped: pixels at 176
+  /// wide (scaled), default 4, range (0, inf).
   double max_score = 4.0;
 
   void validate(std::string_view where = "articulate::detect_heads") const {
