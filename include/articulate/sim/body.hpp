@@ -1,15 +1,14 @@
 #pragma once
 // The synthetic person: a subject's shape (limb lengths and widths, head and torso size),
-// a pose given as joint angles, forward kinematics to the nine joints of DESIGN.md
-// section 6, and the smooth solids (primitives.hpp) that make up the visible body.
+// a pose given as joint angles, forward kinematics to the nine joints of core/joints.hpp
+// (the joints.csv order), and the smooth solids (primitives.hpp) that make up the visible body.
 //
 // Shape. Chapter 8 estimates per-subject lengths L and widths W (Fig. 8.1) and shows that
 // tracking depends on them (Fig. 8.4: subjects D and E differ most from the others). The
 // five presets A-E below span that range: A average, B and C close to it, D very slender
-// and tall, E broad and heavy. Lengths follow anthropometric proportions and the limb
-// lengths measured in the UTKinect-Action3D skeletons (Xia, Chen and Aggarwal, CVPR
-// Workshops 2012): shoulder width 0.22-0.36 m, upper arm 0.16-0.30 m, forearm with hand
-// 0.19-0.46 m, neck-to-pelvis 0.35-0.55 m.
+// and tall, E broad and heavy. Lengths follow anthropometric proportions and the range of
+// limb lengths of the UTKinect-Action3D skeletons (Xia, Chen and Aggarwal, CVPR
+// Workshops 2012).
 //
 // Frames. The body frame has x toward the subject's left, y up and z toward the
 // subject's front, origin at the pelvis joint. A subject facing the camera (yaw 0) has
@@ -31,7 +30,9 @@
 
 namespace articulate::sim {
 
-/// A subject's body dimensions in metres. Radii are half widths.
+/// A subject's body dimensions in metres. Radii are half widths. Every field is in metres
+/// with range (0, 3), except shoulder_drop, in [0, torso_length) (validate() checks
+/// both); the defaults are subject A, an average adult.
 struct subject_shape {
   double torso_length = 0.50;       ///< pelvis joint to lower neck
   double shoulder_width = 0.36;     ///< between the shoulder joints

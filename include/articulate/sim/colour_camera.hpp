@@ -50,10 +50,13 @@ struct illumination {
 };
 
 struct colour_options {
-  index_t width = 320;
-  index_t height = 240;
-  double horizontal_fov = 55 * std::numbers::pi / 180;  ///< a webcam-like lens
-  double pixel_noise = 2.0;                              ///< Gaussian sigma in 8-bit levels
+  index_t width = 320;   ///< pixels, default 320, range [1, 4096]
+  index_t height = 240;  ///< pixels, default 240, range [1, 4096]
+  /// Horizontal field of view: radians, default 55 degrees (a webcam-like lens), range
+  /// (0, 3).
+  double horizontal_fov = 55 * std::numbers::pi / 180;
+  /// Gaussian sensor noise sigma: 8-bit levels, default 2, range [0, inf).
+  double pixel_noise = 2.0;
 
   void validate(std::string_view where = "articulate::sim::colour_options") const {
     require(width > 0 && width <= 4096, where, "width", "must be in [1, 4096]", width);

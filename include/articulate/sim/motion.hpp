@@ -8,11 +8,10 @@
 // across the camera while moving the arms; sec. 7.4.3 notes that fast motion is what
 // breaks the tracker, so every motion has a slow and a fast pace.
 //
-// Speeds. Real hand speeds measured in the UTKinect-Action3D skeletons (Xia, Chen and
-// Aggarwal, CVPR Workshops 2012; waveHands segments of all ten recordings): median
-// 0.5-1.4 m/s, 90th percentile 1.3-2.9 m/s, maximum 2.2-4.0 m/s. The slow pace peaks near
-// 1 m/s (hand_speed_slow below), the fast pace near 2.5-3 m/s (hand_speed_fast); walking
-// is 0.5 m/s (slow) and 0.9 m/s (fast), a comfortable indoor pace in front of a sensor.
+// Speeds follow real hand speeds in the UTKinect-Action3D skeletons (Xia, Chen and
+// Aggarwal, CVPR Workshops 2012, waveHands segments). The slow pace peaks near 1 m/s
+// (hand_speed_slow below), the fast pace near 2.5-3 m/s (hand_speed_fast); walking is
+// 0.5 m/s (slow) and 0.9 m/s (fast), a comfortable indoor pace in front of a sensor.
 //
 // Every trajectory is a sum of sinusoids in the joint angles (infinitely differentiable);
 // a seed varies phases and amplitudes by a few percent, so two seeds give two different
@@ -63,13 +62,20 @@ inline constexpr double hand_speed_slow_min = 0.4, hand_speed_slow_max = 1.6;
 inline constexpr double hand_speed_fast_min = 1.6, hand_speed_fast_max = 4.0;
 
 struct motion_options {
-  motion_kind kind = motion_kind::single_arm_profile;
-  motion_pace pace = motion_pace::slow;
-  double distance = 2.5;        ///< pelvis depth z at the start (m)
-  double lateral = 0.0;         ///< pelvis x at the start (m)
-  double camera_height = 1.25;  ///< the camera above the floor (room_options)
-  double walk_length = 1.2;     ///< walking distance (m) for the walking motions
-  bool left_arm = false;        ///< single-arm motions use the subject's left arm (else right)
+  motion_kind kind = motion_kind::single_arm_profile;  ///< default SAPr
+  motion_pace pace = motion_pace::slow;                ///< default slow
+  /// Pelvis depth z at the start: metres, default 2.5, range (0.5, 10). Inside the
+  /// SR3000's working range with the whole upper body in view.
+  double distance = 2.5;
+  double lateral = 0.0;  ///< pelvis x at the start: metres, default 0, range (-5, 5)
+  /// The camera above the floor (as room_options::camera_height): metres, default 1.25,
+  /// range (0.1, 5).
+  double camera_height = 1.25;
+  /// Walking distance of the walking motions: metres, default 1.2, range [0, 5); a
+  /// walk_toward must end more than 0.5 m from the camera.
+  double walk_length = 1.2;
+  /// Single-arm motions use the subject's left arm (else right): default false.
+  bool left_arm = false;
 
   void validate(std::string_view where = "articulate::sim::motion_options") const {
     require(std::isfinite(distance) && distance > 0.5 && distance < 10, where, "distance",

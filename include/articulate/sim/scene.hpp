@@ -25,10 +25,16 @@ namespace articulate::sim {
 
 /// The room around the subject.
 struct room_options {
-  double wall_distance = 4.0;  ///< back wall plane z = wall_distance (m)
-  double camera_height = 1.25; ///< camera above the floor (m): the floor is y = camera_height
-  bool furniture = true;       ///< a cabinet beside and behind the subject
-  int posters = 6;             ///< textured clutter rectangles on the wall (colour only)
+  /// The back wall is the plane z = wall_distance: metres, default 4, range (0.5, 20).
+  /// Behind a subject at 2.5 m and beyond D_max, so the wall is background.
+  double wall_distance = 4.0;
+  /// Camera above the floor (the floor is y = camera_height): metres, default 1.25 (about
+  /// chest height), range (0.1, 5).
+  double camera_height = 1.25;
+  bool furniture = true;  ///< a cabinet beside and behind the subject; default true
+  /// Textured clutter rectangles on the wall (colour only): count, default 6, range
+  /// [0, 64].
+  int posters = 6;
 
   void validate(std::string_view where = "articulate::sim::room_options") const {
     require(std::isfinite(wall_distance) && wall_distance > 0.5 && wall_distance < 20, where,

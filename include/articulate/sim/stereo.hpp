@@ -24,11 +24,19 @@
 namespace articulate::sim {
 
 struct stereo_options {
-  double baseline = 0.12;        ///< m (a Bumblebee-like rig)
-  int window_radius = 3;         ///< matching window (2 r + 1)^2
-  double min_texture = 10.0;     ///< mean Sobel magnitude (grey levels) a window needs to match
-  double disparity_noise = 0.1;  ///< px, sub-pixel matching error
-  double min_disparity = 1.0;    ///< px: farther points are not matched
+  /// Distance of the right camera along +x: metres, default 0.12 (a Bumblebee-like rig),
+  /// range (0, inf).
+  double baseline = 0.12;
+  /// r of the (2 r + 1)^2 matching window: pixels, default 3, range [0, 15].
+  int window_radius = 3;
+  /// Mean Sobel magnitude a window needs to match: grey levels, default 10, range
+  /// [0, inf); 0 matches everywhere.
+  double min_texture = 10.0;
+  /// Sub-pixel matching error sigma: pixels, default 0.1, range [0, inf).
+  double disparity_noise = 0.1;
+  /// Disparities below this (farther points) are not matched: pixels, default 1, range
+  /// [0, inf).
+  double min_disparity = 1.0;
 
   void validate(std::string_view where = "articulate::sim::stereo_options") const {
     require(std::isfinite(baseline) && baseline > 0, where, "baseline", "must be finite and > 0", baseline);

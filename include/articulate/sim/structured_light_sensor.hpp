@@ -4,18 +4,16 @@
 //
 // The Kinect triangulates a projected dot pattern: it measures disparity d = f b / z in
 // steps of 1/8 pixel, so depth is quantised in steps of about z^2 / (8 f b), growing with
-// the square of the distance. The real Kinect v1 frames in the shared data (Skeltrack test
-// frames) show steps of 1-2 mm at 0.75 m, 4 mm at 1.25 m, 5-6 mm at 1.5 m and 9 mm at
-// 1.9 m, which f b = 580 px * 0.075 m reproduces (4.5 mm at 1.25 m, 10 mm at 1.9 m).
-// Disparity noise of sigma 0.07 px gives about 1.6 mm depth noise at 1 m and 4 cm at 5 m,
+// the square of the distance; with f b = 580 px * 0.075 m that is 4.5 mm at 1.25 m and
+// 10 mm at 1.9 m, the steps real Kinect v1 frames show. Disparity noise of sigma 0.07 px gives about 1.6 mm depth noise at 1 m and 4 cm at 5 m,
 // as reported for the Kinect v1 (Khoshelham and Elberink, Sensors 2012).
 //
 // Holes. A surface point the projector cannot see gets no pattern and no depth: with the
 // projector to the camera's right (+x) this carves a shadow band at the left of every
 // foreground object, exactly where the background is occluded from the projector; it is
-// computed here by casting the point's ray back to the projector. The real frames also
-// have isolated holes inside the person (0.1-0.3 % of the foreground pixels; 70-370 per
-// frame), modelled by random_hole_rate, and no depth beyond the working range.
+// computed here by casting the point's ray back to the projector. Real frames also have
+// isolated holes inside the person, modelled by random_hole_rate, and no depth beyond the
+// working range.
 
 #include <articulate/core/camera.hpp>
 #include <articulate/core/error.hpp>
@@ -28,16 +26,27 @@
 
 namespace articulate::sim {
 
+/// Defaults: the Kinect v1.
 struct structured_light_options {
-  index_t width = 640;
-  index_t height = 480;
-  double focal_length = 580;      ///< px (Kinect v1 IR camera, about 580-594)
-  double baseline = 0.075;        ///< m, projector to camera along +x
-  double disparity_step = 0.125;  ///< px: the Kinect's sub-pixel disparity resolution
-  double disparity_noise = 0.07;  ///< px, Gaussian sigma before quantisation
-  double min_range = 0.5;         ///< m: nearer surfaces return nothing
-  double max_range = 4.5;         ///< m: farther surfaces return nothing
-  double random_hole_rate = 0.002;///< isolated holes, as measured on real frames
+  index_t width = 640;   ///< pixels, default 640, range [1, 4096]
+  index_t height = 480;  ///< pixels, default 480, range [1, 4096]
+  /// f: pixels, default 580 (Kinect v1 IR camera, about 580-594), range (0, inf).
+  double focal_length = 580;
+  /// b, projector to camera along +x: metres, default 0.075, range (0, inf).
+  double baseline = 0.075;
+  /// Disparity quantum: pixels, default 1/8 (the Kinect's sub-pixel disparity
+  /// resolution), range (0, inf).
+  double disparity_step = 0.125;
+  /// Gaussian disparity sigma before quantisation: pixels, default 0.07 (the noise
+  /// Khoshelham and Elberink report, see above), range [0, inf).
+  double disparity_noise = 0.07;
+  /// Nearer surfaces return nothing: metres, default 0.5, range (0, inf).
+  double min_range = 0.5;
+  /// Farther surfaces return nothing: metres, default 4.5, range (min_range, inf).
+  double max_range = 4.5;
+  /// Fraction of pixels turned into isolated holes at random: default 0.002 (of the
+  /// order real frames show inside a person), range [0, 1].
+  double random_hole_rate = 0.002;
 
   void validate(std::string_view where = "articulate::sim::structured_light_options") const {
     require(width > 0 && width <= 4096, where, "width", "must be in [1, 4096]", width);

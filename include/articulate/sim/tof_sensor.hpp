@@ -17,7 +17,8 @@
 //    surface and falls with amplitude.
 //  - Pixels whose amplitude is below min_amplitude return nothing (0), and a fraction
 //    dropout_rate of the pixels drop out at random (saturation, multipath, dead pixels).
-// The sensor reports range along the pixel's ray; frames store depth z (DESIGN.md sec. 6).
+// The sensor reports range along the pixel's ray; frames store depth z (metres, as every
+// depth image of the library).
 
 #include <articulate/core/camera.hpp>
 #include <articulate/core/error.hpp>
@@ -33,18 +34,32 @@
 
 namespace articulate::sim {
 
+/// Defaults: the SR3000 of ch. 7.
 struct tof_options {
-  index_t width = 176;                 ///< SR3000: 176 x 144 pixels
-  index_t height = 144;
-  double horizontal_fov = 47.5 * std::numbers::pi / 180;  ///< SR3000: 47.5 deg
-  double modulation_frequency = 20e6;  ///< Hz; 7.5 m unambiguous range
-  double noise_at_reference = 0.008;   ///< range sigma (m) at relative amplitude 1
-  double reference_range = 2.0;        ///< m; relative amplitude 1 = a surface of ...
-  double reference_reflectivity = 0.8; ///< ... this reflectivity, facing the sensor at this range
-  double min_amplitude = 0.03;         ///< relative amplitude below which a pixel returns nothing
-  double dropout_rate = 0.002;         ///< fraction of pixels lost at random
-  int subpixels = 2;                   ///< samples per pixel side (edge mixing)
-  int subframes = 3;                   ///< the caller renders this many scenes per frame (blur)
+  index_t width = 176;   ///< pixels, default 176 (SR3000), range [1, 4096]
+  index_t height = 144;  ///< pixels, default 144 (SR3000), range [1, 4096]
+  /// Horizontal field of view: radians, default 47.5 degrees (SR3000), range (0, 3).
+  double horizontal_fov = 47.5 * std::numbers::pi / 180;
+  /// Hz, default 20e6 (SR3000: 7.5 m unambiguous range c / 2f), range (0, inf).
+  double modulation_frequency = 20e6;
+  /// Range sigma at relative amplitude 1: metres, default 0.008, range [0, inf); 0 gives
+  /// noise-free ranges.
+  double noise_at_reference = 0.008;
+  /// Relative amplitude 1 = a surface of reference_reflectivity facing the sensor at this
+  /// range: metres, default 2 (the middle of ch. 7's working
+  /// range), range (0, inf).
+  double reference_range = 2.0;
+  /// ... of this reflectivity: a fraction, default 0.8, range (0, inf).
+  double reference_reflectivity = 0.8;
+  /// Relative amplitude below which a pixel returns nothing (0): default 0.03, range
+  /// [0, inf); 0 keeps every return.
+  double min_amplitude = 0.03;
+  /// Fraction of pixels lost at random: default 0.002, range [0, 1].
+  double dropout_rate = 0.002;
+  /// Samples per pixel side (edge mixing, flying pixels): count, default 2, range [1, 8].
+  int subpixels = 2;
+  /// Scenes the caller renders per frame (motion blur): count, default 3, range [1, 16].
+  int subframes = 3;
 
   void validate(std::string_view where = "articulate::sim::tof_options") const {
     require(width > 0 && width <= 4096, where, "width", "must be in [1, 4096]", width);
