@@ -5,8 +5,9 @@
 // The Kinect triangulates a projected dot pattern: it measures disparity d = f b / z in
 // steps of 1/8 pixel, so depth is quantised in steps of about z^2 / (8 f b), growing with
 // the square of the distance; with f b = 580 px * 0.075 m that is 4.5 mm at 1.25 m and
-// 10 mm at 1.9 m, the steps real Kinect v1 frames show. Disparity noise of sigma 0.07 px gives about 1.6 mm depth noise at 1 m and 4 cm at 5 m,
-// as reported for the Kinect v1 (Khoshelham and Elberink, Sensors 2012).
+// 10 mm at 1.9 m, the steps real Kinect v1 frames show. Disparity noise of sigma 0.07 px
+// gives about 1.6 mm depth noise at 1 m and 4 cm at 5 m, as reported for the Kinect v1
+// (Khoshelham and Elberink, Sensors 2012).
 //
 // Holes. A surface point the projector cannot see gets no pattern and no depth: with the
 // projector to the camera's right (+x) this carves a shadow band at the left of every
