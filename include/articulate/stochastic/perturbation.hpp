@@ -32,10 +32,10 @@ struct gaussian_perturbation {
   /// diffusion as the particles concentrate; the thesis gives no value).
   double decay = 0.7071067811865476;
   /// Probability that a coordinate is perturbed at all: default 1 (every coordinate, the
-  /// plain diffusion), range (0, 1]. Values below 1 move a few coordinates per particle, so a good value in
-  /// one coordinate is not destroyed by noise in the others; this helps on separable or
-  /// nearly separable objectives, and an arm model is close to that (each joint angle
-  /// moves its own limb).
+  /// plain diffusion), range (0, 1]. Values below 1 move a few coordinates per particle,
+  /// so a good value in one coordinate is not destroyed by noise in the others; this
+  /// helps on separable or nearly separable objectives, and an arm model is close to that
+  /// (each joint angle moves its own limb).
   double coordinate_probability = 1.0;
 
   void validate(Eigen::Index dimension) const {
