@@ -48,12 +48,21 @@ namespace articulate {
 /// Canny); the defaults are common 8-bit values with a 1:2.5 ratio, and sigma = 1 is
 /// Canny's classic pre-smoothing. sigma = 0 reproduces cv::Canny (no smoothing).
 struct canny_options {
-  double low_threshold = 40.0;    ///< hysteresis: weak edges, |grad| > low (Sobel units)
-  double high_threshold = 100.0;  ///< hysteresis: seeds, |grad| > high (Sobel units)
-  double sigma = 1.0;             ///< Gaussian pre-smoothing in pixels; 0 = none
-  bool l2_gradient = true;        ///< |grad| = sqrt(gx^2 + gy^2); false: |gx| + |gy|
-  bool zero_is_hole = true;       ///< float input: values <= 0 are "no measurement"
-  double hole_fill = -1.0;        ///< float input: value for holes; < 0 = farthest + 1
+  /// Hysteresis: weak edges, |grad| > low. Sobel units of the input, default 40, range
+  /// [0, high_threshold].
+  double low_threshold = 40.0;
+  /// Hysteresis: seeds, |grad| > high. Sobel units of the input, default 100, range
+  /// [low_threshold, inf).
+  double high_threshold = 100.0;
+  /// Gaussian pre-smoothing sigma: pixels, default 1, range [0, 1000]; 0 = none.
+  double sigma = 1.0;
+  /// |grad| = sqrt(gx^2 + gy^2) (default true); false: |gx| + |gy|.
+  bool l2_gradient = true;
+  /// Float input: values <= 0 are "no measurement" (default true).
+  bool zero_is_hole = true;
+  /// Float input: value for holes, in the input's unit; default -1, any finite value;
+  /// < 0 = the farthest valid value + 1.
+  double hole_fill = -1.0;
 };
 
 namespace detail {

@@ -36,8 +36,8 @@ concept colour_binning = requires(const B& b, rgb8 c) {
 /// shading). The thesis does not give bin counts; 30 x 32 is the usual choice for
 /// face-initialised skin models (e.g. OpenCV's CamShift demo).
 struct hs_binning {
-  index_t hue_bins = 30;
-  index_t saturation_bins = 32;
+  index_t hue_bins = 30;         ///< bins over hue [0, 2 pi): default 30, range [1, 4096]
+  index_t saturation_bins = 32;  ///< bins over saturation [0, 1]: default 32, range [1, 4096]
 
   [[nodiscard]] index_t bin_count() const noexcept { return hue_bins * saturation_bins; }
   [[nodiscard]] index_t bin(rgb8 c) const noexcept {
@@ -57,7 +57,7 @@ struct hs_binning {
 /// bins_per_channel^3 bins over the RGB cube (channel value v falls in bin
 /// v * bins_per_channel / 256).
 struct rgb_binning {
-  index_t bins_per_channel = 16;
+  index_t bins_per_channel = 16;  ///< default 16 (4096 bins), range [1, 256]
 
   [[nodiscard]] index_t bin_count() const noexcept { return bins_per_channel * bins_per_channel * bins_per_channel; }
   [[nodiscard]] index_t bin(rgb8 c) const noexcept {

@@ -3,8 +3,8 @@
 // that does not reach the image border and has at most `max_area` pixels becomes
 // foreground.
 //
-// Why: depth sensors drop pixels inside the body (the bundled sequences lose 2 % of
-// them, a Kinect more at edges and on dark cloth). Each dropout is a hole in the
+// Why: depth sensors drop pixels inside the body (a Kinect more at edges and on dark
+// cloth). Each dropout is a hole in the
 // foreground, and thinning (thinning.hpp) draws a ring around every hole, so a hand
 // with one missing pixel ends its arm's skeleton in a loop, not an end point, and is no
 // hand candidate (sec. 7.3.3.2). Filling the holes a dropout makes, and only those,

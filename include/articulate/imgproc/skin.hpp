@@ -24,8 +24,11 @@ namespace articulate {
 
 /// Parameters of the skin normalisation (sec. 3.2.1).
 struct skin_normalisation_options {
-  double discard_fraction = 0.4;  ///< least likely share of skin to zero (thesis: 40%)
-  bool by_mass = true;            ///< share of likelihood mass (true) or of pixels (false)
+  /// Least likely share of skin to zero: a fraction, default 0.4 (the thesis' 40%),
+  /// range [0, 1).
+  double discard_fraction = 0.4;
+  /// The share is of likelihood mass (true, default) or of skin pixels (false).
+  bool by_mass = true;
 };
 
 /// Outcome of the normalisation.

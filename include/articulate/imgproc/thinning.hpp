@@ -203,7 +203,7 @@ inline ring_count skeleton_ring(image_view<const std::uint8_t> skeleton, index_t
   const auto on = [&](index_t x, index_t y) { return x >= 0 && y >= 0 && x < w && y < h && skeleton(x, y) != 0; };
   for (const point2i& p : points)
     if (!on(p.x(), p.y())) {
-      std::string at = "x=";  // appended, not concatenated: GCC 12's false -Wrestrict (README)
+      std::string at = "x=";  // appended, not concatenated: GCC 12 warns -Wrestrict falsely
       at.append(std::to_string(p.x())).append(" y=").append(std::to_string(p.y()));
       throw_invalid_argument(where, "points", "must be pixels of the skeleton", at);
     }
