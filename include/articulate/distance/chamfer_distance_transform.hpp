@@ -68,8 +68,10 @@ struct metric_bounds_t {
 /// Options of cost_distance_transform. Default: the 5-7-11 chamfer approximation of the
 /// Euclidean metric of eq. 3.4, no truncation.
 struct cost_transform_options {
+  /// The step metric: default chamfer_5_7_11 (within about 2% of Euclidean, see above).
   chamfer_metric metric = chamfer_metric::chamfer_5_7_11;
-  /// Outputs are min(F, d_thresh) (eq. 5.6); +infinity = no truncation. Must be >= 0.
+  /// Outputs are min(F, d_thresh) (eq. 5.6): in the cost image's unit, default +infinity
+  /// (no truncation), range [0, inf].
   float d_thresh = std::numeric_limits<float>::infinity();
 };
 

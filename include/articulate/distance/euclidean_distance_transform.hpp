@@ -57,12 +57,12 @@ struct euclidean_output {
 };
 /// Stores min(sqrt(d2), d_thresh): the truncated edge distance of eq. 5.6.
 struct truncated_output {
-  float d_thresh = std::numeric_limits<float>::infinity();
+  float d_thresh = std::numeric_limits<float>::infinity();  ///< pixels; default: no truncation
   [[nodiscard]] float operator()(float d2) const noexcept { return std::min(std::sqrt(d2), d_thresh); }
 };
 /// Stores min(d2, d_thresh^2): eq. 5.6 in squared units, without a square root.
 struct truncated_squared_output {
-  float d_thresh = std::numeric_limits<float>::infinity();
+  float d_thresh = std::numeric_limits<float>::infinity();  ///< pixels; default: no truncation
   [[nodiscard]] float operator()(float d2) const noexcept { return std::min(d2, d_thresh * d_thresh); }
 };
 

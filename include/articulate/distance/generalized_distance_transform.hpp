@@ -46,10 +46,10 @@ namespace articulate {
 /// cost image. a_x, a_y must be >= 0 and finite (a = 0 means free movement along that
 /// axis up to the linear term); b_x, b_y finite.
 struct gdt_options {
-  float a_x = 1.0f;
-  float b_x = 0.0f;
-  float a_y = 1.0f;
-  float b_y = 0.0f;
+  float a_x = 1.0f;  ///< cost per pixel^2 along x: default 1, range [0, inf)
+  float b_x = 0.0f;  ///< cost per pixel along x: default 0, any finite value
+  float a_y = 1.0f;  ///< cost per pixel^2 along y: default 1, range [0, inf)
+  float b_y = 0.0f;  ///< cost per pixel along y: default 0, any finite value
 };
 
 namespace detail {
