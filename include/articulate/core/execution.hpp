@@ -31,7 +31,7 @@ struct sequential_execution {
 /// Runs the items on `threads` std::threads (the caller's thread is one of them).
 /// Items are handed out dynamically; the first exception thrown is rethrown.
 struct thread_execution {
-  unsigned threads = 2;
+  unsigned threads = 2;  ///< threads in all, the caller's included: default 2, range [1, inf)
 
   explicit thread_execution(unsigned thread_count = 2) : threads(thread_count) {
     require(thread_count >= 1, "articulate::thread_execution", "threads", "must be >= 1",

@@ -1,6 +1,6 @@
 #pragma once
-// The upper-body joints shared by every estimator, the data formats and the evaluation
-// (DESIGN.md section 6). "_l" is the subject's left.
+// The upper-body joints shared by every estimator, the data formats (joint_names are the
+// names in joints.csv's joint column) and the evaluation. "_l" is the subject's left.
 
 #include <array>
 #include <cstddef>

@@ -1,5 +1,6 @@
 #pragma once
-// Reproducible random numbers (DESIGN.md section 4).
+// Reproducible random numbers: the same seed gives the same results on every compiler
+// and platform.
 //
 // Every stochastic routine takes its engine by reference and never seeds one itself.
 // The standard library's distributions are implementation-defined (libstdc++ and
