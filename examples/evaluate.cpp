@@ -37,7 +37,7 @@ constexpr const char* usage = R"(usage:
   evaluate --truth SEQ/joints.csv --estimate EST.csv [options]
   evaluate --list LIST.txt [options]
 
-Compares an estimate joints.csv with the ground truth joints.csv (DESIGN.md sec. 6).
+Compares an estimate joints.csv with the ground truth joints.csv (docs/design.md, "File formats").
 
   --truth FILE       ground truth joints.csv of one sequence
   --estimate FILE    estimated joints.csv of the same sequence (NaN = no pose)

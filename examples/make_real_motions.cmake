@@ -2,7 +2,7 @@
 # actions of the UTKinect-Action3D skeleton recordings (Xia, Chen and Aggarwal, CVPR
 # Workshops 2012), each retargeted onto one of the subjects A-E and rendered by
 # make_data --utkinect. Not bundled: the recordings are not ours to redistribute.
-#   cmake -DBUILD=build/release -DUTKINECT=../shared/data/utkinect-skeletons [-DFRAMES=40]
+#   cmake -DBUILD=build/release -DUTKINECT=DIR [-DFRAMES=40]
 #         [-DACTIONS="waveHands;clapHands;throw;push;pull;carry;walk"] -P examples/make_real_motions.cmake
 # Writes BUILD/real_motions/<action>_sNN_eNN/ (camera.txt, model.txt, depth/, joints.csv):
 # the first FRAMES recorded frames of each labelled action of every recording in the

@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 constexpr const char* usage = R"(usage:
   view_sequence --input SEQ_DIR --output OUT.ppm|OUT.png [options]
 
-Writes a PPM of frames of a sequence (DESIGN.md sec. 6) with skeletons drawn on them:
+Writes a PPM of frames of a sequence (docs/design.md, "File formats") with skeletons drawn on them:
 ground truth (SEQ_DIR/joints.csv, if present) in green, the estimate in magenta.
 
   --input DIR          the sequence directory (depth/NNNNNN.pgm or rgb/NNNNNN.ppm)

@@ -21,7 +21,7 @@ namespace articulate::io {
 inline constexpr rgb8 truth_colour{40, 220, 60};      ///< ground truth skeleton
 inline constexpr rgb8 estimate_colour{255, 50, 200};  ///< estimated skeleton
 
-/// The bones of the upper body drawn between joints (DESIGN.md section 6 names).
+/// The bones of the upper body drawn between joints (the joint names of core/joints.hpp).
 inline constexpr std::array<std::pair<joint, joint>, 8> skeleton_bones = {{
     {joint::top_head, joint::lower_neck},
     {joint::lower_neck, joint::pelvis},

@@ -1,5 +1,5 @@
 #pragma once
-// model.txt: a subject's body dimensions (DESIGN.md section 6), one "key value" pair a
+// model.txt: a subject's body dimensions (docs/design.md, "File formats"), one "key value" pair a
 // line, lengths in metres; '#' starts a comment, blank lines are ignored. The keys are
 // the fields of articulate::sim::subject_shape plus "subject" (a name, e.g. A):
 //   # articulate subject model (metres)

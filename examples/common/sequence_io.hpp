@@ -1,5 +1,5 @@
 #pragma once
-// The sequence directory format of DESIGN.md section 6, for the examples:
+// The sequence folder format of docs/design.md ("File formats"), for the examples:
 //   camera.txt   one line "width height fx fy cx cy"
 //   depth/NNNNNN.pgm, rgb/NNNNNN.ppm, disparity/NNNNNN.pgm
 //   joints.csv   "frame,joint,u,v,z", one row per joint per frame
