@@ -1,5 +1,5 @@
 #pragma once
-// Poses of a sequence in the joints.csv layout (DESIGN.md section 6), held in memory:
+// Poses of a sequence in the joints.csv layout (rows frame,joint,u,v,z), held in memory:
 // for every frame, each joint's image point (u, v) in pixels and depth z in metres.
 //
 // "Not there" is NaN, exactly as in joints.csv: an estimator that returned no pose for

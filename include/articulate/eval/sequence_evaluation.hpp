@@ -117,9 +117,13 @@ struct evaluation_summary {
 };
 
 struct evaluation_options {
-  success_options success{};  ///< 15 px at 176 wide, 10 cm (sec. 7.4.1)
-  index_t image_width = 176;  ///< used for the threshold when no camera is given
-  index_t image_height = 144; ///< with image_width, the image out_of_view frames are judged in without a camera
+  success_options success{};  ///< default 15 px at 176 wide, 10 cm (sec. 7.4.1)
+  /// Without a camera: the image width the threshold is scaled to. Pixels, default 176
+  /// (the SR3000), range [1, inf).
+  index_t image_width = 176;
+  /// Without a camera: with image_width, the image out_of_view frames are judged in.
+  /// Pixels, default 144, range [1, inf).
+  index_t image_height = 144;
 };
 
 struct evaluation_result {
@@ -222,7 +226,8 @@ inline evaluation_result evaluate(const pose_sequence& truth, const pose_sequenc
 
 /// As above, plus 3-D errors and the within-10cm fraction by back-projecting (u, v, z)
 /// through `camera`; the threshold is scaled to camera.width and out-of-view frames are
-/// judged in the camera's image (options.image_width and image_height are not used). Throws invalid_argument naming the camera field for an invalid camera.
+/// judged in the camera's image (options.image_width and image_height are not used).
+/// Throws invalid_argument naming the camera field for an invalid camera.
 [[nodiscard]] inline evaluation_result evaluate_sequence(const pose_sequence& truth,
                                                          const pose_sequence& estimate,
                                                          const pinhole_camera& camera,

@@ -18,9 +18,15 @@
 namespace articulate::eval {
 
 struct success_options {
-  double threshold_px = 15.0;     ///< largest image joint error of a success, sec. 7.4.1
-  index_t reference_width = 176;  ///< image width the threshold is stated for (SR3000)
-  double within_m = 0.10;         ///< 3-D radius for "joint within 10 cm" (SMMC-10, EVAL)
+  /// Largest image joint error of a success: pixels at reference_width, default 15
+  /// (sec. 7.4.1), range (0, inf).
+  double threshold_px = 15.0;
+  /// Image width the threshold is stated for: pixels, default 176 (the SR3000), range
+  /// [1, inf).
+  index_t reference_width = 176;
+  /// 3-D radius for "joint within 10 cm": metres, default 0.10 (as the SMMC-10 and EVAL
+  /// benchmarks count), range (0, inf).
+  double within_m = 0.10;
 
   void validate(std::string_view where = "articulate::eval::success_options") const {
     require(std::isfinite(threshold_px) && threshold_px > 0, where, "threshold_px",

@@ -49,8 +49,12 @@ inline constexpr std::array<truth_visibility, 4> all_truth_visibilities = {
 }
 
 struct truth_visibility_options {
-  double slack_m = 0.12;  ///< how far behind the nearest surface a joint may lie, metres
-  index_t window = 1;     ///< half size of the neighbourhood searched for that surface
+  /// How far behind the nearest surface a joint may lie and count as visible: metres,
+  /// default 0.12 (above the thickest limb radius, see above), range [0, inf).
+  double slack_m = 0.12;
+  /// Half size of the (2 window + 1)^2 neighbourhood searched for that surface: pixels,
+  /// default 1, range [0, 16].
+  index_t window = 1;
 
   void validate(std::string_view where = "articulate::eval::truth_visibility_options") const {
     require(std::isfinite(slack_m) && slack_m >= 0, where, "slack_m", "must be finite and >= 0", slack_m);
