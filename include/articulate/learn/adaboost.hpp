@@ -42,13 +42,18 @@ namespace articulate {
 
 /// Numbers of the booster. Defaults follow sec. 5.6.1 where the thesis gives them.
 struct boost_options {
-  std::size_t rounds = 40;  ///< cap on weak hypotheses ("at most 40 features", sec. 5.6.1)
-  std::size_t bins = 16;    ///< bins per feature partition (1..256); not given in the thesis
-  /// eps = smoothing / n: S&S sec. 4.2 advise eps of order 1/n so that an empty side of
-  /// a bin gives a large but finite confidence. Must be > 0.
+  /// Cap on weak hypotheses (boosting rounds): default 40 ("at most 40 features",
+  /// sec. 5.6.1), range [1, inf).
+  std::size_t rounds = 40;
+  /// Bins per feature partition: default 16, range [1, 256]. Not given in the thesis.
+  std::size_t bins = 16;
+  /// eps = smoothing / n (n samples): dimensionless, default 0.5, range (0, inf).
+  /// Schapire and Singer (1999) sec. 4.2 advise eps of order 1/n so that an empty side
+  /// of a bin gives a large but finite confidence.
   double smoothing = 0.5;
-  /// Early stop: stop when the best round's Z > 1 - min_gain, i.e. no weak hypothesis
-  /// still lowers the training-error bound prod Z_t by a relative min_gain.
+  /// Early stop when the best round's Z > 1 - min_gain, i.e. no weak hypothesis still
+  /// lowers the training-error bound prod Z_t by a relative min_gain. Dimensionless,
+  /// default 1e-6, range [0, inf); 0 never stops early on this test.
   double min_gain = 1e-6;
 };
 

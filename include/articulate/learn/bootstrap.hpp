@@ -72,9 +72,11 @@ concept candidate_generator = requires(const G& g, std::size_t image, const trai
 };
 
 struct bootstrap_options {
-  std::size_t iterations = 2;  ///< training iterations of Fig. 5.2 (sec. 5.6.1 used two)
-  boost_options boost{};       ///< per unit; 40 rounds = "at most 40 features" (sec. 5.6.1)
-  training_set_options samples{};
+  /// Training iterations of Fig. 5.2: default 2 (the thesis' two, sec. 5.6.1), range
+  /// [1, inf).
+  std::size_t iterations = 2;
+  boost_options boost{};  ///< per unit; 40 rounds = "at most 40 features" (sec. 5.6.1)
+  training_set_options samples{};  ///< labelling and jitter of sec. 5.4.1
 };
 
 /// Diagnostics of one unit in one iteration.

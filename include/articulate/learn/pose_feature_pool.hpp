@@ -50,16 +50,25 @@ struct pose_sample {
 /// Numbers of the feature pool of sec. 5.6.1. Where the thesis is silent (the region the
 /// positions are drawn from, the threshold grid) the defaults are ours.
 struct pose_feature_pool_options {
-  std::size_t positions = 200;  ///< random positions per joint pair (sec. 5.6.1)
+  /// Random positions per joint pair: count, default 200 (sec. 5.6.1), range [0, inf).
+  std::size_t positions = 200;
+  /// Steered-edge orientations theta_m: radians, default 0/45/90/135 degrees
+  /// (sec. 5.6.1), non-empty, each finite.
   std::vector<double> orientations = {0.0, std::numbers::pi / 4, std::numbers::pi / 2,
-                                      3 * std::numbers::pi / 4};  ///< 0/45/90/135 deg (sec. 5.6.1)
-  std::vector<double> radii = {2.0, 4.0, 6.0};                 ///< dot radii, px (sec. 5.6.1)
-  std::vector<double> thresholds = {20.0, 40.0, 60.0, 80.0};   ///< d_thresh, px ("20 to 80")
-  double along_min = -0.6, along_max = 0.6;  ///< u range, limb lengths (joints at -/+0.5)
-  double across_max = 20.0;                  ///< |v| range, pixels
-  bool edges = true;       ///< edge_distance and steered_edge features
-  bool foreground = true;  ///< foreground dots and pairs (needs a foreground mask)
-  bool skin = true;        ///< skin dots (needs a skin map)
+                                      3 * std::numbers::pi / 4};
+  /// Dot radii: pixels, default 2, 4, 6 (sec. 5.6.1), non-empty, each in [0, inf).
+  std::vector<double> radii = {2.0, 4.0, 6.0};
+  /// Edge-distance truncations d_thresh: pixels, default 20, 40, 60, 80 (sec. 5.6.1:
+  /// "20 to 80"), non-empty, each in (0, inf).
+  std::vector<double> thresholds = {20.0, 40.0, 60.0, 80.0};
+  /// Range of u along the limb: limb lengths (joints at -/+0.5), default [-0.6, 0.6],
+  /// finite with along_min <= along_max. A little past the joints, where the limb ends.
+  double along_min = -0.6, along_max = 0.6;
+  /// Range of |v| across the limb: pixels, default 20, range [0, inf).
+  double across_max = 20.0;
+  bool edges = true;       ///< edge_distance and steered_edge features; default true
+  bool foreground = true;  ///< foreground dots and pairs (needs a foreground mask); default true
+  bool skin = true;        ///< skin dots (needs a skin map); default true
 };
 
 /// Draws the pool of sec. 5.6.1 for `pairs` with the caller's engine. Per position:

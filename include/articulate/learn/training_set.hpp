@@ -25,10 +25,17 @@ namespace articulate {
 
 /// Numbers of sec. 5.4.1.
 struct training_set_options {
-  double positive_tolerance = 10.0;  ///< px: positive if every joint is this close (sec. 5.4.1)
-  double jitter = 10.0;              ///< px: displacements uniform in [-jitter, jitter]^2 (eq. 5.11)
-  std::size_t jitter_copies = 1;     ///< jittered copies of every sample (eq. 5.10); not in the thesis
-  bool balance = true;               ///< add jittered positives until #pos ~ #neg (sec. 5.4.1)
+  /// A sample is positive if every joint is this close to the truth: pixels, default 10
+  /// (sec. 5.4.1), range [0, inf).
+  double positive_tolerance = 10.0;
+  /// Displacements uniform in [-jitter, jitter]^2 (eq. 5.11): pixels, default 10, range
+  /// [0, inf).
+  double jitter = 10.0;
+  /// Jittered copies of every sample (eq. 5.10): count, default 1, range [0, inf). Not
+  /// given in the thesis.
+  std::size_t jitter_copies = 1;
+  /// Add jittered positives until #pos ~ #neg (sec. 5.4.1): default true.
+  bool balance = true;
 };
 
 /// A labelled set for train_adaboost via pose_feature_pool.
