@@ -105,8 +105,8 @@ void sobel_magnitude(const Input& input, image_view<float> magnitude) {
   sobel(in, view(gx), view(gy));
   // std::sqrt, not Eigen's array sqrt: with EIGEN_FAST_MATH (its default) Eigen 3.4
   // computes float square roots from the CPU's approximate rsqrt, whose last bits
-  // differ between CPU models, e.g. sqrt(16) = 3.99999976 on one of our machines; the
-  // depth-edge weights of the range tracker must be the same on every machine.
+  // differ between CPU models (even sqrt(16) need not come out as 4); the depth-edge
+  // weights of the range tracker must be the same on every machine.
   for (index_t y = 0; y < in.height(); ++y) {
     float* out = magnitude.row(y);
     for (index_t x = 0; x < in.width(); ++x) out[x] = std::sqrt(gx(y, x) * gx(y, x) + gy(y, x) * gy(y, x));
