@@ -1,7 +1,8 @@
 #pragma once
 // The synthetic person: a subject's shape (limb lengths and widths, head and torso size),
 // a pose given as joint angles, forward kinematics to the nine joints of core/joints.hpp
-// (the joints.csv order), and the smooth solids (primitives.hpp) that make up the visible body.
+// (those of joints.csv), and the smooth solids (primitives.hpp) that make up the visible
+// body.
 //
 // Shape. Chapter 8 estimates per-subject lengths L and widths W (Fig. 8.1) and shows that
 // tracking depends on them (Fig. 8.4: subjects D and E differ most from the others). The
