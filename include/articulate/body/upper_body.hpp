@@ -102,7 +102,10 @@ struct body_shape {
   friend bool operator==(const body_shape&, const body_shape&) = default;
 };
 
-/// The pose of sec. 7.2 (see the header comment for the parameterisation).
+/// The pose of sec. 7.2 (see the header comment for the parameterisation). Positions and
+/// offsets are in metres in the camera frame, angles in radians; the defaults are a
+/// subject 2 m in front of the camera, facing it, arms hanging slightly out. validate()
+/// requires every parameter finite and shoulder_separation >= 0.
 struct upper_body_pose {
   Eigen::Vector3d lower_neck{0, -0.3, 2.0};
   Eigen::Vector3d head_offset{0, -0.26, 0};   ///< top_head - lower_neck
