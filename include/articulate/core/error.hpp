@@ -1,14 +1,16 @@
 #pragma once
-// Errors at the public boundary (DESIGN.md section 4).
-//
-// Three kinds of failure, kept apart:
-//  - a bad argument (empty image, mismatched sizes, M = 0, NaN parameter) throws
-//    articulate::invalid_argument, whose message names the function, the parameter,
-//    the requirement and the offending value;
-//  - a programming error inside the library is an assert;
-//  - a numerical outcome (nothing survived pruning, no pose found) is a status in
-//    the returned *_result, never an exception.
-// Hot loops check nothing: validation happens once, at entry.
+// How the library fails. Three kinds of failure, kept apart:
+//  - a bad argument at a public entry point (empty image, mismatched sizes, M = 0, NaN
+//    parameter) throws articulate::invalid_argument, in every build, whose message names
+//    the function, the parameter, the requirement and the offending value (this header:
+//    require, require_finite, require_positive, throw_invalid_argument);
+//  - a programming error inside the library (a broken internal invariant) is an
+//    ARTICULATE_ASSERT (core/assert.hpp): it prints where and what, then aborts, and is
+//    checked only when ARTICULATE_ENABLE_ASSERTS is defined or NDEBUG is not, so
+//    Release builds pay nothing for it;
+//  - a numerical outcome (nothing survived pruning, no pose found) is a status in the
+//    returned *_result, never an exception and never an abort.
+// Hot loops check nothing: arguments are validated once, at entry.
 
 #include <cmath>
 #include <sstream>
