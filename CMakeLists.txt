@@ -9,7 +9,16 @@ include(CMakePackageConfigHelpers)
 # add_subdirectory(articulate) in a host project adds nothing but the target.
 option(ARTICULATE_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(ARTICULATE_BUILD_EXAMPLES "Build the example programs" ${PROJECT_IS_TOP_LEVEL})
-option(ARTICULATE_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+# Benchmarks: AUTO (the top-level default) builds bench/ only if Google Benchmark is
+# found; ON requires it; OFF skips it.
+if(PROJECT_IS_TOP_LEVEL)
+  set(articulate_bench_default AUTO)
+else()
+  set(articulate_bench_default OFF)
+endif()
+set(ARTICULATE_BUILD_BENCH ${articulate_bench_default} CACHE STRING
+    "Build the Google Benchmark programs: AUTO (if Google Benchmark is found), ON or OFF")
+set_property(CACHE ARTICULATE_BUILD_BENCH PROPERTY STRINGS AUTO ON OFF)
 option(ARTICULATE_INSTALL "Generate the install rules" ${PROJECT_IS_TOP_LEVEL})
 option(ARTICULATE_HEADER_CHECK "Compile every public header alone (with the tests)" ON)
 
@@ -47,6 +56,11 @@ endif()
 # Warnings for the project's own programs. Because the library is header-only, a
 # host that compiles with these flags compiles our headers with them too.
 set(ARTICULATE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Werror)
+# Clang's -Wconversion also warns on every signed/unsigned index conversion, which
+# GCC's C++ -Wconversion leaves out: keep the same set with both compilers.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  list(APPEND ARTICULATE_WARNINGS -Wno-sign-conversion)
+endif()
 
 if(ARTICULATE_BUILD_TESTS OR ARTICULATE_BUILD_EXAMPLES)
   enable_testing()
@@ -56,7 +70,28 @@ if(ARTICULATE_BUILD_EXAMPLES)
 endif()
 if(ARTICULATE_BUILD_TESTS)
   add_subdirectory(tests)
+  # ARTICULATE_ASSERT's abort path needs a program of its own, outside the layer glob.
+  add_subdirectory(tests/core/assert_abort)
 endif()
-if(ARTICULATE_BUILD_BENCH)
+
+if(ARTICULATE_BUILD_BENCH STREQUAL "AUTO")
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    message(STATUS "articulate benchmarks: Google Benchmark ${benchmark_VERSION} found, "
+                   "building bench/")
+    add_subdirectory(bench)
+  else()
+    message(STATUS "articulate benchmarks: Google Benchmark not found, bench/ skipped; "
+                   "install libbenchmark-dev to build them")
+  endif()
+elseif(ARTICULATE_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(NOT benchmark_FOUND)
+    message(FATAL_ERROR "ARTICULATE_BUILD_BENCH=ON but Google Benchmark was not found: "
+                        "install libbenchmark-dev (or point CMAKE_PREFIX_PATH at it), or "
+                        "configure with -DARTICULATE_BUILD_BENCH=AUTO or OFF")
+  endif()
+  message(STATUS "articulate benchmarks: Google Benchmark ${benchmark_VERSION} found, "
+                 "building bench/")
   add_subdirectory(bench)
 endif()

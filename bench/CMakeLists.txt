@@ -1,7 +1,10 @@
 # One Google Benchmark binary per layer: bench/bench_<layer>.cpp -> bench_<layer>.
 # When Debian's OpenCV is found, the same binaries also time OpenCV's version of each
 # operation on the identical input (ARTICULATE_HAVE_OPENCV), so ratios are meaningful
-# on a noisy machine. Without OpenCV they still build.
+# on a noisy machine. Without OpenCV they still build: every OpenCV use in bench_*.cpp is
+# inside #if defined(ARTICULATE_HAVE_OPENCV).
+# The top-level CMakeLists.txt adds this folder only once Google Benchmark is found
+# (ARTICULATE_BUILD_BENCH); REQUIRED here only guards an add_subdirectory(bench) elsewhere.
 find_package(benchmark REQUIRED)
 find_package(OpenCV QUIET COMPONENTS core imgproc ml)
 
@@ -22,5 +25,6 @@ endforeach()
 if(OpenCV_FOUND)
   message(STATUS "articulate bench: OpenCV ${OpenCV_VERSION} found, peer comparisons enabled")
 else()
-  message(STATUS "articulate bench: OpenCV not found, peer comparisons skipped")
+  message(STATUS "articulate bench: OpenCV not found, peer comparisons skipped "
+                 "(install libopencv-dev to time OpenCV alongside)")
 endif()
