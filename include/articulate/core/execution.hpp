@@ -6,6 +6,7 @@
 // its own output slot and draws from its own random stream (make_stream), which is
 // why results do not depend on the number of threads.
 
+#include <articulate/core/assert.hpp>
 #include <articulate/core/error.hpp>
 
 #include <algorithm>
@@ -68,6 +69,8 @@ struct thread_execution {
     work();
     for (auto& th : pool) th.join();
     if (error) std::rethrow_exception(error);
+    ARTICULATE_ASSERT(next.load(std::memory_order_relaxed) >= n,
+                      "thread_execution: every item must have been handed out");
   }
 };
 

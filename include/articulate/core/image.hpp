@@ -8,6 +8,7 @@
 // region of interest is itself a view. Bounds are checked when a view or sub-view
 // is made, never per pixel.
 
+#include <articulate/core/assert.hpp>
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/error.hpp>
 #include <articulate/core/rect.hpp>
@@ -114,6 +115,9 @@ class image_view {
     require(step >= 1 && step <= std::max<index_t>(1, height_), "articulate::image_view::sampled_rows", "step",
             "must be in [1, height] (height " + std::to_string(height_) + ")", step);
     if (step == 1 || height_ == 0) return *this;
+    ARTICULATE_ASSERT(sampled_row_offset(step) + (sampled_row_count(height_, step) - 1) * step <
+                          height_,
+                      "image_view::sampled_rows: the last sampled row must lie inside the view");
     return image_view(data_ + sampled_row_offset(step) * stride_, width_, sampled_row_count(height_, step),
                       stride_ * step);
   }

@@ -13,6 +13,8 @@
 // (std::mt19937, std::mt19937_64, random_engine below). random_engine is
 // xoshiro256**: small state, fast, and independent streams are cheap to derive.
 
+#include <articulate/core/assert.hpp>
+
 #include <array>
 #include <cmath>
 #include <concepts>
@@ -132,12 +134,14 @@ constexpr void multiply_64x64(std::uint64_t a, std::uint64_t b, std::uint64_t& h
 /// Uniform integer in [0, n), unbiased (Lemire's multiply-and-reject). n must be > 0.
 template <bit_engine G>
 [[nodiscard]] std::uint64_t uniform_index(G& engine, std::uint64_t n) {
+  ARTICULATE_ASSERT(n > 0, "uniform_index: n must be > 0 ([0, 0) is empty)");
   std::uint64_t high = 0, low = 0;
   detail::multiply_64x64(random_bits64(engine), n, high, low);
   if (low < n) {
     const std::uint64_t threshold = (0 - n) % n;
     while (low < threshold) detail::multiply_64x64(random_bits64(engine), n, high, low);
   }
+  ARTICULATE_ASSERT(high < n, "uniform_index: the draw must lie in [0, n)");
   return high;
 }
 
