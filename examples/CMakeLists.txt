@@ -8,6 +8,9 @@ endfunction()
 
 articulate_example(track_depth track_depth.cpp)
 
+# Four short programs, one per main entry point, that check their own result (ctest -L minimal).
+add_subdirectory(minimal)
+
 # The main example on bundled data (`cmake --workflow --preset demo` runs it): the
 # chapter-7 tracker on a two-arm sequence, then the evaluator on its output.
 add_test(NAME demo
@@ -41,7 +44,8 @@ add_test(NAME sim_data_fresh
 set_tests_properties(sim_data_fresh PROPERTIES LABELS "sim;examples")
 articulate_example(search_image search_image.cpp)
 
-# track_depth on degenerate and broken sequences (issue 8's robustness list).
+# track_depth on degenerate and broken sequences (a 1x1 frame, a camera.txt that disagrees
+# with the frames, noise, saturation...): a clear message or "no pose" rows, never a crash.
 add_test(NAME track_depth_robustness
          COMMAND ${CMAKE_COMMAND} -DTRACK=$<TARGET_FILE:track_depth>
                  -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/track-depth-robustness
