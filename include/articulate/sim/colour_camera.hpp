@@ -43,10 +43,15 @@ struct appearance {
 
 /// The light of one frame.
 struct illumination {
-  double gain = 1.0;                                       ///< overall brightness
-  double ambient = 0.35;                                   ///< ambient fraction
-  Eigen::Vector3d direction{0.4, 0.6, 0.7};                ///< light travel direction (camera frame)
-  Eigen::Vector3d tint{1.0, 0.97, 0.92};                   ///< light colour
+  /// Overall brightness factor: default 1, range [0, inf).
+  double gain = 1.0;
+  /// Ambient share of the light (the rest is Lambertian): default 0.35, range [0, 1].
+  double ambient = 0.35;
+  /// Direction the light travels, camera frame (any length): default from above, behind
+  /// and left of the camera; finite and non-zero.
+  Eigen::Vector3d direction{0.4, 0.6, 0.7};
+  /// Light colour, linear RGB factors: default a slightly warm white.
+  Eigen::Vector3d tint{1.0, 0.97, 0.92};
 };
 
 struct colour_options {
