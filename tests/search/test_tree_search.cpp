@@ -1,7 +1,7 @@
 // Bottom-up top-M search (sec. 4.5) against exhaustive enumeration on tiny trees.
 #include <articulate/core/random.hpp>
 #include <articulate/search/tree_search.hpp>
-#include <articulate/search/tree_search_tables.hpp>
+#include <articulate/search/detail/tree_search_tables.hpp>
 
 #include "test_support.hpp"
 

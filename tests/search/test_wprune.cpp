@@ -1,7 +1,7 @@
 // wprune (Fig. 4.2) against a literal transcription of the pseudo-code.
 #include <articulate/core/random.hpp>
-#include <articulate/search/offset_wprune.hpp>
-#include <articulate/search/tree_search_tables.hpp>
+#include <articulate/search/detail/offset_wprune.hpp>
+#include <articulate/search/detail/tree_search_tables.hpp>
 #include <articulate/search/wprune.hpp>
 
 #include "test_support.hpp"
