@@ -5,9 +5,8 @@
 // partial fuses its child over the whole relative-location set R). Neighbouring offsets'
 // rectangles mostly overlap, so sum(t) = sum(b) + sum(t \ b) - sum(b \ t) for a base
 // template b summed before; the two differences are exact in the fixed-point prefix sums
-// (limb_rectangle.hpp) and take fewer runs than t. For the hands of the Fig. 4.3 model
-// (192 offsets, width 20) a rectangle is 44 runs on average, and with the plan 27.3
-// (a difference's runs plus one for loading its base's sums).
+// (row_prefix_sums.hpp) and take fewer runs than t (a difference costs its runs plus one
+// for loading its base's sums).
 //
 // The bases form a tree: a virtual root (summing a template from scratch costs its own
 // runs) and an edge between two templates costing their difference's runs, which is
@@ -117,8 +116,7 @@ inline index_t difference_runs(const axis_intervals& t, const axis_intervals& b)
 
 /// How many nearest templates (by the distance between bounding-box edges) plan_limb_sums
 /// tries as bases of each: far ones differ in more runs than a template has, and trying all
-/// makes the plan quadratic in the number of offsets. For the 192 hand offsets this takes
-/// 1.6 ms instead of 4.8, for 0.6 % more runs.
+/// makes the plan quadratic in the number of offsets.
 inline constexpr std::size_t plan_neighbours = 24;
 
 /// A cheap plan for summing every template of `ts` (see the header comment): the minimum

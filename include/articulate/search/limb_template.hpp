@@ -1,7 +1,7 @@
 #pragma once
 // The fixed-width limb rectangle Rect(x^i, x^j, w^ij) of thesis Fig. 4.1c rasterised into
 // runs of pixels, relative to the parent joint's pixel: what the search's part costs sum
-// (limb_rectangle.hpp) and P_limb counts (sec. 4.7.2).
+// (row_prefix_sums.hpp) and P_limb counts (sec. 4.7.2).
 //
 // Design: a limb rectangle is rotated, so an axis-aligned integral image cannot sum it
 // with four look-ups. We rasterise it into one horizontal span per image row (the pixels

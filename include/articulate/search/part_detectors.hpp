@@ -9,14 +9,14 @@
 //  - limb_occupancy, P_limb of sec. 4.7.2: the fraction of the limb rectangle covered by
 //    a frame-difference mask (eq. 4.10).
 // All use the exact span rasteriser of limb_template.hpp with the prefix sums of
-// limb_rectangle.hpp.
+// row_prefix_sums.hpp.
 
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/error.hpp>
 #include <articulate/core/image.hpp>
 #include <articulate/core/simd_dispatch.hpp>
 #include <articulate/imgproc/integral_image.hpp>
-#include <articulate/search/limb_rectangle.hpp>
+#include <articulate/search/row_prefix_sums.hpp>
 
 #include <algorithm>
 #include <array>

@@ -7,7 +7,7 @@
 #include <articulate/core/error.hpp>
 #include <articulate/core/image.hpp>
 #include <articulate/search/joint_tree.hpp>
-#include <articulate/search/limb_rectangle.hpp>
+#include <articulate/search/row_prefix_sums.hpp>
 #include <articulate/search/location_sets.hpp>
 
 #include <cmath>
