@@ -1,24 +1,31 @@
-# The tracker on the twelve real Kinect frames (640x480, not bundled: the data of
-# ../shared/data/kinect-depth-frames), frame by frame and as a sequence, over several
-# seeds, scored against reference poses (examples/data/kinect_frames_reference.csv).
-#   cmake -DBUILD=build/release [-DKINECT=../shared/data/kinect-depth-frames] [-DSEEDS="1;2;3"]
-#         [-DROW_STEP=K] [-DREINIT_RATIO=R] [-DJUMP_FRAMES=N] [-DTHREADS=N] -P examples/evaluate_kinect.cmake
-# The frames have no annotations. The references are, per joint, the median over seeds
-# 1-12 of the frame-by-frame fits of an earlier version, every one of which looked right
-# on the overlays, with one joint placed by hand: frame 8's left shoulder, under an arm
-# raised high, where the fits disagreed by 70 px, is set midway. A frame succeeds when
-# every joint lies within sec. 7.4.1's 15 px at 176 wide (54.5 px at 640), which at
-# 1.3 m is about 12 cm. SEEDS defaults to 1-12. Writes BUILD/evaluation-kinect/
-# (kinect.txt: the evaluate table, one category per way of running; kinect-frames.csv:
-# every frame's errors) and prints the table and the frames that failed.
+# The tracker on the twelve real Kinect v1 frames bundled in examples/data/kinect_real
+# (640x480, Skeltrack's test data, LGPL-3.0), frame by frame and as a sequence, over
+# several seeds, scored against the joints annotated by hand in that folder's joints.csv
+# (how they were placed: its README.md; placed without looking at any tracker output).
+#   cmake -DBUILD=build/release [-DKINECT=examples/data/kinect_real] [-DTRUTH=KINECT/joints.csv]
+#         [-DSEEDS="1;2;3"] [-DROW_STEP=K] [-DREINIT_RATIO=R] [-DJUMP_FRAMES=N] [-DTHREADS=N]
+#         -P examples/evaluate_kinect.cmake
+# KINECT is a sequence folder (camera.txt, depth/NNNNNN.pgm); TRUTH, the poses to score
+# against, defaults to KINECT/joints.csv. A frame succeeds when every joint lies within
+# sec. 7.4.1's 15 px at 176 wide (54.5 px at 640), about 12 cm at 1.3 m. SEEDS defaults
+# to 1-12. Writes BUILD/evaluation-kinect/ (kinect.txt: the evaluate table, one category
+# per way of running; kinect-frames.csv: every frame's errors) and prints the table and
+# the frames that failed.
 include(${CMAKE_CURRENT_LIST_DIR}/common/evaluation_args.cmake)
 articulate_require_build()
 if(NOT KINECT)
-  set(KINECT ${CMAKE_CURRENT_LIST_DIR}/../../shared/data/kinect-depth-frames)
+  set(KINECT ${CMAKE_CURRENT_LIST_DIR}/data/kinect_real)
 endif()
 get_filename_component(KINECT ${KINECT} ABSOLUTE)
 if(NOT EXISTS ${KINECT}/camera.txt)
   message(FATAL_ERROR "KINECT must be the folder of the Kinect frames (camera.txt, depth/), got '${KINECT}'")
+endif()
+if(NOT TRUTH)
+  set(TRUTH ${KINECT}/joints.csv)
+endif()
+get_filename_component(TRUTH ${TRUTH} ABSOLUTE)
+if(NOT EXISTS ${TRUTH})
+  message(FATAL_ERROR "TRUTH must be a joints.csv of the Kinect frames (default KINECT/joints.csv), got '${TRUTH}'")
 endif()
 if(NOT SEEDS)
   set(SEEDS 1 2 3 4 5 6 7 8 9 10 11 12)
@@ -33,7 +40,6 @@ foreach(value IN LISTS SEEDS THREADS)
 endforeach()
 articulate_tracker_args(tracker_args)
 list(APPEND tracker_args --threads ${THREADS})
-set(reference ${CMAKE_CURRENT_LIST_DIR}/data/kinect_frames_reference.csv)
 set(OUT ${BUILD}/evaluation-kinect)
 file(MAKE_DIRECTORY ${OUT})
 set(list_file ${OUT}/kinect-list.txt)
@@ -50,7 +56,7 @@ foreach(mode frame-by-frame sequence)
     if(NOT rc EQUAL 0)
       message(FATAL_ERROR "track_depth ${mode} seed ${seed}: ${log}")
     endif()
-    file(APPEND ${list_file} "truth=${reference} estimate=${estimate} camera=${KINECT}/camera.txt category=${mode}\n")
+    file(APPEND ${list_file} "truth=${TRUTH} estimate=${estimate} camera=${KINECT}/camera.txt category=${mode}\n")
   endforeach()
 endforeach()
 execute_process(COMMAND ${BUILD}/examples/evaluate --list ${list_file} --frames-csv ${OUT}/kinect-frames.csv
@@ -74,4 +80,4 @@ foreach(row IN LISTS rows)
   endif()
 endforeach()
 list(JOIN failed "\n  " failed_text)
-message("== Kinect frames against ${reference}\n${categories}frames failed:\n  ${failed_text}")
+message("== Kinect frames against ${TRUTH}\n${categories}frames failed:\n  ${failed_text}")

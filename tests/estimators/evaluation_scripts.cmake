@@ -4,7 +4,9 @@
 file(REMOVE_RECURSE ${SCRATCH})
 file(MAKE_DIRECTORY ${SCRATCH}/empty ${SCRATCH}/no_build ${SCRATCH}/labels_only)
 file(WRITE ${SCRATCH}/labels_only/actionLabel.txt "s01_e01\nwaveHands: 10 20\n")
-file(WRITE ${SCRATCH}/kinect/camera.txt "")  # passes the folder check, never read
+file(WRITE ${SCRATCH}/kinect/camera.txt "")  # with joints.csv passes the folder checks, never read
+file(WRITE ${SCRATCH}/kinect/joints.csv "")
+file(WRITE ${SCRATCH}/kinect_no_truth/camera.txt "")
 
 # fails(text script args...): cmake -P script with the args exits non-zero saying text.
 function(fails text script)
@@ -24,6 +26,8 @@ if(EXISTS ${BUILD}/evaluation-empty)
 endif()
 fails("BUILD must be a build folder" evaluate_kinect.cmake -DBUILD=${SCRATCH}/no_build)
 fails("KINECT must be the folder of the Kinect frames" evaluate_kinect.cmake -DBUILD=${BUILD} -DKINECT=${SCRATCH}/empty)
+fails("TRUTH must be a joints.csv" evaluate_kinect.cmake -DBUILD=${BUILD} -DKINECT=${SCRATCH}/kinect_no_truth)
+fails("TRUTH must be a joints.csv" evaluate_kinect.cmake -DBUILD=${BUILD} -DKINECT=${SCRATCH}/kinect -DTRUTH=${SCRATCH}/kinect/none.csv)
 fails("SEEDS must be whole numbers" evaluate_kinect.cmake -DBUILD=${BUILD} -DKINECT=${SCRATCH}/kinect -DSEEDS=one)
 fails("BUILD must be a build folder" make_real_motions.cmake -DBUILD=${SCRATCH}/no_build -DUTKINECT=${SCRATCH}/labels_only)
 fails("UTKINECT must be" make_real_motions.cmake -DBUILD=${BUILD} -DUTKINECT=${SCRATCH}/empty)
