@@ -4,10 +4,12 @@
 #include <articulate/body/upper_body.hpp>
 #include <articulate/core/random.hpp>
 #include <articulate/estimators/range_moves.hpp>
+#include <articulate/stochastic/schedule.hpp>
 #include <articulate/detect/depth_features.hpp>
 
 #include "test_support.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -30,7 +32,8 @@ TEST_CASE("swing_limb rotates a forearm about its elbow or an arm about its shou
   pose.hand_l = pose.elbow_l + Eigen::Vector3d(0.05, 0.2, -0.15);
   const Eigen::VectorXd x = Eigen::VectorXd(to_parameters(pose));
   const range_swing_limb move;
-  const parameter_group left{"left_arm", range_of(elbow_l, 6)}, torso{"head_torso", range_of(0, 13)};
+  const parameter_group left = make_parameter_group(left_arm);
+  const parameter_group torso = make_parameter_group(head_torso);
   random_engine g(21);
   int flipped = 0, forearm_only = 0, whole_arm = 0;
   for (int k = 0; k < 4000; ++k) {
@@ -104,7 +107,8 @@ TEST_CASE("snap_to_depth puts a joint its section's depth behind the surface und
   const body_shape shape;  // torso 0.32 wide, 0.20 deep; forearm 0.08
   data->shape = shape;
   const range_snap_to_depth move{data};
-  const parameter_group torso{"head_torso", range_of(0, 13)}, left{"left_arm", range_of(elbow_l, 6)};
+  const parameter_group torso = make_parameter_group(head_torso);
+  const parameter_group left = make_parameter_group(left_arm);
   random_engine g(5);
   for (const double phi : {0.0, std::numbers::pi / 2}) {
     upper_body_pose pose = neutral_pose(shape, 2.4);
@@ -169,4 +173,28 @@ TEST_CASE("elbow_between: the model's lengths from shoulder and hand, on the cir
   const Eigen::Vector3d e_up = detail::elbow_between(shoulder, up, s, 0.7);
   CHECK((e_up - shoulder).norm() == doctest::Approx(s.upper_arm_length));
   CHECK((e_up - up).norm() == doctest::Approx(s.forearm_length));
+}
+
+TEST_CASE("the schedule's groups come from body_blocks and partition the body vector") {
+  using namespace body_blocks;
+  const parameter_group groups[] = {make_parameter_group(head_torso),
+                                    make_parameter_group(left_arm),
+                                    make_parameter_group(right_arm)};
+  CHECK(groups[0].name == "head_torso");
+  CHECK(groups[1].name == "left_arm");
+  CHECK(groups[2].name == "right_arm");
+  CHECK(groups[0].parameters == range_of(lower_neck, elbow_l));  // lower neck to shoulder line
+  CHECK(groups[1].parameters == range_of(elbow_l, 6));           // left elbow and hand
+  CHECK(groups[2].parameters == range_of(elbow_r, 6));           // right elbow and hand
+  std::vector<int> seen(static_cast<std::size_t>(parameter_count), 0);
+  for (const auto& g : groups)
+    for (const index_t i : g.parameters) ++seen[static_cast<std::size_t>(i)];
+  for (const int n : seen) CHECK(n == 1);
+  // The default move set names the groups the tracker's schedule has.
+  const mh_schedule schedule = range_tracker_schedule(groups[0], groups[1], groups[2]);
+  for (const auto& name : range_default_moves::arm_groups()) {
+    CAPTURE(name);
+    CHECK(std::any_of(schedule.groups.begin(), schedule.groups.end(),
+                      [&](const parameter_group& g) { return g.name == name; }));
+  }
 }

@@ -1,26 +1,33 @@
 #pragma once
-// The Markov-chain dynamics of the range tracker (sec. 7.3.4, Fig. 7.8) as MH moves on
-// the 25-parameter body vector of body/upper_body.hpp. Each move changes only the
-// parameters of the schedule step's group (move_context::group) and reports them.
+// The Markov-chain dynamics of the range tracker (sec. 7.3.4, Fig. 7.8): MH moves on the
+// 25-number body vector of body/upper_body.hpp, the layout of that vector (body_blocks),
+// and the default move set.
 //
-//   random walk       one joint (or the shoulder line) of the group, Gaussian; symmetric.
-//   snap to previous  one block set to the previous frame's value plus Gaussian noise: an
-//                     independence proposal, so its Hastings term is exact.
+// Contract of every move: it changes only parameters of the schedule step's group
+// (move_context::group; all of them when the group is null), reports each one it changed
+// in proposal::changed, and returns log q(x | x') - log q(x' | x) in log_hastings.
+//
+//   random walk       one joint (or the shoulder line) of the group, Gaussian; symmetric,
+//                     log q-ratio 0.
+//   snap to previous  one joint set to the previous frame's value plus Gaussian noise: an
+//                     independence proposal, whose log q-ratio is exact.
 //   snap to head      the top of the head onto a head candidate, the lower neck at random
-//                     below it, the torso straight under the head, plus noise.
+//                     below it, the torso straight under the head, plus noise (Fig. 7.8a).
 //   snap to forearm   a hand onto a forearm candidate (depth: the pixel's, a window
 //                     average, or the previous one), the elbow kept or from the candidate,
 //                     or one of the variants (hand/elbow swapped, elbow straight behind the
-//                     hand, elbow at the hand-shoulder midpoint, and ours: the elbow by
-//                     two-link inverse kinematics at the model's lengths), plus noise.
+//                     hand, elbow at the hand-shoulder midpoint, and, not in the thesis, the
+//                     elbow by two-link inverse kinematics at the model's lengths), plus
+//                     noise (Fig. 7.8b).
 //   snap to depth     one joint's depth set to the depth under it or a window average (the
-//                     top of the head also to the lower neck's depth).
+//                     top of the head also to the lower neck's depth) (Fig. 7.8c).
+//   swing limb        not in the thesis: a forearm or a whole arm rotated rigidly;
+//                     symmetric, log q-ratio 0.
 //
-// Hastings terms: the random walk (0) and snap to previous are exact. The other snaps
-// jump to data-driven points from any state, and the reverse jump has no density under
-// the same move, so they are deterministic-jump moves reported with log q-ratio 0: the
-// chain then optimises rather than samples, which is how Fig. 7.2 uses it (the best state
-// seen is the answer). This is the approximation the thesis makes too.
+// The snaps to head, forearm and depth jump to data-driven points from any state, and
+// the reverse jump has no density under the same move: they report log q-ratio 0, so the
+// chain optimises rather than samples. The tracker keeps the best state seen (Fig. 7.2),
+// which is the thesis's use of these moves.
 
 #include <articulate/body/upper_body.hpp>
 #include <articulate/core/camera.hpp>
@@ -37,27 +44,75 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <memory>
 #include <numbers>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
 namespace articulate {
 
-/// Parameter blocks of the body vector (offset, size) in the layout of upper_body.hpp.
+/// The layout of the 25-number body vector (to_parameters, body/upper_body.hpp): the
+/// offset of each block, and the schedule's parameter groups (sec. 7.3.5). The tracker's
+/// groups and the moves' group tests are all derived from these constants.
 namespace body_blocks {
+/// Offsets of the 3-vectors (metres, camera frame; the head and pelvis relative to the
+/// lower neck) and of the 4-number shoulder line (sec. 7.2).
 inline constexpr index_t lower_neck = 0, head_offset = 3, pelvis_offset = 6, shoulders = 9;
 inline constexpr index_t elbow_l = 13, hand_l = 16, elbow_r = 19, hand_r = 22;
+/// Length of the vector.
+inline constexpr index_t parameter_count = 25;
+
+/// A schedule group: the parameters [first, first + count) under a name the schedule and
+/// the moves refer to.
+struct group {
+  const char* name;
+  index_t first;
+  index_t count;
+};
+/// Head, torso and shoulders (sec. 7.3.5's first group).
+inline constexpr group head_torso{"head_torso", lower_neck, elbow_l - lower_neck};
+/// The subject's left elbow and hand.
+inline constexpr group left_arm{"left_arm", elbow_l, elbow_r - elbow_l};
+/// The subject's right elbow and hand.
+inline constexpr group right_arm{"right_arm", elbow_r, parameter_count - elbow_r};
+/// The union of the two arm groups, which range_tracker_schedule (stochastic/schedule.hpp)
+/// adds under this name.
+inline constexpr const char* both_arms = "both_arms";
+
+static_assert(static_cast<std::size_t>(parameter_count) == upper_body_parameter_count);
+static_assert(shoulders + 4 == elbow_l && hand_l + 3 == elbow_r && hand_r + 3 == parameter_count);
+static_assert(head_torso.count + left_arm.count + right_arm.count == parameter_count);
 }  // namespace body_blocks
 
+/// The schedule's parameter_group for one of body_blocks' groups.
+[[nodiscard]] inline parameter_group make_parameter_group(const body_blocks::group& g) {
+  parameter_group out{g.name, {}};
+  out.parameters.reserve(static_cast<std::size_t>(g.count));
+  for (index_t i = g.first; i < g.first + g.count; ++i) out.parameters.push_back(i);
+  return out;
+}
+
+/// The step sizes of the moves (sec. 7.3.4 gives none). Sigmas are standard deviations of
+/// the Gaussian noise; all must be > 0 (validate()).
 struct range_move_options {
-  double position_sigma = 0.015;  ///< metres, image-plane directions (x, y)
-  double depth_sigma = 0.03;      ///< metres, along the optical axis (noisier, sec. 7.2)
-  double angle_sigma = 0.05;      ///< radians, shoulder line
-  double length_sigma = 0.01;     ///< metres, shoulder separation and drop
-  double snap_sigma = 0.01;       ///< metres, noise added after a snap
-  int depth_window = 2;           ///< half-size of the depth-average window, pixels (at 176 wide)
+  /// Random walk in the image-plane directions (x, y). Metres, default 0.015.
+  double position_sigma = 0.015;
+  /// Random walk along the optical axis. Metres, default 0.03: depth is noisier than
+  /// the image position (sec. 7.2).
+  double depth_sigma = 0.03;
+  /// Random walk of the shoulder line's two angles. Radians, default 0.05.
+  double angle_sigma = 0.05;
+  /// Random walk of the shoulder separation and drop. Metres, default 0.01.
+  double length_sigma = 0.01;
+  /// Noise added after a snap (and the snap to previous pose's sigma). Metres, default
+  /// 0.01: a snap lands near, not on, the data point.
+  double snap_sigma = 0.01;
+  /// Half size of the window a snap averages depth over. Pixels at 176 columns, scaled
+  /// with the frame's width; default 2, range [0, 32].
+  int depth_window = 2;
 
   void validate(std::string_view where) const {
     require_positive(position_sigma, where, "moves.position_sigma");
@@ -69,15 +124,15 @@ struct range_move_options {
   }
 };
 
-/// What the data-driven moves read: the frame's measurements, candidates, the previous
-/// frame's pose and the subject's shape. Shared (read-only) by all moves of a frame.
+/// What the data-driven moves read, filled by the tracker once per frame and shared
+/// read-only by every move and chain of the frame.
 struct range_move_data {
-  const depth_features* features = nullptr;
-  std::vector<head_candidate> heads;
-  std::vector<forearm_candidate> forearms;
-  Eigen::VectorXd previous;  ///< the previous frame's pose (empty: none)
-  body_shape shape;
-  range_move_options options;
+  const depth_features* features = nullptr;  ///< the frame's foreground and depths; never null
+  std::vector<head_candidate> heads;         ///< head candidates, best first (sec. 7.3.3.1)
+  std::vector<forearm_candidate> forearms;   ///< forearm candidates (sec. 7.3.3.2)
+  Eigen::VectorXd previous;                  ///< the previous frame's body vector; empty: none
+  body_shape shape;                          ///< the subject's model
+  range_move_options options;                ///< the step sizes
 };
 
 namespace detail {
@@ -173,8 +228,9 @@ inline Eigen::Vector3d elbow_between(const Eigen::Vector3d& shoulder, const Eige
 
 }  // namespace detail
 
-/// Random walk on one joint (or the shoulder line) of the active group. Choosing the
-/// block with state-independent probabilities keeps the move symmetric.
+/// Random walk (sec. 7.3.4): one joint or the shoulder line of the active group, chosen
+/// uniformly, plus Gaussian noise of range_move_options' sigmas. The choice does not
+/// depend on the state, so the move is symmetric: log q-ratio 0.
 struct range_random_walk {
   std::shared_ptr<const range_move_data> data;
   template <bit_engine G>
@@ -197,9 +253,10 @@ struct range_random_walk {
   }
 };
 
-/// Snap to previous pose: one block of the group takes its previous-frame value plus
-/// N(0, sigma^2). Independence proposal on that block:
-///   log q(x|x') - log q(x'|x) = (|x'_b - prev_b|^2 - |x_b - prev_b|^2) / (2 sigma^2).
+/// Snap to previous pose (sec. 7.3.4): one joint b of the group takes its previous-frame
+/// value plus N(0, snap_sigma^2) per coordinate. An independence proposal on that joint:
+///   log q(x|x') - log q(x'|x) = (|x'_b - prev_b|^2 - |x_b - prev_b|^2) / (2 snap_sigma^2).
+/// No change when there is no previous pose.
 struct range_snap_to_previous {
   std::shared_ptr<const range_move_data> data;
   template <bit_engine G>
@@ -221,8 +278,9 @@ struct range_snap_to_previous {
   }
 };
 
-/// Snap to head (Fig. 7.8a): top of the head onto a candidate; runs in groups that hold
-/// the head and torso.
+/// Snap to head (sec. 7.3.4, Fig. 7.8a): the top of the head onto a head candidate chosen
+/// uniformly, the lower neck at random below it, the torso under the head; changes the
+/// lower neck, head and pelvis blocks. Only in a group holding the lower neck.
 struct range_snap_to_head {
   std::shared_ptr<const range_move_data> data;
   template <bit_engine G>
@@ -247,12 +305,14 @@ struct range_snap_to_head {
     const double torso_length = x.segment<3>(pelvis_offset).norm() > 0 ? x.segment<3>(pelvis_offset).norm() : s.torso_length;
     const Eigen::Vector3d torso_dir(0.05 * normal(engine), 1.0, 0.05 * normal(engine));
     p.state.segment<3>(pelvis_offset) = torso_length * torso_dir.normalized();
-    for (index_t i = 0; i < 9; ++i) p.changed.add(i);
+    for (index_t i = lower_neck; i < shoulders; ++i) p.changed.add(i);
     return p;
   }
 };
 
-/// Snap to forearm (Fig. 7.8b) with its variants; runs in arm groups.
+/// Snap to forearm (sec. 7.3.4, Fig. 7.8b) and its variants: one hand and its elbow onto
+/// a forearm candidate chosen uniformly, the arm being the group's (the nearer shoulder's
+/// when the group holds both). Only in a group holding a hand.
 struct range_snap_to_forearm {
   std::shared_ptr<const range_move_data> data;
   template <bit_engine G>
@@ -310,7 +370,9 @@ struct range_snap_to_forearm {
   }
 };
 
-/// Snap to depth (Fig. 7.8c): one joint's depth from the image under it.
+/// Snap to depth (sec. 7.3.4, Fig. 7.8c): one joint's depth from the image under it (a
+/// nearby pixel or a window average, plus the limb's radius: the surface is nearer than
+/// the axis), or the top of the head to the lower neck's depth.
 struct range_snap_to_depth {
   std::shared_ptr<const range_move_data> data;
   template <bit_engine G>
@@ -353,13 +415,12 @@ struct range_snap_to_depth {
   }
 };
 
-/// Swing a limb (not in the thesis; our addition): rotate one forearm about its elbow, or
-/// one whole arm (elbow and hand) about its shoulder, by an angle uniform in [-pi, pi]
-/// about a uniformly random axis. Lengths are kept. It lets the chain leave the local
-/// optimum of a forearm folded back onto its upper arm, which the 1.5 cm random walk
-/// cannot unfold and the snaps miss when no hand is detected (a hand hanging against the
-/// hip, or next to furniture). The limb is chosen with state-independent probabilities
-/// and a rotation is as likely as its inverse, so the move is symmetric: log q-ratio 0.
+/// Swing a limb (not in the thesis): one forearm rotated about its elbow, or one whole
+/// arm (elbow and hand) about its shoulder, by an angle uniform in [-pi, pi] about a
+/// uniformly random axis; lengths are kept. Reason: a forearm folded back onto its upper
+/// arm is a local optimum that neither the random walk nor, without a hand candidate,
+/// the snaps can leave. The limb is chosen with state-independent probabilities and a
+/// rotation is as likely as its inverse: symmetric, log q-ratio 0.
 struct range_swing_limb {
   template <bit_engine G>
   proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx, G& engine) const {
@@ -390,23 +451,30 @@ struct range_swing_limb {
   }
 };
 
-/// Relative probabilities of the moves of sec. 7.3.4 (the thesis gives none), plus the
-/// limb swing (ours).
+/// Relative probabilities of the moves (sec. 7.3.4 gives none), normalised over the
+/// moves present in the step's group. Each must be finite and >= 0, random_walk > 0
+/// (range_tracker_options::validate()); 0 leaves a move out.
 struct range_move_probabilities {
-  double random_walk = 0.5;
-  double snap_to_previous = 0.1;
-  double snap_to_head = 0.1;
-  double snap_to_forearm = 0.2;
-  double snap_to_depth = 0.1;
-  double swing_limb = 0.1;
+  double random_walk = 0.5;       ///< default 0.5; > 0: every group and frame has a move
+  double snap_to_previous = 0.1;  ///< default 0.1
+  double snap_to_head = 0.1;      ///< default 0.1
+  double snap_to_forearm = 0.2;   ///< default 0.2
+  double snap_to_depth = 0.1;     ///< default 0.1
+  double swing_limb = 0.1;        ///< default 0.1 (not in the thesis)
 };
 
-/// The default move set of the range tracker: the five moves of sec. 7.3.4 with the
-/// given probabilities. A move whose data is missing this frame (no previous pose, no
-/// head or forearm candidate) is left out. Snap to head runs only in the head/torso
-/// group, snap to forearm only in the arm groups.
+/// The default move policy (range_move_policy): the moves above with `probabilities`.
+/// A move whose data is missing in a frame (no previous pose, no head or forearm
+/// candidate) is left out of it. Snap to head runs only in the head_torso group, snap to
+/// forearm and swing limb only in the arm groups. The tracker builds it from
+/// range_tracker_options::move_probabilities (range_tracker_policies.hpp).
 struct range_default_moves {
   range_move_probabilities probabilities;
+
+  /// The groups the arm moves run in.
+  [[nodiscard]] static std::vector<std::string> arm_groups() {
+    return {body_blocks::left_arm.name, body_blocks::right_arm.name, body_blocks::both_arms};
+  }
 
   template <class Mixture>
   void add_moves(Mixture& moves, const std::shared_ptr<const range_move_data>& data) const {
@@ -415,13 +483,14 @@ struct range_default_moves {
     if (pr.snap_to_previous > 0 && data->previous.size() > 0)
       moves.add("snap_to_previous", pr.snap_to_previous, range_snap_to_previous{data});
     if (pr.snap_to_head > 0 && !data->heads.empty())
-      moves.add("snap_to_head", pr.snap_to_head, range_snap_to_head{data}, {"head_torso"});
+      moves.add("snap_to_head", pr.snap_to_head, range_snap_to_head{data},
+                {body_blocks::head_torso.name});
     if (pr.snap_to_forearm > 0 && !data->forearms.empty())
       moves.add("snap_to_forearm", pr.snap_to_forearm, range_snap_to_forearm{data},
-                {"left_arm", "right_arm", "both_arms"});
+                arm_groups());
     if (pr.snap_to_depth > 0) moves.add("snap_to_depth", pr.snap_to_depth, range_snap_to_depth{data});
     if (pr.swing_limb > 0)
-      moves.add("swing_limb", pr.swing_limb, range_swing_limb{}, {"left_arm", "right_arm", "both_arms"});
+      moves.add("swing_limb", pr.swing_limb, range_swing_limb{}, arm_groups());
   }
 };
 
