@@ -47,19 +47,20 @@ void track_frames(benchmark::State& state, unsigned threads, index_t row_step) {
   if (row_step > 0) o.likelihood_row_step = row_step;
   o.chains = threads;
   o.iteration_scale = 1.0 / static_cast<double>(threads);
-  range_tracker<cylinder_renderer, thread_execution> tracker(s.camera, o, thread_execution{threads});
+  range_tracker<> tracker(s.camera, o);
+  const thread_execution exec{threads};
   // The initialisation frame (3x iterations, 4 chains) is not a tracked frame: run it
   // before timing, so every timed frame is tracked from the previous pose.
-  (void)tracker.track(image_view<const float>(s.frames[0]));
+  (void)tracker.track(image_view<const float>(s.frames[0]), exec);
   // Then a second's worth of tracked frames untimed: a tracker runs for minutes, and the
   // first benchmark of a run otherwise pays for the machine's warm-up (it read 3-6 % under
   // the same configuration measured later in the run).
   std::size_t frame = 1;
   for (int warm = 0; warm < 100; ++warm, frame = (frame + 1) % s.frames.size())
-    (void)tracker.track(image_view<const float>(s.frames[frame]));
+    (void)tracker.track(image_view<const float>(s.frames[frame]), exec);
   double detect = 0, mcmc = 0, other = 0, evaluations = 0, pixels = 0;
   for (auto _ : state) {
-    const range_frame_result r = tracker.track(image_view<const float>(s.frames[frame]));
+    const range_frame_result r = tracker.track(image_view<const float>(s.frames[frame]), exec);
     benchmark::DoNotOptimize(r.energy);
     detect += r.timing.detect_ms;
     mcmc += r.timing.mcmc_ms;

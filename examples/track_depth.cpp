@@ -152,7 +152,8 @@ int main(int argc, char** argv) try {
   const long long jump_frames = cli.get_int("jump-frames", static_cast<long long>(options.reinitialise_after_jump));
   if (jump_frames < 0 || jump_frames > 1000000) throw std::runtime_error("--jump-frames must be between 0 and 1000000");
   options.reinitialise_after_jump = static_cast<std::size_t>(jump_frames);
-  range_tracker<cylinder_renderer, thread_execution> ddmcmc(camera, options, thread_execution{static_cast<unsigned>(threads)});
+  range_tracker<> ddmcmc(camera, options);
+  const thread_execution chains_exec{static_cast<unsigned>(threads)};
   icp_tracker_options icp_options;
   icp_options.shape = shape;
   icp_tracker icp(camera, icp_options);
@@ -173,7 +174,7 @@ int main(int argc, char** argv) try {
     std::string detail;
     if (method == "ddmcmc") {
       if (frame_by_frame) ddmcmc.reset();  // no previous pose: every frame is an initialisation
-      const range_frame_result r = ddmcmc.track(image_view<const float>(depth));
+      const range_frame_result r = ddmcmc.track(image_view<const float>(depth), chains_exec);
       if (r.status == range_status::tracking) joints = r.joints();
       detail = "detect " + std::to_string(r.timing.detect_ms) + " ms, mcmc " + std::to_string(r.timing.mcmc_ms) + " ms" +
                (r.reinitialised() ? std::string(", initialised afresh too (") + reason_text(r.reason) +

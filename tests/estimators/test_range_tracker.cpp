@@ -16,6 +16,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 using namespace articulate;
@@ -274,8 +275,10 @@ TEST_CASE("a tracked pose with a log prior under reinitialise_log_prior initiali
   for (const double value : {-100.0, -10.0}) {
     for (const double floor : {-50.0, -std::numeric_limits<double>::infinity()}) {
       o.reinitialise_log_prior = floor;
-      range_tracker<cylinder_renderer, sequential_execution, constant_prior> tracker(
-          s.camera, o, sequential_execution{}, cylinder_renderer{}, constant_prior{value});
+      // A policy with run-time state is given built; the other policies are built from o.
+      using constant_policies = range_tracker_policies<>::with_prior<constant_prior>;
+      range_tracker<constant_policies> tracker(s.camera, o,
+                                               constant_policies::from(o, constant_prior{value}));
       INFO("prior ", value, " floor ", floor);
       for (std::size_t f = 0; f < 3; ++f) {
         const range_frame_result r = tracker.track(image_view<const float>(s.frames[f]));
@@ -389,11 +392,11 @@ TEST_CASE("same seed, same poses; 1 and 2 threads of chains give the same poses"
   range_tracker_options o;
   o.iteration_scale = 0.25;
   o.chains = 2;
-  range_tracker<> a(s.camera, o);
-  range_tracker<cylinder_renderer, thread_execution> b(s.camera, o, thread_execution{2});
+  range_tracker<> a(s.camera, o), b(s.camera, o);
   for (int f = 0; f < 3; ++f) {
-    const auto ra = a.track(image_view<const float>(s.frames[static_cast<std::size_t>(f)]));
-    const auto rb = b.track(image_view<const float>(s.frames[static_cast<std::size_t>(f)]));
+    const image_view<const float> frame(s.frames[static_cast<std::size_t>(f)]);
+    const auto ra = a.track(frame);  // sequential_execution
+    const auto rb = b.track(frame, thread_execution{2});
     REQUIRE(ra.status == range_status::tracking);
     CHECK(to_parameters(ra.pose) == to_parameters(rb.pose));
     CHECK(ra.energy == rb.energy);
@@ -557,7 +560,7 @@ TEST_CASE("the prior is a policy: a flat prior lets impossible poses through, th
   const sequence s = load("SAPr_slow_A");
   range_tracker_options o;
   o.iteration_scale = 0.1;
-  range_tracker<cylinder_renderer, sequential_execution, flat_pose_prior> flat(s.camera, o);
+  range_tracker<range_tracker_policies<>::with_prior<flat_pose_prior>> flat(s.camera, o);
   const range_frame_result r = flat.track(image_view<const float>(s.frames[0]));
   REQUIRE(r.status == range_status::tracking);
   CHECK(to_parameters(r.pose).allFinite());
@@ -575,10 +578,12 @@ TEST_CASE("the prior is a policy: a flat prior lets impossible poses through, th
 }
 
 namespace {
-// A likelihood policy that forwards to the default and counts its frames.
+// A likelihood policy that forwards to the default, built from the same options, and
+// counts its frames.
 struct counting_likelihood {
   std::shared_ptr<int> frames = std::make_shared<int>(0);
   range_likelihood_default inner;
+  explicit counting_likelihood(const range_tracker_options& o) : inner(o) {}
   range_likelihood operator()(image_view<const float> depth, const pinhole_camera& c, double max_depth,
                               index_t row_step) const {
     ++*frames;
@@ -600,15 +605,18 @@ struct silhouette_only {
   [[nodiscard]] index_t height() const { return inner.height(); }
 };
 struct silhouette_policy {
+  range_likelihood_default inner;
+  explicit silhouette_policy(const range_tracker_options& o) : inner(o) {}
   silhouette_only operator()(image_view<const float> depth, const pinhole_camera& c, double max_depth,
                              index_t row_step) const {
-    return silhouette_only{range_likelihood_default{}(depth, c, max_depth, row_step)};
+    return silhouette_only{inner(depth, c, max_depth, row_step)};
   }
 };
 
 // A move set of the random walk alone, counting how often it is asked for moves.
 struct random_walk_only {
   std::shared_ptr<int> calls = std::make_shared<int>(0);
+  explicit random_walk_only(const range_tracker_options&) {}
   template <class Mixture>
   void add_moves(Mixture& moves, const std::shared_ptr<const range_move_data>& data) const {
     ++*calls;
@@ -629,29 +637,128 @@ TEST_CASE("the likelihood and the move set are policies") {
   const sequence s = load("SAPr_slow_A");
   const range_tracker_options o = short_run(0.1);
   // Forwarding to the default changes nothing: the same poses, bit for bit.
-  counting_likelihood counting;
   range_tracker<> plain(s.camera, o);
-  range_tracker<cylinder_renderer, sequential_execution, pose_prior, counting_likelihood> counted(
-      s.camera, o, {}, {}, pose_prior(o.shape, o.prior), counting, range_default_moves{o.move_probabilities});
+  using counting_policies = range_tracker_policies<>::with_likelihood<counting_likelihood>;
+  range_tracker<counting_policies> counted(s.camera, o);
   for (int f = 0; f < 2; ++f) {
     const auto a = plain.track(image_view<const float>(s.frames[static_cast<std::size_t>(f)]));
     const auto b = counted.track(image_view<const float>(s.frames[static_cast<std::size_t>(f)]));
     REQUIRE(a.status == range_status::tracking);
     CHECK(to_parameters(a.pose) == to_parameters(b.pose));
   }
-  CHECK(*counting.frames == 2);
+  CHECK(*counted.policies().likelihood.frames == 2);
   // Another likelihood type and a reduced move set: the tracker runs on them, and the
   // energy it reports is theirs (half the silhouette count: a multiple of 0.5).
-  random_walk_only walk;
-  range_tracker<cylinder_renderer, sequential_execution, pose_prior, silhouette_policy, random_walk_only> custom(
-      s.camera, o, {}, {}, pose_prior(o.shape, o.prior), silhouette_policy{}, walk);
+  using custom_policies =
+      range_tracker_policies<>::with_likelihood<silhouette_policy>::with_moves<random_walk_only>;
+  range_tracker<custom_policies> custom(s.camera, o);
   const auto r = custom.track(image_view<const float>(s.frames[0]));
   REQUIRE(r.status == range_status::tracking);
   CHECK(to_parameters(r.pose).allFinite());
-  CHECK(*walk.calls == 2);  // head/torso phase, then the rest of the schedule
+  CHECK(*custom.policies().moves.calls == 2);  // head/torso phase, then the rest of the schedule
   CHECK(std::fabs(2.0 * r.energy - std::round(2.0 * r.energy)) < 1e-6);
   CHECK(r.energy > 0);
 }
+
+namespace {
+// A custom likelihood policy: the default's eq. 7.3-7.9 under the options it was built
+// from, which it keeps so that the test can see them.
+struct recording_likelihood {
+  range_likelihood_options built_from;
+  explicit recording_likelihood(const range_tracker_options& o) : built_from(o.likelihood) {}
+  range_likelihood operator()(image_view<const float> depth, const pinhole_camera& c,
+                              double max_depth, index_t row_step) const {
+    return range_likelihood_default(built_from)(depth, c, max_depth, row_step);
+  }
+};
+// A stateful likelihood policy that cannot be built from the options.
+struct unbuildable_likelihood {
+  range_likelihood_options options;
+  range_likelihood operator()(image_view<const float> depth, const pinhole_camera& c,
+                              double max_depth, index_t row_step) const {
+    return range_likelihood_default(options)(depth, c, max_depth, row_step);
+  }
+};
+using recording_policies = range_tracker_policies<>::with_likelihood<recording_likelihood>;
+}  // namespace
+
+static_assert(std::is_same_v<range_tracker<>, range_tracker<range_tracker_policies<>>>);
+static_assert(std::is_same_v<recording_policies::likelihood_policy, recording_likelihood>);
+static_assert(std::is_same_v<recording_policies::prior_policy, pose_prior>);
+static_assert(std::is_same_v<recording_policies::with_likelihood<range_likelihood_default>,
+                             range_tracker_policies<>>);
+static_assert(range_policy_buildable<recording_likelihood>);
+static_assert(range_policy_buildable<cylinder_renderer> && range_policy_buildable<pose_prior> &&
+              range_policy_buildable<range_likelihood_default> &&
+              range_policy_buildable<range_default_moves>);
+// No silent default construction: a policy that cannot be built from the options makes a
+// bundle that must be given it built.
+static_assert(!range_policy_buildable<unbuildable_likelihood>);
+static_assert(range_policy_buildable<flat_pose_prior>);  // stateless: nothing to build from
+using unbuildable_policies = range_tracker_policies<>::with_likelihood<unbuildable_likelihood>;
+static_assert(!std::is_constructible_v<unbuildable_policies, const range_tracker_options&>);
+static_assert(!std::is_constructible_v<range_tracker<unbuildable_policies>, const pinhole_camera&,
+                                       const range_tracker_options&>);
+static_assert(std::is_constructible_v<range_tracker<unbuildable_policies>, const pinhole_camera&,
+                                      const range_tracker_options&, unbuildable_policies>);
+
+TEST_CASE("one line swaps the likelihood, and the custom likelihood is built from the options") {
+  const sequence s = load("SAPr_slow_A");
+  range_tracker_options o = short_run(0.1);
+  o.likelihood.lambda_silhouette *= 2;  // not the default: it must reach the custom policy
+  o.likelihood.depth_threshold = 0.08;
+  range_tracker<recording_policies> custom(s.camera, o);
+  const range_likelihood_options& built = custom.policies().likelihood.built_from;
+  CHECK(built.lambda_silhouette == o.likelihood.lambda_silhouette);
+  CHECK(built.depth_threshold == o.likelihood.depth_threshold);
+  // The same likelihood as the default policy under the same options: the same poses.
+  range_tracker<> plain(s.camera, o);
+  for (int f = 0; f < 2; ++f) {
+    const image_view<const float> frame(s.frames[static_cast<std::size_t>(f)]);
+    const auto a = plain.track(frame);
+    const auto b = custom.track(frame);
+    REQUIRE(a.status == range_status::tracking);
+    CHECK(to_parameters(a.pose) == to_parameters(b.pose));
+    CHECK(a.energy == b.energy);
+  }
+  // A stateful policy that is not buildable is handed over built; the rest still come
+  // from the options.
+  unbuildable_likelihood given;
+  given.options = o.likelihood;
+  range_tracker<unbuildable_policies> handed(s.camera, o, unbuildable_policies::from(o, given));
+  CHECK(handed.policies().likelihood.options.lambda_silhouette == o.likelihood.lambda_silhouette);
+  const auto r = handed.track(image_view<const float>(s.frames[0]));
+  REQUIRE(r.status == range_status::tracking);
+  range_tracker<> again(s.camera, o);
+  const auto expected = again.track(image_view<const float>(s.frames[0]));
+  CHECK(to_parameters(r.pose) == to_parameters(expected.pose));
+}
+
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+#endif
+TEST_CASE("the deprecated five-parameter spelling still compiles and tracks as before") {
+  const sequence s = load("SAPr_fast_A");
+  range_tracker_options o = short_run(0.1);
+  o.chains = 2;
+  basic_range_tracker<cylinder_renderer, thread_execution> old(s.camera, o, thread_execution{2});
+  basic_range_tracker<cylinder_renderer, sequential_execution, flat_pose_prior> old_flat(
+      s.camera, o, sequential_execution{}, cylinder_renderer{}, flat_pose_prior{});
+  range_tracker<> now(s.camera, o);
+  range_tracker<range_tracker_policies<>::with_prior<flat_pose_prior>> now_flat(s.camera, o);
+  for (int f = 0; f < 2; ++f) {
+    const image_view<const float> frame(s.frames[static_cast<std::size_t>(f)]);
+    const auto a = old.track(frame);
+    const auto b = now.track(frame);
+    REQUIRE(a.status == range_status::tracking);
+    CHECK(to_parameters(a.pose) == to_parameters(b.pose));
+    CHECK(to_parameters(old_flat.track(frame).pose) == to_parameters(now_flat.track(frame).pose));
+  }
+}
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
 
 TEST_CASE("the likelihood is summed over every k-th row, each scored pixel weighing k") {
   const sequence s = load("SAPr_slow_B");

@@ -1,38 +1,39 @@
 #pragma once
 // The range-sensor pose tracker of chapter 7 (Fig. 7.3): data-driven MCMC over the
-// cylinder body model, scored by rendering depth (eq. 7.3-7.9) under the prior of
-// eq. 7.10-7.11, with bottom-up head and forearm candidates feeding the moves.
+// cylinder body model (sec. 7.2), scored by rendering depth (eq. 7.3-7.9) under the
+// prior of eq. 7.10-7.11, with bottom-up head and forearm candidates (sec. 7.3.3)
+// feeding the moves (sec. 7.3.4).
 //
-// Per frame, as in Fig. 7.3 and sec. 7.3.5:
-//   1. measure the frame (foreground, depth edges, their distance transform);
+//   range_tracker<> tracker(camera, options);              // the thesis's policies
+//   range_frame_result r = tracker.track(depth);             // one chain at a time
+//   r = tracker.track(depth, thread_execution{4});           // chains on 4 threads
+//   using mine = range_tracker_policies<>::with_likelihood<my_likelihood>;
+//   range_tracker<mine> custom(camera, options);             // one policy swapped
+//
+// Per frame (Fig. 7.3, sec. 7.3.5):
+//   1. measure the frame (foreground under D_max, depth edges, their distance transform);
 //   2. detect head candidates; with no previous pose, start from the best one;
-//   3. 600 MH iterations on head/torso/shoulders;
+//   3. the schedule's first step (600 iterations) on head, torso and shoulders;
 //   4. detect hands and forearms with the head and torso pixels removed;
-//   5. the remaining 3600 iterations of the schedule, group by group;
+//   5. the rest of the schedule (3600 iterations), group by group;
 //   6. the best pose seen is the frame's pose and the next frame's start.
-// Recovery from failures comes first from the snap moves, which jump to the detected
-// parts wherever they are; when a frame's fit is still much worse than the last one's
-// (options.reinitialise_energy_ratio) or its pose one the prior finds absurd
-// (options.reinitialise_log_prior), the frame is also initialised afresh and the better
-// pose kept. A fresh start that wins by a wide margin shows frames that jump beyond
-// tracking's reach (frames seconds apart): the next frames are initialised afresh as
-// well (options.reinitialise_after_jump). On a tracked frame the likelihood is summed
-// over every third row, each scored pixel weighing three (options.likelihood_row_step;
-// 1 = every pixel, the thesis's sum): a third of the pixels to render and score, at the
-// same accuracy (README).
-//
-// Policies: the renderer, the likelihood (render/incremental_evaluator.hpp scores the
-// one with the other), the prior (body/pose_prior.hpp), the move set (range_moves.hpp)
-// and the execution policy for parallel chains (the likelihood and move-set concepts are in
-// range_tracker_policies.hpp). Numbers are in range_tracker_options
-// (range_tracker_options.hpp), a frame's outcome in range_frame_result.hpp;
-// randomness comes from options.seed and the frame index, so a run is reproducible and
-// does not depend on the number of threads.
-//
 // A frame without a previous pose (the first, or after "no pose") is an initialisation:
-// it runs options.initial_iteration_scale times the schedule on options.initial_chains
-// chains, whose arms start at different angles (with_arms_swung), and once a body is
-// placed under the head candidate, D_max and the lower-body cut follow that body.
+// options.initial_iteration_scale times the schedule on options.initial_chains chains,
+// whose arms start at different angles (with_arms_swung).
+//
+// Beyond the thesis, which relies on the snap moves alone to recover, a tracked frame is
+// also initialised afresh, and the pose its posterior prefers kept, when its fit worsened
+// (options.reinitialise_energy_ratio), its pose strains the prior
+// (options.reinitialise_log_prior), or a recent fresh start won by a wide margin
+// (options.reinitialise_jump_margin, options.reinitialise_after_jump); the frame's
+// range_frame_result::reason says which.
+//
+// Determinism: chain c of phase k of frame f draws from make_stream(options.seed,
+// (f * 4 + k) * 64 + c), so a tracker gives the same poses for the same options and
+// frames whatever the execution policy and its thread count.
+//
+// Thread safety: one tracker tracks one sequence; track() is not reentrant. With a
+// threaded execution policy the policies are called concurrently (const).
 
 #include <articulate/body/pose_prior.hpp>
 #include <articulate/body/upper_body.hpp>
@@ -63,11 +64,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 #include <limits>
 #include <memory>
 #include <numbers>
-#include <numeric>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -76,37 +77,35 @@
 
 namespace articulate {
 
-/// The chapter-7 tracker, composed from policies, each with the thesis's default:
-///  - Renderer: a depth_renderer for the body model (the cylinders of sec. 7.2), scored
-///    incrementally by incremental_evaluator;
-///  - Exec: the execution policy that runs the chains;
-///  - Prior: a pose_prior_policy (eq. 7.10, built from options.shape and options.prior);
-///  - Likelihood: a range_likelihood_policy (eq. 7.3-7.9, built from options.likelihood);
-///  - Moves: a range_move_policy (sec. 7.3.4, built from options.move_probabilities).
-/// The detectors (sec. 7.3.3) are configured through options; the schedule is sec.
-/// 7.3.5's, scaled by options.iteration_scale.
-template <depth_renderer Renderer = cylinder_renderer, execution_policy Exec = sequential_execution,
-          pose_prior_policy Prior = pose_prior, range_likelihood_policy Likelihood = range_likelihood_default,
-          range_move_policy Moves = range_default_moves>
+/// The chapter-7 tracker.
+///  - Policies: a range_tracker_policy_bundle, normally range_tracker_policies<...>
+///    (range_tracker_policies.hpp), whose defaults are the thesis's renderer, prior,
+///    likelihood and moves.
+///  - The numbers are range_tracker_options (range_tracker_options.hpp), validated by
+///    the constructors; a frame's outcome is a range_frame_result (range_frame_result.hpp).
+template <range_tracker_policy_bundle Policies = range_tracker_policies<>>
 class range_tracker {
  public:
+  using policies_type = Policies;
+  using renderer_type = typename Policies::renderer_policy;
+  using prior_type = typename Policies::prior_policy;
+  /// The pixel likelihood the likelihood policy makes for a frame.
   using likelihood_type =
-      std::invoke_result_t<const Likelihood&, image_view<const float>, const pinhole_camera&, double, index_t>;
-  using evaluator_type = incremental_evaluator<Renderer, likelihood_type>;
+      std::invoke_result_t<const typename Policies::likelihood_policy&, image_view<const float>,
+                           const pinhole_camera&, double, index_t>;
+  using evaluator_type = incremental_evaluator<renderer_type, likelihood_type>;
 
-  explicit range_tracker(const pinhole_camera& camera, const range_tracker_options& options = {}, Exec exec = {},
-                         Renderer renderer = {})
-      : range_tracker(camera, options, std::move(exec), std::move(renderer), default_prior(options)) {}
+  /// A tracker for frames of `camera` (its size and intrinsics), every policy built from
+  /// `options` (the rule of range_tracker_policies.hpp). Throws
+  /// articulate::invalid_argument for an invalid camera or options.
+  explicit range_tracker(const pinhole_camera& camera, const range_tracker_options& options = {})
+    requires std::constructible_from<Policies, const range_tracker_options&>
+      : range_tracker(camera, options, Policies(options)) {}
 
-  range_tracker(const pinhole_camera& camera, const range_tracker_options& options, Exec exec, Renderer renderer,
-                Prior prior)
-      : range_tracker(camera, options, std::move(exec), std::move(renderer), std::move(prior),
-                      default_likelihood(options), default_moves(options)) {}
-
-  range_tracker(const pinhole_camera& camera, const range_tracker_options& options, Exec exec, Renderer renderer,
-                Prior prior, Likelihood likelihood, Moves moves)
-      : camera_(camera), options_(options), exec_(exec), renderer_(std::move(renderer)), prior_(std::move(prior)),
-        likelihood_(std::move(likelihood)), moves_(std::move(moves)) {
+  /// The same with the policies given built (e.g. Policies::from(options, my_prior{v})).
+  range_tracker(const pinhole_camera& camera, const range_tracker_options& options,
+                Policies policies)
+      : camera_(camera), options_(options), policies_(std::move(policies)) {
     camera_.validate("articulate::range_tracker");
     options_.validate();
     factor_ = options_.working_width > 0 ? (camera_.width + options_.working_width - 1) / options_.working_width : 1;
@@ -121,9 +120,9 @@ class range_tracker {
       work_camera_.width = camera_.width / factor_;
       work_camera_.height = camera_.height / factor_;
     }
-    groups_ = {parameter_group{"head_torso", range_indices(0, 13)}, parameter_group{"left_arm", range_indices(13, 6)},
-               parameter_group{"right_arm", range_indices(19, 6)}};
-    schedule_ = range_tracker_schedule(groups_[0], groups_[1], groups_[2]);
+    schedule_ = range_tracker_schedule(make_parameter_group(body_blocks::head_torso),
+                                       make_parameter_group(body_blocks::left_arm),
+                                       make_parameter_group(body_blocks::right_arm));
     initial_schedule_ = schedule_;
     const auto scale = [](mh_schedule& schedule, double factor) {
       for (auto& s : schedule.steps)
@@ -135,15 +134,21 @@ class range_tracker {
 
   [[nodiscard]] const pinhole_camera& camera() const noexcept { return camera_; }
   [[nodiscard]] const range_tracker_options& options() const noexcept { return options_; }
+  /// The policy objects the tracker uses.
+  [[nodiscard]] const Policies& policies() const noexcept { return policies_; }
+  /// The pose the next frame starts from (the last tracked frame's); empty: the next
+  /// frame is an initialisation.
   [[nodiscard]] const std::optional<upper_body_pose>& previous_pose() const noexcept { return previous_; }
-  /// Forget the previous pose: the next frame initialises from its detections.
+  /// Forgets the previous pose: the next frame initialises from its detections.
   void reset() {
     previous_.reset();
     before_previous_.reset();
     last_energy_per_pixel_.reset();
     jump_frames_left_ = 0;
   }
-  /// Start the next frame from this pose (e.g. a known initial pose).
+  /// Starts the next frame from `pose` (e.g. a known initial pose). Throws
+  /// articulate::invalid_argument for a non-finite pose; a pose the prior rules out makes
+  /// the next frame an initialisation.
   void set_pose(const upper_body_pose& pose) {
     pose.validate("articulate::range_tracker::set_pose");
     previous_ = pose;
@@ -153,24 +158,28 @@ class range_tracker {
   }
 
   /// Tracks one frame of 16-bit millimetres (0 = no return), as a Kinect, RealSense or
-  /// libfreenect buffer delivers it: converted once.
-  range_frame_result track(image_view<const std::uint16_t> depth_mm) {
+  /// libfreenect buffer delivers it: converted to metres once, then as below.
+  template <execution_policy Exec = sequential_execution>
+  range_frame_result track(image_view<const std::uint16_t> depth_mm, const Exec& exec = {}) {
     require_camera_size(depth_mm.width(), depth_mm.height());
     image<float> metres(depth_mm.height(), depth_mm.width());
     depth_from_millimetres(depth_mm, view(metres));
-    return track(image_view<const float>(metres));
+    return track(image_view<const float>(metres), exec);
   }
 
-  /// Tracks one frame of depth in metres (0 or NaN = no measurement).
-  range_frame_result track(image_view<const float> depth) {
+  /// Tracks one frame of depth in metres (0 or NaN = no measurement), of the camera's
+  /// size (else throws articulate::invalid_argument naming "depth"). `exec` runs the
+  /// frame's chains (core/execution.hpp); the result does not depend on it.
+  template <execution_policy Exec = sequential_execution>
+  range_frame_result track(image_view<const float> depth, const Exec& exec = {}) {
     const auto t0 = clock::now();
     require_camera_size(depth.width(), depth.height());
     if (factor_ > 1) depth = downsample(depth);
     const std::uint64_t frame = frame_++;
     // A start the prior rules out (set_pose of an impossible pose) has no posterior to
     // climb from: the frame is initialised instead.
-    if (previous_ && !std::isfinite(prior_.log_prior(*previous_, work_camera_))) reset();
-    const frame_attempt tracked = attempt(depth, previous_.has_value(), frame, 0, t0);
+    if (previous_ && !std::isfinite(prior().log_prior(*previous_, work_camera_))) reset();
+    const frame_attempt tracked = attempt(depth, previous_.has_value(), frame, 0, t0, exec);
     range_frame_result result = tracked.result;
     const auto per_pixel = [&](double energy) {
       return energy / static_cast<double>(std::max<index_t>(1, tracked.foreground_pixels));
@@ -185,7 +194,7 @@ class range_tracker {
       // the frames have lately jumped beyond the moves' reach (frames far apart, a fast
       // jump). Initialise as well, and keep the pose the tracked frame's own posterior
       // prefers.
-      const frame_attempt fresh = attempt(depth, false, frame, 2, clock::now());
+      const frame_attempt fresh = attempt(depth, false, frame, 2, clock::now(), exec);
       result.reason = jumping    ? reinitialise_reason::after_jump
                       : worsened ? reinitialise_reason::fit_worsened
                                  : reinitialise_reason::prior_strained;
@@ -202,7 +211,7 @@ class range_tracker {
           result.fresh_pose_kept = true;
           result.pose = fresh.result.pose;
           result.log_posterior = log_posterior;
-          result.energy = -(log_posterior - prior_.log_prior(result.pose, work_camera_));
+          result.energy = -(log_posterior - prior().log_prior(result.pose, work_camera_));
         }
       }
     }
@@ -228,22 +237,24 @@ class range_tracker {
 
   /// log p(X | I) of `pose` under the attempt's likelihood and the prior.
   double score(const frame_attempt& a, const upper_body_pose& pose) const {
-    evaluator_type evaluator(work_camera_.sampled_rows(a.row_step), *a.likelihood, renderer_);
+    evaluator_type evaluator(work_camera_.sampled_rows(a.row_step), *a.likelihood,
+                             policies_.renderer);
     const double energy = evaluator.reset(upper_body{pose, options_.shape});
-    return -static_cast<double>(a.row_step) * energy + prior_.log_prior(pose, work_camera_);
+    return -static_cast<double>(a.row_step) * energy + prior().log_prior(pose, work_camera_);
   }
 
   /// The frame (at the working resolution) tracked from the previous pose when
   /// `from_previous`, else initialised from its detections; random streams of phases
   /// `phase` and `phase + 1` of the frame. The tracker's state is left as it is.
+  template <class Exec>
   frame_attempt attempt(image_view<const float> depth, bool from_previous, std::uint64_t frame, std::uint64_t phase,
-                        clock::time_point t0) {
+                        clock::time_point t0, const Exec& exec) {
     const std::optional<upper_body_pose> none;
     const std::optional<upper_body_pose>& prev = from_previous ? previous_ : none;
     frame_attempt out;
     range_frame_result& result = out.result;
 
-    // D_max follows the subject (sec. 7.3.1 uses a fixed threshold).
+    // D_max follows the subject (options.foreground_margin; sec. 7.3.1 uses a fixed one).
     result.max_depth = foreground_threshold(depth, prev);
     depth_features_options fo;
     fo.max_depth = result.max_depth;
@@ -296,7 +307,8 @@ class range_tracker {
     const index_t row_step = step > work_camera_.height ? 1 : step;  // fewer rows than the step: every row
     const pinhole_camera score_camera = work_camera_.sampled_rows(row_step);
     const likelihood_type likelihood =
-        likelihood_(upper.size() ? image_view<const float>(upper) : depth, work_camera_, result.max_depth, row_step);
+        policies_.likelihood(upper.size() ? image_view<const float>(upper) : depth, work_camera_,
+                             result.max_depth, row_step);
 
     // Step 3: head and torso before the forearm detectors (Fig. 7.3).
     const mh_schedule& frame_schedule = prev ? schedule_ : initial_schedule_;
@@ -313,8 +325,8 @@ class range_tracker {
     auto run = [&](const mh_schedule& schedule, const std::vector<Eigen::VectorXd>& from, std::uint64_t stage) {
       std::vector<mh_result<Eigen::VectorXd>> results(chains);
       std::vector<std::optional<evaluator_type>> evaluators(chains);
-      exec_.for_each_index(chains, [&](std::size_t c) {
-        evaluators[c].emplace(score_camera, likelihood, renderer_);
+      exec.for_each_index(chains, [&](std::size_t c) {
+        evaluators[c].emplace(score_camera, likelihood, policies_.renderer);
         random_engine engine = make_stream(options_.seed, (frame * 4 + stage) * 64 + c);
         results[c] = run_chain(*evaluators[c], static_cast<double>(row_step), schedule, from[c], data, engine,
                                chain_pixels[c]);
@@ -362,7 +374,7 @@ class range_tracker {
 
     result.pose = from_vector(final_result.best_state);
     result.log_posterior = final_result.best_log_target;
-    result.energy = -(final_result.best_log_target - prior_.log_prior(result.pose, work_camera_));
+    result.energy = -(final_result.best_log_target - prior().log_prior(result.pose, work_camera_));
     result.evaluations = evaluations;
     for (const std::size_t px : chain_pixels) result.dirty_pixels += px;
     result.acceptance_rate = iterations ? static_cast<double>(accepted) / static_cast<double>(iterations) : 0.0;
@@ -376,29 +388,7 @@ class range_tracker {
     return out;
   }
 
-  static std::vector<index_t> range_indices(index_t first, index_t count) {
-    std::vector<index_t> v(static_cast<std::size_t>(count));
-    std::iota(v.begin(), v.end(), first);
-    return v;
-  }
-  static Prior default_prior(const range_tracker_options& o) {
-    if constexpr (std::is_constructible_v<Prior, const body_shape&, const pose_prior_options&>)
-      return Prior(o.shape, o.prior);
-    else
-      return Prior{};
-  }
-  static Likelihood default_likelihood(const range_tracker_options& o) {
-    if constexpr (std::is_same_v<Likelihood, range_likelihood_default>)
-      return Likelihood{o.likelihood};
-    else
-      return Likelihood{};
-  }
-  static Moves default_moves(const range_tracker_options& o) {
-    if constexpr (std::is_same_v<Moves, range_default_moves>)
-      return Moves{o.move_probabilities};
-    else
-      return Moves{};
-  }
+  const prior_type& prior() const noexcept { return policies_.prior; }
   static double ms(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
     return std::chrono::duration<double, std::milli>(b - a).count();
   }
@@ -488,9 +478,8 @@ class range_tracker {
   }
 
   /// The start of initialisation chain k of n: `pose` (chain 0), or its arms swung
-  /// straight up k/n of the way from hanging to overhead. The chains thus start in
-  /// different arm modes: chains that all started from hanging arms fitted a real
-  /// subject's arms raised high with the elbows in the torso (README, Kinect frames).
+  /// straight up k/n of the way from hanging to overhead. Reason: chains that all start
+  /// with hanging arms share one arm mode, and raised arms are far from it.
   upper_body_pose initial_start(const upper_body_pose& pose, std::size_t k, std::size_t n) const {
     if (k == 0) return pose;
     return with_arms_swung(pose, options_.shape, std::numbers::pi * static_cast<double>(k) / static_cast<double>(n));
@@ -510,7 +499,7 @@ class range_tracker {
                                        const Eigen::VectorXd& from, const std::shared_ptr<const range_move_data>& data,
                                        random_engine& engine, std::size_t& dirty_pixels) const {
     proposal_mixture<Eigen::VectorXd, random_engine> moves;
-    moves_.add_moves(moves, data);
+    policies_.moves.add_moves(moves, data);
 
     const body_shape& shape = options_.shape;
     bool pending_rendered = false;
@@ -519,7 +508,7 @@ class range_tracker {
     // rendering.
     auto target = [&](const Eigen::VectorXd& x) {
       const upper_body_pose pose = from_vector(x);
-      const double lp = prior_.log_prior(pose, work_camera_);
+      const double lp = prior().log_prior(pose, work_camera_);
       pending_rendered = false;
       if (!std::isfinite(lp) || !x.allFinite()) return -std::numeric_limits<double>::infinity();
       pending_rendered = true;
@@ -541,17 +530,74 @@ class range_tracker {
   pinhole_camera work_camera_;  // the camera of the working resolution
   image<float> work_depth_;     // the frame at the working resolution
   range_tracker_options options_;
-  Exec exec_;
-  Renderer renderer_;
-  Prior prior_;
-  Likelihood likelihood_;
-  Moves moves_;
-  std::vector<parameter_group> groups_;
+  Policies policies_;
   mh_schedule schedule_, initial_schedule_;
   std::optional<upper_body_pose> previous_, before_previous_;
   std::optional<double> last_energy_per_pixel_;  // of the last pose (reinitialise_energy_ratio)
   std::size_t jump_frames_left_ = 0;               // frames still to initialise afresh (reinitialise_after_jump)
   std::uint64_t frame_ = 0;
+};
+
+/// Deprecated: range_tracker spelled with five template parameters. The execution policy
+/// is a class parameter, stored and used by track(depth); each policy not passed to the
+/// constructor is built as Prior(options.shape, options.prior) when that compiles,
+/// range_likelihood_default from options.likelihood, range_default_moves from
+/// options.move_probabilities, and value-initialised otherwise.
+template <depth_renderer Renderer = cylinder_renderer, execution_policy Exec = sequential_execution,
+          pose_prior_policy Prior = pose_prior,
+          range_likelihood_policy Likelihood = range_likelihood_default,
+          range_move_policy Moves = range_default_moves>
+class [[deprecated("use range_tracker<range_tracker_policies<Renderer, Prior, Likelihood, Moves>> "
+                   "and pass the execution policy to track()")]] basic_range_tracker
+    : public range_tracker<range_tracker_policies<Renderer, Prior, Likelihood, Moves>> {
+  using base = range_tracker<range_tracker_policies<Renderer, Prior, Likelihood, Moves>>;
+
+ public:
+  explicit basic_range_tracker(const pinhole_camera& camera,
+                               const range_tracker_options& options = {}, Exec exec = {},
+                               Renderer renderer = {})
+      : basic_range_tracker(camera, options, std::move(exec), std::move(renderer),
+                            legacy_prior(options)) {}
+
+  basic_range_tracker(const pinhole_camera& camera, const range_tracker_options& options, Exec exec,
+                      Renderer renderer, Prior prior)
+      : basic_range_tracker(camera, options, std::move(exec), std::move(renderer), std::move(prior),
+                            legacy_likelihood(options), legacy_moves(options)) {}
+
+  basic_range_tracker(const pinhole_camera& camera, const range_tracker_options& options, Exec exec,
+                      Renderer renderer, Prior prior, Likelihood likelihood, Moves moves)
+      : base(camera, options,
+             typename base::policies_type(std::move(renderer), std::move(prior),
+                                          std::move(likelihood), std::move(moves))),
+        exec_(std::move(exec)) {}
+
+  /// As range_tracker::track, through the stored execution policy.
+  range_frame_result track(image_view<const std::uint16_t> depth_mm) {
+    return base::track(depth_mm, exec_);
+  }
+  range_frame_result track(image_view<const float> depth) { return base::track(depth, exec_); }
+
+ private:
+  static Prior legacy_prior(const range_tracker_options& o) {
+    if constexpr (std::is_constructible_v<Prior, const body_shape&, const pose_prior_options&>)
+      return Prior(o.shape, o.prior);
+    else
+      return Prior{};
+  }
+  static Likelihood legacy_likelihood(const range_tracker_options& o) {
+    if constexpr (std::is_same_v<Likelihood, range_likelihood_default>)
+      return Likelihood{o.likelihood};
+    else
+      return Likelihood{};
+  }
+  static Moves legacy_moves(const range_tracker_options& o) {
+    if constexpr (std::is_same_v<Moves, range_default_moves>)
+      return Moves{o.move_probabilities};
+    else
+      return Moves{};
+  }
+
+  Exec exec_;
 };
 
 }  // namespace articulate
