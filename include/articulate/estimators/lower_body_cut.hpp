@@ -1,18 +1,16 @@
 #pragma once
 // Removing the hips and legs from a depth frame, for trackers whose model is the upper
-// body only (the chapter-7 cylinders end at the bottom of the torso). Without it, a
-// subject seen below the waist pulls the torso over the legs: every leg pixel is an
-// unexplained silhouette pixel, and a metre-long torso explains them best.
+// body only (the cylinders of sec. 7.2 end at the bottom of the torso). Reason: every leg
+// pixel is a silhouette pixel no upper-body pose explains (eq. 7.4-7.5), and a torso
+// stretched over the legs explains them best. Not in the thesis, whose subjects are
+// framed to the waist.
 //
-// Distances are along the image direction of the pose's neck -> pelvis axis, from the
-// lower neck. The cut region is
-//  - past the torso's end (the model's torso length plus a margin) and within the
-//    band's half width of that axis: the hips and the legs under them, while hands
-//    hanging beside the hips stay. The band (lower_body_band) is the torso's half width,
-//    or, sparing hanging hands, no wider than the distance from the axis at which a
-//    forearm hanging straight from its shoulder begins (half the shoulder width less half
-//    the forearm's width): for a broad subject the torso's half width reaches the hands;
-//  - past the arms' reach (shoulder drop + upper arm + forearm + the margin), at any
+// Distances are measured in the image from the projected lower neck, along the
+// projected neck -> pelvis axis of the given pose. A pixel is cut when it is
+//  - past the torso's end (the model's torso length plus `margin`) and nearer the axis
+//    than the band's half width (lower_body_band): the hips and the legs under them,
+//    while hands hanging beside the hips stay; or
+//  - past the arms' reach (shoulder drop + upper arm + forearm + `margin`), at any
 //    distance from the axis: no hand can be there, and legs spread by walking are.
 
 #include <articulate/body/upper_body.hpp>
@@ -24,14 +22,22 @@
 
 namespace articulate {
 
-/// The half width of the cut under the torso (see the header comment).
+/// The half width of the band cut under the torso, in metres at the torso end's depth.
 enum class lower_body_band : unsigned char {
-  torso_width,          ///< the torso's half width
-  spare_hanging_hands,  ///< the torso's, or nearer the axis than a hanging forearm if that is less
+  /// Half the torso's width: the whole hip width.
+  torso_width,
+  /// The smaller of half the torso's width and the distance from the axis at which a
+  /// forearm hanging straight from its shoulder begins (half the shoulder width less
+  /// half the forearm's width). Reason: for a broad subject the torso's half width
+  /// reaches the hanging hands, which must stay.
+  spare_hanging_hands,
 };
 
-/// The frame with the region below `pose`'s torso set to "no measurement" (0); an empty
-/// image when nothing would be cut (or margin < 0: the cut is disabled).
+/// `depth` (metres, `camera`'s size) with the region below `pose`'s torso set to "no
+/// measurement" (0). `margin`: metres beyond the model's torso length and the arms'
+/// reach (range_tracker_options::lower_body_margin, default 0.04); < 0 disables the cut.
+/// Returns an empty image when nothing is cut: the cut is disabled, no pixel is in the
+/// region, or the pose's neck or torso end is not in front of the camera.
 [[nodiscard]] inline image<float> cut_lower_body(image_view<const float> depth, const pinhole_camera& camera,
                                                  const upper_body_pose& pose, const body_shape& shape,
                                                  double margin,

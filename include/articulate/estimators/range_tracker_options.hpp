@@ -1,7 +1,11 @@
 #pragma once
-// The numbers of the chapter-7 range tracker (estimators/range_tracker.hpp): the
-// likelihood weights it uses, the detectors', moves' and schedule's options, D_max, the
-// lower-body cut and the checks for a lost subject. Validated when a tracker is made.
+// The options of the chapter-7 range tracker (estimators/range_tracker.hpp).
+//
+// Each member states its meaning, unit, default, valid range, the reason for the
+// default, and the thesis section or equation it belongs to. Members marked "not in the
+// thesis" extend the tracker of chapter 7; each has a value that turns the extension
+// off. validate() enforces the ranges and is called by the tracker's constructors, which
+// throw articulate::invalid_argument naming the member.
 
 #include <articulate/body/pose_prior.hpp>
 #include <articulate/body/upper_body.hpp>
@@ -22,14 +26,12 @@
 
 namespace articulate {
 
-/// The likelihood weights the tracker uses: range_likelihood_options' per-pixel weights
-/// (one silhouette pixel = one missed pixel = 1) times 1/10. The thesis gives no
-/// lambdas. Neighbouring pixels' errors are strongly correlated (a limb a few pixels off
-/// misses whole rows), so counting each pixel as an independent nat makes the
-/// likelihood overrule the prior of eq. 7.10: a chain would stretch a forearm by 20 cm
-/// to explain a few more hand pixels of a subject the cylinders do not fit exactly. At
-/// 1/10, ten pixels weigh one nat; on the bundled sequences this raised the success rate
-/// and lowered the image error (README, tracker section).
+/// The tracker's default weights of eq. 7.3: range_likelihood_options' per-pixel weights
+/// (lambda_silhouette = lambda_depth = lambda_missed = 1 per pixel) times 1/10, so that
+/// ten pixels weigh one nat. Reason: the thesis gives no lambdas, and neighbouring
+/// pixels' errors are strongly correlated (a limb a few pixels off misses whole rows);
+/// counted as independent nats they overrule the prior of eq. 7.10, and a chain
+/// stretches a limb far off the model's length to explain a few pixels more.
 [[nodiscard]] inline range_likelihood_options range_tracker_likelihood_defaults() {
   range_likelihood_options o;
   o.lambda_silhouette *= 0.1;
@@ -39,104 +41,158 @@ namespace articulate {
 }
 
 struct range_tracker_options {
-  body_shape shape;  ///< the subject's model (model.txt, or an average adult)
-  /// The default likelihood policy's options (a custom policy brings its own).
+  /// The subject's model: cylinder widths and limb lengths (sec. 7.2). Default: an
+  /// average adult; measure the subject (model.txt) for better fits. Checked by
+  /// body_shape::validate().
+  body_shape shape;
+
+  /// The weights and thresholds of eq. 7.3-7.9 (lambda_1..3, d_thresh). Default:
+  /// range_tracker_likelihood_defaults(). Read by every likelihood policy built from the
+  /// options (range_tracker_policies.hpp); max_depth is replaced by each frame's D_max.
   range_likelihood_options likelihood = range_tracker_likelihood_defaults();
+
+  /// The limb-length Gaussians and impossible-pose tests of eq. 7.10-7.11, read by the
+  /// default prior policy. Checked by pose_prior_options::validate().
   pose_prior_options prior;
+
+  /// The head detector (sec. 7.3.3.1, eq. 7.12). Its head width and height are replaced
+  /// by shape's.
   head_detector_options heads;
+
+  /// The hand detector of the forearm candidates (sec. 7.3.3.2).
   hand_detector_options hands;
+
+  /// The forearm detector (sec. 7.3.3.2, eq. 7.13). Its forearm length and width are
+  /// replaced by shape's.
   forearm_detector_options forearms;
+
+  /// The depth-edge detector whose distance transform the head detector scores
+  /// (sec. 7.3.3.1). Default: depth_features_options' Canny thresholds.
   canny_options depth_edges = depth_features_options{}.canny;
+
+  /// The moves' step sizes (sec. 7.3.4); see range_move_options.
   range_move_options moves;
-  /// The default move set's probabilities (a custom move policy brings its own).
+
+  /// The moves' relative probabilities (sec. 7.3.4), read by the default move policy.
+  /// Each finite and >= 0, random_walk > 0.
   range_move_probabilities move_probabilities;
-  /// Scales every step of the sec. 7.3.5 schedule (1 = 600/600/600/200/200/... = 4200).
+
+  /// Multiplies every step of the schedule of sec. 7.3.5 (600 + 3600 = 4200 iterations
+  /// at 1). Dimensionless; default 1; range (0, 100]. Less is faster and less accurate.
   double iteration_scale = 1.0;
-  /// Further scale for a frame without a previous pose (the first frame, or after "no
-  /// pose"): initialisation searches from a neutral pose under the head candidate, far
-  /// from the answer, where tracking starts near it. Costs time on that frame only.
+
+  /// Further multiplies the schedule on a frame without a previous pose (the first, or
+  /// after "no pose"). Dimensionless; default 3; range [1, 100]. Reason: initialisation
+  /// starts from a neutral pose under the head candidate, far from the answer, where
+  /// tracking starts near it; the cost falls on those frames only. Not in the thesis.
   double initial_iteration_scale = 3.0;
-  /// Independent chains for a frame without a previous pose (the best wins; at least
-  /// `chains`): a failed initialisation would otherwise be carried through the
-  /// sequence until the detectors pull it back.
+
+  /// Independent chains on a frame without a previous pose, the best kept; the chains
+  /// beyond the first start with the arms swung to different angles. Count; default 4;
+  /// range [1, 64], at least `chains` are run. Reason: a failed initialisation is carried
+  /// through the following frames. Not in the thesis.
   std::size_t initial_chains = 4;
+
   /// Frames wider than this are tracked at 1/k resolution, k the smallest integer with
-  /// width / k <= working_width: each k x k block becomes the median of its measured
-  /// depths (no measurement if it has none). The chapter-7 model needs no more: a
-  /// forearm at 2.5 m is still 5 pixels wide at 320x240, and a 640x480 Kinect frame
-  /// costs a quarter. The pose is 3-D, so nothing else changes. 0: always full size.
+  /// width / k <= working_width, each k x k block becoming the lower median of its
+  /// measured depths (no measurement if it has none). Pixels; default 320; 0 = always
+  /// full size, else >= 32. Reason: at 320x240 a forearm at 2.5 m is still about 5
+  /// pixels wide, and a 640x480 frame costs a quarter. The pose is 3-D and unaffected.
+  /// Not in the thesis.
   index_t working_width = 320;
-  /// The likelihood (eq. 7.3) is summed over every k-th row of the working frame, k =
-  /// likelihood_row_step (the rows image_view::sampled_rows keeps, rendered through
-  /// pinhole_camera::sampled_rows), each sampled pixel weighing k pixels: the proposals
-  /// render and score 1/k of the pixels. Neighbouring rows' errors are strongly correlated
-  /// (the reason the default likelihood weighs a pixel at 1/10), so a sample loses little:
-  /// 1, 2 and 3 score the same on the bundled and the real-motion evaluations (README),
-  /// and 3 is the fastest of them. 1 = every pixel, as the thesis sums eq. 7.3. Frames
-  /// with fewer than k rows use every row.
+
+  /// The likelihood of a tracked frame is summed over every k-th row of the working
+  /// frame, k = likelihood_row_step (image_view::sampled_rows, rendered through
+  /// pinhole_camera::sampled_rows), each sampled pixel weighing k pixels. Rows; default
+  /// 3; range [1, 8]; 1 = every pixel, as eq. 7.3 sums. Frames with fewer than k rows use
+  /// every row. Reason: neighbouring rows' errors are strongly correlated, so a sample
+  /// loses little accuracy, and the proposals render and score 1/k of the pixels.
   index_t likelihood_row_step = 3;
-  /// The same for a frame without a previous pose: initialisation searches far from the
-  /// answer, where a sampled likelihood failed more often (README), and it is rare.
+
+  /// likelihood_row_step for a frame without a previous pose. Rows; default 1; range
+  /// [1, 8]. Reason: initialisation searches far from the answer, where a sampled
+  /// likelihood misleads the search more, and it is rare.
   index_t initial_likelihood_row_step = 1;
-  /// Independent chains per frame (the best wins); run through the execution policy.
+
+  /// Independent chains per tracked frame, the best kept; run through the execution
+  /// policy passed to track(). Count; default 1 (the thesis's single chain); range
+  /// [1, 64].
   std::size_t chains = 1;
-  /// D_max per frame: this far (metres) behind the tracked body's farthest joint. The
-  /// body's back is 0.1-0.2 m behind its joints; the rest is motion between frames. A
-  /// wider margin lets a second person 0.6 m behind the subject into the foreground, where
-  /// an arm reaches for them (README, the Kinect frames).
+
+  /// D_max of eq. 7.5 on a tracked frame: this far behind the previous pose's farthest
+  /// joint. Metres; default 0.4; range (0, inf). Reason: the body's back is 0.1-0.2 m
+  /// behind its joints, the rest allows for motion between frames; a wider margin lets
+  /// people or furniture behind the subject into the foreground. The thesis uses a fixed
+  /// D_max (sec. 7.3.1).
   double foreground_margin = 0.4;
-  /// With no pose yet, D_max is first this far (plus half the torso's width) behind the
-  /// initial_depth_quantile of the frame's depths (a subject in front, whose hands may be
-  /// the nearest: a tighter guess can leave the head out), and then, once a body is
-  /// placed under the best head, foreground_margin behind that body's farthest joint.
+
+  /// D_max on a frame without a previous pose, first: this far plus half the torso's
+  /// width behind the initial_depth_quantile of the frame's depths. Once a body is
+  /// placed under the best head candidate, D_max is foreground_margin behind that body's
+  /// farthest joint. Metres; default 0.6; range (0, inf). Reason: the subject's hands
+  /// may be its nearest points; a tighter first guess can leave the head out.
   double initial_foreground_margin = 0.6;
+
   /// The quantile of the frame's measured depths taken as the subject's front when there
-  /// is no pose: the subject must cover at least this fraction of the frame. A slender
-  /// subject at 2.5 m covers under a tenth of a 176x144 frame; with the 10th percentile
-  /// the wall behind became foreground and the head was found on it (README, real motions).
+  /// is no pose. Fraction; default 0.03; range [0, 1). Reason: the subject must cover at
+  /// least this fraction of the frame; a slender subject at 2.5 m covers under a tenth
+  /// of a 176x144 frame, and a higher quantile can fall on the wall behind it.
   double initial_depth_quantile = 0.03;
-  /// Fewer foreground pixels than this fraction of the image: "no pose".
+
+  /// A frame with fewer foreground pixels than this fraction of the working frame's
+  /// pixels is "no pose" (range_status::no_pose); the previous pose is kept. Fraction;
+  /// default 0.01; range [0, 1).
   double min_foreground_fraction = 0.01;
-  /// The model has no legs: measurements beyond the torso's end (the model's torso
-  /// length plus this margin, metres, along the torso axis of the start pose) are
-  /// removed before scoring, so the torso is not stretched over the hips and legs of a
-  /// subject seen below the waist. Negative: keep everything (the thesis's framing).
+
+  /// The lower-body cut (lower_body_cut.hpp): measurements beyond the torso's end (the
+  /// model's torso length plus this margin, along the start pose's torso axis) are
+  /// removed before scoring. Metres; default 0.04; < 0 disables the cut (the thesis's
+  /// framing, the subject seen to the waist). Reason: the model has no legs; without the
+  /// cut the torso is stretched over the hips and legs of a subject seen below the waist.
   double lower_body_margin = 0.04;
+
   /// A tracked frame whose energy per foreground pixel exceeds this multiple of the last
-  /// frame's is also initialised afresh, as a frame without a previous pose, and the pose
-  /// the tracked frame's posterior prefers is kept (range_frame_result::reinitialised()):
-  /// the tracker's own check for a lost subject. On the Kinect frames, seconds apart, the
-  /// frames whose arms were lost rose 1.3-1.5 times, the well-tracked ones at most 1.25.
-  /// Every measured pixel the model cannot cover (a wall, the floor) costs the same in
-  /// every pose and dilutes the ratio: on the simulated videos, with their wall, it fires
-  /// on 32 of 2758 frames (mostly as the subject leaves the view), where a difference
-  /// of energies, free of that constant, fired on 401 (motion and noise). 0: never (the
-  /// thesis's tracker, which relies on the snap moves alone).
+  /// frame's is also initialised afresh, and the pose the tracked frame's posterior
+  /// prefers is kept (reinitialise_reason::fit_worsened). Dimensionless; default 1.3;
+  /// 0 = never (the thesis recovers through the snap moves alone), else finite and >= 1.
+  /// Reason: a ratio is free of the energy of measured pixels no pose can cover (a wall,
+  /// the floor), which a difference of energies is not. Not in the thesis.
   double reinitialise_energy_ratio = 1.3;
-  /// A tracked frame whose pose has a log prior under this (nats) is also initialised
-  /// afresh in the same way: a fit the prior alone rates e^-50 unlikely (a limb 30 cm off
-  /// the model's length, or several 15 cm off; the shoulder line slid or tilted) has been
-  /// dragged there by a start far from the answer. On the Kinect frames, seconds apart, tracked arms that landed in
-  /// the wrong mode strained the prior to -60 to -190 nats, where correct fits stay above
-  /// -45 but on arms raised high (about -85, where a fresh start costs time only); on the
-  /// simulated videos, whose subjects' shapes are known, it never fires. -infinity: never.
+
+  /// A tracked frame whose pose has a log prior (eq. 7.10) under this is also
+  /// initialised afresh in the same way (reinitialise_reason::prior_strained). Nats;
+  /// default -50; range [-inf, 0]; -inf = never. Reason: a pose the prior alone rates
+  /// e^-50 unlikely (a limb 30 cm off the model's length, or several 15 cm off; the
+  /// shoulder line slid or tilted) has been dragged there from a start far from the
+  /// answer. Not in the thesis.
   double reinitialise_log_prior = -50.0;
-  /// A fresh start that beats the tracked pose by more than this (nats of the tracked
-  /// frame's log posterior) shows that the frames jump beyond the tracking moves' reach
-  /// (frames seconds apart, not a video): the next reinitialise_after_jump frames are then
-  /// initialised afresh as well, whatever their fit, the better pose kept each time, and
-  /// every such win renews the count. On the Kinect frames, 6-10 s apart, a fresh start
-  /// tried on every frame won by more than 50 nats (52-459) on 3-7 of the 11 tracked
-  /// frames of each of 12 seeds; on the simulated videos fresh starts won 2 of the 36
-  /// times they were tried, by 4 and 14 nats (README). +infinity: never.
+
+  /// A fresh start that beats the tracked pose by more than this (the tracked frame's
+  /// log posterior, eq. 7.1) shows that the frames jump beyond the tracking moves' reach
+  /// (frames seconds apart rather than a video): the next reinitialise_after_jump frames
+  /// are then initialised afresh as well, whatever their fit, the better pose kept each
+  /// time, and every such win renews the count (reinitialise_reason::after_jump). Nats;
+  /// default 50; range [0, inf]; +inf = never. Reason: on a video a fresh start rarely
+  /// wins, and then by a few nats. Not in the thesis.
   double reinitialise_jump_margin = 50.0;
-  /// Frames initialised afresh after a jump (reinitialise_jump_margin); 0: never.
+
+  /// Frames initialised afresh after a jump (reinitialise_jump_margin). Count; default
+  /// 10; 0 = never. Not in the thesis.
   std::size_t reinitialise_after_jump = 10;
-  /// Fraction of the body's last displacement added to the start pose (0 = start from
-  /// the previous pose as the thesis does; see predicted_start()).
+
+  /// Fraction of the body's last displacement (the lower neck's, between the last two
+  /// tracked frames) added to the start pose; the arms are not extrapolated.
+  /// Dimensionless; default 1 (constant velocity); 0 = start from the previous pose, as
+  /// the thesis does. Reason: keeps a walking subject within the moves' reach. Not in
+  /// the thesis.
   double translation_prediction = 1.0;
+
+  /// Seed of every random stream (make_stream(seed, ...)): the same seed, options and
+  /// frames give the same poses. Default 1; any value.
   std::uint64_t seed = 1;
 
+  /// Throws articulate::invalid_argument, naming `where` and the member, unless every
+  /// member is in its valid range.
   void validate(std::string_view where = "articulate::range_tracker") const {
     shape.validate(where);
     likelihood.validate(where);
