@@ -47,8 +47,9 @@ struct range_tracker_options {
   body_shape shape;
 
   /// The weights and thresholds of eq. 7.3-7.9 (lambda_1..3, d_thresh). Default:
-  /// range_tracker_likelihood_defaults(). Read by every likelihood policy built from the
-  /// options (range_tracker_policies.hpp); max_depth is replaced by each frame's D_max.
+  /// range_tracker_likelihood_defaults(). Read by the default likelihood policy, and by
+  /// a custom one built from the options (range_tracker_policies.hpp); max_depth is
+  /// replaced by each frame's D_max.
   range_likelihood_options likelihood = range_tracker_likelihood_defaults();
 
   /// The limb-length Gaussians and impossible-pose tests of eq. 7.10-7.11, read by the
@@ -155,8 +156,9 @@ struct range_tracker_options {
   /// frame's is also initialised afresh, and the pose the tracked frame's posterior
   /// prefers is kept (reinitialise_reason::fit_worsened). Dimensionless; default 1.3;
   /// 0 = never (the thesis recovers through the snap moves alone), else finite and >= 1.
-  /// Reason: a ratio is free of the energy of measured pixels no pose can cover (a wall,
-  /// the floor), which a difference of energies is not. Not in the thesis.
+  /// Reason: a ratio, unlike a difference of energies, is diluted by the measured pixels
+  /// no pose can cover (a wall, the floor), which cost the same in every pose: motion and
+  /// noise stay under it, a lost subject's fit does not. Not in the thesis.
   double reinitialise_energy_ratio = 1.3;
 
   /// A tracked frame whose pose has a log prior (eq. 7.10) under this is also
