@@ -110,11 +110,9 @@ template <part_cost_set Costs, location_admission Admission = admit_all>
   const detail::fill_context cx{
       model, tables, static_cast<std::size_t>(options.m), n, nu, max_nc, too_close, boxes, subtree};
   // Bottom-up (sec. 4.5): children before parents.
-  {
-    detail::bottom_up_pass<Costs, admits_all> pass(cx, costs, tables, admitted,
-                                                   rect{0, 0, width, height}, result);
-    for (index_t i : tree.post_order()) pass.fill(i);
-  }
+  detail::bottom_up_pass<Costs, admits_all> pass(cx, costs, tables, admitted,
+                                                 rect{0, 0, width, height}, result);
+  for (index_t i : tree.post_order()) pass.fill(i);
   detail::prune_at_root(model, tables, cx.M, too_close, boxes,
                         subtree[static_cast<std::size_t>(tree.root())], result);
   result.status =
