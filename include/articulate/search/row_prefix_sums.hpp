@@ -170,7 +170,7 @@ class basic_row_prefix_sums {
   /// Every template of an edge at once: out[k * stride + l] = template_row of
   /// set.templates[l] at parent p0 + (k, 0), for every l and k < count; `c` is compile(set)
   /// and `scratch` has room for block_scratch(set, count) sums. The same floats as
-  /// template_row, faster:
+  /// template_row, with less work per sum:
   ///  - templates are summed in the set's plan order, each from its base's sums and its
   ///    difference where the plan says so (exact in fixed point);
   ///  - one template's runs go along the whole row of parents before the next template's,
