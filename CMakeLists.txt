@@ -21,6 +21,8 @@ set(ARTICULATE_BUILD_BENCH ${articulate_bench_default} CACHE STRING
 set_property(CACHE ARTICULATE_BUILD_BENCH PROPERTY STRINGS AUTO ON OFF)
 option(ARTICULATE_INSTALL "Generate the install rules" ${PROJECT_IS_TOP_LEVEL})
 option(ARTICULATE_HEADER_CHECK "Compile every public header alone (with the tests)" ON)
+option(ARTICULATE_THREAD_TESTS
+       "Add tests threads_*: only the test cases using thread_execution (the tsan preset)" OFF)
 
 # Eigen 5's version file rejects a versioned request such as find_package(Eigen3 3.4),
 # so look it up without a version and check the version by hand.
@@ -72,6 +74,9 @@ if(ARTICULATE_BUILD_TESTS)
   add_subdirectory(tests)
   # ARTICULATE_ASSERT's abort path needs a program of its own, outside the layer glob.
   add_subdirectory(tests/core/assert_abort)
+  if(ARTICULATE_THREAD_TESTS)
+    include(cmake/thread_tests.cmake)
+  endif()
 endif()
 
 if(ARTICULATE_BUILD_BENCH STREQUAL "AUTO")
