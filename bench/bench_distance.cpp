@@ -21,10 +21,10 @@
 #endif
 
 #include <algorithm>
-#include <ctime>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <ctime>
 #include <map>
 #include <set>
 #include <string>
@@ -42,7 +42,8 @@ image<std::uint8_t> make_scene(index_t w, index_t h, std::uint64_t seed) {
   image<float> img = image<float>::Constant(h, w, 110.0f);
   const double s = static_cast<double>(w) / 640.0;  // features scale with the image
   for (int i = 0; i < 120; ++i) {
-    const double cx = uniform(engine, 0, static_cast<double>(w)), cy = uniform(engine, 0, static_cast<double>(h));
+    const double cx = uniform(engine, 0, static_cast<double>(w)),
+                 cy = uniform(engine, 0, static_cast<double>(h));
     // Soft-edged discs (objects) and wide Gaussian bumps (shading).
     const double r = uniform(engine, 8, 80) * s, amp = uniform(engine, -70, 70);
     const bool disc = i % 2 == 0;
@@ -50,14 +51,17 @@ image<std::uint8_t> make_scene(index_t w, index_t h, std::uint64_t seed) {
       for (index_t x = 0; x < w; ++x) {
         const double dx = static_cast<double>(x) - cx, dy = static_cast<double>(y) - cy;
         const double rr = std::sqrt(dx * dx + dy * dy);
-        if (disc) img(y, x) += static_cast<float>(amp / (1.0 + std::exp((rr - r) / 1.5)));
-        else if (rr < 3 * r) img(y, x) += static_cast<float>(amp * std::exp(-rr * rr / (r * r)));
+        if (disc)
+          img(y, x) += static_cast<float>(amp / (1.0 + std::exp((rr - r) / 1.5)));
+        else if (rr < 3 * r)
+          img(y, x) += static_cast<float>(amp * std::exp(-rr * rr / (r * r)));
       }
   }
   // Texture: bilinear value noise on a 5-pixel lattice plus per-pixel grain.
   const index_t gw = w / 5 + 2, gh = h / 5 + 2;
   image<float> lattice(gh, gw);
-  for (index_t i = 0; i < lattice.size(); ++i) lattice.data()[i] = static_cast<float>(uniform(engine, -45, 45));
+  for (index_t i = 0; i < lattice.size(); ++i)
+    lattice.data()[i] = static_cast<float>(uniform(engine, -45, 45));
   for (index_t y = 0; y < h; ++y)
     for (index_t x = 0; x < w; ++x) {
       const index_t gx = x / 5, gy = y / 5;
@@ -78,11 +82,15 @@ image<std::uint8_t> make_scene(index_t w, index_t h, std::uint64_t seed) {
       const double px = static_cast<double>(x), py = static_cast<double>(y);
       const double head = std::hypot((px - 0.5 * W) / (0.06 * W), (py - 0.22 * H) / (0.1 * H));
       const bool torso = std::abs(px - 0.5 * W) < 0.12 * W && py > 0.33 * H && py < 0.95 * H;
-      const bool arm_l = segment_distance(px, py, 0.38 * W, 0.38 * H, 0.22 * W, 0.62 * H) < 0.03 * W ||
-                         segment_distance(px, py, 0.22 * W, 0.62 * H, 0.30 * W, 0.45 * H) < 0.025 * W;
-      const bool arm_r = segment_distance(px, py, 0.62 * W, 0.38 * H, 0.80 * W, 0.30 * H) < 0.03 * W;
-      if (head < 1.0) img(y, x) = 200.0f + 10.0f * static_cast<float>(head);
-      else if (torso || arm_l || arm_r) img(y, x) = 0.6f * img(y, x) + 70.0f;
+      const bool arm_l =
+          segment_distance(px, py, 0.38 * W, 0.38 * H, 0.22 * W, 0.62 * H) < 0.03 * W ||
+          segment_distance(px, py, 0.22 * W, 0.62 * H, 0.30 * W, 0.45 * H) < 0.025 * W;
+      const bool arm_r =
+          segment_distance(px, py, 0.62 * W, 0.38 * H, 0.80 * W, 0.30 * H) < 0.03 * W;
+      if (head < 1.0)
+        img(y, x) = 200.0f + 10.0f * static_cast<float>(head);
+      else if (torso || arm_l || arm_r)
+        img(y, x) = 0.6f * img(y, x) + 70.0f;
     }
   return img.max(0.0f).min(255.0f).cast<std::uint8_t>();
 }
@@ -109,12 +117,14 @@ const input_set& inputs(index_t w, index_t h) {
   image<float> d(h, w);
   distance_transform(in.edges, view(d), truncated_output{12.0f});
   in.cost = d + scene.cast<float>() * 0.05f;
-  in.cost.leftCols(std::max<index_t>(1, w / 20)).setConstant(std::numeric_limits<float>::infinity());
+  in.cost.leftCols(std::max<index_t>(1, w / 20))
+      .setConstant(std::numeric_limits<float>::infinity());
 #if defined(ARTICULATE_HAVE_OPENCV)
   in.inverted = cv::Mat(static_cast<int>(h), static_cast<int>(w), CV_8UC1);
   for (index_t y = 0; y < h; ++y)
     for (index_t x = 0; x < w; ++x)
-      in.inverted.at<std::uint8_t>(static_cast<int>(y), static_cast<int>(x)) = in.edges(y, x) != 0 ? 0 : 255;
+      in.inverted.at<std::uint8_t>(static_cast<int>(y), static_cast<int>(x)) =
+          in.edges(y, x) != 0 ? 0 : 255;
 #endif
   return cache.emplace(std::pair{w, h}, std::move(in)).first->second;
 }
@@ -224,7 +234,8 @@ bool check_against_opencv(index_t w, index_t h) {
     for (index_t x = 0; x < w; ++x)
       worst = std::max(worst, std::abs(static_cast<double>(ours(y, x)) -
                                        theirs.at<float>(static_cast<int>(y), static_cast<int>(x))));
-  const double density = static_cast<double>(in.edges.cast<double>().sum()) / static_cast<double>(w * h);
+  const double density =
+      static_cast<double>(in.edges.cast<double>().sum()) / static_cast<double>(w * h);
   std::fprintf(stderr, "input %ldx%ld: %.2f%% edge pixels; max |ours - OpenCV precise| = %.2g px\n",
                static_cast<long>(w), static_cast<long>(h), 100.0 * density, worst);
   return worst <= 1e-3;
@@ -261,7 +272,8 @@ class ratio_reporter : public benchmark::ConsoleReporter {
         if (a == times_.end() || b == times_.end()) continue;
         if (!header) std::printf("\nratio ours / OpenCV (same run; real time, CPU time):\n");
         header = true;
-        std::printf("  %-26s / %-28s real %.3f  cpu %.3f\n", (std::string(ours) + "/" + size).c_str(),
+        std::printf("  %-26s / %-28s real %.3f  cpu %.3f\n",
+                    (std::string(ours) + "/" + size).c_str(),
                     (std::string(theirs) + "/" + size).c_str(), a->second.first / b->second.first,
                     a->second.second / b->second.second);
       }
@@ -280,7 +292,8 @@ int main(int argc, char** argv) {
   cv::setNumThreads(1);
   for (const auto& [w, h] : sizes)
     if (!check_against_opencv(w, h)) {
-      std::fprintf(stderr, "our EDT differs from OpenCV's precise transform: comparison is not fair\n");
+      std::fprintf(stderr,
+                   "our EDT differs from OpenCV's precise transform: comparison is not fair\n");
       return 1;
     }
 #endif
@@ -290,12 +303,15 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("BM_edt_nearest/" + size).c_str(), bm_edt_nearest, w, h);
     benchmark::RegisterBenchmark(("BM_gdt/" + size).c_str(), bm_gdt, w, h);
     benchmark::RegisterBenchmark(("BM_l1/" + size).c_str(), bm_chamfer, w, h, chamfer_metric::l1);
-    benchmark::RegisterBenchmark(("BM_chamfer_3_4/" + size).c_str(), bm_chamfer, w, h, chamfer_metric::chamfer_3_4);
+    benchmark::RegisterBenchmark(("BM_chamfer_3_4/" + size).c_str(), bm_chamfer, w, h,
+                                 chamfer_metric::chamfer_3_4);
     benchmark::RegisterBenchmark(("BM_chamfer_5_7_11/" + size).c_str(), bm_chamfer, w, h,
                                  chamfer_metric::chamfer_5_7_11);
 #if defined(ARTICULATE_HAVE_OPENCV)
-    benchmark::RegisterBenchmark(("BM_opencv_edt/" + size).c_str(), bm_opencv_edt, w, h, cv::DIST_MASK_PRECISE);
-    benchmark::RegisterBenchmark(("BM_opencv_edt_labels/" + size).c_str(), bm_opencv_edt_labels, w, h);
+    benchmark::RegisterBenchmark(("BM_opencv_edt/" + size).c_str(), bm_opencv_edt, w, h,
+                                 cv::DIST_MASK_PRECISE);
+    benchmark::RegisterBenchmark(("BM_opencv_edt_labels/" + size).c_str(), bm_opencv_edt_labels, w,
+                                 h);
     benchmark::RegisterBenchmark(("BM_opencv_edt_mask3/" + size).c_str(), bm_opencv_edt, w, h, 3);
     benchmark::RegisterBenchmark(("BM_opencv_edt_mask5/" + size).c_str(), bm_opencv_edt, w, h, 5);
 #endif

@@ -33,7 +33,8 @@ const bundled_sequence& sequence() {
     bundled_sequence b;
     b.camera = io::read_camera(dir + "/camera.txt");
     for (int f = 0; f < io::count_frames(dir, "depth", ".pgm"); ++f)
-      b.frames.push_back(io::depth_from_millimetres(io::read_pgm(io::frame_path(dir, "depth", f, ".pgm"))));
+      b.frames.push_back(
+          io::depth_from_millimetres(io::read_pgm(io::frame_path(dir, "depth", f, ".pgm"))));
     return b;
   }();
   return s;
@@ -78,16 +79,29 @@ void track_frames(benchmark::State& state, unsigned threads, index_t row_step) {
   state.counters["dirty_px_per_eval"] = evaluations > 0 ? pixels / evaluations : 0.0;
 }
 
-void BM_range_tracker_frame(benchmark::State& state) { track_frames(state, static_cast<unsigned>(state.range(0)), 0); }
+void BM_range_tracker_frame(benchmark::State& state) {
+  track_frames(state, static_cast<unsigned>(state.range(0)), 0);
+}
 
 // One core, the likelihood over every row (the thesis's eq. 7.3), every 2nd or 3rd row.
 void BM_range_tracker_row_step(benchmark::State& state) { track_frames(state, 1, state.range(0)); }
 
 }  // namespace
 
-BENCHMARK(BM_range_tracker_frame)->Name("BM_range_tracker_frame/176x144")->ArgName("threads")->Arg(1)->Arg(2)
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_range_tracker_row_step)->Name("BM_range_tracker_row_step/176x144")->ArgName("row_step")->Arg(1)->Arg(2)
-    ->Arg(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_range_tracker_frame)
+    ->Name("BM_range_tracker_frame/176x144")
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_range_tracker_row_step)
+    ->Name("BM_range_tracker_row_step/176x144")
+    ->ArgName("row_step")
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

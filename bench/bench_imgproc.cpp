@@ -15,8 +15,8 @@
 #include <articulate/imgproc/canny.hpp>
 #include <articulate/imgproc/colour_histogram.hpp>
 #include <articulate/imgproc/integral_image.hpp>
-#include <articulate/imgproc/thinning.hpp>
 #include <articulate/imgproc/sobel.hpp>
+#include <articulate/imgproc/thinning.hpp>
 
 #include <benchmark/benchmark.h>
 
@@ -73,10 +73,12 @@ image<std::uint8_t> natural_image(index_t w, index_t h, std::uint64_t seed = 202
   const image<float> n1 = value_noise(g, w, h, std::max<index_t>(2, index_t(32 * scale)));
   const image<float> n2 = value_noise(g, w, h, std::max<index_t>(2, index_t(8 * scale)));
   const image<float> n3 = value_noise(g, w, h, 2);
-  acc += 40.0 * (n1.cast<double>() - 0.5) + 20.0 * (n2.cast<double>() - 0.5) + 12.0 * (n3.cast<double>() - 0.5);
+  acc += 40.0 * (n1.cast<double>() - 0.5) + 20.0 * (n2.cast<double>() - 0.5) +
+         12.0 * (n3.cast<double>() - 0.5);
   // The figure: head (ellipse), torso (rounded box), two arms (thick segments).
   const double cx = 0.5 * double(w), top = 0.18 * double(h);
-  const auto inside_segment = [](double x, double y, double x0, double y0, double x1, double y1, double r) {
+  const auto inside_segment = [](double x, double y, double x0, double y0, double x1, double y1,
+                                 double r) {
     const double vx = x1 - x0, vy = y1 - y0;
     const double t = std::clamp(((x - x0) * vx + (y - y0) * vy) / (vx * vx + vy * vy), 0.0, 1.0);
     const double dx = x - x0 - t * vx, dy = y - y0 - t * vy;
@@ -88,14 +90,15 @@ image<std::uint8_t> natural_image(index_t w, index_t h, std::uint64_t seed = 202
       const double hx = (X - cx) / (0.055 * double(w)), hy = (Y - top) / (0.09 * double(h));
       if (hx * hx + hy * hy < 1) {
         acc(y, x) = 190 + 15 * hx;  // shaded face
-      } else if (std::abs(X - cx) < 0.12 * double(w) && Y > top + 0.1 * double(h) && Y < 0.95 * double(h)) {
+      } else if (std::abs(X - cx) < 0.12 * double(w) && Y > top + 0.1 * double(h) &&
+                 Y < 0.95 * double(h)) {
         acc(y, x) = 60 + 25 * n2(y, x);  // dark shirt with texture
-      } else if (inside_segment(X, Y, cx - 0.11 * double(w), top + 0.14 * double(h), cx - 0.25 * double(w),
-                                0.45 * double(h), 0.03 * double(w)) ||
+      } else if (inside_segment(X, Y, cx - 0.11 * double(w), top + 0.14 * double(h),
+                                cx - 0.25 * double(w), 0.45 * double(h), 0.03 * double(w)) ||
                  inside_segment(X, Y, cx - 0.25 * double(w), 0.45 * double(h), cx - 0.2 * double(w),
                                 0.2 * double(h), 0.025 * double(w)) ||
-                 inside_segment(X, Y, cx + 0.11 * double(w), top + 0.14 * double(h), cx + 0.2 * double(w),
-                                0.7 * double(h), 0.03 * double(w))) {
+                 inside_segment(X, Y, cx + 0.11 * double(w), top + 0.14 * double(h),
+                                cx + 0.2 * double(w), 0.7 * double(h), 0.03 * double(w))) {
         acc(y, x) = 175 + 20 * n1(y, x);  // bare arms
       }
     }
@@ -115,9 +118,9 @@ canny_options bench_canny_options() {
 
 void per_pixel(benchmark::State& state, index_t w, index_t h) {
   state.SetItemsProcessed(state.iterations() * w * h);
-  state.counters["ns_per_pixel"] = benchmark::Counter(double(state.iterations() * w * h),
-                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert,
-                                                     benchmark::Counter::OneK::kIs1000);
+  state.counters["ns_per_pixel"] = benchmark::Counter(
+      double(state.iterations() * w * h), benchmark::Counter::kIsRate | benchmark::Counter::kInvert,
+      benchmark::Counter::OneK::kIs1000);
 }
 
 void bm_canny(benchmark::State& state, index_t w, index_t h) {
@@ -323,7 +326,8 @@ void register_all() {
 #endif
     benchmark::RegisterBenchmark(("BM_sobel_s16/" + n).c_str(), bm_sobel_s16, w, h);
 #if defined(ARTICULATE_HAVE_OPENCV)
-    benchmark::RegisterBenchmark(("BM_opencv_sobel_s16/" + n).c_str(), bm_opencv_sobel, w, h, CV_16S);
+    benchmark::RegisterBenchmark(("BM_opencv_sobel_s16/" + n).c_str(), bm_opencv_sobel, w, h,
+                                 CV_16S);
 #endif
     benchmark::RegisterBenchmark(("BM_integral/" + n).c_str(), bm_integral, w, h);
 #if defined(ARTICULATE_HAVE_OPENCV)
@@ -337,7 +341,8 @@ class ratio_reporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& run : runs)
-      if (run.run_type == Run::RT_Iteration && !run.error_occurred) times_[run.benchmark_name()] = run.GetAdjustedCPUTime();
+      if (run.run_type == Run::RT_Iteration && !run.error_occurred)
+        times_[run.benchmark_name()] = run.GetAdjustedCPUTime();
     ConsoleReporter::ReportRuns(runs);
   }
   void print_ratios() const {
@@ -348,7 +353,9 @@ class ratio_reporter : public benchmark::ConsoleReporter {
       const std::string peer = "BM_opencv_" + name.substr(3);
       const auto it = times_.find(peer);
       if (it == times_.end()) continue;
-      if (!header) std::printf("\nratio ours / OpenCV (CPU time: single-threaded, robust to a loaded machine)\n");
+      if (!header)
+        std::printf(
+            "\nratio ours / OpenCV (CPU time: single-threaded, robust to a loaded machine)\n");
       header = true;
       std::printf("  %-28s %6.2f\n", name.c_str(), t / it->second);
     }

@@ -81,8 +81,8 @@ void full(benchmark::State& state, index_t w, index_t h) {
     benchmark::DoNotOptimize(ev.evaluate(s.moves[i]).energy);
     i = (i + 1) % s.moves.size();
   }
-  state.counters["evals_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                                     benchmark::Counter::kIsRate);
+  state.counters["evals_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   double pixels = 0;
   for (const auto& m : s.moves) pixels += static_cast<double>(ev.evaluate(m).pixels);
   state.counters["pixels"] = pixels / static_cast<double>(s.moves.size());
@@ -119,12 +119,15 @@ void incremental(benchmark::State& state, index_t w, index_t h) {
   auto t0 = clock::now();
   for (std::size_t k = 0; k < n_full; ++k)
     benchmark::DoNotOptimize(ev.evaluate(s.moves[k % s.moves.size()]).energy);
-  const double full_rate = static_cast<double>(n_full) / std::chrono::duration<double>(clock::now() - t0).count();
+  const double full_rate =
+      static_cast<double>(n_full) / std::chrono::duration<double>(clock::now() - t0).count();
   std::size_t evals = 0, i = 0;
   t0 = clock::now();
   for (auto _ : state) evals += incremental_step(ev, s, i++);
-  const double inc_rate = static_cast<double>(evals) / std::chrono::duration<double>(clock::now() - t0).count();
-  state.counters["evals_per_s"] = benchmark::Counter(static_cast<double>(evals), benchmark::Counter::kIsRate);
+  const double inc_rate =
+      static_cast<double>(evals) / std::chrono::duration<double>(clock::now() - t0).count();
+  state.counters["evals_per_s"] =
+      benchmark::Counter(static_cast<double>(evals), benchmark::Counter::kIsRate);
   state.counters["ratio_vs_full"] = inc_rate / full_rate;
 }
 
@@ -140,7 +143,9 @@ void propose_moving(benchmark::State& state, int what) {
   std::vector<upper_body> moves;
   for (int k = 0; k < 256; ++k) {
     upper_body b = s.base;
-    Eigen::Vector3d& joint = what == 0 ? b.pose.hand_l : what == 1 ? b.pose.elbow_l : b.pose.lower_neck;
+    Eigen::Vector3d& joint = what == 0   ? b.pose.hand_l
+                             : what == 1 ? b.pose.elbow_l
+                                         : b.pose.lower_neck;
     joint += Eigen::Vector3d(normal(g, 0.0, 0.03), normal(g, 0.0, 0.03), normal(g, 0.0, 0.03));
     moves.push_back(b);
   }
@@ -172,7 +177,8 @@ void likelihood_change_rows(benchmark::State& state, index_t blocks) {
   region.reset(rect{0, 0, 176, 144});
   const index_t rows = std::min<index_t>(144, 4000 / (8 * blocks));
   for (index_t y = 0; y < rows; ++y) region.add(y, 8 * (y % 4), 8 * (y % 4 + blocks));
-  for (auto _ : state) benchmark::DoNotOptimize(s.likelihood.score_change(stored, view(moved), region));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(s.likelihood.score_change(stored, view(moved), region));
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(region.area()));
 }
 
@@ -185,8 +191,9 @@ const int registered = [] {
   benchmark::RegisterBenchmark("BM_render_propose/elbow", propose_moving, 1);
   benchmark::RegisterBenchmark("BM_render_propose/neck", propose_moving, 2);
   for (const index_t blocks : {1, 3, 20})
-    benchmark::RegisterBenchmark(("BM_range_likelihood_change/blocks_per_row:" + std::to_string(blocks)).c_str(),
-                                 likelihood_change_rows, blocks);
+    benchmark::RegisterBenchmark(
+        ("BM_range_likelihood_change/blocks_per_row:" + std::to_string(blocks)).c_str(),
+        likelihood_change_rows, blocks);
   return 0;
 }();
 }  // namespace

@@ -27,7 +27,9 @@ constexpr rgbf skin{0.85f, 0.62f, 0.50f}, shirt{0.15f, 0.30f, 0.75f};
 // the left hand moved by (hx, hy) (a fast gesture).
 std::vector<point2i> truth(index_t dx = 0, index_t dy = 0, index_t hx = 0, index_t hy = 0) {
   std::vector<point2i> t(10);
-  auto set = [&](joint j, index_t x, index_t y) { t[static_cast<std::size_t>(upper_body_index(j))] = point2i(x + dx, y + dy); };
+  auto set = [&](joint j, index_t x, index_t y) {
+    t[static_cast<std::size_t>(upper_body_index(j))] = point2i(x + dx, y + dy);
+  };
   set(joint::top_head, 320, 96);
   set(joint::lower_neck, 320, 156);
   set(joint::pelvis, 320, 312);
@@ -51,7 +53,9 @@ scene draw(const std::vector<point2i>& x, std::uint64_t seed) {
   random_engine g(seed);
   // Clutter: 16x16 blocks of random colours plus pixel noise.
   std::vector<rgbf> blocks(static_cast<std::size_t>((w / 16) * (h / 16)));
-  for (auto& b : blocks) b = {static_cast<float>(uniform01(g)), static_cast<float>(uniform01(g)), static_cast<float>(uniform01(g))};
+  for (auto& b : blocks)
+    b = {static_cast<float>(uniform01(g)), static_cast<float>(uniform01(g)),
+         static_cast<float>(uniform01(g))};
   for (index_t y = 0; y < h; ++y)
     for (index_t xx = 0; xx < w; ++xx) {
       rgbf c = blocks[static_cast<std::size_t>((y / 16) * (w / 16) + xx / 16)];
@@ -77,7 +81,8 @@ scene draw(const std::vector<point2i>& x, std::uint64_t seed) {
   limb_fill(joint::top_head, joint::lower_neck, 40, skin);
   scene s{image<float>(h, w), image<float>(h, w)};
   auto cost = [](const rgbf& c, const rgbf& t) {
-    const float d = std::sqrt((c.r - t.r) * (c.r - t.r) + (c.g - t.g) * (c.g - t.g) + (c.b - t.b) * (c.b - t.b));
+    const float d = std::sqrt((c.r - t.r) * (c.r - t.r) + (c.g - t.g) * (c.g - t.g) +
+                              (c.b - t.b) * (c.b - t.b));
     return std::clamp(d / 0.2f - 1.0f, -1.0f, 1.0f);  // -log likelihood ratio, clipped
   };
   for (index_t y = 0; y < h; ++y)
@@ -95,16 +100,22 @@ struct problem {
   rectangle_colour_cost skin_d, shirt_d, zero_d;
   per_edge_part_costs<rectangle_colour_cost> costs;
   explicit problem(scene s)
-      : sc(std::move(s)), zero(image<float>::Zero(480, 640)), skin_d(sc.skin_cost), shirt_d(sc.shirt_cost), zero_d(zero) {
+      : sc(std::move(s)),
+        zero(image<float>::Zero(480, 640)),
+        skin_d(sc.skin_cost),
+        shirt_d(sc.shirt_cost),
+        zero_d(zero) {
     costs.costs.assign(10, zero_d);
     for (joint j : {joint::lower_neck, joint::hand_l, joint::hand_r})
       costs.costs[static_cast<std::size_t>(upper_body_index(j))] = skin_d;
-    for (joint j : {joint::pelvis, joint::shoulder_l, joint::shoulder_r, joint::elbow_l, joint::elbow_r})
+    for (joint j :
+         {joint::pelvis, joint::shoulder_l, joint::shoulder_r, joint::elbow_l, joint::elbow_r})
       costs.costs[static_cast<std::size_t>(upper_body_index(j))] = shirt_d;
   }
 };
 
-double rank_error(const std::vector<tree_candidate>& c, const std::vector<point2i>& t, std::size_t rank) {
+double rank_error(const std::vector<tree_candidate>& c, const std::vector<point2i>& t,
+                  std::size_t rank) {
   double best = 1e9;
   for (std::size_t k = 0; k < std::min(rank, c.size()); ++k) {
     double e = 0.0;
@@ -133,7 +144,9 @@ void BM_search_single_image(benchmark::State& state) {
   state.counters["rank5_err_px"] = rank_error(r.candidates, truth(), 5);
   state.counters["rank1_err_px"] = rank_error(r.candidates, truth(), 1);
 }
-BENCHMARK(BM_search_single_image)->Name("BM_search_single_image/640x480")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_search_single_image)
+    ->Name("BM_search_single_image/640x480")
+    ->Unit(benchmark::kMillisecond);
 
 // Building the Fig. 4.3 model: rasterising every limb rectangle and planning its sums
 // (limb_sum_plan.hpp), done once per model.
@@ -151,7 +164,9 @@ image<std::uint8_t> motion_mask(const scene& n, const scene& n1, const scene& n2
   for (index_t y = 0; y < 480; ++y)
     for (index_t x = 0; x < 640; ++x) {
       auto changed = [&](const scene& a, const scene& b) {
-        return std::abs(a.skin_cost(y, x) - b.skin_cost(y, x)) + std::abs(a.shirt_cost(y, x) - b.shirt_cost(y, x)) > 0.2f;
+        return std::abs(a.skin_cost(y, x) - b.skin_cost(y, x)) +
+                   std::abs(a.shirt_cost(y, x) - b.shirt_cost(y, x)) >
+               0.2f;
       };
       m(y, x) = changed(n, n1) && changed(n, n2) ? 1 : 0;
     }
@@ -169,7 +184,8 @@ void BM_search_sequence_frame(benchmark::State& state) {
   const auto mask = motion_mask(pb.sc, s1, s0);
   sequence_options o;  // W = 30, P_limb > 1/2 (sec. 4.8)
   using j = joint;
-  o.first_stage = {0, upper_body_index(j::top_head), upper_body_index(j::lower_neck), upper_body_index(j::pelvis)};
+  o.first_stage = {0, upper_body_index(j::top_head), upper_body_index(j::lower_neck),
+                   upper_body_index(j::pelvis)};
   tree_search_result r;
   for (auto _ : state) {
     r = search_sequence_frame(model, pb.costs, 640, 480, previous.candidates, mask, o);
@@ -184,10 +200,13 @@ void BM_search_sequence_frame(benchmark::State& state) {
   const auto full = search_tree(model, pb.costs, 640, 480, tree_search_options{});
   state.counters["full_rank5_err_px"] = rank_error(full.candidates, t_now, 5);
   o.first_stage.clear();
-  const auto windows_only = search_sequence_frame(model, pb.costs, 640, 480, previous.candidates, {}, o);
+  const auto windows_only =
+      search_sequence_frame(model, pb.costs, 640, 480, previous.candidates, {}, o);
   state.counters["windows_only_rank5_err_px"] = rank_error(windows_only.candidates, t_now, 5);
 }
-BENCHMARK(BM_search_sequence_frame)->Name("BM_search_sequence_frame/640x480")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_search_sequence_frame)
+    ->Name("BM_search_sequence_frame/640x480")
+    ->Unit(benchmark::kMillisecond);
 
 // The part-cost kernel alone (eq. 4.8 over the hand rectangles): every hand offset for a
 // row of 192 elbow pixels, one parent at a time (arg 0), batched per offset (arg 1), or all
@@ -209,7 +228,8 @@ void BM_search_part_cost_row(benchmark::State& state) {
     }
     for (std::size_t l = 0; l < offs.size(); ++l) {
       if (batched) {
-        b.score_row(l, point2i(316, 232), 192, out.data() + l, static_cast<std::ptrdiff_t>(offs.size()));
+        b.score_row(l, point2i(316, 232), 192, out.data() + l,
+                    static_cast<std::ptrdiff_t>(offs.size()));
       } else {
         for (index_t k = 0; k < 192; ++k)
           out[static_cast<std::size_t>(k) * offs.size() + l] = b(point2i(316 + k, 232), l);
@@ -230,7 +250,14 @@ void BM_search_growth_m(benchmark::State& state) {
   }
   state.SetComplexityN(state.range(0));
 }
-BENCHMARK(BM_search_growth_m)->Arg(1)->Arg(2)->Arg(5)->Arg(10)->Arg(20)->Complexity()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_search_growth_m)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(5)
+    ->Arg(10)
+    ->Arg(20)
+    ->Complexity()
+    ->Unit(benchmark::kMillisecond);
 
 void BM_search_growth_r(benchmark::State& state) {
   // |R| of the hands and elbows scaled by the number of angles.
@@ -245,7 +272,13 @@ void BM_search_growth_r(benchmark::State& state) {
   }
   state.SetComplexityN(state.range(0) * 6);
 }
-BENCHMARK(BM_search_growth_r)->Arg(8)->Arg(16)->Arg(32)->Arg(64)->Complexity()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_search_growth_r)
+    ->Arg(8)
+    ->Arg(16)
+    ->Arg(32)
+    ->Arg(64)
+    ->Complexity()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -66,8 +66,9 @@ static void BM_apf_particle_layer_overhead(benchmark::State& state) {
     benchmark::DoNotOptimize(r.best_log_objective);
     particle_layers += r.layers * n;
   }
-  state.counters["per_particle_layer"] = benchmark::Counter(static_cast<double>(particle_layers),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["per_particle_layer"] =
+      benchmark::Counter(static_cast<double>(particle_layers),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetItemsProcessed(static_cast<int64_t>(particle_layers));
 }
 BENCHMARK(BM_apf_particle_layer_overhead)->Arg(200)->Arg(2000)->Unit(benchmark::kMicrosecond);
@@ -77,8 +78,8 @@ BENCHMARK(BM_apf_particle_layer_overhead)->Arg(200)->Arg(2000)->Unit(benchmark::
 static void BM_apf_particle_layer_driver_only(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   auto no_noise = [](VectorXd&, const perturbation_context&, random_engine&) {};
-  annealed_particle_filter apf{.log_objective = trivial_log_target, .perturb = no_noise,
-                               .options = {10}};
+  annealed_particle_filter apf{
+      .log_objective = trivial_log_target, .perturb = no_noise, .options = {10}};
   const auto init = start_set(n, 11);
   random_engine g(3);
   std::size_t particle_layers = 0;
@@ -87,8 +88,9 @@ static void BM_apf_particle_layer_driver_only(benchmark::State& state) {
     benchmark::DoNotOptimize(r.best_log_objective);
     particle_layers += r.layers * n;
   }
-  state.counters["per_particle_layer"] = benchmark::Counter(static_cast<double>(particle_layers),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["per_particle_layer"] =
+      benchmark::Counter(static_cast<double>(particle_layers),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_apf_particle_layer_driver_only)->Arg(200)->Unit(benchmark::kMicrosecond);
 

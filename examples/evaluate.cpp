@@ -127,15 +127,22 @@ std::vector<entry> read_list(const std::string& path) {
         throw std::runtime_error("'" + path + "' line " + std::to_string(number) +
                                  ": expected key=value, got '" + field + "'");
       const std::string key = field.substr(0, eq), value = field.substr(eq + 1);
-      if (key == "truth") e.truth = resolve(value);
-      else if (key == "estimate") e.estimate = resolve(value);
-      else if (key == "camera") e.camera = resolve(value);
-      else if (key == "category") e.category = value;
-      else if (key == "subject") e.subject = value;
-      else if (key == "model") e.model = value;
+      if (key == "truth")
+        e.truth = resolve(value);
+      else if (key == "estimate")
+        e.estimate = resolve(value);
+      else if (key == "camera")
+        e.camera = resolve(value);
+      else if (key == "category")
+        e.category = value;
+      else if (key == "subject")
+        e.subject = value;
+      else if (key == "model")
+        e.model = value;
       else
-        throw std::runtime_error("'" + path + "' line " + std::to_string(number) + ": unknown key '" +
-                                 key + "' (truth, estimate, camera, category, subject, model)");
+        throw std::runtime_error("'" + path + "' line " + std::to_string(number) +
+                                 ": unknown key '" + key +
+                                 "' (truth, estimate, camera, category, subject, model)");
     }
     if (!any) continue;
     if (e.truth.empty() || e.estimate.empty())
@@ -189,7 +196,9 @@ evaluated run(const entry& e, const io::command_line& cli, const evaluation_opti
     const std::string sequence = fs::path(e.truth).parent_path().string();
     for (const frame_evaluation& f : out.result.frames) {
       const std::string path = io::frame_path(sequence, "depth", f.frame, ".pgm");
-      if (!fs::exists(path)) throw std::runtime_error("'" + path + "': no such file (--visibility reads the depth frames)");
+      if (!fs::exists(path))
+        throw std::runtime_error("'" + path +
+                                 "': no such file (--visibility reads the depth frames)");
       const image<std::uint16_t> millimetres = io::read_pgm(path);
       const image<float> depth = depth_from_millimetres(view(millimetres));
       out.visibility.push_back(classify_truth_visibility(truth.at(f.frame), view(depth)));
@@ -204,19 +213,22 @@ void print_visibility_table(std::ostream& out, const std::vector<evaluated>& run
   std::map<std::string, visibility_counts> rows;
   visibility_counts total{};
   for (const auto& ev : runs) {
-    visibility_counts& counts = rows[ev.what.category.empty() ? std::string("(none)") : ev.what.category];
+    visibility_counts& counts =
+        rows[ev.what.category.empty() ? std::string("(none)") : ev.what.category];
     for (std::size_t i = 0; i < ev.visibility.size(); ++i) {
       const auto k = static_cast<std::size_t>(ev.visibility[i]);
       counts[k].add(ev.result.frames[i].success);
       total[k].add(ev.result.frames[i].success);
     }
   }
-  out << "\nper truth visibility (success, frames in brackets; in view = visible + hidden):\n" << std::left
-      << std::setw(14) << "category" << std::right;
+  out << "\nper truth visibility (success, frames in brackets; in view = visible + hidden):\n"
+      << std::left << std::setw(14) << "category" << std::right;
   for (const truth_visibility v : all_truth_visibilities) out << std::setw(16) << name_of(v);
   out << std::setw(16) << "in view";
   out << '\n';
-  const auto cell = [](const rate_counter& r) { return fixed(r.rate(), 3) + " (" + std::to_string(r.trials) + ")"; };
+  const auto cell = [](const rate_counter& r) {
+    return fixed(r.rate(), 3) + " (" + std::to_string(r.trials) + ")";
+  };
   const auto row = [&](const std::string& name, const visibility_counts& c) {
     rate_counter in_view = c[static_cast<std::size_t>(truth_visibility::visible)];
     in_view += c[static_cast<std::size_t>(truth_visibility::hidden)];
@@ -231,45 +243,50 @@ void print_visibility_table(std::ostream& out, const std::vector<evaluated>& run
 
 void print_counts(std::ostream& out, const evaluated& ev) {
   const auto& s = ev.result.summary;
-  out << ev.what.label << ": " << s.frames() << " truth frames (" << s.complete_frames << " complete, "
-      << s.partial_frames << " partial, " << s.no_pose_frames << " no pose, " << s.missing_frames
-      << " missing from the estimate)";
+  out << ev.what.label << ": " << s.frames() << " truth frames (" << s.complete_frames
+      << " complete, " << s.partial_frames << " partial, " << s.no_pose_frames << " no pose, "
+      << s.missing_frames << " missing from the estimate)";
   if (s.out_of_view_frames)
     out << "; " << s.out_of_view_frames << " with the subject out of view (success = no pose)";
   if (ev.result.unmatched_estimate_frames)
-    out << "; " << ev.result.unmatched_estimate_frames << " estimate frame(s) not in the truth, ignored";
+    out << "; " << ev.result.unmatched_estimate_frames
+        << " estimate frame(s) not in the truth, ignored";
   out << "\n  success threshold " << fixed(ev.result.threshold_px, 2) << " px at width " << ev.width
       << (ev.result.has_world ? "" : "; no camera: no 3-D error or within-10cm") << '\n';
 }
 
 void print_joint_table(std::ostream& out, const evaluation_summary& s) {
-  out << std::left << std::setw(12) << "joint" << std::right << std::setw(8) << "est." << std::setw(10)
-      << "image px" << std::setw(8) << "succ." << std::setw(10) << "depth m" << std::setw(8) << "succ."
-      << std::setw(9) << "3-D m" << std::setw(8) << "succ." << std::setw(11) << "within10cm" << '\n';
+  out << std::left << std::setw(12) << "joint" << std::right << std::setw(8) << "est."
+      << std::setw(10) << "image px" << std::setw(8) << "succ." << std::setw(10) << "depth m"
+      << std::setw(8) << "succ." << std::setw(9) << "3-D m" << std::setw(8) << "succ."
+      << std::setw(11) << "within10cm" << '\n';
   const auto row = [&](const std::string& name, const joint_statistics& j) {
-    out << std::left << std::setw(12) << name << std::right << std::setw(8) << fixed(j.estimated.rate(), 3)
-        << std::setw(10) << fixed(j.image_px.mean(), 2) << std::setw(8) << fixed(j.image_px_successful.mean(), 2)
-        << std::setw(10) << fixed(j.depth_m.mean(), 3) << std::setw(8) << fixed(j.depth_m_successful.mean(), 3)
-        << std::setw(9) << fixed(j.world_m.mean(), 3) << std::setw(8) << fixed(j.world_m_successful.mean(), 3)
-        << std::setw(11) << fixed(j.within.rate(), 3) << '\n';
+    out << std::left << std::setw(12) << name << std::right << std::setw(8)
+        << fixed(j.estimated.rate(), 3) << std::setw(10) << fixed(j.image_px.mean(), 2)
+        << std::setw(8) << fixed(j.image_px_successful.mean(), 2) << std::setw(10)
+        << fixed(j.depth_m.mean(), 3) << std::setw(8) << fixed(j.depth_m_successful.mean(), 3)
+        << std::setw(9) << fixed(j.world_m.mean(), 3) << std::setw(8)
+        << fixed(j.world_m_successful.mean(), 3) << std::setw(11) << fixed(j.within.rate(), 3)
+        << '\n';
   };
   for (std::size_t j = 0; j < joint_count; ++j) row(std::string(joint_names[j]), s.joints[j]);
   row("all", s.overall);
-  out << "success rate " << fixed(s.success.rate(), 3) << " (" << s.success.hits << " of " << s.frames()
-      << " frames)\n";
+  out << "success rate " << fixed(s.success.rate(), 3) << " (" << s.success.hits << " of "
+      << s.frames() << " frames)\n";
 }
 
 void print_category_table(std::ostream& out, const category_table& t) {
   out << "\nper motion category (errors over successful frames, Fig. 7.10):\n"
-      << std::left << std::setw(14) << "category" << std::right << std::setw(8) << "frames" << std::setw(9)
-      << "success" << std::setw(10) << "image px" << std::setw(10) << "depth m" << std::setw(9) << "3-D m"
-      << std::setw(11) << "within10cm" << '\n';
+      << std::left << std::setw(14) << "category" << std::right << std::setw(8) << "frames"
+      << std::setw(9) << "success" << std::setw(10) << "image px" << std::setw(10) << "depth m"
+      << std::setw(9) << "3-D m" << std::setw(11) << "within10cm" << '\n';
   const auto row = [&](const std::string& name, const evaluation_summary& s) {
-    out << std::left << std::setw(14) << name << std::right << std::setw(8) << s.frames() << std::setw(9)
-        << fixed(s.success.rate(), 3) << std::setw(10) << fixed(s.overall.image_px_successful.mean(), 2)
-        << std::setw(10) << fixed(s.overall.depth_m_successful.mean(), 3) << std::setw(9)
-        << fixed(s.overall.world_m_successful.mean(), 3) << std::setw(11) << fixed(s.overall.within.rate(), 3)
-        << '\n';
+    out << std::left << std::setw(14) << name << std::right << std::setw(8) << s.frames()
+        << std::setw(9) << fixed(s.success.rate(), 3) << std::setw(10)
+        << fixed(s.overall.image_px_successful.mean(), 2) << std::setw(10)
+        << fixed(s.overall.depth_m_successful.mean(), 3) << std::setw(9)
+        << fixed(s.overall.world_m_successful.mean(), 3) << std::setw(11)
+        << fixed(s.overall.within.rate(), 3) << '\n';
   };
   for (std::size_t i = 0; i < t.rows().size(); ++i) row(t.categories()[i], t.rows()[i]);
   row("ALL", t.all());
@@ -277,13 +294,15 @@ void print_category_table(std::ostream& out, const category_table& t) {
 
 void print_matrix(std::ostream& out, const subject_model_matrix& m) {
   const auto table = [&](const char* title, auto value) {
-    out << '\n' << title << " (row: sequence subject, column: model, Fig. 8.4)\n" << std::left
-        << std::setw(10) << "seq\\model" << std::right;
+    out << '\n'
+        << title << " (row: sequence subject, column: model, Fig. 8.4)\n"
+        << std::left << std::setw(10) << "seq\\model" << std::right;
     for (const auto& c : m.models()) out << std::setw(8) << c;
     out << '\n';
     for (std::size_t r = 0; r < m.subjects().size(); ++r) {
       out << std::left << std::setw(10) << m.subjects()[r] << std::right;
-      for (std::size_t c = 0; c < m.models().size(); ++c) out << std::setw(8) << value(m.cell(r, c));
+      for (std::size_t c = 0; c < m.models().size(); ++c)
+        out << std::setw(8) << value(m.cell(r, c));
       out << '\n';
     }
   };
@@ -299,7 +318,8 @@ std::string csv_value(std::optional<double> v) {
   return out.str();
 }
 
-void write_summary_csv(const std::string& path, const category_table* table, const evaluation_summary& all) {
+void write_summary_csv(const std::string& path, const category_table* table,
+                       const evaluation_summary& all) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("'" + path + "': cannot be opened for writing");
   out << "group,joint,frames,success_rate,estimated,image_px,image_px_successful,depth_m,"
@@ -316,7 +336,8 @@ void write_summary_csv(const std::string& path, const category_table* table, con
     line("all", s.overall);
   };
   if (table)
-    for (std::size_t i = 0; i < table->rows().size(); ++i) rows(table->categories()[i], table->rows()[i]);
+    for (std::size_t i = 0; i < table->rows().size(); ++i)
+      rows(table->categories()[i], table->rows()[i]);
   rows("ALL", all);
   if (!out) throw std::runtime_error("'" + path + "': write failed");
 }
@@ -329,22 +350,25 @@ void write_frames_csv(const std::string& path, const std::vector<evaluated>& run
   for (const auto name : joint_names) out << ',' << name << "_depth_m";
   for (const auto name : joint_names) out << ',' << name << "_world_m";
   out << ",visibility\n" << std::setprecision(7);
-  const auto value = [](double v) { return std::isfinite(v) ? csv_value(v) : std::string(std::isinf(v) ? "inf" : "nan"); };
+  const auto value = [](double v) {
+    return std::isfinite(v) ? csv_value(v) : std::string(std::isinf(v) ? "inf" : "nan");
+  };
   for (const auto& ev : runs)
     for (std::size_t i = 0; i < ev.result.frames.size(); ++i) {
       const frame_evaluation& f = ev.result.frames[i];
-      out << ev.what.label << ',' << f.frame << ',' << name_of(f.status) << ',' << (f.success ? 1 : 0) << ','
-          << value(f.max_image_px) << ',' << value(f.mean_image_px);
+      out << ev.what.label << ',' << f.frame << ',' << name_of(f.status) << ','
+          << (f.success ? 1 : 0) << ',' << value(f.max_image_px) << ',' << value(f.mean_image_px);
       for (const double v : f.image_px) out << ',' << value(v);
       for (const double v : f.depth_m) out << ',' << value(v);
       for (const double v : f.world_m) out << ',' << value(v);
-      out << ',' << (i < ev.visibility.size() ? name_of(ev.visibility[i]) : std::string_view("-")) << '\n';
+      out << ',' << (i < ev.visibility.size() ? name_of(ev.visibility[i]) : std::string_view("-"))
+          << '\n';
     }
   if (!out) throw std::runtime_error("'" + path + "': write failed");
 }
 
-void write_plots(const std::string& prefix, const std::vector<evaluated>& runs, const category_table& table,
-                 bool by_category, const evaluation_summary& all) {
+void write_plots(const std::string& prefix, const std::vector<evaluated>& runs,
+                 const category_table& table, bool by_category, const evaluation_summary& all) {
   static const char* palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b",
                                   "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
   // Error per frame: the largest joint error decides success, so it is drawn with the
@@ -355,7 +379,8 @@ void write_plots(const std::string& prefix, const std::vector<evaluated>& runs, 
   frames.y_label = "error (px)";
   double threshold = 0;
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    io::svg::series largest{runs.size() == 1 ? "largest" : runs[i].what.label, {}, {}, palette[i % 9], false};
+    io::svg::series largest{
+        runs.size() == 1 ? "largest" : runs[i].what.label, {}, {}, palette[i % 9], false};
     io::svg::series mean{"mean", {}, {}, palette[(i + 1) % 9], true};
     for (const auto& f : runs[i].result.frames) {
       largest.x.push_back(f.frame);
@@ -414,9 +439,10 @@ int main(int argc, char** argv) {
       std::cout << usage;
       return argc == 1 ? 2 : 0;
     }
-    for (const char* key : {"truth", "estimate", "list", "camera", "category", "csv", "frames-csv", "svg",
-                            "width", "height", "threshold"})
-      if (cli.has(key) && cli.get(key).empty()) throw std::runtime_error(std::string("--") + key + " needs a value");
+    for (const char* key : {"truth", "estimate", "list", "camera", "category", "csv", "frames-csv",
+                            "svg", "width", "height", "threshold"})
+      if (cli.has(key) && cli.get(key).empty())
+        throw std::runtime_error(std::string("--") + key + " needs a value");
     std::vector<entry> entries;
     if (cli.has("list")) {
       if (cli.has("truth") || cli.has("estimate"))
@@ -452,7 +478,8 @@ int main(int argc, char** argv) {
         by_subject = true;
         matrix.add(e.subject, e.model, s);
       }
-      incomplete = incomplete || s.missing_frames > 0 || runs.back().result.unmatched_estimate_frames > 0;
+      incomplete =
+          incomplete || s.missing_frames > 0 || runs.back().result.unmatched_estimate_frames > 0;
     }
     if (by_category && table.rows().size() != 0) {
       // Sequences without a category still count in ALL; name their row.
@@ -478,7 +505,8 @@ int main(int argc, char** argv) {
     if (cli.has("svg")) write_plots(cli.get("svg"), runs, table, by_category, all);
 
     if (incomplete) {
-      std::cerr << "evaluate: warning: the estimate lacks truth frames or has extra ones (counted above)\n";
+      std::cerr << "evaluate: warning: the estimate lacks truth frames or has extra ones (counted "
+                   "above)\n";
       if (cli.has("strict")) return 1;
     }
     return 0;

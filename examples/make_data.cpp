@@ -29,8 +29,8 @@
 #include <articulate/sim/structured_light_sensor.hpp>
 #include <articulate/sim/tof_sensor.hpp>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -68,7 +68,8 @@ std::vector<sequence_spec> all_sequences() {
                               motion_kind::two_arm, motion_kind::body_arm})
     for (const motion_pace p : {motion_pace::slow, motion_pace::fast}) {
       sequence_spec s;
-      s.name = "depth/" + std::string(sim::short_name(m)) + (p == motion_pace::slow ? "_slow" : "_fast") + "_A";
+      s.name = "depth/" + std::string(sim::short_name(m)) +
+               (p == motion_pace::slow ? "_slow" : "_fast") + "_A";
       s.motion = m;
       s.pace = p;
       s.seed = seed++;
@@ -137,10 +138,14 @@ std::vector<sequence_spec> all_sequences() {
 
 const char* sensor_name(sensor k) {
   switch (k) {
-    case sensor::tof: return "tof 176x144";
-    case sensor::kinect: return "kinect 640x480";
-    case sensor::colour: return "colour 320x240";
-    case sensor::stereo: return "stereo 160x120";
+    case sensor::tof:
+      return "tof 176x144";
+    case sensor::kinect:
+      return "kinect 640x480";
+    case sensor::colour:
+      return "colour 320x240";
+    case sensor::stereo:
+      return "stereo 160x120";
   }
   return "?";
 }
@@ -178,8 +183,8 @@ void write_sequence(const sequence_spec& s, const std::string& root, int max_fra
   mo.distance = s.distance;
   mo.lateral = s.motion == sim::motion_kind::walk_across ? -0.6 : 0.0;
   sim::room_options ro;
-  const sim::scene_generator gen(shape, sim::motion(mo, shape, motion_engine), sim::make_room(ro, room_engine),
-                                 s.long_sleeves);
+  const sim::scene_generator gen(shape, sim::motion(mo, shape, motion_engine),
+                                 sim::make_room(ro, room_engine), s.long_sleeves);
 
   const sim::tof_options tof;
   const sim::structured_light_options kinect;
@@ -194,10 +199,12 @@ void write_sequence(const sequence_spec& s, const std::string& root, int max_fra
   const sim::stereo_options stereo;
   fs::create_directories(dir);
   io::write_camera((fs::path(dir) / "camera.txt").string(), camera);
-  io::write_model_txt((fs::path(dir) / "model.txt").string(), io::subject_model{std::string(1, s.subject), shape});
+  io::write_model_txt((fs::path(dir) / "model.txt").string(),
+                      io::subject_model{std::string(1, s.subject), shape});
   if (s.kind == sensor::stereo) {
     std::ofstream out(fs::path(dir) / "stereo.txt");
-    out << "# right camera = left camera shifted by baseline (m) along +x; disparity PGM = px * scale\n"
+    out << "# right camera = left camera shifted by baseline (m) along +x; disparity PGM = px * "
+           "scale\n"
         << "baseline " << stereo.baseline << "\ndisparity_scale 16\n";
   }
   std::vector<io::joint_row> rows;
@@ -215,13 +222,15 @@ void write_sequence(const sequence_spec& s, const std::string& root, int max_fra
         // The SR3000 integrates for about half of a 15 fps frame interval.
         const auto scenes = gen.exposure(t, tof.subframes, 0.5 / 15.0);
         const auto frame = sim::render_tof(tof, scenes, noise);
-        io::write_pgm(io::frame_path(dir, "depth", i, ".pgm"), io::depth_to_millimetres(view(frame.depth)));
+        io::write_pgm(io::frame_path(dir, "depth", i, ".pgm"),
+                      io::depth_to_millimetres(view(frame.depth)));
         break;
       }
       case sensor::kinect: {
         fs::create_directories(fs::path(dir) / "depth");
         const auto depth = sim::render_structured_light(kinect, gen.scene_at(t), noise);
-        io::write_pgm(io::frame_path(dir, "depth", i, ".pgm"), io::depth_to_millimetres(view(depth)));
+        io::write_pgm(io::frame_path(dir, "depth", i, ".pgm"),
+                      io::depth_to_millimetres(view(depth)));
         break;
       }
       case sensor::colour:
@@ -243,13 +252,16 @@ void write_sequence(const sequence_spec& s, const std::string& root, int max_fra
           image<float> depth(d.rows(), d.cols());
           for (index_t k = 0; k < d.size(); ++k) {
             const float v = d.data()[k];
-            scaled.data()[k] = static_cast<std::uint16_t>(std::lround(std::clamp(v * 16.0f, 0.0f, 65535.0f)));
+            scaled.data()[k] =
+                static_cast<std::uint16_t>(std::lround(std::clamp(v * 16.0f, 0.0f, 65535.0f)));
             // Depth from the stored (rounded) disparity, as a consumer of the files would get it.
             const double stored = static_cast<double>(scaled.data()[k]) / 16.0;
-            depth.data()[k] = stored > 0 ? static_cast<float>(camera.fx * stereo.baseline / stored) : 0.0f;
+            depth.data()[k] =
+                stored > 0 ? static_cast<float>(camera.fx * stereo.baseline / stored) : 0.0f;
           }
           io::write_pgm(io::frame_path(dir, "disparity", i, ".pgm"), scaled);
-          io::write_pgm(io::frame_path(dir, "depth", i, ".pgm"), io::depth_to_millimetres(view(depth)));
+          io::write_pgm(io::frame_path(dir, "depth", i, ".pgm"),
+                        io::depth_to_millimetres(view(depth)));
         }
         break;
       }
@@ -272,7 +284,8 @@ std::vector<sim::recorded_skeleton> read_utkinect(const std::string& path, long 
     std::vector<double> v;
     for (double x = 0; fields >> x;) v.push_back(x);
     if (v.size() != 60)
-      throw std::runtime_error("'" + path + "' line " + std::to_string(number) + ": expected 60 coordinates");
+      throw std::runtime_error("'" + path + "' line " + std::to_string(number) +
+                               ": expected 60 coordinates");
     rows.emplace(frame, std::move(v));
   }
   // Kinect v1 joint order: 0 hip centre, 2 shoulder centre, 4-7 left shoulder, elbow,
@@ -309,7 +322,8 @@ void write_real_motion(const std::string& path, long long first_frame, char who,
   const std::string dir = (fs::path(root) / "real_utkinect").string();
   fs::create_directories(fs::path(dir) / "depth");
   io::write_camera((fs::path(dir) / "camera.txt").string(), camera);
-  io::write_model_txt((fs::path(dir) / "model.txt").string(), io::subject_model{std::string(1, who), shape});
+  io::write_model_txt((fs::path(dir) / "model.txt").string(),
+                      io::subject_model{std::string(1, who), shape});
   const double x0 = recording.front().pelvis.x();
   const double ground = r.options.camera_height - sim::standing_pelvis_height(shape);
   std::vector<io::joint_row> rows;
@@ -322,7 +336,8 @@ void write_real_motion(const std::string& path, long long first_frame, char who,
                                          sim::scene{r, sim::pose_solids(shape, k)});
     random_engine noise = make_stream(9001, 100 + static_cast<std::uint64_t>(i));
     const auto frame = sim::render_tof(tof, scenes, noise);
-    io::write_pgm(io::frame_path(dir, "depth", i, ".pgm"), io::depth_to_millimetres(view(frame.depth)));
+    io::write_pgm(io::frame_path(dir, "depth", i, ".pgm"),
+                  io::depth_to_millimetres(view(frame.depth)));
     const auto truth = sim::project_joints(camera, k.joints);
     for (std::size_t j = 0; j < joint_count; ++j)
       rows.push_back({i, all_joints[j], truth[j].x(), truth[j].y(), truth[j].z()});

@@ -1,7 +1,8 @@
 // Tracks the upper body through a depth sequence (chapter 7) and writes joints.csv.
 //
 //   track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt]
-//               [--gt-reset previous|current] [--seed N] [--threads N] [--chains N] [--iterations-scale S] [--row-step K]
+//               [--gt-reset previous|current] [--seed N] [--threads N] [--chains N]
+//               [--iterations-scale S] [--row-step K]
 //               [--reinitialise-ratio R] [--jump-frames N] [--frame-by-frame] [--quiet]
 //
 // --frame-by-frame finds the pose of every frame on its own (the tracker forgets the
@@ -31,8 +32,8 @@
 #include <articulate/estimators/range_tracker.hpp>
 
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -60,7 +61,8 @@ body_shape cylinder_shape(const sim::subject_shape& s) {
   return b;
 }
 
-void write_pose(std::vector<io::joint_row>& rows, int frame, const pinhole_camera& camera, const joint_positions* joints) {
+void write_pose(std::vector<io::joint_row>& rows, int frame, const pinhole_camera& camera,
+                const joint_positions* joints) {
   for (const joint j : all_joints) {
     io::joint_row r{frame, j, std::nan(""), std::nan(""), std::nan("")};
     if (joints) {
@@ -78,10 +80,14 @@ void write_pose(std::vector<io::joint_row>& rows, int frame, const pinhole_camer
 
 const char* reason_text(reinitialise_reason reason) {
   switch (reason) {
-    case reinitialise_reason::fit_worsened: return "fit worsened";
-    case reinitialise_reason::prior_strained: return "prior strained";
-    case reinitialise_reason::after_jump: return "frames jumping";
-    case reinitialise_reason::none: break;
+    case reinitialise_reason::fit_worsened:
+      return "fit worsened";
+    case reinitialise_reason::prior_strained:
+      return "prior strained";
+    case reinitialise_reason::after_jump:
+      return "frames jumping";
+    case reinitialise_reason::none:
+      break;
   }
   return "none";
 }
@@ -89,8 +95,8 @@ const char* reason_text(reinitialise_reason reason) {
 void progress_bar(int done, int total, double fps) {
   const int width = 30, filled = total > 0 ? done * width / total : width;
   std::cerr << "\r[" << std::string(static_cast<std::size_t>(filled), '#')
-            << std::string(static_cast<std::size_t>(width - filled), '.') << "] " << done << "/" << total << "  "
-            << static_cast<int>(fps) << " fps   " << std::flush;
+            << std::string(static_cast<std::size_t>(width - filled), '.') << "] " << done << "/"
+            << total << "  " << static_cast<int>(fps) << " fps   " << std::flush;
 }
 
 }  // namespace
@@ -98,16 +104,24 @@ void progress_bar(int done, int total, double fps) {
 int main(int argc, char** argv) try {
   const io::command_line cli(argc, argv);
   if (cli.has("help")) {
-    std::cout << "usage: track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt] "
-                 "[--gt-reset previous|current] [--seed N] [--threads N] [--chains N] [--iterations-scale S] [--row-step K] "
-                 "[--reinitialise-ratio R] [--jump-frames N] [--frame-by-frame] [--quiet]\n"
-                 "  --row-step K  the likelihood sums every K-th row of a tracked frame (default 3; 1 = every row)\n"
-                 "  --reinitialise-ratio R  also initialise a tracked frame afresh when its fit per pixel is over R\n"
-                 "                times the last frame's (default 1.3; 1 = whenever it worsened, for frames seconds\n"
-                 "                apart; 0 = never)\n"
-                 "  --jump-frames N  after a fresh start that beat the tracked pose by a wide margin (frames\n"
-                 "                that jump), initialise the next N frames afresh too (default 10; 0 = never)\n"
-                 "  --gt-reset    icp-gt checks and resets to the previous frame's truth (default) or the current one's\n";
+    std::cout
+        << "usage: track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt] "
+           "[--gt-reset previous|current] [--seed N] [--threads N] [--chains N] "
+           "[--iterations-scale S] [--row-step K] "
+           "[--reinitialise-ratio R] [--jump-frames N] [--frame-by-frame] [--quiet]\n"
+           "  --row-step K  the likelihood sums every K-th row of a tracked frame (default 3; 1 = "
+           "every row)\n"
+           "  --reinitialise-ratio R  also initialise a tracked frame afresh when its fit per "
+           "pixel is over R\n"
+           "                times the last frame's (default 1.3; 1 = whenever it worsened, for "
+           "frames seconds\n"
+           "                apart; 0 = never)\n"
+           "  --jump-frames N  after a fresh start that beat the tracked pose by a wide margin "
+           "(frames\n"
+           "                that jump), initialise the next N frames afresh too (default 10; 0 = "
+           "never)\n"
+           "  --gt-reset    icp-gt checks and resets to the previous frame's truth (default) or "
+           "the current one's\n";
     return 0;
   }
   const std::string input = cli.require("input"), output = cli.require("output");
@@ -117,19 +131,23 @@ int main(int argc, char** argv) try {
   const std::string gt_reset = cli.get("gt-reset", "previous");
   if (gt_reset != "current" && gt_reset != "previous")
     throw std::runtime_error("--gt-reset must be current or previous, got '" + gt_reset + "'");
-  if (cli.has("gt-reset") && method != "icp-gt") throw std::runtime_error("--gt-reset needs --method icp-gt");
+  if (cli.has("gt-reset") && method != "icp-gt")
+    throw std::runtime_error("--gt-reset needs --method icp-gt");
   const long long threads = cli.get_int("threads", 1), chains = cli.get_int("chains", 1);
   if (threads < 1 || threads > 64) throw std::runtime_error("--threads must be between 1 and 64");
   if (chains < 1 || chains > 64) throw std::runtime_error("--chains must be between 1 and 64");
   const bool quiet = cli.has("quiet"), frame_by_frame = cli.has("frame-by-frame");
   if (frame_by_frame && method != "ddmcmc")
-    throw std::runtime_error("--frame-by-frame needs --method ddmcmc (ICP cannot start from nothing)");
+    throw std::runtime_error(
+        "--frame-by-frame needs --method ddmcmc (ICP cannot start from nothing)");
 
   const pinhole_camera camera = io::read_camera(input + "/camera.txt");
   const int frames = io::count_frames(input, "depth", ".pgm");
-  if (frames == 0) throw std::runtime_error("no frames in '" + input + "/depth' (expected 000000.pgm, ...)");
+  if (frames == 0)
+    throw std::runtime_error("no frames in '" + input + "/depth' (expected 000000.pgm, ...)");
   body_shape shape;
-  if (std::filesystem::exists(input + "/model.txt")) shape = cylinder_shape(io::read_model_txt(input + "/model.txt").shape);
+  if (std::filesystem::exists(input + "/model.txt"))
+    shape = cylinder_shape(io::read_model_txt(input + "/model.txt").shape);
 
   // Ground truth, for icp-gt (and its first frame, for both ICP variants).
   std::map<int, joint_positions> truth;
@@ -144,13 +162,17 @@ int main(int argc, char** argv) try {
   options.shape = shape;
   options.seed = static_cast<std::uint64_t>(cli.get_int("seed", 1));
   options.chains = static_cast<std::size_t>(chains);
-  const long long row_step = cli.get_int("row-step", static_cast<long long>(options.likelihood_row_step));
+  const long long row_step =
+      cli.get_int("row-step", static_cast<long long>(options.likelihood_row_step));
   if (row_step < 1 || row_step > 8) throw std::runtime_error("--row-step must be between 1 and 8");
   options.likelihood_row_step = static_cast<index_t>(row_step);
   options.iteration_scale = cli.get_double("iterations-scale", options.iteration_scale);
-  options.reinitialise_energy_ratio = cli.get_double("reinitialise-ratio", options.reinitialise_energy_ratio);
-  const long long jump_frames = cli.get_int("jump-frames", static_cast<long long>(options.reinitialise_after_jump));
-  if (jump_frames < 0 || jump_frames > 1000000) throw std::runtime_error("--jump-frames must be between 0 and 1000000");
+  options.reinitialise_energy_ratio =
+      cli.get_double("reinitialise-ratio", options.reinitialise_energy_ratio);
+  const long long jump_frames =
+      cli.get_int("jump-frames", static_cast<long long>(options.reinitialise_after_jump));
+  if (jump_frames < 0 || jump_frames > 1000000)
+    throw std::runtime_error("--jump-frames must be between 0 and 1000000");
   options.reinitialise_after_jump = static_cast<std::size_t>(jump_frames);
   range_tracker<> ddmcmc(camera, options);
   const thread_execution chains_exec{static_cast<unsigned>(threads)};
@@ -166,9 +188,9 @@ int main(int argc, char** argv) try {
     const auto start = std::chrono::steady_clock::now();
     const image<std::uint16_t> mm = io::read_pgm(io::frame_path(input, "depth", f, ".pgm"));
     if (mm.cols() != camera.width || mm.rows() != camera.height)
-      throw std::runtime_error("frame " + std::to_string(f) + " is " + std::to_string(mm.cols()) + "x" +
-                               std::to_string(mm.rows()) + " but camera.txt says " + std::to_string(camera.width) +
-                               "x" + std::to_string(camera.height));
+      throw std::runtime_error("frame " + std::to_string(f) + " is " + std::to_string(mm.cols()) +
+                               "x" + std::to_string(mm.rows()) + " but camera.txt says " +
+                               std::to_string(camera.width) + "x" + std::to_string(camera.height));
     const image<float> depth = io::depth_from_millimetres(mm);
     std::optional<joint_positions> joints;
     std::string detail;
@@ -176,10 +198,12 @@ int main(int argc, char** argv) try {
       if (frame_by_frame) ddmcmc.reset();  // no previous pose: every frame is an initialisation
       const range_frame_result r = ddmcmc.track(image_view<const float>(depth), chains_exec);
       if (r.status == range_status::tracking) joints = r.joints();
-      detail = "detect " + std::to_string(r.timing.detect_ms) + " ms, mcmc " + std::to_string(r.timing.mcmc_ms) + " ms" +
-               (r.reinitialised() ? std::string(", initialised afresh too (") + reason_text(r.reason) +
-                                      (r.fresh_pose_kept ? "; fresh pose kept)" : "; tracked pose kept)")
-                                : std::string());
+      detail = "detect " + std::to_string(r.timing.detect_ms) + " ms, mcmc " +
+               std::to_string(r.timing.mcmc_ms) + " ms" +
+               (r.reinitialised()
+                    ? std::string(", initialised afresh too (") + reason_text(r.reason) +
+                          (r.fresh_pose_kept ? "; fresh pose kept)" : "; tracked pose kept)")
+                    : std::string());
     } else {
       const auto t = truth.find(f);
       if (!icp.pose() && t != truth.end()) icp.set_pose(upper_body_pose::from_joints(t->second));
@@ -189,31 +213,38 @@ int main(int argc, char** argv) try {
         const joint_positions last = icp.pose()->joints();
         double worst = 0;
         for (std::size_t j = 0; j < joint_count; ++j)
-          worst = std::max(worst, (camera.project(last[j]) - camera.project(reference->second[j])).norm());
+          worst = std::max(worst,
+                           (camera.project(last[j]) - camera.project(reference->second[j])).norm());
         if (worst > success_px) {
           icp.set_pose(upper_body_pose::from_joints(reference->second));
           ++resets;
         }
       }
-      const icp_frame_result r = method == "icp-lp" ? icp.track_keep_last_pose(image_view<const float>(depth))
-                                                    : icp.track(image_view<const float>(depth));
+      const icp_frame_result r = method == "icp-lp"
+                                     ? icp.track_keep_last_pose(image_view<const float>(depth))
+                                     : icp.track(image_view<const float>(depth));
       if (r.status != icp_status::no_pose) joints = r.joints();
       detail = "icp error " + std::to_string(r.error) + " m";
     }
     if (!joints) ++no_pose;
     write_pose(rows, f, camera, joints ? &*joints : nullptr);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     total_ms += ms;
     if (!quiet) {
       progress_bar(f + 1, frames, 1000.0 * (f + 1) / total_ms);
-      std::cerr << " frame " << f << ": " << ms << " ms (" << detail << ")" << (joints ? "" : ", no pose") << "   ";
+      std::cerr << " frame " << f << ": " << ms << " ms (" << detail << ")"
+                << (joints ? "" : ", no pose") << "   ";
     }
   }
   if (!quiet) std::cerr << '\n';
   io::write_joints_csv(output, rows);
-  std::cerr << "track_depth: " << frames << " frames, " << method << ", " << 1000.0 * frames / total_ms
-            << " fps including file reading, " << no_pose << " frame(s) without a pose"
-            << (method == "icp-gt" ? ", " + std::to_string(resets) + " reset(s) to ground truth" : "") << "\n";
+  std::cerr << "track_depth: " << frames << " frames, " << method << ", "
+            << 1000.0 * frames / total_ms << " fps including file reading, " << no_pose
+            << " frame(s) without a pose"
+            << (method == "icp-gt" ? ", " + std::to_string(resets) + " reset(s) to ground truth"
+                                   : "")
+            << "\n";
   return 0;
 } catch (const std::exception& e) {
   std::cerr << "track_depth: " << e.what() << '\n';

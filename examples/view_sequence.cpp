@@ -76,18 +76,24 @@ int main(int argc, char** argv) {
     const int depth_frames = io::count_frames(input, "depth", ".pgm");
     const int rgb_frames = io::count_frames(input, "rgb", ".ppm");
     const int disparity_frames = io::count_frames(input, "disparity", ".pgm");
-    if (source.empty()) source = depth_frames > 0 ? "depth" : rgb_frames > 0 || disparity_frames == 0 ? "rgb" : "disparity";
+    if (source.empty())
+      source = depth_frames > 0                          ? "depth"
+               : rgb_frames > 0 || disparity_frames == 0 ? "rgb"
+                                                         : "disparity";
     if (source != "depth" && source != "rgb" && source != "disparity")
       throw std::runtime_error("--source must be depth, rgb or disparity, got '" + source + "'");
     const bool grey = source != "rgb";  // depth and disparity: one channel, grey-coded
-    const int count = source == "depth" ? depth_frames : source == "rgb" ? rgb_frames : disparity_frames;
+    const int count = source == "depth" ? depth_frames
+                      : source == "rgb" ? rgb_frames
+                                        : disparity_frames;
     if (count == 0)
-      throw std::runtime_error("'" + input + "': no " + source + "/000000." + (grey ? "pgm" : "ppm") +
-                               " frames");
+      throw std::runtime_error("'" + input + "': no " + source + "/000000." +
+                               (grey ? "pgm" : "ppm") + " frames");
 
     eval::pose_sequence truth, estimate;
     const std::string truth_path = cli.get("truth", (fs::path(input) / "joints.csv").string());
-    if (truth_path != "none" && (cli.has("truth") || fs::exists(truth_path))) truth = read_poses(truth_path);
+    if (truth_path != "none" && (cli.has("truth") || fs::exists(truth_path)))
+      truth = read_poses(truth_path);
     if (cli.has("estimate")) estimate = read_poses(cli.require("estimate"));
 
     // Which frames.
@@ -98,7 +104,9 @@ int main(int argc, char** argv) {
       if (n < 1) throw std::runtime_error("--contact-sheet needs a number of frames >= 1");
       const int tiles = static_cast<int>(std::min<long long>(n, count));
       for (int i = 0; i < tiles; ++i)
-        frames.push_back(tiles == 1 ? 0 : static_cast<int>(static_cast<long long>(i) * (count - 1) / (tiles - 1)));
+        frames.push_back(
+            tiles == 1 ? 0
+                       : static_cast<int>(static_cast<long long>(i) * (count - 1) / (tiles - 1)));
     } else {
       const long long k = cli.get_int("frame", 0);
       if (k < 0 || k >= count)
@@ -114,7 +122,8 @@ int main(int argc, char** argv) {
     bool any_depth = false;
     for (const int f : frames) {
       if (source == "depth") {
-        depths.push_back(io::depth_from_millimetres(io::read_pgm(io::frame_path(input, "depth", f, ".pgm"))));
+        depths.push_back(
+            io::depth_from_millimetres(io::read_pgm(io::frame_path(input, "depth", f, ".pgm"))));
       } else if (source == "disparity") {
         // Large disparity is near: store 1 / disparity so the depth colouring applies.
         const auto raw = io::read_pgm(io::frame_path(input, "disparity", f, ".pgm"));
@@ -141,8 +150,8 @@ int main(int argc, char** argv) {
 
     std::vector<image<io::rgb8>> tiles;
     for (std::size_t i = 0; i < frames.size(); ++i) {
-      image<io::rgb8> tile = io::upscale(grey ? io::depth_to_grey(depths[i], near, far) : colours[i],
-                                         scale);
+      image<io::rgb8> tile =
+          io::upscale(grey ? io::depth_to_grey(depths[i], near, far) : colours[i], scale);
       if (const auto t = truth.find(frames[i]); t != truth.end())
         io::draw_skeleton(tile, t->second, io::truth_colour, scale, 2.0);
       if (cli.has("estimate")) {
@@ -156,15 +165,16 @@ int main(int argc, char** argv) {
       tiles.push_back(std::move(tile));
     }
     const int columns = static_cast<int>(cli.get_int(
-        "columns", static_cast<long long>(std::ceil(std::sqrt(static_cast<double>(tiles.size()))))));
+        "columns",
+        static_cast<long long>(std::ceil(std::sqrt(static_cast<double>(tiles.size()))))));
     if (columns < 1) throw std::runtime_error("--columns must be >= 1");
     const image<io::rgb8> out = sheet ? io::contact_sheet(tiles, columns) : tiles.front();
     if (fs::path(output).extension() == ".png")
       io::write_png(output, out);
     else
       io::write_ppm(output, out);
-    std::cout << "wrote " << output << " (" << out.cols() << "x" << out.rows() << ", " << frames.size()
-              << " frame(s) from " << source << ")\n";
+    std::cout << "wrote " << output << " (" << out.cols() << "x" << out.rows() << ", "
+              << frames.size() << " frame(s) from " << source << ")\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "view_sequence: error: " << e.what() << '\n';

@@ -38,7 +38,8 @@ class command_line {
     char* end = nullptr;
     const long long v = std::strtoll(it->second.c_str(), &end, 10);
     if (it->second.empty() || *end != '\0')
-      throw std::runtime_error("option --" + key + " needs a whole number, got '" + it->second + "'");
+      throw std::runtime_error("option --" + key + " needs a whole number, got '" + it->second +
+                               "'");
     return v;
   }
   /// A real number (finite or not: the caller's options say which values are valid).

@@ -92,7 +92,8 @@ inline void draw_disc(image<rgb8>& img, const point2d& centre, double radius, rg
   const double y1 = std::min(static_cast<double>(img.rows() - 1), std::ceil(centre.y() + radius));
   for (double y = y0; y <= y1; ++y)
     for (double x = x0; x <= x1; ++x)
-      if ((x - centre.x()) * (x - centre.x()) + (y - centre.y()) * (y - centre.y()) <= radius * radius)
+      if ((x - centre.x()) * (x - centre.x()) + (y - centre.y()) * (y - centre.y()) <=
+          radius * radius)
         img(static_cast<index_t>(y), static_cast<index_t>(x)) = colour;
 }
 
@@ -102,9 +103,11 @@ inline void draw_line(image<rgb8>& img, const point2d& a, const point2d& b, rgb8
   if (!a.allFinite() || !b.allFinite()) return;
   const double r = std::max(0.5, thickness / 2);
   const double x0 = std::max(0.0, std::floor(std::min(a.x(), b.x()) - r));
-  const double x1 = std::min(static_cast<double>(img.cols() - 1), std::ceil(std::max(a.x(), b.x()) + r));
+  const double x1 =
+      std::min(static_cast<double>(img.cols() - 1), std::ceil(std::max(a.x(), b.x()) + r));
   const double y0 = std::max(0.0, std::floor(std::min(a.y(), b.y()) - r));
-  const double y1 = std::min(static_cast<double>(img.rows() - 1), std::ceil(std::max(a.y(), b.y()) + r));
+  const double y1 =
+      std::min(static_cast<double>(img.rows() - 1), std::ceil(std::max(a.y(), b.y()) + r));
   const point2d d = b - a;
   const double len2 = d.squaredNorm();
   for (double y = y0; y <= y1; ++y)
@@ -131,15 +134,18 @@ inline void draw_skeleton(image<rgb8>& img, const eval::frame_joints& pose, rgb8
     if (pose[index_of(a)].has_image() && pose[index_of(b)].has_image())
       draw_line(img, at(a), at(b), colour, weight * std::max(1.0, f * 0.75));
   for (const joint j : all_joints)
-    if (pose[index_of(j)].has_image()) draw_disc(img, at(j), weight * std::max(1.5, f * 1.2), colour);
+    if (pose[index_of(j)].has_image())
+      draw_disc(img, at(j), weight * std::max(1.5, f * 1.2), colour);
 }
 
 /// Writes decimal digits in a 3x5 pixel font enlarged by `size`, top-left at (x, y),
 /// on a black box so they read on any background.
-inline void draw_number(image<rgb8>& img, index_t x, index_t y, int number, rgb8 colour, int size = 2) {
+inline void draw_number(image<rgb8>& img, index_t x, index_t y, int number, rgb8 colour,
+                        int size = 2) {
   static constexpr std::array<const char*, 10> glyphs = {
-      "111101101101111", "010110010010111", "111001111100111", "111001111001111", "101101111001001",
-      "111100111001111", "111100111101111", "111001001001001", "111101111101111", "111101111001111"};
+      "111101101101111", "010110010010111", "111001111100111", "111001111001111",
+      "101101111001001", "111100111001111", "111100111101111", "111001001001001",
+      "111101111101111", "111101111001111"};
   const std::string text = std::to_string(std::max(0, number));
   const auto put = [&](index_t px, index_t py, rgb8 c) {
     if (px >= 0 && py >= 0 && px < img.cols() && py < img.rows()) img(py, px) = c;
@@ -173,7 +179,8 @@ inline image<rgb8> contact_sheet(const std::vector<image<rgb8>>& tiles, int colu
     th = std::max(th, static_cast<index_t>(t.rows()));
   }
   const index_t g = gap;
-  image<rgb8> sheet(rows * th + (rows + 1) * g, std::min(cols, n) * tw + (std::min(cols, n) + 1) * g);
+  image<rgb8> sheet(rows * th + (rows + 1) * g,
+                    std::min(cols, n) * tw + (std::min(cols, n) + 1) * g);
   sheet.setConstant(background);
   for (index_t i = 0; i < n; ++i) {
     const auto& t = tiles[static_cast<std::size_t>(i)];

@@ -27,17 +27,18 @@ namespace detail {
 /// The subject_shape fields by key, in file order.
 inline std::vector<std::pair<std::string, double sim::subject_shape::*>> model_fields() {
   using s = sim::subject_shape;
-  return {{"torso_length", &s::torso_length},         {"shoulder_width", &s::shoulder_width},
-          {"shoulder_drop", &s::shoulder_drop},       {"torso_half_width", &s::torso_half_width},
-          {"torso_half_depth", &s::torso_half_depth}, {"neck_length", &s::neck_length},
-          {"neck_radius", &s::neck_radius},           {"head_height", &s::head_height},
-          {"head_half_width", &s::head_half_width},   {"head_half_depth", &s::head_half_depth},
-          {"upper_arm_length", &s::upper_arm_length}, {"upper_arm_radius", &s::upper_arm_radius},
-          {"elbow_radius", &s::elbow_radius},         {"forearm_length", &s::forearm_length},
-          {"wrist_radius", &s::wrist_radius},         {"hand_length", &s::hand_length},
-          {"hand_half_width", &s::hand_half_width},   {"hand_half_thickness", &s::hand_half_thickness},
-          {"hip_half_width", &s::hip_half_width},     {"leg_length", &s::leg_length},
-          {"thigh_radius", &s::thigh_radius},         {"ankle_radius", &s::ankle_radius}};
+  return {
+      {"torso_length", &s::torso_length},         {"shoulder_width", &s::shoulder_width},
+      {"shoulder_drop", &s::shoulder_drop},       {"torso_half_width", &s::torso_half_width},
+      {"torso_half_depth", &s::torso_half_depth}, {"neck_length", &s::neck_length},
+      {"neck_radius", &s::neck_radius},           {"head_height", &s::head_height},
+      {"head_half_width", &s::head_half_width},   {"head_half_depth", &s::head_half_depth},
+      {"upper_arm_length", &s::upper_arm_length}, {"upper_arm_radius", &s::upper_arm_radius},
+      {"elbow_radius", &s::elbow_radius},         {"forearm_length", &s::forearm_length},
+      {"wrist_radius", &s::wrist_radius},         {"hand_length", &s::hand_length},
+      {"hand_half_width", &s::hand_half_width},   {"hand_half_thickness", &s::hand_half_thickness},
+      {"hip_half_width", &s::hip_half_width},     {"leg_length", &s::leg_length},
+      {"thigh_radius", &s::thigh_radius},         {"ankle_radius", &s::ankle_radius}};
 }
 }  // namespace detail
 
@@ -51,7 +52,8 @@ inline void write_model_txt(const std::string& path, const subject_model& m) {
   if (!out) throw std::runtime_error("'" + path + "': cannot be opened for writing");
   out << "# articulate subject model: key value, lengths in metres (radii are half widths)\n";
   out << "subject " << m.subject << '\n' << std::setprecision(6);
-  for (const auto& [key, field] : detail::model_fields()) out << key << ' ' << m.shape.*field << '\n';
+  for (const auto& [key, field] : detail::model_fields())
+    out << key << ' ' << m.shape.*field << '\n';
   if (!out) throw std::runtime_error("'" + path + "': write failed");
 }
 
@@ -73,7 +75,8 @@ inline subject_model read_model_txt(const std::string& path) {
     if (!(words >> key)) continue;
     if (!(words >> value)) fail("key '" + key + "' has no value");
     if (words >> extra) fail("unexpected trailing field '" + extra + "'");
-    if (seen.count(key)) fail("key '" + key + "' repeated (first on line " + std::to_string(seen[key]) + ")");
+    if (seen.count(key))
+      fail("key '" + key + "' repeated (first on line " + std::to_string(seen[key]) + ")");
     seen[key] = number;
     if (key == "subject") {
       m.subject = value;
@@ -88,7 +91,8 @@ inline subject_model read_model_txt(const std::string& path) {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used == 0 || used != value.size()) fail("value of '" + key + "' is not a number: '" + value + "'");
+    if (used == 0 || used != value.size())
+      fail("value of '" + key + "' is not a number: '" + value + "'");
     m.shape.*(it->second) = v;
   }
   for (const auto& [key, field] : fields)

@@ -64,24 +64,29 @@ class bit_writer {
 };
 
 inline void fixed_literal(bit_writer& w, int symbol) {
-  if (symbol < 144) w.code(static_cast<std::uint32_t>(0x30 + symbol), 8);
-  else if (symbol < 256) w.code(static_cast<std::uint32_t>(0x190 + symbol - 144), 9);
-  else if (symbol < 280) w.code(static_cast<std::uint32_t>(symbol - 256), 7);
-  else w.code(static_cast<std::uint32_t>(0xC0 + symbol - 280), 8);
+  if (symbol < 144)
+    w.code(static_cast<std::uint32_t>(0x30 + symbol), 8);
+  else if (symbol < 256)
+    w.code(static_cast<std::uint32_t>(0x190 + symbol - 144), 9);
+  else if (symbol < 280)
+    w.code(static_cast<std::uint32_t>(symbol - 256), 7);
+  else
+    w.code(static_cast<std::uint32_t>(0xC0 + symbol - 280), 8);
 }
 
 /// zlib stream (RFC 1950) of `data`: one final DEFLATE block with the fixed code.
 inline std::vector<unsigned char> zlib_compress(const std::vector<unsigned char>& data) {
-  static constexpr std::array<int, 29> length_base = {3,  4,  5,  6,  7,  8,  9,  10, 11,  13,
-                                                      15, 17, 19, 23, 27, 31, 35, 43, 51,  59,
+  static constexpr std::array<int, 29> length_base = {3,  4,  5,  6,   7,   8,   9,   10,  11, 13,
+                                                      15, 17, 19, 23,  27,  31,  35,  43,  51, 59,
                                                       67, 83, 99, 115, 131, 163, 195, 227, 258};
   static constexpr std::array<int, 29> length_extra = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2,
                                                        2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
   static constexpr std::array<int, 30> distance_base = {
       1,   2,   3,   4,   5,   7,    9,    13,   17,   25,   33,   49,   65,    97,    129,
       193, 257, 385, 513, 769, 1025, 1537, 2049, 3073, 4097, 6145, 8193, 12289, 16385, 24577};
-  static constexpr std::array<int, 30> distance_extra = {0, 0, 0, 0, 1, 1, 2, 2,  3,  3,  4,  4,  5,  5,  6,
-                                                         6, 7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12, 13, 13};
+  static constexpr std::array<int, 30> distance_extra = {0, 0, 0,  0,  1,  1,  2,  2,  3,  3,
+                                                         4, 4, 5,  5,  6,  6,  7,  7,  8,  8,
+                                                         9, 9, 10, 10, 11, 11, 12, 12, 13, 13};
   std::vector<unsigned char> out = {0x78, 0x01};
   bit_writer w(out);
   w.bits(1, 1);  // final block
@@ -107,7 +112,8 @@ inline std::vector<unsigned char> zlib_compress(const std::vector<unsigned char>
         if (i - c > static_cast<std::size_t>(window)) break;
         int length = 0;
         while (length < 258 && i + static_cast<std::size_t>(length) < data.size() &&
-               data[c + static_cast<std::size_t>(length)] == data[i + static_cast<std::size_t>(length)])
+               data[c + static_cast<std::size_t>(length)] ==
+                   data[i + static_cast<std::size_t>(length)])
           ++length;
         if (length > best_length) {
           best_length = length;
@@ -155,7 +161,8 @@ inline void write_png(const std::string& path, image_view<const rgb8> img) {
   raw.reserve(static_cast<std::size_t>(img.height() * (img.width() * 3 + 1)));
   for (index_t y = 0; y < img.height(); ++y) {
     raw.push_back(0);  // filter: none
-    for (index_t x = 0; x < img.width(); ++x) raw.insert(raw.end(), {img(x, y).r, img(x, y).g, img(x, y).b});
+    for (index_t x = 0; x < img.width(); ++x)
+      raw.insert(raw.end(), {img(x, y).r, img(x, y).g, img(x, y).b});
   }
   std::vector<unsigned char> file = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   const auto chunk = [&](const char* type, const std::vector<unsigned char>& body) {
@@ -168,9 +175,11 @@ inline void write_png(const std::string& path, image_view<const rgb8> img) {
     for (int s = 24; s >= 0; s -= 8) file.push_back(static_cast<unsigned char>(crc >> s));
   };
   std::vector<unsigned char> header;
-  for (const auto v : {static_cast<std::uint32_t>(img.width()), static_cast<std::uint32_t>(img.height())})
+  for (const auto v :
+       {static_cast<std::uint32_t>(img.width()), static_cast<std::uint32_t>(img.height())})
     for (int s = 24; s >= 0; s -= 8) header.push_back(static_cast<unsigned char>(v >> s));
-  header.insert(header.end(), {8, 2, 0, 0, 0});  // 8 bits, RGB, deflate, no filter set, no interlace
+  header.insert(header.end(),
+                {8, 2, 0, 0, 0});  // 8 bits, RGB, deflate, no filter set, no interlace
   chunk("IHDR", header);
   chunk("IDAT", detail::zlib_compress(raw));
   chunk("IEND", {});

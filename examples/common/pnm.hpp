@@ -152,7 +152,8 @@ inline void write_pgm(const std::string& path, image_view<const std::uint16_t> i
       if (maxval > 255) bytes.push_back(static_cast<unsigned char>(v >> 8));
       bytes.push_back(static_cast<unsigned char>(v & 0xff));
     }
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
   if (!out) detail::pnm_fail(path, "write failed");
 }
 
@@ -171,7 +172,8 @@ inline void write_ppm(const std::string& path, image_view<const rgb8> img) {
       const rgb8 p = img(x, y);
       bytes.insert(bytes.end(), {p.r, p.g, p.b});
     }
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
   if (!out) detail::pnm_fail(path, "write failed");
 }
 

@@ -21,7 +21,8 @@
 
 namespace articulate::io {
 
-[[noreturn]] inline void format_fail(const std::string& path, std::size_t line, const std::string& what) {
+[[noreturn]] inline void format_fail(const std::string& path, std::size_t line,
+                                     const std::string& what) {
   throw std::runtime_error("'" + path + "'" + (line ? " line " + std::to_string(line) : "") + ": " +
                            what);
 }
@@ -70,7 +71,8 @@ inline constexpr std::string_view joints_csv_header = "frame,joint,u,v,z";
 namespace detail {
 inline double parse_number(const std::string& text, const std::string& path, std::size_t line,
                            const char* field) {
-  if (text == "nan" || text == "NaN" || text == "NAN") return std::numeric_limits<double>::quiet_NaN();
+  if (text == "nan" || text == "NaN" || text == "NAN")
+    return std::numeric_limits<double>::quiet_NaN();
   std::size_t used = 0;
   double value = 0;
   try {
@@ -126,7 +128,10 @@ inline void write_joints_csv(const std::string& path, const std::vector<joint_ro
     out << r.frame << ',' << name_of(r.which) << ',';
     const double values[3] = {r.u, r.v, r.z};
     for (int i = 0; i < 3; ++i) {
-      if (std::isnan(values[i])) out << "nan"; else out << values[i];
+      if (std::isnan(values[i]))
+        out << "nan";
+      else
+        out << values[i];
       out << (i < 2 ? ',' : '\n');
     }
   }

@@ -34,19 +34,19 @@ struct line_plot {
   std::string title, x_label, y_label;
   std::vector<series> lines;
   std::vector<reference_line> references;
-  std::vector<double> marks;         ///< x positions marked along the top (e.g. failed frames)
+  std::vector<double> marks;  ///< x positions marked along the top (e.g. failed frames)
   std::string marks_name = "failed";
-  std::optional<double> y_max;       ///< clip the y axis here (values above are drawn at the top)
+  std::optional<double> y_max;  ///< clip the y axis here (values above are drawn at the top)
   double width = 720, height = 360;
 };
 
 struct bar_plot {
   std::string title, y_label;
   std::vector<std::string> labels;
-  std::vector<double> values;        ///< non-finite: an empty slot labelled "n/a"
-  std::optional<double> y_max;       ///< e.g. 1 for rates
+  std::vector<double> values;   ///< non-finite: an empty slot labelled "n/a"
+  std::optional<double> y_max;  ///< e.g. 1 for rates
   std::string colour = "#2ca02c";
-  int decimals = 2;                  ///< of the value printed above each bar
+  int decimals = 2;  ///< of the value printed above each bar
   double width = 720, height = 360;
 };
 
@@ -56,11 +56,20 @@ inline std::string escape(const std::string& text) {
   std::string out;
   for (const char c : text) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -132,10 +141,10 @@ inline std::string render(const line_plot& p) {
   // Axes, ticks and grid.
   const double ystep = detail::nice_step(y1);
   for (double y = 0; y <= y1 + 1e-9 * y1; y += ystep)
-    out << "<line x1=\"" << num(f.left) << "\" x2=\"" << num(f.left + pw) << "\" y1=\"" << num(sy(y))
-        << "\" y2=\"" << num(sy(y)) << "\" stroke=\"#ddd\"/>\n<text x=\"" << num(f.left - 6)
-        << "\" y=\"" << num(sy(y) + 4) << "\" text-anchor=\"end\">" << num(y, detail::decimals_for(ystep))
-        << "</text>\n";
+    out << "<line x1=\"" << num(f.left) << "\" x2=\"" << num(f.left + pw) << "\" y1=\""
+        << num(sy(y)) << "\" y2=\"" << num(sy(y)) << "\" stroke=\"#ddd\"/>\n<text x=\""
+        << num(f.left - 6) << "\" y=\"" << num(sy(y) + 4) << "\" text-anchor=\"end\">"
+        << num(y, detail::decimals_for(ystep)) << "</text>\n";
   const double xstep = detail::nice_step(x1 - x0, 8);
   for (double x = std::ceil(x0 / xstep) * xstep; x <= x1 + 1e-9; x += xstep)
     out << "<text x=\"" << num(sx(x)) << "\" y=\"" << num(f.top + ph + 16)
@@ -148,8 +157,8 @@ inline std::string render(const line_plot& p) {
       << ") rotate(-90)\" text-anchor=\"middle\">" << detail::escape(p.y_label) << "</text>\n";
   // Reference lines, series (one polyline per run of finite values), marks.
   for (const auto& r : p.references)
-    out << "<line x1=\"" << num(f.left) << "\" x2=\"" << num(f.left + pw) << "\" y1=\"" << num(sy(r.y))
-        << "\" y2=\"" << num(sy(r.y)) << "\" stroke=\"" << r.colour
+    out << "<line x1=\"" << num(f.left) << "\" x2=\"" << num(f.left + pw) << "\" y1=\""
+        << num(sy(r.y)) << "\" y2=\"" << num(sy(r.y)) << "\" stroke=\"" << r.colour
         << "\" stroke-dasharray=\"6 4\"><title>" << detail::escape(r.name) << "</title></line>\n";
   for (const auto& s : p.lines) {
     std::string points;
@@ -169,7 +178,8 @@ inline std::string render(const line_plot& p) {
     flush();
   }
   for (const double m : p.marks)
-    out << "<path d=\"M" << num(sx(m)) << ' ' << num(f.top + 1) << " l-3 -7 h6 z\" fill=\"#d62728\"/>\n";
+    out << "<path d=\"M" << num(sx(m)) << ' ' << num(f.top + 1)
+        << " l-3 -7 h6 z\" fill=\"#d62728\"/>\n";
   // Legend, along the top right.
   double lx = f.left + pw;
   const auto legend = [&](const std::string& name, const std::string& colour, bool dashed) {
@@ -180,8 +190,10 @@ inline std::string render(const line_plot& p) {
         << "\" y=\"" << num(f.top - 4) << "\">" << detail::escape(name) << "</text>\n";
   };
   if (!p.marks.empty()) legend(p.marks_name, "#d62728", false);
-  for (auto it = p.references.rbegin(); it != p.references.rend(); ++it) legend(it->name, it->colour, true);
-  for (auto it = p.lines.rbegin(); it != p.lines.rend(); ++it) legend(it->name, it->colour, it->dashed);
+  for (auto it = p.references.rbegin(); it != p.references.rend(); ++it)
+    legend(it->name, it->colour, true);
+  for (auto it = p.lines.rbegin(); it != p.lines.rend(); ++it)
+    legend(it->name, it->colour, it->dashed);
   out << "</svg>\n";
   return out.str();
 }
@@ -201,10 +213,10 @@ inline std::string render(const bar_plot& p) {
   detail::header(out, p.width, p.height, p.title);
   const double ystep = detail::nice_step(y1);
   for (double y = 0; y <= y1 + 1e-9 * y1; y += ystep)
-    out << "<line x1=\"" << num(f.left) << "\" x2=\"" << num(f.left + pw) << "\" y1=\"" << num(sy(y))
-        << "\" y2=\"" << num(sy(y)) << "\" stroke=\"#ddd\"/>\n<text x=\"" << num(f.left - 6)
-        << "\" y=\"" << num(sy(y) + 4) << "\" text-anchor=\"end\">" << num(y, detail::decimals_for(ystep))
-        << "</text>\n";
+    out << "<line x1=\"" << num(f.left) << "\" x2=\"" << num(f.left + pw) << "\" y1=\""
+        << num(sy(y)) << "\" y2=\"" << num(sy(y)) << "\" stroke=\"#ddd\"/>\n<text x=\""
+        << num(f.left - 6) << "\" y=\"" << num(sy(y) + 4) << "\" text-anchor=\"end\">"
+        << num(y, detail::decimals_for(ystep)) << "</text>\n";
   const std::size_t n = p.labels.size();
   const double slot = n ? pw / static_cast<double>(n) : pw;
   for (std::size_t i = 0; i < n; ++i) {
@@ -212,15 +224,15 @@ inline std::string render(const bar_plot& p) {
     const double v = i < p.values.size() ? p.values[i] : std::nan("");
     if (std::isfinite(v)) {
       out << "<rect x=\"" << num(cx - slot * 0.35) << "\" y=\"" << num(sy(v)) << "\" width=\""
-          << num(slot * 0.7) << "\" height=\"" << num(f.top + ph - sy(v)) << "\" fill=\"" << p.colour
-          << "\"/>\n<text x=\"" << num(cx) << "\" y=\"" << num(sy(v) - 4)
+          << num(slot * 0.7) << "\" height=\"" << num(f.top + ph - sy(v)) << "\" fill=\""
+          << p.colour << "\"/>\n<text x=\"" << num(cx) << "\" y=\"" << num(sy(v) - 4)
           << "\" text-anchor=\"middle\">" << num(v, p.decimals) << "</text>\n";
     } else {
       out << "<text x=\"" << num(cx) << "\" y=\"" << num(f.top + ph - 4)
           << "\" text-anchor=\"middle\" fill=\"#888\">n/a</text>\n";
     }
-    out << "<text x=\"" << num(cx) << "\" y=\"" << num(f.top + ph + 16) << "\" text-anchor=\"middle\">"
-        << detail::escape(p.labels[i]) << "</text>\n";
+    out << "<text x=\"" << num(cx) << "\" y=\"" << num(f.top + ph + 16)
+        << "\" text-anchor=\"middle\">" << detail::escape(p.labels[i]) << "</text>\n";
   }
   out << "<rect x=\"" << num(f.left) << "\" y=\"" << num(f.top) << "\" width=\"" << num(pw)
       << "\" height=\"" << num(ph) << "\" fill=\"none\" stroke=\"black\"/>\n";

@@ -11,7 +11,8 @@
 using namespace articulate;
 
 namespace {
-const pinhole_camera camera = pinhole_camera::from_horizontal_fov(176, 144, 47.0 * std::numbers::pi / 180.0);
+const pinhole_camera camera =
+    pinhole_camera::from_horizontal_fov(176, 144, 47.0 * std::numbers::pi / 180.0);
 
 // Puts the left arm's elbow and hand at image-plane directions from the shoulder
 // (angles from +x, y down), keeping the model's lengths.
@@ -36,7 +37,8 @@ TEST_CASE("limb term is 0 at the model's lengths and Gaussian around them") {
   CHECK(prior.log_hanging_term(neutral) < 0);  // its arms hang 0.35 rad out
   // Stretch the left forearm by 6 cm: one term of (0.06)^2 / (2 * 0.03^2) = 2.
   upper_body_pose stretched = neutral;
-  stretched.hand_l = neutral.elbow_l + (neutral.hand_l - neutral.elbow_l) * ((shape.forearm_length + 0.06) / shape.forearm_length);
+  stretched.hand_l = neutral.elbow_l + (neutral.hand_l - neutral.elbow_l) *
+                                           ((shape.forearm_length + 0.06) / shape.forearm_length);
   CHECK(prior.log_limb_term(stretched) == doctest::Approx(-2.0));
   const pose_prior loose(shape, pose_prior_options{.length_sigma = 0.06});
   CHECK(loose.log_limb_term(stretched) == doctest::Approx(-0.5));
@@ -45,7 +47,8 @@ TEST_CASE("limb term is 0 at the model's lengths and Gaussian around them") {
   upper_body_pose dropped = neutral;
   dropped.shoulder_drop += 0.06;
   const Eigen::Vector3d down = 0.06 * neutral.pelvis_offset.normalized();
-  for (Eigen::Vector3d* j : {&dropped.elbow_l, &dropped.hand_l, &dropped.elbow_r, &dropped.hand_r}) *j += down;
+  for (Eigen::Vector3d* j : {&dropped.elbow_l, &dropped.hand_l, &dropped.elbow_r, &dropped.hand_r})
+    *j += down;
   CHECK(prior.log_limb_term(dropped) == doctest::Approx(-2.0));
   body_shape low = shape;
   low.shoulder_drop += 0.06;
@@ -90,10 +93,13 @@ TEST_CASE("each impossible class of Fig. 7.6 is rejected, its possible neighbour
   const upper_body_pose d = with_left_arm(base, s, pi - 0.5, pi / 2 - 0.2, 0.0);
   CHECK(prior.classify(d, camera) == impossible_pose::arm_folds_over_torso);
   // Crossing the torso with a nearly straight arm is possible (reaching across).
-  CHECK(prior.classify(with_left_arm(base, s, pi - 0.5, pi - 0.45), camera) == impossible_pose::none);
+  CHECK(prior.classify(with_left_arm(base, s, pi - 0.5, pi - 0.45), camera) ==
+        impossible_pose::none);
 }
 
-TEST_CASE("class (e): an elbow bent under min_elbow_angle is impossible, at any turn about the upper arm") {
+TEST_CASE(
+    "class (e): an elbow bent under min_elbow_angle is impossible, at any turn about the upper "
+    "arm") {
   const body_shape s;
   const pose_prior prior(s);
   const double limit = prior.options().min_elbow_angle;
@@ -110,32 +116,41 @@ TEST_CASE("class (e): an elbow bent under min_elbow_angle is impossible, at any 
     if (std::abs(t - limit) < 0.5 * pi / 180.0) continue;
     upper_body_pose p = base;
     p.elbow_l = p.shoulder_l() + s.upper_arm_length * Eigen::Vector3d(1, 0, 0);
-    p.hand_l = p.elbow_l + s.forearm_length * Eigen::Vector3d(-std::cos(t), std::sin(t) * std::cos(psi),
-                                                              std::sin(t) * std::sin(psi));
+    p.hand_l =
+        p.elbow_l + s.forearm_length * Eigen::Vector3d(-std::cos(t), std::sin(t) * std::cos(psi),
+                                                       std::sin(t) * std::sin(psi));
     INFO("k=", k, " t=", t * 180 / pi, " psi=", psi);
     const bool expected = t < limit;
     overflexed += expected ? 1 : 0;
-    CHECK(prior.classify(p, camera) == (expected ? impossible_pose::elbow_overflexed : impossible_pose::none));
+    CHECK(prior.classify(p, camera) ==
+          (expected ? impossible_pose::elbow_overflexed : impossible_pose::none));
     CHECK(std::isinf(prior.log_prior(p, camera)) == expected);
     CHECK(off.classify(p, camera) == impossible_pose::none);
   }
   CHECK(overflexed > 50);  // both sides of the limit were tried
   // The right arm too; and a forearm of zero length has no angle and is left to the limb term.
   upper_body_pose r = base;
-  r.hand_r = r.elbow_r + 0.05 * (r.shoulder_r() - r.elbow_r).normalized() + Eigen::Vector3d(0, 0, 0.01);
+  r.hand_r =
+      r.elbow_r + 0.05 * (r.shoulder_r() - r.elbow_r).normalized() + Eigen::Vector3d(0, 0, 0.01);
   CHECK(prior.classify(r, camera) == impossible_pose::elbow_overflexed);
   r.hand_r = r.elbow_r;
   CHECK(prior.classify(r, camera) == impossible_pose::none);
-  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.min_elbow_angle = -0.1}), "min_elbow_angle");
-  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.min_elbow_angle = pi / 2}), "min_elbow_angle");
-  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.min_elbow_angle = std::nan("")}), "min_elbow_angle");
+  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.min_elbow_angle = -0.1}),
+                      "min_elbow_angle");
+  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.min_elbow_angle = pi / 2}),
+                      "min_elbow_angle");
+  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.min_elbow_angle = std::nan("")}),
+                      "min_elbow_angle");
 }
 
-TEST_CASE("class (f): a shoulder line slid down the torso past max_shoulder_slide is impossible; raised is not") {
+TEST_CASE(
+    "class (f): a shoulder line slid down the torso past max_shoulder_slide is impossible; raised "
+    "is not") {
   const body_shape s;
   const pose_prior prior(s);
   const double limit = prior.options().max_shoulder_slide;
-  const pose_prior off(s, pose_prior_options{.max_shoulder_slide = std::numeric_limits<double>::infinity()});
+  const pose_prior off(
+      s, pose_prior_options{.max_shoulder_slide = std::numeric_limits<double>::infinity()});
   const upper_body_pose base = neutral_pose(s, 2.0);
   int slid = 0;
   for (double offset = -0.2; offset <= 0.3 + 1e-9; offset += 0.01) {
@@ -149,7 +164,8 @@ TEST_CASE("class (f): a shoulder line slid down the torso past max_shoulder_slid
     INFO("offset=", offset);
     const bool expected = offset > limit;
     slid += expected ? 1 : 0;
-    CHECK(prior.classify(p, camera) == (expected ? impossible_pose::shoulders_slid_down : impossible_pose::none));
+    CHECK(prior.classify(p, camera) ==
+          (expected ? impossible_pose::shoulders_slid_down : impossible_pose::none));
     CHECK(off.classify(p, camera) == impossible_pose::none);
   }
   CHECK(slid > 10);
@@ -161,7 +177,8 @@ TEST_CASE("class (f): a shoulder line slid down the torso past max_shoulder_slid
   CHECK(prior.classify(q, camera) == impossible_pose::shoulders_slid_down);
   CHECK(pose_prior(low).classify(q, camera) == impossible_pose::none);
   for (const double bad : {0.0, -0.1, std::nan("")})
-    CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.max_shoulder_slide = bad}), "max_shoulder_slide");
+    CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.max_shoulder_slide = bad}),
+                        "max_shoulder_slide");
 }
 
 TEST_CASE("a joint behind the camera is impossible; bad options throw") {
@@ -171,10 +188,13 @@ TEST_CASE("a joint behind the camera is impossible; bad options throw") {
   p.hand_r.z() = -0.1;
   CHECK(prior.classify(p, camera) != impossible_pose::none);
   CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.length_sigma = 0}), "length_sigma");
-  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.length_sigma = std::nan("")}), "length_sigma");
-  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.min_crossing_elbow_angle = 4.0}), "min_crossing_elbow_angle");
+  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.length_sigma = std::nan("")}),
+                      "length_sigma");
+  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.min_crossing_elbow_angle = 4.0}),
+                      "min_crossing_elbow_angle");
   CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.elbow_up_margin = -1}), "elbow_up_margin");
-  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.hanging_upper_arm_weight = -1}), "hanging_upper_arm_weight");
+  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.hanging_upper_arm_weight = -1}),
+                      "hanging_upper_arm_weight");
   CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.hanging_forearm_weight = std::nan("")}),
                       "hanging_forearm_weight");
   body_shape bad = s;
@@ -186,11 +206,12 @@ TEST_CASE("segment crossing and interior angle helpers") {
   using V = Eigen::Vector2d;
   CHECK(detail::segments_cross(V(0, 0), V(2, 2), V(0, 2), V(2, 0)));
   CHECK_FALSE(detail::segments_cross(V(0, 0), V(1, 1), V(2, 0), V(3, 1)));
-  CHECK_FALSE(detail::segments_cross(V(0, 0), V(2, 0), V(1, 0), V(1, 1)));  // touching is not crossing
-  CHECK(detail::interior_angle(Eigen::Vector3d(1, 0, 0), Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 1, 0)) ==
-        doctest::Approx(std::numbers::pi / 2));
-  CHECK(detail::interior_angle(Eigen::Vector3d(1, 0, 0), Eigen::Vector3d::Zero(), Eigen::Vector3d(-1, 0, 0)) ==
-        doctest::Approx(std::numbers::pi));
+  CHECK_FALSE(
+      detail::segments_cross(V(0, 0), V(2, 0), V(1, 0), V(1, 1)));  // touching is not crossing
+  CHECK(detail::interior_angle(Eigen::Vector3d(1, 0, 0), Eigen::Vector3d::Zero(),
+                               Eigen::Vector3d(0, 1, 0)) == doctest::Approx(std::numbers::pi / 2));
+  CHECK(detail::interior_angle(Eigen::Vector3d(1, 0, 0), Eigen::Vector3d::Zero(),
+                               Eigen::Vector3d(-1, 0, 0)) == doctest::Approx(std::numbers::pi));
 }
 
 TEST_CASE("crossing classes are judged in the body's frontal view: a turned subject's arms pass") {
@@ -220,9 +241,11 @@ TEST_CASE("crossing classes are judged in the body's frontal view: a turned subj
   // cross (each starts on the other's side); seen from the body's front both hang down.
   upper_body_pose walking = side;
   walking.elbow_l = sl + s.upper_arm_length * (std::cos(0.4) * down - std::sin(0.4) * forward);
-  walking.hand_l = walking.elbow_l + s.forearm_length * (std::cos(0.6) * down - std::sin(0.6) * forward);
+  walking.hand_l =
+      walking.elbow_l + s.forearm_length * (std::cos(0.6) * down - std::sin(0.6) * forward);
   walking.elbow_r = sr + s.upper_arm_length * (std::cos(0.4) * down + std::sin(0.4) * forward);
-  walking.hand_r = walking.elbow_r + s.forearm_length * (std::cos(0.2) * down + std::sin(0.2) * forward);
+  walking.hand_r =
+      walking.elbow_r + s.forearm_length * (std::cos(0.2) * down + std::sin(0.2) * forward);
   CHECK(thesis.classify(walking, camera) == impossible_pose::upper_arms_cross);
   CHECK(prior.classify(walking, camera) == impossible_pose::none);
   // Carrying: the near (right) upper arm hangs slightly forward, the forearm level in front
@@ -232,7 +255,8 @@ TEST_CASE("crossing classes are judged in the body's frontal view: a turned subj
   carrying.elbow_l = sl + s.upper_arm_length * down;
   carrying.hand_l = carrying.elbow_l + s.forearm_length * forward;
   carrying.elbow_r = sr + s.upper_arm_length * (std::cos(0.15) * down + std::sin(0.15) * forward);
-  carrying.hand_r = carrying.elbow_r + s.forearm_length * (std::cos(1.72) * down + std::sin(1.72) * forward);
+  carrying.hand_r =
+      carrying.elbow_r + s.forearm_length * (std::cos(1.72) * down + std::sin(1.72) * forward);
   CHECK(thesis.classify(carrying, camera) == impossible_pose::arm_folds_over_torso);
   CHECK(prior.classify(carrying, camera) == impossible_pose::none);
   // An arm that truly folds across the chest of the turned body is still impossible: the
@@ -240,7 +264,8 @@ TEST_CASE("crossing classes are judged in the body's frontal view: a turned subj
   upper_body_pose folded = side;
   const Eigen::Vector3d across = (sl - sr).normalized();
   folded.elbow_l = sl + s.upper_arm_length * (std::cos(1.1) * down - std::sin(1.1) * across);
-  folded.hand_l = folded.elbow_l + s.forearm_length * (std::cos(0.3) * down + std::sin(0.3) * across);
+  folded.hand_l =
+      folded.elbow_l + s.forearm_length * (std::cos(0.3) * down + std::sin(0.3) * across);
   CHECK(prior.classify(folded, camera) == impossible_pose::arm_folds_over_torso);
 
   const auto bad = static_cast<crossing_view>(7);
@@ -276,7 +301,8 @@ TEST_CASE("hanging-arm term: w (1 - cos) per segment from the torso's down direc
   leaning.hand_r = leaning.elbow_r + s.forearm_length * Eigen::Vector3d(0, 1, 0);
   CHECK(prior.log_hanging_term(leaning) == doctest::Approx(-12.0));
   // Off (the thesis' prior) and the log_prior sum.
-  const pose_prior off(s, pose_prior_options{.hanging_upper_arm_weight = 0, .hanging_forearm_weight = 0});
+  const pose_prior off(
+      s, pose_prior_options{.hanging_upper_arm_weight = 0, .hanging_forearm_weight = 0});
   CHECK(off.log_hanging_term(with_left_arm(p, s, -pi / 2, -pi / 2)) == 0.0);
   const upper_body_pose raised = with_left_arm(p, s, -pi / 2, -pi / 2);
   CHECK(prior.log_prior(raised, camera) - off.log_prior(raised, camera) == doctest::Approx(-12.0));
@@ -326,10 +352,13 @@ TEST_CASE("shoulder-tilt term: tilt^2 / (2 sigma^2) from square to the torso axi
   // A shoulder line along the torso axis is the largest tilt, pi/2, never NaN.
   upper_body_pose along = p;
   along.shoulder_theta = pi / 2;
-  CHECK(prior.log_shoulder_tilt_term(along) == doctest::Approx(-(pi / 2) * (pi / 2) / (2 * sigma * sigma)));
+  CHECK(prior.log_shoulder_tilt_term(along) ==
+        doctest::Approx(-(pi / 2) * (pi / 2) / (2 * sigma * sigma)));
   // Bad input is named.
-  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.shoulder_tilt_sigma = -0.1}), "shoulder_tilt_sigma");
-  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.shoulder_tilt_sigma = std::nan("")}), "shoulder_tilt_sigma");
+  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.shoulder_tilt_sigma = -0.1}),
+                      "shoulder_tilt_sigma");
+  CHECK_THROWS_NAMING(pose_prior(s, pose_prior_options{.shoulder_tilt_sigma = std::nan("")}),
+                      "shoulder_tilt_sigma");
   upper_body_pose broken = p;
   broken.hand_r.x() = std::numeric_limits<double>::infinity();
   CHECK_THROWS_NAMING(prior.log_shoulder_tilt_term(broken), "hand_r");

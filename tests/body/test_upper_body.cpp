@@ -37,7 +37,8 @@ TEST_CASE("upper_body: parameter vector round trip and groups partition it") {
   // Changing the left-arm group moves only the left elbow and hand.
   upper_body_pose p = random_pose(g);
   upper_body_parameters v = to_parameters(p);
-  for (std::size_t i = l.offset; i < l.offset + l.count; ++i) v[static_cast<Eigen::Index>(i)] += 0.1;
+  for (std::size_t i = l.offset; i < l.offset + l.count; ++i)
+    v[static_cast<Eigen::Index>(i)] += 0.1;
   const joint_positions before = p.joints(), after = from_parameters(v).joints();
   for (joint j : all_joints) {
     const bool moved = !(before[index_of(j)] == after[index_of(j)]);
@@ -77,11 +78,14 @@ TEST_CASE("upper_body: from_joints inverts joints()") {
   }
 }
 
-TEST_CASE("upper_body: shoulder_drop_of measures d from joints, off-axis shoulders projected; no torso gives 0") {
+TEST_CASE(
+    "upper_body: shoulder_drop_of measures d from joints, off-axis shoulders projected; no torso "
+    "gives 0") {
   random_engine g(12);
   for (int k = 0; k < 50; ++k) {
     const upper_body_pose p = random_pose(g);
-    CHECK(upper_body_pose::shoulder_drop_of(p.joints()) == doctest::Approx(p.shoulder_drop).epsilon(1e-12));
+    CHECK(upper_body_pose::shoulder_drop_of(p.joints()) ==
+          doctest::Approx(p.shoulder_drop).epsilon(1e-12));
   }
   // Shoulders 0.1 below the neck and 0.05 to the side of the torso axis: d is still 0.1.
   joint_positions j{};
@@ -137,8 +141,10 @@ TEST_CASE("torso_section_seen: the elliptic section's supports, against sampling
   CHECK(torso_section_seen(p, shape).half_width == doctest::Approx(b));
   CHECK(torso_section_seen(p, shape).half_depth == doctest::Approx(a));
   p.shoulder_phi = std::numbers::pi / 4;
-  CHECK(torso_section_seen(p, shape).half_width == doctest::Approx(std::sqrt(0.5 * (a * a + b * b))));
-  CHECK(torso_section_seen(p, shape).half_depth == doctest::Approx(std::sqrt(0.5 * (a * a + b * b))));
+  CHECK(torso_section_seen(p, shape).half_width ==
+        doctest::Approx(std::sqrt(0.5 * (a * a + b * b))));
+  CHECK(torso_section_seen(p, shape).half_depth ==
+        doctest::Approx(std::sqrt(0.5 * (a * a + b * b))));
   body_shape round = shape;
   round.torso_depth = round.torso_width;
   CHECK(torso_section_seen(p, round).half_width == a);
@@ -196,7 +202,9 @@ TEST_CASE("torso_section_seen: the elliptic section's supports, against sampling
   CHECK_THROWS_NAMING(flat.validate(), "torso_depth");
 }
 
-TEST_CASE("with_arms_swung: straight arms of the model's lengths at the angle from hanging, in the body's frontal plane") {
+TEST_CASE(
+    "with_arms_swung: straight arms of the model's lengths at the angle from hanging, in the "
+    "body's frontal plane") {
   const body_shape s;
   random_engine g(21);
   for (int k = 0; k < 50; ++k) {
@@ -209,12 +217,15 @@ TEST_CASE("with_arms_swung: straight arms of the model's lengths at the angle fr
     CHECK(q.pelvis_offset == p.pelvis_offset);
     CHECK(q.shoulder_l() == p.shoulder_l());
     const Eigen::Vector3d down = p.pelvis_offset.normalized();
-    Eigen::Vector3d front = down.cross(p.shoulder_direction()).normalized();  // the frontal plane's normal
-    for (const auto& [sh, e, h] : {std::tuple{q.shoulder_l(), q.elbow_l, q.hand_l}, std::tuple{q.shoulder_r(), q.elbow_r, q.hand_r}}) {
+    Eigen::Vector3d front =
+        down.cross(p.shoulder_direction()).normalized();  // the frontal plane's normal
+    for (const auto& [sh, e, h] : {std::tuple{q.shoulder_l(), q.elbow_l, q.hand_l},
+                                   std::tuple{q.shoulder_r(), q.elbow_r, q.hand_r}}) {
       CHECK((e - sh).norm() == doctest::Approx(s.upper_arm_length));
       CHECK((h - e).norm() == doctest::Approx(s.forearm_length));
       CHECK(((h - e).normalized() - (e - sh).normalized()).norm() < 1e-9);  // straight
-      CHECK(std::acos(std::clamp((e - sh).normalized().dot(down), -1.0, 1.0)) == doctest::Approx(angle).epsilon(1e-6));
+      CHECK(std::acos(std::clamp((e - sh).normalized().dot(down), -1.0, 1.0)) ==
+            doctest::Approx(angle).epsilon(1e-6));
       CHECK(std::abs((h - sh).dot(front)) < 1e-9);  // in the frontal plane
     }
     // Each arm on its own side: the left hand towards the left shoulder's side (across
@@ -244,16 +255,21 @@ TEST_CASE("with_arms_swung names bad input") {
   CHECK_THROWS_NAMING(with_arms_swung(p, bad, 1.0), "forearm_length");
 }
 
-TEST_CASE("frontal_axes_of: the torso axis and the shoulder line made square to it; none without a plane") {
+TEST_CASE(
+    "frontal_axes_of: the torso axis and the shoulder line made square to it; none without a "
+    "plane") {
   const Eigen::Vector3d neck(0.1, -0.3, 2.0), pelvis = neck + Eigen::Vector3d(0, 0.5, 0);
-  // Shoulders tilted in the image and turned in depth: across keeps only the part square to the axis.
-  const Eigen::Vector3d l = neck + Eigen::Vector3d(0.15, 0.08, -0.1), r = neck + Eigen::Vector3d(-0.15, -0.02, 0.1);
+  // Shoulders tilted in the image and turned in depth: across keeps only the part square to the
+  // axis.
+  const Eigen::Vector3d l = neck + Eigen::Vector3d(0.15, 0.08, -0.1),
+                        r = neck + Eigen::Vector3d(-0.15, -0.02, 0.1);
   const auto f = frontal_axes_of(neck, pelvis, l, r);
   REQUIRE(f.has_value());
   CHECK((f->down - Eigen::Vector3d(0, 1, 0)).norm() < 1e-12);
   CHECK((f->across - Eigen::Vector3d(0.3, 0, -0.2).normalized()).norm() < 1e-12);
-  CHECK_FALSE(frontal_axes_of(neck, neck, l, r).has_value());                       // no torso
-  CHECK_FALSE(frontal_axes_of(neck, pelvis, neck, neck + Eigen::Vector3d(0, 0.2, 0)).has_value());  // line along it
+  CHECK_FALSE(frontal_axes_of(neck, neck, l, r).has_value());  // no torso
+  CHECK_FALSE(frontal_axes_of(neck, pelvis, neck, neck + Eigen::Vector3d(0, 0.2, 0))
+                  .has_value());  // line along it
   const Eigen::Vector3d nan(std::nan(""), 0, 0);
-  CHECK_FALSE(frontal_axes_of(nan, pelvis, l, r).has_value());                      // never NaN axes
+  CHECK_FALSE(frontal_axes_of(nan, pelvis, l, r).has_value());  // never NaN axes
 }

@@ -18,7 +18,8 @@ TEST_CASE("project and back-project are inverse") {
     const point2d uv = cam.project(p);
     const point3d q = cam.back_project(uv.x(), uv.y(), p.z());
     CHECK((p - q).norm() < 1e-12);
-    const double u = uniform(engine, 0, 640), v = uniform(engine, 0, 480), z = uniform(engine, 0.5, 4);
+    const double u = uniform(engine, 0, 640), v = uniform(engine, 0, 480),
+                 z = uniform(engine, 0.5, 4);
     const point2d back = cam.project(cam.back_project(u, v, z));
     CHECK(std::abs(back.x() - u) < 1e-9);
     CHECK(std::abs(back.y() - v) < 1e-9);
@@ -28,8 +29,8 @@ TEST_CASE("project and back-project are inverse") {
 TEST_CASE("hand-computed projections") {
   const pinhole_camera cam{100, 200, 50, 40, 101, 81};
   const point2d uv = cam.project(point3d(0.5, -0.2, 2.0));
-  CHECK(uv.x() == doctest::Approx(75.0));  // 100 * 0.25 + 50
-  CHECK(uv.y() == doctest::Approx(20.0));  // 200 * -0.1 + 40
+  CHECK(uv.x() == doctest::Approx(75.0));                   // 100 * 0.25 + 50
+  CHECK(uv.y() == doctest::Approx(20.0));                   // 200 * -0.1 + 40
   CHECK(cam.project(point3d(0, 0, 1)) == point2d(50, 40));  // the principal point
   CHECK(cam.in_image(point2d(-0.5, -0.5)));
   CHECK_FALSE(cam.in_image(point2d(100.5, 0)));
@@ -41,7 +42,8 @@ TEST_CASE("field of view and scaling") {
   const double fov = 47.0 * std::numbers::pi / 180.0;
   const auto cam = pinhole_camera::from_horizontal_fov(176, 144, fov);
   // The left and right image edges (x = -0.5 and 175.5) subtend the field of view.
-  const point3d left = cam.back_project(-0.5, cam.cy, 1.0), right = cam.back_project(175.5, cam.cy, 1.0);
+  const point3d left = cam.back_project(-0.5, cam.cy, 1.0),
+                right = cam.back_project(175.5, cam.cy, 1.0);
   CHECK(std::atan(right.x()) - std::atan(left.x()) == doctest::Approx(fov));
   const auto half = pinhole_camera{100, 100, 63.5, 47.5, 128, 96}.scaled(0.5);
   CHECK(half.width == 64);
@@ -65,10 +67,13 @@ TEST_CASE("a row-sampled camera sees the same rays: row (y - offset) / step") {
     CHECK(c.fx == full.fx);
     CHECK(c.cx == full.cx);
     for (int i = 0; i < 50; ++i) {
-      const point3d p(uniform01(engine) - 0.5, uniform01(engine) - 0.5, 1.0 + uniform01(engine) * 3.0);
+      const point3d p(uniform01(engine) - 0.5, uniform01(engine) - 0.5,
+                      1.0 + uniform01(engine) * 3.0);
       const point2d a = full.project(p), b = c.project(p);
       CHECK(b.x() == doctest::Approx(a.x()).epsilon(1e-12));
-      CHECK(b.y() == doctest::Approx((a.y() - static_cast<double>(first)) / static_cast<double>(step)).epsilon(1e-12));
+      CHECK(b.y() ==
+            doctest::Approx((a.y() - static_cast<double>(first)) / static_cast<double>(step))
+                .epsilon(1e-12));
     }
   }
   CHECK(sampled_row_offset(1) == 0);
@@ -96,16 +101,32 @@ TEST_CASE("bad cameras throw naming the field") {
 
 TEST_CASE("nearest_index is std::lround, inline") {
   random_engine engine(11);
-  std::vector<double> values = {0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.49999999999999994, -0.49999999999999994,
-                                std::nextafter(0.5, 1.0), std::nextafter(-0.5, -1.0), 4503599627370495.5,
-                                -4503599627370495.5, 9007199254740993.0, 1e18, -1e18};
+  std::vector<double> values = {0.0,
+                                -0.0,
+                                0.5,
+                                -0.5,
+                                1.5,
+                                -1.5,
+                                2.5,
+                                -2.5,
+                                0.49999999999999994,
+                                -0.49999999999999994,
+                                std::nextafter(0.5, 1.0),
+                                std::nextafter(-0.5, -1.0),
+                                4503599627370495.5,
+                                -4503599627370495.5,
+                                9007199254740993.0,
+                                1e18,
+                                -1e18};
   for (int i = 0; i < 20000; ++i) {
-    const double v = (uniform01(engine) - 0.5) * std::pow(2.0, static_cast<double>(uniform_index(engine, 60)));
+    const double v =
+        (uniform01(engine) - 0.5) * std::pow(2.0, static_cast<double>(uniform_index(engine, 60)));
     values.push_back(v);
     values.push_back(std::floor(v) + 0.5);  // exact halves
   }
   for (const double v : values) REQUIRE(nearest_index(v) == std::lround(v));
   // Outside the range (and NaN): below every pixel index, so no image holds it.
-  for (const double v : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(), -1e300, 1e300})
+  for (const double v : {std::numeric_limits<double>::quiet_NaN(),
+                         std::numeric_limits<double>::infinity(), -1e300, 1e300})
     CHECK(nearest_index(v) == std::numeric_limits<index_t>::min());
 }

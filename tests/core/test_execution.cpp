@@ -33,8 +33,10 @@ TEST_CASE("every index runs exactly once; exceptions propagate") {
   std::vector<int> hits(1000, 0);
   thread_execution{4}.for_each_index(hits.size(), [&](std::size_t i) { ++hits[i]; });
   for (const int h : hits) CHECK(h == 1);
-  CHECK_THROWS_AS(thread_execution{2}.for_each_index(
-                      100, [](std::size_t i) { if (i == 50) throw std::runtime_error("x"); }),
+  CHECK_THROWS_AS(thread_execution{2}.for_each_index(100,
+                                                     [](std::size_t i) {
+                                                       if (i == 50) throw std::runtime_error("x");
+                                                     }),
                   std::runtime_error);
   CHECK_THROWS_NAMING(thread_execution{0}, "threads");
 }

@@ -30,7 +30,8 @@ TEST_CASE("strided views over host memory and zero-copy sub-views") {
   // A 4x3 image inside a buffer with a row stride of 7 (padding after each row).
   std::vector<float> buffer(7 * 3, -1.0f);
   for (int y = 0; y < 3; ++y)
-    for (int x = 0; x < 4; ++x) buffer[static_cast<std::size_t>(y * 7 + x)] = static_cast<float>(10 * y + x);
+    for (int x = 0; x < 4; ++x)
+      buffer[static_cast<std::size_t>(y * 7 + x)] = static_cast<float>(10 * y + x);
   const image_view<float> v(buffer.data(), 4, 3, 7);
   CHECK(v(3, 2) == 23.0f);
   CHECK(v.size() == 12);
@@ -129,7 +130,10 @@ TEST_CASE("error messages name where, the parameter, the rule and the value") {
   CHECK_THROWS_NAMING(require_finite(std::nan(""), "f", "beta"), "beta");
   // A callable value is described only when the check fails.
   int described = 0;
-  auto describe = [&] { ++described; return std::string("lazy"); };
+  auto describe = [&] {
+    ++described;
+    return std::string("lazy");
+  };
   require(true, "f", "x", "must hold", describe);
   CHECK(described == 0);
   try {
@@ -171,6 +175,7 @@ TEST_CASE("require_positive") {
   CHECK_NOTHROW(require_positive(0.5, "f", "sigma"));
   CHECK_THROWS_NAMING(require_positive(0.0, "f", "sigma"), "sigma");
   CHECK_THROWS_NAMING(require_positive(-1.0f, "f", "width"), "width");
-  CHECK_THROWS_NAMING(require_positive(std::numeric_limits<double>::infinity(), "f", "length"), "length");
+  CHECK_THROWS_NAMING(require_positive(std::numeric_limits<double>::infinity(), "f", "length"),
+                      "length");
   CHECK_THROWS_NAMING(require_positive(std::nan(""), "f", "length"), "length");
 }

@@ -73,9 +73,9 @@ TEST_CASE("uniform and normal moments") {
   CHECK(hi < 1.0);
   CHECK(sum / n == doctest::Approx(0.5).epsilon(0.008));
   CHECK(sum2 / n == doctest::Approx(1.0 / 3.0).epsilon(0.01));
-  CHECK(std::abs(nsum / n) < 0.012);                      // s.e. 0.0022
+  CHECK(std::abs(nsum / n) < 0.012);                       // s.e. 0.0022
   CHECK(nsum2 / n == doctest::Approx(1.0).epsilon(0.02));  // s.e. 0.0032
-  CHECK(std::abs(nsum3 / n) < 0.05);                      // s.e. 0.0055
+  CHECK(std::abs(nsum3 / n) < 0.05);                       // s.e. 0.0055
   CHECK(nsum4 / n == doctest::Approx(3.0).epsilon(0.05));  // s.e. 0.022
   random_engine e2(9);
   double shifted = 0;

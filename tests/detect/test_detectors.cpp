@@ -16,10 +16,12 @@
 using namespace articulate;
 
 namespace {
-const pinhole_camera sr3000 = pinhole_camera::from_horizontal_fov(176, 144, 47.0 * std::numbers::pi / 180.0);
+const pinhole_camera sr3000 =
+    pinhole_camera::from_horizontal_fov(176, 144, 47.0 * std::numbers::pi / 180.0);
 
 // A frame of `pose` in front of a wall at 3.2 m (beyond D_max: background).
-image<float> render_frame(const upper_body_pose& pose, const body_shape& shape, const pinhole_camera& camera = sr3000) {
+image<float> render_frame(const upper_body_pose& pose, const body_shape& shape,
+                          const pinhole_camera& camera = sr3000) {
   image<float> depth(camera.height, camera.width);
   render_depth(cylinder_renderer{}, upper_body{pose, shape}, camera, view(depth));
   for (index_t i = 0; i < depth.size(); ++i)
@@ -31,7 +33,8 @@ image<float> render_frame(const upper_body_pose& pose, const body_shape& shape, 
 upper_body_pose arms_out(const body_shape& s) {
   upper_body_pose p = neutral_pose(s, 2.0);
   p.elbow_l = p.shoulder_l() + Eigen::Vector3d(s.upper_arm_length, -0.03, 0);
-  p.hand_l = p.elbow_l + Eigen::Vector3d(s.forearm_length * std::cos(0.3), -s.forearm_length * std::sin(0.3), 0);
+  p.hand_l = p.elbow_l + Eigen::Vector3d(s.forearm_length * std::cos(0.3),
+                                         -s.forearm_length * std::sin(0.3), 0);
   p.elbow_r = p.shoulder_r() + Eigen::Vector3d(-s.upper_arm_length, 0.05, 0);
   p.hand_r = p.elbow_r + Eigen::Vector3d(-s.forearm_length, 0.0, 0);
   return p;
@@ -45,7 +48,8 @@ TEST_CASE("head detector finds the head of a rendered body") {
   const upper_body_pose pose = arms_out(s);
   const depth_features f = compute_depth_features(render_frame(pose, s), sr3000);
   REQUIRE(f.foreground_pixels > 0);
-  const auto heads = detect_heads(f, head_detector_options{.head_width = s.head_width, .head_height = s.head_length});
+  const auto heads = detect_heads(
+      f, head_detector_options{.head_width = s.head_width, .head_height = s.head_length});
   REQUIRE_FALSE(heads.empty());
   INFO("best head at ", heads[0].centre.transpose(), " score ", heads[0].score);
   const point3d centre = 0.5 * (pose.top_head() + pose.lower_neck);
@@ -80,10 +84,10 @@ TEST_CASE("hand candidates: skeleton ends for profile arms, closest points for a
   // The pointing hand is the nearest point of the frame (it may be a skeleton end too).
   bool found = false;
   for (const auto& h : close)
-    if (pixel_distance(h.pixel, pointing.hand_l) < 6.0 && h.depth == doctest::Approx(pointing.hand_l.z()).epsilon(0.02))
+    if (pixel_distance(h.pixel, pointing.hand_l) < 6.0 &&
+        h.depth == doctest::Approx(pointing.hand_l.z()).epsilon(0.02))
       found = true;
   CHECK(found);
-
 }
 
 namespace {
@@ -99,7 +103,8 @@ depth_features boxes_frame(const std::vector<box>& boxes) {
       for (index_t x = b.x; x < b.x + b.w; ++x) depth(y, x) = b.z;
   return compute_depth_features(depth, sr3000);
 }
-bool has_candidate_near(const std::vector<hand_candidate>& hands, double x, double y, double tolerance) {
+bool has_candidate_near(const std::vector<hand_candidate>& hands, double x, double y,
+                        double tolerance) {
   for (const auto& h : hands)
     if ((h.pixel - point2d(x, y)).norm() <= tolerance) return true;
   return false;
@@ -130,7 +135,9 @@ TEST_CASE("hand candidates: long branches before spurs, and slots kept for close
 
   // Two arms held out (long skeleton branches) and a hand in front of the chest, 40 cm
   // nearer than the body and not a skeleton end: with two slots, one is kept for it.
-  const depth_features g = boxes_frame({{60, 30, 40, 80, 2.0f}, {10, 40, 50, 4, 2.0f}, {100, 40, 50, 4, 2.0f},
+  const depth_features g = boxes_frame({{60, 30, 40, 80, 2.0f},
+                                        {10, 40, 50, 4, 2.0f},
+                                        {100, 40, 50, 4, 2.0f},
                                         {76, 70, 8, 8, 1.6f}});
   const auto two = detect_hands(g, hand_detector_options{.max_closest = 1, .max_candidates = 2});
   REQUIRE(two.size() == 2);
@@ -143,11 +150,14 @@ TEST_CASE("hand candidates: long branches before spurs, and slots kept for close
   // A hand pointing at the camera, 40 cm in front of the chest and 19 px from the end of
   // a spur of the body (as a foreshortened arm's stub ends beside its own hand): a hand of
   // its own, not the spur's, unless depth is ignored in telling them apart.
-  const depth_features p = boxes_frame({{60, 30, 40, 80, 2.0f}, {10, 40, 50, 4, 2.0f}, {100, 72, 12, 3, 2.0f},
+  const depth_features p = boxes_frame({{60, 30, 40, 80, 2.0f},
+                                        {10, 40, 50, 4, 2.0f},
+                                        {100, 72, 12, 3, 2.0f},
                                         {90, 70, 6, 6, 1.6f}});
   const auto own_hand = [&](const hand_detector_options& opts) {
     for (const auto& h : detect_hands(p, opts))
-      if (h.source == hand_source::closest_point && (h.pixel - point2d(92.5, 72.5)).norm() < 4.0) return true;
+      if (h.source == hand_source::closest_point && (h.pixel - point2d(92.5, 72.5)).norm() < 4.0)
+        return true;
     return false;
   };
   bool spur_end = false;  // the premise: the spur's end is a candidate within min_separation
@@ -171,8 +181,9 @@ TEST_CASE("hand candidates: long branches before spurs, and slots kept for close
   for (const auto& c : tips)
     if ((c.pixel - point2d(149, 42)).norm() <= 4.0) tip = c.depth == doctest::Approx(2.0);
   CHECK(tip);
-  CHECK_FALSE(has_candidate_near(detect_hands(holed, hand_detector_options{.max_closest = 0, .max_hole_area = 0}),
-                                 149, 42, 4.0));
+  CHECK_FALSE(has_candidate_near(
+      detect_hands(holed, hand_detector_options{.max_closest = 0, .max_hole_area = 0}), 149, 42,
+      4.0));
 }
 
 TEST_CASE("forearm from a hand: orientation by edges, elbow by eq. 7.13") {
@@ -182,7 +193,8 @@ TEST_CASE("forearm from a hand: orientation by edges, elbow by eq. 7.13") {
   const point2d hand_px = sr3000.project(pose.hand_r);
   const hand_candidate hand{hand_px, detail::depth_at(f, hand_px), hand_source::skeleton_end};
   forearm_candidate c;
-  REQUIRE(forearm_from_hand(f, hand, forearm_detector_options{.forearm_length = s.forearm_length}, c));
+  REQUIRE(
+      forearm_from_hand(f, hand, forearm_detector_options{.forearm_length = s.forearm_length}, c));
   INFO("elbow ", c.elbow.transpose(), " truth ", pose.elbow_r.transpose());
   CHECK((c.elbow - pose.elbow_r).head<2>().norm() < 0.05);
   CHECK((c.hand - c.elbow).norm() == doctest::Approx(s.forearm_length));
@@ -198,7 +210,8 @@ TEST_CASE("fitted forearm cylinders with the torso removed") {
   image<std::uint8_t> torso = image<std::uint8_t>::Zero(f.depth.rows(), f.depth.cols());
   mark_cylinder_pixels(f, pose.lower_neck, pose.pelvis(), 0.5 * s.torso_width, 0.04, torso);
   mark_cylinder_pixels(f, pose.top_head(), pose.lower_neck, 0.5 * s.head_width, 0.04, torso);
-  const forearm_detector_options options{.forearm_length = s.forearm_length, .forearm_width = s.forearm_width};
+  const forearm_detector_options options{.forearm_length = s.forearm_length,
+                                         .forearm_width = s.forearm_width};
   const auto fits = fit_forearm_cylinders(f, options, &torso);
   REQUIRE_FALSE(fits.empty());
   const point2d truth_mid = 0.5 * (sr3000.project(pose.hand_l) + sr3000.project(pose.elbow_l));
@@ -233,23 +246,32 @@ TEST_CASE("detectors reject bad input naming the parameter") {
   image<float> small = image<float>::Zero(10, 10);
   CHECK_THROWS_NAMING(compute_depth_features(small, sr3000), "depth");
   const image<float> zero = image<float>::Zero(144, 176);
-  CHECK_THROWS_NAMING(compute_depth_features(zero, sr3000, depth_features_options{.max_depth = -1}), "max_depth");
+  CHECK_THROWS_NAMING(compute_depth_features(zero, sr3000, depth_features_options{.max_depth = -1}),
+                      "max_depth");
   const depth_features f = compute_depth_features(zero, sr3000);
   CHECK_THROWS_NAMING(detect_heads(f, head_detector_options{.head_width = 0}), "head_width");
-  CHECK_THROWS_NAMING(detect_heads(f, head_detector_options{.max_candidates = 0}), "max_candidates");
-  CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.min_separation = std::nan("")}), "min_separation");
-  CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.max_hole_area = -1.0}), "max_hole_area");
-  CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.max_hole_area = std::nan("")}), "max_hole_area");
-  CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.same_hand_depth = -0.1}), "same_hand_depth");
-  CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.same_hand_depth = std::nan("")}), "same_hand_depth");
+  CHECK_THROWS_NAMING(detect_heads(f, head_detector_options{.max_candidates = 0}),
+                      "max_candidates");
+  CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.min_separation = std::nan("")}),
+                      "min_separation");
+  CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.max_hole_area = -1.0}),
+                      "max_hole_area");
+  CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.max_hole_area = std::nan("")}),
+                      "max_hole_area");
+  CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.same_hand_depth = -0.1}),
+                      "same_hand_depth");
+  CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.same_hand_depth = std::nan("")}),
+                      "same_hand_depth");
   image<std::uint8_t> wrong = image<std::uint8_t>::Zero(3, 3);
   CHECK_THROWS_NAMING(detect_hands(f, {}, &wrong), "exclude");
   CHECK_THROWS_NAMING(fit_forearm_cylinders(f, {}, &wrong), "exclude");
-  CHECK_THROWS_NAMING(fit_forearm_cylinders(f, forearm_detector_options{.forearm_length = 0}), "forearm_length");
+  CHECK_THROWS_NAMING(fit_forearm_cylinders(f, forearm_detector_options{.forearm_length = 0}),
+                      "forearm_length");
   image<std::uint8_t> small_mask = image<std::uint8_t>::Zero(3, 3);
   const point3d p0(0, 0, 2), p1(0, 0.5, 2);
   CHECK_THROWS_NAMING(mark_cylinder_pixels(f, p0, p1, 0.1, 0.04, small_mask), "mask");
   image<std::uint8_t> mask = image<std::uint8_t>::Zero(144, 176);
   CHECK_THROWS_NAMING(mark_cylinder_pixels(f, p0, p1, -0.1, 0.04, mask), "radius");
-  CHECK_THROWS_NAMING(mark_cylinder_pixels(f, point3d(std::nan(""), 0, 2), p1, 0.1, 0.04, mask), "a, b");
+  CHECK_THROWS_NAMING(mark_cylinder_pixels(f, point3d(std::nan(""), 0, 2), p1, 0.1, 0.04, mask),
+                      "a, b");
 }

@@ -17,7 +17,8 @@ constexpr chamfer_metric all_metrics[] = {chamfer_metric::l1, chamfer_metric::ch
 
 // The mask's path metric in closed form (independent of the raster passes).
 double metric_distance(chamfer_metric m, index_t dx_signed, index_t dy_signed) {
-  double dx = static_cast<double>(std::abs(dx_signed)), dy = static_cast<double>(std::abs(dy_signed));
+  double dx = static_cast<double>(std::abs(dx_signed)),
+         dy = static_cast<double>(std::abs(dy_signed));
   if (dy > dx) std::swap(dx, dy);
   switch (m) {
     case chamfer_metric::l1:
@@ -39,8 +40,9 @@ image<double> brute_force(const image<float>& f, chamfer_metric m, bool euclid) 
       for (index_t qy = 0; qy < f.rows(); ++qy)
         for (index_t qx = 0; qx < f.cols(); ++qx) {
           if (!(f(qy, qx) < inf)) continue;
-          const double d = euclid ? std::hypot(static_cast<double>(x - qx), static_cast<double>(y - qy))
-                                  : metric_distance(m, x - qx, y - qy);
+          const double d =
+              euclid ? std::hypot(static_cast<double>(x - qx), static_cast<double>(y - qy))
+                     : metric_distance(m, x - qx, y - qy);
           best = std::min(best, d + static_cast<double>(f(qy, qx)));
         }
       out(y, x) = best;
@@ -51,7 +53,8 @@ image<double> brute_force(const image<float>& f, chamfer_metric m, bool euclid) 
 image<float> random_cost(index_t w, index_t h, double inf_fraction, random_engine& engine) {
   image<float> c(h, w);
   for (index_t i = 0; i < c.size(); ++i)
-    c.data()[i] = uniform01(engine) < inf_fraction ? inf : static_cast<float>(20.0 * uniform01(engine));
+    c.data()[i] =
+        uniform01(engine) < inf_fraction ? inf : static_cast<float>(20.0 * uniform01(engine));
   return c;
 }
 
@@ -80,7 +83,9 @@ TEST_CASE("L1 and chamfer cost transforms equal their brute-force path metric") 
   // Binary map (0 on features, +inf elsewhere) at 64x64 with sparse features.
   for (chamfer_metric m : all_metrics) {
     image<float> f = make_image<float>(64, 64, inf);
-    for (int i = 0; i < 6; ++i) f(static_cast<index_t>(uniform_index(engine, 64)), static_cast<index_t>(uniform_index(engine, 64))) = 0.0f;
+    for (int i = 0; i < 6; ++i)
+      f(static_cast<index_t>(uniform_index(engine, 64)),
+        static_cast<index_t>(uniform_index(engine, 64))) = 0.0f;
     const image<double> e = brute_force(f, m, false);
     const image<float> got = cost_distance_transform(f, cost_transform_options{m});
     int bad = 0;
@@ -118,13 +123,19 @@ TEST_CASE("chamfer error bounds hold against the exact Euclidean cost transform 
   auto ratio_at = [](chamfer_metric m, index_t dx, index_t dy) {
     image<float> f = make_image<float>(8, 8, inf);
     f(0, 0) = 0.0f;
-    return cost_distance_transform(f, cost_transform_options{m})(dy, dx) / std::hypot(double(dx), double(dy));
+    return cost_distance_transform(f, cost_transform_options{m})(dy, dx) /
+           std::hypot(double(dx), double(dy));
   };
-  CHECK(ratio_at(chamfer_metric::chamfer_3_4, 1, 1) == doctest::Approx(metric_bounds(chamfer_metric::chamfer_3_4).lower));
-  CHECK(ratio_at(chamfer_metric::chamfer_3_4, 3, 1) == doctest::Approx(metric_bounds(chamfer_metric::chamfer_3_4).upper));
-  CHECK(ratio_at(chamfer_metric::chamfer_5_7_11, 2, 1) == doctest::Approx(metric_bounds(chamfer_metric::chamfer_5_7_11).lower));
-  CHECK(ratio_at(chamfer_metric::chamfer_5_7_11, 5, 1) == doctest::Approx(metric_bounds(chamfer_metric::chamfer_5_7_11).upper));
-  CHECK(ratio_at(chamfer_metric::l1, 4, 4) == doctest::Approx(metric_bounds(chamfer_metric::l1).upper));
+  CHECK(ratio_at(chamfer_metric::chamfer_3_4, 1, 1) ==
+        doctest::Approx(metric_bounds(chamfer_metric::chamfer_3_4).lower));
+  CHECK(ratio_at(chamfer_metric::chamfer_3_4, 3, 1) ==
+        doctest::Approx(metric_bounds(chamfer_metric::chamfer_3_4).upper));
+  CHECK(ratio_at(chamfer_metric::chamfer_5_7_11, 2, 1) ==
+        doctest::Approx(metric_bounds(chamfer_metric::chamfer_5_7_11).lower));
+  CHECK(ratio_at(chamfer_metric::chamfer_5_7_11, 5, 1) ==
+        doctest::Approx(metric_bounds(chamfer_metric::chamfer_5_7_11).upper));
+  CHECK(ratio_at(chamfer_metric::l1, 4, 4) ==
+        doctest::Approx(metric_bounds(chamfer_metric::l1).upper));
   CHECK(ratio_at(chamfer_metric::l1, 7, 0) == doctest::Approx(1.0));
 }
 
@@ -166,7 +177,11 @@ TEST_CASE("cost transform bad input throws naming the parameter") {
   image<float> wrong(4, 3);
   CHECK_THROWS_NAMING(cost_distance_transform(empty), "cost");
   CHECK_THROWS_NAMING(cost_distance_transform(c, view(wrong)), "out");
-  CHECK_THROWS_NAMING(cost_distance_transform(c, cost_transform_options{chamfer_metric::l1, -1.0f}), "d_thresh");
-  CHECK_THROWS_NAMING(cost_distance_transform(c, cost_transform_options{chamfer_metric::l1, std::nanf("")}), "d_thresh");
-  CHECK_THROWS_NAMING(cost_distance_transform(c, cost_transform_options{static_cast<chamfer_metric>(7)}), "metric");
+  CHECK_THROWS_NAMING(cost_distance_transform(c, cost_transform_options{chamfer_metric::l1, -1.0f}),
+                      "d_thresh");
+  CHECK_THROWS_NAMING(
+      cost_distance_transform(c, cost_transform_options{chamfer_metric::l1, std::nanf("")}),
+      "d_thresh");
+  CHECK_THROWS_NAMING(
+      cost_distance_transform(c, cost_transform_options{static_cast<chamfer_metric>(7)}), "metric");
 }

@@ -80,7 +80,8 @@ TEST_CASE("exact EDT equals brute force over sizes, densities and seeds") {
     for (index_t h : sizes)
       for (double density : densities) check_against_oracle(random_mask(w, h, density, engine));
   for (int seed = 0; seed < 6; ++seed)
-    for (double density : {0.0005, 0.01, 0.3}) check_against_oracle(random_mask(64, 64, density, engine));
+    for (double density : {0.0005, 0.01, 0.3})
+      check_against_oracle(random_mask(64, 64, density, engine));
 }
 
 TEST_CASE("EDT of the smallest images and the degenerate inputs") {
@@ -136,7 +137,9 @@ TEST_CASE("an image wider than 4096 columns (opencv#22732)") {
   m(0, 0) = 1;
   m(2, 4999) = 1;
   m(1, 2600) = 1;
-  for (int i = 0; i < 20; ++i) m(static_cast<index_t>(uniform_index(engine, 3)), static_cast<index_t>(uniform_index(engine, 5000))) = 1;
+  for (int i = 0; i < 20; ++i)
+    m(static_cast<index_t>(uniform_index(engine, 3)),
+      static_cast<index_t>(uniform_index(engine, 5000))) = 1;
   check_against_oracle(m);
   // A tall one too.
   const image<std::uint8_t> tall = m.transpose();
@@ -194,6 +197,7 @@ TEST_CASE("EDT bad input throws naming the parameter") {
   image<std::int32_t> wrong_n(3, 5);
   CHECK_THROWS_NAMING(squared_distance_transform(m, view(d), view(wrong_n)), "nearest");
   CHECK_THROWS_NAMING(distance_transform(m, view(d), truncated_output{-1.0f}), "d_thresh");
-  CHECK_THROWS_NAMING(distance_transform(m, view(d), view(n), truncated_output{std::nanf("")}), "d_thresh");
+  CHECK_THROWS_NAMING(distance_transform(m, view(d), view(n), truncated_output{std::nanf("")}),
+                      "d_thresh");
   CHECK_NOTHROW(squared_distance_transform(m, view(d), view(n)));
 }

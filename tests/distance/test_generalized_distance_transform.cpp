@@ -23,7 +23,8 @@ double deformation(const gdt_options& o, index_t px, index_t py, index_t qx, ind
 image<float> random_cost(index_t w, index_t h, double inf_fraction, random_engine& engine) {
   image<float> c(h, w);
   for (index_t i = 0; i < c.size(); ++i)
-    c.data()[i] = uniform01(engine) < inf_fraction ? inf : static_cast<float>(100.0 * uniform01(engine));
+    c.data()[i] =
+        uniform01(engine) < inf_fraction ? inf : static_cast<float>(100.0 * uniform01(engine));
   return c;
 }
 
@@ -38,7 +39,8 @@ void check_gdt(const image<float>& cost, const gdt_options& o) {
       for (index_t qy = 0; qy < h; ++qy)
         for (index_t qx = 0; qx < w; ++qx)
           if (std::isfinite(cost(qy, qx)))
-            best = std::min(best, static_cast<double>(cost(qy, qx)) + deformation(o, px, py, qx, qy));
+            best =
+                std::min(best, static_cast<double>(cost(qy, qx)) + deformation(o, px, py, qx, qy));
       const double got = r.value(py, px);
       const std::int32_t a = r.arg_min(py, px);
       if (std::isinf(best)) {
@@ -113,7 +115,8 @@ TEST_CASE("1-D generalized DT equals brute force") {
   for (index_t n : {1, 2, 5, 33, 200}) {
     for (double inf_fraction : {0.0, 0.6, 1.0}) {
       const image<float> f = random_cost(n, 1, inf_fraction, engine);
-      const float a = static_cast<float>(uniform(engine, 0.01, 2.0)), b = static_cast<float>(uniform(engine, -3.0, 3.0));
+      const float a = static_cast<float>(uniform(engine, 0.01, 2.0)),
+                  b = static_cast<float>(uniform(engine, -3.0, 3.0));
       image<float> d(1, n);
       image<std::int32_t> arg(1, n);
       generalized_distance_transform_1d(f, view(d), view(arg), a, b);
@@ -121,7 +124,8 @@ TEST_CASE("1-D generalized DT equals brute force") {
         double best = std::numeric_limits<double>::infinity();
         for (index_t q = 0; q < n; ++q) {
           const double dq = static_cast<double>(p - q);
-          if (std::isfinite(f(0, q))) best = std::min(best, static_cast<double>(f(0, q)) + a * dq * dq + b * dq);
+          if (std::isfinite(f(0, q)))
+            best = std::min(best, static_cast<double>(f(0, q)) + a * dq * dq + b * dq);
         }
         if (std::isinf(best)) {
           CHECK(d(0, p) == inf);
@@ -129,7 +133,8 @@ TEST_CASE("1-D generalized DT equals brute force") {
         } else {
           CHECK(d(0, p) == doctest::Approx(best).epsilon(1e-5));
           const double dq = static_cast<double>(p - arg(0, p));
-          CHECK(static_cast<double>(f(0, arg(0, p))) + a * dq * dq + b * dq == doctest::Approx(best).epsilon(1e-5));
+          CHECK(static_cast<double>(f(0, arg(0, p))) + a * dq * dq + b * dq ==
+                doctest::Approx(best).epsilon(1e-5));
         }
       }
       image<float> d2(1, n);
@@ -141,11 +146,13 @@ TEST_CASE("1-D generalized DT equals brute force") {
 
 TEST_CASE("GDT of a 0 / +infinity cost image is the exact squared EDT") {
   random_engine engine(17);
-  for (const auto& [w, h] : {std::pair<index_t, index_t>{1, 1}, {2, 2}, {37, 23}, {64, 64}, {5000, 2}}) {
+  for (const auto& [w, h] :
+       {std::pair<index_t, index_t>{1, 1}, {2, 2}, {37, 23}, {64, 64}, {5000, 2}}) {
     image<std::uint8_t> m(h, w);
     for (index_t i = 0; i < m.size(); ++i) m.data()[i] = uniform01(engine) < 0.02 ? 1 : 0;
     m(h - 1, 0) = 1;
-    const image<float> cost = (m == 0).select(image<float>::Constant(h, w, inf), image<float>::Zero(h, w));
+    const image<float> cost =
+        (m == 0).select(image<float>::Constant(h, w, inf), image<float>::Zero(h, w));
     const gdt_result g = generalized_distance_transform(cost);
     const image<float> e = squared_distance_transform(m);
     CHECK((g.value == e).all());
@@ -164,7 +171,8 @@ TEST_CASE("GDT metamorphic: transposing the input and swapping the axes transpos
   CHECK(((back - r.value).abs() <= 1e-4f * (1.0f + r.value.abs())).all());
   // Flipping x negates d_x: flip the input and negate b_x.
   const image<float> cf = c.rowwise().reverse();
-  const gdt_result rf = generalized_distance_transform(cf, gdt_options{o.a_x, -o.b_x, o.a_y, o.b_y});
+  const gdt_result rf =
+      generalized_distance_transform(cf, gdt_options{o.a_x, -o.b_x, o.a_y, o.b_y});
   const image<float> unflipped = rf.value.rowwise().reverse();
   CHECK(((unflipped - r.value).abs() <= 1e-4f * (1.0f + r.value.abs())).all());
 }
@@ -180,10 +188,14 @@ TEST_CASE("GDT bad input throws naming the parameter") {
   CHECK_THROWS_NAMING(generalized_distance_transform(c, view(wrong)), "out");
   image<std::int32_t> wrong_arg(4, 5);
   CHECK_THROWS_NAMING(generalized_distance_transform(c, view(out), view(wrong_arg)), "arg_min");
-  CHECK_THROWS_NAMING(generalized_distance_transform(c, gdt_options{-1.0f, 0.0f, 1.0f, 0.0f}), "a_x");
-  CHECK_THROWS_NAMING(generalized_distance_transform(c, gdt_options{1.0f, 0.0f, std::nanf(""), 0.0f}), "a_y");
+  CHECK_THROWS_NAMING(generalized_distance_transform(c, gdt_options{-1.0f, 0.0f, 1.0f, 0.0f}),
+                      "a_x");
+  CHECK_THROWS_NAMING(
+      generalized_distance_transform(c, gdt_options{1.0f, 0.0f, std::nanf(""), 0.0f}), "a_y");
   CHECK_THROWS_NAMING(generalized_distance_transform(c, gdt_options{inf, 0.0f, 1.0f, 0.0f}), "a_x");
-  CHECK_THROWS_NAMING(generalized_distance_transform(c, view(out), gdt_options{1.0f, std::nanf(""), 1.0f, 0.0f}), "b_x");
+  CHECK_THROWS_NAMING(
+      generalized_distance_transform(c, view(out), gdt_options{1.0f, std::nanf(""), 1.0f, 0.0f}),
+      "b_x");
   CHECK_THROWS_NAMING(generalized_distance_transform(c, gdt_options{1.0f, 0.0f, 1.0f, inf}), "b_y");
   image<float> minus_inf = c;
   minus_inf(1, 1) = -inf;
@@ -195,7 +207,8 @@ TEST_CASE("GDT bad input throws naming the parameter") {
   image<float> short_out(1, 5);
   CHECK_THROWS_NAMING(generalized_distance_transform_1d(row, view(short_out)), "out");
   CHECK_THROWS_NAMING(generalized_distance_transform_1d(row, view(row_out), -0.5f, 0.0f), "a");
-  CHECK_THROWS_NAMING(generalized_distance_transform_1d(row, view(row_out), 1.0f, std::nanf("")), "b");
+  CHECK_THROWS_NAMING(generalized_distance_transform_1d(row, view(row_out), 1.0f, std::nanf("")),
+                      "b");
   // NaN costs are treated as +infinity, never returned.
   image<float> with_nan = c;
   with_nan(2, 3) = std::nanf("");

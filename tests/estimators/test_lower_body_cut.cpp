@@ -24,7 +24,8 @@ struct cut_scene {
   // The image point at `along` metres down the torso axis from the lower neck and
   // `across` metres to the side, at the neck's depth.
   [[nodiscard]] point2i at(double along, double across) const {
-    const point3d p = pose.lower_neck + along * point3d(pose.pelvis_offset.normalized()) + point3d(across, 0, 0);
+    const point3d p =
+        pose.lower_neck + along * point3d(pose.pelvis_offset.normalized()) + point3d(across, 0, 0);
     const point2d uv = camera.project(p);
     return point2i(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
   }
@@ -40,7 +41,8 @@ TEST_CASE("cut_lower_body: removes the legs, keeps the torso and hands beside th
   const image<float> cut = cut_lower_body(view(s.depth), s.camera, s.pose, s.shape, margin);
   REQUIRE(cut.size() == s.depth.size());
   const double torso_end = s.shape.torso_length + margin;
-  const double reach = s.pose.shoulder_drop + s.shape.upper_arm_length + s.shape.forearm_length + margin;
+  const double reach =
+      s.pose.shoulder_drop + s.shape.upper_arm_length + s.shape.forearm_length + margin;
   // Torso and chest stay.
   CHECK(s.kept(cut, s.at(0.1, 0.0)));
   CHECK(s.kept(cut, s.at(torso_end - 0.05, 0.0)));
@@ -56,7 +58,9 @@ TEST_CASE("cut_lower_body: removes the legs, keeps the torso and hands beside th
   for (index_t i = 0; i < cut.size(); ++i) REQUIRE((cut(i) == 0.0f || cut(i) == s.depth(i)));
 }
 
-TEST_CASE("cut_lower_body: a broad subject's hanging hand stays, where the torso's half width reaches it") {
+TEST_CASE(
+    "cut_lower_body: a broad subject's hanging hand stays, where the torso's half width reaches "
+    "it") {
   // Subject E of the synthetic data (its model.txt through track_depth's conversion):
   // torso half width 0.22 m, shoulders 0.42 m apart, forearm 0.095 m wide. A forearm
   // hanging straight from its shoulder lies between 0.1625 and 0.2575 m from the axis,
@@ -71,15 +75,17 @@ TEST_CASE("cut_lower_body: a broad subject's hanging hand stays, where the torso
   const double margin = 0.04;
   const image<float> cut = cut_lower_body(view(s.depth), s.camera, s.pose, s.shape, margin);
   REQUIRE(cut.size() == s.depth.size());
-  const double below = s.shape.torso_length + margin + 0.1;  // beside the thighs, within the arm's reach
+  const double below =
+      s.shape.torso_length + margin + 0.1;  // beside the thighs, within the arm's reach
   const double hand_inner_edge = 0.5 * (s.shape.shoulder_width - s.shape.forearm_width);
   for (const double side : {-1.0, 1.0}) {
-    CHECK(s.kept(cut, s.at(below, side * (hand_inner_edge + 0.01))));   // the hand's inner half
-    CHECK(s.kept(cut, s.at(below, side * 0.21)));                       // inside the torso's half width
+    CHECK(s.kept(cut, s.at(below, side * (hand_inner_edge + 0.01))));  // the hand's inner half
+    CHECK(s.kept(cut, s.at(below, side * 0.21)));  // inside the torso's half width
     CHECK(!s.kept(cut, s.at(below, side * (hand_inner_edge - 0.03))));  // the legs
   }
   // The torso-wide band (the ICP baseline's) cuts the hand's inner half.
-  const image<float> wide = cut_lower_body(view(s.depth), s.camera, s.pose, s.shape, margin, lower_body_band::torso_width);
+  const image<float> wide = cut_lower_body(view(s.depth), s.camera, s.pose, s.shape, margin,
+                                           lower_body_band::torso_width);
   CHECK(!s.kept(wide, s.at(below, hand_inner_edge + 0.01)));
   CHECK(s.kept(wide, s.at(below, 0.5 * s.shape.torso_width + 0.02)));
 }

@@ -3,9 +3,9 @@
 // depth (where it puts a joint behind the measured surface).
 #include <articulate/body/upper_body.hpp>
 #include <articulate/core/random.hpp>
+#include <articulate/detect/depth_features.hpp>
 #include <articulate/estimators/range_moves.hpp>
 #include <articulate/stochastic/schedule.hpp>
-#include <articulate/detect/depth_features.hpp>
 
 #include "test_support.hpp"
 
@@ -25,7 +25,8 @@ std::vector<index_t> range_of(index_t first, index_t n) {
 }
 }  // namespace
 
-TEST_CASE("swing_limb rotates a forearm about its elbow or an arm about its shoulder, lengths kept") {
+TEST_CASE(
+    "swing_limb rotates a forearm about its elbow or an arm about its shoulder, lengths kept") {
   using namespace body_blocks;
   const body_shape shape;
   upper_body_pose pose = neutral_pose(shape, 2.0);
@@ -43,16 +44,21 @@ TEST_CASE("swing_limb rotates a forearm about its elbow or an arm about its shou
     // Only the left arm moves; the shoulder (its pivot) and both lengths stay.
     CHECK((p.state.head(elbow_l) - x.head(elbow_l)).norm() == 0.0);
     CHECK((p.state.tail(6) - x.tail(6)).norm() == 0.0);
-    CHECK((q.hand_l - q.elbow_l).norm() == doctest::Approx((pose.hand_l - pose.elbow_l).norm()).epsilon(1e-12));
+    CHECK((q.hand_l - q.elbow_l).norm() ==
+          doctest::Approx((pose.hand_l - pose.elbow_l).norm()).epsilon(1e-12));
     CHECK((q.elbow_l - q.shoulder_l()).norm() ==
           doctest::Approx((pose.elbow_l - pose.shoulder_l()).norm()).epsilon(1e-12));
     // The reported changes: the hand always, the elbow exactly when it moved (whole arm).
     const bool arm = (q.elbow_l - pose.elbow_l).norm() > 0;
-    CHECK(p.changed == (arm ? change_set::of(range_of(elbow_l, 6)) : change_set::of(range_of(hand_l, 3))));
-    if (arm) ++whole_arm;
-    else ++forearm_only;
+    CHECK(p.changed ==
+          (arm ? change_set::of(range_of(elbow_l, 6)) : change_set::of(range_of(hand_l, 3))));
+    if (arm)
+      ++whole_arm;
+    else
+      ++forearm_only;
     // How far the forearm direction turned: the move reaches an unfolded (reversed) forearm.
-    const double c = (q.hand_l - q.elbow_l).normalized().dot((pose.hand_l - pose.elbow_l).normalized());
+    const double c =
+        (q.hand_l - q.elbow_l).normalized().dot((pose.hand_l - pose.elbow_l).normalized());
     if (c < std::cos(150.0 * std::numbers::pi / 180.0)) ++flipped;
   }
   // Forearm and whole arm each picked about half the time (binomial, 4000 draws: sd 32).
@@ -77,15 +83,19 @@ TEST_CASE("swing_limb turns the forearm by a rotation law that does not depend o
   const range_swing_limb move;
   const parameter_group hand_only{"hand", range_of(hand_r, 3)};
   random_engine g(4);
-  for (const Eigen::Vector3d& d : {Eigen::Vector3d(0, 0.27, 0), Eigen::Vector3d(0.1, -0.1, -0.23)}) {
+  for (const Eigen::Vector3d& d :
+       {Eigen::Vector3d(0, 0.27, 0), Eigen::Vector3d(0.1, -0.1, -0.23)}) {
     pose.hand_r = pose.elbow_r + d;
     const Eigen::VectorXd x = Eigen::VectorXd(to_parameters(pose));
     double sum = 0;
     const int n = 20000;
     for (int k = 0; k < n; ++k) {
       const auto p = move(x, move_context{&hand_only, 0, 0}, g);
-      CHECK((p.state.segment<3>(elbow_r) - x.segment<3>(elbow_r)).norm() == 0.0);  // hand only: the elbow is out of the group
-      sum += (p.state.segment<3>(hand_r) - p.state.segment<3>(elbow_r)).normalized().dot(d.normalized());
+      CHECK((p.state.segment<3>(elbow_r) - x.segment<3>(elbow_r)).norm() ==
+            0.0);  // hand only: the elbow is out of the group
+      sum += (p.state.segment<3>(hand_r) - p.state.segment<3>(elbow_r))
+                 .normalized()
+                 .dot(d.normalized());
     }
     // sd of the mean < 0.6 / sqrt(n) ~ 0.004.
     CHECK(std::abs(sum / n - 1.0 / 3.0) < 0.02);  // 5 sd
@@ -98,7 +108,8 @@ TEST_CASE("snap_to_depth puts a joint its section's depth behind the surface und
   // half depth towards the camera (half the chest's depth when it faces the camera,
   // half its width when turned sideways) for the lower neck and pelvis.
   using namespace body_blocks;
-  const pinhole_camera camera = pinhole_camera::from_horizontal_fov(176, 144, 47.0 * std::numbers::pi / 180.0);
+  const pinhole_camera camera =
+      pinhole_camera::from_horizontal_fov(176, 144, 47.0 * std::numbers::pi / 180.0);
   image<float> wall(camera.height, camera.width);
   wall.setConstant(2.0f);
   const depth_features features = compute_depth_features(wall, camera);
@@ -138,7 +149,9 @@ TEST_CASE("snap_to_depth puts a joint its section's depth behind the surface und
   CHECK(hands > 20);
 }
 
-TEST_CASE("elbow_between: the model's lengths from shoulder and hand, on the circle; straight out of reach") {
+TEST_CASE(
+    "elbow_between: the model's lengths from shoulder and hand, on the circle; straight out of "
+    "reach") {
   const body_shape s;  // upper arm 0.29, forearm 0.28
   const Eigen::Vector3d shoulder(0.1, -0.2, 2.0);
   random_engine g(5);
@@ -165,7 +178,8 @@ TEST_CASE("elbow_between: the model's lengths from shoulder and hand, on the cir
   const Eigen::Vector3d straight = detail::elbow_between(shoulder, far, s, 1.0);
   CHECK((straight - (shoulder + Eigen::Vector3d(0, 1.0 * 0.29 / 0.57, 0))).norm() < 1e-12);
   const Eigen::Vector3d near = shoulder + Eigen::Vector3d(0.005, 0, 0);
-  CHECK((detail::elbow_between(shoulder, near, s, 1.0) - (shoulder + Eigen::Vector3d(0.29, 0, 0))).norm() < 1e-12);
+  CHECK((detail::elbow_between(shoulder, near, s, 1.0) - (shoulder + Eigen::Vector3d(0.29, 0, 0)))
+            .norm() < 1e-12);
   // A hand on the shoulder has no axis: the elbow hangs an upper arm below, finite.
   CHECK(detail::elbow_between(shoulder, shoulder, s, 0.3).allFinite());
   // Straight up the image (the axis along the fallback's up): still on the circle.

@@ -34,7 +34,9 @@ sequence load(const std::string& name) {
   sequence s;
   s.camera = io::read_camera(dir + "/camera.txt");
   const int n = io::count_frames(dir, "depth", ".pgm");
-  for (int f = 0; f < n; ++f) s.frames.push_back(io::depth_from_millimetres(io::read_pgm(io::frame_path(dir, "depth", f, ".pgm"))));
+  for (int f = 0; f < n; ++f)
+    s.frames.push_back(
+        io::depth_from_millimetres(io::read_pgm(io::frame_path(dir, "depth", f, ".pgm"))));
   const std::vector<io::joint_row> rows = io::read_joints_csv(dir + "/joints.csv");
   s.truth = eval::to_pose_sequence(std::span<const io::joint_row>(rows));
   return s;
@@ -51,11 +53,13 @@ eval::frame_joints to_frame(const pinhole_camera& c, const joint_positions& j) {
 
 /// Tracks the frames in the given order; returns the estimate keyed by the frame's
 /// number in the sequence.
-eval::pose_sequence run(const sequence& s, const std::vector<int>& order, const range_tracker_options& o = {}) {
+eval::pose_sequence run(const sequence& s, const std::vector<int>& order,
+                        const range_tracker_options& o = {}) {
   range_tracker<> tracker(s.camera, o);
   eval::pose_sequence estimate;
   for (const int f : order) {
-    const range_frame_result r = tracker.track(image_view<const float>(s.frames[static_cast<std::size_t>(f)]));
+    const range_frame_result r =
+        tracker.track(image_view<const float>(s.frames[static_cast<std::size_t>(f)]));
     if (r.status == range_status::tracking) estimate[f] = to_frame(s.camera, r.joints());
   }
   return estimate;
@@ -135,7 +139,8 @@ range_tracker_options subject_a_options(std::uint64_t seed) {
 double max_joint_error(const joint_positions& estimate, const joint_positions& truth) {
   double worst = 0;
   for (std::size_t k = 0; k < joint_count; ++k)
-    worst = std::max(worst, (sim_camera.project(estimate[k]) - sim_camera.project(truth[k])).norm());
+    worst =
+        std::max(worst, (sim_camera.project(estimate[k]) - sim_camera.project(truth[k])).norm());
   return worst;
 }
 }  // namespace
@@ -156,7 +161,9 @@ TEST_CASE("arms raised high are found from nothing, elbows on the arms") {
   }
 }
 
-TEST_CASE("a fit that worsens past reinitialise_energy_ratio initialises the frame afresh and keeps the better pose") {
+TEST_CASE(
+    "a fit that worsens past reinitialise_energy_ratio initialises the frame afresh and keeps the "
+    "better pose") {
   // Two frames of arms hanging at x = -0.3 m, then the subject 0.9 m to the side with the
   // arms raised overhead: beyond the tracking moves' reach.
   random_engine e(3);
@@ -188,10 +195,13 @@ TEST_CASE("a fit that worsens past reinitialise_energy_ratio initialises the fra
   // On a steady video the default never fires.
   const sequence s = load("SAPr_slow_A");
   range_tracker<> steady(s.camera);
-  for (const image<float>& frame : s.frames) CHECK_FALSE(steady.track(image_view<const float>(frame)).reinitialised());
+  for (const image<float>& frame : s.frames)
+    CHECK_FALSE(steady.track(image_view<const float>(frame)).reinitialised());
 }
 
-TEST_CASE("a fresh start that wins by more than reinitialise_jump_margin initialises the next frames afresh too") {
+TEST_CASE(
+    "a fresh start that wins by more than reinitialise_jump_margin initialises the next frames "
+    "afresh too") {
   // Two frames of arms hanging, a jump beyond the moves' reach (the subject 0.9 m to the
   // side, arms overhead: the fit worsens, and the fresh start wins by far), then the
   // same frame three times more, whose fresh starts find nothing better.
@@ -209,7 +219,8 @@ TEST_CASE("a fresh start that wins by more than reinitialise_jump_margin initial
       o.reinitialise_jump_margin = margin;
       range_tracker<> tracker(sim_camera, o);
       std::vector<range_frame_result> r;
-      for (const sim_shot& shot : shots) r.push_back(tracker.track(image_view<const float>(shot.depth)));
+      for (const sim_shot& shot : shots)
+        r.push_back(tracker.track(image_view<const float>(shot.depth)));
       INFO("after ", after, " margin ", margin);
       REQUIRE(r[2].status == range_status::tracking);
       CHECK(r[2].reason == reinitialise_reason::fit_worsened);
@@ -237,11 +248,14 @@ TEST_CASE("a fresh start that wins by more than reinitialise_jump_margin initial
     range_frame_result r;
     for (std::size_t f = 0; f < 3; ++f) r = tracker.track(image_view<const float>(shots[f].depth));
     REQUIRE(r.fresh_pose_kept);
-    if (use_reset) tracker.reset();
-    else tracker.set_pose(r.pose);
+    if (use_reset)
+      tracker.reset();
+    else
+      tracker.set_pose(r.pose);
     INFO("reset ", use_reset);
     for (std::size_t f = 3; f < shots.size(); ++f)
-      CHECK(tracker.track(image_view<const float>(shots[f].depth)).reason != reinitialise_reason::after_jump);
+      CHECK(tracker.track(image_view<const float>(shots[f].depth)).reason !=
+            reinitialise_reason::after_jump);
   }
   // The frames before the jump are tracked without a fresh start.
   range_tracker<> tracker(sim_camera, subject_a_options(1));
@@ -263,11 +277,14 @@ namespace {
 /// log prior then fires on every tracked frame or on none.
 struct constant_prior {
   double value = 0;
-  [[nodiscard]] double log_prior(const upper_body_pose&, const pinhole_camera&) const noexcept { return value; }
+  [[nodiscard]] double log_prior(const upper_body_pose&, const pinhole_camera&) const noexcept {
+    return value;
+  }
 };
 }  // namespace
 
-TEST_CASE("a tracked pose with a log prior under reinitialise_log_prior initialises the frame afresh") {
+TEST_CASE(
+    "a tracked pose with a log prior under reinitialise_log_prior initialises the frame afresh") {
   const sequence s = load("SAPr_slow_A");
   range_tracker_options o;
   o.iteration_scale = 0.1;
@@ -285,7 +302,8 @@ TEST_CASE("a tracked pose with a log prior under reinitialise_log_prior initiali
         REQUIRE(r.status == range_status::tracking);
         // The first frame is an initialisation already; a tracked one fires iff strained.
         CHECK(r.reinitialised() == (f > 0 && value < floor));
-        CHECK(r.reason == (f > 0 && value < floor ? reinitialise_reason::prior_strained : reinitialise_reason::none));
+        CHECK(r.reason == (f > 0 && value < floor ? reinitialise_reason::prior_strained
+                                                  : reinitialise_reason::none));
         CHECK(r.log_posterior == doctest::Approx(value - r.energy));
       }
     }
@@ -309,7 +327,8 @@ TEST_CASE("the tracker recovers by itself after a blank frame and after swapped 
       CHECK(r.status == range_status::no_pose);
       continue;
     }
-    const range_frame_result r = tracker.track(image_view<const float>(s.frames[static_cast<std::size_t>(f)]));
+    const range_frame_result r =
+        tracker.track(image_view<const float>(s.frames[static_cast<std::size_t>(f)]));
     if (r.status == range_status::tracking) estimate[f] = to_frame(s.camera, r.joints());
   }
   // After the disturbances, the last frames are tracked again.
@@ -321,7 +340,8 @@ TEST_CASE("the tracker recovers by itself after a blank frame and after swapped 
   CHECK(*result.summary.success.rate() >= 0.5);
 }
 
-TEST_CASE("a second person 0.7 m behind the subject stays background while the subject is tracked") {
+TEST_CASE(
+    "a second person 0.7 m behind the subject stays background while the subject is tracked") {
   // Each frame with a copy of the subject 60 px to the side and 0.7 m farther, drawn
   // where the frame is background: the tracker's D_max (foreground_margin behind the
   // body's farthest joint) must leave the copy out.
@@ -351,7 +371,8 @@ TEST_CASE("a second person 0.7 m behind the subject stays background while the s
   CHECK(success_rate(s, estimate) >= 0.75);
 }
 
-TEST_CASE("a subject covering under a tenth of the frame is initialised on, not on the wall behind") {
+TEST_CASE(
+    "a subject covering under a tenth of the frame is initialised on, not on the wall behind") {
   // Frame 0 of a bundled sequence in the middle of a view 1.5 times as wide and high
   // (the same focal length), the rest a wall 1.2 m behind the subject: the subject covers
   // about 5 % of the frame, so the frame's 10th depth percentile lies on the wall.
@@ -372,7 +393,8 @@ TEST_CASE("a subject covering under a tenth of the frame is initialised on, not 
         ++subject_pixels;
       }
     }
-  INFO("subject fraction ", static_cast<double>(subject_pixels) / static_cast<double>(frame.size()));
+  INFO("subject fraction ",
+       static_cast<double>(subject_pixels) / static_cast<double>(frame.size()));
   REQUIRE(static_cast<double>(subject_pixels) < 0.1 * static_cast<double>(frame.size()));
   REQUIRE(static_cast<double>(subject_pixels) > 0.03 * static_cast<double>(frame.size()));
   range_tracker<> tracker(wide);
@@ -404,7 +426,8 @@ TEST_CASE("same seed, same poses; 1 and 2 threads of chains give the same poses"
     // re-renders at most the frame, and the body's proposals re-render something.
     CHECK(ra.dirty_pixels == rb.dirty_pixels);
     CHECK(ra.dirty_pixels > ra.evaluations);
-    CHECK(ra.dirty_pixels <= ra.evaluations * static_cast<std::size_t>(s.camera.width * s.camera.height));
+    CHECK(ra.dirty_pixels <=
+          ra.evaluations * static_cast<std::size_t>(s.camera.width * s.camera.height));
   }
 }
 
@@ -415,12 +438,16 @@ TEST_CASE("degenerate frames: no pose or a finite pose, never a crash or NaN") {
   o.iteration_scale = 0.1;
   range_tracker<> tracker(c, o);
   const image<float> blank = image<float>::Zero(c.height, c.width);
-  const image<float> saturated = image<float>::Constant(c.height, c.width, 0.3f);  // everything "near"
-  const image<float> nan = image<float>::Constant(c.height, c.width, std::numeric_limits<float>::quiet_NaN());
+  const image<float> saturated =
+      image<float>::Constant(c.height, c.width, 0.3f);  // everything "near"
+  const image<float> nan =
+      image<float>::Constant(c.height, c.width, std::numeric_limits<float>::quiet_NaN());
   image<float> noise(c.height, c.width);
   random_engine engine(3);
-  for (index_t i = 0; i < noise.size(); ++i) noise.data()[i] = static_cast<float>(uniform(engine, 0.3, 5.0));
-  const std::vector<const image<float>*> frames = {&blank, &nan, &saturated, &noise, &s.frames[0], &nan, &s.frames[1]};
+  for (index_t i = 0; i < noise.size(); ++i)
+    noise.data()[i] = static_cast<float>(uniform(engine, 0.3, 5.0));
+  const std::vector<const image<float>*> frames = {&blank,       &nan, &saturated,  &noise,
+                                                   &s.frames[0], &nan, &s.frames[1]};
   for (const image<float>* frame : frames) {
     const range_frame_result r = tracker.track(image_view<const float>(*frame));
     if (r.status == range_status::tracking) {
@@ -468,15 +495,18 @@ TEST_CASE("bad input to the trackers throws naming the parameter") {
     rejects(&range_tracker_options::initial_chains, std::size_t{0}, "initial_chains");
     for (const double margin : {0.0, std::nan("")}) {
       rejects(&range_tracker_options::foreground_margin, margin, "foreground_margin");
-      rejects(&range_tracker_options::initial_foreground_margin, margin, "initial_foreground_margin");
+      rejects(&range_tracker_options::initial_foreground_margin, margin,
+              "initial_foreground_margin");
     }
     for (const double q : {-0.1, 1.0, std::nan("")})
       rejects(&range_tracker_options::initial_depth_quantile, q, "initial_depth_quantile");
     for (const double ratio : {0.5, -1.0, std::nan(""), std::numeric_limits<double>::infinity()})
-      rejects(&range_tracker_options::reinitialise_energy_ratio, ratio, "reinitialise_energy_ratio");
+      rejects(&range_tracker_options::reinitialise_energy_ratio, ratio,
+              "reinitialise_energy_ratio");
     for (const index_t step : {0, -1, 9}) {
       rejects(&range_tracker_options::likelihood_row_step, step, "likelihood_row_step");
-      rejects(&range_tracker_options::initial_likelihood_row_step, step, "initial_likelihood_row_step");
+      rejects(&range_tracker_options::initial_likelihood_row_step, step,
+              "initial_likelihood_row_step");
     }
     range_tracker_options bad;
     bad.likelihood.depth_threshold = -1;
@@ -496,15 +526,18 @@ TEST_CASE("bad input to the trackers throws naming the parameter") {
     CHECK_THROWS_NAMING(range_tracker<>(c, bad), "moves.depth_window");
     bad = {};
     bad.heads.max_score = 0;
-    CHECK_THROWS_WITH_AS(range_tracker<>(c, bad), doctest::Contains("(heads): parameter 'max_score'"),
+    CHECK_THROWS_WITH_AS(range_tracker<>(c, bad),
+                         doctest::Contains("(heads): parameter 'max_score'"),
                          std::invalid_argument);
     bad = {};
     bad.hands.min_separation = std::nan("");
-    CHECK_THROWS_WITH_AS(range_tracker<>(c, bad), doctest::Contains("(hands): parameter 'min_separation'"),
+    CHECK_THROWS_WITH_AS(range_tracker<>(c, bad),
+                         doctest::Contains("(hands): parameter 'min_separation'"),
                          std::invalid_argument);
     bad = {};
     bad.forearms.max_candidates = 0;
-    CHECK_THROWS_WITH_AS(range_tracker<>(c, bad), doctest::Contains("(forearms): parameter 'max_candidates'"),
+    CHECK_THROWS_WITH_AS(range_tracker<>(c, bad),
+                         doctest::Contains("(forearms): parameter 'max_candidates'"),
                          std::invalid_argument);
   }
   o = {};
@@ -528,7 +561,9 @@ TEST_CASE("bad input to the trackers throws naming the parameter") {
   CHECK_THROWS_NAMING(icp_tracker(c, io_), "iterations");
 }
 
-TEST_CASE("ICP baseline: tracks from a correct start, keeps the last pose on failure, cannot start alone") {
+TEST_CASE(
+    "ICP baseline: tracks from a correct start, keeps the last pose on failure, cannot start "
+    "alone") {
   const sequence s = load("SAPr_slow_A");
   icp_tracker icp(s.camera);
   CHECK(icp.track(image_view<const float>(s.frames[0])).status == icp_status::no_pose);  // no start
@@ -540,7 +575,8 @@ TEST_CASE("ICP baseline: tracks from a correct start, keeps the last pose on fai
   icp.set_pose(upper_body_pose::from_joints(start));
   eval::pose_sequence estimate;
   for (int f = 0; f < static_cast<int>(s.frames.size()); ++f) {
-    const icp_frame_result r = icp.track(image_view<const float>(s.frames[static_cast<std::size_t>(f)]));
+    const icp_frame_result r =
+        icp.track(image_view<const float>(s.frames[static_cast<std::size_t>(f)]));
     REQUIRE(r.status == icp_status::tracking);
     CHECK(std::isfinite(r.error));
     estimate[f] = to_frame(s.camera, r.joints());
@@ -556,7 +592,8 @@ TEST_CASE("ICP baseline: tracks from a correct start, keeps the last pose on fai
   CHECK(to_parameters(*icp.pose()) == to_parameters(before));
 }
 
-TEST_CASE("the prior is a policy: a flat prior lets impossible poses through, the default rejects them") {
+TEST_CASE(
+    "the prior is a policy: a flat prior lets impossible poses through, the default rejects them") {
   const sequence s = load("SAPr_slow_A");
   range_tracker_options o;
   o.iteration_scale = 0.1;
@@ -584,8 +621,8 @@ struct counting_likelihood {
   std::shared_ptr<int> frames = std::make_shared<int>(0);
   range_likelihood_default inner;
   explicit counting_likelihood(const range_tracker_options& o) : inner(o) {}
-  range_likelihood operator()(image_view<const float> depth, const pinhole_camera& c, double max_depth,
-                              index_t row_step) const {
+  range_likelihood operator()(image_view<const float> depth, const pinhole_camera& c,
+                              double max_depth, index_t row_step) const {
     ++*frames;
     return inner(depth, c, max_depth, row_step);
   }
@@ -600,15 +637,17 @@ struct silhouette_only {
   [[nodiscard]] range_terms score_delta(image_view<const float> r, const rect& region) const {
     return inner.score_delta(r, region);
   }
-  [[nodiscard]] double energy(const range_terms& t) const { return 0.5 * static_cast<double>(t.silhouette); }
+  [[nodiscard]] double energy(const range_terms& t) const {
+    return 0.5 * static_cast<double>(t.silhouette);
+  }
   [[nodiscard]] index_t width() const { return inner.width(); }
   [[nodiscard]] index_t height() const { return inner.height(); }
 };
 struct silhouette_policy {
   range_likelihood_default inner;
   explicit silhouette_policy(const range_tracker_options& o) : inner(o) {}
-  silhouette_only operator()(image_view<const float> depth, const pinhole_camera& c, double max_depth,
-                             index_t row_step) const {
+  silhouette_only operator()(image_view<const float> depth, const pinhole_camera& c,
+                             double max_depth, index_t row_step) const {
     return silhouette_only{inner(depth, c, max_depth, row_step)};
   }
 };
@@ -775,8 +814,8 @@ TEST_CASE("the likelihood is summed over every k-th row, each scored pixel weigh
       // The oracle: the documented likelihood of the frame's sampled rows, rendered from
       // the sampled camera (the first frame, an initialisation, uses every row).
       const index_t k = f == 0 ? o.initial_likelihood_row_step : step;
-      incremental_evaluator<> ev(s.camera.sampled_rows(k),
-                                 range_likelihood_default{o.likelihood}(frame, s.camera, r.max_depth, k));
+      incremental_evaluator<> ev(s.camera.sampled_rows(k), range_likelihood_default{o.likelihood}(
+                                                               frame, s.camera, r.max_depth, k));
       const double sampled = ev.reset(upper_body{r.pose, o.shape});
       CHECK(r.energy == doctest::Approx(static_cast<double>(k) * sampled).epsilon(1e-9));
     }
@@ -803,11 +842,14 @@ TEST_CASE("the likelihood is summed over every k-th row, each scored pixel weigh
   const auto r = t.track(image_view<const float>(flat));
   REQUIRE(r.status == range_status::tracking);
   CHECK(to_parameters(r.pose).allFinite());
-  incremental_evaluator<> every_row(c, range_likelihood_default{tiny.likelihood}(view(flat), c, r.max_depth, 1));
+  incremental_evaluator<> every_row(
+      c, range_likelihood_default{tiny.likelihood}(view(flat), c, r.max_depth, 1));
   CHECK(r.energy == doctest::Approx(every_row.reset(upper_body{r.pose, tiny.shape})).epsilon(1e-9));
 }
 
-TEST_CASE("large frames are tracked at the working resolution: a 2x upsampled sequence gives the same poses") {
+TEST_CASE(
+    "large frames are tracked at the working resolution: a 2x upsampled sequence gives the same "
+    "poses") {
   const sequence s = load("TAM_slow_A");
   range_tracker_options o;
   o.iteration_scale = 0.25;
@@ -833,7 +875,8 @@ TEST_CASE("large frames are tracked at the working resolution: a 2x upsampled se
   range_tracker_options full = o;
   full.working_width = 0;
   range_tracker<> full_tracker(big, full);
-  CHECK_THROWS_NAMING(full_tracker.track(image_view<const float>(s.frames[0])), "depth");  // wrong size
+  CHECK_THROWS_NAMING(full_tracker.track(image_view<const float>(s.frames[0])),
+                      "depth");  // wrong size
   o.working_width = 16;
   CHECK_THROWS_NAMING(range_tracker<>(s.camera, o), "working_width");
 }

@@ -16,9 +16,9 @@ inline constexpr double qnan = std::numeric_limits<double>::quiet_NaN();
 inline frame_joints truth_pose(double shift_u = 0) {
   frame_joints f;
   for (std::size_t j = 0; j < joint_count; ++j)
-    f[j] = joint_observation{20.0 + 10.0 * static_cast<double>(j) + shift_u,
-                             30.0 + 5.0 * static_cast<double>(j),
-                             2.0 + 0.1 * static_cast<double>(j)};
+    f[j] =
+        joint_observation{20.0 + 10.0 * static_cast<double>(j) + shift_u,
+                          30.0 + 5.0 * static_cast<double>(j), 2.0 + 0.1 * static_cast<double>(j)};
   return f;
 }
 

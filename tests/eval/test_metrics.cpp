@@ -46,7 +46,8 @@ TEST_CASE("joint errors: image, depth and 3-D against hand-computed values") {
   const joint_observation origin{0, 0, 2.0};
   CHECK(world_error(joint_observation{50, 0, 2.0}, origin, camera) == doctest::Approx(1.0));
   // (50, 0, 4) -> (2, 0, 4); distance to (0, 0, 2) is sqrt(8).
-  CHECK(world_error(joint_observation{50, 0, 4.0}, origin, camera) == doctest::Approx(std::sqrt(8.0)));
+  CHECK(world_error(joint_observation{50, 0, 4.0}, origin, camera) ==
+        doctest::Approx(std::sqrt(8.0)));
   // Depth only: same pixel at the principal point, 0.3 m further.
   CHECK(world_error(joint_observation{0, 0, 2.3}, origin, camera) == doctest::Approx(0.3));
   // A non-centred principal point shifts both the same way: the error is unchanged
@@ -61,12 +62,14 @@ TEST_CASE("joint errors are NaN when something is missing, never a number") {
   const pinhole_camera camera{100, 100, 0, 0, 176, 144};
   CHECK(std::isnan(image_error(joint_observation{}, t)));
   CHECK(std::isnan(image_error(joint_observation{qnan, 3, 2}, t)));
-  CHECK(std::isnan(image_error(joint_observation{std::numeric_limits<double>::infinity(), 3, 2}, t)));
+  CHECK(
+      std::isnan(image_error(joint_observation{std::numeric_limits<double>::infinity(), 3, 2}, t)));
   CHECK(std::isnan(depth_error(joint_observation{10, 20, qnan}, t)));
-  CHECK(std::isnan(depth_error(joint_observation{10, 20, 0.0}, t)));  // 0 = no measurement
+  CHECK(std::isnan(depth_error(joint_observation{10, 20, 0.0}, t)));      // 0 = no measurement
   CHECK(std::isnan(depth_error(joint_observation{qnan, qnan, 2.0}, t)));  // no pose: no depth error
   CHECK(std::isnan(world_error(joint_observation{10, 20, qnan}, t, camera)));
-  CHECK(std::isnan(world_error(joint_observation{10, 20, 2}, joint_observation{10, 20, qnan}, camera)));
+  CHECK(std::isnan(
+      world_error(joint_observation{10, 20, 2}, joint_observation{10, 20, qnan}, camera)));
   // A 2-D estimate keeps its image error.
   CHECK(image_error(joint_observation{10, 23, qnan}, t) == doctest::Approx(3.0));
 }
@@ -91,7 +94,8 @@ TEST_CASE("success: the largest image error must be strictly under the threshold
   e[index_of(joint::elbow_l)].v += 3.0;
   CHECK(max_image_error(e, t) == doctest::Approx(14.9));
   CHECK(is_success(e, t, 15.0));
-  e[index_of(joint::hand_r)].u = t[index_of(joint::hand_r)].u + 15.0;  // exactly 15: not "less than"
+  e[index_of(joint::hand_r)].u =
+      t[index_of(joint::hand_r)].u + 15.0;  // exactly 15: not "less than"
   CHECK_FALSE(is_success(e, t, 15.0));
   // The same 20 px error fails at 176 wide and succeeds at 640 wide (threshold 54.5 px).
   e[index_of(joint::hand_r)].u = t[index_of(joint::hand_r)].u + 20.0;
@@ -153,9 +157,8 @@ TEST_CASE("bad options name the parameter") {
 }
 
 TEST_CASE("to_pose_sequence: rows become frames, absent joints stay NaN") {
-  const std::vector<good_row> rows = {{0, joint::top_head, 1, 2, 3},
-                                      {0, joint::hand_r, 4, 5, qnan},
-                                      {7, joint::pelvis, 6, 7, 8}};
+  const std::vector<good_row> rows = {
+      {0, joint::top_head, 1, 2, 3}, {0, joint::hand_r, 4, 5, qnan}, {7, joint::pelvis, 6, 7, 8}};
   const pose_sequence s = to_pose_sequence(std::span<const good_row>(rows));
   REQUIRE(s.size() == 2);
   CHECK(s.at(0)[index_of(joint::top_head)].u == 1);
@@ -176,14 +179,16 @@ TEST_CASE("to_pose_sequence: duplicate (frame, joint) and negative frames are er
   CHECK_THROWS_NAMING(to_pose_sequence(std::span<const good_row>(bad_joint)), "rows");
 }
 
-TEST_CASE("in_image and out_of_view: the rounded point inside the image; no point is never inside") {
+TEST_CASE(
+    "in_image and out_of_view: the rounded point inside the image; no point is never inside") {
   CHECK(in_image(joint_observation{0.0, 0.0, 2.0}, 176, 144));
   CHECK(in_image(joint_observation{175.4, 143.4, 2.0}, 176, 144));
   CHECK_FALSE(in_image(joint_observation{175.5, 10.0, 2.0}, 176, 144));  // rounds to column 176
   CHECK_FALSE(in_image(joint_observation{10.0, -0.6, 2.0}, 176, 144));
   CHECK(in_image(joint_observation{10.0, -0.4, 2.0}, 176, 144));
   CHECK_FALSE(in_image(joint_observation{}, 176, 144));  // NaN: not estimated
-  CHECK_FALSE(in_image(joint_observation{std::numeric_limits<double>::infinity(), 5.0, 2.0}, 176, 144));
+  CHECK_FALSE(
+      in_image(joint_observation{std::numeric_limits<double>::infinity(), 5.0, 2.0}, 176, 144));
   CHECK_FALSE(in_image(joint_observation{5.0, 5.0, 2.0}, 0, 0));  // an empty image holds nothing
   frame_joints f;
   CHECK(out_of_view(f, 176, 144));  // no pose at all

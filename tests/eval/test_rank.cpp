@@ -19,7 +19,8 @@ TEST_CASE("rank_n_error: the smallest error among the first N candidates") {
   CHECK(r.found());
   CHECK(r.error == doctest::Approx(10.0));
   CHECK(r.best == 0);
-  CHECK(rank_n_error(list, t, 2).error == doctest::Approx(10.0));  // the incomplete one does not count
+  CHECK(rank_n_error(list, t, 2).error ==
+        doctest::Approx(10.0));  // the incomplete one does not count
   CHECK(rank_n_error(list, t, 3).error == doctest::Approx(7.0));
   r = rank_n_error(list, t, 5);
   CHECK(r.error == doctest::Approx(2.0));
@@ -64,7 +65,7 @@ TEST_CASE("rank_curve: per-rank means over frames, frames without candidates cou
   truth[1] = truth_pose(5);
   truth[2] = truth_pose(9);
   cands[0] = {moved(truth[0], 0, 6), moved(truth[0], 0, 2)};  // rank1 6, rank2 2
-  cands[1] = {moved(truth[1], 4, 0)};                          // rank1 4, rank2 4
+  cands[1] = {moved(truth[1], 4, 0)};                         // rank1 4, rank2 4
   // frame 2: no candidates at all -> a failure at every rank
   const auto r = rank_curve(cands, truth, 3);
   REQUIRE(r.by_rank.size() == 3);
@@ -75,7 +76,8 @@ TEST_CASE("rank_curve: per-rank means over frames, frames without candidates cou
   CHECK(r.failures == std::vector<std::size_t>{1, 1, 1});
   // Oracle: rank_curve agrees with rank_n_error frame by frame.
   const double r2 = (rank_n_error(std::span<const frame_joints>(cands[0]), truth[0], 2).error +
-                     rank_n_error(std::span<const frame_joints>(cands[1]), truth[1], 2).error) / 2;
+                     rank_n_error(std::span<const frame_joints>(cands[1]), truth[1], 2).error) /
+                    2;
   CHECK(*r.by_rank[1].mean() == doctest::Approx(r2));
   CHECK_THROWS_NAMING(rank_curve(cands, truth, 0), "max_rank");
   CHECK_THROWS_NAMING(rank_curve(cands, pose_sequence{}, 2), "truth");

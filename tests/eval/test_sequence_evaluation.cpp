@@ -148,11 +148,11 @@ TEST_CASE("evaluate_sequence: a subject out of view is found by reporting no pos
   for (int f = 0; f < 4; ++f) truth[f] = moved(truth_pose(), 200, 0);
   truth[4] = moved(truth_pose(), 120, 0);  // joints at u = 140..220: some inside
   truth[5] = truth_pose();
-  estimate[0] = frame_joints{};             // no pose: right
-  estimate[1] = truth[1];                   // the true pose outside the image: wrong
-  estimate[3] = truth[3];                   // 2 missing: wrong; 3 partial: wrong
+  estimate[0] = frame_joints{};  // no pose: right
+  estimate[1] = truth[1];        // the true pose outside the image: wrong
+  estimate[3] = truth[3];        // 2 missing: wrong; 3 partial: wrong
   estimate[3][index_of(joint::hand_l)] = joint_observation{};
-  estimate[4] = frame_joints{};             // no pose of a subject half in view: wrong
+  estimate[4] = frame_joints{};  // no pose of a subject half in view: wrong
   estimate[5] = truth[5];
   const evaluation_result r = evaluate_sequence(truth, estimate);
   REQUIRE(r.frames.size() == 6);
@@ -178,8 +178,10 @@ TEST_CASE("evaluate_sequence: a subject out of view is found by reporting no pos
   evaluation_options tall;
   tall.image_height = 480;
   CHECK(evaluate_sequence(low, none, tall).summary.success.hits == 0);
-  CHECK(evaluate_sequence(low, none, pinhole_camera{100, 100, 88, 72, 176, 144}).summary.success.hits == 1);
-  CHECK(evaluate_sequence(low, none, pinhole_camera{100, 100, 88, 240, 176, 480}).summary.success.hits == 0);
+  CHECK(evaluate_sequence(low, none, pinhole_camera{100, 100, 88, 72, 176, 144})
+            .summary.success.hits == 1);
+  CHECK(evaluate_sequence(low, none, pinhole_camera{100, 100, 88, 240, 176, 480})
+            .summary.success.hits == 0);
   tall.image_height = 0;
   CHECK_THROWS_NAMING(evaluate_sequence(low, none, tall), "image_height");
 }
@@ -255,14 +257,16 @@ TEST_CASE("evaluate_sequence: Gaussian image noise gives the Rayleigh success ra
   const double rate = *r.summary.success.rate();
   // Binomial standard error sqrt(p(1-p)/n) ~ 0.0075; allow 5 of them.
   CHECK(std::abs(rate - expected) < 0.04);
-  CHECK(*r.summary.overall.image_px.mean() == doctest::Approx(sigma * std::sqrt(std::acos(-1.0) / 2)).epsilon(0.02));
+  CHECK(*r.summary.overall.image_px.mean() ==
+        doctest::Approx(sigma * std::sqrt(std::acos(-1.0) / 2)).epsilon(0.02));
   CHECK(r.summary.no_pose_frames > 300);
   CHECK(r.summary.no_pose_frames < 500);
   // Successful frames are selected for small errors: their mean is smaller.
   CHECK(*r.summary.overall.image_px_successful.mean() < *r.summary.overall.image_px.mean());
 }
 
-TEST_CASE("evaluate_sequence: a truth joint without depth (2-D annotation) has no depth or 3-D error") {
+TEST_CASE(
+    "evaluate_sequence: a truth joint without depth (2-D annotation) has no depth or 3-D error") {
   const pinhole_camera camera{100, 100, 0, 0, 176, 144};
   pose_sequence truth, estimate;
   truth[0] = truth_pose();

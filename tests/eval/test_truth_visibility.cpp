@@ -15,7 +15,8 @@ namespace {
 // Nine joints spread over a 20x16 frame, all at depth z.
 frame_joints pose_at(double z) {
   frame_joints f;
-  for (std::size_t j = 0; j < joint_count; ++j) f[j] = joint_observation{2.0 + 2.0 * static_cast<double>(j), 8.0, z};
+  for (std::size_t j = 0; j < joint_count; ++j)
+    f[j] = joint_observation{2.0 + 2.0 * static_cast<double>(j), 8.0, z};
   return f;
 }
 }  // namespace
@@ -54,7 +55,8 @@ TEST_CASE("truth_visibility: visible, hidden behind a nearer surface, outside th
   f[4] = joint_observation{};
   CHECK(classify_truth_visibility(f, d) == truth_visibility::outside);
   // No joint inside the image: absent (the subject has left the view); one back in: outside.
-  CHECK(classify_truth_visibility(pose_at(2.0), image_view<const float>()) == truth_visibility::absent);
+  CHECK(classify_truth_visibility(pose_at(2.0), image_view<const float>()) ==
+        truth_visibility::absent);
   f = pose_at(2.0);
   for (auto& j : f) j.u += 20.0;  // columns 22-38 of a 20-wide frame
   CHECK(classify_truth_visibility(f, d) == truth_visibility::absent);
@@ -73,27 +75,32 @@ TEST_CASE("truth_visibility: random scenes against a brute-force oracle") {
   for (int k = 0; k < 400; ++k) {
     // A surface at 2.0-2.2 m with holes; the joints on it or about 0.15 m behind it.
     for (index_t y = 0; y < 24; ++y)
-      for (index_t x = 0; x < 30; ++x) depth(y, x) = uniform01(g) < 0.2 ? 0.0f : static_cast<float>(uniform(g, 2.0, 2.2));
+      for (index_t x = 0; x < 30; ++x)
+        depth(y, x) = uniform01(g) < 0.2 ? 0.0f : static_cast<float>(uniform(g, 2.0, 2.2));
     const double behind = uniform01(g) < 0.5 ? 0.0 : 0.25;
     frame_joints f;
     // One scene in ten has walked off to the right, partly or wholly.
     const double shift = uniform01(g) < 0.1 ? uniform(g, 10.0, 40.0) : 0.0;
-    for (auto& j : f) j = joint_observation{shift + uniform(g, -1.0, 31.0), uniform(g, -1.0, 25.0), 2.0 + behind + uniform(g, 0.0, 0.1)};
+    for (auto& j : f)
+      j = joint_observation{shift + uniform(g, -1.0, 31.0), uniform(g, -1.0, 25.0),
+                            2.0 + behind + uniform(g, 0.0, 0.1)};
     // Oracle: no joint's rounded point in the frame (absent), some not (outside), then
     // any measured pixel within one pixel (Chebyshev) more than 12 cm nearer than a joint.
     bool outside = false, hidden = false;
     int inside = 0;
     for (const auto& j : f) {
       const long u = std::lround(j.u), v = std::lround(j.v);
-      if (u < 0 || v < 0 || u >= 30 || v >= 24) outside = true;
-      else ++inside;
+      if (u < 0 || v < 0 || u >= 30 || v >= 24)
+        outside = true;
+      else
+        ++inside;
     }
     if (!outside)
       for (const auto& j : f)
         for (long y = 0; y < 24; ++y)
           for (long x = 0; x < 30; ++x)
-            if (std::labs(x - std::lround(j.u)) <= 1 && std::labs(y - std::lround(j.v)) <= 1 && depth(y, x) > 0 &&
-                depth(y, x) < j.z - 0.12)
+            if (std::labs(x - std::lround(j.u)) <= 1 && std::labs(y - std::lround(j.v)) <= 1 &&
+                depth(y, x) > 0 && depth(y, x) < j.z - 0.12)
               hidden = true;
     const truth_visibility expected = inside == 0 ? truth_visibility::absent
                                       : outside   ? truth_visibility::outside
@@ -115,7 +122,8 @@ TEST_CASE("truth_visibility: bad options throw naming them") {
   depth.setConstant(1.0f);
   const auto d = view(std::as_const(depth));
   CHECK_THROWS_NAMING(classify_truth_visibility(pose_at(1.0), d, {.slack_m = -0.1}), "slack_m");
-  CHECK_THROWS_NAMING(classify_truth_visibility(pose_at(1.0), d, {.slack_m = std::nan("")}), "slack_m");
+  CHECK_THROWS_NAMING(classify_truth_visibility(pose_at(1.0), d, {.slack_m = std::nan("")}),
+                      "slack_m");
   CHECK_THROWS_NAMING(classify_truth_visibility(pose_at(1.0), d, {.window = -1}), "window");
   CHECK_THROWS_NAMING(classify_truth_visibility(pose_at(1.0), d, {.window = 17}), "window");
 }

@@ -172,7 +172,8 @@ TEST_CASE("a sequence written to files evaluates like the same poses in memory")
     estimate[f] = f == 1 ? frame_joints{} : moved(truth[f], 0.5, -0.25, 0.01);  // frame 1: no pose
     for (std::size_t j = 0; j < joint_count; ++j) {
       truth_rows.push_back({f, all_joints[j], truth[f][j].u, truth[f][j].v, truth[f][j].z});
-      estimate_rows.push_back({f, all_joints[j], estimate[f][j].u, estimate[f][j].v, estimate[f][j].z});
+      estimate_rows.push_back(
+          {f, all_joints[j], estimate[f][j].u, estimate[f][j].v, estimate[f][j].z});
     }
     io::write_pgm(io::frame_path(dir.string(), "depth", f, ".pgm"),
                   make_image<std::uint16_t>(176, 144, static_cast<std::uint16_t>(2000 + f)), 65535);
@@ -184,9 +185,10 @@ TEST_CASE("a sequence written to files evaluates like the same poses in memory")
 
   const auto t_rows = io::read_joints_csv((dir / "joints.csv").string());
   const auto e_rows = io::read_joints_csv((dir / "estimate.csv").string());
-  const auto from_files = evaluate_sequence(to_pose_sequence(std::span<const io::joint_row>(t_rows)),
-                                            to_pose_sequence(std::span<const io::joint_row>(e_rows)),
-                                            io::read_camera((dir / "camera.txt").string()));
+  const auto from_files =
+      evaluate_sequence(to_pose_sequence(std::span<const io::joint_row>(t_rows)),
+                        to_pose_sequence(std::span<const io::joint_row>(e_rows)),
+                        io::read_camera((dir / "camera.txt").string()));
   const auto in_memory = evaluate_sequence(truth, estimate, camera);
   CHECK(from_files.summary.success.hits == 2);
   CHECK(from_files.summary.no_pose_frames == 1);
@@ -198,7 +200,8 @@ TEST_CASE("a sequence written to files evaluates like the same poses in memory")
   CHECK(io::count_frames(dir.string(), "depth", ".pgm") == 3);
 
   // An overlay of frame 0 written and read back as PPM.
-  const image<float> depth = io::depth_from_millimetres(io::read_pgm(io::frame_path(dir.string(), "depth", 0, ".pgm")));
+  const image<float> depth =
+      io::depth_from_millimetres(io::read_pgm(io::frame_path(dir.string(), "depth", 0, ".pgm")));
   image<rgb8> overlay = io::depth_to_grey(depth, 1.0f, 3.0f);
   io::draw_skeleton(overlay, truth[0], io::truth_colour);
   io::write_ppm((dir / "overlay.ppm").string(), overlay);

@@ -34,7 +34,8 @@ image<std::uint8_t> outside_of(const image<std::uint8_t>& edges) {
 
 // Checks that the edges of a filled rectangle [x0, x1) x [y0, y1) form a closed contour
 // within one pixel of its boundary, one pixel wide along the straight sides.
-void check_rectangle_contour(const image<std::uint8_t>& e, index_t x0, index_t y0, index_t x1, index_t y1) {
+void check_rectangle_contour(const image<std::uint8_t>& e, index_t x0, index_t y0, index_t x1,
+                             index_t y1) {
   for (index_t y = 0; y < e.rows(); ++y)
     for (index_t x = 0; x < e.cols(); ++x) {
       if (!e(y, x)) continue;
@@ -88,7 +89,7 @@ TEST_CASE("canny: constant and tiny images have no edges; thresholds matter") {
   o.low_threshold = 20;
   o.high_threshold = 39;
   CHECK(count_edges(canny(img, o)) == 30);  // one column
-  o.high_threshold = 40;                   // strict: 40 is not > 40
+  o.high_threshold = 40;                    // strict: 40 is not > 40
   CHECK(count_edges(canny(img, o)) == 0);
 }
 
@@ -136,7 +137,8 @@ TEST_CASE("canny on float depth: a box in front of a wall, holes do not create e
   check_rectangle_contour(canny(subject, o), 12, 10, 32, 26);
   // All holes: no edges, no crash.
   CHECK(count_edges(canny(make_image<float>(9, 9, 0.0f), o)) == 0);
-  CHECK(count_edges(canny(make_image<float>(9, 9, std::numeric_limits<float>::quiet_NaN()), o)) == 0);
+  CHECK(count_edges(canny(make_image<float>(9, 9, std::numeric_limits<float>::quiet_NaN()), o)) ==
+        0);
   // zero_is_hole = false: 0 is a value (an intensity image in float).
   o.zero_is_hole = false;
   check_rectangle_contour(canny(subject, o), 12, 10, 32, 26);

@@ -76,11 +76,11 @@ TEST_CASE("binning policies satisfy the concept and map colours to hand-computed
   CHECK(rgb.bin({63, 128, 200}) == 0 * 16 + 2 * 4 + 3);
   const hs_binning hs{6, 4};
   CHECK(hs.bin_count() == 24);
-  CHECK(hs.bin({255, 0, 0}) == 0 * 4 + 3);         // hue 0, saturation 1 -> last s bin
-  CHECK(hs.bin({0, 255, 0}) == 2 * 4 + 3);         // hue 2 pi / 3 -> bin 2 of 6
-  CHECK(hs.bin({128, 128, 128}) == 0);             // grey: h = s = 0
-  CHECK(hs.bin({200, 100, 50}) == 0 * 4 + 3);      // h = 20 deg, s = 0.75 -> s bin 3
-  CHECK(hs.bin({100, 200, 150}) == 2 * 4 + 2);     // h = 150 deg, s = 0.5
+  CHECK(hs.bin({255, 0, 0}) == 0 * 4 + 3);      // hue 0, saturation 1 -> last s bin
+  CHECK(hs.bin({0, 255, 0}) == 2 * 4 + 3);      // hue 2 pi / 3 -> bin 2 of 6
+  CHECK(hs.bin({128, 128, 128}) == 0);          // grey: h = s = 0
+  CHECK(hs.bin({200, 100, 50}) == 0 * 4 + 3);   // h = 20 deg, s = 0.75 -> s bin 3
+  CHECK(hs.bin({100, 200, 150}) == 2 * 4 + 2);  // h = 150 deg, s = 0.5
 }
 
 TEST_CASE("histogram training under a mask and back-projection equal hand-computed bins") {
@@ -130,7 +130,8 @@ TEST_CASE("histogram models reject bad bins, mismatched masks and outputs") {
   CHECK_THROWS_NAMING(rgb_histogram_model(rgb_binning{300}), "bins_per_channel");
   hs_histogram_model model;
   const image<rgb8> img(3, 3);
-  CHECK_THROWS_NAMING(model.train(img, image<std::uint8_t>(image<std::uint8_t>::Zero(2, 3))), "mask");
+  CHECK_THROWS_NAMING(model.train(img, image<std::uint8_t>(image<std::uint8_t>::Zero(2, 3))),
+                      "mask");
   image<float> out(2, 3);
   CHECK_THROWS_NAMING(model.back_project(img, view(out)), "out");
   CHECK_THROWS_NAMING(model.back_project(image_view<const rgb8>(), view(out)), "pixels");

@@ -54,7 +54,8 @@ image<std::uint8_t> fill_by_propagation(const image<std::uint8_t>& in, index_t m
 TEST_CASE("fill_small_holes matches a label-propagation oracle on random masks") {
   random_engine g(31);
   for (int trial = 0; trial < 300; ++trial) {
-    const index_t w = 1 + static_cast<index_t>(uniform_index(g, 14)), h = 1 + static_cast<index_t>(uniform_index(g, 14));
+    const index_t w = 1 + static_cast<index_t>(uniform_index(g, 14)),
+                  h = 1 + static_cast<index_t>(uniform_index(g, 14));
     const double density = 0.3 + 0.6 * uniform01(g);
     image<std::uint8_t> mask(h, w);
     for (index_t i = 0; i < mask.size(); ++i) mask(i) = uniform01(g) < density ? 255 : 0;

@@ -3,8 +3,8 @@
 
 #include "test_support.hpp"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <vector>
 

@@ -11,7 +11,8 @@ namespace {
 template <class T>
 image<T> random_image(random_engine& g, index_t w, index_t h, int levels) {
   image<T> img(h, w);
-  for (index_t i = 0; i < img.size(); ++i) img.data()[i] = static_cast<T>(uniform_index(g, static_cast<std::uint64_t>(levels)));
+  for (index_t i = 0; i < img.size(); ++i)
+    img.data()[i] = static_cast<T>(uniform_index(g, static_cast<std::uint64_t>(levels)));
   return img;
 }
 // Oracles: direct summation over the clipped region.
@@ -94,7 +95,7 @@ TEST_CASE("disc sums equal direct summation, for discs partly or wholly outside"
   index_t n = 0;
   CHECK(sum.disc_count(5, 5, 1) == 1);
   CHECK(sum.disc_count(5, 5, 0) == 0);
-  CHECK(sum.disc_count(5, 5, 2) == 9);  // (0,0), 4 at 1, 4 at sqrt 2
+  CHECK(sum.disc_count(5, 5, 2) == 9);                            // (0,0), 4 at 1, 4 at sqrt 2
   CHECK(sum.disc_sum(0, 0, 3) == direct_disc(img, 0, 0, 3, &n));  // a quarter inside
   CHECK(sum.disc_count(0, 0, 3) == n);
   CHECK(sum.disc_count(-100, 5, 50) == 0);
@@ -104,7 +105,8 @@ TEST_CASE("disc sums equal direct summation, for discs partly or wholly outside"
 TEST_CASE("float images, squared sums for variances, and the empty image") {
   random_engine g(13);
   image<float> img(9, 12);
-  for (index_t i = 0; i < img.size(); ++i) img.data()[i] = static_cast<float>(uniform(g, -2.0, 3.0));
+  for (index_t i = 0; i < img.size(); ++i)
+    img.data()[i] = static_cast<float>(uniform(g, -2.0, 3.0));
   const integral_image<> sum(img);
   const squared_integral_image<> sq(img);
   const rect r{2, 1, 7, 5};

@@ -45,7 +45,8 @@ TEST_CASE("motion mask against a direct oracle on random frames, rgb and depth")
   }
   const image<std::uint8_t> m = motion_mask(a, b, c, 60.0);
   for (index_t i = 0; i < a.size(); ++i) {
-    const int da = std::abs(int(a.data()[i]) - int(b.data()[i])), dc = std::abs(int(a.data()[i]) - int(c.data()[i]));
+    const int da = std::abs(int(a.data()[i]) - int(b.data()[i])),
+              dc = std::abs(int(a.data()[i]) - int(c.data()[i]));
     CHECK((m.data()[i] != 0) == (da > 60 && dc > 60));
   }
   // rgb8: the largest channel difference counts.
@@ -64,14 +65,16 @@ TEST_CASE("motion mask against a direct oracle on random frames, rgb and depth")
   CHECK(md(0, 1) == 0);
   CHECK(md(0, 2) == 0);
   // A strided sub-view works as a frame.
-  const image<std::uint8_t> sub = motion_mask(view(a).sub(1, 1, 4, 3), view(b).sub(1, 1, 4, 3), view(c).sub(1, 1, 4, 3), 60.0);
+  const image<std::uint8_t> sub =
+      motion_mask(view(a).sub(1, 1, 4, 3), view(b).sub(1, 1, 4, 3), view(c).sub(1, 1, 4, 3), 60.0);
   CHECK((sub == m.block(1, 1, 3, 4)).all());
 }
 
 TEST_CASE("motion mask rejects bad input naming the parameter") {
   const image<std::uint8_t> a(4, 4), small(3, 4);
   image<std::uint8_t> out(4, 4), out_small(4, 3);
-  CHECK_THROWS_NAMING(motion_mask(image_view<const std::uint8_t>(), a, a, 1.0, view(out)), "frame_n");
+  CHECK_THROWS_NAMING(motion_mask(image_view<const std::uint8_t>(), a, a, 1.0, view(out)),
+                      "frame_n");
   CHECK_THROWS_NAMING(motion_mask(a, small, a, 1.0, view(out)), "frame_n_minus_1");
   CHECK_THROWS_NAMING(motion_mask(a, a, small, 1.0, view(out)), "frame_n_minus_L");
   CHECK_THROWS_NAMING(motion_mask(a, a, a, 1.0, view(out_small)), "out_mask");

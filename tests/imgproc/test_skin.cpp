@@ -44,9 +44,12 @@ TEST_CASE("skin normalisation zeroes the least likely 40% and rescales to [0, 1]
       image<float> in(37, 41);
       for (index_t i = 0; i < in.size(); ++i) {
         const double u = uniform01(g);
-        in.data()[i] = u < 0.3 ? 0.0f
-                               : static_cast<float>(levels == 0 ? uniform01(g) * 0.02
-                                                                : double(1 + uniform_index(g, std::uint64_t(levels))) / 1000.0);
+        in.data()[i] =
+            u < 0.3
+                ? 0.0f
+                : static_cast<float>(
+                      levels == 0 ? uniform01(g) * 0.02
+                                  : double(1 + uniform_index(g, std::uint64_t(levels))) / 1000.0);
       }
       in(3, 3) = std::numeric_limits<float>::quiet_NaN();
       in(4, 4) = -1.0f;
@@ -98,7 +101,8 @@ TEST_CASE("skin normalisation of an image without skin, and bad input") {
 
 TEST_CASE("-log likelihood with a floor never produces infinities or NaN") {
   image<float> p(1, 6);
-  p << 1.0f, 0.5f, 0.0f, std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), 1e-9f;
+  p << 1.0f, 0.5f, 0.0f, std::numeric_limits<float>::quiet_NaN(),
+      std::numeric_limits<float>::infinity(), 1e-9f;
   const image<float> c = neg_log_likelihood(p, 1e-4f);
   CHECK(c(0, 0) == 0.0f);
   CHECK(c(0, 1) == doctest::Approx(std::log(2.0)));

@@ -45,7 +45,8 @@ TEST_CASE("sobel equals a direct convolution on random images of many sizes") {
   random_engine engine(5);
   for (const auto& [w, h] : {std::pair{1, 1}, {1, 5}, {5, 1}, {2, 2}, {3, 7}, {17, 13}, {64, 48}}) {
     image<std::uint8_t> in(h, w);
-    for (index_t i = 0; i < in.size(); ++i) in.data()[i] = static_cast<std::uint8_t>(uniform_index(engine, 256));
+    for (index_t i = 0; i < in.size(); ++i)
+      in.data()[i] = static_cast<std::uint8_t>(uniform_index(engine, 256));
     image<float> gx(h, w), gy(h, w), ex, ey;
     sobel(in, gx, gy);
     direct_sobel(in, ex, ey);
@@ -88,7 +89,8 @@ TEST_CASE("int16 sobel of 8-bit images is exact and equals the float version") {
   random_engine engine(6);
   for (const auto& [w, h] : {std::pair{1, 1}, {2, 3}, {31, 9}}) {
     image<std::uint8_t> in(h, w);
-    for (index_t i = 0; i < in.size(); ++i) in.data()[i] = static_cast<std::uint8_t>(uniform_index(engine, 256));
+    for (index_t i = 0; i < in.size(); ++i)
+      in.data()[i] = static_cast<std::uint8_t>(uniform_index(engine, 256));
     in(0, 0) = 255;  // extremes reach |S| = 1020
     image<std::int16_t> sx(h, w), sy(h, w);
     image<float> ex, ey;

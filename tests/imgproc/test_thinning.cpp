@@ -56,7 +56,8 @@ void draw_segment(image<std::uint8_t>& img, double x0, double y0, double x1, dou
   for (index_t y = 0; y < img.rows(); ++y)
     for (index_t x = 0; x < img.cols(); ++x) {
       const double vx = x1 - x0, vy = y1 - y0;
-      const double t = std::clamp(((double(x) - x0) * vx + (double(y) - y0) * vy) / (vx * vx + vy * vy), 0.0, 1.0);
+      const double t = std::clamp(
+          ((double(x) - x0) * vx + (double(y) - y0) * vy) / (vx * vx + vy * vy), 0.0, 1.0);
       const double dx = double(x) - x0 - t * vx, dy = double(y) - y0 - t * vy;
       if (dx * dx + dy * dy <= r * r) img(y, x) = 255;
     }
@@ -112,7 +113,9 @@ TEST_CASE("a filled disc thins to nearly a point; 2x2 blocks survive as one pixe
     image<std::uint8_t> disc = image<std::uint8_t>::Zero(40, 40);
     for (index_t y = 0; y < 40; ++y)
       for (index_t x = 0; x < 40; ++x)
-        if ((double(x) - 19.5) * (double(x) - 19.5) + (double(y) - 19.5) * (double(y) - 19.5) <= r * r) disc(y, x) = 255;
+        if ((double(x) - 19.5) * (double(x) - 19.5) + (double(y) - 19.5) * (double(y) - 19.5) <=
+            r * r)
+          disc(y, x) = 255;
     const image<std::uint8_t> s = thin(disc);
     CHECK(pixels(s) >= 1);
     CHECK(pixels(s) <= 4);
@@ -168,7 +171,8 @@ TEST_CASE("thinning keeps components and lines; end points of hand-made skeleton
   CHECK(pixels(thin(image<std::uint8_t>(image<std::uint8_t>::Zero(4, 4)))) == 0);
   CHECK(skeleton_end_points(image<std::uint8_t>(image<std::uint8_t>::Zero(4, 4))).empty());
   // Shapes touching the border thin as if the outside were background.
-  const image<std::uint8_t> full = thin(image<std::uint8_t>(image<std::uint8_t>::Constant(5, 9, 1)));
+  const image<std::uint8_t> full =
+      thin(image<std::uint8_t>(image<std::uint8_t>::Constant(5, 9, 1)));
   CHECK(components(full) == 1);
   CHECK(thin_everywhere(full));
 }
@@ -176,7 +180,7 @@ TEST_CASE("thinning keeps components and lines; end points of hand-made skeleton
 TEST_CASE("spur pruning removes short side branches and keeps the main tips") {
   // A horizontal line with two short spurs (3 px) and one long branch (10 px).
   image<std::uint8_t> s = image<std::uint8_t>::Zero(20, 40);
-  s.row(10).segment(2, 36).setConstant(255);             // x 2..37
+  s.row(10).segment(2, 36).setConstant(255);                 // x 2..37
   for (index_t i = 1; i <= 3; ++i) s(10 - i, 10 + i) = 255;  // diagonal spur up-right
   for (index_t i = 1; i <= 3; ++i) s(10 + i, 20) = 255;      // vertical spur down
   for (index_t i = 1; i <= 8; ++i) s(10 - i, 28) = 255;      // long branch up
@@ -217,7 +221,8 @@ TEST_CASE("skeleton_branch_lengths: a line, a T, and bad points") {
   // A line of 9 pixels: no junction, so each end's branch is the whole line (8 steps).
   image<std::uint8_t> line = make_image<std::uint8_t>(12, 5, 0);
   for (index_t x = 1; x <= 9; ++x) line(2, x) = 255;
-  CHECK(skeleton_branch_lengths(view(line), {point2i(1, 2), point2i(9, 2)}) == std::vector<index_t>{8, 8});
+  CHECK(skeleton_branch_lengths(view(line), {point2i(1, 2), point2i(9, 2)}) ==
+        std::vector<index_t>{8, 8});
   // A T: a bar of 11 pixels (x = 0..10 on row 1) with a stem of 6 below x = 5. The ends
   // reach the junction at (5, 1) in 5, 5 and 6 steps; the junction itself has length 0...
   image<std::uint8_t> t = make_image<std::uint8_t>(11, 9, 0);

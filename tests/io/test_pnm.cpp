@@ -71,7 +71,8 @@ TEST_CASE("8-bit PGM and PPM round trips, header comments") {
   REQUIRE(back.rows() == 2);
   for (index_t i = 0; i < 4; ++i) CHECK(back.data()[i] == colour.data()[i]);
 
-  const std::string commented = write_bytes("comment.pgm", std::string("P5\n# made by hand\n2 1\n# max\n255\n\x05\x06", 34));
+  const std::string commented =
+      write_bytes("comment.pgm", std::string("P5\n# made by hand\n2 1\n# max\n255\n\x05\x06", 34));
   const auto c = io::read_pgm8(commented);
   CHECK(c(0, 0) == 5);
   CHECK(c(0, 1) == 6);

@@ -21,7 +21,10 @@ std::string write_text(const std::string& name, const std::string& text) {
 void check_error(const std::string& path, bool joints, const std::string& why) {
   bool threw = false;
   try {
-    if (joints) (void)io::read_joints_csv(path); else (void)io::read_camera(path);
+    if (joints)
+      (void)io::read_joints_csv(path);
+    else
+      (void)io::read_camera(path);
   } catch (const std::runtime_error& e) {
     threw = true;
     INFO("message: ", e.what());
@@ -64,15 +67,20 @@ TEST_CASE("joints.csv round trip with NaN rows for 'no pose'") {
 TEST_CASE("malformed joints.csv is an error naming the line") {
   check_error(write_text("j0.csv", ""), true, "empty file");
   check_error(write_text("j1.csv", "frame,joint,x,y,z\n"), true, "header");
-  check_error(write_text("j2.csv", "frame,joint,u,v,z\n0,top_head,1,2\n"), true, "line 2: expected 5 fields");
-  check_error(write_text("j3.csv", "frame,joint,u,v,z\n0,knee_l,1,2,3\n"), true, "unknown joint name 'knee_l'");
+  check_error(write_text("j2.csv", "frame,joint,u,v,z\n0,top_head,1,2\n"), true,
+              "line 2: expected 5 fields");
+  check_error(write_text("j3.csv", "frame,joint,u,v,z\n0,knee_l,1,2,3\n"), true,
+              "unknown joint name 'knee_l'");
   check_error(write_text("j4.csv", "frame,joint,u,v,z\n0,top_head,1,abc,3\n"), true, "field 'v'");
-  check_error(write_text("j5.csv", "frame,joint,u,v,z\n0,top_head,1,2,3\n-1,top_head,1,2,3\n"), true, "line 3");
-  check_error(write_text("j6.csv", "frame,joint,u,v,z\n1.5,top_head,1,2,3\n"), true, "whole number");
+  check_error(write_text("j5.csv", "frame,joint,u,v,z\n0,top_head,1,2,3\n-1,top_head,1,2,3\n"),
+              true, "line 3");
+  check_error(write_text("j6.csv", "frame,joint,u,v,z\n1.5,top_head,1,2,3\n"), true,
+              "whole number");
   check_error(write_text("j7.csv", "frame,joint,u,v,z\n0,top_head,1,2,3x\n"), true, "field 'z'");
   check_error(fs::temp_directory_path().string() + "/no/such/joints.csv", true, "cannot be opened");
   // Windows line endings are accepted.
-  const auto crlf = io::read_joints_csv(write_text("crlf.csv", "frame,joint,u,v,z\r\n3,pelvis,1,2,3\r\n"));
+  const auto crlf =
+      io::read_joints_csv(write_text("crlf.csv", "frame,joint,u,v,z\r\n3,pelvis,1,2,3\r\n"));
   REQUIRE(crlf.size() == 1);
   CHECK(crlf[0].which == joint::pelvis);
 }

@@ -81,7 +81,7 @@ TEST_CASE("first round equals the hand computation") {
   CHECK(r.z[0] == doctest::Approx(std::sqrt(3.0) / 2.0).epsilon(1e-12));  // 2 * 2 sqrt(3/64)
   const double norm = 2.0 * (3.0 / 8 * std::exp(-h0) + 1.0 / 8 * std::exp(h0));
   CHECK(r.normalizer[0] == doctest::Approx(norm).epsilon(1e-12));
-  CHECK(r.normalizer[0] >= r.z[0]);  // smoothing only loosens the optimum
+  CHECK(r.normalizer[0] >= r.z[0]);                          // smoothing only loosens the optimum
   CHECK(r.training_error[0] == doctest::Approx(2.0 / 8.0));  // samples 3 and 7 wrong
   CHECK(r.status == boost_status::completed);
 
@@ -277,14 +277,17 @@ TEST_CASE("bin_of equals std::upper_bound") {
   random_engine g(8);
   for (std::size_t size = 0; size < 40; ++size) {
     std::vector<float> t;
-    for (std::size_t k = 0; k < size; ++k) t.push_back(static_cast<float>(k) + 0.5f * static_cast<float>(uniform01(g)));
+    for (std::size_t k = 0; k < size; ++k)
+      t.push_back(static_cast<float>(k) + 0.5f * static_cast<float>(uniform01(g)));
     for (int q = 0; q < 60; ++q) {
       const float v = static_cast<float>(uniform(g, -2.0, static_cast<double>(size) + 2.0));
-      const auto expected = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), v) - t.begin());
+      const auto expected =
+          static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), v) - t.begin());
       CHECK(bin_of(t, v) == expected);
       if (!t.empty()) {
         const float on = t[static_cast<std::size_t>(q) % t.size()];  // exactly on a threshold
-        CHECK(bin_of(t, on) == static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), on) - t.begin()));
+        CHECK(bin_of(t, on) ==
+              static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), on) - t.begin()));
       }
     }
   }

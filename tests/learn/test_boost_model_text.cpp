@@ -33,7 +33,8 @@ TEST_CASE("a trained model survives save and load exactly") {
   const auto back = io::read_boost_model(text);
   CHECK(back == r.model);
   const dense_feature_pool pool(x, n, m);
-  for (std::size_t i = 0; i < n; i += 37) CHECK(back.score(pool.row(i)) == r.model.score(pool.row(i)));
+  for (std::size_t i = 0; i < n; i += 37)
+    CHECK(back.score(pool.row(i)) == r.model.score(pool.row(i)));
 }
 
 TEST_CASE("malformed model text is rejected") {
@@ -43,10 +44,10 @@ TEST_CASE("malformed model text is rejected") {
   };
   reject("");
   reject("articulate-boost 2\n");
-  reject("articulate-boost 1\nfeatures 2\nweak 1\n5 2 0.5 1 -1\n");   // feature out of range
+  reject("articulate-boost 1\nfeatures 2\nweak 1\n5 2 0.5 1 -1\n");         // feature out of range
   reject("articulate-boost 1\nfeatures 2\nweak 1\n0 3 0.5 0.25 1 0 -1\n");  // not ascending
-  reject("articulate-boost 1\nfeatures 2\nweak 1\n0 2 0.5 1\n");      // truncated
-  reject("articulate-boost 1\nfeatures 2\nweak 1\n0 2 0.5x 1 -1\n");  // bad number
+  reject("articulate-boost 1\nfeatures 2\nweak 1\n0 2 0.5 1\n");            // truncated
+  reject("articulate-boost 1\nfeatures 2\nweak 1\n0 2 0.5x 1 -1\n");        // bad number
   std::istringstream ok("articulate-boost 1\nfeatures 2\nweak 1\n1 2 0.5 1 -1\n");
   const auto m = io::read_boost_model(ok);
   CHECK(m.weak.at(0).feature == 1);

@@ -72,7 +72,8 @@ TEST_CASE("is_positive and jitter_pose (sec. 5.4.1, eq. 5.11)") {
   for (int i = 0; i < 200; ++i) {
     const auto j = jitter_pose(std::span<const point2d>(truth), 10.0, g);
     for (std::size_t k = 0; k < 3; ++k) {
-      max_dx = std::max({max_dx, std::abs(j[k].x() - truth[k].x()), std::abs(j[k].y() - truth[k].y())});
+      max_dx =
+          std::max({max_dx, std::abs(j[k].x() - truth[k].x()), std::abs(j[k].y() - truth[k].y())});
     }
   }
   CHECK(max_dx <= 10.0);
@@ -83,7 +84,7 @@ TEST_CASE("build_training_set: labels, jitter and balancing") {
   const std::vector<std::vector<point2d>> truths = {{point2d(10, 10), point2d(30, 10)},
                                                     {point2d(20, 20), point2d(20, 40)}};
   std::vector<pose_sample> xi;
-  xi.push_back({0, {point2d(12, 11), point2d(31, 8)}});   // positive
+  xi.push_back({0, {point2d(12, 11), point2d(31, 8)}});  // positive
   for (int i = 0; i < 9; ++i) xi.push_back({1, {point2d(50, 5.0 * i), point2d(60, 5.0 * i)}});
   random_engine g(2);
   training_set_options o;
@@ -100,7 +101,8 @@ TEST_CASE("build_training_set: labels, jitter and balancing") {
     CHECK(s.samples[i].image < 2);
     if (s.labels[i] > 0)  // within tolerance + jitter of its truth
       for (std::size_t j = 0; j < 2; ++j)
-        CHECK((s.samples[i].joints[j] - truths[s.samples[i].image][j]).lpNorm<Eigen::Infinity>() <= 10.0 + 3.0);
+        CHECK((s.samples[i].joints[j] - truths[s.samples[i].image][j]).lpNorm<Eigen::Infinity>() <=
+              10.0 + 3.0);
   }
   training_set_options plain = o;
   plain.jitter_copies = 0;
@@ -161,7 +163,8 @@ TEST_CASE("bootstrapping learns a limb detector that ranks the truth first") {
       auto c = random_limb(s);
       scored.emplace_back(cost(c[0].cast<float>(), c[1].cast<float>(), 8.0f), c);
     }
-    std::sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::sort(scored.begin(), scored.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
     for (std::size_t i = 0; i < 20; ++i) out.push_back(scored[i].second);
     produced += out.size();
     return out;
@@ -190,7 +193,8 @@ TEST_CASE("bootstrapping learns a limb detector that ranks the truth first") {
   std::size_t wrong = 0, beaten = 0, first = 0;
   for (std::size_t k = 0; k < test.truths.size(); ++k) {
     const learned_part_cost cost(r.detectors[0], test.images[k]);
-    const float truth = cost(test.truths[k][0].cast<float>(), test.truths[k][1].cast<float>(), 8.0f);
+    const float truth =
+        cost(test.truths[k][0].cast<float>(), test.truths[k][1].cast<float>(), 8.0f);
     std::size_t better = 0;
     for (int i = 0; i < 50; ++i) {
       const auto c = random_limb(h);
@@ -201,7 +205,8 @@ TEST_CASE("bootstrapping learns a limb detector that ranks the truth first") {
     beaten += better;
     first += better == 0 ? 1u : 0u;
   }
-  INFO("truth ranked first in ", first, " of 10 held-out images; beaten by ", beaten, " of ", wrong);
+  INFO("truth ranked first in ", first, " of 10 held-out images; beaten by ", beaten, " of ",
+       wrong);
   CHECK(first >= 6);
   CHECK(static_cast<double>(beaten) <= 0.03 * static_cast<double>(wrong));
 }
@@ -226,8 +231,8 @@ TEST_CASE("branch-based units and bad input") {
   const std::span<const std::vector<point2d>> truths(w.truths);
   const std::span<const feature_maps> images(w.images);
   CHECK_THROWS_NAMING(bootstrap_train(truths, images.first(2), units, pool, none, o, g), "images");
-  CHECK_THROWS_NAMING(bootstrap_train(truths, images, std::span<const training_unit>{}, pool, none, o, g),
-                      "units");
+  CHECK_THROWS_NAMING(
+      bootstrap_train(truths, images, std::span<const training_unit>{}, pool, none, o, g), "units");
   const std::vector<training_unit> empty_unit(1);
   CHECK_THROWS_NAMING(bootstrap_train(truths, images, empty_unit, pool, none, o, g), "units");
   bootstrap_options zero = o;

@@ -39,12 +39,14 @@ bar_image draw_bars(index_t w, index_t h, const std::vector<std::pair<point2d, p
 }  // namespace
 
 static_assert(std::invocable<const learned_part_cost&, const point2f&, const point2f&, float>);
-static_assert(std::is_convertible_v<std::invoke_result_t<const learned_part_cost&, const point2f&,
-                                                         const point2f&, float>, float>);
+static_assert(std::is_convertible_v<
+              std::invoke_result_t<const learned_part_cost&, const point2f&, const point2f&, float>,
+              float>);
 static_assert(!std::invocable<const learned_part_cost&, const point2f&, float>);
 
 TEST_CASE("H splits into per-pair detectors that sum to H (eq. 5.1)") {
-  const auto img = draw_bars(80, 80, {{point2d(20, 20), point2d(50, 30)}, {point2d(50, 30), point2d(60, 60)}});
+  const auto img =
+      draw_bars(80, 80, {{point2d(20, 20), point2d(50, 30)}, {point2d(50, 30), point2d(60, 60)}});
   std::vector<feature_maps> images;
   const image<std::uint8_t> none;
   images.push_back(make_feature_maps(img.grey, img.fg, none));

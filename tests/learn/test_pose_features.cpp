@@ -24,7 +24,8 @@ double brute_distance(const image<std::uint8_t>& e, const point2d& p) {
   double best = std::numeric_limits<double>::infinity();
   for (index_t y = 0; y < e.rows(); ++y)
     for (index_t x = 0; x < e.cols(); ++x)
-      if (e(y, x)) best = std::min(best, std::hypot(static_cast<double>(x) - px, static_cast<double>(y) - py));
+      if (e(y, x))
+        best = std::min(best, std::hypot(static_cast<double>(x) - px, static_cast<double>(y) - py));
   return best;
 }
 
@@ -129,19 +130,21 @@ TEST_CASE("edge features against a known step edge") {
       CHECK(evaluate(make(pose_feature_kind::edge_distance, {u, v}, 5), maps, a, b) ==
             doctest::Approx(std::min(d, 5.0)));
       // Steered along x (theta 0): S_x at the nearest edge = 4 * 180; along y: 0.
-      const double sx = evaluate(make(pose_feature_kind::steered_edge, {u, v}, 80, 0.0), maps, a, b);
-      const double sy =
-          evaluate(make(pose_feature_kind::steered_edge, {u, v}, 80, std::numbers::pi / 2), maps, a, b);
+      const double sx =
+          evaluate(make(pose_feature_kind::steered_edge, {u, v}, 80, 0.0), maps, a, b);
+      const double sy = evaluate(
+          make(pose_feature_kind::steered_edge, {u, v}, 80, std::numbers::pi / 2), maps, a, b);
       const auto ex = static_cast<index_t>(std::floor(p.x() + 0.5) > 29.5 ? 30 : 29);
       const point2d s = brute_sobel(grey, edges(24, 29) ? 29 : ex, static_cast<index_t>(p.y()));
       CHECK(sx == doctest::Approx(s.x()));
       CHECK(sx == doctest::Approx(720.0));
       CHECK(std::abs(sy) < 1e-9);
-      const double diag = evaluate(make(pose_feature_kind::steered_edge, {u, v}, 80, std::numbers::pi / 4),
-                                   maps, a, b);
+      const double diag = evaluate(
+          make(pose_feature_kind::steered_edge, {u, v}, 80, std::numbers::pi / 4), maps, a, b);
       CHECK(diag == doctest::Approx(720.0 * std::sqrt(0.5)));
       // Beyond the threshold: the constant 0 of eq. 5.7.
-      if (d >= 5.0) CHECK(evaluate(make(pose_feature_kind::steered_edge, {u, v}, 5), maps, a, b) == 0.0);
+      if (d >= 5.0)
+        CHECK(evaluate(make(pose_feature_kind::steered_edge, {u, v}, 5), maps, a, b) == 0.0);
     }
   }
   // Outside the image: no edge.
@@ -150,8 +153,10 @@ TEST_CASE("edge features against a known step edge") {
   // A blank image has no edge anywhere.
   const image<std::uint8_t> blank = image<std::uint8_t>::Constant(20, 20, 7);
   const auto bm = make_feature_maps(blank, none, none);
-  CHECK(evaluate(make(pose_feature_kind::edge_distance, {0, 0}, 25), bm, point2d(5, 5), point2d(15, 5)) == 25.0);
-  CHECK(evaluate(make(pose_feature_kind::steered_edge, {0, 0}, 25), bm, point2d(5, 5), point2d(15, 5)) == 0.0);
+  CHECK(evaluate(make(pose_feature_kind::edge_distance, {0, 0}, 25), bm, point2d(5, 5),
+                 point2d(15, 5)) == 25.0);
+  CHECK(evaluate(make(pose_feature_kind::steered_edge, {0, 0}, 25), bm, point2d(5, 5),
+                 point2d(15, 5)) == 0.0);
 }
 
 TEST_CASE("dot features against a disc of foreground") {
@@ -161,7 +166,8 @@ TEST_CASE("dot features against a disc of foreground") {
   random_engine g(3);
   for (index_t y = 0; y < 48; ++y)
     for (index_t x = 0; x < 64; ++x) {
-      fg(y, x) = std::hypot(static_cast<double>(x) - 30.0, static_cast<double>(y) - 20.0) < 8.0 ? 1 : 0;
+      fg(y, x) =
+          std::hypot(static_cast<double>(x) - 30.0, static_cast<double>(y) - 20.0) < 8.0 ? 1 : 0;
       skin(y, x) = static_cast<float>(uniform01(g));
     }
   const auto maps = make_feature_maps(grey, fg, skin);
@@ -219,7 +225,9 @@ TEST_CASE("invariance: rotating joints and maps by 90 degrees (exact)") {
   const auto m = make_feature_maps(s.grey, s.foreground, s.skin);
   // Rotate +90 deg: pixel (x, y) -> (H - 1 - y, x); vectors (vx, vy) -> (-vy, vx).
   const index_t w = m.width(), h = m.height();
-  const auto rot = [&](const point2d& p) { return point2d(static_cast<double>(h - 1) - p.y(), p.x()); };
+  const auto rot = [&](const point2d& p) {
+    return point2d(static_cast<double>(h - 1) - p.y(), p.x());
+  };
   feature_maps r;
   r.edge_distance.resize(w, h);
   r.nearest_edge.resize(w, h);
@@ -259,14 +267,13 @@ TEST_CASE("invariance: any rotation about a disc (within rasterisation tolerance
   // A bright foreground disc is its own rotated image; a limb rotated about its centre by
   // any angle must see the same features up to pixel rounding: edge distances within
   // 1.5 px, dot sums within the pixels a disc boundary can gain or lose, steered edges
-  // within 35 % (90 % of them within 10 %) of the edge strength |S| = 8 * 60 on the 60-levels-per-pixel rim (Sobel
-  // and the rounding of the rim are not isotropic).
+  // within 35 % (90 % of them within 10 %) of the edge strength |S| = 8 * 60 on the
+  // 60-levels-per-pixel rim (Sobel and the rounding of the rim are not isotropic).
   const index_t n = 101;
   image<std::uint8_t> grey = image<std::uint8_t>::Constant(n, n, 20);
   image<std::uint8_t> fg = image<std::uint8_t>::Zero(n, n);
   for (index_t y = 0; y < n; ++y)
-    for (index_t x = 0; x < n; ++x)
-    {
+    for (index_t x = 0; x < n; ++x) {
       // A soft rim (a 3 px ramp) keeps the Sobel direction radial, not staircased.
       const double rr = std::hypot(static_cast<double>(x) - 50.0, static_cast<double>(y) - 50.0);
       const double a = std::clamp((25.0 - rr) / 3.0 + 0.5, 0.0, 1.0);
@@ -291,7 +298,9 @@ TEST_CASE("invariance: any rotation about a disc (within rasterisation tolerance
       const double v0 = evaluate(f, maps, a0, b0);
       const double v1 = evaluate(f, maps, rotate(a0, t), rotate(b0, t));
       switch (f.kind) {
-        case pose_feature_kind::edge_distance: CHECK(std::abs(v1 - v0) <= 1.5); break;
+        case pose_feature_kind::edge_distance:
+          CHECK(std::abs(v1 - v0) <= 1.5);
+          break;
         case pose_feature_kind::steered_edge:
           // Skip points whose nearest edge flips at the threshold.
           if (v0 != 0.0 && v1 != 0.0) {
@@ -305,7 +314,9 @@ TEST_CASE("invariance: any rotation about a disc (within rasterisation tolerance
         case pose_feature_kind::foreground_pair:
           CHECK(std::abs(v1 - v0) <= 2.0 * std::numbers::pi * f.radius + 2.0);
           break;
-        case pose_feature_kind::skin_dot: CHECK(v1 == 0.0); break;
+        case pose_feature_kind::skin_dot:
+          CHECK(v1 == 0.0);
+          break;
       }
       ++checked;
     }

@@ -158,7 +158,8 @@ TEST_CASE("cylinder_renderer: limbs parallel to the image plane match the ray-ca
     const rect region = oracle_region(cam, elbow, hand, r);
     for (index_t y = region.y; y < region.bottom(); ++y)
       for (index_t x = region.x; x < region.right(); ++x) {
-        const double s = (point2d(static_cast<double>(x), static_cast<double>(y)) - pa).dot(pb - pa) / seg;
+        const double s =
+            (point2d(static_cast<double>(x), static_cast<double>(y)) - pa).dot(pb - pa) / seg;
         if (s < r_px || s > seg - r_px) continue;
         const bool o = ray_cylinder(cam, x, y, elbow, hand, r).has_value();
         const bool ren = has_depth(depth(y, x));
@@ -192,7 +193,9 @@ TEST_CASE("cylinder_renderer: limbs parallel to the image plane match the ray-ca
           " pixels disagree; ends: ", end_disagree, " (analytic rim area ", end_expected, ")");
 }
 
-TEST_CASE("cylinder_renderer: a forearm pointing at the camera renders, the hand square covers the disc") {
+TEST_CASE(
+    "cylinder_renderer: a forearm pointing at the camera renders, the hand square covers the "
+    "disc") {
   const pinhole_camera cam = pinhole_camera::from_horizontal_fov(176, 144, 47.5 * pi / 180);
   const cylinder_renderer renderer;
   image<float> depth(cam.height, cam.width);
@@ -252,7 +255,8 @@ TEST_CASE("cylinder_renderer: bounds hold every drawn pixel; clipped draws agree
   }
 }
 
-TEST_CASE("cylinder_renderer: coverage runs are exactly the drawn pixels; reuse equals projection") {
+TEST_CASE(
+    "cylinder_renderer: coverage runs are exactly the drawn pixels; reuse equals projection") {
   const pinhole_camera cam = pinhole_camera::from_horizontal_fov(176, 144, 47.5 * pi / 180);
   const cylinder_renderer renderer;
   random_engine g(81);
@@ -311,18 +315,24 @@ TEST_CASE("cylinder_renderer: shade_in_blocks shades exactly the run, as shade()
     for (const depth_part& part : parts) {
       if (part.bounds.empty()) continue;
       for (int r = 0; r < 20; ++r, ++runs) {
-        const index_t y = part.bounds.y + static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(part.bounds.height)));
-        const index_t x0 = static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(cam.width)));
-        const index_t x1 = x0 + 1 + static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(cam.width - x0)));
+        const index_t y = part.bounds.y + static_cast<index_t>(uniform_index(
+                                              g, static_cast<std::uint64_t>(part.bounds.height)));
+        const index_t x0 =
+            static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(cam.width)));
+        const index_t x1 =
+            x0 + 1 +
+            static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(cam.width - x0)));
         std::vector<float> row(static_cast<std::size_t>(padded));
-        for (float& d : row) d = uniform01(g) < 0.2 ? no_model_depth : static_cast<float>(0.5 + 3.0 * uniform01(g));
+        for (float& d : row)
+          d = uniform01(g) < 0.2 ? no_model_depth : static_cast<float>(0.5 + 3.0 * uniform01(g));
         std::vector<float> expected = row, blocks = row;
         cylinder_renderer::shade(part, expected.data(), y, x0, x1);
         cylinder_renderer::shade_in_blocks(part, blocks.data(), y, x0, x1);
         REQUIRE(blocks == expected);
         // shade() itself: each pixel is the clamped plane depth, or the lower old value.
         for (index_t x = 0; x < padded; ++x) {
-          const float old = row[static_cast<std::size_t>(x)], got = expected[static_cast<std::size_t>(x)];
+          const float old = row[static_cast<std::size_t>(x)],
+                      got = expected[static_cast<std::size_t>(x)];
           if (x < x0 || x >= x1) {
             REQUIRE(got == old);
             continue;
@@ -330,7 +340,8 @@ TEST_CASE("cylinder_renderer: shade_in_blocks shades exactly the run, as shade()
           float z = part.z_min;
           if (part.type == depth_part::kind::quad) {
             const float base = part.inv_b * static_cast<float>(y) + part.inv_c;
-            z = std::clamp(1.0f / (part.inv_a * static_cast<float>(x) + base), part.z_min, part.z_max);
+            z = std::clamp(1.0f / (part.inv_a * static_cast<float>(x) + base), part.z_min,
+                           part.z_max);
           }
           REQUIRE(got == std::min(old, z));
         }

@@ -40,7 +40,8 @@ upper_body move(const upper_body& b, random_engine& g) {
     const bool whole = uniform01(g) < 0.3;
     const std::size_t first = whole ? r.offset : r.offset + 3 * uniform_index(g, r.count / 3);
     const std::size_t n = whole ? r.count : 3;
-    for (std::size_t i = first; i < first + n; ++i) v[static_cast<Eigen::Index>(i)] += normal(g, 0.0, sigma);
+    for (std::size_t i = first; i < first + n; ++i)
+      v[static_cast<Eigen::Index>(i)] += normal(g, 0.0, sigma);
   };
   if (kind == 1) {
     c.shape.forearm_width = std::fabs(c.shape.forearm_width + normal(g, 0.0, 0.01)) + 0.02;
@@ -63,7 +64,9 @@ struct rect_only_renderer {
   using body_type = upper_body;
   using parts_type = cylinder_renderer::parts_type;
   cylinder_renderer inner;
-  [[nodiscard]] parts_type project(const upper_body& b, const pinhole_camera& c) const { return inner.project(b, c); }
+  [[nodiscard]] parts_type project(const upper_body& b, const pinhole_camera& c) const {
+    return inner.project(b, c);
+  }
   static rect bounds(const depth_part& p) { return cylinder_renderer::bounds(p); }
   static void draw(const depth_part& p, image_view<float> depth, const rect& clip) {
     cylinder_renderer::draw(p, depth, clip);
@@ -73,8 +76,9 @@ static_assert(depth_renderer<rect_only_renderer> && !span_renderer<rect_only_ren
 static_assert(span_renderer<cylinder_renderer>);
 }  // namespace
 
-TEST_CASE_TEMPLATE("incremental_evaluator: incremental score equals the full score over 10,000 moves", Renderer,
-                   cylinder_renderer, rect_only_renderer) {
+TEST_CASE_TEMPLATE(
+    "incremental_evaluator: incremental score equals the full score over 10,000 moves", Renderer,
+    cylinder_renderer, rect_only_renderer) {
   // Half the SR3000 resolution (88x72) keeps 10,000 full reference evaluations fast in
   // Debug; the body still spans ~30x45 pixels.
   const pinhole_camera cam = sr3000().scaled(0.5);
@@ -99,7 +103,8 @@ TEST_CASE_TEMPLATE("incremental_evaluator: incremental score equals the full sco
     if (i % 100 == 0) {  // evaluate() against the independent path: render_depth + whole-frame sum
       image<float> fresh(cam.height, cam.width);
       render_depth(cylinder_renderer{}, proposal, cam, view(fresh));
-      REQUIRE(full.terms == l.empty_terms() + l.score_delta(view(fresh), rect{0, 0, cam.width, cam.height}));
+      REQUIRE(full.terms ==
+              l.empty_terms() + l.score_delta(view(fresh), rect{0, 0, cam.width, cam.height}));
       index_t drawn = 0;  // a full evaluation's pixels hold every drawn pixel
       for (index_t k = 0; k < fresh.size(); ++k) drawn += fresh(k) != no_model_depth ? 1 : 0;
       REQUIRE(drawn <= full.pixels);
@@ -136,7 +141,9 @@ TEST_CASE_TEMPLATE("incremental_evaluator: incremental score equals the full sco
   CHECK(ev.evaluate(truth).energy < ev.evaluate(move(move(truth, g), g)).energy + 1e-9);
 }
 
-TEST_CASE("incremental_evaluator: exact at the right image edge of a width that is not whole column blocks") {
+TEST_CASE(
+    "incremental_evaluator: exact at the right image edge of a width that is not whole column "
+    "blocks") {
   // 93 columns: the last column block is partial, and the renderer's whole-vector shading
   // touches the padding after it. The body stands at the right edge, half out of frame.
   const pinhole_camera cam = pinhole_camera::from_horizontal_fov(93, 70, 47.5 * pi / 180);
@@ -144,8 +151,8 @@ TEST_CASE("incremental_evaluator: exact at the right image edge of a width that 
   upper_body truth;
   truth.pose = neutral_pose(truth.shape, 2.0);
   const Eigen::Vector3d right(0.75, 0.0, 0.0);
-  for (Eigen::Vector3d* j : {&truth.pose.lower_neck, &truth.pose.elbow_l, &truth.pose.elbow_r, &truth.pose.hand_l,
-                             &truth.pose.hand_r})
+  for (Eigen::Vector3d* j : {&truth.pose.lower_neck, &truth.pose.elbow_l, &truth.pose.elbow_r,
+                             &truth.pose.hand_l, &truth.pose.hand_r})
     *j += right;  // head, pelvis and shoulders are offsets from the lower neck
   range_likelihood l;
   const image<float> observed = observe(truth, cam, g);

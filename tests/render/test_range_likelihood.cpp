@@ -33,7 +33,9 @@ reference_terms reference(const image<float>& observed, const image<float>& rend
   // Sobel written out directly (reflect-101 borders).
   const index_t w = observed.cols(), h = observed.rows();
   const auto at = [&](index_t x, index_t y) {
-    const auto refl = [](index_t i, index_t n) { return i < 0 ? -i : (i >= n ? 2 * n - 2 - i : i); };
+    const auto refl = [](index_t i, index_t n) {
+      return i < 0 ? -i : (i >= n ? 2 * n - 2 - i : i);
+    };
     return static_cast<double>(filled(refl(y, h), refl(x, w)));
   };
   reference_terms t;
@@ -43,7 +45,8 @@ reference_terms reference(const image<float>& observed, const image<float>& rend
                         2 * at(x - 1, y) - at(x - 1, y + 1);
       const double gy = at(x - 1, y + 1) + 2 * at(x, y + 1) + at(x + 1, y + 1) - at(x - 1, y - 1) -
                         2 * at(x, y - 1) - at(x + 1, y - 1);
-      const double wi = 1.0 / (1.0 + o.alpha * o.sobel_units_per_metre * std::sqrt(gx * gx + gy * gy));
+      const double wi =
+          1.0 / (1.0 + o.alpha * o.sobel_units_per_metre * std::sqrt(gx * gx + gy * gy));
       const double obs = observed(y, x), ren = rendered(y, x);
       const bool has_obs = has_depth(obs), has_ren = has_depth(ren);
       const bool fg_obs = has_obs && obs < o.max_depth, fg_ren = has_ren && ren < o.max_depth;
@@ -59,22 +62,28 @@ reference_terms reference(const image<float>& observed, const image<float>& rend
 
 // A random scene: a noisy observed frame with holes and background, and a rendering of
 // blobs and planes partly matching it.
-void random_scene(random_engine& g, index_t w, index_t h, image<float>& observed, image<float>& rendered) {
+void random_scene(random_engine& g, index_t w, index_t h, image<float>& observed,
+                  image<float>& rendered) {
   observed.resize(h, w);
   rendered.resize(h, w);
-  const double cx = uniform(g, 0, static_cast<double>(w)), cy = uniform(g, 0, static_cast<double>(h));
+  const double cx = uniform(g, 0, static_cast<double>(w)),
+               cy = uniform(g, 0, static_cast<double>(h));
   const double rad = uniform(g, 5, 20);
   for (index_t y = 0; y < h; ++y)
     for (index_t x = 0; x < w; ++x) {
       const double dist = std::hypot(static_cast<double>(x) - cx, static_cast<double>(y) - cy);
-      float o = dist < rad ? static_cast<float>(2.0 + 0.01 * static_cast<double>(x) + normal(g, 0.0, 0.05))
-                           : static_cast<float>(4.0 + normal(g, 0.0, 0.02));
+      float o = dist < rad
+                    ? static_cast<float>(2.0 + 0.01 * static_cast<double>(x) + normal(g, 0.0, 0.05))
+                    : static_cast<float>(4.0 + normal(g, 0.0, 0.02));
       const double u = uniform01(g);
-      if (u < 0.05) o = 0.0f;
-      else if (u < 0.08) o = nan_f;
+      if (u < 0.05)
+        o = 0.0f;
+      else if (u < 0.08)
+        o = nan_f;
       observed(y, x) = o;
       float r = no_model_depth;
-      if (dist < rad * uniform(g, 0.8, 1.3)) r = static_cast<float>(2.0 + 0.01 * static_cast<double>(x) + normal(g, 0.0, 0.08));
+      if (dist < rad * uniform(g, 0.8, 1.3))
+        r = static_cast<float>(2.0 + 0.01 * static_cast<double>(x) + normal(g, 0.0, 0.08));
       if (uniform01(g) < 0.02) r = static_cast<float>(uniform(g, 0.5, 5.0));  // far / beyond D_max
       rendered(y, x) = r;
     }
@@ -88,7 +97,8 @@ static_assert(!pixel_likelihood<range_likelihood_options>);
 TEST_CASE("range_likelihood: terms match a direct per-pixel reference on random scenes") {
   random_engine g(17);
   for (int k = 0; k < 30; ++k) {
-    const index_t w = 20 + static_cast<index_t>(uniform_index(g, 40)), h = 15 + static_cast<index_t>(uniform_index(g, 30));
+    const index_t w = 20 + static_cast<index_t>(uniform_index(g, 40)),
+                  h = 15 + static_cast<index_t>(uniform_index(g, 30));
     image<float> observed, rendered;
     random_scene(g, w, h, observed, rendered);
     range_likelihood_options o;
@@ -108,8 +118,9 @@ TEST_CASE("range_likelihood: terms match a direct per-pixel reference on random 
     const double th2 = o.depth_threshold * o.depth_threshold;
     CHECK(std::fabs(l.phi_d(t) - ref.phi_d) <= n * th2 * (std::ldexp(1.0, -21) + 1e-6));
     CHECK(std::fabs(l.phi_dt(t) - ref.phi_dt) <= n * (std::ldexp(1.0, -21) + 1e-6));
-    CHECK(l.energy(t) == doctest::Approx(o.lambda_silhouette * ref.phi_s + o.lambda_depth * ref.phi_d +
-                                         o.lambda_missed * ref.phi_dt).epsilon(1e-6));
+    CHECK(l.energy(t) == doctest::Approx(o.lambda_silhouette * ref.phi_s +
+                                         o.lambda_depth * ref.phi_d + o.lambda_missed * ref.phi_dt)
+                             .epsilon(1e-6));
     // Region sums add up exactly.
     const rect left{0, 0, w / 2, h}, right{w / 2, 0, w - w / 2, h};
     CHECK(l.score_delta(view(rendered), left) + l.score_delta(view(rendered), right) ==
@@ -123,7 +134,8 @@ TEST_CASE("range_likelihood: terms match a direct per-pixel reference on random 
     range_terms by_runs{};
     for (index_t y = 1; y < h; y += 3) {
       const auto x0 = static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(w)));
-      const auto x1 = x0 + 1 + static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(w - x0)));
+      const auto x1 =
+          x0 + 1 + static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(w - x0)));
       spans.add(y, x0, x1);
       spans_inner.add(y, x0, x1);
       by_runs = by_runs + l.score_delta(view(rendered), rect{x0, y, x1 - x0, 1});
@@ -136,7 +148,8 @@ TEST_CASE("range_likelihood: terms match a direct per-pixel reference on random 
     for (int probe = 0; probe < 20; ++probe) {
       const auto x = static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(w)));
       const auto y = static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(h)));
-      const range_terms one = inner.contains(x, y) ? l.score_delta(view(observed), rect{x, y, 1, 1}) : range_terms{};
+      const range_terms one =
+          inner.contains(x, y) ? l.score_delta(view(observed), rect{x, y, 1, 1}) : range_terms{};
       CHECK(range_terms{stored.silhouette(y, x), stored.depth(y, x), stored.missed(y, x)} == one);
     }
     // The SSE2 and AVX2 instances of the kernel (simd_dispatch.hpp) agree bit for bit.
@@ -157,10 +170,13 @@ TEST_CASE("range_likelihood: terms match a direct per-pixel reference on random 
   }
 }
 
-TEST_CASE("range_likelihood: a row-sampled frame scores the sampled rows with the whole frame's weights") {
+TEST_CASE(
+    "range_likelihood: a row-sampled frame scores the sampled rows with the whole frame's "
+    "weights") {
   random_engine g(23);
   for (int k = 0; k < 24; ++k) {
-    const index_t w = 20 + static_cast<index_t>(uniform_index(g, 40)), h = 15 + static_cast<index_t>(uniform_index(g, 30));
+    const index_t w = 20 + static_cast<index_t>(uniform_index(g, 40)),
+                  h = 15 + static_cast<index_t>(uniform_index(g, 30));
     const index_t step = 1 + static_cast<index_t>(uniform_index(g, 5));
     image<float> observed, rendered;
     random_scene(g, w, h, observed, rendered);
@@ -181,7 +197,8 @@ TEST_CASE("range_likelihood: a row-sampled frame scores the sampled rows with th
     CHECK(std::fabs(l.phi_d(t) - ref.phi_d) <= n * th2 * (std::ldexp(1.0, -21) + 1e-6));
     CHECK(std::fabs(l.phi_dt(t) - ref.phi_dt) <= n * (std::ldexp(1.0, -21) + 1e-6));
     // Nothing drawn: the empty terms are the sampled rows' alone.
-    CHECK(l.phi_s(l.empty_terms()) == reference(observed, make_image<float>(w, h, no_model_depth), o, step).phi_s);
+    CHECK(l.phi_s(l.empty_terms()) ==
+          reference(observed, make_image<float>(w, h, no_model_depth), o, step).phi_s);
   }
   // The weights are sampled, not recomputed from the sampled rows: a horizontal depth
   // edge between rows 3 and 4 down-weights rows 3 and 4 (their Sobel sees it), and with
@@ -221,14 +238,15 @@ TEST_CASE("range_likelihood: missing depth, empty rendering, weights") {
       CHECK(wi <= 1.0f);
     }
   CHECK(l.weight(0, 0) == doctest::Approx(1.0));  // flat: no edge
-  CHECK(l.weight(3, 2) < 0.9f);                     // next to the hole: a discontinuity
+  CHECK(l.weight(3, 2) < 0.9f);                   // next to the hole: a discontinuity
   // A perfect rendering costs only at the holes (rendered there, nothing observed).
   image<float> rendered = observed;
   rendered(3, 3) = 2.0f;
   rendered(4, 4) = 2.0f;
   const range_terms t = l.empty_terms() + l.score_delta(view(rendered), rect{0, 0, w, h});
   CHECK(l.phi_s(t) == 2.0);
-  CHECK(l.phi_dt(t) == doctest::Approx(static_cast<double>(l.weight(3, 3) + l.weight(4, 4))).epsilon(1e-5));
+  CHECK(l.phi_dt(t) ==
+        doctest::Approx(static_cast<double>(l.weight(3, 3) + l.weight(4, 4))).epsilon(1e-5));
   // Rendering nothing where nothing is observed costs nothing.
   rendered(3, 3) = no_model_depth;
   rendered(4, 4) = no_model_depth;

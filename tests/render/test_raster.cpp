@@ -89,7 +89,8 @@ TEST_CASE("raster: triangles match the per-pixel edge-function oracle") {
     image<int> count = image<int>::Zero(h, w);
     accumulate(count, a, b, c, rect{0, 0, w, h});
     for (index_t y = 0; y < h; ++y)
-      for (index_t x = 0; x < w; ++x) REQUIRE(count(y, x) == (inside_triangle(a, b, c, x, y) ? 1 : 0));
+      for (index_t x = 0; x < w; ++x)
+        REQUIRE(count(y, x) == (inside_triangle(a, b, c, x, y) ? 1 : 0));
   }
 }
 
@@ -195,14 +196,16 @@ TEST_CASE("raster: clipping returns exactly the clipped coverage") {
   for (int k = 0; k < 200; ++k) {
     const fixed_point a = random_vertex(g, -5, 45, false), b = random_vertex(g, -5, 45, false),
                       c = random_vertex(g, -5, 45, false);
-    const index_t cx = static_cast<index_t>(uniform_index(g, 30)), cy = static_cast<index_t>(uniform_index(g, 20));
+    const index_t cx = static_cast<index_t>(uniform_index(g, 30)),
+                  cy = static_cast<index_t>(uniform_index(g, 20));
     const rect clip{cx, cy, static_cast<index_t>(1 + uniform_index(g, 10)),
                     static_cast<index_t>(1 + uniform_index(g, 10))};
     image<int> full = image<int>::Zero(h, w), clipped = image<int>::Zero(h, w);
     accumulate(full, a, b, c, rect{0, 0, w, h});
     accumulate(clipped, a, b, c, clip);
     for (index_t y = 0; y < h; ++y)
-      for (index_t x = 0; x < w; ++x) REQUIRE(clipped(y, x) == (clip.contains(x, y) ? full(y, x) : 0));
+      for (index_t x = 0; x < w; ++x)
+        REQUIRE(clipped(y, x) == (clip.contains(x, y) ? full(y, x) : 0));
     // The bounds hold every covered pixel.
     const rect bounds = raster::triangle_bounds(a, b, c);
     for (index_t y = 0; y < h; ++y)
@@ -220,13 +223,15 @@ TEST_CASE("raster: snap refuses non-finite points and the guard band; squares") 
   CHECK(p == fixed_point{-384, 576});
   // Snapping rounds to the nearest 1/256 pixel as std::llround does, halves away from zero,
   // on halves and on random points in the guard band.
-  for (const double v : {0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.0, -0.0, 3.0, -7.25, 0.49999999999999994}) {
+  for (const double v :
+       {0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.0, -0.0, 3.0, -7.25, 0.49999999999999994}) {
     REQUIRE(raster::snap(v / 256.0, 0.0, p));
     CHECK(p.x == std::llround(v));
   }
   random_engine g(3);
   for (int i = 0; i < 10000; ++i) {
-    const double x = uniform(g, -raster::guard_band, raster::guard_band), y = uniform(g, -raster::guard_band, raster::guard_band);
+    const double x = uniform(g, -raster::guard_band, raster::guard_band),
+                 y = uniform(g, -raster::guard_band, raster::guard_band);
     REQUIRE(raster::snap(x, y, p));
     REQUIRE(p.x == std::llround(x * 256.0));
     REQUIRE(p.y == std::llround(y * 256.0));

@@ -12,8 +12,10 @@ TEST_CASE("row_spans: each row is the hull of its runs, clipped to the frame") {
   random_engine g(12);
   for (int k = 0; k < 200; ++k) {
     // Frames also left of column 0 (alignment rounds negative columns down too).
-    const rect frame{static_cast<index_t>(uniform_index(g, 20)) - 10, static_cast<index_t>(uniform_index(g, 10)),
-                     static_cast<index_t>(1 + uniform_index(g, 30)), static_cast<index_t>(1 + uniform_index(g, 20))};
+    const rect frame{static_cast<index_t>(uniform_index(g, 20)) - 10,
+                     static_cast<index_t>(uniform_index(g, 10)),
+                     static_cast<index_t>(1 + uniform_index(g, 30)),
+                     static_cast<index_t>(1 + uniform_index(g, 20))};
     row_spans s;
     s.reset(rect{0, 0, 50, 50});  // reuse: a reset forgets everything
     s.add(3, 0, 40);

@@ -61,7 +61,8 @@ struct forwarding_costs {
   struct scorer {
     rectangle_colour_cost::bound b;
     [[nodiscard]] float operator()(const point2i& p, std::size_t l) const { return b(p, l); }
-    void score_row(std::size_t l, const point2i& p0, index_t count, float* out, std::ptrdiff_t stride) const
+    void score_row(std::size_t l, const point2i& p0, index_t count, float* out,
+                   std::ptrdiff_t stride) const
       requires WithRow
     {
       b.score_row(l, p0, count, out, stride);
@@ -73,14 +74,16 @@ struct forwarding_costs {
 };
 using unbatched_costs = forwarding_costs<false>;
 using row_only_costs = forwarding_costs<true>;
-static_assert(row_scorer<rectangle_colour_cost::bound> && block_scorer<rectangle_colour_cost::bound>);
+static_assert(row_scorer<rectangle_colour_cost::bound> &&
+              block_scorer<rectangle_colour_cost::bound>);
 static_assert(!row_scorer<unbatched_costs::scorer>);
 static_assert(row_scorer<row_only_costs::scorer> && !block_scorer<row_only_costs::scorer>);
 
 // An admission without admit_block, forwarding to a sequence_admission.
 struct unbatched_admission {
   const sequence_admission* a;
-  [[nodiscard]] bool operator()(index_t j, const point2i& p, const point2i& q, std::size_t l) const {
+  [[nodiscard]] bool operator()(index_t j, const point2i& p, const point2i& q,
+                                std::size_t l) const {
     return (*a)(j, p, q, l);
   }
 };
@@ -109,13 +112,15 @@ TEST_CASE("score_row equals the one-parent scorer bit for bit (rows, columns, bo
   const rectangle_colour_cost detector(img);
   std::vector<point2i> offs;
   for (int k = 0; k < 40; ++k)
-    offs.emplace_back(static_cast<index_t>(uniform_index(g, 61)) - 30, static_cast<index_t>(uniform_index(g, 61)) - 30);
+    offs.emplace_back(static_cast<index_t>(uniform_index(g, 61)) - 30,
+                      static_cast<index_t>(uniform_index(g, 61)) - 30);
   offs.emplace_back(0, 0);  // a degenerate limb
   for (const float width : {1.0f, 3.5f, 9.0f}) {
     const auto b = detector.bind(offs, width);
     for (int trial = 0; trial < 60; ++trial) {
       // Rows that start left of the image and run past its right edge, and rows above/below it.
-      const point2i p0(static_cast<index_t>(uniform_index(g, 80)) - 20, static_cast<index_t>(uniform_index(g, 67)) - 10);
+      const point2i p0(static_cast<index_t>(uniform_index(g, 80)) - 20,
+                       static_cast<index_t>(uniform_index(g, 67)) - 10);
       const auto count = static_cast<index_t>(1 + uniform_index(g, 45));
       const auto stride = static_cast<std::ptrdiff_t>(1 + uniform_index(g, 3));
       const std::size_t l = uniform_index(g, offs.size());
@@ -142,19 +147,22 @@ TEST_CASE("the wide prefix-sum kernels equal the scalar loop bit for bit") {
   // Without and with initial sums (a template derived from its base's).
   double init[lanes];
   for (auto& v : init) v = uniform(g, -1e3, 1e3);
-  for (const double* from : {static_cast<const double*>(nullptr), static_cast<const double*>(init)}) {
+  for (const double* from :
+       {static_cast<const double*>(nullptr), static_cast<const double*>(init)}) {
     double fast[lanes], portable[lanes], tail[3][lanes], tail_sse2[3][lanes];
     search::detail::row_chunk(data.data() + 5, taps.data(), taps.size(), from, fast);
     search::detail::row_chunk_portable(data.data() + 5, taps.data(), taps.size(), from, portable);
     constexpr index_t counts[3] = {1, 11, lanes - 1};  // a lane, whole vectors and a rest, the most
     for (int c = 0; c < 3; ++c) {
       search::detail::row_tail(data.data() + 5, taps.data(), taps.size(), counts[c], from, tail[c]);
-      search::detail::row_tail_body<double, 16>(data.data() + 5, taps.data(), taps.size(), counts[c], from, tail_sse2[c]);
+      search::detail::row_tail_body<double, 16>(data.data() + 5, taps.data(), taps.size(),
+                                                counts[c], from, tail_sse2[c]);
     }
     for (index_t i = 0; i < lanes; ++i) {
       double s = from != nullptr ? from[i] : 0.0;
       for (std::size_t r = 0; r < taps.size(); r += 2)
-        s += data[static_cast<std::size_t>(5 + i + taps[r])] - data[static_cast<std::size_t>(5 + i + taps[r + 1])];
+        s += data[static_cast<std::size_t>(5 + i + taps[r])] -
+             data[static_cast<std::size_t>(5 + i + taps[r + 1])];
       CHECK(same_bits(fast[i], s));
       CHECK(same_bits(portable[i], s));
       for (int c = 0; c < 3; ++c)
@@ -173,12 +181,14 @@ TEST_CASE("may_exceed never rejects a rectangle above the threshold, and does re
   const limb_occupancy occ(mask);
   std::size_t rejected = 0, tried = 0;
   for (int trial = 0; trial < 200; ++trial) {
-    const point2i o(static_cast<index_t>(uniform_index(g, 41)) - 20, static_cast<index_t>(uniform_index(g, 41)) - 20);
+    const point2i o(static_cast<index_t>(uniform_index(g, 41)) - 20,
+                    static_cast<index_t>(uniform_index(g, 41)) - 20);
     const auto t = make_limb_template(o, uniform(g, 1.0, 10.0));
     index_t n = 0;
     for (const auto& r : t.runs) n += r.dx1 - r.dx0 + 1;
     // A row of parents, inside and across the borders.
-    const point2i p0(static_cast<index_t>(uniform_index(g, 90)) - 15, static_cast<index_t>(uniform_index(g, 55)) - 6);
+    const point2i p0(static_cast<index_t>(uniform_index(g, 90)) - 15,
+                     static_cast<index_t>(uniform_index(g, 55)) - 6);
     const auto count = static_cast<index_t>(1 + uniform_index(g, 40));
     for (index_t k = 0; k < count; ++k) {
       const point2i p(p0.x() + k, p0.y());
@@ -196,14 +206,17 @@ TEST_CASE("may_exceed never rejects a rectangle above the threshold, and does re
   CHECK(rejected < tried);
 }
 
-TEST_CASE("exceeding_block sets exactly the (parent, limb) pairs whose occupancy exceeds the threshold") {
+TEST_CASE(
+    "exceeding_block sets exactly the (parent, limb) pairs whose occupancy exceeds the threshold") {
   random_engine g(18);
   const index_t w = 61, h = 43;
   const auto mask = random_mask(g, w, h, 0.3);
   const limb_occupancy occ(mask);
   std::vector<point2i> offs;
-  for (int k = 0; k < 37; ++k)  // neighbours share sums through the plan; a repeat and a zero offset
-    offs.emplace_back(static_cast<index_t>(uniform_index(g, 41)) - 20, static_cast<index_t>(uniform_index(g, 41)) - 20);
+  for (int k = 0; k < 37;
+       ++k)  // neighbours share sums through the plan; a repeat and a zero offset
+    offs.emplace_back(static_cast<index_t>(uniform_index(g, 41)) - 20,
+                      static_cast<index_t>(uniform_index(g, 41)) - 20);
   offs.push_back(offs[3]);
   offs.emplace_back(0, 0);
   const auto set = limb_templates_for({}, offs, 4.5);
@@ -211,7 +224,8 @@ TEST_CASE("exceeding_block sets exactly the (parent, limb) pairs whose occupancy
   const auto L = static_cast<std::ptrdiff_t>(offs.size());
   limb_occupancy::block_scratch scratch;
   std::size_t exceeded = 0, tried = 0;
-  for (const double thr : {-0.5, 0.0, 0.1, 0.3, 0.5, 0.9, 1.0, std::numeric_limits<double>::quiet_NaN()}) {
+  for (const double thr :
+       {-0.5, 0.0, 0.1, 0.3, 0.5, 0.9, 1.0, std::numeric_limits<double>::quiet_NaN()}) {
     std::vector<std::int64_t> enough;
     for (const auto& t : set->templates) {
       index_t n = 0;
@@ -220,7 +234,8 @@ TEST_CASE("exceeding_block sets exactly the (parent, limb) pairs whose occupancy
     }
     for (int trial = 0; trial < 12; ++trial) {
       // Rows inside, across the borders and outside the image.
-      const point2i p0(static_cast<index_t>(uniform_index(g, 90)) - 25, static_cast<index_t>(uniform_index(g, 65)) - 11);
+      const point2i p0(static_cast<index_t>(uniform_index(g, 90)) - 25,
+                       static_cast<index_t>(uniform_index(g, 65)) - 11);
       const auto count = static_cast<index_t>(1 + uniform_index(g, 70));
       std::vector<std::uint8_t> out(static_cast<std::size_t>(count * L));
       for (auto& v : out) v = uniform01(g) < 0.1 ? 1 : 0;  // set entries stay set
@@ -229,7 +244,8 @@ TEST_CASE("exceeding_block sets exactly the (parent, limb) pairs whose occupancy
       for (index_t k = 0; k < count; ++k)
         for (std::ptrdiff_t l = 0; l < L; ++l) {
           const auto i = static_cast<std::size_t>(k * L + l);
-          const bool above = occ.occupancy(set->templates[static_cast<std::size_t>(l)], point2i(p0.x() + k, p0.y())) > thr;
+          const bool above = occ.occupancy(set->templates[static_cast<std::size_t>(l)],
+                                           point2i(p0.x() + k, p0.y())) > thr;
           CHECK(out[i] == ((before[i] != 0 || above) ? 1 : 0));
           ++tried;
           exceeded += above ? 1 : 0;
@@ -242,11 +258,18 @@ TEST_CASE("exceeding_block sets exactly the (parent, limb) pairs whose occupancy
   std::vector<std::int64_t> enough(offs.size(), 1);
   std::vector<std::uint8_t> out(static_cast<std::size_t>(10 * L));
   const auto other = occ.compile(*limb_templates_for({}, {point2i(3, 1)}, 2.0));
-  CHECK_THROWS_NAMING(occ.exceeding_block(*set, other, enough.data(), 0.5, point2i(5, 5), 10, out.data(), L, scratch), "c");
-  CHECK_THROWS_NAMING(occ.exceeding_block(*set, c, enough.data(), 0.5, point2i(5, 5), -2, out.data(), L, scratch), "count");
-  CHECK_THROWS_NAMING(occ.exceeding_block(*set, c, enough.data(), 0.5, point2i(5, 5), 10, out.data(), L - 1, scratch),
+  CHECK_THROWS_NAMING(occ.exceeding_block(*set, other, enough.data(), 0.5, point2i(5, 5), 10,
+                                          out.data(), L, scratch),
+                      "c");
+  CHECK_THROWS_NAMING(
+      occ.exceeding_block(*set, c, enough.data(), 0.5, point2i(5, 5), -2, out.data(), L, scratch),
+      "count");
+  CHECK_THROWS_NAMING(occ.exceeding_block(*set, c, enough.data(), 0.5, point2i(5, 5), 10,
+                                          out.data(), L - 1, scratch),
                       "stride");
-  CHECK_THROWS_NAMING(occ.exceeding_block(*set, c, nullptr, 0.5, point2i(5, 5), 10, out.data(), L, scratch), "enough");
+  CHECK_THROWS_NAMING(
+      occ.exceeding_block(*set, c, nullptr, 0.5, point2i(5, 5), 10, out.data(), L, scratch),
+      "enough");
 }
 
 TEST_CASE("limb_occupancy::least_exceeding: a count exceeds the threshold exactly from it on") {
@@ -270,7 +293,9 @@ TEST_CASE("limb_occupancy::least_exceeding: a count exceeds the threshold exactl
   CHECK_THROWS_NAMING(limb_occupancy::least_exceeding(-4, 0.5), "n");
 }
 
-TEST_CASE("sequence_admission::admit_block equals its one-pair answers (windows, motion, locks, unbound)") {
+TEST_CASE(
+    "sequence_admission::admit_block equals its one-pair answers (windows, motion, locks, "
+    "unbound)") {
   random_engine g(14);
   const index_t w = 90, h = 70;
   auto model = make_upper_body_model(root_locations::at(point2i(45, 12)), upper_body_options{0.25});
@@ -281,7 +306,8 @@ TEST_CASE("sequence_admission::admit_block equals its one-pair answers (windows,
   for (auto& c : previous) {
     c.joints.resize(static_cast<std::size_t>(n));
     for (auto& p : c.joints)
-      p = point2i(static_cast<index_t>(uniform_index(g, 90)), static_cast<index_t>(uniform_index(g, 70)));
+      p = point2i(static_cast<index_t>(uniform_index(g, 90)),
+                  static_cast<index_t>(uniform_index(g, 70)));
   }
   enum { plain, with_locks, unbound };  // unbound: windows only, bind() not called
   for (const int mode : {plain, with_locks, unbound}) {
@@ -298,7 +324,8 @@ TEST_CASE("sequence_admission::admit_block equals its one-pair answers (windows,
     for (index_t j = 1; j < n; ++j) {
       const auto& offs = model.limbs[static_cast<std::size_t>(j)].offsets;
       for (int trial = 0; trial < 20; ++trial) {
-        const point2i p0(static_cast<index_t>(uniform_index(g, 100)) - 10, static_cast<index_t>(uniform_index(g, 70)));
+        const point2i p0(static_cast<index_t>(uniform_index(g, 100)) - 10,
+                         static_cast<index_t>(uniform_index(g, 70)));
         const auto count = static_cast<index_t>(1 + uniform_index(g, 60));
         std::vector<std::uint8_t> out(static_cast<std::size_t>(count) * offs.size(), 9);
         a.admit_block(j, p0, offs, count, out.data());
@@ -307,10 +334,13 @@ TEST_CASE("sequence_admission::admit_block equals its one-pair answers (windows,
             const point2i p(p0.x() + k, p0.y()), q = p + offs[l];
             // Where the block path falls back to pair answers (a locked joint, no bind()),
             // the oracle is the rule itself: the lock list, or the windows alone.
-            const auto& locks = a.locked.empty() ? std::vector<point2i>{} : a.locked[static_cast<std::size_t>(j)];
+            const auto& locks =
+                a.locked.empty() ? std::vector<point2i>{} : a.locked[static_cast<std::size_t>(j)];
             bool in_window = false;
-            for (const rect& r : a.windows[static_cast<std::size_t>(j)]) in_window = in_window || r.contains(q.x(), q.y());
-            const bool yes = !locks.empty() ? std::find(locks.begin(), locks.end(), q) != locks.end()
+            for (const rect& r : a.windows[static_cast<std::size_t>(j)])
+              in_window = in_window || r.contains(q.x(), q.y());
+            const bool yes = !locks.empty()
+                                 ? std::find(locks.begin(), locks.end(), q) != locks.end()
                              : mode == unbound ? in_window
                                                : a(j, p, q, l);
             CHECK(out[static_cast<std::size_t>(k) * offs.size() + l] == (yes ? 1 : 0));
@@ -355,7 +385,8 @@ TEST_CASE("the admission bit helpers against byte-by-byte loops") {
   random_engine g(19);
   for (int trial = 0; trial < 300; ++trial) {
     std::vector<std::uint8_t> bytes(static_cast<std::size_t>(1 + uniform_index(g, 40)) + 8);
-    for (auto& b : bytes) b = uniform01(g) < 0.3 ? static_cast<std::uint8_t>(1 + uniform_index(g, 255)) : 0;
+    for (auto& b : bytes)
+      b = uniform01(g) < 0.3 ? static_cast<std::uint8_t>(1 + uniform_index(g, 255)) : 0;
     for (std::size_t k = 0; k <= 8; ++k) {
       unsigned ref = 0;
       for (std::size_t i = 0; i < k; ++i) ref |= (bytes[i] != 0 ? 1u : 0u) << i;
@@ -380,7 +411,8 @@ TEST_CASE("the admission bit helpers against byte-by-byte loops") {
 namespace {
 // Colour-likelihood costs of the reference model on random cost images: skin (arms,
 // hands, head) and shirt (torso and upper arms, the children 2-7).
-per_edge_part_costs<rectangle_colour_cost> random_colour_costs(random_engine& g, index_t w, index_t h) {
+per_edge_part_costs<rectangle_colour_cost> random_colour_costs(random_engine& g, index_t w,
+                                                               index_t h) {
   const auto skin = random_image(g, w, h), shirt = random_image(g, w, h);
   const rectangle_colour_cost sd(skin), hd(shirt);  // own their prefix sums
   per_edge_part_costs<rectangle_colour_cost> costs;
@@ -398,7 +430,8 @@ TEST_CASE("search_tree: batched part costs give the same result as one parent at
   const row_only_costs by_offset{&costs};
   for (const double scale : {0.2, 0.3}) {
     // Anchored root near the top (hands reach the borders), and a root rectangle.
-    for (const auto& root : {root_locations::at(point2i(60, 8)), root_locations::in_rectangle(rect{50, 10, 9, 7})}) {
+    for (const auto& root :
+         {root_locations::at(point2i(60, 8)), root_locations::in_rectangle(rect{50, 10, 9, 7})}) {
       const auto model = make_upper_body_model(root, upper_body_options{scale});
       for (const auto& o : {tree_search_options{10, 40.0 * scale}, tree_search_options{3, 0.0}}) {
         const auto fast = search_tree(model, costs, w, h, o);
@@ -411,7 +444,8 @@ TEST_CASE("search_tree: batched part costs give the same result as one parent at
   }
 }
 
-TEST_CASE("sequence frame: batched admission and costs give the same result as the pair-wise paths") {
+TEST_CASE(
+    "sequence frame: batched admission and costs give the same result as the pair-wise paths") {
   random_engine g(16);
   const index_t w = 120, h = 96;
   const per_edge_part_costs<rectangle_colour_cost> costs = random_colour_costs(g, w, h);
@@ -452,11 +486,13 @@ TEST_CASE("sequence frame: batched admission and costs give the same result as t
   }
 }
 
-TEST_CASE("the model's shared limb templates: same results as making them per search; edits are safe") {
+TEST_CASE(
+    "the model's shared limb templates: same results as making them per search; edits are safe") {
   random_engine g(17);
   const index_t w = 120, h = 96;
   const per_edge_part_costs<rectangle_colour_cost> costs = random_colour_costs(g, w, h);
-  const auto model = make_upper_body_model(root_locations::at(point2i(60, 10)), upper_body_options{0.3});
+  const auto model =
+      make_upper_body_model(root_locations::at(point2i(60, 10)), upper_body_options{0.3});
   for (index_t j = 1; j < model.tree.size(); ++j) {
     const limb& lb = model.limbs[static_cast<std::size_t>(j)];
     REQUIRE(lb.cached_templates() != nullptr);  // made by make_tree_model
@@ -483,7 +519,8 @@ TEST_CASE("the model's shared limb templates: same results as making them per se
 }
 
 TEST_CASE("sigma_threshold: integer squared distances take wprune's decisions exactly") {
-  for (const double sigma : {0.0, 0.5, 1.0, 2.5, 3.0, 7.0710678118654755, 40.0, 40.000000001, 123.456}) {
+  for (const double sigma :
+       {0.0, 0.5, 1.0, 2.5, 3.0, 7.0710678118654755, 40.0, 40.000000001, 123.456}) {
     const auto t = search::detail::sigma_threshold(sigma);
     std::int64_t wrong = 0;
     for (std::int64_t d2 = 0; d2 < 20000; ++d2)
@@ -495,15 +532,17 @@ TEST_CASE("sigma_threshold: integer squared distances take wprune's decisions ex
 
 namespace {
 // The pixels of a template, or of runs along rows / columns, counted with a sign.
-void add_pixels(std::map<std::pair<index_t, index_t>, int>& count, bool by_columns, const std::vector<limb_span>& runs,
-                int sign) {
+void add_pixels(std::map<std::pair<index_t, index_t>, int>& count, bool by_columns,
+                const std::vector<limb_span>& runs, int sign) {
   for (const auto& r : runs)
-    for (index_t v = r.dx0; v <= r.dx1; ++v) count[by_columns ? std::pair(r.dy, v) : std::pair(v, r.dy)] += sign;
+    for (index_t v = r.dx0; v <= r.dx1; ++v)
+      count[by_columns ? std::pair(r.dy, v) : std::pair(v, r.dy)] += sign;
 }
 std::vector<point2i> clustered_offsets(random_engine& g, int n) {
   std::vector<point2i> offs;
   for (int k = 0; k < n; ++k)
-    offs.emplace_back(static_cast<index_t>(uniform_index(g, 41)) - 20, static_cast<index_t>(uniform_index(g, 41)) - 20);
+    offs.emplace_back(static_cast<index_t>(uniform_index(g, 41)) - 20,
+                      static_cast<index_t>(uniform_index(g, 41)) - 20);
   return offs;
 }
 }  // namespace
@@ -511,8 +550,9 @@ std::vector<point2i> clustered_offsets(random_engine& g, int n) {
 TEST_CASE("plan_limb_sums: every template is its base plus its plus runs minus its minus runs") {
   random_engine g(17);
   const polar_grid hand{45.0, 95.0, 6, 0.0, 2.0 * 3.14159265358979, 32};
-  for (const auto& [offs, width] : {std::pair(offsets(hand), 20.0), std::pair(clustered_offsets(g, 60), 5.5),
-                                    std::pair(clustered_offsets(g, 30), 1.0)}) {
+  for (const auto& [offs, width] :
+       {std::pair(offsets(hand), 20.0), std::pair(clustered_offsets(g, 60), 5.5),
+        std::pair(clustered_offsets(g, 30), 1.0)}) {
     const limb_template_set set(offs, width);
     const auto& plan = set.plan;
     REQUIRE(plan.order.size() == offs.size());
@@ -532,7 +572,8 @@ TEST_CASE("plan_limb_sums: every template is its base plus its plus runs minus i
       const auto& d = plan.diff[l];
       planned += d.plus.size() + d.minus.size() + 1;
       std::map<std::pair<index_t, index_t>, int> count;
-      add_pixels(count, set.templates[static_cast<std::size_t>(b)].by_columns, set.templates[static_cast<std::size_t>(b)].runs, 1);
+      add_pixels(count, set.templates[static_cast<std::size_t>(b)].by_columns,
+                 set.templates[static_cast<std::size_t>(b)].runs, 1);
       add_pixels(count, d.by_columns, d.plus, 1);
       add_pixels(count, d.by_columns, d.minus, -1);
       std::map<std::pair<index_t, index_t>, int> want;
@@ -540,7 +581,8 @@ TEST_CASE("plan_limb_sums: every template is its base plus its plus runs minus i
       std::erase_if(count, [](const auto& kv) { return kv.second == 0; });
       CHECK(count == want);
       std::map<std::pair<index_t, index_t>, int> base;
-      add_pixels(base, set.templates[static_cast<std::size_t>(b)].by_columns, set.templates[static_cast<std::size_t>(b)].runs, 1);
+      add_pixels(base, set.templates[static_cast<std::size_t>(b)].by_columns,
+                 set.templates[static_cast<std::size_t>(b)].runs, 1);
       for (const auto* pixels : {&want, &base})  // the box covers both templates
         for (const auto& [p, c] : *pixels) {
           CHECK(p.first >= d.lo_x);
@@ -559,18 +601,22 @@ TEST_CASE("plan_limb_sums: every template is its base plus its plus runs minus i
   std::size_t runs = 0, planned = 0;
   for (std::size_t l = 0; l < set.templates.size(); ++l) {
     runs += set.templates[l].runs.size();
-    planned += set.plan.base[l] < 0 ? set.templates[l].runs.size()
-                                    : set.plan.diff[l].plus.size() + set.plan.diff[l].minus.size() + 1;
+    planned += set.plan.base[l] < 0
+                   ? set.templates[l].runs.size()
+                   : set.plan.diff[l].plus.size() + set.plan.diff[l].minus.size() + 1;
   }
   CHECK(static_cast<double>(runs) / 192.0 == doctest::Approx(44.4).epsilon(0.01));
   CHECK(static_cast<double>(planned) / 192.0 < 28.0);
 }
 
-TEST_CASE("score_block equals the one-parent scorer bit for bit (planned sums, borders, strides, value ranges)") {
+TEST_CASE(
+    "score_block equals the one-parent scorer bit for bit (planned sums, borders, strides, value "
+    "ranges)") {
   random_engine g(19);
   const index_t w = 71, h = 52;
   const polar_grid hand{9.0, 19.0, 3, 0.0, 2.0 * 3.14159265358979, 12};
-  for (const double magnitude : {1.0, 1e-30, 1e35}) {  // quantum 2^-14, 2^-24 (k = 24) and above 2^96
+  for (const double magnitude :
+       {1.0, 1e-30, 1e35}) {  // quantum 2^-14, 2^-24 (k = 24) and above 2^96
     auto img = random_image(g, w, h);
     for (index_t y = 0; y < h; ++y)
       for (index_t x = 0; x < w; ++x) img(y, x) = static_cast<float>(img(y, x) * magnitude);
@@ -596,8 +642,10 @@ TEST_CASE("score_block equals the one-parent scorer bit for bit (planned sums, b
             for (index_t k = 0; k < count; ++k)
               for (std::size_t l = 0; l < static_cast<std::size_t>(stride); ++l) {
                 const float got = out[static_cast<std::size_t>(k * stride) + l];
-                if (l >= L) CHECK(got == -7.0f);  // the stride's padding is left alone
-                else if (wanted[l] != 0) CHECK(same_bits(got, b(point2i(p0.x() + k, p0.y()), l)));
+                if (l >= L)
+                  CHECK(got == -7.0f);  // the stride's padding is left alone
+                else if (wanted[l] != 0)
+                  CHECK(same_bits(got, b(point2i(p0.x() + k, p0.y()), l)));
               }
           }
         }
@@ -607,7 +655,8 @@ TEST_CASE("score_block equals the one-parent scorer bit for bit (planned sums, b
   }
 }
 
-TEST_CASE("compiled(set): compile(set) made once per set and layout; a copy of a set starts afresh") {
+TEST_CASE(
+    "compiled(set): compile(set) made once per set and layout; a copy of a set starts afresh") {
   // (limb_template_set::derived, which also keeps the search's wprune tables per sigma)
   image<float> a(12, 20), b(12, 31);
   a.setConstant(0.25f);
@@ -619,8 +668,8 @@ TEST_CASE("compiled(set): compile(set) made once per set and layout; a copy of a
     const auto eq = [](const std::vector<compiled_limb>& u, const std::vector<compiled_limb>& v) {
       if (u.size() != v.size()) return false;
       for (std::size_t i = 0; i < u.size(); ++i)
-        if (u[i].taps != v[i].taps || u[i].by_columns != v[i].by_columns || u[i].lo_x != v[i].lo_x ||
-            u[i].hi_y != v[i].hi_y)
+        if (u[i].taps != v[i].taps || u[i].by_columns != v[i].by_columns ||
+            u[i].lo_x != v[i].lo_x || u[i].hi_y != v[i].hi_y)
           return false;
       return true;
     };
@@ -636,8 +685,9 @@ TEST_CASE("compiled(set): compile(set) made once per set and layout; a copy of a
   CHECK(!same_taps(*cb, *ca));
   limb_template_set copy = set;
   const auto nothing = [] { return compiled_limb_set{}; };
-  CHECK(copy.derived<compiled_limb_set>({21, 20}, nothing)->templates.empty());  // nothing remembered
-  CHECK(set.derived<compiled_limb_set>({21, 20}, nothing) == ca);               // the original still does
+  CHECK(
+      copy.derived<compiled_limb_set>({21, 20}, nothing)->templates.empty());  // nothing remembered
+  CHECK(set.derived<compiled_limb_set>({21, 20}, nothing) == ca);  // the original still does
   // Another type under the same key is another entry.
   CHECK(*set.derived<int>({21, 20}, [] { return 7; }) == 7);
   CHECK(*set.derived<int>({21, 20}, [] { return 8; }) == 7);
@@ -653,16 +703,20 @@ TEST_CASE("template_block names its bad arguments") {
   const auto c = sums.compile(set);
   std::vector<std::uint32_t> scratch(fixed_row_prefix_sums::block_scratch(set, 40));
   std::vector<float> out(80);
-  CHECK_THROWS_NAMING(sums.template_block(set, c, point2i(0, 0), -1, out.data(), 2, scratch.data()), "count");
+  CHECK_THROWS_NAMING(sums.template_block(set, c, point2i(0, 0), -1, out.data(), 2, scratch.data()),
+                      "count");
   // The scorer's entry point passes it on (and allocates no scratch for it).
   const rectangle_colour_cost detector{image_view<const float>(img)};
-  CHECK_THROWS_NAMING(detector.bind(set.offsets, 2.0f).score_block(point2i(0, 0), -3, out.data(), 2), "count");
+  CHECK_THROWS_NAMING(
+      detector.bind(set.offsets, 2.0f).score_block(point2i(0, 0), -3, out.data(), 2), "count");
   const limb_template_set other({point2i(3, 1)}, 2.0);
-  CHECK_THROWS_NAMING(sums.template_block(set, sums.compile(other), point2i(0, 0), 40, out.data(), 2, scratch.data()),
+  CHECK_THROWS_NAMING(sums.template_block(set, sums.compile(other), point2i(0, 0), 40, out.data(),
+                                          2, scratch.data()),
                       "c");
   // template_block_sums, its first half, checks the same arguments under its own name.
   CHECK_THROWS_NAMING(sums.template_block_sums(set, c, point2i(0, 0), -1, scratch.data()), "count");
-  CHECK_THROWS_NAMING(sums.template_block_sums(set, sums.compile(other), point2i(0, 0), 40, scratch.data()), "c");
+  CHECK_THROWS_NAMING(
+      sums.template_block_sums(set, sums.compile(other), point2i(0, 0), 40, scratch.data()), "c");
   sums.template_block(set, c, point2i(0, 0), 40, out.data(), 2, scratch.data());
   CHECK(out[0] == static_cast<float>(sums.template_sum(set.templates[0], point2i(0, 0))));
   CHECK(out[1] == static_cast<float>(sums.template_sum(set.templates[1], point2i(0, 0))));
@@ -673,26 +727,30 @@ TEST_CASE("for_each_set_bit visits exactly the set bits of a range, in order") {
   random_engine g(23);
   std::vector<std::uint64_t> words(7);
   for (int trial = 0; trial < 300; ++trial) {
-    for (auto& w : words) w = (static_cast<std::uint64_t>(uniform_index(g, 1u << 31)) << 33) ^ uniform_index(g, 1u << 31);
+    for (auto& w : words)
+      w = (static_cast<std::uint64_t>(uniform_index(g, 1u << 31)) << 33) ^
+          uniform_index(g, 1u << 31);
     const std::size_t a = uniform_index(g, 7 * 64 + 1), b = uniform_index(g, 7 * 64 + 1);
     const std::size_t begin = std::min(a, b), end = std::max(a, b);
     std::vector<std::size_t> got, want;
-    search::detail::for_each_set_bit(words.data(), begin, end, [&](std::size_t bit) { got.push_back(bit); });
+    search::detail::for_each_set_bit(words.data(), begin, end,
+                                     [&](std::size_t bit) { got.push_back(bit); });
     for (std::size_t bit = begin; bit < end; ++bit)
       if ((words[bit >> 6] >> (bit & 63)) & 1u) want.push_back(bit);
     CHECK(got == want);
   }
 }
 
-TEST_CASE("plan_limb_sums and score_block on degenerate sets: none, empty rectangles, repeated offsets") {
+TEST_CASE(
+    "plan_limb_sums and score_block on degenerate sets: none, empty rectangles, repeated offsets") {
   CHECK(plan_limb_sums({}).order.empty());
   random_engine g(29);
   const auto img = random_image(g, 30, 20);
   const rectangle_colour_cost detector(img);
   // Width 0.05 leaves some rectangles without a pixel centre; repeated offsets have equal
   // rectangles (a difference of no runs).
-  const std::vector<point2i> offs{point2i(0, 0), point2i(0, 0), point2i(4, 1), point2i(4, 1), point2i(0, 5),
-                                  point2i(-3, -3), point2i(1, 0), point2i(2, 7)};
+  const std::vector<point2i> offs{point2i(0, 0), point2i(0, 0),   point2i(4, 1), point2i(4, 1),
+                                  point2i(0, 5), point2i(-3, -3), point2i(1, 0), point2i(2, 7)};
   for (const float width : {0.05f, 1.0f, 3.0f}) {
     const limb_template_set set(offs, width);
     REQUIRE(set.plan.order.size() == offs.size());
@@ -701,6 +759,7 @@ TEST_CASE("plan_limb_sums and score_block on degenerate sets: none, empty rectan
     b.score_block(point2i(-5, 7), 40, out.data(), static_cast<std::ptrdiff_t>(offs.size()));
     for (index_t k = 0; k < 40; ++k)
       for (std::size_t l = 0; l < offs.size(); ++l)
-        CHECK(same_bits(out[static_cast<std::size_t>(k) * offs.size() + l], b(point2i(k - 5, 7), l)));
+        CHECK(
+            same_bits(out[static_cast<std::size_t>(k) * offs.size() + l], b(point2i(k - 5, 7), l)));
   }
 }

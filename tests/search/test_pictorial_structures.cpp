@@ -45,7 +45,8 @@ TEST_CASE("pictorial_structures: optimum and every root state equal exhaustive s
                       root_best = std::min(root_best, ps_energy(parts, cost, s));
                     }
           // For every root state: the returned cost and configuration are optimal.
-          CHECK(r.root_cost[static_cast<std::size_t>(t0)](y0, x0) == doctest::Approx(root_best).epsilon(1e-4));
+          CHECK(r.root_cost[static_cast<std::size_t>(t0)](y0, x0) ==
+                doctest::Approx(root_best).epsilon(1e-4));
           const auto conf = r.configuration(s[0]);
           REQUIRE(conf.size() == 3);
           CHECK(ps_energy(parts, cost, conf) == doctest::Approx(root_best).epsilon(1e-4));
@@ -59,7 +60,8 @@ TEST_CASE("pictorial_structures: optimum and every root state equal exhaustive s
 TEST_CASE("pictorial_structures: bad input names the problem") {
   std::vector<ps_part> parts(2);
   parts[1].parent = 0;
-  std::vector<std::vector<image<float>>> cost(2, std::vector<image<float>>(2, image<float>::Zero(4, 4)));
+  std::vector<std::vector<image<float>>> cost(
+      2, std::vector<image<float>>(2, image<float>::Zero(4, 4)));
   CHECK_NOTHROW((void)pictorial_structures(parts, cost));
   CHECK_THROWS_NAMING(pictorial_structures({}, {}), "parts");
   auto bad = parts;

@@ -20,7 +20,8 @@ tree_model chain_model() {
   limbs[1] = {offsets(rect_grid{4, -6, 17, 17, 4}), 3.0f};
   limbs[2] = {offsets(rect_grid{-14, -12, 29, 25, 4}), 3.0f};
   limbs[3] = {offsets(rect_grid{-16, 2, 13, 13, 4}), 3.0f};
-  return make_tree_model(std::move(t), std::move(limbs), root_locations::in_rectangle(rect{12, 12, 30, 24}));
+  return make_tree_model(std::move(t), std::move(limbs),
+                         root_locations::in_rectangle(rect{12, 12, 30, 24}));
 }
 
 std::vector<point2i> pose(index_t dx, index_t dy, bool jumped) {
@@ -34,17 +35,21 @@ std::vector<point2i> pose(index_t dx, index_t dy, bool jumped) {
 image<float> render(const std::vector<point2i>& x, std::size_t j) {
   image<float> img = image<float>::Constant(H, W, 0.5f);
   const std::size_t p = j == 2 ? 1 : 0;
-  for_each_limb_span(x[p].cast<double>(), x[j].cast<double>(), 3.0, W, H, [&](index_t y, index_t x0, index_t x1) {
-    for (index_t xx = x0; xx <= x1; ++xx) img(y, xx) = -1.0f;
-  });
+  for_each_limb_span(x[p].cast<double>(), x[j].cast<double>(), 3.0, W, H,
+                     [&](index_t y, index_t x0, index_t x1) {
+                       for (index_t xx = x0; xx <= x1; ++xx) img(y, xx) = -1.0f;
+                     });
   return img;
 }
-image<float> render(const std::vector<point2i>& x) { return render(x, 1) + render(x, 2) + render(x, 3); }
+image<float> render(const std::vector<point2i>& x) {
+  return render(x, 1) + render(x, 2) + render(x, 3);
+}
 
 per_edge_part_costs<rectangle_colour_cost> costs_for(const std::vector<point2i>& x) {
   const auto a = render(x, 1);
-  return per_edge_part_costs<rectangle_colour_cost>{{rectangle_colour_cost(a), rectangle_colour_cost(a),
-                                                     rectangle_colour_cost(render(x, 2)), rectangle_colour_cost(render(x, 3))}};
+  return per_edge_part_costs<rectangle_colour_cost>{
+      {rectangle_colour_cost(a), rectangle_colour_cost(a), rectangle_colour_cost(render(x, 2)),
+       rectangle_colour_cost(render(x, 3))}};
 }
 
 // Eq. 4.10 with L = 2: changed against both n-1 and n-2.
@@ -52,7 +57,8 @@ image<std::uint8_t> motion(const image<float>& n, const image<float>& n1, const 
   image<std::uint8_t> m(H, W);
   for (index_t y = 0; y < H; ++y)
     for (index_t x = 0; x < W; ++x)
-      m(y, x) = (std::abs(n(y, x) - n1(y, x)) > 0.1f && std::abs(n(y, x) - n2(y, x)) > 0.1f) ? 1 : 0;
+      m(y, x) =
+          (std::abs(n(y, x) - n1(y, x)) > 0.1f && std::abs(n(y, x) - n2(y, x)) > 0.1f) ? 1 : 0;
   return m;
 }
 
@@ -85,7 +91,8 @@ TEST_CASE("sequence mode: smooth motion gives the full search's top-1 with fewer
 TEST_CASE("sequence mode: a jump outside the windows is recovered by the motion mask only") {
   const auto model = chain_model();
   const tree_search_options so{5, 6.0};
-  const auto i0 = render(pose(0, 0, false)), i1 = render(pose(2, 1, false)), i2 = render(pose(4, 2, true));
+  const auto i0 = render(pose(0, 0, false)), i1 = render(pose(2, 1, false)),
+             i2 = render(pose(4, 2, true));
   const auto prev = search_tree(model, costs_for(pose(2, 1, false)), W, H, so);
   REQUIRE(prev.candidates[0].joints == pose(2, 1, false));
   const auto cost = costs_for(pose(4, 2, true));
@@ -112,7 +119,8 @@ TEST_CASE("sequence mode: bad input names the problem") {
   const same_part_cost cost{zero_part_cost{}};
   const std::vector<tree_candidate> prev{tree_candidate{pose(0, 0, false), 0.0}};
   CHECK_THROWS_NAMING(search_sequence_frame(model, cost, W, H, {}), "previous");
-  CHECK_THROWS_NAMING(search_sequence_frame(model, cost, W, H, {tree_candidate{{point2i(1, 1)}, 0.0}}), "previous");
+  CHECK_THROWS_NAMING(
+      search_sequence_frame(model, cost, W, H, {tree_candidate{{point2i(1, 1)}, 0.0}}), "previous");
   sequence_options o;
   o.window = 0;
   CHECK_THROWS_NAMING(search_sequence_frame(model, cost, W, H, prev, {}, o), "window");

@@ -1,7 +1,7 @@
 // Bottom-up top-M search (sec. 4.5) against exhaustive enumeration on tiny trees.
 #include <articulate/core/random.hpp>
-#include <articulate/search/tree_search.hpp>
 #include <articulate/search/detail/tree_search_tables.hpp>
+#include <articulate/search/tree_search.hpp>
 
 #include "test_support.hpp"
 
@@ -41,8 +41,8 @@ struct tiny_problem {
 // A random tree of `joints` joints with |R| in 4..9 offsets within +-reach, in a width x
 // height image, the root anywhere in `roots`.
 // chain: joint j's parent is j - 1 (deep trees: large tables under single partials).
-tiny_problem make_tree(std::uint64_t seed, index_t joints, index_t width, index_t height, rect roots, index_t reach,
-                       bool chain = false) {
+tiny_problem make_tree(std::uint64_t seed, index_t joints, index_t width, index_t height,
+                       rect roots, index_t reach, bool chain = false) {
   random_engine g(seed);
   std::vector<std::string> names;
   std::vector<index_t> parents;
@@ -51,8 +51,9 @@ tiny_problem make_tree(std::uint64_t seed, index_t joints, index_t width, index_
     name += std::to_string(j);
     names.push_back(name);
     parents.push_back(j == 0 ? no_parent
-                             : chain ? j - 1
-                                     : static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(j))));
+                      : chain
+                          ? j - 1
+                          : static_cast<index_t>(uniform_index(g, static_cast<std::uint64_t>(j))));
   }
   std::vector<limb> limbs(static_cast<std::size_t>(joints));
   for (index_t j = 1; j < joints; ++j) {
@@ -60,7 +61,8 @@ tiny_problem make_tree(std::uint64_t seed, index_t joints, index_t width, index_
     std::vector<point2i> offs;
     while (static_cast<index_t>(offs.size()) < r) {
       const auto side = static_cast<std::uint64_t>(2 * reach + 1);
-      point2i o(static_cast<index_t>(uniform_index(g, side)) - reach, static_cast<index_t>(uniform_index(g, side)) - reach);
+      point2i o(static_cast<index_t>(uniform_index(g, side)) - reach,
+                static_cast<index_t>(uniform_index(g, side)) - reach);
       if (std::find(offs.begin(), offs.end(), o) == offs.end()) offs.push_back(o);
     }
     limbs[static_cast<std::size_t>(j)] = limb{offs, 3.0f};
@@ -72,7 +74,9 @@ tiny_problem make_tree(std::uint64_t seed, index_t joints, index_t width, index_
   return t;
 }
 
-tiny_problem make_tiny(std::uint64_t seed, index_t joints) { return make_tree(seed, joints, 10, 9, rect{2, 2, 3, 3}, 4); }
+tiny_problem make_tiny(std::uint64_t seed, index_t joints) {
+  return make_tree(seed, joints, 10, 9, rect{2, 2, 3, 3}, 4);
+}
 
 // Every configuration reachable from the root set, with its Psi.
 void enumerate(const tiny_problem& t, const std::function<void(const std::vector<point2i>&)>& f) {
@@ -110,7 +114,8 @@ TEST_CASE("search_tree with M = 1 returns the exhaustive optimum of Psi") {
     REQUIRE(r.status == tree_search_status::ok);
     REQUIRE(r.candidates.size() == 1);
     CHECK(r.candidates[0].score == doctest::Approx(best).epsilon(1e-5));
-    CHECK(fitness(t.model, cost, r.candidates[0].joints, t.width, t.height) == doctest::Approx(best).epsilon(1e-5));
+    CHECK(fitness(t.model, cost, r.candidates[0].joints, t.width, t.height) ==
+          doctest::Approx(best).epsilon(1e-5));
     CHECK(r.psi_evals > 0);
   }
 }
@@ -153,7 +158,8 @@ TEST_CASE("search_tree: sigma = 0 and huge M returns the exhaustive ranking of t
   std::sort(all.begin(), all.end());
   const auto r = search_tree(t.model, cost, t.width, t.height, tree_search_options{8, 0.0});
   REQUIRE(r.candidates.size() == 8);
-  for (std::size_t k = 0; k < 8; ++k) CHECK(r.candidates[k].score == doctest::Approx(all[k]).epsilon(1e-5));
+  for (std::size_t k = 0; k < 8; ++k)
+    CHECK(r.candidates[k].score == doctest::Approx(all[k]).epsilon(1e-5));
 }
 
 TEST_CASE("search_tree: masks and empty root sets") {
@@ -175,8 +181,10 @@ TEST_CASE("search_tree: masks and empty root sets") {
 TEST_CASE("search_tree: bad input names the problem") {
   auto t = make_tiny(5, 4);
   const hashed_cost cost{5};
-  CHECK_THROWS_NAMING(search_tree(t.model, cost, t.width, t.height, tree_search_options{0, 40.0}), "m");
-  CHECK_THROWS_NAMING(search_tree(t.model, cost, t.width, t.height, tree_search_options{5, -1.0}), "sigma");
+  CHECK_THROWS_NAMING(search_tree(t.model, cost, t.width, t.height, tree_search_options{0, 40.0}),
+                      "m");
+  CHECK_THROWS_NAMING(search_tree(t.model, cost, t.width, t.height, tree_search_options{5, -1.0}),
+                      "sigma");
   CHECK_THROWS_NAMING(search_tree(t.model, cost, 0, t.height), "width");
   auto empty_r = t.model;
   empty_r.limbs[1].offsets.clear();
@@ -219,8 +227,10 @@ TEST_CASE("joint_tree: validation names the problem") {
   CHECK(t.find("c") == 3);
   // Children before parents in post order.
   std::vector<index_t> at(4);
-  for (std::size_t k = 0; k < 4; ++k) at[static_cast<std::size_t>(t.post_order()[k])] = static_cast<index_t>(k);
-  for (index_t j = 1; j < 4; ++j) CHECK(at[static_cast<std::size_t>(j)] < at[static_cast<std::size_t>(t.parent(j))]);
+  for (std::size_t k = 0; k < 4; ++k)
+    at[static_cast<std::size_t>(t.post_order()[k])] = static_cast<index_t>(k);
+  for (index_t j = 1; j < 4; ++j)
+    CHECK(at[static_cast<std::size_t>(j)] < at[static_cast<std::size_t>(t.parent(j))]);
 }
 
 TEST_CASE("location sets: grids and root sets") {
@@ -270,8 +280,8 @@ struct partial {
   std::vector<point2i> pos;
 };
 
-std::vector<tree_candidate> plain_search(const tiny_problem& t, const hashed_cost& cost, std::size_t m,
-                                         double sigma) {
+std::vector<tree_candidate> plain_search(const tiny_problem& t, const hashed_cost& cost,
+                                         std::size_t m, double sigma) {
   const auto& tree = t.model.tree;
   const auto n = static_cast<std::size_t>(tree.size());
   const std::int64_t too_close = search::detail::sigma_threshold(sigma);
@@ -285,7 +295,8 @@ std::vector<tree_candidate> plain_search(const tiny_problem& t, const hashed_cos
     }
     return d2 < too_close;
   };
-  std::function<const std::vector<partial>&(index_t, const point2i&)> list = [&](index_t j, const point2i& q) -> const std::vector<partial>& {
+  std::function<const std::vector<partial>&(index_t, const point2i&)> list =
+      [&](index_t j, const point2i& q) -> const std::vector<partial>& {
     const auto key = std::make_pair(j, std::make_pair(q.x(), q.y()));
     if (auto it = memo.find(key); it != memo.end()) return it->second;
     std::vector<partial> cur{partial{0.0f, std::vector<point2i>(n, q)}};
@@ -305,7 +316,8 @@ std::vector<tree_candidate> plain_search(const tiny_problem& t, const hashed_cos
         if (!(pc < std::numeric_limits<float>::infinity())) continue;
         const auto& child = list(c, qc);
         for (std::size_t r = 0; r < child.size(); ++r)
-          for (std::size_t a = 0; a < cur.size(); ++a) all.push_back({cur[a].score + (pc + child[r].score), l, r, a});
+          for (std::size_t a = 0; a < cur.size(); ++a)
+            all.push_back({cur[a].score + (pc + child[r].score), l, r, a});
       }
       std::vector<index_t> sub;
       std::function<void(index_t)> collect = [&](index_t u) {
@@ -326,7 +338,8 @@ std::vector<tree_candidate> plain_search(const tiny_problem& t, const hashed_cos
         // Positions: the partial's, with the child's sub-tree from the child's entry.
         partial px{x.score, cur[x.a].pos};
         const auto& child = list(c, q + offs[x.l]);
-        for (index_t u : sub) px.pos[static_cast<std::size_t>(u)] = child[x.r].pos[static_cast<std::size_t>(u)];
+        for (index_t u : sub)
+          px.pos[static_cast<std::size_t>(u)] = child[x.r].pos[static_cast<std::size_t>(u)];
         bool near = false;
         for (const auto& k : next) near = near || diff_small(px, k, fused);
         if (!near) next.push_back(px);
@@ -339,7 +352,8 @@ std::vector<tree_candidate> plain_search(const tiny_problem& t, const hashed_cos
   std::vector<partial> roots;
   for (const auto& q : root_pixels(t.model.root, t.width, t.height))
     for (const auto& x : list(tree.root(), q)) roots.push_back(x);
-  std::stable_sort(roots.begin(), roots.end(), [](const partial& a, const partial& b) { return a.score < b.score; });
+  std::stable_sort(roots.begin(), roots.end(),
+                   [](const partial& a, const partial& b) { return a.score < b.score; });
   std::vector<index_t> every(n);
   for (std::size_t u = 0; u < n; ++u) every[u] = static_cast<index_t>(u);
   std::vector<tree_candidate> out;
@@ -359,9 +373,11 @@ std::vector<tree_candidate> plain_search(const tiny_problem& t, const hashed_cos
 
 // search_tree against plain_search on one problem: the same candidates, bit for bit.
 // Returns how many candidates were compared.
-static std::size_t check_against_plain(const tiny_problem& t, const hashed_cost& cost, std::size_t m, double sigma) {
+static std::size_t check_against_plain(const tiny_problem& t, const hashed_cost& cost,
+                                       std::size_t m, double sigma) {
   const auto expect = plain_search(t, cost, m, sigma);
-  const auto got = search_tree(t.model, cost, t.width, t.height, tree_search_options{static_cast<index_t>(m), sigma});
+  const auto got = search_tree(t.model, cost, t.width, t.height,
+                               tree_search_options{static_cast<index_t>(m), sigma});
   REQUIRE(got.candidates.size() == expect.size());
   for (std::size_t k = 0; k < expect.size(); ++k) {
     CHECK(got.candidates[k].score == expect[k].score);
@@ -370,7 +386,8 @@ static std::size_t check_against_plain(const tiny_problem& t, const hashed_cost&
   return expect.size();
 }
 
-TEST_CASE("search_tree equals a plain transcription of sec. 4.5 bit for bit (every fusion path, ties)") {
+TEST_CASE(
+    "search_tree equals a plain transcription of sec. 4.5 bit for bit (every fusion path, ties)") {
   // Trees of 3-7 joints (leaf and non-leaf children, one or several partials per fusion),
   // costs with 1000 or (every other seed) 4 distinct values (many ties), several M and sigma.
   int compared = 0;
@@ -387,9 +404,11 @@ TEST_CASE("search_tree equals a plain transcription of sec. 4.5 bit for bit (eve
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     const bool chain = seed > 6;
     const auto t = chain ? make_tree(200 + seed, 6, 44, 40, rect{22, 20, 1, 1}, 6, true)
-                         : make_tree(200 + seed, 4 + static_cast<index_t>(seed % 3), 44, 40, rect{14, 12, 14, 14}, 6);
+                         : make_tree(200 + seed, 4 + static_cast<index_t>(seed % 3), 44, 40,
+                                     rect{14, 12, 14, 14}, 6);
     const hashed_cost cost{seed, seed % 2 == 0 ? 6u : 1000u};
-    const double sigma = chain ? std::array{6.0, 12.0}[seed % 2] : std::array{2.0, 5.0, 9.0}[seed % 3];
+    const double sigma =
+        chain ? std::array{6.0, 12.0}[seed % 2] : std::array{2.0, 5.0, 9.0}[seed % 3];
     check_against_plain(t, cost, 10, sigma);
   }
   // Sigma about the tables' extent: a fusion stops as soon as a kept candidate is closer
@@ -397,9 +416,11 @@ TEST_CASE("search_tree equals a plain transcription of sec. 4.5 bit for bit (eve
   // sequence windows smaller than sigma; the result must not change.
   std::size_t returned = 0, several = 0;  // so the comparison is not of empty or single lists only
   for (std::uint64_t seed = 1; seed <= 24; ++seed) {
-    const auto t = make_tree(300 + seed, 3 + static_cast<index_t>(seed % 4), 24, 24, rect{10, 10, 4, 4}, 3);
+    const auto t =
+        make_tree(300 + seed, 3 + static_cast<index_t>(seed % 4), 24, 24, rect{10, 10, 4, 4}, 3);
     const hashed_cost cost{seed, seed % 2 == 0 ? 6u : 1000u};
-    const std::size_t k = check_against_plain(t, cost, 6 + seed % 5, std::array{3.0, 4.0, 5.0, 6.0, 8.0, 10.0}[seed % 6]);
+    const std::size_t k = check_against_plain(t, cost, 6 + seed % 5,
+                                              std::array{3.0, 4.0, 5.0, 6.0, 8.0, 10.0}[seed % 6]);
     returned += k;
     several += k > 1 ? 1 : 0;
   }
@@ -425,7 +446,9 @@ TEST_CASE("search_tree: a fusion goes on while a candidate exactly sigma away ca
   }
 }
 
-TEST_CASE("search_tree: a leaf with more offsets than offset_wprune serves takes the merge path, same result") {
+TEST_CASE(
+    "search_tree: a leaf with more offsets than offset_wprune serves takes the merge path, same "
+    "result") {
   // Root -> a -> leaf b, b on a 35 x 35 grid (1225 offsets > wprune_max_offsets).
   std::vector<point2i> big;
   for (index_t y = -17; y <= 17; ++y)
@@ -435,7 +458,8 @@ TEST_CASE("search_tree: a leaf with more offsets than offset_wprune serves takes
   limbs[1] = limb{{point2i(-2, 0), point2i(2, 0), point2i(0, 2), point2i(0, -2)}, 3.0f};
   limbs[2] = limb{big, 3.0f};
   tiny_problem t;
-  t.model = make_tree_model(joint_tree({"r", "a", "b"}, {no_parent, 0, 1}), limbs, root_locations::in_rectangle(rect{18, 18, 4, 4}));
+  t.model = make_tree_model(joint_tree({"r", "a", "b"}, {no_parent, 0, 1}), limbs,
+                            root_locations::in_rectangle(rect{18, 18, 4, 4}));
   t.width = 40;
   t.height = 40;
   for (const double sigma : {3.0, 9.0}) {

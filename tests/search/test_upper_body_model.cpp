@@ -1,6 +1,6 @@
 // The reference model of Fig. 4.3 / sec. 4.6.
-#include <articulate/search/upper_body_model.hpp>
 #include <articulate/search/tree_search.hpp>
+#include <articulate/search/upper_body_model.hpp>
 
 #include "test_support.hpp"
 
@@ -17,8 +17,10 @@ TEST_CASE("upper-body model: tree of Fig. 4.3 and the grids of sec. 4.6") {
   CHECK(m.tree.root() == 0);
   const auto idx = [](joint j) { return static_cast<std::size_t>(upper_body_index(j)); };
   CHECK(m.tree.name(static_cast<index_t>(idx(joint::hand_l))) == "hand_l");
-  CHECK(m.tree.parent(static_cast<index_t>(idx(joint::hand_l))) == upper_body_index(joint::elbow_l));
-  CHECK(m.tree.parent(static_cast<index_t>(idx(joint::elbow_r))) == upper_body_index(joint::shoulder_r));
+  CHECK(m.tree.parent(static_cast<index_t>(idx(joint::hand_l))) ==
+        upper_body_index(joint::elbow_l));
+  CHECK(m.tree.parent(static_cast<index_t>(idx(joint::elbow_r))) ==
+        upper_body_index(joint::shoulder_r));
   CHECK(m.tree.children(upper_body_index(joint::lower_neck)).size() == 3);
   CHECK(m.limbs[idx(joint::elbow_l)].offsets.size() == 6 * 20);
   CHECK(m.limbs[idx(joint::hand_r)].offsets.size() == 6 * 32);
@@ -48,9 +50,11 @@ TEST_CASE("upper-body model: a half-scale search returns M distinct candidates")
   o.hand_angles = 8;
   o.elbow_angles = 5;
   const auto m = make_upper_body_model(root_locations::at(point2i(40, 12)), o);
-  const auto r = search_tree(m, same_part_cost{zero_part_cost{}}, 80, 60, tree_search_options{4, 10.0});
+  const auto r =
+      search_tree(m, same_part_cost{zero_part_cost{}}, 80, 60, tree_search_options{4, 10.0});
   REQUIRE(r.status == tree_search_status::ok);
   CHECK(r.candidates.size() == 4);
   for (std::size_t a = 0; a < r.candidates.size(); ++a)
-    for (std::size_t b = 0; b < a; ++b) CHECK(max_joint_distance(r.candidates[a].joints, r.candidates[b].joints) >= 10.0);
+    for (std::size_t b = 0; b < a; ++b)
+      CHECK(max_joint_distance(r.candidates[a].joints, r.candidates[b].joints) >= 10.0);
 }

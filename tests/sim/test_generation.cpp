@@ -59,8 +59,9 @@ TEST_CASE("ground truth joints project onto the body's silhouette") {
       for (const double t : {0.0, 0.37, 0.81, 1.3, 2.2}) {
         const scene f = g.scene_at(t);
         const auto uvz = project_joints(cam, g.joints_at(t));
-        for (const joint j : {joint::hand_l, joint::hand_r, joint::elbow_l, joint::elbow_r, joint::shoulder_l,
-                              joint::shoulder_r, joint::lower_neck, joint::pelvis}) {
+        for (const joint j :
+             {joint::hand_l, joint::hand_r, joint::elbow_l, joint::elbow_r, joint::shoulder_l,
+              joint::shoulder_r, joint::lower_neck, joint::pelvis}) {
           INFO("subject ", who, " motion ", short_name(kind), " t ", t, " joint ", name_of(j));
           if (!cam.in_image(uvz[index_of(j)].head<2>())) continue;  // out of view (walking, waving)
           CHECK(is_body(seen_at(cam, f, uvz[index_of(j)]).part));
@@ -68,9 +69,11 @@ TEST_CASE("ground truth joints project onto the body's silhouette") {
         }
         // The top of the head is on the head's outline: a point a tenth of the way down
         // to the neck is inside it.
-        const Eigen::Vector3d head = 0.85 * uvz[index_of(joint::top_head)] + 0.15 * uvz[index_of(joint::lower_neck)];
+        const Eigen::Vector3d head =
+            0.85 * uvz[index_of(joint::top_head)] + 0.15 * uvz[index_of(joint::lower_neck)];
         if (cam.in_image(head.head<2>())) CHECK(seen_at(cam, f, head).part == body_part::head);
-        // z is the joint's camera depth and it is near the rendered surface (within a limb's depth).
+        // z is the joint's camera depth and it is near the rendered surface (within a limb's
+        // depth).
         const auto hand = uvz[index_of(joint::hand_r)];
         if (!cam.in_image(hand.head<2>())) continue;
         CHECK(std::abs(seen_at(cam, f, hand).t - hand.z()) < 0.25);
@@ -118,7 +121,8 @@ TEST_CASE("motion speeds are within the stated realistic ranges") {
           for (std::size_t k = 0; k < joint_count; ++k) CHECK((now[k] - previous[k]).norm() < 0.05);
           previous = now;
         }
-        INFO(short_name(kind), pace == motion_pace::slow ? " slow" : " fast", " peak hand speed ", peak);
+        INFO(short_name(kind), pace == motion_pace::slow ? " slow" : " fast", " peak hand speed ",
+             peak);
         if (pace == motion_pace::slow) {
           CHECK(peak >= hand_speed_slow_min);
           CHECK(peak <= hand_speed_slow_max);
@@ -138,7 +142,8 @@ TEST_CASE("walking: joints move continuously and hands stay below the fast limit
       double peak = 0;
       for (double t = dt; t < 4.0; t += dt) {  // through the stop at the end of the path
         const joint_positions now = g.joints_at(t);
-        for (std::size_t k = 0; k < joint_count; ++k) peak = std::max(peak, (now[k] - previous[k]).norm() / dt);
+        for (std::size_t k = 0; k < joint_count; ++k)
+          peak = std::max(peak, (now[k] - previous[k]).norm() / dt);
         previous = now;
       }
       CHECK(peak < hand_speed_fast_max);
@@ -168,10 +173,12 @@ TEST_CASE("limb lengths of the posed skeleton are the subject's") {
     const joint_positions j = g.joints_at(t);
     CHECK((j[index_of(joint::shoulder_l)] - j[index_of(joint::shoulder_r)]).norm() ==
           doctest::Approx(s.shoulder_width));
-    CHECK((j[index_of(joint::elbow_r)] - j[index_of(joint::shoulder_r)]).norm() == doctest::Approx(s.upper_arm_length));
+    CHECK((j[index_of(joint::elbow_r)] - j[index_of(joint::shoulder_r)]).norm() ==
+          doctest::Approx(s.upper_arm_length));
     CHECK((j[index_of(joint::hand_l)] - j[index_of(joint::elbow_l)]).norm() ==
           doctest::Approx(s.forearm_length + 0.5 * s.hand_length));
-    CHECK((j[index_of(joint::lower_neck)] - j[index_of(joint::pelvis)]).norm() == doctest::Approx(s.torso_length));
+    CHECK((j[index_of(joint::lower_neck)] - j[index_of(joint::pelvis)]).norm() ==
+          doctest::Approx(s.torso_length));
   }
 }
 

@@ -51,9 +51,11 @@ TEST_CASE("model.txt: bad files are rejected naming the problem") {
   rejects(text + "wingspan 2\n", "unknown key 'wingspan'");
   rejects(text + "torso_length 0.4\n", "repeated");
   rejects("subject A\ntorso_length 0.5\n", "missing key");
-  const std::string nan_text = std::string(text).replace(text.find("torso_length 0.5"), 16, "torso_length abc");
+  const std::string nan_text =
+      std::string(text).replace(text.find("torso_length 0.5"), 16, "torso_length abc");
   rejects(nan_text, "not a number");
-  const std::string negative = std::string(text).replace(text.find("torso_length 0.5"), 16, "torso_length -1");
+  const std::string negative =
+      std::string(text).replace(text.find("torso_length 0.5"), 16, "torso_length -1");
   rejects(negative, "torso_length");
   std::filesystem::remove(good);
   CHECK_THROWS_AS((void)io::read_model_txt(scratch("does_not_exist.txt")), std::runtime_error);

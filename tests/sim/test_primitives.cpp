@@ -14,8 +14,10 @@ namespace {
 
 // Oracle: first parameter where inside(p) becomes true, by marching in small steps and
 // bisecting; +inf when never inside up to t_max.
-double march(const ray& r, const std::function<bool(const Eigen::Vector3d&)>& inside, double t_max = 3.6) {
-  const double step = 5e-3;  // solids here are > 5 cm thick; grazes thinner than this are not compared
+double march(const ray& r, const std::function<bool(const Eigen::Vector3d&)>& inside,
+             double t_max = 3.6) {
+  const double step =
+      5e-3;  // solids here are > 5 cm thick; grazes thinner than this are not compared
   if (inside(r.origin)) return 0;
   for (double t = step; t < t_max; t += step) {
     if (inside(r.at(t))) {
@@ -33,7 +35,9 @@ double march(const ray& r, const std::function<bool(const Eigen::Vector3d&)>& in
 // Inside the hull of two balls: some point of the axis is near enough, i.e. the convex
 // function g(s) = |p - c(s)| - r(s) has a minimum <= 0 on [0, 1] (ternary search).
 bool inside_round_cone(const round_cone& c, const Eigen::Vector3d& p) {
-  auto g = [&](double s) { return (p - (c.a + s * (c.b - c.a))).norm() - (c.radius_a + s * (c.radius_b - c.radius_a)); };
+  auto g = [&](double s) {
+    return (p - (c.a + s * (c.b - c.a))).norm() - (c.radius_a + s * (c.radius_b - c.radius_a));
+  };
   double lo = 0, hi = 1;
   for (int k = 0; k < 40; ++k) {
     const double m1 = lo + (hi - lo) / 3, m2 = hi - (hi - lo) / 3;
@@ -62,14 +66,17 @@ TEST_CASE("sphere: depth and silhouette of a rendered ball match the analytic an
   scene s = empty_scene(5);
   const Eigen::Vector3d centre(0.1, -0.05, 2.0);
   const double radius = 0.3;
-  s.body.ellipsoids.push_back({{centre, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(radius)},
-                               material::skin, body_part::head});
+  s.body.ellipsoids.push_back(
+      {{centre, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(radius)},
+       material::skin,
+       body_part::head});
   s.body.bound = sphere{centre, radius + 0.01};
   const ideal_frame f = render_ideal(cam, s);
   int inside = 0;
   for (index_t y = 0; y < cam.height; ++y)
     for (index_t x = 0; x < cam.width; ++x) {
-      const Eigen::Vector3d d((static_cast<double>(x) - cam.cx) / cam.fx, (static_cast<double>(y) - cam.cy) / cam.fy, 1);
+      const Eigen::Vector3d d((static_cast<double>(x) - cam.cx) / cam.fx,
+                              (static_cast<double>(y) - cam.cy) / cam.fy, 1);
       // Analytic: the ray hits the ball iff its distance to the centre is below the radius.
       const double dist = d.normalized().cross(centre).norm();
       if (std::abs(dist - radius) < 1e-6) continue;  // grazing
@@ -78,7 +85,8 @@ TEST_CASE("sphere: depth and silhouette of a rendered ball match the analytic an
       if (hits) {
         ++inside;
         // Near intersection of |t d - c| = r, solved by hand.
-        const double a = d.squaredNorm(), b = d.dot(centre), c = centre.squaredNorm() - radius * radius;
+        const double a = d.squaredNorm(), b = d.dot(centre),
+                     c = centre.squaredNorm() - radius * radius;
         const double t = (b - std::sqrt(b * b - a * c)) / a;
         CHECK(f.depth(y, x) == doctest::Approx(t).epsilon(1e-6));
       } else {
@@ -94,14 +102,17 @@ TEST_CASE("round cone: interval matches a marching oracle, capsules included") {
   for (int trial = 0; trial < 40; ++trial) {
     round_cone c;
     c.a = Eigen::Vector3d(uniform(e, -0.2, 0.2), uniform(e, -0.2, 0.2), uniform(e, 1.5, 2.5));
-    c.b = c.a + Eigen::Vector3d(uniform(e, -0.4, 0.4), uniform(e, -0.4, 0.4), uniform(e, -0.4, 0.4));
+    c.b =
+        c.a + Eigen::Vector3d(uniform(e, -0.4, 0.4), uniform(e, -0.4, 0.4), uniform(e, -0.4, 0.4));
     c.radius_a = uniform(e, 0.03, 0.12);
     c.radius_b = trial % 3 == 0 ? c.radius_a : uniform(e, 0.03, 0.12);  // every third a capsule
     // Aim near the middle of the axis so that about half the rays hit.
-    const Eigen::Vector3d aim = 0.5 * (c.a + c.b) + Eigen::Vector3d(uniform(e, -0.1, 0.1), uniform(e, -0.1, 0.1), 0);
+    const Eigen::Vector3d aim =
+        0.5 * (c.a + c.b) + Eigen::Vector3d(uniform(e, -0.1, 0.1), uniform(e, -0.1, 0.1), 0);
     const ray r{Eigen::Vector3d::Zero(), aim / aim.z()};
     const ray_interval i = c.intersect(r);
-    const double oracle = march(r, [&](const Eigen::Vector3d& p) { return inside_round_cone(c, p); });
+    const double oracle =
+        march(r, [&](const Eigen::Vector3d& p) { return inside_round_cone(c, p); });
     if (std::isinf(oracle)) {
       CHECK_FALSE((i.hit() && i.t_out - i.t_in > 2 * 5e-3));  // at most a graze
       continue;
@@ -132,11 +143,14 @@ TEST_CASE("ellipsoid and box: intervals match marching oracles") {
   random_engine e(7);
   for (int trial = 0; trial < 30; ++trial) {
     const Eigen::Matrix3d rot =
-        Eigen::AngleAxisd(uniform(e, 0, 3), Eigen::Vector3d(uniform(e, -1, 1), uniform(e, -1, 1), 1).normalized())
+        Eigen::AngleAxisd(uniform(e, 0, 3),
+                          Eigen::Vector3d(uniform(e, -1, 1), uniform(e, -1, 1), 1).normalized())
             .toRotationMatrix();
-    const Eigen::Vector3d centre(uniform(e, -0.1, 0.1), uniform(e, -0.1, 0.1), uniform(e, 1.5, 2.5));
+    const Eigen::Vector3d centre(uniform(e, -0.1, 0.1), uniform(e, -0.1, 0.1),
+                                 uniform(e, 1.5, 2.5));
     const Eigen::Vector3d size(uniform(e, 0.05, 0.3), uniform(e, 0.05, 0.3), uniform(e, 0.05, 0.3));
-    const Eigen::Vector3d aim = centre + Eigen::Vector3d(uniform(e, -0.2, 0.2), uniform(e, -0.2, 0.2), 0);
+    const Eigen::Vector3d aim =
+        centre + Eigen::Vector3d(uniform(e, -0.2, 0.2), uniform(e, -0.2, 0.2), 0);
     const ray r{Eigen::Vector3d::Zero(), aim / aim.z()};
     const ellipsoid el{centre, rot, size};
     const double oe = march(r, [&](const Eigen::Vector3d& p) {

@@ -54,8 +54,10 @@ TEST_CASE("retarget: a recording's proportions are replaced by the subject's") {
   r.elbow = {Eigen::Vector3d(0.35, -0.2, 2.5), Eigen::Vector3d(-0.35, -0.2, 2.5)};
   r.hand = {Eigen::Vector3d(0.55, -0.2, 2.5), Eigen::Vector3d(-0.55, -0.2, 2.5)};
   const joint_positions j = pose_skeleton(s, pose_from_skeleton(r)).joints;
-  CHECK((j[index_of(joint::elbow_l)] - j[index_of(joint::shoulder_l)]).norm() == doctest::Approx(s.upper_arm_length));
-  CHECK(j[index_of(joint::hand_l)].x() > j[index_of(joint::elbow_l)].x());  // still straight out, left on +x
+  CHECK((j[index_of(joint::elbow_l)] - j[index_of(joint::shoulder_l)]).norm() ==
+        doctest::Approx(s.upper_arm_length));
+  CHECK(j[index_of(joint::hand_l)].x() >
+        j[index_of(joint::elbow_l)].x());  // still straight out, left on +x
   CHECK(j[index_of(joint::hand_r)].x() < j[index_of(joint::elbow_r)].x());
   CHECK(std::abs(j[index_of(joint::hand_l)].y() - j[index_of(joint::shoulder_l)].y()) < 1e-9);
   // Kinect skeleton space: the sensor's left is -x in the camera frame, up is -y.

@@ -33,7 +33,8 @@ scene wall_scene(double wall, int posters = 0) {
 // A box (a "torso") in front of the wall.
 scene box_scene(double wall, double box_z, double box_x = 0) {
   scene s = wall_scene(wall);
-  oriented_box b{Eigen::Vector3d(box_x, 0, box_z), Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.2, 0.3, 0.1)};
+  oriented_box b{Eigen::Vector3d(box_x, 0, box_z), Eigen::Matrix3d::Identity(),
+                 Eigen::Vector3d(0.2, 0.3, 0.1)};
   s.space.furniture.push_back({b, material::furniture, body_part::none});
   return s;
 }
@@ -87,7 +88,8 @@ TEST_CASE("tof: noise falls with amplitude (reflectivity) at equal distance") {
   o.subpixels = 1;
   o.subframes = 1;
   o.dropout_rate = 0;
-  CHECK(o.range_sigma(o.relative_amplitude(0.2, 2, 1)) > o.range_sigma(o.relative_amplitude(0.8, 2, 1)));
+  CHECK(o.range_sigma(o.relative_amplitude(0.2, 2, 1)) >
+        o.range_sigma(o.relative_amplitude(0.8, 2, 1)));
   CHECK(o.range_sigma(o.relative_amplitude(0.8, 2, 1)) == doctest::Approx(0.008));
   CHECK(o.range_sigma(o.relative_amplitude(0.8, 4, 1)) == doctest::Approx(0.016));
 }
@@ -147,7 +149,8 @@ TEST_CASE("tof: motion blur mixes the sub-frame scenes") {
   o.subframes = 3;
   o.dropout_rate = 0;
   o.noise_at_reference = 0;
-  const std::vector<scene> moving{box_scene(3.0, 1.5, -0.1), box_scene(3.0, 1.5, 0.0), box_scene(3.0, 1.5, 0.1)};
+  const std::vector<scene> moving{box_scene(3.0, 1.5, -0.1), box_scene(3.0, 1.5, 0.0),
+                                  box_scene(3.0, 1.5, 0.1)};
   const std::vector<scene> still{box_scene(3.0, 1.5), box_scene(3.0, 1.5), box_scene(3.0, 1.5)};
   random_engine e(1), e2(1);
   const tof_frame blurred = render_tof(o, moving, e);
@@ -201,7 +204,8 @@ TEST_CASE("kinect: noise level, random holes and working range") {
   const stats s = summarise(v);
   // Disparity sigma 0.07 px at d = 21.75 px: depth sigma z^2/(fb) 0.07 = 6.4 mm; the
   // quantisation (step 11.5 mm) adds step^2/12 of variance.
-  const double sigma = std::sqrt(std::pow(4.0 / 43.5 * 0.07, 2) + std::pow(4.0 * 0.125 / 43.5, 2) / 12);
+  const double sigma =
+      std::sqrt(std::pow(4.0 / 43.5 * 0.07, 2) + std::pow(4.0 * 0.125 / 43.5, 2) / 12);
   CHECK(s.sd == doctest::Approx(sigma).epsilon(0.2));
   CHECK(std::abs(s.mean - 2.0) < 0.003);
   const double holes = 1.0 - static_cast<double>(v.size()) / 6400.0;  // binomial sd 0.0017
@@ -233,7 +237,8 @@ TEST_CASE("colour: skin, sleeves and illumination gain") {
   scene s = wall_scene(3.0);
   // A forearm capsule across the view and a hand ellipsoid.
   s.body.cones.push_back({{Eigen::Vector3d(-0.3, 0, 2), Eigen::Vector3d(0.3, 0, 2), 0.05, 0.05},
-                          material::skin, body_part::forearm_l});
+                          material::skin,
+                          body_part::forearm_l});
   s.body.bound = sphere{Eigen::Vector3d(0, 0, 2), 0.5};
   colour_options o;
   o.width = 80;
@@ -278,15 +283,18 @@ TEST_CASE("stereo: disparity f b / z where textured, holes where plain or half-o
   CHECK((render_disparity(o, cam, wall_scene(3.0), appearance{}, illumination{}, e) == 0).all());
   // Textured posters match, a plain wall (value noise only, low gradients) does not.
   o.min_texture = stereo_options{}.min_texture;
-  const image<float> p = render_disparity(o, cam, wall_scene(3.0, 40), appearance{}, illumination{}, e);
-  const image<float> q = render_disparity(o, cam, wall_scene(3.0, 0), appearance{}, illumination{}, e);
+  const image<float> p =
+      render_disparity(o, cam, wall_scene(3.0, 40), appearance{}, illumination{}, e);
+  const image<float> q =
+      render_disparity(o, cam, wall_scene(3.0, 0), appearance{}, illumination{}, e);
   CHECK((p > 0).count() > 4 * (q > 0).count() + 100);
   CHECK((q > 0).count() < (q >= 0).count() / 10);  // a plain wall is mostly holes
   // Half-occlusion: with texture everywhere (threshold 0), holes left of a near box. Its
   // front face spans columns 39.5 +- 17 (f = 76.9 px); the right camera cannot see the
   // wall over f b (1/0.9 - 1/3) = 7.2 px left of it, and sees everything right of it.
   o.min_texture = 0;
-  const image<float> h = render_disparity(o, cam, box_scene(3.0, 1.0), appearance{}, illumination{}, e);
+  const image<float> h =
+      render_disparity(o, cam, box_scene(3.0, 1.0), appearance{}, illumination{}, e);
   int left = 0, right = 0;
   for (index_t x = 12; x < 23; ++x) left += h(30, x) == 0 ? 1 : 0;
   for (index_t x = 58; x < 80; ++x) right += h(30, x) == 0 ? 1 : 0;
@@ -323,9 +331,11 @@ TEST_CASE("sensors reject bad options naming the parameter") {
   CHECK_THROWS_NAMING(render_colour(colour_options{}, one[0], appearance{}, l, e), "light.gain");
   l = {};
   l.direction = Eigen::Vector3d::Zero();
-  CHECK_THROWS_NAMING(render_colour(colour_options{}, one[0], appearance{}, l, e), "light.direction");
+  CHECK_THROWS_NAMING(render_colour(colour_options{}, one[0], appearance{}, l, e),
+                      "light.direction");
   stereo_options s;
   s.window_radius = -1;
-  CHECK_THROWS_NAMING(render_disparity(s, colour_options{}, one[0], appearance{}, illumination{}, e),
-                      "window_radius");
+  CHECK_THROWS_NAMING(
+      render_disparity(s, colour_options{}, one[0], appearance{}, illumination{}, e),
+      "window_radius");
 }

@@ -179,11 +179,12 @@ static_assert(!stopping_rule<int, VectorXd>);
 TEST_CASE("APF with a user struct state") {
   auto objective = [](const arm11& x) {
     double f = 0.0;
-    for (std::size_t d = 0; d < 11; ++d) f += (x.q[d] - 0.1 * static_cast<double>(d)) * (x.q[d] - 0.1 * static_cast<double>(d));
+    for (std::size_t d = 0; d < 11; ++d)
+      f += (x.q[d] - 0.1 * static_cast<double>(d)) * (x.q[d] - 0.1 * static_cast<double>(d));
     return -f;
   };
-  annealed_particle_filter apf{.log_objective = objective, .perturb = arm11_noise{},
-                               .options = {25}};
+  annealed_particle_filter apf{
+      .log_objective = objective, .perturb = arm11_noise{}, .options = {25}};
   random_engine g(5);
   std::vector<arm11> init(200);
   const auto r = apf.run(init, g, thread_execution{2});
@@ -203,8 +204,9 @@ TEST_CASE("APF NaN objective counts as zero weight; all invalid gives a status")
   CHECK(r.best_state[0] <= 0.0);
   CHECK(std::isfinite(r.best_log_objective));
 
-  annealed_particle_filter none{.log_objective = [](const VectorXd&) { return std::numeric_limits<double>::quiet_NaN(); },
-                                .perturb = gaussian_perturbation{VectorXd::Constant(dims, 0.2)}};
+  annealed_particle_filter none{
+      .log_objective = [](const VectorXd&) { return std::numeric_limits<double>::quiet_NaN(); },
+      .perturb = gaussian_perturbation{VectorXd::Constant(dims, 0.2)}};
   const auto r2 = none.run(uniform_box(10, 1.0, g), g);
   CHECK(r2.status == apf_status::no_valid_weights);
   CHECK(r2.layers == 0);
@@ -255,5 +257,6 @@ TEST_CASE("restarts from predefined postures every 10 frames (sec. 6.3.3)") {
   CHECK_FALSE(is_restart_frame(21, {}));
   CHECK_THROWS_NAMING(initial_particles(0, prev, std::span<const VectorXd>{}, 8, g), "predefined");
   CHECK_THROWS_NAMING(initial_particles(0, prev, p, 0, g), "count");
-  CHECK_THROWS_NAMING(initial_particles(0, prev, p, 8, g, apf_restart_options{0}), "options.period");
+  CHECK_THROWS_NAMING(initial_particles(0, prev, p, 8, g, apf_restart_options{0}),
+                      "options.period");
 }

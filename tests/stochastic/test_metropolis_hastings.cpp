@@ -100,7 +100,8 @@ chi_square_outcome run_mixture_chain(bool correct_hastings, std::size_t iteratio
   for (int by = 0; by < bins; ++by)
     for (int bx = 0; bx < bins; ++bx) {
       const double w = (x1 - x0) / bins, h = (y1 - y0) / bins;
-      const double p = box_probability(x0 + bx * w, x0 + (bx + 1) * w, y0 + by * h, y0 + (by + 1) * h);
+      const double p =
+          box_probability(x0 + bx * w, x0 + (bx + 1) * w, y0 + by * h, y0 + (by + 1) * h);
       inside_p += p;
       const double expected = p * n;
       if (expected < 5.0) continue;  // too sparse for the chi-square approximation
@@ -184,9 +185,9 @@ TEST_CASE("a schedule restricts moves to their group; parameters outside never c
     ++seen;
     const auto* group = schedule.find_group(schedule.steps[info.step].group);
     for (Eigen::Index i = 0; i < 6; ++i) {
-      const bool inside = group == nullptr ||
-                          std::find(group->parameters.begin(), group->parameters.end(), i) !=
-                              group->parameters.end();
+      const bool inside =
+          group == nullptr || std::find(group->parameters.begin(), group->parameters.end(), i) !=
+                                  group->parameters.end();
       if (!inside && info.proposed[i] != previous[i]) ++violations;
       if (!inside && info.current[i] != previous[i]) ++violations;
     }
@@ -198,8 +199,10 @@ TEST_CASE("a schedule restricts moves to their group; parameters outside never c
   // except during the all-parameter step (parameter 5).
   std::size_t masks_seen = 0;
   auto target = [&](const VectorXd& x, const change_set& changed) {
-    if (!changed.is_everything()) ++masks_seen;
-    else ++mask_mismatch;
+    if (!changed.is_everything())
+      ++masks_seen;
+    else
+      ++mask_mismatch;
     return log_gauss6(x);
   };
   random_engine engine(7);
@@ -282,7 +285,8 @@ struct arm_pose {
   double elbow = 0.0;
 };
 struct arm_walk {
-  proposal<arm_pose> operator()(const arm_pose& x, const move_context& ctx, random_engine& g) const {
+  proposal<arm_pose> operator()(const arm_pose& x, const move_context& ctx,
+                                random_engine& g) const {
     proposal<arm_pose> p{x, 0.0, change_set::nothing()};
     const bool all = ctx.group == nullptr;
     for (const index_t i : all ? std::vector<index_t>{0, 1} : ctx.group->parameters) {
@@ -330,7 +334,8 @@ TEST_CASE("a NaN log-target rejects the proposal; all -inf gives a status") {
     if (std::isnan(i.proposed_log_target)) CHECK_FALSE(i.accepted);
   };
   random_engine engine(11);
-  const auto r = metropolis_hastings(start, target, moves, single_step_schedule(2000), engine, {}, watch);
+  const auto r =
+      metropolis_hastings(start, target, moves, single_step_schedule(2000), engine, {}, watch);
   CHECK(max_x <= 0.0);
   CHECK(r.best_state[0] <= 0.0);
   CHECK(std::isfinite(r.best_log_target));
@@ -367,9 +372,9 @@ TEST_CASE("MH bad input throws naming the parameter") {
   mh_schedule unknown{{}, {{"nope", 5}}};
   CHECK_THROWS_NAMING(metropolis_hastings(x, log_mixture, moves, unknown, engine),
                       "schedule.steps.group");
-  CHECK_THROWS_NAMING(metropolis_hastings(x, log_mixture, moves, single_step_schedule(5), engine,
-                                          mh_options{0.0}),
-                      "options.temperature");
+  CHECK_THROWS_NAMING(
+      metropolis_hastings(x, log_mixture, moves, single_step_schedule(5), engine, mh_options{0.0}),
+      "options.temperature");
   // Probabilities that do not sum to a positive number.
   proposal_mixture<VectorXd> zero;
   zero.add("walk", 0.0, gaussian_random_walk{VectorXd::Constant(1, 1.0)});
@@ -383,11 +388,12 @@ TEST_CASE("MH bad input throws naming the parameter") {
   // Negative and NaN probabilities are refused when added.
   proposal_mixture<VectorXd> bad;
   CHECK_THROWS_NAMING(bad.add("w", -1.0, gaussian_random_walk{}), "probability");
-  CHECK_THROWS_NAMING(bad.add("w", std::numeric_limits<double>::quiet_NaN(), gaussian_random_walk{}),
-                      "probability");
+  CHECK_THROWS_NAMING(
+      bad.add("w", std::numeric_limits<double>::quiet_NaN(), gaussian_random_walk{}),
+      "probability");
   CHECK(bad.empty());
   std::vector<VectorXd> none;
-  CHECK_THROWS_NAMING(metropolis_hastings_chains(std::span<const VectorXd>(none), log_mixture, moves,
-                                                 single_step_schedule(5), engine),
+  CHECK_THROWS_NAMING(metropolis_hastings_chains(std::span<const VectorXd>(none), log_mixture,
+                                                 moves, single_step_schedule(5), engine),
                       "initial");
 }

@@ -120,9 +120,14 @@ TEST_CASE("resamplers reject bad weights naming the parameter") {
   const std::vector<double> empty, zero{0.0, 0.0}, negative{1.0, -0.5},
       nan{1.0, std::numeric_limits<double>::quiet_NaN()};
   for (const auto* w : {&empty, &zero, &negative, &nan}) {
-    CHECK_THROWS_NAMING(multinomial_resampler{}(std::span<const double>(*w), std::span<std::size_t>(a), g), "weights");
-    CHECK_THROWS_NAMING(systematic_resampler{}(std::span<const double>(*w), std::span<std::size_t>(a), g), "weights");
-    CHECK_THROWS_NAMING(residual_resampler{}(std::span<const double>(*w), std::span<std::size_t>(a), g), "weights");
+    CHECK_THROWS_NAMING(
+        multinomial_resampler{}(std::span<const double>(*w), std::span<std::size_t>(a), g),
+        "weights");
+    CHECK_THROWS_NAMING(
+        systematic_resampler{}(std::span<const double>(*w), std::span<std::size_t>(a), g),
+        "weights");
+    CHECK_THROWS_NAMING(
+        residual_resampler{}(std::span<const double>(*w), std::span<std::size_t>(a), g), "weights");
   }
 }
 
@@ -170,7 +175,8 @@ TEST_CASE("the survival-rate schedule picks the beta of its definition") {
   std::vector<double> invalid(10, -std::numeric_limits<double>::infinity());
   invalid[0] = 0.0;
   CHECK(beta_for_survival_rate(invalid, 0.5) == 0.0);
-  CHECK(survival_rate(std::vector<double>(3, -std::numeric_limits<double>::infinity()), 1.0) == 0.0);
+  CHECK(survival_rate(std::vector<double>(3, -std::numeric_limits<double>::infinity()), 1.0) ==
+        0.0);
   CHECK_THROWS_NAMING(beta_for_survival_rate(log_psi, 0.0), "rate");
   CHECK_THROWS_NAMING(beta_for_survival_rate(log_psi, 1.0), "rate");
   CHECK_THROWS_NAMING(beta_for_survival_rate(std::vector<double>{}, 0.5), "log_objective");

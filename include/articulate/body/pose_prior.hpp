@@ -66,9 +66,9 @@ namespace articulate {
 /// Which class of Fig. 7.6 makes a pose impossible (none: the pose is possible).
 enum class impossible_pose : unsigned char {
   none,
-  head_below_neck,      ///< Fig. 7.6(a)
-  upper_arms_cross,     ///< Fig. 7.6(b)
-  elbow_points_up,      ///< Fig. 7.6(c)
+  head_below_neck,       ///< Fig. 7.6(a)
+  upper_arms_cross,      ///< Fig. 7.6(b)
+  elbow_points_up,       ///< Fig. 7.6(c)
   arm_folds_over_torso,  ///< Fig. 7.6(d)
   elbow_overflexed,      ///< (e) of the header comment: ours, not the thesis'
   shoulders_slid_down    ///< (f) of the header comment: ours
@@ -125,17 +125,19 @@ struct pose_prior_options {
     require(std::isfinite(min_crossing_elbow_angle) && min_crossing_elbow_angle >= 0 &&
                 min_crossing_elbow_angle <= std::numbers::pi,
             where, "min_crossing_elbow_angle", "must be in [0, pi]", min_crossing_elbow_angle);
-    require(std::isfinite(min_elbow_angle) && min_elbow_angle >= 0 && min_elbow_angle < std::numbers::pi / 2, where,
-            "min_elbow_angle", "must be in [0, pi/2)", min_elbow_angle);
-    require(max_shoulder_slide > 0, where, "max_shoulder_slide", "must be > 0 (infinity: off)", max_shoulder_slide);
+    require(std::isfinite(min_elbow_angle) && min_elbow_angle >= 0 &&
+                min_elbow_angle < std::numbers::pi / 2,
+            where, "min_elbow_angle", "must be in [0, pi/2)", min_elbow_angle);
+    require(max_shoulder_slide > 0, where, "max_shoulder_slide", "must be > 0 (infinity: off)",
+            max_shoulder_slide);
     require(std::isfinite(elbow_up_margin) && elbow_up_margin >= 0, where, "elbow_up_margin",
             "must be finite and >= 0", elbow_up_margin);
     require(std::isfinite(hanging_upper_arm_weight) && hanging_upper_arm_weight >= 0, where,
             "hanging_upper_arm_weight", "must be finite and >= 0", hanging_upper_arm_weight);
     require(std::isfinite(hanging_forearm_weight) && hanging_forearm_weight >= 0, where,
             "hanging_forearm_weight", "must be finite and >= 0", hanging_forearm_weight);
-    require(std::isfinite(shoulder_tilt_sigma) && shoulder_tilt_sigma >= 0, where, "shoulder_tilt_sigma",
-            "must be finite and >= 0", shoulder_tilt_sigma);
+    require(std::isfinite(shoulder_tilt_sigma) && shoulder_tilt_sigma >= 0, where,
+            "shoulder_tilt_sigma", "must be finite and >= 0", shoulder_tilt_sigma);
     require(crossings == crossing_view::body_front || crossings == crossing_view::image, where,
             "crossings", "must be crossing_view::body_front or crossing_view::image",
             static_cast<int>(crossings));
@@ -206,7 +208,8 @@ class pose_prior {
   /// `camera`. A joint behind the camera cannot be judged in the image: such a pose is
   /// classed with (a), since no real subject stands behind the sensor; so is a pose with
   /// a non-finite joint, which log_prior() thus rates -infinity, never NaN.
-  [[nodiscard]] impossible_pose classify(const upper_body_pose& pose, const pinhole_camera& camera) const {
+  [[nodiscard]] impossible_pose classify(const upper_body_pose& pose,
+                                         const pinhole_camera& camera) const {
     return classify(pose.joints(), camera);
   }
 
@@ -214,7 +217,8 @@ class pose_prior {
   /// terms, or -infinity for an impossible pose.
   [[nodiscard]] double log_prior(const upper_body_pose& pose, const pinhole_camera& camera) const {
     const joint_positions j = pose.joints();  // once for both: every MCMC proposal asks
-    if (classify(j, camera) != impossible_pose::none) return -std::numeric_limits<double>::infinity();
+    if (classify(j, camera) != impossible_pose::none)
+      return -std::numeric_limits<double>::infinity();
     return log_limb_term(pose, j) - hanging_term(j) - shoulder_tilt_term(j);
   }
 
@@ -255,8 +259,10 @@ class pose_prior {
       const double length = s.norm();
       return length > 0 ? 1.0 - s.dot(down) / length : 0.0;
     };
-    return wu * (off_hanging(joint::shoulder_l, joint::elbow_l) + off_hanging(joint::shoulder_r, joint::elbow_r)) +
-           wf * (off_hanging(joint::elbow_l, joint::hand_l) + off_hanging(joint::elbow_r, joint::hand_r));
+    return wu * (off_hanging(joint::shoulder_l, joint::elbow_l) +
+                 off_hanging(joint::shoulder_r, joint::elbow_r)) +
+           wf * (off_hanging(joint::elbow_l, joint::hand_l) +
+                 off_hanging(joint::elbow_r, joint::hand_r));
   }
 
   // tilt^2 / (2 sigma_t^2) of the joints j; a pose without a torso axis or shoulder line
@@ -273,7 +279,8 @@ class pose_prior {
   }
 
   // classify() of the pose whose joints are j; each joint projected once.
-  [[nodiscard]] impossible_pose classify(const joint_positions& j, const pinhole_camera& camera) const {
+  [[nodiscard]] impossible_pose classify(const joint_positions& j,
+                                         const pinhole_camera& camera) const {
     for (const auto& p : j)
       if (!(p.allFinite() && p.z() > 0)) return impossible_pose::head_below_neck;
     std::array<point2d, joint_count> projected;
@@ -290,8 +297,8 @@ class pose_prior {
     if (upper_body_pose::shoulder_drop_of(j) - shape_.shoulder_drop > options_.max_shoulder_slide)
       return impossible_pose::shoulders_slid_down;
     // (b)
-    if (detail::segments_cross(seen(joint::shoulder_l), seen(joint::elbow_l), seen(joint::shoulder_r),
-                               seen(joint::elbow_r)))
+    if (detail::segments_cross(seen(joint::shoulder_l), seen(joint::elbow_l),
+                               seen(joint::shoulder_r), seen(joint::elbow_r)))
       return impossible_pose::upper_arms_cross;
     const joint shoulders[2] = {joint::shoulder_l, joint::shoulder_r};
     const joint elbows[2] = {joint::elbow_l, joint::elbow_r};
@@ -301,11 +308,13 @@ class pose_prior {
       // (c) judged along the image-down axis of the camera frame, with a margin.
       if (elbow_y < at(shoulders[side]).y() - options_.elbow_up_margin &&
           elbow_y < at(hands[side]).y() - options_.elbow_up_margin &&
-          uv(elbows[side]).y() < uv(shoulders[side]).y() && uv(elbows[side]).y() < uv(hands[side]).y())
+          uv(elbows[side]).y() < uv(shoulders[side]).y() &&
+          uv(elbows[side]).y() < uv(hands[side]).y())
         return impossible_pose::elbow_points_up;
       // (d) the upper arm's projection crosses the torso axis (neck - pelvis) and the
       // elbow bends under the limit.
-      const double elbow_angle = detail::interior_angle(at(shoulders[side]), at(elbows[side]), at(hands[side]));
+      const double elbow_angle =
+          detail::interior_angle(at(shoulders[side]), at(elbows[side]), at(hands[side]));
       if (detail::segments_cross(seen(shoulders[side]), seen(elbows[side]), seen(joint::lower_neck),
                                  seen(joint::pelvis)) &&
           elbow_angle < options_.min_crossing_elbow_angle)
@@ -313,7 +322,8 @@ class pose_prior {
       // (e) in 3-D; a segment without length has no angle (atan2(0, 0) = 0) and passes.
       const bool has_segments = (at(elbows[side]) - at(shoulders[side])).squaredNorm() > 0 &&
                                 (at(hands[side]) - at(elbows[side])).squaredNorm() > 0;
-      if (has_segments && elbow_angle < options_.min_elbow_angle) return impossible_pose::elbow_overflexed;
+      if (has_segments && elbow_angle < options_.min_elbow_angle)
+        return impossible_pose::elbow_overflexed;
     }
     return impossible_pose::none;
   }
@@ -326,11 +336,13 @@ class pose_prior {
   [[nodiscard]] std::array<point2d, joint_count> crossing_projection(
       const joint_positions& j, const std::array<point2d, joint_count>& image) const {
     if (options_.crossings == crossing_view::image) return image;
-    const auto frame = frontal_axes_of(j[index_of(joint::lower_neck)], j[index_of(joint::pelvis)],
-                                       j[index_of(joint::shoulder_l)], j[index_of(joint::shoulder_r)]);
+    const auto frame =
+        frontal_axes_of(j[index_of(joint::lower_neck)], j[index_of(joint::pelvis)],
+                        j[index_of(joint::shoulder_l)], j[index_of(joint::shoulder_r)]);
     if (!frame) return image;
     std::array<point2d, joint_count> front;
-    for (std::size_t i = 0; i < joint_count; ++i) front[i] = point2d(j[i].dot(frame->across), j[i].dot(frame->down));
+    for (std::size_t i = 0; i < joint_count; ++i)
+      front[i] = point2d(j[i].dot(frame->across), j[i].dot(frame->down));
     return front;
   }
 
@@ -341,14 +353,17 @@ class pose_prior {
 /// What a tracker needs from a prior: log p_prior(X) for a pose seen through a camera,
 /// -infinity for an impossible pose.
 template <class P>
-concept pose_prior_policy = requires(const P& p, const upper_body_pose& pose, const pinhole_camera& camera) {
-  { p.log_prior(pose, camera) } -> std::convertible_to<double>;
-};
+concept pose_prior_policy =
+    requires(const P& p, const upper_body_pose& pose, const pinhole_camera& camera) {
+      { p.log_prior(pose, camera) } -> std::convertible_to<double>;
+    };
 
 /// The do-nothing prior: every pose is equally likely (for tests, or a likelihood-only
 /// search).
 struct flat_pose_prior {
-  [[nodiscard]] static double log_prior(const upper_body_pose&, const pinhole_camera&) noexcept { return 0.0; }
+  [[nodiscard]] static double log_prior(const upper_body_pose&, const pinhole_camera&) noexcept {
+    return 0.0;
+  }
 };
 
 static_assert(pose_prior_policy<pose_prior>);

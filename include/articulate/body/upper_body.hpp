@@ -96,8 +96,8 @@ struct body_shape {
     }};
     for (const auto& [name, value] : fields)
       require(std::isfinite(value) && value > 0, where, name, "must be finite and > 0", value);
-    require(std::isfinite(shoulder_drop) && shoulder_drop >= 0 && shoulder_drop < torso_length, where,
-            "shoulder_drop", "must be in [0, torso_length)", shoulder_drop);
+    require(std::isfinite(shoulder_drop) && shoulder_drop >= 0 && shoulder_drop < torso_length,
+            where, "shoulder_drop", "must be in [0, torso_length)", shoulder_drop);
   }
   friend bool operator==(const body_shape&, const body_shape&) = default;
 };
@@ -110,10 +110,10 @@ struct upper_body_pose {
   Eigen::Vector3d lower_neck{0, -0.3, 2.0};
   Eigen::Vector3d head_offset{0, -0.26, 0};   ///< top_head - lower_neck
   Eigen::Vector3d pelvis_offset{0, 0.55, 0};  ///< pelvis - lower_neck
-  double shoulder_separation = 0.36;           ///< w
-  double shoulder_theta = 0;                   ///< theta (radians)
-  double shoulder_phi = 0;                     ///< phi (radians)
-  double shoulder_drop = 0.05;                 ///< d, metres from the neck towards the pelvis
+  double shoulder_separation = 0.36;          ///< w
+  double shoulder_theta = 0;                  ///< theta (radians)
+  double shoulder_phi = 0;                    ///< phi (radians)
+  double shoulder_drop = 0.05;                ///< d, metres from the neck towards the pelvis
   Eigen::Vector3d elbow_l{0.22, -0.02, 2.0};
   Eigen::Vector3d hand_l{0.25, 0.25, 1.95};
   Eigen::Vector3d elbow_r{-0.22, -0.02, 2.0};
@@ -139,7 +139,8 @@ struct upper_body_pose {
   [[nodiscard]] Eigen::Vector3d shoulder_r() const { return shoulders().second; }
   /// (shoulder_l(), shoulder_r()), the line's trigonometry done once.
   [[nodiscard]] std::pair<Eigen::Vector3d, Eigen::Vector3d> shoulders() const {
-    const Eigen::Vector3d centre = shoulder_centre(), half = 0.5 * shoulder_separation * shoulder_direction();
+    const Eigen::Vector3d centre = shoulder_centre(),
+                          half = 0.5 * shoulder_separation * shoulder_direction();
     return {centre + half, centre - half};
   }
 
@@ -160,9 +161,11 @@ struct upper_body_pose {
   /// d of the joints `j`: the projection of the shoulders' midpoint on the neck -> pelvis
   /// line, measured from the lower neck (0 for a torso without length).
   [[nodiscard]] static double shoulder_drop_of(const joint_positions& j) {
-    const Eigen::Vector3d neck = j[index_of(joint::lower_neck)], axis = j[index_of(joint::pelvis)] - neck;
+    const Eigen::Vector3d neck = j[index_of(joint::lower_neck)],
+                          axis = j[index_of(joint::pelvis)] - neck;
     const double n = axis.norm();
-    const Eigen::Vector3d mid = 0.5 * (j[index_of(joint::shoulder_l)] + j[index_of(joint::shoulder_r)]);
+    const Eigen::Vector3d mid =
+        0.5 * (j[index_of(joint::shoulder_l)] + j[index_of(joint::shoulder_r)]);
     return n > 0 ? (mid - neck).dot(axis) / n : 0.0;
   }
 
@@ -201,9 +204,9 @@ struct upper_body_pose {
     }};
     for (const auto& [name, p] : points)
       if (!p->allFinite())  // build the message only on failure: this runs per proposal
-        throw_invalid_argument(where, name, "must be finite",
-                               std::to_string(p->x()) + "," + std::to_string(p->y()) + "," +
-                                   std::to_string(p->z()));
+        throw_invalid_argument(
+            where, name, "must be finite",
+            std::to_string(p->x()) + "," + std::to_string(p->y()) + "," + std::to_string(p->z()));
     require(std::isfinite(shoulder_separation) && shoulder_separation >= 0, where,
             "shoulder_separation", "must be finite and >= 0", shoulder_separation);
     require_finite(shoulder_theta, where, "shoulder_theta");
@@ -244,9 +247,12 @@ struct parameter_range {
 /// 11 phi, 12 d | [13,16) elbow_l, [16,19) hand_l | [19,22) elbow_r, [22,25) hand_r.
 [[nodiscard]] constexpr parameter_range range_of(body_group g) noexcept {
   switch (g) {
-    case body_group::head_torso_shoulders: return {0, 13};
-    case body_group::left_arm: return {13, 6};
-    case body_group::right_arm: return {19, 6};
+    case body_group::head_torso_shoulders:
+      return {0, 13};
+    case body_group::left_arm:
+      return {13, 6};
+    case body_group::right_arm:
+      return {19, 6};
   }
   return {};
 }
@@ -292,10 +298,9 @@ struct frontal_axes {
 
 /// frontal_axes of a torso and shoulders; none when the torso has no length or the
 /// shoulder line runs along it (no frontal plane).
-[[nodiscard]] inline std::optional<frontal_axes> frontal_axes_of(const Eigen::Vector3d& lower_neck,
-                                                                 const Eigen::Vector3d& pelvis,
-                                                                 const Eigen::Vector3d& shoulder_l,
-                                                                 const Eigen::Vector3d& shoulder_r) {
+[[nodiscard]] inline std::optional<frontal_axes> frontal_axes_of(
+    const Eigen::Vector3d& lower_neck, const Eigen::Vector3d& pelvis,
+    const Eigen::Vector3d& shoulder_l, const Eigen::Vector3d& shoulder_r) {
   const Eigen::Vector3d axis = pelvis - lower_neck;
   const double length = axis.norm();
   if (!(length > 1e-9)) return std::nullopt;
@@ -324,13 +329,15 @@ struct torso_section {
 /// such direction: its torso counts as facing the camera (a, b). Throws naming the
 /// parameter for a torso width or depth that is not finite and > 0, or a non-finite
 /// torso or shoulder parameter.
-[[nodiscard]] inline torso_section torso_section_seen(const upper_body_pose& p, const body_shape& s) {
+[[nodiscard]] inline torso_section torso_section_seen(const upper_body_pose& p,
+                                                      const body_shape& s) {
   constexpr std::string_view where = "articulate::torso_section_seen";
   const double a = 0.5 * s.torso_width, b = 0.5 * s.torso_depth;
   require(std::isfinite(a) && a > 0, where, "torso_width", "must be finite and > 0", s.torso_width);
   require(std::isfinite(b) && b > 0, where, "torso_depth", "must be finite and > 0", s.torso_depth);
-  if (!(p.lower_neck.allFinite() && p.pelvis_offset.allFinite() && std::isfinite(p.shoulder_separation) &&
-        std::isfinite(p.shoulder_theta) && std::isfinite(p.shoulder_phi) && std::isfinite(p.shoulder_drop)))
+  if (!(p.lower_neck.allFinite() && p.pelvis_offset.allFinite() &&
+        std::isfinite(p.shoulder_separation) && std::isfinite(p.shoulder_theta) &&
+        std::isfinite(p.shoulder_phi) && std::isfinite(p.shoulder_drop)))
     p.validate(where);  // names the first non-finite one
   if (a == b) return {a, b};
   const auto [sl, sr] = p.shoulders();
@@ -369,7 +376,8 @@ struct torso_section {
 /// the body's frontal plane (the torso axis and the shoulder line). A pose without a
 /// torso axis or shoulder line is returned as it is.
 /// Throws naming the parameter for a non-finite pose, shape or angle.
-[[nodiscard]] inline upper_body_pose with_arms_swung(upper_body_pose pose, const body_shape& s, double angle) {
+[[nodiscard]] inline upper_body_pose with_arms_swung(upper_body_pose pose, const body_shape& s,
+                                                     double angle) {
   constexpr std::string_view where = "articulate::with_arms_swung";
   pose.validate(where);
   s.validate(where);
@@ -378,7 +386,8 @@ struct torso_section {
   const auto frame = frontal_axes_of(pose.lower_neck, pose.pelvis(), sl, sr);
   if (!frame) return pose;
   const double c = std::cos(angle), si = std::sin(angle);
-  const Eigen::Vector3d left = c * frame->down + si * frame->across, right = c * frame->down - si * frame->across;
+  const Eigen::Vector3d left = c * frame->down + si * frame->across,
+                        right = c * frame->down - si * frame->across;
   pose.elbow_l = sl + s.upper_arm_length * left;
   pose.hand_l = pose.elbow_l + s.forearm_length * left;
   pose.elbow_r = sr + s.upper_arm_length * right;

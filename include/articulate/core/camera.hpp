@@ -14,10 +14,10 @@
 namespace articulate {
 
 struct pinhole_camera {
-  double fx = 0;   ///< focal length in pixels along x
-  double fy = 0;   ///< focal length in pixels along y
-  double cx = 0;   ///< principal point, x (pixels)
-  double cy = 0;   ///< principal point, y (pixels)
+  double fx = 0;       ///< focal length in pixels along x
+  double fy = 0;       ///< focal length in pixels along y
+  double cx = 0;       ///< principal point, x (pixels)
+  double cy = 0;       ///< principal point, y (pixels)
   index_t width = 0;   ///< image width in pixels
   index_t height = 0;  ///< image height in pixels
 
@@ -71,8 +71,8 @@ struct pinhole_camera {
   /// projects to column x and to row (y - offset) / step. Throws naming `step` unless
   /// 1 <= step <= height.
   [[nodiscard]] pinhole_camera sampled_rows(index_t step) const {
-    require(step >= 1 && step <= std::max<index_t>(1, height), "articulate::pinhole_camera::sampled_rows", "step",
-            "must be in [1, height]", step);
+    require(step >= 1 && step <= std::max<index_t>(1, height),
+            "articulate::pinhole_camera::sampled_rows", "step", "must be in [1, height]", step);
     pinhole_camera c = *this;
     if (step == 1) return c;
     const auto s = static_cast<double>(step);
@@ -92,8 +92,9 @@ struct pinhole_camera {
     require(width > 0, where, "width", "must be > 0", width);
     require(height > 0, where, "height", "must be > 0", height);
     const double f = 0.5 * static_cast<double>(width) / std::tan(0.5 * fov);
-    return pinhole_camera{f, f, 0.5 * static_cast<double>(width - 1),
-                          0.5 * static_cast<double>(height - 1), width, height};
+    return pinhole_camera{
+        f,     f,     0.5 * static_cast<double>(width - 1), 0.5 * static_cast<double>(height - 1),
+        width, height};
   }
 
   friend bool operator==(const pinhole_camera&, const pinhole_camera&) = default;

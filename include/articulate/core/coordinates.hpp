@@ -21,7 +21,7 @@ namespace articulate {
 using index_t = Eigen::Index;
 
 using point2i = Eigen::Matrix<index_t, 2, 1>;  ///< integer pixel (x, y)
-using point2f = Eigen::Vector2f;                ///< continuous image point (x, y)
+using point2f = Eigen::Vector2f;               ///< continuous image point (x, y)
 using point2d = Eigen::Vector2d;
 using point3d = Eigen::Vector3d;  ///< camera coordinates in metres
 

@@ -62,7 +62,8 @@ template <class Value>
 template <class Value>
 void require(bool ok, std::string_view where, std::string_view parameter,
              std::string_view requirement, const Value& value) {
-  if (ok) [[likely]] return;
+  if (ok) [[likely]]
+    return;
   if constexpr (std::is_invocable_v<const Value&>)
     throw_invalid_argument(where, parameter, requirement, value());
   else

@@ -32,9 +32,9 @@ template <class T>
 class image_view {
  public:
   using value_type = std::remove_const_t<T>;
-  using eigen_map = Eigen::Map<std::conditional_t<std::is_const_v<T>, const image<value_type>,
-                                                  image<value_type>>,
-                               Eigen::Unaligned, Eigen::OuterStride<>>;
+  using eigen_map =
+      Eigen::Map<std::conditional_t<std::is_const_v<T>, const image<value_type>, image<value_type>>,
+                 Eigen::Unaligned, Eigen::OuterStride<>>;
 
   /// An empty view (0 x 0).
   image_view() = default;
@@ -46,8 +46,8 @@ class image_view {
     require(width >= 0, where, "width", "must be >= 0", width);
     require(height >= 0, where, "height", "must be >= 0", height);
     require(stride >= width, where, "stride", "must be >= width", stride);
-    require(data != nullptr || width * height == 0, where, "data", "must not be null for a non-empty view",
-            "nullptr");
+    require(data != nullptr || width * height == 0, where, "data",
+            "must not be null for a non-empty view", "nullptr");
   }
 
   /// Wraps a contiguous buffer (stride = width).
@@ -69,7 +69,10 @@ class image_view {
   template <class U>
     requires std::is_const_v<T> && std::is_same_v<U, value_type>
   image_view(const image_view<U>& other)  // NOLINT: implicit like T* -> const T*
-      : data_(other.data()), width_(other.width()), height_(other.height()), stride_(other.stride()) {}
+      : data_(other.data()),
+        width_(other.width()),
+        height_(other.height()),
+        stride_(other.stride()) {}
 
   [[nodiscard]] T* data() const noexcept { return data_; }
   [[nodiscard]] index_t width() const noexcept { return width_; }
@@ -95,12 +98,13 @@ class image_view {
     // Checked on every call (hot paths take sub-views too): the messages are built only
     // on failure.
     const auto region = [&r] { return describe(r); };
-    require(r.width >= 0 && r.height >= 0, where, "region", "must have a non-negative size", region);
+    require(r.width >= 0 && r.height >= 0, where, "region", "must have a non-negative size",
+            region);
     if (!(r.x >= 0 && r.y >= 0 && r.right() <= width_ && r.bottom() <= height_)) [[unlikely]]
-      throw_invalid_argument(where, "region",
-                             "must lie inside the " + std::to_string(width_) + "x" +
-                                 std::to_string(height_) + " view",
-                             describe(r));
+      throw_invalid_argument(
+          where, "region",
+          "must lie inside the " + std::to_string(width_) + "x" + std::to_string(height_) + " view",
+          describe(r));
     if (r.empty()) return image_view(data_, 0, 0, 0);
     return image_view(data_ + r.y * stride_ + r.x, r.width, r.height, stride_);
   }
@@ -112,14 +116,15 @@ class image_view {
   /// larger stride, no copy): a row-sampled frame, as pinhole_camera::sampled_rows sees
   /// it. Throws naming `step` unless 1 <= step <= height() (at least one row is kept).
   [[nodiscard]] image_view sampled_rows(index_t step) const {
-    require(step >= 1 && step <= std::max<index_t>(1, height_), "articulate::image_view::sampled_rows", "step",
+    require(step >= 1 && step <= std::max<index_t>(1, height_),
+            "articulate::image_view::sampled_rows", "step",
             "must be in [1, height] (height " + std::to_string(height_) + ")", step);
     if (step == 1 || height_ == 0) return *this;
-    ARTICULATE_ASSERT(sampled_row_offset(step) + (sampled_row_count(height_, step) - 1) * step <
-                          height_,
-                      "image_view::sampled_rows: the last sampled row must lie inside the view");
-    return image_view(data_ + sampled_row_offset(step) * stride_, width_, sampled_row_count(height_, step),
-                      stride_ * step);
+    ARTICULATE_ASSERT(
+        sampled_row_offset(step) + (sampled_row_count(height_, step) - 1) * step < height_,
+        "image_view::sampled_rows: the last sampled row must lie inside the view");
+    return image_view(data_ + sampled_row_offset(step) * stride_, width_,
+                      sampled_row_count(height_, step), stride_ * step);
   }
 
   /// The view as an Eigen array expression (rows = height), sharing the pixels.
@@ -129,8 +134,8 @@ class image_view {
 
  private:
   static std::string describe(const rect& r) {
-    return "x=" + std::to_string(r.x) + " y=" + std::to_string(r.y) + " width=" +
-           std::to_string(r.width) + " height=" + std::to_string(r.height);
+    return "x=" + std::to_string(r.x) + " y=" + std::to_string(r.y) +
+           " width=" + std::to_string(r.width) + " height=" + std::to_string(r.height);
   }
 
   T* data_ = nullptr;

@@ -26,15 +26,19 @@ enum class joint : unsigned char {
 inline constexpr std::size_t joint_count = 9;
 
 inline constexpr std::array<std::string_view, joint_count> joint_names = {
-    "top_head", "lower_neck", "pelvis",  "shoulder_l", "shoulder_r",
+    "top_head", "lower_neck", "pelvis", "shoulder_l", "shoulder_r",
     "elbow_l",  "elbow_r",    "hand_l", "hand_r"};
 
 inline constexpr std::array<joint, joint_count> all_joints = {
-    joint::top_head, joint::lower_neck, joint::pelvis,  joint::shoulder_l, joint::shoulder_r,
+    joint::top_head, joint::lower_neck, joint::pelvis, joint::shoulder_l, joint::shoulder_r,
     joint::elbow_l,  joint::elbow_r,    joint::hand_l, joint::hand_r};
 
-[[nodiscard]] constexpr std::size_t index_of(joint j) noexcept { return static_cast<std::size_t>(j); }
-[[nodiscard]] constexpr std::string_view name_of(joint j) noexcept { return joint_names[index_of(j)]; }
+[[nodiscard]] constexpr std::size_t index_of(joint j) noexcept {
+  return static_cast<std::size_t>(j);
+}
+[[nodiscard]] constexpr std::string_view name_of(joint j) noexcept {
+  return joint_names[index_of(j)];
+}
 
 /// The joint with this name, or nothing for an unknown name.
 [[nodiscard]] constexpr std::optional<joint> joint_from_name(std::string_view name) noexcept {

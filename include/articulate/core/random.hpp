@@ -78,7 +78,8 @@ class random_engine {
 /// Stream `stream` of the family seeded by `seed`: streams with different indices are
 /// statistically independent, and a stream depends only on (seed, stream), never on
 /// how many threads run them. This is how parallel chains get their engines.
-[[nodiscard]] constexpr random_engine make_stream(std::uint64_t seed, std::uint64_t stream) noexcept {
+[[nodiscard]] constexpr random_engine make_stream(std::uint64_t seed,
+                                                  std::uint64_t stream) noexcept {
   splitmix64 mix{seed ^ (0x6a09e667f3bcc909ULL * (stream + 1))};
   const std::uint64_t a = mix();
   const std::uint64_t b = mix();
@@ -87,11 +88,10 @@ class random_engine {
 
 /// An engine whose range is a full 32- or 64-bit word, so raw bits can be used directly.
 template <class G>
-concept bit_engine =
-    std::uniform_random_bit_generator<std::remove_reference_t<G>> &&
-    std::remove_reference_t<G>::min() == 0 &&
-    (std::remove_reference_t<G>::max() == 0xffffffffULL ||
-     std::remove_reference_t<G>::max() == 0xffffffffffffffffULL);
+concept bit_engine = std::uniform_random_bit_generator<std::remove_reference_t<G>> &&
+                     std::remove_reference_t<G>::min() == 0 &&
+                     (std::remove_reference_t<G>::max() == 0xffffffffULL ||
+                      std::remove_reference_t<G>::max() == 0xffffffffffffffffULL);
 
 /// 64 random bits (two draws from a 32-bit engine).
 template <bit_engine G>

@@ -75,7 +75,9 @@ ARTICULATE_ALWAYS_INLINE void for_each_index_in_blocks(Index n, F&& f) {
 
 /// Turns the AVX2 kernels off (false) or back on: both kinds give bit-identical
 /// results, so this only changes speed; tests use it to check that identity.
-inline void allow_avx2(bool allowed) noexcept { detail::avx2_allowed.store(allowed, std::memory_order_relaxed); }
+inline void allow_avx2(bool allowed) noexcept {
+  detail::avx2_allowed.store(allowed, std::memory_order_relaxed);
+}
 
 /// True when the dispatched kernels use AVX2: the running CPU has it, the build did
 /// not already target it, and allow_avx2(false) is not in effect.

@@ -38,10 +38,10 @@ struct depth_features_options {
 /// What the detectors read. All images have the camera's size.
 struct depth_features {
   pinhole_camera camera;
-  image<float> depth;                ///< metres; 0 where there is no measurement
-  image<std::uint8_t> foreground;    ///< 255 where 0 < depth < max_depth
-  image<std::uint8_t> edges;         ///< Canny edges of the depth image (255)
-  image<float> edge_distance;        ///< Euclidean distance to the nearest edge (pixels)
+  image<float> depth;              ///< metres; 0 where there is no measurement
+  image<std::uint8_t> foreground;  ///< 255 where 0 < depth < max_depth
+  image<std::uint8_t> edges;       ///< Canny edges of the depth image (255)
+  image<float> edge_distance;      ///< Euclidean distance to the nearest edge (pixels)
   index_t foreground_pixels = 0;
   double max_depth = 0;
 
@@ -53,14 +53,16 @@ struct depth_features {
 /// Computes the detectors' measurements of one depth frame (metres; 0 or NaN = no
 /// measurement). Throws naming `depth` when its size is not the camera's.
 template <image_like Depth>
-[[nodiscard]] depth_features compute_depth_features(const Depth& depth_input, const pinhole_camera& camera,
+[[nodiscard]] depth_features compute_depth_features(const Depth& depth_input,
+                                                    const pinhole_camera& camera,
                                                     const depth_features_options& options = {}) {
   constexpr std::string_view where = "articulate::compute_depth_features";
   camera.validate(where);
   options.validate(where);
   const auto in = as_const_view(depth_input);
   require(in.width() == camera.width && in.height() == camera.height, where, "depth",
-          "must have the camera's size " + std::to_string(camera.width) + "x" + std::to_string(camera.height),
+          "must have the camera's size " + std::to_string(camera.width) + "x" +
+              std::to_string(camera.height),
           std::to_string(in.width()) + "x" + std::to_string(in.height()));
   depth_features f;
   f.camera = camera;

@@ -72,8 +72,8 @@ struct forearm_detector_options {
     require_positive(min_separation, where, "min_separation");
     require_positive(min_angle_separation, where, "min_angle_separation");
     require_positive(max_residual, where, "max_residual");
-    require(min_foreground >= 0 && min_foreground <= 1, where, "min_foreground", "must be in [0, 1]",
-            min_foreground);
+    require(min_foreground >= 0 && min_foreground <= 1, where, "min_foreground",
+            "must be in [0, 1]", min_foreground);
     require(max_candidates >= 1, where, "max_candidates", "must be >= 1", max_candidates);
   }
 };
@@ -81,7 +81,7 @@ struct forearm_detector_options {
 enum class forearm_source : unsigned char { from_hand, fitted_cylinder };
 
 struct forearm_candidate {
-  point3d hand;     ///< camera coordinates, metres
+  point3d hand;  ///< camera coordinates, metres
   point3d elbow;
   point2d hand_pixel;
   point2d elbow_pixel;
@@ -99,7 +99,8 @@ inline double depth_at(const depth_features& f, const point2d& p) {
   return f.depth(y, x);
 }
 
-inline bool foreground_at(const depth_features& f, const point2d& p, const image<std::uint8_t>* exclude) {
+inline bool foreground_at(const depth_features& f, const point2d& p,
+                          const image<std::uint8_t>* exclude) {
   const index_t x = nearest_index(p.x()), y = nearest_index(p.y());
   if (!f.is_foreground(x, y)) return false;
   return exclude == nullptr || (*exclude)(y, x) == 0;
@@ -110,7 +111,8 @@ inline bool foreground_at(const depth_features& f, const point2d& p, const image
 /// The forearm ending at `hand` (orientation by edge fit, elbow by eq. 7.13); false when
 /// no orientation keeps the rectangle on the foreground.
 [[nodiscard]] inline bool forearm_from_hand(const depth_features& f, const hand_candidate& hand,
-                                            const forearm_detector_options& options, forearm_candidate& out) {
+                                            const forearm_detector_options& options,
+                                            forearm_candidate& out) {
   const double z = hand.depth;
   if (!(z > 0)) return false;
   const double length_px = f.camera.fx * options.forearm_length / z;
@@ -159,9 +161,9 @@ inline bool foreground_at(const depth_features& f, const point2d& p, const image
 }
 
 /// Forearms from the hand candidates (eq. 7.13), one per hand that admits one.
-[[nodiscard]] inline std::vector<forearm_candidate> forearms_from_hands(const depth_features& f,
-                                                                        const std::vector<hand_candidate>& hands,
-                                                                        const forearm_detector_options& options = {}) {
+[[nodiscard]] inline std::vector<forearm_candidate> forearms_from_hands(
+    const depth_features& f, const std::vector<hand_candidate>& hands,
+    const forearm_detector_options& options = {}) {
   options.validate("articulate::forearms_from_hands");
   std::vector<forearm_candidate> out;
   for (const auto& h : hands) {
@@ -174,8 +176,8 @@ inline bool foreground_at(const depth_features& f, const point2d& p, const image
 /// Pixels whose 3-D point lies within `margin` metres of the surface of a cylinder of
 /// radius `radius` around the segment a-b (255), e.g. the head and torso of the current
 /// estimate, so that forearms in front of the body can be told from it.
-inline void mark_cylinder_pixels(const depth_features& f, const point3d& a, const point3d& b, double radius,
-                                 double margin, image<std::uint8_t>& mask) {
+inline void mark_cylinder_pixels(const depth_features& f, const point3d& a, const point3d& b,
+                                 double radius, double margin, image<std::uint8_t>& mask) {
   constexpr std::string_view where = "articulate::mark_cylinder_pixels";
   require(mask.cols() == f.depth.cols() && mask.rows() == f.depth.rows(), where, "mask",
           "must have the frame's size",
@@ -188,7 +190,8 @@ inline void mark_cylinder_pixels(const depth_features& f, const point3d& a, cons
   for (index_t y = 0; y < f.depth.rows(); ++y)
     for (index_t x = 0; x < f.depth.cols(); ++x) {
       if (f.foreground(y, x) == 0) continue;
-      const point3d p = f.camera.back_project(static_cast<double>(x), static_cast<double>(y), f.depth(y, x));
+      const point3d p =
+          f.camera.back_project(static_cast<double>(x), static_cast<double>(y), f.depth(y, x));
       const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
       if ((p - (a + t * ab)).norm() < radius + margin) mask(y, x) = 255;
     }
@@ -203,12 +206,14 @@ inline void mark_cylinder_pixels(const depth_features& f, const point3d& a, cons
   options.validate(where);
   const index_t w = f.depth.cols(), h = f.depth.rows();
   if (exclude)
-    require(exclude->cols() == w && exclude->rows() == h, where, "exclude", "must have the frame's size",
+    require(exclude->cols() == w && exclude->rows() == h, where, "exclude",
+            "must have the frame's size",
             std::to_string(exclude->cols()) + "x" + std::to_string(exclude->rows()));
   const double scale = static_cast<double>(w) / 176.0;
   const double step = std::max(1.0, options.position_step * scale);
   std::vector<Eigen::Vector2d> directions;  // the orientations, computed once (not per position)
-  for (double a = 0; a < std::numbers::pi - 1e-9; a += options.angle_step) directions.emplace_back(std::cos(a), std::sin(a));
+  for (double a = 0; a < std::numbers::pi - 1e-9; a += options.angle_step)
+    directions.emplace_back(std::cos(a), std::sin(a));
   std::vector<forearm_candidate> all;
   for (double yc = 0; yc < static_cast<double>(h); yc += step)
     for (double xc = 0; xc < static_cast<double>(w); xc += step) {
@@ -218,13 +223,15 @@ inline void mark_cylinder_pixels(const depth_features& f, const point3d& a, cons
       for (const Eigen::Vector2d& dir : directions) {
         const double half_px = 0.5 * f.camera.fx * options.forearm_length / zc;
         const point2d e0 = centre - half_px * dir, e1 = centre + half_px * dir;
-        if (!detail::foreground_at(f, e0, exclude) || !detail::foreground_at(f, e1, exclude)) continue;
+        if (!detail::foreground_at(f, e0, exclude) || !detail::foreground_at(f, e1, exclude))
+          continue;
         const point3d p0 = f.camera.back_project(e0.x(), e0.y(), detail::depth_at(f, e0));
         const point3d p1 = f.camera.back_project(e1.x(), e1.y(), detail::depth_at(f, e1));
         // The hypothesised cylinder: the known length along the measured direction.
         const point3d mid = 0.5 * (p0 + p1);
         const point3d axis = (p1 - p0).normalized();
-        const point3d a0 = mid - 0.5 * options.forearm_length * axis, a1 = mid + 0.5 * options.forearm_length * axis;
+        const point3d a0 = mid - 0.5 * options.forearm_length * axis,
+                      a1 = mid + 0.5 * options.forearm_length * axis;
         if (!(a0.z() > 0 && a1.z() > 0)) continue;
         const point2d q0 = f.camera.project(a0), q1 = f.camera.project(a1);
         const Eigen::Vector2d along = q1 - q0;
@@ -258,20 +265,24 @@ inline void mark_cylinder_pixels(const depth_features& f, const point3d& a, cons
         c.elbow = first_is_hand ? a1 : a0;
         c.hand_pixel = f.camera.project(c.hand);
         c.elbow_pixel = f.camera.project(c.elbow);
-        c.angle = std::atan2(c.elbow_pixel.y() - c.hand_pixel.y(), c.elbow_pixel.x() - c.hand_pixel.x());
+        c.angle =
+            std::atan2(c.elbow_pixel.y() - c.hand_pixel.y(), c.elbow_pixel.x() - c.hand_pixel.x());
         c.score = residual;
         c.source = forearm_source::fitted_cylinder;
         all.push_back(c);
       }
     }
-  std::sort(all.begin(), all.end(), [](const forearm_candidate& p, const forearm_candidate& q) { return p.score < q.score; });
+  std::sort(all.begin(), all.end(), [](const forearm_candidate& p, const forearm_candidate& q) {
+    return p.score < q.score;
+  });
   std::vector<forearm_candidate> kept;
   const double separation = options.min_separation * scale;
   for (const auto& c : all) {
     if (kept.size() >= options.max_candidates) break;
     bool distinct = true;
     for (const auto& k : kept) {
-      const point2d dc = 0.5 * (c.hand_pixel + c.elbow_pixel) - 0.5 * (k.hand_pixel + k.elbow_pixel);
+      const point2d dc =
+          0.5 * (c.hand_pixel + c.elbow_pixel) - 0.5 * (k.hand_pixel + k.elbow_pixel);
       double da = std::fmod(std::abs(c.angle - k.angle), std::numbers::pi);
       da = std::min(da, std::numbers::pi - da);
       distinct = distinct && (dc.norm() >= separation || da >= options.min_angle_separation);

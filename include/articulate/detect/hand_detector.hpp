@@ -54,11 +54,11 @@ struct hand_detector_options {
   void validate(std::string_view where = "articulate::detect_hands") const {
     require(std::isfinite(min_separation) && min_separation > 0, where, "min_separation",
             "must be finite and > 0", min_separation);
-    require(std::isfinite(min_advance) && min_advance >= 0, where, "min_advance", "must be finite and >= 0",
-            min_advance);
+    require(std::isfinite(min_advance) && min_advance >= 0, where, "min_advance",
+            "must be finite and >= 0", min_advance);
     require(max_candidates >= 1, where, "max_candidates", "must be >= 1", max_candidates);
-    require(std::isfinite(max_hole_area) && max_hole_area >= 0, where, "max_hole_area", "must be finite and >= 0",
-            max_hole_area);
+    require(std::isfinite(max_hole_area) && max_hole_area >= 0, where, "max_hole_area",
+            "must be finite and >= 0", max_hole_area);
     require(std::isfinite(same_hand_depth) && same_hand_depth >= 0, where, "same_hand_depth",
             "must be finite and >= 0", same_hand_depth);
   }
@@ -67,8 +67,8 @@ struct hand_detector_options {
 enum class hand_source : unsigned char { skeleton_end, closest_point };
 
 struct hand_candidate {
-  point2d pixel;      ///< image position of the hand tip
-  double depth = 0;   ///< metres
+  point2d pixel;     ///< image position of the hand tip
+  double depth = 0;  ///< metres
   hand_source source = hand_source::skeleton_end;
   [[nodiscard]] point3d position(const pinhole_camera& c) const {
     return c.back_project(pixel.x(), pixel.y(), depth);
@@ -81,14 +81,15 @@ struct hand_candidate {
 /// max_candidates are kept for close points when the frame has them, so a pointing hand
 /// is not crowded out by end points. `exclude` (optional, the frame's size, non-zero =
 /// removed) is applied before either search.
-[[nodiscard]] inline std::vector<hand_candidate> detect_hands(const depth_features& f,
-                                                              const hand_detector_options& options = {},
-                                                              const image<std::uint8_t>* exclude = nullptr) {
+[[nodiscard]] inline std::vector<hand_candidate> detect_hands(
+    const depth_features& f, const hand_detector_options& options = {},
+    const image<std::uint8_t>* exclude = nullptr) {
   constexpr std::string_view where = "articulate::detect_hands";
   options.validate(where);
   const index_t w = f.depth.cols(), h = f.depth.rows();
   if (exclude)
-    require(exclude->cols() == w && exclude->rows() == h, where, "exclude", "must have the frame's size",
+    require(exclude->cols() == w && exclude->rows() == h, where, "exclude",
+            "must have the frame's size",
             std::to_string(exclude->cols()) + "x" + std::to_string(exclude->rows()));
   image<std::uint8_t> mask = f.foreground;
   if (exclude) mask = (exclude->cast<int>() != 0).select(std::uint8_t{0}, mask);
@@ -100,7 +101,8 @@ struct hand_candidate {
     return a.source == b.source || std::abs(a.depth - b.depth) < options.same_hand_depth;
   };
   const auto distinct = [&](const std::vector<hand_candidate>& kept, const hand_candidate& c) {
-    return std::none_of(kept.begin(), kept.end(), [&](const hand_candidate& k) { return same_hand(k, c); });
+    return std::none_of(kept.begin(), kept.end(),
+                        [&](const hand_candidate& k) { return same_hand(k, c); });
   };
 
   // Close points: in (depth, index) order, those at least min_advance closer than the
@@ -114,14 +116,16 @@ struct hand_candidate {
     const auto middle = depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2);
     std::nth_element(depths.begin(), middle, depths.end());
     const double median = middle->first;
-    const auto close_end = std::partition(depths.begin(), depths.end(), [&](const std::pair<float, index_t>& e) {
-      return !(e.first > median - options.min_advance);
-    });
+    const auto close_end =
+        std::partition(depths.begin(), depths.end(), [&](const std::pair<float, index_t>& e) {
+          return !(e.first > median - options.min_advance);
+        });
     std::sort(depths.begin(), close_end);
     const std::size_t max_close = std::min(options.max_closest, options.max_candidates);
     for (auto it = depths.begin(); it != close_end && close.size() < max_close; ++it) {
-      const hand_candidate c{point2d(static_cast<double>(it->second % w), static_cast<double>(it->second / w)),
-                             it->first, hand_source::closest_point};
+      const hand_candidate c{
+          point2d(static_cast<double>(it->second % w), static_cast<double>(it->second / w)),
+          it->first, hand_source::closest_point};
       if (distinct(close, c)) close.push_back(c);
     }
   }
@@ -130,11 +134,13 @@ struct hand_candidate {
   // the close points leave.
   std::vector<hand_candidate> out;
   const double area_scale = (static_cast<double>(w) / 176.0) * (static_cast<double>(w) / 176.0);
-  (void)fill_small_holes(view(mask), static_cast<index_t>(std::floor(options.max_hole_area * area_scale)));
+  (void)fill_small_holes(view(mask),
+                         static_cast<index_t>(std::floor(options.max_hole_area * area_scale)));
   const image<std::uint8_t> skeleton = thin(mask);
   std::vector<point2i> ends;
   for (const point2i& e : skeleton_end_points(skeleton))
-    if (e.y() < h - 2) ends.push_back(e);  // the body is cut by the bottom of the image: that end is the torso
+    if (e.y() < h - 2)
+      ends.push_back(e);  // the body is cut by the bottom of the image: that end is the torso
   const std::vector<index_t> length = skeleton_branch_lengths(skeleton, ends);
   // An end may lie on a filled hole: its depth is then the first measurement around it
   // (foreground pixels are measured ones).
@@ -147,14 +153,15 @@ struct hand_candidate {
   };
   std::vector<std::size_t> order(ends.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return length[a] > length[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return length[a] > length[b]; });
   // A close point that is a kept end's hand gives its slot back to the ends.
   std::size_t next = 0;
   const auto add_ends = [&](std::size_t slots) {
     for (; next < order.size() && out.size() < slots; ++next) {
       const point2i& e = ends[order[next]];
-      const hand_candidate c{point2d(static_cast<double>(e.x()), static_cast<double>(e.y())), measured_near(e),
-                             hand_source::skeleton_end};
+      const hand_candidate c{point2d(static_cast<double>(e.x()), static_cast<double>(e.y())),
+                             measured_near(e), hand_source::skeleton_end};
       if (distinct(out, c)) out.push_back(c);
     }
   };

@@ -73,20 +73,22 @@ struct head_detector_options {
     require(std::isfinite(max_tilt) && max_tilt >= 0 && max_tilt < std::numbers::pi / 2, where,
             "max_tilt", "must be in [0, pi/2)", max_tilt);
     require(outline_points >= 8, where, "outline_points", "must be >= 8", outline_points);
-    require(min_foreground >= 0 && min_foreground <= 1, where, "min_foreground", "must be in [0, 1]",
-            min_foreground);
+    require(min_foreground >= 0 && min_foreground <= 1, where, "min_foreground",
+            "must be in [0, 1]", min_foreground);
     require(max_candidates >= 1, where, "max_candidates", "must be >= 1", max_candidates);
   }
 };
 
 struct head_candidate {
-  point2d centre;       ///< image position of the head's centre
-  point2d top;          ///< image position of the top of the head
-  double tilt = 0;      ///< radians, 0 = upright, positive = crown towards +x
-  double depth = 0;     ///< metres, the measurement under the centre
-  double score = 0;     ///< eq. 7.12, pixels (lower is better), in this image's pixels
+  point2d centre;    ///< image position of the head's centre
+  point2d top;       ///< image position of the top of the head
+  double tilt = 0;   ///< radians, 0 = upright, positive = crown towards +x
+  double depth = 0;  ///< metres, the measurement under the centre
+  double score = 0;  ///< eq. 7.12, pixels (lower is better), in this image's pixels
   /// The top of the head in camera coordinates (at the measured depth).
-  [[nodiscard]] point3d top_3d(const pinhole_camera& c) const { return c.back_project(top.x(), top.y(), depth); }
+  [[nodiscard]] point3d top_3d(const pinhole_camera& c) const {
+    return c.back_project(top.x(), top.y(), depth);
+  }
   [[nodiscard]] point3d centre_3d(const pinhole_camera& c) const {
     return c.back_project(centre.x(), centre.y(), depth);
   }
@@ -94,8 +96,8 @@ struct head_candidate {
 
 /// Head candidates, best first (at most options.max_candidates; none in a frame with
 /// no foreground or no edges).
-[[nodiscard]] inline std::vector<head_candidate> detect_heads(const depth_features& f,
-                                                              const head_detector_options& options = {}) {
+[[nodiscard]] inline std::vector<head_candidate> detect_heads(
+    const depth_features& f, const head_detector_options& options = {}) {
   options.validate();
   std::vector<head_candidate> all;
   const index_t w = f.depth.cols(), h = f.depth.rows();
@@ -134,10 +136,12 @@ struct head_candidate {
       best.score = std::numeric_limits<double>::infinity();
       for (int t = -tilts; t <= tilts; ++t) {
         const double tilt = t * options.tilt_step;
-        const double c = tilt_cos[static_cast<std::size_t>(t + tilts)], s = tilt_sin[static_cast<std::size_t>(t + tilts)];
+        const double c = tilt_cos[static_cast<std::size_t>(t + tilts)],
+                     s = tilt_sin[static_cast<std::size_t>(t + tilts)];
         // Ellipse axes: "right" (c, s) scaled by a, "down" (-s, c) scaled by b.
         auto place = [&](const Eigen::Vector2d& u) {
-          return Eigen::Vector2d(xc + a * u.x() * c - b * u.y() * s, yc + a * u.x() * s + b * u.y() * c);
+          return Eigen::Vector2d(xc + a * u.x() * c - b * u.y() * s,
+                                 yc + a * u.x() * s + b * u.y() * c);
         };
         int inside = 0;
         for (const auto& u : interior) {
@@ -155,7 +159,8 @@ struct head_candidate {
           const Eigen::Vector2d p = place(u);
           const index_t px = nearest_index(p.x()), py = nearest_index(p.y());
           const bool in_image = px >= 0 && py >= 0 && px < w && py < h;
-          sum += in_image ? std::min<double>(f.edge_distance(py, px), outside_penalty) : outside_penalty;
+          sum += in_image ? std::min<double>(f.edge_distance(py, px), outside_penalty)
+                          : outside_penalty;
           if (sum > enough) break;
         }
         if (sum > enough) continue;
@@ -172,8 +177,9 @@ struct head_candidate {
     }
   }
   std::sort(all.begin(), all.end(), [](const head_candidate& p, const head_candidate& q) {
-    return p.score < q.score || (p.score == q.score && (p.centre.y() < q.centre.y() ||
-                                                        (p.centre.y() == q.centre.y() && p.centre.x() < q.centre.x())));
+    return p.score < q.score ||
+           (p.score == q.score && (p.centre.y() < q.centre.y() ||
+                                   (p.centre.y() == q.centre.y() && p.centre.x() < q.centre.x())));
   });
   std::vector<head_candidate> kept;
   const double separation = options.min_separation * scale;

@@ -82,7 +82,8 @@ namespace detail {
 // the interior. The terms from the previous rows are vectorisable and done first for the
 // whole row; the same-row term is a sequential scan.
 template <int Dir>
-void chamfer_sweep(float* b, index_t pw, index_t ph, index_t pad, chamfer_metric metric, std::vector<float>& tmp) {
+void chamfer_sweep(float* b, index_t pw, index_t ph, index_t pad, chamfer_metric metric,
+                   std::vector<float>& tmp) {
   float a = 1.0f, diag = 0.0f, knight = 0.0f;
   if (metric == chamfer_metric::chamfer_3_4) diag = 4.0f / 3.0f;
   if (metric == chamfer_metric::chamfer_5_7_11) {
@@ -105,7 +106,8 @@ void chamfer_sweep(float* b, index_t pw, index_t ph, index_t pad, chamfer_metric
       if (metric == chamfer_metric::chamfer_5_7_11) {
         const float* p2 = cur - 2 * Dir * pw;
         for (index_t x = x0; x < x1; ++x) {
-          const float m = std::min(std::min(p2[x - 1], p2[x + 1]), std::min(p1[x - 2], p1[x + 2])) + knight;
+          const float m =
+              std::min(std::min(p2[x - 1], p2[x + 1]), std::min(p1[x - 2], p1[x + 2])) + knight;
           t[x] = std::min(t[x], m);
         }
       }
@@ -136,8 +138,8 @@ inline void cost_distance_transform(image_view<const float> cost, image_view<flo
   constexpr std::string_view where = "articulate::cost_distance_transform";
   require_non_empty(cost, where, "cost");
   require_same_size(cost, image_view<const float>(out), where, "out");
-  require(!std::isnan(options.d_thresh) && options.d_thresh >= 0.0f, where, "d_thresh", "must be >= 0",
-          options.d_thresh);
+  require(!std::isnan(options.d_thresh) && options.d_thresh >= 0.0f, where, "d_thresh",
+          "must be >= 0", options.d_thresh);
   require(options.metric == chamfer_metric::l1 || options.metric == chamfer_metric::chamfer_3_4 ||
               options.metric == chamfer_metric::chamfer_5_7_11,
           where, "metric", "must be a chamfer_metric enumerator", static_cast<int>(options.metric));
@@ -163,8 +165,8 @@ inline void cost_distance_transform(image_view<const float> cost, image_view<flo
 }
 
 /// Convenience: the transform as a new image.
-[[nodiscard]] inline image<float> cost_distance_transform(image_view<const float> cost,
-                                                          const cost_transform_options& options = {}) {
+[[nodiscard]] inline image<float> cost_distance_transform(
+    image_view<const float> cost, const cost_transform_options& options = {}) {
   image<float> out(cost.height(), cost.width());
   cost_distance_transform(cost, view(out), options);
   return out;

@@ -43,9 +43,10 @@ namespace articulate {
 /// What a distance transform stores per pixel, given the exact squared distance d2
 /// (+infinity when there is no feature). Applied in the final store, so it is free.
 template <class P>
-concept distance_output = std::is_nothrow_copy_constructible_v<P> && requires(const P& p, float d2) {
-  { p(d2) } -> std::convertible_to<float>;
-};
+concept distance_output =
+    std::is_nothrow_copy_constructible_v<P> && requires(const P& p, float d2) {
+      { p(d2) } -> std::convertible_to<float>;
+    };
 
 /// Stores the squared Euclidean distance (the default; exact integers).
 struct squared_output {
@@ -58,12 +59,16 @@ struct euclidean_output {
 /// Stores min(sqrt(d2), d_thresh): the truncated edge distance of eq. 5.6.
 struct truncated_output {
   float d_thresh = std::numeric_limits<float>::infinity();  ///< pixels; default: no truncation
-  [[nodiscard]] float operator()(float d2) const noexcept { return std::min(std::sqrt(d2), d_thresh); }
+  [[nodiscard]] float operator()(float d2) const noexcept {
+    return std::min(std::sqrt(d2), d_thresh);
+  }
 };
 /// Stores min(d2, d_thresh^2): eq. 5.6 in squared units, without a square root.
 struct truncated_squared_output {
   float d_thresh = std::numeric_limits<float>::infinity();  ///< pixels; default: no truncation
-  [[nodiscard]] float operator()(float d2) const noexcept { return std::min(d2, d_thresh * d_thresh); }
+  [[nodiscard]] float operator()(float d2) const noexcept {
+    return std::min(d2, d_thresh * d_thresh);
+  }
 };
 
 static_assert(distance_output<squared_output>);
@@ -87,15 +92,16 @@ std::unique_ptr<T[]> uninitialised_buffer(index_t n) {
 
 template <class P>
 void validate_output_policy(const P& policy, std::string_view where) {
-  if constexpr (std::is_same_v<P, truncated_output> || std::is_same_v<P, truncated_squared_output>) {
-    require(!std::isnan(policy.d_thresh) && policy.d_thresh >= 0.0f, where, "d_thresh", "must be >= 0",
-            policy.d_thresh);
+  if constexpr (std::is_same_v<P, truncated_output> ||
+                std::is_same_v<P, truncated_squared_output>) {
+    require(!std::isnan(policy.d_thresh) && policy.d_thresh >= 0.0f, where, "d_thresh",
+            "must be >= 0", policy.d_thresh);
   }
 }
 
 template <bool WithNearest, class T, class Output>
-void edt_binary(image_view<const T> features, image_view<float> out, image_view<std::int32_t> nearest,
-                const Output& output) {
+void edt_binary(image_view<const T> features, image_view<float> out,
+                image_view<std::int32_t> nearest, const Output& output) {
   const index_t w = features.width(), h = features.height();
   // Row of the nearest feature above (pass 1) for every pixel; "none" is a large
   // negative row so that y - up is huge but stays exact (in int32 and in float). It is
@@ -106,8 +112,10 @@ void edt_binary(image_view<const T> features, image_view<float> out, image_view<
   constexpr std::int32_t none_below = (1 << 30);
   using park_t = std::conditional_t<WithNearest, std::int32_t, float>;
   auto park_row = [&](index_t y) -> park_t* {
-    if constexpr (WithNearest) return nearest.row(y);
-    else return out.row(y);
+    if constexpr (WithNearest)
+      return nearest.row(y);
+    else
+      return out.row(y);
   };
   {
     // Distinct rows never overlap; saying so (restrict) lets the compiler vectorise
@@ -119,7 +127,8 @@ void edt_binary(image_view<const T> features, image_view<float> out, image_view<
       const park_t* ARTICULATE_RESTRICT before = prev;
       const auto yy = static_cast<park_t>(y);
       if (before == nullptr) {
-        for (index_t x = 0; x < w; ++x) cur[x] = in[x] != T{} ? yy : static_cast<park_t>(none_above);
+        for (index_t x = 0; x < w; ++x)
+          cur[x] = in[x] != T{} ? yy : static_cast<park_t>(none_above);
       } else {
         for (index_t x = 0; x < w; ++x) {
           const park_t carried = before[x];  // loaded unconditionally: a blend, not a branch
@@ -144,13 +153,13 @@ void edt_binary(image_view<const T> features, image_view<float> out, image_view<
   }
   auto below = uninitialised_buffer<std::int32_t>(w);  // nearest feature row at or below
   std::fill(below.get(), below.get() + w, none_below);
-  auto g2 = uninitialised_buffer<std::int32_t>(w);     // f(q) + q^2 of column q, this row
+  auto g2 = uninitialised_buffer<std::int32_t>(w);       // f(q) + q^2 of column q, this row
   auto src_row = uninitialised_buffer<std::int32_t>(w);  // row of column q's nearest feature
-  auto v = uninitialised_buffer<std::int32_t>(w);      // envelope sources
-  auto hv = uninitialised_buffer<std::int64_t>(w);     // their h(q)
-  auto zn = uninitialised_buffer<std::int64_t>(w + 1);  // breakpoint numerators
-  auto zd = uninitialised_buffer<std::int64_t>(w + 1);  // breakpoint denominators (> 0)
-  auto owner = uninitialised_buffer<std::int32_t>(w);   // first envelope index owning p
+  auto v = uninitialised_buffer<std::int32_t>(w);        // envelope sources
+  auto hv = uninitialised_buffer<std::int64_t>(w);       // their h(q)
+  auto zn = uninitialised_buffer<std::int64_t>(w + 1);   // breakpoint numerators
+  auto zd = uninitialised_buffer<std::int64_t>(w + 1);   // breakpoint denominators (> 0)
+  auto owner = uninitialised_buffer<std::int32_t>(w);    // first envelope index owning p
   auto iv = uninitialised_buffer<std::int32_t>(WithNearest ? w : 1);  // its nearest index
   for (index_t y = h - 1; y >= 0; --y) {
     const T* ARTICULATE_RESTRICT in = features.row(y);
@@ -168,7 +177,8 @@ void edt_binary(image_view<const T> features, image_view<float> out, image_view<
       const auto a = static_cast<std::int32_t>(above[x]);
       const std::int32_t r = (b - yy) < (yy - a) ? b : a;
       src[x] = r;
-      const std::int32_t g = static_cast<std::uint32_t>(r) < static_cast<std::uint32_t>(h) ? r - yy : 0;
+      const std::int32_t g =
+          static_cast<std::uint32_t>(r) < static_cast<std::uint32_t>(h) ? r - yy : 0;
       const auto xx = static_cast<std::int32_t>(x);
       g2_row[x] = g * g + xx * xx;
     }
@@ -181,7 +191,8 @@ void edt_binary(image_view<const T> features, image_view<float> out, image_view<
     std::int32_t top_q = 0;
     std::int64_t top_h = 0, top_zn = -1, top_zd = 0;
     for (index_t q = 0; q < w; ++q) {
-      if (static_cast<std::uint32_t>(src_row[q]) >= static_cast<std::uint32_t>(h)) continue;  // no feature
+      if (static_cast<std::uint32_t>(src_row[q]) >= static_cast<std::uint32_t>(h))
+        continue;  // no feature
       const std::int64_t hq = g2[q];
       if (k < 0) {
         k = 0;
@@ -247,7 +258,8 @@ void edt_binary(image_view<const T> features, image_view<float> out, image_view<
 }
 
 template <class T>
-void validate_edt(image_view<const T> features, image_view<const float> distance, std::string_view where) {
+void validate_edt(image_view<const T> features, image_view<const float> distance,
+                  std::string_view where) {
   static_assert(std::is_arithmetic_v<T>, "distance transform: mask pixels must be numbers");
   require_non_empty(features, where, "features");
   require(features.width() <= 23170 && features.height() <= 23170, where, "features",
@@ -275,8 +287,8 @@ void distance_transform(const Mask& features, image_view<float> distance, Output
 /// As above, and `nearest(x, y)` = y' * width + x' of a nearest feature pixel (x', y'),
 /// -1 when there is no feature.
 template <image_like Mask, distance_output Output = squared_output>
-void distance_transform(const Mask& features, image_view<float> distance, image_view<std::int32_t> nearest,
-                        Output output = {}) {
+void distance_transform(const Mask& features, image_view<float> distance,
+                        image_view<std::int32_t> nearest, Output output = {}) {
   const auto in = as_const_view(features);
   constexpr std::string_view where = "articulate::distance_transform";
   detail::validate_edt(in, image_view<const float>(distance), where);

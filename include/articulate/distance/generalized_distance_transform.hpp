@@ -94,7 +94,8 @@ inline void gdt_1d(const float* f, index_t in_stride, index_t n, float a, float 
     }
     for (index_t p = 0; p < n; ++p) {
       d[p * out_stride] =
-          best_q < 0 ? inf : static_cast<float>(best + static_cast<double>(b) * static_cast<double>(p));
+          best_q < 0 ? inf
+                     : static_cast<float>(best + static_cast<double>(b) * static_cast<double>(p));
       if (arg != nullptr) arg[p * arg_stride] = best_q;
     }
     return;
@@ -165,7 +166,8 @@ inline void gdt_1d(const float* f, index_t in_stride, index_t n, float a, float 
     while (zn[j + 1] < pd * zd[j + 1]) ++j;  // next breakpoint strictly left of p
     const index_t q = v[j];
     const double dq = pd - static_cast<double>(q);
-    d[p * out_stride] = static_cast<float>(static_cast<double>(f[q * in_stride]) + ad * dq * dq + bd * dq);
+    d[p * out_stride] =
+        static_cast<float>(static_cast<double>(f[q * in_stride]) + ad * dq * dq + bd * dq);
     if (arg != nullptr) arg[p * arg_stride] = static_cast<std::int32_t>(q);
   }
 }
@@ -190,9 +192,11 @@ void gdt_2d(image_view<const float> cost, image_view<float> out, image_view<std:
   const index_t n_max = w > h ? w : h;
   // Uninitialised (every element is written before it is read): no memset.
   const std::unique_ptr<float[]> t(new float[static_cast<std::size_t>(w * h)]);
-  const std::unique_ptr<std::int32_t[]> t_arg(new std::int32_t[WithArg ? static_cast<std::size_t>(w * h) : 1]);
+  const std::unique_ptr<std::int32_t[]> t_arg(
+      new std::int32_t[WithArg ? static_cast<std::size_t>(w * h) : 1]);
   const std::unique_ptr<float[]> buf(new float[static_cast<std::size_t>(block * n_max)]);
-  const std::unique_ptr<std::int32_t[]> buf_arg(new std::int32_t[static_cast<std::size_t>(block * n_max)]);
+  const std::unique_ptr<std::int32_t[]> buf_arg(
+      new std::int32_t[static_cast<std::size_t>(block * n_max)]);
   for (index_t y0 = 0; y0 < h; y0 += block) {
     const index_t rows = std::min(block, h - y0);
     // The x arg-min stays in image layout (t_arg(x, y) at y * w + x): only values
@@ -218,9 +222,10 @@ void gdt_2d(image_view<const float> cost, image_view<float> out, image_view<std:
         for (index_t c = 0; c < cols; ++c) {
           const std::int32_t qy = buf_arg[static_cast<std::size_t>(c * h + y)];
           // Source row qy of column x0 + c; its x arg-min was recorded in pass 1.
-          a[c] = qy < 0 ? -1
-                        : static_cast<std::int32_t>(static_cast<index_t>(qy) * w +
-                                                    t_arg[static_cast<std::size_t>(qy * w + x0 + c)]);
+          a[c] = qy < 0
+                     ? -1
+                     : static_cast<std::int32_t>(static_cast<index_t>(qy) * w +
+                                                 t_arg[static_cast<std::size_t>(qy * w + x0 + c)]);
         }
       }
     }
@@ -239,17 +244,19 @@ inline void generalized_distance_transform_1d(image_view<const float> f, image_v
   require_non_empty(f, where, "f");
   require(f.height() == 1, where, "f", "must be a single row", f.height());
   require_same_size(f, image_view<const float>(out), where, "out");
-  if (!arg_min.empty()) require_same_size(f, image_view<const std::int32_t>(arg_min), where, "arg_min");
+  if (!arg_min.empty())
+    require_same_size(f, image_view<const std::int32_t>(arg_min), where, "arg_min");
   detail::validate_coefficient(a, b, where, "a", "b");
   detail::require_no_minus_infinity(f, where);
   detail::gdt_workspace ws;
   ws.reserve(f.width());
-  detail::gdt_1d(f.data(), 1, f.width(), a, b, out.data(), 1, arg_min.empty() ? nullptr : arg_min.data(), 1, ws);
+  detail::gdt_1d(f.data(), 1, f.width(), a, b, out.data(), 1,
+                 arg_min.empty() ? nullptr : arg_min.data(), 1, ws);
 }
 
 /// 1-D transform without the arg-min.
-inline void generalized_distance_transform_1d(image_view<const float> f, image_view<float> out, float a = 1.0f,
-                                              float b = 0.0f) {
+inline void generalized_distance_transform_1d(image_view<const float> f, image_view<float> out,
+                                              float a = 1.0f, float b = 0.0f) {
   generalized_distance_transform_1d(f, out, image_view<std::int32_t>(), a, b);
 }
 
@@ -257,7 +264,8 @@ inline void generalized_distance_transform_1d(image_view<const float> f, image_v
 ///   out(p) = min_q cost(q) + a_x d_x^2 + b_x d_x + a_y d_y^2 + b_y d_y,  d = p - q.
 /// `arg_min(p)` = q_y * width + q_x of a minimising source (-1 if all cost is +inf).
 inline void generalized_distance_transform(image_view<const float> cost, image_view<float> out,
-                                           image_view<std::int32_t> arg_min, const gdt_options& options = {}) {
+                                           image_view<std::int32_t> arg_min,
+                                           const gdt_options& options = {}) {
   constexpr std::string_view where = "articulate::generalized_distance_transform";
   require_non_empty(cost, where, "cost");
   require_same_size(cost, image_view<const float>(out), where, "out");
@@ -291,7 +299,8 @@ struct gdt_result {
 /// Convenience: allocates and returns the transform and arg-min map of `cost`.
 [[nodiscard]] inline gdt_result generalized_distance_transform(image_view<const float> cost,
                                                                const gdt_options& options = {}) {
-  gdt_result result{image<float>(cost.height(), cost.width()), image<std::int32_t>(cost.height(), cost.width())};
+  gdt_result result{image<float>(cost.height(), cost.width()),
+                    image<std::int32_t>(cost.height(), cost.width())};
   generalized_distance_transform(cost, view(result.value), view(result.arg_min), options);
   return result;
 }

@@ -77,7 +77,8 @@ struct icp_tracker_options {
     require_positive(length_weight, where, "length_weight");
     require_positive(max_correspondence, where, "max_correspondence");
     require_positive(failure_error, where, "failure_error");
-    require(iterations >= 1 && iterations <= 1000, where, "iterations", "must be in [1, 1000]", iterations);
+    require(iterations >= 1 && iterations <= 1000, where, "iterations", "must be in [1, 1000]",
+            iterations);
   }
 };
 
@@ -119,11 +120,13 @@ class icp_tracker {
     const double d_max = std::min(options_.max_depth, farthest + options_.foreground_margin);
     // The torso-wide band: sparing the hanging hands would leave the outer thighs to the
     // point matching, which assigns them to the nearest cylinder like body points.
-    const image<float> upper = cut_lower_body(depth_in, camera_, *pose_, options_.shape, options_.lower_body_margin,
-                                              lower_body_band::torso_width);
+    const image<float> upper =
+        cut_lower_body(depth_in, camera_, *pose_, options_.shape, options_.lower_body_margin,
+                       lower_body_band::torso_width);
     const image_view<const float> depth = upper.size() ? image_view<const float>(upper) : depth_in;
     std::vector<Eigen::Vector3d> points;
-    const double step = std::max(1.0, options_.grid_step * static_cast<double>(camera_.width) / 176.0);
+    const double step =
+        std::max(1.0, options_.grid_step * static_cast<double>(camera_.width) / 176.0);
     for (double y = 0; y < static_cast<double>(camera_.height); y += step)
       for (double x = 0; x < static_cast<double>(camera_.width); x += step) {
         const float d = depth(static_cast<index_t>(x), static_cast<index_t>(y));
@@ -156,7 +159,8 @@ class icp_tracker {
         a.diagonal().array() += lambda * (1.0 + jtj.diagonal().array());
         const Eigen::VectorXd delta = a.ldlt().solve(-jtr);
         const Eigen::VectorXd candidate = x + delta;
-        const double c = candidate.allFinite() ? total_cost(candidate, points) : std::numeric_limits<double>::infinity();
+        const double c = candidate.allFinite() ? total_cost(candidate, points)
+                                               : std::numeric_limits<double>::infinity();
         if (c < cost) {
           x = candidate;
           cost = c;
@@ -213,7 +217,8 @@ class icp_tracker {
   }
   /// Point residuals; correspondences come from `assign_from` (the unperturbed state
   /// during differentiation, so the Jacobian sees a fixed assignment) or from x.
-  [[nodiscard]] Eigen::VectorXd point_residuals(const Eigen::VectorXd& x, const std::vector<Eigen::Vector3d>& points,
+  [[nodiscard]] Eigen::VectorXd point_residuals(const Eigen::VectorXd& x,
+                                                const std::vector<Eigen::Vector3d>& points,
                                                 const Eigen::VectorXd* assign_from) const {
     const auto cyl = cylinders(x);
     const auto ref = assign_from ? cylinders(*assign_from) : cyl;
@@ -229,12 +234,14 @@ class icp_tracker {
         }
       }
       // Outliers (clutter, the other person) get a constant residual: no gradient.
-      r[static_cast<index_t>(i)] = best_d > options_.max_correspondence ? options_.max_correspondence
-                                                                         : surface_distance(cyl[best], points[i]);
+      r[static_cast<index_t>(i)] = best_d > options_.max_correspondence
+                                       ? options_.max_correspondence
+                                       : surface_distance(cyl[best], points[i]);
     }
     return r;
   }
-  [[nodiscard]] Eigen::VectorXd residuals(const Eigen::VectorXd& x, const std::vector<Eigen::Vector3d>& points,
+  [[nodiscard]] Eigen::VectorXd residuals(const Eigen::VectorXd& x,
+                                          const std::vector<Eigen::Vector3d>& points,
                                           const Eigen::VectorXd* assign_from = nullptr) const {
     const Eigen::VectorXd pr = point_residuals(x, points, assign_from);
     const upper_body_pose p = from_parameters(upper_body_parameters(x));
@@ -245,14 +252,17 @@ class icp_tracker {
     Eigen::VectorXd r(pr.size() + 8);
     r.head(pr.size()) = pr;
     r.tail(8) << w * (len(joint::top_head, joint::lower_neck) - s.head_length),
-        w * (len(joint::lower_neck, joint::pelvis) - s.torso_length), w * (p.shoulder_separation - s.shoulder_width),
+        w * (len(joint::lower_neck, joint::pelvis) - s.torso_length),
+        w * (p.shoulder_separation - s.shoulder_width),
         w * (len(joint::shoulder_l, joint::elbow_l) - s.upper_arm_length),
         w * (len(joint::shoulder_r, joint::elbow_r) - s.upper_arm_length),
         w * (len(joint::elbow_l, joint::hand_l) - s.forearm_length),
-        w * (len(joint::elbow_r, joint::hand_r) - s.forearm_length), w * (p.shoulder_drop - s.shoulder_drop);
+        w * (len(joint::elbow_r, joint::hand_r) - s.forearm_length),
+        w * (p.shoulder_drop - s.shoulder_drop);
     return r;
   }
-  [[nodiscard]] double total_cost(const Eigen::VectorXd& x, const std::vector<Eigen::Vector3d>& points) const {
+  [[nodiscard]] double total_cost(const Eigen::VectorXd& x,
+                                  const std::vector<Eigen::Vector3d>& points) const {
     return residuals(x, points).squaredNorm();
   }
 

@@ -38,15 +38,17 @@ enum class lower_body_band : unsigned char {
 /// reach (range_tracker_options::lower_body_margin, default 0.04); < 0 disables the cut.
 /// Returns an empty image when nothing is cut: the cut is disabled, no pixel is in the
 /// region, or the pose's neck or torso end is not in front of the camera.
-[[nodiscard]] inline image<float> cut_lower_body(image_view<const float> depth, const pinhole_camera& camera,
-                                                 const upper_body_pose& pose, const body_shape& shape,
-                                                 double margin,
-                                                 lower_body_band band_kind = lower_body_band::spare_hanging_hands) {
+[[nodiscard]] inline image<float> cut_lower_body(
+    image_view<const float> depth, const pinhole_camera& camera, const upper_body_pose& pose,
+    const body_shape& shape, double margin,
+    lower_body_band band_kind = lower_body_band::spare_hanging_hands) {
   if (margin < 0) return {};
   const point3d neck = pose.lower_neck;
-  const point3d axis = pose.pelvis_offset.norm() > 0 ? point3d(pose.pelvis_offset.normalized()) : point3d::UnitY();
+  const point3d axis =
+      pose.pelvis_offset.norm() > 0 ? point3d(pose.pelvis_offset.normalized()) : point3d::UnitY();
   const point3d end = neck + (shape.torso_length + margin) * axis;
-  const double reach = std::max(0.0, pose.shoulder_drop) + shape.upper_arm_length + shape.forearm_length + margin;
+  const double reach =
+      std::max(0.0, pose.shoulder_drop) + shape.upper_arm_length + shape.forearm_length + margin;
   const point3d reach_end = neck + std::max(reach, shape.torso_length + margin) * axis;
   if (!(neck.z() > 0 && end.z() > 0 && reach_end.z() > 0)) return {};
   const point2d a = camera.project(neck), b = camera.project(end);
@@ -54,9 +56,10 @@ enum class lower_body_band : unsigned char {
   const point2d across(-dir.y(), dir.x());
   const double limit = (b - a).norm();
   const double reach_limit = (camera.project(reach_end) - a).dot(dir);
-  const double band = band_kind == lower_body_band::torso_width
-                          ? 0.5 * shape.torso_width
-                          : std::min(0.5 * shape.torso_width, 0.5 * (shape.shoulder_width - shape.forearm_width));
+  const double band =
+      band_kind == lower_body_band::torso_width
+          ? 0.5 * shape.torso_width
+          : std::min(0.5 * shape.torso_width, 0.5 * (shape.shoulder_width - shape.forearm_width));
   const double half_width = camera.fx * std::max(0.0, band) / end.z();
   image<float> out = to_image(depth);
   bool cut = false;

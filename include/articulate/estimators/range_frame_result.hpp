@@ -19,12 +19,12 @@ enum class range_status {
 /// Why a tracked frame was also initialised afresh (range_frame_result::reinitialised());
 /// when several apply, the first in this order.
 enum class reinitialise_reason {
-  none,            ///< it was not
-  after_jump,      ///< within options.reinitialise_after_jump frames of a fresh start that
-                   ///< won by more than options.reinitialise_jump_margin
-  fit_worsened,    ///< energy per foreground pixel over options.reinitialise_energy_ratio
-                   ///< times the last frame's
-  prior_strained   ///< log prior (eq. 7.10) under options.reinitialise_log_prior
+  none,           ///< it was not
+  after_jump,     ///< within options.reinitialise_after_jump frames of a fresh start that
+                  ///< won by more than options.reinitialise_jump_margin
+  fit_worsened,   ///< energy per foreground pixel over options.reinitialise_energy_ratio
+                  ///< times the last frame's
+  prior_strained  ///< log prior (eq. 7.10) under options.reinitialise_log_prior
 };
 
 /// Wall-clock time of a frame, milliseconds, >= 0; the three add up to the frame's time

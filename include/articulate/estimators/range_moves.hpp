@@ -120,7 +120,8 @@ struct range_move_options {
     require_positive(angle_sigma, where, "moves.angle_sigma");
     require_positive(length_sigma, where, "moves.length_sigma");
     require_positive(snap_sigma, where, "moves.snap_sigma");
-    require(depth_window >= 0 && depth_window <= 32, where, "moves.depth_window", "must be in [0, 32]", depth_window);
+    require(depth_window >= 0 && depth_window <= 32, where, "moves.depth_window",
+            "must be in [0, 32]", depth_window);
   }
 };
 
@@ -158,12 +159,14 @@ index_t pick_block(const move_context& ctx, G& engine, std::span<const index_t> 
 
 /// The blocks the position moves act on: every joint's 3-vector (the head and pelvis
 /// as offsets from the lower neck); the random walk also moves the shoulder line.
-inline constexpr std::array<index_t, 7> joint_blocks = {body_blocks::lower_neck, body_blocks::head_offset,
-                                                        body_blocks::pelvis_offset, body_blocks::elbow_l,
-                                                        body_blocks::hand_l, body_blocks::elbow_r, body_blocks::hand_r};
+inline constexpr std::array<index_t, 7> joint_blocks = {
+    body_blocks::lower_neck, body_blocks::head_offset, body_blocks::pelvis_offset,
+    body_blocks::elbow_l,    body_blocks::hand_l,      body_blocks::elbow_r,
+    body_blocks::hand_r};
 inline constexpr std::array<index_t, 8> walk_blocks = {
-    body_blocks::lower_neck, body_blocks::head_offset, body_blocks::pelvis_offset, body_blocks::shoulders,
-    body_blocks::elbow_l,    body_blocks::hand_l,      body_blocks::elbow_r,       body_blocks::hand_r};
+    body_blocks::lower_neck, body_blocks::head_offset, body_blocks::pelvis_offset,
+    body_blocks::shoulders,  body_blocks::elbow_l,     body_blocks::hand_l,
+    body_blocks::elbow_r,    body_blocks::hand_r};
 
 template <class G>
 void jitter3(Eigen::VectorXd& x, index_t b, double sxy, double sz, G& engine, change_set& changed) {
@@ -177,7 +180,8 @@ void jitter3(Eigen::VectorXd& x, index_t b, double sxy, double sz, G& engine, ch
 
 /// Mean measured depth in a (2r+1)^2 window around the pixel, or 0 if none.
 inline double window_depth(const depth_features& f, const point2d& p, int r) {
-  const index_t cx = static_cast<index_t>(std::lround(p.x())), cy = static_cast<index_t>(std::lround(p.y()));
+  const index_t cx = static_cast<index_t>(std::lround(p.x())),
+                cy = static_cast<index_t>(std::lround(p.y()));
   double sum = 0;
   int n = 0;
   for (index_t y = cy - r; y <= cy + r; ++y)
@@ -215,7 +219,8 @@ inline Eigen::Vector3d elbow_between(const Eigen::Vector3d& shoulder, const Eige
   const Eigen::Vector3d u = axis / d;
   if (d >= a + b) return shoulder + (a / (a + b) * d) * u;
   if (d <= std::abs(a - b)) return shoulder + a * u;  // folded as far as the lengths allow
-  const double along = (d * d + a * a - b * b) / (2 * d), radius = std::sqrt(std::max(0.0, a * a - along * along));
+  const double along = (d * d + a * a - b * b) / (2 * d),
+               radius = std::sqrt(std::max(0.0, a * a - along * along));
   // Two directions perpendicular to the axis: the image's up made perpendicular, and
   // the one across both.
   const Eigen::Vector3d up(0, -1, 0);
@@ -234,7 +239,8 @@ inline Eigen::Vector3d elbow_between(const Eigen::Vector3d& shoulder, const Eige
 struct range_random_walk {
   std::shared_ptr<const range_move_data> data;
   template <bit_engine G>
-  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx, G& engine) const {
+  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx,
+                                       G& engine) const {
     using namespace body_blocks;
     const auto& o = data->options;
     proposal<Eigen::VectorXd> p{x, 0.0, change_set::nothing()};
@@ -260,7 +266,8 @@ struct range_random_walk {
 struct range_snap_to_previous {
   std::shared_ptr<const range_move_data> data;
   template <bit_engine G>
-  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx, G& engine) const {
+  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx,
+                                       G& engine) const {
     proposal<Eigen::VectorXd> p{x, 0.0, change_set::nothing()};
     if (data->previous.size() != x.size()) return p;
     const index_t b = detail::pick_block(ctx, engine, detail::joint_blocks);
@@ -284,17 +291,20 @@ struct range_snap_to_previous {
 struct range_snap_to_head {
   std::shared_ptr<const range_move_data> data;
   template <bit_engine G>
-  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx, G& engine) const {
+  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx,
+                                       G& engine) const {
     using namespace body_blocks;
     proposal<Eigen::VectorXd> p{x, 0.0, change_set::nothing()};
     if (data->heads.empty() || !detail::in_group(ctx, lower_neck)) return p;
-    const auto& c = data->heads[static_cast<std::size_t>(uniform_index(engine, data->heads.size()))];
+    const auto& c =
+        data->heads[static_cast<std::size_t>(uniform_index(engine, data->heads.size()))];
     const pinhole_camera& cam = data->features->camera;
     const body_shape& s = data->shape;
     const double sn = data->options.snap_sigma;
     // The candidate's top is on the head's front surface; the joint is on its axis.
-    const Eigen::Vector3d top = c.top_3d(cam) + Eigen::Vector3d(sn * normal(engine), sn * normal(engine),
-                                                                0.5 * s.head_width + 2 * sn * normal(engine));
+    const Eigen::Vector3d top =
+        c.top_3d(cam) + Eigen::Vector3d(sn * normal(engine), sn * normal(engine),
+                                        0.5 * s.head_width + 2 * sn * normal(engine));
     // The lower neck "at random" below the top, around the candidate's tilt.
     const double tilt = c.tilt + 0.15 * normal(engine);
     const Eigen::Vector3d down(-std::sin(tilt), std::cos(tilt), 0.1 * normal(engine));
@@ -302,7 +312,9 @@ struct range_snap_to_head {
     p.state.segment<3>(lower_neck) = neck;
     p.state.segment<3>(head_offset) = top - neck;
     // The torso directly under the head, keeping its length.
-    const double torso_length = x.segment<3>(pelvis_offset).norm() > 0 ? x.segment<3>(pelvis_offset).norm() : s.torso_length;
+    const double torso_length = x.segment<3>(pelvis_offset).norm() > 0
+                                    ? x.segment<3>(pelvis_offset).norm()
+                                    : s.torso_length;
     const Eigen::Vector3d torso_dir(0.05 * normal(engine), 1.0, 0.05 * normal(engine));
     p.state.segment<3>(pelvis_offset) = torso_length * torso_dir.normalized();
     for (index_t i = lower_neck; i < shoulders; ++i) p.changed.add(i);
@@ -316,7 +328,8 @@ struct range_snap_to_head {
 struct range_snap_to_forearm {
   std::shared_ptr<const range_move_data> data;
   template <bit_engine G>
-  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx, G& engine) const {
+  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx,
+                                       G& engine) const {
     using namespace body_blocks;
     proposal<Eigen::VectorXd> p{x, 0.0, change_set::nothing()};
     if (data->forearms.empty()) return p;
@@ -324,7 +337,8 @@ struct range_snap_to_forearm {
     if (detail::in_group(ctx, hand_l)) arms.push_back(hand_l);
     if (detail::in_group(ctx, hand_r)) arms.push_back(hand_r);
     if (arms.empty()) return p;
-    const auto& c = data->forearms[static_cast<std::size_t>(uniform_index(engine, data->forearms.size()))];
+    const auto& c =
+        data->forearms[static_cast<std::size_t>(uniform_index(engine, data->forearms.size()))];
     const pinhole_camera& cam = data->features->camera;
     const upper_body_pose pose = from_parameters(x);
     // The subject's left arm is on the image's right (+x) for a subject facing us: pick
@@ -343,20 +357,33 @@ struct range_snap_to_forearm {
     double z = c.hand.z();
     const auto depth_choice = uniform_index(engine, 3);
     if (depth_choice == 1) {
-      const double w = detail::window_depth(*d.features, c.hand_pixel,
-                                            std::max(1, static_cast<int>(d.options.depth_window * cam.width / 176)));
+      const double w = detail::window_depth(
+          *d.features, c.hand_pixel,
+          std::max(1, static_cast<int>(d.options.depth_window * cam.width / 176)));
       if (w > 0) z = w;
     } else if (depth_choice == 2) {
       z = x[hand + 2];
     }
     Eigen::Vector3d h = cam.back_project(c.hand_pixel.x(), c.hand_pixel.y(), z);
-    Eigen::Vector3d e = uniform_index(engine, 2) == 0 ? Eigen::Vector3d(x.segment<3>(elbow)) : c.elbow + (z - c.hand.z()) * Eigen::Vector3d::UnitZ();
+    Eigen::Vector3d e = uniform_index(engine, 2) == 0
+                            ? Eigen::Vector3d(x.segment<3>(elbow))
+                            : c.elbow + (z - c.hand.z()) * Eigen::Vector3d::UnitZ();
     switch (uniform_index(engine, 6)) {  // variants, 2 in 6 none
-      case 0: std::swap(h, e); break;
-      case 1: e = h + d.shape.forearm_length * Eigen::Vector3d::UnitZ(); break;  // straight behind
-      case 2: e = 0.5 * (h + shoulder); break;
-      case 3: e = detail::elbow_between(shoulder, h, d.shape, uniform(engine, -std::numbers::pi, std::numbers::pi)); break;
-      default: break;
+      case 0:
+        std::swap(h, e);
+        break;
+      case 1:
+        e = h + d.shape.forearm_length * Eigen::Vector3d::UnitZ();
+        break;  // straight behind
+      case 2:
+        e = 0.5 * (h + shoulder);
+        break;
+      case 3:
+        e = detail::elbow_between(shoulder, h, d.shape,
+                                  uniform(engine, -std::numbers::pi, std::numbers::pi));
+        break;
+      default:
+        break;
     }
     p.state.segment<3>(hand) = h;
     p.state.segment<3>(elbow) = e;
@@ -376,7 +403,8 @@ struct range_snap_to_forearm {
 struct range_snap_to_depth {
   std::shared_ptr<const range_move_data> data;
   template <bit_engine G>
-  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx, G& engine) const {
+  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx,
+                                       G& engine) const {
     using namespace body_blocks;
     proposal<Eigen::VectorXd> p{x, 0.0, change_set::nothing()};
     const index_t b = detail::pick_block(ctx, engine, detail::joint_blocks);
@@ -392,17 +420,19 @@ struct range_snap_to_depth {
       const point2d q = uv + point2d(std::round(normal(engine)), std::round(normal(engine)));
       z = detail::window_depth(f, q, 0);
     } else if (choice == 1) {
-      z = detail::window_depth(f, uv, std::max(1, static_cast<int>(data->options.depth_window * f.camera.width / 176)));
+      z = detail::window_depth(
+          f, uv, std::max(1, static_cast<int>(data->options.depth_window * f.camera.width / 176)));
     } else {
       z = x[lower_neck + 2];  // the top of the head at the lower neck's depth
     }
     if (!(z > 0)) return p;
     // A point on the surface is nearer than the joint on the limb's axis: by the radius,
     // or for the torso by its section's half depth towards the camera.
-    const double radius = b == head_offset ? 0.5 * data->shape.head_width
-                          : b == pelvis_offset || b == lower_neck
-                              ? torso_section_seen(from_parameters(upper_body_parameters(x)), data->shape).half_depth
-                              : 0.5 * data->shape.forearm_width;
+    const double radius =
+        b == head_offset ? 0.5 * data->shape.head_width
+        : b == pelvis_offset || b == lower_neck
+            ? torso_section_seen(from_parameters(upper_body_parameters(x)), data->shape).half_depth
+            : 0.5 * data->shape.forearm_width;
     detail::set_joint_depth(p.state, b, choice == 2 ? z : z + radius);
     p.changed.add(b + 2);
     if (b == lower_neck) {  // the offsets ride along; keep the head and pelvis depths
@@ -423,7 +453,8 @@ struct range_snap_to_depth {
 /// rotation is as likely as its inverse: symmetric, log q-ratio 0.
 struct range_swing_limb {
   template <bit_engine G>
-  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx, G& engine) const {
+  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx,
+                                       G& engine) const {
     using namespace body_blocks;
     proposal<Eigen::VectorXd> p{x, 0.0, change_set::nothing()};
     static constexpr std::array<index_t, 4> limbs = {elbow_l, hand_l, elbow_r, hand_r};
@@ -486,11 +517,10 @@ struct range_default_moves {
       moves.add("snap_to_head", pr.snap_to_head, range_snap_to_head{data},
                 {body_blocks::head_torso.name});
     if (pr.snap_to_forearm > 0 && !data->forearms.empty())
-      moves.add("snap_to_forearm", pr.snap_to_forearm, range_snap_to_forearm{data},
-                arm_groups());
-    if (pr.snap_to_depth > 0) moves.add("snap_to_depth", pr.snap_to_depth, range_snap_to_depth{data});
-    if (pr.swing_limb > 0)
-      moves.add("swing_limb", pr.swing_limb, range_swing_limb{}, arm_groups());
+      moves.add("snap_to_forearm", pr.snap_to_forearm, range_snap_to_forearm{data}, arm_groups());
+    if (pr.snap_to_depth > 0)
+      moves.add("snap_to_depth", pr.snap_to_depth, range_snap_to_depth{data});
+    if (pr.swing_limb > 0) moves.add("swing_limb", pr.swing_limb, range_swing_limb{}, arm_groups());
   }
 };
 

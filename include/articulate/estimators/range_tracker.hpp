@@ -108,14 +108,17 @@ class range_tracker {
       : camera_(camera), options_(options), policies_(std::move(policies)) {
     camera_.validate("articulate::range_tracker");
     options_.validate();
-    factor_ = options_.working_width > 0 ? (camera_.width + options_.working_width - 1) / options_.working_width : 1;
+    factor_ = options_.working_width > 0
+                  ? (camera_.width + options_.working_width - 1) / options_.working_width
+                  : 1;
     factor_ = std::max<index_t>(1, std::min(factor_, std::min(camera_.width, camera_.height)));
     work_camera_ = camera_;
     if (factor_ > 1) {
       const auto k = static_cast<double>(factor_);
       work_camera_.fx = camera_.fx / k;
       work_camera_.fy = camera_.fy / k;
-      work_camera_.cx = (camera_.cx + 0.5) / k - 0.5;  // block (x, y) is centred on pixel x of the result
+      work_camera_.cx =
+          (camera_.cx + 0.5) / k - 0.5;  // block (x, y) is centred on pixel x of the result
       work_camera_.cy = (camera_.cy + 0.5) / k - 0.5;
       work_camera_.width = camera_.width / factor_;
       work_camera_.height = camera_.height / factor_;
@@ -126,7 +129,8 @@ class range_tracker {
     initial_schedule_ = schedule_;
     const auto scale = [](mh_schedule& schedule, double factor) {
       for (auto& s : schedule.steps)
-        s.iterations = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(static_cast<double>(s.iterations) * factor)));
+        s.iterations = std::max<std::size_t>(
+            1, static_cast<std::size_t>(std::lround(static_cast<double>(s.iterations) * factor)));
     };
     scale(schedule_, options_.iteration_scale);
     scale(initial_schedule_, options_.iteration_scale * options_.initial_iteration_scale);
@@ -138,7 +142,9 @@ class range_tracker {
   [[nodiscard]] const Policies& policies() const noexcept { return policies_; }
   /// The pose the next frame starts from (the last tracked frame's); empty: the next
   /// frame is an initialisation.
-  [[nodiscard]] const std::optional<upper_body_pose>& previous_pose() const noexcept { return previous_; }
+  [[nodiscard]] const std::optional<upper_body_pose>& previous_pose() const noexcept {
+    return previous_;
+  }
   /// Forgets the previous pose: the next frame initialises from its detections.
   void reset() {
     previous_.reset();
@@ -184,9 +190,11 @@ class range_tracker {
     const auto per_pixel = [&](double energy) {
       return energy / static_cast<double>(std::max<index_t>(1, tracked.foreground_pixels));
     };
-    const bool worsened = last_energy_per_pixel_ && options_.reinitialise_energy_ratio > 0 &&
-                          per_pixel(result.energy) > options_.reinitialise_energy_ratio * *last_energy_per_pixel_;
-    const bool strained = result.log_posterior + result.energy < options_.reinitialise_log_prior;  // log prior
+    const bool worsened =
+        last_energy_per_pixel_ && options_.reinitialise_energy_ratio > 0 &&
+        per_pixel(result.energy) > options_.reinitialise_energy_ratio * *last_energy_per_pixel_;
+    const bool strained =
+        result.log_posterior + result.energy < options_.reinitialise_log_prior;  // log prior
     const bool jumping = jump_frames_left_ > 0;
     if (previous_ && jumping) --jump_frames_left_;
     if (previous_ && result.status == range_status::tracking && (worsened || strained || jumping)) {
@@ -216,7 +224,8 @@ class range_tracker {
       }
     }
     if (result.status == range_status::tracking) {
-      before_previous_ = result.fresh_pose_kept ? std::nullopt : previous_;  // a new start has no velocity
+      before_previous_ =
+          result.fresh_pose_kept ? std::nullopt : previous_;  // a new start has no velocity
       previous_ = result.pose;
       last_energy_per_pixel_ = per_pixel(result.energy);
     }
@@ -230,9 +239,10 @@ class range_tracker {
   struct frame_attempt {
     range_frame_result result;
     index_t foreground_pixels = 0;  ///< of the frame's measurement (D_max, lower body cut)
-    image<float> upper;             ///< the frame with the lower body cut away (empty: none), kept for a likelihood that views it
+    image<float> upper;  ///< the frame with the lower body cut away (empty: none), kept for a
+                         ///< likelihood that views it
     std::optional<likelihood_type> likelihood;
-    index_t row_step = 1;           ///< the rows the likelihood scores (work_camera_.sampled_rows)
+    index_t row_step = 1;  ///< the rows the likelihood scores (work_camera_.sampled_rows)
   };
 
   /// log p(X | I) of `pose` under the attempt's likelihood and the prior.
@@ -247,8 +257,8 @@ class range_tracker {
   /// `from_previous`, else initialised from its detections; random streams of phases
   /// `phase` and `phase + 1` of the frame. The tracker's state is left as it is.
   template <class Exec>
-  frame_attempt attempt(image_view<const float> depth, bool from_previous, std::uint64_t frame, std::uint64_t phase,
-                        clock::time_point t0, const Exec& exec) {
+  frame_attempt attempt(image_view<const float> depth, bool from_previous, std::uint64_t frame,
+                        std::uint64_t phase, clock::time_point t0, const Exec& exec) {
     const std::optional<upper_body_pose> none;
     const std::optional<upper_body_pose>& prev = from_previous ? previous_ : none;
     frame_attempt out;
@@ -259,12 +269,14 @@ class range_tracker {
     depth_features_options fo;
     fo.max_depth = result.max_depth;
     fo.canny = options_.depth_edges;
-    image<float>& upper = out.upper;  // the frame with the lower body cut away, once a start is known
+    image<float>& upper =
+        out.upper;  // the frame with the lower body cut away, once a start is known
     if (prev) upper = cut_lower_body(depth, *prev);
-    depth_features features =
-        compute_depth_features(upper.size() ? image_view<const float>(upper) : depth, work_camera_, fo);
+    depth_features features = compute_depth_features(
+        upper.size() ? image_view<const float>(upper) : depth, work_camera_, fo);
     const auto t1 = clock::now();
-    const double min_pixels = options_.min_foreground_fraction * static_cast<double>(work_camera_.width * work_camera_.height);
+    const double min_pixels = options_.min_foreground_fraction *
+                              static_cast<double>(work_camera_.width * work_camera_.height);
     if (static_cast<double>(features.foreground_pixels) < std::max(1.0, min_pixels)) {
       result.timing.detect_ms = ms(t0, t1);
       return out;  // no pose; the previous pose is kept for the next frame
@@ -291,10 +303,12 @@ class range_tracker {
       // frame-wide guess can lie behind a near wall and make the wall foreground), and
       // the lower body is cut; the features and heads are measured again with both.
       start = pose_under_head(data->heads.front());
-      result.max_depth = std::min(result.max_depth, farthest_joint(start) + options_.foreground_margin);
+      result.max_depth =
+          std::min(result.max_depth, farthest_joint(start) + options_.foreground_margin);
       fo.max_depth = result.max_depth;
       upper = cut_lower_body(depth, start);
-      features = compute_depth_features(upper.size() ? image_view<const float>(upper) : depth, work_camera_, fo);
+      features = compute_depth_features(upper.size() ? image_view<const float>(upper) : depth,
+                                        work_camera_, fo);
       data->heads = detect_heads(features, ho);
       result.head_candidates = data->heads.size();
     } else {
@@ -302,9 +316,9 @@ class range_tracker {
       return out;
     }
 
-    const index_t step =
-        prev ? options_.likelihood_row_step : options_.initial_likelihood_row_step;
-    const index_t row_step = step > work_camera_.height ? 1 : step;  // fewer rows than the step: every row
+    const index_t step = prev ? options_.likelihood_row_step : options_.initial_likelihood_row_step;
+    const index_t row_step =
+        step > work_camera_.height ? 1 : step;  // fewer rows than the step: every row
     const pinhole_camera score_camera = work_camera_.sampled_rows(row_step);
     const likelihood_type likelihood =
         policies_.likelihood(upper.size() ? image_view<const float>(upper) : depth, work_camera_,
@@ -312,7 +326,8 @@ class range_tracker {
 
     // Step 3: head and torso before the forearm detectors (Fig. 7.3).
     const mh_schedule& frame_schedule = prev ? schedule_ : initial_schedule_;
-    const std::size_t chains = prev ? options_.chains : std::max(options_.chains, options_.initial_chains);
+    const std::size_t chains =
+        prev ? options_.chains : std::max(options_.chains, options_.initial_chains);
     mh_schedule first = frame_schedule;
     first.steps.resize(1);
     mh_schedule rest = frame_schedule;
@@ -322,14 +337,15 @@ class range_tracker {
     std::vector<std::size_t> chain_pixels(chains, 0);
 
     // Chain c runs `schedule` from from[c]; returns every chain's result and the best one's index.
-    auto run = [&](const mh_schedule& schedule, const std::vector<Eigen::VectorXd>& from, std::uint64_t stage) {
+    auto run = [&](const mh_schedule& schedule, const std::vector<Eigen::VectorXd>& from,
+                   std::uint64_t stage) {
       std::vector<mh_result<Eigen::VectorXd>> results(chains);
       std::vector<std::optional<evaluator_type>> evaluators(chains);
       exec.for_each_index(chains, [&](std::size_t c) {
         evaluators[c].emplace(score_camera, likelihood, policies_.renderer);
         random_engine engine = make_stream(options_.seed, (frame * 4 + stage) * 64 + c);
-        results[c] = run_chain(*evaluators[c], static_cast<double>(row_step), schedule, from[c], data, engine,
-                               chain_pixels[c]);
+        results[c] = run_chain(*evaluators[c], static_cast<double>(row_step), schedule, from[c],
+                               data, engine, chain_pixels[c]);
       });
       std::size_t best = 0;
       for (std::size_t c = 0; c < results.size(); ++c) {
@@ -351,8 +367,10 @@ class range_tracker {
     // Step 4: forearm candidates with the head and torso of the best estimate removed.
     const upper_body_pose ht = from_vector(head_torso[best_head_torso].best_state);
     image<std::uint8_t> torso = image<std::uint8_t>::Zero(work_camera_.height, work_camera_.width);
-    mark_cylinder_pixels(features, ht.lower_neck, ht.pelvis(), torso_section_seen(ht, options_.shape).half_width, 0.04, torso);
-    mark_cylinder_pixels(features, ht.top_head(), ht.lower_neck, 0.5 * options_.shape.head_width, 0.04, torso);
+    mark_cylinder_pixels(features, ht.lower_neck, ht.pelvis(),
+                         torso_section_seen(ht, options_.shape).half_width, 0.04, torso);
+    mark_cylinder_pixels(features, ht.top_head(), ht.lower_neck, 0.5 * options_.shape.head_width,
+                         0.04, torso);
     const auto hands = detect_hands(features, options_.hands, &torso);
     forearm_detector_options fa = options_.forearms;
     fa.forearm_length = options_.shape.forearm_length;
@@ -377,7 +395,8 @@ class range_tracker {
     result.energy = -(final_result.best_log_target - prior().log_prior(result.pose, work_camera_));
     result.evaluations = evaluations;
     for (const std::size_t px : chain_pixels) result.dirty_pixels += px;
-    result.acceptance_rate = iterations ? static_cast<double>(accepted) / static_cast<double>(iterations) : 0.0;
+    result.acceptance_rate =
+        iterations ? static_cast<double>(accepted) / static_cast<double>(iterations) : 0.0;
     result.timing.detect_ms = detect_ms;
     result.timing.mcmc_ms = mcmc_ms;
     result.timing.other_ms = ms(t0, m3) - detect_ms - mcmc_ms;
@@ -389,17 +408,21 @@ class range_tracker {
   }
 
   const prior_type& prior() const noexcept { return policies_.prior; }
-  static double ms(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  static double ms(std::chrono::steady_clock::time_point a,
+                   std::chrono::steady_clock::time_point b) {
     return std::chrono::duration<double, std::milli>(b - a).count();
   }
-  static Eigen::VectorXd to_vector(const upper_body_pose& p) { return Eigen::VectorXd(to_parameters(p)); }
+  static Eigen::VectorXd to_vector(const upper_body_pose& p) {
+    return Eigen::VectorXd(to_parameters(p));
+  }
   static upper_body_pose from_vector(const Eigen::VectorXd& v) {
     return from_parameters(upper_body_parameters(v));
   }
 
   void require_camera_size(index_t w, index_t h) const {
     require(w == camera_.width && h == camera_.height, "articulate::range_tracker::track", "depth",
-            "must have the camera's size " + std::to_string(camera_.width) + "x" + std::to_string(camera_.height),
+            "must have the camera's size " + std::to_string(camera_.width) + "x" +
+                std::to_string(camera_.height),
             std::to_string(w) + "x" + std::to_string(h));
   }
 
@@ -434,7 +457,8 @@ class range_tracker {
     return farthest;
   }
 
-  double foreground_threshold(image_view<const float> depth, const std::optional<upper_body_pose>& prev) const {
+  double foreground_threshold(image_view<const float> depth,
+                              const std::optional<upper_body_pose>& prev) const {
     if (prev) {
       const double farthest = farthest_joint(*prev);
       if (farthest > 0) return farthest + options_.foreground_margin;
@@ -445,14 +469,17 @@ class range_tracker {
       for (index_t x = 0; x < depth.width(); ++x)
         if (has_depth(depth(x, y))) valid.push_back(depth(x, y));
     if (valid.empty()) return options_.likelihood.max_depth;
-    const auto k = std::min(valid.size() - 1, static_cast<std::size_t>(options_.initial_depth_quantile *
-                                                                        static_cast<double>(valid.size())));
+    const auto k =
+        std::min(valid.size() - 1, static_cast<std::size_t>(options_.initial_depth_quantile *
+                                                            static_cast<double>(valid.size())));
     std::nth_element(valid.begin(), valid.begin() + static_cast<std::ptrdiff_t>(k), valid.end());
-    return static_cast<double>(valid[k]) + options_.initial_foreground_margin + 0.5 * options_.shape.torso_width;
+    return static_cast<double>(valid[k]) + options_.initial_foreground_margin +
+           0.5 * options_.shape.torso_width;
   }
 
   image<float> cut_lower_body(image_view<const float> depth, const upper_body_pose& pose) const {
-    return articulate::cut_lower_body(depth, work_camera_, pose, options_.shape, options_.lower_body_margin);
+    return articulate::cut_lower_body(depth, work_camera_, pose, options_.shape,
+                                      options_.lower_body_margin);
   }
 
   /// The previous pose moved by the body's last displacement (the lower neck's, applied
@@ -462,7 +489,8 @@ class range_tracker {
   upper_body_pose predicted_start() const {
     upper_body_pose p = *previous_;
     if (!before_previous_ || !(options_.translation_prediction > 0)) return p;
-    const Eigen::Vector3d shift = options_.translation_prediction * (previous_->lower_neck - before_previous_->lower_neck);
+    const Eigen::Vector3d shift =
+        options_.translation_prediction * (previous_->lower_neck - before_previous_->lower_neck);
     if (!(shift.norm() < 0.5)) return p;  // a jump that large is a failure, not motion
     return translated(p, shift);
   }
@@ -482,7 +510,8 @@ class range_tracker {
   /// with hanging arms share one arm mode, and raised arms are far from it.
   upper_body_pose initial_start(const upper_body_pose& pose, std::size_t k, std::size_t n) const {
     if (k == 0) return pose;
-    return with_arms_swung(pose, options_.shape, std::numbers::pi * static_cast<double>(k) / static_cast<double>(n));
+    return with_arms_swung(pose, options_.shape,
+                           std::numbers::pi * static_cast<double>(k) / static_cast<double>(n));
   }
 
   /// A neutral pose hanging from the detected head: the initialisation without a
@@ -495,8 +524,9 @@ class range_tracker {
   }
 
   // row_weight: the pixels each scored pixel stands for (the likelihood's row step).
-  mh_result<Eigen::VectorXd> run_chain(evaluator_type& evaluator, double row_weight, const mh_schedule& schedule,
-                                       const Eigen::VectorXd& from, const std::shared_ptr<const range_move_data>& data,
+  mh_result<Eigen::VectorXd> run_chain(evaluator_type& evaluator, double row_weight,
+                                       const mh_schedule& schedule, const Eigen::VectorXd& from,
+                                       const std::shared_ptr<const range_move_data>& data,
                                        random_engine& engine, std::size_t& dirty_pixels) const {
     proposal_mixture<Eigen::VectorXd, random_engine> moves;
     policies_.moves.add_moves(moves, data);
@@ -517,9 +547,12 @@ class range_tracker {
       return -row_weight * r.energy + lp;
     };
     auto observer = [&](const mh_step_info<Eigen::VectorXd>& step) {
-      if (step.accepted && pending_rendered) evaluator.accept();
-      else if (step.accepted) evaluator.reset(upper_body{from_vector(step.current), shape});
-      else evaluator.reject();
+      if (step.accepted && pending_rendered)
+        evaluator.accept();
+      else if (step.accepted)
+        evaluator.reset(upper_body{from_vector(step.current), shape});
+      else
+        evaluator.reject();
     };
     evaluator.reset(upper_body{from_vector(from), shape});
     return metropolis_hastings(from, target, moves, schedule, engine, mh_options{}, observer);
@@ -534,7 +567,7 @@ class range_tracker {
   mh_schedule schedule_, initial_schedule_;
   std::optional<upper_body_pose> previous_, before_previous_;
   std::optional<double> last_energy_per_pixel_;  // of the last pose (reinitialise_energy_ratio)
-  std::size_t jump_frames_left_ = 0;               // frames still to initialise afresh (reinitialise_after_jump)
+  std::size_t jump_frames_left_ = 0;  // frames still to initialise afresh (reinitialise_after_jump)
   std::uint64_t frame_ = 0;
 };
 
@@ -547,8 +580,9 @@ template <depth_renderer Renderer = cylinder_renderer, execution_policy Exec = s
           pose_prior_policy Prior = pose_prior,
           range_likelihood_policy Likelihood = range_likelihood_default,
           range_move_policy Moves = range_default_moves>
-class [[deprecated("use range_tracker<range_tracker_policies<Renderer, Prior, Likelihood, Moves>> "
-                   "and pass the execution policy to track()")]] basic_range_tracker
+class [[deprecated(
+    "use range_tracker<range_tracker_policies<Renderer, Prior, Likelihood, Moves>> "
+    "and pass the execution policy to track()")]] basic_range_tracker
     : public range_tracker<range_tracker_policies<Renderer, Prior, Likelihood, Moves>> {
   using base = range_tracker<range_tracker_policies<Renderer, Prior, Likelihood, Moves>>;
 

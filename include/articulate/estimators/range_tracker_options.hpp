@@ -206,37 +206,41 @@ struct range_tracker_options {
     moves.validate(where);
     require(std::isfinite(iteration_scale) && iteration_scale > 0 && iteration_scale <= 100, where,
             "iteration_scale", "must be in (0, 100]", iteration_scale);
-    require(std::isfinite(initial_iteration_scale) && initial_iteration_scale >= 1 && initial_iteration_scale <= 100,
+    require(std::isfinite(initial_iteration_scale) && initial_iteration_scale >= 1 &&
+                initial_iteration_scale <= 100,
             where, "initial_iteration_scale", "must be in [1, 100]", initial_iteration_scale);
     require(chains >= 1 && chains <= 64, where, "chains", "must be in [1, 64]", chains);
     require(working_width == 0 || working_width >= 32, where, "working_width", "must be 0 or >= 32",
             working_width);
-    require(likelihood_row_step >= 1 && likelihood_row_step <= 8, where, "likelihood_row_step", "must be in [1, 8]",
-            likelihood_row_step);
+    require(likelihood_row_step >= 1 && likelihood_row_step <= 8, where, "likelihood_row_step",
+            "must be in [1, 8]", likelihood_row_step);
     require(initial_likelihood_row_step >= 1 && initial_likelihood_row_step <= 8, where,
             "initial_likelihood_row_step", "must be in [1, 8]", initial_likelihood_row_step);
-    require(initial_chains >= 1 && initial_chains <= 64, where, "initial_chains", "must be in [1, 64]",
-            initial_chains);
+    require(initial_chains >= 1 && initial_chains <= 64, where, "initial_chains",
+            "must be in [1, 64]", initial_chains);
     require(std::isfinite(foreground_margin) && foreground_margin > 0, where, "foreground_margin",
             "must be finite and > 0", foreground_margin);
     require(std::isfinite(initial_foreground_margin) && initial_foreground_margin > 0, where,
             "initial_foreground_margin", "must be finite and > 0", initial_foreground_margin);
-    require(initial_depth_quantile >= 0 && initial_depth_quantile < 1, where, "initial_depth_quantile",
-            "must be in [0, 1)", initial_depth_quantile);
-    require(reinitialise_energy_ratio == 0 || (std::isfinite(reinitialise_energy_ratio) && reinitialise_energy_ratio >= 1),
-            where, "reinitialise_energy_ratio", "must be 0 (never) or finite and >= 1", reinitialise_energy_ratio);
+    require(initial_depth_quantile >= 0 && initial_depth_quantile < 1, where,
+            "initial_depth_quantile", "must be in [0, 1)", initial_depth_quantile);
+    require(reinitialise_energy_ratio == 0 ||
+                (std::isfinite(reinitialise_energy_ratio) && reinitialise_energy_ratio >= 1),
+            where, "reinitialise_energy_ratio", "must be 0 (never) or finite and >= 1",
+            reinitialise_energy_ratio);
     require(reinitialise_jump_margin >= 0, where, "reinitialise_jump_margin", "must be >= 0 (nats)",
             reinitialise_jump_margin);
-    require(reinitialise_log_prior <= 0, where, "reinitialise_log_prior", "must be <= 0 (-infinity: never)",
-            reinitialise_log_prior);
-    require(min_foreground_fraction >= 0 && min_foreground_fraction < 1, where, "min_foreground_fraction",
-            "must be in [0, 1)", min_foreground_fraction);
+    require(reinitialise_log_prior <= 0, where, "reinitialise_log_prior",
+            "must be <= 0 (-infinity: never)", reinitialise_log_prior);
+    require(min_foreground_fraction >= 0 && min_foreground_fraction < 1, where,
+            "min_foreground_fraction", "must be in [0, 1)", min_foreground_fraction);
     const auto& p = move_probabilities;
-    for (const double v :
-         {p.random_walk, p.snap_to_previous, p.snap_to_head, p.snap_to_forearm, p.snap_to_depth, p.swing_limb})
-      require(std::isfinite(v) && v >= 0, where, "move_probabilities", "must be finite and >= 0", v);
-    require(p.random_walk > 0, where, "move_probabilities.random_walk", "must be > 0 (it runs in every group)",
-            p.random_walk);
+    for (const double v : {p.random_walk, p.snap_to_previous, p.snap_to_head, p.snap_to_forearm,
+                           p.snap_to_depth, p.swing_limb})
+      require(std::isfinite(v) && v >= 0, where, "move_probabilities", "must be finite and >= 0",
+              v);
+    require(p.random_walk > 0, where, "move_probabilities.random_walk",
+            "must be > 0 (it runs in every group)", p.random_walk);
   }
 };
 

@@ -59,8 +59,8 @@ template <class F>
 concept range_likelihood_policy =
     std::is_invocable_v<const F&, image_view<const float>, const pinhole_camera&, double,
                         index_t> &&
-    pixel_likelihood<std::invoke_result_t<const F&, image_view<const float>,
-                                          const pinhole_camera&, double, index_t>>;
+    pixel_likelihood<std::invoke_result_t<const F&, image_view<const float>, const pinhole_camera&,
+                                          double, index_t>>;
 
 /// The move-set policy: m.add_moves(mixture, data) adds the frame's moves (mh_move
 /// functors, stochastic/proposal.hpp) on the 25-number body vector to `mixture`, reading
@@ -128,8 +128,9 @@ struct range_likelihood_default {
       : options(likelihood) {}
   explicit range_likelihood_default(const range_tracker_options& o) : options(o.likelihood) {}
 
-  [[nodiscard]] range_likelihood operator()(image_view<const float> depth, const pinhole_camera& camera,
-                                            double max_depth, index_t row_step) const {
+  [[nodiscard]] range_likelihood operator()(image_view<const float> depth,
+                                            const pinhole_camera& camera, double max_depth,
+                                            index_t row_step) const {
     range_likelihood_options o = options;
     o.max_depth = max_depth;
     range_likelihood l(o);
@@ -212,11 +213,10 @@ struct range_tracker_policies {
 
   explicit range_tracker_policies(const range_tracker_options& o)
     requires range_policy_buildable<Renderer> && range_policy_buildable<Prior> &&
-                 range_policy_buildable<Likelihood> && range_policy_buildable<Moves>
-      : range_tracker_policies(range_policy_traits<Renderer>::from(o),
-                               range_policy_traits<Prior>::from(o),
-                               range_policy_traits<Likelihood>::from(o),
-                               range_policy_traits<Moves>::from(o)) {}
+             range_policy_buildable<Likelihood> && range_policy_buildable<Moves>
+      : range_tracker_policies(
+            range_policy_traits<Renderer>::from(o), range_policy_traits<Prior>::from(o),
+            range_policy_traits<Likelihood>::from(o), range_policy_traits<Moves>::from(o)) {}
 
   template <class... Given>
   [[nodiscard]] static range_tracker_policies from(const range_tracker_options& o, Given... given) {
@@ -237,8 +237,7 @@ template <class B>
 concept range_tracker_policy_bundle =
     depth_renderer<typename B::renderer_policy> && pose_prior_policy<typename B::prior_policy> &&
     range_likelihood_policy<typename B::likelihood_policy> &&
-    range_move_policy<typename B::move_policy> &&
-    requires(const B& b) {
+    range_move_policy<typename B::move_policy> && requires(const B& b) {
       { b.renderer } -> std::convertible_to<const typename B::renderer_policy&>;
       { b.prior } -> std::convertible_to<const typename B::prior_policy&>;
       { b.likelihood } -> std::convertible_to<const typename B::likelihood_policy&>;

@@ -14,14 +14,15 @@
 namespace articulate::eval {
 
 template <class Metric>
-concept frame_error_metric = requires(const Metric& m, const frame_joints& estimate,
-                                      const frame_joints& truth) {
-  { m(estimate, truth) } -> std::convertible_to<double>;
-};
+concept frame_error_metric =
+    requires(const Metric& m, const frame_joints& estimate, const frame_joints& truth) {
+      { m(estimate, truth) } -> std::convertible_to<double>;
+    };
 
 /// Mean image error of the nine joints in pixels (sec. 4.6); +inf if a joint is missing.
 struct mean_image_error {
-  [[nodiscard]] double operator()(const frame_joints& estimate, const frame_joints& truth) const noexcept {
+  [[nodiscard]] double operator()(const frame_joints& estimate,
+                                  const frame_joints& truth) const noexcept {
     double sum = 0;
     for (std::size_t j = 0; j < joint_count; ++j) {
       const double e = image_error(estimate[j], truth[j]);
@@ -36,7 +37,8 @@ struct mean_image_error {
 /// depth is missing.
 struct mean_world_error {
   pinhole_camera camera;
-  [[nodiscard]] double operator()(const frame_joints& estimate, const frame_joints& truth) const noexcept {
+  [[nodiscard]] double operator()(const frame_joints& estimate,
+                                  const frame_joints& truth) const noexcept {
     double sum = 0;
     for (std::size_t j = 0; j < joint_count; ++j) {
       const double e = world_error(estimate[j], truth[j], camera);

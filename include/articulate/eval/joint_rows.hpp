@@ -40,9 +40,9 @@ template <joint_row_like Row>
     require(j < joint_count, where, "rows", "must name one of the nine joints", j);
     auto& flags = seen[frame];
     if (flags[j])
-      throw_invalid_argument(where, "rows", "must give each (frame, joint) once",
-                             "frame " + std::to_string(frame) + " joint " +
-                                 std::string(joint_names[j]) + " twice");
+      throw_invalid_argument(
+          where, "rows", "must give each (frame, joint) once",
+          "frame " + std::to_string(frame) + " joint " + std::string(joint_names[j]) + " twice");
     flags[j] = true;
     poses[frame][j] = joint_observation{static_cast<double>(r.u), static_cast<double>(r.v),
                                         static_cast<double>(r.z)};

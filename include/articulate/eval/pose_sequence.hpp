@@ -44,7 +44,8 @@ using pose_sequence = std::map<int, frame_joints>;
 
 /// True when the joint has an image point that, rounded to the nearest pixel, lies in a
 /// width x height image.
-[[nodiscard]] inline bool in_image(const joint_observation& j, long long width, long long height) noexcept {
+[[nodiscard]] inline bool in_image(const joint_observation& j, long long width,
+                                   long long height) noexcept {
   if (!j.has_image()) return false;
   const double u = std::round(j.u), v = std::round(j.v);
   return u >= 0 && v >= 0 && u < static_cast<double>(width) && v < static_cast<double>(height);
@@ -52,7 +53,8 @@ using pose_sequence = std::map<int, frame_joints>;
 
 /// True when no joint of the frame lies in a width x height image: a true pose so
 /// judged is a subject who has left the view.
-[[nodiscard]] inline bool out_of_view(const frame_joints& f, long long width, long long height) noexcept {
+[[nodiscard]] inline bool out_of_view(const frame_joints& f, long long width,
+                                      long long height) noexcept {
   for (const auto& j : f)
     if (in_image(j, width, height)) return false;
   return true;

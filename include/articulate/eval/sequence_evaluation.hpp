@@ -43,10 +43,14 @@ enum class frame_status {
 
 [[nodiscard]] constexpr std::string_view name_of(frame_status s) noexcept {
   switch (s) {
-    case frame_status::complete: return "complete";
-    case frame_status::partial: return "partial";
-    case frame_status::no_pose: return "no_pose";
-    case frame_status::missing: return "missing";
+    case frame_status::complete:
+      return "complete";
+    case frame_status::partial:
+      return "partial";
+    case frame_status::no_pose:
+      return "no_pose";
+    case frame_status::missing:
+      return "missing";
   }
   return "unknown";
 }
@@ -59,7 +63,7 @@ struct frame_evaluation {
   std::array<double, joint_count> image_px{};
   std::array<double, joint_count> depth_m{};
   std::array<double, joint_count> world_m{};
-  double max_image_px = std::numeric_limits<double>::infinity();  ///< +inf unless complete
+  double max_image_px = std::numeric_limits<double>::infinity();    ///< +inf unless complete
   double mean_image_px = std::numeric_limits<double>::quiet_NaN();  ///< over estimated joints
   bool out_of_view = false;  ///< no truth joint inside the image: "no pose" is the success
   bool success = false;
@@ -129,8 +133,8 @@ struct evaluation_options {
 struct evaluation_result {
   std::vector<frame_evaluation> frames;  ///< one per truth frame, in frame order
   evaluation_summary summary;
-  double threshold_px = 0;               ///< the scaled success threshold used
-  bool has_world = false;                ///< 3-D errors and within-10cm were computed
+  double threshold_px = 0;                    ///< the scaled success threshold used
+  bool has_world = false;                     ///< 3-D errors and within-10cm were computed
   std::size_t unmatched_estimate_frames = 0;  ///< estimate frames not in the truth (ignored)
 };
 
@@ -141,7 +145,8 @@ inline void check_truth(const pose_sequence& truth, std::string_view where) {
   for (const auto& [frame, joints] : truth)
     for (std::size_t j = 0; j < joint_count; ++j)
       if (!joints[j].has_image())
-        throw_invalid_argument(where, "truth", "must give a finite (u, v) for every joint of every frame",
+        throw_invalid_argument(where, "truth",
+                               "must give a finite (u, v) for every joint of every frame",
                                "frame " + std::to_string(frame) + " joint " +
                                    std::string(joint_names[j]) + " without one");
 }
@@ -171,20 +176,30 @@ inline evaluation_result evaluate(const pose_sequence& truth, const pose_sequenc
     for (std::size_t j = 0; j < joint_count; ++j) {
       fe.image_px[j] = image_error(e[j], t[j]);
       fe.depth_m[j] = depth_error(e[j], t[j]);
-      fe.world_m[j] = camera ? world_error(e[j], t[j], *camera) : std::numeric_limits<double>::quiet_NaN();
+      fe.world_m[j] =
+          camera ? world_error(e[j], t[j], *camera) : std::numeric_limits<double>::quiet_NaN();
       if (std::isfinite(fe.image_px[j])) sum += fe.image_px[j];
     }
     if (n > 0) fe.mean_image_px = sum / static_cast<double>(n);
     fe.max_image_px = max_image_error(e, t);
     fe.out_of_view = out_of_view(t, width, height);
-    fe.success = fe.out_of_view ? fe.status == frame_status::no_pose : fe.max_image_px < result.threshold_px;
+    fe.success =
+        fe.out_of_view ? fe.status == frame_status::no_pose : fe.max_image_px < result.threshold_px;
     s.out_of_view_frames += fe.out_of_view ? 1 : 0;
 
     switch (fe.status) {
-      case frame_status::complete: ++s.complete_frames; break;
-      case frame_status::partial: ++s.partial_frames; break;
-      case frame_status::no_pose: ++s.no_pose_frames; break;
-      case frame_status::missing: ++s.missing_frames; break;
+      case frame_status::complete:
+        ++s.complete_frames;
+        break;
+      case frame_status::partial:
+        ++s.partial_frames;
+        break;
+      case frame_status::no_pose:
+        ++s.no_pose_frames;
+        break;
+      case frame_status::missing:
+        ++s.missing_frames;
+        break;
     }
     s.success.add(fe.success);
     for (std::size_t j = 0; j < joint_count; ++j) {
@@ -204,7 +219,8 @@ inline evaluation_result evaluate(const pose_sequence& truth, const pose_sequenc
     }
     result.frames.push_back(fe);
   }
-  for (const auto& entry : estimate) result.unmatched_estimate_frames += truth.count(entry.first) ? 0 : 1;
+  for (const auto& entry : estimate)
+    result.unmatched_estimate_frames += truth.count(entry.first) ? 0 : 1;
   return result;
 }
 
@@ -221,7 +237,8 @@ inline evaluation_result evaluate(const pose_sequence& truth, const pose_sequenc
   constexpr std::string_view where = "articulate::eval::evaluate_sequence";
   require(options.image_width > 0, where, "image_width", "must be > 0", options.image_width);
   require(options.image_height > 0, where, "image_height", "must be > 0", options.image_height);
-  return detail::evaluate(truth, estimate, nullptr, options.image_width, options.image_height, options, where);
+  return detail::evaluate(truth, estimate, nullptr, options.image_width, options.image_height,
+                          options, where);
 }
 
 /// As above, plus 3-D errors and the within-10cm fraction by back-projecting (u, v, z)

@@ -39,7 +39,8 @@ struct success_options {
 
 /// The success threshold in pixels for images `image_width` wide:
 /// threshold_px * image_width / reference_width.
-[[nodiscard]] inline double success_threshold(index_t image_width, const success_options& options = {}) {
+[[nodiscard]] inline double success_threshold(index_t image_width,
+                                              const success_options& options = {}) {
   constexpr std::string_view where = "articulate::eval::success_threshold";
   options.validate(where);
   require(image_width > 0, where, "image_width", "must be > 0", image_width);

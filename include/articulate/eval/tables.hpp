@@ -54,7 +54,8 @@ class subject_model_matrix {
  public:
   /// Pools `summary` into cell (subject, model). Throws invalid_argument naming
   /// "subject" or "model" for an empty name.
-  void add(const std::string& subject, const std::string& model, const evaluation_summary& summary) {
+  void add(const std::string& subject, const std::string& model,
+           const evaluation_summary& summary) {
     constexpr std::string_view where = "articulate::eval::subject_model_matrix::add";
     require(!subject.empty(), where, "subject", "must not be empty", "\"\"");
     require(!model.empty(), where, "model", "must not be empty", "\"\"");

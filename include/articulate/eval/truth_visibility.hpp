@@ -36,14 +36,19 @@ enum class truth_visibility : unsigned char {
 
 /// Every class, in the enum's order (tables index by it).
 inline constexpr std::array<truth_visibility, 4> all_truth_visibilities = {
-    truth_visibility::visible, truth_visibility::hidden, truth_visibility::outside, truth_visibility::absent};
+    truth_visibility::visible, truth_visibility::hidden, truth_visibility::outside,
+    truth_visibility::absent};
 
 [[nodiscard]] constexpr std::string_view name_of(truth_visibility v) noexcept {
   switch (v) {
-    case truth_visibility::visible: return "visible";
-    case truth_visibility::hidden: return "hidden";
-    case truth_visibility::outside: return "outside";
-    case truth_visibility::absent: return "absent";
+    case truth_visibility::visible:
+      return "visible";
+    case truth_visibility::hidden:
+      return "hidden";
+    case truth_visibility::outside:
+      return "outside";
+    case truth_visibility::absent:
+      return "absent";
   }
   return "unknown";
 }
@@ -57,7 +62,8 @@ struct truth_visibility_options {
   index_t window = 1;
 
   void validate(std::string_view where = "articulate::eval::truth_visibility_options") const {
-    require(std::isfinite(slack_m) && slack_m >= 0, where, "slack_m", "must be finite and >= 0", slack_m);
+    require(std::isfinite(slack_m) && slack_m >= 0, where, "slack_m", "must be finite and >= 0",
+            slack_m);
     require(window >= 0 && window <= 16, where, "window", "must be in [0, 16]", window);
   }
 };
@@ -65,9 +71,9 @@ struct truth_visibility_options {
 /// The visibility class of the true pose `truth` in the depth frame `depth` (metres;
 /// 0 or NaN = no measurement) it was seen in. Throws naming the option that is out of
 /// range.
-[[nodiscard]] inline truth_visibility classify_truth_visibility(const frame_joints& truth,
-                                                                image_view<const float> depth,
-                                                                const truth_visibility_options& options = {}) {
+[[nodiscard]] inline truth_visibility classify_truth_visibility(
+    const frame_joints& truth, image_view<const float> depth,
+    const truth_visibility_options& options = {}) {
   options.validate("articulate::eval::classify_truth_visibility");
   if (out_of_view(truth, depth.width(), depth.height())) return truth_visibility::absent;
   bool hidden = false;
@@ -77,9 +83,11 @@ struct truth_visibility_options {
     const auto x = static_cast<index_t>(std::round(j.u)), y = static_cast<index_t>(std::round(j.v));
     const index_t w = options.window;
     for (index_t yy = std::max<index_t>(0, y - w); yy <= std::min(depth.height() - 1, y + w); ++yy)
-      for (index_t xx = std::max<index_t>(0, x - w); xx <= std::min(depth.width() - 1, x + w); ++xx) {
+      for (index_t xx = std::max<index_t>(0, x - w); xx <= std::min(depth.width() - 1, x + w);
+           ++xx) {
         const float d = depth(xx, yy);
-        if (d > 0 && std::isfinite(d) && static_cast<double>(d) < j.z - options.slack_m) hidden = true;
+        if (d > 0 && std::isfinite(d) && static_cast<double>(d) < j.z - options.slack_m)
+          hidden = true;
       }
   }
   return hidden ? truth_visibility::hidden : truth_visibility::visible;

@@ -129,7 +129,8 @@ void canny_suppress_and_link(const G* gx, const G* gy, const M* mag, index_t w, 
   }
   // Hysteresis: grow the strong edges through 8-connected weak maxima.
   std::uint8_t* const L = labels.data();
-  const index_t offsets[8] = {-stride - 1, -stride, -stride + 1, -1, 1, stride - 1, stride, stride + 1};
+  const index_t offsets[8] = {-stride - 1, -stride,    -stride + 1, -1,
+                              1,           stride - 1, stride,      stride + 1};
   while (!stack.empty()) {
     const index_t p = stack.back();
     stack.pop_back();
@@ -143,7 +144,8 @@ void canny_suppress_and_link(const G* gx, const G* gy, const M* mag, index_t w, 
   for (index_t y = 0; y < h; ++y) {
     const std::uint8_t* lab = L + (y + 1) * stride + 1;
     std::uint8_t* out = edges.row(y);
-    for (index_t x = 0; x < w; ++x) out[x] = static_cast<std::uint8_t>(lab[x] == canny_strong ? 255 : 0);
+    for (index_t x = 0; x < w; ++x)
+      out[x] = static_cast<std::uint8_t>(lab[x] == canny_strong ? 255 : 0);
   }
 }
 
@@ -192,14 +194,16 @@ void canny(const In& input, image_view<std::uint8_t> edges, const canny_options&
   require_same_size(in, image_view<const std::uint8_t>(edges), where, "edges");
   require_finite(options.low_threshold, where, "low_threshold");
   require_finite(options.high_threshold, where, "high_threshold");
-  require(options.low_threshold >= 0, where, "low_threshold", "must be >= 0", options.low_threshold);
+  require(options.low_threshold >= 0, where, "low_threshold", "must be >= 0",
+          options.low_threshold);
   require(options.low_threshold <= options.high_threshold, where, "low_threshold",
           "must be <= high_threshold (" + std::to_string(options.high_threshold) + ")",
           options.low_threshold);
   require_finite(options.sigma, where, "sigma");
   require(options.sigma >= 0 && options.sigma <= 1000, where, "sigma", "must be in [0, 1000]",
           options.sigma);
-  require(std::isfinite(options.hole_fill), where, "hole_fill", "must be finite", options.hole_fill);
+  require(std::isfinite(options.hole_fill), where, "hole_fill", "must be finite",
+          options.hole_fill);
 
   const index_t w = in.width(), h = in.height();
   const auto n = static_cast<std::size_t>(w * h);
@@ -228,7 +232,9 @@ void canny(const In& input, image_view<std::uint8_t> edges, const canny_options&
   // Float path: copy (filling holes), smooth, differentiate.
   image<float> work(h, w);
   if constexpr (std::is_floating_point_v<T>) {
-    const auto is_hole = [&](T v) { return options.zero_is_hole ? !has_depth(v) : !std::isfinite(v); };
+    const auto is_hole = [&](T v) {
+      return options.zero_is_hole ? !has_depth(v) : !std::isfinite(v);
+    };
     double fill = options.hole_fill;
     if (fill < 0) {
       double farthest = -std::numeric_limits<double>::infinity();

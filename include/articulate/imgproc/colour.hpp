@@ -77,12 +77,36 @@ struct hsv {
   const float p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
   float r = v, g = t, b = p;
   switch (i) {
-    case 0: r = v; g = t; b = p; break;
-    case 1: r = q; g = v; b = p; break;
-    case 2: r = p; g = v; b = t; break;
-    case 3: r = p; g = q; b = v; break;
-    case 4: r = t; g = p; b = v; break;
-    default: r = v; g = p; b = q; break;
+    case 0:
+      r = v;
+      g = t;
+      b = p;
+      break;
+    case 1:
+      r = q;
+      g = v;
+      b = p;
+      break;
+    case 2:
+      r = p;
+      g = v;
+      b = t;
+      break;
+    case 3:
+      r = p;
+      g = q;
+      b = v;
+      break;
+    case 4:
+      r = t;
+      g = p;
+      b = v;
+      break;
+    default:
+      r = v;
+      g = p;
+      b = q;
+      break;
   }
   const auto to8 = [](float x) { return static_cast<std::uint8_t>(std::lround(x * 255.0f)); };
   return rgb8{to8(r), to8(g), to8(b)};

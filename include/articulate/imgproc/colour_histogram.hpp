@@ -43,14 +43,16 @@ struct hs_binning {
   [[nodiscard]] index_t bin(rgb8 c) const noexcept {
     const hsv p = rgb_to_hsv(c);
     constexpr float inv_two_pi = 0.5f / std::numbers::pi_v<float>;
-    const auto hb = std::min(hue_bins - 1, static_cast<index_t>(p.h * inv_two_pi * static_cast<float>(hue_bins)));
-    const auto sb = std::min(saturation_bins - 1, static_cast<index_t>(p.s * static_cast<float>(saturation_bins)));
+    const auto hb = std::min(hue_bins - 1,
+                             static_cast<index_t>(p.h * inv_two_pi * static_cast<float>(hue_bins)));
+    const auto sb = std::min(saturation_bins - 1,
+                             static_cast<index_t>(p.s * static_cast<float>(saturation_bins)));
     return hb * saturation_bins + sb;
   }
   void validate(std::string_view where) const {
     require(hue_bins >= 1 && hue_bins <= 4096, where, "hue_bins", "must be in [1, 4096]", hue_bins);
-    require(saturation_bins >= 1 && saturation_bins <= 4096, where, "saturation_bins", "must be in [1, 4096]",
-            saturation_bins);
+    require(saturation_bins >= 1 && saturation_bins <= 4096, where, "saturation_bins",
+            "must be in [1, 4096]", saturation_bins);
   }
 };
 
@@ -59,14 +61,16 @@ struct hs_binning {
 struct rgb_binning {
   index_t bins_per_channel = 16;  ///< default 16 (4096 bins), range [1, 256]
 
-  [[nodiscard]] index_t bin_count() const noexcept { return bins_per_channel * bins_per_channel * bins_per_channel; }
+  [[nodiscard]] index_t bin_count() const noexcept {
+    return bins_per_channel * bins_per_channel * bins_per_channel;
+  }
   [[nodiscard]] index_t bin(rgb8 c) const noexcept {
     const index_t n = bins_per_channel;
     return ((index_t(c.r) * n >> 8) * n + (index_t(c.g) * n >> 8)) * n + (index_t(c.b) * n >> 8);
   }
   void validate(std::string_view where) const {
-    require(bins_per_channel >= 1 && bins_per_channel <= 256, where, "bins_per_channel", "must be in [1, 256]",
-            bins_per_channel);
+    require(bins_per_channel >= 1 && bins_per_channel <= 256, where, "bins_per_channel",
+            "must be in [1, 256]", bins_per_channel);
   }
 };
 
@@ -93,7 +97,9 @@ class colour_histogram {
 
   [[nodiscard]] const B& binning() const noexcept { return binning_; }
   [[nodiscard]] index_t bin_count() const noexcept { return static_cast<index_t>(counts_.size()); }
-  [[nodiscard]] double count(index_t bin) const { return counts_.at(static_cast<std::size_t>(bin)); }
+  [[nodiscard]] double count(index_t bin) const {
+    return counts_.at(static_cast<std::size_t>(bin));
+  }
   [[nodiscard]] double total() const noexcept { return total_; }
   [[nodiscard]] bool empty() const noexcept { return total_ == 0; }
 
@@ -107,7 +113,8 @@ class colour_histogram {
   index_t add(const In& pixels) {
     const image_view<const rgb8> in = as_const_view(pixels);
     for (index_t y = 0; y < in.height(); ++y)
-      for (index_t x = 0; x < in.width(); ++x) counts_[static_cast<std::size_t>(binning_.bin(in(x, y)))] += 1.0;
+      for (index_t x = 0; x < in.width(); ++x)
+        counts_[static_cast<std::size_t>(binning_.bin(in(x, y)))] += 1.0;
     total_ += static_cast<double>(in.size());
     return in.size();
   }
@@ -163,7 +170,8 @@ class colour_histogram {
     for (index_t y = 0; y < in.height(); ++y) {
       const rgb8* src = in.row(y);
       float* dst = out.row(y);
-      for (index_t x = 0; x < in.width(); ++x) dst[x] = p[static_cast<std::size_t>(binning_.bin(src[x]))];
+      for (index_t x = 0; x < in.width(); ++x)
+        dst[x] = p[static_cast<std::size_t>(binning_.bin(src[x]))];
     }
   }
   /// Convenience: the likelihood image as a new image.

@@ -58,15 +58,18 @@ inline index_t fill_small_holes(image_view<std::uint8_t> binary, index_t max_are
   };
   // 4-connected: runs of adjacent rows join where their columns overlap.
   for (index_t y = 1; y < h; ++y) {
-    std::size_t a = row_start[static_cast<std::size_t>(y - 1)], b = row_start[static_cast<std::size_t>(y)];
+    std::size_t a = row_start[static_cast<std::size_t>(y - 1)],
+                b = row_start[static_cast<std::size_t>(y)];
     const std::size_t a_end = b, b_end = row_start[static_cast<std::size_t>(y) + 1];
     while (a < a_end && b < b_end) {
       if (runs[a].x0 < runs[b].x1 && runs[b].x0 < runs[a].x1) {
         const std::size_t ra = root(a), rb = root(b);
         if (ra != rb) parent[ra] = rb;
       }
-      if (runs[a].x1 < runs[b].x1) ++a;
-      else ++b;
+      if (runs[a].x1 < runs[b].x1)
+        ++a;
+      else
+        ++b;
     }
   }
   std::vector<index_t> area(runs.size(), 0);

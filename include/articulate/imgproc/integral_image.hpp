@@ -102,8 +102,9 @@ class integral_image {
     Accumulator total(0);
     for_each_disc_span(centre_x, centre_y, radius, "articulate::integral_image::disc_sum",
                        [&](index_t y, index_t x0, index_t x1) {
-                         total = static_cast<Accumulator>(total + table_(y + 1, x1) - table_(y, x1) -
-                                                          table_(y + 1, x0) + table_(y, x0));
+                         total =
+                             static_cast<Accumulator>(total + table_(y + 1, x1) - table_(y, x1) -
+                                                      table_(y + 1, x0) + table_(y, x0));
                        });
     return total;
   }
@@ -181,7 +182,8 @@ class integral_image {
   // Calls f(y, x0, x1) for each image row y the disc meets, with the half-open column
   // span [x0, x1) of pixels strictly inside the disc, clipped to the image.
   template <class F>
-  void for_each_disc_span(double cx, double cy, double radius, std::string_view where, F&& f) const {
+  void for_each_disc_span(double cx, double cy, double radius, std::string_view where,
+                          F&& f) const {
     require_finite(cx, where, "centre_x");
     require_finite(cy, where, "centre_y");
     require_finite(radius, where, "radius");

@@ -45,7 +45,8 @@ void motion_mask(const Frame& frame_n, const FrameA& frame_n_minus_1, const Fram
   using T = pixel_type_t<Frame>;
   static_assert(std::is_same_v<T, pixel_type_t<FrameA>> && std::is_same_v<T, pixel_type_t<FrameB>>,
                 "motion_mask: the three frames must have the same pixel type");
-  static_assert(std::is_arithmetic_v<T> || std::is_same_v<T, rgb8>, "motion_mask: pixels must be numbers or rgb8");
+  static_assert(std::is_arithmetic_v<T> || std::is_same_v<T, rgb8>,
+                "motion_mask: pixels must be numbers or rgb8");
   const image_view<const T> a = as_const_view(frame_n), b = as_const_view(frame_n_minus_1),
                             c = as_const_view(frame_n_minus_L);
   constexpr std::string_view where = "articulate::motion_mask";

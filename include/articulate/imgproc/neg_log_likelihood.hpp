@@ -16,7 +16,8 @@ namespace articulate {
 
 /// out = -log(max(likelihood, floor)) per pixel (out may be the input view).
 /// Throws unless floor is finite and > 0. Non-finite likelihoods read as floor.
-inline void neg_log_likelihood(image_view<const float> likelihood, image_view<float> out, float floor) {
+inline void neg_log_likelihood(image_view<const float> likelihood, image_view<float> out,
+                               float floor) {
   constexpr std::string_view where = "articulate::neg_log_likelihood";
   require_non_empty(likelihood, where, "likelihood");
   require_same_size(likelihood, image_view<const float>(out), where, "out");
@@ -34,7 +35,8 @@ inline void neg_log_likelihood(image_view<const float> likelihood, image_view<fl
 }
 
 /// Convenience: the cost image as a new image.
-[[nodiscard]] inline image<float> neg_log_likelihood(image_view<const float> likelihood, float floor) {
+[[nodiscard]] inline image<float> neg_log_likelihood(image_view<const float> likelihood,
+                                                     float floor) {
   image<float> out(likelihood.height(), likelihood.width());
   neg_log_likelihood(likelihood, view(out), floor);
   return out;

@@ -33,17 +33,18 @@ struct skin_normalisation_options {
 
 /// Outcome of the normalisation.
 struct skin_normalisation_result {
-  float threshold = 0;       ///< the largest likelihood zeroed (0 if none)
-  float maximum = 0;         ///< the largest input likelihood (1 after rescaling)
-  index_t zeroed = 0;        ///< skin pixels (likelihood > 0) set to 0
-  index_t kept = 0;          ///< pixels left with a likelihood > 0
+  float threshold = 0;         ///< the largest likelihood zeroed (0 if none)
+  float maximum = 0;           ///< the largest input likelihood (1 after rescaling)
+  index_t zeroed = 0;          ///< skin pixels (likelihood > 0) set to 0
+  index_t kept = 0;            ///< pixels left with a likelihood > 0
   double discarded_share = 0;  ///< share of skin (mass or pixels) actually zeroed
-  bool any_skin = false;     ///< false: no pixel had a positive likelihood (all 0 out)
+  bool any_skin = false;       ///< false: no pixel had a positive likelihood (all 0 out)
 };
 
 /// Normalises the skin likelihood image `likelihood` into `out` (same size; may be the
 /// same view).
-inline skin_normalisation_result normalise_skin(image_view<const float> likelihood, image_view<float> out,
+inline skin_normalisation_result normalise_skin(image_view<const float> likelihood,
+                                                image_view<float> out,
                                                 const skin_normalisation_options& options = {}) {
   constexpr std::string_view where = "articulate::normalise_skin";
   require_non_empty(likelihood, where, "likelihood");
@@ -77,7 +78,9 @@ inline skin_normalisation_result normalise_skin(image_view<const float> likeliho
   constexpr index_t bins = 4096;
   std::vector<double> share(bins, 0.0);
   const double scale = double(bins) / double(result.maximum);
-  const auto bin_of = [&](float v) { return std::min<index_t>(bins - 1, static_cast<index_t>(double(v) * scale)); };
+  const auto bin_of = [&](float v) {
+    return std::min<index_t>(bins - 1, static_cast<index_t>(double(v) * scale));
+  };
   for (index_t y = 0; y < h; ++y)
     for (index_t x = 0; x < w; ++x) {
       const float v = value(likelihood(x, y));
@@ -92,7 +95,7 @@ inline skin_normalisation_result normalise_skin(image_view<const float> likeliho
   }
   // All bins below `crossing` go; inside the crossing bin, distinct values go in
   // ascending order while the budget allows.
-  float threshold = 0.0f;      // the largest value zeroed inside the crossing bin
+  float threshold = 0.0f;     // the largest value zeroed inside the crossing bin
   bool cut_below_bin = true;  // nothing of the crossing bin goes
   if (crossing < bins) {
     std::vector<float> inside;

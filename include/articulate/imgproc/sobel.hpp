@@ -62,7 +62,8 @@ template <class Work, class T, class Out>
 void sobel_kernel(image_view<const T> in, image_view<Out> gx, image_view<Out> gy) {
   const auto n = static_cast<std::size_t>(in.width() + 2);
   std::vector<Work> smooth(n), diff(n);
-  for (index_t y = 0; y < in.height(); ++y) sobel_row(in, y, smooth.data(), diff.data(), gx.row(y), gy.row(y));
+  for (index_t y = 0; y < in.height(); ++y)
+    sobel_row(in, y, smooth.data(), diff.data(), gx.row(y), gy.row(y));
 }
 
 }  // namespace detail
@@ -109,7 +110,8 @@ void sobel_magnitude(const Input& input, image_view<float> magnitude) {
   // weights of the range tracker must be the same on every machine.
   for (index_t y = 0; y < in.height(); ++y) {
     float* out = magnitude.row(y);
-    for (index_t x = 0; x < in.width(); ++x) out[x] = std::sqrt(gx(y, x) * gx(y, x) + gy(y, x) * gy(y, x));
+    for (index_t x = 0; x < in.width(); ++x)
+      out[x] = std::sqrt(gx(y, x) * gx(y, x) + gy(y, x) * gy(y, x));
   }
 }
 

@@ -49,7 +49,8 @@ inline void neighbour_offsets(index_t stride, index_t (&o)[8]) {
 }  // namespace detail
 
 /// Thins the foreground of `binary` into `skeleton` (same size; may not alias).
-inline thinning_result thin(image_view<const std::uint8_t> binary, image_view<std::uint8_t> skeleton) {
+inline thinning_result thin(image_view<const std::uint8_t> binary,
+                            image_view<std::uint8_t> skeleton) {
   constexpr std::string_view where = "articulate::thin";
   require_non_empty(binary, where, "binary");
   require_same_size(binary, image_view<const std::uint8_t>(skeleton), where, "skeleton");
@@ -154,7 +155,8 @@ inline thinning_result thin(image_view<const std::uint8_t> binary, image_view<st
 
 namespace detail {
 // The 8 neighbours of a pixel, clockwise from north.
-inline constexpr index_t ring_dx[8] = {0, 1, 1, 1, 0, -1, -1, -1}, ring_dy[8] = {-1, -1, 0, 1, 1, 1, 0, -1};
+inline constexpr index_t ring_dx[8] = {0, 1, 1, 1, 0, -1, -1, -1},
+                         ring_dy[8] = {-1, -1, 0, 1, 1, 1, 0, -1};
 // Around skeleton pixel (x, y): how many neighbours are on the skeleton, and in how many
 // contiguous runs (the crossing number; pixels outside the image are background).
 struct ring_count {
@@ -165,7 +167,8 @@ inline ring_count skeleton_ring(image_view<const std::uint8_t> skeleton, index_t
   ring_count c;
   for (int k = 0; k < 8; ++k) {
     const index_t nx = x + ring_dx[k], ny = y + ring_dy[k];
-    n[k] = nx >= 0 && ny >= 0 && nx < skeleton.width() && ny < skeleton.height() && skeleton(nx, ny) != 0;
+    n[k] = nx >= 0 && ny >= 0 && nx < skeleton.width() && ny < skeleton.height() &&
+           skeleton(nx, ny) != 0;
     c.neighbours += n[k];
   }
   for (int k = 0; k < 8; ++k) c.runs += !n[k] && n[(k + 1) % 8];
@@ -177,7 +180,8 @@ inline ring_count skeleton_ring(image_view<const std::uint8_t> skeleton, index_t
 /// skeleton neighbours form one contiguous run of at most two pixels around them (the
 /// tip of a line, also where the last step is a diagonal-plus-orthogonal pair), and
 /// isolated pixels (a part thinned to a point). Pixels outside the image are background.
-[[nodiscard]] inline std::vector<point2i> skeleton_end_points(image_view<const std::uint8_t> skeleton) {
+[[nodiscard]] inline std::vector<point2i> skeleton_end_points(
+    image_view<const std::uint8_t> skeleton) {
   constexpr std::string_view where = "articulate::skeleton_end_points";
   require_non_empty(skeleton, where, "skeleton");
   std::vector<point2i> ends;
@@ -196,11 +200,13 @@ inline ring_count skeleton_ring(image_view<const std::uint8_t> skeleton, index_t
 /// farthest pixel of its component when that has none. An arm ends a long branch; the
 /// spurs a noisy silhouette grows end short ones (sec. 7.3.3.2's hand candidates). Throws
 /// naming `points` for a point off the skeleton or outside it. O(component size) a point.
-[[nodiscard]] inline std::vector<index_t> skeleton_branch_lengths(image_view<const std::uint8_t> skeleton,
-                                                                  const std::vector<point2i>& points) {
+[[nodiscard]] inline std::vector<index_t> skeleton_branch_lengths(
+    image_view<const std::uint8_t> skeleton, const std::vector<point2i>& points) {
   constexpr std::string_view where = "articulate::skeleton_branch_lengths";
   const index_t w = skeleton.width(), h = skeleton.height();
-  const auto on = [&](index_t x, index_t y) { return x >= 0 && y >= 0 && x < w && y < h && skeleton(x, y) != 0; };
+  const auto on = [&](index_t x, index_t y) {
+    return x >= 0 && y >= 0 && x < w && y < h && skeleton(x, y) != 0;
+  };
   for (const point2i& p : points)
     if (!on(p.x(), p.y())) {
       std::string at = "x=";  // appended, not concatenated: GCC 12 warns -Wrestrict falsely
@@ -210,7 +216,8 @@ inline ring_count skeleton_ring(image_view<const std::uint8_t> skeleton, index_t
   std::vector<index_t> lengths;
   lengths.reserve(points.size());
   if (points.empty()) return lengths;
-  image<std::int32_t> seen = image<std::int32_t>::Constant(h, w, -1);  // the point that last visited a pixel
+  image<std::int32_t> seen =
+      image<std::int32_t>::Constant(h, w, -1);  // the point that last visited a pixel
   std::vector<std::pair<point2i, index_t>> queue;
   for (std::size_t e = 0; e < points.size(); ++e) {
     const auto id = static_cast<std::int32_t>(e);
@@ -220,7 +227,8 @@ inline ring_count skeleton_ring(image_view<const std::uint8_t> skeleton, index_t
     for (std::size_t head = 0; head < queue.size(); ++head) {
       const auto [p, d] = queue[head];
       length = d;
-      if (d > 0 && detail::skeleton_ring(skeleton, p.x(), p.y()).runs >= 3) break;  // breadth first: the nearest
+      if (d > 0 && detail::skeleton_ring(skeleton, p.x(), p.y()).runs >= 3)
+        break;  // breadth first: the nearest
       for (int k = 0; k < 8; ++k) {
         const index_t x = p.x() + detail::ring_dx[k], y = p.y() + detail::ring_dy[k];
         if (on(x, y) && seen(y, x) != id) {

@@ -67,8 +67,9 @@ enum class boost_status {
 struct boost_result {
   boosted_classifier model;
   boost_status status = boost_status::completed;
-  std::vector<double> z;               ///< per round: 2 sum_b sqrt(W+_b W-_b) of the chosen feature
-  std::vector<double> normalizer;      ///< per round: Z_t = sum_i w_i exp(-y_i h(x_i)) (>= z when eps > 0)
+  std::vector<double> z;  ///< per round: 2 sum_b sqrt(W+_b W-_b) of the chosen feature
+  std::vector<double>
+      normalizer;  ///< per round: Z_t = sum_i w_i exp(-y_i h(x_i)) (>= z when eps > 0)
   std::vector<double> training_error;  ///< per round: fraction of samples with y_i H(x_i) <= 0
 };
 
@@ -100,8 +101,8 @@ inline void validate_boost(std::span<const int> labels, std::size_t samples,
 // Per-bin weight sums of one feature: hist[b] = W-_b, hist[max_bins + b] = W+_b.
 // Four interleaved partial histograms break the store-to-load dependency when
 // neighbouring samples share a bin; they are added in a fixed order (determinism).
-inline void accumulate_bins(const std::uint8_t* code, const std::uint16_t* offset,
-                            const double* w, std::size_t n, std::size_t bins,
+inline void accumulate_bins(const std::uint8_t* code, const std::uint16_t* offset, const double* w,
+                            std::size_t n, std::size_t bins,
                             std::array<double, 2 * max_bins>& hist) {
   std::array<std::array<double, 2 * max_bins>, 4> part{};
   std::size_t i = 0;
@@ -165,8 +166,8 @@ template <execution_policy Execution = sequential_execution>
       std::array<double, 2 * max_bins> hist{};
       const std::size_t end = std::min(m, (k + 1) * block);
       for (std::size_t j = k * block; j < end; ++j) {
-        detail::accumulate_bins(data.feature(j).data(), offset.data(), w.data(), n,
-                                data.bins(j), hist);
+        detail::accumulate_bins(data.feature(j).data(), offset.data(), w.data(), n, data.bins(j),
+                                hist);
         z[j] = detail::z_of(hist, data.bins(j));
       }
     });
@@ -182,7 +183,7 @@ template <execution_policy Execution = sequential_execution>
     std::array<double, 2 * max_bins> factor{};  // exp(-y h_b), indexed like hist
     for (std::size_t b = 0; b < bins; ++b) {
       h.outputs[b] = 0.5 * std::log((hist[max_bins + b] + eps) / (hist[b] + eps));
-      factor[b] = std::exp(h.outputs[b]);             // negatives: exp(+h)
+      factor[b] = std::exp(h.outputs[b]);              // negatives: exp(+h)
       factor[max_bins + b] = std::exp(-h.outputs[b]);  // positives: exp(-h)
     }
     const std::uint8_t* code = data.feature(best).data();

@@ -39,8 +39,8 @@ struct quantile_bins {
       if (q == 0) continue;
       // Move q to the next change of value so equal values stay in one bin.
       if (values[q - 1] == values[q]) {
-        q = static_cast<std::size_t>(
-            std::upper_bound(values.begin(), values.end(), values[q]) - values.begin());
+        q = static_cast<std::size_t>(std::upper_bound(values.begin(), values.end(), values[q]) -
+                                     values.begin());
         if (q >= n) continue;
       }
       const float t = values[q - 1] + 0.5f * (values[q] - values[q - 1]);
@@ -63,8 +63,8 @@ struct uniform_bins {
     if (!(hi > lo)) return out;
     out.reserve(bins - 1);
     for (std::size_t k = 1; k < bins; ++k) {
-      const auto edge = static_cast<float>(lo + (hi - lo) * static_cast<double>(k) /
-                                                    static_cast<double>(bins));
+      const auto edge =
+          static_cast<float>(lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(bins));
       if (edge > lo && (out.empty() || edge > out.back())) out.push_back(edge);
     }
     return out;

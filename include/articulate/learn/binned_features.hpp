@@ -77,8 +77,10 @@ template <feature_pool Pool, bin_edge_policy Policy = quantile_bins,
     out.thresholds[j] = std::move(t);
   });
   for (std::size_t j = 0; j < out.features; ++j)
-    require(!bad[j], where, "pool", "must hold finite values only; feature " + std::to_string(j) +
-            " has a NaN or infinite value", j);
+    require(!bad[j], where, "pool",
+            "must hold finite values only; feature " + std::to_string(j) +
+                " has a NaN or infinite value",
+            j);
   return out;
 }
 

@@ -75,7 +75,7 @@ struct bootstrap_options {
   /// Training iterations of Fig. 5.2: default 2 (the thesis' two, sec. 5.6.1), range
   /// [1, inf).
   std::size_t iterations = 2;
-  boost_options boost{};  ///< per unit; 40 rounds = "at most 40 features" (sec. 5.6.1)
+  boost_options boost{};           ///< per unit; 40 rounds = "at most 40 features" (sec. 5.6.1)
   training_set_options samples{};  ///< labelling and jitter of sec. 5.4.1
 };
 
@@ -103,22 +103,21 @@ struct bootstrap_result {
 /// unit per iteration.
 template <candidate_generator Generator, class Engine, bin_edge_policy Bins = quantile_bins,
           execution_policy Execution = sequential_execution>
-[[nodiscard]] bootstrap_result bootstrap_train(std::span<const std::vector<point2d>> truths,
-                                               std::span<const feature_maps> images,
-                                               std::span<const training_unit> units,
-                                               std::span<const pair_feature> pool,
-                                               const Generator& generate,
-                                               const bootstrap_options& options, Engine& engine,
-                                               const progress_callback& progress = {},
-                                               const Bins& bins = {},
-                                               const Execution& execution = {}) {
+[[nodiscard]] bootstrap_result bootstrap_train(
+    std::span<const std::vector<point2d>> truths, std::span<const feature_maps> images,
+    std::span<const training_unit> units, std::span<const pair_feature> pool,
+    const Generator& generate, const bootstrap_options& options, Engine& engine,
+    const progress_callback& progress = {}, const Bins& bins = {},
+    const Execution& execution = {}) {
   constexpr std::string_view where = "articulate::bootstrap_train";
-  require(images.size() == truths.size(), where, "images",
-          "must hold one feature-map set per annotated image (" + std::to_string(truths.size()) + ")",
-          images.size());
+  require(
+      images.size() == truths.size(), where, "images",
+      "must hold one feature-map set per annotated image (" + std::to_string(truths.size()) + ")",
+      images.size());
   require(!units.empty(), where, "units", "must hold at least one training unit", units.size());
   for (const auto& u : units)
-    require(!u.pairs.empty(), where, "units", "must each have at least one joint pair", u.pairs.size());
+    require(!u.pairs.empty(), where, "units", "must each have at least one joint pair",
+            u.pairs.size());
   require(options.iterations >= 1, where, "options", "iterations must be >= 1", options.iterations);
 
   // Each unit's slice of the pool (sec. 5.5.1: features between the unit's pairs only).
@@ -127,7 +126,8 @@ template <candidate_generator Generator, class Engine, bin_edge_policy Bins = qu
     for (const auto& f : pool)
       if (std::find(units[u].pairs.begin(), units[u].pairs.end(), f.pair) != units[u].pairs.end())
         unit_features[u].push_back(f);
-    require(!unit_features[u].empty(), where, "pool", "must have features on every unit's pairs", u);
+    require(!unit_features[u].empty(), where, "pool", "must have features on every unit's pairs",
+            u);
   }
 
   bootstrap_result result;
@@ -144,11 +144,11 @@ template <candidate_generator Generator, class Engine, bin_edge_policy Bins = qu
         for (const auto& c : found) xi[u].push_back(pose_sample{k, c});
       }
       const std::vector<index_t> joints = unit.joints();
-      const labelled_samples set =
-          build_training_set(truths, std::span<const pose_sample>(xi[u]), joints, options.samples, engine);
+      const labelled_samples set = build_training_set(truths, std::span<const pose_sample>(xi[u]),
+                                                      joints, options.samples, engine);
       const std::vector<pair_feature>& features = unit_features[u];
-      bootstrap_round diag{it, u, xi[u].size(), set.samples.size(), set.positives(),
-                           boost_status::completed, 0.0};
+      bootstrap_round diag{
+          it, u, xi[u].size(), set.samples.size(), set.positives(), boost_status::completed, 0.0};
       std::vector<part_detector> trained;
       if (diag.positives == 0 || diag.positives == diag.samples) {
         // Nothing to separate yet (e.g. every candidate coincides with the truth):

@@ -26,10 +26,10 @@
 namespace articulate {
 
 struct feature_maps {
-  image<float> edge_distance;        ///< D_dist: distance to the nearest edge (+inf: none)
-  image<std::int32_t> nearest_edge;  ///< P_dist: y * width + x of the nearest edge, -1: none
-  image<float> sobel_x;              ///< S_x of the grey image
-  image<float> sobel_y;              ///< S_y of the grey image
+  image<float> edge_distance;         ///< D_dist: distance to the nearest edge (+inf: none)
+  image<std::int32_t> nearest_edge;   ///< P_dist: y * width + x of the nearest edge, -1: none
+  image<float> sobel_x;               ///< S_x of the grey image
+  image<float> sobel_y;               ///< S_y of the grey image
   integral_image<double> foreground;  ///< of Fg (0/1 mask or [0, 1]); empty table = all 0
   integral_image<double> skin;        ///< of the skin saliency; empty table = all 0
 
@@ -49,7 +49,8 @@ inline void validate_feature_maps(const feature_maps& maps, std::string_view whe
                     (maps.foreground.width() == 0 ||
                      (maps.foreground.width() == w && maps.foreground.height() == h)) &&
                     (maps.skin.width() == 0 || (maps.skin.width() == w && maps.skin.height() == h));
-  require(same, where, parameter, "must hold maps of one size", std::to_string(w) + "x" + std::to_string(h));
+  require(same, where, parameter, "must hold maps of one size",
+          std::to_string(w) + "x" + std::to_string(h));
 }
 
 /// Builds the maps of one image: Canny edges of `grey` (with `canny`), their exact EDT and
@@ -58,7 +59,8 @@ inline void validate_feature_maps(const feature_maps& maps, std::string_view whe
 /// "grey" (empty), "foreground" or "skin" (size differs from grey). Allocates the maps.
 template <image_like Grey, image_like Foreground, image_like Skin>
 [[nodiscard]] feature_maps make_feature_maps(const Grey& grey, const Foreground& foreground,
-                                             const Skin& skin, const canny_options& canny_opts = {}) {
+                                             const Skin& skin,
+                                             const canny_options& canny_opts = {}) {
   constexpr std::string_view where = "articulate::make_feature_maps";
   const auto g = as_const_view(grey);
   require_non_empty(g, where, "grey");

@@ -51,7 +51,8 @@ struct labelled_samples {
 
 /// True when every joint in `joints` (all joints if empty) of `candidate` lies within
 /// `tolerance` pixels of `truth` (sec. 5.4.1). Assumes both hold those joints.
-[[nodiscard]] inline bool is_positive(std::span<const point2d> candidate, std::span<const point2d> truth,
+[[nodiscard]] inline bool is_positive(std::span<const point2d> candidate,
+                                      std::span<const point2d> truth,
                                       std::span<const index_t> joints, double tolerance) {
   const auto close = [&](std::size_t j) { return (candidate[j] - truth[j]).norm() <= tolerance; };
   if (joints.empty()) {
@@ -90,7 +91,8 @@ template <class Engine>
                                                   const training_set_options& options,
                                                   Engine& engine) {
   constexpr std::string_view where = "articulate::build_training_set";
-  require(!truths.empty(), where, "truths", "must hold at least one annotated image", truths.size());
+  require(!truths.empty(), where, "truths", "must hold at least one annotated image",
+          truths.size());
   require(std::isfinite(options.positive_tolerance) && options.positive_tolerance >= 0, where,
           "options", "positive_tolerance must be finite and >= 0", options.positive_tolerance);
   require(std::isfinite(options.jitter) && options.jitter >= 0, where, "options",
@@ -116,16 +118,17 @@ template <class Engine>
   }
   for (const auto& s : xi) {
     out.samples.push_back(s);
-    out.labels.push_back(is_positive(s.joints, truths[s.image], joints, options.positive_tolerance) ? 1 : -1);
+    out.labels.push_back(
+        is_positive(s.joints, truths[s.image], joints, options.positive_tolerance) ? 1 : -1);
   }
   // Jittered copies (eq. 5.10). A jittered copy keeps its parent's label: the jitter is
   // what the search's discretisation could have produced for the same configuration.
   const std::size_t base = out.samples.size();
   for (std::size_t c = 0; c < options.jitter_copies; ++c)
     for (std::size_t i = 0; i < base; ++i) {
-      out.samples.push_back(
-          pose_sample{out.samples[i].image, jitter_pose(std::span<const point2d>(out.samples[i].joints),
-                                                        options.jitter, engine)});
+      out.samples.push_back(pose_sample{
+          out.samples[i].image,
+          jitter_pose(std::span<const point2d>(out.samples[i].joints), options.jitter, engine)});
       out.labels.push_back(out.labels[i]);
     }
   if (options.balance) {

@@ -58,10 +58,10 @@ struct depth_part {
   enum class kind : unsigned char { none, quad, square };
   kind type = kind::none;
   std::array<raster::fixed_point, 4> vertices{};  ///< quad A+, B+, B-, A- (snapped)
-  float inv_a = 0, inv_b = 0, inv_c = 0;  ///< quad: 1/z = inv_a x + inv_b y + inv_c
-  float z_min = 0, z_max = 0;             ///< quad: clamp range; square: z_min is its depth
-  rect pixels{};                          ///< square: covered pixels (unclipped)
-  rect bounds{};                          ///< every pixel draw() can write, inside the image
+  float inv_a = 0, inv_b = 0, inv_c = 0;          ///< quad: 1/z = inv_a x + inv_b y + inv_c
+  float z_min = 0, z_max = 0;                     ///< quad: clamp range; square: z_min is its depth
+  rect pixels{};                                  ///< square: covered pixels (unclipped)
+  rect bounds{};  ///< every pixel draw() can write, inside the image
   /// What the part was projected from: the axis end points, radius and half depth of a
   /// cylinder (hand and radius of a square), so an unchanged input is recognised without
   /// projecting it again.
@@ -71,7 +71,14 @@ struct depth_part {
 
 /// The eight parts of the chapter-7 body, in the order of cylinder_renderer's parts.
 enum class body_part : unsigned char {
-  head, torso, upper_arm_l, upper_arm_r, forearm_l, forearm_r, hand_l, hand_r
+  head,
+  torso,
+  upper_arm_l,
+  upper_arm_r,
+  forearm_l,
+  forearm_r,
+  hand_l,
+  hand_r
 };
 inline constexpr std::size_t body_part_count = 8;
 
@@ -134,9 +141,11 @@ class cylinder_renderer {
   /// Min-depth shading of the run [x0, x1) of row y (pointer to the row's first pixel):
   /// the square's constant depth, or the quad's plane 1/z = a x + b y + c clamped to
   /// its vertex depths. A pixel's value depends only on the part and the pixel.
-  static void shade(const depth_part& part, float* row, index_t y, index_t x0, index_t x1) noexcept {
+  static void shade(const depth_part& part, float* row, index_t y, index_t x0,
+                    index_t x1) noexcept {
     const auto begin = static_cast<int>(x0), end = static_cast<int>(x1);
-    const std::int32_t lo = std::bit_cast<std::int32_t>(part.z_min), hi = std::bit_cast<std::int32_t>(part.z_max);
+    const std::int32_t lo = std::bit_cast<std::int32_t>(part.z_min),
+                       hi = std::bit_cast<std::int32_t>(part.z_max);
     if (part.type == depth_part::kind::square) {
       for (int x = begin; x < end; ++x) row[x] = lower(row[x], lo);
       return;
@@ -162,18 +171,20 @@ class cylinder_renderer {
   /// Columns before 0 are not in the row and are left out. Whole masked vectors, without the
   /// scalar remainders that cost more than the pixels on a limb's short runs; the same
   /// values as shade().
-  ARTICULATE_ALWAYS_INLINE static void shade_in_blocks(const depth_part& part, float* row, index_t y, index_t x0,
-                                                       index_t x1) noexcept {
+  ARTICULATE_ALWAYS_INLINE static void shade_in_blocks(const depth_part& part, float* row,
+                                                       index_t y, index_t x0, index_t x1) noexcept {
     x0 = std::max<index_t>(x0, 0);
 #if defined(__GNUC__)
     using vf = detail::vector_of<float, 4 * shade_block>::type;
     using vi = detail::vector_of<std::int32_t, 4 * shade_block>::type;
     const bool quad = part.type == depth_part::kind::quad;
     const float a = part.inv_a, base = part.inv_b * static_cast<float>(y) + part.inv_c;
-    const std::int32_t lo = std::bit_cast<std::int32_t>(part.z_min), hi = std::bit_cast<std::int32_t>(part.z_max);
+    const std::int32_t lo = std::bit_cast<std::int32_t>(part.z_min),
+                       hi = std::bit_cast<std::int32_t>(part.z_max);
     for (index_t b = x0 / shade_block * shade_block; b < x1; b += shade_block) {
       const vi columns = vi{0, 1, 2, 3, 4, 5, 6, 7} + static_cast<std::int32_t>(b);
-      const vi out = (columns < static_cast<std::int32_t>(x0)) | (columns >= static_cast<std::int32_t>(x1));
+      const vi out =
+          (columns < static_cast<std::int32_t>(x0)) | (columns >= static_cast<std::int32_t>(x1));
       vi z = vi{} + lo;
       if (quad) {  // the operations of shade(), lane by lane
         z = reinterpret_cast<vi>(1.0f / (a * __builtin_convertvector(columns, vf) + base));
@@ -195,7 +206,8 @@ class cylinder_renderer {
   /// `depth`). A pixel's value does not depend on the clip.
   template <class Region>
   static void draw(const depth_part& part, image_view<float> depth, const Region& clip) {
-    for_each_span(part, clip, [&](index_t y, index_t x0, index_t x1) { shade(part, depth.row(y), y, x0, x1); });
+    for_each_span(part, clip,
+                  [&](index_t y, index_t x0, index_t x1) { shade(part, depth.row(y), y, x0, x1); });
   }
 
  private:
@@ -216,27 +228,30 @@ class cylinder_renderer {
     const auto [sl, sr] = p.shoulders();
     parts_type parts;
     // half_depth: how far the section's front lies before the axis (the radius of a round one).
-    const auto make = [&](std::size_t i, const Eigen::Vector3d& a, const Eigen::Vector3d* b, double radius,
-                          double half_depth) {
-      const std::array<double, 8> source = {a.x(), a.y(), a.z(), b ? b->x() : 0.0, b ? b->y() : 0.0,
-                                            b ? b->z() : 0.0, radius, half_depth};
+    const auto make = [&](std::size_t i, const Eigen::Vector3d& a, const Eigen::Vector3d* b,
+                          double radius, double half_depth) {
+      const std::array<double, 8> source = {
+          a.x(),  a.y(),     a.z(), b ? b->x() : 0.0, b ? b->y() : 0.0, b ? b->z() : 0.0,
+          radius, half_depth};
       if (previous && (*previous)[i].source == source) {
         parts[i] = (*previous)[i];
         return;
       }
-      parts[i] = b ? cylinder(a, *b, radius, half_depth, camera, image) : square(a, radius, camera, image);
+      parts[i] =
+          b ? cylinder(a, *b, radius, half_depth, camera, image) : square(a, radius, camera, image);
       parts[i].source = source;
     };
     const Eigen::Vector3d top = p.top_head(), pelvis = p.pelvis();
-    const auto round_part = [&](std::size_t i, const Eigen::Vector3d& a, const Eigen::Vector3d* b, double radius) {
-      make(i, a, b, radius, radius);
-    };
+    const auto round_part = [&](std::size_t i, const Eigen::Vector3d& a, const Eigen::Vector3d* b,
+                                double radius) { make(i, a, b, radius, radius); };
     round_part(0, top, &p.lower_neck, 0.5 * s.head_width);
     // The torso's section in whole millimetres: a small shoulder move that leaves it within
     // a millimetre (a tenth of a pixel at 2 m and 176x144) reuses the torso instead of
     // redrawing it.
     const torso_section torso = torso_section_seen(p, s);
-    const auto millimetres = [](double v) { return std::max(0.001, 0.001 * std::round(1000.0 * v)); };
+    const auto millimetres = [](double v) {
+      return std::max(0.001, 0.001 * std::round(1000.0 * v));
+    };
     make(1, p.lower_neck, &pelvis, millimetres(torso.half_width), millimetres(torso.half_depth));
     round_part(2, sl, &p.elbow_l, 0.5 * s.upper_arm_width);
     round_part(3, sr, &p.elbow_r, 0.5 * s.upper_arm_width);
@@ -247,8 +262,9 @@ class cylinder_renderer {
     return parts;
   }
 
-  [[nodiscard]] depth_part cylinder(Eigen::Vector3d a, Eigen::Vector3d b, double radius, double half_depth,
-                                    const pinhole_camera& cam, const rect& image) const {
+  [[nodiscard]] depth_part cylinder(Eigen::Vector3d a, Eigen::Vector3d b, double radius,
+                                    double half_depth, const pinhole_camera& cam,
+                                    const rect& image) const {
     depth_part part;
     // Clip the axis to the near limit.
     const double z_clip = options_.near_plane + 2.0 * radius;
@@ -277,7 +293,8 @@ class cylinder_renderer {
       z_max = std::max(z_max, corners[i].z());
     }
     const auto& v = part.vertices;
-    bounds = unite(raster::triangle_bounds(v[0], v[1], v[2]), raster::triangle_bounds(v[0], v[2], v[3]));
+    bounds =
+        unite(raster::triangle_bounds(v[0], v[1], v[2]), raster::triangle_bounds(v[0], v[2], v[3]));
     part.bounds = intersect(bounds, image);
     if (part.bounds.empty()) return depth_part{};
     // Plane e1 . P = h: the tangent points' plane h0 = d - r^2/d, moved pi/4 of the half
@@ -290,7 +307,8 @@ class cylinder_renderer {
     z_max *= h / h0;
     part.inv_a = static_cast<float>(e1.x() / (cam.fx * h));
     part.inv_b = static_cast<float>(e1.y() / (cam.fy * h));
-    part.inv_c = static_cast<float>((e1.z() - e1.x() * cam.cx / cam.fx - e1.y() * cam.cy / cam.fy) / h);
+    part.inv_c =
+        static_cast<float>((e1.z() - e1.x() * cam.cx / cam.fx - e1.y() * cam.cy / cam.fy) / h);
     part.z_min = static_cast<float>(z_min);
     part.z_max = static_cast<float>(z_max);
     part.type = depth_part::kind::quad;
@@ -318,8 +336,8 @@ class cylinder_renderer {
     double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
     sphere_extent(hand.x(), hand.z(), radius, cam.fx, cam.cx, x0, x1);
     sphere_extent(hand.y(), hand.z(), radius, cam.fy, cam.cy, y0, y1);
-    part.pixels = raster::square_pixels(0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.5 * (x1 - x0),
-                                        0.5 * (y1 - y0));
+    part.pixels =
+        raster::square_pixels(0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.5 * (x1 - x0), 0.5 * (y1 - y0));
     part.bounds = intersect(part.pixels, image);
     if (part.bounds.empty()) return depth_part{};
     part.z_min = part.z_max = static_cast<float>(hand.z());

@@ -28,15 +28,15 @@ namespace articulate {
 ///  - R::draw(part, depth, clip) lowers depth(x, y) to the part's depth at the pixels of
 ///    `clip` it covers (min z-buffer), the same value whatever the clip.
 template <class R>
-concept depth_renderer = requires(const R& r, const typename R::body_type& body,
-                                  const pinhole_camera& camera, const typename R::parts_type& parts,
-                                  image_view<float> depth, const rect& clip) {
-  { r.project(body, camera) } -> std::same_as<typename R::parts_type>;
-  { parts.size() } -> std::convertible_to<std::size_t>;
-  { parts[0] == parts[0] } -> std::convertible_to<bool>;
-  { R::bounds(parts[0]) } -> std::same_as<rect>;
-  R::draw(parts[0], depth, clip);
-};
+concept depth_renderer =
+    requires(const R& r, const typename R::body_type& body, const pinhole_camera& camera,
+             const typename R::parts_type& parts, image_view<float> depth, const rect& clip) {
+      { r.project(body, camera) } -> std::same_as<typename R::parts_type>;
+      { parts.size() } -> std::convertible_to<std::size_t>;
+      { parts[0] == parts[0] } -> std::convertible_to<bool>;
+      { R::bounds(parts[0]) } -> std::same_as<rect>;
+      R::draw(parts[0], depth, clip);
+    };
 
 /// A depth_renderer whose draw() splits into coverage and shading, so the incremental
 /// evaluator can keep each part's coverage and re-render only the pixels a change can
@@ -49,9 +49,9 @@ concept depth_renderer = requires(const R& r, const typename R::body_type& body,
 /// what shade() does but may read and rewrite unchanged every pixel of the shade_block-pixel
 /// blocks the run touches (the evaluator's rows are padded for it): whole masked vectors.
 template <class R>
-concept span_renderer = depth_renderer<R> &&
-    requires(const typename R::parts_type& parts, const rect& clip, float* row, index_t y,
-             void (*f)(index_t, index_t, index_t)) {
+concept span_renderer =
+    depth_renderer<R> && requires(const typename R::parts_type& parts, const rect& clip, float* row,
+                                  index_t y, void (*f)(index_t, index_t, index_t)) {
       R::for_each_span(parts[0], clip, f);
       R::shade(parts[0], row, y, y, y);
     };

@@ -73,7 +73,8 @@ struct stored_pixel_terms<L, true> {
 };
 }  // namespace detail
 
-template <depth_renderer Renderer = cylinder_renderer, pixel_likelihood Likelihood = range_likelihood>
+template <depth_renderer Renderer = cylinder_renderer,
+          pixel_likelihood Likelihood = range_likelihood>
 class incremental_evaluator {
  public:
   using body_type = typename Renderer::body_type;
@@ -89,16 +90,18 @@ class incremental_evaluator {
     constexpr std::string_view where = "articulate::incremental_evaluator";
     camera.validate(where);
     require(likelihood_.width() == camera.width && likelihood_.height() == camera.height, where,
-            "likelihood", "frame must have the camera's size " + std::to_string(camera.width) + "x" +
-                              std::to_string(camera.height),
+            "likelihood",
+            "frame must have the camera's size " + std::to_string(camera.width) + "x" +
+                std::to_string(camera.height),
             std::to_string(likelihood_.width()) + "x" + std::to_string(likelihood_.height()));
     // Rows padded to whole column blocks, so a renderer's shade_in_blocks may touch the
     // whole last block of a run at the image's right edge.
-    current_ = make_image<float>(raster::ceil_div(camera.width, column_block) * column_block, camera.height,
-                                 no_model_depth);
+    current_ = make_image<float>(raster::ceil_div(camera.width, column_block) * column_block,
+                                 camera.height, no_model_depth);
     pending_ = current_;
     scratch_ = current_;
-    if constexpr (cached_pixel_likelihood<Likelihood>) committed_pixels_ = likelihood_.make_pixel_terms();
+    if constexpr (cached_pixel_likelihood<Likelihood>)
+      committed_pixels_ = likelihood_.make_pixel_terms();
   }
 
   [[nodiscard]] const pinhole_camera& camera() const noexcept { return camera_; }
@@ -110,8 +113,8 @@ class incremental_evaluator {
   double set_likelihood(Likelihood likelihood) {
     require(likelihood.width() == camera_.width && likelihood.height() == camera_.height,
             "articulate::incremental_evaluator::set_likelihood", "likelihood",
-            "frame must have the camera's size", std::to_string(likelihood.width()) + "x" +
-                                                     std::to_string(likelihood.height()));
+            "frame must have the camera's size",
+            std::to_string(likelihood.width()) + "x" + std::to_string(likelihood.height()));
     likelihood_ = std::move(likelihood);
     // Per-pixel terms are non-zero only where something is drawn, i.e. inside the parts' bounds.
     terms_ = likelihood_.empty_terms() + score_committed(parts_bounds(parts_));
@@ -140,7 +143,8 @@ class incremental_evaluator {
       for (std::size_t i = 0; i < parts.size(); ++i) Renderer::draw(parts[i], s, scratch_region_);
     }
     result_type r;
-    r.terms = likelihood_.empty_terms() + delta(camera_view(scratch_), scratch_region_, scratch_spans_);
+    r.terms =
+        likelihood_.empty_terms() + delta(camera_view(scratch_), scratch_region_, scratch_spans_);
     r.energy = likelihood_.energy(r.terms);
     r.region = scratch_region_;
     r.pixels = region_area(scratch_region_, scratch_spans_);
@@ -187,7 +191,8 @@ class incremental_evaluator {
     for (std::size_t i = 0; i < parts_.size(); ++i) {
       changed_[i] = !(pending_parts_[i] == parts_[i]);
       if (changed_[i]) {
-        dirty = unite(dirty, unite(Renderer::bounds(parts_[i]), Renderer::bounds(pending_parts_[i])));
+        dirty =
+            unite(dirty, unite(Renderer::bounds(parts_[i]), Renderer::bounds(pending_parts_[i])));
         ++changed;
       }
     }
@@ -215,7 +220,8 @@ class incremental_evaluator {
         redraw_pending();
       } else {
         clear_region(p, dirty, pending_spans_);
-        for (std::size_t i = 0; i < pending_parts_.size(); ++i) Renderer::draw(pending_parts_[i], p, dirty);
+        for (std::size_t i = 0; i < pending_parts_.size(); ++i)
+          Renderer::draw(pending_parts_[i], p, dirty);
       }
       pending_terms_ = terms_ + change(dirty, pending_spans_);
     }
@@ -303,16 +309,19 @@ class incremental_evaluator {
   template <class Part>
   static void coverage(const Part& part, runs& out) {
     out.clear();
-    Renderer::for_each_span(part, Renderer::bounds(part),
-                            [&](index_t y, index_t x0, index_t x1) { out.push_back(run{y, x0, x1}); });
+    Renderer::for_each_span(part, Renderer::bounds(part), [&](index_t y, index_t x0, index_t x1) {
+      out.push_back(run{y, x0, x1});
+    });
     const auto by_row = [](const run& a, const run& b) { return a.y < b.y; };
-    if (!std::is_sorted(out.begin(), out.end(), by_row)) std::stable_sort(out.begin(), out.end(), by_row);
+    if (!std::is_sorted(out.begin(), out.end(), by_row))
+      std::stable_sort(out.begin(), out.end(), by_row);
   }
   static void add_runs(row_spans& spans, const runs& rs) { spans.add_all(rs.begin(), rs.end()); }
   // shade() of one run into a buffer with padded rows: with whole masked vectors when the
   // renderer offers them (its shade_in_blocks).
   template <class Part>
-  ARTICULATE_ALWAYS_INLINE static void shade_span(const Part& part, float* row, index_t y, index_t x0, index_t x1) {
+  ARTICULATE_ALWAYS_INLINE static void shade_span(const Part& part, float* row, index_t y,
+                                                  index_t x0, index_t x1) {
     if constexpr (requires { Renderer::shade_in_blocks(part, row, y, x0, x1); }) {
       static_assert(column_block % Renderer::shade_block == 0);
       Renderer::shade_in_blocks(part, row, y, x0, x1);
@@ -322,19 +331,22 @@ class incremental_evaluator {
   }
   // Shades every run of every part into `depth`; instantiated for SSE2 and AVX2 like
   // redraw_pending().
-  static void shade_parts(const parts_type& parts, const std::vector<runs>& part_runs, image_view<float> depth) {
+  static void shade_parts(const parts_type& parts, const std::vector<runs>& part_runs,
+                          image_view<float> depth) {
 #if ARTICULATE_AVX2_DISPATCH
     if (use_avx2()) return shade_parts_avx2(parts, part_runs, depth);
 #endif
     shade_parts_body(parts, part_runs, depth);
   }
 #if ARTICULATE_AVX2_DISPATCH
-  ARTICULATE_TARGET_AVX2 static void shade_parts_avx2(const parts_type& parts, const std::vector<runs>& part_runs,
+  ARTICULATE_TARGET_AVX2 static void shade_parts_avx2(const parts_type& parts,
+                                                      const std::vector<runs>& part_runs,
                                                       image_view<float> depth) {
     shade_parts_body(parts, part_runs, depth);
   }
 #endif
-  ARTICULATE_ALWAYS_INLINE static void shade_parts_body(const parts_type& parts, const std::vector<runs>& part_runs,
+  ARTICULATE_ALWAYS_INLINE static void shade_parts_body(const parts_type& parts,
+                                                        const std::vector<runs>& part_runs,
                                                         image_view<float> depth) {
     for (std::size_t i = 0; i < parts.size(); ++i)
       for (const run& r : part_runs[i]) shade_span(parts[i], depth.row(r.y), r.y, r.x0, r.x1);
@@ -390,11 +402,14 @@ class incremental_evaluator {
   // no_model_depth, block by block: a fill of a constant 8 floats becomes vector stores
   // at -O2 too, a run of unknown length does not (and costs a noticeable part of an
   // evaluation).
-  ARTICULATE_ALWAYS_INLINE static void clear_blocks(image_view<float> depth, const row_spans& region) {
-    for (index_t y = region.first_row(); y < region.last_row(); ++y) {  // no for_each_run: see accumulate
+  ARTICULATE_ALWAYS_INLINE static void clear_blocks(image_view<float> depth,
+                                                    const row_spans& region) {
+    for (index_t y = region.first_row(); y < region.last_row();
+         ++y) {  // no for_each_run: see accumulate
       const auto [x0, x1] = region.row(y);
       float* row = depth.row(y);
-      for (index_t x = x0; x < x1; x += column_block) std::fill_n(row + x, column_block, no_model_depth);
+      for (index_t x = x0; x < x1; x += column_block)
+        std::fill_n(row + x, column_block, no_model_depth);
     }
   }
   // The likelihood's sums over the dirty region: over the row_spans directly when the

@@ -45,9 +45,9 @@ concept pixel_likelihood = requires(const L& l, const typename L::terms_type& t,
 /// region is a rect or a row_spans.
 template <class L>
 concept cached_pixel_likelihood =
-    pixel_likelihood<L> && requires(const L& l, typename L::pixel_terms& terms,
-                                    const typename L::pixel_terms& stored, image_view<const float> rendered,
-                                    const rect& box, const row_spans& spans) {
+    pixel_likelihood<L> &&
+    requires(const L& l, typename L::pixel_terms& terms, const typename L::pixel_terms& stored,
+             image_view<const float> rendered, const rect& box, const row_spans& spans) {
       { l.make_pixel_terms() } -> std::same_as<typename L::pixel_terms>;
       { l.store_terms(rendered, box, terms) } -> std::same_as<typename L::terms_type>;
       { l.store_terms(rendered, spans, terms) } -> std::same_as<typename L::terms_type>;

@@ -95,9 +95,9 @@ struct range_likelihood_options {
 /// The summed terms, exactly additive (see header comment).
 struct range_terms {
   static constexpr double quantum = 1.0 / 1048576.0;  ///< 2^-20
-  std::int64_t silhouette = 0;  ///< phi_s, pixels
-  std::int64_t depth = 0;       ///< phi_d / d_thresh^2, in quanta
-  std::int64_t missed = 0;      ///< phi_dt, in quanta
+  std::int64_t silhouette = 0;                        ///< phi_s, pixels
+  std::int64_t depth = 0;                             ///< phi_d / d_thresh^2, in quanta
+  std::int64_t missed = 0;                            ///< phi_dt, in quanta
 
   friend range_terms operator+(const range_terms& a, const range_terms& b) noexcept {
     return {a.silhouette + b.silhouette, a.depth + b.depth, a.missed + b.missed};
@@ -124,14 +124,16 @@ class range_likelihood {
   /// the whole frame's Sobel, sampled (a Sobel of the sampled rows would see vertical
   /// edges k times farther apart). Allocates the per-pixel tables (reused when the size
   /// does not change). Throws naming `depth` or `row_step` (which must be in [1, height]).
-  void set_frame(image_view<const float> depth, const pinhole_camera& camera, index_t row_step = 1) {
+  void set_frame(image_view<const float> depth, const pinhole_camera& camera,
+                 index_t row_step = 1) {
     constexpr std::string_view where = "articulate::range_likelihood::set_frame";
     camera.validate(where);
     require(depth.width() == camera.width && depth.height() == camera.height, where, "depth",
             "must have the camera's size " + std::to_string(camera.width) + "x" +
                 std::to_string(camera.height),
             std::to_string(depth.width()) + "x" + std::to_string(depth.height()));
-    require(row_step >= 1 && row_step <= camera.height, where, "row_step", "must be in [1, height]", row_step);
+    require(row_step >= 1 && row_step <= camera.height, where, "row_step", "must be in [1, height]",
+            row_step);
     const index_t w = depth.width(), h = depth.height();
     const auto dmax = static_cast<float>(options_.max_depth);
     image<float> filled(h, w);
@@ -159,7 +161,8 @@ class range_likelihood {
         observed_(y, x) = valid ? d : no_depth;
         depth_scale_(y, x) = static_cast<float>(wi / (t * t * range_terms::quantum));
         weight_q_(y, x) = static_cast<std::int32_t>(nearest_index(wi / range_terms::quantum));
-        const std::int32_t empty_q = valid ? weight_q_(y, x) : 0;  // phi_d and phi_dt quanta, nothing drawn
+        const std::int32_t empty_q =
+            valid ? weight_q_(y, x) : 0;  // phi_d and phi_dt quanta, nothing drawn
         foreground_(y, x) = (valid && d < dmax) ? 1 : 0;
         empty_.silhouette += foreground_(y, x);
         empty_.depth += empty_q;
@@ -168,7 +171,8 @@ class range_likelihood {
   }
 
   /// The same from a 16-bit millimetre buffer (converted once, the input is not kept).
-  void set_frame(image_view<const std::uint16_t> depth_mm, const pinhole_camera& camera, index_t row_step = 1) {
+  void set_frame(image_view<const std::uint16_t> depth_mm, const pinhole_camera& camera,
+                 index_t row_step = 1) {
     const image<float> metres = depth_from_millimetres(depth_mm);
     set_frame(view(metres), camera, row_step);
   }
@@ -191,7 +195,8 @@ class range_likelihood {
   /// region may be any rectangle holding all drawn pixels. Hot path: unchecked.
   /// `region` is a rect or a row_spans (row_spans.hpp).
   template <class Region>
-  [[nodiscard]] range_terms score_delta(image_view<const float> rendered, const Region& region) const {
+  [[nodiscard]] range_terms score_delta(image_view<const float> rendered,
+                                        const Region& region) const {
     return accumulate<pass::sum>(rendered, region);
   }
 
@@ -205,14 +210,16 @@ class range_likelihood {
   /// Frame-sized per-pixel terms of an empty rendering (all zero).
   [[nodiscard]] pixel_terms make_pixel_terms() const {
     pixel_terms t;
-    for (image<std::int32_t>* plane : {&t.silhouette, &t.depth, &t.missed}) plane->setZero(height(), width());
+    for (image<std::int32_t>* plane : {&t.silhouette, &t.depth, &t.missed})
+      plane->setZero(height(), width());
     return t;
   }
 
   /// score_delta(rendered, region), also writing each pixel's terms into `out` (made by
   /// make_pixel_terms() for this frame size). Hot path: unchecked.
   template <class Region>
-  range_terms store_terms(image_view<const float> rendered, const Region& region, pixel_terms& out) const {
+  range_terms store_terms(image_view<const float> rendered, const Region& region,
+                          pixel_terms& out) const {
     return accumulate<pass::store>(rendered, region, nullptr, &out);
   }
 
@@ -252,9 +259,10 @@ class range_likelihood {
   struct pixel_constants {
     std::int32_t dmax_bits, t_bits;
   };
-  static constexpr std::int32_t inf_bits = std::bit_cast<std::int32_t>(std::numeric_limits<float>::infinity());
-  static void pixel(float ri, float oi, float ki, std::int32_t wqi, const pixel_constants& c, std::int32_t& s,
-                    std::int32_t& d, std::int32_t& m) noexcept {
+  static constexpr std::int32_t inf_bits =
+      std::bit_cast<std::int32_t>(std::numeric_limits<float>::infinity());
+  static void pixel(float ri, float oi, float ki, std::int32_t wqi, const pixel_constants& c,
+                    std::int32_t& s, std::int32_t& d, std::int32_t& m) noexcept {
     // Conditions as all-ones / all-zero masks: selects are ANDs (integer multiplies by
     // 0/1 would vectorise to slow vpmulld).
     const std::int32_t rb = std::bit_cast<std::int32_t>(ri), ob = std::bit_cast<std::int32_t>(oi);
@@ -262,7 +270,7 @@ class range_likelihood {
     const std::int32_t rendered_fg = rb < c.dmax_bits ? 1 : 0;
     const std::int32_t observed_fg = ob < c.dmax_bits ? 1 : 0;
     const std::int32_t empty_q = ob < inf_bits ? wqi : 0;  // w_i where measured
-    const float diff = std::fabs(ri - oi);  // inf, or NaN when neither has depth
+    const float diff = std::fabs(ri - oi);                 // inf, or NaN when neither has depth
     const std::int32_t diff_bits = std::bit_cast<std::int32_t>(diff);
     const std::int32_t hit = -static_cast<std::int32_t>(diff_bits < c.t_bits);
     // diff where it hits, else 0 (an integer select: inf/NaN never reach the
@@ -295,7 +303,8 @@ class range_likelihood {
   // (simd_dispatch.hpp: the two give the same sums, AVX2 with twice the lanes).
   template <pass P, class Region>
   [[nodiscard]] range_terms accumulate(image_view<const float> r, const Region& region,
-                                       const pixel_terms* before = nullptr, pixel_terms* out = nullptr) const {
+                                       const pixel_terms* before = nullptr,
+                                       pixel_terms* out = nullptr) const {
 #if ARTICULATE_AVX2_DISPATCH
     if (use_avx2()) return accumulate_avx2<P>(r, region, before, out);
 #endif
@@ -303,23 +312,36 @@ class range_likelihood {
   }
 #if ARTICULATE_AVX2_DISPATCH
   template <pass P, class Region>
-  ARTICULATE_TARGET_AVX2 range_terms accumulate_avx2(image_view<const float> r, const Region& region,
-                                                     const pixel_terms* before, pixel_terms* out) const {
+  ARTICULATE_TARGET_AVX2 range_terms accumulate_avx2(image_view<const float> r,
+                                                     const Region& region,
+                                                     const pixel_terms* before,
+                                                     pixel_terms* out) const {
     return accumulate_body<P, 32>(r, region, before, out);
   }
 #endif
   template <pass P, int VectorBytes, class Region>
-  ARTICULATE_ALWAYS_INLINE range_terms accumulate_body(image_view<const float> r, const Region& region,
-                                                       const pixel_terms* before, pixel_terms* out) const {
-    const pixel_constants c{std::bit_cast<std::int32_t>(static_cast<float>(options_.max_depth)),
-                            std::bit_cast<std::int32_t>(static_cast<float>(options_.depth_threshold))};
+  ARTICULATE_ALWAYS_INLINE range_terms accumulate_body(image_view<const float> r,
+                                                       const Region& region,
+                                                       const pixel_terms* before,
+                                                       pixel_terms* out) const {
+    const pixel_constants c{
+        std::bit_cast<std::int32_t>(static_cast<float>(options_.max_depth)),
+        std::bit_cast<std::int32_t>(static_cast<float>(options_.depth_threshold))};
     const rect bounds = region_bounds(region);
     // Every per-pixel plane is frame-sized and contiguous: one linear offset per row.
     const index_t w = width();
     const auto planes = [&](index_t y) {
       const index_t row = y * w;
-      row_planes p{r.row(y), observed_.data() + row, depth_scale_.data() + row, weight_q_.data() + row,
-                   nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
+      row_planes p{r.row(y),
+                   observed_.data() + row,
+                   depth_scale_.data() + row,
+                   weight_q_.data() + row,
+                   nullptr,
+                   nullptr,
+                   nullptr,
+                   nullptr,
+                   nullptr,
+                   nullptr};
       if constexpr (P == pass::change) {
         p.bs = before->silhouette.data() + row;
         p.bd = before->depth.data() + row;
@@ -401,7 +423,8 @@ class range_likelihood {
   // for pass::store). The same IEEE float operations in the same order as pixel(), lane
   // by lane; vectors never cross a function boundary by value (always inlined).
   template <pass P, int VectorBytes>
-  ARTICULATE_ALWAYS_INLINE static void pixels(const row_planes& p, index_t x, const pixel_constants& c,
+  ARTICULATE_ALWAYS_INLINE static void pixels(const row_planes& p, index_t x,
+                                              const pixel_constants& c,
                                               lane_sums<VectorBytes>& acc) noexcept {
     using vf = typename detail::vector_of<float, VectorBytes>::type;
     using vi = typename detail::vector_of<std::int32_t, VectorBytes>::type;
@@ -415,7 +438,7 @@ class range_likelihood {
     const vi drawn = rb < inf_bits;  // all ones / all zeros, as every condition here
     const vi rendered_fg = rb < c.dmax_bits;
     const vi observed_fg = ob < c.dmax_bits;
-    const vi empty_q = wq & (ob < inf_bits);  // w_i where measured
+    const vi empty_q = wq & (ob < inf_bits);                        // w_i where measured
     const vi diff_bits = reinterpret_cast<vi>(r - o) & 0x7fffffff;  // |R - I|: inf, or NaN
     const vi hit = diff_bits < c.t_bits;
     const vf dh = reinterpret_cast<vf>(diff_bits & hit);
@@ -448,11 +471,13 @@ class range_likelihood {
   // The last n < lanes pixels of a run, from column x: through pixels() on a copy
   // padded with undrawn pixels (no_model_depth, zero stored terms), which add nothing.
   template <pass P, int VectorBytes>
-  ARTICULATE_ALWAYS_INLINE static void tail(const row_planes& p, index_t x, index_t n, const pixel_constants& c,
+  ARTICULATE_ALWAYS_INLINE static void tail(const row_planes& p, index_t x, index_t n,
+                                            const pixel_constants& c,
                                             lane_sums<VectorBytes>& acc) noexcept {
     constexpr index_t lanes = VectorBytes / 4;
     float r[lanes], o[lanes], k[lanes];
-    std::int32_t wq[lanes], bs[lanes] = {}, bd[lanes] = {}, bm[lanes] = {}, os[lanes], od[lanes], om[lanes];
+    std::int32_t wq[lanes], bs[lanes] = {}, bd[lanes] = {}, bm[lanes] = {}, os[lanes], od[lanes],
+                            om[lanes];
     for (index_t i = 0; i < lanes; ++i) {
       const bool in = i < n;
       r[i] = in ? p.r[x + i] : no_depth;
@@ -480,10 +505,10 @@ class range_likelihood {
   range_likelihood_options options_{};
   // The per-pixel planes the sums read: whether a pixel is measured and foreground
   // follows from observed_ (+inf where not measured, so integer order is float order).
-  image<float> observed_;             // metres, +inf = no measurement
-  image<float> depth_scale_;          // w_i / (d_thresh^2 quantum)
-  image<std::int32_t> weight_q_;      // w_i in quanta
-  image<std::uint8_t> foreground_;    // observed foreground
+  image<float> observed_;           // metres, +inf = no measurement
+  image<float> depth_scale_;        // w_i / (d_thresh^2 quantum)
+  image<std::int32_t> weight_q_;    // w_i in quanta
+  image<std::uint8_t> foreground_;  // observed foreground
   range_terms empty_{};
 };
 

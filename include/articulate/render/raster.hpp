@@ -120,9 +120,12 @@ void rasterize_edges(const edge (&edges)[N], rect box, Span&& span) {
     } else {  // covered rows: dx (256 y - ay) + c0 >= threshold, i.e. dx 256 y >= m
       d[i] = 1;
       const std::int64_t m = e.threshold - e.c0 + e.dx * e.ay, scale = e.dx * subpixel_scale;
-      if (scale > 0) y_begin = std::max(y_begin, -floor_div(-m, scale));  // ceil
-      else if (scale < 0) y_end = std::min(y_end, floor_div(-m, -scale) + 1);  // y <= m / scale
-      else if (m > 0) y_end = y_begin;  // degenerate edge that covers nothing
+      if (scale > 0)
+        y_begin = std::max(y_begin, -floor_div(-m, scale));  // ceil
+      else if (scale < 0)
+        y_end = std::min(y_end, floor_div(-m, -scale) + 1);  // y <= m / scale
+      else if (m > 0)
+        y_end = y_begin;  // degenerate edge that covers nothing
     }
     q[i] = floor_div(n, d[i]);
     r[i] = n - q[i] * d[i];
@@ -140,10 +143,12 @@ void rasterize_edges(const edge (&edges)[N], rect box, Span&& span) {
       q[i] += carry;
       r[i] -= d[i] & -carry;
     }
-    if (y >= y_begin && lo < hi) span(static_cast<index_t>(y), static_cast<index_t>(lo), static_cast<index_t>(hi));
+    if (y >= y_begin && lo < hi)
+      span(static_cast<index_t>(y), static_cast<index_t>(lo), static_cast<index_t>(hi));
   }
 }
-constexpr std::int64_t cross(const fixed_point& o, const fixed_point& a, const fixed_point& b) noexcept {
+constexpr std::int64_t cross(const fixed_point& o, const fixed_point& a,
+                             const fixed_point& b) noexcept {
   return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
 }
 }  // namespace detail
@@ -152,7 +157,8 @@ constexpr std::int64_t cross(const fixed_point& o, const fixed_point& a, const f
 /// centres [x0, x1) (x0 < x1, inside `clip`) covered by the triangle abc, in either
 /// winding. A degenerate (zero-area) triangle covers nothing.
 template <class Span>
-void rasterize_triangle(fixed_point a, fixed_point b, fixed_point c, const rect& clip, Span&& span) {
+void rasterize_triangle(fixed_point a, fixed_point b, fixed_point c, const rect& clip,
+                        Span&& span) {
   const std::int64_t area2 = detail::cross(a, b, c);
   if (area2 == 0 || clip.empty()) return;
   if (area2 < 0) std::swap(b, c);  // interior on the left of every edge: E > 0
@@ -167,12 +173,13 @@ void rasterize_triangle(fixed_point a, fixed_point b, fixed_point c, const rect&
 /// iff it is inside the quad after the nudge, which is the quad's own rule. A quad
 /// that snapping made non-convex (or degenerate) is drawn as the two triangles.
 template <class Span>
-void rasterize_quad(fixed_point v0, fixed_point v1, fixed_point v2, fixed_point v3, const rect& clip,
-                    Span&& span) {
+void rasterize_quad(fixed_point v0, fixed_point v1, fixed_point v2, fixed_point v3,
+                    const rect& clip, Span&& span) {
   if (clip.empty()) return;
   const std::int64_t c0 = detail::cross(v0, v1, v2), c1 = detail::cross(v1, v2, v3),
                      c2 = detail::cross(v2, v3, v0), c3 = detail::cross(v3, v0, v1);
-  const bool convex = (c0 > 0 && c1 > 0 && c2 > 0 && c3 > 0) || (c0 < 0 && c1 < 0 && c2 < 0 && c3 < 0);
+  const bool convex =
+      (c0 > 0 && c1 > 0 && c2 > 0 && c3 > 0) || (c0 < 0 && c1 < 0 && c2 < 0 && c3 < 0);
   if (!convex) {
     rasterize_triangle(v0, v1, v2, clip, span);
     rasterize_triangle(v0, v2, v3, clip, span);

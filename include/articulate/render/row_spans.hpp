@@ -83,16 +83,20 @@ class row_spans {
   /// of the region is as good (a dirty region may always grow). Throws naming `multiple`
   /// unless it is >= 1.
   void align_columns(index_t multiple) {
-    require(multiple >= 1, "articulate::row_spans::align_columns", "multiple", "must be >= 1", multiple);
+    require(multiple >= 1, "articulate::row_spans::align_columns", "multiple", "must be >= 1",
+            multiple);
     // A power of two rounds by masks (two's complement: x & -m is floor(x / m) m).
     const bool masks = (multiple & (multiple - 1)) == 0;
     index_t left = left_, right = right_;
     for (index_t y = first_; y < last_; ++y) {
       const auto i = static_cast<std::size_t>(y - frame_.y);
       if (lo_[i] >= hi_[i]) continue;
-      const index_t lo = masks ? lo_[i] & -multiple : static_cast<index_t>(raster::floor_div(lo_[i], multiple) * multiple);
-      const index_t hi = masks ? (hi_[i] + multiple - 1) & -multiple
-                               : static_cast<index_t>(raster::ceil_div(hi_[i], multiple) * multiple);
+      const index_t lo = masks
+                             ? lo_[i] & -multiple
+                             : static_cast<index_t>(raster::floor_div(lo_[i], multiple) * multiple);
+      const index_t hi = masks
+                             ? (hi_[i] + multiple - 1) & -multiple
+                             : static_cast<index_t>(raster::ceil_div(hi_[i], multiple) * multiple);
       lo_[i] = std::max(frame_.x, lo);
       hi_[i] = std::min(frame_.right(), hi);
       left = std::min(left, lo_[i]);
@@ -131,22 +135,24 @@ class row_spans {
  private:
   rect frame_{};
   std::vector<index_t> lo_, hi_;
-  index_t first_ = 0, last_ = 0;   // rows holding runs
-  index_t left_ = 0, right_ = 0;   // columns holding runs
+  index_t first_ = 0, last_ = 0;  // rows holding runs
+  index_t left_ = 0, right_ = 0;  // columns holding runs
 };
 
 /// The bounding rectangle of the region.
 [[nodiscard]] constexpr rect region_bounds(const rect& r) noexcept { return r; }
 [[nodiscard]] inline rect region_bounds(const row_spans& s) noexcept {
   if (s.empty()) return rect{};
-  return rect{s.first_column(), s.first_row(), s.last_column() - s.first_column(), s.last_row() - s.first_row()};
+  return rect{s.first_column(), s.first_row(), s.last_column() - s.first_column(),
+              s.last_row() - s.first_row()};
 }
 
 /// The run of row y (inside region_bounds) that belongs to the region.
 [[nodiscard]] constexpr std::pair<index_t, index_t> region_row(const rect& r, index_t) noexcept {
   return {r.x, r.right()};
 }
-[[nodiscard]] inline std::pair<index_t, index_t> region_row(const row_spans& s, index_t y) noexcept {
+[[nodiscard]] inline std::pair<index_t, index_t> region_row(const row_spans& s,
+                                                            index_t y) noexcept {
   return s.row(y);
 }
 

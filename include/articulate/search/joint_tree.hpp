@@ -4,8 +4,8 @@
 // root, every parent index in range, no cycle, every joint reachable from the root.
 // The bottom-up search (sec. 4.5) walks `post_order()` (children before parents).
 
-#include <articulate/core/error.hpp>
 #include <articulate/core/coordinates.hpp>
+#include <articulate/core/error.hpp>
 
 #include <cstddef>
 #include <string>
@@ -52,11 +52,12 @@ class joint_tree {
                 "parents[" + std::to_string(i) + "] = " + std::to_string(p));
       }
     }
-    require(root_ != no_parent, where, "parents", "must have exactly one root; found none (a cycle)",
-            n);
+    require(root_ != no_parent, where, "parents",
+            "must have exactly one root; found none (a cycle)", n);
     children_.assign(static_cast<std::size_t>(n), {});
     for (index_t i = 0; i < n; ++i)
-      if (i != root_) children_[static_cast<std::size_t>(parents_[static_cast<std::size_t>(i)])].push_back(i);
+      if (i != root_)
+        children_[static_cast<std::size_t>(parents_[static_cast<std::size_t>(i)])].push_back(i);
     // Pre-order from the root; a joint never visited lies on a cycle detached from the root.
     std::vector<index_t> pre;
     pre.reserve(static_cast<std::size_t>(n));
@@ -73,9 +74,10 @@ class joint_tree {
       for (index_t j : pre) seen[static_cast<std::size_t>(j)] = true;
       index_t lost = 0;
       while (seen[static_cast<std::size_t>(lost)]) ++lost;
-      throw_invalid_argument(where, "parents",
-                             "must connect every joint to the root; joint is on a cycle / unreachable",
-                             names_[static_cast<std::size_t>(lost)]);
+      throw_invalid_argument(
+          where, "parents",
+          "must connect every joint to the root; joint is on a cycle / unreachable",
+          names_[static_cast<std::size_t>(lost)]);
     }
     pre_order_ = pre;
     post_order_.assign(pre.rbegin(), pre.rend());  // reverse pre-order: children first
@@ -87,7 +89,9 @@ class joint_tree {
   [[nodiscard]] const std::vector<index_t>& children(index_t j) const {
     return children_[static_cast<std::size_t>(j)];
   }
-  [[nodiscard]] const std::string& name(index_t j) const { return names_[static_cast<std::size_t>(j)]; }
+  [[nodiscard]] const std::string& name(index_t j) const {
+    return names_[static_cast<std::size_t>(j)];
+  }
   [[nodiscard]] const std::vector<std::string>& names() const noexcept { return names_; }
   [[nodiscard]] const std::vector<index_t>& parents() const noexcept { return parents_; }
   /// Joints with every parent before its children (root first).

@@ -99,11 +99,14 @@ inline index_t difference_runs(const axis_intervals& t, const axis_intervals& b)
   index_t n = 0;
   const index_t lo = std::max(t.lo, b.lo), hi = std::min(t.hi(), b.hi());
   // Lines where only one has pixels: one run each.
-  n += std::max<index_t>(0, hi - lo + 1) > 0 ? (std::max(t.hi(), b.hi()) - std::min(t.lo, b.lo) + 1) - (hi - lo + 1)
-                                             : static_cast<index_t>(t.iv.size() + b.iv.size());
+  n += std::max<index_t>(0, hi - lo + 1) > 0
+           ? (std::max(t.hi(), b.hi()) - std::min(t.lo, b.lo) + 1) - (hi - lo + 1)
+           : static_cast<index_t>(t.iv.size() + b.iv.size());
   for (index_t c = lo; c <= hi; ++c) {
-    const auto x = t.iv[static_cast<std::size_t>(c - t.lo)], y = b.iv[static_cast<std::size_t>(c - b.lo)];
-    if (x.first > x.second || y.first > y.second) {  // not in a convex template; counted exactly anyway
+    const auto x = t.iv[static_cast<std::size_t>(c - t.lo)],
+               y = b.iv[static_cast<std::size_t>(c - b.lo)];
+    if (x.first > x.second ||
+        y.first > y.second) {  // not in a convex template; counted exactly anyway
       interval_difference(x, y, [&](int, index_t, index_t) { ++n; });
       continue;
     }
@@ -147,7 +150,8 @@ inline constexpr std::size_t plan_neighbours = 24;
         if (b != i && !ts[b].runs.empty())
           by_distance.emplace_back(bound(i, b, 0) + bound(i, b, 1), static_cast<std::uint32_t>(b));
       const std::size_t k = std::min(plan_neighbours, by_distance.size());
-      std::nth_element(by_distance.begin(), by_distance.begin() + static_cast<std::ptrdiff_t>(k), by_distance.end());
+      std::nth_element(by_distance.begin(), by_distance.begin() + static_cast<std::ptrdiff_t>(k),
+                       by_distance.end());
       for (std::size_t u = 0; u < k; ++u) {  // both ways: the tree's edges are undirected
         near[i].push_back(by_distance[u].second);
         near[by_distance[u].second].push_back(static_cast<std::uint32_t>(i));
@@ -233,7 +237,10 @@ struct limb_template_set {
   limb_template_set(const limb_template_set& o)
       : offsets(o.offsets), width(o.width), templates(o.templates), plan(o.plan) {}
   limb_template_set(limb_template_set&& o)  // not noexcept: the new memo allocates
-      : offsets(std::move(o.offsets)), width(o.width), templates(std::move(o.templates)), plan(std::move(o.plan)) {}
+      : offsets(std::move(o.offsets)),
+        width(o.width),
+        templates(std::move(o.templates)),
+        plan(std::move(o.plan)) {}
   limb_template_set& operator=(limb_template_set o) {
     offsets = std::move(o.offsets);
     width = o.width;
@@ -244,15 +251,19 @@ struct limb_template_set {
   }
   ~limb_template_set() = default;
   /// True when these are the templates of (offs, w).
-  [[nodiscard]] bool matches(const std::vector<point2i>& offs, double w) const { return w == width && offs == offsets; }
+  [[nodiscard]] bool matches(const std::vector<point2i>& offs, double w) const {
+    return w == width && offs == offsets;
+  }
   /// Data derived from this set and `key` alone (e.g. its compilation for a prefix-sum
   /// layout, keyed by the layout's strides): make() on the first request for (T, key), the
   /// same object for the later ones; thread-safe.
   template <class T, class Make>
-  [[nodiscard]] std::shared_ptr<const T> derived(std::array<std::int64_t, 2> key, Make&& make) const {
+  [[nodiscard]] std::shared_ptr<const T> derived(std::array<std::int64_t, 2> key,
+                                                 Make&& make) const {
     const std::lock_guard<std::mutex> lock(memo_->mutex);
     for (const auto& e : memo_->entries)
-      if (e.type == std::type_index(typeid(T)) && e.key == key) return std::static_pointer_cast<const T>(e.value);
+      if (e.type == std::type_index(typeid(T)) && e.key == key)
+        return std::static_pointer_cast<const T>(e.value);
     auto value = std::make_shared<const T>(make());
     memo_->entries.push_back({std::type_index(typeid(T)), key, value});
     return value;
@@ -273,7 +284,8 @@ struct limb_template_set {
 
 /// The templates of (offsets, w): `shared` when it holds exactly those, else made now.
 [[nodiscard]] inline std::shared_ptr<const limb_template_set> limb_templates_for(
-    const std::shared_ptr<const limb_template_set>& shared, const std::vector<point2i>& offsets, double w) {
+    const std::shared_ptr<const limb_template_set>& shared, const std::vector<point2i>& offsets,
+    double w) {
   if (shared && shared->matches(offsets, w)) return shared;
   return std::make_shared<const limb_template_set>(offsets, w);
 }

@@ -24,7 +24,8 @@ namespace articulate::search {
 /// Calls f(y, x0, x1) for every row y with pixel centres (x, y), x0 <= x <= x1, inside the
 /// rectangle of width w whose centre line runs from a to b, clipped to [0,width)x[0,height).
 template <class F>
-void for_each_limb_span(const point2d& a, const point2d& b, double w, index_t width, index_t height, F&& f) {
+void for_each_limb_span(const point2d& a, const point2d& b, double w, index_t width, index_t height,
+                        F&& f) {
   const point2d d = b - a;
   const double len = d.norm();
   const point2d e = len > 1e-12 ? point2d(d / len) : point2d(1.0, 0.0);
@@ -55,7 +56,8 @@ void for_each_limb_span(const point2d& a, const point2d& b, double w, index_t wi
     clip(nrm.x(), ry * nrm.y(), -hw, hw);
     if (hi < lo) continue;
     const index_t x0 = std::max<index_t>(0, static_cast<index_t>(std::ceil(lo + a.x() - eps)));
-    const index_t x1 = std::min<index_t>(width - 1, static_cast<index_t>(std::floor(hi + a.x() + eps)));
+    const index_t x1 =
+        std::min<index_t>(width - 1, static_cast<index_t>(std::floor(hi + a.x() + eps)));
     if (x0 <= x1) f(y, x0, x1);
   }
 }
@@ -70,11 +72,14 @@ struct limb_span {
 /// serves every parent position (the search binds them once per edge).
 [[nodiscard]] inline std::vector<limb_span> limb_span_template(const point2i& offset, double w) {
   std::vector<limb_span> out;
-  const index_t reach = std::abs(offset.x()) + std::abs(offset.y()) + static_cast<index_t>(std::ceil(w)) + 2;
+  const index_t reach =
+      std::abs(offset.x()) + std::abs(offset.y()) + static_cast<index_t>(std::ceil(w)) + 2;
   // Rasterise in a virtual image whose origin is shifted so every span is in range.
   const point2d a(static_cast<double>(reach), static_cast<double>(reach));
   for_each_limb_span(a, a + offset.cast<double>(), w, 2 * reach + 1, 2 * reach + 1,
-                     [&](index_t y, index_t x0, index_t x1) { out.push_back({y - reach, x0 - reach, x1 - reach}); });
+                     [&](index_t y, index_t x0, index_t x1) {
+                       out.push_back({y - reach, x0 - reach, x1 - reach});
+                     });
   return out;
 }
 
@@ -99,13 +104,14 @@ struct limb_template {
 /// and last line whose run covers it (first > last where none does). A coordinate's first
 /// line is the last one written going up and its last line the last one written going
 /// down, so both are plain fills.
-[[nodiscard]] inline std::vector<std::pair<index_t, index_t>> cross_runs(const std::vector<limb_span>& runs, index_t lo,
-                                                                       index_t hi, index_t line_lo, index_t line_hi) {
+[[nodiscard]] inline std::vector<std::pair<index_t, index_t>> cross_runs(
+    const std::vector<limb_span>& runs, index_t lo, index_t hi, index_t line_lo, index_t line_hi) {
   const auto n = static_cast<std::size_t>(std::max<index_t>(0, hi - lo + 1));
   std::vector<index_t> first(n, line_hi + 1), last(n, line_lo - 1);
   for (auto it = runs.rbegin(); it != runs.rend(); ++it)
     std::fill(first.begin() + (it->dx0 - lo), first.begin() + (it->dx1 - lo + 1), it->dy);
-  for (const auto& r : runs) std::fill(last.begin() + (r.dx0 - lo), last.begin() + (r.dx1 - lo + 1), r.dy);
+  for (const auto& r : runs)
+    std::fill(last.begin() + (r.dx0 - lo), last.begin() + (r.dx1 - lo + 1), r.dy);
   std::vector<std::pair<index_t, index_t>> out(n);
   for (std::size_t c = 0; c < n; ++c) out[c] = {first[c], last[c]};
   return out;

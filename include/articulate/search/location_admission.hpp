@@ -27,11 +27,10 @@ concept location_admission = requires(const A& a, index_t j, const point2i& p, s
 /// out[k * offsets.size() + l] to the answer for the parent p0 + (k, 0) and its child at that
 /// parent + offsets[l] (offsets = R_j), for every l and k < count.
 template <class A>
-concept block_admission = location_admission<A> &&
+concept block_admission =
+    location_admission<A> &&
     requires(const A& a, index_t j, const point2i& p, const std::vector<point2i>& offsets,
-             std::uint8_t* out) {
-  a.admit_block(j, p, offsets, index_t{1}, out);
-};
+             std::uint8_t* out) { a.admit_block(j, p, offsets, index_t{1}, out); };
 
 /// Admits every location (single-image search, sec. 4.5).
 struct admit_all {

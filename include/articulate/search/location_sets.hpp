@@ -32,10 +32,10 @@ struct rect_grid {
 /// range is a full turn, so no offset repeats). Angles in radians, image axes (y down).
 struct polar_grid {
   double min_length = 10.0, max_length = 60.0;
-  index_t lengths = 6;                                ///< 6 lengths (sec. 4.6)
+  index_t lengths = 6;  ///< 6 lengths (sec. 4.6)
   double start_angle = 0.0;
-  double range = 2.0 * std::numbers::pi;              ///< 360 deg for hands, 90 deg elbows
-  index_t angles = 32;                                ///< 32 (hands) or 20 (elbows), sec. 4.6
+  double range = 2.0 * std::numbers::pi;  ///< 360 deg for hands, 90 deg elbows
+  index_t angles = 32;                    ///< 32 (hands) or 20 (elbows), sec. 4.6
 };
 
 /// Duplicate offsets (rounding may merge polar points) are removed, order kept.
@@ -70,10 +70,10 @@ inline std::vector<point2i> unique_offsets(const std::vector<point2i>& in) {
   require(g.angles > 0, where, "angles", "must be > 0", g.angles);
   require(g.range >= 0.0, where, "range", "must be >= 0", g.range);
   const bool full_turn = g.range >= 2.0 * std::numbers::pi - 1e-9;
-  const double da = g.angles == 1 ? 0.0
-                                  : g.range / static_cast<double>(full_turn ? g.angles : g.angles - 1);
-  const double dl = g.lengths == 1 ? 0.0
-                                   : (g.max_length - g.min_length) / static_cast<double>(g.lengths - 1);
+  const double da =
+      g.angles == 1 ? 0.0 : g.range / static_cast<double>(full_turn ? g.angles : g.angles - 1);
+  const double dl =
+      g.lengths == 1 ? 0.0 : (g.max_length - g.min_length) / static_cast<double>(g.lengths - 1);
   std::vector<point2i> out;
   for (index_t a = 0; a < g.angles; ++a) {
     const double t = g.start_angle + da * static_cast<double>(a);
@@ -128,9 +128,10 @@ struct root_locations {
       break;
     }
     case root_locations::kind::mask: {
-      require(s.allowed.cols() == width && s.allowed.rows() == height, where, "root",
-              "mask must have the image's size " + std::to_string(width) + "x" + std::to_string(height),
-              std::to_string(s.allowed.cols()) + "x" + std::to_string(s.allowed.rows()));
+      require(
+          s.allowed.cols() == width && s.allowed.rows() == height, where, "root",
+          "mask must have the image's size " + std::to_string(width) + "x" + std::to_string(height),
+          std::to_string(s.allowed.cols()) + "x" + std::to_string(s.allowed.rows()));
       for (index_t y = 0; y < height; ++y)
         for (index_t x = 0; x < width; ++x)
           if (s.allowed(y, x) != 0) out.emplace_back(x, y);

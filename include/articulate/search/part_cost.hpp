@@ -14,11 +14,11 @@
 #include <articulate/search/tree_model.hpp>
 
 #include <concepts>
-#include <cstdint>
 #include <cstddef>
-#include <type_traits>
+#include <cstdint>
 #include <limits>
 #include <memory>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -35,11 +35,15 @@ struct as_point2f {
   operator const point2f&() const;  // NOLINT
 };
 template <class C>
-concept takes_pixels = std::invocable<const C&, as_point2i, as_point2i, float> &&
-                       std::convertible_to<std::invoke_result_t<const C&, const point2i&, const point2i&, float>, float>;
+concept takes_pixels =
+    std::invocable<const C&, as_point2i, as_point2i, float> &&
+    std::convertible_to<std::invoke_result_t<const C&, const point2i&, const point2i&, float>,
+                        float>;
 template <class C>
-concept takes_points = std::invocable<const C&, as_point2f, as_point2f, float> &&
-                       std::convertible_to<std::invoke_result_t<const C&, const point2f&, const point2f&, float>, float>;
+concept takes_points =
+    std::invocable<const C&, as_point2f, as_point2f, float> &&
+    std::convertible_to<std::invoke_result_t<const C&, const point2f&, const point2f&, float>,
+                        float>;
 }  // namespace detail
 
 /// A part detector's negative log-likelihood on the limb rectangle from parent to child:
@@ -65,28 +69,28 @@ concept part_cost_set = requires(const S& s, index_t j, const point2i& p, float 
 /// Optional fast path: a detector that precomputes what it needs for one edge's offsets
 /// (e.g. the rasterised rectangle per offset) and then scores (parent pixel, offset index).
 template <class C>
-concept bindable_part_cost = part_cost<C> && requires(const C& c, const std::vector<point2i>& offs, float w) {
-  { c.bind(offs, w)(point2i(), std::size_t{0}) } -> std::convertible_to<float>;
-};
+concept bindable_part_cost =
+    part_cost<C> && requires(const C& c, const std::vector<point2i>& offs, float w) {
+      { c.bind(offs, w)(point2i(), std::size_t{0}) } -> std::convertible_to<float>;
+    };
 
 /// Optional batch path of a bound scorer: score_row(l, p0, count, out, stride) writes the
 /// cost of offset l for the parents p0 + (k, 0), k < count, into out[k * stride] — the same
 /// floats as calling the scorer one parent at a time (the search relies on that; tests
 /// check it).
 template <class B>
-concept row_scorer = requires(const B& b, std::size_t l, const point2i& p, index_t count, float* out, std::ptrdiff_t stride) {
-  b.score_row(l, p, count, out, stride);
-};
+concept row_scorer =
+    requires(const B& b, std::size_t l, const point2i& p, index_t count, float* out,
+             std::ptrdiff_t stride) { b.score_row(l, p, count, out, stride); };
 
 /// Optional batch path over every offset: score_block(p0, count, out, stride, wanted) writes
 /// the cost of each offset l flagged in `wanted` (one byte per offset; null: every offset)
 /// for the parents p0 + (k, 0), k < count, into out[k * stride + l] (the same floats as
 /// score_row); the other offsets' entries get unspecified values.
 template <class B>
-concept block_scorer = requires(const B& b, const point2i& p, index_t count, float* out, std::ptrdiff_t stride,
-                                const std::uint8_t* wanted) {
-  b.score_block(p, count, out, stride, wanted);
-};
+concept block_scorer =
+    requires(const B& b, const point2i& p, index_t count, float* out, std::ptrdiff_t stride,
+             const std::uint8_t* wanted) { b.score_block(p, count, out, stride, wanted); };
 
 /// Generic binding: calls the cost with (p, p + offsets[l], w).
 template <part_cost C>
@@ -118,7 +122,8 @@ template <part_cost C>
 template <part_cost C>
 struct same_part_cost {
   C cost;
-  [[nodiscard]] float operator()(index_t /*child*/, const point2i& p, const point2i& q, float w) const {
+  [[nodiscard]] float operator()(index_t /*child*/, const point2i& p, const point2i& q,
+                                 float w) const {
     return call_part_cost(cost, p, q, w);
   }
   [[nodiscard]] auto bind(index_t /*child*/, const std::vector<point2i>& offsets, float w,
@@ -146,13 +151,16 @@ per_edge_part_costs(std::vector<C>) -> per_edge_part_costs<C>;
 
 /// A zero cost: every admissible configuration is equally good (tests, masks only).
 struct zero_part_cost {
-  [[nodiscard]] float operator()(const point2i&, const point2i&, float) const noexcept { return 0.0f; }
+  [[nodiscard]] float operator()(const point2i&, const point2i&, float) const noexcept {
+    return 0.0f;
+  }
 };
 
 /// A cost set's per-edge scorer (parent pixel, offset index) -> cost: the set's own bind()
 /// when it has one (same_part_cost, per_edge_part_costs), else calls through the set.
 template <part_cost_set S>
-[[nodiscard]] auto bind_edge(const S& s, index_t child, const std::vector<point2i>& offsets, float w,
+[[nodiscard]] auto bind_edge(const S& s, index_t child, const std::vector<point2i>& offsets,
+                             float w,
                              const std::shared_ptr<const limb_template_set>& templates = {}) {
   if constexpr (requires { s.bind(child, offsets, w, templates)(point2i(), std::size_t{0}); }) {
     return s.bind(child, offsets, w, templates);
@@ -174,7 +182,8 @@ template <part_cost_set S>
   double psi = 0.0;
   for (index_t j = 0; j < n; ++j) {
     const auto& q = positions[static_cast<std::size_t>(j)];
-    if (q.x() < 0 || q.y() < 0 || q.x() >= width || q.y() >= height || !model.allowed(j, q.x(), q.y()))
+    if (q.x() < 0 || q.y() < 0 || q.x() >= width || q.y() >= height ||
+        !model.allowed(j, q.x(), q.y()))
       return std::numeric_limits<double>::infinity();
     if (j == model.tree.root()) continue;
     const auto& p = positions[static_cast<std::size_t>(model.tree.parent(j))];

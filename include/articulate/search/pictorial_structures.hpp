@@ -2,7 +2,8 @@
 // Pictorial structures (Felzenszwalb & Huttenlocher, thesis ref. [24]; used by sec. 3.2.2,
 // eq. 3.2): parts with states (x, y, theta), a part cost per state on a grid, and between
 // a parent and each child a quadratic deformation cost
-//   k_x (x_c - x_p - d_x(theta_p))^2 + k_y (y_c - y_p - d_y(theta_p))^2 + k_t dt(theta_c, theta_p + d_t)^2
+//   k_x (x_c - x_p - d_x(theta_p))^2 + k_y (y_c - y_p - d_y(theta_p))^2 + k_t dt(theta_c, theta_p +
+//   d_t)^2
 // where (d_x, d_y)(theta_p) is the child's rest offset rotated by the parent's orientation
 // (rounded to pixels) and dt the circular distance in orientation bins. The minimisation
 // over the child position is a 2-D generalized distance transform (GDT, articulate/distance),
@@ -77,10 +78,14 @@ struct ps_result {
     if (i == 0) continue;
     const ps_part& pt = parts[i];
     const ps_state& p = s[static_cast<std::size_t>(pt.parent)];
-    const double t = 2.0 * std::numbers::pi * static_cast<double>(p.theta) / static_cast<double>(thetas);
-    const double dx = std::round(std::cos(t) * pt.rest_offset.x() - std::sin(t) * pt.rest_offset.y());
-    const double dy = std::round(std::sin(t) * pt.rest_offset.x() + std::cos(t) * pt.rest_offset.y());
-    const double ex = static_cast<double>(s[i].x - p.x) - dx, ey = static_cast<double>(s[i].y - p.y) - dy;
+    const double t =
+        2.0 * std::numbers::pi * static_cast<double>(p.theta) / static_cast<double>(thetas);
+    const double dx =
+        std::round(std::cos(t) * pt.rest_offset.x() - std::sin(t) * pt.rest_offset.y());
+    const double dy =
+        std::round(std::sin(t) * pt.rest_offset.x() + std::cos(t) * pt.rest_offset.y());
+    const double ex = static_cast<double>(s[i].x - p.x) - dx,
+                 ey = static_cast<double>(s[i].y - p.y) - dy;
     index_t dt = ((s[i].theta - p.theta - pt.rest_dtheta) % thetas + thetas) % thetas;
     dt = std::min(dt, thetas - dt);
     e += static_cast<double>(pt.k_x) * ex * ex + static_cast<double>(pt.k_y) * ey * ey +
@@ -91,26 +96,29 @@ struct ps_result {
 
 /// Minimises the pictorial-structure energy. cost[i][theta] is part i's cost image (all the
 /// same size, +inf allowed for forbidden states). Throws naming 'parts' or 'cost'.
-[[nodiscard]] inline ps_result pictorial_structures(const std::vector<ps_part>& parts,
-                                                    const std::vector<std::vector<image<float>>>& cost) {
+[[nodiscard]] inline ps_result pictorial_structures(
+    const std::vector<ps_part>& parts, const std::vector<std::vector<image<float>>>& cost) {
   constexpr std::string_view where = "articulate::search::pictorial_structures";
   require(!parts.empty(), where, "parts", "must hold at least one part", 0);
   require(cost.size() == parts.size(), where, "cost", "must hold one entry per part", cost.size());
-  require(parts[0].parent == -1, where, "parts", "part 0 must be the root (parent -1)", parts[0].parent);
+  require(parts[0].parent == -1, where, "parts", "part 0 must be the root (parent -1)",
+          parts[0].parent);
   const auto thetas = static_cast<index_t>(cost[0].size());
   require(thetas > 0, where, "cost", "must hold at least one orientation per part", thetas);
   const index_t w = cost[0][0].cols(), h = cost[0][0].rows();
   require(w > 0 && h > 0, where, "cost", "images must not be empty", w);
   for (std::size_t i = 0; i < parts.size(); ++i) {
-    require(static_cast<index_t>(cost[i].size()) == thetas, where, "cost", "must have the same orientations for every part", cost[i].size());
+    require(static_cast<index_t>(cost[i].size()) == thetas, where, "cost",
+            "must have the same orientations for every part", cost[i].size());
     for (const auto& c : cost[i])
-      require(c.cols() == w && c.rows() == h, where, "cost", "images must all be the same size", std::to_string(c.cols()) + "x" + std::to_string(c.rows()));
+      require(c.cols() == w && c.rows() == h, where, "cost", "images must all be the same size",
+              std::to_string(c.cols()) + "x" + std::to_string(c.rows()));
     if (i == 0) continue;
     const ps_part& p = parts[i];
     require(p.parent >= 0 && p.parent < static_cast<index_t>(i), where, "parts",
             "parent must be an earlier part (part " + std::to_string(i) + ")", p.parent);
-    require(std::isfinite(p.k_x) && std::isfinite(p.k_y) && std::isfinite(p.k_theta) && p.k_x >= 0.0f &&
-                p.k_y >= 0.0f && p.k_theta >= 0.0f,
+    require(std::isfinite(p.k_x) && std::isfinite(p.k_y) && std::isfinite(p.k_theta) &&
+                p.k_x >= 0.0f && p.k_y >= 0.0f && p.k_theta >= 0.0f,
             where, "parts", "stiffness must be finite and >= 0", p.k_x);
     require(std::isfinite(p.rest_offset.x()) && std::isfinite(p.rest_offset.y()), where, "parts",
             "rest_offset must be finite", p.rest_offset.x());
@@ -133,11 +141,15 @@ struct ps_result {
     std::vector<point2i> d(static_cast<std::size_t>(thetas));
     index_t pad = 0;
     for (index_t t = 0; t < thetas; ++t) {
-      const double a = 2.0 * std::numbers::pi * static_cast<double>(t) / static_cast<double>(thetas);
+      const double a =
+          2.0 * std::numbers::pi * static_cast<double>(t) / static_cast<double>(thetas);
       d[static_cast<std::size_t>(t)] = point2i(
-          static_cast<index_t>(std::lround(std::cos(a) * pt.rest_offset.x() - std::sin(a) * pt.rest_offset.y())),
-          static_cast<index_t>(std::lround(std::sin(a) * pt.rest_offset.x() + std::cos(a) * pt.rest_offset.y())));
-      pad = std::max({pad, std::abs(d[static_cast<std::size_t>(t)].x()), std::abs(d[static_cast<std::size_t>(t)].y())});
+          static_cast<index_t>(
+              std::lround(std::cos(a) * pt.rest_offset.x() - std::sin(a) * pt.rest_offset.y())),
+          static_cast<index_t>(
+              std::lround(std::sin(a) * pt.rest_offset.x() + std::cos(a) * pt.rest_offset.y())));
+      pad = std::max({pad, std::abs(d[static_cast<std::size_t>(t)].x()),
+                      std::abs(d[static_cast<std::size_t>(t)].y())});
     }
     // Min-convolution step: B[theta_c](q) = min_x' S_c(x', theta_c) + k_x (x' - q)^2 + ...
     // over the padded plane (anchors may fall outside the image), via the GDT.
@@ -149,7 +161,8 @@ struct ps_result {
       padded.block(pad, pad, h, w) = s[i][static_cast<std::size_t>(t)];
       b[static_cast<std::size_t>(t)].resize(ph, pw);
       barg[static_cast<std::size_t>(t)].resize(ph, pw);
-      generalized_distance_transform(padded, view(b[static_cast<std::size_t>(t)]), view(barg[static_cast<std::size_t>(t)]),
+      generalized_distance_transform(padded, view(b[static_cast<std::size_t>(t)]),
+                                     view(barg[static_cast<std::size_t>(t)]),
                                      gdt_options{pt.k_x, 0.0f, pt.k_y, 0.0f});
       ++r.gdt_calls;
     }
@@ -167,7 +180,8 @@ struct ps_result {
           for (index_t tc = 0; tc < thetas; ++tc) {
             index_t dt = ((tc - tp - pt.rest_dtheta) % thetas + thetas) % thetas;
             dt = std::min(dt, thetas - dt);
-            const float v = b[static_cast<std::size_t>(tc)](ay, ax) + pt.k_theta * static_cast<float>(dt * dt);
+            const float v =
+                b[static_cast<std::size_t>(tc)](ay, ax) + pt.k_theta * static_cast<float>(dt * dt);
             if (v < best) {
               const std::int32_t q = barg[static_cast<std::size_t>(tc)](ay, ax);
               if (q < 0) continue;

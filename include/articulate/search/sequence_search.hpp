@@ -37,9 +37,9 @@ struct sequence_options {
 /// non-root joints, when a motion mask is given) P_limb > threshold. Joints with a lock list
 /// are admitted only at those exact positions.
 struct sequence_admission {
-  std::vector<std::vector<rect>> windows;                      ///< per joint
-  std::vector<std::vector<point2i>> locked;                    ///< per joint; empty = not locked
-  const limb_occupancy* motion = nullptr;                      ///< F_n, or none
+  std::vector<std::vector<rect>> windows;    ///< per joint
+  std::vector<std::vector<point2i>> locked;  ///< per joint; empty = not locked
+  const limb_occupancy* motion = nullptr;    ///< F_n, or none
   double threshold = 0.5;
 
   /// Takes every limb's rasterised rectangles (the model's when it has them, else made
@@ -57,7 +57,8 @@ struct sequence_admission {
       window_map_[j].assign(static_cast<std::size_t>(box.area()), 0);
       for (const auto& r : windows[j])
         for (index_t y = r.y; y < r.bottom(); ++y)
-          std::fill_n(window_map_[j].begin() + (y - box.y) * box.width + (r.x - box.x), r.width, std::uint8_t{1});
+          std::fill_n(window_map_[j].begin() + (y - box.y) * box.width + (r.x - box.x), r.width,
+                      std::uint8_t{1});
     }
     sets_.assign(n, {});
     compiled_.assign(n, {});
@@ -69,14 +70,16 @@ struct sequence_admission {
       bool shared = false;
       for (index_t k = 0; k < j && !shared; ++k) {
         const auto& lk = model.limbs[static_cast<std::size_t>(k)];
-        if (sets_[static_cast<std::size_t>(k)] && lk.width == lb.width && lk.offsets == lb.offsets) {
+        if (sets_[static_cast<std::size_t>(k)] && lk.width == lb.width &&
+            lk.offsets == lb.offsets) {
           sets_[ju] = sets_[static_cast<std::size_t>(k)];
           compiled_[ju] = compiled_[static_cast<std::size_t>(k)];
           shared = true;
         }
       }
       if (shared) continue;
-      sets_[ju] = limb_templates_for(lb.templates, lb.offsets, static_cast<double>(lb.width));  // the model's, made once
+      sets_[ju] = limb_templates_for(lb.templates, lb.offsets,
+                                     static_cast<double>(lb.width));  // the model's, made once
       compiled_[ju] = motion->compiled(*sets_[ju]);
     }
     pixels_.assign(n, {});
@@ -91,8 +94,8 @@ struct sequence_admission {
   /// P_limb > threshold, with the O(1) bound first (see limb_occupancy::may_exceed).
   [[nodiscard]] bool moving(std::size_t j, std::size_t l, const point2i& p) const {
     // bind() with the motion mask set made joint j's limbs (also catches "bound, then set").
-    require(has_limbs(j), "articulate::search::sequence_admission", "motion", "needs bind(model) after it is set",
-            "not bound with it");
+    require(has_limbs(j), "articulate::search::sequence_admission", "motion",
+            "needs bind(model) after it is set", "not bound with it");
     require(l < sets_[j]->templates.size(), "articulate::search::sequence_admission", "l",
             "must index joint j's relative locations", l);
     const auto& t = sets_[j]->templates[l];
@@ -109,7 +112,8 @@ struct sequence_admission {
     return b.contains(q.x(), q.y()) &&
            window_map_[j][static_cast<std::size_t>((q.y() - b.y) * b.width + (q.x() - b.x))] != 0;
   }
-  [[nodiscard]] bool operator()(index_t j, const point2i& p, const point2i& q, std::size_t l) const {
+  [[nodiscard]] bool operator()(index_t j, const point2i& p, const point2i& q,
+                                std::size_t l) const {
     const auto ju = static_cast<std::size_t>(j);
     if (!locked.empty() && !locked[ju].empty())
       return std::find(locked[ju].begin(), locked[ju].end(), q) != locked[ju].end();
@@ -124,19 +128,25 @@ struct sequence_admission {
   void admit_block(index_t j, const point2i& p0, const std::vector<point2i>& offsets, index_t count,
                    std::uint8_t* out) const {
     constexpr std::string_view where = "articulate::search::sequence_admission::admit_block";
-    require(j >= 0 && static_cast<std::size_t>(j) < windows.size(), where, "j", "must be a joint with windows", j);
+    require(j >= 0 && static_cast<std::size_t>(j) < windows.size(), where, "j",
+            "must be a joint with windows", j);
     require(count >= 0, where, "count", "must be >= 0", count);
     const auto ju = static_cast<std::size_t>(j);
     const std::size_t L = offsets.size();
     if (has_limbs(ju))
-      require(L == sets_[ju]->templates.size(), where, "offsets", "must be joint j's relative locations (bind's)", L);
-    const auto at = [&](index_t k, std::size_t l) -> std::uint8_t& { return out[static_cast<std::size_t>(k) * L + l]; };
+      require(L == sets_[ju]->templates.size(), where, "offsets",
+              "must be joint j's relative locations (bind's)", L);
+    const auto at = [&](index_t k, std::size_t l) -> std::uint8_t& {
+      return out[static_cast<std::size_t>(k) * L + l];
+    };
     // One pair at a time when locked, not bound, or with a motion mask but no limbs (the
     // pair answer then says why).
-    if ((!locked.empty() && !locked[ju].empty()) || ju >= window_box_.size() || (motion != nullptr && !has_limbs(ju))) {
+    if ((!locked.empty() && !locked[ju].empty()) || ju >= window_box_.size() ||
+        (motion != nullptr && !has_limbs(ju))) {
       for (index_t k = 0; k < count; ++k) {
         const point2i p(p0.x() + k, p0.y());
-        for (std::size_t l = 0; l < L; ++l) at(k, l) = (*this)(j, p, point2i(p + offsets[l]), l) ? 1 : 0;
+        for (std::size_t l = 0; l < L; ++l)
+          at(k, l) = (*this)(j, p, point2i(p + offsets[l]), l) ? 1 : 0;
       }
       return;
     }
@@ -145,13 +155,14 @@ struct sequence_admission {
     for (std::size_t l = 0; l < L; ++l) {
       const point2i q0 = p0 + offsets[l];  // the children q0 + (k, 0) lie on one row
       if (q0.y() < b.y || q0.y() >= b.bottom()) continue;
-      const index_t k0 = std::clamp<index_t>(b.x - q0.x(), 0, count), k1 = std::clamp<index_t>(b.right() - q0.x(), k0, count);
+      const index_t k0 = std::clamp<index_t>(b.x - q0.x(), 0, count),
+                    k1 = std::clamp<index_t>(b.right() - q0.x(), k0, count);
       const std::uint8_t* row = window_map_[ju].data() + (q0.y() - b.y) * b.width + (q0.x() - b.x);
       for (index_t k = k0; k < k1; ++k) at(k, l) = row[k];
     }
     if (motion == nullptr) return;
-    motion->exceeding_block(*sets_[ju], *compiled_[ju], enough_[ju].data(), threshold, p0, count, out,
-                            static_cast<std::ptrdiff_t>(L), block_scratch_);
+    motion->exceeding_block(*sets_[ju], *compiled_[ju], enough_[ju].data(), threshold, p0, count,
+                            out, static_cast<std::ptrdiff_t>(L), block_scratch_);
   }
 
  private:
@@ -163,25 +174,29 @@ struct sequence_admission {
     return sets_[j] ? sets_[j]->templates : none;
   }
   // bind() made joint j's limbs for P_limb (a mask was set, j is not the root or locked).
-  [[nodiscard]] bool has_limbs(std::size_t j) const noexcept { return j < sets_.size() && sets_[j] != nullptr; }
+  [[nodiscard]] bool has_limbs(std::size_t j) const noexcept {
+    return j < sets_.size() && sets_[j] != nullptr;
+  }
   std::vector<std::shared_ptr<const limb_template_set>> sets_;  // per joint (with motion)
   std::vector<std::shared_ptr<const fixed_row_prefix_sums::compiled_set>> compiled_;
   std::vector<std::vector<index_t>> pixels_;  // per joint and offset: the template's pixel count
   std::vector<std::vector<std::int64_t>> enough_;  // and least_exceeding(pixels, threshold)
-  mutable limb_occupancy::block_scratch block_scratch_;  // of admit_block (one search at a time per object)
+  mutable limb_occupancy::block_scratch
+      block_scratch_;  // of admit_block (one search at a time per object)
 };
 static_assert(location_admission<sequence_admission>);
 
 namespace detail {
 
-inline std::vector<std::vector<rect>> windows_about(const std::vector<tree_candidate>& previous, index_t n,
-                                                    index_t side) {
+inline std::vector<std::vector<rect>> windows_about(const std::vector<tree_candidate>& previous,
+                                                    index_t n, index_t side) {
   std::vector<std::vector<rect>> w(static_cast<std::size_t>(n));
   const index_t half = side / 2;
   for (const auto& c : previous)
     for (index_t j = 0; j < n; ++j) {
       const auto& p = c.joints[static_cast<std::size_t>(j)];
-      w[static_cast<std::size_t>(j)].push_back(rect{p.x() - half, p.y() - half, side + 1, side + 1});
+      w[static_cast<std::size_t>(j)].push_back(
+          rect{p.x() - half, p.y() - half, side + 1, side + 1});
     }
   return w;
 }
@@ -209,18 +224,20 @@ struct remapped_costs {
 /// 'window' (< 1), 'motion_threshold' (not finite), 'motion_mask' (wrong size),
 /// 'first_stage' (no root or not closed under parent) and whatever search_tree names.
 template <part_cost_set Costs>
-[[nodiscard]] tree_search_result search_sequence_frame(const tree_model& model, const Costs& costs, index_t width,
-                                                       index_t height, const std::vector<tree_candidate>& previous,
-                                                       image_view<const std::uint8_t> motion_mask = {},
-                                                       const sequence_options& o = {}) {
+[[nodiscard]] tree_search_result search_sequence_frame(
+    const tree_model& model, const Costs& costs, index_t width, index_t height,
+    const std::vector<tree_candidate>& previous, image_view<const std::uint8_t> motion_mask = {},
+    const sequence_options& o = {}) {
   constexpr std::string_view where = "articulate::search::search_sequence_frame";
   const index_t n = model.tree.size();
   require(!previous.empty(), where, "previous", "must hold at least one candidate", 0);
   for (const auto& c : previous)
     require(static_cast<index_t>(c.joints.size()) == n, where, "previous",
-            "candidates must have one position per joint (" + std::to_string(n) + ")", c.joints.size());
+            "candidates must have one position per joint (" + std::to_string(n) + ")",
+            c.joints.size());
   require(o.window >= 1, where, "window", "must be >= 1", o.window);
-  require(std::isfinite(o.motion_threshold), where, "motion_threshold", "must be finite", o.motion_threshold);
+  require(std::isfinite(o.motion_threshold), where, "motion_threshold", "must be finite",
+          o.motion_threshold);
   if (!motion_mask.empty())
     require(motion_mask.width() == width && motion_mask.height() == height, where, "motion_mask",
             "must be " + std::to_string(width) + "x" + std::to_string(height),
@@ -231,11 +248,11 @@ template <part_cost_set Costs>
     in_first[static_cast<std::size_t>(j)] = true;
   }
   if (!o.first_stage.empty()) {
-    require(in_first[static_cast<std::size_t>(model.tree.root())], where, "first_stage", "must contain the root",
-            model.tree.root());
+    require(in_first[static_cast<std::size_t>(model.tree.root())], where, "first_stage",
+            "must contain the root", model.tree.root());
     for (index_t j : o.first_stage)
-      require(j == model.tree.root() || in_first[static_cast<std::size_t>(model.tree.parent(j))], where,
-              "first_stage", "must be closed under parent", model.tree.name(j));
+      require(j == model.tree.root() || in_first[static_cast<std::size_t>(model.tree.parent(j))],
+              where, "first_stage", "must be closed under parent", model.tree.name(j));
   }
 
   std::optional<limb_occupancy> motion;
@@ -247,7 +264,8 @@ template <part_cost_set Costs>
 
   tree_model m = model;
   rect root_box{};
-  for (const auto& r : admit.windows[static_cast<std::size_t>(model.tree.root())]) root_box = unite(root_box, r);
+  for (const auto& r : admit.windows[static_cast<std::size_t>(model.tree.root())])
+    root_box = unite(root_box, r);
   m.root = root_locations::in_rectangle(root_box);
 
   tree_search_result first;
@@ -265,14 +283,17 @@ template <part_cost_set Costs>
     std::vector<std::optional<image<std::uint8_t>>> masks;
     for (index_t j : old_of) {
       names.push_back(model.tree.name(j));
-      parents.push_back(j == model.tree.root() ? no_parent : new_of[static_cast<std::size_t>(model.tree.parent(j))]);
+      parents.push_back(j == model.tree.root()
+                            ? no_parent
+                            : new_of[static_cast<std::size_t>(model.tree.parent(j))]);
       limbs.push_back(model.limbs[static_cast<std::size_t>(j)]);
       if (!model.masks.empty()) masks.push_back(model.masks[static_cast<std::size_t>(j)]);
     }
     tree_model sub = make_tree_model(joint_tree(names, parents), limbs, m.root);
     sub.masks = masks;
     sequence_admission sub_admit;
-    for (index_t j : old_of) sub_admit.windows.push_back(admit.windows[static_cast<std::size_t>(j)]);
+    for (index_t j : old_of)
+      sub_admit.windows.push_back(admit.windows[static_cast<std::size_t>(j)]);
     sub_admit.bind(sub);
     const detail::remapped_costs<Costs> sub_costs{&costs, &old_of};
     first = search_tree(sub, sub_costs, width, height, o.search, sub_admit);

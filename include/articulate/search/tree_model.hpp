@@ -7,8 +7,8 @@
 #include <articulate/core/error.hpp>
 #include <articulate/core/image.hpp>
 #include <articulate/search/joint_tree.hpp>
-#include <articulate/search/row_prefix_sums.hpp>
 #include <articulate/search/location_sets.hpp>
+#include <articulate/search/row_prefix_sums.hpp>
 
 #include <cmath>
 #include <cstdint>
@@ -31,14 +31,16 @@ struct limb {
 
   /// The shared templates when they match this limb's offsets and width, else null.
   [[nodiscard]] std::shared_ptr<const limb_template_set> cached_templates() const {
-    return templates && templates->matches(offsets, static_cast<double>(width)) ? templates : nullptr;
+    return templates && templates->matches(offsets, static_cast<double>(width)) ? templates
+                                                                                : nullptr;
   }
 };
 
 struct tree_model {
   joint_tree tree;
   std::vector<limb> limbs;  ///< indexed by child joint; the root's entry is unused
-  std::vector<std::optional<image<std::uint8_t>>> masks;  ///< M^i: non-zero = allowed; empty = anywhere
+  std::vector<std::optional<image<std::uint8_t>>>
+      masks;  ///< M^i: non-zero = allowed; empty = anywhere
   root_locations root = root_locations::in_rectangle(rect{0, 0, 1 << 20, 1 << 20});
 
   /// Throws naming the problem: 'limbs' (wrong count), 'offsets' (an empty R), 'width'
@@ -56,16 +58,17 @@ struct tree_model {
               "must not be empty (relative-location set R of joint '" + tree.name(j) + "')", 0);
       require(std::isfinite(l.width) && l.width > 0.0f, where, "width",
               "must be finite and > 0 (limb to joint '" + tree.name(j) + "')", l.width);
-      require(l.offsets.size() < (std::size_t{1} << 24), where, "offsets", "must hold < 2^24 points",
-              l.offsets.size());
+      require(l.offsets.size() < (std::size_t{1} << 24), where, "offsets",
+              "must hold < 2^24 points", l.offsets.size());
     }
     require(masks.empty() || static_cast<index_t>(masks.size()) == n, where, "masks",
             "must be empty or have one entry per joint", masks.size());
     for (std::size_t j = 0; j < masks.size(); ++j)
       if (masks[j])
         require(masks[j]->cols() == width && masks[j]->rows() == height, where, "masks",
-                "must have the image's size " + std::to_string(width) + "x" + std::to_string(height) +
-                    " (mask of joint '" + tree.name(static_cast<index_t>(j)) + "')",
+                "must have the image's size " + std::to_string(width) + "x" +
+                    std::to_string(height) + " (mask of joint '" +
+                    tree.name(static_cast<index_t>(j)) + "')",
                 std::to_string(masks[j]->cols()) + "x" + std::to_string(masks[j]->rows()));
   }
 

@@ -28,10 +28,11 @@ enum class tree_search_status {
 struct tree_search_result {
   std::vector<tree_candidate> candidates;  ///< best first, pairwise diff >= sigma, <= M
   tree_search_status status = tree_search_status::no_candidate;
-  std::size_t psi_evals = 0;         ///< part costs used (the F(N) / beta terms; batches also score unused pixels)
-  std::size_t wprune_inputs = 0;     ///< candidates generated for wprune, summed over calls
-  std::size_t partials_stored = 0;   ///< partial configurations kept in the tables
-  std::size_t table_bytes = 0;       ///< peak bytes of the partial tables and index maps
+  std::size_t psi_evals =
+      0;  ///< part costs used (the F(N) / beta terms; batches also score unused pixels)
+  std::size_t wprune_inputs = 0;    ///< candidates generated for wprune, summed over calls
+  std::size_t partials_stored = 0;  ///< partial configurations kept in the tables
+  std::size_t table_bytes = 0;      ///< peak bytes of the partial tables and index maps
 };
 
 }  // namespace articulate::search

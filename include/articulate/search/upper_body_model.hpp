@@ -20,29 +20,34 @@
 namespace articulate::search {
 
 struct upper_body_options {
-  double scale = 1.0;          ///< multiplies every length, extent and width
-  index_t grid_step = 4;       ///< rectangular-grid spacing, 4 px (sec. 4.6)
-  index_t elbow_lengths = 6;   ///< sec. 4.6
-  index_t elbow_angles = 20;   ///< over 90 degrees (sec. 4.6)
-  index_t hand_lengths = 6;    ///< sec. 4.6
-  index_t hand_angles = 32;    ///< over 360 degrees (sec. 4.6)
+  double scale = 1.0;         ///< multiplies every length, extent and width
+  index_t grid_step = 4;      ///< rectangular-grid spacing, 4 px (sec. 4.6)
+  index_t elbow_lengths = 6;  ///< sec. 4.6
+  index_t elbow_angles = 20;  ///< over 90 degrees (sec. 4.6)
+  index_t hand_lengths = 6;   ///< sec. 4.6
+  index_t hand_angles = 32;   ///< over 360 degrees (sec. 4.6)
 };
 
 /// Model joint indices: 0 = root, then the core joints in their enum order (index_of + 1).
-[[nodiscard]] constexpr index_t upper_body_index(joint j) noexcept { return static_cast<index_t>(index_of(j)) + 1; }
+[[nodiscard]] constexpr index_t upper_body_index(joint j) noexcept {
+  return static_cast<index_t>(index_of(j)) + 1;
+}
 
 /// The Fig. 4.3 model with the given root location set.
-[[nodiscard]] inline tree_model make_upper_body_model(root_locations root, const upper_body_options& o = {}) {
+[[nodiscard]] inline tree_model make_upper_body_model(root_locations root,
+                                                      const upper_body_options& o = {}) {
   const double s = o.scale;
   auto px = [&](double v) { return static_cast<index_t>(std::lround(v * s)); };
   auto grid = [&](double x0, double y0, double w, double h) {
-    return offsets(rect_grid{px(x0), px(y0), std::max<index_t>(1, px(w)), std::max<index_t>(1, px(h)), o.grid_step});
+    return offsets(rect_grid{px(x0), px(y0), std::max<index_t>(1, px(w)),
+                             std::max<index_t>(1, px(h)), o.grid_step});
   };
   auto wid = [&](double w) { return static_cast<float>(w * s); };
   constexpr double deg = std::numbers::pi / 180.0;
   std::vector<std::string> names{"root"};
   for (joint j : all_joints) names.emplace_back(name_of(j));
-  const index_t root_i = 0, head = upper_body_index(joint::top_head), neck = upper_body_index(joint::lower_neck);
+  const index_t root_i = 0, head = upper_body_index(joint::top_head),
+                neck = upper_body_index(joint::lower_neck);
   const index_t sl = upper_body_index(joint::shoulder_l), sr = upper_body_index(joint::shoulder_r);
   const index_t el = upper_body_index(joint::elbow_l), er = upper_body_index(joint::elbow_r);
   std::vector<index_t> parents(names.size(), root_i);
@@ -58,14 +63,15 @@ struct upper_body_options {
   parents[static_cast<std::size_t>(upper_body_index(joint::hand_r))] = er;
   std::vector<limb> limbs(names.size());
   // The subject's left is the image's right for a person facing the camera.
-  limbs[static_cast<std::size_t>(head)] = {grid(-20, -20, 40, 40), wid(30)};       // the gray rectangle
-  limbs[static_cast<std::size_t>(neck)] = {grid(-12, 48, 25, 25), wid(40)};        // head
-  limbs[static_cast<std::size_t>(upper_body_index(joint::pelvis))] = {grid(-16, 140, 33, 41), wid(80)};  // torso
+  limbs[static_cast<std::size_t>(head)] = {grid(-20, -20, 40, 40), wid(30)};  // the gray rectangle
+  limbs[static_cast<std::size_t>(neck)] = {grid(-12, 48, 25, 25), wid(40)};   // head
+  limbs[static_cast<std::size_t>(upper_body_index(joint::pelvis))] = {grid(-16, 140, 33, 41),
+                                                                      wid(80)};  // torso
   limbs[static_cast<std::size_t>(sl)] = {grid(28, 4, 25, 21), wid(20)};
   limbs[static_cast<std::size_t>(sr)] = {grid(-52, 4, 25, 21), wid(20)};
   const polar_grid elbow{55.0 * s, 105.0 * s, o.elbow_lengths, 0.0, 90.0 * deg, o.elbow_angles};
   polar_grid elbow_l = elbow, elbow_r = elbow;
-  elbow_l.start_angle = 0.0 * deg;   // from horizontal-outward to straight down
+  elbow_l.start_angle = 0.0 * deg;  // from horizontal-outward to straight down
   elbow_r.start_angle = 90.0 * deg;
   limbs[static_cast<std::size_t>(el)] = {offsets(elbow_l), wid(26)};
   limbs[static_cast<std::size_t>(er)] = {offsets(elbow_r), wid(26)};

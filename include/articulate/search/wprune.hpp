@@ -22,7 +22,8 @@
 namespace articulate::search {
 
 /// diff(X, X') of sec. 4.4: the largest Euclidean distance between corresponding joints.
-[[nodiscard]] inline double max_joint_distance(const std::vector<point2i>& a, const std::vector<point2i>& b) {
+[[nodiscard]] inline double max_joint_distance(const std::vector<point2i>& a,
+                                               const std::vector<point2i>& b) {
   double d2 = 0.0;
   const std::size_t n = std::min(a.size(), b.size());
   for (std::size_t i = 0; i < n; ++i) {
@@ -39,7 +40,8 @@ struct wprune_options {
 };
 
 inline void validate(const wprune_options& o, std::string_view where) {
-  require(std::isfinite(o.sigma) && o.sigma >= 0.0, where, "sigma", "must be finite and >= 0", o.sigma);
+  require(std::isfinite(o.sigma) && o.sigma >= 0.0, where, "sigma", "must be finite and >= 0",
+          o.sigma);
   require(o.m > 0, where, "m", "must be > 0 (M, the number of candidates kept)", o.m);
 }
 
@@ -47,14 +49,17 @@ inline void validate(const wprune_options& o, std::string_view where) {
 template <class Candidate, class Score, class Diff>
   requires std::invocable<const Score&, const Candidate&> &&
            std::invocable<const Diff&, const Candidate&, const Candidate&>
-[[nodiscard]] std::vector<std::size_t> wprune(const std::vector<Candidate>& candidates, const Score& score,
-                                              const Diff& diff, const wprune_options& options = {}) {
+[[nodiscard]] std::vector<std::size_t> wprune(const std::vector<Candidate>& candidates,
+                                              const Score& score, const Diff& diff,
+                                              const wprune_options& options = {}) {
   validate(options, "articulate::search::wprune");
   std::vector<double> s(candidates.size());
-  for (std::size_t i = 0; i < candidates.size(); ++i) s[i] = static_cast<double>(score(candidates[i]));
+  for (std::size_t i = 0; i < candidates.size(); ++i)
+    s[i] = static_cast<double>(score(candidates[i]));
   std::vector<std::size_t> order(candidates.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s[a] < s[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return s[a] < s[b]; });
   std::vector<std::size_t> kept;
   const auto m = static_cast<std::size_t>(options.m);
   // Walking in score order and keeping a candidate iff it is >= sigma from all kept ones is

@@ -37,8 +37,8 @@ struct appearance {
   Eigen::Vector3d shirt{0.15, 0.30, 0.65};
   Eigen::Vector3d trousers{0.18, 0.18, 0.22};
   Eigen::Vector3d hair{0.15, 0.10, 0.07};
-  bool long_sleeves = false;  ///< forearms covered (shirt colour) instead of skin
-  bool striped_shirt = false; ///< horizontal stripes of a darker shirt colour
+  bool long_sleeves = false;   ///< forearms covered (shirt colour) instead of skin
+  bool striped_shirt = false;  ///< horizontal stripes of a darker shirt colour
 };
 
 /// The light of one frame.
@@ -68,8 +68,8 @@ struct colour_options {
     require(height > 0 && height <= 4096, where, "height", "must be in [1, 4096]", height);
     require(std::isfinite(horizontal_fov) && horizontal_fov > 0 && horizontal_fov < 3, where,
             "horizontal_fov", "must be in (0, 3) radians", horizontal_fov);
-    require(std::isfinite(pixel_noise) && pixel_noise >= 0, where, "pixel_noise", "must be finite and >= 0",
-            pixel_noise);
+    require(std::isfinite(pixel_noise) && pixel_noise >= 0, where, "pixel_noise",
+            "must be finite and >= 0", pixel_noise);
   }
   [[nodiscard]] pinhole_camera camera() const {
     return pinhole_camera::from_horizontal_fov(width, height, horizontal_fov);
@@ -97,7 +97,8 @@ inline double value_noise(double u, double v, double cell, std::uint64_t salt) {
 }  // namespace detail
 
 /// The albedo (linear RGB) at a hit, with the textures of the room and the clothes.
-[[nodiscard]] inline Eigen::Vector3d surface_albedo(const scene& s, const scene_hit& h, const appearance& a) {
+[[nodiscard]] inline Eigen::Vector3d surface_albedo(const scene& s, const scene_hit& h,
+                                                    const appearance& a) {
   const Eigen::Vector3d& p = h.point;
   switch (h.what) {
     case material::skin: {
@@ -110,18 +111,23 @@ inline double value_noise(double u, double v, double cell, std::uint64_t salt) {
       return a.skin;
     }
     case material::shirt: {
-      if (a.long_sleeves && (h.part == body_part::forearm_l || h.part == body_part::forearm_r)) return a.shirt;
+      if (a.long_sleeves && (h.part == body_part::forearm_l || h.part == body_part::forearm_r))
+        return a.shirt;
       if (a.striped_shirt && std::fmod(std::abs(p.y()) * 12.0, 1.0) < 0.35) return 0.5 * a.shirt;
       return a.shirt;
     }
-    case material::trousers: return a.trousers;
-    case material::hair: return a.hair;
+    case material::trousers:
+      return a.trousers;
+    case material::hair:
+      return a.hair;
     case material::wall: {
       for (const poster& q : s.space.posters)
         if (p.x() >= q.x0 && p.x() < q.x1 && p.y() >= q.y0 && p.y() < q.y1) {
           const double u = (p.x() - q.x0) / q.period, v = (p.y() - q.y0) / q.period;
-          const bool odd = q.checks ? ((static_cast<long>(std::floor(u)) + static_cast<long>(std::floor(v))) & 1) != 0
-                                    : (static_cast<long>(std::floor(u)) & 1) != 0;
+          const bool odd =
+              q.checks
+                  ? ((static_cast<long>(std::floor(u)) + static_cast<long>(std::floor(v))) & 1) != 0
+                  : (static_cast<long>(std::floor(u)) & 1) != 0;
           return odd ? q.colour_a : q.colour_b;
         }
       // Plain paint with faint blotches: too little texture for stereo matching (ch. 6).
@@ -129,9 +135,12 @@ inline double value_noise(double u, double v, double cell, std::uint64_t salt) {
       return Eigen::Vector3d(0.78, 0.76, 0.70) * (0.96 + 0.04 * n);
     }
     case material::floor: {
-      const bool odd = ((static_cast<long>(std::floor(p.x() / 0.3)) + static_cast<long>(std::floor(p.z() / 0.3))) & 1) != 0;
+      const bool odd = ((static_cast<long>(std::floor(p.x() / 0.3)) +
+                         static_cast<long>(std::floor(p.z() / 0.3))) &
+                        1) != 0;
       const double n = detail::value_noise(p.x(), p.z(), 0.05, 23);
-      return (odd ? Eigen::Vector3d(0.45, 0.40, 0.35) : Eigen::Vector3d(0.30, 0.26, 0.22)) * (0.85 + 0.3 * n);
+      return (odd ? Eigen::Vector3d(0.45, 0.40, 0.35) : Eigen::Vector3d(0.30, 0.26, 0.22)) *
+             (0.85 + 0.3 * n);
     }
     case material::furniture: {
       // Wood grain: stretched noise along x.
@@ -142,21 +151,23 @@ inline double value_noise(double u, double v, double cell, std::uint64_t salt) {
       const double n = detail::value_noise(p.x() + p.z(), p.y(), 0.03, 41);
       return Eigen::Vector3d(0.2 + 0.6 * n, 0.25, 0.8 - 0.6 * n);
     }
-    default: return Eigen::Vector3d::Zero();
+    default:
+      return Eigen::Vector3d::Zero();
   }
 }
 
 /// Renders a colour frame. The forearms' material follows `a.long_sleeves` only through
 /// the body solids (pose_solids(..., long_sleeves)); surface_albedo handles both.
 template <bit_engine Engine>
-[[nodiscard]] image<colour8> render_colour(const colour_options& o, const scene& s, const appearance& a,
-                                           const illumination& light, Engine& engine) {
+[[nodiscard]] image<colour8> render_colour(const colour_options& o, const scene& s,
+                                           const appearance& a, const illumination& light,
+                                           Engine& engine) {
   constexpr std::string_view where = "articulate::sim::render_colour";
   o.validate(where);
-  require(std::isfinite(light.gain) && light.gain >= 0, where, "light.gain", "must be finite and >= 0",
-          light.gain);
-  require(std::isfinite(light.ambient) && light.ambient >= 0 && light.ambient <= 1, where, "light.ambient",
-          "must be in [0, 1]", light.ambient);
+  require(std::isfinite(light.gain) && light.gain >= 0, where, "light.gain",
+          "must be finite and >= 0", light.gain);
+  require(std::isfinite(light.ambient) && light.ambient >= 0 && light.ambient <= 1, where,
+          "light.ambient", "must be in [0, 1]", light.ambient);
   require(light.direction.allFinite() && light.direction.norm() > 0, where, "light.direction",
           "must be finite and non-zero", light.direction.norm());
   const pinhole_camera cam = o.camera();

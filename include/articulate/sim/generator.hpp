@@ -49,8 +49,8 @@ class scene_generator {
   [[nodiscard]] std::vector<scene> exposure(double t, int subframes, double exposure_time) const {
     constexpr std::string_view where = "articulate::sim::scene_generator::exposure";
     require(subframes >= 1 && subframes <= 16, where, "subframes", "must be in [1, 16]", subframes);
-    require(std::isfinite(exposure_time) && exposure_time >= 0 && exposure_time < 1, where, "exposure_time",
-            "must be in [0, 1) s", exposure_time);
+    require(std::isfinite(exposure_time) && exposure_time >= 0 && exposure_time < 1, where,
+            "exposure_time", "must be in [0, 1) s", exposure_time);
     check_time(t);
     std::vector<scene> out;
     out.reserve(static_cast<std::size_t>(subframes));

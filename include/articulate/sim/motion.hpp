@@ -45,12 +45,18 @@ inline constexpr std::array<motion_kind, 6> all_motions = {
 /// Short names as in sec. 7.4.1 (SAPr, SAPt, TAM, BAM) plus walk_toward / walk_across.
 [[nodiscard]] constexpr std::string_view short_name(motion_kind k) noexcept {
   switch (k) {
-    case motion_kind::single_arm_profile: return "SAPr";
-    case motion_kind::single_arm_pointing: return "SAPt";
-    case motion_kind::two_arm: return "TAM";
-    case motion_kind::body_arm: return "BAM";
-    case motion_kind::walk_toward: return "walk_toward";
-    case motion_kind::walk_across: return "walk_across";
+    case motion_kind::single_arm_profile:
+      return "SAPr";
+    case motion_kind::single_arm_pointing:
+      return "SAPt";
+    case motion_kind::two_arm:
+      return "TAM";
+    case motion_kind::body_arm:
+      return "BAM";
+    case motion_kind::walk_toward:
+      return "walk_toward";
+    case motion_kind::walk_across:
+      return "walk_across";
   }
   return "?";
 }
@@ -80,8 +86,8 @@ struct motion_options {
   void validate(std::string_view where = "articulate::sim::motion_options") const {
     require(std::isfinite(distance) && distance > 0.5 && distance < 10, where, "distance",
             "must be in (0.5, 10) m", distance);
-    require(std::isfinite(lateral) && std::abs(lateral) < 5, where, "lateral", "must be in (-5, 5) m",
-            lateral);
+    require(std::isfinite(lateral) && std::abs(lateral) < 5, where, "lateral",
+            "must be in (-5, 5) m", lateral);
     require(std::isfinite(camera_height) && camera_height > 0.1 && camera_height < 5, where,
             "camera_height", "must be in (0.1, 5) m", camera_height);
     require(std::isfinite(walk_length) && walk_length >= 0 && walk_length < 5, where, "walk_length",
@@ -100,7 +106,8 @@ struct motion_options {
 class motion {
  public:
   template <bit_engine Engine>
-  motion(const motion_options& o, const subject_shape& shape, Engine& engine) : o_(o), shape_(shape) {
+  motion(const motion_options& o, const subject_shape& shape, Engine& engine)
+      : o_(o), shape_(shape) {
     o.validate("articulate::sim::motion");
     shape.validate("articulate::sim::motion");
     for (auto& p : phase_) p = uniform(engine, 0.0, 2 * std::numbers::pi);
@@ -120,22 +127,27 @@ class motion {
     p.left = rest;
     p.right = rest;
     const double w = 2 * pi * 0.35 * rate_;  // base angular frequency (rad/s): 0.35 Hz slow
-    auto wave = [&](int k, double f) { return std::sin(f * w * t + phase_[static_cast<std::size_t>(k)]); };
+    auto wave = [&](int k, double f) {
+      return std::sin(f * w * t + phase_[static_cast<std::size_t>(k)]);
+    };
     auto g = [&](int k) { return gain_[static_cast<std::size_t>(k)]; };
     arm_angles& active = o_.left_arm ? p.left : p.right;
     switch (o_.kind) {
       case motion_kind::single_arm_profile: {
         // The arm sweeps up and down in the frontal plane, the forearm waving ahead of it.
         active.upper = {1.2 + 0.55 * g(0) * wave(0, 1.0), 0.05 + 0.1 * wave(1, 0.5)};
-        active.fore = {active.upper.elevation + 0.6 + 0.5 * g(1) * std::sin(w * t + phase_[0] + 0.9),
-                       0.1 + 0.1 * wave(2, 0.5)};
+        active.fore = {
+            active.upper.elevation + 0.6 + 0.5 * g(1) * std::sin(w * t + phase_[0] + 0.9),
+            0.1 + 0.1 * wave(2, 0.5)};
         break;
       }
       case motion_kind::single_arm_pointing: {
         // Raise the arm toward the camera and point at targets around the sensor.
         const double raise = 0.5 - 0.5 * std::cos(0.7 * w * t + phase_[0]);  // 0..1
-        active.upper = {0.35 + 1.1 * g(0) * raise + 0.25 * wave(1, 1.1), 1.45 + 0.4 * g(2) * wave(2, 0.9)};
-        active.fore = {active.upper.elevation + 0.15 + 0.2 * (1 - raise), active.upper.azimuth + 0.05};
+        active.upper = {0.35 + 1.1 * g(0) * raise + 0.25 * wave(1, 1.1),
+                        1.45 + 0.4 * g(2) * wave(2, 0.9)};
+        active.fore = {active.upper.elevation + 0.15 + 0.2 * (1 - raise),
+                       active.upper.azimuth + 0.05};
         break;
       }
       case motion_kind::two_arm: {
@@ -143,7 +155,8 @@ class motion {
         p.left.upper = {1.1 + 0.75 * g(0) * wave(0, 1.0), 0.15 + 0.15 * wave(3, 0.5)};
         p.left.fore = {p.left.upper.elevation + 0.4 + 0.3 * wave(1, 1.0), 0.3};
         p.right.upper = {1.0 + 0.5 * g(1) * wave(2, 0.8), 0.9 + 0.5 * g(2) * wave(4, 0.6)};
-        p.right.fore = {p.right.upper.elevation + 0.5 + 0.4 * wave(5, 0.8), p.right.upper.azimuth + 0.6};
+        p.right.fore = {p.right.upper.elevation + 0.5 + 0.4 * wave(5, 0.8),
+                        p.right.upper.azimuth + 0.6};
         break;
       }
       case motion_kind::body_arm: {
@@ -167,15 +180,18 @@ class motion {
         // Constant speed, then a smooth stop over `ramp` seconds (smoothstep speed profile)
         // that ends exactly walk_length from the start.
         constexpr double ramp = 0.6;
-        const double stop = o_.walk_length / speed + 0.5 * ramp;  // the instant the subject stands
+        const double stop = o_.walk_length / speed + 0.5 * ramp;   // the instant the subject stands
         const double u = std::clamp((stop - t) / ramp, 0.0, 1.0);  // 1 walking .. 0 standing
         const double amp = t < stop - ramp ? 1.0 : u * u * (3 - 2 * u);
         const double travelled =
-            t < stop - ramp ? speed * std::max(t, 0.0)
-                            : speed * (stop - ramp) + speed * ramp * (0.5 - u * u * u + 0.5 * u * u * u * u);
+            t < stop - ramp
+                ? speed * std::max(t, 0.0)
+                : speed * (stop - ramp) + speed * ramp * (0.5 - u * u * u + 0.5 * u * u * u * u);
         const bool toward = o_.kind == motion_kind::walk_toward;
-        if (toward) p.pelvis.z() -= travelled;
-        else p.pelvis.x() += travelled;
+        if (toward)
+          p.pelvis.z() -= travelled;
+        else
+          p.pelvis.x() += travelled;
         // Steps of 0.6 m: one leg cycle per 1.2 m travelled.
         const double step = 2 * pi * travelled / 1.2 + phase_[0];
         p.leg_swing = amp * (toward ? 0.35 : 0.12) * std::sin(step);

@@ -90,7 +90,8 @@ struct round_cone {
     const double length = axis.norm();
     // One ball inside the other: the hull is the bigger ball.
     if (length <= std::abs(radius_a - radius_b)) {
-      return radius_a >= radius_b ? sphere{a, radius_a}.intersect(r) : sphere{b, radius_b}.intersect(r);
+      return radius_a >= radius_b ? sphere{a, radius_a}.intersect(r)
+                                  : sphere{b, radius_b}.intersect(r);
     }
     ray_interval out;
     auto take = [&](double t, const Eigen::Vector3d& normal) {
@@ -118,7 +119,8 @@ struct round_cone {
     // (|q|^2 - s^2) cos^2 = (ra - s sin)^2 with q = m + t d, s = ms + t ds.
     const double qa = cos2 * (r.direction.squaredNorm() - ds * ds) - sin_a * sin_a * ds * ds;
     const double qh = cos2 * (m.dot(r.direction) - ms * ds) + sin_a * ds * (radius_a - sin_a * ms);
-    const double qc = cos2 * (m.squaredNorm() - ms * ms) - (radius_a - sin_a * ms) * (radius_a - sin_a * ms);
+    const double qc =
+        cos2 * (m.squaredNorm() - ms * ms) - (radius_a - sin_a * ms) * (radius_a - sin_a * ms);
     double roots[2];
     int count = 0;
     if (std::abs(qa) > 1e-14) {
@@ -137,7 +139,8 @@ struct round_cone {
     for (int k = 0; k < count; ++k) {
       const double t = roots[k];
       const double s = ms + t * ds;
-      if (s < s_lo || s > s_hi || radius_a - s * sin_a < 0) continue;  // other nappe / off the frustum
+      if (s < s_lo || s > s_hi || radius_a - s * sin_a < 0)
+        continue;  // other nappe / off the frustum
       const Eigen::Vector3d q = m + t * r.direction;
       Eigen::Vector3d radial = q - s * w;
       const double rho = radial.norm();
@@ -180,7 +183,8 @@ struct oriented_box {
     ray_interval out;
     const Eigen::Vector3d o = axes.transpose() * (r.origin - centre);
     const Eigen::Vector3d d = axes.transpose() * r.direction;
-    double lo = -std::numeric_limits<double>::infinity(), hi = std::numeric_limits<double>::infinity();
+    double lo = -std::numeric_limits<double>::infinity(),
+           hi = std::numeric_limits<double>::infinity();
     int entry_axis = 0;
     double entry_sign = 0;
     for (int k = 0; k < 3; ++k) {

@@ -33,7 +33,8 @@ struct recorded_skeleton {
 }
 
 namespace detail {
-inline limb_direction direction_in(const Eigen::Matrix3d& torso_to_camera, const Eigen::Vector3d& v, double side) {
+inline limb_direction direction_in(const Eigen::Matrix3d& torso_to_camera, const Eigen::Vector3d& v,
+                                   double side) {
   const Eigen::Vector3d d = torso_to_camera.transpose() * v.normalized();
   limb_direction out;
   out.elevation = std::acos(std::clamp(-d.y(), -1.0, 1.0));
@@ -56,15 +57,18 @@ inline limb_direction direction_in(const Eigen::Matrix3d& torso_to_camera, const
   const Eigen::Vector3d across = r.shoulder[0] - r.shoulder[1];
   bool degenerate = up.norm() < 1e-6 || across.norm() < 1e-6;
   for (std::size_t k = 0; k < 2; ++k)
-    degenerate = degenerate || (r.elbow[k] - r.shoulder[k]).norm() < 1e-6 || (r.hand[k] - r.elbow[k]).norm() < 1e-6;
+    degenerate = degenerate || (r.elbow[k] - r.shoulder[k]).norm() < 1e-6 ||
+                 (r.hand[k] - r.elbow[k]).norm() < 1e-6;
   require(!degenerate, where, "r", "must not have zero-length limbs", "zero length");
   body_pose p;
   p.pelvis = r.pelvis;
   // Body x (the subject's left) in the camera frame is (cos yaw, 0, sin yaw) (body.hpp).
   p.yaw = std::atan2(across.z(), across.x());
   const Eigen::Matrix3d body_to_camera = Eigen::Vector3d(1, -1, -1).asDiagonal();
-  const Eigen::Matrix3d hips = body_to_camera * Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  // The torso's up axis in the hips frame is (cos l sin b, cos l cos b, sin l) for lean l, side bend b.
+  const Eigen::Matrix3d hips =
+      body_to_camera * Eigen::AngleAxisd(p.yaw, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  // The torso's up axis in the hips frame is (cos l sin b, cos l cos b, sin l) for lean l, side
+  // bend b.
   const Eigen::Vector3d u = hips.transpose() * up.normalized();
   p.lean = std::asin(std::clamp(u.z(), -1.0, 1.0));
   p.side_bend = std::atan2(u.x(), u.y());

@@ -49,7 +49,7 @@ struct room_options {
 struct poster {
   double x0 = 0, x1 = 0, y0 = 0, y1 = 0;  ///< extent on the wall (camera x and y, metres)
   Eigen::Vector3d colour_a = Eigen::Vector3d::Ones(), colour_b = Eigen::Vector3d::Zero();
-  double period = 0.05;                   ///< pattern period (m)
+  double period = 0.05;  ///< pattern period (m)
   bool checks = false;
 };
 
@@ -73,8 +73,8 @@ template <bit_engine Engine>
     // A cabinet 0.8 m high, 0.9 m wide, 0.45 m deep against the wall, left of centre.
     const double h = 0.8, z = o.wall_distance - 0.3;
     const double x = -0.42 * z;  // in view for any wall distance (47 deg FOV)
-    oriented_box cabinet{Eigen::Vector3d(x, o.camera_height - 0.5 * h, z), Eigen::Matrix3d::Identity(),
-                         Eigen::Vector3d(0.45, 0.5 * h, 0.225)};
+    oriented_box cabinet{Eigen::Vector3d(x, o.camera_height - 0.5 * h, z),
+                         Eigen::Matrix3d::Identity(), Eigen::Vector3d(0.45, 0.5 * h, 0.225)};
     r.furniture.push_back({cabinet, material::furniture, body_part::none});
     // A box on top of it (a monitor or a stack of books).
     oriented_box box{Eigen::Vector3d(x + 0.15, o.camera_height - h - 0.15, z + 0.05),
@@ -188,15 +188,24 @@ inline double first_crossing(const ray_interval& i, double t_min) {
 /// Near-infrared reflectivity (0-1) of a material, for the depth sensors' amplitude.
 [[nodiscard]] constexpr double ir_reflectivity(material m) noexcept {
   switch (m) {
-    case material::skin: return 0.55;
-    case material::shirt: return 0.65;
-    case material::trousers: return 0.45;
-    case material::hair: return 0.30;
-    case material::wall: return 0.85;
-    case material::floor: return 0.40;
-    case material::furniture: return 0.55;
-    case material::clutter: return 0.70;
-    default: return 0.0;
+    case material::skin:
+      return 0.55;
+    case material::shirt:
+      return 0.65;
+    case material::trousers:
+      return 0.45;
+    case material::hair:
+      return 0.30;
+    case material::wall:
+      return 0.85;
+    case material::floor:
+      return 0.40;
+    case material::furniture:
+      return 0.55;
+    case material::clutter:
+      return 0.70;
+    default:
+      return 0.0;
   }
 }
 
@@ -222,8 +231,8 @@ struct ideal_frame {
 }
 
 /// Ground truth in the joints.csv convention: (u, v) pixels and z metres per joint.
-[[nodiscard]] inline std::array<Eigen::Vector3d, joint_count> project_joints(const pinhole_camera& c,
-                                                                             const joint_positions& j) {
+[[nodiscard]] inline std::array<Eigen::Vector3d, joint_count> project_joints(
+    const pinhole_camera& c, const joint_positions& j) {
   std::array<Eigen::Vector3d, joint_count> out{};
   for (std::size_t i = 0; i < joint_count; ++i) {
     const point2d uv = c.project(j[i]);

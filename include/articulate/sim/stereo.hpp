@@ -39,11 +39,12 @@ struct stereo_options {
   double min_disparity = 1.0;
 
   void validate(std::string_view where = "articulate::sim::stereo_options") const {
-    require(std::isfinite(baseline) && baseline > 0, where, "baseline", "must be finite and > 0", baseline);
+    require(std::isfinite(baseline) && baseline > 0, where, "baseline", "must be finite and > 0",
+            baseline);
     require(window_radius >= 0 && window_radius <= 15, where, "window_radius", "must be in [0, 15]",
             window_radius);
-    require(std::isfinite(min_texture) && min_texture >= 0, where, "min_texture", "must be finite and >= 0",
-            min_texture);
+    require(std::isfinite(min_texture) && min_texture >= 0, where, "min_texture",
+            "must be finite and >= 0", min_texture);
     require(std::isfinite(disparity_noise) && disparity_noise >= 0, where, "disparity_noise",
             "must be finite and >= 0", disparity_noise);
     require(std::isfinite(min_disparity) && min_disparity >= 0, where, "min_disparity",
@@ -75,8 +76,9 @@ struct stereo_options {
 /// that decides where matching works is measured on the noise-free left image (pixel
 /// noise does not help a real matcher), rendered here with `a` and `light`.
 template <bit_engine Engine>
-[[nodiscard]] image<float> render_disparity(const stereo_options& o, const colour_options& left_camera,
-                                            const scene& s, const appearance& a, const illumination& light,
+[[nodiscard]] image<float> render_disparity(const stereo_options& o,
+                                            const colour_options& left_camera, const scene& s,
+                                            const appearance& a, const illumination& light,
                                             Engine& engine) {
   constexpr std::string_view where = "articulate::sim::render_disparity";
   o.validate(where);

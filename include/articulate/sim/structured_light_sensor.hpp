@@ -54,26 +54,33 @@ struct structured_light_options {
     require(height > 0 && height <= 4096, where, "height", "must be in [1, 4096]", height);
     require(std::isfinite(focal_length) && focal_length > 0, where, "focal_length",
             "must be finite and > 0", focal_length);
-    require(std::isfinite(baseline) && baseline > 0, where, "baseline", "must be finite and > 0", baseline);
+    require(std::isfinite(baseline) && baseline > 0, where, "baseline", "must be finite and > 0",
+            baseline);
     require(std::isfinite(disparity_step) && disparity_step > 0, where, "disparity_step",
             "must be finite and > 0", disparity_step);
     require(std::isfinite(disparity_noise) && disparity_noise >= 0, where, "disparity_noise",
             "must be finite and >= 0", disparity_noise);
     require(std::isfinite(min_range) && min_range > 0, where, "min_range", "must be finite and > 0",
             min_range);
-    require(std::isfinite(max_range) && max_range > min_range, where, "max_range", "must be > min_range",
-            max_range);
-    require(std::isfinite(random_hole_rate) && random_hole_rate >= 0 && random_hole_rate <= 1, where,
-            "random_hole_rate", "must be in [0, 1]", random_hole_rate);
+    require(std::isfinite(max_range) && max_range > min_range, where, "max_range",
+            "must be > min_range", max_range);
+    require(std::isfinite(random_hole_rate) && random_hole_rate >= 0 && random_hole_rate <= 1,
+            where, "random_hole_rate", "must be in [0, 1]", random_hole_rate);
   }
 
   [[nodiscard]] pinhole_camera camera() const {
-    return pinhole_camera{focal_length, focal_length, 0.5 * static_cast<double>(width - 1),
-                          0.5 * static_cast<double>(height - 1), width, height};
+    return pinhole_camera{focal_length,
+                          focal_length,
+                          0.5 * static_cast<double>(width - 1),
+                          0.5 * static_cast<double>(height - 1),
+                          width,
+                          height};
   }
 
   /// The depth quantisation step (m) at depth z: dz = z^2 step / (f b) to first order.
-  [[nodiscard]] double depth_step(double z) const { return z * z * disparity_step / (focal_length * baseline); }
+  [[nodiscard]] double depth_step(double z) const {
+    return z * z * disparity_step / (focal_length * baseline);
+  }
 
   /// The depth the sensor reports for a (noise-free) disparity d in px.
   [[nodiscard]] double quantised_depth(double disparity) const {
@@ -84,8 +91,8 @@ struct structured_light_options {
 
 /// Renders one structured-light frame: depth z in metres, 0 = no return.
 template <bit_engine Engine>
-[[nodiscard]] image<float> render_structured_light(const structured_light_options& o, const scene& s,
-                                                   Engine& engine) {
+[[nodiscard]] image<float> render_structured_light(const structured_light_options& o,
+                                                   const scene& s, Engine& engine) {
   o.validate("articulate::sim::render_structured_light");
   const pinhole_camera cam = o.camera();
   const Eigen::Vector3d projector(o.baseline, 0, 0);

@@ -68,16 +68,16 @@ struct tof_options {
             "horizontal_fov", "must be in (0, 3) radians", horizontal_fov);
     require(std::isfinite(modulation_frequency) && modulation_frequency > 0, where,
             "modulation_frequency", "must be finite and > 0", modulation_frequency);
-    require(std::isfinite(noise_at_reference) && noise_at_reference >= 0, where, "noise_at_reference",
-            "must be finite and >= 0", noise_at_reference);
+    require(std::isfinite(noise_at_reference) && noise_at_reference >= 0, where,
+            "noise_at_reference", "must be finite and >= 0", noise_at_reference);
     require(std::isfinite(reference_range) && reference_range > 0, where, "reference_range",
             "must be finite and > 0", reference_range);
     require(std::isfinite(reference_reflectivity) && reference_reflectivity > 0, where,
             "reference_reflectivity", "must be finite and > 0", reference_reflectivity);
     require(std::isfinite(min_amplitude) && min_amplitude >= 0, where, "min_amplitude",
             "must be finite and >= 0", min_amplitude);
-    require(std::isfinite(dropout_rate) && dropout_rate >= 0 && dropout_rate <= 1, where, "dropout_rate",
-            "must be in [0, 1]", dropout_rate);
+    require(std::isfinite(dropout_rate) && dropout_rate >= 0 && dropout_rate <= 1, where,
+            "dropout_rate", "must be in [0, 1]", dropout_rate);
     require(subpixels >= 1 && subpixels <= 8, where, "subpixels", "must be in [1, 8]", subpixels);
     require(subframes >= 1 && subframes <= 16, where, "subframes", "must be in [1, 16]", subframes);
   }
@@ -88,7 +88,8 @@ struct tof_options {
 
   /// Relative amplitude of a surface of reflectivity `rho` at range `r`, incidence cosine `c`.
   [[nodiscard]] double relative_amplitude(double rho, double r, double c) const {
-    return rho / reference_reflectivity * std::abs(c) * (reference_range / r) * (reference_range / r);
+    return rho / reference_reflectivity * std::abs(c) * (reference_range / r) *
+           (reference_range / r);
   }
 
   /// The range noise sigma (m) at relative amplitude `a`.
@@ -145,7 +146,8 @@ template <bit_engine Engine>
         continue;
       }
       const double range = r_ref + std::arg(sum) / k + o.range_sigma(amplitude) * noise;
-      const double len = camera_ray(cam, static_cast<double>(x), static_cast<double>(y)).direction.norm();
+      const double len =
+          camera_ray(cam, static_cast<double>(x), static_cast<double>(y)).direction.norm();
       f.depth(y, x) = static_cast<float>(std::max(0.0, range / len));
     }
   return f;

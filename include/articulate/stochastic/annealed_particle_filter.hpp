@@ -60,18 +60,18 @@ template <class State>
 struct apf_layer_info {
   std::size_t layer = 0;
   double beta = 0.0;
-  double survival_rate = 0.0;        ///< effective sample ratio of this layer's weights
-  double best_log_objective = 0.0;   ///< best value seen so far
-  std::span<const State> perturbed;  ///< the weighted (pre-resampling) set
+  double survival_rate = 0.0;             ///< effective sample ratio of this layer's weights
+  double best_log_objective = 0.0;        ///< best value seen so far
+  std::span<const State> perturbed;       ///< the weighted (pre-resampling) set
   std::span<const double> log_objective;  ///< log Psi of `perturbed`
-  std::span<const State> resampled;  ///< the set the next layer starts from
+  std::span<const State> resampled;       ///< the set the next layer starts from
 };
 
 template <class State>
 struct apf_result {
-  std::vector<State> particles;        ///< final resampled set (warm start for the next frame)
-  std::vector<double> log_objective;   ///< log Psi of each final particle
-  State best_state{};                  ///< best particle evaluated in any layer
+  std::vector<State> particles;       ///< final resampled set (warm start for the next frame)
+  std::vector<double> log_objective;  ///< log Psi of each final particle
+  State best_state{};                 ///< best particle evaluated in any layer
   double best_log_objective = -std::numeric_limits<double>::infinity();
   std::size_t layers = 0;              ///< layers run
   std::size_t evaluations = 0;         ///< objective calls
@@ -84,11 +84,11 @@ struct apf_result {
 template <class LogObjective, class Perturb, class Schedule = survival_rate_schedule,
           class Resampler = systematic_resampler, class Stop = run_all_layers>
 struct annealed_particle_filter {
-  LogObjective log_objective;   ///< State -> double (log Psi; larger is better)
-  Perturb perturb;              ///< (State&, perturbation_context, random_engine&)
-  Schedule schedule{};          ///< beta per layer
-  Resampler resample{};         ///< ancestors from weights
-  Stop stop{};                  ///< early stopping on the resampled set
+  LogObjective log_objective;  ///< State -> double (log Psi; larger is better)
+  Perturb perturb;             ///< (State&, perturbation_context, random_engine&)
+  Schedule schedule{};         ///< beta per layer
+  Resampler resample{};        ///< ancestors from weights
+  Stop stop{};                 ///< early stopping on the resampled set
   apf_options options{};
 
   /// Runs the filter from `particles` (the initial set; its size is the particle count).
@@ -164,7 +164,8 @@ struct annealed_particle_filter {
       result.layers = layer + 1;
       observer(apf_layer_info<State>{layer, beta, result.survival_rates.back(),
                                      result.best_log_objective, std::span<const State>(particles),
-                                     std::span<const double>(values), std::span<const State>(next)});
+                                     std::span<const double>(values),
+                                     std::span<const State>(next)});
       std::swap(particles, next);
       std::swap(values, weights);
       if (stop(std::span<const State>(particles))) break;

@@ -104,9 +104,9 @@ namespace articulate {
 
 /// What the APF passes a schedule each layer.
 struct annealing_context {
-  std::size_t layer = 0;        ///< 0-based layer index
-  std::size_t layers = 0;       ///< the layer budget (apf_options::layers)
-  double previous_beta = 0.0;   ///< beta of the previous layer (0 before the first)
+  std::size_t layer = 0;       ///< 0-based layer index
+  std::size_t layers = 0;      ///< the layer budget (apf_options::layers)
+  double previous_beta = 0.0;  ///< beta of the previous layer (0 before the first)
 };
 
 /// beta_m read from a list; layers past its end reuse the last value.

@@ -78,27 +78,27 @@ struct move_statistics {
 /// One iteration, as the observer sees it.
 template <class State>
 struct mh_step_info {
-  std::size_t iteration = 0;     ///< 0-based over the whole run
-  std::size_t step = 0;          ///< schedule step index
-  std::size_t move = 0;          ///< index of the move in the mixture
+  std::size_t iteration = 0;  ///< 0-based over the whole run
+  std::size_t step = 0;       ///< schedule step index
+  std::size_t move = 0;       ///< index of the move in the mixture
   std::string_view move_name;
   bool accepted = false;
   bool improved_best = false;
   double proposed_log_target = 0.0;
-  double log_target = 0.0;       ///< of the current state after the decision
+  double log_target = 0.0;  ///< of the current state after the decision
   const State& proposed;
-  const State& current;          ///< after the decision
+  const State& current;  ///< after the decision
 };
 
 template <class State>
 struct mh_result {
-  State state{};                   ///< final state of the chain
+  State state{};  ///< final state of the chain
   double log_target = -std::numeric_limits<double>::infinity();
-  State best_state{};              ///< best state seen (initial or any proposal)
+  State best_state{};  ///< best state seen (initial or any proposal)
   double best_log_target = -std::numeric_limits<double>::infinity();
   std::size_t iterations = 0;
   std::size_t accepted = 0;
-  std::size_t evaluations = 0;     ///< target calls, including the initial state
+  std::size_t evaluations = 0;         ///< target calls, including the initial state
   std::vector<move_statistics> moves;  ///< one per mixture entry, same order
   mh_status status = mh_status::ok;
   [[nodiscard]] double acceptance_rate() const noexcept {
@@ -118,8 +118,8 @@ double evaluate_log_target(Target& target, const State& x, const change_set& cha
 
 struct step_plan {
   const parameter_group* group = nullptr;
-  std::vector<std::size_t> moves;   ///< eligible move indices
-  std::vector<double> cumulative;   ///< cumulative probabilities
+  std::vector<std::size_t> moves;  ///< eligible move indices
+  std::vector<double> cumulative;  ///< cumulative probabilities
 };
 
 template <class State, class Engine>

@@ -43,10 +43,9 @@ struct gaussian_perturbation {
     require(sigma.size() == dimension, where, "sigma", "must have the state's dimension",
             sigma.size());
     for (Eigen::Index d = 0; d < sigma.size(); ++d)
-      require(std::isfinite(sigma[d]) && sigma[d] >= 0.0, where, "sigma",
-              "must be finite and >= 0", sigma[d]);
-    require(std::isfinite(decay) && decay > 0.0, where, "decay", "must be finite and > 0",
-            decay);
+      require(std::isfinite(sigma[d]) && sigma[d] >= 0.0, where, "sigma", "must be finite and >= 0",
+              sigma[d]);
+    require(std::isfinite(decay) && decay > 0.0, where, "decay", "must be finite and > 0", decay);
     require(coordinate_probability > 0.0 && coordinate_probability <= 1.0, where,
             "coordinate_probability", "must be in (0, 1]", coordinate_probability);
   }
@@ -65,8 +64,8 @@ struct gaussian_perturbation {
 
 /// A perturbation changes one particle in place, drawing from the particle's own stream.
 template <class P, class State>
-concept perturbation = requires(const P& p, State& x, const perturbation_context& c,
-                                random_engine& g) { p(x, c, g); };
+concept perturbation =
+    requires(const P& p, State& x, const perturbation_context& c, random_engine& g) { p(x, c, g); };
 
 static_assert(perturbation<gaussian_perturbation, Eigen::VectorXd>);
 static_assert(!perturbation<int, Eigen::VectorXd>);

@@ -105,8 +105,8 @@ class proposal_mixture {
 
   struct entry {
     std::string name;
-    double probability = 0.0;          ///< relative weight (need not sum to 1)
-    std::vector<std::string> groups;   ///< groups it may run in; empty = any group
+    double probability = 0.0;         ///< relative weight (need not sum to 1)
+    std::vector<std::string> groups;  ///< groups it may run in; empty = any group
     move_function move;
   };
 
@@ -116,8 +116,8 @@ class proposal_mixture {
                         std::vector<std::string> groups = {}) {
     require(std::isfinite(probability) && probability >= 0.0, "articulate::proposal_mixture::add",
             "probability", "must be finite and >= 0", probability);
-    entries_.push_back(entry{std::move(name), probability, std::move(groups),
-                             move_function(std::move(move))});
+    entries_.push_back(
+        entry{std::move(name), probability, std::move(groups), move_function(std::move(move))});
     return *this;
   }
 

@@ -53,8 +53,7 @@ struct multinomial_resampler {
   template <bit_engine G>
   void operator()(std::span<const double> weights, std::span<std::size_t> ancestors,
                   G& engine) const {
-    const double sum =
-        detail::checked_weight_sum(weights, "articulate::multinomial_resampler");
+    const double sum = detail::checked_weight_sum(weights, "articulate::multinomial_resampler");
     std::vector<double> cumulative(weights.size());
     double acc = 0.0;
     for (std::size_t i = 0; i < weights.size(); ++i) cumulative[i] = (acc += weights[i]);
@@ -67,8 +66,7 @@ struct systematic_resampler {
   template <bit_engine G>
   void operator()(std::span<const double> weights, std::span<std::size_t> ancestors,
                   G& engine) const {
-    const double sum =
-        detail::checked_weight_sum(weights, "articulate::systematic_resampler");
+    const double sum = detail::checked_weight_sum(weights, "articulate::systematic_resampler");
     const std::size_t n = ancestors.size();
     if (n == 0) return;
     const double step = sum / static_cast<double>(n);
@@ -90,8 +88,7 @@ struct residual_resampler {
   template <bit_engine G>
   void operator()(std::span<const double> weights, std::span<std::size_t> ancestors,
                   G& engine) const {
-    const double sum =
-        detail::checked_weight_sum(weights, "articulate::residual_resampler");
+    const double sum = detail::checked_weight_sum(weights, "articulate::residual_resampler");
     const std::size_t n = ancestors.size();
     const double scale = static_cast<double>(n) / sum;
     std::vector<double> residual(weights.size());
@@ -114,7 +111,8 @@ struct residual_resampler {
       while (filled < n) ancestors[filled++] = heaviest;
       return;
     }
-    while (filled < n) ancestors[filled++] = detail::find_cumulative(cumulative, uniform01(engine) * acc);
+    while (filled < n)
+      ancestors[filled++] = detail::find_cumulative(cumulative, uniform01(engine) * acc);
   }
 };
 

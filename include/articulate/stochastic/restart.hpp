@@ -49,7 +49,8 @@ template <stochastic_state State, bit_engine Engine>
   out.reserve(count);
   if (!is_restart_frame(frame, options) && !previous.empty()) {
     if (previous.size() == count) return {previous.begin(), previous.end()};
-    for (std::size_t k = 0; k < count; ++k) out.push_back(previous[uniform_index(engine, previous.size())]);
+    for (std::size_t k = 0; k < count; ++k)
+      out.push_back(previous[uniform_index(engine, previous.size())]);
     return out;
   }
   const std::size_t m = predefined.size();

@@ -59,8 +59,8 @@ struct mh_schedule {
   const std::string h = head_torso.name, l = left_arm.name, r = right_arm.name;
   mh_schedule s;
   s.groups = {std::move(head_torso), std::move(left_arm), std::move(right_arm), std::move(both)};
-  s.steps = {{h, 600}, {h, 600}, {"both_arms", 600}, {r, 200}, {l, 200},
-             {h, 600}, {l, 200}, {r, 200},            {h, 600}, {l, 200}, {r, 200}};
+  s.steps = {{h, 600}, {h, 600}, {"both_arms", 600}, {r, 200}, {l, 200}, {h, 600},
+             {l, 200}, {r, 200}, {h, 600},           {l, 200}, {r, 200}};
   return s;
 }
 

@@ -31,7 +31,8 @@ template <class State>
   double worst = 0.0;
   for (std::size_t d = 0; d < dims; ++d) {
     double mean = 0.0;
-    for (const auto& p : particles) mean += static_cast<double>(p[static_cast<decltype(p.size())>(d)]);
+    for (const auto& p : particles)
+      mean += static_cast<double>(p[static_cast<decltype(p.size())>(d)]);
     mean /= n;
     double var = 0.0;
     for (const auto& p : particles) {
