@@ -181,6 +181,21 @@ class pose_prior {
   [[nodiscard]] const body_shape& shape() const noexcept { return shape_; }
   [[nodiscard]] const pose_prior_options& options() const noexcept { return options_; }
 
+  /// Holds the limbs to `shape`'s lengths from now on (chapter 8's estimated shape).
+  /// Throws articulate::invalid_argument naming the field for an invalid shape.
+  void set_shape(const body_shape& shape) {
+    shape.validate("articulate::pose_prior::set_shape");
+    shape_ = shape;
+  }
+  /// sigma of eq. 7.11 from now on (e.g. widened while a shape is calibrated). Metres,
+  /// range (0, inf); throws articulate::invalid_argument naming length_sigma otherwise.
+  void set_length_sigma(double sigma) {
+    pose_prior_options o = options_;
+    o.length_sigma = sigma;
+    o.validate("articulate::pose_prior::set_length_sigma");
+    options_ = o;
+  }
+
   /// log p_limb(X) of eq. 7.11 (up to its constant) with the shoulder-drop term: <= 0, 0 at
   /// the model's lengths and drop. Throws naming the first non-finite pose parameter.
   [[nodiscard]] double log_limb_term(const upper_body_pose& pose) const {

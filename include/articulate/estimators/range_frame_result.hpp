@@ -82,6 +82,15 @@ struct range_frame_result {
 
   range_timing timing;
 
+  /// The tracker's shape after this frame (range_tracker::shape()): the current estimate,
+  /// including this frame's contribution when `calibrating`; options.shape when shape
+  /// estimation is disabled. Metres.
+  body_shape shape;
+
+  /// This frame ran the shape moves and its shape estimate joined the running mean
+  /// (a calibration or refinement frame, chapter 8).
+  bool calibrating = false;
+
   /// The pose's joint positions (metres, camera frame).
   [[nodiscard]] joint_positions joints() const { return pose.joints(); }
 

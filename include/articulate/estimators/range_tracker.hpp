@@ -108,6 +108,7 @@ class range_tracker {
       : camera_(camera), options_(options), policies_(std::move(policies)) {
     camera_.validate("articulate::range_tracker");
     options_.validate();
+    shape_ = options_.shape;
     factor_ = options_.working_width > 0
                   ? (camera_.width + options_.working_width - 1) / options_.working_width
                   : 1;
@@ -145,7 +146,28 @@ class range_tracker {
   [[nodiscard]] const std::optional<upper_body_pose>& previous_pose() const noexcept {
     return previous_;
   }
-  /// Forgets the previous pose: the next frame initialises from its detections.
+  /// The current shape (chapter 8): the estimate so far, options.shape before the first
+  /// calibration frame and throughout when shape estimation is disabled. Metres.
+  [[nodiscard]] const body_shape& shape() const noexcept { return shape_; }
+
+  /// Replaces the current shape by `shape` and restarts calibration from it (when shape
+  /// estimation is enabled; else `shape` is used throughout). The previous pose is kept.
+  /// Throws articulate::invalid_argument naming the field for an invalid shape.
+  void set_shape(const body_shape& shape) {
+    shape.validate("articulate::range_tracker::set_shape");
+    shape_ = shape;
+    if constexpr (requires(prior_type& p) { p.set_shape(shape); }) policies_.prior.set_shape(shape);
+  }
+
+  /// Starts shape estimation over from options.shape (a different subject); the previous
+  /// pose is forgotten as by reset().
+  void reset_shape() {
+    set_shape(options_.shape);
+    reset();
+  }
+
+  /// Forgets the previous pose: the next frame initialises from its detections. The
+  /// shape estimate is kept (the same subject); reset_shape() starts it over.
   void reset() {
     previous_.reset();
     before_previous_.reset();
@@ -229,6 +251,7 @@ class range_tracker {
       previous_ = result.pose;
       last_energy_per_pixel_ = per_pixel(result.energy);
     }
+    result.shape = shape_;
     return result;
   }
 
@@ -249,7 +272,7 @@ class range_tracker {
   double score(const frame_attempt& a, const upper_body_pose& pose) const {
     evaluator_type evaluator(work_camera_.sampled_rows(a.row_step), *a.likelihood,
                              policies_.renderer);
-    const double energy = evaluator.reset(upper_body{pose, options_.shape});
+    const double energy = evaluator.reset(upper_body{pose, shape_});
     return -static_cast<double>(a.row_step) * energy + prior().log_prior(pose, work_camera_);
   }
 
@@ -284,11 +307,11 @@ class range_tracker {
 
     auto data = std::make_shared<range_move_data>();
     data->features = &features;
-    data->shape = options_.shape;
+    data->shape = shape_;
     data->options = options_.moves;
     head_detector_options ho = options_.heads;
-    ho.head_width = options_.shape.head_width;
-    ho.head_height = 0.9 * options_.shape.head_length;
+    ho.head_width = shape_.head_width;
+    ho.head_height = 0.9 * shape_.head_length;
     data->heads = detect_heads(features, ho);
     result.head_candidates = data->heads.size();
     const auto t2 = clock::now();
@@ -368,13 +391,13 @@ class range_tracker {
     const upper_body_pose ht = from_vector(head_torso[best_head_torso].best_state);
     image<std::uint8_t> torso = image<std::uint8_t>::Zero(work_camera_.height, work_camera_.width);
     mark_cylinder_pixels(features, ht.lower_neck, ht.pelvis(),
-                         torso_section_seen(ht, options_.shape).half_width, 0.04, torso);
-    mark_cylinder_pixels(features, ht.top_head(), ht.lower_neck, 0.5 * options_.shape.head_width,
-                         0.04, torso);
+                         torso_section_seen(ht, shape_).half_width, 0.04, torso);
+    mark_cylinder_pixels(features, ht.top_head(), ht.lower_neck, 0.5 * shape_.head_width, 0.04,
+                         torso);
     const auto hands = detect_hands(features, options_.hands, &torso);
     forearm_detector_options fa = options_.forearms;
-    fa.forearm_length = options_.shape.forearm_length;
-    fa.forearm_width = options_.shape.forearm_width;
+    fa.forearm_length = shape_.forearm_length;
+    fa.forearm_width = shape_.forearm_width;
     data->forearms = forearms_from_hands(features, hands, fa);
     const auto fitted = fit_forearm_cylinders(features, fa, &torso);
     data->forearms.insert(data->forearms.end(), fitted.begin(), fitted.end());
@@ -474,11 +497,11 @@ class range_tracker {
                                                             static_cast<double>(valid.size())));
     std::nth_element(valid.begin(), valid.begin() + static_cast<std::ptrdiff_t>(k), valid.end());
     return static_cast<double>(valid[k]) + options_.initial_foreground_margin +
-           0.5 * options_.shape.torso_width;
+           0.5 * shape_.torso_width;
   }
 
   image<float> cut_lower_body(image_view<const float> depth, const upper_body_pose& pose) const {
-    return articulate::cut_lower_body(depth, work_camera_, pose, options_.shape,
+    return articulate::cut_lower_body(depth, work_camera_, pose, shape_,
                                       options_.lower_body_margin);
   }
 
@@ -510,14 +533,14 @@ class range_tracker {
   /// with hanging arms share one arm mode, and raised arms are far from it.
   upper_body_pose initial_start(const upper_body_pose& pose, std::size_t k, std::size_t n) const {
     if (k == 0) return pose;
-    return with_arms_swung(pose, options_.shape,
+    return with_arms_swung(pose, shape_,
                            std::numbers::pi * static_cast<double>(k) / static_cast<double>(n));
   }
 
   /// A neutral pose hanging from the detected head: the initialisation without a
   /// manual pose.
   upper_body_pose pose_under_head(const head_candidate& head) const {
-    const body_shape& s = options_.shape;
+    const body_shape& s = shape_;
     const point3d top = head.top_3d(work_camera_) + Eigen::Vector3d(0, 0, 0.5 * s.head_width);
     const upper_body_pose p = neutral_pose(s, top.z());
     return translated(p, top - p.top_head());
@@ -531,7 +554,7 @@ class range_tracker {
     proposal_mixture<Eigen::VectorXd, random_engine> moves;
     policies_.moves.add_moves(moves, data);
 
-    const body_shape& shape = options_.shape;
+    const body_shape& shape = shape_;
     bool pending_rendered = false;
     // log p(X | I) = -energy + log p_prior (eq. 7.1, 7.3, 7.10), the energy summed over
     // the sampled rows and weighed by the row step; impossible poses are rejected before
@@ -563,6 +586,7 @@ class range_tracker {
   pinhole_camera work_camera_;  // the camera of the working resolution
   image<float> work_depth_;     // the frame at the working resolution
   range_tracker_options options_;
+  body_shape shape_;  // the current shape (shape())
   Policies policies_;
   mh_schedule schedule_, initial_schedule_;
   std::optional<upper_body_pose> previous_, before_previous_;

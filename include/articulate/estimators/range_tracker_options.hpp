@@ -40,11 +40,77 @@ namespace articulate {
   return o;
 }
 
+/// Per-subject shape estimation (chapter 8, sec. 8.2, eq. 8.1-8.2) inside the range
+/// tracker: on a calibration frame the MCMC also samples the cylinder widths, the frame's
+/// shape estimate M_t (those widths, and the limb lengths measured on the frame's pose)
+/// joins a running mean, and the mean becomes the tracker's shape (renderer widths, the
+/// prior's lengths, the detectors' sizes, the lower-body cut). See
+/// estimators/shape_estimation.hpp.
+struct shape_estimation_options {
+  /// Estimate the shape. Default true; false: the tracker keeps options.shape throughout,
+  /// exactly the tracker of chapter 7.
+  bool enabled = true;
+
+  /// Tracked frames after the start (or set_shape / reset_shape) that run the shape moves
+  /// and feed the running mean. Frames; default 15; range [0, 100000]; 0 = the shape is
+  /// never estimated (options.shape kept, as with enabled = false).
+  index_t calibration_frames = 15;
+
+  /// After calibration, one tracked frame in refine_every also runs the shape moves and
+  /// joins the mean. Frames; default 0 (the shape is frozen after calibration); range
+  /// [0, 100000].
+  index_t refine_every = 0;
+
+  /// Metropolis-Hastings iterations of the width block per calibration frame (after the
+  /// pose schedule), scaled by range_tracker_options::iteration_scale. Count; default 120;
+  /// range [1, 100000].
+  index_t width_iterations = 120;
+
+  /// Standard deviation of a width random-walk step, as a fraction of the width.
+  /// Dimensionless; default 0.06; range (0, 1].
+  double width_step = 0.06;
+
+  /// sigma of the limb-length Gaussians (eq. 7.11) on a calibration frame, centred on the
+  /// running mean, so that the lengths can move off the starting shape's. Metres; default
+  /// 0.08; range (0, 1]. After calibration the prior's own length_sigma applies.
+  double calibration_length_sigma = 0.08;
+
+  /// The lower-body cut's margin (range_tracker_options::lower_body_margin) on a
+  /// calibration frame, so that a torso longer than the current estimate is still seen.
+  /// Metres; default 0.10; range [0, 1]; ignored when the cut is disabled.
+  double calibration_lower_body_margin = 0.10;
+
+  /// Throws articulate::invalid_argument naming `where` and the member unless every member
+  /// is in its valid range.
+  void validate(std::string_view where = "articulate::shape_estimation_options") const {
+    require(calibration_frames >= 0 && calibration_frames <= 100000, where,
+            "shape_estimation.calibration_frames", "must be in [0, 100000]", calibration_frames);
+    require(refine_every >= 0 && refine_every <= 100000, where, "shape_estimation.refine_every",
+            "must be in [0, 100000]", refine_every);
+    require(width_iterations >= 1 && width_iterations <= 100000, where,
+            "shape_estimation.width_iterations", "must be in [1, 100000]", width_iterations);
+    require(std::isfinite(width_step) && width_step > 0 && width_step <= 1, where,
+            "shape_estimation.width_step", "must be in (0, 1]", width_step);
+    require(std::isfinite(calibration_length_sigma) && calibration_length_sigma > 0 &&
+                calibration_length_sigma <= 1,
+            where, "shape_estimation.calibration_length_sigma", "must be in (0, 1]",
+            calibration_length_sigma);
+    require(std::isfinite(calibration_lower_body_margin) && calibration_lower_body_margin >= 0 &&
+                calibration_lower_body_margin <= 1,
+            where, "shape_estimation.calibration_lower_body_margin", "must be in [0, 1]",
+            calibration_lower_body_margin);
+  }
+};
+
 struct range_tracker_options {
-  /// The subject's model: cylinder widths and limb lengths (sec. 7.2). Default: an
-  /// average adult; measure the subject (model.txt) for better fits. Checked by
-  /// body_shape::validate().
+  /// The subject's model: cylinder widths and limb lengths (sec. 7.2). With shape
+  /// estimation (shape_estimation.enabled) the STARTING shape, which calibration replaces
+  /// by the estimate (range_tracker::shape()); without, the shape used throughout.
+  /// Default: an average adult. Checked by body_shape::validate().
   body_shape shape;
+
+  /// Per-subject shape estimation (chapter 8); see shape_estimation_options. Default on.
+  shape_estimation_options shape_estimation;
 
   /// The weights and thresholds of eq. 7.3-7.9 (lambda_1..3, d_thresh). Default:
   /// range_tracker_likelihood_defaults(). Read by the default likelihood policy, and by
@@ -197,6 +263,7 @@ struct range_tracker_options {
   /// member is in its valid range.
   void validate(std::string_view where = "articulate::range_tracker") const {
     shape.validate(where);
+    shape_estimation.validate(where);
     likelihood.validate(where);
     prior.validate(where);
     // The detectors' options are named by their own members: say which detector.
