@@ -1,20 +1,37 @@
-// Tracks the upper body through a depth sequence (chapter 7) and writes joints.csv.
+// Tracks the upper body through a depth sequence (chapter 7), estimating the subject's
+// shape on the way (chapter 8), and writes joints.csv.
 //
 //   track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt]
+//               [--model FILE] [--fixed-shape] [--calibrate N] [--write-shape FILE]
 //               [--gt-reset previous|current] [--seed N] [--threads N] [--chains N]
 //               [--iterations-scale S] [--row-step K]
 //               [--reinitialise-ratio R] [--jump-frames N] [--frame-by-frame] [--quiet]
 //
+// SEQ_DIR holds camera.txt and depth/NNNNNN.pgm (16-bit millimetres), optionally
+// joints.csv (ground truth, needed by icp-gt; see below). A model.txt in SEQ_DIR (the
+// simulator's true shape) is NOT read: the shape comes from --model or is estimated.
+// The shape (chapter 8): ddmcmc starts from --model FILE's shape, else the average adult
+// (body_shape{}), and estimates the subject's shape over the first N tracked frames
+// (--calibrate N, default range_tracker_options::shape_estimation.calibration_frames;
+// 0 = no estimation, as --fixed-shape); --fixed-shape keeps the starting shape
+// throughout (the chapter-7 tracker). --model FILE is either a shape file as
+// --write-shape writes it (the tracker's body_shape fields, examples/common/shape_txt.hpp)
+// or a generator model.txt (the simulator's subject_shape keys, mapped through
+// io::cylinder_shape(), examples/common/model_txt.hpp); its keys tell which. icp-lp and
+// icp-gt never estimate the shape: they use --model's or the average adult's. The final
+// shape is printed on stdout in the shape file format (one "key value" line per field,
+// '#' comment lines first) and, with --write-shape FILE, written to FILE, which --model
+// reads back exactly.
 // --frame-by-frame finds the pose of every frame on its own (the tracker forgets the
-// previous pose before each frame, as for single images); ddmcmc only.
+// previous pose before each frame, as for single images, but keeps the shape estimate);
+// ddmcmc only.
 // --reinitialise-ratio sets range_tracker_options::reinitialise_energy_ratio: 1 suits
 // frames seconds apart, where the last pose is a poor start (README, Kinect frames).
 // --jump-frames sets range_tracker_options::reinitialise_after_jump: after a fresh start
 // that won by a wide margin, this many frames are initialised afresh too (0 = never).
-// SEQ_DIR holds camera.txt and depth/NNNNNN.pgm (16-bit millimetres), optionally
-// model.txt (the subject's shape; else an average adult) and joints.csv (ground truth,
-// needed by icp-gt, which resets to it when a joint is more than 15 px off at 176 px
-// width, an oracle for comparison only). --gt-reset says which truth icp-gt compares and
+// icp-gt resets to the truth (joints.csv) when a joint is more than 15 px off at 176 px
+// width, an oracle for comparison only; both ICP variants start from the first frame's
+// truth. --gt-reset says which truth icp-gt compares and
 // resets to at the start of a frame: `previous` (default) that of the frame the last
 // estimate was made for (its joint error), so ICP still tracks into the frame; `current`
 // the frame's own, which hands ICP the answer whenever the subject moves 15 px between
@@ -23,9 +40,9 @@
 // Per-frame timing and a progress bar go to stderr.
 
 #include "common/cli.hpp"
-#include "common/model_txt.hpp"
 #include "common/pnm.hpp"
 #include "common/sequence_io.hpp"
+#include "common/shape_txt.hpp"
 
 #include <articulate/core/execution.hpp>
 #include <articulate/estimators/icp_tracker.hpp>
@@ -42,24 +59,6 @@
 namespace {
 
 using namespace articulate;
-
-/// The tracker's cylinder model of a subject described by model.txt: the hand joint is
-/// the centre of the hand (half a hand beyond the wrist), the head joint its top.
-body_shape cylinder_shape(const sim::subject_shape& s) {
-  body_shape b;
-  b.head_width = 2 * s.head_half_width;
-  b.head_length = s.neck_length + s.head_height;
-  b.torso_width = 2 * s.torso_half_width;
-  b.torso_depth = 2 * s.torso_half_depth;
-  b.torso_length = s.torso_length;
-  b.shoulder_width = s.shoulder_width;
-  b.upper_arm_width = 2 * s.upper_arm_radius;
-  b.upper_arm_length = s.upper_arm_length;
-  b.forearm_width = s.elbow_radius + s.wrist_radius;
-  b.forearm_length = s.forearm_length + 0.5 * s.hand_length;
-  b.shoulder_drop = s.shoulder_drop;
-  return b;
-}
 
 void write_pose(std::vector<io::joint_row>& rows, int frame, const pinhole_camera& camera,
                 const joint_positions* joints) {
@@ -106,9 +105,30 @@ int main(int argc, char** argv) try {
   if (cli.has("help")) {
     std::cout
         << "usage: track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt] "
+           "[--model FILE] [--fixed-shape] [--calibrate N] [--write-shape FILE] "
            "[--gt-reset previous|current] [--seed N] [--threads N] [--chains N] "
            "[--iterations-scale S] [--row-step K] "
            "[--reinitialise-ratio R] [--jump-frames N] [--frame-by-frame] [--quiet]\n"
+           "  SEQ_DIR       camera.txt, depth/NNNNNN.pgm (millimetres) and, for icp-gt, "
+           "joints.csv; a model.txt\n"
+           "                there is not read (give it with --model)\n"
+           "  --model FILE  the starting shape: a shape file (--write-shape) or a generator "
+           "model.txt,\n"
+           "                told apart by their keys (default: the average adult); ddmcmc "
+           "still refines it\n"
+           "                unless --fixed-shape\n"
+           "  --fixed-shape keep the starting shape throughout (no shape estimation, chapter 7)\n"
+           "  --calibrate N estimate the shape over the first N tracked frames (default "
+        << range_tracker_options{}.shape_estimation.calibration_frames
+        << "; 0 = no estimation,\n"
+           "                as --fixed-shape); ddmcmc only\n"
+           "  --write-shape FILE  write the final shape (also printed on stdout) as a shape "
+           "file:\n"
+           "                \"key value\" lines of head_width torso_width torso_depth "
+           "upper_arm_width\n"
+           "                forearm_width head_length torso_length shoulder_width "
+           "upper_arm_length\n"
+           "                forearm_length shoulder_drop (metres), '#' comments\n"
            "  --row-step K  the likelihood sums every K-th row of a tracked frame (default 3; 1 = "
            "every row)\n"
            "  --reinitialise-ratio R  also initialise a tracked frame afresh when its fit per "
@@ -145,9 +165,23 @@ int main(int argc, char** argv) try {
   const int frames = io::count_frames(input, "depth", ".pgm");
   if (frames == 0)
     throw std::runtime_error("no frames in '" + input + "/depth' (expected 000000.pgm, ...)");
+  // The starting shape: --model's or the average adult's. The sequence's own model.txt
+  // (the simulator's truth) is never read: a sensor has none.
+  for (const char* key : {"model", "write-shape", "calibrate"})
+    if (cli.has(key) && cli.get(key).empty())
+      throw std::runtime_error(std::string("--") + key + " needs a value");
   body_shape shape;
-  if (std::filesystem::exists(input + "/model.txt"))
-    shape = cylinder_shape(io::read_model_txt(input + "/model.txt").shape);
+  std::string shape_origin = "the average adult";
+  if (cli.has("model")) {
+    const io::shape_source source = io::read_shape_or_model(cli.get("model"));
+    shape = source.shape;
+    shape_origin = (source.model_txt ? "model.txt " : "shape file ") + cli.get("model");
+  }
+  const bool fixed_shape = cli.has("fixed-shape");
+  if (cli.has("calibrate") && method != "ddmcmc")
+    throw std::runtime_error("--calibrate needs --method ddmcmc (ICP keeps its shape)");
+  if (cli.has("calibrate") && fixed_shape)
+    throw std::runtime_error("give --calibrate N or --fixed-shape, not both");
 
   // Ground truth, for icp-gt (and its first frame, for both ICP variants).
   std::map<int, joint_positions> truth;
@@ -160,6 +194,15 @@ int main(int argc, char** argv) try {
 
   range_tracker_options options;
   options.shape = shape;
+  options.shape_estimation.enabled = !fixed_shape;
+  if (cli.has("calibrate")) {
+    const std::string text = cli.get("calibrate");
+    const long long n = cli.get_int("calibrate", 0);
+    if (n < 0 || n > 100000)
+      throw std::runtime_error(
+          "--calibrate must be a whole number of frames from 0 to 100000, got '" + text + "'");
+    options.shape_estimation.calibration_frames = static_cast<index_t>(n);
+  }
   options.seed = static_cast<std::uint64_t>(cli.get_int("seed", 1));
   options.chains = static_cast<std::size_t>(chains);
   const long long row_step =
@@ -183,7 +226,7 @@ int main(int argc, char** argv) try {
 
   std::vector<io::joint_row> rows;
   double total_ms = 0;
-  int no_pose = 0, resets = 0;
+  int no_pose = 0, resets = 0, calibration = 0;
   for (int f = 0; f < frames; ++f) {
     const auto start = std::chrono::steady_clock::now();
     const image<std::uint16_t> mm = io::read_pgm(io::frame_path(input, "depth", f, ".pgm"));
@@ -198,12 +241,14 @@ int main(int argc, char** argv) try {
       if (frame_by_frame) ddmcmc.reset();  // no previous pose: every frame is an initialisation
       const range_frame_result r = ddmcmc.track(image_view<const float>(depth), chains_exec);
       if (r.status == range_status::tracking) joints = r.joints();
+      if (r.calibrating) ++calibration;
       detail = "detect " + std::to_string(r.timing.detect_ms) + " ms, mcmc " +
                std::to_string(r.timing.mcmc_ms) + " ms" +
                (r.reinitialised()
                     ? std::string(", initialised afresh too (") + reason_text(r.reason) +
                           (r.fresh_pose_kept ? "; fresh pose kept)" : "; tracked pose kept)")
-                    : std::string());
+                    : std::string()) +
+               (r.calibrating ? ", calibrating the shape" : "");
     } else {
       const auto t = truth.find(f);
       if (!icp.pose() && t != truth.end()) icp.set_pose(upper_body_pose::from_joints(t->second));
@@ -245,6 +290,17 @@ int main(int argc, char** argv) try {
             << (method == "icp-gt" ? ", " + std::to_string(resets) + " reset(s) to ground truth"
                                    : "")
             << "\n";
+  // The shape the last frame was tracked with: the estimate (ddmcmc), else the fixed one.
+  const body_shape& final_shape = method == "ddmcmc" ? ddmcmc.shape() : shape;
+  const bool estimated = method == "ddmcmc" && options.shape_estimation.enabled &&
+                         options.shape_estimation.calibration_frames > 0;
+  std::cerr << "track_depth: shape "
+            << (estimated ? "estimated over " + std::to_string(calibration) +
+                                " calibration frame(s), starting from " + shape_origin
+                          : "fixed: " + shape_origin)
+            << (cli.has("write-shape") ? ", written to " + cli.get("write-shape") : "") << ":\n";
+  io::write_shape_txt(std::cout, final_shape);
+  if (cli.has("write-shape")) io::write_shape_txt(cli.get("write-shape"), final_shape);
   return 0;
 } catch (const std::exception& e) {
   std::cerr << "track_depth: " << e.what() << '\n';
