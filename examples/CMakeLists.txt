@@ -58,3 +58,10 @@ add_test(NAME evaluation_scripts
                  -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/evaluation-scripts
                  -P ${PROJECT_SOURCE_DIR}/tests/estimators/evaluation_scripts.cmake)
 set_tests_properties(evaluation_scripts PROPERTIES LABELS "estimators;examples")
+
+# shape_matrix.cmake (Fig. 8.4, subject x model) on bad arguments, then on two subjects.
+add_test(NAME shape_matrix_args
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/shape-matrix-args
+                 -P ${PROJECT_SOURCE_DIR}/tests/estimators/shape_matrix_args.cmake)
+set_tests_properties(shape_matrix_args PROPERTIES LABELS "estimators;examples")
