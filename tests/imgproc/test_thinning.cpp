@@ -143,7 +143,6 @@ TEST_CASE("thinning keeps components and lines; end points of hand-made skeleton
   CHECK((sl == lines).all());
   CHECK(skeleton_end_points(sl).size() == 4);
 
-  random_engine g(51);
   image<std::uint8_t> blobs = image<std::uint8_t>::Zero(30, 30);
   blobs.block(2, 2, 8, 9).setConstant(255);
   blobs.block(15, 14, 10, 12).setConstant(255);

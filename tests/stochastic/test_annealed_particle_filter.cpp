@@ -13,6 +13,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <type_traits>
 #include <vector>
 
 using namespace articulate;
@@ -48,10 +49,9 @@ template <class F>
 apf_result<VectorXd> optimise(F f, std::size_t particles, std::size_t layers, double half_width,
                               double sigma0, double decay, std::uint64_t seed) {
   random_engine g(seed);
-  annealed_particle_filter apf{
-      .log_objective = [f](const VectorXd& x) { return -f(x); },
-      .perturb = gaussian_perturbation{VectorXd::Constant(dims, sigma0), decay},
-      .options = {layers}};
+  const auto apf = make_annealed_particle_filter(
+      [f](const VectorXd& x) { return -f(x); },
+      gaussian_perturbation{VectorXd::Constant(dims, sigma0), decay}, apf_options{layers});
   return apf.run(uniform_box(particles, half_width, g), g);
 }
 
@@ -87,9 +87,8 @@ namespace {
 double sphere_log(const VectorXd& x) { return -x.squaredNorm(); }
 
 auto small_apf(std::size_t layers = 8) {
-  return annealed_particle_filter{.log_objective = sphere_log,
-                                  .perturb = gaussian_perturbation{VectorXd::Constant(dims, 0.3)},
-                                  .options = {layers}};
+  return make_annealed_particle_filter(
+      sphere_log, gaussian_perturbation{VectorXd::Constant(dims, 0.3)}, apf_options{layers});
 }
 }  // namespace
 
@@ -137,12 +136,9 @@ TEST_CASE("APF layer records, survival rates, observer, warm start") {
 }
 
 TEST_CASE("APF fixed beta ladder and spread stopping rule") {
-  annealed_particle_filter apf{.log_objective = sphere_log,
-                               .perturb = gaussian_perturbation{VectorXd::Constant(dims, 0.3)},
-                               .schedule = fixed_beta_ladder({1.0, 2.0, 4.0}),
-                               .resample = residual_resampler{},
-                               .stop = spread_below{0.05},
-                               .options = {200}};
+  const auto apf = make_annealed_particle_filter(
+      sphere_log, gaussian_perturbation{VectorXd::Constant(dims, 0.3)}, apf_options{200},
+      fixed_beta_ladder({1.0, 2.0, 4.0}), residual_resampler{}, spread_below{0.05});
   random_engine g(2);
   const auto r = apf.run(uniform_box(100, 1.0, g), g);
   REQUIRE(r.layers >= 3);
@@ -183,8 +179,7 @@ TEST_CASE("APF with a user struct state") {
       f += (x.q[d] - 0.1 * static_cast<double>(d)) * (x.q[d] - 0.1 * static_cast<double>(d));
     return -f;
   };
-  annealed_particle_filter apf{
-      .log_objective = objective, .perturb = arm11_noise{}, .options = {25}};
+  const auto apf = make_annealed_particle_filter(objective, arm11_noise{}, apf_options{25});
   random_engine g(5);
   std::vector<arm11> init(200);
   const auto r = apf.run(init, g, thread_execution{2});
@@ -195,18 +190,17 @@ TEST_CASE("APF NaN objective counts as zero weight; all invalid gives a status")
   auto half_nan = [](const VectorXd& x) {
     return x[0] > 0.0 ? std::numeric_limits<double>::quiet_NaN() : -x.squaredNorm();
   };
-  annealed_particle_filter apf{.log_objective = half_nan,
-                               .perturb = gaussian_perturbation{VectorXd::Constant(dims, 0.2)},
-                               .options = {5}};
+  const auto apf = make_annealed_particle_filter(
+      half_nan, gaussian_perturbation{VectorXd::Constant(dims, 0.2)}, apf_options{5});
   random_engine g(6);
   const auto r = apf.run(uniform_box(100, 1.0, g), g);
   CHECK(r.status == apf_status::ok);
   CHECK(r.best_state[0] <= 0.0);
   CHECK(std::isfinite(r.best_log_objective));
 
-  annealed_particle_filter none{
-      .log_objective = [](const VectorXd&) { return std::numeric_limits<double>::quiet_NaN(); },
-      .perturb = gaussian_perturbation{VectorXd::Constant(dims, 0.2)}};
+  const auto none = make_annealed_particle_filter(
+      [](const VectorXd&) { return std::numeric_limits<double>::quiet_NaN(); },
+      gaussian_perturbation{VectorXd::Constant(dims, 0.2)});
   const auto r2 = none.run(uniform_box(10, 1.0, g), g);
   CHECK(r2.status == apf_status::no_valid_weights);
   CHECK(r2.layers == 0);
@@ -259,4 +253,28 @@ TEST_CASE("restarts from predefined postures every 10 frames (sec. 6.3.3)") {
   CHECK_THROWS_NAMING(initial_particles(0, prev, p, 0, g), "count");
   CHECK_THROWS_NAMING(initial_particles(0, prev, p, 8, g, apf_restart_options{0}),
                       "options.period");
+}
+
+TEST_CASE("make_annealed_particle_filter builds the filter the designated initialisers build") {
+  const auto made = make_annealed_particle_filter(
+      sphere_log, gaussian_perturbation{VectorXd::Constant(dims, 0.3)}, apf_options{7},
+      fixed_beta_ladder({1.0, 3.0}), residual_resampler{}, spread_below{0.01});
+  static_assert(std::is_same_v<std::remove_cvref_t<decltype(made.schedule)>, fixed_beta_ladder>);
+  static_assert(std::is_same_v<std::remove_cvref_t<decltype(made.stop)>, spread_below>);
+  CHECK(made.options.layers == 7);
+#if !defined(__clang__) || __clang_major__ >= 17  // aggregate deduction
+  const annealed_particle_filter designated{
+      .log_objective = sphere_log,
+      .perturb = gaussian_perturbation{VectorXd::Constant(dims, 0.3)},
+      .schedule = fixed_beta_ladder({1.0, 3.0}),
+      .resample = residual_resampler{},
+      .stop = spread_below{0.01},
+      .options = {7}};
+  random_engine g1(9), g2(9);
+  const auto a = made.run(uniform_box(50, 1.0, g1), g1);
+  const auto b = designated.run(uniform_box(50, 1.0, g2), g2);
+  CHECK(a.layers == b.layers);
+  CHECK(a.best_log_objective == b.best_log_objective);
+  CHECK(a.best_state == b.best_state);
+#endif
 }

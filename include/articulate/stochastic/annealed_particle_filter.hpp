@@ -6,6 +6,8 @@
 //
 //   annealed_particle_filter apf{.log_objective = f, .perturb = gaussian_perturbation{s}};
 //   auto r = apf.run(initial_particles, engine);   // r.best_state, r.particles
+// or, on a compiler without C++20 aggregate deduction (Clang before 17),
+//   auto apf = make_annealed_particle_filter(f, gaussian_perturbation{s});
 //
 // Each layer m = 0 .. layers-1 does, in the order of Fig. 6.3:
 //   1. perturb every particle (noise shrinking with m),
@@ -175,5 +177,21 @@ struct annealed_particle_filter {
     return result;
   }
 };
+
+/// The filter from its two required policies and its options, the other policies defaulted
+/// or given: annealed_particle_filter without spelling its template arguments. Equivalent
+/// to the designated-initialiser form `annealed_particle_filter{.log_objective = f,
+/// .perturb = p, .options = o}`, whose class template argument deduction needs a compiler
+/// with C++20 aggregate deduction (GCC 11, Clang 17 or later); this works on any C++20
+/// compiler.
+template <class LogObjective, class Perturb, class Schedule = survival_rate_schedule,
+          class Resampler = systematic_resampler, class Stop = run_all_layers>
+[[nodiscard]] annealed_particle_filter<LogObjective, Perturb, Schedule, Resampler, Stop>
+make_annealed_particle_filter(LogObjective log_objective, Perturb perturb,
+                              const apf_options& options = {}, Schedule schedule = {},
+                              Resampler resample = {}, Stop stop = {}) {
+  return {std::move(log_objective), std::move(perturb), std::move(schedule),
+          std::move(resample),      std::move(stop),    options};
+}
 
 }  // namespace articulate
