@@ -6,12 +6,24 @@
 //   --frames N   renders only the first N images of each sequence (joints.csv, camera.txt
 //                and model.txt are always complete): a quick sample for the regeneration test
 //   --list       prints the sequences and exits
-//   --utkinect FILE [--start FRAME] [--subject A] [--frames N]
+//   --utkinect FILE [--start FRAME] [--subject A | --random-subject SEED] [--frames N]
 //                writes DIR/real_utkinect: a 176x144 time-of-flight sequence driven by a
 //                real Kinect skeleton recording (UTKinect-Action3D joints_sNN_eNN.txt; Xia,
 //                Chen and Aggarwal, CVPR Workshops 2012) retargeted onto the subject. Not
 //                bundled: the recordings are not ours to redistribute. --start skips to a
 //                recorded frame number (actionLabel.txt gives each action's range).
+//                --random-subject SEED (a whole number >= 0) renders it instead on a
+//                random subject of sim/population.hpp in a random room, up to 0.3 m off
+//                the optical axis, all drawn from SEED (model.txt names it R<SEED>).
+//   --population N [--seed S] [--frames F] [--list]
+//                writes a held-out set: N (1..10000) time-of-flight sequences
+//                DIR/<category>_<pace>_<NNN>, each a random subject (sim/population.hpp)
+//                performing a random motion of a random category in a random room, all
+//                drawn from S (a whole number >= 0, default 1); F frames at 15 fps
+//                (1..1000, default 30). The categories come in shuffled rounds of all
+//                eight (SAPr, SAPt, TAM, BAM, walk, THR, PICK, LEAN), so every N >= 8
+//                holds each. model.txt (the true shape) and sequence.txt (what was drawn)
+//                are written beside the frames. --list prints the sequences instead.
 //
 // Deterministic: each sequence has a fixed seed; frame i's sensor noise comes from
 // make_stream(seed, 100 + i), so a frame does not depend on which frames were rendered.
@@ -24,16 +36,19 @@
 #include <articulate/core/random.hpp>
 #include <articulate/sim/colour_camera.hpp>
 #include <articulate/sim/generator.hpp>
+#include <articulate/sim/population.hpp>
 #include <articulate/sim/retarget.hpp>
 #include <articulate/sim/stereo.hpp>
 #include <articulate/sim/structured_light_sensor.hpp>
 #include <articulate/sim/tof_sensor.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -308,23 +323,48 @@ std::vector<sim::recorded_skeleton> read_utkinect(const std::string& path, long 
   return out;
 }
 
+/// A random room of the held-out data: the back wall 3.8-5 m away, the camera 1.1-1.4 m
+/// above the floor, the cabinet present with probability 0.7.
+sim::room_options random_room_options(random_engine& engine) {
+  sim::room_options ro;
+  ro.wall_distance = uniform(engine, 3.8, 5.0);
+  ro.camera_height = uniform(engine, 1.1, 1.4);
+  ro.furniture = uniform01(engine) < 0.7;
+  return ro;
+}
+
 /// A ToF sequence of real motion: the recording's directions on the subject's body, the
 /// pelvis kept at the recorded depth, centred horizontally and standing on the floor.
+/// With `random_seed` >= 0 the subject, the room and a sideways offset of up to 0.3 m
+/// are drawn from it (`who` is then unused).
 void write_real_motion(const std::string& path, long long first_frame, char who, int max_frames,
-                       const std::string& root) {
+                       const std::string& root, long long random_seed = -1) {
   namespace fs = std::filesystem;
   const auto recording = read_utkinect(path, first_frame);
-  const sim::subject_shape shape = sim::subject(who);
-  random_engine room_engine = make_stream(9001, 1);
-  const sim::room r = sim::make_room({}, room_engine);
+  const bool random = random_seed >= 0;
+  const auto seed = static_cast<std::uint64_t>(random ? random_seed : 9001);
+  sim::subject_shape shape;
+  sim::room_options ro;
+  double offset = 0;
+  std::string name(1, who);
+  if (random) {
+    random_engine subject_engine = make_stream(seed, 2), layout_engine = make_stream(seed, 3);
+    shape = sim::random_subject(subject_engine);
+    ro = random_room_options(layout_engine);
+    offset = uniform(layout_engine, -0.3, 0.3);
+    name = "R" + std::to_string(random_seed);
+  } else {
+    shape = sim::subject(who);
+  }
+  random_engine room_engine = make_stream(seed, 1);
+  const sim::room r = sim::make_room(ro, room_engine);
   const sim::tof_options tof;
   const pinhole_camera camera = tof.camera();
   const std::string dir = (fs::path(root) / "real_utkinect").string();
   fs::create_directories(fs::path(dir) / "depth");
   io::write_camera((fs::path(dir) / "camera.txt").string(), camera);
-  io::write_model_txt((fs::path(dir) / "model.txt").string(),
-                      io::subject_model{std::string(1, who), shape});
-  const double x0 = recording.front().pelvis.x();
+  io::write_model_txt((fs::path(dir) / "model.txt").string(), io::subject_model{name, shape});
+  const double x0 = recording.front().pelvis.x() - offset;
   const double ground = r.options.camera_height - sim::standing_pelvis_height(shape);
   std::vector<io::joint_row> rows;
   const int frames = std::min<int>(max_frames, static_cast<int>(recording.size()));
@@ -334,7 +374,7 @@ void write_real_motion(const std::string& path, long long first_frame, char who,
     const sim::body_skeleton k = sim::pose_skeleton(shape, p);
     const std::vector<sim::scene> scenes(static_cast<std::size_t>(tof.subframes),
                                          sim::scene{r, sim::pose_solids(shape, k)});
-    random_engine noise = make_stream(9001, 100 + static_cast<std::uint64_t>(i));
+    random_engine noise = make_stream(seed, 100 + static_cast<std::uint64_t>(i));
     const auto frame = sim::render_tof(tof, scenes, noise);
     io::write_pgm(io::frame_path(dir, "depth", i, ".pgm"),
                   io::depth_to_millimetres(view(frame.depth)));
@@ -345,10 +385,157 @@ void write_real_motion(const std::string& path, long long first_frame, char who,
   io::write_joints_csv((fs::path(dir) / "joints.csv").string(), rows);
 }
 
+/// One sequence of the held-out population: everything drawn from (seed, index).
+struct population_spec {
+  std::string name;
+  std::uint64_t seed = 0;  ///< the sequence's own seed: its streams 0-3 and 100 + frame
+  sim::subject_factors factors;
+  sim::subject_shape shape;
+  sim::motion_options motion;
+  sim::room_options room;
+};
+
+/// The eight categories of the held-out set; walk is toward or across the camera.
+constexpr std::array<sim::motion_kind, 8> population_categories = {
+    sim::motion_kind::single_arm_profile,
+    sim::motion_kind::single_arm_pointing,
+    sim::motion_kind::two_arm,
+    sim::motion_kind::body_arm,
+    sim::motion_kind::walk_toward,
+    sim::motion_kind::throw_object,
+    sim::motion_kind::pick_up,
+    sim::motion_kind::side_lean};
+
+std::vector<population_spec> population(std::uint64_t seed, int count) {
+  std::vector<population_spec> out;
+  std::array<sim::motion_kind, 8> round = population_categories;
+  for (int i = 0; i < count; ++i) {
+    const auto index = static_cast<std::uint64_t>(i);
+    if (i % 8 == 0) {  // a new round: the categories in a random order (Fisher-Yates)
+      random_engine shuffle = make_stream(seed, 1000000 + index / 8);
+      round = population_categories;
+      for (std::size_t k = round.size() - 1; k > 0; --k)
+        std::swap(round[k], round[static_cast<std::size_t>(uniform_index(shuffle, k + 1))]);
+    }
+    population_spec p;
+    random_engine derive = make_stream(seed, index);
+    p.seed = random_bits64(derive);
+    random_engine subject_engine = make_stream(p.seed, 2), layout = make_stream(p.seed, 3);
+    p.shape = sim::random_subject(subject_engine, {}, &p.factors);
+    p.room = random_room_options(layout);
+    sim::motion_options& m = p.motion;
+    m.kind = round[static_cast<std::size_t>(i % 8)];
+    m.pace = uniform01(layout) < 0.5 ? sim::motion_pace::slow : sim::motion_pace::fast;
+    m.left_arm = uniform01(layout) < 0.5;
+    m.camera_height = p.room.camera_height;
+    // Off the optical axis by up to 0.3 m, 2.2-3.2 m away; walks start farther (toward)
+    // or to one side (across) so their path stays in that band.
+    m.distance = uniform(layout, 2.2, 3.2);
+    m.lateral = uniform(layout, -0.3, 0.3);
+    if (m.kind == sim::motion_kind::walk_toward) {
+      if (uniform01(layout) < 0.5) m.kind = sim::motion_kind::walk_across;
+      m.walk_length = uniform(layout, 0.8, 1.0);
+      if (m.kind == sim::motion_kind::walk_toward)
+        m.distance = uniform(layout, 3.0, 3.4);
+      else
+        m.lateral -= 0.5 * m.walk_length;
+    }
+    m.validate("make_data --population");
+    const std::string category(m.kind == sim::motion_kind::walk_toward ||
+                                       m.kind == sim::motion_kind::walk_across
+                                   ? std::string_view("walk")
+                                   : sim::short_name(m.kind));
+    std::ostringstream name;
+    name << category << (m.pace == sim::motion_pace::slow ? "_slow_" : "_fast_");
+    name.width(3);
+    name.fill('0');
+    name << i;
+    p.name = name.str();
+    out.push_back(p);
+  }
+  return out;
+}
+
+/// sequence.txt: what was drawn for a held-out sequence, one "key value" a line.
+std::string describe(const population_spec& p) {
+  std::ostringstream out;
+  const auto& f = p.factors;
+  const auto& m = p.motion;
+  out << "# held-out sequence (make_data --population): what was drawn; lengths in metres\n"
+      << "seed " << p.seed << "\nmotion " << sim::short_name(m.kind) << "\npace "
+      << (m.pace == sim::motion_pace::slow ? "slow" : "fast") << "\nactive_arm "
+      << (m.left_arm ? "left" : "right") << "\ndistance " << m.distance << "\nlateral " << m.lateral
+      << "\nwalk_length " << m.walk_length << "\ncamera_height " << p.room.camera_height
+      << "\nwall_distance " << p.room.wall_distance << "\nfurniture " << (p.room.furniture ? 1 : 0)
+      << "\nstature " << f.stature << "\ngirth " << f.girth << "\ntorso_leg " << f.torso_leg
+      << "\nshoulder " << f.shoulder << "\narm " << f.arm << '\n';
+  return out.str();
+}
+
+void write_population_sequence(const population_spec& p, const std::string& root, int frames) {
+  namespace fs = std::filesystem;
+  const std::string dir = (fs::path(root) / p.name).string();
+  random_engine motion_engine = make_stream(p.seed, 0), room_engine = make_stream(p.seed, 1);
+  const sim::scene_generator gen(p.shape, sim::motion(p.motion, p.shape, motion_engine),
+                                 sim::make_room(p.room, room_engine));
+  const sim::tof_options tof;
+  const pinhole_camera camera = tof.camera();
+  fs::create_directories(fs::path(dir) / "depth");
+  io::write_camera((fs::path(dir) / "camera.txt").string(), camera);
+  io::write_model_txt((fs::path(dir) / "model.txt").string(), io::subject_model{p.name, p.shape});
+  {
+    std::ofstream out(fs::path(dir) / "sequence.txt");
+    out << describe(p);
+    if (!out) throw std::runtime_error("'" + dir + "/sequence.txt': write failed");
+  }
+  std::vector<io::joint_row> rows;
+  constexpr double frame_rate = 15;
+  for (int i = 0; i < frames; ++i) {
+    const double t = static_cast<double>(i) / frame_rate;
+    const auto truth = sim::project_joints(camera, gen.joints_at(t));
+    for (std::size_t j = 0; j < joint_count; ++j)
+      rows.push_back({i, all_joints[j], truth[j].x(), truth[j].y(), truth[j].z()});
+    random_engine noise = make_stream(p.seed, 100 + static_cast<std::uint64_t>(i));
+    // The SR3000 integrates for about half of a 15 fps frame interval.
+    const auto scenes = gen.exposure(t, tof.subframes, 0.5 / 15.0);
+    const auto frame = sim::render_tof(tof, scenes, noise);
+    io::write_pgm(io::frame_path(dir, "depth", i, ".pgm"),
+                  io::depth_to_millimetres(view(frame.depth)));
+  }
+  io::write_joints_csv((fs::path(dir) / "joints.csv").string(), rows);
+}
+
+/// A whole number option in [lo, hi], else an error naming it.
+long long bounded(const io::command_line& cli, const std::string& key, long long fallback,
+                  long long lo, long long hi) {
+  const long long v = cli.get_int(key, fallback);
+  if (v < lo || v > hi)
+    throw std::runtime_error("--" + key + " must be in [" + std::to_string(lo) + ", " +
+                             std::to_string(hi) + "], got " + std::to_string(v));
+  return v;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) try {
   const io::command_line cli(argc, argv);
+  if (cli.has("population")) {
+    const int count = static_cast<int>(bounded(cli, "population", 0, 1, 10000));
+    const auto seed = static_cast<std::uint64_t>(
+        bounded(cli, "seed", 1, 0, std::numeric_limits<long long>::max()));
+    const int frames = static_cast<int>(bounded(cli, "frames", 30, 1, 1000));
+    const auto specs = population(seed, count);
+    if (cli.has("list")) {
+      for (const auto& p : specs)
+        std::cout << p.name << "  stature " << p.factors.stature << " girth " << p.factors.girth
+                  << "  distance " << p.motion.distance << " lateral " << p.motion.lateral
+                  << "  seed " << p.seed << '\n';
+      return 0;
+    }
+    const std::string out = cli.require("output");
+    for (const auto& p : specs) write_population_sequence(p, out, frames);
+    return 0;
+  }
   const auto sequences = all_sequences();
   if (cli.has("list")) {
     for (const auto& s : sequences)
@@ -360,8 +547,14 @@ int main(int argc, char** argv) try {
   if (cli.has("utkinect")) {
     const std::string who = cli.get("subject", "A");
     if (who.size() != 1) throw std::runtime_error("--subject must be one letter A-E");
+    long long random_seed = -1;
+    if (cli.has("random-subject")) {
+      if (cli.has("subject"))
+        throw std::runtime_error("--subject and --random-subject exclude each other");
+      random_seed = bounded(cli, "random-subject", 0, 0, std::numeric_limits<long long>::max());
+    }
     write_real_motion(cli.require("utkinect"), cli.get_int("start", 0), who[0],
-                      static_cast<int>(cli.get_int("frames", 30)), out);
+                      static_cast<int>(cli.get_int("frames", 30)), out, random_seed);
     return 0;
   }
   const std::string only = cli.get("only");

@@ -13,6 +13,15 @@
 // (hand_speed_slow below), the fast pace near 2.5-3 m/s (hand_speed_fast); walking is
 // 0.5 m/s (slow) and 0.9 m/s (fast), a comfortable indoor pace in front of a sensor.
 //
+// Three leaning actions go beyond the thesis's categories, for held-out data: throwing
+// (THR: from the wind-up, hand behind the head, the torso leans forward by up to 49-54
+// degrees as the arm swings over the shoulder), picking up (PICK: both arms reach for
+// the floor as the torso bends forward by up to 57-63 degrees) and leaning sideways
+// (LEAN: the torso bends up to 49-54 degrees toward the active arm, which reaches down
+// along the leg, while the other arm goes over the head). Each starts within 15 degrees
+// of upright and leans more than leaning_motion_min_lean within its first 2 s at either
+// pace; the hands keep to the pace's speed range.
+//
 // Every trajectory is a sum of sinusoids in the joint angles (infinitely differentiable);
 // a seed varies phases and amplitudes by a few percent, so two seeds give two different
 // performances of the same motion.
@@ -36,13 +45,27 @@ enum class motion_kind {
   body_arm,             ///< BAM
   walk_toward,          ///< walking toward the camera (sec. 7.4.2 "distance from camera")
   walk_across,          ///< walking across the view (sec. 7.4.2 "distance along camera")
+  throw_object,         ///< THR: an overhand throw with a strong forward lean
+  pick_up,              ///< PICK: bending forward to pick something up from the floor
+  side_lean,            ///< LEAN: bending sideways, one arm down, the other over the head
 };
 
-inline constexpr std::array<motion_kind, 6> all_motions = {
-    motion_kind::single_arm_profile, motion_kind::single_arm_pointing, motion_kind::two_arm,
-    motion_kind::body_arm,           motion_kind::walk_toward,         motion_kind::walk_across};
+inline constexpr std::array<motion_kind, 9> all_motions = {motion_kind::single_arm_profile,
+                                                           motion_kind::single_arm_pointing,
+                                                           motion_kind::two_arm,
+                                                           motion_kind::body_arm,
+                                                           motion_kind::walk_toward,
+                                                           motion_kind::walk_across,
+                                                           motion_kind::throw_object,
+                                                           motion_kind::pick_up,
+                                                           motion_kind::side_lean};
 
-/// Short names as in sec. 7.4.1 (SAPr, SAPt, TAM, BAM) plus walk_toward / walk_across.
+/// The leaning actions, whose torso reaches at least this far from vertical (radians,
+/// 40 degrees) within the first 2 s, checked by the tests.
+inline constexpr double leaning_motion_min_lean = 40 * std::numbers::pi / 180;
+
+/// Short names as in sec. 7.4.1 (SAPr, SAPt, TAM, BAM) plus walk_toward / walk_across
+/// and the leaning actions THR, PICK and LEAN.
 [[nodiscard]] constexpr std::string_view short_name(motion_kind k) noexcept {
   switch (k) {
     case motion_kind::single_arm_profile:
@@ -57,6 +80,12 @@ inline constexpr std::array<motion_kind, 6> all_motions = {
       return "walk_toward";
     case motion_kind::walk_across:
       return "walk_across";
+    case motion_kind::throw_object:
+      return "THR";
+    case motion_kind::pick_up:
+      return "PICK";
+    case motion_kind::side_lean:
+      return "LEAN";
   }
   return "?";
 }
@@ -116,6 +145,13 @@ class motion {
   }
 
   [[nodiscard]] const motion_options& options() const noexcept { return o_; }
+
+  /// A leaning action's frequency relative to the base frequency of pose_at (0.35 Hz
+  /// slow): a throw and a sideways lean take longer than a quick pick-up, so every hand
+  /// stays within the pace's stated speed range.
+  [[nodiscard]] static constexpr double lean_frequency(motion_kind k) noexcept {
+    return k == motion_kind::pick_up ? 1.3 : k == motion_kind::throw_object ? 0.5 : 0.6;
+  }
 
   [[nodiscard]] body_pose pose_at(double t) const {
     constexpr double pi = std::numbers::pi;
@@ -206,11 +242,71 @@ class motion {
         active.fore = {active.upper.elevation + 0.7 + 0.4 * wave(2, 0.8), 0.3};
         break;
       }
+      case motion_kind::throw_object:
+      case motion_kind::pick_up:
+      case motion_kind::side_lean:
+        lean_pose(p, t);
+        break;
     }
     return p;
   }
 
  private:
+  // The leaning actions: s runs 0 (upright, wind-up) .. 1 (full lean) .. 0 as a raised
+  // cosine, starting 0.5-0.9 rad past the upright end (s(0) in [0.06, 0.19]).
+  void lean_pose(body_pose& p, double t) const {
+    constexpr double pi = std::numbers::pi;
+    const double w = 2 * pi * 0.35 * rate_;
+    const double start = 0.5 + 0.4 * phase_[0] / (2 * pi);
+    const double s = 0.5 - 0.5 * std::cos(lean_frequency(o_.kind) * w * t + start);
+    auto wave = [&](int k, double f) {
+      return std::sin(f * w * t + phase_[static_cast<std::size_t>(k)]);
+    };
+    const double depth = 1 + 0.5 * (gain_[0] - 1);  // 0.95 .. 1.05
+    const double side = o_.left_arm ? 1.0 : -1.0;   // the active arm's side
+    arm_angles& active = o_.left_arm ? p.left : p.right;
+    arm_angles& other = o_.left_arm ? p.right : p.left;
+    switch (o_.kind) {
+      case motion_kind::throw_object: {
+        // Wind-up: the hand behind and above the shoulder, the throwing shoulder turned
+        // back; release and follow-through: the arm swings forward over the shoulder.
+        p.lean = 0.9 * depth * s;
+        p.twist = side * (0.45 - 0.8 * s);
+        p.side_bend = 0.08 * wave(1, 0.5);
+        p.yaw = 0.1 * wave(3, 0.3);
+        p.head_tilt = 0.15 * s;
+        active.upper = {2.2 - 0.95 * s + 0.05 * wave(2, 1.0), -0.2 + 1.2 * s};
+        active.fore = {active.upper.elevation + 0.1 + 0.55 * (1 - s), active.upper.azimuth + 0.3};
+        other.upper = {0.9 - 0.5 * s, 1.3};
+        other.fore = {other.upper.elevation + 0.5, 1.5};
+        break;
+      }
+      case motion_kind::pick_up: {
+        // From holding an object at the waist to reaching for the floor with both hands.
+        p.lean = 0.05 + 1.0 * depth * s;
+        p.side_bend = 0.1 * wave(1, 0.5);
+        p.head_tilt = 0.3 * s;
+        const double reach = p.lean + 0.1;  // the arms hang toward the floor at full lean
+        for (arm_angles* arm : {&p.left, &p.right}) {
+          arm->upper = {0.3 + s * (reach - 0.3) + 0.05 * wave(2, 0.9), 1.2 + 0.3 * s};
+          arm->fore = {arm->upper.elevation + 1.0 * (1 - s) + 0.05, 1.5};
+        }
+        break;
+      }
+      default: {  // side_lean
+        p.side_bend = side * (0.05 + 0.85 * depth * s);
+        p.lean = 0.1 * s + 0.05 * wave(1, 0.5);
+        p.twist = 0.1 * wave(2, 0.4);
+        const double bend = std::abs(p.side_bend);
+        active.upper = {0.15 + s * (bend - 0.1), 0.3};
+        active.fore = {active.upper.elevation + 0.15, 0.4};
+        other.upper = {0.5 + 2.0 * s, 0.2};
+        other.fore = {std::min(other.upper.elevation + 0.3, pi - 0.05), 0.3};
+        break;
+      }
+    }
+  }
+
   motion_options o_;
   subject_shape shape_;
   std::array<double, 6> phase_{};
