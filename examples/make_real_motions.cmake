@@ -3,10 +3,16 @@
 # Workshops 2012), each retargeted onto one of the subjects A-E and rendered by
 # make_data --utkinect. Not bundled: the recordings are not ours to redistribute.
 #   cmake -DBUILD=build/release -DUTKINECT=DIR [-DFRAMES=40]
-#         [-DACTIONS="waveHands;clapHands;throw;push;pull;carry;walk"] -P examples/make_real_motions.cmake
+#         [-DACTIONS="waveHands;clapHands;throw;push;pull;carry;walk"]
+#         [-DSUBJECTS=presets|random] [-DSEED=S] [-DOUTPUT=DIR] -P examples/make_real_motions.cmake
 # Writes BUILD/real_motions/<action>_sNN_eNN/ (camera.txt, model.txt, depth/, joints.csv):
 # the first FRAMES recorded frames of each labelled action of every recording in the
-# folder, recording sNN on subject A-E in turn. Evaluate them with
+# folder. SUBJECTS=presets (the default) puts recording sNN on subject A-E in turn;
+# SUBJECTS=random puts every sequence on its own random subject of sim/population.hpp,
+# in its own random room and up to 0.3 m off the optical axis (make_data
+# --random-subject), the k-th sequence written (k = 0, 1, ...) drawn from
+# SEED * 100000 + k (SEED a whole number in [0, 10^9], default 1), into
+# BUILD/real_motions_random unless OUTPUT names another folder. Evaluate them with
 #   cmake -DBUILD=build/release -DDATA=build/release/real_motions -P examples/evaluate_range.cmake
 cmake_policy(VERSION 3.20)
 if(NOT BUILD)
@@ -28,7 +34,25 @@ endif()
 if(NOT ACTIONS)
   set(ACTIONS waveHands clapHands throw push pull carry walk)
 endif()
-set(OUT ${BUILD}/real_motions)
+if(NOT SUBJECTS)
+  set(SUBJECTS presets)
+endif()
+if(NOT SUBJECTS STREQUAL "presets" AND NOT SUBJECTS STREQUAL "random")
+  message(FATAL_ERROR "SUBJECTS must be 'presets' (A-E in turn) or 'random' (sim/population.hpp), got '${SUBJECTS}'")
+endif()
+if(NOT DEFINED SEED OR SEED STREQUAL "")
+  set(SEED 1)
+endif()
+if(NOT SEED MATCHES "^(0|[1-9][0-9]*)$" OR SEED GREATER 1000000000)
+  message(FATAL_ERROR "SEED must be a whole number in [0, 1000000000], got '${SEED}'")
+endif()
+if(OUTPUT)
+  get_filename_component(OUT ${OUTPUT} ABSOLUTE)
+elseif(SUBJECTS STREQUAL "random")
+  set(OUT ${BUILD}/real_motions_random)
+else()
+  set(OUT ${BUILD}/real_motions)
+endif()
 # Written into a staging folder that replaces OUT only when it is complete: a call that
 # fails (no recordings, a make_data error) leaves an earlier OUT as it was.
 set(STAGE ${OUT}.partial)
@@ -61,8 +85,14 @@ foreach(line IN LISTS labels)
     endif()
     set(scratch ${STAGE}/.scratch)
     file(REMOVE_RECURSE ${scratch})
+    if(SUBJECTS STREQUAL "random")
+      math(EXPR subject_seed "${SEED} * 100000 + ${count}")
+      set(subject_args --random-subject ${subject_seed})
+    else()
+      set(subject_args --subject ${subject})
+    endif()
     execute_process(COMMAND ${BUILD}/examples/make_data --output ${scratch} --utkinect ${UTKINECT}/joints_${recording}.txt
-                            --start ${first} --subject ${subject} --frames ${frames}
+                            --start ${first} ${subject_args} --frames ${frames}
                     RESULT_VARIABLE rc ERROR_VARIABLE log)
     if(NOT rc EQUAL 0)
       file(REMOVE_RECURSE ${STAGE})

@@ -1,4 +1,5 @@
-# What the evaluation scripts (evaluate_range.cmake, evaluate_kinect.cmake) share.
+# What the evaluation scripts (evaluate_range.cmake, evaluate_kinect.cmake,
+# evaluate_heldout.cmake) share.
 #
 # articulate_require_build(): BUILD (default: build/release of the source tree) made
 # absolute; stops naming BUILD unless it holds examples/track_depth and examples/evaluate.
@@ -28,4 +29,28 @@ function(articulate_tracker_args out)
     list(APPEND args --jump-frames ${JUMP_FRAMES})
   endif()
   set(${out} ${args} PARENT_SCOPE)
+endfunction()
+
+# articulate_whole_number(NAME DEFAULT MIN MAX): the script argument NAME (DEFAULT when
+# unset) must be a whole number in [MIN, MAX]; stops naming NAME otherwise.
+macro(articulate_whole_number name default min max)
+  if(NOT DEFINED ${name} OR "${${name}}" STREQUAL "")
+    set(${name} ${default})
+  endif()
+  if(NOT "${${name}}" MATCHES "^(0|[1-9][0-9]*)$" OR ${name} LESS ${min} OR ${name} GREATER ${max})
+    message(FATAL_ERROR "${name} must be a whole number in [${min}, ${max}], got '${${name}}'")
+  endif()
+endmacro()
+
+# articulate_seed_list(NAME): the script argument NAME, if set, must be whole numbers
+# (track_depth --seed values) separated by ';' or ',' (a comma survives being passed on
+# to another script); NAME becomes their ';' list. Stops naming NAME otherwise.
+function(articulate_seed_list name)
+  string(REPLACE "," ";" seeds "${${name}}")
+  foreach(seed IN LISTS seeds)
+    if(NOT seed MATCHES "^(0|[1-9][0-9]*)$")
+      message(FATAL_ERROR "${name} must be whole numbers separated by ';' or ',', got '${${name}}'")
+    endif()
+  endforeach()
+  set(${name} "${seeds}" PARENT_SCOPE)
 endfunction()

@@ -1,5 +1,6 @@
-# The evaluation scripts of examples/ on bad arguments: each stops with a message naming
-# the argument before running anything.
+# The evaluation scripts of examples/ (evaluate_range, evaluate_kinect, make_real_motions,
+# evaluate_heldout) and make_data's held-out modes on bad arguments: each stops with a
+# message naming the argument before running anything.
 #   cmake -DBUILD=build_dir -DSOURCE=source_dir -DSCRATCH=dir -P evaluation_scripts.cmake
 file(REMOVE_RECURSE ${SCRATCH})
 file(MAKE_DIRECTORY ${SCRATCH}/empty ${SCRATCH}/no_build ${SCRATCH}/labels_only)
@@ -21,6 +22,12 @@ endfunction()
 
 fails("BUILD must be a build folder" evaluate_range.cmake -DBUILD=${SCRATCH}/no_build)
 fails("DATA must hold sequence folders" evaluate_range.cmake -DBUILD=${BUILD} -DDATA=${SCRATCH}/empty)
+fails("SEEDS must be whole numbers" evaluate_range.cmake -DBUILD=${BUILD} -DSEEDS=one)
+fails("MODEL must be 'truth'" evaluate_range.cmake -DBUILD=${BUILD} -DMODEL=estimate)
+fails("MODEL=truth needs a model.txt" evaluate_range.cmake -DBUILD=${BUILD} -DDATA=${SCRATCH} -DMODEL=truth)
+if(EXISTS ${BUILD}/evaluation-evaluation-scripts-truth)
+  message(FATAL_ERROR "evaluate_range.cmake MODEL=truth without model.txt left ${BUILD}/evaluation-evaluation-scripts-truth behind")
+endif()
 if(EXISTS ${BUILD}/evaluation-empty)
   message(FATAL_ERROR "evaluate_range.cmake with an empty DATA left ${BUILD}/evaluation-empty behind")
 endif()
@@ -33,6 +40,38 @@ fails("BUILD must be a build folder" make_real_motions.cmake -DBUILD=${SCRATCH}/
 fails("UTKINECT must be" make_real_motions.cmake -DBUILD=${BUILD} -DUTKINECT=${SCRATCH}/empty)
 fails("UTKINECT must be" make_real_motions.cmake -DBUILD=${BUILD})
 fails("FRAMES must be a whole number" make_real_motions.cmake -DBUILD=${BUILD} -DUTKINECT=${SCRATCH}/labels_only -DFRAMES=0)
+fails("SUBJECTS must be 'presets'" make_real_motions.cmake -DBUILD=${BUILD} -DUTKINECT=${SCRATCH}/labels_only -DSUBJECTS=F)
+fails("SEED must be a whole number" make_real_motions.cmake -DBUILD=${BUILD} -DUTKINECT=${SCRATCH}/labels_only
+      -DSUBJECTS=random -DSEED=-3)
+# evaluate_heldout.cmake: every argument is checked before anything is generated.
+fails("BUILD must be a build folder" evaluate_heldout.cmake -DBUILD=${SCRATCH}/no_build)
+fails("SEED must be a whole number in \\[0, 1000000000\\]" evaluate_heldout.cmake -DBUILD=${BUILD} -DSEED=x)
+fails("COUNT must be a whole number in \\[1, 10000\\]" evaluate_heldout.cmake -DBUILD=${BUILD} -DCOUNT=0)
+fails("FRAMES must be a whole number in \\[1, 1000\\]" evaluate_heldout.cmake -DBUILD=${BUILD} -DFRAMES=2.5)
+fails("SEEDS must be whole numbers" evaluate_heldout.cmake -DBUILD=${BUILD} -DSEEDS=1,b)
+fails("UTKINECT must be the UTKinect-Action3D" evaluate_heldout.cmake -DBUILD=${BUILD} -DUTKINECT=${SCRATCH}/empty)
+fails("SHAPES must list estimate, truth" evaluate_heldout.cmake -DBUILD=${BUILD} -DSHAPES=true)
+if(EXISTS ${BUILD}/heldout.partial)
+  message(FATAL_ERROR "evaluate_heldout.cmake with bad arguments left ${BUILD}/heldout.partial behind")
+endif()
+# make_data's held-out modes on bad options: a message naming the option, exit 1.
+function(make_data_fails text)
+  execute_process(COMMAND ${BUILD}/examples/make_data ${ARGN} RESULT_VARIABLE rc ERROR_VARIABLE err
+                  OUTPUT_QUIET)
+  if(rc EQUAL 0 OR NOT err MATCHES "${text}")
+    message(FATAL_ERROR "make_data ${ARGN}: expected a failure saying '${text}', got exit ${rc}\n${err}")
+  endif()
+endfunction()
+make_data_fails("--population must be in" --population 0 --output ${SCRATCH}/population)
+make_data_fails("--frames must be in" --population 2 --frames 0 --output ${SCRATCH}/population)
+make_data_fails("--seed must be in" --population 2 --seed -1 --output ${SCRATCH}/population)
+make_data_fails("--seed needs a whole number" --population 2 --seed one --output ${SCRATCH}/population)
+make_data_fails("missing required option --output" --population 2)
+make_data_fails("exclude each other" --output ${SCRATCH}/population --utkinect ${SCRATCH}/none.txt --subject A
+                --random-subject 3)
+if(EXISTS ${SCRATCH}/population)
+  message(FATAL_ERROR "make_data with bad held-out options wrote ${SCRATCH}/population")
+endif()
 # A failed call keeps the sequences an earlier call wrote (a marker stands for them).
 set(marker ${BUILD}/real_motions/evaluation-scripts-marker)
 if(EXISTS ${BUILD}/real_motions)
