@@ -4,7 +4,9 @@
 #include <articulate/learn/training_set.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <vector>
@@ -37,7 +39,12 @@ feature_maps bar_maps(const point2d& a, const point2d& b) {
 
 template <class G>
 std::vector<point2d> random_limb(G& g) {
-  const point2d a(uniform(g, 14, 50), uniform(g, 14, 50));
+  // One draw per statement: the order of a call's arguments is unspecified (GCC draws
+  // the last first, Clang the first), so point2d(uniform(g, ...), uniform(g, ...)) would
+  // place the limbs differently per compiler. y first, as GCC always has.
+  const double y = uniform(g, 14, 50);
+  const double x = uniform(g, 14, 50);
+  const point2d a(x, y);
   const double t = uniform(g, 0, 2 * std::numbers::pi);
   return {a, a + 24.0 * point2d(std::cos(t), std::sin(t))};
 }
@@ -56,7 +63,67 @@ world make_world(std::size_t n, std::uint64_t seed) {
   return w;
 }
 
+// FNV-1a over 64-bit words: a digest of seeded draws, to pin them bit for bit.
+struct digest {
+  std::uint64_t h = 14695981039346656037ULL;
+  void add(std::uint64_t word) {
+    for (int k = 0; k < 8; ++k) {
+      h ^= (word >> (8 * k)) & 0xffU;
+      h *= 1099511628211ULL;
+    }
+  }
+  void add(double v) { add(std::bit_cast<std::uint64_t>(v)); }
+  void add(const point2d& p) {
+    add(p.x());
+    add(p.y());
+  }
+  void add(const pose_feature& f) {
+    add(static_cast<std::uint64_t>(f.kind));
+    add(f.point);
+    add(f.point2);
+    add(f.angle);
+    add(f.threshold);
+    add(f.radius);
+  }
+};
+
 }  // namespace
+
+// The seeded draws of this file's scenes and of the learn layer are the same on every
+// compiler. Constants from GCC 12; every value below is a sum or product of uniform draws
+// (no libm call), so a difference means a compiler-dependent order of draws (e.g. two
+// draws as the arguments of one call, whose order C++ leaves unspecified).
+TEST_CASE("seeded scenes, feature pool and training set do not depend on the compiler") {
+  const world w = make_world(8, 1);
+  CHECK(w.truths[0][0].x() == 0x1.05e2c049101d1p+5);
+  CHECK(w.truths[0][0].y() == 0x1.3a71055ab1bffp+5);
+  CHECK(w.truths[7][0].x() == 0x1.1fe87bc640d56p+5);
+  CHECK(w.truths[7][0].y() == 0x1.fdf80949930fep+4);
+  const std::vector<joint_pair> pairs = {{0, 1}};
+  random_engine g(7);
+  pose_feature_pool_options po;
+  po.positions = 25;
+  po.skin = false;
+  const auto pool = generate_pose_features(pairs, po, g);
+  digest pool_digest;
+  for (const auto& f : pool) pool_digest.add(f.feature);
+  CHECK(pool.size() == 350);
+  CHECK(pool_digest.h == 15418788484028399341ULL);
+  // One-joint poses (the limbs' first ends: uniform draws only), each image's candidate
+  // the next image's truth; jittered and balanced.
+  std::vector<std::vector<point2d>> starts;
+  std::vector<pose_sample> xi;
+  for (std::size_t k = 0; k < w.truths.size(); ++k) {
+    starts.push_back({w.truths[k][0]});
+    xi.push_back({k, {w.truths[(k + 1) % w.truths.size()][0]}});
+  }
+  const auto s = build_training_set(starts, xi, {}, {}, g);
+  digest set_digest;
+  for (const auto& sample : s.samples)
+    for (const auto& j : sample.joints) set_digest.add(j);
+  CHECK(s.samples.size() == 32);
+  CHECK(set_digest.h == 18331819118827467360ULL);
+}
 
 TEST_CASE("is_positive and jitter_pose (sec. 5.4.1, eq. 5.11)") {
   const std::vector<point2d> truth = {point2d(0, 0), point2d(10, 0), point2d(20, 0)};
@@ -209,6 +276,17 @@ TEST_CASE("bootstrapping learns a limb detector that ranks the truth first") {
        wrong);
   CHECK(first >= 6);
   CHECK(static_cast<double>(beaten) <= 0.03 * static_cast<double>(wrong));
+  // The whole seeded run, pinned to its result with GCC 12 (and glibc's libm, which the
+  // scenes' cos/sin and the weak outputs' log use): the same with every compiler.
+  CHECK(r.rounds[0].samples == 396);
+  CHECK(r.rounds[1].samples == 884);
+  CHECK(r.rounds[1].positives == 442);
+  digest chosen;
+  for (const auto& f : r.detectors[0].features) chosen.add(f);
+  CHECK(chosen.h == 16000430959551248127ULL);
+  CHECK(first == 7);
+  CHECK(beaten == 5);
+  CHECK(wrong == 486);
 }
 
 TEST_CASE("branch-based units and bad input") {

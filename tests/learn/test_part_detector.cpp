@@ -63,9 +63,12 @@ TEST_CASE("H splits into per-pair detectors that sum to H (eq. 5.1)") {
   for (int i = 0; i < 200; ++i) {
     pose_sample s{0, truth};
     const bool positive = i % 2 == 0;
-    for (auto& p : s.joints)
-      p += positive ? point2d(uniform(g, -3, 3), uniform(g, -3, 3))
-                    : point2d(uniform(g, -25, 25), uniform(g, -25, 25));
+    const double r = positive ? 3.0 : 25.0;
+    for (auto& p : s.joints) {
+      const double dy = uniform(g, -r, r);  // one draw per statement, y first (the order
+      const double dx = uniform(g, -r, r);  // GCC gave point2d(uniform(), uniform()))
+      p += point2d(dx, dy);
+    }
     samples.push_back(s);
     labels.push_back(positive ? 1 : -1);
   }

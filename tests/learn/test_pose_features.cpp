@@ -207,7 +207,9 @@ TEST_CASE("invariance: translating joints and image together (exact)") {
   random_engine g(4);
   std::size_t compared = 0;
   for (int k = 0; k < 5; ++k) {
-    const point2d a(uniform(g, 45, 75), uniform(g, 45, 75));
+    const double ay = uniform(g, 45, 75);  // one draw per statement, y first (see
+    const double ax = uniform(g, 45, 75);  // test_bootstrap.cpp's random_limb)
+    const point2d a(ax, ay);
     const double ang = uniform(g, 0, 2 * std::numbers::pi);
     const point2d b = a + 35.0 * point2d(std::cos(ang), std::sin(ang));
     for (const auto& f : features) {
@@ -252,7 +254,9 @@ TEST_CASE("invariance: rotating joints and maps by 90 degrees (exact)") {
   const auto features = pool_features(10, 40);
   random_engine g(5);
   for (int k = 0; k < 5; ++k) {
-    const point2d a(uniform(g, 35, 60), uniform(g, 35, 55));
+    const double ay = uniform(g, 35, 55);  // one draw per statement, y first
+    const double ax = uniform(g, 35, 60);
+    const point2d a(ax, ay);
     const double ang = uniform(g, 0, 2 * std::numbers::pi);
     const point2d b = a + 30.0 * point2d(std::cos(ang), std::sin(ang));
     for (const auto& f : features) {
