@@ -14,7 +14,11 @@ TEST_CASE("project and back-project are inverse") {
   const pinhole_camera cam{594.21, 591.04, 339.31, 242.74, 640, 480};
   random_engine engine(3);
   for (int i = 0; i < 1000; ++i) {
-    const point3d p(uniform(engine, -1, 1), uniform(engine, -1, 1), uniform(engine, 0.3, 5));
+    // One draw per statement (argument order is unspecified): z, y, x, as GCC drew them.
+    const double pz = uniform(engine, 0.3, 5);
+    const double py = uniform(engine, -1, 1);
+    const double px = uniform(engine, -1, 1);
+    const point3d p(px, py, pz);
     const point2d uv = cam.project(p);
     const point3d q = cam.back_project(uv.x(), uv.y(), p.z());
     CHECK((p - q).norm() < 1e-12);
@@ -67,8 +71,10 @@ TEST_CASE("a row-sampled camera sees the same rays: row (y - offset) / step") {
     CHECK(c.fx == full.fx);
     CHECK(c.cx == full.cx);
     for (int i = 0; i < 50; ++i) {
-      const point3d p(uniform01(engine) - 0.5, uniform01(engine) - 0.5,
-                      1.0 + uniform01(engine) * 3.0);
+      const double pz = 1.0 + uniform01(engine) * 3.0;  // one draw per statement: z, y, x
+      const double py = uniform01(engine) - 0.5;
+      const double px = uniform01(engine) - 0.5;
+      const point3d p(px, py, pz);
       const point2d a = full.project(p), b = c.project(p);
       CHECK(b.x() == doctest::Approx(a.x()).epsilon(1e-12));
       CHECK(b.y() ==
@@ -119,8 +125,9 @@ TEST_CASE("nearest_index is std::lround, inline") {
                                 1e18,
                                 -1e18};
   for (int i = 0; i < 20000; ++i) {
-    const double v =
-        (uniform01(engine) - 0.5) * std::pow(2.0, static_cast<double>(uniform_index(engine, 60)));
+    // The operands of * are unsequenced too: the mantissa draw first, then the exponent.
+    const double mantissa = uniform01(engine) - 0.5;
+    const double v = mantissa * std::pow(2.0, static_cast<double>(uniform_index(engine, 60)));
     values.push_back(v);
     values.push_back(std::floor(v) + 0.5);  // exact halves
   }

@@ -83,9 +83,12 @@ TEST_CASE("L1 and chamfer cost transforms equal their brute-force path metric") 
   // Binary map (0 on features, +inf elsewhere) at 64x64 with sparse features.
   for (chamfer_metric m : all_metrics) {
     image<float> f = make_image<float>(64, 64, inf);
-    for (int i = 0; i < 6; ++i)
-      f(static_cast<index_t>(uniform_index(engine, 64)),
-        static_cast<index_t>(uniform_index(engine, 64))) = 0.0f;
+    for (int i = 0; i < 6; ++i) {
+      // One draw per statement (argument order is unspecified): the column first, as GCC.
+      const auto x = static_cast<index_t>(uniform_index(engine, 64));
+      const auto y = static_cast<index_t>(uniform_index(engine, 64));
+      f(y, x) = 0.0f;
+    }
     const image<double> e = brute_force(f, m, false);
     const image<float> got = cost_distance_transform(f, cost_transform_options{m});
     int bad = 0;

@@ -137,9 +137,12 @@ TEST_CASE("an image wider than 4096 columns (opencv#22732)") {
   m(0, 0) = 1;
   m(2, 4999) = 1;
   m(1, 2600) = 1;
-  for (int i = 0; i < 20; ++i)
-    m(static_cast<index_t>(uniform_index(engine, 3)),
-      static_cast<index_t>(uniform_index(engine, 5000))) = 1;
+  for (int i = 0; i < 20; ++i) {
+    // One draw per statement (argument order is unspecified): the column first, as GCC.
+    const auto x = static_cast<index_t>(uniform_index(engine, 5000));
+    const auto y = static_cast<index_t>(uniform_index(engine, 3));
+    m(y, x) = 1;
+  }
   check_against_oracle(m);
   // A tall one too.
   const image<std::uint8_t> tall = m.transpose();
