@@ -7,6 +7,11 @@
 // default options, whose likelihood sums every 3rd row (likelihood_row_step);
 // BM_range_tracker_row_step/176x144/row_step:k runs one chain with every k-th row
 // (k = 1: every row, eq. 7.3 as the thesis sums it).
+// Shape estimation (chapter 8) runs as by default: the timed frames of
+// BM_range_tracker_frame come after the calibration frames, with its refinement frames
+// (shape_estimation_options::refine_every) among them;
+// BM_range_tracker_calibration_frame/176x144 times calibration frames only (the pose
+// schedule, the width chain and the running mean), one chain.
 #include <articulate/core/execution.hpp>
 #include <articulate/estimators/range_tracker.hpp>
 
@@ -42,9 +47,11 @@ const bundled_sequence& sequence() {
 
 // A tracked frame of the full 4200-iteration schedule on `threads` chains, with the
 // likelihood over every row_step-th row (0: the default options).
-void track_frames(benchmark::State& state, unsigned threads, index_t row_step) {
+void track_frames(benchmark::State& state, unsigned threads, index_t row_step,
+                  bool calibrating = false) {
   const bundled_sequence& s = sequence();
   range_tracker_options o;
+  if (calibrating) o.shape_estimation.calibration_frames = 100000;  // every frame calibrates
   if (row_step > 0) o.likelihood_row_step = row_step;
   o.chains = threads;
   o.iteration_scale = 1.0 / static_cast<double>(threads);
@@ -59,9 +66,10 @@ void track_frames(benchmark::State& state, unsigned threads, index_t row_step) {
   std::size_t frame = 1;
   for (int warm = 0; warm < 100; ++warm, frame = (frame + 1) % s.frames.size())
     (void)tracker.track(image_view<const float>(s.frames[frame]), exec);
-  double detect = 0, mcmc = 0, other = 0, evaluations = 0, pixels = 0;
+  double detect = 0, mcmc = 0, other = 0, evaluations = 0, pixels = 0, shape_frames = 0;
   for (auto _ : state) {
     const range_frame_result r = tracker.track(image_view<const float>(s.frames[frame]), exec);
+    shape_frames += r.calibrating ? 1 : 0;
     benchmark::DoNotOptimize(r.energy);
     detect += r.timing.detect_ms;
     mcmc += r.timing.mcmc_ms;
@@ -77,10 +85,16 @@ void track_frames(benchmark::State& state, unsigned threads, index_t row_step) {
   state.counters["other_ms"] = other / n;
   state.counters["evaluations"] = evaluations / n;
   state.counters["dirty_px_per_eval"] = evaluations > 0 ? pixels / evaluations : 0.0;
+  state.counters["shape_frames"] = shape_frames / n;  // the fraction that ran shape moves
 }
 
 void BM_range_tracker_frame(benchmark::State& state) {
   track_frames(state, static_cast<unsigned>(state.range(0)), 0);
+}
+
+// One core, every frame a calibration frame.
+void BM_range_tracker_calibration_frame(benchmark::State& state) {
+  track_frames(state, 1, 0, true);
 }
 
 // One core, the likelihood over every row (the thesis's eq. 7.3), every 2nd or 3rd row.
@@ -93,6 +107,10 @@ BENCHMARK(BM_range_tracker_frame)
     ->ArgName("threads")
     ->Arg(1)
     ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_range_tracker_calibration_frame)
+    ->Name("BM_range_tracker_calibration_frame/176x144")
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_range_tracker_row_step)

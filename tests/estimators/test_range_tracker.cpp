@@ -132,6 +132,7 @@ range_tracker_options subject_a_options(std::uint64_t seed) {
   range_tracker_options o;
   o.shape.upper_arm_length = shape.upper_arm_length;
   o.shape.forearm_length = shape.forearm_length + 0.5 * shape.hand_length;
+  o.shape_estimation.enabled = false;  // the subject's own lengths: a measured shape, kept
   o.seed = seed;
   return o;
 }
@@ -422,6 +423,8 @@ TEST_CASE("same seed, same poses; 1 and 2 threads of chains give the same poses"
     REQUIRE(ra.status == range_status::tracking);
     CHECK(to_parameters(ra.pose) == to_parameters(rb.pose));
     CHECK(ra.energy == rb.energy);
+    CHECK(ra.calibrating == rb.calibrating);  // shape estimation (on by default) as well
+    CHECK(ra.shape == rb.shape);
     // The dirty-pixel count is the chains' sum, the same with threads; every proposal
     // re-renders at most the frame, and the body's proposals re-render something.
     CHECK(ra.dirty_pixels == rb.dirty_pixels);
@@ -803,6 +806,7 @@ TEST_CASE("the likelihood is summed over every k-th row, each scored pixel weigh
   const sequence s = load("SAPr_slow_B");
   range_tracker_options o = short_run(0.2);
   o.lower_body_margin = -1;  // score the frame as it is, so the oracle below sees the same pixels
+  o.shape_estimation.enabled = false;  // the oracle below draws options.shape
   for (const index_t step : {1, 2, 3}) {
     CAPTURE(step);
     o.likelihood_row_step = step;

@@ -51,6 +51,7 @@
 #include <articulate/estimators/range_moves.hpp>
 #include <articulate/estimators/range_tracker_options.hpp>
 #include <articulate/estimators/range_tracker_policies.hpp>
+#include <articulate/estimators/shape_estimation.hpp>
 #include <articulate/render/cylinder_renderer.hpp>
 #include <articulate/render/depth_conversion.hpp>
 #include <articulate/render/incremental_evaluator.hpp>
@@ -109,6 +110,8 @@ class range_tracker {
     camera_.validate("articulate::range_tracker");
     options_.validate();
     shape_ = options_.shape;
+    apply_shape();
+    cut_margin_ = options_.lower_body_margin;
     factor_ = options_.working_width > 0
                   ? (camera_.width + options_.working_width - 1) / options_.working_width
                   : 1;
@@ -156,7 +159,10 @@ class range_tracker {
   void set_shape(const body_shape& shape) {
     shape.validate("articulate::range_tracker::set_shape");
     shape_ = shape;
-    if constexpr (requires(prior_type& p) { p.set_shape(shape); }) policies_.prior.set_shape(shape);
+    apply_shape();
+    shape_mean_.clear();
+    shape_frames_ = 0;
+    frames_after_calibration_ = 0;
   }
 
   /// Starts shape estimation over from options.shape (a different subject); the previous
@@ -207,6 +213,12 @@ class range_tracker {
     // A start the prior rules out (set_pose of an impossible pose) has no posterior to
     // climb from: the frame is initialised instead.
     if (previous_ && !std::isfinite(prior().log_prior(*previous_, work_camera_))) reset();
+    // Chapter 8: a calibration (or refinement) frame samples the widths too, under a
+    // limb-length prior widened around the current estimate.
+    const bool shape_frame = previous_.has_value() && shape_frame_due();
+    const bool after_calibration =
+        previous_.has_value() && estimating() && shape_frames_ >= calibration_frames();
+    set_calibrating(shape_frame);
     const frame_attempt tracked = attempt(depth, previous_.has_value(), frame, 0, t0, exec);
     range_frame_result result = tracked.result;
     const auto per_pixel = [&](double energy) {
@@ -251,12 +263,62 @@ class range_tracker {
       previous_ = result.pose;
       last_energy_per_pixel_ = per_pixel(result.energy);
     }
+    if (shape_frame && result.status == range_status::tracking) {
+      const auto s0 = clock::now();
+      estimate_shape(tracked, result, frame);
+      result.timing.mcmc_ms += ms(s0, clock::now());
+      result.calibrating = true;
+    }
+    if (after_calibration && result.status == range_status::tracking) ++frames_after_calibration_;
+    set_calibrating(false);
     result.shape = shape_;
     return result;
   }
 
  private:
   using clock = std::chrono::steady_clock;
+
+  [[nodiscard]] bool estimating() const noexcept {
+    return options_.shape_estimation.enabled && options_.shape_estimation.calibration_frames > 0;
+  }
+  [[nodiscard]] std::size_t calibration_frames() const noexcept {
+    return static_cast<std::size_t>(options_.shape_estimation.calibration_frames);
+  }
+  // The calibration frames dropped from the mean at the end of the burn-in (0: none).
+  [[nodiscard]] std::size_t burn_in_frames() const noexcept {
+    const auto n = calibration_frames();
+    const auto b = static_cast<std::size_t>(options_.shape_estimation.burn_in_frames);
+    return n > 0 ? std::min(b, n - 1) : 0;
+  }
+  // Whether the next tracked frame runs the shape moves: one of the first
+  // calibration_frames, or every refine_every-th after them.
+  [[nodiscard]] bool shape_frame_due() const noexcept {
+    if (!estimating()) return false;
+    if (shape_frames_ < calibration_frames()) return true;
+    const auto k = static_cast<std::size_t>(options_.shape_estimation.refine_every);
+    return k > 0 && frames_after_calibration_ % k == k - 1;
+  }
+
+  // The current shape handed to the prior (its limb lengths, eq. 7.11), when the prior
+  // policy takes one; the renderer, detectors and the lower-body cut read shape_ itself.
+  void apply_shape() {
+    if constexpr (requires(prior_type& p) { p.set_shape(shape_); })
+      policies_.prior.set_shape(shape_);
+  }
+
+  // Enters (true) or leaves (false) a calibration frame: the prior's length sigma and the
+  // lower-body cut's margin.
+  void set_calibrating(bool on) {
+    const auto& se = options_.shape_estimation;
+    cut_margin_ = on && options_.lower_body_margin >= 0 ? se.calibration_lower_body_margin
+                                                        : options_.lower_body_margin;
+    if constexpr (requires(prior_type& p) { p.set_length_sigma(1.0, 1.0); }) {
+      if (on)
+        policies_.prior.set_length_sigma(options_.prior.length_sigma, se.calibration_length_sigma);
+      else
+        policies_.prior.set_length_sigma(options_.prior.length_sigma);
+    }
+  }
 
   /// One attempt at a frame (Fig. 7.3) and what scoring a pose against it needs.
   struct frame_attempt {
@@ -274,6 +336,71 @@ class range_tracker {
                              policies_.renderer);
     const double energy = evaluator.reset(upper_body{pose, shape_});
     return -static_cast<double>(a.row_step) * energy + prior().log_prior(pose, work_camera_);
+  }
+
+  // Chapter 8 on a tracked frame: W_t by the width chain with the frame's pose fixed, L_t
+  // measured on the pose, M_t (kept inside the adult prior) joins the running mean, whose
+  // clamped value becomes the tracker's shape.
+  void estimate_shape(const frame_attempt& a, range_frame_result& result, std::uint64_t frame) {
+    const upper_body_pose& pose = result.pose;
+    body_shape frame_shape = measured_lengths(pose, shape_);
+    // The torso's end (hips below it look alike in depth, and the lower-body cut follows
+    // the current length) and the shoulder joints' drop (inside the body) are not seen:
+    // the torso length follows the stature the other lengths imply, the drop keeps its
+    // fraction of the torso.
+    frame_shape.torso_length = shape_prior_.torso_length_for(frame_shape);
+    frame_shape.shoulder_drop =
+        shape_.shoulder_drop / shape_.torso_length * frame_shape.torso_length;
+    frame_shape = shape_prior_.clamp(frame_shape);
+    const double depth_ratio = shape_.torso_depth / shape_.torso_width;
+    const auto with_widths = [&](const Eigen::VectorXd& w) {
+      body_shape s = frame_shape;
+      s.set_widths(Eigen::Vector4d(w));
+      s.torso_depth = depth_ratio * s.torso_width;
+      return s;
+    };
+    evaluator_type evaluator(work_camera_.sampled_rows(a.row_step), *a.likelihood,
+                             policies_.renderer);
+    const auto row_weight = static_cast<double>(a.row_step);
+    bool pending_rendered = false;
+    std::size_t pixels = 0;
+    auto target = [&](const Eigen::VectorXd& w) {
+      pending_rendered = false;
+      if (!w.allFinite() || !(w.array() > 0).all()) return -std::numeric_limits<double>::infinity();
+      const body_shape s = with_widths(w);
+      const double lp = shape_prior_.log_density(s);
+      if (!std::isfinite(lp)) return -std::numeric_limits<double>::infinity();
+      pending_rendered = true;
+      const auto r = evaluator.propose_result(upper_body{pose, s});
+      pixels += static_cast<std::size_t>(r.pixels);
+      return -row_weight * r.energy + lp;
+    };
+    auto observer = [&](const mh_step_info<Eigen::VectorXd>& step) {
+      if (step.accepted && pending_rendered)
+        evaluator.accept();
+      else if (step.accepted)
+        evaluator.reset(upper_body{pose, with_widths(step.current)});
+      else
+        evaluator.reject();
+    };
+    const Eigen::VectorXd start = frame_shape.widths_vector();
+    evaluator.reset(upper_body{pose, with_widths(start)});
+    width_chain_options wo;
+    wo.iterations = static_cast<std::size_t>(std::max<long>(
+        1, std::lround(static_cast<double>(options_.shape_estimation.width_iterations) *
+                       options_.iteration_scale)));
+    wo.step = options_.shape_estimation.width_step;
+    random_engine engine = make_stream(options_.seed, (std::uint64_t{1} << 62) + frame);
+    const width_chain_result w =
+        run_width_chain(start, shape_.widths_vector(), target, wo, engine, observer);
+    result.evaluations += w.chain.evaluations;
+    result.dirty_pixels += pixels;
+    frame_shape = shape_prior_.clamp(with_widths(w.mean));
+    shape_mean_.add(frame_shape);
+    shape_ = shape_prior_.clamp(shape_mean_.mean());
+    apply_shape();
+    ++shape_frames_;
+    if (shape_frames_ == burn_in_frames()) shape_mean_.clear();  // the burn-in ends
   }
 
   /// The frame (at the working resolution) tracked from the previous pose when
@@ -501,8 +628,7 @@ class range_tracker {
   }
 
   image<float> cut_lower_body(image_view<const float> depth, const upper_body_pose& pose) const {
-    return articulate::cut_lower_body(depth, work_camera_, pose, shape_,
-                                      options_.lower_body_margin);
+    return articulate::cut_lower_body(depth, work_camera_, pose, shape_, cut_margin_);
   }
 
   /// The previous pose moved by the body's last displacement (the lower neck's, applied
@@ -588,6 +714,11 @@ class range_tracker {
   range_tracker_options options_;
   body_shape shape_;  // the current shape (shape())
   Policies policies_;
+  shape_prior shape_prior_;                   // the adult proportions (chapter 8)
+  shape_running_mean shape_mean_;             // of the calibration frames' M_t (eq. 8.2)
+  std::size_t shape_frames_ = 0;              // calibration frames run (burn-in included)
+  std::size_t frames_after_calibration_ = 0;  // tracked frames since calibration ended
+  double cut_margin_ = 0;                     // the lower-body cut's margin on this frame
   mh_schedule schedule_, initial_schedule_;
   std::optional<upper_body_pose> previous_, before_previous_;
   std::optional<double> last_energy_per_pixel_;  // of the last pose (reinitialise_energy_ratio)

@@ -56,6 +56,12 @@ struct shape_estimation_options {
   /// never estimated (options.shape kept, as with enabled = false).
   index_t calibration_frames = 15;
 
+  /// The first burn_in_frames of the calibration frames move the shape (each becomes the
+  /// mean of the burn-in frames so far) but are then dropped from the running mean: their
+  /// estimates still lean towards the starting shape, the chains having started from it.
+  /// Frames; default 5; range [0, 100000]; at most calibration_frames - 1 are dropped.
+  index_t burn_in_frames = 5;
+
   /// After calibration, one tracked frame in refine_every also runs the shape moves and
   /// joins the mean. Frames; default 0 (the shape is frozen after calibration); range
   /// [0, 100000].
@@ -85,6 +91,8 @@ struct shape_estimation_options {
   void validate(std::string_view where = "articulate::shape_estimation_options") const {
     require(calibration_frames >= 0 && calibration_frames <= 100000, where,
             "shape_estimation.calibration_frames", "must be in [0, 100000]", calibration_frames);
+    require(burn_in_frames >= 0 && burn_in_frames <= 100000, where,
+            "shape_estimation.burn_in_frames", "must be in [0, 100000]", burn_in_frames);
     require(refine_every >= 0 && refine_every <= 100000, where, "shape_estimation.refine_every",
             "must be in [0, 100000]", refine_every);
     require(width_iterations >= 1 && width_iterations <= 100000, where,

@@ -1,0 +1,253 @@
+// Chapter 8's shape estimation: the building blocks (estimators/shape_estimation.hpp) and
+// the range tracker's calibration (shape_estimation_options).
+#include <articulate/estimators/range_tracker.hpp>
+#include <articulate/estimators/shape_estimation.hpp>
+#include <articulate/sim/body.hpp>
+#include <articulate/sim/cylinder_shape.hpp>
+#include <articulate/sim/generator.hpp>
+#include <articulate/sim/tof_sensor.hpp>
+
+#include "test_support.hpp"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+using namespace articulate;
+
+TEST_CASE("measured_lengths reads the lengths off a pose, the running mean averages shapes") {
+  body_shape s;
+  s.forearm_length = 0.33;
+  s.shoulder_drop = 0.06;
+  const body_shape m = measured_lengths(neutral_pose(s, 2.2), body_shape{});
+  CHECK(m.head_length == doctest::Approx(s.head_length));
+  CHECK(m.torso_length == doctest::Approx(s.torso_length));
+  CHECK(m.shoulder_width == doctest::Approx(s.shoulder_width));
+  CHECK(m.upper_arm_length == doctest::Approx(s.upper_arm_length));
+  CHECK(m.forearm_length == doctest::Approx(s.forearm_length));
+  CHECK(m.shoulder_drop == doctest::Approx(s.shoulder_drop));
+  CHECK(m.torso_width == body_shape{}.torso_width);  // widths from the base
+
+  shape_running_mean mean;
+  CHECK(mean.mean(s) == s);  // nothing added: the fallback
+  body_shape a, b;
+  a.torso_width = 0.30;
+  b.torso_width = 0.40;
+  a.forearm_length = 0.26;
+  b.forearm_length = 0.30;
+  mean.add(a);
+  mean.add(b);
+  CHECK(mean.count() == 2);
+  CHECK(mean.mean().torso_width == doctest::Approx(0.35));
+  CHECK(mean.mean().forearm_length == doctest::Approx(0.28));
+  body_shape bad;
+  bad.forearm_width = 0;
+  CHECK_THROWS_NAMING(mean.add(bad), "forearm_width");
+}
+
+TEST_CASE("the width chain samples its target: detailed balance on a known distribution") {
+  // A toy target of known moments: independent Gaussians, each width's mean and standard
+  // deviation given, truncated at 0 far out in the tail. Both moves (random walk and the
+  // redraw independence proposal with its exact Hastings ratio) must leave it invariant:
+  // the chain's moments match the target's.
+  const Eigen::Vector4d mu(0.17, 0.36, 0.09, 0.075), sd(0.010, 0.020, 0.006, 0.004);
+  const Eigen::Vector4d reference(0.18, 0.32, 0.10, 0.08);  // off the target's mean
+  auto target = [&](const Eigen::VectorXd& w) {
+    if (!(w.array() > 0).all()) return -std::numeric_limits<double>::infinity();
+    return -0.5 * ((w - Eigen::VectorXd(mu)).array() / sd.array()).square().sum();
+  };
+  for (const double redraw : {0.0, 0.5, 1.0}) {
+    width_chain_options o;
+    o.iterations = 400000;
+    o.step = 0.1;
+    o.redraw_probability = redraw;
+    random_engine engine = make_stream(11, static_cast<std::uint64_t>(redraw * 10));
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(4), sq = Eigen::VectorXd::Zero(4);
+    std::size_t n = 0;
+    auto observer = [&](const mh_step_info<Eigen::VectorXd>& step) {
+      if (step.iteration < o.iterations / 2) return;
+      sum += step.current;
+      sq += step.current.cwiseProduct(step.current);
+      ++n;
+    };
+    const width_chain_result r = run_width_chain(
+        Eigen::VectorXd(reference), Eigen::VectorXd(reference), target, o, engine, observer);
+    const Eigen::VectorXd mean = sum / static_cast<double>(n);
+    const Eigen::VectorXd var = sq / static_cast<double>(n) - mean.cwiseProduct(mean);
+    INFO("redraw probability ", redraw);
+    for (int k = 0; k < 4; ++k) {
+      INFO("width ", k, " mean ", mean[k], " sd ", std::sqrt(var[k]));
+      CHECK(std::abs(mean[k] - mu[k]) < 0.08 * sd[k]);
+      CHECK(std::sqrt(var[k]) == doctest::Approx(sd[k]).epsilon(0.05));
+      CHECK(r.mean[k] == doctest::Approx(mean[k]));  // the second half's mean
+    }
+    CHECK(r.chain.acceptance_rate() > 0.05);
+  }
+}
+
+TEST_CASE("bad shape-estimation options are named") {
+  const pinhole_camera camera = sim::tof_options{}.camera();
+  const auto throws = [&](auto change, const char* name) {
+    range_tracker_options o;
+    change(o.shape_estimation);
+    CHECK_THROWS_NAMING(range_tracker<>(camera, o), name);
+  };
+  throws([](shape_estimation_options& s) { s.calibration_frames = -1; },
+         "shape_estimation.calibration_frames");
+  throws([](shape_estimation_options& s) { s.refine_every = -3; }, "shape_estimation.refine_every");
+  throws([](shape_estimation_options& s) { s.burn_in_frames = -1; },
+         "shape_estimation.burn_in_frames");
+  throws([](shape_estimation_options& s) { s.width_iterations = 0; },
+         "shape_estimation.width_iterations");
+  throws([](shape_estimation_options& s) { s.width_step = 0; }, "shape_estimation.width_step");
+  throws([](shape_estimation_options& s) { s.width_step = std::nan(""); },
+         "shape_estimation.width_step");
+  throws([](shape_estimation_options& s) { s.calibration_length_sigma = -0.1; },
+         "shape_estimation.calibration_length_sigma");
+  throws([](shape_estimation_options& s) { s.calibration_lower_body_margin = 2; },
+         "shape_estimation.calibration_lower_body_margin");
+  range_tracker<> t(camera);
+  body_shape bad;
+  bad.upper_arm_width = 0;
+  CHECK_THROWS_NAMING(t.set_shape(bad), "upper_arm_width");
+  width_chain_options w;
+  w.redraw_probability = 2;
+  random_engine engine(1);
+  auto flat = [](const Eigen::VectorXd&) { return 0.0; };
+  CHECK_THROWS_NAMING(
+      run_width_chain(Eigen::VectorXd::Ones(4), Eigen::VectorXd::Ones(4), flat, w, engine),
+      "redraw_probability");
+}
+
+namespace {
+
+// `frames` frames of subject `who` doing the two-arm motion (TAM), seen by the simulated
+// SR3000 at 15 fps.
+struct sim_sequence {
+  pinhole_camera camera;
+  std::vector<image<float>> frames;
+  std::vector<joint_positions> truth;
+};
+sim_sequence simulate(char who, int frames) {
+  const sim::subject_shape shape = sim::subject(who);
+  random_engine motion_engine = make_stream(5, 0), room_engine = make_stream(5, 1);
+  sim::motion_options mo;
+  mo.kind = sim::motion_kind::two_arm;
+  const sim::scene_generator gen(shape, sim::motion(mo, shape, motion_engine),
+                                 sim::make_room({}, room_engine));
+  const sim::tof_options tof;
+  sim_sequence s;
+  s.camera = tof.camera();
+  for (int i = 0; i < frames; ++i) {
+    const double t = i / 15.0;
+    random_engine noise = make_stream(5, 100 + static_cast<std::uint64_t>(i));
+    s.frames.push_back(
+        sim::render_tof(tof, gen.exposure(t, tof.subframes, 0.5 / 15.0), noise).depth);
+    s.truth.push_back(gen.joints_at(t));
+  }
+  return s;
+}
+
+double relative_error(double estimate, double truth) { return std::abs(estimate - truth) / truth; }
+
+}  // namespace
+
+TEST_CASE("a wrong starting shape converges toward the subject's: D slender-tall, E broad") {
+  // Started from the default adult, which is 25-60 % off D's and E's widths; after the
+  // calibration frames every width and length is within 20 % of the subject's cylinders
+  // and their mean error within 10 %.
+  for (const char who : {'D', 'E'}) {
+    const sim_sequence s = simulate(who, 20);
+    const body_shape truth = sim::cylinder_shape(sim::subject(who));
+    range_tracker_options o;
+    REQUIRE(o.shape == body_shape{});
+    range_tracker<> tracker(s.camera, o);
+    int calibrating = 0;
+    for (const auto& f : s.frames) {
+      const range_frame_result r = tracker.track(image_view<const float>(f));
+      calibrating += r.calibrating ? 1 : 0;
+      CHECK(r.shape == tracker.shape());
+    }
+    CHECK(calibrating == o.shape_estimation.calibration_frames);
+    const body_shape& e = tracker.shape();
+    const std::pair<const char*, std::pair<double, double>> fields[] = {
+        {"head_width", {e.head_width, truth.head_width}},
+        {"torso_width", {e.torso_width, truth.torso_width}},
+        {"upper_arm_width", {e.upper_arm_width, truth.upper_arm_width}},
+        {"forearm_width", {e.forearm_width, truth.forearm_width}},
+        {"head_length", {e.head_length, truth.head_length}},
+        {"torso_length", {e.torso_length, truth.torso_length}},
+        {"shoulder_width", {e.shoulder_width, truth.shoulder_width}},
+        {"upper_arm_length", {e.upper_arm_length, truth.upper_arm_length}},
+        {"forearm_length", {e.forearm_length, truth.forearm_length}}};
+    double sum = 0;
+    for (const auto& [name, v] : fields) {
+      INFO("subject ", who, " ", name, " estimate ", v.first, " truth ", v.second);
+      CHECK(relative_error(v.first, v.second) < 0.20);
+      sum += relative_error(v.first, v.second);
+    }
+    INFO("subject ", who);
+    CHECK(sum / 9 < 0.10);
+    CHECK(shape_prior{}.contains(e));
+  }
+}
+
+TEST_CASE("calibration schedule: frames, refinement, reset keeps the shape, set_shape restarts") {
+  const sim_sequence s = simulate('E', 9);
+  range_tracker_options o;
+  o.iteration_scale = 0.25;
+  o.shape_estimation.calibration_frames = 3;
+  o.shape_estimation.burn_in_frames = 1;
+  o.shape_estimation.refine_every = 2;
+  range_tracker<> t(s.camera, o);
+  std::vector<bool> calibrating;
+  for (int f = 0; f < 7; ++f)
+    calibrating.push_back(
+        t.track(image_view<const float>(s.frames[static_cast<std::size_t>(f)])).calibrating);
+  // Frame 0 initialises; 1-3 calibrate; then every second tracked frame refines.
+  CHECK(calibrating == std::vector<bool>{false, true, true, true, false, true, false});
+  const body_shape estimate = t.shape();
+  CHECK(!(estimate == o.shape));
+  t.reset();  // the same subject: the estimate is kept
+  CHECK(t.shape() == estimate);
+  const auto r = t.track(image_view<const float>(s.frames[7]));
+  CHECK(!r.calibrating);  // an initialisation
+  CHECK(r.shape == estimate);
+  body_shape given;
+  given.torso_width = 0.40;
+  t.set_shape(given);
+  CHECK(t.shape() == given);
+  CHECK(t.track(image_view<const float>(s.frames[8])).calibrating);  // calibration restarts
+  t.reset_shape();
+  CHECK(t.shape() == o.shape);
+  CHECK(!t.previous_pose());
+}
+
+TEST_CASE("disabled estimation keeps options.shape; 1 and 2 threads give the same shape") {
+  const sim_sequence s = simulate('D', 4);
+  range_tracker_options off;
+  off.iteration_scale = 0.25;
+  off.shape_estimation.enabled = false;
+  range_tracker_options none = off;  // enabled, but no calibration frame
+  none.shape_estimation.enabled = true;
+  none.shape_estimation.calibration_frames = 0;
+  range_tracker_options on = off;
+  on.shape_estimation.enabled = true;
+  on.chains = 2;
+  range_tracker<> a(s.camera, off), b(s.camera, none), c(s.camera, on), d(s.camera, on);
+  for (const auto& f : s.frames) {
+    const image_view<const float> frame(f);
+    const auto ra = a.track(frame), rb = b.track(frame);
+    CHECK(!ra.calibrating);
+    CHECK(ra.shape == off.shape);
+    CHECK(to_parameters(ra.pose) == to_parameters(rb.pose));
+    CHECK(ra.energy == rb.energy);
+    const auto rc = c.track(frame);
+    const auto rd = d.track(frame, thread_execution{2});
+    CHECK(rc.calibrating == rd.calibrating);
+    CHECK(rc.shape == rd.shape);
+    CHECK(to_parameters(rc.pose) == to_parameters(rd.pose));
+  }
+  CHECK(a.shape() == off.shape);
+  CHECK(!(c.shape() == on.shape));
+}
