@@ -17,7 +17,7 @@
 // throughout (the chapter-7 tracker). --model FILE is either a shape file as
 // --write-shape writes it (the tracker's body_shape fields, examples/common/shape_txt.hpp)
 // or a generator model.txt (the simulator's subject_shape keys, mapped through
-// io::cylinder_shape(), examples/common/model_txt.hpp); its keys tell which. icp-lp and
+// sim::cylinder_shape(), as examples/common/model_txt.hpp); its keys tell which. icp-lp and
 // icp-gt never estimate the shape: they use --model's or the average adult's. The final
 // shape is printed on stdout in the shape file format (one "key value" line per field,
 // '#' comment lines first) and, with --write-shape FILE, written to FILE, which --model

@@ -11,8 +11,8 @@
 // numbers, naming the file, the line and the key. cylinder_shape() maps a model.txt
 // subject to the trackers' body_shape (the tracker's own shape files: shape_txt.hpp).
 
-#include <articulate/body/upper_body.hpp>
 #include <articulate/sim/body.hpp>
+#include <articulate/sim/cylinder_shape.hpp>
 
 #include <fstream>
 #include <iomanip>
@@ -107,23 +107,8 @@ inline subject_model read_model_txt(const std::string& path) {
   return m;
 }
 
-/// The trackers' cylinder model (body_shape) of a subject described by model.txt: the
-/// hand joint is the centre of the hand (half a hand beyond the wrist), the head joint
-/// its top.
-inline body_shape cylinder_shape(const sim::subject_shape& s) {
-  body_shape b;
-  b.head_width = 2 * s.head_half_width;
-  b.head_length = s.neck_length + s.head_height;
-  b.torso_width = 2 * s.torso_half_width;
-  b.torso_depth = 2 * s.torso_half_depth;
-  b.torso_length = s.torso_length;
-  b.shoulder_width = s.shoulder_width;
-  b.upper_arm_width = 2 * s.upper_arm_radius;
-  b.upper_arm_length = s.upper_arm_length;
-  b.forearm_width = s.elbow_radius + s.wrist_radius;
-  b.forearm_length = s.forearm_length + 0.5 * s.hand_length;
-  b.shoulder_drop = s.shoulder_drop;
-  return b;
-}
+/// The trackers' cylinder model (body_shape) of a model.txt subject: the library's
+/// sim::cylinder_shape (the hand joint the centre of the hand, the head joint its top).
+using sim::cylinder_shape;
 
 }  // namespace articulate::io

@@ -23,7 +23,7 @@
 // the file, the line and the key.
 //
 // read_shape_or_model() reads either this format or a generator model.txt (model_txt.hpp,
-// mapped through cylinder_shape()): a file with a key only model.txt has ("subject",
+// mapped through sim::cylinder_shape()): a file with a key only model.txt has ("subject",
 // "torso_half_width", ...) is a model.txt, any other a shape file.
 
 #include "common/model_txt.hpp"
@@ -177,7 +177,7 @@ inline shape_source read_shape_or_model(const std::string& path) {
   shape_source s;
   if (model) {
     const subject_model m = read_model_txt(path);
-    s.shape = io::cylinder_shape(m.shape);  // qualified: sim::cylinder_shape is the same map
+    s.shape = sim::cylinder_shape(m.shape);
     s.model_txt = true;
     s.subject = m.subject;
     try {
