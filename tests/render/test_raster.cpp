@@ -4,6 +4,8 @@
 
 #include "test_support.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 using namespace articulate;
@@ -241,4 +243,115 @@ TEST_CASE("raster: snap refuses non-finite points and the guard band; squares") 
   CHECK(raster::square_pixels(0, 0, std::numeric_limits<double>::quiet_NaN(), 1).empty());
   CHECK(raster::square_pixels(0, 0, 1e9, 1).empty());
   CHECK(raster::square_pixels(0, 0, 0.0, 0.0).empty());
+}
+
+namespace {
+// The ellipse of centre (cx, cy), semi-axes ra, rb, turned by angle t, as U^2 + V^2 <= G^2.
+struct test_ellipse {
+  double cx, cy, ra, rb, t;
+  [[nodiscard]] raster::affine_form u() const {
+    const double c = std::cos(t) / ra, s = std::sin(t) / ra;
+    return {c, s, -c * cx - s * cy};
+  }
+  [[nodiscard]] raster::affine_form v() const {
+    const double c = std::cos(t) / rb, s = std::sin(t) / rb;
+    return {-s, c, s * cx - c * cy};
+  }
+  // F = U^2 + V^2 - 1 at (x, y).
+  [[nodiscard]] double f(double x, double y) const {
+    const double a = u()(x, y), b = v()(x, y);
+    return a * a + b * b - 1.0;
+  }
+};
+}  // namespace
+
+TEST_CASE("raster: ellipses cover exactly the pixel centres inside them") {
+  // Random ellipses (semi-axes 0.3-30 px, any angle), held relative to origins near or far
+  // from their centres: each row's run is the centres with F < 0 (centres within 1e-9 of
+  // the outline may go either way), inside pixels.
+  random_engine g(31);
+  const raster::affine_form one{0, 0, 1};
+  for (int k = 0; k < 300; ++k) {
+    const test_ellipse e{uniform(g, -10, 70), uniform(g, -10, 50), uniform(g, 0.3, 30),
+                         uniform(g, 0.3, 30), uniform(g, 0, 6.3)};
+    const double ox = e.cx + (k % 3 == 0 ? uniform(g, -100, 100) : uniform(g, -1, 1));
+    const double oy = e.cy + (k % 3 == 0 ? uniform(g, -100, 100) : uniform(g, -1, 1));
+    raster::ellipse el;
+    REQUIRE(raster::make_ellipse(e.u(), e.v(), one, ox, oy, el));
+    index_t inside = 0;
+    for (index_t y = -50; y < 100; ++y) {
+      std::int64_t lo = 0, hi = 0;
+      raster::ellipse_row(el, y, lo, hi);
+      for (index_t x = -50; x < 130; ++x) {
+        const double f = e.f(static_cast<double>(x), static_cast<double>(y));
+        const bool covered = x >= lo && x < hi;
+        if (covered) REQUIRE(el.pixels.contains(x, y));
+        inside += f < 0 ? 1 : 0;
+        if (std::fabs(f) > 1e-9) REQUIRE(covered == (f < 0));
+      }
+    }
+    if (std::min(e.ra, e.rb) > 2) CHECK(inside > 0);
+  }
+  // No area (G = 0: only U = V = 0) or unbounded (G larger than U, V far out): nothing.
+  raster::ellipse el;
+  REQUIRE(raster::make_ellipse({1, 0, -3}, {0, 1, -4}, {0, 0, 0}, 3, 4, el));
+  for (index_t y = -10; y < 20; ++y) {
+    std::int64_t lo = 0, hi = 0;
+    raster::ellipse_row(el, y, lo, hi);
+    CHECK(lo >= hi);
+  }
+  REQUIRE(raster::make_ellipse({1, 0, 0}, {0, 0, 1}, {0, 1, 0}, 0, 0, el));  // a hyperbola
+  CHECK(el.pixels.empty());
+  // Beyond the guard band: refused.
+  const test_ellipse far{3e6, 0, 5, 5, 0};
+  CHECK_FALSE(raster::make_ellipse(far.u(), far.v(), one, 3e6, 0, el));
+  CHECK(el.pixels.empty());
+}
+
+TEST_CASE("raster: a stadium (quad and two discs) covers one run per row, exactly") {
+  // Two discs of radius R at p0, p1 and the quad between their tangent points: the
+  // silhouette of a capped cylinder seen from the side, the centres within R of the segment
+  // p0 p1. Every row gets one run, the oracle's, whatever the clip.
+  random_engine g(32);
+  const raster::affine_form one{0, 0, 1};
+  for (int k = 0; k < 300; ++k) {
+    const point2d p0(uniform(g, 0, 60), uniform(g, 0, 40)),
+        p1(uniform(g, 0, 60), uniform(g, 0, 40));
+    const double radius = uniform(g, 0.5, 12);
+    const point2d dir = (p1 - p0).normalized(), n(-dir.y(), dir.x());
+    fixed_point v[4];
+    const point2d corners[4] = {p0 + radius * n, p1 + radius * n, p1 - radius * n, p0 - radius * n};
+    for (int i = 0; i < 4; ++i) REQUIRE(raster::snap(corners[i].x(), corners[i].y(), v[i]));
+    raster::ellipse e0, e1;
+    const test_ellipse c0{p0.x(), p0.y(), radius, radius, 0}, c1{p1.x(), p1.y(), radius, radius, 0};
+    REQUIRE(raster::make_ellipse(c0.u(), c0.v(), one, p0.x(), p0.y(), e0));
+    REQUIRE(raster::make_ellipse(c1.u(), c1.v(), one, p1.x(), p1.y(), e1));
+    const rect frame{-15, -15, 90, 70};
+    const index_t cx = static_cast<index_t>(uniform_index(g, 60)),
+                  cy = static_cast<index_t>(uniform_index(g, 40));
+    const rect clip{cx, cy, static_cast<index_t>(1 + uniform_index(g, 30)),
+                    static_cast<index_t>(1 + uniform_index(g, 30))};
+    for (const rect& r : {frame, clip}) {
+      image<int> count = image<int>::Zero(frame.height, frame.width);
+      index_t last_row = frame.y - 1;
+      raster::rasterize_quad_and_ellipses(true, v[0], v[1], v[2], v[3], e0, e1, r,
+                                          [&](index_t y, index_t x0, index_t x1) {
+                                            REQUIRE(y > last_row);  // one run per row, in order
+                                            last_row = y;
+                                            REQUIRE(x0 < x1);
+                                            REQUIRE(r.contains(x0, y));
+                                            REQUIRE(r.contains(x1 - 1, y));
+                                            for (index_t x = x0; x < x1; ++x)
+                                              ++count(y - frame.y, x - frame.x);
+                                          });
+      for (index_t y = frame.y; y < frame.bottom(); ++y)
+        for (index_t x = frame.x; x < frame.right(); ++x) {
+          const point2d p(static_cast<double>(x), static_cast<double>(y));
+          const double s = std::clamp((p - p0).dot(p1 - p0) / (p1 - p0).squaredNorm(), 0.0, 1.0);
+          const double dist = (p - (p0 + s * (p1 - p0))).norm();
+          if (std::fabs(dist - radius) < 0.01) continue;  // the 1/256-pixel snapping of the quad
+          REQUIRE(count(y - frame.y, x - frame.x) == (r.contains(x, y) && dist < radius ? 1 : 0));
+        }
+    }
+  }
 }

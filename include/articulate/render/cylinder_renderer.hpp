@@ -2,31 +2,41 @@
 // The default renderer of sec. 7.2 / Fig. 7.1 for the chapter-7 upper body.
 //
 // Each cylinder (head, torso, upper arms, forearms; fixed width, length following the
-// joints; the torso's elliptic section as the camera sees it, torso_section_seen in
-// upper_body.hpp) is drawn as the planar quad between its two occluding boundary
-// segments, split into two triangles (raster.hpp: exact fill rule, no cracks, no
-// overlap). The boundary segments are the exact tangent lines seen from the camera
-// centre: for an axis at distance D from the centre, the tangent points are shifted
-// r^2/D towards the camera and r sqrt(1 - r^2/D^2) sideways. Both lines lie in the plane
-// e1 . P = D - r^2/D (e1 the unit vector from the centre to the axis, perpendicular to
-// it). The thesis draws that plane's depth, up to r behind the cylinder's front surface;
-// we draw the parallel plane pi/4 t nearer the camera (t = r for a round limb, the
-// section's half depth towards the camera for the torso): the mean depth of the visible
-// surface across the silhouette (a half-disc's mean height is pi/4 of its radius), so a
-// limb fitted to measured depths has its axis, where the joints are, at the right depth
-// rather than up to r too far. Depth is interpolated
-// perspective-correctly: 1/z is affine in (x, y) on that plane, and is clamped to the
-// quad's vertex depths moved onto it.
+// joints) is a closed cylinder with flat end caps: the side surface between the two end
+// points and a disc across the axis at each of them. A round limb's section is a circle
+// of its radius r; the torso's is the ellipse of its section as the camera sees it
+// (torso_section_seen in upper_body.hpp): semi-axis half_width sideways (n = u x e1, u
+// the axis direction, e1 the unit vector from the camera centre to the axis,
+// perpendicular to it) and half_depth along e1.
+//
+// Every pixel a cylinder covers gets the depth of the nearest point of that closed
+// surface on the pixel centre's ray: the ray t w, w = ((x - cx)/fx, (y - cy)/fy, 1) (so
+// depth = t), enters the infinite elliptic tube at
+//   t_side = C / (d p + sqrt(b^2 p^2 - (b/a)^2 C q^2)),  C = d^2 - b^2,
+// (p = w . e1, q = w . n, d the axis' distance from the centre, a = half_width,
+// b = half_depth) and the slab between the caps at t_cap = (g > 0 ? k_a : k_b) / g
+// (g = w . u, k_a and k_b the end points' coordinates along u); it meets the surface first
+// at max(t_side, t_cap), which is what is drawn (clamped to the cylinder's depth range, so
+// rounding at the outline stays within it). p, q and g are affine in (x, y): a pixel
+// costs a division and a square root, in float, 8 pixels a vector.
+//
+// Coverage is the cylinder's exact silhouette, the convex hull of its end caps' images
+// (raster.hpp, rasterize_quad_and_ellipses): the quad between the two occluding boundary
+// segments, whose end points are the tangent points seen from the camera centre (for
+// the section ellipse, shifted b^2/d towards the camera and a sqrt(1 - b^2/d^2)
+// sideways), and the two caps' ellipses. A camera inside the tube (d <= b: a limb
+// pointing at it) sees only the near cap; the quad is then absent.
 //
 // Hands are squares at the hand joint's single depth sized by the projected forearm
 // width: the exact image bounding box of the sphere of the forearm's radius at the hand
-// (half-size ~ f r / z), so a forearm pointing at the camera, whose quad degenerates,
-// still renders and its end disc is covered (Fig. 7.1).
+// (half-size ~ f r / z). A forearm pointing at the camera shows its flat end cap at the
+// hand, at the hand's depth (Fig. 7.1).
 //
 // Nothing is drawn closer than options.near_plane: cylinder axes are clipped at
-// z = near_plane + 2 r (so the tangent points stay in front of it), a hand square needs
-// z >= near_plane + r. A body entirely behind the camera renders nothing. A part whose
-// projection leaves the +-2^21 pixel guard band of raster.hpp is not drawn.
+// z = near_plane + 2 R (R the larger semi-axis; every cap point stays in front of
+// near_plane + R, where a clipped end gets its cap), a hand square needs z >= near_plane
+// + r. A body entirely behind the camera renders nothing. A part whose projection leaves
+// the +-2^21 pixel guard band of raster.hpp is not drawn.
 
 #include <articulate/body/upper_body.hpp>
 #include <articulate/core/camera.hpp>
@@ -48,20 +58,28 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
-#include <numbers>
 #include <string_view>
+
+#if defined(__GNUC__) && defined(__SSE__)
+#include <xmmintrin.h>
+#endif
 
 namespace articulate {
 
-/// One screen-space primitive: a cylinder's quad or a hand's square.
+/// One screen-space primitive: a capped cylinder or a hand's square.
 struct depth_part {
-  enum class kind : unsigned char { none, quad, square };
+  enum class kind : unsigned char { none, cylinder, square };
   kind type = kind::none;
+  bool has_quad = false;  ///< cylinder: the silhouette has its straight middle part
   std::array<raster::fixed_point, 4> vertices{};  ///< quad A+, B+, B-, A- (snapped)
-  float inv_a = 0, inv_b = 0, inv_c = 0;          ///< quad: 1/z = inv_a x + inv_b y + inv_c
-  float z_min = 0, z_max = 0;                     ///< quad: clamp range; square: z_min is its depth
-  rect pixels{};                                  ///< square: covered pixels (unclipped)
-  rect bounds{};  ///< every pixel draw() can write, inside the image
+  std::array<raster::ellipse, 2> caps{};          ///< cylinder: the end caps' images (A, B)
+  /// cylinder shading (the header comment): the affine forms b p, q and g of the pixel,
+  /// each as {x coefficient, y coefficient, constant}; (b/a)^2 C, d / b, C, k_a, k_b.
+  std::array<float, 3> p{}, q{}, g{};
+  float m = 0, d_over_b = 0, c = 0, k_a = 0, k_b = 0;
+  float z_min = 0, z_max = 0;  ///< cylinder: depth range; square: z_min is its depth
+  rect pixels{};               ///< square: covered pixels (unclipped)
+  rect bounds{};               ///< every pixel draw() can write, inside the image
   /// What the part was projected from: the axis end points, radius and half depth of a
   /// cylinder (hand and radius of a square), so an unchanged input is recognised without
   /// projecting it again.
@@ -131,16 +149,17 @@ class cylinder_renderer {
     };
     if (part.type == depth_part::kind::square) {
       for (index_t y = r.y; y < r.bottom(); ++y) clipped(y, r.x, r.right());
-    } else if (part.type == depth_part::kind::quad) {
+    } else if (part.type == depth_part::kind::cylinder) {
       const auto& v = part.vertices;
-      // The pair of triangles (v0 v1 v2), (v0 v2 v3) of sec. 7.2, in one pass.
-      raster::rasterize_quad(v[0], v[1], v[2], v[3], r, clipped);
+      raster::rasterize_quad_and_ellipses(part.has_quad, v[0], v[1], v[2], v[3], part.caps[0],
+                                          part.caps[1], r, clipped);
     }
   }
 
   /// Min-depth shading of the run [x0, x1) of row y (pointer to the row's first pixel):
-  /// the square's constant depth, or the quad's plane 1/z = a x + b y + c clamped to
-  /// its vertex depths. A pixel's value depends only on the part and the pixel.
+  /// the square's constant depth, or the depth where the pixel's ray first meets the
+  /// cylinder (the header comment), clamped to [z_min, z_max]. A pixel's value depends
+  /// only on the part and the pixel.
   static void shade(const depth_part& part, float* row, index_t y, index_t x0,
                     index_t x1) noexcept {
     const auto begin = static_cast<int>(x0), end = static_cast<int>(x1);
@@ -150,12 +169,22 @@ class cylinder_renderer {
       for (int x = begin; x < end; ++x) row[x] = lower(row[x], lo);
       return;
     }
-    const float a = part.inv_a, base = part.inv_b * static_cast<float>(y) + part.inv_c;
-    // int loop index and plain selects keep this loop vectorisable. Depths compare as
-    // their bit patterns (integer order is float order for non-negative floats and
-    // +inf; a negative or NaN 1/z, never expected, lands on a clamp bound).
+    const row_forms f(part, y);
     for (int x = begin; x < end; ++x) {
-      std::int32_t z = std::bit_cast<std::int32_t>(1.0f / (a * static_cast<float>(x) + base));
+      const float fx = static_cast<float>(x);
+      const float p = part.p[0] * fx + f.p, q = part.q[0] * fx + f.q, g = part.g[0] * fx + f.g;
+      float disc = p * p - part.m * (q * q);
+      disc = disc > 0.0f ? disc : 0.0f;
+      // The later entry, max(c / den, k / g), with one division: den >= 0, so
+      // c / den > k / g iff c g > k den for g > 0 and c g < k den for g < 0.
+      const float den = part.d_over_b * p + std::sqrt(disc);
+      const float k = g > 0.0f ? part.k_a : part.k_b;
+      const float cg = part.c * g, kd = k * den;
+      const bool side = g > 0.0f ? cg > kd : cg < kd;
+      // Depths compare as their bit patterns (integer order is float order for
+      // non-negative floats and +inf; a negative depth lands on z_min, a NaN one, never
+      // expected, on z_max).
+      std::int32_t z = std::bit_cast<std::int32_t>((side ? part.c : k) / (side ? den : g));
       z = z > lo ? z : lo;
       z = z < hi ? z : hi;
       row[x] = lower(row[x], z);
@@ -177,17 +206,32 @@ class cylinder_renderer {
 #if defined(__GNUC__)
     using vf = detail::vector_of<float, 4 * shade_block>::type;
     using vi = detail::vector_of<std::int32_t, 4 * shade_block>::type;
-    const bool quad = part.type == depth_part::kind::quad;
-    const float a = part.inv_a, base = part.inv_b * static_cast<float>(y) + part.inv_c;
+    const bool cylinder = part.type == depth_part::kind::cylinder;
     const std::int32_t lo = std::bit_cast<std::int32_t>(part.z_min),
                        hi = std::bit_cast<std::int32_t>(part.z_max);
+    // The part's numbers in locals, broadcast once: the row's stores may alias the part
+    // as far as the compiler knows.
+    const row_forms f(part, y);
+    const vf pa = vf{} + part.p[0], qa = vf{} + part.q[0], ga = vf{} + part.g[0];
+    const vf pr = vf{} + f.p, qr = vf{} + f.q, gr = vf{} + f.g;
+    const vf m = vf{} + part.m, d_over_b = vf{} + part.d_over_b, c = vf{} + part.c;
+    const vf k_a = vf{} + part.k_a, k_b = vf{} + part.k_b;
     for (index_t b = x0 / shade_block * shade_block; b < x1; b += shade_block) {
       const vi columns = vi{0, 1, 2, 3, 4, 5, 6, 7} + static_cast<std::int32_t>(b);
       const vi out =
           (columns < static_cast<std::int32_t>(x0)) | (columns >= static_cast<std::int32_t>(x1));
       vi z = vi{} + lo;
-      if (quad) {  // the operations of shade(), lane by lane
-        z = reinterpret_cast<vi>(1.0f / (a * __builtin_convertvector(columns, vf) + base));
+      if (cylinder) {  // the operations of shade(), lane by lane
+        const vf fx = __builtin_convertvector(columns, vf);
+        const vf p = pa * fx + pr, q = qa * fx + qr, g = ga * fx + gr;
+        vf root = p * p - m * (q * q);
+        root = root > 0.0f ? root : vf{};
+        sqrt_lanes(root);
+        const vf den = d_over_b * p + root;
+        const vf k = g > 0.0f ? k_a : k_b;
+        const vf cg = c * g, kd = k * den;
+        const vi side = g > 0.0f ? cg > kd : cg < kd;
+        z = reinterpret_cast<vi>((side ? c : k) / (side ? den : g));
         z = z > lo ? z : lo;
         z = z < hi ? z : hi;
       }
@@ -211,6 +255,34 @@ class cylinder_renderer {
   }
 
  private:
+  // The shading forms' values at x = 0 of row y.
+  struct row_forms {
+    float p, q, g;
+    row_forms(const depth_part& part, index_t y) noexcept {
+      const auto fy = static_cast<float>(y);
+      p = part.p[1] * fy + part.p[2];
+      q = part.q[1] * fy + part.q[2];
+      g = part.g[1] * fy + part.g[2];
+    }
+  };
+#if defined(__GNUC__)
+  using vf8 = detail::vector_of<float, 32>::type;
+  // The square root of every lane in place (IEEE, correctly rounded: the values of
+  // std::sqrt). By reference: a 32-byte vector by value changes the ABI without AVX.
+  ARTICULATE_ALWAYS_INLINE static void sqrt_lanes(vf8& v) noexcept {
+#if defined(__SSE__)
+    // Two 4-lane halves in registers (a 4-lane square root is baseline x86-64).
+    __m128 lo = __builtin_shufflevector(v, v, 0, 1, 2, 3),
+           hi = __builtin_shufflevector(v, v, 4, 5, 6, 7);
+    lo = _mm_sqrt_ps(lo);
+    hi = _mm_sqrt_ps(hi);
+    v = __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
+#else
+    for (int i = 0; i < 8; ++i) v[i] = std::sqrt(v[i]);
+#endif
+  }
+#endif
+
   // min(depth, the depth whose bit pattern is z), on the bit patterns.
   static float lower(float depth, std::int32_t z) noexcept {
     const auto d = std::bit_cast<std::int32_t>(depth);
@@ -262,12 +334,15 @@ class cylinder_renderer {
     return parts;
   }
 
-  [[nodiscard]] depth_part cylinder(Eigen::Vector3d a, Eigen::Vector3d b, double radius,
+  // half_width: the section's semi-axis sideways (the radius of a round one); half_depth:
+  // along the line of sight (the header comment).
+  [[nodiscard]] depth_part cylinder(Eigen::Vector3d a, Eigen::Vector3d b, double half_width,
                                     double half_depth, const pinhole_camera& cam,
                                     const rect& image) const {
     depth_part part;
+    const double big = std::max(half_width, half_depth);
     // Clip the axis to the near limit.
-    const double z_clip = options_.near_plane + 2.0 * radius;
+    const double z_clip = options_.near_plane + 2.0 * big;
     if (a.z() < z_clip && b.z() < z_clip) return part;
     if (a.z() < z_clip) a = b + (a - b) * ((b.z() - z_clip) / (b.z() - a.z()));
     if (b.z() < z_clip) b = a + (b - a) * ((a.z() - z_clip) / (a.z() - b.z()));
@@ -275,43 +350,78 @@ class cylinder_renderer {
     const double length = axis.norm();
     if (!(length > 1e-9)) return part;  // no length: the hand square covers it
     const Eigen::Vector3d u = axis / length;
-    const Eigen::Vector3d q = a - a.dot(u) * u;  // foot of the perpendicular from the centre
-    const double d = q.norm();
-    if (!(d > radius * (1.0 + 1e-9))) return part;  // camera inside the cylinder / pointing
-    const Eigen::Vector3d e1 = q / d;
-    const Eigen::Vector3d n = u.cross(e1);
-    const Eigen::Vector3d in = -(radius * radius / d) * e1;
-    const Eigen::Vector3d side = radius * std::sqrt(1.0 - (radius / d) * (radius / d)) * n;
-    const std::array<Eigen::Vector3d, 4> corners = {a + in + side, b + in + side, b + in - side,
-                                                    a + in - side};
-    double z_min = corners[0].z(), z_max = corners[0].z();
-    rect bounds{};
-    for (std::size_t i = 0; i < 4; ++i) {
-      const point2d pix = cam.project(corners[i]);
-      if (!raster::snap(pix.x(), pix.y(), part.vertices[i])) return depth_part{};
-      z_min = std::min(z_min, corners[i].z());
-      z_max = std::max(z_max, corners[i].z());
+    const Eigen::Vector3d foot = a - a.dot(u) * u;  // of the perpendicular from the centre
+    const double d = foot.norm();
+    // e1: from the centre towards the axis; any direction across it for an axis through
+    // the centre (whose section is then seen end-on).
+    Eigen::Vector3d e1 = foot / d;
+    if (!(d > 1e-12 * (1.0 + a.norm()))) {
+      const Eigen::Vector3d other =
+          std::fabs(u.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+      e1 = u.cross(other).normalized();
     }
-    const auto& v = part.vertices;
-    bounds =
-        unite(raster::triangle_bounds(v[0], v[1], v[2]), raster::triangle_bounds(v[0], v[2], v[3]));
+    const Eigen::Vector3d n = u.cross(e1);
+    const double wa = half_width, wb = half_depth;
+    // v . w as an affine form of the pixel, w = ((x - cx)/fx, (y - cy)/fy, 1).
+    const auto form = [&](const Eigen::Vector3d& v) {
+      return raster::affine_form{v.x() / cam.fx, v.y() / cam.fy,
+                                 v.z() - v.x() * cam.cx / cam.fx - v.y() * cam.cy / cam.fy};
+    };
+    const raster::affine_form pe = form(e1), qn = form(n), gu = form(u);
+    const double k_a = a.dot(u), k_b = b.dot(u), c = d * d - wb * wb;
+    // The straight part of the outline: the tangent generators, seen from outside the tube.
+    if (d > wb * (1.0 + 1e-9)) {
+      const Eigen::Vector3d in = -(wb * wb / d) * e1;
+      const Eigen::Vector3d side = wa * std::sqrt(1.0 - (wb / d) * (wb / d)) * n;
+      const std::array<Eigen::Vector3d, 4> corners = {a + in + side, b + in + side, b + in - side,
+                                                      a + in - side};
+      for (std::size_t i = 0; i < 4; ++i) {
+        const point2d pix = cam.project(corners[i]);
+        if (!raster::snap(pix.x(), pix.y(), part.vertices[i])) return depth_part{};
+      }
+      part.has_quad = true;
+    }
+    // The caps: the ray meets the plane of the cap at end e (coordinate k along u) at
+    // t = k / g, at section coordinates (t p - d, t q): inside iff
+    // ((k p - d g) / b)^2 + (k q / a)^2 <= g^2.
+    const Eigen::Vector3d ends[2] = {a, b};
+    const double ks[2] = {k_a, k_b};
+    for (std::size_t i = 0; i < 2; ++i) {
+      const double k = ks[i];
+      const raster::affine_form cu{(k * pe.x_coef - d * gu.x_coef) / wb,
+                                   (k * pe.y_coef - d * gu.y_coef) / wb,
+                                   (k * pe.constant - d * gu.constant) / wb};
+      const raster::affine_form cv{k * qn.x_coef / wa, k * qn.y_coef / wa, k * qn.constant / wa};
+      const point2d centre = cam.project(ends[i]);
+      if (!(std::fabs(centre.x()) < raster::guard_band &&
+            std::fabs(centre.y()) < raster::guard_band) ||
+          !raster::make_ellipse(cu, cv, gu, centre.x(), centre.y(), part.caps[i]))
+        return depth_part{};
+    }
+    rect bounds = unite(part.caps[0].pixels, part.caps[1].pixels);
+    if (part.has_quad) {
+      const auto& v = part.vertices;
+      bounds = unite(bounds, unite(raster::triangle_bounds(v[0], v[1], v[2]),
+                                   raster::triangle_bounds(v[0], v[2], v[3])));
+    }
     part.bounds = intersect(bounds, image);
     if (part.bounds.empty()) return depth_part{};
-    // Plane e1 . P = h: the tangent points' plane h0 = d - r^2/d, moved pi/4 of the half
-    // depth towards the camera (the header comment), at most halfway to the centre so a
-    // part hugging the near limit keeps a plane in front; P = z ((x - cx)/fx, (y - cy)/fy, 1).
-    // A ray meets the two planes at points whose depths scale by h / h0.
-    const double h0 = d - radius * radius / d;
-    const double h = std::max(0.5 * h0, h0 - 0.25 * std::numbers::pi * half_depth);
-    z_min *= h / h0;
-    z_max *= h / h0;
-    part.inv_a = static_cast<float>(e1.x() / (cam.fx * h));
-    part.inv_b = static_cast<float>(e1.y() / (cam.fy * h));
-    part.inv_c =
-        static_cast<float>((e1.z() - e1.x() * cam.cx / cam.fx - e1.y() * cam.cy / cam.fy) / h);
-    part.z_min = static_cast<float>(z_min);
-    part.z_max = static_cast<float>(z_max);
-    part.type = depth_part::kind::quad;
+    const auto to_float = [](const raster::affine_form& f, double scale) {
+      return std::array<float, 3>{static_cast<float>(scale * f.x_coef),
+                                  static_cast<float>(scale * f.y_coef),
+                                  static_cast<float>(scale * f.constant)};
+    };
+    part.p = to_float(pe, wb);
+    part.q = to_float(qn, 1.0);
+    part.g = to_float(gu, 1.0);
+    part.m = static_cast<float>((wb / wa) * (wb / wa) * c);
+    part.d_over_b = static_cast<float>(d / wb);
+    part.c = static_cast<float>(c);
+    part.k_a = static_cast<float>(k_a);
+    part.k_b = static_cast<float>(k_b);
+    part.z_min = static_cast<float>(std::min(a.z(), b.z()) - big);
+    part.z_max = static_cast<float>(std::max(a.z(), b.z()) + big);
+    part.type = depth_part::kind::cylinder;
     return part;
   }
 
