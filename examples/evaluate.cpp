@@ -293,16 +293,19 @@ void print_category_table(std::ostream& out, const category_table& t) {
 }
 
 void print_matrix(std::ostream& out, const subject_model_matrix& m) {
+  // A column is as wide as its longest model name plus a space, at least 8.
+  int width = 8;
+  for (const auto& c : m.models()) width = std::max(width, static_cast<int>(c.size()) + 1);
   const auto table = [&](const char* title, auto value) {
     out << '\n'
         << title << " (row: sequence subject, column: model, Fig. 8.4)\n"
         << std::left << std::setw(10) << "seq\\model" << std::right;
-    for (const auto& c : m.models()) out << std::setw(8) << c;
+    for (const auto& c : m.models()) out << std::setw(width) << c;
     out << '\n';
     for (std::size_t r = 0; r < m.subjects().size(); ++r) {
       out << std::left << std::setw(10) << m.subjects()[r] << std::right;
       for (std::size_t c = 0; c < m.models().size(); ++c)
-        out << std::setw(8) << value(m.cell(r, c));
+        out << std::setw(width) << value(m.cell(r, c));
       out << '\n';
     }
   };
