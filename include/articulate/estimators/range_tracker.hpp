@@ -28,9 +28,26 @@
 // (options.reinitialise_jump_margin, options.reinitialise_after_jump); the frame's
 // range_frame_result::reason says which.
 //
+// Shape (chapter 8, sec. 8.2; options.shape_estimation, on by default): options.shape is
+// the starting shape. After start_after tracked frames, each of the next
+// calibration_frames tracked frames (and, with
+// refine_every = K > 0, every K-th tracked frame after them) is a calibration frame: its
+// pose is sampled under limb-length Gaussians widened to calibration_length_sigma around
+// the current estimate (the torso and shoulder-drop terms keep the prior's sigma) and
+// with the lower-body cut's margin widened, then the widths are sampled by a
+// Metropolis-Hastings chain with that pose fixed (estimators/shape_estimation.hpp). The
+// frame's M_t (the chain's mean widths, the pose's limb lengths, the torso length from the
+// stature they imply) joins the running mean of eq. 8.2, the first burn_in_frames being
+// dropped from it at the end of the burn-in; M_t and the mean are kept inside the
+// adult-proportions prior (body/shape_prior.hpp). After each calibration frame the mean is
+// the tracker's shape() for everything: the renderer's widths, the prior's lengths, the
+// detectors' head and forearm sizes, the lower-body cut, the initial poses. reset() keeps
+// the shape (the same subject); set_shape() and reset_shape() start calibration over.
+//
 // Determinism: chain c of phase k of frame f draws from make_stream(options.seed,
-// (f * 4 + k) * 64 + c), so a tracker gives the same poses for the same options and
-// frames whatever the execution policy and its thread count.
+// (f * 4 + k) * 64 + c), and the width chain of frame f from make_stream(options.seed,
+// 2^62 + f), so a tracker gives the same poses and shapes for the same options and frames
+// whatever the execution policy and its thread count.
 //
 // Thread safety: one tracker tracks one sequence; track() is not reentrant. With a
 // threaded execution policy the policies are called concurrently (const).
@@ -161,7 +178,9 @@ class range_tracker {
     shape_ = shape;
     apply_shape();
     shape_mean_.clear();
+    shape_mean_all_.clear();
     shape_frames_ = 0;
+    settle_frames_ = 0;
     frames_after_calibration_ = 0;
   }
 
@@ -215,7 +234,8 @@ class range_tracker {
     if (previous_ && !std::isfinite(prior().log_prior(*previous_, work_camera_))) reset();
     // Chapter 8: a calibration (or refinement) frame samples the widths too, under a
     // limb-length prior widened around the current estimate.
-    const bool shape_frame = previous_.has_value() && shape_frame_due();
+    const bool had_previous = previous_.has_value();
+    const bool shape_frame = had_previous && shape_frame_due();
     const bool after_calibration =
         previous_.has_value() && estimating() && shape_frames_ >= calibration_frames();
     set_calibrating(shape_frame);
@@ -270,6 +290,7 @@ class range_tracker {
       result.calibrating = true;
     }
     if (after_calibration && result.status == range_status::tracking) ++frames_after_calibration_;
+    if (had_previous && result.status == range_status::tracking) ++settle_frames_;
     set_calibrating(false);
     result.shape = shape_;
     return result;
@@ -294,6 +315,8 @@ class range_tracker {
   // calibration_frames, or every refine_every-th after them.
   [[nodiscard]] bool shape_frame_due() const noexcept {
     if (!estimating()) return false;
+    if (settle_frames_ < static_cast<std::size_t>(options_.shape_estimation.start_after))
+      return false;
     if (shape_frames_ < calibration_frames()) return true;
     const auto k = static_cast<std::size_t>(options_.shape_estimation.refine_every);
     return k > 0 && frames_after_calibration_ % k == k - 1;
@@ -396,11 +419,14 @@ class range_tracker {
     result.evaluations += w.chain.evaluations;
     result.dirty_pixels += pixels;
     frame_shape = shape_prior_.clamp(with_widths(w.mean));
-    shape_mean_.add(frame_shape);
-    shape_ = shape_prior_.clamp(shape_mean_.mean());
-    apply_shape();
+    // During calibration the shape is the mean of every calibration frame so far; when it
+    // ends (and on refinement frames), the mean of those after the burn-in.
     ++shape_frames_;
-    if (shape_frames_ == burn_in_frames()) shape_mean_.clear();  // the burn-in ends
+    shape_mean_all_.add(frame_shape);
+    if (shape_frames_ > burn_in_frames()) shape_mean_.add(frame_shape);
+    const bool calibrated = shape_frames_ >= calibration_frames() && shape_mean_.count() > 0;
+    shape_ = shape_prior_.clamp(calibrated ? shape_mean_.mean() : shape_mean_all_.mean());
+    apply_shape();
   }
 
   /// The frame (at the working resolution) tracked from the previous pose when
@@ -714,9 +740,11 @@ class range_tracker {
   range_tracker_options options_;
   body_shape shape_;  // the current shape (shape())
   Policies policies_;
-  shape_prior shape_prior_;                   // the adult proportions (chapter 8)
-  shape_running_mean shape_mean_;             // of the calibration frames' M_t (eq. 8.2)
-  std::size_t shape_frames_ = 0;              // calibration frames run (burn-in included)
+  shape_prior shape_prior_;            // the adult proportions (chapter 8)
+  shape_running_mean shape_mean_;      // of the calibration frames' M_t after the burn-in (eq. 8.2)
+  shape_running_mean shape_mean_all_;  // of every calibration frame's M_t
+  std::size_t settle_frames_ = 0;      // tracked frames towards start_after
+  std::size_t shape_frames_ = 0;       // calibration frames run (burn-in included)
   std::size_t frames_after_calibration_ = 0;  // tracked frames since calibration ended
   double cut_margin_ = 0;                     // the lower-body cut's margin on this frame
   mh_schedule schedule_, initial_schedule_;

@@ -51,15 +51,23 @@ struct shape_estimation_options {
   /// exactly the tracker of chapter 7.
   bool enabled = true;
 
-  /// Tracked frames after the start (or set_shape / reset_shape) that run the shape moves
+  /// Tracked frames (from a previous pose) before calibration begins, after the start or
+  /// set_shape / reset_shape. Frames; default 8; range [0, 100000]. Reason: an
+  /// initialisation's pose is often off for several frames while the tracker recovers,
+  /// and a calibration frame on such a pose bakes the error into the shape (a head grown
+  /// over a shoulder, an arm stretched to a missed hand), which then keeps the pose wrong.
+  index_t start_after = 8;
+
+  /// Tracked frames after start_after that run the shape moves
   /// and feed the running mean. Frames; default 15; range [0, 100000]; 0 = the shape is
   /// never estimated (options.shape kept, as with enabled = false).
   index_t calibration_frames = 15;
 
-  /// The first burn_in_frames of the calibration frames move the shape (each becomes the
-  /// mean of the burn-in frames so far) but are then dropped from the running mean: their
-  /// estimates still lean towards the starting shape, the chains having started from it.
-  /// Frames; default 5; range [0, 100000]; at most calibration_frames - 1 are dropped.
+  /// The first burn_in_frames of the calibration frames are left out of the final
+  /// estimate, the mean of the calibration frames after them: their estimates still lean
+  /// towards the starting shape, the chains having started from it. While calibrating, the
+  /// shape is the mean of every calibration frame so far. Frames; default 5; range
+  /// [0, 100000]; at most calibration_frames - 1 are left out.
   index_t burn_in_frames = 5;
 
   /// After calibration, one tracked frame in refine_every also runs the shape moves and
@@ -91,6 +99,8 @@ struct shape_estimation_options {
   void validate(std::string_view where = "articulate::shape_estimation_options") const {
     require(calibration_frames >= 0 && calibration_frames <= 100000, where,
             "shape_estimation.calibration_frames", "must be in [0, 100000]", calibration_frames);
+    require(start_after >= 0 && start_after <= 100000, where, "shape_estimation.start_after",
+            "must be in [0, 100000]", start_after);
     require(burn_in_frames >= 0 && burn_in_frames <= 100000, where,
             "shape_estimation.burn_in_frames", "must be in [0, 100000]", burn_in_frames);
     require(refine_every >= 0 && refine_every <= 100000, where, "shape_estimation.refine_every",
