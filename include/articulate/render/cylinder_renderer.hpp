@@ -73,10 +73,15 @@ struct depth_part {
   bool has_quad = false;  ///< cylinder: the silhouette has its straight middle part
   std::array<raster::fixed_point, 4> vertices{};  ///< quad A+, B+, B-, A- (snapped)
   std::array<raster::ellipse, 2> caps{};          ///< cylinder: the end caps' images (A, B)
-  /// cylinder shading (the header comment): the affine forms b p, q and g of the pixel,
-  /// each as {x coefficient, y coefficient, constant}; (b/a)^2 C, d / b, C, k_a, k_b.
+  /// cylinder: which surfaces the camera can see (the header comment): the side alone
+  /// (the camera between the caps' planes), the side and one cap, or one cap alone (the
+  /// camera inside the tube).
+  enum class seen_surfaces : unsigned char { side, side_and_cap, cap };
+  seen_surfaces seen = seen_surfaces::side;
+  /// cylinder shading: the affine forms b p, q and g of the pixel, each as {x coefficient,
+  /// y coefficient, constant}; (b/a)^2 C, d / b, C and 1 / C; the seen cap's k and 1 / k.
   std::array<float, 3> p{}, q{}, g{};
-  float m = 0, d_over_b = 0, c = 0, k_a = 0, k_b = 0;
+  float m = 0, d_over_b = 0, c = 0, inv_c = 0, k = 0, inv_k = 0;
   float z_min = 0, z_max = 0;  ///< cylinder: depth range; square: z_min is its depth
   rect pixels{};               ///< square: covered pixels (unclipped)
   rect bounds{};               ///< every pixel draw() can write, inside the image
@@ -172,19 +177,28 @@ class cylinder_renderer {
     const row_forms f(part, y);
     for (int x = begin; x < end; ++x) {
       const float fx = static_cast<float>(x);
-      const float p = part.p[0] * fx + f.p, q = part.q[0] * fx + f.q, g = part.g[0] * fx + f.g;
-      float disc = p * p - part.m * (q * q);
-      disc = disc > 0.0f ? disc : 0.0f;
-      // The later entry, max(c / den, k / g), with one division: den >= 0, so
-      // c / den > k / g iff c g > k den for g > 0 and c g < k den for g < 0.
-      const float den = part.d_over_b * p + std::sqrt(disc);
-      const float k = g > 0.0f ? part.k_a : part.k_b;
-      const float cg = part.c * g, kd = k * den;
-      const bool side = g > 0.0f ? cg > kd : cg < kd;
+      const float g = part.g[0] * fx + f.g;
+      float t = part.k / g;  // the cap's plane
+      if (part.seen != depth_part::seen_surfaces::cap) {
+        const float p = part.p[0] * fx + f.p, q = part.q[0] * fx + f.q;
+        float disc = p * p - part.m * (q * q);
+        disc = std::bit_cast<std::int32_t>(disc) > 0 ? disc : 0.0f;
+        const float den = part.d_over_b * p + std::sqrt(disc);
+        if (part.seen == depth_part::seen_surfaces::side) {
+          t = part.c / den;
+        } else {
+          // The later entry: the smaller of the positive reciprocals c / den and g / k,
+          // compared as unsigned bit patterns (a negative one, a ray's rounding at the
+          // outline, counts as larger than any).
+          const std::uint32_t side = std::bit_cast<std::uint32_t>(den * part.inv_c),
+                              cap = std::bit_cast<std::uint32_t>(g * part.inv_k);
+          t = 1.0f / std::bit_cast<float>(side < cap ? side : cap);
+        }
+      }
       // Depths compare as their bit patterns (integer order is float order for
       // non-negative floats and +inf; a negative depth lands on z_min, a NaN one, never
       // expected, on z_max).
-      std::int32_t z = std::bit_cast<std::int32_t>((side ? part.c : k) / (side ? den : g));
+      std::int32_t z = std::bit_cast<std::int32_t>(t);
       z = z > lo ? z : lo;
       z = z < hi ? z : hi;
       row[x] = lower(row[x], z);
@@ -211,11 +225,13 @@ class cylinder_renderer {
                        hi = std::bit_cast<std::int32_t>(part.z_max);
     // The part's numbers in locals, broadcast once: the row's stores may alias the part
     // as far as the compiler knows.
+    using vu = detail::vector_of<std::uint32_t, 4 * shade_block>::type;
     const row_forms f(part, y);
+    const depth_part::seen_surfaces seen = part.seen;
     const vf pa = vf{} + part.p[0], qa = vf{} + part.q[0], ga = vf{} + part.g[0];
     const vf pr = vf{} + f.p, qr = vf{} + f.q, gr = vf{} + f.g;
     const vf m = vf{} + part.m, d_over_b = vf{} + part.d_over_b, c = vf{} + part.c;
-    const vf k_a = vf{} + part.k_a, k_b = vf{} + part.k_b;
+    const vf inv_c = vf{} + part.inv_c, k = vf{} + part.k, inv_k = vf{} + part.inv_k;
     for (index_t b = x0 / shade_block * shade_block; b < x1; b += shade_block) {
       const vi columns = vi{0, 1, 2, 3, 4, 5, 6, 7} + static_cast<std::int32_t>(b);
       const vi out =
@@ -223,15 +239,24 @@ class cylinder_renderer {
       vi z = vi{} + lo;
       if (cylinder) {  // the operations of shade(), lane by lane
         const vf fx = __builtin_convertvector(columns, vf);
-        const vf p = pa * fx + pr, q = qa * fx + qr, g = ga * fx + gr;
-        vf root = p * p - m * (q * q);
-        root = root > 0.0f ? root : vf{};
-        sqrt_lanes(root);
-        const vf den = d_over_b * p + root;
-        const vf k = g > 0.0f ? k_a : k_b;
-        const vf cg = c * g, kd = k * den;
-        const vi side = g > 0.0f ? cg > kd : cg < kd;
-        z = reinterpret_cast<vi>((side ? c : k) / (side ? den : g));
+        const vf g = ga * fx + gr;
+        vf t = k / g;
+        if (seen != depth_part::seen_surfaces::cap) {
+          const vf p = pa * fx + pr, q = qa * fx + qr;
+          vi disc = reinterpret_cast<vi>(p * p - m * (q * q));
+          disc = disc > 0 ? disc : vi{};
+          vf root = reinterpret_cast<vf>(disc);
+          sqrt_lanes(root);
+          const vf den = d_over_b * p + root;
+          if (seen == depth_part::seen_surfaces::side) {
+            t = c / den;
+          } else {
+            const vu side = reinterpret_cast<vu>(den * inv_c),
+                     cap = reinterpret_cast<vu>(g * inv_k);
+            t = 1.0f / reinterpret_cast<vf>(side < cap ? side : cap);
+          }
+        }
+        z = reinterpret_cast<vi>(t);
         z = z > lo ? z : lo;
         z = z < hi ? z : hi;
       }
@@ -417,8 +442,15 @@ class cylinder_renderer {
     part.m = static_cast<float>((wb / wa) * (wb / wa) * c);
     part.d_over_b = static_cast<float>(d / wb);
     part.c = static_cast<float>(c);
-    part.k_a = static_cast<float>(k_a);
-    part.k_b = static_cast<float>(k_b);
+    part.inv_c = static_cast<float>(1.0 / c);
+    // The camera sees cap A from beyond its plane (k_a > 0), cap B likewise (k_b < 0), at
+    // most one of them (k_a < k_b); from inside the tube (c <= 0) only that cap.
+    const double k_seen = k_a > 0 ? k_a : k_b;
+    part.k = static_cast<float>(k_seen);
+    part.inv_k = static_cast<float>(1.0 / k_seen);
+    part.seen = !(c > 0)             ? depth_part::seen_surfaces::cap
+                : k_a > 0 || k_b < 0 ? depth_part::seen_surfaces::side_and_cap
+                                     : depth_part::seen_surfaces::side;
     part.z_min = static_cast<float>(std::min(a.z(), b.z()) - big);
     part.z_max = static_cast<float>(std::max(a.z(), b.z()) + big);
     part.type = depth_part::kind::cylinder;
