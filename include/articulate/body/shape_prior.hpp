@@ -47,6 +47,7 @@
 #include <limits>
 #include <string>
 #include <string_view>
+#include <utility>
 
 namespace articulate {
 

@@ -58,9 +58,9 @@ struct shape_estimation_options {
   /// over a shoulder, an arm stretched to a missed hand), which then keeps the pose wrong.
   index_t start_after = 8;
 
-  /// Tracked frames after start_after that run the shape moves
-  /// and feed the running mean. Frames; default 15; range [0, 100000]; 0 = the shape is
-  /// never estimated (options.shape kept, as with enabled = false).
+  /// Tracked frames after start_after that run the shape moves and feed the running mean.
+  /// Frames; default 15 (10 after the burn-in); range [0, 100000]; 0 = the shape is never
+  /// estimated (options.shape kept, as with enabled = false).
   index_t calibration_frames = 15;
 
   /// The first burn_in_frames of the calibration frames are left out of the final
@@ -70,8 +70,10 @@ struct shape_estimation_options {
   /// [0, 100000]; at most calibration_frames - 1 are left out.
   index_t burn_in_frames = 5;
 
-  /// After calibration, one tracked frame in refine_every also runs the shape moves and
-  /// joins the mean. Frames; default 0 (the shape is frozen after calibration); range
+  /// After calibration, one tracked frame in refine_every also runs the shape moves (as a
+  /// calibration frame: widened limb sigma and cut margin) and joins the mean. Frames;
+  /// default 0 (the shape is frozen after calibration: a person's shape does not change,
+  /// and a refinement frame's widened prior puts that frame's pose at risk); range
   /// [0, 100000].
   index_t refine_every = 0;
 
@@ -84,13 +86,17 @@ struct shape_estimation_options {
   /// Dimensionless; default 0.06; range (0, 1].
   double width_step = 0.06;
 
-  /// sigma of the limb-length Gaussians (eq. 7.11) on a calibration frame, centred on the
-  /// running mean, so that the lengths can move off the starting shape's. Metres; default
-  /// 0.08; range (0, 1]. After calibration the prior's own length_sigma applies.
+  /// sigma of the limb-length Gaussians (eq. 7.11) of the head, shoulder width, upper arms
+  /// and forearms on a calibration frame, centred on the current estimate, so that the
+  /// lengths can move off the starting shape's. The torso and shoulder-drop terms keep
+  /// prior.length_sigma: the torso's end and the shoulder joints are not seen (the torso
+  /// length follows the stature the other lengths imply, body/shape_prior.hpp). Metres;
+  /// default 0.08; range (0, 1]. Outside calibration prior.length_sigma applies to all.
   double calibration_length_sigma = 0.08;
 
   /// The lower-body cut's margin (range_tracker_options::lower_body_margin) on a
-  /// calibration frame, so that a torso longer than the current estimate is still seen.
+  /// calibration frame, so that an arm reaching lower than the current estimate allows is
+  /// still seen.
   /// Metres; default 0.10; range [0, 1]; ignored when the cut is disabled.
   double calibration_lower_body_margin = 0.10;
 
