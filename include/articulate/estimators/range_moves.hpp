@@ -302,9 +302,10 @@ struct range_snap_to_head {
     const body_shape& s = data->shape;
     const double sn = data->options.snap_sigma;
     // The candidate's top is on the head's front surface; the joint is on its axis.
+    // One draw per statement (a call's arguments are evaluated in no fixed order), z first.
+    const double nz = normal(engine), ny = normal(engine), nx = normal(engine);
     const Eigen::Vector3d top =
-        c.top_3d(cam) + Eigen::Vector3d(sn * normal(engine), sn * normal(engine),
-                                        0.5 * s.head_width + 2 * sn * normal(engine));
+        c.top_3d(cam) + Eigen::Vector3d(sn * nx, sn * ny, 0.5 * s.head_width + 2 * sn * nz);
     // The lower neck "at random" below the top, around the candidate's tilt.
     const double tilt = c.tilt + 0.15 * normal(engine);
     const Eigen::Vector3d down(-std::sin(tilt), std::cos(tilt), 0.1 * normal(engine));
@@ -315,7 +316,8 @@ struct range_snap_to_head {
     const double torso_length = x.segment<3>(pelvis_offset).norm() > 0
                                     ? x.segment<3>(pelvis_offset).norm()
                                     : s.torso_length;
-    const Eigen::Vector3d torso_dir(0.05 * normal(engine), 1.0, 0.05 * normal(engine));
+    const double tz = normal(engine), tx = normal(engine);  // one draw per statement
+    const Eigen::Vector3d torso_dir(0.05 * tx, 1.0, 0.05 * tz);
     p.state.segment<3>(pelvis_offset) = torso_length * torso_dir.normalized();
     for (index_t i = lower_neck; i < shoulders; ++i) p.changed.add(i);
     return p;
@@ -417,7 +419,8 @@ struct range_snap_to_depth {
     const auto choice = uniform_index(engine, b == head_offset ? 3 : 2);
     if (choice == 0) {
       // A nearby depth point: the pixel under the joint, jittered by a pixel.
-      const point2d q = uv + point2d(std::round(normal(engine)), std::round(normal(engine)));
+      const double dv = std::round(normal(engine)), du = std::round(normal(engine));
+      const point2d q = uv + point2d(du, dv);
       z = detail::window_depth(f, q, 0);
     } else if (choice == 1) {
       z = detail::window_depth(
@@ -463,7 +466,8 @@ struct range_swing_limb {
     const bool left = b == elbow_l || b == hand_l, whole_arm = b == elbow_l || b == elbow_r;
     const index_t elbow = left ? elbow_l : elbow_r, hand = left ? hand_l : hand_r;
     if (whole_arm && !detail::in_group(ctx, hand)) return p;  // the hand must move with the elbow
-    Eigen::Vector3d axis(normal(engine), normal(engine), normal(engine));
+    const double az = normal(engine), ay = normal(engine), ax = normal(engine);
+    Eigen::Vector3d axis(ax, ay, az);  // one draw per statement: a fixed order
     const double angle = uniform(engine, -std::numbers::pi, std::numbers::pi);
     if (!(axis.norm() > 1e-12)) return p;
     const Eigen::Matrix3d r = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
