@@ -1,6 +1,7 @@
 // Minimal example: the chapter-7 range tracker (estimators/range_tracker.hpp) on one
 // simulated time-of-flight frame made in memory (sim/): subject A in an empty room, both
-// arms raised, found from nothing. The joints must land within 15 px of the truth.
+// arms raised, found from nothing and with no shape given. The joints must land within 15 px
+// of the truth.
 #include <articulate/estimators/range_tracker.hpp>
 #include <articulate/sim/body.hpp>
 #include <articulate/sim/scene.hpp>
@@ -35,12 +36,9 @@ int main() {
   const image<float> depth =
       sim::render_tof(sensor, std::span<const sim::scene>(scenes), noise).depth;
 
-  // The tracker, told the subject's arm lengths.
+  // The tracker, told nothing about the subject: it starts from the average adult.
   const pinhole_camera camera = sensor.camera();
-  range_tracker_options options;
-  options.shape.upper_arm_length = shape.upper_arm_length;
-  options.shape.forearm_length = shape.forearm_length + 0.5 * shape.hand_length;
-  range_tracker<> tracker(camera, options);
+  range_tracker<> tracker(camera);
   const range_frame_result r = tracker.track(image_view<const float>(depth));
   if (r.status != range_status::tracking) {
     std::printf("FAILED: no pose\n");
