@@ -2,6 +2,7 @@
 #include <articulate/render/cylinder_renderer.hpp>
 #include <articulate/render/depth_renderer.hpp>
 
+#include "render/cylinder_ray_cast.hpp"
 #include "test_support.hpp"
 
 #include <algorithm>
@@ -14,35 +15,6 @@ using namespace articulate;
 
 namespace {
 constexpr double pi = 3.14159265358979323846;
-
-// Oracle: exact intersection of the pixel-centre ray with a closed cylinder (side
-// surface and both end caps); the depth of the nearest hit, or nothing.
-std::optional<double> ray_cylinder(const pinhole_camera& cam, index_t x, index_t y,
-                                   const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) {
-  const Eigen::Vector3d d((static_cast<double>(x) - cam.cx) / cam.fx,
-                          (static_cast<double>(y) - cam.cy) / cam.fy, 1.0);  // z(t) = t
-  const double length = (b - a).norm();
-  const Eigen::Vector3d u = (b - a) / length;
-  double best = std::numeric_limits<double>::infinity();
-  // Side: |perp(t d - a)| = r.
-  const Eigen::Vector3d w = d - d.dot(u) * u, a0 = a - a.dot(u) * u;
-  const double qa = w.dot(w), qb = -2 * w.dot(a0), qc = a0.dot(a0) - r * r;
-  const double disc = qb * qb - 4 * qa * qc;
-  if (qa > 0 && disc >= 0)
-    for (double t : {(-qb - std::sqrt(disc)) / (2 * qa), (-qb + std::sqrt(disc)) / (2 * qa)}) {
-      const double s = (t * d - a).dot(u);
-      if (t > 0 && s >= 0 && s <= length) best = std::min(best, t);
-    }
-  // Caps: (t d - c) . u = 0 with |t d - c| <= r.
-  for (const Eigen::Vector3d& c : {a, b}) {
-    const double den = d.dot(u);
-    if (std::fabs(den) < 1e-15) continue;
-    const double t = c.dot(u) / den;
-    if (t > 0 && (t * d - c).norm() <= r) best = std::min(best, t);
-  }
-  if (std::isfinite(best)) return best;
-  return std::nullopt;
-}
 
 // A body whose left forearm is the cylinder under test.
 upper_body single_forearm(const Eigen::Vector3d& elbow, const Eigen::Vector3d& hand, double width) {
@@ -112,7 +84,7 @@ TEST_CASE(
     const rect region = oracle_region(cam, elbow, hand, r);
     for (index_t y = region.y; y < region.bottom(); ++y)
       for (index_t x = region.x; x < region.right(); ++x)
-        if (ray_cylinder(cam, x, y, elbow, hand, r)) {
+        if (articulate::test::ray_cast(cam, x, y, elbow, hand, r)) {
           ++oracle;
           covered += has_depth(depth(y, x)) ? 1 : 0;
         }
