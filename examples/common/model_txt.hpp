@@ -14,6 +14,8 @@
 #include <articulate/sim/body.hpp>
 #include <articulate/sim/cylinder_shape.hpp>
 
+#include "common/key_value_txt.hpp"
+
 #include <fstream>
 #include <iomanip>
 #include <map>
@@ -60,43 +62,19 @@ inline void write_model_txt(const std::string& path, const subject_model& m) {
 }
 
 inline subject_model read_model_txt(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("'" + path + "': cannot be opened for reading");
   const auto fields = detail::model_fields();
   std::map<std::string, double sim::subject_shape::*> by_key(fields.begin(), fields.end());
-  std::map<std::string, std::size_t> seen;
   subject_model m;
-  std::string line;
-  for (std::size_t number = 1; std::getline(in, line); ++number) {
-    auto fail = [&](const std::string& what) {
-      throw std::runtime_error("'" + path + "' line " + std::to_string(number) + ": " + what);
-    };
-    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
-    std::istringstream words(line);
-    std::string key, value, extra;
-    if (!(words >> key)) continue;
-    if (!(words >> value)) fail("key '" + key + "' has no value");
-    if (words >> extra) fail("unexpected trailing field '" + extra + "'");
-    if (seen.count(key))
-      fail("key '" + key + "' repeated (first on line " + std::to_string(seen[key]) + ")");
-    seen[key] = number;
-    if (key == "subject") {
-      m.subject = value;
-      continue;
-    }
-    const auto it = by_key.find(key);
-    if (it == by_key.end()) fail("unknown key '" + key + "'");
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(value, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != value.size())
-      fail("value of '" + key + "' is not a number: '" + value + "'");
-    m.shape.*(it->second) = v;
-  }
+  const auto seen = read_key_values(
+      path, [&](const std::string& key, const std::string& value, const key_value_failure& fail) {
+        if (key == "subject") {
+          m.subject = value;
+          return;
+        }
+        const auto it = by_key.find(key);
+        if (it == by_key.end()) fail("unknown key '" + key + "'");
+        m.shape.*(it->second) = parse_key_number(key, value, fail);
+      });
   for (const auto& [key, field] : fields)
     if (!seen.count(key)) throw std::runtime_error("'" + path + "': missing key '" + key + "'");
   try {

@@ -26,6 +26,7 @@
 // mapped through sim::cylinder_shape()): a file with a key only model.txt has ("subject",
 // "torso_half_width", ...) is a model.txt, any other a shape file.
 
+#include "common/key_value_txt.hpp"
 #include "common/model_txt.hpp"
 
 #include <articulate/body/upper_body.hpp>
@@ -100,47 +101,24 @@ inline void write_shape_txt(const std::string& path, const body_shape& shape,
 }
 
 inline body_shape read_shape_txt(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("'" + path + "': cannot be opened for reading");
   const auto fields = detail::shape_fields();
   const std::map<std::string, double body_shape::*> by_key(fields.begin(), fields.end());
-  std::map<std::string, std::size_t> seen;
   body_shape shape;
-  std::string line;
-  for (std::size_t number = 1; std::getline(in, line); ++number) {
-    auto fail = [&](const std::string& what) {
-      throw std::runtime_error("'" + path + "' line " + std::to_string(number) + ": " + what);
-    };
-    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
-    std::istringstream words(line);
-    std::string key, value, extra;
-    if (!(words >> key)) continue;
-    const auto it = by_key.find(key);
-    if (it == by_key.end()) {
-      std::string known;
-      for (const auto& f : fields) known += (known.empty() ? "" : ", ") + f.first;
-      fail("unknown key '" + key + "' (a shape file has " + known + ")");
-    }
-    if (!(words >> value)) fail("key '" + key + "' has no value");
-    if (words >> extra) fail("unexpected trailing field '" + extra + "'");
-    if (seen.count(key))
-      fail("key '" + key + "' repeated (first on line " + std::to_string(seen.at(key)) + ")");
-    seen[key] = number;
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(value, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != value.size())
-      fail("value of '" + key + "' is not a number: '" + value + "'");
-    if (!std::isfinite(v)) fail("value of '" + key + "' is not finite: '" + value + "'");
-    if (key == "shoulder_drop" ? v < 0 : v <= 0)
-      fail("value of '" + key + "' must be " + (key == "shoulder_drop" ? ">= 0" : "> 0") +
-           ", got " + value);
-    shape.*(it->second) = v;
-  }
+  const auto seen = read_key_values(
+      path, [&](const std::string& key, const std::string& value, const key_value_failure& fail) {
+        const auto it = by_key.find(key);
+        if (it == by_key.end()) {
+          std::string known;
+          for (const auto& f : fields) known += (known.empty() ? "" : ", ") + f.first;
+          fail("unknown key '" + key + "' (a shape file has " + known + ")");
+        }
+        const double v = parse_key_number(key, value, fail);
+        if (!std::isfinite(v)) fail("value of '" + key + "' is not finite: '" + value + "'");
+        if (key == "shoulder_drop" ? v < 0 : v <= 0)
+          fail("value of '" + key + "' must be " + (key == "shoulder_drop" ? ">= 0" : "> 0") +
+               ", got " + value);
+        shape.*(it->second) = v;
+      });
   for (const auto& [key, field] : fields)
     if (!seen.count(key)) throw std::runtime_error("'" + path + "': missing key '" + key + "'");
   if (shape.shoulder_drop >= shape.torso_length)
