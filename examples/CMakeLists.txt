@@ -52,7 +52,8 @@ add_test(NAME track_depth_robustness
                  -P ${PROJECT_SOURCE_DIR}/tests/estimators/track_depth_robustness.cmake)
 set_tests_properties(track_depth_robustness PROPERTIES LABELS "estimators;examples")
 
-# The evaluation scripts (evaluate_range.cmake, evaluate_kinect.cmake, make_real_motions.cmake) on bad arguments.
+# The evaluation scripts (evaluate_range, evaluate_kinect, evaluate_heldout and make_real_motions
+# .cmake) on bad arguments.
 add_test(NAME evaluation_scripts
          COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
                  -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/evaluation-scripts
