@@ -8,8 +8,8 @@
 // BM_range_tracker_row_step/176x144/row_step:k runs one chain with every k-th row
 // (k = 1: every row, eq. 7.3 as the thesis sums it).
 // Shape estimation (chapter 8) runs as by default: the timed frames of
-// BM_range_tracker_frame come after the calibration frames, with its refinement frames
-// (shape_estimation_options::refine_every) among them;
+// BM_range_tracker_frame come after the calibration frames (with the default
+// shape_estimation_options::refine_every = 0 the shape is then fixed);
 // BM_range_tracker_calibration_frame/176x144 times calibration frames only (the pose
 // schedule, the width chain and the running mean), one chain.
 #include <articulate/core/execution.hpp>

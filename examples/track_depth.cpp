@@ -118,8 +118,9 @@ int main(int argc, char** argv) try {
            "still refines it\n"
            "                unless --fixed-shape\n"
            "  --fixed-shape keep the starting shape throughout (no shape estimation, chapter 7)\n"
-           "  --calibrate N estimate the shape over the first N tracked frames (default "
-        << range_tracker_options{}.shape_estimation.calibration_frames
+           "  --calibrate N estimate the shape over N tracked frames (default "
+        << range_tracker_options{}.shape_estimation.calibration_frames << ", after the first "
+        << range_tracker_options{}.shape_estimation.start_after
         << "; 0 = no estimation,\n"
            "                as --fixed-shape); ddmcmc only\n"
            "  --write-shape FILE  write the final shape (also printed on stdout) as a shape "
