@@ -70,6 +70,16 @@ TEST_CASE("absurd shapes lie outside, named, and clamp() moves them inside") {
   CHECK_THROWS_NAMING(shape_prior(p), "forearm_fraction");
 }
 
+TEST_CASE("adult_proportions reject an implied-stature band no shape can meet") {
+  adult_proportions p;
+  p.implied_stature = {1.1, 1.3};
+  CHECK_THROWS_NAMING(p.validate(), "implied_stature");
+  p.implied_stature = {0.7, 0.95};
+  CHECK_THROWS_NAMING(p.validate(), "implied_stature");
+  p.implied_stature = {0.8, 1.25};
+  CHECK_NOTHROW(p.validate());
+}
+
 TEST_CASE("the torso length follows the stature the other lengths imply") {
   const shape_prior prior;
   const body_shape a = sim::cylinder_shape(sim::subject('A'));

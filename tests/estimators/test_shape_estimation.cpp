@@ -20,6 +20,9 @@ TEST_CASE("measured_lengths reads the lengths off a pose, the running mean avera
   s.forearm_length = 0.33;
   s.shoulder_drop = 0.06;
   const body_shape m = measured_lengths(neutral_pose(s, 2.2), body_shape{});
+  upper_body_pose broken = neutral_pose(s, 2.2);
+  broken.pelvis_offset.y() = std::nan("");
+  CHECK_THROWS_NAMING(measured_lengths(broken, body_shape{}), "pelvis_offset");
   CHECK(m.head_length == doctest::Approx(s.head_length));
   CHECK(m.torso_length == doctest::Approx(s.torso_length));
   CHECK(m.shoulder_width == doctest::Approx(s.shoulder_width));

@@ -104,7 +104,8 @@ struct adult_proportions {
   ratio_bounds forearm_width_m{0.04, 0.14};
 
   /// Throws articulate::invalid_argument naming the first fraction outside (0, 1) or
-  /// bound with low > high or low <= 0 (the drop's low may be 0).
+  /// bound with low > high or low <= 0 (the drop's low may be 0), or an implied_stature
+  /// band that does not hold 1.
   void validate(std::string_view where = "articulate::adult_proportions") const {
     const std::pair<std::string_view, double> fractions[] = {
         {"head_fraction", head_fraction},
@@ -131,6 +132,10 @@ struct adult_proportions {
     for (const auto& [name, b] : bounds)
       require(std::isfinite(b->low) && std::isfinite(b->high) && b->low > 0 && b->low <= b->high,
               where, name, "must have 0 < low <= high (finite)", b->low);
+    // A shape's lengths imply statures whose mean is the stature: each length's ratio to it
+    // can only lie in a band that holds 1.
+    require(implied_stature.low <= 1 && implied_stature.high >= 1, where, "implied_stature",
+            "must have low <= 1 <= high", implied_stature.low);
     require(std::isfinite(drop.low) && std::isfinite(drop.high) && drop.low >= 0 &&
                 drop.low <= drop.high && drop.high < 1,
             where, "drop", "must have 0 <= low <= high < 1", drop.low);

@@ -50,7 +50,9 @@ namespace articulate {
 /// torso_length |pelvis - lower_neck|, shoulder_width w, upper_arm_length and
 /// forearm_length the means of the two sides, shoulder_drop d (clamped to
 /// [0, torso_length)). The widths are base's. Metres.
+/// Throws articulate::invalid_argument naming the parameter for a non-finite pose.
 [[nodiscard]] inline body_shape measured_lengths(const upper_body_pose& pose, body_shape base) {
+  pose.validate("articulate::measured_lengths");
   const auto [sl, sr] = pose.shoulders();
   base.head_length = pose.head_offset.norm();
   base.torso_length = pose.pelvis_offset.norm();
