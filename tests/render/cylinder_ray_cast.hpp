@@ -3,6 +3,7 @@
 
 #include <articulate/core/camera.hpp>
 #include <articulate/core/image.hpp>
+#include <articulate/core/rect.hpp>
 
 #include <Eigen/Core>
 
@@ -43,6 +44,20 @@ inline std::optional<double> ray_cast(const pinhole_camera& cam, index_t x, inde
   }
   if (std::isfinite(best)) return best;
   return std::nullopt;
+}
+
+// The pixels that can see the cylinder: the projections of both end spheres, padded.
+inline rect oracle_region(const pinhole_camera& cam, const Eigen::Vector3d& a,
+                          const Eigen::Vector3d& b, double r) {
+  rect box{};
+  for (const Eigen::Vector3d& c : {a, b}) {
+    const point2d p = cam.project(c);
+    const double h = cam.fx * r / (c.z() - r) + 3;
+    box = unite(box, rect{static_cast<index_t>(std::floor(p.x() - h)),
+                          static_cast<index_t>(std::floor(p.y() - h)),
+                          static_cast<index_t>(2 * h + 2), static_cast<index_t>(2 * h + 2)});
+  }
+  return intersect(box, rect{0, 0, cam.width, cam.height});
 }
 
 }  // namespace articulate::test

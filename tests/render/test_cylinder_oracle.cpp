@@ -20,22 +20,9 @@
 using namespace articulate;
 
 namespace {
+using articulate::test::oracle_region;
 using articulate::test::ray_cast;
 constexpr double pi = 3.14159265358979323846;
-
-// The pixels that can see the cylinder: the projections of both end spheres, padded.
-rect oracle_region(const pinhole_camera& cam, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                   double r) {
-  rect box{};
-  for (const Eigen::Vector3d& c : {a, b}) {
-    const point2d p = cam.project(c);
-    const double h = cam.fx * r / (c.z() - r) + 3;
-    box = unite(box, rect{static_cast<index_t>(std::floor(p.x() - h)),
-                          static_cast<index_t>(std::floor(p.y() - h)),
-                          static_cast<index_t>(2 * h + 2), static_cast<index_t>(2 * h + 2)});
-  }
-  return intersect(box, rect{0, 0, cam.width, cam.height});
-}
 
 struct limb_result {
   double angle = 0;  ///< degrees between the axis and the ray to its middle

@@ -40,20 +40,6 @@ void render_forearm(const cylinder_renderer& renderer, const upper_body& body,
                             rect{0, 0, cam.width, cam.height});
 }
 
-// The pixels that can see the cylinder: the projections of both end spheres, padded.
-rect oracle_region(const pinhole_camera& cam, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                   double r) {
-  rect box{};
-  for (const Eigen::Vector3d& c : {a, b}) {
-    const point2d p = cam.project(c);
-    const double h = cam.fx * r / (c.z() - r) + 3;
-    box = unite(box, rect{static_cast<index_t>(std::floor(p.x() - h)),
-                          static_cast<index_t>(std::floor(p.y() - h)),
-                          static_cast<index_t>(2 * h + 2), static_cast<index_t>(2 * h + 2)});
-  }
-  return intersect(box, rect{0, 0, cam.width, cam.height});
-}
-
 }  // namespace
 
 static_assert(depth_renderer<cylinder_renderer>);
@@ -81,7 +67,7 @@ TEST_CASE(
     const Eigen::Vector3d elbow = hand * (1.0 + 0.28 / hand.norm());
     render_forearm(renderer, single_forearm(elbow, hand, 2 * r), cam, depth);
     index_t oracle = 0, covered = 0;
-    const rect region = oracle_region(cam, elbow, hand, r);
+    const rect region = articulate::test::oracle_region(cam, elbow, hand, r);
     for (index_t y = region.y; y < region.bottom(); ++y)
       for (index_t x = region.x; x < region.right(); ++x)
         if (articulate::test::ray_cast(cam, x, y, elbow, hand, r)) {
