@@ -26,3 +26,17 @@ TEST_CASE("ARTICULATE_ASSERT enabled: a condition that holds is evaluated once a
   static_assert(checked_half(8) == 4);  // usable in constant expressions
   CHECK(checked_half(6) == 3);
 }
+
+namespace {
+void quiet_handler(const char*, const char*, const char*, int) noexcept {}
+}  // namespace
+
+TEST_CASE("set_assertion_handler installs a handler and returns the previous one") {
+  const articulate::assertion_handler before = articulate::set_assertion_handler(quiet_handler);
+  const bool none_before = before == nullptr;
+  CHECK(none_before);
+  const bool returned_ours = articulate::set_assertion_handler(before) == &quiet_handler;
+  CHECK(returned_ours);
+  const bool none_left = articulate::set_assertion_handler(nullptr) == nullptr;
+  CHECK(none_left);
+}
