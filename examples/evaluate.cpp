@@ -437,7 +437,21 @@ void write_plots(const std::string& prefix, const std::vector<evaluated>& runs,
 
 int main(int argc, char** argv) {
   try {
-    const io::command_line cli(argc, argv);
+    const io::command_line cli(argc, argv,
+                               {io::flag("help"),
+                                {"truth"},
+                                {"estimate"},
+                                {"list"},
+                                {"camera"},
+                                {"category"},
+                                {"csv"},
+                                {"frames-csv"},
+                                {"svg"},
+                                {"width"},
+                                {"height"},
+                                {"threshold"},
+                                io::flag("visibility"),
+                                io::flag("strict")});
     if (cli.has("help") || argc == 1) {
       std::cout << usage;
       return argc == 1 ? 2 : 0;

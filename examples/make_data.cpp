@@ -518,7 +518,17 @@ long long bounded(const io::command_line& cli, const std::string& key, long long
 }  // namespace
 
 int main(int argc, char** argv) try {
-  const io::command_line cli(argc, argv);
+  const io::command_line cli(argc, argv,
+                             {{"output"},
+                              io::flag("list"),
+                              {"only"},
+                              {"frames"},
+                              {"population"},
+                              {"seed"},
+                              {"utkinect"},
+                              {"start"},
+                              {"subject"},
+                              {"random-subject"}});
   if (cli.has("population")) {
     const int count = static_cast<int>(bounded(cli, "population", 0, 1, 10000));
     const auto seed = static_cast<std::uint64_t>(

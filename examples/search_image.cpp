@@ -93,7 +93,8 @@ void draw_line(image<io::rgb8>& img, point2i a, point2i b, io::rgb8 colour) {
 
 int main(int argc, char** argv) {
   try {
-    const io::command_line cli(argc, argv);
+    const io::command_line cli(argc, argv,
+                               {{"input"}, {"output"}, {"top"}, {"anchor-x"}, {"anchor-y"}});
     image<io::rgb8> img = cli.has("input") ? io::read_ppm(cli.get("input")) : synthetic_scene();
     const std::string output = cli.get("output", "search.ppm");
     const auto top = static_cast<std::size_t>(cli.get_int("top", 3));

@@ -101,7 +101,25 @@ void progress_bar(int done, int total, double fps) {
 }  // namespace
 
 int main(int argc, char** argv) try {
-  const io::command_line cli(argc, argv);
+  const io::command_line cli(argc, argv,
+                             {io::flag("help"),
+                              {"input"},
+                              {"output"},
+                              {"method"},
+                              {"model"},
+                              io::flag("fixed-shape"),
+                              {"calibrate"},
+                              {"write-shape"},
+                              {"gt-reset"},
+                              {"seed"},
+                              {"threads"},
+                              {"chains"},
+                              {"iterations-scale"},
+                              {"row-step"},
+                              {"reinitialise-ratio"},
+                              {"jump-frames"},
+                              io::flag("frame-by-frame"),
+                              io::flag("quiet")});
   if (cli.has("help")) {
     std::cout
         << "usage: track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt] "
@@ -198,10 +216,20 @@ int main(int argc, char** argv) try {
   options.shape_estimation.enabled = !fixed_shape;
   if (cli.has("calibrate")) {
     const std::string text = cli.get("calibrate");
-    const long long n = cli.get_int("calibrate", 0);
-    if (n < 0 || n > 100000)
-      throw std::runtime_error(
+    const auto fail = [&] {
+      return std::runtime_error(
           "--calibrate must be a whole number of frames from 0 to 100000, got '" + text + "'");
+    };
+    long long n = -1;
+    try {
+      n = cli.get_int("calibrate", 0);
+    } catch (const std::runtime_error&) {
+      // A whole number too large for any type is out of range like 100001; anything
+      // else keeps the reader's "needs a whole number" message.
+      if (text.find_first_not_of("+-0123456789") == std::string::npos) throw fail();
+      throw;
+    }
+    if (n < 0 || n > 100000) throw fail();
     options.shape_estimation.calibration_frames = static_cast<index_t>(n);
   }
   options.seed = static_cast<std::uint64_t>(cli.get_int("seed", 1));

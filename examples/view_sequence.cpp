@@ -63,7 +63,17 @@ eval::pose_sequence read_poses(const std::string& path) {
 
 int main(int argc, char** argv) {
   try {
-    const io::command_line cli(argc, argv);
+    const io::command_line cli(argc, argv,
+                               {io::flag("help"),
+                                {"input"},
+                                {"output"},
+                                {"truth"},
+                                {"estimate"},
+                                {"frame"},
+                                {"scale"},
+                                {"source"},
+                                {"contact-sheet"},
+                                {"columns"}});
     if (cli.has("help") || argc == 1) {
       std::cout << usage;
       return argc == 1 ? 2 : 0;
