@@ -6,6 +6,9 @@
 //   --frames N   renders only the first N images of each sequence (joints.csv, camera.txt
 //                and model.txt are always complete): a quick sample for the regeneration test
 //   --list       prints the sequences and exits
+//   --length N   makes each selected sequence N frames long (1..1000) instead of its bundled
+//                length, the motion continuing in time: e.g. --only kinect/TAM_slow_C
+//                --length 60 for a two-second Kinect recording (not bundled)
 //   --utkinect FILE [--start FRAME] [--subject A | --random-subject SEED] [--frames N]
 //                writes DIR/real_utkinect: a 176x144 time-of-flight sequence driven by a
 //                real Kinect skeleton recording (UTKinect-Action3D joints_sNN_eNN.txt; Xia,
@@ -523,6 +526,7 @@ int main(int argc, char** argv) try {
                               io::flag("list"),
                               {"only"},
                               {"frames"},
+                              {"length"},
                               {"population"},
                               {"seed"},
                               {"utkinect"},
@@ -571,8 +575,10 @@ int main(int argc, char** argv) try {
   const long long frames = cli.get_int("frames", 1000000);
   if (frames < 0) throw std::runtime_error("--frames must be >= 0");
   bool any = false;
-  for (const auto& s : sequences) {
+  const int length = static_cast<int>(bounded(cli, "length", 1, 1, 1000));
+  for (auto s : sequences) {
     if (!only.empty() && s.name != only) continue;
+    if (cli.has("length")) s.frames = length;
     write_sequence(s, out, static_cast<int>(std::min<long long>(frames, 1000000)));
     any = true;
   }
