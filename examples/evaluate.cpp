@@ -1,7 +1,9 @@
 // Compares estimated joints with ground truth (sec. 7.4.1): per joint and overall image
 // error (px), depth error (m), 3-D error (m), success rate and the fraction of joints
 // within 10 cm; tables per motion category (Fig. 7.10-7.11) and per subject x model
-// (Fig. 8.4); optional CSV and SVG plots. Run with --help for the options.
+// (Fig. 8.4); optional CSV and SVG plots; a subset of the joints (--joints) for models that
+// lack some; Rank-N errors of a ranked estimate (frame,rank,joint,u,v,z; sec. 6.4, Fig. 6.8).
+// Run with --help for the options.
 
 #include "common/cli.hpp"
 #include "common/pnm.hpp"
@@ -9,6 +11,7 @@
 #include "common/svg.hpp"
 
 #include <articulate/eval/joint_rows.hpp>
+#include <articulate/eval/rank.hpp>
 #include <articulate/eval/sequence_evaluation.hpp>
 #include <articulate/eval/tables.hpp>
 #include <articulate/eval/truth_visibility.hpp>
@@ -24,6 +27,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -67,6 +71,15 @@ Compares an estimate joints.csv with the ground truth joints.csv (docs/design.md
   --svg PREFIX       plots: PREFIX-frames.svg (largest and mean joint error per frame,
                      failed frames marked), PREFIX-joints.svg (mean error per joint),
                      PREFIX-success.svg (success rate per category or sequence)
+  --joints LIST      score only these joints (comma-separated names, e.g.
+                     top_head,shoulder_l,elbow_l,hand_l): for a model without some joints
+                     (a stereo arm model has no pelvis). A frame is complete when every
+                     listed joint is estimated; the other joints are neither scored nor
+                     required, and the tables list only the joints scored
+  --rank N           with a ranked estimate: the Rank-N table uses the first N candidates
+                     (default: the most candidates any frame has)
+  --per-frame        print the mean image and depth error of every frame (Fig. 6.8 c, d;
+                     Rank 1 and Rank N for a ranked estimate)
   --strict           exit 1 when the estimate lacks truth frames or has extra ones
   --help             this text
 
@@ -79,6 +92,13 @@ exactly when the estimate has no pose there. Errors are
 averaged over the frames where the joint was estimated ("all") and over successful
 frames only ("succ.", the thesis's Fig. 7.10). Estimate frames absent from the truth
 are ignored and counted. A joint with no estimate is not within 10 cm.
+
+Ranked estimates: an estimate file whose header is 'frame,rank,joint,u,v,z' lists for
+every frame candidate poses by rank (1 = highest score; ranks 1..K without gaps). The
+report above is the Rank 1 solution (the candidate of rank 1). The Rank-N solution of a
+frame is, among its first N candidates, the one closest to the truth: the smallest mean
+3-D error of the scored joints with a camera (sec. 6.4), the smallest mean image error
+without one. Its table follows; Rank N can only be as good as Rank 1 or better.
 
 Errors (exit 1): missing or unreadable files, a malformed joints.csv (wrong header,
 unknown joint name, non-numeric field; reported with file and line), the same
@@ -94,7 +114,47 @@ struct evaluated {
   evaluation_result result;
   index_t width = 0;
   std::vector<truth_visibility> visibility;  ///< per result frame, with --visibility
+  bool ranked = false;                       ///< the estimate was in the ranked layout
+  std::size_t candidates = 1;                ///< the most candidates of a frame
+  evaluation_result rank_n;                  ///< Rank-N solution (= result when not ranked)
 };
+
+/// The joints scored (--joints); all nine by default.
+using joint_mask = std::array<bool, joint_count>;
+
+joint_mask parse_joints(const std::string& list) {
+  joint_mask mask{};
+  std::stringstream split(list);
+  bool any = false;
+  for (std::string name; std::getline(split, name, ',');) {
+    const auto j = joint_from_name(name);
+    if (!j) {
+      std::string names;
+      for (const auto n : joint_names) names += (names.empty() ? "" : ", ") + std::string(n);
+      throw std::runtime_error("--joints: unknown joint name '" + name + "' (" + names + ")");
+    }
+    if (mask[index_of(*j)]) throw std::runtime_error("--joints: '" + name + "' given twice");
+    mask[index_of(*j)] = true;
+    any = true;
+  }
+  if (!any) throw std::runtime_error("--joints needs at least one joint name");
+  return mask;
+}
+
+bool all_joints_scored(const joint_mask& mask) {
+  return std::all_of(mask.begin(), mask.end(), [](bool b) { return b; });
+}
+
+/// An estimate in either layout: the rank-1 poses and, for the ranked layout, every
+/// frame's candidates in rank order.
+struct estimate_input {
+  pose_sequence rank1;
+  candidate_sequence candidates;
+  bool ranked = false;
+  std::size_t most = 1;
+};
+
+inline constexpr std::string_view ranked_header = "frame,rank,joint,u,v,z";
 
 /// Success per truth_visibility class, indexed by the class.
 using visibility_counts = std::array<rate_counter, all_truth_visibilities.size()>;
@@ -167,30 +227,196 @@ pose_sequence read_poses(const std::string& path) {
   }
 }
 
-evaluated run(const entry& e, const io::command_line& cli, const evaluation_options& options) {
-  evaluated out{e, {}, 0, {}};
+/// Reads 'frame,rank,joint,u,v,z': the same checks as joints.csv, plus whole ranks >= 1,
+/// each (frame, rank, joint) once and ranks 1..K without gaps in every frame.
+candidate_sequence read_ranked(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) io::format_fail(path, 0, "cannot be opened for reading");
+  std::string line;
+  std::getline(in, line);
+  std::map<int, std::map<int, frame_joints>> by_frame;
+  std::map<std::tuple<int, int, std::size_t>, bool> seen;
+  for (std::size_t number = 2; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    std::vector<std::string> fields;
+    std::stringstream split(line);
+    for (std::string f; std::getline(split, f, ',');) fields.push_back(f);
+    if (fields.size() != 6)
+      io::format_fail(path, number, "expected 6 fields, found " + std::to_string(fields.size()));
+    const double frame = io::detail::parse_number(fields[0], path, number, "frame");
+    if (!(frame >= 0 && frame <= 1e9 && frame == std::floor(frame)))
+      io::format_fail(path, number, "frame must be a whole number >= 0");
+    const double rank = io::detail::parse_number(fields[1], path, number, "rank");
+    if (!(rank >= 1 && rank <= 1e6 && rank == std::floor(rank)))
+      io::format_fail(path, number, "rank must be a whole number >= 1");
+    const auto j = joint_from_name(fields[2]);
+    if (!j) io::format_fail(path, number, "unknown joint name '" + fields[2] + "'");
+    const int f = static_cast<int>(frame), r = static_cast<int>(rank);
+    if (seen[{f, r, index_of(*j)}])
+      io::format_fail(path, number,
+                      "frame " + std::to_string(f) + " rank " + std::to_string(r) + " joint " +
+                          fields[2] + " twice");
+    seen[{f, r, index_of(*j)}] = true;
+    by_frame[f][r][index_of(*j)] =
+        joint_observation{io::detail::parse_number(fields[3], path, number, "u"),
+                          io::detail::parse_number(fields[4], path, number, "v"),
+                          io::detail::parse_number(fields[5], path, number, "z")};
+  }
+  candidate_sequence out;
+  for (const auto& [f, ranks] : by_frame) {
+    int expected = 1;
+    for (const auto& [r, joints] : ranks) {
+      if (r != expected)
+        io::format_fail(path, 0,
+                        "frame " + std::to_string(f) + " lacks rank " + std::to_string(expected) +
+                            " (ranks must run 1..K without gaps)");
+      out[f].push_back(joints);
+      ++expected;
+    }
+  }
+  return out;
+}
+
+estimate_input read_estimate(const std::string& path) {
+  if (!fs::exists(path)) throw std::runtime_error("'" + path + "': no such file");
+  std::string header;
+  {
+    std::ifstream in(path);
+    if (in) std::getline(in, header);
+    if (!header.empty() && header.back() == '\r') header.pop_back();
+  }
+  estimate_input e;
+  if (header != ranked_header) {
+    e.rank1 = read_poses(path);
+    return e;
+  }
+  e.ranked = true;
+  e.candidates = read_ranked(path);
+  e.most = 0;
+  for (const auto& [f, list] : e.candidates) {
+    e.rank1[f] = list.front();
+    e.most = std::max(e.most, list.size());
+  }
+  e.most = std::max<std::size_t>(e.most, 1);
+  return e;
+}
+
+/// The estimate as judged on the scored joints only: a frame with some scored joint
+/// takes the truth's unscored joints (so they neither fail nor add error), a frame with
+/// none is "no pose". Frames absent from the truth stay as they are (counted as extra).
+pose_sequence restrict_estimate(const pose_sequence& estimate, const pose_sequence& truth,
+                                const joint_mask& mask) {
+  pose_sequence out = estimate;
+  for (auto& [frame, joints] : out) {
+    const auto t = truth.find(frame);
+    if (t == truth.end()) continue;
+    bool any = false;
+    for (std::size_t j = 0; j < joint_count; ++j) any = any || (mask[j] && joints[j].has_image());
+    for (std::size_t j = 0; j < joint_count; ++j)
+      if (!mask[j]) joints[j] = any ? t->second[j] : joint_observation{};
+    if (!any) joints = frame_joints{};
+  }
+  return out;
+}
+
+/// Removes the unscored joints from the per-frame errors and the statistics: their
+/// errors become NaN, a frame's mean is over the scored joints, "all" pools them only.
+void restrict_result(evaluation_result& r, const joint_mask& mask) {
+  for (frame_evaluation& f : r.frames) {
+    double sum = 0;
+    std::size_t n = 0;
+    for (std::size_t j = 0; j < joint_count; ++j) {
+      if (!mask[j]) {
+        f.image_px[j] = f.depth_m[j] = f.world_m[j] = std::numeric_limits<double>::quiet_NaN();
+      } else if (std::isfinite(f.image_px[j])) {
+        sum += f.image_px[j];
+        ++n;
+      }
+    }
+    f.mean_image_px = n ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN();
+  }
+  auto& s = r.summary;
+  s.overall = joint_statistics{};
+  for (std::size_t j = 0; j < joint_count; ++j) {
+    if (!mask[j])
+      s.joints[j] = joint_statistics{};
+    else
+      s.overall += s.joints[j];
+  }
+}
+
+/// The Rank-N solution of every frame: among the first n candidates, the one with the
+/// smallest mean 3-D error (with a camera) or mean image error of the scored joints.
+pose_sequence rank_n_solution(const candidate_sequence& candidates, const pose_sequence& truth,
+                              std::size_t n, const joint_mask& mask,
+                              const std::optional<pinhole_camera>& camera) {
+  const auto metric = [&](const frame_joints& e, const frame_joints& t) {
+    double sum = 0;
+    std::size_t count = 0;
+    for (std::size_t j = 0; j < joint_count; ++j) {
+      if (!mask[j]) continue;
+      const double d = camera ? world_error(e[j], t[j], *camera) : image_error(e[j], t[j]);
+      if (!std::isfinite(d)) return std::numeric_limits<double>::infinity();
+      sum += d;
+      ++count;
+    }
+    return sum / static_cast<double>(count);
+  };
+  pose_sequence out;
+  for (const auto& [frame, list] : candidates) {
+    const auto t = truth.find(frame);
+    if (t == truth.end()) {
+      out[frame] = list.front();
+      continue;
+    }
+    const rank_result r = rank_n_error(std::span<const frame_joints>(list), t->second, n, metric);
+    out[frame] = r.found() ? list[r.best] : list.front();
+  }
+  return out;
+}
+
+evaluated run(const entry& e, const io::command_line& cli, const evaluation_options& options,
+              const joint_mask& mask) {
+  evaluated out{e, {}, 0, {}, false, 1, {}};
   const pose_sequence truth = read_poses(e.truth);
   if (truth.empty()) throw std::runtime_error("'" + e.truth + "': the truth has no frames");
-  const pose_sequence estimate = read_poses(e.estimate);
+  const estimate_input input = read_estimate(e.estimate);
+  const bool subset = !all_joints_scored(mask);
   std::string camera_path = e.camera;
   if (camera_path.empty()) {
     const fs::path next_to = fs::path(e.truth).parent_path() / "camera.txt";
     if (fs::exists(next_to)) camera_path = next_to.string();
   }
-  try {
-    if (!camera_path.empty()) {
-      const pinhole_camera camera = io::read_camera(camera_path);
-      out.width = camera.width;
-      out.result = evaluate_sequence(truth, estimate, camera, options);
-    } else {
-      evaluation_options o = options;
-      o.image_width = static_cast<index_t>(cli.get_int("width", o.image_width));
-      o.image_height = static_cast<index_t>(cli.get_int("height", o.image_height));
-      out.width = o.image_width;
-      out.result = evaluate_sequence(truth, estimate, o);
+  std::optional<pinhole_camera> camera;
+  if (!camera_path.empty()) camera = io::read_camera(camera_path);
+  evaluation_options o = options;
+  if (!camera) {
+    o.image_width = static_cast<index_t>(cli.get_int("width", o.image_width));
+    o.image_height = static_cast<index_t>(cli.get_int("height", o.image_height));
+  }
+  out.width = camera ? camera->width : o.image_width;
+  const auto judge = [&](const pose_sequence& estimate) {
+    evaluation_result r;
+    try {
+      const pose_sequence scored = subset ? restrict_estimate(estimate, truth, mask) : estimate;
+      r = camera ? evaluate_sequence(truth, scored, *camera, o)
+                 : evaluate_sequence(truth, scored, o);
+    } catch (const std::invalid_argument& x) {
+      throw std::runtime_error("'" + e.truth + "' vs '" + e.estimate + "': " + x.what());
     }
-  } catch (const std::invalid_argument& x) {
-    throw std::runtime_error("'" + e.truth + "' vs '" + e.estimate + "': " + x.what());
+    if (subset) restrict_result(r, mask);
+    return r;
+  };
+  out.result = judge(input.rank1);
+  out.ranked = input.ranked;
+  out.candidates = input.most;
+  if (input.ranked) {
+    const std::size_t n = static_cast<std::size_t>(
+        cli.get_int("rank", static_cast<long long>(input.most), 1, 1000000));
+    out.rank_n = judge(rank_n_solution(input.candidates, truth, n, mask, camera));
+  } else {
+    out.rank_n = out.result;
   }
   if (cli.has("visibility")) {
     const std::string sequence = fs::path(e.truth).parent_path().string();
@@ -255,7 +481,7 @@ void print_counts(std::ostream& out, const evaluated& ev) {
       << (ev.result.has_world ? "" : "; no camera: no 3-D error or within-10cm") << '\n';
 }
 
-void print_joint_table(std::ostream& out, const evaluation_summary& s) {
+void print_joint_table(std::ostream& out, const evaluation_summary& s, const joint_mask& mask) {
   out << std::left << std::setw(12) << "joint" << std::right << std::setw(8) << "est."
       << std::setw(10) << "image px" << std::setw(8) << "succ." << std::setw(10) << "depth m"
       << std::setw(8) << "succ." << std::setw(9) << "3-D m" << std::setw(8) << "succ."
@@ -269,7 +495,8 @@ void print_joint_table(std::ostream& out, const evaluation_summary& s) {
         << fixed(j.world_m_successful.mean(), 3) << std::setw(11) << fixed(j.within.rate(), 3)
         << '\n';
   };
-  for (std::size_t j = 0; j < joint_count; ++j) row(std::string(joint_names[j]), s.joints[j]);
+  for (std::size_t j = 0; j < joint_count; ++j)
+    if (mask[j]) row(std::string(joint_names[j]), s.joints[j]);
   row("all", s.overall);
   out << "success rate " << fixed(s.success.rate(), 3) << " (" << s.success.hits << " of "
       << s.frames() << " frames)\n";
@@ -322,7 +549,7 @@ std::string csv_value(std::optional<double> v) {
 }
 
 void write_summary_csv(const std::string& path, const category_table* table,
-                       const evaluation_summary& all) {
+                       const evaluation_summary& all, const joint_mask& mask) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("'" + path + "': cannot be opened for writing");
   out << "group,joint,frames,success_rate,estimated,image_px,image_px_successful,depth_m,"
@@ -335,7 +562,8 @@ void write_summary_csv(const std::string& path, const category_table* table,
           << csv_value(j.depth_m_successful.mean()) << ',' << csv_value(j.world_m.mean()) << ','
           << csv_value(j.world_m_successful.mean()) << ',' << csv_value(j.within.rate()) << '\n';
     };
-    for (std::size_t j = 0; j < joint_count; ++j) line(std::string(joint_names[j]), s.joints[j]);
+    for (std::size_t j = 0; j < joint_count; ++j)
+      if (mask[j]) line(std::string(joint_names[j]), s.joints[j]);
     line("all", s.overall);
   };
   if (table)
@@ -433,6 +661,38 @@ void write_plots(const std::string& prefix, const std::vector<evaluated>& runs,
   io::svg::write_text(prefix + "-success.svg", io::svg::render(success));
 }
 
+/// Mean image and depth error of the scored joints of every frame (Fig. 6.8 c, d).
+void print_per_frame(std::ostream& out, const std::vector<evaluated>& runs, bool ranked,
+                     std::size_t rank) {
+  const auto means = [](const frame_evaluation& f) {
+    error_accumulator image, depth;
+    for (std::size_t j = 0; j < joint_count; ++j) {
+      image.add(f.image_px[j]);
+      depth.add(f.depth_m[j]);
+    }
+    return std::pair{image.mean(), depth.mean()};
+  };
+  const std::string n = std::to_string(rank);
+  out << "\nper frame (mean over the scored joints; Fig. 6.8 c, d):\n"
+      << std::left << std::setw(24) << "sequence" << std::right << std::setw(7) << "frame"
+      << std::setw(13) << "R1 image px" << std::setw(12) << "R1 depth m";
+  if (ranked)
+    out << std::setw(13) << ("R" + n + " image px") << std::setw(12) << ("R" + n + " depth m");
+  out << '\n';
+  for (const auto& ev : runs)
+    for (std::size_t i = 0; i < ev.result.frames.size(); ++i) {
+      const auto [image1, depth1] = means(ev.result.frames[i]);
+      out << std::left << std::setw(24) << ev.what.label << std::right << std::setw(7)
+          << ev.result.frames[i].frame << std::setw(13) << fixed(image1, 2) << std::setw(12)
+          << fixed(depth1, 3);
+      if (ranked) {
+        const auto [image_n, depth_n] = means(ev.rank_n.frames[i]);
+        out << std::setw(13) << fixed(image_n, 2) << std::setw(12) << fixed(depth_n, 3);
+      }
+      out << '\n';
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -450,6 +710,9 @@ int main(int argc, char** argv) {
                                 {"width"},
                                 {"height"},
                                 {"threshold"},
+                                {"joints"},
+                                {"rank"},
+                                io::flag("per-frame"),
                                 io::flag("visibility"),
                                 io::flag("strict")});
     if (cli.has("help") || argc == 1) {
@@ -457,7 +720,7 @@ int main(int argc, char** argv) {
       return argc == 1 ? 2 : 0;
     }
     for (const char* key : {"truth", "estimate", "list", "camera", "category", "csv", "frames-csv",
-                            "svg", "width", "height", "threshold"})
+                            "svg", "width", "height", "threshold", "joints", "rank"})
       if (cli.has(key) && cli.get(key).empty())
         throw std::runtime_error(std::string("--") + key + " needs a value");
     std::vector<entry> entries;
@@ -475,7 +738,14 @@ int main(int argc, char** argv) {
       options.success.validate("--threshold");
     }
 
+    joint_mask mask{};
+    mask.fill(true);
+    if (cli.has("joints")) mask = parse_joints(cli.get("joints"));
+
     std::vector<evaluated> runs;
+    evaluation_summary all_rank_n;
+    bool any_ranked = false;
+    std::size_t most_candidates = 1;
     category_table table;
     subject_model_matrix matrix;
     evaluation_summary all;
@@ -484,9 +754,12 @@ int main(int argc, char** argv) {
     for (auto& e : entries) {
       e.label = fs::path(e.estimate).stem().string();
       if (!e.category.empty()) e.label = e.category + ":" + e.label;
-      runs.push_back(run(e, cli, options));
+      runs.push_back(run(e, cli, options, mask));
       const auto& s = runs.back().result.summary;
       all += s;
+      all_rank_n += runs.back().rank_n.summary;
+      any_ranked = any_ranked || runs.back().ranked;
+      most_candidates = std::max(most_candidates, runs.back().candidates);
       if (!e.category.empty()) {
         by_category = true;
         table.add(e.category, s);
@@ -511,13 +784,31 @@ int main(int argc, char** argv) {
     }
 
     for (const auto& ev : runs) print_counts(std::cout, ev);
+    if (!all_joints_scored(mask)) {
+      std::cout << "  scored joints:";
+      for (std::size_t j = 0; j < joint_count; ++j)
+        if (mask[j]) std::cout << ' ' << joint_names[j];
+      std::cout << '\n';
+    }
     std::cout << '\n';
-    print_joint_table(std::cout, all);
+    const std::size_t rank = any_ranked
+                                 ? static_cast<std::size_t>(cli.get_int(
+                                       "rank", static_cast<long long>(most_candidates), 1, 1000000))
+                                 : 1;
+    if (any_ranked) std::cout << "Rank 1 (the highest-scoring candidate):\n";
+    print_joint_table(std::cout, all, mask);
+    if (any_ranked) {
+      std::cout << "\nRank " << rank << " (the best of the first " << rank << " candidates by mean "
+                << (runs.front().result.has_world ? "3-D" : "image") << " joint error):\n";
+      print_joint_table(std::cout, all_rank_n, mask);
+    }
     if (by_category) print_category_table(std::cout, table);
     if (by_subject) print_matrix(std::cout, matrix);
     if (cli.has("visibility")) print_visibility_table(std::cout, runs);
+    if (cli.has("per-frame")) print_per_frame(std::cout, runs, any_ranked, rank);
 
-    if (cli.has("csv")) write_summary_csv(cli.get("csv"), by_category ? &table : nullptr, all);
+    if (cli.has("csv"))
+      write_summary_csv(cli.get("csv"), by_category ? &table : nullptr, all, mask);
     if (cli.has("frames-csv")) write_frames_csv(cli.get("frames-csv"), runs);
     if (cli.has("svg")) write_plots(cli.get("svg"), runs, table, by_category, all);
 

@@ -93,6 +93,42 @@ expect(bad_width 1 "parameter .image_width. must be > 0" ${EVALUATE} --truth est
 expect(zero_threshold 1 "threshold_px" ${EVALUATE} --truth seq/joints.csv --estimate est_good.csv --threshold 0)
 expect(help 0 "usage:.*--list FILE.*Protocol" ${EVALUATE} --help)
 
+# --joints: est_no_pelvis is est_good without the pelvis rows. Scored on all nine joints every
+# frame is partial; scored on the eight it has, every frame succeeds and no pelvis row is printed.
+set(arm_joints top_head,lower_neck,shoulder_l,shoulder_r,elbow_l,elbow_r,hand_l,hand_r)
+expect(joints_all_partial 0 "0 complete, 4 partial.*success rate 0.000 \\(0 of 4 frames\\)"
+       ${EVALUATE} --truth seq/joints.csv --estimate est_no_pelvis.csv)
+expect(joints_subset 0 "4 complete, 0 partial.*scored joints: top_head lower_neck shoulder_l.*lower_neck +1.000 +1.00 +1.00.*shoulder_l.*all +1.000 +1.00 +1.00.*success rate 1.000 \\(4 of 4 frames\\)"
+       ${EVALUATE} --truth seq/joints.csv --estimate est_no_pelvis.csv --joints ${arm_joints}
+       --csv ${SCRATCH}/subset.csv)
+execute_process(COMMAND ${EVALUATE} --truth seq/joints.csv --estimate est_no_pelvis.csv --joints ${arm_joints}
+                WORKING_DIRECTORY ${DATA} OUTPUT_VARIABLE subset_out)
+file(READ ${SCRATCH}/subset.csv subset_csv)
+if(subset_out MATCHES "pelvis +" OR subset_csv MATCHES "pelvis")
+  message(SEND_ERROR "joints_subset: the unscored pelvis is reported:\n${subset_out}\n${subset_csv}")
+endif()
+# A frame without any scored joint is "no pose" even when it gives unscored ones.
+expect(joints_none_scored 0 "0 complete, 0 partial, 4 no pose.*success rate 0.000"
+       ${EVALUATE} --truth seq/joints.csv --estimate est_no_pelvis.csv --joints pelvis)
+expect(joints_unknown 1 "--joints: unknown joint name 'wrist_l'"
+       ${EVALUATE} --truth seq/joints.csv --estimate est_good.csv --joints top_head,wrist_l)
+expect(joints_twice 1 "--joints: 'hand_l' given twice"
+       ${EVALUATE} --truth seq/joints.csv --estimate est_good.csv --joints hand_l,hand_l)
+# The ranked layout frame,rank,joint,u,v,z: in est_ranked rank 1 is 9 px right of est_good
+# (10 px error, all frames fail at 7.5 px), rank 2 is est_good (1 px). Rank 1 fails every
+# frame, Rank 2 (best of the first two by 3-D error) succeeds on every frame; --rank 1 makes
+# the second table the first again.
+expect(ranked 0 "Rank 1 \\(the highest-scoring candidate\\).*all +1.000 +10.00.*success rate 0.000 \\(0 of 4 frames\\).*Rank 2 \\(the best of the first 2 candidates by mean 3-D joint error\\).*all +1.000 +1.00 +1.00.*success rate 1.000 \\(4 of 4 frames\\)"
+       ${EVALUATE} --truth seq/joints.csv --estimate est_ranked.csv --joints ${arm_joints})
+expect(ranked_rank_option 0 "Rank 1 \\(the best of the first 1 candidates.*success rate 0.000 \\(0 of 4 frames\\)"
+       ${EVALUATE} --truth seq/joints.csv --estimate est_ranked.csv --joints ${arm_joints} --rank 1)
+expect(ranked_per_frame 0 "per frame.*R1 image px +R1 depth m +R2 image px +R2 depth m.*est_ranked +3 +10.00 +0.000 +1.00 +0.000"
+       ${EVALUATE} --truth seq/joints.csv --estimate est_ranked.csv --joints ${arm_joints} --per-frame)
+expect(ranked_gap 1 "est_ranked_gap.csv': frame 0 lacks rank 2"
+       ${EVALUATE} --truth seq/joints.csv --estimate est_ranked_gap.csv)
+expect(ranked_bad_rank 1 "--rank"
+       ${EVALUATE} --truth seq/joints.csv --estimate est_ranked.csv --rank 0)
+
 # Outputs exist and say what they should.
 foreach(f mixed.csv frames.csv mixed-frames.svg mixed-joints.svg mixed-success.svg list-success.svg)
   if(NOT EXISTS ${SCRATCH}/${f})
