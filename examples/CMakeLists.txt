@@ -1,4 +1,10 @@
 # Example programs: the only code that reads or writes files.
+# Photographs (PNG, JPEG) are decoded by stb_image from Debian's libstb-dev
+# (common/image_file.hpp).
+find_path(ARTICULATE_STB_INCLUDE_DIR stb/stb_image.h)
+if(NOT ARTICULATE_STB_INCLUDE_DIR)
+  message(FATAL_ERROR "stb/stb_image.h not found: install Debian's libstb-dev")
+endif()
 function(articulate_example name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE articulate::articulate)

@@ -1,6 +1,12 @@
 # One test binary per layer: tests/<layer>/*.cpp become test_<layer>, labelled <layer>
 # in ctest (ctest -L distance). A new layer needs only a new folder.
 find_package(doctest REQUIRED)
+# The examples' image reader (examples/common/image_file.hpp, tested in tests/io) decodes
+# PNG and JPEG with stb_image from Debian's libstb-dev (<stb/stb_image.h>).
+find_path(ARTICULATE_STB_INCLUDE_DIR stb/stb_image.h)
+if(NOT ARTICULATE_STB_INCLUDE_DIR)
+  message(FATAL_ERROR "stb/stb_image.h not found: install Debian's libstb-dev")
+endif()
 
 add_library(articulate_test_main STATIC test_main.cpp)
 target_link_libraries(articulate_test_main PUBLIC articulate::articulate doctest::doctest)
