@@ -49,6 +49,9 @@ add_test(NAME sim_data_fresh
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bundled_data.cmake)
 set_tests_properties(sim_data_fresh PROPERTIES LABELS "sim;examples")
 articulate_example(search_image search_image.cpp)
+# Colour photographs (ch. 3-5): the image pose estimator and its PCK evaluation.
+articulate_example(estimate_image estimate_image.cpp)
+articulate_example(evaluate_image evaluate_image.cpp)
 
 # track_depth on degenerate and broken sequences (a 1x1 frame, a camera.txt that disagrees
 # with the frames, noise, saturation...): a clear message or "no pose" rows, never a crash.

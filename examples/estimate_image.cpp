@@ -1,0 +1,171 @@
+// Upper-body poses in colour photographs (thesis ch. 3-5): the image pose estimator on one
+// image or every image of a folder.
+//   estimate_image --input FILE_OR_DIR --output CSV [--top M] [--cascade FILE]
+//                  [--detectors FILE] [--overlay DIR] [--quiet]
+// Writes image,person,rank,joint,u,v,score rows: image = the file's stem, person 1 = the
+// most confident person, rank 1 = the best candidate (lowest Psi); joints top_head,
+// lower_neck, pelvis, shoulder_l/_r, elbow_l/_r, hand_l/_r (the hand's centre) and
+// wrist_l/_r; _l = the subject's left. Images: PPM, PGM, PNG, JPEG (read by format, not by
+// extension; a folder's files are taken in name order, those with another extension
+// skipped). --cascade names an OpenCV face cascade (XML); it is used once the library's
+// cascade detector is built in, and a missing default cascade is not an error: the heads
+// are then found from colour alone. --detectors names a learned part-detector model (ch. 5);
+// none is bundled yet, so giving it is an error. --overlay writes <stem>.png with the top
+// candidates drawn (rank 1 red on top, then green, blue, ...) and the head box in yellow.
+#include <articulate/estimators/image_pose_estimator.hpp>
+
+#include "common/cli.hpp"
+#include "common/draw.hpp"
+#include "common/image_file.hpp"
+#include "common/png.hpp"
+
+#include <algorithm>
+#include <array>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <string>
+#include <vector>
+
+using namespace articulate;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* help =
+    "estimate_image --input FILE_OR_DIR --output CSV [--top M] [--cascade FILE]\n"
+    "               [--detectors FILE] [--overlay DIR] [--quiet]\n"
+    "Upper-body poses of the people in colour photographs (PPM, PGM, PNG, JPEG).\n"
+    "  --input      an image, or a folder whose .ppm/.pgm/.png/.jpg/.jpeg files are read\n"
+    "  --output     CSV of image,person,rank,joint,u,v,score rows\n"
+    "  --top        candidates per person, M (default 10, range 1-255)\n"
+    "  --cascade    OpenCV face cascade XML (default: Debian's opencv-data frontal cascade\n"
+    "               when installed; without one heads are found from colour alone)\n"
+    "  --detectors  learned part-detector model (none is bundled: not yet supported)\n"
+    "  --overlay    folder for one PNG per image with the top candidates drawn\n"
+    "  --quiet      no progress bar\n";
+
+const std::string default_cascade =
+    "/usr/share/opencv4/haarcascades/haarcascade_frontalface_default.xml";
+
+bool image_extension(const fs::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e == ".ppm" || e == ".pgm" || e == ".png" || e == ".jpg" || e == ".jpeg";
+}
+
+std::vector<fs::path> input_files(const std::string& input) {
+  const fs::path p(input);
+  if (!fs::exists(p)) throw std::runtime_error("--input '" + input + "' does not exist");
+  if (!fs::is_directory(p)) return {p};
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(p))
+    if (e.is_regular_file() && image_extension(e.path())) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw std::runtime_error("--input folder '" + input + "' holds no image");
+  return files;
+}
+
+void draw_overlay(image<rgb8> img, const image_pose_result& r, std::size_t top,
+                  const std::string& path) {
+  const std::array<rgb8, 5> colours{rgb8{255, 0, 0}, rgb8{0, 220, 0}, rgb8{0, 80, 255},
+                                    rgb8{255, 0, 255}, rgb8{0, 220, 220}};
+  for (const auto& person : r.people) {
+    const rect& b = person.head.box;
+    const point2d c0(b.x, b.y), c1(b.right(), b.y), c2(b.right(), b.bottom()), c3(b.x, b.bottom());
+    for (const auto& [a, e] :
+         {std::pair{c0, c1}, std::pair{c1, c2}, std::pair{c2, c3}, std::pair{c3, c0}})
+      io::draw_line(img, a, e, rgb8{255, 220, 0}, 1.0);
+    const std::size_t shown = std::min(top, person.candidates.size());
+    for (std::size_t k = shown; k-- > 0;) {
+      const auto& cand = person.candidates[k];
+      for (const auto& [a, e] : io::skeleton_bones)
+        io::draw_line(img, cand.joints[index_of(a)], cand.joints[index_of(e)],
+                      colours[k % colours.size()], k == 0 ? 2.0 : 1.0);
+    }
+  }
+  io::write_png(path, img);
+}
+
+void progress_bar(std::size_t done, std::size_t total) {
+  const int width = 30;
+  const auto filled = static_cast<int>(static_cast<double>(width) * static_cast<double>(done) /
+                                       static_cast<double>(std::max<std::size_t>(1, total)));
+  std::cerr << "\r[" << std::string(static_cast<std::size_t>(filled), '#')
+            << std::string(static_cast<std::size_t>(width - filled), '.') << "] " << done << "/"
+            << total << std::flush;
+  if (done == total) std::cerr << "\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const io::command_line cli(argc, argv,
+                               {{"input"},
+                                {"output"},
+                                {"top"},
+                                {"cascade"},
+                                {"detectors"},
+                                {"overlay"},
+                                io::flag("quiet"),
+                                io::flag("help")});
+    if (cli.has("help")) {
+      std::cout << help;
+      return 0;
+    }
+    const std::string input = cli.require("input"), output = cli.require("output");
+    image_pose_estimator_options o;
+    o.top_m = static_cast<index_t>(cli.get_int("top", 10, 1, 255));
+    if (cli.has("detectors"))
+      throw std::runtime_error("--detectors '" + cli.get("detectors") +
+                               "': learned part detectors are not supported by this build");
+    if (cli.has("cascade") && !fs::exists(cli.get("cascade")))
+      throw std::runtime_error("--cascade '" + cli.get("cascade") + "' does not exist");
+    const bool quiet = cli.has("quiet");
+    if (!quiet && !cli.has("cascade") && !fs::exists(default_cascade))
+      std::cerr << "estimate_image: no face cascade at " << default_cascade
+                << ": heads are found from colour alone\n";
+    const std::string overlay = cli.get("overlay", "");
+    if (!overlay.empty()) fs::create_directories(overlay);
+
+    const auto files = input_files(input);
+    std::ofstream out(output);
+    if (!out) throw std::runtime_error("--output '" + output + "' cannot be written");
+    out << "image,person,rank,joint,u,v,score\n" << std::fixed << std::setprecision(2);
+    const image_pose_estimator<> estimator(o);
+    std::size_t people = 0;
+    for (std::size_t f = 0; f < files.size(); ++f) {
+      const image<rgb8> img = io::read_image_file(files[f].string());
+      const image_pose_result r = estimator.estimate(img);
+      const std::string stem = files[f].stem().string();
+      for (std::size_t p = 0; p < r.people.size(); ++p) {
+        ++people;
+        const auto& person = r.people[p];
+        for (std::size_t k = 0; k < person.candidates.size(); ++k) {
+          const auto& c = person.candidates[k];
+          auto row = [&](std::string_view name, const point2d& q) {
+            out << stem << ',' << p + 1 << ',' << k + 1 << ',' << name << ',' << q.x() << ','
+                << q.y() << ',' << std::setprecision(4) << c.score << std::setprecision(2) << '\n';
+          };
+          for (joint j : all_joints) row(name_of(j), c.joints[index_of(j)]);
+          row("wrist_l", c.wrist_l);
+          row("wrist_r", c.wrist_r);
+        }
+      }
+      if (!overlay.empty())
+        draw_overlay(img, r, static_cast<std::size_t>(std::min<index_t>(o.top_m, 3)),
+                     (fs::path(overlay) / (stem + ".png")).string());
+      if (!quiet) progress_bar(f + 1, files.size());
+    }
+    if (!out) throw std::runtime_error("--output '" + output + "': write failed");
+    if (!quiet)
+      std::cerr << "estimate_image: " << files.size() << " image(s), " << people
+                << " person(s); wrote " << output << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "estimate_image: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

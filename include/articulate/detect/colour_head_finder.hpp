@@ -1,0 +1,210 @@
+#pragma once
+// Finding heads in a colour photograph without a face detector (the anchor of the
+// joint-tree search, thesis sec. 4.6 and Fig. 3.1's face-detection module). A frontal face
+// detector misses heads that are small, turned, seen from behind or backlit, so heads are
+// found from colour, and refined by a face where one is found:
+//
+//  1. Every pixel is classed skin (Cb/Cr box) or hair (dark, weakly saturated), see
+//     imgproc/appearance_models.hpp; two integral images count them.
+//  2. A head-shaped part cost is evaluated for boxes of every size from min_head to
+//     max_head_fraction * min(width, height) (a factor scale_step apart), width x
+//     1.25 width, on a grid of a quarter head width:
+//       score = f_in - f_side + skin_bonus * f_skin_in
+//     with f_in the head-coloured (skin or hair) fraction of the box's central 80 %, f_side
+//     the head-coloured fraction of two side strips half a head wide at the head's height
+//     (a head stands out from what is beside it; below it is the neck and body, so no
+//     strip there), and f_skin_in the skin fraction (a face is stronger evidence than hair).
+//  3. Boxes scoring >= min_score are kept greedily, best first, dropping any overlapping a
+//     kept one by more than max_overlap of the smaller box (non-maximum suppression);
+//     at most max_heads.
+//  4. refine_with_faces: a face box replaces the head it overlaps (the head box is the
+//     face widened by 1.15 and raised to include the hair) and scores face_score; a face
+//     overlapping no head is added.
+// An image with no skin- or hair-coloured blob gives no head: a person-free image has no
+// anchor and the estimator returns nothing.
+
+#include <articulate/core/error.hpp>
+#include <articulate/core/image.hpp>
+#include <articulate/core/rect.hpp>
+#include <articulate/imgproc/appearance_models.hpp>
+#include <articulate/imgproc/colour.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+namespace articulate::detect {
+
+/// One head hypothesis: its box (pixels; width = head width), score and origin.
+struct head_hypothesis {
+  rect box{};
+  double score = 0.0;      ///< the head-shaped cost of step 2 (face_score for a face)
+  bool from_face = false;  ///< true when a face detection placed it
+};
+
+struct colour_head_options {
+  index_t min_head = 10;            ///< smallest head width, pixels: default 10, range >= 4
+  double max_head_fraction = 0.45;  ///< largest head width / min(w, h): default 0.45, (0, 1]
+  double scale_step = 1.2;          ///< ratio of successive head widths: default 1.2, (1, 4]
+  double skin_bonus = 0.3;          ///< weight of f_skin_in: default 0.3, range [0, 10]
+  double min_score = 0.35;          ///< acceptance threshold: default 0.35, range [-2, 2]
+  double max_overlap = 0.3;         ///< NMS: overlap / smaller area, default 0.3, range [0, 1]
+  index_t max_heads = 4;            ///< most heads returned: default 4, range [1, 1000]
+  double face_score = 2.0;  ///< score of a head placed by a face: default 2, range [-2, 100]
+  int hair_value = 90;      ///< hair class brightness bound, 8-bit: default 90, [0, 255]
+
+  void validate() const {
+    constexpr std::string_view where = "articulate::detect::colour_head_options";
+    require(min_head >= 4, where, "min_head", "must be >= 4", min_head);
+    require(std::isfinite(max_head_fraction) && max_head_fraction > 0 && max_head_fraction <= 1,
+            where, "max_head_fraction", "must be in (0, 1]", max_head_fraction);
+    require(std::isfinite(scale_step) && scale_step > 1 && scale_step <= 4, where, "scale_step",
+            "must be in (1, 4]", scale_step);
+    require(std::isfinite(skin_bonus) && skin_bonus >= 0 && skin_bonus <= 10, where, "skin_bonus",
+            "must be in [0, 10]", skin_bonus);
+    require(std::isfinite(min_score) && min_score >= -2 && min_score <= 2, where, "min_score",
+            "must be in [-2, 2]", min_score);
+    require(std::isfinite(max_overlap) && max_overlap >= 0 && max_overlap <= 1, where,
+            "max_overlap", "must be in [0, 1]", max_overlap);
+    require(max_heads >= 1 && max_heads <= 1000, where, "max_heads", "must be in [1, 1000]",
+            max_heads);
+    require(std::isfinite(face_score) && face_score >= -2 && face_score <= 100, where, "face_score",
+            "must be in [-2, 100]", face_score);
+    require(hair_value >= 0 && hair_value <= 255, where, "hair_value", "must be in [0, 255]",
+            hair_value);
+  }
+};
+
+/// Overlap of two boxes as a fraction of the smaller one's area (0 when either is empty).
+[[nodiscard]] inline double overlap_of_smaller(const rect& a, const rect& b) noexcept {
+  const index_t x0 = std::max(a.x, b.x), y0 = std::max(a.y, b.y);
+  const index_t x1 = std::min(a.right(), b.right()), y1 = std::min(a.bottom(), b.bottom());
+  if (x1 <= x0 || y1 <= y0 || a.empty() || b.empty()) return 0.0;
+  const double inter = static_cast<double>(x1 - x0) * static_cast<double>(y1 - y0);
+  return inter / static_cast<double>(std::min(a.area(), b.area()));
+}
+
+/// The colour head finder of steps 1-3 (a head-source policy of the image pose estimator).
+class colour_head_finder {
+ public:
+  explicit colour_head_finder(colour_head_options o = {}) : o_(o) { o_.validate(); }
+  [[nodiscard]] const colour_head_options& options() const noexcept { return o_; }
+
+  /// Heads in `img`, best first (empty when nothing head-like is found, or when the image
+  /// is smaller than min_head). Throws naming `img` when it is empty.
+  [[nodiscard]] std::vector<head_hypothesis> operator()(image_view<const rgb8> img) const {
+    require_non_empty(img, "articulate::detect::colour_head_finder", "img");
+    const index_t w = img.width(), h = img.height();
+    const auto W = static_cast<std::size_t>(w + 1);
+    // Integral images of head-coloured (skin or hair) and skin pixels.
+    std::vector<std::int32_t> any(W * static_cast<std::size_t>(h + 1), 0), skin(any.size(), 0);
+    for (index_t y = 0; y < h; ++y) {
+      std::int32_t ra = 0, rs = 0;
+      for (index_t x = 0; x < w; ++x) {
+        const rgb8 c = img(x, y);
+        const bool s = skin_colour_prior(c);
+        const bool a = s || hair_colour_prior(c, o_.hair_value);
+        ra += a ? 1 : 0;
+        rs += s ? 1 : 0;
+        const std::size_t i = static_cast<std::size_t>(y + 1) * W + static_cast<std::size_t>(x + 1);
+        any[i] = any[i - W] + ra;
+        skin[i] = skin[i - W] + rs;
+      }
+    }
+    const auto box_sum = [&](const std::vector<std::int32_t>& t, index_t x0, index_t y0, index_t x1,
+                             index_t y1) -> double {  // clipped, [x0, x1) x [y0, y1)
+      x0 = std::clamp<index_t>(x0, 0, w);
+      x1 = std::clamp<index_t>(x1, 0, w);
+      y0 = std::clamp<index_t>(y0, 0, h);
+      y1 = std::clamp<index_t>(y1, 0, h);
+      if (x1 <= x0 || y1 <= y0) return 0.0;
+      const auto at = [&](index_t x, index_t y) {
+        return t[static_cast<std::size_t>(y) * W + static_cast<std::size_t>(x)];
+      };
+      return static_cast<double>(at(x1, y1) - at(x0, y1) - at(x1, y0) + at(x0, y0));
+    };
+    const auto area = [&](index_t x0, index_t y0, index_t x1, index_t y1) -> double {
+      x0 = std::clamp<index_t>(x0, 0, w);
+      x1 = std::clamp<index_t>(x1, 0, w);
+      y0 = std::clamp<index_t>(y0, 0, h);
+      y1 = std::clamp<index_t>(y1, 0, h);
+      return x1 > x0 && y1 > y0 ? static_cast<double>((x1 - x0) * (y1 - y0)) : 0.0;
+    };
+    std::vector<head_hypothesis> all;
+    const double largest = o_.max_head_fraction * static_cast<double>(std::min(w, h));
+    for (double hw = static_cast<double>(o_.min_head); hw <= largest; hw *= o_.scale_step) {
+      const auto bw = static_cast<index_t>(std::lround(hw));
+      const auto bh = static_cast<index_t>(std::lround(1.25 * hw));
+      const index_t step = std::max<index_t>(1, bw / 4);
+      const index_t mx = bw / 10, my = bh / 10, side = std::max<index_t>(1, bw / 2);
+      for (index_t y = 0; y + bh <= h; y += step)
+        for (index_t x = -bw / 4; x + (3 * bw) / 4 <= w; x += step) {
+          const index_t ix0 = x + mx, iy0 = y + my, ix1 = x + bw - mx, iy1 = y + bh - my;
+          const double ain = area(ix0, iy0, ix1, iy1);
+          if (ain < 0.6 * static_cast<double>((bw - 2 * mx) * (bh - 2 * my))) continue;
+          const double f_in = box_sum(any, ix0, iy0, ix1, iy1) / ain;
+          if (f_in < 0.5) continue;
+          const double f_skin = box_sum(skin, ix0, iy0, ix1, iy1) / ain;
+          const double as = area(x - side, y, x, y + bh) + area(x + bw, y, x + bw + side, y + bh);
+          const double f_side = as > 0 ? (box_sum(any, x - side, y, x, y + bh) +
+                                          box_sum(any, x + bw, y, x + bw + side, y + bh)) /
+                                             as
+                                       : 0.0;
+          const double score = f_in - f_side + o_.skin_bonus * f_skin;
+          if (score >= o_.min_score) all.push_back({rect{x, y, bw, bh}, score, false});
+        }
+    }
+    std::stable_sort(
+        all.begin(), all.end(),
+        [](const head_hypothesis& a, const head_hypothesis& b) { return a.score > b.score; });
+    std::vector<head_hypothesis> kept;
+    for (const auto& c : all) {
+      bool free = true;
+      for (const auto& k : kept)
+        if (overlap_of_smaller(c.box, k.box) > o_.max_overlap) {
+          free = false;
+          break;
+        }
+      if (free) kept.push_back(c);
+      if (static_cast<index_t>(kept.size()) >= o_.max_heads) break;
+    }
+    return kept;
+  }
+
+  /// Step 4: faces (boxes in pixels, e.g. from a Haar cascade) refine or add heads; the
+  /// result is sorted best first and holds at most max_heads.
+  [[nodiscard]] std::vector<head_hypothesis> refine_with_faces(
+      std::vector<head_hypothesis> heads, const std::vector<rect>& faces) const {
+    for (const rect& f : faces) {
+      if (f.empty()) continue;
+      const index_t hw = (115 * f.width) / 100;
+      const rect box{f.x + f.width / 2 - hw / 2, f.y - (35 * f.height) / 100, hw, (5 * hw) / 4};
+      bool matched = false;
+      for (auto& hh : heads)
+        if (!hh.from_face && overlap_of_smaller(hh.box, box) > 0.3) {
+          hh = {box, o_.face_score, true};
+          matched = true;
+          break;
+        }
+      if (!matched) heads.push_back({box, o_.face_score, true});
+    }
+    std::stable_sort(
+        heads.begin(), heads.end(),
+        [](const head_hypothesis& a, const head_hypothesis& b) { return a.score > b.score; });
+    std::vector<head_hypothesis> kept;
+    for (const auto& c : heads) {
+      bool free = true;
+      for (const auto& k : kept)
+        if (overlap_of_smaller(c.box, k.box) > o_.max_overlap) free = false;
+      if (free && static_cast<index_t>(kept.size()) < o_.max_heads) kept.push_back(c);
+    }
+    return kept;
+  }
+
+ private:
+  colour_head_options o_;
+};
+
+}  // namespace articulate::detect

@@ -1,0 +1,68 @@
+#pragma once
+// Options of the colour-photograph pose estimator (estimators/image_pose_estimator.hpp).
+
+#include <articulate/core/error.hpp>
+#include <articulate/detect/colour_head_finder.hpp>
+#include <articulate/estimators/image_pose_estimator_policies.hpp>
+#include <articulate/imgproc/appearance_models.hpp>
+
+#include <cmath>
+#include <string_view>
+
+namespace articulate {
+
+struct image_pose_estimator_options {
+  /// M, candidates returned per person (sec. 4.6: 10). Range [1, 255].
+  index_t top_m = 10;
+  /// sigma of wprune in head widths: two kept candidates differ by at least this (sec. 4.6:
+  /// 40 px for a head about 40 px wide). Default 1, range [0, 20].
+  double sigma_heads = 1.0;
+  /// Head width, pixels, of the reference model of Fig. 4.3 (make_upper_body_model at
+  /// scale 1, whose head limb is 40 px wide): the model is scaled by
+  /// head width / reference_head_width. Default 36, range [1, 1000].
+  double reference_head_width = 36.0;
+  /// Rectangular-grid spacing at scale 1, pixels (sec. 4.6: 4); scaled with the model and
+  /// never below 1. Range [1, 64].
+  double grid_step = 4.0;
+  /// Most people returned per image. Default 3, range [1, 100].
+  index_t max_people = 3;
+  /// A further head is a person only if its head score is >= this fraction of the best
+  /// head's. Default 0.8, range [0, 1].
+  double person_score_ratio = 0.8;
+  /// A head is taken to face the camera (subject's left = image right) when at least this
+  /// share of its head-coloured pixels is skin, else it is seen from behind and the model's
+  /// left and right are swapped. Default 0.35, range [0, 1]. A face detection always faces.
+  double facing_skin_share = 0.35;
+  /// Wrist = hand moved towards the elbow by this many head widths (at most half the
+  /// forearm): the model's hand joint is the hand's centre. Default 0.35, range [0, 5].
+  double wrist_offset_heads = 0.35;
+  /// Smallest image side accepted, pixels. Default 16, range >= 8.
+  index_t min_image_side = 16;
+
+  detect::colour_head_options heads{};
+  appearance_model_options appearance{};
+
+  void validate(std::string_view where = "articulate::image_pose_estimator") const {
+    require(top_m >= 1 && top_m <= 255, where, "top_m", "must be in [1, 255]", top_m);
+    require(std::isfinite(sigma_heads) && sigma_heads >= 0 && sigma_heads <= 20, where,
+            "sigma_heads", "must be in [0, 20]", sigma_heads);
+    require(std::isfinite(reference_head_width) && reference_head_width >= 1 &&
+                reference_head_width <= 1000,
+            where, "reference_head_width", "must be in [1, 1000]", reference_head_width);
+    require(std::isfinite(grid_step) && grid_step >= 1 && grid_step <= 64, where, "grid_step",
+            "must be in [1, 64]", grid_step);
+    require(max_people >= 1 && max_people <= 100, where, "max_people", "must be in [1, 100]",
+            max_people);
+    require(std::isfinite(person_score_ratio) && person_score_ratio >= 0 && person_score_ratio <= 1,
+            where, "person_score_ratio", "must be in [0, 1]", person_score_ratio);
+    require(std::isfinite(facing_skin_share) && facing_skin_share >= 0 && facing_skin_share <= 1,
+            where, "facing_skin_share", "must be in [0, 1]", facing_skin_share);
+    require(std::isfinite(wrist_offset_heads) && wrist_offset_heads >= 0 && wrist_offset_heads <= 5,
+            where, "wrist_offset_heads", "must be in [0, 5]", wrist_offset_heads);
+    require(min_image_side >= 8, where, "min_image_side", "must be >= 8", min_image_side);
+    heads.validate();
+    appearance.validate();
+  }
+};
+
+}  // namespace articulate

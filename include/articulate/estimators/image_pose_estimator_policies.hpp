@@ -1,0 +1,274 @@
+#pragma once
+// The policies of the colour-photograph pose estimator (estimators/image_pose_estimator.hpp):
+//   FaceSource  face_source (below)          no_face_source: no face detector; heads come
+//                                             from colour alone (the usual case: a frontal
+//                                             cascade misses small, turned and backlit heads)
+//   HeadSource  head_source (below)          detect::colour_head_finder
+//   PartCosts   part_cost_source (below)     colour_region_costs: eq. 4.8 / 4.11 from the
+//                                             per-image appearance models and eq. 3.4 edges
+// A Haar cascade (or any face detector) plugs in as a FaceSource: a callable
+// (image_view<const rgb8>) -> std::vector<rect> of face boxes; learned part detectors
+// (ch. 5) plug in as a PartCosts.
+
+#include <articulate/core/coordinates.hpp>
+#include <articulate/core/error.hpp>
+#include <articulate/core/image.hpp>
+#include <articulate/core/joints.hpp>
+#include <articulate/core/rect.hpp>
+#include <articulate/detect/colour_head_finder.hpp>
+#include <articulate/distance/euclidean_distance_transform.hpp>
+#include <articulate/imgproc/appearance_models.hpp>
+#include <articulate/imgproc/canny.hpp>
+#include <articulate/imgproc/colour.hpp>
+#include <articulate/search/part_cost.hpp>
+#include <articulate/search/part_detectors.hpp>
+#include <articulate/search/upper_body_model.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <concepts>
+#include <cstdint>
+#include <memory>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace articulate {
+
+/// A face detector: faces(img) -> face boxes in pixels (any order).
+template <class F>
+concept face_source = requires(const F& f, image_view<const rgb8> img) {
+  { f(img) } -> std::convertible_to<std::vector<rect>>;
+};
+
+/// No face detector: every head comes from colour.
+struct no_face_source {
+  [[nodiscard]] std::vector<rect> operator()(image_view<const rgb8> /*img*/) const { return {}; }
+};
+
+/// A head finder: heads(img) -> hypotheses best first, and refine_with_faces(heads, faces).
+template <class H>
+concept head_source =
+    requires(const H& h, image_view<const rgb8> img, std::vector<detect::head_hypothesis> heads,
+             const std::vector<rect>& faces) {
+      { h(img) } -> std::convertible_to<std::vector<detect::head_hypothesis>>;
+      {
+        h.refine_with_faces(heads, faces)
+      } -> std::convertible_to<std::vector<detect::head_hypothesis>>;
+    };
+
+/// A part cost made of terms sum_k weight_k * (sum of image_k over Rect(p, q, factor_k * w)):
+/// with one cost image D = -log(P_part / P_bkg) and the terms (D, 1, 1 + b) and (D, 2, -b)
+/// it is the region detector of eq. 4.11 / Fig. 4.7 (the limb's rectangle is the part,
+/// the two strips half a width wide on either side, Rect(2w) minus Rect(w), are
+/// background, weighted b); with b = 0 it is eq. 4.8. A term on an edge-distance image with
+/// factors 1 + e and 1 - e scores the band about the limb's two sides (eq. 3.4). Uses the
+/// search's fast paths (rectangle_colour_cost's bound scorers, one per term).
+class weighted_rectangle_cost {
+ public:
+  struct term {
+    search::rectangle_colour_cost cost;
+    double width_factor = 1.0;  ///< rectangle width / limb width, > 0
+    float weight = 1.0f;
+  };
+  explicit weighted_rectangle_cost(std::vector<term> terms) : terms_(std::move(terms)) {
+    constexpr std::string_view where = "articulate::weighted_rectangle_cost";
+    require(!terms_.empty(), where, "terms", "must hold at least one term", 0);
+    for (const auto& t : terms_)
+      require(std::isfinite(t.width_factor) && t.width_factor > 0 && std::isfinite(t.weight), where,
+              "terms", "need a finite width_factor > 0 and a finite weight", t.width_factor);
+  }
+  [[nodiscard]] float operator()(const point2i& p, const point2i& q, float w) const {
+    float s = 0.0f;
+    for (const auto& t : terms_)
+      s += t.weight * t.cost(p, q, static_cast<float>(t.width_factor * static_cast<double>(w)));
+    return s;
+  }
+
+  class bound {
+   public:
+    bound(const std::vector<term>& terms, const std::vector<point2i>& offsets, float w,
+          const std::shared_ptr<const search::limb_template_set>& templates) {
+      for (const auto& t : terms) {
+        weights_.push_back(t.weight);
+        if (t.width_factor == 1.0)
+          parts_.push_back(t.cost.bind(offsets, w, templates));
+        else
+          parts_.push_back(
+              t.cost.bind(offsets, static_cast<float>(t.width_factor * static_cast<double>(w))));
+      }
+    }
+    [[nodiscard]] float operator()(const point2i& p, std::size_t l) const {
+      float s = 0.0f;
+      for (std::size_t k = 0; k < parts_.size(); ++k) s += weights_[k] * parts_[k](p, l);
+      return s;
+    }
+    void score_row(std::size_t l, const point2i& p0, index_t count, float* out,
+                   std::ptrdiff_t stride = 1) const {
+      scratch_.resize(static_cast<std::size_t>(count));
+      for (index_t k = 0; k < count; ++k) out[k * stride] = 0.0f;
+      for (std::size_t t = 0; t < parts_.size(); ++t) {
+        parts_[t].score_row(l, p0, count, scratch_.data(), 1);
+        for (index_t k = 0; k < count; ++k)
+          out[k * stride] += weights_[t] * scratch_[static_cast<std::size_t>(k)];
+      }
+    }
+    void score_block(const point2i& p0, index_t count, float* out, std::ptrdiff_t stride,
+                     const std::uint8_t* wanted = nullptr) const {
+      const auto n = static_cast<std::size_t>(count) * static_cast<std::size_t>(stride);
+      scratch_.resize(n);
+      for (std::size_t t = 0; t < parts_.size(); ++t) {
+        float* dst = t == 0 ? out : scratch_.data();
+        parts_[t].score_block(p0, count, dst, stride, wanted);
+        const float wt = weights_[t];
+        if (t == 0) {
+          if (wt != 1.0f)
+            for (std::size_t i = 0; i < n; ++i) out[i] *= wt;
+        } else {
+          for (std::size_t i = 0; i < n; ++i) out[i] += wt * scratch_[i];
+        }
+      }
+    }
+
+   private:
+    std::vector<search::rectangle_colour_cost::bound> parts_;
+    std::vector<float> weights_;
+    mutable std::vector<float> scratch_;
+  };
+  [[nodiscard]] bound bind(
+      const std::vector<point2i>& offsets, float w,
+      const std::shared_ptr<const search::limb_template_set>& templates = {}) const {
+    return bound(terms_, offsets, w, templates);
+  }
+
+ private:
+  std::vector<term> terms_;
+};
+
+/// Weights of the hand-designed part costs (colour_region_costs).
+struct colour_cost_weights {
+  /// b of eq. 4.11: weight of the background strips beside a limb, default 0.5, [0, 10].
+  double surround = 0.5;
+  /// Weight of the edge term (eq. 3.4, mean truncated edge distance over the band of
+  /// +-edge_band limb widths about the limb's sides): default 1, range [0, 100]; 0 = off.
+  double edges = 1.0;
+  /// Half width of the edge band, in limb widths: default 0.25, range (0, 1).
+  double edge_band = 0.25;
+  /// Edge distances are truncated at this many head widths: default 0.3, range (0, 10].
+  double edge_truncation = 0.3;
+  /// Weight of the head part (top_head -> lower_neck): default 1, range [0, 100].
+  double head = 1.0;
+  /// Canny thresholds on the luma, 8-bit Sobel units (defaults of canny_options).
+  double canny_low = 40.0, canny_high = 100.0;
+
+  void validate(std::string_view where = "articulate::colour_cost_weights") const {
+    require(std::isfinite(surround) && surround >= 0 && surround <= 10, where, "surround",
+            "must be in [0, 10]", surround);
+    require(std::isfinite(edges) && edges >= 0 && edges <= 100, where, "edges",
+            "must be in [0, 100]", edges);
+    require(std::isfinite(edge_band) && edge_band > 0 && edge_band < 1, where, "edge_band",
+            "must be in (0, 1)", edge_band);
+    require(std::isfinite(edge_truncation) && edge_truncation > 0 && edge_truncation <= 10, where,
+            "edge_truncation", "must be in (0, 10]", edge_truncation);
+    require(std::isfinite(head) && head >= 0 && head <= 100, where, "head", "must be in [0, 100]",
+            head);
+    require(std::isfinite(canny_low) && canny_low >= 0, where, "canny_low", "must be >= 0",
+            canny_low);
+    require(std::isfinite(canny_high) && canny_high >= canny_low, where, "canny_high",
+            "must be >= canny_low", canny_high);
+  }
+};
+
+/// Edge distance image of eq. 3.4: Canny edges of the luma (sigma 1), their Euclidean
+/// distance transform, truncated at `truncation` pixels and divided by it (0 on an edge,
+/// 1 at or beyond the truncation; 1 everywhere when there is no edge).
+[[nodiscard]] inline image<float> edge_distance_cost(image_view<const rgb8> img, double truncation,
+                                                     double low, double high) {
+  image<std::uint8_t> luma(img.height(), img.width());
+  for (index_t y = 0; y < img.height(); ++y)
+    for (index_t x = 0; x < img.width(); ++x) {
+      const rgb8 c = img(x, y);
+      luma(y, x) = static_cast<std::uint8_t>((77 * c.r + 150 * c.g + 29 * c.b + 128) >> 8);
+    }
+  canny_options co;
+  co.low_threshold = low;
+  co.high_threshold = high;
+  const image<std::uint8_t> edges = canny(luma, co);
+  image<float> d2(img.height(), img.width());
+  squared_distance_transform(edges, view(d2));
+  const auto t = static_cast<float>(truncation);
+  for (index_t i = 0; i < d2.size(); ++i) {
+    const float v = d2.data()[i];
+    d2.data()[i] = std::isfinite(v) ? std::min(1.0f, std::sqrt(v) / t) : 1.0f;
+  }
+  return d2;
+}
+
+/// The hand-designed part costs, one per child joint of the Fig. 4.3 model:
+///   top_head (root -> top_head)    none (the head finder placed the root)
+///   lower_neck (head)              head model, eq. 4.11 with background strips
+///   pelvis (torso)                 clothing model, eq. 4.11
+///   shoulders                      clothing model, eq. 4.8 (inside the torso: no strips)
+///   elbows (upper arms)            min(clothing, skin), eq. 4.11, plus edges
+///   hands (forearms)               min(clothing, skin), eq. 4.11, plus edges
+class colour_region_costs {
+ public:
+  using cost_set = search::per_edge_part_costs<weighted_rectangle_cost>;
+
+  colour_region_costs() : colour_region_costs(colour_cost_weights{}) {}
+  explicit colour_region_costs(colour_cost_weights w) : w_(w) { w_.validate(); }
+  [[nodiscard]] const colour_cost_weights& weights() const noexcept { return w_; }
+
+  /// The cost set for one person whose head is `head_width` pixels wide.
+  [[nodiscard]] cost_set operator()(image_view<const rgb8> img, const appearance_models& m,
+                                    double head_width) const {
+    using search::rectangle_colour_cost;
+    const rectangle_colour_cost head(m.head), cloth(m.clothing), limb(m.limb);
+    const image<float> zero_img = image<float>::Zero(img.height(), img.width());
+    const rectangle_colour_cost zero(zero_img);
+    const auto b = static_cast<float>(w_.surround);
+    auto region = [&](const rectangle_colour_cost& c, float weight) {
+      std::vector<weighted_rectangle_cost::term> t{{c, 1.0, weight * (1.0f + b)}};
+      if (b > 0) t.push_back({c, 2.0, -weight * b});
+      return t;
+    };
+    std::vector<weighted_rectangle_cost::term> arm = region(limb, 1.0f);
+    if (w_.edges > 0) {
+      const rectangle_colour_cost edge(edge_distance_cost(
+          img, std::max(1.0, w_.edge_truncation * head_width), w_.canny_low, w_.canny_high));
+      // Mean-free band: sum over Rect((1+e)w) - Rect((1-e)w), weighted per unit area.
+      const auto e = static_cast<float>(w_.edges);
+      arm.push_back({edge, 1.0 + w_.edge_band, e});
+      arm.push_back({edge, 1.0 - w_.edge_band, -e});
+    }
+    std::vector<weighted_rectangle_cost> costs(
+        static_cast<std::size_t>(search::upper_body_index(joint::hand_r)) + 1,
+        weighted_rectangle_cost({{zero, 1.0, 0.0f}}));
+    auto at = [&](joint j) -> weighted_rectangle_cost& {
+      return costs[static_cast<std::size_t>(search::upper_body_index(j))];
+    };
+    at(joint::lower_neck) = weighted_rectangle_cost(region(head, static_cast<float>(w_.head)));
+    at(joint::pelvis) = weighted_rectangle_cost(region(cloth, 1.0f));
+    at(joint::shoulder_l) = weighted_rectangle_cost({{cloth, 1.0, 1.0f}});
+    at(joint::shoulder_r) = weighted_rectangle_cost({{cloth, 1.0, 1.0f}});
+    for (joint j : {joint::elbow_l, joint::elbow_r, joint::hand_l, joint::hand_r})
+      at(j) = weighted_rectangle_cost(arm);
+    return cost_set{std::move(costs)};
+  }
+
+ private:
+  colour_cost_weights w_;
+};
+
+/// A part-cost source: costs(img, models, head_width) -> a search::part_cost_set.
+template <class P>
+concept part_cost_source = requires(const P& p, image_view<const rgb8> img,
+                                    const appearance_models& m, double head_width) {
+  { p(img, m, head_width) } -> search::part_cost_set;
+};
+
+static_assert(face_source<no_face_source>);
+static_assert(head_source<detect::colour_head_finder>);
+static_assert(part_cost_source<colour_region_costs>);
+
+}  // namespace articulate
