@@ -191,3 +191,120 @@ TEST_CASE("canny rejects bad input naming the parameter") {
   o.hole_fill = HUGE_VAL;
   CHECK_THROWS_NAMING(canny(make_image<float>(8, 8, 1.0f), view(out), o), "hole_fill");
 }
+
+namespace {
+// An independent Canny on 8-bit images with cv::Canny's conventions, written for
+// clarity: Sobel with replicated borders, magnitude 0 outside the image, the same
+// direction sectors (in floating point: |dy| < tan(22.5) |dx| horizontal, |dy| >
+// tan(67.5) |dx| vertical), hysteresis by repeated sweeps until nothing changes.
+image<std::uint8_t> reference_canny(const image<std::uint8_t>& img, double low, double high,
+                                    bool l2) {
+  const index_t w = img.cols(), h = img.rows();
+  const auto at = [&](index_t y, index_t x) {
+    return int(img(std::clamp<index_t>(y, 0, h - 1), std::clamp<index_t>(x, 0, w - 1)));
+  };
+  image<double> gx(h, w), gy(h, w), mag = image<double>::Zero(h + 2, w + 2);
+  for (index_t y = 0; y < h; ++y)
+    for (index_t x = 0; x < w; ++x) {
+      gx(y, x) = at(y - 1, x + 1) + 2 * at(y, x + 1) + at(y + 1, x + 1) - at(y - 1, x - 1) -
+                 2 * at(y, x - 1) - at(y + 1, x - 1);
+      gy(y, x) = at(y + 1, x - 1) + 2 * at(y + 1, x) + at(y + 1, x + 1) - at(y - 1, x - 1) -
+                 2 * at(y - 1, x) - at(y - 1, x + 1);
+      mag(y + 1, x + 1) = l2 ? std::sqrt(gx(y, x) * gx(y, x) + gy(y, x) * gy(y, x))
+                             : std::abs(gx(y, x)) + std::abs(gy(y, x));
+    }
+  image<int> label = image<int>::Zero(h, w);  // 0 none, 1 weak, 2 strong
+  for (index_t y = 0; y < h; ++y)
+    for (index_t x = 0; x < w; ++x) {
+      const double v = mag(y + 1, x + 1), ax = std::abs(gx(y, x)), ay = std::abs(gy(y, x));
+      if (!(v > low)) continue;
+      bool is_max;
+      if (ay < std::tan(22.5 * 3.14159265358979 / 180) * ax) {
+        is_max = v > mag(y + 1, x) && v >= mag(y + 1, x + 2);
+      } else if (ay > std::tan(67.5 * 3.14159265358979 / 180) * ax) {
+        is_max = v > mag(y, x + 1) && v >= mag(y + 2, x + 1);
+      } else {
+        const index_t s = (gx(y, x) < 0) != (gy(y, x) < 0) ? -1 : 1;
+        is_max = v > mag(y, x + 1 - s) && v > mag(y + 2, x + 1 + s);
+      }
+      if (is_max) label(y, x) = v > high ? 2 : 1;
+    }
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (index_t y = 0; y < h; ++y)
+      for (index_t x = 0; x < w; ++x) {
+        if (label(y, x) != 1) continue;
+        for (index_t j = std::max<index_t>(y - 1, 0); j <= std::min(y + 1, h - 1); ++j)
+          for (index_t i = std::max<index_t>(x - 1, 0); i <= std::min(x + 1, w - 1); ++i)
+            if (label(j, i) == 2 && label(y, x) == 1) {
+              label(y, x) = 2;
+              changed = true;
+            }
+      }
+  }
+  return (label.array() == 2).cast<std::uint8_t>() * std::uint8_t{255};
+}
+}  // namespace
+
+TEST_CASE("8-bit canny with sigma 0 equals an independent reference with replicated borders") {
+  random_engine g(33);
+  canny_options o;
+  o.sigma = 0;
+  o.low_threshold = 50.5;  // half-integers: the reference's square root cannot tie
+  o.high_threshold = 140.5;
+  for (const auto& [w, h] : {std::pair<index_t, index_t>{1, 1},
+                             {1, 9},
+                             {9, 1},
+                             {2, 2},
+                             {17, 5},
+                             {16, 16},
+                             {33, 21},
+                             {70, 41}}) {
+    image<std::uint8_t> img(h, w);
+    for (index_t y = 0; y < h; ++y)
+      for (index_t x = 0; x < w; ++x)
+        img(y, x) = static_cast<std::uint8_t>(
+            std::clamp(128.0 + 100.0 * std::sin(0.4 * double(x) + 0.1 * double(y)) +
+                           double(uniform_index(g, 60)) - 30.0,
+                       0.0, 255.0));
+    for (const bool l2 : {true, false}) {
+      CAPTURE(w);
+      CAPTURE(h);
+      CAPTURE(l2);
+      o.l2_gradient = l2;
+      const image<std::uint8_t> expected =
+          reference_canny(img, o.low_threshold, o.high_threshold, l2);
+      for (const bool avx2 : {true, false}) {
+        allow_avx2(avx2);
+        CHECK((canny(img, o).array() == expected.array()).all());
+      }
+      allow_avx2(true);
+      // A strided sub-view is an image of its own.
+      image<std::uint8_t> padded = make_image<std::uint8_t>(w + 3, h + 2, 7);
+      padded.block(1, 2, h, w) = img;
+      CHECK((canny(view(padded).sub(rect{2, 1, w, h}), o).array() == expected.array()).all());
+    }
+  }
+}
+
+TEST_CASE("canny borders: a dark first column is an edge in column 0, as cv::Canny marks it") {
+  // 6 x 4 and 4 x 6 images of 100 with column 0 set to 0, thresholds 50 / 150, L2.
+  canny_options o;
+  o.sigma = 0;
+  o.low_threshold = 50;
+  o.high_threshold = 150;
+  o.l2_gradient = true;
+  for (const auto& [w, h] : {std::pair<index_t, index_t>{6, 4}, {4, 6}}) {
+    image<std::uint8_t> img = make_image<std::uint8_t>(w, h, 100);
+    img.col(0).setZero();
+    const image<std::uint8_t> e = canny(img, o);
+    CAPTURE(w);
+    CHECK((e.col(0).array() == 255).all());
+    CHECK((e.rightCols(w - 1).array() == 0).all());
+    // The float path uses the same borders.
+    canny_options of = o;
+    of.zero_is_hole = false;
+    const image<std::uint8_t> ef = canny(img.cast<float>().eval(), of);
+    CHECK((ef.array() == e.array()).all());
+  }
+}

@@ -4,6 +4,7 @@
 #include "test_support.hpp"
 
 #include <cstdint>
+#include <limits>
 
 using namespace articulate;
 
@@ -142,4 +143,56 @@ TEST_CASE("disc queries reject a negative or non-finite radius or centre") {
   CHECK_THROWS_NAMING(sum.disc_count(1, 1, std::nan("")), "radius");
   CHECK_THROWS_NAMING(sum.disc_mean(std::nan(""), 1, 1), "centre_x");
   CHECK_THROWS_NAMING(sum.disc_sum(1, HUGE_VAL, 1), "centre_y");
+}
+
+TEST_CASE("8-bit tables (double, int32, plain and squared) equal a direct prefix sum") {
+  // Widths on both sides of the 16-pixel blocks of the vector build, strided views, and
+  // the same tables with the vector kernels off (bit-identical by contract).
+  random_engine g(17);
+  for (const index_t w : {1, 15, 16, 17, 31, 32, 33, 47, 64, 101}) {
+    const index_t h = 1 + w % 7;
+    const image<std::uint8_t> big = random_image<std::uint8_t>(g, w + 3, h + 2, 256);
+    const auto in = view(big).sub(rect{2, 1, w, h});
+    image<double> direct = image<double>::Zero(h + 1, w + 1), direct_sq = direct;
+    for (index_t y = 0; y < h; ++y)
+      for (index_t x = 0; x < w; ++x) {
+        const double v = in(x, y);
+        direct(y + 1, x + 1) = v + direct(y, x + 1) + direct(y + 1, x) - direct(y, x);
+        direct_sq(y + 1, x + 1) =
+            v * v + direct_sq(y, x + 1) + direct_sq(y + 1, x) - direct_sq(y, x);
+      }
+    CAPTURE(w);
+    for (const bool avx2 : {true, false}) {
+      CAPTURE(avx2);
+      allow_avx2(avx2);
+      const integral_image<double> d(in);
+      const integral_image<std::int32_t> i32(in);
+      const squared_integral_image<double> sq(in);
+      const squared_integral_image<std::int32_t> sq32(in);
+      CHECK((d.table().array() == direct.array()).all());
+      CHECK((i32.table().cast<double>().array() == direct.array()).all());
+      CHECK((sq.table().array() == direct_sq.array()).all());
+      CHECK((sq32.table().cast<double>().array() == direct_sq.array()).all());
+    }
+    allow_avx2(true);
+  }
+}
+
+TEST_CASE("rectangle queries clip huge rectangles without overflow") {
+  random_engine g(19);
+  const image<std::uint8_t> img = random_image<std::uint8_t>(g, 6, 4, 256);
+  const integral_image<> sum(img);
+  constexpr index_t big = std::numeric_limits<index_t>::max();
+  constexpr index_t small = std::numeric_limits<index_t>::min();
+  index_t n = 0;
+  // x + width overflows: clipped to columns [2, 6) of row 0.
+  CHECK(sum.sum(rect{2, 0, big, 1}) == direct_rect(img, rect{2, 0, 4, 1}, false, &n));
+  CHECK(sum.count(rect{2, 0, big, 1}) == 4);
+  CHECK(sum.sum(rect{0, 1, 3, big}) == direct_rect(img, rect{0, 1, 3, 3}, false, &n));
+  // From far left / above with the largest size: the whole image.
+  CHECK(sum.sum(rect{small, small, big, big}) == 0.0);  // ends at -1: nothing inside
+  CHECK(sum.sum(rect{-5, -5, big, big}) == direct_rect(img, rect{0, 0, 6, 4}, false, &n));
+  CHECK(sum.count(rect{-5, -5, big, big}) == 24);
+  CHECK(sum.mean(rect{big, 0, big, 1}) == 0.0);
+  CHECK(sum.sum(rect{1, 1, small, 2}) == 0.0);  // negative size: empty
 }

@@ -3,7 +3,9 @@
 
 #include "test_support.hpp"
 
+#include <algorithm>
 #include <cstdint>
+#include <utility>
 
 using namespace articulate;
 
@@ -106,4 +108,29 @@ TEST_CASE("int16 sobel of 8-bit images is exact and equals the float version") {
   CHECK(sx(1, 1) == 1020);
   image<std::int16_t> small(2, 4);
   CHECK_THROWS_NAMING(sobel(step, view(small), view(sy)), "gx");
+}
+
+TEST_CASE("replicated borders repeat the edge pixel") {
+  random_engine g(5);
+  for (const auto& [w, h] : {std::pair<index_t, index_t>{1, 1}, {1, 4}, {5, 1}, {7, 6}}) {
+    image<std::uint8_t> img(h, w);
+    for (index_t i = 0; i < img.size(); ++i)
+      img.data()[i] = static_cast<std::uint8_t>(uniform_index(g, 256));
+    const int kx[3][3] = {{-1, 0, 1}, {-2, 0, 2}, {-1, 0, 1}};
+    image<std::int16_t> gx(h, w), gy(h, w);
+    sobel(img, view(gx), view(gy), sobel_border::replicate);
+    for (index_t y = 0; y < h; ++y)
+      for (index_t x = 0; x < w; ++x) {
+        int sx = 0, sy = 0;
+        for (int j = -1; j <= 1; ++j)
+          for (int i = -1; i <= 1; ++i) {
+            const int v =
+                img(std::clamp<index_t>(y + j, 0, h - 1), std::clamp<index_t>(x + i, 0, w - 1));
+            sx += kx[j + 1][i + 1] * v;
+            sy += kx[i + 1][j + 1] * v;
+          }
+        CHECK(gx(y, x) == sx);
+        CHECK(gy(y, x) == sy);
+      }
+  }
 }

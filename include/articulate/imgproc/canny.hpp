@@ -20,14 +20,25 @@
 // edge, and no NaN reaches the gradient. An image with no valid pixel has no edges.
 // Integer inputs are used as they are.
 //
+// Speed: the 8-bit path is compiled twice, as is and for AVX2 (core/simd_dispatch.hpp),
+// and picked at run time; both are exact integer code with the same result.
+//
+// Borders: the Sobel derivatives read pixels outside the image as copies of the edge
+// pixel (sobel_border::replicate), as cv::Canny does, and the magnitude outside the
+// image is 0 for the non-maximum suppression. So 8-bit input with sigma = 0 gives
+// cv::Canny's edge map (L1 or L2, same thresholds, aperture 3) pixel for pixel,
+// including the one-pixel image border.
+//
 // 8-bit input without smoothing runs entirely in exact integer arithmetic (int16
-// gradients, int32 magnitudes), like cv::Canny; everything else in float.
-// Allocates the gradient, magnitude and label buffers (about 9 bytes per pixel for
-// 8-bit input). Edge pixels are 255 in `edges`, all others 0.
+// gradients, int32 magnitudes), like cv::Canny, streamed row by row: it allocates only a
+// few row buffers and the hysteresis stack, and labels straight into `edges`. Everything
+// else runs in float and allocates the gradient, magnitude and label buffers (about 21
+// bytes per pixel). Edge pixels are 255 in `edges`, all others 0.
 
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/error.hpp>
 #include <articulate/core/image.hpp>
+#include <articulate/core/simd_dispatch.hpp>
 #include <articulate/imgproc/gaussian.hpp>
 #include <articulate/imgproc/sobel.hpp>
 
@@ -41,6 +52,10 @@
 #include <type_traits>
 #include <utility>
 #include <vector>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace articulate {
 
@@ -180,6 +195,149 @@ void canny_magnitude(const G* gx, const G* gy, index_t w, index_t h, bool l2, M*
   }
 }
 
+// One row of non-maximum suppression for the streaming 8-bit path: rows y - 1, y, y + 1
+// of the squared (or L1) magnitude, padded with one 0 on each side, the row's Sobel
+// responses, and its labels (0 none, 1 weak, 255 strong; `lab` is all 0 on entry).
+// Strong pixels are pushed as (x, y) for the hysteresis.
+ARTICULATE_ALWAYS_INLINE void canny_u8_suppress_row(
+    const std::int32_t* prev, const std::int32_t* cur, const std::int32_t* next,
+    const std::int16_t* rx, const std::int16_t* ry, index_t w, index_t y, std::int32_t low,
+    std::int32_t high, std::uint8_t* lab,
+    std::vector<std::pair<std::int32_t, std::int32_t>>& stack) {
+  const std::int32_t* m = cur + 1;
+  for (index_t x0 = 0; x0 < w; x0 += 16) {
+    const index_t x1 = std::min<index_t>(x0 + 16, w);
+    if (x1 - x0 == 16) {
+      // Most pixels are below the low threshold: test 16 at once (vectorised).
+#if defined(__SSE2__)
+      const __m128i t = _mm_set1_epi32(low);
+      const auto* b = reinterpret_cast<const __m128i*>(m + x0);
+      const __m128i a01 = _mm_or_si128(_mm_cmpgt_epi32(_mm_loadu_si128(b), t),
+                                       _mm_cmpgt_epi32(_mm_loadu_si128(b + 1), t));
+      const __m128i a23 = _mm_or_si128(_mm_cmpgt_epi32(_mm_loadu_si128(b + 2), t),
+                                       _mm_cmpgt_epi32(_mm_loadu_si128(b + 3), t));
+      if (_mm_movemask_epi8(_mm_or_si128(a01, a23)) == 0) continue;
+#else
+      bool any = false;
+      for (index_t k = 0; k < 16; ++k) any |= m[x0 + k] > low;
+      if (!any) continue;
+#endif
+    }
+    for (index_t x = x0; x < x1; ++x) {
+      const std::int32_t v = m[x];
+      if (v <= low) continue;
+      const std::int32_t dx = rx[x], dy = ry[x];
+      // The direction quantisation of canny_suppress_and_link (tan 22.5 in Q15).
+      constexpr std::int32_t tan22 = 13573;
+      const std::int32_t ax = std::abs(dx);
+      const std::int32_t ay = std::abs(dy) * 32768;
+      const std::int32_t t22 = ax * tan22;
+      bool is_max;
+      if (ay < t22) {
+        is_max = v > m[x - 1] && v >= m[x + 1];
+      } else if (ay > t22 + ax * 65536) {
+        is_max = v > prev[x + 1] && v >= next[x + 1];
+      } else {
+        const index_t s = ((dx < 0) != (dy < 0)) ? -1 : 1;
+        is_max = v > prev[x + 1 - s] && v > next[x + 1 + s];
+      }
+      if (!is_max) continue;
+      if (v > high) {
+        lab[x] = 255;
+        stack.emplace_back(static_cast<std::int32_t>(x), static_cast<std::int32_t>(y));
+      } else {
+        lab[x] = 1;
+      }
+    }
+  }
+}
+
+// The 8-bit, unsmoothed Canny (cv::Canny's case), streamed row by row: each row's Sobel
+// responses (replicated borders, exact int16) and magnitude are computed once into a
+// ring of three rows, suppressed as soon as the row below exists, and labelled straight
+// into `edges`, so no image-sized buffer is allocated. Thresholds are squared for L2.
+ARTICULATE_ALWAYS_INLINE void canny_u8_body(image_view<const std::uint8_t> in,
+                                            image_view<std::uint8_t> edges, bool l2,
+                                            std::int32_t low, std::int32_t high) {
+  const index_t w = in.width(), h = in.height();
+  const index_t ws = w + 2;
+  std::vector<std::int32_t> mag(static_cast<std::size_t>(3 * ws), 0);
+  std::vector<std::int16_t> grad(static_cast<std::size_t>(6 * w));
+  std::vector<std::int16_t> scratch(static_cast<std::size_t>(2 * ws));
+  std::vector<std::pair<std::int32_t, std::int32_t>> stack;
+  stack.reserve(static_cast<std::size_t>(std::max<index_t>(w * h / 32, 64)));
+  auto mag_row = [&](index_t r) { return mag.data() + ((r + 3) % 3) * ws; };
+  auto gx_row = [&](index_t r) { return grad.data() + (r % 3) * w; };
+  auto gy_row = [&](index_t r) { return grad.data() + (3 + r % 3) * w; };
+  auto compute = [&](index_t r) {
+    std::int16_t* gx = gx_row(r);
+    std::int16_t* gy = gy_row(r);
+    sobel_row(in, r, scratch.data(), scratch.data() + ws, gx, gy, sobel_border::replicate);
+    std::int32_t* m = mag_row(r) + 1;
+    if (l2) {
+      for (index_t x = 0; x < w; ++x)
+        m[x] = std::int32_t{gx[x]} * gx[x] + std::int32_t{gy[x]} * gy[x];
+    } else {
+      for (index_t x = 0; x < w; ++x)
+        m[x] = std::abs(std::int32_t{gx[x]}) + std::abs(std::int32_t{gy[x]});
+    }
+  };
+  compute(0);
+  for (index_t y = 0; y < h; ++y) {
+    // Row y + 1 first: its Sobel window reads input row y, which labels of row y may
+    // overwrite when `edges` and the input share storage.
+    if (y + 1 < h) {
+      compute(y + 1);
+    } else {
+      std::fill(mag_row(y + 1), mag_row(y + 1) + ws, std::int32_t{0});
+    }
+    std::uint8_t* lab = edges.row(y);
+    std::fill(lab, lab + w, std::uint8_t{0});
+    // Row -1 is the zero row left in ring slot 2 by the initialisation.
+    canny_u8_suppress_row(mag_row(y - 1), mag_row(y), mag_row(y + 1), gx_row(y), gy_row(y), w, y,
+                          low, high, lab, stack);
+  }
+  // Hysteresis: grow the strong edges through 8-connected weak maxima.
+  while (!stack.empty()) {
+    const auto [x, y] = stack.back();
+    stack.pop_back();
+    for (std::int32_t dy = -1; dy <= 1; ++dy) {
+      const std::int32_t ny = y + dy;
+      if (ny < 0 || ny >= h) continue;
+      std::uint8_t* row = edges.row(ny);
+      for (std::int32_t dx = -1; dx <= 1; ++dx) {
+        const std::int32_t nx = x + dx;
+        if (nx < 0 || nx >= w || row[nx] != 1) continue;
+        row[nx] = 255;
+        stack.emplace_back(nx, ny);
+      }
+    }
+  }
+  for (index_t y = 0; y < h; ++y) {
+    std::uint8_t* row = edges.row(y);
+    for (index_t x = 0; x < w; ++x) row[x] = row[x] == 255 ? std::uint8_t{255} : std::uint8_t{0};
+  }
+}
+
+#if ARTICULATE_AVX2_DISPATCH
+ARTICULATE_TARGET_AVX2 inline void canny_u8_avx2(image_view<const std::uint8_t> in,
+                                                 image_view<std::uint8_t> edges, bool l2,
+                                                 std::int32_t low, std::int32_t high) {
+  canny_u8_body(in, edges, l2, low, high);
+}
+#endif
+
+inline void canny_u8(image_view<const std::uint8_t> in, image_view<std::uint8_t> edges, bool l2,
+                     std::int32_t low, std::int32_t high) {
+#if ARTICULATE_AVX2_DISPATCH
+  if (use_avx2()) {
+    canny_u8_avx2(in, edges, l2, low, high);
+    return;
+  }
+#endif
+  canny_u8_body(in, edges, l2, low, high);
+}
+
 }  // namespace detail
 
 /// Canny edges of `input` (8-bit or float image or view) into `edges` (same size):
@@ -213,19 +371,12 @@ void canny(const In& input, image_view<std::uint8_t> edges, const canny_options&
   if constexpr (std::is_same_v<T, std::uint8_t>) {
     if (options.sigma == 0) {
       // Exact integer path. m > t <=> m > floor(t) for integer m.
-      // Buffers are left uninitialised (every element is written before it is read,
-      // except the magnitude's border, zeroed below): no memset of ~2 MB per VGA frame.
-      const std::unique_ptr<std::int16_t[]> gx(new std::int16_t[n]), gy(new std::int16_t[n]);
-      sobel(in, image_view<std::int16_t>(gx.get(), w, h), image_view<std::int16_t>(gy.get(), w, h));
-      const std::unique_ptr<std::int32_t[]> mag(new std::int32_t[padded]);
-      detail::zero_border(mag.get(), w, h);
-      detail::canny_magnitude(gx.get(), gy.get(), w, h, options.l2_gradient, mag.get());
       const auto to_int = [](double t) {
         return static_cast<std::int32_t>(std::min(std::floor(t), 2147483647.0));
       };
       const std::int32_t lo = to_int(options.l2_gradient ? low * low : low);
       const std::int32_t hi = to_int(options.l2_gradient ? high * high : high);
-      detail::canny_suppress_and_link(gx.get(), gy.get(), mag.get(), w, h, lo, hi, edges);
+      detail::canny_u8(in, edges, options.l2_gradient, lo, hi);
       return;
     }
   }
@@ -257,7 +408,8 @@ void canny(const In& input, image_view<std::uint8_t> edges, const canny_options&
     work.swap(smoothed);
   }
   std::vector<float> gx(n), gy(n);
-  sobel(work, image_view<float>(gx.data(), w, h), image_view<float>(gy.data(), w, h));
+  sobel(work, image_view<float>(gx.data(), w, h), image_view<float>(gy.data(), w, h),
+        sobel_border::replicate);
   std::vector<float> mag(padded, 0.0f);
   detail::canny_magnitude(gx.data(), gy.data(), w, h, options.l2_gradient, mag.data());
   const auto lo = static_cast<float>(options.l2_gradient ? low * low : low);

@@ -15,6 +15,13 @@
 // even for squared sums (a 4K frame is 8.3 Mpixel), int64 likewise; narrower types are
 // the caller's risk. Squared = true accumulates pixel^2 (for variances).
 // Building allocates (width + 1) x (height + 1) accumulators; queries allocate nothing.
+//
+// Speed: for 8-bit input into double or int32 tables (plain or squared) the build runs a
+// vector kernel on CPUs with AVX2 (core/simd_dispatch.hpp): each 16-pixel block's prefix
+// sum is formed in registers by shift-and-add, and the running row total is carried
+// across blocks in a vector register, so the serial dependency is one integer add per
+// 16 pixels. It computes the same exact integers as the scalar build (bit-identical
+// tables).
 
 #include <articulate/core/error.hpp>
 #include <articulate/core/image.hpp>
@@ -28,7 +35,115 @@
 #include <type_traits>
 #include <vector>
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && \
+    (ARTICULATE_AVX2_DISPATCH || defined(__AVX2__))
+#define ARTICULATE_INTEGRAL_AVX2 1
+#include <immintrin.h>
+#else
+#define ARTICULATE_INTEGRAL_AVX2 0
+#endif
+
 namespace articulate {
+
+namespace detail {
+
+/// The half-open span [lo, lo + len) clipped to [0, n) as [first, last), without forming
+/// lo + len (which may overflow for a huge len). False when nothing of it is inside.
+[[nodiscard]] constexpr bool clip_span(index_t lo, index_t len, index_t n, index_t& first,
+                                       index_t& last) noexcept {
+  if (len <= 0 || n <= 0 || lo >= n) return false;
+  using u64 = std::uint64_t;
+  first = lo < 0 ? 0 : lo;
+  // first - lo as an unsigned number: exact, since the true difference is in [0, 2^63].
+  const u64 skipped = static_cast<u64>(first) - static_cast<u64>(lo);
+  if (skipped >= static_cast<u64>(len)) return false;
+  const u64 rest = static_cast<u64>(len) - skipped;
+  last = first + static_cast<index_t>(std::min<u64>(rest, static_cast<u64>(n - first)));
+  return true;
+}
+
+#if ARTICULATE_INTEGRAL_AVX2
+// Rows [0, h) of the table of an 8-bit image (table rows y + 1, columns 1..w; column 0
+// and row 0 are written by the caller). Acc is double or int32. The in-block prefix is
+// exact in 16 bits for plain sums (<= 8 * 255) and formed in 32 bits for squares; the
+// row's running total stays in int32 (the caller checks that a row cannot overflow it).
+template <class Acc, bool Squared>
+ARTICULATE_TARGET_AVX2 void integral_u8_avx2(const std::uint8_t* src, index_t src_stride,
+                                             Acc* table, index_t w, index_t h) noexcept {
+  const index_t ts = w + 1;
+  const __m256i seven = _mm256_set1_epi32(7);
+  const __m256i three = _mm256_setr_epi32(0, 0, 0, 0, 3, 3, 3, 3);
+  const __m256i zero = _mm256_setzero_si256();
+  for (index_t y = 0; y < h; ++y) {
+    const std::uint8_t* in = src + y * src_stride;
+    const Acc* ARTICULATE_RESTRICT above = table + y * ts + 1;
+    Acc* ARTICULATE_RESTRICT out = table + (y + 1) * ts + 1;
+    out[-1] = Acc(0);
+    __m256i carry = zero;
+    index_t x = 0;
+    for (; x + 16 <= w; x += 16) {
+      const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + x));
+      __m256i v = _mm256_cvtepu8_epi16(bytes);
+      __m256i a, c;
+      if constexpr (Squared) {
+        v = _mm256_mullo_epi16(v, v);  // <= 65025: exact as unsigned 16 bits
+        a = _mm256_cvtepu16_epi32(_mm256_castsi256_si128(v));
+        c = _mm256_cvtepu16_epi32(_mm256_extracti128_si256(v, 1));
+        a = _mm256_add_epi32(a, _mm256_slli_si256(a, 4));
+        c = _mm256_add_epi32(c, _mm256_slli_si256(c, 4));
+        a = _mm256_add_epi32(a, _mm256_slli_si256(a, 8));
+        c = _mm256_add_epi32(c, _mm256_slli_si256(c, 8));
+        a = _mm256_add_epi32(a,
+                             _mm256_blend_epi32(zero, _mm256_permutevar8x32_epi32(a, three), 0xF0));
+        c = _mm256_add_epi32(c,
+                             _mm256_blend_epi32(zero, _mm256_permutevar8x32_epi32(c, three), 0xF0));
+      } else {
+        v = _mm256_add_epi16(v, _mm256_slli_si256(v, 2));
+        v = _mm256_add_epi16(v, _mm256_slli_si256(v, 4));
+        v = _mm256_add_epi16(v, _mm256_slli_si256(v, 8));
+        a = _mm256_cvtepu16_epi32(_mm256_castsi256_si128(v));
+        c = _mm256_cvtepu16_epi32(_mm256_extracti128_si256(v, 1));
+      }
+      // a, c: prefix sums within pixels 0-7 and 8-15 of the block.
+      const __m256i ta = _mm256_permutevar8x32_epi32(a, seven);
+      const __m256i tc = _mm256_permutevar8x32_epi32(c, seven);
+      a = _mm256_add_epi32(a, carry);
+      c = _mm256_add_epi32(c, _mm256_add_epi32(carry, ta));
+      carry = _mm256_add_epi32(carry, _mm256_add_epi32(ta, tc));
+      if constexpr (std::is_same_v<Acc, double>) {
+        const __m256d p0 = _mm256_cvtepi32_pd(_mm256_castsi256_si128(a));
+        const __m256d p1 = _mm256_cvtepi32_pd(_mm256_extracti128_si256(a, 1));
+        const __m256d p2 = _mm256_cvtepi32_pd(_mm256_castsi256_si128(c));
+        const __m256d p3 = _mm256_cvtepi32_pd(_mm256_extracti128_si256(c, 1));
+        _mm256_storeu_pd(out + x, _mm256_add_pd(_mm256_loadu_pd(above + x), p0));
+        _mm256_storeu_pd(out + x + 4, _mm256_add_pd(_mm256_loadu_pd(above + x + 4), p1));
+        _mm256_storeu_pd(out + x + 8, _mm256_add_pd(_mm256_loadu_pd(above + x + 8), p2));
+        _mm256_storeu_pd(out + x + 12, _mm256_add_pd(_mm256_loadu_pd(above + x + 12), p3));
+      } else {
+        static_assert(std::is_same_v<Acc, std::int32_t>);
+        auto* o = reinterpret_cast<__m256i*>(out + x);
+        const auto* u = reinterpret_cast<const __m256i*>(above + x);
+        _mm256_storeu_si256(o, _mm256_add_epi32(_mm256_loadu_si256(u), a));
+        _mm256_storeu_si256(o + 1, _mm256_add_epi32(_mm256_loadu_si256(u + 1), c));
+      }
+    }
+    auto run = static_cast<std::int32_t>(_mm256_cvtsi256_si32(carry));
+    for (; x < w; ++x) {
+      const std::int32_t v = in[x];
+      run += Squared ? v * v : v;
+      if constexpr (std::is_same_v<Acc, double>) {
+        out[x] = above[x] + static_cast<double>(run);
+      } else {
+        // Wrapping like the vector lanes (the table's overflow is the caller's risk).
+        out[x] = static_cast<std::int32_t>(static_cast<std::uint32_t>(above[x]) +
+                                           static_cast<std::uint32_t>(run));
+      }
+    }
+  }
+}
+#endif
+
+}  // namespace detail
 
 /// Summed-area table of an image (Squared = false) or of its squared pixels (true).
 template <class Accumulator = double, bool Squared = false>
@@ -80,15 +195,23 @@ class integral_image {
   [[nodiscard]] const image<Accumulator>& table() const noexcept { return table_; }
 
   /// Sum over the rectangle r clipped to the image (0 when they do not meet).
+  /// Any rectangle is accepted, however far outside or however large (the clipping
+  /// never forms x + width or y + height, so it cannot overflow).
   [[nodiscard]] Accumulator sum(const rect& r) const noexcept {
-    const rect c = intersect(r, rect{0, 0, width(), height()});
-    if (c.empty()) return Accumulator(0);
-    return static_cast<Accumulator>(table_(c.bottom(), c.right()) - table_(c.y, c.right()) -
-                                    table_(c.bottom(), c.x) + table_(c.y, c.x));
+    index_t x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+    if (!detail::clip_span(r.x, r.width, width(), x0, x1) ||
+        !detail::clip_span(r.y, r.height, height(), y0, y1))
+      return Accumulator(0);
+    return static_cast<Accumulator>(table_(y1, x1) - table_(y0, x1) - table_(y1, x0) +
+                                    table_(y0, x0));
   }
-  /// Number of pixels of r inside the image.
+  /// Number of pixels of r inside the image (any r, as for sum).
   [[nodiscard]] index_t count(const rect& r) const noexcept {
-    return intersect(r, rect{0, 0, width(), height()}).area();
+    index_t x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+    if (!detail::clip_span(r.x, r.width, width(), x0, x1) ||
+        !detail::clip_span(r.y, r.height, height(), y0, y1))
+      return 0;
+    return (x1 - x0) * (y1 - y0);
   }
   /// Mean over the clipped rectangle (0 when it is empty).
   [[nodiscard]] double mean(const rect& r) const noexcept {
@@ -135,6 +258,21 @@ class integral_image {
     // Two passes per row: a serial integer prefix sum along the row (exact, a 1-cycle
     // dependency), then table row = row above + prefix, which GCC vectorises (at -O2 too).
     const index_t w = in.width(), h = in.height();
+#if ARTICULATE_INTEGRAL_AVX2
+    if constexpr (std::is_same_v<T, std::uint8_t> && std::is_same_v<Prefix, std::int32_t> &&
+                  (std::is_same_v<Accumulator, double> ||
+                   std::is_same_v<Accumulator, std::int32_t>)) {
+#if ARTICULATE_AVX2_DISPATCH
+      if (use_avx2()) {
+        detail::integral_u8_avx2<Accumulator, Squared>(in.data(), in.stride(), table_.data(), w, h);
+        return;
+      }
+#else
+      detail::integral_u8_avx2<Accumulator, Squared>(in.data(), in.stride(), table_.data(), w, h);
+      return;
+#endif
+    }
+#endif
     std::vector<Prefix> prefix(static_cast<std::size_t>(w));
     Prefix* const ARTICULATE_RESTRICT p = prefix.data();
     for (index_t y = 0; y < h; ++y) {
