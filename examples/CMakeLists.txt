@@ -13,6 +13,8 @@ function(articulate_example name)
 endfunction()
 
 articulate_example(track_depth track_depth.cpp)
+# Stereo arm tracker (ch. 6); evaluate_stereo.cmake runs the Fig. 6.8 evaluation.
+articulate_example(track_stereo track_stereo.cpp)
 
 # Four short programs, one per main entry point, that check their own result (ctest -L minimal).
 add_subdirectory(minimal)
@@ -49,6 +51,8 @@ add_test(NAME sim_data_fresh
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_bundled_data.cmake)
 set_tests_properties(sim_data_fresh PROPERTIES LABELS "sim;examples")
 articulate_example(search_image search_image.cpp)
+# Colour video (ch. 3 forearm tracker, ch. 4 sequence estimator); evaluate_colour.cmake.
+articulate_example(track_colour track_colour.cpp)
 # Colour photographs (ch. 3-5): the image pose estimator and its PCK evaluation.
 articulate_example(estimate_image estimate_image.cpp)
 articulate_example(evaluate_image evaluate_image.cpp)
@@ -75,3 +79,20 @@ add_test(NAME shape_matrix_args
                  -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/shape-matrix-args
                  -P ${PROJECT_SOURCE_DIR}/tests/estimators/shape_matrix_args.cmake)
 set_tests_properties(shape_matrix_args PROPERTIES LABELS "estimators;examples")
+
+# Live sensors (docs/live-sensors.md): the range tracker in a host application on
+# libfreenect (track_kinect) and OpenNI2 (track_openni), built where the drivers are found;
+# fakenect_convert writes a sequence as a fakenect recording (libfreenect-bin replays it
+# through the unchanged libfreenect API). tests/live/ runs them end to end (ctest -L live,
+# -L openni).
+articulate_example(fakenect_convert fakenect_convert.cpp)
+find_path(ARTICULATE_FREENECT_INCLUDE libfreenect.h PATH_SUFFIXES libfreenect)
+find_library(ARTICULATE_FREENECT_LIBRARY freenect)
+if(ARTICULATE_FREENECT_INCLUDE AND ARTICULATE_FREENECT_LIBRARY)
+  find_package(Threads REQUIRED)
+  articulate_example(track_kinect track_kinect.cpp)
+  target_include_directories(track_kinect SYSTEM PRIVATE ${ARTICULATE_FREENECT_INCLUDE})
+  target_link_libraries(track_kinect PRIVATE ${ARTICULATE_FREENECT_LIBRARY} Threads::Threads)
+else()
+  message(STATUS "articulate: libfreenect not found (Debian: libfreenect-dev): no track_kinect")
+endif()

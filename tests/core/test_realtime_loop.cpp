@@ -65,8 +65,9 @@ TEST_CASE("realtime_options and realtime_loop reject bad arguments") {
   CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("queue_capacity"), invalid_argument);
   o.queue_capacity = 3;
   CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("queue_capacity"), invalid_argument);
-  CHECK_THROWS_WITH_AS(loop_type(o, [](const test_frame&, const frame_stamp&) { return 0u; },
-                                 [](realtime_result<std::uint64_t>&&) {}),
+  CHECK_THROWS_WITH_AS(loop_type(
+                           o, [](const test_frame&, const frame_stamp&) { return 0u; },
+                           [](realtime_result<std::uint64_t>&&) {}),
                        doctest::Contains("queue_capacity"), invalid_argument);
   o.queue_capacity = 1;
   o.mode = static_cast<realtime_mode>(7);
@@ -74,9 +75,9 @@ TEST_CASE("realtime_options and realtime_loop reject bad arguments") {
   o.mode = realtime_mode::real_time;
   CHECK_THROWS_WITH_AS(loop_type(o, nullptr, [](realtime_result<std::uint64_t>&&) {}),
                        doctest::Contains("process"), invalid_argument);
-  CHECK_THROWS_WITH_AS(
-      loop_type(o, [](const test_frame&, const frame_stamp&) { return 0u; }, nullptr),
-      doctest::Contains("sink"), invalid_argument);
+  CHECK_THROWS_WITH_AS(loop_type(
+                           o, [](const test_frame&, const frame_stamp&) { return 0u; }, nullptr),
+                       doctest::Contains("sink"), invalid_argument);
 }
 
 TEST_CASE("summarise_latencies is the nearest-rank quantile of the sorted values") {
@@ -100,17 +101,19 @@ TEST_CASE("summarise_latencies is the nearest-rank quantile of the sorted values
                        invalid_argument);
 }
 
-TEST_CASE("realtime_loop thread_execution: deterministic mode processes every frame once, in order") {
+TEST_CASE(
+    "realtime_loop thread_execution: deterministic mode processes every frame once, in order") {
   for (const std::size_t capacity : {1u, 2u}) {
     recorder seen;
-    loop_type loop({realtime_mode::deterministic, capacity},
-                   [](const test_frame& f, const frame_stamp& s) {
-                     const std::uint64_t n = frame_number(f);
-                     if (n != s.sequence) throw std::runtime_error("stamp does not match frame");
-                     if (n % 7 == 0) std::this_thread::sleep_for(1ms);  // an uneven worker
-                     return n * 3;
-                   },
-                   std::ref(seen));
+    loop_type loop(
+        {realtime_mode::deterministic, capacity},
+        [](const test_frame& f, const frame_stamp& s) {
+          const std::uint64_t n = frame_number(f);
+          if (n != s.sequence) throw std::runtime_error("stamp does not match frame");
+          if (n % 7 == 0) std::this_thread::sleep_for(1ms);  // an uneven worker
+          return n * 3;
+        },
+        std::ref(seen));
     const std::uint64_t frames = 120;
     for (std::uint64_t n = 0; n < frames; ++n) REQUIRE(push_numbered(loop, n));
     loop.drain();
@@ -132,22 +135,25 @@ TEST_CASE("realtime_loop thread_execution: deterministic mode processes every fr
   }
 }
 
-TEST_CASE("realtime_loop thread_execution: a slow consumer drops exactly the frames it missed, keeping the newest") {
+TEST_CASE(
+    "realtime_loop thread_execution: a slow consumer drops exactly the frames it missed, keeping "
+    "the newest") {
   for (const std::size_t capacity : {1u, 2u}) {
     recorder seen;
     std::promise<void> started;
     std::promise<void> release;
     std::shared_future<void> released = release.get_future().share();
-    loop_type loop({realtime_mode::real_time, capacity},
-                   [&, first = true](const test_frame& f, const frame_stamp&) mutable {
-                     if (first) {  // hold the worker on frame 0 until the test lets it go
-                       first = false;
-                       started.set_value();
-                       released.wait();
-                     }
-                     return frame_number(f);
-                   },
-                   std::ref(seen));
+    loop_type loop(
+        {realtime_mode::real_time, capacity},
+        [&, first = true](const test_frame& f, const frame_stamp&) mutable {
+          if (first) {  // hold the worker on frame 0 until the test lets it go
+            first = false;
+            started.set_value();
+            released.wait();
+          }
+          return frame_number(f);
+        },
+        std::ref(seen));
     REQUIRE(push_numbered(loop, 0));
     started.get_future().wait();  // the worker holds frame 0; the queue is empty
     const std::uint64_t more = 9;
@@ -168,19 +174,21 @@ TEST_CASE("realtime_loop thread_execution: a slow consumer drops exactly the fra
   }
 }
 
-TEST_CASE("realtime_loop thread_execution: under a flood no frame is processed twice and the counts add up") {
+TEST_CASE(
+    "realtime_loop thread_execution: under a flood no frame is processed twice and the counts add "
+    "up") {
   recorder seen;
-  loop_type loop({realtime_mode::real_time, 2},
-                 [](const test_frame& f, const frame_stamp& s) {
-                   // Reads the frame slowly: a producer writing into a slot the worker holds
-                   // would show as a mixed frame (and as a race under the thread sanitizer).
-                   std::uint64_t n = frame_number(f);
-                   std::this_thread::sleep_for(200us);
-                   if (frame_number(f) != n || n != s.sequence)
-                     throw std::runtime_error("frame changed");
-                   return n;
-                 },
-                 std::ref(seen));
+  loop_type loop(
+      {realtime_mode::real_time, 2},
+      [](const test_frame& f, const frame_stamp& s) {
+        // Reads the frame slowly: a producer writing into a slot the worker holds
+        // would show as a mixed frame (and as a race under the thread sanitizer).
+        std::uint64_t n = frame_number(f);
+        std::this_thread::sleep_for(200us);
+        if (frame_number(f) != n || n != s.sequence) throw std::runtime_error("frame changed");
+        return n;
+      },
+      std::ref(seen));
   const std::uint64_t frames = 3000;
   for (std::uint64_t n = 0; n < frames; ++n) {
     REQUIRE(push_numbered(loop, n));
@@ -199,7 +207,9 @@ TEST_CASE("realtime_loop thread_execution: under a flood no frame is processed t
   CHECK(s.failed == 0);
 }
 
-TEST_CASE("realtime_loop thread_execution: stop() returns within 100 ms and unblocks a waiting producer") {
+TEST_CASE(
+    "realtime_loop thread_execution: stop() returns within 100 ms and unblocks a waiting "
+    "producer") {
   for (const realtime_mode mode : {realtime_mode::real_time, realtime_mode::deterministic}) {
     recorder seen;
     std::atomic<bool> producing{true};
@@ -236,12 +246,13 @@ TEST_CASE("realtime_loop thread_execution: stop() returns within 100 ms and unbl
 
 TEST_CASE("realtime_loop thread_execution: a failing worker stops the loop and stop() rethrows") {
   recorder seen;
-  loop_type loop({realtime_mode::deterministic, 1},
-                 [](const test_frame& f, const frame_stamp&) -> std::uint64_t {
-                   if (frame_number(f) == 3) throw std::runtime_error("frame 3 is bad");
-                   return 0;
-                 },
-                 std::ref(seen));
+  loop_type loop(
+      {realtime_mode::deterministic, 1},
+      [](const test_frame& f, const frame_stamp&) -> std::uint64_t {
+        if (frame_number(f) == 3) throw std::runtime_error("frame 3 is bad");
+        return 0;
+      },
+      std::ref(seen));
   bool refused = false;
   for (std::uint64_t n = 0; n < 20 && !refused; ++n) refused = !push_numbered(loop, n);
   CHECK(refused);
@@ -253,9 +264,9 @@ TEST_CASE("realtime_loop thread_execution: a failing worker stops the loop and s
   CHECK(s.failed == 1);
   CHECK(s.pushed == s.processed + s.dropped + s.discarded + s.failed);
   // A fill function that throws queues nothing.
-  loop_type other({realtime_mode::real_time, 1},
-                  [](const test_frame& f, const frame_stamp&) { return frame_number(f); },
-                  std::ref(seen));
+  loop_type other(
+      {realtime_mode::real_time, 1},
+      [](const test_frame& f, const frame_stamp&) { return frame_number(f); }, std::ref(seen));
   CHECK_THROWS_AS(other.push([](test_frame&) { throw std::runtime_error("driver"); }),
                   std::runtime_error);
   other.drain();

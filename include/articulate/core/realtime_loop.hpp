@@ -74,16 +74,16 @@ struct realtime_options {
 
   /// Throws articulate::invalid_argument naming the field.
   void validate(const char* where = "articulate::realtime_options") const {
-    require(mode == realtime_mode::real_time || mode == realtime_mode::deterministic, where,
-            "mode", "must be real_time or deterministic", static_cast<int>(mode));
-    require(queue_capacity >= 1 && queue_capacity <= 2, where, "queue_capacity",
-            "must be 1 or 2", queue_capacity);
+    require(mode == realtime_mode::real_time || mode == realtime_mode::deterministic, where, "mode",
+            "must be real_time or deterministic", static_cast<int>(mode));
+    require(queue_capacity >= 1 && queue_capacity <= 2, where, "queue_capacity", "must be 1 or 2",
+            queue_capacity);
   }
 };
 
 /// What the worker is told about the frame it processes.
 struct frame_stamp {
-  std::uint64_t sequence = 0;                    ///< 0, 1, ... in push order
+  std::uint64_t sequence = 0;                       ///< 0, 1, ... in push order
   std::chrono::steady_clock::time_point timestamp;  ///< when it was acquired (push()'s argument)
 };
 
@@ -116,8 +116,7 @@ inline latency_summary summarise_latencies(std::vector<double> values) {
   if (values.empty()) return s;
   double sum = 0;
   for (const double v : values) {
-    require(!std::isnan(v), "articulate::summarise_latencies", "values", "must not hold NaN",
-            v);
+    require(!std::isnan(v), "articulate::summarise_latencies", "values", "must not hold NaN", v);
     sum += v;
   }
   std::sort(values.begin(), values.end());
@@ -299,7 +298,8 @@ class realtime_loop {
         realtime_result<Result> r{next.stamp, 0, 0, process_(slots_[next.slot], next.stamp)};
         const auto end = clock::now();
         r.processing_ms = std::chrono::duration<double, std::milli>(end - start).count();
-        r.latency_ms = std::chrono::duration<double, std::milli>(end - next.stamp.timestamp).count();
+        r.latency_ms =
+            std::chrono::duration<double, std::milli>(end - next.stamp.timestamp).count();
         {
           const std::lock_guard lock(mutex_);
           free_.push_back(next.slot);  // the result no longer needs the frame
