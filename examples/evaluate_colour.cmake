@@ -1,0 +1,70 @@
+# The colour-video evaluation (thesis Fig. 3.12, Fig. 4.4/4.6) in one command:
+#   cmake -DBUILD=build/release -P examples/evaluate_colour.cmake [-DFRAMES=60] [-DOUT=DIR]
+# 1. make_data --colour-eval writes six 640x480 sequences (slow and fast arms, short and
+#    long sleeves, subjects A and B, 16 posters on the wall) into OUT (default
+#    BUILD/colour-eval) from fixed seeds;
+# 2. track_colour --method forearm on each, scored by evaluate on the joints the forearm
+#    tracker reports (elbows and hands; success within 15 px at 640 wide), and the share
+#    of arm-frames in each tracking state and model (Fig. 3.12(c));
+# 3. track_colour --method tree --top 10 on each, scored by evaluate at Rank 1 and Rank 10.
+if(NOT BUILD)
+  set(BUILD ${CMAKE_CURRENT_LIST_DIR}/../build/release)
+endif()
+get_filename_component(BUILD ${BUILD} ABSOLUTE)
+foreach(tool make_data track_colour evaluate)
+  if(NOT EXISTS ${BUILD}/examples/${tool})
+    message(FATAL_ERROR "BUILD must be a build folder holding examples/${tool} (cmake --build it "
+                        "first), got '${BUILD}'")
+  endif()
+endforeach()
+if(NOT FRAMES)
+  set(FRAMES 60)
+endif()
+if(NOT FRAMES MATCHES "^[0-9]+$" OR FRAMES LESS 3)
+  message(FATAL_ERROR "FRAMES must be a whole number >= 3, got '${FRAMES}'")
+endif()
+if(NOT OUT)
+  set(OUT ${BUILD}/colour-eval)
+endif()
+file(MAKE_DIRECTORY ${OUT})
+execute_process(COMMAND ${BUILD}/examples/make_data --colour-eval --frames ${FRAMES} --output ${OUT}
+                RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "make_data --colour-eval failed (${rc})")
+endif()
+execute_process(COMMAND ${BUILD}/examples/make_data --colour-eval --list OUTPUT_VARIABLE listing)
+string(REGEX MATCHALL "[A-Za-z_]+_[AB]  colour" names "${listing}")
+set(arms "elbow_l,elbow_r,hand_l,hand_r")
+foreach(entry IN LISTS names)
+  string(REGEX REPLACE "  colour" "" name "${entry}")
+  set(seq ${OUT}/${name})
+  message(STATUS "== ${name}: forearm tracker (ch. 3)")
+  execute_process(COMMAND ${BUILD}/examples/track_colour --input ${seq} --output ${seq}/forearm.csv
+                          --states ${seq}/forearm_states.csv --quiet RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "track_colour --method forearm failed on ${seq}")
+  endif()
+  execute_process(COMMAND ${BUILD}/examples/evaluate --truth ${seq}/joints.csv
+                          --estimate ${seq}/forearm.csv --joints ${arms} --width 640 --height 480)
+  file(STRINGS ${seq}/forearm_states.csv rows)
+  list(REMOVE_AT rows 0)
+  list(LENGTH rows total)
+  foreach(state "tracking,lateral" "tracking,three_quarter" "tracking,pointing"
+                "re_detecting,lateral" "lost,none")
+    set(n 0)
+    foreach(row IN LISTS rows)
+      if(row MATCHES ",${state}$")
+        math(EXPR n "${n} + 1")
+      endif()
+    endforeach()
+    message(STATUS "   state ${state}: ${n} of ${total} arm-frames")
+  endforeach()
+  message(STATUS "== ${name}: tree sequence estimator (sec. 4.7), Rank 1 and Rank 10")
+  execute_process(COMMAND ${BUILD}/examples/track_colour --input ${seq} --output ${seq}/tree.csv
+                          --method tree --top 10 --quiet RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "track_colour --method tree failed on ${seq}")
+  endif()
+  execute_process(COMMAND ${BUILD}/examples/evaluate --truth ${seq}/joints.csv
+                          --estimate ${seq}/tree.csv --rank 10 --width 640 --height 480)
+endforeach()

@@ -1,0 +1,263 @@
+#pragma once
+// Forearm tracking building blocks (thesis sec. 3.2.3-3.2.4):
+//  - the three tracking models of Fig. 3.6 as feature sites (Fig. 3.4): (a) the lateral
+//    forearm, a rectangle from the elbow to the finger tips; (b) the 3/4 view, a shorter
+//    rectangle at the hand end; (c) the pointing forearm, a circle on the hand;
+//  - the eq. 3.3 objective over the model's pose (centre t and angle theta): boundary sites
+//    read D_dist, skin sites lambda F_skinScore (eq. 3.4), both bilinearly interpolated so
+//    the objective is differentiable; Levenberg-Marquardt (Numerical Recipes' form, thesis
+//    ref. [61]) with a fixed number of iterations minimises it. LM minimises a sum of
+//    squares, so the residuals are D(x) for boundary sites and sqrt(lambda) F(x) for skin
+//    sites: the same zero-cost optimum as eq. 3.3's sum, with the squared form LM needs;
+//  - fullness and coverage (Fig. 3.7): the share of the model's interior pixels that are
+//    skin, and the share of the skin pixels of the expanded region of interest that the
+//    model covers.
+// The LM is the library's own: three (two for the circle) parameters, normal equations
+// solved in closed form, no allocation, and a fixed iteration count as in the thesis.
+
+#include <articulate/detect/colour_forearm.hpp>
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+namespace articulate {
+
+/// The tracking models of Fig. 3.6.
+enum class forearm_model : unsigned char {
+  lateral,        ///< (a) laterally viewed forearm (waving)
+  three_quarter,  ///< (b) between (a) and (c): a shorter rectangle
+  pointing        ///< (c) forearm pointing at the camera: a circle on the hand
+};
+
+[[nodiscard]] constexpr std::string_view name_of(forearm_model m) noexcept {
+  switch (m) {
+    case forearm_model::lateral:
+      return "lateral";
+    case forearm_model::three_quarter:
+      return "three_quarter";
+    case forearm_model::pointing:
+      return "pointing";
+  }
+  return "?";
+}
+
+/// A model placed in the image: its centre, angle (radians; the direction elbow -> hand)
+/// and size (px). For the rectangles `length` runs along the axis and `width` across;
+/// for the circle `width` is the diameter.
+struct forearm_placement {
+  forearm_model model = forearm_model::lateral;
+  point2d centre = point2d::Zero();
+  double angle = 0;
+  double length = 0;
+  double width = 0;
+
+  [[nodiscard]] point2d axis() const { return {std::cos(angle), std::sin(angle)}; }
+  [[nodiscard]] point2d to_image(const point2d& local) const {
+    const double c = std::cos(angle), s = std::sin(angle);
+    return centre + point2d(c * local.x() - s * local.y(), s * local.x() + c * local.y());
+  }
+};
+
+/// Feature sites in the model frame (x along the axis, y across, origin at the centre).
+struct forearm_sites {
+  std::vector<point2d> boundary;
+  std::vector<point2d> skin;
+};
+
+/// Fig. 3.4/3.6: rectangles get boundary sites on both long sides and the far (hand) end
+/// and a grid of skin sites inside; the circle gets boundary sites on its rim and skin
+/// sites on its centre and half radius.
+[[nodiscard]] inline forearm_sites make_sites(const forearm_placement& p) {
+  forearm_sites s;
+  if (p.model == forearm_model::pointing) {
+    const double r = 0.5 * p.width;
+    s.skin.emplace_back(0.0, 0.0);
+    for (int k = 0; k < 12; ++k) {
+      const double a = 2 * std::numbers::pi * k / 12.0;
+      s.boundary.emplace_back(r * std::cos(a), r * std::sin(a));
+      if (k % 2 == 0) s.skin.emplace_back(0.5 * r * std::cos(a), 0.5 * r * std::sin(a));
+    }
+    return s;
+  }
+  const int along = p.model == forearm_model::lateral ? 8 : 5;
+  const double half_l = 0.5 * p.length, half_w = 0.5 * p.width;
+  for (int k = 0; k < along; ++k) {
+    const double u = -half_l + p.length * (k + 0.5) / along;
+    s.boundary.emplace_back(u, -half_w);
+    s.boundary.emplace_back(u, half_w);
+    for (const double v : {-0.5 * half_w, 0.0, 0.5 * half_w}) s.skin.emplace_back(u, v);
+  }
+  return s;
+}
+
+/// Bilinear value and gradient of a feature image at frame point p (the region's
+/// coordinates are frame - roi origin); off the region: `outside` with zero gradient.
+struct sample_t {
+  double value;
+  double dx;
+  double dy;
+};
+[[nodiscard]] inline sample_t bilinear(const image<float>& img, const rect& roi, const point2d& p,
+                                       double outside) {
+  const double x = p.x() - static_cast<double>(roi.x), y = p.y() - static_cast<double>(roi.y);
+  if (!(x >= 0 && y >= 0 && x <= static_cast<double>(roi.width - 1) &&
+        y <= static_cast<double>(roi.height - 1)))
+    return {outside, 0, 0};
+  const auto x0 = std::min<index_t>(static_cast<index_t>(x), roi.width - 2 < 0 ? 0 : roi.width - 2);
+  const auto y0 =
+      std::min<index_t>(static_cast<index_t>(y), roi.height - 2 < 0 ? 0 : roi.height - 2);
+  const index_t x1 = std::min(x0 + 1, roi.width - 1), y1 = std::min(y0 + 1, roi.height - 1);
+  const double a = x - static_cast<double>(x0), b = y - static_cast<double>(y0);
+  const double v00 = img(y0, x0), v10 = img(y0, x1), v01 = img(y1, x0), v11 = img(y1, x1);
+  const double top = v00 + a * (v10 - v00), bottom = v01 + a * (v11 - v01);
+  return {top + b * (bottom - top), (1 - b) * (v10 - v00) + b * (v11 - v01), bottom - top};
+}
+
+/// The residuals of eq. 3.3 (see the header comment) and, when `jacobian` is given, their
+/// derivatives with respect to (centre x, centre y, angle). Sites off the region read the
+/// edge cap and the saturated skin cost with zero gradient.
+inline void forearm_residuals(const colour_features& f, const forearm_placement& p,
+                              const forearm_sites& sites, double lambda, double edge_cap_px,
+                              double skin_cap, Eigen::VectorXd& r,
+                              Eigen::Matrix<double, Eigen::Dynamic, 3>* jacobian = nullptr) {
+  const auto nb = static_cast<index_t>(sites.boundary.size()),
+             ns = static_cast<index_t>(sites.skin.size());
+  r.resize(nb + ns);
+  if (jacobian) jacobian->resize(nb + ns, 3);
+  const double c = std::cos(p.angle), s = std::sin(p.angle);
+  const double root_lambda = std::sqrt(lambda);
+  const auto one = [&](index_t i, const point2d& q, const image<float>& img, double weight,
+                       double outside) {
+    const point2d x(p.centre.x() + c * q.x() - s * q.y(), p.centre.y() + s * q.x() + c * q.y());
+    const sample_t v = bilinear(img, f.roi, x, outside);
+    r[i] = weight * v.value;
+    if (jacobian) {
+      // dx/dtheta = R'(theta) q = (-s qx - c qy, c qx - s qy).
+      const double dxt = -s * q.x() - c * q.y(), dyt = c * q.x() - s * q.y();
+      (*jacobian)(i, 0) = weight * v.dx;
+      (*jacobian)(i, 1) = weight * v.dy;
+      (*jacobian)(i, 2) = weight * (v.dx * dxt + v.dy * dyt);
+    }
+  };
+  for (index_t i = 0; i < nb; ++i)
+    one(i, sites.boundary[static_cast<std::size_t>(i)], f.edge_distance, 1.0, edge_cap_px);
+  for (index_t i = 0; i < ns; ++i)
+    one(nb + i, sites.skin[static_cast<std::size_t>(i)], f.smooth_skin, root_lambda, skin_cap);
+}
+
+/// Outcome of a Levenberg-Marquardt run.
+struct lm_outcome {
+  forearm_placement placement;
+  double initial_cost = 0;  ///< sum of squared residuals before
+  double cost = 0;          ///< and after
+  int accepted = 0;         ///< accepted steps
+};
+
+/// Eq. 3.3 by Levenberg-Marquardt with `iterations` iterations from `start` (the circle
+/// keeps its angle: two parameters). A step is accepted when it lowers the cost (then the
+/// damping mu is divided by 10), else mu is multiplied by 10.
+[[nodiscard]] inline lm_outcome fit_forearm(const colour_features& f,
+                                            const forearm_placement& start, double lambda,
+                                            double edge_cap_px, double skin_cap,
+                                            int iterations = 10) {
+  lm_outcome out;
+  out.placement = start;
+  const forearm_sites sites = make_sites(start);
+  Eigen::VectorXd r, r_try;
+  Eigen::Matrix<double, Eigen::Dynamic, 3> J;
+  forearm_residuals(f, start, sites, lambda, edge_cap_px, skin_cap, r, &J);
+  double cost = r.squaredNorm();
+  out.initial_cost = cost;
+  double mu = 1e-3;
+  const bool with_angle = start.model != forearm_model::pointing;
+  for (int it = 0; it < iterations; ++it) {
+    Eigen::Matrix3d A = J.transpose() * J;
+    Eigen::Vector3d g = J.transpose() * r;
+    if (!with_angle) {
+      A.row(2).setZero();
+      A.col(2).setZero();
+      A(2, 2) = 1;
+      g[2] = 0;
+    }
+    Eigen::Matrix3d D = A.diagonal().asDiagonal();
+    for (int k = 0; k < 3; ++k) D(k, k) = std::max(D(k, k), 1e-9);
+    const Eigen::Vector3d delta = -(A + mu * D).fullPivLu().solve(g);
+    if (!delta.allFinite()) break;
+    forearm_placement trial = out.placement;
+    trial.centre += point2d(delta[0], delta[1]);
+    trial.angle += delta[2];
+    forearm_residuals(f, trial, sites, lambda, edge_cap_px, skin_cap, r_try);
+    const double c_try = r_try.squaredNorm();
+    if (c_try < cost) {
+      out.placement = trial;
+      cost = c_try;
+      mu = std::max(mu / 10, 1e-12);
+      ++out.accepted;
+      forearm_residuals(f, trial, sites, lambda, edge_cap_px, skin_cap, r, &J);
+    } else {
+      mu = std::min(mu * 10, 1e12);
+    }
+  }
+  out.cost = cost;
+  return out;
+}
+
+/// Fig. 3.7's scores of a placement.
+struct fullness_coverage {
+  double fullness = 0;      ///< skin pixels inside / pixels inside
+  double coverage = 0;      ///< skin pixels inside / skin pixels of the expanded region
+  index_t skin_inside = 0;  ///< skin pixels under the model (the loss count, sec. 3.2.4)
+  index_t inside = 0;       ///< pixels under the model
+  index_t skin_around = 0;  ///< skin pixels of the expanded region (inside included)
+};
+
+/// Whether frame pixel centre (x, y) lies inside the placement grown by `margin` px.
+[[nodiscard]] inline bool placement_contains(const forearm_placement& p, double x, double y,
+                                             double margin) {
+  const double dx = x - p.centre.x(), dy = y - p.centre.y();
+  if (p.model == forearm_model::pointing) {
+    const double r = 0.5 * p.width + margin;
+    return dx * dx + dy * dy <= r * r;
+  }
+  const double c = std::cos(p.angle), s = std::sin(p.angle);
+  const double u = c * dx + s * dy, v = -s * dx + c * dy;
+  return std::abs(u) <= 0.5 * p.length + margin && std::abs(v) <= 0.5 * p.width + margin;
+}
+
+/// Fullness and coverage of `p` over the region's skin (P_skin > threshold); the
+/// expanded region is the model grown by `margin` px on every side.
+[[nodiscard]] inline fullness_coverage score_placement(const colour_features& f,
+                                                       const forearm_placement& p, double threshold,
+                                                       double margin) {
+  fullness_coverage out;
+  const double reach = 0.5 * std::hypot(p.length, p.width) + margin + 1;
+  const auto x0 = std::max(f.roi.x, static_cast<index_t>(std::floor(p.centre.x() - reach))),
+             x1 =
+                 std::min(f.roi.right() - 1, static_cast<index_t>(std::ceil(p.centre.x() + reach))),
+             y0 = std::max(f.roi.y, static_cast<index_t>(std::floor(p.centre.y() - reach))),
+             y1 = std::min(f.roi.bottom() - 1,
+                           static_cast<index_t>(std::ceil(p.centre.y() + reach)));
+  const auto t = static_cast<float>(threshold);
+  for (index_t y = y0; y <= y1; ++y)
+    for (index_t x = x0; x <= x1; ++x) {
+      const auto xd = static_cast<double>(x), yd = static_cast<double>(y);
+      if (!placement_contains(p, xd, yd, margin)) continue;
+      const bool skin = f.skin(y - f.roi.y, x - f.roi.x) > t;
+      const bool in = placement_contains(p, xd, yd, 0);
+      if (skin) ++out.skin_around;
+      if (in) {
+        ++out.inside;
+        if (skin) ++out.skin_inside;
+      }
+    }
+  out.fullness = out.inside > 0 ? double(out.skin_inside) / double(out.inside) : 0;
+  out.coverage = out.skin_around > 0 ? double(out.skin_inside) / double(out.skin_around) : 0;
+  return out;
+}
+
+}  // namespace articulate

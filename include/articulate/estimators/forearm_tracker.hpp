@@ -1,0 +1,299 @@
+#pragma once
+// The chapter-3 forearm tracker (thesis Fig. 3.1): per frame
+//  1. the head (sec. 3.2.1): the head source near the previous box, or the caller's box;
+//     without one the last box found is used;
+//  2. the skin model learned at the face (sec. 3.2.1, detect/colour_forearm.hpp), at the
+//     first head and every skin_update_interval frames with a head;
+//  3. per arm, separately (sec. 3.2.2: "we treat the left and right arms separately"):
+//     - tracking: the features of a fixed-size region about the previous forearm, the
+//       active model fitted by Levenberg-Marquardt (eq. 3.3-3.4), then the Fig. 3.8 model
+//       switch on fullness and coverage (Fig. 3.7) and the loss test (sec. 3.2.4);
+//     - not tracking: a detection (eq. 3.1-3.2, Fig. 3.3 with the head anchored) unless one
+//       ran for this arm less than redetect_interval frames ago (sec. 3.3.1).
+// The per-arm state (tracking, re-detecting, lost) and the active model are in the result.
+
+#include <articulate/core/error.hpp>
+#include <articulate/core/image.hpp>
+#include <articulate/detect/colour_forearm.hpp>
+#include <articulate/detect/colour_forearm_tracking.hpp>
+#include <articulate/estimators/forearm_tracker_options.hpp>
+#include <articulate/estimators/forearm_tracker_policies.hpp>
+#include <articulate/estimators/forearm_tracker_result.hpp>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <utility>
+
+namespace articulate {
+
+template <class Policies = forearm_tracker_policies<>>
+class forearm_tracker {
+ public:
+  explicit forearm_tracker(const forearm_tracker_options& options = {})
+      : forearm_tracker(options, Policies((options.validate(), options))) {}
+  forearm_tracker(const forearm_tracker_options& options, Policies policies)
+      : options_((options.validate(), options)), policies_(std::move(policies)) {}
+
+  [[nodiscard]] const forearm_tracker_options& options() const noexcept { return options_; }
+  [[nodiscard]] Policies& policies() noexcept { return policies_; }
+  [[nodiscard]] const skin_lookup& skin() const noexcept { return skin_; }
+
+  /// Forgets every arm, the head and the skin model.
+  void reset() {
+    arms_ = {};
+    head_.reset();
+    skin_ = skin_lookup{};
+    frame_ = 0;
+    last_skin_update_ = -1000000;
+  }
+
+  /// One frame, the head from the head source. Throws naming 'frame' when it is empty or
+  /// its size differs from the previous frame's.
+  template <image_like Frame>
+  forearm_frame_result track(const Frame& frame) {
+    return track_impl(as_const_view(frame), std::nullopt);
+  }
+  /// One frame with the caller's head box (used instead of the head source's).
+  template <image_like Frame>
+  forearm_frame_result track(const Frame& frame, const rect& head) {
+    return track_impl(as_const_view(frame), head);
+  }
+
+ private:
+  struct arm_memory {
+    bool tracking = false;
+    forearm_placement placement;
+    forearm_segment forearm;
+    double lateral_length = 0;  // elbow to finger tips, px, of the last lateral fit
+    long long last_detection = -1000000;
+  };
+
+  forearm_frame_result track_impl(image_view<const rgb8> frame, std::optional<rect> given) {
+    constexpr std::string_view where = "articulate::forearm_tracker::track";
+    require_non_empty(frame, where, "frame");
+    if (width_ >= 0)
+      require(frame.width() == width_ && frame.height() == height_, where, "frame",
+              "must have the size of the previous frames (" + std::to_string(width_) + "x" +
+                  std::to_string(height_) + ")",
+              std::to_string(frame.width()) + "x" + std::to_string(frame.height()));
+    width_ = frame.width();
+    height_ = frame.height();
+    const auto t0 = std::chrono::steady_clock::now();
+    forearm_frame_result out;
+    std::optional<rect> head = given;
+    if (!head) head = policies_.head(frame, head_);
+    if (head && intersect(*head, frame.bounds()).empty()) head.reset();
+    out.head_found = head.has_value();
+    if (head) head_ = head;
+    out.head = head_;
+    if (head && (!skin_.trained() || frame_ - last_skin_update_ >= options_.skin_update_interval)) {
+      skin_lookup fresh;
+      if (fresh.learn(frame, *head, options_.features.normalisation)) {
+        skin_ = std::move(fresh);
+        last_skin_update_ = frame_;
+      }
+    }
+    if (!head_ || !skin_.trained()) {
+      for (auto& a : arms_) a.tracking = false;
+      out.elapsed_ms = elapsed(t0);
+      ++frame_;
+      return out;
+    }
+    for (int a = 0; a < 2; ++a)
+      out.arms[static_cast<std::size_t>(a)] =
+          step_arm(frame, *head_, a == 0 ? arm_side::left : arm_side::right,
+                   arms_[static_cast<std::size_t>(a)]);
+    out.elapsed_ms = elapsed(t0);
+    ++frame_;
+    return out;
+  }
+
+  static double elapsed(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  [[nodiscard]] forearm_placement lateral_from(const forearm_segment& s, double h) const {
+    const point2d d = (s.hand - s.elbow).normalized();
+    const double total = s.length() + options_.features.hand_extent * h;
+    forearm_placement p;
+    p.model = forearm_model::lateral;
+    p.angle = std::atan2(d.y(), d.x());
+    p.length = total;
+    p.width = s.width;
+    p.centre = s.elbow + 0.5 * total * d;
+    return p;
+  }
+  // Model placements derived from one another at the hand end (Fig. 3.6).
+  [[nodiscard]] forearm_placement three_quarter_from(const forearm_placement& lateral) const {
+    forearm_placement p = lateral;
+    p.model = forearm_model::three_quarter;
+    p.length = options_.three_quarter_ratio * lateral.length;
+    p.centre = lateral.centre + 0.5 * (lateral.length - p.length) * lateral.axis();
+    return p;
+  }
+  [[nodiscard]] forearm_placement pointing_at(const point2d& hand, double angle, double h) const {
+    forearm_placement p;
+    p.model = forearm_model::pointing;
+    p.centre = hand;
+    p.angle = angle;
+    p.width = options_.pointing_diameter * h;
+    p.length = p.width;
+    return p;
+  }
+  // The forearm a placement stands for.
+  [[nodiscard]] forearm_segment segment_of(const forearm_placement& p, const arm_memory& m,
+                                           double h) const {
+    forearm_segment s;
+    s.width = m.forearm.width;
+    if (p.model == forearm_model::pointing) {
+      s.hand = p.centre;
+      s.elbow = p.centre + (m.forearm.elbow - m.forearm.hand);
+      return s;
+    }
+    const point2d d = p.axis();
+    const point2d tip = p.centre + 0.5 * p.length * d;
+    s.hand = tip - options_.features.hand_extent * h * d;
+    s.elbow = p.centre - 0.5 * p.length * d;
+    return s;
+  }
+
+  lm_outcome fit(const colour_features& f, const forearm_placement& start, double h) const {
+    const auto& o = options_.features;
+    return fit_forearm(f, start, o.lambda, o.edge_cap * h, o.alpha * -std::log(o.skin_floor),
+                       options_.lm_iterations);
+  }
+  fullness_coverage scores(const colour_features& f, const forearm_placement& p, double h) const {
+    return score_placement(f, p, options_.features.skin_threshold, options_.coverage_margin * h);
+  }
+
+  arm_result step_arm(image_view<const rgb8> frame, const rect& head, arm_side side,
+                      arm_memory& m) {
+    const double h = static_cast<double>(head.height);
+    arm_result r;
+    if (m.tracking) {
+      // The fixed-size region about the previous forearm (sec. 3.2.3).
+      const double reach =
+          0.5 * std::hypot(m.lateral_length, m.forearm.width) + options_.track_margin * h;
+      const point2d c = m.placement.centre;
+      const auto lo = [](double v) { return static_cast<index_t>(std::floor(v)); };
+      compute_colour_features(
+          frame, rect{lo(c.x() - reach), lo(c.y() - reach), lo(2 * reach) + 2, lo(2 * reach) + 2},
+          skin_, head, h, options_.features, features_);
+      lm_outcome cur = fit(features_, m.placement, h);
+      fullness_coverage sc = scores(features_, cur.placement, h);
+      forearm_placement next = cur.placement;
+      bool exit_pointing = false;
+      switch (m.placement.model) {
+        case forearm_model::lateral:
+          if (sc.fullness < options_.lateral_fullness_floor)
+            try_switch(next, sc, cur, h, /*allow_lateral=*/false, /*allow_quarter=*/true);
+          break;
+        case forearm_model::three_quarter:
+          try_switch(next, sc, cur, h, /*allow_lateral=*/true, /*allow_quarter=*/false);
+          break;
+        case forearm_model::pointing:
+          exit_pointing = sc.coverage < options_.pointing_exit_coverage ||
+                          sc.fullness < options_.switch_fullness * options_.lateral_fullness_floor;
+          break;
+      }
+      r.switched = next.model != m.placement.model;
+      if (sc.fullness < options_.loss_fullness || exit_pointing) {
+        m.tracking = false;  // lost (sec. 3.2.4), or pointing -> profile needs a re-detect
+        r.lost_this_frame = true;
+      } else {
+        m.placement = next;
+        if (next.model == forearm_model::lateral) m.lateral_length = next.length;
+        m.forearm = segment_of(next, m, h);
+        r.state = arm_state::tracking;
+        r.model = next.model;
+        r.forearm = m.forearm;
+        r.placement = next;
+        r.fullness = sc.fullness;
+        r.coverage = sc.coverage;
+        r.lm_cost = cur.cost;
+        return r;
+      }
+    }
+    // (Re-)detection, throttled (sec. 3.3.1).
+    if (frame_ - m.last_detection < options_.redetect_interval) {
+      r.state = arm_state::lost;
+      return r;
+    }
+    m.last_detection = frame_;
+    compute_colour_features(frame, forearm_search_region(head, side, options_.features), skin_,
+                            head, h, options_.features, features_);
+    const colour_forearm_detection d = policies_.detector(features_, head, side);
+    if (!d.found || !(d.image_score <= options_.accept_score)) {
+      r.state = arm_state::lost;
+      return r;
+    }
+    m.tracking = true;
+    m.forearm = d.forearm;
+    m.placement = lateral_from(d.forearm, h);  // Fig. 3.8 starts with the lateral model
+    m.lateral_length = m.placement.length;
+    const fullness_coverage sc = scores(features_, m.placement, h);
+    r.state = arm_state::re_detecting;
+    r.model = forearm_model::lateral;
+    r.forearm = d.forearm;
+    r.placement = m.placement;
+    r.fullness = sc.fullness;
+    r.coverage = sc.coverage;
+    return r;
+  }
+
+  // Fig. 3.8: from the current fit, the 3/4 model (from the lateral) or back to the lateral
+  // (from the 3/4), then the pointing model, each taken when it is full and covers the skin
+  // about it.
+  void try_switch(forearm_placement& next, fullness_coverage& sc, lm_outcome& cur, double h,
+                  bool allow_lateral, bool allow_quarter) const {
+    const forearm_placement& p = cur.placement;
+    if (allow_lateral) {
+      forearm_placement lat = p;
+      lat.model = forearm_model::lateral;
+      lat.length = std::max(p.length, 0.0) / options_.three_quarter_ratio;
+      lat.centre = p.centre - 0.5 * (lat.length - p.length) * p.axis();
+      const lm_outcome fl = fit(features_, lat, h);
+      const fullness_coverage s = scores(features_, fl.placement, h);
+      if (s.fullness > options_.switch_fullness) {
+        next = fl.placement;
+        sc = s;
+        cur = fl;
+        return;
+      }
+      if (sc.fullness >= options_.lateral_fullness_floor) return;
+    }
+    if (allow_quarter) {
+      const lm_outcome fq = fit(features_, three_quarter_from(p), h);
+      const fullness_coverage s = scores(features_, fq.placement, h);
+      if (s.fullness > options_.switch_fullness && s.coverage > options_.switch_coverage) {
+        next = fq.placement;
+        sc = s;
+        cur = fq;
+        return;
+      }
+    }
+    const point2d tip_hand =
+        p.centre + (0.5 * p.length - options_.features.hand_extent * h) * p.axis();
+    const lm_outcome fp = fit(features_, pointing_at(tip_hand, p.angle, h), h);
+    const fullness_coverage s = scores(features_, fp.placement, h);
+    if (s.fullness > options_.switch_fullness && s.coverage > options_.switch_coverage) {
+      next = fp.placement;
+      sc = s;
+      cur = fp;
+    }
+  }
+
+  forearm_tracker_options options_;
+  Policies policies_;
+  std::array<arm_memory, 2> arms_{};
+  std::optional<rect> head_;
+  skin_lookup skin_;
+  colour_features features_;
+  long long frame_ = 0;
+  long long last_skin_update_ = -1000000;
+  index_t width_ = -1, height_ = -1;
+};
+
+}  // namespace articulate

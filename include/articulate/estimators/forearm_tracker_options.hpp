@@ -1,0 +1,87 @@
+#pragma once
+// The options of the chapter-3 forearm tracker (estimators/forearm_tracker.hpp): every
+// number it uses, with the thesis's value where the thesis gives one.
+
+#include <articulate/core/error.hpp>
+#include <articulate/detect/colour_forearm.hpp>
+
+#include <cmath>
+#include <string_view>
+
+namespace articulate {
+
+struct forearm_tracker_options {
+  /// The features and the detector (sec. 3.2.1-3.2.2).
+  colour_forearm_options features{};
+  /// Frames that must pass after an arm's detection before it is detected again: default 5
+  /// (sec. 3.3.1: "preventing the system from performing successive detection on a given
+  /// limb until at least 5 frames have passed"), range [1, 1000].
+  int redetect_interval = 5;
+  /// Levenberg-Marquardt iterations per model fit (sec. 3.2.3: "a fixed number of
+  /// iterations"; the thesis does not give it): default 8, range [1, 100].
+  int lm_iterations = 8;
+  /// The fixed-size region about the previous forearm whose features are computed
+  /// (sec. 3.2.3): the model's bounding box grown by this many head heights on each side;
+  /// default 0.8, range (0, 10].
+  double track_margin = 0.8;
+  /// Fig. 3.8: the lateral model "falls below a threshold" of fullness (not given in the
+  /// thesis): default 0.75, range [0, 1].
+  double lateral_fullness_floor = 0.75;
+  /// Fig. 3.8: a model is switched to when its fullness exceeds this and its coverage
+  /// exceeds switch_coverage: defaults 0.9 and 0.9 (sec. 3.2.4: "above 90% and it
+  /// accounts for 90% of the nearby skin pixels"), range [0, 1].
+  double switch_fullness = 0.9;
+  double switch_coverage = 0.9;
+  /// The expanded region of the coverage score (Fig. 3.7): the model grown by this many
+  /// head heights; default 0.25, range (0, 5].
+  double coverage_margin = 0.25;
+  /// Loss (sec. 3.2.4): "the total number of skin pixels falls below a threshold": the
+  /// model's skin pixels below this share of its pixels; default 0.3, range [0, 1].
+  double loss_fullness = 0.3;
+  /// The pointing model is left (by a re-detection, Fig. 3.8) when its coverage falls
+  /// below this (the forearm shows again beside the hand): default 0.6, range [0, 1].
+  double pointing_exit_coverage = 0.6;
+  /// 3/4 model length as a share of the lateral model's: default 0.55, range (0, 1).
+  double three_quarter_ratio = 0.55;
+  /// Pointing circle diameter: head heights, default 0.6 (a hand seen end-on), range
+  /// (0, 5].
+  double pointing_diameter = 0.6;
+  /// Detections whose eq. 3.1 score exceeds this are not accepted (no forearm there):
+  /// default 2.5 (nats-scale; the skin floor alone scores 3.9), range (0, 1000].
+  double accept_score = 2.5;
+  /// The face-learned skin model is relearned every this many frames with a head (sec.
+  /// 3.2.1 updates it from every face; relearning costs a frame's sub-sampled histogram):
+  /// default 10, range [1, 1000].
+  int skin_update_interval = 10;
+
+  void validate(std::string_view where = "articulate::forearm_tracker") const {
+    features.validate(std::string(where) + " (features)");
+    const auto unit = [&](double v, std::string_view name) {
+      require(std::isfinite(v) && v >= 0 && v <= 1, where, name, "must be in [0, 1]", v);
+    };
+    require(redetect_interval >= 1 && redetect_interval <= 1000, where, "redetect_interval",
+            "must be in [1, 1000]", redetect_interval);
+    require(lm_iterations >= 1 && lm_iterations <= 100, where, "lm_iterations",
+            "must be in [1, 100]", lm_iterations);
+    require(std::isfinite(track_margin) && track_margin > 0 && track_margin <= 10, where,
+            "track_margin", "must be in (0, 10]", track_margin);
+    unit(lateral_fullness_floor, "lateral_fullness_floor");
+    unit(switch_fullness, "switch_fullness");
+    unit(switch_coverage, "switch_coverage");
+    require(std::isfinite(coverage_margin) && coverage_margin > 0 && coverage_margin <= 5, where,
+            "coverage_margin", "must be in (0, 5]", coverage_margin);
+    unit(loss_fullness, "loss_fullness");
+    unit(pointing_exit_coverage, "pointing_exit_coverage");
+    require(
+        std::isfinite(three_quarter_ratio) && three_quarter_ratio > 0 && three_quarter_ratio < 1,
+        where, "three_quarter_ratio", "must be in (0, 1)", three_quarter_ratio);
+    require(std::isfinite(pointing_diameter) && pointing_diameter > 0 && pointing_diameter <= 5,
+            where, "pointing_diameter", "must be in (0, 5]", pointing_diameter);
+    require(std::isfinite(accept_score) && accept_score > 0 && accept_score <= 1000, where,
+            "accept_score", "must be in (0, 1000]", accept_score);
+    require(skin_update_interval >= 1 && skin_update_interval <= 1000, where,
+            "skin_update_interval", "must be in [1, 1000]", skin_update_interval);
+  }
+};
+
+}  // namespace articulate
