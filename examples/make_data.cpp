@@ -18,6 +18,10 @@
 //                --random-subject SEED (a whole number >= 0) renders it instead on a
 //                random subject of sim/population.hpp in a random room, up to 0.3 m off
 //                the optical axis, all drawn from SEED (model.txt names it R<SEED>).
+//   --colour-eval [--frames F] [--only NAME] [--list]
+//                writes the colour evaluation set of chapters 3-4 into DIR: six 640x480
+//                sequences of F frames (default 60) at 15 fps (slow and fast arms, short and
+//                long sleeves, subjects A and B, 16 posters on the wall).
 //   --population N [--seed S] [--frames F] [--list]
 //                writes a held-out set: N (1..10000) time-of-flight sequences
 //                DIR/<category>_<pace>_<NNN>, each a random subject (sim/population.hpp)
@@ -75,7 +79,48 @@ struct sequence_spec {
   std::uint64_t seed = 0;
   bool long_sleeves = false;
   double distance = 2.5;
+  index_t colour_width = 320, colour_height = 240;  ///< colour and stereo frames' size
+  int posters = 6;                                  ///< textured rectangles on the wall
 };
+
+/// The colour evaluation set of chapters 3-4 (--colour-eval): 640x480, 60 frames at 15 fps,
+/// slow and fast arm motion, short and long sleeves, two subjects, 16 posters behind them.
+std::vector<sequence_spec> colour_evaluation_sequences(int frames) {
+  using sim::motion_kind;
+  using sim::motion_pace;
+  std::vector<sequence_spec> out;
+  struct row {
+    const char* name;
+    motion_kind motion;
+    motion_pace pace;
+    char subject;
+    bool long_sleeves;
+  };
+  const row rows[] = {
+      {"TAM_slow_short_A", motion_kind::two_arm, motion_pace::slow, 'A', false},
+      {"TAM_fast_short_A", motion_kind::two_arm, motion_pace::fast, 'A', false},
+      {"SAPr_slow_short_B", motion_kind::single_arm_profile, motion_pace::slow, 'B', false},
+      {"SAPt_fast_short_B", motion_kind::single_arm_pointing, motion_pace::fast, 'B', false},
+      {"TAM_slow_long_B", motion_kind::two_arm, motion_pace::slow, 'B', true},
+      {"SAPr_fast_long_A", motion_kind::single_arm_profile, motion_pace::fast, 'A', true}};
+  std::uint64_t seed = 3401;
+  for (const row& r : rows) {
+    sequence_spec s;
+    s.name = r.name;
+    s.kind = sensor::colour;
+    s.motion = r.motion;
+    s.pace = r.pace;
+    s.subject = r.subject;
+    s.long_sleeves = r.long_sleeves;
+    s.frames = frames;
+    s.seed = seed++;
+    s.colour_width = 640;
+    s.colour_height = 480;
+    s.posters = 16;
+    out.push_back(s);
+  }
+  return out;
+}
 
 std::vector<sequence_spec> all_sequences() {
   using sim::motion_kind;
@@ -201,12 +246,15 @@ void write_sequence(const sequence_spec& s, const std::string& root, int max_fra
   mo.distance = s.distance;
   mo.lateral = s.motion == sim::motion_kind::walk_across ? -0.6 : 0.0;
   sim::room_options ro;
+  ro.posters = s.posters;
   const sim::scene_generator gen(shape, sim::motion(mo, shape, motion_engine),
                                  sim::make_room(ro, room_engine), s.long_sleeves);
 
   const sim::tof_options tof;
   const sim::structured_light_options kinect;
   sim::colour_options colour;
+  colour.width = s.colour_width;
+  colour.height = s.colour_height;
   if (s.kind == sensor::stereo) {
     colour.width = 160;
     colour.height = 120;
@@ -532,7 +580,22 @@ int main(int argc, char** argv) try {
                               {"utkinect"},
                               {"start"},
                               {"subject"},
-                              {"random-subject"}});
+                              {"random-subject"},
+                              io::flag("colour-eval")});
+  if (cli.has("colour-eval")) {  // the colour evaluation set (examples/evaluate_colour.cmake)
+    const int frames = static_cast<int>(bounded(cli, "frames", 60, 1, 1000));
+    const auto specs = colour_evaluation_sequences(frames);
+    if (cli.has("list")) {
+      for (const auto& s : specs)
+        std::cout << s.name << "  colour 640x480  seed " << s.seed << '\n';
+      return 0;
+    }
+    const std::string out = cli.require("output");
+    const std::string only = cli.get("only");
+    for (const auto& s : specs)
+      if (only.empty() || s.name == only) write_sequence(s, out, frames);
+    return 0;
+  }
   if (cli.has("population")) {
     const int count = static_cast<int>(bounded(cli, "population", 0, 1, 10000));
     const auto seed = static_cast<std::uint64_t>(
