@@ -6,9 +6,16 @@
 # The top-level CMakeLists.txt adds this folder only once Google Benchmark is found
 # (ARTICULATE_BUILD_BENCH); REQUIRED here only guards an add_subdirectory(bench) elsewhere.
 find_package(benchmark REQUIRED)
-find_package(OpenCV QUIET COMPONENTS core imgproc ml)
+find_package(OpenCV QUIET COMPONENTS core imgproc ml objdetect)
+# bench_detect reads OpenCV's XML cascades with the examples' reader (pugixml).
+find_package(pugixml QUIET)
 
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+if(NOT TARGET pugixml::pugixml)
+  list(FILTER bench_sources EXCLUDE REGEX "bench_detect\\.cpp$")
+  message(STATUS "articulate bench: pugixml not found, bench_detect skipped "
+                 "(install libpugixml-dev)")
+endif()
 foreach(source IN LISTS bench_sources)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
@@ -16,6 +23,9 @@ foreach(source IN LISTS bench_sources)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE ARTICULATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(${name} PRIVATE ${ARTICULATE_WARNINGS})
+  if(name STREQUAL "bench_detect")
+    target_link_libraries(${name} PRIVATE pugixml::pugixml)
+  endif()
   if(OpenCV_FOUND)
     target_compile_definitions(${name} PRIVATE ARTICULATE_HAVE_OPENCV=1)
     target_include_directories(${name} SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -35,6 +35,13 @@ foreach(layer IN LISTS layer_dirs)
   set_tests_properties(${layer} PROPERTIES LABELS ${layer} TIMEOUT 900)
 endforeach()
 
+# The cascade reader of the examples (common/cascade_xml.hpp, tested in tests/detect) parses
+# XML with pugixml from Debian's libpugixml-dev.
+if(TARGET test_detect)
+  find_package(pugixml REQUIRED)
+  target_link_libraries(test_detect PRIVATE pugixml::pugixml)
+endif()
+
 # The documentation: README.md's and docs/*.md's relative links resolve inside the
 # repository, and no project file names a path outside it (tests/docs/check_docs.cmake).
 add_test(NAME docs COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
