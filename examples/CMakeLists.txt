@@ -106,3 +106,69 @@ if(ARTICULATE_OPENNI2_INCLUDE AND ARTICULATE_OPENNI2_LIBRARY)
 else()
   message(STATUS "articulate: OpenNI2 not found (Debian: libopenni2-dev): no track_openni")
 endif()
+
+# The live tests (tests/live/). ctest -L live: track_kinect under fakenect on a generated
+# 60-frame Kinect sequence and the real Kinect frames, against track_depth, a slow consumer,
+# SIGINT; ctest -L openni: track_openni without a sensor. Skipped, saying why, where the
+# drivers or fakenect are missing.
+find_program(ARTICULATE_FAKENECT fakenect)
+find_path(ARTICULATE_FAKENECT_LIBRARY_DIR libfreenect.so
+          PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/fakenect /usr/lib/fakenect
+                /usr/local/lib/fakenect NO_DEFAULT_PATH)
+find_program(ARTICULATE_TIMEOUT timeout)
+set(live_scratch ${CMAKE_CURRENT_BINARY_DIR}/live)
+if(TARGET track_kinect AND ARTICULATE_FAKENECT AND ARTICULATE_FAKENECT_LIBRARY_DIR)
+  add_test(NAME live_data
+           COMMAND ${CMAKE_COMMAND} -DMAKE_DATA=$<TARGET_FILE:make_data>
+                   -DCONVERT=$<TARGET_FILE:fakenect_convert>
+                   -DKINECT_REAL=${CMAKE_CURRENT_SOURCE_DIR}/data/kinect_real
+                   -DSCRATCH=${live_scratch}/data -P ${PROJECT_SOURCE_DIR}/tests/live/live_data.cmake)
+  add_test(NAME live_replay
+           COMMAND ${CMAKE_COMMAND} -DTRACK_KINECT=$<TARGET_FILE:track_kinect>
+                   -DTRACK_DEPTH=$<TARGET_FILE:track_depth> -DEVALUATE=$<TARGET_FILE:evaluate>
+                   -DFAKENECT=${ARTICULATE_FAKENECT}
+                   -DKINECT_REAL=${CMAKE_CURRENT_SOURCE_DIR}/data/kinect_real
+                   -DDATA=${live_scratch}/data -DSCRATCH=${live_scratch}/replay
+                   -P ${PROJECT_SOURCE_DIR}/tests/live/fakenect_replay.cmake)
+  add_test(NAME live_realtime
+           COMMAND ${CMAKE_COMMAND} -DTRACK_KINECT=$<TARGET_FILE:track_kinect>
+                   -DFAKENECT=${ARTICULATE_FAKENECT}
+                   -DFAKENECT_LIBRARY_DIR=${ARTICULATE_FAKENECT_LIBRARY_DIR}
+                   -DTIMEOUT=${ARTICULATE_TIMEOUT} -DDATA=${live_scratch}/data
+                   -DSCRATCH=${live_scratch}/realtime
+                   -P ${PROJECT_SOURCE_DIR}/tests/live/realtime_replay.cmake)
+  add_test(NAME live_no_device
+           COMMAND ${CMAKE_COMMAND} -DTRACK_KINECT=$<TARGET_FILE:track_kinect>
+                   -DFAKENECT=${ARTICULATE_FAKENECT} -DDATA=${live_scratch}/data
+                   -DSCRATCH=${live_scratch}/no-device
+                   -P ${PROJECT_SOURCE_DIR}/tests/live/kinect_no_device.cmake)
+  set_tests_properties(live_data PROPERTIES LABELS "live;examples" FIXTURES_SETUP live_recordings)
+  set_tests_properties(live_replay live_realtime live_no_device PROPERTIES LABELS "live;examples"
+                       FIXTURES_REQUIRED live_recordings)
+else()
+  add_test(NAME live_skipped
+           COMMAND ${CMAKE_COMMAND} -E echo
+                   "SKIPPED: the live tests need libfreenect (libfreenect-dev) and fakenect (libfreenect-bin)")
+  set_tests_properties(live_skipped PROPERTIES LABELS live SKIP_REGULAR_EXPRESSION "SKIPPED")
+endif()
+if(TARGET track_openni)
+  add_test(NAME openni_no_device
+           COMMAND ${CMAKE_COMMAND} -DTRACK_OPENNI=$<TARGET_FILE:track_openni>
+                   -DSCRATCH=${live_scratch}/openni
+                   -P ${PROJECT_SOURCE_DIR}/tests/live/openni_no_device.cmake)
+  set_tests_properties(openni_no_device PROPERTIES LABELS "openni;examples")
+else()
+  add_test(NAME openni_skipped
+           COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: track_openni needs OpenNI2 (libopenni2-dev)")
+  set_tests_properties(openni_skipped PROPERTIES LABELS openni SKIP_REGULAR_EXPRESSION "SKIPPED")
+endif()
+
+# Every program on a bad command line (an unknown option, a stray word, an overflowing
+# number): a non-zero exit and a message naming the option (tests/io/program_command_lines.cmake).
+add_test(NAME program_command_lines
+         COMMAND ${CMAKE_COMMAND}
+                 "-DPROGRAMS=track_depth=$<TARGET_FILE:track_depth>;evaluate=$<TARGET_FILE:evaluate>;view_sequence=$<TARGET_FILE:view_sequence>;make_data=$<TARGET_FILE:make_data>;search_image=$<TARGET_FILE:search_image>"
+                 -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data
+                 -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/program-command-lines
+                 -P ${PROJECT_SOURCE_DIR}/tests/io/program_command_lines.cmake)
+set_tests_properties(program_command_lines PROPERTIES LABELS "io;examples")
