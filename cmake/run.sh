@@ -11,7 +11,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ cmake libeigen3-dev doctest-dev libbenchmark-dev clang-16 clang-format-16
-          libstb-dev libpugixml-dev opencv-data)
+          libstb-dev libpugixml-dev opencv-data
+          libfreenect-dev libfreenect-bin libopenni2-dev)
 
 # Pinned: another clang-format version formats some constructs differently.
 clang_format=clang-format-16
