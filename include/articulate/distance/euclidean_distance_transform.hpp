@@ -99,6 +99,67 @@ void validate_output_policy(const P& policy, std::string_view where) {
   }
 }
 
+// One row's lower envelope under construction. The stack holds each parabola's column
+// q and h(q) = g(q)^2 + q^2 (two int32 arrays, entries 0..k); the breakpoint where
+// entry j starts to be lowest is zn / zd = (h_j - h_(j-1)) / (2 (q_j - q_(j-1))), never
+// stored: the top's (q, h, zn, zd) live in registers and a pop recomputes the new top's
+// from the two entries below. Entry -1 is (q_0, h_0 + 1), so entry 0's breakpoint is
+// -1 / 0, the sentinel -infinity for which the pop test always fails; entry -2 exists
+// so that the select-based first pop may read below entry 0.
+struct envelope_lane {
+  std::int32_t* sq = nullptr;
+  std::int32_t* sh = nullptr;
+  index_t k = 0;
+  std::int32_t q = 0, h = 0, zn = -1, zd = 0;  // the top
+  const std::int32_t* g2 = nullptr;
+};
+
+// True when the top (starting at zn / zd) is hidden by a new parabola whose breakpoint
+// with it is num / den: the new breakpoint is at or left of the top's own one. |zn|,
+// |num| < 2^30 and zd, den < 2^16, so the cross products are exact in int64.
+ARTICULATE_ALWAYS_INLINE bool envelope_hides(std::int32_t zn, std::int32_t zd, std::int32_t num,
+                                             std::int32_t den) noexcept {
+  return static_cast<std::int64_t>(num) * zd <= static_cast<std::int64_t>(zn) * den;
+}
+
+// Pushes column qq with h(qq) = hq onto the envelope, popping the parabolas it hides.
+// The first pop is a select rather than a branch: whether a new parabola hides the top
+// one is close to a coin flip on natural images (about half the pushes pop exactly
+// one), so a branch would mispredict often; second and later pops (under a tenth of the
+// pushes) take a branch.
+ARTICULATE_ALWAYS_INLINE void envelope_push(envelope_lane& L, std::int32_t qq,
+                                            std::int32_t hq) noexcept {
+  std::int32_t num = hq - L.h, den = 2 * (qq - L.q);
+  {
+    const std::int32_t uq = L.sq[L.k - 1], uh = L.sh[L.k - 1];
+    const std::int32_t vq = L.sq[L.k - 2], vh = L.sh[L.k - 2];
+    const bool pop = envelope_hides(L.zn, L.zd, num, den);
+    L.k -= pop ? 1 : 0;
+    L.zn = pop ? uh - vh : L.zn;
+    L.zd = pop ? 2 * (uq - vq) : L.zd;
+    L.q = pop ? uq : L.q;
+    L.h = pop ? uh : L.h;
+    num = hq - L.h;
+    den = 2 * (qq - L.q);
+  }
+  while (envelope_hides(L.zn, L.zd, num, den)) {
+    --L.k;
+    L.q = L.sq[L.k];
+    L.h = L.sh[L.k];
+    L.zn = L.h - L.sh[L.k - 1];
+    L.zd = 2 * (L.q - L.sq[L.k - 1]);
+    num = hq - L.h;
+    den = 2 * (qq - L.q);
+  }
+  ++L.k;
+  L.sq[L.k] = qq;
+  L.sh[L.k] = hq;
+  L.q = qq;
+  L.h = hq;
+  L.zn = num;
+  L.zd = den;
+}
+
 template <bool WithNearest, class T, class Output>
 void edt_binary(image_view<const T> features, image_view<float> out,
                 image_view<std::int32_t> nearest, const Output& output) {
@@ -151,26 +212,26 @@ void edt_binary(image_view<const T> features, image_view<float> out,
     }
     return;
   }
+  // Rows are finished in pairs: the envelope of a row is one long dependency chain
+  // (each parabola's pop test needs the previous one's outcome), so the two rows' chains
+  // are interleaved column by column to overlap their latencies.
+  constexpr index_t lanes = 2;
   auto below = uninitialised_buffer<std::int32_t>(w);  // nearest feature row at or below
   std::fill(below.get(), below.get() + w, none_below);
-  auto g2 = uninitialised_buffer<std::int32_t>(w);       // f(q) + q^2 of column q, this row
-  auto src_row = uninitialised_buffer<std::int32_t>(w);  // row of column q's nearest feature
-  auto v = uninitialised_buffer<std::int32_t>(w);        // envelope sources
-  auto hv = uninitialised_buffer<std::int64_t>(w);       // their h(q)
-  auto zn = uninitialised_buffer<std::int64_t>(w + 1);   // breakpoint numerators
-  auto zd = uninitialised_buffer<std::int64_t>(w + 1);   // breakpoint denominators (> 0)
-  auto owner = uninitialised_buffer<std::int32_t>(w);    // first envelope index owning p
+  auto g2 = uninitialised_buffer<std::int32_t>(lanes * w);       // f(q) + q^2 of column q
+  auto src_rows = uninitialised_buffer<std::int32_t>(lanes * w);  // row of q's nearest feature
+  auto stacks = uninitialised_buffer<std::int32_t>(2 * lanes * (w + 2));  // envelopes, from [2]
+  auto owner = uninitialised_buffer<std::int32_t>(w);  // first envelope index owning p
   auto iv = uninitialised_buffer<std::int32_t>(WithNearest ? w : 1);  // its nearest index
-  for (index_t y = h - 1; y >= 0; --y) {
+  // Pass 1b for row y: merge with the nearest feature below; h(q) = g(q)^2 + q^2 (int32:
+  // the sides are limited to 23170 so that h < 2^30). Columns without any feature get
+  // h = 0 and an out-of-range source row, and are skipped by the envelope.
+  const auto column_pass = [&](index_t y, std::int32_t* ARTICULATE_RESTRICT src,
+                               std::int32_t* ARTICULATE_RESTRICT g2_row) {
     const T* ARTICULATE_RESTRICT in = features.row(y);
     const park_t* ARTICULATE_RESTRICT above = park_row(y);
     std::int32_t* ARTICULATE_RESTRICT below_row = below.get();
-    std::int32_t* ARTICULATE_RESTRICT src = src_row.get();
-    std::int32_t* ARTICULATE_RESTRICT g2_row = g2.get();
     const auto yy = static_cast<std::int32_t>(y);
-    // Pass 1b: merge with the nearest feature below; h(q) = g(q)^2 + q^2 (int32: the
-    // sides are limited to 23170 so that h < 2^30). Columns without a feature get h = 0
-    // and are skipped below.
     for (index_t x = 0; x < w; ++x) {
       const std::int32_t b = in[x] != T{} ? yy : below_row[x];
       below_row[x] = b;
@@ -182,50 +243,14 @@ void edt_binary(image_view<const T> features, image_view<float> out,
       const auto xx = static_cast<std::int32_t>(x);
       g2_row[x] = g * g + xx * xx;
     }
-    // Pass 2: lower envelope of the parabolas h(q) - 2pq (+p^2) over this row. Parabolas
-    // q < r meet at s = (h(r) - h(q)) / (2 (r - q)), kept as the exact rational zn / zd.
-    // The top of the stack lives in registers (the common no-pop case loads nothing);
-    // element 0 carries the sentinel breakpoint -infinity (zn = -1, zd = 0), for which
-    // the pop test always fails.
-    index_t k = -1;
-    std::int32_t top_q = 0;
-    std::int64_t top_h = 0, top_zn = -1, top_zd = 0;
-    for (index_t q = 0; q < w; ++q) {
-      if (static_cast<std::uint32_t>(src_row[q]) >= static_cast<std::uint32_t>(h))
-        continue;  // no feature
-      const std::int64_t hq = g2[q];
-      if (k < 0) {
-        k = 0;
-        top_q = static_cast<std::int32_t>(q);
-        top_h = hq;
-        continue;
-      }
-      std::int64_t num, den;
-      for (;;) {
-        num = hq - top_h;
-        den = 2 * static_cast<std::int64_t>(q - top_q);
-        // Keep the top unless the new breakpoint is at or left of the top's own one.
-        if (num * top_zd > top_zn * den) break;
-        --k;
-        top_q = v[k];
-        top_h = hv[k];
-        top_zn = zn[k];
-        top_zd = zd[k];
-      }
-      v[k] = top_q;
-      hv[k] = top_h;
-      zn[k] = top_zn;
-      zd[k] = top_zd;
-      ++k;
-      top_q = static_cast<std::int32_t>(q);
-      top_h = hq;
-      top_zn = num;
-      top_zd = den;
-    }
-    v[k] = top_q;
-    hv[k] = top_h;
-    zn[k] = top_zn;
-    zd[k] = top_zd;
+  };
+  // A column has a feature in some row iff its source row is in range (in every row).
+  const auto has_feature = [&](const std::int32_t* src, index_t q) {
+    return static_cast<std::uint32_t>(src[q]) < static_cast<std::uint32_t>(h);
+  };
+  // Store of row y from its envelope: columns sq[0..k], their h(q) sh[0..k].
+  const auto finish_row = [&](index_t y, const std::int32_t* src, const std::int32_t* sq,
+                              const std::int32_t* sh, index_t k) {
     float* o = out.row(y);
     std::int32_t* nr = WithNearest ? nearest.row(y) : nullptr;
     // Parabola j owns the pixels p with z_j < p <= z_(j+1), i.e. from
@@ -235,8 +260,8 @@ void edt_binary(image_view<const T> features, image_view<float> out,
     std::fill(owner.get(), owner.get() + w, std::int32_t{0});
     for (index_t j = 1; j <= k; ++j) {
       // floor(zn / zd), zd > 0: the double quotient is exact enough never to cross an
-      // integer (|zn| < 2^33, zd < 2^17), so truncate and correct negatives.
-      const std::int64_t n = zn[j], dd = zd[j];
+      // integer (|zn| < 2^30, zd < 2^16), so truncate and correct negatives.
+      const std::int64_t n = sh[j] - sh[j - 1], dd = 2 * (sq[j] - sq[j - 1]);
       auto t = static_cast<std::int64_t>(static_cast<double>(n) / static_cast<double>(dd));
       t -= (t * dd > n) ? 1 : 0;
       const std::int64_t first = t + 1;
@@ -244,16 +269,68 @@ void edt_binary(image_view<const T> features, image_view<float> out,
     }
     if constexpr (WithNearest) {
       for (index_t j = 0; j <= k; ++j)
-        iv[j] = static_cast<std::int32_t>(static_cast<index_t>(src_row[v[j]]) * w + v[j]);
+        iv[j] = static_cast<std::int32_t>(static_cast<index_t>(src[sq[j]]) * w + sq[j]);
     }
-    // d^2(p) = (p - v)^2 + g(v)^2 = p^2 - 2 p v + h(v), exact in int64, rounded once.
+    // d^2(p) = (p - v)^2 + g(v)^2 = p (p - 2 v) + h(v), rounded once. Exact in int32:
+    // p (p - 2 v) lies in [-v^2, p^2], h(v) < 2^30, and the result in [0, 2^30).
     std::int32_t cur = 0;
     for (index_t p = 0; p < w; ++p) {
       cur = std::max(cur, owner[p]);
-      const std::int64_t d2 = p * (p - 2 * static_cast<std::int64_t>(v[cur])) + hv[cur];
+      const auto pp = static_cast<std::int32_t>(p);
+      const std::int32_t d2 = pp * (pp - 2 * sq[cur]) + sh[cur];
       o[p] = output(static_cast<float>(d2));
       if constexpr (WithNearest) nr[p] = iv[cur];
     }
+  };
+  index_t q0 = 0;  // the first column with a feature (one exists)
+  {
+    column_pass(h - 1, src_rows.get(), g2.get());
+    while (!has_feature(src_rows.get(), q0)) ++q0;
+  }
+  // Pass 2, per row: lower envelope of the parabolas h(q) - 2pq (+p^2). Parabolas q < r
+  // meet at s = (h(r) - h(q)) / (2 (r - q)), kept as the exact rational zn / zd (see
+  // envelope_push). Element 0 is column q0 with the sentinel breakpoint -infinity.
+  for (index_t y = h - 1; y >= 0; y -= lanes) {
+    const index_t rows = std::min<index_t>(lanes, y + 1);
+    envelope_lane lane[lanes];
+    for (index_t l = 0; l < rows; ++l) {
+      std::int32_t* src = src_rows.get() + l * w;
+      std::int32_t* g2_row = g2.get() + l * w;
+      if (y != h - 1 || l != 0) column_pass(y - l, src, g2_row);
+      envelope_lane& L = lane[l];
+      L.g2 = g2_row;
+      L.sq = stacks.get() + 2 * l * (w + 2) + 2;
+      L.sh = L.sq + (w + 2);
+      L.k = 0;
+      L.q = static_cast<std::int32_t>(q0);
+      L.h = g2_row[q0];
+      L.zn = -1;
+      L.zd = 0;
+      L.sq[0] = L.sq[-1] = L.sq[-2] = L.q;
+      L.sh[0] = L.h;
+      L.sh[-1] = L.sh[-2] = L.h + 1;
+    }
+    const std::int32_t* src0 = src_rows.get();
+    if (rows == 2) {
+      envelope_lane a = lane[0], b = lane[1];
+      for (index_t q = q0 + 1; q < w; ++q) {
+        if (!has_feature(src0, q)) continue;
+        const auto qq = static_cast<std::int32_t>(q);
+        envelope_push(a, qq, a.g2[q]);
+        envelope_push(b, qq, b.g2[q]);
+      }
+      lane[0] = a;
+      lane[1] = b;
+    } else {
+      envelope_lane a = lane[0];
+      for (index_t q = q0 + 1; q < w; ++q) {
+        if (!has_feature(src0, q)) continue;
+        envelope_push(a, static_cast<std::int32_t>(q), a.g2[q]);
+      }
+      lane[0] = a;
+    }
+    for (index_t l = 0; l < rows; ++l)
+      finish_row(y - l, src_rows.get() + l * w, lane[l].sq, lane[l].sh, lane[l].k);
   }
 }
 
