@@ -29,6 +29,7 @@
 #include <articulate/core/realtime_loop.hpp>
 #include <articulate/estimators/range_tracker.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -277,12 +278,16 @@ class depth_session {
     }
     if (!output_.empty()) io::write_joints_csv(output_, rows);
     std::cerr << program_ << ": " << (interrupted() ? "interrupted; " : "") << received_
-              << " frames received in " << seconds << " s, " << s.processed << " tracked ("
-              << s.processed_fps << " fps), " << no_pose << " without a pose, " << s.dropped
-              << " dropped, " << s.discarded << " discarded at the end; latency median "
-              << s.latency.median_ms << " ms, p95 " << s.latency.p95_ms << " ms, max "
-              << s.latency.max_ms << " ms (" << (deterministic() ? "deterministic" : "real-time")
-              << " mode, queue " << loop_.options().queue_capacity << ")\n";
+              << " frames received in " << std::fixed << std::setprecision(2) << seconds << " s ("
+              << static_cast<double>(received_) / std::max(seconds, 1e-9) << " fps), "
+              << s.processed << " tracked (" << s.processed_fps << " fps), " << no_pose
+              << " without a pose, " << s.dropped << " dropped, " << s.discarded
+              << " discarded at the end; latency median " << s.latency.median_ms << " ms, p95 "
+              << s.latency.p95_ms << " ms, max " << s.latency.max_ms << " ms; tracking median "
+              << s.processing.median_ms << " ms, p95 " << s.processing.p95_ms << " ms ("
+              << (deterministic() ? "deterministic" : "real-time") << " mode, queue "
+              << loop_.options().queue_capacity << ")\n"
+              << std::defaultfloat;
     std::cerr << program_ << ": shape:\n";
     io::write_shape_txt(std::cerr, tracker_.shape());
     return 0;

@@ -131,6 +131,11 @@ TEST_CASE(
       CHECK(seen.results[n].processing_ms >= 0);
     }
     CHECK(s.latency.count == frames);
+    CHECK(s.processing.count == frames);
+    // Every frame's latency includes its processing, so every quantile does too.
+    CHECK(s.latency.median_ms >= s.processing.median_ms);
+    CHECK(s.latency.p95_ms >= s.processing.p95_ms);
+    CHECK(s.latency.max_ms >= s.processing.max_ms);
     CHECK(!push_numbered(loop, frames));  // stopped
   }
 }

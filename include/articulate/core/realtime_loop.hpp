@@ -140,6 +140,7 @@ struct realtime_stats {
   std::uint64_t discarded = 0;  ///< frames still queued when stop() was called
   std::uint64_t failed = 0;     ///< frames whose process or sink function threw (0 or 1)
   latency_summary latency;      ///< over every processed frame
+  latency_summary processing;   ///< the process function's time, over every processed frame
   /// Processed frames per second, from the first push to the last result; 0 before two
   /// results.
   double processed_fps = 0;
@@ -266,6 +267,7 @@ class realtime_loop {
     const std::lock_guard lock(mutex_);
     realtime_stats s = stats_;
     s.latency = summarise_latencies(latencies_);
+    s.processing = summarise_latencies(processing_);
     if (s.processed >= 2) {
       const double seconds = std::chrono::duration<double>(last_result_ - first_push_).count();
       s.processed_fps = seconds > 0 ? static_cast<double>(s.processed) / seconds : 0;
@@ -305,11 +307,12 @@ class realtime_loop {
           free_.push_back(next.slot);  // the result no longer needs the frame
         }
         changed_.notify_all();
-        const double latency = r.latency_ms;
+        const double latency = r.latency_ms, processing = r.processing_ms;
         sink_(std::move(r));
         const std::lock_guard lock(mutex_);
         ++stats_.processed;
         latencies_.push_back(latency);
+        processing_.push_back(processing);
         last_result_ = clock::now();
         busy_ = false;
       } catch (...) {
@@ -344,7 +347,7 @@ class realtime_loop {
   bool stopping_ = false, busy_ = false;
   std::exception_ptr failure_;
   realtime_stats stats_;
-  std::vector<double> latencies_;  // every processed frame's, for the summary
+  std::vector<double> latencies_, processing_;  // every processed frame's, for the summaries
   clock::time_point first_push_{}, last_result_{};
   std::thread worker_;  // last: started once everything above is initialised
 };
