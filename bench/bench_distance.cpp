@@ -6,6 +6,11 @@
 // so it gets the inverted edge map; before timing, main() checks once that our exact
 // distances equal OpenCV's DIST_MASK_PRECISE ones (to 1e-3) so the comparison is fair.
 // At the end the ratios ours / OpenCV are printed.
+//
+// Counters: ns_per_px, CPU ns per pixel; x_memcpy (the exact transforms), the time over
+// that of one memcpy of the transform's output (4 bytes a pixel, 8 with the nearest map)
+// on this machine: the memory floor of writing the result. BM_edt/sweep/N runs the
+// exact EDT from 128x96 to 2048x1536 (N = width) and fits the growth (->Complexity).
 #include <articulate/core/image.hpp>
 #include <articulate/core/random.hpp>
 #include <articulate/distance/chamfer_distance_transform.hpp>
@@ -24,6 +29,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <map>
 #include <set>
@@ -129,38 +135,69 @@ const input_set& inputs(index_t w, index_t h) {
   return cache.emplace(std::pair{w, h}, std::move(in)).first->second;
 }
 
-// Records CPU ns per pixel as a counter (process CPU time of the timed loop / iterations /
-// pixels; CPU rather than wall time because the shared machine is often overloaded).
+// CPU ns of one memcpy of `bytes` bytes between two buffers (the fastest of several
+// batches), cached per size: the memory floor the x_memcpy counter compares with.
+double memcpy_ns(std::size_t bytes) {
+  static std::map<std::size_t, double> cache;
+  const auto it = cache.find(bytes);
+  if (it != cache.end()) return it->second;
+  std::vector<unsigned char> a(bytes, 1), b(bytes, 2);
+  const int copies = static_cast<int>(std::max<std::size_t>(8, (std::size_t{64} << 20) / bytes));
+  double best = 1e300;
+  for (int batch = 0; batch < 5; ++batch) {
+    const std::clock_t start = std::clock();
+    for (int i = 0; i < copies; ++i) {
+      std::memcpy(i % 2 ? a.data() : b.data(), i % 2 ? b.data() : a.data(), bytes);
+      benchmark::ClobberMemory();
+    }
+    best = std::min(best, 1e9 * static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC /
+                              static_cast<double>(copies));
+  }
+  return cache[bytes] = best;
+}
+
+// Records CPU ns per pixel (process CPU time of the timed loop / iterations / pixels; CPU
+// rather than wall time because the shared machine is often overloaded) as ns_per_px, and
+// with output_bytes > 0 the time over that of a memcpy of the output as x_memcpy.
 template <class F>
-void timed(benchmark::State& state, index_t pixels, F&& body) {
+void timed(benchmark::State& state, index_t pixels, F&& body, std::size_t output_bytes = 0) {
   const std::clock_t start = std::clock();
   for (auto _ : state) body();
   const double ns = 1e9 * static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
-  state.counters["ns_per_pixel"] =
+  state.counters["ns_per_px"] =
       benchmark::Counter(ns / static_cast<double>(pixels), benchmark::Counter::kAvgIterations);
+  if (output_bytes > 0)
+    state.counters["x_memcpy"] =
+        benchmark::Counter(ns / memcpy_ns(output_bytes), benchmark::Counter::kAvgIterations);
   state.SetItemsProcessed(state.iterations() * pixels);
 }
 
 void bm_edt(benchmark::State& state, index_t w, index_t h) {
   const input_set& in = inputs(w, h);
   image<float> out(h, w);
-  timed(state, w * h, [&] {
-    squared_distance_transform(in.edges, view(out));
-    benchmark::DoNotOptimize(out.data());
-    benchmark::ClobberMemory();
-  });
+  timed(
+      state, w * h,
+      [&] {
+        squared_distance_transform(in.edges, view(out));
+        benchmark::DoNotOptimize(out.data());
+        benchmark::ClobberMemory();
+      },
+      static_cast<std::size_t>(w * h) * sizeof(float));
 }
 
 void bm_edt_nearest(benchmark::State& state, index_t w, index_t h) {
   const input_set& in = inputs(w, h);
   image<float> out(h, w);
   image<std::int32_t> nearest(h, w);
-  timed(state, w * h, [&] {
-    squared_distance_transform(in.edges, view(out), view(nearest));
-    benchmark::DoNotOptimize(out.data());
-    benchmark::DoNotOptimize(nearest.data());
-    benchmark::ClobberMemory();
-  });
+  timed(
+      state, w * h,
+      [&] {
+        squared_distance_transform(in.edges, view(out), view(nearest));
+        benchmark::DoNotOptimize(out.data());
+        benchmark::DoNotOptimize(nearest.data());
+        benchmark::ClobberMemory();
+      },
+      static_cast<std::size_t>(w * h) * (sizeof(float) + sizeof(std::int32_t)));
 }
 
 void bm_gdt(benchmark::State& state, index_t w, index_t h) {
@@ -191,11 +228,14 @@ void bm_edt_sweep(benchmark::State& state) {
   const index_t w = state.range(0), h = w * 3 / 4;
   const input_set& in = inputs(w, h);
   image<float> out(h, w);
-  timed(state, w * h, [&] {
-    squared_distance_transform(in.edges, view(out));
-    benchmark::DoNotOptimize(out.data());
-    benchmark::ClobberMemory();
-  });
+  timed(
+      state, w * h,
+      [&] {
+        squared_distance_transform(in.edges, view(out));
+        benchmark::DoNotOptimize(out.data());
+        benchmark::ClobberMemory();
+      },
+      static_cast<std::size_t>(w * h) * sizeof(float));
   state.SetComplexityN(w * h);
 }
 
@@ -203,22 +243,28 @@ void bm_edt_sweep(benchmark::State& state) {
 void bm_opencv_edt(benchmark::State& state, index_t w, index_t h, int mask) {
   const input_set& in = inputs(w, h);
   cv::Mat out;
-  timed(state, w * h, [&] {
-    cv::distanceTransform(in.inverted, out, cv::DIST_L2, mask, CV_32F);
-    benchmark::DoNotOptimize(out.data);
-    benchmark::ClobberMemory();
-  });
+  timed(
+      state, w * h,
+      [&] {
+        cv::distanceTransform(in.inverted, out, cv::DIST_L2, mask, CV_32F);
+        benchmark::DoNotOptimize(out.data);
+        benchmark::ClobberMemory();
+      },
+      static_cast<std::size_t>(w * h) * sizeof(float));
 }
 
 void bm_opencv_edt_labels(benchmark::State& state, index_t w, index_t h) {
   const input_set& in = inputs(w, h);
   cv::Mat out, labels;
-  timed(state, w * h, [&] {
-    cv::distanceTransform(in.inverted, out, labels, cv::DIST_L2, 5, cv::DIST_LABEL_PIXEL);
-    benchmark::DoNotOptimize(out.data);
-    benchmark::DoNotOptimize(labels.data);
-    benchmark::ClobberMemory();
-  });
+  timed(
+      state, w * h,
+      [&] {
+        cv::distanceTransform(in.inverted, out, labels, cv::DIST_L2, 5, cv::DIST_LABEL_PIXEL);
+        benchmark::DoNotOptimize(out.data);
+        benchmark::DoNotOptimize(labels.data);
+        benchmark::ClobberMemory();
+      },
+      static_cast<std::size_t>(w * h) * (sizeof(float) + sizeof(std::int32_t)));
 }
 
 // Our exact distances must equal OpenCV's precise transform, or the timings compare

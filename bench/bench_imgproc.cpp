@@ -10,7 +10,12 @@
 //    the counter `agree` is the fraction of edge pixels (union) both detectors mark.
 //  - Sobel: dx and dy of the 8-bit image into float (CV_32F), both derivatives.
 //    BM_sobel_s16 / BM_opencv_sobel_s16 time the exact int16 output (CV_16S).
-//  - integral: 8-bit input into a double table (CV_64F).
+//  - integral: 8-bit input into a double table (CV_64F), BM_integral_int32 into an int32
+//    table (CV_32S), BM_integral_squared the plain and the squared double tables (what
+//    cv::integral(src, sum, sqsum, CV_64F, CV_64F) computes in one call; ours builds the
+//    two tables one after the other).
+//  - Canny: the counter `differ` is the number of pixels where the two edge maps differ
+//    (0 = identical).
 #include <articulate/core/random.hpp>
 #include <articulate/imgproc/canny.hpp>
 #include <articulate/imgproc/colour_histogram.hpp>
@@ -30,6 +35,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -160,12 +166,26 @@ void bm_sobel_s16(benchmark::State& state, index_t w, index_t h) {
   per_pixel(state, w, h);
 }
 
+template <class Accumulator>
 void bm_integral(benchmark::State& state, index_t w, index_t h) {
   const image<std::uint8_t> img = natural_image(w, h);
-  integral_image<double> table;
+  integral_image<Accumulator> table;
   for (auto _ : state) {
     table.assign(img);  // reuses the table, as cv::integral reuses `sum`
     benchmark::DoNotOptimize(table.table().data());
+    benchmark::ClobberMemory();
+  }
+  per_pixel(state, w, h);
+}
+void bm_integral_squared(benchmark::State& state, index_t w, index_t h) {
+  const image<std::uint8_t> img = natural_image(w, h);
+  integral_image<double> table;
+  squared_integral_image<double> squared;
+  for (auto _ : state) {
+    table.assign(img);
+    squared.assign(img);
+    benchmark::DoNotOptimize(table.table().data());
+    benchmark::DoNotOptimize(squared.table().data());
     benchmark::ClobberMemory();
   }
   per_pixel(state, w, h);
@@ -278,6 +298,7 @@ void bm_opencv_canny(benchmark::State& state, index_t w, index_t h) {
       either += a || b;
     }
   state.counters["agree"] = either == 0 ? 1.0 : double(both) / double(either);
+  state.counters["differ"] = double(either - both);
   per_pixel(state, w, h);
 }
 
@@ -296,14 +317,27 @@ void bm_opencv_sobel(benchmark::State& state, index_t w, index_t h, int depth) {
   per_pixel(state, w, h);
 }
 
-void bm_opencv_integral(benchmark::State& state, index_t w, index_t h) {
+void bm_opencv_integral(benchmark::State& state, index_t w, index_t h, int depth) {
   cv::setNumThreads(1);
   const image<std::uint8_t> img = natural_image(w, h);
   const cv::Mat src = as_mat(img);
   cv::Mat sum;
   for (auto _ : state) {
-    cv::integral(src, sum, CV_64F);
+    cv::integral(src, sum, depth);
     benchmark::DoNotOptimize(sum.data);
+    benchmark::ClobberMemory();
+  }
+  per_pixel(state, w, h);
+}
+void bm_opencv_integral_squared(benchmark::State& state, index_t w, index_t h) {
+  cv::setNumThreads(1);
+  const image<std::uint8_t> img = natural_image(w, h);
+  const cv::Mat src = as_mat(img);
+  cv::Mat sum, sqsum;
+  for (auto _ : state) {
+    cv::integral(src, sum, sqsum, CV_64F, CV_64F);
+    benchmark::DoNotOptimize(sum.data);
+    benchmark::DoNotOptimize(sqsum.data);
     benchmark::ClobberMemory();
   }
   per_pixel(state, w, h);
@@ -329,9 +363,21 @@ void register_all() {
     benchmark::RegisterBenchmark(("BM_opencv_sobel_s16/" + n).c_str(), bm_opencv_sobel, w, h,
                                  CV_16S);
 #endif
-    benchmark::RegisterBenchmark(("BM_integral/" + n).c_str(), bm_integral, w, h);
+    benchmark::RegisterBenchmark(("BM_integral/" + n).c_str(), bm_integral<double>, w, h);
 #if defined(ARTICULATE_HAVE_OPENCV)
-    benchmark::RegisterBenchmark(("BM_opencv_integral/" + n).c_str(), bm_opencv_integral, w, h);
+    benchmark::RegisterBenchmark(("BM_opencv_integral/" + n).c_str(), bm_opencv_integral, w, h,
+                                 CV_64F);
+#endif
+    benchmark::RegisterBenchmark(("BM_integral_int32/" + n).c_str(), bm_integral<std::int32_t>, w,
+                                 h);
+#if defined(ARTICULATE_HAVE_OPENCV)
+    benchmark::RegisterBenchmark(("BM_opencv_integral_int32/" + n).c_str(), bm_opencv_integral, w,
+                                 h, CV_32S);
+#endif
+    benchmark::RegisterBenchmark(("BM_integral_squared/" + n).c_str(), bm_integral_squared, w, h);
+#if defined(ARTICULATE_HAVE_OPENCV)
+    benchmark::RegisterBenchmark(("BM_opencv_integral_squared/" + n).c_str(),
+                                 bm_opencv_integral_squared, w, h);
 #endif
   }
 }
@@ -339,10 +385,17 @@ void register_all() {
 // Console output as usual, plus the table of ratios ours / OpenCV at the end.
 class ratio_reporter : public benchmark::ConsoleReporter {
  public:
+  // With --benchmark_repetitions the median of the repetitions, otherwise the one run.
   void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& run : runs)
-      if (run.run_type == Run::RT_Iteration && !run.error_occurred)
-        times_[run.benchmark_name()] = run.GetAdjustedCPUTime();
+    for (const Run& run : runs) {
+      if (run.error_occurred) continue;
+      const std::string name = run.run_name.str();
+      const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
+      if (median || (run.run_type == Run::RT_Iteration && !medians_.count(name))) {
+        times_[name] = run.GetAdjustedCPUTime();
+        if (median) medians_.insert(name);
+      }
+    }
     ConsoleReporter::ReportRuns(runs);
   }
   void print_ratios() const {
@@ -363,6 +416,7 @@ class ratio_reporter : public benchmark::ConsoleReporter {
 
  private:
   std::map<std::string, double> times_;
+  std::set<std::string> medians_;
 };
 
 }  // namespace

@@ -218,7 +218,7 @@ void edt_binary(image_view<const T> features, image_view<float> out,
   constexpr index_t lanes = 2;
   auto below = uninitialised_buffer<std::int32_t>(w);  // nearest feature row at or below
   std::fill(below.get(), below.get() + w, none_below);
-  auto g2 = uninitialised_buffer<std::int32_t>(lanes * w);       // f(q) + q^2 of column q
+  auto g2 = uninitialised_buffer<std::int32_t>(lanes * w);        // f(q) + q^2 of column q
   auto src_rows = uninitialised_buffer<std::int32_t>(lanes * w);  // row of q's nearest feature
   auto stacks = uninitialised_buffer<std::int32_t>(2 * lanes * (w + 2));  // envelopes, from [2]
   auto owner = uninitialised_buffer<std::int32_t>(w);  // first envelope index owning p
