@@ -351,8 +351,13 @@ struct torso_section {
 }
 
 /// A pose at distance `z` metres, facing the camera, arms hanging slightly out, with the
-/// shape's lengths: a neutral start and test fixture.
+/// shape's lengths: a neutral start and test fixture. Throws articulate::invalid_argument
+/// for a non-finite `z` or a shape that fails body_shape::validate (either would make a
+/// NaN pose).
 [[nodiscard]] inline upper_body_pose neutral_pose(const body_shape& s, double z) {
+  constexpr std::string_view where = "articulate::neutral_pose";
+  require_finite(z, where, "z");
+  s.validate(where);
   upper_body_pose p;
   p.lower_neck = Eigen::Vector3d(0, -0.25, z);
   p.head_offset = Eigen::Vector3d(0, -s.head_length, 0);

@@ -14,6 +14,10 @@
 namespace articulate {
 
 struct pinhole_camera {
+  /// The longest side scaled() will make, 2^20 pixels: a million pixels a side leaves
+  /// every pixel count (side^2 < 2^40) and offset far inside index_t.
+  static constexpr index_t max_side = index_t{1} << 20;
+
   double fx = 0;       ///< focal length in pixels along x
   double fy = 0;       ///< focal length in pixels along y
   double cx = 0;       ///< principal point, x (pixels)
@@ -52,10 +56,15 @@ struct pinhole_camera {
   }
 
   /// The same camera for an image resized by `factor` (0.5 = half resolution), keeping
-  /// the pixel-centre convention of coordinates.hpp.
+  /// the pixel-centre convention of coordinates.hpp. Throws articulate::invalid_argument
+  /// naming `factor` unless it is finite, > 0 and keeps both sides at most max_side
+  /// pixels (larger sides would overflow the pixel counts built from them).
   [[nodiscard]] pinhole_camera scaled(double factor) const {
-    require(std::isfinite(factor) && factor > 0, "articulate::pinhole_camera::scaled", "factor",
-            "must be finite and > 0", factor);
+    constexpr std::string_view where = "articulate::pinhole_camera::scaled";
+    require(std::isfinite(factor) && factor > 0, where, "factor", "must be finite and > 0", factor);
+    const double longest = static_cast<double>(std::max(width, height)) * factor;
+    require(longest <= static_cast<double>(max_side), where, "factor",
+            "must keep the scaled sides at most 2^20 pixels", factor);
     pinhole_camera c;
     c.fx = fx * factor;
     c.fy = fy * factor;

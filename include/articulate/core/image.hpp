@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -46,6 +47,9 @@ class image_view {
     require(width >= 0, where, "width", "must be >= 0", width);
     require(height >= 0, where, "height", "must be >= 0", height);
     require(stride >= width, where, "stride", "must be >= width", stride);
+    // Every element offset (up to stride * height) must be representable.
+    require(height == 0 || stride <= std::numeric_limits<index_t>::max() / height, where,
+            "stride * height", "must fit in index_t", stride);
     require(data != nullptr || width * height == 0, where, "data",
             "must not be null for a non-empty view", "nullptr");
   }

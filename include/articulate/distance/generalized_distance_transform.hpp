@@ -19,7 +19,9 @@
 // per sample).
 //
 // Cost entries may be +infinity ("impossible location"): such samples never win. NaN
-// entries are treated like +infinity; -infinity is rejected. Where every source is
+// entries are treated like +infinity; -infinity is rejected, and so are coefficients with
+// which the lowest finite cost plus the lowest deformation falls below -FLT_MAX (an
+// output of -infinity would break the next pass). Where every source is
 // +infinity the output is +infinity and the arg-min is -1.
 // The arg-min map holds the LINEAR index q_y * width + q_x of a minimising source (ties:
 // any minimiser). The 2-D transform is separable: rows first, into a transposed buffer,
@@ -172,10 +174,33 @@ inline void gdt_1d(const float* f, index_t in_stride, index_t n, float a, float 
   }
 }
 
-inline void require_no_minus_infinity(image_view<const float> cost, std::string_view where) {
-  const float lowest = cost.map().minCoeff();
+/// The lowest value of a d^2 + b d over the displacements d in [-(n - 1), n - 1]
+/// (a >= 0; the continuous minimum, so a lower bound of the integer one).
+inline double lowest_deformation(double a, double b, index_t n) {
+  const double reach = static_cast<double>(n - 1);
+  double d = a > 0.0 ? -b / (2.0 * a) : (b > 0.0 ? -reach : reach);
+  d = std::clamp(d, -reach, reach);
+  return a * d * d + b * d;
+}
+
+/// Rejects -infinity in `cost`, and coefficients with which an output would fall below the lowest
+/// float: a pass writing -infinity breaks the next pass's lower envelope. The bound is the lowest
+/// finite cost plus the lowest deformation along each axis.
+inline void require_finite_outputs(image_view<const float> cost, const gdt_options& o,
+                                   bool two_axes, std::string_view where) {
+  float lowest = std::numeric_limits<float>::infinity();
+  for (index_t y = 0; y < cost.height(); ++y)
+    for (index_t x = 0; x < cost.width(); ++x)
+      if (cost(x, y) < lowest) lowest = cost(x, y);  // NaN and +inf never lower it
   require(lowest != -std::numeric_limits<float>::infinity(), where, "cost",
           "must not contain -infinity", lowest);
+  if (!(lowest < std::numeric_limits<float>::infinity())) return;  // every source impossible
+  double bound = static_cast<double>(lowest) + lowest_deformation(o.a_x, o.b_x, cost.width());
+  if (two_axes) bound += lowest_deformation(o.a_y, o.b_y, cost.height());
+  require(bound > -static_cast<double>(std::numeric_limits<float>::max()), where, "options",
+          "must keep the lowest cost plus the lowest deformation above -FLT_MAX (b too large "
+          "for a)",
+          bound);
 }
 
 template <bool WithArg>
@@ -247,7 +272,7 @@ inline void generalized_distance_transform_1d(image_view<const float> f, image_v
   if (!arg_min.empty())
     require_same_size(f, image_view<const std::int32_t>(arg_min), where, "arg_min");
   detail::validate_coefficient(a, b, where, "a", "b");
-  detail::require_no_minus_infinity(f, where);
+  detail::require_finite_outputs(f, gdt_options{a, b, 0.0f, 0.0f}, false, where);
   detail::gdt_workspace ws;
   ws.reserve(f.width());
   detail::gdt_1d(f.data(), 1, f.width(), a, b, out.data(), 1,
@@ -274,7 +299,7 @@ inline void generalized_distance_transform(image_view<const float> cost, image_v
           "must have fewer than 2^31 pixels for a linear arg-min index", cost.size());
   detail::validate_coefficient(options.a_x, options.b_x, where, "a_x", "b_x");
   detail::validate_coefficient(options.a_y, options.b_y, where, "a_y", "b_y");
-  detail::require_no_minus_infinity(cost, where);
+  detail::require_finite_outputs(cost, options, true, where);
   detail::gdt_2d<true>(cost, out, arg_min, options);
 }
 
@@ -286,7 +311,7 @@ inline void generalized_distance_transform(image_view<const float> cost, image_v
   require_same_size(cost, image_view<const float>(out), where, "out");
   detail::validate_coefficient(options.a_x, options.b_x, where, "a_x", "b_x");
   detail::validate_coefficient(options.a_y, options.b_y, where, "a_y", "b_y");
-  detail::require_no_minus_infinity(cost, where);
+  detail::require_finite_outputs(cost, options, true, where);
   detail::gdt_2d<false>(cost, out, image_view<std::int32_t>(), options);
 }
 

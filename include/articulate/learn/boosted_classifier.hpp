@@ -8,6 +8,7 @@
 // (citing Friedman, Hastie & Tibshirani, whose population minimiser would be e^{2H}
 // form; we follow the thesis's form). Plain aggregates: copy, compare, store as text.
 
+#include <articulate/core/error.hpp>
 #include <articulate/learn/bin_edges.hpp>
 
 #include <cmath>
@@ -53,10 +54,16 @@ struct boosted_classifier {
     for (const auto& w : weak) h += w(static_cast<float>(value_of(w.feature)));
     return h;
   }
-  /// H(x) for a dense feature vector (size feature_count; not checked in the hot path).
-  [[nodiscard]] double score(std::span<const float> features) const noexcept {
+  /// H(x) for a dense feature vector (size feature_count). Throws
+  /// articulate::invalid_argument when a weak hypothesis's feature is not in `features`
+  /// (one comparison per round, beside the bin search).
+  [[nodiscard]] double score(std::span<const float> features) const {
     double h = 0.0;
-    for (const auto& w : weak) h += w(features[w.feature]);
+    for (const auto& w : weak) {
+      require(w.feature < features.size(), "articulate::boosted_classifier::score", "features",
+              "must hold every selected feature (size feature_count)", features.size());
+      h += w(features[w.feature]);
+    }
     return h;
   }
   /// P(positive | x) = e^H / (1 + e^H) (sec. 5.6.4).

@@ -11,6 +11,7 @@
 
 #include <concepts>
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <utility>
 
@@ -31,6 +32,10 @@ class dense_feature_pool {
  public:
   dense_feature_pool(std::span<const float> values, std::size_t samples, std::size_t features)
       : values_(values), samples_(samples), features_(features) {
+    // samples * features must not wrap around: 2^32 x 2^32 would pass as 0 values.
+    require(features == 0 || samples <= std::numeric_limits<std::size_t>::max() / features,
+            "articulate::dense_feature_pool", "samples * features", "must fit in std::size_t",
+            samples);
     require(values.size() == samples * features, "articulate::dense_feature_pool", "values",
             "must hold samples * features = " + std::to_string(samples * features) + " values",
             values.size());

@@ -94,7 +94,8 @@ struct annealed_particle_filter {
   apf_options options{};
 
   /// Runs the filter from `particles` (the initial set; its size is the particle count).
-  /// Throws articulate::invalid_argument for an empty set or options.layers == 0.
+  /// Throws articulate::invalid_argument for an empty set, options.layers == 0, or (with a
+  /// perturbation that validates a dimension) particles of different sizes.
   template <stochastic_state State, bit_engine Engine, execution_policy Exec = sequential_execution,
             class Observer = no_observer>
   [[nodiscard]] apf_result<State> run(std::vector<State> particles, Engine& engine,
@@ -109,8 +110,13 @@ struct annealed_particle_filter {
     constexpr const char* where = "articulate::annealed_particle_filter::run";
     require(!particles.empty(), where, "particles", "must not be empty", particles.size());
     require(options.layers >= 1, where, "options.layers", "must be >= 1", options.layers);
-    if constexpr (requires { perturb.validate(particles.front().size()); })
+    if constexpr (requires { perturb.validate(particles.front().size()); }) {
+      // Every particle, not only the first: the perturbation indexes each by its sigma.
+      for (const auto& particle : particles)
+        require(particle.size() == particles.front().size(), where, "particles",
+                "must all have the first particle's dimension", particle.size());
       perturb.validate(particles.front().size());
+    }
 
     const std::size_t n = particles.size();
     const std::uint64_t seed = random_bits64(engine);

@@ -131,6 +131,9 @@ std::vector<step_plan> plan_schedule(const proposal_mixture<State, Engine>& move
           schedule.steps.size());
   require(std::isfinite(options.temperature) && options.temperature > 0.0, where,
           "options.temperature", "must be finite and > 0", options.temperature);
+  for (const auto& g : schedule.groups)
+    for (const index_t i : g.parameters)
+      require(i >= 0, where, "schedule.groups.parameters", "must be >= 0", i);
   std::vector<step_plan> plans;
   plans.reserve(schedule.steps.size());
   for (const auto& s : schedule.steps) {
@@ -161,7 +164,8 @@ std::vector<step_plan> plan_schedule(const proposal_mixture<State, Engine>& move
 
 /// Runs the chain from `initial` through every step of `schedule`. Throws
 /// articulate::invalid_argument for an empty mixture or schedule, a step with zero
-/// iterations or an unknown group, a step whose allowed moves' probabilities do not sum
+/// iterations or an unknown group, a group index < 0 (or, for a State with size(), not
+/// below the initial state's size), a step whose allowed moves' probabilities do not sum
 /// to a positive number, or a bad temperature. State is taken from the mixture, so
 /// `initial` may be any expression convertible to it. Moves must change nothing outside
 /// move_context::group (the shipped gaussian_random_walk does not).
@@ -174,6 +178,13 @@ template <stochastic_state State, log_target<State> Target, bit_engine Engine,
                                                    const mh_options& options = {},
                                                    Observer&& observer = {}) {
   const auto plans = detail::plan_schedule(moves, schedule, options);
+  if constexpr (requires { initial.size(); }) {
+    // A state with a size (an Eigen vector): every group index must address it.
+    for (const auto& g : schedule.groups)
+      for (const index_t i : g.parameters)
+        require(i < static_cast<index_t>(initial.size()), "articulate::metropolis_hastings",
+                "schedule.groups.parameters", "must be indices into the initial state", i);
+  }
   constexpr double minus_inf = -std::numeric_limits<double>::infinity();
   const double inv_t = 1.0 / options.temperature;
 

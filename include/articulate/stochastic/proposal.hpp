@@ -47,7 +47,7 @@ struct change_set {
   [[nodiscard]] static constexpr change_set everything() noexcept { return {}; }
   [[nodiscard]] static constexpr change_set nothing() noexcept { return change_set{0}; }
   [[nodiscard]] static constexpr std::uint64_t bit(index_t i) noexcept {
-    return std::uint64_t{1} << (i < 63 ? i : 63);
+    return std::uint64_t{1} << (i >= 0 && i < 63 ? i : 63);
   }
   template <class Range>
   [[nodiscard]] static constexpr change_set of(const Range& parameters) noexcept {
@@ -138,13 +138,22 @@ class proposal_mixture {
 
 /// Gaussian random walk on the active group of an Eigen vector state (symmetric:
 /// log_hastings = 0): x'_i = x_i + N(0, sigma_i^2) for i in the group, all i without one.
-/// `sigma` holds one value per parameter, or a single value for all.
+/// `sigma` holds one value per parameter, or a single value for all; the group's
+/// indices must lie in [0, x.size()). Throws articulate::invalid_argument otherwise
+/// (checked per call: a few comparisons beside the target's evaluation).
 struct gaussian_random_walk {
   Eigen::VectorXd sigma;
 
   template <bit_engine G>
   proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx,
                                        G& engine) const {
+    constexpr const char* where = "articulate::gaussian_random_walk";
+    require(sigma.size() == 1 || sigma.size() == x.size(), where, "sigma",
+            "must hold one value or one per parameter of the state", sigma.size());
+    if (ctx.group != nullptr)
+      for (const index_t i : ctx.group->parameters)
+        require(i >= 0 && i < x.size(), where, "group.parameters", "must be indices into the state",
+                i);
     proposal<Eigen::VectorXd> p{x, 0.0, change_set::nothing()};
     auto step = [&](index_t i) {
       const double s = sigma.size() == 1 ? sigma[0] : sigma[i];

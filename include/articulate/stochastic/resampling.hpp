@@ -33,6 +33,7 @@ inline double checked_weight_sum(std::span<const double> weights, const char* wh
     sum += w;
   }
   require(sum > 0.0, where, "weights", "must have a positive sum", sum);
+  require(std::isfinite(sum), where, "weights", "must have a finite sum", sum);
   return sum;
 }
 
@@ -90,11 +91,12 @@ struct residual_resampler {
                   G& engine) const {
     const double sum = detail::checked_weight_sum(weights, "articulate::residual_resampler");
     const std::size_t n = ancestors.size();
-    const double scale = static_cast<double>(n) / sum;
+    // Normalise first (w_i / sum <= 1), then scale by N: n / sum overflows to infinity
+    // for denormal weights.
     std::vector<double> residual(weights.size());
     std::size_t filled = 0;
     for (std::size_t i = 0; i < weights.size(); ++i) {
-      const double expected = weights[i] * scale;
+      const double expected = std::min(weights[i] / sum, 1.0) * static_cast<double>(n);
       const double whole = std::floor(expected);
       auto copies = static_cast<std::size_t>(whole);
       copies = std::min(copies, n - filled);  // guards rounding at the last ulp
