@@ -1,6 +1,6 @@
 // Tracks the upper body live from a Kinect v1 through libfreenect (chapter 7's tracker in a
 // host application): opens the first device (or --device N), starts its depth stream and
-// tracks every frame it can keep up with (common/sensor_session.hpp: a status line per
+// tracks every frame it can keep up with (common/sensor_pipeline.hpp: a status line per
 // second, --output joints.csv, --record DIR, --frames N, --seconds S, Ctrl-C).
 //
 //   track_kinect [--device N] [--camera FILE] [--output FILE.csv] [--stats FILE.csv]
@@ -11,13 +11,13 @@
 // Depth: FREENECT_DEPTH_MM (millimetres, registered by the driver) where the driver offers
 // it; under fakenect (FAKENECT_PATH set), which replays FREENECT_DEPTH_11BIT only and
 // aborts on any other format, the 11-bit raw values are converted to millimetres with the
-// model of common/sensor_depth_model.hpp into the session's reused frame buffer. Frames
+// model of common/sensor_depth_model.hpp into the pipeline's reused frame buffer. Frames
 // arrive in libfreenect's depth callback, on the thread that calls
 // freenect_process_events (the main thread here). The end of a fakenect recording ends
 // the run. Exit status: 0 done, 1 error, 2 no device.
 
 #include "common/sensor_depth_model.hpp"
-#include "common/sensor_session.hpp"
+#include "common/sensor_pipeline.hpp"
 
 #include <libfreenect.h>
 
@@ -30,7 +30,7 @@ namespace {
 using namespace articulate;
 
 struct kinect_state {
-  sensor::depth_session* session = nullptr;
+  sensor::depth_pipeline* pipeline = nullptr;
   bool raw11 = true;  // FREENECT_DEPTH_11BIT (else FREENECT_DEPTH_MM)
   sensor::kinect_depth_table table;
 };
@@ -43,7 +43,7 @@ void on_depth(freenect_device* device, void* data, std::uint32_t /*timestamp*/) 
   const auto* in = static_cast<const std::uint16_t*>(data);
   const std::size_t n =
       static_cast<std::size_t>(mode.width) * static_cast<std::size_t>(mode.height);
-  state.session->offer(mode.width, mode.height, arrived, [&](std::uint16_t* mm) {
+  state.pipeline->offer(mode.width, mode.height, arrived, [&](std::uint16_t* mm) {
     if (state.raw11) {
       for (std::size_t i = 0; i < n; ++i) mm[i] = state.table(in[i]);
     } else {
@@ -84,8 +84,8 @@ int main(int argc, char** argv) try {
   const long long index = cli.get_int("device", 0, 0, 63);
 
   kinect_state state;
-  sensor::depth_session session(cli, "track_kinect");
-  state.session = &session;
+  sensor::depth_pipeline pipeline(cli, "track_kinect");
+  state.pipeline = &pipeline;
 
   freenect_handles h;
   if (freenect_init(&h.context, nullptr) < 0) {
@@ -123,16 +123,16 @@ int main(int argc, char** argv) try {
   std::cerr << "track_kinect: "
             << (fakenect ? "fakenect replay" : "Kinect " + std::to_string(index)) << ", depth "
             << (state.raw11 ? "11-bit raw, converted to millimetres" : "in millimetres") << ", "
-            << (session.deterministic() ? "deterministic" : "real-time") << " mode\n";
-  while (session.wants_more()) {
+            << (pipeline.deterministic() ? "deterministic" : "real-time") << " mode\n";
+  while (pipeline.wants_more()) {
     if (freenect_process_events(h.context) < 0) {
       // fakenect: the recording's last line was played; a device: it went away.
       if (!fakenect) throw std::runtime_error("libfreenect lost the device (unplugged?)");
-      session.end_of_stream();
+      pipeline.end_of_stream();
     }
-    session.tick();
+    pipeline.tick();
   }
-  return session.finish();
+  return pipeline.finish();
 } catch (const std::exception& e) {
   std::cerr << "track_kinect: " << e.what() << '\n';
   return 1;

@@ -1,6 +1,6 @@
 // Tracks the upper body live from an OpenNI2 depth sensor (PrimeSense Carmine, Asus Xtion,
 // Orbbec Astra-class devices, Kinect v1 through an OpenNI2 driver) or an OpenNI2 recording
-// (.oni): the same host pipeline as track_kinect (common/sensor_session.hpp: a status line
+// (.oni): the same host pipeline as track_kinect (common/sensor_pipeline.hpp: a status line
 // per second, --output joints.csv, --record DIR, --frames N, --seconds S, Ctrl-C); only the
 // driver calls differ.
 //
@@ -12,11 +12,11 @@
 // offers one, else its current mode if that is millimetres or 100 micrometres (converted);
 // frames of another size need --camera. Frames are read on the acquisition (main) thread
 // with OpenNI::waitForAnyStream and copied once, row by row (the driver's stride), into the
-// session's reused buffer. A recording plays once (repeat off) at its recorded speed in
+// pipeline's reused buffer. A recording plays once (repeat off) at its recorded speed in
 // realtime mode, frame by frame on demand in deterministic mode; its last frame ends the run.
 // Exit status: 0 done, 1 error (a recording that cannot be opened included), 2 no device.
 
-#include "common/sensor_session.hpp"
+#include "common/sensor_pipeline.hpp"
 
 #include <OpenNI.h>
 
@@ -87,7 +87,7 @@ int main(int argc, char** argv) try {
   if (!oni.empty() && !std::filesystem::is_regular_file(oni))
     throw std::runtime_error("cannot open recording '" + oni + "': no such file");
 
-  sensor::depth_session session(cli, "track_openni");
+  sensor::depth_pipeline pipeline(cli, "track_openni");
   openni_handles h;
   if (openni::OpenNI::initialize() != openni::STATUS_OK) {
     std::cerr << "track_openni: no device: OpenNI2 could not initialise (" << openni_error()
@@ -111,7 +111,7 @@ int main(int argc, char** argv) try {
   openni::PlaybackControl* playback = h.device.isFile() ? h.device.getPlaybackControl() : nullptr;
   if (playback) {
     playback->setRepeatEnabled(false);
-    playback->setSpeed(session.deterministic() ? -1.0f : 1.0f);  // -1: frames on demand
+    playback->setSpeed(pipeline.deterministic() ? -1.0f : 1.0f);  // -1: frames on demand
   } else {
     choose_millimetre_mode(h.depth);
   }
@@ -127,19 +127,19 @@ int main(int argc, char** argv) try {
   std::cerr << "track_openni: " << (playback ? "recording " + oni : "device") << ", depth "
             << (format == openni::PIXEL_FORMAT_DEPTH_1_MM ? "in millimetres"
                                                           : "in 100 um, converted")
-            << ", " << (session.deterministic() ? "deterministic" : "real-time") << " mode\n";
+            << ", " << (pipeline.deterministic() ? "deterministic" : "real-time") << " mode\n";
 
   openni::VideoStream* streams[] = {&h.depth};
   openni::VideoFrameRef frame;
   int read = 0, silent_ms = 0;
-  while (session.wants_more()) {
+  while (pipeline.wants_more()) {
     int ready = -1;
     const openni::Status waited = openni::OpenNI::waitForAnyStream(streams, 1, &ready, 100);
-    session.tick();
+    pipeline.tick();
     if (waited == openni::STATUS_TIME_OUT) {
       silent_ms += 100;
       // A recording played to its end sends nothing more; a device 5 s silent is lost.
-      if (playback && (read >= recorded || silent_ms >= 2000)) session.end_of_stream();
+      if (playback && (read >= recorded || silent_ms >= 2000)) pipeline.end_of_stream();
       if (!playback && silent_ms >= 5000)
         throw std::runtime_error("the sensor sent no frame for 5 s");
       continue;
@@ -153,7 +153,7 @@ int main(int argc, char** argv) try {
     const auto* bytes = static_cast<const unsigned char*>(frame.getData());
     const std::size_t stride = static_cast<std::size_t>(frame.getStrideInBytes());
     const bool tenths = format == openni::PIXEL_FORMAT_DEPTH_100_UM;
-    session.offer(width, height, arrived, [&](std::uint16_t* mm) {
+    pipeline.offer(width, height, arrived, [&](std::uint16_t* mm) {
       for (int y = 0; y < height; ++y) {
         const auto* row =
             reinterpret_cast<const std::uint16_t*>(bytes + static_cast<std::size_t>(y) * stride);
@@ -165,9 +165,9 @@ int main(int argc, char** argv) try {
         }
       }
     });
-    if (playback && recorded > 0 && read >= recorded) session.end_of_stream();
+    if (playback && recorded > 0 && read >= recorded) pipeline.end_of_stream();
   }
-  return session.finish();
+  return pipeline.finish();
 } catch (const std::exception& e) {
   std::cerr << "track_openni: " << e.what() << '\n';
   return 1;

@@ -2,10 +2,10 @@
 // What the live-sensor programs (track_kinect on libfreenect, track_openni on OpenNI2)
 // share: everything but the driver calls. The driver side calls, on its acquisition thread,
 //
-//   session.offer(width, height, timestamp, [&](std::uint16_t* mm) { ...write mm... });
-//   session.tick();                      // the once-a-second status line
-//   while (session.wants_more()) ...     // --frames, --seconds, SIGINT, a failure
-//   return session.finish();             // results, joints CSV, summary
+//   pipeline.offer(width, height, timestamp, [&](std::uint16_t* mm) { ...write mm... });
+//   pipeline.tick();                      // the once-a-second status line
+//   while (pipeline.wants_more()) ...     // --frames, --seconds, SIGINT, a failure
+//   return pipeline.finish();             // results, joints CSV, summary
 //
 // offer() hands the fill function a reused frame buffer of the realtime loop
 // (articulate/core/realtime_loop.hpp) to write millimetres into (the one conversion from
@@ -125,12 +125,12 @@ struct frame_outcome {
   joint_positions joints{};
 };
 
-class depth_session {
+class depth_pipeline {
  public:
   using clock = std::chrono::steady_clock;
   using frame = image<std::uint16_t>;
 
-  depth_session(const io::command_line& cli, std::string program)
+  depth_pipeline(const io::command_line& cli, std::string program)
       : program_(std::move(program)),
         camera_(cli.has("camera") ? io::read_camera(cli.get("camera")) : nominal_kinect_camera()),
         tracker_(camera_, tracker_options(cli)),
@@ -162,8 +162,8 @@ class depth_session {
     start_ = last_tick_ = clock::now();
   }
 
-  depth_session(const depth_session&) = delete;
-  depth_session& operator=(const depth_session&) = delete;
+  depth_pipeline(const depth_pipeline&) = delete;
+  depth_pipeline& operator=(const depth_pipeline&) = delete;
 
   [[nodiscard]] const pinhole_camera& camera() const noexcept { return camera_; }
   [[nodiscard]] bool deterministic() const noexcept {
@@ -254,7 +254,7 @@ class depth_session {
     window_received_ = 0;
   }
 
-  /// Ends the session: on SIGINT or a failure stops at once (the frame being tracked is
+  /// Ends the pipeline: on SIGINT or a failure stops at once (the frame being tracked is
   /// finished, queued ones discarded), otherwise tracks what is queued; writes --output,
   /// prints the summary. Returns the exit code (0); rethrows a failure.
   int finish() {
