@@ -18,6 +18,12 @@
 //                --random-subject SEED (a whole number >= 0) renders it instead on a
 //                random subject of sim/population.hpp in a random room, up to 0.3 m off
 //                the optical axis, all drawn from SEED (model.txt names it R<SEED>).
+//                With --stereo it is a 320x240 stereo sequence instead (rgb/, disparity/,
+//                depth/ and stereo.txt as the bundled stereo sequence).
+//   --stereo-eval [--frames F] [--only NAME] [--list]
+//                writes the stereo evaluation set of chapter 6 into DIR: four 320x240
+//                stereo sequences of F frames (default 40) at 15 fps (waving, pointing,
+//                two arms, a subject 0.35 m off the axis), two with rgb/ and two without.
 //   --colour-eval [--frames F] [--only NAME] [--list]
 //                writes the colour evaluation set of chapters 3-4 into DIR: six 640x480
 //                sequences of F frames (default 60) at 15 fps (slow and fast arms, short and
@@ -79,6 +85,9 @@ struct sequence_spec {
   std::uint64_t seed = 0;
   bool long_sleeves = false;
   double distance = 2.5;
+  index_t stereo_width = 160, stereo_height = 120;  ///< stereo frames' size
+  bool stereo_rgb = true;                           ///< stereo sequences also write rgb/
+  double stereo_lateral = 0;                        ///< pelvis x of a stereo sequence, m
   index_t colour_width = 320, colour_height = 240;  ///< colour and stereo frames' size
   int posters = 6;                                  ///< textured rectangles on the wall
 };
@@ -117,6 +126,42 @@ std::vector<sequence_spec> colour_evaluation_sequences(int frames) {
     s.colour_width = 640;
     s.colour_height = 480;
     s.posters = 16;
+    out.push_back(s);
+  }
+  return out;
+}
+
+/// The stereo evaluation set of chapter 6 (--stereo-eval, examples/evaluate_stereo.cmake):
+/// 320x240, F frames at 15 fps: waving (SAPr), pointing (SAPt), two arms (TAM) and a
+/// subject 0.35 m off the optical axis (TAM); the first and the last with rgb/.
+std::vector<sequence_spec> stereo_evaluation_sequences(int frames) {
+  using sim::motion_kind;
+  struct row {
+    const char* name;
+    motion_kind motion;
+    char subject;
+    double lateral;
+    bool rgb;
+  };
+  const row rows[] = {{"SAPr_wave_A", motion_kind::single_arm_profile, 'A', 0.0, true},
+                      {"SAPt_point_B", motion_kind::single_arm_pointing, 'B', 0.0, false},
+                      {"TAM_arms_C", motion_kind::two_arm, 'C', 0.0, false},
+                      {"TAM_offaxis_D", motion_kind::two_arm, 'D', 0.35, true}};
+  std::vector<sequence_spec> out;
+  std::uint64_t seed = 6401;
+  for (const row& r : rows) {
+    sequence_spec s;
+    s.name = r.name;
+    s.kind = sensor::stereo;
+    s.motion = r.motion;
+    s.subject = r.subject;
+    s.frames = frames;
+    s.distance = 2.4;
+    s.seed = seed++;
+    s.stereo_width = 320;
+    s.stereo_height = 240;
+    s.stereo_rgb = r.rgb;
+    s.stereo_lateral = r.lateral;
     out.push_back(s);
   }
   return out;
@@ -245,6 +290,7 @@ void write_sequence(const sequence_spec& s, const std::string& root, int max_fra
   mo.pace = s.pace;
   mo.distance = s.distance;
   mo.lateral = s.motion == sim::motion_kind::walk_across ? -0.6 : 0.0;
+  if (s.kind == sensor::stereo) mo.lateral = s.stereo_lateral;
   sim::room_options ro;
   ro.posters = s.posters;
   const sim::scene_generator gen(shape, sim::motion(mo, shape, motion_engine),
@@ -256,8 +302,8 @@ void write_sequence(const sequence_spec& s, const std::string& root, int max_fra
   colour.width = s.colour_width;
   colour.height = s.colour_height;
   if (s.kind == sensor::stereo) {
-    colour.width = 160;
-    colour.height = 120;
+    colour.width = s.stereo_width;
+    colour.height = s.stereo_height;
   }
   const pinhole_camera camera = s.kind == sensor::tof      ? tof.camera()
                                 : s.kind == sensor::kinect ? kinect.camera()
@@ -301,7 +347,8 @@ void write_sequence(const sequence_spec& s, const std::string& root, int max_fra
       }
       case sensor::colour:
       case sensor::stereo: {
-        fs::create_directories(fs::path(dir) / "rgb");
+        const bool write_rgb = s.kind != sensor::stereo || s.stereo_rgb;
+        if (write_rgb) fs::create_directories(fs::path(dir) / "rgb");
         const sim::scene sc = gen.scene_at(t);
         const auto a = appearance_for(s);
         const auto light = light_at(i, s.frames);
@@ -309,7 +356,7 @@ void write_sequence(const sequence_spec& s, const std::string& root, int max_fra
         image<io::rgb8> out(rgb.rows(), rgb.cols());
         for (index_t k = 0; k < rgb.size(); ++k)
           out.data()[k] = io::rgb8{rgb.data()[k].r, rgb.data()[k].g, rgb.data()[k].b};
-        io::write_ppm(io::frame_path(dir, "rgb", i, ".ppm"), out);
+        if (write_rgb) io::write_ppm(io::frame_path(dir, "rgb", i, ".ppm"), out);
         if (s.kind == sensor::stereo) {
           fs::create_directories(fs::path(dir) / "disparity");
           fs::create_directories(fs::path(dir) / "depth");
@@ -389,7 +436,7 @@ sim::room_options random_room_options(random_engine& engine) {
 /// With `random_seed` >= 0 the subject, the room and a sideways offset of up to 0.3 m
 /// are drawn from it (`who` is then unused).
 void write_real_motion(const std::string& path, long long first_frame, char who, int max_frames,
-                       const std::string& root, long long random_seed = -1) {
+                       const std::string& root, long long random_seed = -1, bool stereo = false) {
   namespace fs = std::filesystem;
   const auto recording = read_utkinect(path, first_frame);
   const bool random = random_seed >= 0;
@@ -410,9 +457,19 @@ void write_real_motion(const std::string& path, long long first_frame, char who,
   random_engine room_engine = make_stream(seed, 1);
   const sim::room r = sim::make_room(ro, room_engine);
   const sim::tof_options tof;
-  const pinhole_camera camera = tof.camera();
+  sim::colour_options colour;  // --stereo: the 320x240 left camera of the stereo pair
+  const sim::stereo_options stereo_rig;
+  const pinhole_camera camera = stereo ? colour.camera() : tof.camera();
   const std::string dir = (fs::path(root) / "real_utkinect").string();
   fs::create_directories(fs::path(dir) / "depth");
+  if (stereo) {
+    fs::create_directories(fs::path(dir) / "rgb");
+    fs::create_directories(fs::path(dir) / "disparity");
+    std::ofstream out(fs::path(dir) / "stereo.txt");
+    out << "# right camera = left camera shifted by baseline (m) along +x; disparity PGM = px * "
+           "scale\n"
+        << "baseline " << stereo_rig.baseline << "\ndisparity_scale 16\n";
+  }
   io::write_camera((fs::path(dir) / "camera.txt").string(), camera);
   io::write_model_txt((fs::path(dir) / "model.txt").string(), io::subject_model{name, shape});
   const double x0 = recording.front().pelvis.x() - offset;
@@ -426,9 +483,32 @@ void write_real_motion(const std::string& path, long long first_frame, char who,
     const std::vector<sim::scene> scenes(static_cast<std::size_t>(tof.subframes),
                                          sim::scene{r, sim::pose_solids(shape, k)});
     random_engine noise = make_stream(seed, 100 + static_cast<std::uint64_t>(i));
-    const auto frame = sim::render_tof(tof, scenes, noise);
-    io::write_pgm(io::frame_path(dir, "depth", i, ".pgm"),
-                  io::depth_to_millimetres(view(frame.depth)));
+    if (stereo) {
+      const sim::appearance a;
+      const sim::illumination light = light_at(i, frames);
+      const auto rgb = sim::render_colour(colour, scenes.front(), a, light, noise);
+      image<io::rgb8> left(rgb.rows(), rgb.cols());
+      for (index_t q = 0; q < rgb.size(); ++q)
+        left.data()[q] = io::rgb8{rgb.data()[q].r, rgb.data()[q].g, rgb.data()[q].b};
+      io::write_ppm(io::frame_path(dir, "rgb", i, ".ppm"), left);
+      const image<float> d =
+          sim::render_disparity(stereo_rig, colour, scenes.front(), a, light, noise);
+      image<std::uint16_t> scaled(d.rows(), d.cols());
+      image<float> depth(d.rows(), d.cols());
+      for (index_t q = 0; q < d.size(); ++q) {
+        scaled.data()[q] = static_cast<std::uint16_t>(
+            std::lround(std::clamp(d.data()[q] * 16.0f, 0.0f, 65535.0f)));
+        const double stored = static_cast<double>(scaled.data()[q]) / 16.0;
+        depth.data()[q] =
+            stored > 0 ? static_cast<float>(camera.fx * stereo_rig.baseline / stored) : 0.0f;
+      }
+      io::write_pgm(io::frame_path(dir, "disparity", i, ".pgm"), scaled);
+      io::write_pgm(io::frame_path(dir, "depth", i, ".pgm"), io::depth_to_millimetres(view(depth)));
+    } else {
+      const auto frame = sim::render_tof(tof, scenes, noise);
+      io::write_pgm(io::frame_path(dir, "depth", i, ".pgm"),
+                    io::depth_to_millimetres(view(frame.depth)));
+    }
     const auto truth = sim::project_joints(camera, k.joints);
     for (std::size_t j = 0; j < joint_count; ++j)
       rows.push_back({i, all_joints[j], truth[j].x(), truth[j].y(), truth[j].z()});
@@ -578,6 +658,8 @@ int main(int argc, char** argv) try {
                               {"population"},
                               {"seed"},
                               {"utkinect"},
+                              io::flag("stereo"),
+                              io::flag("stereo-eval"),
                               {"start"},
                               {"subject"},
                               {"random-subject"},
@@ -588,6 +670,21 @@ int main(int argc, char** argv) try {
     if (cli.has("list")) {
       for (const auto& s : specs)
         std::cout << s.name << "  colour 640x480  seed " << s.seed << '\n';
+      return 0;
+    }
+    const std::string out = cli.require("output");
+    const std::string only = cli.get("only");
+    for (const auto& s : specs)
+      if (only.empty() || s.name == only) write_sequence(s, out, frames);
+    return 0;
+  }
+  if (cli.has("stereo-eval")) {  // the stereo evaluation set (examples/evaluate_stereo.cmake)
+    const int frames = static_cast<int>(bounded(cli, "frames", 40, 1, 1000));
+    const auto specs = stereo_evaluation_sequences(frames);
+    if (cli.has("list")) {
+      for (const auto& s : specs)
+        std::cout << s.name << "  stereo 320x240" << (s.stereo_rgb ? " with rgb" : "") << "  seed "
+                  << s.seed << '\n';
       return 0;
     }
     const std::string out = cli.require("output");
@@ -631,7 +728,8 @@ int main(int argc, char** argv) try {
       random_seed = bounded(cli, "random-subject", 0, 0, std::numeric_limits<long long>::max());
     }
     write_real_motion(cli.require("utkinect"), cli.get_int("start", 0), who[0],
-                      static_cast<int>(cli.get_int("frames", 30)), out, random_seed);
+                      static_cast<int>(cli.get_int("frames", 30)), out, random_seed,
+                      cli.has("stereo"));
     return 0;
   }
   const std::string only = cli.get("only");

@@ -1,0 +1,196 @@
+#pragma once
+// The options of the chapter-6 stereo arm tracker (estimators/stereo_arm_tracker.hpp).
+//
+// Each member states its meaning, unit, default, valid range and the thesis section it
+// belongs to; members marked "not in the thesis" fill in what the thesis leaves open.
+// validate() enforces the ranges and is called by the tracker's constructors, which
+// throw articulate::invalid_argument naming the member.
+
+#include <articulate/body/stereo_arm_model.hpp>
+#include <articulate/core/error.hpp>
+#include <articulate/detect/depth_features.hpp>
+#include <articulate/detect/head_detector.hpp>
+#include <articulate/detect/non_torso_points.hpp>
+#include <articulate/stochastic/restart.hpp>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace articulate {
+
+/// The objective of sec. 6.3.2: the number of distinct non-torso points near the arm
+/// model's fixtures.
+struct stereo_objective_options {
+  /// Fixtures per limb (upper arm, forearm; four limbs): count, default 4, range [1, 32].
+  /// Not in the thesis (Fig. 6.5 shows a few per limb): four keep neighbouring fixtures
+  /// closer than the search diameter on an adult's limb at 2-3 m, so a limb's points are
+  /// covered without gaps.
+  std::size_t fixtures_per_limb = 4;
+  /// The image search radius about a fixture: pixels at 640 wide, scaled by width / 640;
+  /// default 15 (sec. 6.3.2: "a radius of about 15 pixels" on the 640x480 Bumblebee
+  /// images), range (0, 200].
+  double radius_640 = 15.0;
+  /// Largest depth difference between a point and a fixture: metres, default 0.05
+  /// (sec. 6.3.2: "within .05 units in depth"), range (0, 1].
+  double depth_tolerance = 0.05;
+  /// The limb's visible surface before its axis, subtracted from a fixture's depth before
+  /// the comparison: metres, default 0.04 (an adult arm's radius), range [0, 0.5]. Not in
+  /// the thesis: its fixtures lie on the limb's surface; ours lie on the axis the joints
+  /// are reported on.
+  double surface_offset = 0.04;
+
+  void validate(std::string_view where) const {
+    require(fixtures_per_limb >= 1 && fixtures_per_limb <= 32, where, "objective.fixtures_per_limb",
+            "must be in [1, 32]", fixtures_per_limb);
+    require(std::isfinite(radius_640) && radius_640 > 0 && radius_640 <= 200, where,
+            "objective.radius_640", "must be in (0, 200] px", radius_640);
+    require(std::isfinite(depth_tolerance) && depth_tolerance > 0 && depth_tolerance <= 1, where,
+            "objective.depth_tolerance", "must be in (0, 1] m", depth_tolerance);
+    require(std::isfinite(surface_offset) && surface_offset >= 0 && surface_offset <= 0.5, where,
+            "objective.surface_offset", "must be in [0, 0.5] m", surface_offset);
+  }
+  /// The search radius in an image `width` pixels wide.
+  [[nodiscard]] double radius_px(index_t width) const {
+    return radius_640 * static_cast<double>(width) / 640.0;
+  }
+};
+
+/// The depth head detector used as the head source when there is no colour image
+/// (sec. 7.3.3.1 on the stereo depth): eq. 7.12's outline search on the frame's depth.
+struct stereo_depth_head_options {
+  /// The detector's options; max_candidates 10 (not 5): the chest, the shoulders and the
+  /// hips also fit the outline, and the head must be among the candidates to be chosen.
+  head_detector_options detector = make_detector();
+  /// The detector's foreground: depths nearer than this, metres; default 3.6 (behind a
+  /// subject 2-3.2 m away, before a wall 3.8 m or more away), range (0, 100).
+  double max_depth = 3.6;
+  /// With a previous head, candidates within this many head radii of it are preferred
+  /// to better-scoring ones farther away: default 3, range [0, 100] (0: always the best
+  /// score). Not in the thesis (its face tracker keeps the head from frame to frame).
+  double keep_radius = 3.0;
+  /// A candidate is a head only when less than this fraction of the strip above its crown
+  /// lies at its depth (depth_head_source::clear_above): default 0.2, range (0, 1] (1:
+  /// every candidate). Not in the thesis: the subject is upright (sec. 6.1), so nothing
+  /// of the subject is above the head, while the detector's outline also fits the chest.
+  double clear_fraction = 0.2;
+
+  [[nodiscard]] static head_detector_options make_detector() {
+    head_detector_options o;
+    o.max_candidates = 10;
+    return o;
+  }
+
+  void validate(std::string_view where) const {
+    detector.validate(std::string(where) + " (heads)");
+    require(std::isfinite(max_depth) && max_depth > 0 && max_depth < 100, where, "heads.max_depth",
+            "must be in (0, 100) m", max_depth);
+    require(std::isfinite(keep_radius) && keep_radius >= 0 && keep_radius <= 100, where,
+            "heads.keep_radius", "must be in [0, 100]", keep_radius);
+    require(clear_fraction > 0 && clear_fraction <= 1, where, "heads.clear_fraction",
+            "must be in (0, 1]", clear_fraction);
+  }
+};
+
+struct stereo_arm_tracker_options {
+  /// Particles of the APF (sec. 6.2): count, default 200 (as many as the predefined
+  /// postures, so a restart keeps each once), range [1, 100000].
+  std::size_t particles = 200;
+  /// Annealing layers per frame (Fig. 6.3): count, default 8, range [1, 100]. The thesis
+  /// gives no value; Deutscher et al. use 10. Fewer layers leave time for the 200
+  /// particles within a frame's budget; docs/stereo-tracker.md compares the choices.
+  std::size_t layers = 8;
+  /// The predefined postures (sec. 6.3.3): count, default 200 (the thesis's number),
+  /// range [1, 100000].
+  std::size_t postures = 200;
+  /// Forced restart from the postures every `restart.period` frames: default 10
+  /// (sec. 6.3.3), range [1, 100000].
+  apf_restart_options restart{};
+  /// On a restart frame, this fraction of the particles (rounded down) are the previous
+  /// frame's best-scoring ones, the rest the predefined postures: default 0.25, range
+  /// [0, 1) (0: the thesis's restart from the postures alone). Not in the thesis: a
+  /// restart that converges more slowly than one frame loses a good track for a frame or
+  /// two; with kept particles a good track survives it, and a failed one is still
+  /// replaced by the postures that fit better.
+  double restart_keep = 0.25;
+  /// On a restart frame, recombine the postures arm by arm (each arm's postures ranked by
+  /// the objective with the other arm fixed, the k-th best left with the k-th best right;
+  /// stereo_arm_tracker::arm_wise_postures), at the cost of two evaluations per posture.
+  /// Default true; false: the postures as they are (the thesis). Not in the thesis: the
+  /// objective is close to a sum over the arms, and 200 postures of two arms rarely hold
+  /// one with both arms right, while ranked arm by arm the best pairs come first.
+  bool arm_wise_postures = true;
+  /// APF layers on a frame with no previous particles (the first frame, after reset()):
+  /// count, default 24, range [1, 1000]. Not in the thesis: converging from the
+  /// postures alone takes more layers than following a previous frame.
+  std::size_t initial_layers = 24;
+  /// The seed of the tracker's random numbers; frame k draws from make_stream(seed, k).
+  std::uint64_t seed = 1;
+  /// Highest-scoring distinct particles kept per frame (Rank-N evaluation, sec. 6.4):
+  /// count, default 1, range [1, particles].
+  std::size_t top_candidates = 1;
+
+  /// The valid states (lengths and angles of the 11-DOF model).
+  stereo_arm_bounds bounds{};
+  /// The fixed proportions that place the model at the head.
+  stereo_arm_geometry geometry{};
+  /// The objective (sec. 6.3.2).
+  stereo_objective_options objective{};
+  /// The head's 3-D position from the depth map (sec. 6.3.1).
+  head_anchor_options anchor{};
+  /// The head/torso box and the subject's depth band (sec. 6.3.1).
+  torso_box_options box{};
+  /// The depth head detector (the default head source).
+  stereo_depth_head_options heads{};
+
+  /// Perturbation of the APF (Fig. 6.3, "perturb samples"): Gaussian with these standard
+  /// deviations at layer 0, shrinking by sqrt(1/2) per layer. Not in the thesis. Lengths
+  /// metres, default 0.01 (a frame-to-frame length estimate changes little), range
+  /// [0, 1]; angles radians, default 0.25 (about 7 cm at the hand of a 0.3 m limb),
+  /// range [0, pi].
+  double length_sigma = 0.01;
+  double angle_sigma = 0.25;
+  /// Probability that a coordinate is perturbed in a layer: default 0.5 (a good limb is
+  /// not spoilt by noise on the others: the objective is close to a sum over limbs),
+  /// range (0, 1].
+  double coordinate_probability = 0.5;
+  /// Probability per limb and particle that the first layer draws the limb's two angles
+  /// afresh in the bounds, falling fourfold per layer (stereo_arm_perturbation): default
+  /// 0.1, range [0, 1]. Not in the thesis: its diffusion cannot turn a forearm from up to
+  /// down between restarts; a fresh draw of one limb keeps the others' fit.
+  double jump_probability = 0.1;
+
+  void validate(std::string_view where = "articulate::stereo_arm_tracker") const {
+    require(particles >= 1 && particles <= 100000, where, "particles", "must be in [1, 100000]",
+            particles);
+    require(layers >= 1 && layers <= 100, where, "layers", "must be in [1, 100]", layers);
+    require(postures >= 1 && postures <= 100000, where, "postures", "must be in [1, 100000]",
+            postures);
+    require(restart_keep >= 0 && restart_keep < 1, where, "restart_keep", "must be in [0, 1)",
+            restart_keep);
+    require(initial_layers >= 1 && initial_layers <= 1000, where, "initial_layers",
+            "must be in [1, 1000]", initial_layers);
+    require(restart.period >= 1 && restart.period <= 100000, where, "restart.period",
+            "must be in [1, 100000]", restart.period);
+    require(top_candidates >= 1 && top_candidates <= particles, where, "top_candidates",
+            "must be in [1, particles]", top_candidates);
+    bounds.validate(std::string(where) + " (bounds)");
+    geometry.validate(std::string(where) + " (geometry)");
+    objective.validate(where);
+    anchor.validate(std::string(where) + " (anchor)");
+    box.validate(std::string(where) + " (box)");
+    heads.validate(where);
+    require(std::isfinite(length_sigma) && length_sigma >= 0 && length_sigma <= 1, where,
+            "length_sigma", "must be in [0, 1] m", length_sigma);
+    require(std::isfinite(angle_sigma) && angle_sigma >= 0 && angle_sigma <= 3.15, where,
+            "angle_sigma", "must be in [0, pi] rad", angle_sigma);
+    require(coordinate_probability > 0 && coordinate_probability <= 1, where,
+            "coordinate_probability", "must be in (0, 1]", coordinate_probability);
+    require(jump_probability >= 0 && jump_probability <= 1, where, "jump_probability",
+            "must be in [0, 1]", jump_probability);
+  }
+};
+
+}  // namespace articulate

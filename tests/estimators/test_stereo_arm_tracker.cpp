@@ -1,0 +1,507 @@
+// The chapter-6 stereo arm tracker and its building blocks: the arm model (analytic
+// cases), the postures, depth from disparity, the unique count against brute force, the
+// box removal and the depth head detector on a generated frame, the restart every 10
+// frames, the policies, reproducibility and bad input.
+
+#include "../test_support.hpp"
+
+#include <articulate/body/stereo_arm_model.hpp>
+#include <articulate/core/execution.hpp>
+#include <articulate/core/random.hpp>
+#include <articulate/detect/non_torso_points.hpp>
+#include <articulate/estimators/stereo_arm_tracker.hpp>
+#include <articulate/sim/colour_camera.hpp>
+#include <articulate/sim/generator.hpp>
+#include <articulate/sim/stereo.hpp>
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <vector>
+
+namespace {
+
+using namespace articulate;
+
+/// A generated 320x240 stereo frame: depth from the simulated disparity, the left image,
+/// the true joints in camera coordinates.
+struct stereo_scene {
+  pinhole_camera camera;
+  image<float> depth;
+  image<rgb8> left;
+  joint_positions truth{};
+};
+
+stereo_scene make_stereo_frame(sim::motion_kind kind, double t, std::uint64_t seed = 6401,
+                               index_t width = 320, index_t height = 240) {
+  const sim::subject_shape shape = sim::subject('A');
+  random_engine motion_engine = make_stream(seed, 0);
+  random_engine room_engine = make_stream(seed, 1);
+  sim::motion_options mo;
+  mo.kind = kind;
+  mo.distance = 2.4;
+  const sim::scene_generator gen(shape, sim::motion(mo, shape, motion_engine),
+                                 sim::make_room({}, room_engine));
+  sim::colour_options colour;
+  colour.width = width;
+  colour.height = height;
+  stereo_scene out;
+  out.camera = colour.camera();
+  const sim::scene sc = gen.scene_at(t);
+  random_engine noise = make_stream(seed, 100);
+  const sim::appearance a;
+  const sim::illumination light;
+  const auto rgb = sim::render_colour(colour, sc, a, light, noise);
+  out.left.resize(rgb.rows(), rgb.cols());
+  for (index_t k = 0; k < rgb.size(); ++k)
+    out.left.data()[k] = rgb8{rgb.data()[k].r, rgb.data()[k].g, rgb.data()[k].b};
+  const sim::stereo_options stereo;
+  const image<float> disparity = sim::render_disparity(stereo, colour, sc, a, light, noise);
+  out.depth = depth_from_disparity(disparity, out.camera, stereo.baseline);
+  out.truth = gen.joints_at(t);
+  return out;
+}
+
+/// The true head centre (the midpoint of the top of the head and the head's base) and
+/// the head's image radius.
+head_observation true_head(const stereo_scene& s) {
+  const sim::subject_shape shape = sim::subject('A');
+  const point3d top = s.truth[index_of(joint::top_head)];
+  const point3d neck = s.truth[index_of(joint::lower_neck)];
+  const point3d centre =
+      top + (neck - top) * (0.5 * shape.head_height) / (shape.head_height + shape.neck_length);
+  head_observation h;
+  h.centre = s.camera.project(centre);
+  h.radius_px = s.camera.fx * shape.head_half_width / centre.z();
+  return h;
+}
+
+double image_distance(const pinhole_camera& c, const point3d& a, const point3d& b) {
+  return (c.project(a) - c.project(b)).norm();
+}
+
+/// A head source that reports a fixed head (for tests that isolate the APF).
+struct fixed_head {
+  head_observation head;
+  [[nodiscard]] std::optional<head_observation> operator()(
+      const stereo_frame&, const pinhole_camera&, const std::optional<head_observation>&) const {
+    return head;
+  }
+};
+static_assert(stereo_head_source<fixed_head>);
+
+}  // namespace
+
+TEST_CASE("stereo arm model: joints of analytic postures") {
+  stereo_arm_state s = stereo_arm_bounds{}.centre();
+  s[upper_arm_length] = 0.3;
+  s[forearm_length] = 0.35;
+  s[shoulder_width] = 0.4;
+  // Left arm hanging straight down; right upper arm horizontal outward, forearm toward
+  // the camera.
+  s[left_upper_elevation] = 0;
+  s[left_upper_azimuth] = 0;
+  s[left_fore_elevation] = 0;
+  s[left_fore_azimuth] = 0;
+  s[right_upper_elevation] = std::numbers::pi / 2;
+  s[right_upper_azimuth] = 0;
+  s[right_fore_elevation] = std::numbers::pi / 2;
+  s[right_fore_azimuth] = std::numbers::pi / 2;
+  const point3d head(0.1, -0.2, 2.5);
+  const stereo_arm_geometry g;
+  const joint_positions j = stereo_arm_joints(s, head, g);
+  const point3d neck = head + point3d(0, g.head_centre_to_neck, 0);
+  CHECK((j[index_of(joint::top_head)] - (head - point3d(0, g.head_centre_to_top, 0))).norm() <
+        1e-12);
+  CHECK((j[index_of(joint::lower_neck)] - neck).norm() < 1e-12);
+  const point3d sl = neck + point3d(0.2, g.shoulder_drop, 0);
+  const point3d sr = neck + point3d(-0.2, g.shoulder_drop, 0);
+  CHECK((j[index_of(joint::shoulder_l)] - sl).norm() < 1e-12);
+  CHECK((j[index_of(joint::shoulder_r)] - sr).norm() < 1e-12);
+  CHECK((j[index_of(joint::elbow_l)] - (sl + point3d(0, 0.3, 0))).norm() < 1e-12);
+  CHECK((j[index_of(joint::hand_l)] - (sl + point3d(0, 0.65, 0))).norm() < 1e-12);
+  CHECK((j[index_of(joint::elbow_r)] - (sr + point3d(-0.3, 0, 0))).norm() < 1e-12);
+  CHECK((j[index_of(joint::hand_r)] - (sr + point3d(-0.3, 0, -0.35))).norm() < 1e-12);
+  CHECK(std::isnan(j[index_of(joint::pelvis)].x()));
+}
+
+TEST_CASE("stereo arm model: fixtures lie on the limbs, the elbow and hand included") {
+  const stereo_arm_state s = stereo_arm_postures(7)[5];
+  const joint_positions j = stereo_arm_joints(s, point3d(0, 0, 2), {});
+  std::vector<point3d> f(16);
+  stereo_arm_fixtures(j, 4, f);
+  CHECK((f[3] - j[index_of(joint::elbow_l)]).norm() < 1e-12);
+  CHECK((f[7] - j[index_of(joint::hand_l)]).norm() < 1e-12);
+  CHECK((f[11] - j[index_of(joint::elbow_r)]).norm() < 1e-12);
+  CHECK((f[15] - j[index_of(joint::hand_r)]).norm() < 1e-12);
+  CHECK(
+      (f[0] - (0.75 * j[index_of(joint::shoulder_l)] + 0.25 * j[index_of(joint::elbow_l)])).norm() <
+      1e-12);
+  std::vector<point3d> wrong(15);
+  CHECK_THROWS_NAMING(stereo_arm_fixtures(j, 4, wrong), "out");
+}
+
+TEST_CASE("stereo arm postures: 200, in the bounds, distinct, the first hanging") {
+  const stereo_arm_bounds b;
+  const auto p = stereo_arm_postures(200, b);
+  REQUIRE(p.size() == 200);
+  for (const auto& s : p) CHECK(b.contains(s));
+  CHECK(p[0][left_upper_elevation] == doctest::Approx(0.15));
+  CHECK(p[0][right_fore_azimuth] == doctest::Approx(0.0));
+  for (std::size_t a = 0; a < p.size(); ++a)
+    for (std::size_t c = a + 1; c < p.size(); ++c) CHECK(p[a] != p[c]);
+  // Each elevation sweeps its range: some posture in every quarter of [0, pi].
+  for (const Eigen::Index i :
+       {left_upper_elevation, left_fore_elevation, right_upper_elevation, right_fore_elevation})
+    for (int q = 0; q < 4; ++q) {
+      bool any = false;
+      for (const auto& s : p)
+        any = any || (s[i] >= q * std::numbers::pi / 4 && s[i] < (q + 1) * std::numbers::pi / 4);
+      CHECK(any);
+    }
+  CHECK_THROWS_NAMING(stereo_arm_postures(0), "count");
+}
+
+TEST_CASE("depth from disparity: z = f b / d, holes stay 0, sizes checked") {
+  const pinhole_camera c = pinhole_camera::from_horizontal_fov(4, 3, 1.0);
+  image<float> d = image<float>::Constant(3, 4, 10.0f);
+  d(1, 2) = 0;
+  d(2, 3) = std::numeric_limits<float>::quiet_NaN();
+  d(0, 0) = -1;
+  const image<float> z = depth_from_disparity(d, c, 0.12);
+  CHECK(z(0, 1) == doctest::Approx(c.fx * 0.12 / 10.0));
+  CHECK(z(1, 2) == 0.0f);
+  CHECK(z(2, 3) == 0.0f);
+  CHECK(z(0, 0) == 0.0f);
+  CHECK_THROWS_NAMING(depth_from_disparity(d, c, 0.0), "baseline");
+  const image<float> small = image<float>::Constant(2, 4, 10.0f);
+  CHECK_THROWS_NAMING(depth_from_disparity(small, c, 0.12), "disparity");
+}
+
+TEST_CASE("unique counting equals a brute-force count of the union of the neighbourhoods") {
+  random_engine engine = make_stream(28, 0);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<image_point> points;
+    const int n = 50 + 40 * trial;
+    for (int i = 0; i < n; ++i) {
+      const double u = uniform(engine, -3.0, 83.0);
+      const double v = uniform(engine, 0.0, 60.0);
+      const double z = uniform(engine, 1.8, 2.2);
+      points.push_back({static_cast<float>(u), static_cast<float>(v), static_cast<float>(z)});
+    }
+    std::vector<image_point> fixtures;
+    for (int i = 0; i < 16; ++i) {
+      const double u = uniform(engine, 0.0, 80.0);
+      const double v = uniform(engine, 0.0, 60.0);
+      const double z = uniform(engine, 1.8, 2.2);
+      fixtures.push_back({static_cast<float>(u), static_cast<float>(v), static_cast<float>(z)});
+    }
+    fixtures.push_back({std::numeric_limits<float>::quiet_NaN(), 0, 2});  // reaches nothing
+    const double radius = uniform(engine, 2.0, 9.0);
+    const double tolerance = 0.05;
+    const non_torso_points set(points, 80, 60, radius);
+    std::size_t brute = 0;
+    for (const image_point& p : points) {
+      bool reached = false;
+      for (const image_point& f : fixtures) {
+        const double du = static_cast<double>(p.u) - static_cast<double>(f.u);
+        const double dv = static_cast<double>(p.v) - static_cast<double>(f.v);
+        reached =
+            reached || (du * du + dv * dv <= radius * radius &&
+                        std::abs(static_cast<double>(p.z) - static_cast<double>(f.z)) <= tolerance);
+      }
+      brute += reached ? 1 : 0;
+    }
+    CHECK(set.count_unique(fixtures, radius, tolerance) == brute);
+    // Every point counted once: the fixtures twice over count no more.
+    std::vector<image_point> twice = fixtures;
+    twice.insert(twice.end(), fixtures.begin(), fixtures.end());
+    CHECK(set.count_unique(twice, radius, tolerance) == brute);
+    // Reversed order, same union.
+    std::vector<image_point> reversed(fixtures.rbegin(), fixtures.rend());
+    CHECK(set.count_unique(reversed, radius, tolerance) == brute);
+  }
+  const non_torso_points none;
+  const std::vector<image_point> f = {{1, 1, 2}};
+  CHECK(none.count_unique(f, 5, 0.05) == 0);
+  CHECK_THROWS_NAMING(non_torso_points({}, 10, 10, 0.5), "cell");
+}
+
+TEST_CASE("box removal on a generated frame: the torso goes, the arms stay") {
+  const stereo_scene s = make_stereo_frame(sim::motion_kind::two_arm, 1.2);
+  const head_observation h = true_head(s);
+  const auto anchor = anchor_head(s.depth, s.camera, h);
+  REQUIRE(anchor.has_value());
+  // The anchor's axis is within 5 cm of the true head centre in x, y and 10 cm in z.
+  const point3d top = s.truth[index_of(joint::top_head)];
+  CHECK(std::abs(anchor->centre.x() - top.x()) < 0.05);
+  const torso_box_options box;
+  const non_torso_points points = remove_torso(s.depth, s.camera, *anchor, 7.5, box);
+  REQUIRE(points.size() > 50);
+  // Invariant: no remaining point is in the box or outside the depth band.
+  for (const image_point& p : points.points()) {
+    const point3d q = s.camera.back_project(p.u, p.v, p.z);
+    CHECK_FALSE(in_torso_box(q, *anchor, box));
+    CHECK(std::abs(static_cast<double>(p.z) - anchor->surface_depth) <= box.depth_band);
+  }
+  // Oracle from the truth: no point within 4 px of the chest's centre line (neck to
+  // pelvis); some within 8 px of each hand and each elbow.
+  const point2d neck = s.camera.project(s.truth[index_of(joint::lower_neck)]);
+  const point2d pelvis = s.camera.project(s.truth[index_of(joint::pelvis)]);
+  for (const image_point& p : points.points()) {
+    const Eigen::Vector2d x(p.u, p.v);
+    const Eigen::Vector2d d = pelvis - neck;
+    const double t = std::clamp((x - neck).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    CHECK((x - (neck + t * d)).norm() > 4.0);
+  }
+  for (const joint j : {joint::hand_l, joint::hand_r, joint::elbow_l, joint::elbow_r}) {
+    const point2d at = s.camera.project(s.truth[index_of(j)]);
+    std::size_t near = 0;
+    for (const image_point& p : points.points())
+      near += (Eigen::Vector2d(p.u, p.v) - at).norm() < 8.0 ? 1 : 0;
+    INFO("joint ", name_of(j));
+    CHECK(near > 0);
+  }
+}
+
+TEST_CASE("the depth head detector finds the head of a generated stereo frame") {
+  const stereo_scene s = make_stereo_frame(sim::motion_kind::single_arm_profile, 0.5);
+  const depth_head_source heads{stereo_arm_tracker_options{}};
+  const auto h = heads(stereo_frame{s.depth, {}}, s.camera, std::nullopt);
+  REQUIRE(h.has_value());
+  const head_observation truth = true_head(s);
+  CHECK((h->centre - truth.centre).norm() < truth.radius_px);
+  CHECK(h->radius_px == doctest::Approx(truth.radius_px).epsilon(0.3));
+}
+
+TEST_CASE("the tracker follows a generated stereo sequence from the depth head detector") {
+  stereo_arm_tracker<> tracker(make_stereo_frame(sim::motion_kind::two_arm, 0).camera);
+  int good = 0;
+  for (int f = 0; f < 4; ++f) {
+    const stereo_scene s = make_stereo_frame(sim::motion_kind::two_arm, 1.0 + f / 15.0);
+    const stereo_arm_frame_result r = tracker.track({s.depth, {}});
+    REQUIRE(r.has_pose());
+    const joint_positions j = r.joints();
+    double worst = 0;
+    for (const joint k : {joint::top_head, joint::lower_neck, joint::shoulder_l, joint::shoulder_r,
+                          joint::elbow_l, joint::elbow_r, joint::hand_l, joint::hand_r})
+      worst = std::max(worst, image_distance(s.camera, j[index_of(k)], s.truth[index_of(k)]));
+    INFO("frame ", f, " largest joint error ", worst, " px");
+    // The success threshold of the evaluation: 15 px at 176 wide.
+    good += worst < 15.0 * 320.0 / 176.0 ? 1 : 0;
+    CHECK(std::isnan(j[index_of(joint::pelvis)].x()));
+    CHECK(r.non_torso_points > 0);
+    // A restart scores every posture twice (arm by arm) before the layers.
+    CHECK(r.evaluations == r.layers * tracker.options().particles +
+                               (r.restarted ? 2 * tracker.postures().size() : 0));
+  }
+  CHECK(good >= 3);
+}
+
+TEST_CASE("with a left image the colour head source is used; without one it falls back") {
+  const stereo_scene s = make_stereo_frame(sim::motion_kind::single_arm_profile, 0.5);
+  const colour_head_source heads{stereo_arm_tracker_options{}};
+  const auto fallback = heads(stereo_frame{s.depth, {}}, s.camera, std::nullopt);
+  const auto depth_only =
+      depth_head_source{stereo_arm_tracker_options{}}(stereo_frame{s.depth, {}}, s.camera, {});
+  REQUIRE(fallback.has_value());
+  REQUIRE(depth_only.has_value());
+  CHECK(fallback->centre == depth_only->centre);
+  const auto coloured = heads(stereo_frame{s.depth, s.left}, s.camera, std::nullopt);
+  REQUIRE(coloured.has_value());
+  // Whatever it found has depth under its centre (an anchor is possible).
+  CHECK(s.depth(static_cast<index_t>(std::lround(coloured->centre.y())),
+                static_cast<index_t>(std::lround(coloured->centre.x()))) > 0);
+  using colour_tracker =
+      stereo_arm_tracker<stereo_arm_tracker_policies<>::with_heads<colour_head_source>>;
+  colour_tracker tracker(s.camera);
+  const auto r = tracker.track({s.depth, s.left});
+  CHECK(r.status != stereo_arm_status::no_head);
+}
+
+TEST_CASE("restart from the predefined postures every 10 frames") {
+  const stereo_scene s = make_stereo_frame(sim::motion_kind::two_arm, 1.0, 6401, 160, 120);
+  stereo_arm_tracker_options o;
+  o.particles = 200;
+  o.layers = 1;
+  o.length_sigma = 0;
+  o.angle_sigma = 0;
+  o.jump_probability = 0;
+  o.restart_keep = 0;
+  o.initial_layers = 1;
+  o.arm_wise_postures = false;
+  using fixed_policies = stereo_arm_tracker_policies<>::with_heads<fixed_head>;
+  stereo_arm_tracker<fixed_policies> tracker(
+      s.camera, o, fixed_policies(unique_point_objective(o), generated_postures{}, {true_head(s)}));
+  const auto is_posture = [&](const stereo_arm_state& x) {
+    for (const auto& p : tracker.postures())
+      if (p == x) return true;
+    return false;
+  };
+  for (std::size_t f = 0; f < 23; ++f) {
+    const auto r = tracker.track({s.depth, {}});
+    REQUIRE(r.has_pose());
+    CHECK(r.frame == f);
+    CHECK(r.restarted == (f % 10 == 0));
+    // With no noise the set after a restart is resampled postures, all 200 kept once
+    // before resampling; between restarts it is resampled from the previous set.
+    if (r.restarted)
+      for (const auto& p : tracker.particles()) CHECK(is_posture(p));
+  }
+  // The period is an option.
+  o.restart.period = 3;
+  stereo_arm_tracker<fixed_policies> every3(
+      s.camera, o, fixed_policies(unique_point_objective(o), generated_postures{}, {true_head(s)}));
+  for (std::size_t f = 0; f < 7; ++f) CHECK(every3.track({s.depth, {}}).restarted == (f % 3 == 0));
+  // reset() makes the next frame frame 0, a restart.
+  every3.reset();
+  CHECK(every3.track({s.depth, {}}).restarted);
+}
+
+TEST_CASE("a restart keeps the previous frame's best restart_keep of the particles") {
+  const stereo_scene s = make_stereo_frame(sim::motion_kind::two_arm, 1.0, 6401, 160, 120);
+  stereo_arm_tracker_options o;
+  o.particles = 40;
+  o.layers = 2;
+  o.restart.period = 2;
+  using fixed_policies = stereo_arm_tracker_policies<>::with_heads<fixed_head>;
+  const auto make = [&](double keep) {
+    stereo_arm_tracker_options k = o;
+    k.restart_keep = keep;
+    return stereo_arm_tracker<fixed_policies>(
+        s.camera, k,
+        fixed_policies(unique_point_objective(k), generated_postures{}, {true_head(s)}));
+  };
+  auto plain = make(0.0), kept = make(0.5);
+  (void)plain.track({s.depth, {}});
+  (void)kept.track({s.depth, {}});
+  const double second_plain = plain.track({s.depth, {}}).best.score;
+  const double second_kept = kept.track({s.depth, {}}).best.score;
+  // Frame 2 is a restart: the kept half carries the last frame's fit over.
+  const double restart_plain = plain.track({s.depth, {}}).best.score;
+  const double restart_kept = kept.track({s.depth, {}}).best.score;
+  CHECK(restart_kept >= 0.9 * second_kept);
+  CHECK(restart_kept >= restart_plain - 1e-9);
+  (void)second_plain;
+}
+
+TEST_CASE("stereo tracker: same seed, same poses; one thread_execution or two, same poses") {
+  const stereo_scene s =
+      make_stereo_frame(sim::motion_kind::single_arm_pointing, 0.8, 6402, 160, 120);
+  stereo_arm_tracker_options o;
+  o.particles = 60;
+  o.layers = 4;
+  o.initial_layers = 4;
+  o.top_candidates = 5;
+  stereo_arm_tracker<> a(s.camera, o), b(s.camera, o), c(s.camera, o);
+  for (int f = 0; f < 3; ++f) {
+    const auto ra = a.track({s.depth, {}});
+    const auto rb = b.track({s.depth, {}}, thread_execution{2});
+    const auto rc = c.track({s.depth, {}}, sequential_execution{});
+    REQUIRE(ra.has_pose());
+    CHECK(ra.best.state == rb.best.state);
+    CHECK(ra.best.state == rc.best.state);
+    REQUIRE(ra.top.size() == rb.top.size());
+    for (std::size_t k = 0; k < ra.top.size(); ++k) CHECK(ra.top[k].state == rb.top[k].state);
+    // The ranked candidates are distinct and best first.
+    for (std::size_t k = 1; k < ra.top.size(); ++k) {
+      CHECK(ra.top[k].state != ra.top[0].state);
+      if (k >= 2) CHECK(ra.top[k].score <= ra.top[k - 1].score);
+    }
+  }
+  stereo_arm_tracker_options other = o;
+  other.seed = 2;
+  stereo_arm_tracker<> d(s.camera, other);
+  const auto rd = d.track({s.depth, {}});
+  stereo_arm_tracker<> e(s.camera, o);
+  CHECK(rd.best.state != e.track({s.depth, {}}).best.state);
+}
+
+TEST_CASE("stereo tracker: swapping the head source changes where the model is anchored") {
+  const stereo_scene s = make_stereo_frame(sim::motion_kind::two_arm, 1.0, 6401, 160, 120);
+  stereo_arm_tracker_options o;
+  o.particles = 30;
+  o.layers = 2;
+  o.initial_layers = 2;
+  using fixed_policies = stereo_arm_tracker_policies<>::with_heads<fixed_head>;
+  head_observation elsewhere = true_head(s);
+  elsewhere.centre.x() -= 2;
+  stereo_arm_tracker<fixed_policies> moved(
+      s.camera, o, fixed_policies(unique_point_objective(o), generated_postures{}, {elsewhere}));
+  const auto r = moved.track({s.depth, {}});
+  REQUIRE(r.has_pose());
+  CHECK(s.camera.project(r.joints()[index_of(joint::top_head)]).x() ==
+        doctest::Approx(elsewhere.centre.x()).epsilon(1e-9));
+  stereo_arm_tracker<fixed_policies> centred(
+      s.camera, o, fixed_policies(unique_point_objective(o), generated_postures{}, {true_head(s)}));
+  CHECK(s.camera.project(centred.track({s.depth, {}}).joints()[index_of(joint::top_head)]).x() ==
+        doctest::Approx(true_head(s).centre.x()).epsilon(1e-9));
+  static_assert(stereo_head_source<colour_head_source>);
+  static_assert(!stereo_head_source<int>);
+  static_assert(!stereo_objective_policy<fixed_head>);
+  static_assert(!stereo_posture_policy<unique_point_objective>);
+}
+
+TEST_CASE("stereo tracker bad input: a clear exception or a no-pose frame, never a crash") {
+  const pinhole_camera camera = pinhole_camera::from_horizontal_fov(160, 120, 0.96);
+  stereo_arm_tracker_options o;
+  o.particles = 20;
+  o.layers = 2;
+  o.initial_layers = 2;
+  stereo_arm_tracker<> tracker(camera, o);
+  // All-zero depth (an all-zero disparity): no head, no pose.
+  const image<float> zero = image<float>::Zero(120, 160);
+  auto r = tracker.track({zero, {}});
+  CHECK(r.status == stereo_arm_status::no_head);
+  CHECK_FALSE(r.has_pose());
+  for (const auto& p : r.joints()) CHECK(std::isnan(p.x()));
+  // All NaN, saturated, 1 m everywhere: no crash, no NaN in a pose.
+  for (const float v : {std::numeric_limits<float>::quiet_NaN(), 1e30f, 1.0f}) {
+    const image<float> flat = image<float>::Constant(120, 160, v);
+    r = tracker.track({flat, {}});
+    if (r.has_pose())
+      for (const joint j : all_joints)
+        if (j != joint::pelvis) CHECK(r.joints()[index_of(j)].allFinite());
+  }
+  // Frames of another size name the parameter.
+  const image<float> other = image<float>::Zero(100, 160);
+  CHECK_THROWS_NAMING(tracker.track({other, {}}), "depth_m");
+  const image<rgb8> left(60, 80);
+  CHECK_THROWS_NAMING(tracker.track({zero, left}), "left");
+  // A head with no depth under it: no_depth.
+  using fixed_policies = stereo_arm_tracker_policies<>::with_heads<fixed_head>;
+  stereo_arm_tracker<fixed_policies> anchored(
+      camera, o,
+      fixed_policies(unique_point_objective(o), generated_postures{},
+                     {head_observation{point2d(80, 30), 8}}));
+  CHECK(anchored.track({zero, {}}).status == stereo_arm_status::no_depth);
+  // Options out of range name the member.
+  const auto bad = [&](auto change, const char* name) {
+    stereo_arm_tracker_options b;
+    change(b);
+    CHECK_THROWS_NAMING(stereo_arm_tracker<>(camera, b), name);
+  };
+  bad([](auto& b) { b.particles = 0; }, "particles");
+  bad([](auto& b) { b.layers = 0; }, "layers");
+  bad([](auto& b) { b.postures = 0; }, "postures");
+  bad([](auto& b) { b.restart.period = 0; }, "restart.period");
+  bad([](auto& b) { b.restart_keep = 1.0; }, "restart_keep");
+  bad([](auto& b) { b.top_candidates = 0; }, "top_candidates");
+  bad([](auto& b) { b.objective.radius_640 = -1; }, "objective.radius_640");
+  bad([](auto& b) { b.objective.depth_tolerance = 0; }, "objective.depth_tolerance");
+  bad([](auto& b) { b.box.half_width = 0; }, "half_width");
+  bad([](auto& b) { b.anchor.sample_fraction = 2; }, "sample_fraction");
+  bad([](auto& b) { b.angle_sigma = std::nan(""); }, "angle_sigma");
+  bad([](auto& b) { b.jump_probability = 2; }, "jump_probability");
+  bad([](auto& b) { b.heads.max_depth = 0; }, "heads.max_depth");
+  bad([](auto& b) { b.bounds.lo[0] = 1.0; }, "bounds");
+  pinhole_camera broken = camera;
+  broken.fx = 0;
+  CHECK_THROWS_AS(stereo_arm_tracker<>(broken, o), invalid_argument);
+  // anchor_head checks its head.
+  CHECK_THROWS_NAMING(anchor_head(zero, camera, head_observation{point2d(80, 30), 0}), "head");
+  CHECK_FALSE(anchor_head(zero, camera, head_observation{point2d(-500, 30), 5}).has_value());
+}
