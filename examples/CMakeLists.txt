@@ -15,8 +15,6 @@ endfunction()
 articulate_example(track_depth track_depth.cpp)
 # Stereo arm tracker (ch. 6); evaluate_stereo.cmake runs the Fig. 6.8 evaluation.
 articulate_example(track_stereo track_stereo.cpp)
-# Stereo arm tracker (ch. 6); evaluate_stereo.cmake runs the Fig. 6.8 evaluation.
-articulate_example(track_stereo track_stereo.cpp)
 
 # Four short programs, one per main entry point, that check their own result (ctest -L minimal).
 add_subdirectory(minimal)
