@@ -11,6 +11,7 @@
 // per_edge_part_costs one per child joint.
 
 #include <articulate/core/coordinates.hpp>
+#include <articulate/core/error.hpp>
 #include <articulate/search/tree_model.hpp>
 
 #include <concepts>
@@ -136,14 +137,23 @@ same_part_cost(C) -> same_part_cost<C>;
 
 /// One detector per edge, indexed by child joint (the root's entry is never called).
 template <part_cost C>
+/// Throws articulate::invalid_argument for a child with no entry (fewer costs than joints).
 struct per_edge_part_costs {
   std::vector<C> costs;
   [[nodiscard]] float operator()(index_t child, const point2i& p, const point2i& q, float w) const {
-    return call_part_cost(costs[static_cast<std::size_t>(child)], p, q, w);
+    return call_part_cost(costs[checked(child)], p, q, w);
   }
   [[nodiscard]] auto bind(index_t child, const std::vector<point2i>& offsets, float w,
                           const std::shared_ptr<const limb_template_set>& templates = {}) const {
-    return bind_part_cost(costs[static_cast<std::size_t>(child)], offsets, w, templates);
+    return bind_part_cost(costs[checked(child)], offsets, w, templates);
+  }
+
+ private:
+  [[nodiscard]] std::size_t checked(index_t child) const {
+    require(child >= 0 && static_cast<std::size_t>(child) < costs.size(),
+            "articulate::search::per_edge_part_costs", "costs",
+            "must hold one cost per joint of the model (child index out of range)", child);
+    return static_cast<std::size_t>(child);
   }
 };
 template <class C>

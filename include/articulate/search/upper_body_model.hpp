@@ -7,20 +7,27 @@
 // Sizes are in pixels for a person about 300 px from head to pelvis (a 640x480 frame);
 // `scale` resizes everything. Search defaults M = 10, sigma = 40 px are tree_search_options'.
 
+#include <articulate/core/error.hpp>
 #include <articulate/core/joints.hpp>
 #include <articulate/search/location_sets.hpp>
 #include <articulate/search/tree_model.hpp>
 
 #include <array>
 #include <cmath>
+#include <initializer_list>
 #include <numbers>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 namespace articulate::search {
 
 struct upper_body_options {
-  double scale = 1.0;         ///< multiplies every length, extent and width
+  /// Multiplies every length, extent and width: default 1 (a 640x480 frame), range (0, 4]
+  /// (a 2560x1920 frame; the offset sets and the search's tables grow with scale^2, so a
+  /// larger scale would take minutes and gigabytes to build).
+  double scale = 1.0;
   index_t grid_step = 4;      ///< rectangular-grid spacing, 4 px (sec. 4.6)
   index_t elbow_lengths = 6;  ///< sec. 4.6
   index_t elbow_angles = 20;  ///< over 90 degrees (sec. 4.6)
@@ -36,6 +43,17 @@ struct upper_body_options {
 /// The Fig. 4.3 model with the given root location set.
 [[nodiscard]] inline tree_model make_upper_body_model(root_locations root,
                                                       const upper_body_options& o = {}) {
+  constexpr std::string_view where = "articulate::search::make_upper_body_model";
+  require(std::isfinite(o.scale) && o.scale > 0.0 && o.scale <= 4.0, where, "scale",
+          "must be finite and in (0, 4]", o.scale);
+  require(o.grid_step >= 1 && o.grid_step <= 1024, where, "grid_step", "must be in [1, 1024]",
+          o.grid_step);
+  for (const auto& [name, count] :
+       {std::pair<std::string_view, index_t>{"elbow_lengths", o.elbow_lengths},
+        {"elbow_angles", o.elbow_angles},
+        {"hand_lengths", o.hand_lengths},
+        {"hand_angles", o.hand_angles}})
+    require(count >= 1 && count <= 1024, where, name, "must be in [1, 1024]", count);
   const double s = o.scale;
   auto px = [&](double v) { return static_cast<index_t>(std::lround(v * s)); };
   auto grid = [&](double x0, double y0, double w, double h) {
