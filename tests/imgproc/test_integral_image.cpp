@@ -162,9 +162,10 @@ TEST_CASE("8-bit tables (double, int32, plain and squared) equal a direct prefix
             v * v + direct_sq(y, x + 1) + direct_sq(y + 1, x) - direct_sq(y, x);
       }
     CAPTURE(w);
-    for (const bool avx2 : {true, false}) {
-      CAPTURE(avx2);
-      allow_avx2(avx2);
+    for (const int kernel : {0, 1, 2}) {  // widest available, AVX2 at most, scalar
+      CAPTURE(kernel);
+      allow_avx512(kernel == 0);
+      allow_avx2(kernel < 2);
       const integral_image<double> d(in);
       const integral_image<std::int32_t> i32(in);
       const squared_integral_image<double> sq(in);
@@ -175,6 +176,7 @@ TEST_CASE("8-bit tables (double, int32, plain and squared) equal a direct prefix
       CHECK((sq32.table().cast<double>().array() == direct_sq.array()).all());
     }
     allow_avx2(true);
+    allow_avx512(true);
   }
 }
 

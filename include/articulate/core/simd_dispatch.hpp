@@ -46,10 +46,21 @@
 #define ARTICULATE_TARGET_AVX2
 #endif
 
+// The same for AVX-512 (F + BW + VL + DQ), used only by integer kernels whose results do
+// not depend on the vector width (the integral image build); picked by use_avx512().
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX512BW__)
+#define ARTICULATE_AVX512_DISPATCH 1
+#define ARTICULATE_TARGET_AVX512 __attribute__((target("avx2,avx512f,avx512bw,avx512vl,avx512dq")))
+#else
+#define ARTICULATE_AVX512_DISPATCH 0
+#define ARTICULATE_TARGET_AVX512
+#endif
+
 namespace articulate {
 
 namespace detail {
 inline std::atomic<bool> avx2_allowed{true};
+inline std::atomic<bool> avx512_allowed{true};
 
 #if defined(__GNUC__)
 /// A GCC/Clang vector of Bytes bytes of T, for the loop bodies. A template, so the
@@ -73,8 +84,8 @@ ARTICULATE_ALWAYS_INLINE void for_each_index_in_blocks(Index n, F&& f) {
   for (; i < n; ++i) f(i);
 }
 
-/// Turns the AVX2 kernels off (false) or back on: both kinds give bit-identical
-/// results, so this only changes speed; tests use it to check that identity.
+/// Turns the AVX2 and AVX-512 kernels off (false) or back on: every kind gives
+/// bit-identical results, so this only changes speed; tests use it to check that identity.
 inline void allow_avx2(bool allowed) noexcept {
   detail::avx2_allowed.store(allowed, std::memory_order_relaxed);
 }
@@ -85,6 +96,27 @@ inline void allow_avx2(bool allowed) noexcept {
 #if ARTICULATE_AVX2_DISPATCH
   static const bool cpu = __builtin_cpu_supports("avx2") != 0;
   return cpu && detail::avx2_allowed.load(std::memory_order_relaxed);
+#else
+  return false;
+#endif
+}
+
+/// Turns the AVX-512 kernels off (false) or back on, leaving the AVX2 ones as they are
+/// (so tests can run each kind on a CPU that has both). Results are the same.
+inline void allow_avx512(bool allowed) noexcept {
+  detail::avx512_allowed.store(allowed, std::memory_order_relaxed);
+}
+
+/// True when the AVX-512 kernels run: the running CPU has AVX-512 F, BW, VL and DQ, the
+/// build did not already target AVX-512 BW, and neither allow_avx2(false) nor
+/// allow_avx512(false) is in effect.
+[[nodiscard]] inline bool use_avx512() noexcept {
+#if ARTICULATE_AVX512_DISPATCH
+  static const bool cpu =
+      __builtin_cpu_supports("avx512f") != 0 && __builtin_cpu_supports("avx512bw") != 0 &&
+      __builtin_cpu_supports("avx512vl") != 0 && __builtin_cpu_supports("avx512dq") != 0;
+  return cpu && detail::avx2_allowed.load(std::memory_order_relaxed) &&
+         detail::avx512_allowed.load(std::memory_order_relaxed);
 #else
   return false;
 #endif

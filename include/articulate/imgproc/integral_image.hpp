@@ -17,10 +17,10 @@
 // Building allocates (width + 1) x (height + 1) accumulators; queries allocate nothing.
 //
 // Speed: for 8-bit input into double or int32 tables (plain or squared) the build runs a
-// vector kernel on CPUs with AVX2 (core/simd_dispatch.hpp): each 16-pixel block's prefix
+// vector kernel on CPUs with AVX-512 or AVX2 (core/simd_dispatch.hpp): each block's prefix
 // sum is formed in registers by shift-and-add, and the running row total is carried
 // across blocks in a vector register, so the serial dependency is one integer add per
-// 16 pixels. It computes the same exact integers as the scalar build (bit-identical
+// block (16 or 32 pixels). It computes the same exact integers as the scalar build (bit-identical
 // tables).
 
 #include <articulate/core/error.hpp>
@@ -74,6 +74,10 @@ ARTICULATE_TARGET_AVX2 void integral_u8_avx2(const std::uint8_t* src, index_t sr
   const __m256i seven = _mm256_set1_epi32(7);
   const __m256i three = _mm256_setr_epi32(0, 0, 0, 0, 3, 3, 3, 3);
   const __m256i zero = _mm256_setzero_si256();
+  // Broadcasts element 3 of each lane's first 64-bit group into its second group (and
+  // zeros the first): the carry from pixels 0-3 into 4-7 of each 8-pixel group.
+  const __m256i spread3 = _mm256_setr_epi8(-1, -1, -1, -1, -1, -1, -1, -1, 6, 7, 6, 7, 6, 7, 6, 7,
+                                           -1, -1, -1, -1, -1, -1, -1, -1, 6, 7, 6, 7, 6, 7, 6, 7);
   for (index_t y = 0; y < h; ++y) {
     const std::uint8_t* in = src + y * src_stride;
     const Acc* ARTICULATE_RESTRICT above = table + y * ts + 1;
@@ -98,9 +102,11 @@ ARTICULATE_TARGET_AVX2 void integral_u8_avx2(const std::uint8_t* src, index_t sr
         c = _mm256_add_epi32(c,
                              _mm256_blend_epi32(zero, _mm256_permutevar8x32_epi32(c, three), 0xF0));
       } else {
-        v = _mm256_add_epi16(v, _mm256_slli_si256(v, 2));
-        v = _mm256_add_epi16(v, _mm256_slli_si256(v, 4));
-        v = _mm256_add_epi16(v, _mm256_slli_si256(v, 8));
+        // Within each 64-bit group of four by bit shifts, then across the two groups of
+        // each 128-bit lane by one byte shift.
+        v = _mm256_add_epi16(v, _mm256_slli_epi64(v, 16));
+        v = _mm256_add_epi16(v, _mm256_slli_epi64(v, 32));
+        v = _mm256_add_epi16(v, _mm256_shuffle_epi8(v, spread3));
         a = _mm256_cvtepu16_epi32(_mm256_castsi256_si128(v));
         c = _mm256_cvtepu16_epi32(_mm256_extracti128_si256(v, 1));
       }
@@ -141,6 +147,92 @@ ARTICULATE_TARGET_AVX2 void integral_u8_avx2(const std::uint8_t* src, index_t sr
     }
   }
 }
+#endif
+
+#if ARTICULATE_INTEGRAL_AVX2 && ARTICULATE_AVX512_DISPATCH
+// The AVX-512 build of integral_u8_avx2: 32 pixels a step (the same exact integers).
+// GCC 12's AVX-512 headers start unmasked operations from _mm512_undefined_*(), which
+// its own -Wuninitialized flags inside always-inline intrinsics: silenced here only.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+template <class Acc, bool Squared>
+ARTICULATE_TARGET_AVX512 void integral_u8_avx512(const std::uint8_t* src, index_t src_stride,
+                                                 Acc* table, index_t w, index_t h) noexcept {
+  const index_t ts = w + 1;
+  const __m512i idx7 = _mm512_set1_epi32(7), idx15 = _mm512_set1_epi32(15);
+  const __m512i idx3 = _mm512_setr_epi32(0, 0, 0, 0, 3, 3, 3, 3, 0, 0, 0, 0, 11, 11, 11, 11);
+  const __m512i spread3 =
+      _mm512_broadcast_i32x4(_mm_setr_epi8(-1, -1, -1, -1, -1, -1, -1, -1, 6, 7, 6, 7, 6, 7, 6, 7));
+  for (index_t y = 0; y < h; ++y) {
+    const std::uint8_t* in = src + y * src_stride;
+    const Acc* ARTICULATE_RESTRICT above = table + y * ts + 1;
+    Acc* ARTICULATE_RESTRICT out = table + (y + 1) * ts + 1;
+    out[-1] = Acc(0);
+    __m512i carry = _mm512_setzero_si512();
+    index_t x = 0;
+    for (; x + 32 <= w; x += 32) {
+      const __m256i bytes = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in + x));
+      __m512i v = _mm512_cvtepu8_epi16(bytes);
+      __m512i a, c;
+      if constexpr (Squared) {
+        v = _mm512_mullo_epi16(v, v);
+        a = _mm512_cvtepu16_epi32(_mm512_castsi512_si256(v));
+        c = _mm512_cvtepu16_epi32(_mm512_extracti64x4_epi64(v, 1));
+        a = _mm512_add_epi32(a, _mm512_bslli_epi128(a, 4));
+        c = _mm512_add_epi32(c, _mm512_bslli_epi128(c, 4));
+        a = _mm512_add_epi32(a, _mm512_bslli_epi128(a, 8));
+        c = _mm512_add_epi32(c, _mm512_bslli_epi128(c, 8));
+        a = _mm512_add_epi32(a, _mm512_maskz_permutexvar_epi32(0xF0F0, idx3, a));
+        c = _mm512_add_epi32(c, _mm512_maskz_permutexvar_epi32(0xF0F0, idx3, c));
+      } else {
+        v = _mm512_add_epi16(v, _mm512_slli_epi64(v, 16));
+        v = _mm512_add_epi16(v, _mm512_slli_epi64(v, 32));
+        v = _mm512_add_epi16(v, _mm512_shuffle_epi8(v, spread3));
+        a = _mm512_cvtepu16_epi32(_mm512_castsi512_si256(v));
+        c = _mm512_cvtepu16_epi32(_mm512_extracti64x4_epi64(v, 1));
+      }
+      // a, c: prefix sums within each 8-pixel group; join the two groups of each.
+      a = _mm512_add_epi32(a, _mm512_maskz_permutexvar_epi32(0xFF00, idx7, a));
+      c = _mm512_add_epi32(c, _mm512_maskz_permutexvar_epi32(0xFF00, idx7, c));
+      const __m512i ta = _mm512_permutexvar_epi32(idx15, a);
+      const __m512i tc = _mm512_permutexvar_epi32(idx15, c);
+      a = _mm512_add_epi32(a, carry);
+      c = _mm512_add_epi32(c, _mm512_add_epi32(carry, ta));
+      carry = _mm512_add_epi32(carry, _mm512_add_epi32(ta, tc));
+      if constexpr (std::is_same_v<Acc, double>) {
+        const __m512d p0 = _mm512_cvtepi32_pd(_mm512_castsi512_si256(a));
+        const __m512d p1 = _mm512_cvtepi32_pd(_mm512_extracti64x4_epi64(a, 1));
+        const __m512d p2 = _mm512_cvtepi32_pd(_mm512_castsi512_si256(c));
+        const __m512d p3 = _mm512_cvtepi32_pd(_mm512_extracti64x4_epi64(c, 1));
+        _mm512_storeu_pd(out + x, _mm512_add_pd(_mm512_loadu_pd(above + x), p0));
+        _mm512_storeu_pd(out + x + 8, _mm512_add_pd(_mm512_loadu_pd(above + x + 8), p1));
+        _mm512_storeu_pd(out + x + 16, _mm512_add_pd(_mm512_loadu_pd(above + x + 16), p2));
+        _mm512_storeu_pd(out + x + 24, _mm512_add_pd(_mm512_loadu_pd(above + x + 24), p3));
+      } else {
+        static_assert(std::is_same_v<Acc, std::int32_t>);
+        _mm512_storeu_si512(out + x, _mm512_add_epi32(_mm512_loadu_si512(above + x), a));
+        _mm512_storeu_si512(out + x + 16, _mm512_add_epi32(_mm512_loadu_si512(above + x + 16), c));
+      }
+    }
+    auto run = static_cast<std::int32_t>(_mm_cvtsi128_si32(_mm512_castsi512_si128(carry)));
+    for (; x < w; ++x) {
+      const std::int32_t v = in[x];
+      run += Squared ? v * v : v;
+      if constexpr (std::is_same_v<Acc, double>) {
+        out[x] = above[x] + static_cast<double>(run);
+      } else {
+        out[x] = static_cast<std::int32_t>(static_cast<std::uint32_t>(above[x]) +
+                                           static_cast<std::uint32_t>(run));
+      }
+    }
+  }
+}
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 #endif
 
 }  // namespace detail
@@ -262,6 +354,13 @@ class integral_image {
     if constexpr (std::is_same_v<T, std::uint8_t> && std::is_same_v<Prefix, std::int32_t> &&
                   (std::is_same_v<Accumulator, double> ||
                    std::is_same_v<Accumulator, std::int32_t>)) {
+#if ARTICULATE_AVX512_DISPATCH
+      if (use_avx512()) {
+        detail::integral_u8_avx512<Accumulator, Squared>(in.data(), in.stride(), table_.data(), w,
+                                                         h);
+        return;
+      }
+#endif
 #if ARTICULATE_AVX2_DISPATCH
       if (use_avx2()) {
         detail::integral_u8_avx2<Accumulator, Squared>(in.data(), in.stride(), table_.data(), w, h);
