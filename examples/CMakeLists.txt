@@ -64,6 +64,12 @@ add_test(NAME track_depth_robustness
                  -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/track-depth-robustness
                  -P ${PROJECT_SOURCE_DIR}/tests/estimators/track_depth_robustness.cmake)
 set_tests_properties(track_depth_robustness PROPERTIES LABELS "estimators;examples")
+add_test(NAME track_stereo_robustness
+         COMMAND ${CMAKE_COMMAND} -DTRACK=$<TARGET_FILE:track_stereo>
+                 -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data/stereo/SAPt_slow_A
+                 -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/track-stereo-robustness
+                 -P ${PROJECT_SOURCE_DIR}/tests/estimators/track_stereo_robustness.cmake)
+set_tests_properties(track_stereo_robustness PROPERTIES LABELS "estimators;examples")
 
 # The evaluation scripts (evaluate_range, evaluate_kinect, evaluate_heldout and make_real_motions
 # .cmake) on bad arguments.

@@ -62,7 +62,8 @@ struct stereo_objective_options {
 /// (sec. 7.3.3.1 on the stereo depth): eq. 7.12's outline search on the frame's depth.
 struct stereo_depth_head_options {
   /// The detector's options; max_candidates 10 (not 5): the chest, the shoulders and the
-  /// hips also fit the outline, and the head must be among the candidates to be chosen.
+  /// hips also fit the outline, and the head must be among the candidates to be chosen;
+  /// no foreground required below the head (see make_detector).
   head_detector_options detector = make_detector();
   /// The detector's foreground: depths nearer than this, metres; default 3.6 (behind a
   /// subject 2-3.2 m away, before a wall 3.8 m or more away), range (0, 100).
@@ -80,7 +81,15 @@ struct stereo_depth_head_options {
   [[nodiscard]] static head_detector_options make_detector() {
     head_detector_options o;
     o.max_candidates = 10;
+    // Stereo leaves holes where a shirt has no texture, so the torso under a head may be
+    // missing from the depth: no foreground is required below a stereo head (where the
+    // detector asks for it).
+    no_foreground_below(o);
     return o;
+  }
+  template <class Options>
+  static void no_foreground_below(Options& o) {
+    if constexpr (requires { o.min_foreground_below = 0.0; }) o.min_foreground_below = 0.0;
   }
 
   void validate(std::string_view where) const {
