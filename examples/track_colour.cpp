@@ -126,7 +126,7 @@ int main(int argc, char** argv) try {
   std::array<point2d, joint_count> none;
   none.fill(point2d(nan, nan));
 
-  forearm_tracker<forearm_tracker_policies<colour_head_finder_source>> forearm;
+  forearm_tracker<> forearm;  // skin_blob_head: see docs/colour-video.md for the head sources
   tree_sequence_estimator<> tree;
   index_t width = -1, height = -1;
   double total_ms = 0;

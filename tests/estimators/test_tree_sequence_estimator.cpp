@@ -12,7 +12,7 @@ using namespace articulate;
 
 namespace {
 
-constexpr rgb8 skin_c{200, 140, 110}, shirt_c{40, 70, 160}, wall_c{150, 160, 150};
+constexpr rgb8 skin_c{200, 140, 110}, shirt_c{40, 70, 160}, wall_c{90, 100, 95};
 
 struct figure {
   point2d head{320, 96}, neck{320, 156}, pelvis{320, 312}, sl{360, 168}, sr{280, 168}, el{412, 232},
@@ -55,7 +55,7 @@ double rank_error(const tree_sequence_result& r, const figure& g, std::size_t n)
 
 TEST_CASE("tree sequence estimator: anchored, then tracked with Rank 10 <= Rank 1") {
   tree_sequence_estimator<tree_sequence_policies<given_head>> est;
-  est.policies().head.box = rect{306, 66, 28, 61};
+  est.policies().head.box = rect{306, 90, 28, 61};
   figure g;
   auto r = est.track(draw(g));
   REQUIRE(r.status == tree_sequence_status::anchored);

@@ -188,10 +188,12 @@ class forearm_tracker {
       switch (m.placement.model) {
         case forearm_model::lateral:
           if (sc.fullness < options_.lateral_fullness_floor)
-            try_switch(next, sc, cur, h, /*allow_lateral=*/false, /*allow_quarter=*/true);
+            try_switch(next, sc, cur, m.placement, h, /*allow_lateral=*/false,
+                       /*allow_quarter=*/true);
           break;
         case forearm_model::three_quarter:
-          try_switch(next, sc, cur, h, /*allow_lateral=*/true, /*allow_quarter=*/false);
+          try_switch(next, sc, cur, m.placement, h, /*allow_lateral=*/true,
+                     /*allow_quarter=*/false);
           break;
         case forearm_model::pointing:
           exit_pointing = sc.coverage < options_.pointing_exit_coverage ||
@@ -246,8 +248,11 @@ class forearm_tracker {
   // Fig. 3.8: from the current fit, the 3/4 model (from the lateral) or back to the lateral
   // (from the 3/4), then the pointing model, each taken when it is full and covers the skin
   // about it.
-  void try_switch(forearm_placement& next, fullness_coverage& sc, lm_outcome& cur, double h,
-                  bool allow_lateral, bool allow_quarter) const {
+  // `before` is the previous frame's placement: the 3/4 model starts at its hand end (the
+  // lateral fit of this frame has slid toward the skin that is left).
+  void try_switch(forearm_placement& next, fullness_coverage& sc, lm_outcome& cur,
+                  const forearm_placement& before, double h, bool allow_lateral,
+                  bool allow_quarter) const {
     const forearm_placement& p = cur.placement;
     if (allow_lateral) {
       forearm_placement lat = p;
@@ -265,7 +270,7 @@ class forearm_tracker {
       if (sc.fullness >= options_.lateral_fullness_floor) return;
     }
     if (allow_quarter) {
-      const lm_outcome fq = fit(features_, three_quarter_from(p), h);
+      const lm_outcome fq = fit(features_, three_quarter_from(before), h);
       const fullness_coverage s = scores(features_, fq.placement, h);
       if (s.fullness > options_.switch_fullness && s.coverage > options_.switch_coverage) {
         next = fq.placement;

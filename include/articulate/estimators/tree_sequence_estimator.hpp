@@ -86,10 +86,8 @@ class tree_sequence_estimator {
       previous_.clear();
     }
     policies_.costs(frame, *head_, skin_cost_, shirt_cost_);
-    forearm_cost_.resize(frame.height(), frame.width());
-    forearm_cost_ = skin_cost_.cwiseMin(shirt_cost_);
     const search::rectangle_colour_cost skin_d(view(skin_cost_)), shirt_d(view(shirt_cost_)),
-        arm_d(view(forearm_cost_)), zero_d(view(zero(frame)));
+        zero_d(view(zero(frame)));
     search::per_edge_part_costs<search::rectangle_colour_cost> costs{
         std::vector<search::rectangle_colour_cost>(static_cast<std::size_t>(model_->tree.size()),
                                                    zero_d)};
@@ -97,8 +95,10 @@ class tree_sequence_estimator {
       costs.costs[static_cast<std::size_t>(search::upper_body_index(j))] = c;
     };
     set(joint::lower_neck, skin_d);
-    for (joint j : {joint::pelvis, joint::shoulder_l, joint::shoulder_r}) set(j, shirt_d);
-    for (joint j : {joint::elbow_l, joint::elbow_r, joint::hand_l, joint::hand_r}) set(j, arm_d);
+    for (joint j :
+         {joint::pelvis, joint::shoulder_l, joint::shoulder_r, joint::elbow_l, joint::elbow_r})
+      set(j, shirt_d);
+    for (joint j : {joint::hand_l, joint::hand_r}) set(j, skin_d);
 
     bool reanchor = previous_.empty();
     if (!reanchor && head && !given.has_value()) {
@@ -167,7 +167,7 @@ class tree_sequence_estimator {
   std::optional<rect> head_;
   std::vector<search::tree_candidate> previous_;
   std::deque<image<rgb8>> history_;
-  image<float> skin_cost_, shirt_cost_, forearm_cost_, zero_;
+  image<float> skin_cost_, shirt_cost_, zero_;
   image<std::uint8_t> mask_;
 };
 

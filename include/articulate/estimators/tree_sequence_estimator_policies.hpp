@@ -7,9 +7,10 @@
 // Part costs: called once a frame as
 //   void costs(image_view<const rgb8> frame, const rect& head, image<float>& skin,
 //              image<float>& shirt)
-// filling two per-pixel cost images in [-1, 1] (low = part-like): the skin cost (head
-// and hands) and the clothing cost (torso, upper arms); the forearm limbs take the
-// smaller of the two, so bare and covered forearms both score.
+// filling two per-pixel cost images in [-1, 1] (low = part-like): the skin cost of the
+// head and forearm limbs (the Fig. 4.3 limbs ending at lower_neck and the hands) and the
+// clothing cost of the torso, shoulders and upper arms, as the bare-forearm assumption of
+// ch. 3 has it.
 //  - colour_part_costs: skin from the face-learned model (detect/colour_forearm.hpp), the
 //    shirt as the likelihood ratio of an RGB histogram of a box below the head against
 //    the whole frame's.
