@@ -53,6 +53,14 @@ set_tests_properties(sim_data_fresh PROPERTIES LABELS "sim;examples")
 articulate_example(search_image search_image.cpp)
 # Colour video (ch. 3 forearm tracker, ch. 4 sequence estimator); evaluate_colour.cmake.
 articulate_example(track_colour track_colour.cpp)
+
+# track_colour on an empty folder, frames of different sizes, bad flags and frames without
+# skin or a head: a clear message, or nan rows and exit 0.
+add_test(NAME track_colour_robustness
+         COMMAND ${CMAKE_COMMAND} -DTRACK=$<TARGET_FILE:track_colour>
+                 -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/track-colour-robustness
+                 -P ${PROJECT_SOURCE_DIR}/tests/estimators/track_colour_robustness.cmake)
+set_tests_properties(track_colour_robustness PROPERTIES LABELS "estimators;examples")
 # Colour photographs (ch. 3-5): the image pose estimator and its PCK evaluation.
 articulate_example(estimate_image estimate_image.cpp)
 articulate_example(evaluate_image evaluate_image.cpp)
