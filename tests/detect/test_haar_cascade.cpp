@@ -227,6 +227,89 @@ TEST_CASE("haar grouping: cv::groupRectangles' means, thresholds and nesting") {
   CHECK(g[0].box == rect{0, 0, 100, 100});
 }
 
+TEST_CASE("haar grouping: the x sweep finds the components of all-pairs similarity") {
+  // Oracle: components by breadth-first search over every pair, classes numbered by first
+  // appearance, then the same means, threshold and nesting rule written out again.
+  random_engine g(17);
+  std::vector<rect> rs;
+  for (int i = 0; i < 300; ++i) {
+    const double cx = uniform01(g), cy = uniform01(g), jx = uniform01(g), jy = uniform01(g),
+                 js = uniform01(g);
+    const auto cluster = static_cast<int>(cx * 12);
+    const int size = 20 + (cluster % 4) * 15 + static_cast<int>(js * 6);
+    rs.push_back(rect{(cluster % 4) * 90 + static_cast<int>(jx * 8),
+                      (cluster / 4) * 90 + static_cast<int>(jy * 8) + static_cast<int>(cy * 3),
+                      size, size});
+  }
+  const double eps = 0.2;
+  const auto similar = [eps](const rect& a, const rect& b) {
+    const double d = eps * double(std::min(a.width, b.width) + std::min(a.height, b.height)) / 2;
+    const auto far = [d](index_t u, index_t v) { return double(std::abs(u - v)) > d; };
+    return !far(a.x, b.x) && !far(a.y, b.y) && !far(a.right(), b.right()) &&
+           !far(a.bottom(), b.bottom());
+  };
+  std::vector<int> label(rs.size(), -1);
+  int classes = 0;
+  for (std::size_t i = 0; i < rs.size(); ++i) {
+    if (label[i] >= 0) continue;
+    std::vector<std::size_t> todo{i};
+    label[i] = classes;
+    while (!todo.empty()) {
+      const std::size_t k = todo.back();
+      todo.pop_back();
+      for (std::size_t j = 0; j < rs.size(); ++j)
+        if (label[j] < 0 && similar(rs[k], rs[j])) {
+          label[j] = classes;
+          todo.push_back(j);
+        }
+    }
+    ++classes;
+  }
+  std::vector<std::array<long long, 5>> acc(static_cast<std::size_t>(classes), {0, 0, 0, 0, 0});
+  for (std::size_t i = 0; i < rs.size(); ++i) {
+    auto& a = acc[static_cast<std::size_t>(label[i])];
+    a[0] += rs[i].x;
+    a[1] += rs[i].y;
+    a[2] += rs[i].width;
+    a[3] += rs[i].height;
+    a[4] += 1;
+  }
+  const int threshold = 2;
+  std::vector<haar_detection> want;
+  std::vector<rect> means;
+  for (const auto& a : acc) {
+    const float inv = 1.0f / static_cast<float>(a[4]);
+    const auto m = [inv](long long v) {
+      return static_cast<index_t>(std::nearbyint(static_cast<float>(v) * inv));
+    };
+    means.push_back(rect{m(a[0]), m(a[1]), m(a[2]), m(a[3])});
+  }
+  for (std::size_t i = 0; i < acc.size(); ++i) {
+    const auto n1 = static_cast<int>(acc[i][4]);
+    if (n1 <= threshold) continue;
+    bool dropped = false;
+    for (std::size_t j = 0; j < acc.size(); ++j) {
+      const auto n2 = static_cast<int>(acc[j][4]);
+      if (j == i || n2 <= threshold) continue;
+      const rect& a = means[i];
+      const rect& b = means[j];
+      const auto dx = static_cast<index_t>(std::nearbyint(double(b.width) * eps));
+      const auto dy = static_cast<index_t>(std::nearbyint(double(b.height) * eps));
+      if (a.x >= b.x - dx && a.y >= b.y - dy && a.right() <= b.right() + dx &&
+          a.bottom() <= b.bottom() + dy && (n2 > std::max(3, n1) || n1 < 3))
+        dropped = true;
+    }
+    if (!dropped) want.push_back({means[i], n1});
+  }
+  const std::vector<haar_detection> got = group_rectangles(rs, threshold, eps);
+  REQUIRE(got.size() == want.size());
+  CHECK(got.size() >= 6);
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    CHECK(got[i].box == want[i].box);
+    CHECK(got[i].neighbors == want[i].neighbors);
+  }
+}
+
 TEST_CASE("haar cascade: bad cascades, images and options are named") {
   haar_cascade c = half_cascade();
   c.stages.clear();

@@ -17,16 +17,18 @@
 //     10 grey levels is rejected (flat regions are no faces); otherwise features are divided
 //     by (w-2)(h-2) times that standard deviation.
 //  4. Accepted windows, mapped back to the image (x s_k, rounded), are grouped as
-//     cv::groupRectangles does: windows are in one group when (transitively) each side of
-//     one lies within eps * (mean of the two widths and heights' minima) / 2... precisely
-//     delta = eps (min(w1, w2) + min(h1, h2)) / 2 on all four sides; a group of at most
-//     min_neighbors windows is dropped; a group's box is the mean of its windows; a box
-//     lying inside another kept box (with eps of slack) that has more than max(3, n)
-//     windows, or when it has fewer than 3 itself, is dropped.
+//     cv::groupRectangles does: two windows are similar when all four sides differ by at
+//     most delta = eps (min(w1, w2) + min(h1, h2)) / 2, and groups are the connected
+//     components of that relation; a group of at most min_neighbors windows is dropped; a
+//     group's box is the mean of its windows; a box lying inside another kept box (with
+//     eps of its size as slack) is dropped when that box's group has more than max(3, n)
+//     windows or its own group has fewer than 3.
 //
 // The arithmetic (single-precision features, double stage sums, the stage thresholds less
 // 1e-5) is OpenCV's, so results agree window for window with cv::CascadeClassifier on the
-// same grey image when both run on the same 8-bit pixels.
+// same grey image when both run on the same 8-bit pixels. (A build that contracts
+// multiply-adds into fused ones, e.g. -mfma with GCC's default -ffp-contract=fast, rounds
+// features differently and may flip windows near a threshold.)
 //
 // Cost: one pass over the scale pyramid (about 1 / (1 - 1/scale_factor^2) image areas of
 // resampling and integral images) and, per window, the variance plus the features of the
@@ -237,15 +239,35 @@ inline void haar_integrals(const std::uint8_t* img, int w, int h, int stride, st
   }
 }
 
-/// A feature with its rectangles' corners as offsets into the integral tables.
+/// A feature with its rectangles' corners as offsets into the integral tables (an unused
+/// third rectangle has weight 0 and four equal offsets, so it adds exactly +0).
 struct haar_compiled_feature {
-  std::array<std::array<std::ptrdiff_t, 4>, 3> ofs{};
+  std::array<std::int32_t, 12> ofs{};  ///< rectangle k: ofs[4k .. 4k+3]
   std::array<float, 3> weight{};
+};
+
+/// A stump with its feature inlined: one cache line per weak classifier, read in order.
+struct alignas(64) haar_fast_stump {
+  std::array<std::int32_t, 12> ofs{};
+  std::array<float, 3> weight{};
+  float threshold = 0;
 };
 
 struct haar_compiled_stump {
   int feature = 0;
-  float threshold = 0, left = 0, right = 0;
+  float threshold = 0;
+  std::array<float, 2> leaf{};  ///< below the threshold, at or above it
+};
+
+/// A tree node with its children indexed by the comparison (0: below the threshold).
+struct haar_compiled_node {
+  int feature = 0;
+  float threshold = 0;
+  std::array<int, 2> child{};
+};
+
+struct haar_compiled_tree {
+  int first_node = 0, first_leaf = 0;
 };
 
 struct haar_compiled_stage {
@@ -287,12 +309,24 @@ struct haar_compiled_stage {
     }
     return i;
   };
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j)
-      if (similar(rects[i], rects[j])) {
-        const std::size_t a = find(i), b = find(j);
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
-      }
+  // Similar boxes differ in x by at most delta <= eps (w + h) / 2 of either box, so a sweep
+  // in x order compares each box only with those that close to its right (the components
+  // do not depend on the order pairs are found in).
+  std::vector<std::size_t> by_x(n);
+  for (std::size_t i = 0; i < n; ++i) by_x[i] = i;
+  std::stable_sort(by_x.begin(), by_x.end(),
+                   [&](std::size_t a, std::size_t b) { return rects[a].x < rects[b].x; });
+  for (std::size_t k = 0; k < n; ++k) {
+    const rect& a = rects[by_x[k]];
+    const double reach = eps * static_cast<double>(a.width + a.height) * 0.5;
+    for (std::size_t l = k + 1; l < n; ++l) {
+      const rect& b = rects[by_x[l]];
+      if (static_cast<double>(b.x - a.x) > reach) break;
+      if (!similar(a, b)) continue;
+      const std::size_t ra = find(by_x[k]), rb = find(by_x[l]);
+      if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+    }
+  }
   // Classes numbered by first appearance.
   std::vector<int> label(n, -1), root_label(n, -1);
   int classes = 0;
@@ -354,13 +388,15 @@ class haar_cascade_detector {
       cs.first = static_cast<int>(stumps_ ? stump_list_.size() : tree_list_.size());
       cs.count = static_cast<int>(s.trees.size());
       cs.threshold = s.threshold - 1e-5f;
-      for (const haar_tree& t : s.trees) {
+      for (std::size_t i = 0; i < s.trees.size(); ++i) {
+        const haar_tree& t = s.trees[i];
         if (stumps_) {
           stump_list_.push_back(
-              {t.nodes[0].feature, t.nodes[0].threshold, t.leaves[0], t.leaves[1]});
+              {t.nodes[0].feature, t.nodes[0].threshold, {t.leaves[0], t.leaves[1]}});
         } else {
           tree_list_.push_back({static_cast<int>(nodes_.size()), static_cast<int>(leaves_.size())});
-          nodes_.insert(nodes_.end(), t.nodes.begin(), t.nodes.end());
+          for (const haar_node& n : t.nodes)
+            nodes_.push_back({n.feature, n.threshold, {n.left, n.right}});
           leaves_.insert(leaves_.end(), t.leaves.begin(), t.leaves.end());
         }
       }
@@ -407,40 +443,12 @@ class haar_cascade_detector {
     // computed once.
     const int w0 = detail::round_even(static_cast<float>(W) / used[0]);
     const int stride = w0 + 1;
-    std::vector<detail::haar_compiled_feature> features(cascade_.features.size());
     std::ptrdiff_t tilted_offset = 0;
     {
       const int h0 = detail::round_even(static_cast<float>(H) / used[0]);
       tilted_offset = static_cast<std::ptrdiff_t>(h0 + 1) * stride;
     }
-    for (std::size_t i = 0; i < features.size(); ++i) {
-      const haar_feature& f = cascade_.features[i];
-      for (int k = 0; k < 3; ++k) {
-        const auto kk = static_cast<std::size_t>(k);
-        const haar_rect& r = f.rects[kk];
-        auto& o = features[i].ofs[kk];
-        features[i].weight[kk] = k < f.count ? r.weight : 0.0f;
-        if (k >= f.count) {
-          o = {0, 0, 0, 0};
-          continue;
-        }
-        const auto at = [stride](int x, int y) {
-          return static_cast<std::ptrdiff_t>(y) * stride + x;
-        };
-        if (f.tilted)
-          o = {tilted_offset + at(r.x, r.y), tilted_offset + at(r.x - r.height, r.y + r.height),
-               tilted_offset + at(r.x + r.width, r.y + r.width),
-               tilted_offset + at(r.x + r.width - r.height, r.y + r.width + r.height)};
-        else
-          o = {at(r.x, r.y), at(r.x + r.width, r.y), at(r.x, r.y + r.height),
-               at(r.x + r.width, r.y + r.height)};
-      }
-    }
-    const std::array<std::ptrdiff_t, 4> norm = {
-        static_cast<std::ptrdiff_t>(stride) + 1, static_cast<std::ptrdiff_t>(stride) + ww - 1,
-        static_cast<std::ptrdiff_t>(wh - 1) * stride + 1,
-        static_cast<std::ptrdiff_t>(wh - 1) * stride + ww - 1};
-    const double area = static_cast<double>(ww - 2) * static_cast<double>(wh - 2);
+    const plan pl = make_plan(stride, tilted_offset);
 
     std::vector<std::uint8_t> small;
     std::vector<std::uint32_t> tables(static_cast<std::size_t>(tilted_offset) * (tilted_ ? 2 : 1));
@@ -461,7 +469,7 @@ class haar_cascade_detector {
         const std::uint32_t* srow = tables.data() + static_cast<std::ptrdiff_t>(y) * stride;
         const std::uint32_t* qrow = squares.data() + static_cast<std::ptrdiff_t>(y) * stride;
         for (int x = 0; x < xs; x += step) {
-          const int result = evaluate(srow + x, qrow + x, norm, area, features);
+          const int result = evaluate(srow + x, qrow + x, pl);
           if (result > 0)
             found.push_back(rect{detail::round_even(static_cast<float>(x) * s),
                                  detail::round_even(static_cast<float>(y) * s), box_w, box_h});
@@ -509,50 +517,96 @@ class haar_cascade_detector {
     std::vector<std::uint32_t> diag;
     detail::haar_integrals(crop.data(), ww, wh, stride, tables.data(), squares.data(),
                            tables.data() + tilted_offset, diag);
-    std::vector<detail::haar_compiled_feature> features(cascade_.features.size());
-    for (std::size_t i = 0; i < features.size(); ++i) {
+    const plan pl = make_plan(stride, tilted_offset);
+    return evaluate(tables.data(), squares.data(), pl);
+  }
+
+  /// Everything evaluate() reads, for integral tables of one stride.
+  struct plan {
+    std::vector<detail::haar_compiled_feature> features;
+    std::vector<detail::haar_fast_stump> stumps;  ///< when the cascade is stumps only
+    std::vector<detail::haar_fast_stump> nodes;   ///< tree nodes' features, otherwise
+    std::array<std::ptrdiff_t, 4> norm{};         ///< the normalising inner rectangle
+    double area = 0;
+  };
+
+  plan make_plan(int stride, std::ptrdiff_t tilted_offset) const {
+    plan pl;
+    const int ww = cascade_.window_width, wh = cascade_.window_height;
+    pl.features.resize(cascade_.features.size());
+    const auto at = [stride](int px, int py) { return py * stride + px; };
+    const auto tofs = static_cast<std::int32_t>(tilted_offset);
+    for (std::size_t i = 0; i < pl.features.size(); ++i) {
       const haar_feature& f = cascade_.features[i];
+      auto& cf = pl.features[i];
       for (int k = 0; k < f.count; ++k) {
         const auto kk = static_cast<std::size_t>(k);
         const haar_rect& r = f.rects[kk];
-        const auto at = [stride](int px, int py) {
-          return static_cast<std::ptrdiff_t>(py) * stride + px;
-        };
-        features[i].weight[kk] = r.weight;
-        features[i].ofs[kk] =
-            f.tilted
-                ? std::array<std::ptrdiff_t, 4>{tilted_offset + at(r.x, r.y),
-                                                tilted_offset + at(r.x - r.height, r.y + r.height),
-                                                tilted_offset + at(r.x + r.width, r.y + r.width),
-                                                tilted_offset + at(r.x + r.width - r.height,
-                                                                   r.y + r.width + r.height)}
-                : std::array<std::ptrdiff_t, 4>{at(r.x, r.y), at(r.x + r.width, r.y),
-                                                at(r.x, r.y + r.height),
-                                                at(r.x + r.width, r.y + r.height)};
+        cf.weight[kk] = r.weight;
+        const std::array<std::int32_t, 4> o =
+            f.tilted ? std::array<std::int32_t, 4>{tofs + at(r.x, r.y),
+                                                   tofs + at(r.x - r.height, r.y + r.height),
+                                                   tofs + at(r.x + r.width, r.y + r.width),
+                                                   tofs + at(r.x + r.width - r.height,
+                                                             r.y + r.width + r.height)}
+                     : std::array<std::int32_t, 4>{at(r.x, r.y), at(r.x + r.width, r.y),
+                                                   at(r.x, r.y + r.height),
+                                                   at(r.x + r.width, r.y + r.height)};
+        for (int c = 0; c < 4; ++c)
+          cf.ofs[static_cast<std::size_t>(4 * k + c)] = o[static_cast<std::size_t>(c)];
       }
     }
-    const std::array<std::ptrdiff_t, 4> norm = {
-        static_cast<std::ptrdiff_t>(stride) + 1, static_cast<std::ptrdiff_t>(stride) + ww - 1,
-        static_cast<std::ptrdiff_t>(wh - 1) * stride + 1,
-        static_cast<std::ptrdiff_t>(wh - 1) * stride + ww - 1};
-    const double area = static_cast<double>(ww - 2) * static_cast<double>(wh - 2);
-    return evaluate(tables.data(), squares.data(), norm, area, features);
+    if (stumps_) {
+      pl.stumps.resize(stump_list_.size());
+      for (std::size_t i = 0; i < stump_list_.size(); ++i) {
+        const auto& cf = pl.features[static_cast<std::size_t>(stump_list_[i].feature)];
+        pl.stumps[i].ofs = cf.ofs;
+        pl.stumps[i].weight = cf.weight;
+        pl.stumps[i].threshold = stump_list_[i].threshold;
+      }
+    } else {
+      pl.nodes.resize(nodes_.size());
+      for (std::size_t i = 0; i < nodes_.size(); ++i) {
+        const auto& cf = pl.features[static_cast<std::size_t>(nodes_[i].feature)];
+        pl.nodes[i].ofs = cf.ofs;
+        pl.nodes[i].weight = cf.weight;
+        pl.nodes[i].threshold = nodes_[i].threshold;
+      }
+    }
+    pl.norm = {static_cast<std::ptrdiff_t>(stride) + 1,
+               static_cast<std::ptrdiff_t>(stride) + ww - 1,
+               static_cast<std::ptrdiff_t>(wh - 1) * stride + 1,
+               static_cast<std::ptrdiff_t>(wh - 1) * stride + ww - 1};
+    pl.area = static_cast<double>(ww - 2) * static_cast<double>(wh - 2);
+    return pl;
   }
 
-  static float rect_sum(const std::uint32_t* p, const std::array<std::ptrdiff_t, 4>& o) noexcept {
-    return static_cast<float>(static_cast<std::int32_t>(p[o[0]] - p[o[1]] - p[o[2]] + p[o[3]]));
-  }
-
-  static float feature_value(const std::uint32_t* p,
-                             const detail::haar_compiled_feature& f) noexcept {
-    float v = f.weight[0] * rect_sum(p, f.ofs[0]) + f.weight[1] * rect_sum(p, f.ofs[1]);
-    if (f.weight[2] != 0.0f) v += f.weight[2] * rect_sum(p, f.ofs[2]);
+  /// OpenCV's feature value: single precision, rectangle by rectangle (a missing third
+  /// rectangle adds 0 * 0 = +0, which changes no comparison).
+  static float feature_value(const std::uint32_t* p, const std::int32_t* o,
+                             const float* w) noexcept {
+    const auto rs = [p](const std::int32_t* c) {
+      return static_cast<float>(static_cast<std::int32_t>(p[c[0]] - p[c[1]] - p[c[2]] + p[c[3]]));
+    };
+    float v = w[0] * rs(o) + w[1] * rs(o + 4);
+    v += w[2] * rs(o + 8);
     return v;
   }
 
-  int evaluate(const std::uint32_t* p, const std::uint32_t* q,
-               const std::array<std::ptrdiff_t, 4>& norm, double area,
-               const std::vector<detail::haar_compiled_feature>& features) const noexcept {
+  /// The same value, skipping a missing third rectangle (faster where trees branch anyway).
+  static float feature_value_2or3(const std::uint32_t* p, const std::int32_t* o,
+                                  const float* w) noexcept {
+    const auto rs = [p](const std::int32_t* c) {
+      return static_cast<float>(static_cast<std::int32_t>(p[c[0]] - p[c[1]] - p[c[2]] + p[c[3]]));
+    };
+    float v = w[0] * rs(o) + w[1] * rs(o + 4);
+    if (w[2] != 0.0f) v += w[2] * rs(o + 8);
+    return v;
+  }
+
+  int evaluate(const std::uint32_t* p, const std::uint32_t* q, const plan& pl) const noexcept {
+    const auto& norm = pl.norm;
+    const double area = pl.area;
     const auto sum = static_cast<std::int32_t>(p[norm[0]] - p[norm[1]] - p[norm[2]] + p[norm[3]]);
     const std::uint32_t sq = q[norm[0]] - q[norm[1]] - q[norm[2]] + q[norm[3]];
     double nf = area * static_cast<double>(sq) - static_cast<double>(sum) * sum;
@@ -560,30 +614,34 @@ class haar_cascade_detector {
     nf = std::sqrt(nf);
     const auto vnf = static_cast<float>(1.0 / nf);
     if (!(area * static_cast<double>(vnf) < 0.1)) return -1;
-    const detail::haar_compiled_feature* feat = features.data();
     for (std::size_t si = 0; si < stages_.size(); ++si) {
       const detail::haar_compiled_stage& st = stages_[si];
       double total = 0;
+      const double thr = st.threshold;
       if (stumps_) {
         const detail::haar_compiled_stump* s = stump_list_.data() + st.first;
+        const detail::haar_fast_stump* fs = pl.stumps.data() + st.first;
         for (int i = 0; i < st.count; ++i) {
-          const float value = feature_value(p, feat[s[i].feature]) * vnf;
-          total += value < s[i].threshold ? s[i].left : s[i].right;
+          const float value = feature_value(p, fs[i].ofs.data(), fs[i].weight.data()) * vnf;
+          // Branch-free: the comparison is unpredictable.
+          const float leaf = s[i].leaf[value >= fs[i].threshold ? 1 : 0];
+          total += leaf;
         }
       } else {
         for (int i = 0; i < st.count; ++i) {
-          const auto [node0, leaf0] = tree_list_[static_cast<std::size_t>(st.first + i)];
-          const haar_node* tree = nodes_.data() + node0;
+          const detail::haar_compiled_tree& ct = tree_list_[static_cast<std::size_t>(st.first + i)];
+          const detail::haar_compiled_node* tree = nodes_.data() + ct.first_node;
+          const detail::haar_fast_stump* fn = pl.nodes.data() + ct.first_node;
           int idx = 0;
           do {
-            const haar_node& node = tree[idx];
-            const float value = feature_value(p, feat[node.feature]) * vnf;
-            idx = value < node.threshold ? node.left : node.right;
+            const detail::haar_fast_stump& f = fn[idx];
+            const float value = feature_value_2or3(p, f.ofs.data(), f.weight.data()) * vnf;
+            idx = value < f.threshold ? tree[idx].child[0] : tree[idx].child[1];
           } while (idx > 0);
-          total += leaves_[static_cast<std::size_t>(leaf0 - idx)];
+          total += leaves_[static_cast<std::size_t>(ct.first_leaf - idx)];
         }
       }
-      if (total < st.threshold) return -static_cast<int>(si);
+      if (total < thr) return -static_cast<int>(si);
     }
     return 1;
   }
@@ -592,8 +650,8 @@ class haar_cascade_detector {
   bool tilted_ = false, stumps_ = false;
   std::vector<detail::haar_compiled_stage> stages_;
   std::vector<detail::haar_compiled_stump> stump_list_;
-  std::vector<std::pair<int, int>> tree_list_;  ///< each tree's first node and first leaf
-  std::vector<haar_node> nodes_;
+  std::vector<detail::haar_compiled_tree> tree_list_;
+  std::vector<detail::haar_compiled_node> nodes_;
   std::vector<float> leaves_;
 };
 
