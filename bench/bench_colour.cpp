@@ -109,3 +109,4 @@ BENCHMARK(BM_tree_sequence_frame)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
+BENCHMARK_MAIN();
