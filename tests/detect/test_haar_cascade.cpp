@@ -1,4 +1,5 @@
 #include <articulate/core/random.hpp>
+#include <articulate/detect/face_detector.hpp>
 #include <articulate/detect/haar_cascade_detector.hpp>
 
 #include "test_support.hpp"
@@ -353,4 +354,43 @@ TEST_CASE("haar cascade: bad cascades, images and options are named") {
   o.group_eps = std::numeric_limits<double>::infinity();
   CHECK_THROWS_NAMING(det.detect(one, o), "group_eps");
   CHECK_THROWS_NAMING(det.classify_window(one, 0, 0), "x");
+}
+
+TEST_CASE("face detector: the profile cascade's mirror run maps boxes back; merging") {
+  haar_cascade never = half_cascade();
+  never.stages[0].threshold = 2.0f;  // leaves are +-1: no window can pass
+  const face_detector frontal_only(never);
+  CHECK_FALSE(frontal_only.has_profile());
+  const face_detector det(never, half_cascade());
+  face_detector_options o;
+  o.profile.scale_factor = 2.0;
+  o.profile.min_neighbors = 0;
+  // Bright left (columns 0..13), dark right: the only edge, at x = 14, goes from bright to
+  // dark, so the half cascade fires only on the mirror image.
+  image<std::uint8_t> img(30, 40);
+  for (index_t y = 0; y < 30; ++y)
+    for (index_t x = 0; x < 40; ++x) img(y, x) = x < 14 ? 200 : 30;
+  const std::vector<face> faces = det.detect(img, o);
+  REQUIRE(!faces.empty());
+  for (const face& f : faces) {
+    CHECK(f.view == face_view::profile_mirrored);
+    CHECK(f.box.x < 14);
+    CHECK(f.box.right() > 14);
+  }
+  // Merged: no two faces overlap by IoU >= 0.3.
+  for (std::size_t i = 0; i < faces.size(); ++i)
+    for (std::size_t j = i + 1; j < faces.size(); ++j)
+      CHECK(box_iou(faces[i].box, faces[j].box) < 0.3);
+  o.mirror_profile = false;
+  CHECK(det.detect(img, o).empty());
+  // The colour path converts by BT.601 luma: a grey RGB image gives the same faces.
+  image<rgb8> rgb(img.rows(), img.cols());
+  for (index_t i = 0; i < img.size(); ++i)
+    rgb.data()[i] = rgb8{img.data()[i], img.data()[i], img.data()[i]};
+  o.mirror_profile = true;
+  CHECK(det.detect(image_view<const rgb8>(rgb), o).size() == faces.size());
+  const image<rgb8> none(0, 0);
+  CHECK_THROWS_NAMING(det.detect(image_view<const rgb8>(none)), "image");
+  o.overlap = 0;
+  CHECK_THROWS_NAMING(det.detect(img, o), "overlap");
 }
