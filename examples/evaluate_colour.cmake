@@ -7,6 +7,11 @@
 #    tracker reports (elbows and hands; success within 15 px at 640 wide), and the share
 #    of arm-frames in each tracking state and model (Fig. 3.12(c));
 # 3. track_colour --method tree --top 10 on each, scored by evaluate at Rank 1 and Rank 10.
+# With -DPHOTOS=DIR (a folder of annotated photographs: rgb/NAME.ppm, joints2d.csv,
+# torso.csv, as evaluate_image reads them) only the photographs are scored instead: each
+# photograph as a one-frame sequence, whose frame is a detection (eq. 3.2, the best forearm
+# per arm); its elbows and hand centres (scored as the wrists) go to evaluate_image
+# (within 0.2 torso lengths). Needs examples/evaluate_image.
 if(NOT BUILD)
   set(BUILD ${CMAKE_CURRENT_LIST_DIR}/../build/release)
 endif()
@@ -17,6 +22,46 @@ foreach(tool make_data track_colour evaluate)
                         "first), got '${BUILD}'")
   endif()
 endforeach()
+if(PHOTOS)
+  get_filename_component(PHOTOS ${PHOTOS} ABSOLUTE)
+  if(NOT EXISTS ${PHOTOS}/joints2d.csv OR NOT EXISTS ${PHOTOS}/torso.csv OR NOT EXISTS ${BUILD}/examples/evaluate_image)
+    message(FATAL_ERROR "PHOTOS must hold rgb/*.ppm, joints2d.csv and torso.csv, and BUILD "
+                        "examples/evaluate_image; got '${PHOTOS}'")
+  endif()
+  if(NOT OUT)
+    set(OUT ${BUILD}/colour-photos)
+  endif()
+  if(NOT HEAD)
+    set(HEAD finder)  # -DHEAD=blob|finder: track_colour --head
+  endif()
+  file(REMOVE_RECURSE ${OUT})
+  file(GLOB photos ${PHOTOS}/rgb/*.ppm)
+  set(estimate "image,person,rank,joint,u,v,score\n")
+  foreach(photo IN LISTS photos)
+    get_filename_component(name ${photo} NAME_WE)
+    file(MAKE_DIRECTORY ${OUT}/${name}/rgb)
+    configure_file(${photo} ${OUT}/${name}/rgb/000000.ppm COPYONLY)
+    execute_process(COMMAND ${BUILD}/examples/track_colour --input ${OUT}/${name}
+                            --output ${OUT}/${name}/forearm.csv --head ${HEAD} --quiet
+                    RESULT_VARIABLE rc)
+    if(NOT rc EQUAL 0)
+      message(FATAL_ERROR "track_colour failed on ${photo}")
+    endif()
+    file(STRINGS ${OUT}/${name}/forearm.csv rows)
+    foreach(row IN LISTS rows)
+      if(row MATCHES "^0,(elbow_l|elbow_r|hand_l|hand_r|shoulder_l|shoulder_r),([^,]+),([^,]+),")
+        string(REPLACE "hand" "wrist" joint ${CMAKE_MATCH_1})
+        if(NOT CMAKE_MATCH_2 STREQUAL "nan")
+          string(APPEND estimate "${name},1,1,${joint},${CMAKE_MATCH_2},${CMAKE_MATCH_3},0\n")
+        endif()
+      endif()
+    endforeach()
+  endforeach()
+  file(WRITE ${OUT}/estimate.csv "${estimate}")
+  execute_process(COMMAND ${BUILD}/examples/evaluate_image --truth ${PHOTOS}/joints2d.csv
+                          --torso ${PHOTOS}/torso.csv --estimate ${OUT}/estimate.csv --per-image)
+  return()
+endif()
 if(NOT FRAMES)
   set(FRAMES 60)
 endif()

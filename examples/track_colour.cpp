@@ -1,7 +1,7 @@
 // Tracks a person's arms in a colour sequence: the chapter-3 forearm tracker (default) or
 // the chapter-4 tree sequence estimator.
 //   track_colour --input SEQ_DIR --output CSV [--method forearm|tree] [--top N] [--seed N]
-//                [--overlay DIR] [--states CSV] [--quiet]
+//                [--overlay DIR] [--states CSV] [--head blob|finder] [--quiet]
 // SEQ_DIR holds rgb/000000.ppm, rgb/000001.ppm, ... (binary PPM, one size). The output is
 // the joints CSV `frame,joint,u,v,z` (z = nan: colour has no depth) with every joint of
 // every frame, nan where the estimator has no position (a frame without a pose is all
@@ -73,17 +73,21 @@ int main(int argc, char** argv) try {
                               {"seed"},
                               {"overlay"},
                               {"states"},
+                              {"head"},
                               io::flag("quiet")});
   if (cli.has("help")) {
     std::cout << "usage: track_colour --input SEQ_DIR --output CSV [--method forearm|tree] "
-                 "[--top N] [--seed N] [--overlay DIR] [--states CSV] [--quiet]\n"
+                 "[--top N] [--seed N] [--overlay DIR] [--states CSV] [--head blob|finder] "
+                 "[--quiet]\n"
                  "  SEQ_DIR        rgb/NNNNNN.ppm frames of one size\n"
                  "  --method       forearm (chapter 3, default) or tree (chapter 4, sec. 4.7)\n"
                  "  --top N        ranked output frame,rank,joint,u,v,z with N in [1, 255]\n"
                  "  --seed N       seed (the estimators are deterministic; kept for the common "
                  "command line)\n"
                  "  --overlay DIR  write each frame with the estimate drawn on it\n"
-                 "  --states CSV   forearm: frame,arm,state,model per frame and arm\n";
+                 "  --states CSV   forearm: frame,arm,state,model per frame and arm\n"
+                 "  --head         the head source: blob (default: the skin-blob head finder)\n"
+                 "                 or finder (detect/colour_head_finder.hpp)\n";
     return 0;
   }
   const std::string input = cli.require("input"), output = cli.require("output");
@@ -95,6 +99,9 @@ int main(int argc, char** argv) try {
   (void)cli.get_int("seed", 1, 0, std::numeric_limits<long long>::max());
   const std::string overlay = cli.get("overlay");
   const bool quiet = cli.has("quiet");
+  const std::string head_source = cli.get("head", "blob");
+  if (head_source != "blob" && head_source != "finder")
+    throw std::runtime_error("--head must be blob or finder, got '" + head_source + "'");
   if (!std::filesystem::is_directory(input))
     throw std::runtime_error("'" + input + "': not a folder");
   const int frames = io::count_frames(input, "rgb", ".ppm");
@@ -126,8 +133,11 @@ int main(int argc, char** argv) try {
   std::array<point2d, joint_count> none;
   none.fill(point2d(nan, nan));
 
-  forearm_tracker<> forearm;  // skin_blob_head: see docs/colour-video.md for the head sources
+  forearm_tracker<> forearm;  // skin_blob_head (see docs/colour-video.md)
+  forearm_tracker<forearm_tracker_policies<colour_head_finder_source>> forearm_finder;
   tree_sequence_estimator<> tree;
+  tree_sequence_estimator<tree_sequence_policies<colour_head_finder_source>> tree_finder;
+  const bool finder = head_source == "finder";
   index_t width = -1, height = -1;
   double total_ms = 0;
   for (int f = 0; f < frames; ++f) {
@@ -142,7 +152,7 @@ int main(int argc, char** argv) try {
     std::vector<std::array<point2d, joint_count>> poses;
     double ms = 0;
     if (method == "forearm") {
-      const forearm_frame_result r = forearm.track(img);
+      const forearm_frame_result r = finder ? forearm_finder.track(img) : forearm.track(img);
       ms = r.elapsed_ms;
       poses.push_back(r.joints(forearm.options().features));
       if (states)
@@ -152,7 +162,7 @@ int main(int argc, char** argv) try {
                  << (arm.state == arm_state::lost ? "none" : name_of(arm.model)) << '\n';
         }
     } else {
-      const tree_sequence_result r = tree.track(img);
+      const tree_sequence_result r = finder ? tree_finder.track(img) : tree.track(img);
       ms = r.elapsed_ms;
       for (std::size_t k = 0; k < std::min(top, r.candidates.size()); ++k)
         poses.push_back(r.joints(k));
