@@ -186,3 +186,32 @@ add_test(NAME program_command_lines
                  -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/program-command-lines
                  -P ${PROJECT_SOURCE_DIR}/tests/io/program_command_lines.cmake)
 set_tests_properties(program_command_lines PROPERTIES LABELS "io;examples")
+
+# A reader never allocates what the file cannot hold: an 85-byte frame claiming a
+# 32768x32768 image under a 256 MB memory limit (tests/io/bounded_reader_memory.cmake).
+string(FIND "${CMAKE_CXX_FLAGS}" "sanitize" sanitized_at)
+if(sanitized_at EQUAL -1)
+  set(sanitized OFF)
+else()
+  set(sanitized ON)
+endif()
+add_test(NAME bounded_reader_memory
+         COMMAND ${CMAKE_COMMAND} -DTRACK=$<TARGET_FILE:track_depth>
+                 -DVIEW=$<TARGET_FILE:view_sequence> -DSANITIZED=${sanitized}
+                 -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/bounded-reader-memory
+                 -P ${PROJECT_SOURCE_DIR}/tests/io/bounded_reader_memory.cmake)
+set_tests_properties(bounded_reader_memory PROPERTIES LABELS "io;examples")
+
+# Outputs written whole or not at all: a killed run, /dev/full, an unwritable folder and
+# outputs onto inputs (tests/io/interrupted_outputs.cmake).
+add_test(NAME interrupted_outputs
+         COMMAND ${CMAKE_COMMAND} -DTRACK=$<TARGET_FILE:track_depth>
+                 -DEVALUATE=$<TARGET_FILE:evaluate> -DVIEW=$<TARGET_FILE:view_sequence>
+                 -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data
+                 -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/interrupted-outputs
+                 -P ${PROJECT_SOURCE_DIR}/tests/io/interrupted_outputs.cmake)
+set_tests_properties(interrupted_outputs PROPERTIES LABELS "io;examples")
+
+# The range tracker's memory over a long run (RSS sampled; docs/reliability.md): a program,
+# not a test, as it takes minutes.
+articulate_example(soak_range_tracker soak_range_tracker.cpp)

@@ -5,6 +5,7 @@
 // lack some; Rank-N errors of a ranked estimate (frame,rank,joint,u,v,z; sec. 6.4, Fig. 6.8).
 // Run with --help for the options.
 
+#include "common/atomic_output.hpp"
 #include "common/cli.hpp"
 #include "common/pnm.hpp"
 #include "common/sequence_io.hpp"
@@ -550,8 +551,8 @@ std::string csv_value(std::optional<double> v) {
 
 void write_summary_csv(const std::string& path, const category_table* table,
                        const evaluation_summary& all, const joint_mask& mask) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("'" + path + "': cannot be opened for writing");
+  io::atomic_output file(path);  // whole or not at all
+  std::ostream& out = file.stream();
   out << "group,joint,frames,success_rate,estimated,image_px,image_px_successful,depth_m,"
          "depth_m_successful,world_m,world_m_successful,within_10cm\n";
   const auto rows = [&](const std::string& group, const evaluation_summary& s) {
@@ -570,12 +571,12 @@ void write_summary_csv(const std::string& path, const category_table* table,
     for (std::size_t i = 0; i < table->rows().size(); ++i)
       rows(table->categories()[i], table->rows()[i]);
   rows("ALL", all);
-  if (!out) throw std::runtime_error("'" + path + "': write failed");
+  file.commit();
 }
 
 void write_frames_csv(const std::string& path, const std::vector<evaluated>& runs) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("'" + path + "': cannot be opened for writing");
+  io::atomic_output file(path);  // whole or not at all
+  std::ostream& out = file.stream();
   out << "sequence,frame,status,success,max_image_px,mean_image_px";
   for (const auto name : joint_names) out << ',' << name << "_px";
   for (const auto name : joint_names) out << ',' << name << "_depth_m";
@@ -595,7 +596,7 @@ void write_frames_csv(const std::string& path, const std::vector<evaluated>& run
       out << ',' << (i < ev.visibility.size() ? name_of(ev.visibility[i]) : std::string_view("-"))
           << '\n';
     }
-  if (!out) throw std::runtime_error("'" + path + "': write failed");
+  file.commit();
 }
 
 void write_plots(const std::string& prefix, const std::vector<evaluated>& runs,
@@ -807,6 +808,12 @@ int main(int argc, char** argv) {
     if (cli.has("visibility")) print_visibility_table(std::cout, runs);
     if (cli.has("per-frame")) print_per_frame(std::cout, runs, any_ranked, rank);
 
+    // An output never replaces a file the run read.
+    std::vector<std::string> reads{cli.get("list")};
+    for (const auto& ev : runs)
+      reads.insert(reads.end(), {ev.what.truth, ev.what.estimate, ev.what.camera});
+    for (const char* key : {"csv", "frames-csv", "svg"})
+      if (cli.has(key)) io::refuse_overlap(cli.get(key), reads);
     if (cli.has("csv"))
       write_summary_csv(cli.get("csv"), by_category ? &table : nullptr, all, mask);
     if (cli.has("frames-csv")) write_frames_csv(cli.get("frames-csv"), runs);

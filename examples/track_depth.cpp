@@ -39,6 +39,7 @@
 // A frame without a pose is written as NaN rows.
 // Per-frame timing and a progress bar go to stderr.
 
+#include "common/atomic_output.hpp"
 #include "common/cli.hpp"
 #include "common/pnm.hpp"
 #include "common/sequence_io.hpp"
@@ -48,6 +49,7 @@
 #include <articulate/estimators/icp_tracker.hpp>
 #include <articulate/estimators/range_tracker.hpp>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -184,6 +186,10 @@ int main(int argc, char** argv) try {
   const int frames = io::count_frames(input, "depth", ".pgm");
   if (frames == 0)
     throw std::runtime_error("no frames in '" + input + "/depth' (expected 000000.pgm, ...)");
+  // An output never replaces what the run reads (the sequence, the starting shape).
+  io::refuse_overlap(output, {cli.get("model")}, {input});
+  if (cli.has("write-shape"))
+    io::refuse_overlap(cli.get("write-shape"), {cli.get("model"), output}, {input});
   // The starting shape: --model's or the average adult's. The sequence's own model.txt
   // (the simulator's truth) is never read: a sensor has none.
   for (const char* key : {"model", "write-shape", "calibrate"})
@@ -204,9 +210,23 @@ int main(int argc, char** argv) try {
 
   // Ground truth, for icp-gt (and its first frame, for both ICP variants).
   std::map<int, joint_positions> truth;
-  if (std::filesystem::exists(input + "/joints.csv")) {
-    for (const auto& r : io::read_joints_csv(input + "/joints.csv"))
+  if (method != "ddmcmc" && std::filesystem::exists(input + "/joints.csv")) {
+    // Every frame of the truth needs each joint once: a missing joint would start ICP at
+    // the camera centre, a repeated one would silently replace the first.
+    std::map<int, std::array<bool, joint_count>> given;
+    for (const auto& r : io::read_joints_csv(input + "/joints.csv")) {
+      bool& seen = given[r.frame][index_of(r.which)];
+      if (seen)
+        throw std::runtime_error("'" + input + "/joints.csv': frame " + std::to_string(r.frame) +
+                                 " gives joint " + std::string(name_of(r.which)) + " twice");
+      seen = true;
       truth[r.frame][index_of(r.which)] = camera.back_project(r.u, r.v, r.z);
+    }
+    for (const auto& [frame, joints_given] : given)
+      for (std::size_t j = 0; j < joint_count; ++j)
+        if (!joints_given[j])
+          throw std::runtime_error("'" + input + "/joints.csv': frame " + std::to_string(frame) +
+                                   " lacks joint " + std::string(joint_names[j]));
   } else if (method == "icp-gt") {
     throw std::runtime_error("--method icp-gt needs the sequence's joints.csv");
   }
@@ -253,6 +273,9 @@ int main(int argc, char** argv) try {
   icp_tracker icp(camera, icp_options);
   const double success_px = 15.0 * static_cast<double>(camera.width) / 176.0;
 
+  // Finished frames stream to OUTPUT.partial, renamed to OUTPUT at the end.
+  io::atomic_output csv(output, true);
+  csv.stream() << io::joints_csv_header << '\n';
   std::vector<io::joint_row> rows;
   double total_ms = 0;
   int no_pose = 0, resets = 0, calibration = 0;
@@ -302,6 +325,9 @@ int main(int argc, char** argv) try {
     }
     if (!joints) ++no_pose;
     write_pose(rows, f, camera, joints ? &*joints : nullptr);
+    io::write_joint_rows(csv.stream(), rows);
+    rows.clear();
+    csv.flush();
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     total_ms += ms;
@@ -312,7 +338,7 @@ int main(int argc, char** argv) try {
     }
   }
   if (!quiet) std::cerr << '\n';
-  io::write_joints_csv(output, rows);
+  csv.commit();
   std::cerr << "track_depth: " << frames << " frames, " << method << ", "
             << 1000.0 * frames / total_ms << " fps including file reading, " << no_pose
             << " frame(s) without a pose"

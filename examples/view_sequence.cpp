@@ -2,6 +2,7 @@
 // over a depth frame (grey-coded, near = bright, no return = black) or a colour frame,
 // one frame or a contact sheet of N frames spread over the sequence. Run with --help.
 
+#include "common/atomic_output.hpp"
 #include "common/cli.hpp"
 #include "common/draw.hpp"
 #include "common/png.hpp"
@@ -81,6 +82,8 @@ int main(int argc, char** argv) {
     const std::string input = cli.require("input");
     const std::string output = cli.require("output");
     if (!fs::is_directory(input)) throw std::runtime_error("'" + input + "': not a directory");
+    // The picture never replaces an input (a frame, the truth or the estimate).
+    io::refuse_overlap(output, {cli.get("truth"), cli.get("estimate")}, {input});
 
     std::string source = cli.get("source");
     const int depth_frames = io::count_frames(input, "depth", ".pgm");
@@ -155,8 +158,7 @@ int main(int argc, char** argv) {
       }
     }
     const index_t width = grey ? depths.front().cols() : colours.front().cols();
-    const int scale = static_cast<int>(cli.get_int("scale", width < 320 ? 2 : 1));
-    if (scale < 1 || scale > 16) throw std::runtime_error("--scale must be between 1 and 16");
+    const int scale = static_cast<int>(cli.get_int("scale", width < 320 ? 2 : 1, 1, 16));
 
     std::vector<image<io::rgb8>> tiles;
     for (std::size_t i = 0; i < frames.size(); ++i) {
@@ -175,9 +177,8 @@ int main(int argc, char** argv) {
       tiles.push_back(std::move(tile));
     }
     const int columns = static_cast<int>(cli.get_int(
-        "columns",
-        static_cast<long long>(std::ceil(std::sqrt(static_cast<double>(tiles.size()))))));
-    if (columns < 1) throw std::runtime_error("--columns must be >= 1");
+        "columns", static_cast<long long>(std::ceil(std::sqrt(static_cast<double>(tiles.size())))),
+        1, 1 << 16));
     const image<io::rgb8> out = sheet ? io::contact_sheet(tiles, columns) : tiles.front();
     if (fs::path(output).extension() == ".png")
       io::write_png(output, out);

@@ -16,7 +16,8 @@ file(GLOB layer_dirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
      CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 list(SORT layer_dirs)
 foreach(layer IN LISTS layer_dirs)
-  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${layer} OR layer STREQUAL "consumer")
+  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${layer} OR layer STREQUAL "consumer"
+     OR layer STREQUAL "fuzz")
     continue()
   endif()
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
@@ -41,6 +42,9 @@ if(TARGET test_detect)
   find_package(pugixml REQUIRED)
   target_link_libraries(test_detect PRIVATE pugixml::pugixml)
 endif()
+
+# Fuzz harnesses: their corpus replays in every build (ctest -L fuzz); see fuzz/CMakeLists.txt.
+add_subdirectory(fuzz)
 
 # The documentation: README.md's and docs/*.md's relative links resolve inside the
 # repository, and no project file names a path outside it (tests/docs/check_docs.cmake).

@@ -12,6 +12,9 @@
 
 #include <articulate/learn/boosted_classifier.hpp>
 
+#include "common/atomic_output.hpp"
+#include "common/input_file.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <cstddef>
@@ -74,8 +77,10 @@ inline boosted_classifier read_boost_model(std::istream& in) {
   detail::expect(in, "weak");
   const auto count = detail::parse_number<std::size_t>(in, "weak count");
   if (count > (std::size_t{1} << 24)) throw std::runtime_error("boost model: absurd weak count");
-  model.weak.resize(count);
-  for (auto& w : model.weak) {
+  // Grown as the hypotheses are read, so a claimed count the stream does not hold
+  // allocates nothing beyond what was read.
+  for (std::size_t k = 0; k < count; ++k) {
+    weak_hypothesis& w = model.weak.emplace_back();
     w.feature = detail::parse_number<std::size_t>(in, "feature index");
     if (w.feature >= model.feature_count)
       throw std::runtime_error("boost model: feature index out of range");
@@ -96,16 +101,21 @@ inline boosted_classifier read_boost_model(std::istream& in) {
 }
 
 inline void save_boost_model(const std::string& path, const boosted_classifier& model) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path);
-  write_boost_model(out, model);
-  if (!out) throw std::runtime_error("error writing " + path);
+  atomic_output file(path);  // whole or not at all
+  write_boost_model(file.stream(), model);
+  file.commit();
 }
 
+/// Reads a model file; every error names the file.
 inline boosted_classifier load_boost_model(const std::string& path) {
+  (void)regular_file_size(path);  // a directory, FIFO or device is named and rejected
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path);
-  return read_boost_model(in);
+  try {
+    return read_boost_model(in);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("'" + path + "': " + e.what());
+  }
 }
 
 }  // namespace articulate::io

@@ -3,6 +3,8 @@
 // '#' starting a comment, blank lines ignored, each key at most once. Errors are
 // std::runtime_error naming the file and the line.
 
+#include "common/input_file.hpp"
+
 #include <cstddef>
 #include <exception>
 #include <fstream>
@@ -22,6 +24,7 @@ using key_value_failure = std::function<void(const std::string& what)>;
 /// Returns each key's line.
 template <class Visit>
 std::map<std::string, std::size_t> read_key_values(const std::string& path, Visit&& visit) {
+  (void)regular_file_size(path);  // a directory, FIFO or device is named and rejected
   std::ifstream in(path);
   if (!in) throw std::runtime_error("'" + path + "': cannot be opened for reading");
   std::map<std::string, std::size_t> seen;

@@ -14,6 +14,7 @@
 #include <articulate/sim/body.hpp>
 #include <articulate/sim/cylinder_shape.hpp>
 
+#include "common/atomic_output.hpp"
 #include "common/key_value_txt.hpp"
 
 #include <fstream>
@@ -52,13 +53,13 @@ struct subject_model {
 };
 
 inline void write_model_txt(const std::string& path, const subject_model& m) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("'" + path + "': cannot be opened for writing");
+  atomic_output file(path);  // whole or not at all
+  std::ostream& out = file.stream();
   out << "# articulate subject model: key value, lengths in metres (radii are half widths)\n";
   out << "subject " << m.subject << '\n' << std::setprecision(6);
   for (const auto& [key, field] : detail::model_fields())
     out << key << ' ' << m.shape.*field << '\n';
-  if (!out) throw std::runtime_error("'" + path + "': write failed");
+  file.commit();
 }
 
 inline subject_model read_model_txt(const std::string& path) {

@@ -6,6 +6,7 @@
 
 #include <articulate/core/image.hpp>
 
+#include "common/atomic_output.hpp"
 #include "pnm.hpp"
 
 #include <array>
@@ -183,10 +184,10 @@ inline void write_png(const std::string& path, image_view<const rgb8> img) {
   chunk("IHDR", header);
   chunk("IDAT", detail::zlib_compress(raw));
   chunk("IEND", {});
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error("'" + path + "': cannot be opened for writing");
-  out.write(reinterpret_cast<const char*>(file.data()), static_cast<std::streamsize>(file.size()));
-  if (!out) throw std::runtime_error("'" + path + "': write failed");
+  atomic_output out(path);  // whole or not at all
+  out.stream().write(reinterpret_cast<const char*>(file.data()),
+                     static_cast<std::streamsize>(file.size()));
+  out.commit();
 }
 
 }  // namespace articulate::io

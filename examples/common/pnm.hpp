@@ -3,9 +3,16 @@
 // The library never reads files; examples convert files to images in memory here.
 // Malformed files (wrong magic, missing or absurd sizes, maxval 0 or > 65535,
 // truncated pixel data) raise std::runtime_error naming the file and the problem.
+// Nothing is allocated before the header's claimed size has been checked against the
+// file's size (a short file is "truncated" whatever its header says), then against
+// max_image_pixels. Comments ('#' to the end of the line) are allowed wherever the Netpbm
+// format allows them, also right after a number ("176 144#c").
 
 #include <articulate/core/image.hpp>
 #include <articulate/imgproc/colour.hpp>
+
+#include "common/atomic_output.hpp"
+#include "common/input_file.hpp"
 
 #include <array>
 #include <cctype>
@@ -40,7 +47,7 @@ inline long long read_header_number(std::istream& in, const std::string& path, c
   int c = in.get();
   while (in && (std::isspace(c) || c == '#')) {
     if (c == '#')
-      while (in && c != '\n') c = in.get();
+      while (in && c != '\n' && c != '\r') c = in.get();
     c = in.get();
   }
   if (!in || !std::isdigit(c)) pnm_fail(path, std::string("missing ") + field + " in header");
@@ -50,6 +57,10 @@ inline long long read_header_number(std::istream& in, const std::string& path, c
     if (value > (1LL << 40)) pnm_fail(path, std::string(field) + " is absurdly large");
     c = in.get();
   }
+  // A comment may follow the number directly; it ends at the line end, which is then the
+  // white space after the number (after maxval: the single delimiter before the pixels).
+  if (in && c == '#')
+    while (in && c != '\n' && c != '\r') c = in.get();
   if (!in || !std::isspace(c)) pnm_fail(path, std::string("malformed ") + field + " in header");
   return value;
 }
@@ -82,28 +93,58 @@ inline std::vector<unsigned char> read_samples(std::istream& in, const std::stri
   return bytes;
 }
 
-inline std::ifstream open_in(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) pnm_fail(path, "cannot be opened for reading");
-  return in;
+/// An open PNM input and the file's size in bytes.
+struct pnm_input {
+  std::ifstream in;
+  std::uintmax_t size = 0;
+};
+
+inline pnm_input open_in(const std::string& path) {
+  pnm_input f;
+  f.size = regular_file_size(path);  // a directory, FIFO or device is named and rejected
+  f.in.open(path, std::ios::binary);
+  if (!f.in) pnm_fail(path, "cannot be opened for reading");
+  return f;
 }
 
-inline std::ofstream open_out(const std::string& path) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) pnm_fail(path, "cannot be opened for writing");
-  return out;
+/// Checks, before anything is allocated, that the file holds the `bytes` of pixel data the
+/// header claims after the header, then that the image is within max_image_pixels.
+inline void check_claimed_size(pnm_input& f, const std::string& path, const pnm_header& h,
+                               std::size_t bytes) {
+  const std::streamoff at = f.in.tellg();
+  const std::uintmax_t left = at < 0 || static_cast<std::uintmax_t>(at) > f.size
+                                  ? 0
+                                  : f.size - static_cast<std::uintmax_t>(at);
+  if (left < bytes)
+    pnm_fail(path, "truncated: the " + std::to_string(h.width) + "x" + std::to_string(h.height) +
+                       " header needs " + std::to_string(bytes) +
+                       " bytes of pixel data, the file has " + std::to_string(left));
+  if (h.width * h.height > max_image_pixels)
+    pnm_fail(path, "image size " + std::to_string(h.width) + "x" + std::to_string(h.height) +
+                       " exceeds the limit of " + std::to_string(max_image_pixels) + " pixels");
+}
+
+/// Writes `bytes` after `header` to `path`, whole or not at all (atomic_output.hpp).
+inline void write_whole(const std::string& path, const std::string& header,
+                        const std::vector<unsigned char>& bytes) {
+  atomic_output file(path);
+  file.stream() << header;
+  file.stream().write(reinterpret_cast<const char*>(bytes.data()),
+                      static_cast<std::streamsize>(bytes.size()));
+  file.commit();
 }
 
 }  // namespace detail
 
 /// Reads a P5 file of any maxval (8 or 16 bit samples, big-endian as the format says).
 inline image<std::uint16_t> read_pgm(const std::string& path, int* maxval = nullptr) {
-  auto in = detail::open_in(path);
-  const pnm_header h = detail::read_header(in, path);
+  auto file = detail::open_in(path);
+  const pnm_header h = detail::read_header(file.in, path);
   if (h.kind != '5') detail::pnm_fail(path, "is a PPM (P6), expected a PGM (P5)");
   const std::size_t bytes_per_sample = h.maxval > 255 ? 2 : 1;
   const auto count = static_cast<std::size_t>(h.width * h.height);
-  const auto bytes = detail::read_samples(in, path, count * bytes_per_sample);
+  detail::check_claimed_size(file, path, h, count * bytes_per_sample);
+  const auto bytes = detail::read_samples(file.in, path, count * bytes_per_sample);
   image<std::uint16_t> img(h.height, h.width);
   std::uint16_t* out = img.data();
   for (std::size_t i = 0; i < count; ++i) {
@@ -126,12 +167,13 @@ inline image<std::uint8_t> read_pgm8(const std::string& path) {
 
 /// Reads a P6 file with maxval <= 255.
 inline image<rgb8> read_ppm(const std::string& path) {
-  auto in = detail::open_in(path);
-  const pnm_header h = detail::read_header(in, path);
+  auto file = detail::open_in(path);
+  const pnm_header h = detail::read_header(file.in, path);
   if (h.kind != '6') detail::pnm_fail(path, "is a PGM (P5), expected a PPM (P6)");
   if (h.maxval > 255) detail::pnm_fail(path, "16-bit PPM is not supported");
   const auto count = static_cast<std::size_t>(h.width * h.height);
-  const auto bytes = detail::read_samples(in, path, 3 * count);
+  detail::check_claimed_size(file, path, h, 3 * count);
+  const auto bytes = detail::read_samples(file.in, path, 3 * count);
   image<rgb8> img(h.height, h.width);
   for (std::size_t i = 0; i < count; ++i)
     img.data()[i] = rgb8{bytes[3 * i], bytes[3 * i + 1], bytes[3 * i + 2]};
@@ -142,8 +184,6 @@ inline image<rgb8> read_ppm(const std::string& path) {
 inline void write_pgm(const std::string& path, image_view<const std::uint16_t> img,
                       int maxval = 65535) {
   if (maxval <= 0 || maxval > 65535) detail::pnm_fail(path, "maxval must be between 1 and 65535");
-  auto out = detail::open_out(path);
-  out << "P5\n" << img.width() << ' ' << img.height() << '\n' << maxval << '\n';
   std::vector<unsigned char> bytes;
   bytes.reserve(static_cast<std::size_t>(img.size()) * 2);
   for (index_t y = 0; y < img.height(); ++y)
@@ -152,9 +192,10 @@ inline void write_pgm(const std::string& path, image_view<const std::uint16_t> i
       if (maxval > 255) bytes.push_back(static_cast<unsigned char>(v >> 8));
       bytes.push_back(static_cast<unsigned char>(v & 0xff));
     }
-  out.write(reinterpret_cast<const char*>(bytes.data()),
-            static_cast<std::streamsize>(bytes.size()));
-  if (!out) detail::pnm_fail(path, "write failed");
+  detail::write_whole(path,
+                      "P5\n" + std::to_string(img.width()) + ' ' + std::to_string(img.height()) +
+                          '\n' + std::to_string(maxval) + '\n',
+                      bytes);
 }
 
 inline void write_pgm8(const std::string& path, image_view<const std::uint8_t> img) {
@@ -163,8 +204,6 @@ inline void write_pgm8(const std::string& path, image_view<const std::uint8_t> i
 }
 
 inline void write_ppm(const std::string& path, image_view<const rgb8> img) {
-  auto out = detail::open_out(path);
-  out << "P6\n" << img.width() << ' ' << img.height() << "\n255\n";
   std::vector<unsigned char> bytes;
   bytes.reserve(static_cast<std::size_t>(img.size()) * 3);
   for (index_t y = 0; y < img.height(); ++y)
@@ -172,9 +211,9 @@ inline void write_ppm(const std::string& path, image_view<const rgb8> img) {
       const rgb8 p = img(x, y);
       bytes.insert(bytes.end(), {p.r, p.g, p.b});
     }
-  out.write(reinterpret_cast<const char*>(bytes.data()),
-            static_cast<std::streamsize>(bytes.size()));
-  if (!out) detail::pnm_fail(path, "write failed");
+  detail::write_whole(
+      path, "P6\n" + std::to_string(img.width()) + ' ' + std::to_string(img.height()) + "\n255\n",
+      bytes);
 }
 
 /// Depth in metres (float, NaN-free: 0 = no return) from a 16-bit millimetre PGM image.

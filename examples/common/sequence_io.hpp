@@ -8,6 +8,9 @@
 #include <articulate/core/camera.hpp>
 #include <articulate/core/joints.hpp>
 
+#include "common/atomic_output.hpp"
+#include "common/input_file.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -29,6 +32,7 @@ namespace articulate::io {
 
 /// Reads camera.txt. The camera is validated (positive focal lengths and sizes).
 inline pinhole_camera read_camera(const std::string& path) {
+  (void)regular_file_size(path);  // a directory, FIFO or device is named and rejected
   std::ifstream in(path);
   if (!in) format_fail(path, 0, "cannot be opened for reading");
   std::string line;
@@ -53,10 +57,11 @@ inline pinhole_camera read_camera(const std::string& path) {
 }
 
 inline void write_camera(const std::string& path, const pinhole_camera& c) {
-  std::ofstream out(path);
-  if (!out) format_fail(path, 0, "cannot be opened for writing");
+  atomic_output file(path);  // whole or not at all
+  std::ostream& out = file.stream();
   out << std::setprecision(10) << c.width << ' ' << c.height << ' ' << c.fx << ' ' << c.fy << ' '
       << c.cx << ' ' << c.cy << '\n';
+  file.commit();
 }
 
 /// One row of joints.csv. u, v in pixels, z in metres; NaN marks "no pose".
@@ -88,6 +93,7 @@ inline double parse_number(const std::string& text, const std::string& path, std
 
 /// Reads joints.csv: checks the header, the field count, the joint names and the numbers.
 inline std::vector<joint_row> read_joints_csv(const std::string& path) {
+  (void)regular_file_size(path);  // a directory, FIFO or device is named and rejected
   std::ifstream in(path);
   if (!in) format_fail(path, 0, "cannot be opened for reading");
   std::string line;
@@ -120,22 +126,30 @@ inline std::vector<joint_row> read_joints_csv(const std::string& path) {
   return rows;
 }
 
-inline void write_joints_csv(const std::string& path, const std::vector<joint_row>& rows) {
-  std::ofstream out(path);
-  if (!out) format_fail(path, 0, "cannot be opened for writing");
-  out << joints_csv_header << '\n' << std::setprecision(7);
-  for (const auto& r : rows) {
+/// Writes rows of joints.csv (no header) to a stream.
+inline void write_joint_rows(std::ostream& out, const std::vector<joint_row>& rows,
+                             std::size_t first = 0) {
+  out << std::setprecision(7);
+  for (std::size_t i = first; i < rows.size(); ++i) {
+    const joint_row& r = rows[i];
     out << r.frame << ',' << name_of(r.which) << ',';
     const double values[3] = {r.u, r.v, r.z};
-    for (int i = 0; i < 3; ++i) {
-      if (std::isnan(values[i]))
+    for (int k = 0; k < 3; ++k) {
+      if (std::isnan(values[k]))
         out << "nan";
       else
-        out << values[i];
-      out << (i < 2 ? ',' : '\n');
+        out << values[k];
+      out << (k < 2 ? ',' : '\n');
     }
   }
-  if (!out) format_fail(path, 0, "write failed");
+}
+
+/// Writes joints.csv whole or not at all (atomic_output.hpp).
+inline void write_joints_csv(const std::string& path, const std::vector<joint_row>& rows) {
+  atomic_output file(path);
+  file.stream() << joints_csv_header << '\n';
+  write_joint_rows(file.stream(), rows);
+  file.commit();
 }
 
 /// The path of frame `index` in a sequence sub-directory, e.g. SEQ/depth/000012.pgm.
@@ -146,11 +160,36 @@ inline std::string frame_path(const std::string& sequence, const std::string& ki
   return (std::filesystem::path(sequence) / kind / (std::string(name) + extension)).string();
 }
 
-/// Number of consecutive frames 000000, 000001, ... present in SEQ/kind.
+/// Number of consecutive frames 000000, 000001, ... present in SEQ/kind. A frame file
+/// after a gap (000000, then 000005) is an error naming the folder and the missing frame,
+/// not a silently shorter sequence.
 inline int count_frames(const std::string& sequence, const std::string& kind,
                         const std::string& extension) {
+  namespace fs = std::filesystem;
   int n = 0;
-  while (std::filesystem::exists(frame_path(sequence, kind, n, extension))) ++n;
+  while (fs::exists(frame_path(sequence, kind, n, extension))) ++n;
+  const fs::path folder = fs::path(sequence) / kind;
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) return n;
+  long long first_after_gap = -1;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() != 6 + extension.size() || name.compare(6, extension.size(), extension) != 0)
+      continue;
+    if (name.find_first_not_of("0123456789") < 6) continue;
+    const long long number = std::stoll(name.substr(0, 6));
+    if (number > n && (first_after_gap < 0 || number < first_after_gap)) first_after_gap = number;
+  }
+  if (first_after_gap >= 0)
+    format_fail(
+        folder.string(), 0,
+        "a gap in the frame numbers: frame " +
+            fs::path(frame_path(sequence, kind, n, extension)).filename().string() +
+            " is missing but " +
+            fs::path(frame_path(sequence, kind, static_cast<int>(first_after_gap), extension))
+                .filename()
+                .string() +
+            " exists");
   return n;
 }
 

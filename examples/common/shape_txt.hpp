@@ -26,6 +26,7 @@
 // mapped through sim::cylinder_shape()): a file with a key only model.txt has ("subject",
 // "torso_half_width", ...) is a model.txt, any other a shape file.
 
+#include "common/atomic_output.hpp"
 #include "common/key_value_txt.hpp"
 #include "common/model_txt.hpp"
 
@@ -94,10 +95,9 @@ inline void write_shape_txt(std::ostream& out, const body_shape& shape,
 
 inline void write_shape_txt(const std::string& path, const body_shape& shape,
                             const std::string& comment = "") {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("'" + path + "': cannot be opened for writing");
-  write_shape_txt(out, shape, comment);
-  if (!out) throw std::runtime_error("'" + path + "': write failed");
+  atomic_output file(path);  // whole or not at all
+  write_shape_txt(file.stream(), shape, comment);
+  file.commit();
 }
 
 inline body_shape read_shape_txt(const std::string& path) {
@@ -141,6 +141,7 @@ struct shape_source {
 
 /// Reads a shape file or a generator model.txt, telling them apart by their keys.
 inline shape_source read_shape_or_model(const std::string& path) {
+  (void)regular_file_size(path);  // a directory, FIFO or device is named and rejected
   if (!std::ifstream(path))
     throw std::runtime_error("'" + path + "': cannot be opened for reading");
   const auto shape_keys = detail::shape_fields();

@@ -91,6 +91,11 @@ TEST_CASE("frame paths and counting") {
   fs::remove_all(dir);
   fs::create_directories(dir / "depth");
   for (int i : {0, 1, 2, 4}) std::ofstream(io::frame_path(dir.string(), "depth", i, ".pgm")) << "x";
-  CHECK(io::count_frames(dir.string(), "depth", ".pgm") == 3);  // stops at the first gap
+  // A gap is an error naming the missing frame, not a shorter sequence.
+  CHECK_THROWS_WITH_AS(io::count_frames(dir.string(), "depth", ".pgm"),
+                       doctest::Contains("frame 000003.pgm is missing but 000004.pgm exists"),
+                       std::runtime_error);
+  fs::remove(io::frame_path(dir.string(), "depth", 4, ".pgm"));
+  CHECK(io::count_frames(dir.string(), "depth", ".pgm") == 3);
   CHECK(io::count_frames(dir.string(), "rgb", ".ppm") == 0);
 }

@@ -1,0 +1,88 @@
+# Outputs of the programs are written whole or not at all:
+#  - a killed track_depth leaves its previous output untouched and OUT.partial holding
+#    whole frames (9 rows each) of what it finished;
+#  - --output /dev/full, and a folder no file can be created in, exit non-zero naming the file;
+#  - an output inside the input folder or onto an input file is refused before any work.
+#   cmake -DTRACK=... -DEVALUATE=... -DVIEW=... -DDATA=examples/data -DSCRATCH=dir
+#         -P interrupted_outputs.cmake
+file(REMOVE_RECURSE ${SCRATCH})
+set(source ${DATA}/depth/TAM_slow_A)
+# A long sequence: the bundled frames repeated, 480 frames in all.
+set(long ${SCRATCH}/long)
+file(MAKE_DIRECTORY ${long}/depth)
+file(COPY ${source}/camera.txt DESTINATION ${long})
+file(GLOB frames ${source}/depth/*.pgm)
+list(LENGTH frames count)
+foreach(i RANGE 479)
+  math(EXPR k "${i} % ${count}")
+  list(GET frames ${k} frame)
+  string(LENGTH "00000${i}" n)
+  math(EXPR start "${n} - 6")
+  string(SUBSTRING "00000${i}" ${start} 6 name)
+  file(COPY_FILE ${frame} ${long}/depth/${name}.pgm)
+endforeach()
+
+function(expect_failure text)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_VARIABLE out)
+  if(rc EQUAL 0)
+    message(FATAL_ERROR "${ARGN}: exit 0, expected an error\n${err}")
+  endif()
+  string(FIND "${err}" "${text}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "${ARGN}: expected '${text}' in stderr, got\n${err}")
+  endif()
+endfunction()
+
+# Killed after 3 s: the previous output stays, OUT.partial holds whole frames.
+set(out ${SCRATCH}/joints.csv)
+file(WRITE ${out} "previous\n")
+execute_process(COMMAND timeout -s KILL 3 ${TRACK} --input ${long} --output ${out} --quiet
+                RESULT_VARIABLE rc)
+if(rc EQUAL 0)
+  message(FATAL_ERROR "track_depth finished 480 frames within 3 s; the test needs a longer run")
+endif()
+file(READ ${out} previous)
+if(NOT previous STREQUAL "previous\n")
+  message(FATAL_ERROR "the killed run changed its output:\n${previous}")
+endif()
+file(STRINGS ${out}.partial lines)
+list(LENGTH lines n)
+math(EXPR rows "${n} - 1")
+math(EXPR rest "${rows} % 9")
+list(GET lines 0 header)
+file(READ ${out}.partial partial)
+string(LENGTH "${partial}" length)
+math(EXPR last "${length} - 1")
+string(SUBSTRING "${partial}" ${last} 1 tail)
+if(NOT header STREQUAL "frame,joint,u,v,z" OR rows LESS 9 OR NOT rest EQUAL 0
+   OR NOT tail STREQUAL "\n")
+  message(FATAL_ERROR "OUT.partial should hold whole frames, has ${rows} rows:\n${partial}")
+endif()
+
+# Write errors: /dev/full and a folder where no file can be created.
+expect_failure("'/dev/full'" ${TRACK} --input ${source} --output /dev/full --quiet
+               --iterations-scale 0.05)
+expect_failure("'/dev/full'" ${EVALUATE} --truth ${source}/joints.csv --estimate
+               ${source}/joints.csv --csv /dev/full)
+expect_failure("'/dev/full'" ${EVALUATE} --truth ${source}/joints.csv --estimate
+               ${source}/joints.csv --frames-csv /dev/full)
+expect_failure("'/dev/full'" ${VIEW} --input ${source} --output /dev/full)
+expect_failure("cannot be opened for writing" ${TRACK} --input ${source} --output
+               /proc/articulate.csv --quiet --iterations-scale 0.05)
+
+# Outputs onto inputs are refused, and the inputs are unchanged.
+file(COPY ${source} DESTINATION ${SCRATCH})
+set(copy ${SCRATCH}/TAM_slow_A)
+file(SHA256 ${copy}/joints.csv before)
+expect_failure("inside the input folder" ${TRACK} --input ${copy} --output ${copy}/joints.csv
+               --quiet)
+expect_failure("inside the input folder" ${TRACK} --input ${copy} --output ${copy}/camera.txt
+               --quiet)
+expect_failure("a file this run reads" ${EVALUATE} --truth ${copy}/joints.csv --estimate
+               ${source}/joints.csv --csv ${copy}/joints.csv)
+expect_failure("inside the input folder" ${VIEW} --input ${copy} --output
+               ${copy}/depth/000000.pgm)
+file(SHA256 ${copy}/joints.csv after)
+if(NOT before STREQUAL after)
+  message(FATAL_ERROR "an input was changed")
+endif()
