@@ -49,11 +49,23 @@ struct colour_head_options {
   double max_head_fraction = 0.45;  ///< largest head width / min(w, h): default 0.45, (0, 1]
   double scale_step = 1.2;          ///< ratio of successive head widths: default 1.2, (1, 4]
   double skin_bonus = 0.3;          ///< weight of f_skin_in: default 0.3, range [0, 10]
-  double min_score = 0.35;          ///< acceptance threshold: default 0.35, range [-2, 2]
+  double min_score = 0.6;           ///< acceptance threshold: default 0.6, range [-2, 2]
   double max_overlap = 0.3;         ///< NMS: overlap / smaller area, default 0.3, range [0, 1]
   index_t max_heads = 4;            ///< most heads returned: default 4, range [1, 1000]
-  double face_score = 2.0;  ///< score of a head placed by a face: default 2, range [-2, 100]
+  double face_score = 3.0;  ///< score of a head placed by a face: default 3, range [-2, 100]
   int hair_value = 90;      ///< hair class brightness bound, 8-bit: default 90, [0, 255]
+  /// Fewest head-coloured (skin or hair) pixels in a head box, a fraction: default 0.4,
+  /// range [0, 1]. No box passes in an image without skin or hair colours.
+  double min_head_colour = 0.4;
+  /// Weight of the torso box's not-background share: default 1, range [0, 10].
+  double torso_weight = 1.0;
+  /// A colour is "not background" when its share of the border's pixels is below this
+  /// times the uniform share 1/512 (8 x 8 x 8 RGB bins): default 0.5, range (0, 100].
+  double unlikely_colour = 0.5;
+  /// Score added per doubling of the head width above min_head: default 0.2, range
+  /// [0, 2]. Small boxes inside any dark or skin-coloured patch score as well as a head on
+  /// the colour terms alone; a head is the largest such blob with a body below it.
+  double size_weight = 0.2;
 
   void validate() const {
     constexpr std::string_view where = "articulate::detect::colour_head_options";
@@ -72,6 +84,14 @@ struct colour_head_options {
             max_heads);
     require(std::isfinite(face_score) && face_score >= -2 && face_score <= 100, where, "face_score",
             "must be in [-2, 100]", face_score);
+    require(std::isfinite(min_head_colour) && min_head_colour >= 0 && min_head_colour <= 1, where,
+            "min_head_colour", "must be in [0, 1]", min_head_colour);
+    require(std::isfinite(torso_weight) && torso_weight >= 0 && torso_weight <= 10, where,
+            "torso_weight", "must be in [0, 10]", torso_weight);
+    require(std::isfinite(unlikely_colour) && unlikely_colour > 0 && unlikely_colour <= 100, where,
+            "unlikely_colour", "must be in (0, 100]", unlikely_colour);
+    require(std::isfinite(size_weight) && size_weight >= 0 && size_weight <= 2, where,
+            "size_weight", "must be in [0, 2]", size_weight);
     require(hair_value >= 0 && hair_value <= 255, where, "hair_value", "must be in [0, 255]",
             hair_value);
   }
@@ -99,18 +119,34 @@ class colour_head_finder {
     const index_t w = img.width(), h = img.height();
     const auto W = static_cast<std::size_t>(w + 1);
     // Integral images of head-coloured (skin or hair) and skin pixels.
-    std::vector<std::int32_t> any(W * static_cast<std::size_t>(h + 1), 0), skin(any.size(), 0);
+    // The border's colours (top, left and right bands): a colour rarer there than
+    // unlikely_colour times the uniform share is "not background".
+    const rgb_binning bins{8};
+    std::vector<double> border(static_cast<std::size_t>(bins.bin_count()), 0.0);
+    const index_t band = std::max<index_t>(1, std::min(w, h) / 12);
+    double border_total = 0;
+    for (index_t y = 0; y < h; ++y)
+      for (index_t x = 0; x < w; ++x)
+        if (y < band || x < band || x >= w - band) {
+          border[static_cast<std::size_t>(bins.bin(img(x, y)))] += 1.0;
+          border_total += 1.0;
+        }
+    const double rare = o_.unlikely_colour * border_total / static_cast<double>(bins.bin_count());
+    std::vector<std::int32_t> any(W * static_cast<std::size_t>(h + 1), 0), skin(any.size(), 0),
+        fg(any.size(), 0);
     for (index_t y = 0; y < h; ++y) {
-      std::int32_t ra = 0, rs = 0;
+      std::int32_t ra = 0, rs = 0, rf = 0;
       for (index_t x = 0; x < w; ++x) {
         const rgb8 c = img(x, y);
         const bool s = skin_colour_prior(c);
         const bool a = s || hair_colour_prior(c, o_.hair_value);
         ra += a ? 1 : 0;
         rs += s ? 1 : 0;
+        rf += border[static_cast<std::size_t>(bins.bin(c))] < rare ? 1 : 0;
         const std::size_t i = static_cast<std::size_t>(y + 1) * W + static_cast<std::size_t>(x + 1);
         any[i] = any[i - W] + ra;
         skin[i] = skin[i - W] + rs;
+        fg[i] = fg[i - W] + rf;
       }
     }
     const auto box_sum = [&](const std::vector<std::int32_t>& t, index_t x0, index_t y0, index_t x1,
@@ -138,6 +174,7 @@ class colour_head_finder {
       const auto bw = static_cast<index_t>(std::lround(hw));
       const auto bh = static_cast<index_t>(std::lround(1.25 * hw));
       const index_t step = std::max<index_t>(1, bw / 4);
+      const double size_term = o_.size_weight * std::log2(hw / static_cast<double>(o_.min_head));
       const index_t mx = bw / 10, my = bh / 10, side = std::max<index_t>(1, bw / 2);
       for (index_t y = 0; y + bh <= h; y += step)
         for (index_t x = -bw / 4; x + (3 * bw) / 4 <= w; x += step) {
@@ -145,14 +182,27 @@ class colour_head_finder {
           const double ain = area(ix0, iy0, ix1, iy1);
           if (ain < 0.6 * static_cast<double>((bw - 2 * mx) * (bh - 2 * my))) continue;
           const double f_in = box_sum(any, ix0, iy0, ix1, iy1) / ain;
-          if (f_in < 0.5) continue;
+          if (f_in < o_.min_head_colour) continue;
           const double f_skin = box_sum(skin, ix0, iy0, ix1, iy1) / ain;
           const double as = area(x - side, y, x, y + bh) + area(x + bw, y, x + bw + side, y + bh);
           const double f_side = as > 0 ? (box_sum(any, x - side, y, x, y + bh) +
                                           box_sum(any, x + bw, y, x + bw + side, y + bh)) /
                                              as
                                        : 0.0;
-          const double score = f_in - f_side + o_.skin_bonus * f_skin;
+          const double g_in = box_sum(fg, ix0, iy0, ix1, iy1) / ain;
+          const double g_side = as > 0 ? (box_sum(fg, x - side, y, x, y + bh) +
+                                          box_sum(fg, x + bw, y, x + bw + side, y + bh)) /
+                                             as
+                                       : 0.5;
+          // The torso box below the head: 2.2 head widths wide, 2 head heights tall.
+          const index_t tx0 = x + bw / 2 - (11 * bw) / 10, tx1 = x + bw / 2 + (11 * bw) / 10;
+          const index_t ty0 = y + bh + bh / 5, ty1 = y + bh + (11 * bh) / 5;
+          const double at = area(tx0, ty0, tx1, ty1);
+          const double full = static_cast<double>((tx1 - tx0) * (ty1 - ty0));
+          if (at < 0.5 * full) continue;  // a head needs a body below it in the image
+          const double g_torso = box_sum(fg, tx0, ty0, tx1, ty1) / full;
+          const double score = 0.5 * (f_in - f_side) + 0.5 * (g_in - g_side) +
+                               o_.torso_weight * g_torso + o_.skin_bonus * f_skin + size_term;
           if (score >= o_.min_score) all.push_back({rect{x, y, bw, bh}, score, false});
         }
     }

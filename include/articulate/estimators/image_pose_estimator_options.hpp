@@ -26,9 +26,12 @@ struct image_pose_estimator_options {
   double grid_step = 4.0;
   /// Most people returned per image. Default 3, range [1, 100].
   index_t max_people = 3;
-  /// A further head is a person only if its head score is >= this fraction of the best
-  /// head's. Default 0.8, range [0, 1].
-  double person_score_ratio = 0.8;
+  /// A further person is reported only if its confidence is within this margin of the
+  /// best person's. Default 0.3, range [0, 100].
+  double person_margin = 0.3;
+  /// Weight of the best candidate's Psi per unit limb area in a person's confidence
+  /// (confidence = head score - psi_weight * Psi / area). Default 1, range [0, 100].
+  double psi_weight = 1.0;
   /// A head is taken to face the camera (subject's left = image right) when at least this
   /// share of its head-coloured pixels is skin, else it is seen from behind and the model's
   /// left and right are swapped. Default 0.35, range [0, 1]. A face detection always faces.
@@ -36,6 +39,14 @@ struct image_pose_estimator_options {
   /// Wrist = hand moved towards the elbow by this many head widths (at most half the
   /// forearm): the model's hand joint is the hand's centre. Default 0.35, range [0, 5].
   double wrist_offset_heads = 0.35;
+  /// Further head hypotheses, unclaimed by any other person, whose candidates are merged
+  /// into the most confident person's list (round robin). Default 2, range [0, 20].
+  index_t alternative_anchors = 2;
+  /// Margin added on every side of the image for the search, pixels at model scale 1
+  /// (scaled with the head): joints may lie outside the image, and the limb rectangles
+  /// of the Fig. 4.3 model (arm span about 270 px at scale 1) rarely leave the canvas.
+  /// Default 140, range [0, 1000].
+  double padding = 140.0;
   /// Smallest image side accepted, pixels. Default 16, range >= 8.
   index_t min_image_side = 16;
 
@@ -53,12 +64,18 @@ struct image_pose_estimator_options {
             "must be in [1, 64]", grid_step);
     require(max_people >= 1 && max_people <= 100, where, "max_people", "must be in [1, 100]",
             max_people);
-    require(std::isfinite(person_score_ratio) && person_score_ratio >= 0 && person_score_ratio <= 1,
-            where, "person_score_ratio", "must be in [0, 1]", person_score_ratio);
+    require(std::isfinite(person_margin) && person_margin >= 0 && person_margin <= 100, where,
+            "person_margin", "must be in [0, 100]", person_margin);
+    require(std::isfinite(psi_weight) && psi_weight >= 0 && psi_weight <= 100, where, "psi_weight",
+            "must be in [0, 100]", psi_weight);
     require(std::isfinite(facing_skin_share) && facing_skin_share >= 0 && facing_skin_share <= 1,
             where, "facing_skin_share", "must be in [0, 1]", facing_skin_share);
     require(std::isfinite(wrist_offset_heads) && wrist_offset_heads >= 0 && wrist_offset_heads <= 5,
             where, "wrist_offset_heads", "must be in [0, 5]", wrist_offset_heads);
+    require(alternative_anchors >= 0 && alternative_anchors <= 20, where, "alternative_anchors",
+            "must be in [0, 20]", alternative_anchors);
+    require(std::isfinite(padding) && padding >= 0 && padding <= 1000, where, "padding",
+            "must be in [0, 1000]", padding);
     require(min_image_side >= 8, where, "min_image_side", "must be >= 8", min_image_side);
     heads.validate();
     appearance.validate();

@@ -14,14 +14,14 @@ namespace articulate {
 struct image_pose_candidate {
   std::array<point2d, joint_count> joints{};  ///< indexed by index_of(joint); _l = subject's left
   point2d wrist_l = point2d::Zero(), wrist_r = point2d::Zero();  ///< the wrists (see options)
-  double score = 0.0;  ///< Psi of eq. 4.1 (lower is better), per unit model scale squared
+  double score = 0.0;  ///< Psi of eq. 4.1 (lower is better) per pixel of limb area
 };
 
 /// One person: the head that anchored the search and its candidates, best first.
 struct image_person {
   detect::head_hypothesis head;
   bool facing_camera = true;  ///< false: seen from behind (left and right swapped)
-  double confidence = 0.0;    ///< the head score (people are sorted by it, best first)
+  double confidence = 0.0;    ///< head score - psi_weight * best score (sorted by it, best first)
   std::vector<image_pose_candidate> candidates;
 };
 

@@ -1,0 +1,274 @@
+// The colour-photograph pose estimator (ch. 3-5): top-M on generated scenes of known pose,
+// the appearance models and the head finder on generated images, bad input, no person.
+#include <articulate/core/random.hpp>
+#include <articulate/detect/colour_head_finder.hpp>
+#include <articulate/estimators/image_pose_estimator.hpp>
+#include <articulate/imgproc/appearance_models.hpp>
+
+#include "test_support.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+using namespace articulate;
+
+namespace {
+
+double d(index_t v) { return static_cast<double>(v); }
+
+constexpr rgb8 skin{220, 170, 140}, hair{40, 30, 25}, shirt{40, 90, 200}, sleeve{40, 90, 200};
+
+struct scene2d {
+  image<rgb8> img;
+  std::array<point2d, joint_count> truth{};  // hand = the hand's centre
+  double head_width = 0;
+  rect head_box{};
+};
+
+void fill_segment(image<rgb8>& img, const point2d& a, const point2d& b, double width, rgb8 c) {
+  const point2d d = b - a;
+  const double len2 = std::max(1e-9, d.squaredNorm());
+  for (index_t y = 0; y < img.rows(); ++y)
+    for (index_t x = 0; x < img.cols(); ++x) {
+      const point2d p(static_cast<double>(x), static_cast<double>(y));
+      const double t = std::clamp((p - a).dot(d) / len2, 0.0, 1.0);
+      if ((a + t * d - p).norm() <= width / 2) img(y, x) = c;
+    }
+}
+
+// A figure facing the camera (subject's left = image right) in the Fig. 4.3 model's
+// proportions, head `hw` pixels wide, on a noisy green-grey background.
+scene2d make_scene(std::uint64_t seed, index_t w = 240, index_t h = 200, double hw = 22) {
+  random_engine g(seed);
+  scene2d s;
+  s.img.resize(h, w);
+  for (index_t y = 0; y < h; ++y)
+    for (index_t x = 0; x < w; ++x) {
+      const double n = uniform01(g);
+      const auto v = static_cast<std::uint8_t>(110 + 40 * n);
+      s.img(y, x) = rgb8{static_cast<std::uint8_t>(v - 30), v, static_cast<std::uint8_t>(v - 50)};
+    }
+  const double cx = 0.5 * static_cast<double>(w) + (uniform01(g) - 0.5) * 20.0;
+  const double top = 0.12 * static_cast<double>(h);
+  s.head_width = hw;
+  const point2d head(cx, top), neck(cx, top + 1.55 * hw), pelvis(cx, top + 1.55 * hw + 4.2 * hw);
+  const point2d sl = neck + point2d(1.1 * hw, 0.3 * hw), sr = neck + point2d(-1.1 * hw, 0.3 * hw);
+  constexpr double deg = std::numbers::pi / 180.0;
+  const double a_l = (15.0 + 60.0 * uniform01(g)) * deg, a_r = (15.0 + 60.0 * uniform01(g)) * deg;
+  const point2d el = sl + 2.2 * hw * point2d(std::cos(a_l), std::sin(a_l));
+  const point2d er = sr + 2.2 * hw * point2d(-std::cos(a_r), std::sin(a_r));
+  const double f_l = (uniform01(g) * 300.0 - 60.0) * deg, f_r = (uniform01(g) * 300.0 - 60.0) * deg;
+  const point2d hl = el + 2.0 * hw * point2d(std::cos(f_l), std::sin(f_l));
+  const point2d hr = er + 2.0 * hw * point2d(-std::cos(f_r), std::sin(f_r));
+  fill_segment(s.img, neck, pelvis, 2.3 * hw, shirt);
+  fill_segment(s.img, neck, sl, 0.7 * hw, shirt);
+  fill_segment(s.img, neck, sr, 0.7 * hw, shirt);
+  fill_segment(s.img, sl, el, 0.75 * hw, sleeve);
+  fill_segment(s.img, sr, er, 0.75 * hw, sleeve);
+  fill_segment(s.img, el, hl, 0.55 * hw, skin);
+  fill_segment(s.img, er, hr, 0.55 * hw, skin);
+  // Head: a skin ellipse hw x 1.25 hw with a hair cap over its top third.
+  const double hcx = cx, hcy = top + 0.625 * hw, rx = 0.5 * hw, ry = 0.625 * hw;
+  for (index_t y = 0; y < h; ++y)
+    for (index_t x = 0; x < w; ++x) {
+      const double dx = (static_cast<double>(x) - hcx) / rx,
+                   dy = (static_cast<double>(y) - hcy) / ry;
+      if (dx * dx + dy * dy <= 1.0) s.img(y, x) = dy < -0.45 ? hair : skin;
+    }
+  s.head_box =
+      rect{static_cast<index_t>(std::lround(cx - 0.5 * hw)), static_cast<index_t>(std::lround(top)),
+           static_cast<index_t>(std::lround(hw)), static_cast<index_t>(std::lround(1.25 * hw))};
+  s.truth = {head, neck, pelvis, sl, sr, el, er, hl, hr};
+  return s;
+}
+
+constexpr std::array<joint, 6> arm_joints{joint::shoulder_l, joint::shoulder_r, joint::elbow_l,
+                                          joint::elbow_r,    joint::hand_l,     joint::hand_r};
+
+// Arm joints of the best of the first n candidates within 0.2 torso lengths.
+int arm_hits_at_rank(const image_person& p, const scene2d& s, std::size_t n) {
+  const double torso =
+      (s.truth[index_of(joint::pelvis)] - s.truth[index_of(joint::lower_neck)]).norm();
+  int best = 0;
+  double best_err = 1e300;
+  for (std::size_t k = 0; k < std::min(n, p.candidates.size()); ++k) {
+    double err = 0;
+    int hits = 0;
+    for (joint j : arm_joints) {
+      const double e = (p.candidates[k].joints[index_of(j)] - s.truth[index_of(j)]).norm() / torso;
+      err += e;
+      hits += e <= 0.2 ? 1 : 0;
+    }
+    if (err < best_err) {
+      best_err = err;
+      best = hits;
+    }
+  }
+  return best;
+}
+
+// The estimator with fewer head hypotheses (the tests' scenes hold one person): faster.
+image_pose_estimator_options quick_options() {
+  image_pose_estimator_options o;
+  o.heads.max_heads = 2;
+  o.alternative_anchors = 1;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("colour head finder: finds the generated head and nothing in a person-free image") {
+  const detect::colour_head_finder finder;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const scene2d s = make_scene(seed);
+    const auto heads = finder(s.img);
+    REQUIRE(!heads.empty());
+    const rect& b = heads.front().box;
+    const double dx = (d(b.x) + 0.5 * d(b.width)) - (d(s.head_box.x) + 0.5 * d(s.head_box.width));
+    const double dy = d(b.y) - d(s.head_box.y);
+    INFO("seed ", seed, " box ", b.x, ",", b.y, " ", b.width, "x", b.height);
+    CHECK(std::hypot(dx, dy) <= 0.35 * s.head_width);
+    CHECK(std::abs(d(b.width) - s.head_width) <= 0.5 * s.head_width);
+  }
+  // Noise in greens and blues only: no skin, no hair colour.
+  image<rgb8> empty_scene(120, 160);
+  random_engine g(5);
+  for (index_t i = 0; i < empty_scene.size(); ++i) {
+    const auto v = static_cast<std::uint8_t>(120 + 100 * uniform01(g));
+    empty_scene.data()[i] = rgb8{60, v, static_cast<std::uint8_t>(255 - v / 2)};
+  }
+  CHECK(finder(empty_scene).empty());
+  const image_pose_estimator<> estimator;
+  const auto r = estimator.estimate(empty_scene);
+  CHECK(r.people.empty());
+  CHECK(r.heads_found == 0);
+}
+
+TEST_CASE("appearance models: skin, clothing and background separate on a generated image") {
+  const scene2d s = make_scene(2);
+  const appearance_models m = learn_appearance_models(s.img, s.head_box);
+  CHECK(m.skin_from_head);
+  CHECK(m.head_skin_pixels > m.head_hair_pixels);
+  CHECK(m.clothing_pixels > 100);
+  CHECK(m.background_pixels > 100);
+  const auto at = [&](const point2d& p) {
+    return point2i(static_cast<index_t>(std::lround(p.x())),
+                   static_cast<index_t>(std::lround(p.y())));
+  };
+  const point2i torso =
+      at(0.5 * (s.truth[index_of(joint::lower_neck)] + s.truth[index_of(joint::pelvis)]));
+  const point2i face = at(point2d(d(s.head_box.x) + 0.5 * d(s.head_box.width),
+                                  d(s.head_box.y) + 0.7 * d(s.head_box.height)));
+  const point2i bkg(3, s.img.rows() / 2);
+  // -log(P_model / P_bkg): negative on the model's own colour, positive on the background.
+  CHECK(m.clothing(torso.y(), torso.x()) < -1.0f);
+  CHECK(m.clothing(bkg.y(), bkg.x()) > 1.0f);
+  CHECK(m.skin(face.y(), face.x()) < -1.0f);
+  CHECK(m.skin(bkg.y(), bkg.x()) > 0.0f);
+  CHECK(m.head(face.y(), face.x()) < 0.0f);
+  CHECK(m.limb(face.y(), face.x()) ==
+        std::min(m.clothing(face.y(), face.x()), m.skin(face.y(), face.x())));
+  CHECK_THROWS_NAMING(learn_appearance_models(image_view<const rgb8>(), s.head_box), "img");
+  CHECK_THROWS_NAMING(learn_appearance_models(s.img, rect{0, 0, 0, 5}), "head");
+  CHECK_THROWS_NAMING(learn_appearance_models(s.img, rect{5000, 5000, 10, 10}), "head");
+  appearance_model_options bad;
+  bad.rgb_bins = 1;
+  CHECK_THROWS_NAMING(learn_appearance_models(s.img, s.head_box, bad), "rgb_bins");
+}
+
+TEST_CASE("image pose estimator: Rank 10 finds the arm joints of generated scenes of known pose") {
+  const image_pose_estimator<> estimator(quick_options());
+  int hits1 = 0, hits10 = 0, total = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    const scene2d s = make_scene(seed);
+    const auto r = estimator.estimate(s.img);
+    REQUIRE(!r.people.empty());
+    const image_person& p = r.people.front();
+    CHECK(p.facing_camera);
+    CHECK(p.candidates.size() <= 10);
+    REQUIRE(!p.candidates.empty());
+    for (std::size_t k = 1; k < p.candidates.size(); ++k)
+      CHECK(std::isfinite(p.candidates[k].score));
+    hits1 += arm_hits_at_rank(p, s, 1);
+    hits10 += arm_hits_at_rank(p, s, 10);
+    total += static_cast<int>(arm_joints.size());
+  }
+  INFO("Rank 1 ", hits1, "/", total, ", Rank 10 ", hits10, "/", total);
+  CHECK(hits10 >= (9 * total) / 10);
+  CHECK(hits10 >= hits1);
+}
+
+TEST_CASE("image pose estimator: a mirrored scene and a scaled scene find the head alike") {
+  const image_pose_estimator<> estimator(quick_options());
+  const scene2d s = make_scene(4);
+  image<rgb8> mirrored(s.img.rows(), s.img.cols());
+  for (index_t y = 0; y < s.img.rows(); ++y)
+    for (index_t x = 0; x < s.img.cols(); ++x) mirrored(y, x) = s.img(y, s.img.cols() - 1 - x);
+  const auto a = estimator.estimate(s.img), b = estimator.estimate(mirrored);
+  REQUIRE(!a.people.empty());
+  REQUIRE(!b.people.empty());
+  // Same head width either way (the finder's grid is not symmetric, so positions may differ
+  // by a grid step, but both find one person).
+  CHECK(std::abs(a.people.front().head.box.width - b.people.front().head.box.width) <=
+        a.people.front().head.box.width / 3);
+  // Twice the size: the head is found about twice as wide.
+  const scene2d big = make_scene(4, 480, 400, 44);
+  const auto c = estimator.estimate(big.img);
+  REQUIRE(!c.people.empty());
+  CHECK(c.people.front().head.box.width >= (3 * a.people.front().head.box.width) / 2);
+}
+
+TEST_CASE("image pose estimator: bad input gives a clear error") {
+  const image_pose_estimator<> estimator;
+  CHECK_THROWS_NAMING(estimator.estimate(image_view<const rgb8>()), "img");
+  image<rgb8> one(1, 1);
+  one(0, 0) = skin;
+  CHECK_THROWS_NAMING(estimator.estimate(one), "img");
+  image_pose_estimator_options o;
+  o.top_m = 0;
+  CHECK_THROWS_NAMING(image_pose_estimator<>(o), "top_m");
+  o = {};
+  o.heads.min_head = 2;
+  CHECK_THROWS_NAMING(image_pose_estimator<>(o), "min_head");
+  o = {};
+  o.sigma_heads = std::nan("");
+  CHECK_THROWS_NAMING(image_pose_estimator<>(o), "sigma_heads");
+  colour_cost_weights w;
+  w.edge_band = 1.5;
+  CHECK_THROWS_NAMING(colour_region_costs(w), "edge_band");
+  CHECK_THROWS_NAMING(weighted_rectangle_cost({}), "terms");
+}
+
+TEST_CASE("weighted rectangle cost: the bound fast paths equal the direct sum of its terms") {
+  image<float> a(40, 50), b(40, 50);
+  random_engine g(3);
+  for (index_t i = 0; i < a.size(); ++i) {
+    const double u = uniform01(g);
+    a.data()[i] = static_cast<float>(2.0 * u - 1.0);
+    b.data()[i] = static_cast<float>(u * u);
+  }
+  const search::rectangle_colour_cost ca(a), cb(b);
+  const weighted_rectangle_cost c({{ca, 1.0, 1.5f}, {ca, 2.0, -0.5f}, {cb, 1.25, 2.0f}});
+  const std::vector<point2i> offsets{{6, 0}, {0, 9}, {-5, 7}, {4, -4}};
+  const auto bound = c.bind(offsets, 4.0f);
+  std::vector<float> block(8 * offsets.size()), row(8);
+  bound.score_block(point2i(10, 12), 8, block.data(), static_cast<std::ptrdiff_t>(offsets.size()));
+  for (std::size_t l = 0; l < offsets.size(); ++l) {
+    bound.score_row(l, point2i(10, 12), 8, row.data(), 1);
+    for (index_t k = 0; k < 8; ++k) {
+      const point2i p(10 + k, 12);
+      // The oracle: each term's own rectangle sum, weighted.
+      const float direct = 1.5f * ca(p, point2i(p + offsets[l]), 4.0f) -
+                           0.5f * ca(p, point2i(p + offsets[l]), 8.0f) +
+                           2.0f * cb(p, point2i(p + offsets[l]), 5.0f);
+      CHECK(c(p, point2i(p + offsets[l]), 4.0f) == doctest::Approx(direct).epsilon(1e-5));
+      CHECK(bound(p, l) == doctest::Approx(direct).epsilon(1e-4));
+      CHECK(row[static_cast<std::size_t>(k)] == doctest::Approx(direct).epsilon(1e-4));
+      CHECK(block[static_cast<std::size_t>(k) * offsets.size() + l] ==
+            doctest::Approx(direct).epsilon(1e-4));
+    }
+  }
+}
