@@ -35,17 +35,23 @@ struct kinect_state {
   sensor::kinect_depth_table table;
 };
 
-// libfreenect's depth callback (C: nothing may be thrown out of it).
+// libfreenect's depth callback (C: nothing may be thrown out of it). The buffer holds
+// 16-bit values in host order but need not be 2-byte aligned (fakenect hands out the
+// bytes after a recorded file's header line), so it is read through memcpy.
 void on_depth(freenect_device* device, void* data, std::uint32_t /*timestamp*/) {
   const auto arrived = std::chrono::steady_clock::now();
   auto& state = *static_cast<kinect_state*>(freenect_get_user(device));
   const freenect_frame_mode mode = freenect_get_current_depth_mode(device);
-  const auto* in = static_cast<const std::uint16_t*>(data);
+  const auto* in = static_cast<const unsigned char*>(data);
   const std::size_t n =
       static_cast<std::size_t>(mode.width) * static_cast<std::size_t>(mode.height);
   state.pipeline->offer(mode.width, mode.height, arrived, [&](std::uint16_t* mm) {
     if (state.raw11) {
-      for (std::size_t i = 0; i < n; ++i) mm[i] = state.table(in[i]);
+      for (std::size_t i = 0; i < n; ++i) {
+        std::uint16_t raw = 0;
+        std::memcpy(&raw, in + 2 * i, sizeof raw);
+        mm[i] = state.table(raw);
+      }
     } else {
       std::memcpy(mm, in, n * sizeof(std::uint16_t));
     }

@@ -155,14 +155,11 @@ int main(int argc, char** argv) try {
     const bool tenths = format == openni::PIXEL_FORMAT_DEPTH_100_UM;
     pipeline.offer(width, height, arrived, [&](std::uint16_t* mm) {
       for (int y = 0; y < height; ++y) {
-        const auto* row =
-            reinterpret_cast<const std::uint16_t*>(bytes + static_cast<std::size_t>(y) * stride);
+        const unsigned char* row = bytes + static_cast<std::size_t>(y) * stride;
         std::uint16_t* out = mm + static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
-        if (tenths) {
-          for (int x = 0; x < width; ++x) out[x] = static_cast<std::uint16_t>((row[x] + 5) / 10);
-        } else {
-          std::memcpy(out, row, static_cast<std::size_t>(width) * sizeof(std::uint16_t));
-        }
+        std::memcpy(out, row, static_cast<std::size_t>(width) * sizeof(std::uint16_t));
+        if (tenths)  // 100 um -> mm, rounded
+          for (int x = 0; x < width; ++x) out[x] = static_cast<std::uint16_t>((out[x] + 5) / 10);
       }
     });
     if (playback && recorded > 0 && read >= recorded) pipeline.end_of_stream();

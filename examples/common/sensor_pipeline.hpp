@@ -258,10 +258,11 @@ class depth_pipeline {
   /// finished, queued ones discarded), otherwise tracks what is queued; writes --output,
   /// prints the summary. Returns the exit code (0); rethrows a failure.
   int finish() {
-    if (interrupted() || failure_)
-      loop_.stop();
-    else
-      loop_.drain();
+    // Track what is queued, unless SIGINT comes (now or meanwhile) or something failed.
+    while (!interrupted() && !failure_ && !loop_.stopping() &&
+           !loop_.wait_idle(std::chrono::milliseconds(20))) {
+    }
+    loop_.stop();
     if (failure_) std::rethrow_exception(failure_);
     const realtime_stats s = loop_.stats();
     const double seconds = std::chrono::duration<double>(clock::now() - start_).count();

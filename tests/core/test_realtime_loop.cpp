@@ -165,7 +165,10 @@ TEST_CASE(
     for (std::uint64_t n = 1; n <= more; ++n) REQUIRE(push_numbered(loop, n));
     // Only the newest `capacity` frames wait: 1..9 minus those.
     CHECK(loop.stats().dropped == more - capacity);
+    CHECK_FALSE(loop.wait_idle(5ms));  // the worker is held
     release.set_value();
+    CHECK(loop.wait_idle(10s));
+    CHECK(loop.stats().processed == capacity + 1);
     loop.drain();
     const realtime_stats s = loop.stats();
     std::vector<std::uint64_t> expected{0};

@@ -33,8 +33,8 @@
 // Shutdown: stop() returns once the frame being processed (if any) is done; queued frames
 // are discarded (realtime_stats::discarded), later push() calls return false, and a push()
 // blocked in deterministic mode returns false at once. drain() first waits until every
-// queued frame is processed. An exception from the process or sink function stops the
-// loop and is rethrown by stop() / drain() (once).
+// queued frame is processed (wait_idle(timeout): the same wait, bounded). An exception from the
+// process or sink function stops the loop and is rethrown by stop() / drain() (once).
 //
 // Thread safety: push() from one acquisition thread at a time (another thread may call
 // stop(), stats(), pushed_frames()); the process and sink functions run on the worker
@@ -232,6 +232,17 @@ class realtime_loop {
       changed_.wait(lock, [&] { return stopping_ || (queue_.empty() && !busy_); });
     }
     stop();
+  }
+
+  /// Waits at most `timeout` until no frame is queued or being processed; returns whether
+  /// that is so (false also once the loop is stopping). A host that must stay responsive
+  /// (to a signal, say) calls it in a loop, then stop(), instead of drain().
+  template <class Rep, class Period>
+  [[nodiscard]] bool wait_idle(std::chrono::duration<Rep, Period> timeout) {
+    std::unique_lock lock(mutex_);
+    return changed_.wait_for(lock, timeout, [&] {
+      return stopping_ || (queue_.empty() && !busy_);
+    }) && !stopping_;
   }
 
   /// Stops: waits for the frame being processed, discards the queued ones, joins the
