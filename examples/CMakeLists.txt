@@ -197,7 +197,8 @@ else()
 endif()
 add_test(NAME bounded_reader_memory
          COMMAND ${CMAKE_COMMAND} -DTRACK=$<TARGET_FILE:track_depth>
-                 -DVIEW=$<TARGET_FILE:view_sequence> -DSANITIZED=${sanitized}
+                 -DVIEW=$<TARGET_FILE:view_sequence> -DEVALUATE=$<TARGET_FILE:evaluate>
+                 -DSANITIZED=${sanitized}
                  -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/bounded-reader-memory
                  -P ${PROJECT_SOURCE_DIR}/tests/io/bounded_reader_memory.cmake)
 set_tests_properties(bounded_reader_memory PROPERTIES LABELS "io;examples")

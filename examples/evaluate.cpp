@@ -427,6 +427,13 @@ evaluated run(const entry& e, const io::command_line& cli, const evaluation_opti
         throw std::runtime_error("'" + path +
                                  "': no such file (--visibility reads the depth frames)");
       const image<std::uint16_t> millimetres = io::read_pgm(path);
+      const index_t width = camera ? camera->width : o.image_width;
+      const index_t height = camera ? camera->height : o.image_height;
+      if (millimetres.cols() != width || millimetres.rows() != height)
+        throw std::runtime_error("'" + path + "': the frame is " +
+                                 std::to_string(millimetres.cols()) + "x" +
+                                 std::to_string(millimetres.rows()) + " but the camera says " +
+                                 std::to_string(width) + "x" + std::to_string(height));
       const image<float> depth = depth_from_millimetres(view(millimetres));
       out.visibility.push_back(classify_truth_visibility(truth.at(f.frame), view(depth)));
     }

@@ -159,6 +159,16 @@ int main(int argc, char** argv) {
     }
     const index_t width = grey ? depths.front().cols() : colours.front().cols();
     const int scale = static_cast<int>(cli.get_int("scale", width < 320 ? 2 : 1, 1, 16));
+    // The picture is bounded like an input image: --scale 16 on large frames would make
+    // gigabytes.
+    const index_t height = grey ? depths.front().rows() : colours.front().rows();
+    const double picture = static_cast<double>(width) * static_cast<double>(height) * scale *
+                           scale * static_cast<double>(sheet ? frames.size() : 1);
+    if (picture > static_cast<double>(io::max_image_pixels))
+      throw std::runtime_error("--scale " + std::to_string(scale) + ": the picture would have " +
+                               std::to_string(static_cast<long long>(picture)) +
+                               " pixels, more than the limit of " +
+                               std::to_string(io::max_image_pixels));
 
     std::vector<image<io::rgb8>> tiles;
     for (std::size_t i = 0; i < frames.size(); ++i) {

@@ -1,7 +1,11 @@
 # A frame whose 85 bytes claim a 32768x32768 16-bit image, read by track_depth and
 # view_sequence under a 256 MB address-space limit: each must exit non-zero with the
-# "truncated" message naming the frame (not std::bad_alloc, not a crash).
-#   cmake -DTRACK=... -DVIEW=... -DSCRATCH=dir [-DSANITIZED=ON] -P bounded_reader_memory.cmake
+# "truncated" message naming the frame (not std::bad_alloc, not a crash). Then inputs that
+# must be reported clearly: frame gaps, a directory or FIFO as a frame, a truth with a
+# repeated or missing joint, frames of the wrong size for evaluate --visibility, and a
+# picture too large for view_sequence.
+#   cmake -DTRACK=... -DVIEW=... -DEVALUATE=... -DSCRATCH=dir [-DSANITIZED=ON]
+#         -P bounded_reader_memory.cmake
 # Sanitized builds reserve terabytes of shadow memory, so they run without the limit.
 file(REMOVE_RECURSE ${SCRATCH})
 set(seq ${SCRATCH}/huge_header)
@@ -83,3 +87,21 @@ expect_message("frame 0 lacks joint hand_r" ${TRACK} --input ${small} --output
 file(WRITE ${small}/joints.csv "${rows}0,hand_r,8,6,2\n0,hand_r,8,6,2\n")
 expect_message("frame 0 gives joint hand_r twice" ${TRACK} --input ${small} --output
                ${SCRATCH}/small.csv --quiet --method icp-lp)
+
+# evaluate --visibility compares the frames' size with the camera; view_sequence bounds its
+# picture (--scale 8 on an 1100x1100 frame would be 77 million pixels).
+set(vis ${SCRATCH}/visibility)
+file(MAKE_DIRECTORY ${vis}/depth)
+file(WRITE ${vis}/camera.txt "16 12 20 20 7.5 5.5\n")
+file(WRITE ${vis}/depth/000000.pgm "P5\n8 6\n255\n${pad}")
+file(WRITE ${vis}/joints.csv "${rows}0,hand_r,8,6,2\n")
+expect_message("the frame is 8x6 but the camera says 16x12" ${EVALUATE} --truth
+               ${vis}/joints.csv --estimate ${vis}/joints.csv --visibility)
+set(big ${SCRATCH}/big)
+file(MAKE_DIRECTORY ${big}/depth)
+file(WRITE ${big}/camera.txt "1100 1100 1000 1000 549.5 549.5\n")
+string(REPEAT "~" 1100 line)
+string(REPEAT "${line}" 1100 pixels)
+file(WRITE ${big}/depth/000000.pgm "P5\n1100 1100\n255\n${pixels}")
+expect_message("more than the limit of 67108864" ${VIEW} --input ${big} --output
+               ${SCRATCH}/big.ppm --scale 8)
