@@ -27,7 +27,9 @@
 //   --colour-eval [--frames F] [--only NAME] [--list]
 //                writes the colour evaluation set of chapters 3-4 into DIR: six 640x480
 //                sequences of F frames (default 60) at 15 fps (slow and fast arms, short and
-//                long sleeves, subjects A and B, 16 posters on the wall).
+//                long sleeves, subjects A and B, 16 posters on the wall). With --faces the
+//                heads have faces (eyes, brows, nose, mouth, hair) and the lens is 30 degrees
+//                wide instead of 55, so faces are about 24-80 px across (not bundled).
 //   --population N [--seed S] [--frames F] [--list]
 //                writes a held-out set: N (1..10000) time-of-flight sequences
 //                DIR/<category>_<pace>_<NNN>, each a random subject (sim/population.hpp)
@@ -90,6 +92,8 @@ struct sequence_spec {
   double stereo_lateral = 0;                        ///< pelvis x of a stereo sequence, m
   index_t colour_width = 320, colour_height = 240;  ///< colour and stereo frames' size
   int posters = 6;                                  ///< textured rectangles on the wall
+  bool faces = false;       ///< heads with facial features (sim::appearance::facial_features)
+  double colour_fov = 0;    ///< colour camera's horizontal field of view, radians (0: default)
 };
 
 /// The colour evaluation set of chapters 3-4 (--colour-eval): 640x480, 60 frames at 15 fps,
@@ -271,6 +275,7 @@ sim::illumination light_at(int i, int frames) {
 sim::appearance appearance_for(const sequence_spec& s) {
   sim::appearance a;
   a.long_sleeves = s.long_sleeves;
+  a.facial_features = s.faces;
   if (s.long_sleeves) {
     a.shirt = Eigen::Vector3d(0.65, 0.12, 0.12);
     a.striped_shirt = true;
@@ -301,6 +306,10 @@ void write_sequence(const sequence_spec& s, const std::string& root, int max_fra
   sim::colour_options colour;
   colour.width = s.colour_width;
   colour.height = s.colour_height;
+  if (s.colour_fov > 0) {  // a close-up: a narrow lens looking up a little
+    colour.horizontal_fov = s.colour_fov;
+    colour.principal_y = 0.6;
+  }
   if (s.kind == sensor::stereo) {
     colour.width = s.stereo_width;
     colour.height = s.stereo_height;
@@ -663,10 +672,16 @@ int main(int argc, char** argv) try {
                               {"start"},
                               {"subject"},
                               {"random-subject"},
-                              io::flag("colour-eval")});
+                              io::flag("colour-eval"),
+                              io::flag("faces")});
   if (cli.has("colour-eval")) {  // the colour evaluation set (examples/evaluate_colour.cmake)
     const int frames = static_cast<int>(bounded(cli, "frames", 60, 1, 1000));
-    const auto specs = colour_evaluation_sequences(frames);
+    auto specs = colour_evaluation_sequences(frames);
+    if (cli.has("faces"))  // close-ups of faces: a 30-degree lens, faces 24-80 px
+      for (auto& s : specs) {
+        s.faces = true;
+        s.colour_fov = 30 * std::numbers::pi / 180;
+      }
     if (cli.has("list")) {
       for (const auto& s : specs)
         std::cout << s.name << "  colour 640x480  seed " << s.seed << '\n';

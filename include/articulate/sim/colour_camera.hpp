@@ -39,6 +39,11 @@ struct appearance {
   Eigen::Vector3d hair{0.15, 0.10, 0.07};
   bool long_sleeves = false;   ///< forearms covered (shirt colour) instead of skin
   bool striped_shirt = false;  ///< horizontal stripes of a darker shirt colour
+  /// Paint a face on the head (face_albedo: eyes in shadowed sockets, brows, a lit nose
+  /// bridge with shaded sides and nostrils, lips, a hairline and hair over the sides), so
+  /// that face detectors trained on photographs (a Viola-Jones frontal cascade) fire on a
+  /// frontal head. Default false: the head is skin with hair on top and back only.
+  bool facial_features = false;
 };
 
 /// The light of one frame.
@@ -62,6 +67,11 @@ struct colour_options {
   double horizontal_fov = 55 * std::numbers::pi / 180;
   /// Gaussian sensor noise sigma: 8-bit levels, default 2, range [0, inf).
   double pixel_noise = 2.0;
+  /// Where the optical axis meets the image, as a fraction of the height from the top:
+  /// default 0.5 (the centre), range [0, 1]. Above 0.5 the view looks upward, so that with a
+  /// narrow lens (a close-up of the upper body, faces 24-80 px across at 640x480) the head
+  /// stays in the frame.
+  double principal_y = 0.5;
 
   void validate(std::string_view where = "articulate::sim::colour_options") const {
     require(width > 0 && width <= 4096, where, "width", "must be in [1, 4096]", width);
@@ -70,9 +80,13 @@ struct colour_options {
             "horizontal_fov", "must be in (0, 3) radians", horizontal_fov);
     require(std::isfinite(pixel_noise) && pixel_noise >= 0, where, "pixel_noise",
             "must be finite and >= 0", pixel_noise);
+    require(std::isfinite(principal_y) && principal_y >= 0 && principal_y <= 1, where,
+            "principal_y", "must be in [0, 1]", principal_y);
   }
   [[nodiscard]] pinhole_camera camera() const {
-    return pinhole_camera::from_horizontal_fov(width, height, horizontal_fov);
+    pinhole_camera c = pinhole_camera::from_horizontal_fov(width, height, horizontal_fov);
+    if (principal_y != 0.5) c.cy = principal_y * static_cast<double>(height - 1);
+    return c;
   }
 };
 
@@ -96,12 +110,60 @@ inline double value_noise(double u, double v, double cell, std::uint64_t salt) {
 }
 }  // namespace detail
 
+/// The albedo of the head at `p` when appearance::facial_features is set. The face is laid
+/// out on the head ellipsoid's unit sphere (u to the subject's left, v up, w to the front,
+/// each divided by the ellipsoid's radius; the chin at v = -1), in proportions of an adult
+/// face: eyes at v = 0.08, 0.4 of the half-width from the middle; brows 0.17 above them; the
+/// nose from the eyes down to v = -0.33; the mouth at v = -0.55; the hairline at v = 0.40.
+[[nodiscard]] inline Eigen::Vector3d face_albedo(const scene& s, const Eigen::Vector3d& p,
+                                                 const appearance& a) {
+  const ellipsoid* head = nullptr;
+  for (const auto& e : s.body.ellipsoids)
+    if (e.part == body_part::head) head = &e.solid;
+  if (head == nullptr) return a.skin;
+  const Eigen::Vector3d q =
+      (head->axes.transpose() * (p - head->centre)).cwiseQuotient(head->radii);
+  const double u = q.x(), v = q.y(), w = q.z();
+  // Hair: above the hairline, over the back, and down the sides to the ears.
+  if (v > 0.40 - 0.08 * u * u || w < 0.0 || (w < 0.38 && v > -0.2)) return a.hair;
+  const Eigen::Vector3d skin = a.skin;
+  const auto sq = [](double x) { return x * x; };
+  // Eyes, each in a shadowed socket: white, with a dark iris in the middle.
+  for (const double ex : {-0.40, 0.40}) {
+    const double ey = 0.08;
+    if (sq((u - ex) / 0.14) + sq((v - ey) / 0.055) < 1) {
+      if (sq(u - ex) + sq(v - ey) < sq(0.06)) return Eigen::Vector3d(0.08, 0.06, 0.04);
+      return Eigen::Vector3d(0.55, 0.53, 0.50);
+    }
+    // Brows: a slightly arched band of hair colour.
+    const double t = (u - ex) / 0.22;
+    const double arch = ey + 0.17 - 0.06 * t * t;
+    if (std::abs(t) < 1 && v > arch && v < arch + 0.09) return a.hair;
+    if (sq((u - ex) / 0.24) + sq((v - ey) / 0.15) < 1) return 0.60 * skin;
+  }
+  // Nose: a lit bridge, shaded sides, dark nostrils.
+  if (sq((std::abs(u) - 0.085) / 0.05) + sq((v + 0.33) / 0.03) < 1) return 0.30 * skin;
+  if (v > -0.32 && v < 0.0) {
+    if (std::abs(u) < 0.07) return (1.12 * skin).cwiseMin(1.0);
+    if (std::abs(u) < 0.16) return 0.78 * skin;
+  }
+  // Mouth: darker red lips with a dark line between them.
+  if (sq(u / 0.28) + sq((v + 0.55) / 0.075) < 1) {
+    if (std::abs(v + 0.55) < 0.018) return 0.25 * skin;
+    return skin.cwiseProduct(Eigen::Vector3d(0.80, 0.45, 0.45));
+  }
+  // Shadow under the jaw line.
+  if (v < -0.82) return 0.80 * skin;
+  return skin;
+}
+
 /// The albedo (linear RGB) at a hit, with the textures of the room and the clothes.
 [[nodiscard]] inline Eigen::Vector3d surface_albedo(const scene& s, const scene_hit& h,
                                                     const appearance& a) {
   const Eigen::Vector3d& p = h.point;
   switch (h.what) {
     case material::skin: {
+      if (h.part == body_part::head && a.facial_features) return face_albedo(s, p, a);
       if (h.part == body_part::head) {
         // Hair on the top and back of the head: the face looks toward the camera.
         const double up = h.normal.dot(s.body.head_axes.col(1));
