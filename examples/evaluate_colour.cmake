@@ -4,7 +4,7 @@
 #    long sleeves, subjects A and B, 16 posters on the wall) into OUT (default
 #    BUILD/colour-eval) from fixed seeds;
 # 2. track_colour --method forearm on each, scored by evaluate on the joints the forearm
-#    tracker reports (elbows and hands; success within 15 px at 640 wide), and the share
+#    tracker reports (elbows and hands; a joint succeeds within 15 px at 640 wide), and the share
 #    of arm-frames in each tracking state and model (Fig. 3.12(c));
 # 3. track_colour --method tree --top 10 on each, scored by evaluate at Rank 1 and Rank 10.
 # With -DPHOTOS=DIR (a folder of annotated photographs: rgb/NAME.ppm, joints2d.csv,
@@ -89,8 +89,13 @@ foreach(entry IN LISTS names)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "track_colour --method forearm failed on ${seq}")
   endif()
-  execute_process(COMMAND ${BUILD}/examples/evaluate --truth ${seq}/joints.csv
-                          --estimate ${seq}/forearm.csv --joints ${arms} --width 640 --height 480)
+  # The truth without camera.txt beside it: evaluate then scores (and picks Rank N by)
+  # image errors, as colour has no depth; 15 px at 640 wide is --threshold 4.125 at 176.
+  file(MAKE_DIRECTORY ${seq}/truth-2d)
+  configure_file(${seq}/joints.csv ${seq}/truth-2d/joints.csv COPYONLY)
+  set(score --truth ${seq}/truth-2d/joints.csv --width 640 --height 480 --threshold 4.125)
+  execute_process(COMMAND ${BUILD}/examples/evaluate ${score} --estimate ${seq}/forearm.csv
+                          --joints ${arms})
   file(STRINGS ${seq}/forearm_states.csv rows)
   list(REMOVE_AT rows 0)
   list(LENGTH rows total)
@@ -110,6 +115,5 @@ foreach(entry IN LISTS names)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "track_colour --method tree failed on ${seq}")
   endif()
-  execute_process(COMMAND ${BUILD}/examples/evaluate --truth ${seq}/joints.csv
-                          --estimate ${seq}/tree.csv --rank 10 --width 640 --height 480)
+  execute_process(COMMAND ${BUILD}/examples/evaluate ${score} --estimate ${seq}/tree.csv --rank 10)
 endforeach()

@@ -92,12 +92,9 @@ struct forearm_sites {
     s.boundary.emplace_back(u, half_w);
     for (const double v : {-0.5 * half_w, 0.0, 0.5 * half_w}) s.skin.emplace_back(u, v);
   }
-  // Both ends (the finger tips; the sleeve or the elbow's outline), so the model cannot
-  // slide along its axis.
-  for (const double v : {-0.5 * half_w, 0.0, 0.5 * half_w}) {
-    s.boundary.emplace_back(half_l, v);
-    s.boundary.emplace_back(-half_l, v);
-  }
+  // The hand end (the finger tips' outline), so the model cannot slide along its axis;
+  // the elbow end has none: a bare forearm's skin runs on to the sleeve, past the elbow.
+  for (const double v : {-0.5 * half_w, 0.0, 0.5 * half_w}) s.boundary.emplace_back(half_l, v);
   return s;
 }
 

@@ -183,6 +183,13 @@ class forearm_tracker {
           skin_, head, h, options_.features, features_);
       lm_outcome cur = fit(features_, m.placement, h);
       fullness_coverage sc = scores(features_, cur.placement, h);
+      {  // the LM minimises eq. 3.3, not the skin share: keep the start if it held more skin
+        const fullness_coverage still = scores(features_, m.placement, h);
+        if (still.skin_inside > sc.skin_inside) {
+          cur.placement = m.placement;
+          sc = still;
+        }
+      }
       forearm_placement next = cur.placement;
       bool exit_pointing = false;
       switch (m.placement.model) {
