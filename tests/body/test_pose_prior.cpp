@@ -363,3 +363,17 @@ TEST_CASE("shoulder-tilt term: tilt^2 / (2 sigma^2) from square to the torso axi
   broken.hand_r.x() = std::numeric_limits<double>::infinity();
   CHECK_THROWS_NAMING(prior.log_shoulder_tilt_term(broken), "hand_r");
 }
+
+TEST_CASE("a negative shoulder separation is ruled out, not scored as its mirror") {
+  // The joints of separation -w equal those of +w with the shoulder line turned half round,
+  // so a prior reading only the joints would score it; the renderer rejects such a pose.
+  const body_shape s;
+  const pose_prior prior(s);
+  upper_body_pose p = neutral_pose(s, 2.0);
+  CHECK(std::isfinite(prior.log_prior(p, camera)));
+  p.shoulder_separation = -0.01;
+  CHECK(prior.log_prior(p, camera) == -std::numeric_limits<double>::infinity());
+  p.shoulder_separation = 0.0;
+  CHECK(std::isfinite(prior.log_prior(p, camera)) ==
+        (prior.classify(p, camera) == impossible_pose::none));
+}

@@ -63,6 +63,63 @@ TEST_CASE("head detector finds the head of a rendered body") {
   }
 }
 
+TEST_CASE("head detector: a head-sized fist at the end of a hanging arm is not a head") {
+  // A hand-drawn silhouette at 2 m: a torso, a head smaller than the template on top,
+  // and an arm hanging apart from the torso that ends in an ellipse of exactly the
+  // template's size. Alone, eq. 7.12 prefers the fist (it fits the outline better than
+  // the smaller real head); the checks above the crown and below the centre reject it.
+  const pinhole_camera camera{200.0, 200.0, 87.5, 71.5, 176, 144};
+  const double z = 2.0;
+  const head_detector_options template_size{.head_width = 0.18, .head_height = 0.234};
+  const double a = camera.fx * 0.5 * template_size.head_width / z,
+               b = camera.fy * 0.5 * template_size.head_height / z;
+  const auto inside_ellipse = [](double x, double y, double cx, double cy, double ax, double by) {
+    const double u = (x - cx) / ax, v = (y - cy) / by;
+    return u * u + v * v <= 1.0;
+  };
+  const double fist_x = 120, fist_y = 100;
+  // The silhouette with an arm `arm_half` pixels either side of its axis.
+  const auto frame = [&](double arm_half) {
+    image<float> depth(camera.height, camera.width);
+    depth.setConstant(3.2f);  // a wall beyond D_max
+    for (index_t y = 0; y < depth.rows(); ++y)
+      for (index_t x = 0; x < depth.cols(); ++x) {
+        const double px = static_cast<double>(x), py = static_cast<double>(y);
+        const bool head = inside_ellipse(px, py, 80, 30, 0.8 * a, 1.1 * b);
+        const bool torso = px >= 62 && px <= 98 && py >= 41 && py <= 140;
+        const bool arm = std::abs(px - fist_x) <= arm_half && py >= 45 && py <= fist_y;
+        const bool fist = inside_ellipse(px, py, fist_x, fist_y, a, b);
+        if (head || torso || arm || fist) depth(y, x) = static_cast<float>(z);
+      }
+    return compute_depth_features(depth, camera);
+  };
+  const auto near_fist = [&](const std::vector<head_candidate>& heads) {
+    for (const auto& h : heads)
+      if ((h.centre - point2d(fist_x, fist_y)).norm() < 6.0) return true;
+    return false;
+  };
+  head_detector_options unchecked = template_size;
+  unchecked.min_foreground_below = 0;
+  unchecked.max_foreground_above = 1;
+  const depth_features f = frame(2.0);
+  const auto all = detect_heads(f, unchecked);
+  REQUIRE_FALSE(all.empty());
+  CHECK((all[0].centre - point2d(fist_x, fist_y)).norm() < 6.0);  // the fist wins alone
+  const auto heads = detect_heads(f, template_size);
+  REQUIRE_FALSE(heads.empty());
+  CHECK_FALSE(near_fist(heads));
+  CHECK((heads[0].centre - point2d(80, 30)).norm() < 6.0);
+  // Each check alone: nothing is under the fist; a thick arm is above it (a thin one
+  // can slip between the samples above a tilted outline, which is why both are kept).
+  head_detector_options below_only = unchecked, above_only = unchecked;
+  below_only.min_foreground_below = template_size.min_foreground_below;
+  above_only.max_foreground_above = template_size.max_foreground_above;
+  CHECK_FALSE(near_fist(detect_heads(f, below_only)));
+  const depth_features thick = frame(0.6 * a);
+  CHECK(near_fist(detect_heads(thick, unchecked)));
+  CHECK_FALSE(near_fist(detect_heads(thick, above_only)));
+}
+
 TEST_CASE("hand candidates: skeleton ends for profile arms, closest points for a pointing arm") {
   const body_shape s;
   const upper_body_pose pose = arms_out(s);
@@ -250,6 +307,10 @@ TEST_CASE("detectors reject bad input naming the parameter") {
                       "max_depth");
   const depth_features f = compute_depth_features(zero, sr3000);
   CHECK_THROWS_NAMING(detect_heads(f, head_detector_options{.head_width = 0}), "head_width");
+  CHECK_THROWS_NAMING(detect_heads(f, head_detector_options{.min_foreground_below = -0.1}),
+                      "min_foreground_below");
+  CHECK_THROWS_NAMING(detect_heads(f, head_detector_options{.max_foreground_above = 1.5}),
+                      "max_foreground_above");
   CHECK_THROWS_NAMING(detect_heads(f, head_detector_options{.max_candidates = 0}),
                       "max_candidates");
   CHECK_THROWS_NAMING(detect_hands(f, hand_detector_options{.min_separation = std::nan("")}),

@@ -239,6 +239,9 @@ class pose_prior {
   /// log p_prior(X) of eq. 7.10: the limb term plus the hanging-arm and shoulder-tilt
   /// terms, or -infinity for an impossible pose.
   [[nodiscard]] double log_prior(const upper_body_pose& pose, const pinhole_camera& camera) const {
+    // A negative shoulder separation swaps the shoulders: the same joints as a positive
+    // one turned half round, but not a pose (upper_body_pose::validate).
+    if (!(pose.shoulder_separation >= 0)) return -std::numeric_limits<double>::infinity();
     const joint_positions j = pose.joints();  // once for both: every MCMC proposal asks
     if (classify(j, camera) != impossible_pose::none)
       return -std::numeric_limits<double>::infinity();

@@ -62,6 +62,21 @@ struct head_detector_options {
   /// Candidates scoring worse (eq. 7.12's mean edge distance) are dropped: pixels at 176
   /// wide (scaled), default 4, range (0, inf).
   double max_score = 4.0;
+  /// Candidates with less than this fraction of foreground where the chest lies under a
+  /// head (ten samples, 1.5 and 2 head heights below its centre in image axes, across
+  /// one head width) are dropped: default 0.3, range [0, 1]; 0 keeps every candidate.
+  /// Reason: a head sits on a torso. A round shape elsewhere (a fist at the end of a
+  /// hanging arm, a raised hand) has background or a thin arm under it; without the
+  /// check, a subject whose head is smaller than head_width can lose their head to such
+  /// a shape, and the tracker is initialised under it. Not in the thesis.
+  double min_foreground_below = 0.3;
+  /// Candidates with more than this fraction of foreground just above the crown (nine
+  /// samples up to 3/8 of a head height above the upright outline's top, in image axes,
+  /// across the middle 0.6 of the width) are dropped: default 0.5, range [0, 1]; 1 keeps every
+  /// candidate. Reason: a head is the top of the body; a round shape inside the silhouette (a hip,
+  /// the crotch between the legs, a fist against the chest) has the body above it. Not
+  /// in the thesis.
+  double max_foreground_above = 0.5;
 
   void validate(std::string_view where = "articulate::detect_heads") const {
     require_positive(head_width, where, "head_width");
@@ -76,6 +91,10 @@ struct head_detector_options {
     require(min_foreground >= 0 && min_foreground <= 1, where, "min_foreground",
             "must be in [0, 1]", min_foreground);
     require(max_candidates >= 1, where, "max_candidates", "must be >= 1", max_candidates);
+    require(min_foreground_below >= 0 && min_foreground_below <= 1, where, "min_foreground_below",
+            "must be in [0, 1]", min_foreground_below);
+    require(max_foreground_above >= 0 && max_foreground_above <= 1, where, "max_foreground_above",
+            "must be in [0, 1]", max_foreground_above);
   }
 };
 
@@ -119,6 +138,18 @@ struct head_candidate {
     interior.emplace_back(0.5 * std::cos(phi), 0.5 * std::sin(phi));
   }
   interior.emplace_back(0.0, 0.0);
+  // Under the head, in image axes whatever the tilt (a leaning torso still lies below
+  // the head), from its centre, in units of the half-axes: two rows, 3 and 4 half
+  // heights down, five columns across one head width.
+  std::vector<Eigen::Vector2d> below;
+  for (const double dy : {3.0, 4.0})
+    for (const double dx : {-1.0, -0.5, 0.0, 0.5, 1.0}) below.emplace_back(dx, dy);
+  // Above the crown, from the centre the same way (a tilt cannot move the samples off
+  // an arm above): three rows, 1/8, 1/4 and 3/8 of the height above the upright
+  // outline's top, three columns across the middle 0.6 of the width.
+  std::vector<Eigen::Vector2d> above;
+  for (const double dy : {1.25, 1.5, 1.75})
+    for (const double dx : {-0.3, 0.0, 0.3}) above.emplace_back(dx, -dy);
   const double outside_penalty = 10.0 * scale;
   std::vector<double> tilt_cos, tilt_sin;  // per tilt, computed once (not per position)
   for (int t = -tilts; t <= tilts; ++t) {
@@ -173,7 +204,20 @@ struct head_candidate {
           best.depth = z;
         }
       }
-      if (best.score <= options.max_score * scale) all.push_back(best);
+      if (!(best.score <= options.max_score * scale)) continue;
+      if (options.min_foreground_below > 0) {
+        int covered = 0;
+        for (const auto& u : below)
+          covered += f.is_foreground(nearest_index(xc + a * u.x()), nearest_index(yc + b * u.y()));
+        if (covered < options.min_foreground_below * static_cast<double>(below.size())) continue;
+      }
+      if (options.max_foreground_above < 1) {
+        int covered = 0;
+        for (const auto& u : above)
+          covered += f.is_foreground(nearest_index(xc + a * u.x()), nearest_index(yc + b * u.y()));
+        if (covered > options.max_foreground_above * static_cast<double>(above.size())) continue;
+      }
+      all.push_back(best);
     }
   }
   std::sort(all.begin(), all.end(), [](const head_candidate& p, const head_candidate& q) {
