@@ -124,9 +124,8 @@ ARTICULATE_ALWAYS_INLINE bool envelope_hides(std::int32_t zn, std::int32_t zd, s
 
 // Pushes column qq with h(qq) = hq onto the envelope, popping the parabolas it hides.
 // The first pop is a select rather than a branch: whether a new parabola hides the top
-// one is close to a coin flip on natural images (about half the pushes pop exactly
-// one), so a branch would mispredict often; second and later pops (under a tenth of the
-// pushes) take a branch.
+// one (none or exactly one pop) is close to a coin flip on natural images, so a branch
+// would mispredict often; second and later pops are rare and take a branch.
 ARTICULATE_ALWAYS_INLINE void envelope_push(envelope_lane& L, std::int32_t qq,
                                             std::int32_t hq) noexcept {
   std::int32_t num = hq - L.h, den = 2 * (qq - L.q);
