@@ -28,7 +28,7 @@
 //                writes the colour evaluation set of chapters 3-4 into DIR: six 640x480
 //                sequences of F frames (default 60) at 15 fps (slow and fast arms, short and
 //                long sleeves, subjects A and B, 16 posters on the wall). With --faces the
-//                heads have faces (eyes, brows, nose, mouth, hair) and the lens is 30 degrees
+//                heads have faces (eyes, brows, nose, mouth, hair) and the lens is 36 degrees
 //                wide instead of 55, so faces are about 24-80 px across (not bundled).
 //   --population N [--seed S] [--frames F] [--list]
 //                writes a held-out set: N (1..10000) time-of-flight sequences
@@ -308,7 +308,7 @@ void write_sequence(const sequence_spec& s, const std::string& root, int max_fra
   colour.height = s.colour_height;
   if (s.colour_fov > 0) {  // a close-up: a narrow lens looking up a little
     colour.horizontal_fov = s.colour_fov;
-    colour.principal_y = 0.6;
+    colour.principal_y = 0.58;
   }
   if (s.kind == sensor::stereo) {
     colour.width = s.stereo_width;
@@ -677,10 +677,10 @@ int main(int argc, char** argv) try {
   if (cli.has("colour-eval")) {  // the colour evaluation set (examples/evaluate_colour.cmake)
     const int frames = static_cast<int>(bounded(cli, "frames", 60, 1, 1000));
     auto specs = colour_evaluation_sequences(frames);
-    if (cli.has("faces"))  // close-ups of faces: a 30-degree lens, faces 24-80 px
+    if (cli.has("faces"))  // close-ups of faces: a 36-degree lens, faces 24-80 px
       for (auto& s : specs) {
         s.faces = true;
-        s.colour_fov = 30 * std::numbers::pi / 180;
+        s.colour_fov = 36 * std::numbers::pi / 180;
       }
     if (cli.has("list")) {
       for (const auto& s : specs)
