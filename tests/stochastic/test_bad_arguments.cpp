@@ -1,5 +1,5 @@
 // Bad arguments at the stochastic layer's entry points: each gets an exception naming the
-// parameter, never an out-of-range access (these reproduce memory errors found under ASan).
+// parameter, never an out-of-range access (without the checks each case is an ASan report).
 #include <articulate/core/random.hpp>
 #include <articulate/stochastic/annealed_particle_filter.hpp>
 #include <articulate/stochastic/metropolis_hastings.hpp>
