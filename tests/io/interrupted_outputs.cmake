@@ -1,6 +1,6 @@
 # Outputs of the programs are written whole or not at all:
-#  - a killed track_depth leaves its previous output untouched and OUT.partial holding
-#    whole frames (9 rows each) of what it finished;
+#  - a killed track_depth (SIGKILL mid-run) leaves its previous output untouched and
+#    OUT.partial holding whole frames (9 rows each) of what it finished;
 #  - --output /dev/full, and a folder no file can be created in, exit non-zero naming the file;
 #  - an output inside the input folder or onto an input file is refused before any work.
 #   cmake -DTRACK=... -DEVALUATE=... -DVIEW=... -DDATA=examples/data -DSCRATCH=dir
@@ -33,13 +33,27 @@ function(expect_failure text)
   endif()
 endfunction()
 
-# Killed after 3 s: the previous output stays, OUT.partial holds whole frames.
+# Killed (SIGKILL) once OUT.partial holds two frames, whatever the build's speed: the
+# previous output stays, OUT.partial holds whole frames.
 set(out ${SCRATCH}/joints.csv)
 file(WRITE ${out} "previous\n")
-execute_process(COMMAND timeout -s KILL 3 ${TRACK} --input ${long} --output ${out} --quiet
-                RESULT_VARIABLE rc)
-if(rc EQUAL 0)
-  message(FATAL_ERROR "track_depth finished 480 frames within 3 s; the test needs a longer run")
+execute_process(
+  COMMAND ${CMAKE_COMMAND} -E env OUT=${out} sh -c [[
+"$@" & pid=$!
+i=0
+while [ $i -lt 1200 ]; do
+  n=$(cat "$OUT.partial" 2>/dev/null | wc -l)
+  [ "$n" -ge 19 ] && break
+  kill -0 $pid 2>/dev/null || exit 3
+  sleep 0.1
+  i=$((i + 1))
+done
+kill -9 $pid
+wait $pid
+exit 0]] kill_after_two_frames ${TRACK} --input ${long} --output ${out} --quiet
+  RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "track_depth ended before it could be killed (exit ${rc})")
 endif()
 file(READ ${out} previous)
 if(NOT previous STREQUAL "previous\n")
