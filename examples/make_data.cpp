@@ -92,8 +92,8 @@ struct sequence_spec {
   double stereo_lateral = 0;                        ///< pelvis x of a stereo sequence, m
   index_t colour_width = 320, colour_height = 240;  ///< colour and stereo frames' size
   int posters = 6;                                  ///< textured rectangles on the wall
-  bool faces = false;       ///< heads with facial features (sim::appearance::facial_features)
-  double colour_fov = 0;    ///< colour camera's horizontal field of view, radians (0: default)
+  bool faces = false;     ///< heads with facial features (sim::appearance::facial_features)
+  double colour_fov = 0;  ///< colour camera's horizontal field of view, radians (0: default)
 };
 
 /// The colour evaluation set of chapters 3-4 (--colour-eval): 640x480, 60 frames at 15 fps,
