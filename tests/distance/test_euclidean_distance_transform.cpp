@@ -73,15 +73,21 @@ void check_against_oracle(const image<std::uint8_t>& m) {
 }  // namespace
 
 TEST_CASE("exact EDT equals brute force over sizes, densities and seeds") {
-  random_engine engine(20261214);
-  const index_t sizes[] = {1, 2, 3, 5, 8, 17, 40};
-  const double densities[] = {0.0, 0.002, 0.02, 0.1, 0.4, 0.8, 1.0};
-  for (index_t w : sizes)
-    for (index_t h : sizes)
-      for (double density : densities) check_against_oracle(random_mask(w, h, density, engine));
-  for (int seed = 0; seed < 6; ++seed)
-    for (double density : {0.0005, 0.01, 0.3})
-      check_against_oracle(random_mask(64, 64, density, engine));
+  // Both instances of the transform (AVX2 where the CPU has it, and the baseline one).
+  for (const bool avx2 : {true, false}) {
+    CAPTURE(avx2);
+    allow_avx2(avx2);
+    random_engine engine(20261214);
+    const index_t sizes[] = {1, 2, 3, 5, 8, 17, 40};
+    const double densities[] = {0.0, 0.002, 0.02, 0.1, 0.4, 0.8, 1.0};
+    for (index_t w : sizes)
+      for (index_t h : sizes)
+        for (double density : densities) check_against_oracle(random_mask(w, h, density, engine));
+    for (int seed = 0; seed < 6; ++seed)
+      for (double density : {0.0005, 0.01, 0.3})
+        check_against_oracle(random_mask(64, 64, density, engine));
+  }
+  allow_avx2(true);
 }
 
 TEST_CASE("EDT of the smallest images and the degenerate inputs") {

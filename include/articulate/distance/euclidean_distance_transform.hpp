@@ -160,8 +160,9 @@ ARTICULATE_ALWAYS_INLINE void envelope_push(envelope_lane& L, std::int32_t qq,
 }
 
 template <bool WithNearest, class T, class Output>
-void edt_binary(image_view<const T> features, image_view<float> out,
-                image_view<std::int32_t> nearest, const Output& output) {
+ARTICULATE_ALWAYS_INLINE void edt_binary_body(image_view<const T> features, image_view<float> out,
+                                              image_view<std::int32_t> nearest,
+                                              const Output& output) {
   const index_t w = features.width(), h = features.height();
   // Row of the nearest feature above (pass 1) for every pixel; "none" is a large
   // negative row so that y - up is huge but stays exact (in int32 and in float). It is
@@ -331,6 +332,29 @@ void edt_binary(image_view<const T> features, image_view<float> out,
     for (index_t l = 0; l < rows; ++l)
       finish_row(y - l, src_rows.get() + l * w, lane[l].sq, lane[l].sh, lane[l].k);
   }
+}
+
+// The transform compiled twice, as is and for AVX2 (core/simd_dispatch.hpp; no FMA, so
+// the same IEEE operations and the same results), picked at run time.
+#if ARTICULATE_AVX2_DISPATCH
+template <bool WithNearest, class T, class Output>
+ARTICULATE_TARGET_AVX2 void edt_binary_avx2(image_view<const T> features, image_view<float> out,
+                                            image_view<std::int32_t> nearest,
+                                            const Output& output) {
+  edt_binary_body<WithNearest>(features, out, nearest, output);
+}
+#endif
+
+template <bool WithNearest, class T, class Output>
+void edt_binary(image_view<const T> features, image_view<float> out,
+                image_view<std::int32_t> nearest, const Output& output) {
+#if ARTICULATE_AVX2_DISPATCH
+  if (use_avx2()) {
+    edt_binary_avx2<WithNearest>(features, out, nearest, output);
+    return;
+  }
+#endif
+  edt_binary_body<WithNearest>(features, out, nearest, output);
 }
 
 template <class T>
