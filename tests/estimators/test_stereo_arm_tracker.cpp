@@ -505,3 +505,30 @@ TEST_CASE("stereo tracker bad input: a clear exception or a no-pose frame, never
   CHECK_THROWS_NAMING(anchor_head(zero, camera, head_observation{point2d(80, 30), 0}), "head");
   CHECK_FALSE(anchor_head(zero, camera, head_observation{point2d(-500, 30), 5}).has_value());
 }
+
+TEST_CASE("the objective's tie-breaking terms: off by default, prefer straight hanging arms") {
+  const std::vector<image_point> far = {{1000, 1000, 50}};
+  const non_torso_points points(far, 10, 10, 5);
+  const pinhole_camera camera = pinhole_camera::from_horizontal_fov(10, 10, 1.0);
+  head_anchor head;
+  head.centre = point3d(0, 0, 2);
+  head.width = 0.18;
+  const stereo_objective_frame frame{&points, head, camera, {}};
+  stereo_arm_state straight = stereo_arm_postures(1)[0];
+  stereo_arm_state bent = straight;
+  bent[left_fore_elevation] = 2.0;
+  const unique_point_objective plain;
+  CHECK(plain(straight, frame) == 0.0);
+  CHECK(plain(bent, frame) == 0.0);
+  stereo_objective_options o;
+  o.bend_weight = 2;
+  o.rest_weight = 1;
+  const unique_point_objective tie(o);
+  // Straight arms hanging at 0.15 rad: the rest term only, 2 x 0.15.
+  CHECK(tie(straight, frame) == doctest::Approx(-0.3));
+  // The left elbow bent by 2 - 0.15 rad costs 2 per radian more.
+  CHECK(tie(bent, frame) == doctest::Approx(-0.3 - 2 * (2.0 - 0.15)));
+  stereo_arm_tracker_options bad;
+  bad.objective.bend_weight = -1;
+  CHECK_THROWS_NAMING(bad.validate(), "objective.bend_weight");
+}

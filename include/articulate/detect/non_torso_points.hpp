@@ -135,9 +135,10 @@ template <image_like Depth>
 /// box grows with the head), about the head's axis; and the depth band that keeps only
 /// the subject. Defaults are for an upright adult facing the camera (a 0.18 m head):
 struct torso_box_options {
-  /// Half the box's width (x): head widths, default 1.0 (0.18 m: the chest's half width,
-  /// so arms hanging beside the torso keep their outer half), range (0, 10].
-  double half_width = 1.0;
+  /// Half the box's width (x): head widths, default 1.2 (0.22 m for a 0.18 m head: the
+  /// chest's half width of a broad adult, so the torso's sides go; arms hanging beside the
+  /// torso keep their outer part), range (0, 10].
+  double half_width = 1.2;
   /// The box's top above the head centre: head widths, default 1.0 (above the crown),
   /// range [0, 10].
   double above = 1.0;

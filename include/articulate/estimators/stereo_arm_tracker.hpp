@@ -52,7 +52,7 @@
 
 namespace articulate {
 
-/// The APF's perturbation for the arm model: with probability jump_probability * 4^-layer
+/// The APF's perturbation for the arm model: with probability jump_probability * 2^-layer
 /// per limb, the limb's two angles are drawn afresh, uniformly in the bounds (a limb can
 /// flip to another part of its range while the others keep their fit); then Gaussian
 /// noise (gaussian_perturbation); then the state clamped into the bounds.
@@ -65,7 +65,7 @@ struct stereo_arm_perturbation {
 
   template <bit_engine G>
   void operator()(stereo_arm_state& s, const perturbation_context& ctx, G& engine) const {
-    const double p = jump_probability * std::pow(0.25, static_cast<double>(ctx.layer));
+    const double p = jump_probability * std::pow(0.5, static_cast<double>(ctx.layer));
     if (p > 0)
       for (Eigen::Index limb = 0; limb < 4; ++limb) {
         const double u = uniform01(engine);

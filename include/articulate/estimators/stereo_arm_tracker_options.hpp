@@ -41,6 +41,14 @@ struct stereo_objective_options {
   /// the thesis: its fixtures lie on the limb's surface; ours lie on the axis the joints
   /// are reported on.
   double surface_offset = 0.04;
+  /// Tie-breaking terms, in points (the count's unit) per radian, subtracted from the
+  /// count: bend_weight times each elbow's bend (the angle between upper arm and forearm)
+  /// and rest_weight times each upper arm's elevation. Defaults 0 (off: the thesis's
+  /// count), range [0, 100]. Not in the thesis: they decide the direction of a limb that
+  /// explains no point (outside the image, or in front of the torso inside the box);
+  /// docs/stereo-tracker.md says what they do to the accuracy.
+  double bend_weight = 0.0;
+  double rest_weight = 0.0;
 
   void validate(std::string_view where) const {
     require(fixtures_per_limb >= 1 && fixtures_per_limb <= 32, where, "objective.fixtures_per_limb",
@@ -51,6 +59,10 @@ struct stereo_objective_options {
             "objective.depth_tolerance", "must be in (0, 1] m", depth_tolerance);
     require(std::isfinite(surface_offset) && surface_offset >= 0 && surface_offset <= 0.5, where,
             "objective.surface_offset", "must be in [0, 0.5] m", surface_offset);
+    require(std::isfinite(bend_weight) && bend_weight >= 0 && bend_weight <= 100, where,
+            "objective.bend_weight", "must be in [0, 100]", bend_weight);
+    require(std::isfinite(rest_weight) && rest_weight >= 0 && rest_weight <= 100, where,
+            "objective.rest_weight", "must be in [0, 100]", rest_weight);
   }
   /// The search radius in an image `width` pixels wide.
   [[nodiscard]] double radius_px(index_t width) const {
@@ -166,7 +178,7 @@ struct stereo_arm_tracker_options {
   /// range (0, 1].
   double coordinate_probability = 0.5;
   /// Probability per limb and particle that the first layer draws the limb's two angles
-  /// afresh in the bounds, falling fourfold per layer (stereo_arm_perturbation): default
+  /// afresh in the bounds, halving per layer (stereo_arm_perturbation): default
   /// 0.1, range [0, 1]. Not in the thesis: its diffusion cannot turn a forearm from up to
   /// down between restarts; a fresh draw of one limb keeps the others' fit.
   double jump_probability = 0.1;

@@ -87,8 +87,9 @@ concept stereo_head_source =
 
 /// The default objective (sec. 6.3.2): the fixtures along the four limbs projected into
 /// the image, and the number of distinct non-torso points within the search radius in the
-/// image and the depth tolerance of them (non_torso_points::count_unique). A fixture
-/// behind the camera reaches nothing.
+/// image and the depth tolerance of them (non_torso_points::count_unique), less the small
+/// tie-breaking terms of stereo_objective_options (bend_weight, rest_weight; 0 turns them
+/// off). A fixture behind the camera reaches nothing.
 struct unique_point_objective {
   stereo_objective_options options{};
   unique_point_objective() = default;
@@ -115,9 +116,23 @@ struct unique_point_objective {
       projected[i] = image_point{static_cast<float>(uv.x()), static_cast<float>(uv.y()),
                                  static_cast<float>(z - options.surface_offset)};
     }
-    return static_cast<double>(
+    const auto count = static_cast<double>(
         f.points->count_unique(std::span<const image_point>(projected.data(), n),
                                options.radius_px(f.camera.width), options.depth_tolerance));
+    return count - tie_break(s);
+  }
+
+  /// bend_weight * (the elbows' bends) + rest_weight * (the upper arms' elevations).
+  [[nodiscard]] double tie_break(const stereo_arm_state& s) const {
+    double t = 0;
+    for (const Eigen::Index e : {left_upper_elevation, right_upper_elevation}) {
+      const double side = e == left_upper_elevation ? 1.0 : -1.0;
+      const Eigen::Vector3d upper = stereo_limb_direction(s[e], s[e + 1], side);
+      const Eigen::Vector3d fore = stereo_limb_direction(s[e + 2], s[e + 3], side);
+      t += options.bend_weight * std::acos(std::clamp(upper.dot(fore), -1.0, 1.0)) +
+           options.rest_weight * s[e];
+    }
+    return t;
   }
 };
 
@@ -202,7 +217,8 @@ struct depth_head_source {
 
 /// The colour head finder (detect/colour_head_finder.hpp, sec. 6.3.1: the head "found in
 /// one of the stereo cameras") on the left image: the best-scoring head box whose centre
-/// has depth (a head the stereo cannot see is no anchor), preferring, with a previous
+/// has depth (a head the stereo cannot see is no anchor) and little at that depth above
+/// it (depth_head_source::clear_above), preferring, with a previous
 /// head, the best within keep_radius head radii of it. The head's centre is the box's
 /// centre, its image radius half the box's width. A frame without a left image falls back
 /// to the depth head detector.
@@ -226,6 +242,12 @@ struct colour_head_source {
       const auto x = static_cast<index_t>(std::lround(h.centre.x()));
       const auto y = static_cast<index_t>(std::lround(h.centre.y()));
       if (!frame.depth_m.contains(x, y) || !(frame.depth_m(x, y) > 0)) continue;
+      // The same test as the depth detector's: nothing of the subject above the crown.
+      head_candidate c;
+      c.centre = h.centre;
+      c.top = point2d(h.centre.x(), static_cast<double>(hh.box.y));
+      c.depth = static_cast<double>(frame.depth_m(x, y));
+      if (!fallback.clear_above(frame.depth_m, camera, c)) continue;
       if (!best) best = h;
       if (previous && !near && fallback.options.keep_radius > 0 &&
           (h.centre - previous->centre).norm() <=
