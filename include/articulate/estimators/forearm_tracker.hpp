@@ -286,15 +286,43 @@ class forearm_tracker {
         return;
       }
     }
+    // The circle starts at the centre of the skin about the model (sec. 3.3: the pointing
+    // circle sits at the centre of the forearm's skin blob).
     const point2d tip_hand =
         p.centre + (0.5 * p.length - options_.features.hand_extent * h) * p.axis();
-    const lm_outcome fp = fit(features_, pointing_at(tip_hand, p.angle, h), h);
+    const point2d start = skin_centre(p, options_.coverage_margin * h).value_or(tip_hand);
+    const lm_outcome fp = fit(features_, pointing_at(start, p.angle, h), h);
     const fullness_coverage s = scores(features_, fp.placement, h);
     if (s.fullness > options_.switch_fullness && s.coverage > options_.switch_coverage) {
       next = fp.placement;
       sc = s;
       cur = fp;
     }
+  }
+
+  // The centroid of the skin pixels inside p grown by `margin` px, if any.
+  [[nodiscard]] std::optional<point2d> skin_centre(const forearm_placement& p,
+                                                   double margin) const {
+    const colour_features& f = features_;
+    const double reach = 0.5 * std::hypot(p.length, p.width) + margin + 1;
+    const auto x0 = std::max(f.roi.x, static_cast<index_t>(std::floor(p.centre.x() - reach)));
+    const auto x1 =
+        std::min(f.roi.right() - 1, static_cast<index_t>(std::ceil(p.centre.x() + reach)));
+    const auto y0 = std::max(f.roi.y, static_cast<index_t>(std::floor(p.centre.y() - reach)));
+    const auto y1 =
+        std::min(f.roi.bottom() - 1, static_cast<index_t>(std::ceil(p.centre.y() + reach)));
+    const auto t = static_cast<float>(options_.features.skin_threshold);
+    double sx = 0, sy = 0, n = 0;
+    for (index_t y = y0; y <= y1; ++y)
+      for (index_t x = x0; x <= x1; ++x)
+        if (f.skin(y - f.roi.y, x - f.roi.x) > t &&
+            placement_contains(p, static_cast<double>(x), static_cast<double>(y), margin)) {
+          sx += static_cast<double>(x);
+          sy += static_cast<double>(y);
+          n += 1;
+        }
+    if (n == 0) return std::nullopt;
+    return point2d(sx / n, sy / n);
   }
 
   forearm_tracker_options options_;
