@@ -351,31 +351,44 @@ inline float feature_at(const image<float>& img, const rect& roi, double px, dou
 /// distance over the boundary sites (both long sides, in head heights) plus lambda times
 /// the mean -log P_skin over the skin sites (the axis at +-width/4). Sites off the region
 /// read the edge cap and the skin floor.
-[[nodiscard]] inline double forearm_score(const colour_features& f, const point2d& elbow,
-                                          double theta, double length, double width,
-                                          double head_height, const colour_forearm_options& o) {
-  const double c = std::cos(theta), s = std::sin(theta);
-  const double total = length + o.hand_extent * head_height;
-  const float cap = static_cast<float>(o.edge_cap * head_height);
+namespace detail {
+// Eq. 3.1's two terms for the direction (c, s) = (cos theta, sin theta).
+inline double forearm_skin_term(const colour_features& f, const point2d& elbow, double c, double s,
+                                double total, double width, const colour_forearm_options& o) {
   const float floor_cost = static_cast<float>(-std::log(o.skin_floor));
-  double d = 0;
-  const double hw = 0.5 * width;
-  for (index_t k = 0; k < o.boundary_sites; ++k) {
-    const double u = total * (static_cast<double>(k) + 0.5) / static_cast<double>(o.boundary_sites);
-    for (const double v : {-hw, hw})
-      d += detail::feature_at(f.edge_distance, f.roi, elbow.x() + u * c - v * s,
-                              elbow.y() + u * s + v * c, cap);
-  }
   double sk = 0;
   const double qw = 0.25 * width;
   for (index_t k = 0; k < o.skin_sites; ++k) {
     const double u = total * (static_cast<double>(k) + 0.5) / static_cast<double>(o.skin_sites);
     for (const double v : {-qw, qw})
-      sk += detail::feature_at(f.skin_cost, f.roi, elbow.x() + u * c - v * s,
-                               elbow.y() + u * s + v * c, floor_cost);
+      sk += feature_at(f.skin_cost, f.roi, elbow.x() + u * c - v * s, elbow.y() + u * s + v * c,
+                       floor_cost);
   }
-  return d / (2.0 * static_cast<double>(o.boundary_sites) * head_height) +
-         o.lambda * sk / (2.0 * static_cast<double>(o.skin_sites));
+  return o.lambda * sk / (2.0 * static_cast<double>(o.skin_sites));
+}
+inline double forearm_edge_term(const colour_features& f, const point2d& elbow, double c, double s,
+                                double total, double width, double head_height,
+                                const colour_forearm_options& o) {
+  const float cap = static_cast<float>(o.edge_cap * head_height);
+  double d = 0;
+  const double hw = 0.5 * width;
+  for (index_t k = 0; k < o.boundary_sites; ++k) {
+    const double u = total * (static_cast<double>(k) + 0.5) / static_cast<double>(o.boundary_sites);
+    for (const double v : {-hw, hw})
+      d += feature_at(f.edge_distance, f.roi, elbow.x() + u * c - v * s, elbow.y() + u * s + v * c,
+                      cap);
+  }
+  return d / (2.0 * static_cast<double>(o.boundary_sites) * head_height);
+}
+}  // namespace detail
+
+[[nodiscard]] inline double forearm_score(const colour_features& f, const point2d& elbow,
+                                          double theta, double length, double width,
+                                          double head_height, const colour_forearm_options& o) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  const double total = length + o.hand_extent * head_height;
+  return detail::forearm_edge_term(f, elbow, c, s, total, width, head_height, o) +
+         detail::forearm_skin_term(f, elbow, c, s, total, width, o);
 }
 
 /// Sec. 3.2.2, one arm: the Fig. 3.3 model with the head anchored at `head`, minimising
@@ -398,7 +411,8 @@ inline float feature_at(const image<float>& img, const rect& roi, double px, dou
   std::vector<double> cs(static_cast<std::size_t>(o.angles)), sn(cs.size());
   for (index_t a = 0; a < o.angles; ++a) {
     const double t = 2 * std::numbers::pi * static_cast<double>(a) / static_cast<double>(o.angles);
-    cs[static_cast<std::size_t>(a)] = t;
+    cs[static_cast<std::size_t>(a)] = std::cos(t);
+    sn[static_cast<std::size_t>(a)] = std::sin(t);
   }
   const point2d s = best.shoulder;
   const auto n = static_cast<index_t>(std::ceil(r1 / step));
@@ -419,20 +433,23 @@ inline float feature_at(const image<float>& img, const rect& roi, double px, dou
                        : o.forearm_length_min + (o.forearm_length_max - o.forearm_length_min) *
                                                     static_cast<double>(l) /
                                                     static_cast<double>(o.lengths - 1));
-          const double theta = cs[static_cast<std::size_t>(a)];
-          const double y = forearm_score(f, e, theta, len, width, h, o);
+          const double c = cs[static_cast<std::size_t>(a)], sv = sn[static_cast<std::size_t>(a)];
+          const double total = len + o.hand_extent * h;
           ++best.placements;
+          // Both terms are >= 0: the edge term is read only when the skin term leaves room.
+          const double skin_part = detail::forearm_skin_term(f, e, c, sv, total, width, o);
+          if (skin_part + deform >= best.score) continue;
+          const double y = skin_part + detail::forearm_edge_term(f, e, c, sv, total, width, h, o);
           if (y + deform < best.score) {
             best.score = y + deform;
             best.image_score = y;
             best.found = true;
             best.forearm.elbow = e;
-            best.forearm.hand = e + len * point2d(std::cos(theta), std::sin(theta));
+            best.forearm.hand = e + len * point2d(c, sv);
             best.forearm.width = width;
           }
         }
     }
-  (void)sn;
   return best;
 }
 
