@@ -107,3 +107,28 @@ TEST_CASE("cut_lower_body: disabled, nothing to cut, body behind the camera") {
   behind.lower_neck.z() = -2.0;
   CHECK(cut_lower_body(view(s.depth), s.camera, behind, s.shape, 0.04).size() == 0);
 }
+
+TEST_CASE("cut_lower_body: a torso leaning towards the camera keeps the hands hanging from it") {
+  // Bent 60 degrees forward, towards the camera (picking something up): the torso axis
+  // projects at half its length, the arms hang straight down from the shoulders at
+  // their full length. A hand at the end of a hanging arm must survive the cut; the legs
+  // under the leaning torso, past the reach, are still cut.
+  cut_scene s;
+  const double lean = 60.0 * pi / 180.0;
+  // The pelvis below the neck and behind it (+z is away from the camera).
+  s.pose.pelvis_offset = s.shape.torso_length * point3d(0.0, std::cos(lean), std::sin(lean));
+  const double margin = 0.04;
+  const image<float> cut = cut_lower_body(view(s.depth), s.camera, s.pose, s.shape, margin);
+  REQUIRE(cut.size() == s.depth.size());
+  const double side = 0.5 * s.shape.shoulder_width;
+  const double hang = s.pose.shoulder_drop + s.shape.upper_arm_length + s.shape.forearm_length;
+  // A hand hanging straight down from the shoulder, at the neck's depth.
+  const point2d hand = s.camera.project(s.pose.lower_neck + point3d(side, hang - 0.02, 0.0));
+  CHECK(cut(static_cast<index_t>(std::lround(hand.y())),
+            static_cast<index_t>(std::lround(hand.x()))) > 0);
+  // Far below the reach (a foot): cut.
+  const point2d foot = s.camera.project(s.pose.lower_neck + point3d(0.0, hang + 0.3, 0.0));
+  if (foot.y() < static_cast<double>(s.camera.height))
+    CHECK(cut(static_cast<index_t>(std::lround(foot.y())),
+              static_cast<index_t>(std::lround(foot.x()))) == 0);
+}

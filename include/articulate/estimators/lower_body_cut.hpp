@@ -11,7 +11,10 @@
 //    than the band's half width (lower_body_band): the hips and the legs under them,
 //    while hands hanging beside the hips stay; or
 //  - past the arms' reach (shoulder drop + upper arm + forearm + `margin`), at any
-//    distance from the axis: no hand can be there, and legs spread by walking are.
+//    distance from the axis: no hand can be there, and legs spread by walking are. The
+//    reach is the larger of its projection along the torso axis and its length at the
+//    neck's depth: a torso leaning towards or away from the camera projects short, the
+//    arms hanging from it (picking something up) do not.
 
 #include <articulate/body/upper_body.hpp>
 #include <articulate/core/camera.hpp>
@@ -55,7 +58,8 @@ enum class lower_body_band : unsigned char {
   const point2d dir = (b - a).norm() > 0 ? point2d((b - a).normalized()) : point2d(0, 1);
   const point2d across(-dir.y(), dir.x());
   const double limit = (b - a).norm();
-  const double reach_limit = (camera.project(reach_end) - a).dot(dir);
+  const double reach_limit =
+      std::max((camera.project(reach_end) - a).dot(dir), camera.fy * reach / neck.z());
   const double band =
       band_kind == lower_body_band::torso_width
           ? 0.5 * shape.torso_width
