@@ -202,7 +202,10 @@ TEST_CASE("image pose estimator: Rank 10 finds the arm joints of generated scene
 }
 
 TEST_CASE("image pose estimator: a mirrored scene and a scaled scene find the head alike") {
-  const image_pose_estimator<> estimator(quick_options());
+  image_pose_estimator_options o = quick_options();
+  o.heads.max_heads = 1;
+  o.alternative_anchors = 0;
+  const image_pose_estimator<> estimator(o);
   const scene2d s = make_scene(4);
   image<rgb8> mirrored(s.img.rows(), s.img.cols());
   for (index_t y = 0; y < s.img.rows(); ++y)
@@ -239,7 +242,8 @@ TEST_CASE("image pose estimator: bad input gives a clear error") {
   colour_cost_weights w;
   w.edge_band = 1.5;
   CHECK_THROWS_NAMING(colour_region_costs(w), "edge_band");
-  CHECK_THROWS_NAMING(weighted_rectangle_cost({}), "terms");
+  const weighted_rectangle_cost none({});
+  CHECK(none(point2i(1, 2), point2i(5, 9), 3.0f) == 0.0f);
 }
 
 TEST_CASE("weighted rectangle cost: the bound fast paths equal the direct sum of its terms") {

@@ -44,9 +44,9 @@ struct image_pose_estimator_options {
   index_t alternative_anchors = 2;
   /// Margin added on every side of the image for the search, pixels at model scale 1
   /// (scaled with the head): joints may lie outside the image, and the limb rectangles
-  /// of the Fig. 4.3 model (arm span about 270 px at scale 1) rarely leave the canvas.
-  /// Default 140, range [0, 1000].
-  double padding = 140.0;
+  /// of the Fig. 4.3 model near the border take the prefix sums' fast path.
+  /// Default 64, range [0, 1000] (wider costs more time than it saves).
+  double padding = 64.0;
   /// Smallest image side accepted, pixels. Default 16, range >= 8.
   index_t min_image_side = 16;
 

@@ -62,8 +62,9 @@ concept head_source =
 /// it is the region detector of eq. 4.11 / Fig. 4.7 (the limb's rectangle is the part,
 /// the two strips half a width wide on either side, Rect(2w) minus Rect(w), are
 /// background, weighted b); with b = 0 it is eq. 4.8. A term on an edge-distance image with
-/// factors 1 + e and 1 - e scores the band about the limb's two sides (eq. 3.4). Uses the
-/// search's fast paths (rectangle_colour_cost's bound scorers, one per term).
+/// factors 1 + e and 1 - e scores the band about the limb's two sides (eq. 3.4). No term:
+/// the zero cost. Uses the search's fast paths (rectangle_colour_cost's bound scorers, one
+/// per term).
 class weighted_rectangle_cost {
  public:
   struct term {
@@ -73,7 +74,6 @@ class weighted_rectangle_cost {
   };
   explicit weighted_rectangle_cost(std::vector<term> terms) : terms_(std::move(terms)) {
     constexpr std::string_view where = "articulate::weighted_rectangle_cost";
-    require(!terms_.empty(), where, "terms", "must hold at least one term", 0);
     for (const auto& t : terms_)
       require(std::isfinite(t.width_factor) && t.width_factor > 0 && std::isfinite(t.weight), where,
               "terms", "need a finite width_factor > 0 and a finite weight", t.width_factor);
@@ -105,7 +105,7 @@ class weighted_rectangle_cost {
     }
     void score_row(std::size_t l, const point2i& p0, index_t count, float* out,
                    std::ptrdiff_t stride = 1) const {
-      scratch_.resize(static_cast<std::size_t>(count));
+      scratch_.resize(static_cast<std::size_t>(std::max<index_t>(count, 0)));
       for (index_t k = 0; k < count; ++k) out[k * stride] = 0.0f;
       for (std::size_t t = 0; t < parts_.size(); ++t) {
         parts_[t].score_row(l, p0, count, scratch_.data(), 1);
@@ -116,6 +116,7 @@ class weighted_rectangle_cost {
     void score_block(const point2i& p0, index_t count, float* out, std::ptrdiff_t stride,
                      const std::uint8_t* wanted = nullptr) const {
       const auto n = static_cast<std::size_t>(count) * static_cast<std::size_t>(stride);
+      if (parts_.empty()) std::fill(out, out + n, 0.0f);
       scratch_.resize(n);
       for (std::size_t t = 0; t < parts_.size(); ++t) {
         float* dst = t == 0 ? out : scratch_.data();
@@ -224,8 +225,6 @@ class colour_region_costs {
                                     double head_width) const {
     using search::rectangle_colour_cost;
     const rectangle_colour_cost head(m.head), cloth(m.clothing), limb(m.limb);
-    const image<float> zero_img = image<float>::Zero(img.height(), img.width());
-    const rectangle_colour_cost zero(zero_img);
     const auto b = static_cast<float>(w_.surround);
     auto region = [&](const rectangle_colour_cost& c, float weight) {
       std::vector<weighted_rectangle_cost::term> t{{c, 1.0, weight * (1.0f + b)}};
@@ -243,7 +242,7 @@ class colour_region_costs {
     }
     std::vector<weighted_rectangle_cost> costs(
         static_cast<std::size_t>(search::upper_body_index(joint::hand_r)) + 1,
-        weighted_rectangle_cost({{zero, 1.0, 0.0f}}));
+        weighted_rectangle_cost({}));
     auto at = [&](joint j) -> weighted_rectangle_cost& {
       return costs[static_cast<std::size_t>(search::upper_body_index(j))];
     };
