@@ -394,3 +394,28 @@ TEST_CASE("face detector: the profile cascade's mirror run maps boxes back; merg
   o.overlap = 0;
   CHECK_THROWS_NAMING(det.detect(img, o), "overlap");
 }
+
+TEST_CASE("haar cascade: rows are covered as OpenCV's stripes cover them") {
+  // Scale 1 of a 40-wide image: 35 window columns -> 2 stripes; a height of 10 leaves 5
+  // window rows, 5 / 2 = 2 row steps -> stripes of 1 step (2 rows) each: rows 0 and 2 are
+  // scanned, row 4 is not. A height of 11 (6 window rows) gives stripes of 4 rows: row 4 is.
+  const haar_cascade_detector det(half_cascade());
+  haar_detect_options o;
+  o.max_width = 6;
+  o.max_height = 6;
+  o.min_neighbors = 0;
+  for (const index_t h : {10, 11}) {
+    // Rows 0-3: bright left, dark right (the cascade's opposite); rows 4-9: its pattern.
+    image<std::uint8_t> img = image<std::uint8_t>::Constant(h, 40, 50);
+    for (index_t y = 0; y < 10; ++y)
+      for (index_t x = 0; x < 6; ++x)
+        img(y, x) = static_cast<std::uint8_t>((x < 3) == (y < 4) ? 200 : 0);
+    REQUIRE(det.classify_window(img, 0, 4) == 1);
+    REQUIRE(det.classify_window(img, 0, 2) != 1);
+    REQUIRE(det.classify_window(img, 0, 0) != 1);
+    const std::vector<rect> windows = det.detect_windows(img, o);
+    bool at_row_4 = false;
+    for (const rect& r : windows) at_row_4 = at_row_4 || r == rect{0, 4, 6, 6};
+    CHECK(at_row_4 == (h == 11));
+  }
+}

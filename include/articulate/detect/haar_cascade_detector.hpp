@@ -13,16 +13,17 @@
 //     tilted integral image (Lienhart and Maydt 2002).
 //  3. The cascade's window slides over the shrunken image in steps of 2 pixels when
 //     s_k < 2, else 1 pixel; after a window rejected by the first stage the next column is
-//     skipped. A window whose inner (w-2) x (h-2) pixels have a standard deviation of at most
-//     10 grey levels is rejected (flat regions are no faces); otherwise features are divided
-//     by (w-2)(h-2) times that standard deviation.
+//     skipped. Rows are covered as OpenCV's stripes cover them (which may leave out a
+//     scale's last row step). A window whose inner (w-2) x (h-2) pixels have a standard deviation
+//     of at most 10 grey levels is rejected (flat regions are no faces); otherwise features are
+//     divided by (w-2)(h-2) times that standard deviation.
 //  4. Accepted windows, mapped back to the image (x s_k, rounded), are grouped as
 //     cv::groupRectangles does: two windows are similar when all four sides differ by at
 //     most delta = eps (min(w1, w2) + min(h1, h2)) / 2, and groups are the connected
 //     components of that relation; a group of at most min_neighbors windows is dropped; a
 //     group's box is the mean of its windows; a box lying inside another kept box (with
 //     eps of its size as slack) is dropped when that box's group has more than max(3, n)
-//     windows or its own group has fewer than 3.
+//     windows or its own group has fewer than 3. Boxes are finally clipped to the image.
 //
 // The arithmetic (single-precision features, double stage sums, the stage thresholds less
 // 1e-5) is OpenCV's, so results agree window for window with cv::CascadeClassifier on the
@@ -443,6 +444,10 @@ class haar_cascade_detector {
     // computed once.
     const int w0 = detail::round_even(static_cast<float>(W) / used[0]);
     const int stride = w0 + 1;
+    // OpenCV scans rows in ceil(first scale's window columns / 32) stripes of a whole number
+    // of row steps each; integer division can leave the last row step of a scale uncovered,
+    // and it is left out here too.
+    const int stripes = std::max(1, (std::max(w0 + 1 - ww, 0) + 31) / 32);
     std::ptrdiff_t tilted_offset = 0;
     {
       const int h0 = detail::round_even(static_cast<float>(H) / used[0]);
@@ -462,7 +467,10 @@ class haar_cascade_detector {
       detail::haar_integrals(small.data(), sw, sh, stride, tables.data(), squares.data(),
                              tilted_ ? tables.data() + tilted_offset : nullptr, diag);
       const int step = s >= 2.0f ? 1 : 2;
-      const int xs = sw + 1 - ww, ys = sh + 1 - wh;
+      const int xs = sw + 1 - ww;
+      const int stripe =
+          std::max((std::max(sh + 1 - wh, 0) / step + stripes - 1) / stripes, 1) * step;
+      const int ys = std::min(stripes * stripe, sh + 1 - wh);
       const int box_w = detail::round_even(static_cast<float>(ww) * s);
       const int box_h = detail::round_even(static_cast<float>(wh) * s);
       for (int y = 0; y < ys; y += step) {
@@ -481,11 +489,22 @@ class haar_cascade_detector {
   }
 
   /// The grouped detections (detect_windows, then group_rectangles with min_neighbors and
-  /// group_eps): cv::CascadeClassifier::detectMultiScale's result with its neighbour counts.
+  /// group_eps, then each box clipped to the image): cv::CascadeClassifier::detectMultiScale's
+  /// result with its neighbour counts.
   [[nodiscard]] std::vector<haar_detection> detect(image_view<const std::uint8_t> image,
                                                    const haar_detect_options& options = {}) const {
-    return group_rectangles(detect_windows(image, options), options.min_neighbors,
-                            options.group_eps);
+    std::vector<haar_detection> out =
+        group_rectangles(detect_windows(image, options), options.min_neighbors, options.group_eps);
+    // As cv::CascadeClassifier::detectMultiScale, boxes are clipped to the image (a window
+    // rounded back to image pixels may overhang the border by a pixel).
+    std::size_t kept = 0;
+    for (const haar_detection& d : out) {
+      const rect clipped = intersect(d.box, image.bounds());
+      if (clipped.empty()) continue;
+      out[kept++] = {clipped, d.neighbors};
+    }
+    out.resize(kept);
+    return out;
   }
 
   /// The cascade's verdict on the window whose top-left pixel is (x, y) of `image` at
