@@ -131,6 +131,11 @@ find_path(ARTICULATE_FAKENECT_LIBRARY_DIR libfreenect.so
                 /usr/local/lib/fakenect NO_DEFAULT_PATH)
 find_program(ARTICULATE_TIMEOUT timeout)
 set(live_scratch ${CMAKE_CURRENT_BINARY_DIR}/live)
+# Sanitizer builds run the tracker several times slower: the scripts' LIGHT settings.
+set(live_light OFF)
+if(CMAKE_BUILD_TYPE STREQUAL "Sanitize")
+  set(live_light ON)
+endif()
 if(TARGET track_kinect AND ARTICULATE_FAKENECT AND ARTICULATE_FAKENECT_LIBRARY_DIR)
   add_test(NAME live_data
            COMMAND ${CMAKE_COMMAND} -DMAKE_DATA=$<TARGET_FILE:make_data>
@@ -143,13 +148,13 @@ if(TARGET track_kinect AND ARTICULATE_FAKENECT AND ARTICULATE_FAKENECT_LIBRARY_D
                    -DFAKENECT=${ARTICULATE_FAKENECT}
                    -DKINECT_REAL=${CMAKE_CURRENT_SOURCE_DIR}/data/kinect_real
                    -DDATA=${live_scratch}/data -DSCRATCH=${live_scratch}/replay
-                   -P ${PROJECT_SOURCE_DIR}/tests/live/fakenect_replay.cmake)
+                   -DLIGHT=${live_light} -P ${PROJECT_SOURCE_DIR}/tests/live/fakenect_replay.cmake)
   add_test(NAME live_realtime
            COMMAND ${CMAKE_COMMAND} -DTRACK_KINECT=$<TARGET_FILE:track_kinect>
                    -DFAKENECT=${ARTICULATE_FAKENECT}
                    -DFAKENECT_LIBRARY_DIR=${ARTICULATE_FAKENECT_LIBRARY_DIR}
                    -DTIMEOUT=${ARTICULATE_TIMEOUT} -DDATA=${live_scratch}/data
-                   -DSCRATCH=${live_scratch}/realtime
+                   -DSCRATCH=${live_scratch}/realtime -DLIGHT=${live_light}
                    -P ${PROJECT_SOURCE_DIR}/tests/live/realtime_replay.cmake)
   add_test(NAME live_no_device
            COMMAND ${CMAKE_COMMAND} -DTRACK_KINECT=$<TARGET_FILE:track_kinect>

@@ -10,7 +10,13 @@
 #    frames (default 3) under track_depth (the seeds' spread: docs/live-sensors.md).
 # -DTRACK_KINECT=... -DTRACK_DEPTH=... -DEVALUATE=... -DFAKENECT=<wrapper> -DKINECT_REAL=<dir>
 # -DDATA=<live_data's SCRATCH> -DSCRATCH=<dir> [-DTOLERANCE=6 -DREAL_TOLERANCE=3]
+# [-DLIGHT=ON: sanitizer builds, several times slower: every run at --iterations-scale 0.25,
+# both programs alike, so the comparisons keep their meaning]
 include(${CMAKE_CURRENT_LIST_DIR}/live_common.cmake)
+set(tracker_args "")
+if(LIGHT)
+  set(tracker_args --iterations-scale 0.25)
+endif()
 file(REMOVE_RECURSE ${SCRATCH})
 file(MAKE_DIRECTORY ${SCRATCH})
 if(NOT DEFINED TOLERANCE)
@@ -23,7 +29,7 @@ endif()
 function(compare name sequence recording tolerance check_identical)
   live_expect(${name}_kinect 0 "fakenect replay, depth 11-bit raw, converted to millimetres, deterministic mode"
               ${FAKENECT} ${recording} ${TRACK_KINECT} --camera ${sequence}/camera.txt
-              --mode deterministic --output ${SCRATCH}/${name}-kinect.csv
+              --mode deterministic ${tracker_args} --output ${SCRATCH}/${name}-kinect.csv
               --record ${SCRATCH}/${name}-received --stats ${SCRATCH}/${name}-stats.csv)
   live_summary(${name} "${${name}_kinect_output}")
   file(GLOB received ${sequence}/depth/*.pgm)
@@ -43,7 +49,7 @@ function(compare name sequence recording tolerance check_identical)
   endif()
   # The received frames, tracked offline: the same poses, byte for byte.
   if(check_identical)
-  live_expect(${name}_received_depth 0 "" ${TRACK_DEPTH} --input ${SCRATCH}/${name}-received
+  live_expect(${name}_received_depth 0 "" ${TRACK_DEPTH} ${tracker_args} --input ${SCRATCH}/${name}-received
               --output ${SCRATCH}/${name}-received-depth.csv --quiet)
   file(SHA256 ${SCRATCH}/${name}-kinect.csv live_hash)
   file(SHA256 ${SCRATCH}/${name}-received-depth.csv offline_hash)
@@ -52,7 +58,7 @@ function(compare name sequence recording tolerance check_identical)
   endif()
   endif()
   # The original millimetres, tracked offline.
-  live_expect(${name}_depth 0 "" ${TRACK_DEPTH} --input ${sequence} --output ${SCRATCH}/${name}-depth.csv --quiet)
+  live_expect(${name}_depth 0 "" ${TRACK_DEPTH} ${tracker_args} --input ${sequence} --output ${SCRATCH}/${name}-depth.csv --quiet)
   live_success(live ${EVALUATE} ${sequence}/joints.csv ${SCRATCH}/${name}-kinect.csv ${sequence}/camera.txt)
   live_success(offline ${EVALUATE} ${sequence}/joints.csv ${SCRATCH}/${name}-depth.csv ${sequence}/camera.txt)
   message(STATUS "${name}: success ${live} (${live_frames} of ${frames}) under fakenect (11-bit), ${offline} (${offline_frames}) by track_depth (millimetres); allowed ${tolerance} frame(s) fewer")

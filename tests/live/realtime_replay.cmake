@@ -6,7 +6,9 @@
 #    (the newest) is tracked, every other frame with a pose in --output is one that was
 #    tracked; with queue 1 and 2;
 #  - SIGINT in the middle of a 30 fps replay: a clean exit (status 0, "interrupted", the
-#    joints written) well before the recording's end, no deadlock (killed after 10 s).
+#    joints written) before the recording's end, no deadlock (killed 60 s after SIGINT; the
+#    frame being tracked is finished first, an initialisation of seconds in a sanitizer build).
+# LIGHT (sanitizer builds, several times slower): the slow consumer at --iterations-scale 1.
 # -DTRACK_KINECT=... -DFAKENECT=<wrapper> -DFAKENECT_LIBRARY_DIR=<fakenect's libfreenect.so
 # folder> -DTIMEOUT=<coreutils timeout or empty> -DDATA=<live_data's SCRATCH> -DSCRATCH=<dir>
 cmake_policy(SET CMP0057 NEW)  # if(... IN_LIST ...)
@@ -14,11 +16,15 @@ include(${CMAKE_CURRENT_LIST_DIR}/live_common.cmake)
 file(REMOVE_RECURSE ${SCRATCH})
 file(MAKE_DIRECTORY ${SCRATCH})
 set(camera ${DATA}/data/kinect/TAM_slow_C/camera.txt)
+set(slow_scale 3)
+if(LIGHT)
+  set(slow_scale 1)
+endif()
 
 foreach(queue 1 2)
   live_expect(slow_queue${queue} 0 "real-time mode"
               ${FAKENECT} ${DATA}/fakenect-synthetic-fast ${TRACK_KINECT} --camera ${camera}
-              --iterations-scale 3 --queue ${queue} --output ${SCRATCH}/slow-${queue}.csv)
+              --iterations-scale ${slow_scale} --queue ${queue} --output ${SCRATCH}/slow-${queue}.csv)
   live_summary(s "${slow_queue${queue}_output}")
   math(EXPR accounted "${s_tracked} + ${s_dropped} + ${s_discarded}")
   message(STATUS "queue ${queue}: ${s_received} received, ${s_tracked} tracked, ${s_dropped} dropped, ${s_discarded} discarded")
@@ -45,12 +51,12 @@ endif()
 # the environment the wrapper sets (FAKENECT_PATH, fakenect's libfreenect first).
 string(TIMESTAMP before "%s")
 live_expect(sigint 0 "interrupted; [0-9]+ frames received"
-            ${TIMEOUT} --preserve-status -s INT -k 10 1.5
+            ${TIMEOUT} --preserve-status -s INT -k 60 1.5
             env FAKENECT_PATH=${DATA}/fakenect-synthetic LD_LIBRARY_PATH=${FAKENECT_LIBRARY_DIR}
             ${TRACK_KINECT} --camera ${camera} --output ${SCRATCH}/sigint.csv)
 string(TIMESTAMP after "%s")
 math(EXPR seconds "${after} - ${before}")
 live_summary(i "${sigint_output}")
-if(NOT EXISTS ${SCRATCH}/sigint.csv OR i_received GREATER_EQUAL 60 OR seconds GREATER 8)
+if(NOT EXISTS ${SCRATCH}/sigint.csv OR i_received GREATER_EQUAL 60 OR seconds GREATER 60)
   message(SEND_ERROR "SIGINT: ${i_received} frames received in ${seconds} s, expected fewer than 60 and a joints.csv:\n${sigint_output}")
 endif()
