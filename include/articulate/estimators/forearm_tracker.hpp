@@ -208,7 +208,14 @@ class forearm_tracker {
           break;
       }
       r.switched = next.model != m.placement.model;
-      if (sc.fullness < options_.loss_fullness || exit_pointing) {
+      // The arm model still binds the tracked forearm: an elbow out of the upper arm's reach
+      // from the shoulder has drifted onto other skin (a loss, like too little skin).
+      const auto& fo = options_.features;
+      const forearm_segment seg = segment_of(next, m, h);
+      const bool out_of_reach =
+          (seg.elbow - shoulder_for(head, side, fo)).norm() >
+          options_.reach_factor * (fo.upper_arm_length + 2 * fo.upper_arm_sigma) * h;
+      if (sc.fullness < options_.loss_fullness || exit_pointing || out_of_reach) {
         m.tracking = false;  // lost (sec. 3.2.4), or pointing -> profile needs a re-detect
         r.lost_this_frame = true;
       } else {

@@ -38,6 +38,10 @@ struct forearm_tracker_options {
   /// Loss (sec. 3.2.4): "the total number of skin pixels falls below a threshold": the
   /// model's skin pixels below this share of its pixels; default 0.3, range [0, 1].
   double loss_fullness = 0.3;
+  /// Loss also when the tracked elbow is farther from the Fig. 3.3 shoulder than this many
+  /// times the detector's longest upper arm (upper_arm_length + 2 upper_arm_sigma): default
+  /// 1.25, range [1, 100].
+  double reach_factor = 1.25;
   /// The pointing model is left (by a re-detection, Fig. 3.8) when its coverage falls
   /// below this (the forearm shows again beside the hand): default 0.6, range [0, 1].
   double pointing_exit_coverage = 0.6;
@@ -72,6 +76,8 @@ struct forearm_tracker_options {
             "coverage_margin", "must be in (0, 5]", coverage_margin);
     unit(loss_fullness, "loss_fullness");
     unit(pointing_exit_coverage, "pointing_exit_coverage");
+    require(std::isfinite(reach_factor) && reach_factor >= 1 && reach_factor <= 100, where,
+            "reach_factor", "must be in [1, 100]", reach_factor);
     require(
         std::isfinite(three_quarter_ratio) && three_quarter_ratio > 0 && three_quarter_ratio < 1,
         where, "three_quarter_ratio", "must be in (0, 1)", three_quarter_ratio);
