@@ -17,10 +17,18 @@
 // how many of OpenCV's boxes ours matches at IoU >= 0.8 (and identically), and the time of
 // each. --mirror also runs both on the mirrored image (the profile cascade's other side).
 // It exits non-zero when fewer than 95 % of OpenCV's boxes are matched.
+//
+// Faces in generated scenes (another mode):
+//   bench_detect --heads [--cascade FILE] DIR
+// for every sequence DIR/NAME with joints.csv and rgb/NNNNNN.ppm (make_data --colour-eval
+// --faces --output DIR), counts the frames where one of our detections contains the point
+// 0.4 of the way from top_head to lower_neck (the middle of the face), the other boxes, and
+// the found faces' widths.
 #include <articulate/detect/haar_cascade_detector.hpp>
 
 #include "common/cascade_xml.hpp"
 #include "common/image_file.hpp"
+#include "common/sequence_io.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -279,10 +287,71 @@ int agree(int argc, char** argv) {
 #endif
 }
 
+int heads(int argc, char** argv) {
+  std::string cascade = cascade_path();
+  std::string root;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--cascade" && i + 1 < argc)
+      cascade = argv[++i];
+    else if (root.empty() && fs::is_directory(a))
+      root = a;
+    else {
+      std::fprintf(stderr, "usage: bench_detect --heads [--cascade FILE] DIR\n");
+      return 2;
+    }
+  }
+  if (root.empty()) {
+    std::fprintf(stderr, "usage: bench_detect --heads [--cascade FILE] DIR\n");
+    return 2;
+  }
+  const haar_cascade_detector det(io::read_cascade_xml(cascade));
+  std::vector<fs::path> sequences;
+  for (const auto& e : fs::directory_iterator(root))
+    if (fs::exists(e.path() / "joints.csv")) sequences.push_back(e.path());
+  std::sort(sequences.begin(), sequences.end());
+  int frames = 0, found = 0, other = 0, min_w = 1 << 30, max_w = 0;
+  for (const fs::path& seq : sequences) {
+    std::map<int, std::pair<Eigen::Vector2d, Eigen::Vector2d>> head;  // top, neck
+    for (const io::joint_row& r : io::read_joints_csv((seq / "joints.csv").string())) {
+      if (r.which == joint::top_head) head[r.frame].first = Eigen::Vector2d(r.u, r.v);
+      if (r.which == joint::lower_neck) head[r.frame].second = Eigen::Vector2d(r.u, r.v);
+    }
+    int seq_found = 0, seq_frames = 0;
+    for (const auto& [frame, tn] : head) {
+      const std::string file = io::frame_path(seq.string(), "rgb", frame, ".ppm");
+      if (!fs::exists(file)) continue;
+      const Eigen::Vector2d c = tn.first + 0.4 * (tn.second - tn.first);
+      bool hit = false;
+      for (const haar_detection& d : det.detect(io::luma_of(io::read_image_file(file)))) {
+        if (d.box.contains(static_cast<index_t>(c.x()), static_cast<index_t>(c.y()))) {
+          hit = true;
+          min_w = std::min(min_w, static_cast<int>(d.box.width));
+          max_w = std::max(max_w, static_cast<int>(d.box.width));
+        } else {
+          ++other;
+        }
+      }
+      seq_found += hit;
+      ++seq_frames;
+    }
+    std::printf("%s: face on the head in %d of %d frames\n", seq.filename().string().c_str(),
+                seq_found, seq_frames);
+    found += seq_found;
+    frames += seq_frames;
+  }
+  std::printf(
+      "total: face on the head in %d of %d frames (%.1f %%), other boxes %d, widths %d..%d\n",
+      found, frames, frames > 0 ? 100.0 * found / frames : 0.0, other, found > 0 ? min_w : 0,
+      max_w);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc >= 2 && std::string(argv[1]) == "--agree") return agree(argc, argv);
+  if (argc >= 2 && std::string(argv[1]) == "--heads") return heads(argc, argv);
   benchmark::RegisterBenchmark("BM_face_cascade/640x480", bm_face_cascade, 640, 480);
 #if defined(ARTICULATE_HAVE_OPENCV_OBJDETECT)
   benchmark::RegisterBenchmark("BM_opencv_face_cascade/640x480", bm_opencv_face_cascade, 640, 480);
