@@ -243,6 +243,9 @@ TEST_CASE("forearm tracker: bad input throws naming the parameter") {
   o = {};
   o.switch_fullness = 1.5;
   CHECK_THROWS_NAMING(forearm_tracker<>(o), "switch_fullness");
+  o = {};
+  o.reach_factor = 0.5;
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "reach_factor");
   given_tracker t;
   t.policies().head.box = head_box;
   CHECK_THROWS_NAMING(t.track(image<rgb8>()), "frame");
