@@ -63,6 +63,12 @@ add_test(NAME track_colour_robustness
 set_tests_properties(track_colour_robustness PROPERTIES LABELS "estimators;examples")
 # Colour photographs (ch. 3-5): the image pose estimator and its PCK evaluation.
 articulate_example(estimate_image estimate_image.cpp)
+# estimate_image reads OpenCV's XML face cascades with pugixml (libpugixml-dev) when found.
+find_package(pugixml QUIET)
+if(TARGET pugixml::pugixml)
+  target_link_libraries(estimate_image PRIVATE pugixml::pugixml)
+  target_compile_definitions(estimate_image PRIVATE ARTICULATE_HAVE_PUGIXML=1)
+endif()
 articulate_example(evaluate_image evaluate_image.cpp)
 
 # track_depth on degenerate and broken sequences (a 1x1 frame, a camera.txt that disagrees

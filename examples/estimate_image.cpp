@@ -7,9 +7,9 @@
 // lower_neck, pelvis, shoulder_l/_r, elbow_l/_r, hand_l/_r (the hand's centre) and
 // wrist_l/_r; _l = the subject's left. Images: PPM, PGM, PNG, JPEG (read by format, not by
 // extension; a folder's files are taken in name order, those with another extension
-// skipped). --cascade names an OpenCV face cascade (XML); it is used once the library's
-// cascade detector is built in, and a missing default cascade is not an error: the heads
-// are then found from colour alone. --detectors names a learned part-detector model (ch. 5);
+// skipped). --cascade names an OpenCV face cascade (XML; the profile cascade beside it is
+// used too); a missing default cascade is not an error: heads are then found from colour
+// alone. --detectors names a learned part-detector model (ch. 5);
 // none is bundled yet, so giving it is an error. --overlay writes <stem>.png with the top
 // candidates drawn (rank 1 red on top, then green, blue, ...) and the head box in yellow.
 #include <articulate/estimators/image_pose_estimator.hpp>
@@ -18,6 +18,11 @@
 #include "common/draw.hpp"
 #include "common/image_file.hpp"
 #include "common/png.hpp"
+#if defined(ARTICULATE_HAVE_PUGIXML)
+#include <articulate/detect/haar_cascade_detector.hpp>
+
+#include "common/cascade_xml.hpp"
+#endif
 
 #include <algorithm>
 #include <array>
@@ -41,13 +46,57 @@ constexpr const char* help =
     "  --output     CSV of image,person,rank,joint,u,v,score rows\n"
     "  --top        candidates per person, M (default 10, range 1-255)\n"
     "  --cascade    OpenCV face cascade XML (default: Debian's opencv-data frontal cascade\n"
-    "               when installed; without one heads are found from colour alone)\n"
+    "               when installed, plus the profile cascade beside it; without one\n"
+    "               heads are found from colour alone)\n"
     "  --detectors  learned part-detector model (none is bundled: not yet supported)\n"
     "  --overlay    folder for one PNG per image with the top candidates drawn\n"
     "  --quiet      no progress bar\n";
 
 const std::string default_cascade =
     "/usr/share/opencv4/haarcascades/haarcascade_frontalface_default.xml";
+
+// The face source: the frontal cascade and the profile cascade beside it, run on the luma
+// (detectMultiScale's defaults: scale 1.1, 3 neighbours); none when no cascade was read.
+struct cascade_faces {
+#if defined(ARTICULATE_HAVE_PUGIXML)
+  std::vector<std::shared_ptr<const haar_cascade_detector>> detectors;
+#endif
+  [[nodiscard]] std::vector<rect> operator()(image_view<const rgb8> img) const {
+    std::vector<rect> faces;
+#if defined(ARTICULATE_HAVE_PUGIXML)
+    if (detectors.empty()) return faces;
+    const image<std::uint8_t> grey = io::luma_of(img);
+    for (const auto& d : detectors)
+      for (const auto& f : d->detect(grey)) faces.push_back(f.box);
+#else
+    (void)img;
+#endif
+    return faces;
+  }
+};
+
+cascade_faces load_faces(const std::string& path, bool given, bool quiet) {
+  cascade_faces f;
+  if (!fs::exists(path)) {
+    if (given) throw std::runtime_error("--cascade '" + path + "' does not exist");
+    if (!quiet)
+      std::cerr << "estimate_image: no face cascade at " << path
+                << ": heads are found from colour alone\n";
+    return f;
+  }
+#if defined(ARTICULATE_HAVE_PUGIXML)
+  f.detectors.push_back(std::make_shared<const haar_cascade_detector>(io::read_cascade_xml(path)));
+  const fs::path profile = fs::path(path).parent_path() / "haarcascade_profileface.xml";
+  if (fs::exists(profile))
+    f.detectors.push_back(
+        std::make_shared<const haar_cascade_detector>(io::read_cascade_xml(profile.string())));
+#else
+  if (given)
+    throw std::runtime_error("--cascade '" + path +
+                             "': this build has no XML reader (install libpugixml-dev)");
+#endif
+  return f;
+}
 
 bool image_extension(const fs::path& p) {
   std::string e = p.extension().string();
@@ -121,12 +170,9 @@ int main(int argc, char** argv) {
     if (cli.has("detectors"))
       throw std::runtime_error("--detectors '" + cli.get("detectors") +
                                "': learned part detectors are not supported by this build");
-    if (cli.has("cascade") && !fs::exists(cli.get("cascade")))
-      throw std::runtime_error("--cascade '" + cli.get("cascade") + "' does not exist");
     const bool quiet = cli.has("quiet");
-    if (!quiet && !cli.has("cascade") && !fs::exists(default_cascade))
-      std::cerr << "estimate_image: no face cascade at " << default_cascade
-                << ": heads are found from colour alone\n";
+    const cascade_faces faces =
+        load_faces(cli.get("cascade", default_cascade), cli.has("cascade"), quiet);
     const std::string overlay = cli.get("overlay", "");
     if (!overlay.empty()) fs::create_directories(overlay);
 
@@ -134,7 +180,7 @@ int main(int argc, char** argv) {
     std::ofstream out(output);
     if (!out) throw std::runtime_error("--output '" + output + "' cannot be written");
     out << "image,person,rank,joint,u,v,score\n" << std::fixed << std::setprecision(2);
-    const image_pose_estimator<> estimator(o);
+    const image_pose_estimator<cascade_faces> estimator(o, faces);
     std::size_t people = 0;
     for (std::size_t f = 0; f < files.size(); ++f) {
       const image<rgb8> img = io::read_image_file(files[f].string());
