@@ -64,12 +64,12 @@ struct head_detector_options {
   double max_score = 4.0;
   /// Candidates with less than this fraction of foreground where the chest lies under a
   /// head (ten samples, 1.5 and 2 head heights below its centre in image axes, across
-  /// one head width) are dropped: default 0.3, range [0, 1]; 0 keeps every candidate.
+  /// one head width) are dropped: default 0.2, range [0, 1]; 0 keeps every candidate.
   /// Reason: a head sits on a torso. A round shape elsewhere (a fist at the end of a
   /// hanging arm, a raised hand) has background or a thin arm under it; without the
   /// check, a subject whose head is smaller than head_width can lose their head to such
   /// a shape, and the tracker is initialised under it. Not in the thesis.
-  double min_foreground_below = 0.3;
+  double min_foreground_below = 0.2;
   /// Candidates with more than this fraction of foreground just above the crown (nine
   /// samples up to 3/8 of a head height above the upright outline's top, in image axes,
   /// across the middle 0.6 of the width) are dropped: default 0.5, range [0, 1]; 1 keeps every

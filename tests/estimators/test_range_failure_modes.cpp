@@ -1,0 +1,116 @@
+// The range tracker on the failure modes of unseen subjects and motions, with the shape
+// estimated (no model.txt): a torso leaning 40 degrees and more (picking something up,
+// throwing), and the pelvis of subjects whose torso is 15 % longer or shorter than the
+// default adult's. Sequences are drawn by the simulator (the smooth sim body, not the
+// tracker's cylinders) from fixed seeds.
+#include <articulate/estimators/range_tracker.hpp>
+#include <articulate/sim/generator.hpp>
+#include <articulate/sim/motion.hpp>
+#include <articulate/sim/population.hpp>
+#include <articulate/sim/scene.hpp>
+#include <articulate/sim/tof_sensor.hpp>
+
+#include "test_support.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+using namespace articulate;
+
+namespace {
+
+struct simulated_frame {
+  image<float> depth;     // metres
+  joint_positions truth;  // camera coordinates
+  double lean = 0;        // the torso's forward bend, radians
+};
+
+// `frames` frames at 15 fps of `kind` performed by `shape` 2.6 m from the simulated ToF
+// camera (SR3000, 176x144), room and motion variation from `seed`.
+std::vector<simulated_frame> simulate(const sim::subject_shape& shape, sim::motion_kind kind,
+                                      std::uint64_t seed, int frames) {
+  sim::motion_options mo;
+  mo.kind = kind;
+  mo.distance = 2.6;
+  random_engine motion_engine = make_stream(seed, 0), room_engine = make_stream(seed, 1);
+  const sim::scene_generator gen(shape, sim::motion(mo, shape, motion_engine),
+                                 sim::make_room(sim::room_options{}, room_engine));
+  const sim::tof_options tof;
+  std::vector<simulated_frame> out;
+  for (int i = 0; i < frames; ++i) {
+    const double t = static_cast<double>(i) / 15.0;
+    random_engine noise = make_stream(seed, 100 + static_cast<std::uint64_t>(i));
+    const auto scenes = gen.exposure(t, tof.subframes, 0.5 / 15.0);
+    out.push_back(
+        {sim::render_tof(tof, scenes, noise).depth, gen.joints_at(t), gen.pose_at(t).lean});
+  }
+  return out;
+}
+
+// Image error of every joint, pixels, per tracked frame (NaN for a frame without a pose).
+std::vector<std::array<double, joint_count>> track_errors(const std::vector<simulated_frame>& seq) {
+  const pinhole_camera camera = sim::tof_options{}.camera();
+  range_tracker<> tracker(camera);  // the default adult, shape estimated: no model.txt
+  std::vector<std::array<double, joint_count>> out;
+  for (const auto& f : seq) {
+    const range_frame_result r = tracker.track(image_view<const float>(f.depth));
+    std::array<double, joint_count> e{};
+    e.fill(std::numeric_limits<double>::quiet_NaN());
+    if (r.status == range_status::tracking) {
+      const joint_positions j = r.joints();
+      for (std::size_t k = 0; k < joint_count; ++k)
+        e[k] = (camera.project(j[k]) - camera.project(f.truth[k])).norm();
+    }
+    out.push_back(e);
+  }
+  return out;
+}
+
+// Sec. 7.4.1's success: every joint within 15 px at 176 wide.
+bool success(const std::array<double, joint_count>& e) {
+  return std::all_of(e.begin(), e.end(), [](double v) { return v < 15.0; });
+}
+
+}  // namespace
+
+TEST_CASE("a torso leaning 40 degrees and more is fitted within the success criterion") {
+  // Picking something up (the torso bends towards the camera, the arms hang to the floor)
+  // and an overhand throw. Before the lower-body cut measured the arms' reach at the
+  // neck's depth, the hanging hands of a torso leaning towards the camera were cut away
+  // as legs and the leaning frames failed.
+  for (const auto kind : {sim::motion_kind::pick_up, sim::motion_kind::throw_object}) {
+    const auto seq = simulate(sim::subject('A'), kind, 11, 30);
+    const auto errors = track_errors(seq);
+    int leaning = 0, fitted = 0;
+    for (std::size_t i = 0; i < seq.size(); ++i) {
+      if (seq[i].lean < sim::leaning_motion_min_lean) continue;
+      ++leaning;
+      fitted += success(errors[i]) ? 1 : 0;
+    }
+    INFO(sim::short_name(kind), ": ", fitted, " of ", leaning, " leaning frames fitted");
+    REQUIRE(leaning >= 5);  // the motion does lean that far within 2 s
+    CHECK(fitted >= 0.8 * leaning);
+  }
+}
+
+TEST_CASE("the pelvis lands within 10 px on subjects with a torso 15 % longer or shorter") {
+  // The torso lengths differ from the default adult's by about 15 %; after calibration
+  // (default schedule: frames 9-23) the estimated torso length puts the pelvis on the
+  // subject's.
+  for (const double torso_leg : {-0.15, 0.15}) {
+    sim::subject_factors f;
+    f.torso_leg = torso_leg;
+    const sim::subject_shape shape = sim::subject_from_factors(f);
+    const auto seq = simulate(shape, sim::motion_kind::two_arm, 5, 36);
+    const auto errors = track_errors(seq);
+    int frames = 0, within = 0;
+    for (std::size_t i = 24; i < seq.size(); ++i) {
+      ++frames;
+      within += errors[i][index_of(joint::pelvis)] <= 10.0 ? 1 : 0;
+    }
+    INFO("torso_leg ", torso_leg, ": pelvis within 10 px on ", within, " of ", frames, " frames");
+    CHECK(within >= 0.9 * frames);
+  }
+}
