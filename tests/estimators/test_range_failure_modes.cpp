@@ -77,9 +77,9 @@ bool success(const std::array<double, joint_count>& e) {
 
 TEST_CASE("a torso leaning 40 degrees and more is fitted within the success criterion") {
   // Picking something up (the torso bends towards the camera, the arms hang to the floor)
-  // and an overhand throw. Before the lower-body cut measured the arms' reach at the
-  // neck's depth, the hanging hands of a torso leaning towards the camera were cut away
-  // as legs and the leaning frames failed.
+  // and an overhand throw, every frame whose torso leans 40 degrees or more. The lower
+  // body cut's own test (test_lower_body_cut.cpp) checks that hands hanging from such a
+  // torso are kept.
   for (const auto kind : {sim::motion_kind::pick_up, sim::motion_kind::throw_object}) {
     const auto seq = simulate(sim::subject('A'), kind, 11, 30);
     const auto errors = track_errors(seq);
