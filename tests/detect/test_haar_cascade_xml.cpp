@@ -208,7 +208,10 @@ TEST_CASE("cascade xml: malformed files name the file and the element") {
 
 TEST_CASE("cascade xml: Debian's frontal and profile face cascades, where installed") {
   const std::string dir = "/usr/share/opencv4/haarcascades/";
-  if (!fs::exists(dir + "haarcascade_frontalface_default.xml")) return;  // opencv-data absent
+  if (!fs::exists(dir + "haarcascade_frontalface_default.xml")) {
+    MESSAGE("skipped: Debian's opencv-data is not installed (" << dir << ")");
+    return;
+  }
   const haar_cascade frontal = io::read_cascade_xml(dir + "haarcascade_frontalface_default.xml");
   CHECK(frontal.window_width == 24);
   CHECK(frontal.window_height == 24);

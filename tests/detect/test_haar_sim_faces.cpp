@@ -66,7 +66,10 @@ close_up render(bool faces) {
 
 TEST_CASE("haar on simulated faces: the frontal cascade finds a painted face, 24-80 px") {
   const std::string path = "/usr/share/opencv4/haarcascades/haarcascade_frontalface_default.xml";
-  if (!std::filesystem::exists(path)) return;  // opencv-data absent
+  if (!std::filesystem::exists(path)) {
+    MESSAGE("skipped: Debian's opencv-data is not installed (" << path << ")");
+    return;
+  }
   const haar_cascade_detector det(io::read_cascade_xml(path));
   const close_up with = render(true);
   const std::vector<haar_detection> found = det.detect(with.grey);

@@ -1,5 +1,6 @@
 // Bad arguments at the distance layer's entry points: an exception naming the parameter,
 // never a read outside the buffers.
+#include <articulate/distance/euclidean_distance_transform.hpp>
 #include <articulate/distance/generalized_distance_transform.hpp>
 
 #include "test_support.hpp"
@@ -38,4 +39,11 @@ TEST_CASE("generalized_distance_transform: coefficients that drive a pass to -in
   // Large but representable: the analytic minimum 1 + min_d (1e-30 d^2 + 1e30 d) at d = -3.
   const auto ok = generalized_distance_transform(cost, gdt_options{1e-30f, 1e30f, 1.0f, 0.0f});
   CHECK(ok.value(0, 0) == doctest::Approx(-3e30).epsilon(1e-6));
+}
+
+TEST_CASE("nearest_point: a width of 0 and the no-feature index are named, not divided by") {
+  CHECK(nearest_point(7, 3) == point2i(1, 2));
+  CHECK_THROWS_NAMING(nearest_point(7, 0), "width");
+  CHECK_THROWS_NAMING(nearest_point(7, -2), "width");
+  CHECK_THROWS_NAMING(nearest_point(-1, 4), "index");
 }

@@ -436,8 +436,13 @@ template <image_like Mask>
   return r;
 }
 
-/// Column x and row y of a linear nearest index (undefined for -1).
+/// Column x and row y of a linear nearest index y * width + x. Throws
+/// articulate::invalid_argument naming `width` when it is not > 0 and `index` when it is
+/// negative (the -1 of a pixel with no feature has no position).
 [[nodiscard]] inline point2i nearest_point(std::int32_t index, index_t width) {
+  constexpr std::string_view where = "articulate::nearest_point";
+  require(width > 0, where, "width", "must be > 0", width);
+  require(index >= 0, where, "index", "must be >= 0 (-1 means no feature)", index);
   return point2i(static_cast<index_t>(index) % width, static_cast<index_t>(index) / width);
 }
 
