@@ -241,6 +241,11 @@ TEST_CASE(
     loop->stop();
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    // Every push after stop() is refused, so the producer ends by itself; give it time to
+    // be scheduled on a loaded machine before the flag ends it anyway.
+    const auto deadline = std::chrono::steady_clock::now() + 5s;
+    while (refused == 0 && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(1ms);
     producing = false;
     producer.join();
     CHECK(ms < 100);
