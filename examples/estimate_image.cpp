@@ -18,6 +18,7 @@
 #include "common/draw.hpp"
 #include "common/image_file.hpp"
 #include "common/png.hpp"
+#include "common/progress.hpp"
 #if defined(ARTICULATE_HAVE_PUGIXML)
 #include <articulate/detect/haar_cascade_detector.hpp>
 
@@ -137,16 +138,6 @@ void draw_overlay(image<rgb8> img, const image_pose_result& r, std::size_t top,
   io::write_png(path, img);
 }
 
-void progress_bar(std::size_t done, std::size_t total) {
-  const int width = 30;
-  const auto filled = static_cast<int>(static_cast<double>(width) * static_cast<double>(done) /
-                                       static_cast<double>(std::max<std::size_t>(1, total)));
-  std::cerr << "\r[" << std::string(static_cast<std::size_t>(filled), '#')
-            << std::string(static_cast<std::size_t>(width - filled), '.') << "] " << done << "/"
-            << total << std::flush;
-  if (done == total) std::cerr << "\n";
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -182,6 +173,7 @@ int main(int argc, char** argv) {
     out << "image,person,rank,joint,u,v,score\n" << std::fixed << std::setprecision(2);
     const image_pose_estimator<cascade_faces> estimator(o, faces);
     std::size_t people = 0;
+    const io::progress_bar progress(files.size(), quiet);
     for (std::size_t f = 0; f < files.size(); ++f) {
       const image<rgb8> img = io::read_image_file(files[f].string());
       const image_pose_result r = estimator.estimate(img);
@@ -203,8 +195,9 @@ int main(int argc, char** argv) {
       if (!overlay.empty())
         draw_overlay(img, r, static_cast<std::size_t>(std::min<index_t>(o.top_m, 3)),
                      (fs::path(overlay) / (stem + ".png")).string());
-      if (!quiet) progress_bar(f + 1, files.size());
+      progress.update(f + 1);
     }
+    progress.finish();
     if (!out) throw std::runtime_error("--output '" + output + "': write failed");
     if (!quiet)
       std::cerr << "estimate_image: " << files.size() << " image(s), " << people

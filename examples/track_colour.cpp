@@ -12,6 +12,7 @@
 // to stderr. Exit 0 on a sequence it could read.
 #include "common/cli.hpp"
 #include "common/pnm.hpp"
+#include "common/progress.hpp"
 #include "common/sequence_io.hpp"
 
 #include <articulate/estimators/forearm_tracker.hpp>
@@ -31,14 +32,6 @@
 using namespace articulate;
 
 namespace {
-
-void progress_bar(int done, int total, double ms) {
-  const int width = 30, filled = total > 0 ? done * width / total : width;
-  std::cerr << "\r[" << std::string(static_cast<std::size_t>(filled), '#')
-            << std::string(static_cast<std::size_t>(width - filled), '.') << "] " << done << "/"
-            << total << "  " << std::fixed << std::setprecision(1) << ms << " ms/frame   "
-            << std::defaultfloat << std::flush;
-}
 
 void put(std::ostream& out, double v) {
   if (std::isnan(v))
@@ -140,6 +133,7 @@ int main(int argc, char** argv) try {
   const bool finder = head_source == "finder";
   index_t width = -1, height = -1;
   double total_ms = 0;
+  const io::progress_bar progress(static_cast<std::size_t>(frames), quiet);
   for (int f = 0; f < frames; ++f) {
     const std::string path = io::frame_path(input, "rgb", f, ".ppm");
     image<io::rgb8> img = io::read_ppm(path);
@@ -183,9 +177,9 @@ int main(int argc, char** argv) try {
       draw_segment(img, at(joint::lower_neck), at(joint::pelvis), green);
       io::write_ppm(io::frame_path(overlay, ".", f, ".ppm"), img);
     }
-    if (!quiet) progress_bar(f + 1, frames, total_ms / (f + 1));
+    progress.update(static_cast<std::size_t>(f + 1), total_ms / (f + 1), "ms/frame");
   }
-  if (!quiet) std::cerr << '\n';
+  progress.finish();
   if (!out) throw std::runtime_error("'" + output + "': write failed");
   return 0;
 } catch (const std::exception& e) {

@@ -42,6 +42,7 @@
 #include "common/atomic_output.hpp"
 #include "common/cli.hpp"
 #include "common/pnm.hpp"
+#include "common/progress.hpp"
 #include "common/sequence_io.hpp"
 #include "common/shape_txt.hpp"
 
@@ -62,23 +63,6 @@ namespace {
 
 using namespace articulate;
 
-void write_pose(std::vector<io::joint_row>& rows, int frame, const pinhole_camera& camera,
-                const joint_positions* joints) {
-  for (const joint j : all_joints) {
-    io::joint_row r{frame, j, std::nan(""), std::nan(""), std::nan("")};
-    if (joints) {
-      const point3d& p = (*joints)[index_of(j)];
-      if (p.z() > 0 && p.allFinite()) {
-        const point2d uv = camera.project(p);
-        r.u = uv.x();
-        r.v = uv.y();
-        r.z = p.z();
-      }
-    }
-    rows.push_back(r);
-  }
-}
-
 const char* reason_text(reinitialise_reason reason) {
   switch (reason) {
     case reinitialise_reason::fit_worsened:
@@ -91,13 +75,6 @@ const char* reason_text(reinitialise_reason reason) {
       break;
   }
   return "none";
-}
-
-void progress_bar(int done, int total, double fps) {
-  const int width = 30, filled = total > 0 ? done * width / total : width;
-  std::cerr << "\r[" << std::string(static_cast<std::size_t>(filled), '#')
-            << std::string(static_cast<std::size_t>(width - filled), '.') << "] " << done << "/"
-            << total << "  " << static_cast<int>(fps) << " fps   " << std::flush;
 }
 
 }  // namespace
@@ -279,6 +256,7 @@ int main(int argc, char** argv) try {
   std::vector<io::joint_row> rows;
   double total_ms = 0;
   int no_pose = 0, resets = 0, calibration = 0;
+  const io::progress_bar progress(static_cast<std::size_t>(frames), quiet);
   for (int f = 0; f < frames; ++f) {
     const auto start = std::chrono::steady_clock::now();
     const image<std::uint16_t> mm = io::read_pgm(io::frame_path(input, "depth", f, ".pgm"));
@@ -324,7 +302,7 @@ int main(int argc, char** argv) try {
       detail = "icp error " + std::to_string(r.error) + " m";
     }
     if (!joints) ++no_pose;
-    write_pose(rows, f, camera, joints ? &*joints : nullptr);
+    io::append_pose_rows(rows, f, camera, joints ? &*joints : nullptr);
     io::write_joint_rows(csv.stream(), rows);
     rows.clear();
     csv.flush();
@@ -332,12 +310,12 @@ int main(int argc, char** argv) try {
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     total_ms += ms;
     if (!quiet) {
-      progress_bar(f + 1, frames, 1000.0 * (f + 1) / total_ms);
+      progress.update(static_cast<std::size_t>(f + 1), 1000.0 * (f + 1) / total_ms, "fps");
       std::cerr << " frame " << f << ": " << ms << " ms (" << detail << ")"
                 << (joints ? "" : ", no pose") << "   ";
     }
   }
-  if (!quiet) std::cerr << '\n';
+  progress.finish();
   csv.commit();
   std::cerr << "track_depth: " << frames << " frames, " << method << ", "
             << 1000.0 * frames / total_ms << " fps including file reading, " << no_pose

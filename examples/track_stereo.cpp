@@ -19,6 +19,7 @@
 #include "common/cli.hpp"
 #include "common/key_value_txt.hpp"
 #include "common/pnm.hpp"
+#include "common/progress.hpp"
 #include "common/sequence_io.hpp"
 
 #include <articulate/core/execution.hpp>
@@ -109,13 +110,6 @@ void write_ranked(std::ostream& out, int frame, int rank, const pinhole_camera& 
   }
 }
 
-void progress_bar(int done, int total, double fps) {
-  const int width = 30, filled = total > 0 ? done * width / total : width;
-  std::cerr << "\r[" << std::string(static_cast<std::size_t>(filled), '#')
-            << std::string(static_cast<std::size_t>(width - filled), '.') << "] " << done << "/"
-            << total << "  " << static_cast<int>(fps) << " fps   " << std::flush;
-}
-
 using depth_tracker = stereo_arm_tracker<>;
 using colour_tracker =
     stereo_arm_tracker<stereo_arm_tracker_policies<>::with_heads<colour_head_source>>;
@@ -183,6 +177,7 @@ int main(int argc, char** argv) try {
       << std::setprecision(7);
   double total_ms = 0, track_ms = 0;
   int no_pose = 0, restarts = 0;
+  const io::progress_bar progress(static_cast<std::size_t>(frames), quiet);
   for (int f = 0; f < frames; ++f) {
     const auto start = std::chrono::steady_clock::now();
     const std::string path = io::frame_path(input, "disparity", f, ".pgm");
@@ -235,7 +230,7 @@ int main(int argc, char** argv) try {
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     total_ms += ms;
     if (!quiet) {
-      progress_bar(f + 1, frames, 1000.0 * (f + 1) / total_ms);
+      progress.update(static_cast<std::size_t>(f + 1), 1000.0 * (f + 1) / total_ms, "fps");
       std::cerr << " frame " << f << ": " << std::fixed << std::setprecision(1) << frame_track_ms
                 << " ms (head " << r.head_ms << ", box " << r.points_ms << ", apf " << r.apf_ms
                 << "; " << r.non_torso_points << " points, score " << r.best.score
@@ -244,7 +239,7 @@ int main(int argc, char** argv) try {
                 << "   " << std::defaultfloat;
     }
   }
-  if (!quiet) std::cerr << '\n';
+  progress.finish();
   if (!out) throw std::runtime_error("'" + output + "': write failed");
   std::cerr << "track_stereo: " << frames << " frames, head from "
             << (use_colour ? "colour" : "depth") << ", " << std::fixed << std::setprecision(1)

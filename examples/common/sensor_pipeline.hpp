@@ -274,7 +274,8 @@ class depth_pipeline {
         const auto it = outcomes_.find(f);
         const bool tracked = it != outcomes_.end() && it->second.tracked;
         if (it != outcomes_.end() && !tracked) ++no_pose;
-        write_pose(rows, static_cast<int>(f), tracked ? &it->second.joints : nullptr);
+        io::append_pose_rows(rows, static_cast<int>(f), camera_,
+                             tracked ? &it->second.joints : nullptr);
       }
     }
     if (!output_.empty()) io::write_joints_csv(output_, rows);
@@ -339,22 +340,6 @@ class depth_pipeline {
              : r.value.calibrating ? "tracking, calibrating the shape"
                                    : "tracking";
     outcomes_[r.stamp.sequence] = r.value;
-  }
-
-  void write_pose(std::vector<io::joint_row>& rows, int f, const joint_positions* joints) const {
-    for (const joint j : all_joints) {
-      io::joint_row row{f, j, std::nan(""), std::nan(""), std::nan("")};
-      if (joints) {
-        const point3d& p = (*joints)[index_of(j)];
-        if (p.z() > 0 && p.allFinite()) {
-          const point2d uv = camera_.project(p);
-          row.u = uv.x();
-          row.v = uv.y();
-          row.z = p.z();
-        }
-      }
-      rows.push_back(row);
-    }
   }
 
   std::string program_;

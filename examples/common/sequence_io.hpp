@@ -126,6 +126,26 @@ inline std::vector<joint_row> read_joints_csv(const std::string& path) {
   return rows;
 }
 
+/// Appends one frame's rows (every joint, in `all_joints` order) to `rows`: each joint projected
+/// through `camera` with its depth, or `nan` for a missing pose (`joints == nullptr`) and for a
+/// joint that is not finite or not in front of the camera.
+inline void append_pose_rows(std::vector<joint_row>& rows, int frame, const pinhole_camera& camera,
+                             const joint_positions* joints) {
+  for (const joint j : all_joints) {
+    joint_row row{frame, j, std::nan(""), std::nan(""), std::nan("")};
+    if (joints) {
+      const point3d& p = (*joints)[index_of(j)];
+      if (p.z() > 0 && p.allFinite()) {
+        const point2d uv = camera.project(p);
+        row.u = uv.x();
+        row.v = uv.y();
+        row.z = p.z();
+      }
+    }
+    rows.push_back(row);
+  }
+}
+
 /// Writes rows of joints.csv (no header) to a stream.
 inline void write_joint_rows(std::ostream& out, const std::vector<joint_row>& rows,
                              std::size_t first = 0) {
