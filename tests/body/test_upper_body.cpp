@@ -156,7 +156,8 @@ TEST_CASE("torso_section_seen: the elliptic section's supports, against sampling
   random_engine g(31);
   for (int k = 0; k < 200; ++k) {
     upper_body_pose q = random_pose(g);
-    q.lower_neck += Eigen::Vector3d(uniform(g, -0.5, 0.5), uniform(g, -0.5, 0.5), 0);
+    const double dx = uniform(g, -0.5, 0.5), dy = uniform(g, -0.5, 0.5);
+    q.lower_neck += Eigen::Vector3d(dx, dy, 0);
     q.shoulder_theta = uniform(g, -0.4, 0.4);
     q.shoulder_phi = uniform(g, -1.6, 1.6);
     const Eigen::Vector3d axis = q.pelvis_offset.normalized();

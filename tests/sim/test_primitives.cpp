@@ -59,6 +59,15 @@ scene empty_scene(double wall) {
   return s;
 }
 
+// A point drawn uniformly in the box [lo, hi], one coordinate after the other (so the draw
+// order does not depend on the compiler's order of evaluating constructor arguments).
+Eigen::Vector3d uniform_vector(random_engine& e, const Eigen::Vector3d& lo,
+                               const Eigen::Vector3d& hi) {
+  Eigen::Vector3d v;
+  for (int k = 0; k < 3; ++k) v[k] = uniform(e, lo[k], hi[k]);
+  return v;
+}
+
 }  // namespace
 
 TEST_CASE("sphere: depth and silhouette of a rendered ball match the analytic answer") {
@@ -101,14 +110,13 @@ TEST_CASE("round cone: interval matches a marching oracle, capsules included") {
   int hits = 0;
   for (int trial = 0; trial < 40; ++trial) {
     round_cone c;
-    c.a = Eigen::Vector3d(uniform(e, -0.2, 0.2), uniform(e, -0.2, 0.2), uniform(e, 1.5, 2.5));
-    c.b =
-        c.a + Eigen::Vector3d(uniform(e, -0.4, 0.4), uniform(e, -0.4, 0.4), uniform(e, -0.4, 0.4));
+    c.a = uniform_vector(e, {-0.2, -0.2, 1.5}, {0.2, 0.2, 2.5});
+    c.b = c.a + uniform_vector(e, {-0.4, -0.4, -0.4}, {0.4, 0.4, 0.4});
     c.radius_a = uniform(e, 0.03, 0.12);
     c.radius_b = trial % 3 == 0 ? c.radius_a : uniform(e, 0.03, 0.12);  // every third a capsule
     // Aim near the middle of the axis so that about half the rays hit.
     const Eigen::Vector3d aim =
-        0.5 * (c.a + c.b) + Eigen::Vector3d(uniform(e, -0.1, 0.1), uniform(e, -0.1, 0.1), 0);
+        0.5 * (c.a + c.b) + uniform_vector(e, {-0.1, -0.1, 0}, {0.1, 0.1, 0});
     const ray r{Eigen::Vector3d::Zero(), aim / aim.z()};
     const ray_interval i = c.intersect(r);
     const double oracle =
@@ -142,15 +150,12 @@ TEST_CASE("round cone: a ray along a capsule's axis enters at the cap") {
 TEST_CASE("ellipsoid and box: intervals match marching oracles") {
   random_engine e(7);
   for (int trial = 0; trial < 30; ++trial) {
-    const Eigen::Matrix3d rot =
-        Eigen::AngleAxisd(uniform(e, 0, 3),
-                          Eigen::Vector3d(uniform(e, -1, 1), uniform(e, -1, 1), 1).normalized())
-            .toRotationMatrix();
-    const Eigen::Vector3d centre(uniform(e, -0.1, 0.1), uniform(e, -0.1, 0.1),
-                                 uniform(e, 1.5, 2.5));
-    const Eigen::Vector3d size(uniform(e, 0.05, 0.3), uniform(e, 0.05, 0.3), uniform(e, 0.05, 0.3));
-    const Eigen::Vector3d aim =
-        centre + Eigen::Vector3d(uniform(e, -0.2, 0.2), uniform(e, -0.2, 0.2), 0);
+    const double angle = uniform(e, 0, 3);
+    const Eigen::Vector3d axis = uniform_vector(e, {-1, -1, 1}, {1, 1, 1}).normalized();
+    const Eigen::Matrix3d rot = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+    const Eigen::Vector3d centre = uniform_vector(e, {-0.1, -0.1, 1.5}, {0.1, 0.1, 2.5});
+    const Eigen::Vector3d size = uniform_vector(e, {0.05, 0.05, 0.05}, {0.3, 0.3, 0.3});
+    const Eigen::Vector3d aim = centre + uniform_vector(e, {-0.2, -0.2, 0}, {0.2, 0.2, 0});
     const ray r{Eigen::Vector3d::Zero(), aim / aim.z()};
     const ellipsoid el{centre, rot, size};
     const double oe = march(r, [&](const Eigen::Vector3d& p) {
