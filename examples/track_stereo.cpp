@@ -171,8 +171,8 @@ int main(int argc, char** argv) try {
     tracker.emplace<depth_tracker>(camera, options);
   const thread_execution exec{threads};
 
-  std::ofstream out(output);
-  if (!out) throw std::runtime_error("'" + output + "': cannot be opened for writing");
+  io::atomic_output out_file(output, {input});  // whole or not at all; not inside --input
+  std::ostream& out = out_file.stream();
   out << (cli.has("top") ? "frame,rank,joint,u,v,z\n" : "frame,joint,u,v,z\n")
       << std::setprecision(7);
   double total_ms = 0, track_ms = 0;
@@ -240,7 +240,7 @@ int main(int argc, char** argv) try {
     }
   }
   progress.finish();
-  if (!out) throw std::runtime_error("'" + output + "': write failed");
+  out_file.commit();  // every write and the close checked, then renamed over --output
   std::cerr << "track_stereo: " << frames << " frames, head from "
             << (use_colour ? "colour" : "depth") << ", " << std::fixed << std::setprecision(1)
             << track_ms / frames << " ms/frame tracking (" << 1000.0 * frames / total_ms

@@ -96,6 +96,12 @@ class atomic_output {
       detail::output_fail(in_place_ ? target_ : temporary_,
                           std::string("cannot be opened for writing: ") + std::strerror(errno));
   }
+  /// The same after refuse_overlap(target, {}, read_folders): a target inside a folder the
+  /// run reads is refused before anything is opened.
+  atomic_output(std::string target, const std::vector<std::string>& read_folders,
+                bool stream_partial = false)
+      : atomic_output((refuse_overlap(target, {}, read_folders), std::move(target)),
+                      stream_partial) {}
   atomic_output(const atomic_output&) = delete;
   atomic_output& operator=(const atomic_output&) = delete;
   ~atomic_output() {
