@@ -102,8 +102,8 @@ int main(int argc, char** argv) try {
     throw std::runtime_error("'" + input + "': no frames (expected rgb/000000.ppm, ...)");
   if (!overlay.empty()) std::filesystem::create_directories(overlay);
 
-  std::ofstream out(output);
-  if (!out) throw std::runtime_error("'" + output + "': cannot be opened for writing");
+  io::atomic_output out_file(output);  // whole or not at all
+  std::ostream& out = out_file.stream();
   out << (ranked ? "frame,rank,joint,u,v,z\n" : "frame,joint,u,v,z\n") << std::setprecision(7);
   std::ofstream states;
   if (cli.has("states")) {
@@ -180,7 +180,7 @@ int main(int argc, char** argv) try {
     progress.update(static_cast<std::size_t>(f + 1), total_ms / (f + 1), "ms/frame");
   }
   progress.finish();
-  if (!out) throw std::runtime_error("'" + output + "': write failed");
+  out_file.commit();  // every write and the close checked, then renamed over --output
   return 0;
 } catch (const std::exception& e) {
   std::cerr << "track_colour: " << e.what() << '\n';
