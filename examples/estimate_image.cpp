@@ -168,8 +168,8 @@ int main(int argc, char** argv) {
     if (!overlay.empty()) fs::create_directories(overlay);
 
     const auto files = input_files(input);
-    std::ofstream out(output);
-    if (!out) throw std::runtime_error("--output '" + output + "' cannot be written");
+    io::atomic_output out_file(output, {input});  // whole or not at all; not inside --input
+    std::ostream& out = out_file.stream();
     out << "image,person,rank,joint,u,v,score\n" << std::fixed << std::setprecision(2);
     const image_pose_estimator<cascade_faces> estimator(o, faces);
     std::size_t people = 0;
@@ -198,7 +198,7 @@ int main(int argc, char** argv) {
       progress.update(f + 1);
     }
     progress.finish();
-    if (!out) throw std::runtime_error("--output '" + output + "': write failed");
+    out_file.commit();  // every write and the close checked, then renamed over --output
     if (!quiet)
       std::cerr << "estimate_image: " << files.size() << " image(s), " << people
                 << " person(s); wrote " << output << "\n";
