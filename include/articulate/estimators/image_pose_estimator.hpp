@@ -28,7 +28,12 @@
 #include <articulate/search/upper_body_model.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -118,9 +123,44 @@ class image_pose_estimator {
     return result;
   }
 
-  /// Steps 2-5 for one head.
+  /// Steps 2-5 for one head. A head wider than search_head_width is searched on the image
+  /// resampled (box filter) so that it is search_head_width wide, and the joints are
+  /// mapped back to `img`'s pixels.
   [[nodiscard]] image_person estimate_person(image_view<const rgb8> img,
                                              const detect::head_hypothesis& head) const {
+    const auto hw = static_cast<double>(head.box.width);
+    if (hw <= o_.search_head_width) return estimate_person_at(img, head);
+    const double f = o_.search_head_width / hw;
+    const index_t w = std::max<index_t>(
+        o_.min_image_side, static_cast<index_t>(std::lround(static_cast<double>(img.width()) * f)));
+    const index_t h =
+        std::max<index_t>(o_.min_image_side,
+                          static_cast<index_t>(std::lround(static_cast<double>(img.height()) * f)));
+    const double fx = static_cast<double>(w) / static_cast<double>(img.width());
+    const double fy = static_cast<double>(h) / static_cast<double>(img.height());
+    const image<rgb8> small = resize_box(img, w, h);
+    detect::head_hypothesis sh = head;
+    sh.box.x = static_cast<index_t>(std::lround(static_cast<double>(head.box.x) * fx));
+    sh.box.y = static_cast<index_t>(std::lround(static_cast<double>(head.box.y) * fy));
+    sh.box.width = std::max<index_t>(1, static_cast<index_t>(std::lround(hw * fx)));
+    sh.box.height = std::max<index_t>(
+        1, static_cast<index_t>(std::lround(static_cast<double>(head.box.height) * fy)));
+    image_person person = estimate_person_at(image_view<const rgb8>(small), sh);
+    person.head = head;
+    auto back = [&](point2d& p) {
+      p = point2d((p.x() + 0.5) / fx - 0.5, (p.y() + 0.5) / fy - 0.5);
+    };
+    for (auto& c : person.candidates) {
+      for (auto& p : c.joints) back(p);
+      back(c.wrist_l);
+      back(c.wrist_r);
+    }
+    return person;
+  }
+
+  /// Steps 2-5 for one head, at the image's own resolution.
+  [[nodiscard]] image_person estimate_person_at(image_view<const rgb8> img,
+                                                const detect::head_hypothesis& head) const {
     image_person person;
     person.head = head;
     person.confidence = head.score;
@@ -132,20 +172,22 @@ class image_pose_estimator {
                                   : 0.0;
     person.facing_camera = head.from_face || skin_share >= o_.facing_skin_share;
     const double scale = hw / o_.reference_head_width;
+    // step 4: the model (cached per scale; only the root differs between heads)
+    const auto step = std::max<index_t>(1, static_cast<index_t>(std::lround(o_.grid_step * scale)));
+    search::tree_model model = model_for(scale, step);
     // The search runs on the image padded by `pad` pixels (replicated colours, neutral
     // zero costs): a person may reach past the border, and limb rectangles inside the
-    // canvas take the prefix sums' fast path.
+    // canvas take the prefix sums' fast path. Only the part of the padded image the model
+    // can reach from this head (every joint's reachable box, widened by crop_margin limb
+    // widths for the rectangles about the limbs) is built: the rest cannot change a score.
     const auto pad = static_cast<index_t>(std::ceil(o_.padding * scale));
-    const image<rgb8> canvas = pad_replicate(img, pad);
+    const point2i top(head.box.x + head.box.width / 2, head.box.y);
+    const rect region = search_region(model, top, pad, img.width(), img.height());
+    const image<rgb8> canvas = crop_replicate(img, region);
     appearance_models pm = m;
-    for (image<float>* c : {&pm.skin, &pm.head, &pm.clothing, &pm.limb}) *c = pad_zero(*c, pad);
+    for (image<float>* c : {&pm.skin, &pm.head, &pm.clothing, &pm.limb}) *c = crop_zero(*c, region);
     const auto costs = costs_(image_view<const rgb8>(canvas), pm, hw);  // step 3
-    // step 4
-    search::upper_body_options bo;
-    bo.scale = scale;
-    bo.grid_step = std::max<index_t>(1, static_cast<index_t>(std::lround(o_.grid_step * scale)));
-    const point2i top(head.box.x + head.box.width / 2 + pad, head.box.y + pad);
-    const auto model = search::make_upper_body_model(search::root_locations::at(top), bo);
+    model.root = search::root_locations::at(top - point2i(region.x, region.y));
     search::tree_search_options so;
     so.m = o_.top_m;
     so.sigma = o_.sigma_heads * hw;
@@ -156,7 +198,7 @@ class image_pose_estimator {
         joint target = j;
         if (!person.facing_camera) target = mirrored(j);
         const point2i& p = c.joints[static_cast<std::size_t>(search::upper_body_index(j))];
-        out.joints[index_of(target)] = (p - point2i(pad, pad)).cast<double>();
+        out.joints[index_of(target)] = (p + point2i(region.x, region.y)).cast<double>();
       }
       out.wrist_l =
           wrist(out.joints[index_of(joint::elbow_l)], out.joints[index_of(joint::hand_l)], hw);
@@ -195,19 +237,116 @@ class image_pose_estimator {
   [[nodiscard]] static constexpr double reference_limb_area() noexcept {
     return 60.0 * 40.0 + 160.0 * 80.0 + 2 * 40.0 * 20.0 + 2 * 80.0 * 26.0 + 2 * 70.0 * 20.0;
   }
-  [[nodiscard]] static image<rgb8> pad_replicate(image_view<const rgb8> img, index_t pad) {
-    image<rgb8> out(img.height() + 2 * pad, img.width() + 2 * pad);
+  // `img` resampled to w x h (w, h <= the image's sides) by averaging the source pixels
+  // each target pixel covers (rounded to whole source pixels).
+  [[nodiscard]] static image<rgb8> resize_box(image_view<const rgb8> img, index_t w, index_t h) {
+    image<rgb8> out(h, w);
+    auto edges = [](index_t from, index_t to) {
+      std::vector<index_t> e(static_cast<std::size_t>(to) + 1);
+      for (index_t i = 0; i <= to; ++i) e[static_cast<std::size_t>(i)] = (i * from + to / 2) / to;
+      return e;
+    };
+    const std::vector<index_t> ex = edges(img.width(), w), ey = edges(img.height(), h);
+    for (index_t y = 0; y < h; ++y) {
+      const index_t y0 = ey[static_cast<std::size_t>(y)],
+                    y1 = std::max(y0 + 1, ey[static_cast<std::size_t>(y) + 1]);
+      for (index_t x = 0; x < w; ++x) {
+        const index_t x0 = ex[static_cast<std::size_t>(x)],
+                      x1 = std::max(x0 + 1, ex[static_cast<std::size_t>(x) + 1]);
+        std::uint32_t r = 0, g = 0, b = 0;
+        for (index_t v = y0; v < y1; ++v)
+          for (index_t u = x0; u < x1; ++u) {
+            const rgb8 c = img(std::min(u, img.width() - 1), std::min(v, img.height() - 1));
+            r += c.r;
+            g += c.g;
+            b += c.b;
+          }
+        const auto n = static_cast<std::uint32_t>((y1 - y0) * (x1 - x0));
+        out(y, x) = rgb8{static_cast<std::uint8_t>((r + n / 2) / n),
+                         static_cast<std::uint8_t>((g + n / 2) / n),
+                         static_cast<std::uint8_t>((b + n / 2) / n)};
+      }
+    }
+    return out;
+  }
+  // The image's pixels over `r` (which may reach past the image), border colours replicated.
+  [[nodiscard]] static image<rgb8> crop_replicate(image_view<const rgb8> img, const rect& r) {
+    image<rgb8> out(r.height, r.width);
     for (index_t y = 0; y < out.rows(); ++y)
       for (index_t x = 0; x < out.cols(); ++x)
-        out(y, x) = img(std::clamp<index_t>(x - pad, 0, img.width() - 1),
-                        std::clamp<index_t>(y - pad, 0, img.height() - 1));
+        out(y, x) = img(std::clamp<index_t>(r.x + x, 0, img.width() - 1),
+                        std::clamp<index_t>(r.y + y, 0, img.height() - 1));
     return out;
   }
-  [[nodiscard]] static image<float> pad_zero(const image<float>& in, index_t pad) {
-    image<float> out = image<float>::Zero(in.rows() + 2 * pad, in.cols() + 2 * pad);
-    out.block(pad, pad, in.rows(), in.cols()) = in;
+  // A cost image over `r`, zero (neutral) outside the image.
+  [[nodiscard]] static image<float> crop_zero(const image<float>& in, const rect& r) {
+    image<float> out = image<float>::Zero(r.height, r.width);
+    const index_t x0 = std::max<index_t>(r.x, 0), y0 = std::max<index_t>(r.y, 0);
+    const index_t x1 = std::min<index_t>(r.x + r.width, in.cols()),
+                  y1 = std::min<index_t>(r.y + r.height, in.rows());
+    if (x1 > x0 && y1 > y0)
+      out.block(y0 - r.y, x0 - r.x, y1 - y0, x1 - x0) = in.block(y0, x0, y1 - y0, x1 - x0);
     return out;
   }
+  // The padded image's part a search rooted at `top` can touch: the box of every joint's
+  // reachable positions (parents' boxes plus their offsets' extent) widened by
+  // crop_margin times the widest limb, clipped to the image padded by `pad`.
+  [[nodiscard]] rect search_region(const search::tree_model& model, const point2i& top, index_t pad,
+                                   index_t width, index_t height) const {
+    const index_t n = model.tree.size();
+    std::vector<std::array<index_t, 4>> box(static_cast<std::size_t>(n), {0, 0, 0, 0});
+    std::array<index_t, 4> all{0, 0, 0, 0};
+    float widest = 1.0f;
+    for (index_t j : model.tree.pre_order()) {
+      if (j == model.tree.root()) continue;
+      const auto& parent = box[static_cast<std::size_t>(model.tree.parent(j))];
+      const auto& l = model.limbs[static_cast<std::size_t>(j)];
+      std::array<index_t, 4> b{
+          std::numeric_limits<index_t>::max(), std::numeric_limits<index_t>::max(),
+          std::numeric_limits<index_t>::min(), std::numeric_limits<index_t>::min()};
+      for (const auto& o : l.offsets) {
+        b[0] = std::min(b[0], parent[0] + o.x());
+        b[1] = std::min(b[1], parent[1] + o.y());
+        b[2] = std::max(b[2], parent[2] + o.x());
+        b[3] = std::max(b[3], parent[3] + o.y());
+      }
+      box[static_cast<std::size_t>(j)] = b;
+      all = {std::min(all[0], b[0]), std::min(all[1], b[1]), std::max(all[2], b[2]),
+             std::max(all[3], b[3])};
+      widest = std::max(widest, l.width);
+    }
+    const auto margin =
+        static_cast<index_t>(std::ceil(o_.crop_margin * static_cast<double>(widest))) + 2;
+    const index_t x0 = std::max(-pad, top.x() + all[0] - margin),
+                  y0 = std::max(-pad, top.y() + all[1] - margin);
+    const index_t x1 = std::min(width + pad, top.x() + all[2] + margin + 1),
+                  y1 = std::min(height + pad, top.y() + all[3] + margin + 1);
+    return rect{x0, y0, std::max<index_t>(1, x1 - x0), std::max<index_t>(1, y1 - y0)};
+  }
+  // The Fig. 4.3 model at `scale` with grid spacing `step` (root at the origin), made once
+  // per (scale, step) and shared by the heads and images of that size (its limb templates
+  // with it).
+  [[nodiscard]] search::tree_model model_for(double scale, index_t step) const {
+    const std::lock_guard<std::mutex> lock(models_->mutex);
+    for (const auto& e : models_->entries)
+      if (e.scale == scale && e.step == step) return e.model;
+    search::upper_body_options bo;
+    bo.scale = scale;
+    bo.grid_step = step;
+    auto model = search::make_upper_body_model(search::root_locations::at(point2i(0, 0)), bo);
+    if (models_->entries.size() >= 16) models_->entries.erase(models_->entries.begin());
+    models_->entries.push_back({scale, step, model});
+    return model;
+  }
+  struct model_cache {
+    struct entry {
+      double scale;
+      index_t step;
+      search::tree_model model;
+    };
+    std::mutex mutex;
+    std::vector<entry> entries;
+  };
   [[nodiscard]] static HeadSource make_heads(const image_pose_estimator_options& o) {
     if constexpr (std::is_constructible_v<HeadSource, detect::colour_head_options>)
       return HeadSource(o.heads);
@@ -226,6 +365,7 @@ class image_pose_estimator {
   FaceSource faces_;
   HeadSource heads_;
   PartCosts costs_;
+  std::shared_ptr<model_cache> models_ = std::make_shared<model_cache>();
 };
 
 }  // namespace articulate

@@ -24,6 +24,11 @@ struct image_pose_estimator_options {
   /// Rectangular-grid spacing at scale 1, pixels (sec. 4.6: 4); scaled with the model and
   /// never below 1. Range [1, 64].
   double grid_step = 4.0;
+  /// Heads wider than this, pixels, are searched on the image resampled so that the head
+  /// is this wide (the model's scale follows): the search's cost grows with the cube of
+  /// the scale, while PCK@0.2 needs joints to a fifth of a torso (about 0.7 head widths).
+  /// Default 16, range [8, 1000] (1000: always full resolution).
+  double search_head_width = 16.0;
   /// Most people returned per image. Default 3, range [1, 100].
   index_t max_people = 3;
   /// A further person is reported only if its confidence is within this margin of the
@@ -47,6 +52,10 @@ struct image_pose_estimator_options {
   /// of the Fig. 4.3 model near the border take the prefix sums' fast path.
   /// Default 64, range [0, 1000] (wider costs more time than it saves).
   double padding = 64.0;
+  /// The search's canvas covers every position the model can reach from the head plus
+  /// this many widths of the widest limb (the rectangles about a limb, e.g. eq. 4.11's
+  /// strips at twice the limb width, must lie on it). Default 1.5, range [1, 10].
+  double crop_margin = 1.5;
   /// Smallest image side accepted, pixels. Default 16, range >= 8.
   index_t min_image_side = 16;
 
@@ -62,6 +71,8 @@ struct image_pose_estimator_options {
             where, "reference_head_width", "must be in [1, 1000]", reference_head_width);
     require(std::isfinite(grid_step) && grid_step >= 1 && grid_step <= 64, where, "grid_step",
             "must be in [1, 64]", grid_step);
+    require(std::isfinite(search_head_width) && search_head_width >= 8 && search_head_width <= 1000,
+            where, "search_head_width", "must be in [8, 1000]", search_head_width);
     require(max_people >= 1 && max_people <= 100, where, "max_people", "must be in [1, 100]",
             max_people);
     require(std::isfinite(person_margin) && person_margin >= 0 && person_margin <= 100, where,
@@ -76,6 +87,8 @@ struct image_pose_estimator_options {
             "must be in [0, 20]", alternative_anchors);
     require(std::isfinite(padding) && padding >= 0 && padding <= 1000, where, "padding",
             "must be in [0, 1000]", padding);
+    require(std::isfinite(crop_margin) && crop_margin >= 1 && crop_margin <= 10, where,
+            "crop_margin", "must be in [1, 10]", crop_margin);
     require(min_image_side >= 8, where, "min_image_side", "must be >= 8", min_image_side);
     heads.validate();
     appearance.validate();

@@ -20,6 +20,7 @@
 #include <articulate/imgproc/appearance_models.hpp>
 #include <articulate/imgproc/canny.hpp>
 #include <articulate/imgproc/colour.hpp>
+#include <articulate/search/limb_sum_plan.hpp>
 #include <articulate/search/part_cost.hpp>
 #include <articulate/search/part_detectors.hpp>
 #include <articulate/search/upper_body_model.hpp>
@@ -29,6 +30,7 @@
 #include <concepts>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -57,6 +59,29 @@ concept head_source =
       } -> std::convertible_to<std::vector<detect::head_hypothesis>>;
     };
 
+/// Limb templates (search::limb_template_set) for widths other than a model's own, made
+/// once per (offsets, width) and shared by every search that binds the same edge at the
+/// same scale (thread-safe; keeps the `capacity` most recently made sets).
+class limb_template_cache {
+ public:
+  explicit limb_template_cache(std::size_t capacity = 64) : capacity_(capacity) {}
+  [[nodiscard]] std::shared_ptr<const search::limb_template_set> get(
+      const std::vector<point2i>& offsets, float w) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& s : sets_)
+      if (s->matches(offsets, static_cast<double>(w))) return s;
+    auto s = std::make_shared<const search::limb_template_set>(offsets, static_cast<double>(w));
+    if (sets_.size() >= capacity_) sets_.erase(sets_.begin());
+    sets_.push_back(s);
+    return s;
+  }
+
+ private:
+  std::size_t capacity_;
+  std::mutex mutex_;
+  std::vector<std::shared_ptr<const search::limb_template_set>> sets_;
+};
+
 /// A part cost made of terms sum_k weight_k * (sum of image_k over Rect(p, q, factor_k * w)):
 /// with one cost image D = -log(P_part / P_bkg) and the terms (D, 1, 1 + b) and (D, 2, -b)
 /// it is the region detector of eq. 4.11 / Fig. 4.7 (the limb's rectangle is the part,
@@ -72,7 +97,10 @@ class weighted_rectangle_cost {
     double width_factor = 1.0;  ///< rectangle width / limb width, > 0
     float weight = 1.0f;
   };
-  explicit weighted_rectangle_cost(std::vector<term> terms) : terms_(std::move(terms)) {
+  /// `cache` (optional) keeps the templates of the terms' widths between searches.
+  explicit weighted_rectangle_cost(std::vector<term> terms,
+                                   std::shared_ptr<limb_template_cache> cache = {})
+      : terms_(std::move(terms)), cache_(std::move(cache)) {
     constexpr std::string_view where = "articulate::weighted_rectangle_cost";
     for (const auto& t : terms_)
       require(std::isfinite(t.width_factor) && t.width_factor > 0 && std::isfinite(t.weight), where,
@@ -88,14 +116,17 @@ class weighted_rectangle_cost {
   class bound {
    public:
     bound(const std::vector<term>& terms, const std::vector<point2i>& offsets, float w,
-          const std::shared_ptr<const search::limb_template_set>& templates) {
+          const std::shared_ptr<const search::limb_template_set>& templates,
+          limb_template_cache* cache) {
       for (const auto& t : terms) {
         weights_.push_back(t.weight);
-        if (t.width_factor == 1.0)
+        const auto tw = static_cast<float>(t.width_factor * static_cast<double>(w));
+        if (t.width_factor == 1.0 && templates)
           parts_.push_back(t.cost.bind(offsets, w, templates));
+        else if (cache)
+          parts_.push_back(t.cost.bind(offsets, tw, cache->get(offsets, tw)));
         else
-          parts_.push_back(
-              t.cost.bind(offsets, static_cast<float>(t.width_factor * static_cast<double>(w))));
+          parts_.push_back(t.cost.bind(offsets, tw));
       }
     }
     [[nodiscard]] float operator()(const point2i& p, std::size_t l) const {
@@ -139,11 +170,12 @@ class weighted_rectangle_cost {
   [[nodiscard]] bound bind(
       const std::vector<point2i>& offsets, float w,
       const std::shared_ptr<const search::limb_template_set>& templates = {}) const {
-    return bound(terms_, offsets, w, templates);
+    return bound(terms_, offsets, w, templates, cache_.get());
   }
 
  private:
   std::vector<term> terms_;
+  std::shared_ptr<limb_template_cache> cache_;
 };
 
 /// Weights of the hand-designed part costs (colour_region_costs).
@@ -246,17 +278,19 @@ class colour_region_costs {
     auto at = [&](joint j) -> weighted_rectangle_cost& {
       return costs[static_cast<std::size_t>(search::upper_body_index(j))];
     };
-    at(joint::lower_neck) = weighted_rectangle_cost(region(head, static_cast<float>(w_.head)));
-    at(joint::pelvis) = weighted_rectangle_cost(region(cloth, 1.0f));
-    at(joint::shoulder_l) = weighted_rectangle_cost({{cloth, 1.0, 1.0f}});
-    at(joint::shoulder_r) = weighted_rectangle_cost({{cloth, 1.0, 1.0f}});
+    at(joint::lower_neck) =
+        weighted_rectangle_cost(region(head, static_cast<float>(w_.head)), cache_);
+    at(joint::pelvis) = weighted_rectangle_cost(region(cloth, 1.0f), cache_);
+    at(joint::shoulder_l) = weighted_rectangle_cost({{cloth, 1.0, 1.0f}}, cache_);
+    at(joint::shoulder_r) = weighted_rectangle_cost({{cloth, 1.0, 1.0f}}, cache_);
     for (joint j : {joint::elbow_l, joint::elbow_r, joint::hand_l, joint::hand_r})
-      at(j) = weighted_rectangle_cost(arm);
+      at(j) = weighted_rectangle_cost(arm, cache_);
     return cost_set{std::move(costs)};
   }
 
  private:
   colour_cost_weights w_;
+  std::shared_ptr<limb_template_cache> cache_ = std::make_shared<limb_template_cache>();
 };
 
 /// A part-cost source: costs(img, models, head_width) -> a search::part_cost_set.
