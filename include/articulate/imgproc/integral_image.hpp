@@ -63,6 +63,27 @@ namespace detail {
 }
 
 #if ARTICULATE_INTEGRAL_AVX2
+// The vector builds' last columns [x, w) of a table row (out = row y + 1 from column 1,
+// above = row y), scalar, from `run`, the row's total before column x. The same integers
+// as the vector lanes: int32 totals, wrapping in an int32 table like them (the table's
+// overflow is the caller's risk).
+template <class Acc, bool Squared>
+ARTICULATE_ALWAYS_INLINE void integral_u8_row_tail(const std::uint8_t* in,
+                                                   const Acc* ARTICULATE_RESTRICT above,
+                                                   Acc* ARTICULATE_RESTRICT out, index_t x,
+                                                   index_t w, std::int32_t run) noexcept {
+  for (; x < w; ++x) {
+    const std::int32_t v = in[x];
+    run += Squared ? v * v : v;
+    if constexpr (std::is_same_v<Acc, double>) {
+      out[x] = above[x] + static_cast<double>(run);
+    } else {
+      out[x] = static_cast<std::int32_t>(static_cast<std::uint32_t>(above[x]) +
+                                         static_cast<std::uint32_t>(run));
+    }
+  }
+}
+
 // Rows [0, h) of the table of an 8-bit image (table rows y + 1, columns 1..w; column 0
 // and row 0 are written by the caller). Acc is double or int32. The in-block prefix is
 // exact in 16 bits for plain sums (<= 8 * 255) and formed in 32 bits for squares; the
@@ -133,18 +154,8 @@ ARTICULATE_TARGET_AVX2 void integral_u8_avx2(const std::uint8_t* src, index_t sr
         _mm256_storeu_si256(o + 1, _mm256_add_epi32(_mm256_loadu_si256(u + 1), c));
       }
     }
-    auto run = static_cast<std::int32_t>(_mm256_cvtsi256_si32(carry));
-    for (; x < w; ++x) {
-      const std::int32_t v = in[x];
-      run += Squared ? v * v : v;
-      if constexpr (std::is_same_v<Acc, double>) {
-        out[x] = above[x] + static_cast<double>(run);
-      } else {
-        // Wrapping like the vector lanes (the table's overflow is the caller's risk).
-        out[x] = static_cast<std::int32_t>(static_cast<std::uint32_t>(above[x]) +
-                                           static_cast<std::uint32_t>(run));
-      }
-    }
+    integral_u8_row_tail<Acc, Squared>(in, above, out, x, w,
+                                       static_cast<std::int32_t>(_mm256_cvtsi256_si32(carry)));
   }
 }
 #endif
@@ -217,17 +228,9 @@ ARTICULATE_TARGET_AVX512 void integral_u8_avx512(const std::uint8_t* src, index_
         _mm512_storeu_si512(out + x + 16, _mm512_add_epi32(_mm512_loadu_si512(above + x + 16), c));
       }
     }
-    auto run = static_cast<std::int32_t>(_mm_cvtsi128_si32(_mm512_castsi512_si128(carry)));
-    for (; x < w; ++x) {
-      const std::int32_t v = in[x];
-      run += Squared ? v * v : v;
-      if constexpr (std::is_same_v<Acc, double>) {
-        out[x] = above[x] + static_cast<double>(run);
-      } else {
-        out[x] = static_cast<std::int32_t>(static_cast<std::uint32_t>(above[x]) +
-                                           static_cast<std::uint32_t>(run));
-      }
-    }
+    integral_u8_row_tail<Acc, Squared>(
+        in, above, out, x, w,
+        static_cast<std::int32_t>(_mm_cvtsi128_si32(_mm512_castsi512_si128(carry))));
   }
 }
 #if defined(__GNUC__) && !defined(__clang__)

@@ -138,6 +138,20 @@ class cylinder_renderer {
     return project(body, camera, &previous);
   }
 
+  /// project(body, camera, previous) written only where it differs from `previous`: sets
+  /// changed[i] (an array of parts_type's size) to whether part i's inputs changed, writes
+  /// out[i] only for those parts (out[i] of an unchanged part is left as it was) and
+  /// returns their count. A changed part's projection differs from previous[i] (it holds
+  /// its inputs), an unchanged one's equals it, so changed[i] is !(project(...)[i] ==
+  /// previous[i]). Saves copying and comparing the unchanged parts: what an MCMC move that
+  /// changes one limb needs. `previous` must come from project() with the same camera and
+  /// must not be `out`. Throws as project().
+  std::size_t project_changes(const upper_body& body, const pinhole_camera& camera,
+                              const parts_type& previous, parts_type& out,
+                              unsigned char* changed) const {
+    return project_into(body, camera, &previous, out, changed);
+  }
+
   [[nodiscard]] static rect bounds(const depth_part& part) noexcept { return part.bounds; }
 
   /// Calls f(y, x0, x1) for every run [x0, x1) of row y that `part` covers inside
@@ -216,60 +230,118 @@ class cylinder_renderer {
   /// values as shade().
   ARTICULATE_ALWAYS_INLINE static void shade_in_blocks(const depth_part& part, float* row,
                                                        index_t y, index_t x0, index_t x1) noexcept {
-    x0 = std::max<index_t>(x0, 0);
+    const block_shader<false> shader(part);
+    shader(row, y, x0, x1);
+  }
+
+  /// shade_in_blocks() of one part over any number of runs, with the part's numbers held
+  /// in vectors across them (a limb's runs are one to three blocks, so broadcasting the
+  /// numbers per run costs about as much as shading). The same values as shade().
+  /// Wide = true takes the 8-lane square root in one AVX instruction: only for code
+  /// compiled for AVX2 (inside an ARTICULATE_TARGET_AVX2 function; with GCC, as the
+  /// instruction is written as inline assembly), where it gives the same IEEE results.
+  template <bool Wide = false>
+  class block_shader {
+   public:
+    ARTICULATE_ALWAYS_INLINE explicit block_shader(const depth_part& part) noexcept : part_(part) {
+#if defined(__GNUC__)
+      cylinder_ = part.type == depth_part::kind::cylinder;
+      seen_ = part.seen;
+      lo_ = std::bit_cast<std::int32_t>(part.z_min);
+      hi_ = std::bit_cast<std::int32_t>(part.z_max);
+      pa_ = vf{} + part.p[0];
+      qa_ = vf{} + part.q[0];
+      ga_ = vf{} + part.g[0];
+      m_ = vf{} + part.m;
+      d_over_b_ = vf{} + part.d_over_b;
+      c_ = vf{} + part.c;
+      inv_c_ = vf{} + part.inv_c;
+      k_ = vf{} + part.k;
+      inv_k_ = vf{} + part.inv_k;
+#endif
+    }
+
+    /// shade_in_blocks(part, row, y, x0, x1).
+    ARTICULATE_ALWAYS_INLINE void operator()(float* row, index_t y, index_t x0,
+                                             index_t x1) const noexcept {
+      x0 = std::max<index_t>(x0, 0);
+#if defined(__GNUC__)
+      // The row's forms, as shade() computes them; the row's stores may alias the part as
+      // far as the compiler knows, so everything else comes from the members.
+      const row_forms f(part_, y);
+      const vf pr = vf{} + f.p, qr = vf{} + f.q, gr = vf{} + f.g;
+      const std::int32_t lo = lo_, hi = hi_;
+      for (index_t b = x0 / shade_block * shade_block; b < x1; b += shade_block) {
+        const vi columns = vi{0, 1, 2, 3, 4, 5, 6, 7} + static_cast<std::int32_t>(b);
+        const vi out =
+            (columns < static_cast<std::int32_t>(x0)) | (columns >= static_cast<std::int32_t>(x1));
+        vi z = vi{} + lo;
+        if (cylinder_) {  // the operations of shade(), lane by lane
+          const vf fx = __builtin_convertvector(columns, vf);
+          const vf g = ga_ * fx + gr;
+          vf t = k_ / g;
+          if (seen_ != depth_part::seen_surfaces::cap) {
+            const vf p = pa_ * fx + pr, q = qa_ * fx + qr;
+            vi disc = reinterpret_cast<vi>(p * p - m_ * (q * q));
+            disc = disc > 0 ? disc : vi{};
+            vf root = reinterpret_cast<vf>(disc);
+            sqrt_lanes(root);
+            const vf den = d_over_b_ * p + root;
+            if (seen_ == depth_part::seen_surfaces::side) {
+              t = c_ / den;
+            } else {
+              const vu side = reinterpret_cast<vu>(den * inv_c_),
+                       cap = reinterpret_cast<vu>(g * inv_k_);
+              t = 1.0f / reinterpret_cast<vf>(side < cap ? side : cap);
+            }
+          }
+          z = reinterpret_cast<vi>(t);
+          z = z > lo ? z : lo;
+          z = z < hi ? z : hi;
+        }
+        z |= out & 0x7fffffff;  // above every depth: leaves the pixel
+        vi d;
+        std::memcpy(&d, row + b, sizeof d);
+        d = d < z ? d : z;
+        std::memcpy(row + b, &d, sizeof d);
+      }
+#else
+      shade(part_, row, y, x0, x1);
+#endif
+    }
+
+   private:
+    const depth_part& part_;
 #if defined(__GNUC__)
     using vf = detail::vector_of<float, 4 * shade_block>::type;
     using vi = detail::vector_of<std::int32_t, 4 * shade_block>::type;
-    const bool cylinder = part.type == depth_part::kind::cylinder;
-    const std::int32_t lo = std::bit_cast<std::int32_t>(part.z_min),
-                       hi = std::bit_cast<std::int32_t>(part.z_max);
-    // The part's numbers in locals, broadcast once: the row's stores may alias the part
-    // as far as the compiler knows.
     using vu = detail::vector_of<std::uint32_t, 4 * shade_block>::type;
-    const row_forms f(part, y);
-    const depth_part::seen_surfaces seen = part.seen;
-    const vf pa = vf{} + part.p[0], qa = vf{} + part.q[0], ga = vf{} + part.g[0];
-    const vf pr = vf{} + f.p, qr = vf{} + f.q, gr = vf{} + f.g;
-    const vf m = vf{} + part.m, d_over_b = vf{} + part.d_over_b, c = vf{} + part.c;
-    const vf inv_c = vf{} + part.inv_c, k = vf{} + part.k, inv_k = vf{} + part.inv_k;
-    for (index_t b = x0 / shade_block * shade_block; b < x1; b += shade_block) {
-      const vi columns = vi{0, 1, 2, 3, 4, 5, 6, 7} + static_cast<std::int32_t>(b);
-      const vi out =
-          (columns < static_cast<std::int32_t>(x0)) | (columns >= static_cast<std::int32_t>(x1));
-      vi z = vi{} + lo;
-      if (cylinder) {  // the operations of shade(), lane by lane
-        const vf fx = __builtin_convertvector(columns, vf);
-        const vf g = ga * fx + gr;
-        vf t = k / g;
-        if (seen != depth_part::seen_surfaces::cap) {
-          const vf p = pa * fx + pr, q = qa * fx + qr;
-          vi disc = reinterpret_cast<vi>(p * p - m * (q * q));
-          disc = disc > 0 ? disc : vi{};
-          vf root = reinterpret_cast<vf>(disc);
-          sqrt_lanes(root);
-          const vf den = d_over_b * p + root;
-          if (seen == depth_part::seen_surfaces::side) {
-            t = c / den;
-          } else {
-            const vu side = reinterpret_cast<vu>(den * inv_c),
-                     cap = reinterpret_cast<vu>(g * inv_k);
-            t = 1.0f / reinterpret_cast<vf>(side < cap ? side : cap);
-          }
-        }
-        z = reinterpret_cast<vi>(t);
-        z = z > lo ? z : lo;
-        z = z < hi ? z : hi;
+    // The square root of every lane in place (IEEE, correctly rounded: the values of
+    // std::sqrt). By reference: a 32-byte vector by value changes the ABI without AVX.
+    ARTICULATE_ALWAYS_INLINE static void sqrt_lanes(vf& v) noexcept {
+#if defined(__x86_64__) && !defined(__clang__)
+      if constexpr (Wide) {
+        asm("vsqrtps %1, %0" : "=x"(v) : "x"(v));
+        return;
       }
-      z |= out & 0x7fffffff;  // above every depth: leaves the pixel
-      vi d;
-      std::memcpy(&d, row + b, sizeof d);
-      d = d < z ? d : z;
-      std::memcpy(row + b, &d, sizeof d);
-    }
-#else
-    shade(part, row, y, x0, x1);
 #endif
-  }
+#if defined(__SSE__)
+      // Two 4-lane halves in registers (a 4-lane square root is baseline x86-64).
+      __m128 lo = __builtin_shufflevector(v, v, 0, 1, 2, 3),
+             hi = __builtin_shufflevector(v, v, 4, 5, 6, 7);
+      lo = _mm_sqrt_ps(lo);
+      hi = _mm_sqrt_ps(hi);
+      v = __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
+#else
+      for (int i = 0; i < 8; ++i) v[i] = std::sqrt(v[i]);
+#endif
+    }
+    bool cylinder_ = false;
+    depth_part::seen_surfaces seen_ = depth_part::seen_surfaces::side;
+    std::int32_t lo_ = 0, hi_ = 0;
+    vf pa_, qa_, ga_, m_, d_over_b_, c_, inv_c_, k_, inv_k_;
+#endif
+  };
 
   /// Min-depth draw of `part` into the pixels of `clip` (a rect or row_spans inside
   /// `depth`). A pixel's value does not depend on the clip.
@@ -290,24 +362,6 @@ class cylinder_renderer {
       g = part.g[1] * fy + part.g[2];
     }
   };
-#if defined(__GNUC__)
-  using vf8 = detail::vector_of<float, 32>::type;
-  // The square root of every lane in place (IEEE, correctly rounded: the values of
-  // std::sqrt). By reference: a 32-byte vector by value changes the ABI without AVX.
-  ARTICULATE_ALWAYS_INLINE static void sqrt_lanes(vf8& v) noexcept {
-#if defined(__SSE__)
-    // Two 4-lane halves in registers (a 4-lane square root is baseline x86-64).
-    __m128 lo = __builtin_shufflevector(v, v, 0, 1, 2, 3),
-           hi = __builtin_shufflevector(v, v, 4, 5, 6, 7);
-    lo = _mm_sqrt_ps(lo);
-    hi = _mm_sqrt_ps(hi);
-    v = __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
-#else
-    for (int i = 0; i < 8; ++i) v[i] = std::sqrt(v[i]);
-#endif
-  }
-#endif
-
   // min(depth, the depth whose bit pattern is z), on the bit patterns.
   static float lower(float depth, std::int32_t z) noexcept {
     const auto d = std::bit_cast<std::int32_t>(depth);
@@ -316,6 +370,17 @@ class cylinder_renderer {
 
   [[nodiscard]] parts_type project(const upper_body& body, const pinhole_camera& camera,
                                    const parts_type* previous) const {
+    parts_type parts;
+    (void)project_into(body, camera, previous, parts, nullptr);
+    return parts;
+  }
+
+  // Projects `body` into `parts`. With `previous`, a part whose inputs equal those of
+  // previous[i] is reused: copied when `changed` is null, else left as it is in `parts`
+  // with changed[i] = 0 (changed[i] = 1 for the others). Returns the parts projected anew.
+  std::size_t project_into(const upper_body& body, const pinhole_camera& camera,
+                           const parts_type* previous, parts_type& parts,
+                           unsigned char* changed) const {
     constexpr std::string_view where = "articulate::cylinder_renderer::project";
     body.validate(where);
     camera.validate(where);
@@ -323,7 +388,7 @@ class cylinder_renderer {
     const body_shape& s = body.shape;
     const rect image{0, 0, camera.width, camera.height};
     const auto [sl, sr] = p.shoulders();
-    parts_type parts;
+    std::size_t projected = 0;
     // half_depth: how far the section's front lies before the axis (the radius of a round one).
     const auto make = [&](std::size_t i, const Eigen::Vector3d& a, const Eigen::Vector3d* b,
                           double radius, double half_depth) {
@@ -331,12 +396,21 @@ class cylinder_renderer {
           a.x(),  a.y(),     a.z(), b ? b->x() : 0.0, b ? b->y() : 0.0, b ? b->z() : 0.0,
           radius, half_depth};
       if (previous && (*previous)[i].source == source) {
-        parts[i] = (*previous)[i];
+        if (changed)
+          changed[i] = 0;
+        else
+          parts[i] = (*previous)[i];
         return;
       }
-      parts[i] =
-          b ? cylinder(a, *b, radius, half_depth, camera, image) : square(a, radius, camera, image);
+      // Built in place: a part is about 460 bytes, and a returned one is copied.
+      parts[i] = depth_part{};
+      if (b)
+        cylinder(a, *b, radius, half_depth, camera, image, parts[i]);
+      else
+        square(a, radius, camera, image, parts[i]);
       parts[i].source = source;
+      if (changed) changed[i] = 1;
+      ++projected;
     };
     const Eigen::Vector3d top = p.top_head(), pelvis = p.pelvis();
     const auto round_part = [&](std::size_t i, const Eigen::Vector3d& a, const Eigen::Vector3d* b,
@@ -356,24 +430,24 @@ class cylinder_renderer {
     round_part(5, p.elbow_r, &p.hand_r, 0.5 * s.forearm_width);
     round_part(6, p.hand_l, nullptr, 0.5 * s.forearm_width);
     round_part(7, p.hand_r, nullptr, 0.5 * s.forearm_width);
-    return parts;
+    return projected;
   }
 
   // half_width: the section's semi-axis sideways (the radius of a round one); half_depth:
   // along the line of sight (the header comment).
-  [[nodiscard]] depth_part cylinder(Eigen::Vector3d a, Eigen::Vector3d b, double half_width,
-                                    double half_depth, const pinhole_camera& cam,
-                                    const rect& image) const {
-    depth_part part;
+  // Writes into `part`, which must be a default depth_part (left so for a part that
+  // draws nothing).
+  void cylinder(Eigen::Vector3d a, Eigen::Vector3d b, double half_width, double half_depth,
+                const pinhole_camera& cam, const rect& image, depth_part& part) const {
     const double big = std::max(half_width, half_depth);
     // Clip the axis to the near limit.
     const double z_clip = options_.near_plane + 2.0 * big;
-    if (a.z() < z_clip && b.z() < z_clip) return part;
+    if (a.z() < z_clip && b.z() < z_clip) return;
     if (a.z() < z_clip) a = b + (a - b) * ((b.z() - z_clip) / (b.z() - a.z()));
     if (b.z() < z_clip) b = a + (b - a) * ((a.z() - z_clip) / (a.z() - b.z()));
     const Eigen::Vector3d axis = b - a;
     const double length = axis.norm();
-    if (!(length > 1e-9)) return part;  // no length: the hand square covers it
+    if (!(length > 1e-9)) return;  // no length: the hand square covers it
     const Eigen::Vector3d u = axis / length;
     const Eigen::Vector3d foot = a - a.dot(u) * u;  // of the perpendicular from the centre
     const double d = foot.norm();
@@ -402,7 +476,7 @@ class cylinder_renderer {
                                                       a + in - side};
       for (std::size_t i = 0; i < 4; ++i) {
         const point2d pix = cam.project(corners[i]);
-        if (!raster::snap(pix.x(), pix.y(), part.vertices[i])) return depth_part{};
+        if (!raster::snap(pix.x(), pix.y(), part.vertices[i])) return fail(part);
       }
       part.has_quad = true;
     }
@@ -421,7 +495,7 @@ class cylinder_renderer {
       if (!(std::fabs(centre.x()) < raster::guard_band &&
             std::fabs(centre.y()) < raster::guard_band) ||
           !raster::make_ellipse(cu, cv, gu, centre.x(), centre.y(), part.caps[i]))
-        return depth_part{};
+        return fail(part);
     }
     rect bounds = unite(part.caps[0].pixels, part.caps[1].pixels);
     if (part.has_quad) {
@@ -430,7 +504,7 @@ class cylinder_renderer {
                                    raster::triangle_bounds(v[0], v[2], v[3])));
     }
     part.bounds = intersect(bounds, image);
-    if (part.bounds.empty()) return depth_part{};
+    if (part.bounds.empty()) return fail(part);
     const auto to_float = [](const raster::affine_form& f, double scale) {
       return std::array<float, 3>{static_cast<float>(scale * f.x_coef),
                                   static_cast<float>(scale * f.y_coef),
@@ -454,7 +528,6 @@ class cylinder_renderer {
     part.z_min = static_cast<float>(std::min(a.z(), b.z()) - big);
     part.z_max = static_cast<float>(std::max(a.z(), b.z()) + big);
     part.type = depth_part::kind::cylinder;
-    return part;
   }
 
   /// Image interval [lo, hi] covered by the projection of a sphere of radius r centred
@@ -467,10 +540,10 @@ class cylinder_renderer {
     hi = principal + f * (c * z + root) / den;
   }
 
-  [[nodiscard]] depth_part square(const Eigen::Vector3d& hand, double radius,
-                                  const pinhole_camera& cam, const rect& image) const {
-    depth_part part;
-    if (!(hand.z() >= options_.near_plane + radius)) return part;
+  // As cylinder(): writes into the default depth_part `part`.
+  void square(const Eigen::Vector3d& hand, double radius, const pinhole_camera& cam,
+              const rect& image, depth_part& part) const {
+    if (!(hand.z() >= options_.near_plane + radius)) return;
     // The square is the image bounding box of the hand's sphere of the forearm's
     // radius: it holds the projection of any disc of that radius centred at the hand,
     // so the end of a forearm pointing at the camera is always covered. On the optical
@@ -481,11 +554,13 @@ class cylinder_renderer {
     part.pixels =
         raster::square_pixels(0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.5 * (x1 - x0), 0.5 * (y1 - y0));
     part.bounds = intersect(part.pixels, image);
-    if (part.bounds.empty()) return depth_part{};
+    if (part.bounds.empty()) return fail(part);
     part.z_min = part.z_max = static_cast<float>(hand.z());
     part.type = depth_part::kind::square;
-    return part;
   }
+
+  // A part that draws nothing.
+  static void fail(depth_part& part) noexcept { part = depth_part{}; }
 
   cylinder_renderer_options options_{};
 };

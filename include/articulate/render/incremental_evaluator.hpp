@@ -1,7 +1,7 @@
 #pragma once
 // Render-and-score evaluation of poses for the MCMC search of sec. 7.3.5, with
 // dirty-region incremental updates: what lets the tracker afford thousands of
-// likelihood evaluations per frame (the thesis ran 4200 per frame at 10 fps).
+// likelihood evaluations per frame.
 //
 // The evaluator holds a committed state (body parts, rendered depth buffer, summed
 // likelihood terms). propose(b) compares b's parts with the committed ones; only the
@@ -44,8 +44,10 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -182,14 +184,25 @@ class incremental_evaluator {
     require(has_state_, "articulate::incremental_evaluator::propose", "state",
             "must be initialised by reset() first", "none");
     pending_valid_ = false;  // a proposal that throws below leaves nothing to accept
-    if constexpr (requires { renderer_.project(body, camera_, parts_); })
-      pending_parts_ = renderer_.project(body, camera_, parts_);  // reuses unchanged parts
-    else
-      pending_parts_ = renderer_.project(body, camera_);
+    // pending_parts_[i] is the proposal's part i where changed_[i], else parts_[i] holds it
+    // (pending_part(i)).
+    if constexpr (requires {
+                    renderer_.project_changes(body, camera_, parts_, pending_parts_,
+                                              changed_.data());
+                  }) {
+      // Projects and writes only the changed parts.
+      (void)renderer_.project_changes(body, camera_, parts_, pending_parts_, changed_.data());
+    } else {
+      if constexpr (requires { renderer_.project(body, camera_, parts_); })
+        pending_parts_ = renderer_.project(body, camera_, parts_);  // reuses unchanged parts
+      else
+        pending_parts_ = renderer_.project(body, camera_);
+      for (std::size_t i = 0; i < parts_.size(); ++i)
+        changed_[i] = !(pending_parts_[i] == parts_[i]);
+    }
     rect dirty{};
     std::size_t changed = 0;
     for (std::size_t i = 0; i < parts_.size(); ++i) {
-      changed_[i] = !(pending_parts_[i] == parts_[i]);
       if (changed_[i]) {
         dirty =
             unite(dirty, unite(Renderer::bounds(parts_[i]), Renderer::bounds(pending_parts_[i])));
@@ -220,8 +233,7 @@ class incremental_evaluator {
         redraw_pending();
       } else {
         clear_region(p, dirty, pending_spans_);
-        for (std::size_t i = 0; i < pending_parts_.size(); ++i)
-          Renderer::draw(pending_parts_[i], p, dirty);
+        for (std::size_t i = 0; i < parts_.size(); ++i) Renderer::draw(pending_part(i), p, dirty);
       }
       pending_terms_ = terms_ + change(dirty, pending_spans_);
     }
@@ -252,10 +264,11 @@ class incremental_evaluator {
           (void)likelihood_.store_terms(camera_view(current_), pending_region_, committed_pixels_);
       }
     }
-    if constexpr (span_renderer<Renderer>)
-      for (std::size_t i = 0; i < parts_.size(); ++i)
-        if (changed_[i]) std::swap(committed_runs_[i], pending_runs_[i]);
-    parts_ = pending_parts_;
+    for (std::size_t i = 0; i < parts_.size(); ++i)
+      if (changed_[i]) {
+        if constexpr (span_renderer<Renderer>) std::swap(committed_runs_[i], pending_runs_[i]);
+        parts_[i] = pending_parts_[i];
+      }
     terms_ = pending_terms_;
     pending_valid_ = false;
   }
@@ -293,6 +306,11 @@ class incremental_evaluator {
     return r.empty() ? rect{} : rect{0, r.y, camera_.width, r.height};
   }
 
+  // Part i of the pending proposal.
+  [[nodiscard]] const auto& pending_part(std::size_t i) const noexcept {
+    return changed_[i] ? pending_parts_[i] : parts_[i];
+  }
+
   [[nodiscard]] static rect parts_bounds(const parts_type& parts) {
     rect r{};
     for (std::size_t i = 0; i < parts.size(); ++i) r = unite(r, Renderer::bounds(parts[i]));
@@ -317,18 +335,32 @@ class incremental_evaluator {
       std::stable_sort(out.begin(), out.end(), by_row);
   }
   static void add_runs(row_spans& spans, const runs& rs) { spans.add_all(rs.begin(), rs.end()); }
-  // shade() of one run into a buffer with padded rows: with whole masked vectors when the
-  // renderer offers them (its shade_in_blocks).
-  template <class Part>
-  ARTICULATE_ALWAYS_INLINE static void shade_span(const Part& part, float* row, index_t y,
-                                                  index_t x0, index_t x1) {
-    if constexpr (requires { Renderer::shade_in_blocks(part, row, y, x0, x1); }) {
-      static_assert(column_block % Renderer::shade_block == 0);
-      Renderer::shade_in_blocks(part, row, y, x0, x1);
-    } else {
-      Renderer::shade(part, row, y, x0, x1);
+  // shade() of runs of one part into a buffer with padded rows: with whole masked vectors
+  // when the renderer offers them (its block_shader, else its shade_in_blocks), the part's
+  // numbers set up once for all its runs. Wide: the caller is compiled for AVX2.
+  template <bool Wide, class Part>
+  struct span_shader {
+    const Part& part;
+    ARTICULATE_ALWAYS_INLINE explicit span_shader(const Part& p) : part(p) {}
+    ARTICULATE_ALWAYS_INLINE void operator()(float* row, index_t y, index_t x0, index_t x1) const {
+      if constexpr (requires { Renderer::shade_in_blocks(part, row, y, x0, x1); }) {
+        static_assert(column_block % Renderer::shade_block == 0);
+        Renderer::shade_in_blocks(part, row, y, x0, x1);
+      } else {
+        Renderer::shade(part, row, y, x0, x1);
+      }
     }
-  }
+  };
+  template <bool Wide, class Part>
+    requires requires { typename Renderer::template block_shader<Wide>; }
+  struct span_shader<Wide, Part> {
+    static_assert(column_block % Renderer::shade_block == 0);
+    typename Renderer::template block_shader<Wide> shade;
+    ARTICULATE_ALWAYS_INLINE explicit span_shader(const Part& part) : shade(part) {}
+    ARTICULATE_ALWAYS_INLINE void operator()(float* row, index_t y, index_t x0, index_t x1) const {
+      shade(row, y, x0, x1);
+    }
+  };
   // Shades every run of every part into `depth`; instantiated for SSE2 and AVX2 like
   // redraw_pending().
   static void shade_parts(const parts_type& parts, const std::vector<runs>& part_runs,
@@ -336,50 +368,71 @@ class incremental_evaluator {
 #if ARTICULATE_AVX2_DISPATCH
     if (use_avx2()) return shade_parts_avx2(parts, part_runs, depth);
 #endif
-    shade_parts_body(parts, part_runs, depth);
+    shade_parts_body<false>(parts, part_runs, depth);
   }
 #if ARTICULATE_AVX2_DISPATCH
   ARTICULATE_TARGET_AVX2 static void shade_parts_avx2(const parts_type& parts,
                                                       const std::vector<runs>& part_runs,
                                                       image_view<float> depth) {
-    shade_parts_body(parts, part_runs, depth);
+    shade_parts_body<true>(parts, part_runs, depth);
   }
 #endif
+  template <bool Wide>
   ARTICULATE_ALWAYS_INLINE static void shade_parts_body(const parts_type& parts,
                                                         const std::vector<runs>& part_runs,
                                                         image_view<float> depth) {
-    for (std::size_t i = 0; i < parts.size(); ++i)
-      for (const run& r : part_runs[i]) shade_span(parts[i], depth.row(r.y), r.y, r.x0, r.x1);
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      const span_shader<Wide, std::remove_cvref_t<decltype(parts[i])>> shade(parts[i]);
+      for (const run& r : part_runs[i]) shade(depth.row(r.y), r.y, r.x0, r.x1);
+    }
   }
   // span_renderer: clears the pending dirty region and shades into it every part's runs
   // (the changed parts' new ones, the others' committed ones) clipped to it. The body is
-  // instantiated for SSE2 and AVX2 (simd_dispatch.hpp): the renderer's shade() inlines
-  // into it, and its per-pixel 1/z then runs 8 wide.
+  // instantiated for SSE2 and AVX2 (simd_dispatch.hpp): the renderer's shading inlines
+  // into it and runs 8 wide.
   void redraw_pending() {
 #if ARTICULATE_AVX2_DISPATCH
     if (use_avx2()) return redraw_pending_avx2();
 #endif
-    redraw_pending_body();
+    redraw_pending_body<false>();
   }
 #if ARTICULATE_AVX2_DISPATCH
-  ARTICULATE_TARGET_AVX2 void redraw_pending_avx2() { redraw_pending_body(); }
+  ARTICULATE_TARGET_AVX2 void redraw_pending_avx2() { redraw_pending_body<true>(); }
 #endif
+  template <bool Wide>
   ARTICULATE_ALWAYS_INLINE void redraw_pending_body() {
     const row_spans& region = pending_spans_;
     image_view<float> depth = camera_view(pending_);
     clear_blocks(depth, region);
     const rect box = region_bounds(region);
-    for (std::size_t i = 0; i < pending_parts_.size(); ++i) {
-      if (intersect(Renderer::bounds(pending_parts_[i]), box).empty()) continue;
-      const runs& rs = changed_[i] ? pending_runs_[i] : committed_runs_[i];  // sorted by row
-      auto it = std::lower_bound(rs.begin(), rs.end(), region.first_row(),
-                                 [](const run& r, index_t y) { return r.y < y; });
-      for (; it != rs.end() && it->y < region.last_row(); ++it) {
+    for (std::size_t i = 0; i < parts_.size(); ++i) {
+      const bool moved = changed_[i] != 0;
+      const auto& part = moved ? pending_parts_[i] : parts_[i];
+      if (!overlaps(Renderer::bounds(part), box)) continue;
+      const runs& rs = moved ? pending_runs_[i] : committed_runs_[i];  // sorted by row
+      const span_shader<Wide, std::remove_cvref_t<decltype(part)>> shade(part);
+      for (auto it = first_run_from(rs, region.first_row());
+           it != rs.end() && it->y < region.last_row(); ++it) {
         const auto [c0, c1] = region.row(it->y);
         const index_t x0 = std::max(it->x0, c0), x1 = std::min(it->x1, c1);
-        if (x0 < x1) shade_span(pending_parts_[i], depth.row(it->y), it->y, x0, x1);
+        if (x0 < x1) shade(depth.row(it->y), it->y, x0, x1);
       }
     }
+  }
+  // Whether two rectangles inside the image share a pixel.
+  [[nodiscard]] static bool overlaps(const rect& a, const rect& b) noexcept {
+    return a.x < b.x + b.width && b.x < a.x + a.width && a.y < b.y + b.height &&
+           b.y < a.y + a.height && !a.empty() && !b.empty();
+  }
+  // The first run of `rs` (sorted by row) at row y or below: std::lower_bound, starting
+  // from where a part with one run on each row has it.
+  [[nodiscard]] static typename runs::const_iterator first_run_from(const runs& rs, index_t y) {
+    if (rs.empty()) return rs.end();
+    const index_t guess = std::clamp<index_t>(y - rs.front().y, 0, static_cast<index_t>(rs.size()));
+    auto it = rs.begin() + guess;
+    while (it != rs.begin() && std::prev(it)->y >= y) --it;
+    while (it != rs.end() && it->y < y) ++it;
+    return it;
   }
   // The dirty region is `spans` with a span_renderer, else the rectangle `box`.
   [[nodiscard]] static index_t region_area(const rect& box, const row_spans& spans) noexcept {

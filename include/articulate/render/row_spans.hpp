@@ -57,15 +57,20 @@ class row_spans {
   /// kept in registers across the runs.
   template <class It>
   void add_all(It first, It last) noexcept {
+    // Everything in locals: the stores to the runs could alias the members as far as the
+    // compiler knows, which would reload them on every run.
     index_t top = first_, bottom = last_, left = left_, right = right_;
+    const index_t fy0 = frame_.y, fy1 = frame_.bottom(), fx0 = frame_.x, fx1 = frame_.right();
+    index_t* const lo_row = lo_.data();
+    index_t* const hi_row = hi_.data();
     for (; first != last; ++first) {
       const index_t y = first->y;
-      if (y < frame_.y || y >= frame_.bottom()) continue;
-      const index_t x0 = std::max(first->x0, frame_.x), x1 = std::min(first->x1, frame_.right());
+      if (y < fy0 || y >= fy1) continue;
+      const index_t x0 = std::max(first->x0, fx0), x1 = std::min(first->x1, fx1);
       if (x0 >= x1) continue;
-      const auto i = static_cast<std::size_t>(y - frame_.y);
-      lo_[i] = std::min(lo_[i], x0);
-      hi_[i] = std::max(hi_[i], x1);
+      const auto i = static_cast<std::size_t>(y - fy0);
+      lo_row[i] = std::min(lo_row[i], x0);
+      hi_row[i] = std::max(hi_row[i], x1);
       top = std::min(top, y);
       bottom = std::max(bottom, y + 1);
       left = std::min(left, x0);
@@ -88,19 +93,21 @@ class row_spans {
     // A power of two rounds by masks (two's complement: x & -m is floor(x / m) m).
     const bool masks = (multiple & (multiple - 1)) == 0;
     index_t left = left_, right = right_;
-    for (index_t y = first_; y < last_; ++y) {
-      const auto i = static_cast<std::size_t>(y - frame_.y);
-      if (lo_[i] >= hi_[i]) continue;
-      const index_t lo = masks
-                             ? lo_[i] & -multiple
-                             : static_cast<index_t>(raster::floor_div(lo_[i], multiple) * multiple);
-      const index_t hi = masks
-                             ? (hi_[i] + multiple - 1) & -multiple
-                             : static_cast<index_t>(raster::ceil_div(hi_[i], multiple) * multiple);
-      lo_[i] = std::max(frame_.x, lo);
-      hi_[i] = std::min(frame_.right(), hi);
-      left = std::min(left, lo_[i]);
-      right = std::max(right, hi_[i]);
+    const index_t fx0 = frame_.x, fx1 = frame_.right();  // locals: see add_all
+    const index_t fy0 = frame_.y;
+    index_t* const lo_row = lo_.data();
+    index_t* const hi_row = hi_.data();
+    for (index_t i = first_ - fy0, end = last_ - fy0; i < end; ++i) {
+      const index_t a = lo_row[i], b = hi_row[i];
+      if (a >= b) continue;
+      const index_t lo =
+          masks ? a & -multiple : static_cast<index_t>(raster::floor_div(a, multiple) * multiple);
+      const index_t hi = masks ? (b + multiple - 1) & -multiple
+                               : static_cast<index_t>(raster::ceil_div(b, multiple) * multiple);
+      lo_row[i] = std::max(fx0, lo);
+      hi_row[i] = std::min(fx1, hi);
+      left = std::min(left, lo_row[i]);
+      right = std::max(right, hi_row[i]);
     }
     left_ = left;
     right_ = right;
