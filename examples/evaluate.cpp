@@ -99,7 +99,8 @@ every frame candidate poses by rank (1 = highest score; ranks 1..K without gaps)
 report above is the Rank 1 solution (the candidate of rank 1). The Rank-N solution of a
 frame is, among its first N candidates, the one closest to the truth: the smallest mean
 3-D error of the scored joints with a camera (sec. 6.4), the smallest mean image error
-without one. Its table follows; Rank N can only be as good as Rank 1 or better.
+without one or when a candidate places a scored joint without a depth (a colour
+estimator's z = nan). Its table follows; Rank N can only be as good as Rank 1 or better.
 
 Errors (exit 1): missing or unreadable files, a malformed joints.csv (wrong header,
 unknown joint name, non-numeric field; reported with file and line), the same
@@ -118,6 +119,8 @@ struct evaluated {
   bool ranked = false;                       ///< the estimate was in the ranked layout
   std::size_t candidates = 1;                ///< the most candidates of a frame
   evaluation_result rank_n;                  ///< Rank-N solution (= result when not ranked)
+  std::size_t ranked_3d = 0;                 ///< frames whose Rank N was picked by 3-D error
+  std::size_t ranked_image = 0;              ///< and by image error (no depth, or no camera)
 };
 
 /// The joints scored (--joints); all nine by default.
@@ -348,16 +351,22 @@ void restrict_result(evaluation_result& r, const joint_mask& mask) {
 }
 
 /// The Rank-N solution of every frame: among the first n candidates, the one with the
-/// smallest mean 3-D error (with a camera) or mean image error of the scored joints.
+/// smallest mean 3-D error (with a camera, when every candidate of the frame has a depth
+/// for each scored joint it places) or else the smallest mean image error of the scored
+/// joints. A colour estimate (z = nan) is thus ranked by its image error even when a
+/// camera.txt lies beside the truth; ranking it by an infinite 3-D error would make every
+/// candidate equal and Rank N the Rank 1 candidate.
 pose_sequence rank_n_solution(const candidate_sequence& candidates, const pose_sequence& truth,
                               std::size_t n, const joint_mask& mask,
-                              const std::optional<pinhole_camera>& camera) {
+                              const std::optional<pinhole_camera>& camera, std::size_t& by_3d,
+                              std::size_t& by_image) {
+  bool in_3d = false;
   const auto metric = [&](const frame_joints& e, const frame_joints& t) {
     double sum = 0;
     std::size_t count = 0;
     for (std::size_t j = 0; j < joint_count; ++j) {
       if (!mask[j]) continue;
-      const double d = camera ? world_error(e[j], t[j], *camera) : image_error(e[j], t[j]);
+      const double d = in_3d ? world_error(e[j], t[j], *camera) : image_error(e[j], t[j]);
       if (!std::isfinite(d)) return std::numeric_limits<double>::infinity();
       sum += d;
       ++count;
@@ -371,6 +380,18 @@ pose_sequence rank_n_solution(const candidate_sequence& candidates, const pose_s
       out[frame] = list.front();
       continue;
     }
+    in_3d = false;
+    if (camera) {
+      in_3d = true;
+      const std::size_t used = std::min(n, list.size());
+      for (std::size_t k = 0; k < used && in_3d; ++k)
+        for (std::size_t j = 0; j < joint_count; ++j)
+          if (mask[j] && list[k][j].has_image() && !list[k][j].has_depth()) {
+            in_3d = false;
+            break;
+          }
+    }
+    ++(in_3d ? by_3d : by_image);
     const rank_result r = rank_n_error(std::span<const frame_joints>(list), t->second, n, metric);
     out[frame] = r.found() ? list[r.best] : list.front();
   }
@@ -415,7 +436,8 @@ evaluated run(const entry& e, const io::command_line& cli, const evaluation_opti
   if (input.ranked) {
     const std::size_t n = static_cast<std::size_t>(
         cli.get_int("rank", static_cast<long long>(input.most), 1, 1000000));
-    out.rank_n = judge(rank_n_solution(input.candidates, truth, n, mask, camera));
+    out.rank_n = judge(
+        rank_n_solution(input.candidates, truth, n, mask, camera, out.ranked_3d, out.ranked_image));
   } else {
     out.rank_n = out.result;
   }
@@ -606,6 +628,13 @@ void write_frames_csv(const std::string& path, const std::vector<evaluated>& run
   file.commit();
 }
 
+/// A plot written whole or not at all, like the CSV outputs (common/atomic_output.hpp).
+void write_svg(const std::string& path, const std::string& text) {
+  io::atomic_output file(path);
+  file.stream() << text;
+  file.commit();
+}
+
 void write_plots(const std::string& prefix, const std::vector<evaluated>& runs,
                  const category_table& table, bool by_category, const evaluation_summary& all) {
   static const char* palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b",
@@ -635,7 +664,7 @@ void write_plots(const std::string& prefix, const std::vector<evaluated>& runs,
   frames.references.push_back({"success threshold", threshold, "#d62728"});
   frames.marks_name = "no pose / missing";
   frames.y_max = 3 * threshold;
-  io::svg::write_text(prefix + "-frames.svg", io::svg::render(frames));
+  write_svg(prefix + "-frames.svg", io::svg::render(frames));
 
   io::svg::bar_plot joints;
   joints.title = "Mean image error per joint (all estimated frames)";
@@ -645,7 +674,7 @@ void write_plots(const std::string& prefix, const std::vector<evaluated>& runs,
     joints.values.push_back(all.joints[j].image_px.mean().value_or(std::nan("")));
   }
   joints.colour = "#1f77b4";
-  io::svg::write_text(prefix + "-joints.svg", io::svg::render(joints));
+  write_svg(prefix + "-joints.svg", io::svg::render(joints));
 
   io::svg::bar_plot success;
   success.title = by_category ? "Success rate per motion category" : "Success rate per sequence";
@@ -666,7 +695,7 @@ void write_plots(const std::string& prefix, const std::vector<evaluated>& runs,
     success.labels.emplace_back("ALL");
     success.values.push_back(all.success.rate().value_or(std::nan("")));
   }
-  io::svg::write_text(prefix + "-success.svg", io::svg::render(success));
+  write_svg(prefix + "-success.svg", io::svg::render(success));
 }
 
 /// Mean image and depth error of the scored joints of every frame (Fig. 6.8 c, d).
@@ -806,8 +835,16 @@ int main(int argc, char** argv) {
     if (any_ranked) std::cout << "Rank 1 (the highest-scoring candidate):\n";
     print_joint_table(std::cout, all, mask);
     if (any_ranked) {
+      std::size_t by_3d = 0, by_image = 0;
+      for (const auto& ev : runs) {
+        by_3d += ev.ranked_3d;
+        by_image += ev.ranked_image;
+      }
       std::cout << "\nRank " << rank << " (the best of the first " << rank << " candidates by mean "
-                << (runs.front().result.has_world ? "3-D" : "image") << " joint error):\n";
+                << (by_image == 0 ? "3-D"
+                    : by_3d == 0  ? "image"
+                                  : "3-D or image (no depth)")
+                << " joint error):\n";
       print_joint_table(std::cout, all_rank_n, mask);
     }
     if (by_category) print_category_table(std::cout, table);

@@ -124,6 +124,19 @@ expect(ranked_rank_option 0 "Rank 1 \\(the best of the first 1 candidates.*succe
        ${EVALUATE} --truth seq/joints.csv --estimate est_ranked.csv --joints ${arm_joints} --rank 1)
 expect(ranked_per_frame 0 "per frame.*R1 image px +R1 depth m +R2 image px +R2 depth m.*est_ranked +3 +10.00 +0.000 +1.00 +0.000"
        ${EVALUATE} --truth seq/joints.csv --estimate est_ranked.csv --joints ${arm_joints} --per-frame)
+# est_ranked without depths (a colour estimator's z = nan), camera.txt still beside the
+# truth: Rank 2 is picked by the image error (est_good, 1 px), not left at Rank 1 by an
+# infinite 3-D error.
+file(STRINGS ${DATA}/est_ranked.csv ranked_rows)
+set(ranked_2d "")
+foreach(row IN LISTS ranked_rows)
+  string(REGEX REPLACE ",[^,]*$" ",nan" row "${row}")
+  string(APPEND ranked_2d "${row}\n")
+endforeach()
+string(REGEX REPLACE "^frame,rank,joint,u,v,nan" "frame,rank,joint,u,v,z" ranked_2d "${ranked_2d}")
+file(WRITE ${SCRATCH}/est_ranked_2d.csv "${ranked_2d}")
+expect(ranked_no_depth 0 "Rank 1 \\(the highest-scoring candidate\\).*all +1.000 +10.00.*success rate 0.000 \\(0 of 4 frames\\).*Rank 2 \\(the best of the first 2 candidates by mean image joint error\\).*all +1.000 +1.00 .*success rate 1.000 \\(4 of 4 frames\\)"
+       ${EVALUATE} --truth seq/joints.csv --estimate ${SCRATCH}/est_ranked_2d.csv --joints ${arm_joints})
 expect(ranked_gap 1 "est_ranked_gap.csv': frame 0 lacks rank 2"
        ${EVALUATE} --truth seq/joints.csv --estimate est_ranked_gap.csv)
 expect(ranked_bad_rank 1 "--rank"
