@@ -6,6 +6,7 @@
 #include "test_support.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -156,7 +157,26 @@ TEST_CASE(
     if (k % 2 == 0) other.pose.hand_l += Eigen::Vector3d(0.02, 0.01, 0.0);
     if (k % 3 == 0) other.pose.lower_neck.x() += 0.01;
     if (k % 5 == 0) other = random_body(g, 0.5, 3.0, 0.2);
-    CHECK(renderer.project(other, cam, parts) == renderer.project(other, cam));
+    const auto fresh = renderer.project(other, cam);
+    CHECK(renderer.project(other, cam, parts) == fresh);
+    // project_changes writes exactly the parts that differ and flags them: out[i] is the
+    // fresh part where flagged and left untouched (here a marker) elsewhere.
+    cylinder_renderer::parts_type out;
+    depth_part marker;
+    marker.z_min = -1.0f;
+    out.fill(marker);
+    std::array<unsigned char, body_part_count> changed{};
+    changed.fill(2);
+    const std::size_t n = renderer.project_changes(other, cam, parts, out, changed.data());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < body_part_count; ++i) {
+      const bool d = !(fresh[i] == parts[i]);
+      differ += d ? 1 : 0;
+      REQUIRE(changed[i] == (d ? 1 : 0));
+      REQUIRE((d ? out[i] == fresh[i] : out[i] == marker));
+    }
+    CHECK(n == differ);
+    if (k % 5 == 0) CHECK(n > 0);
   }
 }
 
@@ -295,6 +315,18 @@ TEST_CASE("cylinder_renderer: bad input throws naming the parameter") {
   pinhole_camera bad = cam;
   bad.fx = 0;
   CHECK_THROWS_NAMING(renderer.project(upper_body{}, bad), "fx");
+  {  // project_changes validates like project() and then writes nothing
+    const auto previous = renderer.project(upper_body{}, cam);
+    auto out = previous;
+    std::array<unsigned char, body_part_count> changed{};
+    body = upper_body{};
+    body.pose.hand_l.x() = std::numeric_limits<double>::infinity();
+    CHECK_THROWS_NAMING((void)renderer.project_changes(body, cam, previous, out, changed.data()),
+                        "hand_l");
+    CHECK_THROWS_NAMING(
+        (void)renderer.project_changes(upper_body{}, bad, previous, out, changed.data()), "fx");
+    CHECK(out == previous);
+  }
   image<float> wrong(100, 100);
   CHECK_THROWS_NAMING(render_depth(renderer, upper_body{}, cam, view(wrong)), "depth");
   CHECK_THROWS_NAMING(cylinder_renderer(cylinder_renderer_options{0.0}), "near_plane");
