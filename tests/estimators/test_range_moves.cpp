@@ -157,7 +157,11 @@ TEST_CASE(
   random_engine g(5);
   for (int k = 0; k < 200; ++k) {
     // A hand within reach, anywhere around the shoulder.
-    const Eigen::Vector3d dir = Eigen::Vector3d(normal(g), normal(g), normal(g)).normalized();
+    // One draw per statement: argument order differs between compilers.
+    const double dx = normal(g);
+    const double dy = normal(g);
+    const double dz = normal(g);
+    const Eigen::Vector3d dir = Eigen::Vector3d(dx, dy, dz).normalized();
     const double reach = uniform(g, 0.05, 0.55);
     const Eigen::Vector3d hand = shoulder + reach * dir;
     const double angle = uniform(g, -std::numbers::pi, std::numbers::pi);

@@ -193,6 +193,33 @@ inline double window_depth(const depth_features& f, const point2d& p, int r) {
   return n > 0 ? sum / n : 0.0;
 }
 
+/// The half size of a snap's depth window on `camera`'s frame: options.depth_window
+/// pixels at 176 columns, scaled with the width, at least 1.
+inline int snap_window(const range_move_options& options, const pinhole_camera& camera) {
+  return std::max(1, static_cast<int>(options.depth_window * camera.width / 176));
+}
+
+/// One element of a non-empty candidate list, uniformly (one draw).
+template <class T, class G>
+const T& pick_candidate(const std::vector<T>& candidates, G& engine) {
+  return candidates[static_cast<std::size_t>(uniform_index(engine, candidates.size()))];
+}
+
+/// The common shape of the moves: Move::propose(x, ctx, engine, p) edits `p`, which starts
+/// as x unchanged with log q-ratio 0, and may leave it so (no change). `data` is the
+/// frame's (never null for the data-driven moves; the swing limb reads none).
+template <class Move>
+struct range_move {
+  std::shared_ptr<const range_move_data> data;
+  template <bit_engine G>
+  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx,
+                                       G& engine) const {
+    proposal<Eigen::VectorXd> p{x, 0.0, change_set::nothing()};
+    static_cast<const Move&>(*this).propose(x, ctx, engine, p);
+    return p;
+  }
+};
+
 /// Absolute position of the joint whose block is b (the head and pelvis are offsets).
 inline Eigen::Vector3d joint_at(const Eigen::VectorXd& x, index_t b) {
   if (b == body_blocks::head_offset || b == body_blocks::pelvis_offset)
@@ -236,16 +263,14 @@ inline Eigen::Vector3d elbow_between(const Eigen::Vector3d& shoulder, const Eige
 /// Random walk (sec. 7.3.4): one joint or the shoulder line of the active group, chosen
 /// uniformly, plus Gaussian noise of range_move_options' sigmas. The choice does not
 /// depend on the state, so the move is symmetric: log q-ratio 0.
-struct range_random_walk {
-  std::shared_ptr<const range_move_data> data;
+struct range_random_walk : detail::range_move<range_random_walk> {
   template <bit_engine G>
-  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx,
-                                       G& engine) const {
+  void propose(const Eigen::VectorXd& /*x*/, const move_context& ctx, G& engine,
+               proposal<Eigen::VectorXd>& p) const {
     using namespace body_blocks;
     const auto& o = data->options;
-    proposal<Eigen::VectorXd> p{x, 0.0, change_set::nothing()};
     const index_t b = detail::pick_block(ctx, engine, detail::walk_blocks);
-    if (b < 0) return p;
+    if (b < 0) return;
     if (b == shoulders) {
       const double s[4] = {o.length_sigma, o.angle_sigma, o.angle_sigma, o.length_sigma};
       for (index_t i = 0; i < 4; ++i) {
@@ -255,7 +280,6 @@ struct range_random_walk {
     } else {
       detail::jitter3(p.state, b, o.position_sigma, o.depth_sigma, engine, p.changed);
     }
-    return p;
   }
 };
 
@@ -263,15 +287,13 @@ struct range_random_walk {
 /// value plus N(0, snap_sigma^2) per coordinate. An independence proposal on that joint:
 ///   log q(x|x') - log q(x'|x) = (|x'_b - prev_b|^2 - |x_b - prev_b|^2) / (2 snap_sigma^2).
 /// No change when there is no previous pose.
-struct range_snap_to_previous {
-  std::shared_ptr<const range_move_data> data;
+struct range_snap_to_previous : detail::range_move<range_snap_to_previous> {
   template <bit_engine G>
-  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx,
-                                       G& engine) const {
-    proposal<Eigen::VectorXd> p{x, 0.0, change_set::nothing()};
-    if (data->previous.size() != x.size()) return p;
+  void propose(const Eigen::VectorXd& x, const move_context& ctx, G& engine,
+               proposal<Eigen::VectorXd>& p) const {
+    if (data->previous.size() != x.size()) return;
     const index_t b = detail::pick_block(ctx, engine, detail::joint_blocks);
-    if (b < 0) return p;
+    if (b < 0) return;
     const double s = data->options.snap_sigma;
     double before = 0, after = 0;
     for (index_t i = b; i < b + 3; ++i) {
@@ -281,23 +303,19 @@ struct range_snap_to_previous {
       after += (p.state[i] - data->previous[i]) * (p.state[i] - data->previous[i]);
     }
     p.log_hastings = (after - before) / (2.0 * s * s);
-    return p;
   }
 };
 
 /// Snap to head (sec. 7.3.4, Fig. 7.8a): the top of the head onto a head candidate chosen
 /// uniformly, the lower neck at random below it, the torso under the head; changes the
 /// lower neck, head and pelvis blocks. Only in a group holding the lower neck.
-struct range_snap_to_head {
-  std::shared_ptr<const range_move_data> data;
+struct range_snap_to_head : detail::range_move<range_snap_to_head> {
   template <bit_engine G>
-  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx,
-                                       G& engine) const {
+  void propose(const Eigen::VectorXd& x, const move_context& ctx, G& engine,
+               proposal<Eigen::VectorXd>& p) const {
     using namespace body_blocks;
-    proposal<Eigen::VectorXd> p{x, 0.0, change_set::nothing()};
-    if (data->heads.empty() || !detail::in_group(ctx, lower_neck)) return p;
-    const auto& c =
-        data->heads[static_cast<std::size_t>(uniform_index(engine, data->heads.size()))];
+    if (data->heads.empty() || !detail::in_group(ctx, lower_neck)) return;
+    const auto& c = detail::pick_candidate(data->heads, engine);
     const pinhole_camera& cam = data->features->camera;
     const body_shape& s = data->shape;
     const double sn = data->options.snap_sigma;
@@ -320,27 +338,23 @@ struct range_snap_to_head {
     const Eigen::Vector3d torso_dir(0.05 * tx, 1.0, 0.05 * tz);
     p.state.segment<3>(pelvis_offset) = torso_length * torso_dir.normalized();
     for (index_t i = lower_neck; i < shoulders; ++i) p.changed.add(i);
-    return p;
   }
 };
 
 /// Snap to forearm (sec. 7.3.4, Fig. 7.8b) and its variants: one hand and its elbow onto
 /// a forearm candidate chosen uniformly, the arm being the group's (the nearer shoulder's
 /// when the group holds both). Only in a group holding a hand.
-struct range_snap_to_forearm {
-  std::shared_ptr<const range_move_data> data;
+struct range_snap_to_forearm : detail::range_move<range_snap_to_forearm> {
   template <bit_engine G>
-  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx,
-                                       G& engine) const {
+  void propose(const Eigen::VectorXd& x, const move_context& ctx, G& engine,
+               proposal<Eigen::VectorXd>& p) const {
     using namespace body_blocks;
-    proposal<Eigen::VectorXd> p{x, 0.0, change_set::nothing()};
-    if (data->forearms.empty()) return p;
+    if (data->forearms.empty()) return;
     std::vector<index_t> arms;  // hand blocks allowed
     if (detail::in_group(ctx, hand_l)) arms.push_back(hand_l);
     if (detail::in_group(ctx, hand_r)) arms.push_back(hand_r);
-    if (arms.empty()) return p;
-    const auto& c =
-        data->forearms[static_cast<std::size_t>(uniform_index(engine, data->forearms.size()))];
+    if (arms.empty()) return;
+    const auto& c = detail::pick_candidate(data->forearms, engine);
     const pinhole_camera& cam = data->features->camera;
     const upper_body_pose pose = from_parameters(x);
     // The subject's left arm is on the image's right (+x) for a subject facing us: pick
@@ -359,9 +373,8 @@ struct range_snap_to_forearm {
     double z = c.hand.z();
     const auto depth_choice = uniform_index(engine, 3);
     if (depth_choice == 1) {
-      const double w = detail::window_depth(
-          *d.features, c.hand_pixel,
-          std::max(1, static_cast<int>(d.options.depth_window * cam.width / 176)));
+      const double w =
+          detail::window_depth(*d.features, c.hand_pixel, detail::snap_window(d.options, cam));
       if (w > 0) z = w;
     } else if (depth_choice == 2) {
       z = x[hand + 2];
@@ -395,25 +408,22 @@ struct range_snap_to_forearm {
     }
     detail::jitter3(p.state, hand, d.options.snap_sigma, d.options.snap_sigma, engine, p.changed);
     detail::jitter3(p.state, elbow, d.options.snap_sigma, d.options.snap_sigma, engine, p.changed);
-    return p;
   }
 };
 
 /// Snap to depth (sec. 7.3.4, Fig. 7.8c): one joint's depth from the image under it (a
 /// nearby pixel or a window average, plus the limb's radius: the surface is nearer than
 /// the axis), or the top of the head to the lower neck's depth.
-struct range_snap_to_depth {
-  std::shared_ptr<const range_move_data> data;
+struct range_snap_to_depth : detail::range_move<range_snap_to_depth> {
   template <bit_engine G>
-  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx,
-                                       G& engine) const {
+  void propose(const Eigen::VectorXd& x, const move_context& ctx, G& engine,
+               proposal<Eigen::VectorXd>& p) const {
     using namespace body_blocks;
-    proposal<Eigen::VectorXd> p{x, 0.0, change_set::nothing()};
     const index_t b = detail::pick_block(ctx, engine, detail::joint_blocks);
-    if (b < 0) return p;
+    if (b < 0) return;
     const depth_features& f = *data->features;
     const Eigen::Vector3d j = detail::joint_at(x, b);
-    if (!(j.z() > 0)) return p;
+    if (!(j.z() > 0)) return;
     const point2d uv = f.camera.project(j);
     double z = 0;
     const auto choice = uniform_index(engine, b == head_offset ? 3 : 2);
@@ -423,12 +433,11 @@ struct range_snap_to_depth {
       const point2d q = uv + point2d(du, dv);
       z = detail::window_depth(f, q, 0);
     } else if (choice == 1) {
-      z = detail::window_depth(
-          f, uv, std::max(1, static_cast<int>(data->options.depth_window * f.camera.width / 176)));
+      z = detail::window_depth(f, uv, detail::snap_window(data->options, f.camera));
     } else {
       z = x[lower_neck + 2];  // the top of the head at the lower neck's depth
     }
-    if (!(z > 0)) return p;
+    if (!(z > 0)) return;
     // A point on the surface is nearer than the joint on the limb's axis: by the radius,
     // or for the torso by its section's half depth towards the camera.
     const double radius =
@@ -444,7 +453,6 @@ struct range_snap_to_depth {
       p.changed.add(head_offset + 2);
       p.changed.add(pelvis_offset + 2);
     }
-    return p;
   }
 };
 
@@ -454,22 +462,21 @@ struct range_snap_to_depth {
 /// arm is a local optimum that neither the random walk nor, without a hand candidate,
 /// the snaps can leave. The limb is chosen with state-independent probabilities and a
 /// rotation is as likely as its inverse: symmetric, log q-ratio 0.
-struct range_swing_limb {
+struct range_swing_limb : detail::range_move<range_swing_limb> {
   template <bit_engine G>
-  proposal<Eigen::VectorXd> operator()(const Eigen::VectorXd& x, const move_context& ctx,
-                                       G& engine) const {
+  void propose(const Eigen::VectorXd& x, const move_context& ctx, G& engine,
+               proposal<Eigen::VectorXd>& p) const {
     using namespace body_blocks;
-    proposal<Eigen::VectorXd> p{x, 0.0, change_set::nothing()};
     static constexpr std::array<index_t, 4> limbs = {elbow_l, hand_l, elbow_r, hand_r};
     const index_t b = detail::pick_block(ctx, engine, limbs);
-    if (b < 0) return p;
+    if (b < 0) return;
     const bool left = b == elbow_l || b == hand_l, whole_arm = b == elbow_l || b == elbow_r;
     const index_t elbow = left ? elbow_l : elbow_r, hand = left ? hand_l : hand_r;
-    if (whole_arm && !detail::in_group(ctx, hand)) return p;  // the hand must move with the elbow
+    if (whole_arm && !detail::in_group(ctx, hand)) return;  // the hand must move with the elbow
     const double az = normal(engine), ay = normal(engine), ax = normal(engine);
     Eigen::Vector3d axis(ax, ay, az);  // one draw per statement: a fixed order
     const double angle = uniform(engine, -std::numbers::pi, std::numbers::pi);
-    if (!(axis.norm() > 1e-12)) return p;
+    if (!(axis.norm() > 1e-12)) return;
     const Eigen::Matrix3d r = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
     Eigen::Vector3d pivot;
     if (whole_arm) {
@@ -482,7 +489,6 @@ struct range_swing_limb {
     }
     p.state.segment<3>(hand) = pivot + r * (x.segment<3>(hand) - pivot);
     for (index_t i = 0; i < 3; ++i) p.changed.add(hand + i);
-    return p;
   }
 };
 

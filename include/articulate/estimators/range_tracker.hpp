@@ -63,6 +63,8 @@
 #include <articulate/detect/forearm_detector.hpp>
 #include <articulate/detect/hand_detector.hpp>
 #include <articulate/detect/head_detector.hpp>
+#include <articulate/estimators/detail/range_frame_attempt.hpp>
+#include <articulate/estimators/detail/range_shape_calibration.hpp>
 #include <articulate/estimators/lower_body_cut.hpp>
 #include <articulate/estimators/range_frame_result.hpp>
 #include <articulate/estimators/range_moves.hpp>
@@ -177,11 +179,7 @@ class range_tracker {
     shape.validate("articulate::range_tracker::set_shape");
     shape_ = shape;
     apply_shape();
-    shape_mean_.clear();
-    shape_mean_all_.clear();
-    shape_frames_ = 0;
-    settle_frames_ = 0;
-    frames_after_calibration_ = 0;
+    calibration_.restart();
   }
 
   /// Starts shape estimation over from options.shape (a different subject); the previous
@@ -235,9 +233,9 @@ class range_tracker {
     // Chapter 8: a calibration (or refinement) frame samples the widths too, under a
     // limb-length prior widened around the current estimate.
     const bool had_previous = previous_.has_value();
-    const bool shape_frame = had_previous && shape_frame_due();
+    const bool shape_frame = had_previous && calibration_.frame_due(options_.shape_estimation);
     const bool after_calibration =
-        previous_.has_value() && estimating() && shape_frames_ >= calibration_frames();
+        previous_.has_value() && calibration_.calibrated(options_.shape_estimation);
     set_calibrating(shape_frame);
     const frame_attempt tracked = attempt(depth, previous_.has_value(), frame, 0, t0, exec);
     range_frame_result result = tracked.result;
@@ -289,38 +287,16 @@ class range_tracker {
       result.timing.mcmc_ms += ms(s0, clock::now());
       result.calibrating = true;
     }
-    if (after_calibration && result.status == range_status::tracking) ++frames_after_calibration_;
-    if (had_previous && result.status == range_status::tracking) ++settle_frames_;
+    if (result.status == range_status::tracking)
+      calibration_.count_tracked(had_previous, after_calibration);
     set_calibrating(false);
     result.shape = shape_;
     return result;
   }
 
  private:
-  using clock = std::chrono::steady_clock;
-
-  [[nodiscard]] bool estimating() const noexcept {
-    return options_.shape_estimation.enabled && options_.shape_estimation.calibration_frames > 0;
-  }
-  [[nodiscard]] std::size_t calibration_frames() const noexcept {
-    return static_cast<std::size_t>(options_.shape_estimation.calibration_frames);
-  }
-  // The calibration frames dropped from the mean at the end of the burn-in (0: none).
-  [[nodiscard]] std::size_t burn_in_frames() const noexcept {
-    const auto n = calibration_frames();
-    const auto b = static_cast<std::size_t>(options_.shape_estimation.burn_in_frames);
-    return n > 0 ? std::min(b, n - 1) : 0;
-  }
-  // Whether the next tracked frame runs the shape moves: one of the first
-  // calibration_frames, or every refine_every-th after them.
-  [[nodiscard]] bool shape_frame_due() const noexcept {
-    if (!estimating()) return false;
-    if (settle_frames_ < static_cast<std::size_t>(options_.shape_estimation.start_after))
-      return false;
-    if (shape_frames_ < calibration_frames()) return true;
-    const auto k = static_cast<std::size_t>(options_.shape_estimation.refine_every);
-    return k > 0 && frames_after_calibration_ % k == k - 1;
-  }
+  using clock = detail::range_clock;
+  using frame_attempt = detail::range_frame_attempt<likelihood_type>;
 
   // The current shape handed to the prior (its limb lengths, eq. 7.11), when the prior
   // policy takes one; the renderer, detectors and the lower-body cut read shape_ itself.
@@ -343,16 +319,6 @@ class range_tracker {
     }
   }
 
-  /// One attempt at a frame (Fig. 7.3) and what scoring a pose against it needs.
-  struct frame_attempt {
-    range_frame_result result;
-    index_t foreground_pixels = 0;  ///< of the frame's measurement (D_max, lower body cut)
-    image<float> upper;  ///< the frame with the lower body cut away (empty: none), kept for a
-                         ///< likelihood that views it
-    std::optional<likelihood_type> likelihood;
-    index_t row_step = 1;  ///< the rows the likelihood scores (work_camera_.sampled_rows)
-  };
-
   /// log p(X | I) of `pose` under the attempt's likelihood and the prior.
   double score(const frame_attempt& a, const upper_body_pose& pose) const {
     evaluator_type evaluator(work_camera_.sampled_rows(a.row_step), *a.likelihood,
@@ -361,239 +327,33 @@ class range_tracker {
     return -static_cast<double>(a.row_step) * energy + prior().log_prior(pose, work_camera_);
   }
 
-  // Chapter 8 on a tracked frame: W_t by the width chain with the frame's pose fixed, L_t
-  // measured on the pose, M_t (kept inside the adult prior) joins the running mean, whose
-  // clamped value becomes the tracker's shape.
+  // Chapter 8 on a tracked frame (detail/range_shape_calibration.hpp): the frame's M_t
+  // joins the running mean, whose clamped value becomes the tracker's shape.
   void estimate_shape(const frame_attempt& a, range_frame_result& result, std::uint64_t frame) {
-    const upper_body_pose& pose = result.pose;
-    body_shape frame_shape = measured_lengths(pose, shape_);
-    // The torso's end (hips below it look alike in depth, and the lower-body cut follows
-    // the current length) and the shoulder joints' drop (inside the body) are not seen:
-    // the torso length follows the stature the other lengths imply, the drop keeps its
-    // fraction of the torso.
-    frame_shape.torso_length = shape_prior_.torso_length_for(frame_shape);
-    frame_shape.shoulder_drop =
-        shape_.shoulder_drop / shape_.torso_length * frame_shape.torso_length;
-    frame_shape = shape_prior_.clamp(frame_shape);
-    const double depth_ratio = shape_.torso_depth / shape_.torso_width;
-    const auto with_widths = [&](const Eigen::VectorXd& w) {
-      body_shape s = frame_shape;
-      s.set_widths(Eigen::Vector4d(w));
-      s.torso_depth = depth_ratio * s.torso_width;
-      return s;
-    };
-    evaluator_type evaluator(work_camera_.sampled_rows(a.row_step), *a.likelihood,
-                             policies_.renderer);
-    const auto row_weight = static_cast<double>(a.row_step);
-    bool pending_rendered = false;
-    std::size_t pixels = 0;
-    auto target = [&](const Eigen::VectorXd& w) {
-      pending_rendered = false;
-      if (!w.allFinite() || !(w.array() > 0).all()) return -std::numeric_limits<double>::infinity();
-      const body_shape s = with_widths(w);
-      const double lp = shape_prior_.log_density(s);
-      if (!std::isfinite(lp)) return -std::numeric_limits<double>::infinity();
-      pending_rendered = true;
-      const auto r = evaluator.propose_result(upper_body{pose, s});
-      pixels += static_cast<std::size_t>(r.pixels);
-      return -row_weight * r.energy + lp;
-    };
-    auto observer = [&](const mh_step_info<Eigen::VectorXd>& step) {
-      if (step.accepted && pending_rendered)
-        evaluator.accept();
-      else if (step.accepted)
-        evaluator.reset(upper_body{pose, with_widths(step.current)});
-      else
-        evaluator.reject();
-    };
-    const Eigen::VectorXd start = frame_shape.widths_vector();
-    evaluator.reset(upper_body{pose, with_widths(start)});
-    width_chain_options wo;
-    wo.iterations = static_cast<std::size_t>(std::max<long>(
-        1, std::lround(static_cast<double>(options_.shape_estimation.width_iterations) *
-                       options_.iteration_scale)));
-    wo.step = options_.shape_estimation.width_step;
-    random_engine engine = make_stream(options_.seed, (std::uint64_t{1} << 62) + frame);
-    const width_chain_result w =
-        run_width_chain(start, shape_.widths_vector(), target, wo, engine, observer);
-    result.evaluations += w.chain.evaluations;
-    result.dirty_pixels += pixels;
-    frame_shape = shape_prior_.clamp(with_widths(w.mean));
-    // During calibration the shape is the mean of every calibration frame so far; when it
-    // ends (and on refinement frames), the mean of those after the burn-in.
-    ++shape_frames_;
-    shape_mean_all_.add(frame_shape);
-    if (shape_frames_ > burn_in_frames()) shape_mean_.add(frame_shape);
-    const bool calibrated = shape_frames_ >= calibration_frames() && shape_mean_.count() > 0;
-    shape_ = shape_prior_.clamp(calibrated ? shape_mean_.mean() : shape_mean_all_.mean());
+    shape_ = calibration_.template estimate<evaluator_type>(result.pose, shape_, work_camera_,
+                                                            *a.likelihood, policies_.renderer,
+                                                            a.row_step, options_, frame, result);
     apply_shape();
   }
 
   /// The frame (at the working resolution) tracked from the previous pose when
-  /// `from_previous`, else initialised from its detections; random streams of phases
-  /// `phase` and `phase + 1` of the frame. The tracker's state is left as it is.
+  /// `from_previous`, else initialised from its detections (detail/range_frame_attempt.hpp);
+  /// random streams of phases `phase` and `phase + 1` of the frame. The tracker's state
+  /// is left as it is.
   template <class Exec>
   frame_attempt attempt(image_view<const float> depth, bool from_previous, std::uint64_t frame,
                         std::uint64_t phase, clock::time_point t0, const Exec& exec) {
     const std::optional<upper_body_pose> none;
     const std::optional<upper_body_pose>& prev = from_previous ? previous_ : none;
-    frame_attempt out;
-    range_frame_result& result = out.result;
-
-    // D_max follows the subject (options.foreground_margin; sec. 7.3.1 uses a fixed one).
-    result.max_depth = foreground_threshold(depth, prev);
-    depth_features_options fo;
-    fo.max_depth = result.max_depth;
-    fo.canny = options_.depth_edges;
-    image<float>& upper =
-        out.upper;  // the frame with the lower body cut away, once a start is known
-    if (prev) upper = cut_lower_body(depth, *prev);
-    depth_features features = compute_depth_features(
-        upper.size() ? image_view<const float>(upper) : depth, work_camera_, fo);
-    const auto t1 = clock::now();
-    const double min_pixels = options_.min_foreground_fraction *
-                              static_cast<double>(work_camera_.width * work_camera_.height);
-    if (static_cast<double>(features.foreground_pixels) < std::max(1.0, min_pixels)) {
-      result.timing.detect_ms = ms(t0, t1);
-      return out;  // no pose; the previous pose is kept for the next frame
-    }
-
-    auto data = std::make_shared<range_move_data>();
-    data->features = &features;
-    data->shape = shape_;
-    data->options = options_.moves;
-    head_detector_options ho = options_.heads;
-    ho.head_width = shape_.head_width;
-    ho.head_height = 0.9 * shape_.head_length;
-    data->heads = detect_heads(features, ho);
-    result.head_candidates = data->heads.size();
-    const auto t2 = clock::now();
-
-    // The start: the previous pose, or a neutral pose under the best head candidate.
-    upper_body_pose start;
-    if (prev) {
-      start = predicted_start();
-      data->previous = to_vector(*prev);
-    } else if (!data->heads.empty()) {
-      // Initialisation: now that a body is placed, D_max follows it as in tracking (the
-      // frame-wide guess can lie behind a near wall and make the wall foreground), and
-      // the lower body is cut; the features and heads are measured again with both.
-      start = pose_under_head(data->heads.front());
-      result.max_depth =
-          std::min(result.max_depth, farthest_joint(start) + options_.foreground_margin);
-      fo.max_depth = result.max_depth;
-      upper = cut_lower_body(depth, start);
-      features = compute_depth_features(upper.size() ? image_view<const float>(upper) : depth,
-                                        work_camera_, fo);
-      data->heads = detect_heads(features, ho);
-      result.head_candidates = data->heads.size();
-    } else {
-      result.timing.detect_ms = ms(t0, t2);
-      return out;
-    }
-
-    const index_t step = prev ? options_.likelihood_row_step : options_.initial_likelihood_row_step;
-    const index_t row_step =
-        step > work_camera_.height ? 1 : step;  // fewer rows than the step: every row
-    const pinhole_camera score_camera = work_camera_.sampled_rows(row_step);
-    const likelihood_type likelihood =
-        policies_.likelihood(upper.size() ? image_view<const float>(upper) : depth, work_camera_,
-                             result.max_depth, row_step);
-
-    // Step 3: head and torso before the forearm detectors (Fig. 7.3).
-    const mh_schedule& frame_schedule = prev ? schedule_ : initial_schedule_;
-    const std::size_t chains =
-        prev ? options_.chains : std::max(options_.chains, options_.initial_chains);
-    mh_schedule first = frame_schedule;
-    first.steps.resize(1);
-    mh_schedule rest = frame_schedule;
-    rest.steps.erase(rest.steps.begin());
-    double mcmc_ms = 0, detect_ms = ms(t0, t1) + ms(t1, t2);
-    std::size_t evaluations = 0, accepted = 0, iterations = 0;
-    std::vector<std::size_t> chain_pixels(chains, 0);
-
-    // Chain c runs `schedule` from from[c]; returns every chain's result and the best one's index.
-    auto run = [&](const mh_schedule& schedule, const std::vector<Eigen::VectorXd>& from,
-                   std::uint64_t stage) {
-      std::vector<mh_result<Eigen::VectorXd>> results(chains);
-      std::vector<std::optional<evaluator_type>> evaluators(chains);
-      exec.for_each_index(chains, [&](std::size_t c) {
-        evaluators[c].emplace(score_camera, likelihood, policies_.renderer);
-        random_engine engine = make_stream(options_.seed, (frame * 4 + stage) * 64 + c);
-        results[c] = run_chain(*evaluators[c], static_cast<double>(row_step), schedule, from[c],
-                               data, engine, chain_pixels[c]);
-      });
-      std::size_t best = 0;
-      for (std::size_t c = 0; c < results.size(); ++c) {
-        evaluations += results[c].evaluations;
-        accepted += results[c].accepted;
-        iterations += results[c].iterations;
-        if (results[c].best_log_target > results[best].best_log_target) best = c;
-      }
-      return std::pair{std::move(results), best};
-    };
-    const auto m0 = clock::now();
-    std::vector<Eigen::VectorXd> starts(chains);
-    for (std::size_t c = 0; c < chains; ++c)
-      starts[c] = to_vector(prev ? start : initial_start(start, c, chains));
-    auto [head_torso, best_head_torso] = run(first, starts, phase);
-    const auto m1 = clock::now();
-    mcmc_ms += ms(m0, m1);
-
-    // Step 4: forearm candidates with the head and torso of the best estimate removed.
-    const upper_body_pose ht = from_vector(head_torso[best_head_torso].best_state);
-    image<std::uint8_t> torso = image<std::uint8_t>::Zero(work_camera_.height, work_camera_.width);
-    mark_cylinder_pixels(features, ht.lower_neck, ht.pelvis(),
-                         torso_section_seen(ht, shape_).half_width, 0.04, torso);
-    mark_cylinder_pixels(features, ht.top_head(), ht.lower_neck, 0.5 * shape_.head_width, 0.04,
-                         torso);
-    const auto hands = detect_hands(features, options_.hands, &torso);
-    forearm_detector_options fa = options_.forearms;
-    fa.forearm_length = shape_.forearm_length;
-    fa.forearm_width = shape_.forearm_width;
-    data->forearms = forearms_from_hands(features, hands, fa);
-    const auto fitted = fit_forearm_cylinders(features, fa, &torso);
-    data->forearms.insert(data->forearms.end(), fitted.begin(), fitted.end());
-    result.hand_candidates = hands.size();
-    result.forearm_candidates = data->forearms.size();
-    const auto m2 = clock::now();
-    detect_ms += ms(m1, m2);
-
-    // Step 5: the rest of the schedule, each chain going on from its own state.
-    for (std::size_t c = 0; c < chains; ++c) starts[c] = head_torso[c].best_state;
-    const auto [results, best] = run(rest, starts, phase + 1);
-    const auto& final_result = results[best];
-    const auto m3 = clock::now();
-    mcmc_ms += ms(m2, m3);
-
-    result.pose = from_vector(final_result.best_state);
-    result.log_posterior = final_result.best_log_target;
-    result.energy = -(final_result.best_log_target - prior().log_prior(result.pose, work_camera_));
-    result.evaluations = evaluations;
-    for (const std::size_t px : chain_pixels) result.dirty_pixels += px;
-    result.acceptance_rate =
-        iterations ? static_cast<double>(accepted) / static_cast<double>(iterations) : 0.0;
-    result.timing.detect_ms = detect_ms;
-    result.timing.mcmc_ms = mcmc_ms;
-    result.timing.other_ms = ms(t0, m3) - detect_ms - mcmc_ms;
-    if (std::isfinite(result.log_posterior)) result.status = range_status::tracking;
-    out.foreground_pixels = features.foreground_pixels;
-    out.likelihood.emplace(likelihood);
-    out.row_step = row_step;
-    return out;
+    const upper_body_pose predicted = prev ? predicted_start() : upper_body_pose{};
+    const detail::range_attempt_setup<Policies> setup{
+        policies_, work_camera_, options_, shape_, cut_margin_, schedule_, initial_schedule_};
+    return detail::attempt_range_frame<evaluator_type, likelihood_type>(
+        setup, depth, prev, predicted, frame, phase, t0, exec);
   }
 
   const prior_type& prior() const noexcept { return policies_.prior; }
-  static double ms(std::chrono::steady_clock::time_point a,
-                   std::chrono::steady_clock::time_point b) {
-    return std::chrono::duration<double, std::milli>(b - a).count();
-  }
-  static Eigen::VectorXd to_vector(const upper_body_pose& p) {
-    return Eigen::VectorXd(to_parameters(p));
-  }
-  static upper_body_pose from_vector(const Eigen::VectorXd& v) {
-    return from_parameters(upper_body_parameters(v));
-  }
+  static double ms(clock::time_point a, clock::time_point b) { return detail::range_ms(a, b); }
 
   void require_camera_size(index_t w, index_t h) const {
     require(w == camera_.width && h == camera_.height, "articulate::range_tracker::track", "depth",
@@ -602,59 +362,10 @@ class range_tracker {
             std::to_string(w) + "x" + std::to_string(h));
   }
 
-  // The frame at the working resolution: each factor_ x factor_ block's median measured
-  // depth (the lower median; 0 = none), so holes and flying pixels at edges do not
-  // leak in and the block's position is its centre.
+  // The frame at the working resolution (detail::downsample_median).
   image_view<const float> downsample(image_view<const float> depth) {
-    const index_t k = factor_, w = work_camera_.width, h = work_camera_.height;
-    work_depth_.resize(h, w);
-    std::vector<float> block;
-    block.reserve(static_cast<std::size_t>(k * k));
-    for (index_t y = 0; y < h; ++y)
-      for (index_t x = 0; x < w; ++x) {
-        block.clear();
-        for (index_t v = y * k; v < (y + 1) * k; ++v)
-          for (index_t u = x * k; u < (x + 1) * k; ++u)
-            if (has_depth(depth(u, v))) block.push_back(depth(u, v));
-        float z = 0.0f;
-        if (!block.empty()) {
-          const auto mid = block.begin() + static_cast<std::ptrdiff_t>((block.size() - 1) / 2);
-          std::nth_element(block.begin(), mid, block.end());
-          z = *mid;
-        }
-        work_depth_(y, x) = z;
-      }
-    return view(work_depth_);
-  }
-
-  static double farthest_joint(const upper_body_pose& pose) {
-    double farthest = 0;
-    for (const auto& j : pose.joints()) farthest = std::max(farthest, j.z());
-    return farthest;
-  }
-
-  double foreground_threshold(image_view<const float> depth,
-                              const std::optional<upper_body_pose>& prev) const {
-    if (prev) {
-      const double farthest = farthest_joint(*prev);
-      if (farthest > 0) return farthest + options_.foreground_margin;
-    }
-    std::vector<float> valid;
-    valid.reserve(static_cast<std::size_t>(depth.size()));
-    for (index_t y = 0; y < depth.height(); ++y)
-      for (index_t x = 0; x < depth.width(); ++x)
-        if (has_depth(depth(x, y))) valid.push_back(depth(x, y));
-    if (valid.empty()) return options_.likelihood.max_depth;
-    const auto k =
-        std::min(valid.size() - 1, static_cast<std::size_t>(options_.initial_depth_quantile *
-                                                            static_cast<double>(valid.size())));
-    std::nth_element(valid.begin(), valid.begin() + static_cast<std::ptrdiff_t>(k), valid.end());
-    return static_cast<double>(valid[k]) + options_.initial_foreground_margin +
-           0.5 * shape_.torso_width;
-  }
-
-  image<float> cut_lower_body(image_view<const float> depth, const upper_body_pose& pose) const {
-    return articulate::cut_lower_body(depth, work_camera_, pose, shape_, cut_margin_);
+    return detail::downsample_median(depth, factor_, work_camera_.width, work_camera_.height,
+                                     work_depth_);
   }
 
   /// The previous pose moved by the body's last displacement (the lower neck's, applied
@@ -667,70 +378,7 @@ class range_tracker {
     const Eigen::Vector3d shift =
         options_.translation_prediction * (previous_->lower_neck - before_previous_->lower_neck);
     if (!(shift.norm() < 0.5)) return p;  // a jump that large is a failure, not motion
-    return translated(p, shift);
-  }
-
-  /// The pose moved rigidly by `shift` (the offsets and shoulder line are relative).
-  static upper_body_pose translated(upper_body_pose p, const Eigen::Vector3d& shift) {
-    p.lower_neck += shift;
-    p.elbow_l += shift;
-    p.elbow_r += shift;
-    p.hand_l += shift;
-    p.hand_r += shift;
-    return p;
-  }
-
-  /// The start of initialisation chain k of n: `pose` (chain 0), or its arms swung
-  /// straight up k/n of the way from hanging to overhead. Reason: chains that all start
-  /// with hanging arms share one arm mode, and raised arms are far from it.
-  upper_body_pose initial_start(const upper_body_pose& pose, std::size_t k, std::size_t n) const {
-    if (k == 0) return pose;
-    return with_arms_swung(pose, shape_,
-                           std::numbers::pi * static_cast<double>(k) / static_cast<double>(n));
-  }
-
-  /// A neutral pose hanging from the detected head: the initialisation without a
-  /// manual pose.
-  upper_body_pose pose_under_head(const head_candidate& head) const {
-    const body_shape& s = shape_;
-    const point3d top = head.top_3d(work_camera_) + Eigen::Vector3d(0, 0, 0.5 * s.head_width);
-    const upper_body_pose p = neutral_pose(s, top.z());
-    return translated(p, top - p.top_head());
-  }
-
-  // row_weight: the pixels each scored pixel stands for (the likelihood's row step).
-  mh_result<Eigen::VectorXd> run_chain(evaluator_type& evaluator, double row_weight,
-                                       const mh_schedule& schedule, const Eigen::VectorXd& from,
-                                       const std::shared_ptr<const range_move_data>& data,
-                                       random_engine& engine, std::size_t& dirty_pixels) const {
-    proposal_mixture<Eigen::VectorXd, random_engine> moves;
-    policies_.moves.add_moves(moves, data);
-
-    const body_shape& shape = shape_;
-    bool pending_rendered = false;
-    // log p(X | I) = -energy + log p_prior (eq. 7.1, 7.3, 7.10), the energy summed over
-    // the sampled rows and weighed by the row step; impossible poses are rejected before
-    // rendering.
-    auto target = [&](const Eigen::VectorXd& x) {
-      const upper_body_pose pose = from_vector(x);
-      const double lp = prior().log_prior(pose, work_camera_);
-      pending_rendered = false;
-      if (!std::isfinite(lp) || !x.allFinite()) return -std::numeric_limits<double>::infinity();
-      pending_rendered = true;
-      const auto r = evaluator.propose_result(upper_body{pose, shape});
-      dirty_pixels += static_cast<std::size_t>(r.pixels);
-      return -row_weight * r.energy + lp;
-    };
-    auto observer = [&](const mh_step_info<Eigen::VectorXd>& step) {
-      if (step.accepted && pending_rendered)
-        evaluator.accept();
-      else if (step.accepted)
-        evaluator.reset(upper_body{from_vector(step.current), shape});
-      else
-        evaluator.reject();
-    };
-    evaluator.reset(upper_body{from_vector(from), shape});
-    return metropolis_hastings(from, target, moves, schedule, engine, mh_options{}, observer);
+    return detail::translated(p, shift);
   }
 
   pinhole_camera camera_;       // the frames' camera
@@ -740,13 +388,8 @@ class range_tracker {
   range_tracker_options options_;
   body_shape shape_;  // the current shape (shape())
   Policies policies_;
-  shape_prior shape_prior_;            // the adult proportions (chapter 8)
-  shape_running_mean shape_mean_;      // of the calibration frames' M_t after the burn-in (eq. 8.2)
-  shape_running_mean shape_mean_all_;  // of every calibration frame's M_t
-  std::size_t settle_frames_ = 0;      // tracked frames towards start_after
-  std::size_t shape_frames_ = 0;       // calibration frames run (burn-in included)
-  std::size_t frames_after_calibration_ = 0;  // tracked frames since calibration ended
-  double cut_margin_ = 0;                     // the lower-body cut's margin on this frame
+  detail::range_shape_calibration calibration_;  // chapter 8's schedule and running means
+  double cut_margin_ = 0;                        // the lower-body cut's margin on this frame
   mh_schedule schedule_, initial_schedule_;
   std::optional<upper_body_pose> previous_, before_previous_;
   std::optional<double> last_energy_per_pixel_;  // of the last pose (reinitialise_energy_ratio)

@@ -1,0 +1,160 @@
+#pragma once
+// The range tracker's shape estimation (chapter 8, sec. 8.2) on its tracked frames: the
+// schedule of calibration and refinement frames, and one calibration frame's estimate M_t
+// joining the running mean of eq. 8.2. range_tracker.hpp describes the behaviour; the
+// building blocks are those of estimators/shape_estimation.hpp.
+
+#include <articulate/body/shape_prior.hpp>
+#include <articulate/body/upper_body.hpp>
+#include <articulate/core/camera.hpp>
+#include <articulate/core/random.hpp>
+#include <articulate/estimators/range_frame_result.hpp>
+#include <articulate/estimators/range_tracker_options.hpp>
+#include <articulate/estimators/shape_estimation.hpp>
+#include <articulate/stochastic/metropolis_hastings.hpp>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+namespace articulate::detail {
+
+/// The state of one subject's shape estimation: how many tracked frames have settled, how
+/// many calibration frames have run, the frames since calibration ended, and the running
+/// means of the frames' M_t. Not thread-safe (one tracker, one sequence).
+class range_shape_calibration {
+ public:
+  /// Restarts the estimation (a new starting shape, or a new subject).
+  void restart() {
+    mean_.clear();
+    mean_all_.clear();
+    shape_frames_ = 0;
+    settle_frames_ = 0;
+    frames_after_calibration_ = 0;
+  }
+
+  /// Whether shape estimation runs at all under `o`.
+  [[nodiscard]] static bool estimating(const shape_estimation_options& o) noexcept {
+    return o.enabled && o.calibration_frames > 0;
+  }
+
+  /// Whether the calibration frames are over (refinement may follow).
+  [[nodiscard]] bool calibrated(const shape_estimation_options& o) const noexcept {
+    return estimating(o) && shape_frames_ >= calibration_frames(o);
+  }
+
+  /// Whether the next tracked frame runs the shape moves: one of the first
+  /// calibration_frames after start_after settled frames, or every refine_every-th after
+  /// them.
+  [[nodiscard]] bool frame_due(const shape_estimation_options& o) const noexcept {
+    if (!estimating(o)) return false;
+    if (settle_frames_ < static_cast<std::size_t>(o.start_after)) return false;
+    if (shape_frames_ < calibration_frames(o)) return true;
+    const auto k = static_cast<std::size_t>(o.refine_every);
+    return k > 0 && frames_after_calibration_ % k == k - 1;
+  }
+
+  /// Counts a frame tracked from a previous pose (`from_previous`), which was past the
+  /// calibration when it began (`after_calibration`).
+  void count_tracked(bool from_previous, bool after_calibration) noexcept {
+    if (after_calibration) ++frames_after_calibration_;
+    if (from_previous) ++settle_frames_;
+  }
+
+  /// Chapter 8 on a tracked frame: W_t by the width chain with `pose` fixed, L_t measured
+  /// on the pose, M_t (kept inside the adult prior) joins the running mean; returns the
+  /// mean's clamped value, the tracker's new shape. `Evaluator` is built as
+  /// Evaluator(camera, likelihood, renderer) and scores (pose, shape) by propose_result;
+  /// the likelihood scores every `row_step`-th row. The width chain draws from
+  /// make_stream(seed, 2^62 + frame). Adds the chain's evaluations and pixels to `result`.
+  template <class Evaluator, class Likelihood, class Renderer>
+  body_shape estimate(const upper_body_pose& pose, const body_shape& current,
+                      const pinhole_camera& camera, const Likelihood& likelihood,
+                      const Renderer& renderer, index_t row_step,
+                      const range_tracker_options& options, std::uint64_t frame,
+                      range_frame_result& result) {
+    const shape_estimation_options& se = options.shape_estimation;
+    body_shape frame_shape = measured_lengths(pose, current);
+    // The torso's end (hips below it look alike in depth, and the lower-body cut follows
+    // the current length) and the shoulder joints' drop (inside the body) are not seen:
+    // the torso length follows the stature the other lengths imply, the drop keeps its
+    // fraction of the torso.
+    frame_shape.torso_length = prior_.torso_length_for(frame_shape);
+    frame_shape.shoulder_drop =
+        current.shoulder_drop / current.torso_length * frame_shape.torso_length;
+    frame_shape = prior_.clamp(frame_shape);
+    const double depth_ratio = current.torso_depth / current.torso_width;
+    const auto with_widths = [&](const Eigen::VectorXd& w) {
+      body_shape s = frame_shape;
+      s.set_widths(Eigen::Vector4d(w));
+      s.torso_depth = depth_ratio * s.torso_width;
+      return s;
+    };
+    Evaluator evaluator(camera.sampled_rows(row_step), likelihood, renderer);
+    const auto row_weight = static_cast<double>(row_step);
+    bool pending_rendered = false;
+    std::size_t pixels = 0;
+    auto target = [&](const Eigen::VectorXd& w) {
+      pending_rendered = false;
+      if (!w.allFinite() || !(w.array() > 0).all()) return -std::numeric_limits<double>::infinity();
+      const body_shape s = with_widths(w);
+      const double lp = prior_.log_density(s);
+      if (!std::isfinite(lp)) return -std::numeric_limits<double>::infinity();
+      pending_rendered = true;
+      const auto r = evaluator.propose_result(upper_body{pose, s});
+      pixels += static_cast<std::size_t>(r.pixels);
+      return -row_weight * r.energy + lp;
+    };
+    auto observer = [&](const mh_step_info<Eigen::VectorXd>& step) {
+      if (step.accepted && pending_rendered)
+        evaluator.accept();
+      else if (step.accepted)
+        evaluator.reset(upper_body{pose, with_widths(step.current)});
+      else
+        evaluator.reject();
+    };
+    const Eigen::VectorXd start = frame_shape.widths_vector();
+    evaluator.reset(upper_body{pose, with_widths(start)});
+    width_chain_options wo;
+    wo.iterations = static_cast<std::size_t>(std::max<long>(
+        1, std::lround(static_cast<double>(se.width_iterations) * options.iteration_scale)));
+    wo.step = se.width_step;
+    random_engine engine = make_stream(options.seed, (std::uint64_t{1} << 62) + frame);
+    const width_chain_result w =
+        run_width_chain(start, current.widths_vector(), target, wo, engine, observer);
+    result.evaluations += w.chain.evaluations;
+    result.dirty_pixels += pixels;
+    frame_shape = prior_.clamp(with_widths(w.mean));
+    // During calibration the shape is the mean of every calibration frame so far; when it
+    // ends (and on refinement frames), the mean of those after the burn-in.
+    ++shape_frames_;
+    mean_all_.add(frame_shape);
+    if (shape_frames_ > burn_in_frames(se)) mean_.add(frame_shape);
+    const bool calibrated = shape_frames_ >= calibration_frames(se) && mean_.count() > 0;
+    return prior_.clamp(calibrated ? mean_.mean() : mean_all_.mean());
+  }
+
+ private:
+  [[nodiscard]] static std::size_t calibration_frames(const shape_estimation_options& o) noexcept {
+    return static_cast<std::size_t>(o.calibration_frames);
+  }
+  // The calibration frames dropped from the mean at the end of the burn-in (0: none).
+  [[nodiscard]] static std::size_t burn_in_frames(const shape_estimation_options& o) noexcept {
+    const auto n = calibration_frames(o);
+    const auto b = static_cast<std::size_t>(o.burn_in_frames);
+    return n > 0 ? std::min(b, n - 1) : 0;
+  }
+
+  shape_prior prior_;              // the adult proportions (chapter 8)
+  shape_running_mean mean_;        // of the calibration frames' M_t after the burn-in (eq. 8.2)
+  shape_running_mean mean_all_;    // of every calibration frame's M_t
+  std::size_t settle_frames_ = 0;  // tracked frames towards start_after
+  std::size_t shape_frames_ = 0;   // calibration frames run (burn-in included)
+  std::size_t frames_after_calibration_ = 0;  // tracked frames since calibration ended
+};
+
+}  // namespace articulate::detail
