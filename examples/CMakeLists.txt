@@ -69,7 +69,10 @@ if(TARGET pugixml::pugixml)
   target_link_libraries(estimate_image PRIVATE pugixml::pugixml)
   target_compile_definitions(estimate_image PRIVATE ARTICULATE_HAVE_PUGIXML=1)
 endif()
+target_compile_definitions(estimate_image PRIVATE
+  ARTICULATE_DEFAULT_DETECTORS="${CMAKE_CURRENT_SOURCE_DIR}/data/detectors/part_detectors.txt")
 articulate_example(evaluate_image evaluate_image.cpp)
+articulate_example(train_detectors train_detectors.cpp)
 
 # track_depth on degenerate and broken sequences (a 1x1 frame, a camera.txt that disagrees
 # with the frames, noise, saturation...): a clear message or "no pose" rows, never a crash.
@@ -188,11 +191,24 @@ else()
   set_tests_properties(openni_skipped PROPERTIES LABELS openni SKIP_REGULAR_EXPRESSION "SKIPPED")
 endif()
 
+# The range tracker's memory over a long run (RSS sampled; docs/reliability.md): a program,
+# not a test, as it takes minutes.
+articulate_example(soak_range_tracker soak_range_tracker.cpp)
+
 # Every program on a bad command line (an unknown option, a stray word, an overflowing
-# number): a non-zero exit and a message naming the option (tests/io/program_command_lines.cmake).
+# number): exit 1 and a message naming the option with the usage hint; --help exits 0
+# (tests/io/program_command_lines.cmake).
+set(cli_programs)
+foreach(program track_depth track_stereo track_colour estimate_image evaluate_image evaluate
+                view_sequence make_data search_image fakenect_convert soak_range_tracker
+                track_kinect track_openni)
+  if(TARGET ${program})
+    list(APPEND cli_programs "${program}=$<TARGET_FILE:${program}>")
+  endif()
+endforeach()
 add_test(NAME program_command_lines
          COMMAND ${CMAKE_COMMAND}
-                 "-DPROGRAMS=track_depth=$<TARGET_FILE:track_depth>;evaluate=$<TARGET_FILE:evaluate>;view_sequence=$<TARGET_FILE:view_sequence>;make_data=$<TARGET_FILE:make_data>;search_image=$<TARGET_FILE:search_image>"
+                 "-DPROGRAMS=${cli_programs}"
                  -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data
                  -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/program-command-lines
                  -P ${PROJECT_SOURCE_DIR}/tests/io/program_command_lines.cmake)
@@ -209,6 +225,9 @@ endif()
 add_test(NAME bounded_reader_memory
          COMMAND ${CMAKE_COMMAND} -DTRACK=$<TARGET_FILE:track_depth>
                  -DVIEW=$<TARGET_FILE:view_sequence> -DEVALUATE=$<TARGET_FILE:evaluate>
+                 -DTRACK_STEREO=$<TARGET_FILE:track_stereo>
+                 -DTRACK_COLOUR=$<TARGET_FILE:track_colour>
+                 -DESTIMATE_IMAGE=$<TARGET_FILE:estimate_image>
                  -DSANITIZED=${sanitized}
                  -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/bounded-reader-memory
                  -P ${PROJECT_SOURCE_DIR}/tests/io/bounded_reader_memory.cmake)
@@ -219,11 +238,10 @@ set_tests_properties(bounded_reader_memory PROPERTIES LABELS "io;examples")
 add_test(NAME interrupted_outputs
          COMMAND ${CMAKE_COMMAND} -DTRACK=$<TARGET_FILE:track_depth>
                  -DEVALUATE=$<TARGET_FILE:evaluate> -DVIEW=$<TARGET_FILE:view_sequence>
+                 -DTRACK_STEREO=$<TARGET_FILE:track_stereo>
+                 -DTRACK_COLOUR=$<TARGET_FILE:track_colour>
+                 -DESTIMATE_IMAGE=$<TARGET_FILE:estimate_image>
                  -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data
                  -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/interrupted-outputs
                  -P ${PROJECT_SOURCE_DIR}/tests/io/interrupted_outputs.cmake)
 set_tests_properties(interrupted_outputs PROPERTIES LABELS "io;examples")
-
-# The range tracker's memory over a long run (RSS sampled; docs/reliability.md): a program,
-# not a test, as it takes minutes.
-articulate_example(soak_range_tracker soak_range_tracker.cpp)

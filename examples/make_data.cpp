@@ -323,10 +323,11 @@ void write_sequence(const sequence_spec& s, const std::string& root, int max_fra
   io::write_model_txt((fs::path(dir) / "model.txt").string(),
                       io::subject_model{std::string(1, s.subject), shape});
   if (s.kind == sensor::stereo) {
-    std::ofstream out(fs::path(dir) / "stereo.txt");
-    out << "# right camera = left camera shifted by baseline (m) along +x; disparity PGM = px * "
-           "scale\n"
-        << "baseline " << stereo.baseline << "\ndisparity_scale 16\n";
+    io::atomic_output file((fs::path(dir) / "stereo.txt").string());  // whole or not at all
+    file.stream() << "# right camera = left camera shifted by baseline (m) along +x; disparity "
+                     "PGM = px * scale\n"
+                  << "baseline " << stereo.baseline << "\ndisparity_scale 16\n";
+    file.commit();
   }
   std::vector<io::joint_row> rows;
   const int rendered = std::min(s.frames, max_frames);
@@ -474,10 +475,11 @@ void write_real_motion(const std::string& path, long long first_frame, char who,
   if (stereo) {
     fs::create_directories(fs::path(dir) / "rgb");
     fs::create_directories(fs::path(dir) / "disparity");
-    std::ofstream out(fs::path(dir) / "stereo.txt");
-    out << "# right camera = left camera shifted by baseline (m) along +x; disparity PGM = px * "
-           "scale\n"
-        << "baseline " << stereo_rig.baseline << "\ndisparity_scale 16\n";
+    io::atomic_output file((fs::path(dir) / "stereo.txt").string());  // whole or not at all
+    file.stream() << "# right camera = left camera shifted by baseline (m) along +x; disparity "
+                     "PGM = px * scale\n"
+                  << "baseline " << stereo_rig.baseline << "\ndisparity_scale 16\n";
+    file.commit();
   }
   io::write_camera((fs::path(dir) / "camera.txt").string(), camera);
   io::write_model_txt((fs::path(dir) / "model.txt").string(), io::subject_model{name, shape});
@@ -624,9 +626,9 @@ void write_population_sequence(const population_spec& p, const std::string& root
   io::write_camera((fs::path(dir) / "camera.txt").string(), camera);
   io::write_model_txt((fs::path(dir) / "model.txt").string(), io::subject_model{p.name, p.shape});
   {
-    std::ofstream out(fs::path(dir) / "sequence.txt");
-    out << describe(p);
-    if (!out) throw std::runtime_error("'" + dir + "/sequence.txt': write failed");
+    io::atomic_output file((fs::path(dir) / "sequence.txt").string());  // whole or not at all
+    file.stream() << describe(p);
+    file.commit();
   }
   std::vector<io::joint_row> rows;
   constexpr double frame_rate = 15;
@@ -648,11 +650,7 @@ void write_population_sequence(const population_spec& p, const std::string& root
 /// A whole number option in [lo, hi], else an error naming it.
 long long bounded(const io::command_line& cli, const std::string& key, long long fallback,
                   long long lo, long long hi) {
-  const long long v = cli.get_int(key, fallback);
-  if (v < lo || v > hi)
-    throw std::runtime_error("--" + key + " must be in [" + std::to_string(lo) + ", " +
-                             std::to_string(hi) + "], got " + std::to_string(v));
-  return v;
+  return cli.get_int(key, fallback, lo, hi);  // out of range: an error with the usage hint
 }
 
 }  // namespace
@@ -673,7 +671,20 @@ int main(int argc, char** argv) try {
                               {"subject"},
                               {"random-subject"},
                               io::flag("colour-eval"),
-                              io::flag("faces")});
+                              io::flag("faces"),
+                              io::flag("help")});
+  if (cli.has("help")) {  // the modes and options are described at the top of this file
+    std::cout << "usage: make_data --output DIR [--only NAME] [--frames N] [--length N] [--list]\n"
+                 "       make_data --output DIR --utkinect FILE [--start FRAME] [--subject A |"
+                 " --random-subject SEED] [--stereo] [--frames N]\n"
+                 "       make_data --output DIR --stereo-eval [--frames F] [--only NAME] [--list]\n"
+                 "       make_data --output DIR --colour-eval [--faces] [--frames F] [--only NAME]"
+                 " [--list]\n"
+                 "       make_data --output DIR --population N [--seed S] [--frames F] [--list]\n"
+                 "Writes the bundled synthetic sequences (examples/data/README.md) or the named"
+                 " set into DIR.\n";
+    return 0;
+  }
   if (cli.has("colour-eval")) {  // the colour evaluation set (examples/evaluate_colour.cmake)
     const int frames = static_cast<int>(bounded(cli, "frames", 60, 1, 1000));
     auto specs = colour_evaluation_sequences(frames);

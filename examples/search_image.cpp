@@ -93,8 +93,13 @@ void draw_line(image<io::rgb8>& img, point2i a, point2i b, io::rgb8 colour) {
 
 int main(int argc, char** argv) {
   try {
-    const io::command_line cli(argc, argv,
-                               {{"input"}, {"output"}, {"top"}, {"anchor-x"}, {"anchor-y"}});
+    const io::command_line cli(
+        argc, argv, {{"input"}, {"output"}, {"top"}, {"anchor-x"}, {"anchor-y"}, io::flag("help")});
+    if (cli.has("help")) {
+      std::cout << "usage: search_image [--input image.ppm] [--output search.ppm] [--top 3]"
+                   " [--anchor-x X --anchor-y Y]\n";
+      return 0;
+    }
     image<io::rgb8> img = cli.has("input") ? io::read_ppm(cli.get("input")) : synthetic_scene();
     const std::string output = cli.get("output", "search.ppm");
     const auto top = static_cast<std::size_t>(cli.get_int("top", 3));

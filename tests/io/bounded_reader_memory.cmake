@@ -44,6 +44,37 @@ endfunction()
 expect_truncated(${TRACK} --input ${seq} --output ${SCRATCH}/out.csv --quiet)
 expect_truncated(${VIEW} --input ${seq} --output ${SCRATCH}/out.ppm)
 
+# The same for the stereo tracker (an 85-byte disparity frame), the colour tracker and the
+# photograph estimator (an 85-byte colour frame claiming 32768x32768 RGB pixels, 3 GB).
+if(TRACK_STEREO AND TRACK_COLOUR AND ESTIMATE_IMAGE)
+  function(huge_frame path magic maxval)
+    set(text "${magic}\n32768 32768\n${maxval}\n")
+    string(LENGTH "${text}" used)
+    math(EXPR padding "85 - ${used}")
+    string(REPEAT "x" ${padding} pad)
+    file(WRITE ${path} "${text}${pad}")
+  endfunction()
+  set(stereo ${SCRATCH}/huge_stereo)
+  file(WRITE ${stereo}/camera.txt "320 240 300 300 159.5 119.5\n")
+  file(WRITE ${stereo}/stereo.txt "baseline 0.12\ndisparity_scale 16\n")
+  huge_frame(${stereo}/disparity/000000.pgm P5 65535)
+  set(colour ${SCRATCH}/huge_colour)
+  huge_frame(${colour}/rgb/000000.ppm P6 255)
+  foreach(run "${stereo}/disparity/000000.pgm;${TRACK_STEREO};--input;${stereo};--output;${SCRATCH}/s.csv;--heads;depth;--quiet"
+              "${colour}/rgb/000000.ppm;${TRACK_COLOUR};--input;${colour};--output;${SCRATCH}/c.csv;--quiet"
+              "${colour}/rgb/000000.ppm;${ESTIMATE_IMAGE};--input;${colour}/rgb/000000.ppm;--output;${SCRATCH}/e.csv;--quiet")
+    list(POP_FRONT run frame)
+    execute_process(COMMAND ${limit} ${run} RESULT_VARIABLE rc ERROR_VARIABLE err
+                    OUTPUT_VARIABLE out)
+    foreach(text "truncated" "${frame}")
+      string(FIND "${err}" "${text}" at)
+      if(rc EQUAL 0 OR at EQUAL -1)
+        message(FATAL_ERROR "${run}: exit ${rc}, expected '${text}' in stderr, got\n${err}")
+      endif()
+    endforeach()
+  endforeach()
+endif()
+
 # Inputs reported clearly: a gap in the frame numbers, a directory or a FIFO as a frame,
 # and an ICP truth with a repeated or a missing joint.
 function(expect_message text)

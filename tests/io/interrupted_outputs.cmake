@@ -100,3 +100,107 @@ file(SHA256 ${copy}/joints.csv after)
 if(NOT before STREQUAL after)
   message(FATAL_ERROR "an input was changed")
 endif()
+
+# The other trackers and the photograph estimator: /dev/full and an unwritable folder fail
+# naming the file; a run that fails part-way (a broken frame) or is killed leaves the
+# previous output as it was; an output inside the input folder is refused (track_stereo,
+# estimate_image).
+if(TRACK_STEREO AND TRACK_COLOUR AND ESTIMATE_IMAGE)
+  set(stereo ${DATA}/stereo/SAPt_slow_A)
+  set(colour ${DATA}/colour/TAM_short_sleeves_A)
+  expect_failure("'/dev/full'" ${TRACK_STEREO} --input ${stereo} --output /dev/full --quiet)
+  expect_failure("'/dev/full'" ${TRACK_COLOUR} --input ${colour} --output /dev/full --quiet)
+  expect_failure("'/dev/full'" ${ESTIMATE_IMAGE} --input ${colour}/rgb/000000.ppm --output
+                 /dev/full --quiet)
+  expect_failure("cannot be opened for writing" ${TRACK_STEREO} --input ${stereo} --output
+                 /proc/articulate.csv --quiet)
+  expect_failure("cannot be opened for writing" ${TRACK_COLOUR} --input ${colour} --output
+                 /proc/articulate.csv --quiet)
+  expect_failure("cannot be opened for writing" ${ESTIMATE_IMAGE} --input
+                 ${colour}/rgb/000000.ppm --output /proc/articulate.csv --quiet)
+
+  # A broken third frame: the run fails after two frames, the previous output stays and
+  # no temporary file is left beside it.
+  set(broken ${SCRATCH}/broken)
+  file(COPY ${colour}/camera.txt DESTINATION ${broken}/colour)
+  file(COPY ${stereo}/camera.txt ${stereo}/stereo.txt DESTINATION ${broken}/stereo)
+  file(MAKE_DIRECTORY ${broken}/colour/rgb ${broken}/stereo/disparity)
+  foreach(i 0 1 2)
+    file(COPY_FILE ${colour}/rgb/00000${i}.ppm ${broken}/colour/rgb/00000${i}.ppm)
+    file(COPY_FILE ${stereo}/disparity/00000${i}.pgm ${broken}/stereo/disparity/00000${i}.pgm)
+  endforeach()
+  file(WRITE ${broken}/colour/rgb/000002.ppm "P6\n640 480\n255\nxyz")
+  file(WRITE ${broken}/stereo/disparity/000002.pgm "P5\n320 240\n65535\nxyz")
+  file(MAKE_DIRECTORY ${broken}/out)
+  foreach(kind colour stereo)
+    file(WRITE ${broken}/out/${kind}.csv "previous\n")
+  endforeach()
+  expect_failure("truncated" ${TRACK_COLOUR} --input ${broken}/colour --output
+                 ${broken}/out/colour.csv --quiet)
+  expect_failure("truncated" ${TRACK_STEREO} --input ${broken}/stereo --output
+                 ${broken}/out/stereo.csv --heads depth --quiet)
+  foreach(kind colour stereo)
+    file(READ ${broken}/out/${kind}.csv previous)
+    if(NOT previous STREQUAL "previous\n")
+      message(FATAL_ERROR "the failed ${kind} run changed its output:\n${previous}")
+    endif()
+  endforeach()
+  file(GLOB left ${broken}/out/.*)
+  if(left)
+    message(FATAL_ERROR "a failed run left temporary files: ${left}")
+  endif()
+
+  # Killed (SIGKILL) mid-run: track_stereo on the bundled disparity frames looped to 600
+  # frames, killed once its temporary output exists; the previous output stays.
+  set(looped ${SCRATCH}/stereo_loop)
+  file(COPY ${stereo}/camera.txt ${stereo}/stereo.txt DESTINATION ${looped})
+  file(MAKE_DIRECTORY ${looped}/disparity)
+  file(GLOB disparities ${stereo}/disparity/*.pgm)
+  list(LENGTH disparities count)
+  foreach(i RANGE 599)
+    math(EXPR k "${i} % ${count}")
+    list(GET disparities ${k} frame)
+    string(LENGTH "00000${i}" n)
+    math(EXPR start "${n} - 6")
+    string(SUBSTRING "00000${i}" ${start} 6 name)
+    file(CREATE_LINK ${frame} ${looped}/disparity/${name}.pgm COPY_ON_ERROR)
+  endforeach()
+  file(MAKE_DIRECTORY ${SCRATCH}/killed)
+  set(out ${SCRATCH}/killed/stereo.csv)
+  file(WRITE ${out} "previous\n")
+  execute_process(
+    COMMAND ${CMAKE_COMMAND} -E env DIR=${SCRATCH}/killed sh -c [[
+"$@" & pid=$!
+i=0
+while [ $i -lt 1200 ]; do
+  ls -a "$DIR" | grep -q '^\.stereo\.csv\.tmp\.' && break
+  kill -0 $pid 2>/dev/null || exit 3
+  sleep 0.1
+  i=$((i + 1))
+done
+sleep 0.3
+kill -0 $pid 2>/dev/null || exit 3
+kill -9 $pid
+wait $pid
+exit 0]] kill_mid_run ${TRACK_STEREO} --input ${looped} --output ${out} --heads depth --quiet
+    RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "track_stereo ended before it could be killed (exit ${rc})")
+  endif()
+  file(READ ${out} previous)
+  if(NOT previous STREQUAL "previous\n")
+    message(FATAL_ERROR "the killed track_stereo run changed its output:\n${previous}")
+  endif()
+
+  # Outputs inside the input folder are refused and the inputs unchanged.
+  file(COPY ${stereo} DESTINATION ${SCRATCH})
+  file(SHA256 ${SCRATCH}/SAPt_slow_A/joints.csv before)
+  expect_failure("inside the input folder" ${TRACK_STEREO} --input ${SCRATCH}/SAPt_slow_A
+                 --output ${SCRATCH}/SAPt_slow_A/joints.csv --quiet)
+  expect_failure("inside the input folder" ${ESTIMATE_IMAGE} --input ${SCRATCH}/SAPt_slow_A/rgb
+                 --output ${SCRATCH}/SAPt_slow_A/rgb/estimate.csv --quiet)
+  file(SHA256 ${SCRATCH}/SAPt_slow_A/joints.csv after)
+  if(NOT before STREQUAL after OR EXISTS ${SCRATCH}/SAPt_slow_A/rgb/estimate.csv)
+    message(FATAL_ERROR "an input folder was changed")
+  endif()
+endif()

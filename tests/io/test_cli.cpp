@@ -121,3 +121,55 @@ TEST_CASE("command_line: asking for an undeclared option is a program bug (logic
   CHECK_THROWS_AS((void)cli.get("output"), std::logic_error);
   CHECK_THROWS_AS((void)cli.has("output"), std::logic_error);
 }
+
+TEST_CASE("command_line: every error ends with the usage hint naming the program") {
+  const std::string hint = " (see program --help)";
+  const auto ends_with_hint = [&](const std::string& message) {
+    INFO("message: ", message);
+    CHECK(message.size() > hint.size());
+    CHECK(message.compare(message.size() - hint.size(), hint.size(), hint) == 0);
+  };
+  const std::vector<std::vector<std::string>> bad = {
+      {"--bogus"}, {"stray"}, {"--"}, {"--input"}, {"--quiet", "--quiet"}};
+  for (const auto& words : bad) {
+    bool threw = false;
+    try {
+      (void)parse(words);
+    } catch (const std::runtime_error& e) {
+      threw = true;
+      ends_with_hint(e.what());
+    }
+    CHECK(threw);
+  }
+  const command_line cli = parse({"--seed", "x", "--scale", "nan"});
+  const auto message_of = [](const auto& call) {
+    try {
+      call();
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  ends_with_hint(message_of([&] { (void)cli.get_int("seed", 0); }));
+  ends_with_hint(message_of([&] { (void)cli.get_int("seed", 0, 1, 2); }));
+  ends_with_hint(message_of([&] { (void)cli.get_double("scale", 0); }));
+  ends_with_hint(message_of([&] { (void)cli.require("input"); }));
+  ends_with_hint(message_of([&] { cli.fail("--input must name a folder"); }));
+  CHECK(message_of([&] { cli.fail("x"); }) == "x" + hint);
+}
+
+TEST_CASE("command_line: the hint names argv[0]'s file name, or 'the program' without one") {
+  std::string path = "/usr/local/bin/track_depth", bad = "--bogus";
+  std::vector<char*> argv = {path.data(), bad.data()};
+  try {
+    (void)command_line(2, argv.data(), {{"input"}});
+    FAIL("expected an error");
+  } catch (const std::runtime_error& e) {
+    CHECK(std::string(e.what()) == "unknown option --bogus (see track_depth --help)");
+  }
+  const command_line none(0, nullptr, {{"input"}});
+  CHECK(none.program() == "the program");
+  std::string empty;
+  std::vector<char*> argv_empty = {empty.data()};
+  CHECK(command_line(1, argv_empty.data(), {{"input"}}).program() == "the program");
+}
