@@ -88,7 +88,9 @@ inline boosted_classifier read_boost_model(std::istream& in) {
     if (bins < 1 || bins > 256) throw std::runtime_error("boost model: bin count not in [1, 256]");
     w.thresholds.resize(bins - 1);
     w.outputs.resize(bins);
-    for (float& t : w.thresholds) t = detail::parse_number<float>(in, "threshold");
+    for (float& t : w.thresholds)
+      if (!std::isfinite(t = detail::parse_number<float>(in, "threshold")))
+        throw std::runtime_error("boost model: non-finite threshold");
     for (double& h : w.outputs) {
       h = detail::parse_number<double>(in, "output");
       if (!std::isfinite(h)) throw std::runtime_error("boost model: non-finite output");

@@ -1,7 +1,7 @@
 // Fuzz harness: the boosted-detector model reader (examples/common/boost_model_text.hpp),
 // through the file as the programs load it (load_boost_model). Any input gives a model or
-// std::runtime_error naming the file; an accepted model writes and reads back equal and
-// scores a feature vector of its size to a finite value.
+// std::runtime_error naming the file; an accepted model writes and reads back equal (every
+// threshold and output finite) and scores a feature vector of its size, never to NaN.
 #include "common/boost_model_text.hpp"
 
 #include "fuzz_support.hpp"
@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -29,7 +30,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         __builtin_trap();
     if (model.feature_count <= 4096) {
       const std::vector<float> features(model.feature_count, 0.5f);
-      if (!std::isfinite(model.score(std::span<const float>(features)))) __builtin_trap();
+      // Finite outputs may sum beyond DBL_MAX (a score of +-infinity, probability 1 or 0),
+      // never to NaN.
+      if (std::isnan(model.score(std::span<const float>(features)))) __builtin_trap();
     }
   } catch (const std::runtime_error&) {
   }
