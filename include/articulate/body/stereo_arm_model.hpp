@@ -125,10 +125,14 @@ struct stereo_arm_bounds {
 }
 
 /// The model's joints in camera coordinates (metres) for a head centre (the head's
-/// axis, camera coordinates). Pelvis is NaN: the model has none.
+/// axis, camera coordinates). The shoulders lie on a line through the lower neck turned
+/// by torso_yaw radians about the vertical axis (0: parallel to the image plane, the
+/// thesis's upright user facing the camera; positive: the left shoulder, +x, farther).
+/// Pelvis is NaN: the model has none.
 [[nodiscard]] inline joint_positions stereo_arm_joints(const stereo_arm_state& s,
                                                        const point3d& head_centre,
-                                                       const stereo_arm_geometry& g = {}) {
+                                                       const stereo_arm_geometry& g = {},
+                                                       double torso_yaw = 0) {
   joint_positions j;
   const Eigen::Vector3d down(0, 1, 0);
   j[index_of(joint::top_head)] = head_centre - g.head_centre_to_top * down;
@@ -141,8 +145,10 @@ struct stereo_arm_bounds {
   for (int arm = 0; arm < 2; ++arm) {
     const double side = arm == 0 ? 1.0 : -1.0;
     const Eigen::Index base = arm == 0 ? left_upper_elevation : right_upper_elevation;
+    const double half = side * 0.5 * s[shoulder_width];
     const Eigen::Vector3d shoulder =
-        neck + Eigen::Vector3d(side * 0.5 * s[shoulder_width], g.shoulder_drop, 0);
+        neck +
+        Eigen::Vector3d(half * std::cos(torso_yaw), g.shoulder_drop, half * std::sin(torso_yaw));
     const Eigen::Vector3d elbow =
         shoulder + s[upper_arm_length] * stereo_limb_direction(s[base], s[base + 1], side);
     const Eigen::Vector3d hand =

@@ -66,6 +66,10 @@ struct head_anchor {
   double surface_depth = 0;  ///< median depth of the head's visible surface, metres
   point3d centre{0, 0, 0};   ///< the head's axis, camera coordinates, metres
   double width = 0;          ///< the head's width, metres (2 radius_px z / fx)
+  /// The chest's turn about the vertical axis, radians (measure_torso_yaw): 0 when the
+  /// chest faces the camera, positive when its +x side (the subject's left) is farther.
+  /// The arm model's shoulders follow it (stereo_arm_joints).
+  double torso_yaw = 0;
 };
 
 struct head_anchor_options {
@@ -311,6 +315,99 @@ template <image_like Depth>
       points.push_back(image_point{static_cast<float>(x), static_cast<float>(y), z});
     }
   return non_torso_points(std::move(points), camera.width, camera.height, cell);
+}
+
+/// How the chest's turn is measured (measure_torso_yaw). Not in the thesis, whose user
+/// faces the camera (sec. 6.1): a user turned by 25 degrees has one shoulder 0.15 m
+/// nearer than the other, more than the objective's depth tolerance, so shoulders kept
+/// in the head's plane put one arm's fixtures in front of or behind its points.
+struct torso_yaw_options {
+  /// Largest measured turn, radians; default 0.8 (46 degrees), range [0, 1.5]; 0 turns
+  /// the measurement off (the chest is taken to face the camera).
+  double max_yaw = 0.8;
+  /// Smaller measured turns are taken as 0: radians, default 0.15 (9 degrees: it moves a
+  /// shoulder 0.03 m in depth, within the objective's 0.05 m tolerance, while an arm
+  /// beside or before the chest biases the measurement by as much), range [0, max_yaw].
+  double min_yaw = 0.15;
+  /// The chest rows: from `top` to `bottom` head widths below the head centre; defaults
+  /// 1.5 and 3.5 (below the shoulders, above the waist), range [0, 20], top < bottom.
+  double top = 1.5;
+  double bottom = 3.5;
+  /// The chest's points lie within this many head widths of the head's axis in x:
+  /// default 2.0 (wider than the box, so a broad or turned chest's sides are in), range
+  /// (0, 10].
+  double half_width = 2.0;
+  /// Least points on each side of the head's axis: default 8, range >= 1. Fewer gives 0.
+  std::size_t min_points = 8;
+
+  void validate(std::string_view where = "articulate::measure_torso_yaw") const {
+    require(std::isfinite(max_yaw) && max_yaw >= 0 && max_yaw <= 1.5, where, "max_yaw",
+            "must be in [0, 1.5] rad", max_yaw);
+    require(std::isfinite(min_yaw) && min_yaw >= 0 && min_yaw <= max_yaw, where, "min_yaw",
+            "must be in [0, max_yaw] rad", min_yaw);
+    require(std::isfinite(top) && std::isfinite(bottom) && top >= 0 && bottom <= 20 && top < bottom,
+            where, "top", "must satisfy 0 <= top < bottom <= 20 (head widths)", top);
+    require(std::isfinite(half_width) && half_width > 0 && half_width <= 10, where, "half_width",
+            "must be in (0, 10]", half_width);
+    require(min_points >= 1, where, "min_points", "must be >= 1", min_points);
+  }
+};
+
+/// The chest's turn about the vertical axis (head_anchor::torso_yaw), radians, from the
+/// depth (metres, 0 or NaN = hole): the points in the chest rows of `o`, within
+/// o.half_width head widths of the head's axis and the depths of the head/torso box `box`,
+/// split at the head's axis; atan2 of the difference of the two halves'
+/// median depths over the difference of their median x, 0 below min_yaw in magnitude,
+/// clamped to [-max_yaw, max_yaw].
+/// Medians, so an arm held in front of the chest moves it little. 0 when either half has
+/// fewer than min_points points or the halves' medians lie less than half a head width
+/// apart.
+/// Throws naming "depth" for a size other than the camera's.
+template <image_like Depth>
+[[nodiscard]] double measure_torso_yaw(const Depth& depth_m, const pinhole_camera& camera,
+                                       const head_anchor& head, const torso_box_options& box,
+                                       const torso_yaw_options& o = {}) {
+  constexpr std::string_view where = "articulate::measure_torso_yaw";
+  o.validate(where);
+  box.validate(where);
+  const auto d = as_const_view(depth_m);
+  require(d.width() == camera.width && d.height() == camera.height, where, "depth",
+          "must have the camera's size",
+          std::to_string(d.width()) + "x" + std::to_string(d.height()));
+  if (o.max_yaw <= 0 || !(head.width > 0)) return 0.0;
+  const double w = head.width;
+  const index_t step =
+      box.step > 0
+          ? box.step
+          : std::max<index_t>(
+                1, static_cast<index_t>(std::lround(static_cast<double>(camera.width) / 160.0)));
+  std::vector<double> xs[2], zs[2];
+  for (index_t y = 0; y < camera.height; y += step)
+    for (index_t x = 0; x < camera.width; x += step) {
+      const float z = d(x, y);
+      if (!(std::isfinite(z) && z > 0)) continue;
+      const point3d p = camera.back_project(static_cast<double>(x), static_cast<double>(y),
+                                            static_cast<double>(z));
+      const double below = (p.y() - head.centre.y()) / w;
+      if (below < o.top || below > o.bottom ||
+          std::abs(p.x() - head.centre.x()) > o.half_width * w ||
+          p.z() < head.surface_depth - box.front * w || p.z() > head.surface_depth + box.back * w)
+        continue;
+      const int half = p.x() >= head.centre.x() ? 1 : 0;
+      xs[half].push_back(p.x());
+      zs[half].push_back(p.z());
+    }
+  if (xs[0].size() < o.min_points || xs[1].size() < o.min_points) return 0.0;
+  const auto median = [](std::vector<double>& v) {
+    const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    return *mid;
+  };
+  const double dx = median(xs[1]) - median(xs[0]);
+  const double dz = median(zs[1]) - median(zs[0]);
+  if (dx < 0.5 * w) return 0.0;
+  const double yaw = std::atan2(dz, dx);
+  return std::abs(yaw) < o.min_yaw ? 0.0 : std::clamp(yaw, -o.max_yaw, o.max_yaw);
 }
 
 }  // namespace articulate

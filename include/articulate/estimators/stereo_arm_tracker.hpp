@@ -159,6 +159,8 @@ class stereo_arm_tracker {
       return r;
     }
     previous_head_ = r.head->image;
+    r.head->torso_yaw =
+        measure_torso_yaw(frame.depth_m, camera_, *r.head, options_.box, options_.torso_yaw);
 
     // 3. The non-torso points I_nt (Fig. 6.4).
     const double radius = options_.objective.radius_px(camera_.width);
@@ -296,7 +298,8 @@ class stereo_arm_tracker {
 
   [[nodiscard]] stereo_arm_candidate candidate(const stereo_arm_state& s, double score,
                                                const head_anchor& head) const {
-    return stereo_arm_candidate{s, score, stereo_arm_joints(s, head.centre, options_.geometry)};
+    return stereo_arm_candidate{
+        s, score, stereo_arm_joints(s, head.centre, options_.geometry, head.torso_yaw)};
   }
 
   pinhole_camera camera_;

@@ -163,6 +163,9 @@ struct stereo_arm_tracker_options {
   head_anchor_options anchor{};
   /// The head/torso box and the subject's depth band (sec. 6.3.1).
   torso_box_options box{};
+  /// The chest's turn measured in the box (measure_torso_yaw); max_yaw 0 keeps the
+  /// shoulders parallel to the image (the thesis).
+  torso_yaw_options torso_yaw{};
   /// The depth head detector (the default head source).
   stereo_depth_head_options heads{};
 
@@ -202,6 +205,7 @@ struct stereo_arm_tracker_options {
     objective.validate(where);
     anchor.validate(std::string(where) + " (anchor)");
     box.validate(std::string(where) + " (box)");
+    torso_yaw.validate(std::string(where) + " (torso_yaw)");
     heads.validate(where);
     require(std::isfinite(length_sigma) && length_sigma >= 0 && length_sigma <= 1, where,
             "length_sigma", "must be in [0, 1] m", length_sigma);

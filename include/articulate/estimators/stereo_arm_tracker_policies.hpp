@@ -99,7 +99,7 @@ struct unique_point_objective {
   [[nodiscard]] double operator()(const stereo_arm_state& s,
                                   const stereo_objective_frame& f) const {
     if (f.points == nullptr || f.points->empty()) return 0.0;
-    const joint_positions j = stereo_arm_joints(s, f.head.centre, f.geometry);
+    const joint_positions j = stereo_arm_joints(s, f.head.centre, f.geometry, f.head.torso_yaw);
     constexpr std::size_t most = 4 * 32;
     std::array<point3d, most> fixtures;
     std::array<image_point, most> projected;
