@@ -1,6 +1,8 @@
 // Benchmarks of the colour-photograph pose estimator (estimators/image_pose_estimator.hpp)
 // on a generated 640x480 scene: a person facing the camera (skin head with a hair cap,
 // shirt, bare forearms), head 40 px wide, on blocky textured clutter. One thread.
+// BM_estimate_image_learned/640x480 adds the bundled ch. 5 part detectors
+// (examples/data/detectors/part_detectors.txt) to the colour costs, as estimate_image does.
 #include <articulate/core/random.hpp>
 #include <articulate/detect/colour_head_finder.hpp>
 #include <articulate/estimators/image_pose_estimator.hpp>
@@ -8,9 +10,13 @@
 
 #include <benchmark/benchmark.h>
 
+#include "common/part_detector_text.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <exception>
+#include <string>
 
 using namespace articulate;
 
@@ -89,6 +95,30 @@ void BM_estimate_image(benchmark::State& state) {
   state.counters["people"] = static_cast<double>(people);
 }
 BENCHMARK(BM_estimate_image)->Name("BM_estimate_image/640x480")->Unit(benchmark::kMillisecond);
+
+void BM_estimate_image_learned(benchmark::State& state) {
+  const image<rgb8> img = person_scene();
+  io::part_detector_file f;
+  try {
+    f = io::load_part_detectors(std::string(ARTICULATE_SOURCE_DIR) +
+                                "/examples/data/detectors/part_detectors.txt");
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  const image_pose_estimator<no_face_source, detect::colour_head_finder, learned_colour_costs>
+      estimator({}, {}, learned_colour_costs(f.detectors));
+  std::size_t people = 0;
+  for (auto _ : state) {
+    const auto r = estimator.estimate(img);
+    people = r.people.size();
+    benchmark::DoNotOptimize(people);
+  }
+  state.counters["people"] = static_cast<double>(people);
+}
+BENCHMARK(BM_estimate_image_learned)
+    ->Name("BM_estimate_image_learned/640x480")
+    ->Unit(benchmark::kMillisecond);
 
 void BM_colour_head_finder(benchmark::State& state) {
   const image<rgb8> img = person_scene();

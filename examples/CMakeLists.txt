@@ -201,7 +201,7 @@ articulate_example(soak_range_tracker soak_range_tracker.cpp)
 set(cli_programs)
 foreach(program track_depth track_stereo track_colour estimate_image evaluate_image evaluate
                 view_sequence make_data search_image fakenect_convert soak_range_tracker
-                track_kinect track_openni)
+                track_kinect track_openni train_detectors)
   if(TARGET ${program})
     list(APPEND cli_programs "${program}=$<TARGET_FILE:${program}>")
   endif()

@@ -9,14 +9,17 @@
 // extension; a folder's files are taken in name order, those with another extension
 // skipped). --cascade names an OpenCV face cascade (XML; the profile cascade beside it is
 // used too); a missing default cascade is not an error: heads are then found from colour
-// alone. --detectors names a learned part-detector model (ch. 5);
-// none is bundled yet, so giving it is an error. --overlay writes <stem>.png with the top
+// alone. --detectors names a learned part-detector model (ch. 5, written by train_detectors;
+// common/part_detector_text.hpp), default the bundled examples/data/detectors model; its
+// detectors' scores are added to the colour costs of their limbs; a missing default model
+// is not an error (colour costs alone). --overlay writes <stem>.png with the top
 // candidates drawn (rank 1 red on top, then green, blue, ...) and the head box in yellow.
 #include <articulate/estimators/image_pose_estimator.hpp>
 
 #include "common/cli.hpp"
 #include "common/draw.hpp"
 #include "common/image_file.hpp"
+#include "common/part_detector_text.hpp"
 #include "common/png.hpp"
 #include "common/progress.hpp"
 #if defined(ARTICULATE_HAVE_PUGIXML)
@@ -49,9 +52,38 @@ constexpr const char* help =
     "  --cascade    OpenCV face cascade XML (default: Debian's opencv-data frontal cascade\n"
     "               when installed, plus the profile cascade beside it; without one\n"
     "               heads are found from colour alone)\n"
-    "  --detectors  learned part-detector model (none is bundled: not yet supported)\n"
+    "  --detectors  learned part-detector model of train_detectors (default: the bundled\n"
+    "               examples/data/detectors/part_detectors.txt; without one the colour\n"
+    "               costs alone)\n"
     "  --overlay    folder for one PNG per image with the top candidates drawn\n"
     "  --quiet      no progress bar\n";
+
+#if defined(ARTICULATE_DEFAULT_DETECTORS)
+const std::string default_detectors = ARTICULATE_DEFAULT_DETECTORS;
+#else
+const std::string default_detectors = "examples/data/detectors/part_detectors.txt";
+#endif
+
+// The part costs: the colour costs plus the learned detectors of `path` (none when the
+// default model is missing).
+learned_colour_costs load_detectors(const std::string& path, bool given, bool quiet,
+                                    double head_width) {
+  if (!given && !fs::exists(path)) {
+    if (!quiet)
+      std::cerr << "estimate_image: no part-detector model at " << path << ": colour costs alone\n";
+    return learned_colour_costs{};
+  }
+  const io::part_detector_file f = io::load_part_detectors(path);
+  if (f.head_width != head_width)
+    throw std::runtime_error("--detectors '" + path + "': trained at head width " +
+                             std::to_string(f.head_width) + " px, the estimator searches at " +
+                             std::to_string(head_width) + " px");
+  try {
+    return learned_colour_costs(f.detectors);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("--detectors '" + path + "': " + e.what());
+  }
+}
 
 const std::string default_cascade =
     "/usr/share/opencv4/haarcascades/haarcascade_frontalface_default.xml";
@@ -158,10 +190,9 @@ int main(int argc, char** argv) {
     const std::string input = cli.require("input"), output = cli.require("output");
     image_pose_estimator_options o;
     o.top_m = static_cast<index_t>(cli.get_int("top", 10, 1, 255));
-    if (cli.has("detectors"))
-      throw std::runtime_error("--detectors '" + cli.get("detectors") +
-                               "': learned part detectors are not supported by this build");
     const bool quiet = cli.has("quiet");
+    const learned_colour_costs costs = load_detectors(
+        cli.get("detectors", default_detectors), cli.has("detectors"), quiet, o.search_head_width);
     const cascade_faces faces =
         load_faces(cli.get("cascade", default_cascade), cli.has("cascade"), quiet);
     const std::string overlay = cli.get("overlay", "");
@@ -171,7 +202,8 @@ int main(int argc, char** argv) {
     io::atomic_output out_file(output, {input});  // whole or not at all; not inside --input
     std::ostream& out = out_file.stream();
     out << "image,person,rank,joint,u,v,score\n" << std::fixed << std::setprecision(2);
-    const image_pose_estimator<cascade_faces> estimator(o, faces);
+    const image_pose_estimator<cascade_faces, detect::colour_head_finder, learned_colour_costs>
+        estimator(o, faces, costs);
     std::size_t people = 0;
     const io::progress_bar progress(files.size(), quiet);
     for (std::size_t f = 0; f < files.size(); ++f) {

@@ -276,3 +276,52 @@ TEST_CASE("weighted rectangle cost: the bound fast paths equal the direct sum of
     }
   }
 }
+
+TEST_CASE("resize_box: averages the source pixels of each target pixel; bad sizes are named") {
+  image<rgb8> img(4, 6);
+  for (index_t y = 0; y < 4; ++y)
+    for (index_t x = 0; x < 6; ++x)
+      img(y, x) = rgb8{static_cast<std::uint8_t>(10 * x), static_cast<std::uint8_t>(40 * y),
+                       static_cast<std::uint8_t>(x + y)};
+  const image<rgb8> half = resize_box(img, 3, 2);
+  REQUIRE(half.cols() == 3);
+  REQUIRE(half.rows() == 2);
+  for (index_t y = 0; y < 2; ++y)
+    for (index_t x = 0; x < 3; ++x) {
+      // The oracle: the mean of the 2x2 block, rounded to nearest.
+      int r = 0, gr = 0, b = 0;
+      for (index_t v = 2 * y; v < 2 * y + 2; ++v)
+        for (index_t u = 2 * x; u < 2 * x + 2; ++u) {
+          r += img(v, u).r;
+          gr += img(v, u).g;
+          b += img(v, u).b;
+        }
+      CHECK(half(y, x).r == (r + 2) / 4);
+      CHECK(half(y, x).g == (gr + 2) / 4);
+      CHECK(half(y, x).b == (b + 2) / 4);
+    }
+  const image<rgb8> same = resize_box(img, 6, 4);
+  for (index_t y = 0; y < 4; ++y)
+    for (index_t x = 0; x < 6; ++x) {
+      CHECK(same(y, x).r == img(y, x).r);
+      CHECK(same(y, x).g == img(y, x).g);
+      CHECK(same(y, x).b == img(y, x).b);
+    }
+  CHECK_THROWS_WITH_AS((void)resize_box(img, 0, 2), doctest::Contains("w"),
+                       articulate::invalid_argument);
+  CHECK_THROWS_WITH_AS((void)resize_box(img, 3, 5), doctest::Contains("h"),
+                       articulate::invalid_argument);
+  CHECK_THROWS_WITH_AS((void)resize_box(image<rgb8>(), 1, 1), doctest::Contains("img"),
+                       articulate::invalid_argument);
+}
+
+TEST_CASE("image pose estimator: bad search_head_width and crop_margin are named") {
+  image_pose_estimator_options o;
+  o.search_head_width = 4;
+  CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("search_head_width"),
+                       articulate::invalid_argument);
+  o = {};
+  o.crop_margin = 0.5;
+  CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("crop_margin"),
+                       articulate::invalid_argument);
+}

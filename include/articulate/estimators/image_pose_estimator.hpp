@@ -7,11 +7,13 @@
 //  2. per person, the appearance models of the image (imgproc/appearance_models.hpp):
 //     skin from the head (sec. 3.2.1), clothing from the torso region below it, the
 //     background from the image border;
-//  3. part costs (PartCosts): eq. 4.8 / 4.11 on those models and eq. 3.4 edges by default;
+//  3. part costs (PartCosts): eq. 4.8 / 4.11 on those models and eq. 3.4 edges by default,
+//     plus ch. 5's learned detectors with learned_colour_costs;
 //  4. the Fig. 4.3 joint-tree model scaled with the head (polar grids of 6 x 20 elbows over
 //     90 degrees and 6 x 32 hands over 360 degrees, sec. 4.6; grid spacing, limb widths and
 //     sigma scale too), its root at the head's top, and search_tree's top-M (sec. 4.5,
-//     M = 10);
+//     M = 10); a head wider than search_head_width is searched on the image resampled to
+//     that head width, on the part of it the model can reach;
 //  5. candidates in image pixels, ranked by Psi; left and right swapped for a head seen
 //     from behind (little skin in the head), wrists placed from the hands.
 // People are ordered by their head score; an image with no head gives no person.
@@ -39,6 +41,44 @@
 #include <vector>
 
 namespace articulate {
+
+/// `img` resampled to w x h (w, h >= 1, at most the image's sides) by averaging the source
+/// pixels each target pixel covers (rounded to whole source pixels). Throws naming `img`
+/// (empty) or `w` / `h` (out of range).
+[[nodiscard]] inline image<rgb8> resize_box(image_view<const rgb8> img, index_t w, index_t h) {
+  constexpr std::string_view where = "articulate::resize_box";
+  require_non_empty(img, where, "img");
+  require(w >= 1 && w <= img.width(), where, "w", "must be in [1, image width]", w);
+  require(h >= 1 && h <= img.height(), where, "h", "must be in [1, image height]", h);
+  image<rgb8> out(h, w);
+  auto edges = [](index_t from, index_t to) {
+    std::vector<index_t> e(static_cast<std::size_t>(to) + 1);
+    for (index_t i = 0; i <= to; ++i) e[static_cast<std::size_t>(i)] = (i * from + to / 2) / to;
+    return e;
+  };
+  const std::vector<index_t> ex = edges(img.width(), w), ey = edges(img.height(), h);
+  for (index_t y = 0; y < h; ++y) {
+    const index_t y0 = ey[static_cast<std::size_t>(y)],
+                  y1 = std::max(y0 + 1, ey[static_cast<std::size_t>(y) + 1]);
+    for (index_t x = 0; x < w; ++x) {
+      const index_t x0 = ex[static_cast<std::size_t>(x)],
+                    x1 = std::max(x0 + 1, ex[static_cast<std::size_t>(x) + 1]);
+      std::uint32_t r = 0, g = 0, b = 0;
+      for (index_t v = y0; v < y1; ++v)
+        for (index_t u = x0; u < x1; ++u) {
+          const rgb8 c = img(std::min(u, img.width() - 1), std::min(v, img.height() - 1));
+          r += c.r;
+          g += c.g;
+          b += c.b;
+        }
+      const auto n = static_cast<std::uint32_t>((y1 - y0) * (x1 - x0));
+      out(y, x) = rgb8{static_cast<std::uint8_t>((r + n / 2) / n),
+                       static_cast<std::uint8_t>((g + n / 2) / n),
+                       static_cast<std::uint8_t>((b + n / 2) / n)};
+    }
+  }
+  return out;
+}
 
 template <face_source FaceSource = no_face_source,
           head_source HeadSource = detect::colour_head_finder,
@@ -236,38 +276,6 @@ class image_pose_estimator {
   // Sum of the Fig. 4.3 limb rectangles' areas at scale 1 (typical lengths), pixels^2.
   [[nodiscard]] static constexpr double reference_limb_area() noexcept {
     return 60.0 * 40.0 + 160.0 * 80.0 + 2 * 40.0 * 20.0 + 2 * 80.0 * 26.0 + 2 * 70.0 * 20.0;
-  }
-  // `img` resampled to w x h (w, h <= the image's sides) by averaging the source pixels
-  // each target pixel covers (rounded to whole source pixels).
-  [[nodiscard]] static image<rgb8> resize_box(image_view<const rgb8> img, index_t w, index_t h) {
-    image<rgb8> out(h, w);
-    auto edges = [](index_t from, index_t to) {
-      std::vector<index_t> e(static_cast<std::size_t>(to) + 1);
-      for (index_t i = 0; i <= to; ++i) e[static_cast<std::size_t>(i)] = (i * from + to / 2) / to;
-      return e;
-    };
-    const std::vector<index_t> ex = edges(img.width(), w), ey = edges(img.height(), h);
-    for (index_t y = 0; y < h; ++y) {
-      const index_t y0 = ey[static_cast<std::size_t>(y)],
-                    y1 = std::max(y0 + 1, ey[static_cast<std::size_t>(y) + 1]);
-      for (index_t x = 0; x < w; ++x) {
-        const index_t x0 = ex[static_cast<std::size_t>(x)],
-                      x1 = std::max(x0 + 1, ex[static_cast<std::size_t>(x) + 1]);
-        std::uint32_t r = 0, g = 0, b = 0;
-        for (index_t v = y0; v < y1; ++v)
-          for (index_t u = x0; u < x1; ++u) {
-            const rgb8 c = img(std::min(u, img.width() - 1), std::min(v, img.height() - 1));
-            r += c.r;
-            g += c.g;
-            b += c.b;
-          }
-        const auto n = static_cast<std::uint32_t>((y1 - y0) * (x1 - x0));
-        out(y, x) = rgb8{static_cast<std::uint8_t>((r + n / 2) / n),
-                         static_cast<std::uint8_t>((g + n / 2) / n),
-                         static_cast<std::uint8_t>((b + n / 2) / n)};
-      }
-    }
-    return out;
   }
   // The image's pixels over `r` (which may reach past the image), border colours replicated.
   [[nodiscard]] static image<rgb8> crop_replicate(image_view<const rgb8> img, const rect& r) {

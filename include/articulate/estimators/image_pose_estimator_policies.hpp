@@ -6,9 +6,10 @@
 //   HeadSource  head_source (below)          detect::colour_head_finder
 //   PartCosts   part_cost_source (below)     colour_region_costs: eq. 4.8 / 4.11 from the
 //                                             per-image appearance models and eq. 3.4 edges
+//                                             learned_colour_costs: the same plus the
+//                                             learned part detectors of ch. 5 (-H_ij)
 // A Haar cascade (or any face detector) plugs in as a FaceSource: a callable
-// (image_view<const rgb8>) -> std::vector<rect> of face boxes; learned part detectors
-// (ch. 5) plug in as a PartCosts.
+// (image_view<const rgb8>) -> std::vector<rect> of face boxes.
 
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/error.hpp>
@@ -20,6 +21,9 @@
 #include <articulate/imgproc/appearance_models.hpp>
 #include <articulate/imgproc/canny.hpp>
 #include <articulate/imgproc/colour.hpp>
+#include <articulate/learn/feature_maps.hpp>
+#include <articulate/learn/part_detector.hpp>
+#include <articulate/learn/pose_feature_pool.hpp>
 #include <articulate/search/limb_sum_plan.hpp>
 #include <articulate/search/part_cost.hpp>
 #include <articulate/search/part_detectors.hpp>
@@ -31,6 +35,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -105,6 +110,12 @@ class weighted_rectangle_cost {
     for (const auto& t : terms_)
       require(std::isfinite(t.width_factor) && t.width_factor > 0 && std::isfinite(t.weight), where,
               "terms", "need a finite width_factor > 0 and a finite weight", t.width_factor);
+  }
+  /// The same cost times `factor`.
+  [[nodiscard]] weighted_rectangle_cost scaled(float factor) const {
+    weighted_rectangle_cost out = *this;
+    for (auto& t : out.terms_) t.weight *= factor;
+    return out;
   }
   [[nodiscard]] float operator()(const point2i& p, const point2i& q, float w) const {
     float s = 0.0f;
@@ -293,6 +304,232 @@ class colour_region_costs {
   std::shared_ptr<limb_template_cache> cache_ = std::make_shared<limb_template_cache>();
 };
 
+/// The per-image maps the learned part detectors read (learn/feature_maps.hpp, sec. 5.3),
+/// built the same way when training and when estimating: Canny edges of the luma (the
+/// library's defaults), their distance transform and Sobel, and two saliencies from the
+/// per-image appearance models, 1 / (1 + e^cost): the limb model (clothing or skin against
+/// the background) as the foreground of eq. 5.8-5.9, and the skin model as the skin map.
+/// A photograph has no frame difference, so this likelihood stands in for Fg.
+[[nodiscard]] inline feature_maps photo_feature_maps(image_view<const rgb8> img,
+                                                     const appearance_models& m) {
+  constexpr std::string_view where = "articulate::photo_feature_maps";
+  require_non_empty(img, where, "img");
+  require(m.limb.cols() == img.width() && m.limb.rows() == img.height() &&
+              m.skin.cols() == img.width() && m.skin.rows() == img.height(),
+          where, "m", "must hold limb and skin cost images of the image's size",
+          std::to_string(m.limb.cols()) + "x" + std::to_string(m.limb.rows()));
+  image<std::uint8_t> luma(img.height(), img.width());
+  image<float> fg(img.height(), img.width()), skin(img.height(), img.width());
+  for (index_t y = 0; y < img.height(); ++y)
+    for (index_t x = 0; x < img.width(); ++x) {
+      const rgb8 c = img(x, y);
+      luma(y, x) = static_cast<std::uint8_t>((77 * c.r + 150 * c.g + 29 * c.b + 128) >> 8);
+      fg(y, x) = 1.0f / (1.0f + std::exp(m.limb(y, x)));
+      skin(y, x) = 1.0f / (1.0f + std::exp(m.skin(y, x)));
+    }
+  return make_feature_maps(luma, fg, skin);
+}
+
+/// The limbs of the Fig. 4.3 model as the learned detectors name them: (parent, child)
+/// model joint indices (search::upper_body_index; 0 is the virtual root).
+[[nodiscard]] inline joint_pair upper_body_pair(joint child) {
+  const index_t c = search::upper_body_index(child);
+  switch (child) {
+    case joint::top_head:
+      return {0, c};
+    case joint::lower_neck:
+      return {search::upper_body_index(joint::top_head), c};
+    case joint::pelvis:
+    case joint::shoulder_l:
+    case joint::shoulder_r:
+      return {search::upper_body_index(joint::lower_neck), c};
+    case joint::elbow_l:
+      return {search::upper_body_index(joint::shoulder_l), c};
+    case joint::elbow_r:
+      return {search::upper_body_index(joint::shoulder_r), c};
+    case joint::hand_l:
+      return {search::upper_body_index(joint::elbow_l), c};
+    case joint::hand_r:
+      return {search::upper_body_index(joint::elbow_r), c};
+  }
+  return {0, c};
+}
+
+/// Nominal pixel area of a Fig. 4.3 limb at model scale 1 (width times typical length):
+/// the learned score of a limb is weighted by it, so that one unit of H counts like a
+/// per-pixel log ratio over the whole limb.
+[[nodiscard]] constexpr double upper_body_limb_area(joint child) noexcept {
+  switch (child) {
+    case joint::lower_neck:
+      return 40.0 * 60.0;
+    case joint::pelvis:
+      return 80.0 * 160.0;
+    case joint::shoulder_l:
+    case joint::shoulder_r:
+      return 20.0 * 40.0;
+    case joint::elbow_l:
+    case joint::elbow_r:
+      return 26.0 * 80.0;
+    case joint::hand_l:
+    case joint::hand_r:
+      return 20.0 * 70.0;
+    default:
+      return 0.0;
+  }
+}
+
+/// A colour part cost (weighted_rectangle_cost) plus, where a learned detector exists for
+/// the limb, weight * (-H_ij) of that detector on the image's feature maps (eq. 5.1-5.2):
+/// the ch. 5 saliency as a part cost, summed with (or, colour weight 0, instead of) the
+/// hand-designed one. The colour part keeps the search's fast paths; the learned part is
+/// evaluated per parent and offset (a few look-ups per weak hypothesis).
+class learned_rectangle_cost {
+ public:
+  learned_rectangle_cost(weighted_rectangle_cost colour,
+                         std::shared_ptr<const std::vector<part_detector>> detectors = {},
+                         const part_detector* detector = nullptr,
+                         std::shared_ptr<const feature_maps> maps = {}, float weight = 0.0f)
+      : colour_(std::move(colour)),
+        detectors_(std::move(detectors)),
+        detector_(detector),
+        maps_(std::move(maps)),
+        weight_(weight) {}
+  [[nodiscard]] float operator()(const point2i& p, const point2i& q, float w) const {
+    return colour_(p, q, w) + learned(p, q);
+  }
+  [[nodiscard]] float learned(const point2i& p, const point2i& q) const {
+    if (detector_ == nullptr) return 0.0f;
+    return -weight_ *
+           static_cast<float>(detector_->score(*maps_, p.cast<double>(), q.cast<double>()));
+  }
+
+  class bound {
+   public:
+    bound(const learned_rectangle_cost& c, weighted_rectangle_cost::bound colour,
+          const std::vector<point2i>& offsets)
+        : c_(&c), colour_(std::move(colour)), offsets_(&offsets) {}
+    [[nodiscard]] float operator()(const point2i& p, std::size_t l) const {
+      return colour_(p, l) + c_->learned(p, p + (*offsets_)[l]);
+    }
+    void score_row(std::size_t l, const point2i& p0, index_t count, float* out,
+                   std::ptrdiff_t stride = 1) const {
+      colour_.score_row(l, p0, count, out, stride);
+      if (c_->detector_ == nullptr) return;
+      for (index_t k = 0; k < count; ++k) {
+        const point2i p = p0 + point2i(k, 0);
+        out[k * stride] += c_->learned(p, p + (*offsets_)[l]);
+      }
+    }
+    void score_block(const point2i& p0, index_t count, float* out, std::ptrdiff_t stride,
+                     const std::uint8_t* wanted = nullptr) const {
+      colour_.score_block(p0, count, out, stride, wanted);
+      if (c_->detector_ == nullptr) return;
+      for (index_t k = 0; k < count; ++k) {
+        const point2i p = p0 + point2i(k, 0);
+        for (std::size_t l = 0; l < offsets_->size(); ++l)
+          if (wanted == nullptr || wanted[l] != 0)
+            out[static_cast<std::ptrdiff_t>(k) * stride + static_cast<std::ptrdiff_t>(l)] +=
+                c_->learned(p, p + (*offsets_)[l]);
+      }
+    }
+
+   private:
+    const learned_rectangle_cost* c_;
+    weighted_rectangle_cost::bound colour_;
+    const std::vector<point2i>* offsets_;
+  };
+  [[nodiscard]] bound bind(
+      const std::vector<point2i>& offsets, float w,
+      const std::shared_ptr<const search::limb_template_set>& templates = {}) const {
+    return bound(*this, colour_.bind(offsets, w, templates), offsets);
+  }
+
+ private:
+  weighted_rectangle_cost colour_;
+  std::shared_ptr<const std::vector<part_detector>> detectors_;  // keeps detector_ alive
+  const part_detector* detector_;
+  std::shared_ptr<const feature_maps> maps_;
+  float weight_;
+};
+
+/// Weights of learned_colour_costs.
+struct learned_cost_weights {
+  /// Weight of a limb's learned score: the limb's cost gains -learned * H_ij * A_ij / A_ref
+  /// scaled by the model's area scale, A_ij = upper_body_limb_area; default 0.002, range
+  /// [0, 100] (0: the colour costs alone).
+  double learned = 0.002;
+  /// Factor on the hand-designed colour costs of limbs that have a detector: default 1
+  /// (learned plus colour), range [0, 10] (0: the learned detector alone on those limbs).
+  double colour = 1.0;
+  void validate(std::string_view where = "articulate::learned_cost_weights") const {
+    require(std::isfinite(learned) && learned >= 0 && learned <= 100, where, "learned",
+            "must be in [0, 100]", learned);
+    require(std::isfinite(colour) && colour >= 0 && colour <= 10, where, "colour",
+            "must be in [0, 10]", colour);
+  }
+};
+
+/// The part costs with ch. 5's learned detectors: colour_region_costs on every limb, plus
+/// each detector's -H_ij (weighted, see learned_cost_weights) on the limb of its joint
+/// pair. Detectors are named by model joint indices (upper_body_pair); a limb without one
+/// keeps its colour cost only. Detectors read photo_feature_maps of the searched image,
+/// whose pixel sizes must match the training's (the estimator searches heads at
+/// search_head_width; train at that width).
+class learned_colour_costs {
+ public:
+  using cost_set = search::per_edge_part_costs<learned_rectangle_cost>;
+
+  learned_colour_costs() : learned_colour_costs(std::vector<part_detector>{}) {}
+  explicit learned_colour_costs(std::vector<part_detector> detectors, learned_cost_weights w = {},
+                                colour_region_costs colour = {})
+      : detectors_(std::make_shared<const std::vector<part_detector>>(std::move(detectors))),
+        w_(w),
+        colour_(std::move(colour)) {
+    constexpr std::string_view where = "articulate::learned_colour_costs";
+    w_.validate();
+    for (const auto& d : *detectors_) {
+      require(d.pair.child >= 1 && d.pair.child <= search::upper_body_index(joint::hand_r), where,
+              "detectors", "must name a child joint of the upper-body model", d.pair.child);
+      const joint child = all_joints[static_cast<std::size_t>(d.pair.child - 1)];
+      require(upper_body_pair(child) == d.pair, where, "detectors",
+              "must name a limb (parent, child) of the upper-body model", d.pair.parent);
+      for (const auto& h : d.model.weak)
+        require(h.feature < d.features.size(), where, "detectors", "must index their features",
+                h.feature);
+      for (const auto& f : d.features) validate_pose_feature(f, where, "detectors");
+    }
+  }
+  [[nodiscard]] const std::vector<part_detector>& detectors() const noexcept { return *detectors_; }
+
+  [[nodiscard]] cost_set operator()(image_view<const rgb8> img, const appearance_models& m,
+                                    double head_width) const {
+    auto colour = colour_(img, m, head_width);
+    std::vector<learned_rectangle_cost> costs;
+    std::shared_ptr<const feature_maps> maps;
+    if (!detectors_->empty() && w_.learned > 0)
+      maps = std::make_shared<const feature_maps>(photo_feature_maps(img, m));
+    const double s = head_width / 36.0;  // the estimator's default reference head width
+    for (index_t c = 0; c < static_cast<index_t>(colour.costs.size()); ++c) {
+      const part_detector* d = nullptr;
+      if (maps)
+        for (const auto& det : *detectors_)
+          if (det.pair.child == c) d = &det;
+      weighted_rectangle_cost col = colour.costs[static_cast<std::size_t>(c)];
+      if (d != nullptr && w_.colour != 1.0) col = col.scaled(static_cast<float>(w_.colour));
+      const double area =
+          c >= 1 ? upper_body_limb_area(all_joints[static_cast<std::size_t>(c - 1)]) : 0.0;
+      costs.emplace_back(std::move(col), detectors_, d, maps,
+                         static_cast<float>(w_.learned * area * s * s));
+    }
+    return cost_set{std::move(costs)};
+  }
+
+ private:
+  std::shared_ptr<const std::vector<part_detector>> detectors_;
+  learned_cost_weights w_;
+  colour_region_costs colour_;
+};
+
 /// A part-cost source: costs(img, models, head_width) -> a search::part_cost_set.
 template <class P>
 concept part_cost_source = requires(const P& p, image_view<const rgb8> img,
@@ -303,5 +540,6 @@ concept part_cost_source = requires(const P& p, image_view<const rgb8> img,
 static_assert(face_source<no_face_source>);
 static_assert(head_source<detect::colour_head_finder>);
 static_assert(part_cost_source<colour_region_costs>);
+static_assert(part_cost_source<learned_colour_costs>);
 
 }  // namespace articulate
