@@ -251,6 +251,6 @@ TEST_CASE("forearm tracker: bad input throws naming the parameter") {
   CHECK_THROWS_NAMING(t.track(image<rgb8>()), "frame");
   (void)t.track(frame_with(elbow0, hand0));
   CHECK_THROWS_NAMING(t.track(image<rgb8>(100, 100)), "frame");  // another size
-  static_assert(forearm_head_source<given_head> && forearm_head_source<skin_blob_head>);
-  static_assert(!forearm_head_source<colour_forearm_detector>);
+  static_assert(colour_head_source<given_head> && colour_head_source<skin_blob_head>);
+  static_assert(!colour_head_source<colour_forearm_detector>);
 }

@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 namespace articulate {
@@ -208,6 +209,37 @@ struct lm_outcome {
   }
   out.cost = cost;
   return out;
+}
+
+/// How far the skin runs along a line: from `origin` along the unit `axis`, the largest
+/// distance t in [from, to] (px) such that the strip about the cross-section at t (five
+/// samples over [-half_width, half_width] across the axis at t - 1, t and t + 1) holds skin
+/// (P_skin > threshold) in at least 4 of its 15 samples (the face-learned table leaves
+/// speckle on shaded skin), scanning outward from `from` and stopping at the first gap longer than
+/// `max_gap` px. Returns nothing when no cross-section is skin. Pixels off the region are
+/// not skin. Used to place the finger tips of a rectangle model at the end of the hand's
+/// skin (sec. 3.2.4 reads the skin under the model; the model's length is not one of the
+/// eq. 3.3 parameters).
+[[nodiscard]] inline std::optional<double> skin_run_end(const colour_features& f,
+                                                        const point2d& origin, const point2d& axis,
+                                                        double half_width, double from, double to,
+                                                        double threshold, double max_gap) {
+  const point2d across(-axis.y(), axis.x());
+  const auto t_skin = static_cast<float>(threshold);
+  std::optional<double> last;
+  for (double t = from; t <= to; t += 1.0) {
+    if (t - last.value_or(from) > max_gap) break;
+    int n = 0;
+    for (const double u : {-1.0, 0.0, 1.0})
+      for (const double v : {-1.0, -0.5, 0.0, 0.5, 1.0}) {
+        const point2d q = origin + (t + u) * axis + v * half_width * across;
+        const auto x = static_cast<index_t>(std::lround(q.x())) - f.roi.x,
+                   y = static_cast<index_t>(std::lround(q.y())) - f.roi.y;
+        if (x >= 0 && y >= 0 && x < f.roi.width && y < f.roi.height && f.skin(y, x) > t_skin) ++n;
+      }
+    if (n >= 4) last = t;
+  }
+  return last;
 }
 
 /// Fig. 3.7's scores of a placement.

@@ -104,7 +104,7 @@ class forearm_tracker {
     for (int a = 0; a < 2; ++a)
       out.arms[static_cast<std::size_t>(a)] =
           step_arm(frame, *head_, a == 0 ? arm_side::left : arm_side::right,
-                   arms_[static_cast<std::size_t>(a)]);
+                   arms_[static_cast<std::size_t>(a)], arms_[static_cast<std::size_t>(1 - a)]);
     out.elapsed_ms = elapsed(t0);
     ++frame_;
     return out;
@@ -142,6 +142,29 @@ class forearm_tracker {
     p.length = p.width;
     return p;
   }
+  // The lateral model's ends moved to the ends of the skin run through its centre along its
+  // axis: the finger tips, and the elbow end where the forearm's skin ends (see
+  // forearm_tracker_options::tip_reach), the length kept in the detector's range.
+  [[nodiscard]] forearm_placement tip_to_skin(const forearm_placement& p, double h) const {
+    if (p.model != forearm_model::lateral || options_.tip_reach <= 0) return p;
+    const auto& fo = options_.features;
+    const point2d d = p.axis();
+    const double lo = (options_.tip_min_forearm + fo.hand_extent) * h;
+    const double hi = (fo.forearm_length_max + fo.hand_extent) * h;
+    const double reach = 0.5 * p.length + options_.tip_reach * h;
+    const std::optional<double> ahead = skin_run_end(
+        features_, p.centre, d, 0.25 * p.width, 0, reach, fo.skin_threshold, options_.tip_gap * h);
+    const std::optional<double> behind = skin_run_end(
+        features_, p.centre, -d, 0.25 * p.width, 0, reach, fo.skin_threshold, options_.tip_gap * h);
+    if (!ahead || !behind) return p;
+    const point2d tip = p.centre + *ahead * d;
+    const double length = std::clamp(*ahead + *behind, lo, hi);
+    forearm_placement q = p;
+    q.length = length;
+    q.centre = tip - 0.5 * length * d;
+    return q;
+  }
+
   // The forearm a placement stands for.
   [[nodiscard]] forearm_segment segment_of(const forearm_placement& p, const arm_memory& m,
                                            double h) const {
@@ -168,8 +191,8 @@ class forearm_tracker {
     return score_placement(f, p, options_.features.skin_threshold, options_.coverage_margin * h);
   }
 
-  arm_result step_arm(image_view<const rgb8> frame, const rect& head, arm_side side,
-                      arm_memory& m) {
+  arm_result step_arm(image_view<const rgb8> frame, const rect& head, arm_side side, arm_memory& m,
+                      const arm_memory& other) {
     const double h = static_cast<double>(head.height);
     arm_result r;
     if (m.tracking) {
@@ -180,7 +203,7 @@ class forearm_tracker {
       const auto lo = [](double v) { return static_cast<index_t>(std::floor(v)); };
       compute_colour_features(
           frame, rect{lo(c.x() - reach), lo(c.y() - reach), lo(2 * reach) + 2, lo(2 * reach) + 2},
-          skin_, head, h, options_.features, features_);
+          skin_, face_mask(head), h, options_.features, features_);
       lm_outcome cur = fit(features_, m.placement, h);
       fullness_coverage sc = scores(features_, cur.placement, h);
       {  // the LM minimises eq. 3.3, not the skin share: keep the start if it held more skin
@@ -206,6 +229,10 @@ class forearm_tracker {
           exit_pointing = sc.coverage < options_.pointing_exit_coverage ||
                           sc.fullness < options_.switch_fullness * options_.lateral_fullness_floor;
           break;
+      }
+      if (next.model == forearm_model::lateral) {
+        next = tip_to_skin(next, h);
+        sc = scores(features_, next, h);
       }
       r.switched = next.model != m.placement.model;
       // The arm model still binds the tracked forearm: an elbow out of the upper arm's reach
@@ -239,7 +266,10 @@ class forearm_tracker {
     }
     m.last_detection = frame_;
     compute_colour_features(frame, forearm_search_region(head, side, options_.features), skin_,
-                            head, h, options_.features, features_);
+                            face_mask(head), h, options_.features, features_);
+    // The other arm's tracked forearm is not this arm's (the underlying model tells the
+    // arms apart, sec. 3.2.2): its skin is masked out like the face's.
+    if (other.tracking) mask_out(other.placement, options_.coverage_margin * h);
     const colour_forearm_detection d = policies_.detector(features_, head, side);
     if (!d.found || !(d.image_score <= options_.accept_score)) {
       r.state = arm_state::lost;
@@ -247,12 +277,13 @@ class forearm_tracker {
     }
     m.tracking = true;
     m.forearm = d.forearm;
-    m.placement = lateral_from(d.forearm, h);  // Fig. 3.8 starts with the lateral model
+    m.placement = tip_to_skin(lateral_from(d.forearm, h), h);  // Fig. 3.8 starts lateral
     m.lateral_length = m.placement.length;
+    m.forearm = segment_of(m.placement, m, h);
     const fullness_coverage sc = scores(features_, m.placement, h);
     r.state = arm_state::re_detecting;
     r.model = forearm_model::lateral;
-    r.forearm = d.forearm;
+    r.forearm = m.forearm;
     r.placement = m.placement;
     r.fullness = sc.fullness;
     r.coverage = sc.coverage;
@@ -305,6 +336,35 @@ class forearm_tracker {
       sc = s;
       cur = fp;
     }
+  }
+
+  // The face region masked out of the features (sec. 3.2.3): the head box and the neck
+  // below it (forearm_tracker_options::neck_mask).
+  [[nodiscard]] rect face_mask(const rect& head) const {
+    const auto below =
+        static_cast<index_t>(std::lround(options_.neck_mask * static_cast<double>(head.height)));
+    return rect{head.x, head.y, head.width, head.height + below};
+  }
+
+  // Removes the skin of the pixels inside p grown by `margin` px from features_ (P_skin 0,
+  // the skin cost at its floor).
+  void mask_out(const forearm_placement& p, double margin) {
+    colour_features& f = features_;
+    if (f.roi.empty()) return;
+    const double reach = 0.5 * std::hypot(p.length, p.width) + margin + 1;
+    const auto x0 = std::max(f.roi.x, static_cast<index_t>(std::floor(p.centre.x() - reach)));
+    const auto x1 =
+        std::min(f.roi.right() - 1, static_cast<index_t>(std::ceil(p.centre.x() + reach)));
+    const auto y0 = std::max(f.roi.y, static_cast<index_t>(std::floor(p.centre.y() - reach)));
+    const auto y1 =
+        std::min(f.roi.bottom() - 1, static_cast<index_t>(std::ceil(p.centre.y() + reach)));
+    const auto floor_cost = static_cast<float>(-std::log(options_.features.skin_floor));
+    for (index_t y = y0; y <= y1; ++y)
+      for (index_t x = x0; x <= x1; ++x)
+        if (placement_contains(p, static_cast<double>(x), static_cast<double>(y), margin)) {
+          f.skin(y - f.roi.y, x - f.roi.x) = 0.0f;
+          f.skin_cost(y - f.roi.y, x - f.roi.x) = floor_cost;
+        }
   }
 
   // The centroid of the skin pixels inside p grown by `margin` px, if any.

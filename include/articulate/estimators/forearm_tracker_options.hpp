@@ -45,6 +45,22 @@ struct forearm_tracker_options {
   /// The pointing model is left (by a re-detection, Fig. 3.8) when its coverage falls
   /// below this (the forearm shows again beside the hand): default 0.6, range [0, 1].
   double pointing_exit_coverage = 0.6;
+  /// The lateral model's finger tips follow the end of the hand's skin along its axis
+  /// (detect/colour_forearm_tracking.hpp skin_run_end; eq. 3.3 fits centre and angle, not
+  /// the length, and the detector's lengths are 0.2 h apart): the tip is searched from the
+  /// model's centre to this many head heights beyond its end, default 0.8, range [0, 5]
+  /// (0: the length stays the detected one).
+  double tip_reach = 0.8;
+  /// A gap in the skin longer than this many head heights ends the hand: default 0.15,
+  /// range (0, 1].
+  double tip_gap = 0.15;
+  /// The forearm the tip search may leave: elbow to the hand's centre at least this many
+  /// head heights (a forearm foreshortened toward the camera), default 0.3, range (0, 10].
+  double tip_min_forearm = 0.3;
+  /// The face mask (sec. 3.2.3: "the face region is masked out to prevent detectors from
+  /// being attracted to it") reaches this many head heights below the chin, over the box's
+  /// width, so the neck's skin is masked with it: default 0.35, range [0, 5].
+  double neck_mask = 0.35;
   /// 3/4 model length as a share of the lateral model's: default 0.55, range (0, 1).
   double three_quarter_ratio = 0.55;
   /// Pointing circle diameter: head heights, default 0.6 (a hand seen end-on), range
@@ -78,6 +94,14 @@ struct forearm_tracker_options {
     unit(pointing_exit_coverage, "pointing_exit_coverage");
     require(std::isfinite(reach_factor) && reach_factor >= 1 && reach_factor <= 100, where,
             "reach_factor", "must be in [1, 100]", reach_factor);
+    require(std::isfinite(tip_reach) && tip_reach >= 0 && tip_reach <= 5, where, "tip_reach",
+            "must be in [0, 5]", tip_reach);
+    require(std::isfinite(tip_gap) && tip_gap > 0 && tip_gap <= 1, where, "tip_gap",
+            "must be in (0, 1]", tip_gap);
+    require(std::isfinite(tip_min_forearm) && tip_min_forearm > 0 && tip_min_forearm <= 10, where,
+            "tip_min_forearm", "must be in (0, 10]", tip_min_forearm);
+    require(std::isfinite(neck_mask) && neck_mask >= 0 && neck_mask <= 5, where, "neck_mask",
+            "must be in [0, 5]", neck_mask);
     require(
         std::isfinite(three_quarter_ratio) && three_quarter_ratio > 0 && three_quarter_ratio < 1,
         where, "three_quarter_ratio", "must be in (0, 1)", three_quarter_ratio);

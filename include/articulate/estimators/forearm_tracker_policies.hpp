@@ -2,179 +2,31 @@
 // The policies of the chapter-3 forearm tracker (estimators/forearm_tracker.hpp).
 //
 // Head source (sec. 3.2.1: the face is found first; its box anchors the arm model and
-// trains the skin model): called once a frame as
-//   std::optional<rect> head(image_view<const rgb8> frame, const std::optional<rect>& previous)
-// returning the head box (top of the head to the chin, frame pixels) or nothing. `previous`
-// is the last box used, so a source can search near it first (sec. 3.2.1: "in subsequent
-// frames, we only search in a neighborhood around the previous face result").
-//  - given_head: a caller-set box, returned every frame (tests and programs that know
-//    where the head is);
-//  - skin_blob_head: the default until a face detector is plugged in: the box whose lower
-//    70% is most skin-coloured under a fixed chromatic skin rule (no face-trained model
-//    exists before the head is found), near the previous box when there is one.
+// trains the skin model): a colour_head_source (detect/colour_head_source.hpp: given_head,
+// skin_blob_head, the default, or colour_head_finder_source).
 //
 // Detector (sec. 3.2.2): called for an arm to (re-)detect as
 //   colour_forearm_detection detect(const colour_features&, const rect& head, arm_side)
 //  - colour_forearm_detector: detect_colour_forearm with the tracker's feature options.
 //
 // The bundle forearm_tracker_policies<Head, Detector> builds each policy from the options
-// (P(options) when P has that constructor, else P{}).
+// (estimators/detail/policy_from_options.hpp).
 
-#include <articulate/core/image.hpp>
-#include <articulate/core/rect.hpp>
 #include <articulate/detect/colour_forearm.hpp>
-#include <articulate/detect/colour_head_finder.hpp>
+#include <articulate/detect/colour_head_source.hpp>
+#include <articulate/estimators/detail/policy_from_options.hpp>
 #include <articulate/estimators/forearm_tracker_options.hpp>
-#include <articulate/imgproc/colour.hpp>
 
-#include <algorithm>
 #include <concepts>
-#include <cstdint>
-#include <optional>
-#include <type_traits>
-#include <vector>
+#include <utility>
 
 namespace articulate {
-
-template <class H>
-concept forearm_head_source =
-    requires(H& h, image_view<const rgb8> frame, const std::optional<rect>& previous) {
-      { h(frame, previous) } -> std::convertible_to<std::optional<rect>>;
-    };
 
 template <class D>
 concept forearm_detector_policy =
     requires(const D& d, const colour_features& f, const rect& head, arm_side side) {
       { d(f, head, side) } -> std::convertible_to<colour_forearm_detection>;
     };
-
-/// A caller-given head box (none until set).
-struct given_head {
-  std::optional<rect> box;
-  std::optional<rect> operator()(image_view<const rgb8>, const std::optional<rect>&) const {
-    return box;
-  }
-};
-
-/// The fallback head finder (see the header comment).
-struct skin_blob_head {
-  /// Head box heights searched without a previous box: shares of the frame height,
-  /// default 0.08-0.2 in 7 steps, range (0, 1].
-  double min_height = 0.08, max_height = 0.2;
-  index_t scales = 7;
-  /// Box width / height: default 0.7.
-  double aspect = 0.7;
-  /// Least skin share of the lower 70% for a head: default 0.45, range [0, 1].
-  double min_share = 0.45;
-  /// Near a previous box: searched within this many box heights, default 0.4.
-  double near = 0.4;
-  /// Without a previous box the head's top lies in this top share of the frame (a user
-  /// facing the camera): default 0.5, range (0, 1].
-  double top_share = 0.5;
-
-  /// The fixed chromatic rule: reddish, not grey, not dark (a loose form of the usual
-  /// RGB skin rules; the face-learned model replaces it for everything but the head).
-  [[nodiscard]] static bool skin_rule(rgb8 c) noexcept {
-    const int r = c.r, g = c.g, b = c.b;
-    return r > 45 && r > g && g > b && (r - b) * 100 > 22 * r && (r - b) * 100 < 58 * r &&
-           (r - g) * 100 > 8 * r && (r - g) * 100 < 45 * r;
-  }
-
-  std::optional<rect> operator()(image_view<const rgb8> frame,
-                                 const std::optional<rect>& previous) const {
-    if (frame.empty()) return std::nullopt;
-    const index_t W = frame.width(), H = frame.height();
-    rect area = frame.bounds();
-    std::vector<index_t> heights;
-    if (previous && !previous->empty()) {
-      const auto m = static_cast<index_t>(near * static_cast<double>(previous->height)) + 2;
-      area = intersect(
-          rect{previous->x - m, previous->y - m, previous->width + 2 * m, previous->height + 2 * m},
-          frame.bounds());
-      for (const double f : {0.92, 1.0, 1.08})
-        heights.push_back(std::max<index_t>(
-            4, static_cast<index_t>(std::lround(f * static_cast<double>(previous->height)))));
-    } else {
-      for (index_t k = 0; k < scales; ++k) {
-        const double t = scales == 1 ? 0.0 : double(k) / double(scales - 1);
-        heights.push_back(std::max<index_t>(
-            4, static_cast<index_t>(std::lround((min_height + t * (max_height - min_height)) *
-                                                static_cast<double>(H)))));
-      }
-    }
-    if (area.empty()) return std::nullopt;
-    // Integral image of the rule over the area.
-    const index_t aw = area.width, ah = area.height;
-    std::vector<std::int32_t> sum(static_cast<std::size_t>((aw + 1) * (ah + 1)), 0);
-    for (index_t y = 0; y < ah; ++y) {
-      std::int32_t row = 0;
-      const rgb8* src = frame.row(area.y + y) + area.x;
-      for (index_t x = 0; x < aw; ++x) {
-        row += skin_rule(src[x]) ? 1 : 0;
-        sum[static_cast<std::size_t>((y + 1) * (aw + 1) + x + 1)] =
-            sum[static_cast<std::size_t>(y * (aw + 1) + x + 1)] + row;
-      }
-    }
-    const auto box_sum = [&](index_t x0, index_t y0, index_t x1, index_t y1) {
-      const auto at = [&](index_t x, index_t y) {
-        return sum[static_cast<std::size_t>(y * (aw + 1) + x)];
-      };
-      return at(x1, y1) - at(x0, y1) - at(x1, y0) + at(x0, y0);
-    };
-    std::optional<rect> best;
-    double best_score = 0;
-    for (const index_t bh : heights) {
-      const auto bw = std::max<index_t>(3, static_cast<index_t>(std::lround(aspect * double(bh))));
-      const index_t top_cut = bh * 3 / 10;  // the hair above the face
-      const index_t step = std::max<index_t>(1, bh / 16);
-      const index_t y_end =
-          previous ? ah : std::min<index_t>(ah, static_cast<index_t>(top_share * double(ah)) + bh);
-      for (index_t y = 0; y + bh <= y_end; y += step)
-        for (index_t x = 0; x + bw <= aw; x += step) {
-          const auto n = static_cast<double>(box_sum(x, y + top_cut, x + bw, y + bh));
-          const auto area_px = static_cast<double>(bw * (bh - top_cut));
-          const double share = n / area_px;
-          if (share < min_share) continue;
-          const double score = 2 * n - area_px;  // skin rewarded, non-skin penalised
-          if (score > best_score) {
-            best_score = score;
-            best = rect{area.x + x, area.y + y, bw, bh};
-          }
-        }
-    }
-    (void)W;
-    return best;
-  }
-};
-
-/// The library's colour head finder (detect/colour_head_finder.hpp): the whole frame
-/// without a previous box, else the region of three box heights about it (sec. 3.2.1's
-/// search near the previous face), falling back to the whole frame when that finds none.
-struct colour_head_finder_source {
-  detect::colour_head_finder finder{};
-  std::optional<rect> operator()(image_view<const rgb8> frame,
-                                 const std::optional<rect>& previous) const {
-    if (frame.empty()) return std::nullopt;
-    if (previous && !previous->empty()) {
-      const index_t m = previous->height;
-      const rect area = intersect(
-          rect{previous->x - m, previous->y - m, previous->width + 2 * m, previous->height + 2 * m},
-          frame.bounds());
-      if (!area.empty()) {
-        const auto near = finder(frame.sub(area));
-        if (!near.empty()) {
-          rect b = near.front().box;
-          b.x += area.x;
-          b.y += area.y;
-          return b;
-        }
-      }
-    }
-    const auto all = finder(frame);
-    if (all.empty()) return std::nullopt;
-    return all.front().box;
-  }
-};
 
 /// The eq. 3.2 detector with the tracker's feature options.
 struct colour_forearm_detector {
@@ -187,27 +39,15 @@ struct colour_forearm_detector {
   }
 };
 
-static_assert(forearm_head_source<given_head>);
-static_assert(forearm_head_source<skin_blob_head>);
-static_assert(forearm_head_source<colour_head_finder_source>);
 static_assert(forearm_detector_policy<colour_forearm_detector>);
-static_assert(!forearm_head_source<int>);
 static_assert(!forearm_detector_policy<given_head>);
-
-template <class P>
-[[nodiscard]] P forearm_policy_from(const forearm_tracker_options& o) {
-  if constexpr (std::constructible_from<P, const forearm_tracker_options&>)
-    return P(o);
-  else
-    return P{};
-}
 
 /// The policy bundle: forearm_tracker<forearm_tracker_policies<given_head>> takes the
 /// head from the caller.
-template <forearm_head_source Head = skin_blob_head,
+template <colour_head_source Head = skin_blob_head,
           forearm_detector_policy Detector = colour_forearm_detector>
 struct forearm_tracker_policies {
-  template <forearm_head_source H>
+  template <colour_head_source H>
   using with_head = forearm_tracker_policies<H, Detector>;
   template <forearm_detector_policy D>
   using with_detector = forearm_tracker_policies<Head, D>;
@@ -216,7 +56,8 @@ struct forearm_tracker_policies {
   Detector detector;
 
   explicit forearm_tracker_policies(const forearm_tracker_options& o = {})
-      : head(forearm_policy_from<Head>(o)), detector(forearm_policy_from<Detector>(o)) {}
+      : head(detail::policy_from_options<Head>(o)),
+        detector(detail::policy_from_options<Detector>(o)) {}
   forearm_tracker_policies(Head h, Detector d) : head(std::move(h)), detector(std::move(d)) {}
 };
 

@@ -1,9 +1,9 @@
 #pragma once
 // The policies of the chapter-4 tree sequence estimator.
 //
-// Head source: the forearm tracker's concept (forearm_head_source,
-// estimators/forearm_tracker_policies.hpp): it anchors the first search and re-anchors
-// the sequence when it disagrees with the candidates.
+// Head source: a colour_head_source (detect/colour_head_source.hpp, shared with the
+// forearm tracker): it anchors the first search and re-anchors the sequence when it
+// disagrees with the candidates.
 // Part costs: called once a frame as
 //   void costs(image_view<const rgb8> frame, const rect& head, image<float>& skin,
 //              image<float>& shirt)
@@ -16,7 +16,8 @@
 //    the whole frame's.
 
 #include <articulate/detect/colour_forearm.hpp>
-#include <articulate/estimators/forearm_tracker_policies.hpp>
+#include <articulate/detect/colour_head_source.hpp>
+#include <articulate/estimators/detail/policy_from_options.hpp>
 #include <articulate/estimators/tree_sequence_estimator_options.hpp>
 #include <articulate/imgproc/colour_histogram.hpp>
 
@@ -81,26 +82,16 @@ struct colour_part_costs {
 static_assert(tree_part_cost_policy<colour_part_costs>);
 
 /// The bundle: head source and part costs, each built from the options.
-template <forearm_head_source Head = skin_blob_head,
-          tree_part_cost_policy Costs = colour_part_costs>
+template <colour_head_source Head = skin_blob_head, tree_part_cost_policy Costs = colour_part_costs>
 struct tree_sequence_policies {
-  template <forearm_head_source H>
+  template <colour_head_source H>
   using with_head = tree_sequence_policies<H, Costs>;
   template <tree_part_cost_policy C>
   using with_costs = tree_sequence_policies<Head, C>;
   Head head;
   Costs costs;
   explicit tree_sequence_policies(const tree_sequence_estimator_options& o = {})
-      : head(make<Head>(o)), costs(make<Costs>(o)) {}
-
- private:
-  template <class P>
-  static P make(const tree_sequence_estimator_options& o) {
-    if constexpr (std::constructible_from<P, const tree_sequence_estimator_options&>)
-      return P(o);
-    else
-      return P{};
-  }
+      : head(detail::policy_from_options<Head>(o)), costs(detail::policy_from_options<Costs>(o)) {}
 };
 
 }  // namespace articulate
