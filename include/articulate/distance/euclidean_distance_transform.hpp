@@ -32,6 +32,7 @@
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <string>
@@ -221,7 +222,8 @@ ARTICULATE_ALWAYS_INLINE void edt_binary_body(image_view<const T> features, imag
   auto g2 = uninitialised_buffer<std::int32_t>(lanes * w);        // f(q) + q^2 of column q
   auto src_rows = uninitialised_buffer<std::int32_t>(lanes * w);  // row of q's nearest feature
   auto stacks = uninitialised_buffer<std::int32_t>(2 * lanes * (w + 2));  // envelopes, from [2]
-  auto owner = uninitialised_buffer<std::int32_t>(w);  // first envelope index owning p
+  auto owner = uninitialised_buffer<std::int32_t>(w);       // first envelope index owning p
+  auto starts = uninitialised_buffer<std::int32_t>(w + 4);  // first pixel of each parabola
   auto iv = uninitialised_buffer<std::int32_t>(WithNearest ? w : 1);  // its nearest index
   // Pass 1b for row y: merge with the nearest feature below; h(q) = g(q)^2 + q^2 (int32:
   // the sides are limited to 23170 so that h < 2^30). Columns without any feature get
@@ -258,17 +260,40 @@ ARTICULATE_ALWAYS_INLINE void edt_binary_body(image_view<const T> features, imag
     // parabola (a later one overwrites an earlier, empty one), then a running maximum
     // gives every pixel its owner without a data-dependent branch.
     std::fill(owner.get(), owner.get() + w, std::int32_t{0});
-    for (index_t j = 1; j <= k; ++j) {
-      // floor(zn / zd), zd > 0: the double quotient is exact enough never to cross an
-      // integer (|zn| < 2^30, zd < 2^16), so truncate and correct negatives.
-      const std::int64_t n = sh[j] - sh[j - 1], dd = 2 * (sq[j] - sq[j - 1]);
-      auto t = static_cast<std::int64_t>(static_cast<double>(n) / static_cast<double>(dd));
+    // floor(zn / zd), zd > 0: the double quotient is exact enough never to cross an
+    // integer (|zn| < 2^30, zd < 2^16), so truncate and correct negatives. Every term
+    // fits int32 (|t zd| <= |zn| + zd < 2^31). The quotients are independent: four at a
+    // time, so the divisions overlap (they cost more than the rest of the store).
+    std::int32_t* ARTICULATE_RESTRICT first = starts.get();
+    const auto breakpoint_start = [&](index_t i) {
+      const std::int32_t n = sh[i] - sh[i - 1], dd = 2 * (sq[i] - sq[i - 1]);
+      auto t = static_cast<std::int32_t>(static_cast<double>(n) / static_cast<double>(dd));
       t -= (t * dd > n) ? 1 : 0;
-      const std::int64_t first = t + 1;
-      if (first < w) owner[first < 0 ? 0 : first] = static_cast<std::int32_t>(j);
+      first[i] = t + 1;
+    };
+    index_t j = 1;
+#if defined(__GNUC__)
+    using vd = detail::vector_of<double, 32>::type;
+    using v4 = detail::vector_of<std::int32_t, 16>::type;
+    for (; j + 4 <= k + 1; j += 4) {  // the lanes of breakpoint_start, the same operations
+      v4 h1, h0, q1, q0;
+      std::memcpy(&h1, sh + j, sizeof h1);
+      std::memcpy(&h0, sh + j - 1, sizeof h0);
+      std::memcpy(&q1, sq + j, sizeof q1);
+      std::memcpy(&q0, sq + j - 1, sizeof q0);
+      const v4 n = h1 - h0, dd = 2 * (q1 - q0);
+      v4 t = __builtin_convertvector(
+          __builtin_convertvector(n, vd) / __builtin_convertvector(dd, vd), v4);
+      t += (t * dd > n);  // a true comparison is -1
+      t += 1;
+      std::memcpy(first + j, &t, sizeof t);
     }
+#endif
+    for (; j <= k; ++j) breakpoint_start(j);
+    for (j = 1; j <= k; ++j)
+      if (first[j] < w) owner[first[j] < 0 ? 0 : first[j]] = static_cast<std::int32_t>(j);
     if constexpr (WithNearest) {
-      for (index_t j = 0; j <= k; ++j)
+      for (j = 0; j <= k; ++j)
         iv[j] = static_cast<std::int32_t>(static_cast<index_t>(src[sq[j]]) * w + sq[j]);
     }
     // d^2(p) = (p - v)^2 + g(v)^2 = p (p - 2 v) + h(v), rounded once. Exact in int32:
