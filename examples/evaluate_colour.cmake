@@ -95,11 +95,9 @@ foreach(entry IN LISTS names)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "track_colour --method forearm failed on ${seq}")
   endif()
-  # The truth without camera.txt beside it: evaluate then scores (and picks Rank N by)
-  # image errors, as colour has no depth; 15 px at 640 wide is --threshold 4.125 at 176.
-  file(MAKE_DIRECTORY ${seq}/truth-2d)
-  configure_file(${seq}/joints.csv ${seq}/truth-2d/joints.csv COPYONLY)
-  set(score --truth ${seq}/truth-2d/joints.csv --width 640 --height 480 --threshold 4.125)
+  # Colour has no depth (z = nan): evaluate scores image errors and picks Rank N by the
+  # image error; 15 px at 640 wide is --threshold 4.125 (px at 176 wide).
+  set(score --truth ${seq}/joints.csv --threshold 4.125)
   execute_process(COMMAND ${BUILD}/examples/evaluate ${score} --estimate ${seq}/forearm.csv
                           --joints ${arms} --frames-csv ${seq}/forearm_frames.csv)
   # Fig. 3.12(b): each elbow and hand's error by the state and model of its arm.

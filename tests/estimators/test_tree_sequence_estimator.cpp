@@ -1,5 +1,6 @@
 // The chapter-4 sequence estimator on a drawn stick figure that moves an arm: anchored on
-// the first frame, tracked after it, Rank 10 no worse than Rank 1, and bad input.
+// the first frame, tracked after it, Rank 10 no worse than Rank 1, recovery after a
+// blanked frame, and bad input.
 #include <articulate/estimators/tree_sequence_estimator.hpp>
 #include <articulate/search/limb_template.hpp>
 
@@ -84,4 +85,31 @@ TEST_CASE("tree sequence estimator: no head means no pose; bad input throws nami
   o = {};
   o.sequence.window = 0;
   CHECK_THROWS_NAMING(tree_sequence_estimator<>(o), "window");
+}
+
+TEST_CASE("tree sequence estimator: recovers from a blanked frame within 5 frames") {
+  // Frame 2 is the bare wall (no figure, no skin); the figure returns at frame 3 and keeps
+  // moving. Within 5 frames of the blank the best of the 10 candidates is back on the arms
+  // (the same bound as the unblanked sequence above) and stays there.
+  tree_sequence_estimator<tree_sequence_policies<given_head>> est;
+  est.policies().head.box = rect{306, 90, 28, 61};
+  image<rgb8> blank(480, 640);
+  for (index_t k = 0; k < blank.size(); ++k) blank.data()[k] = wall_c;
+  figure g;
+  int recovered = -1;
+  for (int f = 0; f < 8; ++f) {
+    if (f > 0) {
+      g.hl += point2d(3, -4);
+      g.el += point2d(1, -1);
+    }
+    const auto r = est.track(f == 2 ? blank : draw(g));
+    const double e = r.candidates.empty() ? 1e300 : rank_error(r, g, 10);
+    if (f < 2) CHECK(e < 25);
+    if (f == 2) CHECK(e > 25);  // the blank does take the candidates off the arms
+    if (f <= 2) continue;
+    if (recovered < 0 && e < 25) recovered = f;
+    if (recovered >= 0) CHECK(e < 25);
+  }
+  CHECK(recovered >= 3);
+  CHECK(recovered <= 2 + 5);
 }
