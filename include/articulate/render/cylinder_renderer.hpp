@@ -375,6 +375,37 @@ class cylinder_renderer {
     return parts;
   }
 
+  // The shoulders and the torso's section seen (the trigonometry of the head / torso /
+  // shoulders group), with the bit patterns of what they are computed from.
+  struct body_frame {
+    std::array<std::uint64_t, 12> key{};
+    bool valid = false;
+    Eigen::Vector3d shoulder_l, shoulder_r;
+    torso_section torso;
+  };
+  // body_frame of `body` (validated), remembered per thread for the last inputs seen: most
+  // MCMC moves change an arm and leave this group as it was. A pure function of the
+  // inputs' bits, so the values never depend on what was projected before.
+  [[nodiscard]] static const body_frame& frame_of(const upper_body& body) {
+    const upper_body_pose& p = body.pose;
+    const std::array<double, 12> inputs = {
+        p.lower_neck.x(),    p.lower_neck.y(),    p.lower_neck.z(),       p.pelvis_offset.x(),
+        p.pelvis_offset.y(), p.pelvis_offset.z(), p.shoulder_separation,  p.shoulder_theta,
+        p.shoulder_phi,      p.shoulder_drop,     body.shape.torso_width, body.shape.torso_depth};
+    const auto key = std::bit_cast<std::array<std::uint64_t, 12>>(inputs);
+    static thread_local body_frame last;
+    if (!last.valid || last.key != key) {
+      last.valid = false;  // stays so if the computation throws
+      const auto [sl, sr] = p.shoulders();
+      last.shoulder_l = sl;
+      last.shoulder_r = sr;
+      last.torso = torso_section_seen(p, body.shape);
+      last.key = key;
+      last.valid = true;
+    }
+    return last;
+  }
+
   // Projects `body` into `parts`. With `previous`, a part whose inputs equal those of
   // previous[i] is reused: copied when `changed` is null, else left as it is in `parts`
   // with changed[i] = 0 (changed[i] = 1 for the others). Returns the parts projected anew.
@@ -387,7 +418,8 @@ class cylinder_renderer {
     const upper_body_pose& p = body.pose;
     const body_shape& s = body.shape;
     const rect image{0, 0, camera.width, camera.height};
-    const auto [sl, sr] = p.shoulders();
+    const body_frame& frame = frame_of(body);
+    const Eigen::Vector3d &sl = frame.shoulder_l, &sr = frame.shoulder_r;
     std::size_t projected = 0;
     // half_depth: how far the section's front lies before the axis (the radius of a round one).
     const auto make = [&](std::size_t i, const Eigen::Vector3d& a, const Eigen::Vector3d* b,
@@ -419,7 +451,7 @@ class cylinder_renderer {
     // The torso's section in whole millimetres: a small shoulder move that leaves it within
     // a millimetre (a tenth of a pixel at 2 m and 176x144) reuses the torso instead of
     // redrawing it.
-    const torso_section torso = torso_section_seen(p, s);
+    const torso_section& torso = frame.torso;
     const auto millimetres = [](double v) {
       return std::max(0.001, 0.001 * std::round(1000.0 * v));
     };

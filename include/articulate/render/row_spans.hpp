@@ -104,10 +104,11 @@ class row_spans {
           masks ? a & -multiple : static_cast<index_t>(raster::floor_div(a, multiple) * multiple);
       const index_t hi = masks ? (b + multiple - 1) & -multiple
                                : static_cast<index_t>(raster::ceil_div(b, multiple) * multiple);
-      lo_row[i] = std::max(fx0, lo);
-      hi_row[i] = std::min(fx1, hi);
-      left = std::min(left, lo_row[i]);
-      right = std::max(right, hi_row[i]);
+      const index_t clipped_lo = std::max(fx0, lo), clipped_hi = std::min(fx1, hi);
+      lo_row[i] = clipped_lo;
+      hi_row[i] = clipped_hi;
+      left = std::min(left, clipped_lo);
+      right = std::max(right, clipped_hi);
     }
     left_ = left;
     right_ = right;
