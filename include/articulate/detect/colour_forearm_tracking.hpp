@@ -242,6 +242,27 @@ struct lm_outcome {
   return last;
 }
 
+/// The elbow of the Fig. 3.3 arm model when only the hand is seen (the pointing model,
+/// Fig. 3.6(c), and a hand whose forearm is sleeved): the point `upper` px from the
+/// shoulder and `fore` px from the hand, on the side of the shoulder-hand line away from
+/// the body (`outward`: +1 when the arm's side is image right, -1 when image left). When
+/// the hand is farther than upper + fore (or nearer than |upper - fore|) the elbow lies on
+/// the shoulder-hand line, upper / (upper + fore) of the way.
+[[nodiscard]] inline point2d arm_model_elbow(const point2d& shoulder, const point2d& hand,
+                                             double upper, double fore, double outward) {
+  const point2d v = hand - shoulder;
+  const double d = v.norm();
+  if (!(d > 1e-9)) return shoulder + point2d(outward * upper, 0);
+  const point2d u = v / d;
+  if (d >= upper + fore || d <= std::abs(upper - fore))
+    return shoulder + (upper / (upper + fore)) * v;
+  const double along = (d * d + upper * upper - fore * fore) / (2 * d);
+  const double off = std::sqrt(std::max(0.0, upper * upper - along * along));
+  point2d n(-u.y(), u.x());
+  if (n.x() * outward < 0) n = -n;
+  return shoulder + along * u + off * n;
+}
+
 /// Fig. 3.7's scores of a placement.
 struct fullness_coverage {
   double fullness = 0;      ///< skin pixels inside / pixels inside

@@ -48,9 +48,9 @@ struct given_head {
 /// The fallback head finder (see the header comment).
 struct skin_blob_head {
   /// Head box heights searched without a previous box: shares of the frame height,
-  /// default 0.08-0.2 in 7 steps, range (0, 1].
+  /// default 0.08-0.2 in 13 steps, range (0, 1].
   double min_height = 0.08, max_height = 0.2;
-  index_t scales = 7;
+  index_t scales = 13;
   /// Box width / height: default 0.7.
   double aspect = 0.7;
   /// Least skin share of the lower 70% for a head: default 0.45, range [0, 1].
@@ -80,7 +80,7 @@ struct skin_blob_head {
       area = intersect(
           rect{previous->x - m, previous->y - m, previous->width + 2 * m, previous->height + 2 * m},
           frame.bounds());
-      for (const double f : {0.92, 1.0, 1.08})
+      for (const double f : {1.0})
         heights.push_back(std::max<index_t>(
             4, static_cast<index_t>(std::lround(f * static_cast<double>(previous->height)))));
     } else {

@@ -20,11 +20,15 @@
 #include <articulate/estimators/forearm_tracker_policies.hpp>
 #include <articulate/estimators/forearm_tracker_result.hpp>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <numbers>
 #include <optional>
 #include <utility>
+#include <vector>
 
 namespace articulate {
 
@@ -165,14 +169,18 @@ class forearm_tracker {
     return q;
   }
 
-  // The forearm a placement stands for.
+  // The forearm a placement stands for. The circle has no orientation (Fig. 3.6(c)): its
+  // elbow is the Fig. 3.3 arm model's for that hand (arm_model_elbow, rest lengths).
   [[nodiscard]] forearm_segment segment_of(const forearm_placement& p, const arm_memory& m,
-                                           double h) const {
+                                           double h, const rect& head, arm_side side) const {
     forearm_segment s;
-    s.width = m.forearm.width;
+    s.width = m.forearm.width > 0 ? m.forearm.width : options_.features.forearm_width * h;
     if (p.model == forearm_model::pointing) {
+      const auto& fo = options_.features;
       s.hand = p.centre;
-      s.elbow = p.centre + (m.forearm.elbow - m.forearm.hand);
+      s.elbow =
+          arm_model_elbow(shoulder_for(head, side, fo), p.centre, fo.upper_arm_length * h,
+                          options_.rest_forearm_length * h, side == arm_side::left ? 1.0 : -1.0);
       return s;
     }
     const point2d d = p.axis();
@@ -227,7 +235,7 @@ class forearm_tracker {
           break;
         case forearm_model::pointing:
           exit_pointing = sc.coverage < options_.pointing_exit_coverage ||
-                          sc.fullness < options_.switch_fullness * options_.lateral_fullness_floor;
+                          forearm_shows(cur.placement.centre, h);
           break;
       }
       if (next.model == forearm_model::lateral) {
@@ -238,7 +246,7 @@ class forearm_tracker {
       // The arm model still binds the tracked forearm: an elbow out of the upper arm's reach
       // from the shoulder has drifted onto other skin (a loss, like too little skin).
       const auto& fo = options_.features;
-      const forearm_segment seg = segment_of(next, m, h);
+      const forearm_segment seg = segment_of(next, m, h, head, side);
       const bool out_of_reach =
           (seg.elbow - shoulder_for(head, side, fo)).norm() >
           options_.reach_factor * (fo.upper_arm_length + 2 * fo.upper_arm_sigma) * h;
@@ -248,7 +256,7 @@ class forearm_tracker {
       } else {
         m.placement = next;
         if (next.model == forearm_model::lateral) m.lateral_length = next.length;
-        m.forearm = segment_of(next, m, h);
+        m.forearm = segment_of(next, m, h, head, side);
         r.state = arm_state::tracking;
         r.model = next.model;
         r.forearm = m.forearm;
@@ -271,18 +279,31 @@ class forearm_tracker {
     // arms apart, sec. 3.2.2): its skin is masked out like the face's.
     if (other.tracking) mask_out(other.placement, options_.coverage_margin * h);
     const colour_forearm_detection d = policies_.detector(features_, head, side);
-    if (!d.found || !(d.image_score <= options_.accept_score)) {
-      r.state = arm_state::lost;
-      return r;
+    const bool forearm_found = d.found && d.image_score <= options_.accept_score;
+    forearm_placement start;
+    fullness_coverage sc;
+    if (forearm_found) {
+      start = tip_to_skin(lateral_from(d.forearm, h), h);  // Fig. 3.8 starts lateral
+      sc = scores(features_, start, h);
+    }
+    if (!forearm_found || sc.fullness < options_.hand_fallback_fullness) {
+      // No bare forearm: the hand alone, tracked by the pointing circle (sleeves, or a
+      // forearm pointing at the camera).
+      if (const auto hand = detect_hand(head, side, h)) {
+        start = *hand;
+        sc = scores(features_, start, h);
+      } else if (!forearm_found) {
+        r.state = arm_state::lost;
+        return r;
+      }
     }
     m.tracking = true;
-    m.forearm = d.forearm;
-    m.placement = tip_to_skin(lateral_from(d.forearm, h), h);  // Fig. 3.8 starts lateral
-    m.lateral_length = m.placement.length;
-    m.forearm = segment_of(m.placement, m, h);
-    const fullness_coverage sc = scores(features_, m.placement, h);
+    m.forearm = forearm_found ? d.forearm : forearm_segment{};
+    m.placement = start;
+    if (start.model == forearm_model::lateral) m.lateral_length = start.length;
+    m.forearm = segment_of(m.placement, m, h, head, side);
     r.state = arm_state::re_detecting;
-    r.model = forearm_model::lateral;
+    r.model = start.model;
     r.forearm = m.forearm;
     r.placement = m.placement;
     r.fullness = sc.fullness;
@@ -336,6 +357,74 @@ class forearm_tracker {
       sc = s;
       cur = fp;
     }
+  }
+
+  // The hand as the pointing circle on the most skin-covered square of pointing_diameter
+  // within the arm's reach of the shoulder (features_ of the detection region), fitted by
+  // the LM; nothing when no square is hand_fallback_min_skin skin.
+  [[nodiscard]] std::optional<forearm_placement> detect_hand(const rect& head, arm_side side,
+                                                             double h) const {
+    const colour_features& f = features_;
+    if (f.roi.empty() || options_.hand_fallback_fullness <= 0) return std::nullopt;
+    const auto& fo = options_.features;
+    const index_t w = f.roi.width, hgt = f.roi.height;
+    const auto side_px =
+        std::max<index_t>(2, static_cast<index_t>(std::lround(options_.pointing_diameter * h)));
+    if (side_px > w || side_px > hgt) return std::nullopt;
+    std::vector<std::int32_t> sum(static_cast<std::size_t>((w + 1) * (hgt + 1)), 0);
+    const auto t = static_cast<float>(fo.skin_threshold);
+    for (index_t y = 0; y < hgt; ++y) {
+      std::int32_t row = 0;
+      for (index_t x = 0; x < w; ++x) {
+        row += f.skin(y, x) > t ? 1 : 0;
+        sum[static_cast<std::size_t>((y + 1) * (w + 1) + x + 1)] =
+            sum[static_cast<std::size_t>(y * (w + 1) + x + 1)] + row;
+      }
+    }
+    const auto at = [&](index_t x, index_t y) {
+      return sum[static_cast<std::size_t>(y * (w + 1) + x)];
+    };
+    const point2d shoulder = shoulder_for(head, side, fo);
+    const double reach = (fo.upper_arm_length + 2 * fo.upper_arm_sigma + fo.forearm_length_max) * h;
+    std::int32_t best = -1;
+    point2d centre = point2d::Zero();
+    const index_t step = std::max<index_t>(1, side_px / 6);
+    for (index_t y = 0; y + side_px <= hgt; y += step)
+      for (index_t x = 0; x + side_px <= w; x += step) {
+        const point2d c(static_cast<double>(f.roi.x + x) + 0.5 * static_cast<double>(side_px),
+                        static_cast<double>(f.roi.y + y) + 0.5 * static_cast<double>(side_px));
+        if ((c - shoulder).norm() > reach) continue;
+        const std::int32_t n =
+            at(x + side_px, y + side_px) - at(x, y + side_px) - at(x + side_px, y) + at(x, y);
+        if (n > best) {
+          best = n;
+          centre = c;
+        }
+      }
+    if (best < 0 || static_cast<double>(best) <
+                        options_.hand_fallback_min_skin * static_cast<double>(side_px * side_px))
+      return std::nullopt;
+    forearm_placement p = pointing_at(centre, 0.0, h);
+    p.centre = skin_centre(p, 0.0).value_or(centre);
+    const lm_outcome fp = fit(features_, p, h);
+    if (scores(features_, fp.placement, h).skin_inside >= scores(features_, p, h).skin_inside)
+      p = fp.placement;
+    return p;
+  }
+
+  // Whether a bare forearm leaves the hand at `hand` again: the skin runs on from the
+  // hand's centre, in one of 16 directions, farther than pointing_exit_run head heights.
+  [[nodiscard]] bool forearm_shows(const point2d& hand, double h) const {
+    const auto& fo = options_.features;
+    const double need = options_.pointing_exit_run * h;
+    for (int k = 0; k < 16; ++k) {
+      const double a = 2 * std::numbers::pi * k / 16.0;
+      const std::optional<double> end = skin_run_end(
+          features_, hand, point2d(std::cos(a), std::sin(a)), 0.25 * fo.forearm_width * h, 0,
+          need + 1, fo.skin_threshold, options_.tip_gap * h);
+      if (end && *end >= need) return true;
+    }
+    return false;
   }
 
   // The face region masked out of the features (sec. 3.2.3): the head box and the neck

@@ -61,6 +61,22 @@ struct forearm_tracker_options {
   /// being attracted to it") reaches this many head heights below the chin, over the box's
   /// width, so the neck's skin is masked with it: default 0.35, range [0, 5].
   double neck_mask = 0.35;
+  /// A detection whose forearm (eq. 3.1-3.2, after the tip search) has a fullness below
+  /// this, or no accepted forearm, falls back to the hand alone, tracked by the pointing
+  /// circle (Fig. 3.6(c): "only the hand is visible"; also a sleeved forearm, where sec.
+  /// 3.2's short-sleeve assumption fails): default 0.4, range [0, 1] (0: no fallback).
+  double hand_fallback_fullness = 0.4;
+  /// The hand's square (pointing_diameter wide) must be at least this share skin: default
+  /// 0.5, range [0, 1].
+  double hand_fallback_min_skin = 0.5;
+  /// The forearm of the arm model when only the hand is seen (the circle's elbow): elbow
+  /// to the hand's centre in head heights, default 1.4 (between the detector's lengths),
+  /// range (0, 10].
+  double rest_forearm_length = 1.4;
+  /// The pointing model is also left when the skin runs on from the hand's centre farther
+  /// than this many head heights in some direction (a bare forearm shows again; a hand
+  /// alone runs about 0.4 h from its centre): default 0.8, range (0, 10].
+  double pointing_exit_run = 0.8;
   /// 3/4 model length as a share of the lateral model's: default 0.55, range (0, 1).
   double three_quarter_ratio = 0.55;
   /// Pointing circle diameter: head heights, default 0.6 (a hand seen end-on), range
@@ -102,6 +118,13 @@ struct forearm_tracker_options {
             "tip_min_forearm", "must be in (0, 10]", tip_min_forearm);
     require(std::isfinite(neck_mask) && neck_mask >= 0 && neck_mask <= 5, where, "neck_mask",
             "must be in [0, 5]", neck_mask);
+    unit(hand_fallback_fullness, "hand_fallback_fullness");
+    unit(hand_fallback_min_skin, "hand_fallback_min_skin");
+    require(
+        std::isfinite(rest_forearm_length) && rest_forearm_length > 0 && rest_forearm_length <= 10,
+        where, "rest_forearm_length", "must be in (0, 10]", rest_forearm_length);
+    require(std::isfinite(pointing_exit_run) && pointing_exit_run > 0 && pointing_exit_run <= 10,
+            where, "pointing_exit_run", "must be in (0, 10]", pointing_exit_run);
     require(
         std::isfinite(three_quarter_ratio) && three_quarter_ratio > 0 && three_quarter_ratio < 1,
         where, "three_quarter_ratio", "must be in (0, 1)", three_quarter_ratio);
