@@ -2,7 +2,8 @@
 // forearm on a shirt and a plain background): the LM Jacobian against central
 // differences, the detector against the drawn forearm, each model switch of Fig. 3.8,
 // loss and re-detection with the 5-frame throttle, recovery after a blanked frame, frames
-// without a head, and bad input.
+// without a head, the skin-run and arm-model geometry, the tip search, the hand-only
+// fallback of a sleeved forearm, and bad input.
 #include <articulate/detect/colour_forearm.hpp>
 #include <articulate/detect/colour_forearm_tracking.hpp>
 #include <articulate/estimators/forearm_tracker.hpp>
@@ -233,6 +234,83 @@ TEST_CASE("forearm tracker: a frame without a head or without skin is reported l
   CHECK(s.arms[0].state == arm_state::re_detecting);
 }
 
+TEST_CASE("colour forearm: skin_run_end and arm_model_elbow against drawn and analytic answers") {
+  // A skin strip over x = 100..179 on rows 114..125, a gap of 10 px, then skin again over
+  // x = 190..209: the run from x = 120 rightwards ends at 179 when gaps of 6 px end it and
+  // at 209 when gaps of 12 px do not; a row without skin has no run.
+  image<rgb8> img(240, 320);
+  for (index_t k = 0; k < img.size(); ++k) img.data()[k] = wall_c;
+  for (index_t y = 114; y < 126; ++y)
+    for (index_t x = 100; x < 210; ++x)
+      if (x < 180 || x >= 190) img(y, x) = skin_c;
+  skin_lookup skin;
+  REQUIRE(skin.learn(img, rect{100, 114, 80, 12}));  // its central part lies on the strip
+  colour_features f;
+  compute_colour_features(img, rect{0, 0, img.cols(), img.rows()}, skin, std::nullopt, 40.0,
+                          colour_forearm_options{}, f);
+  const auto short_gap = skin_run_end(f, point2d(120, 120), point2d(1, 0), 3, 0, 150, 0, 6);
+  REQUIRE(short_gap.has_value());
+  CHECK(std::abs(*short_gap + 120 - 179) <= 2);
+  const auto long_gap = skin_run_end(f, point2d(120, 120), point2d(1, 0), 3, 0, 150, 0, 12);
+  REQUIRE(long_gap.has_value());
+  CHECK(std::abs(*long_gap + 120 - 209) <= 2);
+  CHECK_FALSE(skin_run_end(f, point2d(120, 60), point2d(1, 0), 3, 0, 50, 0, 3).has_value());
+  // The elbow is `upper` from the shoulder and `fore` from the hand, on the outer side.
+  const point2d s(100, 100), hand(140, 180);
+  const point2d e = arm_model_elbow(s, hand, 50, 60, 1.0);
+  CHECK((e - s).norm() == doctest::Approx(50).epsilon(1e-9));
+  CHECK((e - hand).norm() == doctest::Approx(60).epsilon(1e-9));
+  const point2d mirrored = arm_model_elbow(s, hand, 50, 60, -1.0);
+  CHECK(mirrored.x() < e.x());
+  // Out of reach: on the line, upper / (upper + fore) of the way.
+  const point2d far = arm_model_elbow(s, point2d(100, 300), 50, 60, 1.0);
+  CHECK((far - point2d(100, 100 + 200.0 * 50 / 110)).norm() < 1e-9);
+}
+
+TEST_CASE("forearm tracker: a sleeved forearm is detected as the hand in the pointing circle") {
+  // Only the hand is skin (a long sleeve in the shirt's colour down to the wrist): the
+  // detection falls back to the hand alone, and the elbow is the arm model's.
+  given_tracker t;
+  t.policies().head.box = head_box;
+  image<rgb8> sleeved = frame_with(elbow0, hand0, drawn::none);
+  fill_segment(sleeved, elbow0, hand0 - 12 * (hand0 - elbow0).normalized(), 16, shirt_c);
+  fill_disc(sleeved, hand0, 0.3 * 40, skin_c);
+  const auto r = t.track(sleeved);
+  REQUIRE(r.arms[0].state == arm_state::re_detecting);
+  CHECK(r.arms[0].model == forearm_model::pointing);
+  CHECK((r.arms[0].forearm.hand - hand0).norm() < 5);
+  const colour_forearm_options o;
+  const point2d sh = shoulder_for(head_box, arm_side::left, o);
+  CHECK((r.arms[0].forearm.elbow - sh).norm() ==
+        doctest::Approx(o.upper_arm_length * 40).epsilon(0.02));
+  const auto next = t.track(sleeved);
+  CHECK(next.arms[0].state == arm_state::tracking);
+  CHECK(next.arms[0].model == forearm_model::pointing);
+  // Without the fallback there is no forearm to detect.
+  forearm_tracker_options no_fallback;
+  no_fallback.hand_fallback_fullness = 0;
+  forearm_tracker<forearm_tracker_policies<given_head>> plain(no_fallback);
+  plain.policies().head.box = head_box;
+  CHECK(plain.track(sleeved).arms[0].model != forearm_model::pointing);
+}
+
+TEST_CASE("forearm tracker: the lateral model's finger tips follow the hand's skin") {
+  // The drawn forearm is longer than the detector's nearest length: the tip search puts
+  // the hand within 4 px of the drawn hand centre (the detector's length steps are 8 px).
+  given_tracker t;
+  t.policies().head.box = head_box;
+  const point2d hand_far = elbow0 + 1.1 * (hand0 - elbow0);
+  const auto r = t.track(frame_with(elbow0, hand_far));
+  REQUIRE(r.arms[0].state == arm_state::re_detecting);
+  CHECK((r.arms[0].forearm.hand - hand_far).norm() < 4);
+  forearm_tracker_options fixed;
+  fixed.tip_reach = 0;
+  forearm_tracker<forearm_tracker_policies<given_head>> plain(fixed);
+  plain.policies().head.box = head_box;
+  const auto q = plain.track(frame_with(elbow0, hand_far));
+  CHECK((q.arms[0].forearm.hand - hand_far).norm() > 4);  // the length grid alone misses it
+}
+
 TEST_CASE("forearm tracker: bad input throws naming the parameter") {
   forearm_tracker_options o;
   o.redetect_interval = 0;
@@ -246,6 +324,21 @@ TEST_CASE("forearm tracker: bad input throws naming the parameter") {
   o = {};
   o.reach_factor = 0.5;
   CHECK_THROWS_NAMING(forearm_tracker<>(o), "reach_factor");
+  o = {};
+  o.tip_gap = 0;
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "tip_gap");
+  o = {};
+  o.hand_fallback_min_skin = 2;
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "hand_fallback_min_skin");
+  o = {};
+  o.neck_mask = -1;
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "neck_mask");
+  o = {};
+  o.rest_forearm_length = 0;
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "rest_forearm_length");
+  o = {};
+  o.pointing_exit_run = 0;
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "pointing_exit_run");
   given_tracker t;
   t.policies().head.box = head_box;
   CHECK_THROWS_NAMING(t.track(image<rgb8>()), "frame");
