@@ -8,6 +8,7 @@
 
 #include "fuzz_support.hpp"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
@@ -25,8 +26,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       img.data()[i] =
           static_cast<std::uint8_t>(size > 0 ? data[static_cast<std::size_t>(i) % size] : 0);
     const articulate::image_view<const std::uint8_t> view(img);
+    // 1 accepted; -k rejected by stage k (0 the first), -1 also for a flat window.
     const int verdict = detector.classify_window(view, 0, 0);
-    if (verdict < 0) __builtin_trap();
+    const int stages = static_cast<int>(c.stages.size());
+    if (verdict > 1 || verdict < -std::max(1, stages - 1)) __builtin_trap();
     (void)detector.detect(view);
   } catch (const std::runtime_error&) {
   }
