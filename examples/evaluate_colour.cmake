@@ -146,7 +146,7 @@ foreach(entry IN LISTS names)
   list(REMOVE_AT rows 0)
   list(LENGTH rows total)
   foreach(state "tracking,lateral" "tracking,three_quarter" "tracking,pointing"
-                "re_detecting,lateral" "lost,none")
+                "re_detecting,lateral" "re_detecting,pointing" "lost,none")
     set(n 0)
     foreach(row IN LISTS rows)
       if(row MATCHES ",${state}$")
@@ -166,7 +166,7 @@ endforeach()
 # The forearm tracker over all sequences (Fig. 3.12(a, b)).
 message(STATUS "== forearm tracker, all sequences: joint-frames within 15 px")
 foreach(bucket elbow_l elbow_r hand_l hand_r tracking_lateral tracking_three_quarter
-               tracking_pointing re_detecting_lateral lost_none)
+               tracking_pointing re_detecting_lateral re_detecting_pointing lost_none)
   if(NOT n_${bucket})
     set(n_${bucket} 0)
   endif()
