@@ -316,7 +316,7 @@ int main(int argc, char** argv) {
     // 4. Held-out generated scenes: colour costs alone (weight 0) and with the detectors
     // at several weights of their score (learned_cost_weights::learned).
     if (tests > 0) {
-      const std::vector<double> weights = {0.0, 0.002, 0.01, 0.05, 0.2};
+      const std::vector<double> weights = {0.0, 0.01, 0.05, 0.2};
       std::vector<estimator_t> ests;
       for (double wt : weights) {
         learned_cost_weights lw;

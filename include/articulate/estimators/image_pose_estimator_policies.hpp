@@ -393,14 +393,42 @@ class learned_rectangle_cost {
         detectors_(std::move(detectors)),
         detector_(detector),
         maps_(std::move(maps)),
-        weight_(weight) {}
+        weight_(weight) {
+    if (detector_ != nullptr)
+      for (const auto& f : detector_->features)
+        trig_.push_back({std::cos(f.angle), std::sin(f.angle)});
+  }
   [[nodiscard]] float operator()(const point2i& p, const point2i& q, float w) const {
     return colour_(p, q, w) + learned(p, q);
   }
+  /// -weight * H_ij(p, q): part_detector::score, with each steered edge's direction taken
+  /// by the angle-addition formula from its cached cos / sin (no trigonometry per call).
   [[nodiscard]] float learned(const point2i& p, const point2i& q) const {
     if (detector_ == nullptr) return 0.0f;
-    return -weight_ *
-           static_cast<float>(detector_->score(*maps_, p.cast<double>(), q.cast<double>()));
+    const joint_pair_frame frame(p.cast<double>(), q.cast<double>());
+    const double len = frame.along.norm();
+    const double ca = len > 0 ? frame.along.x() / len : 1.0,
+                 sa = len > 0 ? frame.along.y() / len : 0.0;
+    const feature_maps& maps = *maps_;
+    const double h = detector_->model.score([&](std::size_t j) {
+      const pose_feature& f = detector_->features[j];
+      if (f.kind != pose_feature_kind::steered_edge) return evaluate(f, maps, frame);
+      const point2d at = frame.to_image(f.point);
+      const double fx = std::floor(at.x() + 0.5), fy = std::floor(at.y() + 0.5);
+      if (!(fx >= 0.0 && fy >= 0.0 && fx < static_cast<double>(maps.width()) &&
+            fy < static_cast<double>(maps.height())))
+        return 0.0;
+      const auto x = static_cast<index_t>(fx), y = static_cast<index_t>(fy);
+      if (!(static_cast<double>(maps.edge_distance(y, x)) < f.threshold)) return 0.0;
+      const std::int32_t e = maps.nearest_edge(y, x);
+      if (e < 0) return 0.0;
+      const index_t ex = static_cast<index_t>(e) % maps.width();
+      const index_t ey = static_cast<index_t>(e) / maps.width();
+      const auto& [cm, sm] = trig_[j];
+      return static_cast<double>(maps.sobel_x(ey, ex)) * (cm * ca - sm * sa) +
+             static_cast<double>(maps.sobel_y(ey, ex)) * (sm * ca + cm * sa);
+    });
+    return -weight_ * static_cast<float>(h);
   }
 
   class bound {
@@ -450,14 +478,17 @@ class learned_rectangle_cost {
   const part_detector* detector_;
   std::shared_ptr<const feature_maps> maps_;
   float weight_;
+  std::vector<std::pair<double, double>> trig_;  // cos, sin of each feature's angle
 };
 
 /// Weights of learned_colour_costs.
 struct learned_cost_weights {
-  /// Weight of a limb's learned score: the limb's cost gains -learned * H_ij * A_ij / A_ref
-  /// scaled by the model's area scale, A_ij = upper_body_limb_area; default 0.002, range
+  /// Weight of a limb's learned score: the limb's cost gains -learned * H_ij * A_ij * s^2,
+  /// A_ij = upper_body_limb_area (pixels at model scale 1), s = the model's scale, so one
+  /// unit of H weighs like a per-pixel log ratio of `learned` over the limb. Default 0.05
+  /// (the best of 0.002-0.2 on generated held-out scenes, train_detectors --test), range
   /// [0, 100] (0: the colour costs alone).
-  double learned = 0.002;
+  double learned = 0.05;
   /// Factor on the hand-designed colour costs of limbs that have a detector: default 1
   /// (learned plus colour), range [0, 10] (0: the learned detector alone on those limbs).
   double colour = 1.0;
