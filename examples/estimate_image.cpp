@@ -12,7 +12,8 @@
 // alone. --detectors names a learned part-detector model (ch. 5, written by train_detectors;
 // common/part_detector_text.hpp), default the bundled examples/data/detectors model; its
 // detectors' scores are added to the colour costs of their limbs; a missing default model
-// is not an error (colour costs alone). --overlay writes <stem>.png with the top
+// is not an error (colour costs alone), and `--detectors none` asks for the colour costs
+// alone. --overlay writes <stem>.png with the top
 // candidates drawn (rank 1 red on top, then green, blue, ...) and the head box in yellow.
 #include <articulate/estimators/image_pose_estimator.hpp>
 
@@ -54,7 +55,7 @@ constexpr const char* help =
     "               heads are found from colour alone)\n"
     "  --detectors  learned part-detector model of train_detectors (default: the bundled\n"
     "               examples/data/detectors/part_detectors.txt; without one the colour\n"
-    "               costs alone)\n"
+    "               costs alone; 'none': the colour costs alone)\n"
     "  --overlay    folder for one PNG per image with the top candidates drawn\n"
     "  --quiet      no progress bar\n";
 
@@ -68,6 +69,7 @@ const std::string default_detectors = "examples/data/detectors/part_detectors.tx
 // default model is missing).
 learned_colour_costs load_detectors(const std::string& path, bool given, bool quiet,
                                     double head_width) {
+  if (path == "none") return learned_colour_costs{};
   if (!given && !fs::exists(path)) {
     if (!quiet)
       std::cerr << "estimate_image: no part-detector model at " << path << ": colour costs alone\n";
