@@ -69,7 +69,7 @@ inline double cascade_number(const std::string& path, const pugi::xml_node& pare
 }
 
 inline int cascade_int(const std::string& path, double v, const std::string& what) {
-  if (!(v == static_cast<double>(static_cast<long long>(v))) || v < -1e9 || v > 1e9)
+  if (!(v >= -1e9 && v <= 1e9) || v != static_cast<double>(static_cast<long long>(v)))
     cascade_fail(path, "<" + what + "> must be an integer (got " + std::to_string(v) + ")");
   return static_cast<int>(v);
 }

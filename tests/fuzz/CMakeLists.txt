@@ -2,7 +2,8 @@
 # readers and the range tracker. Every build replays the committed corpus
 # (corpus/<name>/) through replay_main.cpp with the normal compiler: ctest -L fuzz.
 # With ARTICULATE_FUZZ=ON and Clang (Debian's clang-16 and libfuzzer-16-dev) each harness
-# also builds as a libFuzzer binary fuzz_<name> (-fsanitize=fuzzer,address,undefined):
+# also builds as a libFuzzer binary fuzz_<name> (-fsanitize=fuzzer,address,undefined,
+# -fno-sanitize-recover=all):
 #   cmake -S . -B build/fuzz -DCMAKE_CXX_COMPILER=clang++-16 -DARTICULATE_FUZZ=ON
 #   build/fuzz/tests/fuzz/fuzz_pnm -max_total_time=600 tests/fuzz/corpus/pnm
 option(ARTICULATE_FUZZ "Build the libFuzzer harnesses (Clang only)" OFF)
@@ -34,7 +35,10 @@ foreach(source IN LISTS harnesses)
     target_link_libraries(${harness} PRIVATE articulate::articulate ${extra_libraries})
     target_include_directories(${harness} PRIVATE ${PROJECT_SOURCE_DIR}/examples
                                                   ${CMAKE_CURRENT_SOURCE_DIR})
-    target_compile_options(${harness} PRIVATE -fsanitize=fuzzer,address,undefined -g -O1)
+    # -fno-sanitize-recover: an undefined-behaviour report stops the run and is kept as a
+    # crash input, like a memory error.
+    target_compile_options(${harness} PRIVATE -fsanitize=fuzzer,address,undefined
+                                              -fno-sanitize-recover=all -g -O1)
     target_link_options(${harness} PRIVATE -fsanitize=fuzzer,address,undefined)
   endif()
 endforeach()
