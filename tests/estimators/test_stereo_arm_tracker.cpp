@@ -93,6 +93,34 @@ struct fixed_head {
 };
 static_assert(stereo_head_source<fixed_head>);
 
+/// A fixed head that is not seen while *hidden is true (a frame without a head).
+struct hideable_head {
+  head_observation head;
+  const bool* hidden = nullptr;
+  [[nodiscard]] std::optional<head_observation> operator()(
+      const stereo_frame&, const pinhole_camera&, const std::optional<head_observation>&) const {
+    if (hidden != nullptr && *hidden) return std::nullopt;
+    return head;
+  }
+};
+static_assert(stereo_head_source<hideable_head>);
+
+/// A depth map of a vertical plane through `through` turned by `yaw` about the vertical
+/// axis (z = through.z + (x - through.x) tan yaw), seen by `camera`; holes where it lies
+/// behind the camera.
+image<float> turned_plane(const pinhole_camera& camera, const point3d& through, double yaw) {
+  image<float> d(camera.height, camera.width);
+  const double t = std::tan(yaw);
+  for (index_t y = 0; y < camera.height; ++y)
+    for (index_t x = 0; x < camera.width; ++x) {
+      // The ray (a z, b z, z) with a = (x - cx) / fx meets z = z0 + (a z - x0) t.
+      const double a = (static_cast<double>(x) - camera.cx) / camera.fx;
+      const double z = (through.z() - through.x() * t) / (1.0 - a * t);
+      d(y, x) = z > 0 ? static_cast<float>(z) : 0.0f;
+    }
+  return d;
+}
+
 }  // namespace
 
 TEST_CASE("stereo arm model: joints of analytic postures") {
@@ -295,8 +323,11 @@ TEST_CASE("the tracker follows a generated stereo sequence from the depth head d
     CHECK(std::isnan(j[index_of(joint::pelvis)].x()));
     CHECK(r.non_torso_points > 0);
     // A restart scores every posture twice (arm by arm) before the layers.
-    CHECK(r.evaluations == r.layers * tracker.options().particles +
-                               (r.restarted ? 2 * tracker.postures().size() : 0));
+    // A restart, and every other frame's reseed, scores every posture twice (arm by
+    // arm) before the layers.
+    CHECK(r.evaluations ==
+          r.layers * tracker.options().particles +
+              (r.restarted || tracker.options().reseed > 0 ? 2 * tracker.postures().size() : 0));
   }
   CHECK(good >= 3);
 }
@@ -531,4 +562,122 @@ TEST_CASE("the objective's tie-breaking terms: off by default, prefer straight h
   stereo_arm_tracker_options bad;
   bad.objective.bend_weight = -1;
   CHECK_THROWS_NAMING(bad.validate(), "objective.bend_weight");
+}
+
+TEST_CASE("stereo arm model: the shoulders follow the chest's turn") {
+  stereo_arm_state s = stereo_arm_bounds{}.centre();
+  s[shoulder_width] = 0.4;
+  const point3d head(0.1, -0.2, 2.5);
+  const stereo_arm_geometry g;
+  const double yaw = 0.5;
+  const joint_positions j = stereo_arm_joints(s, head, g, yaw);
+  const joint_positions facing = stereo_arm_joints(s, head, g);
+  const point3d neck = head + point3d(0, g.head_centre_to_neck, 0);
+  const point3d sl = neck + point3d(0.2 * std::cos(yaw), g.shoulder_drop, 0.2 * std::sin(yaw));
+  const point3d sr = neck - point3d(0.2 * std::cos(yaw), -g.shoulder_drop, 0.2 * std::sin(yaw));
+  CHECK((j[index_of(joint::shoulder_l)] - sl).norm() < 1e-12);
+  CHECK((j[index_of(joint::shoulder_r)] - sr).norm() < 1e-12);
+  // The limbs keep their directions and lengths: each arm moves with its shoulder.
+  for (const auto& [from, to] : {std::pair{joint::shoulder_l, joint::hand_l},
+                                 std::pair{joint::shoulder_r, joint::elbow_r}}) {
+    const point3d moved = j[index_of(to)] - j[index_of(from)];
+    const point3d still = facing[index_of(to)] - facing[index_of(from)];
+    CHECK((moved - still).norm() < 1e-12);
+  }
+}
+
+TEST_CASE("the chest's turn measured from a turned plane, small turns taken as 0") {
+  const pinhole_camera camera{300, 300, 159.5, 119.5, 320, 240};
+  head_anchor head;
+  head.width = 0.18;
+  head.surface_depth = 2.4;
+  head.centre = point3d(0.05, -0.3, 2.5);
+  head.image.centre = camera.project(head.centre);
+  head.image.radius_px = 0.5 * camera.fx * head.width / head.surface_depth;
+  const torso_box_options box;
+  // The chest plane through the head's axis at the head's surface depth, 0.45 m below it.
+  const point3d chest(head.centre.x(), head.centre.y() + 0.45, head.surface_depth);
+  for (const double yaw : {-0.6, -0.3, 0.3, 0.6}) {
+    INFO("yaw ", yaw);
+    CHECK(std::abs(measure_torso_yaw(turned_plane(camera, chest, yaw), camera, head, box) - yaw) <
+          0.02);
+  }
+  // Below min_yaw: 0; beyond max_yaw: clamped; max_yaw 0: off.
+  CHECK(measure_torso_yaw(turned_plane(camera, chest, 0.1), camera, head, box) == 0.0);
+  torso_yaw_options narrow;
+  narrow.max_yaw = 0.4;
+  CHECK(measure_torso_yaw(turned_plane(camera, chest, 0.6), camera, head, box, narrow) ==
+        doctest::Approx(0.4));
+  torso_yaw_options off;
+  off.max_yaw = 0;
+  off.min_yaw = 0;
+  CHECK(measure_torso_yaw(turned_plane(camera, chest, 0.6), camera, head, box, off) == 0.0);
+  // No depth at all: 0 (too few points), never NaN.
+  const image<float> empty = image<float>::Zero(240, 320);
+  CHECK(measure_torso_yaw(empty, camera, head, box) == 0.0);
+  // Bad input names the parameter.
+  const image<float> small = image<float>::Zero(120, 160);
+  CHECK_THROWS_WITH_AS((void)measure_torso_yaw(small, camera, head, box),
+                       doctest::Contains("depth"), invalid_argument);
+  torso_yaw_options bad;
+  bad.min_yaw = 1.0;
+  CHECK_THROWS_WITH_AS((void)measure_torso_yaw(empty, camera, head, box, bad),
+                       doctest::Contains("min_yaw"), invalid_argument);
+  stereo_arm_tracker_options o;
+  o.torso_yaw.top = 5;
+  o.torso_yaw.bottom = 4;
+  CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("top"), invalid_argument);
+  o = {};
+  o.reseed = 1;
+  CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("reseed"), invalid_argument);
+}
+
+TEST_CASE("a restart frame without a pose moves the restart to the next frame with one") {
+  const stereo_scene s = make_stereo_frame(sim::motion_kind::two_arm, 1.0, 6401, 160, 120);
+  stereo_arm_tracker_options o;
+  o.particles = 20;
+  o.layers = 1;
+  o.initial_layers = 1;
+  o.restart.period = 4;
+  bool hidden = false;
+  using policies = stereo_arm_tracker_policies<>::with_heads<hideable_head>;
+  stereo_arm_tracker<policies> tracker(
+      s.camera, o,
+      policies(unique_point_objective(o), generated_postures{}, {true_head(s), &hidden}));
+  std::vector<bool> restarted;
+  for (std::size_t f = 0; f < 10; ++f) {
+    hidden = f == 4 || f == 5;  // the restart frame 4 and the frame after it see no head
+    const auto r = tracker.track({s.depth, {}});
+    CHECK(r.has_pose() == !hidden);
+    restarted.push_back(r.restarted);
+  }
+  // Frames 0 and 8 by the period; frame 6, the first with a pose after frame 4.
+  const std::vector<bool> expected = {true,  false, false, false, false,
+                                      false, true,  false, true,  false};
+  CHECK(restarted == expected);
+}
+
+TEST_CASE("reseeding brings the posture that fits back on a frame between restarts") {
+  // Frames 0-1 see one pose; frame 2, not a restart frame, a very different one.
+  const stereo_scene a = make_stereo_frame(sim::motion_kind::two_arm, 1.0);
+  const stereo_scene b = make_stereo_frame(sim::motion_kind::two_arm, 2.6);
+  stereo_arm_tracker_options o;
+  o.jump_probability = 0;
+  using fixed_policies = stereo_arm_tracker_policies<>::with_heads<fixed_head>;
+  const auto score_on_b = [&](double reseed) {
+    stereo_arm_tracker_options k = o;
+    k.reseed = reseed;
+    stereo_arm_tracker<fixed_policies> t(
+        a.camera, k,
+        fixed_policies(unique_point_objective(k), generated_postures{}, {true_head(a)}));
+    (void)t.track({a.depth, {}});
+    (void)t.track({a.depth, {}});
+    const auto r = t.track({b.depth, {}});
+    REQUIRE(r.has_pose());
+    CHECK_FALSE(r.restarted);
+    return r.best.score;
+  };
+  const double plain = score_on_b(0.0), reseeded = score_on_b(0.25);
+  INFO("best score without reseeding ", plain, ", with ", reseeded);
+  CHECK(reseeded > plain);
 }

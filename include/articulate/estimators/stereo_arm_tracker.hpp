@@ -118,6 +118,7 @@ class stereo_arm_tracker {
     particles_.clear();
     particle_scores_.clear();
     previous_head_.reset();
+    restart_pending_ = false;
   }
 
   /// Tracks one frame. frame.depth_m must have the camera's size, frame.left the
@@ -149,13 +150,10 @@ class stereo_arm_tracker {
     if (seen) r.head = anchor_head(frame.depth_m, camera_, *seen, options_.anchor);
     const auto t1 = clock::now();
     r.head_ms = ms(t0, t1);
-    if (!seen) {
-      r.status = stereo_arm_status::no_head;
-      previous_head_.reset();
-      return r;
-    }
-    if (!r.head) {
-      r.status = stereo_arm_status::no_depth;
+    if (!seen || !r.head) {
+      r.status = seen ? stereo_arm_status::no_depth : stereo_arm_status::no_head;
+      if (!seen) previous_head_.reset();
+      if (is_restart_frame(r.frame, options_.restart)) restart_pending_ = true;
       return r;
     }
     previous_head_ = r.head->image;
@@ -179,15 +177,22 @@ class stereo_arm_tracker {
 
     // 4. The initial particles (sec. 6.3.3): the postures on a restart frame (arm-wise
     // ranked when arm_wise_postures), with the previous frame's best restart_keep of the
-    // particles when there are any; else the previous frame's particles.
+    // particles when there are any; else the previous frame's particles, the worst
+    // `reseed` of them replaced by the best arm-wise postures. A restart frame without a
+    // pose moves the restart to the next frame with one.
     const bool fresh = particles_.empty();
-    r.restarted = is_restart_frame(r.frame, options_.restart) || fresh;
-    const std::size_t keep = r.restarted && !fresh
-                                 ? static_cast<std::size_t>(options_.restart_keep *
-                                                            static_cast<double>(options_.particles))
-                                 : 0;
+    r.restarted = is_restart_frame(r.frame, options_.restart) || restart_pending_ || fresh;
+    restart_pending_ = false;
+    const auto share = [this](double f) {
+      return static_cast<std::size_t>(f * static_cast<double>(options_.particles));
+    };
+    const bool reseeding = !r.restarted && options_.reseed > 0 && options_.arm_wise_postures;
+    const std::size_t keep = fresh         ? 0
+                             : r.restarted ? share(options_.restart_keep)
+                             : reseeding   ? options_.particles - share(options_.reseed)
+                                           : 0;
     std::vector<stereo_arm_state> initial;
-    if (r.restarted && options_.arm_wise_postures) {
+    if ((r.restarted || reseeding) && options_.arm_wise_postures) {
       initial = arm_wise_postures(options_.particles - keep, log_objective, exec);
       r.evaluations += 2 * postures_.size();
     } else {
@@ -310,6 +315,7 @@ class stereo_arm_tracker {
   std::vector<double> particle_scores_;  ///< the objective of each of particles_
   std::optional<head_observation> previous_head_;
   std::size_t frame_ = 0;
+  bool restart_pending_ = false;  ///< a restart frame had no pose: the next pose restarts
 };
 
 }  // namespace articulate

@@ -33,9 +33,13 @@ struct stereo_objective_options {
   /// default 15 (sec. 6.3.2: "a radius of about 15 pixels" on the 640x480 Bumblebee
   /// images), range (0, 200].
   double radius_640 = 15.0;
-  /// Largest depth difference between a point and a fixture: metres, default 0.05
-  /// (sec. 6.3.2: "within .05 units in depth"), range (0, 1].
-  double depth_tolerance = 0.05;
+  /// Largest depth difference between a point and a fixture: metres, default 0.08, range
+  /// (0, 1]. The thesis: "within .05 units in depth" (sec. 6.3.2) for fixtures on the
+  /// limb's surface; ours lie on the axis less a fixed surface_offset, while adults' limb
+  /// radii range over 0.03-0.065 m and a turned chest's measured yaw leaves the shoulders
+  /// a few centimetres off in depth, so 0.05 m lost the points of whole limbs
+  /// (docs/stereo-tracker.md compares the values).
+  double depth_tolerance = 0.08;
   /// The limb's visible surface before its axis, subtracted from a fixture's depth before
   /// the comparison: metres, default 0.04 (an adult arm's radius), range [0, 0.5]. Not in
   /// the thesis: its fixtures lie on the limb's surface; ours lie on the axis the joints
@@ -143,6 +147,14 @@ struct stereo_arm_tracker_options {
   /// objective is close to a sum over the arms, and 200 postures of two arms rarely hold
   /// one with both arms right, while ranked arm by arm the best pairs come first.
   bool arm_wise_postures = true;
+  /// On a frame that is not a restart frame, this fraction of the particles (rounded
+  /// down) are the best arm-wise recombined postures (arm_wise_postures; at two
+  /// evaluations per posture) and the rest the previous frame's best-scoring particles:
+  /// default 0.25, range [0, 1) (0: the previous particles alone, the thesis). Not in the
+  /// thesis: a fast forearm leaves the previous particles' reach and, between restarts,
+  /// the filter does not find it again; the postures that fit the frame bring it back
+  /// within the frame.
+  double reseed = 0.25;
   /// APF layers on a frame with no previous particles (the first frame, after reset()):
   /// count, default 24, range [1, 1000]. Not in the thesis: converging from the
   /// postures alone takes more layers than following a previous frame.
@@ -194,6 +206,7 @@ struct stereo_arm_tracker_options {
             postures);
     require(restart_keep >= 0 && restart_keep < 1, where, "restart_keep", "must be in [0, 1)",
             restart_keep);
+    require(reseed >= 0 && reseed < 1, where, "reseed", "must be in [0, 1)", reseed);
     require(initial_layers >= 1 && initial_layers <= 1000, where, "initial_layers",
             "must be in [1, 1000]", initial_layers);
     require(restart.period >= 1 && restart.period <= 100000, where, "restart.period",

@@ -217,11 +217,11 @@ struct depth_head_source {
 
 /// The colour head finder (detect/colour_head_finder.hpp, sec. 6.3.1: the head "found in
 /// one of the stereo cameras") on the left image: the best-scoring head box whose centre
-/// has depth (a head the stereo cannot see is no anchor) and little at that depth above
-/// it (depth_head_source::clear_above), preferring, with a previous
-/// head, the best within keep_radius head radii of it. The head's centre is the box's
-/// centre, its image radius half the box's width. A frame without a left image falls back
-/// to the depth head detector.
+/// has depth (a head the stereo cannot see is no anchor) no farther than heads.max_depth
+/// (the depth detector's foreground) and little at that depth above it
+/// (depth_head_source::clear_above), preferring, with a previous head, the best within keep_radius
+/// head radii of it. The head's centre is the box's centre, its image radius half the box's width.
+/// A frame without a left image falls back to the depth head detector.
 struct colour_head_source {
   detect::colour_head_finder finder{};
   depth_head_source fallback{};
@@ -241,7 +241,11 @@ struct colour_head_source {
       h.radius_px = 0.5 * static_cast<double>(hh.box.width);
       const auto x = static_cast<index_t>(std::lround(h.centre.x()));
       const auto y = static_cast<index_t>(std::lround(h.centre.y()));
-      if (!frame.depth_m.contains(x, y) || !(frame.depth_m(x, y) > 0)) continue;
+      // A head has depth, within the depth detector's foreground (not a face-like patch
+      // on the wall behind the user).
+      if (!frame.depth_m.contains(x, y) || !(frame.depth_m(x, y) > 0) ||
+          !(static_cast<double>(frame.depth_m(x, y)) <= fallback.options.max_depth))
+        continue;
       // The same test as the depth detector's: nothing of the subject above the crown.
       head_candidate c;
       c.centre = h.centre;
