@@ -486,8 +486,8 @@ struct learned_cost_weights {
   /// Weight of a limb's learned score: the limb's cost gains -learned * H_ij * A_ij * s^2,
   /// A_ij = upper_body_limb_area (pixels at model scale 1), s = the model's scale, so one
   /// unit of H weighs like a per-pixel log ratio of `learned` over the limb. Default 0.05
-  /// (the best of 0.002-0.2 on generated held-out scenes, train_detectors --test), range
-  /// [0, 100] (0: the colour costs alone).
+  /// (chosen on generated held-out scenes, never on photographs: train_detectors --test
+  /// compares weights), range [0, 100] (0: the colour costs alone).
   double learned = 0.05;
   /// Factor on the hand-designed colour costs of limbs that have a detector: default 1
   /// (learned plus colour), range [0, 10] (0: the learned detector alone on those limbs).
