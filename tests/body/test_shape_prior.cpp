@@ -113,8 +113,16 @@ TEST_CASE("pose_prior: a shape and a limb sigma of their own") {
   CHECK(p.shape() == other);
   // The left forearm now fits; the right one is 6 cm short of the new length.
   CHECK(p.log_limb_term(longer) == doctest::Approx(-(torso + torso)));
+  // The arms' own sigma: widened head and shoulders, the forearm kept at 0.03.
+  p.set_shape(s);
+  p.set_length_sigma(0.03, 0.06, 0.03);
+  CHECK(p.log_limb_term(longer) == doctest::Approx(-(torso + torso)));
+  p.set_length_sigma(0.03, 0.03, 0.06);  // only the arms widened
+  CHECK(p.log_limb_term(longer) == doctest::Approx(-(forearm + torso)));
+  p.set_shape(other);
   CHECK_THROWS_NAMING(p.set_length_sigma(0.0), "length_sigma");
   CHECK_THROWS_NAMING(p.set_length_sigma(0.03, -1.0), "length_sigma");
+  CHECK_THROWS_NAMING(p.set_length_sigma(0.03, 0.06, 0.0), "length_sigma");
   body_shape no_torso;
   no_torso.torso_length = 0;
   CHECK_THROWS_NAMING(p.set_shape(no_torso), "torso_length");

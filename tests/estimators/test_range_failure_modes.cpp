@@ -1,8 +1,9 @@
 // The range tracker on the failure modes of unseen subjects and motions, with the shape
-// estimated (no model.txt): a torso leaning 40 degrees and more (picking something up,
-// throwing), and the pelvis of subjects whose torso is 15 % longer or shorter than the
-// default adult's. Sequences are drawn by the simulator (the smooth sim body, not the
-// tracker's cylinders) from fixed seeds.
+// estimated (no model.txt): an arm lost while it points at the camera in front of the
+// body, found again within 3 frames; a torso leaning 40 degrees and more (picking
+// something up, throwing); and the pelvis of subjects whose torso is 15 % longer or
+// shorter than the default adult's. Sequences are drawn by the simulator (the smooth sim body, not
+// the tracker's cylinders) from fixed seeds.
 #include <articulate/estimators/range_tracker.hpp>
 #include <articulate/sim/generator.hpp>
 #include <articulate/sim/motion.hpp>
@@ -27,16 +28,14 @@ struct simulated_frame {
   double lean = 0;        // the torso's forward bend, radians
 };
 
-// `frames` frames at 15 fps of `kind` performed by `shape` 2.6 m from the simulated ToF
-// camera (SR3000, 176x144), room and motion variation from `seed`.
-std::vector<simulated_frame> simulate(const sim::subject_shape& shape, sim::motion_kind kind,
+// `frames` frames at 15 fps of the motion `mo` performed by `shape` in front of the
+// simulated ToF camera (SR3000, 176x144) in the room `ro`, variation from `seed`.
+std::vector<simulated_frame> simulate(const sim::subject_shape& shape,
+                                      const sim::motion_options& mo, const sim::room_options& ro,
                                       std::uint64_t seed, int frames) {
-  sim::motion_options mo;
-  mo.kind = kind;
-  mo.distance = 2.6;
   random_engine motion_engine = make_stream(seed, 0), room_engine = make_stream(seed, 1);
   const sim::scene_generator gen(shape, sim::motion(mo, shape, motion_engine),
-                                 sim::make_room(sim::room_options{}, room_engine));
+                                 sim::make_room(ro, room_engine));
   const sim::tof_options tof;
   std::vector<simulated_frame> out;
   for (int i = 0; i < frames; ++i) {
@@ -47,6 +46,15 @@ std::vector<simulated_frame> simulate(const sim::subject_shape& shape, sim::moti
         {sim::render_tof(tof, scenes, noise).depth, gen.joints_at(t), gen.pose_at(t).lean});
   }
   return out;
+}
+
+// The same for `kind` 2.6 m from the camera in the default room.
+std::vector<simulated_frame> simulate(const sim::subject_shape& shape, sim::motion_kind kind,
+                                      std::uint64_t seed, int frames) {
+  sim::motion_options mo;
+  mo.kind = kind;
+  mo.distance = 2.6;
+  return simulate(shape, mo, sim::room_options{}, seed, frames);
 }
 
 // Image error of every joint, pixels, per tracked frame (NaN for a frame without a pose).
@@ -74,6 +82,40 @@ bool success(const std::array<double, joint_count>& e) {
 }
 
 }  // namespace
+
+TEST_CASE("an arm pointing at the camera in front of the body is found again within 3 frames") {
+  // A broad, short-armed subject (girth 1.27, arms 0.94 of subject A's) off the optical
+  // axis points the left arm at the camera, the hand 0.3-0.5 m in front of the chest
+  // and inside the torso's outline in the image. The hand is easy to lose there (its
+  // pixels lie over the torso's), and the tracker must find it again from the
+  // hand and forearm candidates: no more than 3 frames in a row with the arm's elbow or
+  // hand beyond the success criterion (15 px), the arm tracked on most frames.
+  const std::uint64_t seed = 3963875020265259197ULL;
+  random_engine subject_engine = make_stream(seed, 2);
+  const sim::subject_shape shape = sim::random_subject(subject_engine);
+  sim::motion_options mo;
+  mo.kind = sim::motion_kind::single_arm_pointing;
+  mo.left_arm = true;
+  mo.distance = 2.80668;
+  mo.lateral = 0.148366;
+  mo.camera_height = 1.19466;
+  sim::room_options ro;
+  ro.wall_distance = 4.76853;
+  ro.camera_height = mo.camera_height;
+  const auto seq = simulate(shape, mo, ro, seed, 30);
+  const auto errors = track_errors(seq);
+  int longest_loss = 0, run = 0, arm_fitted = 0;
+  for (const auto& e : errors) {
+    const bool lost = !(e[index_of(joint::hand_l)] < 15.0 && e[index_of(joint::elbow_l)] < 15.0);
+    run = lost ? run + 1 : 0;
+    longest_loss = std::max(longest_loss, run);
+    arm_fitted += lost ? 0 : 1;
+  }
+  INFO("left arm within 15 px on ", arm_fitted, " of ", errors.size(), " frames; longest loss ",
+       longest_loss, " frames");
+  CHECK(longest_loss <= 3);
+  CHECK(arm_fitted >= 0.85 * static_cast<double>(errors.size()));
+}
 
 TEST_CASE("a torso leaning 40 degrees and more is fitted within the success criterion") {
   // Picking something up (the torso bends towards the camera, the arms hang to the floor)

@@ -174,6 +174,18 @@ TEST_CASE(
     const Eigen::Vector3d centre = 0.5 * (e + m);
     CHECK(((centre - shoulder).cross(dir)).norm() < 1e-9);
   }
+  // elbow_towards: of the elbows on the circle, the one whose image is nearest the target.
+  {
+    const pinhole_camera cam{200, 200, 88, 72, 176, 144};
+    const Eigen::Vector3d hand = shoulder + Eigen::Vector3d(0.1, 0.25, -0.3);
+    for (int k = 0; k < detail::elbow_angles; ++k) {
+      const double angle = 2.0 * std::numbers::pi * k / detail::elbow_angles;
+      const Eigen::Vector3d want = detail::elbow_between(shoulder, hand, s, angle);
+      const Eigen::Vector3d got = detail::elbow_towards(shoulder, hand, s, cam, cam.project(want));
+      CHECK((got - want).norm() < 1e-12);
+      CHECK((got - shoulder).norm() == doctest::Approx(s.upper_arm_length).epsilon(1e-9));
+    }
+  }
   // Angle 0 bends the elbow up in the image (-y) for a level arm along +x.
   const Eigen::Vector3d level = shoulder + Eigen::Vector3d(0.4, 0, 0);
   CHECK(detail::elbow_between(shoulder, level, s, 0.0).y() < shoulder.y() - 0.1);

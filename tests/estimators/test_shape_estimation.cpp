@@ -10,6 +10,7 @@
 #include "test_support.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -110,6 +111,10 @@ TEST_CASE("bad shape-estimation options are named") {
          "shape_estimation.calibration_length_sigma");
   throws([](shape_estimation_options& s) { s.calibration_lower_body_margin = 2; },
          "shape_estimation.calibration_lower_body_margin");
+  throws([](shape_estimation_options& s) { s.max_limb_elevation = 0; },
+         "shape_estimation.max_limb_elevation");
+  throws([](shape_estimation_options& s) { s.max_limb_elevation = 1.6; },
+         "shape_estimation.max_limb_elevation");
   range_tracker<> t(camera);
   body_shape bad;
   bad.upper_arm_width = 0;
@@ -259,4 +264,26 @@ TEST_CASE("disabled estimation keeps options.shape; 1 and 2 threads give the sam
   }
   CHECK(a.shape() == off.shape);
   CHECK(!(c.shape() == on.shape));
+}
+
+TEST_CASE("calibration widens the arms' lengths only with every arm segment near the image plane") {
+  using detail::range_shape_calibration;
+  const body_shape s;
+  const upper_body_pose hanging = neutral_pose(s, 2.5);
+  CHECK(range_shape_calibration::limbs_in_view_plane(hanging, std::numbers::pi / 4));
+  // The left forearm turned towards the camera by 30 and by 60 degrees out of the image
+  // plane (about the elbow, in the plane of the hanging forearm and the optical axis).
+  for (const double degrees : {30.0, 60.0}) {
+    upper_body_pose p = hanging;
+    const double a = degrees * std::numbers::pi / 180.0, l = (p.hand_l - p.elbow_l).norm();
+    p.hand_l = p.elbow_l + l * Eigen::Vector3d(0, std::cos(a), -std::sin(a));
+    // The forearm's middle on the optical axis: its view ray is the z axis, so its angle
+    // out of the image plane is exactly `degrees`.
+    const Eigen::Vector3d middle = 0.5 * (p.elbow_l + p.hand_l);
+    p = detail::translated(p, Eigen::Vector3d(-middle.x(), -middle.y(), 0));
+    CHECK(range_shape_calibration::limbs_in_view_plane(p, (degrees + 1) * std::numbers::pi / 180));
+    CHECK_FALSE(
+        range_shape_calibration::limbs_in_view_plane(p, (degrees - 1) * std::numbers::pi / 180));
+  }
+  CHECK(range_shape_calibration::limbs_in_view_plane(hanging, std::numbers::pi / 2));
 }

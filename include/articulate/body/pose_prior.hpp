@@ -174,7 +174,10 @@ inline double interior_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
 class pose_prior {
  public:
   explicit pose_prior(const body_shape& shape = {}, const pose_prior_options& options = {})
-      : shape_(shape), options_(options), limb_sigma_(options.length_sigma) {
+      : shape_(shape),
+        options_(options),
+        limb_sigma_(options.length_sigma),
+        arm_sigma_(options.length_sigma) {
     shape_.validate("articulate::pose_prior");
     options_.validate("articulate::pose_prior");
   }
@@ -191,17 +194,22 @@ class pose_prior {
   /// sigma of eq. 7.11 from now on: `sigma` for every term, or, when `limb_sigma` is
   /// given, `limb_sigma` for the head, shoulder-width, upper-arm and forearm terms (e.g.
   /// widened while a shape is calibrated, chapter 8) and `sigma` for the torso and the
-  /// shoulder drop. Metres, each finite and > 0; throws articulate::invalid_argument naming
-  /// length_sigma otherwise.
-  void set_length_sigma(double sigma, std::optional<double> limb_sigma = std::nullopt) {
+  /// shoulder drop; `arm_sigma`, when given, replaces limb_sigma for the upper-arm and
+  /// forearm terms (e.g. not widened for arms whose length the frame does not show).
+  /// Metres, each finite and > 0; throws articulate::invalid_argument naming length_sigma
+  /// otherwise.
+  void set_length_sigma(double sigma, std::optional<double> limb_sigma = std::nullopt,
+                        std::optional<double> arm_sigma = std::nullopt) {
     pose_prior_options o = options_;
     o.length_sigma = sigma;
     o.validate("articulate::pose_prior::set_length_sigma");
-    const double limb = limb_sigma.value_or(sigma);
-    require(std::isfinite(limb) && limb > 0, "articulate::pose_prior::set_length_sigma",
-            "length_sigma", "must be finite and > 0", limb);
+    const double limb = limb_sigma.value_or(sigma), arm = arm_sigma.value_or(limb);
+    for (const double v : {limb, arm})
+      require(std::isfinite(v) && v > 0, "articulate::pose_prior::set_length_sigma", "length_sigma",
+              "must be finite and > 0", v);
     options_ = o;
     limb_sigma_ = limb;
+    arm_sigma_ = arm;
   }
 
   /// log p_limb(X) of eq. 7.11 (up to its constant) with the shoulder-drop term: <= 0, 0 at
@@ -266,16 +274,19 @@ class pose_prior {
         // shoulders are), a local optimum the arm moves cannot leave.
         pose.shoulder_drop - shape_.shoulder_drop,
     };
-    if (limb_sigma_ == options_.length_sigma) {  // the single sigma of eq. 7.11
-      double sum = 0;
+    if (limb_sigma_ == options_.length_sigma && arm_sigma_ == limb_sigma_) {
+      double sum = 0;  // the single sigma of eq. 7.11
       for (const double t : terms) sum += t * t;
       return -sum / (2.0 * options_.length_sigma * options_.length_sigma);
     }
-    // terms[1] (torso) and terms[7] (drop) keep length_sigma; the limbs have limb_sigma_.
-    double limb_sum = 0;
-    for (const std::size_t k : {0u, 2u, 3u, 4u, 5u, 6u}) limb_sum += terms[k] * terms[k];
+    // terms[1] (torso) and terms[7] (drop) keep length_sigma; the head and shoulder width
+    // have limb_sigma_, the arms arm_sigma_.
+    const double limb_sum = terms[0] * terms[0] + terms[2] * terms[2];
+    double arm_sum = 0;
+    for (const std::size_t k : {3u, 4u, 5u, 6u}) arm_sum += terms[k] * terms[k];
     const double body_sum = terms[1] * terms[1] + terms[7] * terms[7];
     return -limb_sum / (2.0 * limb_sigma_ * limb_sigma_) -
+           arm_sum / (2.0 * arm_sigma_ * arm_sigma_) -
            body_sum / (2.0 * options_.length_sigma * options_.length_sigma);
   }
 
@@ -383,6 +394,7 @@ class pose_prior {
   body_shape shape_;
   pose_prior_options options_;
   double limb_sigma_;  // the limb terms' sigma (set_length_sigma); options_.length_sigma
+  double arm_sigma_;   // the upper-arm and forearm terms' sigma (set_length_sigma)
                        // unless set apart
 };
 

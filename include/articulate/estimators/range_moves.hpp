@@ -45,6 +45,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <span>
@@ -258,6 +259,29 @@ inline Eigen::Vector3d elbow_between(const Eigen::Vector3d& shoulder, const Eige
   return shoulder + along * u + radius * (std::cos(angle) * v + std::sin(angle) * w);
 }
 
+/// Of the elbows elbow_between offers at `elbow_angles` angles spaced evenly around the
+/// shoulder-hand axis, the one whose image lies nearest `target` (a detected elbow pixel):
+/// an arm of the model's lengths through the detected hand that bends the way the
+/// detected forearm does. Ties go to the first angle (0, up).
+inline constexpr int elbow_angles = 16;
+inline Eigen::Vector3d elbow_towards(const Eigen::Vector3d& shoulder, const Eigen::Vector3d& hand,
+                                     const body_shape& shape, const pinhole_camera& camera,
+                                     const point2d& target) {
+  Eigen::Vector3d best = elbow_between(shoulder, hand, shape, 0.0);
+  double best_distance = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < elbow_angles; ++k) {
+    const Eigen::Vector3d e =
+        elbow_between(shoulder, hand, shape, 2.0 * std::numbers::pi * k / elbow_angles);
+    if (!(e.z() > 0)) continue;
+    const double distance = (camera.project(e) - target).squaredNorm();
+    if (distance < best_distance) {
+      best_distance = distance;
+      best = e;
+    }
+  }
+  return best;
+}
+
 }  // namespace detail
 
 /// Random walk (sec. 7.3.4): one joint or the shoulder line of the active group, chosen
@@ -383,7 +407,7 @@ struct range_snap_to_forearm : detail::range_move<range_snap_to_forearm> {
     Eigen::Vector3d e = uniform_index(engine, 2) == 0
                             ? Eigen::Vector3d(x.segment<3>(elbow))
                             : c.elbow + (z - c.hand.z()) * Eigen::Vector3d::UnitZ();
-    switch (uniform_index(engine, 6)) {  // variants, 2 in 6 none
+    switch (uniform_index(engine, 6)) {  // variants, 1 in 6 none
       case 0:
         std::swap(h, e);
         break;
@@ -396,6 +420,9 @@ struct range_snap_to_forearm : detail::range_move<range_snap_to_forearm> {
       case 3:
         e = detail::elbow_between(shoulder, h, d.shape,
                                   uniform(engine, -std::numbers::pi, std::numbers::pi));
+        break;
+      case 4:
+        e = detail::elbow_towards(shoulder, h, d.shape, cam, c.elbow_pixel);
         break;
       default:
         break;

@@ -30,17 +30,18 @@
 //
 // Shape (chapter 8, sec. 8.2; options.shape_estimation, on by default): options.shape is
 // the starting shape. After start_after tracked frames, each of the next
-// calibration_frames tracked frames (and, with
-// refine_every = K > 0, every K-th tracked frame after them) is a calibration frame: its
-// pose is sampled under limb-length Gaussians widened to calibration_length_sigma around
-// the current estimate (the torso and shoulder-drop terms keep the prior's sigma) and
+// calibration_frames tracked frames (and, with refine_every = K > 0, every K-th tracked
+// frame after them) is a calibration frame: its pose is sampled under limb-length
+// Gaussians widened to calibration_length_sigma around the current estimate (the torso
+// and shoulder-drop terms keep the prior's sigma, and so do the arms unless every arm
+// segment of the starting pose lies within max_limb_elevation of the image plane) and
 // with the lower-body cut's margin widened, then the widths are sampled by a
-// Metropolis-Hastings chain with that pose fixed (estimators/shape_estimation.hpp). The
-// frame's M_t (the chain's mean widths, the pose's limb lengths, the torso length from the
-// stature they imply) joins the running mean of eq. 8.2, the first burn_in_frames being
-// dropped from it at the end of the burn-in; M_t and the mean are kept inside the
-// adult-proportions prior (body/shape_prior.hpp). After each calibration frame the mean is
-// the tracker's shape() for everything: the renderer's widths, the prior's lengths, the
+// Metropolis-Hastings chain with that pose fixed (estimators/shape_estimation.hpp).
+// The frame's M_t (the chain's mean widths, the pose's limb lengths (the arms' only when
+// widened), the torso length from the stature they imply) joins the running mean of eq. 8.2, the
+// first burn_in_frames being dropped from it at the end of the burn-in; M_t and the mean are kept
+// inside the adult-proportions prior (body/shape_prior.hpp). After each calibration frame the mean
+// is the tracker's shape() for everything: the renderer's widths, the prior's lengths, the
 // detectors' head and forearm sizes, the lower-body cut, the initial poses. reset() keeps
 // the shape (the same subject); set_shape() and reset_shape() start calibration over.
 //
@@ -234,9 +235,14 @@ class range_tracker {
     // limb-length prior widened around the current estimate.
     const bool had_previous = previous_.has_value();
     const bool shape_frame = had_previous && calibration_.frame_due(options_.shape_estimation);
+    // A calibration frame widens the arms' length prior only when the start shows their
+    // lengths (shape_estimation_options::max_limb_elevation).
+    const bool arms_seen =
+        shape_frame && detail::range_shape_calibration::limbs_in_view_plane(
+                           *previous_, options_.shape_estimation.max_limb_elevation);
     const bool after_calibration =
         previous_.has_value() && calibration_.calibrated(options_.shape_estimation);
-    set_calibrating(shape_frame);
+    set_calibrating(shape_frame, arms_seen);
     const frame_attempt tracked = attempt(depth, previous_.has_value(), frame, 0, t0, exec);
     range_frame_result result = tracked.result;
     const auto per_pixel = [&](double energy) {
@@ -283,13 +289,13 @@ class range_tracker {
     }
     if (shape_frame && result.status == range_status::tracking) {
       const auto s0 = clock::now();
-      estimate_shape(tracked, result, frame);
+      estimate_shape(tracked, result, frame, arms_seen);
       result.timing.mcmc_ms += ms(s0, clock::now());
       result.calibrating = true;
     }
     if (result.status == range_status::tracking)
       calibration_.count_tracked(had_previous, after_calibration);
-    set_calibrating(false);
+    set_calibrating(false, false);
     result.shape = shape_;
     return result;
   }
@@ -305,17 +311,24 @@ class range_tracker {
       policies_.prior.set_shape(shape_);
   }
 
-  // Enters (true) or leaves (false) a calibration frame: the prior's length sigma and the
-  // lower-body cut's margin.
-  void set_calibrating(bool on) {
+  // Enters (true) or leaves (false) a calibration frame: the prior's length sigma (the
+  // arms' widened only with `arms_seen`) and the lower-body cut's margin.
+  void set_calibrating(bool on, bool arms_seen) {
     const auto& se = options_.shape_estimation;
     cut_margin_ = on && options_.lower_body_margin >= 0 ? se.calibration_lower_body_margin
                                                         : options_.lower_body_margin;
-    if constexpr (requires(prior_type& p) { p.set_length_sigma(1.0, 1.0); }) {
+    const double sigma = options_.prior.length_sigma;
+    if constexpr (requires(prior_type& p) { p.set_length_sigma(1.0, 1.0, 1.0); }) {
       if (on)
-        policies_.prior.set_length_sigma(options_.prior.length_sigma, se.calibration_length_sigma);
+        policies_.prior.set_length_sigma(sigma, se.calibration_length_sigma,
+                                         arms_seen ? se.calibration_length_sigma : sigma);
       else
-        policies_.prior.set_length_sigma(options_.prior.length_sigma);
+        policies_.prior.set_length_sigma(sigma);
+    } else if constexpr (requires(prior_type& p) { p.set_length_sigma(1.0, 1.0); }) {
+      if (on)
+        policies_.prior.set_length_sigma(sigma, se.calibration_length_sigma);
+      else
+        policies_.prior.set_length_sigma(sigma);
     }
   }
 
@@ -329,10 +342,11 @@ class range_tracker {
 
   // Chapter 8 on a tracked frame (detail/range_shape_calibration.hpp): the frame's M_t
   // joins the running mean, whose clamped value becomes the tracker's shape.
-  void estimate_shape(const frame_attempt& a, range_frame_result& result, std::uint64_t frame) {
-    shape_ = calibration_.template estimate<evaluator_type>(result.pose, shape_, work_camera_,
-                                                            *a.likelihood, policies_.renderer,
-                                                            a.row_step, options_, frame, result);
+  void estimate_shape(const frame_attempt& a, range_frame_result& result, std::uint64_t frame,
+                      bool arms_seen) {
+    shape_ = calibration_.template estimate<evaluator_type>(
+        result.pose, shape_, work_camera_, *a.likelihood, policies_.renderer, a.row_step, options_,
+        frame, arms_seen, result);
     apply_shape();
   }
 

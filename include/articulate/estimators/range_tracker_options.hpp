@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <numbers>
 #include <string>
 #include <string_view>
 
@@ -94,6 +95,18 @@ struct shape_estimation_options {
   /// default 0.08; range (0, 1]. Outside calibration prior.length_sigma applies to all.
   double calibration_length_sigma = 0.08;
 
+  /// A calibration (or refinement) frame widens the upper-arm and forearm length terms
+  /// and measures the arm lengths only when every upper arm and forearm of the pose it
+  /// starts from lies within this angle of the image plane (its direction at least 90
+  /// degrees minus this from the view ray through its middle); otherwise the arms keep
+  /// prior.length_sigma and the current lengths. Radians; default 45 degrees; range
+  /// (0, pi/2], pi/2 = always. Reason: the image shows the length of a limb that points
+  /// at the camera only through the depths of its ends, and the nearest depth of a hand
+  /// pointing at the camera is its finger tips: under the widened prior such an arm
+  /// stretches to them, the pose loses the arm and the stretched length joins the
+  /// estimate.
+  double max_limb_elevation = std::numbers::pi / 4;
+
   /// The lower-body cut's margin (range_tracker_options::lower_body_margin) on a
   /// calibration frame, so that an arm reaching lower than the current estimate allows is
   /// still seen.
@@ -119,6 +132,10 @@ struct shape_estimation_options {
                 calibration_length_sigma <= 1,
             where, "shape_estimation.calibration_length_sigma", "must be in (0, 1]",
             calibration_length_sigma);
+    require(std::isfinite(max_limb_elevation) && max_limb_elevation > 0 &&
+                max_limb_elevation <= std::numbers::pi / 2,
+            where, "shape_estimation.max_limb_elevation", "must be in (0, pi/2]",
+            max_limb_elevation);
     require(std::isfinite(calibration_lower_body_margin) && calibration_lower_body_margin >= 0 &&
                 calibration_lower_body_margin <= 1,
             where, "shape_estimation.calibration_lower_body_margin", "must be in [0, 1]",

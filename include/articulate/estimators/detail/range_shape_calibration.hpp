@@ -20,6 +20,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 
 namespace articulate::detail {
 
@@ -47,6 +48,22 @@ class range_shape_calibration {
     return estimating(o) && shape_frames_ >= calibration_frames(o);
   }
 
+  /// Whether every upper arm and forearm of `pose` lies within `max_elevation` radians of
+  /// the image plane: its direction at least pi/2 - max_elevation from the view ray
+  /// through its middle (shape_estimation_options::max_limb_elevation).
+  [[nodiscard]] static bool limbs_in_view_plane(const upper_body_pose& pose, double max_elevation) {
+    if (!(max_elevation < std::numbers::pi / 2)) return true;
+    const double limit = std::sin(max_elevation);
+    const auto [sl, sr] = pose.shoulders();
+    const auto within = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+      const Eigen::Vector3d d = b - a, ray = 0.5 * (a + b);
+      const double n = d.norm() * ray.norm();
+      return n > 0 && std::abs(d.dot(ray)) <= limit * n;
+    };
+    return within(sl, pose.elbow_l) && within(pose.elbow_l, pose.hand_l) &&
+           within(sr, pose.elbow_r) && within(pose.elbow_r, pose.hand_r);
+  }
+
   /// Whether the next tracked frame runs the shape moves: one of the first
   /// calibration_frames after start_after settled frames, or every refine_every-th after
   /// them.
@@ -71,14 +88,20 @@ class range_shape_calibration {
   /// Evaluator(camera, likelihood, renderer) and scores (pose, shape) by propose_result;
   /// the likelihood scores every `row_step`-th row. The width chain draws from
   /// make_stream(seed, 2^62 + frame). Adds the chain's evaluations and pixels to `result`.
+  /// Without `arms_seen` (the frame's arms were not all in view, limbs_in_view_plane) the
+  /// arm lengths of M_t are the current ones.
   template <class Evaluator, class Likelihood, class Renderer>
   body_shape estimate(const upper_body_pose& pose, const body_shape& current,
                       const pinhole_camera& camera, const Likelihood& likelihood,
                       const Renderer& renderer, index_t row_step,
-                      const range_tracker_options& options, std::uint64_t frame,
+                      const range_tracker_options& options, std::uint64_t frame, bool arms_seen,
                       range_frame_result& result) {
     const shape_estimation_options& se = options.shape_estimation;
     body_shape frame_shape = measured_lengths(pose, current);
+    if (!arms_seen) {
+      frame_shape.upper_arm_length = current.upper_arm_length;
+      frame_shape.forearm_length = current.forearm_length;
+    }
     // The torso's end (hips below it look alike in depth, and the lower-body cut follows
     // the current length) and the shoulder joints' drop (inside the body) are not seen:
     // the torso length follows the stature the other lengths imply, the drop keeps its
