@@ -2,20 +2,23 @@
 // The chapter-6 stereo arm tracker (Fig. 6.2): per frame,
 //   1. the head in the left image, from the head source policy (sec. 6.3.1; the depth
 //      head detector by default, a colour head finder when plugged in);
-//   2. the head's 3-D position from the depth map (anchor_head, sec. 6.3.1);
+//   2. the head's 3-D position from the depth map (anchor_head, sec. 6.3.1), and the
+//      chest's turn about the vertical (measure_torso_yaw; not in the thesis), which
+//      the model's shoulder line follows;
 //   3. the head/torso box removal, leaving the non-torso points I_nt (remove_torso,
 //      sec. 6.3.1, Fig. 6.4);
 //   4. the APF's initial particles: the predefined postures on the first frame and every
 //      restart.period frames (recombined arm by arm, with the previous frame's best
 //      restart_keep of the particles), the previous frame's particles otherwise
-//      (sec. 6.3.3);
+//      (sec. 6.3.3), their worst `reseed` replaced by the best arm-wise postures;
 //   5. the annealed particle filter (sec. 6.2, Fig. 6.3) over the 11-DOF model of
 //      Fig. 6.5, scored by the objective policy (sec. 6.3.2); the best particle of any
 //      layer is the frame's pose, the distinct particles of the last layer ranked by
 //      score are its candidates (sec. 6.4, Rank N).
 // A frame without a head, or with too few depths under it, is "no pose"; the particles
 // are kept for the next frame and the frame counter advances (restarts stay every
-// restart.period frames).
+// restart.period frames; a restart frame without a pose moves its restart to the next
+// frame with one).
 //
 //   stereo_arm_tracker<> tracker(camera);                   // the published configuration
 //   const auto r = tracker.track({depth_m, {}}, thread_execution{2});
