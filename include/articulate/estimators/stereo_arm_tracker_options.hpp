@@ -120,9 +120,11 @@ struct stereo_depth_head_options {
 };
 
 struct stereo_arm_tracker_options {
-  /// Particles of the APF (sec. 6.2): count, default 200 (as many as the predefined
-  /// postures, so a restart keeps each once), range [1, 100000].
-  std::size_t particles = 200;
+  /// Particles of the APF (sec. 6.2): count, default 400, range [1, 100000]. The thesis
+  /// gives no number; 400 (twice the postures: a restart holds each posture and repeats
+  /// the best-ranked) keeps a frame near 11 ms on one core, and 200 lost more forearms
+  /// in fast motion (docs/stereo-tracker.md compares 200, 400 and 600).
+  std::size_t particles = 400;
   /// Annealing layers per frame (Fig. 6.3): count, default 8, range [1, 100]. The thesis
   /// gives no value; Deutscher et al. use 10. Fewer layers leave time for the 200
   /// particles within a frame's budget; docs/stereo-tracker.md compares the choices.
