@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -324,4 +325,47 @@ TEST_CASE("image pose estimator: bad search_head_width and crop_margin are named
   o.crop_margin = 0.5;
   CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("crop_margin"),
                        articulate::invalid_argument);
+}
+
+TEST_CASE("image pose policies: bad cache, cost and detector arguments are named") {
+  CHECK_THROWS_NAMING(limb_template_cache(0), "capacity");
+  limb_template_cache one(1);
+  const std::vector<point2i> offsets{{6, 0}, {0, 9}};
+  const auto a = one.get(offsets, 4.0f);
+  const auto b = one.get(offsets, 5.0f);  // evicts the first set
+  CHECK(b != a);
+  CHECK(one.get(offsets, 5.0f) == b);
+
+  image<float> img(20, 20);
+  img.fill(1.0f);
+  const search::rectangle_colour_cost ca(img);
+  const weighted_rectangle_cost c({{ca, 1.0, 1.5f}});
+  const point2i p(5, 5), q(5, 12);
+  CHECK(c.scaled(2.0f)(p, q, 3.0f) == doctest::Approx(2.0 * c(p, q, 3.0f)));
+  CHECK_THROWS_NAMING(c.scaled(std::numeric_limits<float>::quiet_NaN()), "factor");
+  CHECK_THROWS_NAMING(c.scaled(std::numeric_limits<float>::infinity()), "factor");
+
+  part_detector det;
+  det.pair = upper_body_pair(joint::elbow_l);
+  CHECK_THROWS_NAMING(learned_rectangle_cost(c, {}, &det, {}, 1.0f), "maps");
+  CHECK_THROWS_NAMING(
+      learned_rectangle_cost(c, {}, nullptr, {}, std::numeric_limits<float>::quiet_NaN()),
+      "weight");
+  CHECK(learned_rectangle_cost(c)(p, q, 3.0f) == doctest::Approx(c(p, q, 3.0f)));
+
+  CHECK_NOTHROW((void)learned_colour_costs(std::vector<part_detector>{det}));
+  CHECK_THROWS_NAMING(learned_colour_costs(std::vector<part_detector>{det, det}), "detectors");
+
+  learned_cost_weights w;
+  for (const double bad : {-0.1, 100.5, std::numeric_limits<double>::quiet_NaN()}) {
+    w = {};
+    w.learned = bad;
+    CHECK_THROWS_NAMING(w.validate(), "learned");
+    CHECK_THROWS_NAMING(learned_colour_costs({}, w), "learned");
+  }
+  for (const double bad : {-0.1, 10.5, std::numeric_limits<double>::infinity()}) {
+    w = {};
+    w.colour = bad;
+    CHECK_THROWS_NAMING(w.validate(), "colour");
+  }
 }

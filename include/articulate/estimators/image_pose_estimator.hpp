@@ -63,7 +63,7 @@ namespace articulate {
     for (index_t x = 0; x < w; ++x) {
       const index_t x0 = ex[static_cast<std::size_t>(x)],
                     x1 = std::max(x0 + 1, ex[static_cast<std::size_t>(x) + 1]);
-      std::uint32_t r = 0, g = 0, b = 0;
+      std::uint64_t r = 0, g = 0, b = 0;
       for (index_t v = y0; v < y1; ++v)
         for (index_t u = x0; u < x1; ++u) {
           const rgb8 c = img(std::min(u, img.width() - 1), std::min(v, img.height() - 1));
@@ -71,7 +71,7 @@ namespace articulate {
           g += c.g;
           b += c.b;
         }
-      const auto n = static_cast<std::uint32_t>((y1 - y0) * (x1 - x0));
+      const auto n = static_cast<std::uint64_t>(y1 - y0) * static_cast<std::uint64_t>(x1 - x0);
       out(y, x) = rgb8{static_cast<std::uint8_t>((r + n / 2) / n),
                        static_cast<std::uint8_t>((g + n / 2) / n),
                        static_cast<std::uint8_t>((b + n / 2) / n)};

@@ -66,10 +66,13 @@ concept head_source =
 
 /// Limb templates (search::limb_template_set) for widths other than a model's own, made
 /// once per (offsets, width) and shared by every search that binds the same edge at the
-/// same scale (thread-safe; keeps the `capacity` most recently made sets).
+/// same scale (thread-safe; keeps the `capacity` most recently made sets, capacity >= 1,
+/// default 64).
 class limb_template_cache {
  public:
-  explicit limb_template_cache(std::size_t capacity = 64) : capacity_(capacity) {}
+  explicit limb_template_cache(std::size_t capacity = 64) : capacity_(capacity) {
+    require(capacity >= 1, "articulate::limb_template_cache", "capacity", "must be >= 1", capacity);
+  }
   [[nodiscard]] std::shared_ptr<const search::limb_template_set> get(
       const std::vector<point2i>& offsets, float w) {
     const std::lock_guard<std::mutex> lock(mutex_);
@@ -111,8 +114,10 @@ class weighted_rectangle_cost {
       require(std::isfinite(t.width_factor) && t.width_factor > 0 && std::isfinite(t.weight), where,
               "terms", "need a finite width_factor > 0 and a finite weight", t.width_factor);
   }
-  /// The same cost times `factor`.
+  /// The same cost times `factor` (finite).
   [[nodiscard]] weighted_rectangle_cost scaled(float factor) const {
+    require(std::isfinite(factor), "articulate::weighted_rectangle_cost::scaled", "factor",
+            "must be finite", factor);
     weighted_rectangle_cost out = *this;
     for (auto& t : out.terms_) t.weight *= factor;
     return out;
@@ -382,7 +387,9 @@ class colour_region_costs {
 /// the limb, weight * (-H_ij) of that detector on the image's feature maps (eq. 5.1-5.2):
 /// the ch. 5 saliency as a part cost, summed with (or, colour weight 0, instead of) the
 /// hand-designed one. The colour part keeps the search's fast paths; the learned part is
-/// evaluated per parent and offset (a few look-ups per weak hypothesis).
+/// evaluated per parent and offset (a few look-ups per weak hypothesis). A `detector` needs
+/// `maps` (the feature maps of the searched image) and a finite `weight`; `detectors`
+/// keeps `detector` alive when it points into that vector.
 class learned_rectangle_cost {
  public:
   learned_rectangle_cost(weighted_rectangle_cost colour,
@@ -394,6 +401,10 @@ class learned_rectangle_cost {
         detector_(detector),
         maps_(std::move(maps)),
         weight_(weight) {
+    constexpr std::string_view where = "articulate::learned_rectangle_cost";
+    require(std::isfinite(weight_), where, "weight", "must be finite", weight_);
+    require(detector_ == nullptr || maps_ != nullptr, where, "maps",
+            "must be given with a detector", 0);
     if (detector_ != nullptr)
       for (const auto& f : detector_->features)
         trig_.push_back({std::cos(f.angle), std::sin(f.angle)});
@@ -519,6 +530,9 @@ class learned_colour_costs {
     constexpr std::string_view where = "articulate::learned_colour_costs";
     w_.validate();
     for (const auto& d : *detectors_) {
+      require(std::count_if(detectors_->begin(), detectors_->end(),
+                            [&](const part_detector& o) { return o.pair == d.pair; }) == 1,
+              where, "detectors", "must hold at most one detector per limb", d.pair.child);
       require(d.pair.child >= 1 && d.pair.child <= search::upper_body_index(joint::hand_r), where,
               "detectors", "must name a child joint of the upper-body model", d.pair.child);
       const joint child = all_joints[static_cast<std::size_t>(d.pair.child - 1)];
