@@ -10,10 +10,11 @@
 // skipped). --cascade names an OpenCV face cascade (XML; the profile cascade beside it is
 // used too); a missing default cascade is not an error: heads are then found from colour
 // alone. --detectors names a learned part-detector model (ch. 5, written by train_detectors;
-// common/part_detector_text.hpp), default the bundled examples/data/detectors model; its
-// detectors' scores are added to the colour costs of their limbs; a missing default model
-// is not an error (colour costs alone), and `--detectors none` asks for the colour costs
-// alone. --overlay writes <stem>.png with the top
+// common/part_detector_text.hpp) whose detectors' scores are added to the colour costs of
+// their limbs; without it (or with `--detectors none`) the colour costs are used alone.
+// The detectors are opt-in: they cost far more time per image than the colour search and
+// gave no measurable gain on photographs (docs/photographs.md); the bundled model is
+// examples/data/detectors/part_detectors.txt. --overlay writes <stem>.png with the top
 // candidates drawn (rank 1 red on top, then green, blue, ...) and the head box in yellow.
 #include <articulate/estimators/image_pose_estimator.hpp>
 
@@ -53,28 +54,15 @@ constexpr const char* help =
     "  --cascade    OpenCV face cascade XML (default: Debian's opencv-data frontal cascade\n"
     "               when installed, plus the profile cascade beside it; without one\n"
     "               heads are found from colour alone)\n"
-    "  --detectors  learned part-detector model of train_detectors (default: the bundled\n"
-    "               examples/data/detectors/part_detectors.txt; without one the colour\n"
-    "               costs alone; 'none': the colour costs alone)\n"
+    "  --detectors  learned part-detector model of train_detectors, added to the colour\n"
+    "               costs (default: none, the colour costs alone; the bundled model is\n"
+    "               examples/data/detectors/part_detectors.txt, several times slower)\n"
     "  --overlay    folder for one PNG per image with the top candidates drawn\n"
     "  --quiet      no progress bar\n";
 
-#if defined(ARTICULATE_DEFAULT_DETECTORS)
-const std::string default_detectors = ARTICULATE_DEFAULT_DETECTORS;
-#else
-const std::string default_detectors = "examples/data/detectors/part_detectors.txt";
-#endif
-
-// The part costs: the colour costs plus the learned detectors of `path` (none when the
-// default model is missing).
-learned_colour_costs load_detectors(const std::string& path, bool given, bool quiet,
-                                    double head_width) {
-  if (path == "none") return learned_colour_costs{};
-  if (!given && !fs::exists(path)) {
-    if (!quiet)
-      std::cerr << "estimate_image: no part-detector model at " << path << ": colour costs alone\n";
-    return learned_colour_costs{};
-  }
+// The part costs: the colour costs plus the learned detectors of `path` (none without one).
+learned_colour_costs load_detectors(const std::string& path, double head_width) {
+  if (path.empty() || path == "none") return learned_colour_costs{};
   const io::part_detector_file f = io::load_part_detectors(path);
   if (f.head_width != head_width)
     throw std::runtime_error("--detectors '" + path + "': trained at head width " +
@@ -193,8 +181,8 @@ int main(int argc, char** argv) {
     image_pose_estimator_options o;
     o.top_m = static_cast<index_t>(cli.get_int("top", 10, 1, 255));
     const bool quiet = cli.has("quiet");
-    const learned_colour_costs costs = load_detectors(
-        cli.get("detectors", default_detectors), cli.has("detectors"), quiet, o.search_head_width);
+    const learned_colour_costs costs =
+        load_detectors(cli.get("detectors", "none"), o.search_head_width);
     const cascade_faces faces =
         load_faces(cli.get("cascade", default_cascade), cli.has("cascade"), quiet);
     const std::string overlay = cli.get("overlay", "");
