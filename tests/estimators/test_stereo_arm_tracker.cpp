@@ -16,6 +16,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -680,4 +681,76 @@ TEST_CASE("reseeding brings the posture that fits back on a frame between restar
   const double plain = score_on_b(0.0), reseeded = score_on_b(0.25);
   INFO("best score without reseeding ", plain, ", with ", reseeded);
   CHECK(reseeded > plain);
+}
+
+TEST_CASE("a moved restart draws from the postures when arm_wise_postures is off") {
+  // With no noise and no kept particles, a set between restarts is resampled from the
+  // previous one (a subset of it), while a restart draws 20 of the 200 postures afresh.
+  const stereo_scene s = make_stereo_frame(sim::motion_kind::two_arm, 1.0, 6401, 160, 120);
+  stereo_arm_tracker_options o;
+  o.particles = 20;
+  o.layers = 1;
+  o.initial_layers = 1;
+  o.length_sigma = 0;
+  o.angle_sigma = 0;
+  o.jump_probability = 0;
+  o.restart_keep = 0;
+  o.restart.period = 4;
+  o.arm_wise_postures = false;
+  bool hidden = false;
+  using policies = stereo_arm_tracker_policies<>::with_heads<hideable_head>;
+  stereo_arm_tracker<policies> tracker(
+      s.camera, o,
+      policies(unique_point_objective(o), generated_postures{}, {true_head(s), &hidden}));
+  std::vector<stereo_arm_state> before;
+  for (std::size_t f = 0; f < 7; ++f) {
+    hidden = f == 4 || f == 5;  // the restart moves from frame 4 to frame 6
+    const auto r = tracker.track({s.depth, {}});
+    CHECK(r.has_pose() == !hidden);
+    CHECK(r.restarted == (f == 0 || f == 6));
+    if (f == 3) before = tracker.particles();
+  }
+  const auto contains = [](const std::vector<stereo_arm_state>& set, const stereo_arm_state& x) {
+    return std::find(set.begin(), set.end(), x) != set.end();
+  };
+  bool fresh = false;
+  for (const auto& p : tracker.particles()) {
+    CHECK(contains(tracker.postures(), p));
+    fresh = fresh || !contains(before, p);
+  }
+  CHECK(fresh);
+}
+
+TEST_CASE("reseeding that would replace no particle scores no postures") {
+  // 3 particles x reseed 0.25 rounds down to 0: the frame between restarts costs what
+  // it costs without reseeding, and gives the same poses.
+  const stereo_scene s = make_stereo_frame(sim::motion_kind::two_arm, 1.0, 6401, 160, 120);
+  using fixed_policies = stereo_arm_tracker_policies<>::with_heads<fixed_head>;
+  const auto second_frame = [&](double reseed) {
+    stereo_arm_tracker_options o;
+    o.particles = 3;
+    o.layers = 1;
+    o.initial_layers = 1;
+    o.reseed = reseed;
+    stereo_arm_tracker<fixed_policies> t(
+        s.camera, o,
+        fixed_policies(unique_point_objective(o), generated_postures{}, {true_head(s)}));
+    (void)t.track({s.depth, {}});
+    return t.track({s.depth, {}});
+  };
+  const auto plain = second_frame(0.0), rounded = second_frame(0.25);
+  REQUIRE(plain.has_pose());
+  REQUIRE(rounded.has_pose());
+  CHECK_FALSE(rounded.restarted);
+  CHECK(rounded.evaluations == plain.evaluations);
+  CHECK(rounded.best.state == plain.best.state);
+}
+
+TEST_CASE("stereo arm model: a non-finite torso_yaw is rejected by name") {
+  const stereo_arm_state s = stereo_arm_bounds{}.centre();
+  const point3d head(0, 0, 2.5);
+  for (const double yaw :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()})
+    CHECK_THROWS_WITH_AS((void)stereo_arm_joints(s, head, {}, yaw), doctest::Contains("torso_yaw"),
+                         invalid_argument);
 }

@@ -128,11 +128,14 @@ struct stereo_arm_bounds {
 /// axis, camera coordinates). The shoulders lie on a line through the lower neck turned
 /// by torso_yaw radians about the vertical axis (0: parallel to the image plane, the
 /// thesis's upright user facing the camera; positive: the left shoulder, +x, farther).
-/// Pelvis is NaN: the model has none.
+/// Pelvis is NaN: the model has none. Throws invalid_argument naming torso_yaw when it
+/// is not finite.
 [[nodiscard]] inline joint_positions stereo_arm_joints(const stereo_arm_state& s,
                                                        const point3d& head_centre,
                                                        const stereo_arm_geometry& g = {},
                                                        double torso_yaw = 0) {
+  require(std::isfinite(torso_yaw), "articulate::stereo_arm_joints", "torso_yaw", "must be finite",
+          torso_yaw);
   joint_positions j;
   const Eigen::Vector3d down(0, 1, 0);
   j[index_of(joint::top_head)] = head_centre - g.head_centre_to_top * down;

@@ -189,7 +189,8 @@ class stereo_arm_tracker {
     const auto share = [this](double f) {
       return static_cast<std::size_t>(f * static_cast<double>(options_.particles));
     };
-    const bool reseeding = !r.restarted && options_.reseed > 0 && options_.arm_wise_postures;
+    // Reseeding needs at least one particle to replace: share(reseed) == 0 skips it.
+    const bool reseeding = !r.restarted && share(options_.reseed) > 0 && options_.arm_wise_postures;
     const std::size_t keep = fresh         ? 0
                              : r.restarted ? share(options_.restart_keep)
                              : reseeding   ? options_.particles - share(options_.reseed)
@@ -199,8 +200,12 @@ class stereo_arm_tracker {
       initial = arm_wise_postures(options_.particles - keep, log_objective, exec);
       r.evaluations += 2 * postures_.size();
     } else {
-      initial = initial_particles(r.frame, std::span<const stereo_arm_state>(particles_),
-                                  std::span<const stereo_arm_state>(postures_),
+      // A restart (moved or not) draws from the postures alone: initial_particles sees
+      // no previous set, whatever r.frame is.
+      const std::span<const stereo_arm_state> previous =
+          r.restarted ? std::span<const stereo_arm_state>{}
+                      : std::span<const stereo_arm_state>(particles_);
+      initial = initial_particles(r.frame, previous, std::span<const stereo_arm_state>(postures_),
                                   options_.particles - keep, engine, options_.restart);
     }
     if (keep > 0) {
