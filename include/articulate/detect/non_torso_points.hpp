@@ -318,15 +318,16 @@ template <image_like Depth>
 }
 
 /// How the chest's turn is measured (measure_torso_yaw). Not in the thesis, whose user
-/// faces the camera (sec. 6.1): a user turned by 25 degrees has one shoulder 0.15 m
-/// nearer than the other, more than the objective's depth tolerance, so shoulders kept
+/// faces the camera (sec. 6.1): a user with 0.35 m shoulders turned by 25 degrees has
+/// one shoulder 0.15 m nearer than the other, more than the objective's depth tolerance
+/// (default 0.08 m), so shoulders kept
 /// in the head's plane put one arm's fixtures in front of or behind its points.
 struct torso_yaw_options {
   /// Largest measured turn, radians; default 0.8 (46 degrees), range [0, 1.5]; 0 turns
   /// the measurement off (the chest is taken to face the camera).
   double max_yaw = 0.8;
   /// Smaller measured turns are taken as 0: radians, default 0.15 (9 degrees: it moves a
-  /// shoulder 0.03 m in depth, within the objective's 0.05 m tolerance, while an arm
+  /// shoulder 0.03 m in depth, within the objective's default 0.08 m tolerance, while an arm
   /// beside or before the chest biases the measurement by as much), range [0, max_yaw].
   double min_yaw = 0.15;
   /// The chest rows: from `top` to `bottom` head widths below the head centre; defaults

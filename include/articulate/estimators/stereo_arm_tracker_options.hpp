@@ -37,7 +37,7 @@ struct stereo_objective_options {
   /// (0, 1]. The thesis: "within .05 units in depth" (sec. 6.3.2) for fixtures on the
   /// limb's surface; ours lie on the axis less a fixed surface_offset, while adults' limb
   /// radii range over 0.03-0.065 m and a turned chest's measured yaw leaves the shoulders
-  /// a few centimetres off in depth, so 0.05 m lost the points of whole limbs
+  /// a few centimetres off in depth, so 0.05 m would reject the points of whole limbs
   /// (docs/stereo-tracker.md compares the values).
   double depth_tolerance = 0.08;
   /// The limb's visible surface before its axis, subtracted from a fixture's depth before
@@ -121,12 +121,12 @@ struct stereo_depth_head_options {
 
 struct stereo_arm_tracker_options {
   /// Particles of the APF (sec. 6.2): count, default 400, range [1, 100000]. The thesis
-  /// gives no number; 400 (twice the postures: a restart holds each posture and repeats
-  /// the best-ranked) keeps a frame near 11 ms on one core, and 200 lost more forearms
-  /// in fast motion (docs/stereo-tracker.md compares 200, 400 and 600).
+  /// gives no number; 400 is twice the postures, so a restart holds each posture and
+  /// repeats the best-ranked, and the set still covers a forearm in fast motion between
+  /// restarts (docs/stereo-tracker.md compares 200, 400 and 600 and gives the cost).
   std::size_t particles = 400;
   /// Annealing layers per frame (Fig. 6.3): count, default 8, range [1, 100]. The thesis
-  /// gives no value; Deutscher et al. use 10. Fewer layers leave time for the 200
+  /// gives no value; Deutscher et al. use 10. Fewer layers leave time for the 400
   /// particles within a frame's budget; docs/stereo-tracker.md compares the choices.
   std::size_t layers = 8;
   /// The predefined postures (sec. 6.3.3): count, default 200 (the thesis's number),
