@@ -12,6 +12,7 @@
 #include "test_support.hpp"
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 using namespace articulate;
@@ -267,6 +268,68 @@ TEST_CASE("colour forearm: skin_run_end and arm_model_elbow against drawn and an
   CHECK((far - point2d(100, 100 + 200.0 * 50 / 110)).norm() < 1e-9);
 }
 
+TEST_CASE("colour forearm: skin_run_end and arm_model_elbow reject bad input naming it") {
+  colour_features f;
+  f.roi = rect{0, 0, 20, 20};
+  f.skin = image<float>(20, 20);
+  for (index_t k = 0; k < f.skin.size(); ++k) f.skin.data()[k] = 0.0f;
+  const point2d o(10, 10), x(1, 0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  CHECK_FALSE(skin_run_end(f, o, x, 3, 0, 10, 0.5, 2).has_value());  // valid, no skin
+  CHECK_THROWS_NAMING((void)skin_run_end(f, point2d(nan, 0), x, 3, 0, 10, 0.5, 2), "origin");
+  CHECK_THROWS_NAMING((void)skin_run_end(f, o, point2d(2, 0), 3, 0, 10, 0.5, 2), "axis");
+  CHECK_THROWS_NAMING((void)skin_run_end(f, o, point2d(0, 0), 3, 0, 10, 0.5, 2), "axis");
+  CHECK_THROWS_NAMING((void)skin_run_end(f, o, point2d(nan, 0), 3, 0, 10, 0.5, 2), "axis");
+  CHECK_THROWS_NAMING((void)skin_run_end(f, o, x, -1, 0, 10, 0.5, 2), "half_width");
+  CHECK_THROWS_NAMING((void)skin_run_end(f, o, x, 3, nan, 10, 0.5, 2), "from");
+  CHECK_THROWS_NAMING((void)skin_run_end(f, o, x, 3, 0, inf, 0.5, 2), "to");
+  CHECK_THROWS_NAMING((void)skin_run_end(f, o, x, 3, 0, 1e12, 0.5, 2), "to");  // no long scan
+  CHECK_THROWS_NAMING((void)skin_run_end(f, o, x, 3, 0, 10, nan, 2), "threshold");
+  CHECK_THROWS_NAMING((void)skin_run_end(f, o, x, 3, 0, 10, 1.5, 2), "threshold");
+  CHECK_THROWS_NAMING((void)skin_run_end(f, o, x, 3, 0, 10, 0.5, -1), "max_gap");
+  CHECK_THROWS_NAMING((void)skin_run_end(f, o, x, 3, 0, 10, 0.5, 1e12), "max_gap");
+  const point2d s(100, 100), hand(140, 180);
+  CHECK_THROWS_NAMING((void)arm_model_elbow(s, hand, 0, 0, 1.0), "upper + fore");
+  CHECK_THROWS_NAMING((void)arm_model_elbow(s, hand, nan, 60, 1.0), "upper");
+  CHECK_THROWS_NAMING((void)arm_model_elbow(s, hand, 50, inf, 1.0), "fore");
+  CHECK_THROWS_NAMING((void)arm_model_elbow(s, hand, 50, -1, 1.0), "fore");
+  CHECK_THROWS_NAMING((void)arm_model_elbow(point2d(nan, 0), hand, 50, 60, 1.0), "shoulder");
+  CHECK_THROWS_NAMING((void)arm_model_elbow(s, point2d(0, inf), 50, 60, 1.0), "hand");
+  CHECK_THROWS_NAMING((void)arm_model_elbow(s, hand, 50, 60, 0.5), "outward");
+  // One length zero is valid: the elbow is on the shoulder (upper 0) or the hand (fore 0).
+  CHECK((arm_model_elbow(s, hand, 0, 60, 1.0) - s).norm() < 1e-9);
+  CHECK((arm_model_elbow(s, hand, 50, 0, 1.0) - hand).norm() < 1e-9);
+}
+
+TEST_CASE("skin_blob_head: fields out of their documented ranges throw naming them") {
+  CHECK_NOTHROW(skin_blob_head{}.validate());
+  const auto bad = [](auto set) {
+    skin_blob_head h;
+    set(h);
+    return h;
+  };
+  CHECK_THROWS_NAMING(bad([](skin_blob_head& h) { h.min_height = 0; }).validate(), "min_height");
+  CHECK_THROWS_NAMING(bad([](skin_blob_head& h) { h.max_height = 0.05; }).validate(), "max_height");
+  CHECK_THROWS_NAMING(bad([](skin_blob_head& h) { h.max_height = 2; }).validate(), "max_height");
+  CHECK_THROWS_NAMING(bad([](skin_blob_head& h) { h.scales = 0; }).validate(), "scales");
+  CHECK_THROWS_NAMING(bad([](skin_blob_head& h) { h.aspect = 0; }).validate(), "aspect");
+  CHECK_THROWS_NAMING(bad([](skin_blob_head& h) { h.min_share = 1.5; }).validate(), "min_share");
+  CHECK_THROWS_NAMING(bad([](skin_blob_head& h) { h.near = -1; }).validate(), "near");
+  CHECK_THROWS_NAMING(bad([](skin_blob_head& h) {
+                        h.top_share = std::numeric_limits<double>::quiet_NaN();
+                      }).validate(),
+                      "top_share");
+  // Where it is used: the head source checks its fields on every call, so a tracker with a
+  // bad head source throws on its first frame.
+  forearm_tracker<> t;
+  t.policies().head.min_share = -0.1;
+  CHECK_THROWS_NAMING((void)t.track(frame_with(elbow0, hand0)), "min_share");
+  const image<rgb8> frame = frame_with(elbow0, hand0);
+  CHECK_THROWS_NAMING((void)bad([](skin_blob_head& h) { h.scales = 0; })(view(frame), std::nullopt),
+                      "scales");
+}
+
 TEST_CASE("forearm tracker: a sleeved forearm is detected as the hand in the pointing circle") {
   // Only the hand is skin (a long sleeve in the shirt's colour down to the wrist): the
   // detection falls back to the hand alone, and the elbow is the arm model's.
@@ -339,6 +402,21 @@ TEST_CASE("forearm tracker: bad input throws naming the parameter") {
   o = {};
   o.pointing_exit_run = 0;
   CHECK_THROWS_NAMING(forearm_tracker<>(o), "pointing_exit_run");
+  o = {};
+  o.tip_reach = -0.1;
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "tip_reach");
+  o.tip_reach = 6;
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "tip_reach");
+  o = {};
+  o.tip_min_forearm = 0;
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "tip_min_forearm");
+  o.tip_min_forearm = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "tip_min_forearm");
+  o = {};
+  o.hand_fallback_fullness = -0.5;
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "hand_fallback_fullness");
+  o.hand_fallback_fullness = 1.5;
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "hand_fallback_fullness");
   given_tracker t;
   t.policies().head.box = head_box;
   CHECK_THROWS_NAMING(t.track(image<rgb8>()), "frame");

@@ -15,6 +15,7 @@
 // The LM is the library's own: three (two for the circle) parameters, normal equations
 // solved in closed form, no allocation, and a fixed iteration count as in the thesis.
 
+#include <articulate/core/error.hpp>
 #include <articulate/detect/colour_forearm.hpp>
 
 #include <Eigen/Core>
@@ -24,6 +25,7 @@
 #include <array>
 #include <cmath>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 namespace articulate {
@@ -220,10 +222,29 @@ struct lm_outcome {
 /// not skin. Used to place the finger tips of a rectangle model at the end of the hand's
 /// skin (sec. 3.2.4 reads the skin under the model; the model's length is not one of the
 /// eq. 3.3 parameters).
+/// Valid input (else invalid_argument naming the parameter): `origin` finite within
+/// 1e6 px of the frame origin, `axis` of unit length within 1e-6, `half_width` in
+/// [0, 1e5] px, `from` and `to` finite with to - from <= 1e5 px (the scan is one step a
+/// pixel), `threshold` in [0, 1], `max_gap` in [0, 1e5] px.
 [[nodiscard]] inline std::optional<double> skin_run_end(const colour_features& f,
                                                         const point2d& origin, const point2d& axis,
                                                         double half_width, double from, double to,
                                                         double threshold, double max_gap) {
+  constexpr std::string_view where = "articulate::skin_run_end";
+  constexpr double span_max = 1e5, origin_max = 1e6;
+  require(origin.allFinite() && origin.cwiseAbs().maxCoeff() <= origin_max, where, "origin",
+          "must be finite, within 1e6 px", [&] { return origin.norm(); });
+  require(axis.allFinite() && std::abs(axis.norm() - 1) <= 1e-6, where, "axis",
+          "must be a unit vector (length 1 within 1e-6)", [&] { return axis.norm(); });
+  require(std::isfinite(half_width) && half_width >= 0 && half_width <= span_max, where,
+          "half_width", "must be in [0, 1e5]", half_width);
+  require_finite(from, where, "from");
+  require(std::isfinite(to) && to - from <= span_max, where, "to",
+          "must be finite and at most 1e5 px beyond from", to);
+  require(std::isfinite(threshold) && threshold >= 0 && threshold <= 1, where, "threshold",
+          "must be in [0, 1]", threshold);
+  require(std::isfinite(max_gap) && max_gap >= 0 && max_gap <= span_max, where, "max_gap",
+          "must be in [0, 1e5]", max_gap);
   const point2d across(-axis.y(), axis.x());
   const auto t_skin = static_cast<float>(threshold);
   std::optional<double> last;
@@ -247,9 +268,19 @@ struct lm_outcome {
 /// shoulder and `fore` px from the hand, on the side of the shoulder-hand line away from
 /// the body (`outward`: +1 when the arm's side is image right, -1 when image left). When
 /// the hand is farther than upper + fore (or nearer than |upper - fore|) the elbow lies on
-/// the shoulder-hand line, upper / (upper + fore) of the way.
+/// the shoulder-hand line, upper / (upper + fore) of the way. Valid input (else
+/// invalid_argument naming the parameter): finite points, `upper` and `fore` finite and
+/// >= 0 with upper + fore > 0, `outward` +1 or -1.
 [[nodiscard]] inline point2d arm_model_elbow(const point2d& shoulder, const point2d& hand,
                                              double upper, double fore, double outward) {
+  constexpr std::string_view where = "articulate::arm_model_elbow";
+  require(shoulder.allFinite(), where, "shoulder", "must be finite",
+          [&] { return shoulder.norm(); });
+  require(hand.allFinite(), where, "hand", "must be finite", [&] { return hand.norm(); });
+  require(std::isfinite(upper) && upper >= 0, where, "upper", "must be finite and >= 0", upper);
+  require(std::isfinite(fore) && fore >= 0, where, "fore", "must be finite and >= 0", fore);
+  require(upper + fore > 0, where, "upper + fore", "must be > 0", upper + fore);
+  require(outward == 1.0 || outward == -1.0, where, "outward", "must be +1 or -1", outward);
   const point2d v = hand - shoulder;
   const double d = v.norm();
   if (!(d > 1e-9)) return shoulder + point2d(outward * upper, 0);

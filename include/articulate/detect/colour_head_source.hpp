@@ -17,6 +17,7 @@
 //  - colour_head_finder_source: the library's colour head finder
 //    (detect/colour_head_finder.hpp) near the previous box, then over the whole frame.
 
+#include <articulate/core/error.hpp>
 #include <articulate/core/image.hpp>
 #include <articulate/core/rect.hpp>
 #include <articulate/detect/colour_head_finder.hpp>
@@ -27,9 +28,45 @@
 #include <concepts>
 #include <cstdint>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 namespace articulate {
+
+namespace detail {
+
+/// The integral image of a pixel predicate over a width x height grid: box(x0, y0, x1, y1)
+/// counts the pixels (x, y) with x0 <= x < x1, y0 <= y < y1 for which pred(x, y) holds
+/// (0 <= x0 <= x1 <= width, 0 <= y0 <= y1 <= height; the caller's loops keep them there).
+/// Counts are exact in int32 for grids under 2^31 pixels.
+class predicate_integral {
+ public:
+  template <class Pred>
+  predicate_integral(index_t width, index_t height, Pred&& pred)
+      : stride_(width + 1), sum_(static_cast<std::size_t>((width + 1) * (height + 1)), 0) {
+    for (index_t y = 0; y < height; ++y) {
+      std::int32_t row = 0;
+      for (index_t x = 0; x < width; ++x) {
+        row += pred(x, y) ? 1 : 0;
+        sum_[static_cast<std::size_t>((y + 1) * stride_ + x + 1)] =
+            sum_[static_cast<std::size_t>(y * stride_ + x + 1)] + row;
+      }
+    }
+  }
+
+  [[nodiscard]] std::int32_t box(index_t x0, index_t y0, index_t x1, index_t y1) const {
+    return at(x1, y1) - at(x0, y1) - at(x1, y0) + at(x0, y0);
+  }
+
+ private:
+  [[nodiscard]] std::int32_t at(index_t x, index_t y) const {
+    return sum_[static_cast<std::size_t>(y * stride_ + x)];
+  }
+  index_t stride_;
+  std::vector<std::int32_t> sum_;
+};
+
+}  // namespace detail
 
 template <class H>
 concept colour_head_source =
@@ -48,18 +85,37 @@ struct given_head {
 /// The fallback head finder (see the header comment).
 struct skin_blob_head {
   /// Head box heights searched without a previous box: shares of the frame height,
-  /// default 0.08-0.2 in 13 steps, range (0, 1].
+  /// default 0.08-0.2 in 13 steps; range 0 < min_height <= max_height <= 1, scales in
+  /// [1, 1000].
   double min_height = 0.08, max_height = 0.2;
   index_t scales = 13;
-  /// Box width / height: default 0.7.
+  /// Box width / height: default 0.7, range (0, 10].
   double aspect = 0.7;
   /// Least skin share of the lower 70% for a head: default 0.45, range [0, 1].
   double min_share = 0.45;
-  /// Near a previous box: searched within this many box heights, default 0.4.
+  /// Near a previous box: searched within this many box heights, default 0.4, range
+  /// [0, 10].
   double near = 0.4;
   /// Without a previous box the head's top lies in this top share of the frame (a user
   /// facing the camera): default 0.5, range (0, 1].
   double top_share = 0.5;
+
+  /// Throws invalid_argument naming the first field out of its documented range.
+  void validate(std::string_view where = "articulate::skin_blob_head") const {
+    require(std::isfinite(min_height) && min_height > 0 && min_height <= 1, where, "min_height",
+            "must be in (0, 1]", min_height);
+    require(std::isfinite(max_height) && max_height >= min_height && max_height <= 1, where,
+            "max_height", "must be in [min_height, 1]", max_height);
+    require(scales >= 1 && scales <= 1000, where, "scales", "must be in [1, 1000]", scales);
+    require(std::isfinite(aspect) && aspect > 0 && aspect <= 10, where, "aspect",
+            "must be in (0, 10]", aspect);
+    require(std::isfinite(min_share) && min_share >= 0 && min_share <= 1, where, "min_share",
+            "must be in [0, 1]", min_share);
+    require(std::isfinite(near) && near >= 0 && near <= 10, where, "near", "must be in [0, 10]",
+            near);
+    require(std::isfinite(top_share) && top_share > 0 && top_share <= 1, where, "top_share",
+            "must be in (0, 1]", top_share);
+  }
 
   /// The fixed chromatic rule: reddish, not grey, not dark (a loose form of the usual
   /// RGB skin rules; the face-learned model replaces it for everything but the head).
@@ -69,10 +125,12 @@ struct skin_blob_head {
            (r - g) * 100 > 8 * r && (r - g) * 100 < 45 * r;
   }
 
+  /// The head box; throws invalid_argument (validate()) when a field is out of range.
   std::optional<rect> operator()(image_view<const rgb8> frame,
                                  const std::optional<rect>& previous) const {
+    validate();
     if (frame.empty()) return std::nullopt;
-    const index_t W = frame.width(), H = frame.height();
+    const index_t H = frame.height();
     rect area = frame.bounds();
     std::vector<index_t> heights;
     if (previous && !previous->empty()) {
@@ -80,9 +138,7 @@ struct skin_blob_head {
       area = intersect(
           rect{previous->x - m, previous->y - m, previous->width + 2 * m, previous->height + 2 * m},
           frame.bounds());
-      for (const double f : {1.0})
-        heights.push_back(std::max<index_t>(
-            4, static_cast<index_t>(std::lround(f * static_cast<double>(previous->height)))));
+      heights.push_back(std::max<index_t>(4, previous->height));
     } else {
       for (index_t k = 0; k < scales; ++k) {
         const double t = scales == 1 ? 0.0 : double(k) / double(scales - 1);
@@ -92,24 +148,9 @@ struct skin_blob_head {
       }
     }
     if (area.empty()) return std::nullopt;
-    // Integral image of the rule over the area.
     const index_t aw = area.width, ah = area.height;
-    std::vector<std::int32_t> sum(static_cast<std::size_t>((aw + 1) * (ah + 1)), 0);
-    for (index_t y = 0; y < ah; ++y) {
-      std::int32_t row = 0;
-      const rgb8* src = frame.row(area.y + y) + area.x;
-      for (index_t x = 0; x < aw; ++x) {
-        row += skin_rule(src[x]) ? 1 : 0;
-        sum[static_cast<std::size_t>((y + 1) * (aw + 1) + x + 1)] =
-            sum[static_cast<std::size_t>(y * (aw + 1) + x + 1)] + row;
-      }
-    }
-    const auto box_sum = [&](index_t x0, index_t y0, index_t x1, index_t y1) {
-      const auto at = [&](index_t x, index_t y) {
-        return sum[static_cast<std::size_t>(y * (aw + 1) + x)];
-      };
-      return at(x1, y1) - at(x0, y1) - at(x1, y0) + at(x0, y0);
-    };
+    const detail::predicate_integral skin(
+        aw, ah, [&](index_t x, index_t y) { return skin_rule(frame.row(area.y + y)[area.x + x]); });
     std::optional<rect> best;
     double best_score = 0;
     for (const index_t bh : heights) {
@@ -120,7 +161,7 @@ struct skin_blob_head {
           previous ? ah : std::min<index_t>(ah, static_cast<index_t>(top_share * double(ah)) + bh);
       for (index_t y = 0; y + bh <= y_end; y += step)
         for (index_t x = 0; x + bw <= aw; x += step) {
-          const auto n = static_cast<double>(box_sum(x, y + top_cut, x + bw, y + bh));
+          const auto n = static_cast<double>(skin.box(x, y + top_cut, x + bw, y + bh));
           const auto area_px = static_cast<double>(bw * (bh - top_cut));
           const double share = n / area_px;
           if (share < min_share) continue;
@@ -131,7 +172,6 @@ struct skin_blob_head {
           }
         }
     }
-    (void)W;
     return best;
   }
 };

@@ -16,6 +16,7 @@
 #include <articulate/core/image.hpp>
 #include <articulate/detect/colour_forearm.hpp>
 #include <articulate/detect/colour_forearm_tracking.hpp>
+#include <articulate/detect/colour_head_source.hpp>
 #include <articulate/estimators/forearm_tracker_options.hpp>
 #include <articulate/estimators/forearm_tracker_policies.hpp>
 #include <articulate/estimators/forearm_tracker_result.hpp>
@@ -371,19 +372,9 @@ class forearm_tracker {
     const auto side_px =
         std::max<index_t>(2, static_cast<index_t>(std::lround(options_.pointing_diameter * h)));
     if (side_px > w || side_px > hgt) return std::nullopt;
-    std::vector<std::int32_t> sum(static_cast<std::size_t>((w + 1) * (hgt + 1)), 0);
     const auto t = static_cast<float>(fo.skin_threshold);
-    for (index_t y = 0; y < hgt; ++y) {
-      std::int32_t row = 0;
-      for (index_t x = 0; x < w; ++x) {
-        row += f.skin(y, x) > t ? 1 : 0;
-        sum[static_cast<std::size_t>((y + 1) * (w + 1) + x + 1)] =
-            sum[static_cast<std::size_t>(y * (w + 1) + x + 1)] + row;
-      }
-    }
-    const auto at = [&](index_t x, index_t y) {
-      return sum[static_cast<std::size_t>(y * (w + 1) + x)];
-    };
+    const detail::predicate_integral skin(w, hgt,
+                                          [&](index_t x, index_t y) { return f.skin(y, x) > t; });
     const point2d shoulder = shoulder_for(head, side, fo);
     const double reach = (fo.upper_arm_length + 2 * fo.upper_arm_sigma + fo.forearm_length_max) * h;
     std::int32_t best = -1;
@@ -394,8 +385,7 @@ class forearm_tracker {
         const point2d c(static_cast<double>(f.roi.x + x) + 0.5 * static_cast<double>(side_px),
                         static_cast<double>(f.roi.y + y) + 0.5 * static_cast<double>(side_px));
         if ((c - shoulder).norm() > reach) continue;
-        const std::int32_t n =
-            at(x + side_px, y + side_px) - at(x, y + side_px) - at(x + side_px, y) + at(x, y);
+        const std::int32_t n = skin.box(x, y, x + side_px, y + side_px);
         if (n > best) {
           best = n;
           centre = c;
@@ -435,18 +425,27 @@ class forearm_tracker {
     return rect{head.x, head.y, head.width, head.height + below};
   }
 
+  // The frame pixels, inclusive, of the square about p's centre that holds p grown by
+  // `margin` px, clipped to `roi` (empty, x1 < x0 or y1 < y0, when they do not meet).
+  struct pixel_box {
+    index_t x0, y0, x1, y1;
+  };
+  [[nodiscard]] static pixel_box placement_box(const forearm_placement& p, double margin,
+                                               const rect& roi) {
+    const double reach = 0.5 * std::hypot(p.length, p.width) + margin + 1;
+    return pixel_box{
+        std::max(roi.x, static_cast<index_t>(std::floor(p.centre.x() - reach))),
+        std::max(roi.y, static_cast<index_t>(std::floor(p.centre.y() - reach))),
+        std::min(roi.right() - 1, static_cast<index_t>(std::ceil(p.centre.x() + reach))),
+        std::min(roi.bottom() - 1, static_cast<index_t>(std::ceil(p.centre.y() + reach)))};
+  }
+
   // Removes the skin of the pixels inside p grown by `margin` px from features_ (P_skin 0,
   // the skin cost at its floor).
   void mask_out(const forearm_placement& p, double margin) {
     colour_features& f = features_;
     if (f.roi.empty()) return;
-    const double reach = 0.5 * std::hypot(p.length, p.width) + margin + 1;
-    const auto x0 = std::max(f.roi.x, static_cast<index_t>(std::floor(p.centre.x() - reach)));
-    const auto x1 =
-        std::min(f.roi.right() - 1, static_cast<index_t>(std::ceil(p.centre.x() + reach)));
-    const auto y0 = std::max(f.roi.y, static_cast<index_t>(std::floor(p.centre.y() - reach)));
-    const auto y1 =
-        std::min(f.roi.bottom() - 1, static_cast<index_t>(std::ceil(p.centre.y() + reach)));
+    const auto [x0, y0, x1, y1] = placement_box(p, margin, f.roi);
     const auto floor_cost = static_cast<float>(-std::log(options_.features.skin_floor));
     for (index_t y = y0; y <= y1; ++y)
       for (index_t x = x0; x <= x1; ++x)
@@ -460,13 +459,7 @@ class forearm_tracker {
   [[nodiscard]] std::optional<point2d> skin_centre(const forearm_placement& p,
                                                    double margin) const {
     const colour_features& f = features_;
-    const double reach = 0.5 * std::hypot(p.length, p.width) + margin + 1;
-    const auto x0 = std::max(f.roi.x, static_cast<index_t>(std::floor(p.centre.x() - reach)));
-    const auto x1 =
-        std::min(f.roi.right() - 1, static_cast<index_t>(std::ceil(p.centre.x() + reach)));
-    const auto y0 = std::max(f.roi.y, static_cast<index_t>(std::floor(p.centre.y() - reach)));
-    const auto y1 =
-        std::min(f.roi.bottom() - 1, static_cast<index_t>(std::ceil(p.centre.y() + reach)));
+    const auto [x0, y0, x1, y1] = placement_box(p, margin, f.roi);
     const auto t = static_cast<float>(options_.features.skin_threshold);
     double sx = 0, sy = 0, n = 0;
     for (index_t y = y0; y <= y1; ++y)
