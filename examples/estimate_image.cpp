@@ -61,7 +61,9 @@ constexpr const char* help =
     "  --quiet      no progress bar\n";
 
 // The part costs: the colour costs plus the learned detectors of `path` (none without one).
-learned_colour_costs load_detectors(const std::string& path, double head_width) {
+learned_colour_costs load_detectors(const std::string& path,
+                                    const image_pose_estimator_options& o) {
+  const double head_width = o.search_head_width;
   if (path.empty() || path == "none") return learned_colour_costs{};
   const io::part_detector_file f = io::load_part_detectors(path);
   if (f.head_width != head_width)
@@ -69,7 +71,10 @@ learned_colour_costs load_detectors(const std::string& path, double head_width) 
                              std::to_string(f.head_width) + " px, the estimator searches at " +
                              std::to_string(head_width) + " px");
   try {
-    return learned_colour_costs(f.detectors);
+    learned_cost_weights w;
+    w.reference_head_width = o.reference_head_width;
+    w.training_head_width = f.head_width;
+    return learned_colour_costs(f.detectors, w);
   } catch (const std::exception& e) {
     throw std::runtime_error("--detectors '" + path + "': " + e.what());
   }
@@ -181,8 +186,7 @@ int main(int argc, char** argv) {
     image_pose_estimator_options o;
     o.top_m = static_cast<index_t>(cli.get_int("top", 10, 1, 255));
     const bool quiet = cli.has("quiet");
-    const learned_colour_costs costs =
-        load_detectors(cli.get("detectors", "none"), o.search_head_width);
+    const learned_colour_costs costs = load_detectors(cli.get("detectors", "none"), o);
     const cascade_faces faces =
         load_faces(cli.get("cascade", default_cascade), cli.has("cascade"), quiet);
     const std::string overlay = cli.get("overlay", "");

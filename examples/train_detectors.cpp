@@ -264,6 +264,9 @@ int main(int argc, char** argv) {
     // 3. Bootstrapping (Fig. 5.2) with the estimator's search as the candidate generator;
     // the first iteration's (detector-free) candidates are the same for every unit.
     std::vector<std::vector<std::vector<point2d>>> plain(scenes);
+    learned_cost_weights scale_weights;  // the estimator's model scale and the training's
+    scale_weights.reference_head_width = eo.reference_head_width;
+    scale_weights.training_head_width = hw;
     auto generate = [&](std::size_t image, const training_unit& unit,
                         std::span<const part_detector> detectors) {
       (void)unit;
@@ -273,7 +276,8 @@ int main(int argc, char** argv) {
       const estimator_t est(
           eo, {},
           learned_colour_costs(any ? std::vector<part_detector>(detectors.begin(), detectors.end())
-                                   : std::vector<part_detector>{}));
+                                   : std::vector<part_detector>{},
+                               scale_weights));
       const image_person person = est.estimate_person(train[image].rgb, train[image].head);
       std::vector<std::vector<point2d>> out;
       for (const auto& c : person.candidates) {
@@ -319,7 +323,7 @@ int main(int argc, char** argv) {
       const std::vector<double> weights = {0.0, 0.01, 0.05, 0.2};
       std::vector<estimator_t> ests;
       for (double wt : weights) {
-        learned_cost_weights lw;
+        learned_cost_weights lw = scale_weights;
         lw.learned = wt;
         ests.emplace_back(eo, no_face_source{}, learned_colour_costs(file.detectors, lw));
       }

@@ -18,6 +18,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <fstream>
 #include <istream>
 #include <ostream>
@@ -102,22 +103,45 @@ inline boosted_classifier read_boost_model(std::istream& in) {
   return model;
 }
 
-inline void save_boost_model(const std::string& path, const boosted_classifier& model) {
-  atomic_output file(path);  // whole or not at all
-  write_boost_model(file.stream(), model);
+/// The largest model or detector file the text readers accept: 64 MiB (the bundled
+/// detector model is well under 1 MiB), so a wrong path cannot make a reader hold gigabytes.
+inline constexpr std::uintmax_t max_text_model_bytes = std::uintmax_t{64} << 20;
+
+/// Writes `path` whole or not at all with `write(stream)`.
+template <class Writer>
+void save_text_file(const std::string& path, Writer&& write) {
+  atomic_output file(path);
+  write(file.stream());
   file.commit();
 }
 
-/// Reads a model file; every error names the file.
-inline boosted_classifier load_boost_model(const std::string& path) {
-  (void)regular_file_size(path);  // a directory, FIFO or device is named and rejected
+/// `read(stream)` on the regular file `path` of at most `max_bytes` bytes; every error names
+/// the file (a directory, FIFO or device is rejected, a larger file refused unread).
+template <class Reader>
+auto load_text_file(const std::string& path, Reader&& read,
+                    std::uintmax_t max_bytes = max_text_model_bytes) {
+  const std::uintmax_t size = regular_file_size(path);
+  if (size > max_bytes)
+    throw std::runtime_error("'" + path + "': " + std::to_string(size) +
+                             " bytes, more than the limit of " + std::to_string(max_bytes));
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path);
   try {
-    return read_boost_model(in);
+    return read(in);
   } catch (const std::runtime_error& e) {
     throw std::runtime_error("'" + path + "': " + e.what());
   }
+}
+
+inline void save_boost_model(const std::string& path, const boosted_classifier& model) {
+  save_text_file(path, [&](std::ostream& out) { write_boost_model(out, model); });
+}
+
+/// Reads a model file of at most `max_bytes` bytes; every error names the file.
+inline boosted_classifier load_boost_model(const std::string& path,
+                                           std::uintmax_t max_bytes = max_text_model_bytes) {
+  return load_text_file(
+      path, [](std::istream& in) { return read_boost_model(in); }, max_bytes);
 }
 
 }  // namespace articulate::io

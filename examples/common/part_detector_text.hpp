@@ -29,6 +29,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <fstream>
 #include <istream>
 #include <ostream>
@@ -159,21 +160,15 @@ inline part_detector_file read_part_detectors(std::istream& raw) {
 }
 
 inline void save_part_detectors(const std::string& path, const part_detector_file& f) {
-  atomic_output file(path);  // whole or not at all
-  write_part_detectors(file.stream(), f);
-  file.commit();
+  save_text_file(path, [&](std::ostream& out) { write_part_detectors(out, f); });
 }
 
-/// Reads a detector file; every error names the file.
-inline part_detector_file load_part_detectors(const std::string& path) {
-  (void)regular_file_size(path);  // a directory, FIFO or device is named and rejected
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  try {
-    return read_part_detectors(in);
-  } catch (const std::runtime_error& e) {
-    throw std::runtime_error("'" + path + "': " + e.what());
-  }
+/// Reads a detector file of at most `max_bytes` bytes (default max_text_model_bytes, checked
+/// before the file is read); every error names the file.
+inline part_detector_file load_part_detectors(const std::string& path,
+                                              std::uintmax_t max_bytes = max_text_model_bytes) {
+  return load_text_file(
+      path, [](std::istream& in) { return read_part_detectors(in); }, max_bytes);
 }
 
 }  // namespace articulate::io

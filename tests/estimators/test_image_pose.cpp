@@ -5,13 +5,16 @@
 #include <articulate/estimators/image_pose_estimator.hpp>
 #include <articulate/imgproc/appearance_models.hpp>
 
+#include "common/part_detector_text.hpp"
 #include "test_support.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <vector>
 
 using namespace articulate;
@@ -367,5 +370,82 @@ TEST_CASE("image pose policies: bad cache, cost and detector arguments are named
     w = {};
     w.colour = bad;
     CHECK_THROWS_NAMING(w.validate(), "colour");
+  }
+}
+
+TEST_CASE("image pose estimator's detector file: a file over the size limit is refused unread") {
+  const auto dir = std::filesystem::temp_directory_path() / "articulate_test_image_pose_size";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "detectors.txt").string();
+  io::part_detector_file f;
+  f.detectors.push_back(part_detector{});
+  f.detectors[0].pair = upper_body_pair(joint::elbow_l);
+  io::save_part_detectors(path, f);
+  const auto size = std::filesystem::file_size(path);
+  // The oracle: the file round-trips at a limit of its own size, and one byte less refuses it.
+  CHECK(io::load_part_detectors(path, size).detectors == f.detectors);
+  const std::string refused = path + "': " + std::to_string(size) + " bytes";
+  CHECK_THROWS_WITH_AS((void)io::load_part_detectors(path, size - 1),
+                       doctest::Contains(refused.c_str()), std::runtime_error);
+  CHECK(io::load_part_detectors(path).head_width == f.head_width);  // default limit: 64 MiB
+  CHECK(io::max_text_model_bytes == std::uintmax_t{64} << 20);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE(
+    "learned colour costs: the learned term follows the reference head width and is "
+    "dropped at another pixel scale than the training's") {
+  image<rgb8> img(30, 40);
+  for (index_t y = 0; y < 30; ++y)
+    for (index_t x = 0; x < 40; ++x) img(y, x) = x < 20 ? rgb8{200, 40, 40} : rgb8{90, 90, 90};
+  appearance_models m;
+  for (image<float>* c : {&m.skin, &m.head, &m.clothing, &m.limb})
+    *c = image<float>::Constant(30, 40, -0.5f);
+  // A detector whose H is 2 everywhere: one weak hypothesis with equal outputs.
+  part_detector det;
+  det.pair = upper_body_pair(joint::elbow_l);
+  pose_feature pf;
+  pf.kind = static_cast<pose_feature_kind>(0);
+  pf.point = point2d(0.0, 0.5);
+  pf.point2 = point2d(0.0, 1.0);
+  pf.threshold = 4.0;
+  pf.radius = 1.0;
+  det.features.push_back(pf);
+  det.model.feature_count = 1;
+  weak_hypothesis h;
+  h.feature = 0;
+  h.thresholds = {0.5f};
+  h.outputs = {2.0, 2.0};
+  det.model.weak.push_back(h);
+  const point2i p(10, 8), q(14, 22);
+  const index_t c = search::upper_body_index(joint::elbow_l);
+  const double area = upper_body_limb_area(joint::elbow_l);
+  const learned_colour_costs none;
+  for (const double ref : {36.0, 20.0}) {
+    learned_cost_weights w;
+    w.learned = 0.01;
+    w.reference_head_width = ref;
+    const learned_colour_costs with({det}, w);
+    const double s = 16.0 / ref;
+    CHECK(with(img, m, 16.0)(c, p, q, 6.0f) ==
+          doctest::Approx(none(img, m, 16.0)(c, p, q, 6.0f) - 0.01 * area * s * s * 2.0)
+              .epsilon(1e-5));
+    // 10 px heads are searched at their own resolution: colour costs alone.
+    CHECK(with(img, m, 10.0)(c, p, q, 6.0f) == none(img, m, 10.0)(c, p, q, 6.0f));
+  }
+  learned_cost_weights w;
+  w.learned = 0.01;
+  w.training_head_width = 10.0;
+  const double s = 10.0 / 36.0;
+  CHECK(
+      learned_colour_costs({det}, w)(img, m, 10.0)(c, p, q, 6.0f) ==
+      doctest::Approx(none(img, m, 10.0)(c, p, q, 6.0f) - 0.01 * area * s * s * 2.0).epsilon(1e-5));
+  for (const double bad : {0.5, 2000.0, std::numeric_limits<double>::quiet_NaN()}) {
+    w = {};
+    w.reference_head_width = bad;
+    CHECK_THROWS_NAMING(w.validate(), "reference_head_width");
+    w = {};
+    w.training_head_width = bad;
+    CHECK_THROWS_NAMING(w.validate(), "training_head_width");
   }
 }

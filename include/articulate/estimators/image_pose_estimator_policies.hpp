@@ -503,7 +503,24 @@ struct learned_cost_weights {
   /// Factor on the hand-designed colour costs of limbs that have a detector: default 1
   /// (learned plus colour), range [0, 10] (0: the learned detector alone on those limbs).
   double colour = 1.0;
+  /// Head width, pixels, of the estimator's reference model (its options'
+  /// reference_head_width; give the same value): the model scale s = head width / this.
+  /// Default 36, range [1, 1000].
+  double reference_head_width = 36.0;
+  /// Head width, pixels, at which the detectors were trained (their feature maps' pixel
+  /// scale; the estimator resamples heads wider than its search_head_width to that width,
+  /// so train at search_head_width). A head searched at another width (by more than
+  /// 1 px, the resampled head box's rounding) gets the colour costs alone on every limb
+  /// (factor 1), because the detectors' features would be read at another pixel scale.
+  /// Default 16, range [1, 1000].
+  double training_head_width = 16.0;
   void validate(std::string_view where = "articulate::learned_cost_weights") const {
+    require(std::isfinite(reference_head_width) && reference_head_width >= 1 &&
+                reference_head_width <= 1000,
+            where, "reference_head_width", "must be in [1, 1000]", reference_head_width);
+    require(std::isfinite(training_head_width) && training_head_width >= 1 &&
+                training_head_width <= 1000,
+            where, "training_head_width", "must be in [1, 1000]", training_head_width);
     require(std::isfinite(learned) && learned >= 0 && learned <= 100, where, "learned",
             "must be in [0, 100]", learned);
     require(std::isfinite(colour) && colour >= 0 && colour <= 10, where, "colour",
@@ -515,8 +532,9 @@ struct learned_cost_weights {
 /// each detector's -H_ij (weighted, see learned_cost_weights) on the limb of its joint
 /// pair. Detectors are named by model joint indices (upper_body_pair); a limb without one
 /// keeps its colour cost only. Detectors read photo_feature_maps of the searched image,
-/// whose pixel sizes must match the training's (the estimator searches heads at
-/// search_head_width; train at that width).
+/// whose pixel sizes must match the training's: the learned terms apply only to heads
+/// searched at learned_cost_weights::training_head_width (the estimator resamples heads
+/// wider than search_head_width to that width; train at it), others get colour costs alone.
 class learned_colour_costs {
  public:
   using cost_set = search::per_edge_part_costs<learned_rectangle_cost>;
@@ -551,9 +569,10 @@ class learned_colour_costs {
     auto colour = colour_(img, m, head_width);
     std::vector<learned_rectangle_cost> costs;
     std::shared_ptr<const feature_maps> maps;
-    if (!detectors_->empty() && w_.learned > 0)
+    if (!detectors_->empty() && w_.learned > 0 &&
+        std::abs(head_width - w_.training_head_width) <= 1.0)
       maps = std::make_shared<const feature_maps>(photo_feature_maps(img, m));
-    const double s = head_width / 36.0;  // the estimator's default reference head width
+    const double s = head_width / w_.reference_head_width;
     for (index_t c = 0; c < static_cast<index_t>(colour.costs.size()); ++c) {
       const part_detector* d = nullptr;
       if (maps)
