@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 namespace articulate::io {
@@ -23,12 +24,15 @@ class progress_bar {
     if (quiet_) return;
     constexpr std::size_t width = 30;
     const std::size_t filled = total_ > 0 ? std::min(width, done * width / total_) : width;
-    std::cerr << "\r[" << std::string(filled, '#') << std::string(width - filled, '.') << "] "
-              << done << "/" << total_;
+    // The rate is formatted in a local stream so that std::cerr's format (precision, fixed)
+    // stays as the program set it.
+    std::ostringstream line;
+    line << "\r[" << std::string(filled, '#') << std::string(width - filled, '.') << "] " << done
+         << "/" << total_;
     if (!unit.empty())
-      std::cerr << "  " << std::fixed << std::setprecision(unit == "fps" ? 0 : 1) << rate << " "
-                << unit << std::defaultfloat;
-    std::cerr << "   " << std::flush;
+      line << "  " << std::fixed << std::setprecision(unit == "fps" ? 0 : 1) << rate << " " << unit;
+    line << "   ";
+    std::cerr << line.str() << std::flush;
   }
 
   // Ends the bar's line.
