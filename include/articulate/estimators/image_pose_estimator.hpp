@@ -273,9 +273,12 @@ class image_pose_estimator {
   }
 
  private:
-  // Sum of the Fig. 4.3 limb rectangles' areas at scale 1 (typical lengths), pixels^2.
+  // Sum of the Fig. 4.3 limb rectangles' areas at scale 1 (typical lengths), pixels^2:
+  // upper_body_limb_area over the limbs.
   [[nodiscard]] static constexpr double reference_limb_area() noexcept {
-    return 60.0 * 40.0 + 160.0 * 80.0 + 2 * 40.0 * 20.0 + 2 * 80.0 * 26.0 + 2 * 70.0 * 20.0;
+    double a = 0.0;
+    for (const joint j : all_joints) a += upper_body_limb_area(j);
+    return a;
   }
   // The image's pixels over `r` (which may reach past the image), border colours replicated.
   [[nodiscard]] static image<rgb8> crop_replicate(image_view<const rgb8> img, const rect& r) {
