@@ -69,8 +69,6 @@ if(TARGET pugixml::pugixml)
   target_link_libraries(estimate_image PRIVATE pugixml::pugixml)
   target_compile_definitions(estimate_image PRIVATE ARTICULATE_HAVE_PUGIXML=1)
 endif()
-target_compile_definitions(estimate_image PRIVATE
-  ARTICULATE_DEFAULT_DETECTORS="${CMAKE_CURRENT_SOURCE_DIR}/data/detectors/part_detectors.txt")
 articulate_example(evaluate_image evaluate_image.cpp)
 articulate_example(train_detectors train_detectors.cpp)
 
