@@ -146,7 +146,8 @@ void propose_moving(benchmark::State& state, int what) {
     Eigen::Vector3d& joint = what == 0   ? b.pose.hand_l
                              : what == 1 ? b.pose.elbow_l
                                          : b.pose.lower_neck;
-    joint += Eigen::Vector3d(normal(g, 0.0, 0.03), normal(g, 0.0, 0.03), normal(g, 0.0, 0.03));
+    const double dx = normal(g, 0.0, 0.03), dy = normal(g, 0.0, 0.03), dz = normal(g, 0.0, 0.03);
+    joint += Eigen::Vector3d(dx, dy, dz);
     moves.push_back(b);
   }
   double pixels = 0;

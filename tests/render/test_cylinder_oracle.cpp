@@ -157,7 +157,8 @@ TEST_CASE("cylinder_renderer: limbs at every angle to the view ray match the ray
     for (int k = 0; k < 40; ++k) {
       const double z = uniform(g, 1.0, 3.0), r = uniform(g, 0.03, 0.06);
       const double len = uniform(g, 0.2, 0.35);
-      const Eigen::Vector3d mid(uniform(g, -0.3, 0.3) * z, uniform(g, -0.25, 0.25) * z, z);
+      const double mx = uniform(g, -0.3, 0.3), my = uniform(g, -0.25, 0.25);
+      const Eigen::Vector3d mid(mx * z, my * z, z);
       const Eigen::Vector3d m = mid.normalized();
       const Eigen::Vector3d ea = m.cross(Eigen::Vector3d::UnitY()).normalized(), eb = m.cross(ea);
       const double theta = uniform(g, 10.0 * static_cast<double>(bin),

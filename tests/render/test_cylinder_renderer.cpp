@@ -62,7 +62,8 @@ TEST_CASE(
   random_engine g(4);
   for (int k = 0; k < 20; ++k) {
     const double z = uniform(g, 1.0, 2.0), r = uniform(g, 0.035, 0.06);
-    const Eigen::Vector3d hand(uniform(g, -0.2, 0.2) * z, uniform(g, -0.2, 0.2) * z, z);
+    const double hx = uniform(g, -0.2, 0.2), hy = uniform(g, -0.2, 0.2);
+    const Eigen::Vector3d hand(hx * z, hy * z, z);
     // Elbow straight behind the hand along the viewing ray: no straight outline, the hand's
     // cap alone, which the hand square holds.
     const Eigen::Vector3d elbow = hand * (1.0 + 0.28 / hand.norm());

@@ -315,8 +315,9 @@ TEST_CASE("raster: a stadium (quad and two discs) covers one run per row, exactl
   random_engine g(32);
   const raster::affine_form one{0, 0, 1};
   for (int k = 0; k < 300; ++k) {
-    const point2d p0(uniform(g, 0, 60), uniform(g, 0, 40)),
-        p1(uniform(g, 0, 60), uniform(g, 0, 40));
+    const double u0 = uniform(g, 0, 60), v0 = uniform(g, 0, 40);
+    const double u1 = uniform(g, 0, 60), v1 = uniform(g, 0, 40);
+    const point2d p0(u0, v0), p1(u1, v1);
     const double radius = uniform(g, 0.5, 12);
     const point2d dir = (p1 - p0).normalized(), n(-dir.y(), dir.x());
     fixed_point v[4];
