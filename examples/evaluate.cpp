@@ -628,13 +628,6 @@ void write_frames_csv(const std::string& path, const std::vector<evaluated>& run
   file.commit();
 }
 
-/// A plot written whole or not at all, like the CSV outputs (common/atomic_output.hpp).
-void write_svg(const std::string& path, const std::string& text) {
-  io::atomic_output file(path);
-  file.stream() << text;
-  file.commit();
-}
-
 void write_plots(const std::string& prefix, const std::vector<evaluated>& runs,
                  const category_table& table, bool by_category, const evaluation_summary& all) {
   static const char* palette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b",
@@ -664,7 +657,7 @@ void write_plots(const std::string& prefix, const std::vector<evaluated>& runs,
   frames.references.push_back({"success threshold", threshold, "#d62728"});
   frames.marks_name = "no pose / missing";
   frames.y_max = 3 * threshold;
-  write_svg(prefix + "-frames.svg", io::svg::render(frames));
+  io::svg::write_text(prefix + "-frames.svg", io::svg::render(frames));
 
   io::svg::bar_plot joints;
   joints.title = "Mean image error per joint (all estimated frames)";
@@ -674,7 +667,7 @@ void write_plots(const std::string& prefix, const std::vector<evaluated>& runs,
     joints.values.push_back(all.joints[j].image_px.mean().value_or(std::nan("")));
   }
   joints.colour = "#1f77b4";
-  write_svg(prefix + "-joints.svg", io::svg::render(joints));
+  io::svg::write_text(prefix + "-joints.svg", io::svg::render(joints));
 
   io::svg::bar_plot success;
   success.title = by_category ? "Success rate per motion category" : "Success rate per sequence";
@@ -695,7 +688,7 @@ void write_plots(const std::string& prefix, const std::vector<evaluated>& runs,
     success.labels.emplace_back("ALL");
     success.values.push_back(all.success.rate().value_or(std::nan("")));
   }
-  write_svg(prefix + "-success.svg", io::svg::render(success));
+  io::svg::write_text(prefix + "-success.svg", io::svg::render(success));
 }
 
 /// Mean image and depth error of the scored joints of every frame (Fig. 6.8 c, d).

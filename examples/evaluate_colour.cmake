@@ -42,12 +42,12 @@ if(PHOTOS)
     file(MAKE_DIRECTORY ${OUT}/${name}/rgb)
     configure_file(${photo} ${OUT}/${name}/rgb/000000.ppm COPYONLY)
     execute_process(COMMAND ${BUILD}/examples/track_colour --input ${OUT}/${name}
-                            --output ${OUT}/${name}/forearm.csv --head ${HEAD} --quiet
+                            --output ${OUT}/${name}-forearm.csv --head ${HEAD} --quiet
                     RESULT_VARIABLE rc)
     if(NOT rc EQUAL 0)
       message(FATAL_ERROR "track_colour failed on ${photo}")
     endif()
-    file(STRINGS ${OUT}/${name}/forearm.csv rows)
+    file(STRINGS ${OUT}/${name}-forearm.csv rows)
     foreach(row IN LISTS rows)
       if(row MATCHES "^0,(elbow_l|elbow_r|hand_l|hand_r|shoulder_l|shoulder_r),([^,]+),([^,]+),")
         string(REPLACE "hand" "wrist" joint ${CMAKE_MATCH_1})
@@ -89,19 +89,20 @@ endmacro()
 foreach(entry IN LISTS names)
   string(REGEX REPLACE "  colour" "" name "${entry}")
   set(seq ${OUT}/${name})
+  set(res ${OUT}/${name}-)  # results beside the sequence: track_colour refuses outputs inside it
   message(STATUS "== ${name}: forearm tracker (ch. 3)")
-  execute_process(COMMAND ${BUILD}/examples/track_colour --input ${seq} --output ${seq}/forearm.csv
-                          --states ${seq}/forearm_states.csv --quiet RESULT_VARIABLE rc)
+  execute_process(COMMAND ${BUILD}/examples/track_colour --input ${seq} --output ${res}forearm.csv
+                          --states ${res}forearm_states.csv --quiet RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "track_colour --method forearm failed on ${seq}")
   endif()
   # Colour has no depth (z = nan): evaluate scores image errors and picks Rank N by the
   # image error; 15 px at 640 wide is --threshold 4.125 (px at 176 wide).
   set(score --truth ${seq}/joints.csv --threshold 4.125)
-  execute_process(COMMAND ${BUILD}/examples/evaluate ${score} --estimate ${seq}/forearm.csv
-                          --joints ${arms} --frames-csv ${seq}/forearm_frames.csv)
+  execute_process(COMMAND ${BUILD}/examples/evaluate ${score} --estimate ${res}forearm.csv
+                          --joints ${arms} --frames-csv ${res}forearm_frames.csv)
   # Fig. 3.12(b): each elbow and hand's error by the state and model of its arm.
-  file(STRINGS ${seq}/forearm_states.csv state_rows)
+  file(STRINGS ${res}forearm_states.csv state_rows)
   list(REMOVE_AT state_rows 0)
   foreach(row IN LISTS state_rows)
     string(REPLACE "," ";" f "${row}")
@@ -111,7 +112,7 @@ foreach(entry IN LISTS names)
     list(GET f 3 model)
     set(state_${arm}_${frame} "${state}_${model}")
   endforeach()
-  file(STRINGS ${seq}/forearm_frames.csv frame_rows)
+  file(STRINGS ${res}forearm_frames.csv frame_rows)
   list(REMOVE_AT frame_rows 0)
   foreach(row IN LISTS frame_rows)
     string(REPLACE "," ";" f "${row}")
@@ -142,7 +143,7 @@ foreach(entry IN LISTS names)
     string(APPEND line " ${joint} ${ok_${name}_${joint}}/${n_${name}_${joint}}")
   endforeach()
   message(STATUS "${line}")
-  file(STRINGS ${seq}/forearm_states.csv rows)
+  file(STRINGS ${res}forearm_states.csv rows)
   list(REMOVE_AT rows 0)
   list(LENGTH rows total)
   foreach(state "tracking,lateral" "tracking,three_quarter" "tracking,pointing"
@@ -156,12 +157,12 @@ foreach(entry IN LISTS names)
     message(STATUS "   state ${state}: ${n} of ${total} arm-frames")
   endforeach()
   message(STATUS "== ${name}: tree sequence estimator (sec. 4.7), Rank 1 and Rank 10")
-  execute_process(COMMAND ${BUILD}/examples/track_colour --input ${seq} --output ${seq}/tree.csv
+  execute_process(COMMAND ${BUILD}/examples/track_colour --input ${seq} --output ${res}tree.csv
                           --method tree --top 10 --quiet RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "track_colour --method tree failed on ${seq}")
   endif()
-  execute_process(COMMAND ${BUILD}/examples/evaluate ${score} --estimate ${seq}/tree.csv --rank 10)
+  execute_process(COMMAND ${BUILD}/examples/evaluate ${score} --estimate ${res}tree.csv --rank 10)
 endforeach()
 # The forearm tracker over all sequences (Fig. 3.12(a, b)).
 message(STATUS "== forearm tracker, all sequences: joint-frames within 15 px")

@@ -26,6 +26,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -102,14 +103,14 @@ int main(int argc, char** argv) try {
     throw std::runtime_error("'" + input + "': no frames (expected rgb/000000.ppm, ...)");
   if (!overlay.empty()) std::filesystem::create_directories(overlay);
 
-  io::atomic_output out_file(output);  // whole or not at all
+  io::atomic_output out_file(output, {input});  // whole or not at all; not inside --input
   std::ostream& out = out_file.stream();
   out << (ranked ? "frame,rank,joint,u,v,z\n" : "frame,joint,u,v,z\n") << std::setprecision(7);
-  std::ofstream states;
+  std::optional<io::atomic_output> states_file;  // --states: also whole or not at all
   if (cli.has("states")) {
-    states.open(cli.get("states"));
-    if (!states) throw std::runtime_error("'" + cli.get("states") + "': cannot be opened");
-    states << "frame,arm,state,model\n";
+    if (cli.get("states") == output) cli.fail("--states and --output must be different files");
+    states_file.emplace(cli.get("states"), std::vector<std::string>{input});
+    states_file->stream() << "frame,arm,state,model\n";
   }
   const auto write_pose = [&](int f, std::size_t rank, const std::array<point2d, joint_count>& j) {
     for (std::size_t k = 0; k < joint_count; ++k) {
@@ -149,11 +150,13 @@ int main(int argc, char** argv) try {
       const forearm_frame_result r = finder ? forearm_finder.track(img) : forearm.track(img);
       ms = r.elapsed_ms;
       poses.push_back(r.joints(forearm.options().features));
-      if (states)
+      if (states_file)
         for (int a = 0; a < 2; ++a) {
           const auto& arm = r.arms[static_cast<std::size_t>(a)];
-          states << f << ',' << (a == 0 ? "left" : "right") << ',' << name_of(arm.state) << ','
-                 << (arm.state == arm_state::lost ? "none" : name_of(arm.model)) << '\n';
+          states_file->stream() << f << ',' << (a == 0 ? "left" : "right") << ','
+                                << name_of(arm.state) << ','
+                                << (arm.state == arm_state::lost ? "none" : name_of(arm.model))
+                                << '\n';
         }
     } else {
       const tree_sequence_result r = finder ? tree_finder.track(img) : tree.track(img);
@@ -181,6 +184,7 @@ int main(int argc, char** argv) try {
   }
   progress.finish();
   out_file.commit();  // every write and the close checked, then renamed over --output
+  if (states_file) states_file->commit();
   return 0;
 } catch (const std::exception& e) {
   std::cerr << "track_colour: " << e.what() << '\n';

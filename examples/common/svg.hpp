@@ -3,6 +3,8 @@
 // where a value is missing and marks for failed frames) and bar charts (success per
 // category, error per joint). Self-contained SVG 1.1 text, viewable in any browser.
 
+#include "common/atomic_output.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -242,12 +244,12 @@ inline std::string render(const bar_plot& p) {
   return out.str();
 }
 
-/// Writes `text` to `path`; throws std::runtime_error naming the file on failure.
+/// Writes `text` to `path` whole or not at all (common/atomic_output.hpp); throws
+/// std::runtime_error naming the file on failure.
 inline void write_text(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error("'" + path + "': cannot be opened for writing");
-  out << text;
-  if (!out) throw std::runtime_error("'" + path + "': write failed");
+  atomic_output out(path);
+  out.stream() << text;
+  out.commit();
 }
 
 }  // namespace articulate::io::svg

@@ -31,6 +31,15 @@ expect_failure("frame sizes" "2x2, but the frames before are 4x3" --input ${SCRA
 expect_failure("bad method" "--method" --input ${SCRATCH}/grey --output ${SCRATCH}/g.csv --method x)
 expect_failure("bad top" "top" --input ${SCRATCH}/grey --output ${SCRATCH}/g.csv --top 0)
 expect_failure("no input" "input" --output ${SCRATCH}/g.csv)
+expect_failure("output inside input" "inside the input folder" --input ${SCRATCH}/grey
+               --output ${SCRATCH}/grey/g.csv)
+expect_failure("states inside input" "inside the input folder" --input ${SCRATCH}/grey
+               --output ${SCRATCH}/g.csv --states ${SCRATCH}/grey/s.csv)
+expect_failure("states onto output" "must be different files" --input ${SCRATCH}/grey
+               --output ${SCRATCH}/g.csv --states ${SCRATCH}/g.csv)
+if(EXISTS ${SCRATCH}/grey/g.csv OR EXISTS ${SCRATCH}/grey/s.csv)
+  message(SEND_ERROR "a refused output was written inside the input folder")
+endif()
 
 foreach(method forearm tree)
   execute_process(COMMAND ${TRACK} --input ${SCRATCH}/grey --output ${SCRATCH}/${method}.csv
