@@ -3,7 +3,7 @@
 // differences, the detector against the drawn forearm, each model switch of Fig. 3.8,
 // loss and re-detection with the 5-frame throttle, recovery after a blanked frame, frames
 // without a head, the skin-run and arm-model geometry, the tip search, the hand-only
-// fallback of a sleeved forearm, and bad input.
+// fallback of a sleeved forearm and its elbow at the sleeve's bend, and bad input.
 #include <articulate/detect/colour_forearm.hpp>
 #include <articulate/detect/colour_forearm_tracking.hpp>
 #include <articulate/estimators/forearm_tracker.hpp>
@@ -11,6 +11,7 @@
 
 #include "test_support.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -332,7 +333,8 @@ TEST_CASE("skin_blob_head: fields out of their documented ranges throw naming th
 
 TEST_CASE("forearm tracker: a sleeved forearm is detected as the hand in the pointing circle") {
   // Only the hand is skin (a long sleeve in the shirt's colour down to the wrist): the
-  // detection falls back to the hand alone, and the elbow is the arm model's.
+  // detection falls back to the hand alone, and the elbow is where the sleeve bends
+  // (sleeve_elbow), not the arm model's guess (rest lengths, 27 px off this bend).
   given_tracker t;
   t.policies().head.box = head_box;
   image<rgb8> sleeved = frame_with(elbow0, hand0, drawn::none);
@@ -342,19 +344,115 @@ TEST_CASE("forearm tracker: a sleeved forearm is detected as the hand in the poi
   REQUIRE(r.arms[0].state == arm_state::re_detecting);
   CHECK(r.arms[0].model == forearm_model::pointing);
   CHECK((r.arms[0].forearm.hand - hand0).norm() < 5);
-  const colour_forearm_options o;
-  const point2d sh = shoulder_for(head_box, arm_side::left, o);
-  CHECK((r.arms[0].forearm.elbow - sh).norm() ==
-        doctest::Approx(o.upper_arm_length * 40).epsilon(0.02));
+  CHECK((r.arms[0].forearm.elbow - elbow0).norm() < 6);
   const auto next = t.track(sleeved);
   CHECK(next.arms[0].state == arm_state::tracking);
   CHECK(next.arms[0].model == forearm_model::pointing);
+  CHECK((next.arms[0].forearm.elbow - elbow0).norm() < 6);
+  // Without the sleeve cue the elbow is the arm model's: the upper arm's rest length from
+  // the shoulder, off the bend.
+  forearm_tracker_options no_sleeve;
+  no_sleeve.sleeve_elbow = false;
+  forearm_tracker<forearm_tracker_policies<given_head>> model_only(no_sleeve);
+  model_only.policies().head.box = head_box;
+  const auto m = model_only.track(sleeved);
+  REQUIRE(m.arms[0].model == forearm_model::pointing);
+  const colour_forearm_options o;
+  const point2d sh = shoulder_for(head_box, arm_side::left, o);
+  CHECK((m.arms[0].forearm.elbow - sh).norm() ==
+        doctest::Approx(o.upper_arm_length * 40).epsilon(0.02));
+  CHECK((m.arms[0].forearm.elbow - elbow0).norm() > 20);
   // Without the fallback there is no forearm to detect.
   forearm_tracker_options no_fallback;
   no_fallback.hand_fallback_fullness = 0;
   forearm_tracker<forearm_tracker_policies<given_head>> plain(no_fallback);
   plain.policies().head.box = head_box;
   CHECK(plain.track(sleeved).arms[0].model != forearm_model::pointing);
+}
+
+namespace {
+// 1 within `r` px of the polyline a-b-c, else 0: an arm's colour, drawn analytically.
+struct polyline_arm {
+  point2d a, b, c;
+  double r;
+  static double to_segment(const point2d& p, const point2d& s, const point2d& e) {
+    const point2d d = e - s;
+    const double t = std::clamp((p - s).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    return (p - (s + t * d)).norm();
+  }
+  double operator()(double x, double y) const {
+    const point2d p(x, y);
+    return std::min(to_segment(p, a, b), to_segment(p, b, c)) <= r ? 1.0 : 0.0;
+  }
+};
+}  // namespace
+
+TEST_CASE(
+    "colour forearm: sleeve_elbow finds the bend of a drawn arm and keeps an agreeing prior") {
+  const double h = 40;
+  const point2d shoulder(100, 100), elbow(100 + 46 * std::cos(0.9), 100 + 46 * std::sin(0.9));
+  const point2d hand = elbow + 60 * point2d(std::cos(-0.6), std::sin(-0.6));
+  const polyline_arm arm{shoulder, elbow, hand, 5};
+  const point2d prior = arm_model_elbow(shoulder, hand, 1.15 * h, 1.4 * h, 1.0);
+  REQUIRE((prior - elbow).norm() > 20);  // the arm model alone is far off this bend
+  const sleeve_elbow_result r = sleeve_elbow(arm, shoulder, hand, prior, h);
+  CHECK(r.found);
+  CHECK((r.elbow - elbow).norm() < 4);  // the grid: 0.05 h radially, 7.5 degrees
+  CHECK(r.share > 0.9);
+  // A straight arm: the arm model's elbow lies on it and is kept.
+  const point2d far_hand = shoulder + 2.8 * h * point2d(1, 0);
+  const point2d on_line = arm_model_elbow(shoulder, far_hand, 1.15 * h, 1.4 * h, 1.0);
+  const polyline_arm straight{shoulder, on_line, far_hand, 5};
+  const sleeve_elbow_result k = sleeve_elbow(straight, shoulder, far_hand, on_line, h);
+  CHECK_FALSE(k.found);
+  CHECK((k.elbow - on_line).norm() == doctest::Approx(0.0));
+  // Nothing arm-coloured: the prior.
+  const auto none = [](double, double) { return 0.0; };
+  CHECK_FALSE(sleeve_elbow(none, shoulder, hand, prior, h).found);
+  CHECK((sleeve_elbow(none, shoulder, hand, prior, h).elbow - prior).norm() == 0.0);
+}
+
+TEST_CASE("colour forearm: sleeve_elbow rejects bad input naming it") {
+  const auto arm = [](double, double) { return 1.0; };
+  const point2d p(10, 10), nan_p(std::numeric_limits<double>::quiet_NaN(), 0);
+  CHECK_THROWS_WITH_AS((void)sleeve_elbow(arm, nan_p, p, p, 40), doctest::Contains("shoulder"),
+                       invalid_argument);
+  CHECK_THROWS_WITH_AS((void)sleeve_elbow(arm, p, nan_p, p, 40), doctest::Contains("hand"),
+                       invalid_argument);
+  CHECK_THROWS_WITH_AS((void)sleeve_elbow(arm, p, p, nan_p, 40), doctest::Contains("prior"),
+                       invalid_argument);
+  CHECK_THROWS_WITH_AS((void)sleeve_elbow(arm, p, p, p, 0), doctest::Contains("h"),
+                       invalid_argument);
+  const auto bad = [&](auto set, const char* name) {
+    sleeve_elbow_options o;
+    set(o);
+    CHECK_THROWS_WITH_AS((void)sleeve_elbow(arm, p, point2d(60, 60), p, 40, o),
+                         doctest::Contains(name), invalid_argument);
+  };
+  bad([](sleeve_elbow_options& o) { o.upper_min = 0; }, "upper_min");
+  bad([](sleeve_elbow_options& o) { o.upper_max = 0.5; }, "upper_max");
+  bad([](sleeve_elbow_options& o) { o.step = 0; }, "step");
+  bad([](sleeve_elbow_options& o) { o.angles = 3; }, "angles");
+  bad([](sleeve_elbow_options& o) { o.min_forearm = -1; }, "min_forearm");
+  bad([](sleeve_elbow_options& o) { o.samples = 1; }, "samples");
+  bad([](sleeve_elbow_options& o) { o.half_width = 2; }, "half_width");
+  bad([](sleeve_elbow_options& o) { o.hand_gap = std::numeric_limits<double>::infinity(); },
+      "hand_gap");
+  bad([](sleeve_elbow_options& o) { o.prior_weight = -1; }, "prior_weight");
+  bad([](sleeve_elbow_options& o) { o.min_share = 1.5; }, "min_share");
+  bad([](sleeve_elbow_options& o) { o.keep_share = -0.1; }, "keep_share");
+  forearm_tracker_options t;
+  t.shirt_bottom = t.shirt_top;
+  CHECK_THROWS_WITH_AS(t.validate(), doctest::Contains("shirt_bottom"), invalid_argument);
+  t = {};
+  t.shirt_half_width = 0;
+  CHECK_THROWS_WITH_AS(t.validate(), doctest::Contains("shirt_half_width"), invalid_argument);
+  t = {};
+  t.shirt_top = -1;
+  CHECK_THROWS_WITH_AS(t.validate(), doctest::Contains("shirt_top"), invalid_argument);
+  t = {};
+  t.sleeve.angles = 0;
+  CHECK_THROWS_WITH_AS(t.validate(), doctest::Contains("angles"), invalid_argument);
 }
 
 TEST_CASE("forearm tracker: the lateral model's finger tips follow the hand's skin") {

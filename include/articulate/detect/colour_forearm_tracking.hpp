@@ -24,6 +24,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -292,6 +294,143 @@ struct lm_outcome {
   point2d n(-u.y(), u.x());
   if (n.x() * outward < 0) n = -n;
   return shoulder + along * u + off * n;
+}
+
+/// The search of sleeve_elbow (all lengths in head heights h).
+struct sleeve_elbow_options {
+  /// Upper-arm lengths searched from the shoulder: defaults [0.6, 1.6] (the Fig. 3.3 rest
+  /// length 1.15 and its foreshortening toward the camera), range 0 < min <= max <= 5.
+  double upper_min = 0.6, upper_max = 1.6;
+  /// Radial step of the elbow grid: default 0.05 (the detector's position step), range
+  /// (0, 1].
+  double step = 0.05;
+  /// Directions of the elbow grid about the shoulder: default 48 (7.5 degrees), range
+  /// [4, 720].
+  int angles = 48;
+  /// The elbow stays at least this far from the hand's centre: default 0.45 (the hand's
+  /// own skin, 0.35, plus a margin), range [0, 5].
+  double min_forearm = 0.45;
+  /// Samples along each of the two segments (shoulder to elbow, elbow to the hand's end):
+  /// default 10, range [2, 100]; each a cross-section of 3 pixels half_width apart.
+  int samples = 10;
+  /// Half the cross-section: default 0.08 (a quarter of the forearm's 0.3 width), range
+  /// [0, 1].
+  double half_width = 0.08;
+  /// The forearm segment stops this far short of the hand's centre (the hand is skin, not
+  /// sleeve): default 0.3, range [0, 5].
+  double hand_gap = 0.3;
+  /// Weight of the squared distance (in h^2) to the arm model's elbow, which breaks ties
+  /// where the arm's colour says nothing (an arm over the torso): default 0.1, range
+  /// [0, 100].
+  double prior_weight = 0.1;
+  /// Below this mean arm share of the two segments (of 1) the arm model's elbow is kept:
+  /// default 0.5, range [0, 1].
+  double min_share = 0.5;
+  /// The arm model's elbow is kept when its own two segments reach this share (the colour
+  /// agrees with the model: a hanging or outstretched sleeve, or an arm over the shirt):
+  /// default 0.5, range [0, 1].
+  double keep_share = 0.5;
+
+  void validate(std::string_view where = "articulate::sleeve_elbow") const {
+    require(std::isfinite(upper_min) && upper_min > 0 && upper_min <= 5, where, "upper_min",
+            "must be in (0, 5]", upper_min);
+    require(std::isfinite(upper_max) && upper_max >= upper_min && upper_max <= 5, where,
+            "upper_max", "must be in [upper_min, 5]", upper_max);
+    require(std::isfinite(step) && step > 0 && step <= 1, where, "step", "must be in (0, 1]", step);
+    require(angles >= 4 && angles <= 720, where, "angles", "must be in [4, 720]", angles);
+    require(std::isfinite(min_forearm) && min_forearm >= 0 && min_forearm <= 5, where,
+            "min_forearm", "must be in [0, 5]", min_forearm);
+    require(samples >= 2 && samples <= 100, where, "samples", "must be in [2, 100]", samples);
+    require(std::isfinite(half_width) && half_width >= 0 && half_width <= 1, where, "half_width",
+            "must be in [0, 1]", half_width);
+    require(std::isfinite(hand_gap) && hand_gap >= 0 && hand_gap <= 5, where, "hand_gap",
+            "must be in [0, 5]", hand_gap);
+    require(std::isfinite(prior_weight) && prior_weight >= 0 && prior_weight <= 100, where,
+            "prior_weight", "must be in [0, 100]", prior_weight);
+    require(std::isfinite(min_share) && min_share >= 0 && min_share <= 1, where, "min_share",
+            "must be in [0, 1]", min_share);
+    require(std::isfinite(keep_share) && keep_share >= 0 && keep_share <= 1, where, "keep_share",
+            "must be in [0, 1]", keep_share);
+  }
+};
+
+/// What sleeve_elbow chose.
+struct sleeve_elbow_result {
+  point2d elbow = point2d::Zero();
+  double share = 0;    ///< mean arm share of the two segments at the chosen elbow, [0, 1]
+  bool found = false;  ///< false: `prior` returned (no elbow with min_share)
+};
+
+/// The elbow of an arm whose hand alone is skin (a sleeved forearm; sec. 3.2's short-sleeve
+/// assumption does not hold): over a polar grid of elbows about `shoulder` (upper_min to
+/// upper_max head heights, `angles` directions), the one whose two segments, shoulder to
+/// elbow and elbow to hand_gap short of `hand`, are most arm-coloured (`arm(x, y)`: 1 for
+/// a pixel of the arm's colours, the shirt learned at the torso or the face-learned skin,
+/// else 0; mean over `samples` cross-sections of 3 pixels), less prior_weight times the
+/// squared distance to `prior` (the arm model's elbow, arm_model_elbow) in head heights.
+/// This is the bend of the arm's colour ridge: a bent sleeve against the background fits
+/// only at its elbow; where every elbow fits (an arm over the shirt), the prior decides.
+/// Returns `prior` (found false) when its own segments reach keep_share (the colour agrees
+/// with the arm model) or no elbow reaches min_share.
+/// Valid input (else invalid_argument naming it): finite points, `h` in (0, 1e5] px, valid
+/// options.
+template <class ArmColour>
+[[nodiscard]] sleeve_elbow_result sleeve_elbow(const ArmColour& arm, const point2d& shoulder,
+                                               const point2d& hand, const point2d& prior, double h,
+                                               const sleeve_elbow_options& o = {}) {
+  constexpr std::string_view where = "articulate::sleeve_elbow";
+  o.validate(where);
+  require(shoulder.allFinite(), where, "shoulder", "must be finite",
+          [&] { return shoulder.norm(); });
+  require(hand.allFinite(), where, "hand", "must be finite", [&] { return hand.norm(); });
+  require(prior.allFinite(), where, "prior", "must be finite", [&] { return prior.norm(); });
+  require(std::isfinite(h) && h > 0 && h <= 1e5, where, "h", "must be in (0, 1e5] px", h);
+  const double hw = o.half_width * h;
+  const auto segment_share = [&](const point2d& a, const point2d& b) {
+    const point2d d = b - a;
+    const double len = d.norm();
+    const point2d across = len > 1e-9 ? point2d(-d.y() / len, d.x() / len) : point2d(0, 0);
+    double sum = 0;
+    for (int k = 0; k < o.samples; ++k) {
+      const point2d c = a + ((k + 0.5) / o.samples) * d;
+      for (const double v : {-1.0, 0.0, 1.0})
+        sum += arm(c.x() + v * hw * across.x(), c.y() + v * hw * across.y());
+    }
+    return sum / (3.0 * o.samples);
+  };
+  const auto shares = [&](const point2d& e) {
+    const point2d to_hand = hand - e;
+    const double fore = to_hand.norm();
+    const point2d end =
+        fore > 1e-9 ? point2d(e + std::max(0.0, (fore - o.hand_gap * h) / fore) * to_hand) : e;
+    return 0.5 * (segment_share(shoulder, e) + segment_share(e, end));
+  };
+  sleeve_elbow_result best;
+  best.elbow = prior;
+  best.share = shares(prior);
+  if (best.share >= o.keep_share) return best;
+  double best_score = -std::numeric_limits<double>::infinity();
+  const int radii = 1 + static_cast<int>(std::floor((o.upper_max - o.upper_min) / o.step + 1e-9));
+  for (int a = 0; a < o.angles; ++a) {
+    const double t = 2 * std::numbers::pi * a / o.angles;
+    const point2d u(std::cos(t), std::sin(t));
+    for (int k = 0; k < radii; ++k) {
+      const point2d e = shoulder + (o.upper_min + k * o.step) * h * u;
+      const point2d to_hand = hand - e;
+      const double fore = to_hand.norm();
+      if (fore < o.min_forearm * h) continue;
+      const double share = shares(e);
+      if (share < o.min_share) continue;
+      const double score = share - o.prior_weight * (e - prior).squaredNorm() / (h * h);
+      if (score > best_score) {
+        best_score = score;
+        best.elbow = e;
+        best.share = share;
+        best.found = true;
+      }
+    }
+  }
+  return best;
 }
 
 /// Fig. 3.7's scores of a placement.

@@ -50,6 +50,7 @@ class forearm_tracker {
     arms_ = {};
     head_.reset();
     skin_ = skin_lookup{};
+    shirt_ = skin_lookup{};
     frame_ = 0;
     last_skin_update_ = -1000000;
   }
@@ -98,8 +99,10 @@ class forearm_tracker {
       if (fresh.learn(frame, *head, options_.features.normalisation)) {
         skin_ = std::move(fresh);
         last_skin_update_ = frame_;
+        if (options_.sleeve_elbow) learn_shirt(frame, *head);
       }
     }
+    view_ = frame;
     if (!head_ || !skin_.trained()) {
       for (auto& a : arms_) a.tracking = false;
       out.elapsed_ms = elapsed(t0);
@@ -178,10 +181,14 @@ class forearm_tracker {
     s.width = m.forearm.width > 0 ? m.forearm.width : options_.features.forearm_width * h;
     if (p.model == forearm_model::pointing) {
       const auto& fo = options_.features;
+      const point2d shoulder = shoulder_for(head, side, fo);
       s.hand = p.centre;
       s.elbow =
-          arm_model_elbow(shoulder_for(head, side, fo), p.centre, fo.upper_arm_length * h,
+          arm_model_elbow(shoulder, p.centre, fo.upper_arm_length * h,
                           options_.rest_forearm_length * h, side == arm_side::left ? 1.0 : -1.0);
+      if (options_.sleeve_elbow && shirt_.trained() && !view_.empty())
+        s.elbow =
+            sleeve_elbow(arm_colour(head), shoulder, s.hand, s.elbow, h, options_.sleeve).elbow;
       return s;
     }
     const point2d d = p.axis();
@@ -417,6 +424,39 @@ class forearm_tracker {
     return false;
   }
 
+  // The shirt's colour model: the skin model's learning (sec. 3.2.1) on the torso region
+  // below the chin (skin_lookup::learn reads the central half of the width and 30-90 % of
+  // the height of the box it is given, so the box is that region grown accordingly).
+  void learn_shirt(image_view<const rgb8> frame, const rect& head) {
+    const double h = static_cast<double>(head.height);
+    const double cx = static_cast<double>(head.x) + 0.5 * static_cast<double>(head.width);
+    const double top = static_cast<double>(head.bottom()) + options_.shirt_top * h;
+    const double tw = 2 * options_.shirt_half_width * h;
+    const double th = (options_.shirt_bottom - options_.shirt_top) * h;
+    const double bw = 2 * tw, bh = th / 0.6;
+    const auto px = [](double v) { return static_cast<index_t>(std::lround(v)); };
+    skin_lookup fresh;
+    if (fresh.learn(frame,
+                    rect{px(cx - 0.5 * bw), px(top - 0.3 * bh), std::max<index_t>(4, px(bw)),
+                         std::max<index_t>(4, px(bh))},
+                    options_.features.normalisation))
+      shirt_ = std::move(fresh);
+  }
+  // 1 where the frame's pixel has the shirt's or the skin's colour (outside the face mask
+  // and the frame: 0), for sleeve_elbow.
+  [[nodiscard]] auto arm_colour(const rect& head) const {
+    const rect mask = face_mask(head);
+    const auto t = static_cast<float>(options_.features.skin_threshold);
+    return [this, mask, t](double x, double y) -> double {
+      const auto xi = static_cast<index_t>(std::lround(x)),
+                 yi = static_cast<index_t>(std::lround(y));
+      if (xi < 0 || yi < 0 || xi >= view_.width() || yi >= view_.height()) return 0.0;
+      if (xi >= mask.x && xi < mask.right() && yi >= mask.y && yi < mask.bottom()) return 0.0;
+      const rgb8 c = view_(xi, yi);
+      return shirt_(c) > t || skin_(c) > t ? 1.0 : 0.0;
+    };
+  }
+
   // The face region masked out of the features (sec. 3.2.3): the head box and the neck
   // below it (forearm_tracker_options::neck_mask).
   [[nodiscard]] rect face_mask(const rect& head) const {
@@ -479,6 +519,8 @@ class forearm_tracker {
   std::array<arm_memory, 2> arms_{};
   std::optional<rect> head_;
   skin_lookup skin_;
+  skin_lookup shirt_;              // the shirt's colours (learn_shirt), for sleeve_elbow
+  image_view<const rgb8> view_{};  // the frame being tracked
   colour_features features_;
   long long frame_ = 0;
   long long last_skin_update_ = -1000000;

@@ -4,8 +4,10 @@
 
 #include <articulate/core/error.hpp>
 #include <articulate/detect/colour_forearm.hpp>
+#include <articulate/detect/colour_forearm_tracking.hpp>
 
 #include <cmath>
+#include <string>
 #include <string_view>
 
 namespace articulate {
@@ -77,6 +79,21 @@ struct forearm_tracker_options {
   /// than this many head heights in some direction (a bare forearm shows again; a hand
   /// alone runs about 0.4 h from its centre): default 0.8, range (0, 10].
   double pointing_exit_run = 0.8;
+  /// The elbow of an arm tracked by its hand alone (the pointing circle, a sleeved
+  /// forearm) is the bend of the arm's colour ridge (detect/colour_forearm_tracking.hpp
+  /// sleeve_elbow: shirt or skin from the shoulder through the elbow to the hand) instead
+  /// of the arm model's fixed-length guess alone: default true.
+  bool sleeve_elbow = true;
+  /// That search's grid and weights (head heights).
+  sleeve_elbow_options sleeve{};
+  /// The shirt's colour model (the skin model's learning, sec. 3.2.1, on another region)
+  /// is learned from the torso below the chin: over +-shirt_half_width head heights about
+  /// the head's centre and from shirt_top to shirt_bottom head heights below the chin;
+  /// defaults 0.45, 0.6, 1.6 (below the Fig. 3.3 shoulders at 0.41), ranges (0, 5],
+  /// [0, 10) and (shirt_top, 10].
+  double shirt_half_width = 0.45;
+  double shirt_top = 0.6;
+  double shirt_bottom = 1.6;
   /// 3/4 model length as a share of the lateral model's: default 0.55, range (0, 1).
   double three_quarter_ratio = 0.55;
   /// Pointing circle diameter: head heights, default 0.6 (a hand seen end-on), range
@@ -132,6 +149,13 @@ struct forearm_tracker_options {
             where, "pointing_diameter", "must be in (0, 5]", pointing_diameter);
     require(std::isfinite(accept_score) && accept_score > 0 && accept_score <= 1000, where,
             "accept_score", "must be in (0, 1000]", accept_score);
+    sleeve.validate(std::string(where) + " (sleeve)");
+    require(std::isfinite(shirt_half_width) && shirt_half_width > 0 && shirt_half_width <= 5, where,
+            "shirt_half_width", "must be in (0, 5]", shirt_half_width);
+    require(std::isfinite(shirt_top) && shirt_top >= 0 && shirt_top < 10, where, "shirt_top",
+            "must be in [0, 10)", shirt_top);
+    require(std::isfinite(shirt_bottom) && shirt_bottom > shirt_top && shirt_bottom <= 10, where,
+            "shirt_bottom", "must be in (shirt_top, 10]", shirt_bottom);
     require(skin_update_interval >= 1 && skin_update_interval <= 1000, where,
             "skin_update_interval", "must be in [1, 1000]", skin_update_interval);
   }
