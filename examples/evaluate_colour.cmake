@@ -1,5 +1,9 @@
 # The colour-video evaluation (thesis Fig. 3.12, Fig. 4.4/4.6) in one command:
 #   cmake -DBUILD=build/release -P examples/evaluate_colour.cmake [-DFRAMES=60] [-DOUT=DIR]
+#         [-DSEED=S]
+# -DSEED=S (1..1000000; default 0, the standard set) generates a held-out set instead: the
+# same six motions and sleeves from other seeds, each on a random subject with a random skin
+# tone and shirt colour (make_data --colour-eval --seed S), into BUILD/colour-eval-S<S>.
 # 1. make_data --colour-eval writes six 640x480 sequences (slow and fast arms, short and
 #    long sleeves, subjects A and B, 16 posters on the wall) into OUT (default
 #    BUILD/colour-eval) from fixed seeds;
@@ -68,17 +72,28 @@ endif()
 if(NOT FRAMES MATCHES "^[0-9]+$" OR FRAMES LESS 3)
   message(FATAL_ERROR "FRAMES must be a whole number >= 3, got '${FRAMES}'")
 endif()
+if(NOT SEED)
+  set(SEED 0)
+endif()
+if(NOT SEED MATCHES "^[0-9]+$" OR SEED GREATER 1000000)
+  message(FATAL_ERROR "SEED must be a whole number in [0, 1000000], got '${SEED}'")
+endif()
 if(NOT OUT)
-  set(OUT ${BUILD}/colour-eval)
+  if(SEED EQUAL 0)
+    set(OUT ${BUILD}/colour-eval)
+  else()
+    set(OUT ${BUILD}/colour-eval-S${SEED})
+  endif()
 endif()
 file(MAKE_DIRECTORY ${OUT})
-execute_process(COMMAND ${BUILD}/examples/make_data --colour-eval --frames ${FRAMES} --output ${OUT}
-                RESULT_VARIABLE rc)
+execute_process(COMMAND ${BUILD}/examples/make_data --colour-eval --seed ${SEED} --frames ${FRAMES}
+                        --output ${OUT} RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "make_data --colour-eval failed (${rc})")
+  message(FATAL_ERROR "make_data --colour-eval --seed ${SEED} failed (${rc})")
 endif()
-execute_process(COMMAND ${BUILD}/examples/make_data --colour-eval --list OUTPUT_VARIABLE listing)
-string(REGEX MATCHALL "[A-Za-z_]+_[AB]  colour" names "${listing}")
+execute_process(COMMAND ${BUILD}/examples/make_data --colour-eval --seed ${SEED} --list
+                OUTPUT_VARIABLE listing)
+string(REGEX MATCHALL "[A-Za-z0-9_]+  colour" names "${listing}")
 set(arms "elbow_l,elbow_r,hand_l,hand_r")
 macro(bump var)  # a counter from 0
   if(NOT DEFINED ${var})
@@ -89,6 +104,10 @@ endmacro()
 foreach(entry IN LISTS names)
   string(REGEX REPLACE "  colour" "" name "${entry}")
   set(seq ${OUT}/${name})
+  set(sleeves short_sleeves)
+  if(name MATCHES "_long_")
+    set(sleeves long_sleeves)
+  endif()
   set(res ${OUT}/${name}-)  # results beside the sequence: track_colour refuses outputs inside it
   message(STATUS "== ${name}: forearm tracker (ch. 3)")
   execute_process(COMMAND ${BUILD}/examples/track_colour --input ${seq} --output ${res}forearm.csv
@@ -123,7 +142,7 @@ foreach(entry IN LISTS names)
       list(GET pair 2 arm)
       list(GET f ${column} err)
       set(key ${state_${arm}_${frame}})
-      foreach(bucket ${joint} ${key})
+      foreach(bucket ${joint} ${key} ${sleeves} all)
         bump(n_${bucket})
         if(NOT err STREQUAL "nan" AND NOT err STREQUAL "inf" AND err LESS_EQUAL 15)
           bump(ok_${bucket})
@@ -166,8 +185,9 @@ foreach(entry IN LISTS names)
 endforeach()
 # The forearm tracker over all sequences (Fig. 3.12(a, b)).
 message(STATUS "== forearm tracker, all sequences: joint-frames within 15 px")
-foreach(bucket elbow_l elbow_r hand_l hand_r tracking_lateral tracking_three_quarter
-               tracking_pointing re_detecting_lateral re_detecting_pointing lost_none)
+foreach(bucket all short_sleeves long_sleeves elbow_l elbow_r hand_l hand_r tracking_lateral
+               tracking_three_quarter tracking_pointing re_detecting_lateral re_detecting_pointing
+               lost_none)
   if(NOT n_${bucket})
     set(n_${bucket} 0)
   endif()

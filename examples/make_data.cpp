@@ -30,6 +30,9 @@
 //                long sleeves, subjects A and B, 16 posters on the wall). With --faces the
 //                heads have faces (eyes, brows, nose, mouth, hair) and the lens is 36 degrees
 //                wide instead of 55, so faces are about 24-80 px across (not bundled).
+//                With --seed S (1..1000000) the same six motions and sleeves from other
+//                seeds, each on a random subject with a random skin tone and shirt colour
+//                (held-out sets, named ..._S<S>); 0, the default, is the standard set.
 //   --population N [--seed S] [--frames F] [--list]
 //                writes a held-out set: N (1..10000) time-of-flight sequences
 //                DIR/<category>_<pace>_<NNN>, each a random subject (sim/population.hpp)
@@ -94,11 +97,16 @@ struct sequence_spec {
   int posters = 6;                                  ///< textured rectangles on the wall
   bool faces = false;     ///< heads with facial features (sim::appearance::facial_features)
   double colour_fov = 0;  ///< colour camera's horizontal field of view, radians (0: default)
+  /// A random subject (sim/population.hpp), skin tone and shirt colour drawn from `seed`
+  /// instead of the fixed subject and clothes (the held-out colour sets, --colour-eval --seed).
+  bool random_look = false;
 };
 
 /// The colour evaluation set of chapters 3-4 (--colour-eval): 640x480, 60 frames at 15 fps,
 /// slow and fast arm motion, short and long sleeves, two subjects, 16 posters behind them.
-std::vector<sequence_spec> colour_evaluation_sequences(int frames) {
+/// With `set` > 0 (--seed) the same six motions and sleeves from other seeds, each on a
+/// random subject with a random skin tone and shirt colour, named ..._S<set>.
+std::vector<sequence_spec> colour_evaluation_sequences(int frames, std::uint64_t set = 0) {
   using sim::motion_kind;
   using sim::motion_pace;
   std::vector<sequence_spec> out;
@@ -116,10 +124,14 @@ std::vector<sequence_spec> colour_evaluation_sequences(int frames) {
       {"SAPt_fast_short_B", motion_kind::single_arm_pointing, motion_pace::fast, 'B', false},
       {"TAM_slow_long_B", motion_kind::two_arm, motion_pace::slow, 'B', true},
       {"SAPr_fast_long_A", motion_kind::single_arm_profile, motion_pace::fast, 'A', true}};
-  std::uint64_t seed = 3401;
+  std::uint64_t seed = 3401 + 1000 * set;
   for (const row& r : rows) {
     sequence_spec s;
     s.name = r.name;
+    if (set > 0) {
+      s.name = s.name.substr(0, s.name.size() - 1) + "S" + std::to_string(set);
+      s.random_look = true;
+    }
     s.kind = sensor::colour;
     s.motion = r.motion;
     s.pace = r.pace;
@@ -281,13 +293,27 @@ sim::appearance appearance_for(const sequence_spec& s) {
     a.striped_shirt = true;
     a.skin = Eigen::Vector3d(0.62, 0.42, 0.30);
   }
+  if (s.random_look) {  // stream 4: the clothes and skin of a held-out colour sequence
+    random_engine look = make_stream(s.seed, 4);
+    const double tone = uniform(look, 0.75, 1.15);
+    a.skin = Eigen::Vector3d(0.80, 0.56, 0.45) * tone;
+    const Eigen::Vector3d shirts[] = {{0.15, 0.30, 0.65}, {0.65, 0.12, 0.12}, {0.15, 0.45, 0.20},
+                                      {0.45, 0.45, 0.48}, {0.40, 0.18, 0.50}, {0.10, 0.10, 0.12},
+                                      {0.85, 0.85, 0.80}, {0.55, 0.50, 0.15}};
+    const std::uint64_t pick = uniform_index(look, std::size(shirts));
+    const double shade = uniform(look, 0.8, 1.2);
+    a.shirt = (shirts[pick] * shade).cwiseMin(1.0);
+    a.striped_shirt = uniform01(look) < 0.5;
+  }
   return a;
 }
 
 void write_sequence(const sequence_spec& s, const std::string& root, int max_frames) {
   namespace fs = std::filesystem;
   const std::string dir = (fs::path(root) / s.name).string();
-  const sim::subject_shape shape = sim::subject(s.subject);
+  random_engine subject_engine = make_stream(s.seed, 2);
+  const sim::subject_shape shape =
+      s.random_look ? sim::random_subject(subject_engine) : sim::subject(s.subject);
   random_engine motion_engine = make_stream(s.seed, 0);
   random_engine room_engine = make_stream(s.seed, 1);
   sim::motion_options mo;
@@ -320,8 +346,10 @@ void write_sequence(const sequence_spec& s, const std::string& root, int max_fra
   const sim::stereo_options stereo;
   fs::create_directories(dir);
   io::write_camera((fs::path(dir) / "camera.txt").string(), camera);
-  io::write_model_txt((fs::path(dir) / "model.txt").string(),
-                      io::subject_model{std::string(1, s.subject), shape});
+  io::write_model_txt(
+      (fs::path(dir) / "model.txt").string(),
+      io::subject_model{s.random_look ? "R" + std::to_string(s.seed) : std::string(1, s.subject),
+                        shape});
   if (s.kind == sensor::stereo) {
     io::atomic_output file((fs::path(dir) / "stereo.txt").string());  // whole or not at all
     file.stream() << "# right camera = left camera shifted by baseline (m) along +x; disparity "
@@ -678,8 +706,8 @@ int main(int argc, char** argv) try {
                  "       make_data --output DIR --utkinect FILE [--start FRAME] [--subject A |"
                  " --random-subject SEED] [--stereo] [--frames N]\n"
                  "       make_data --output DIR --stereo-eval [--frames F] [--only NAME] [--list]\n"
-                 "       make_data --output DIR --colour-eval [--faces] [--frames F] [--only NAME]"
-                 " [--list]\n"
+                 "       make_data --output DIR --colour-eval [--faces] [--seed S] [--frames F]"
+                 " [--only NAME] [--list]\n"
                  "       make_data --output DIR --population N [--seed S] [--frames F] [--list]\n"
                  "Writes the bundled synthetic sequences (examples/data/README.md) or the named"
                  " set into DIR.\n";
@@ -687,7 +715,8 @@ int main(int argc, char** argv) try {
   }
   if (cli.has("colour-eval")) {  // the colour evaluation set (examples/evaluate_colour.cmake)
     const int frames = static_cast<int>(bounded(cli, "frames", 60, 1, 1000));
-    auto specs = colour_evaluation_sequences(frames);
+    const auto set = static_cast<std::uint64_t>(bounded(cli, "seed", 0, 0, 1000000));
+    auto specs = colour_evaluation_sequences(frames, set);
     if (cli.has("faces"))  // close-ups of faces: a 36-degree lens, faces 24-80 px
       for (auto& s : specs) {
         s.faces = true;
