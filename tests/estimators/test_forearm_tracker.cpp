@@ -3,7 +3,8 @@
 // differences, the detector against the drawn forearm, each model switch of Fig. 3.8,
 // loss and re-detection with the 5-frame throttle, recovery after a blanked frame, frames
 // without a head, the skin-run and arm-model geometry, the tip search, the hand-only
-// fallback of a sleeved forearm and its elbow at the sleeve's bend, and bad input.
+// fallback of a sleeved forearm and its elbow at the sleeve's bend, the circle re-finding
+// a hand after a fast swing, and bad input.
 #include <articulate/detect/colour_forearm.hpp>
 #include <articulate/detect/colour_forearm_tracking.hpp>
 #include <articulate/estimators/forearm_tracker.hpp>
@@ -455,6 +456,35 @@ TEST_CASE("colour forearm: sleeve_elbow rejects bad input naming it") {
   CHECK_THROWS_WITH_AS(t.validate(), doctest::Contains("angles"), invalid_argument);
 }
 
+TEST_CASE("forearm tracker: the pointing circle re-finds a hand that swung beyond the LM's reach") {
+  // A sleeved arm (the hand alone is skin) tracked by the circle; in the next frame the hand
+  // is 1.2 head heights away, beyond the 0.6 h circle's basin.
+  const auto sleeved = [](point2d elbow, point2d hand) {
+    image<rgb8> img = frame_with(elbow, hand, drawn::none);
+    fill_segment(img, elbow, hand - 12 * (hand - elbow).normalized(), 16, shirt_c);
+    fill_disc(img, hand, 0.3 * 40, skin_c);
+    return img;
+  };
+  const point2d elbow1(220, 125), hand1 = hand0 + point2d(-8, 49);
+  REQUIRE((hand1 - hand0).norm() > 1.2 * 40);
+  const auto run = [&](bool reacquire) {
+    forearm_tracker_options o;
+    o.pointing_reacquire = reacquire;
+    forearm_tracker<forearm_tracker_policies<given_head>> t(o);
+    t.policies().head.box = head_box;
+    const auto first = t.track(sleeved(elbow0, hand0));
+    REQUIRE(first.arms[0].model == forearm_model::pointing);
+    return t.track(sleeved(elbow1, hand1)).arms[0];
+  };
+  const arm_result with = run(true);
+  CHECK(with.state == arm_state::tracking);
+  CHECK(with.model == forearm_model::pointing);
+  CHECK((with.forearm.hand - hand1).norm() < 5);
+  const arm_result without = run(false);  // the LM alone loses it; the throttle then waits
+  CHECK(without.state == arm_state::lost);
+  CHECK(without.lost_this_frame);
+}
+
 TEST_CASE("forearm tracker: the lateral model's finger tips follow the hand's skin") {
   // The drawn forearm is longer than the detector's nearest length: the tip search puts
   // the hand within 4 px of the drawn hand centre (the detector's length steps are 8 px).
@@ -515,6 +545,14 @@ TEST_CASE("forearm tracker: bad input throws naming the parameter") {
   CHECK_THROWS_NAMING(forearm_tracker<>(o), "hand_fallback_fullness");
   o.hand_fallback_fullness = 1.5;
   CHECK_THROWS_NAMING(forearm_tracker<>(o), "hand_fallback_fullness");
+  o = {};
+  o.pointing_track_margin = 0;
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "pointing_track_margin");
+  o.pointing_track_margin = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "pointing_track_margin");
+  o = {};
+  o.sleeve.min_share = 2;
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "min_share");
   given_tracker t;
   t.policies().head.box = head_box;
   CHECK_THROWS_NAMING(t.track(image<rgb8>()), "frame");

@@ -213,8 +213,10 @@ class forearm_tracker {
     arm_result r;
     if (m.tracking) {
       // The fixed-size region about the previous forearm (sec. 3.2.3).
+      const bool circle = m.placement.model == forearm_model::pointing;
       const double reach =
-          0.5 * std::hypot(m.lateral_length, m.forearm.width) + options_.track_margin * h;
+          circle ? 0.5 * m.placement.width + options_.pointing_track_margin * h
+                 : 0.5 * std::hypot(m.lateral_length, m.forearm.width) + options_.track_margin * h;
       const point2d c = m.placement.centre;
       const auto lo = [](double v) { return static_cast<index_t>(std::floor(v)); };
       compute_colour_features(
@@ -242,8 +244,18 @@ class forearm_tracker {
                      /*allow_quarter=*/false);
           break;
         case forearm_model::pointing:
-          exit_pointing = sc.coverage < options_.pointing_exit_coverage ||
-                          forearm_shows(cur.placement.centre, h);
+          if (forearm_shows(cur.placement.centre, h)) {
+            exit_pointing = true;
+            break;
+          }
+          if (sc.coverage < options_.pointing_exit_coverage || sc.fullness < options_.loss_fullness)
+            if (const auto again = reacquire_hand(head, side, h, other)) {
+              // The hand moved beyond the LM's reach (a fast swing): the most skin-covered
+              // square of the tracked region, if it holds the circle's skin.
+              next = *again;
+              sc = scores(features_, next, h);
+            }
+          exit_pointing = sc.coverage < options_.pointing_exit_coverage;
           break;
       }
       if (next.model == forearm_model::lateral) {
@@ -407,6 +419,22 @@ class forearm_tracker {
     if (scores(features_, fp.placement, h).skin_inside >= scores(features_, p, h).skin_inside)
       p = fp.placement;
     return p;
+  }
+
+  // The pointing circle re-found inside the tracked region (features_): the hand square of
+  // detect_hand with the other arm's tracked forearm masked out, kept when it passes the
+  // loss and exit tests; nothing otherwise (or when the option is off).
+  [[nodiscard]] std::optional<forearm_placement> reacquire_hand(const rect& head, arm_side side,
+                                                                double h, const arm_memory& other) {
+    if (!options_.pointing_reacquire) return std::nullopt;
+    if (other.tracking) mask_out(other.placement, options_.coverage_margin * h);
+    const auto hand = detect_hand(head, side, h);
+    if (!hand) return std::nullopt;
+    const fullness_coverage s = scores(features_, *hand, h);
+    if (s.fullness < options_.loss_fullness || s.coverage < options_.pointing_exit_coverage ||
+        forearm_shows(hand->centre, h))
+      return std::nullopt;
+    return hand;
   }
 
   // Whether a bare forearm leaves the hand at `hand` again: the skin runs on from the

@@ -26,6 +26,16 @@ struct forearm_tracker_options {
   /// (sec. 3.2.3): the model's bounding box grown by this many head heights on each side;
   /// default 0.8, range (0, 10].
   double track_margin = 0.8;
+  /// The tracked region of the pointing circle (the hand alone, which swings farther per
+  /// frame than its own size): the circle grown by this many head heights; default 1.5,
+  /// range (0, 10].
+  double pointing_track_margin = 1.5;
+  /// When the pointing circle's LM fit loses the hand (coverage below
+  /// pointing_exit_coverage or fullness below loss_fullness) the circle restarts on the most
+  /// skin-covered hand square of its tracked region (as the hand fallback of a detection,
+  /// the other arm masked), kept if it passes those tests: default true (false: the arm is
+  /// lost and waits for the throttled re-detection).
+  bool pointing_reacquire = true;
   /// Fig. 3.8: the lateral model "falls below a threshold" of fullness (not given in the
   /// thesis): default 0.75, range [0, 1].
   double lateral_fullness_floor = 0.75;
@@ -118,6 +128,9 @@ struct forearm_tracker_options {
             "must be in [1, 100]", lm_iterations);
     require(std::isfinite(track_margin) && track_margin > 0 && track_margin <= 10, where,
             "track_margin", "must be in (0, 10]", track_margin);
+    require(std::isfinite(pointing_track_margin) && pointing_track_margin > 0 &&
+                pointing_track_margin <= 10,
+            where, "pointing_track_margin", "must be in (0, 10]", pointing_track_margin);
     unit(lateral_fullness_floor, "lateral_fullness_floor");
     unit(switch_fullness, "switch_fullness");
     unit(switch_coverage, "switch_coverage");
