@@ -296,6 +296,39 @@ TEST_CASE("box removal on a generated frame: the torso goes, the arms stay") {
   }
 }
 
+TEST_CASE("the box's unit is head_width, not the head's measured width, unless 0") {
+  const stereo_scene s = make_stereo_frame(sim::motion_kind::two_arm, 1.2);
+  const auto anchor = anchor_head(s.depth, s.camera, true_head(s));
+  REQUIRE(anchor.has_value());
+  // The same head measured a third narrower (a colour head box of a smaller scale).
+  head_anchor narrow = *anchor;
+  narrow.width *= 0.67;
+  const auto same = [](const non_torso_points& a, const non_torso_points& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (a.points()[i].u != b.points()[i].u || a.points()[i].v != b.points()[i].v) return false;
+    return true;
+  };
+  const torso_box_options box;  // head_width 0.18 m
+  CHECK(box.unit(narrow) == 0.18);
+  CHECK(same(remove_torso(s.depth, s.camera, *anchor, 7.5, box),
+             remove_torso(s.depth, s.camera, narrow, 7.5, box)));
+  // Oracle: the box 1.2 x 0.18 m to each side of the head's axis.
+  const point3d side(anchor->centre.x() + 1.19 * 0.18, anchor->centre.y() + 0.3,
+                     anchor->surface_depth);
+  CHECK(in_torso_box(side, narrow, box));
+  CHECK_FALSE(in_torso_box(side + point3d(0.02, 0, 0), narrow, box));
+  torso_box_options measured;
+  measured.head_width = 0;  // the thesis: the measured head's width
+  CHECK(box.unit(narrow) != measured.unit(narrow));
+  CHECK(remove_torso(s.depth, s.camera, narrow, 7.5, measured).size() >
+        remove_torso(s.depth, s.camera, *anchor, 7.5, measured).size());
+  torso_box_options bad;
+  bad.head_width = -0.1;
+  CHECK_THROWS_WITH_AS((void)remove_torso(s.depth, s.camera, *anchor, 7.5, bad),
+                       doctest::Contains("head_width"), invalid_argument);
+}
+
 TEST_CASE("the depth head detector finds the head of a generated stereo frame") {
   const stereo_scene s = make_stereo_frame(sim::motion_kind::single_arm_profile, 0.5);
   const depth_head_source heads{stereo_arm_tracker_options{}};

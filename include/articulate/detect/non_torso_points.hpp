@@ -135,10 +135,18 @@ template <image_like Depth>
   return a;
 }
 
-/// The head/torso box of sec. 6.3.1 in head widths (the head's width in metres, so the
-/// box grows with the head), about the head's axis; and the depth band that keeps only
+/// The head/torso box of sec. 6.3.1 in head widths about the head's axis (the unit is
+/// head_width below, or the head's measured width), and the depth band that keeps only
 /// the subject. Defaults are for an upright adult facing the camera (a 0.18 m head):
 struct torso_box_options {
+  /// The box's unit, metres: default 0.18 (the depth head detector's head width, an
+  /// adult's), range [0, 1]; 0 takes the head's measured width (head_anchor::width; the
+  /// thesis: the box proportional to the head's size). Not in the thesis: a colour head
+  /// finder's box width varies by a third from frame to frame on the same subject
+  /// (its boxes come in a few scales), which made the box too narrow on one frame (the
+  /// torso's sides left in) and too wide on the next (hanging arms removed); an adult's
+  /// head width varies far less than that.
+  double head_width = 0.18;
   /// Half the box's width (x): head widths, default 1.2 (0.22 m for a 0.18 m head: the
   /// chest's half width of a broad adult, so the torso's sides go; arms hanging beside the
   /// torso keep their outer part), range (0, 10].
@@ -163,7 +171,14 @@ struct torso_box_options {
   /// range [0, 16].
   int step = 0;
 
+  /// The box's unit for `head`: head_width, or the head's measured width when 0.
+  [[nodiscard]] double unit(const head_anchor& head) const noexcept {
+    return head_width > 0 ? head_width : head.width;
+  }
+
   void validate(std::string_view where = "articulate::non_torso_points") const {
+    require(std::isfinite(head_width) && head_width >= 0 && head_width <= 1, where, "head_width",
+            "must be in [0, 1] m", head_width);
     require(std::isfinite(half_width) && half_width > 0 && half_width <= 10, where, "half_width",
             "must be in (0, 10]", half_width);
     require(std::isfinite(above) && above >= 0 && above <= 10, where, "above", "must be in [0, 10]",
@@ -278,7 +293,7 @@ class non_torso_points {
 /// True when the camera-coordinate point p lies in the head/torso box of `head`.
 [[nodiscard]] inline bool in_torso_box(const point3d& p, const head_anchor& head,
                                        const torso_box_options& o) noexcept {
-  const double w = head.width;
+  const double w = o.unit(head);
   return std::abs(p.x() - head.centre.x()) <= o.half_width * w &&
          p.y() >= head.centre.y() - o.above * w && p.y() <= head.centre.y() + o.below * w &&
          p.z() >= head.surface_depth - o.front * w && p.z() <= head.surface_depth + o.back * w;
