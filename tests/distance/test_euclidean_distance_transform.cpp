@@ -90,6 +90,60 @@ TEST_CASE("exact EDT equals brute force over sizes, densities and seeds") {
   allow_avx2(true);
 }
 
+// The nearest feature the transform promises: the smallest squared distance, then the
+// smallest column, then the smallest row (linear index y * width + x).
+image<std::int32_t> lexicographic_nearest(const image<std::uint8_t>& m) {
+  std::vector<std::pair<index_t, index_t>> features;  // (x, y), in x then y order
+  for (index_t x = 0; x < m.cols(); ++x)
+    for (index_t y = 0; y < m.rows(); ++y)
+      if (m(y, x) != 0) features.emplace_back(x, y);
+  image<std::int32_t> n(m.rows(), m.cols());
+  for (index_t y = 0; y < m.rows(); ++y)
+    for (index_t x = 0; x < m.cols(); ++x) {
+      index_t best = std::numeric_limits<index_t>::max();
+      std::int32_t who = -1;
+      for (const auto& [fx, fy] : features) {
+        const index_t d2 = (x - fx) * (x - fx) + (y - fy) * (y - fy);
+        if (d2 < best) {
+          best = d2;
+          who = static_cast<std::int32_t>(fy * m.cols() + fx);
+        }
+      }
+      n(y, x) = who;
+    }
+  return n;
+}
+
+TEST_CASE("ties go to the smallest column, then the smallest row, near and far") {
+  // Near features (a few pixels: the block search) and far ones (more than 128 pixels
+  // away: the lower envelope), with many equidistant pairs: a regular lattice of
+  // features plus random ones, with empty bands wider than 256 columns and rows.
+  for (const bool avx2 : {true, false}) {
+    CAPTURE(avx2);
+    allow_avx2(avx2);
+    random_engine engine(31);
+    for (int trial = 0; trial < 4; ++trial) {
+      const index_t w = trial < 2 ? 45 : 420, h = trial < 2 ? 38 : 300;
+      image<std::uint8_t> m = make_image<std::uint8_t>(w, h, 0);
+      const index_t step = 2 + trial % 3;
+      for (index_t y = 0; y < h; y += step)
+        for (index_t x = 0; x < w; x += step)
+          if (trial < 2 || (x < 30 && y < 20) || (x > 390 && y > 280)) m(y, x) = 1;
+      for (int i = 0; i < 10; ++i) {
+        const auto x = static_cast<index_t>(uniform_index(engine, static_cast<std::size_t>(w)));
+        const auto y = static_cast<index_t>(uniform_index(engine, static_cast<std::size_t>(h)));
+        m(y, x) = 1;
+      }
+      const edt_result r = nearest_feature_transform(m);
+      const image<std::int32_t> expected = lexicographic_nearest(m);
+      CAPTURE(trial);
+      CHECK((r.nearest == expected).all());
+      check_against_oracle(m);
+    }
+  }
+  allow_avx2(true);
+}
+
 TEST_CASE("EDT of the smallest images and the degenerate inputs") {
   image<std::uint8_t> one = make_image<std::uint8_t>(1, 1, 0);
   edt_result r = nearest_feature_transform(one);

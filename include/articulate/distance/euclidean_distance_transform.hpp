@@ -3,24 +3,30 @@
 // map: D_dist of eq. 3.3 and 5.6 and P_dist of eq. 5.7 (the closest Canny edge pixel,
 // whose Sobel response the steered-edge feature reads).
 //
-// Algorithm: the separable lower-envelope method of Felzenszwalb and Huttenlocher
-// (thesis ref. [26]) specialised to a binary input, in exact integer arithmetic:
+// Algorithm: separable, in exact integer arithmetic (thesis ref. [26] for the second
+// step's lower envelope):
 //  1. per column, the row of the nearest feature above and then below each pixel, by
 //     a forward and a backward sweep over whole ROWS (contiguous, vectorisable);
-//  2. per row, right after that row's backward sweep (still in cache), the lower
-//     envelope of the parabolas g(q)^2 + (p - q)^2, g(q) being the column distance.
-// Envelope breakpoints are compared as exact rationals (64-bit cross products), so
-// there is no division and no rounding: the squared distances are exact integers
-// (stored as float, exact below 2^24, i.e. for any image up to 2896 x 2896; larger
-// distances are rounded once, at the store). Images up to 23170 pixels on a side.
+//  2. per row, right after that row's backward sweep (still in cache), the minimum over
+//     columns q of g(q)^2 + (p - q)^2, g(q) being the column distance: a vector search
+//     of the nearest columns first for blocks of 16 pixels, which ends as soon as no
+//     farther column can win, and the lower envelope of the parabolas (Felzenszwalb and
+//     Huttenlocher) for blocks whose features are 127 pixels or more away, so the cost
+//     stays linear in pixels. Envelope breakpoints are compared as exact rationals
+//     (64-bit cross products). Nothing is rounded: the squared distances are
+//     exact integers (stored as float, exact below 2^24, i.e. for any image up to
+//     2896 x 2896; larger distances are rounded once, at the store). Images up to 23170
+//     pixels on a side.
 //
 // A pixel != 0 is a feature (NaN counts as a feature). With no feature at all, every
 // distance is +infinity and every nearest index is -1. `nearest` holds the linear index
-// y * width + x of a nearest feature (ties: any one of them).
+// y * width + x of a nearest feature; of equally near ones, the one in the smallest
+// column, then the smallest row (a fixed rule, so the map is reproducible).
 //
 // Output policies (distance_output) transform the squared distance in the same store,
 // so the Euclidean distance or the truncation min(D, d_thresh) of eq. 5.6 cost nothing
-// extra. Allocates one int32 width*height buffer and a few row buffers per call.
+// extra. Allocates a few row buffers per call (the first sweep's rows are parked in the
+// output).
 
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/error.hpp>
@@ -112,7 +118,6 @@ struct envelope_lane {
   std::int32_t* sh = nullptr;
   index_t k = 0;
   std::int32_t q = 0, h = 0, zn = -1, zd = 0;  // the top
-  const std::int32_t* g2 = nullptr;
 };
 
 // True when the top (starting at zn / zd) is hidden by a new parabola whose breakpoint
@@ -213,149 +218,201 @@ ARTICULATE_ALWAYS_INLINE void edt_binary_body(image_view<const T> features, imag
     }
     return;
   }
-  // Rows are finished in pairs: the envelope of a row is one long dependency chain
-  // (each parabola's pop test needs the previous one's outcome), so the two rows' chains
-  // are interleaved column by column to overlap their latencies.
-  constexpr index_t lanes = 2;
+  // Pass 2, per row: D(p) = min_q f(q) + (p - q)^2, f(q) = g(q)^2 the column distance
+  // (2^30, "far", for a column without any feature).
+  //  - Blocks of 16 pixels search the columns p, p -+ 1, p -+ 2, ... and stop at the
+  //    first offset k with k^2 > D of every pixel of the block (no column farther away
+  //    can win or tie): whole vectors, no dependency chain, a few offsets on natural edge
+  //    maps. The search runs in int16 on f clamped to 16383 and k <= 128, so every sum
+  //    fits (<= 32767); it is exact when D < 16383, which the row below guarantees when
+  //    its D there was <= 16128 (D(p, y) <= (sqrt(D(p, y + 1)) + 1)^2).
+  //  - Other blocks (distances of 127 pixels or more, and blocks of the first row whose
+  //    search did not end) are finished from the row's lower envelope of the parabolas,
+  //    built once for the row when first needed, so the cost stays linear in pixels
+  //    however sparse the features.
+  // Ties: the smallest column q wins (then, within a column, the feature above, from
+  // pass 1b), in both methods, so the nearest map does not depend on which one ran.
+  constexpr std::int32_t far = 1 << 30;
+  constexpr index_t block = 16;
+  constexpr std::int16_t clamp16 = 16383;
+  constexpr std::int32_t max_offset = 128;      // 128^2 + 16383 = 32767
+  constexpr std::int32_t predicted_ok = 16128;  // (sqrt(16128) + 1)^2 < 16383
+  constexpr index_t pad = max_offset + block;
+  const index_t padded = w + 2 * pad;
   auto below = uninitialised_buffer<std::int32_t>(w);  // nearest feature row at or below
   std::fill(below.get(), below.get() + w, none_below);
-  auto g2 = uninitialised_buffer<std::int32_t>(lanes * w);        // f(q) + q^2 of column q
-  auto src_rows = uninitialised_buffer<std::int32_t>(lanes * w);  // row of q's nearest feature
-  auto stacks = uninitialised_buffer<std::int32_t>(2 * lanes * (w + 2));  // envelopes, from [2]
-  auto owner = uninitialised_buffer<std::int32_t>(w);       // first envelope index owning p
-  auto starts = uninitialised_buffer<std::int32_t>(w + 4);  // first pixel of each parabola
-  auto iv = uninitialised_buffer<std::int32_t>(WithNearest ? w : 1);  // its nearest index
-  // Pass 1b for row y: merge with the nearest feature below; h(q) = g(q)^2 + q^2 (int32:
-  // the sides are limited to 23170 so that h < 2^30). Columns without any feature get
-  // h = 0 and an out-of-range source row, and are skipped by the envelope.
-  const auto column_pass = [&](index_t y, std::int32_t* ARTICULATE_RESTRICT src,
-                               std::int32_t* ARTICULATE_RESTRICT g2_row) {
+  auto fbuf = uninitialised_buffer<std::int32_t>(w);         // f(q)
+  auto f16buf = uninitialised_buffer<std::int16_t>(padded);  // min(f(q), 16383) at [pad + q]
+  std::fill(f16buf.get(), f16buf.get() + padded, clamp16);
+  auto ibuf = uninitialised_buffer<std::int32_t>(WithNearest ? w : 1);  // its feature's row
+  std::int32_t* const fcol = fbuf.get();
+  std::int16_t* const f16 = f16buf.get() + pad;
+  std::int32_t* const icol = ibuf.get();
+  const index_t blocks = (w + block - 1) / block;
+  auto largest_below = uninitialised_buffer<std::int32_t>(blocks);  // max D of the block, row y + 1
+  auto stacks = uninitialised_buffer<std::int32_t>(2 * (w + 2));    // the envelope, from [2]
+  auto starts = uninitialised_buffer<std::int32_t>(w + 4);          // first pixel of a parabola
+  // Pass 1b for row y: merge with the nearest feature below, f(q) and the row of q's
+  // nearest feature (out of range where there is none).
+  const auto column_pass = [&](index_t y) {
     const T* ARTICULATE_RESTRICT in = features.row(y);
     const park_t* ARTICULATE_RESTRICT above = park_row(y);
     std::int32_t* ARTICULATE_RESTRICT below_row = below.get();
+    std::int32_t* ARTICULATE_RESTRICT fr = fcol;
+    std::int16_t* ARTICULATE_RESTRICT fr16 = f16;
+    std::int32_t* ARTICULATE_RESTRICT ir = icol;
     const auto yy = static_cast<std::int32_t>(y);
     for (index_t x = 0; x < w; ++x) {
       const std::int32_t b = in[x] != T{} ? yy : below_row[x];
       below_row[x] = b;
       const auto a = static_cast<std::int32_t>(above[x]);
       const std::int32_t r = (b - yy) < (yy - a) ? b : a;
-      src[x] = r;
-      const std::int32_t g =
-          static_cast<std::uint32_t>(r) < static_cast<std::uint32_t>(h) ? r - yy : 0;
-      const auto xx = static_cast<std::int32_t>(x);
-      g2_row[x] = g * g + xx * xx;
+      const std::int32_t g = r - yy;
+      fr[x] = static_cast<std::uint32_t>(r) < static_cast<std::uint32_t>(h) ? g * g : far;
+      if constexpr (WithNearest) ir[x] = r;
     }
+    // A loop of its own: with the narrowing store in the loop above, GCC 12 does not
+    // always vectorise that loop.
+    for (index_t x = 0; x < w; ++x)
+      fr16[x] = static_cast<std::int16_t>(std::min<std::int32_t>(fr[x], clamp16));
   };
-  // A column has a feature in some row iff its source row is in range (in every row).
-  const auto has_feature = [&](const std::int32_t* src, index_t q) {
-    return static_cast<std::uint32_t>(src[q]) < static_cast<std::uint32_t>(h);
+  // y' w + q of column q's nearest feature (y' < h, and the image has < 2^31 pixels).
+  const auto linear_index = [&](index_t q) {
+    return static_cast<std::int32_t>(static_cast<index_t>(icol[q]) * w + q);
   };
-  // Store of row y from its envelope: columns sq[0..k], their h(q) sh[0..k].
-  const auto finish_row = [&](index_t y, const std::int32_t* src, const std::int32_t* sq,
-                              const std::int32_t* sh, index_t k) {
-    float* o = out.row(y);
-    std::int32_t* nr = WithNearest ? nearest.row(y) : nullptr;
-    // Parabola j owns the pixels p with z_j < p <= z_(j+1), i.e. from
-    // start_j = floor(z_j) + 1 on; starts never decrease. Mark each start with its
-    // parabola (a later one overwrites an earlier, empty one), then a running maximum
-    // gives every pixel its owner without a data-dependent branch.
-    std::fill(owner.get(), owner.get() + w, std::int32_t{0});
+  // The row's lower envelope of h(q) - 2pq (+p^2), h(q) = f(q) + q^2, over the columns
+  // with a feature (q0 the first); parabolas q < r meet at (h(r) - h(q)) / (2 (r - q)),
+  // kept as the exact rational zn / zd (see envelope_push). Element 0 has the sentinel
+  // breakpoint -infinity. Then start_j = floor(z_j) + 1, the first pixel parabola j owns
+  // (it owns z_j < p <= z_(j+1)); starts never decrease.
+  index_t q0 = -1;  // the first column with a feature, found with the first row
+  index_t env_k = 0;
+  const std::int32_t* const sq = stacks.get() + 2;
+  const std::int32_t* const sh = sq + (w + 2);
+  const auto build_envelope = [&] {
+    envelope_lane L;
+    L.sq = stacks.get() + 2;
+    L.sh = L.sq + (w + 2);
+    L.k = 0;
+    L.q = static_cast<std::int32_t>(q0);
+    L.h = fcol[q0] + L.q * L.q;
+    L.sq[0] = L.sq[-1] = L.sq[-2] = L.q;
+    L.sh[0] = L.h;
+    L.sh[-1] = L.sh[-2] = L.h + 1;
+    for (index_t q = q0 + 1; q < w; ++q) {
+      if (fcol[q] == far) continue;
+      const auto qq = static_cast<std::int32_t>(q);
+      envelope_push(L, qq, fcol[q] + qq * qq);
+    }
+    env_k = L.k;
     // floor(zn / zd), zd > 0: the double quotient is exact enough never to cross an
     // integer (|zn| < 2^30, zd < 2^16), so truncate and correct negatives. Every term
-    // fits int32 (|t zd| <= |zn| + zd < 2^31). The quotients are independent: four at a
-    // time, so the divisions overlap (they cost more than the rest of the store).
+    // fits int32 (|t zd| <= |zn| + zd < 2^31).
     std::int32_t* ARTICULATE_RESTRICT first = starts.get();
-    const auto breakpoint_start = [&](index_t i) {
-      const std::int32_t n = sh[i] - sh[i - 1], dd = 2 * (sq[i] - sq[i - 1]);
+    for (index_t j = 1; j <= env_k; ++j) {
+      const std::int32_t n = sh[j] - sh[j - 1], dd = 2 * (sq[j] - sq[j - 1]);
       auto t = static_cast<std::int32_t>(static_cast<double>(n) / static_cast<double>(dd));
       t -= (t * dd > n) ? 1 : 0;
-      first[i] = t + 1;
-    };
-    index_t j = 1;
-#if defined(__GNUC__)
-    using vd = detail::vector_of<double, 32>::type;
-    using v4 = detail::vector_of<std::int32_t, 16>::type;
-    for (; j + 4 <= k + 1; j += 4) {  // the lanes of breakpoint_start, the same operations
-      v4 h1, h0, q1, q0;
-      std::memcpy(&h1, sh + j, sizeof h1);
-      std::memcpy(&h0, sh + j - 1, sizeof h0);
-      std::memcpy(&q1, sq + j, sizeof q1);
-      std::memcpy(&q0, sq + j - 1, sizeof q0);
-      const v4 n = h1 - h0, dd = 2 * (q1 - q0);
-      v4 t = __builtin_convertvector(
-          __builtin_convertvector(n, vd) / __builtin_convertvector(dd, vd), v4);
-      t += (t * dd > n);  // a true comparison is -1
-      t += 1;
-      std::memcpy(first + j, &t, sizeof t);
-    }
-#endif
-    for (; j <= k; ++j) breakpoint_start(j);
-    for (j = 1; j <= k; ++j)
-      if (first[j] < w) owner[first[j] < 0 ? 0 : first[j]] = static_cast<std::int32_t>(j);
-    if constexpr (WithNearest) {
-      for (j = 0; j <= k; ++j)
-        iv[j] = static_cast<std::int32_t>(static_cast<index_t>(src[sq[j]]) * w + sq[j]);
-    }
-    // d^2(p) = (p - v)^2 + g(v)^2 = p (p - 2 v) + h(v), rounded once. Exact in int32:
-    // p (p - 2 v) lies in [-v^2, p^2], h(v) < 2^30, and the result in [0, 2^30).
-    std::int32_t cur = 0;
-    for (index_t p = 0; p < w; ++p) {
-      cur = std::max(cur, owner[p]);
-      const auto pp = static_cast<std::int32_t>(p);
-      const std::int32_t d2 = pp * (pp - 2 * sq[cur]) + sh[cur];
-      o[p] = output(static_cast<float>(d2));
-      if constexpr (WithNearest) nr[p] = iv[cur];
+      first[j] = t + 1;
     }
   };
-  index_t q0 = 0;  // the first column with a feature (one exists)
-  {
-    column_pass(h - 1, src_rows.get(), g2.get());
-    while (!has_feature(src_rows.get(), q0)) ++q0;
-  }
-  // Pass 2, per row: lower envelope of the parabolas h(q) - 2pq (+p^2). Parabolas q < r
-  // meet at s = (h(r) - h(q)) / (2 (r - q)), kept as the exact rational zn / zd (see
-  // envelope_push). Element 0 is column q0 with the sentinel breakpoint -infinity.
-  for (index_t y = h - 1; y >= 0; y -= lanes) {
-    const index_t rows = std::min<index_t>(lanes, y + 1);
-    envelope_lane lane[lanes];
-    for (index_t l = 0; l < rows; ++l) {
-      std::int32_t* src = src_rows.get() + l * w;
-      std::int32_t* g2_row = g2.get() + l * w;
-      if (y != h - 1 || l != 0) column_pass(y - l, src, g2_row);
-      envelope_lane& L = lane[l];
-      L.g2 = g2_row;
-      L.sq = stacks.get() + 2 * l * (w + 2) + 2;
-      L.sh = L.sq + (w + 2);
-      L.k = 0;
-      L.q = static_cast<std::int32_t>(q0);
-      L.h = g2_row[q0];
-      L.zn = -1;
-      L.zd = 0;
-      L.sq[0] = L.sq[-1] = L.sq[-2] = L.q;
-      L.sh[0] = L.h;
-      L.sh[-1] = L.sh[-2] = L.h + 1;
+  // Pixels [p0, p1) of row y from the envelope; `owner` is the parabola of the previous
+  // pixel finished this way in the row (pixels come in increasing order). Returns the
+  // largest squared distance.
+  const auto finish_from_envelope = [&](float* o, std::int32_t* nr, index_t p0, index_t p1,
+                                        index_t& owner) {
+    const std::int32_t* first = starts.get();
+    std::int32_t largest = 0;
+    for (index_t p = p0; p < p1; ++p) {
+      while (owner < env_k && first[owner + 1] <= p) ++owner;
+      const auto pp = static_cast<std::int32_t>(p);
+      // d^2(p) = (p - v)^2 + g(v)^2 = p (p - 2 v) + h(v), exact in int32: p (p - 2 v)
+      // lies in [-v^2, p^2], h(v) < 2^30, and the result in [0, 2^30).
+      const std::int32_t d2 = pp * (pp - 2 * sq[owner]) + sh[owner];
+      largest = std::max(largest, d2);
+      o[p] = output(static_cast<float>(d2));
+      if constexpr (WithNearest) nr[p] = linear_index(sq[owner]);
     }
-    const std::int32_t* src0 = src_rows.get();
-    if (rows == 2) {
-      envelope_lane a = lane[0], b = lane[1];
-      for (index_t q = q0 + 1; q < w; ++q) {
-        if (!has_feature(src0, q)) continue;
-        const auto qq = static_cast<std::int32_t>(q);
-        envelope_push(a, qq, a.g2[q]);
-        envelope_push(b, qq, b.g2[q]);
-      }
-      lane[0] = a;
-      lane[1] = b;
-    } else {
-      envelope_lane a = lane[0];
-      for (index_t q = q0 + 1; q < w; ++q) {
-        if (!has_feature(src0, q)) continue;
-        envelope_push(a, static_cast<std::int32_t>(q), a.g2[q]);
-      }
-      lane[0] = a;
+    return largest;
+  };
+  for (index_t y = h - 1; y >= 0; --y) {
+    column_pass(y);
+    if (q0 < 0) {
+      q0 = 0;
+      while (fcol[q0] == far) ++q0;
     }
-    for (index_t l = 0; l < rows; ++l)
-      finish_row(y - l, src_rows.get() + l * w, lane[l].sq, lane[l].sh, lane[l].k);
+    float* o = out.row(y);
+    std::int32_t* nr = WithNearest ? nearest.row(y) : nullptr;
+    bool have_envelope = false;
+    index_t owner = 0;
+    const auto from_envelope = [&](index_t b, index_t p0, index_t n) {
+      if (!have_envelope) build_envelope();
+      have_envelope = true;
+      largest_below[b] = finish_from_envelope(o, nr, p0, p0 + n, owner);
+    };
+#if defined(__GNUC__)
+    using v16 = detail::vector_of<std::int16_t, 2 * block>::type;
+    // Passed by reference, not returned: a vector return would change the ABI of the
+    // baseline instance.
+    const auto load = [](v16& v, const std::int16_t* p) { std::memcpy(&v, p, sizeof v); };
+    const auto any = [](const v16& m) {
+      std::uint64_t u[sizeof(v16) / 8];
+      std::memcpy(u, &m, sizeof m);
+      std::uint64_t r = 0;
+      for (const std::uint64_t e : u) r |= e;
+      return r != 0;
+    };
+    for (index_t b = 0, p0 = 0; p0 < w; ++b, p0 += block) {
+      const index_t n = std::min(block, w - p0);
+      if (y != h - 1 && largest_below[b] > predicted_ok) {
+        from_envelope(b, p0, n);
+        continue;
+      }
+      v16 best, off{};  // off: the winning column's offset from p
+      load(best, f16 + p0);
+      if (n < block) {  // lanes past the row: done at once
+        v16 lane;
+        for (index_t i = 0; i < block; ++i) lane[i] = static_cast<std::int16_t>(i);
+        best &= lane < static_cast<std::int16_t>(n);
+      }
+      for (std::int32_t k = 1; k <= max_offset; ++k) {
+        const auto kk = static_cast<std::int16_t>(k * k);
+        if (!any(best >= kk)) break;
+        // Column p - k is left of every column tried so far: it wins ties; p + k loses them.
+        v16 a, c;
+        load(a, f16 + p0 - k);
+        load(c, f16 + p0 + k);
+        a += kk;
+        c += kk;
+        const v16 ma = a <= best;
+        best = (a & ma) | (best & ~ma);
+        const v16 mc = c < best;
+        best = (c & mc) | (best & ~mc);
+        if constexpr (WithNearest) {
+          const auto kl = static_cast<std::int16_t>(-k), kr = static_cast<std::int16_t>(k);
+          off = (ma & kl) | (off & ~ma);
+          off = (mc & kr) | (off & ~mc);
+        }
+      }
+      // A lane left at 16383 has no column within 128 (or D >= 16383): not exact in
+      // int16. Only in the first row, or where the row below was as far.
+      if (any(best >= static_cast<std::int16_t>(clamp16))) {
+        from_envelope(b, p0, n);
+        continue;
+      }
+      std::int32_t largest = 0;
+      for (index_t i = 0; i < n; ++i) {
+        largest = std::max<std::int32_t>(largest, best[i]);
+        o[p0 + i] = output(static_cast<float>(best[i]));
+      }
+      if constexpr (WithNearest)
+        for (index_t i = 0; i < n; ++i) nr[p0 + i] = linear_index(p0 + i + off[i]);
+      largest_below[b] = largest;
+    }
+#else
+    for (index_t b = 0, p0 = 0; p0 < w; ++b, p0 += block)
+      from_envelope(b, p0, std::min(block, w - p0));
+#endif
   }
 }
 
