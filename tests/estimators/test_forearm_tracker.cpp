@@ -4,7 +4,7 @@
 // loss and re-detection with the 5-frame throttle, recovery after a blanked frame, frames
 // without a head, the skin-run and arm-model geometry, the tip search, the hand-only
 // fallback of a sleeved forearm and its elbow at the sleeve's bend, the circle re-finding
-// a hand after a fast swing, and bad input.
+// a hand after a fast swing, the foreshortened hand, and bad input.
 #include <articulate/detect/colour_forearm.hpp>
 #include <articulate/detect/colour_forearm_tracking.hpp>
 #include <articulate/estimators/forearm_tracker.hpp>
@@ -456,6 +456,29 @@ TEST_CASE("colour forearm: sleeve_elbow rejects bad input naming it") {
   CHECK_THROWS_WITH_AS(t.validate(), doctest::Contains("angles"), invalid_argument);
 }
 
+TEST_CASE("forearm tracker: a forearm seen at half its length has its hand foreshortened too") {
+  // A forearm reaching toward the camera: elbow to finger tips drawn at half the
+  // unforeshortened (1.4 + 0.35) h, so the hand's centre is 0.35 h / 2 behind the tips.
+  const double h = 40;
+  const point2d d = (hand0 - elbow0).normalized();
+  const point2d tip = elbow0 + 0.5 * (1.4 + 0.35) * h * d;
+  const point2d hand = tip - 0.5 * 0.35 * h * d;
+  image<rgb8> img = frame_with(elbow0, hand0, drawn::none);
+  fill_segment(img, elbow0, tip, 0.3 * h, skin_c);
+  const auto run = [&](double floor) {
+    forearm_tracker_options o;
+    o.hand_foreshortening = floor;
+    forearm_tracker<forearm_tracker_policies<given_head>> t(o);
+    t.policies().head.box = head_box;
+    const auto r = t.track(img);
+    REQUIRE(r.arms[0].state == arm_state::re_detecting);
+    REQUIRE(r.arms[0].model == forearm_model::lateral);
+    return r.arms[0].forearm.hand;
+  };
+  CHECK((run(0.5) - hand).norm() < 3);
+  CHECK((run(1.0) - hand).norm() > 5);  // the hand a full 0.35 h behind the tips
+}
+
 TEST_CASE("forearm tracker: the pointing circle re-finds a hand that swung beyond the LM's reach") {
   // A sleeved arm (the hand alone is skin) tracked by the circle; in the next frame the hand
   // is 1.2 head heights away, beyond the 0.6 h circle's basin.
@@ -545,6 +568,11 @@ TEST_CASE("forearm tracker: bad input throws naming the parameter") {
   CHECK_THROWS_NAMING(forearm_tracker<>(o), "hand_fallback_fullness");
   o.hand_fallback_fullness = 1.5;
   CHECK_THROWS_NAMING(forearm_tracker<>(o), "hand_fallback_fullness");
+  o = {};
+  o.hand_foreshortening = 0;
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "hand_foreshortening");
+  o.hand_foreshortening = 1.5;
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "hand_foreshortening");
   o = {};
   o.pointing_track_margin = 0;
   CHECK_THROWS_NAMING(forearm_tracker<>(o), "pointing_track_margin");

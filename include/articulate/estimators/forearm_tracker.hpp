@@ -193,7 +193,11 @@ class forearm_tracker {
     }
     const point2d d = p.axis();
     const point2d tip = p.centre + 0.5 * p.length * d;
-    s.hand = tip - options_.features.hand_extent * h * d;
+    // The hand foreshortens with the forearm (forearm_tracker_options::hand_foreshortening).
+    const double full = (options_.rest_forearm_length + options_.features.hand_extent) * h;
+    const double extent = options_.features.hand_extent * h *
+                          std::clamp(p.length / full, options_.hand_foreshortening, 1.0);
+    s.hand = tip - extent * d;
     s.elbow = p.centre - 0.5 * p.length * d;
     return s;
   }

@@ -69,6 +69,12 @@ struct forearm_tracker_options {
   /// The forearm the tip search may leave: elbow to the hand's centre at least this many
   /// head heights (a forearm foreshortened toward the camera), default 0.3, range (0, 10].
   double tip_min_forearm = 0.3;
+  /// The lateral model's hand centre lies hand_extent head heights behind its finger tips
+  /// scaled by the model's length over the unforeshortened elbow-to-tips length
+  /// (rest_forearm_length + hand_extent): a forearm reaching toward the camera is seen
+  /// shorter, and its hand with it. The factor is kept in [hand_foreshortening, 1]:
+  /// default 0.5, range (0, 1] (1: the hand always hand_extent behind the tips).
+  double hand_foreshortening = 0.5;
   /// The face mask (sec. 3.2.3: "the face region is masked out to prevent detectors from
   /// being attracted to it") reaches this many head heights below the chin, over the box's
   /// width, so the neck's skin is masked with it: default 0.35, range [0, 5].
@@ -146,6 +152,9 @@ struct forearm_tracker_options {
             "must be in (0, 1]", tip_gap);
     require(std::isfinite(tip_min_forearm) && tip_min_forearm > 0 && tip_min_forearm <= 10, where,
             "tip_min_forearm", "must be in (0, 10]", tip_min_forearm);
+    require(
+        std::isfinite(hand_foreshortening) && hand_foreshortening > 0 && hand_foreshortening <= 1,
+        where, "hand_foreshortening", "must be in (0, 1]", hand_foreshortening);
     require(std::isfinite(neck_mask) && neck_mask >= 0 && neck_mask <= 5, where, "neck_mask",
             "must be in [0, 5]", neck_mask);
     unit(hand_fallback_fullness, "hand_fallback_fullness");
