@@ -375,10 +375,9 @@ ARTICULATE_ALWAYS_INLINE void edt_binary_body(image_view<const T> features, imag
         for (index_t i = 0; i < block; ++i) lane[i] = static_cast<std::int16_t>(i);
         best &= lane < static_cast<std::int16_t>(n);
       }
-      for (std::int32_t k = 1; k <= max_offset; ++k) {
+      // Column p - k is left of every column tried so far: it wins ties; p + k loses them.
+      const auto offset = [&](std::int32_t k) {
         const auto kk = static_cast<std::int16_t>(k * k);
-        if (!any(best >= kk)) break;
-        // Column p - k is left of every column tried so far: it wins ties; p + k loses them.
         v16 a, c;
         load(a, f16 + p0 - k);
         load(c, f16 + p0 + k);
@@ -393,6 +392,12 @@ ARTICULATE_ALWAYS_INLINE void edt_binary_body(image_view<const T> features, imag
           off = (ma & kl) | (off & ~ma);
           off = (mc & kr) | (off & ~mc);
         }
+      };
+      // Two offsets per test (the test costs as much as an offset); max_offset is even.
+      for (std::int32_t k = 1; k < max_offset; k += 2) {
+        if (!any(best >= static_cast<std::int16_t>(k * k))) break;
+        offset(k);
+        offset(k + 1);
       }
       // A lane left at 16383 has no column within 128 (or D >= 16383): not exact in
       // int16. Only in the first row, or where the row below was as far.
