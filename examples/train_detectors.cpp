@@ -44,12 +44,16 @@ namespace {
 constexpr const char* help =
     "train_detectors --output FILE [--scenes N] [--test N] [--seed S] [--iterations I]\n"
     "                [--rounds R] [--positions P] [--quiet]\n"
+    "train_detectors --find-heads N [--seed S] [--quiet]\n"
     "Trains the ch. 5 part detectors (real AdaBoost, bootstrapped with the search) on\n"
     "generated colour scenes and writes them as text.\n"
     "  --output      model file to write\n"
     "  --scenes      generated training scenes (default 60, range 4-5000)\n"
     "  --test        generated test scenes, estimated with and without the detectors\n"
     "                (default 20, range 0-5000)\n"
+    "  --find-heads  instead of training: N held-out generated scenes (every second one\n"
+    "                seen from behind) through the whole estimator, heads found by colour;\n"
+    "                prints the neck found at Rank 1 and the arm PCK@0.2 at Rank 1 and 10\n"
     "  --seed        seed of the scenes (default 1)\n"
     "  --iterations  bootstrapping iterations of Fig. 5.2 (default 2, range 1-5)\n"
     "  --rounds      boosting rounds per limb, at most this many features (default 40,\n"
@@ -74,7 +78,10 @@ Eigen::Vector3d random_colour(random_engine& g, double lo, double hi) {
   return {r, gr, b};
 }
 
-scene_sample make_scene(std::uint64_t seed, std::uint64_t index) {
+// A scene of the training or test stream; `back` paints the head hair-coloured (the
+// simulator's heads face the camera: a head seen from behind shows hair only) and labels
+// the joints as a person seen from behind (the subject's left on the image's left).
+scene_sample make_scene(std::uint64_t seed, std::uint64_t index, bool back = false) {
   random_engine g = make_stream(seed, index);
   const sim::subject_shape shape = sim::random_subject(g);
   constexpr std::array<sim::motion_kind, 6> kinds = {
@@ -110,6 +117,7 @@ scene_sample make_scene(std::uint64_t seed, std::uint64_t index) {
   light.direction = Eigen::Vector3d(uniform(g, -0.6, 0.6), 0.6, 0.7);
   sim::colour_options co;  // 320x240, 55 degrees
   const auto truth3 = sim::project_joints(co.camera(), gen.joints_at(t));
+  random_engine g_back = g;  // the same noise for the hair-headed rendering
   const auto rgb = sim::render_colour(co, gen.scene_at(t), a, light, g);
 
   scene_sample s;
@@ -132,7 +140,24 @@ scene_sample make_scene(std::uint64_t seed, std::uint64_t index) {
   s.truth.assign(joint_count + 1, point2d::Zero());
   s.truth[0] = point2d(static_cast<double>(s.head.box.x + s.head.box.width / 2),
                        static_cast<double>(s.head.box.y));
-  for (joint j : all_joints) s.truth[static_cast<std::size_t>(search::upper_body_index(j))] = at(j);
+  for (joint j : all_joints)
+    s.truth[static_cast<std::size_t>(search::upper_body_index(j))] =
+        at(back ? estimator_t::mirrored(j) : j);
+  if (back) {
+    // The head's pixels (above 0.85 of the way to the neck, within 0.75 head widths of the
+    // head's axis) from a rendering whose skin is the hair colour.
+    sim::appearance hair_head = a;
+    hair_head.skin = a.hair;
+    const auto hair_rgb = sim::render_colour(co, gen.scene_at(t), hair_head, light, g_back);
+    for (index_t y = 0; y < rgb.rows(); ++y)
+      for (index_t x = 0; x < rgb.cols(); ++x) {
+        const double v = (static_cast<double>(y) - top.y()) / std::max(1.0, neck.y() - top.y());
+        if (v < -0.3 || v > 0.85 || std::abs(static_cast<double>(x) - top.x()) > 0.75 * hw)
+          continue;
+        const auto& c = hair_rgb(y, x);
+        s.rgb(y, x) = rgb8{c.r, c.g, c.b};
+      }
+  }
   return s;
 }
 
@@ -192,6 +217,73 @@ double arm_hits(const std::vector<point2d>& est, const std::vector<point2d>& tru
   return hits;
 }
 
+// --find-heads N: N held-out generated scenes (every second one seen from behind) through
+// the whole estimator (colour head finder, colour costs, default options): the share of
+// scenes whose first person's Rank-1 neck is within 0.2 torso of the truth, and the arm
+// joints' PCK@0.2 of the first person at Rank 1 and Rank 10.
+int find_heads(std::size_t n, std::uint64_t seed, bool quiet) {
+  const image_pose_estimator<no_face_source, detect::colour_head_finder, colour_region_costs> est;
+  std::array<double, 2> hits{0.0, 0.0}, back_hits{0.0, 0.0};
+  double necks = 0, back_necks = 0, seconds = 0;
+  const io::progress_bar bar(n, quiet);
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool back = k % 2 == 1;
+    const scene_sample s = make_scene(seed + 104729, k, back);
+    const auto at = [&](joint j) {
+      return s.truth[static_cast<std::size_t>(search::upper_body_index(j))];
+    };
+    const double torso = (at(joint::lower_neck) - at(joint::pelvis)).norm();
+    const auto start = std::chrono::steady_clock::now();
+    const image_pose_result r = est.estimate(s.rgb);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    double first = 0, best = 0, neck = 0;
+    if (!r.people.empty()) {
+      const auto& cands = r.people.front().candidates;
+      for (std::size_t c = 0; c < cands.size() && c < 10; ++c) {
+        double h = 0;
+        for (joint j : {joint::shoulder_l, joint::shoulder_r, joint::elbow_l, joint::elbow_r,
+                        joint::hand_l, joint::hand_r})
+          if ((cands[c].joints[index_of(j)] - at(j)).norm() <= 0.2 * torso) h += 1;
+        if (c == 0) {
+          first = h;
+          neck = (cands[c].joints[index_of(joint::lower_neck)] - at(joint::lower_neck)).norm() <=
+                         0.2 * torso
+                     ? 1
+                     : 0;
+        }
+        best = std::max(best, h);
+      }
+    }
+    hits[0] += first;
+    hits[1] += best;
+    necks += neck;
+    if (back) {
+      back_hits[0] += first;
+      back_hits[1] += best;
+      back_necks += neck;
+    }
+    bar.update(k + 1);
+  }
+  bar.finish();
+  const auto nb = static_cast<double>(n / 2), nf = static_cast<double>(n) - nb;
+  std::cout << std::fixed << std::setprecision(3) << "generated scenes: " << n << " (" << n / 2
+            << " seen from behind), the whole estimator (heads found), arm joints within 0.2"
+            << " torso (neck-pelvis), person 1:\n"
+            << "  all:    neck at Rank 1 " << necks / static_cast<double>(n) << "  Rank 1 "
+            << hits[0] / (6 * static_cast<double>(n)) << "  Rank 10 "
+            << hits[1] / (6 * static_cast<double>(n)) << '\n';
+  if (nf > 0)
+    std::cout << "  facing: neck at Rank 1 " << (necks - back_necks) / nf << "  Rank 1 "
+              << (hits[0] - back_hits[0]) / (6 * nf) << "  Rank 10 "
+              << (hits[1] - back_hits[1]) / (6 * nf) << '\n';
+  if (nb > 0)
+    std::cout << "  behind: neck at Rank 1 " << back_necks / nb << "  Rank 1 "
+              << back_hits[0] / (6 * nb) << "  Rank 10 " << back_hits[1] / (6 * nb) << '\n';
+  std::cout << "  " << std::setprecision(1) << 1000.0 * seconds / static_cast<double>(n)
+            << " ms per scene (wall)\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -200,6 +292,7 @@ int main(int argc, char** argv) {
                                {{"output"},
                                 {"scenes"},
                                 {"test"},
+                                {"find-heads"},
                                 {"seed"},
                                 {"iterations"},
                                 {"rounds"},
@@ -210,6 +303,10 @@ int main(int argc, char** argv) {
       std::cout << help;
       return 0;
     }
+    if (cli.has("find-heads"))
+      return find_heads(static_cast<std::size_t>(cli.get_int("find-heads", 40, 1, 5000)),
+                        static_cast<std::uint64_t>(cli.get_int("seed", 1, 0, 1 << 30)),
+                        cli.has("quiet"));
     const std::string output = cli.require("output");
     const auto scenes = static_cast<std::size_t>(cli.get_int("scenes", 60, 4, 5000));
     const auto tests = static_cast<std::size_t>(cli.get_int("test", 20, 0, 5000));

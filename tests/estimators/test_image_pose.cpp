@@ -122,6 +122,28 @@ image_pose_estimator_options quick_options() {
   return o;
 }
 
+// A head source with fixed hypotheses: decoys in the background listed first (higher
+// scores), the true head last.
+struct listed_heads {
+  std::vector<detect::head_hypothesis> heads;
+  [[nodiscard]] std::vector<detect::head_hypothesis> operator()(image_view<const rgb8>) const {
+    return heads;
+  }
+  [[nodiscard]] std::vector<detect::head_hypothesis> refine_with_faces(
+      std::vector<detect::head_hypothesis> h, const std::vector<rect>&) const {
+    return h;
+  }
+};
+
+listed_heads decoys_then(const rect& truth) {
+  listed_heads l;
+  for (const auto& [x, y] : std::array<std::pair<index_t, index_t>, 5>{
+           {{4, 4}, {212, 4}, {4, 70}, {212, 70}, {108, 150}}})
+    l.heads.push_back({rect{x, y, truth.width, truth.height}, 1.0, false});
+  l.heads.push_back({truth, 0.9, false});
+  return l;
+}
+
 }  // namespace
 
 TEST_CASE("colour head finder: finds the generated head and nothing in a person-free image") {
@@ -448,4 +470,54 @@ TEST_CASE(
     w.training_head_width = bad;
     CHECK_THROWS_NAMING(w.validate(), "training_head_width");
   }
+}
+
+TEST_CASE("image pose estimator: the coarse pre-ranking keeps the true head behind decoys") {
+  // Six hypotheses, the true head last: with searched_heads = 2 only two are searched
+  // fully, so keeping the finder's first two would lose the person. The pre-ranking's
+  // choice must agree with searching every head fully (the oracle).
+  image_pose_estimator_options o;
+  o.searched_heads = 2;
+  o.alternative_anchors = 0;
+  image_pose_estimator_options all = o;
+  all.searched_heads = 100;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const scene2d s = make_scene(seed);
+    const listed_heads heads = decoys_then(s.head_box);
+    const image_pose_estimator<no_face_source, listed_heads> coarse(o, {}, heads, {});
+    const image_pose_estimator<no_face_source, listed_heads> full(all, {}, heads, {});
+    const auto a = coarse.estimate(s.img), b = full.estimate(s.img);
+    REQUIRE(!a.people.empty());
+    REQUIRE(!b.people.empty());
+    INFO("seed ", seed);
+    CHECK(a.heads_found == 6);
+    CHECK(a.people.front().head.box == s.head_box);
+    CHECK(b.people.front().head.box == s.head_box);
+    CHECK(a.people.front().candidates.front().score ==
+          doctest::Approx(b.people.front().candidates.front().score));
+    CHECK(arm_hits_at_rank(a.people.front(), s, 10) >= 4);
+  }
+}
+
+TEST_CASE("image pose estimator: bad pre-ranking options and search arguments are named") {
+  image_pose_estimator_options o;
+  o.searched_heads = 0;
+  CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("searched_heads"),
+                       articulate::invalid_argument);
+  o = {};
+  o.prerank_head_width = 2;
+  CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("prerank_head_width"),
+                       articulate::invalid_argument);
+  o = {};
+  o.prerank_grid_step = 0;
+  CHECK_THROWS_WITH_AS(o.validate(), doctest::Contains("prerank_grid_step"),
+                       articulate::invalid_argument);
+  const image_pose_estimator<> estimator;
+  const scene2d s = make_scene(1);
+  const detect::head_hypothesis head{s.head_box, 1.0, false};
+  CHECK_THROWS_NAMING(estimator.estimate_person(s.img, head, std::nan(""), 1), "search_width");
+  CHECK_THROWS_NAMING(estimator.estimate_person(s.img, head, 16.0, 0), "m");
+  CHECK_THROWS_NAMING(estimator.estimate_person(s.img, head, 16.0, 1, 0), "min_step");
+  CHECK_THROWS_NAMING(estimator.estimate_person_at(s.img, head, 0), "count");
+  CHECK_THROWS_NAMING(estimator.estimate_person_at(s.img, head, 1, 65), "min_step");
 }

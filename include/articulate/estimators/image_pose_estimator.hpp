@@ -114,7 +114,27 @@ class image_pose_estimator {
     std::vector<detect::head_hypothesis> heads = heads_.refine_with_faces(heads_(img), faces);
     result.heads_found = heads.size();
     if (heads.empty()) return result;
-    // Every head hypothesis is searched; a person's confidence is its head score minus
+    // More heads than searched_heads: each is first searched coarsely (the image resampled
+    // to a prerank_head_width head, one candidate) and the searched_heads most confident
+    // are kept, in the order the finder gave them.
+    if (static_cast<index_t>(heads.size()) > o_.searched_heads) {
+      std::vector<std::pair<double, std::size_t>> order;
+      for (std::size_t i = 0; i < heads.size(); ++i) {
+        const image_person p =
+            estimate_person(img, heads[i], o_.prerank_head_width, 1, o_.prerank_grid_step);
+        order.emplace_back(
+            p.candidates.empty() ? -std::numeric_limits<double>::infinity() : p.confidence, i);
+      }
+      std::stable_sort(order.begin(), order.end(),
+                       [](const auto& a, const auto& b) { return a.first > b.first; });
+      order.resize(static_cast<std::size_t>(o_.searched_heads));
+      std::sort(order.begin(), order.end(),
+                [](const auto& a, const auto& b) { return a.second < b.second; });
+      std::vector<detect::head_hypothesis> kept;
+      for (const auto& e : order) kept.push_back(heads[e.second]);
+      heads = std::move(kept);
+    }
+    // Every kept head is searched; a person's confidence is its head score minus
     // psi_weight times its best Psi per unit of limb area (the best head-shaped part cost).
     std::vector<image_person> people;
     for (const auto& head : heads) {
@@ -168,9 +188,25 @@ class image_pose_estimator {
   /// mapped back to `img`'s pixels.
   [[nodiscard]] image_person estimate_person(image_view<const rgb8> img,
                                              const detect::head_hypothesis& head) const {
+    return estimate_person(img, head, o_.search_head_width, o_.top_m);
+  }
+
+  /// The same with the working head width `search_width` (pixels, >= 1), `m` candidates
+  /// (>= 1) and a grid spacing of at least `min_step` working pixels (>= 1) in place of the
+  /// options' search_head_width, top_m and 1. Throws naming `search_width`, `m` or
+  /// `min_step` when out of range.
+  [[nodiscard]] image_person estimate_person(image_view<const rgb8> img,
+                                             const detect::head_hypothesis& head,
+                                             double search_width, index_t m,
+                                             index_t min_step = 1) const {
+    constexpr std::string_view where = "articulate::image_pose_estimator::estimate_person";
+    require(std::isfinite(search_width) && search_width >= 1, where, "search_width",
+            "must be finite and >= 1", search_width);
+    require(m >= 1 && m <= 255, where, "m", "must be in [1, 255]", m);
+    require(min_step >= 1 && min_step <= 64, where, "min_step", "must be in [1, 64]", min_step);
     const auto hw = static_cast<double>(head.box.width);
-    if (hw <= o_.search_head_width) return estimate_person_at(img, head);
-    const double f = o_.search_head_width / hw;
+    if (hw <= search_width) return estimate_person_at(img, head, m, min_step);
+    const double f = search_width / hw;
     const index_t w = std::max<index_t>(
         o_.min_image_side, static_cast<index_t>(std::lround(static_cast<double>(img.width()) * f)));
     const index_t h =
@@ -185,7 +221,7 @@ class image_pose_estimator {
     sh.box.width = std::max<index_t>(1, static_cast<index_t>(std::lround(hw * fx)));
     sh.box.height = std::max<index_t>(
         1, static_cast<index_t>(std::lround(static_cast<double>(head.box.height) * fy)));
-    image_person person = estimate_person_at(image_view<const rgb8>(small), sh);
+    image_person person = estimate_person_at(image_view<const rgb8>(small), sh, m, min_step);
     person.head = head;
     auto back = [&](point2d& p) {
       p = point2d((p.x() + 0.5) / fx - 0.5, (p.y() + 0.5) / fy - 0.5);
@@ -198,9 +234,20 @@ class image_pose_estimator {
     return person;
   }
 
-  /// Steps 2-5 for one head, at the image's own resolution.
+  /// Steps 2-5 for one head, at the image's own resolution, top_m candidates.
   [[nodiscard]] image_person estimate_person_at(image_view<const rgb8> img,
                                                 const detect::head_hypothesis& head) const {
+    return estimate_person_at(img, head, o_.top_m);
+  }
+
+  /// Steps 2-5 for one head, at the image's own resolution, `count` candidates (>= 1) on a
+  /// grid of at least `min_step` pixels (>= 1).
+  [[nodiscard]] image_person estimate_person_at(image_view<const rgb8> img,
+                                                const detect::head_hypothesis& head, index_t count,
+                                                index_t min_step = 1) const {
+    constexpr std::string_view where = "articulate::image_pose_estimator::estimate_person_at";
+    require(count >= 1 && count <= 255, where, "count", "must be in [1, 255]", count);
+    require(min_step >= 1 && min_step <= 64, where, "min_step", "must be in [1, 64]", min_step);
     image_person person;
     person.head = head;
     person.confidence = head.score;
@@ -213,7 +260,8 @@ class image_pose_estimator {
     person.facing_camera = head.from_face || skin_share >= o_.facing_skin_share;
     const double scale = hw / o_.reference_head_width;
     // step 4: the model (cached per scale; only the root differs between heads)
-    const auto step = std::max<index_t>(1, static_cast<index_t>(std::lround(o_.grid_step * scale)));
+    const auto step =
+        std::max<index_t>(min_step, static_cast<index_t>(std::lround(o_.grid_step * scale)));
     search::tree_model model = model_for(scale, step);
     // The search runs on the image padded by `pad` pixels (replicated colours, neutral
     // zero costs): a person may reach past the border, and limb rectangles inside the
@@ -229,7 +277,7 @@ class image_pose_estimator {
     const auto costs = costs_(image_view<const rgb8>(canvas), pm, hw);  // step 3
     model.root = search::root_locations::at(top - point2i(region.x, region.y));
     search::tree_search_options so;
-    so.m = o_.top_m;
+    so.m = count;
     so.sigma = o_.sigma_heads * hw;
     const auto r = search::search_tree(model, costs, canvas.cols(), canvas.rows(), so);
     for (const auto& c : r.candidates) {  // step 5

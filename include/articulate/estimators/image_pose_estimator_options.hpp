@@ -58,8 +58,27 @@ struct image_pose_estimator_options {
   double crop_margin = 1.5;
   /// Smallest image side accepted, pixels. Default 16, range >= 8.
   index_t min_image_side = 16;
+  /// Heads given the full search. When the head source gives more, each is first
+  /// searched coarsely (prerank_head_width, one candidate) and the most confident by
+  /// that search's confidence are kept: the tree search, not the head score alone,
+  /// chooses among head hypotheses (a head seen from behind, without a face, scores no
+  /// better than dark clothing or hair-coloured clutter). Default 4, range [1, 100].
+  index_t searched_heads = 3;
+  /// Working head width of that coarse search, pixels: its cost is about
+  /// (prerank_head_width / search_head_width)^3 of a full search. Default 8, range [4, 1000].
+  double prerank_head_width = 6.0;
+  /// Grid spacing of that coarse search, working pixels (the full search's spacing,
+  /// grid_step scaled, would be 1 px at that width: as many positions as the full search).
+  /// Default 2, range [1, 64].
+  index_t prerank_grid_step = 2;
 
-  detect::colour_head_options heads{};
+  /// The head finder's options; the estimator asks it for up to 8 heads (max_heads),
+  /// searched_heads of which are searched fully.
+  detect::colour_head_options heads = [] {
+    detect::colour_head_options h;
+    h.max_heads = 8;
+    return h;
+  }();
   appearance_model_options appearance{};
 
   void validate(std::string_view where = "articulate::image_pose_estimator") const {
@@ -90,6 +109,13 @@ struct image_pose_estimator_options {
     require(std::isfinite(crop_margin) && crop_margin >= 1 && crop_margin <= 10, where,
             "crop_margin", "must be in [1, 10]", crop_margin);
     require(min_image_side >= 8, where, "min_image_side", "must be >= 8", min_image_side);
+    require(searched_heads >= 1 && searched_heads <= 100, where, "searched_heads",
+            "must be in [1, 100]", searched_heads);
+    require(
+        std::isfinite(prerank_head_width) && prerank_head_width >= 4 && prerank_head_width <= 1000,
+        where, "prerank_head_width", "must be in [4, 1000]", prerank_head_width);
+    require(prerank_grid_step >= 1 && prerank_grid_step <= 64, where, "prerank_grid_step",
+            "must be in [1, 64]", prerank_grid_step);
     heads.validate();
     appearance.validate();
   }
