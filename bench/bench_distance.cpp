@@ -11,6 +11,11 @@
 // that of one memcpy of the transform's output (4 bytes a pixel, 8 with the nearest map)
 // on this machine: the memory floor of writing the result. BM_edt/sweep/N runs the
 // exact EDT from 128x96 to 2048x1536 (N = width) and fits the growth (->Complexity).
+// BM_edt/* also report, from the distances (outside the timing), mean_distance_px, the
+// mean distance to the nearest edge pixel, and offsets_per_block, the column offsets the
+// row pass searches per 16-pixel block (pairs of offsets until k^2 exceeds the block's
+// largest squared distance, at most 128): the input's scale, which the row pass's cost
+// follows.
 #include <articulate/core/image.hpp>
 #include <articulate/core/random.hpp>
 #include <articulate/distance/chamfer_distance_transform.hpp>
@@ -172,6 +177,26 @@ void timed(benchmark::State& state, index_t pixels, F&& body, std::size_t output
   state.SetItemsProcessed(state.iterations() * pixels);
 }
 
+// The mean_distance_px and offsets_per_block counters of a squared distance image.
+void distance_counters(benchmark::State& state, const image<float>& d2) {
+  const index_t w = d2.cols(), h = d2.rows();
+  double distance = 0, offsets = 0, blocks = 0;
+  for (index_t y = 0; y < h; ++y)
+    for (index_t x0 = 0; x0 < w; x0 += 16) {
+      float largest = 0;
+      for (index_t x = x0; x < std::min(w, x0 + 16); ++x) {
+        largest = std::max(largest, d2(y, x));
+        distance += std::sqrt(static_cast<double>(d2(y, x)));
+      }
+      int k = 1;
+      while (k < 128 && static_cast<float>(k * k) <= largest) k += 2;
+      offsets += k - 1;
+      blocks += 1;
+    }
+  state.counters["mean_distance_px"] = distance / static_cast<double>(w * h);
+  state.counters["offsets_per_block"] = offsets / blocks;
+}
+
 void bm_edt(benchmark::State& state, index_t w, index_t h) {
   const input_set& in = inputs(w, h);
   image<float> out(h, w);
@@ -183,6 +208,7 @@ void bm_edt(benchmark::State& state, index_t w, index_t h) {
         benchmark::ClobberMemory();
       },
       static_cast<std::size_t>(w * h) * sizeof(float));
+  distance_counters(state, out);
 }
 
 void bm_edt_nearest(benchmark::State& state, index_t w, index_t h) {
@@ -236,6 +262,7 @@ void bm_edt_sweep(benchmark::State& state) {
         benchmark::ClobberMemory();
       },
       static_cast<std::size_t>(w * h) * sizeof(float));
+  distance_counters(state, out);
   state.SetComplexityN(w * h);
 }
 
