@@ -51,6 +51,7 @@ class forearm_tracker {
     head_.reset();
     skin_ = skin_lookup{};
     shirt_ = skin_lookup{};
+    shirt_due_ = false;
     frame_ = 0;
     last_skin_update_ = -1000000;
   }
@@ -99,7 +100,7 @@ class forearm_tracker {
       if (fresh.learn(frame, *head, options_.features.normalisation)) {
         skin_ = std::move(fresh);
         last_skin_update_ = frame_;
-        if (options_.sleeve_elbow) learn_shirt(frame, *head);
+        shirt_due_ = options_.sleeve_elbow;  // relearned when an arm needs it (step_arm)
       }
     }
     view_ = frame;
@@ -215,6 +216,12 @@ class forearm_tracker {
                       const arm_memory& other) {
     const double h = static_cast<double>(head.height);
     arm_result r;
+    // The shirt's model is relearned with the skin's, but only once an arm may need the
+    // sleeve cue (the pointing circle, or a detection that may fall back to the hand).
+    if (shirt_due_ && (!m.tracking || m.placement.model == forearm_model::pointing)) {
+      learn_shirt(frame, head);
+      shirt_due_ = false;
+    }
     if (m.tracking) {
       // The fixed-size region about the previous forearm (sec. 3.2.3).
       const bool circle = m.placement.model == forearm_model::pointing;
@@ -552,6 +559,7 @@ class forearm_tracker {
   std::optional<rect> head_;
   skin_lookup skin_;
   skin_lookup shirt_;              // the shirt's colours (learn_shirt), for sleeve_elbow
+  bool shirt_due_ = false;         // the skin was relearned after the shirt
   image_view<const rgb8> view_{};  // the frame being tracked
   colour_features features_;
   long long frame_ = 0;
