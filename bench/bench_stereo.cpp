@@ -1,7 +1,7 @@
 // The chapter-6 stereo arm tracker (estimators/stereo_arm_tracker.hpp) on 320x240 stereo
 // frames generated as make_data --stereo-eval makes them (a two-arm motion at 2.4 m, the
 // disparity rounded to 1/16 px as the PGM files store it), with the published
-// configuration (default options: 200 particles, 8 layers, a restart every 10 frames) on
+// configuration (default options: 600 particles, 8 layers, a restart every 10 frames) on
 // one core. A timed frame is one track() call: the depth head detector, the anchor, the
 // box removal and the APF; the frames cycle through a 20-frame sequence, so restarts (one
 // frame in 10) are in the average as they are in a run. The first frame (from nothing, more

@@ -51,7 +51,7 @@ box removal, an 11-DOF arm model, an annealed particle filter).
   --input DIR        the sequence: camera.txt, stereo.txt (baseline, disparity_scale),
                      disparity/NNNNNN.pgm, optionally rgb/NNNNNN.ppm
   --output FILE      the joints: frame,joint,u,v,z (eight joints, no pelvis)
-  --particles N      APF particles (default 400)
+  --particles N      APF particles (default 600)
   --layers L         APF layers per frame (default 8)
   --seed N           random seed (default 1)
   --threads N        threads for the particles (default 1; the result does not depend on it)

@@ -120,13 +120,14 @@ struct stereo_depth_head_options {
 };
 
 struct stereo_arm_tracker_options {
-  /// Particles of the APF (sec. 6.2): count, default 400, range [1, 100000]. The thesis
-  /// gives no number; 400 is twice the postures, so a restart holds each posture and
-  /// repeats the best-ranked, and the set still covers a forearm in fast motion between
-  /// restarts (docs/stereo-tracker.md compares 200, 400 and 600 and gives the cost).
-  std::size_t particles = 400;
+  /// Particles of the APF (sec. 6.2): count, default 600, range [1, 100000]. The thesis
+  /// gives no number; 600 is three times the postures, so a restart holds each posture
+  /// and repeats the best-ranked, and the set still covers a forearm in fast motion
+  /// between restarts, within the 20 ms frame budget at 320x240 (docs/stereo-tracker.md
+  /// compares 200 to 700 particles and gives the cost).
+  std::size_t particles = 600;
   /// Annealing layers per frame (Fig. 6.3): count, default 8, range [1, 100]. The thesis
-  /// gives no value; Deutscher et al. use 10. Fewer layers leave time for the 400
+  /// gives no value; Deutscher et al. use 10. Fewer layers leave time for the 600
   /// particles within a frame's budget; docs/stereo-tracker.md compares the choices.
   std::size_t layers = 8;
   /// The predefined postures (sec. 6.3.3): count, default 200 (the thesis's number),
