@@ -49,6 +49,41 @@ TEST_CASE("measured_lengths reads the lengths off a pose, the running mean avera
   CHECK_THROWS_NAMING(mean.add(bad), "forearm_width");
 }
 
+TEST_CASE("the running median ignores a frame whose limb was lost, unlike the mean") {
+  // Three frames agree on the forearm (0.30-0.32 m); a fourth and a fifth stretched it
+  // to clutter (0.60 m) and shrank the torso's width: the median stays with the three.
+  shape_running_median median;
+  CHECK(median.median(body_shape{}) == body_shape{});  // nothing added: the fallback
+  const double forearms[] = {0.31, 0.60, 0.30, 0.32, 0.58};
+  const double torsos[] = {0.34, 0.33, 0.35, 0.20, 0.21};
+  shape_running_mean mean;
+  for (std::size_t i = 0; i < 5; ++i) {
+    body_shape s;
+    s.forearm_length = forearms[i];
+    s.torso_width = torsos[i];
+    median.add(s);
+    mean.add(s);
+  }
+  CHECK(median.count() == 5);
+  CHECK(median.median().forearm_length == doctest::Approx(0.32));
+  CHECK(median.median().torso_width == doctest::Approx(0.33));
+  CHECK(median.median().head_width == body_shape{}.head_width);
+  CHECK(mean.mean().forearm_length > 0.40);
+  // An even count averages the two middle values: 0.30 0.31 0.32 0.60 -> 0.315.
+  shape_running_median four;
+  for (const double f : {0.31, 0.60, 0.30, 0.32}) {
+    body_shape s;
+    s.forearm_length = f;
+    four.add(s);
+  }
+  CHECK(four.median().forearm_length == doctest::Approx(0.315));
+  body_shape bad;
+  bad.upper_arm_length = -1;
+  CHECK_THROWS_NAMING(median.add(bad), "upper_arm_length");
+  median.clear();
+  CHECK(median.count() == 0);
+}
+
 TEST_CASE("the width chain samples its target: detailed balance on a known distribution") {
   // A toy target of known moments: independent Gaussians, each width's mean and standard
   // deviation given, truncated at 0 far out in the tail. Both moves (random walk and the
@@ -115,6 +150,10 @@ TEST_CASE("bad shape-estimation options are named") {
          "shape_estimation.max_limb_elevation");
   throws([](shape_estimation_options& s) { s.max_limb_elevation = 1.6; },
          "shape_estimation.max_limb_elevation");
+  throws([](shape_estimation_options& s) { s.hand_overreach = -0.1; },
+         "shape_estimation.hand_overreach");
+  throws([](shape_estimation_options& s) { s.hand_overreach = std::nan(""); },
+         "shape_estimation.hand_overreach");
   range_tracker<> t(camera);
   body_shape bad;
   bad.upper_arm_width = 0;
@@ -130,18 +169,18 @@ TEST_CASE("bad shape-estimation options are named") {
 
 namespace {
 
-// `frames` frames of subject `who` doing the two-arm motion (TAM), seen by the simulated
-// SR3000 at 15 fps.
+// `frames` frames of subject `who` doing `kind` (default the two-arm motion, TAM), seen by
+// the simulated SR3000 at 15 fps.
 struct sim_sequence {
   pinhole_camera camera;
   std::vector<image<float>> frames;
   std::vector<joint_positions> truth;
 };
-sim_sequence simulate(char who, int frames) {
+sim_sequence simulate(char who, int frames, sim::motion_kind kind = sim::motion_kind::two_arm) {
   const sim::subject_shape shape = sim::subject(who);
   random_engine motion_engine = make_stream(5, 0), room_engine = make_stream(5, 1);
   sim::motion_options mo;
-  mo.kind = sim::motion_kind::two_arm;
+  mo.kind = kind;
   const sim::scene_generator gen(shape, sim::motion(mo, shape, motion_engine),
                                  sim::make_room({}, room_engine));
   const sim::tof_options tof;
@@ -164,9 +203,10 @@ double relative_error(double estimate, double truth) { return std::abs(estimate 
 TEST_CASE("a wrong starting shape converges toward the subject's: D slender-tall, E broad") {
   // Started from the default adult, which is 25-60 % off D's and E's widths; after the
   // calibration frames every width and length is within 30 % of the subject's cylinders
-  // and their mean error within 12 %. (The model's forearm reaches past the hand's middle,
-  // where the cylinder mapping puts the hand point, to the finger tips the depth shows;
-  // the shoulder joints lie inside the body, and E's torso is wider than they are apart.)
+  // and their mean error within 13 % (the default adult's: 26 % for D, 15 % for E). (In
+  // this two-arm motion the arms leave the image plane on the calibration frames, so
+  // their lengths stay the default adult's; the shoulder joints lie inside the body, and
+  // E's torso is wider than they are apart.)
   for (const char who : {'D', 'E'}) {
     const sim_sequence s = simulate(who, 24);
     const body_shape truth = sim::cylinder_shape(sim::subject(who));
@@ -199,9 +239,31 @@ TEST_CASE("a wrong starting shape converges toward the subject's: D slender-tall
       sum += relative_error(v.first, v.second);
     }
     INFO("subject ", std::string(1, who));
-    CHECK(sum / 9 < 0.12);
+    CHECK(sum / 9 < 0.13);
     CHECK(shape_prior{}.contains(e));
   }
+}
+
+TEST_CASE("the calibrated forearm is corrected for the hand the depth shows past the hand point") {
+  // Subject A waving with the arm parallel to the image plane (SAPr, so the calibration
+  // frames measure the arms), started from the default adult (whose forearm is 20 % short
+  // of A's cylinder forearm, elbow to the middle of the hand). Measured as fitted, the
+  // forearm follows the hand towards the finger tips and comes out long; with the hand
+  // correction it lands within 8 % of A's.
+  const sim_sequence s = simulate('A', 24, sim::motion_kind::single_arm_profile);
+  const double truth = sim::cylinder_shape(sim::subject('A')).forearm_length;
+  const auto calibrated = [&](double overreach) {
+    range_tracker_options o;
+    o.shape_estimation.hand_overreach = overreach;
+    range_tracker<> tracker(s.camera, o);
+    for (const auto& f : s.frames) (void)tracker.track(image_view<const float>(f));
+    return tracker.shape().forearm_length;
+  };
+  const double corrected = calibrated(range_tracker_options{}.shape_estimation.hand_overreach);
+  const double uncorrected = calibrated(0.0);
+  INFO("forearm truth ", truth, " corrected ", corrected, " uncorrected ", uncorrected);
+  CHECK(relative_error(corrected, truth) < 0.08);
+  CHECK(uncorrected > 1.08 * truth);
 }
 
 TEST_CASE("calibration schedule: frames, refinement, reset keeps the shape, set_shape restarts") {

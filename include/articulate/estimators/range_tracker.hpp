@@ -38,12 +38,13 @@
 // with the lower-body cut's margin widened, then the widths are sampled by a
 // Metropolis-Hastings chain with that pose fixed (estimators/shape_estimation.hpp).
 // The frame's M_t (the chain's mean widths, the pose's limb lengths (the arms' only when
-// widened), the torso length from the stature they imply) joins the running mean of eq. 8.2, the
-// first burn_in_frames being dropped from it at the end of the burn-in; M_t and the mean are kept
-// inside the adult-proportions prior (body/shape_prior.hpp). After each calibration frame the mean
-// is the tracker's shape() for everything: the renderer's widths, the prior's lengths, the
-// detectors' head and forearm sizes, the lower-body cut, the initial poses. reset() keeps
-// the shape (the same subject); set_shape() and reset_shape() start calibration over.
+// widened, the forearm corrected for the hand, hand_overreach), the torso length from the
+// stature they imply) joins the running per-field median (eq. 8.2 with Laplace errors), the
+// first burn_in_frames being dropped from it at the end of the burn-in; M_t and the median are
+// kept inside the adult-proportions prior (body/shape_prior.hpp). After each calibration frame
+// the median is the tracker's shape() for everything: the renderer's widths, the prior's lengths,
+// the detectors' head and forearm sizes, the lower-body cut, the initial poses. reset() keeps the
+// shape (the same subject); set_shape() and reset_shape() start calibration over.
 //
 // Determinism: chain c of phase k of frame f draws from make_stream(options.seed,
 // (f * 4 + k) * 64 + c), and the width chain of frame f from make_stream(options.seed,
@@ -341,7 +342,7 @@ class range_tracker {
   }
 
   // Chapter 8 on a tracked frame (detail/range_shape_calibration.hpp): the frame's M_t
-  // joins the running mean, whose clamped value becomes the tracker's shape.
+  // joins the running median, whose clamped value becomes the tracker's shape.
   void estimate_shape(const frame_attempt& a, range_frame_result& result, std::uint64_t frame,
                       bool arms_seen) {
     shape_ = calibration_.template estimate<evaluator_type>(
@@ -402,7 +403,7 @@ class range_tracker {
   range_tracker_options options_;
   body_shape shape_;  // the current shape (shape())
   Policies policies_;
-  detail::range_shape_calibration calibration_;  // chapter 8's schedule and running means
+  detail::range_shape_calibration calibration_;  // chapter 8's schedule and running medians
   double cut_margin_ = 0;                        // the lower-body cut's margin on this frame
   mh_schedule schedule_, initial_schedule_;
   std::optional<upper_body_pose> previous_, before_previous_;

@@ -44,7 +44,7 @@ namespace articulate {
 /// Per-subject shape estimation (chapter 8, sec. 8.2, eq. 8.1-8.2) inside the range
 /// tracker: on a calibration frame the MCMC also samples the cylinder widths, the frame's
 /// shape estimate M_t (those widths, and the limb lengths measured on the frame's pose)
-/// joins a running mean, and the mean becomes the tracker's shape (renderer widths, the
+/// joins a running per-field median, which becomes the tracker's shape (renderer widths, the
 /// prior's lengths, the detectors' sizes, the lower-body cut). See
 /// estimators/shape_estimation.hpp.
 struct shape_estimation_options {
@@ -59,20 +59,20 @@ struct shape_estimation_options {
   /// over a shoulder, an arm stretched to a missed hand), which then keeps the pose wrong.
   index_t start_after = 8;
 
-  /// Tracked frames after start_after that run the shape moves and feed the running mean.
+  /// Tracked frames after start_after that run the shape moves and feed the running median.
   /// Frames; default 15 (10 after the burn-in); range [0, 100000]; 0 = the shape is never
   /// estimated (options.shape kept, as with enabled = false).
   index_t calibration_frames = 15;
 
   /// The first burn_in_frames of the calibration frames are left out of the final
-  /// estimate, the mean of the calibration frames after them: their estimates still lean
+  /// estimate, the median of the calibration frames after them: their estimates still lean
   /// towards the starting shape, the chains having started from it. While calibrating, the
-  /// shape is the mean of every calibration frame so far. Frames; default 5; range
+  /// shape is the median of every calibration frame so far. Frames; default 5; range
   /// [0, 100000]; at most calibration_frames - 1 are left out.
   index_t burn_in_frames = 5;
 
   /// After calibration, one tracked frame in refine_every also runs the shape moves (as a
-  /// calibration frame: widened limb sigma and cut margin) and joins the mean. Frames;
+  /// calibration frame: widened limb sigma and cut margin) and joins the median. Frames;
   /// default 0 (the shape is frozen after calibration: a person's shape does not change,
   /// and a refinement frame's widened prior puts that frame's pose at risk); range
   /// [0, 100000].
@@ -107,6 +107,19 @@ struct shape_estimation_options {
   /// estimate.
   double max_limb_elevation = std::numbers::pi / 4;
 
+  /// The correction of a calibration frame's measured forearm for the hand. The model's
+  /// forearm ends at the hand point, the middle of the hand (sim::cylinder_shape puts it
+  /// half a hand past the wrist), but the depth image shows the hand on beyond it, to the
+  /// finger tips, and the widened length prior lets the fitted forearm follow it: the fit's
+  /// end lies somewhere between the hand's middle and its finger tips. M_t's forearm length
+  /// is the measured one divided by 1 + hand_overreach * h, h = 0.27 the half hand over
+  /// the forearm cylinder (Drillis and Contini's hand 0.108 of stature, halved, over the
+  /// forearm cylinder's 0.200, body/shape_prior.hpp). Dimensionless; default 0.5 (the end
+  /// halfway between the hand's middle and the finger tips: the middle of the range it can
+  /// take); range [0, 1]: 0 takes the measured length as it is, 1 assumes the end at the
+  /// finger tips.
+  double hand_overreach = 0.5;
+
   /// The lower-body cut's margin (range_tracker_options::lower_body_margin) on a
   /// calibration frame, so that an arm reaching lower than the current estimate allows is
   /// still seen.
@@ -136,6 +149,8 @@ struct shape_estimation_options {
                 max_limb_elevation <= std::numbers::pi / 2,
             where, "shape_estimation.max_limb_elevation", "must be in (0, pi/2]",
             max_limb_elevation);
+    require(std::isfinite(hand_overreach) && hand_overreach >= 0 && hand_overreach <= 1, where,
+            "shape_estimation.hand_overreach", "must be in [0, 1]", hand_overreach);
     require(std::isfinite(calibration_lower_body_margin) && calibration_lower_body_margin >= 0 &&
                 calibration_lower_body_margin <= 1,
             where, "shape_estimation.calibration_lower_body_margin", "must be in [0, 1]",

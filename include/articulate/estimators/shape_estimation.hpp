@@ -14,8 +14,11 @@
 //     pose having been sampled under a limb-length prior (eq. 7.11) widened and centred
 //     on the running estimate, so that the data move the lengths.
 // With independent Gaussians p(M_t | M) of a common variance (eq. 8.2), the maximum-
-// likelihood M is the sample mean of the M_t: shape_running_mean. The mean is kept inside
-// the adult-proportions prior (shape_prior::clamp), and so is each M_t before it joins.
+// likelihood M is the sample mean of the M_t: shape_running_mean. With Laplace densities
+// instead, whose exponential tails admit the odd frame far off (a limb lost), it is the
+// per-field median: shape_running_median, the estimate the range tracker keeps. The
+// estimate is kept inside the adult-proportions prior (shape_prior::clamp), and so is each
+// M_t before it joins.
 //
 // The width chain (run_width_chain) has two moves, each changing one width:
 //   - random walk: w_k' = w_k + N(0, (step s_k)^2), s_k the k-th width of the chain's
@@ -43,6 +46,7 @@
 #include <cstddef>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 namespace articulate {
 
@@ -110,6 +114,69 @@ class shape_running_mean {
   }
   std::array<double, field_count> sum_{};
   std::size_t count_ = 0;
+};
+
+/// The per-field median of per-frame shape estimates: the maximum-likelihood M of eq. 8.2
+/// when p(M_t | M) is a Laplace density (an exponential tail in |M_t - M|) instead of a
+/// Gaussian. Reason: a frame whose pose lost a limb (an arm stretched to clutter, an elbow
+/// on the torso) gives an M_t far off in one or two fields; the mean moves by its error
+/// over the frame count, the median not at all while such frames are under half. With an
+/// even count the two middle values are averaged, so two frames give their mean.
+class shape_running_median {
+ public:
+  /// Adds M_t. Throws articulate::invalid_argument naming the field for an invalid shape.
+  void add(const body_shape& m) {
+    m.validate("articulate::shape_running_median::add");
+    frames_.push_back(to_array(m));
+  }
+  /// Frames added so far.
+  [[nodiscard]] std::size_t count() const noexcept { return frames_.size(); }
+  /// The per-field median of the added shapes; `none` when nothing was added.
+  [[nodiscard]] body_shape median(const body_shape& none = {}) const {
+    if (frames_.empty()) return none;
+    std::array<double, field_count> v{};
+    std::vector<double> column(frames_.size());
+    const std::size_t n = frames_.size(), half = n / 2;
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      for (std::size_t i = 0; i < n; ++i) column[i] = frames_[i][k];
+      std::nth_element(column.begin(), column.begin() + static_cast<std::ptrdiff_t>(half),
+                       column.end());
+      const double upper = column[half];
+      if (n % 2 == 1) {
+        v[k] = upper;
+      } else {
+        const double lower =
+            *std::max_element(column.begin(), column.begin() + static_cast<std::ptrdiff_t>(half));
+        v[k] = 0.5 * (lower + upper);
+      }
+    }
+    return from_array(v);
+  }
+  void clear() noexcept { frames_.clear(); }
+
+ private:
+  static constexpr std::size_t field_count = 11;
+  static std::array<double, field_count> to_array(const body_shape& s) {
+    return {s.head_width,       s.torso_width,    s.torso_depth,  s.upper_arm_width,
+            s.forearm_width,    s.head_length,    s.torso_length, s.shoulder_width,
+            s.upper_arm_length, s.forearm_length, s.shoulder_drop};
+  }
+  static body_shape from_array(const std::array<double, field_count>& v) {
+    body_shape s;
+    s.head_width = v[0];
+    s.torso_width = v[1];
+    s.torso_depth = v[2];
+    s.upper_arm_width = v[3];
+    s.forearm_width = v[4];
+    s.head_length = v[5];
+    s.torso_length = v[6];
+    s.shoulder_width = v[7];
+    s.upper_arm_length = v[8];
+    s.forearm_length = v[9];
+    s.shoulder_drop = v[10];
+    return s;
+  }
+  std::vector<std::array<double, field_count>> frames_;
 };
 
 /// The numbers of a width chain.

@@ -1,7 +1,8 @@
 #pragma once
 // The range tracker's shape estimation (chapter 8, sec. 8.2) on its tracked frames: the
 // schedule of calibration and refinement frames, and one calibration frame's estimate M_t
-// joining the running mean of eq. 8.2. range_tracker.hpp describes the behaviour; the
+// joining the running per-field median (eq. 8.2 with Laplace errors,
+// shape_running_median). range_tracker.hpp describes the behaviour; the
 // building blocks are those of estimators/shape_estimation.hpp.
 
 #include <articulate/body/shape_prior.hpp>
@@ -26,13 +27,17 @@ namespace articulate::detail {
 
 /// The state of one subject's shape estimation: how many tracked frames have settled, how
 /// many calibration frames have run, the frames since calibration ended, and the running
-/// means of the frames' M_t. Not thread-safe (one tracker, one sequence).
+/// medians of the frames' M_t. Not thread-safe (one tracker, one sequence).
 class range_shape_calibration {
  public:
+  /// Half the hand's length over the forearm cylinder's (elbow to the middle of the hand):
+  /// Drillis and Contini's fractions of stature, 0.108 / 2 over 0.200 (body/shape_prior.hpp).
+  static constexpr double half_hand_per_forearm = 0.054 / 0.200;
+
   /// Restarts the estimation (a new starting shape, or a new subject).
   void restart() {
-    mean_.clear();
-    mean_all_.clear();
+    after_burn_in_.clear();
+    all_.clear();
     shape_frames_ = 0;
     settle_frames_ = 0;
     frames_after_calibration_ = 0;
@@ -83,13 +88,14 @@ class range_shape_calibration {
   }
 
   /// Chapter 8 on a tracked frame: W_t by the width chain with `pose` fixed, L_t measured
-  /// on the pose, M_t (kept inside the adult prior) joins the running mean; returns the
-  /// mean's clamped value, the tracker's new shape. `Evaluator` is built as
+  /// on the pose, M_t (kept inside the adult prior) joins the running median; returns the
+  /// median's clamped value, the tracker's new shape. `Evaluator` is built as
   /// Evaluator(camera, likelihood, renderer) and scores (pose, shape) by propose_result;
   /// the likelihood scores every `row_step`-th row. The width chain draws from
   /// make_stream(seed, 2^62 + frame). Adds the chain's evaluations and pixels to `result`.
   /// Without `arms_seen` (the frame's arms were not all in view, limbs_in_view_plane) the
-  /// arm lengths of M_t are the current ones.
+  /// arm lengths of M_t are the current ones; with it the measured forearm is corrected for
+  /// the hand beyond the hand point (shape_estimation_options::hand_overreach).
   template <class Evaluator, class Likelihood, class Renderer>
   body_shape estimate(const upper_body_pose& pose, const body_shape& current,
                       const pinhole_camera& camera, const Likelihood& likelihood,
@@ -101,6 +107,8 @@ class range_shape_calibration {
     if (!arms_seen) {
       frame_shape.upper_arm_length = current.upper_arm_length;
       frame_shape.forearm_length = current.forearm_length;
+    } else {
+      frame_shape.forearm_length /= 1 + se.hand_overreach * half_hand_per_forearm;
     }
     // The torso's end (hips below it look alike in depth, and the lower-body cut follows
     // the current length) and the shoulder joints' drop (inside the body) are not seen:
@@ -152,31 +160,31 @@ class range_shape_calibration {
     result.evaluations += w.chain.evaluations;
     result.dirty_pixels += pixels;
     frame_shape = prior_.clamp(with_widths(w.mean));
-    // During calibration the shape is the mean of every calibration frame so far; when it
-    // ends (and on refinement frames), the mean of those after the burn-in.
+    // During calibration the shape is the median of every calibration frame so far; when
+    // it ends (and on refinement frames), the median of those after the burn-in.
     ++shape_frames_;
-    mean_all_.add(frame_shape);
-    if (shape_frames_ > burn_in_frames(se)) mean_.add(frame_shape);
-    const bool calibrated = shape_frames_ >= calibration_frames(se) && mean_.count() > 0;
-    return prior_.clamp(calibrated ? mean_.mean() : mean_all_.mean());
+    all_.add(frame_shape);
+    if (shape_frames_ > burn_in_frames(se)) after_burn_in_.add(frame_shape);
+    const bool calibrated = shape_frames_ >= calibration_frames(se) && after_burn_in_.count() > 0;
+    return prior_.clamp(calibrated ? after_burn_in_.median() : all_.median());
   }
 
  private:
   [[nodiscard]] static std::size_t calibration_frames(const shape_estimation_options& o) noexcept {
     return static_cast<std::size_t>(o.calibration_frames);
   }
-  // The calibration frames dropped from the mean at the end of the burn-in (0: none).
+  // The calibration frames dropped from the median at the end of the burn-in (0: none).
   [[nodiscard]] static std::size_t burn_in_frames(const shape_estimation_options& o) noexcept {
     const auto n = calibration_frames(o);
     const auto b = static_cast<std::size_t>(o.burn_in_frames);
     return n > 0 ? std::min(b, n - 1) : 0;
   }
 
-  shape_prior prior_;              // the adult proportions (chapter 8)
-  shape_running_mean mean_;        // of the calibration frames' M_t after the burn-in (eq. 8.2)
-  shape_running_mean mean_all_;    // of every calibration frame's M_t
-  std::size_t settle_frames_ = 0;  // tracked frames towards start_after
-  std::size_t shape_frames_ = 0;   // calibration frames run (burn-in included)
+  shape_prior prior_;                         // the adult proportions (chapter 8)
+  shape_running_median after_burn_in_;        // the calibration frames' M_t after the burn-in
+  shape_running_median all_;                  // every calibration frame's M_t
+  std::size_t settle_frames_ = 0;             // tracked frames towards start_after
+  std::size_t shape_frames_ = 0;              // calibration frames run (burn-in included)
   std::size_t frames_after_calibration_ = 0;  // tracked frames since calibration ended
 };
 
