@@ -2,8 +2,9 @@
 //
 // Input: Canny edges (articulate::canny) of a procedurally generated natural-like image
 // (smooth random blobs, texture, a person-like figure; fixed seed), at 640x480 and
-// 176x144. OpenCV's distanceTransform measures the distance to the nearest ZERO pixel,
-// so it gets the inverted edge map; before timing, main() checks once that our exact
+// 176x144 (BM_edt_sparse: isolated random feature pixels instead, the sparse end).
+// OpenCV's distanceTransform measures the distance to the nearest ZERO pixel, so it gets
+// the inverted edge map; before timing, main() checks once that our exact
 // distances equal OpenCV's DIST_MASK_PRECISE ones (to 1e-3) so the comparison is fair.
 // At the end the ratios ours / OpenCV are printed.
 //
@@ -197,6 +198,46 @@ void distance_counters(benchmark::State& state, const image<float>& d2) {
   state.counters["offsets_per_block"] = offsets / blocks;
 }
 
+// A sparse input: isolated feature pixels at random, one per 10,000 pixels (mean distance
+// about 50 px, as on a depth image's few edges), fixed seed. The row pass's cost follows
+// the distances, so this is its other end from the dense Canny scene.
+const input_set& sparse_inputs(index_t w, index_t h) {
+  static std::map<std::pair<index_t, index_t>, input_set> cache;
+  auto it = cache.find({w, h});
+  if (it != cache.end()) return it->second;
+  input_set in;
+  in.edges = image<std::uint8_t>::Zero(h, w);
+  random_engine engine(20261224);
+  const index_t count = std::max<index_t>(1, w * h / 10000);
+  for (index_t i = 0; i < count; ++i) {
+    const double x = uniform(engine, 0, static_cast<double>(w));
+    const double y = uniform(engine, 0, static_cast<double>(h));
+    in.edges(static_cast<index_t>(y), static_cast<index_t>(x)) = 1;
+  }
+#if defined(ARTICULATE_HAVE_OPENCV)
+  in.inverted = cv::Mat(static_cast<int>(h), static_cast<int>(w), CV_8UC1);
+  for (index_t y = 0; y < h; ++y)
+    for (index_t x = 0; x < w; ++x)
+      in.inverted.at<std::uint8_t>(static_cast<int>(y), static_cast<int>(x)) =
+          in.edges(y, x) != 0 ? 0 : 255;
+#endif
+  return cache.emplace(std::pair{w, h}, std::move(in)).first->second;
+}
+
+void bm_edt_sparse(benchmark::State& state, index_t w, index_t h) {
+  const input_set& in = sparse_inputs(w, h);
+  image<float> out(h, w);
+  timed(
+      state, w * h,
+      [&] {
+        squared_distance_transform(in.edges, view(out));
+        benchmark::DoNotOptimize(out.data());
+        benchmark::ClobberMemory();
+      },
+      static_cast<std::size_t>(w * h) * sizeof(float));
+  distance_counters(state, out);
+}
+
 void bm_edt(benchmark::State& state, index_t w, index_t h) {
   const input_set& in = inputs(w, h);
   image<float> out(h, w);
@@ -280,6 +321,19 @@ void bm_opencv_edt(benchmark::State& state, index_t w, index_t h, int mask) {
       static_cast<std::size_t>(w * h) * sizeof(float));
 }
 
+void bm_opencv_edt_sparse(benchmark::State& state, index_t w, index_t h) {
+  const input_set& in = sparse_inputs(w, h);
+  cv::Mat out;
+  timed(
+      state, w * h,
+      [&] {
+        cv::distanceTransform(in.inverted, out, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+        benchmark::DoNotOptimize(out.data);
+        benchmark::ClobberMemory();
+      },
+      static_cast<std::size_t>(w * h) * sizeof(float));
+}
+
 void bm_opencv_edt_labels(benchmark::State& state, index_t w, index_t h) {
   const input_set& in = inputs(w, h);
   cv::Mat out, labels;
@@ -335,6 +389,7 @@ class ratio_reporter : public benchmark::ConsoleReporter {
     const std::pair<const char*, const char*> pairs[] = {
         {"BM_edt", "BM_opencv_edt"},
         {"BM_edt_nearest", "BM_opencv_edt_labels"},
+        {"BM_edt_sparse", "BM_opencv_edt_sparse"},
         {"BM_chamfer_5_7_11", "BM_opencv_edt_mask5"},
         {"BM_chamfer_3_4", "BM_opencv_edt_mask3"}};
     bool header = false;
@@ -374,6 +429,7 @@ int main(int argc, char** argv) {
     const std::string size = std::to_string(w) + "x" + std::to_string(h);
     benchmark::RegisterBenchmark(("BM_edt/" + size).c_str(), bm_edt, w, h);
     benchmark::RegisterBenchmark(("BM_edt_nearest/" + size).c_str(), bm_edt_nearest, w, h);
+    benchmark::RegisterBenchmark(("BM_edt_sparse/" + size).c_str(), bm_edt_sparse, w, h);
     benchmark::RegisterBenchmark(("BM_gdt/" + size).c_str(), bm_gdt, w, h);
     benchmark::RegisterBenchmark(("BM_l1/" + size).c_str(), bm_chamfer, w, h, chamfer_metric::l1);
     benchmark::RegisterBenchmark(("BM_chamfer_3_4/" + size).c_str(), bm_chamfer, w, h,
@@ -384,6 +440,8 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("BM_opencv_edt/" + size).c_str(), bm_opencv_edt, w, h,
                                  cv::DIST_MASK_PRECISE);
     benchmark::RegisterBenchmark(("BM_opencv_edt_labels/" + size).c_str(), bm_opencv_edt_labels, w,
+                                 h);
+    benchmark::RegisterBenchmark(("BM_opencv_edt_sparse/" + size).c_str(), bm_opencv_edt_sparse, w,
                                  h);
     benchmark::RegisterBenchmark(("BM_opencv_edt_mask3/" + size).c_str(), bm_opencv_edt, w, h, 3);
     benchmark::RegisterBenchmark(("BM_opencv_edt_mask5/" + size).c_str(), bm_opencv_edt, w, h, 5);

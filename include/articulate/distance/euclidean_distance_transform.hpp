@@ -11,12 +11,11 @@
 //     columns q of g(q)^2 + (p - q)^2, g(q) being the column distance: a vector search
 //     of the nearest columns first for blocks of 16 pixels, which ends as soon as no
 //     farther column can win, and the lower envelope of the parabolas (Felzenszwalb and
-//     Huttenlocher) for blocks whose features are 127 pixels or more away, so the cost
-//     stays linear in pixels. Envelope breakpoints are compared as exact rationals
-//     (64-bit cross products). Nothing is rounded: the squared distances are
-//     exact integers (stored as float, exact below 2^24, i.e. for any image up to
-//     2896 x 2896; larger distances are rounded once, at the store). Images up to 23170
-//     pixels on a side.
+//     Huttenlocher) for blocks whose features are 64 pixels or more away, so the cost
+//     stays linear in pixels, sparse features or dense. Envelope breakpoints are compared as exact
+//     rationals (64-bit cross products). Nothing is rounded: the squared distances are exact
+//     integers (stored as float, exact below 2^24, i.e. for any image up to 2896 x 2896; larger
+//     distances are rounded once, at the store). Images up to 23170 pixels on a side.
 //
 // A pixel != 0 is a feature (NaN counts as a feature). With no feature at all, every
 // distance is +infinity and every nearest index is -1. `nearest` holds the linear index
@@ -225,8 +224,11 @@ ARTICULATE_ALWAYS_INLINE void edt_binary_body(image_view<const T> features, imag
   //    can win or tie): whole vectors, no dependency chain, a few offsets on natural edge
   //    maps. The search runs in int16 on f clamped to 16383 and k <= 128, so every sum
   //    fits (<= 32767); it is exact when D < 16383, which the row below guarantees when
-  //    its D there was <= 16128 (D(p, y) <= (sqrt(D(p, y + 1)) + 1)^2).
-  //  - Other blocks (distances of 127 pixels or more, and blocks of the first row whose
+  //    its D there was <= 4096 (D(p, y) <= (sqrt(D(p, y + 1)) + 1)^2 = 4225). The search
+  //    costs about k / 2 vector tests a block, growing with the distance, the envelope
+  //    about a constant a pixel: past some 64 pixels (isolated features) the envelope is
+  //    the cheaper.
+  //  - Other blocks (distances of 64 pixels or more, and blocks of the first row whose
   //    search did not end) are finished from the row's lower envelope of the parabolas,
   //    built once for the row when first needed, so the cost stays linear in pixels
   //    however sparse the features.
@@ -235,8 +237,8 @@ ARTICULATE_ALWAYS_INLINE void edt_binary_body(image_view<const T> features, imag
   constexpr std::int32_t far = 1 << 30;
   constexpr index_t block = 16;
   constexpr std::int16_t clamp16 = 16383;
-  constexpr std::int32_t max_offset = 128;      // 128^2 + 16383 = 32767
-  constexpr std::int32_t predicted_ok = 16128;  // (sqrt(16128) + 1)^2 < 16383
+  constexpr std::int32_t max_offset = 128;     // 128^2 + 16383 = 32767
+  constexpr std::int32_t predicted_ok = 4096;  // 64^2: (sqrt(4096) + 1)^2 < 16383
   constexpr index_t pad = max_offset + block;
   const index_t padded = w + 2 * pad;
   auto below = uninitialised_buffer<std::int32_t>(w);  // nearest feature row at or below
