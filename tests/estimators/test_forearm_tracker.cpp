@@ -433,6 +433,7 @@ TEST_CASE("colour forearm: sleeve_elbow rejects bad input naming it") {
   bad([](sleeve_elbow_options& o) { o.upper_min = 0; }, "upper_min");
   bad([](sleeve_elbow_options& o) { o.upper_max = 0.5; }, "upper_max");
   bad([](sleeve_elbow_options& o) { o.step = 0; }, "step");
+  bad([](sleeve_elbow_options& o) { o.step = 1e-12; }, "step");  // would be 10^12 radii
   bad([](sleeve_elbow_options& o) { o.angles = 3; }, "angles");
   bad([](sleeve_elbow_options& o) { o.min_forearm = -1; }, "min_forearm");
   bad([](sleeve_elbow_options& o) { o.samples = 1; }, "samples");

@@ -302,7 +302,7 @@ struct sleeve_elbow_options {
   /// length 1.15 and its foreshortening toward the camera), range 0 < min <= max <= 5.
   double upper_min = 0.6, upper_max = 1.6;
   /// Radial step of the elbow grid: default 0.05 (the detector's position step), range
-  /// (0, 1].
+  /// [0.005, 1] (finer than 1/200 head width only multiplies the work).
   double step = 0.05;
   /// Directions of the elbow grid about the shoulder: default 48 (7.5 degrees), range
   /// [4, 720].
@@ -336,7 +336,8 @@ struct sleeve_elbow_options {
             "must be in (0, 5]", upper_min);
     require(std::isfinite(upper_max) && upper_max >= upper_min && upper_max <= 5, where,
             "upper_max", "must be in [upper_min, 5]", upper_max);
-    require(std::isfinite(step) && step > 0 && step <= 1, where, "step", "must be in (0, 1]", step);
+    require(std::isfinite(step) && step >= 0.005 && step <= 1, where, "step",
+            "must be in [0.005, 1]", step);
     require(angles >= 4 && angles <= 720, where, "angles", "must be in [4, 720]", angles);
     require(std::isfinite(min_forearm) && min_forearm >= 0 && min_forearm <= 5, where,
             "min_forearm", "must be in [0, 5]", min_forearm);

@@ -62,10 +62,10 @@ struct image_pose_estimator_options {
   /// searched coarsely (prerank_head_width, one candidate) and the most confident by
   /// that search's confidence are kept: the tree search, not the head score alone,
   /// chooses among head hypotheses (a head seen from behind, without a face, scores no
-  /// better than dark clothing or hair-coloured clutter). Default 4, range [1, 100].
+  /// better than dark clothing or hair-coloured clutter). Default 3, range [1, 100].
   index_t searched_heads = 3;
   /// Working head width of that coarse search, pixels: its cost is about
-  /// (prerank_head_width / search_head_width)^3 of a full search. Default 8, range [4, 1000].
+  /// (prerank_head_width / search_head_width)^3 of a full search. Default 6, range [4, 1000].
   double prerank_head_width = 6.0;
   /// Grid spacing of that coarse search, working pixels (the full search's spacing,
   /// grid_step scaled, would be 1 px at that width: as many positions as the full search).
