@@ -121,33 +121,24 @@ class shape_running_mean {
 /// Gaussian. Reason: a frame whose pose lost a limb (an arm stretched to clutter, an elbow
 /// on the torso) gives an M_t far off in one or two fields; the mean moves by its error
 /// over the frame count, the median not at all while such frames are under half. With an
-/// even count the two middle values are averaged, so two frames give their mean. A frame
-/// that did not measure the arm lengths (add with `arm_lengths_measured` false) votes on
-/// every field but those lengths and the torso length derived from them, so frames that
-/// merely repeat the current lengths cannot hold the median at them.
+/// even count the two middle values are averaged, so two frames give their mean.
 class shape_running_median {
  public:
-  /// Adds M_t; its upper-arm, forearm and torso lengths count only when
-  /// `arm_lengths_measured`.
-  /// Throws articulate::invalid_argument naming the field for an invalid shape.
-  void add(const body_shape& m, bool arm_lengths_measured = true) {
+  /// Adds M_t. Throws articulate::invalid_argument naming the field for an invalid shape.
+  void add(const body_shape& m) {
     m.validate("articulate::shape_running_median::add");
-    const std::array<double, field_count> v = to_array(m);
-    for (std::size_t k = 0; k < field_count; ++k)
-      if (arm_lengths_measured || !follows_arm_lengths(k)) columns_[k].push_back(v[k]);
-    ++count_;
+    frames_.push_back(to_array(m));
   }
   /// Frames added so far.
-  [[nodiscard]] std::size_t count() const noexcept { return count_; }
-  /// The per-field median of the added shapes; a field no added frame measured (every
-  /// field when nothing was added) takes its value from `none`.
+  [[nodiscard]] std::size_t count() const noexcept { return frames_.size(); }
+  /// The per-field median of the added shapes; `none` when nothing was added.
   [[nodiscard]] body_shape median(const body_shape& none = {}) const {
-    std::array<double, field_count> v = to_array(none);
-    std::vector<double> column;
-    for (std::size_t k = 0; k < field_count; ++k) {
-      if (columns_[k].empty()) continue;
-      column = columns_[k];
-      const std::size_t n = column.size(), half = n / 2;
+    if (frames_.empty()) return none;
+    std::array<double, field_count> v{};
+    std::vector<double> column(frames_.size());
+    const std::size_t n = frames_.size(), half = n / 2;
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      for (std::size_t i = 0; i < n; ++i) column[i] = frames_[i][k];
       std::nth_element(column.begin(), column.begin() + static_cast<std::ptrdiff_t>(half),
                        column.end());
       const double upper = column[half];
@@ -161,10 +152,7 @@ class shape_running_median {
     }
     return from_array(v);
   }
-  void clear() noexcept {
-    for (auto& c : columns_) c.clear();
-    count_ = 0;
-  }
+  void clear() noexcept { frames_.clear(); }
 
  private:
   static constexpr std::size_t field_count = 11;
@@ -188,13 +176,7 @@ class shape_running_median {
     s.shoulder_drop = v[10];
     return s;
   }
-  [[nodiscard]] static constexpr bool follows_arm_lengths(std::size_t field) noexcept {
-    // upper_arm_length, forearm_length and torso_length (to_array's order): the torso's
-    // end is not seen, its length follows the stature the arm lengths imply.
-    return field == 6 || field == 8 || field == 9;
-  }
-  std::array<std::vector<double>, field_count> columns_{};  // each field's votes
-  std::size_t count_ = 0;                                   // frames added
+  std::vector<std::array<double, field_count>> frames_;
 };
 
 /// The numbers of a width chain.

@@ -163,13 +163,10 @@ class range_shape_calibration {
     // During calibration the shape is the median of every calibration frame so far; when
     // it ends (and on refinement frames), the median of those after the burn-in.
     ++shape_frames_;
-    // A frame whose arms were not measured leaves the arm lengths' votes, and the torso
-    // length's that follows them, to the frames that measured them; with none, they stay
-    // the current ones.
-    all_.add(frame_shape, arms_seen);
-    if (shape_frames_ > burn_in_frames(se)) after_burn_in_.add(frame_shape, arms_seen);
+    all_.add(frame_shape);
+    if (shape_frames_ > burn_in_frames(se)) after_burn_in_.add(frame_shape);
     const bool calibrated = shape_frames_ >= calibration_frames(se) && after_burn_in_.count() > 0;
-    return prior_.clamp(calibrated ? after_burn_in_.median(current) : all_.median(current));
+    return prior_.clamp(calibrated ? after_burn_in_.median() : all_.median());
   }
 
  private:
