@@ -203,7 +203,8 @@ double relative_error(double estimate, double truth) { return std::abs(estimate 
 TEST_CASE("a wrong starting shape converges toward the subject's: D slender-tall, E broad") {
   // Started from the default adult, which is 25-60 % off D's and E's widths; after the
   // calibration frames every width and length is within 30 % of the subject's cylinders
-  // and their mean error within 13 % (the default adult's: 26 % for D, 15 % for E). (In
+  // and their mean error at most 0.6 of the starting shape's (the default adult's: 26 %
+  // for D, 15 % for E), so a shape that stayed near its start fails. (In
   // this two-arm motion the arms leave the image plane on the calibration frames, so
   // their lengths stay the default adult's; the shoulder joints lie inside the body, and
   // E's torso is wider than they are apart.)
@@ -231,15 +232,22 @@ TEST_CASE("a wrong starting shape converges toward the subject's: D slender-tall
         {"shoulder_width", {e.shoulder_width, truth.shoulder_width}},
         {"upper_arm_length", {e.upper_arm_length, truth.upper_arm_length}},
         {"forearm_length", {e.forearm_length, truth.forearm_length}}};
-    double sum = 0;
+    const body_shape start = o.shape;
+    const double starts[] = {start.head_width,     start.torso_width,      start.upper_arm_width,
+                             start.forearm_width,  start.head_length,      start.torso_length,
+                             start.shoulder_width, start.upper_arm_length, start.forearm_length};
+    double sum = 0, start_sum = 0;
+    std::size_t k = 0;
     for (const auto& [name, v] : fields) {
       INFO("subject ", std::string(1, who), " ", std::string(name), " estimate ", v.first,
            " truth ", v.second);
       CHECK(relative_error(v.first, v.second) < 0.30);
       sum += relative_error(v.first, v.second);
+      start_sum += relative_error(starts[k++], v.second);
     }
-    INFO("subject ", std::string(1, who));
-    CHECK(sum / 9 < 0.13);
+    INFO("subject ", std::string(1, who), " mean error ", sum / 9, " from ", start_sum / 9);
+    CHECK(start_sum / 9 > 0.14);  // the start is far off: 26 % (D), 15 % (E)
+    CHECK(sum < 0.6 * start_sum);
     CHECK(shape_prior{}.contains(e));
   }
 }
