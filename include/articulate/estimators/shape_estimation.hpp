@@ -68,6 +68,31 @@ namespace articulate {
   return base;
 }
 
+namespace detail {
+// body_shape's eleven fields in a fixed order, for per-field statistics.
+inline constexpr std::size_t shape_field_count = 11;
+inline std::array<double, shape_field_count> shape_to_array(const body_shape& s) {
+  return {s.head_width,       s.torso_width,    s.torso_depth,  s.upper_arm_width,
+          s.forearm_width,    s.head_length,    s.torso_length, s.shoulder_width,
+          s.upper_arm_length, s.forearm_length, s.shoulder_drop};
+}
+inline body_shape shape_from_array(const std::array<double, shape_field_count>& v) {
+  body_shape s;
+  s.head_width = v[0];
+  s.torso_width = v[1];
+  s.torso_depth = v[2];
+  s.upper_arm_width = v[3];
+  s.forearm_width = v[4];
+  s.head_length = v[5];
+  s.torso_length = v[6];
+  s.shoulder_width = v[7];
+  s.upper_arm_length = v[8];
+  s.forearm_length = v[9];
+  s.shoulder_drop = v[10];
+  return s;
+}
+}  // namespace detail
+
 /// The sample mean of per-frame shape estimates (eq. 8.2's maximum-likelihood M), every
 /// field of body_shape averaged.
 class shape_running_mean {
@@ -91,26 +116,12 @@ class shape_running_mean {
   void clear() noexcept { *this = shape_running_mean{}; }
 
  private:
-  static constexpr std::size_t field_count = 11;
+  static constexpr std::size_t field_count = detail::shape_field_count;
   static std::array<double, field_count> to_array(const body_shape& s) {
-    return {s.head_width,       s.torso_width,    s.torso_depth,  s.upper_arm_width,
-            s.forearm_width,    s.head_length,    s.torso_length, s.shoulder_width,
-            s.upper_arm_length, s.forearm_length, s.shoulder_drop};
+    return detail::shape_to_array(s);
   }
   static body_shape from_array(const std::array<double, field_count>& v) {
-    body_shape s;
-    s.head_width = v[0];
-    s.torso_width = v[1];
-    s.torso_depth = v[2];
-    s.upper_arm_width = v[3];
-    s.forearm_width = v[4];
-    s.head_length = v[5];
-    s.torso_length = v[6];
-    s.shoulder_width = v[7];
-    s.upper_arm_length = v[8];
-    s.forearm_length = v[9];
-    s.shoulder_drop = v[10];
-    return s;
+    return detail::shape_from_array(v);
   }
   std::array<double, field_count> sum_{};
   std::size_t count_ = 0;
@@ -155,26 +166,12 @@ class shape_running_median {
   void clear() noexcept { frames_.clear(); }
 
  private:
-  static constexpr std::size_t field_count = 11;
+  static constexpr std::size_t field_count = detail::shape_field_count;
   static std::array<double, field_count> to_array(const body_shape& s) {
-    return {s.head_width,       s.torso_width,    s.torso_depth,  s.upper_arm_width,
-            s.forearm_width,    s.head_length,    s.torso_length, s.shoulder_width,
-            s.upper_arm_length, s.forearm_length, s.shoulder_drop};
+    return detail::shape_to_array(s);
   }
   static body_shape from_array(const std::array<double, field_count>& v) {
-    body_shape s;
-    s.head_width = v[0];
-    s.torso_width = v[1];
-    s.torso_depth = v[2];
-    s.upper_arm_width = v[3];
-    s.forearm_width = v[4];
-    s.head_length = v[5];
-    s.torso_length = v[6];
-    s.shoulder_width = v[7];
-    s.upper_arm_length = v[8];
-    s.forearm_length = v[9];
-    s.shoulder_drop = v[10];
-    return s;
+    return detail::shape_from_array(v);
   }
   std::vector<std::array<double, field_count>> frames_;
 };
