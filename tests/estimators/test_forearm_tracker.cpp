@@ -422,8 +422,7 @@ TEST_CASE("colour forearm: sleeve_elbow rejects bad input naming it") {
                        invalid_argument);
   CHECK_THROWS_WITH_AS((void)sleeve_elbow(arm, p, p, nan_p, 40), doctest::Contains("prior"),
                        invalid_argument);
-  CHECK_THROWS_WITH_AS((void)sleeve_elbow(arm, p, p, p, 0), doctest::Contains("h"),
-                       invalid_argument);
+  CHECK_THROWS_NAMING(sleeve_elbow(arm, p, p, p, 0), "h");
   const auto bad = [&](auto set, const char* name) {
     sleeve_elbow_options o;
     set(o);

@@ -141,11 +141,10 @@ template <image_like Depth>
 struct torso_box_options {
   /// The box's unit, metres: default 0.18 (the depth head detector's head width, an
   /// adult's), range [0, 1]; 0 takes the head's measured width (head_anchor::width; the
-  /// thesis: the box proportional to the head's size). Not in the thesis: a colour head
-  /// finder's box width varies by a third from frame to frame on the same subject
-  /// (its boxes come in a few scales), which made the box too narrow on one frame (the
-  /// torso's sides left in) and too wide on the next (hanging arms removed); an adult's
-  /// head width varies far less than that.
+  /// thesis: the box proportional to the head's size). Not in the thesis: a fixed unit,
+  /// because a colour head finder's box width jumps between frames (its boxes come in a
+  /// few scales) and the box with it, leaving the torso's sides in or removing hanging
+  /// arms, while adults' head widths differ little.
   double head_width = 0.18;
   /// Half the box's width (x): head widths, default 1.2 (0.22 m for a 0.18 m head: the
   /// chest's half width of a broad adult, so the torso's sides go; arms hanging beside the

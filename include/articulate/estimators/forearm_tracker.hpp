@@ -103,7 +103,14 @@ class forearm_tracker {
         shirt_due_ = options_.sleeve_elbow;  // relearned when an arm needs it (step_arm)
       }
     }
+    // The caller's frame is read only during this call: the view is cleared on every way
+    // out, so a copied or reset tracker never holds it.
+    struct clear_on_exit {
+      image_view<const rgb8>& view;
+      ~clear_on_exit() { view = {}; }
+    };
     view_ = frame;
+    const clear_on_exit clear_view{view_};
     if (!head_ || !skin_.trained()) {
       for (auto& a : arms_) a.tracking = false;
       out.elapsed_ms = elapsed(t0);
@@ -560,7 +567,7 @@ class forearm_tracker {
   skin_lookup skin_;
   skin_lookup shirt_;              // the shirt's colours (learn_shirt), for sleeve_elbow
   bool shirt_due_ = false;         // the skin was relearned after the shirt
-  image_view<const rgb8> view_{};  // the frame being tracked
+  image_view<const rgb8> view_{};  // the frame being tracked, during track() only
   colour_features features_;
   long long frame_ = 0;
   long long last_skin_update_ = -1000000;
