@@ -75,7 +75,9 @@ struct shape_estimation_options {
   /// calibration frame: widened limb sigma and cut margin) and joins the median. Frames;
   /// default 0 (the shape is frozen after calibration: a person's shape does not change,
   /// and a refinement frame's widened prior puts that frame's pose at risk); range
-  /// [0, 100000].
+  /// [0, 100000]. Every refinement frame's M_t is kept (eleven numbers) for the median,
+  /// which costs time linear in their count on each refinement frame: for a tracker that
+  /// runs for hours, choose refine_every accordingly.
   index_t refine_every = 0;
 
   /// Metropolis-Hastings iterations of the width block per calibration frame (after the
