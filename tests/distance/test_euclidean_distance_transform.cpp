@@ -137,6 +137,9 @@ TEST_CASE("ties go to the smallest column, then the smallest row, near and far")
       const edt_result r = nearest_feature_transform(m);
       const image<std::int32_t> expected = lexicographic_nearest(m);
       CAPTURE(trial);
+      // The large masks must reach past the block search (64 px) and its int16 range
+      // (128 px), so the envelope finishes some of their blocks.
+      if (trial >= 2) REQUIRE(r.squared_distance.maxCoeff() > 128.0f * 128.0f);
       CHECK((r.nearest == expected).all());
       check_against_oracle(m);
     }
