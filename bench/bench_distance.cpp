@@ -115,6 +115,17 @@ struct input_set {
 #endif
 };
 
+#if defined(ARTICULATE_HAVE_OPENCV)
+// 0 at the features, 255 elsewhere: OpenCV's distanceTransform measures to zero pixels.
+cv::Mat inverted(const image<std::uint8_t>& edges) {
+  cv::Mat m(static_cast<int>(edges.rows()), static_cast<int>(edges.cols()), CV_8UC1);
+  for (index_t y = 0; y < edges.rows(); ++y)
+    for (index_t x = 0; x < edges.cols(); ++x)
+      m.at<std::uint8_t>(static_cast<int>(y), static_cast<int>(x)) = edges(y, x) != 0 ? 0 : 255;
+  return m;
+}
+#endif
+
 const input_set& inputs(index_t w, index_t h) {
   static std::map<std::pair<index_t, index_t>, input_set> cache;
   auto it = cache.find({w, h});
@@ -132,11 +143,7 @@ const input_set& inputs(index_t w, index_t h) {
   in.cost.leftCols(std::max<index_t>(1, w / 20))
       .setConstant(std::numeric_limits<float>::infinity());
 #if defined(ARTICULATE_HAVE_OPENCV)
-  in.inverted = cv::Mat(static_cast<int>(h), static_cast<int>(w), CV_8UC1);
-  for (index_t y = 0; y < h; ++y)
-    for (index_t x = 0; x < w; ++x)
-      in.inverted.at<std::uint8_t>(static_cast<int>(y), static_cast<int>(x)) =
-          in.edges(y, x) != 0 ? 0 : 255;
+  in.inverted = inverted(in.edges);
 #endif
   return cache.emplace(std::pair{w, h}, std::move(in)).first->second;
 }
@@ -215,31 +222,15 @@ const input_set& sparse_inputs(index_t w, index_t h) {
     in.edges(static_cast<index_t>(y), static_cast<index_t>(x)) = 1;
   }
 #if defined(ARTICULATE_HAVE_OPENCV)
-  in.inverted = cv::Mat(static_cast<int>(h), static_cast<int>(w), CV_8UC1);
-  for (index_t y = 0; y < h; ++y)
-    for (index_t x = 0; x < w; ++x)
-      in.inverted.at<std::uint8_t>(static_cast<int>(y), static_cast<int>(x)) =
-          in.edges(y, x) != 0 ? 0 : 255;
+  in.inverted = inverted(in.edges);
 #endif
   return cache.emplace(std::pair{w, h}, std::move(in)).first->second;
 }
 
-void bm_edt_sparse(benchmark::State& state, index_t w, index_t h) {
-  const input_set& in = sparse_inputs(w, h);
-  image<float> out(h, w);
-  timed(
-      state, w * h,
-      [&] {
-        squared_distance_transform(in.edges, view(out));
-        benchmark::DoNotOptimize(out.data());
-        benchmark::ClobberMemory();
-      },
-      static_cast<std::size_t>(w * h) * sizeof(float));
-  distance_counters(state, out);
-}
-
-void bm_edt(benchmark::State& state, index_t w, index_t h) {
-  const input_set& in = inputs(w, h);
+// The exact EDT of `source`'s edges (inputs: the dense scene; sparse_inputs).
+void bm_edt(benchmark::State& state, index_t w, index_t h,
+            const input_set& (*source)(index_t, index_t)) {
+  const input_set& in = source(w, h);
   image<float> out(h, w);
   timed(
       state, w * h,
@@ -308,26 +299,14 @@ void bm_edt_sweep(benchmark::State& state) {
 }
 
 #if defined(ARTICULATE_HAVE_OPENCV)
-void bm_opencv_edt(benchmark::State& state, index_t w, index_t h, int mask) {
-  const input_set& in = inputs(w, h);
+void bm_opencv_edt(benchmark::State& state, index_t w, index_t h, int mask,
+                   const input_set& (*source)(index_t, index_t)) {
+  const input_set& in = source(w, h);
   cv::Mat out;
   timed(
       state, w * h,
       [&] {
         cv::distanceTransform(in.inverted, out, cv::DIST_L2, mask, CV_32F);
-        benchmark::DoNotOptimize(out.data);
-        benchmark::ClobberMemory();
-      },
-      static_cast<std::size_t>(w * h) * sizeof(float));
-}
-
-void bm_opencv_edt_sparse(benchmark::State& state, index_t w, index_t h) {
-  const input_set& in = sparse_inputs(w, h);
-  cv::Mat out;
-  timed(
-      state, w * h,
-      [&] {
-        cv::distanceTransform(in.inverted, out, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
         benchmark::DoNotOptimize(out.data);
         benchmark::ClobberMemory();
       },
@@ -427,9 +406,9 @@ int main(int argc, char** argv) {
 #endif
   for (const auto& [w, h] : sizes) {
     const std::string size = std::to_string(w) + "x" + std::to_string(h);
-    benchmark::RegisterBenchmark(("BM_edt/" + size).c_str(), bm_edt, w, h);
+    benchmark::RegisterBenchmark(("BM_edt/" + size).c_str(), bm_edt, w, h, inputs);
     benchmark::RegisterBenchmark(("BM_edt_nearest/" + size).c_str(), bm_edt_nearest, w, h);
-    benchmark::RegisterBenchmark(("BM_edt_sparse/" + size).c_str(), bm_edt_sparse, w, h);
+    benchmark::RegisterBenchmark(("BM_edt_sparse/" + size).c_str(), bm_edt, w, h, sparse_inputs);
     benchmark::RegisterBenchmark(("BM_gdt/" + size).c_str(), bm_gdt, w, h);
     benchmark::RegisterBenchmark(("BM_l1/" + size).c_str(), bm_chamfer, w, h, chamfer_metric::l1);
     benchmark::RegisterBenchmark(("BM_chamfer_3_4/" + size).c_str(), bm_chamfer, w, h,
@@ -438,13 +417,15 @@ int main(int argc, char** argv) {
                                  chamfer_metric::chamfer_5_7_11);
 #if defined(ARTICULATE_HAVE_OPENCV)
     benchmark::RegisterBenchmark(("BM_opencv_edt/" + size).c_str(), bm_opencv_edt, w, h,
-                                 cv::DIST_MASK_PRECISE);
+                                 cv::DIST_MASK_PRECISE, inputs);
     benchmark::RegisterBenchmark(("BM_opencv_edt_labels/" + size).c_str(), bm_opencv_edt_labels, w,
                                  h);
-    benchmark::RegisterBenchmark(("BM_opencv_edt_sparse/" + size).c_str(), bm_opencv_edt_sparse, w,
-                                 h);
-    benchmark::RegisterBenchmark(("BM_opencv_edt_mask3/" + size).c_str(), bm_opencv_edt, w, h, 3);
-    benchmark::RegisterBenchmark(("BM_opencv_edt_mask5/" + size).c_str(), bm_opencv_edt, w, h, 5);
+    benchmark::RegisterBenchmark(("BM_opencv_edt_sparse/" + size).c_str(), bm_opencv_edt, w, h,
+                                 cv::DIST_MASK_PRECISE, sparse_inputs);
+    benchmark::RegisterBenchmark(("BM_opencv_edt_mask3/" + size).c_str(), bm_opencv_edt, w, h, 3,
+                                 inputs);
+    benchmark::RegisterBenchmark(("BM_opencv_edt_mask5/" + size).c_str(), bm_opencv_edt, w, h, 5,
+                                 inputs);
 #endif
   }
   benchmark::RegisterBenchmark("BM_edt/sweep", bm_edt_sweep)

@@ -100,7 +100,7 @@ class shape_running_mean {
   /// Adds M_t. Throws articulate::invalid_argument naming the field for an invalid shape.
   void add(const body_shape& m) {
     m.validate("articulate::shape_running_mean::add");
-    const auto v = to_array(m);
+    const auto v = detail::shape_to_array(m);
     for (std::size_t k = 0; k < v.size(); ++k) sum_[k] += v[k];
     ++count_;
   }
@@ -111,18 +111,12 @@ class shape_running_mean {
     if (count_ == 0) return none;
     std::array<double, field_count> v{};
     for (std::size_t k = 0; k < v.size(); ++k) v[k] = sum_[k] / static_cast<double>(count_);
-    return from_array(v);
+    return detail::shape_from_array(v);
   }
   void clear() noexcept { *this = shape_running_mean{}; }
 
  private:
   static constexpr std::size_t field_count = detail::shape_field_count;
-  static std::array<double, field_count> to_array(const body_shape& s) {
-    return detail::shape_to_array(s);
-  }
-  static body_shape from_array(const std::array<double, field_count>& v) {
-    return detail::shape_from_array(v);
-  }
   std::array<double, field_count> sum_{};
   std::size_t count_ = 0;
 };
@@ -138,7 +132,7 @@ class shape_running_median {
   /// Adds M_t. Throws articulate::invalid_argument naming the field for an invalid shape.
   void add(const body_shape& m) {
     m.validate("articulate::shape_running_median::add");
-    frames_.push_back(to_array(m));
+    frames_.push_back(detail::shape_to_array(m));
   }
   /// Frames added so far.
   [[nodiscard]] std::size_t count() const noexcept { return frames_.size(); }
@@ -161,18 +155,12 @@ class shape_running_median {
         v[k] = 0.5 * (lower + upper);
       }
     }
-    return from_array(v);
+    return detail::shape_from_array(v);
   }
   void clear() noexcept { frames_.clear(); }
 
  private:
   static constexpr std::size_t field_count = detail::shape_field_count;
-  static std::array<double, field_count> to_array(const body_shape& s) {
-    return detail::shape_to_array(s);
-  }
-  static body_shape from_array(const std::array<double, field_count>& v) {
-    return detail::shape_from_array(v);
-  }
   std::vector<std::array<double, field_count>> frames_;
 };
 
