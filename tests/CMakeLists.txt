@@ -32,8 +32,24 @@ foreach(layer IN LISTS layer_dirs)
   target_compile_definitions(test_${layer} PRIVATE
     ARTICULATE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(test_${layer} PRIVATE ${ARTICULATE_WARNINGS})
-  add_test(NAME ${layer} COMMAND test_${layer})
-  set_tests_properties(${layer} PROPERTIES LABELS ${layer} TIMEOUT 900)
+  # One ctest entry per source file (<layer>_<file without test_>, label <layer>), so that
+  # `ctest -j` spreads a slow layer over the cores; the sanitizer presets need that most.
+  list(LENGTH sources source_count)
+  if(source_count EQUAL 1)
+    add_test(NAME ${layer} COMMAND test_${layer})
+    set_tests_properties(${layer} PROPERTIES LABELS ${layer} TIMEOUT 900)
+    continue()
+  endif()
+  foreach(source IN LISTS sources)
+    get_filename_component(file_name ${source} NAME)
+    get_filename_component(stem ${source} NAME_WE)
+    string(REGEX REPLACE "^test_" "" stem ${stem})
+    add_test(NAME ${layer}_${stem}
+             COMMAND test_${layer} --source-file=*/${layer}/${file_name})
+    # Fails, too, if the filter matched no test case (doctest would pass running nothing).
+    set_tests_properties(${layer}_${stem} PROPERTIES LABELS ${layer} TIMEOUT 900
+                         FAIL_REGULAR_EXPRESSION "test cases: +0 [|]")
+  endforeach()
 endforeach()
 
 # The cascade reader of the examples (common/cascade_xml.hpp, tested in tests/detect) parses

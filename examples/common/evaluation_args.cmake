@@ -1,5 +1,5 @@
 # What the evaluation scripts (evaluate_range.cmake, evaluate_kinect.cmake,
-# evaluate_heldout.cmake) share.
+# evaluate_heldout.cmake, evaluate_colour.cmake, evaluate_stereo.cmake) share.
 #
 # articulate_require_build(): BUILD (default: build/release of the source tree) made
 # absolute; stops naming BUILD unless it holds examples/track_depth and examples/evaluate.

@@ -1,5 +1,5 @@
 # The evaluation scripts of examples/ (evaluate_range, evaluate_kinect, make_real_motions,
-# evaluate_heldout) and make_data's held-out modes on bad arguments: each stops with a
+# evaluate_heldout, evaluate_colour, evaluate_stereo) and make_data's held-out modes on bad arguments: each stops with a
 # message naming the argument before running anything.
 #   cmake -DBUILD=build_dir -DSOURCE=source_dir -DSCRATCH=dir -P evaluation_scripts.cmake
 file(REMOVE_RECURSE ${SCRATCH})
@@ -54,6 +54,18 @@ fails("SHAPES must list estimate, truth" evaluate_heldout.cmake -DBUILD=${BUILD}
 if(EXISTS ${BUILD}/heldout.partial)
   message(FATAL_ERROR "evaluate_heldout.cmake with bad arguments left ${BUILD}/heldout.partial behind")
 endif()
+# evaluate_colour.cmake and evaluate_stereo.cmake: the same checks before anything runs.
+fails("BUILD must be a build folder holding examples/make_data" evaluate_colour.cmake -DBUILD=${SCRATCH}/no_build)
+fails("PHOTOS must hold rgb/\\*.ppm, joints2d.csv and torso.csv" evaluate_colour.cmake -DBUILD=${BUILD}
+      -DPHOTOS=${SCRATCH}/empty)
+fails("FRAMES must be a whole number in \\[3, 100000\\]" evaluate_colour.cmake -DBUILD=${BUILD} -DFRAMES=2)
+fails("SEED must be a whole number in \\[0, 1000000\\]" evaluate_colour.cmake -DBUILD=${BUILD} -DSEED=x)
+fails("BUILD must be a build folder holding examples/make_data" evaluate_stereo.cmake -DBUILD=${SCRATCH}/no_build)
+fails("FRAMES must be a whole number in \\[1, 1000\\]" evaluate_stereo.cmake -DBUILD=${BUILD} -DFRAMES=0)
+fails("MOTION_SEED must be a whole number" evaluate_stereo.cmake -DBUILD=${BUILD} -DMOTION_SEED=-1)
+fails("TOP must be a whole number" evaluate_stereo.cmake -DBUILD=${BUILD} -DTOP=1.5)
+fails("PARTICLES must be a whole number" evaluate_stereo.cmake -DBUILD=${BUILD} -DPARTICLES=0)
+fails("UTKINECT must be the UTKinect-Action3D" evaluate_stereo.cmake -DBUILD=${BUILD} -DUTKINECT=${SCRATCH}/empty)
 # make_data's held-out modes on bad options: a message naming the option, exit 1.
 function(make_data_fails text)
   execute_process(COMMAND ${BUILD}/examples/make_data ${ARGN} RESULT_VARIABLE rc ERROR_VARIABLE err
