@@ -4,7 +4,8 @@
 // loss and re-detection with the 5-frame throttle, recovery after a blanked frame, frames
 // without a head, the skin-run and arm-model geometry, the tip search, the hand-only
 // fallback of a sleeved forearm and its elbow at the sleeve's bend, the circle re-finding
-// a hand after a fast swing, the foreshortened hand, and bad input.
+// a hand after a fast swing, the hand held while the re-detection waits, the foreshortened
+// hand, and bad input.
 #include <articulate/detect/colour_forearm.hpp>
 #include <articulate/detect/colour_forearm_tracking.hpp>
 #include <articulate/estimators/forearm_tracker.hpp>
@@ -200,27 +201,45 @@ TEST_CASE("forearm tracker: lateral -> 3/4 -> lateral, lateral -> pointing -> re
 
 TEST_CASE(
     "forearm tracker: loss, the 5-frame re-detection throttle and recovery from a blanked frame") {
-  given_tracker t;
-  t.policies().head.box = head_box;
-  std::vector<arm_state> states;
   const auto good = frame_with(elbow0, hand0);
-  image<rgb8> blank = frame_with(elbow0, hand0, drawn::none);
-  for (int f = 0; f < 12; ++f) {
-    const auto r = t.track(f == 2 ? blank : good);
-    states.push_back(r.arms[0].state);
-    if (r.arms[0].state == arm_state::lost) {
-      const auto j = r.joints();
-      CHECK(std::isnan(j[index_of(joint::hand_l)].x()));
+  const image<rgb8> blank = frame_with(elbow0, hand0, drawn::none);
+  const auto run = [&](bool hold) {
+    forearm_tracker_options o;
+    o.hold_hand = hold;
+    forearm_tracker<forearm_tracker_policies<given_head>> t(o);
+    t.policies().head.box = head_box;
+    std::vector<arm_result> arms;
+    for (int f = 0; f < 12; ++f) {
+      const auto r = t.track(f == 2 ? blank : good);
+      arms.push_back(r.arms[0]);
+      if (r.arms[0].state == arm_state::lost) {
+        const auto j = r.joints();
+        CHECK(std::isnan(j[index_of(joint::hand_l)].x()));
+      }
     }
-  }
-  CHECK(states[0] == arm_state::re_detecting);
-  CHECK(states[1] == arm_state::tracking);
-  CHECK(states[2] == arm_state::lost);  // the blanked frame: the forearm's skin is gone
+    return arms;
+  };
+  const std::vector<arm_result> waits = run(false);
+  CHECK(waits[0].state == arm_state::re_detecting);
+  CHECK(waits[1].state == arm_state::tracking);
+  CHECK(waits[2].state == arm_state::lost);  // the blanked frame: the forearm's skin is gone
   // Detected at frame 0: the next detection may run at frame 5, not before.
-  CHECK(states[3] == arm_state::lost);
-  CHECK(states[4] == arm_state::lost);
-  CHECK(states[5] == arm_state::re_detecting);  // recovered within 5 frames of the blank
-  CHECK(states[6] == arm_state::tracking);
+  CHECK(waits[3].state == arm_state::lost);
+  CHECK(waits[4].state == arm_state::lost);
+  CHECK(waits[5].state == arm_state::re_detecting);  // recovered within 5 frames of the blank
+  CHECK(waits[6].state == arm_state::tracking);
+  // Holding the hand while the detection waits (hold_hand): frames 3 and 4 are held by the
+  // pointing circle on the forearm's skin; the blanked frame (no skin) is still lost and the
+  // throttle is unchanged (the re-detection at frame 5).
+  const std::vector<arm_result> holds = run(true);
+  CHECK(holds[2].state == arm_state::lost);
+  for (const std::size_t f : {std::size_t{3}, std::size_t{4}}) {
+    CHECK(holds[f].state == arm_state::tracking);
+    CHECK(holds[f].model == forearm_model::pointing);
+  }
+  CHECK(holds[5].state == arm_state::re_detecting);
+  CHECK(holds[6].state == arm_state::tracking);
+  CHECK((holds[6].forearm.hand - hand0).norm() < 8);
 }
 
 TEST_CASE("forearm tracker: a frame without a head or without skin is reported lost") {
@@ -493,6 +512,7 @@ TEST_CASE("forearm tracker: the pointing circle re-finds a hand that swung beyon
   const auto run = [&](bool reacquire) {
     forearm_tracker_options o;
     o.pointing_reacquire = reacquire;
+    o.hold_hand = false;  // the lost arm waits for the re-detection
     forearm_tracker<forearm_tracker_policies<given_head>> t(o);
     t.policies().head.box = head_box;
     const auto first = t.track(sleeved(elbow0, hand0));
@@ -506,6 +526,36 @@ TEST_CASE("forearm tracker: the pointing circle re-finds a hand that swung beyon
   const arm_result without = run(false);  // the LM alone loses it; the throttle then waits
   CHECK(without.state == arm_state::lost);
   CHECK(without.lost_this_frame);
+}
+
+TEST_CASE("forearm tracker: a lost arm's hand is held by the circle while the re-detection waits") {
+  // A sleeved arm (the hand alone is skin) found at frame 0, a blanked frame 1 (lost), then
+  // the hand 1.2 head heights from where it was last: the detection may not run before
+  // frame 5, so only the hold finds it.
+  const auto sleeved = [](point2d elbow, point2d hand) {
+    image<rgb8> img = frame_with(elbow, hand, drawn::none);
+    fill_segment(img, elbow, hand - 12 * (hand - elbow).normalized(), 16, shirt_c);
+    fill_disc(img, hand, 0.3 * 40, skin_c);
+    return img;
+  };
+  const point2d elbow1(220, 125), hand1 = hand0 + point2d(-8, 49);
+  REQUIRE((hand1 - hand0).norm() > 1.2 * 40);
+  const auto run = [&](bool hold) {
+    forearm_tracker_options o;
+    o.hold_hand = hold;
+    forearm_tracker<forearm_tracker_policies<given_head>> t(o);
+    t.policies().head.box = head_box;
+    const auto first = t.track(sleeved(elbow0, hand0));
+    REQUIRE(first.arms[0].model == forearm_model::pointing);
+    const auto blank = t.track(frame_with(elbow0, hand0, drawn::none));
+    CHECK(blank.arms[0].state == arm_state::lost);
+    return t.track(sleeved(elbow1, hand1)).arms[0];
+  };
+  const arm_result held = run(true);
+  CHECK(held.state == arm_state::tracking);
+  CHECK(held.model == forearm_model::pointing);
+  CHECK((held.forearm.hand - hand1).norm() < 5);
+  CHECK(run(false).state == arm_state::lost);  // the throttle: no detection before frame 5
 }
 
 TEST_CASE("forearm tracker: the lateral model's finger tips follow the hand's skin") {

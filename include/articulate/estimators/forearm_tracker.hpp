@@ -9,7 +9,8 @@
 //       active model fitted by Levenberg-Marquardt (eq. 3.3-3.4), then the Fig. 3.8 model
 //       switch on fullness and coverage (Fig. 3.7) and the loss test (sec. 3.2.4);
 //     - not tracking: a detection (eq. 3.1-3.2, Fig. 3.3 with the head anchored) unless one
-//       ran for this arm less than redetect_interval frames ago (sec. 3.3.1).
+//       ran for this arm less than redetect_interval frames ago (sec. 3.3.1); in those
+//       frames the hand is held by the pointing circle near its last place (hold_hand).
 // The per-arm state (tracking, re-detecting, lost) and the active model are in the result.
 
 #include <articulate/core/error.hpp>
@@ -75,6 +76,7 @@ class forearm_tracker {
     forearm_segment forearm;
     double lateral_length = 0;  // elbow to finger tips, px, of the last lateral fit
     long long last_detection = -1000000;
+    bool placed = false;  // forearm holds a found forearm or hand
   };
 
   forearm_frame_result track_impl(image_view<const rgb8> frame, std::optional<rect> given) {
@@ -295,6 +297,7 @@ class forearm_tracker {
         m.placement = next;
         if (next.model == forearm_model::lateral) m.lateral_length = next.length;
         m.forearm = segment_of(next, m, h, head, side);
+        m.placed = true;
         r.state = arm_state::tracking;
         r.model = next.model;
         r.forearm = m.forearm;
@@ -307,6 +310,19 @@ class forearm_tracker {
     }
     // (Re-)detection, throttled (sec. 3.3.1).
     if (frame_ - m.last_detection < options_.redetect_interval) {
+      if (const auto hand = hold_hand(frame, head, side, h, m, other)) {
+        const fullness_coverage s = scores(features_, *hand, h);
+        m.tracking = true;
+        m.placement = *hand;
+        m.forearm = segment_of(*hand, m, h, head, side);
+        r.state = arm_state::tracking;
+        r.model = forearm_model::pointing;
+        r.forearm = m.forearm;
+        r.placement = *hand;
+        r.fullness = s.fullness;
+        r.coverage = s.coverage;
+        return r;
+      }
       r.state = arm_state::lost;
       return r;
     }
@@ -327,7 +343,7 @@ class forearm_tracker {
     if (!forearm_found || sc.fullness < options_.hand_fallback_fullness) {
       // No bare forearm: the hand alone, tracked by the pointing circle (sleeves, or a
       // forearm pointing at the camera).
-      if (const auto hand = detect_hand(head, side, h)) {
+      if (const auto hand = detect_hand(head, side, h, options_.hand_fallback_min_skin)) {
         start = *hand;
         sc = scores(features_, start, h);
       } else if (!forearm_found) {
@@ -340,6 +356,7 @@ class forearm_tracker {
     m.placement = start;
     if (start.model == forearm_model::lateral) m.lateral_length = start.length;
     m.forearm = segment_of(m.placement, m, h, head, side);
+    m.placed = true;
     r.state = arm_state::re_detecting;
     r.model = start.model;
     r.forearm = m.forearm;
@@ -399,9 +416,9 @@ class forearm_tracker {
 
   // The hand as the pointing circle on the most skin-covered square of pointing_diameter
   // within the arm's reach of the shoulder (features_ of the detection region), fitted by
-  // the LM; nothing when no square is hand_fallback_min_skin skin.
+  // the LM; nothing when no square is `min_skin` skin (a share).
   [[nodiscard]] std::optional<forearm_placement> detect_hand(const rect& head, arm_side side,
-                                                             double h) const {
+                                                             double h, double min_skin) const {
     const colour_features& f = features_;
     if (f.roi.empty() || options_.hand_fallback_fullness <= 0) return std::nullopt;
     const auto& fo = options_.features;
@@ -428,8 +445,7 @@ class forearm_tracker {
           centre = c;
         }
       }
-    if (best < 0 || static_cast<double>(best) <
-                        options_.hand_fallback_min_skin * static_cast<double>(side_px * side_px))
+    if (best < 0 || static_cast<double>(best) < min_skin * static_cast<double>(side_px * side_px))
       return std::nullopt;
     forearm_placement p = pointing_at(centre, 0.0, h);
     p.centre = skin_centre(p, 0.0).value_or(centre);
@@ -446,12 +462,35 @@ class forearm_tracker {
                                                                 double h, const arm_memory& other) {
     if (!options_.pointing_reacquire) return std::nullopt;
     if (other.tracking) mask_out(other.placement, options_.coverage_margin * h);
-    const auto hand = detect_hand(head, side, h);
+    const auto hand = detect_hand(head, side, h, options_.hand_fallback_min_skin);
     if (!hand) return std::nullopt;
     const fullness_coverage s = scores(features_, *hand, h);
     if (s.fullness < options_.loss_fullness || s.coverage < options_.pointing_exit_coverage ||
         forearm_shows(hand->centre, h))
       return std::nullopt;
+    return hand;
+  }
+
+  // The hand of a lost arm while its re-detection waits for the throttle (sec. 3.3.1): the
+  // most skin-covered hand square of the pointing circle's tracked region about the arm's
+  // last hand (the other arm masked), as the circle, when the square and the fitted circle
+  // hold at least loss_fullness skin (the loss test of sec. 3.2.4, so a held hand is one
+  // the tracker would not call lost). Not a detection: the throttle is unchanged, and the
+  // circle leaves for a re-detection as soon as one is allowed and the forearm shows.
+  [[nodiscard]] std::optional<forearm_placement> hold_hand(image_view<const rgb8> frame,
+                                                           const rect& head, arm_side side,
+                                                           double h, const arm_memory& m,
+                                                           const arm_memory& other) {
+    if (!options_.hold_hand || !m.placed) return std::nullopt;
+    const double reach = (0.5 * options_.pointing_diameter + options_.pointing_track_margin) * h;
+    const point2d c = m.forearm.hand;
+    const auto lo = [](double v) { return static_cast<index_t>(std::floor(v)); };
+    compute_colour_features(
+        frame, rect{lo(c.x() - reach), lo(c.y() - reach), lo(2 * reach) + 2, lo(2 * reach) + 2},
+        skin_, face_mask(head), h, options_.features, features_);
+    if (other.tracking) mask_out(other.placement, options_.coverage_margin * h);
+    const auto hand = detect_hand(head, side, h, options_.loss_fullness);
+    if (!hand || scores(features_, *hand, h).fullness < options_.loss_fullness) return std::nullopt;
     return hand;
   }
 

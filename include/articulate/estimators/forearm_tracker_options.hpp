@@ -36,6 +36,11 @@ struct forearm_tracker_options {
   /// the other arm masked), kept if it passes those tests: default true (false: the arm is
   /// lost and waits for the throttled re-detection).
   bool pointing_reacquire = true;
+  /// While a lost arm's re-detection waits for the throttle (redetect_interval), its hand is
+  /// held by the pointing circle on the most skin-covered hand square of the circle's
+  /// tracked region about its last hand, when that square and the circle are at least
+  /// loss_fullness skin: default true (false: the arm stays lost until the re-detection).
+  bool hold_hand = true;
   /// Fig. 3.8: the lateral model "falls below a threshold" of fullness (not given in the
   /// thesis): default 0.75, range [0, 1].
   double lateral_fullness_floor = 0.75;
