@@ -4,6 +4,11 @@
 //                                    (dirty-region re-render + re-score)
 //   BM_render_propose/{hand,elbow,neck}  one rejected proposal moving that joint by ~3 cm
 //                                    (176x144 only)
+//   BM_render_project/{hand,elbow,neck}  the projection alone of those proposals
+//                                    (cylinder_renderer::project_changes: the changed
+//                                    parts' screen primitives and shading numbers)
+//   BM_render_coverage/{forearm,upper_arm,torso}  the exact coverage alone of one part
+//                                    as proposals move it, as runs (for_each_span)
 //   BM_range_likelihood_change/blocks_per_row:N  the likelihood pass alone over ~4,000
 //                                    pixels in rows of N 8-pixel blocks
 // at 176x144 (the SR3000 of ch. 7, 47.5 deg horizontal field of view) and 320x240
@@ -23,6 +28,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <string>
@@ -135,10 +141,9 @@ void incremental(benchmark::State& state, index_t w, index_t h) {
 // hand square change), an elbow (upper arm, forearm) or the lower neck (head, torso, both
 // upper arms: the dirty region is most of the body). The `pixels` counter is the dirty
 // region's area, so time against pixels separates the per-proposal and per-pixel costs.
-void propose_moving(benchmark::State& state, int what) {
-  scene s = make_scene(176, 144);
-  incremental_evaluator<> ev(s.camera, s.likelihood);
-  ev.reset(s.base);
+// 256 moves of the hand (what = 0), the elbow (1) or the lower neck (2) of the left arm
+// by about 3 cm.
+std::vector<upper_body> joint_moves(const scene& s, int what) {
   random_engine g(7);
   std::vector<upper_body> moves;
   for (int k = 0; k < 256; ++k) {
@@ -150,6 +155,14 @@ void propose_moving(benchmark::State& state, int what) {
     joint += Eigen::Vector3d(dx, dy, dz);
     moves.push_back(b);
   }
+  return moves;
+}
+
+void propose_moving(benchmark::State& state, int what) {
+  scene s = make_scene(176, 144);
+  incremental_evaluator<> ev(s.camera, s.likelihood);
+  ev.reset(s.base);
+  const std::vector<upper_body> moves = joint_moves(s, what);
   double pixels = 0;
   for (const auto& m : moves) {
     pixels += static_cast<double>(ev.propose_result(m).pixels);
@@ -161,6 +174,64 @@ void propose_moving(benchmark::State& state, int what) {
     ev.reject();
   }
   state.counters["pixels"] = pixels / static_cast<double>(moves.size());
+}
+
+// The projection step of those proposals alone, as the evaluator runs it: the parts whose
+// inputs changed projected anew against the committed ones. Counter `changed_parts`.
+void project_moving(benchmark::State& state, int what) {
+  scene s = make_scene(176, 144);
+  const cylinder_renderer renderer;
+  const cylinder_renderer::parts_type committed = renderer.project(s.base, s.camera);
+  cylinder_renderer::parts_type out = committed;
+  std::array<unsigned char, body_part_count> changed{};
+  const std::vector<upper_body> moves = joint_moves(s, what);
+  double parts = 0;
+  for (const auto& m : moves)
+    parts +=
+        static_cast<double>(renderer.project_changes(m, s.camera, committed, out, changed.data()));
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(renderer.project_changes(moves[i++ % moves.size()], s.camera,
+                                                      committed, out, changed.data()));
+    benchmark::ClobberMemory();
+  }
+  state.counters["changed_parts"] = parts / static_cast<double>(moves.size());
+}
+
+// The exact coverage (quad and cap ellipses, one run per row) of one part, collected as
+// runs the way the evaluator keeps them, for the part as 256 proposals move it (the moves of
+// BM_render_project: hand for the forearm, elbow for the upper arm, lower neck for the
+// torso), one after another as a chain's proposals come. Counters: `rows`, the runs a part
+// gives, and `pixels`, the pixels they hold (means over the moves).
+void coverage_of(benchmark::State& state, body_part which) {
+  scene s = make_scene(176, 144);
+  const int what = which == body_part::forearm_l ? 0 : which == body_part::upper_arm_l ? 1 : 2;
+  std::vector<depth_part> parts;
+  for (const upper_body& m : joint_moves(s, what))
+    parts.push_back(cylinder_renderer{}.project(m, s.camera)[static_cast<std::size_t>(which)]);
+  struct run {
+    index_t y, x0, x1;
+  };
+  std::vector<run> runs;
+  runs.reserve(512);
+  double rows = 0, pixels = 0;
+  for (const depth_part& part : parts)
+    cylinder_renderer::for_each_span(part, part.bounds, [&](index_t, index_t x0, index_t x1) {
+      rows += 1;
+      pixels += static_cast<double>(x1 - x0);
+    });
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const depth_part& part = parts[i++ % parts.size()];
+    runs.clear();
+    cylinder_renderer::for_each_span(part, part.bounds, [&](index_t y, index_t x0, index_t x1) {
+      runs.push_back(run{y, x0, x1});
+    });
+    benchmark::DoNotOptimize(runs.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["rows"] = rows / static_cast<double>(parts.size());
+  state.counters["pixels"] = pixels / static_cast<double>(parts.size());
 }
 
 // The likelihood pass alone (score_change against stored terms, as a proposal runs it)
@@ -191,6 +262,12 @@ const int registered = [] {
   benchmark::RegisterBenchmark("BM_render_propose/hand", propose_moving, 0);
   benchmark::RegisterBenchmark("BM_render_propose/elbow", propose_moving, 1);
   benchmark::RegisterBenchmark("BM_render_propose/neck", propose_moving, 2);
+  benchmark::RegisterBenchmark("BM_render_project/hand", project_moving, 0);
+  benchmark::RegisterBenchmark("BM_render_project/elbow", project_moving, 1);
+  benchmark::RegisterBenchmark("BM_render_project/neck", project_moving, 2);
+  benchmark::RegisterBenchmark("BM_render_coverage/forearm", coverage_of, body_part::forearm_l);
+  benchmark::RegisterBenchmark("BM_render_coverage/upper_arm", coverage_of, body_part::upper_arm_l);
+  benchmark::RegisterBenchmark("BM_render_coverage/torso", coverage_of, body_part::torso);
   for (const index_t blocks : {1, 3, 20})
     benchmark::RegisterBenchmark(
         ("BM_range_likelihood_change/blocks_per_row:" + std::to_string(blocks)).c_str(),

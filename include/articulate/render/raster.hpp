@@ -24,6 +24,7 @@
 
 #include <articulate/core/coordinates.hpp>
 #include <articulate/core/rect.hpp>
+#include <articulate/core/simd_dispatch.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -327,7 +328,9 @@ struct ellipses_widen {
   const ellipse* e0;
   const ellipse* e1;
   std::int64_t x0, x1;
-  void operator()(std::int64_t y, std::int64_t& lo, std::int64_t& hi) const noexcept {
+  // Inlined into every row loop (the loop's state stays in registers across the call).
+  ARTICULATE_ALWAYS_INLINE void operator()(std::int64_t y, std::int64_t& lo,
+                                           std::int64_t& hi) const noexcept {
     for (const ellipse* e : {e0, e1}) {
       std::int64_t a = 0, b = 0;
       ellipse_row(*e, y, a, b);
