@@ -90,18 +90,26 @@ format() {
   echo "format: ${#files[@]} files formatted ($clang_format)"
 }
 
+# timed <command...>: runs the command, then prints how long it took (CI logs show where
+# the time goes).
+timed() {
+  local start=$SECONDS
+  "$@"
+  echo "run.sh: '$*' took $((SECONDS - start)) s"
+}
+
 case "${1:-}" in
   demo)
-    install_packages
-    cmake --workflow --preset demo
+    timed install_packages
+    timed cmake --workflow --preset demo
     ;;
   test)
-    install_packages
+    timed install_packages
     format
-    cmake --workflow --preset test
-    cmake --workflow --preset asan
-    cmake --workflow --preset tsan
-    cmake --workflow --preset clang
+    timed cmake --workflow --preset test
+    timed cmake --workflow --preset asan
+    timed cmake --workflow --preset tsan
+    timed cmake --workflow --preset clang
     ;;
   format)
     case "${2:-}" in
