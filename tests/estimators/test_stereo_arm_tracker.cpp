@@ -387,6 +387,22 @@ TEST_CASE("with a left image the colour head source is used; without one it fall
   CHECK(r.status != stereo_arm_status::no_head);
 }
 
+TEST_CASE("a left image without a head falls back to the depth head (depth_when_none)") {
+  const stereo_scene s = make_stereo_frame(sim::motion_kind::single_arm_profile, 0.5);
+  // A plain grey left image: no face for the colour finder.
+  const image<rgb8> blank = make_image(s.camera.width, s.camera.height, rgb8{128, 128, 128});
+  colour_head_source heads{stereo_arm_tracker_options{}};
+  const auto depth_only =
+      depth_head_source{stereo_arm_tracker_options{}}(stereo_frame{s.depth, {}}, s.camera, {});
+  REQUIRE(depth_only.has_value());
+  const auto found = heads(stereo_frame{s.depth, blank}, s.camera, std::nullopt);
+  REQUIRE(found.has_value());
+  CHECK(found->centre == depth_only->centre);
+  CHECK(found->radius_px == depth_only->radius_px);
+  heads.depth_when_none = false;
+  CHECK_FALSE(heads(stereo_frame{s.depth, blank}, s.camera, std::nullopt).has_value());
+}
+
 TEST_CASE("restart from the predefined postures every 10 frames") {
   const stereo_scene s = make_stereo_frame(sim::motion_kind::two_arm, 1.0, 6401, 160, 120);
   stereo_arm_tracker_options o;

@@ -221,10 +221,16 @@ struct depth_head_source {
 /// (the depth detector's foreground) and little at that depth above it
 /// (depth_head_source::clear_above), preferring, with a previous head, the best within keep_radius
 /// head radii of it. The head's centre is the box's centre, its image radius half the box's width.
-/// A frame without a left image falls back to the depth head detector.
+/// A frame without a left image, or (depth_when_none) whose image gives no such box, falls back
+/// to the depth head detector.
 struct colour_head_source {
   detect::colour_head_finder finder{};
   depth_head_source fallback{};
+  /// When the left image gives no head box that passes the tests above (the finder saw no
+  /// face: a turned or small head, a hand before it), the depth head detector's head.
+  /// Default true: the depth detector is the tracker's main head source (sec. 6.3.1), so a
+  /// frame the colour finder misses is not lost; false: no head on that frame.
+  bool depth_when_none = true;
   colour_head_source() = default;
   explicit colour_head_source(const stereo_arm_tracker_options& o) : fallback(o) {}
 
@@ -258,7 +264,9 @@ struct colour_head_source {
               fallback.options.keep_radius * previous->radius_px)
         near = h;
     }
-    return near ? near : best;
+    if (near) return near;
+    if (best || !depth_when_none) return best;
+    return fallback(frame, camera, previous);
   }
 };
 
