@@ -5,6 +5,7 @@
 // (examples/data/detectors/part_detectors.txt) to the colour costs, as estimate_image does.
 #include <articulate/core/random.hpp>
 #include <articulate/detect/colour_head_finder.hpp>
+#include <articulate/detect/silhouette_head_finder.hpp>
 #include <articulate/estimators/image_pose_estimator.hpp>
 #include <articulate/imgproc/appearance_models.hpp>
 
@@ -127,6 +128,15 @@ void BM_colour_head_finder(benchmark::State& state) {
 }
 BENCHMARK(BM_colour_head_finder)
     ->Name("BM_colour_head_finder/640x480")
+    ->Unit(benchmark::kMillisecond);
+
+void BM_silhouette_head_finder(benchmark::State& state) {
+  const image<rgb8> img = person_scene();
+  const detect::silhouette_head_finder finder;
+  for (auto _ : state) benchmark::DoNotOptimize(finder(img));
+}
+BENCHMARK(BM_silhouette_head_finder)
+    ->Name("BM_silhouette_head_finder/640x480")
     ->Unit(benchmark::kMillisecond);
 
 void BM_appearance_models(benchmark::State& state) {

@@ -71,6 +71,10 @@ if(TARGET pugixml::pugixml)
 endif()
 articulate_example(evaluate_image evaluate_image.cpp)
 articulate_example(train_detectors train_detectors.cpp)
+add_test(NAME train_detectors_find_heads_options
+         COMMAND ${CMAKE_COMMAND} -DTRAIN=$<TARGET_FILE:train_detectors>
+                 -P ${PROJECT_SOURCE_DIR}/tests/detect/train_detectors_find_heads_options.cmake)
+set_tests_properties(train_detectors_find_heads_options PROPERTIES LABELS "estimators;examples")
 
 # track_depth on degenerate and broken sequences (a 1x1 frame, a camera.txt that disagrees
 # with the frames, noise, saturation...): a clear message or "no pose" rows, never a crash.

@@ -16,6 +16,7 @@
 // --test N generated scenes (other seeds) are then estimated with and without the
 // detectors and the arm joints' PCK@0.2 at Rank 1 and Rank 10 is printed.
 #include <articulate/core/random.hpp>
+#include <articulate/detect/silhouette_head_finder.hpp>
 #include <articulate/estimators/image_pose_estimator.hpp>
 #include <articulate/learn/bootstrap.hpp>
 #include <articulate/sim/colour_camera.hpp>
@@ -44,7 +45,7 @@ namespace {
 constexpr const char* help =
     "train_detectors --output FILE [--scenes N] [--test N] [--seed S] [--iterations I]\n"
     "                [--rounds R] [--positions P] [--quiet]\n"
-    "train_detectors --find-heads N [--seed S] [--quiet]\n"
+    "train_detectors --find-heads N [--heads colour|silhouette] [--seed S] [--quiet]\n"
     "Trains the ch. 5 part detectors (real AdaBoost, bootstrapped with the search) on\n"
     "generated colour scenes and writes them as text.\n"
     "  --output      model file to write\n"
@@ -52,8 +53,12 @@ constexpr const char* help =
     "  --test        generated test scenes, estimated with and without the detectors\n"
     "                (default 20, range 0-5000)\n"
     "  --find-heads  instead of training: N held-out generated scenes (every second one\n"
-    "                seen from behind) through the whole estimator, heads found by colour;\n"
-    "                prints the neck found at Rank 1 and the arm PCK@0.2 at Rank 1 and 10\n"
+    "                seen from behind) through the whole estimator, heads found (--heads);\n"
+    "                prints the true head's recall among the finder's hypotheses, the neck\n"
+    "                found at Rank 1 and the arm PCK@0.2 at Rank 1 and 10 (the training\n"
+    "                options are an error with it)\n"
+    "  --heads       the head source of --find-heads: colour (detect::colour_head_finder,\n"
+    "                the estimator's default) or silhouette (detect::silhouette_head_finder)\n"
     "  --seed        seed of the scenes (default 1)\n"
     "  --iterations  bootstrapping iterations of Fig. 5.2 (default 2, range 1-5)\n"
     "  --rounds      boosting rounds per limb, at most this many features (default 40,\n"
@@ -217,12 +222,29 @@ double arm_hits(const std::vector<point2d>& est, const std::vector<point2d>& tru
   return hits;
 }
 
+// A head hypothesis matches the true head box when its centre is within half the true
+// width of the true centre and its width within a factor 1.5 of the true width.
+bool head_matches(const rect& found, const rect& truth) {
+  const double tw = static_cast<double>(truth.width);
+  const double dx = (static_cast<double>(found.x) + 0.5 * static_cast<double>(found.width)) -
+                    (static_cast<double>(truth.x) + 0.5 * tw);
+  const double dy = (static_cast<double>(found.y) + 0.5 * static_cast<double>(found.height)) -
+                    (static_cast<double>(truth.y) + 0.5 * static_cast<double>(truth.height));
+  const double ratio = static_cast<double>(found.width) / std::max(1.0, tw);
+  return std::hypot(dx, dy) <= 0.5 * tw && ratio >= 1 / 1.5 && ratio <= 1.5;
+}
+
 // --find-heads N: N held-out generated scenes (every second one seen from behind) through
-// the whole estimator (colour head finder, colour costs, default options): the share of
+// the whole estimator (the head source HeadSource, colour costs, default options): the share of
+// scenes whose true head is among the head source's first 1, 3 and 8 hypotheses, the share of
 // scenes whose first person's Rank-1 neck is within 0.2 torso of the truth, and the arm
 // joints' PCK@0.2 of the first person at Rank 1 and Rank 10.
+template <class HeadSource>
 int find_heads(std::size_t n, std::uint64_t seed, bool quiet) {
-  const image_pose_estimator<no_face_source, detect::colour_head_finder, colour_region_costs> est;
+  const image_pose_estimator<no_face_source, HeadSource> est;  // default options, colour costs
+  const auto& finder = est.head_finder();
+  constexpr std::array<std::size_t, 3> recall_ranks{1, 3, 8};
+  std::array<double, 3> recall{0.0, 0.0, 0.0};
   std::array<double, 2> hits{0.0, 0.0}, back_hits{0.0, 0.0};
   double necks = 0, back_necks = 0, seconds = 0;
   const io::progress_bar bar(n, quiet);
@@ -233,6 +255,15 @@ int find_heads(std::size_t n, std::uint64_t seed, bool quiet) {
       return s.truth[static_cast<std::size_t>(search::upper_body_index(j))];
     };
     const double torso = (at(joint::lower_neck) - at(joint::pelvis)).norm();
+    // Head recall: the first hypothesis that matches the true head (centre within half a
+    // true head width, width within a factor 1.5), 0 when none does.
+    const std::vector<detect::head_hypothesis> found = finder(s.rgb);
+    for (std::size_t i = 0; i < found.size(); ++i)
+      if (head_matches(found[i].box, s.head.box)) {
+        for (std::size_t q = 0; q < recall.size(); ++q)
+          if (i < recall_ranks[q]) recall[q] += 1;
+        break;
+      }
     const auto start = std::chrono::steady_clock::now();
     const image_pose_result r = est.estimate(s.rgb);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -272,6 +303,9 @@ int find_heads(std::size_t n, std::uint64_t seed, bool quiet) {
             << "  all:    neck at Rank 1 " << necks / static_cast<double>(n) << "  Rank 1 "
             << hits[0] / (6 * static_cast<double>(n)) << "  Rank 10 "
             << hits[1] / (6 * static_cast<double>(n)) << '\n';
+  std::cout << "  true head among the finder's first 1 / 3 / 8 hypotheses: "
+            << recall[0] / static_cast<double>(n) << " / " << recall[1] / static_cast<double>(n)
+            << " / " << recall[2] / static_cast<double>(n) << '\n';
   if (nf > 0)
     std::cout << "  facing: neck at Rank 1 " << (necks - back_necks) / nf << "  Rank 1 "
               << (hits[0] - back_hits[0]) / (6 * nf) << "  Rank 10 "
@@ -293,6 +327,7 @@ int main(int argc, char** argv) {
                                 {"scenes"},
                                 {"test"},
                                 {"find-heads"},
+                                {"heads"},
                                 {"seed"},
                                 {"iterations"},
                                 {"rounds"},
@@ -303,10 +338,21 @@ int main(int argc, char** argv) {
       std::cout << help;
       return 0;
     }
-    if (cli.has("find-heads"))
-      return find_heads(static_cast<std::size_t>(cli.get_int("find-heads", 40, 1, 5000)),
-                        static_cast<std::uint64_t>(cli.get_int("seed", 1, 0, 1 << 30)),
-                        cli.has("quiet"));
+    if (cli.has("find-heads")) {
+      // --find-heads trains nothing: a training option with it would be silently ignored.
+      for (const char* unused : {"output", "scenes", "test", "iterations", "rounds", "positions"})
+        if (cli.has(unused))
+          cli.fail(std::string("option --") + unused + " is not used with --find-heads");
+      const auto n = static_cast<std::size_t>(cli.get_int("find-heads", 40, 1, 5000));
+      const auto seed = static_cast<std::uint64_t>(cli.get_int("seed", 1, 0, 1 << 30));
+      const std::string heads = cli.get("heads", "colour");
+      if (heads == "colour")
+        return find_heads<detect::colour_head_finder>(n, seed, cli.has("quiet"));
+      if (heads == "silhouette")
+        return find_heads<detect::silhouette_head_finder>(n, seed, cli.has("quiet"));
+      cli.fail("option --heads must be colour or silhouette, not '" + heads + "'");
+    }
+    if (cli.has("heads")) cli.fail("option --heads is used only with --find-heads");
     const std::string output = cli.require("output");
     const auto scenes = static_cast<std::size_t>(cli.get_int("scenes", 60, 4, 5000));
     const auto tests = static_cast<std::size_t>(cli.get_int("test", 20, 0, 5000));

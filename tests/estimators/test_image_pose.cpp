@@ -2,6 +2,7 @@
 // the appearance models and the head finder on generated images, bad input, no person.
 #include <articulate/core/random.hpp>
 #include <articulate/detect/colour_head_finder.hpp>
+#include <articulate/detect/silhouette_head_finder.hpp>
 #include <articulate/estimators/image_pose_estimator.hpp>
 #include <articulate/imgproc/appearance_models.hpp>
 
@@ -474,27 +475,42 @@ TEST_CASE(
 
 TEST_CASE("image pose estimator: the coarse pre-ranking keeps the true head behind decoys") {
   // Six hypotheses, the true head last: with searched_heads = 2 only two are searched
-  // fully, so keeping the finder's first two would lose the person. The pre-ranking's
-  // choice must agree with searching every head fully (the oracle).
+  // fully, so keeping the finder's first two would lose the person. Oracle: the selection
+  // by brute force from the public per-head searches: every head's coarse confidence
+  // (estimate_person at prerank_head_width, one candidate, prerank_grid_step), the two
+  // best fully searched, the more confident of those the first person.
   image_pose_estimator_options o;
   o.searched_heads = 2;
   o.alternative_anchors = 0;
-  image_pose_estimator_options all = o;
-  all.searched_heads = 100;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const scene2d s = make_scene(seed);
     const listed_heads heads = decoys_then(s.head_box);
     const image_pose_estimator<no_face_source, listed_heads> coarse(o, {}, heads, {});
-    const image_pose_estimator<no_face_source, listed_heads> full(all, {}, heads, {});
-    const auto a = coarse.estimate(s.img), b = full.estimate(s.img);
+    const auto a = coarse.estimate(s.img);
+    const std::vector<detect::head_hypothesis> listed = heads(s.img);
+    std::vector<std::pair<double, std::size_t>> by_coarse;
+    for (std::size_t i = 0; i < listed.size(); ++i) {
+      const image_person p =
+          coarse.estimate_person(s.img, listed[i], o.prerank_head_width, 1, o.prerank_grid_step);
+      by_coarse.emplace_back(
+          p.candidates.empty() ? -std::numeric_limits<double>::infinity() : p.confidence, i);
+    }
+    std::stable_sort(by_coarse.begin(), by_coarse.end(),
+                     [](const auto& x, const auto& y) { return x.first > y.first; });
+    image_person best;
+    best.confidence = -std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < 2; ++k) {
+      image_person p = coarse.estimate_person(s.img, listed[by_coarse[k].second]);
+      if (!p.candidates.empty() && p.confidence > best.confidence) best = std::move(p);
+    }
     REQUIRE(!a.people.empty());
-    REQUIRE(!b.people.empty());
+    REQUIRE(!best.candidates.empty());
     INFO("seed ", seed);
     CHECK(a.heads_found == 6);
+    CHECK(a.people.front().head.box == best.head.box);
     CHECK(a.people.front().head.box == s.head_box);
-    CHECK(b.people.front().head.box == s.head_box);
     CHECK(a.people.front().candidates.front().score ==
-          doctest::Approx(b.people.front().candidates.front().score));
+          doctest::Approx(best.candidates.front().score));
     CHECK(arm_hits_at_rank(a.people.front(), s, 10) >= 4);
   }
 }
@@ -520,4 +536,32 @@ TEST_CASE("image pose estimator: bad pre-ranking options and search arguments ar
   CHECK_THROWS_NAMING(estimator.estimate_person(s.img, head, 16.0, 1, 0), "min_step");
   CHECK_THROWS_NAMING(estimator.estimate_person_at(s.img, head, 0), "count");
   CHECK_THROWS_NAMING(estimator.estimate_person_at(s.img, head, 1, 65), "min_step");
+}
+
+TEST_CASE("image pose estimator: the silhouette head source takes the estimator's options") {
+  // Oracle: the finder built by hand from the same options gives the same heads, and the
+  // estimator's result is that of the listed heads.
+  image_pose_estimator_options o;
+  o.heads.max_heads = 5;
+  o.silhouette.silhouette_heads = 2;
+  o.silhouette.max_heads = 6;
+  const image_pose_estimator<no_face_source, detect::silhouette_head_finder> est(o);
+  CHECK(est.head_finder().options().colour.max_heads == 5);
+  CHECK(est.head_finder().options().silhouette_heads == 2);
+  detect::silhouette_head_options so = o.silhouette;
+  so.colour = o.heads;
+  const detect::silhouette_head_finder by_hand(so);
+  const scene2d s = make_scene(2);
+  const auto a = est.head_finder()(s.img), b = by_hand(s.img);
+  REQUIRE(a.size() == b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) CHECK(a[i].box == b[i].box);
+  listed_heads l;
+  l.heads = b;
+  const auto r = est.estimate(s.img);
+  const auto q = image_pose_estimator<no_face_source, listed_heads>(o, {}, l, {}).estimate(s.img);
+  REQUIRE(r.people.size() == q.people.size());
+  CHECK(r.heads_found == q.heads_found);
+  if (!r.people.empty()) CHECK(r.people.front().head.box == q.people.front().head.box);
+  o.silhouette.cross_overlap = 2;
+  CHECK_THROWS_NAMING(o.validate(), "cross_overlap");
 }

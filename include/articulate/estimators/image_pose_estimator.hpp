@@ -22,6 +22,7 @@
 #include <articulate/core/image.hpp>
 #include <articulate/core/joints.hpp>
 #include <articulate/detect/colour_head_finder.hpp>
+#include <articulate/detect/silhouette_head_finder.hpp>
 #include <articulate/estimators/image_pose_estimator_options.hpp>
 #include <articulate/estimators/image_pose_estimator_policies.hpp>
 #include <articulate/estimators/image_pose_estimator_result.hpp>
@@ -99,6 +100,8 @@ class image_pose_estimator {
         costs_(std::move(costs)) {}
 
   [[nodiscard]] const image_pose_estimator_options& options() const noexcept { return o_; }
+  /// The head source (step 1).
+  [[nodiscard]] const HeadSource& head_finder() const noexcept { return heads_; }
 
   /// The people in `img`, most confident first. Throws naming `img` when it is empty or
   /// smaller than min_image_side on a side.
@@ -407,7 +410,11 @@ class image_pose_estimator {
     std::vector<entry> entries;
   };
   [[nodiscard]] static HeadSource make_heads(const image_pose_estimator_options& o) {
-    if constexpr (std::is_constructible_v<HeadSource, detect::colour_head_options>)
+    if constexpr (std::is_constructible_v<HeadSource, detect::silhouette_head_options>) {
+      detect::silhouette_head_options s = o.silhouette;
+      s.colour = o.heads;
+      return HeadSource(s);
+    } else if constexpr (std::is_constructible_v<HeadSource, detect::colour_head_options>)
       return HeadSource(o.heads);
     else
       return HeadSource{};

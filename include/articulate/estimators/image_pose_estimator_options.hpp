@@ -3,6 +3,7 @@
 
 #include <articulate/core/error.hpp>
 #include <articulate/detect/colour_head_finder.hpp>
+#include <articulate/detect/silhouette_head_finder.hpp>
 #include <articulate/estimators/image_pose_estimator_policies.hpp>
 #include <articulate/imgproc/appearance_models.hpp>
 
@@ -79,6 +80,9 @@ struct image_pose_estimator_options {
     h.max_heads = 8;
     return h;
   }();
+  /// The silhouette head finder's options, used when the HeadSource is
+  /// detect::silhouette_head_finder (its colour options are then `heads`).
+  detect::silhouette_head_options silhouette{};
   appearance_model_options appearance{};
 
   void validate(std::string_view where = "articulate::image_pose_estimator") const {
@@ -117,6 +121,7 @@ struct image_pose_estimator_options {
     require(prerank_grid_step >= 1 && prerank_grid_step <= 64, where, "prerank_grid_step",
             "must be in [1, 64]", prerank_grid_step);
     heads.validate();
+    silhouette.validate();
     appearance.validate();
   }
 };

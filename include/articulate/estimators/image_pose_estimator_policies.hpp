@@ -17,6 +17,7 @@
 #include <articulate/core/joints.hpp>
 #include <articulate/core/rect.hpp>
 #include <articulate/detect/colour_head_finder.hpp>
+#include <articulate/detect/silhouette_head_finder.hpp>
 #include <articulate/distance/euclidean_distance_transform.hpp>
 #include <articulate/imgproc/appearance_models.hpp>
 #include <articulate/imgproc/canny.hpp>
@@ -603,6 +604,7 @@ concept part_cost_source = requires(const P& p, image_view<const rgb8> img,
 
 static_assert(face_source<no_face_source>);
 static_assert(head_source<detect::colour_head_finder>);
+static_assert(head_source<detect::silhouette_head_finder>);
 static_assert(part_cost_source<colour_region_costs>);
 static_assert(part_cost_source<learned_colour_costs>);
 
