@@ -7,6 +7,8 @@
 // default options, whose likelihood sums every 3rd row (likelihood_row_step);
 // BM_range_tracker_row_step/176x144/row_step:k runs one chain with every k-th row
 // (k = 1: every row, eq. 7.3 as the thesis sums it).
+// BM_range_tracker_iteration_scale/176x144/percent:p runs one chain with p % of every
+// schedule step's iterations (range_tracker_options::iteration_scale = p / 100).
 // Shape estimation (chapter 8) runs as by default: the timed frames of
 // BM_range_tracker_frame come after the calibration frames (with the default
 // shape_estimation_options::refine_every = 0 the shape is then fixed);
@@ -48,13 +50,13 @@ const bundled_sequence& sequence() {
 // A tracked frame of the full 4200-iteration schedule on `threads` chains, with the
 // likelihood over every row_step-th row (0: the default options).
 void track_frames(benchmark::State& state, unsigned threads, index_t row_step,
-                  bool calibrating = false) {
+                  bool calibrating = false, double iteration_scale = 1.0) {
   const bundled_sequence& s = sequence();
   range_tracker_options o;
   if (calibrating) o.shape_estimation.calibration_frames = 100000;  // every frame calibrates
   if (row_step > 0) o.likelihood_row_step = row_step;
   o.chains = threads;
-  o.iteration_scale = 1.0 / static_cast<double>(threads);
+  o.iteration_scale = iteration_scale / static_cast<double>(threads);
   range_tracker<> tracker(s.camera, o);
   const thread_execution exec{threads};
   // The initialisation frame (3x iterations, 4 chains) is not a tracked frame: run it
@@ -100,6 +102,11 @@ void BM_range_tracker_calibration_frame(benchmark::State& state) {
 // One core, the likelihood over every row (the thesis's eq. 7.3), every 2nd or 3rd row.
 void BM_range_tracker_row_step(benchmark::State& state) { track_frames(state, 1, state.range(0)); }
 
+// One core, a fraction of the schedule's iterations.
+void BM_range_tracker_iteration_scale(benchmark::State& state) {
+  track_frames(state, 1, 0, false, static_cast<double>(state.range(0)) / 100.0);
+}
+
 }  // namespace
 
 BENCHMARK(BM_range_tracker_frame)
@@ -111,6 +118,13 @@ BENCHMARK(BM_range_tracker_frame)
     ->UseRealTime();
 BENCHMARK(BM_range_tracker_calibration_frame)
     ->Name("BM_range_tracker_calibration_frame/176x144")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_range_tracker_iteration_scale)
+    ->Name("BM_range_tracker_iteration_scale/176x144")
+    ->ArgName("percent")
+    ->Arg(50)
+    ->Arg(55)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_range_tracker_row_step)
