@@ -172,7 +172,9 @@ if(TARGET track_kinect AND ARTICULATE_FAKENECT AND ARTICULATE_FAKENECT_LIBRARY_D
                    -DFAKENECT=${ARTICULATE_FAKENECT} -DDATA=${live_scratch}/data
                    -DSCRATCH=${live_scratch}/no-device
                    -P ${PROJECT_SOURCE_DIR}/tests/live/kinect_no_device.cmake)
-  set_tests_properties(live_data PROPERTIES LABELS "live;examples" FIXTURES_SETUP live_recordings)
+  # COST 10: started first, like the estimators' tests, since three tests wait for it.
+  set_tests_properties(live_data PROPERTIES LABELS "live;examples" FIXTURES_SETUP live_recordings
+                       COST 10)
   set_tests_properties(live_replay live_realtime live_no_device PROPERTIES LABELS "live;examples"
                        FIXTURES_REQUIRED live_recordings)
 else()

@@ -49,6 +49,11 @@ foreach(layer IN LISTS layer_dirs)
     # Fails, too, if the filter matched no test case (doctest would pass running nothing).
     set_tests_properties(${layer}_${stem} PROPERTIES LABELS ${layer} TIMEOUT 900
                          FAIL_REGULAR_EXPRESSION "test cases: +0 [|]")
+    # The estimators' files run longest: a first `ctest -j` (no timings recorded yet)
+    # starts them first, so that none is left running alone at the end.
+    if(layer STREQUAL "estimators")
+      set_tests_properties(${layer}_${stem} PROPERTIES COST 10)
+    endif()
   endforeach()
 endforeach()
 
