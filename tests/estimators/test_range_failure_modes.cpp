@@ -29,17 +29,21 @@ struct simulated_frame {
 };
 
 // `frames` frames at 15 fps of the motion `mo` performed by `shape` in front of the
-// simulated ToF camera (SR3000, 176x144) in the room `ro`, variation from `seed`.
+// simulated ToF camera (SR3000, 176x144) in the room `ro`, variation from `seed`; with
+// `dropped` > 0 the sensor loses that many frames after frame `drop_after` (the frames
+// after it show the motion that much later).
 std::vector<simulated_frame> simulate(const sim::subject_shape& shape,
                                       const sim::motion_options& mo, const sim::room_options& ro,
-                                      std::uint64_t seed, int frames) {
+                                      std::uint64_t seed, int frames, int drop_after = 0,
+                                      int dropped = 0) {
   random_engine motion_engine = make_stream(seed, 0), room_engine = make_stream(seed, 1);
   const sim::scene_generator gen(shape, sim::motion(mo, shape, motion_engine),
                                  sim::make_room(ro, room_engine));
   const sim::tof_options tof;
   std::vector<simulated_frame> out;
   for (int i = 0; i < frames; ++i) {
-    const double t = static_cast<double>(i) / 15.0;
+    const int shown = dropped > 0 && i > drop_after ? i + dropped : i;
+    const double t = static_cast<double>(shown) / 15.0;
     random_engine noise = make_stream(seed, 100 + static_cast<std::uint64_t>(i));
     const auto scenes = gen.exposure(t, tof.subframes, 0.5 / 15.0);
     out.push_back(
@@ -57,12 +61,27 @@ std::vector<simulated_frame> simulate(const sim::subject_shape& shape, sim::moti
   return simulate(shape, mo, sim::room_options{}, seed, frames);
 }
 
-// Image error of every joint, pixels, per tracked frame (NaN for a frame without a pose).
-std::vector<std::array<double, joint_count>> track_errors(const std::vector<simulated_frame>& seq) {
+// Image error of every joint, pixels, per tracked frame (NaN for a frame without a pose),
+// by a tracker with `options` (default: the default adult, shape estimated, no model.txt).
+// With `starts`, the image error of every joint of the pose each frame starts from (the
+// previous frame's; NaN without one).
+std::vector<std::array<double, joint_count>> track_errors(
+    const std::vector<simulated_frame>& seq, const range_tracker_options& options = {},
+    std::vector<std::array<double, joint_count>>* starts = nullptr) {
   const pinhole_camera camera = sim::tof_options{}.camera();
-  range_tracker<> tracker(camera);  // the default adult, shape estimated: no model.txt
+  range_tracker<> tracker(camera, options);
   std::vector<std::array<double, joint_count>> out;
   for (const auto& f : seq) {
+    if (starts != nullptr) {
+      std::array<double, joint_count> e{};
+      e.fill(std::numeric_limits<double>::quiet_NaN());
+      if (tracker.previous_pose()) {
+        const joint_positions j = tracker.previous_pose()->joints();
+        for (std::size_t k = 0; k < joint_count; ++k)
+          e[k] = (camera.project(j[k]) - camera.project(f.truth[k])).norm();
+      }
+      starts->push_back(e);
+    }
     const range_frame_result r = tracker.track(image_view<const float>(f.depth));
     std::array<double, joint_count> e{};
     e.fill(std::numeric_limits<double>::quiet_NaN());
@@ -115,6 +134,52 @@ TEST_CASE("an arm pointing at the camera in front of the body is found again wit
        longest_loss, " frames");
   CHECK(longest_loss <= 3);
   CHECK(arm_fitted >= 0.85 * static_cast<double>(errors.size()));
+}
+
+TEST_CASE(
+    "an arm lost when the sensor drops frames of a fast swing is found again within 3 frames") {
+  // A random subject swings the right arm out from pointing at the camera (SAPt, fast),
+  // and the sensor drops 6 frames (0.4 s) after frame 9: the arm the tracker carries
+  // into frame 10 lies tens of pixels from the arm in the frame (checked: a real loss, not
+  // a small drift), beyond the random walk's reach. The hand and forearm candidates of the
+  // frame propose the arm where it is (snap to forearm), and the arm must be tracked again
+  // within 3 frames: no more than 3 frames in a row from frame 10 on with its elbow or hand
+  // beyond the success criterion (15 px).
+  const auto run = [](double snap_to_forearm, int& start_error, int& longest_loss) {
+    const std::uint64_t seed = 1002;
+    random_engine subject_engine = make_stream(seed, 2), layout = make_stream(seed, 3);
+    const sim::subject_shape shape = sim::random_subject(subject_engine);
+    sim::motion_options mo;
+    mo.kind = sim::motion_kind::single_arm_pointing;
+    mo.pace = sim::motion_pace::fast;
+    const double distance = uniform(layout, 2.4, 2.9);
+    const double lateral = uniform(layout, -0.3, 0.3);
+    mo.distance = distance;
+    mo.lateral = lateral;
+    mo.left_arm = uniform_index(layout, 2) == 1;
+    REQUIRE_FALSE(mo.left_arm);
+    const int drop_after = 9;
+    const auto seq = simulate(shape, mo, sim::room_options{}, seed, 20, drop_after, 6);
+    range_tracker_options o;
+    o.move_probabilities.snap_to_forearm = snap_to_forearm;
+    std::vector<std::array<double, joint_count>> starts;
+    const auto errors = track_errors(seq, o, &starts);
+    const auto arm = [](const std::array<double, joint_count>& e) {
+      return std::max(e[index_of(joint::hand_r)], e[index_of(joint::elbow_r)]);
+    };
+    start_error = static_cast<int>(arm(starts[drop_after + 1]));
+    longest_loss = 0;
+    int loss = 0;
+    for (std::size_t i = drop_after + 1; i < errors.size(); ++i) {
+      loss = arm(errors[i]) < 15.0 ? 0 : loss + 1;
+      longest_loss = std::max(longest_loss, loss);
+    }
+  };
+  int start_error = 0, longest_loss = 0;
+  run(range_move_probabilities{}.snap_to_forearm, start_error, longest_loss);
+  INFO("right arm of the start ", start_error, " px off; longest loss ", longest_loss, " frames");
+  CHECK(start_error > 30);
+  CHECK(longest_loss <= 3);
 }
 
 TEST_CASE("a torso leaning 40 degrees and more is fitted within the success criterion") {
