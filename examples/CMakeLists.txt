@@ -73,6 +73,7 @@ articulate_example(evaluate_image evaluate_image.cpp)
 articulate_example(train_detectors train_detectors.cpp)
 add_test(NAME train_detectors_find_heads_options
          COMMAND ${CMAKE_COMMAND} -DTRAIN=$<TARGET_FILE:train_detectors>
+                 -DESTIMATE=$<TARGET_FILE:estimate_image>
                  -P ${PROJECT_SOURCE_DIR}/tests/detect/train_detectors_find_heads_options.cmake)
 set_tests_properties(train_detectors_find_heads_options PROPERTIES LABELS "estimators;examples")
 

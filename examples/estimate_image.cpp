@@ -1,7 +1,7 @@
 // Upper-body poses in colour photographs (thesis ch. 3-5): the image pose estimator on one
 // image or every image of a folder.
 //   estimate_image --input FILE_OR_DIR --output CSV [--top M] [--cascade FILE]
-//                  [--detectors FILE] [--overlay DIR] [--quiet]
+//                  [--detectors FILE] [--heads colour|silhouette] [--overlay DIR] [--quiet]
 // Writes image,person,rank,joint,u,v,score rows: image = the file's stem, person 1 = the
 // most confident person, rank 1 = the best candidate (lowest Psi); joints top_head,
 // lower_neck, pelvis, shoulder_l/_r, elbow_l/_r, hand_l/_r (the hand's centre) and
@@ -16,6 +16,10 @@
 // gave no measurable gain on photographs (docs/photographs.md); the bundled model is
 // examples/data/detectors/part_detectors.txt. --overlay writes <stem>.png with the top
 // candidates drawn (rank 1 red on top, then green, blue, ...) and the head box in yellow.
+// --heads chooses the head source: colour (detect::colour_head_finder, the default) or
+// silhouette (detect::silhouette_head_finder: colour heads and heads by contrast with the
+// local background).
+#include <articulate/detect/silhouette_head_finder.hpp>
 #include <articulate/estimators/image_pose_estimator.hpp>
 
 #include "common/cli.hpp"
@@ -46,7 +50,7 @@ namespace {
 
 constexpr const char* help =
     "estimate_image --input FILE_OR_DIR --output CSV [--top M] [--cascade FILE]\n"
-    "               [--detectors FILE] [--overlay DIR] [--quiet]\n"
+    "               [--detectors FILE] [--heads colour|silhouette] [--overlay DIR] [--quiet]\n"
     "Upper-body poses of the people in colour photographs (PPM, PGM, PNG, JPEG).\n"
     "  --input      an image, or a folder whose .ppm/.pgm/.png/.jpg/.jpeg files are read\n"
     "  --output     CSV of image,person,rank,joint,u,v,score rows\n"
@@ -57,6 +61,8 @@ constexpr const char* help =
     "  --detectors  learned part-detector model of train_detectors, added to the colour\n"
     "               costs (default: none, the colour costs alone; the bundled model is\n"
     "               examples/data/detectors/part_detectors.txt, several times slower)\n"
+    "  --heads      head source: colour (default) or silhouette (colour heads and heads\n"
+    "               by contrast with the local background)\n"
     "  --overlay    folder for one PNG per image with the top candidates drawn\n"
     "  --quiet      no progress bar\n";
 
@@ -175,6 +181,7 @@ int main(int argc, char** argv) {
                                 {"top"},
                                 {"cascade"},
                                 {"detectors"},
+                                {"heads"},
                                 {"overlay"},
                                 io::flag("quiet"),
                                 io::flag("help")});
@@ -189,6 +196,9 @@ int main(int argc, char** argv) {
     const learned_colour_costs costs = load_detectors(cli.get("detectors", "none"), o);
     const cascade_faces faces =
         load_faces(cli.get("cascade", default_cascade), cli.has("cascade"), quiet);
+    const std::string heads = cli.get("heads", "colour");
+    if (heads != "colour" && heads != "silhouette")
+      cli.fail("option --heads must be colour or silhouette, not '" + heads + "'");
     const std::string overlay = cli.get("overlay", "");
     if (!overlay.empty()) fs::create_directories(overlay);
 
@@ -197,12 +207,15 @@ int main(int argc, char** argv) {
     std::ostream& out = out_file.stream();
     out << "image,person,rank,joint,u,v,score\n" << std::fixed << std::setprecision(2);
     const image_pose_estimator<cascade_faces, detect::colour_head_finder, learned_colour_costs>
-        estimator(o, faces, costs);
+        by_colour(o, faces, costs);
+    const image_pose_estimator<cascade_faces, detect::silhouette_head_finder, learned_colour_costs>
+        by_silhouette(o, faces, costs);
     std::size_t people = 0;
     const io::progress_bar progress(files.size(), quiet);
     for (std::size_t f = 0; f < files.size(); ++f) {
       const image<rgb8> img = io::read_image_file(files[f].string());
-      const image_pose_result r = estimator.estimate(img);
+      const image_pose_result r =
+          heads == "colour" ? by_colour.estimate(img) : by_silhouette.estimate(img);
       const std::string stem = files[f].stem().string();
       for (std::size_t p = 0; p < r.people.size(); ++p) {
         ++people;

@@ -255,9 +255,10 @@ int find_heads(std::size_t n, std::uint64_t seed, bool quiet) {
       return s.truth[static_cast<std::size_t>(search::upper_body_index(j))];
     };
     const double torso = (at(joint::lower_neck) - at(joint::pelvis)).norm();
-    // Head recall: the first hypothesis that matches the true head (centre within half a
-    // true head width, width within a factor 1.5), 0 when none does.
-    const std::vector<detect::head_hypothesis> found = finder(s.rgb);
+    // Head recall over the list the estimator searches (no faces here): the first
+    // hypothesis that matches the true head (centre within half a true head width, width
+    // within a factor 1.5).
+    const std::vector<detect::head_hypothesis> found = finder.refine_with_faces(finder(s.rgb), {});
     for (std::size_t i = 0; i < found.size(); ++i)
       if (head_matches(found[i].box, s.head.box)) {
         for (std::size_t q = 0; q < recall.size(); ++q)

@@ -1,6 +1,8 @@
 # train_detectors --find-heads trains nothing: each training option given with it must be
 # refused (exit 1, a message naming the option and the usage hint), never silently ignored.
-#   cmake -DTRAIN=path/to/train_detectors -P train_detectors_find_heads_options.cmake
+# estimate_image --heads takes colour or silhouette only.
+#   cmake -DTRAIN=path/to/train_detectors -DESTIMATE=path/to/estimate_image
+#         -P train_detectors_find_heads_options.cmake
 foreach(option output scenes test iterations rounds positions)
   if(option STREQUAL "output")
     set(value out.txt)
@@ -31,3 +33,10 @@ foreach(args "--find-heads;1;--heads;skin" "--heads;colour;--output;out.txt")
     message(FATAL_ERROR "${args}: --heads is not named\n${err}")
   endif()
 endforeach()
+
+execute_process(COMMAND ${ESTIMATE} --input missing.ppm --output out.csv --quiet --heads skin
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(FIND "${err}" "option --heads must be colour or silhouette, not 'skin' (see " at)
+if(NOT rc EQUAL 1 OR at EQUAL -1)
+  message(FATAL_ERROR "estimate_image --heads skin: exit '${rc}', expected 1 naming --heads\n${out}${err}")
+endif()

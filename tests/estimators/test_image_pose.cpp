@@ -556,7 +556,7 @@ TEST_CASE("image pose estimator: the silhouette head source takes the estimator'
   REQUIRE(a.size() == b.size());
   for (std::size_t i = 0; i < a.size(); ++i) CHECK(a[i].box == b[i].box);
   listed_heads l;
-  l.heads = b;
+  l.heads = by_hand.refine_with_faces(b, {});
   const auto r = est.estimate(s.img);
   const auto q = image_pose_estimator<no_face_source, listed_heads>(o, {}, l, {}).estimate(s.img);
   REQUIRE(r.people.size() == q.people.size());

@@ -24,7 +24,9 @@
 //     than cross_overlap of the smaller box being skipped, up to max_heads and at most
 //     silhouette_heads silhouette heads. A silhouette head's score is silhouette_weight
 //     times its score of step 1 (the estimator's person confidence adds the head score).
-//  4. refine_with_faces: the colour finder's (a face replaces the head it overlaps).
+//  4. refine_with_faces: the colour finder's (a face replaces the head it overlaps), then
+//     sorted by score with the colour finder's overlap rule, at most max_heads: the list
+//     the estimator searches.
 // With silhouette_heads = 0 (and cross_overlap >= the colour finder's max_overlap) the
 // result is the colour finder's first max_heads heads.
 
@@ -297,10 +299,19 @@ class silhouette_head_finder {
     return out;
   }
 
-  /// Step 4: the colour finder's refinement (a face replaces the head it overlaps).
+  /// Step 4: faces refine or add heads as in colour_head_finder::refine_with_faces (a face
+  /// replaces the head it overlaps by more than 0.3 of the smaller box, else is added);
+  /// the result is sorted best first, overlaps above the colour finder's max_overlap
+  /// dropped, at most max_heads.
   [[nodiscard]] std::vector<head_hypothesis> refine_with_faces(
       std::vector<head_hypothesis> heads, const std::vector<rect>& faces) const {
-    return colour_.refine_with_faces(std::move(heads), faces);
+    colour_head_options c = o_.colour;
+    c.max_heads = std::max(o_.max_heads, c.max_heads);
+    std::vector<head_hypothesis> out =
+        colour_head_finder(c).refine_with_faces(std::move(heads), faces);
+    if (static_cast<index_t>(out.size()) > o_.max_heads)
+      out.resize(static_cast<std::size_t>(o_.max_heads));
+    return out;
   }
 
  private:
