@@ -7,8 +7,9 @@
 // optionally "disparity_scale S", default 16) and disparity/NNNNNN.pgm (16-bit, the
 // disparity in pixels times S; 0 = no match), optionally rgb/NNNNNN.ppm (the left
 // image). Without rgb/ the head comes from the depth head detector; with it from the
-// colour head finder (--heads overrides: depth, colour, or auto = colour when rgb/
-// exists). Other files (depth/, joints.csv, model.txt) are not read.
+// colour head finder, and from the depth head detector on frames where the finder sees
+// no head (--heads overrides: depth, colour, or auto = colour when rgb/ exists). Other
+// files (depth/, joints.csv, model.txt) are not read.
 // Writes frame,joint,u,v,z for top_head, lower_neck, shoulder_l, shoulder_r, elbow_l,
 // elbow_r, hand_l and hand_r (the model has no pelvis; score with evaluate --joints),
 // NaN rows for a frame without a pose; with --top N, frame,rank,joint,u,v,z for the N
@@ -57,6 +58,7 @@ box removal, an 11-DOF arm model, an annealed particle filter).
   --threads N        threads for the particles (default 1; the result does not depend on it)
   --top N            write the N best distinct particles per frame as frame,rank,joint,u,v,z
   --heads WHICH      head source: auto (colour when rgb/ exists, default), depth, colour
+                     (colour: the depth head detector on frames without a colour head)
   --quiet            no progress bar or per-frame lines
   --help             this text
 )";
