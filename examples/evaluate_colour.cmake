@@ -8,7 +8,8 @@
 #    long sleeves, subjects A and B, 16 posters on the wall) into OUT (default
 #    BUILD/colour-eval) from fixed seeds;
 # 2. track_colour --method forearm on each, scored by evaluate on the joints the forearm
-#    tracker reports (elbows and hands; a joint succeeds within 15 px at 640 wide), and the share
+#    tracker reports (elbows and hands; a joint succeeds within 15 px at 640 wide; the totals
+#    count joint-frames, and arm-frames whose elbow and hand both succeed), and the share
 #    of arm-frames in each tracking state and model (Fig. 3.12(c));
 # 3. track_colour --method tree --top 10 on each, scored by evaluate at Rank 1 and Rank 10.
 # With -DPHOTOS=DIR (a folder of annotated photographs: rgb/NAME.ppm, joints2d.csv,
@@ -127,6 +128,18 @@ foreach(entry IN LISTS names)
   foreach(row IN LISTS frame_rows)
     string(REPLACE "," ";" f "${row}")
     list(GET f 1 frame)
+    # An arm-frame counts when the arm's elbow and hand are both within 15 px.
+    foreach(arm_columns "11;13" "12;14")
+      list(GET arm_columns 0 elbow_column)
+      list(GET arm_columns 1 hand_column)
+      list(GET f ${elbow_column} elbow_err)
+      list(GET f ${hand_column} hand_err)
+      bump(n_arm_frames)
+      if(NOT elbow_err MATCHES "nan|inf" AND NOT hand_err MATCHES "nan|inf" AND
+         elbow_err LESS_EQUAL 15 AND hand_err LESS_EQUAL 15)
+        bump(ok_arm_frames)
+      endif()
+    endforeach()
     foreach(pair "11;elbow_l;left" "12;elbow_r;right" "13;hand_l;left" "14;hand_r;right")
       list(GET pair 0 column)
       list(GET pair 1 joint)
@@ -187,3 +200,8 @@ foreach(bucket all short_sleeves long_sleeves elbow_l elbow_r hand_l hand_r trac
   endif()
   message(STATUS "   ${bucket}: ${ok_${bucket}} of ${n_${bucket}}")
 endforeach()
+if(NOT ok_arm_frames)
+  set(ok_arm_frames 0)
+endif()
+message(STATUS "== forearm tracker, all sequences: arm-frames with elbow and hand within 15 px: "
+               "${ok_arm_frames} of ${n_arm_frames}")
