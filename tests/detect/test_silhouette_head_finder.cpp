@@ -1,7 +1,8 @@
 // The silhouette head finder (detect/silhouette_head_finder.hpp): its box score against a
 // direct per-pixel computation, a head the colour classes miss found by its contrast with
-// the background, the colour finder's heads when no silhouette head is asked for, and
-// bad options.
+// the background, the colour finder's heads when no silhouette head is asked for, steps 2-3
+// on two people against the written-out rules, the reduction against the same scene at
+// half the size, and bad options.
 #include <articulate/core/random.hpp>
 #include <articulate/detect/colour_head_finder.hpp>
 #include <articulate/detect/silhouette_head_finder.hpp>
@@ -207,4 +208,149 @@ TEST_CASE("silhouette head finder: bad options and an empty image are named") {
   CHECK_THROWS_NAMING(silhouette_head_finder{}(empty), "img");
   CHECK_THROWS_NAMING(silhouette_head_finder{}.silhouette_heads(empty), "img");
   CHECK_THROWS_NAMING(colour_moments{empty}, "img");
+}
+
+namespace {
+
+// Two people on a grey wall, skin-coloured heads (one with dark hair) on differently
+// coloured bodies: heads for both finders.
+image<rgb8> two_people(std::uint64_t seed) {
+  const rect left{60, 40, 24, 30}, right{220, 36, 26, 32};
+  image<rgb8> img = person_on_wall(rgb8{220, 170, 140}, rgb8{40, 60, 170}, left, seed, 170, 320);
+  const image<rgb8> other =
+      person_on_wall(rgb8{190, 140, 110}, rgb8{150, 50, 40}, right, seed + 1, 170, 320);
+  for (index_t y = 0; y < img.rows(); ++y)
+    for (index_t x = 160; x < img.cols(); ++x) img(y, x) = other(y, x);
+  for (index_t y = left.y; y < left.y + left.height / 4; ++y)  // hair over the forehead
+    for (index_t x = left.x + 3; x < left.right() - 3; ++x) img(y, x) = rgb8{30, 25, 20};
+  return img;
+}
+
+// Step 3 written out: the colour heads and the weighted silhouette heads taken in turn,
+// each skipped when it overlaps one taken by more than cross_overlap.
+std::vector<head_hypothesis> interleaved(const std::vector<head_hypothesis>& colour,
+                                         std::vector<head_hypothesis> shape,
+                                         const silhouette_head_options& o) {
+  for (auto& s : shape) s.score *= o.silhouette_weight;
+  std::vector<head_hypothesis> out;
+  const auto fits = [&](const head_hypothesis& c) {
+    return std::all_of(out.begin(), out.end(), [&](const head_hypothesis& k) {
+      return overlap_of_smaller(c.box, k.box) <= o.cross_overlap;
+    });
+  };
+  std::size_t ci = 0, si = 0;
+  index_t shapes = 0;
+  const auto full = [&] { return static_cast<index_t>(out.size()) >= o.max_heads; };
+  while (!full() && (ci < colour.size() || (si < shape.size() && shapes < o.silhouette_heads))) {
+    for (; !full() && ci < colour.size(); ++ci)
+      if (fits(colour[ci])) {
+        out.push_back(colour[ci++]);
+        break;
+      }
+    for (; !full() && shapes < o.silhouette_heads && si < shape.size(); ++si)
+      if (fits(shape[si])) {
+        out.push_back(shape[si++]);
+        ++shapes;
+        break;
+      }
+  }
+  return out;
+}
+
+bool same_head(const head_hypothesis& a, const head_hypothesis& b) {
+  return a.box == b.box && a.score == doctest::Approx(b.score).epsilon(1e-12);
+}
+
+}  // namespace
+
+TEST_CASE("silhouette head finder: steps 2-3 on two people (order, cap, overlap, weight)") {
+  const image<rgb8> img = two_people(11);
+  silhouette_head_options o;
+  o.silhouette_heads = 1;
+  o.silhouette_weight = 0.7;
+  const silhouette_head_finder base(o);
+  const auto C = colour_head_finder(o.colour)(img);
+  const auto S = base.silhouette_heads(img);
+  REQUIRE(C.size() >= 2);
+  REQUIRE(S.size() >= 2);
+  // Step 2: no two silhouette heads overlap by more than max_overlap, best first.
+  for (std::size_t i = 0; i < S.size(); ++i) {
+    if (i > 0) CHECK(S[i - 1].score >= S[i].score);
+    for (std::size_t j = i + 1; j < S.size(); ++j)
+      CHECK(overlap_of_smaller(S[i].box, S[j].box) <= o.max_overlap);
+  }
+  // Step 2's thresholds: every kept box has its step-1 score and head contrast >= min_contrast
+  // (with min_score 0 only the contrast test keeps the background boxes out).
+  silhouette_head_options low = o;
+  low.min_score = 0;
+  low.max_heads = 40;
+  const colour_moments m(img);
+  const auto kept = silhouette_head_finder(low).silhouette_heads(img);
+  REQUIRE(kept.size() >= S.size());
+  for (const auto& h : kept) {
+    const silhouette_score s = silhouette_head_finder::score_box(m, h.box);
+    CHECK(s.head_contrast >= low.min_contrast);
+    CHECK(h.score == doctest::Approx(s.score).epsilon(1e-12));
+  }
+  // Step 3 against the written-out rule, for caps and overlap limits that change the result.
+  bool cross_mattered = false;
+  for (const index_t cap : {1, 2, 3})
+    for (const double cross : {0.3, 0.6, 1.0}) {
+      o.silhouette_heads = cap;
+      o.cross_overlap = cross;
+      const auto out = silhouette_head_finder(o)(img);
+      const auto expected = interleaved(C, S, o);
+      INFO("silhouette_heads ", cap, " cross_overlap ", cross);
+      REQUIRE(!out.empty());
+      CHECK(same_head(out[0], C[0]));
+      REQUIRE(out.size() == expected.size());
+      for (std::size_t i = 0; i < out.size(); ++i) CHECK(same_head(out[i], expected[i]));
+      // At most `cap` silhouette entries, each silhouette_weight times its step-1 score.
+      index_t shapes = 0;
+      for (const auto& h : out)
+        for (const auto& s : S)
+          if (h.box == s.box && h.score == doctest::Approx(o.silhouette_weight * s.score)) ++shapes;
+      CHECK(shapes <= cap);
+      for (std::size_t i = 0; i < out.size(); ++i)
+        for (std::size_t j = i + 1; j < out.size(); ++j)
+          CHECK(overlap_of_smaller(out[i].box, out[j].box) <= cross);
+      if (cap == 1) {
+        // out[1] is the first silhouette head the colour finder's best leaves free.
+        const auto first = std::find_if(S.begin(), S.end(), [&](const head_hypothesis& s) {
+          return overlap_of_smaller(s.box, out[0].box) <= cross;
+        });
+        REQUIRE(first != S.end());
+        REQUIRE(out.size() >= 2);
+        CHECK(out[1].box == first->box);
+        CHECK(out[1].score == doctest::Approx(o.silhouette_weight * first->score));
+        if (cross == 1.0)
+          cross_mattered = first != S.begin() || overlap_of_smaller(S[0].box, C[0].box) > 0.3;
+      }
+    }
+  CHECK(cross_mattered);  // the scene tells cross_overlap from the colour max_overlap
+}
+
+TEST_CASE("silhouette head finder: the reduction by k = 2 scales the boxes exactly") {
+  // A scene replicated 4x per pixel (640x800, k = 2) averages back to the same scene
+  // replicated 2x (320x400, k = 1): the boxes are exactly twice as large, the scores equal.
+  const image<rgb8> base =
+      person_on_wall(rgb8{110, 140, 100}, rgb8{40, 60, 170}, rect{84, 30, 24, 30}, 6);
+  const auto replicate = [&](index_t f) {
+    image<rgb8> out(base.rows() * f, base.cols() * f);
+    for (index_t y = 0; y < out.rows(); ++y)
+      for (index_t x = 0; x < out.cols(); ++x) out(y, x) = base(y / f, x / f);
+    return out;
+  };
+  silhouette_head_options o;
+  o.min_head = 20;
+  const silhouette_head_finder finder(o);
+  const auto small = finder.silhouette_heads(replicate(2));
+  const auto large = finder.silhouette_heads(replicate(4));
+  REQUIRE(!small.empty());
+  REQUIRE(large.size() == small.size());
+  for (std::size_t i = 0; i < small.size(); ++i) {
+    const rect& a = small[i].box;
+    CHECK(large[i].box == rect{2 * a.x, 2 * a.y, 2 * a.width, 2 * a.height});
+    CHECK(large[i].score == small[i].score);
+  }
 }
