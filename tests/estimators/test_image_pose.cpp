@@ -559,9 +559,14 @@ TEST_CASE("image pose estimator: the silhouette head source takes the estimator'
   l.heads = by_hand.refine_with_faces(b, {});
   const auto r = est.estimate(s.img);
   const auto q = image_pose_estimator<no_face_source, listed_heads>(o, {}, l, {}).estimate(s.img);
+  REQUIRE(!r.people.empty());  // the scene has a person
   REQUIRE(r.people.size() == q.people.size());
   CHECK(r.heads_found == q.heads_found);
-  if (!r.people.empty()) CHECK(r.people.front().head.box == q.people.front().head.box);
+  // The scene gives 5 colour heads and more silhouette heads: the silhouette finder's
+  // max_heads (6) bounds the list, not the colour finder's (5).
+  CHECK(r.heads_found <= 6);
+  CHECK(r.heads_found > 5);
+  CHECK(r.people.front().head.box == q.people.front().head.box);
   o.silhouette.cross_overlap = 2;
   CHECK_THROWS_NAMING(o.validate(), "cross_overlap");
 }
