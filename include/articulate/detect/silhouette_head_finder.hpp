@@ -25,8 +25,11 @@
 //     silhouette_heads silhouette heads. A silhouette head's score is silhouette_weight
 //     times its score of step 1 (the estimator's person confidence adds the head score).
 //  4. refine_with_faces: the colour finder's (a face replaces the head it overlaps), then
-//     sorted by score with the colour finder's overlap rule, at most max_heads: the list
-//     the estimator searches.
+//     re-sorted by score and re-thinned with the colour finder's max_overlap (default 0.3),
+//     at most max_heads: the list the estimator searches (it applies this step with no
+//     faces too). So that list is not step 3's order, and it drops a head overlapping a
+//     better one by more than that max_overlap even when step 3 admitted it under a larger
+//     cross_overlap.
 // With silhouette_heads = 0 (and cross_overlap >= the colour finder's max_overlap) the
 // result is the colour finder's first max_heads heads.
 
@@ -68,8 +71,11 @@ struct silhouette_head_options {
   double min_score = 1.0;    ///< step 2's acceptance threshold: default 1, range [0, 3]
   double max_overlap = 0.3;  ///< NMS of step 2: overlap / smaller area, default 0.3, [0, 1]
   /// Step 3: a head overlapping one already taken by more than this share of the smaller
-  /// box is skipped. Default 0.6, range [0, 1] (a colour box inside the true head does not
-  /// hide the silhouette box around it).
+  /// box is skipped. Default 0.6, range [0, 1] (in operator()'s list a colour box inside
+  /// the true head does not hide the silhouette box around it). refine_with_faces, which
+  /// the image pose estimator always applies, re-sorts by score and re-applies the colour
+  /// finder's max_overlap (0.3), so the list the estimator searches drops heads overlapping
+  /// a better one by more than that.
   double cross_overlap = 0.6;
   /// Factor from step 1's score to a head hypothesis' score: default 0.6, range [0, 10].
   double silhouette_weight = 0.6;
