@@ -72,6 +72,17 @@ image<rgb8> frame_with(point2d elbow, point2d hand, drawn what = drawn::lateral,
 
 const point2d elbow0(215, 115), hand0(255, 145);
 
+// A sleeved arm: the shirt along the forearm, the hand alone skin.
+image<rgb8> sleeved_frame(point2d elbow, point2d hand) {
+  image<rgb8> img = frame_with(elbow, hand, drawn::none);
+  fill_segment(img, elbow, hand - 12 * (hand - elbow).normalized(), 16, shirt_c);
+  fill_disc(img, hand, 0.3 * 40, skin_c);
+  return img;
+}
+// Where a sleeved arm's hand swings to: 1.2 head heights from hand0, beyond the circle's
+// 0.6 h basin.
+const point2d swung_elbow(220, 125), swung_hand = hand0 + point2d(-8, 49);
+
 using given_tracker = forearm_tracker<forearm_tracker_policies<given_head>>;
 
 }  // namespace
@@ -228,14 +239,14 @@ TEST_CASE(
   CHECK(waits[4].state == arm_state::lost);
   CHECK(waits[5].state == arm_state::re_detecting);  // recovered within 5 frames of the blank
   CHECK(waits[6].state == arm_state::tracking);
-  // Holding the hand while the detection waits (hold_hand): frames 3 and 4 are held by the
-  // pointing circle on the forearm's skin; the blanked frame (no skin) is still lost and the
-  // throttle is unchanged (the re-detection at frame 5).
+  // Holding the hand while the detection waits (hold_hand) leaves a bare forearm to the
+  // re-detection: a circle on its skin has the forearm running on from it, so frames 3
+  // and 4 stay lost, and the throttle is unchanged (the re-detection at frame 5).
   const std::vector<arm_result> holds = run(true);
   CHECK(holds[2].state == arm_state::lost);
   for (const std::size_t f : {std::size_t{3}, std::size_t{4}}) {
-    CHECK(holds[f].state == arm_state::tracking);
-    CHECK(holds[f].model == forearm_model::pointing);
+    CHECK(holds[f].state == arm_state::lost);
+    CHECK_FALSE(holds[f].held);
   }
   CHECK(holds[5].state == arm_state::re_detecting);
   CHECK(holds[6].state == arm_state::tracking);
@@ -357,9 +368,7 @@ TEST_CASE("forearm tracker: a sleeved forearm is detected as the hand in the poi
   // (sleeve_elbow), not the arm model's guess (rest lengths, 27 px off this bend).
   given_tracker t;
   t.policies().head.box = head_box;
-  image<rgb8> sleeved = frame_with(elbow0, hand0, drawn::none);
-  fill_segment(sleeved, elbow0, hand0 - 12 * (hand0 - elbow0).normalized(), 16, shirt_c);
-  fill_disc(sleeved, hand0, 0.3 * 40, skin_c);
+  const image<rgb8> sleeved = sleeved_frame(elbow0, hand0);
   const auto r = t.track(sleeved);
   REQUIRE(r.arms[0].state == arm_state::re_detecting);
   CHECK(r.arms[0].model == forearm_model::pointing);
@@ -501,28 +510,21 @@ TEST_CASE("forearm tracker: a forearm seen at half its length has its hand fores
 TEST_CASE("forearm tracker: the pointing circle re-finds a hand that swung beyond the LM's reach") {
   // A sleeved arm (the hand alone is skin) tracked by the circle; in the next frame the hand
   // is 1.2 head heights away, beyond the 0.6 h circle's basin.
-  const auto sleeved = [](point2d elbow, point2d hand) {
-    image<rgb8> img = frame_with(elbow, hand, drawn::none);
-    fill_segment(img, elbow, hand - 12 * (hand - elbow).normalized(), 16, shirt_c);
-    fill_disc(img, hand, 0.3 * 40, skin_c);
-    return img;
-  };
-  const point2d elbow1(220, 125), hand1 = hand0 + point2d(-8, 49);
-  REQUIRE((hand1 - hand0).norm() > 1.2 * 40);
   const auto run = [&](bool reacquire) {
     forearm_tracker_options o;
     o.pointing_reacquire = reacquire;
     o.hold_hand = false;  // the lost arm waits for the re-detection
     forearm_tracker<forearm_tracker_policies<given_head>> t(o);
     t.policies().head.box = head_box;
-    const auto first = t.track(sleeved(elbow0, hand0));
+    const auto first = t.track(sleeved_frame(elbow0, hand0));
     REQUIRE(first.arms[0].model == forearm_model::pointing);
-    return t.track(sleeved(elbow1, hand1)).arms[0];
+    return t.track(sleeved_frame(swung_elbow, swung_hand)).arms[0];
   };
   const arm_result with = run(true);
   CHECK(with.state == arm_state::tracking);
   CHECK(with.model == forearm_model::pointing);
-  CHECK((with.forearm.hand - hand1).norm() < 5);
+  REQUIRE((swung_hand - hand0).norm() > 1.2 * 40);
+  CHECK((with.forearm.hand - swung_hand).norm() < 5);
   const arm_result without = run(false);  // the LM alone loses it; the throttle then waits
   CHECK(without.state == arm_state::lost);
   CHECK(without.lost_this_frame);
@@ -532,30 +534,25 @@ TEST_CASE("forearm tracker: a lost arm's hand is held by the circle while the re
   // A sleeved arm (the hand alone is skin) found at frame 0, a blanked frame 1 (lost), then
   // the hand 1.2 head heights from where it was last: the detection may not run before
   // frame 5, so only the hold finds it.
-  const auto sleeved = [](point2d elbow, point2d hand) {
-    image<rgb8> img = frame_with(elbow, hand, drawn::none);
-    fill_segment(img, elbow, hand - 12 * (hand - elbow).normalized(), 16, shirt_c);
-    fill_disc(img, hand, 0.3 * 40, skin_c);
-    return img;
-  };
-  const point2d elbow1(220, 125), hand1 = hand0 + point2d(-8, 49);
-  REQUIRE((hand1 - hand0).norm() > 1.2 * 40);
   const auto run = [&](bool hold) {
     forearm_tracker_options o;
     o.hold_hand = hold;
     forearm_tracker<forearm_tracker_policies<given_head>> t(o);
     t.policies().head.box = head_box;
-    const auto first = t.track(sleeved(elbow0, hand0));
+    const auto first = t.track(sleeved_frame(elbow0, hand0));
     REQUIRE(first.arms[0].model == forearm_model::pointing);
     const auto blank = t.track(frame_with(elbow0, hand0, drawn::none));
     CHECK(blank.arms[0].state == arm_state::lost);
-    return t.track(sleeved(elbow1, hand1)).arms[0];
+    return t.track(sleeved_frame(swung_elbow, swung_hand)).arms[0];
   };
   const arm_result held = run(true);
   CHECK(held.state == arm_state::tracking);
   CHECK(held.model == forearm_model::pointing);
-  CHECK((held.forearm.hand - hand1).norm() < 5);
-  CHECK(run(false).state == arm_state::lost);  // the throttle: no detection before frame 5
+  CHECK(held.held);
+  CHECK((held.forearm.hand - swung_hand).norm() < 5);
+  const arm_result waiting = run(false);
+  CHECK(waiting.state == arm_state::lost);  // the throttle: no detection before frame 5
+  CHECK_FALSE(waiting.held);
 }
 
 TEST_CASE("forearm tracker: the lateral model's finger tips follow the hand's skin") {

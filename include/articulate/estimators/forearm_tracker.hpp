@@ -312,6 +312,8 @@ class forearm_tracker {
     if (frame_ - m.last_detection < options_.redetect_interval) {
       if (const auto hand = hold_hand(frame, head, side, h, m, other)) {
         const fullness_coverage s = scores(features_, *hand, h);
+        r.switched = m.placement.model != forearm_model::pointing;
+        r.held = true;
         m.tracking = true;
         m.placement = *hand;
         m.forearm = segment_of(*hand, m, h, head, side);
@@ -343,7 +345,9 @@ class forearm_tracker {
     if (!forearm_found || sc.fullness < options_.hand_fallback_fullness) {
       // No bare forearm: the hand alone, tracked by the pointing circle (sleeves, or a
       // forearm pointing at the camera).
-      if (const auto hand = detect_hand(head, side, h, options_.hand_fallback_min_skin)) {
+      if (const auto hand = options_.hand_fallback_fullness > 0
+                                ? detect_hand(head, side, h, options_.hand_fallback_min_skin)
+                                : std::nullopt) {
         start = *hand;
         sc = scores(features_, start, h);
       } else if (!forearm_found) {
@@ -420,7 +424,7 @@ class forearm_tracker {
   [[nodiscard]] std::optional<forearm_placement> detect_hand(const rect& head, arm_side side,
                                                              double h, double min_skin) const {
     const colour_features& f = features_;
-    if (f.roi.empty() || options_.hand_fallback_fullness <= 0) return std::nullopt;
+    if (f.roi.empty()) return std::nullopt;
     const auto& fo = options_.features;
     const index_t w = f.roi.width, hgt = f.roi.height;
     const auto side_px =
@@ -474,9 +478,10 @@ class forearm_tracker {
   // The hand of a lost arm while its re-detection waits for the throttle (sec. 3.3.1): the
   // most skin-covered hand square of the pointing circle's tracked region about the arm's
   // last hand (the other arm masked), as the circle, when the square and the fitted circle
-  // hold at least loss_fullness skin (the loss test of sec. 3.2.4, so a held hand is one
-  // the tracker would not call lost). Not a detection: the throttle is unchanged, and the
-  // circle leaves for a re-detection as soon as one is allowed and the forearm shows.
+  // hold at least loss_fullness skin and the circle passes the tracked circle's tests: the
+  // loss test of sec. 3.2.4, pointing_exit_coverage, and no bare forearm running on from
+  // it (forearm_shows; a bare forearm waits for the re-detection instead). Not a
+  // detection: the throttle is unchanged, and a re-detection runs as soon as one is allowed.
   [[nodiscard]] std::optional<forearm_placement> hold_hand(image_view<const rgb8> frame,
                                                            const rect& head, arm_side side,
                                                            double h, const arm_memory& m,
@@ -490,7 +495,11 @@ class forearm_tracker {
         skin_, face_mask(head), h, options_.features, features_);
     if (other.tracking) mask_out(other.placement, options_.coverage_margin * h);
     const auto hand = detect_hand(head, side, h, options_.loss_fullness);
-    if (!hand || scores(features_, *hand, h).fullness < options_.loss_fullness) return std::nullopt;
+    if (!hand) return std::nullopt;
+    const fullness_coverage s = scores(features_, *hand, h);
+    if (s.fullness < options_.loss_fullness || s.coverage < options_.pointing_exit_coverage ||
+        forearm_shows(hand->centre, h))
+      return std::nullopt;
     return hand;
   }
 

@@ -39,7 +39,9 @@ struct forearm_tracker_options {
   /// While a lost arm's re-detection waits for the throttle (redetect_interval), its hand is
   /// held by the pointing circle on the most skin-covered hand square of the circle's
   /// tracked region about its last hand, when that square and the circle are at least
-  /// loss_fullness skin: default true (false: the arm stays lost until the re-detection).
+  /// loss_fullness skin, the circle covers pointing_exit_coverage and no bare forearm runs
+  /// on from it (the tests a tracked circle passes): default true (false: the arm stays
+  /// lost until the re-detection). The result marks such an arm (arm_result::held).
   bool hold_hand = true;
   /// Fig. 3.8: the lateral model "falls below a threshold" of fullness (not given in the
   /// thesis): default 0.75, range [0, 1].

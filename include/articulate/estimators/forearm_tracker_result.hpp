@@ -17,7 +17,7 @@ namespace articulate {
 
 /// An arm's state in a frame.
 enum class arm_state : unsigned char {
-  tracking,      ///< the forearm was tracked from the previous frame
+  tracking,      ///< tracked from the previous frame, or the hand held (arm_result::held)
   re_detecting,  ///< the forearm was (re-)detected in this frame (sec. 3.2.2)
   lost           ///< no forearm: never found, lost and waiting for the 5-frame throttle, or no head
 };
@@ -42,9 +42,13 @@ struct arm_result {
   forearm_placement placement;                   ///< the active model's placement
   double fullness = 0;                           ///< Fig. 3.7, of the active model
   double coverage = 0;
-  double lm_cost = 0;            ///< sum of squared eq. 3.3 residuals after the LM
-  bool lost_this_frame = false;  ///< loss detected in this frame (sec. 3.2.4)
+  double lm_cost = 0;            ///< sum of squared eq. 3.3 residuals after the LM (0 when held)
+  bool lost_this_frame = false;  ///< loss detected in this frame (sec. 3.2.4), even if then held
   bool switched = false;         ///< the model changed in this frame
+  /// The arm was lost and waits for its re-detection (the 5-frame throttle): its hand is
+  /// held by the pointing circle (forearm_tracker_options::hold_hand); state tracking,
+  /// model pointing.
+  bool held = false;
 };
 
 struct forearm_frame_result {
