@@ -145,7 +145,7 @@ TEST_CASE(
   // frame propose the arm where it is (snap to forearm), and the arm must be tracked again
   // within 3 frames: no more than 3 frames in a row from frame 10 on with its elbow or hand
   // beyond the success criterion (15 px).
-  const auto run = [](double snap_to_forearm, int& start_error, int& longest_loss) {
+  const auto run = [](double snap_to_forearm, double& start_error, int& longest_loss) {
     const std::uint64_t seed = 1002;
     random_engine subject_engine = make_stream(seed, 2), layout = make_stream(seed, 3);
     const sim::subject_shape shape = sim::random_subject(subject_engine);
@@ -167,7 +167,8 @@ TEST_CASE(
     const auto arm = [](const std::array<double, joint_count>& e) {
       return std::max(e[index_of(joint::hand_r)], e[index_of(joint::elbow_r)]);
     };
-    start_error = static_cast<int>(arm(starts[drop_after + 1]));
+    start_error = arm(starts[drop_after + 1]);
+    REQUIRE(std::isfinite(start_error));  // the tracker carries a pose into frame 10
     longest_loss = 0;
     int loss = 0;
     for (std::size_t i = drop_after + 1; i < errors.size(); ++i) {
@@ -175,11 +176,19 @@ TEST_CASE(
       longest_loss = std::max(longest_loss, loss);
     }
   };
-  int start_error = 0, longest_loss = 0;
+  double start_error = 0;
+  int longest_loss = 0;
   run(range_move_probabilities{}.snap_to_forearm, start_error, longest_loss);
   INFO("right arm of the start ", start_error, " px off; longest loss ", longest_loss, " frames");
   CHECK(start_error > 30);
   CHECK(longest_loss <= 3);
+  // The control: without the snap to the forearm candidates the random walk alone does
+  // not find the arm within 3 frames, so the recovery above is the detectors'.
+  double start_without = 0;
+  int loss_without = 0;
+  run(0.0, start_without, loss_without);
+  INFO("without the snap: longest loss ", loss_without, " frames");
+  CHECK(loss_without > 3);
 }
 
 TEST_CASE("a torso leaning 40 degrees and more is fitted within the success criterion") {
