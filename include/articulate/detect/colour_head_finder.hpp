@@ -33,6 +33,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace articulate::detect {
@@ -104,6 +105,28 @@ struct colour_head_options {
   if (x1 <= x0 || y1 <= y0 || a.empty() || b.empty()) return 0.0;
   const double inter = static_cast<double>(x1 - x0) * static_cast<double>(y1 - y0);
   return inter / static_cast<double>(std::min(a.area(), b.area()));
+}
+
+/// Greedy non-maximum suppression of head hypotheses: sorted best first (ties keep their
+/// order), each kept unless it overlaps a kept one by more than `max_overlap` of the smaller
+/// box (overlap_of_smaller), at most `max_heads` kept.
+[[nodiscard]] inline std::vector<head_hypothesis> suppress_overlapping_heads(
+    std::vector<head_hypothesis> heads, double max_overlap, index_t max_heads) {
+  std::stable_sort(
+      heads.begin(), heads.end(),
+      [](const head_hypothesis& a, const head_hypothesis& b) { return a.score > b.score; });
+  std::vector<head_hypothesis> kept;
+  for (const auto& c : heads) {
+    if (static_cast<index_t>(kept.size()) >= max_heads) break;
+    bool free = true;
+    for (const auto& k : kept)
+      if (overlap_of_smaller(c.box, k.box) > max_overlap) {
+        free = false;
+        break;
+      }
+    if (free) kept.push_back(c);
+  }
+  return kept;
 }
 
 /// The colour head finder of steps 1-3 (a head-source policy of the image pose estimator).
@@ -206,21 +229,7 @@ class colour_head_finder {
           if (score >= o_.min_score) all.push_back({rect{x, y, bw, bh}, score, false});
         }
     }
-    std::stable_sort(
-        all.begin(), all.end(),
-        [](const head_hypothesis& a, const head_hypothesis& b) { return a.score > b.score; });
-    std::vector<head_hypothesis> kept;
-    for (const auto& c : all) {
-      bool free = true;
-      for (const auto& k : kept)
-        if (overlap_of_smaller(c.box, k.box) > o_.max_overlap) {
-          free = false;
-          break;
-        }
-      if (free) kept.push_back(c);
-      if (static_cast<index_t>(kept.size()) >= o_.max_heads) break;
-    }
-    return kept;
+    return suppress_overlapping_heads(std::move(all), o_.max_overlap, o_.max_heads);
   }
 
   /// Step 4: faces (boxes in pixels, e.g. from a Haar cascade) refine or add heads; the
@@ -240,17 +249,7 @@ class colour_head_finder {
         }
       if (!matched) heads.push_back({box, o_.face_score, true});
     }
-    std::stable_sort(
-        heads.begin(), heads.end(),
-        [](const head_hypothesis& a, const head_hypothesis& b) { return a.score > b.score; });
-    std::vector<head_hypothesis> kept;
-    for (const auto& c : heads) {
-      bool free = true;
-      for (const auto& k : kept)
-        if (overlap_of_smaller(c.box, k.box) > o_.max_overlap) free = false;
-      if (free && static_cast<index_t>(kept.size()) < o_.max_heads) kept.push_back(c);
-    }
-    return kept;
+    return suppress_overlapping_heads(std::move(heads), o_.max_overlap, o_.max_heads);
   }
 
  private:

@@ -251,20 +251,8 @@ class silhouette_head_finder {
             all.push_back({b, s.score, false});
         }
     }
-    std::stable_sort(
-        all.begin(), all.end(),
-        [](const head_hypothesis& a, const head_hypothesis& b) { return a.score > b.score; });
-    std::vector<head_hypothesis> kept;
-    for (const auto& c : all) {
-      if (static_cast<index_t>(kept.size()) >= o_.max_heads) break;
-      bool free = true;
-      for (const auto& other : kept)
-        if (overlap_of_smaller(c.box, other.box) > o_.max_overlap) {
-          free = false;
-          break;
-        }
-      if (free) kept.push_back(c);
-    }
+    std::vector<head_hypothesis> kept =
+        suppress_overlapping_heads(std::move(all), o_.max_overlap, o_.max_heads);
     for (auto& c : kept) c.box = rect{c.box.x * k, c.box.y * k, c.box.width * k, c.box.height * k};
     return kept;
   }

@@ -467,11 +467,7 @@ class forearm_tracker {
     if (!options_.pointing_reacquire) return std::nullopt;
     if (other.tracking) mask_out(other.placement, options_.coverage_margin * h);
     const auto hand = detect_hand(head, side, h, options_.hand_fallback_min_skin);
-    if (!hand) return std::nullopt;
-    const fullness_coverage s = scores(features_, *hand, h);
-    if (s.fullness < options_.loss_fullness || s.coverage < options_.pointing_exit_coverage ||
-        forearm_shows(hand->centre, h))
-      return std::nullopt;
+    if (!hand || !passes_circle_tests(*hand, h)) return std::nullopt;
     return hand;
   }
 
@@ -495,12 +491,16 @@ class forearm_tracker {
         skin_, face_mask(head), h, options_.features, features_);
     if (other.tracking) mask_out(other.placement, options_.coverage_margin * h);
     const auto hand = detect_hand(head, side, h, options_.loss_fullness);
-    if (!hand) return std::nullopt;
-    const fullness_coverage s = scores(features_, *hand, h);
-    if (s.fullness < options_.loss_fullness || s.coverage < options_.pointing_exit_coverage ||
-        forearm_shows(hand->centre, h))
-      return std::nullopt;
+    if (!hand || !passes_circle_tests(*hand, h)) return std::nullopt;
     return hand;
+  }
+
+  // A found pointing circle passes the tests of a tracked one (features_): the loss test
+  // (loss_fullness, sec. 3.2.4), the exit coverage, and no bare forearm running on from it.
+  [[nodiscard]] bool passes_circle_tests(const forearm_placement& hand, double h) const {
+    const fullness_coverage s = scores(features_, hand, h);
+    return s.fullness >= options_.loss_fullness && s.coverage >= options_.pointing_exit_coverage &&
+           !forearm_shows(hand.centre, h);
   }
 
   // Whether a bare forearm leaves the hand at `hand` again: the skin runs on from the
