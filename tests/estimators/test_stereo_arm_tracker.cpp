@@ -356,12 +356,15 @@ TEST_CASE("the tracker follows a generated stereo sequence from the depth head d
     good += worst < 15.0 * 320.0 / 176.0 ? 1 : 0;
     CHECK(std::isnan(j[index_of(joint::pelvis)].x()));
     CHECK(r.non_torso_points > 0);
-    // A restart scores every posture twice (arm by arm) before the layers.
     // A restart, and every other frame's reseed, scores every posture twice (arm by
-    // arm) before the layers.
-    CHECK(r.evaluations ==
-          r.layers * tracker.options().particles +
-              (r.restarted || tracker.options().reseed > 0 ? 2 * tracker.postures().size() : 0));
+    // arm) before the layers; the hand proposals score each arm's own arm and at most
+    // candidates x swivels more.
+    const std::size_t before =
+        r.layers * tracker.options().particles +
+        (r.restarted || tracker.options().reseed > 0 ? 2 * tracker.postures().size() : 0);
+    const stereo_hand_proposal_options& hp = tracker.options().hand_proposals;
+    CHECK(r.evaluations >= before + 2);
+    CHECK(r.evaluations <= before + 2 * (1 + hp.candidates * hp.swivels));
   }
   CHECK(good >= 3);
 }
@@ -414,6 +417,7 @@ TEST_CASE("restart from the predefined postures every 10 frames") {
   o.restart_keep = 0;
   o.initial_layers = 1;
   o.arm_wise_postures = false;
+  o.hand_proposals.share = 0;  // every particle from the postures or the previous set
   using fixed_policies = stereo_arm_tracker_policies<>::with_heads<fixed_head>;
   stereo_arm_tracker<fixed_policies> tracker(
       s.camera, o, fixed_policies(unique_point_objective(o), generated_postures{}, {true_head(s)}));
@@ -713,6 +717,7 @@ TEST_CASE("reseeding brings the posture that fits back on a frame between restar
   const stereo_scene b = make_stereo_frame(sim::motion_kind::two_arm, 2.6);
   stereo_arm_tracker_options o;
   o.jump_probability = 0;
+  o.hand_proposals.share = 0;  // reseeding alone
   using fixed_policies = stereo_arm_tracker_policies<>::with_heads<fixed_head>;
   const auto score_on_b = [&](double reseed) {
     stereo_arm_tracker_options k = o;
@@ -746,6 +751,7 @@ TEST_CASE("a moved restart draws from the postures when arm_wise_postures is off
   o.restart_keep = 0;
   o.restart.period = 4;
   o.arm_wise_postures = false;
+  o.hand_proposals.share = 0;  // every particle from the postures or the previous set
   bool hidden = false;
   using policies = stereo_arm_tracker_policies<>::with_heads<hideable_head>;
   stereo_arm_tracker<policies> tracker(
@@ -802,4 +808,166 @@ TEST_CASE("stereo arm model: a non-finite torso_yaw is rejected by name") {
        {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()})
     CHECK_THROWS_WITH_AS((void)stereo_arm_joints(s, head, {}, yaw), doctest::Contains("torso_yaw"),
                          invalid_argument);
+}
+
+TEST_CASE("stereo arm IK: the hand lands on the target at every swivel (forward kinematics)") {
+  const stereo_arm_bounds bounds;
+  random_engine engine = make_stream(2801, 0);
+  const point3d head(0.1, -0.2, 2.3);
+  for (int trial = 0; trial < 50; ++trial) {
+    stereo_arm_state s;
+    for (Eigen::Index i = 0; i < stereo_arm_dof; ++i) {
+      const double u = uniform(engine, bounds.lo[i], bounds.hi[i]);
+      s[i] = u;
+    }
+    const joint_positions j = stereo_arm_joints(s, head, {}, 0.2);
+    for (int arm = 0; arm < 2; ++arm) {
+      const double side = arm == 0 ? 1.0 : -1.0;
+      const Eigen::Index from = arm == 0 ? left_upper_elevation : right_upper_elevation;
+      const joint sj = arm == 0 ? joint::shoulder_l : joint::shoulder_r;
+      const joint hj = arm == 0 ? joint::hand_l : joint::hand_r;
+      const joint ej = arm == 0 ? joint::elbow_l : joint::elbow_r;
+      // The limb angles invert the limb direction.
+      const Eigen::Vector3d d = stereo_limb_direction(s[from], s[from + 1], side);
+      const Eigen::Vector2d back = stereo_limb_angles(d, side);
+      CHECK((stereo_limb_direction(back.x(), back.y(), side) - d).norm() < 1e-9);
+      bool some_swivel_near_truth = false;
+      for (std::size_t k = 0; k < 8; ++k) {
+        stereo_arm_state t = s;
+        t.segment<4>(from) = stereo_arm_ik(j[index_of(sj)], j[index_of(hj)], s[upper_arm_length],
+                                           s[forearm_length], side, k, 8);
+        const joint_positions jt = stereo_arm_joints(t, head, {}, 0.2);
+        // Reached within the 0.1 % margin of a stretched arm.
+        CHECK((jt[index_of(hj)] - j[index_of(hj)]).norm() <
+              1e-3 * (s[upper_arm_length] + s[forearm_length]) + 1e-9);
+        CHECK((jt[index_of(sj)] - j[index_of(sj)]).norm() < 1e-12);
+        some_swivel_near_truth =
+            some_swivel_near_truth ||
+            (jt[index_of(ej)] - j[index_of(ej)]).norm() < 0.5 * s[upper_arm_length];
+      }
+      // Eight elbows 45 degrees apart on the circle: one lies near the true elbow.
+      CHECK(some_swivel_near_truth);
+    }
+  }
+  // A target beyond reach: the arm points straight at it.
+  const point3d shoulder(0, 0, 2);
+  const point3d far(1.5, 0, 2);
+  const stereo_arm_angles a = stereo_arm_ik(shoulder, far, 0.3, 0.4, 1.0, 0, 4);
+  const Eigen::Vector3d hand = shoulder + 0.3 * stereo_limb_direction(a[0], a[1], 1.0) +
+                               0.4 * stereo_limb_direction(a[2], a[3], 1.0);
+  CHECK(hand.x() == doctest::Approx(0.7 * (1 - 1e-3)).epsilon(1e-6));
+  CHECK(std::abs(hand.y()) < 1e-9);
+  CHECK(std::abs(hand.z() - 2) < 1e-9);
+}
+
+TEST_CASE("extremal hand points equal a brute-force search: farthest first, apart, in reach") {
+  const pinhole_camera camera = pinhole_camera::from_horizontal_fov(160, 120, 0.96);
+  random_engine engine = make_stream(2802, 0);
+  std::vector<image_point> raw;
+  for (int i = 0; i < 400; ++i) {
+    const double u = uniform(engine, 0.0, 159.0);
+    const double v = uniform(engine, 0.0, 119.0);
+    const double z = uniform(engine, 1.8, 2.8);
+    raw.push_back(image_point{static_cast<float>(u), static_cast<float>(v), static_cast<float>(z)});
+  }
+  const non_torso_points points(raw, 160, 120, 5.0);
+  const point3d shoulder(0.15, 0.0, 2.3);
+  stereo_hand_proposal_options o;
+  o.candidates = 5;
+  o.spacing = 0.2;
+  o.min_reach = 0.3;
+  o.max_reach = 0.8;
+  o.cross = 0.05;
+  const double midline = 0.0;
+  for (const double side : {1.0, -1.0}) {
+    // Brute force: repeatedly the farthest qualifying point at least `spacing` from all taken.
+    std::vector<point3d> expected;
+    std::vector<bool> used(points.size(), false);
+    while (expected.size() < o.candidates) {
+      double best = -1;
+      std::size_t pick = points.size();
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        const image_point& p = points.points()[i];
+        const point3d x = camera.back_project(p.u, p.v, p.z);
+        const double r = (x - shoulder).norm();
+        if (used[i] || r < o.min_reach || r > o.max_reach || side * (x.x() - midline) < -o.cross)
+          continue;
+        bool apart = true;
+        for (const point3d& t : expected) apart = apart && (t - x).norm() >= o.spacing;
+        if (apart && r > best) {
+          best = r;
+          pick = i;
+        }
+      }
+      if (pick == points.size()) break;
+      used[pick] = true;
+      const image_point& p = points.points()[pick];
+      expected.push_back(camera.back_project(p.u, p.v, p.z));
+    }
+    const std::vector<point3d> found =
+        extremal_hand_points(points, camera, shoulder, midline, side, o);
+    REQUIRE(found.size() == expected.size());
+    CHECK(found.size() == o.candidates);
+    for (std::size_t k = 0; k < found.size(); ++k) CHECK((found[k] - expected[k]).norm() < 1e-12);
+  }
+  // Nothing in reach: no candidate.
+  o.min_reach = 4.0;
+  o.max_reach = 5.0;
+  CHECK(extremal_hand_points(points, camera, shoulder, midline, 1.0, o).empty());
+}
+
+TEST_CASE("hand proposals find a forearm that moved past the particles between restarts") {
+  // Frames 0-1 see the arms in one pose; frame 2, not a restart frame, a waving pose far
+  // from it. Without reseeding and jumps only the proposals can bring the hands there.
+  const stereo_scene a = make_stereo_frame(sim::motion_kind::two_arm, 1.0);
+  const stereo_scene b = make_stereo_frame(sim::motion_kind::two_arm, 2.6);
+  using fixed_policies = stereo_arm_tracker_policies<>::with_heads<fixed_head>;
+  const auto on_b = [&](double share) {
+    stereo_arm_tracker_options o;
+    o.jump_probability = 0;
+    o.reseed = 0;
+    o.hand_proposals.share = share;
+    stereo_arm_tracker<fixed_policies> t(
+        a.camera, o,
+        fixed_policies(unique_point_objective(o), generated_postures{}, {true_head(a)}));
+    (void)t.track({a.depth, {}});
+    (void)t.track({a.depth, {}});
+    const auto r = t.track({b.depth, {}});
+    REQUIRE(r.has_pose());
+    CHECK_FALSE(r.restarted);
+    return r;
+  };
+  const auto hand_error = [&](const stereo_arm_frame_result& r) {
+    return std::max(image_distance(b.camera, r.best.joints[index_of(joint::hand_l)],
+                                   b.truth[index_of(joint::hand_l)]),
+                    image_distance(b.camera, r.best.joints[index_of(joint::hand_r)],
+                                   b.truth[index_of(joint::hand_r)]));
+  };
+  const auto plain = on_b(0.0), proposed = on_b(0.05);
+  const double threshold = 15.0 * 320.0 / 176.0;
+  INFO("hand error without proposals ", hand_error(plain), " px, with ", hand_error(proposed),
+       " px; scores ", plain.best.score, ", ", proposed.best.score);
+  CHECK(hand_error(plain) > threshold);
+  CHECK(hand_error(proposed) < threshold);
+  CHECK(proposed.best.score > plain.best.score);
+  // The proposals cost one evaluation per candidate arm (base's own arm included).
+  CHECK(proposed.evaluations > plain.evaluations);
+  CHECK(proposed.evaluations <= plain.evaluations + 2 * (1 + 3 * 4));
+}
+
+TEST_CASE("hand proposal options out of range are rejected by name") {
+  const pinhole_camera camera = pinhole_camera::from_horizontal_fov(160, 120, 0.96);
+  const auto bad = [&](auto change, const char* name) {
+    stereo_arm_tracker_options b;
+    change(b);
+    CHECK_THROWS_NAMING(stereo_arm_tracker<>(camera, b), name);
+  };
+  bad([](auto& b) { b.hand_proposals.share = 0.6; }, "hand_proposals.share");
+  bad([](auto& b) { b.hand_proposals.share = -0.1; }, "hand_proposals.share");
+  bad([](auto& b) { b.hand_proposals.candidates = 0; }, "hand_proposals.candidates");
+  bad([](auto& b) { b.hand_proposals.spacing = std::nan(""); }, "hand_proposals.spacing");
+  bad([](auto& b) { b.hand_proposals.swivels = 0; }, "hand_proposals.swivels");
+  bad([](auto& b) { b.hand_proposals.max_reach = 0; }, "hand_proposals.max_reach");
+  bad([](auto& b) { b.hand_proposals.min_reach = 1.0; }, "hand_proposals.min_reach");
+  bad([](auto& b) { b.hand_proposals.cross = -1; }, "hand_proposals.cross");
 }

@@ -33,6 +33,7 @@
 #include <articulate/core/execution.hpp>
 #include <articulate/core/random.hpp>
 #include <articulate/detect/non_torso_points.hpp>
+#include <articulate/estimators/stereo_arm_tracker_hands.hpp>
 #include <articulate/estimators/stereo_arm_tracker_options.hpp>
 #include <articulate/estimators/stereo_arm_tracker_policies.hpp>
 #include <articulate/estimators/stereo_arm_tracker_result.hpp>
@@ -43,6 +44,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -217,6 +219,22 @@ class stereo_arm_tracker {
       for (std::size_t k = 0; k < keep; ++k) initial.push_back(particles_[order[k % order.size()]]);
     }
 
+    // The data-driven proposals replace the tail of the postures' (or the previous
+    // particles') part, never the kept particles.
+    const std::size_t proposals =
+        std::min(share(options_.hand_proposals.share), initial.size() - keep);
+    if (proposals > 0) {
+      const stereo_arm_state base =
+          fresh ? postures_.front()
+                : particles_[static_cast<std::size_t>(
+                      std::max_element(particle_scores_.begin(), particle_scores_.end()) -
+                      particle_scores_.begin())];
+      const std::vector<stereo_arm_state> proposed =
+          hand_proposals(base, points, *r.head, proposals, log_objective, exec, r.evaluations);
+      std::copy(proposed.begin(), proposed.end(),
+                initial.begin() + static_cast<std::ptrdiff_t>(initial.size() - keep - proposals));
+    }
+
     // 5. The APF (Fig. 6.3).
     stereo_arm_perturbation perturb{gaussian_perturbation{}, options_.bounds,
                                     options_.jump_probability};
@@ -299,6 +317,64 @@ class stereo_arm_tracker {
           postures_[best_left[k % m]].template segment<4>(left_upper_elevation);
       s.segment<4>(right_upper_elevation) =
           postures_[best_right[k % m]].template segment<4>(right_upper_elevation);
+      out.push_back(s);
+    }
+    return out;
+  }
+
+  /// `count` states from the hand candidates (stereo_hand_proposal_options): each arm's
+  /// candidates (extremal_hand_points from the shoulders of `base`) through stereo_arm_ik
+  /// at every swivel, clamped into the bounds, and base's own arm, each scored with base's
+  /// other arm and ranked (ties by candidate order, base's arm first); state k takes base's
+  /// lengths, the k-th best left arm and the k-th best right arm, cycling.
+  template <class LogObjective, execution_policy Exec>
+  [[nodiscard]] std::vector<stereo_arm_state> hand_proposals(
+      const stereo_arm_state& base, const non_torso_points& points, const head_anchor& head,
+      std::size_t count, const LogObjective& f, const Exec& exec, std::size_t& evaluations) const {
+    const stereo_hand_proposal_options& o = options_.hand_proposals;
+    const joint_positions j =
+        stereo_arm_joints(base, head.centre, options_.geometry, head.torso_yaw);
+    std::array<std::vector<stereo_arm_state>, 2> arms;
+    std::array<std::vector<double>, 2> scores;
+    for (int arm = 0; arm < 2; ++arm) {
+      const double side = arm == 0 ? 1.0 : -1.0;
+      const Eigen::Index from = arm == 0 ? left_upper_elevation : right_upper_elevation;
+      const point3d shoulder = j[index_of(arm == 0 ? joint::shoulder_l : joint::shoulder_r)];
+      arms[arm].push_back(base);
+      for (const point3d& hand :
+           extremal_hand_points(points, camera_, shoulder, head.centre.x(), side, o))
+        for (std::size_t k = 0; k < o.swivels; ++k) {
+          stereo_arm_state s = base;
+          s.segment<4>(from) = stereo_arm_ik(shoulder, hand, base[upper_arm_length],
+                                             base[forearm_length], side, k, o.swivels);
+          arms[arm].push_back(options_.bounds.clamp(s));
+        }
+      scores[arm].resize(arms[arm].size());
+    }
+    const std::size_t nl = arms[0].size(), nr = arms[1].size();
+    exec.for_each_index(nl + nr, [&](std::size_t i) {
+      const stereo_arm_state& s = i < nl ? arms[0][i] : arms[1][i - nl];
+      const double v = f(s);
+      (i < nl ? scores[0][i] : scores[1][i - nl]) =
+          std::isfinite(v) ? v : -std::numeric_limits<double>::infinity();
+    });
+    evaluations += nl + nr;
+    std::array<std::vector<std::size_t>, 2> ranked;
+    for (int arm = 0; arm < 2; ++arm) {
+      ranked[arm].resize(arms[arm].size());
+      std::iota(ranked[arm].begin(), ranked[arm].end(), std::size_t{0});
+      std::stable_sort(ranked[arm].begin(), ranked[arm].end(), [&](std::size_t a, std::size_t b) {
+        return scores[arm][a] > scores[arm][b];
+      });
+    }
+    std::vector<stereo_arm_state> out;
+    out.reserve(count);
+    for (std::size_t k = 0; k < count; ++k) {
+      stereo_arm_state s = base;
+      s.segment<4>(left_upper_elevation) =
+          arms[0][ranked[0][k % nl]].template segment<4>(left_upper_elevation);
+      s.segment<4>(right_upper_elevation) =
+          arms[1][ranked[1][k % nr]].template segment<4>(right_upper_elevation);
       out.push_back(s);
     }
     return out;

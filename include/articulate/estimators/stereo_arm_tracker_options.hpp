@@ -119,6 +119,53 @@ struct stereo_depth_head_options {
   }
 };
 
+/// Data-driven arm proposals (estimators/stereo_arm_tracker_hands.hpp; not in the
+/// thesis): on every frame, the non-torso points farthest from each shoulder are hand
+/// candidates, and inverse kinematics turns each into arm angles at `swivels` elbow
+/// positions. Each arm's proposals, and the previous frame's best arm, are scored with the
+/// other arm of that best particle, ranked, and the k-th best left is paired with the k-th
+/// best right in `share` of the APF's initial particles.
+struct stereo_hand_proposal_options {
+  /// Fraction of the particles (rounded down) replaced by proposals on every frame with
+  /// a pose: default 0.05, range [0, 0.5] (0: no proposals, the thesis).
+  double share = 0.05;
+  /// Hand candidates per arm: count, default 3, range [1, 32].
+  std::size_t candidates = 3;
+  /// Least distance between two candidates of one arm: metres, default 0.15 (a hand's
+  /// length: the next candidate is another limb or another end), range [0, 2].
+  double spacing = 0.15;
+  /// Elbow positions per candidate about the shoulder-hand axis: count, default 4, range
+  /// [1, 32].
+  std::size_t swivels = 4;
+  /// Points nearer the shoulder than this are not hands: metres, default 0.2, range
+  /// [0, max_reach).
+  double min_reach = 0.2;
+  /// Points farther from the shoulder than this are not the arm's: metres, default 0.95
+  /// (the longest arm of the bounds, 0.86 m to the middle of the hand, and half a hand),
+  /// range (0, 5].
+  double max_reach = 0.95;
+  /// How far a hand may cross the body's midline (the head's axis) toward the other arm:
+  /// metres, default 0.1, range [0, 2].
+  double cross = 0.1;
+
+  void validate(std::string_view where) const {
+    require(share >= 0 && share <= 0.5, where, "hand_proposals.share", "must be in [0, 0.5]",
+            share);
+    require(candidates >= 1 && candidates <= 32, where, "hand_proposals.candidates",
+            "must be in [1, 32]", candidates);
+    require(std::isfinite(spacing) && spacing >= 0 && spacing <= 2, where, "hand_proposals.spacing",
+            "must be in [0, 2] m", spacing);
+    require(swivels >= 1 && swivels <= 32, where, "hand_proposals.swivels", "must be in [1, 32]",
+            swivels);
+    require(std::isfinite(max_reach) && max_reach > 0 && max_reach <= 5, where,
+            "hand_proposals.max_reach", "must be in (0, 5] m", max_reach);
+    require(std::isfinite(min_reach) && min_reach >= 0 && min_reach < max_reach, where,
+            "hand_proposals.min_reach", "must be in [0, max_reach) m", min_reach);
+    require(std::isfinite(cross) && cross >= 0 && cross <= 2, where, "hand_proposals.cross",
+            "must be in [0, 2] m", cross);
+  }
+};
+
 struct stereo_arm_tracker_options {
   /// Particles of the APF (sec. 6.2): count, default 600, range [1, 100000]. The thesis
   /// gives no number; 600 is three times the postures, so a restart holds each posture
@@ -183,6 +230,8 @@ struct stereo_arm_tracker_options {
   torso_yaw_options torso_yaw{};
   /// The depth head detector (the default head source).
   stereo_depth_head_options heads{};
+  /// Data-driven arm proposals from the hand candidates (stereo_arm_tracker_hands.hpp).
+  stereo_hand_proposal_options hand_proposals{};
 
   /// Perturbation of the APF (Fig. 6.3, "perturb samples"): Gaussian with these standard
   /// deviations at layer 0, shrinking by sqrt(1/2) per layer. Not in the thesis. Lengths
@@ -223,6 +272,7 @@ struct stereo_arm_tracker_options {
     box.validate(std::string(where) + " (box)");
     torso_yaw.validate(std::string(where) + " (torso_yaw)");
     heads.validate(where);
+    hand_proposals.validate(where);
     require(std::isfinite(length_sigma) && length_sigma >= 0 && length_sigma <= 1, where,
             "length_sigma", "must be in [0, 1] m", length_sigma);
     require(std::isfinite(angle_sigma) && angle_sigma >= 0 && angle_sigma <= 3.15, where,
