@@ -45,7 +45,8 @@ namespace {
 constexpr const char* help =
     "train_detectors --output FILE [--scenes N] [--test N] [--seed S] [--iterations I]\n"
     "                [--rounds R] [--positions P] [--quiet]\n"
-    "train_detectors --find-heads N [--heads colour|silhouette] [--seed S] [--quiet]\n"
+    "train_detectors --find-heads N [--heads colour|silhouette] [--crop MARGIN] [--seed S]\n"
+    "                [--quiet]\n"
     "Trains the ch. 5 part detectors (real AdaBoost, bootstrapped with the search) on\n"
     "generated colour scenes and writes them as text.\n"
     "  --output      model file to write\n"
@@ -55,10 +56,14 @@ constexpr const char* help =
     "  --find-heads  instead of training: N held-out generated scenes (every second one\n"
     "                seen from behind) through the whole estimator, heads found (--heads);\n"
     "                prints the true head's recall among the finder's hypotheses, the neck\n"
-    "                found at Rank 1 and the arm PCK@0.2 at Rank 1 and 10 (the training\n"
-    "                options are an error with it)\n"
+    "                found at Rank 1, the arm PCK@0.2 at Rank 1 and 10 and the head\n"
+    "                width found per unit of model scale (the training options are an\n"
+    "                error with it)\n"
     "  --heads       the head source of --find-heads: colour (detect::colour_head_finder,\n"
     "                the estimator's default) or silhouette (detect::silhouette_head_finder)\n"
+    "  --crop        --find-heads on each scene cut to its joints' extent widened by this\n"
+    "                share of it on each side, as photographs cropped about their person\n"
+    "                (default 0: the whole scene; range 0-2)\n"
     "  --seed        seed of the scenes (default 1)\n"
     "  --iterations  bootstrapping iterations of Fig. 5.2 (default 2, range 1-5)\n"
     "  --rounds      boosting rounds per limb, at most this many features (default 40,\n"
@@ -166,6 +171,40 @@ scene_sample make_scene(std::uint64_t seed, std::uint64_t index, bool back = fal
   return s;
 }
 
+// The scene cut to its joints' extent (every model joint, the top of the head included)
+// widened by `margin` times that extent on each side and clipped to the image, as the
+// annotated photographs are cropped about their person; the head box and the truth move
+// with it. The crop is at least 16 px on a side.
+scene_sample crop_scene(scene_sample s, double margin) {
+  double x0 = s.truth[1].x(), x1 = x0, y0 = s.truth[1].y(), y1 = y0;
+  for (std::size_t k = 1; k < s.truth.size(); ++k) {
+    x0 = std::min(x0, s.truth[k].x());
+    x1 = std::max(x1, s.truth[k].x());
+    y0 = std::min(y0, s.truth[k].y());
+    y1 = std::max(y1, s.truth[k].y());
+  }
+  const double mx = margin * (x1 - x0), my = margin * (y1 - y0);
+  const index_t w = s.rgb.cols(), h = s.rgb.rows();
+  index_t cx0 = std::clamp<index_t>(static_cast<index_t>(std::floor(x0 - mx)), 0, w - 1);
+  index_t cy0 = std::clamp<index_t>(static_cast<index_t>(std::floor(y0 - my)), 0, h - 1);
+  index_t cx1 = std::clamp<index_t>(static_cast<index_t>(std::ceil(x1 + mx)) + 1, 1, w);
+  index_t cy1 = std::clamp<index_t>(static_cast<index_t>(std::ceil(y1 + my)) + 1, 1, h);
+  if (cx1 - cx0 < 16) {
+    cx0 = std::max<index_t>(0, std::min(cx0, w - 16));
+    cx1 = std::min<index_t>(w, cx0 + 16);
+  }
+  if (cy1 - cy0 < 16) {
+    cy0 = std::max<index_t>(0, std::min(cy0, h - 16));
+    cy1 = std::min<index_t>(h, cy0 + 16);
+  }
+  image<rgb8> cut = s.rgb.block(cy0, cx0, cy1 - cy0, cx1 - cx0);
+  s.rgb = std::move(cut);
+  s.head.box.x -= cx0;
+  s.head.box.y -= cy0;
+  for (auto& p : s.truth) p -= point2d(static_cast<double>(cx0), static_cast<double>(cy0));
+  return s;
+}
+
 // The factor that takes the scene to the estimator's working resolution (as
 // image_pose_estimator::estimate_person does), and the image at it.
 struct working {
@@ -238,23 +277,30 @@ bool head_matches(const rect& found, const rect& truth) {
 // the whole estimator (the head source HeadSource, colour costs, default options): the share of
 // scenes whose true head is among the head source's first 1, 3 and 8 hypotheses, the share of
 // scenes whose first person's Rank-1 neck is within 0.2 torso of the truth, and the arm
-// joints' PCK@0.2 of the first person at Rank 1 and Rank 10.
+// joints' PCK@0.2 of the first person at Rank 1 and Rank 10, and the median width of the
+// head found per unit of the person's model scale (the calibration of the estimator's
+// reference_head_width). With `crop` > 0 each scene is cut about its person (crop_scene).
 template <class HeadSource>
-int find_heads(std::size_t n, std::uint64_t seed, bool quiet) {
-  const image_pose_estimator<no_face_source, HeadSource> est;  // default options, colour costs
+int find_heads(std::size_t n, std::uint64_t seed, double crop, bool quiet,
+               const image_pose_estimator_options& options = {}) {
+  const image_pose_estimator<no_face_source, HeadSource> est(options);  // colour costs
   const auto& finder = est.head_finder();
   constexpr std::array<std::size_t, 3> recall_ranks{1, 3, 8};
   std::array<double, 3> recall{0.0, 0.0, 0.0};
   std::array<double, 2> hits{0.0, 0.0}, back_hits{0.0, 0.0};
-  double necks = 0, back_necks = 0, seconds = 0;
+  double necks = 0, back_necks = 0, seconds = 0, cols = 0, rows = 0;
+  std::vector<double> width_by_arms, width_by_torso;
   const io::progress_bar bar(n, quiet);
   for (std::size_t k = 0; k < n; ++k) {
     const bool back = k % 2 == 1;
-    const scene_sample s = make_scene(seed + 104729, k, back);
+    const scene_sample s = crop > 0 ? crop_scene(make_scene(seed + 104729, k, back), crop)
+                                    : make_scene(seed + 104729, k, back);
     const auto at = [&](joint j) {
       return s.truth[static_cast<std::size_t>(search::upper_body_index(j))];
     };
     const double torso = (at(joint::lower_neck) - at(joint::pelvis)).norm();
+    cols += static_cast<double>(s.rgb.cols());
+    rows += static_cast<double>(s.rgb.rows());
     // Head recall over the list the estimator searches (no faces here): the first
     // hypothesis that matches the true head (centre within half a true head width, width
     // within a factor 1.5).
@@ -265,6 +311,24 @@ int find_heads(std::size_t n, std::uint64_t seed, bool quiet) {
           if (i < recall_ranks[q]) recall[q] += 1;
         break;
       }
+    // The scale calibration: the first hypothesis whose top centre (the model's root) is
+    // within half a true head width of the true head's (any width), its width per unit of
+    // the person's model scale, the
+    // scale being the person's upper arms over the Fig. 4.3 model's typical 80 px (and its
+    // neck-pelvis over the model's typical 160 px).
+    for (const auto& f : found) {
+      const double tw = static_cast<double>(s.head.box.width);
+      const double dx = (static_cast<double>(f.box.x) + 0.5 * static_cast<double>(f.box.width)) -
+                        (static_cast<double>(s.head.box.x) + 0.5 * tw);
+      const auto dy = static_cast<double>(f.box.y - s.head.box.y);
+      if (std::hypot(dx, dy) > 0.5 * tw) continue;
+      const double upper_arms = 0.5 * ((at(joint::shoulder_l) - at(joint::elbow_l)).norm() +
+                                       (at(joint::shoulder_r) - at(joint::elbow_r)).norm());
+      const auto fw = static_cast<double>(f.box.width);
+      if (upper_arms > 0) width_by_arms.push_back(fw * 80.0 / upper_arms);
+      if (torso > 0) width_by_torso.push_back(fw * 160.0 / torso);
+      break;
+    }
     const auto start = std::chrono::steady_clock::now();
     const image_pose_result r = est.estimate(s.rgb);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -314,6 +378,18 @@ int find_heads(std::size_t n, std::uint64_t seed, bool quiet) {
   if (nb > 0)
     std::cout << "  behind: neck at Rank 1 " << back_necks / nb << "  Rank 1 "
               << back_hits[0] / (6 * nb) << "  Rank 10 " << back_hits[1] / (6 * nb) << '\n';
+  const auto median = [](std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  std::cout << "  scenes: " << std::setprecision(1) << cols / static_cast<double>(n) << " x "
+            << rows / static_cast<double>(n) << " px on average\n";
+  std::cout << "  head box width at model scale 1 (median of " << width_by_arms.size()
+            << " heads found, px): " << std::setprecision(1) << median(width_by_arms)
+            << " by the upper arms, " << median(width_by_torso)
+            << " by the neck-pelvis (the estimator's reference_head_width: "
+            << est.options().reference_head_width << ")\n";
   std::cout << "  " << std::setprecision(1) << 1000.0 * seconds / static_cast<double>(n)
             << " ms per scene (wall)\n";
   return 0;
@@ -329,6 +405,7 @@ int main(int argc, char** argv) {
                                 {"test"},
                                 {"find-heads"},
                                 {"heads"},
+                                {"crop"},
                                 {"seed"},
                                 {"iterations"},
                                 {"rounds"},
@@ -346,14 +423,19 @@ int main(int argc, char** argv) {
           cli.fail(std::string("option --") + unused + " is not used with --find-heads");
       const auto n = static_cast<std::size_t>(cli.get_int("find-heads", 40, 1, 5000));
       const auto seed = static_cast<std::uint64_t>(cli.get_int("seed", 1, 0, 1 << 30));
+      const double crop = cli.get_double("crop", 0.0);
+      if (crop < 0.0 || crop > 2.0)
+        cli.fail("option --crop must be in [0, 2], got " + std::to_string(crop));
       const std::string heads = cli.get("heads", "colour");
       if (heads == "colour")
-        return find_heads<detect::colour_head_finder>(n, seed, cli.has("quiet"));
+        return find_heads<detect::colour_head_finder>(n, seed, crop, cli.has("quiet"));
       if (heads == "silhouette")
-        return find_heads<detect::silhouette_head_finder>(n, seed, cli.has("quiet"));
+        return find_heads<detect::silhouette_head_finder>(n, seed, crop, cli.has("quiet"));
       cli.fail("option --heads must be colour or silhouette, not '" + heads + "'");
     }
-    if (cli.has("heads")) cli.fail("option --heads is used only with --find-heads");
+    for (const char* only : {"heads", "crop"})
+      if (cli.has(only))
+        cli.fail(std::string("option --") + only + " is used only with --find-heads");
     const std::string output = cli.require("output");
     const auto scenes = static_cast<std::size_t>(cli.get_int("scenes", 60, 4, 5000));
     const auto tests = static_cast<std::size_t>(cli.get_int("test", 20, 0, 5000));

@@ -459,7 +459,7 @@ TEST_CASE(
   learned_cost_weights w;
   w.learned = 0.01;
   w.training_head_width = 10.0;
-  const double s = 10.0 / 36.0;
+  const double s = 10.0 / w.reference_head_width;
   CHECK(
       learned_colour_costs({det}, w)(img, m, 10.0)(c, p, q, 6.0f) ==
       doctest::Approx(none(img, m, 10.0)(c, p, q, 6.0f) - 0.01 * area * s * s * 2.0).epsilon(1e-5));
