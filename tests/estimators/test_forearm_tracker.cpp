@@ -5,7 +5,7 @@
 // without a head, the skin-run and arm-model geometry, the tip search, the hand-only
 // fallback of a sleeved forearm and its elbow at the sleeve's bend, the circle re-finding
 // a hand after a fast swing, the hand held while the re-detection waits, the foreshortened
-// hand, and bad input.
+// hand, the shoulders' height from the shirt's top, and bad input.
 #include <articulate/detect/colour_forearm.hpp>
 #include <articulate/detect/colour_forearm_tracking.hpp>
 #include <articulate/estimators/forearm_tracker.hpp>
@@ -482,6 +482,100 @@ TEST_CASE("colour forearm: sleeve_elbow rejects bad input naming it") {
   t = {};
   t.sleeve.angles = 0;
   CHECK_THROWS_WITH_AS(t.validate(), doctest::Contains("angles"), invalid_argument);
+}
+
+TEST_CASE("colour forearm: shirt_shoulder_height reads the shirt's top below the chin") {
+  const rect head{145, 30, 28, 40};  // h = 40, chin at row 70, centre column 159
+  const index_t top = 96;            // the shirt's top row
+  const auto torso = [&](index_t x, index_t y) { return y >= top && x >= 100 && x <= 220; };
+  const shoulder_height_options o;  // depth 0.15 h below the top
+  const std::optional<double> dy = shirt_shoulder_height(torso, head, 0.69);
+  REQUIRE(dy.has_value());
+  CHECK(*dy == doctest::Approx((96.0 - 30.0) / 40.0 + o.depth));
+  // A shirt-coloured line one pixel high above the shirt is not its top (run: 3 pixels).
+  const auto lined = [&](index_t x, index_t y) { return torso(x, y) || y == 80; };
+  CHECK(*shirt_shoulder_height(lined, head, 0.69) == doctest::Approx(*dy));
+  // A sleeve raised over the left shoulder's columns (x 178-195, from the chin down): that
+  // side's top is the chin, the shoulders' the lower side's, still the shirt's top.
+  const auto raised = [&](index_t x, index_t y) { return torso(x, y) || (x >= 178 && x <= 195); };
+  CHECK(*shirt_shoulder_height(raised, head, 0.69) == doctest::Approx(*dy));
+  // Both sides covered from the chin: the chin.
+  const auto both = [&](index_t x, index_t y) { return raised(x, y) || (x >= 123 && x <= 140); };
+  CHECK(*shirt_shoulder_height(both, head, 0.69) == doctest::Approx(1.0 + o.depth));
+  // Only two of a side's five columns (0.05 h apart) on the shirt: no height from that side.
+  const auto narrow = [&](index_t x, index_t y) { return y >= top && x >= 184 && x <= 186; };
+  CHECK_FALSE(shirt_shoulder_height(narrow, head, 0.69).has_value());
+  // No shirt within reach (2.4 h below the box's top, row 126): nothing.
+  const auto low = [&](index_t, index_t y) { return y >= 127; };
+  CHECK_FALSE(shirt_shoulder_height(low, head, 0.69).has_value());
+  CHECK(shirt_shoulder_height(low, head, 0.69, shoulder_height_options{0.05, 2.6, 0.05, 0.15})
+            .has_value());
+}
+
+TEST_CASE("colour forearm: shirt_shoulder_height rejects bad input naming it") {
+  const auto shirt = [](index_t, index_t) { return true; };
+  const rect head{145, 30, 28, 40};
+  CHECK_THROWS_NAMING(shirt_shoulder_height(shirt, rect{145, 30, 28, 0}, 0.69), "head");
+  CHECK_THROWS_NAMING(shirt_shoulder_height(shirt, head, 0.0), "shoulder_dx");
+  CHECK_THROWS_NAMING(shirt_shoulder_height(shirt, head, std::nan("")), "shoulder_dx");
+  const auto bad = [&](auto set, const char* name) {
+    shoulder_height_options o;
+    set(o);
+    CHECK_THROWS_NAMING(shirt_shoulder_height(shirt, head, 0.69, o), name);
+    forearm_tracker_options t;
+    t.shoulder = o;
+    CHECK_THROWS_NAMING(forearm_tracker<>(t), name);
+  };
+  bad([](shoulder_height_options& o) { o.run = 0; }, "run");
+  bad([](shoulder_height_options& o) { o.run = 2; }, "run");
+  bad([](shoulder_height_options& o) { o.reach = 1; }, "reach");
+  bad([](shoulder_height_options& o) { o.spacing = -0.1; }, "spacing");
+  bad([](shoulder_height_options& o) { o.depth = std::numeric_limits<double>::infinity(); },
+      "depth");
+}
+
+TEST_CASE("forearm tracker: the circle's elbow hangs from the shoulder the shirt's top gives") {
+  // A sleeved arm whose shoulder lies 15.6 px below the Fig. 3.3 model's (1.41 h): the
+  // shirt's top at row 96, the joint 0.15 h below it, the elbow drawn where the arm model
+  // (arm_model_elbow, rest lengths) bends it from that shoulder to the hand. With the sleeve
+  // cue off the circle's elbow is arm_model_elbow's from the shoulder the shirt gives.
+  const double h = 40;
+  const index_t top = 96;
+  const colour_forearm_options fo;
+  const double upper = fo.upper_arm_length * h,
+               fore = forearm_tracker_options{}.rest_forearm_length * h;
+  const point2d model_shoulder = shoulder_for(head_box, arm_side::left, fo);
+  const point2d shoulder(model_shoulder.x(), double(top) + 0.15 * h);
+  const point2d hand(236, 176), elbow = arm_model_elbow(shoulder, hand, upper, fore, 1.0);
+  image<rgb8> img(H, W);
+  for (index_t k = 0; k < img.size(); ++k) img.data()[k] = wall_c;
+  for (index_t y = top; y < 200; ++y)
+    for (index_t x = 119; x <= 199; ++x) img(y, x) = shirt_c;
+  for (index_t y = head_box.y; y < head_box.bottom(); ++y)
+    for (index_t x = head_box.x; x < head_box.right(); ++x)
+      img(y, x) = y < head_box.y + head_box.height / 4 ? hair_c : skin_c;
+  fill_segment(img, shoulder, elbow, 16, shirt_c);
+  fill_segment(img, elbow, hand - 12 * (hand - elbow).normalized(), 16, shirt_c);
+  fill_disc(img, hand, 0.3 * h, skin_c);
+  const auto circle = [&](bool measure) {
+    forearm_tracker_options o;
+    o.sleeve_elbow = false;
+    o.measure_shoulder = measure;
+    given_tracker t(o);
+    t.policies().head.box = head_box;
+    const auto r = t.track(img);
+    REQUIRE(r.arms[0].model == forearm_model::pointing);
+    CHECK((r.arms[0].forearm.hand - hand).norm() < 3);
+    return r.arms[0].forearm;
+  };
+  const forearm_segment measured = circle(true);
+  CHECK((measured.elbow - arm_model_elbow(shoulder, measured.hand, upper, fore, 1.0)).norm() < 1.5);
+  CHECK((measured.elbow - elbow).norm() < 3);
+  // The model's shoulder alone: its elbow, bent from 15.6 px higher, 10+ px off.
+  const forearm_segment modelled = circle(false);
+  CHECK((modelled.elbow - arm_model_elbow(model_shoulder, modelled.hand, upper, fore, 1.0)).norm() <
+        1e-6);
+  CHECK((modelled.elbow - elbow).norm() > 10);
 }
 
 TEST_CASE("forearm tracker: a forearm seen at half its length has its hand foreshortened too") {

@@ -11,11 +11,15 @@
 //    sites: the same zero-cost optimum as eq. 3.3's sum, with the squared form LM needs;
 //  - fullness and coverage (Fig. 3.7): the share of the model's interior pixels that are
 //    skin, and the share of the skin pixels of the expanded region of interest that the
-//    model covers.
+//    model covers;
+//  - the arm geometry of a hand seen alone: the arm model's elbow, the bend of a sleeve's
+//    colour ridge (sleeve_elbow), and the shoulders' height read from the shirt's top
+//    (shirt_shoulder_height).
 // The LM is the library's own: three (two for the circle) parameters, normal equations
 // solved in closed form, no allocation, and a fixed iteration count as in the thesis.
 
 #include <articulate/core/error.hpp>
+#include <articulate/core/rect.hpp>
 #include <articulate/detect/colour_forearm.hpp>
 
 #include <Eigen/Core>
@@ -24,6 +28,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <numbers>
 #include <optional>
@@ -432,6 +437,87 @@ template <class ArmColour>
     }
   }
   return best;
+}
+
+/// The search of shirt_shoulder_height (lengths in head heights h).
+struct shoulder_height_options {
+  /// A column's shirt top is the first row below the chin that starts a run of shirt
+  /// pixels this long: default 0.05 (3 pixels at h = 61: a lone shirt-coloured pixel is not
+  /// the shoulder), range (0, 1].
+  double run = 0.05;
+  /// Rows searched: from the chin down to this far below the head box's top: default 2.4
+  /// (the Fig. 3.3 shoulder at 1.41 plus an upper arm's rest length), range (1, 10].
+  double reach = 2.4;
+  /// Five columns per side about the arm model's shoulder column, this far apart: default
+  /// 0.05 (the detector's position step), range [0, 1].
+  double spacing = 0.05;
+  /// The shoulder joint lies this far below the shirt's top: default 0.15 (half the
+  /// forearm's 0.3 width: the centre of the upper arm's rounded top), range [0, 2].
+  double depth = 0.15;
+
+  void validate(std::string_view where = "articulate::shirt_shoulder_height") const {
+    require(std::isfinite(run) && run > 0 && run <= 1, where, "run", "must be in (0, 1]", run);
+    require(std::isfinite(reach) && reach > 1 && reach <= 10, where, "reach", "must be in (1, 10]",
+            reach);
+    require(std::isfinite(spacing) && spacing >= 0 && spacing <= 1, where, "spacing",
+            "must be in [0, 1]", spacing);
+    require(std::isfinite(depth) && depth >= 0 && depth <= 2, where, "depth", "must be in [0, 2]",
+            depth);
+  }
+};
+
+/// The height of the shoulders below the head box's top, in head heights, read from the
+/// shirt: in each of five columns about the arm model's shoulder column on each side
+/// (head centre +- (shoulder_dx + spacing k) h, k = -2..2), the first row from the chin
+/// down to `reach` that starts a run of `run` shirt pixels (`shirt(x, y)`: true for a
+/// frame pixel of the shirt's colours, false outside the frame) is the shirt's top there;
+/// a side's top is the median of its columns (at least 3 found), the shoulders' the lower
+/// of the two sides (an arm raised above its shoulder covers that side's columns with its
+/// sleeve; a hanging one leaves them), and the joint lies `depth` below it. Nothing when
+/// neither side has 3 columns with a top. The Fig. 3.3 model places the shoulder at a
+/// fixed offset from the head box; the shirt says where this subject's shoulders are.
+/// Valid input (else invalid_argument naming it): a non-empty head box, shoulder_dx in
+/// (0, 5], valid options.
+template <class IsShirt>
+[[nodiscard]] std::optional<double> shirt_shoulder_height(const IsShirt& shirt, const rect& head,
+                                                          double shoulder_dx,
+                                                          const shoulder_height_options& o = {}) {
+  constexpr std::string_view where = "articulate::shirt_shoulder_height";
+  o.validate(where);
+  require(!head.empty(), where, "head", "must be a non-empty box", head.width * head.height);
+  require(std::isfinite(shoulder_dx) && shoulder_dx > 0 && shoulder_dx <= 5, where, "shoulder_dx",
+          "must be in (0, 5]", shoulder_dx);
+  const double h = static_cast<double>(head.height);
+  const double cx = static_cast<double>(head.x) + 0.5 * static_cast<double>(head.width);
+  const auto top_y = static_cast<double>(head.y);
+  const auto last = static_cast<index_t>(std::floor(top_y + o.reach * h));
+  const auto run = static_cast<index_t>(std::floor(o.run * h)) + 1;  // pixels, the first included
+  std::optional<double> lower;
+  for (const double sign : {1.0, -1.0}) {
+    std::array<double, 5> tops{};
+    std::size_t found = 0;
+    for (int k = -2; k <= 2; ++k) {
+      const auto x =
+          static_cast<index_t>(std::lround(cx + sign * (shoulder_dx + o.spacing * k) * h));
+      for (index_t y = head.bottom(); y <= last; ++y) {
+        index_t n = 0;
+        while (n < run && shirt(x, y + n)) ++n;
+        if (n == run) {
+          // kept in ascending order (insertion)
+          std::size_t i = found++;
+          const double v = (static_cast<double>(y) - top_y) / h;
+          for (; i > 0 && tops[i - 1] > v; --i) tops[i] = tops[i - 1];
+          tops[i] = v;
+          break;
+        }
+      }
+    }
+    if (found < 3) continue;
+    const double median = tops[found / 2];
+    if (!lower || median > *lower) lower = median;
+  }
+  if (!lower) return std::nullopt;
+  return *lower + o.depth;
 }
 
 /// Fig. 3.7's scores of a placement.

@@ -53,6 +53,7 @@ class forearm_tracker {
     skin_ = skin_lookup{};
     shirt_ = skin_lookup{};
     shirt_due_ = false;
+    shoulder_dy_.reset();
     frame_ = 0;
     last_skin_update_ = -1000000;
   }
@@ -102,7 +103,8 @@ class forearm_tracker {
       if (fresh.learn(frame, *head, options_.features.normalisation)) {
         skin_ = std::move(fresh);
         last_skin_update_ = frame_;
-        shirt_due_ = options_.sleeve_elbow;  // relearned when an arm needs it (step_arm)
+        // relearned when an arm needs it (step_arm)
+        shirt_due_ = options_.sleeve_elbow || options_.measure_shoulder;
       }
     }
     // The caller's frame is read only during this call: the view is cleared on every way
@@ -184,7 +186,9 @@ class forearm_tracker {
   }
 
   // The forearm a placement stands for. The circle has no orientation (Fig. 3.6(c)): its
-  // elbow is the Fig. 3.3 arm model's for that hand (arm_model_elbow, rest lengths).
+  // elbow is the Fig. 3.3 arm model's for that hand (arm_model_elbow, rest lengths), from
+  // the shoulder at the height the shirt gives (measure_shoulder) when it gave one; the
+  // sleeve cue's ridge starts at the model's shoulder (inside the shirt either way).
   [[nodiscard]] forearm_segment segment_of(const forearm_placement& p, const arm_memory& m,
                                            double h, const rect& head, arm_side side) const {
     forearm_segment s;
@@ -192,10 +196,13 @@ class forearm_tracker {
     if (p.model == forearm_model::pointing) {
       const auto& fo = options_.features;
       const point2d shoulder = shoulder_for(head, side, fo);
+      point2d hung = shoulder;
+      if (options_.measure_shoulder && shoulder_dy_)
+        hung.y() = static_cast<double>(head.y) + *shoulder_dy_ * h;
       s.hand = p.centre;
       s.elbow =
-          arm_model_elbow(shoulder, p.centre, fo.upper_arm_length * h,
-                          options_.rest_forearm_length * h, side == arm_side::left ? 1.0 : -1.0);
+          arm_model_elbow(hung, p.centre, fo.upper_arm_length * h, options_.rest_forearm_length * h,
+                          side == arm_side::left ? 1.0 : -1.0);
       if (options_.sleeve_elbow && shirt_.trained() && !view_.empty())
         s.elbow =
             sleeve_elbow(arm_colour(head), shoulder, s.hand, s.elbow, h, options_.sleeve).elbow;
@@ -520,7 +527,8 @@ class forearm_tracker {
 
   // The shirt's colour model: the skin model's learning (sec. 3.2.1) on the torso region
   // below the chin (skin_lookup::learn reads the central half of the width and 30-90 % of
-  // the height of the box it is given, so the box is that region grown accordingly).
+  // the height of the box it is given, so the box is that region grown accordingly); then
+  // the shoulders' height from the shirt's top (measure_shoulder).
   void learn_shirt(image_view<const rgb8> frame, const rect& head) {
     const double h = static_cast<double>(head.height);
     const double cx = static_cast<double>(head.x) + 0.5 * static_cast<double>(head.width);
@@ -533,8 +541,18 @@ class forearm_tracker {
     if (fresh.learn(frame,
                     rect{px(cx - 0.5 * bw), px(top - 0.3 * bh), std::max<index_t>(4, px(bw)),
                          std::max<index_t>(4, px(bh))},
-                    options_.features.normalisation))
+                    options_.features.normalisation)) {
       shirt_ = std::move(fresh);
+      if (options_.measure_shoulder) {
+        const auto t = static_cast<float>(options_.features.skin_threshold);
+        shoulder_dy_ = shirt_shoulder_height(
+            [&](index_t x, index_t y) {
+              return x >= 0 && y >= 0 && x < frame.width() && y < frame.height() &&
+                     shirt_(frame(x, y)) > t;
+            },
+            head, options_.features.shoulder_dx, options_.shoulder);
+      }
+    }
   }
   // 1 where the frame's pixel has the shirt's or the skin's colour (outside the face mask
   // and the frame: 0), for sleeve_elbow.
@@ -613,9 +631,10 @@ class forearm_tracker {
   std::array<arm_memory, 2> arms_{};
   std::optional<rect> head_;
   skin_lookup skin_;
-  skin_lookup shirt_;              // the shirt's colours (learn_shirt), for sleeve_elbow
-  bool shirt_due_ = false;         // the skin was relearned after the shirt
-  image_view<const rgb8> view_{};  // the frame being tracked, during track() only
+  skin_lookup shirt_;                  // the shirt's colours (learn_shirt), for sleeve_elbow
+  bool shirt_due_ = false;             // the skin was relearned after the shirt
+  std::optional<double> shoulder_dy_;  // shirt_shoulder_height at the last shirt learned
+  image_view<const rgb8> view_{};      // the frame being tracked, during track() only
   colour_features features_;
   long long frame_ = 0;
   long long last_skin_update_ = -1000000;

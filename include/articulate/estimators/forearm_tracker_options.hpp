@@ -117,6 +117,16 @@ struct forearm_tracker_options {
   double shirt_half_width = 0.45;
   double shirt_top = 0.6;
   double shirt_bottom = 1.6;
+  /// The shoulder from which the circle's arm-model elbow hangs (arm_model_elbow, also
+  /// sleeve_elbow's prior) is at the height read from the shirt's top
+  /// (detect/colour_forearm_tracking.hpp shirt_shoulder_height, measured whenever the shirt's model
+  /// is learned) instead of the Fig. 3.3 model's fixed 1.41 h below the head box's top: default
+  /// true. The circle's elbow comes from the arm model alone (the hand has no orientation), so it
+  /// inherits every error of that shoulder; the detector and the loss test keep the model's
+  /// shoulder (their upper-arm term is soft).
+  bool measure_shoulder = true;
+  /// That measurement's run, rows, columns and depth (head heights).
+  shoulder_height_options shoulder{};
   /// 3/4 model length as a share of the lateral model's: default 0.55, range (0, 1).
   double three_quarter_ratio = 0.55;
   /// Pointing circle diameter: head heights, default 0.6 (a hand seen end-on), range
@@ -179,6 +189,7 @@ struct forearm_tracker_options {
     require(std::isfinite(accept_score) && accept_score > 0 && accept_score <= 1000, where,
             "accept_score", "must be in (0, 1000]", accept_score);
     sleeve.validate(std::string(where) + " (sleeve)");
+    shoulder.validate(std::string(where) + " (shoulder)");
     require(std::isfinite(shirt_half_width) && shirt_half_width > 0 && shirt_half_width <= 5, where,
             "shirt_half_width", "must be in (0, 5]", shirt_half_width);
     require(std::isfinite(shirt_top) && shirt_top >= 0 && shirt_top < 10, where, "shirt_top",
