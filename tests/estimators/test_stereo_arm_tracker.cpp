@@ -452,6 +452,7 @@ TEST_CASE("a restart keeps the previous frame's best restart_keep of the particl
   o.particles = 40;
   o.layers = 2;
   o.restart.period = 2;
+  o.hand_proposals.share = 0;  // the kept particles alone carry the fit over
   using fixed_policies = stereo_arm_tracker_policies<>::with_heads<fixed_head>;
   const auto make = [&](double keep) {
     stereo_arm_tracker_options k = o;
@@ -952,7 +953,8 @@ TEST_CASE("hand proposals find a forearm that moved past the particles between r
   CHECK(proposed.best.score > plain.best.score);
   // The proposals cost one evaluation per candidate arm (base's own arm included).
   CHECK(proposed.evaluations > plain.evaluations);
-  CHECK(proposed.evaluations <= plain.evaluations + 2 * (1 + 3 * 4));
+  const stereo_hand_proposal_options hp;
+  CHECK(proposed.evaluations <= plain.evaluations + 2 * (1 + hp.candidates * hp.swivels));
 }
 
 TEST_CASE("hand proposal options out of range are rejected by name") {

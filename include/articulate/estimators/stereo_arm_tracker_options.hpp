@@ -134,9 +134,10 @@ struct stereo_hand_proposal_options {
   /// Least distance between two candidates of one arm: metres, default 0.15 (a hand's
   /// length: the next candidate is another limb or another end), range [0, 2].
   double spacing = 0.15;
-  /// Elbow positions per candidate about the shoulder-hand axis: count, default 4, range
-  /// [1, 32].
-  std::size_t swivels = 4;
+  /// Elbow positions per candidate about the shoulder-hand axis, 45 degrees apart at the
+  /// default: count, default 8, range [1, 32] (docs/stereo-tracker.md compares 4, 8 and
+  /// 12).
+  std::size_t swivels = 8;
   /// Points nearer the shoulder than this are not hands: metres, default 0.2, range
   /// [0, max_reach).
   double min_reach = 0.2;
