@@ -5,7 +5,8 @@
 // without a head, the skin-run and arm-model geometry, the tip search, the hand-only
 // fallback of a sleeved forearm and its elbow at the sleeve's bend, the circle re-finding
 // a hand after a fast swing, the hand held while the re-detection waits, the foreshortened
-// hand, the shoulders' height from the shirt's top, and bad input.
+// hand, the shoulders' height from the shirt's top (the circle's elbow and the loss
+// test's reach hang from it), and bad input.
 #include <articulate/detect/colour_forearm.hpp>
 #include <articulate/detect/colour_forearm_tracking.hpp>
 #include <articulate/estimators/forearm_tracker.hpp>
@@ -576,6 +577,49 @@ TEST_CASE("forearm tracker: the circle's elbow hangs from the shoulder the shirt
   CHECK((modelled.elbow - arm_model_elbow(model_shoulder, modelled.hand, upper, fore, 1.0)).norm() <
         1e-6);
   CHECK((modelled.elbow - elbow).norm() > 10);
+}
+
+TEST_CASE("forearm tracker: the loss test's reach is measured from the shoulder the shirt gives") {
+  // A bare forearm hanging from a shoulder 15.6 px below the Fig. 3.3 model's: the shirt's
+  // top at row 96, the joint 0.15 h below it. The drawn elbow is 1.98 h from that shoulder
+  // and 2.34 h from the model's, either side of the reach (1.25 x 1.75 h = 2.19 h), so the
+  // tracked forearm stays only when the reach starts at the measured shoulder.
+  const double h = 40;
+  const index_t top = 96;
+  const colour_forearm_options fo;
+  const point2d model_shoulder = shoulder_for(head_box, arm_side::left, fo);
+  const point2d shoulder(model_shoulder.x(), double(top) + 0.15 * h);
+  const point2d elbow(222, 173), d = point2d(40, 25).normalized();
+  const point2d tip = elbow + (1.4 + 0.35) * h * d;
+  const double reach =
+      forearm_tracker_options{}.reach_factor * (fo.upper_arm_length + 2 * fo.upper_arm_sigma) * h;
+  REQUIRE((elbow - shoulder).norm() < reach - 5);
+  REQUIRE((elbow - model_shoulder).norm() > reach + 5);
+  image<rgb8> img(H, W);
+  for (index_t k = 0; k < img.size(); ++k) img.data()[k] = wall_c;
+  for (index_t y = top; y < 200; ++y)
+    for (index_t x = 119; x <= 199; ++x) img(y, x) = shirt_c;
+  for (index_t y = head_box.y; y < head_box.bottom(); ++y)
+    for (index_t x = head_box.x; x < head_box.right(); ++x)
+      img(y, x) = y < head_box.y + head_box.height / 4 ? hair_c : skin_c;
+  fill_segment(img, shoulder, elbow, 16, shirt_c);
+  fill_segment(img, elbow, tip, fo.forearm_width * h, skin_c);
+  const auto second = [&](bool measure) {
+    forearm_tracker_options o;
+    o.measure_shoulder = measure;
+    given_tracker t(o);
+    t.policies().head.box = head_box;
+    const auto first = t.track(img);
+    REQUIRE(first.arms[0].state == arm_state::re_detecting);
+    REQUIRE(first.arms[0].model == forearm_model::lateral);
+    CHECK((first.arms[0].forearm.elbow - elbow).norm() < 8);
+    return t.track(img).arms[0];
+  };
+  const auto measured = second(true);
+  CHECK(measured.state == arm_state::tracking);
+  CHECK((measured.forearm.elbow - elbow).norm() < 8);
+  // From the model's shoulder the same elbow is out of reach: the arm is lost.
+  CHECK(second(false).state == arm_state::lost);
 }
 
 TEST_CASE("forearm tracker: a forearm seen at half its length has its hand foreshortened too") {

@@ -185,6 +185,15 @@ class forearm_tracker {
     return q;
   }
 
+  // The Fig. 3.3 shoulder, at the height the shirt's top gives (shirt_shoulder_height) when
+  // measure_shoulder is on and the last shirt learned gave one; its column is the model's.
+  [[nodiscard]] point2d measured_shoulder(const rect& head, arm_side side, double h) const {
+    point2d q = shoulder_for(head, side, options_.features);
+    if (options_.measure_shoulder && shoulder_dy_)
+      q.y() = static_cast<double>(head.y) + *shoulder_dy_ * h;
+    return q;
+  }
+
   // The forearm a placement stands for. The circle has no orientation (Fig. 3.6(c)): its
   // elbow is the Fig. 3.3 arm model's for that hand (arm_model_elbow, rest lengths), from
   // the shoulder at the height the shirt gives (measure_shoulder) when it gave one; the
@@ -196,9 +205,7 @@ class forearm_tracker {
     if (p.model == forearm_model::pointing) {
       const auto& fo = options_.features;
       const point2d shoulder = shoulder_for(head, side, fo);
-      point2d hung = shoulder;
-      if (options_.measure_shoulder && shoulder_dy_)
-        hung.y() = static_cast<double>(head.y) + *shoulder_dy_ * h;
+      const point2d hung = measured_shoulder(head, side, h);
       s.hand = p.centre;
       s.elbow =
           arm_model_elbow(hung, p.centre, fo.upper_arm_length * h, options_.rest_forearm_length * h,
@@ -291,11 +298,12 @@ class forearm_tracker {
       }
       r.switched = next.model != m.placement.model;
       // The arm model still binds the tracked forearm: an elbow out of the upper arm's reach
-      // from the shoulder has drifted onto other skin (a loss, like too little skin).
+      // from the shoulder (at the height the shirt gives, measure_shoulder) has drifted onto
+      // other skin (a loss, like too little skin).
       const auto& fo = options_.features;
       const forearm_segment seg = segment_of(next, m, h, head, side);
       const bool out_of_reach =
-          (seg.elbow - shoulder_for(head, side, fo)).norm() >
+          (seg.elbow - measured_shoulder(head, side, h)).norm() >
           options_.reach_factor * (fo.upper_arm_length + 2 * fo.upper_arm_sigma) * h;
       if (sc.fullness < options_.loss_fullness || exit_pointing || out_of_reach) {
         m.tracking = false;  // lost (sec. 3.2.4), or pointing -> profile needs a re-detect

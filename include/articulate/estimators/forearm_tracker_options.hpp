@@ -57,9 +57,9 @@ struct forearm_tracker_options {
   /// Loss (sec. 3.2.4): "the total number of skin pixels falls below a threshold": the
   /// model's skin pixels below this share of its pixels; default 0.3, range [0, 1].
   double loss_fullness = 0.3;
-  /// Loss also when the tracked elbow is farther from the Fig. 3.3 shoulder than this many
-  /// times the detector's longest upper arm (upper_arm_length + 2 upper_arm_sigma): default
-  /// 1.25, range [1, 100].
+  /// Loss also when the tracked elbow is farther from the Fig. 3.3 shoulder (at the height
+  /// the shirt gives, measure_shoulder) than this many times the detector's longest upper
+  /// arm (upper_arm_length + 2 upper_arm_sigma): default 1.25, range [1, 100].
   double reach_factor = 1.25;
   /// The pointing model is left (by a re-detection, Fig. 3.8) when its coverage falls
   /// below this (the forearm shows again beside the hand): default 0.6, range [0, 1].
@@ -118,12 +118,13 @@ struct forearm_tracker_options {
   double shirt_top = 0.6;
   double shirt_bottom = 1.6;
   /// The shoulder from which the circle's arm-model elbow hangs (arm_model_elbow, also
-  /// sleeve_elbow's prior) is at the height read from the shirt's top
-  /// (detect/colour_forearm_tracking.hpp shirt_shoulder_height, measured whenever the shirt's model
-  /// is learned) instead of the Fig. 3.3 model's fixed 1.41 h below the head box's top: default
-  /// true. The circle's elbow comes from the arm model alone (the hand has no orientation), so it
-  /// inherits every error of that shoulder; the detector and the loss test keep the model's
-  /// shoulder (their upper-arm term is soft).
+  /// sleeve_elbow's prior) and from which the loss test's reach (reach_factor) is measured is
+  /// at the height read from the shirt's top (detect/colour_forearm_tracking.hpp
+  /// shirt_shoulder_height, measured whenever the shirt's model is learned) instead of the
+  /// Fig. 3.3 model's fixed 1.41 h below the head box's top: default true. The circle's elbow
+  /// comes from the arm model alone (the hand has no orientation), so it inherits every error
+  /// of that shoulder; a hard reach from a shoulder placed high loses a hanging forearm. The
+  /// detector keeps the model's shoulder (its upper-arm term is soft).
   bool measure_shoulder = true;
   /// That measurement's run, rows, columns and depth (head heights).
   shoulder_height_options shoulder{};
