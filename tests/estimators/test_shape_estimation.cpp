@@ -49,6 +49,58 @@ TEST_CASE("measured_lengths reads the lengths off a pose, the running mean avera
   CHECK_THROWS_NAMING(mean.add(bad), "forearm_width");
 }
 
+TEST_CASE("measured_arm_lengths splits a straight arm's length at the given share") {
+  // Both arms straight along the same line, 0.55 m from shoulder to hand, the elbow 0.30 m
+  // or 0.25 m down it (the image is the same): the upper arm gets upper_share of the
+  // 0.55 m wherever the elbow lies; measured as fitted (min_elbow_bend 0) it follows the
+  // elbow.
+  const body_shape shape;
+  const auto straight = [&](double elbow_along) {
+    upper_body_pose p = neutral_pose(shape, 2.0);
+    const auto [sl, sr] = p.shoulders();
+    const Eigen::Vector3d down = Eigen::Vector3d(0.2, 1.0, -0.3).normalized();
+    p.elbow_l = sl + elbow_along * down;
+    p.hand_l = sl + 0.55 * down;
+    p.elbow_r = sr + elbow_along * down;
+    p.hand_r = sr + 0.55 * down;
+    return p;
+  };
+  const double bend = std::numbers::pi / 6, share = 0.45;
+  for (const double along : {0.30, 0.25}) {
+    const auto [u, f] = measured_arm_lengths(straight(along), bend, share);
+    CHECK(u == doctest::Approx(0.45 * 0.55));
+    CHECK(f == doctest::Approx(0.55 * 0.55));
+    const auto [u0, f0] = measured_arm_lengths(straight(along), 0.0, share);
+    CHECK(u0 == doctest::Approx(along));
+    CHECK(f0 == doctest::Approx(0.55 - along));
+  }
+  // A left elbow bent by 40 degrees shows both of its lengths (0.28 and 0.24 m); the right
+  // arm, straight, 0.50 m in all, is split at the share: the means of the two.
+  upper_body_pose p = straight(0.25);
+  const auto [sl, sr] = p.shoulders();
+  const Eigen::Vector3d down(0, 1, 0), out(std::sin(0.7), std::cos(0.7), 0);  // 0.7 rad = 40 deg
+  p.elbow_l = sl + 0.28 * down;
+  p.hand_l = p.elbow_l + 0.24 * out;
+  p.elbow_r = sr + 0.20 * down;
+  p.hand_r = sr + 0.50 * down;
+  const auto [u, f] = measured_arm_lengths(p, bend, share);
+  CHECK(u == doctest::Approx(0.5 * (0.28 + 0.45 * 0.50)));
+  CHECK(f == doctest::Approx(0.5 * (0.24 + 0.55 * 0.50)));
+  // With the bend threshold above the left elbow's 40 degrees, the left arm is split too.
+  const auto [u50, f50] = measured_arm_lengths(p, 50 * std::numbers::pi / 180, share);
+  CHECK(u50 == doctest::Approx(0.5 * 0.45 * (0.52 + 0.50)));
+  CHECK(f50 == doctest::Approx(0.5 * 0.55 * (0.52 + 0.50)));
+
+  CHECK_THROWS_NAMING(measured_arm_lengths(p, -0.1, share), "min_elbow_bend");
+  CHECK_THROWS_NAMING(measured_arm_lengths(p, 4.0, share), "min_elbow_bend");
+  CHECK_THROWS_NAMING(measured_arm_lengths(p, std::nan(""), share), "min_elbow_bend");
+  CHECK_THROWS_NAMING(measured_arm_lengths(p, bend, 0.0), "upper_share");
+  CHECK_THROWS_NAMING(measured_arm_lengths(p, bend, 1.0), "upper_share");
+  upper_body_pose broken = p;
+  broken.hand_r.x() = std::nan("");
+  CHECK_THROWS_NAMING(measured_arm_lengths(broken, bend, share), "hand_r");
+}
+
 TEST_CASE("the running median ignores a frame whose limb was lost, unlike the mean") {
   // Three frames agree on the forearm (0.30-0.32 m); a fourth and a fifth stretched it
   // to clutter (0.60 m) and shrank the torso's width: the median stays with the three.
@@ -154,6 +206,10 @@ TEST_CASE("bad shape-estimation options are named") {
          "shape_estimation.hand_overreach");
   throws([](shape_estimation_options& s) { s.hand_overreach = std::nan(""); },
          "shape_estimation.hand_overreach");
+  throws([](shape_estimation_options& s) { s.min_elbow_bend = -0.1; },
+         "shape_estimation.min_elbow_bend");
+  throws([](shape_estimation_options& s) { s.min_elbow_bend = 3.2; },
+         "shape_estimation.min_elbow_bend");
   range_tracker<> t(camera);
   body_shape bad;
   bad.upper_arm_width = 0;
@@ -272,6 +328,32 @@ TEST_CASE("the calibrated forearm is corrected for the hand the depth shows past
   INFO("forearm truth ", truth, " corrected ", corrected, " uncorrected ", uncorrected);
   CHECK(relative_error(corrected, truth) < 0.08);
   CHECK(uncorrected > 1.08 * truth);
+}
+
+TEST_CASE("a straight arm's calibrated split is the prior's, not the fitted elbow's") {
+  // Subject A walking toward the camera, arms hanging nearly straight, started from a
+  // shape whose upper arm is 3 % long (0.30 m against A's 0.29 m cylinder); the
+  // calibration of frames 2-13. Measured as fitted (min_elbow_bend 0) the elbows of the
+  // straight arms drift towards the hands and the upper arm comes out long; split as the
+  // adult-proportions prior splits a straight arm, it lands nearer A's.
+  const sim_sequence s = simulate('A', 16, sim::motion_kind::walk_toward);
+  const double truth = sim::cylinder_shape(sim::subject('A')).upper_arm_length;
+  const auto calibrated = [&](double min_elbow_bend) {
+    range_tracker_options o;
+    o.shape.upper_arm_length = 0.30;
+    o.shape.forearm_length = 0.27;
+    o.shape_estimation.start_after = 2;
+    o.shape_estimation.calibration_frames = 12;
+    o.shape_estimation.burn_in_frames = 2;
+    o.shape_estimation.min_elbow_bend = min_elbow_bend;
+    range_tracker<> tracker(s.camera, o);
+    for (const auto& f : s.frames) (void)tracker.track(image_view<const float>(f));
+    return tracker.shape().upper_arm_length;
+  };
+  const double split = calibrated(range_tracker_options{}.shape_estimation.min_elbow_bend);
+  const double as_fitted = calibrated(0.0);
+  INFO("upper arm truth ", truth, " split ", split, " as fitted ", as_fitted);
+  CHECK(relative_error(split, truth) + 0.04 < relative_error(as_fitted, truth));
 }
 
 TEST_CASE("calibration schedule: frames, refinement, reset keeps the shape, set_shape restarts") {

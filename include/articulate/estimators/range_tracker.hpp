@@ -38,8 +38,9 @@
 // with the lower-body cut's margin widened, then the widths are sampled by a
 // Metropolis-Hastings chain with that pose fixed (estimators/shape_estimation.hpp).
 // The frame's M_t (the chain's mean widths, the pose's limb lengths (the arms' only when
-// widened, the forearm corrected for the hand, hand_overreach), the torso length from the
-// stature they imply) joins the running per-field median (eq. 8.2 with Laplace errors), the
+// widened, a straight arm's total split as the adult-proportions prior splits it,
+// min_elbow_bend, the forearm corrected for the hand, hand_overreach), the torso length from
+// the stature they imply) joins the running per-field median (eq. 8.2 with Laplace errors), the
 // first burn_in_frames being dropped from it at the end of the burn-in; M_t and the median are
 // kept inside the adult-proportions prior (body/shape_prior.hpp). After each calibration frame
 // the median is the tracker's shape() for everything: the renderer's widths, the prior's lengths,

@@ -122,6 +122,18 @@ struct shape_estimation_options {
   /// finger tips.
   double hand_overreach = 0.5;
 
+  /// On a calibration frame that measures the arm lengths (max_limb_elevation), an arm
+  /// shows its upper-arm and forearm lengths apart only when its elbow is bent by at least
+  /// this angle; a straighter arm shows its total length, split as the adult-proportions
+  /// prior splits an arm (Drillis and Contini's upper arm 0.186 and forearm 0.200 of
+  /// stature, body/shape_prior.hpp; measured_arm_lengths, estimators/shape_estimation.hpp).
+  /// Radians; default 30 degrees, at which the elbow of an average adult's arm lies about
+  /// 6 cm, twice the forearm's radius, off the shoulder-hand line, so that the bend shows
+  /// in the image; range [0, pi]; 0 = every arm's lengths measured as fitted. Reason: the
+  /// image of a straight arm is the same wherever its elbow lies along it, and a fitted
+  /// elbow there stays where the starting shape put it, whose split may be any adult's.
+  double min_elbow_bend = std::numbers::pi / 6;
+
   /// The lower-body cut's margin (range_tracker_options::lower_body_margin) on a
   /// calibration frame, so that an arm reaching lower than the current estimate allows is
   /// still seen.
@@ -153,6 +165,9 @@ struct shape_estimation_options {
             max_limb_elevation);
     require(std::isfinite(hand_overreach) && hand_overreach >= 0 && hand_overreach <= 1, where,
             "shape_estimation.hand_overreach", "must be in [0, 1]", hand_overreach);
+    require(
+        std::isfinite(min_elbow_bend) && min_elbow_bend >= 0 && min_elbow_bend <= std::numbers::pi,
+        where, "shape_estimation.min_elbow_bend", "must be in [0, pi]", min_elbow_bend);
     require(std::isfinite(calibration_lower_body_margin) && calibration_lower_body_margin >= 0 &&
                 calibration_lower_body_margin <= 1,
             where, "shape_estimation.calibration_lower_body_margin", "must be in [0, 1]",

@@ -44,6 +44,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <numbers>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -66,6 +67,45 @@ namespace articulate {
       0.5 * ((pose.hand_l - pose.elbow_l).norm() + (pose.hand_r - pose.elbow_r).norm());
   base.shoulder_drop = std::clamp(pose.shoulder_drop, 0.0, 0.999 * base.torso_length);
   return base;
+}
+
+/// The upper-arm and forearm lengths a pose shows, for a frame's M_t: the means over the two
+/// arms of what each arm shows. An arm whose elbow is bent by at least `min_elbow_bend` (the
+/// angle between its upper arm and forearm directions, 0 = straight) shows both lengths, its
+/// |elbow - shoulder| and |hand - elbow|. A straighter arm shows its total length
+/// |elbow - shoulder| + |hand - elbow| only: the image of a straight arm is the same wherever
+/// its elbow lies along it, so the fitted elbow's place says nothing, and the total is split
+/// with the fraction `upper_share` going to the upper arm (range_shape_calibration gives the
+/// adult-proportions prior's split, body/shape_prior.hpp).
+/// min_elbow_bend: radians, range [0, pi]; 0 = every arm's lengths as fitted.
+/// upper_share: dimensionless, range (0, 1).
+/// Returns {upper_arm_length, forearm_length}, metres. Throws articulate::invalid_argument
+/// naming the parameter for a non-finite pose or either number outside its range.
+[[nodiscard]] inline std::pair<double, double> measured_arm_lengths(const upper_body_pose& pose,
+                                                                    double min_elbow_bend,
+                                                                    double upper_share) {
+  constexpr std::string_view where = "articulate::measured_arm_lengths";
+  pose.validate(where);
+  require(
+      std::isfinite(min_elbow_bend) && min_elbow_bend >= 0 && min_elbow_bend <= std::numbers::pi,
+      where, "min_elbow_bend", "must be in [0, pi]", min_elbow_bend);
+  require(std::isfinite(upper_share) && upper_share > 0 && upper_share < 1, where, "upper_share",
+          "must be in (0, 1)", upper_share);
+  const auto [sl, sr] = pose.shoulders();
+  const auto arm = [&](const Eigen::Vector3d& shoulder, const Eigen::Vector3d& elbow,
+                       const Eigen::Vector3d& hand) {
+    const Eigen::Vector3d u = elbow - shoulder, f = hand - elbow;
+    const double a = u.norm(), b = f.norm();
+    if (!(min_elbow_bend > 0)) return std::pair{a, b};
+    const double n = a * b;
+    const double bend = n > 0 ? std::acos(std::clamp(u.dot(f) / n, -1.0, 1.0)) : 0.0;
+    if (bend >= min_elbow_bend) return std::pair{a, b};
+    const double total = a + b;
+    return std::pair{upper_share * total, total - upper_share * total};
+  };
+  const auto [al, bl] = arm(sl, pose.elbow_l, pose.hand_l);
+  const auto [ar, br] = arm(sr, pose.elbow_r, pose.hand_r);
+  return {0.5 * (al + ar), 0.5 * (bl + br)};
 }
 
 namespace detail {

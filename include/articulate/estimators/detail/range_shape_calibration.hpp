@@ -94,8 +94,10 @@ class range_shape_calibration {
   /// the likelihood scores every `row_step`-th row. The width chain draws from
   /// make_stream(seed, 2^62 + frame). Adds the chain's evaluations and pixels to `result`.
   /// Without `arms_seen` (the frame's arms were not all in view, limbs_in_view_plane) the
-  /// arm lengths of M_t are the current ones; with it the measured forearm is corrected for
-  /// the hand beyond the hand point (shape_estimation_options::hand_overreach).
+  /// arm lengths of M_t are the current ones; with it they are measured_arm_lengths' (a
+  /// straight arm's total split as the adult-proportions prior splits it,
+  /// shape_estimation_options::min_elbow_bend) and the forearm is corrected for the hand
+  /// beyond the hand point (shape_estimation_options::hand_overreach).
   template <class Evaluator, class Likelihood, class Renderer>
   body_shape estimate(const upper_body_pose& pose, const body_shape& current,
                       const pinhole_camera& camera, const Likelihood& likelihood,
@@ -108,7 +110,15 @@ class range_shape_calibration {
       frame_shape.upper_arm_length = current.upper_arm_length;
       frame_shape.forearm_length = current.forearm_length;
     } else {
-      frame_shape.forearm_length /= 1 + se.hand_overreach * half_hand_per_forearm;
+      // A straight arm shows its total length only (shape_estimation_options::min_elbow_bend),
+      // split as the prior's proportions split it, with the fitted forearm's overreach.
+      const double overreach = 1 + se.hand_overreach * half_hand_per_forearm;
+      const adult_proportions& p = prior_.proportions();
+      const double upper_share =
+          p.upper_arm_fraction / (p.upper_arm_fraction + overreach * p.forearm_fraction);
+      const auto [upper, fore] = measured_arm_lengths(pose, se.min_elbow_bend, upper_share);
+      frame_shape.upper_arm_length = upper;
+      frame_shape.forearm_length = fore / overreach;
     }
     // The torso's end (hips below it look alike in depth, and the lower-body cut follows
     // the current length) and the shoulder joints' drop (inside the body) are not seen:
