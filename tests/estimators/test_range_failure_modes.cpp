@@ -162,6 +162,9 @@ TEST_CASE(
     const auto seq = simulate(shape, mo, sim::room_options{}, seed, 20, drop_after, 6);
     range_tracker_options o;
     o.move_probabilities.snap_to_forearm = snap_to_forearm;
+    // The shape kept (the average adult): the frames after the gap would otherwise be
+    // calibration frames, and the chain's path would follow the shape estimate's.
+    o.shape_estimation.enabled = false;
     std::vector<std::array<double, joint_count>> starts;
     const auto errors = track_errors(seq, o, &starts);
     const auto arm = [](const std::array<double, joint_count>& e) {
