@@ -10,7 +10,9 @@
 //   4. the APF's initial particles: the predefined postures on the first frame and every
 //      restart.period frames (recombined arm by arm, with the previous frame's best
 //      restart_keep of the particles), the previous frame's particles otherwise
-//      (sec. 6.3.3), their worst `reseed` replaced by the best arm-wise postures;
+//      (sec. 6.3.3), their worst `reseed` replaced by the best arm-wise postures, and
+//      hand_proposals.share of them by arms reaching the points farthest from each
+//      shoulder (stereo_arm_tracker_hands.hpp; not in the thesis);
 //   5. the annealed particle filter (sec. 6.2, Fig. 6.3) over the 11-DOF model of
 //      Fig. 6.5, scored by the objective policy (sec. 6.3.2); the best particle of any
 //      layer is the frame's pose, the distinct particles of the last layer ranked by
