@@ -917,6 +917,50 @@ TEST_CASE("extremal hand points equal a brute-force search: farthest first, apar
   CHECK(extremal_hand_points(points, camera, shoulder, midline, 1.0, o).empty());
 }
 
+TEST_CASE("stereo arm IK and extremal hand points reject bad input by name") {
+  const point3d shoulder(0.2, 0, 2), hand(0.5, 0.2, 2);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto ik_throws = [&](const point3d& s, const point3d& h, double upper, double fore,
+                             double side, std::size_t k, std::size_t swivels, const char* name) {
+    CHECK_THROWS_WITH_AS((void)stereo_arm_ik(s, h, upper, fore, side, k, swivels),
+                         doctest::Contains(name), invalid_argument);
+  };
+  ik_throws(point3d(nan, 0, 2), hand, 0.3, 0.3, 1, 0, 4, "shoulder");
+  ik_throws(shoulder, point3d(0, nan, 2), 0.3, 0.3, 1, 0, 4, "hand");
+  ik_throws(shoulder, hand, 0, 0.3, 1, 0, 4, "upper");
+  ik_throws(shoulder, hand, 0.3, -0.1, 1, 0, 4, "fore");
+  ik_throws(shoulder, hand, 0.3, nan, 1, 0, 4, "fore");
+  ik_throws(shoulder, hand, 0.3, 0.3, 0.5, 0, 4, "side");
+  ik_throws(shoulder, hand, 0.3, 0.3, 1, 0, 0, "swivels");
+  ik_throws(shoulder, hand, 0.3, 0.3, 1, 4, 4, "k");
+  // Limbs so unequal that no reachable range is left: the middle distance, finite angles
+  // (the tracker's bounds allow any positive lengths).
+  const stereo_arm_angles a = stereo_arm_ik(shoulder, hand, 1e-4, 0.3, 1, 0, 4);
+  CHECK(a.allFinite());
+  const Eigen::Vector3d reached = shoulder + 1e-4 * stereo_limb_direction(a[0], a[1], 1.0) +
+                                  0.3 * stereo_limb_direction(a[2], a[3], 1.0);
+  CHECK((reached - shoulder).norm() == doctest::Approx(0.3).epsilon(1e-6));
+
+  const pinhole_camera camera = pinhole_camera::from_horizontal_fov(160, 120, 0.96);
+  const std::vector<image_point> raw = {image_point{80.0f, 60.0f, 2.0f}};
+  const non_torso_points points(raw, 160, 120, 5.0);
+  const stereo_hand_proposal_options good;
+  const auto points_throw = [&](const point3d& s, double midline, double side,
+                                const stereo_hand_proposal_options& o, const char* name) {
+    CHECK_THROWS_WITH_AS((void)extremal_hand_points(points, camera, s, midline, side, o),
+                         doctest::Contains(name), invalid_argument);
+  };
+  points_throw(point3d(0, 0, nan), 0, 1, good, "shoulder");
+  points_throw(shoulder, nan, 1, good, "midline_x");
+  points_throw(shoulder, 0, 0, good, "side");
+  stereo_hand_proposal_options bad = good;
+  bad.candidates = 0;
+  points_throw(shoulder, 0, 1, bad, "hand_proposals.candidates");
+  bad = good;
+  bad.spacing = nan;
+  points_throw(shoulder, 0, 1, bad, "hand_proposals.spacing");
+}
+
 TEST_CASE("hand proposals find a forearm that moved past the particles between restarts") {
   // Frames 0-1 see the arms in one pose; frame 2, not a restart frame, a waving pose far
   // from it. Without reseeding and jumps only the proposals can bring the hands there.

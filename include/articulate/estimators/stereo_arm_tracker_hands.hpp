@@ -17,6 +17,7 @@
 
 #include <articulate/body/stereo_arm_model.hpp>
 #include <articulate/core/camera.hpp>
+#include <articulate/core/error.hpp>
 #include <articulate/detect/non_torso_points.hpp>
 #include <articulate/estimators/stereo_arm_tracker_options.hpp>
 
@@ -27,6 +28,7 @@
 #include <cmath>
 #include <cstddef>
 #include <numbers>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -53,16 +55,28 @@ using stereo_arm_angles = Eigen::Matrix<double, 4, 1>;
 /// swivels about the shoulder-hand axis, k = 0 the elbow below the axis (gravity's
 /// direction perpendicular to it), k increasing toward the arm's outer side. A hand
 /// beyond reach is moved along the axis to the reachable range [|upper - fore|, upper +
-/// fore] less 0.1 %, so the arm points at it. The angles are not clamped into bounds.
+/// fore] less 0.1 % (its middle when the limbs' lengths are so unequal that no such range
+/// is left), so the arm points at it. The angles are not clamped into bounds. Throws
+/// invalid_argument naming the parameter for a non-finite shoulder or hand, a length not
+/// finite and > 0, a side other than +-1, no swivels or k >= swivels.
 [[nodiscard]] inline stereo_arm_angles stereo_arm_ik(const point3d& shoulder, const point3d& hand,
                                                      double upper, double fore, double side,
                                                      std::size_t k, std::size_t swivels) {
+  constexpr std::string_view where = "articulate::stereo_arm_ik";
+  require(shoulder.allFinite(), where, "shoulder", "must be finite", shoulder.norm());
+  require(hand.allFinite(), where, "hand", "must be finite", hand.norm());
+  require_positive(upper, where, "upper");
+  require_positive(fore, where, "fore");
+  require(side == 1.0 || side == -1.0, where, "side", "must be +1 (left) or -1 (right)", side);
+  require(swivels >= 1, where, "swivels", "must be >= 1", swivels);
+  require(k < swivels, where, "k", "must be < swivels", k);
   const Eigen::Vector3d to_hand = hand - shoulder;
   const double length = to_hand.norm();
   const Eigen::Vector3d axis =
       length > 1e-9 ? Eigen::Vector3d(to_hand / length) : Eigen::Vector3d(0, 1, 0);
   const double shortest = std::abs(upper - fore), longest = upper + fore;
-  const double d = std::clamp(length, shortest + 1e-3 * longest, longest - 1e-3 * longest);
+  const double lo = shortest + 1e-3 * longest, hi = longest - 1e-3 * longest;
+  const double d = lo <= hi ? std::clamp(length, lo, hi) : 0.5 * (shortest + longest);
   // The elbow's circle: centre at distance a along the axis, radius r.
   const double a = (upper * upper - fore * fore + d * d) / (2 * d);
   const double r = std::sqrt(std::max(0.0, upper * upper - a * a));
@@ -72,8 +86,7 @@ using stereo_arm_angles = Eigen::Matrix<double, 4, 1>;
   down.normalize();
   Eigen::Vector3d out = axis.cross(down);
   if (out.x() * side < 0) out = -out;
-  const double theta = 2 * std::numbers::pi * static_cast<double>(k) /
-                       static_cast<double>(std::max<std::size_t>(1, swivels));
+  const double theta = 2 * std::numbers::pi * static_cast<double>(k) / static_cast<double>(swivels);
   const Eigen::Vector3d elbow =
       shoulder + a * axis + r * (std::cos(theta) * down + std::sin(theta) * out);
   const Eigen::Vector3d target = shoulder + d * axis;
@@ -92,10 +105,18 @@ using stereo_arm_angles = Eigen::Matrix<double, 4, 1>;
 /// metres across the body's midline (x of `midline_x`, toward the other arm), taken
 /// greedily farthest from the shoulder first, each at least o.spacing metres from those
 /// taken, at most o.candidates of them. Ties by the points' order. Empty when none
-/// qualifies.
+/// qualifies. Throws invalid_argument naming the parameter for invalid options
+/// (stereo_hand_proposal_options::validate), a non-finite shoulder or midline_x, or a side
+/// other than +-1.
 [[nodiscard]] inline std::vector<point3d> extremal_hand_points(
     const non_torso_points& points, const pinhole_camera& camera, const point3d& shoulder,
     double midline_x, double side, const stereo_hand_proposal_options& o) {
+  constexpr std::string_view where = "articulate::extremal_hand_points";
+  o.validate(where);
+  camera.validate(where);
+  require(shoulder.allFinite(), where, "shoulder", "must be finite", shoulder.norm());
+  require_finite(midline_x, where, "midline_x");
+  require(side == 1.0 || side == -1.0, where, "side", "must be +1 (left) or -1 (right)", side);
   std::vector<std::pair<double, point3d>> reach;
   reach.reserve(points.size());
   for (const image_point& p : points.points()) {
