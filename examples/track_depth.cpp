@@ -14,11 +14,12 @@
 // (body_shape{}), and estimates the subject's shape over the first N tracked frames
 // (--calibrate N, default range_tracker_options::shape_estimation.calibration_frames;
 // 0 = no estimation, as --fixed-shape); --fixed-shape keeps the starting shape
-// throughout (the chapter-7 tracker). --model FILE is either a shape file as
-// --write-shape writes it (the tracker's body_shape fields, examples/common/shape_txt.hpp)
-// or a generator model.txt (the simulator's subject_shape keys, mapped through
-// sim::cylinder_shape(), as examples/common/model_txt.hpp); its keys tell which. icp-lp and
-// icp-gt never estimate the shape: they use --model's or the average adult's. The final
+// throughout (the chapter-7 tracker); a --model shape keeps its own split of a straight arm
+// (shape_estimation.min_elbow_bend = 0), the average adult's start takes the prior's.
+// --model FILE is either a shape file as --write-shape writes it (the tracker's body_shape fields,
+// examples/common/shape_txt.hpp) or a generator model.txt (the simulator's subject_shape keys,
+// mapped through sim::cylinder_shape(), as examples/common/model_txt.hpp); its keys tell which.
+// icp-lp and icp-gt never estimate the shape: they use --model's or the average adult's. The final
 // shape is printed on stdout in the shape file format (one "key value" line per field,
 // '#' comment lines first) and, with --write-shape FILE, written to FILE, which --model
 // reads back exactly.
@@ -113,7 +114,8 @@ int main(int argc, char** argv) try {
            "model.txt,\n"
            "                told apart by their keys (default: the average adult); ddmcmc "
            "still refines it\n"
-           "                unless --fixed-shape\n"
+           "                unless --fixed-shape, keeping its split of a straight arm "
+           "(min_elbow_bend 0)\n"
            "  --fixed-shape keep the starting shape throughout (no shape estimation, chapter 7)\n"
            "  --calibrate N estimate the shape over N tracked frames (default "
         << range_tracker_options{}.shape_estimation.calibration_frames << ", after the first "
@@ -211,6 +213,10 @@ int main(int argc, char** argv) try {
   range_tracker_options options;
   options.shape = shape;
   options.shape_estimation.enabled = !fixed_shape;
+  // A straight arm's image does not show its split into upper arm and forearm; the adult
+  // prior's split (min_elbow_bend) stands in only for a subject nobody measured: a given
+  // shape keeps its own.
+  if (cli.has("model")) options.shape_estimation.min_elbow_bend = 0;
   if (cli.has("calibrate")) {
     const std::string text = cli.get("calibrate");
     const auto fail = [&] {

@@ -132,6 +132,8 @@ struct shape_estimation_options {
   /// in the image; range [0, pi]; 0 = every arm's lengths measured as fitted. Reason: the
   /// image of a straight arm is the same wherever its elbow lies along it, and a fitted
   /// elbow there stays where the starting shape put it, whose split may be any adult's.
+  /// A starting shape measured for this subject (`shape` given by the caller) knows its
+  /// split better than the prior: set 0 to keep it (track_depth --model does).
   double min_elbow_bend = std::numbers::pi / 6;
 
   /// The lower-body cut's margin (range_tracker_options::lower_body_margin) on a
