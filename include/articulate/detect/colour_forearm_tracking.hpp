@@ -441,9 +441,9 @@ template <class ArmColour>
 
 /// The search of shirt_shoulder_height (lengths in head heights h).
 struct shoulder_height_options {
-  /// A column's shirt top is the first row below the chin that starts a run of shirt
-  /// pixels this long: default 0.05 (3 pixels at h = 61: a lone shirt-coloured pixel is not
-  /// the shoulder), range (0, 1].
+  /// A column's shirt top is the first row below the chin that starts a run of more than
+  /// run x h shirt pixels (floor(run h) + 1): default 0.05 (4 pixels at h = 61, 3 at
+  /// h = 40: a lone shirt-coloured pixel is not the shoulder), range (0, 1].
   double run = 0.05;
   /// Rows searched: from the chin down to this far below the head box's top: default 2.4
   /// (the Fig. 3.3 shoulder at 1.41 plus an upper arm's rest length), range (1, 10].
