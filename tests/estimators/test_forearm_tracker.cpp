@@ -503,9 +503,20 @@ TEST_CASE("colour forearm: shirt_shoulder_height reads the shirt's top below the
   // Both sides covered from the chin: the chin.
   const auto both = [&](index_t x, index_t y) { return raised(x, y) || (x >= 123 && x <= 140); };
   CHECK(*shirt_shoulder_height(both, head, 0.69) == doctest::Approx(1.0 + o.depth));
-  // Only two of a side's five columns (0.05 h apart) on the shirt: no height from that side.
-  const auto narrow = [&](index_t x, index_t y) { return y >= top && x >= 184 && x <= 186; };
+  // Only two of a side's five columns (x 183, 185, ..., 191, 0.05 h apart) on the shirt: no
+  // height from that side (three are needed).
+  const auto narrow = [&](index_t x, index_t y) { return y >= top && x >= 184 && x <= 188; };
   CHECK_FALSE(shirt_shoulder_height(narrow, head, 0.69).has_value());
+  // The columns' tops differ: the side's top is their median, not the highest one.
+  const auto stepped = [&](index_t x, index_t y) {
+    const std::array<std::pair<index_t, index_t>, 5> tops = {
+        {{183, 90}, {185, 92}, {187, 96}, {189, 99}, {191, 101}}};
+    for (const auto& [column, row] : tops)
+      if (x == column) return y >= row;
+    return false;
+  };
+  CHECK(*shirt_shoulder_height(stepped, head, 0.69) ==
+        doctest::Approx((96.0 - 30.0) / 40.0 + o.depth));
   // No shirt within reach (2.4 h below the box's top, row 126): nothing.
   const auto low = [&](index_t, index_t y) { return y >= 127; };
   CHECK_FALSE(shirt_shoulder_height(low, head, 0.69).has_value());
