@@ -859,6 +859,21 @@ TEST_CASE("stereo arm IK: the hand lands on the target at every swivel (forward 
   CHECK(hand.x() == doctest::Approx(0.7 * (1 - 1e-3)).epsilon(1e-6));
   CHECK(std::abs(hand.y()) < 1e-9);
   CHECK(std::abs(hand.z() - 2) < 1e-9);
+  // The swivel order: a hand 0.5 m straight before the shoulder (toward the camera), four
+  // elbows on a circle of radius sqrt(0.3^2 - 0.25^2) = 0.166 m: k = 0 below the axis
+  // (+y is down), k = 1 on the arm's outer side.
+  for (const double side : {1.0, -1.0}) {
+    const point3d s0(0.2 * side, 0, 2), h0(0.2 * side, 0, 1.5);
+    std::array<Eigen::Vector3d, 2> elbows;
+    for (std::size_t k = 0; k < 2; ++k) {
+      const stereo_arm_angles b = stereo_arm_ik(s0, h0, 0.3, 0.3, side, k, 4);
+      elbows[k] = s0 + 0.3 * stereo_limb_direction(b[0], b[1], side);
+    }
+    CHECK(elbows[0].y() == doctest::Approx(0.166).epsilon(0.01));
+    CHECK(std::abs(elbows[0].x() - s0.x()) < 1e-9);
+    CHECK(side * (elbows[1].x() - s0.x()) == doctest::Approx(0.166).epsilon(0.01));
+    CHECK(std::abs(elbows[1].y()) < 1e-9);
+  }
 }
 
 TEST_CASE("extremal hand points equal a brute-force search: farthest first, apart, in reach") {

@@ -10,7 +10,8 @@
 // hand is, far more often than not, the arm's point farthest from its shoulder, and the
 // points say where that is on every frame.
 //
-//   std::vector<point3d> hands = extremal_hand_points(points, camera, shoulder, side, o);
+//   std::vector<point3d> hands =
+//       extremal_hand_points(points, camera, shoulder, midline_x, side, o);
 //   for (const point3d& h : hands)
 //     for (std::size_t k = 0; k < o.swivels; ++k)
 //       arms.push_back(stereo_arm_ik(shoulder, h, upper, fore, side, k, o.swivels));

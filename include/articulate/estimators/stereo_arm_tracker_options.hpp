@@ -122,9 +122,9 @@ struct stereo_depth_head_options {
 /// Data-driven arm proposals (estimators/stereo_arm_tracker_hands.hpp; not in the
 /// thesis): on every frame, the non-torso points farthest from each shoulder are hand
 /// candidates, and inverse kinematics turns each into arm angles at `swivels` elbow
-/// positions. Each arm's proposals, and the previous frame's best arm, are scored with the
-/// other arm of that best particle, ranked, and the k-th best left is paired with the k-th
-/// best right in `share` of the APF's initial particles.
+/// positions. Each arm's proposals, and the previous frame's best arm (posture 0 on a fresh
+/// start), are scored with the other arm of that particle, ranked, and the k-th best left is paired
+/// with the k-th best right in `share` of the APF's initial particles.
 struct stereo_hand_proposal_options {
   /// Fraction of the particles (rounded down) replaced by proposals on every frame with
   /// a pose: default 0.05, range [0, 0.5] (0: no proposals, the thesis).
