@@ -4,49 +4,37 @@
 # silhouette only.
 #   cmake -DTRAIN=path/to/train_detectors -DESTIMATE=path/to/estimate_image
 #         -P train_detectors_find_heads_options.cmake
+
+# expect_refused(program text args...): `program args` must exit 1 with `text` in stderr.
+function(expect_refused program text)
+  execute_process(COMMAND ${program} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                  ERROR_VARIABLE err)
+  string(FIND "${err}" "${text}" at)
+  if(NOT rc EQUAL 1 OR at EQUAL -1)
+    message(FATAL_ERROR "${ARGN}: exit '${rc}', expected 1 with '${text}'\n${out}${err}")
+  endif()
+endfunction()
+
 foreach(option output scenes test iterations rounds positions)
   if(option STREQUAL "output")
     set(value out.txt)
   else()
     set(value 5)
   endif()
-  execute_process(COMMAND ${TRAIN} --find-heads 1 --quiet --${option} ${value}
-                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 1)
-    message(FATAL_ERROR "--find-heads with --${option}: exit '${rc}', expected 1\n${out}${err}")
-  endif()
-  string(FIND "${err}" "option --${option} is not used with --find-heads (see " at)
-  if(at EQUAL -1)
-    message(FATAL_ERROR "--find-heads with --${option}: the option is not named\n${err}")
-  endif()
+  expect_refused(${TRAIN} "option --${option} is not used with --find-heads (see "
+                 --find-heads 1 --quiet --${option} ${value})
 endforeach()
 
 # --heads names the head source of --find-heads: another value, or --heads without
 # --find-heads, is refused naming the option.
 foreach(args "--find-heads;1;--heads;skin" "--heads;colour;--output;out.txt")
-  execute_process(COMMAND ${TRAIN} ${args} --quiet RESULT_VARIABLE rc OUTPUT_VARIABLE out
-                  ERROR_VARIABLE err)
-  if(NOT rc EQUAL 1)
-    message(FATAL_ERROR "${args}: exit '${rc}', expected 1\n${out}${err}")
-  endif()
-  string(FIND "${err}" "option --heads " at)
-  if(at EQUAL -1)
-    message(FATAL_ERROR "${args}: --heads is not named\n${err}")
-  endif()
+  expect_refused(${TRAIN} "option --heads " ${args} --quiet)
 endforeach()
 
 # --crop cuts the scenes of --find-heads: a value outside [0, 2], or --crop without
 # --find-heads, is refused naming the option.
 foreach(args "--find-heads;1;--crop;3" "--find-heads;1;--crop;-0.5" "--crop;0.35;--output;out.txt")
-  execute_process(COMMAND ${TRAIN} ${args} --quiet RESULT_VARIABLE rc OUTPUT_VARIABLE out
-                  ERROR_VARIABLE err)
-  if(NOT rc EQUAL 1)
-    message(FATAL_ERROR "${args}: exit '${rc}', expected 1\n${out}${err}")
-  endif()
-  string(FIND "${err}" "option --crop " at)
-  if(at EQUAL -1)
-    message(FATAL_ERROR "${args}: --crop is not named\n${err}")
-  endif()
+  expect_refused(${TRAIN} "option --crop " ${args} --quiet)
 endforeach()
 
 # --crop 0 keeps the whole 320x240 scene; --crop 0.35 cuts each scene to its person's
@@ -70,9 +58,5 @@ foreach(crop 0 0.35)
   endif()
 endforeach()
 
-execute_process(COMMAND ${ESTIMATE} --input missing.ppm --output out.csv --quiet --heads skin
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-string(FIND "${err}" "option --heads must be colour or silhouette, not 'skin' (see " at)
-if(NOT rc EQUAL 1 OR at EQUAL -1)
-  message(FATAL_ERROR "estimate_image --heads skin: exit '${rc}', expected 1 naming --heads\n${out}${err}")
-endif()
+expect_refused(${ESTIMATE} "option --heads must be colour or silhouette, not 'skin' (see "
+               --input missing.ppm --output out.csv --quiet --heads skin)

@@ -41,6 +41,13 @@ void fill_disc(image<rgb8>& img, point2d p, double r, rgb8 c) {
 
 enum class drawn { lateral, hand_only, none };
 
+// The head box: hair over its top quarter, skin below.
+void draw_head(image<rgb8>& img) {
+  for (index_t y = head_box.y; y < head_box.bottom(); ++y)
+    for (index_t x = head_box.x; x < head_box.right(); ++x)
+      img(y, x) = y < head_box.y + head_box.height / 4 ? hair_c : skin_c;
+}
+
 // The subject's left arm (image right): shoulder from the head box, upper arm in shirt
 // colour, forearm from `elbow` to `hand` in skin (or only the hand, or no forearm).
 image<rgb8> frame_with(point2d elbow, point2d hand, drawn what = drawn::lateral,
@@ -49,9 +56,7 @@ image<rgb8> frame_with(point2d elbow, point2d hand, drawn what = drawn::lateral,
   for (index_t k = 0; k < img.size(); ++k) img.data()[k] = wall_c;
   if (!with_head) return img;
   fill_segment(img, point2d(159, 95), point2d(159, 200), 60, shirt_c);  // torso
-  for (index_t y = head_box.y; y < head_box.bottom(); ++y)
-    for (index_t x = head_box.x; x < head_box.right(); ++x)
-      img(y, x) = y < head_box.y + head_box.height / 4 ? hair_c : skin_c;
+  draw_head(img);
   const colour_forearm_options o;
   const point2d sh = shoulder_for(head_box, arm_side::left, o);
   fill_segment(img, sh, elbow, 16, shirt_c);
@@ -80,6 +85,17 @@ image<rgb8> sleeved_frame(point2d elbow, point2d hand) {
   fill_disc(img, hand, 0.3 * 40, skin_c);
   return img;
 }
+// The head and a shirt whose top is row `top` (columns 119-199, down to row 199), no arms:
+// the measured-shoulder cases' scene.
+image<rgb8> shirt_frame(index_t top) {
+  image<rgb8> img(H, W);
+  for (index_t k = 0; k < img.size(); ++k) img.data()[k] = wall_c;
+  for (index_t y = top; y < 200; ++y)
+    for (index_t x = 119; x <= 199; ++x) img(y, x) = shirt_c;
+  draw_head(img);
+  return img;
+}
+
 // Where a sleeved arm's hand swings to: 1.2 head heights from hand0, beyond the circle's
 // 0.6 h basin.
 const point2d swung_elbow(220, 125), swung_hand = hand0 + point2d(-8, 49);
@@ -559,13 +575,7 @@ TEST_CASE("forearm tracker: the circle's elbow hangs from the shoulder the shirt
   const point2d model_shoulder = shoulder_for(head_box, arm_side::left, fo);
   const point2d shoulder(model_shoulder.x(), double(top) + 0.15 * h);
   const point2d hand(236, 176), elbow = arm_model_elbow(shoulder, hand, upper, fore, 1.0);
-  image<rgb8> img(H, W);
-  for (index_t k = 0; k < img.size(); ++k) img.data()[k] = wall_c;
-  for (index_t y = top; y < 200; ++y)
-    for (index_t x = 119; x <= 199; ++x) img(y, x) = shirt_c;
-  for (index_t y = head_box.y; y < head_box.bottom(); ++y)
-    for (index_t x = head_box.x; x < head_box.right(); ++x)
-      img(y, x) = y < head_box.y + head_box.height / 4 ? hair_c : skin_c;
+  image<rgb8> img = shirt_frame(top);
   fill_segment(img, shoulder, elbow, 16, shirt_c);
   fill_segment(img, elbow, hand - 12 * (hand - elbow).normalized(), 16, shirt_c);
   fill_disc(img, hand, 0.3 * h, skin_c);
@@ -606,13 +616,7 @@ TEST_CASE("forearm tracker: the loss test's reach is measured from the shoulder 
       forearm_tracker_options{}.reach_factor * (fo.upper_arm_length + 2 * fo.upper_arm_sigma) * h;
   REQUIRE((elbow - shoulder).norm() < reach - 5);
   REQUIRE((elbow - model_shoulder).norm() > reach + 5);
-  image<rgb8> img(H, W);
-  for (index_t k = 0; k < img.size(); ++k) img.data()[k] = wall_c;
-  for (index_t y = top; y < 200; ++y)
-    for (index_t x = 119; x <= 199; ++x) img(y, x) = shirt_c;
-  for (index_t y = head_box.y; y < head_box.bottom(); ++y)
-    for (index_t x = head_box.x; x < head_box.right(); ++x)
-      img(y, x) = y < head_box.y + head_box.height / 4 ? hair_c : skin_c;
+  image<rgb8> img = shirt_frame(top);
   fill_segment(img, shoulder, elbow, 16, shirt_c);
   fill_segment(img, elbow, tip, fo.forearm_width * h, skin_c);
   const auto second = [&](bool measure) {
