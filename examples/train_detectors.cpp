@@ -281,9 +281,8 @@ bool head_matches(const rect& found, const rect& truth) {
 // head found per unit of the person's model scale (the calibration of the estimator's
 // reference_head_width). With `crop` > 0 each scene is cut about its person (crop_scene).
 template <class HeadSource>
-int find_heads(std::size_t n, std::uint64_t seed, double crop, bool quiet,
-               const image_pose_estimator_options& options = {}) {
-  const image_pose_estimator<no_face_source, HeadSource> est(options);  // colour costs
+int find_heads(std::size_t n, std::uint64_t seed, double crop, bool quiet) {
+  const image_pose_estimator<no_face_source, HeadSource> est;  // default options, colour costs
   const auto& finder = est.head_finder();
   constexpr std::array<std::size_t, 3> recall_ranks{1, 3, 8};
   std::array<double, 3> recall{0.0, 0.0, 0.0};
@@ -313,9 +312,8 @@ int find_heads(std::size_t n, std::uint64_t seed, double crop, bool quiet,
       }
     // The scale calibration: the first hypothesis whose top centre (the model's root) is
     // within half a true head width of the true head's (any width), its width per unit of
-    // the person's model scale, the
-    // scale being the person's upper arms over the Fig. 4.3 model's typical 80 px (and its
-    // neck-pelvis over the model's typical 160 px).
+    // the person's model scale, the scale being the person's upper arms over the Fig. 4.3
+    // model's typical 80 px (and its neck-pelvis over the model's typical 160 px).
     for (const auto& f : found) {
       const double tw = static_cast<double>(s.head.box.width);
       const double dx = (static_cast<double>(f.box.x) + 0.5 * static_cast<double>(f.box.width)) -
