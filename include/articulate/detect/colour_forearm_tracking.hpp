@@ -503,13 +503,16 @@ template <class IsShirt>
         index_t n = 0;
         while (n < run && shirt(x, y + n)) ++n;
         if (n == run) {
-          tops[found++] = (static_cast<double>(y) - top_y) / h;
+          // kept in ascending order (insertion)
+          std::size_t i = found++;
+          const double v = (static_cast<double>(y) - top_y) / h;
+          for (; i > 0 && tops[i - 1] > v; --i) tops[i] = tops[i - 1];
+          tops[i] = v;
           break;
         }
       }
     }
     if (found < 3) continue;
-    std::sort(tops.begin(), tops.begin() + static_cast<std::ptrdiff_t>(found));
     const double median = tops[found / 2];
     if (!lower || median > *lower) lower = median;
   }
