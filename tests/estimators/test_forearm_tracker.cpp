@@ -6,7 +6,8 @@
 // fallback of a sleeved forearm and its elbow at the sleeve's bend, the circle re-finding
 // a hand after a fast swing, the hand held while the re-detection waits, the foreshortened
 // hand, the shoulders' height from the shirt's top (the circle's elbow and the loss
-// test's reach hang from it), and bad input.
+// test's reach hang from it; kept, read again at each skin update, cleared by reset), and
+// bad input.
 #include <articulate/detect/colour_forearm.hpp>
 #include <articulate/detect/colour_forearm_tracking.hpp>
 #include <articulate/estimators/forearm_tracker.hpp>
@@ -516,9 +517,22 @@ TEST_CASE("colour forearm: shirt_shoulder_height reads the shirt's top below the
   // side's top is the chin, the shoulders' the lower side's, still the shirt's top.
   const auto raised = [&](index_t x, index_t y) { return torso(x, y) || (x >= 178 && x <= 195); };
   CHECK(*shirt_shoulder_height(raised, head, 0.69) == doctest::Approx(*dy));
-  // Both sides covered from the chin: the chin.
+  // Both sides covered from the chin: the shirt's top is not seen on either side, nothing.
   const auto both = [&](index_t x, index_t y) { return raised(x, y) || (x >= 123 && x <= 140); };
-  CHECK(*shirt_shoulder_height(both, head, 0.69) == doctest::Approx(1.0 + o.depth));
+  CHECK_FALSE(shirt_shoulder_height(both, head, 0.69).has_value());
+  // A shirt whose top is less than the run (3 pixels) below the chin (row 70) reaches the
+  // chin: row 72 gives nothing, row 73 is the top.
+  const auto from = [](index_t row) { return [row](index_t, index_t y) { return y >= row; }; };
+  CHECK_FALSE(shirt_shoulder_height(from(72), head, 0.69).has_value());
+  CHECK(*shirt_shoulder_height(from(73), head, 0.69) ==
+        doctest::Approx((73.0 - 30.0) / 40.0 + o.depth));
+  // The rows searched end at `reach` (1.85 h, row 104): a top at row 105 gives nothing, and a
+  // side whose top lies below it (the subject's right, image left, from row 110) leaves the
+  // other side's top, though it is the lower side.
+  CHECK(shirt_shoulder_height(from(104), head, 0.69).has_value());
+  CHECK_FALSE(shirt_shoulder_height(from(105), head, 0.69).has_value());
+  const auto hem = [&](index_t x, index_t y) { return x < 159 ? y >= 110 : torso(x, y); };
+  CHECK(*shirt_shoulder_height(hem, head, 0.69) == doctest::Approx(*dy));
   // Only two of a side's five columns (x 183, 185, ..., 191, 0.05 h apart) on the shirt: no
   // height from that side (three are needed).
   const auto narrow = [&](index_t x, index_t y) { return y >= top && x >= 184 && x <= 188; };
@@ -598,6 +612,73 @@ TEST_CASE("forearm tracker: the circle's elbow hangs from the shoulder the shirt
   CHECK((modelled.elbow - arm_model_elbow(model_shoulder, modelled.hand, upper, fore, 1.0)).norm() <
         1e-6);
   CHECK((modelled.elbow - elbow).norm() > 10);
+}
+
+TEST_CASE("forearm tracker: the shoulders' height is kept, read at each skin update, reset") {
+  // The shirt's top at row 96: 1.8 h below the head box's top (with the 0.15 h depth).
+  const auto shirt_at = [](const image<rgb8>& img) {
+    return [&img](index_t x, index_t y) {
+      return x >= 0 && y >= 0 && x < img.cols() && y < img.rows() && img(y, x) == shirt_c;
+    };
+  };
+  {
+    given_tracker t;
+    t.policies().head.box = head_box;
+    CHECK_FALSE(t.shoulder_height().has_value());
+    const image<rgb8> seen = shirt_frame(96);
+    (void)t.track(seen);
+    REQUIRE(t.shoulder_height().has_value());
+    CHECK(*t.shoulder_height() == doctest::Approx((96.0 - 30.0) / 40.0 + 0.15));
+    // A shirt reaching the chin at the next skin update (frame 10) gives no top: the last
+    // height stays.
+    const image<rgb8> chin = shirt_frame(71);
+    REQUIRE_FALSE(shirt_shoulder_height(shirt_at(chin), head_box, 0.69).has_value());
+    for (int k = 1; k <= 10; ++k) (void)t.track(chin);
+    REQUIRE(t.shoulder_height().has_value());
+    CHECK(*t.shoulder_height() == doctest::Approx((96.0 - 30.0) / 40.0 + 0.15));
+    t.reset();
+    CHECK_FALSE(t.shoulder_height().has_value());
+    forearm_tracker_options off;
+    off.measure_shoulder = false;
+    given_tracker u(off);
+    u.policies().head.box = head_box;
+    (void)u.track(seen);
+    CHECK_FALSE(u.shoulder_height().has_value());
+  }
+  // Both arms tracked by the lateral model (the shirt is not relearned): the height is read
+  // again at the skin update (frame 10) with the shirt's colours learned at frame 0, after
+  // the shirt's top has moved from row 96 to row 100.
+  const double h = 40;
+  const colour_forearm_options fo;
+  const auto scene = [&](index_t top) {
+    image<rgb8> img = shirt_frame(top);
+    for (const double sign : {1.0, -1.0}) {
+      const point2d shoulder(159 + sign * 63, 100), elbow(159 + sign * 63, 173);
+      const point2d tip = elbow + (1.4 + 0.35) * h * point2d(sign * 40, 25).normalized();
+      fill_segment(img, shoulder, elbow, 16, shirt_c);
+      fill_segment(img, elbow, tip, fo.forearm_width * h, skin_c);
+    }
+    draw_head(img);
+    return img;
+  };
+  const image<rgb8> before = scene(96), after = scene(100);
+  const std::optional<double> dy0 = shirt_shoulder_height(shirt_at(before), head_box, 0.69),
+                              dy1 = shirt_shoulder_height(shirt_at(after), head_box, 0.69);
+  REQUIRE(dy0.has_value());
+  REQUIRE(dy1.has_value());
+  REQUIRE(*dy1 > *dy0 + 0.05);
+  given_tracker t;
+  t.policies().head.box = head_box;
+  for (int k = 0; k < 10; ++k) (void)t.track(before);
+  REQUIRE(t.shoulder_height().has_value());
+  CHECK(*t.shoulder_height() == doctest::Approx(*dy0));
+  const forearm_frame_result r = t.track(after);
+  for (const auto& arm : r.arms) {
+    REQUIRE(arm.state == arm_state::tracking);
+    REQUIRE(arm.model == forearm_model::lateral);
+  }
+  REQUIRE(t.shoulder_height().has_value());
+  CHECK(*t.shoulder_height() == doctest::Approx(*dy1));
 }
 
 TEST_CASE("forearm tracker: the loss test's reach is measured from the shoulder the shirt gives") {

@@ -445,9 +445,11 @@ struct shoulder_height_options {
   /// run x h shirt pixels (floor(run h) + 1): default 0.05 (4 pixels at h = 61, 3 at
   /// h = 40: a lone shirt-coloured pixel is not the shoulder), range (0, 1].
   double run = 0.05;
-  /// Rows searched: from the chin down to this far below the head box's top: default 2.4
-  /// (the Fig. 3.3 shoulder at 1.41 plus an upper arm's rest length), range (1, 10].
-  double reach = 2.4;
+  /// Rows searched: from the chin down to this far below the head box's top: default 1.85
+  /// (with `depth`, a joint at most 1.0 h below the chin: a top found lower is the shirt's
+  /// hem, a sleeve hanging over the column or background of the shirt's colours, not the
+  /// shoulder), range (1, 10].
+  double reach = 1.85;
   /// Five columns per side about the arm model's shoulder column, this far apart: default
   /// 0.05 (the detector's position step), range [0, 1].
   double spacing = 0.05;
@@ -470,7 +472,10 @@ struct shoulder_height_options {
 /// shirt: in each of five columns about the arm model's shoulder column on each side
 /// (head centre +- (shoulder_dx + spacing k) h, k = -2..2), the first row from the chin
 /// down to `reach` that starts a run of `run` shirt pixels (`shirt(x, y)`: true for a
-/// frame pixel of the shirt's colours, false outside the frame) is the shirt's top there;
+/// frame pixel of the shirt's colours, false outside the frame) is the shirt's top there,
+/// unless that run starts less than its own length below the chin: the shirt's colours then
+/// reach up to the chin (the chin resting on the shirt, a sleeve raised over the column, or
+/// a wall of the shirt's colours), so the column's top is not seen and it gives none;
 /// a side's top is the median of its columns (at least 3 found), the shoulders' the lower
 /// of the two sides (an arm raised above its shoulder covers that side's columns with its
 /// sleeve; a hanging one leaves them), and the joint lies `depth` below it. Nothing when
@@ -503,6 +508,7 @@ template <class IsShirt>
         index_t n = 0;
         while (n < run && shirt(x, y + n)) ++n;
         if (n == run) {
+          if (y < head.bottom() + run) break;  // the shirt's colours reach the chin: no top
           // kept in ascending order (insertion)
           std::size_t i = found++;
           const double v = (static_cast<double>(y) - top_y) / h;

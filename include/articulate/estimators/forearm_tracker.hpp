@@ -45,6 +45,10 @@ class forearm_tracker {
   [[nodiscard]] const forearm_tracker_options& options() const noexcept { return options_; }
   [[nodiscard]] Policies& policies() noexcept { return policies_; }
   [[nodiscard]] const skin_lookup& skin() const noexcept { return skin_; }
+  /// The shoulders' height below the head box's top, in head heights, that the shirt last
+  /// gave (shirt_shoulder_height, measure_shoulder); nothing before it gave one, after
+  /// reset() and when measure_shoulder is off.
+  [[nodiscard]] std::optional<double> shoulder_height() const noexcept { return shoulder_dy_; }
 
   /// Forgets every arm, the head and the skin model.
   void reset() {
@@ -105,6 +109,8 @@ class forearm_tracker {
         last_skin_update_ = frame_;
         // relearned when an arm needs it (step_arm)
         shirt_due_ = options_.sleeve_elbow || options_.measure_shoulder;
+        // the shoulders' height is read again with the last shirt's colours meanwhile
+        if (shirt_.trained()) measure_shoulder_height(frame, *head);
       }
     }
     // The caller's frame is read only during this call: the view is cleared on every way
@@ -551,16 +557,21 @@ class forearm_tracker {
                          std::max<index_t>(4, px(bh))},
                     options_.features.normalisation)) {
       shirt_ = std::move(fresh);
-      if (options_.measure_shoulder) {
-        const auto t = static_cast<float>(options_.features.skin_threshold);
-        shoulder_dy_ = shirt_shoulder_height(
-            [&](index_t x, index_t y) {
-              return x >= 0 && y >= 0 && x < frame.width() && y < frame.height() &&
-                     shirt_(frame(x, y)) > t;
-            },
-            head, options_.features.shoulder_dx, options_.shoulder);
-      }
+      measure_shoulder_height(frame, head);
     }
+  }
+  // The shoulders' height from the shirt's top (measure_shoulder), read at every skin update
+  // and every shirt learned; a frame that gives none (the top not seen) keeps the last one.
+  void measure_shoulder_height(image_view<const rgb8> frame, const rect& head) {
+    if (!options_.measure_shoulder) return;
+    const auto t = static_cast<float>(options_.features.skin_threshold);
+    const std::optional<double> dy = shirt_shoulder_height(
+        [&](index_t x, index_t y) {
+          return x >= 0 && y >= 0 && x < frame.width() && y < frame.height() &&
+                 shirt_(frame(x, y)) > t;
+        },
+        head, options_.features.shoulder_dx, options_.shoulder);
+    if (dy) shoulder_dy_ = dy;
   }
   // 1 where the frame's pixel has the shirt's or the skin's colour (outside the face mask
   // and the frame: 0), for sleeve_elbow.

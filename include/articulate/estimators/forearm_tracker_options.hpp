@@ -120,7 +120,9 @@ struct forearm_tracker_options {
   /// The shoulder from which the circle's arm-model elbow hangs (arm_model_elbow, also
   /// sleeve_elbow's prior) and from which the loss test's reach (reach_factor) is measured is
   /// at the height read from the shirt's top (detect/colour_forearm_tracking.hpp
-  /// shirt_shoulder_height, measured whenever the shirt's model is learned) instead of the
+  /// shirt_shoulder_height, measured whenever the shirt's model is learned and at every skin
+  /// update with the last shirt's colours; a frame whose shirt gives no top keeps the last
+  /// height) instead of the
   /// Fig. 3.3 model's fixed 1.41 h below the head box's top: default true. The circle's elbow
   /// comes from the arm model alone (the hand has no orientation), so it inherits every error
   /// of that shoulder; a hard reach from a shoulder placed high loses a hanging forearm. The
