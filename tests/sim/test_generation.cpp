@@ -6,6 +6,7 @@
 #include <articulate/sim/generator.hpp>
 #include <articulate/sim/tof_sensor.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -203,4 +204,84 @@ TEST_CASE("bad input throws naming the parameter") {
   CHECK_THROWS_NAMING(g.exposure(0.0, 3, -1), "exposure_time");
   CHECK_THROWS_NAMING(g.scene_at(std::nan("")), "t");
   CHECK_THROWS_NAMING(g.joints_at(std::numeric_limits<double>::infinity()), "t");
+}
+
+TEST_CASE("image_extent_of: every point of a ball lies inside, lines outside miss it") {
+  random_engine e(17);
+  int culled = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const sphere b{
+        Eigen::Vector3d(uniform(e, -1.5, 1.5), uniform(e, -1.5, 1.5), uniform(e, 0.3, 5.0)),
+        uniform(e, 0.01, 0.6)};
+    const image_extent x = image_extent_of(b);
+    if (b.centre.z() - b.radius <= 0) {
+      CHECK_FALSE(std::isfinite(x.x_lo));  // a ball reaching behind the camera: no bound
+      continue;
+    }
+    // Points of the ball (its surface and inside) project inside the extent.
+    for (int k = 0; k < 50; ++k) {
+      const double nx = normal(e), ny = normal(e), nz = normal(e);
+      const double scale =
+          std::cbrt(uniform01(e)) * b.radius / std::sqrt(nx * nx + ny * ny + nz * nz);
+      const Eigen::Vector3d p = b.centre + scale * Eigen::Vector3d(nx, ny, nz);
+      CHECK_FALSE(x.excludes(p.x() / p.z(), p.y() / p.z()));
+    }
+    // Camera rays outside the extent miss the ball's line (the culling's premise).
+    for (int k = 0; k < 50; ++k) {
+      const double u = uniform(e, x.x_lo - 0.5, x.x_hi + 0.5);
+      const double v = uniform(e, x.y_lo - 0.5, x.y_hi + 0.5);
+      if (!x.excludes(u, v)) continue;
+      ++culled;
+      CHECK(line_misses(b, ray{Eigen::Vector3d::Zero(), Eigen::Vector3d(u, v, 1)}));
+    }
+  }
+  CHECK(culled > 1000);
+}
+
+TEST_CASE("camera_view casts exactly what cast does") {
+  // Every half pixel of frames of three subjects in two motions (one walking near the
+  // camera): the same hit as the unfiltered cast, bit for bit.
+  const tof_options tof;
+  const pinhole_camera cam = tof.camera();
+  // A second camera of another size, whose tiles do not divide the image evenly.
+  const pinhole_camera wide = pinhole_camera::from_horizontal_fov(203, 150, 1.1);
+  long compared = 0, on_body = 0, differ = 0, missing = 0;
+  for (const char who : {'A', 'C', 'E'})
+    for (const motion_kind kind : {motion_kind::two_arm, motion_kind::walk_toward}) {
+      const scene_generator g = make_generator(who, kind, motion_pace::fast, 9);
+      const scene s = g.scene_at(0.7);
+      const pinhole_camera& c = who == 'C' ? wide : cam;
+      const camera_view view(s, c);
+      for (double y = -0.5; y < static_cast<double>(c.height); y += 0.5)
+        for (double x = -0.5; x < static_cast<double>(c.width); x += 0.5) {
+          const ray r = camera_ray(c, x, y);
+          const scene_hit a = cast(s, r), b = view.cast(r);
+          ++compared;
+          on_body += is_body(a.part);
+          differ += !(a.t == b.t && a.part == b.part && a.what == b.what && a.normal == b.normal);
+          if (x < 0 || y < 0) continue;
+          // The tile's list holds every solid whose bounding ball the ray's line meets.
+          const auto ids = view.solids_at(x, y);
+          const std::size_t cones = s.body.cones.size();
+          for (std::size_t id = 0; id < cones + s.body.ellipsoids.size(); ++id) {
+            const sphere& ball =
+                id < cones ? s.body.cones[id].bound : s.body.ellipsoids[id - cones].bound;
+            if (!line_misses(ball, r))
+              missing += std::find(ids.begin(), ids.end(), id) == ids.end();
+          }
+        }
+    }
+  CHECK(differ == 0);
+  CHECK(missing == 0);
+  CHECK(on_body > compared / 20);
+  // A ray that is not a camera ray (another origin) is cast unfiltered.
+  const scene_generator g =
+      make_generator('B', motion_kind::single_arm_pointing, motion_pace::slow, 3);
+  const scene s = g.scene_at(0.2);
+  const camera_view view(s, cam);
+  const ray side{Eigen::Vector3d(0.05, 0, 0), Eigen::Vector3d(0, 0, 1)};
+  CHECK(view.cast(side).t == cast(s, side).t);
+  CHECK(view.cast(side).part == cast(s, side).part);
+  CHECK_THROWS_NAMING((void)view.solids_at(-1, 3), "u");
+  CHECK_THROWS_NAMING((void)view.solids_at(3, static_cast<double>(cam.height)), "v");
 }

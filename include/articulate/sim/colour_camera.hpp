@@ -235,9 +235,11 @@ template <bit_engine Engine>
   const pinhole_camera cam = o.camera();
   const Eigen::Vector3d toward_light = -light.direction.normalized();
   image<colour8> out(o.height, o.width);
+  const camera_view view(s, cam);
   for (index_t y = 0; y < o.height; ++y)
     for (index_t x = 0; x < o.width; ++x) {
-      const scene_hit h = cast(s, camera_ray(cam, static_cast<double>(x), static_cast<double>(y)));
+      const scene_hit h =
+          view.cast(camera_ray(cam, static_cast<double>(x), static_cast<double>(y)));
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
       if (h.hit()) {
         const double diffuse = std::max(0.0, h.normal.dot(toward_light));

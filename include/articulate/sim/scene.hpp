@@ -16,9 +16,12 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <vector>
 
 namespace articulate::sim {
@@ -128,11 +131,17 @@ inline double first_crossing(const ray_interval& i, double t_min) {
 }
 }  // namespace detail
 
-/// Casts a ray into the scene; the nearest surface beyond t_min wins.
-[[nodiscard]] inline scene_hit cast(const scene& s, const ray& r, double t_min = 1e-9) {
+namespace detail {
+/// The nearest surface beyond t_min among the room and the body solids that
+/// `for_each_solid(visit)` hands to `visit(is_cone, index)`, cones before ellipsoids and each
+/// kind in the scene's order; `body_possible` false skips the body. A solid left out must be
+/// one the ray's line misses, so that the result is the same as with every solid tested.
+template <class ForEachSolid>
+[[nodiscard]] scene_hit cast_through(const scene& s, const ray& r, double t_min, bool body_possible,
+                                     const ForEachSolid& for_each_solid) {
   scene_hit best;
   auto offer = [&](const ray_interval& i, material what, body_part part) {
-    const double t = detail::first_crossing(i, t_min);
+    const double t = first_crossing(i, t_min);
     if (t < best.t) {
       best.t = t;
       best.normal = t == i.t_in ? i.normal_in : Eigen::Vector3d(-i.normal_in);
@@ -144,16 +153,158 @@ inline double first_crossing(const ray_interval& i, double t_min) {
   offer(s.space.floor.intersect(r), material::floor, body_part::none);
   for (const auto& f : s.space.furniture)
     if (!line_misses(f.bound, r)) offer(f.solid.intersect(r), f.what, f.part);
-  const ray_interval bound = s.body.bound.intersect(r);
-  if (bound.hit() && bound.t_out > t_min && bound.t_in < best.t) {  // the whole body
-    for (const auto& c : s.body.cones)
-      if (!line_misses(c.bound, r)) offer(c.solid.intersect(r), c.what, c.part);
-    for (const auto& e : s.body.ellipsoids)
-      if (!line_misses(e.bound, r)) offer(e.solid.intersect(r), e.what, e.part);
+  if (body_possible) {
+    const ray_interval bound = s.body.bound.intersect(r);
+    if (bound.hit() && bound.t_out > t_min && bound.t_in < best.t) {  // the whole body
+      for_each_solid([&](bool is_cone, std::size_t i) {
+        if (is_cone) {
+          const auto& c = s.body.cones[i];
+          if (!line_misses(c.bound, r)) offer(c.solid.intersect(r), c.what, c.part);
+        } else {
+          const auto& e = s.body.ellipsoids[i];
+          if (!line_misses(e.bound, r)) offer(e.solid.intersect(r), e.what, e.part);
+        }
+      });
+    }
   }
   if (best.hit()) best.point = r.at(best.t);
   return best;
 }
+}  // namespace detail
+
+/// Casts a ray into the scene; the nearest surface beyond t_min wins.
+[[nodiscard]] inline scene_hit cast(const scene& s, const ray& r, double t_min = 1e-9) {
+  return detail::cast_through(s, r, t_min, true, [&](const auto& visit) {
+    for (std::size_t i = 0; i < s.body.cones.size(); ++i) visit(true, i);
+    for (std::size_t i = 0; i < s.body.ellipsoids.size(); ++i) visit(false, i);
+  });
+}
+
+/// The part of the image a ball can cover, in normalised image coordinates (x/z, y/z of its
+/// points): the line of a camera ray (origin 0, direction (x, y, 1)) with x or y outside
+/// the extent misses the ball. For a ball not wholly in front of the camera (z > 0) the
+/// extent is the whole plane. The bounds are padded by `margin` (default 1e-7, about a
+/// micrometre at 10 m) so that rounding never makes a ray inside the ball look outside.
+struct image_extent {
+  double x_lo = -std::numeric_limits<double>::infinity();
+  double x_hi = std::numeric_limits<double>::infinity();
+  double y_lo = -std::numeric_limits<double>::infinity();
+  double y_hi = std::numeric_limits<double>::infinity();
+  [[nodiscard]] bool excludes(double x, double y) const noexcept {
+    return x < x_lo || x > x_hi || y < y_lo || y > y_hi;
+  }
+};
+
+[[nodiscard]] inline image_extent image_extent_of(const sphere& b, double margin = 1e-7) {
+  image_extent e;
+  const double near = b.centre.z() - b.radius, far = b.centre.z() + b.radius;
+  if (!(near > 0) || !std::isfinite(far)) return e;
+  // Over the ball, u = p.x / p.z with p.x in [c.x - r, c.x + r] and p.z in [near, far]: the
+  // largest u has the largest numerator over the smallest positive denominator when the
+  // numerator is positive, the largest denominator when it is negative (and likewise down).
+  auto upper = [&](double top) { return (top >= 0 ? top / near : top / far) + margin; };
+  auto lower = [&](double bottom) { return (bottom <= 0 ? bottom / near : bottom / far) - margin; };
+  e.x_lo = lower(b.centre.x() - b.radius);
+  e.x_hi = upper(b.centre.x() + b.radius);
+  e.y_lo = lower(b.centre.y() - b.radius);
+  e.y_hi = upper(b.centre.y() + b.radius);
+  return e;
+}
+
+/// A scene prepared for casting every pixel's rays of one camera: the image is cut into
+/// tiles of 8x8 pixels, and each tile lists the body solids whose bounding ball's image
+/// extent (padded by a pixel) reaches it, so that a ray tests only those. `cast` returns
+/// exactly what `sim::cast` returns for the same ray: rays that are not camera rays (origin
+/// 0, direction z = 1) or that pass outside the image are cast unfiltered. The view refers
+/// to the scene, which must outlive it and stay unchanged.
+class camera_view {
+ public:
+  static constexpr index_t tile = 8;  ///< tile side in pixels
+
+  camera_view(const scene& s, const pinhole_camera& c) : scene_(&s), camera_(c) {
+    c.validate("articulate::sim::camera_view");
+    tiles_x_ = (c.width + tile - 1) / tile;
+    tiles_y_ = (c.height + tile - 1) / tile;
+    const std::size_t cones = s.body.cones.size();
+    const std::size_t solids = cones + s.body.ellipsoids.size();
+    // The tiles a solid's extent reaches, as inclusive ranges; a solid is listed in a tile's
+    // run in id order (cones 0..n-1, then ellipsoids), the order sim::cast tests them.
+    std::vector<std::array<index_t, 4>> reach(solids);
+    for (std::size_t id = 0; id < solids; ++id) {
+      const sphere& b = id < cones ? s.body.cones[id].bound : s.body.ellipsoids[id - cones].bound;
+      reach[id] = tiles_of(image_extent_of(b));
+    }
+    std::vector<std::uint32_t> count(static_cast<std::size_t>(tiles_x_ * tiles_y_) + 1, 0);
+    for (const auto& t : reach)
+      for (index_t ty = t[2]; ty <= t[3]; ++ty)
+        for (index_t tx = t[0]; tx <= t[1]; ++tx) ++count[tile_index(tx, ty) + 1];
+    for (std::size_t i = 1; i < count.size(); ++i) count[i] += count[i - 1];
+    first_ = count;
+    ids_.resize(first_.back());
+    for (std::size_t id = 0; id < solids; ++id) {
+      const auto& t = reach[id];
+      for (index_t ty = t[2]; ty <= t[3]; ++ty)
+        for (index_t tx = t[0]; tx <= t[1]; ++tx)
+          ids_[count[tile_index(tx, ty)]++] = static_cast<std::uint32_t>(id);
+    }
+  }
+  camera_view(const scene&&, const pinhole_camera&) = delete;  // it would outlive its scene
+
+  /// The body solids a camera ray through image point (u, v) (pixels, inside the image)
+  /// may meet: ids in the order sim::cast tests them, cones 0..n-1 then ellipsoid i as
+  /// n + i. Every solid whose bounding ball the ray's line meets is among them.
+  [[nodiscard]] std::span<const std::uint32_t> solids_at(double u, double v) const {
+    require(u >= 0 && u < static_cast<double>(camera_.width), "articulate::sim::camera_view", "u",
+            "must be in [0, width)", u);
+    require(v >= 0 && v < static_cast<double>(camera_.height), "articulate::sim::camera_view", "v",
+            "must be in [0, height)", v);
+    const std::size_t t =
+        tile_index(static_cast<index_t>(u) / tile, static_cast<index_t>(v) / tile);
+    return std::span<const std::uint32_t>(ids_).subspan(first_[t], first_[t + 1] - first_[t]);
+  }
+
+  [[nodiscard]] scene_hit cast(const ray& r, double t_min = 1e-9) const {
+    if (!(r.origin.isZero(0) && r.direction.z() == 1)) return sim::cast(*scene_, r, t_min);
+    const double u = camera_.fx * r.direction.x() + camera_.cx;
+    const double v = camera_.fy * r.direction.y() + camera_.cy;
+    if (!(u >= 0 && v >= 0 && u < static_cast<double>(camera_.width) &&
+          v < static_cast<double>(camera_.height)))
+      return sim::cast(*scene_, r, t_min);
+    const std::span<const std::uint32_t> ids = solids_at(u, v);
+    const std::size_t cones = scene_->body.cones.size();
+    return detail::cast_through(*scene_, r, t_min, !ids.empty(), [&](const auto& visit) {
+      for (const std::uint32_t id : ids) visit(id < cones, id < cones ? id : id - cones);
+    });
+  }
+
+ private:
+  [[nodiscard]] std::size_t tile_index(index_t tx, index_t ty) const {
+    return static_cast<std::size_t>(ty * tiles_x_ + tx);
+  }
+
+  // The inclusive tile ranges {x0, x1, y0, y1} an extent reaches, padded by a pixel each
+  // way (the ray's pixel position is recomputed from its direction, with rounding).
+  [[nodiscard]] std::array<index_t, 4> tiles_of(const image_extent& e) const {
+    auto range = [](double lo, double hi, index_t tiles) -> std::array<index_t, 2> {
+      const double last = static_cast<double>(tiles * tile - 1);
+      if (!(hi >= -1) || !(lo <= last + 1)) return {1, 0};  // empty
+      const double a = std::clamp(lo, 0.0, last), b = std::clamp(hi, 0.0, last);
+      return {static_cast<index_t>(a) / tile, static_cast<index_t>(b) / tile};
+    };
+    const auto x =
+        range(camera_.fx * e.x_lo + camera_.cx - 1, camera_.fx * e.x_hi + camera_.cx + 1, tiles_x_);
+    const auto y =
+        range(camera_.fy * e.y_lo + camera_.cy - 1, camera_.fy * e.y_hi + camera_.cy + 1, tiles_y_);
+    if (x[0] > x[1] || y[0] > y[1]) return {1, 0, 1, 0};
+    return {x[0], x[1], y[0], y[1]};
+  }
+
+  const scene* scene_;
+  pinhole_camera camera_;
+  index_t tiles_x_ = 0, tiles_y_ = 0;
+  std::vector<std::uint32_t> first_;  // tile t lists ids_[first_[t] .. first_[t + 1])
+  std::vector<std::uint32_t> ids_;
+};
 
 /// True when a solid crosses the open segment from `from` to `to` (shadow and occlusion
 /// tests: a projector or a second camera that cannot see the point).
@@ -221,9 +372,10 @@ struct ideal_frame {
   ideal_frame f;
   f.depth.resize(c.height, c.width);
   f.part.resize(c.height, c.width);
+  const camera_view view(s, c);
   for (index_t y = 0; y < c.height; ++y)
     for (index_t x = 0; x < c.width; ++x) {
-      const scene_hit h = cast(s, camera_ray(c, static_cast<double>(x), static_cast<double>(y)));
+      const scene_hit h = view.cast(camera_ray(c, static_cast<double>(x), static_cast<double>(y)));
       f.depth(y, x) = h.hit() ? static_cast<float>(h.t) : 0.0f;
       f.part(y, x) = static_cast<std::uint8_t>(h.part);
     }

@@ -96,11 +96,13 @@ template <bit_engine Engine>
   const image<float> texture = box_mean(sobel_magnitude(grey), o.window_radius);
   const Eigen::Vector3d right_centre(o.baseline, 0, 0);
   image<float> d(cam.height, cam.width);
+  const camera_view view(s, cam);
   for (index_t y = 0; y < cam.height; ++y)
     for (index_t x = 0; x < cam.width; ++x) {
       const double noise = normal(engine);  // drawn for every pixel: scene-independent stream
       d(y, x) = 0;
-      const scene_hit h = cast(s, camera_ray(cam, static_cast<double>(x), static_cast<double>(y)));
+      const scene_hit h =
+          view.cast(camera_ray(cam, static_cast<double>(x), static_cast<double>(y)));
       if (!h.hit() || texture(y, x) < o.min_texture) continue;
       const double disparity = cam.fx * o.baseline / h.t;
       if (disparity < o.min_disparity || static_cast<double>(x) - disparity < 0) continue;

@@ -97,11 +97,13 @@ template <bit_engine Engine>
   const pinhole_camera cam = o.camera();
   const Eigen::Vector3d projector(o.baseline, 0, 0);
   image<float> depth(o.height, o.width);
+  const camera_view view(s, cam);
   for (index_t y = 0; y < o.height; ++y)
     for (index_t x = 0; x < o.width; ++x) {
       const double noise = normal(engine);  // drawn for every pixel: scene-independent stream
       const bool hole = uniform01(engine) < o.random_hole_rate;
-      const scene_hit h = cast(s, camera_ray(cam, static_cast<double>(x), static_cast<double>(y)));
+      const scene_hit h =
+          view.cast(camera_ray(cam, static_cast<double>(x), static_cast<double>(y)));
       depth(y, x) = 0;
       if (!h.hit() || hole || h.t < o.min_range || h.t > o.max_range) continue;
       // The projector must light the point: the surface must face it and nothing may lie between.

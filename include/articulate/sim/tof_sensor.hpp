@@ -31,6 +31,7 @@
 #include <numbers>
 #include <span>
 #include <string_view>
+#include <vector>
 
 namespace articulate::sim {
 
@@ -116,17 +117,20 @@ template <bit_engine Engine>
   tof_frame f{image<float>(o.height, o.width), image<float>(o.height, o.width)};
   const int n = o.subpixels;
   const double samples = static_cast<double>(n * n) * static_cast<double>(subframe_scenes.size());
+  std::vector<camera_view> views;
+  views.reserve(subframe_scenes.size());
+  for (const scene& s : subframe_scenes) views.emplace_back(s, cam);
   for (index_t y = 0; y < o.height; ++y)
     for (index_t x = 0; x < o.width; ++x) {
       std::complex<double> sum = 0;
       double r_ref = -1;
-      for (const scene& s : subframe_scenes)
+      for (const camera_view& view : views)
         for (int sy = 0; sy < n; ++sy)
           for (int sx = 0; sx < n; ++sx) {
             const double px = static_cast<double>(x) + (sx + 0.5) / n - 0.5;
             const double py = static_cast<double>(y) + (sy + 0.5) / n - 0.5;
             const ray r = camera_ray(cam, px, py);
-            const scene_hit h = cast(s, r);
+            const scene_hit h = view.cast(r);
             if (!h.hit()) continue;
             const double len = r.direction.norm();
             const double range = h.t * len;
