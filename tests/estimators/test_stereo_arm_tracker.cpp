@@ -592,7 +592,7 @@ TEST_CASE("stereo tracker bad input: a clear exception or a no-pose frame, never
   CHECK_FALSE(anchor_head(zero, camera, head_observation{point2d(-500, 30), 5}).has_value());
 }
 
-TEST_CASE("the objective's tie-breaking terms: off by default, prefer straight hanging arms") {
+TEST_CASE("the objective's tie-breaking terms: bend on by default, prefer straight hanging arms") {
   const std::vector<image_point> far = {{1000, 1000, 50}};
   const non_torso_points points(far, 10, 10, 5);
   const pinhole_camera camera = pinhole_camera::from_horizontal_fov(10, 10, 1.0);
@@ -603,9 +603,15 @@ TEST_CASE("the objective's tie-breaking terms: off by default, prefer straight h
   stereo_arm_state straight = stereo_arm_postures(1)[0];
   stereo_arm_state bent = straight;
   bent[left_fore_elevation] = 2.0;
-  const unique_point_objective plain;
+  stereo_objective_options thesis;
+  thesis.bend_weight = 0;
+  const unique_point_objective plain(thesis);
   CHECK(plain(straight, frame) == 0.0);
   CHECK(plain(bent, frame) == 0.0);
+  // The default: 1.5 points per radian of bend, no rest term.
+  const unique_point_objective defaults;
+  CHECK(defaults(straight, frame) == doctest::Approx(0.0));
+  CHECK(defaults(bent, frame) == doctest::Approx(-1.5 * (2.0 - 0.15)));
   stereo_objective_options o;
   o.bend_weight = 2;
   o.rest_weight = 1;
@@ -617,6 +623,59 @@ TEST_CASE("the objective's tie-breaking terms: off by default, prefer straight h
   stereo_arm_tracker_options bad;
   bad.objective.bend_weight = -1;
   CHECK_THROWS_NAMING(bad.validate(), "objective.bend_weight");
+}
+
+TEST_CASE("an arm without points straightens with the default objective") {
+  // Frame 0 sees the arms, the left elbow bent. Frame 1 is the same frame with every
+  // depth within reach of the true left elbow and more than 0.1 m to the left of the
+  // neck erased (the head stays), so the count is the same wherever the left arm lies:
+  // with the thesis's count the left elbow keeps a bend from frame 0's particles, the
+  // default bend term straightens it.
+  const stereo_scene seen = make_stereo_frame(sim::motion_kind::two_arm, 1.0);
+  stereo_scene s = seen;
+  const point3d shoulder = s.truth[index_of(joint::shoulder_l)];
+  const point3d elbow = s.truth[index_of(joint::elbow_l)];
+  const point3d hand = s.truth[index_of(joint::hand_l)];
+  const double true_bend = std::acos(
+      std::clamp((elbow - shoulder).normalized().dot((hand - elbow).normalized()), -1.0, 1.0));
+  INFO("true left elbow bend ", true_bend, " rad");
+  REQUIRE(true_bend > 0.6);
+  const double reach = (hand - elbow).norm() + (shoulder - elbow).norm() + 0.1;
+  const point3d neck = s.truth[index_of(joint::lower_neck)];
+  const double left = shoulder.x() > neck.x() ? 1.0 : -1.0;
+  std::size_t erased = 0;
+  for (index_t y = 0; y < s.camera.height; ++y)
+    for (index_t x = 0; x < s.camera.width; ++x) {
+      const float z = s.depth(y, x);
+      if (!(z > 0)) continue;
+      const point3d q = s.camera.back_project(static_cast<double>(x), static_cast<double>(y), z);
+      if ((q - elbow).norm() < reach && left * (q.x() - neck.x()) > 0.1) {
+        s.depth(y, x) = 0.0f;
+        ++erased;
+      }
+    }
+  REQUIRE(erased > 100);
+  using fixed_policies = stereo_arm_tracker_policies<>::with_heads<fixed_head>;
+  const auto left_bend = [&](const stereo_arm_tracker_options& o) {
+    stereo_arm_tracker<fixed_policies> t(
+        s.camera, o,
+        fixed_policies(unique_point_objective(o), generated_postures{}, {true_head(s)}));
+    (void)t.track({seen.depth, {}});
+    const auto r = t.track({s.depth, {}});
+    REQUIRE(r.has_pose());
+    const stereo_arm_state& b = r.best.state;
+    const Eigen::Vector3d upper =
+        stereo_limb_direction(b[left_upper_elevation], b[left_upper_azimuth], 1.0);
+    const Eigen::Vector3d fore =
+        stereo_limb_direction(b[left_fore_elevation], b[left_fore_azimuth], 1.0);
+    return std::acos(std::clamp(upper.dot(fore), -1.0, 1.0));
+  };
+  stereo_arm_tracker_options thesis;
+  thesis.objective.bend_weight = 0;
+  const double kept = left_bend(thesis), by_default = left_bend({});
+  INFO("left elbow bend on frame 1: thesis count ", kept, " rad, default ", by_default, " rad");
+  CHECK(by_default < 0.3);
+  CHECK(kept > 0.3);
 }
 
 TEST_CASE("stereo arm model: the shoulders follow the chest's turn") {

@@ -47,11 +47,14 @@ struct stereo_objective_options {
   double surface_offset = 0.04;
   /// Tie-breaking terms, in points (the count's unit) per radian, subtracted from the
   /// count: bend_weight times each elbow's bend (the angle between upper arm and forearm)
-  /// and rest_weight times each upper arm's elevation. Defaults 0 (off: the thesis's
-  /// count), range [0, 100]. Not in the thesis: they decide the direction of a limb that
-  /// explains no point (outside the image, or in front of the torso inside the box);
-  /// docs/stereo-tracker.md says what they do to the accuracy.
-  double bend_weight = 0.0;
+  /// and rest_weight times each upper arm's elevation. Range [0, 100] each (0 and 0: the
+  /// thesis's count). Not in the thesis: they decide the direction of a limb that
+  /// explains no point (outside the image, or in front of the torso inside the box, whose
+  /// points are removed). bend_weight defaults to 1.5: a forearm without points then
+  /// continues its upper arm instead of lying anywhere, and a full bend (pi rad) costs
+  /// under 5 points, less than a forearm's points in view outweigh. rest_weight defaults
+  /// to 0. docs/stereo-tracker.md says what they do to the accuracy.
+  double bend_weight = 1.5;
   double rest_weight = 0.0;
 
   void validate(std::string_view where) const {
