@@ -279,7 +279,7 @@ bool head_matches(const rect& found, const rect& truth) {
 // scenes whose first person's Rank-1 neck is within 0.2 torso of the truth, and the arm
 // joints' PCK@0.2 of the first person at Rank 1 and Rank 10, and the median width of the
 // head found per unit of the person's model scale (the calibration of the estimator's
-// body_head_width). With `crop` > 0 each scene is cut about its person (crop_scene).
+// reference_head_width). With `crop` > 0 each scene is cut about its person (crop_scene).
 template <class HeadSource>
 int find_heads(std::size_t n, std::uint64_t seed, double crop, bool quiet) {
   const image_pose_estimator<no_face_source, HeadSource> est;  // default options, colour costs
@@ -386,8 +386,8 @@ int find_heads(std::size_t n, std::uint64_t seed, double crop, bool quiet) {
   std::cout << "  head box width at model scale 1 (median of " << width_by_arms.size()
             << " heads found, px): " << std::setprecision(1) << median(width_by_arms)
             << " by the upper arms, " << median(width_by_torso)
-            << " by the neck-pelvis (the estimator's body_head_width: "
-            << est.options().body_head_width << ")\n";
+            << " by the neck-pelvis (the estimator's reference_head_width: "
+            << est.options().reference_head_width << ")\n";
   std::cout << "  " << std::setprecision(1) << 1000.0 * seconds / static_cast<double>(n)
             << " ms per scene (wall)\n";
   return 0;

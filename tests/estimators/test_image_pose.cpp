@@ -44,12 +44,9 @@ void fill_segment(image<rgb8>& img, const point2d& a, const point2d& b, double w
     }
 }
 
-// A figure facing the camera (subject's left = image right), head `hw` pixels wide, on a
-// noisy green-grey background. Its head limb has the Fig. 4.3 model's proportions at a
-// 36 px head, its torso and arms those of the simulator's people: the Fig. 4.3 model's at
-// a 48 px head (`body` = 36 / 48 of the lengths and widths at 36 px).
-scene2d make_scene(std::uint64_t seed, index_t w = 240, index_t h = 200, double hw = 22,
-                   double body = 0.75) {
+// A figure facing the camera (subject's left = image right) in the Fig. 4.3 model's
+// proportions, head `hw` pixels wide, on a noisy green-grey background.
+scene2d make_scene(std::uint64_t seed, index_t w = 240, index_t h = 200, double hw = 22) {
   random_engine g(seed);
   scene2d s;
   s.img.resize(h, w);
@@ -62,23 +59,22 @@ scene2d make_scene(std::uint64_t seed, index_t w = 240, index_t h = 200, double 
   const double cx = 0.5 * static_cast<double>(w) + (uniform01(g) - 0.5) * 20.0;
   const double top = 0.12 * static_cast<double>(h);
   s.head_width = hw;
-  const double bw = body * hw;
-  const point2d head(cx, top), neck(cx, top + 1.55 * hw), pelvis(cx, top + 1.55 * hw + 4.2 * bw);
-  const point2d sl = neck + point2d(1.1 * bw, 0.3 * bw), sr = neck + point2d(-1.1 * bw, 0.3 * bw);
+  const point2d head(cx, top), neck(cx, top + 1.55 * hw), pelvis(cx, top + 1.55 * hw + 4.2 * hw);
+  const point2d sl = neck + point2d(1.1 * hw, 0.3 * hw), sr = neck + point2d(-1.1 * hw, 0.3 * hw);
   constexpr double deg = std::numbers::pi / 180.0;
   const double a_l = (15.0 + 60.0 * uniform01(g)) * deg, a_r = (15.0 + 60.0 * uniform01(g)) * deg;
-  const point2d el = sl + 2.2 * bw * point2d(std::cos(a_l), std::sin(a_l));
-  const point2d er = sr + 2.2 * bw * point2d(-std::cos(a_r), std::sin(a_r));
+  const point2d el = sl + 2.2 * hw * point2d(std::cos(a_l), std::sin(a_l));
+  const point2d er = sr + 2.2 * hw * point2d(-std::cos(a_r), std::sin(a_r));
   const double f_l = (uniform01(g) * 300.0 - 60.0) * deg, f_r = (uniform01(g) * 300.0 - 60.0) * deg;
-  const point2d hl = el + 2.0 * bw * point2d(std::cos(f_l), std::sin(f_l));
-  const point2d hr = er + 2.0 * bw * point2d(-std::cos(f_r), std::sin(f_r));
-  fill_segment(s.img, neck, pelvis, 2.3 * bw, shirt);
-  fill_segment(s.img, neck, sl, 0.7 * bw, shirt);
-  fill_segment(s.img, neck, sr, 0.7 * bw, shirt);
-  fill_segment(s.img, sl, el, 0.75 * bw, sleeve);
-  fill_segment(s.img, sr, er, 0.75 * bw, sleeve);
-  fill_segment(s.img, el, hl, 0.55 * bw, skin);
-  fill_segment(s.img, er, hr, 0.55 * bw, skin);
+  const point2d hl = el + 2.0 * hw * point2d(std::cos(f_l), std::sin(f_l));
+  const point2d hr = er + 2.0 * hw * point2d(-std::cos(f_r), std::sin(f_r));
+  fill_segment(s.img, neck, pelvis, 2.3 * hw, shirt);
+  fill_segment(s.img, neck, sl, 0.7 * hw, shirt);
+  fill_segment(s.img, neck, sr, 0.7 * hw, shirt);
+  fill_segment(s.img, sl, el, 0.75 * hw, sleeve);
+  fill_segment(s.img, sr, er, 0.75 * hw, sleeve);
+  fill_segment(s.img, el, hl, 0.55 * hw, skin);
+  fill_segment(s.img, er, hr, 0.55 * hw, skin);
   // Head: a skin ellipse hw x 1.25 hw with a hair cap over its top third.
   const double hcx = cx, hcy = top + 0.625 * hw, rx = 0.5 * hw, ry = 0.625 * hw;
   for (index_t y = 0; y < h; ++y)
@@ -486,7 +482,6 @@ TEST_CASE("image pose estimator: the coarse pre-ranking keeps the true head behi
   image_pose_estimator_options o;
   o.searched_heads = 2;
   o.alternative_anchors = 0;
-  o.psi_weight = 1;  // the pre-ranking runs only when Psi enters the confidence
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const scene2d s = make_scene(seed);
     const listed_heads heads = decoys_then(s.head_box);
@@ -574,71 +569,4 @@ TEST_CASE("image pose estimator: the silhouette head source takes the estimator'
   CHECK(r.people.front().head.box == q.people.front().head.box);
   o.silhouette.cross_overlap = 2;
   CHECK_THROWS_NAMING(o.validate(), "cross_overlap");
-}
-
-TEST_CASE("image pose estimator: by default the head score ranks the heads, the best searched") {
-  // Five listed heads, not in score order, searched_heads = 2. Oracle: the two highest
-  // scores by brute force are the people, in score order, each with its head score as its
-  // confidence (psi_weight 0 by default); a head's own candidates stay ranked by Psi.
-  const scene2d s = make_scene(2);
-  listed_heads l;
-  const std::array<double, 5> scores{0.3, 0.9, 0.1, 0.7, 0.5};
-  const std::array<std::pair<index_t, index_t>, 5> at{
-      {{4, 4}, {212, 4}, {4, 70}, {212, 70}, {108, 150}}};
-  for (std::size_t i = 0; i < scores.size(); ++i)
-    l.heads.push_back({rect{at[i].first, at[i].second, 20, 24}, scores[i], false});
-  image_pose_estimator_options o;
-  o.searched_heads = 2;
-  o.max_people = 5;
-  o.person_margin = 100;
-  o.alternative_anchors = 0;
-  CHECK(o.psi_weight == 0.0);
-  const auto r = image_pose_estimator<no_face_source, listed_heads>(o, {}, l, {}).estimate(s.img);
-  std::vector<std::size_t> by_score{0, 1, 2, 3, 4};
-  std::sort(by_score.begin(), by_score.end(),
-            [&](std::size_t a, std::size_t b) { return scores[a] > scores[b]; });
-  REQUIRE(r.people.size() == 2);
-  for (std::size_t k = 0; k < 2; ++k) {
-    INFO("person ", k);
-    CHECK(r.people[k].head.box == l.heads[by_score[k]].box);
-    CHECK(r.people[k].confidence == scores[by_score[k]]);
-    for (std::size_t c = 1; c < r.people[k].candidates.size(); ++c)
-      CHECK(r.people[k].candidates[c].score >= r.people[k].candidates[c - 1].score);
-  }
-}
-
-TEST_CASE("image pose estimator: the body limbs follow body_head_width, the head limb not") {
-  // Oracle: the figure's head is given (estimate_person), its torso and arms drawn at the
-  // Fig. 4.3 proportions of a 48 px head (make_scene's default) or of a 36 px head
-  // (body = 1). With body_head_width at the figure's proportions, Rank 10 finds its arm
-  // joints; the model at 36 px proportions, longer than the 48 px figure's limbs, misses
-  // some of them (the 48 px model's elbow and hand grids still reach the longer limbs).
-  int hits[2][2] = {{0, 0}, {0, 0}};  // [figure at 48, at 36][model at 48, at 36]
-  for (int fig = 0; fig < 2; ++fig)
-    for (int mod = 0; mod < 2; ++mod) {
-      image_pose_estimator_options o = quick_options();
-      o.body_head_width = mod == 0 ? 48.0 : 36.0;
-      const image_pose_estimator<> est(o);
-      for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-        const scene2d s = make_scene(seed, 240, 200, 22, fig == 0 ? 0.75 : 1.0);
-        hits[fig][mod] +=
-            arm_hits_at_rank(est.estimate_person(s.img, {s.head_box, 1.0, false}), s, 10);
-      }
-    }
-  INFO("figure 48: model 48 ", hits[0][0], ", 36 ", hits[0][1], "; figure 36: model 48 ",
-       hits[1][0], ", 36 ", hits[1][1], " of 24");
-  CHECK(hits[0][0] >= 21);
-  CHECK(hits[1][1] >= 21);
-  CHECK(hits[0][0] > hits[0][1] + 3);
-}
-
-TEST_CASE("image pose estimator: bad body_head_width and psi_weight are named") {
-  for (const double bad : {0.5, 2000.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
-    image_pose_estimator_options o;
-    o.body_head_width = bad;
-    CHECK_THROWS_NAMING(image_pose_estimator<>(o), "body_head_width");
-    o = {};
-    o.psi_weight = -bad;
-    CHECK_THROWS_NAMING(image_pose_estimator<>(o), "psi_weight");
-  }
 }

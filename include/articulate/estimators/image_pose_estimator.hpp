@@ -9,17 +9,14 @@
 //     background from the image border;
 //  3. part costs (PartCosts): eq. 4.8 / 4.11 on those models and eq. 3.4 edges by default,
 //     plus ch. 5's learned detectors with learned_colour_costs;
-//  4. the Fig. 4.3 joint-tree model scaled with the head (its head limbs by head width /
-//     reference_head_width, its torso and arms by head width / body_head_width; polar
-//     grids of 6 x 20 elbows over 90 degrees and 6 x 32 hands over 360 degrees, sec. 4.6;
-//     grid spacing, limb widths and sigma scale too), its root at the head's top, and
-//     search_tree's top-M (sec. 4.5,
+//  4. the Fig. 4.3 joint-tree model scaled with the head (polar grids of 6 x 20 elbows over
+//     90 degrees and 6 x 32 hands over 360 degrees, sec. 4.6; grid spacing, limb widths and
+//     sigma scale too), its root at the head's top, and search_tree's top-M (sec. 4.5,
 //     M = 10); a head wider than search_head_width is searched on the image resampled to
 //     that head width, on the part of it the model can reach;
 //  5. candidates in image pixels, ranked by Psi; left and right swapped for a head seen
 //     from behind (little skin in the head), wrists placed from the hands.
-// People are ordered by their head score (minus psi_weight times their best Psi per unit
-// limb area); an image with no head gives no person.
+// People are ordered by their head score; an image with no head gives no person.
 
 #include <articulate/core/error.hpp>
 #include <articulate/core/image.hpp>
@@ -120,22 +117,10 @@ class image_pose_estimator {
     std::vector<detect::head_hypothesis> heads = heads_.refine_with_faces(heads_(img), faces);
     result.heads_found = heads.size();
     if (heads.empty()) return result;
-    // More heads than searched_heads: with psi_weight 0 the best-scoring are kept; else
-    // each is first searched coarsely (the image resampled to a prerank_head_width head,
-    // one candidate) and the searched_heads most confident are kept, in the order the
-    // finder gave them.
-    if (static_cast<index_t>(heads.size()) > o_.searched_heads && o_.psi_weight == 0.0) {
-      std::vector<std::size_t> order(heads.size());
-      for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-        return heads[a].score > heads[b].score;
-      });
-      order.resize(static_cast<std::size_t>(o_.searched_heads));
-      std::sort(order.begin(), order.end());
-      std::vector<detect::head_hypothesis> kept;
-      for (const std::size_t i : order) kept.push_back(heads[i]);
-      heads = std::move(kept);
-    } else if (static_cast<index_t>(heads.size()) > o_.searched_heads) {
+    // More heads than searched_heads: each is first searched coarsely (the image resampled
+    // to a prerank_head_width head, one candidate) and the searched_heads most confident
+    // are kept, in the order the finder gave them.
+    if (static_cast<index_t>(heads.size()) > o_.searched_heads) {
       std::vector<std::pair<double, std::size_t>> order;
       for (std::size_t i = 0; i < heads.size(); ++i) {
         const image_person p =
@@ -277,17 +262,16 @@ class image_pose_estimator {
                                   : 0.0;
     person.facing_camera = head.from_face || skin_share >= o_.facing_skin_share;
     const double scale = hw / o_.reference_head_width;
-    const double body_scale = hw / o_.body_head_width;
     // step 4: the model (cached per scale; only the root differs between heads)
     const auto step =
         std::max<index_t>(min_step, static_cast<index_t>(std::lround(o_.grid_step * scale)));
-    search::tree_model model = model_for(scale, body_scale, step);
+    search::tree_model model = model_for(scale, step);
     // The search runs on the image padded by `pad` pixels (replicated colours, neutral
     // zero costs): a person may reach past the border, and limb rectangles inside the
     // canvas take the prefix sums' fast path. Only the part of the padded image the model
     // can reach from this head (every joint's reachable box, widened by crop_margin limb
     // widths for the rectangles about the limbs) is built: the rest cannot change a score.
-    const auto pad = static_cast<index_t>(std::ceil(o_.padding * std::max(scale, body_scale)));
+    const auto pad = static_cast<index_t>(std::ceil(o_.padding * scale));
     const point2i top(head.box.x + head.box.width / 2, head.box.y);
     const rect region = search_region(model, top, pad, img.width(), img.height());
     const image<rgb8> canvas = crop_replicate(img, region);
@@ -311,7 +295,7 @@ class image_pose_estimator {
           wrist(out.joints[index_of(joint::elbow_l)], out.joints[index_of(joint::hand_l)], hw);
       out.wrist_r =
           wrist(out.joints[index_of(joint::elbow_r)], out.joints[index_of(joint::hand_r)], hw);
-      out.score = c.score / limb_area(scale, body_scale);
+      out.score = c.score / (scale * scale * reference_limb_area());
       person.candidates.push_back(out);
     }
     if (!person.candidates.empty())
@@ -346,12 +330,6 @@ class image_pose_estimator {
     double a = 0.0;
     for (const joint j : all_joints) a += upper_body_limb_area(j);
     return a;
-  }
-  // The same areas with the head limb at `scale` and the other limbs at `body_scale`.
-  [[nodiscard]] static constexpr double limb_area(double scale, double body_scale) noexcept {
-    if (scale == body_scale) return scale * scale * reference_limb_area();
-    const double head = upper_body_limb_area(joint::lower_neck);
-    return scale * scale * head + body_scale * body_scale * (reference_limb_area() - head);
   }
   // The image's pixels over `r` (which may reach past the image), border colours replicated.
   [[nodiscard]] static image<rgb8> crop_replicate(image_view<const rgb8> img, const rect& r) {
@@ -407,35 +385,24 @@ class image_pose_estimator {
                   y1 = std::min(height + pad, top.y() + all[3] + margin + 1);
     return rect{x0, y0, std::max<index_t>(1, x1 - x0), std::max<index_t>(1, y1 - y0)};
   }
-  // The Fig. 4.3 model with grid spacing `step` (root at the origin), its head limbs
-  // (top_head, lower_neck) at `scale` and the torso, shoulder and arm limbs at
-  // `body_scale`; made once per (scale, body_scale, step) and shared by the heads and
-  // images of that size (its limb templates with it).
-  [[nodiscard]] search::tree_model model_for(double scale, double body_scale, index_t step) const {
+  // The Fig. 4.3 model at `scale` with grid spacing `step` (root at the origin), made once
+  // per (scale, step) and shared by the heads and images of that size (its limb templates
+  // with it).
+  [[nodiscard]] search::tree_model model_for(double scale, index_t step) const {
     const std::lock_guard<std::mutex> lock(models_->mutex);
     for (const auto& e : models_->entries)
-      if (e.scale == scale && e.body_scale == body_scale && e.step == step) return e.model;
+      if (e.scale == scale && e.step == step) return e.model;
     search::upper_body_options bo;
-    bo.scale = body_scale;
+    bo.scale = scale;
     bo.grid_step = step;
     auto model = search::make_upper_body_model(search::root_locations::at(point2i(0, 0)), bo);
-    if (body_scale != scale) {
-      bo.scale = scale;
-      const auto head =
-          search::make_upper_body_model(search::root_locations::at(point2i(0, 0)), bo);
-      for (const joint j : {joint::top_head, joint::lower_neck}) {
-        const auto i = static_cast<std::size_t>(search::upper_body_index(j));
-        model.limbs[i] = head.limbs[i];
-      }
-    }
     if (models_->entries.size() >= 16) models_->entries.erase(models_->entries.begin());
-    models_->entries.push_back({scale, body_scale, step, model});
+    models_->entries.push_back({scale, step, model});
     return model;
   }
   struct model_cache {
     struct entry {
       double scale;
-      double body_scale;
       index_t step;
       search::tree_model model;
     };

@@ -22,14 +22,6 @@ struct image_pose_estimator_options {
   /// scale 1, whose head limb is 40 px wide): the model is scaled by
   /// head width / reference_head_width. Default 36, range [1, 1000].
   double reference_head_width = 36.0;
-  /// Head width, pixels, of a person whose torso, shoulders and arms have the Fig. 4.3
-  /// model's lengths and widths at scale 1: those limbs (pelvis, shoulders, elbows, hands)
-  /// are scaled by head width / body_head_width, the head limbs (top_head, lower_neck) by
-  /// head width / reference_head_width. A head box is narrower, relative to the arms, than
-  /// the reference model's head limb (the box holds the face and hair, the limb reaches
-  /// the neck), so one width cannot fit both. Default 48 (the head box width found per
-  /// Fig. 4.3 upper arm on generated people), range [1, 1000].
-  double body_head_width = 48.0;
   /// Rectangular-grid spacing at scale 1, pixels (sec. 4.6: 4); scaled with the model and
   /// never below 1. Range [1, 64].
   double grid_step = 4.0;
@@ -44,13 +36,8 @@ struct image_pose_estimator_options {
   /// best person's. Default 0.3, range [0, 100].
   double person_margin = 0.3;
   /// Weight of the best candidate's Psi per unit limb area in a person's confidence
-  /// (confidence = head score - psi_weight * Psi / area). Default 0, range [0, 100]:
-  /// the clothing model is learned below each head, so a small head inside one large
-  /// region of its own clothing colour fits its own models better per unit area than the
-  /// true person does. At 0, Psi ranks the candidates of one head and the head score ranks
-  /// the heads (and the searched_heads best-scoring heads are searched, without the coarse
-  /// pre-ranking search).
-  double psi_weight = 0.0;
+  /// (confidence = head score - psi_weight * Psi / area). Default 1, range [0, 100].
+  double psi_weight = 1.0;
   /// A head is taken to face the camera (subject's left = image right) when at least this
   /// share of its head-coloured pixels is skin, else it is seen from behind and the model's
   /// left and right are swapped. Default 0.35, range [0, 1]. A face detection always faces.
@@ -72,10 +59,11 @@ struct image_pose_estimator_options {
   double crop_margin = 1.5;
   /// Smallest image side accepted, pixels. Default 16, range >= 8.
   index_t min_image_side = 16;
-  /// Heads given the full search. When the head source gives more, the best-scoring are
-  /// kept (psi_weight 0), or, with psi_weight > 0, each is first searched coarsely
-  /// (prerank_head_width, one candidate) and the most confident by that search's
-  /// confidence are kept. Default 3, range [1, 100].
+  /// Heads given the full search. When the head source gives more, each is first
+  /// searched coarsely (prerank_head_width, one candidate) and the most confident by
+  /// that search's confidence are kept: the tree search, not the head score alone,
+  /// chooses among head hypotheses (a head seen from behind, without a face, scores no
+  /// better than dark clothing or hair-coloured clutter). Default 3, range [1, 100].
   index_t searched_heads = 3;
   /// Working head width of that coarse search, pixels: its cost is about
   /// (prerank_head_width / search_head_width)^3 of a full search. Default 6, range [4, 1000].
@@ -104,8 +92,6 @@ struct image_pose_estimator_options {
     require(std::isfinite(reference_head_width) && reference_head_width >= 1 &&
                 reference_head_width <= 1000,
             where, "reference_head_width", "must be in [1, 1000]", reference_head_width);
-    require(std::isfinite(body_head_width) && body_head_width >= 1 && body_head_width <= 1000,
-            where, "body_head_width", "must be in [1, 1000]", body_head_width);
     require(std::isfinite(grid_step) && grid_step >= 1 && grid_step <= 64, where, "grid_step",
             "must be in [1, 64]", grid_step);
     require(std::isfinite(search_head_width) && search_head_width >= 8 && search_head_width <= 1000,
