@@ -6,8 +6,8 @@
 // fallback of a sleeved forearm and its elbow at the sleeve's bend, the circle re-finding
 // a hand after a fast swing, the hand held while the re-detection waits, the foreshortened
 // hand, the shoulders' height from the shirt's top (the circle's elbow and the loss
-// test's reach hang from it; kept, read again at each skin update, cleared by reset), and
-// bad input.
+// test's reach hang from it; kept, read again at each skin update, cleared by reset), the
+// upper arm's rest length placing a straight sleeve's elbow, and bad input.
 #include <articulate/detect/colour_forearm.hpp>
 #include <articulate/detect/colour_forearm_tracking.hpp>
 #include <articulate/estimators/forearm_tracker.hpp>
@@ -49,6 +49,11 @@ void draw_head(image<rgb8>& img) {
       img(y, x) = y < head_box.y + head_box.height / 4 ? hair_c : skin_c;
 }
 
+// The torso's top row: the shoulders lie depth 0.15 h below it (shirt_shoulder_height),
+// at 80 + 6 = 86 px, where the Fig. 3.3 model (1.41 h below the head box's top, 86.4 px)
+// puts the drawn arm's shoulder, as on a person: the shirt's top and the arm agree.
+constexpr index_t torso_top = 80;
+
 // The subject's left arm (image right): shoulder from the head box, upper arm in shirt
 // colour, forearm from `elbow` to `hand` in skin (or only the hand, or no forearm).
 image<rgb8> frame_with(point2d elbow, point2d hand, drawn what = drawn::lateral,
@@ -56,7 +61,7 @@ image<rgb8> frame_with(point2d elbow, point2d hand, drawn what = drawn::lateral,
   image<rgb8> img(H, W);
   for (index_t k = 0; k < img.size(); ++k) img.data()[k] = wall_c;
   if (!with_head) return img;
-  fill_segment(img, point2d(159, 95), point2d(159, 200), 60, shirt_c);  // torso
+  fill_segment(img, point2d(159, torso_top), point2d(159, 200), 60, shirt_c);  // torso
   draw_head(img);
   const colour_forearm_options o;
   const point2d sh = shoulder_for(head_box, arm_side::left, o);
@@ -459,6 +464,30 @@ TEST_CASE(
   CHECK((sleeve_elbow(none, shoulder, hand, prior, h).elbow - prior).norm() == 0.0);
 }
 
+TEST_CASE("colour forearm: along a straight sleeve the upper arm's rest length places the elbow") {
+  // A straight arm 80 px long hanging from the shoulder, its elbow drawn at the rest length
+  // (1.15 h = 46 px): every elbow along it is arm-coloured. The arm model's elbow (rest
+  // lengths 46 and 56 px) is bent 31 px off it, so its segments leave the arm and it is not
+  // kept. Score along the arm at r px from the shoulder: -0.1 ((r - 33.6)^2 + 31^2) / h^2
+  // (the prior) - 0.1 ((r / h - 1.15) / 0.3)^2 (eq. 3.2's upper-arm cost): best at r = 45.
+  const double h = 40;
+  const point2d shoulder(100, 100), down(0, 1);
+  const point2d elbow = shoulder + 46 * down, hand = shoulder + 80 * down;
+  const polyline_arm arm{shoulder, elbow, hand, 5};
+  const point2d prior = arm_model_elbow(shoulder, hand, 1.15 * h, 1.4 * h, 1.0);
+  REQUIRE(std::abs(prior.x() - shoulder.x()) > 25);
+  const sleeve_elbow_result r = sleeve_elbow(arm, shoulder, hand, prior, h);
+  REQUIRE(r.found);
+  CHECK((r.elbow - elbow).norm() < 3);  // the grid: 2 px radially
+  // Without the upper arm's cost the prior alone decides: its foot on the arm, 33.6 px down.
+  sleeve_elbow_options o;
+  o.length_weight = 0;
+  const sleeve_elbow_result p = sleeve_elbow(arm, shoulder, hand, prior, h, o);
+  REQUIRE(p.found);
+  CHECK((p.elbow - (shoulder + (prior - shoulder).dot(down) * down)).norm() < 3);
+  CHECK((p.elbow - elbow).norm() > 9);
+}
+
 TEST_CASE("colour forearm: sleeve_elbow rejects bad input naming it") {
   const auto arm = [](double, double) { return 1.0; };
   const point2d p(10, 10), nan_p(std::numeric_limits<double>::quiet_NaN(), 0);
@@ -488,6 +517,9 @@ TEST_CASE("colour forearm: sleeve_elbow rejects bad input naming it") {
   bad([](sleeve_elbow_options& o) { o.prior_weight = -1; }, "prior_weight");
   bad([](sleeve_elbow_options& o) { o.min_share = 1.5; }, "min_share");
   bad([](sleeve_elbow_options& o) { o.keep_share = -0.1; }, "keep_share");
+  bad([](sleeve_elbow_options& o) { o.length_weight = -1; }, "length_weight");
+  bad([](sleeve_elbow_options& o) { o.upper_length = 0; }, "upper_length");
+  bad([](sleeve_elbow_options& o) { o.upper_sigma = std::nan(""); }, "upper_sigma");
   forearm_tracker_options t;
   t.shirt_bottom = t.shirt_top;
   CHECK_THROWS_WITH_AS(t.validate(), doctest::Contains("shirt_bottom"), invalid_argument);
@@ -612,6 +644,36 @@ TEST_CASE("forearm tracker: the circle's elbow hangs from the shoulder the shirt
   CHECK((modelled.elbow - arm_model_elbow(model_shoulder, modelled.hand, upper, fore, 1.0)).norm() <
         1e-6);
   CHECK((modelled.elbow - elbow).norm() > 10);
+}
+
+TEST_CASE(
+    "forearm tracker: a straight sleeve's elbow lies an upper arm below the measured shoulder") {
+  // A straight sleeve from the shoulder the shirt gives (top at row 96, joint 0.15 h below,
+  // 15.6 px below the Fig. 3.3 model's), outward and down, its elbow drawn at the upper arm's
+  // rest length (46 px), the hand 80 px from the shoulder. Only the hand is skin: the circle
+  // tracks it, and the sleeve cue's ridge and its upper arm's length start at the measured
+  // shoulder. From the model's shoulder the same cost puts the elbow 34 px down the sleeve.
+  const double h = 40;
+  const index_t top = 96;
+  const colour_forearm_options fo;
+  const point2d model_shoulder = shoulder_for(head_box, arm_side::left, fo);
+  const point2d shoulder(model_shoulder.x(), double(top) + 0.15 * h);
+  const point2d d(std::sin(0.87), std::cos(0.87));
+  const point2d elbow = shoulder + fo.upper_arm_length * h * d, hand = shoulder + 80 * d;
+  image<rgb8> img = shirt_frame(top);
+  fill_segment(img, shoulder, hand - 12 * d, 16, shirt_c);
+  fill_disc(img, hand, 0.3 * h, skin_c);
+  given_tracker t;
+  t.policies().head.box = head_box;
+  const auto r = t.track(img);
+  REQUIRE(t.shoulder_height().has_value());
+  REQUIRE(*t.shoulder_height() == doctest::Approx((double(top) - 30.0) / h + 0.15));
+  REQUIRE(r.arms[0].model == forearm_model::pointing);
+  CHECK((r.arms[0].forearm.hand - hand).norm() < 3);
+  CHECK((r.arms[0].forearm.elbow - elbow).norm() < 4);
+  const auto next = t.track(img);
+  REQUIRE(next.arms[0].state == arm_state::tracking);
+  CHECK((next.arms[0].forearm.elbow - elbow).norm() < 4);
 }
 
 TEST_CASE("forearm tracker: the shoulders' height is kept, read at each skin update, reset") {

@@ -328,6 +328,15 @@ struct sleeve_elbow_options {
   /// where the arm's colour says nothing (an arm over the torso): default 0.1, range
   /// [0, 100].
   double prior_weight = 0.1;
+  /// Eq. 3.2's deformation cost of the upper arm, length_weight x ((|elbow - shoulder| / h -
+  /// upper_length) / upper_sigma)^2, also subtracted from an elbow's score: along a straight
+  /// sleeve every elbow is arm-coloured, and the upper arm's rest length, not only the
+  /// distance to the bent arm model's elbow, says where on it the elbow lies. Defaults are
+  /// the detector's (colour_forearm_options gamma 0.1, upper_arm_length 1.15, upper_arm_sigma
+  /// 0.3); ranges [0, 100], (0, 5], (0, 5] (length_weight 0: no such cost).
+  double length_weight = 0.1;
+  double upper_length = 1.15;
+  double upper_sigma = 0.3;
   /// Below this mean arm share of the two segments (of 1) the arm model's elbow is kept:
   /// default 0.5, range [0, 1].
   double min_share = 0.5;
@@ -353,6 +362,12 @@ struct sleeve_elbow_options {
             "must be in [0, 5]", hand_gap);
     require(std::isfinite(prior_weight) && prior_weight >= 0 && prior_weight <= 100, where,
             "prior_weight", "must be in [0, 100]", prior_weight);
+    require(std::isfinite(length_weight) && length_weight >= 0 && length_weight <= 100, where,
+            "length_weight", "must be in [0, 100]", length_weight);
+    require(std::isfinite(upper_length) && upper_length > 0 && upper_length <= 5, where,
+            "upper_length", "must be in (0, 5]", upper_length);
+    require(std::isfinite(upper_sigma) && upper_sigma > 0 && upper_sigma <= 5, where, "upper_sigma",
+            "must be in (0, 5]", upper_sigma);
     require(std::isfinite(min_share) && min_share >= 0 && min_share <= 1, where, "min_share",
             "must be in [0, 1]", min_share);
     require(std::isfinite(keep_share) && keep_share >= 0 && keep_share <= 1, where, "keep_share",
@@ -373,9 +388,11 @@ struct sleeve_elbow_result {
 /// elbow and elbow to hand_gap short of `hand`, are most arm-coloured (`arm(x, y)`: 1 for
 /// a pixel of the arm's colours, the shirt learned at the torso or the face-learned skin,
 /// else 0; mean over `samples` cross-sections of 3 pixels), less prior_weight times the
-/// squared distance to `prior` (the arm model's elbow, arm_model_elbow) in head heights.
-/// This is the bend of the arm's colour ridge: a bent sleeve against the background fits
-/// only at its elbow; where every elbow fits (an arm over the shirt), the prior decides.
+/// squared distance to `prior` (the arm model's elbow, arm_model_elbow) in head heights and
+/// less eq. 3.2's deformation cost of the upper arm (length_weight, upper_length,
+/// upper_sigma). This is the bend of the arm's colour ridge: a bent sleeve against the
+/// background fits only at its elbow; where every elbow fits (a straight sleeve, an arm over
+/// the shirt), the two costs decide.
 /// Returns `prior` (found false) when its own segments reach keep_share (the colour agrees
 /// with the arm model) or no elbow reaches min_share.
 /// Valid input (else invalid_argument naming it): finite points, `h` in (0, 1e5] px, valid
@@ -427,7 +444,9 @@ template <class ArmColour>
       if (fore < o.min_forearm * h) continue;
       const double share = shares(e);
       if (share < o.min_share) continue;
-      const double score = share - o.prior_weight * (e - prior).squaredNorm() / (h * h);
+      const double z = (o.upper_min + k * o.step - o.upper_length) / o.upper_sigma;
+      const double score =
+          share - o.prior_weight * (e - prior).squaredNorm() / (h * h) - o.length_weight * z * z;
       if (score > best_score) {
         best_score = score;
         best.elbow = e;
