@@ -118,7 +118,8 @@ struct forearm_tracker_options {
   double shirt_top = 0.6;
   double shirt_bottom = 1.6;
   /// The shoulder from which the circle's arm-model elbow hangs (arm_model_elbow, also
-  /// sleeve_elbow's prior) and from which the loss test's reach (reach_factor) is measured is
+  /// sleeve_elbow's prior, its ridge's start and its upper arm's length) and from which the
+  /// loss test's reach (reach_factor) is measured is
   /// at the height read from the shirt's top (detect/colour_forearm_tracking.hpp
   /// shirt_shoulder_height, measured whenever the shirt's model is learned and at every skin
   /// update with the last shirt's colours; a frame whose shirt gives no top keeps the last
