@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 using namespace articulate;
@@ -210,12 +211,17 @@ TEST_CASE("image_extent_of: every point of a ball lies inside, lines outside mis
   random_engine e(17);
   int culled = 0;
   for (int trial = 0; trial < 200; ++trial) {
-    const sphere b{
-        Eigen::Vector3d(uniform(e, -1.5, 1.5), uniform(e, -1.5, 1.5), uniform(e, 0.3, 5.0)),
-        uniform(e, 0.01, 0.6)};
+    const double cx = uniform(e, -1.5, 1.5);
+    const double cy = uniform(e, -1.5, 1.5);
+    const double cz = uniform(e, 0.3, 5.0);
+    const double radius = uniform(e, 0.01, 0.6);
+    const sphere b{Eigen::Vector3d(cx, cy, cz), radius};
     const image_extent x = image_extent_of(b);
-    if (b.centre.z() - b.radius <= 0) {
-      CHECK_FALSE(std::isfinite(x.x_lo));  // a ball reaching behind the camera: no bound
+    if (b.centre.z() - b.radius <= 0) {  // a ball reaching behind the camera: no bound
+      CHECK_FALSE(std::isfinite(x.x_lo));
+      CHECK_FALSE(std::isfinite(x.x_hi));
+      CHECK_FALSE(std::isfinite(x.y_lo));
+      CHECK_FALSE(std::isfinite(x.y_hi));
       continue;
     }
     // Points of the ball (its surface and inside) project inside the extent.
@@ -236,7 +242,46 @@ TEST_CASE("image_extent_of: every point of a ball lies inside, lines outside mis
     }
   }
   CHECK(culled > 1000);
+  // Not a ball (negative or NaN radius, centre not finite): the whole plane.
+  for (const sphere& bad :
+       {sphere{Eigen::Vector3d(0, 0, 2), -0.1}, sphere{Eigen::Vector3d(0, 0, 2), std::nan("")},
+        sphere{Eigen::Vector3d(std::nan(""), 0, 2), 0.1}}) {
+    const image_extent x = image_extent_of(bad);
+    CHECK_FALSE(x.excludes(0.3, -0.2));
+    CHECK_FALSE(x.excludes(-5, 5));
+  }
 }
+
+namespace {
+// Casts every half pixel of the camera's image through sim::cast and through a camera_view;
+// counts the rays whose hits differ in any field, and the (ray, solid) pairs where the ray's
+// line meets the solid's bounding ball but the ray's tile does not list the solid.
+struct view_comparison {
+  long compared = 0, on_body = 0, differ = 0, missing = 0;
+};
+view_comparison compare_view(const scene& s, const pinhole_camera& c) {
+  view_comparison out;
+  const camera_view view(s, c);
+  const std::size_t cones = s.body.cones.size();
+  for (double y = -0.5; y < static_cast<double>(c.height); y += 0.5)
+    for (double x = -0.5; x < static_cast<double>(c.width); x += 0.5) {
+      const ray r = camera_ray(c, x, y);
+      const scene_hit a = cast(s, r), b = view.cast(r);
+      ++out.compared;
+      out.on_body += is_body(a.part);
+      out.differ += !(a.t == b.t && a.part == b.part && a.what == b.what && a.normal == b.normal);
+      if (x < 0 || y < 0) continue;
+      const auto ids = view.solids_at(x, y);
+      for (std::size_t id = 0; id < cones + s.body.ellipsoids.size(); ++id) {
+        const sphere& ball =
+            id < cones ? s.body.cones[id].bound : s.body.ellipsoids[id - cones].bound;
+        if (!line_misses(ball, r))
+          out.missing += std::find(ids.begin(), ids.end(), id) == ids.end();
+      }
+    }
+  return out;
+}
+}  // namespace
 
 TEST_CASE("camera_view casts exactly what cast does") {
   // Every half pixel of frames of three subjects in two motions (one walking near the
@@ -245,43 +290,41 @@ TEST_CASE("camera_view casts exactly what cast does") {
   const pinhole_camera cam = tof.camera();
   // A second camera of another size, whose tiles do not divide the image evenly.
   const pinhole_camera wide = pinhole_camera::from_horizontal_fov(203, 150, 1.1);
-  long compared = 0, on_body = 0, differ = 0, missing = 0;
   for (const char who : {'A', 'C', 'E'})
     for (const motion_kind kind : {motion_kind::two_arm, motion_kind::walk_toward}) {
+      CAPTURE(who);
       const scene_generator g = make_generator(who, kind, motion_pace::fast, 9);
-      const scene s = g.scene_at(0.7);
-      const pinhole_camera& c = who == 'C' ? wide : cam;
-      const camera_view view(s, c);
-      for (double y = -0.5; y < static_cast<double>(c.height); y += 0.5)
-        for (double x = -0.5; x < static_cast<double>(c.width); x += 0.5) {
-          const ray r = camera_ray(c, x, y);
-          const scene_hit a = cast(s, r), b = view.cast(r);
-          ++compared;
-          on_body += is_body(a.part);
-          differ += !(a.t == b.t && a.part == b.part && a.what == b.what && a.normal == b.normal);
-          if (x < 0 || y < 0) continue;
-          // The tile's list holds every solid whose bounding ball the ray's line meets.
-          const auto ids = view.solids_at(x, y);
-          const std::size_t cones = s.body.cones.size();
-          for (std::size_t id = 0; id < cones + s.body.ellipsoids.size(); ++id) {
-            const sphere& ball =
-                id < cones ? s.body.cones[id].bound : s.body.ellipsoids[id - cones].bound;
-            if (!line_misses(ball, r))
-              missing += std::find(ids.begin(), ids.end(), id) == ids.end();
-          }
-        }
+      const view_comparison v = compare_view(g.scene_at(0.7), who == 'C' ? wide : cam);
+      CHECK(v.differ == 0);
+      CHECK(v.missing == 0);
+      CHECK(v.on_body > v.compared / 20);
     }
-  CHECK(differ == 0);
-  CHECK(missing == 0);
-  CHECK(on_body > compared / 20);
-  // A ray that is not a camera ray (another origin) is cast unfiltered.
   const scene_generator g =
       make_generator('B', motion_kind::single_arm_pointing, motion_pace::slow, 3);
   const scene s = g.scene_at(0.2);
+  // Bounding balls that reach behind the camera (every tile lists them), and a principal
+  // point far left of the image (extents beyond the image's left edge).
+  scene straddling = s;
+  for (auto& c : straddling.body.cones) c.bound = sphere{Eigen::Vector3d(0, 0, 0.05), 3.0};
+  const view_comparison behind = compare_view(straddling, cam);
+  CHECK(behind.differ == 0);
+  CHECK(behind.missing == 0);
+  const camera_view straddling_view(straddling, cam);
+  for (const auto& [u, v] : {std::pair{0.0, 0.0}, std::pair{175.5, 143.5}})
+    CHECK(straddling_view.solids_at(u, v).size() >= straddling.body.cones.size());
+  pinhole_camera shifted = cam;
+  shifted.cx = -300;
+  const view_comparison off = compare_view(s, shifted);
+  CHECK(off.differ == 0);
+  CHECK(off.missing == 0);
+  // A ray that is not a camera ray (another origin) is cast unfiltered.
   const camera_view view(s, cam);
   const ray side{Eigen::Vector3d(0.05, 0, 0), Eigen::Vector3d(0, 0, 1)};
   CHECK(view.cast(side).t == cast(s, side).t);
   CHECK(view.cast(side).part == cast(s, side).part);
   CHECK_THROWS_NAMING((void)view.solids_at(-1, 3), "u");
   CHECK_THROWS_NAMING((void)view.solids_at(3, static_cast<double>(cam.height)), "v");
+  pinhole_camera huge = cam;
+  huge.width = pinhole_camera::max_side + 1;
+  CHECK_THROWS_NAMING(camera_view(s, huge), "width");
 }

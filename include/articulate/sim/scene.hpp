@@ -182,9 +182,11 @@ template <class ForEachSolid>
 
 /// The part of the image a ball can cover, in normalised image coordinates (x/z, y/z of its
 /// points): the line of a camera ray (origin 0, direction (x, y, 1)) with x or y outside
-/// the extent misses the ball. For a ball not wholly in front of the camera (z > 0) the
-/// extent is the whole plane. The bounds are padded by `margin` (default 1e-7, about a
-/// micrometre at 10 m) so that rounding never makes a ray inside the ball look outside.
+/// the extent misses the ball. For a ball not wholly in front of the camera (z > 0), or one
+/// that is not a ball (a centre not finite, a radius negative or NaN), the extent is the
+/// whole plane. Each bound is padded by `margin` (default 1e-7) times the larger of 1 and its
+/// size, far above the rounding of the division, so that rounding never makes a ray inside
+/// the ball look outside.
 struct image_extent {
   double x_lo = -std::numeric_limits<double>::infinity();
   double x_hi = std::numeric_limits<double>::infinity();
@@ -198,12 +200,19 @@ struct image_extent {
 [[nodiscard]] inline image_extent image_extent_of(const sphere& b, double margin = 1e-7) {
   image_extent e;
   const double near = b.centre.z() - b.radius, far = b.centre.z() + b.radius;
-  if (!(near > 0) || !std::isfinite(far)) return e;
+  if (!b.centre.allFinite() || !(b.radius >= 0) || !(near > 0) || !std::isfinite(far)) return e;
   // Over the ball, u = p.x / p.z with p.x in [c.x - r, c.x + r] and p.z in [near, far]: the
   // largest u has the largest numerator over the smallest positive denominator when the
   // numerator is positive, the largest denominator when it is negative (and likewise down).
-  auto upper = [&](double top) { return (top >= 0 ? top / near : top / far) + margin; };
-  auto lower = [&](double bottom) { return (bottom <= 0 ? bottom / near : bottom / far) - margin; };
+  auto pad = [&](double bound) { return margin * std::max(1.0, std::abs(bound)); };
+  auto upper = [&](double top) {
+    const double u = top >= 0 ? top / near : top / far;
+    return u + pad(u);
+  };
+  auto lower = [&](double bottom) {
+    const double u = bottom <= 0 ? bottom / near : bottom / far;
+    return u - pad(u);
+  };
   e.x_lo = lower(b.centre.x() - b.radius);
   e.x_hi = upper(b.centre.x() + b.radius);
   e.y_lo = lower(b.centre.y() - b.radius);
@@ -223,6 +232,11 @@ class camera_view {
 
   camera_view(const scene& s, const pinhole_camera& c) : scene_(&s), camera_(c) {
     c.validate("articulate::sim::camera_view");
+    // Tile counts stay far inside index_t.
+    require(c.width <= pinhole_camera::max_side, "articulate::sim::camera_view", "width",
+            "must be at most pinhole_camera::max_side", c.width);
+    require(c.height <= pinhole_camera::max_side, "articulate::sim::camera_view", "height",
+            "must be at most pinhole_camera::max_side", c.height);
     tiles_x_ = (c.width + tile - 1) / tile;
     tiles_y_ = (c.height + tile - 1) / tile;
     const std::size_t cones = s.body.cones.size();
@@ -234,7 +248,7 @@ class camera_view {
       const sphere& b = id < cones ? s.body.cones[id].bound : s.body.ellipsoids[id - cones].bound;
       reach[id] = tiles_of(image_extent_of(b));
     }
-    std::vector<std::uint32_t> count(static_cast<std::size_t>(tiles_x_ * tiles_y_) + 1, 0);
+    std::vector<std::size_t> count(static_cast<std::size_t>(tiles_x_ * tiles_y_) + 1, 0);
     for (const auto& t : reach)
       for (index_t ty = t[2]; ty <= t[3]; ++ty)
         for (index_t tx = t[0]; tx <= t[1]; ++tx) ++count[tile_index(tx, ty) + 1];
@@ -252,7 +266,10 @@ class camera_view {
 
   /// The body solids a camera ray through image point (u, v) (pixels, inside the image)
   /// may meet: ids in the order sim::cast tests them, cones 0..n-1 then ellipsoid i as
-  /// n + i. Every solid whose bounding ball the ray's line meets is among them.
+  /// n + i. Every solid whose bounding ball the line of camera_ray(camera, u', v') meets,
+  /// for any (u', v') in the same tile or within a pixel of it, is among them (the lists are
+  /// padded by a pixel, which covers the rounding when `cast` recomputes (u, v) from a
+  /// ray's direction).
   [[nodiscard]] std::span<const std::uint32_t> solids_at(double u, double v) const {
     require(u >= 0 && u < static_cast<double>(camera_.width), "articulate::sim::camera_view", "u",
             "must be in [0, width)", u);
@@ -302,7 +319,7 @@ class camera_view {
   const scene* scene_;
   pinhole_camera camera_;
   index_t tiles_x_ = 0, tiles_y_ = 0;
-  std::vector<std::uint32_t> first_;  // tile t lists ids_[first_[t] .. first_[t + 1])
+  std::vector<std::size_t> first_;  // tile t lists ids_[first_[t] .. first_[t + 1])
   std::vector<std::uint32_t> ids_;
 };
 
