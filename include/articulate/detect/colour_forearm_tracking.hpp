@@ -331,9 +331,11 @@ struct sleeve_elbow_options {
   /// Eq. 3.2's deformation cost of the upper arm, length_weight x ((|elbow - shoulder| / h -
   /// upper_length) / upper_sigma)^2, also subtracted from an elbow's score: along a straight
   /// sleeve every elbow is arm-coloured, and the upper arm's rest length, not only the
-  /// distance to the bent arm model's elbow, says where on it the elbow lies. Defaults are
-  /// the detector's (colour_forearm_options gamma 0.1, upper_arm_length 1.15, upper_arm_sigma
-  /// 0.3); ranges [0, 100], (0, 5], (0, 5] (length_weight 0: no such cost).
+  /// distance to the bent arm model's elbow, says where on it the elbow lies. The defaults
+  /// are the same numbers as the detector's gamma, upper_arm_length and upper_arm_sigma
+  /// (colour_forearm_options), set independently of them: here the cost is weighed against an
+  /// arm share in [0, 1], where 0.1 lets a one-sigma length error cost a tenth of a fully
+  /// arm-coloured segment. Ranges [0, 100], (0, 5], (0, 5] (length_weight 0: no such cost).
   double length_weight = 0.1;
   double upper_length = 1.15;
   double upper_sigma = 0.3;

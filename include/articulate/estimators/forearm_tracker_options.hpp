@@ -119,12 +119,11 @@ struct forearm_tracker_options {
   double shirt_bottom = 1.6;
   /// The shoulder from which the circle's arm-model elbow hangs (arm_model_elbow, also
   /// sleeve_elbow's prior, its ridge's start and its upper arm's length) and from which the
-  /// loss test's reach (reach_factor) is measured is
-  /// at the height read from the shirt's top (detect/colour_forearm_tracking.hpp
-  /// shirt_shoulder_height, measured whenever the shirt's model is learned and at every skin
-  /// update with the last shirt's colours; a frame whose shirt gives no top keeps the last
-  /// height) instead of the
-  /// Fig. 3.3 model's fixed 1.41 h below the head box's top: default true. The circle's elbow
+  /// loss test's reach (reach_factor) is measured is at the height read from the shirt's top
+  /// (detect/colour_forearm_tracking.hpp shirt_shoulder_height, measured whenever the shirt's
+  /// model is learned and at every skin update with the last shirt's colours; a frame whose
+  /// shirt gives no top keeps the last height) instead of the Fig. 3.3 model's fixed 1.41 h
+  /// below the head box's top: default true. The circle's elbow
   /// comes from the arm model alone (the hand has no orientation), so it inherits every error
   /// of that shoulder; a hard reach from a shoulder placed high loses a hanging forearm. The
   /// detector keeps the model's shoulder (its upper-arm term is soft).

@@ -51,8 +51,8 @@ struct stereo_objective_options {
   /// thesis's count). Not in the thesis: they decide the direction of a limb that
   /// explains no point (outside the image, or in front of the torso inside the box, whose
   /// points are removed). bend_weight defaults to 1.5: a forearm without points then
-  /// continues its upper arm instead of lying anywhere, and a full bend (pi rad) costs
-  /// under 5 points, less than a forearm's points in view outweigh. rest_weight defaults
+  /// continues its upper arm instead of lying anywhere, and a full bend (pi rad) costs 4.7
+  /// points, fewer than the points a forearm in view explains. rest_weight defaults
   /// to 0. docs/stereo-tracker.md says what they do to the accuracy.
   double bend_weight = 1.5;
   double rest_weight = 0.0;

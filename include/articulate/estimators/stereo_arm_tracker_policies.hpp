@@ -89,7 +89,8 @@ concept stereo_head_source =
 /// the image, and the number of distinct non-torso points within the search radius in the
 /// image and the depth tolerance of them (non_torso_points::count_unique), less the small
 /// tie-breaking terms of stereo_objective_options (bend_weight, rest_weight; 0 turns them
-/// off). A fixture behind the camera reaches nothing.
+/// off, leaving the thesis's count; the default bend_weight adds the bend term). A fixture
+/// behind the camera reaches nothing.
 struct unique_point_objective {
   stereo_objective_options options{};
   unique_point_objective() = default;
