@@ -129,9 +129,7 @@ inline double first_crossing(const ray_interval& i, double t_min) {
   if (i.t_out > t_min && std::isfinite(i.t_out)) return i.t_out;
   return std::numeric_limits<double>::infinity();
 }
-}  // namespace detail
 
-namespace detail {
 /// The nearest surface beyond t_min among the room and the body solids that
 /// `for_each_solid(visit)` hands to `visit(is_cone, index)`, cones before ellipsoids and each
 /// kind in the scene's order; `body_possible` false skips the body. A solid left out must be
@@ -275,9 +273,7 @@ class camera_view {
             "must be in [0, width)", u);
     require(v >= 0 && v < static_cast<double>(camera_.height), "articulate::sim::camera_view", "v",
             "must be in [0, height)", v);
-    const std::size_t t =
-        tile_index(static_cast<index_t>(u) / tile, static_cast<index_t>(v) / tile);
-    return std::span<const std::uint32_t>(ids_).subspan(first_[t], first_[t + 1] - first_[t]);
+    return tile_solids(u, v);
   }
 
   [[nodiscard]] scene_hit cast(const ray& r, double t_min = 1e-9) const {
@@ -287,7 +283,7 @@ class camera_view {
     if (!(u >= 0 && v >= 0 && u < static_cast<double>(camera_.width) &&
           v < static_cast<double>(camera_.height)))
       return sim::cast(*scene_, r, t_min);
-    const std::span<const std::uint32_t> ids = solids_at(u, v);
+    const std::span<const std::uint32_t> ids = tile_solids(u, v);
     const std::size_t cones = scene_->body.cones.size();
     return detail::cast_through(*scene_, r, t_min, !ids.empty(), [&](const auto& visit) {
       for (const std::uint32_t id : ids) visit(id < cones, id < cones ? id : id - cones);
@@ -297,6 +293,13 @@ class camera_view {
  private:
   [[nodiscard]] std::size_t tile_index(index_t tx, index_t ty) const {
     return static_cast<std::size_t>(ty * tiles_x_ + tx);
+  }
+
+  // solids_at without the checks, for (u, v) inside the image.
+  [[nodiscard]] std::span<const std::uint32_t> tile_solids(double u, double v) const {
+    const std::size_t t =
+        tile_index(static_cast<index_t>(u) / tile, static_cast<index_t>(v) / tile);
+    return std::span<const std::uint32_t>(ids_).subspan(first_[t], first_[t + 1] - first_[t]);
   }
 
   // The inclusive tile ranges {x0, x1, y0, y1} an extent reaches, padded by a pixel each
