@@ -265,7 +265,7 @@ class camera_view {
   /// The body solids a camera ray through image point (u, v) (pixels, inside the image)
   /// may meet: ids in the order sim::cast tests them, cones 0..n-1 then ellipsoid i as
   /// n + i. Every solid whose bounding ball the line of camera_ray(camera, u', v') meets,
-  /// for any (u', v') in the same tile or within a pixel of it, is among them (the lists are
+  /// for any (u', v') in the same tile or less than a pixel from it, is among them (the lists are
   /// padded by a pixel, which covers the rounding when `cast` recomputes (u, v) from a
   /// ray's direction).
   [[nodiscard]] std::span<const std::uint32_t> solids_at(double u, double v) const {
