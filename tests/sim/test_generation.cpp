@@ -317,11 +317,21 @@ TEST_CASE("camera_view casts exactly what cast does") {
   const view_comparison off = compare_view(s, shifted);
   CHECK(off.differ == 0);
   CHECK(off.missing == 0);
-  // A ray that is not a camera ray (another origin) is cast unfiltered.
+  // A ray that is not a camera ray (it starts beside the camera, straight at a hand the
+  // tile of its direction does not list) is cast unfiltered: it meets the hand.
   const camera_view view(s, cam);
-  const ray side{Eigen::Vector3d(0.05, 0, 0), Eigen::Vector3d(0, 0, 1)};
+  const std::size_t cones = s.body.cones.size();
+  std::size_t hand = 0;
+  while (hand < s.body.ellipsoids.size() && s.body.ellipsoids[hand].part != body_part::hand_r)
+    ++hand;
+  REQUIRE(hand < s.body.ellipsoids.size());
+  const Eigen::Vector3d centre = s.body.ellipsoids[hand].solid.centre;
+  const auto listed = view.solids_at(cam.cx, cam.cy);
+  REQUIRE(std::find(listed.begin(), listed.end(), cones + hand) == listed.end());
+  const ray side{Eigen::Vector3d(centre.x(), centre.y(), 0), Eigen::Vector3d(0, 0, 1)};
+  REQUIRE(cast(s, side).part == body_part::hand_r);
   CHECK(view.cast(side).t == cast(s, side).t);
-  CHECK(view.cast(side).part == cast(s, side).part);
+  CHECK(view.cast(side).part == body_part::hand_r);
   CHECK_THROWS_NAMING((void)view.solids_at(-1, 3), "u");
   CHECK_THROWS_NAMING((void)view.solids_at(3, static_cast<double>(cam.height)), "v");
   pinhole_camera huge = cam;
