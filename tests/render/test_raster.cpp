@@ -1,5 +1,6 @@
 #include <articulate/core/image.hpp>
 #include <articulate/core/random.hpp>
+#include <articulate/core/simd_dispatch.hpp>
 #include <articulate/render/raster.hpp>
 
 #include "test_support.hpp"
@@ -167,6 +168,46 @@ TEST_CASE("raster: rasterize_quad covers exactly the two triangles") {
     REQUIRE((tris == quad).all());
   }
   CHECK(convex > 300);
+}
+
+TEST_CASE("raster: the SSE2 and AVX2 instances of the edge stepping match the oracle") {
+  // Triangles (three edge lanes and an empty one) and quads (four), with many exact ties
+  // on the grid and vertices out to the guard band, through the baseline instance and
+  // the AVX2 one: every pixel as the per-pixel edge-function oracle says.
+  random_engine g(41);
+  const index_t w = 36, h = 28;
+  const double far = 0.999 * raster::guard_band;
+  for (const bool avx2 : {false, true}) {
+    allow_avx2(avx2);
+    for (int k = 0; k < 600; ++k) {
+      const bool grid = k % 3 != 0, is_far = k % 5 == 0;
+      fixed_point v[4];
+      for (auto& p : v) {
+        if (is_far && uniform01(g) < 0.5) {
+          const double x = uniform(g, -far, far), y = uniform(g, -far, far);
+          REQUIRE(raster::snap(x, y, p));
+        } else {
+          p = random_vertex(g, -4, 40, grid);
+        }
+      }
+      const rect clip{1, 2, w - 3, h - 4};
+      image<int> tri = image<int>::Zero(h, w), quad = image<int>::Zero(h, w);
+      accumulate(tri, v[0], v[1], v[2], clip);
+      raster::rasterize_quad(v[0], v[1], v[2], v[3], clip, [&](index_t y, index_t x0, index_t x1) {
+        REQUIRE(x0 < x1);
+        for (index_t x = x0; x < x1; ++x) ++quad(y, x);
+      });
+      for (index_t y = 0; y < h; ++y)
+        for (index_t x = 0; x < w; ++x) {
+          const bool in_clip = clip.contains(x, y);
+          REQUIRE(tri(y, x) == (in_clip && inside_triangle(v[0], v[1], v[2], x, y) ? 1 : 0));
+          const int quad_oracle = (inside_triangle(v[0], v[1], v[2], x, y) ? 1 : 0) +
+                                  (inside_triangle(v[0], v[2], v[3], x, y) ? 1 : 0);
+          REQUIRE(quad(y, x) == (in_clip ? quad_oracle : 0));
+        }
+    }
+  }
+  allow_avx2(true);
 }
 
 TEST_CASE("raster: a triangle fan around a shared vertex tiles its polygon once") {

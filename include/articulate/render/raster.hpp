@@ -30,6 +30,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <utility>
 
 namespace articulate::raster {
@@ -108,8 +109,25 @@ struct no_widen {
   static constexpr bool active = false;
   void operator()(std::int64_t, std::int64_t&, std::int64_t&) const noexcept {}
 };
+// The edges' stepping state for the row loop: four lanes of 64-bit integers (N <= 4
+// edges; a missing edge is a lane that bounds nothing), stepped together in vector
+// registers. Written with GNU vector extensions where available, else as scalars; the
+// integers are the same either way.
+#if defined(__GNUC__)
+using edge_lanes = ::articulate::detail::vector_of<std::int64_t, 32>::type;
+// The largest lane of v (overwritten). By reference: a 32-byte vector by value changes
+// the ABI without AVX.
+ARTICULATE_ALWAYS_INLINE std::int64_t max_lane(edge_lanes& v) noexcept {
+  edge_lanes t = __builtin_shufflevector(v, v, 2, 3, 0, 1);
+  v = v > t ? v : t;
+  t = __builtin_shufflevector(v, v, 1, 0, 3, 2);
+  v = v > t ? v : t;
+  return v[0];
+}
+#endif
 template <std::size_t N, class Widen, class Span>
-void rasterize_edges(const edge (&edges)[N], rect box, const Widen& widen, Span&& span) {
+ARTICULATE_ALWAYS_INLINE void rasterize_edges_body(const edge (&edges)[N], rect box,
+                                                   const Widen& widen, Span& span) {
   std::int64_t q[N], r[N], dq[N], dr[N], d[N];
   bool left[N], right[N];
   std::int64_t y_begin = box.y, y_end = box.bottom();
@@ -146,6 +164,52 @@ void rasterize_edges(const edge (&edges)[N], rect box, const Widen& widen, Span&
   // Widen::active: every row of the box is visited and widen(y, lo, hi) may grow the
   // edges' run [lo, hi) (empty when lo >= hi) to a run of the box.
   const std::int64_t y_last = Widen::active ? std::int64_t{box.bottom()} : y_end;
+  const auto emit = [&](std::int64_t y, std::int64_t lo, std::int64_t hi) {
+    if constexpr (Widen::active) {
+      if (y < y_begin || y >= y_end) hi = lo;
+      widen(y, lo, hi);
+      if (lo < hi)
+        span(static_cast<index_t>(y), static_cast<index_t>(lo), static_cast<index_t>(hi));
+    } else if (y >= y_begin && lo < hi) {
+      span(static_cast<index_t>(y), static_cast<index_t>(lo), static_cast<index_t>(hi));
+    }
+  };
+#if defined(__GNUC__)
+  static_assert(N <= 4);
+  // Lane i: edge i's quotient and remainder, their steps and the divisor less one (a
+  // carry is r > d - 1). A left edge's lane bounds the run from below by q, a right
+  // edge's from above by q + 1, held negated so that a maximum over the lanes finds
+  // either bound. Lanes without an edge (or with a horizontal one) bound nothing.
+  constexpr std::int64_t none = std::numeric_limits<std::int64_t>::min();
+  edge_lanes vq{}, vr{}, vdq{}, vdr{}, vd{}, vleft{}, vright{};
+  for (std::size_t i = 0; i < N; ++i) {
+    vq[i] = q[i];
+    vr[i] = r[i];
+    vdq[i] = dq[i];
+    vdr[i] = dr[i];
+    vd[i] = d[i];
+    vleft[i] = left[i] ? -1 : 0;
+    vright[i] = right[i] ? -1 : 0;
+  }
+  for (std::size_t i = N; i < 4; ++i) vd[i] = 1;
+  const edge_lanes vd1 = vd - 1;
+  const edge_lanes lower_fill = (edge_lanes{} + none) & ~vleft;
+  const edge_lanes upper_fill = (edge_lanes{} + none) & ~vright;
+  for (std::int64_t y = box.y; y < y_last; ++y) {
+    edge_lanes lower_lanes = (vq & vleft) | lower_fill;
+    edge_lanes upper_lanes = (-(vq + 1) & vright) | upper_fill;
+    const std::int64_t lower = max_lane(lower_lanes), upper = max_lane(upper_lanes);
+    const std::int64_t lo = std::max<std::int64_t>(box.x, lower);
+    const std::int64_t hi =
+        upper == none ? std::int64_t{box.right()} : std::min<std::int64_t>(box.right(), -upper);
+    vq += vdq;
+    vr += vdr;
+    const edge_lanes carry = vr > vd1;  // -1 where it carries
+    vq -= carry;
+    vr -= vd & carry;
+    emit(y, lo, hi);
+  }
+#else
   for (std::int64_t y = box.y; y < y_last; ++y) {
     std::int64_t lo = box.x, hi = box.right();
     for (std::size_t i = 0; i < N; ++i) {
@@ -157,15 +221,25 @@ void rasterize_edges(const edge (&edges)[N], rect box, const Widen& widen, Span&
       q[i] += carry;
       r[i] -= d[i] & -carry;
     }
-    if constexpr (Widen::active) {
-      if (y < y_begin || y >= y_end) hi = lo;
-      widen(y, lo, hi);
-      if (lo < hi)
-        span(static_cast<index_t>(y), static_cast<index_t>(lo), static_cast<index_t>(hi));
-    } else if (y >= y_begin && lo < hi) {
-      span(static_cast<index_t>(y), static_cast<index_t>(lo), static_cast<index_t>(hi));
-    }
+    emit(y, lo, hi);
   }
+#endif
+}
+#if ARTICULATE_AVX2_DISPATCH
+template <std::size_t N, class Widen, class Span>
+ARTICULATE_TARGET_AVX2 void rasterize_edges_avx2(const edge (&edges)[N], rect box,
+                                                 const Widen& widen, Span& span) {
+  rasterize_edges_body(edges, box, widen, span);
+}
+#endif
+// rasterize_edges_body, compiled for AVX2 when the CPU has it (simd_dispatch.hpp): the
+// same integers either way.
+template <std::size_t N, class Widen, class Span>
+void rasterize_edges(const edge (&edges)[N], rect box, const Widen& widen, Span&& span) {
+#if ARTICULATE_AVX2_DISPATCH
+  if (use_avx2()) return rasterize_edges_avx2(edges, box, widen, span);
+#endif
+  rasterize_edges_body(edges, box, widen, span);
 }
 constexpr std::int64_t cross(const fixed_point& o, const fixed_point& a,
                              const fixed_point& b) noexcept {
