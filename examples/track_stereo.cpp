@@ -114,7 +114,7 @@ void write_ranked(std::ostream& out, int frame, int rank, const pinhole_camera& 
 
 using depth_tracker = stereo_arm_tracker<>;
 using colour_tracker =
-    stereo_arm_tracker<stereo_arm_tracker_policies<>::with_heads<colour_head_source>>;
+    stereo_arm_tracker<stereo_arm_tracker_policies<>::with_heads<stereo_colour_head_source>>;
 
 }  // namespace
 

@@ -73,17 +73,24 @@ add_test(NAME docs COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR}
                            -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.cmake)
 set_tests_properties(docs PROPERTIES LABELS docs)
 
-# Every public header compiles on its own: one generated translation unit each.
+# Every public header compiles on its own (one generated translation unit each) and with
+# all the others (one more).
 if(ARTICULATE_HEADER_CHECK)
   file(GLOB_RECURSE public_headers CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/include
        ${PROJECT_SOURCE_DIR}/include/articulate/*.hpp)
   set(header_units)
+  set(all_headers)
   foreach(header IN LISTS public_headers)
     string(MAKE_C_IDENTIFIER ${header} unit)
     set(unit_file ${CMAKE_CURRENT_BINARY_DIR}/header_check/${unit}.cpp)
     file(CONFIGURE OUTPUT ${unit_file} CONTENT "#include <${header}>\n#include <${header}>\n")
     list(APPEND header_units ${unit_file})
+    string(APPEND all_headers "#include <${header}>\n")
   endforeach()
+  # Every header in one unit: no two define the same name.
+  file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/header_check/all_headers.cpp
+       CONTENT "${all_headers}")
+  list(APPEND header_units ${CMAKE_CURRENT_BINARY_DIR}/header_check/all_headers.cpp)
   add_library(articulate_header_check OBJECT ${header_units})
   target_link_libraries(articulate_header_check PRIVATE articulate::articulate)
   target_compile_options(articulate_header_check PRIVATE ${ARTICULATE_WARNINGS})

@@ -371,7 +371,7 @@ TEST_CASE("the tracker follows a generated stereo sequence from the depth head d
 
 TEST_CASE("with a left image the colour head source is used; without one it falls back") {
   const stereo_scene s = make_stereo_frame(sim::motion_kind::single_arm_profile, 0.5);
-  const colour_head_source heads{stereo_arm_tracker_options{}};
+  const stereo_colour_head_source heads{stereo_arm_tracker_options{}};
   const auto fallback = heads(stereo_frame{s.depth, {}}, s.camera, std::nullopt);
   const auto depth_only =
       depth_head_source{stereo_arm_tracker_options{}}(stereo_frame{s.depth, {}}, s.camera, {});
@@ -384,7 +384,7 @@ TEST_CASE("with a left image the colour head source is used; without one it fall
   CHECK(s.depth(static_cast<index_t>(std::lround(coloured->centre.y())),
                 static_cast<index_t>(std::lround(coloured->centre.x()))) > 0);
   using colour_tracker =
-      stereo_arm_tracker<stereo_arm_tracker_policies<>::with_heads<colour_head_source>>;
+      stereo_arm_tracker<stereo_arm_tracker_policies<>::with_heads<stereo_colour_head_source>>;
   colour_tracker tracker(s.camera);
   const auto r = tracker.track({s.depth, s.left});
   CHECK(r.status != stereo_arm_status::no_head);
@@ -394,7 +394,7 @@ TEST_CASE("a left image without a head falls back to the depth head (depth_when_
   const stereo_scene s = make_stereo_frame(sim::motion_kind::single_arm_profile, 0.5);
   // A plain grey left image: no face for the colour finder.
   const image<rgb8> blank = make_image(s.camera.width, s.camera.height, rgb8{128, 128, 128});
-  colour_head_source heads{stereo_arm_tracker_options{}};
+  stereo_colour_head_source heads{stereo_arm_tracker_options{}};
   const auto depth_only =
       depth_head_source{stereo_arm_tracker_options{}}(stereo_frame{s.depth, {}}, s.camera, {});
   REQUIRE(depth_only.has_value());
@@ -525,7 +525,7 @@ TEST_CASE("stereo tracker: swapping the head source changes where the model is a
       s.camera, o, fixed_policies(unique_point_objective(o), generated_postures{}, {true_head(s)}));
   CHECK(s.camera.project(centred.track({s.depth, {}}).joints()[index_of(joint::top_head)]).x() ==
         doctest::Approx(true_head(s).centre.x()).epsilon(1e-9));
-  static_assert(stereo_head_source<colour_head_source>);
+  static_assert(stereo_head_source<stereo_colour_head_source>);
   static_assert(!stereo_head_source<int>);
   static_assert(!stereo_objective_policy<fixed_head>);
   static_assert(!stereo_posture_policy<unique_point_objective>);

@@ -7,7 +7,7 @@
 //   Objective  stereo_objective_policy      unique_point_objective (sec. 6.3.2)
 //   Postures   stereo_posture_policy        generated_postures (sec. 6.3.3, Fig. 6.6)
 //   Heads      stereo_head_source           depth_head_source (sec. 7.3.3.1 on stereo depth);
-//                                           colour_head_source (the colour head finder of
+//                                           stereo_colour_head_source (the colour head finder of
 //                                           detect/colour_head_finder.hpp) for frames
 //                                           with a left colour image
 // Swapping one takes one line:
@@ -224,7 +224,7 @@ struct depth_head_source {
 /// head radii of it. The head's centre is the box's centre, its image radius half the box's width.
 /// A frame without a left image, or (depth_when_none) whose image gives no such box, falls back
 /// to the depth head detector.
-struct colour_head_source {
+struct stereo_colour_head_source {
   detect::colour_head_finder finder{};
   depth_head_source fallback{};
   /// When the left image gives no head box that passes the tests above (the finder saw no
@@ -232,8 +232,8 @@ struct colour_head_source {
   /// Default true: the depth detector is the tracker's main head source (sec. 6.3.1), so a
   /// frame the colour finder misses is not lost; false: no head on that frame.
   bool depth_when_none = true;
-  colour_head_source() = default;
-  explicit colour_head_source(const stereo_arm_tracker_options& o) : fallback(o) {}
+  stereo_colour_head_source() = default;
+  explicit stereo_colour_head_source(const stereo_arm_tracker_options& o) : fallback(o) {}
 
   [[nodiscard]] std::optional<head_observation> operator()(
       const stereo_frame& frame, const pinhole_camera& camera,
@@ -274,7 +274,7 @@ struct colour_head_source {
 static_assert(stereo_objective_policy<unique_point_objective>);
 static_assert(stereo_posture_policy<generated_postures>);
 static_assert(stereo_head_source<depth_head_source>);
-static_assert(stereo_head_source<colour_head_source>);
+static_assert(stereo_head_source<stereo_colour_head_source>);
 
 /// How the tracker builds policy P from its options (see the header comment).
 template <class P>
