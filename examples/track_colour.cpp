@@ -80,7 +80,9 @@ int main(int argc, char** argv) try {
                  "command line)\n"
                  "  --overlay DIR  write each frame with the estimate drawn on it\n"
                  "  --states CSV   forearm: frame,arm,state,model per frame and arm\n"
-                 "  --head         the head source: blob (default: the skin-blob head finder)\n"
+                 "  --head         the head source: blob (default: the skin-blob head source,\n"
+                 "                 isolated_skin_head for the forearm tracker and\n"
+                 "                 skin_blob_head for the tree)\n"
                  "                 or finder (detect/colour_head_finder.hpp)\n";
     return 0;
   }
@@ -127,7 +129,7 @@ int main(int argc, char** argv) try {
   std::array<point2d, joint_count> none;
   none.fill(point2d(nan, nan));
 
-  forearm_tracker<> forearm;  // skin_blob_head (see docs/colour-video.md)
+  forearm_tracker<> forearm;  // isolated_skin_head (see docs/colour-video.md)
   forearm_tracker<forearm_tracker_policies<colour_head_finder_source>> forearm_finder;
   tree_sequence_estimator<> tree;
   tree_sequence_estimator<tree_sequence_policies<colour_head_finder_source>> tree_finder;

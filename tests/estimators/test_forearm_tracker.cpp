@@ -377,12 +377,96 @@ TEST_CASE("skin_blob_head: fields out of their documented ranges throw naming th
                       "top_share");
   // Where it is used: the head source checks its fields on every call, so a tracker with a
   // bad head source throws on its first frame.
-  forearm_tracker<> t;
+  forearm_tracker<forearm_tracker_policies<skin_blob_head>> t;
   t.policies().head.min_share = -0.1;
   CHECK_THROWS_NAMING((void)t.track(frame_with(elbow0, hand0)), "min_share");
   const image<rgb8> frame = frame_with(elbow0, hand0);
   CHECK_THROWS_NAMING((void)bad([](skin_blob_head& h) { h.scales = 0; })(view(frame), std::nullopt),
                       "scales");
+}
+
+// A skin-coloured poster (the face's own colour) wider and taller than the head, on the
+// wall left of the person: 70 x 60 px from (20, 20).
+void draw_poster(image<rgb8>& img) {
+  for (index_t y = 20; y < 80; ++y)
+    for (index_t x = 20; x < 90; ++x) img(y, x) = skin_c;
+}
+
+TEST_CASE("isolated_skin_head: the head, not a larger skin-coloured poster beside it") {
+  image<rgb8> img = frame_with(elbow0, hand0);
+  // Without the poster both sources find the drawn head, and step 2 gives skin_blob_head's
+  // box exactly (the arm model's scale is unchanged on an isolated head).
+  const auto plain_blob = skin_blob_head{}(view(img), std::nullopt);
+  const auto plain = isolated_skin_head{}(view(img), std::nullopt);
+  REQUIRE(plain_blob);
+  REQUIRE(plain);
+  CHECK(plain->x == plain_blob->x);
+  CHECK(plain->y == plain_blob->y);
+  CHECK(plain->width == plain_blob->width);
+  CHECK(plain->height == plain_blob->height);
+  const auto on_head = [](const rect& b) {  // the drawn head box's centre inside the box
+    const index_t cx = head_box.x + head_box.width / 2, cy = head_box.y + head_box.height / 2;
+    return b.x <= cx && cx <= b.right() && b.y <= cy && cy <= b.bottom();
+  };
+  CHECK(on_head(*plain));
+  draw_poster(img);
+  // skin_blob_head's score grows with the skin inside the box, so the poster wins.
+  const auto blob = skin_blob_head{}(view(img), std::nullopt);
+  REQUIRE(blob);
+  CHECK_FALSE(on_head(*blob));
+  // The skin beside a box inside the poster costs it the win; the head stands alone.
+  const auto head = isolated_skin_head{}(view(img), std::nullopt);
+  REQUIRE(head);
+  CHECK(on_head(*head));
+  CHECK(head->x == plain->x);
+  CHECK(head->y == plain->y);
+  CHECK(head->height == plain->height);
+  // With the side term off it is skin_blob_head again.
+  isolated_skin_head off;
+  off.side_weight = 0;
+  const auto same = off(view(img), std::nullopt);
+  REQUIRE(same);
+  CHECK(same->x == blob->x);
+  CHECK(same->y == blob->y);
+  CHECK(same->height == blob->height);
+  // The default tracker anchors its arm model at the head and tracks the drawn forearm.
+  forearm_tracker<> t;
+  const auto r = t.track(img);
+  REQUIRE(r.head);
+  CHECK(on_head(*r.head));
+  REQUIRE(r.arms[0].state != arm_state::lost);
+  CHECK((r.arms[0].forearm.hand - hand0).norm() < 8);
+}
+
+TEST_CASE("isolated_skin_head: fields out of their documented ranges throw naming them") {
+  CHECK_NOTHROW(isolated_skin_head{}.validate());
+  const auto bad = [](auto set) {
+    isolated_skin_head h;
+    set(h);
+    return h;
+  };
+  CHECK_THROWS_NAMING(bad([](isolated_skin_head& h) { h.side_weight = -1; }).validate(),
+                      "side_weight");
+  CHECK_THROWS_NAMING(bad([](isolated_skin_head& h) { h.side_weight = 11; }).validate(),
+                      "side_weight");
+  CHECK_THROWS_NAMING(bad([](isolated_skin_head& h) {
+                        h.side_weight = std::numeric_limits<double>::quiet_NaN();
+                      }).validate(),
+                      "side_weight");
+  CHECK_THROWS_NAMING(bad([](isolated_skin_head& h) { h.fit_margin = -0.1; }).validate(),
+                      "fit_margin");
+  CHECK_THROWS_NAMING(bad([](isolated_skin_head& h) { h.fit_margin = 2; }).validate(),
+                      "fit_margin");
+  CHECK_THROWS_NAMING(bad([](isolated_skin_head& h) { h.blob.scales = 0; }).validate(), "scales");
+  CHECK_THROWS_NAMING(bad([](isolated_skin_head& h) { h.blob.near = 11; }).validate(), "near");
+  const image<rgb8> frame = frame_with(elbow0, hand0);
+  CHECK_THROWS_NAMING(
+      (void)bad([](isolated_skin_head& h) { h.fit_margin = 5; })(view(frame), std::nullopt),
+      "fit_margin");
+  // The default tracker's head source checks its fields on every frame.
+  forearm_tracker<> t;
+  t.policies().head.side_weight = -2;
+  CHECK_THROWS_NAMING((void)t.track(frame), "side_weight");
 }
 
 TEST_CASE("forearm tracker: a sleeved forearm is detected as the hand in the pointing circle") {

@@ -14,6 +14,8 @@
 //  - skin_blob_head: the box whose lower 70% is most skin-coloured under a fixed
 //    chromatic skin rule (no face-trained model exists before the head is found), near
 //    the previous box when there is one;
+//  - isolated_skin_head: skin_blob_head's search, scored against the skin beside the box,
+//    so a skin-coloured patch of the background wider than a head does not win;
 //  - colour_head_finder_source: the library's colour head finder
 //    (detect/colour_head_finder.hpp) near the previous box, then over the whole frame.
 
@@ -129,6 +131,19 @@ struct skin_blob_head {
   std::optional<rect> operator()(image_view<const rgb8> frame,
                                  const std::optional<rect>& previous) const {
     validate();
+    return best_box(frame, previous, 0.0, std::nullopt);
+  }
+
+  /// The search of operator() without validation, each box scored
+  ///   2 n - A - side_weight * (n_left + n_right)
+  /// (n: the rule's skin pixels in the box's lower 70 %, of area A; n_left, n_right: those
+  /// in the strips half a box wide on either side over the same rows, clipped to the
+  /// frame), and only boxes inside `within` (frame pixels) when given. side_weight 0 and no
+  /// `within`: operator()'s box. side_weight >= 0 (isolated_skin_head).
+  [[nodiscard]] std::optional<rect> best_box(image_view<const rgb8> frame,
+                                             const std::optional<rect>& previous,
+                                             double side_weight,
+                                             const std::optional<rect>& within) const {
     if (frame.empty()) return std::nullopt;
     const index_t H = frame.height();
     rect area = frame.bounds();
@@ -148,27 +163,54 @@ struct skin_blob_head {
       }
     }
     if (area.empty()) return std::nullopt;
+    const auto width_of = [&](index_t bh) {
+      return std::max<index_t>(3, static_cast<index_t>(std::lround(aspect * double(bh))));
+    };
+    // The counted region: the search area widened by the side strips when they count.
+    index_t pad = 0;
+    if (side_weight > 0)
+      for (const index_t bh : heights) pad = std::max(pad, width_of(bh) / 2);
+    const rect counted =
+        intersect(rect{area.x - pad, area.y, area.width + 2 * pad, area.height}, frame.bounds());
+    const detail::predicate_integral skin(counted.width, counted.height, [&](index_t x, index_t y) {
+      return skin_rule(frame.row(counted.y + y)[counted.x + x]);
+    });
+    // Skin in [x0, x1) x [y0, y1), frame coordinates, clipped to the counted region.
+    const auto count = [&](index_t x0, index_t y0, index_t x1, index_t y1) -> double {
+      x0 = std::clamp<index_t>(x0 - counted.x, 0, counted.width);
+      x1 = std::clamp<index_t>(x1 - counted.x, 0, counted.width);
+      y0 = std::clamp<index_t>(y0 - counted.y, 0, counted.height);
+      y1 = std::clamp<index_t>(y1 - counted.y, 0, counted.height);
+      return x1 > x0 && y1 > y0 ? static_cast<double>(skin.box(x0, y0, x1, y1)) : 0.0;
+    };
     const index_t aw = area.width, ah = area.height;
-    const detail::predicate_integral skin(
-        aw, ah, [&](index_t x, index_t y) { return skin_rule(frame.row(area.y + y)[area.x + x]); });
     std::optional<rect> best;
     double best_score = 0;
     for (const index_t bh : heights) {
-      const auto bw = std::max<index_t>(3, static_cast<index_t>(std::lround(aspect * double(bh))));
+      const index_t bw = width_of(bh);
       const index_t top_cut = bh * 3 / 10;  // the hair above the face
+      const index_t side = bw / 2;
       const index_t step = std::max<index_t>(1, bh / 16);
       const index_t y_end =
           previous ? ah : std::min<index_t>(ah, static_cast<index_t>(top_share * double(ah)) + bh);
       for (index_t y = 0; y + bh <= y_end; y += step)
         for (index_t x = 0; x + bw <= aw; x += step) {
-          const auto n = static_cast<double>(skin.box(x, y + top_cut, x + bw, y + bh));
+          const rect b{area.x + x, area.y + y, bw, bh};
+          if (within && (b.x < within->x || b.y < within->y || b.right() > within->right() ||
+                         b.bottom() > within->bottom()))
+            continue;
+          const index_t y0 = b.y + top_cut, y1 = b.bottom();
+          const double n = count(b.x, y0, b.right(), y1);
           const auto area_px = static_cast<double>(bw * (bh - top_cut));
-          const double share = n / area_px;
-          if (share < min_share) continue;
-          const double score = 2 * n - area_px;  // skin rewarded, non-skin penalised
+          if (n / area_px < min_share) continue;
+          const double beside = side_weight > 0 ? count(b.x - side, y0, b.x, y1) +
+                                                      count(b.right(), y0, b.right() + side, y1)
+                                                : 0.0;
+          // skin rewarded, non-skin and skin beside the box penalised
+          const double score = 2 * n - area_px - side_weight * beside;
           if (score > best_score) {
             best_score = score;
-            best = rect{area.x + x, area.y + y, bw, bh};
+            best = b;
           }
         }
     }
@@ -207,6 +249,56 @@ struct colour_head_finder_source {
 
 static_assert(colour_head_source<given_head>);
 static_assert(colour_head_source<skin_blob_head>);
+
+/// skin_blob_head's search (the same box heights, aspect, fixed chromatic rule, least skin
+/// share, search near the previous box at its height) in two steps:
+///  1. the head: the box scoring  2 n - A - side_weight * (n_left + n_right),  with n the
+///     rule's skin pixels in the box's lower 70 % (its area A) and n_left, n_right those in
+///     the strips half a box wide on either side over the same rows (clipped to the frame).
+///     A face stands out from what is beside it (the wall, the hair; the shirt lies lower);
+///     a skin-coloured patch of the background wider than a head is skin beside any
+///     head-sized box inside it, so it no longer outscores the face by its size (the
+///     principle of colour_head_finder's f_side). side_weight 2: a skin pixel beside the box
+///     costs what one inside it earns, so a box inside a uniform skin patch two boxes wide
+///     scores 2A - A - 2A < 0 and is never taken;
+///  2. the box: skin_blob_head's own score, 2 n - A, over the boxes inside step 1's box
+///     grown by fit_margin of its size on every side. Step 1 penalises a box whose strips
+///     touch the face's edge and so prefers one enclosing the whole face; step 2 fits the box
+///     to the face as skin_blob_head does, so the arm model's scale (the box height) is the
+///     one it has on an isolated head.
+/// With side_weight 0 and any fit_margin the box is skin_blob_head's.
+struct isolated_skin_head {
+  skin_blob_head blob{};  ///< heights, aspect, min_share, near and top_share (its defaults)
+  /// Weight of the skin beside the box: default 2, range [0, 10] (0: skin_blob_head's score).
+  double side_weight = 2.0;
+  /// Step 2's margin, a share of step 1's box size: default 0.1, range [0, 1].
+  double fit_margin = 0.1;
+
+  /// Throws invalid_argument naming the first field out of its documented range.
+  void validate(std::string_view where = "articulate::isolated_skin_head") const {
+    blob.validate(where);
+    require(std::isfinite(side_weight) && side_weight >= 0 && side_weight <= 10, where,
+            "side_weight", "must be in [0, 10]", side_weight);
+    require(std::isfinite(fit_margin) && fit_margin >= 0 && fit_margin <= 1, where, "fit_margin",
+            "must be in [0, 1]", fit_margin);
+  }
+
+  /// The head box; throws invalid_argument (validate()) when a field is out of range.
+  std::optional<rect> operator()(image_view<const rgb8> frame,
+                                 const std::optional<rect>& previous) const {
+    validate();
+    const std::optional<rect> head = blob.best_box(frame, previous, side_weight, std::nullopt);
+    if (!head) return std::nullopt;
+    const auto mx = static_cast<index_t>(std::lround(fit_margin * double(head->width)));
+    const auto my = static_cast<index_t>(std::lround(fit_margin * double(head->height)));
+    const std::optional<rect> fitted = blob.best_box(
+        frame, previous, 0.0,
+        rect{head->x - mx, head->y - my, head->width + 2 * mx, head->height + 2 * my});
+    return fitted ? fitted : head;
+  }
+};
+
+static_assert(colour_head_source<isolated_skin_head>);
 static_assert(colour_head_source<colour_head_finder_source>);
 static_assert(!colour_head_source<int>);
 

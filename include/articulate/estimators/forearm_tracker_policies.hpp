@@ -3,7 +3,7 @@
 //
 // Head source (sec. 3.2.1: the face is found first; its box anchors the arm model and
 // trains the skin model): a colour_head_source (detect/colour_head_source.hpp: given_head,
-// skin_blob_head, the default, or colour_head_finder_source).
+// isolated_skin_head, the default, skin_blob_head or colour_head_finder_source).
 //
 // Detector (sec. 3.2.2): called for an arm to (re-)detect as
 //   colour_forearm_detection detect(const colour_features&, const rect& head, arm_side)
@@ -44,7 +44,7 @@ static_assert(!forearm_detector_policy<given_head>);
 
 /// The policy bundle: forearm_tracker<forearm_tracker_policies<given_head>> takes the
 /// head from the caller.
-template <colour_head_source Head = skin_blob_head,
+template <colour_head_source Head = isolated_skin_head,
           forearm_detector_policy Detector = colour_forearm_detector>
 struct forearm_tracker_policies {
   template <colour_head_source H>
