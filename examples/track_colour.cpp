@@ -80,9 +80,8 @@ int main(int argc, char** argv) try {
                  "command line)\n"
                  "  --overlay DIR  write each frame with the estimate drawn on it\n"
                  "  --states CSV   forearm: frame,arm,state,model per frame and arm\n"
-                 "  --head         the head source: blob (default: the skin-blob head source,\n"
-                 "                 isolated_skin_head for the forearm tracker and\n"
-                 "                 skin_blob_head for the tree)\n"
+                 "  --head         the head source: blob (default: the skin-blob head source\n"
+                 "                 isolated_skin_head)\n"
                  "                 or finder (detect/colour_head_finder.hpp)\n";
     return 0;
   }

@@ -113,3 +113,25 @@ TEST_CASE("tree sequence estimator: recovers from a blanked frame within 5 frame
   CHECK(recovered >= 3);
   CHECK(recovered <= 2 + 5);
 }
+
+TEST_CASE("tree sequence estimator: the default head source anchors at the head, not a poster") {
+  // A skin-coloured poster on the wall, larger than the head: 130 x 110 px from (30, 30).
+  image<rgb8> img = draw(figure{});
+  for (index_t y = 30; y < 140; ++y)
+    for (index_t x = 30; x < 160; ++x) img(y, x) = skin_c;
+  const auto contains = [](const rect& b, index_t x, index_t y) {
+    return b.x <= x && x < b.right() && b.y <= y && y < b.bottom();
+  };
+  tree_sequence_estimator<> est;  // isolated_skin_head
+  const auto r = est.track(img);
+  REQUIRE(r.status == tree_sequence_status::anchored);
+  REQUIRE(r.head);
+  CHECK(contains(*r.head, 320, 120));
+  CHECK(rank_error(r, figure{}, 10) < 25);
+  // skin_blob_head takes the poster: more skin in a head-sized box than the head has.
+  tree_sequence_estimator<tree_sequence_policies<skin_blob_head>> blob;
+  const auto b = blob.track(img);
+  REQUIRE(b.head);
+  CHECK(contains(rect{30, 30, 130, 110}, b.head->x + b.head->width / 2,
+                 b.head->y + b.head->height / 2));
+}

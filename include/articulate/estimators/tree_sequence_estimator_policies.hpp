@@ -2,8 +2,8 @@
 // The policies of the chapter-4 tree sequence estimator.
 //
 // Head source: a colour_head_source (detect/colour_head_source.hpp, shared with the
-// forearm tracker): it anchors the first search and re-anchors the sequence when it
-// disagrees with the candidates.
+// forearm tracker; default isolated_skin_head): it anchors the first search and
+// re-anchors the sequence when it disagrees with the candidates.
 // Part costs: called once a frame as
 //   void costs(image_view<const rgb8> frame, const rect& head, image<float>& skin,
 //              image<float>& shirt)
@@ -82,7 +82,8 @@ struct colour_part_costs {
 static_assert(tree_part_cost_policy<colour_part_costs>);
 
 /// The bundle: head source and part costs, each built from the options.
-template <colour_head_source Head = skin_blob_head, tree_part_cost_policy Costs = colour_part_costs>
+template <colour_head_source Head = isolated_skin_head,
+          tree_part_cost_policy Costs = colour_part_costs>
 struct tree_sequence_policies {
   template <colour_head_source H>
   using with_head = tree_sequence_policies<H, Costs>;
