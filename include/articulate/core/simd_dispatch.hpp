@@ -38,6 +38,15 @@
 
 #include <atomic>
 
+// __builtin_shufflevector on GNU vectors: Clang, and GCC from 12 on.
+#if defined(__clang__)
+#define ARTICULATE_HAS_SHUFFLEVECTOR __has_builtin(__builtin_shufflevector)
+#elif defined(__GNUC__) && __GNUC__ >= 12
+#define ARTICULATE_HAS_SHUFFLEVECTOR 1
+#else
+#define ARTICULATE_HAS_SHUFFLEVECTOR 0
+#endif
+
 #if defined(__GNUC__) && defined(__x86_64__) && !defined(__AVX2__)
 #define ARTICULATE_AVX2_DISPATCH 1
 #define ARTICULATE_TARGET_AVX2 __attribute__((target("avx2")))

@@ -118,11 +118,15 @@ using edge_lanes = ::articulate::detail::vector_of<std::int64_t, 32>::type;
 // The largest lane of v (overwritten). By reference: a 32-byte vector by value changes
 // the ABI without AVX.
 ARTICULATE_ALWAYS_INLINE std::int64_t max_lane(edge_lanes& v) noexcept {
+#if ARTICULATE_HAS_SHUFFLEVECTOR
   edge_lanes t = __builtin_shufflevector(v, v, 2, 3, 0, 1);
   v = v > t ? v : t;
   t = __builtin_shufflevector(v, v, 1, 0, 3, 2);
   v = v > t ? v : t;
   return v[0];
+#else
+  return std::max(std::max(v[0], v[1]), std::max(v[2], v[3]));
+#endif
 }
 #endif
 template <std::size_t N, class Widen, class Span>

@@ -127,13 +127,6 @@ inline void row_tail(const T* base, const std::ptrdiff_t* taps, std::size_t ntap
 /// layout the search reads), by 8 x 8 transposes in registers. Converting through float is the same
 /// number as through double (value()): both round i * 2^-k to 24 bits once, as long as 2^-k and the
 /// products are normal floats (the caller checks).
-#if defined(__clang__)
-#define ARTICULATE_HAS_SHUFFLEVECTOR __has_builtin(__builtin_shufflevector)
-#elif defined(__GNUC__) && __GNUC__ >= 12
-#define ARTICULATE_HAS_SHUFFLEVECTOR 1
-#else
-#define ARTICULATE_HAS_SHUFFLEVECTOR 0
-#endif
 template <int VectorBytes>
 ARTICULATE_ALWAYS_INLINE void store_transposed_body(const std::uint32_t* in,
                                                     std::ptrdiff_t in_stride, float quantum,
