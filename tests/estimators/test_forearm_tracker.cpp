@@ -463,6 +463,17 @@ TEST_CASE("isolated_skin_head: fields out of their documented ranges throw namin
   CHECK_THROWS_NAMING(
       (void)bad([](isolated_skin_head& h) { h.fit_margin = 5; })(view(frame), std::nullopt),
       "fit_margin");
+  // skin_blob_head's search, shared by both sources, checks the weight and the fields.
+  const skin_blob_head blob;
+  CHECK_THROWS_NAMING((void)blob.best_box(view(frame), std::nullopt, -1.0, std::nullopt),
+                      "side_weight");
+  CHECK_THROWS_NAMING((void)blob.best_box(view(frame), std::nullopt,
+                                          std::numeric_limits<double>::quiet_NaN(), std::nullopt),
+                      "side_weight");
+  skin_blob_head no_scales;
+  no_scales.scales = 0;
+  CHECK_THROWS_NAMING((void)no_scales.best_box(view(frame), std::nullopt, 0.0, std::nullopt),
+                      "scales");
   // The default tracker's head source checks its fields on every frame.
   forearm_tracker<> t;
   t.policies().head.side_weight = -2;

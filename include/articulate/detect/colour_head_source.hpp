@@ -15,7 +15,7 @@
 //    chromatic skin rule (no face-trained model exists before the head is found), near
 //    the previous box when there is one;
 //  - isolated_skin_head: skin_blob_head's search, scored against the skin beside the box,
-//    so a skin-coloured patch of the background wider than a head does not win;
+//    so a skin-coloured patch of the background 1.5 box widths wide or wider does not win;
 //  - colour_head_finder_source: the library's colour head finder
 //    (detect/colour_head_finder.hpp) near the previous box, then over the whole frame.
 
@@ -130,20 +130,23 @@ struct skin_blob_head {
   /// The head box; throws invalid_argument (validate()) when a field is out of range.
   std::optional<rect> operator()(image_view<const rgb8> frame,
                                  const std::optional<rect>& previous) const {
-    validate();
     return best_box(frame, previous, 0.0, std::nullopt);
   }
 
-  /// The search of operator() without validation, each box scored
+  /// The search of operator(), each box scored
   ///   2 n - A - side_weight * (n_left + n_right)
   /// (n: the rule's skin pixels in the box's lower 70 %, of area A; n_left, n_right: those
   /// in the strips half a box wide on either side over the same rows, clipped to the
   /// frame), and only boxes inside `within` (frame pixels) when given. side_weight 0 and no
-  /// `within`: operator()'s box. side_weight >= 0 (isolated_skin_head).
+  /// `within`: operator()'s box. side_weight: finite, >= 0 (isolated_skin_head). Throws
+  /// invalid_argument naming side_weight or the first field out of range (validate()).
   [[nodiscard]] std::optional<rect> best_box(image_view<const rgb8> frame,
                                              const std::optional<rect>& previous,
                                              double side_weight,
                                              const std::optional<rect>& within) const {
+    validate();
+    require(std::isfinite(side_weight) && side_weight >= 0, "articulate::skin_blob_head::best_box",
+            "side_weight", "must be finite and >= 0", side_weight);
     if (frame.empty()) return std::nullopt;
     const index_t H = frame.height();
     rect area = frame.bounds();
@@ -256,11 +259,11 @@ static_assert(colour_head_source<skin_blob_head>);
 ///     rule's skin pixels in the box's lower 70 % (its area A) and n_left, n_right those in
 ///     the strips half a box wide on either side over the same rows (clipped to the frame).
 ///     A face stands out from what is beside it (the wall, the hair; the shirt lies lower);
-///     a skin-coloured patch of the background wider than a head is skin beside any
-///     head-sized box inside it, so it no longer outscores the face by its size (the
-///     principle of colour_head_finder's f_side). side_weight 2: a skin pixel beside the box
-///     costs what one inside it earns, so a box inside a uniform skin patch two boxes wide
-///     scores 2A - A - 2A < 0 and is never taken;
+///     a skin-coloured patch of the background wider than the box is skin beside a box
+///     inside it, so it does not outscore the face by its size (the principle of
+///     colour_head_finder's f_side). side_weight 2: a skin pixel beside the box costs what
+///     one inside it earns, so a box inside a uniform skin patch 1.5 box widths wide or wider
+///     (at least A / 2 skin beside it) scores at most 2A - A - A = 0 and is never taken;
 ///  2. the box: skin_blob_head's own score, 2 n - A, over the boxes inside step 1's box
 ///     grown by fit_margin of its size on every side. Step 1 penalises a box whose strips
 ///     touch the face's edge and so prefers one enclosing the whole face; step 2 fits the box
