@@ -179,6 +179,7 @@ TEST_CASE("raster: the SSE2 and AVX2 instances of the edge stepping match the or
   const double far = 0.999 * raster::guard_band;
   for (const bool avx2 : {false, true}) {
     allow_avx2(avx2);
+    if (avx2 && !use_avx2()) MESSAGE("this CPU has no AVX2: its instance is the baseline's");
     for (int k = 0; k < 600; ++k) {
       const bool grid = k % 3 != 0, is_far = k % 5 == 0;
       fixed_point v[4];
@@ -195,6 +196,8 @@ TEST_CASE("raster: the SSE2 and AVX2 instances of the edge stepping match the or
       accumulate(tri, v[0], v[1], v[2], clip);
       raster::rasterize_quad(v[0], v[1], v[2], v[3], clip, [&](index_t y, index_t x0, index_t x1) {
         REQUIRE(x0 < x1);
+        REQUIRE(clip.contains(x0, y));
+        REQUIRE(clip.contains(x1 - 1, y));
         for (index_t x = x0; x < x1; ++x) ++quad(y, x);
       });
       for (index_t y = 0; y < h; ++y)
@@ -352,10 +355,12 @@ TEST_CASE("raster: ellipses cover exactly the pixel centres inside them") {
 TEST_CASE("raster: a stadium (quad and two discs) covers one run per row, exactly") {
   // Two discs of radius R at p0, p1 and the quad between their tangent points: the
   // silhouette of a capped cylinder seen from the side, the centres within R of the segment
-  // p0 p1. Every row gets one run, the oracle's, whatever the clip.
+  // p0 p1. Every row gets one run, the oracle's, whatever the clip, through the baseline
+  // instance of the edge stepping and the AVX2 one.
   random_engine g(32);
   const raster::affine_form one{0, 0, 1};
-  for (int k = 0; k < 300; ++k) {
+  for (int k = 0; k < 600; ++k) {
+    allow_avx2(k % 2 == 1);
     const double u0 = uniform(g, 0, 60), v0 = uniform(g, 0, 40);
     const double u1 = uniform(g, 0, 60), v1 = uniform(g, 0, 40);
     const point2d p0(u0, v0), p1(u1, v1);
@@ -396,4 +401,5 @@ TEST_CASE("raster: a stadium (quad and two discs) covers one run per row, exactl
         }
     }
   }
+  allow_avx2(true);
 }
