@@ -111,9 +111,8 @@ struct no_widen {
 };
 // The edges' stepping state for the row loop: four lanes of 64-bit integers (N <= 4
 // edges; a missing edge is a lane that bounds nothing), stepped together in vector
-// registers. Written with GNU vector extensions where available, else as scalars; the
-// integers are the same either way.
-#if defined(__GNUC__)
+// registers (GNU vector extensions, which GCC and Clang have; the library needs their
+// builtins elsewhere too, core/rect.hpp).
 using edge_lanes = ::articulate::detail::vector_of<std::int64_t, 32>::type;
 // The largest lane of v (overwritten). By reference: a 32-byte vector by value changes
 // the ABI without AVX.
@@ -128,7 +127,6 @@ ARTICULATE_ALWAYS_INLINE std::int64_t max_lane(edge_lanes& v) noexcept {
   return std::max(std::max(v[0], v[1]), std::max(v[2], v[3]));
 #endif
 }
-#endif
 template <std::size_t N, class Widen, class Span>
 ARTICULATE_ALWAYS_INLINE void rasterize_edges_body(const edge (&edges)[N], rect box,
                                                    const Widen& widen, Span& span) {
@@ -178,7 +176,6 @@ ARTICULATE_ALWAYS_INLINE void rasterize_edges_body(const edge (&edges)[N], rect 
       span(static_cast<index_t>(y), static_cast<index_t>(lo), static_cast<index_t>(hi));
     }
   };
-#if defined(__GNUC__)
   static_assert(N <= 4);
   // Lane i: edge i's quotient and remainder, their steps and the divisor less one (a
   // carry is r > d - 1). A left edge's lane bounds the run from below by q, a right
@@ -213,21 +210,6 @@ ARTICULATE_ALWAYS_INLINE void rasterize_edges_body(const edge (&edges)[N], rect 
     vr -= vd & carry;
     emit(y, lo, hi);
   }
-#else
-  for (std::int64_t y = box.y; y < y_last; ++y) {
-    std::int64_t lo = box.x, hi = box.right();
-    for (std::size_t i = 0; i < N; ++i) {
-      lo = left[i] && q[i] > lo ? q[i] : lo;
-      hi = right[i] && q[i] + 1 < hi ? q[i] + 1 : hi;
-      q[i] += dq[i];
-      r[i] += dr[i];
-      const std::int64_t carry = r[i] >= d[i] ? 1 : 0;
-      q[i] += carry;
-      r[i] -= d[i] & -carry;
-    }
-    emit(y, lo, hi);
-  }
-#endif
 }
 #if ARTICULATE_AVX2_DISPATCH
 template <std::size_t N, class Widen, class Span>
