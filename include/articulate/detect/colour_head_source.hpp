@@ -294,10 +294,10 @@ struct isolated_skin_head {
     if (!head) return std::nullopt;
     const auto mx = static_cast<index_t>(std::lround(fit_margin * double(head->width)));
     const auto my = static_cast<index_t>(std::lround(fit_margin * double(head->height)));
-    const std::optional<rect> fitted = blob.best_box(
+    // Step 1's box is among step 2's (the same grid, inside the grown box, 2 n - A > 0).
+    return blob.best_box(
         frame, previous, 0.0,
         rect{head->x - mx, head->y - my, head->width + 2 * mx, head->height + 2 * my});
-    return fitted ? fitted : head;
   }
 };
 
