@@ -59,12 +59,6 @@ if(DEFINED CALIBRATE)
   set(estimate_args --calibrate ${CALIBRATE})
 endif()
 articulate_tracker_args(tracker_args)
-if(DEFINED ITERATIONS_SCALE)
-  if(NOT ITERATIONS_SCALE MATCHES "^[0-9]*\\.?[0-9]+$")
-    message(FATAL_ERROR "ITERATIONS_SCALE must be a positive number, got '${ITERATIONS_SCALE}'")
-  endif()
-  list(APPEND tracker_args --iterations-scale ${ITERATIONS_SCALE})
-endif()
 
 # The sequences of each subject, and each subject's model (its first sequence's model.txt).
 if(NOT IS_DIRECTORY ${DATA})

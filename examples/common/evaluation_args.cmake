@@ -15,8 +15,9 @@ macro(articulate_require_build)
 endmacro()
 
 # articulate_tracker_args(out): track_depth's tracker options from the script's
-# arguments: ROW_STEP (--row-step), REINIT_RATIO (--reinitialise-ratio) and JUMP_FRAMES
-# (--jump-frames); unset ones keep the tracker's defaults.
+# arguments: ROW_STEP (--row-step), REINIT_RATIO (--reinitialise-ratio), JUMP_FRAMES
+# (--jump-frames) and ITERATIONS_SCALE (--iterations-scale); unset ones keep the
+# tracker's defaults.
 function(articulate_tracker_args out)
   set(args "")
   if(ROW_STEP)
@@ -27,6 +28,12 @@ function(articulate_tracker_args out)
   endif()
   if(DEFINED JUMP_FRAMES)
     list(APPEND args --jump-frames ${JUMP_FRAMES})
+  endif()
+  if(DEFINED ITERATIONS_SCALE)
+    if(NOT ITERATIONS_SCALE MATCHES "^[0-9]*\\.?[0-9]+$")
+      message(FATAL_ERROR "ITERATIONS_SCALE must be a positive number, got '${ITERATIONS_SCALE}'")
+    endif()
+    list(APPEND args --iterations-scale ${ITERATIONS_SCALE})
   endif()
   set(${out} ${args} PARENT_SCOPE)
 endfunction()
