@@ -200,14 +200,20 @@ TEST_CASE("cylinder_renderer: the limbs of random bodies match the ray-cast orac
     body.pose.shoulder_separation = std::fabs(body.pose.shoulder_separation);
     const upper_body_pose& p = body.pose;
     const body_shape& s = body.shape;
+    // The upper arms reach one radius (cylinder_renderer_options::shoulder_cap's default)
+    // beyond the shoulder, away from the elbow.
+    const double ra = 0.5 * s.upper_arm_width;
+    const auto arm_start = [ra](const Eigen::Vector3d& shoulder, const Eigen::Vector3d& elbow) {
+      return Eigen::Vector3d(shoulder + ra * (shoulder - elbow).normalized());
+    };
     const struct {
       body_part part;
       Eigen::Vector3d a, b;
       double r;
     } cylinders[] = {
         {body_part::head, p.top_head(), p.lower_neck, 0.5 * s.head_width},
-        {body_part::upper_arm_l, p.shoulder_l(), p.elbow_l, 0.5 * s.upper_arm_width},
-        {body_part::upper_arm_r, p.shoulder_r(), p.elbow_r, 0.5 * s.upper_arm_width},
+        {body_part::upper_arm_l, arm_start(p.shoulder_l(), p.elbow_l), p.elbow_l, ra},
+        {body_part::upper_arm_r, arm_start(p.shoulder_r(), p.elbow_r), p.elbow_r, ra},
         {body_part::forearm_l, p.elbow_l, p.hand_l, 0.5 * s.forearm_width},
         {body_part::forearm_r, p.elbow_r, p.hand_r, 0.5 * s.forearm_width},
     };

@@ -301,6 +301,55 @@ TEST_CASE("cylinder_renderer: the torso is as wide as its elliptic section looks
   CHECK(torso_row_width(body) <= 2 * cam.fx * 0.10 / 2.0 + 1.5);  // in profile: the chest's depth
 }
 
+TEST_CASE("cylinder_renderer: an upper arm reaches shoulder_cap radii beyond the shoulder") {
+  // The left upper arm hanging and raised sideways, at 2 m: the point t radii from the
+  // shoulder joint, away from the elbow along the arm's axis, is in the arm's coverage
+  // when t < shoulder_cap and outside it when t > shoulder_cap (t 0.4 and 1.6 keep the
+  // flat end's ellipse, under 1.5 px here, clear of the test pixels). The elbow end and
+  // the other parts do not move.
+  const pinhole_camera cam = pinhole_camera::from_horizontal_fov(320, 240, 57.0 * pi / 180);
+  image<float> depth(cam.height, cam.width);
+  for (const bool raised : {false, true}) {
+    upper_body body;
+    body.pose = neutral_pose(body.shape, 2.0);
+    const Eigen::Vector3d shoulder = body.pose.shoulder_l();
+    if (raised) body.pose.elbow_l = shoulder + Eigen::Vector3d(body.shape.upper_arm_length, 0, 0);
+    const Eigen::Vector3d away = (shoulder - body.pose.elbow_l).normalized();
+    const double r = 0.5 * body.shape.upper_arm_width;
+    const auto covered = [&](double cap, double t) {
+      cylinder_renderer_options o;
+      o.shoulder_cap = cap;
+      const auto parts = cylinder_renderer(o).project(body, cam);
+      depth.setConstant(no_model_depth);
+      cylinder_renderer::draw(parts[static_cast<std::size_t>(body_part::upper_arm_l)], view(depth),
+                              rect{0, 0, cam.width, cam.height});
+      const point2d q = cam.project(shoulder + t * r * away);
+      const auto x = static_cast<index_t>(std::floor(q.x())),
+                 y = static_cast<index_t>(std::floor(q.y()));
+      REQUIRE(rect{0, 0, cam.width, cam.height}.contains(x, y));
+      return has_depth(depth(y, x));
+    };
+    INFO("raised=", raised);
+    CHECK(covered(0.0, -0.5));  // inside the arm, below the joint
+    CHECK_FALSE(covered(0.0, 0.4));
+    CHECK(covered(1.0, 0.4));
+    CHECK_FALSE(covered(1.0, 1.6));
+    CHECK(covered(2.0, 1.6));
+    CHECK(covered(cylinder_renderer_options{}.shoulder_cap, 0.4));  // the default is 1
+    CHECK_FALSE(covered(cylinder_renderer_options{}.shoulder_cap, 1.6));
+    // Only the upper arms' shoulder ends change.
+    cylinder_renderer_options plain;
+    plain.shoulder_cap = 0;
+    const auto a = cylinder_renderer(plain).project(body, cam),
+               b = cylinder_renderer{}.project(body, cam);
+    for (std::size_t i = 0; i < body_part_count; ++i) {
+      const bool arm = i == static_cast<std::size_t>(body_part::upper_arm_l) ||
+                       i == static_cast<std::size_t>(body_part::upper_arm_r);
+      CHECK((a[i].source == b[i].source) != arm);
+    }
+  }
+}
+
 TEST_CASE("cylinder_renderer: bad input throws naming the parameter") {
   const pinhole_camera cam = pinhole_camera::from_horizontal_fov(176, 144, 47.5 * pi / 180);
   const cylinder_renderer renderer;
@@ -331,4 +380,9 @@ TEST_CASE("cylinder_renderer: bad input throws naming the parameter") {
   image<float> wrong(100, 100);
   CHECK_THROWS_NAMING(render_depth(renderer, upper_body{}, cam, view(wrong)), "depth");
   CHECK_THROWS_NAMING(cylinder_renderer(cylinder_renderer_options{0.0}), "near_plane");
+  for (const double cap : {-0.1, 4.5, std::nan("")}) {
+    cylinder_renderer_options o;
+    o.shoulder_cap = cap;
+    CHECK_THROWS_NAMING(cylinder_renderer(o), "shoulder_cap");
+  }
 }

@@ -88,8 +88,10 @@ struct range_policy_traits {
   }
 };
 
-/// cylinder_renderer: range_tracker_options holds no renderer options; the near plane
-/// keeps its default.
+/// cylinder_renderer: range_tracker_options holds no renderer options; the near plane and
+/// the shoulder cap keep their defaults (range_tracker_policies::from(options, renderer)
+/// takes one built with others, e.g. shoulder_cap = 0 for the thesis's joint-to-joint
+/// upper arms).
 template <>
 struct range_policy_traits<cylinder_renderer> {
   [[nodiscard]] static cylinder_renderer from(const range_tracker_options&) { return {}; }

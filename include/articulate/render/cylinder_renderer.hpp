@@ -3,10 +3,12 @@
 //
 // Each cylinder (head, torso, upper arms, forearms; fixed width, length following the
 // joints) is a closed cylinder with flat end caps: the side surface between the two end
-// points and a disc across the axis at each of them. A round limb's section is a circle
-// of its radius r; the torso's is the ellipse of its section as the camera sees it
-// (torso_section_seen in upper_body.hpp): semi-axis half_width sideways (n = u x e1, u
-// the axis direction, e1 the unit vector from the camera centre to the axis,
+// points and a disc across the axis at each of them. The end points are the joints, except
+// that an upper arm starts options.shoulder_cap of its radii beyond the shoulder, on the
+// axis from the elbow through the shoulder (the surface over the shoulder joint). A round
+// limb's section is a circle of its radius r; the torso's is the ellipse of its section as
+// the camera sees it (torso_section_seen in upper_body.hpp): semi-axis half_width sideways
+// (n = u x e1, u the axis direction, e1 the unit vector from the camera centre to the axis,
 // perpendicular to it) and half_depth along e1.
 //
 // Every pixel a cylinder covers gets the depth of the nearest point of that closed
@@ -109,6 +111,15 @@ struct cylinder_renderer_options {
   /// Nothing nearer than this is drawn. Metres, default 0.05, range (0, inf): depth
   /// sensors see nothing this close, and it keeps 1/z finite.
   double near_plane = 0.05;
+
+  /// How far each upper arm's cylinder reaches beyond its shoulder joint, along the arm's
+  /// axis away from the elbow, in the upper arm's radii. Dimensionless, default 1, range
+  /// [0, 4]; 0 = the thesis's cylinder from joint to joint. Reason: the surface over a
+  /// shoulder (the deltoid) lies about one arm radius beyond the joint's centre, as a
+  /// capsule's end does; a cylinder that stops at the joint leaves it unexplained, and
+  /// the fitted shoulders then move up and inwards to cover it, which makes the upper arm
+  /// long and the shoulders narrow in the estimated shape. Not in the thesis.
+  double shoulder_cap = 1.0;
 };
 
 class cylinder_renderer {
@@ -121,6 +132,10 @@ class cylinder_renderer {
     require(std::isfinite(options.near_plane) && options.near_plane > 0,
             "articulate::cylinder_renderer", "near_plane", "must be finite and > 0",
             options.near_plane);
+    require(std::isfinite(options.shoulder_cap) && options.shoulder_cap >= 0 &&
+                options.shoulder_cap <= 4,
+            "articulate::cylinder_renderer", "shoulder_cap", "must be in [0, 4]",
+            options.shoulder_cap);
   }
   [[nodiscard]] const cylinder_renderer_options& options() const noexcept { return options_; }
 
@@ -456,8 +471,17 @@ class cylinder_renderer {
       return std::max(0.001, 0.001 * std::round(1000.0 * v));
     };
     make(1, p.lower_neck, &pelvis, millimetres(torso.half_width), millimetres(torso.half_depth));
-    round_part(2, sl, &p.elbow_l, 0.5 * s.upper_arm_width);
-    round_part(3, sr, &p.elbow_r, 0.5 * s.upper_arm_width);
+    // The upper arms start options.shoulder_cap radii beyond the shoulder joint.
+    const double arm_radius = 0.5 * s.upper_arm_width;
+    const auto arm_start = [&](const Eigen::Vector3d& shoulder, const Eigen::Vector3d& elbow) {
+      const Eigen::Vector3d away = shoulder - elbow;
+      const double n = away.norm();
+      if (!(n > 0) || !(options_.shoulder_cap > 0)) return shoulder;
+      return Eigen::Vector3d(shoulder + away * (options_.shoulder_cap * arm_radius / n));
+    };
+    const Eigen::Vector3d start_l = arm_start(sl, p.elbow_l), start_r = arm_start(sr, p.elbow_r);
+    round_part(2, start_l, &p.elbow_l, arm_radius);
+    round_part(3, start_r, &p.elbow_r, arm_radius);
     round_part(4, p.elbow_l, &p.hand_l, 0.5 * s.forearm_width);
     round_part(5, p.elbow_r, &p.hand_r, 0.5 * s.forearm_width);
     round_part(6, p.hand_l, nullptr, 0.5 * s.forearm_width);
