@@ -4,7 +4,7 @@
 //   track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt]
 //               [--model FILE] [--fixed-shape] [--calibrate N] [--write-shape FILE]
 //               [--gt-reset previous|current] [--seed N] [--threads N] [--chains N]
-//               [--iterations-scale S] [--row-step K]
+//               [--iterations-scale S] [--row-step K] [--shoulder-cap R]
 //               [--reinitialise-ratio R] [--jump-frames N] [--frame-by-frame] [--quiet]
 //
 // SEQ_DIR holds camera.txt and depth/NNNNNN.pgm (16-bit millimetres), optionally
@@ -50,6 +50,7 @@
 #include <articulate/core/execution.hpp>
 #include <articulate/estimators/icp_tracker.hpp>
 #include <articulate/estimators/range_tracker.hpp>
+#include <articulate/render/cylinder_renderer.hpp>
 
 #include <array>
 #include <chrono>
@@ -96,6 +97,7 @@ int main(int argc, char** argv) try {
                               {"chains"},
                               {"iterations-scale"},
                               {"row-step"},
+                              {"shoulder-cap"},
                               {"reinitialise-ratio"},
                               {"jump-frames"},
                               io::flag("frame-by-frame"),
@@ -105,7 +107,7 @@ int main(int argc, char** argv) try {
         << "usage: track_depth --input SEQ_DIR --output FILE.csv [--method ddmcmc|icp-lp|icp-gt] "
            "[--model FILE] [--fixed-shape] [--calibrate N] [--write-shape FILE] "
            "[--gt-reset previous|current] [--seed N] [--threads N] [--chains N] "
-           "[--iterations-scale S] [--row-step K] "
+           "[--iterations-scale S] [--row-step K] [--shoulder-cap R] "
            "[--reinitialise-ratio R] [--jump-frames N] [--frame-by-frame] [--quiet]\n"
            "  SEQ_DIR       camera.txt, depth/NNNNNN.pgm (millimetres) and, for icp-gt, "
            "joints.csv; a model.txt\n"
@@ -131,6 +133,11 @@ int main(int argc, char** argv) try {
            "                forearm_length shoulder_drop (metres), '#' comments\n"
            "  --row-step K  the likelihood sums every K-th row of a tracked frame (default 3; 1 = "
            "every row)\n"
+           "  --shoulder-cap R  the model's upper arms reach R of their radii beyond the shoulder "
+           "joint\n"
+           "                (default "
+        << cylinder_renderer_options{}.shoulder_cap
+        << "; 0 = joint to joint, the thesis's cylinders; range [0, 4])\n"
            "  --reinitialise-ratio R  also initialise a tracked frame afresh when its fit per "
            "pixel is over R\n"
            "                times the last frame's (default 1.3; 1 = whenever it worsened, for "
@@ -249,7 +256,13 @@ int main(int argc, char** argv) try {
   if (jump_frames < 0 || jump_frames > 1000000)
     throw std::runtime_error("--jump-frames must be between 0 and 1000000");
   options.reinitialise_after_jump = static_cast<std::size_t>(jump_frames);
-  range_tracker<> ddmcmc(camera, options);
+  cylinder_renderer_options render_options;
+  render_options.shoulder_cap = cli.get_double("shoulder-cap", render_options.shoulder_cap);
+  if (!(render_options.shoulder_cap >= 0 && render_options.shoulder_cap <= 4))
+    throw std::runtime_error("--shoulder-cap must be between 0 and 4");
+  range_tracker<> ddmcmc(
+      camera, options,
+      range_tracker_policies<>::from(options, cylinder_renderer(render_options)));
   const thread_execution chains_exec{static_cast<unsigned>(threads)};
   icp_tracker_options icp_options;
   icp_options.shape = shape;

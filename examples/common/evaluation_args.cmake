@@ -16,8 +16,8 @@ endmacro()
 
 # articulate_tracker_args(out): track_depth's tracker options from the script's
 # arguments: ROW_STEP (--row-step), REINIT_RATIO (--reinitialise-ratio), JUMP_FRAMES
-# (--jump-frames) and ITERATIONS_SCALE (--iterations-scale); unset ones keep the
-# tracker's defaults.
+# (--jump-frames), ITERATIONS_SCALE (--iterations-scale) and SHOULDER_CAP
+# (--shoulder-cap); unset ones keep the tracker's defaults.
 function(articulate_tracker_args out)
   set(args "")
   if(ROW_STEP)
@@ -34,6 +34,9 @@ function(articulate_tracker_args out)
       message(FATAL_ERROR "ITERATIONS_SCALE must be a positive number, got '${ITERATIONS_SCALE}'")
     endif()
     list(APPEND args --iterations-scale ${ITERATIONS_SCALE})
+  endif()
+  if(DEFINED SHOULDER_CAP)
+    list(APPEND args --shoulder-cap ${SHOULDER_CAP})
   endif()
   set(${out} ${args} PARENT_SCOPE)
 endfunction()

@@ -2,6 +2,7 @@
 // the range tracker's calibration (shape_estimation_options).
 #include <articulate/estimators/range_tracker.hpp>
 #include <articulate/estimators/shape_estimation.hpp>
+#include <articulate/render/cylinder_renderer.hpp>
 #include <articulate/sim/body.hpp>
 #include <articulate/sim/cylinder_shape.hpp>
 #include <articulate/sim/generator.hpp>
@@ -254,6 +255,13 @@ sim_sequence simulate(char who, int frames, sim::motion_kind kind = sim::motion_
 
 double relative_error(double estimate, double truth) { return std::abs(estimate - truth) / truth; }
 
+// The default policies with the renderer's upper arms from joint to joint (shoulder_cap 0).
+range_tracker_policies<> joint_to_joint_arms(const range_tracker_options& o) {
+  cylinder_renderer_options r;
+  r.shoulder_cap = 0;
+  return range_tracker_policies<>::from(o, cylinder_renderer(r));
+}
+
 }  // namespace
 
 TEST_CASE("a wrong starting shape converges toward the subject's: D slender-tall, E broad") {
@@ -313,13 +321,15 @@ TEST_CASE("the calibrated forearm is corrected for the hand the depth shows past
   // frames measure the arms), started from the default adult (whose forearm is 20 % short
   // of A's cylinder forearm, elbow to the middle of the hand). Measured as fitted, the
   // forearm follows the hand towards the finger tips and comes out long; with the hand
-  // correction it lands within 8 % of A's.
+  // correction it lands within 8 % of A's. The model's upper arms run joint to joint
+  // (shoulder_cap 0): the cap moves the fitted shoulders, and with them how the arm's
+  // length divides, which would mix with the hand's overreach measured here.
   const sim_sequence s = simulate('A', 24, sim::motion_kind::single_arm_profile);
   const double truth = sim::cylinder_shape(sim::subject('A')).forearm_length;
   const auto calibrated = [&](double overreach) {
     range_tracker_options o;
     o.shape_estimation.hand_overreach = overreach;
-    range_tracker<> tracker(s.camera, o);
+    range_tracker<> tracker(s.camera, o, joint_to_joint_arms(o));
     for (const auto& f : s.frames) (void)tracker.track(image_view<const float>(f));
     return tracker.shape().forearm_length;
   };
@@ -335,7 +345,8 @@ TEST_CASE("a straight arm's calibrated split is the prior's, not the fitted elbo
   // shape whose upper arm is 3 % long (0.30 m against A's 0.29 m cylinder); the
   // calibration of frames 2-13. Measured as fitted (min_elbow_bend 0) the elbows of the
   // straight arms drift towards the hands and the upper arm comes out long; split as the
-  // adult-proportions prior splits a straight arm, it lands nearer A's.
+  // adult-proportions prior splits a straight arm, it lands nearer A's. Upper arms joint
+  // to joint (shoulder_cap 0), as above: the split is measured on the fitted elbow alone.
   const sim_sequence s = simulate('A', 16, sim::motion_kind::walk_toward);
   const double truth = sim::cylinder_shape(sim::subject('A')).upper_arm_length;
   const auto calibrated = [&](double min_elbow_bend) {
@@ -346,7 +357,7 @@ TEST_CASE("a straight arm's calibrated split is the prior's, not the fitted elbo
     o.shape_estimation.calibration_frames = 12;
     o.shape_estimation.burn_in_frames = 2;
     o.shape_estimation.min_elbow_bend = min_elbow_bend;
-    range_tracker<> tracker(s.camera, o);
+    range_tracker<> tracker(s.camera, o, joint_to_joint_arms(o));
     for (const auto& f : s.frames) (void)tracker.track(image_view<const float>(f));
     return tracker.shape().upper_arm_length;
   };
