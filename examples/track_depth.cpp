@@ -261,8 +261,7 @@ int main(int argc, char** argv) try {
   if (!(render_options.shoulder_cap >= 0 && render_options.shoulder_cap <= 4))
     throw std::runtime_error("--shoulder-cap must be between 0 and 4");
   range_tracker<> ddmcmc(
-      camera, options,
-      range_tracker_policies<>::from(options, cylinder_renderer(render_options)));
+      camera, options, range_tracker_policies<>::from(options, cylinder_renderer(render_options)));
   const thread_execution chains_exec{static_cast<unsigned>(threads)};
   icp_tracker_options icp_options;
   icp_options.shape = shape;
