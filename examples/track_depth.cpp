@@ -137,7 +137,8 @@ int main(int argc, char** argv) try {
            "joint\n"
            "                (default "
         << cylinder_renderer_options{}.shoulder_cap
-        << "; 0 = joint to joint, the thesis's cylinders; range [0, 4])\n"
+        << "; 0 = joint to joint, the thesis's cylinders; range [0, 4]; ddmcmc:\n"
+           "                ICP's arms run joint to joint)\n"
            "  --reinitialise-ratio R  also initialise a tracked frame afresh when its fit per "
            "pixel is over R\n"
            "                times the last frame's (default 1.3; 1 = whenever it worsened, for "

@@ -346,6 +346,8 @@ TEST_CASE("cylinder_renderer: an upper arm reaches shoulder_cap radii beyond the
       const bool arm = i == static_cast<std::size_t>(body_part::upper_arm_l) ||
                        i == static_cast<std::size_t>(body_part::upper_arm_r);
       CHECK((a[i].source == b[i].source) != arm);
+      for (std::size_t k = 3; k < 8; ++k)
+        CHECK(a[i].source[k] == b[i].source[k]);  // elbow end, radii
     }
   }
 }
