@@ -80,6 +80,15 @@ reject("--shoulder-cap must be" --shoulder-cap -0.5)
 reject("--shoulder-cap must be" --shoulder-cap 4.5)
 reject("--shoulder-cap needs a finite number" --shoulder-cap nan)
 reject("--shoulder-cap needs a number" --shoulder-cap wide)
+# The range's ends are accepted (the saturated frame tracks with either).
+foreach(cap 0 4)
+  execute_process(COMMAND ${TRACK} --input ${SCRATCH}/saturated --output ${SCRATCH}/cap.csv --quiet
+                          --iterations-scale 0.05 --shoulder-cap ${cap}
+                  RESULT_VARIABLE rc ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "--shoulder-cap ${cap} was rejected: exit ${rc}\n${err}")
+  endif()
+endforeach()
 reject("--gt-reset must be current or previous" --method icp-gt --gt-reset next)
 reject("--gt-reset needs --method icp-gt" --method icp-lp --gt-reset previous)
 
