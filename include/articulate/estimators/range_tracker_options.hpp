@@ -119,9 +119,8 @@ struct shape_estimation_options {
   /// forearm cylinder's 0.200, body/shape_prior.hpp). Dimensionless; default 0.5 (the end
   /// halfway between the hand's middle and the finger tips: the middle of the range it can
   /// take); range [0, 1]: 0 takes the measured length as it is, 1 assumes the end at the
-  /// finger tips. The default suits a renderer whose upper arms run joint to joint
-  /// (cylinder_renderer_options::shoulder_cap 0); with the default cap the fitted arm's
-  /// length divides differently, and the calibrated forearm comes out a few per cent short
+  /// finger tips. The default is set for upper arms that run joint to joint
+  /// (cylinder_renderer_options::shoulder_cap 0); with the default cap it over-corrects
   /// (docs/evaluation.md, the estimated shape against the truth).
   double hand_overreach = 0.5;
 
