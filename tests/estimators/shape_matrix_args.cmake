@@ -35,6 +35,8 @@ fails("should say 'subject A', says 'subject B'" -DBUILD=${BUILD} -DOUT=${out} -
 fails("CALIBRATE must be a whole number" -DBUILD=${BUILD} -DOUT=${out} -DCALIBRATE=-1)
 fails("CALIBRATE must be a whole number" -DBUILD=${BUILD} -DOUT=${out} -DCALIBRATE=abc)
 fails("ITERATIONS_SCALE must be a positive number" -DBUILD=${BUILD} -DOUT=${out} -DITERATIONS_SCALE=fast)
+fails("ITERATIONS_SCALE must be a positive number" -DBUILD=${BUILD} -DOUT=${out} -DITERATIONS_SCALE=0)
+fails("ITERATIONS_SCALE must be a positive number" -DBUILD=${BUILD} -DOUT=${out} -DITERATIONS_SCALE=0.0)
 fails("SHOULDER_CAP must be a number" -DBUILD=${BUILD} -DOUT=${out} -DSHOULDER_CAP=)
 fails("SHOULDER_CAP must be a number" -DBUILD=${BUILD} -DOUT=${out} -DSHOULDER_CAP=-1)
 fails("SHOULDER_CAP must be a number" -DBUILD=${BUILD} -DOUT=${out} -DSHOULDER_CAP=4.5)
