@@ -17,7 +17,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 using namespace articulate;
@@ -436,6 +438,111 @@ TEST_CASE("isolated_skin_head: the head, not a larger skin-coloured poster besid
   CHECK(on_head(*r.head));
   REQUIRE(r.arms[0].state != arm_state::lost);
   CHECK((r.arms[0].forearm.hand - hand0).norm() < 8);
+}
+
+// skin_blob_head::best_box's contract by brute force: every box of the documented grid
+// (heights, step bh / 16, from the search area's corner) inside `within`, skin counted
+// pixel by pixel, the strips clipped to the frame, the first best score in the order
+// heights, rows, columns.
+std::optional<rect> brute_best_box(const skin_blob_head& h, const image<rgb8>& frame,
+                                   const std::optional<rect>& previous, double side_weight,
+                                   const std::optional<rect>& within) {
+  const index_t W = frame.cols(), H = frame.rows();
+  rect area{0, 0, W, H};
+  std::vector<index_t> heights;
+  if (previous) {
+    const auto m = static_cast<index_t>(h.near * static_cast<double>(previous->height)) + 2;
+    area = intersect(
+        rect{previous->x - m, previous->y - m, previous->width + 2 * m, previous->height + 2 * m},
+        area);
+    heights.push_back(std::max<index_t>(4, previous->height));
+  } else {
+    for (index_t k = 0; k < h.scales; ++k) {
+      const double t = h.scales == 1 ? 0.0 : double(k) / double(h.scales - 1);
+      heights.push_back(std::max<index_t>(
+          4, static_cast<index_t>(std::lround((h.min_height + t * (h.max_height - h.min_height)) *
+                                              static_cast<double>(H)))));
+    }
+  }
+  const auto skin = [&](index_t x0, index_t y0, index_t x1, index_t y1) {
+    double n = 0;
+    for (index_t y = std::max<index_t>(y0, 0); y < std::min(y1, H); ++y)
+      for (index_t x = std::max<index_t>(x0, 0); x < std::min(x1, W); ++x)
+        n += skin_blob_head::skin_rule(frame(y, x)) ? 1 : 0;
+    return n;
+  };
+  std::optional<rect> best;
+  double best_score = 0;
+  for (const index_t bh : heights) {
+    const index_t bw =
+        std::max<index_t>(3, static_cast<index_t>(std::lround(h.aspect * double(bh))));
+    const index_t cut = bh * 3 / 10, step = std::max<index_t>(1, bh / 16);
+    const index_t rows =
+        previous ? area.height
+                 : std::min<index_t>(area.height,
+                                     static_cast<index_t>(h.top_share * double(area.height)) + bh);
+    for (index_t y = 0; y + bh <= rows; y += step)
+      for (index_t x = 0; x + bw <= area.width; x += step) {
+        const rect b{area.x + x, area.y + y, bw, bh};
+        if (within && (b.x < within->x || b.y < within->y || b.right() > within->right() ||
+                       b.bottom() > within->bottom()))
+          continue;
+        const double n = skin(b.x, b.y + cut, b.right(), b.bottom());
+        const auto a = static_cast<double>(bw * (bh - cut));
+        if (n / a < h.min_share) continue;
+        const double beside = skin(b.x - bw / 2, b.y + cut, b.x, b.bottom()) +
+                              skin(b.right(), b.y + cut, b.right() + bw / 2, b.bottom());
+        const double score = 2 * n - a - side_weight * beside;
+        if (score > best_score) {
+          best_score = score;
+          best = b;
+        }
+      }
+  }
+  return best;
+}
+
+TEST_CASE("skin_blob_head::best_box: the brute-force search over random frames and regions") {
+  std::uint64_t state = 12345;
+  const auto next = [&](index_t n) {  // uniform in [0, n), the same on every compiler
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<index_t>((state >> 33) % static_cast<std::uint64_t>(n));
+  };
+  skin_blob_head h;  // heights of 12-48 px, so the grid's step reaches 3 px
+  h.scales = 4;
+  h.min_height = 0.25;
+  h.max_height = 0.6;
+  int found = 0, restricted = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    image<rgb8> frame = make_image(60 + next(40), 50 + next(30), wall_c);
+    for (int k = 0, blobs = 1 + static_cast<int>(next(4)); k < blobs; ++k) {
+      const index_t x0 = next(frame.cols()), y0 = next(frame.rows());
+      const index_t x1 = std::min(frame.cols(), x0 + 3 + next(40));
+      const index_t y1 = std::min(frame.rows(), y0 + 3 + next(40));
+      for (index_t y = y0; y < y1; ++y)
+        for (index_t x = x0; x < x1; ++x) frame(y, x) = next(10) == 0 ? shirt_c : skin_c;
+    }
+    std::optional<rect> previous;
+    if (trial % 3 == 1)
+      previous = rect{next(frame.cols()), next(frame.rows() / 2), 8 + next(20), 16 + next(30)};
+    std::optional<rect> within;
+    if (trial % 2 == 0)  // partly outside the frame at times, empty at times
+      within = rect{next(frame.cols()) - 15, next(frame.rows()) - 15, next(70), 5 + next(70)};
+    const double side_weight = trial % 4 < 2 ? 0.0 : 2.0;
+    const auto fast = h.best_box(view(frame), previous, side_weight, within);
+    const auto brute = brute_best_box(h, frame, previous, side_weight, within);
+    CAPTURE(trial);
+    REQUIRE(fast.has_value() == brute.has_value());
+    if (!fast) continue;
+    ++found;
+    restricted += within ? 1 : 0;
+    CHECK(fast->x == brute->x);
+    CHECK(fast->y == brute->y);
+    CHECK(fast->width == brute->width);
+    CHECK(fast->height == brute->height);
+  }
+  CHECK(found >= 60);  // the trials reach boxes, with and without a region
+  CHECK(restricted >= 10);
 }
 
 TEST_CASE("isolated_skin_head: fields out of their documented ranges throw naming them") {

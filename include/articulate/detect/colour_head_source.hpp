@@ -136,8 +136,8 @@ struct skin_blob_head {
   /// The search of operator(), each box scored
   ///   2 n - A - side_weight * (n_left + n_right)
   /// (n: the rule's skin pixels in the box's lower 70 %, of area A; n_left, n_right: those
-  /// in the strips half a box wide on either side over the same rows, clipped to the
-  /// frame), and only boxes inside `within` (frame pixels) when given. side_weight 0 and no
+  /// in the strips half a box wide, rounded down, on either side over the same rows, clipped
+  /// to the frame), and only boxes inside `within` (frame pixels) when given. side_weight 0 and no
   /// `within`: operator()'s box. side_weight: finite, >= 0 (isolated_skin_head). Throws
   /// invalid_argument naming side_weight or the first field out of range (validate()).
   [[nodiscard]] std::optional<rect> best_box(image_view<const rgb8> frame,
@@ -169,12 +169,17 @@ struct skin_blob_head {
     const auto width_of = [&](index_t bh) {
       return std::max<index_t>(3, static_cast<index_t>(std::lround(aspect * double(bh))));
     };
-    // The counted region: the search area widened by the side strips when they count.
+    // The searched region: boxes lie inside `within` when given (the grid stays area's), so
+    // a search inside a small box counts skin and steps boxes there alone.
+    const rect searched = within ? intersect(area, *within) : area;
+    if (searched.empty()) return std::nullopt;
+    // The counted region: the searched one widened by the side strips when they count.
     index_t pad = 0;
     if (side_weight > 0)
       for (const index_t bh : heights) pad = std::max(pad, width_of(bh) / 2);
     const rect counted =
-        intersect(rect{area.x - pad, area.y, area.width + 2 * pad, area.height}, frame.bounds());
+        intersect(rect{searched.x - pad, searched.y, searched.width + 2 * pad, searched.height},
+                  frame.bounds());
     const detail::predicate_integral skin(counted.width, counted.height, [&](index_t x, index_t y) {
       return skin_rule(frame.row(counted.y + y)[counted.x + x]);
     });
@@ -186,7 +191,7 @@ struct skin_blob_head {
       y1 = std::clamp<index_t>(y1 - counted.y, 0, counted.height);
       return x1 > x0 && y1 > y0 ? static_cast<double>(skin.box(x0, y0, x1, y1)) : 0.0;
     };
-    const index_t aw = area.width, ah = area.height;
+    const index_t ah = area.height;
     std::optional<rect> best;
     double best_score = 0;
     for (const index_t bh : heights) {
@@ -196,12 +201,14 @@ struct skin_blob_head {
       const index_t step = std::max<index_t>(1, bh / 16);
       const index_t y_end =
           previous ? ah : std::min<index_t>(ah, static_cast<index_t>(top_share * double(ah)) + bh);
-      for (index_t y = 0; y + bh <= y_end; y += step)
-        for (index_t x = 0; x + bw <= aw; x += step) {
+      // The grid's first offsets inside the searched region, and its ends there.
+      const auto first = [step](index_t skip) { return (skip + step - 1) / step * step; };
+      const index_t y_begin = first(searched.y - area.y), x_begin = first(searched.x - area.x);
+      const index_t y_stop = std::min(y_end, searched.bottom() - area.y);
+      const index_t x_stop = searched.right() - area.x;
+      for (index_t y = y_begin; y + bh <= y_stop; y += step)
+        for (index_t x = x_begin; x + bw <= x_stop; x += step) {
           const rect b{area.x + x, area.y + y, bw, bh};
-          if (within && (b.x < within->x || b.y < within->y || b.right() > within->right() ||
-                         b.bottom() > within->bottom()))
-            continue;
           const index_t y0 = b.y + top_cut, y1 = b.bottom();
           const double n = count(b.x, y0, b.right(), y1);
           const auto area_px = static_cast<double>(bw * (bh - top_cut));
