@@ -5,7 +5,8 @@
 //               [--model FILE] [--fixed-shape] [--calibrate N] [--write-shape FILE]
 //               [--gt-reset previous|current] [--seed N] [--threads N] [--chains N]
 //               [--iterations-scale S] [--row-step K] [--shoulder-cap R]
-//               [--reinitialise-ratio R] [--jump-frames N] [--frame-by-frame] [--quiet]
+//               [--hand-overreach F] [--reinitialise-ratio R] [--jump-frames N] [--frame-by-frame]
+//               [--quiet]
 //
 // SEQ_DIR holds camera.txt and depth/NNNNNN.pgm (16-bit millimetres), optionally
 // joints.csv (ground truth, needed by icp-gt; see below). A model.txt in SEQ_DIR (the
@@ -98,6 +99,7 @@ int main(int argc, char** argv) try {
                               {"iterations-scale"},
                               {"row-step"},
                               {"shoulder-cap"},
+                              {"hand-overreach"},
                               {"reinitialise-ratio"},
                               {"jump-frames"},
                               io::flag("frame-by-frame"),
@@ -108,7 +110,8 @@ int main(int argc, char** argv) try {
            "[--model FILE] [--fixed-shape] [--calibrate N] [--write-shape FILE] "
            "[--gt-reset previous|current] [--seed N] [--threads N] [--chains N] "
            "[--iterations-scale S] [--row-step K] [--shoulder-cap R] "
-           "[--reinitialise-ratio R] [--jump-frames N] [--frame-by-frame] [--quiet]\n"
+           "[--hand-overreach F] [--reinitialise-ratio R] [--jump-frames N] [--frame-by-frame] "
+           "[--quiet]\n"
            "  SEQ_DIR       camera.txt, depth/NNNNNN.pgm (millimetres) and, for icp-gt, "
            "joints.csv; a model.txt\n"
            "                there is not read (give it with --model)\n"
@@ -139,6 +142,12 @@ int main(int argc, char** argv) try {
         << cylinder_renderer_options{}.shoulder_cap
         << "; 0 = joint to joint, the thesis's cylinders; range [0, 4]; ddmcmc:\n"
            "                ICP's arms run joint to joint)\n"
+           "  --hand-overreach F  a calibration frame's measured forearm is divided by 1 + F x "
+           "0.27, for the hand\n"
+           "                the depth shows past the fit's end (default "
+        << range_tracker_options{}.shape_estimation.hand_overreach
+        << "; range [0, 1]; 0 = as measured,\n"
+           "                1 = the end at the finger tips; ddmcmc)\n"
            "  --reinitialise-ratio R  also initialise a tracked frame afresh when its fit per "
            "pixel is over R\n"
            "                times the last frame's (default 1.3; 1 = whenever it worsened, for "
@@ -250,6 +259,8 @@ int main(int argc, char** argv) try {
   if (row_step < 1 || row_step > 8) throw std::runtime_error("--row-step must be between 1 and 8");
   options.likelihood_row_step = static_cast<index_t>(row_step);
   options.iteration_scale = cli.get_double("iterations-scale", options.iteration_scale);
+  options.shape_estimation.hand_overreach =
+      cli.get_double("hand-overreach", options.shape_estimation.hand_overreach);
   options.reinitialise_energy_ratio =
       cli.get_double("reinitialise-ratio", options.reinitialise_energy_ratio);
   const long long jump_frames =

@@ -16,8 +16,8 @@ endmacro()
 
 # articulate_tracker_args(out): track_depth's tracker options from the script's
 # arguments: ROW_STEP (--row-step), REINIT_RATIO (--reinitialise-ratio), JUMP_FRAMES
-# (--jump-frames), ITERATIONS_SCALE (--iterations-scale) and SHOULDER_CAP
-# (--shoulder-cap); unset ones keep the tracker's defaults.
+# (--jump-frames), ITERATIONS_SCALE (--iterations-scale), SHOULDER_CAP (--shoulder-cap)
+# and HAND_OVERREACH (--hand-overreach); unset ones keep the tracker's defaults.
 function(articulate_tracker_args out)
   set(args "")
   if(ROW_STEP)
@@ -40,6 +40,12 @@ function(articulate_tracker_args out)
       message(FATAL_ERROR "SHOULDER_CAP must be a number in [0, 4], got '${SHOULDER_CAP}'")
     endif()
     list(APPEND args --shoulder-cap ${SHOULDER_CAP})
+  endif()
+  if(DEFINED HAND_OVERREACH)
+    if(NOT HAND_OVERREACH MATCHES "^[0-9]*\\.?[0-9]+$" OR HAND_OVERREACH GREATER 1)
+      message(FATAL_ERROR "HAND_OVERREACH must be a number in [0, 1], got '${HAND_OVERREACH}'")
+    endif()
+    list(APPEND args --hand-overreach ${HAND_OVERREACH})
   endif()
   set(${out} ${args} PARENT_SCOPE)
 endfunction()

@@ -80,13 +80,18 @@ reject("--shoulder-cap must be" --shoulder-cap -0.5)
 reject("--shoulder-cap must be" --shoulder-cap 4.5)
 reject("--shoulder-cap needs a finite number" --shoulder-cap nan)
 reject("--shoulder-cap needs a number" --shoulder-cap wide)
-# The range's ends are accepted (the saturated frame tracks with either).
-foreach(cap 0 4)
+reject("shape_estimation.hand_overreach" --hand-overreach -0.1)
+reject("shape_estimation.hand_overreach" --hand-overreach 1.5)
+reject("--hand-overreach needs a finite number" --hand-overreach nan)
+reject("--hand-overreach needs a number" --hand-overreach long)
+# The ranges' ends are accepted (the saturated frame tracks with either).
+foreach(option "shoulder-cap 0" "shoulder-cap 4" "hand-overreach 0" "hand-overreach 1")
+  separate_arguments(option)
   execute_process(COMMAND ${TRACK} --input ${SCRATCH}/saturated --output ${SCRATCH}/cap.csv --quiet
-                          --iterations-scale 0.05 --shoulder-cap ${cap}
+                          --iterations-scale 0.05 --${option}
                   RESULT_VARIABLE rc ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "--shoulder-cap ${cap} was rejected: exit ${rc}\n${err}")
+    message(FATAL_ERROR "--${option} was rejected: exit ${rc}\n${err}")
   endif()
 endforeach()
 reject("--gt-reset must be current or previous" --method icp-gt --gt-reset next)

@@ -120,7 +120,9 @@ struct shape_estimation_options {
   /// halfway between the hand's middle and the finger tips: the middle of the range it can
   /// take); range [0, 1]: 0 takes the measured length as it is, 1 assumes the end at the
   /// finger tips. The default is set for upper arms that run joint to joint
-  /// (cylinder_renderer_options::shoulder_cap 0); with the default cap it over-corrects
+  /// (cylinder_renderer_options::shoulder_cap 0); with the default cap it over-corrects,
+  /// but it is kept: smaller values centre the forearm and track worse, larger ones track
+  /// no better than the tracker's seeds vary and shorten the arms and the torso further
   /// (docs/evaluation.md, the estimated shape against the truth).
   double hand_overreach = 0.5;
 
