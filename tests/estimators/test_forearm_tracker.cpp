@@ -440,6 +440,8 @@ TEST_CASE("isolated_skin_head: the head, not a larger skin-coloured poster besid
   CHECK((r.arms[0].forearm.hand - hand0).norm() < 8);
 }
 
+namespace {
+
 // skin_blob_head::best_box's contract by brute force: every box of the documented grid
 // (heights, step bh / 16, from the search area's corner) inside `within`, skin counted
 // pixel by pixel, the strips clipped to the frame, the first best score in the order
@@ -447,10 +449,11 @@ TEST_CASE("isolated_skin_head: the head, not a larger skin-coloured poster besid
 std::optional<rect> brute_best_box(const skin_blob_head& h, const image<rgb8>& frame,
                                    const std::optional<rect>& previous, double side_weight,
                                    const std::optional<rect>& within) {
-  const index_t W = frame.cols(), H = frame.rows();
-  rect area{0, 0, W, H};
+  const index_t fw = frame.cols(), fh = frame.rows();
+  rect area{0, 0, fw, fh};
   std::vector<index_t> heights;
-  if (previous) {
+  const bool near_previous = previous && previous->width > 0 && previous->height > 0;
+  if (near_previous) {
     const auto m = static_cast<index_t>(h.near * static_cast<double>(previous->height)) + 2;
     area = intersect(
         rect{previous->x - m, previous->y - m, previous->width + 2 * m, previous->height + 2 * m},
@@ -461,13 +464,13 @@ std::optional<rect> brute_best_box(const skin_blob_head& h, const image<rgb8>& f
       const double t = h.scales == 1 ? 0.0 : double(k) / double(h.scales - 1);
       heights.push_back(std::max<index_t>(
           4, static_cast<index_t>(std::lround((h.min_height + t * (h.max_height - h.min_height)) *
-                                              static_cast<double>(H)))));
+                                              static_cast<double>(fh)))));
     }
   }
   const auto skin = [&](index_t x0, index_t y0, index_t x1, index_t y1) {
     double n = 0;
-    for (index_t y = std::max<index_t>(y0, 0); y < std::min(y1, H); ++y)
-      for (index_t x = std::max<index_t>(x0, 0); x < std::min(x1, W); ++x)
+    for (index_t y = std::max<index_t>(y0, 0); y < std::min(y1, fh); ++y)
+      for (index_t x = std::max<index_t>(x0, 0); x < std::min(x1, fw); ++x)
         n += skin_blob_head::skin_rule(frame(y, x)) ? 1 : 0;
     return n;
   };
@@ -478,9 +481,10 @@ std::optional<rect> brute_best_box(const skin_blob_head& h, const image<rgb8>& f
         std::max<index_t>(3, static_cast<index_t>(std::lround(h.aspect * double(bh))));
     const index_t cut = bh * 3 / 10, step = std::max<index_t>(1, bh / 16);
     const index_t rows =
-        previous ? area.height
-                 : std::min<index_t>(area.height,
-                                     static_cast<index_t>(h.top_share * double(area.height)) + bh);
+        near_previous
+            ? area.height
+            : std::min<index_t>(area.height,
+                                static_cast<index_t>(h.top_share * double(area.height)) + bh);
     for (index_t y = 0; y + bh <= rows; y += step)
       for (index_t x = 0; x + bw <= area.width; x += step) {
         const rect b{area.x + x, area.y + y, bw, bh};
@@ -501,6 +505,8 @@ std::optional<rect> brute_best_box(const skin_blob_head& h, const image<rgb8>& f
   }
   return best;
 }
+
+}  // namespace
 
 TEST_CASE("skin_blob_head::best_box: the brute-force search over random frames and regions") {
   std::uint64_t state = 12345;
@@ -525,9 +531,13 @@ TEST_CASE("skin_blob_head::best_box: the brute-force search over random frames a
     std::optional<rect> previous;
     if (trial % 3 == 1)
       previous = rect{next(frame.cols()), next(frame.rows() / 2), 8 + next(20), 16 + next(30)};
+    else if (trial % 7 == 5)  // an empty previous box counts as none
+      previous = rect{next(frame.cols()), next(frame.rows()), 0, 0};
     std::optional<rect> within;
     if (trial % 2 == 0)  // partly outside the frame at times, empty at times
       within = rect{next(frame.cols()) - 15, next(frame.rows()) - 15, next(70), 5 + next(70)};
+    else if (trial % 5 == 3)  // inside the frame, its every edge within reach of the boxes
+      within = rect{next(frame.cols() - 30), next(frame.rows() - 30), 12 + next(30), 12 + next(30)};
     const double side_weight = trial % 4 < 2 ? 0.0 : 2.0;
     const auto fast = h.best_box(view(frame), previous, side_weight, within);
     const auto brute = brute_best_box(h, frame, previous, side_weight, within);
@@ -543,6 +553,42 @@ TEST_CASE("skin_blob_head::best_box: the brute-force search over random frames a
   }
   CHECK(found >= 60);  // the trials reach boxes, with and without a region
   CHECK(restricted >= 10);
+
+  // Each edge of a region about the best box, one pixel in, on and one out: a box on the
+  // edge is inside the region, one pixel past it is not.
+  image<rgb8> frame = make_image(90, 70, wall_c);
+  for (index_t y = 20; y < 44; ++y)
+    for (index_t x = 30; x < 48; ++x) frame(y, x) = skin_c;
+  const auto box = h.best_box(view(frame), std::nullopt, 0.0, std::nullopt);
+  REQUIRE(box);
+  int shrunk_away = 0;
+  for (int edge = 0; edge < 4; ++edge)
+    for (index_t d = -1; d <= 1; ++d) {
+      rect r = *box;
+      if (edge == 0) r = rect{r.x - d, r.y, r.width + d, r.height};  // left
+      if (edge == 1) r = rect{r.x, r.y - d, r.width, r.height + d};  // top
+      if (edge == 2) r.width += d;                                   // right
+      if (edge == 3) r.height += d;                                  // bottom
+      const auto fast = h.best_box(view(frame), std::nullopt, 0.0, r);
+      const auto brute = brute_best_box(h, frame, std::nullopt, 0.0, r);
+      CAPTURE(edge);
+      CAPTURE(d);
+      REQUIRE(fast.has_value() == brute.has_value());
+      if (d >= 0) {  // the region holds the best box: found again
+        REQUIRE(fast);
+        CHECK(fast->x == box->x);
+        CHECK(fast->y == box->y);
+        CHECK(fast->height == box->height);
+      } else if (!fast || fast->x != box->x || fast->y != box->y || fast->height != box->height) {
+        ++shrunk_away;
+      }
+      if (fast) {
+        CHECK(fast->x == brute->x);
+        CHECK(fast->y == brute->y);
+        CHECK(fast->height == brute->height);
+      }
+    }
+  CHECK(shrunk_away == 4);  // a region one pixel inside any edge loses the box
 }
 
 TEST_CASE("isolated_skin_head: fields out of their documented ranges throw naming them") {

@@ -137,8 +137,13 @@ struct skin_blob_head {
   ///   2 n - A - side_weight * (n_left + n_right)
   /// (n: the rule's skin pixels in the box's lower 70 %, of area A; n_left, n_right: those
   /// in the strips half a box wide, rounded down, on either side over the same rows, clipped
-  /// to the frame), and only boxes inside `within` (frame pixels) when given. side_weight 0 and no
-  /// `within`: operator()'s box. side_weight: finite, >= 0 (isolated_skin_head). Throws
+  /// to the frame), and only boxes inside `within` (frame pixels) when given. The boxes:
+  /// without a previous box (or with an empty one) every height of the scales over the
+  /// whole frame, their tops in its top_share; near a non-empty previous box its height, over
+  /// the region `near` box heights (+ 2 px) about it; width max(3, round(aspect x height));
+  /// positions every max(1, height / 16) px from the searched region's corner; the first
+  /// best score kept, in the order heights, rows, columns. side_weight 0 and no `within`:
+  /// operator()'s box. side_weight: finite, >= 0 (isolated_skin_head). Throws
   /// invalid_argument naming side_weight or the first field out of range (validate()).
   [[nodiscard]] std::optional<rect> best_box(image_view<const rgb8> frame,
                                              const std::optional<rect>& previous,
@@ -151,7 +156,8 @@ struct skin_blob_head {
     const index_t H = frame.height();
     rect area = frame.bounds();
     std::vector<index_t> heights;
-    if (previous && !previous->empty()) {
+    const bool near_previous = previous && !previous->empty();
+    if (near_previous) {
       const auto m = static_cast<index_t>(near * static_cast<double>(previous->height)) + 2;
       area = intersect(
           rect{previous->x - m, previous->y - m, previous->width + 2 * m, previous->height + 2 * m},
@@ -200,7 +206,8 @@ struct skin_blob_head {
       const index_t side = bw / 2;
       const index_t step = std::max<index_t>(1, bh / 16);
       const index_t y_end =
-          previous ? ah : std::min<index_t>(ah, static_cast<index_t>(top_share * double(ah)) + bh);
+          near_previous ? ah
+                        : std::min<index_t>(ah, static_cast<index_t>(top_share * double(ah)) + bh);
       // The grid's first offsets inside the searched region, and its ends there.
       const auto first = [step](index_t skip) { return (skip + step - 1) / step * step; };
       const index_t y_begin = first(searched.y - area.y), x_begin = first(searched.x - area.x);
