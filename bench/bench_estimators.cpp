@@ -9,6 +9,8 @@
 // (k = 1: every row, eq. 7.3 as the thesis sums it).
 // BM_range_tracker_iteration_scale/176x144/percent:p runs one chain with p % of every
 // schedule step's iterations (range_tracker_options::iteration_scale = p / 100).
+// BM_range_tracker_step_patience/176x144/patience:n runs one chain whose schedule steps end
+// after n iterations without a new best pose (range_tracker_options::step_patience).
 // Shape estimation (chapter 8) runs as by default: the timed frames of
 // BM_range_tracker_frame come after the calibration frames (with the default
 // shape_estimation_options::refine_every = 0 the shape is then fixed);
@@ -50,13 +52,15 @@ const bundled_sequence& sequence() {
 // A tracked frame of the full 4200-iteration schedule on `threads` chains, with the
 // likelihood over every row_step-th row (0: the default options).
 void track_frames(benchmark::State& state, unsigned threads, index_t row_step,
-                  bool calibrating = false, double iteration_scale = 1.0) {
+                  bool calibrating = false, double iteration_scale = 1.0,
+                  index_t step_patience = 0) {
   const bundled_sequence& s = sequence();
   range_tracker_options o;
   if (calibrating) o.shape_estimation.calibration_frames = 100000;  // every frame calibrates
   if (row_step > 0) o.likelihood_row_step = row_step;
   o.chains = threads;
   o.iteration_scale = iteration_scale / static_cast<double>(threads);
+  o.step_patience = step_patience;
   range_tracker<> tracker(s.camera, o);
   const thread_execution exec{threads};
   // The initialisation frame (3x iterations, 4 chains) is not a tracked frame: run it
@@ -107,6 +111,11 @@ void BM_range_tracker_iteration_scale(benchmark::State& state) {
   track_frames(state, 1, 0, false, static_cast<double>(state.range(0)) / 100.0);
 }
 
+// One core, schedule steps ended after n iterations without a new best pose.
+void BM_range_tracker_step_patience(benchmark::State& state) {
+  track_frames(state, 1, 0, false, 1.0, static_cast<index_t>(state.range(0)));
+}
+
 }  // namespace
 
 BENCHMARK(BM_range_tracker_frame)
@@ -125,6 +134,14 @@ BENCHMARK(BM_range_tracker_iteration_scale)
     ->ArgName("percent")
     ->Arg(50)
     ->Arg(55)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_range_tracker_step_patience)
+    ->Name("BM_range_tracker_step_patience/176x144")
+    ->ArgName("patience")
+    ->Arg(100)
+    ->Arg(200)
+    ->Arg(400)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_range_tracker_row_step)

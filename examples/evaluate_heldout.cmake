@@ -7,7 +7,7 @@
 #   cmake -DBUILD=build/release [-DSEED=1] [-DCOUNT=24] [-DFRAMES=30] [-DUTKINECT=DIR]
 #         [-DSHAPES="estimate;truth;truth-fixed;no-model-txt"] [-DSEEDS="1;2"] [-DSKIP_ICP=1]
 #         [-DROW_STEP=K] [-DREINIT_RATIO=R] [-DJUMP_FRAMES=N] [-DITERATIONS_SCALE=S]
-#         [-DSHOULDER_CAP=R] [-DHAND_OVERREACH=F] -P examples/evaluate_heldout.cmake
+#         [-DSHOULDER_CAP=R] [-DHAND_OVERREACH=F] [-DSTEP_PATIENCE=N] -P examples/evaluate_heldout.cmake
 # SEED (whole number in [0, 10^9], default 1) seeds the data; COUNT (1..10000, default
 # 24: three of each category) sequences of FRAMES (1..1000, default 30) frames at 15 fps
 # go to BUILD/heldout/<category>_<pace>_<NNN>/; with UTKINECT (the skeleton folder with
@@ -16,7 +16,7 @@
 # go to BUILD/heldout_utkinect/. Both folders are regenerated on every call.
 # Each folder is then evaluated by examples/evaluate_range.cmake (DDMCMC per seed of
 # SEEDS, default 1, and ICP-LP, ICP-GT unless SKIP_ICP=1; ROW_STEP, REINIT_RATIO,
-# JUMP_FRAMES, ITERATIONS_SCALE, SHOULDER_CAP, HAND_OVERREACH passed on), which prints the tables per
+# JUMP_FRAMES, ITERATIONS_SCALE, SHOULDER_CAP, HAND_OVERREACH, STEP_PATIENCE passed on), which prints the tables per
 # category: success rate and image, depth and 3-D joint errors as in Fig. 7.10. SHAPES
 # says how the tracker gets the shape, one evaluation each (default estimate):
 #   estimate      track_depth's default (the sequences' model.txt is not passed):
@@ -83,7 +83,8 @@ string(REPLACE ";" "," seeds "${SEEDS}")
 if(seeds)
   list(APPEND pass_on -DSEEDS=${seeds})
 endif()
-foreach(name SKIP_ICP ROW_STEP REINIT_RATIO JUMP_FRAMES ITERATIONS_SCALE SHOULDER_CAP HAND_OVERREACH)
+foreach(name SKIP_ICP ROW_STEP REINIT_RATIO JUMP_FRAMES ITERATIONS_SCALE SHOULDER_CAP HAND_OVERREACH
+             STEP_PATIENCE)
   if(DEFINED ${name} AND NOT "${${name}}" STREQUAL "")
     list(APPEND pass_on "-D${name}=${${name}}")
   endif()

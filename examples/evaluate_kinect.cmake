@@ -4,7 +4,8 @@
 # (how they were placed: its README.md; placed without looking at any tracker output).
 #   cmake -DBUILD=build/release [-DKINECT=examples/data/kinect_real] [-DTRUTH=KINECT/joints.csv]
 #         [-DSEEDS="1;2;3"] [-DROW_STEP=K] [-DREINIT_RATIO=R] [-DJUMP_FRAMES=N]
-#         [-DITERATIONS_SCALE=S] [-DSHOULDER_CAP=R] [-DHAND_OVERREACH=F] [-DTHREADS=N]
+#         [-DITERATIONS_SCALE=S] [-DSHOULDER_CAP=R] [-DHAND_OVERREACH=F]
+#         [-DSTEP_PATIENCE=N] [-DTHREADS=N]
 #         -P examples/evaluate_kinect.cmake
 # KINECT is a sequence folder (camera.txt, depth/NNNNNN.pgm); TRUTH, the poses to score
 # against, defaults to KINECT/joints.csv. A frame succeeds when every joint lies within

@@ -3,7 +3,8 @@
 # runs twice: icp-gt checks and resets to the previous frame's truth (track_depth's
 # default), icp-gt-current to the current frame's (--gt-reset current).
 #   cmake -DBUILD=build/release [-DSEEDS="1;2;3"] [-DROW_STEP=K] [-DREINIT_RATIO=R] [-DJUMP_FRAMES=N]
-#         [-DITERATIONS_SCALE=S] [-DSHOULDER_CAP=R] [-DHAND_OVERREACH=F] [-DSKIP_ICP=1] [-DDATA=dir] [-DMODEL=truth]
+#         [-DITERATIONS_SCALE=S] [-DSHOULDER_CAP=R] [-DHAND_OVERREACH=F]
+#         [-DSTEP_PATIENCE=N] [-DSKIP_ICP=1] [-DDATA=dir] [-DMODEL=truth]
 #         [-DFIXED_SHAPE=1] -P examples/evaluate_range.cmake
 # Writes BUILD/evaluation/<method>.txt (the evaluate tables, with the success split by
 # what the sensor saw of each true pose: evaluate --visibility) and prints them, and
@@ -14,9 +15,10 @@
 # once per seed of SEEDS (whole numbers separated by ';' or ','; default 1); with
 # several, its tables are ddmcmc-seedN, and ddmcmc-all pools every seed's frames (its
 # success rate is the seeds' mean).
-# ROW_STEP, REINIT_RATIO, JUMP_FRAMES, ITERATIONS_SCALE, SHOULDER_CAP and HAND_OVERREACH are
-# track_depth's --row-step, --reinitialise-ratio, --jump-frames, --iterations-scale,
-# --shoulder-cap and --hand-overreach (default: the tracker's).
+# ROW_STEP, REINIT_RATIO, JUMP_FRAMES, ITERATIONS_SCALE, SHOULDER_CAP, HAND_OVERREACH and
+# STEP_PATIENCE are track_depth's --row-step, --reinitialise-ratio, --jump-frames,
+# --iterations-scale, --shoulder-cap, --hand-overreach and --step-patience (default: the
+# tracker's).
 # SKIP_ICP=1 runs DDMCMC only.
 # The shape: by default every method starts from track_depth's own (the sequence's
 # model.txt, the simulator's truth, is not given to it). MODEL=truth passes each

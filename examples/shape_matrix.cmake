@@ -1,7 +1,7 @@
 # Fig. 8.4 (chapter 8): every subject's sequences tracked with every subject's shape.
 #   cmake -DBUILD=build/release [-DSEEDS="1;2;3"] [-DSUBJECTS="A;B;C;D;E"] [-DDATA=dir] [-DOUT=dir]
 #         [-DCALIBRATE=N] [-DITERATIONS_SCALE=S] [-DROW_STEP=K] [-DREINIT_RATIO=R] [-DJUMP_FRAMES=N]
-#         [-DSHOULDER_CAP=R] [-DHAND_OVERREACH=F] -P examples/shape_matrix.cmake
+#         [-DSHOULDER_CAP=R] [-DHAND_OVERREACH=F] [-DSTEP_PATIENCE=N] -P examples/shape_matrix.cmake
 # DATA (default: the bundled examples/data/depth) holds sequence folders named
 # CATEGORY_pace_SUBJECT (e.g. SAPr_slow_D: the subject is the name after its last '_'),
 # each with joints.csv and model.txt (the subject's true shape). For every sequence of
@@ -20,9 +20,10 @@
 #   shapes.csv     per sequence and seed the true shape (cylinder_shape of model.txt) and
 #                  the estimated one, body_shape fields in metres
 #   runs/          every run's joints.csv (and the estimated runs' shape files)
-# ITERATIONS_SCALE, ROW_STEP, REINIT_RATIO, JUMP_FRAMES, SHOULDER_CAP and HAND_OVERREACH are
-# track_depth's --iterations-scale, --row-step, --reinitialise-ratio, --jump-frames,
-# --shoulder-cap and --hand-overreach (default: the tracker's). Every argument is checked before anything runs.
+# ITERATIONS_SCALE, ROW_STEP, REINIT_RATIO, JUMP_FRAMES, SHOULDER_CAP, HAND_OVERREACH and
+# STEP_PATIENCE are track_depth's --iterations-scale, --row-step, --reinitialise-ratio,
+# --jump-frames, --shoulder-cap, --hand-overreach and --step-patience (default: the
+# tracker's). Every argument is checked before anything runs.
 cmake_policy(VERSION 3.20)  # quoted values are not dereferenced in if() (CMP0054)
 include(${CMAKE_CURRENT_LIST_DIR}/common/evaluation_args.cmake)
 articulate_require_build()

@@ -5,7 +5,8 @@
 //               [--model FILE] [--fixed-shape] [--calibrate N] [--write-shape FILE]
 //               [--gt-reset previous|current] [--seed N] [--threads N] [--chains N]
 //               [--iterations-scale S] [--row-step K] [--shoulder-cap R]
-//               [--hand-overreach F] [--reinitialise-ratio R] [--jump-frames N] [--frame-by-frame]
+//               [--hand-overreach F] [--step-patience N] [--reinitialise-ratio R] [--jump-frames N]
+//               [--frame-by-frame]
 //               [--quiet]
 //
 // SEQ_DIR holds camera.txt and depth/NNNNNN.pgm (16-bit millimetres), optionally
@@ -100,6 +101,7 @@ int main(int argc, char** argv) try {
                               {"row-step"},
                               {"shoulder-cap"},
                               {"hand-overreach"},
+                              {"step-patience"},
                               {"reinitialise-ratio"},
                               {"jump-frames"},
                               io::flag("frame-by-frame"),
@@ -110,7 +112,8 @@ int main(int argc, char** argv) try {
            "[--model FILE] [--fixed-shape] [--calibrate N] [--write-shape FILE] "
            "[--gt-reset previous|current] [--seed N] [--threads N] [--chains N] "
            "[--iterations-scale S] [--row-step K] [--shoulder-cap R] "
-           "[--hand-overreach F] [--reinitialise-ratio R] [--jump-frames N] [--frame-by-frame] "
+           "[--hand-overreach F] [--step-patience N] [--reinitialise-ratio R] [--jump-frames N] "
+           "[--frame-by-frame] "
            "[--quiet]\n"
            "  SEQ_DIR       camera.txt, depth/NNNNNN.pgm (millimetres) and, for icp-gt, "
            "joints.csv; a model.txt\n"
@@ -144,10 +147,14 @@ int main(int argc, char** argv) try {
            "                ICP's arms run joint to joint)\n"
            "  --hand-overreach F  a calibration frame's measured forearm is divided by 1 + F x "
            "0.27, for the hand\n"
-           "                the depth shows past the fit's end (default "
+           "                the fit follows past the model's mid-hand point (default "
         << range_tracker_options{}.shape_estimation.hand_overreach
         << "; range [0, 1]; 0 = as measured,\n"
            "                1 = the end at the finger tips; ddmcmc)\n"
+           "  --step-patience N  end a step of the schedule after N iterations without a new "
+           "best pose\n"
+           "                (default 0 = every step in full; range [0, 100000]; faster, "
+           "different results)\n"
            "  --reinitialise-ratio R  also initialise a tracked frame afresh when its fit per "
            "pixel is over R\n"
            "                times the last frame's (default 1.3; 1 = whenever it worsened, for "
@@ -261,6 +268,11 @@ int main(int argc, char** argv) try {
   options.iteration_scale = cli.get_double("iterations-scale", options.iteration_scale);
   options.shape_estimation.hand_overreach =
       cli.get_double("hand-overreach", options.shape_estimation.hand_overreach);
+  const long long patience =
+      cli.get_int("step-patience", static_cast<long long>(options.step_patience));
+  if (patience < 0 || patience > 100000)
+    throw std::runtime_error("--step-patience must be between 0 and 100000");
+  options.step_patience = static_cast<index_t>(patience);
   options.reinitialise_energy_ratio =
       cli.get_double("reinitialise-ratio", options.reinitialise_energy_ratio);
   const long long jump_frames =

@@ -17,7 +17,8 @@ endmacro()
 # articulate_tracker_args(out): track_depth's tracker options from the script's
 # arguments: ROW_STEP (--row-step), REINIT_RATIO (--reinitialise-ratio), JUMP_FRAMES
 # (--jump-frames), ITERATIONS_SCALE (--iterations-scale), SHOULDER_CAP (--shoulder-cap)
-# and HAND_OVERREACH (--hand-overreach); unset ones keep the tracker's defaults.
+# HAND_OVERREACH (--hand-overreach) and STEP_PATIENCE (--step-patience); unset ones keep
+# the tracker's defaults.
 function(articulate_tracker_args out)
   set(args "")
   if(ROW_STEP)
@@ -46,6 +47,12 @@ function(articulate_tracker_args out)
       message(FATAL_ERROR "HAND_OVERREACH must be a number in [0, 1], got '${HAND_OVERREACH}'")
     endif()
     list(APPEND args --hand-overreach ${HAND_OVERREACH})
+  endif()
+  if(DEFINED STEP_PATIENCE)
+    if(NOT STEP_PATIENCE MATCHES "^(0|[1-9][0-9]*)$" OR STEP_PATIENCE GREATER 100000)
+      message(FATAL_ERROR "STEP_PATIENCE must be a whole number in [0, 100000], got '${STEP_PATIENCE}'")
+    endif()
+    list(APPEND args --step-patience ${STEP_PATIENCE})
   endif()
   set(${out} ${args} PARENT_SCOPE)
 endfunction()

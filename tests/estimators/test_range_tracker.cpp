@@ -99,6 +99,35 @@ TEST_CASE("the tracker follows each motion category from the first frame, withou
   }
 }
 
+TEST_CASE("step patience cuts a frame's iterations and keeps the poses on the bundled motions") {
+  // The slow sequences of subject A, as above. With step_patience every schedule step still
+  // runs at least that many iterations (11 steps, and 3 x 11 on the initialisation's
+  // schedule of 3 x 4200 per chain), and fewer than in full when the chains settle.
+  for (const char* name : {"SAPr_slow_A", "TAM_slow_A"}) {
+    const sequence s = load(name);
+    std::size_t evaluations[2] = {0, 0};
+    double rate[2] = {0, 0};
+    for (const int patient : {0, 1}) {
+      range_tracker_options o;
+      o.step_patience = patient ? 200 : 0;
+      range_tracker<> tracker(s.camera, o);
+      eval::pose_sequence estimate;
+      for (std::size_t f = 0; f < s.frames.size(); ++f) {
+        const range_frame_result r = tracker.track(image_view<const float>(s.frames[f]));
+        evaluations[patient] += r.evaluations;
+        if (patient) CHECK(r.evaluations >= 11 * 200);  // every step at least 200
+        if (r.status == range_status::tracking)
+          estimate[static_cast<int>(f)] = to_frame(s.camera, r.joints());
+      }
+      rate[patient] = success_rate(s, estimate);
+    }
+    INFO(std::string(name), " evaluations ", evaluations[0], " -> ", evaluations[1], ", success ",
+         rate[0], " -> ", rate[1]);
+    CHECK(evaluations[1] < 0.8 * static_cast<double>(evaluations[0]));
+    CHECK(rate[1] >= 0.75);
+  }
+}
+
 namespace {
 // Subject A in a room without furniture, pelvis at (x, 0.25, 2.6), both arms straight at
 // `elevation` from hanging (sim/body.hpp), seen by the simulated ToF camera.
@@ -496,6 +525,8 @@ TEST_CASE("bad input to the trackers throws naming the parameter") {
     // An initialisation never gets fewer iterations than a tracked frame.
     rejects(&range_tracker_options::initial_iteration_scale, 0.5, "initial_iteration_scale");
     rejects(&range_tracker_options::initial_chains, std::size_t{0}, "initial_chains");
+    rejects(&range_tracker_options::step_patience, index_t{-1}, "step_patience");
+    rejects(&range_tracker_options::step_patience, index_t{100001}, "step_patience");
     for (const double margin : {0.0, std::nan("")}) {
       rejects(&range_tracker_options::foreground_margin, margin, "foreground_margin");
       rejects(&range_tracker_options::initial_foreground_margin, margin,

@@ -84,8 +84,12 @@ reject("shape_estimation.hand_overreach" --hand-overreach -0.1)
 reject("shape_estimation.hand_overreach" --hand-overreach 1.5)
 reject("--hand-overreach needs a finite number" --hand-overreach nan)
 reject("--hand-overreach needs a number" --hand-overreach long)
+reject("--step-patience must be" --step-patience -1)
+reject("--step-patience must be" --step-patience 100001)
+reject("--step-patience needs a whole number" --step-patience 2.5)
 # The ranges' ends are accepted (the saturated frame tracks with either).
-foreach(option "shoulder-cap 0" "shoulder-cap 4" "hand-overreach 0" "hand-overreach 1")
+foreach(option "shoulder-cap 0" "shoulder-cap 4" "hand-overreach 0" "hand-overreach 1"
+               "step-patience 1" "step-patience 100000")
   separate_arguments(option)
   execute_process(COMMAND ${TRACK} --input ${SCRATCH}/saturated --output ${SCRATCH}/cap.csv --quiet
                           --iterations-scale 0.05 --${option}

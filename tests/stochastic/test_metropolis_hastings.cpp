@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -302,6 +303,69 @@ static_assert(stochastic_state<arm_pose>);
 static_assert(mh_move<arm_walk, arm_pose>);
 static_assert(log_target<double (*)(const VectorXd&), VectorXd>);
 static_assert(!log_target<int, VectorXd>);
+
+TEST_CASE("patience ends a schedule step after that many iterations without a new best") {
+  proposal_mixture<VectorXd> moves;
+  moves.add("walk", 1.0, gaussian_random_walk{VectorXd::Constant(2, 0.4)});
+  const mh_schedule schedule{{}, {{"", 300}, {"", 120}, {"", 40}, {"", 300}}};
+  const VectorXd start = VectorXd::Constant(2, 3.0);
+  // A flat target never gives a new best: every step runs exactly `patience` iterations.
+  {
+    mh_options o;
+    o.patience = 25;
+    std::vector<std::size_t> per_step(4, 0);
+    random_engine engine(3);
+    const auto r = metropolis_hastings(
+        start, [](const VectorXd&) { return 0.0; }, moves, schedule, engine, o,
+        [&](const mh_step_info<VectorXd>& info) { ++per_step[info.step]; });
+    CHECK(r.iterations == 100);
+    CHECK(r.evaluations == 101);
+    CHECK(per_step == std::vector<std::size_t>{25, 25, 25, 25});
+  }
+  // On the mixture, replayed from the observer: a step ends at its full length or right
+  // after `patience` consecutive iterations without a new best, never before.
+  for (const std::size_t patience : {5, 30, 80}) {
+    mh_options o;
+    o.patience = patience;
+    std::vector<std::vector<bool>> improved(4);
+    random_engine engine(11);
+    const auto r = metropolis_hastings(start, log_mixture, moves, schedule, engine, o,
+                                       [&](const mh_step_info<VectorXd>& info) {
+                                         improved[info.step].push_back(info.improved_best);
+                                       });
+    std::size_t total = 0, cut = 0;
+    for (std::size_t s = 0; s < 4; ++s) {
+      std::size_t run = 0, longest_before_end = 0;
+      for (std::size_t i = 0; i < improved[s].size(); ++i) {
+        run = improved[s][i] ? 0 : run + 1;
+        if (i + 1 < improved[s].size()) longest_before_end = std::max(longest_before_end, run);
+      }
+      CAPTURE(patience);
+      CAPTURE(s);
+      CHECK(longest_before_end < patience);  // never stopped late
+      const bool full = improved[s].size() == schedule.steps[s].iterations;
+      CHECK((full || run == patience));  // never stopped early
+      cut += full ? 0 : 1;
+      total += improved[s].size();
+    }
+    CHECK(r.iterations == total);
+    if (patience == 5) CHECK(cut >= 3);  // the rule did end steps
+  }
+  // Patience at least every step's length, or 0, is the full schedule, bit for bit.
+  random_engine a(5), b(5), c(5);
+  mh_options longer;
+  longer.patience = 300;
+  const auto full = metropolis_hastings(start, log_mixture, moves, schedule, a);
+  const auto same = metropolis_hastings(start, log_mixture, moves, schedule, b, longer);
+  mh_options zero;
+  zero.patience = 0;
+  const auto off = metropolis_hastings(start, log_mixture, moves, schedule, c, zero);
+  CHECK(full.iterations == 760);
+  CHECK(same.iterations == 760);
+  CHECK(same.best_state == full.best_state);
+  CHECK(same.state == full.state);
+  CHECK(off.state == full.state);
+}
 
 TEST_CASE("MH works with a user struct state and finds the mode") {
   proposal_mixture<arm_pose> moves;

@@ -120,10 +120,10 @@ struct shape_estimation_options {
   /// halfway between the hand's middle and the finger tips: the middle of the range it can
   /// take); range [0, 1]: 0 takes the measured length as it is, 1 assumes the end at the
   /// finger tips. The default is set for upper arms that run joint to joint
-  /// (cylinder_renderer_options::shoulder_cap 0); with the default cap it over-corrects,
-  /// but it is kept: smaller values centre the forearm and track worse, larger ones track
-  /// no better than the tracker's seeds vary and shorten the arms and the torso further
-  /// (docs/evaluation.md, the estimated shape against the truth).
+  /// (cylinder_renderer_options::shoulder_cap 0); with the default cap the calibrated
+  /// forearm comes out short of the subject's, and the value stays for the tracking's
+  /// success, which a forearm of the subject's length does not raise (docs/evaluation.md,
+  /// the estimated shape against the truth).
   double hand_overreach = 0.5;
 
   /// On a calibration frame that measures the arm lengths (max_limb_elevation), an arm
@@ -232,6 +232,14 @@ struct range_tracker_options {
   /// starts from a neutral pose under the head candidate, far from the answer, where
   /// tracking starts near it; the cost falls on those frames only. Not in the thesis.
   double initial_iteration_scale = 3.0;
+
+  /// A step of a frame's schedule (either schedule, every pose chain) ends once this many
+  /// consecutive iterations have not improved the chain's best pose (mh_options::patience):
+  /// a chain that has settled spends the rest of the step proposing poses no better than
+  /// the one it keeps. Iterations; default 0 = every step runs in full (the schedule of sec.
+  /// 7.3.5); range [0, 100000]. Faster when set, with results that differ from the full
+  /// schedule's (docs/performance.md). Not in the thesis.
+  index_t step_patience = 0;
 
   /// Independent chains on a frame without a previous pose, the best kept; the chains
   /// beyond the first start with the arms swung to different angles. Count; default 4;
@@ -355,6 +363,8 @@ struct range_tracker_options {
     require(std::isfinite(initial_iteration_scale) && initial_iteration_scale >= 1 &&
                 initial_iteration_scale <= 100,
             where, "initial_iteration_scale", "must be in [1, 100]", initial_iteration_scale);
+    require(step_patience >= 0 && step_patience <= 100000, where, "step_patience",
+            "must be in [0, 100000]", step_patience);
     require(chains >= 1 && chains <= 64, where, "chains", "must be in [1, 64]", chains);
     require(working_width == 0 || working_width >= 32, where, "working_width", "must be 0 or >= 32",
             working_width);

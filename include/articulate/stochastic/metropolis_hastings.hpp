@@ -56,6 +56,13 @@ struct mh_options {
   /// (eq. 7.2 as printed), range (0, inf); above 1 the chain accepts worse states more
   /// often.
   double temperature = 1.0;
+  /// A schedule step ends early once this many consecutive iterations of it have not
+  /// raised the best log-target seen: the chain has stalled, and the rest of the step
+  /// would cost time without moving the result (Fig. 7.2 keeps the best sample). Counted
+  /// from the step's start, so every step runs at least this many iterations. Iterations;
+  /// default 0: every step runs all its iterations (the thesis's fixed schedule); any
+  /// value.
+  std::size_t patience = 0;
 };
 
 enum class mh_status {
@@ -203,7 +210,9 @@ template <stochastic_state State, log_target<State> Target, bit_engine Engine,
     const auto& plan = plans[s];
     const double total = plan.cumulative.back();
     const move_context ctx_base{plan.group, s, 0};
+    std::size_t stalled = 0;  // consecutive iterations of this step without a new best
     for (std::size_t it = 0; it < schedule.steps[s].iterations; ++it, ++iteration) {
+      if (options.patience != 0 && stalled >= options.patience) break;
       std::size_t pick = 0;
       if (plan.moves.size() > 1) {
         const double u = uniform01(engine) * total;
@@ -218,6 +227,7 @@ template <stochastic_state State, log_target<State> Target, bit_engine Engine,
       auto& stats = r.moves[m];
       ++stats.proposed;
       const bool improved = lp > r.best_log_target;  // false for NaN
+      stalled = improved ? 0 : stalled + 1;
       if (improved) {
         r.best_state = p.state;
         r.best_log_target = lp;

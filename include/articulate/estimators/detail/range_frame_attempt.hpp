@@ -165,14 +165,16 @@ inline image_view<const float> downsample_median(image_view<const float> depth, 
 /// (rendering `shape`) summed over the sampled rows and weighed by `row_weight` (the
 /// pixels each scored pixel stands for); impossible poses are rejected before rendering.
 /// The moves are those `moves` adds for `data`; the pixels rendered go into
-/// `dirty_pixels`.
+/// `dirty_pixels`. A step ends after `patience` iterations without a new best (0: never;
+/// mh_options::patience).
 template <class Evaluator, class Prior, class Moves>
 mh_result<Eigen::VectorXd> run_range_chain(Evaluator& evaluator, double row_weight,
                                            const mh_schedule& schedule, const Eigen::VectorXd& from,
                                            const std::shared_ptr<const range_move_data>& data,
                                            random_engine& engine, std::size_t& dirty_pixels,
                                            const Prior& prior, const Moves& moves_policy,
-                                           const pinhole_camera& camera, const body_shape& shape) {
+                                           const pinhole_camera& camera, const body_shape& shape,
+                                           std::size_t patience) {
   proposal_mixture<Eigen::VectorXd, random_engine> moves;
   moves_policy.add_moves(moves, data);
 
@@ -196,7 +198,9 @@ mh_result<Eigen::VectorXd> run_range_chain(Evaluator& evaluator, double row_weig
       evaluator.reject();
   };
   evaluator.reset(upper_body{range_from_vector(from), shape});
-  return metropolis_hastings(from, target, moves, schedule, engine, mh_options{}, observer);
+  mh_options mh;
+  mh.patience = patience;
+  return metropolis_hastings(from, target, moves, schedule, engine, mh, observer);
 }
 
 /// One attempt at a frame (Fig. 7.3) and what scoring a pose against it needs.
@@ -320,9 +324,10 @@ range_frame_attempt<Likelihood> attempt_range_frame(const range_attempt_setup<Po
     exec.for_each_index(chains, [&](std::size_t c) {
       evaluators[c].emplace(score_camera, likelihood, s.policies.renderer);
       random_engine engine = make_stream(options.seed, (frame * 4 + stage) * 64 + c);
-      results[c] = run_range_chain(*evaluators[c], static_cast<double>(row_step), schedule, from[c],
-                                   data, engine, chain_pixels[c], s.policies.prior,
-                                   s.policies.moves, camera, shape);
+      results[c] =
+          run_range_chain(*evaluators[c], static_cast<double>(row_step), schedule, from[c], data,
+                          engine, chain_pixels[c], s.policies.prior, s.policies.moves, camera,
+                          shape, static_cast<std::size_t>(options.step_patience));
     });
     std::size_t best = 0;
     for (std::size_t c = 0; c < results.size(); ++c) {
