@@ -14,6 +14,22 @@ macro(articulate_require_build)
   endif()
 endmacro()
 
+# articulate_checked_arg(ARGS NAME FLAG PATTERN MAX ZERO WHAT): when the script argument
+# NAME is set, its value must match PATTERN, be at most MAX (no bound: "") and, unless ZERO
+# is ON, not be zero; FLAG and the value are then appended to the list ARGS. Stops with
+# "NAME must be WHAT, got '<value>'" otherwise.
+function(articulate_checked_arg list_var name flag pattern max zero what)
+  if(NOT DEFINED ${name})
+    return()
+  endif()
+  set(value "${${name}}")
+  if(NOT value MATCHES "${pattern}" OR (NOT max STREQUAL "" AND value GREATER max)
+     OR (NOT zero AND value EQUAL 0))
+    message(FATAL_ERROR "${name} must be ${what}, got '${value}'")
+  endif()
+  set(${list_var} ${${list_var}} ${flag} ${value} PARENT_SCOPE)
+endfunction()
+
 # articulate_tracker_args(out): track_depth's tracker options from the script's
 # arguments: ROW_STEP (--row-step), REINIT_RATIO (--reinitialise-ratio), JUMP_FRAMES
 # (--jump-frames), ITERATIONS_SCALE (--iterations-scale), SHOULDER_CAP (--shoulder-cap)
@@ -30,30 +46,15 @@ function(articulate_tracker_args out)
   if(DEFINED JUMP_FRAMES)
     list(APPEND args --jump-frames ${JUMP_FRAMES})
   endif()
-  if(DEFINED ITERATIONS_SCALE)
-    if(NOT ITERATIONS_SCALE MATCHES "^[0-9]*\\.?[0-9]+$" OR ITERATIONS_SCALE EQUAL 0)
-      message(FATAL_ERROR "ITERATIONS_SCALE must be a positive number, got '${ITERATIONS_SCALE}'")
-    endif()
-    list(APPEND args --iterations-scale ${ITERATIONS_SCALE})
-  endif()
-  if(DEFINED SHOULDER_CAP)
-    if(NOT SHOULDER_CAP MATCHES "^[0-9]*\\.?[0-9]+$" OR SHOULDER_CAP GREATER 4)
-      message(FATAL_ERROR "SHOULDER_CAP must be a number in [0, 4], got '${SHOULDER_CAP}'")
-    endif()
-    list(APPEND args --shoulder-cap ${SHOULDER_CAP})
-  endif()
-  if(DEFINED HAND_OVERREACH)
-    if(NOT HAND_OVERREACH MATCHES "^[0-9]*\\.?[0-9]+$" OR HAND_OVERREACH GREATER 1)
-      message(FATAL_ERROR "HAND_OVERREACH must be a number in [0, 1], got '${HAND_OVERREACH}'")
-    endif()
-    list(APPEND args --hand-overreach ${HAND_OVERREACH})
-  endif()
-  if(DEFINED STEP_PATIENCE)
-    if(NOT STEP_PATIENCE MATCHES "^(0|[1-9][0-9]*)$" OR STEP_PATIENCE GREATER 100000)
-      message(FATAL_ERROR "STEP_PATIENCE must be a whole number in [0, 100000], got '${STEP_PATIENCE}'")
-    endif()
-    list(APPEND args --step-patience ${STEP_PATIENCE})
-  endif()
+  # A number's text: digits with at most one decimal point, no sign or exponent.
+  set(number "^[0-9]*\\.?[0-9]+$")
+  articulate_checked_arg(args ITERATIONS_SCALE --iterations-scale "${number}" "" OFF
+                         "a positive number")
+  articulate_checked_arg(args SHOULDER_CAP --shoulder-cap "${number}" 4 ON "a number in [0, 4]")
+  articulate_checked_arg(args HAND_OVERREACH --hand-overreach "${number}" 1 ON
+                         "a number in [0, 1]")
+  articulate_checked_arg(args STEP_PATIENCE --step-patience "^(0|[1-9][0-9]*)$" 100000 ON
+                         "a whole number in [0, 100000]")
   set(${out} ${args} PARENT_SCOPE)
 endfunction()
 

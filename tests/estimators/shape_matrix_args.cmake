@@ -1,6 +1,7 @@
 # examples/shape_matrix.cmake (Fig. 8.4) on bad arguments: each stops with a message naming
-# the argument before running or removing anything; then a small matrix (subjects B and C,
-# a short schedule) runs and writes its tables.
+# the argument before running or removing anything; the tracker arguments every evaluation
+# script shares (examples/common/evaluation_args.cmake) become their track_depth options;
+# then a small matrix (subjects B and C, a short schedule) runs and writes its tables.
 #   cmake -DBUILD=build_dir -DSOURCE=source_dir -DSCRATCH=dir -P shape_matrix_args.cmake
 # (A list value given to fails() is written with "\;": its arguments pass through ARGN.)
 file(REMOVE_RECURSE ${SCRATCH})
@@ -50,6 +51,32 @@ fails("STEP_PATIENCE must be a whole number" -DBUILD=${BUILD} -DOUT=${out} -DSTE
 if(NOT EXISTS ${out}/marker)
   message(FATAL_ERROR "a failed shape_matrix.cmake call removed OUT")
 endif()
+
+# Every tracker argument becomes its track_depth option, in order, and an unset one none.
+include(${SOURCE}/examples/common/evaluation_args.cmake)
+function(expect_tracker_args expected)
+  articulate_tracker_args(got)
+  if(NOT "${got}" STREQUAL "${expected}")
+    message(FATAL_ERROR "articulate_tracker_args gave '${got}', expected '${expected}'")
+  endif()
+endfunction()
+expect_tracker_args("")
+function(all_set)  # a function's scope keeps these out of the rest of the script
+  set(ROW_STEP 2)
+  set(REINIT_RATIO 1.5)
+  set(JUMP_FRAMES 0)
+  set(ITERATIONS_SCALE 0.5)
+  set(SHOULDER_CAP 0)
+  set(HAND_OVERREACH 1)
+  set(STEP_PATIENCE 200)
+  expect_tracker_args("--row-step;2;--reinitialise-ratio;1.5;--jump-frames;0;--iterations-scale;0.5;--shoulder-cap;0;--hand-overreach;1;--step-patience;200")
+endfunction()
+all_set()
+function(patience_zero)
+  set(STEP_PATIENCE 0)
+  expect_tracker_args("--step-patience;0")
+endfunction()
+patience_zero()
 
 # A small matrix: every cell of B, C x B, C, estimated in the CSV, the SVG and the table.
 execute_process(COMMAND ${CMAKE_COMMAND} -DBUILD=${BUILD} -DOUT=${out} "-DSUBJECTS=B;C"
