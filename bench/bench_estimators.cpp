@@ -49,8 +49,9 @@ const bundled_sequence& sequence() {
   return s;
 }
 
-// A tracked frame of the full 4200-iteration schedule on `threads` chains, with the
-// likelihood over every row_step-th row (0: the default options).
+// A tracked frame of the 4200-iteration schedule (times iteration_scale, its steps ended by
+// step_patience when set) on `threads` chains, with the likelihood over every row_step-th
+// row (0: the default options).
 void track_frames(benchmark::State& state, unsigned threads, index_t row_step,
                   bool calibrating = false, double iteration_scale = 1.0,
                   index_t step_patience = 0) {

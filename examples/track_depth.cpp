@@ -151,8 +151,8 @@ int main(int argc, char** argv) try {
         << range_tracker_options{}.shape_estimation.hand_overreach
         << "; range [0, 1]; 0 = as measured,\n"
            "                1 = the end at the finger tips; ddmcmc)\n"
-           "  --step-patience N  end a step of the schedule after N iterations without a new "
-           "best pose\n"
+           "  --step-patience N  end a step of the schedule after N consecutive iterations without "
+           "a new best pose\n"
            "                (default 0 = every step in full; range [0, 100000]; faster, "
            "different results)\n"
            "  --reinitialise-ratio R  also initialise a tracked frame afresh when its fit per "

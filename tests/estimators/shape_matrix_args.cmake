@@ -45,6 +45,7 @@ fails("HAND_OVERREACH must be a number" -DBUILD=${BUILD} -DOUT=${out} -DHAND_OVE
 fails("HAND_OVERREACH must be a number" -DBUILD=${BUILD} -DOUT=${out} -DHAND_OVERREACH=half)
 fails("HAND_OVERREACH must be a number" -DBUILD=${BUILD} -DOUT=${out} -DHAND_OVERREACH=-0.5)
 fails("HAND_OVERREACH must be a number" -DBUILD=${BUILD} -DOUT=${out} -DHAND_OVERREACH=1.5)
+fails("STEP_PATIENCE must be a whole number" -DBUILD=${BUILD} -DOUT=${out} -DSTEP_PATIENCE=)
 fails("STEP_PATIENCE must be a whole number" -DBUILD=${BUILD} -DOUT=${out} -DSTEP_PATIENCE=-5)
 fails("STEP_PATIENCE must be a whole number" -DBUILD=${BUILD} -DOUT=${out} -DSTEP_PATIENCE=1e3)
 fails("STEP_PATIENCE must be a whole number" -DBUILD=${BUILD} -DOUT=${out} -DSTEP_PATIENCE=100001)

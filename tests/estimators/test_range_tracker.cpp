@@ -100,9 +100,10 @@ TEST_CASE("the tracker follows each motion category from the first frame, withou
 }
 
 TEST_CASE("step patience cuts a frame's iterations and keeps the poses on the bundled motions") {
-  // The slow sequences of subject A, as above. With step_patience every schedule step still
-  // runs at least that many iterations (11 steps, and 3 x 11 on the initialisation's
-  // schedule of 3 x 4200 per chain), and fewer than in full when the chains settle.
+  // The slow sequences of subject A, as above. With step_patience every one of a frame's 11
+  // schedule steps still runs at least min(200, its length) iterations (each 200 or more;
+  // the initialisation runs the same steps three times longer on four chains), and fewer
+  // than in full when the chains settle.
   for (const char* name : {"SAPr_slow_A", "TAM_slow_A"}) {
     const sequence s = load(name);
     std::size_t evaluations[2] = {0, 0};
@@ -125,6 +126,7 @@ TEST_CASE("step patience cuts a frame's iterations and keeps the poses on the bu
          rate[0], " -> ", rate[1]);
     CHECK(evaluations[1] < 0.8 * static_cast<double>(evaluations[0]));
     CHECK(rate[1] >= 0.75);
+    CHECK(rate[1] >= rate[0] - 0.125);  // at most one frame in eight lost to the cut
   }
 }
 

@@ -351,20 +351,19 @@ TEST_CASE("patience ends a schedule step after that many iterations without a ne
     CHECK(r.iterations == total);
     if (patience == 5) CHECK(cut >= 3);  // the rule did end steps
   }
-  // Patience at least every step's length, or 0, is the full schedule, bit for bit.
-  random_engine a(5), b(5), c(5);
+  // Patience at least every step's length is the full schedule (the default, patience 0),
+  // bit for bit.
+  random_engine a(5), b(5);
   mh_options longer;
   longer.patience = 300;
   const auto full = metropolis_hastings(start, log_mixture, moves, schedule, a);
   const auto same = metropolis_hastings(start, log_mixture, moves, schedule, b, longer);
-  mh_options zero;
-  zero.patience = 0;
-  const auto off = metropolis_hastings(start, log_mixture, moves, schedule, c, zero);
   CHECK(full.iterations == 760);
   CHECK(same.iterations == 760);
   CHECK(same.best_state == full.best_state);
+  CHECK(same.best_log_target == full.best_log_target);
   CHECK(same.state == full.state);
-  CHECK(off.state == full.state);
+  CHECK(same.accepted == full.accepted);
 }
 
 TEST_CASE("MH works with a user struct state and finds the mode") {

@@ -234,11 +234,13 @@ struct range_tracker_options {
   double initial_iteration_scale = 3.0;
 
   /// A step of a frame's schedule (either schedule, every pose chain) ends once this many
-  /// consecutive iterations have not improved the chain's best pose (mh_options::patience):
-  /// a chain that has settled spends the rest of the step proposing poses no better than
-  /// the one it keeps. Iterations; default 0 = every step runs in full (the schedule of sec.
-  /// 7.3.5); range [0, 100000]. Faster when set, with results that differ from the full
-  /// schedule's (docs/performance.md). Not in the thesis.
+  /// consecutive iterations have not improved the best pose the chain has seen so far, in
+  /// any step (mh_options::patience): a chain that has settled spends the rest of the step
+  /// proposing poses no better than the one it keeps. Not scaled by iteration_scale or
+  /// initial_iteration_scale, so it cuts the initialisation's longer steps the most.
+  /// Iterations; default 0 = every step runs in full (the schedule of sec. 7.3.5); range
+  /// [0, 100000]. Faster when set, with results that differ from the full schedule's
+  /// (docs/performance.md). Not in the thesis.
   index_t step_patience = 0;
 
   /// Independent chains on a frame without a previous pose, the best kept; the chains

@@ -57,11 +57,13 @@ struct mh_options {
   /// often.
   double temperature = 1.0;
   /// A schedule step ends early once this many consecutive iterations of it have not
-  /// raised the best log-target seen: the chain has stalled, and the rest of the step
-  /// would cost time without moving the result (Fig. 7.2 keeps the best sample). Counted
-  /// from the step's start, so every step runs at least this many iterations. Iterations;
-  /// default 0: every step runs all its iterations (the thesis's fixed schedule); any
-  /// value.
+  /// raised the best log-target of the run so far: a heuristic for a chain that has
+  /// stalled, whose remaining iterations would mostly propose states no better than the
+  /// best it keeps (Fig. 7.2 returns the best sample). The chain's current state at the cut
+  /// goes on into the next step. Counted from the step's start, so a step runs at least
+  /// min(patience, its iterations). Iterations; default 0: every step runs all its
+  /// iterations (the thesis's fixed schedule); any value. After a cut, mh_step_info and
+  /// move_context count the iterations run, not positions in the schedule.
   std::size_t patience = 0;
 };
 
