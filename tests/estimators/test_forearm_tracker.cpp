@@ -519,8 +519,10 @@ TEST_CASE("skin_blob_head::best_box: the brute-force search over random frames a
   h.min_height = 0.25;
   h.max_height = 0.6;
   int found = 0, restricted = 0;
-  for (int trial = 0; trial < 200; ++trial) {
-    image<rgb8> frame = make_image(60 + next(40), 50 + next(30), wall_c);
+  for (int trial = 0; trial < 500; ++trial) {
+    const index_t fw = 60 + next(40);  // one draw a statement: the order is the same on
+    const index_t fh = 50 + next(30);  // every compiler (function arguments are unsequenced)
+    image<rgb8> frame = make_image(fw, fh, wall_c);
     for (int k = 0, blobs = 1 + static_cast<int>(next(4)); k < blobs; ++k) {
       const index_t x0 = next(frame.cols()), y0 = next(frame.rows());
       const index_t x1 = std::min(frame.cols(), x0 + 3 + next(40));
@@ -551,8 +553,8 @@ TEST_CASE("skin_blob_head::best_box: the brute-force search over random frames a
     CHECK(fast->width == brute->width);
     CHECK(fast->height == brute->height);
   }
-  CHECK(found >= 60);  // the trials reach boxes, with and without a region
-  CHECK(restricted >= 10);
+  CHECK(found >= 100);  // the trials reach boxes (130, 23 of them in a region)
+  CHECK(restricted >= 20);
 
   // Each edge of a region about the best box, one pixel in, on and one out: a box on the
   // edge is inside the region, one pixel past it is not.
