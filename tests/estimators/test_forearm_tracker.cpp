@@ -553,7 +553,7 @@ TEST_CASE("skin_blob_head::best_box: the brute-force search over random frames a
     CHECK(fast->width == brute->width);
     CHECK(fast->height == brute->height);
   }
-  CHECK(found >= 100);  // the trials reach boxes (130, 23 of them in a region)
+  CHECK(found >= 100);  // the trials reach boxes, enough of them inside a region
   CHECK(restricted >= 20);
 
   // Each edge of a region about the best box, one pixel in, on and one out: a box on the

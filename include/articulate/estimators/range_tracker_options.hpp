@@ -120,10 +120,10 @@ struct shape_estimation_options {
   /// halfway between the hand's middle and the finger tips: the middle of the range it can
   /// take); range [0, 1]: 0 takes the measured length as it is, 1 assumes the end at the
   /// finger tips. The default is set for upper arms that run joint to joint
-  /// (cylinder_renderer_options::shoulder_cap 0); with the default cap the calibrated
-  /// forearm comes out short of the subject's, and the value stays for the tracking's
-  /// success, which a forearm of the subject's length does not raise (docs/evaluation.md,
-  /// the estimated shape against the truth).
+  /// (cylinder_renderer_options::shoulder_cap 0) and kept with the default cap, where the
+  /// calibrated forearm comes out short of the subject's: the value is chosen for the
+  /// tracking's success, not the forearm's length (docs/evaluation.md, the estimated shape
+  /// against the truth).
   double hand_overreach = 0.5;
 
   /// On a calibration frame that measures the arm lengths (max_limb_elevation), an arm
