@@ -3,11 +3,12 @@
 // differences, the detector against the drawn forearm, each model switch of Fig. 3.8,
 // loss and re-detection with the 5-frame throttle, recovery after a blanked frame, frames
 // without a head, the skin-run and arm-model geometry, the tip search, the hand-only
-// fallback of a sleeved forearm and its elbow at the sleeve's bend, the circle re-finding
-// a hand after a fast swing, the hand held while the re-detection waits, the foreshortened
-// hand, the shoulders' height from the shirt's top (the circle's elbow and the loss
-// test's reach hang from it; kept, read again at each skin update, cleared by reset), the
-// upper arm's rest length placing a straight sleeve's elbow, and bad input.
+// fallback of a sleeved forearm (also with a hand filling a third of the circle's square)
+// and its elbow at the sleeve's bend, the circle re-finding a hand after a fast swing, the
+// hand held while the re-detection waits, the foreshortened hand, the shoulders' height
+// from the shirt's top (the circle's elbow and the loss test's reach hang from it; kept,
+// read again at each skin update, cleared by reset), the upper arm's rest length placing a
+// straight sleeve's elbow, and bad input.
 #include <articulate/detect/colour_forearm.hpp>
 #include <articulate/detect/colour_forearm_tracking.hpp>
 #include <articulate/estimators/forearm_tracker.hpp>
@@ -86,11 +87,12 @@ image<rgb8> frame_with(point2d elbow, point2d hand, drawn what = drawn::lateral,
 
 const point2d elbow0(215, 115), hand0(255, 145);
 
-// A sleeved arm: the shirt along the forearm, the hand alone skin.
-image<rgb8> sleeved_frame(point2d elbow, point2d hand) {
+// A sleeved arm: the shirt along the forearm, the hand alone skin (a disc of `hand_radius`
+// px).
+image<rgb8> sleeved_frame(point2d elbow, point2d hand, double hand_radius = 0.3 * 40) {
   image<rgb8> img = frame_with(elbow, hand, drawn::none);
   fill_segment(img, elbow, hand - 12 * (hand - elbow).normalized(), 16, shirt_c);
-  fill_disc(img, hand, 0.3 * 40, skin_c);
+  fill_disc(img, hand, hand_radius, skin_c);
   return img;
 }
 // The head and a shirt whose top is row `top` (columns 119-199, down to row 199), no arms:
@@ -670,6 +672,36 @@ TEST_CASE("forearm tracker: a sleeved forearm is detected as the hand in the poi
   forearm_tracker<forearm_tracker_policies<given_head>> plain(no_fallback);
   plain.policies().head.box = head_box;
   CHECK(plain.track(sleeved).arms[0].model != forearm_model::pointing);
+}
+
+TEST_CASE("forearm tracker: a sleeved arm's hand smaller than the circle's square is detected") {
+  // A hand of radius 0.2 h: about a third of the circle's square (0.6 h wide) is skin, as
+  // a generated subject's hand seen at 640x480 and shaded, whose square the face-learned
+  // model reads as a third skin or less.
+  const image<rgb8> small = sleeved_frame(elbow0, hand0, 0.2 * 40);
+  const auto skin_share = [&] {
+    const double side = forearm_tracker_options{}.pointing_diameter * 40;
+    double n = 0;
+    for (index_t y = 0; y < H; ++y)
+      for (index_t x = 0; x < W; ++x)
+        n += std::fabs(double(x) + 0.5 - hand0.x()) < 0.5 * side &&
+             std::fabs(double(y) + 0.5 - hand0.y()) < 0.5 * side && small(y, x) == skin_c;
+    return n / (side * side);
+  }();
+  REQUIRE(skin_share > 0.3);
+  REQUIRE(skin_share < 0.4);
+  given_tracker t;
+  t.policies().head.box = head_box;
+  const auto r = t.track(small);
+  REQUIRE(r.arms[0].state == arm_state::re_detecting);
+  CHECK(r.arms[0].model == forearm_model::pointing);
+  CHECK((r.arms[0].forearm.hand - hand0).norm() < 5);
+  // A fallback that asks for half the square skin finds no hand here.
+  forearm_tracker_options half;
+  half.hand_fallback_min_skin = 0.5;
+  forearm_tracker<forearm_tracker_policies<given_head>> strict(half);
+  strict.policies().head.box = head_box;
+  CHECK(strict.track(small).arms[0].state == arm_state::lost);
 }
 
 namespace {

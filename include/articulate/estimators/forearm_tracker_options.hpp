@@ -91,9 +91,13 @@ struct forearm_tracker_options {
   /// circle (Fig. 3.6(c): "only the hand is visible"; also a sleeved forearm, where sec.
   /// 3.2's short-sleeve assumption fails): default 0.4, range [0, 1] (0: no fallback).
   double hand_fallback_fullness = 0.4;
-  /// The hand's square (pointing_diameter wide) must be at least this share skin: default
-  /// 0.5, range [0, 1].
-  double hand_fallback_min_skin = 0.5;
+  /// The hand's square (pointing_diameter wide) must be at least this share skin (also
+  /// when the circle re-finds a hand, pointing_reacquire): default 0.3, range [0, 1]. The
+  /// loss test's share (loss_fullness): a hand is found on no more skin than keeps it
+  /// tracked. A hand covers only part of the square, and the face-learned model reads a
+  /// shaded hand as skin only in part, so asking for half the square left sleeved arms
+  /// lost whose hand was in plain view.
+  double hand_fallback_min_skin = 0.3;
   /// The forearm of the arm model when only the hand is seen (the circle's elbow): elbow
   /// to the hand's centre in head heights, default 1.4 (between the detector's lengths),
   /// range (0, 10].
