@@ -4,11 +4,11 @@
 // loss and re-detection with the 5-frame throttle, recovery after a blanked frame, frames
 // without a head, the skin-run and arm-model geometry, the tip search, the hand-only
 // fallback of a sleeved forearm (also with a hand filling a third of the circle's square)
-// and its elbow at the sleeve's bend, the circle re-finding a hand after a fast swing, the
-// hand held while the re-detection waits, the foreshortened hand, the shoulders' height
-// from the shirt's top (the circle's elbow and the loss test's reach hang from it; kept,
-// read again at each skin update, cleared by reset), the upper arm's rest length placing a
-// straight sleeve's elbow, and bad input.
+// and its elbow at the sleeve's bend, a lost arm kept off the other arm's hand, the circle
+// re-finding a hand after a fast swing, the hand held while the re-detection waits, the
+// foreshortened hand, the shoulders' height from the shirt's top (the circle's elbow and
+// the loss test's reach hang from it; kept, read again at each skin update, cleared by
+// reset), the upper arm's rest length placing a straight sleeve's elbow, and bad input.
 #include <articulate/detect/colour_forearm.hpp>
 #include <articulate/detect/colour_forearm_tracking.hpp>
 #include <articulate/estimators/forearm_tracker.hpp>
@@ -704,6 +704,41 @@ TEST_CASE("forearm tracker: a sleeved arm's hand smaller than the circle's squar
   CHECK(strict.track(small).arms[0].state == arm_state::lost);
 }
 
+TEST_CASE("forearm tracker: a lost arm does not take the other arm's hand across the body") {
+  // The subject's right arm (image left) sleeved, its hand alone skin; the left arm hidden.
+  // Both arms start lost, and the right hand lies within the left arm's search reach, but
+  // 1.4 head heights past the head's centre line on the right arm's side.
+  image<rgb8> img(H, W);
+  for (index_t k = 0; k < img.size(); ++k) img.data()[k] = wall_c;
+  fill_segment(img, point2d(159, torso_top), point2d(159, 200), 60, shirt_c);
+  draw_head(img);
+  const colour_forearm_options fo;
+  const point2d sh = shoulder_for(head_box, arm_side::right, fo);
+  const point2d elbow = sh + point2d(-20, 32), hand = elbow + point2d(-10, 34);
+  fill_segment(img, sh, elbow, 16, shirt_c);
+  fill_segment(img, elbow, hand - 12 * (hand - elbow).normalized(), 16, shirt_c);
+  fill_disc(img, hand, 0.3 * 40, skin_c);
+  const double centre = double(head_box.x) + 0.5 * double(head_box.width);
+  REQUIRE(centre - hand.x() > 1.2 * 40);
+  REQUIRE((hand - shoulder_for(head_box, arm_side::left, fo)).norm() <
+          (fo.upper_arm_length + fo.forearm_length_max) * 40);
+  const auto run = [&](double margin) {
+    forearm_tracker_options o;
+    o.midline_margin = margin;
+    forearm_tracker<forearm_tracker_policies<given_head>> t(o);
+    t.policies().head.box = head_box;
+    return t.track(img);
+  };
+  const auto r = run(forearm_tracker_options{}.midline_margin);
+  CHECK(r.arms[0].state == arm_state::lost);
+  REQUIRE(r.arms[1].state == arm_state::re_detecting);
+  CHECK((r.arms[1].forearm.hand - hand).norm() < 8);  // 0.2 h
+  // Any side allowed: the left arm takes the right arm's hand.
+  const auto any = run(100);
+  REQUIRE(any.arms[0].state != arm_state::lost);
+  CHECK((any.arms[0].forearm.hand - hand).norm() < 8);
+}
+
 namespace {
 // 1 within `r` px of the polyline a-b-c, else 0: an arm's colour, drawn analytically.
 struct polyline_arm {
@@ -1169,6 +1204,11 @@ TEST_CASE("forearm tracker: bad input throws naming the parameter") {
   o = {};
   o.hand_fallback_min_skin = 2;
   CHECK_THROWS_NAMING(forearm_tracker<>(o), "hand_fallback_min_skin");
+  o = {};
+  o.midline_margin = -0.1;
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "midline_margin");
+  o.midline_margin = std::numeric_limits<double>::infinity();
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "midline_margin");
   o = {};
   o.neck_mask = -1;
   CHECK_THROWS_NAMING(forearm_tracker<>(o), "neck_mask");

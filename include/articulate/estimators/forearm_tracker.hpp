@@ -9,8 +9,9 @@
 //       active model fitted by Levenberg-Marquardt (eq. 3.3-3.4), then the Fig. 3.8 model
 //       switch on fullness and coverage (Fig. 3.7) and the loss test (sec. 3.2.4);
 //     - not tracking: a detection (eq. 3.1-3.2, Fig. 3.3 with the head anchored) unless one
-//       ran for this arm less than redetect_interval frames ago (sec. 3.3.1); in those
-//       frames the hand is held by the pointing circle near its last place (hold_hand).
+//       ran for this arm less than redetect_interval frames ago (sec. 3.3.1), its hand on
+//       the arm's side of the head (midline_margin); in those frames the hand is held by
+//       the pointing circle near its last place (hold_hand).
 // The per-arm state (tracking, re-detecting, lost) and the active model are in the result.
 
 #include <articulate/core/error.hpp>
@@ -354,7 +355,8 @@ class forearm_tracker {
     // arms apart, sec. 3.2.2): its skin is masked out like the face's.
     if (other.tracking) mask_out(other.placement, options_.coverage_margin * h);
     const colour_forearm_detection d = policies_.detector(features_, head, side);
-    const bool forearm_found = d.found && d.image_score <= options_.accept_score;
+    const bool forearm_found = d.found && d.image_score <= options_.accept_score &&
+                               on_own_side(d.forearm.hand, head, side, h);
     forearm_placement start;
     fullness_coverage sc;
     if (forearm_found) {
@@ -461,7 +463,7 @@ class forearm_tracker {
       for (index_t x = 0; x + side_px <= w; x += step) {
         const point2d c(static_cast<double>(f.roi.x + x) + 0.5 * static_cast<double>(side_px),
                         static_cast<double>(f.roi.y + y) + 0.5 * static_cast<double>(side_px));
-        if ((c - shoulder).norm() > reach) continue;
+        if ((c - shoulder).norm() > reach || !on_own_side(c, head, side, h)) continue;
         const std::int32_t n = skin.box(x, y, x + side_px, y + side_px);
         if (n > best) {
           best = n;
@@ -476,6 +478,15 @@ class forearm_tracker {
     if (scores(features_, fp.placement, h).skin_inside >= scores(features_, p, h).skin_inside)
       p = fp.placement;
     return p;
+  }
+
+  // Whether a hand at `p` lies on this arm's side of the head's vertical centre line, or
+  // at most midline_margin head heights past it.
+  [[nodiscard]] bool on_own_side(const point2d& p, const rect& head, arm_side side,
+                                 double h) const noexcept {
+    const double cx = static_cast<double>(head.x) + 0.5 * static_cast<double>(head.width);
+    const double sign = side == arm_side::left ? 1.0 : -1.0;  // the subject's left: image right
+    return sign * (p.x() - cx) >= -options_.midline_margin * h;
   }
 
   // The pointing circle re-found inside the tracked region (features_): the hand square of

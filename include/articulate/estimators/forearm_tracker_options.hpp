@@ -98,6 +98,12 @@ struct forearm_tracker_options {
   /// shaded hand as skin only in part, so asking for half the square left sleeved arms
   /// lost whose hand was in plain view.
   double hand_fallback_min_skin = 0.3;
+  /// A detection (forearm or hand alone) is taken only when its hand lies on the arm's
+  /// side of the head box's vertical centre line or at most this many head heights past
+  /// it: default 0.5, range [0, 100] (100: any side). Reason: with both arms lost, each
+  /// arm's search region reaches the other arm's hand, and an arm that takes it is then
+  /// tracked there while its own hand is left.
+  double midline_margin = 0.5;
   /// The forearm of the arm model when only the hand is seen (the circle's elbow): elbow
   /// to the hand's centre in head heights, default 1.4 (between the detector's lengths),
   /// range (0, 10].
@@ -183,6 +189,8 @@ struct forearm_tracker_options {
             "must be in [0, 5]", neck_mask);
     unit(hand_fallback_fullness, "hand_fallback_fullness");
     unit(hand_fallback_min_skin, "hand_fallback_min_skin");
+    require(std::isfinite(midline_margin) && midline_margin >= 0 && midline_margin <= 100, where,
+            "midline_margin", "must be in [0, 100]", midline_margin);
     require(
         std::isfinite(rest_forearm_length) && rest_forearm_length > 0 && rest_forearm_length <= 10,
         where, "rest_forearm_length", "must be in (0, 10]", rest_forearm_length);
