@@ -638,9 +638,16 @@ TEST_CASE("isolated_skin_head: fields out of their documented ranges throw namin
 }
 
 TEST_CASE("forearm tracker: a sleeved forearm is detected as the hand in the pointing circle") {
-  // Only the hand is skin (a long sleeve in the shirt's colour down to the wrist): the
-  // detection falls back to the hand alone, and the elbow is where the sleeve bends
-  // (sleeve_elbow), not the arm model's guess (rest lengths, 27 px off this bend).
+  // Only the hand is skin (a long sleeve in the shirt's colour down to the wrist, the upper
+  // arm the sleeve cue's rest length long, 50 degrees below the horizontal, the forearm 50
+  // px at 37 degrees): the detection falls back to the hand alone, and the elbow is where
+  // the sleeve bends (sleeve_elbow), not the arm model's guess (rest lengths, 24.6 px off
+  // this bend).
+  const colour_forearm_options fo;
+  const point2d sh = shoulder_for(head_box, arm_side::left, fo);
+  const double upper = sleeve_elbow_options{}.upper_length * 40;
+  const point2d elbow0 = sh + upper * point2d(std::cos(0.8727), std::sin(0.8727));
+  const point2d hand0 = elbow0 + point2d(40, 30);
   given_tracker t;
   t.policies().head.box = head_box;
   const image<rgb8> sleeved = sleeved_frame(elbow0, hand0);
@@ -661,10 +668,8 @@ TEST_CASE("forearm tracker: a sleeved forearm is detected as the hand in the poi
   model_only.policies().head.box = head_box;
   const auto m = model_only.track(sleeved);
   REQUIRE(m.arms[0].model == forearm_model::pointing);
-  const colour_forearm_options o;
-  const point2d sh = shoulder_for(head_box, arm_side::left, o);
   CHECK((m.arms[0].forearm.elbow - sh).norm() ==
-        doctest::Approx(o.upper_arm_length * 40).epsilon(0.02));
+        doctest::Approx(no_sleeve.rest_upper_arm_length * 40).epsilon(0.02));
   CHECK((m.arms[0].forearm.elbow - elbow0).norm() > 20);
   // Without the fallback there is no forearm to detect.
   forearm_tracker_options no_fallback;
@@ -782,21 +787,25 @@ TEST_CASE(
 }
 
 TEST_CASE("colour forearm: along a straight sleeve the upper arm's rest length places the elbow") {
-  // A straight arm 80 px long hanging from the shoulder, its elbow drawn at the rest length
-  // (1.15 h = 46 px): every elbow along it is arm-coloured. The arm model's elbow (rest
-  // lengths 46 and 56 px) is bent 31 px off it, so its segments leave the arm and it is not
-  // kept. Score along the arm at r px from the shoulder: -0.1 ((r - 33.6)^2 + 31^2) / h^2
-  // (the prior) - 0.1 ((r / h - 1.15) / 0.3)^2 (eq. 3.2's upper-arm cost): best at r = 45.
+  // A straight arm 80 px long hanging from the shoulder, its elbow drawn at the default
+  // rest length (upper_length 1.3 h = 52 px): every elbow along it is arm-coloured. The
+  // arm model's elbow (rest lengths 52 and 56 px) is bent 36.2 px off it, so its segments
+  // leave the arm and it is not kept. Score along the arm at r px from the shoulder:
+  // -0.1 ((r - 37.3)^2 + 36.2^2) / h^2 (the prior) - 0.1 ((r / h - 1.3) / 0.3)^2 (eq. 3.2's
+  // upper-arm cost): best at r = 50.8.
   const double h = 40;
+  REQUIRE(sleeve_elbow_options{}.upper_length == 1.3);
   const point2d shoulder(100, 100), down(0, 1);
-  const point2d elbow = shoulder + 46 * down, hand = shoulder + 80 * down;
+  const point2d elbow = shoulder + 52 * down, hand = shoulder + 80 * down;
   const polyline_arm arm{shoulder, elbow, hand, 5};
-  const point2d prior = arm_model_elbow(shoulder, hand, 1.15 * h, 1.4 * h, 1.0);
+  const point2d prior = arm_model_elbow(shoulder, hand, 1.3 * h, 1.4 * h, 1.0);
+  REQUIRE(std::abs(prior.x() - shoulder.x()) == doctest::Approx(36.2).epsilon(0.01));
+  REQUIRE(prior.y() - shoulder.y() == doctest::Approx(37.3).epsilon(0.01));
   REQUIRE(std::abs(prior.x() - shoulder.x()) > 25);
   const sleeve_elbow_result r = sleeve_elbow(arm, shoulder, hand, prior, h);
   REQUIRE(r.found);
   CHECK((r.elbow - elbow).norm() < 3);  // the grid: 2 px radially
-  // Without the upper arm's cost the prior alone decides: its foot on the arm, 33.6 px down.
+  // Without the upper arm's cost the prior alone decides: its foot on the arm, 37.3 px down.
   sleeve_elbow_options o;
   o.length_weight = 0;
   const sleeve_elbow_result p = sleeve_elbow(arm, shoulder, hand, prior, h, o);
@@ -933,11 +942,11 @@ TEST_CASE("forearm tracker: the circle's elbow hangs from the shoulder the shirt
   const double h = 40;
   const index_t top = 96;
   const colour_forearm_options fo;
-  const double upper = fo.upper_arm_length * h,
+  const double upper = forearm_tracker_options{}.rest_upper_arm_length * h,
                fore = forearm_tracker_options{}.rest_forearm_length * h;
   const point2d model_shoulder = shoulder_for(head_box, arm_side::left, fo);
   const point2d shoulder(model_shoulder.x(), double(top) + 0.15 * h);
-  const point2d hand(236, 176), elbow = arm_model_elbow(shoulder, hand, upper, fore, 1.0);
+  const point2d hand(226, 184), elbow = arm_model_elbow(shoulder, hand, upper, fore, 1.0);
   image<rgb8> img = shirt_frame(top);
   fill_segment(img, shoulder, elbow, 16, shirt_c);
   fill_segment(img, elbow, hand - 12 * (hand - elbow).normalized(), 16, shirt_c);
@@ -976,7 +985,8 @@ TEST_CASE(
   const point2d model_shoulder = shoulder_for(head_box, arm_side::left, fo);
   const point2d shoulder(model_shoulder.x(), double(top) + 0.15 * h);
   const point2d d(std::sin(0.87), std::cos(0.87));
-  const point2d elbow = shoulder + fo.upper_arm_length * h * d, hand = shoulder + 80 * d;
+  const point2d elbow = shoulder + sleeve_elbow_options{}.upper_length * h * d,
+                hand = shoulder + 80 * d;
   image<rgb8> img = shirt_frame(top);
   fill_segment(img, shoulder, hand - 12 * d, 16, shirt_c);
   fill_disc(img, hand, 0.3 * h, skin_c);
@@ -1215,6 +1225,11 @@ TEST_CASE("forearm tracker: bad input throws naming the parameter") {
   o = {};
   o.rest_forearm_length = 0;
   CHECK_THROWS_NAMING(forearm_tracker<>(o), "rest_forearm_length");
+  o = {};
+  o.rest_upper_arm_length = 0;
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "rest_upper_arm_length");
+  o.rest_upper_arm_length = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "rest_upper_arm_length");
   o = {};
   o.pointing_exit_run = 0;
   CHECK_THROWS_NAMING(forearm_tracker<>(o), "pointing_exit_run");

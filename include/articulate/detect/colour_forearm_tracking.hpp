@@ -303,8 +303,9 @@ struct lm_outcome {
 
 /// The search of sleeve_elbow (all lengths in head heights h).
 struct sleeve_elbow_options {
-  /// Upper-arm lengths searched from the shoulder: defaults [0.6, 1.6] (the Fig. 3.3 rest
-  /// length 1.15 and its foreshortening toward the camera), range 0 < min <= max <= 5.
+  /// Upper-arm lengths searched from the shoulder: defaults [0.6, 1.6] (the rest lengths,
+  /// the detector's 1.15 and the circle's 1.3, and their foreshortening toward the camera),
+  /// range 0 < min <= max <= 5.
   double upper_min = 0.6, upper_max = 1.6;
   /// Radial step of the elbow grid: default 0.05 (the detector's position step), range
   /// [0.005, 1] (finer than 1/200 head width only multiplies the work).
@@ -332,12 +333,14 @@ struct sleeve_elbow_options {
   /// upper_length) / upper_sigma)^2, also subtracted from an elbow's score: along a straight
   /// sleeve every elbow is arm-coloured, and the upper arm's rest length, not only the
   /// distance to the bent arm model's elbow, says where on it the elbow lies. The defaults
-  /// are the same numbers as the detector's gamma, upper_arm_length and upper_arm_sigma
-  /// (colour_forearm_options), set independently of them: here the cost is weighed against an
-  /// arm share in [0, 1], where 0.1 lets a one-sigma length error cost a tenth of a fully
-  /// arm-coloured segment. Ranges [0, 100], (0, 5], (0, 5] (length_weight 0: no such cost).
+  /// are the detector's gamma and upper_arm_sigma (colour_forearm_options) and the circle's
+  /// rest upper arm (forearm_tracker_options::rest_upper_arm_length, 1.3 h, the upper arm
+  /// the prior elbow is bent with), set independently of them: here the cost is weighed
+  /// against an arm share in [0, 1], where 0.1 lets a one-sigma length error cost a tenth of
+  /// a fully arm-coloured segment. Ranges [0, 100], (0, 5], (0, 5] (length_weight 0: no such
+  /// cost).
   double length_weight = 0.1;
-  double upper_length = 1.15;
+  double upper_length = 1.3;
   double upper_sigma = 0.3;
   /// Below this mean arm share of the two segments (of 1) the arm model's elbow is kept:
   /// default 0.5, range [0, 1].

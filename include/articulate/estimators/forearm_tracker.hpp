@@ -202,20 +202,20 @@ class forearm_tracker {
   }
 
   // The forearm a placement stands for. The circle has no orientation (Fig. 3.6(c)): its
-  // elbow is the Fig. 3.3 arm model's for that hand (arm_model_elbow, rest lengths), from
-  // the shoulder at the height the shirt gives (measure_shoulder) when it gave one; the
-  // sleeve cue's ridge and its upper arm's length start at that shoulder too.
+  // elbow is the Fig. 3.3 arm model's for that hand (arm_model_elbow with the circle's rest
+  // lengths, rest_upper_arm_length and rest_forearm_length), from the shoulder at the
+  // height the shirt gives (measure_shoulder) when it gave one; the sleeve cue's ridge and
+  // its upper arm's length start at that shoulder too.
   [[nodiscard]] forearm_segment segment_of(const forearm_placement& p, const arm_memory& m,
                                            double h, const rect& head, arm_side side) const {
     forearm_segment s;
     s.width = m.forearm.width > 0 ? m.forearm.width : options_.features.forearm_width * h;
     if (p.model == forearm_model::pointing) {
-      const auto& fo = options_.features;
       const point2d hung = measured_shoulder(head, side, h);
       s.hand = p.centre;
       s.elbow =
-          arm_model_elbow(hung, p.centre, fo.upper_arm_length * h, options_.rest_forearm_length * h,
-                          side == arm_side::left ? 1.0 : -1.0);
+          arm_model_elbow(hung, p.centre, options_.rest_upper_arm_length * h,
+                          options_.rest_forearm_length * h, side == arm_side::left ? 1.0 : -1.0);
       if (options_.sleeve_elbow && shirt_.trained() && !view_.empty())
         s.elbow = sleeve_elbow(arm_colour(head), hung, s.hand, s.elbow, h, options_.sleeve).elbow;
       return s;

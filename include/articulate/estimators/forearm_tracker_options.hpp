@@ -104,6 +104,14 @@ struct forearm_tracker_options {
   /// arm's search region reaches the other arm's hand, and an arm that takes it is then
   /// tracked there while its own hand is left.
   double midline_margin = 0.5;
+  /// The upper arm of the arm model when only the hand is seen (the circle's elbow):
+  /// shoulder to elbow in head heights, default 1.3, range (0, 10]. Longer than the
+  /// detector's rest length (colour_forearm_options::upper_arm_length, 1.15 h, the centre
+  /// of eq. 3.2's soft constraint): the circle's elbow lies exactly this far from the
+  /// shoulder, and an adult's upper arm is about 1.4 head heights, seen shorter when it
+  /// leans toward or away from the camera. sleeve_elbow_options::upper_length has the same
+  /// default.
+  double rest_upper_arm_length = 1.3;
   /// The forearm of the arm model when only the hand is seen (the circle's elbow): elbow
   /// to the hand's centre in head heights, default 1.4 (between the detector's lengths),
   /// range (0, 10].
@@ -194,6 +202,9 @@ struct forearm_tracker_options {
     require(
         std::isfinite(rest_forearm_length) && rest_forearm_length > 0 && rest_forearm_length <= 10,
         where, "rest_forearm_length", "must be in (0, 10]", rest_forearm_length);
+    require(std::isfinite(rest_upper_arm_length) && rest_upper_arm_length > 0 &&
+                rest_upper_arm_length <= 10,
+            where, "rest_upper_arm_length", "must be in (0, 10]", rest_upper_arm_length);
     require(std::isfinite(pointing_exit_run) && pointing_exit_run > 0 && pointing_exit_run <= 10,
             where, "pointing_exit_run", "must be in (0, 10]", pointing_exit_run);
     require(
