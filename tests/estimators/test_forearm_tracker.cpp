@@ -112,6 +112,13 @@ const point2d swung_elbow(220, 125), swung_hand = hand0 + point2d(-8, 49);
 
 using given_tracker = forearm_tracker<forearm_tracker_policies<given_head>>;
 
+// A tracker with options `o` whose head source gives head_box.
+given_tracker tracker_with(const forearm_tracker_options& o) {
+  given_tracker t(o);
+  t.policies().head.box = head_box;
+  return t;
+}
+
 }  // namespace
 
 TEST_CASE("colour forearm: the LM residuals' Jacobian matches central differences") {
@@ -695,18 +702,14 @@ TEST_CASE("forearm tracker: a sleeved arm's hand smaller than the circle's squar
   }();
   REQUIRE(skin_share > 0.3);
   REQUIRE(skin_share < 0.4);
-  given_tracker t;
-  t.policies().head.box = head_box;
-  const auto r = t.track(small);
+  const auto r = tracker_with({}).track(small);
   REQUIRE(r.arms[0].state == arm_state::re_detecting);
   CHECK(r.arms[0].model == forearm_model::pointing);
   CHECK((r.arms[0].forearm.hand - hand0).norm() < 5);
   // A fallback that asks for half the square skin finds no hand here.
   forearm_tracker_options half;
   half.hand_fallback_min_skin = 0.5;
-  forearm_tracker<forearm_tracker_policies<given_head>> strict(half);
-  strict.policies().head.box = head_box;
-  CHECK(strict.track(small).arms[0].state == arm_state::lost);
+  CHECK(tracker_with(half).track(small).arms[0].state == arm_state::lost);
 }
 
 TEST_CASE("forearm tracker: a lost arm does not take the other arm's hand across the body") {
@@ -730,9 +733,7 @@ TEST_CASE("forearm tracker: a lost arm does not take the other arm's hand across
   const auto run = [&](double margin) {
     forearm_tracker_options o;
     o.midline_margin = margin;
-    forearm_tracker<forearm_tracker_policies<given_head>> t(o);
-    t.policies().head.box = head_box;
-    return t.track(img);
+    return tracker_with(o).track(img);
   };
   const auto r = run(forearm_tracker_options{}.midline_margin);
   CHECK(r.arms[0].state == arm_state::lost);
