@@ -653,20 +653,31 @@ TEST_CASE("forearm tracker: a sleeved forearm is detected as the hand in the poi
   const colour_forearm_options fo;
   const point2d sh = shoulder_for(head_box, arm_side::left, fo);
   const double upper = sleeve_elbow_options{}.upper_length * 40;
-  const point2d elbow0 = sh + upper * point2d(std::cos(0.8727), std::sin(0.8727));
-  const point2d hand0 = elbow0 + point2d(40, 30);
+  const point2d bend = sh + upper * point2d(std::cos(0.8727), std::sin(0.8727));
+  const point2d hand = bend + point2d(40, 30);
   given_tracker t;
   t.policies().head.box = head_box;
-  const image<rgb8> sleeved = sleeved_frame(elbow0, hand0);
+  const image<rgb8> sleeved = sleeved_frame(bend, hand);
   const auto r = t.track(sleeved);
   REQUIRE(r.arms[0].state == arm_state::re_detecting);
   CHECK(r.arms[0].model == forearm_model::pointing);
-  CHECK((r.arms[0].forearm.hand - hand0).norm() < 5);
-  CHECK((r.arms[0].forearm.elbow - elbow0).norm() < 6);
+  CHECK((r.arms[0].forearm.hand - hand).norm() < 5);
+  CHECK((r.arms[0].forearm.elbow - bend).norm() < 6);
   const auto next = t.track(sleeved);
   CHECK(next.arms[0].state == arm_state::tracking);
   CHECK(next.arms[0].model == forearm_model::pointing);
-  CHECK((next.arms[0].forearm.elbow - elbow0).norm() < 6);
+  CHECK((next.arms[0].forearm.elbow - bend).norm() < 6);
+  // An upper arm 0.3 h shorter than the rest length (elbow0, 1.0 h from the shoulder): the
+  // length cost pulls the elbow outward along the sleeve, off the bend; with the cost
+  // centred on this arm's length the bend is found.
+  const image<rgb8> short_arm = sleeved_frame(elbow0, hand0);
+  REQUIRE((elbow0 - sh).norm() == doctest::Approx(40.3).epsilon(0.01));
+  const forearm_segment pulled = tracker_with({}).track(short_arm).arms[0].forearm;
+  CHECK((pulled.elbow - elbow0).norm() > 6);
+  CHECK((pulled.elbow - elbow0).norm() < 15);
+  forearm_tracker_options matched;
+  matched.sleeve.upper_length = 1.0;
+  CHECK((tracker_with(matched).track(short_arm).arms[0].forearm.elbow - elbow0).norm() < 6);
   // Without the sleeve cue the elbow is the arm model's: the upper arm's rest length from
   // the shoulder, off the bend.
   forearm_tracker_options no_sleeve;
@@ -677,7 +688,7 @@ TEST_CASE("forearm tracker: a sleeved forearm is detected as the hand in the poi
   REQUIRE(m.arms[0].model == forearm_model::pointing);
   CHECK((m.arms[0].forearm.elbow - sh).norm() ==
         doctest::Approx(no_sleeve.rest_upper_arm_length * 40).epsilon(0.02));
-  CHECK((m.arms[0].forearm.elbow - elbow0).norm() > 20);
+  CHECK((m.arms[0].forearm.elbow - bend).norm() > 20);
   // Without the fallback there is no forearm to detect.
   forearm_tracker_options no_fallback;
   no_fallback.hand_fallback_fullness = 0;
@@ -976,10 +987,10 @@ TEST_CASE("forearm tracker: the circle's elbow hangs from the shoulder the shirt
 TEST_CASE(
     "forearm tracker: a straight sleeve's elbow lies an upper arm below the measured shoulder") {
   // A straight sleeve from the shoulder the shirt gives (top at row 96, joint 0.15 h below,
-  // 15.6 px below the Fig. 3.3 model's), outward and down, its elbow drawn at the upper arm's
-  // rest length (46 px), the hand 80 px from the shoulder. Only the hand is skin: the circle
-  // tracks it, and the sleeve cue's ridge and its upper arm's length start at the measured
-  // shoulder. From the model's shoulder the same cost puts the elbow 34 px down the sleeve.
+  // 15.6 px below the Fig. 3.3 model's), outward and down, its elbow drawn at the sleeve
+  // cue's rest length (upper_length, 52 px), the hand 80 px from the shoulder. Only the hand
+  // is skin: the circle tracks it, and the sleeve cue's ridge and its upper arm's length
+  // start at the measured shoulder.
   const double h = 40;
   const index_t top = 96;
   const colour_forearm_options fo;

@@ -9,9 +9,10 @@
 //       active model fitted by Levenberg-Marquardt (eq. 3.3-3.4), then the Fig. 3.8 model
 //       switch on fullness and coverage (Fig. 3.7) and the loss test (sec. 3.2.4);
 //     - not tracking: a detection (eq. 3.1-3.2, Fig. 3.3 with the head anchored) unless one
-//       ran for this arm less than redetect_interval frames ago (sec. 3.3.1), its hand on
-//       the arm's side of the head (midline_margin); in those frames the hand is held by
-//       the pointing circle near its last place (hold_hand).
+//       ran for this arm less than redetect_interval frames ago (sec. 3.3.1); in those
+//       frames the hand is held by the pointing circle near its last place (hold_hand).
+//       Every hand searched for (not tracked) lies on the arm's side of the head
+//       (midline_margin).
 // The per-arm state (tracking, re-detecting, lost) and the active model are in the result.
 
 #include <articulate/core/error.hpp>

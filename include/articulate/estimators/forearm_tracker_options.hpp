@@ -92,17 +92,18 @@ struct forearm_tracker_options {
   /// 3.2's short-sleeve assumption fails): default 0.4, range [0, 1] (0: no fallback).
   double hand_fallback_fullness = 0.4;
   /// The hand's square (pointing_diameter wide) must be at least this share skin (also
-  /// when the circle re-finds a hand, pointing_reacquire): default 0.3, range [0, 1]. The
-  /// loss test's share (loss_fullness): a hand is found on no more skin than keeps it
-  /// tracked. A hand covers only part of the square, and the face-learned model reads a
-  /// shaded hand as skin only in part, so asking for half the square left sleeved arms
-  /// lost whose hand was in plain view.
+  /// when the circle re-finds a hand, pointing_reacquire): default 0.3, equal to
+  /// loss_fullness's default (a hand is found on no more skin than keeps it tracked), range
+  /// [0, 1]. A hand covers only part of the square and the face-learned model reads a
+  /// shaded hand as skin only in part, so a higher share misses hands in plain view.
   double hand_fallback_min_skin = 0.3;
-  /// A detection (forearm or hand alone) is taken only when its hand lies on the arm's
-  /// side of the head box's vertical centre line or at most this many head heights past
-  /// it: default 0.5, range [0, 100] (100: any side). Reason: with both arms lost, each
-  /// arm's search region reaches the other arm's hand, and an arm that takes it is then
-  /// tracked there while its own hand is left.
+  /// Every search for a hand (a detection's forearm, the hand alone, the circle's re-finding
+  /// and the held hand) takes one only when it lies on the arm's side of the head box's
+  /// vertical centre line or at most this many head heights past it (the detector's hand,
+  /// the hand square's centre before its fit); tracking by the LM fit is not limited.
+  /// Default 0.5, range [0, 100] (100: any side). Reason: with both arms lost, each arm's
+  /// search region reaches the other arm's hand, and an arm that takes it is then tracked
+  /// there while its own hand is left.
   double midline_margin = 0.5;
   /// The upper arm of the arm model when only the hand is seen (the circle's elbow):
   /// shoulder to elbow in head heights, default 1.3, range (0, 10]. Longer than the
