@@ -57,15 +57,22 @@ void draw_head(image<rgb8>& img) {
 // puts the drawn arm's shoulder, as on a person: the shirt's top and the arm agree.
 constexpr index_t torso_top = 80;
 
-// The subject's left arm (image right): shoulder from the head box, upper arm in shirt
-// colour, forearm from `elbow` to `hand` in skin (or only the hand, or no forearm).
-image<rgb8> frame_with(point2d elbow, point2d hand, drawn what = drawn::lateral,
-                       bool with_head = true) {
+// The wall, and unless `with_head` is false the torso and the head, no arms.
+image<rgb8> body_frame(bool with_head = true) {
   image<rgb8> img(H, W);
   for (index_t k = 0; k < img.size(); ++k) img.data()[k] = wall_c;
   if (!with_head) return img;
   fill_segment(img, point2d(159, torso_top), point2d(159, 200), 60, shirt_c);  // torso
   draw_head(img);
+  return img;
+}
+
+// The subject's left arm (image right): shoulder from the head box, upper arm in shirt
+// colour, forearm from `elbow` to `hand` in skin (or only the hand, or no forearm).
+image<rgb8> frame_with(point2d elbow, point2d hand, drawn what = drawn::lateral,
+                       bool with_head = true) {
+  image<rgb8> img = body_frame(with_head);
+  if (!with_head) return img;
   const colour_forearm_options o;
   const point2d sh = shoulder_for(head_box, arm_side::left, o);
   fill_segment(img, sh, elbow, 16, shirt_c);
@@ -727,10 +734,7 @@ TEST_CASE("forearm tracker: a lost arm does not take the other arm's hand across
   // The subject's right arm (image left) sleeved, its hand alone skin; the left arm hidden.
   // Both arms start lost, and the right hand lies within the left arm's search reach, but
   // 1.4 head heights past the head's centre line on the right arm's side.
-  image<rgb8> img(H, W);
-  for (index_t k = 0; k < img.size(); ++k) img.data()[k] = wall_c;
-  fill_segment(img, point2d(159, torso_top), point2d(159, 200), 60, shirt_c);
-  draw_head(img);
+  image<rgb8> img = body_frame();
   const colour_forearm_options fo;
   const point2d sh = shoulder_for(head_box, arm_side::right, fo);
   const point2d elbow = sh + point2d(-20, 32), hand = elbow + point2d(-10, 34);
@@ -1231,6 +1235,10 @@ TEST_CASE("forearm tracker: bad input throws naming the parameter") {
   CHECK_THROWS_NAMING(forearm_tracker<>(o), "midline_margin");
   o.midline_margin = std::numeric_limits<double>::infinity();
   CHECK_THROWS_NAMING(forearm_tracker<>(o), "midline_margin");
+  o.midline_margin = 100.5;
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "midline_margin");
+  o.midline_margin = 100;
+  CHECK_NOTHROW(forearm_tracker<>{o});
   o = {};
   o.neck_mask = -1;
   CHECK_THROWS_NAMING(forearm_tracker<>(o), "neck_mask");
@@ -1242,6 +1250,10 @@ TEST_CASE("forearm tracker: bad input throws naming the parameter") {
   CHECK_THROWS_NAMING(forearm_tracker<>(o), "rest_upper_arm_length");
   o.rest_upper_arm_length = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_NAMING(forearm_tracker<>(o), "rest_upper_arm_length");
+  o.rest_upper_arm_length = 10.5;
+  CHECK_THROWS_NAMING(forearm_tracker<>(o), "rest_upper_arm_length");
+  o.rest_upper_arm_length = 10;
+  CHECK_NOTHROW(forearm_tracker<>{o});
   o = {};
   o.pointing_exit_run = 0;
   CHECK_THROWS_NAMING(forearm_tracker<>(o), "pointing_exit_run");
