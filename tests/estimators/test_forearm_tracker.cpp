@@ -1211,6 +1211,39 @@ TEST_CASE("forearm tracker: the lateral model's finger tips follow the hand's sk
   CHECK((q.arms[0].forearm.hand - hand_far).norm() > 4);  // the length grid alone misses it
 }
 
+TEST_CASE("forearm tracker: a lateral model on a skin run shorter than a forearm is lost") {
+  // Frame 0: the forearm detected along elbow0-hand0. Frame 1: only a patch of it, as long
+  // as it is wide (0.3 h), is left at its centre (the rest hidden). The patch holds more
+  // than loss_fullness of the lateral model and too little of the 3/4 model and the circle
+  // to switch to them; the tip search finds a run along the axis shorter than the shortest
+  // forearm it keeps ((0.3 + 0.35) h). short_run_loss loses the arm there; without it the
+  // patch is tracked on as a forearm of that length.
+  const double h = 40;
+  const point2d centre = 0.5 * (elbow0 + hand0);
+  const point2d d = (hand0 - elbow0).normalized();
+  image<rgb8> patch = frame_with(elbow0, hand0, drawn::none);
+  fill_segment(patch, centre - 0.15 * h * d, centre + 0.15 * h * d, 0.3 * h, skin_c);
+  const auto run = [&](bool loss) {
+    forearm_tracker_options o;
+    o.short_run_loss = loss;
+    o.hold_hand = false;
+    given_tracker t = tracker_with(o);
+    const auto first = t.track(frame_with(elbow0, hand0));
+    REQUIRE(first.arms[0].state == arm_state::re_detecting);
+    REQUIRE(first.arms[0].model == forearm_model::lateral);
+    return t.track(patch).arms[0];
+  };
+  const arm_result lost = run(true);
+  CHECK(lost.lost_this_frame);
+  CHECK(lost.state == arm_state::lost);  // the throttle: no detection before frame 5
+  const arm_result kept = run(false);
+  CHECK_FALSE(kept.lost_this_frame);
+  CHECK(kept.state == arm_state::tracking);
+  CHECK(kept.model == forearm_model::lateral);
+  CHECK(kept.placement.length == doctest::Approx((0.3 + 0.35) * h));
+  CHECK((kept.placement.centre - centre).norm() < 0.3 * h);
+}
+
 TEST_CASE("forearm tracker: bad input throws naming the parameter") {
   forearm_tracker_options o;
   o.redetect_interval = 0;

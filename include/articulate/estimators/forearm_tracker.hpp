@@ -170,6 +170,10 @@ class forearm_tracker {
     p.length = p.width;
     return p;
   }
+  // The shortest lateral model the tip search keeps: tip_min_forearm plus the hand, px.
+  [[nodiscard]] double shortest_lateral(double h) const {
+    return (options_.tip_min_forearm + options_.features.hand_extent) * h;
+  }
   // The lateral model's ends moved to the ends of the skin run through its centre along its
   // axis: the finger tips, and the elbow end where the forearm's skin ends (see
   // forearm_tracker_options::tip_reach), the length kept in the detector's range.
@@ -177,7 +181,7 @@ class forearm_tracker {
     if (p.model != forearm_model::lateral || options_.tip_reach <= 0) return p;
     const auto& fo = options_.features;
     const point2d d = p.axis();
-    const double lo = (options_.tip_min_forearm + fo.hand_extent) * h;
+    const double lo = shortest_lateral(h);
     const double hi = (fo.forearm_length_max + fo.hand_extent) * h;
     const double reach = 0.5 * p.length + options_.tip_reach * h;
     const std::optional<double> ahead = skin_run_end(
@@ -298,9 +302,12 @@ class forearm_tracker {
           exit_pointing = sc.coverage < options_.pointing_exit_coverage;
           break;
       }
+      bool short_run = false;  // forearm_tracker_options::short_run_loss
       if (next.model == forearm_model::lateral) {
         next = tip_to_skin(next, h);
         sc = scores(features_, next, h);
+        short_run = options_.short_run_loss && options_.tip_reach > 0 &&
+                    next.length <= shortest_lateral(h) * (1 + 1e-9);
       }
       r.switched = next.model != m.placement.model;
       // The arm model still binds the tracked forearm: an elbow out of the upper arm's reach
@@ -311,8 +318,9 @@ class forearm_tracker {
       const bool out_of_reach =
           (seg.elbow - measured_shoulder(head, side, h)).norm() >
           options_.reach_factor * (fo.upper_arm_length + 2 * fo.upper_arm_sigma) * h;
-      if (sc.fullness < options_.loss_fullness || exit_pointing || out_of_reach) {
-        m.tracking = false;  // lost (sec. 3.2.4), or pointing -> profile needs a re-detect
+      if (sc.fullness < options_.loss_fullness || exit_pointing || out_of_reach || short_run) {
+        m.tracking = false;  // lost (sec. 3.2.4; also out of reach or a short run), or
+                             // pointing -> profile needs a re-detect
         r.lost_this_frame = true;
       } else {
         m.placement = next;

@@ -76,6 +76,14 @@ struct forearm_tracker_options {
   /// The forearm the tip search may leave: elbow to the hand's centre at least this many
   /// head heights (a forearm foreshortened toward the camera), default 0.3, range (0, 10].
   double tip_min_forearm = 0.3;
+  /// A tracked lateral model whose skin run along its axis (the tip search) is no longer
+  /// than the shortest forearm the search keeps (tip_min_forearm + hand_extent) is lost
+  /// (sec. 3.2.4's loss, and re-detected when the throttle allows): the fit has left the
+  /// forearm's axis (a swing beyond the LM's basin leaves it across the forearm, on a patch
+  /// of its skin) or holds a hand alone (a sleeve), and the fullness test, which a patch of
+  /// skin passes, does not see it. Default true (false: the short model is tracked on);
+  /// without a tip search (tip_reach 0) no model is lost this way.
+  bool short_run_loss = true;
   /// The lateral model's hand centre lies hand_extent head heights behind its finger tips
   /// scaled by the model's length over the unforeshortened elbow-to-tips length
   /// (rest_forearm_length + hand_extent): a forearm reaching toward the camera is seen
