@@ -1,6 +1,6 @@
 # The colour-video evaluation (thesis Fig. 3.12, Fig. 4.4/4.6) in one command:
 #   cmake -DBUILD=build/release -P examples/evaluate_colour.cmake [-DFRAMES=60] [-DOUT=DIR]
-#         [-DSEED=S]
+#         [-DSEED=S] [-DREDETECT_INTERVAL=N]
 # -DSEED=S (1..1000000; default 0, the standard set) generates a held-out set instead: the
 # same six motions and sleeves from other seeds, each on a random subject with a random skin
 # tone and shirt colour (make_data --colour-eval --seed S), into BUILD/colour-eval-S<S>.
@@ -70,6 +70,10 @@ endif()
 include(${CMAKE_CURRENT_LIST_DIR}/common/evaluation_args.cmake)
 articulate_whole_number(FRAMES 60 3 100000)
 articulate_whole_number(SEED 0 0 1000000)
+# -DREDETECT_INTERVAL=N: track_colour --redetect-interval N (unset: the tracker's default).
+set(redetect "")
+articulate_checked_arg(redetect REDETECT_INTERVAL --redetect-interval "^[0-9]+$" 1000 OFF
+                       "a whole number in [1, 1000]")
 if(NOT OUT)
   if(SEED EQUAL 0)
     set(OUT ${BUILD}/colour-eval)
@@ -103,7 +107,8 @@ foreach(entry IN LISTS names)
   set(res ${OUT}/${name}-)  # results beside the sequence: track_colour refuses outputs inside it
   message(STATUS "== ${name}: forearm tracker (ch. 3)")
   execute_process(COMMAND ${BUILD}/examples/track_colour --input ${seq} --output ${res}forearm.csv
-                          --states ${res}forearm_states.csv --quiet RESULT_VARIABLE rc)
+                          --states ${res}forearm_states.csv ${redetect} --quiet
+                  RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "track_colour --method forearm failed on ${seq}")
   endif()

@@ -1,14 +1,16 @@
 // Tracks a person's arms in a colour sequence: the chapter-3 forearm tracker (default) or
 // the chapter-4 tree sequence estimator.
 //   track_colour --input SEQ_DIR --output CSV [--method forearm|tree] [--top N] [--seed N]
-//                [--overlay DIR] [--states CSV] [--head blob|finder] [--quiet]
+//                [--overlay DIR] [--states CSV] [--head blob|finder] [--redetect-interval N]
+//                [--quiet]
 // SEQ_DIR holds rgb/000000.ppm, rgb/000001.ppm, ... (binary PPM, one size). The output is
 // the joints CSV `frame,joint,u,v,z` (z = nan: colour has no depth) with every joint of
 // every frame, nan where the estimator has no position (a frame without a pose is all
 // nan). With --top N (tree only; the forearm tracker has one answer, written as rank 1) the
 // layout is `frame,rank,joint,u,v,z` with the N best candidates, rank 1 first. --states CSV
 // writes the forearm tracker's per-arm state and model per frame (Fig. 3.12(c)). --overlay
-// DIR draws the estimate on each frame (DIR/NNNNNN.ppm). Progress and per-frame timing go
+// DIR draws the estimate on each frame (DIR/NNNNNN.ppm). --redetect-interval N sets the
+// forearm tracker's forearm_tracker_options::redetect_interval. Progress and per-frame timing go
 // to stderr. Exit 0 on a sequence it could read.
 #include "common/cli.hpp"
 #include "common/pnm.hpp"
@@ -68,11 +70,12 @@ int main(int argc, char** argv) try {
                               {"overlay"},
                               {"states"},
                               {"head"},
+                              {"redetect-interval"},
                               io::flag("quiet")});
   if (cli.has("help")) {
     std::cout << "usage: track_colour --input SEQ_DIR --output CSV [--method forearm|tree] "
                  "[--top N] [--seed N] [--overlay DIR] [--states CSV] [--head blob|finder] "
-                 "[--quiet]\n"
+                 "[--redetect-interval N] [--quiet]\n"
                  "  SEQ_DIR        rgb/NNNNNN.ppm frames of one size\n"
                  "  --method       forearm (chapter 3, default) or tree (chapter 4, sec. 4.7)\n"
                  "  --top N        ranked output frame,rank,joint,u,v,z with N in [1, 255]\n"
@@ -82,7 +85,10 @@ int main(int argc, char** argv) try {
                  "  --states CSV   forearm: frame,arm,state,model per frame and arm\n"
                  "  --head         the head source: blob (default: the skin-blob head source\n"
                  "                 isolated_skin_head)\n"
-                 "                 or finder (detect/colour_head_finder.hpp)\n";
+                 "                 or finder (detect/colour_head_finder.hpp)\n"
+                 "  --redetect-interval N  forearm: frames between an arm's detections, in\n"
+                 "                 [1, 1000] (default 5, the thesis's throttle; fewer finds a\n"
+                 "                 lost arm sooner at a detection's cost)\n";
     return 0;
   }
   const std::string input = cli.require("input"), output = cli.require("output");
@@ -97,6 +103,9 @@ int main(int argc, char** argv) try {
   const std::string head_source = cli.get("head", "blob");
   if (head_source != "blob" && head_source != "finder")
     throw std::runtime_error("--head must be blob or finder, got '" + head_source + "'");
+  forearm_tracker_options forearm_options;
+  forearm_options.redetect_interval = static_cast<int>(
+      cli.get_int("redetect-interval", forearm_options.redetect_interval, 1, 1000));
   if (!std::filesystem::is_directory(input))
     throw std::runtime_error("'" + input + "': not a folder");
   const int frames = io::count_frames(input, "rgb", ".ppm");
@@ -128,8 +137,9 @@ int main(int argc, char** argv) try {
   std::array<point2d, joint_count> none;
   none.fill(point2d(nan, nan));
 
-  forearm_tracker<> forearm;  // isolated_skin_head (see docs/colour-video.md)
-  forearm_tracker<forearm_tracker_policies<colour_head_finder_source>> forearm_finder;
+  forearm_tracker<> forearm(forearm_options);  // isolated_skin_head (docs/colour-video.md)
+  forearm_tracker<forearm_tracker_policies<colour_head_finder_source>> forearm_finder(
+      forearm_options);
   tree_sequence_estimator<> tree;
   tree_sequence_estimator<tree_sequence_policies<colour_head_finder_source>> tree_finder;
   const bool finder = head_source == "finder";

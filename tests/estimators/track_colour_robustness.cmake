@@ -31,6 +31,10 @@ expect_failure("frame sizes" "2x2, but the frames before are 4x3" --input ${SCRA
 expect_failure("bad method" "--method" --input ${SCRATCH}/grey --output ${SCRATCH}/g.csv --method x)
 expect_failure("bad top" "top" --input ${SCRATCH}/grey --output ${SCRATCH}/g.csv --top 0)
 expect_failure("no input" "input" --output ${SCRATCH}/g.csv)
+expect_failure("bad redetect interval" "redetect-interval" --input ${SCRATCH}/grey
+               --output ${SCRATCH}/g.csv --redetect-interval 0)
+expect_failure("redetect interval not a number" "redetect-interval" --input ${SCRATCH}/grey
+               --output ${SCRATCH}/g.csv --redetect-interval two)
 expect_failure("output inside input" "inside the input folder" --input ${SCRATCH}/grey
                --output ${SCRATCH}/grey/g.csv)
 expect_failure("states inside input" "inside the input folder" --input ${SCRATCH}/grey
