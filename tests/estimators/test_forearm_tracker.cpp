@@ -255,9 +255,10 @@ TEST_CASE(
     "forearm tracker: loss, the 5-frame re-detection throttle and recovery from a blanked frame") {
   const auto good = frame_with(elbow0, hand0);
   const image<rgb8> blank = frame_with(elbow0, hand0, drawn::none);
-  const auto run = [&](bool hold) {
+  const auto run = [&](bool hold, bool hold_forearm) {
     forearm_tracker_options o;
     o.hold_hand = hold;
+    o.hold_forearm = hold_forearm;
     forearm_tracker<forearm_tracker_policies<given_head>> t(o);
     t.policies().head.box = head_box;
     std::vector<arm_result> arms;
@@ -271,7 +272,7 @@ TEST_CASE(
     }
     return arms;
   };
-  const std::vector<arm_result> waits = run(false);
+  const std::vector<arm_result> waits = run(false, false);
   CHECK(waits[0].state == arm_state::re_detecting);
   CHECK(waits[1].state == arm_state::tracking);
   CHECK(waits[2].state == arm_state::lost);  // the blanked frame: the forearm's skin is gone
@@ -280,10 +281,11 @@ TEST_CASE(
   CHECK(waits[4].state == arm_state::lost);
   CHECK(waits[5].state == arm_state::re_detecting);  // recovered within 5 frames of the blank
   CHECK(waits[6].state == arm_state::tracking);
-  // Holding the hand while the detection waits (hold_hand) leaves a bare forearm to the
-  // re-detection: a circle on its skin has the forearm running on from it, so frames 3
-  // and 4 stay lost, and the throttle is unchanged (the re-detection at frame 5).
-  const std::vector<arm_result> holds = run(true);
+  // Holding the hand alone while the detection waits (hold_hand without hold_forearm)
+  // leaves a bare forearm to the re-detection: a circle on its skin has the forearm running
+  // on from it, so frames 3 and 4 stay lost, and the throttle is unchanged (the
+  // re-detection at frame 5).
+  const std::vector<arm_result> holds = run(true, false);
   CHECK(holds[2].state == arm_state::lost);
   for (const std::size_t f : {std::size_t{3}, std::size_t{4}}) {
     CHECK(holds[f].state == arm_state::lost);
@@ -292,6 +294,19 @@ TEST_CASE(
   CHECK(holds[5].state == arm_state::re_detecting);
   CHECK(holds[6].state == arm_state::tracking);
   CHECK((holds[6].forearm.hand - hand0).norm() < 8);
+  // With hold_forearm (the default) the bare forearm is held by the lateral model along its
+  // skin run from frame 3, the frame after the blank, and tracked on from there: no
+  // detection is needed at frame 5.
+  const std::vector<arm_result> forearms = run(true, true);
+  CHECK(forearms[2].state == arm_state::lost);
+  for (const std::size_t f : {std::size_t{3}, std::size_t{4}, std::size_t{5}, std::size_t{6}}) {
+    CHECK(forearms[f].state == arm_state::tracking);
+    CHECK(forearms[f].model == forearm_model::lateral);
+    CHECK((forearms[f].forearm.hand - hand0).norm() < 8);
+    CHECK((forearms[f].forearm.elbow - elbow0).norm() < 8);
+  }
+  CHECK(forearms[3].held);
+  CHECK_FALSE(forearms[4].held);  // tracked by the LM once held
 }
 
 TEST_CASE("forearm tracker: a frame without a head or without skin is reported lost") {

@@ -174,6 +174,20 @@ class forearm_tracker {
   [[nodiscard]] double shortest_lateral(double h) const {
     return (options_.tip_min_forearm + options_.features.hand_extent) * h;
   }
+  // A lateral model after the tip search no longer than the shortest it keeps
+  // (short_run_loss; never without a tip search).
+  [[nodiscard]] bool is_short_run(const forearm_placement& p, double h) const {
+    return p.model == forearm_model::lateral && options_.tip_reach > 0 &&
+           p.length <= shortest_lateral(h) * (1 + 1e-9);
+  }
+  // An elbow farther from the shoulder (at the height the shirt gives, measure_shoulder)
+  // than the loss test's reach (reach_factor times the detector's longest upper arm).
+  [[nodiscard]] bool beyond_reach(const point2d& elbow, const rect& head, arm_side side,
+                                  double h) const {
+    const auto& fo = options_.features;
+    return (elbow - measured_shoulder(head, side, h)).norm() >
+           options_.reach_factor * (fo.upper_arm_length + 2 * fo.upper_arm_sigma) * h;
+  }
   // The lateral model's ends moved to the ends of the skin run through its centre along its
   // axis: the finger tips, and the elbow end where the forearm's skin ends (see
   // forearm_tracker_options::tip_reach), the length kept in the detector's range.
@@ -306,18 +320,14 @@ class forearm_tracker {
       if (next.model == forearm_model::lateral) {
         next = tip_to_skin(next, h);
         sc = scores(features_, next, h);
-        short_run = options_.short_run_loss && options_.tip_reach > 0 &&
-                    next.length <= shortest_lateral(h) * (1 + 1e-9);
+        short_run = options_.short_run_loss && is_short_run(next, h);
       }
       r.switched = next.model != m.placement.model;
       // The arm model still binds the tracked forearm: an elbow out of the upper arm's reach
       // from the shoulder (at the height the shirt gives, measure_shoulder) has drifted onto
       // other skin (a loss, like too little skin).
-      const auto& fo = options_.features;
-      const forearm_segment seg = segment_of(next, m, h, head, side);
       const bool out_of_reach =
-          (seg.elbow - measured_shoulder(head, side, h)).norm() >
-          options_.reach_factor * (fo.upper_arm_length + 2 * fo.upper_arm_sigma) * h;
+          beyond_reach(segment_of(next, m, h, head, side).elbow, head, side, h);
       if (sc.fullness < options_.loss_fullness || exit_pointing || out_of_reach || short_run) {
         m.tracking = false;  // lost (sec. 3.2.4; also out of reach or a short run), or
                              // pointing -> profile needs a re-detect
@@ -339,17 +349,18 @@ class forearm_tracker {
     }
     // (Re-)detection, throttled (sec. 3.3.1).
     if (frame_ - m.last_detection < options_.redetect_interval) {
-      if (const auto hand = hold_hand(frame, head, side, h, m, other)) {
-        const fullness_coverage s = scores(features_, *hand, h);
-        r.switched = m.placement.model != forearm_model::pointing;
+      if (const auto held = hold_arm(frame, head, side, h, m, other)) {
+        const fullness_coverage s = scores(features_, *held, h);
+        r.switched = m.placement.model != held->model;
         r.held = true;
         m.tracking = true;
-        m.placement = *hand;
-        m.forearm = segment_of(*hand, m, h, head, side);
+        m.placement = *held;
+        if (held->model == forearm_model::lateral) m.lateral_length = held->length;
+        m.forearm = segment_of(*held, m, h, head, side);
         r.state = arm_state::tracking;
-        r.model = forearm_model::pointing;
+        r.model = held->model;
         r.forearm = m.forearm;
-        r.placement = *hand;
+        r.placement = *held;
         r.fullness = s.fullness;
         r.coverage = s.coverage;
         return r;
@@ -510,17 +521,18 @@ class forearm_tracker {
     return hand;
   }
 
-  // The hand of a lost arm while its re-detection waits for the throttle (sec. 3.3.1): the
-  // most skin-covered hand square of the pointing circle's tracked region about the arm's
-  // last hand (the other arm masked), as the circle, when the square and the fitted circle
-  // hold at least loss_fullness skin and the circle passes the tracked circle's tests: the
-  // loss test of sec. 3.2.4, pointing_exit_coverage, and no bare forearm running on from
-  // it (forearm_shows; a bare forearm waits for the re-detection instead). Not a
-  // detection: the throttle is unchanged, and a re-detection runs as soon as one is allowed.
-  [[nodiscard]] std::optional<forearm_placement> hold_hand(image_view<const rgb8> frame,
-                                                           const rect& head, arm_side side,
-                                                           double h, const arm_memory& m,
-                                                           const arm_memory& other) {
+  // A lost arm while its re-detection waits for the throttle (sec. 3.3.1): the most
+  // skin-covered hand square of the pointing circle's tracked region about the arm's last
+  // hand (the other arm masked), as the circle, when the square and the fitted circle hold
+  // at least loss_fullness skin and the circle passes the tracked circle's tests: the loss
+  // test of sec. 3.2.4, pointing_exit_coverage, and no bare forearm running on from it
+  // (forearm_shows). When a bare forearm runs on from it, the lateral model along that
+  // run (forearm_along_run, hold_forearm). Not a detection: the throttle is unchanged, and
+  // a re-detection runs as soon as one is allowed.
+  [[nodiscard]] std::optional<forearm_placement> hold_arm(image_view<const rgb8> frame,
+                                                          const rect& head, arm_side side, double h,
+                                                          const arm_memory& m,
+                                                          const arm_memory& other) {
     if (!options_.hold_hand || !m.placed) return std::nullopt;
     const double reach = (0.5 * options_.pointing_diameter + options_.pointing_track_margin) * h;
     const point2d c = m.forearm.hand;
@@ -530,8 +542,55 @@ class forearm_tracker {
         skin_, face_mask(head), h, options_.features, features_);
     if (other.tracking) mask_out(other.placement, options_.coverage_margin * h);
     const auto hand = detect_hand(head, side, h, options_.loss_fullness);
-    if (!hand || !passes_circle_tests(*hand, h)) return std::nullopt;
-    return hand;
+    if (!hand) return std::nullopt;
+    if (passes_circle_tests(*hand, h)) return hand;
+    if (!options_.hold_forearm) return std::nullopt;
+    return forearm_along_run(hand->centre, head, side, h, m);
+  }
+
+  // The lateral model along the longest skin run (16 directions, up to the longest forearm
+  // the detector considers) through `square` and on through it the other way; the run's
+  // end nearer the shoulder is the elbow. Fitted by the LM and the tip search, kept when
+  // the run is longer than pointing_exit_run (a bare forearm) and the model holds at least
+  // hand_fallback_fullness skin, is not a short run (short_run_loss), has its elbow within
+  // the loss test's reach (reach_factor) and its hand on the arm's side (midline_margin).
+  [[nodiscard]] std::optional<forearm_placement> forearm_along_run(const point2d& square,
+                                                                   const rect& head, arm_side side,
+                                                                   double h,
+                                                                   const arm_memory& m) const {
+    const auto& fo = options_.features;
+    const double longest = (fo.forearm_length_max + fo.hand_extent) * h;
+    const auto run = [&](const point2d& u) {
+      return skin_run_end(features_, square, u, 0.25 * fo.forearm_width * h, 0, longest,
+                          fo.skin_threshold, options_.tip_gap * h);
+    };
+    double ahead = -1;
+    point2d dir(1, 0);
+    for (int k = 0; k < 16; ++k) {
+      const double a = 2 * std::numbers::pi * k / 16.0;
+      const point2d u(std::cos(a), std::sin(a));
+      if (const std::optional<double> end = run(u); end && *end > ahead) {
+        ahead = *end;
+        dir = u;
+      }
+    }
+    if (ahead < options_.pointing_exit_run * h) return std::nullopt;
+    point2d elbow = square + ahead * dir, tip = square - run(-dir).value_or(0.0) * dir;
+    const point2d shoulder = measured_shoulder(head, side, h);
+    if ((tip - shoulder).norm() < (elbow - shoulder).norm()) std::swap(elbow, tip);
+    const point2d d = (tip - elbow).normalized();
+    forearm_segment seg;
+    seg.width = fo.forearm_width * h;
+    seg.elbow = elbow;
+    seg.hand = tip - fo.hand_extent * h * d;
+    if ((seg.hand - seg.elbow).dot(d) < options_.tip_min_forearm * h) return std::nullopt;
+    const forearm_placement q = tip_to_skin(fit(features_, lateral_from(seg, h), h).placement, h);
+    if (scores(features_, q, h).fullness < options_.hand_fallback_fullness || is_short_run(q, h))
+      return std::nullopt;
+    const forearm_segment found = segment_of(q, m, h, head, side);
+    if (beyond_reach(found.elbow, head, side, h) || !on_own_side(found.hand, head, side, h))
+      return std::nullopt;
+    return q;
   }
 
   // A found pointing circle passes the tests of a tracked one (features_): the loss test

@@ -43,6 +43,14 @@ struct forearm_tracker_options {
   /// on from it (the tests a tracked circle passes): default true (false: the arm stays
   /// lost until the re-detection). The result marks such an arm (arm_result::held).
   bool hold_hand = true;
+  /// When a bare forearm runs on from that square (the circle's tests fail there), the arm
+  /// is held by the lateral model along the square's longest skin run instead (the run's end
+  /// nearer the shoulder is the elbow; LM fit and tip search), kept when it holds at least
+  /// hand_fallback_fullness skin (a detection's test for a bare forearm), is not a short
+  /// run (short_run_loss), has its elbow within the loss test's reach (reach_factor) and
+  /// its hand on the arm's side (midline_margin): default true (false: such an arm stays
+  /// lost until the re-detection). Only with hold_hand.
+  bool hold_forearm = true;
   /// Fig. 3.8: the lateral model "falls below a threshold" of fullness (not given in the
   /// thesis): default 0.75, range [0, 1].
   double lateral_fullness_floor = 0.75;

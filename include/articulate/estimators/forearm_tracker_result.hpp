@@ -46,8 +46,8 @@ struct arm_result {
   bool lost_this_frame = false;  ///< loss detected in this frame (sec. 3.2.4), even if then held
   bool switched = false;         ///< the model changed in this frame
   /// The arm was lost and waits for its re-detection (the 5-frame throttle): its hand is
-  /// held by the pointing circle (forearm_tracker_options::hold_hand); state tracking,
-  /// model pointing.
+  /// held by the pointing circle (forearm_tracker_options::hold_hand), or a bare forearm
+  /// by the lateral model (hold_forearm); state tracking.
   bool held = false;
 };
 
