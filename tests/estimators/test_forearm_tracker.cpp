@@ -720,29 +720,40 @@ TEST_CASE("forearm tracker: a sleeved forearm is detected as the hand in the poi
 }
 
 TEST_CASE("forearm tracker: a sleeved arm's hand smaller than the circle's square is detected") {
-  // A hand of radius 0.2 h: about a third of the circle's square (0.6 h wide) is skin, as
-  // a generated subject's hand seen at 640x480 and shaded, whose square the face-learned
-  // model reads as a third skin or less.
-  const image<rgb8> small = sleeved_frame(elbow0, hand0, 0.2 * 40);
-  const auto skin_share = [&] {
+  // Hands of radius 0.2 h and 0.18 h: about a third and a quarter of the circle's square
+  // (0.6 h wide) is skin, as a generated subject's hand seen at 640x480 and shaded, whose
+  // square the face-learned model reads as a third skin or less.
+  const auto skin_share = [&](const image<rgb8>& frame) {
     const double side = forearm_tracker_options{}.pointing_diameter * 40;
     double n = 0;
     for (index_t y = 0; y < H; ++y)
       for (index_t x = 0; x < W; ++x)
         n += std::fabs(double(x) + 0.5 - hand0.x()) < 0.5 * side &&
-             std::fabs(double(y) + 0.5 - hand0.y()) < 0.5 * side && small(y, x) == skin_c;
+             std::fabs(double(y) + 0.5 - hand0.y()) < 0.5 * side && frame(y, x) == skin_c;
     return n / (side * side);
-  }();
-  REQUIRE(skin_share > 0.3);
-  REQUIRE(skin_share < 0.4);
-  const auto r = tracker_with({}).track(small);
-  REQUIRE(r.arms[0].state == arm_state::re_detecting);
-  CHECK(r.arms[0].model == forearm_model::pointing);
-  CHECK((r.arms[0].forearm.hand - hand0).norm() < 5);
+  };
+  const auto found = [&](const image<rgb8>& frame, const forearm_tracker_options& o) {
+    const auto r = tracker_with(o).track(frame);
+    return r.arms[0].state == arm_state::re_detecting &&
+           r.arms[0].model == forearm_model::pointing &&
+           (r.arms[0].forearm.hand - hand0).norm() < 5;
+  };
+  const image<rgb8> small = sleeved_frame(elbow0, hand0, 0.2 * 40);
+  REQUIRE(skin_share(small) > 0.3);
+  REQUIRE(skin_share(small) < 0.4);
+  CHECK(found(small, {}));
   // A fallback that asks for half the square skin finds no hand here.
   forearm_tracker_options half;
   half.hand_fallback_min_skin = 0.5;
   CHECK(tracker_with(half).track(small).arms[0].state == arm_state::lost);
+  // A quarter: found at the default share, not at 0.3.
+  const image<rgb8> smaller = sleeved_frame(elbow0, hand0, 0.18 * 40);
+  REQUIRE(skin_share(smaller) > 0.25);
+  REQUIRE(skin_share(smaller) < 0.3);
+  CHECK(found(smaller, {}));
+  forearm_tracker_options third;
+  third.hand_fallback_min_skin = 0.3;
+  CHECK(tracker_with(third).track(smaller).arms[0].state == arm_state::lost);
 }
 
 TEST_CASE("forearm tracker: a lost arm does not take the other arm's hand across the body") {

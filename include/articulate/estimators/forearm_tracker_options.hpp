@@ -108,11 +108,13 @@ struct forearm_tracker_options {
   /// 3.2's short-sleeve assumption fails): default 0.4, range [0, 1] (0: no fallback).
   double hand_fallback_fullness = 0.4;
   /// The hand's square (pointing_diameter wide) must be at least this share skin (also
-  /// when the circle re-finds a hand, pointing_reacquire): default 0.3, equal to
-  /// loss_fullness's default (a hand is found on no more skin than keeps it tracked), range
-  /// [0, 1]. A hand covers only part of the square and the face-learned model reads a
-  /// shaded hand as skin only in part, so a higher share misses hands in plain view.
-  double hand_fallback_min_skin = 0.3;
+  /// when the circle re-finds a hand, pointing_reacquire): default 0.25, range [0, 1]. The
+  /// circle inside the square is pi/4 of it, so a quarter of the square lying in the
+  /// circle is about loss_fullness's default share of the circle: a hand is found on about
+  /// as much skin as keeps it tracked. A hand covers only part of the square and the
+  /// face-learned model reads a shaded hand as skin only in part, so a higher share misses
+  /// hands in plain view.
+  double hand_fallback_min_skin = 0.25;
   /// Every search for a hand (a detection's forearm, the hand alone, the circle's re-finding
   /// and the held hand) takes one only when it lies on the arm's side of the head box's
   /// vertical centre line or at most this many head heights past it (the detector's hand,
