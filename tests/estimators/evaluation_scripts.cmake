@@ -62,6 +62,8 @@ fails("FRAMES must be a whole number in \\[3, 100000\\]" evaluate_colour.cmake -
 fails("SEED must be a whole number in \\[0, 1000000\\]" evaluate_colour.cmake -DBUILD=${BUILD} -DSEED=x)
 fails("REDETECT_INTERVAL must be a whole number in \\[1, 1000\\]" evaluate_colour.cmake -DBUILD=${BUILD}
       -DREDETECT_INTERVAL=0)
+fails("REDETECT_INTERVAL must be a whole number in \\[1, 1000\\]" evaluate_colour.cmake -DBUILD=${BUILD}
+      -DREDETECT_INTERVAL=x)
 fails("BUILD must be a build folder holding examples/make_data" evaluate_stereo.cmake -DBUILD=${SCRATCH}/no_build)
 fails("FRAMES must be a whole number in \\[1, 1000\\]" evaluate_stereo.cmake -DBUILD=${BUILD} -DFRAMES=0)
 fails("MOTION_SEED must be a whole number" evaluate_stereo.cmake -DBUILD=${BUILD} -DMOTION_SEED=-1)

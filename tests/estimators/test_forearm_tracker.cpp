@@ -3,10 +3,11 @@
 // differences, the detector against the drawn forearm, each model switch of Fig. 3.8,
 // loss and re-detection with the 5-frame throttle, recovery after a blanked frame, frames
 // without a head, the skin-run and arm-model geometry, the tip search, the hand-only
-// fallback of a sleeved forearm (also with a hand filling a third of the circle's square)
-// and its elbow at the sleeve's bend, a lost arm kept off the other arm's hand, the circle
-// re-finding a hand after a fast swing, the hand held while the re-detection waits, the
-// foreshortened hand, the shoulders' height from the shirt's top (the circle's elbow and
+// fallback of a sleeved forearm (also with hands filling a third and a quarter of the circle's
+// square) and its elbow at the sleeve's bend, a lost arm kept off the other arm's hand, the circle
+// re-finding a hand after a fast swing, the hand and a bare forearm (also a bent one)
+// held while the re-detection waits, a lateral model on a skin run shorter than a forearm
+// lost, the foreshortened hand, the shoulders' height from the shirt's top (the circle's elbow and
 // the loss test's reach hang from it; kept, read again at each skin update, cleared by
 // reset), the upper arm's rest length placing a straight sleeve's elbow, and bad input.
 #include <articulate/detect/colour_forearm.hpp>
@@ -1268,6 +1269,36 @@ TEST_CASE("forearm tracker: a lateral model on a skin run shorter than a forearm
   CHECK(kept.model == forearm_model::lateral);
   CHECK(kept.placement.length == doctest::Approx((0.3 + 0.35) * h));
   CHECK((kept.placement.centre - centre).norm() < 0.3 * h);
+}
+
+TEST_CASE("forearm tracker: a held bent forearm keeps its elbow at the elbow end") {
+  // The forearm folded back toward the shoulder: its hand lies nearer the shoulder than its
+  // elbow does. Detected at frame 0, lost in a blanked frame 1, held in frame 2 along its
+  // skin run: the run's ends are matched to the last forearm, not to the shoulder. With
+  // tip_reach 0 (no tip search) the held model stays within the detector's lengths.
+  const point2d elbow(226.6, 116.4), hand(216.6, 68.4);
+  const point2d shoulder = shoulder_for(head_box, arm_side::left, colour_forearm_options{});
+  REQUIRE((hand - shoulder).norm() < (elbow - shoulder).norm());
+  const auto run = [&](double tip_reach) {
+    forearm_tracker_options o;
+    o.tip_reach = tip_reach;
+    given_tracker t = tracker_with(o);
+    const auto first = t.track(frame_with(elbow, hand));
+    REQUIRE(first.arms[0].state == arm_state::re_detecting);
+    REQUIRE(first.arms[0].model == forearm_model::lateral);
+    CHECK(t.track(frame_with(elbow, hand, drawn::none)).arms[0].state == arm_state::lost);
+    return t.track(frame_with(elbow, hand)).arms[0];
+  };
+  const arm_result held = run(0.8);
+  REQUIRE(held.state == arm_state::tracking);
+  CHECK(held.held);
+  CHECK(held.model == forearm_model::lateral);
+  CHECK((held.forearm.elbow - elbow).norm() < 8);
+  CHECK((held.forearm.hand - hand).norm() < 8);
+  const arm_result fixed = run(0);
+  REQUIRE(fixed.held);
+  CHECK(fixed.placement.length <= (1.7 + 0.35) * 40 + 1e-9);
+  CHECK((fixed.forearm.elbow - elbow).norm() < 12);  // the run's end, not refined by a tip search
 }
 
 TEST_CASE("forearm tracker: bad input throws naming the parameter") {

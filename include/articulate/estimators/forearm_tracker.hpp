@@ -10,7 +10,8 @@
 //       switch on fullness and coverage (Fig. 3.7) and the loss test (sec. 3.2.4);
 //     - not tracking: a detection (eq. 3.1-3.2, Fig. 3.3 with the head anchored) unless one
 //       ran for this arm less than redetect_interval frames ago (sec. 3.3.1); in those
-//       frames the hand is held by the pointing circle near its last place (hold_hand).
+//       frames the hand is held by the pointing circle near its last place (hold_hand), or
+//       a bare forearm running on from it by the lateral model (hold_forearm).
 //       Every hand searched for (not tracked) lies on the arm's side of the head
 //       (midline_margin).
 // The per-arm state (tracking, re-detecting, lost) and the active model are in the result.
@@ -526,9 +527,10 @@ class forearm_tracker {
   // hand (the other arm masked), as the circle, when the square and the fitted circle hold
   // at least loss_fullness skin and the circle passes the tracked circle's tests: the loss
   // test of sec. 3.2.4, pointing_exit_coverage, and no bare forearm running on from it
-  // (forearm_shows). When a bare forearm runs on from it, the lateral model along that
-  // run (forearm_along_run, hold_forearm). Not a detection: the throttle is unchanged, and
-  // a re-detection runs as soon as one is allowed.
+  // (forearm_shows). When the circle fails those tests, the lateral model along the skin
+  // run from it (forearm_along_run, hold_forearm). Not a detection: the throttle is
+  // unchanged. A held arm is tracked from the next frame on, and is detected again only
+  // once it is lost again.
   [[nodiscard]] std::optional<forearm_placement> hold_arm(image_view<const rgb8> frame,
                                                           const rect& head, arm_side side, double h,
                                                           const arm_memory& m,
@@ -548,44 +550,44 @@ class forearm_tracker {
     return forearm_along_run(hand->centre, head, side, h, m);
   }
 
-  // The lateral model along the longest skin run (16 directions, up to the longest forearm
-  // the detector considers) through `square` and on through it the other way; the run's
-  // end nearer the shoulder is the elbow. Fitted by the LM and the tip search, kept when
-  // the run is longer than pointing_exit_run (a bare forearm) and the model holds at least
-  // hand_fallback_fullness skin, is not a short run (short_run_loss), has its elbow within
-  // the loss test's reach (reach_factor) and its hand on the arm's side (midline_margin).
-  [[nodiscard]] std::optional<forearm_placement> forearm_along_run(const point2d& square,
+  // The lateral model along the longest skin run (longest_skin_run, up to the longest
+  // forearm the detector considers) from `centre` (the held hand's circle) and on through it
+  // the other way. The run's ends are matched to the arm's last forearm when that was the
+  // lateral model (the end nearer its elbow is the elbow: a bent arm's hand may lie nearer
+  // the shoulder than its elbow); after the circle, whose elbow is the arm model's guess,
+  // the end nearer the shoulder is the elbow. The length is kept within the detector's
+  // (tip end fixed). Fitted by the LM and the tip
+  // search; kept when the run reaches pointing_exit_run (a bare forearm) and the model holds
+  // at least hand_fallback_fullness skin, is longer than the shortest forearm (the
+  // short-run test, whatever short_run_loss), has its elbow within the loss test's reach
+  // (reach_factor) and its hand on the arm's side (midline_margin).
+  [[nodiscard]] std::optional<forearm_placement> forearm_along_run(const point2d& centre,
                                                                    const rect& head, arm_side side,
                                                                    double h,
                                                                    const arm_memory& m) const {
     const auto& fo = options_.features;
     const double longest = (fo.forearm_length_max + fo.hand_extent) * h;
-    const auto run = [&](const point2d& u) {
-      return skin_run_end(features_, square, u, 0.25 * fo.forearm_width * h, 0, longest,
-                          fo.skin_threshold, options_.tip_gap * h);
-    };
-    double ahead = -1;
-    point2d dir(1, 0);
-    for (int k = 0; k < 16; ++k) {
-      const double a = 2 * std::numbers::pi * k / 16.0;
-      const point2d u(std::cos(a), std::sin(a));
-      if (const std::optional<double> end = run(u); end && *end > ahead) {
-        ahead = *end;
-        dir = u;
-      }
-    }
-    if (ahead < options_.pointing_exit_run * h) return std::nullopt;
-    point2d elbow = square + ahead * dir, tip = square - run(-dir).value_or(0.0) * dir;
+    const skin_run ahead = longest_skin_run(centre, h, longest);
+    if (ahead.length < options_.pointing_exit_run * h) return std::nullopt;
+    const point2d dir = ahead.direction;
+    point2d elbow = centre + ahead.length * dir;
+    point2d tip = centre - run_from(centre, -dir, h, longest).value_or(0.0) * dir;
     const point2d shoulder = measured_shoulder(head, side, h);
-    if ((tip - shoulder).norm() < (elbow - shoulder).norm()) std::swap(elbow, tip);
+    const bool flip = m.placement.model == forearm_model::lateral
+                          ? (tip - m.forearm.elbow).norm() + (elbow - m.forearm.hand).norm() <
+                                (elbow - m.forearm.elbow).norm() + (tip - m.forearm.hand).norm()
+                          : (tip - shoulder).norm() < (elbow - shoulder).norm();
+    if (flip) std::swap(elbow, tip);
     const point2d d = (tip - elbow).normalized();
+    if ((tip - elbow).norm() > longest) elbow = tip - longest * d;
     forearm_segment seg;
     seg.width = fo.forearm_width * h;
     seg.elbow = elbow;
     seg.hand = tip - fo.hand_extent * h * d;
     if ((seg.hand - seg.elbow).dot(d) < options_.tip_min_forearm * h) return std::nullopt;
     const forearm_placement q = tip_to_skin(fit(features_, lateral_from(seg, h), h).placement, h);
-    if (scores(features_, q, h).fullness < options_.hand_fallback_fullness || is_short_run(q, h))
+    if (scores(features_, q, h).fullness < options_.hand_fallback_fullness ||
+        q.length <= shortest_lateral(h) * (1 + 1e-9))
       return std::nullopt;
     const forearm_segment found = segment_of(q, m, h, head, side);
     if (beyond_reach(found.elbow, head, side, h) || !on_own_side(found.hand, head, side, h))
@@ -604,16 +606,37 @@ class forearm_tracker {
   // Whether a bare forearm leaves the hand at `hand` again: the skin runs on from the
   // hand's centre, in one of 16 directions, farther than pointing_exit_run head heights.
   [[nodiscard]] bool forearm_shows(const point2d& hand, double h) const {
-    const auto& fo = options_.features;
     const double need = options_.pointing_exit_run * h;
+    return longest_skin_run(hand, h, need + 1).length >= need;
+  }
+
+  // The skin run from `from` along the unit direction `u` (skin_run_end over a quarter of
+  // the forearm's width, gaps up to tip_gap), at most `reach` px; nothing when `from` is not
+  // on skin.
+  [[nodiscard]] std::optional<double> run_from(const point2d& from, const point2d& u, double h,
+                                               double reach) const {
+    const auto& fo = options_.features;
+    return skin_run_end(features_, from, u, 0.25 * fo.forearm_width * h, 0, reach,
+                        fo.skin_threshold, options_.tip_gap * h);
+  }
+  // The longest of the skin runs from `from` in 16 directions (run_from), and its direction
+  // (length -1 when there is none).
+  struct skin_run {
+    double length = -1;
+    point2d direction = point2d(1, 0);
+  };
+  [[nodiscard]] skin_run longest_skin_run(const point2d& from, double h, double reach) const {
+    skin_run best;
     for (int k = 0; k < 16; ++k) {
       const double a = 2 * std::numbers::pi * k / 16.0;
-      const std::optional<double> end = skin_run_end(
-          features_, hand, point2d(std::cos(a), std::sin(a)), 0.25 * fo.forearm_width * h, 0,
-          need + 1, fo.skin_threshold, options_.tip_gap * h);
-      if (end && *end >= need) return true;
+      const point2d u(std::cos(a), std::sin(a));
+      if (const std::optional<double> end = run_from(from, u, h, reach);
+          end && *end > best.length) {
+        best.length = *end;
+        best.direction = u;
+      }
     }
-    return false;
+    return best;
   }
 
   // The shirt's colour model: the skin model's learning (sec. 3.2.1) on the torso region
