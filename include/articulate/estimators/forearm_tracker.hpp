@@ -556,11 +556,11 @@ class forearm_tracker {
   // lateral model (the end nearer its elbow is the elbow: a bent arm's hand may lie nearer
   // the shoulder than its elbow); after the circle, whose elbow is the arm model's guess,
   // the end nearer the shoulder is the elbow. The length is kept within the detector's
-  // (tip end fixed). Fitted by the LM and the tip
-  // search; kept when the run reaches pointing_exit_run (a bare forearm) and the model holds
-  // at least hand_fallback_fullness skin, is longer than the shortest forearm (the
-  // short-run test, whatever short_run_loss), has its elbow within the loss test's reach
-  // (reach_factor) and its hand on the arm's side (midline_margin).
+  // (tip end fixed). Fitted by the LM and the tip search; kept when the run reaches
+  // pointing_exit_run (a bare forearm) and the model holds at least hand_fallback_fullness
+  // skin, is longer than the shortest forearm (the short-run test, whatever
+  // short_run_loss), has its elbow within the loss test's reach (reach_factor) and its hand
+  // on the arm's side (midline_margin).
   [[nodiscard]] std::optional<forearm_placement> forearm_along_run(const point2d& centre,
                                                                    const rect& head, arm_side side,
                                                                    double h,

@@ -46,14 +46,14 @@ struct forearm_tracker_options {
   /// When the circle fails those tests there (typically a bare forearm running on from the
   /// square), the arm is held by the lateral model along the longest skin run from the
   /// circle instead (the run's end nearer the last forearm's elbow is the elbow when the
-  /// arm was last the lateral model, else the end nearer the shoulder; its length within the
-  /// detector's; LM fit and tip search), kept when the run reaches
-  /// pointing_exit_run, the model holds at least hand_fallback_fullness skin (a detection's
-  /// test for a bare forearm), is longer than the shortest forearm (short_run_loss's test),
-  /// has its elbow within the loss test's reach (reach_factor) and its hand on the arm's
-  /// side (midline_margin): default true (false: such an arm stays lost until the
-  /// re-detection). Only with hold_hand. A held arm, circle or forearm, is tracked from
-  /// the next frame on and detected again only once it is lost again.
+  /// arm was last the lateral model, else the end nearer the shoulder; its length within
+  /// the detector's; LM fit and tip search), kept when the run reaches pointing_exit_run,
+  /// the model holds at least hand_fallback_fullness skin (a detection's test for a bare
+  /// forearm), is longer than the shortest forearm (short_run_loss's test), has its elbow
+  /// within the loss test's reach (reach_factor) and its hand on the arm's side
+  /// (midline_margin): default true (false: such an arm stays lost until the
+  /// re-detection). Only with hold_hand. A held arm, circle or forearm, is tracked from the
+  /// next frame on and detected again only once it is lost again.
   bool hold_forearm = true;
   /// Fig. 3.8: the lateral model "falls below a threshold" of fullness (not given in the
   /// thesis): default 0.75, range [0, 1].
@@ -120,10 +120,10 @@ struct forearm_tracker_options {
   /// hands in plain view.
   double hand_fallback_min_skin = 0.25;
   /// Every search for a hand (a detection's forearm, the hand alone, the circle's re-finding
-  /// and the held hand or forearm) takes one only when it lies on the arm's side of the head box's
-  /// vertical centre line or at most this many head heights past it (the detector's hand,
-  /// the hand square's centre before its fit, the held forearm's fitted hand); tracking by
-  /// the LM fit is not limited.
+  /// and the held hand or forearm) takes one only when it lies on the arm's side of the head
+  /// box's vertical centre line or at most this many head heights past it (the detector's
+  /// hand, the hand square's centre before its fit, the held forearm's fitted hand);
+  /// tracking by the LM fit is not limited.
   /// Default 0.5, range [0, 100] (100: any side). Reason: with both arms lost, each arm's
   /// search region reaches the other arm's hand, and an arm that takes it is then tracked
   /// there while its own hand is left.
