@@ -3,13 +3,14 @@
 // differences, the detector against the drawn forearm, each model switch of Fig. 3.8,
 // loss and re-detection with the 5-frame throttle, recovery after a blanked frame, frames
 // without a head, the skin-run and arm-model geometry, the tip search, the hand-only
-// fallback of a sleeved forearm (also with hands filling a third and a quarter of the circle's
-// square) and its elbow at the sleeve's bend, a lost arm kept off the other arm's hand, the circle
-// re-finding a hand after a fast swing, the hand and a bare forearm (also a bent one)
-// held while the re-detection waits, a lateral model on a skin run shorter than a forearm
-// lost, the foreshortened hand, the shoulders' height from the shirt's top (the circle's elbow and
-// the loss test's reach hang from it; kept, read again at each skin update, cleared by
-// reset), the upper arm's rest length placing a straight sleeve's elbow, and bad input.
+// fallback of a sleeved forearm (also with hands filling a third and a quarter of the
+// circle's square) and its elbow at the sleeve's bend, a lost arm kept off the other arm's
+// hand, the circle re-finding a hand after a fast swing, the hand and a bare forearm (also
+// a bent one) held while the re-detection waits, a lateral model on a skin run shorter
+// than a forearm lost, the foreshortened hand, the shoulders' height from the shirt's top
+// (the circle's elbow and the loss test's reach hang from it; kept, read again at each
+// skin update, cleared by reset), the upper arm's rest length placing a straight sleeve's
+// elbow, and bad input.
 #include <articulate/detect/colour_forearm.hpp>
 #include <articulate/detect/colour_forearm_tracking.hpp>
 #include <articulate/estimators/forearm_tracker.hpp>
@@ -739,22 +740,19 @@ TEST_CASE("forearm tracker: a sleeved arm's hand smaller than the circle's squar
            r.arms[0].model == forearm_model::pointing &&
            (r.arms[0].forearm.hand - hand0).norm() < 5;
   };
-  const image<rgb8> small = sleeved_frame(elbow0, hand0, 0.2 * 40);
-  REQUIRE(skin_share(small) > 0.3);
-  REQUIRE(skin_share(small) < 0.4);
-  CHECK(found(small, {}));
-  // A fallback that asks for half the square skin finds no hand here.
-  forearm_tracker_options half;
-  half.hand_fallback_min_skin = 0.5;
-  CHECK(tracker_with(half).track(small).arms[0].state == arm_state::lost);
-  // A quarter: found at the default share, not at 0.3.
-  const image<rgb8> smaller = sleeved_frame(elbow0, hand0, 0.18 * 40);
-  REQUIRE(skin_share(smaller) > 0.25);
-  REQUIRE(skin_share(smaller) < 0.3);
-  CHECK(found(smaller, {}));
-  forearm_tracker_options third;
-  third.hand_fallback_min_skin = 0.3;
-  CHECK(tracker_with(third).track(smaller).arms[0].state == arm_state::lost);
+  // A hand of radius r h whose square is (low, high) skin is found at the default share
+  // and missed when the fallback asks for `stricter`.
+  const auto found_until = [&](double r, double low, double high, double stricter) {
+    const image<rgb8> frame = sleeved_frame(elbow0, hand0, r * 40);
+    REQUIRE(skin_share(frame) > low);
+    REQUIRE(skin_share(frame) < high);
+    CHECK(found(frame, {}));
+    forearm_tracker_options strict;
+    strict.hand_fallback_min_skin = stricter;
+    CHECK(tracker_with(strict).track(frame).arms[0].state == arm_state::lost);
+  };
+  found_until(0.2, 0.3, 0.4, 0.5);    // a third: missed when half the square must be skin
+  found_until(0.18, 0.25, 0.3, 0.3);  // a quarter: missed at 0.3
 }
 
 TEST_CASE("forearm tracker: a lost arm does not take the other arm's hand across the body") {
@@ -1297,7 +1295,8 @@ TEST_CASE("forearm tracker: a held bent forearm keeps its elbow at the elbow end
   CHECK((held.forearm.hand - hand).norm() < 8);
   const arm_result fixed = run(0);
   REQUIRE(fixed.held);
-  CHECK(fixed.placement.length <= (1.7 + 0.35) * 40 + 1e-9);
+  const colour_forearm_options fo;
+  CHECK(fixed.placement.length <= (fo.forearm_length_max + fo.hand_extent) * 40 + 1e-9);
   CHECK((fixed.forearm.elbow - elbow).norm() < 12);  // the run's end, not refined by a tip search
 }
 

@@ -175,11 +175,14 @@ class forearm_tracker {
   [[nodiscard]] double shortest_lateral(double h) const {
     return (options_.tip_min_forearm + options_.features.hand_extent) * h;
   }
+  // A placement no longer than the shortest lateral model (up to rounding).
+  [[nodiscard]] bool at_shortest(const forearm_placement& p, double h) const {
+    return p.length <= shortest_lateral(h) * (1 + 1e-9);
+  }
   // A lateral model after the tip search no longer than the shortest it keeps
   // (short_run_loss; never without a tip search).
   [[nodiscard]] bool is_short_run(const forearm_placement& p, double h) const {
-    return p.model == forearm_model::lateral && options_.tip_reach > 0 &&
-           p.length <= shortest_lateral(h) * (1 + 1e-9);
+    return p.model == forearm_model::lateral && options_.tip_reach > 0 && at_shortest(p, h);
   }
   // An elbow farther from the shoulder (at the height the shirt gives, measure_shoulder)
   // than the loss test's reach (reach_factor times the detector's longest upper arm).
@@ -586,8 +589,7 @@ class forearm_tracker {
     seg.hand = tip - fo.hand_extent * h * d;
     if ((seg.hand - seg.elbow).dot(d) < options_.tip_min_forearm * h) return std::nullopt;
     const forearm_placement q = tip_to_skin(fit(features_, lateral_from(seg, h), h).placement, h);
-    if (scores(features_, q, h).fullness < options_.hand_fallback_fullness ||
-        q.length <= shortest_lateral(h) * (1 + 1e-9))
+    if (scores(features_, q, h).fullness < options_.hand_fallback_fullness || at_shortest(q, h))
       return std::nullopt;
     const forearm_segment found = segment_of(q, m, h, head, side);
     if (beyond_reach(found.elbow, head, side, h) || !on_own_side(found.hand, head, side, h))
